@@ -1,0 +1,39 @@
+# The two commands of the README: `make reproduce` (the paper's comparison into results/) and
+# `make test` (every Rust and Python test, with all set-up). Both work on a fresh machine.
+VENV := tests/.venv
+PY := $(VENV)/bin/python
+APT_PACKAGES := libclang-dev libfontconfig1-dev fonts-dejavu-core
+
+.PHONY: reproduce test deps rust-test py-test fmus venv bench
+
+# Debian packages the build needs: libclang for the `fmi` importer's bindgen (tests), fontconfig and a
+# font for the text in the figures. Installed only when missing (we run as root).
+deps:
+	@if ! dpkg -s $(APT_PACKAGES) >/dev/null 2>&1; then \
+		apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $(APT_PACKAGES); \
+	fi
+
+reproduce: deps
+	cargo run --release -- reproduce
+
+test: deps rust-test py-test
+
+# One build profile for everything (release): the experiments in the tests run in seconds, not minutes.
+rust-test:
+	cargo test --workspace --release
+
+bench: deps
+	cargo bench --bench benchmarks
+
+$(PY): tests/requirements.txt
+	python3 -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
+	touch $(PY)
+
+venv: $(PY)
+
+fmus:
+	@echo "FMU packaging: see fmu/"
+
+py-test: venv fmus
+	$(PY) -m pytest tests -q

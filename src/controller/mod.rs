@@ -1,0 +1,255 @@
+//! The six controllers of the paper (SPEC §3), driven one sample at a time.
+
+mod config;
+mod method;
+
+pub use config::ControllerConfig;
+pub use method::{Method, ReachingLaw, Surface};
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{ensure_finite, Error, Result};
+use crate::fractional::FractionalDerivative;
+use crate::learning::IterativeLearning;
+use crate::linalg::Vec2;
+use crate::plant::ArmParameters;
+use crate::rbf::RbfNetwork;
+use crate::reference::{Reference, ReferenceSample};
+
+/// What the controller measures at a sample: joint angles and rates.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Measurement {
+    /// q [rad].
+    pub q: Vec2,
+    /// q̇ [rad/s].
+    pub dq: Vec2,
+}
+
+/// Everything the controller computed at one sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct ControlOutput {
+    /// Joint torques u [N·m], to be held until the next sample.
+    pub tau: Vec2,
+    /// The reference used at this sample.
+    pub reference: ReferenceSample,
+    /// e = qd - q [rad].
+    pub e: Vec2,
+    /// ė = q̇d - q̇ [rad/s].
+    pub de: Vec2,
+    /// Sliding surface s (the method's own).
+    pub s: Vec2,
+    /// RBF estimate f̂ [N·m] (0 for methods without the network).
+    pub f_hat: Vec2,
+    /// Learned feed-forward acceleration a_ff,k(t_n) [rad/s²].
+    pub a_ff: Vec2,
+    /// Trial this sample belongs to (1-based).
+    pub trial: usize,
+    /// Sample index within the trial (0-based).
+    pub sample: usize,
+}
+
+/// Per-joint memory of a controller: the fractional operators and the RBF network.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct JointLoop {
+    /// D^(β-1) ė in the FISMSC surface `s = c e + D^(β-1) ė` (eq. 24).
+    surface_integral: Option<FractionalDerivative>,
+    /// D^(1-β) of the reaching term: of `sign(s)` for FISM (eq. 32), of `c ė + λ sign(s) + k s` for FISMSC
+    /// (eq. 28; one operator on the sum, which equals three by linearity and costs a third).
+    reaching_derivative: Option<FractionalDerivative>,
+    rbf: Option<RbfNetwork>,
+}
+
+impl JointLoop {
+    fn reset(&mut self, keep_weights: bool) {
+        self.surface_integral.iter_mut().for_each(FractionalDerivative::reset);
+        self.reaching_derivative.iter_mut().for_each(FractionalDerivative::reset);
+        if !keep_weights {
+            self.rbf.iter_mut().for_each(RbfNetwork::reset);
+        }
+    }
+}
+
+/// One of the six controllers, with its iterative learning across trials.
+///
+/// Call [`Controller::sample`] once per sample time with the measurement; it returns the torque to hold
+/// until the next sample. With `trial_length = T > 0` the controller counts samples, and after the last
+/// sample of a trial it applies the learning update and restarts its operators (and, by default, the
+/// RBF weights): the caller only has to restart the plant. The whole struct is serde-serialisable, so a
+/// run can be saved and resumed exactly (the FMU's get/set state).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Controller {
+    config: ControllerConfig,
+    nominal: ArmParameters,
+    joints: [JointLoop; 2],
+    learning: IterativeLearning,
+    /// Samples per trial; `None` for one endless trial (no learning).
+    samples_per_trial: Option<usize>,
+    trial: usize,
+    sample: usize,
+}
+
+/// `sign(x)` with sign(0) = 0 (not `f64::signum`, which gives 1 at +0), or `sat(x/φ)` when φ > 0.
+#[inline]
+pub fn switching(x: f64, boundary_layer: f64) -> f64 {
+    if boundary_layer > 0.0 {
+        (x / boundary_layer).clamp(-1.0, 1.0)
+    } else if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+impl Controller {
+    /// A controller at the start of trial 1; the configuration is validated first.
+    pub fn new(config: ControllerConfig) -> Result<Self> {
+        config.validate()?;
+        let nominal = config.arm.scaled(config.model_scale)?;
+        let dt = config.sample_time;
+        let method = config.method;
+        let make_joint = || -> Result<JointLoop> {
+            let surface_integral = match method.surface() {
+                Surface::Fractional => Some(FractionalDerivative::new(config.beta - 1.0, dt, &config.fractional)?),
+                Surface::Classic => None,
+            };
+            let reaching_derivative = match method.reaching_law() {
+                ReachingLaw::Exponential if method.surface() == Surface::Classic => None,
+                _ => Some(FractionalDerivative::new(1.0 - config.beta, dt, &config.fractional)?),
+            };
+            let rbf = if method.uses_rbf() { Some(RbfNetwork::new(&config.rbf_centres, config.rbf_width)?) } else { None };
+            Ok(JointLoop { surface_integral, reaching_derivative, rbf })
+        };
+        let joints = [make_joint()?, make_joint()?];
+        let samples_per_trial = config.samples_per_trial();
+        let learning = IterativeLearning::new(config.learning_gain, samples_per_trial.unwrap_or(0));
+        Ok(Controller { config, nominal, joints, learning, samples_per_trial, trial: 1, sample: 0 })
+    }
+
+    /// The configuration it runs.
+    pub fn config(&self) -> &ControllerConfig {
+        &self.config
+    }
+
+    /// The trial the next sample belongs to (1-based).
+    pub fn trial(&self) -> usize {
+        self.trial
+    }
+
+    /// Index of the next sample within its trial.
+    pub fn sample_index(&self) -> usize {
+        self.sample
+    }
+
+    /// Samples per trial (`None`: one endless trial).
+    pub fn samples_per_trial(&self) -> Option<usize> {
+        self.samples_per_trial
+    }
+
+    /// Global time of the next sample: `((k - 1) N + n) dt`.
+    pub fn next_sample_time(&self) -> f64 {
+        let n = self.samples_per_trial.unwrap_or(0) * (self.trial - 1) + self.sample;
+        n as f64 * self.config.sample_time
+    }
+
+    /// The learned feed-forward a_ff over the current trial.
+    pub fn learned_feedforward(&self) -> &[Vec2] {
+        self.learning.profile()
+    }
+
+    /// RBF weights of joint `joint` (0-based), if the method has a network.
+    pub fn rbf_weights(&self, joint: usize) -> Option<&[f64]> {
+        self.joints.get(joint)?.rbf.as_ref().map(RbfNetwork::weights)
+    }
+
+    /// Compute the torque for the next sample from the measurement, following SPEC §3's per-sample order:
+    /// e, ė → fractional surface integral → s → sign → fractional derivatives → a → u (nominal model at the
+    /// measured state) → NN output with the current W, then the W update → record s for learning.
+    ///
+    /// `external` is the reference sample when `reference = external` (it is ignored otherwise).
+    pub fn sample(&mut self, m: &Measurement, external: Option<&ReferenceSample>) -> Result<ControlOutput> {
+        let n = self.sample;
+        let local_t = n as f64 * self.config.sample_time;
+        let global_t = self.next_sample_time();
+        for (name, v) in [("measured q1", m.q[0]), ("measured q2", m.q[1]), ("measured dq1", m.dq[0]), ("measured dq2", m.dq[1])] {
+            ensure_finite(name, global_t, v)?;
+        }
+        let r = match self.config.reference {
+            Reference::External => {
+                let r = external.ok_or_else(|| Error::invalid("reference", "external", "an external reference sample"))?;
+                let entries = [
+                    ("reference qd1", r.qd[0]),
+                    ("reference qd2", r.qd[1]),
+                    ("reference dqd1", r.dqd[0]),
+                    ("reference dqd2", r.dqd[1]),
+                    ("reference ddqd1", r.ddqd[0]),
+                    ("reference ddqd2", r.ddqd[1]),
+                ];
+                for (name, v) in entries {
+                    ensure_finite(name, global_t, v)?;
+                }
+                *r
+            }
+            other => other.at(local_t).expect("internal references are defined at every time"),
+        };
+        let cfg = &self.config;
+        let a_ff = self.learning.feedforward(n);
+        let mut e = [0.0; 2];
+        let mut de = [0.0; 2];
+        let mut s = [0.0; 2];
+        let mut sw = [0.0; 2];
+        let mut acc = [0.0; 2];
+        let mut f_hat = [0.0; 2];
+        let mut robust = [0.0; 2];
+        for i in 0..2 {
+            let joint = &mut self.joints[i];
+            e[i] = r.qd[i] - m.q[i];
+            de[i] = r.dqd[i] - m.dq[i];
+            let c = cfg.c[i];
+            s[i] = match joint.surface_integral.as_mut() {
+                Some(op) => c * e[i] + op.push(de[i]),
+                None => c * e[i] + de[i],
+            };
+            sw[i] = switching(s[i], cfg.boundary_layer);
+            let a = match (cfg.method.surface(), cfg.method.reaching_law(), joint.reaching_derivative.as_mut()) {
+                (Surface::Classic, ReachingLaw::Exponential, _) => c * de[i] + cfg.lambda * sw[i] + cfg.k * s[i],
+                (Surface::Classic, ReachingLaw::Fractional, Some(op)) => c * de[i] + cfg.k * op.push(sw[i]),
+                (Surface::Fractional, _, Some(op)) => op.push(c * de[i] + cfg.lambda * sw[i] + cfg.k * s[i]),
+                _ => unreachable!("Controller::new builds the operators each method needs"),
+            };
+            acc[i] = r.ddqd[i] + a + a_ff[i];
+            if let Some(net) = joint.rbf.as_mut() {
+                f_hat[i] = net.output_then_adapt([e[i], de[i]], s[i], cfg.adaptation_gain, cfg.sample_time);
+                robust[i] = cfg.gamma * sw[i];
+            }
+        }
+        let mut tau = crate::linalg::add(self.nominal.mass_matrix(m.q).mul_vec(acc), self.nominal.bias_force(m.q, m.dq));
+        let f_known = if cfg.disturbance_feedforward { cfg.disturbance.at(local_t) } else { 0.0 };
+        for i in 0..2 {
+            tau[i] += f_hat[i] + robust[i] + f_known;
+        }
+        ensure_finite("tau1", global_t, tau[0])?;
+        ensure_finite("tau2", global_t, tau[1])?;
+        self.learning.record(n, s);
+        let out = ControlOutput { tau, reference: r, e, de, s, f_hat, a_ff, trial: self.trial, sample: n };
+        self.sample += 1;
+        if Some(self.sample) == self.samples_per_trial {
+            self.begin_next_trial();
+        }
+        Ok(out)
+    }
+
+    /// Close the running trial: apply the learning update and restart the operators (and the RBF weights
+    /// unless `keep_weights`). [`Controller::sample`] calls it by itself at each trial boundary.
+    pub fn begin_next_trial(&mut self) {
+        self.learning.end_trial();
+        let keep = self.config.keep_weights;
+        self.joints.iter_mut().for_each(|j| j.reset(keep));
+        self.trial += 1;
+        self.sample = 0;
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,163 @@
+//! Trials of a controller against the reference plant (SPEC §2): the plant restarts from its initial
+//! state at every trial, the controller carries its learning across them.
+
+use serde::{Deserialize, Serialize};
+
+use crate::controller::{Controller, ControllerConfig, Measurement, Method};
+use crate::error::{Error, Result};
+use crate::linalg::Vec2;
+use crate::plant::{ArmParameters, ArmState, Disturbance, TwoLinkArm};
+use crate::reference::Reference;
+
+/// The plant side of an experiment.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlantConfig {
+    /// True coefficients of the arm.
+    pub arm: ArmParameters,
+    /// The disturbance pulse (unknown to the controller).
+    pub disturbance: Disturbance,
+    /// State at the start of every trial.
+    pub initial_state: ArmState,
+}
+
+impl Default for PlantConfig {
+    fn default() -> Self {
+        PlantConfig { arm: ArmParameters::default(), disturbance: Disturbance::default(), initial_state: ArmState::tracking_start() }
+    }
+}
+
+/// A whole experiment: controller, plant and number of trials. The plant is stepped by RK4 at the
+/// controller's sample time, one step per sample.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ExperimentConfig {
+    /// The controller (its `trial_length` is the trial length, its `sample_time` the plant's step).
+    pub controller: ControllerConfig,
+    /// The plant.
+    pub plant: PlantConfig,
+    /// Number of trials (10).
+    pub trials: usize,
+}
+
+impl Default for ExperimentConfig {
+    fn default() -> Self {
+        ExperimentConfig { controller: ControllerConfig::default(), plant: PlantConfig::default(), trials: 10 }
+    }
+}
+
+impl ExperimentConfig {
+    /// The paper's tracking experiment for `method` (SPEC §2 defaults: sine reference, 10 trials of 5 s).
+    pub fn paper_tracking(method: Method) -> Self {
+        ExperimentConfig { controller: ControllerConfig::for_method(method), ..Self::default() }
+    }
+
+    /// The paper's unit-step test (Table 3): qd = [1, 1] from rest at q = 0, one trial of 2 s.
+    pub fn paper_step(method: Method) -> Self {
+        ExperimentConfig {
+            controller: ControllerConfig {
+                reference: Reference::Step,
+                trial_length: 2.0,
+                ..ControllerConfig::for_method(method)
+            },
+            plant: PlantConfig { initial_state: ArmState::rest(), ..PlantConfig::default() },
+            trials: 1,
+        }
+    }
+
+    /// Check the whole experiment.
+    pub fn validate(&self) -> Result<()> {
+        self.controller.validate()?;
+        if self.controller.trial_length <= 0.0 {
+            return Err(Error::invalid("controller.trial_length", self.controller.trial_length, "a trial length > 0 s for an experiment"));
+        }
+        if self.controller.reference == Reference::External {
+            return Err(Error::invalid("controller.reference", "external", "sine or step for an experiment"));
+        }
+        if self.trials == 0 {
+            return Err(Error::invalid("trials", self.trials, "an integer >= 1"));
+        }
+        self.plant.arm.validate()?;
+        self.plant.disturbance.validate()?;
+        self.plant.initial_state.validate("plant.initial_state")
+    }
+}
+
+/// One sample of a trial: what the plant did and what the controller computed.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct TrialSample {
+    /// Trial-local time t_n [s].
+    pub t: f64,
+    /// Measured q [rad].
+    pub q: Vec2,
+    /// Measured q̇ [rad/s].
+    pub dq: Vec2,
+    /// Reference q_d [rad].
+    pub qd: Vec2,
+    /// e = q_d - q [rad].
+    pub e: Vec2,
+    /// ė [rad/s].
+    pub de: Vec2,
+    /// Sliding surface s.
+    pub s: Vec2,
+    /// Torque u [N·m] held over [t_n, t_n+1).
+    pub u: Vec2,
+    /// RBF estimate f̂ [N·m].
+    pub f_hat: Vec2,
+}
+
+/// Every sample of one trial.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct TrialRecord {
+    /// Trial number (1-based).
+    pub trial: usize,
+    /// The samples t_0 .. t_(N-1).
+    pub samples: Vec<TrialSample>,
+}
+
+/// A finished experiment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Experiment {
+    /// What was run.
+    pub config: ExperimentConfig,
+    /// One record per trial.
+    pub trials: Vec<TrialRecord>,
+}
+
+impl Experiment {
+    /// Run every trial. Sample order per step: measure → controller → record → RK4 to t_(n+1).
+    pub fn run(config: &ExperimentConfig) -> Result<Experiment> {
+        config.validate()?;
+        let mut controller = Controller::new(config.controller.clone())?;
+        let mut plant = TwoLinkArm::new(
+            config.plant.arm,
+            config.plant.disturbance,
+            config.plant.initial_state,
+            config.controller.sample_time,
+        )?;
+        let n = config.controller.samples_per_trial().expect("validated: trial_length > 0");
+        let mut trials = Vec::with_capacity(config.trials);
+        for k in 1..=config.trials {
+            plant.reset();
+            let mut samples = Vec::with_capacity(n);
+            for _ in 0..n {
+                let x = plant.state();
+                let out = controller.sample(&Measurement { q: x.q, dq: x.dq }, None)?;
+                samples.push(TrialSample {
+                    t: plant.time(),
+                    q: x.q,
+                    dq: x.dq,
+                    qd: out.reference.qd,
+                    e: out.e,
+                    de: out.de,
+                    s: out.s,
+                    u: out.tau,
+                    f_hat: out.f_hat,
+                });
+                plant.step(out.tau)?;
+            }
+            trials.push(TrialRecord { trial: k, samples });
+        }
+        Ok(Experiment { config: config.clone(), trials })
+    }
+}

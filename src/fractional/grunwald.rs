@@ -1,0 +1,112 @@
+use serde::{Deserialize, Serialize};
+
+/// Grünwald–Letnikov weights w_0..w_{n-1} by the recursion `w_j = w_{j-1} (1 - (α + 1)/j)` (SPEC §3: the
+/// recursion, not Gamma ratios, so no overflow for long histories).
+pub fn grunwald_letnikov_weights(alpha: f64, n: usize) -> Vec<f64> {
+    let mut w = Vec::with_capacity(n);
+    extend_weights(&mut w, alpha, n);
+    w
+}
+
+fn extend_weights(w: &mut Vec<f64>, alpha: f64, n: usize) {
+    if w.is_empty() && n > 0 {
+        w.push(1.0);
+    }
+    while w.len() < n {
+        let j = w.len() as f64;
+        let prev = w[w.len() - 1];
+        w.push(prev * (1.0 - (alpha + 1.0) / j));
+    }
+}
+
+/// Offline full-memory GL of a whole sampled signal, by the plain double loop (a reference for tests).
+pub fn grunwald_letnikov_offline(alpha: f64, dt: f64, x: &[f64]) -> Vec<f64> {
+    let w = grunwald_letnikov_weights(alpha, x.len());
+    let scale = dt.powf(-alpha);
+    (0..x.len()).map(|n| scale * (0..=n).map(|j| w[j] * x[n - j]).sum::<f64>()).collect()
+}
+
+/// `Σ_j w[j] · newest_last[len-1-j]`: the convolution of the weights with the history read newest-first.
+/// Eight independent accumulators let the compiler vectorise; the order of summation is fixed, so the
+/// result is deterministic.
+#[inline]
+fn dot_reversed(w: &[f64], newest_last: &[f64]) -> f64 {
+    let n = newest_last.len();
+    let w = &w[..n];
+    let mut acc = [0.0f64; 8];
+    let wc = w.chunks_exact(8);
+    let hc = newest_last.rchunks_exact(8);
+    let (wr, hr) = (wc.remainder(), hc.remainder());
+    for (a, b) in wc.zip(hc) {
+        for i in 0..8 {
+            acc[i] += a[i] * b[7 - i];
+        }
+    }
+    // hr holds the oldest samples (the front of the history); wr the largest lags.
+    let mut tail = 0.0;
+    for (i, a) in wr.iter().enumerate() {
+        tail += a * hr[hr.len() - 1 - i];
+    }
+    ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail
+}
+
+/// Online GL convolution with full memory or a window, optionally on `x - x_0` (Caputo, α > 0).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(super) struct Convolution {
+    alpha: f64,
+    scale: f64,
+    weights: Vec<f64>,
+    /// Samples oldest first. With a window it is trimmed to the window in amortised O(1).
+    history: Vec<f64>,
+    window: Option<usize>,
+    caputo: bool,
+    initial: Option<f64>,
+}
+
+impl Convolution {
+    pub(super) fn new(alpha: f64, dt: f64, window: Option<usize>, caputo: bool) -> Self {
+        let weights = match window {
+            Some(l) => grunwald_letnikov_weights(alpha, l),
+            None => Vec::new(),
+        };
+        Convolution { alpha, scale: dt.powf(-alpha), weights, history: Vec::new(), window, caputo, initial: None }
+    }
+
+    #[inline]
+    pub(super) fn push(&mut self, x: f64) -> f64 {
+        let x0 = *self.initial.get_or_insert(x);
+        let v = if self.caputo { x - x0 } else { x };
+        self.history.push(v);
+        let active = match self.window {
+            Some(l) => {
+                if self.history.len() >= 2 * l {
+                    // Keep the last l - 1 samples plus room; amortised O(1) per push.
+                    let cut = self.history.len() - l;
+                    self.history.drain(..cut);
+                }
+                let len = self.history.len();
+                &self.history[len.saturating_sub(l)..]
+            }
+            None => {
+                if self.weights.len() < self.history.len() {
+                    let target = (2 * self.weights.len()).max(self.history.len()).max(64);
+                    extend_weights(&mut self.weights, self.alpha, target);
+                }
+                &self.history[..]
+            }
+        };
+        self.scale * dot_reversed(&self.weights, active)
+    }
+
+    pub(super) fn reset(&mut self) {
+        self.history.clear();
+        self.initial = None;
+    }
+
+    pub(super) fn memory(&self) -> usize {
+        match self.window {
+            Some(l) => self.history.len().min(l),
+            None => self.history.len(),
+        }
+    }
+}

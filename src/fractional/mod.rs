@@ -1,0 +1,195 @@
+//! Fractional-order operators D^α, online (one sample in, one sample out), SPEC §3.
+//!
+//! `α > 0` is a derivative, `α < 0` an integral (the surface of FISMSC uses D^(β-1), an integral of
+//! order 1-β). The default is Grünwald–Letnikov with full memory and zero pre-history, which equals
+//! Riemann–Liouville:
+//!
+//! ```text
+//! D^α x(t_n) = dt^(-α) Σ_{j=0..n} w_j x_{n-j},   w_0 = 1,   w_j = w_{j-1} (1 - (α + 1)/j)
+//! ```
+//!
+//! The options are a short memory window, the Caputo form (the paper's eq. 23), and FOMCON's
+//! band-limited Oustaloup approximation discretised by Tustin.
+
+mod grunwald;
+mod oustaloup;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{check, Error, Result};
+pub use grunwald::{grunwald_letnikov_offline, grunwald_letnikov_weights};
+use grunwald::Convolution;
+use oustaloup::OustaloupFilter;
+
+/// How D^α is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FractionalMethod {
+    /// Grünwald–Letnikov, full memory, zero pre-history (= Riemann–Liouville). The default.
+    #[default]
+    GrunwaldLetnikov,
+    /// Grünwald–Letnikov over the last `memory_length` samples only (the short-memory principle).
+    ShortMemory,
+    /// Caputo: for α > 0 the operator acts on `x - x(0)`, so a constant input gives 0. For α < 0 it is the
+    /// Riemann–Liouville integral. With a step reference, `sign(s)` is constant at first, so the fractional
+    /// reaching term `D^(1-β) sign(s)` vanishes and the step response of FISM/RFISM dies (see README).
+    Caputo,
+    /// Oustaloup's band-limited rational approximation of s^α (FOMCON `oustapp`), Tustin-discretised.
+    Oustaloup,
+}
+
+impl FractionalMethod {
+    /// Every variant, in the FMU enumeration's order.
+    pub const ALL: [FractionalMethod; 4] =
+        [FractionalMethod::GrunwaldLetnikov, FractionalMethod::ShortMemory, FractionalMethod::Caputo, FractionalMethod::Oustaloup];
+
+    /// Name as in configs and the FMU.
+    pub fn name(self) -> &'static str {
+        match self {
+            FractionalMethod::GrunwaldLetnikov => "grunwald_letnikov",
+            FractionalMethod::ShortMemory => "short_memory",
+            FractionalMethod::Caputo => "caputo",
+            FractionalMethod::Oustaloup => "oustaloup",
+        }
+    }
+}
+
+/// Settings of the fractional operators (SPEC §3). Defaults: full-memory GL; short memory of 1000
+/// samples; Oustaloup band [1e-3, 1e3] rad/s, order N = 5.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FractionalConfig {
+    /// Which discretisation.
+    pub method: FractionalMethod,
+    /// Window length L_m in samples for [`FractionalMethod::ShortMemory`] (the current sample included).
+    pub memory_length: usize,
+    /// Lower edge ω_b of the Oustaloup band [rad/s].
+    pub oustaloup_low: f64,
+    /// Upper edge ω_h of the Oustaloup band [rad/s].
+    pub oustaloup_high: f64,
+    /// Oustaloup order N (2N + 1 zero/pole pairs).
+    pub oustaloup_order: usize,
+}
+
+impl Default for FractionalConfig {
+    fn default() -> Self {
+        FractionalConfig {
+            method: FractionalMethod::GrunwaldLetnikov,
+            memory_length: 1000,
+            oustaloup_low: 1e-3,
+            oustaloup_high: 1e3,
+            oustaloup_order: 5,
+        }
+    }
+}
+
+impl FractionalConfig {
+    /// Check the fields that matter for the chosen method (`dt` is the sample time the operators run at).
+    pub fn validate(&self, dt: f64) -> Result<()> {
+        match self.method {
+            FractionalMethod::ShortMemory if self.memory_length == 0 => {
+                Err(Error::invalid("fractional.memory_length", self.memory_length, "an integer >= 1"))
+            }
+            FractionalMethod::Oustaloup => {
+                check::positive("fractional.oustaloup_low", self.oustaloup_low)?;
+                check::positive("fractional.oustaloup_high", self.oustaloup_high)?;
+                if self.oustaloup_high <= self.oustaloup_low {
+                    return Err(Error::invalid(
+                        "fractional.oustaloup_high",
+                        self.oustaloup_high,
+                        format!("a frequency above oustaloup_low = {}", self.oustaloup_low),
+                    ));
+                }
+                let nyquist = std::f64::consts::PI / dt;
+                if self.oustaloup_high >= nyquist {
+                    return Err(Error::invalid(
+                        "fractional.oustaloup_high",
+                        self.oustaloup_high,
+                        format!("a frequency below the Nyquist frequency π/dt = {nyquist:.1} rad/s"),
+                    ));
+                }
+                if self.oustaloup_order == 0 || self.oustaloup_order > 50 {
+                    return Err(Error::invalid("fractional.oustaloup_order", self.oustaloup_order, "an integer in 1..=50"));
+                }
+                Ok(())
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+enum Kernel {
+    Convolution(Convolution),
+    Oustaloup(OustaloupFilter),
+}
+
+/// An online fractional operator D^α: push one sample, get D^α at that sample (the current sample is
+/// included, w_0 = 1). Zero pre-history: before the first push the signal is taken as 0.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FractionalDerivative {
+    order: f64,
+    kernel: Kernel,
+}
+
+impl FractionalDerivative {
+    /// D^order at sample time `dt`, evaluated as `config` says.
+    pub fn new(order: f64, dt: f64, config: &FractionalConfig) -> Result<Self> {
+        check::finite("fractional order", order)?;
+        check::positive("sample_time", dt)?;
+        config.validate(dt)?;
+        let kernel = match config.method {
+            FractionalMethod::GrunwaldLetnikov => Kernel::Convolution(Convolution::new(order, dt, None, false)),
+            FractionalMethod::ShortMemory => {
+                Kernel::Convolution(Convolution::new(order, dt, Some(config.memory_length), false))
+            }
+            FractionalMethod::Caputo => Kernel::Convolution(Convolution::new(order, dt, None, order > 0.0)),
+            FractionalMethod::Oustaloup => {
+                if !(order > -1.0 && order < 1.0) {
+                    return Err(Error::invalid("fractional order", order, "an order in (-1, 1) for the Oustaloup approximation"));
+                }
+                Kernel::Oustaloup(OustaloupFilter::new(
+                    order,
+                    dt,
+                    config.oustaloup_low,
+                    config.oustaloup_high,
+                    config.oustaloup_order,
+                ))
+            }
+        };
+        Ok(FractionalDerivative { order, kernel })
+    }
+
+    /// The order α.
+    pub fn order(&self) -> f64 {
+        self.order
+    }
+
+    /// Push sample `x_n` and return D^α x at t_n.
+    #[inline]
+    pub fn push(&mut self, x: f64) -> f64 {
+        match &mut self.kernel {
+            Kernel::Convolution(c) => c.push(x),
+            Kernel::Oustaloup(f) => f.push(x),
+        }
+    }
+
+    /// Forget the history (back to zero pre-history), e.g. at the start of a trial.
+    pub fn reset(&mut self) {
+        match &mut self.kernel {
+            Kernel::Convolution(c) => c.reset(),
+            Kernel::Oustaloup(f) => f.reset(),
+        }
+    }
+
+    /// Number of samples the operator currently remembers (the filter order for Oustaloup).
+    pub fn memory(&self) -> usize {
+        match &self.kernel {
+            Kernel::Convolution(c) => c.memory(),
+            Kernel::Oustaloup(f) => f.sections(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,36 @@
+//! # fosmc — fractional-order iterative sliding-mode control with an RBF network, for a two-link arm
+//!
+//! A reproduction of *Fractional-Order Iterative Sliding Mode Control Based on the Neural Network for
+//! Manipulator* and the five methods it is compared against. Every equation, default and tolerance is
+//! fixed by the project's SPEC; the modules follow its sections:
+//!
+//! - [`plant`]: the reference plant [`plant::TwoLinkArm`] (eq. 1, 35), RK4 with zero-order-hold inputs.
+//! - [`fractional`]: online fractional operators [`fractional::FractionalDerivative`].
+//! - [`rbf`]: the RBF network [`rbf::RbfNetwork`] and its adaptive law (eq. 14).
+//! - [`learning`]: [`learning::IterativeLearning`] across trials.
+//! - [`controller`]: the six methods behind one [`controller::Controller`], one sample at a time.
+//! - [`experiment`]: trials of a controller against the plant; [`metrics`]: what the paper reports.
+//! - [`report`]: the `reproduce` command's tables, CSV files and figures.
+//!
+//! The library knows nothing of FMI; the `fmu` crate of the workspace adapts it.
+
+pub mod controller;
+pub mod error;
+pub mod experiment;
+pub mod fractional;
+pub mod learning;
+pub mod linalg;
+pub mod metrics;
+pub mod plant;
+pub mod rbf;
+pub mod reference;
+pub mod report;
+
+pub use controller::{ControlOutput, Controller, ControllerConfig, Measurement, Method};
+pub use error::{Error, Result};
+pub use experiment::{Experiment, ExperimentConfig, TrialRecord};
+pub use fractional::{FractionalConfig, FractionalDerivative, FractionalMethod};
+pub use learning::IterativeLearning;
+pub use plant::{ArmParameters, ArmState, Disturbance, TwoLinkArm};
+pub use rbf::RbfNetwork;
+pub use reference::{Reference, ReferenceSample};

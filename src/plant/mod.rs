@@ -1,0 +1,12 @@
+//! The reference plant: the two-link arm of the paper's eqs. (1) and (35), its disturbance, and the
+//! fixed-step RK4 integrator with zero-order-hold inputs (SPEC §1).
+
+mod arm;
+mod disturbance;
+mod integrator;
+mod parameters;
+
+pub use arm::{ArmState, TwoLinkArm};
+pub use disturbance::Disturbance;
+pub use integrator::{rk4_step, ContinuousSystem};
+pub use parameters::ArmParameters;

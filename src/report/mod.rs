@@ -1,0 +1,1 @@
+//! The `reproduce` report: tables, CSV files, figures.
