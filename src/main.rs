@@ -1,19 +1,189 @@
-use fosmc::*;
-fn main() {
-    let t0 = std::time::Instant::now();
-    for m in Method::ALL {
-        let ex = Experiment::run(&ExperimentConfig::paper_tracking(m)).unwrap();
-        let v: Vec<String> = ex.trials.iter().map(|tr| {
-            let a = fosmc::metrics::TrialMetrics::of(tr, 0, 5.0); let b = fosmc::metrics::TrialMetrics::of(tr, 1, 5.0);
-            format!("{:.4}/{:.4}", a.max_abs_e, b.max_abs_e)}).collect();
-        println!("{m}: {}", v.join(" "));
-        let tr=&ex.trials[9]; let a = fosmc::metrics::TrialMetrics::of(tr, 0, 5.0);
-        println!("   de {:.4} tv {:.1} hf {:.3}", a.max_abs_de, a.tv_u, a.hf_rms_u);
+//! `fosmc`: reproduce the paper's comparison, or simulate one method.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::{Args, Parser, Subcommand};
+use fosmc::report::{self, OutputOptions, ReproduceConfig};
+use fosmc::{Error, Experiment, FractionalMethod, Method, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+
+#[derive(Parser)]
+#[command(name = "fosmc", version, about = "RBF-network fractional-order iterative sliding-mode control of a two-link arm")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run the paper's comparison (six methods × trials, plus the unit step) and write tables, CSV and figures.
+    Reproduce {
+        #[command(flatten)]
+        settings: Settings,
+        /// Output directory.
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+        /// Skip the PNG figures.
+        #[arg(long)]
+        no_figures: bool,
+        /// Skip the per-sample trajectory CSV files.
+        #[arg(long)]
+        no_trajectories: bool,
+    },
+    /// Run one method's tracking experiment (or its step test) and write its trajectory CSV.
+    Simulate {
+        #[command(flatten)]
+        settings: Settings,
+        /// Run the unit-step test instead of the tracking experiment.
+        #[arg(long)]
+        step: bool,
+        /// Output CSV file (columns as in the README).
+        #[arg(long, default_value = "results/simulate.csv")]
+        out: PathBuf,
+    },
+}
+
+/// Overrides of the SPEC defaults: a TOML file first, then these flags.
+#[derive(Args)]
+struct Settings {
+    /// TOML file with any field of the configuration (see README).
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Methods to run, comma-separated (ismc, rism, fism, rfism, fismsc, rfismsc); `simulate` takes one.
+    #[arg(long, value_delimiter = ',')]
+    method: Vec<String>,
+    /// Number of tracking trials.
+    #[arg(long)]
+    trials: Option<usize>,
+    /// Fractional order β, 0 < β < 1.
+    #[arg(long)]
+    beta: Option<f64>,
+    /// Nominal model scale ρ (1 = exact model).
+    #[arg(long)]
+    model_scale: Option<f64>,
+    /// Reaching-law gain k.
+    #[arg(long)]
+    k: Option<f64>,
+    /// Reaching-law gain λ.
+    #[arg(long)]
+    lambda: Option<f64>,
+    /// Learning gain L [1/s].
+    #[arg(long)]
+    learning_gain: Option<f64>,
+    /// Boundary layer φ (0 = pure sign).
+    #[arg(long)]
+    boundary_layer: Option<f64>,
+    /// Fractional operator: grunwald_letnikov, short_memory, caputo, oustaloup.
+    #[arg(long)]
+    fractional_method: Option<String>,
+    /// Trial length T [s].
+    #[arg(long)]
+    trial_length: Option<f64>,
+}
+
+impl Settings {
+    fn resolve(&self) -> Result<ReproduceConfig> {
+        let mut cfg = match &self.config {
+            Some(path) => ReproduceConfig::from_toml_file(path)?,
+            None => ReproduceConfig::default(),
+        };
+        if !self.method.is_empty() {
+            cfg.methods = self.method.iter().map(|m| Method::from_name(m.trim())).collect::<Result<_>>()?;
+        }
+        let c = &mut cfg.controller;
+        if let Some(v) = self.trials {
+            cfg.trials = v;
+        }
+        if let Some(v) = self.beta {
+            c.beta = v;
+        }
+        if let Some(v) = self.model_scale {
+            c.model_scale = v;
+        }
+        if let Some(v) = self.k {
+            c.k = v;
+        }
+        if let Some(v) = self.lambda {
+            c.lambda = v;
+        }
+        if let Some(v) = self.learning_gain {
+            c.learning_gain = v;
+        }
+        if let Some(v) = self.boundary_layer {
+            c.boundary_layer = v;
+        }
+        if let Some(v) = self.trial_length {
+            c.trial_length = v;
+        }
+        if let Some(name) = &self.fractional_method {
+            c.fractional.method = FractionalMethod::ALL.into_iter().find(|m| m.name() == name).ok_or_else(|| {
+                Error::invalid("fractional_method", name, "one of grunwald_letnikov, short_memory, caputo, oustaloup")
+            })?;
+        }
+        cfg.validate()?;
+        Ok(cfg)
     }
-    for m in Method::ALL {
-        let ex = Experiment::run(&ExperimentConfig::paper_step(m)).unwrap();
-        println!("step {m}: {:?} {:?}", fosmc::metrics::StepMetrics::of_trial(&ex.trials[0],0), fosmc::metrics::StepMetrics::of_trial(&ex.trials[0],1));
+}
+
+fn progress_bar(len: u64) -> ProgressBar {
+    let bar = ProgressBar::new(len);
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} {msg}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Reproduce { settings, out, no_figures, no_trajectories } => {
+            let cfg = settings.resolve()?;
+            let start = Instant::now();
+            let bar = progress_bar(2 * cfg.methods.len() as u64);
+            bar.set_message("experiments");
+            let tick = || bar.inc(1);
+            let cmp = report::Comparison::run(&cfg, &tick)?;
+            bar.set_message("writing tables, CSV and figures");
+            let options = OutputOptions { figures: !no_figures, trajectories: !no_trajectories };
+            report::write_outputs(&out, &cmp, options)?;
+            bar.finish_and_clear();
+            for r in &cmp.results {
+                eprintln!("{}", report::tables::summary_line(r));
+            }
+            for v in report::verdict::all(&cmp) {
+                eprintln!("{}: {} — {}", v.claim, v.outcome.word(), v.summary);
+            }
+            eprintln!("wrote {} in {:.3} s", out.join("tables.md").display(), start.elapsed().as_secs_f64());
+            Ok(())
+        }
+        Command::Simulate { settings, step, out } => {
+            let cfg = settings.resolve()?;
+            let method = match cfg.methods.as_slice() {
+                [m] => *m,
+                _ if settings.method.is_empty() => Method::Rfismsc,
+                _ => return Err(Error::invalid("method", settings.method.join(","), "exactly one method for simulate")),
+            };
+            let experiment = if step { cfg.step_test(method) } else { cfg.tracking(method) };
+            let result = Experiment::run(&experiment)?;
+            if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+                std::fs::create_dir_all(dir)?;
+            }
+            report::csv::write_trajectories(&out, &result.trials)?;
+            eprintln!("wrote {} ({} trials of {})", out.display(), result.trials.len(), method);
+            Ok(())
+        }
     }
-    let c = Controller::new(ControllerConfig::default()).unwrap().sample(&Measurement{q:[0.0,1.0],dq:[3.0,0.0]}, None).unwrap();
-    println!("{:?} {:?}", c.tau, t0.elapsed());
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
 }
