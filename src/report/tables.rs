@@ -180,9 +180,11 @@ pub fn render(cmp: &Comparison, verdict_list: &[Verdict]) -> String {
     step_table(&mut out, cmp);
     let _ = writeln!(
         out,
-        "\nRise time: first y ≥ 0.9 minus first y ≥ 0.1; settling: first sample after the last one with |y - 1| > 2 %, \
-         — if still outside at the end. Paper typo: Table 3 repeats its labels; they are read in order as ISMC, RISM, \
-         FISM, RFISM, FISMSC, RFISMSC.\n"
+        "\nRise time: first y ≥ 0.9 minus first y ≥ 0.1; settling: the first sample after the last one with \
+         |y - 1| > 2 % (— when still outside at the end); RMSE of 1 - y over the whole window, rise included (the \
+         paper does not define its RMSE; its values are far below what a response with its own rise times can give \
+         over [0, 2] s, so they are not comparable). Paper typo: Table 3 repeats its labels; they are read in order \
+         as ISMC, RISM, FISM, RFISM, FISMSC, RFISMSC.\n"
     );
     let _ = writeln!(out, "## Chattering: torque total variation per second and high-frequency RMS\n");
     chattering_table(&mut out, cmp);
