@@ -1,0 +1,367 @@
+//! Tests of the fractional operators (SPEC §3): closed forms and convergence, the inverse pair
+//! D^α D^-α = 1, online = offline, the memory variants, Oustaloup's accuracy, reset and serde.
+
+use super::*;
+use proptest::prelude::*;
+
+/// Γ(x) by Lanczos (g = 7, 9 coefficients; relative error ≈ 1e-15 for x > 0), with the reflection
+/// formula below 1/2. A test-local implementation so the closed forms do not depend on the library.
+fn gamma(x: f64) -> f64 {
+    const G: f64 = 7.0;
+    const C: [f64; 9] = [
+        0.999_999_999_999_809_93,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_13,
+        -176.615_029_162_140_59,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_571_6e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    if x < 0.5 {
+        std::f64::consts::PI / ((std::f64::consts::PI * x).sin() * gamma(1.0 - x))
+    } else {
+        let x = x - 1.0;
+        let mut a = C[0];
+        let t = x + G + 0.5;
+        for (i, c) in C.iter().enumerate().skip(1) {
+            a += c / (x + i as f64);
+        }
+        (2.0 * std::f64::consts::PI).sqrt() * t.powf(x + 0.5) * (-t).exp() * a
+    }
+}
+
+fn gl(order: f64, dt: f64) -> FractionalDerivative {
+    FractionalDerivative::new(order, dt, &FractionalConfig::default()).unwrap()
+}
+
+fn with_method(order: f64, dt: f64, method: FractionalMethod) -> FractionalDerivative {
+    FractionalDerivative::new(order, dt, &FractionalConfig { method, ..FractionalConfig::default() }).unwrap()
+}
+
+fn run(op: &mut FractionalDerivative, x: &[f64]) -> Vec<f64> {
+    x.iter().map(|&v| op.push(v)).collect()
+}
+
+/// A deterministic, non-smooth test signal (a hash-like sequence in [-1, 1] plus a slow sine).
+fn rough_signal(n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|j| {
+            let h = ((j as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 11) as f64 / (1u64 << 53) as f64;
+            2.0 * h - 1.0 + (0.01 * j as f64).sin()
+        })
+        .collect()
+}
+
+#[test]
+fn lanczos_gamma_is_accurate() {
+    let sqrt_pi = std::f64::consts::PI.sqrt();
+    for (x, exact) in [(0.5, sqrt_pi), (1.0, 1.0), (1.5, 0.5 * sqrt_pi), (2.5, 0.75 * sqrt_pi), (5.0, 24.0), (0.25, 3.625_609_908_221_908_3)]
+    {
+        assert!((gamma(x) - exact).abs() <= 1e-14 * exact, "Γ({x}) = {} vs {exact}", gamma(x));
+    }
+}
+
+/// w_j = (-1)^j binom(α, j): integer orders give finite differences and sums exactly; fractional ones
+/// match Γ(j - α) / (Γ(-α) Γ(j + 1)) (relative 1e-13: Lanczos ≈ 1e-15 and the recursion's rounding).
+#[test]
+fn weights_follow_the_binomial_series() {
+    assert_eq!(grunwald_letnikov_weights(1.0, 5), vec![1.0, -1.0, 0.0, 0.0, 0.0]);
+    assert_eq!(grunwald_letnikov_weights(2.0, 5), vec![1.0, -2.0, 1.0, 0.0, 0.0]);
+    assert_eq!(grunwald_letnikov_weights(-1.0, 5), vec![1.0; 5]);
+    assert_eq!(grunwald_letnikov_weights(0.0, 4), vec![1.0, 0.0, 0.0, 0.0]);
+    assert!(grunwald_letnikov_weights(0.3, 0).is_empty());
+    for alpha in [0.3, -0.3, 0.5, -0.5, 0.7] {
+        let w = grunwald_letnikov_weights(alpha, 60);
+        for (j, wj) in w.iter().enumerate() {
+            let exact = gamma(j as f64 - alpha) / (gamma(-alpha) * gamma(j as f64 + 1.0));
+            assert!((wj - exact).abs() <= 1e-13 * exact.abs(), "α = {alpha}, w_{j} = {wj} vs {exact}");
+        }
+    }
+}
+
+/// D^1 is the backward difference and D^-1 the rectangle sum (both exact in binary at dt = 1/8).
+#[test]
+fn integer_orders_are_differences_and_sums() {
+    let dt = 0.125;
+    let x = [3.0, 5.0, 4.0, -2.0, 7.5];
+    let d1 = run(&mut gl(1.0, dt), &x);
+    assert_eq!(d1, vec![24.0, 16.0, -8.0, -48.0, 76.0]);
+    let i1 = run(&mut gl(-1.0, dt), &x);
+    assert_eq!(i1, vec![0.375, 1.0, 1.5, 1.25, 2.1875]);
+}
+
+/// |GL(f) - exact| at t = 1 with step h. (The maximum over the grid is at t = h, where the exact value
+/// behaves like t^(p-α) and the error is O(h^(p-α)); first order is a statement away from 0.)
+fn closed_form_error(alpha: f64, h: f64, power: i32) -> f64 {
+    let n = (1.0 / h).round() as usize;
+    let mut op = gl(alpha, h);
+    let mut last = 0.0;
+    for j in 0..=n {
+        last = op.push((j as f64 * h).powi(power));
+    }
+    let exact = gamma(power as f64 + 1.0) / gamma(power as f64 + 1.0 - alpha);
+    (last - exact).abs()
+}
+
+/// D^α t = t^(1-α)/Γ(2-α) and D^α t² = 2 t^(2-α)/Γ(3-α) (Riemann–Liouville, which GL with zero pre-history
+/// approximates to first order). Measured error at t = 1 with h = 1/800 (t, then t²):
+/// α=0.3: 1.44e-4, 4.13e-4; α=-0.3: 2.09e-4, 3.21e-4; α=0.5: 1.76e-4, 7.05e-4; α=-0.5: 3.53e-4, 4.70e-4;
+/// α=0.7: 1.46e-4, 9.75e-4; the error ratio between h and h/2 is 2.000 ± 0.002 for h = 1/100 .. 1/800.
+/// Bounds: ratio in [1.95, 2.05] for every halving (an O(h²) or O(h^(1-α)) scheme falls outside), and
+/// the finest error below 2e-3.
+#[test]
+fn grunwald_letnikov_matches_closed_forms_to_first_order() {
+    for alpha in [0.3, -0.3, 0.5, -0.5, 0.7] {
+        for power in [1, 2] {
+            let errs: Vec<f64> = [100.0, 200.0, 400.0, 800.0].iter().map(|n| closed_form_error(alpha, 1.0 / n, power)).collect();
+            let ratios: Vec<f64> = errs.windows(2).map(|w| w[0] / w[1]).collect();
+            eprintln!("α = {alpha:5}, t^{power}: errors {:?}, ratios {:?}", errs.iter().map(|e| format!("{e:.2e}")).collect::<Vec<_>>(), ratios.iter().map(|r| format!("{r:.4}")).collect::<Vec<_>>());
+            for r in &ratios {
+                assert!((1.95..2.05).contains(r), "α = {alpha}, t^{power}: ratios {ratios:?}");
+            }
+            assert!(errs[3] < 2e-3, "α = {alpha}, t^{power}: error {:e}", errs[3]);
+        }
+    }
+}
+
+/// D^α of a constant c is c t^-α / Γ(1-α) (Riemann–Liouville); GL converges to first order away
+/// from t = 0 (at t = 0 the exact value is singular). Compared at t = 1 with h = 1e-3: relative error
+/// measured 1.05e-4 (α = 0.3 and 0.7), 3.75e-4 (α = -0.5); bound 1e-3.
+#[test]
+fn grunwald_letnikov_of_a_constant() {
+    for alpha in [0.3, 0.7, -0.5] {
+        let h = 1e-3;
+        let mut op = gl(alpha, h);
+        let mut last = 0.0;
+        for _ in 0..=1000 {
+            last = op.push(2.0);
+        }
+        let exact = 2.0 / gamma(1.0 - alpha);
+        let rel = (last - exact).abs() / exact;
+        eprintln!("α = {alpha}: D^α 2 at t=1: {last} vs {exact} (rel {rel:.2e})");
+        assert!(rel < 1e-3, "α = {alpha}: {last} vs {exact}");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// The generating functions (1 - z)^α (1 - z)^-α = 1, so the GL weights of α and -α are inverse
+    /// convolution series and dt^α dt^-α = 1: D^α D^-α f = f at full memory, to rounding (bound 1e-12
+    /// relative to max|f|; the 5000-sample test below reports the actual error).
+    #[test]
+    fn derivative_inverts_the_integral(
+        alpha in 0.05f64..0.95,
+        dt in 1e-4f64..1e-1,
+        x in proptest::collection::vec(-10.0f64..10.0, 1..400),
+    ) {
+        let mut int = gl(-alpha, dt);
+        let mut der = gl(alpha, dt);
+        let scale = x.iter().fold(1e-300f64, |m, v| m.max(v.abs()));
+        for (n, &v) in x.iter().enumerate() {
+            let back = der.push(int.push(v));
+            prop_assert!((back - v).abs() <= 1e-12 * scale, "n = {}: {} vs {}", n, back, v);
+        }
+        // The weights themselves: Σ_k w_k(α) w_(j-k)(-α) = δ_j.
+        let wa = grunwald_letnikov_weights(alpha, 50);
+        let wb = grunwald_letnikov_weights(-alpha, 50);
+        for j in 0..50 {
+            let conv: f64 = (0..=j).map(|k| wa[k] * wb[j - k]).sum();
+            let delta = if j == 0 { 1.0 } else { 0.0 };
+            prop_assert!((conv - delta).abs() <= 1e-14, "j = {}: {}", j, conv);
+        }
+    }
+
+    /// Short memory with a window at least as long as the history equals full memory bit for bit (same
+    /// weights, same summation), for any signal.
+    #[test]
+    fn short_memory_with_a_long_window_is_full_memory(
+        alpha in -0.95f64..0.95,
+        extra in 0usize..50,
+        x in proptest::collection::vec(-10.0f64..10.0, 1..300),
+    ) {
+        let cfg = FractionalConfig { method: FractionalMethod::ShortMemory, memory_length: x.len() + extra, ..FractionalConfig::default() };
+        let mut short = FractionalDerivative::new(alpha, 1e-3, &cfg).unwrap();
+        let mut full = gl(alpha, 1e-3);
+        for &v in &x {
+            prop_assert_eq!(short.push(v).to_bits(), full.push(v).to_bits());
+        }
+    }
+}
+
+/// The same at the scale the controllers run (5000 samples, a 5000-sample window) and the worst-case
+/// D^α D^-α error over the whole trial (max|f| ≈ 2): measured 2.2e-14 (α = 0.3), 4.2e-14 (0.5),
+/// 1.4e-13 (0.7); bound 1e-12.
+#[test]
+fn inverse_pair_and_long_window_over_a_whole_trial() {
+    let x = rough_signal(5000);
+    for alpha in [0.3, 0.5, 0.7] {
+        let (mut int, mut der) = (gl(-alpha, 1e-3), gl(alpha, 1e-3));
+        let worst = x.iter().map(|&v| (der.push(int.push(v)) - v).abs()).fold(0.0, f64::max);
+        eprintln!("α = {alpha}: max |D^α D^-α f - f| = {worst:.2e}");
+        assert!(worst <= 1e-12, "α = {alpha}: {worst:e}");
+    }
+    let cfg = FractionalConfig { method: FractionalMethod::ShortMemory, memory_length: 5000, ..FractionalConfig::default() };
+    let mut short = FractionalDerivative::new(0.3, 1e-3, &cfg).unwrap();
+    let mut full = gl(0.3, 1e-3);
+    for &v in &x {
+        assert_eq!(short.push(v).to_bits(), full.push(v).to_bits());
+    }
+    assert_eq!(short.memory(), 5000);
+}
+
+/// Short memory with a window shorter than the history is the truncated sum dt^-α Σ_(j<L) w_j x_(n-j),
+/// computed here directly (relative 1e-12 of the sum of |terms|, for different summation orders), and
+/// it remembers exactly min(n, L) samples while trimming its buffer.
+#[test]
+fn short_memory_is_the_truncated_sum() {
+    let (alpha, dt, l) = (0.3, 1e-3, 100);
+    let cfg = FractionalConfig { method: FractionalMethod::ShortMemory, memory_length: l, ..FractionalConfig::default() };
+    let mut op = FractionalDerivative::new(alpha, dt, &cfg).unwrap();
+    let x = rough_signal(1000);
+    let w = grunwald_letnikov_weights(alpha, l);
+    let scale = dt.powf(-alpha);
+    for n in 0..x.len() {
+        let got = op.push(x[n]);
+        let terms = (0..l.min(n + 1)).map(|j| scale * w[j] * x[n - j]);
+        let (sum, abs) = terms.fold((0.0, 0.0), |(s, a), t| (s + t, a + t.abs()));
+        assert!((got - sum).abs() <= 1e-12 * abs, "n = {n}: {got} vs {sum}");
+        assert_eq!(op.memory(), (n + 1).min(l));
+    }
+}
+
+/// The online operator equals the offline linear convolution `grunwald_letnikov_offline`: measured
+/// max |online - offline| / max |offline| = 0.8e-14..1.5e-14 over 5000 samples for the six orders; the
+/// bound is 1e-12 (the two sum in different orders, so they are not bit-identical).
+#[test]
+fn online_equals_offline_convolution() {
+    let x = rough_signal(5000);
+    for alpha in [0.3, -0.3, 0.5, -0.5, 0.7, 1.3] {
+        let off = grunwald_letnikov_offline(alpha, 1e-3, &x);
+        let on = run(&mut gl(alpha, 1e-3), &x);
+        let scale = off.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = on.iter().zip(&off).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / scale;
+        eprintln!("α = {alpha}: online vs offline, relative {worst:.2e}");
+        assert!(worst <= 1e-12, "α = {alpha}: {worst:e}");
+    }
+}
+
+/// Caputo (α > 0) acts on x - x(0): a constant gives exactly 0, a signal with x(0) = 0 gives GL bit for
+/// bit, and x + c gives the GL of x - x(0). For α < 0 Caputo is the RL integral, i.e. GL.
+#[test]
+fn caputo_kills_constants_and_equals_gl_from_zero() {
+    for alpha in [0.3, 0.7] {
+        let mut cap = with_method(alpha, 1e-3, FractionalMethod::Caputo);
+        for _ in 0..2000 {
+            assert_eq!(cap.push(4.2), 0.0);
+        }
+        let mut x = rough_signal(3000);
+        x[0] = 0.0;
+        let (mut cap, mut full) = (with_method(alpha, 1e-3, FractionalMethod::Caputo), gl(alpha, 1e-3));
+        for &v in &x {
+            assert_eq!(cap.push(v).to_bits(), full.push(v).to_bits());
+        }
+        let (mut cap, mut full) = (with_method(alpha, 1e-3, FractionalMethod::Caputo), gl(alpha, 1e-3));
+        for &v in &x {
+            assert_eq!(cap.push(v + 1.5), full.push((v + 1.5) - 1.5));
+        }
+    }
+    let x = rough_signal(1000);
+    let (mut cap, mut full) = (with_method(-0.3, 1e-3, FractionalMethod::Caputo), gl(-0.3, 1e-3));
+    for &v in &x {
+        assert_eq!(cap.push(v + 1.0).to_bits(), full.push(v + 1.0).to_bits());
+    }
+}
+
+/// Oustaloup (band [1e-3, 1e3] rad/s, N = 5, Tustin at 1 ms) against full-memory GL on sin(3t) over
+/// 20 s, compared over t ∈ [10, 20] s after the start-up transient (amplitude of D^α sin 3t is 3^α).
+/// Measured max |Oustaloup - GL| / 3^α: α = 0.3: 4.9e-4, α = -0.3: 8.3e-4, α = 0.5: 6.5e-4
+/// (the ripple of an order-5 fit over six decades; GL's own O(h) error is ≈ 5e-4). Bound: 2e-3.
+/// Both are also checked against the steady state 3^α sin(3t + απ/2) over the last 2 s: the start-up
+/// tail decays only algebraically, so they are still 1.4e-3..1.9e-3 (α > 0) and 2.0e-2 (α = -0.3)
+/// away from it, together; bound 3e-2.
+#[test]
+fn oustaloup_is_close_to_full_memory_after_the_transient() {
+    let dt = 1e-3;
+    let n = 20_000;
+    let x: Vec<f64> = (0..n).map(|j| (3.0 * j as f64 * dt).sin()).collect();
+    for alpha in [0.3, -0.3, 0.5] {
+        let full = run(&mut gl(alpha, dt), &x);
+        let oust = run(&mut with_method(alpha, dt, FractionalMethod::Oustaloup), &x);
+        let amp = 3f64.powf(alpha);
+        let worst = (n / 2..n).map(|j| (full[j] - oust[j]).abs()).fold(0.0, f64::max) / amp;
+        let steady = |j: usize| amp * (3.0 * j as f64 * dt + alpha * std::f64::consts::FRAC_PI_2).sin();
+        let gl_ss = (n - 2000..n).map(|j| (full[j] - steady(j)).abs()).fold(0.0, f64::max) / amp;
+        let ou_ss = (n - 2000..n).map(|j| (oust[j] - steady(j)).abs()).fold(0.0, f64::max) / amp;
+        eprintln!("α = {alpha}: |Oustaloup - GL| / 3^α = {worst:.2e}; vs steady state: GL {gl_ss:.2e}, Oustaloup {ou_ss:.2e}");
+        assert!(worst < 2e-3, "α = {alpha}: {worst:e}");
+        assert!(gl_ss < 3e-2 && ou_ss < 3e-2, "α = {alpha}: {gl_ss:e} {ou_ss:e}");
+    }
+}
+
+/// After `reset` every operator reproduces its first outputs exactly (zero pre-history again); for GL
+/// the first output is dt^-α x_0.
+#[test]
+fn reset_restores_the_first_output() {
+    let x = rough_signal(300);
+    for method in FractionalMethod::ALL {
+        let mut op = with_method(0.3, 1e-3, method);
+        let first = run(&mut op, &x);
+        op.reset();
+        assert_eq!(op.memory(), if method == FractionalMethod::Oustaloup { 11 } else { 0 });
+        let again = run(&mut op, &x);
+        assert_eq!(first, again, "{method:?}");
+    }
+    let mut op = gl(0.3, 1e-3);
+    assert_eq!(op.push(2.0), 2.0 * 1e-3f64.powf(-0.3));
+}
+
+/// A serialised operator (TOML, through serde) mid-run continues bit-identically to the original.
+#[test]
+fn serde_round_trip_mid_run_continues_identically() {
+    let x = rough_signal(1500);
+    for method in FractionalMethod::ALL {
+        for alpha in [0.3, -0.3] {
+            let cfg = FractionalConfig { method, memory_length: 200, ..FractionalConfig::default() };
+            let mut op = FractionalDerivative::new(alpha, 1e-3, &cfg).unwrap();
+            run(&mut op, &x[..777]);
+            let text = toml::to_string(&op).unwrap();
+            let mut back: FractionalDerivative = toml::from_str(&text).unwrap();
+            assert_eq!(back, op, "{method:?}");
+            for &v in &x[777..] {
+                assert_eq!(back.push(v).to_bits(), op.push(v).to_bits(), "{method:?} α = {alpha}");
+            }
+        }
+    }
+}
+
+fn invalid_field(r: Result<FractionalDerivative>) -> String {
+    match r {
+        Err(Error::InvalidParameter { field, .. }) => field,
+        other => panic!("expected InvalidParameter, got {other:?}"),
+    }
+}
+
+#[test]
+fn invalid_settings_are_rejected_with_the_field_named() {
+    let d = FractionalConfig::default();
+    assert_eq!(invalid_field(FractionalDerivative::new(f64::NAN, 1e-3, &d)), "fractional order");
+    assert_eq!(invalid_field(FractionalDerivative::new(0.3, 0.0, &d)), "sample_time");
+    let short = FractionalConfig { method: FractionalMethod::ShortMemory, memory_length: 0, ..d };
+    assert_eq!(invalid_field(FractionalDerivative::new(0.3, 1e-3, &short)), "fractional.memory_length");
+    let ou = FractionalConfig { method: FractionalMethod::Oustaloup, ..d };
+    assert_eq!(invalid_field(FractionalDerivative::new(1.2, 1e-3, &ou)), "fractional order");
+    let cases = [
+        (FractionalConfig { oustaloup_low: 0.0, ..ou }, "fractional.oustaloup_low"),
+        (FractionalConfig { oustaloup_high: 1e-4, ..ou }, "fractional.oustaloup_high"),
+        (FractionalConfig { oustaloup_high: 4e3, ..ou }, "fractional.oustaloup_high"),
+        (FractionalConfig { oustaloup_order: 0, ..ou }, "fractional.oustaloup_order"),
+    ];
+    for (cfg, field) in cases {
+        assert_eq!(invalid_field(FractionalDerivative::new(0.3, 1e-3, &cfg)), field);
+    }
+    // Settings irrelevant to the chosen method are not checked.
+    assert!(FractionalDerivative::new(0.3, 1e-3, &FractionalConfig { memory_length: 0, ..d }).is_ok());
+}
