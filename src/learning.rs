@@ -54,3 +54,65 @@ impl IterativeLearning {
         &self.feedforward
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// After a trial, a_ff(t_n) = L s(t_n) exactly (0 + L s is one rounding, the same as the test's), and
+    /// the next trial adds to it.
+    #[test]
+    fn update_after_a_trial_is_gain_times_surface() {
+        let mut il = IterativeLearning::new(10.0, 5);
+        assert_eq!(il.samples(), 5);
+        let s1: Vec<Vec2> = (0..5).map(|n| [0.1 * n as f64 - 0.2, -0.37 * n as f64]).collect();
+        for (n, s) in s1.iter().enumerate() {
+            assert_eq!(il.feedforward(n), [0.0, 0.0]);
+            il.record(n, *s);
+        }
+        il.end_trial();
+        for (n, s) in s1.iter().enumerate() {
+            assert_eq!(il.feedforward(n), [10.0 * s[0], 10.0 * s[1]]);
+        }
+        let s2: Vec<Vec2> = (0..5).map(|n| [0.05, 0.01 * n as f64]).collect();
+        for (n, s) in s2.iter().enumerate() {
+            il.record(n, *s);
+        }
+        il.end_trial();
+        for n in 0..5 {
+            let want = [10.0 * s1[n][0] + 10.0 * s2[n][0], 10.0 * s1[n][1] + 10.0 * s2[n][1]];
+            assert_eq!(il.feedforward(n), want);
+            assert_eq!(il.profile()[n], want);
+        }
+    }
+
+    /// A trial that stopped early (only samples 0..2 recorded) leaves the rest unchanged, and the surface
+    /// is cleared after each update, so a trial with no records changes nothing. Beyond the trial's
+    /// length `feedforward` is 0 and `record` is ignored.
+    #[test]
+    fn shorter_records_contribute_zero() {
+        let mut il = IterativeLearning::new(2.0, 6);
+        for n in 0..6 {
+            il.record(n, [1.0, -1.0]);
+        }
+        il.end_trial();
+        for n in 0..2 {
+            il.record(n, [0.5, 0.25]);
+        }
+        il.record(6, [100.0, 100.0]);
+        il.end_trial();
+        assert_eq!(il.feedforward(0), [3.0, -1.5]);
+        assert_eq!(il.feedforward(1), [3.0, -1.5]);
+        for n in 2..6 {
+            assert_eq!(il.feedforward(n), [2.0, -2.0], "n = {n}");
+        }
+        assert_eq!(il.feedforward(6), [0.0, 0.0]);
+        let before = il.profile().to_vec();
+        il.end_trial();
+        assert_eq!(il.profile(), &before[..]);
+        let mut none = IterativeLearning::new(10.0, 0);
+        none.record(0, [1.0, 1.0]);
+        none.end_trial();
+        assert_eq!(none.feedforward(0), [0.0, 0.0]);
+    }
+}

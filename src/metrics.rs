@@ -112,3 +112,93 @@ impl StepMetrics {
         Self::of(&t, &y)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::TrialSample;
+
+    fn alternating(n: usize) -> Vec<f64> {
+        (0..n).map(|i| if i % 2 == 0 { 1.0 } else { -1.0 }).collect()
+    }
+
+    #[test]
+    fn total_variation_on_hand_signals() {
+        assert_eq!(total_variation_per_second(&[3.7; 100], 0.1), 0.0);
+        // ±1 alternating: 99 jumps of 2 over 0.1 s → 1980 per second (exact in binary arithmetic
+        // up to the final division).
+        let tv = total_variation_per_second(&alternating(100), 0.1);
+        assert!((tv - 1980.0).abs() <= 1e-12 * 1980.0, "{tv}");
+        assert_eq!(total_variation_per_second(&[0.0, 1.0, 3.0, 2.0], 2.0), 2.0);
+        assert_eq!(total_variation_per_second(&[5.0], 1.0), 0.0);
+    }
+
+    /// A constant has no high-frequency part (exactly 0 for 0.25, whose prefix sums are exact; ≤ 1e-13
+    /// for 3.7, where the prefix sums round). Alternating ±1 of length 100 with the 21-sample window:
+    /// in the interior the window holds 11 samples of the centre's sign and 10 of the other, so the
+    /// residual is ±(1 - 1/21) = ±20/21; at edge offset m = 0..9 the window has m + 11 samples, giving
+    /// (m + 10)/(m + 11) for even m and 1 for odd m (balanced window). RMS² = (2 Σ_m r_m² + 80 (20/21)²)/100.
+    #[test]
+    fn high_frequency_rms_on_hand_signals() {
+        assert_eq!(high_frequency_rms(&[0.25; 500], HF_WINDOW), 0.0);
+        assert!(high_frequency_rms(&[3.7; 500], HF_WINDOW) <= 1e-13);
+        let edge: f64 = (0..10).map(|m| if m % 2 == 0 { ((m + 10) as f64 / (m + 11) as f64).powi(2) } else { 1.0 }).sum();
+        let want = ((2.0 * edge + 80.0 * (20.0f64 / 21.0).powi(2)) / 100.0).sqrt();
+        let got = high_frequency_rms(&alternating(100), HF_WINDOW);
+        assert!((got - want).abs() <= 1e-14, "{got} vs {want}");
+        // A ramp is its own moving average in the interior: only the 2×10 edge samples contribute,
+        // residuals ∓(10 - m)/2 at offset m (the window's mean is shifted by (10 - m)/2).
+        let ramp: Vec<f64> = (0..200).map(|i| i as f64).collect();
+        let edge: f64 = (0..10).map(|m| ((10 - m) as f64 / 2.0).powi(2)).sum();
+        let want = (2.0 * edge / 200.0).sqrt();
+        let got = high_frequency_rms(&ramp, HF_WINDOW);
+        assert!((got - want).abs() <= 1e-12, "{got} vs {want}");
+        assert_eq!(high_frequency_rms(&[], HF_WINDOW), 0.0);
+    }
+
+    /// A hand-made response on t = 0, 0.125, ..., 1.25 (exact in binary):
+    /// y = 0, .05, .2, .5, .95, 1.1, 1.03, .99, 1.01, 1, 1.
+    /// Overshoot 10 %; first y ≥ 0.1 at 0.25, first y ≥ 0.9 at 0.5 → rise 0.25; the last sample with
+    /// |y - 1| > 0.02 is 1.03 at 0.75 → settling 0.875; RMSE = sqrt(2.8061 / 11).
+    #[test]
+    fn step_metrics_on_a_hand_response() {
+        let t: Vec<f64> = (0..11).map(|i| i as f64 * 0.125).collect();
+        let y = [0.0, 0.05, 0.2, 0.5, 0.95, 1.1, 1.03, 0.99, 1.01, 1.0, 1.0];
+        let m = StepMetrics::of(&t, &y);
+        assert!((m.overshoot_pct - 10.0).abs() < 1e-12, "{m:?}");
+        assert_eq!(m.rise_time, Some(0.25));
+        assert_eq!(m.settling_time, Some(0.875));
+        assert!((m.rmse - (2.8061f64 / 11.0).sqrt()).abs() < 1e-15, "{m:?}");
+
+        // Never settles: still outside the 2 % band at the last sample.
+        let y2 = [0.0, 0.5, 0.95, 1.0, 0.97];
+        let m2 = StepMetrics::of(&t[..5], &y2);
+        assert_eq!(m2.settling_time, None);
+        assert_eq!(m2.overshoot_pct, 0.0);
+        assert_eq!(m2.rise_time, Some(0.125));
+        // Never reaches 0.9: no rise time, no settling.
+        let m3 = StepMetrics::of(&t[..4], &[0.0, 0.2, 0.5, 0.8]);
+        assert_eq!((m3.rise_time, m3.settling_time), (None, None));
+        // Never outside the band: settled from the first sample.
+        let m4 = StepMetrics::of(&t[2..5], &[1.0, 1.01, 0.99]);
+        assert_eq!(m4.settling_time, Some(0.25));
+        assert_eq!(m4.rise_time, Some(0.0));
+    }
+
+    #[test]
+    fn trial_metrics_on_a_hand_record() {
+        let e = [0.1, -0.3, 0.2, 0.0];
+        let u = [1.0, 4.0, 2.0, 2.0];
+        let samples = (0..4)
+            .map(|n| TrialSample { t: n as f64 * 0.5, e: [e[n], 0.0], de: [-e[n] * 2.0, 1.0], u: [u[n], 0.0], ..TrialSample::default() })
+            .collect();
+        let record = TrialRecord { trial: 1, samples };
+        let m = TrialMetrics::of(&record, 0, 2.0);
+        assert_eq!(m.max_abs_e, 0.3);
+        assert_eq!(m.max_abs_de, 0.6);
+        assert!((m.rmse_e - (0.14f64 / 4.0).sqrt()).abs() < 1e-15);
+        assert_eq!(m.tv_u, 2.5);
+        let m1 = TrialMetrics::of(&record, 1, 2.0);
+        assert_eq!((m1.max_abs_e, m1.max_abs_de, m1.rmse_e, m1.tv_u, m1.hf_rms_u), (0.0, 1.0, 0.0, 0.0, 0.0));
+    }
+}
