@@ -142,10 +142,10 @@ fn torques(path: &Path, cmp: &Comparison, pair: [Method; 2]) -> Result<()> {
     let t_end = cmp.config.controller.trial_length;
     let names: Vec<&str> = rs.iter().map(|r| r.method.paper_name()).collect();
     with_canvas(path, 2, |a| {
-        for j in 0..2 {
+        for (j, area) in a.iter().enumerate() {
             let series: Vec<Series> = rs.iter().map(|r| series_of(r, last_trial(r), |s| s.u[j])).collect();
             let title = format!("Control torque u{} under {}, last trial", j + 1, names.join(" and "));
-            panel(&a[j], &title, "t (s)", "u (N·m)", (0.0, t_end), &series)?;
+            panel(area, &title, "t (s)", "u (N·m)", (0.0, t_end), &series)?;
         }
         Ok(())
     })
