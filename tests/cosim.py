@@ -612,7 +612,10 @@ def write_trials_csv(path: Path, result: CosimResult) -> None:
                 f.write(f"{result.method},{k + 1},{j + 1}," + ",".join(repr(float(e[n][k, j])) for n in names) + "\n")
 
 
-COLOURS = {"mujoco": (31, 119, 180), "fmu": (214, 39, 40)}
+COLOURS = {"mujoco": (120, 170, 230), "fmu": (200, 30, 30)}
+#: MuJoCo wide and light underneath, the plant FMU thin and dark on top: where they agree, a dark line
+#: runs inside a light band.
+WIDTHS = {"mujoco": 5, "fmu": 1}
 LABELS = {"mujoco": "controller FMU + MuJoCo", "fmu": "controller FMU + plant FMU"}
 
 
@@ -674,32 +677,35 @@ class _Panel:
         lo, hi = self.ylim
         return y1 - (y - lo) / (hi - lo) * (y1 - y0)
 
-    def line(self, x, y, colour, width=1, dashed=False, markers=False):
+    def line(self, x, y, colour, width=1, marker=None, size=3):
+        """A polyline; `marker` None, "o" (circle) or "s" (square) at each point."""
         x0, y0, x1, y1 = self.box
         xs = x0 + (np.asarray(x, float) - self.xlim[0]) / (self.xlim[1] - self.xlim[0]) * (x1 - x0)
         yv = np.log10(np.asarray(y, float)) if self.logy else np.asarray(y, float)
         lo, hi = self.ylim
         ys = np.clip(y1 - (yv - lo) / (hi - lo) * (y1 - y0), y0, y1)
         pts = list(zip(xs.tolist(), ys.tolist()))
-        if dashed:
-            for i in range(0, len(pts) - 1, 2):
-                self.draw.line(pts[i:i + 2], fill=colour, width=width)
-        else:
-            self.draw.line(pts, fill=colour, width=width)
-        if markers:
-            for px, py in pts:
-                self.draw.ellipse([px - 3, py - 3, px + 3, py + 3], outline=colour, width=width)
+        self.draw.line(pts, fill=colour, width=width)
+        for px, py in pts if marker else ():
+            box = [px - size, py - size, px + size, py + size]
+            if marker == "s":
+                self.draw.rectangle(box, outline=colour, width=2)
+            else:
+                self.draw.ellipse(box, outline=colour, width=2)
 
     def legend(self, entries):
-        x0, y0, _, _ = self.box
-        for i, (label, colour, dashed) in enumerate(entries):
-            y = y0 + 12 + 16 * i
-            if dashed:
-                for s in range(0, 24, 8):
-                    self.draw.line([(x0 + 10 + s, y), (x0 + 14 + s, y)], fill=colour, width=2)
-            else:
-                self.draw.line([(x0 + 10, y), (x0 + 34, y)], fill=colour, width=2)
-            self.draw.text((x0 + 40, y), label, fill=(0, 0, 0), font=self.font, anchor="lm")
+        """entries: (label, colour, width, marker); drawn on a white box in the top right corner."""
+        _, y0, x1, _ = self.box
+        w = 56 + max(self.draw.textlength(e[0], font=self.font) for e in entries)
+        bx0 = x1 - w - 8
+        self.draw.rectangle([bx0, y0 + 4, x1 - 4, y0 + 10 + 17 * len(entries)], fill=(255, 255, 255), outline=(160, 160, 160))
+        for i, (label, colour, width, marker) in enumerate(entries):
+            y = y0 + 15 + 17 * i
+            self.draw.line([(bx0 + 8, y), (bx0 + 40, y)], fill=colour, width=width)
+            if marker:
+                box = [bx0 + 21, y - 3, bx0 + 27, y + 3]
+                (self.draw.rectangle if marker == "s" else self.draw.ellipse)(box, outline=colour, width=2)
+            self.draw.text((bx0 + 48, y), label, fill=(0, 0, 0), font=self.font, anchor="lm")
 
 
 def _envelope(t, y, columns):
@@ -719,8 +725,8 @@ def _envelope(t, y, columns):
 
 
 def write_png(path: Path, result: CosimResult) -> None:
-    """Four panels: q1 and q2 of both loops over the whole run, |Δq| between the loops, and the
-    per-trial max|e| of both loops (log scale)."""
+    """Four panels: q1 and q2 of both loops in the last trial (with the reference), |Δq| between the
+    loops over the whole run, and the per-trial max|e| of both loops (log scale)."""
     from PIL import Image, ImageDraw, ImageFont
 
     W, H = 1400, 1000
@@ -736,21 +742,28 @@ def write_png(path: Path, result: CosimResult) -> None:
               f"{first.trials} trials", fill=(0, 0, 0), font=big, anchor="ma")
     boxes = [(110, 70, 670, 430), (800, 70, 1360, 430), (110, 540, 670, 900), (800, 540, 1360, 900)]
     cols = boxes[0][2] - boxes[0][0]
-    for b, q in zip(boxes[:2], ("q1", "q2")):
-        ys = np.concatenate([result.loops[n].column(q) for n in names])
+    # q of the last trial (trial-local time), with the reference qd = q + e from the controller outputs.
+    N = first.samples_per_trial
+    last = slice(len(t) - N, len(t))
+    tl = t[:N]
+    for j, (b, q) in enumerate(zip(boxes[:2], ("q1", "q2"))):
+        ref = first.column(q)[last] + first.column(f"e{j + 1}")[last]
+        ys = np.concatenate([ref] + [result.loops[n].column(q)[last] for n in names])
         lo, hi = float(ys.min()), float(ys.max())
         pad = 0.05 * (hi - lo or 1.0)
-        p = _Panel(draw, font, b, (0.0, tmax), (lo - pad, hi + pad), f"{q} (all trials)", "t (s)", "rad")
+        p = _Panel(draw, font, b, (0.0, float(N * (t[1] - t[0]))), (lo - pad, hi + pad),
+                   f"{q} in trial {first.trials}", "trial-local t (s)", "rad")
+        p.line(tl, ref, (150, 150, 150), width=1)
         for n in names:
-            tt, yy = _envelope(t, result.loops[n].column(q), cols)
-            p.line(tt, yy, COLOURS[n], width=1 if n == "mujoco" else 1, dashed=(n == "fmu"))
-        p.legend([(LABELS[n], COLOURS[n], n == "fmu") for n in names])
+            p.line(tl, result.loops[n].column(q)[last], COLOURS[n], width=WIDTHS[n])
+        p.legend([(f"{q}d (reference)", (150, 150, 150), 1, None)]
+                 + [(LABELS[n], COLOURS[n], WIDTHS[n], None) for n in names])
     if len(names) == 2:
         dq = np.abs(result.loops[names[0]].x[:, :2] - result.loops[names[1]].x[:, :2]).max(axis=1)
         dq = np.maximum(dq, 1e-17)
         hi = max(1e-14, float(dq.max()))
         p = _Panel(draw, font, boxes[2], (0.0, tmax), (1e-17, 10 ** math.ceil(math.log10(hi) + 0.3)),
-                   "max over joints of |q_MuJoCo - q_plantFMU|", "t (s)", "rad", logy=True)
+                   "max over joints of |q_MuJoCo - q_plantFMU|, whole run", "t (s)", "rad", logy=True)
         tt, yy = _envelope(t, dq, cols)
         p.line(tt, yy, (44, 160, 44))
     trials = np.arange(1, first.trials + 1)
@@ -765,9 +778,10 @@ def write_png(path: Path, result: CosimResult) -> None:
     entries = []
     for n in names:
         e = np.maximum(result.max_abs_e(n), lo)
-        for j, dashed in ((0, False), (1, True)):
-            p.line(trials, e[:, j], COLOURS[n], width=2, dashed=dashed, markers=True)
-            entries.append((f"{LABELS[n]}, joint {j + 1}", COLOURS[n], dashed))
+        for j, marker in ((0, "o"), (1, "s")):
+            big = n == "mujoco"
+            p.line(trials, e[:, j], COLOURS[n], width=WIDTHS[n] - 1 if big else 1, marker=marker, size=6 if big else 3)
+            entries.append((f"{LABELS[n]}, joint {j + 1}", COLOURS[n], WIDTHS[n] - 1 if big else 1, marker))
     p.legend(entries)
     img.save(path)
 
