@@ -1,0 +1,194 @@
+//! `modelDescription.xml` and the GUID, generated from a model's variable table.
+//!
+//! The GUID is the SHA-256 of the table's canonical text ([`table_fingerprint`]: every attribute and
+//! start value of every variable, the enumeration items and the model identifier), printed as a UUID.
+//! Changing any variable, or a library default, changes the GUID, so an FMU never meets a stale
+//! `modelDescription.xml`.
+
+use std::collections::BTreeSet;
+use std::fmt::Write as _;
+
+use sha2::{Digest, Sha256};
+
+use crate::logging::LOG_CATEGORIES;
+use crate::model::Model;
+use crate::variables::{format_real, Access, Causality, Initial, Variable};
+
+/// `(unit, [(base unit, exponent)])` of every unit a table may use.
+const UNITS: &[(&str, &[(&str, i32)])] = &[
+    ("s", &[("s", 1)]),
+    ("1/s", &[("s", -1)]),
+    ("rad", &[("rad", 1)]),
+    ("rad/s", &[("rad", 1), ("s", -1)]),
+    ("rad/s2", &[("rad", 1), ("s", -2)]),
+    ("N.m", &[("kg", 1), ("m", 2), ("s", -2)]),
+    ("kg.m2", &[("kg", 1), ("m", 2)]),
+    ("kg.m", &[("kg", 1), ("m", 1)]),
+    ("m/s2", &[("m", 1), ("s", -2)]),
+];
+
+/// Escape text for an XML attribute.
+pub fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;").replace('\'', "&apos;")
+}
+
+/// The start value of `v` as written in the XML (from the default model), if it has one.
+pub fn start_value<M: Model>(v: &Variable<M>) -> Option<String> {
+    v.has_start().then(|| v.access.format_value(&M::default_model()))
+}
+
+/// The canonical text of the table: one line per variable with every attribute, then the enumerations.
+pub fn table_fingerprint<M: Model>() -> String {
+    let mut text = format!("fmi2 cs {}\n", M::info().identifier);
+    for v in M::variables() {
+        let _ = writeln!(
+            text,
+            "{}|{}|{}|{}|{}|{}|{}|{}|{}|{}",
+            v.vr,
+            v.name,
+            v.access.type_name(),
+            v.causality.name(),
+            v.variability.name(),
+            v.initial.map_or("", |i| i.name()),
+            v.unit().unwrap_or(""),
+            start_value(v).unwrap_or_default(),
+            v.depends_on.join(","),
+            v.description
+        );
+    }
+    for ty in M::enum_types() {
+        let items: Vec<String> = (ty.items)().iter().map(|(n, d)| format!("{n}:{d}")).collect();
+        let _ = writeln!(text, "enum {}|{}", ty.name, items.join(","));
+    }
+    text
+}
+
+/// The GUID: SHA-256 of [`table_fingerprint`], first 128 bits as `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`.
+pub fn guid<M: Model>() -> String {
+    let digest = Sha256::digest(table_fingerprint::<M>().as_bytes());
+    let hex: String = digest.iter().take(16).map(|b| format!("{b:02x}")).collect();
+    format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
+}
+
+/// 1-based index of the variable called `name` in the table (ModelStructure refers to indices).
+fn index_of<M: Model>(name: &str) -> usize {
+    M::variables().iter().position(|v| v.name == name).map(|i| i + 1).expect("check_table: dependencies exist")
+}
+
+/// The type element of a ScalarVariable (`<Real unit=".." start=".."/>` etc.).
+fn type_element<M: Model>(v: &Variable<M>) -> String {
+    let start = start_value(v).map(|s| format!(" start=\"{}\"", xml_escape(&s))).unwrap_or_default();
+    match &v.access {
+        Access::Real { unit, .. } => {
+            let unit = unit.map(|u| format!(" unit=\"{u}\"")).unwrap_or_default();
+            format!("<Real{unit}{start}/>")
+        }
+        Access::Integer { .. } => format!("<Integer{start}/>"),
+        Access::Enumeration { ty, .. } => format!("<Enumeration declaredType=\"{}\"{start}/>", ty.name),
+        Access::Boolean { .. } => format!("<Boolean{start}/>"),
+        Access::String { .. } => format!("<String{start}/>"),
+    }
+}
+
+/// The whole `modelDescription.xml` of model `M`.
+pub fn model_description<M: Model>() -> String {
+    let info = M::info();
+    let vars = M::variables();
+    let mut x = String::new();
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{desc}" version="{version}" license="MIT OR Apache-2.0" generationTool="fosmc-fmu {version}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
+        id = info.identifier,
+        guid = guid::<M>(),
+        desc = xml_escape(info.description),
+        version = env!("CARGO_PKG_VERSION"),
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="false" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
+        info.identifier
+    );
+
+    let used: BTreeSet<&str> = vars.iter().filter_map(|v| v.unit()).collect();
+    if !used.is_empty() {
+        let _ = writeln!(x, "  <UnitDefinitions>");
+        for (name, base) in UNITS.iter().filter(|(n, _)| used.contains(n)) {
+            let exps: String = base.iter().map(|(b, e)| format!(" {b}=\"{e}\"")).collect();
+            let _ = writeln!(x, "    <Unit name=\"{name}\">\n      <BaseUnit{exps}/>\n    </Unit>");
+        }
+        let _ = writeln!(x, "  </UnitDefinitions>");
+    }
+
+    if !M::enum_types().is_empty() {
+        let _ = writeln!(x, "  <TypeDefinitions>");
+        for ty in M::enum_types() {
+            let _ = writeln!(x, "    <SimpleType name=\"{}\" description=\"{}\">\n      <Enumeration>", ty.name, xml_escape(ty.description));
+            for (i, (name, desc)) in (ty.items)().iter().enumerate() {
+                let _ = writeln!(x, "        <Item name=\"{name}\" value=\"{}\" description=\"{}\"/>", i + 1, xml_escape(desc));
+            }
+            let _ = writeln!(x, "      </Enumeration>\n    </SimpleType>");
+        }
+        let _ = writeln!(x, "  </TypeDefinitions>");
+    }
+
+    let _ = writeln!(x, "  <LogCategories>");
+    for (name, desc) in LOG_CATEGORIES {
+        let _ = writeln!(x, "    <Category name=\"{name}\" description=\"{}\"/>", xml_escape(desc));
+    }
+    let _ = writeln!(x, "  </LogCategories>");
+
+    let (start, stop, step) = info.default_experiment;
+    let _ = writeln!(
+        x,
+        "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
+        format_real(start),
+        format_real(stop),
+        format_real(step)
+    );
+
+    let _ = writeln!(x, "  <ModelVariables>");
+    for (i, v) in vars.iter().enumerate() {
+        let initial = v.initial.map(|i| format!(" initial=\"{}\"", i.name())).unwrap_or_default();
+        let _ = writeln!(
+            x,
+            "    <!-- {} -->\n    <ScalarVariable name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"{initial}>\n      {}\n    </ScalarVariable>",
+            i + 1,
+            v.name,
+            v.vr,
+            xml_escape(v.description),
+            v.causality.name(),
+            v.variability.name(),
+            type_element(v)
+        );
+    }
+    let _ = writeln!(x, "  </ModelVariables>");
+
+    // Outputs have no direct feedthrough: the outputs after fmi2DoStep(t, h) were computed from the inputs
+    // held at t, not from those set at t + h.
+    let _ = writeln!(x, "  <ModelStructure>\n    <Outputs>");
+    for (i, _) in vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output) {
+        let _ = writeln!(x, "      <Unknown index=\"{}\" dependencies=\"\"/>", i + 1);
+    }
+    let _ = writeln!(x, "    </Outputs>");
+    let initial_unknowns: Vec<(usize, &Variable<M>)> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| {
+            v.initial == Some(Initial::Calculated) && matches!(v.causality, Causality::Output | Causality::CalculatedParameter)
+        })
+        .map(|(i, v)| (i + 1, v))
+        .collect();
+    if !initial_unknowns.is_empty() {
+        let _ = writeln!(x, "    <InitialUnknowns>");
+        for (index, v) in initial_unknowns {
+            let mut deps: Vec<usize> = v.depends_on.iter().map(|d| index_of::<M>(d)).collect();
+            deps.sort_unstable();
+            let deps: Vec<String> = deps.iter().map(usize::to_string).collect();
+            let _ = writeln!(x, "      <Unknown index=\"{index}\" dependencies=\"{}\"/>", deps.join(" "));
+        }
+        let _ = writeln!(x, "    </InitialUnknowns>");
+    }
+    let _ = writeln!(x, "  </ModelStructure>\n</fmiModelDescription>");
+    x
+}

@@ -1,0 +1,162 @@
+//! What guards every exported call: the instance handle (NULL or foreign pointers), the state machine,
+//! `catch_unwind` (a panic becomes `fmi2Fatal`), and the conversion of C arrays into slices with NULL
+//! checks.
+
+use std::any::Any;
+use std::ffi::{c_void, CStr};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use super::types::{Fmi2Component, Fmi2FmuState, Fmi2Status, Fmi2String};
+use crate::component::{AnyInstance, SavedState};
+use crate::dispatch;
+use crate::instance::{CallResult, FmuError};
+use crate::state_machine::Call;
+
+/// What `fmi2Component` points to.
+pub struct Handle {
+    magic: u64,
+    /// The instance.
+    pub instance: AnyInstance,
+}
+
+/// Tag of [`Handle`].
+const HANDLE_MAGIC: u64 = 0x666f_736d_6346_4d55; // "fosmcFMU"
+
+impl Handle {
+    /// Box a new instance and hand out the pointer.
+    pub fn into_component(instance: AnyInstance) -> Fmi2Component {
+        Box::into_raw(Box::new(Handle { magic: HANDLE_MAGIC, instance })) as *mut c_void
+    }
+
+    /// Release an instance handed out by [`Handle::into_component`].
+    ///
+    /// # Safety
+    /// `c` must come from [`Handle::into_component`] and not have been released.
+    pub unsafe fn release(c: Fmi2Component) {
+        let handle = c as *mut Handle;
+        // SAFETY: by the caller's contract the pointer is a live Box<Handle>.
+        unsafe {
+            (*handle).magic = 0;
+            drop(Box::from_raw(handle));
+        }
+    }
+}
+
+/// The handle behind `c`, or None for NULL or a pointer that is not (or no longer) one of ours.
+///
+/// # Safety
+/// `c` must be NULL or point to readable memory of at least a `Handle`'s size; a pointer this FMU handed
+/// out (and did not free) always does.
+pub unsafe fn handle<'a>(c: Fmi2Component) -> Option<&'a mut Handle> {
+    if c.is_null() {
+        return None;
+    }
+    // SAFETY: non-NULL, and by the contract above readable as a Handle; the tag rejects freed handles.
+    let handle = unsafe { &mut *(c as *mut Handle) };
+    (handle.magic == HANDLE_MAGIC).then_some(handle)
+}
+
+/// The text of a panic payload.
+pub fn panic_message(payload: &(dyn Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".to_string())
+}
+
+/// Run `body` for `call` on the instance behind `c`: check the handle and the state machine, log the call
+/// (`logCalls`), catch panics, and turn errors into a logged status (see [`crate::instance`]).
+///
+/// # Safety
+/// As [`handle`].
+pub unsafe fn with_instance(
+    c: Fmi2Component,
+    call: Call,
+    describe: impl FnOnce() -> String,
+    body: impl FnOnce(&mut AnyInstance) -> CallResult<Fmi2Status>,
+) -> Fmi2Status {
+    // SAFETY: forwarded contract.
+    let Some(handle) = (unsafe { handle(c) }) else {
+        eprintln!("fosmc-fmu: {}: the fmi2Component is NULL or not an instance of this FMU", call.name());
+        return Fmi2Status::Error;
+    };
+    let instance = &mut handle.instance;
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        dispatch!(&*instance, i => i.log_call(|| format!("{}({})", call.name(), describe())));
+        dispatch!(&*instance, i => i.check(call))?;
+        body(instance)
+    }));
+    match outcome {
+        Ok(result) => dispatch!(instance, i => i.finish(call, result)),
+        Err(payload) => {
+            let what = panic_message(payload.as_ref());
+            dispatch!(instance, i => i.fatal(call, &what))
+        }
+    }
+}
+
+/// A C array of `n` elements as a slice (NULL is allowed only for `n = 0`).
+///
+/// # Safety
+/// A non-NULL `p` must point to `n` initialised elements valid for the call.
+pub unsafe fn slice_in<'a, T>(p: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
+    if n == 0 {
+        Ok(&[])
+    } else if p.is_null() {
+        Err(FmuError::error(format!("argument {what} is NULL with {n} elements")))
+    } else {
+        // SAFETY: non-NULL with n elements by the caller's contract.
+        Ok(unsafe { std::slice::from_raw_parts(p, n) })
+    }
+}
+
+/// A writable C array of `n` elements as a slice.
+///
+/// # Safety
+/// A non-NULL `p` must point to `n` writable elements valid for the call.
+pub unsafe fn slice_out<'a, T>(p: *mut T, n: usize, what: &str) -> CallResult<&'a mut [T]> {
+    if n == 0 {
+        Ok(&mut [])
+    } else if p.is_null() {
+        Err(FmuError::error(format!("argument {what} is NULL with {n} elements")))
+    } else {
+        // SAFETY: non-NULL with n writable elements by the caller's contract.
+        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+    }
+}
+
+/// A writable out-parameter (`size_t*`, `fmi2Real*`, ...).
+///
+/// # Safety
+/// A non-NULL `p` must be valid for writes.
+pub unsafe fn out_param<'a, T>(p: *mut T, what: &str) -> CallResult<&'a mut T> {
+    // SAFETY: checked for NULL; valid for writes by the caller's contract.
+    unsafe { p.as_mut() }.ok_or_else(|| FmuError::error(format!("argument {what} is NULL")))
+}
+
+/// A C string argument, if not NULL (invalid UTF-8 is replaced).
+///
+/// # Safety
+/// A non-NULL `s` must be NUL-terminated.
+pub unsafe fn string_arg(s: Fmi2String) -> Option<String> {
+    // SAFETY: NUL-terminated by the caller's contract.
+    (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
+}
+
+/// The saved state behind an `fmi2FMUstate`, checked to be one of ours.
+///
+/// # Safety
+/// A non-NULL `state` must point to readable memory of a `SavedState`'s size (ours always do).
+pub unsafe fn saved_state<'a>(state: Fmi2FmuState, what: &str) -> CallResult<&'a mut SavedState> {
+    if state.is_null() {
+        return Err(FmuError::error(format!("argument {what} is NULL")));
+    }
+    // SAFETY: non-NULL and readable by the contract; the tag check rejects freed or foreign states.
+    let saved = unsafe { &mut *(state as *mut SavedState) };
+    if saved.is_valid() {
+        Ok(saved)
+    } else {
+        Err(FmuError::error(format!("{what} is not an FMU state of this FMU (or was freed)")))
+    }
+}

@@ -1,0 +1,122 @@
+//! Messages to the host through its `fmi2CallbackLogger`, by log category.
+//!
+//! Errors and warnings always reach the host (categories `logStatusError`, `logStatusWarning`): an
+//! `fmi2Error` is never silent. The debug categories (`logEvents`, `logCalls`) are sent only when the host
+//! switched them on (`loggingOn` at instantiation, or `fmi2SetDebugLogging`). A NULL logger is accepted:
+//! then errors go to stderr and everything else is dropped.
+
+use std::ffi::CString;
+
+use crate::ffi::types::{Fmi2CallbackLogger, Fmi2ComponentEnvironment, Fmi2Status};
+
+/// The log categories of `modelDescription.xml`: `(name, description)`.
+pub const LOG_CATEGORIES: [(&str, &str); 4] = [
+    ("logStatusError", "Errors: why a call returned fmi2Error or fmi2Fatal (always sent)"),
+    ("logStatusWarning", "Warnings (always sent)"),
+    ("logEvents", "Trial boundaries, state save and restore"),
+    ("logCalls", "Every FMI function call with its arguments"),
+];
+
+/// A log category of [`LOG_CATEGORIES`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Category {
+    /// `logStatusError`.
+    Error,
+    /// `logStatusWarning`.
+    Warning,
+    /// `logEvents`.
+    Events,
+    /// `logCalls`.
+    Calls,
+}
+
+impl Category {
+    fn index(self) -> usize {
+        match self {
+            Category::Error => 0,
+            Category::Warning => 1,
+            Category::Events => 2,
+            Category::Calls => 3,
+        }
+    }
+
+    /// Its name in the XML.
+    pub fn name(self) -> &'static str {
+        LOG_CATEGORIES[self.index()].0
+    }
+
+    /// Whether it is sent regardless of the debug-logging switches.
+    fn always_on(self) -> bool {
+        matches!(self, Category::Error | Category::Warning)
+    }
+}
+
+/// A C string without interior NULs (they are replaced by `?`).
+pub fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', "?")).expect("NULs were replaced")
+}
+
+/// The host's logger as given to `fmi2Instantiate`, and the debug switches.
+#[derive(Debug)]
+pub struct Logger {
+    callback: Fmi2CallbackLogger,
+    environment: Fmi2ComponentEnvironment,
+    instance_name: CString,
+    /// Which categories are switched on, in [`LOG_CATEGORIES`] order.
+    enabled: [bool; LOG_CATEGORIES.len()],
+}
+
+impl Logger {
+    /// A logger sending to `callback` (may be None) with `environment`, for `instance_name`.
+    pub fn new(callback: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment, instance_name: &str, logging_on: bool) -> Self {
+        Logger { callback, environment, instance_name: c_string(instance_name), enabled: [logging_on; LOG_CATEGORIES.len()] }
+    }
+
+    /// `fmi2SetDebugLogging`: with no categories, switch all debug categories; otherwise the named ones.
+    /// An unknown name is an error naming it (nothing is changed then).
+    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[String]) -> Result<(), String> {
+        if categories.is_empty() {
+            self.enabled = [logging_on; LOG_CATEGORIES.len()];
+            return Ok(());
+        }
+        let mut indices = Vec::with_capacity(categories.len());
+        for name in categories {
+            let i = LOG_CATEGORIES.iter().position(|(n, _)| n == name).ok_or_else(|| {
+                let known: Vec<_> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
+                format!("unknown log category `{name}` (known: {})", known.join(", "))
+            })?;
+            indices.push(i);
+        }
+        for i in indices {
+            self.enabled[i] = logging_on;
+        }
+        Ok(())
+    }
+
+    /// Whether messages of `category` are sent.
+    pub fn is_enabled(&self, category: Category) -> bool {
+        category.always_on() || self.enabled[category.index()]
+    }
+
+    /// Send `message` with `status` under `category` (if that category is on).
+    pub fn log(&self, status: Fmi2Status, category: Category, message: &str) {
+        if !self.is_enabled(category) {
+            return;
+        }
+        match self.callback {
+            Some(callback) => {
+                let category = c_string(category.name());
+                let message = c_string(message);
+                // SAFETY: the host gave this function for exactly this use; every pointer passed is a
+                // valid NUL-terminated string that outlives the call, and "%s" consumes one of them.
+                unsafe {
+                    callback(self.environment, self.instance_name.as_ptr(), status, category.as_ptr(), c"%s".as_ptr(), message.as_ptr())
+                };
+            }
+            None if status >= Fmi2Status::Error => {
+                eprintln!("[{}] {}: {message}", self.instance_name.to_string_lossy(), status.name());
+            }
+            None => {}
+        }
+    }
+}

@@ -1,0 +1,223 @@
+//! The plant FMU (`fosmc_plant`): the reference arm [`fosmc::TwoLinkArm`] behind a variable table.
+//!
+//! `fmi2DoStep(t, h)` integrates `h / step_size` RK4 steps (h must be a positive integer multiple of
+//! `step_size`) with the input torques held. With `trial_length = T > 0` the arm restarts from its initial
+//! state at every boundary k·T: after the step that reaches k·T the outputs are the initial state again,
+//! and the disturbance is evaluated in trial-local time. So controller FMU + plant FMU run the SPEC's
+//! trials with a plain master loop. Before the first step the outputs are the initial state.
+
+use std::sync::OnceLock;
+
+use serde::{Deserialize, Serialize};
+
+use fosmc::experiment::PlantConfig;
+use fosmc::{ArmState, ControllerConfig, TwoLinkArm};
+
+use crate::controller_model::fosmc_version;
+use crate::model::{rename_fields, Model, ModelError, ModelInfo};
+use crate::variables::{Access, EnumType, Initial, Variability, Variable};
+
+/// Relative tolerance on `h` being an integer multiple of `step_size` (see
+/// [`crate::controller_model::STEP_SIZE_TOLERANCE`] for why it is not 0).
+pub const STEP_MULTIPLE_TOLERANCE: f64 = 1e-6;
+
+/// State of the plant FMU.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlantModel {
+    /// Coefficients, disturbance and initial state (defaults: SPEC sections 1 and 2).
+    config: PlantConfig,
+    /// RK4 step [s].
+    step_size: f64,
+    /// T [s]; 0 = no restarts.
+    trial_length: f64,
+    /// Input torques, held over each step.
+    tau: [f64; 2],
+    /// Built at `fmi2ExitInitializationMode`.
+    arm: Option<TwoLinkArm>,
+    /// RK4 steps per trial (None: endless).
+    steps_per_trial: Option<u64>,
+    /// RK4 steps into the running trial.
+    step_in_trial: u64,
+    /// RK4 steps since initialization.
+    steps: u64,
+    /// Running trial (1-based).
+    trial: u64,
+}
+
+impl PlantModel {
+    /// The state the outputs show: the arm's, or the initial state before initialization.
+    fn state(&self) -> ArmState {
+        self.arm.as_ref().map_or(self.config.initial_state, TwoLinkArm::state)
+    }
+
+    /// round(T / step_size), or 0 (endless, or not meaningful yet).
+    fn steps_per_trial_value(&self) -> Option<u64> {
+        let (t, dt) = (self.trial_length, self.step_size);
+        (t > 0.0 && dt > 0.0 && t.is_finite() && dt.is_finite()).then(|| (t / dt).round() as u64)
+    }
+}
+
+/// Library field name → FMU variable name, where they differ.
+fn fmu_name(field: &str) -> Option<&'static str> {
+    Some(match field {
+        "disturbance.amplitude" => "disturbance_amplitude",
+        "disturbance.centre" => "disturbance_centre",
+        "disturbance.width" => "disturbance_width",
+        "initial_state.q1" => "q1_0",
+        "initial_state.q2" => "q2_0",
+        "initial_state.dq1" => "dq1_0",
+        "initial_state.dq2" => "dq2_0",
+        "dt" => "step_size",
+        _ => return None,
+    })
+}
+
+macro_rules! real {
+    ($unit:expr, |$m:ident| $place:expr) => {
+        Access::Real { unit: $unit, get: |$m: &PlantModel| $place, set: Some(|$m: &mut PlantModel, v: f64| $place = v) }
+    };
+}
+
+macro_rules! real_out {
+    ($unit:expr, |$m:ident| $value:expr) => {
+        Access::Real { unit: $unit, get: |$m: &PlantModel| $value, set: None }
+    };
+}
+
+fn table() -> Vec<Variable<PlantModel>> {
+    use Variable as V;
+    let s = Some("s");
+    let rad = Some("rad");
+    let rad_s = Some("rad/s");
+    let nm = Some("N.m");
+    let inertia = Some("kg.m2");
+    let moment = Some("kg.m");
+    let accel = Some("m/s2");
+    let (cont, calc) = (Variability::Continuous, Initial::Calculated);
+    vec![
+        // Parameters 1..: SPEC sections 1 and 2.
+        V::parameter(1, "nu", "nu of M(q) (eq. 35)", real!(inertia, |m| m.config.arm.nu)),
+        V::parameter(2, "a", "a = q01 of M(q)", real!(inertia, |m| m.config.arm.a)),
+        V::parameter(3, "b", "b = q02 of M(q) and C(q, dq)", real!(inertia, |m| m.config.arm.b)),
+        V::parameter(4, "g1", "First gravity coefficient (15)", real!(moment, |m| m.config.arm.g1)),
+        V::parameter(5, "g2", "Second gravity coefficient (8.75)", real!(moment, |m| m.config.arm.g2)),
+        V::parameter(6, "g", "Gravitational acceleration", real!(accel, |m| m.config.arm.g)),
+        V::parameter(7, "disturbance_enabled", "Apply the disturbance pulse F(t) on both joints", Access::Boolean {
+            get: |m| m.config.disturbance.enabled,
+            set: Some(|m, v| m.config.disturbance.enabled = v),
+        }),
+        V::parameter(8, "disturbance_amplitude", "Peak of F(t)", real!(nm, |m| m.config.disturbance.amplitude)),
+        V::parameter(9, "disturbance_centre", "Time of the peak within a trial", real!(s, |m| m.config.disturbance.centre)),
+        V::parameter(10, "disturbance_width", "Standard deviation of the pulse", real!(s, |m| m.config.disturbance.width)),
+        V::parameter(11, "q1_0", "Initial angle of joint 1 (every trial)", real!(rad, |m| m.config.initial_state.q[0])),
+        V::parameter(12, "q2_0", "Initial angle of joint 2", real!(rad, |m| m.config.initial_state.q[1])),
+        V::parameter(13, "dq1_0", "Initial rate of joint 1", real!(rad_s, |m| m.config.initial_state.dq[0])),
+        V::parameter(14, "dq2_0", "Initial rate of joint 2", real!(rad_s, |m| m.config.initial_state.dq[1])),
+        V::parameter(15, "step_size", "RK4 step; h of fmi2DoStep must be a positive integer multiple", real!(s, |m| m.step_size)),
+        V::parameter(16, "trial_length", "Restart from the initial state every trial_length; 0 = never", real!(s, |m| m.trial_length)),
+        // Inputs 100..
+        V::input(100, "tau1", "Torque of joint 1, held over the step", real!(nm, |m| m.tau[0])),
+        V::input(101, "tau2", "Torque of joint 2, held over the step", real!(nm, |m| m.tau[1])),
+        // Outputs 200..: the state at the communication point.
+        V::output(200, "q1", "Angle of joint 1", cont, calc, real_out!(rad, |m| m.state().q[0])).depending_on(&["q1_0"]),
+        V::output(201, "q2", "Angle of joint 2 (relative to link 1)", cont, calc, real_out!(rad, |m| m.state().q[1]))
+            .depending_on(&["q2_0"]),
+        V::output(202, "dq1", "Rate of joint 1", cont, calc, real_out!(rad_s, |m| m.state().dq[0])).depending_on(&["dq1_0"]),
+        V::output(203, "dq2", "Rate of joint 2", cont, calc, real_out!(rad_s, |m| m.state().dq[1])).depending_on(&["dq2_0"]),
+        // Calculated parameters 300..
+        V::calculated(300, "steps_per_trial", "round(trial_length / step_size); 0 = endless", &["trial_length", "step_size"], Access::Integer {
+            get: |m| m.steps_per_trial_value().unwrap_or(0).min(i32::MAX as u64) as i32,
+            set: None,
+        }),
+        // Constants 400..
+        V::constant(400, "library_version", "Version of the fosmc library inside", Access::String {
+            get: |_| fosmc_version().to_string(),
+        }),
+    ]
+}
+
+impl Model for PlantModel {
+    fn info() -> ModelInfo {
+        let d = ControllerConfig::default();
+        ModelInfo {
+            identifier: "fosmc_plant",
+            description: "Two-link arm of the paper's eqs. (1) and (35) with the Gaussian disturbance pulse, \
+                          RK4 with zero-order-hold torques, restarting at every trial (fosmc).",
+            default_experiment: (0.0, 10.0 * d.trial_length, d.sample_time),
+        }
+    }
+
+    fn variables() -> &'static [Variable<Self>] {
+        static TABLE: OnceLock<Vec<Variable<PlantModel>>> = OnceLock::new();
+        TABLE.get_or_init(table)
+    }
+
+    fn enum_types() -> &'static [&'static EnumType] {
+        &[]
+    }
+
+    fn default_model() -> Self {
+        // The SPEC's trial: T and dt as the controller's defaults (5 s, 1 ms).
+        let d = ControllerConfig::default();
+        PlantModel {
+            config: PlantConfig::default(),
+            step_size: d.sample_time,
+            trial_length: d.trial_length,
+            tau: [0.0; 2],
+            arm: None,
+            steps_per_trial: None,
+            step_in_trial: 0,
+            steps: 0,
+            trial: 1,
+        }
+    }
+
+    fn initialize(&mut self) -> Result<(), ModelError> {
+        let c = &self.config;
+        let arm = TwoLinkArm::new(c.arm, c.disturbance, c.initial_state, self.step_size).map_err(|e| rename_fields(e, fmu_name))?;
+        fosmc::error::check::non_negative("trial_length", self.trial_length).map_err(|e| rename_fields(e, fmu_name))?;
+        if self.trial_length > 0.0 && self.trial_length < self.step_size {
+            return Err(ModelError(format!(
+                "invalid parameter `trial_length` = {}: expected 0 (no restarts) or at least step_size = {}",
+                self.trial_length, self.step_size
+            )));
+        }
+        self.arm = Some(arm);
+        self.steps_per_trial = self.steps_per_trial_value();
+        self.step_in_trial = 0;
+        self.steps = 0;
+        self.trial = 1;
+        Ok(())
+    }
+
+    fn time_quantum(&self) -> f64 {
+        self.step_size
+    }
+
+    fn elapsed(&self) -> f64 {
+        self.steps as f64 * self.step_size
+    }
+
+    fn do_step(&mut self, h: f64, events: &mut Vec<String>) -> Result<(), ModelError> {
+        let dt = self.step_size;
+        let n = (h / dt).round();
+        if n < 1.0 || (h - n * dt).abs() > STEP_MULTIPLE_TOLERANCE * dt {
+            return Err(ModelError(format!(
+                "communicationStepSize h = {h} s must be a positive integer multiple of the parameter step_size = {dt} s"
+            )));
+        }
+        let arm = self.arm.as_mut().ok_or_else(|| ModelError("the plant was not initialized".into()))?;
+        for _ in 0..n as u64 {
+            arm.step(self.tau)?;
+            self.steps += 1;
+            self.step_in_trial += 1;
+            if Some(self.step_in_trial) == self.steps_per_trial {
+                arm.reset();
+                self.step_in_trial = 0;
+                self.trial += 1;
+                events.push(format!("trial {} complete: restarted from the initial state", self.trial - 1));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,315 @@
+//! The variable table: one list per FMU that drives the getters and setters, the generated
+//! `modelDescription.xml`, the README tables and the GUID.
+//!
+//! Each [`Variable`] carries its FMI attributes and the two accessors that read and write it in the
+//! model struct. Start values are not written in the table: they are read with the getter from the
+//! model's default value ([`crate::model::Model::default_model`]), which is built from the library's
+//! defaults, so the XML cannot disagree with the library.
+
+/// FMI 2.0 `causality`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    /// Set by the user before initialization.
+    Parameter,
+    /// Computed from parameters during initialization.
+    CalculatedParameter,
+    /// Set by the master at communication points.
+    Input,
+    /// Read by the master.
+    Output,
+    /// Internal (here: constants for information).
+    Local,
+}
+
+impl Causality {
+    /// The attribute value.
+    pub fn name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+        }
+    }
+}
+
+/// FMI 2.0 `variability`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    /// Never changes.
+    Constant,
+    /// Fixed after initialization.
+    Fixed,
+    /// Changes only at communication points (piecewise constant).
+    Discrete,
+    /// May change at any time.
+    Continuous,
+}
+
+impl Variability {
+    /// The attribute value.
+    pub fn name(self) -> &'static str {
+        match self {
+            Variability::Constant => "constant",
+            Variability::Fixed => "fixed",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+/// FMI 2.0 `initial` (absent for inputs, which always have a start value).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Initial {
+    /// The start value is the value (written into the XML).
+    Exact,
+    /// Computed by the FMU during initialization (no start value; listed in `InitialUnknowns`).
+    Calculated,
+}
+
+impl Initial {
+    /// The attribute value.
+    pub fn name(self) -> &'static str {
+        match self {
+            Initial::Exact => "exact",
+            Initial::Calculated => "calculated",
+        }
+    }
+}
+
+/// An FMI Enumeration type: items numbered 1, 2, ... in the order given.
+#[derive(Debug, Clone, Copy)]
+pub struct EnumType {
+    /// Type name in `TypeDefinitions`.
+    pub name: &'static str,
+    /// What it selects.
+    pub description: &'static str,
+    /// `(item name, description)` of each item, in value order; taken from the library's `ALL` lists.
+    pub items: fn() -> Vec<(&'static str, &'static str)>,
+}
+
+impl EnumType {
+    /// The item names, value 1 first.
+    pub fn item_names(&self) -> Vec<&'static str> {
+        (self.items)().into_iter().map(|(n, _)| n).collect()
+    }
+
+    /// `"1 = a, 2 = b, ..."`, for error messages and docs.
+    pub fn legend(&self) -> String {
+        self.item_names().iter().enumerate().map(|(i, n)| format!("{} = {n}", i + 1)).collect::<Vec<_>>().join(", ")
+    }
+
+    /// Name of the item with `value`, if there is one.
+    pub fn item(&self, value: i32) -> Option<&'static str> {
+        usize::try_from(value).ok().and_then(|v| v.checked_sub(1)).and_then(|i| self.item_names().get(i).copied())
+    }
+}
+
+/// How a variable is read and written, by FMI base type. The setters return an error message when the
+/// value is not acceptable at all (range checks of parameters happen at `fmi2ExitInitializationMode`).
+pub enum Access<M> {
+    /// `fmi2GetReal` / `fmi2SetReal`, with the unit of the value.
+    Real {
+        /// Unit name (one of the `UnitDefinitions`), if it has one.
+        unit: Option<&'static str>,
+        /// Reader.
+        get: fn(&M) -> f64,
+        /// Writer (None: read-only).
+        set: Option<fn(&mut M, f64)>,
+    },
+    /// `fmi2GetInteger` / `fmi2SetInteger`.
+    Integer {
+        /// Reader.
+        get: fn(&M) -> i32,
+        /// Writer.
+        set: Option<fn(&mut M, i32)>,
+    },
+    /// An Enumeration, accessed as an Integer (1-based item value).
+    Enumeration {
+        /// Its type.
+        ty: &'static EnumType,
+        /// Reader.
+        get: fn(&M) -> i32,
+        /// Writer.
+        set: Option<fn(&mut M, i32)>,
+    },
+    /// `fmi2GetBoolean` / `fmi2SetBoolean`.
+    Boolean {
+        /// Reader.
+        get: fn(&M) -> bool,
+        /// Writer.
+        set: Option<fn(&mut M, bool)>,
+    },
+    /// `fmi2GetString` (read-only here).
+    String {
+        /// Reader.
+        get: fn(&M) -> String,
+    },
+}
+
+impl<M> Access<M> {
+    /// FMI base type name: `Real`, `Integer`, `Enumeration`, `Boolean` or `String`.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Access::Real { .. } => "Real",
+            Access::Integer { .. } => "Integer",
+            Access::Enumeration { .. } => "Enumeration",
+            Access::Boolean { .. } => "Boolean",
+            Access::String { .. } => "String",
+        }
+    }
+
+    /// Whether the variable has a setter.
+    pub fn is_settable(&self) -> bool {
+        match self {
+            Access::Real { set, .. } => set.is_some(),
+            Access::Integer { set, .. } | Access::Enumeration { set, .. } => set.is_some(),
+            Access::Boolean { set, .. } => set.is_some(),
+            Access::String { .. } => false,
+        }
+    }
+
+    /// The current value, printed as in the XML (`start` attribute) and the README.
+    pub fn format_value(&self, model: &M) -> String {
+        match self {
+            Access::Real { get, .. } => format_real(get(model)),
+            Access::Integer { get, .. } | Access::Enumeration { get, .. } => get(model).to_string(),
+            Access::Boolean { get, .. } => get(model).to_string(),
+            Access::String { get } => get(model),
+        }
+    }
+}
+
+/// Shortest decimal that reads back to the same f64 (Rust's `Debug` formatting, valid `xs:double`).
+pub fn format_real(v: f64) -> String {
+    format!("{v:?}")
+}
+
+/// One scalar variable of an FMU.
+pub struct Variable<M> {
+    /// Name (flat naming convention).
+    pub name: &'static str,
+    /// Value reference: explicit and stable, unique within the FMU.
+    pub vr: u32,
+    /// One line for the XML and the README.
+    pub description: &'static str,
+    /// FMI causality.
+    pub causality: Causality,
+    /// FMI variability.
+    pub variability: Variability,
+    /// FMI initial (None for inputs).
+    pub initial: Option<Initial>,
+    /// Base type and accessors.
+    pub access: Access<M>,
+    /// For `initial = calculated`: the names of the variables its initial value depends on.
+    pub depends_on: &'static [&'static str],
+}
+
+impl<M> Variable<M> {
+    /// A parameter: `fixed`, `exact`, settable until `fmi2ExitInitializationMode`.
+    pub fn parameter(vr: u32, name: &'static str, description: &'static str, access: Access<M>) -> Self {
+        Variable {
+            name,
+            vr,
+            description,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Exact),
+            access,
+            depends_on: &[],
+        }
+    }
+
+    /// An input: read by the FMU at every `fmi2DoStep`.
+    pub fn input(vr: u32, name: &'static str, description: &'static str, access: Access<M>) -> Self {
+        let variability = if matches!(access, Access::Real { .. }) { Variability::Continuous } else { Variability::Discrete };
+        Variable { name, vr, description, causality: Causality::Input, variability, initial: None, access, depends_on: &[] }
+    }
+
+    /// An output with the given variability and initial.
+    pub fn output(
+        vr: u32,
+        name: &'static str,
+        description: &'static str,
+        variability: Variability,
+        initial: Initial,
+        access: Access<M>,
+    ) -> Self {
+        Variable { name, vr, description, causality: Causality::Output, variability, initial: Some(initial), access, depends_on: &[] }
+    }
+
+    /// A calculated parameter, computed at initialization from `depends_on`.
+    pub fn calculated(
+        vr: u32,
+        name: &'static str,
+        description: &'static str,
+        depends_on: &'static [&'static str],
+        access: Access<M>,
+    ) -> Self {
+        Variable {
+            name,
+            vr,
+            description,
+            causality: Causality::CalculatedParameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Calculated),
+            access,
+            depends_on,
+        }
+    }
+
+    /// A local constant (information for the user).
+    pub fn constant(vr: u32, name: &'static str, description: &'static str, access: Access<M>) -> Self {
+        Variable {
+            name,
+            vr,
+            description,
+            causality: Causality::Local,
+            variability: Variability::Constant,
+            initial: Some(Initial::Exact),
+            access,
+            depends_on: &[],
+        }
+    }
+
+    /// Set the variables an `initial = calculated` output is computed from (for `InitialUnknowns`).
+    pub fn depending_on(mut self, depends_on: &'static [&'static str]) -> Self {
+        self.depends_on = depends_on;
+        self
+    }
+
+    /// Whether the XML carries a start value for it.
+    pub fn has_start(&self) -> bool {
+        self.initial != Some(Initial::Calculated)
+    }
+
+    /// Unit of a Real variable.
+    pub fn unit(&self) -> Option<&'static str> {
+        match &self.access {
+            Access::Real { unit, .. } => *unit,
+            _ => None,
+        }
+    }
+}
+
+/// Check a table's invariants: unique names and value references, setters exactly on parameters and
+/// inputs, dependencies that name parameters of the same table. Returns the first problem found.
+pub fn check_table<M>(table: &[Variable<M>]) -> Result<(), String> {
+    for (i, v) in table.iter().enumerate() {
+        if let Some(w) = table[..i].iter().find(|w| w.name == v.name || w.vr == v.vr) {
+            return Err(format!("`{}` (vr {}) clashes with `{}` (vr {})", v.name, v.vr, w.name, w.vr));
+        }
+        let settable = matches!(v.causality, Causality::Parameter | Causality::Input);
+        if v.access.is_settable() != settable {
+            return Err(format!("`{}`: a {} must {}have a setter", v.name, v.causality.name(), if settable { "" } else { "not " }));
+        }
+        for d in v.depends_on {
+            match table.iter().find(|w| w.name == *d) {
+                Some(w) if w.causality == Causality::Parameter => {}
+                _ => return Err(format!("`{}` depends on `{d}`, which is not a parameter of the table", v.name)),
+            }
+        }
+    }
+    Ok(())
+}
