@@ -1,1 +1,140 @@
-fn main() {}
+//! Criterion benchmarks: one controller sample per method (mid-trial), one plant RK4 step, one
+//! fractional-operator sample at history lengths 1e3, 1e4 and 1e5 for each operator kind, and the whole
+//! reproduce computation (`fosmc::report::Comparison::run`: six methods × tracking + step test).
+//!
+//! Operators with memory get more expensive as their history grows, so a benchmark that just called
+//! `sample` over and over would measure an ever longer history. The stateful benchmarks therefore clone
+//! a prepared state (untimed) and time a short chunk of samples from it, growing the history by at most
+//! ~1–4 % per chunk.
+//!
+//! Run with `cargo bench --bench benchmarks`.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode};
+use fosmc::controller::{Controller, ControllerConfig, Measurement, Method};
+use fosmc::experiment::{Experiment, ExperimentConfig};
+use fosmc::fractional::{FractionalConfig, FractionalDerivative, FractionalMethod};
+use fosmc::plant::{rk4_step, ArmParameters, ArmState, Disturbance, TwoLinkArm};
+use fosmc::report::{Comparison, ReproduceConfig};
+
+/// Time `iters` calls of `step` on fresh clones of `prepared`, `chunk` calls per clone.
+fn time_in_chunks<S: Clone>(iters: u64, chunk: u64, prepared: &S, mut step: impl FnMut(&mut S, u64)) -> Duration {
+    let mut total = Duration::ZERO;
+    let mut done = 0;
+    while done < iters {
+        let n = chunk.min(iters - done);
+        let mut state = prepared.clone();
+        let start = Instant::now();
+        for j in 0..n {
+            step(&mut state, j);
+        }
+        total += start.elapsed();
+        drop(black_box(state));
+        done += n;
+    }
+    total
+}
+
+const MID_TRIAL: usize = 2500;
+const CONTROLLER_CHUNK: u64 = 100;
+
+/// A controller after `MID_TRIAL` closed-loop samples of trial 1 against the plant, plus the plant
+/// measurements of the next samples (recorded from the same closed loop), to be fed in order.
+fn mid_trial_controller(method: Method) -> (Controller, Vec<Measurement>) {
+    let mut ctl = Controller::new(ControllerConfig::for_method(method)).unwrap();
+    let mut plant = TwoLinkArm::paper_default();
+    let mut prepared = None;
+    let mut next = Vec::new();
+    for n in 0..MID_TRIAL + CONTROLLER_CHUNK as usize {
+        if n == MID_TRIAL {
+            prepared = Some(ctl.clone());
+        }
+        let x = plant.state();
+        let m = Measurement { q: x.q, dq: x.dq };
+        if n >= MID_TRIAL {
+            next.push(m);
+        }
+        let out = ctl.sample(&m, None).unwrap();
+        plant.step(out.tau).unwrap();
+    }
+    (prepared.unwrap(), next)
+}
+
+fn controller_sample(c: &mut Criterion) {
+    let mut group = c.benchmark_group("controller_sample");
+    group.warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2)).sample_size(50);
+    for method in Method::ALL {
+        let (prepared, next) = mid_trial_controller(method);
+        group.bench_function(BenchmarkId::from_parameter(method.name()), |b| {
+            b.iter_custom(|iters| {
+                time_in_chunks(iters, CONTROLLER_CHUNK, &prepared, |ctl, j| {
+                    black_box(ctl.sample(black_box(&next[j as usize]), None).unwrap());
+                })
+            })
+        });
+    }
+    group.finish();
+}
+
+fn plant_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("plant");
+    group.warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
+    // Free motion (u = 0, no disturbance) conserves energy, so the state stays bounded however many
+    // steps criterion runs.
+    let mut arm = TwoLinkArm::new(ArmParameters::default(), Disturbance::none(), ArmState::tracking_start(), 1e-3).unwrap();
+    group.bench_function("two_link_arm_step", |b| b.iter(|| black_box(arm.step(black_box([0.0, 0.0])).unwrap())));
+    let p = ArmParameters::default();
+    let x = ArmState::tracking_start().to_array();
+    group.bench_function("rk4_step", |b| b.iter(|| black_box(rk4_step(&p, 0.0, black_box(&x), black_box(&[55.97, 25.42]), 1e-3))));
+    group.finish();
+}
+
+fn fractional_sample(c: &mut Criterion) {
+    let mut group = c.benchmark_group("fractional_sample");
+    group.warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2)).sample_size(30);
+    let signal = |j: usize| (3.0 * j as f64 * 1e-3).sin() + 0.1;
+    for method in FractionalMethod::ALL {
+        for history in [1_000usize, 10_000, 100_000] {
+            let cfg = FractionalConfig { method, ..FractionalConfig::default() };
+            let mut op = FractionalDerivative::new(0.3, 1e-3, &cfg).unwrap();
+            for j in 0..history {
+                op.push(signal(j));
+            }
+            // Grow the history by ≤ 1 % per timed chunk.
+            let chunk = (history / 100) as u64;
+            group.bench_with_input(BenchmarkId::new(method.name(), history), &op, |b, op| {
+                b.iter_custom(|iters| {
+                    time_in_chunks(iters, chunk, op, |op, j| {
+                        black_box(op.push(black_box(signal(history + j as usize))));
+                    })
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+fn reproduce(c: &mut Criterion) {
+    let mut group = c.benchmark_group("reproduce");
+    // Flat sampling: every sample is the same few iterations of a ~0.4–0.7 s routine.
+    group.sampling_mode(SamplingMode::Flat).sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(10));
+    // What `fosmc reproduce` computes before writing files: six methods × (10 tracking trials + the
+    // step test), on the machine's threads.
+    let config = ReproduceConfig::default();
+    group.bench_function("comparison_run", |b| b.iter(|| black_box(Comparison::run(&config, &|| {}).unwrap())));
+    // The same twelve experiments one after the other on one thread.
+    group.bench_function("experiments_sequential", |b| {
+        b.iter(|| {
+            for method in Method::ALL {
+                black_box(Experiment::run(&ExperimentConfig::paper_tracking(method)).unwrap());
+                black_box(Experiment::run(&ExperimentConfig::paper_step(method)).unwrap());
+            }
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, controller_sample, plant_step, fractional_sample, reproduce);
+criterion_main!(benches);

@@ -32,8 +32,8 @@ proptest! {
 
     /// M(q) is symmetric (exactly: both off-diagonal entries are the same expression) and positive
     /// definite: M11 > 0, det M > 0 and xᵀ M x > 0 for a random x. The bound on xᵀMx is the smallest
-    /// eigenvalue: λ_min ≥ det / trace, and det M ≥ aν - b² = 42.0 while trace ≤ ν + 2a + 2b = 48.8, so
-    /// xᵀMx ≥ 0.86 |x|² (checked with a 1e-9 margin for rounding at |x| ≤ 1e3).
+    /// eigenvalue: λ_min ≥ det / trace, and det M ≥ aν - b² = 43.1 while trace ≤ ν + 2a + 2b = 48.8, so
+    /// λ_min ≥ 0.88 (asserted > 0.85) and xᵀMx ≥ (det/trace) |x|² (with a 1e-9 relative margin for rounding).
     #[test]
     fn mass_matrix_is_symmetric_positive_definite(
         q1 in -20.0f64..20.0, q2 in -20.0f64..20.0, x0 in -1e3f64..1e3, x1 in -1e3f64..1e3,
