@@ -2,6 +2,8 @@
 //! direct implementation of the SPEC table, trial boundaries and learning, serde, validation and the
 //! finiteness guards.
 
+#![allow(clippy::needless_range_loop)] // per-joint loops read clearer with indices
+
 use super::*;
 use crate::plant::Disturbance;
 use crate::reference::Reference;
@@ -405,7 +407,7 @@ fn invalid_configs_are_rejected_naming_the_field() {
         (ControllerConfig { disturbance: Disturbance { width: 0.0, ..Disturbance::default() }, ..d() }, "disturbance.width"),
     ];
     for (cfg, field) in cases {
-        assert_eq!(cfg.validate().map_err(|e| e.to_string()).err().is_some(), true);
+        assert!(matches!(cfg.validate(), Err(Error::InvalidParameter { field: f, .. }) if f == field), "{cfg:?}");
         assert_eq!(invalid_field(Controller::new(cfg.clone())), field, "{cfg:?}");
     }
     assert!(ControllerConfig::default().validate().is_ok());

@@ -1,6 +1,8 @@
 //! Tests of the fractional operators (SPEC §3): closed forms and convergence, the inverse pair
 //! D^α D^-α = 1, online = offline, the memory variants, Oustaloup's accuracy, reset and serde.
 
+#![allow(clippy::excessive_precision)] // the Lanczos coefficients and Γ(1/4) as published
+
 use super::*;
 use proptest::prelude::*;
 
