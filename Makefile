@@ -32,8 +32,9 @@ $(PY): tests/requirements.txt
 
 venv: $(PY)
 
+# Both FMI 2.0 Co-Simulation FMUs into target/fmu/ (fosmc_controller.fmu, fosmc_plant.fmu).
 fmus:
-	@echo "FMU packaging: see fmu/"
+	cargo run --release -p fosmc-fmu --bin package-fmus
 
 py-test: venv fmus
 	$(PY) -m pytest tests -q

@@ -389,12 +389,18 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2DeSerializeFMUstate`: parse bytes written by [`Instance::serialize`] for this FMU.
     pub fn deserialize(&self, bytes: &[u8]) -> CallResult<Snapshot<M>> {
-        let snapshot: Snapshot<M> = serde_json::from_slice(bytes).map_err(|e| {
+        let not_ours = |e: serde_json::Error| {
             FmuError::error(format!("the {} bytes are not a serialised state of {}: {e}", bytes.len(), M::info().identifier))
-        })?;
-        if snapshot.guid != self.guid {
-            return Err(FmuError::error(format!("the serialised state is of GUID {}, this FMU is {}", snapshot.guid, self.guid)));
+        };
+        // The GUID first, so that a state of another FMU is named as such.
+        #[derive(Deserialize)]
+        struct Header {
+            guid: String,
         }
-        Ok(snapshot)
+        let header: Header = serde_json::from_slice(bytes).map_err(not_ours)?;
+        if header.guid != self.guid {
+            return Err(FmuError::error(format!("the serialised state is of GUID {}, this FMU is {}", header.guid, self.guid)));
+        }
+        serde_json::from_slice(bytes).map_err(not_ours)
     }
 }

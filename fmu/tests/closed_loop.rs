@@ -33,3 +33,63 @@ fn ten_trials_of_every_method_equal_the_native_run() {
         }
     }
 }
+
+#[test]
+fn instances_in_one_process_are_independent() {
+    // Two closed loops (ismc, rfismsc) stepped alternately in one process equal their separate native
+    // runs (first trial), exactly.
+    let (ci, pi) = (controller_import(), plant_import());
+    let methods = [Method::Ismc, Method::Rfismsc];
+    let native: Vec<_> = methods
+        .iter()
+        .map(|m| Experiment::run(&ExperimentConfig { trials: 1, ..ExperimentConfig::paper_tracking(*m) }).unwrap())
+        .collect();
+    let mut loops: Vec<_> = methods
+        .iter()
+        .map(|m| {
+            let k = Method::ALL.iter().position(|a| a == m).unwrap() as i32 + 1;
+            (start_controller(&ci, &format!("indep-ctrl-{m}"), k), start_plant(&pi, &format!("indep-plant-{m}")))
+        })
+        .collect();
+    let n = native[0].trials[0].samples.len();
+    let mut records = vec![Vec::new(), Vec::new()];
+    for step in 0..n {
+        for (i, (c, p)) in loops.iter_mut().enumerate() {
+            records[i].extend(run_loop(&ci, &pi, c, p, step, 1, 1e-3));
+        }
+    }
+    for (i, nat) in native.iter().enumerate() {
+        let e: Vec<[f64; 2]> = nat.trials[0].samples.iter().map(|s| s.e).collect();
+        let f: Vec<[f64; 2]> = records[i].iter().map(|s| s.e).collect();
+        assert!(e == f, "{}: interleaved instance differs from the native run", methods[i]);
+    }
+}
+
+#[test]
+fn an_external_reference_equals_the_internal_one() {
+    // reference = external, fed the sine reference sample by sample (trial-local time n·dt), gives the
+    // same run as reference = sine. Exact: the same numbers enter the same code.
+    use fmi::fmi2::instance::Common;
+    use fmi::traits::FmiInstance;
+    let (ci, pi) = (controller_import(), plant_import());
+    let dt = 1e-3;
+    let n = 5000;
+    let internal = {
+        let mut c = start_controller(&ci, "ext-internal", 5);
+        let mut p = start_plant(&pi, "ext-internal-plant");
+        run_loop(&ci, &pi, &mut c, &mut p, 0, 2 * n, dt)
+    };
+    let mut c = ci.instantiate_cs("ext-external", false, false).unwrap();
+    c.set_integer(&vrs(&ci, &["method", "reference"]), &[5, 3]).unwrap();
+    FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None).unwrap();
+    FmiInstance::exit_initialization_mode(&mut c).unwrap();
+    let mut p = start_plant(&pi, "ext-external-plant");
+    let ref_vr = vrs(&ci, &["qd1", "qd2", "dqd1", "dqd2", "ddqd1", "ddqd2"]);
+    let mut external = Vec::with_capacity(2 * n);
+    for step in 0..2 * n {
+        let r = fosmc::Reference::Sine.at((step % n) as f64 * dt).unwrap();
+        c.set_real(&ref_vr, &[r.qd[0], r.qd[1], r.dqd[0], r.dqd[1], r.ddqd[0], r.ddqd[1]]).unwrap();
+        external.extend(run_loop(&ci, &pi, &mut c, &mut p, step, 1, dt));
+    }
+    assert!(internal == external, "external reference run differs from the internal sine");
+}

@@ -1,0 +1,373 @@
+//! Every call is guarded: wrong call order, bad value references, wrong types, wrong step or time,
+//! non-finite values, invalid parameters, NULL pointers, a wrong GUID, foreign or tampered states. Each
+//! returns the documented status with a logged message, and the process (this test) survives.
+
+mod common;
+
+use std::ffi::{c_void, CString};
+use std::ptr::{null, null_mut};
+
+use common::*;
+use fmi::fmi2::binding;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::fmi2::{CallbackFunctions, Fmi2Error};
+use fmi::traits::{FmiImport, FmiInstance, FmiStatus};
+
+const DT: f64 = 1e-3;
+
+/// Expect an fmi2Error whose logged message contains every one of `parts`.
+fn expect_error<T: std::fmt::Debug>(result: Result<T, Fmi2Error>, instance: &str, parts: &[&str]) -> String {
+    assert!(matches!(result, Err(Fmi2Error::Error)), "{instance}: expected fmi2Error, got {result:?}");
+    let msg = last_error(instance).unwrap_or_else(|| panic!("{instance}: no error was logged"));
+    for p in parts {
+        assert!(msg.contains(p), "{instance}: message lacks `{p}`: {msg}");
+    }
+    msg
+}
+
+fn instantiated(import: &fmi::fmi2::import::Fmi2Import, name: &str) -> InstanceCS {
+    import.instantiate_cs(name, false, false).expect("instantiate")
+}
+
+#[test]
+fn wrong_call_order_is_refused_and_changes_nothing() {
+    let ci = controller_import();
+    let mut c = instantiated(&ci, "order");
+    expect_error(c.do_step(0.0, DT, true), "order", &["fmi2DoStep", "illegal call sequence", "instantiated"]);
+    expect_error(Common::exit_initialization_mode(&mut c), "order", &["fmi2ExitInitializationMode", "illegal call sequence"]);
+    expect_error(Common::terminate(&mut c), "order", &["fmi2Terminate", "illegal call sequence"]);
+    let mut x = [0.0];
+    expect_error(c.get_real(&[vr(&ci, "beta")], &mut x), "order", &["fmi2GetReal", "instantiated"]);
+    // Refused calls leave the state alone: the normal sequence still works.
+    FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None).expect("enter init");
+    expect_error(c.do_step(0.0, DT, true), "order", &["illegal call sequence", "initializationMode"]);
+    FmiInstance::exit_initialization_mode(&mut c).expect("exit init");
+    c.do_step(0.0, DT, true).expect("a step");
+    expect_error(Common::setup_experiment(&mut c, None, 0.0, None), "order", &["fmi2SetupExperiment", "stepComplete"]);
+    Common::terminate(&mut c).expect("terminate");
+    expect_error(c.do_step(DT, DT, true), "order", &["illegal call sequence", "terminated"]);
+    c.get_real(&[vr(&ci, "tau1")], &mut x).expect("outputs readable after terminate");
+}
+
+#[test]
+fn bad_value_references_and_types_are_errors_and_reset_recovers() {
+    let ci = controller_import();
+    let mut c = start_controller(&ci, "vr", 1);
+    let mut x = [0.0];
+    expect_error(c.get_real(&[9999], &mut x), "vr", &["fmi2GetReal", "unknown value reference 9999"]);
+    // fmi2Error put the instance into the error state: no more steps until reset.
+    expect_error(c.do_step(0.0, DT, true), "vr", &["illegal call sequence", "error"]);
+    FmiInstance::reset(&mut c).expect("reset from error");
+    FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None).unwrap();
+    expect_error(c.set_real(&[vr(&ci, "method")], &[2.0]), "vr", &["`method`", "Enumeration", "fmi2SetInteger"]);
+    FmiInstance::reset(&mut c).unwrap();
+    expect_error(c.set_boolean(&[vr(&ci, "beta")], &[1]), "vr", &["`beta`", "Real", "not Boolean"]);
+    FmiInstance::reset(&mut c).unwrap();
+    expect_error(c.set_real(&[vr(&ci, "tau1")], &[1.0]), "vr", &["`tau1` is an output"]);
+    FmiInstance::reset(&mut c).unwrap();
+    expect_error(c.set_integer(&[vr(&ci, "samples_per_trial")], &[3]), "vr", &["calculatedParameter"]);
+    FmiInstance::reset(&mut c).unwrap();
+    expect_error(c.set_string(&[vr(&ci, "library_version")], &[CString::new("9").unwrap()]), "vr", &["constant"]);
+    FmiInstance::reset(&mut c).unwrap();
+    // A multi-value set that fails writes nothing (values are readable in the error state).
+    let (beta, c1) = (vr(&ci, "beta"), vr(&ci, "c1"));
+    FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None).unwrap();
+    c.set_real(&[c1, beta], &[41.0, 0.6]).unwrap();
+    assert!(c.set_real(&[c1, 9999], &[1.0, 2.0]).is_err());
+    let mut v = [0.0; 2];
+    c.get_real(&[c1, beta], &mut v).expect("fmi2GetReal is allowed in the error state");
+    assert_eq!(v, [41.0, 0.6], "the failed set wrote nothing");
+    FmiInstance::reset(&mut c).unwrap();
+    FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None).unwrap();
+    c.get_real(&[c1, beta], &mut v).unwrap();
+    assert_eq!(v, [40.0, 0.7], "fmi2Reset restores the start values");
+}
+
+#[test]
+fn fixed_parameters_cannot_change_after_initialization() {
+    let ci = controller_import();
+    let mut c = start_controller(&ci, "fixed", 1);
+    expect_error(c.set_real(&[vr(&ci, "beta")], &[0.5]), "fixed", &["`beta` is a fixed parameter", "stepComplete"]);
+}
+
+#[test]
+fn step_size_and_communication_point_are_checked() {
+    let (ci, pi) = (controller_import(), plant_import());
+    let c = start_controller(&ci, "h", 1);
+    expect_error(c.do_step(0.0, 2e-3, true), "h", &["fmi2DoStep", "h = 0.002", "sample_time = 0.001"]);
+    let c = start_controller(&ci, "t", 1);
+    expect_error(c.do_step(0.5, DT, true), "t", &["currentCommunicationPoint t = 0.5", "time 0 s"]);
+    let c = start_controller(&ci, "h0", 1);
+    expect_error(c.do_step(0.0, 0.0, true), "h0", &["h = 0", "> 0"]);
+    // After a good step the next one must start where it ended; a repeat is refused.
+    let c = start_controller(&ci, "repeat", 1);
+    c.do_step(0.0, DT, true).unwrap();
+    expect_error(c.do_step(0.0, DT, true), "repeat", &["does not match this FMU's time 0.001 s"]);
+    // The plant takes positive integer multiples of step_size only.
+    let p = start_plant(&pi, "plant-h");
+    expect_error(p.do_step(0.0, 1.5e-3, true), "plant-h", &["positive integer multiple", "step_size = 0.001"]);
+}
+
+#[test]
+fn non_finite_inputs_are_rejected() {
+    let (ci, pi) = (controller_import(), plant_import());
+    let mut c = start_controller(&ci, "nan", 1);
+    expect_error(c.set_real(&[vr(&ci, "q1")], &[f64::NAN]), "nan", &["fmi2SetReal", "`q1` = NaN", "finite"]);
+    let mut p = start_plant(&pi, "inf");
+    expect_error(p.set_real(&[vr(&pi, "tau2")], &[f64::INFINITY]), "inf", &["`tau2` = inf"]);
+}
+
+#[test]
+fn invalid_parameters_are_named_at_exit_initialization() {
+    let (ci, pi) = (controller_import(), plant_import());
+    let cases_real: [(&str, f64, &str); 5] = [
+        ("beta", 1.5, "open interval (0, 1)"),
+        ("k", -1.0, ">= 0"),
+        ("Gamma", -2.0, ">= 0"),
+        ("sample_time", 0.0, "> 0"),
+        ("trial_length", 1e-4, "at least one sample_time"),
+    ];
+    for (name, value, expected) in cases_real {
+        let inst = format!("param-{name}");
+        let mut c = instantiated(&ci, &inst);
+        c.set_real(&[vr(&ci, name)], &[value]).unwrap();
+        FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None).unwrap();
+        expect_error(FmiInstance::exit_initialization_mode(&mut c), &inst, &["fmi2ExitInitializationMode", &format!("`{name}` = {value}"), expected]);
+    }
+    let cases_int: [(&str, i32, &str); 4] = [
+        ("method", 9, "one of 1 = ismc, 2 = rism, 3 = fism, 4 = rfism, 5 = fismsc, 6 = rfismsc"),
+        ("reference", 0, "1 = sine, 2 = step, 3 = external"),
+        ("fractional_method", 5, "4 = oustaloup"),
+        ("memory_length", -3, ">= 0"),
+    ];
+    for (name, value, expected) in cases_int {
+        let inst = format!("param-{name}");
+        let mut c = instantiated(&ci, &inst);
+        c.set_integer(&[vr(&ci, name)], &[value]).unwrap();
+        FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None).unwrap();
+        expect_error(FmiInstance::exit_initialization_mode(&mut c), &inst, &[&format!("`{name}` = {value}"), expected]);
+    }
+    let cases_plant: [(&str, f64, &str); 4] = [
+        ("disturbance_width", -0.1, "> 0"),
+        ("step_size", 0.0, "> 0"),
+        ("a", -1.0, "> 0"),
+        ("trial_length", -5.0, ">= 0"),
+    ];
+    for (name, value, expected) in cases_plant {
+        let inst = format!("plant-param-{name}");
+        let mut p = instantiated(&pi, &inst);
+        p.set_real(&[vr(&pi, name)], &[value]).unwrap();
+        FmiInstance::enter_initialization_mode(&mut p, None, 0.0, None).unwrap();
+        expect_error(FmiInstance::exit_initialization_mode(&mut p), &inst, &[&format!("`{name}` = {value}"), expected]);
+    }
+}
+
+#[test]
+fn status_queries_and_unprovided_functions() {
+    let ci = controller_import();
+    let mut c = start_controller(&ci, "status", 1);
+    c.do_step(0.0, DT, true).unwrap();
+    assert_eq!(c.last_successful_time().expect("fmi2LastSuccessfulTime"), DT);
+    assert!(!c.terminated().expect("fmi2Terminated"));
+    assert!(matches!(c.do_step_status(), Err(Fmi2Error::Discard)));
+    assert!(matches!(c.cancel_step(), Err(Fmi2Error::Error)));
+    assert!(last_error("status").unwrap().contains("fmi2CancelStep"));
+    c.do_step(DT, DT, true).expect("refused calls do not change the state");
+}
+
+#[test]
+fn strings_booleans_and_debug_logging() {
+    let ci = controller_import();
+    let mut c = instantiated(&ci, "types");
+    FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None).unwrap();
+    let mut s = [CString::default()];
+    c.get_string(&[vr(&ci, "library_version")], &mut s).unwrap();
+    assert_eq!(s[0].to_str().unwrap(), env!("CARGO_PKG_VERSION"));
+    let kw = vr(&ci, "keep_weights");
+    let mut b = [7];
+    c.get_boolean(&[kw], &mut b).unwrap();
+    assert_eq!(b, [0]);
+    c.set_boolean(&[kw], &[1]).unwrap();
+    c.get_boolean(&[kw], &mut b).unwrap();
+    assert_eq!(b, [1]);
+    expect_error(Common::set_debug_logging(&mut c, true, &["logNothing"]), "types", &["unknown log category `logNothing`"]);
+
+    // logEvents reports the trial boundary of a short trial.
+    let mut c = instantiated(&ci, "events");
+    c.set_real(&[vr(&ci, "trial_length")], &[0.003]).unwrap();
+    Common::set_debug_logging(&mut c, true, &["logEvents"]).unwrap();
+    FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None).unwrap();
+    FmiInstance::exit_initialization_mode(&mut c).unwrap();
+    for n in 0..4 {
+        c.do_step(n as f64 * DT, DT, true).unwrap();
+    }
+    let events: Vec<String> = messages_of("events").into_iter().map(|(_, m)| m).collect();
+    assert!(events.iter().any(|m| m.contains("trial 1 complete after 3 samples")), "{events:?}");
+    assert!(!events.iter().any(|m| m.starts_with("fmi2DoStep(")), "logCalls stays off: {events:?}");
+}
+
+#[test]
+fn plant_restarts_at_each_boundary_and_takes_multiple_steps() {
+    let pi = plant_import();
+    let x_vr = vrs(&pi, &["q1", "q2", "dq1", "dq2"]);
+    let mut p = instantiated(&pi, "restart");
+    p.set_real(&[vr(&pi, "trial_length")], &[0.01]).unwrap();
+    FmiInstance::enter_initialization_mode(&mut p, None, 0.0, None).unwrap();
+    let mut x0 = [0.0; 4];
+    p.get_real(&x_vr, &mut x0).unwrap();
+    assert_eq!(x0, [0.0, 1.0, 3.0, 0.0], "outputs before the first step are the initial state");
+    FmiInstance::exit_initialization_mode(&mut p).unwrap();
+    p.set_real(&vrs(&pi, &["tau1", "tau2"]), &[100.0, 50.0]).unwrap();
+    let mut x = [0.0; 4];
+    for n in 0..9 {
+        p.do_step(n as f64 * DT, DT, true).unwrap();
+    }
+    p.get_real(&x_vr, &mut x).unwrap();
+    assert_ne!(x, x0);
+    p.do_step(9.0 * DT, DT, true).unwrap();
+    p.get_real(&x_vr, &mut x).unwrap();
+    assert_eq!(x, x0, "after the step that reaches T the outputs are the initial state");
+
+    // One doStep of 5 dt equals five of dt (same RK4 steps, torque held).
+    let run = |name: &str, h_steps: usize| {
+        let mut p = start_plant(&pi, name);
+        p.set_real(&vrs(&pi, &["tau1", "tau2"]), &[100.0, 50.0]).unwrap();
+        for k in 0..10 / h_steps {
+            p.do_step((k * h_steps) as f64 * DT, h_steps as f64 * DT, true).unwrap();
+        }
+        let mut x = [0.0; 4];
+        p.get_real(&x_vr, &mut x).unwrap();
+        x
+    };
+    assert_eq!(run("h1", 1), run("h5", 5));
+}
+
+// ---- Raw C calls: what the `fmi` crate never does (NULLs, a wrong GUID, Model Exchange). ----
+
+fn raw_binding(import: &fmi::fmi2::import::Fmi2Import, id: &str) -> binding::Fmi2Binding {
+    unsafe { binding::Fmi2Binding::new(import.archive_path().join(format!("binaries/linux64/{id}.so"))).expect("dlopen") }
+}
+
+fn callbacks() -> Box<CallbackFunctions> {
+    install_log_capture();
+    Box::<CallbackFunctions>::default()
+}
+
+#[test]
+fn instantiate_checks_guid_type_and_name_and_accepts_nulls() {
+    let ci = controller_import();
+    let lib = raw_binding(&ci, "fosmc_controller");
+    let cb = callbacks();
+    let cbp = &*cb as *const CallbackFunctions as *const binding::fmi2CallbackFunctions;
+    let guid = CString::new(ci.model_description().guid.clone()).unwrap();
+    let name = |s: &str| CString::new(s).unwrap();
+    unsafe {
+        let wrong = name("{00000000-0000-0000-0000-000000000000}");
+        let c = lib.fmi2Instantiate(name("raw-guid").as_ptr(), binding::fmi2Type_fmi2CoSimulation, wrong.as_ptr(), null(), cbp, 0, 0);
+        assert!(c.is_null());
+        let msg = last_error("raw-guid").expect("logged");
+        assert!(msg.contains("GUID {00000000-0000-0000-0000-000000000000} is not one of this binary's"), "{msg}");
+        let c = lib.fmi2Instantiate(name("raw-me").as_ptr(), binding::fmi2Type_fmi2ModelExchange, guid.as_ptr(), null(), cbp, 0, 0);
+        assert!(c.is_null());
+        assert!(last_error("raw-me").unwrap().contains("Co-Simulation (1) only"));
+        assert!(lib.fmi2Instantiate(null(), binding::fmi2Type_fmi2CoSimulation, guid.as_ptr(), null(), cbp, 0, 0).is_null());
+        assert!(lib.fmi2Instantiate(name("raw-noguid").as_ptr(), 1, null(), null(), cbp, 0, 0).is_null());
+        // NULL callbacks and NULL resource location are accepted; the instance works.
+        let c = lib.fmi2Instantiate(name("raw-nulls").as_ptr(), 1, guid.as_ptr(), null(), null(), 0, 0);
+        assert!(!c.is_null());
+        assert_eq!(lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), binding::fmi2Status_fmi2OK);
+        assert_eq!(lib.fmi2EnterInitializationMode(c), binding::fmi2Status_fmi2OK);
+        assert_eq!(lib.fmi2ExitInitializationMode(c), binding::fmi2Status_fmi2OK);
+        assert_eq!(lib.fmi2DoStep(c, 0.0, DT, 1), binding::fmi2Status_fmi2OK);
+        // An error with no logger goes to stderr and still returns its status.
+        assert_eq!(lib.fmi2DoStep(c, 0.0, DT, 1), binding::fmi2Status_fmi2Error);
+        lib.fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn null_pointers_are_reported_never_dereferenced() {
+    let ci = controller_import();
+    let lib = raw_binding(&ci, "fosmc_controller");
+    let cb = callbacks();
+    let cbp = &*cb as *const CallbackFunctions as *const binding::fmi2CallbackFunctions;
+    let guid = CString::new(ci.model_description().guid.clone()).unwrap();
+    let e = binding::fmi2Status_fmi2Error;
+    unsafe {
+        // A NULL instance: every function refuses.
+        let c: binding::fmi2Component = null_mut();
+        assert_eq!(lib.fmi2DoStep(c, 0.0, DT, 1), e);
+        assert_eq!(lib.fmi2GetReal(c, [1].as_ptr(), 1, [0.0].as_mut_ptr()), e);
+        assert_eq!(lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), e);
+        lib.fmi2FreeInstance(c);
+
+        let name = CString::new("raw-null-args").unwrap();
+        let c = lib.fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), null(), cbp, 0, 0);
+        assert!(!c.is_null());
+        assert_eq!(lib.fmi2EnterInitializationMode(c), binding::fmi2Status_fmi2OK);
+        assert_eq!(lib.fmi2GetReal(c, null(), 2, [0.0; 2].as_mut_ptr()), e);
+        assert!(last_error("raw-null-args").unwrap().contains("vr[] is NULL with 2 elements"));
+        assert_eq!(lib.fmi2Reset(c), binding::fmi2Status_fmi2OK);
+        assert_eq!(lib.fmi2EnterInitializationMode(c), binding::fmi2Status_fmi2OK);
+        assert_eq!(lib.fmi2GetReal(c, [2].as_ptr(), 1, null_mut()), e);
+        assert_eq!(lib.fmi2Reset(c), binding::fmi2Status_fmi2OK);
+        // nvr = 0 with NULL arrays is fine.
+        assert_eq!(lib.fmi2SetReal(c, null(), 0, null()), binding::fmi2Status_fmi2OK);
+        assert_eq!(lib.fmi2GetFMUstate(c, null_mut()), e);
+        assert_eq!(lib.fmi2Reset(c), binding::fmi2Status_fmi2OK);
+        assert_eq!(lib.fmi2SetFMUstate(c, null_mut()), e);
+        assert_eq!(lib.fmi2Reset(c), binding::fmi2Status_fmi2OK);
+        let mut not_a_state = [0u64; 8];
+        assert_eq!(lib.fmi2SetFMUstate(c, not_a_state.as_mut_ptr() as *mut c_void), e);
+        assert!(last_error("raw-null-args").unwrap().contains("not an FMU state of this FMU"));
+        assert_eq!(lib.fmi2Reset(c), binding::fmi2Status_fmi2OK);
+        let mut size = 0usize;
+        assert_eq!(lib.fmi2SerializedFMUstateSize(c, null_mut(), &mut size), e);
+        assert_eq!(lib.fmi2Reset(c), binding::fmi2Status_fmi2OK);
+        let mut null_state: binding::fmi2FMUstate = null_mut();
+        assert_eq!(lib.fmi2FreeFMUstate(c, &mut null_state), binding::fmi2Status_fmi2OK, "freeing a NULL state is a no-op");
+        // A state buffer that is too small is refused with the size needed.
+        let mut st: binding::fmi2FMUstate = null_mut();
+        assert_eq!(lib.fmi2GetFMUstate(c, &mut st), binding::fmi2Status_fmi2OK);
+        assert_eq!(lib.fmi2SerializedFMUstateSize(c, st, &mut size), binding::fmi2Status_fmi2OK);
+        let mut buf = vec![0 as std::ffi::c_char; size];
+        assert_eq!(lib.fmi2SerializeFMUstate(c, st, buf.as_mut_ptr(), size - 1), e);
+        assert!(last_error("raw-null-args").unwrap().contains("too small"));
+        assert_eq!(lib.fmi2Reset(c), binding::fmi2Status_fmi2OK);
+        assert_eq!(lib.fmi2SerializeFMUstate(c, st, buf.as_mut_ptr(), size), binding::fmi2Status_fmi2OK);
+        assert_eq!(lib.fmi2FreeFMUstate(c, &mut st), binding::fmi2Status_fmi2OK);
+        assert!(st.is_null());
+        // Functions this FMU does not provide answer fmi2Error with the reason.
+        assert_eq!(lib.fmi2EnterInitializationMode(c), binding::fmi2Status_fmi2OK);
+        assert_eq!(lib.fmi2GetDirectionalDerivative(c, null(), 0, null(), 0, null(), null_mut()), e);
+        assert!(last_error("raw-null-args").unwrap().contains("providesDirectionalDerivative = false"));
+        assert_eq!(lib.fmi2SetRealInputDerivatives(c, null(), 0, null(), null()), e);
+        assert!(last_error("raw-null-args").unwrap().contains("canInterpolateInputs = false"));
+        assert_eq!(lib.fmi2ExitInitializationMode(c), binding::fmi2Status_fmi2OK, "refused calls keep the state");
+        assert_eq!(lib.fmi2GetRealOutputDerivatives(c, null(), 0, null(), null_mut()), e);
+        lib.fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn a_panic_inside_is_caught_as_fatal() {
+    // A hand-edited state whose controller claims a fractional reaching law (fism) but carries the
+    // operators of ismc breaks the library's invariants: its `sample` panics (unreachable!). The panic
+    // must not cross the C boundary: fmi2Fatal, logged, and the instance can only be freed.
+    let ci = controller_import();
+    let mut c = start_controller(&ci, "panic", 1);
+    let state = c.get_fmu_state().unwrap();
+    let bytes = c.serialize_fmu_state(&state).unwrap();
+    let text = String::from_utf8(bytes).unwrap();
+    let tampered = text.replacen("\"method\":\"ismc\"", "\"method\":\"fism\"", 2);
+    assert_ne!(tampered, text);
+    let bad = c.deserialize_fmu_state(tampered.as_bytes()).expect("still well-formed JSON of this FMU");
+    assert!(c.set_fmu_state(&bad).ok().is_ok());
+    assert!(matches!(c.do_step(0.0, DT, true), Err(Fmi2Error::Fatal)));
+    let msg = last_error("panic").unwrap();
+    assert!(msg.contains("fmi2DoStep: internal error (panic)"), "{msg}");
+    expect_error(c.do_step(0.0, DT, true), "panic", &["illegal call sequence", "fatal"]);
+    // Other instances are unaffected.
+    let other = start_controller(&ci, "panic-other", 1);
+    other.do_step(0.0, DT, true).expect("independent instance still works");
+}
