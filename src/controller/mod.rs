@@ -168,6 +168,10 @@ impl Controller {
     /// measured state) → NN output with the current W, then the W update → record s for learning.
     ///
     /// `external` is the reference sample when `reference = external` (it is ignored otherwise).
+    ///
+    /// A non-finite measurement or external reference is rejected before anything changes. A non-finite
+    /// torque (an overflow) is detected after the operators and weights took the sample: the controller
+    /// is then not advanced, and should be rebuilt rather than fed the same sample again.
     pub fn sample(&mut self, m: &Measurement, external: Option<&ReferenceSample>) -> Result<ControlOutput> {
         let n = self.sample;
         let local_t = n as f64 * self.config.sample_time;
