@@ -1,0 +1,222 @@
+"""Fixtures of the FMU tests (tests/test_fmu_*.py): the packaged FMUs, the native `fosmc reproduce`
+numbers, FMU instances driven through fmpy's low-level API (`FMU2Slave`) with their log messages
+captured, and the plain master loop that couples controller and plant.
+
+The FMUs are (re)packaged once per session with `cargo run --release -p fosmc-fmu --bin package-fmus`
+(a no-op when `make fmus` just ran), so a bare `pytest tests` never meets stale archives.
+"""
+
+from __future__ import annotations
+
+import csv
+import ctypes
+import subprocess
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+
+REPO = Path(__file__).resolve().parent.parent
+TARGET = REPO / "target"
+FMU_DIR = TARGET / "fmu"
+FOSMC = TARGET / "release" / "fosmc"
+METHODS = ("ismc", "rism", "fism", "rfism", "fismsc", "rfismsc")
+DT = 1e-3
+SAMPLES_PER_TRIAL = 5000
+TRIALS = 10
+
+
+def _cargo(*args: str) -> None:
+    subprocess.run(["cargo", *args], cwd=REPO, check=True)
+
+
+@pytest.fixture(scope="session")
+def fmu_paths() -> dict[str, Path]:
+    """`{"controller": .../fosmc_controller.fmu, "plant": .../fosmc_plant.fmu}`, freshly packaged."""
+    _cargo("run", "--release", "--quiet", "-p", "fosmc-fmu", "--bin", "package-fmus", "--", "--out", str(FMU_DIR))
+    paths = {"controller": FMU_DIR / "fosmc_controller.fmu", "plant": FMU_DIR / "fosmc_plant.fmu"}
+    for p in paths.values():
+        assert p.is_file(), f"{p} was not built"
+    return paths
+
+
+@pytest.fixture(scope="session")
+def unzipped(fmu_paths, tmp_path_factory) -> dict[str, Path]:
+    """Each FMU extracted once (instances of one FMU share its directory, hence its shared library)."""
+    root = tmp_path_factory.mktemp("fmus")
+    return {k: Path(extract(str(p), unzipdir=str(root / k))) for k, p in fmu_paths.items()}
+
+
+@pytest.fixture(scope="session")
+def descriptions(fmu_paths):
+    return {k: read_model_description(str(p)) for k, p in fmu_paths.items()}
+
+
+@pytest.fixture(scope="session")
+def native_metrics(tmp_path_factory) -> dict[tuple[str, int, int], dict[str, float]]:
+    """The native library's per-trial metrics from `fosmc reproduce` (SPEC defaults), keyed by
+    `(method, trial, joint)` with 1-based trial and joint. metrics.csv uses shortest round-trip float
+    formatting, so `float()` recovers the exact f64 the library computed."""
+    _cargo("build", "--release", "--quiet", "-p", "fosmc", "--bin", "fosmc")
+    out = tmp_path_factory.mktemp("reproduce")
+    subprocess.run([str(FOSMC), "reproduce", "--out", str(out), "--no-figures", "--no-trajectories"],
+                   check=True, capture_output=True)
+    rows = {}
+    with open(out / "metrics.csv", newline="") as f:
+        for r in csv.DictReader(f):
+            key = (r["method"], int(r["trial"]), int(r["joint"]))
+            rows[key] = {k: float(v) for k, v in r.items() if k not in ("method", "trial", "joint")}
+    return rows
+
+
+@dataclass
+class Slave:
+    """One FMU instance through fmpy's `FMU2Slave`, with its log messages `(status, category, text)`."""
+
+    fmu: FMU2Slave
+    description: object
+    messages: list = field(default_factory=list)
+    callbacks: object = None
+
+    @property
+    def vrs(self) -> dict[str, int]:
+        return {v.name: v.valueReference for v in self.description.modelVariables}
+
+    def variable(self, name: str):
+        return next(v for v in self.description.modelVariables if v.name == name)
+
+    def enum(self, name: str, item: str) -> int:
+        """Value of enumeration item `item` of variable `name` (from the XML, never typed in)."""
+        ty = self.variable(name).declaredType
+        return next(int(i.value) for i in ty.items if i.name == item)
+
+    def set(self, name: str, value) -> None:
+        v = self.variable(name)
+        if isinstance(value, str) and v.type == "Enumeration":
+            value = self.enum(name, value)
+        {"Real": self.fmu.setReal, "Integer": self.fmu.setInteger, "Enumeration": self.fmu.setInteger,
+         "Boolean": self.fmu.setBoolean, "String": self.fmu.setString}[v.type]([v.valueReference], [value])
+
+    def get(self, name: str):
+        v = self.variable(name)
+        return {"Real": self.fmu.getReal, "Integer": self.fmu.getInteger, "Enumeration": self.fmu.getInteger,
+                "Boolean": self.fmu.getBoolean, "String": self.fmu.getString}[v.type]([v.valueReference])[0]
+
+    def errors(self) -> list[str]:
+        return [m for s, _, m in self.messages if s >= 3]
+
+    def last_error(self) -> str:
+        errors = self.errors()
+        assert errors, "no error was logged"
+        return errors[-1]
+
+
+def capturing_callbacks(messages: list) -> fmi2CallbackFunctions:
+    """fmi2CallbackFunctions whose logger appends `(status, category, message)` to `messages`. fmpy's
+    logger proxy formats the variadic message before it reaches Python."""
+    from fmpy import calloc, free
+    from fmpy.logging import addLoggerProxy
+
+    def log(_env, _name, status, category, message):
+        messages.append((status, category.decode(), message.decode()))
+
+    cb = fmi2CallbackFunctions()
+    cb.logger = fmi2CallbackLoggerTYPE(log)
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(ctypes.byref(cb))
+    cb._keep = log  # the Python function must outlive the C pointer
+    return cb
+
+
+@pytest.fixture
+def open_fmu(unzipped, descriptions):
+    """Factory: `open_fmu("controller" | "plant", name, parameters=None, guid=None, init=True)` → an
+    instantiated `Slave`; parameters are set in `instantiated`, then (with `init`) setup at t = 0 and
+    initialisation. Instances are freed at the end of the test."""
+    opened = []
+
+    def make(kind: str, name: str, parameters: dict | None = None, guid: str | None = None, init: bool = True,
+             logging_on: bool = False) -> Slave:
+        md = descriptions[kind]
+        fmu = FMU2Slave(guid=guid or md.guid, unzipDirectory=str(unzipped[kind]),
+                        modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        slave = Slave(fmu=fmu, description=md)
+        slave.callbacks = capturing_callbacks(slave.messages)
+        fmu.instantiate(callbacks=slave.callbacks, loggingOn=logging_on)
+        opened.append(slave)
+        for k, v in (parameters or {}).items():
+            slave.set(k, v)
+        if init:
+            fmu.setupExperiment(startTime=0.0)
+            fmu.enterInitializationMode()
+            fmu.exitInitializationMode()
+        return slave
+
+    yield make
+    for s in opened:
+        try:
+            s.fmu.freeInstance()
+        except Exception:  # an instance in the fatal state may refuse; the library is unloaded anyway
+            pass
+
+
+#: Columns of the master loop's record.
+LOOP_COLUMNS = ("tau1", "tau2", "e1", "e2", "de1", "de2", "trial")
+
+
+def master_loop(ctrl: Slave, plant: Slave, first_step: int, steps: int, dt: float = DT) -> np.ndarray:
+    """The plain co-simulation master: at t = n·dt, plant outputs → controller inputs, controller
+    doStep(t, dt), torques → plant inputs, plant doStep(t, dt). Through fmpy's low-level functions
+    with preallocated arrays (every call still checks its status). Returns one row per step with the
+    controller's `LOOP_COLUMNS`."""
+    u32, f64, i32 = ctypes.c_uint, ctypes.c_double, ctypes.c_int
+    x_vr = (u32 * 4)(*(plant.vrs[n] for n in ("q1", "q2", "dq1", "dq2")))
+    m_vr = (u32 * 4)(*(ctrl.vrs[n] for n in ("q1", "q2", "dq1", "dq2")))
+    out_vr = (u32 * 6)(*(ctrl.vrs[n] for n in LOOP_COLUMNS[:6]))
+    trial_vr = (u32 * 1)(ctrl.vrs["trial"])
+    tau_vr = (u32 * 2)(plant.vrs["tau1"], plant.vrs["tau2"])
+    x, out, trial = (f64 * 4)(), (f64 * 6)(), (i32 * 1)()
+    c, p = ctrl.fmu, plant.fmu
+    cc, pc = c.component, p.component
+    record = np.empty((steps, len(LOOP_COLUMNS)))
+    for i in range(steps):
+        t = (first_step + i) * dt
+        p.fmi2GetReal(pc, x_vr, 4, x)
+        c.fmi2SetReal(cc, m_vr, 4, x)
+        c.fmi2DoStep(cc, t, dt, 1)
+        c.fmi2GetReal(cc, out_vr, 6, out)
+        c.fmi2GetInteger(cc, trial_vr, 1, trial)
+        p.fmi2SetReal(pc, tau_vr, 2, out)  # tau1, tau2 are the first two outputs
+        p.fmi2DoStep(pc, t, dt, 1)
+        record[i, :6] = out
+        record[i, 6] = trial[0]
+    return record
+
+
+def per_trial_max_abs(record: np.ndarray, column: str) -> dict[int, float]:
+    """`{trial: max |column|}` of a master-loop record."""
+    j = LOOP_COLUMNS.index(column)
+    trials = record[:, -1].astype(int)
+    return {int(k): float(np.max(np.abs(record[trials == k, j]))) for k in np.unique(trials)}
+
+
+@pytest.fixture(scope="session")
+def loop():
+    """The master loop `master_loop(ctrl, plant, first_step, steps, dt=DT) -> record`."""
+    return master_loop
+
+
+@pytest.fixture(scope="session")
+def trial_max():
+    """`trial_max(record, column) -> {trial: max |column|}`."""
+    return per_trial_max_abs

@@ -1,0 +1,160 @@
+"""Negative tests through fmpy's low-level API (`FMU2Slave` and the raw fmi2* functions): each misuse
+returns the documented status with a logged message naming the problem, and the process survives (a
+healthy instance still works afterwards, in the same process)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave
+
+from conftest import DT, capturing_callbacks
+
+ERROR, FATAL, DISCARD = 3, 4, 2
+
+
+def expect_status(status: int, slave, call, *parts: str) -> str:
+    with pytest.raises(FMICallException) as info:
+        call()
+    assert info.value.status == status, info.value
+    message = slave.last_error() if status >= ERROR else slave.messages[-1][2]
+    for p in parts:
+        assert p in message, message
+    return message
+
+
+def still_works(open_fmu, loop, tag: str) -> None:
+    ctrl = open_fmu("controller", f"healthy-{tag}")
+    plant = open_fmu("plant", f"healthy-plant-{tag}")
+    record = loop(ctrl, plant, 0, 10)
+    assert all(math.isfinite(v) for v in record[-1])
+
+
+def test_wrong_guid_is_refused_at_instantiate(unzipped, descriptions, open_fmu, loop):
+    messages = []
+    md = descriptions["controller"]
+    fmu = FMU2Slave(guid="{00000000-0000-0000-0000-000000000000}", unzipDirectory=str(unzipped["controller"]),
+                    modelIdentifier="fosmc_controller", instanceName="wrong-guid")
+    with pytest.raises(Exception, match="Failed to instantiate"):
+        fmu.instantiate(callbacks=capturing_callbacks(messages))
+    assert messages and messages[-1][0] == ERROR
+    assert "GUID {00000000-0000-0000-0000-000000000000} is not one of this binary's" in messages[-1][2]
+    assert md.guid in messages[-1][2], "the message lists the GUIDs the binary serves"
+    # The plant's GUID against the controller's archive works: one binary serves both, by GUID.
+    fmu2 = FMU2Slave(guid=descriptions["plant"].guid, unzipDirectory=str(unzipped["controller"]),
+                     modelIdentifier="fosmc_controller", instanceName="plant-via-controller-binary")
+    fmu2.instantiate(callbacks=capturing_callbacks([]))
+    fmu2.freeInstance()
+    still_works(open_fmu, loop, "guid")
+
+
+def test_wrong_call_order(open_fmu, loop):
+    c = open_fmu("controller", "order", init=False)
+    expect_status(ERROR, c, lambda: c.fmu.doStep(0.0, DT), "fmi2DoStep", "illegal call sequence", "instantiated")
+    expect_status(ERROR, c, lambda: c.fmu.exitInitializationMode(), "illegal call sequence")
+    expect_status(ERROR, c, lambda: c.fmu.getReal([c.vrs["tau1"]]), "fmi2GetReal", "illegal call sequence")
+    # Refused calls change nothing: the normal sequence still runs.
+    c.fmu.setupExperiment(startTime=0.0)
+    c.fmu.enterInitializationMode()
+    c.fmu.exitInitializationMode()
+    c.fmu.doStep(0.0, DT)
+    c.fmu.terminate()
+    expect_status(ERROR, c, lambda: c.fmu.doStep(DT, DT), "illegal call sequence", "terminated")
+    still_works(open_fmu, loop, "order")
+
+
+def test_bad_value_reference(open_fmu, loop):
+    c = open_fmu("controller", "bad-vr")
+    expect_status(ERROR, c, lambda: c.fmu.getReal([9999]), "fmi2GetReal", "unknown value reference 9999")
+    # The error state: no step until fmi2Reset.
+    expect_status(ERROR, c, lambda: c.fmu.doStep(0.0, DT), "illegal call sequence", "state error")
+    c.fmu.reset()
+    c.fmu.setupExperiment(startTime=0.0)
+    c.fmu.enterInitializationMode()
+    expect_status(ERROR, c, lambda: c.fmu.setReal([c.vrs["method"]], [2.0]), "`method`", "Enumeration")
+    still_works(open_fmu, loop, "vr")
+
+
+def test_step_size_other_than_sample_time(open_fmu, loop):
+    c = open_fmu("controller", "bad-h")
+    expect_status(ERROR, c, lambda: c.fmu.doStep(0.0, 2 * DT), "h = 0.002", "sample_time = 0.001")
+    c2 = open_fmu("controller", "bad-t")
+    expect_status(ERROR, c2, lambda: c2.fmu.doStep(1.0, DT), "currentCommunicationPoint t = 1", "time 0 s")
+    p = open_fmu("plant", "bad-plant-h")
+    expect_status(ERROR, p, lambda: p.fmu.doStep(0.0, 0.5 * DT), "positive integer multiple of the parameter step_size")
+    still_works(open_fmu, loop, "h")
+
+
+def test_nan_input(open_fmu, loop):
+    c = open_fmu("controller", "nan")
+    expect_status(ERROR, c, lambda: c.fmu.setReal([c.vrs["dq2"]], [float("nan")]), "`dq2` = NaN", "finite")
+    p = open_fmu("plant", "nan-plant")
+    expect_status(ERROR, p, lambda: p.fmu.setReal([p.vrs["tau1"]], [float("-inf")]), "`tau1` = -inf")
+    still_works(open_fmu, loop, "nan")
+
+
+@pytest.mark.parametrize("name,value,expected", [
+    ("beta", 1.5, "expected a number in the open interval (0, 1)"),
+    ("c1", -40.0, "expected a finite number > 0"),
+    ("Gamma", -1.0, "expected a finite number >= 0"),
+    ("method", 7, "expected one of 1 = ismc"),
+    ("fractional_method", 0, "1 = grunwald_letnikov"),
+    ("oustaloup_order", -1, ">= 0"),
+])
+def test_invalid_parameter_is_named_at_exit_initialization(name, value, expected, open_fmu, loop):
+    c = open_fmu("controller", f"invalid-{name}", {name: value}, init=False)
+    c.fmu.setupExperiment(startTime=0.0)
+    c.fmu.enterInitializationMode()
+    expect_status(ERROR, c, c.fmu.exitInitializationMode, "fmi2ExitInitializationMode", f"`{name}` = {value:g}", expected)
+    still_works(open_fmu, loop, f"param-{name}")
+
+
+def test_invalid_plant_parameter(open_fmu):
+    p = open_fmu("plant", "invalid-plant", {"b": 20.0}, init=False)
+    p.fmu.setupExperiment(startTime=0.0)
+    p.fmu.enterInitializationMode()
+    expect_status(ERROR, p, p.fmu.exitInitializationMode, "`b` = 20", "positive definite")
+
+
+def test_panic_becomes_fatal(open_fmu, loop):
+    # A hand-edited state (fism claimed, ismc's operators kept) breaks the library's invariants and makes it
+    # panic inside fmi2DoStep; the panic is caught at the C boundary.
+    c = open_fmu("controller", "panic")
+    data = json.loads(c.fmu.serializeFMUstate(c.fmu.getFMUstate()))
+    data["model"]["controller"]["config"]["method"] = "fism"
+    c.fmu.setFMUstate(c.fmu.deSerializeFMUstate(json.dumps(data).encode()))
+    expect_status(FATAL, c, lambda: c.fmu.doStep(0.0, DT), "fmi2DoStep: internal error (panic)")
+    expect_status(ERROR, c, lambda: c.fmu.doStep(0.0, DT), "illegal call sequence", "state fatal")
+    still_works(open_fmu, loop, "panic")
+
+
+def test_status_queries(open_fmu):
+    from fmpy.fmi2 import fmi2DoStepStatus, fmi2LastSuccessfulTime, fmi2Terminated
+    c = open_fmu("controller", "status")
+    c.fmu.doStep(0.0, DT)
+    assert c.fmu.getRealStatus(fmi2LastSuccessfulTime) == DT
+    assert c.fmu.getBooleanStatus(fmi2Terminated) is False
+    expect_status(DISCARD, c, lambda: c.fmu.getStatus(fmi2DoStepStatus), "never returns fmi2Pending")
+    c.fmu.doStep(DT, DT)
+
+
+def test_null_resource_location_and_null_callbacks(unzipped, descriptions):
+    md = descriptions["plant"]
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=str(unzipped["plant"]), modelIdentifier="fosmc_plant",
+                    instanceName="nulls")
+    # Raw fmi2Instantiate: NULL fmuResourceLocation and NULL fmi2CallbackFunctions*.
+    fmu.component = fmu.fmi2Instantiate(b"nulls", 1, md.guid.encode(), None, None, 0, 0)
+    assert fmu.component, "accepted"
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    fmu.doStep(0.0, DT)
+    assert fmu.getReal([md.modelVariables[0].valueReference]) == [13.33]
+    with pytest.raises(FMICallException):  # an error without a logger: status still returned
+        fmu.doStep(0.0, DT)
+    assert fmu.fmi2Instantiate(None, 1, md.guid.encode(), None, None, 0, 0) is None, "NULL instanceName"
+    assert fmu.fmi2Instantiate(b"me", 0, md.guid.encode(), None, None, 0, 0) is None, "Model Exchange"
+    fmu.freeInstance()
