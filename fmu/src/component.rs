@@ -12,7 +12,9 @@ use crate::logging::Logger;
 use crate::model::Model;
 use crate::plant_model::PlantModel;
 
-/// An instance of either model.
+/// An instance of either model. It lives in a heap-allocated handle, so the size difference of the
+/// variants costs nothing.
+#[allow(clippy::large_enum_variant)]
 pub enum AnyInstance {
     /// `fosmc_controller`.
     Controller(Instance<ControllerModel>),

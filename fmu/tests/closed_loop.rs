@@ -52,7 +52,7 @@ fn instances_in_one_process_are_independent() {
         })
         .collect();
     let n = native[0].trials[0].samples.len();
-    let mut records = vec![Vec::new(), Vec::new()];
+    let mut records = [Vec::new(), Vec::new()];
     for step in 0..n {
         for (i, (c, p)) in loops.iter_mut().enumerate() {
             records[i].extend(run_loop(&ci, &pi, c, p, step, 1, 1e-3));
