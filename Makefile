@@ -33,7 +33,9 @@ $(PY): tests/requirements.txt
 venv: $(PY)
 
 # Both FMI 2.0 Co-Simulation FMUs into target/fmu/ (fosmc_controller.fmu, fosmc_plant.fmu).
+# `cargo run` alone builds only the rlib the packager links, not the cdylib it packages: build both.
 fmus:
+	cargo build --release -p fosmc-fmu --lib
 	cargo run --release -p fosmc-fmu --bin package-fmus
 
 py-test: venv fmus
