@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::pool::run_parallel;
 use super::{Comparison, MethodResult};
 use crate::controller::Method;
 use crate::error::{Error, Result};
@@ -179,40 +180,30 @@ fn step(path: &Path, cmp: &Comparison, joint: usize) -> Result<()> {
     })
 }
 
-/// Write every figure into `dir`; returns the paths written. Figures are drawn on as many threads as
-/// the machine has (each is independent).
+/// One figure: its file name and how to draw it into a path.
+pub type FigureJob<'a> = (&'static str, Box<dyn Fn(&Path) -> Result<()> + Send + Sync + 'a>);
+
+/// Every figure of the paper (Fig. 2–12) for `cmp`, as independent jobs.
+pub fn jobs(cmp: &Comparison) -> Vec<FigureJob<'_>> {
+    vec![
+        ("fig02_joint1_tracking.png", Box::new(|p: &Path| tracking(p, cmp, 0))),
+        ("fig03_joint2_tracking.png", Box::new(|p: &Path| tracking(p, cmp, 1))),
+        ("fig04_torque_ismc_rism.png", Box::new(|p: &Path| torques(p, cmp, [Method::Ismc, Method::Rism]))),
+        ("fig05_torque_fism_rfism.png", Box::new(|p: &Path| torques(p, cmp, [Method::Fism, Method::Rfism]))),
+        ("fig06_torque_fismsc_rfismsc.png", Box::new(|p: &Path| torques(p, cmp, [Method::Fismsc, Method::Rfismsc]))),
+        ("fig07_joint1_max_abs_e.png", Box::new(|p: &Path| convergence(p, cmp, 0, "max|e|", "max|e| (rad)", |m| m.max_abs_e))),
+        ("fig08_joint2_max_abs_e.png", Box::new(|p: &Path| convergence(p, cmp, 1, "max|e|", "max|e| (rad)", |m| m.max_abs_e))),
+        ("fig09_joint1_max_abs_de.png", Box::new(|p: &Path| convergence(p, cmp, 0, "max|ė|", "max|ė| (rad/s)", |m| m.max_abs_de))),
+        ("fig10_joint2_max_abs_de.png", Box::new(|p: &Path| convergence(p, cmp, 1, "max|ė|", "max|ė| (rad/s)", |m| m.max_abs_de))),
+        ("fig11_step_joint1.png", Box::new(|p: &Path| step(p, cmp, 0))),
+        ("fig12_step_joint2.png", Box::new(|p: &Path| step(p, cmp, 1))),
+    ]
+}
+
+/// Write every figure into `dir` (in parallel); returns the paths written.
 pub fn write_all(dir: &Path, cmp: &Comparison) -> Result<Vec<PathBuf>> {
-    type Job<'a> = (String, Box<dyn Fn(&Path) -> Result<()> + Send + Sync + 'a>);
-    let jobs: Vec<Job> = vec![
-        ("fig02_joint1_tracking.png".into(), Box::new(|p: &Path| tracking(p, cmp, 0))),
-        ("fig03_joint2_tracking.png".into(), Box::new(|p: &Path| tracking(p, cmp, 1))),
-        ("fig04_torque_ismc_rism.png".into(), Box::new(|p: &Path| torques(p, cmp, [Method::Ismc, Method::Rism]))),
-        ("fig05_torque_fism_rfism.png".into(), Box::new(|p: &Path| torques(p, cmp, [Method::Fism, Method::Rfism]))),
-        ("fig06_torque_fismsc_rfismsc.png".into(), Box::new(|p: &Path| torques(p, cmp, [Method::Fismsc, Method::Rfismsc]))),
-        ("fig07_joint1_max_abs_e.png".into(), Box::new(|p: &Path| convergence(p, cmp, 0, "max|e|", "max|e| (rad)", |m| m.max_abs_e))),
-        ("fig08_joint2_max_abs_e.png".into(), Box::new(|p: &Path| convergence(p, cmp, 1, "max|e|", "max|e| (rad)", |m| m.max_abs_e))),
-        ("fig09_joint1_max_abs_de.png".into(), Box::new(|p: &Path| convergence(p, cmp, 0, "max|ė|", "max|ė| (rad/s)", |m| m.max_abs_de))),
-        ("fig10_joint2_max_abs_de.png".into(), Box::new(|p: &Path| convergence(p, cmp, 1, "max|ė|", "max|ė| (rad/s)", |m| m.max_abs_de))),
-        ("fig11_step_joint1.png".into(), Box::new(|p: &Path| step(p, cmp, 0))),
-        ("fig12_step_joint2.png".into(), Box::new(|p: &Path| step(p, cmp, 1))),
-    ];
+    let jobs = jobs(cmp);
     let paths: Vec<PathBuf> = jobs.iter().map(|(name, _)| dir.join(name)).collect();
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let errors = std::sync::Mutex::new(Vec::new());
-    let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
-    std::thread::scope(|s| {
-        for _ in 0..workers {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                let Some((_, draw)) = jobs.get(i) else { break };
-                if let Err(e) = draw(&paths[i]) {
-                    errors.lock().expect("not poisoned").push(e);
-                }
-            });
-        }
-    });
-    match errors.into_inner().expect("not poisoned").into_iter().next() {
-        Some(e) => Err(e),
-        None => Ok(paths),
-    }
+    run_parallel(jobs.len(), |i| (jobs[i].1)(&paths[i])).into_iter().collect::<Result<Vec<()>>>()?;
+    Ok(paths)
 }

@@ -5,6 +5,7 @@ mod config;
 pub mod csv;
 pub mod figures;
 pub mod paper;
+mod pool;
 mod run;
 pub mod tables;
 pub mod verdict;
@@ -14,7 +15,9 @@ use std::path::{Path, PathBuf};
 pub use config::{ReproduceConfig, StepTestConfig};
 pub use run::{Comparison, MethodResult};
 
-use crate::error::Result;
+use crate::experiment::TrialRecord;
+
+use crate::error::{Error, Result};
 
 /// What to write besides `tables.md`, `metrics.csv` and `step_metrics.csv`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,32 +51,29 @@ pub fn write_outputs(out: &Path, cmp: &Comparison, options: OutputOptions) -> Re
     let step = out.join("step_metrics.csv");
     csv::write_step_metrics(&step, cmp)?;
     written.push(step);
-    std::thread::scope(|s| -> Result<()> {
-        let trajectories = s.spawn(|| -> Result<Vec<PathBuf>> {
-            if !options.trajectories {
-                return Ok(Vec::new());
-            }
-            let dir = out.join("trajectories");
-            std::fs::create_dir_all(&dir)?;
-            let mut files = Vec::new();
-            for r in &cmp.results {
-                let p = dir.join(format!("{}.csv", r.method));
-                csv::write_trajectories(&p, &r.tracking.trials)?;
-                files.push(p);
-                let p = dir.join(format!("step_{}.csv", r.method));
-                csv::write_trajectories(&p, &r.step.trials)?;
-                files.push(p);
-            }
-            Ok(files)
-        });
-        if options.figures {
-            let dir = out.join("figures");
-            std::fs::create_dir_all(&dir)?;
-            written.extend(figures::write_all(&dir, cmp)?);
+    // Figures and trajectory files are independent jobs; they share one pool.
+    let figures_dir = out.join("figures");
+    let trajectories_dir = out.join("trajectories");
+    if options.figures {
+        std::fs::create_dir_all(&figures_dir)?;
+    }
+    let mut files: Vec<(PathBuf, &[TrialRecord])> = Vec::new();
+    if options.trajectories {
+        std::fs::create_dir_all(&trajectories_dir)?;
+        for r in &cmp.results {
+            files.push((trajectories_dir.join(format!("{}.csv", r.method)), &r.tracking.trials));
+            files.push((trajectories_dir.join(format!("step_{}.csv", r.method)), &r.step.trials));
         }
-        written.extend(trajectories.join().expect("trajectory writer does not panic")?);
-        Ok(())
-    })?;
+    }
+    let figure_jobs = if options.figures { figures::jobs(cmp) } else { Vec::new() };
+    let mut paths: Vec<PathBuf> = figure_jobs.iter().map(|(name, _)| figures_dir.join(name)).collect();
+    paths.extend(files.iter().map(|(p, _)| p.clone()));
+    let outcomes = pool::run_parallel(paths.len(), |i| match figure_jobs.get(i) {
+        Some((_, draw)) => draw(&paths[i]),
+        None => csv::write_trajectories(&paths[i], files[i - figure_jobs.len()].1).map_err(Error::from),
+    });
+    outcomes.into_iter().collect::<Result<Vec<()>>>()?;
+    written.extend(paths);
     Ok(written)
 }
 

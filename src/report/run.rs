@@ -1,6 +1,4 @@
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
-
+use super::pool::run_parallel;
 use super::ReproduceConfig;
 use crate::controller::Method;
 use crate::error::Result;
@@ -61,25 +59,16 @@ impl Comparison {
         config.validate()?;
         let methods = &config.methods;
         let jobs: Vec<Job> = (0..methods.len()).flat_map(|i| [Job::Tracking(i), Job::Step(i)]).collect();
-        let slots: Vec<Mutex<Option<Result<Experiment>>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
-        let next = AtomicUsize::new(0);
-        let workers = std::thread::available_parallelism().map_or(1, |n| n.get()).min(jobs.len());
-        std::thread::scope(|scope| {
-            for _ in 0..workers {
-                scope.spawn(|| loop {
-                    let j = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(job) = jobs.get(j) else { break };
-                    let experiment = match *job {
-                        Job::Tracking(i) => config.tracking(methods[i]),
-                        Job::Step(i) => config.step_test(methods[i]),
-                    };
-                    let result = Experiment::run(&experiment);
-                    *slots[j].lock().expect("no worker panics while holding it") = Some(result);
-                    progress();
-                });
-            }
+        let finished = run_parallel(jobs.len(), |j| {
+            let experiment = match jobs[j] {
+                Job::Tracking(i) => config.tracking(methods[i]),
+                Job::Step(i) => config.step_test(methods[i]),
+            };
+            let result = Experiment::run(&experiment);
+            progress();
+            result
         });
-        let mut done = slots.into_iter().map(|s| s.into_inner().expect("not poisoned").expect("every job ran"));
+        let mut done = finished.into_iter();
         let mut results = Vec::with_capacity(methods.len());
         for &method in methods {
             let tracking = done.next().expect("tracking job")?;
