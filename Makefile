@@ -2,7 +2,7 @@
 # `make test` (every Rust and Python test, with all set-up). Both work on a fresh machine.
 VENV := tests/.venv
 PY := $(VENV)/bin/python
-APT_PACKAGES := libclang-dev libfontconfig1-dev fonts-dejavu-core
+APT_PACKAGES := libclang-dev libfontconfig1-dev libfreetype-dev pkg-config fonts-dejavu-core
 
 .PHONY: reproduce test deps rust-test py-test fmus venv bench
 
