@@ -6,8 +6,8 @@ APT_PACKAGES := libclang-dev libfontconfig1-dev libfreetype-dev pkg-config fonts
 
 .PHONY: reproduce test deps rust-test py-test fmus venv bench
 
-# Debian packages the build needs: libclang for the `fmi` importer's bindgen (tests), fontconfig and a
-# font for the text in the figures. Installed only when missing (we run as root).
+# Debian packages the build needs: libclang for the `fmi` importer's bindgen (tests); fontconfig, freetype,
+# pkg-config and a font for the text in the figures. Installed only when missing (we run as root).
 deps:
 	@if ! dpkg -s $(APT_PACKAGES) >/dev/null 2>&1; then \
 		apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $(APT_PACKAGES); \
