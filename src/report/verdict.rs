@@ -55,17 +55,15 @@ fn pairs<'a>(cmp: &'a Comparison, list: &[(Method, Method)]) -> Vec<(&'a MethodR
     list.iter().filter_map(|&(a, b)| Some((cmp.get(a)?, cmp.get(b)?))).collect()
 }
 
-fn judge(
-    claim: &'static str,
-    comparisons: Vec<(String, f64, f64)>,
-    unit: &str,
-    what: &str,
-) -> Verdict {
+/// One comparison: label, the claimed-better value, the baseline, the unit.
+type Entry = (String, f64, f64, &'static str);
+
+fn judge(claim: &'static str, comparisons: Vec<Entry>, what: &str) -> Verdict {
     let total = comparisons.len();
-    let yes = comparisons.iter().filter(|(_, new, base)| new < base).count();
+    let yes = comparisons.iter().filter(|(_, new, base, _)| new < base).count();
     let evidence = comparisons
         .iter()
-        .map(|(label, new, base)| {
+        .map(|(label, new, base, unit)| {
             let mark = if new < base { "lower" } else { "NOT lower" };
             format!("{label}: {new:.4e} vs {base:.4e} {unit} (ratio {:.3}) — {mark}", new / base)
         })
@@ -89,15 +87,17 @@ pub fn rbf_lowers_error(cmp: &Comparison) -> Verdict {
                 format!("{} vs {} joint {}, max over trials of max|e|", rbf.method.paper_name(), base.method.paper_name(), j + 1),
                 rbf.max_over_trials(j, f),
                 base.max_over_trials(j, f),
+                "rad",
             ));
             c.push((
                 format!("{} vs {} joint {}, min over trials of max|e|", rbf.method.paper_name(), base.method.paper_name(), j + 1),
                 rbf.min_over_trials(j, f),
                 base.min_over_trials(j, f),
+                "rad",
             ));
         }
     }
-    judge("(a) the RBF variants lower the tracking error", c, "rad", "the Table 1 extrema")
+    judge("(a) the RBF variants lower the tracking error", c, "the Table 1 extrema")
 }
 
 /// (b) The fractional variants lower chattering: FISM and FISMSC against ISMC, RFISM and RFISMSC against
@@ -116,10 +116,11 @@ pub fn fractional_lowers_chattering(cmp: &Comparison) -> Verdict {
                 format!("{} vs {} joint {}, torque total variation (last trial)", frac.method.paper_name(), base.method.paper_name(), j + 1),
                 frac.last()[j].tv_u,
                 base.last()[j].tv_u,
+                "N·m/s",
             ));
         }
     }
-    judge("(b) the fractional variants lower chattering", c, "N·m/s", "torque total variation")
+    judge("(b) the fractional variants lower chattering", c, "torque total variation")
 }
 
 /// (c) Errors shrink over the iterations: for every method and joint, max|e| of the last trial against
@@ -143,14 +144,63 @@ pub fn errors_shrink(cmp: &Comparison) -> Verdict {
                     ),
                     last,
                     first,
+                    "rad",
                 ));
             }
         }
     }
-    judge("(c) the errors shrink over the iterations", c, "rad", "last against first trial")
+    judge("(c) the errors shrink over the iterations", c, "last against first trial")
 }
 
-/// All three verdicts.
+/// (d) Table 3's claim: the RBF variants shorten the step response's settling time and lower its RMSE,
+/// each RBF method against the same method without the network, per joint. A settling time that never
+/// comes counts as infinitely long.
+pub fn rbf_improves_step(cmp: &Comparison) -> Verdict {
+    let mut c = Vec::new();
+    for (rbf, base) in pairs(cmp, &[(Method::Rism, Method::Ismc), (Method::Rfism, Method::Fism), (Method::Rfismsc, Method::Fismsc)]) {
+        for j in 0..2 {
+            let (a, b) = (&rbf.step_metrics[j], &base.step_metrics[j]);
+            let names = format!("{} vs {} joint {}", rbf.method.paper_name(), base.method.paper_name(), j + 1);
+            c.push((
+                format!("{names}, 2 % settling time"),
+                a.settling_time.unwrap_or(f64::INFINITY),
+                b.settling_time.unwrap_or(f64::INFINITY),
+                "s",
+            ));
+            c.push((format!("{names}, step RMSE"), a.rmse, b.rmse, "rad"));
+        }
+    }
+    judge("(d) Table 3: the RBF variants settle faster with a lower step RMSE", c, "settling time and RMSE")
+}
+
+/// The verdicts: the three claims of SPEC §4, then Table 3's.
 pub fn all(cmp: &Comparison) -> Vec<Verdict> {
-    vec![rbf_lowers_error(cmp), fractional_lowers_chattering(cmp), errors_shrink(cmp)]
+    vec![rbf_lowers_error(cmp), fractional_lowers_chattering(cmp), errors_shrink(cmp), rbf_improves_step(cmp)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn outcome_counts_every_comparison() {
+        assert_eq!(Outcome::from_counts(3, 3), Outcome::Holds);
+        assert_eq!(Outcome::from_counts(1, 3), Outcome::Partly);
+        assert_eq!(Outcome::from_counts(0, 3), Outcome::Fails);
+        assert_eq!(Outcome::from_counts(0, 0), Outcome::NotTested);
+    }
+
+    #[test]
+    fn judge_counts_strictly_lower_values_and_prints_each_comparison() {
+        let v = judge(
+            "claim",
+            vec![("x".into(), 1.0, 2.0, "rad"), ("y".into(), 2.0, 2.0, "rad"), ("z".into(), 3.0, 1.0, "s")],
+            "things",
+        );
+        assert_eq!(v.outcome, Outcome::Partly);
+        assert_eq!(v.summary, "1 of 3 comparisons of things go the claimed way.");
+        assert!(v.evidence[0].ends_with("rad (ratio 0.500) — lower"), "{}", v.evidence[0]);
+        assert!(v.evidence[1].ends_with("— NOT lower"), "{}", v.evidence[1]);
+        assert!(v.evidence[2].contains("3.0000e0 vs 1.0000e0 s"), "{}", v.evidence[2]);
+    }
 }
