@@ -34,6 +34,9 @@ pub enum Error {
         /// The time it was given.
         got: f64,
     },
+    /// A deserialised object (a saved controller state) contradicts its own configuration.
+    #[error("inconsistent saved state: {0}")]
+    InconsistentState(String),
     /// A configuration file could not be read or parsed.
     #[error("configuration: {0}")]
     Config(String),

@@ -49,6 +49,13 @@ impl IterativeLearning {
         }
     }
 
+    /// Same gain and length as `reference`, with a recorded surface of that length too.
+    pub fn same_learning_as(&self, reference: &IterativeLearning) -> bool {
+        self.gain.to_bits() == reference.gain.to_bits()
+            && self.feedforward.len() == reference.feedforward.len()
+            && self.surface.len() == self.feedforward.len()
+    }
+
     /// The whole learned feed-forward, one entry per sample.
     pub fn profile(&self) -> &[Vec2] {
         &self.feedforward

@@ -65,6 +65,14 @@ impl RbfNetwork {
         &self.weights
     }
 
+    /// Same centres and width as `reference`, and one weight per centre (the weights' values may differ).
+    /// Checks a deserialised network against one built from the configuration.
+    pub fn same_network_as(&self, reference: &RbfNetwork) -> bool {
+        self.centres == reference.centres
+            && self.inv_two_b2.to_bits() == reference.inv_two_b2.to_bits()
+            && self.weights.len() == self.centres.len()
+    }
+
     /// Zero the weights (start of a trial, unless the weights are kept across trials).
     pub fn reset(&mut self) {
         self.weights.iter_mut().for_each(|w| *w = 0.0);

@@ -13,7 +13,7 @@ from fmpy.fmi2 import FMU2Slave
 
 from conftest import DT, capturing_callbacks
 
-ERROR, FATAL, DISCARD = 3, 4, 2
+ERROR, DISCARD = 3, 2
 
 
 def expect_status(status: int, slave, call, *parts: str) -> str:
@@ -119,16 +119,17 @@ def test_invalid_plant_parameter(open_fmu):
     expect_status(ERROR, p, p.fmu.exitInitializationMode, "`b` = 20", "positive definite")
 
 
-def test_panic_becomes_fatal(open_fmu, loop):
-    # A hand-edited state (fism claimed, ismc's operators kept) breaks the library's invariants and makes it
-    # panic inside fmi2DoStep; the panic is caught at the C boundary.
-    c = open_fmu("controller", "panic")
+def test_tampered_state_is_refused_at_deserialization(open_fmu, loop):
+    # A hand-edited state (fism claimed, ismc's operators kept) contradicts its own configuration: the
+    # library refuses to deserialise it, so fmi2DeSerializeFMUstate returns fmi2Error naming the problem
+    # instead of handing back a state that could misbehave. (A panic becoming fmi2Fatal is tested on the
+    # FMU's call guard itself, `fmu/src/ffi/guard.rs`: no model path is known to panic.)
+    c = open_fmu("controller", "tampered")
     data = json.loads(c.fmu.serializeFMUstate(c.fmu.getFMUstate()))
     data["model"]["controller"]["config"]["method"] = "fism"
-    c.fmu.setFMUstate(c.fmu.deSerializeFMUstate(json.dumps(data).encode()))
-    expect_status(FATAL, c, lambda: c.fmu.doStep(0.0, DT), "fmi2DoStep: internal error (panic)")
-    expect_status(ERROR, c, lambda: c.fmu.doStep(0.0, DT), "illegal call sequence", "state fatal")
-    still_works(open_fmu, loop, "panic")
+    expect_status(ERROR, c, lambda: c.fmu.deSerializeFMUstate(json.dumps(data).encode()),
+                  "fmi2DeSerializeFMUstate", "inconsistent saved state", "joint 1")
+    still_works(open_fmu, loop, "tampered")
 
 
 def test_status_queries(open_fmu):

@@ -90,7 +90,9 @@ and what is allowed); non-finite values at `fmi2SetReal`. Any such error puts th
 `fmi2Reset` or `fmi2SetFMUstate`; a panic is caught and returns `fmi2Fatal`. NULL pointers are reported, never \
 dereferenced; a NULL logger and a NULL `fmuResourceLocation` are accepted. Instances are independent.
 - **FMU state**: `fmi2GetFMUstate`/`fmi2SetFMUstate` and `fmi2SerializeFMUstate`/`fmi2DeSerializeFMUstate` (JSON) save \
-and restore everything, the learned state included (RBF weights, fractional-operator histories, learned feed-forward).
+and restore everything, the learned state included (RBF weights, fractional-operator histories, learned feed-forward). \
+A serialised state that contradicts its own configuration (edited by hand) is refused by `fmi2DeSerializeFMUstate` \
+with the reason logged.
 - **Logging**: categories `logStatusError` and `logStatusWarning` (always sent), `logEvents` (trial boundaries, state \
 save/restore) and `logCalls` (every call), the last two when debug logging is on.
 - **Not provided** (`fmi2Error` with a logged reason): directional derivatives, input interpolation, output \

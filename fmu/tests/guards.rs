@@ -1,5 +1,6 @@
 //! Every call is guarded: wrong call order, bad value references, wrong types, wrong step or time,
-//! non-finite values, invalid parameters, NULL pointers, a wrong GUID, foreign or tampered states. Each
+//! non-finite values, invalid parameters, NULL pointers, a wrong GUID, foreign or tampered states
+//! (a panic becoming fmi2Fatal is tested on the guard itself, in `src/ffi/guard.rs`). Each
 //! returns the documented status with a logged message, and the process (this test) survives.
 
 mod common;
@@ -11,7 +12,7 @@ use common::*;
 use fmi::fmi2::binding;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::{CallbackFunctions, Fmi2Error};
-use fmi::traits::{FmiImport, FmiInstance, FmiStatus};
+use fmi::traits::{FmiImport, FmiInstance};
 
 const DT: f64 = 1e-3;
 
@@ -350,24 +351,18 @@ fn null_pointers_are_reported_never_dereferenced() {
 }
 
 #[test]
-fn a_panic_inside_is_caught_as_fatal() {
+fn a_tampered_state_is_refused_at_deserialization() {
     // A hand-edited state whose controller claims a fractional reaching law (fism) but carries the
-    // operators of ismc breaks the library's invariants: its `sample` panics (unreachable!). The panic
-    // must not cross the C boundary: fmi2Fatal, logged, and the instance can only be freed.
+    // operators of ismc contradicts its own configuration: fmi2DeSerializeFMUstate refuses it with a
+    // logged reason (the instance enters the error state), and the process and other instances run on.
     let ci = controller_import();
-    let mut c = start_controller(&ci, "panic", 1);
+    let mut c = start_controller(&ci, "tampered", 1);
     let state = c.get_fmu_state().unwrap();
     let bytes = c.serialize_fmu_state(&state).unwrap();
     let text = String::from_utf8(bytes).unwrap();
     let tampered = text.replacen("\"method\":\"ismc\"", "\"method\":\"fism\"", 2);
     assert_ne!(tampered, text);
-    let bad = c.deserialize_fmu_state(tampered.as_bytes()).expect("still well-formed JSON of this FMU");
-    assert!(c.set_fmu_state(&bad).ok().is_ok());
-    assert!(matches!(c.do_step(0.0, DT, true), Err(Fmi2Error::Fatal)));
-    let msg = last_error("panic").unwrap();
-    assert!(msg.contains("fmi2DoStep: internal error (panic)"), "{msg}");
-    expect_error(c.do_step(0.0, DT, true), "panic", &["illegal call sequence", "fatal"]);
-    // Other instances are unaffected.
-    let other = start_controller(&ci, "panic-other", 1);
-    other.do_step(0.0, DT, true).expect("independent instance still works");
+    expect_error(c.deserialize_fmu_state(tampered.as_bytes()).map(|_| ()), "tampered", &["fmi2DeSerializeFMUstate", "inconsistent saved state", "joint 1"]);
+    let fresh = start_controller(&ci, "tampered-fresh", 1);
+    fresh.do_step(0.0, DT, true).expect("an untouched instance runs");
 }

@@ -75,8 +75,11 @@ impl JointLoop {
 /// until the next sample. With `trial_length = T > 0` the controller counts samples, and after the last
 /// sample of a trial it applies the learning update and restarts its operators (and, by default, the
 /// RBF weights): the caller only has to restart the plant. The whole struct is serde-serialisable, so a
-/// run can be saved and resumed exactly (the FMU's get/set state).
+/// run can be saved and resumed exactly (the FMU's get/set state). Deserialisation is checked: a saved
+/// state that contradicts its own configuration (e.g. edited by hand) is an
+/// [`Error::InconsistentState`], never a controller that could misbehave.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "SavedController")]
 pub struct Controller {
     config: ControllerConfig,
     nominal: ArmParameters,
@@ -86,6 +89,56 @@ pub struct Controller {
     samples_per_trial: Option<usize>,
     trial: usize,
     sample: usize,
+}
+
+/// The serialised form of a [`Controller`], checked by [`Controller::try_from`] before it becomes one.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SavedController {
+    config: ControllerConfig,
+    nominal: ArmParameters,
+    joints: [JointLoop; 2],
+    learning: IterativeLearning,
+    samples_per_trial: Option<usize>,
+    trial: usize,
+    sample: usize,
+}
+
+impl TryFrom<SavedController> for Controller {
+    type Error = Error;
+
+    /// Accept a saved state only if it is what [`Controller::new`] builds from its configuration, up to
+    /// the learned values and histories.
+    fn try_from(s: SavedController) -> Result<Self> {
+        let fresh = Controller::new(s.config.clone())?;
+        let mismatch = |what: String| Err(Error::InconsistentState(format!("{what} does not match its configuration")));
+        if s.nominal != fresh.nominal {
+            return mismatch("the nominal model".into());
+        }
+        if s.samples_per_trial != fresh.samples_per_trial || !s.learning.same_learning_as(&fresh.learning) {
+            return mismatch("the trial length or the learned feed-forward".into());
+        }
+        if s.trial == 0 || s.samples_per_trial.is_some_and(|n| s.sample >= n) {
+            return mismatch(format!("trial {} sample {}", s.trial, s.sample));
+        }
+        fn same<T>(a: &Option<T>, b: &Option<T>, eq: impl Fn(&T, &T) -> bool) -> bool {
+            match (a, b) {
+                (Some(a), Some(b)) => eq(a, b),
+                (None, None) => true,
+                _ => false,
+            }
+        }
+        for (j, (a, b)) in s.joints.iter().zip(&fresh.joints).enumerate() {
+            if !same(&a.surface_integral, &b.surface_integral, FractionalDerivative::same_operator_as)
+                || !same(&a.reaching_derivative, &b.reaching_derivative, FractionalDerivative::same_operator_as)
+                || !same(&a.rbf, &b.rbf, RbfNetwork::same_network_as)
+            {
+                return mismatch(format!("joint {}'s fractional operators or RBF network", j + 1));
+            }
+        }
+        let SavedController { config, nominal, joints, learning, samples_per_trial, trial, sample } = s;
+        Ok(Controller { config, nominal, joints, learning, samples_per_trial, trial, sample })
+    }
 }
 
 /// `sign(x)` with sign(0) = 0 (not `f64::signum`, which gives 1 at +0), or `sat(x/φ)` when φ > 0.
@@ -220,7 +273,7 @@ impl Controller {
                 (Surface::Classic, ReachingLaw::Exponential, _) => c * de[i] + cfg.lambda * sw[i] + cfg.k * s[i],
                 (Surface::Classic, ReachingLaw::Fractional, Some(op)) => c * de[i] + cfg.k * op.push(sw[i]),
                 (Surface::Fractional, _, Some(op)) => op.push(c * de[i] + cfg.lambda * sw[i] + cfg.k * s[i]),
-                _ => unreachable!("Controller::new builds the operators each method needs"),
+                _ => unreachable!("Controller::new and the checked deserialisation build the operators each method needs"),
             };
             acc[i] = r.ddqd[i] + a + a_ff[i];
             if let Some(net) = joint.rbf.as_mut() {

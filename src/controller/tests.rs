@@ -447,3 +447,36 @@ fn non_finite_inputs_are_errors() {
     let out = ext.sample(&m, Some(&r0)).unwrap();
     assert_eq!(out.tau, controller(Method::Ismc).sample(&m, None).unwrap().tau);
 }
+
+/// A saved state edited so that it contradicts its configuration is refused with
+/// `Error::InconsistentState`, whatever was edited; an unedited one is accepted.
+#[test]
+fn inconsistent_saved_states_are_refused() {
+    let mut c = Controller::new(ControllerConfig::for_method(Method::Rfismsc)).unwrap();
+    for _ in 0..10 {
+        c.sample(&Measurement { q: [0.0, 1.0], dq: [3.0, 0.0] }, None).unwrap();
+    }
+    let saved: toml::Table = toml::from_str(&toml::to_string(&c).unwrap()).unwrap();
+    let back: Controller = toml::from_str(&toml::to_string(&saved).unwrap()).unwrap();
+    assert_eq!(back, c);
+
+    type Edit = fn(&mut toml::Table);
+    let edits: [(&str, Edit, &str); 5] = [
+        ("method without its operators", |t| { t["config"]["method"] = "fism".into(); }, "joint 1"),
+        ("sample past the trial", |t| { t["sample"] = 5000.into(); }, "sample 5000"),
+        ("trial 0", |t| { t["trial"] = 0.into(); }, "trial 0"),
+        ("beta without its weights", |t| { t["config"]["beta"] = 0.6.into(); }, "joint 1"),
+        ("model scale without its nominal model", |t| { t["config"]["model_scale"] = 1.0.into(); }, "nominal model"),
+    ];
+    for (what, edit, expected) in edits {
+        let mut t = saved.clone();
+        edit(&mut t);
+        let err = toml::from_str::<Controller>(&toml::to_string(&t).unwrap()).unwrap_err().to_string();
+        assert!(err.contains("inconsistent saved state") && err.contains(expected), "{what}: {err}");
+    }
+    // An invalid configuration inside a saved state is named like any invalid configuration.
+    let mut t = saved.clone();
+    t["config"]["beta"] = 1.5.into();
+    let err = toml::from_str::<Controller>(&toml::to_string(&t).unwrap()).unwrap_err().to_string();
+    assert!(err.contains("`beta`") && err.contains("1.5"), "{err}");
+}

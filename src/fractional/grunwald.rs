@@ -98,6 +98,21 @@ impl Convolution {
         self.scale * dot_reversed(&self.weights, active)
     }
 
+    /// Same α, scale, window and Caputo flag, and weights that are the GL series (all of the window's, or
+    /// a prefix for full memory), with a history the window can hold.
+    pub(super) fn same_operator_as(&self, reference: &Convolution) -> bool {
+        let weights_ok = match self.window {
+            Some(l) => self.weights == reference.weights && self.history.len() < 2 * l,
+            None => self.weights == grunwald_letnikov_weights(self.alpha, self.weights.len()),
+        };
+        self.alpha.to_bits() == reference.alpha.to_bits()
+            && self.scale.to_bits() == reference.scale.to_bits()
+            && self.window == reference.window
+            && self.caputo == reference.caputo
+            && self.initial.is_some() == !self.history.is_empty()
+            && weights_ok
+    }
+
     pub(super) fn reset(&mut self) {
         self.history.clear();
         self.initial = None;

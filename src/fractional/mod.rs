@@ -182,6 +182,18 @@ impl FractionalDerivative {
         }
     }
 
+    /// Whether `self` is the operator `reference` describes — the same order and discretisation, its
+    /// coefficients included — whatever history it holds. Checks a deserialised operator against one
+    /// built from the configuration.
+    pub fn same_operator_as(&self, reference: &FractionalDerivative) -> bool {
+        self.order.to_bits() == reference.order.to_bits()
+            && match (&self.kernel, &reference.kernel) {
+                (Kernel::Convolution(a), Kernel::Convolution(b)) => a.same_operator_as(b),
+                (Kernel::Oustaloup(a), Kernel::Oustaloup(b)) => a.same_operator_as(b),
+                _ => false,
+            }
+    }
+
     /// Number of samples the operator currently remembers (the filter order for Oustaloup).
     pub fn memory(&self) -> usize {
         match &self.kernel {

@@ -61,6 +61,14 @@ impl OustaloupFilter {
         v
     }
 
+    /// Same gain and section coefficients (the filter states may differ).
+    pub(super) fn same_operator_as(&self, reference: &OustaloupFilter) -> bool {
+        let coefficients = |s: &Section| [s.b0.to_bits(), s.b1.to_bits(), s.a1.to_bits()];
+        self.gain.to_bits() == reference.gain.to_bits()
+            && self.sections.len() == reference.sections.len()
+            && self.sections.iter().zip(&reference.sections).all(|(a, b)| coefficients(a) == coefficients(b))
+    }
+
     pub(super) fn reset(&mut self) {
         for s in &mut self.sections {
             s.x_prev = 0.0;

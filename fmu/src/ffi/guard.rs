@@ -160,3 +160,37 @@ pub unsafe fn saved_state<'a>(state: Fmi2FmuState, what: &str) -> CallResult<&'a
         Err(FmuError::error(format!("{what} is not an FMU state of this FMU (or was freed)")))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller_model::ControllerModel;
+    use crate::description::guid;
+    use crate::logging::Logger;
+    use crate::state_machine::Mode;
+
+    /// No path of the models is known to panic (a tampered saved state is refused at deserialisation),
+    /// so the guard itself is given a body that panics: the panic must stop at `with_instance`, which
+    /// returns fmi2Fatal, leaves the instance in the fatal state and refuses every later call but free.
+    #[test]
+    fn a_panic_in_a_call_becomes_fatal_and_is_contained() {
+        let logger = Logger::new(None, std::ptr::null_mut(), "panic", false);
+        let instance = AnyInstance::new(&guid::<ControllerModel>(), logger).map_err(|(m, _)| m).unwrap();
+        let c = Handle::into_component(instance);
+        // fmi2SetReal is allowed right after instantiation, so the body runs (and panics).
+        let status = unsafe { with_instance(c, Call::SetReal, String::new, |_| panic!("a bug in a model")) };
+        assert_eq!(status, Fmi2Status::Fatal);
+        let mode = unsafe { handle(c) }.map(|h| dispatch!(&h.instance, i => i.mode()));
+        assert_eq!(mode, Some(Mode::Fatal));
+        let again = unsafe { with_instance(c, Call::SetReal, String::new, |_| Ok(Fmi2Status::Ok)) };
+        assert_eq!(again, Fmi2Status::Error, "after fmi2Fatal only fmi2FreeInstance is allowed");
+        unsafe { Handle::release(c) };
+    }
+
+    #[test]
+    fn panic_payloads_are_named() {
+        assert_eq!(panic_message(&"static text"), "static text");
+        assert_eq!(panic_message(&String::from("owned text")), "owned text");
+        assert_eq!(panic_message(&42_i32), "unknown panic");
+    }
+}
