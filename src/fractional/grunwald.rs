@@ -109,7 +109,7 @@ impl Convolution {
             && self.scale.to_bits() == reference.scale.to_bits()
             && self.window == reference.window
             && self.caputo == reference.caputo
-            && self.initial.is_some() == !self.history.is_empty()
+            && self.initial.is_some() != self.history.is_empty()
             && weights_ok
     }
 
