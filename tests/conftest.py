@@ -2,8 +2,7 @@
 numbers, FMU instances driven through fmpy's low-level API (`FMU2Slave`) with their log messages
 captured, and the plain master loop that couples controller and plant.
 
-The FMUs are (re)packaged once per session with `cargo run --release -p fosmc-fmu --bin package-fmus`
-(a no-op when `make fmus` just ran), so a bare `pytest tests` never meets stale archives.
+The FMUs are (re)built and packaged once per session, as `make fmus` does (a no-op when it just ran), so a bare `pytest tests` never meets stale archives.
 """
 
 from __future__ import annotations
@@ -41,7 +40,10 @@ def _cargo(*args: str) -> None:
 
 @pytest.fixture(scope="session")
 def fmu_paths() -> dict[str, Path]:
-    """`{"controller": .../fosmc_controller.fmu, "plant": .../fosmc_plant.fmu}`, freshly packaged."""
+    """`{"controller": .../fosmc_controller.fmu, "plant": .../fosmc_plant.fmu}`, freshly packaged. The
+    cdylib is built first: `cargo run` of the packager alone rebuilds only the rlib it links, and would
+    package a stale shared library after a source change."""
+    _cargo("build", "--release", "--quiet", "-p", "fosmc-fmu", "--lib")
     _cargo("run", "--release", "--quiet", "-p", "fosmc-fmu", "--bin", "package-fmus", "--", "--out", str(FMU_DIR))
     paths = {"controller": FMU_DIR / "fosmc_controller.fmu", "plant": FMU_DIR / "fosmc_plant.fmu"}
     for p in paths.values():
