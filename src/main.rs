@@ -92,31 +92,20 @@ impl Settings {
         if !self.method.is_empty() {
             cfg.methods = self.method.iter().map(|m| Method::from_name(m.trim())).collect::<Result<_>>()?;
         }
+        fn apply<T: Copy>(field: &mut T, flag: Option<T>) {
+            if let Some(v) = flag {
+                *field = v;
+            }
+        }
+        apply(&mut cfg.trials, self.trials);
         let c = &mut cfg.controller;
-        if let Some(v) = self.trials {
-            cfg.trials = v;
-        }
-        if let Some(v) = self.beta {
-            c.beta = v;
-        }
-        if let Some(v) = self.model_scale {
-            c.model_scale = v;
-        }
-        if let Some(v) = self.k {
-            c.k = v;
-        }
-        if let Some(v) = self.lambda {
-            c.lambda = v;
-        }
-        if let Some(v) = self.learning_gain {
-            c.learning_gain = v;
-        }
-        if let Some(v) = self.boundary_layer {
-            c.boundary_layer = v;
-        }
-        if let Some(v) = self.trial_length {
-            c.trial_length = v;
-        }
+        apply(&mut c.beta, self.beta);
+        apply(&mut c.model_scale, self.model_scale);
+        apply(&mut c.k, self.k);
+        apply(&mut c.lambda, self.lambda);
+        apply(&mut c.learning_gain, self.learning_gain);
+        apply(&mut c.boundary_layer, self.boundary_layer);
+        apply(&mut c.trial_length, self.trial_length);
         if let Some(name) = &self.fractional_method {
             c.fractional.method = FractionalMethod::ALL.into_iter().find(|m| m.name() == name).ok_or_else(|| {
                 Error::invalid("fractional_method", name, "one of grunwald_letnikov, short_memory, caputo, oustaloup")
