@@ -306,7 +306,7 @@ impl Model for ControllerModel {
             enum_item(&FractionalMethod::ALL, self.ints.fractional_method, "fractional_method", &FRACTIONAL_METHOD)?;
         config.fractional.memory_length = count(self.ints.memory_length, "memory_length")?;
         config.fractional.oustaloup_order = count(self.ints.oustaloup_order, "oustaloup_order")?;
-        config.validate().map_err(|e| rename_fields(e, fmu_name))?;
+        // Controller::new validates the whole configuration; rename_fields gives its errors the FMU's names.
         self.controller = Some(Controller::new(config.clone()).map_err(|e| rename_fields(e, fmu_name))?);
         self.config = config;
         self.output = None;

@@ -1,12 +1,11 @@
 //! The paper's figures as PNG (plotters): tracking and zoom (Fig. 2, 3), torques (Fig. 4–6), max|e| and
 //! max|ė| over the iterations (Fig. 7–10), step responses (Fig. 11, 12).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::pool::run_parallel;
 use super::{Comparison, MethodResult};
 use crate::controller::Method;
 use crate::error::{Error, Result};
@@ -198,12 +197,4 @@ pub fn jobs(cmp: &Comparison) -> Vec<FigureJob<'_>> {
         ("fig11_step_joint1.png", Box::new(|p: &Path| step(p, cmp, 0))),
         ("fig12_step_joint2.png", Box::new(|p: &Path| step(p, cmp, 1))),
     ]
-}
-
-/// Write every figure into `dir` (in parallel); returns the paths written.
-pub fn write_all(dir: &Path, cmp: &Comparison) -> Result<Vec<PathBuf>> {
-    let jobs = jobs(cmp);
-    let paths: Vec<PathBuf> = jobs.iter().map(|(name, _)| dir.join(name)).collect();
-    run_parallel(jobs.len(), |i| (jobs[i].1)(&paths[i])).into_iter().collect::<Result<Vec<()>>>()?;
-    Ok(paths)
 }

@@ -57,20 +57,21 @@ pub fn write_outputs(out: &Path, cmp: &Comparison, options: OutputOptions) -> Re
     if options.figures {
         std::fs::create_dir_all(&figures_dir)?;
     }
-    let mut files: Vec<(PathBuf, &[TrialRecord])> = Vec::new();
+    let figure_jobs = if options.figures { figures::jobs(cmp) } else { Vec::new() };
+    let mut paths: Vec<PathBuf> = figure_jobs.iter().map(|(name, _)| figures_dir.join(name)).collect();
+    let mut trajectories: Vec<&[TrialRecord]> = Vec::new();
     if options.trajectories {
         std::fs::create_dir_all(&trajectories_dir)?;
         for r in &cmp.results {
-            files.push((trajectories_dir.join(format!("{}.csv", r.method)), &r.tracking.trials));
-            files.push((trajectories_dir.join(format!("step_{}.csv", r.method)), &r.step.trials));
+            paths.push(trajectories_dir.join(format!("{}.csv", r.method)));
+            trajectories.push(&r.tracking.trials);
+            paths.push(trajectories_dir.join(format!("step_{}.csv", r.method)));
+            trajectories.push(&r.step.trials);
         }
     }
-    let figure_jobs = if options.figures { figures::jobs(cmp) } else { Vec::new() };
-    let mut paths: Vec<PathBuf> = figure_jobs.iter().map(|(name, _)| figures_dir.join(name)).collect();
-    paths.extend(files.iter().map(|(p, _)| p.clone()));
     let outcomes = pool::run_parallel(paths.len(), |i| match figure_jobs.get(i) {
         Some((_, draw)) => draw(&paths[i]),
-        None => csv::write_trajectories(&paths[i], files[i - figure_jobs.len()].1).map_err(Error::from),
+        None => csv::write_trajectories(&paths[i], trajectories[i - figure_jobs.len()]).map_err(Error::from),
     });
     outcomes.into_iter().collect::<Result<Vec<()>>>()?;
     written.extend(paths);
