@@ -1,6 +1,6 @@
 //! Criterion benchmarks: one controller sample per method (mid-trial), one plant RK4 step, one
-//! fractional-operator sample at history lengths 1e3, 1e4 and 1e5 for each operator kind, and the whole
-//! reproduce computation (`fosmc::report::Comparison::run`: six methods × tracking + step test).
+//! fractional-operator sample at history lengths 1e3, 1e4 and 1e5 for each operator kind. The whole
+//! reproduce computation is benchmarked in the `fosmc-report` crate (`report/benches/reproduce.rs`).
 //!
 //! Operators with memory get more expensive as their history grows, so a benchmark that just called
 //! `sample` over and over would measure an ever longer history. The stateful benchmarks therefore clone
@@ -14,10 +14,8 @@ use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode};
 use fosmc::controller::{Controller, ControllerConfig, Measurement, Method};
-use fosmc::experiment::{Experiment, ExperimentConfig};
 use fosmc::fractional::{FractionalConfig, FractionalDerivative, FractionalMethod};
 use fosmc::plant::{rk4_step, ArmParameters, ArmState, Disturbance, TwoLinkArm};
-use fosmc::report::{Comparison, ReproduceConfig};
 
 /// Time `iters` calls of `step` on fresh clones of `prepared`, `chunk` calls per clone.
 fn time_in_chunks<S: Clone>(iters: u64, chunk: u64, prepared: &S, mut step: impl FnMut(&mut S, u64)) -> Duration {
@@ -116,25 +114,5 @@ fn fractional_sample(c: &mut Criterion) {
     group.finish();
 }
 
-fn reproduce(c: &mut Criterion) {
-    let mut group = c.benchmark_group("reproduce");
-    // Flat sampling: every sample is the same few iterations of a ~0.4–0.7 s routine.
-    group.sampling_mode(SamplingMode::Flat).sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(10));
-    // What `fosmc reproduce` computes before writing files: six methods × (10 tracking trials + the
-    // step test), on the machine's threads.
-    let config = ReproduceConfig::default();
-    group.bench_function("comparison_run", |b| b.iter(|| black_box(Comparison::run(&config, &|| {}).unwrap())));
-    // The same twelve experiments one after the other on one thread.
-    group.bench_function("experiments_sequential", |b| {
-        b.iter(|| {
-            for method in Method::ALL {
-                black_box(Experiment::run(&ExperimentConfig::paper_tracking(method)).unwrap());
-                black_box(Experiment::run(&ExperimentConfig::paper_step(method)).unwrap());
-            }
-        })
-    });
-    group.finish();
-}
-
-criterion_group!(benches, controller_sample, plant_step, fractional_sample, reproduce);
+criterion_group!(benches, controller_sample, plant_step, fractional_sample);
 criterion_main!(benches);

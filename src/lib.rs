@@ -10,9 +10,9 @@
 //! - [`learning`]: [`learning::IterativeLearning`] across trials.
 //! - [`controller`]: the six methods behind one [`controller::Controller`], one sample at a time.
 //! - [`experiment`]: trials of a controller against the plant; [`metrics`]: what the paper reports.
-//! - [`report`]: the `reproduce` command's tables, CSV files and figures.
 //!
-//! The library knows nothing of FMI; the `fmu` crate of the workspace adapts it.
+//! The library knows nothing of FMI, Python, files or plotting: the workspace's `fosmc-report` crate
+//! (`report/`: the `fosmc` command, tables, CSV, figures) and the `fmu/` crates adapt it.
 
 pub mod controller;
 pub mod error;
@@ -24,7 +24,6 @@ pub mod metrics;
 pub mod plant;
 pub mod rbf;
 pub mod reference;
-pub mod report;
 
 pub use controller::{ControlOutput, Controller, ControllerConfig, Measurement, Method};
 pub use error::{Error, Result};

@@ -68,7 +68,7 @@ def native_metrics(tmp_path_factory) -> dict[tuple[str, int, int], dict[str, flo
     """The native library's per-trial metrics from `fosmc reproduce` (SPEC defaults), keyed by
     `(method, trial, joint)` with 1-based trial and joint. metrics.csv uses shortest round-trip float
     formatting, so `float()` recovers the exact f64 the library computed."""
-    _cargo("build", "--release", "--quiet", "-p", "fosmc", "--bin", "fosmc")
+    _cargo("build", "--release", "--quiet", "-p", "fosmc-report", "--bin", "fosmc")
     out = tmp_path_factory.mktemp("reproduce")
     subprocess.run([str(FOSMC), "reproduce", "--out", str(out), "--no-figures", "--no-trajectories"],
                    check=True, capture_output=True)

@@ -190,7 +190,7 @@ def test_same_torque_sequence_same_trajectory(plant_fmu, coefficients):
 def native_metrics(tmp_path_factory) -> dict:
     """Per-trial max|e| of `fosmc reproduce` (the native library against the native plant):
     {method: array (trials, 2)}."""
-    subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "fosmc", "--bin", "fosmc"],
+    subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "fosmc-report", "--bin", "fosmc"],
                    cwd=cosim.REPO, check=True)
     out = tmp_path_factory.mktemp("native")
     subprocess.run([str(cosim.REPO / "target" / "release" / "fosmc"), "reproduce", "--out", str(out),

@@ -1,8 +1,8 @@
 //! The paper's three claims, judged from the measured numbers (SPEC §4).
 
 use super::{Comparison, MethodResult};
-use crate::controller::Method;
-use crate::metrics::TrialMetrics;
+use fosmc::controller::Method;
+use fosmc::metrics::TrialMetrics;
 
 /// How far a claim holds under the run's settings.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -2,11 +2,11 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{ControllerConfig, Method};
-use crate::error::{check, Error, Result};
-use crate::experiment::{ExperimentConfig, PlantConfig};
-use crate::plant::ArmState;
-use crate::reference::Reference;
+use fosmc::controller::{ControllerConfig, Method};
+use fosmc::error::{check, Error, Result};
+use fosmc::experiment::{ExperimentConfig, PlantConfig};
+use fosmc::plant::ArmState;
+use fosmc::reference::Reference;
 
 /// Settings of the unit-step test (Table 3, SPEC §2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use fosmc::report::{self, OutputOptions, ReproduceConfig};
+use fosmc_report::{self as report, OutputOptions, ReproduceConfig};
 use fosmc::{Error, Method};
 
 fn scratch(name: &str) -> PathBuf {

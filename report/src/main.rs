@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Args, Parser, Subcommand};
-use fosmc::report::{self, OutputOptions, ReproduceConfig};
+use fosmc_report::{self as report, OutputOptions, ReproduceConfig};
 use fosmc::{Error, Experiment, FractionalMethod, Method, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 

@@ -1,5 +1,10 @@
+//! # fosmc-report — the paper's comparison on top of the `fosmc` control library
+//!
 //! The `reproduce` command: run the paper's comparison and write `tables.md`, the CSV files and the
 //! figures (SPEC §4). The library API is [`Comparison::run`] plus the writers; [`reproduce`] does both.
+//! The `fosmc` binary of this crate is the command line. Everything that reads or writes files, or draws,
+//! lives here, so that the control library (and the FMUs built on it) depend on neither TOML, CSV nor a
+//! font stack.
 
 mod config;
 pub mod csv;
@@ -15,9 +20,9 @@ use std::path::{Path, PathBuf};
 pub use config::{ReproduceConfig, StepTestConfig};
 pub use run::{Comparison, MethodResult};
 
-use crate::experiment::TrialRecord;
+use fosmc::experiment::TrialRecord;
 
-use crate::error::{Error, Result};
+use fosmc::error::{Error, Result};
 
 /// What to write besides `tables.md`, `metrics.csv` and `step_metrics.csv`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

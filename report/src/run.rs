@@ -1,9 +1,9 @@
 use super::pool::run_parallel;
 use super::ReproduceConfig;
-use crate::controller::Method;
-use crate::error::Result;
-use crate::experiment::Experiment;
-use crate::metrics::{StepMetrics, TrialMetrics};
+use fosmc::controller::Method;
+use fosmc::error::Result;
+use fosmc::experiment::Experiment;
+use fosmc::metrics::{StepMetrics, TrialMetrics};
 
 /// Everything measured for one method.
 #[derive(Debug, Clone)]

@@ -5,7 +5,7 @@ use std::fmt::Write;
 use super::paper::{self, ExtremaRow};
 use super::verdict::Verdict;
 use super::{Comparison, MethodResult};
-use crate::metrics::TrialMetrics;
+use fosmc::metrics::TrialMetrics;
 
 fn opt(v: Option<f64>) -> String {
     v.map_or_else(|| "—".to_string(), |v| format!("{v:.3}"))

@@ -1,6 +1,6 @@
-//! Golden files (Reference-FMUs style): the default `reproduce` numbers are pinned in `tests/golden/`, so a
+//! Golden files (Reference-FMUs style): the default `reproduce` numbers are pinned in `report/tests/golden/`, so a
 //! change that moves any number is seen. Regenerate deliberately with
-//! `cargo run --release -- reproduce --no-figures --no-trajectories --out /tmp/g && cp /tmp/g/*metrics.csv tests/golden/`.
+//! `cargo run --release -- reproduce --no-figures --no-trajectories --out /tmp/g && cp /tmp/g/*metrics.csv report/tests/golden/`.
 //!
 //! Tolerance: relative 1e-9 (absolute 1e-12 near zero). On one toolchain and CPU the numbers are bit-identical;
 //! the slack allows a different libm's last-bit differences in sin/cos/exp/powf. FISM and RFISM chatter
@@ -8,7 +8,7 @@
 //! more; their tracking numbers get a relative 1e-3 and their chattering numbers 1e-2, stated here rather than
 //! loosened silently.
 
-use fosmc::report::{Comparison, ReproduceConfig};
+use fosmc_report::{Comparison, ReproduceConfig};
 use fosmc::Method;
 
 fn read(path: &str) -> Vec<Vec<String>> {

@@ -6,7 +6,7 @@ use std::io::{BufWriter, Write};
 use std::path::Path;
 
 use super::Comparison;
-use crate::experiment::TrialRecord;
+use fosmc::experiment::TrialRecord;
 
 /// Columns of `metrics.csv`: one row per method, trial and joint (both 1-based).
 pub const METRICS_HEADER: &str = "method,trial,joint,max_abs_e,max_abs_de,rmse_e,tv_u,hf_rms_u";

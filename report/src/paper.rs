@@ -5,7 +5,7 @@
 //! "rad" but the quantity is a rate, rad/s; Table 3 repeats labels (FISMASC ×2, RFISMASC ×2), read in
 //! order as ISMC, RISM, FISM, RFISM, FISMSC, RFISMSC.
 
-use crate::controller::Method;
+use fosmc::controller::Method;
 
 /// One row of Table 1 or 2: (maximum, minimum) over the 10 trials of max_t |·|, for joints 1 and 2.
 #[derive(Debug, Clone, Copy)]

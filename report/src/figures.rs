@@ -7,9 +7,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{Comparison, MethodResult};
-use crate::controller::Method;
-use crate::error::{Error, Result};
-use crate::experiment::TrialRecord;
+use fosmc::controller::Method;
+use fosmc::error::{Error, Result};
+use fosmc::experiment::TrialRecord;
 
 const SIZE: (u32, u32) = (1000, 700);
 
@@ -87,7 +87,7 @@ fn panel(area: &DrawingArea<BitMapBackend, Shift>, title: &str, x_label: &str, y
     Ok(())
 }
 
-fn series_of(r: &MethodResult, trial: &TrialRecord, f: impl Fn(&crate::experiment::TrialSample) -> f64) -> Series {
+fn series_of(r: &MethodResult, trial: &TrialRecord, f: impl Fn(&fosmc::experiment::TrialSample) -> f64) -> Series {
     Series {
         label: r.method.paper_name().to_string(),
         points: trial.samples.iter().map(|s| (s.t, f(s))).collect(),
@@ -152,7 +152,7 @@ fn torques(path: &Path, cmp: &Comparison, pair: [Method; 2]) -> Result<()> {
 }
 
 /// Fig. 7–10: a per-trial metric over the iterations, every method.
-fn convergence(path: &Path, cmp: &Comparison, joint: usize, what: &str, unit: &str, f: fn(&crate::metrics::TrialMetrics) -> f64) -> Result<()> {
+fn convergence(path: &Path, cmp: &Comparison, joint: usize, what: &str, unit: &str, f: fn(&fosmc::metrics::TrialMetrics) -> f64) -> Result<()> {
     let series: Vec<Series> = cmp
         .results
         .iter()
