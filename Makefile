@@ -23,7 +23,8 @@ rust-test:
 	cargo test --workspace --release
 
 bench: deps
-	cargo bench --bench benchmarks
+	cargo bench -p fosmc --bench benchmarks
+	cargo bench -p fosmc-report --bench reproduce
 
 $(PY): tests/requirements.txt
 	python3 -m venv $(VENV)
