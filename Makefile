@@ -4,7 +4,7 @@ VENV := tests/.venv
 PY := $(VENV)/bin/python
 APT_PACKAGES := libclang-dev libfontconfig1-dev libfreetype-dev pkg-config fonts-dejavu-core
 
-.PHONY: reproduce test deps rust-test py-test fmus venv bench
+.PHONY: reproduce test deps rust-test py-test fmus venv bench mujoco-lib mujoco-fmu
 
 # Debian packages the build needs: libclang for the `fmi` importer's bindgen (tests); fontconfig, freetype,
 # pkg-config and a font for the text in the figures. Installed only when missing (we run as root).
@@ -19,10 +19,10 @@ reproduce: deps
 test: deps rust-test py-test
 
 # One build profile for everything (release): the experiments in the tests run in seconds, not minutes.
-rust-test:
+rust-test: mujoco-lib
 	cargo test --workspace --release
 
-bench: deps
+bench: deps mujoco-lib
 	cargo bench -p fosmc --bench benchmarks
 	cargo bench -p fosmc-report --bench reproduce
 
@@ -32,6 +32,20 @@ $(PY): tests/requirements.txt
 	touch $(PY)
 
 venv: $(PY)
+
+# MuJoCo for the MuJoCo plant FMU (fmu/mujoco, mujoco-rs): the pinned wheel's libmujoco.so.3.17.0 (its
+# SONAME, so the FMU's library records exactly that file as NEEDED) copied into a link folder with the
+# libmujoco.so link the linker looks for. .cargo/config.toml points MUJOCO_DYNAMIC_LINK_DIR here; every
+# cargo command that builds the workspace needs this folder first. Nothing is downloaded.
+MUJOCO_LIB_DIR := target/mujoco-lib
+MUJOCO_SO := libmujoco.so.3.17.0
+
+$(MUJOCO_LIB_DIR)/libmujoco.so: $(PY)
+	mkdir -p $(MUJOCO_LIB_DIR)
+	cp -f $(firstword $(wildcard $(VENV)/lib/python3*/site-packages/mujoco/$(MUJOCO_SO)) $(MUJOCO_SO)-missing-from-$(VENV)) $(MUJOCO_LIB_DIR)/$(MUJOCO_SO)
+	ln -sf $(MUJOCO_SO) $@
+
+mujoco-lib: $(MUJOCO_LIB_DIR)/libmujoco.so
 
 # Both FMI 2.0 Co-Simulation FMUs into target/fmu/ (fosmc_controller.fmu, fosmc_plant.fmu).
 # `cargo run` alone builds only the rlib the packager links, not the cdylib it packages: build both.
