@@ -1,0 +1,282 @@
+//! What the FMU exposes of a compiled MJCF model: its actuators, hinge and slide joints and sensors,
+//! named by the rules below, or a refusal that names the element the FMU cannot represent.
+//!
+//! **Rules** (the variable table is built from these in [`crate::model`]):
+//! - each actuator: an input, its `ctrl`, named after the actuator;
+//! - each hinge or slide joint `j`: an input `qfrc_<j>` (applied generalised force, added to
+//!   `qfrc_applied`), outputs `q_<j>` and `dq_<j>` (`qpos`, `qvel`), parameters `q_<j>_0` and `dq_<j>_0`
+//!   (the initial state of every trial; start values: the model's `qpos0` and 0);
+//! - each sensor `s`: an output `s` if it has one value, else `s_1` … `s_<dim>`;
+//! - an element without a name is called `<kind><id>` with MuJoCo's 0-based id: `actuator0`, `joint1`,
+//!   `sensor2`;
+//! - with the project's arm (`--plant-compat`) the joints' outputs and initial-state parameters take
+//!   the plant FMU's names instead (`q1`, `q2`, `dq1`, `dq2`, `q1_0` … `dq2_0`, joints in MuJoCo's order).
+//!
+//! **Refused**: a free or ball joint (several `qpos` per joint, quaternions), a model without actuators,
+//! two variables with the same name (e.g. an actuator and a sensor both called `x`, or an element named
+//! like another's generated name), and, with `--plant-compat`, a model that is not the project's arm.
+
+use mujoco_rs::prelude::*;
+use mujoco_rs::mujoco_c::{mjtBias, mjtDyn, mjtGain, mjtIntegrator, mjtJoint, mjtTrn};
+
+/// Hinge or slide: what the units of its position, velocity and force are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointKind {
+    Hinge,
+    Slide,
+}
+
+impl JointKind {
+    /// Units of position, velocity and generalised force.
+    pub fn units(self) -> (&'static str, &'static str, &'static str) {
+        match self {
+            JointKind::Hinge => ("rad", "rad/s", "N.m"),
+            JointKind::Slide => ("m", "m/s", "N"),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            JointKind::Hinge => "hinge",
+            JointKind::Slide => "slide",
+        }
+    }
+}
+
+/// One hinge or slide joint and its variable names.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Joint {
+    /// MJCF name (or `joint<id>`).
+    pub element: String,
+    pub kind: JointKind,
+    /// Address in `qpos` and in `qvel` (= `qfrc_applied`).
+    pub qpos: usize,
+    pub dof: usize,
+    /// Variable names: position, velocity, applied force, initial position, initial velocity.
+    pub q: String,
+    pub dq: String,
+    pub qfrc: String,
+    pub q0: String,
+    pub dq0: String,
+    /// `qpos0` of the joint (the start value of its initial position).
+    pub qpos0: f64,
+}
+
+/// One actuator: an input, its `ctrl`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Actuator {
+    /// MJCF name (or `actuator<id>`), the variable name too.
+    pub name: String,
+    /// Address in `ctrl` (MuJoCo's actuator id).
+    pub id: usize,
+    /// Unit of `ctrl` when it is a generalised force: a direct motor (no dynamics, gain 1, no bias,
+    /// gear 1) on a joint; else none (MuJoCo does not know what ctrl means).
+    pub unit: Option<&'static str>,
+    /// What it drives, for the description.
+    pub target: String,
+}
+
+/// One sensor: one output per scalar value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sensor {
+    /// MJCF name (or `sensor<id>`).
+    pub element: String,
+    /// Address of its first value in `sensordata`.
+    pub adr: usize,
+    /// Output names, one per value.
+    pub names: Vec<String>,
+}
+
+/// What the FMU exposes of a model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Layout {
+    /// The MJCF's `<mujoco model="...">`.
+    pub model_name: String,
+    /// The MJCF's `timestep` [s].
+    pub timestep: f64,
+    pub actuators: Vec<Actuator>,
+    pub joints: Vec<Joint>,
+    pub sensors: Vec<Sensor>,
+    /// The project's arm with the plant FMU's names and disturbance (`--plant-compat`).
+    pub plant_compat: bool,
+}
+
+/// Names the FMU itself uses (parameters and constants besides the model's).
+pub const OWN_NAMES: &[&str] = &[
+    "step_size",
+    "trial_length",
+    "steps_per_trial",
+    "library_version",
+    "mujoco_version",
+    "disturbance_enabled",
+    "disturbance_amplitude",
+    "disturbance_centre",
+    "disturbance_width",
+];
+
+fn element_name(model: &MjModel, kind: MjtObjBase, prefix: &str, id: usize) -> String {
+    match model.id_to_name(kind, id) {
+        Some(name) if !name.is_empty() => name.to_string(),
+        _ => format!("{prefix}{id}"),
+    }
+}
+
+impl Layout {
+    /// The layout of `model`, or why the FMU cannot represent it (naming the element).
+    pub fn of(model: &MjModel, plant_compat: bool) -> Result<Layout, String> {
+        let mut joints = Vec::new();
+        for (id, ty) in model.jnt_type().iter().enumerate() {
+            let element = element_name(model, MjtObjBase::mjOBJ_JOINT, "joint", id);
+            let kind = match ty {
+                mjtJoint::mjJNT_HINGE => JointKind::Hinge,
+                mjtJoint::mjJNT_SLIDE => JointKind::Slide,
+                other => {
+                    let what = if *other == mjtJoint::mjJNT_FREE { "free" } else { "ball" };
+                    return Err(format!(
+                        "joint `{element}` (id {id}) is a {what} joint: the FMU represents hinge and slide joints only \
+                         (one qpos and one qvel each); model it with hinge/slide joints or leave it out"
+                    ));
+                }
+            };
+            let qpos = model.jnt_qposadr()[id] as usize;
+            let dof = model.jnt_dofadr()[id] as usize;
+            let (q, dq) = if plant_compat {
+                (format!("q{}", id + 1), format!("dq{}", id + 1))
+            } else {
+                (format!("q_{element}"), format!("dq_{element}"))
+            };
+            joints.push(Joint {
+                qfrc: format!("qfrc_{element}"),
+                q0: format!("{q}_0"),
+                dq0: format!("{dq}_0"),
+                q,
+                dq,
+                element,
+                kind,
+                qpos,
+                dof,
+                qpos0: model.qpos0()[qpos],
+            });
+        }
+        let nu = model.actuator_trntype().len();
+        if nu == 0 {
+            return Err("the model has no actuator (<actuator> is empty or missing): the FMU's inputs are the actuators' \
+                        ctrl, so at least one is needed"
+                .to_string());
+        }
+        let mut actuators = Vec::with_capacity(nu);
+        for id in 0..nu {
+            let name = element_name(model, MjtObjBase::mjOBJ_ACTUATOR, "actuator", id);
+            let (unit, target) = actuator_unit(model, id, &joints);
+            actuators.push(Actuator { name, id, unit, target });
+        }
+        let mut sensors = Vec::new();
+        for id in 0..model.sensor_dim().len() {
+            let element = element_name(model, MjtObjBase::mjOBJ_SENSOR, "sensor", id);
+            let dim = model.sensor_dim()[id] as usize;
+            let names = if dim == 1 { vec![element.clone()] } else { (1..=dim).map(|k| format!("{element}_{k}")).collect() };
+            sensors.push(Sensor { adr: model.sensor_adr()[id] as usize, names, element });
+        }
+        let layout = Layout {
+            model_name: model_name(model),
+            timestep: model.opt().timestep,
+            actuators,
+            joints,
+            sensors,
+            plant_compat,
+        };
+        if plant_compat {
+            layout.check_plant_compat(model)?;
+        }
+        layout.check_unique_names()?;
+        Ok(layout)
+    }
+
+    /// Every variable name with the element it comes from, in table order.
+    pub fn names(&self) -> Vec<(String, String)> {
+        let mut out: Vec<(String, String)> = OWN_NAMES
+            .iter()
+            .filter(|n| self.plant_compat || !n.starts_with("disturbance_"))
+            .map(|n| (n.to_string(), "the FMU itself".to_string()))
+            .collect();
+        for a in &self.actuators {
+            out.push((a.name.clone(), format!("actuator `{}` (id {})", a.name, a.id)));
+        }
+        for (id, j) in self.joints.iter().enumerate() {
+            let by = format!("joint `{}` (id {id})", j.element);
+            for n in [&j.q, &j.dq, &j.qfrc, &j.q0, &j.dq0] {
+                out.push((n.clone(), by.clone()));
+            }
+        }
+        for (id, s) in self.sensors.iter().enumerate() {
+            for n in &s.names {
+                out.push((n.clone(), format!("sensor `{}` (id {id})", s.element)));
+            }
+        }
+        out
+    }
+
+    fn check_unique_names(&self) -> Result<(), String> {
+        let mut seen: std::collections::HashMap<String, String> = std::collections::HashMap::new();
+        for (name, by) in self.names() {
+            if let Some(first) = seen.get(&name) {
+                return Err(format!(
+                    "variable name `{name}` is used twice: by {first} and by {by}; rename one of them in the MJCF"
+                ));
+            }
+            seen.insert(name, by);
+        }
+        Ok(())
+    }
+
+    /// `--plant-compat`: the model must be the project's arm as SPEC §6 pins it, so that the plant FMU's
+    /// names mean the same: two hinge joints, actuators `tau1` and `tau2` driving them directly with
+    /// gear 1, RK4.
+    fn check_plant_compat(&self, model: &MjModel) -> Result<(), String> {
+        let fail = |why: String| Err(format!("--plant-compat: {why} (the project's arm, models/two_link_arm.xml, has them)"));
+        if self.joints.len() != 2 || self.joints.iter().any(|j| j.kind != JointKind::Hinge) {
+            let kinds: Vec<_> = self.joints.iter().map(|j| format!("{} `{}`", j.kind.name(), j.element)).collect();
+            return fail(format!("expected exactly two hinge joints, found [{}]", kinds.join(", ")));
+        }
+        let names: Vec<_> = self.actuators.iter().map(|a| a.name.as_str()).collect();
+        if names != ["tau1", "tau2"] {
+            return fail(format!("expected the actuators `tau1`, `tau2` in this order, found {names:?}"));
+        }
+        for (a, j) in self.actuators.iter().zip(&self.joints) {
+            if a.unit != Some("N.m") || a.target != format!("joint `{}`", j.element) {
+                return fail(format!(
+                    "actuator `{}` must be a direct motor (gear 1, no dynamics, gain 1, no bias) on joint `{}`; it drives {}",
+                    a.name, j.element, a.target
+                ));
+            }
+        }
+        if model.opt().integrator != mjtIntegrator::mjINT_RK4 as i32 {
+            return fail(format!("expected integrator RK4, found integrator {}", model.opt().integrator));
+        }
+        Ok(())
+    }
+}
+
+/// `<mujoco model="...">`: the first 0-terminated string of MuJoCo's names.
+fn model_name(model: &MjModel) -> String {
+    let bytes: Vec<u8> = model.names().iter().take_while(|&&c| c != 0).map(|&c| c as u8).collect();
+    String::from_utf8_lossy(&bytes).into_owned()
+}
+
+/// (unit of ctrl, what the actuator drives).
+fn actuator_unit(model: &MjModel, id: usize, joints: &[Joint]) -> (Option<&'static str>, String) {
+    let trn = model.actuator_trntype()[id];
+    let target_id = model.actuator_trnid()[id][0];
+    if trn != mjtTrn::mjTRN_JOINT || target_id < 0 {
+        return (None, format!("a {trn:?} transmission"));
+    }
+    let joint = &joints[target_id as usize];
+    let target = format!("joint `{}`", joint.element);
+    let gear = model.actuator_gear()[id];
+    let direct = model.actuator_dyntype()[id] == mjtDyn::mjDYN_NONE
+        && model.actuator_gaintype()[id] == mjtGain::mjGAIN_FIXED
+        && model.actuator_gainprm()[id][0] == 1.0
+        && model.actuator_biastype()[id] == mjtBias::mjBIAS_NONE
+        && gear[0] == 1.0;
+    (direct.then(|| joint.kind.units().2), target)
+}

@@ -1,0 +1,387 @@
+//! The simulation behind the FMU: an MJCF model compiled by MuJoCo, stepped by `mj_step` with the inputs
+//! held, restarted from its initial state every trial, its whole integration state saved and restored
+//! through `mj_getState`/`mj_setState`. Nothing here knows FMI; [`crate::model`] puts a variable table on it.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use mujoco_rs::mujoco_c::{mjtState, mjtWarning};
+use mujoco_rs::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use fosmc::Disturbance;
+
+use crate::layout::Layout;
+
+/// Relative tolerance on `h` being an integer multiple of the timestep (as the plant FMU's).
+pub const STEP_MULTIPLE_TOLERANCE: f64 = 1e-6;
+/// At most this many `mj_step` calls in one `fmi2DoStep` (1000 s at the arm's 1 ms): a larger `h` is
+/// refused rather than blocking the master for minutes.
+pub const MAX_STEPS_PER_CALL: u64 = 1_000_000;
+/// What `mj_getState` saves: MuJoCo's complete integration state (time, qpos, qvel, act, history,
+/// warmstart, ctrl, applied forces, equality flags, mocap, userdata, plugin state).
+pub const STATE_SPEC: u32 = mjtState::mjSTATE_INTEGRATION as u32;
+
+/// Warnings after which MuJoCo has changed the simulation by itself: `mj_checkPos`/`Vel`/`Acc` reset
+/// the data to the model's default pose, a bad control is zeroed. The FMU makes them errors.
+const RESETTING_WARNINGS: [mjtWarning; 4] =
+    [mjtWarning::mjWARN_BADQPOS, mjtWarning::mjWARN_BADQVEL, mjtWarning::mjWARN_BADQACC, mjtWarning::mjWARN_BADCTRL];
+const N_WARNINGS: usize = mjtWarning::mjNWARNING as usize;
+
+/// The parameters: initial state, trial length, step, and (the project's arm only) the disturbance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Settings {
+    /// Initial position and velocity of each joint (layout order), every trial.
+    pub q0: Vec<f64>,
+    pub dq0: Vec<f64>,
+    /// Restart from the initial state every `trial_length` [s]; 0 = never.
+    pub trial_length: f64,
+    /// Must equal the MJCF's timestep [s] (the FMU does not change the model).
+    pub step_size: f64,
+    /// F(t) on every joint as `qfrc_applied -= F(t_n)` (trial-local t_n), held over the step. Disabled
+    /// unless the model is the project's arm.
+    pub disturbance: Disturbance,
+}
+
+/// Step, trial and initialisation counters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Counters {
+    pub initialized: bool,
+    /// `mj_step` calls since initialisation.
+    pub steps: u64,
+    /// `mj_step` calls into the running trial.
+    pub step_in_trial: u64,
+    /// Running trial (1-based).
+    pub trial: u64,
+}
+
+impl Counters {
+    const START: Counters = Counters { initialized: false, steps: 0, step_in_trial: 0, trial: 1 };
+}
+
+/// What `fmi2GetFMUstate` saves: MuJoCo's integration state plus everything of the FMU's own.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlantState {
+    pub settings: Settings,
+    pub ctrl: Vec<f64>,
+    pub qfrc: Vec<f64>,
+    pub counters: Counters,
+    /// `mj_getState(STATE_SPEC)`.
+    pub physics: Vec<f64>,
+}
+
+/// A compiled model with its data, inputs and parameters.
+pub struct Plant {
+    layout: Arc<Layout>,
+    data: MjData<Arc<MjModel>>,
+    pub settings: Settings,
+    /// Inputs, held over each step: `ctrl` per actuator, applied generalised force per joint.
+    pub ctrl: Vec<f64>,
+    pub qfrc: Vec<f64>,
+    counters: Counters,
+    /// round(trial_length / step_size), None = endless (set at initialisation).
+    steps_per_trial: Option<u64>,
+    /// Warnings MuJoCo raised in the last call (MuJoCo's own text), for the host's log.
+    warnings: Vec<String>,
+}
+
+impl std::fmt::Debug for Plant {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Plant").field("layout", &self.layout).field("settings", &self.settings).finish_non_exhaustive()
+    }
+}
+
+/// Load `path` with MuJoCo's own loader (assets relative to its folder). MuJoCo's error text on failure.
+pub fn load_model(path: &Path) -> Result<MjModel, String> {
+    if !path.is_file() {
+        return Err(format!("the MJCF model {} does not exist", path.display()));
+    }
+    MjModel::from_xml(path).map_err(|e| format!("MuJoCo could not load {}: {e}", path.display()))
+}
+
+impl Plant {
+    /// The plant of a compiled model, every parameter at its start value.
+    pub fn new(model: MjModel, plant_compat: bool) -> Result<Plant, String> {
+        let layout = Arc::new(Layout::of(&model, plant_compat)?);
+        let mut data = MjData::try_new(Arc::new(model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
+        let settings = if plant_compat {
+            // The plant FMU's start values (SPEC §1, §2): the same defaults from the same library.
+            let p = fosmc::experiment::PlantConfig::default();
+            Settings {
+                q0: p.initial_state.q.to_vec(),
+                dq0: p.initial_state.dq.to_vec(),
+                trial_length: fosmc::ControllerConfig::default().trial_length,
+                step_size: layout.timestep,
+                disturbance: p.disturbance,
+            }
+        } else {
+            Settings {
+                q0: layout.joints.iter().map(|j| j.qpos0).collect(),
+                dq0: vec![0.0; layout.joints.len()],
+                trial_length: 0.0,
+                step_size: layout.timestep,
+                disturbance: Disturbance::none(),
+            }
+        };
+        if !layout.sensors.is_empty() {
+            data.forward();
+        }
+        Ok(Plant {
+            ctrl: vec![0.0; layout.actuators.len()],
+            qfrc: vec![0.0; layout.joints.len()],
+            layout,
+            data,
+            settings,
+            counters: Counters::START,
+            steps_per_trial: None,
+            warnings: Vec::new(),
+        })
+    }
+
+    pub fn layout(&self) -> &Arc<Layout> {
+        &self.layout
+    }
+
+    pub fn counters(&self) -> Counters {
+        self.counters
+    }
+
+    /// MuJoCo warnings of the last call, drained.
+    pub fn take_warnings(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.warnings)
+    }
+
+    /// Position of joint `j` (layout order): the simulation's, or the initial state before initialisation.
+    pub fn q(&self, j: usize) -> f64 {
+        if self.counters.initialized { self.data.qpos()[self.layout.joints[j].qpos] } else { self.settings.q0[j] }
+    }
+
+    /// Velocity of joint `j`.
+    pub fn dq(&self, j: usize) -> f64 {
+        if self.counters.initialized { self.data.qvel()[self.layout.joints[j].dof] } else { self.settings.dq0[j] }
+    }
+
+    /// `sensordata[adr]`, evaluated at the current state.
+    pub fn sensor(&self, adr: usize) -> f64 {
+        self.data.sensordata()[adr]
+    }
+
+    /// round(trial_length / step_size); 0 = endless or not meaningful.
+    pub fn steps_per_trial(&self) -> u64 {
+        let (t, dt) = (self.settings.trial_length, self.settings.step_size);
+        if t > 0.0 && dt > 0.0 && t.is_finite() && dt.is_finite() { (t / dt).round() as u64 } else { 0 }
+    }
+
+    /// Elapsed simulated time since initialisation [s], counted in steps.
+    pub fn elapsed(&self) -> f64 {
+        self.counters.steps as f64 * self.layout.timestep
+    }
+
+    fn check_settings(&self, s: &Settings) -> Result<(), String> {
+        let dt = self.layout.timestep;
+        if s.step_size != dt {
+            return Err(format!(
+                "invalid parameter `step_size` = {}: it must equal the MJCF's timestep {dt} s (set the timestep in the \
+                 MJCF's <option timestep=...> and package again)",
+                s.step_size
+            ));
+        }
+        if !(s.trial_length.is_finite() && s.trial_length >= 0.0) {
+            return Err(format!("invalid parameter `trial_length` = {}: expected a finite number >= 0", s.trial_length));
+        }
+        if s.trial_length > 0.0 && s.trial_length < dt {
+            return Err(format!(
+                "invalid parameter `trial_length` = {}: expected 0 (no restarts) or at least step_size = {dt}",
+                s.trial_length
+            ));
+        }
+        let joints = &self.layout.joints;
+        if s.q0.len() != joints.len() || s.dq0.len() != joints.len() {
+            return Err(format!("the initial state has {} + {} values, the model {} joints", s.q0.len(), s.dq0.len(), joints.len()));
+        }
+        for (j, joint) in joints.iter().enumerate() {
+            for (name, v) in [(&joint.q0, s.q0[j]), (&joint.dq0, s.dq0[j])] {
+                if !v.is_finite() {
+                    return Err(format!("invalid parameter `{name}` = {v}: expected a finite number"));
+                }
+            }
+        }
+        if self.layout.plant_compat {
+            s.disturbance.validate().map_err(|e| e.to_string().replace("disturbance.", "disturbance_"))?;
+        }
+        Ok(())
+    }
+
+    /// `fmi2ExitInitializationMode`: check the parameters, start the first trial.
+    pub fn initialize(&mut self) -> Result<(), String> {
+        self.check_settings(&self.settings)?;
+        self.steps_per_trial = Some(self.steps_per_trial()).filter(|&n| n > 0);
+        self.counters = Counters { initialized: true, ..Counters::START };
+        self.restart();
+        Ok(())
+    }
+
+    /// Back to the initial state at t = 0 (`mj_resetData`, then the initial qpos/qvel), sensors evaluated.
+    fn restart(&mut self) {
+        self.data.reset();
+        for (j, joint) in self.layout.joints.iter().enumerate() {
+            self.data.qpos_mut()[joint.qpos] = self.settings.q0[j];
+            self.data.qvel_mut()[joint.dof] = self.settings.dq0[j];
+        }
+        self.refresh_sensors();
+    }
+
+    /// `mj_step` leaves `sensordata` at the state before its integration: evaluate the sensors at the
+    /// new state, so that outputs and state belong to the same time (only models with sensors pay).
+    fn refresh_sensors(&mut self) {
+        if !self.layout.sensors.is_empty() {
+            self.data.forward();
+        }
+    }
+
+    /// `fmi2DoStep` over `h`: h / timestep `mj_step` calls with the inputs held, the disturbance (project's
+    /// arm) evaluated at each step's start in trial-local time and held over it. `events` gets the trial
+    /// boundaries. Fails on a step size that is no positive integer multiple of the timestep, and on any
+    /// MuJoCo warning after which MuJoCo would have reset the simulation or zeroed a control.
+    pub fn do_step(&mut self, h: f64, events: &mut Vec<String>) -> Result<(), String> {
+        if !self.counters.initialized {
+            return Err("the MuJoCo plant was not initialized".into());
+        }
+        let dt = self.layout.timestep;
+        let n = (h / dt).round();
+        if !(n >= 1.0) || (h - n * dt).abs() > STEP_MULTIPLE_TOLERANCE * dt {
+            return Err(format!(
+                "communicationStepSize h = {h} s must be a positive integer multiple of the MJCF timestep (parameter \
+                 step_size) = {dt} s"
+            ));
+        }
+        if n > MAX_STEPS_PER_CALL as f64 {
+            return Err(format!(
+                "communicationStepSize h = {h} s needs {n} mj_step calls; at most {MAX_STEPS_PER_CALL} per fmi2DoStep \
+                 (split the step)"
+            ));
+        }
+        let layout = Arc::clone(&self.layout);
+        self.data.ctrl_mut().copy_from_slice(&self.ctrl);
+        for _ in 0..n as u64 {
+            let f = self.settings.disturbance.at(self.counters.step_in_trial as f64 * dt);
+            {
+                let qfrc = self.data.qfrc_applied_mut();
+                for (j, joint) in layout.joints.iter().enumerate() {
+                    qfrc[joint.dof] = self.qfrc[j] - f;
+                }
+            }
+            let before = self.warning_counts();
+            self.data.step();
+            self.check_warnings(&before)?;
+            self.counters.steps += 1;
+            self.counters.step_in_trial += 1;
+            if Some(self.counters.step_in_trial) == self.steps_per_trial {
+                self.restart();
+                self.counters.step_in_trial = 0;
+                self.counters.trial += 1;
+                events.push(format!("trial {} complete: restarted from the initial state", self.counters.trial - 1));
+                self.data.ctrl_mut().copy_from_slice(&self.ctrl);
+            }
+        }
+        self.refresh_sensors();
+        Ok(())
+    }
+
+    fn warning_counts(&self) -> [i32; N_WARNINGS] {
+        std::array::from_fn(|i| self.data.warning()[i].number)
+    }
+
+    /// Compare MuJoCo's warning counters with `before`: a resetting warning is an error (with MuJoCo's
+    /// text and the time), any other is kept for the log.
+    fn check_warnings(&mut self, before: &[i32; N_WARNINGS]) -> Result<(), String> {
+        let now = self.warning_counts();
+        if now == *before {
+            return self.check_finite();
+        }
+        let t = self.counters.step_in_trial as f64 * self.layout.timestep;
+        for i in 0..N_WARNINGS {
+            if now[i] == before[i] {
+                continue;
+            }
+            let text = crate::ffi::warning_text(i, self.data.warning()[i].lastinfo);
+            let message = format!("MuJoCo warning at trial {} t = {t} s (mj_step {}): {text}", self.counters.trial, self.counters.steps + 1);
+            if RESETTING_WARNINGS.iter().any(|w| *w as usize == i) {
+                return Err(format!(
+                    "{message}; MuJoCo reset the simulation (or zeroed the control) by itself, so the FMU stops here \
+                     rather than continue from a state the master did not ask for"
+                ));
+            }
+            self.warnings.push(message);
+        }
+        self.check_finite()
+    }
+
+    /// MuJoCo resets a bad state itself (and warns); this catches anything else non-finite.
+    fn check_finite(&self) -> Result<(), String> {
+        let t = self.counters.step_in_trial as f64 * self.layout.timestep;
+        for joint in &self.layout.joints {
+            let (q, dq) = (self.data.qpos()[joint.qpos], self.data.qvel()[joint.dof]);
+            if !q.is_finite() || !dq.is_finite() {
+                return Err(format!("non-finite state after mj_step at trial {} t = {t} s: {} = {q}, {} = {dq}", self.counters.trial, joint.q, joint.dq));
+            }
+        }
+        Ok(())
+    }
+
+    /// Everything needed to come back to this moment.
+    pub fn save(&self) -> PlantState {
+        PlantState {
+            settings: self.settings.clone(),
+            ctrl: self.ctrl.clone(),
+            qfrc: self.qfrc.clone(),
+            counters: self.counters,
+            physics: self.data.state(STATE_SPEC).into_vec(),
+        }
+    }
+
+    /// Come back to `state`, checked first against this model (sizes, finiteness, counters); nothing is
+    /// changed when it is refused.
+    pub fn restore(&mut self, state: &PlantState) -> Result<(), String> {
+        let expected = self.data.model().state_size(STATE_SPEC);
+        if state.physics.len() != expected {
+            return Err(format!(
+                "the saved MuJoCo state has {} numbers, this model's mj_getState(mjSTATE_INTEGRATION) has {expected}: \
+                 it comes from another model",
+                state.physics.len()
+            ));
+        }
+        if let Some(i) = state.physics.iter().position(|v| !v.is_finite()) {
+            return Err(format!("the saved MuJoCo state holds a non-finite number ({}) at index {i}", state.physics[i]));
+        }
+        for (what, v, n) in [("ctrl", &state.ctrl, self.ctrl.len()), ("qfrc", &state.qfrc, self.qfrc.len())] {
+            if v.len() != n {
+                return Err(format!("the saved state has {} {what} inputs, the model {n}", v.len()));
+            }
+            if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+                return Err(format!("the saved state holds a non-finite {what} input ({x})"));
+            }
+        }
+        self.check_settings(&state.settings)?;
+        let c = state.counters;
+        let spt = {
+            let (t, dt) = (state.settings.trial_length, state.settings.step_size);
+            if t > 0.0 { Some((t / dt).round() as u64) } else { None }
+        };
+        let counters_ok = c.trial >= 1
+            && c.step_in_trial <= c.steps
+            && spt.is_none_or(|n| c.step_in_trial < n)
+            && (c.initialized || (c.steps == 0 && c.step_in_trial == 0 && c.trial == 1));
+        if !counters_ok {
+            return Err(format!("the saved counters are inconsistent: {c:?} with {:?} steps per trial", spt));
+        }
+        self.data.set_state(&state.physics, STATE_SPEC).map_err(|e| format!("mj_setState refused the saved state: {e}"))?;
+        self.settings = state.settings.clone();
+        self.ctrl.clone_from(&state.ctrl);
+        self.qfrc.clone_from(&state.qfrc);
+        self.counters = c;
+        self.steps_per_trial = if c.initialized { spt } else { None };
+        self.refresh_sensors();
+        Ok(())
+    }
+}

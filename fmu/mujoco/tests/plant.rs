@@ -1,0 +1,208 @@
+//! The MuJoCo plant without FMI: the variable rules on the project's arm and on small MJCF files written
+//! here, the refusals, and the project's arm against the Rust reference plant.
+
+use std::path::PathBuf;
+
+use fosmc::experiment::PlantConfig;
+use fosmc::TwoLinkArm;
+use fosmc_mujoco_fmu::layout::Layout;
+use fosmc_mujoco_fmu::plant::{load_model, Plant};
+
+fn arm_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models/two_link_arm.xml")
+}
+
+/// Compile an MJCF text (written into a temporary folder).
+fn compile(mjcf: &str) -> Result<mujoco_rs::prelude::MjModel, String> {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("model.xml");
+    std::fs::write(&path, mjcf).unwrap();
+    load_model(&path)
+}
+
+fn layout(mjcf: &str) -> Result<Layout, String> {
+    Layout::of(&compile(mjcf).expect("the test MJCF compiles"), false)
+}
+
+fn names(l: &Layout) -> Vec<String> {
+    l.names().into_iter().map(|(n, _)| n).collect()
+}
+
+#[test]
+fn the_arm_gets_the_plant_fmu_names_with_plant_compat() {
+    let l = Layout::of(&load_model(&arm_path()).unwrap(), true).unwrap();
+    let n = names(&l);
+    for name in ["tau1", "tau2", "q1", "q2", "dq1", "dq2", "q1_0", "q2_0", "dq1_0", "dq2_0", "step_size", "trial_length"] {
+        assert!(n.iter().any(|x| x == name), "{name} missing from {n:?}");
+    }
+    assert_eq!(l.joints[1].qfrc, "qfrc_elbow");
+    assert_eq!(l.actuators.iter().map(|a| a.unit).collect::<Vec<_>>(), [Some("N.m"); 2]);
+    // Without the option, the generic rules.
+    let l = Layout::of(&load_model(&arm_path()).unwrap(), false).unwrap();
+    let n = names(&l);
+    for name in ["tau1", "q_shoulder", "dq_elbow", "qfrc_shoulder", "q_elbow_0", "dq_shoulder_0"] {
+        assert!(n.iter().any(|x| x == name), "{name} missing from {n:?}");
+    }
+    assert!(!n.iter().any(|x| x.starts_with("disturbance_")));
+}
+
+const SLIDER: &str = r#"<mujoco model="slider"><worldbody><body><joint type="slide" axis="1 0 0"/>
+  <geom size="0.1" mass="1"/><body pos="0 0 -1"><joint name="pin" axis="0 1 0"/><geom size="0.1" mass="1"/></body></body></worldbody>
+  <actuator><motor joint="pin"/><position name="servo" joint="pin" kp="10"/></actuator>
+  <sensor><jointpos joint="pin"/><framepos name="tip" objtype="body" objname="world"/></sensor></mujoco>"#;
+
+#[test]
+fn unnamed_elements_are_named_by_kind_and_id_and_vector_sensors_per_value() {
+    let l = layout(SLIDER).unwrap();
+    assert_eq!(l.model_name, "slider");
+    assert_eq!(l.joints[0].q, "q_joint0");
+    assert_eq!(l.joints[0].kind.units(), ("m", "m/s", "N"));
+    assert_eq!(l.actuators[0].name, "actuator0");
+    assert_eq!(l.actuators[0].unit, Some("N.m"), "a direct motor on a hinge commands a torque");
+    assert_eq!(l.actuators[1].unit, None, "a position servo's ctrl is no force");
+    assert_eq!(l.sensors[0].names, ["sensor0"]);
+    assert_eq!(l.sensors[1].names, ["tip_1", "tip_2", "tip_3"]);
+}
+
+#[test]
+fn what_the_fmu_cannot_represent_is_refused_by_name() {
+    let free = r#"<mujoco><worldbody><body name="ball"><freejoint name="float"/><geom size="0.1"/></body></worldbody>
+        <actuator><motor name="m" site="s"/></actuator></mujoco>"#;
+    let free = free.replace(r#"<geom size="0.1"/>"#, r#"<geom size="0.1"/><site name="s"/>"#);
+    let err = layout(&free).unwrap_err();
+    assert!(err.contains("joint `float` (id 0) is a free joint"), "{err}");
+
+    let ball = r#"<mujoco><worldbody><body><joint type="ball"/><geom size="0.1"/></body></worldbody></mujoco>"#;
+    let err = layout(ball).unwrap_err();
+    assert!(err.contains("joint `joint0` (id 0) is a ball joint"), "{err}");
+
+    let none = r#"<mujoco><worldbody><body><joint name="j"/><geom size="0.1"/></body></worldbody></mujoco>"#;
+    let err = layout(none).unwrap_err();
+    assert!(err.contains("no actuator"), "{err}");
+
+    let twice = r#"<mujoco><worldbody><body><joint name="j"/><geom size="0.1"/></body></worldbody>
+        <actuator><motor name="x" joint="j"/></actuator><sensor><jointpos name="x" joint="j"/></sensor></mujoco>"#;
+    let err = layout(twice).unwrap_err();
+    assert!(err.contains("`x` is used twice: by actuator `x` (id 0) and by sensor `x` (id 0)"), "{err}");
+
+    // A name that equals another element's generated name, and one that equals the FMU's own.
+    let generated = r#"<mujoco><worldbody><body><joint name="j"/><geom size="0.1"/></body></worldbody>
+        <actuator><motor joint="j"/><motor name="actuator0" joint="j"/></actuator></mujoco>"#;
+    let err = layout(generated).unwrap_err();
+    assert!(err.contains("`actuator0` is used twice"), "{err}");
+    let own = generated.replace(r#"<motor joint="j"/>"#, "").replace("actuator0", "step_size");
+    let err = layout(&own).unwrap_err();
+    assert!(err.contains("`step_size` is used twice: by the FMU itself and by actuator `step_size` (id 0)"), "{err}");
+
+    let err = Layout::of(&compile(SLIDER).unwrap(), true).unwrap_err();
+    assert!(err.starts_with("--plant-compat: expected exactly two hinge joints"), "{err}");
+}
+
+#[test]
+fn a_broken_mjcf_reports_mujocos_own_error() {
+    let err = compile("<mujoco><worldbody><body><joint name='j'/></worldbody></mujoco>").unwrap_err();
+    assert!(err.contains("MuJoCo could not load") && err.contains("XML"), "{err}");
+    let err = load_model(std::path::Path::new("/nonexistent/model.xml")).unwrap_err();
+    assert!(err.contains("does not exist"), "{err}");
+}
+
+fn arm_plant() -> Plant {
+    let mut p = Plant::new(load_model(&arm_path()).unwrap(), true).unwrap();
+    p.initialize().unwrap();
+    p
+}
+
+fn torque(n: usize) -> [f64; 2] {
+    let t = n as f64 * 1e-3;
+    [80.0 * (3.0 * t).sin() + 150.0, 30.0 * (2.0 * t).cos() + 50.0]
+}
+
+#[test]
+fn the_arm_follows_the_rust_plant_over_two_trials_with_the_disturbance() {
+    // SPEC §7: the same torque sequence into MuJoCo and the Rust plant agree to 1e-8 rad over a trial;
+    // both restart at the boundary (trial_length 5 s) and see the disturbance pulse at 3 s.
+    let mut mj = arm_plant();
+    let c = PlantConfig::default();
+    let mut rust = TwoLinkArm::new(c.arm, c.disturbance, c.initial_state, 1e-3).unwrap();
+    let mut events = Vec::new();
+    let mut worst: f64 = 0.0;
+    for n in 0..10_000 {
+        let u = torque(n % 5000);
+        mj.ctrl.copy_from_slice(&u);
+        mj.do_step(1e-3, &mut events).unwrap();
+        let x = rust.step(u).unwrap();
+        if n % 5000 == 4999 {
+            rust.reset();
+            let x0 = rust.state();
+            assert_eq!([mj.q(0), mj.q(1), mj.dq(0), mj.dq(1)], [x0.q[0], x0.q[1], x0.dq[0], x0.dq[1]], "restart");
+            continue;
+        }
+        worst = worst.max((mj.q(0) - x.q[0]).abs()).max((mj.q(1) - x.q[1]).abs());
+    }
+    assert!(worst <= 1e-8, "max |Δq| = {worst:e} rad");
+    assert!(worst > 0.0, "the disturbance and the torques moved the arm");
+    assert_eq!(events.len(), 2, "{events:?}");
+    assert_eq!(mj.counters().trial, 3);
+}
+
+#[test]
+fn step_sizes_and_bad_states_are_errors_never_silent_resets() {
+    let mut p = arm_plant();
+    let mut ev = Vec::new();
+    for h in [1.5e-3, 0.0, -1e-3, f64::NAN, 2e3] {
+        let err = p.do_step(h, &mut ev).unwrap_err();
+        assert!(err.contains("communicationStepSize"), "{h}: {err}");
+    }
+    p.do_step(5e-3, &mut ev).unwrap();
+    assert_eq!(p.counters().steps, 5);
+    // A control MuJoCo would zero (|ctrl| > 1e10) or an acceleration it would reset: fmi2Error.
+    p.ctrl[0] = 1e12;
+    let err = p.do_step(1e-3, &mut ev).unwrap_err();
+    assert!(err.contains("MuJoCo warning") && err.contains("reset the simulation"), "{err}");
+    let mut p = arm_plant();
+    p.ctrl[0] = 1e9;
+    let err = (0..1000).find_map(|_| p.do_step(1e-3, &mut ev).err()).expect("the arm blows up");
+    assert!(err.contains("MuJoCo warning"), "{err}");
+}
+
+#[test]
+fn a_saved_state_continues_exactly_and_a_foreign_one_is_refused() {
+    let mut p = arm_plant();
+    let mut ev = Vec::new();
+    for n in 0..3100 {
+        p.ctrl.copy_from_slice(&torque(n));
+        p.do_step(1e-3, &mut ev).unwrap();
+    }
+    let saved = p.save();
+    let run = |p: &mut Plant| {
+        (3100..3300)
+            .map(|n| {
+                p.ctrl.copy_from_slice(&torque(n));
+                p.do_step(1e-3, &mut Vec::new()).unwrap();
+                [p.q(0), p.q(1), p.dq(0), p.dq(1)]
+            })
+            .collect::<Vec<_>>()
+    };
+    let first = run(&mut p);
+    p.restore(&saved).unwrap();
+    let again = run(&mut p);
+    assert_eq!(again[0], first[0]);
+    assert_eq!(again, first);
+    // Through JSON (as fmi2SerializeFMUstate does), too.
+    let back: fosmc_mujoco_fmu::plant::PlantState = serde_json::from_str(&serde_json::to_string(&saved).unwrap()).unwrap();
+    p.restore(&back).unwrap();
+    assert_eq!(run(&mut p), first);
+
+    let mut bad = saved.clone();
+    bad.physics.pop();
+    assert!(p.restore(&bad).unwrap_err().contains("another model"));
+    let mut bad = saved.clone();
+    bad.physics[3] = f64::NAN;
+    assert!(p.restore(&bad).unwrap_err().contains("non-finite"));
+    let mut bad = saved.clone();
+    bad.counters.step_in_trial = 6000;
+    assert!(p.restore(&bad).unwrap_err().contains("counters"));
+    let mut bad = saved;
+    bad.settings.step_size = 2e-3;
+    assert!(p.restore(&bad).unwrap_err().contains("step_size"));
+}
