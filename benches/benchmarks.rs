@@ -12,7 +12,7 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use fosmc::controller::{Controller, ControllerConfig, Measurement, Method};
 use fosmc::fractional::{FractionalConfig, FractionalDerivative, FractionalMethod};
 use fosmc::plant::{rk4_step, ArmParameters, ArmState, Disturbance, TwoLinkArm};

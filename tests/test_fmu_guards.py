@@ -123,7 +123,7 @@ def test_tampered_state_is_refused_at_deserialization(open_fmu, loop):
     # A hand-edited state (fism claimed, ismc's operators kept) contradicts its own configuration: the
     # library refuses to deserialise it, so fmi2DeSerializeFMUstate returns fmi2Error naming the problem
     # instead of handing back a state that could misbehave. (A panic becoming fmi2Fatal is tested on the
-    # FMU's call guard itself, `fmu/src/ffi/guard.rs`: no model path is known to panic.)
+    # FMU's call guard itself, `fmu/glue/src/ffi/guard.rs`: no model path is known to panic.)
     c = open_fmu("controller", "tampered")
     data = json.loads(c.fmu.serializeFMUstate(c.fmu.getFMUstate()))
     data["model"]["controller"]["config"]["method"] = "fism"

@@ -1,44 +1,51 @@
 //! The variable tables and what they generate: invariants of the tables, the XML as the `fmi` crate's
 //! schema reads it, the GUID, and every setter writing its own field only.
 
-use fosmc_fmu::description::{guid, model_description, table_fingerprint};
-use fosmc_fmu::instance::Instance;
-use fosmc_fmu::logging::Logger;
-use fosmc_fmu::variables::{check_table, Access, Causality};
-use fosmc_fmu::{ControllerModel, Model, PlantModel};
+use fmu_glue::description::{guid, model_description, table_fingerprint};
+use fmu_glue::logging::Logger;
+use fmu_glue::variables::check_table;
+use fmu_glue::{Access, Causality, Instance, Model};
+use fosmc_fmu::{ControllerModel, PlantModel};
+
+fn fresh<M: Model>() -> M {
+    M::instantiate(None).expect("the models need no resources")
+}
 
 fn check<M: Model>() {
-    check_table(M::variables()).unwrap_or_else(|e| panic!("{}: {e}", M::info().identifier));
-    let xml = model_description::<M>();
+    let model = fresh::<M>();
+    let id = model.info().identifier;
+    let vars = model.variables();
+    check_table(&vars).unwrap_or_else(|e| panic!("{id}: {e}"));
+    let xml = model_description(&model);
     let md: fmi::fmi2::schema::Fmi2ModelDescription = xml.parse().expect("the fmi crate's schema parses the XML");
-    assert_eq!(md.guid, guid::<M>());
-    assert_eq!(md.model_variables.variables.len(), M::variables().len());
+    assert_eq!(md.guid, guid(&model));
+    assert_eq!(md.model_variables.variables.len(), vars.len());
     let cs = md.co_simulation.as_ref().expect("CoSimulation element");
-    assert_eq!(cs.model_identifier, M::info().identifier);
+    assert_eq!(cs.model_identifier, id);
     assert_eq!(cs.can_handle_variable_communication_step_size, Some(false));
     assert_eq!((cs.can_get_and_set_fmu_state, cs.can_serialize_fmu_state), (Some(true), Some(true)));
     assert_eq!(cs.can_not_use_memory_management_functions, Some(true));
     // Every unit used is defined.
-    for v in M::variables() {
+    for v in vars.iter() {
         if let Some(u) = v.unit() {
-            assert!(xml.contains(&format!("<Unit name=\"{u}\">")), "{}: unit {u} of `{}` is not defined", M::info().identifier, v.name);
+            assert!(xml.contains(&format!("<Unit name=\"{u}\">")), "{id}: unit {u} of `{}` is not defined", v.name);
         }
     }
-    assert_eq!(md.model_structure.outputs.unknowns.len(), M::variables().iter().filter(|v| v.causality == Causality::Output).count());
+    assert_eq!(md.model_structure.outputs.unknowns.len(), vars.iter().filter(|v| v.causality == Causality::Output).count());
 }
 
 #[test]
 fn tables_are_consistent_and_the_xml_parses() {
     check::<ControllerModel>();
     check::<PlantModel>();
-    assert_ne!(guid::<ControllerModel>(), guid::<PlantModel>());
-    assert_eq!(guid::<ControllerModel>(), guid::<ControllerModel>(), "the GUID is a pure function of the table");
-    assert!(table_fingerprint::<ControllerModel>().contains("7|beta|Real|parameter|fixed|exact||0.7|"));
+    assert_ne!(guid(&fresh::<ControllerModel>()), guid(&fresh::<PlantModel>()));
+    assert_eq!(guid(&fresh::<ControllerModel>()), guid(&fresh::<ControllerModel>()), "the GUID is a pure function of the table");
+    assert!(table_fingerprint(&fresh::<ControllerModel>()).contains("7|beta|Real|parameter|fixed|exact||0.7|"));
 }
 
 #[test]
 fn enumerations_follow_the_library_order() {
-    let xml = model_description::<ControllerModel>();
+    let xml = model_description(&fresh::<ControllerModel>());
     for (i, m) in fosmc::Method::ALL.iter().enumerate() {
         assert!(xml.contains(&format!("<Item name=\"{}\" value=\"{}\"", m.name(), i + 1)));
     }
@@ -49,9 +56,10 @@ fn enumerations_follow_the_library_order() {
 
 /// Setting one variable changes that variable only (no two table rows share a field by mistake).
 fn setters_are_independent<M: Model>() {
-    let table = M::variables();
+    let model = fresh::<M>();
+    let (id, g, table) = (model.info().identifier, guid(&model), model.variables());
     for target in table.iter().filter(|v| v.access.is_settable()) {
-        let mut inst = Instance::<M>::new(&guid::<M>(), Logger::new(None, std::ptr::null_mut(), "t", false));
+        let mut inst = Instance::<M>::new(&g, Logger::new(None, std::ptr::null_mut(), "t", false), None, fresh::<M>());
         inst.enter_initialization_mode().unwrap();
         let before: Vec<String> = table.iter().map(|v| v.access.format_value(inst.model())).collect();
         let result = match &target.access {
@@ -68,7 +76,7 @@ fn setters_are_independent<M: Model>() {
             if v.depends_on.contains(&target.name) {
                 continue;
             }
-            assert_eq!(changed, v.vr == target.vr, "{}: setting `{}` changed `{}` ({old} -> {now})", M::info().identifier, target.name, v.name);
+            assert_eq!(changed, v.vr == target.vr, "{id}: setting `{}` changed `{}` ({old} -> {now})", target.name, v.name);
         }
     }
 }

@@ -9,6 +9,8 @@
 //! except a failing `fmi2DoStep`, after which the model's state is undefined until a reset or a restore.
 
 use std::ffi::CString;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
@@ -16,7 +18,7 @@ use crate::ffi::types::Fmi2Status;
 use crate::logging::{c_string, Category, Logger};
 use crate::model::Model;
 use crate::state_machine::{Call, Mode};
-use crate::variables::{Access, Causality, Variability, Variable};
+use crate::variables::{Access, Causality, Setter, Variability, Variable};
 
 /// A failed call: the status to return and the message for the host.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,22 +48,24 @@ impl FmuError {
     }
 }
 
+/// Finds the setter of type `T` in an [`Access`], if it is of that type.
+type SetterOf<M, T> = for<'a> fn(&'a Access<M>) -> Option<&'a Option<Setter<M, T>>>;
+
 /// What every instance method returns.
 pub type CallResult<T = ()> = Result<T, FmuError>;
 
-/// Everything `fmi2GetFMUstate` saves: the model (parameters, inputs, outputs, learned state) and the
-/// instance's time and mode. It is also what `fmi2SerializeFMUstate` writes, as JSON.
+/// Everything `fmi2GetFMUstate` saves: the model's state (parameters, inputs, outputs, learned state)
+/// and the instance's time and mode. It is also what `fmi2SerializeFMUstate` writes, as JSON.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(bound = "M: Model")]
-pub struct Snapshot<M> {
+pub struct Snapshot<S> {
     /// The GUID of the FMU it was taken from (checked on restore).
     pub guid: String,
     /// State-machine state at the time.
     pub mode: Mode,
     /// From `fmi2SetupExperiment`.
     pub start_time: f64,
-    /// The model itself.
-    pub model: M,
+    /// The model's own state ([`Model::save`]).
+    pub model: S,
 }
 
 /// An instance of model `M`.
@@ -71,6 +75,10 @@ pub struct Instance<M: Model> {
     mode: Mode,
     start_time: f64,
     model: M,
+    /// The model's variable table (fixed for the instance's life).
+    table: Arc<[Variable<M>]>,
+    /// Where the model was instantiated from (for `fmi2Reset`).
+    resources: Option<PathBuf>,
     /// Keeps the strings of the last `fmi2GetString` alive, as the standard requires.
     strings: Vec<CString>,
 }
@@ -80,9 +88,25 @@ pub struct Instance<M: Model> {
 pub const TIME_TOLERANCE: f64 = 1e-6;
 
 impl<M: Model> Instance<M> {
-    /// A new instance in the `instantiated` state with every variable at its start value.
-    pub fn new(guid: &str, logger: Logger) -> Self {
-        Instance { guid: guid.to_string(), logger, mode: Mode::Instantiated, start_time: 0.0, model: M::default_model(), strings: Vec::new() }
+    /// A new instance of `model` (as [`Model::instantiate`] built it from `resources`) in the
+    /// `instantiated` state.
+    pub fn new(guid: &str, logger: Logger, resources: Option<&Path>, model: M) -> Self {
+        let table = model.variables();
+        Instance {
+            guid: guid.to_string(),
+            logger,
+            mode: Mode::Instantiated,
+            start_time: 0.0,
+            model,
+            table,
+            resources: resources.map(Path::to_path_buf),
+            strings: Vec::new(),
+        }
+    }
+
+    /// The GUID it was instantiated with.
+    pub fn guid(&self) -> &str {
+        &self.guid
     }
 
     /// The state-machine state.
@@ -187,7 +211,8 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2Reset`: back to `instantiated` with every variable at its start value.
     pub fn reset(&mut self) -> CallResult {
-        self.model = M::default_model();
+        self.model = M::instantiate(self.resources.as_deref()).map_err(|e| FmuError::error(e.0))?;
+        self.table = self.model.variables();
         self.start_time = 0.0;
         self.mode = Mode::Instantiated;
         Ok(())
@@ -219,9 +244,9 @@ impl<M: Model> Instance<M> {
         result.map_err(|e| FmuError::error(format!("at t = {t} s: {}", e.0)))
     }
 
-    fn variable(&self, vr: u32) -> CallResult<&'static Variable<M>> {
-        M::variables().iter().find(|v| v.vr == vr).ok_or_else(|| {
-            FmuError::error(format!("unknown value reference {vr} (not in the modelDescription.xml of {})", M::info().identifier))
+    fn variable(&self, vr: u32) -> CallResult<&Variable<M>> {
+        self.table.iter().find(|v| v.vr == vr).ok_or_else(|| {
+            FmuError::error(format!("unknown value reference {vr} (not in the modelDescription.xml of {})", self.model.info().identifier))
         })
     }
 
@@ -306,48 +331,75 @@ impl<M: Model> Instance<M> {
         Ok(self.strings.iter().map(|s| s.as_ptr()).collect())
     }
 
-    /// `fmi2SetReal`: every value must be finite; all are checked before any is written.
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
+    /// Write `values` to `vrs` with the setter `pick` finds in each variable: every variable is checked
+    /// (type, settable now, `check` on the value) before any is written, then the model hears of it.
+    fn set_values<T: Copy>(
+        &mut self,
+        vrs: &[u32],
+        values: &[T],
+        type_name: &str,
+        pick: SetterOf<M, T>,
+        check: impl Fn(&Variable<M>, T) -> CallResult,
+    ) -> CallResult {
+        let table = Arc::clone(&self.table);
         let mut setters = Vec::with_capacity(vrs.len());
         for (vr, value) in vrs.iter().zip(values) {
             let v = self.variable(*vr)?;
-            let Access::Real { set, .. } = &v.access else { return Err(Self::wrong_type(v, "Real")) };
+            let Some(set) = pick(&v.access) else { return Err(Self::wrong_type(v, type_name)) };
             self.check_settable(v)?;
-            if !value.is_finite() {
-                return Err(FmuError::error(format!("`{}` = {value} rejected: values must be finite", v.name)));
-            }
-            setters.push((set.expect("settable variables have setters (check_table)"), *value));
+            check(v, *value)?;
+            debug_assert!(set.is_some(), "check_table: settable variables have setters");
+            let index = table.iter().position(|w| w.vr == *vr).expect("found above");
+            setters.push((index, *value));
         }
-        setters.into_iter().for_each(|(set, value)| set(&mut self.model, value));
+        for (index, value) in setters {
+            if let Some(set) = pick(&table[index].access).and_then(Option::as_ref) {
+                set(&mut self.model, value);
+            }
+        }
+        if !vrs.is_empty() {
+            self.model.inputs_changed();
+        }
         Ok(())
+    }
+
+    /// `fmi2SetReal`: every value must be finite; all are checked before any is written.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
+        fn pick<M>(a: &Access<M>) -> Option<&Option<Setter<M, f64>>> {
+            match a {
+                Access::Real { set, .. } => Some(set),
+                _ => None,
+            }
+        }
+        self.set_values(vrs, values, "Real", pick::<M>, |v, value: f64| {
+            if value.is_finite() {
+                Ok(())
+            } else {
+                Err(FmuError::error(format!("`{}` = {value} rejected: values must be finite", v.name)))
+            }
+        })
     }
 
     /// `fmi2SetInteger` (Integers and Enumerations; ranges are checked at initialization).
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
-        let mut setters = Vec::with_capacity(vrs.len());
-        for (vr, value) in vrs.iter().zip(values) {
-            let v = self.variable(*vr)?;
-            let (Access::Integer { set, .. } | Access::Enumeration { set, .. }) = &v.access else {
-                return Err(Self::wrong_type(v, "Integer"));
-            };
-            self.check_settable(v)?;
-            setters.push((set.expect("settable variables have setters (check_table)"), *value));
+        fn pick<M>(a: &Access<M>) -> Option<&Option<Setter<M, i32>>> {
+            match a {
+                Access::Integer { set, .. } | Access::Enumeration { set, .. } => Some(set),
+                _ => None,
+            }
         }
-        setters.into_iter().for_each(|(set, value)| set(&mut self.model, value));
-        Ok(())
+        self.set_values(vrs, values, "Integer", pick::<M>, |_, _| Ok(()))
     }
 
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
-        let mut setters = Vec::with_capacity(vrs.len());
-        for (vr, value) in vrs.iter().zip(values) {
-            let v = self.variable(*vr)?;
-            let Access::Boolean { set, .. } = &v.access else { return Err(Self::wrong_type(v, "Boolean")) };
-            self.check_settable(v)?;
-            setters.push((set.expect("settable variables have setters (check_table)"), *value));
+        fn pick<M>(a: &Access<M>) -> Option<&Option<Setter<M, bool>>> {
+            match a {
+                Access::Boolean { set, .. } => Some(set),
+                _ => None,
+            }
         }
-        setters.into_iter().for_each(|(set, value)| set(&mut self.model, value));
-        Ok(())
+        self.set_values(vrs, values, "Boolean", pick::<M>, |_, _| Ok(()))
     }
 
     /// `fmi2SetString`: no String variable is settable, so this only reports why.
@@ -363,35 +415,39 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetFMUstate`: a copy of everything.
-    pub fn snapshot(&self) -> Snapshot<M> {
-        Snapshot { guid: self.guid.clone(), mode: self.mode, start_time: self.start_time, model: self.model.clone() }
+    pub fn snapshot(&self) -> Snapshot<M::State> {
+        Snapshot { guid: self.guid.clone(), mode: self.mode, start_time: self.start_time, model: self.model.save() }
     }
 
-    /// `fmi2SetFMUstate`: back to a snapshot of this FMU (the mode included).
-    pub fn restore(&mut self, snapshot: &Snapshot<M>) -> CallResult {
+    /// `fmi2SetFMUstate`: back to a snapshot of this FMU (the mode included). The model checks its part
+    /// before anything changes.
+    pub fn restore(&mut self, snapshot: &Snapshot<M::State>) -> CallResult {
         if snapshot.guid != self.guid {
             return Err(FmuError::error(format!("the FMU state is of GUID {}, this FMU is {}", snapshot.guid, self.guid)));
         }
         if snapshot.mode == Mode::Fatal {
             return Err(FmuError::error("the FMU state was taken in the fatal state"));
         }
+        if !snapshot.start_time.is_finite() {
+            return Err(FmuError::error(format!("the FMU state has start time {}", snapshot.start_time)));
+        }
+        self.model.restore(&snapshot.model).map_err(|e| FmuError::error(format!("the FMU state is refused: {}", e.0)))?;
         self.mode = snapshot.mode;
         self.start_time = snapshot.start_time;
-        self.model = snapshot.model.clone();
         self.log(Fmi2Status::Ok, Category::Events, &format!("FMU state restored: t = {} s, state {}", self.time(), self.mode.name()));
         Ok(())
     }
 
     /// `fmi2SerializeFMUstate`: the snapshot as JSON (exact: floats round-trip).
-    pub fn serialize(snapshot: &Snapshot<M>) -> CallResult<Vec<u8>> {
+    pub fn serialize(snapshot: &Snapshot<M::State>) -> CallResult<Vec<u8>> {
         serde_json::to_vec(snapshot).map_err(|e| FmuError::error(format!("cannot serialise the FMU state: {e}")))
     }
 
     /// `fmi2DeSerializeFMUstate`: parse bytes written by [`Instance::serialize`] for this FMU.
-    pub fn deserialize(&self, bytes: &[u8]) -> CallResult<Snapshot<M>> {
-        let not_ours = |e: serde_json::Error| {
-            FmuError::error(format!("the {} bytes are not a serialised state of {}: {e}", bytes.len(), M::info().identifier))
-        };
+    pub fn deserialize(&self, bytes: &[u8]) -> CallResult<Snapshot<M::State>> {
+        let id = self.model.info().identifier;
+        let not_ours =
+            |e: serde_json::Error| FmuError::error(format!("the {} bytes are not a serialised state of {id}: {e}", bytes.len()));
         // The GUID first, so that a state of another FMU is named as such.
         #[derive(Deserialize)]
         struct Header {

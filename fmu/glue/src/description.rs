@@ -25,6 +25,9 @@ const UNITS: &[(&str, &[(&str, i32)])] = &[
     ("kg.m2", &[("kg", 1), ("m", 2)]),
     ("kg.m", &[("kg", 1), ("m", 1)]),
     ("m/s2", &[("m", 1), ("s", -2)]),
+    ("m", &[("m", 1)]),
+    ("m/s", &[("m", 1), ("s", -1)]),
+    ("N", &[("kg", 1), ("m", 1), ("s", -2)]),
 ];
 
 /// Escape text for an XML attribute.
@@ -32,18 +35,19 @@ pub fn xml_escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;").replace('\'', "&apos;")
 }
 
-/// The start value of `v` as written in the XML (from the default model), if it has one.
-pub fn start_value<M: Model>(v: &Variable<M>) -> Option<String> {
-    v.has_start().then(|| v.access.format_value(&M::default_model()))
+/// The start value of `v` as written in the XML (read from `model`, freshly instantiated), if it has one.
+pub fn start_value<M: Model>(model: &M, v: &Variable<M>) -> Option<String> {
+    v.has_start().then(|| v.access.format_value(model))
 }
 
 /// The canonical text of the table: one line per variable with every attribute, then the enumerations.
-pub fn table_fingerprint<M: Model>() -> String {
-    let mut text = format!("fmi2 cs {}\n", M::info().identifier);
-    for v in M::variables() {
+/// `model` is freshly instantiated (its values are the start values).
+pub fn table_fingerprint<M: Model>(model: &M) -> String {
+    let mut text = format!("fmi2 cs {}\n", model.info().identifier);
+    for v in model.variables().iter() {
         let _ = writeln!(
             text,
-            "{}|{}|{}|{}|{}|{}|{}|{}|{}|{}",
+            "{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}",
             v.vr,
             v.name,
             v.access.type_name(),
@@ -51,12 +55,13 @@ pub fn table_fingerprint<M: Model>() -> String {
             v.variability.name(),
             v.initial.map_or("", |i| i.name()),
             v.unit().unwrap_or(""),
-            start_value(v).unwrap_or_default(),
+            start_value(model, v).unwrap_or_default(),
             v.depends_on.join(","),
+            v.feedthrough.join(","),
             v.description
         );
     }
-    for ty in M::enum_types() {
+    for ty in model.enum_types() {
         let items: Vec<String> = (ty.items)().iter().map(|(n, d)| format!("{n}:{d}")).collect();
         let _ = writeln!(text, "enum {}|{}", ty.name, items.join(","));
     }
@@ -64,20 +69,23 @@ pub fn table_fingerprint<M: Model>() -> String {
 }
 
 /// The GUID: SHA-256 of [`table_fingerprint`], first 128 bits as `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`.
-pub fn guid<M: Model>() -> String {
-    let digest = Sha256::digest(table_fingerprint::<M>().as_bytes());
+pub fn guid<M: Model>(model: &M) -> String {
+    let digest = Sha256::digest(table_fingerprint(model).as_bytes());
     let hex: String = digest.iter().take(16).map(|b| format!("{b:02x}")).collect();
     format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
 }
 
-/// 1-based index of the variable called `name` in the table (ModelStructure refers to indices).
-fn index_of<M: Model>(name: &str) -> usize {
-    M::variables().iter().position(|v| v.name == name).map(|i| i + 1).expect("check_table: dependencies exist")
+/// The 1-based indices of the variables called `names` in `table`, ascending, as ModelStructure writes
+/// them (`check_table` guarantees they exist).
+fn indices<M>(table: &[Variable<M>], names: &[String]) -> String {
+    let mut found: Vec<usize> = names.iter().filter_map(|n| table.iter().position(|v| v.name == *n)).map(|i| i + 1).collect();
+    found.sort_unstable();
+    found.iter().map(usize::to_string).collect::<Vec<_>>().join(" ")
 }
 
 /// The type element of a ScalarVariable (`<Real unit=".." start=".."/>` etc.).
-fn type_element<M: Model>(v: &Variable<M>) -> String {
-    let start = start_value(v).map(|s| format!(" start=\"{}\"", xml_escape(&s))).unwrap_or_default();
+fn type_element<M: Model>(model: &M, v: &Variable<M>) -> String {
+    let start = start_value(model, v).map(|s| format!(" start=\"{}\"", xml_escape(&s))).unwrap_or_default();
     match &v.access {
         Access::Real { unit, .. } => {
             let unit = unit.map(|u| format!(" unit=\"{u}\"")).unwrap_or_default();
@@ -90,18 +98,18 @@ fn type_element<M: Model>(v: &Variable<M>) -> String {
     }
 }
 
-/// The whole `modelDescription.xml` of model `M`.
-pub fn model_description<M: Model>() -> String {
-    let info = M::info();
-    let vars = M::variables();
+/// The whole `modelDescription.xml` of `model` (freshly instantiated: its values are the start values).
+pub fn model_description<M: Model>(model: &M) -> String {
+    let info = model.info();
+    let vars = model.variables();
     let mut x = String::new();
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         x,
         r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{desc}" version="{version}" license="MIT OR Apache-2.0" generationTool="fosmc-fmu {version}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
         id = info.identifier,
-        guid = guid::<M>(),
-        desc = xml_escape(info.description),
+        guid = guid(model),
+        desc = xml_escape(&info.description),
         version = env!("CARGO_PKG_VERSION"),
     );
     let _ = writeln!(
@@ -120,9 +128,10 @@ pub fn model_description<M: Model>() -> String {
         let _ = writeln!(x, "  </UnitDefinitions>");
     }
 
-    if !M::enum_types().is_empty() {
+    let enum_types = model.enum_types();
+    if !enum_types.is_empty() {
         let _ = writeln!(x, "  <TypeDefinitions>");
-        for ty in M::enum_types() {
+        for ty in enum_types {
             let _ = writeln!(x, "    <SimpleType name=\"{}\" description=\"{}\">\n      <Enumeration>", ty.name, xml_escape(ty.description));
             for (i, (name, desc)) in (ty.items)().iter().enumerate() {
                 let _ = writeln!(x, "        <Item name=\"{name}\" value=\"{}\" description=\"{}\"/>", i + 1, xml_escape(desc));
@@ -156,19 +165,19 @@ pub fn model_description<M: Model>() -> String {
             i + 1,
             v.name,
             v.vr,
-            xml_escape(v.description),
+            xml_escape(&v.description),
             v.causality.name(),
             v.variability.name(),
-            type_element(v)
+            type_element(model, v)
         );
     }
     let _ = writeln!(x, "  </ModelVariables>");
 
-    // Outputs have no direct feedthrough: the outputs after fmi2DoStep(t, h) were computed from the inputs
-    // held at t, not from those set at t + h.
+    // An output's dependencies are the inputs it follows directly (direct feedthrough); none listed means
+    // it depends on no input within the communication point.
     let _ = writeln!(x, "  <ModelStructure>\n    <Outputs>");
-    for (i, _) in vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output) {
-        let _ = writeln!(x, "      <Unknown index=\"{}\" dependencies=\"\"/>", i + 1);
+    for (i, v) in vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output) {
+        let _ = writeln!(x, "      <Unknown index=\"{}\" dependencies=\"{}\"/>", i + 1, indices(&vars, &v.feedthrough));
     }
     let _ = writeln!(x, "    </Outputs>");
     let initial_unknowns: Vec<(usize, &Variable<M>)> = vars
@@ -182,10 +191,7 @@ pub fn model_description<M: Model>() -> String {
     if !initial_unknowns.is_empty() {
         let _ = writeln!(x, "    <InitialUnknowns>");
         for (index, v) in initial_unknowns {
-            let mut deps: Vec<usize> = v.depends_on.iter().map(|d| index_of::<M>(d)).collect();
-            deps.sort_unstable();
-            let deps: Vec<String> = deps.iter().map(usize::to_string).collect();
-            let _ = writeln!(x, "      <Unknown index=\"{index}\" dependencies=\"{}\"/>", deps.join(" "));
+            let _ = writeln!(x, "      <Unknown index=\"{index}\" dependencies=\"{}\"/>", indices(&vars, &v.depends_on));
         }
         let _ = writeln!(x, "    </InitialUnknowns>");
     }

@@ -6,7 +6,8 @@
 //! and the disturbance is evaluated in trial-local time. So controller FMU + plant FMU run the SPEC's
 //! trials with a plain master loop. Before the first step the outputs are the initial state.
 
-use std::sync::OnceLock;
+use std::path::Path;
+use std::sync::{Arc, OnceLock};
 
 use serde::{Deserialize, Serialize};
 
@@ -14,8 +15,9 @@ use fosmc::experiment::PlantConfig;
 use fosmc::{ArmState, ControllerConfig, TwoLinkArm};
 
 use crate::controller_model::fosmc_version;
-use crate::model::{rename_fields, Model, ModelError, ModelInfo};
-use crate::variables::{Access, EnumType, Initial, Variability, Variable};
+use fmu_glue::{Access, EnumType, Initial, Model, ModelError, ModelInfo, Variability, Variable};
+
+use crate::rename_fields;
 
 /// Relative tolerance on `h` being an integer multiple of `step_size` (see
 /// [`crate::controller_model::STEP_SIZE_TOLERANCE`] for why it is not 0).
@@ -74,13 +76,13 @@ fn fmu_name(field: &str) -> Option<&'static str> {
 
 macro_rules! real {
     ($unit:expr, |$m:ident| $place:expr) => {
-        Access::Real { unit: $unit, get: |$m: &PlantModel| $place, set: Some(|$m: &mut PlantModel, v: f64| $place = v) }
+        Access::real($unit, |$m: &PlantModel| $place, |$m: &mut PlantModel, v: f64| $place = v)
     };
 }
 
 macro_rules! real_out {
     ($unit:expr, |$m:ident| $value:expr) => {
-        Access::Real { unit: $unit, get: |$m: &PlantModel| $value, set: None }
+        Access::real_out($unit, |$m: &PlantModel| $value)
     };
 }
 
@@ -102,10 +104,7 @@ fn table() -> Vec<Variable<PlantModel>> {
         V::parameter(4, "g1", "First gravity coefficient (15)", real!(moment, |m| m.config.arm.g1)),
         V::parameter(5, "g2", "Second gravity coefficient (8.75)", real!(moment, |m| m.config.arm.g2)),
         V::parameter(6, "g", "Gravitational acceleration", real!(accel, |m| m.config.arm.g)),
-        V::parameter(7, "disturbance_enabled", "Apply the disturbance pulse F(t) on both joints", Access::Boolean {
-            get: |m| m.config.disturbance.enabled,
-            set: Some(|m, v| m.config.disturbance.enabled = v),
-        }),
+        V::parameter(7, "disturbance_enabled", "Apply the disturbance pulse F(t) on both joints", Access::boolean(|m: &PlantModel| m.config.disturbance.enabled, |m: &mut PlantModel, v| m.config.disturbance.enabled = v)),
         V::parameter(8, "disturbance_amplitude", "Peak of F(t)", real!(nm, |m| m.config.disturbance.amplitude)),
         V::parameter(9, "disturbance_centre", "Time of the peak within a trial", real!(s, |m| m.config.disturbance.centre)),
         V::parameter(10, "disturbance_width", "Standard deviation of the pulse", real!(s, |m| m.config.disturbance.width)),
@@ -125,51 +124,48 @@ fn table() -> Vec<Variable<PlantModel>> {
         V::output(202, "dq1", "Rate of joint 1", cont, calc, real_out!(rad_s, |m| m.state().dq[0])).depending_on(&["dq1_0"]),
         V::output(203, "dq2", "Rate of joint 2", cont, calc, real_out!(rad_s, |m| m.state().dq[1])).depending_on(&["dq2_0"]),
         // Calculated parameters 300..
-        V::calculated(300, "steps_per_trial", "round(trial_length / step_size); 0 = endless", &["trial_length", "step_size"], Access::Integer {
-            get: |m| m.steps_per_trial_value().unwrap_or(0).min(i32::MAX as u64) as i32,
-            set: None,
-        }),
+        V::calculated(300, "steps_per_trial", "round(trial_length / step_size); 0 = endless", &["trial_length", "step_size"], Access::integer_out(|m: &PlantModel| m.steps_per_trial_value().unwrap_or(0).min(i32::MAX as u64) as i32)),
         // Constants 400..
-        V::constant(400, "library_version", "Version of the fosmc library inside", Access::String {
-            get: |_| fosmc_version().to_string(),
-        }),
+        V::constant(400, "library_version", "Version of the fosmc library inside", Access::string(|_: &PlantModel| fosmc_version().to_string())),
     ]
 }
 
 impl Model for PlantModel {
-    fn info() -> ModelInfo {
+    type State = PlantModel;
+
+    fn instantiate(_resources: Option<&Path>) -> Result<Self, ModelError> {
+        Ok(Self::start())
+    }
+
+    fn info(&self) -> ModelInfo {
         let d = ControllerConfig::default();
         ModelInfo {
-            identifier: "fosmc_plant",
+            identifier: "fosmc_plant".into(),
             description: "Two-link arm of the paper's eqs. (1) and (35) with the Gaussian disturbance pulse, \
-                          RK4 with zero-order-hold torques, restarting at every trial (fosmc).",
+                          RK4 with zero-order-hold torques, restarting at every trial (fosmc)."
+                .into(),
             default_experiment: (0.0, 10.0 * d.trial_length, d.sample_time),
         }
     }
 
-    fn variables() -> &'static [Variable<Self>] {
-        static TABLE: OnceLock<Vec<Variable<PlantModel>>> = OnceLock::new();
-        TABLE.get_or_init(table)
+    fn variables(&self) -> Arc<[Variable<Self>]> {
+        static TABLE: OnceLock<Arc<[Variable<PlantModel>]>> = OnceLock::new();
+        TABLE.get_or_init(|| Arc::from(table())).clone()
     }
 
-    fn enum_types() -> &'static [&'static EnumType] {
-        &[]
+    fn enum_types(&self) -> Vec<&'static EnumType> {
+        Vec::new()
     }
 
-    fn default_model() -> Self {
-        // The SPEC's trial: T and dt as the controller's defaults (5 s, 1 ms).
-        let d = ControllerConfig::default();
-        PlantModel {
-            config: PlantConfig::default(),
-            step_size: d.sample_time,
-            trial_length: d.trial_length,
-            tau: [0.0; 2],
-            arm: None,
-            steps_per_trial: None,
-            step_in_trial: 0,
-            steps: 0,
-            trial: 1,
-        }
+    fn save(&self) -> Self::State {
+        self.clone()
+    }
+
+    fn restore(&mut self, state: &Self::State) -> Result<(), ModelError> {
+        // A state from outside was already checked by its deserialisation (the library's checked
+        // `Deserialize`); one from fmi2GetFMUstate is a copy of this model.
+        *self = state.clone();
+        Ok(())
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {
@@ -219,5 +215,24 @@ impl Model for PlantModel {
             }
         }
         Ok(())
+    }
+}
+
+impl PlantModel {
+    /// Every parameter at the library's default (SPEC), nothing computed yet.
+    pub fn start() -> Self {
+        // The SPEC's trial: T and dt as the controller's defaults (5 s, 1 ms).
+        let d = ControllerConfig::default();
+        PlantModel {
+            config: PlantConfig::default(),
+            step_size: d.sample_time,
+            trial_length: d.trial_length,
+            tau: [0.0; 2],
+            arm: None,
+            steps_per_trial: None,
+            step_in_trial: 0,
+            steps: 0,
+            trial: 1,
+        }
     }
 }

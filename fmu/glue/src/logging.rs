@@ -57,7 +57,7 @@ pub fn c_string(s: &str) -> CString {
 }
 
 /// The host's logger as given to `fmi2Instantiate`, and the debug switches.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Logger {
     callback: Fmi2CallbackLogger,
     environment: Fmi2ComponentEnvironment,

@@ -6,14 +6,16 @@
 //! its reference in trial-local time. Before the first step the outputs hold their start values (0, and
 //! `trial` = 1): nothing is computed until the first sample.
 
-use std::sync::OnceLock;
+use std::path::Path;
+use std::sync::{Arc, OnceLock};
 
 use serde::{Deserialize, Serialize};
 
 use fosmc::{ControlOutput, Controller, ControllerConfig, FractionalMethod, Measurement, Method, Reference, ReferenceSample};
 
-use crate::model::{rename_fields, Model, ModelError, ModelInfo};
-use crate::variables::{Access, EnumType, Initial, Variability, Variable};
+use fmu_glue::{Access, EnumType, Initial, Model, ModelError, ModelInfo, Variability, Variable};
+
+use crate::rename_fields;
 
 /// Relative tolerance on `h == sample_time`. A master that computes `h` as the difference of two
 /// communication points (fmpy does: `t_(n+1) - t_n`) is off by a few ulp of `t`, i.e. ~1e-12 relative.
@@ -146,14 +148,14 @@ fn fmu_name(field: &str) -> Option<&'static str> {
 /// `Access::Real` with a unit.
 macro_rules! real {
     ($unit:expr, |$m:ident| $place:expr) => {
-        Access::Real { unit: $unit, get: |$m: &ControllerModel| $place, set: Some(|$m: &mut ControllerModel, v: f64| $place = v) }
+        Access::real($unit, |$m: &ControllerModel| $place, |$m: &mut ControllerModel, v: f64| $place = v)
     };
 }
 
 /// A read-only Real output.
 macro_rules! real_out {
     ($unit:expr, |$m:ident| $value:expr) => {
-        Access::Real { unit: $unit, get: |$m: &ControllerModel| $value, set: None }
+        Access::real_out($unit, |$m: &ControllerModel| $value)
     };
 }
 
@@ -168,11 +170,7 @@ fn table() -> Vec<Variable<ControllerModel>> {
     let (disc, exact) = (Variability::Discrete, Initial::Exact);
     vec![
         // Parameters 1..: SPEC section 3.
-        V::parameter(1, "method", "Controller: ismc, rism, fism, rfism, fismsc, rfismsc", Access::Enumeration {
-            ty: &METHOD,
-            get: |m| m.ints.method,
-            set: Some(|m, v| m.ints.method = v),
-        }),
+        V::parameter(1, "method", "Controller: ismc, rism, fism, rfism, fismsc, rfismsc", Access::enumeration(&METHOD, |m: &ControllerModel| m.ints.method, |m: &mut ControllerModel, v| m.ints.method = v)),
         V::parameter(2, "sample_time", "Sample time dt; every fmi2DoStep must have h = sample_time", real!(s, |m| m.config.sample_time)),
         V::parameter(3, "c1", "Surface gain c of joint 1", real!(per_s, |m| m.config.c[0])),
         V::parameter(4, "c2", "Surface gain c of joint 2", real!(per_s, |m| m.config.c[1])),
@@ -185,35 +183,15 @@ fn table() -> Vec<Variable<ControllerModel>> {
         V::parameter(11, "learning_gain", "Iterative learning gain L", real!(per_s, |m| m.config.learning_gain)),
         V::parameter(12, "trial_length", "Trial length T; 0 = one endless trial, no learning", real!(s, |m| m.config.trial_length)),
         V::parameter(13, "model_scale", "rho: the nominal model is rho (M, C, G); 1 = exact model", real!(None, |m| m.config.model_scale)),
-        V::parameter(14, "reference", "Reference: sine, step or external (inputs qd*)", Access::Enumeration {
-            ty: &REFERENCE,
-            get: |m| m.ints.reference,
-            set: Some(|m, v| m.ints.reference = v),
-        }),
-        V::parameter(15, "fractional_method", "Fractional operator discretisation", Access::Enumeration {
-            ty: &FRACTIONAL_METHOD,
-            get: |m| m.ints.fractional_method,
-            set: Some(|m, v| m.ints.fractional_method = v),
-        }),
-        V::parameter(16, "memory_length", "Window in samples for short_memory", Access::Integer {
-            get: |m| m.ints.memory_length,
-            set: Some(|m, v| m.ints.memory_length = v),
-        }),
+        V::parameter(14, "reference", "Reference: sine, step or external (inputs qd*)", Access::enumeration(&REFERENCE, |m: &ControllerModel| m.ints.reference, |m: &mut ControllerModel, v| m.ints.reference = v)),
+        V::parameter(15, "fractional_method", "Fractional operator discretisation", Access::enumeration(&FRACTIONAL_METHOD, |m: &ControllerModel| m.ints.fractional_method, |m: &mut ControllerModel, v| m.ints.fractional_method = v)),
+        V::parameter(16, "memory_length", "Window in samples for short_memory", Access::integer(|m: &ControllerModel| m.ints.memory_length, |m: &mut ControllerModel, v| m.ints.memory_length = v)),
         V::parameter(17, "oustaloup_low", "Lower band edge of the Oustaloup filter", real!(rad_s, |m| m.config.fractional.oustaloup_low)),
         V::parameter(18, "oustaloup_high", "Upper band edge of the Oustaloup filter", real!(rad_s, |m| m.config.fractional.oustaloup_high)),
-        V::parameter(19, "oustaloup_order", "Oustaloup order N (2N+1 sections)", Access::Integer {
-            get: |m| m.ints.oustaloup_order,
-            set: Some(|m, v| m.ints.oustaloup_order = v),
-        }),
+        V::parameter(19, "oustaloup_order", "Oustaloup order N (2N+1 sections)", Access::integer(|m: &ControllerModel| m.ints.oustaloup_order, |m: &mut ControllerModel, v| m.ints.oustaloup_order = v)),
         V::parameter(20, "boundary_layer", "phi > 0 replaces sign(s) by sat(s/phi); 0 = pure sign", real!(None, |m| m.config.boundary_layer)),
-        V::parameter(21, "keep_weights", "Keep the RBF weights from one trial to the next", Access::Boolean {
-            get: |m| m.config.keep_weights,
-            set: Some(|m, v| m.config.keep_weights = v),
-        }),
-        V::parameter(22, "disturbance_feedforward", "Add the known disturbance F(t) to u (the paper's eq. 13)", Access::Boolean {
-            get: |m| m.config.disturbance_feedforward,
-            set: Some(|m, v| m.config.disturbance_feedforward = v),
-        }),
+        V::parameter(21, "keep_weights", "Keep the RBF weights from one trial to the next", Access::boolean(|m: &ControllerModel| m.config.keep_weights, |m: &mut ControllerModel, v| m.config.keep_weights = v)),
+        V::parameter(22, "disturbance_feedforward", "Add the known disturbance F(t) to u (the paper's eq. 13)", Access::boolean(|m: &ControllerModel| m.config.disturbance_feedforward, |m: &mut ControllerModel, v| m.config.disturbance_feedforward = v)),
         // Inputs 100..: the measurement and the external reference.
         V::input(100, "q1", "Measured angle of joint 1", real!(rad, |m| m.measurement.q[0])),
         V::input(101, "q2", "Measured angle of joint 2 (relative to link 1)", real!(rad, |m| m.measurement.q[1])),
@@ -236,19 +214,11 @@ fn table() -> Vec<Variable<ControllerModel>> {
         V::output(207, "s2", "Sliding surface of joint 2", disc, exact, real_out!(None, |m| m.out().s[1])),
         V::output(208, "f_hat1", "RBF estimate of joint 1 (0 without the network)", disc, exact, real_out!(nm, |m| m.out().f_hat[0])),
         V::output(209, "f_hat2", "RBF estimate of joint 2", disc, exact, real_out!(nm, |m| m.out().f_hat[1])),
-        V::output(210, "trial", "Trial of the last sample (1-based)", disc, exact, Access::Integer {
-            get: |m| m.out().trial.min(i32::MAX as usize) as i32,
-            set: None,
-        }),
+        V::output(210, "trial", "Trial of the last sample (1-based)", disc, exact, Access::integer_out(|m: &ControllerModel| m.out().trial.min(i32::MAX as usize) as i32)),
         // Calculated parameters 300..
-        V::calculated(300, "samples_per_trial", "round(trial_length / sample_time); 0 = endless", &["trial_length", "sample_time"], Access::Integer {
-            get: |m| m.samples_per_trial(),
-            set: None,
-        }),
+        V::calculated(300, "samples_per_trial", "round(trial_length / sample_time); 0 = endless", &["trial_length", "sample_time"], Access::integer_out(|m: &ControllerModel| m.samples_per_trial())),
         // Constants 400..
-        V::constant(400, "library_version", "Version of the fosmc library inside", Access::String {
-            get: |_| fosmc_version().to_string(),
-        }),
+        V::constant(400, "library_version", "Version of the fosmc library inside", Access::string(|_: &ControllerModel| fosmc_version().to_string())),
     ]
 }
 
@@ -258,44 +228,41 @@ pub fn fosmc_version() -> &'static str {
 }
 
 impl Model for ControllerModel {
-    fn info() -> ModelInfo {
+    type State = ControllerModel;
+
+    fn instantiate(_resources: Option<&Path>) -> Result<Self, ModelError> {
+        Ok(Self::start())
+    }
+
+    fn info(&self) -> ModelInfo {
         let d = ControllerConfig::default();
         ModelInfo {
-            identifier: "fosmc_controller",
+            identifier: "fosmc_controller".into(),
             description: "Fractional-order iterative sliding-mode controller with an RBF network for a two-link arm \
-                          (fosmc). One fmi2DoStep is one controller sample.",
+                          (fosmc). One fmi2DoStep is one controller sample."
+                .into(),
             default_experiment: (0.0, 10.0 * d.trial_length, d.sample_time),
         }
     }
 
-    fn variables() -> &'static [Variable<Self>] {
-        static TABLE: OnceLock<Vec<Variable<ControllerModel>>> = OnceLock::new();
-        TABLE.get_or_init(table)
+    fn variables(&self) -> Arc<[Variable<Self>]> {
+        static TABLE: OnceLock<Arc<[Variable<ControllerModel>]>> = OnceLock::new();
+        TABLE.get_or_init(|| Arc::from(table())).clone()
     }
 
-    fn enum_types() -> &'static [&'static EnumType] {
-        static TYPES: [&EnumType; 3] = [&METHOD, &REFERENCE, &FRACTIONAL_METHOD];
-        &TYPES
+    fn enum_types(&self) -> Vec<&'static EnumType> {
+        vec![&METHOD, &REFERENCE, &FRACTIONAL_METHOD]
     }
 
-    fn default_model() -> Self {
-        let config = ControllerConfig::default();
-        let ints = IntegerParameters {
-            method: enum_value(&Method::ALL, &config.method),
-            reference: enum_value(&Reference::ALL, &config.reference),
-            fractional_method: enum_value(&FractionalMethod::ALL, &config.fractional.method),
-            memory_length: config.fractional.memory_length.min(i32::MAX as usize) as i32,
-            oustaloup_order: config.fractional.oustaloup_order.min(i32::MAX as usize) as i32,
-        };
-        ControllerModel {
-            config,
-            ints,
-            measurement: Measurement::default(),
-            external: ReferenceSample::default(),
-            output: None,
-            controller: None,
-            steps: 0,
-        }
+    fn save(&self) -> Self::State {
+        self.clone()
+    }
+
+    fn restore(&mut self, state: &Self::State) -> Result<(), ModelError> {
+        // A state from outside was already checked by its deserialisation (the library's checked
+        // `Deserialize`); one from fmi2GetFMUstate is a copy of this model.
+        *self = state.clone();
+        Ok(())
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {
@@ -344,5 +311,28 @@ impl Model for ControllerModel {
         self.output = Some(out);
         self.steps += 1;
         Ok(())
+    }
+}
+
+impl ControllerModel {
+    /// Every parameter at the library's default (SPEC), nothing computed yet.
+    pub fn start() -> Self {
+        let config = ControllerConfig::default();
+        let ints = IntegerParameters {
+            method: enum_value(&Method::ALL, &config.method),
+            reference: enum_value(&Reference::ALL, &config.reference),
+            fractional_method: enum_value(&FractionalMethod::ALL, &config.fractional.method),
+            memory_length: config.fractional.memory_length.min(i32::MAX as usize) as i32,
+            oustaloup_order: config.fractional.oustaloup_order.min(i32::MAX as usize) as i32,
+        };
+        ControllerModel {
+            config,
+            ints,
+            measurement: Measurement::default(),
+            external: ReferenceSample::default(),
+            output: None,
+            controller: None,
+            steps: 0,
+        }
     }
 }

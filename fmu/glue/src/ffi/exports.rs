@@ -1,19 +1,19 @@
-//! The FMI 2.0 Co-Simulation functions, with the standard unprefixed names. Each one converts its C
-//! arguments and calls the safe [`crate::instance::Instance`] method through [`with_instance`]; the
+//! The FMI 2.0 Co-Simulation functions, named as the standard names them; [`crate::export_fmi2!`] makes
+//! them a cdylib's unprefixed `extern "C"` symbols. Each one converts its C arguments and calls the safe
+//! [`crate::instance::Instance`] method (through [`crate::component::DynInstance`]) in [`with_instance`]; the
 //! functions this FMU does not provide (directional derivatives, input/output derivatives, asynchronous
 //! steps) are present and return `fmi2Error` with a logged reason, as the capability flags announce.
 #![allow(clippy::missing_safety_doc)] // every function: arguments as the FMI 2.0 standard specifies them
+#![allow(non_snake_case)] // the FMI names, so that each is found under the name the standard gives it
 
 use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use super::guard::{out_param, saved_state, slice_in, slice_out, string_arg, with_instance, Handle};
 use super::types::*;
-use crate::component::{AnyInstance, SavedState};
-use crate::dispatch;
-use crate::instance::{FmuError, Instance};
+use crate::component::{instantiate, DynInstance, SavedState, Served};
+use crate::instance::FmuError;
 use crate::logging::{Category, Logger};
-use crate::model::Model;
 use crate::state_machine::Call;
 
 /// Shorthand: an instance call that returns `fmi2OK` when it succeeds.
@@ -21,23 +21,66 @@ fn ok(r: Result<(), FmuError>) -> Result<Fmi2Status, FmuError> {
     r.map(|()| Fmi2Status::Ok)
 }
 
+/// The local folder a `file:` URI names (`file:///a/b%20c`, `file:/a/b`, `file://localhost/a/b`), with
+/// its percent-escapes decoded. Anything else (another scheme, another host, a bad escape) is an error
+/// naming the URI.
+pub fn resource_folder(uri: &str) -> Result<std::path::PathBuf, String> {
+    let bad = |why: &str| format!("fmuResourceLocation `{uri}` {why}");
+    let rest = uri.strip_prefix("file:").ok_or_else(|| bad("is not a file: URI"))?;
+    let path = match rest.strip_prefix("//") {
+        Some(authority_and_path) => {
+            let slash = authority_and_path.find('/').unwrap_or(authority_and_path.len());
+            let (host, path) = authority_and_path.split_at(slash);
+            if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
+                return Err(bad(&format!("names the host `{host}`: only local files can be read")));
+            }
+            path
+        }
+        None => rest,
+    };
+    if !path.starts_with('/') {
+        return Err(bad("is not an absolute path"));
+    }
+    let bytes = path.as_bytes();
+    let mut decoded = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = bytes.get(i + 1..i + 3).and_then(|h| std::str::from_utf8(h).ok()).and_then(|h| u8::from_str_radix(h, 16).ok());
+            decoded.push(hex.ok_or_else(|| bad(&format!("has a bad percent-escape at byte {i}")))?);
+            i += 3;
+        } else {
+            decoded.push(bytes[i]);
+            i += 1;
+        }
+    }
+    #[cfg(unix)]
+    let path = {
+        use std::os::unix::ffi::OsStringExt;
+        std::path::PathBuf::from(std::ffi::OsString::from_vec(decoded))
+    };
+    #[cfg(not(unix))]
+    let path = std::path::PathBuf::from(String::from_utf8(decoded).map_err(|_| bad("is not UTF-8 once decoded"))?);
+    Ok(path)
+}
+
 /// `"default"`: the standard types platform.
-#[no_mangle]
-pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+pub fn fmi2GetTypesPlatform() -> *const c_char {
     c"default".as_ptr()
 }
 
 /// `"2.0"`.
-#[no_mangle]
-pub extern "C" fn fmi2GetVersion() -> *const c_char {
+pub fn fmi2GetVersion() -> *const c_char {
     c"2.0".as_ptr()
 }
 
-/// Create an instance of the model whose GUID is `fmu_guid` (Co-Simulation only). Returns NULL, with a
-/// logged reason, for a NULL or empty instance name, Model Exchange, or an unknown GUID. A NULL
-/// `fmu_resource_location` (unused) and NULL callbacks or logger are accepted.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Instantiate(
+/// Create an instance of whichever `served` model has the GUID `fmu_guid` (Co-Simulation only). Returns
+/// NULL, with a logged reason, for a NULL or empty instance name, Model Exchange, an unknown GUID, a
+/// resource location that is not a local `file:` URI, or a model that cannot be built from its
+/// resources. A NULL `fmu_resource_location` and NULL callbacks or logger are accepted.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn fmi2Instantiate(
+    served: &[Served],
     instance_name: Fmi2String,
     fmu_type: c_int,
     fmu_guid: Fmi2String,
@@ -63,31 +106,36 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return fail(&logger, &format!("fmuType = {fmu_type}: this FMU implements Co-Simulation (1) only"));
         }
         let Some(guid) = guid else { return fail(&logger, "fmuGUID is NULL") };
-        match AnyInstance::new(&guid, logger) {
+        let folder = match resources.as_deref().map(resource_folder).transpose() {
+            Ok(folder) => folder,
+            Err(message) => return fail(&logger, &message),
+        };
+        match instantiate(served, &guid, folder.as_deref(), &logger) {
             Ok(instance) => {
-                dispatch!(&instance, i => i.log_call(|| format!(
-                    "fmi2Instantiate(instanceName={}, GUID={guid}, fmuResourceLocation={}) -> {}",
-                    name.unwrap_or_default(),
-                    resources.as_deref().unwrap_or("NULL"),
-                    instance.identifier()
-                )));
+                instance.log_call(&mut || {
+                    format!(
+                        "fmi2Instantiate(instanceName={}, GUID={guid}, fmuResourceLocation={}) -> {}",
+                        name.clone().unwrap_or_default(),
+                        resources.as_deref().unwrap_or("NULL"),
+                        instance.identifier()
+                    )
+                });
                 Handle::into_component(instance)
             }
-            Err((message, logger)) => {
+            Err(message) => {
                 logger.log(Fmi2Status::Error, Category::Error, &message);
                 std::ptr::null_mut()
             }
         }
     }));
     outcome.unwrap_or_else(|payload| {
-        eprintln!("fosmc-fmu: fmi2Instantiate: internal error (panic): {}", super::guard::panic_message(payload.as_ref()));
+        eprintln!("fmu-glue: fmi2Instantiate: internal error (panic): {}", super::guard::panic_message(payload.as_ref()));
         std::ptr::null_mut()
     })
 }
 
 /// Free an instance (NULL is ignored; a pointer that is not an instance is reported on stderr).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
+pub unsafe fn fmi2FreeInstance(c: Fmi2Component) {
     if c.is_null() {
         return;
     }
@@ -95,14 +143,13 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
     if status == Fmi2Status::Ok {
         let released = catch_unwind(AssertUnwindSafe(|| unsafe { Handle::release(c) }));
         if released.is_err() {
-            eprintln!("fosmc-fmu: fmi2FreeInstance: internal error (panic) while freeing the instance");
+            eprintln!("fmu-glue: fmi2FreeInstance: internal error (panic) while freeing the instance");
         }
     }
 }
 
 /// Switch debug logging, for all categories (`n_categories = 0`) or the named ones.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetDebugLogging(
+pub unsafe fn fmi2SetDebugLogging(
     c: Fmi2Component,
     logging_on: Fmi2Boolean,
     n_categories: usize,
@@ -115,14 +162,13 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
                 .iter()
                 .map(|s| string_arg(*s).ok_or_else(|| FmuError::error("a category name is NULL")))
                 .collect::<Result<Vec<_>, _>>()?;
-            ok(dispatch!(inst, i => i.set_debug_logging(logging_on != FMI2_FALSE, &names)))
+            ok(inst.set_debug_logging(logging_on != FMI2_FALSE, &names))
         })
     }
 }
 
 /// Remember the start time (tolerance and stop time are not used by a fixed-step FMU).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetupExperiment(
+pub unsafe fn fmi2SetupExperiment(
     c: Fmi2Component,
     tolerance_defined: Fmi2Boolean,
     tolerance: Fmi2Real,
@@ -135,65 +181,58 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
             c,
             Call::SetupExperiment,
             || format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}"),
-            |inst| ok(dispatch!(inst, i => i.setup_experiment(start_time))),
+            |inst| ok(inst.setup_experiment(start_time)),
         )
     }
 }
 
 /// Enter initialization mode.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    unsafe { with_instance(c, Call::EnterInitializationMode, String::new, |inst| ok(dispatch!(inst, i => i.enter_initialization_mode()))) }
+pub unsafe fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
+    unsafe { with_instance(c, Call::EnterInitializationMode, String::new, |inst| ok(inst.enter_initialization_mode())) }
 }
 
 /// Check every parameter and build the model; an invalid parameter is named with its value.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    unsafe { with_instance(c, Call::ExitInitializationMode, String::new, |inst| ok(dispatch!(inst, i => i.exit_initialization_mode()))) }
+pub unsafe fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
+    unsafe { with_instance(c, Call::ExitInitializationMode, String::new, |inst| ok(inst.exit_initialization_mode())) }
 }
 
 /// Terminate the simulation run.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
-    unsafe { with_instance(c, Call::Terminate, String::new, |inst| ok(dispatch!(inst, i => i.terminate()))) }
+pub unsafe fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
+    unsafe { with_instance(c, Call::Terminate, String::new, |inst| ok(inst.terminate())) }
 }
 
 /// Back to `instantiated` with the start values.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
-    unsafe { with_instance(c, Call::Reset, String::new, |inst| ok(dispatch!(inst, i => i.reset()))) }
+pub unsafe fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
+    unsafe { with_instance(c, Call::Reset, String::new, |inst| ok(inst.reset())) }
 }
 
 /// Read Real variables.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Real) -> Fmi2Status {
+pub unsafe fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Real) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::GetReal, || format!("nvr={nvr}"), |inst| {
             let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
-            ok(dispatch!(inst, i => i.get_real(vrs, out)))
+            ok(inst.get_real(vrs, out))
         })
     }
 }
 
 /// Read Integer and Enumeration variables.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Integer) -> Fmi2Status {
+pub unsafe fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Integer) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::GetInteger, || format!("nvr={nvr}"), |inst| {
             let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
-            ok(dispatch!(inst, i => i.get_integer(vrs, out)))
+            ok(inst.get_integer(vrs, out))
         })
     }
 }
 
 /// Read Boolean variables.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Boolean) -> Fmi2Status {
+pub unsafe fn fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Boolean) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::GetBoolean, || format!("nvr={nvr}"), |inst| {
             let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
             let mut values = vec![false; nvr];
-            dispatch!(inst, i => i.get_boolean(vrs, &mut values))?;
+            inst.get_boolean(vrs, &mut values)?;
             out.iter_mut().zip(values).for_each(|(o, v)| *o = if v { FMI2_TRUE } else { FMI2_FALSE });
             Ok(Fmi2Status::Ok)
         })
@@ -201,12 +240,11 @@ pub unsafe extern "C" fn fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueRe
 }
 
 /// Read String variables (valid until the next `fmi2GetString` on this instance).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2String) -> Fmi2Status {
+pub unsafe fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2String) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::GetString, || format!("nvr={nvr}"), |inst| {
             let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
-            let pointers = dispatch!(inst, i => i.get_string(vrs))?;
+            let pointers = inst.get_string(vrs)?;
             out.copy_from_slice(&pointers);
             Ok(Fmi2Status::Ok)
         })
@@ -214,86 +252,75 @@ pub unsafe extern "C" fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueRef
 }
 
 /// Write Real parameters or inputs (all must be finite).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Real) -> Fmi2Status {
+pub unsafe fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Real) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::SetReal, || format!("nvr={nvr}"), |inst| {
             let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
-            ok(dispatch!(inst, i => i.set_real(vrs, values)))
+            ok(inst.set_real(vrs, values))
         })
     }
 }
 
 /// Write Integer or Enumeration parameters.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Integer) -> Fmi2Status {
+pub unsafe fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Integer) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::SetInteger, || format!("nvr={nvr}"), |inst| {
             let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
-            ok(dispatch!(inst, i => i.set_integer(vrs, values)))
+            ok(inst.set_integer(vrs, values))
         })
     }
 }
 
 /// Write Boolean parameters.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Boolean) -> Fmi2Status {
+pub unsafe fn fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Boolean) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::SetBoolean, || format!("nvr={nvr}"), |inst| {
             let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
             let values: Vec<bool> = values.iter().map(|v| *v != FMI2_FALSE).collect();
-            ok(dispatch!(inst, i => i.set_boolean(vrs, &values)))
+            ok(inst.set_boolean(vrs, &values))
         })
     }
 }
 
 /// Write String variables (none is settable: reports why).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2String) -> Fmi2Status {
+pub unsafe fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2String) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::SetString, || format!("nvr={nvr}"), |inst| {
             let (vrs, _values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
-            ok(dispatch!(inst, i => i.set_string(vrs)))
+            ok(inst.set_string(vrs))
         })
     }
 }
 
 /// Save the whole state into `*state` (a new state when `*state` is NULL, else overwrite it).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::GetFmuState, String::new, |inst| {
             let slot = out_param(state, "FMUstate")?;
             if slot.is_null() {
-                let saved = dispatch!(&*inst, i => SavedState::new(i.snapshot()));
-                *slot = Box::into_raw(Box::new(saved)) as Fmi2FmuState;
+                *slot = Box::into_raw(Box::new(inst.save_state())) as Fmi2FmuState;
             } else {
                 let saved = saved_state(*slot, "*FMUstate")?;
-                dispatch!(&*inst, i => saved.replace(i.snapshot()));
+                inst.save_state_into(saved);
             }
-            dispatch!(&*inst, i => i.log(Fmi2Status::Ok, Category::Events, &format!("FMU state saved at t = {} s", i.time())));
+            inst.logger().log(Fmi2Status::Ok, Category::Events, &format!("FMU state saved at t = {} s", inst.time()));
             Ok(Fmi2Status::Ok)
         })
     }
 }
 
 /// Restore a state saved by `fmi2GetFMUstate` or `fmi2DeSerializeFMUstate` of the same FMU.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::SetFmuState, String::new, |inst| {
             let saved = saved_state(state, "FMUstate")?;
-            ok(dispatch!(inst, i => {
-                let snapshot = saved.snapshot()?.clone();
-                i.restore(&snapshot)
-            }))
+            ok(inst.restore_state(saved))
         })
     }
 }
 
 /// Free a saved state and set `*state` to NULL (a NULL `*state` is a no-op).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::FreeFmuState, String::new, |_inst| {
             let slot = out_param(state, "FMUstate")?;
@@ -308,23 +335,17 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuS
     }
 }
 
-/// The serialisation of a saved state of the model of `_instance`.
-fn serialize_for<M: Model>(_instance: &Instance<M>, saved: &SavedState) -> Result<Vec<u8>, FmuError> {
-    Instance::<M>::serialize(saved.snapshot::<M>()?)
-}
-
 /// Serialise (or reuse the cached serialisation of) a saved state; returns its size.
-fn serialized(inst: &AnyInstance, saved: &mut SavedState) -> Result<usize, FmuError> {
+fn serialized(inst: &dyn DynInstance, saved: &mut SavedState) -> Result<usize, FmuError> {
     if saved.serialized.is_none() {
-        let bytes = dispatch!(inst, i => serialize_for(i, saved))?;
+        let bytes = inst.serialize_state(saved)?;
         saved.serialized = Some(bytes);
     }
     Ok(saved.serialized.as_ref().map_or(0, Vec::len))
 }
 
 /// Size in bytes of the serialised state.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+pub unsafe fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::SerializedFmuStateSize, String::new, |inst| {
             let saved = saved_state(state, "FMUstate")?;
@@ -336,8 +357,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi
 }
 
 /// Write the serialised state into `buffer` of `size` bytes (at least `fmi2SerializedFMUstateSize`).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, buffer: *mut Fmi2Byte, size: usize) -> Fmi2Status {
+pub unsafe fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, buffer: *mut Fmi2Byte, size: usize) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::SerializeFmuState, || format!("size={size}"), |inst| {
             let saved = saved_state(state, "FMUstate")?;
@@ -353,13 +373,12 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuS
 }
 
 /// Read a serialised state of this FMU into `*state` (new when `*state` is NULL, else overwritten).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, buffer: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn fmi2DeSerializeFMUstate(c: Fmi2Component, buffer: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::DeSerializeFmuState, || format!("size={size}"), |inst| {
             let bytes = slice_in(buffer as *const u8, size, "serializedState[]")?;
             let slot = out_param(state, "FMUstate")?;
-            let fresh = dispatch!(&*inst, i => SavedState::new(i.deserialize(bytes)?));
+            let fresh = inst.deserialize_state(bytes)?;
             if slot.is_null() {
                 *slot = Box::into_raw(Box::new(fresh)) as Fmi2FmuState;
             } else {
@@ -372,8 +391,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: Fmi2Component, buffer: *cons
 }
 
 /// Not provided (`providesDirectionalDerivative="false"`): fmi2Error.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+pub unsafe fn fmi2GetDirectionalDerivative(
     c: Fmi2Component,
     _v_unknown: *const Fmi2ValueReference,
     _n_unknown: usize,
@@ -390,8 +408,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 }
 
 /// Not provided (`canInterpolateInputs="false"`): fmi2Error.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+pub unsafe fn fmi2SetRealInputDerivatives(
     c: Fmi2Component,
     _vr: *const Fmi2ValueReference,
     _nvr: usize,
@@ -406,8 +423,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
 }
 
 /// Not provided (`maxOutputDerivativeOrder="0"`): fmi2Error.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+pub unsafe fn fmi2GetRealOutputDerivatives(
     c: Fmi2Component,
     _vr: *const Fmi2ValueReference,
     _nvr: usize,
@@ -422,8 +438,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
 }
 
 /// One communication step from `t` over `h` (checked against the FMU's time and step rules).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DoStep(
+pub unsafe fn fmi2DoStep(
     c: Fmi2Component,
     current_communication_point: Fmi2Real,
     communication_step_size: Fmi2Real,
@@ -434,14 +449,13 @@ pub unsafe extern "C" fn fmi2DoStep(
             c,
             Call::DoStep,
             || format!("currentCommunicationPoint={current_communication_point}, communicationStepSize={communication_step_size}"),
-            |inst| ok(dispatch!(inst, i => i.do_step(current_communication_point, communication_step_size))),
+            |inst| ok(inst.do_step(current_communication_point, communication_step_size)),
         )
     }
 }
 
 /// Only allowed in `stepInProgress`, which this FMU never enters: always an illegal call.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
+pub unsafe fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
     unsafe { with_instance(c, Call::CancelStep, String::new, |_| Ok(Fmi2Status::Ok)) }
 }
 
@@ -450,8 +464,7 @@ fn no_async_status(kind: c_int) -> FmuError {
 }
 
 /// `fmi2DoStepStatus`: never pending, so fmi2Discard.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status {
+pub unsafe fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::GetStatus, || format!("kind={kind}"), |_| {
             out_param(value, "value")?;
@@ -461,23 +474,21 @@ pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mu
 }
 
 /// `fmi2LastSuccessfulTime`: the FMU's current time.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Real) -> Fmi2Status {
+pub unsafe fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Real) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::GetRealStatus, || format!("kind={kind}"), |inst| {
             let out = out_param(value, "value")?;
             if kind != FMI2_LAST_SUCCESSFUL_TIME {
                 return Err(no_async_status(kind));
             }
-            *out = dispatch!(&*inst, i => i.time());
+            *out = inst.time();
             Ok(Fmi2Status::Ok)
         })
     }
 }
 
 /// No Integer status kinds exist: fmi2Discard.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Integer) -> Fmi2Status {
+pub unsafe fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Integer) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::GetIntegerStatus, || format!("kind={kind}"), |_| {
             out_param(value, "value")?;
@@ -487,8 +498,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, val
 }
 
 /// `fmi2Terminated`: false (the FMU never asks to stop).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
+pub unsafe fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::GetBooleanStatus, || format!("kind={kind}"), |_| {
             let out = out_param(value, "value")?;
@@ -502,8 +512,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, val
 }
 
 /// `fmi2PendingStatus`: never pending, so fmi2Discard.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status {
+pub unsafe fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status {
     unsafe {
         with_instance(c, Call::GetStringStatus, || format!("kind={kind}"), |_| {
             out_param(value, "value")?;

@@ -7,8 +7,7 @@ use std::ffi::{c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use super::types::{Fmi2Component, Fmi2FmuState, Fmi2Status, Fmi2String};
-use crate::component::{AnyInstance, SavedState};
-use crate::dispatch;
+use crate::component::{DynInstance, SavedState};
 use crate::instance::{CallResult, FmuError};
 use crate::state_machine::Call;
 
@@ -16,7 +15,7 @@ use crate::state_machine::Call;
 pub struct Handle {
     magic: u64,
     /// The instance.
-    pub instance: AnyInstance,
+    pub instance: Box<dyn DynInstance>,
 }
 
 /// Tag of [`Handle`].
@@ -24,7 +23,7 @@ const HANDLE_MAGIC: u64 = 0x666f_736d_6346_4d55; // "fosmcFMU"
 
 impl Handle {
     /// Box a new instance and hand out the pointer.
-    pub fn into_component(instance: AnyInstance) -> Fmi2Component {
+    pub fn into_component(instance: Box<dyn DynInstance>) -> Fmi2Component {
         Box::into_raw(Box::new(Handle { magic: HANDLE_MAGIC, instance })) as *mut c_void
     }
 
@@ -74,24 +73,25 @@ pub unsafe fn with_instance(
     c: Fmi2Component,
     call: Call,
     describe: impl FnOnce() -> String,
-    body: impl FnOnce(&mut AnyInstance) -> CallResult<Fmi2Status>,
+    body: impl FnOnce(&mut dyn DynInstance) -> CallResult<Fmi2Status>,
 ) -> Fmi2Status {
     // SAFETY: forwarded contract.
     let Some(handle) = (unsafe { handle(c) }) else {
-        eprintln!("fosmc-fmu: {}: the fmi2Component is NULL or not an instance of this FMU", call.name());
+        eprintln!("fmu-glue: {}: the fmi2Component is NULL or not an instance of this FMU", call.name());
         return Fmi2Status::Error;
     };
-    let instance = &mut handle.instance;
+    let instance: &mut dyn DynInstance = handle.instance.as_mut();
     let outcome = catch_unwind(AssertUnwindSafe(|| {
-        dispatch!(&*instance, i => i.log_call(|| format!("{}({})", call.name(), describe())));
-        dispatch!(&*instance, i => i.check(call))?;
-        body(instance)
+        let mut describe = Some(describe);
+        instance.log_call(&mut || format!("{}({})", call.name(), describe.take().map(|d| d()).unwrap_or_default()));
+        instance.check(call)?;
+        body(&mut *instance)
     }));
     match outcome {
-        Ok(result) => dispatch!(instance, i => i.finish(call, result)),
+        Ok(result) => instance.finish(call, result),
         Err(payload) => {
             let what = panic_message(payload.as_ref());
-            dispatch!(instance, i => i.fatal(call, &what))
+            instance.fatal(call, &what)
         }
     }
 }
@@ -164,23 +164,23 @@ pub unsafe fn saved_state<'a>(state: Fmi2FmuState, what: &str) -> CallResult<&'a
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::controller_model::ControllerModel;
-    use crate::description::guid;
+    use crate::instance::Instance;
     use crate::logging::Logger;
     use crate::state_machine::Mode;
+    use crate::testing::Counter;
 
-    /// No path of the models is known to panic (a tampered saved state is refused at deserialisation),
-    /// so the guard itself is given a body that panics: the panic must stop at `with_instance`, which
-    /// returns fmi2Fatal, leaves the instance in the fatal state and refuses every later call but free.
+    /// No path of the models is known to panic, so the guard itself is given a body that panics: the
+    /// panic must stop at `with_instance`, which returns fmi2Fatal, leaves the instance in the fatal
+    /// state and refuses every later call but free.
     #[test]
     fn a_panic_in_a_call_becomes_fatal_and_is_contained() {
         let logger = Logger::new(None, std::ptr::null_mut(), "panic", false);
-        let instance = AnyInstance::new(&guid::<ControllerModel>(), logger).map_err(|(m, _)| m).unwrap();
+        let instance: Box<dyn DynInstance> = Box::new(Instance::new("guid", logger, None, Counter::default()));
         let c = Handle::into_component(instance);
         // fmi2SetReal is allowed right after instantiation, so the body runs (and panics).
         let status = unsafe { with_instance(c, Call::SetReal, String::new, |_| panic!("a bug in a model")) };
         assert_eq!(status, Fmi2Status::Fatal);
-        let mode = unsafe { handle(c) }.map(|h| dispatch!(&h.instance, i => i.mode()));
+        let mode = unsafe { handle(c) }.map(|h| h.instance.mode());
         assert_eq!(mode, Some(Mode::Fatal));
         let again = unsafe { with_instance(c, Call::SetReal, String::new, |_| Ok(Fmi2Status::Ok)) };
         assert_eq!(again, Fmi2Status::Error, "after fmi2Fatal only fmi2FreeInstance is allowed");

@@ -3,7 +3,7 @@
 //!
 //! Each [`Variable`] carries its FMI attributes and the two accessors that read and write it in the
 //! model struct. Start values are not written in the table: they are read with the getter from the
-//! model's default value ([`crate::model::Model::default_model`]), which is built from the library's
+//! freshly instantiated model ([`crate::model::Model::instantiate`]), which is built from the library's
 //! defaults, so the XML cannot disagree with the library.
 
 /// FMI 2.0 `causality`.
@@ -106,49 +106,98 @@ impl EnumType {
     }
 }
 
-/// How a variable is read and written, by FMI base type. The setters return an error message when the
-/// value is not acceptable at all (range checks of parameters happen at `fmi2ExitInitializationMode`).
+/// A reader of a variable of type `T` in model `M`.
+pub type Getter<M, T> = Box<dyn Fn(&M) -> T + Send + Sync>;
+/// A writer of a variable of type `T` in model `M`.
+pub type Setter<M, T> = Box<dyn Fn(&mut M, T) + Send + Sync>;
+
+/// How a variable is read and written, by FMI base type. The accessors are closures, so a table built at
+/// run time (e.g. from an MJCF) can capture the index it reads. Range checks of parameters happen at
+/// `fmi2ExitInitializationMode`.
 pub enum Access<M> {
     /// `fmi2GetReal` / `fmi2SetReal`, with the unit of the value.
     Real {
         /// Unit name (one of the `UnitDefinitions`), if it has one.
         unit: Option<&'static str>,
         /// Reader.
-        get: fn(&M) -> f64,
+        get: Getter<M, f64>,
         /// Writer (None: read-only).
-        set: Option<fn(&mut M, f64)>,
+        set: Option<Setter<M, f64>>,
     },
     /// `fmi2GetInteger` / `fmi2SetInteger`.
     Integer {
         /// Reader.
-        get: fn(&M) -> i32,
+        get: Getter<M, i32>,
         /// Writer.
-        set: Option<fn(&mut M, i32)>,
+        set: Option<Setter<M, i32>>,
     },
     /// An Enumeration, accessed as an Integer (1-based item value).
     Enumeration {
         /// Its type.
         ty: &'static EnumType,
         /// Reader.
-        get: fn(&M) -> i32,
+        get: Getter<M, i32>,
         /// Writer.
-        set: Option<fn(&mut M, i32)>,
+        set: Option<Setter<M, i32>>,
     },
     /// `fmi2GetBoolean` / `fmi2SetBoolean`.
     Boolean {
         /// Reader.
-        get: fn(&M) -> bool,
+        get: Getter<M, bool>,
         /// Writer.
-        set: Option<fn(&mut M, bool)>,
+        set: Option<Setter<M, bool>>,
     },
     /// `fmi2GetString` (read-only here).
     String {
         /// Reader.
-        get: fn(&M) -> String,
+        get: Getter<M, String>,
     },
 }
 
 impl<M> Access<M> {
+    /// A settable Real.
+    pub fn real(
+        unit: Option<&'static str>,
+        get: impl Fn(&M) -> f64 + Send + Sync + 'static,
+        set: impl Fn(&mut M, f64) + Send + Sync + 'static,
+    ) -> Self {
+        Access::Real { unit, get: Box::new(get), set: Some(Box::new(set)) }
+    }
+
+    /// A read-only Real.
+    pub fn real_out(unit: Option<&'static str>, get: impl Fn(&M) -> f64 + Send + Sync + 'static) -> Self {
+        Access::Real { unit, get: Box::new(get), set: None }
+    }
+
+    /// A settable Integer.
+    pub fn integer(get: impl Fn(&M) -> i32 + Send + Sync + 'static, set: impl Fn(&mut M, i32) + Send + Sync + 'static) -> Self {
+        Access::Integer { get: Box::new(get), set: Some(Box::new(set)) }
+    }
+
+    /// A read-only Integer.
+    pub fn integer_out(get: impl Fn(&M) -> i32 + Send + Sync + 'static) -> Self {
+        Access::Integer { get: Box::new(get), set: None }
+    }
+
+    /// A settable Enumeration of type `ty`.
+    pub fn enumeration(
+        ty: &'static EnumType,
+        get: impl Fn(&M) -> i32 + Send + Sync + 'static,
+        set: impl Fn(&mut M, i32) + Send + Sync + 'static,
+    ) -> Self {
+        Access::Enumeration { ty, get: Box::new(get), set: Some(Box::new(set)) }
+    }
+
+    /// A settable Boolean.
+    pub fn boolean(get: impl Fn(&M) -> bool + Send + Sync + 'static, set: impl Fn(&mut M, bool) + Send + Sync + 'static) -> Self {
+        Access::Boolean { get: Box::new(get), set: Some(Box::new(set)) }
+    }
+
+    /// A read-only String.
+    pub fn string(get: impl Fn(&M) -> String + Send + Sync + 'static) -> Self {
+        Access::String { get: Box::new(get) }
+    }
+
     /// FMI base type name: `Real`, `Integer`, `Enumeration`, `Boolean` or `String`.
     pub fn type_name(&self) -> &'static str {
         match self {
@@ -189,11 +238,11 @@ pub fn format_real(v: f64) -> String {
 /// One scalar variable of an FMU.
 pub struct Variable<M> {
     /// Name (flat naming convention).
-    pub name: &'static str,
+    pub name: String,
     /// Value reference: explicit and stable, unique within the FMU.
     pub vr: u32,
     /// One line for the XML and the README.
-    pub description: &'static str,
+    pub description: String,
     /// FMI causality.
     pub causality: Causality,
     /// FMI variability.
@@ -202,80 +251,78 @@ pub struct Variable<M> {
     pub initial: Option<Initial>,
     /// Base type and accessors.
     pub access: Access<M>,
-    /// For `initial = calculated`: the names of the variables its initial value depends on.
-    pub depends_on: &'static [&'static str],
+    /// For `initial = calculated`: the names of the parameters its initial value depends on.
+    pub depends_on: Vec<String>,
+    /// For outputs: the names of the inputs it depends on directly (direct feedthrough, `ModelStructure`).
+    pub feedthrough: Vec<String>,
 }
 
 impl<M> Variable<M> {
-    /// A parameter: `fixed`, `exact`, settable until `fmi2ExitInitializationMode`.
-    pub fn parameter(vr: u32, name: &'static str, description: &'static str, access: Access<M>) -> Self {
+    fn new(
+        vr: u32,
+        name: impl Into<String>,
+        description: impl Into<String>,
+        causality: Causality,
+        variability: Variability,
+        initial: Option<Initial>,
+        access: Access<M>,
+    ) -> Self {
         Variable {
-            name,
+            name: name.into(),
             vr,
-            description,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Exact),
+            description: description.into(),
+            causality,
+            variability,
+            initial,
             access,
-            depends_on: &[],
+            depends_on: Vec::new(),
+            feedthrough: Vec::new(),
         }
     }
 
+    /// A parameter: `fixed`, `exact`, settable until `fmi2ExitInitializationMode`.
+    pub fn parameter(vr: u32, name: impl Into<String>, description: impl Into<String>, access: Access<M>) -> Self {
+        Self::new(vr, name, description, Causality::Parameter, Variability::Fixed, Some(Initial::Exact), access)
+    }
+
     /// An input: read by the FMU at every `fmi2DoStep`.
-    pub fn input(vr: u32, name: &'static str, description: &'static str, access: Access<M>) -> Self {
+    pub fn input(vr: u32, name: impl Into<String>, description: impl Into<String>, access: Access<M>) -> Self {
         let variability = if matches!(access, Access::Real { .. }) { Variability::Continuous } else { Variability::Discrete };
-        Variable { name, vr, description, causality: Causality::Input, variability, initial: None, access, depends_on: &[] }
+        Self::new(vr, name, description, Causality::Input, variability, None, access)
     }
 
     /// An output with the given variability and initial.
     pub fn output(
         vr: u32,
-        name: &'static str,
-        description: &'static str,
+        name: impl Into<String>,
+        description: impl Into<String>,
         variability: Variability,
         initial: Initial,
         access: Access<M>,
     ) -> Self {
-        Variable { name, vr, description, causality: Causality::Output, variability, initial: Some(initial), access, depends_on: &[] }
+        Self::new(vr, name, description, Causality::Output, variability, Some(initial), access)
     }
 
     /// A calculated parameter, computed at initialization from `depends_on`.
-    pub fn calculated(
-        vr: u32,
-        name: &'static str,
-        description: &'static str,
-        depends_on: &'static [&'static str],
-        access: Access<M>,
-    ) -> Self {
-        Variable {
-            name,
-            vr,
-            description,
-            causality: Causality::CalculatedParameter,
-            variability: Variability::Fixed,
-            initial: Some(Initial::Calculated),
-            access,
-            depends_on,
-        }
+    pub fn calculated(vr: u32, name: impl Into<String>, description: impl Into<String>, depends_on: &[&str], access: Access<M>) -> Self {
+        Self::new(vr, name, description, Causality::CalculatedParameter, Variability::Fixed, Some(Initial::Calculated), access)
+            .depending_on(depends_on)
     }
 
     /// A local constant (information for the user).
-    pub fn constant(vr: u32, name: &'static str, description: &'static str, access: Access<M>) -> Self {
-        Variable {
-            name,
-            vr,
-            description,
-            causality: Causality::Local,
-            variability: Variability::Constant,
-            initial: Some(Initial::Exact),
-            access,
-            depends_on: &[],
-        }
+    pub fn constant(vr: u32, name: impl Into<String>, description: impl Into<String>, access: Access<M>) -> Self {
+        Self::new(vr, name, description, Causality::Local, Variability::Constant, Some(Initial::Exact), access)
     }
 
-    /// Set the variables an `initial = calculated` output is computed from (for `InitialUnknowns`).
-    pub fn depending_on(mut self, depends_on: &'static [&'static str]) -> Self {
-        self.depends_on = depends_on;
+    /// Set the parameters an `initial = calculated` variable is computed from (for `InitialUnknowns`).
+    pub fn depending_on(mut self, depends_on: &[&str]) -> Self {
+        self.depends_on = depends_on.iter().map(|d| d.to_string()).collect();
+        self
+    }
+
+    /// Declare that this output follows the named inputs directly (direct feedthrough).
+    pub fn with_feedthrough<S: AsRef<str>>(mut self, inputs: &[S]) -> Self {
+        self.feedthrough = inputs.iter().map(|d| d.as_ref().to_string()).collect();
         self
     }
 
@@ -304,10 +351,16 @@ pub fn check_table<M>(table: &[Variable<M>]) -> Result<(), String> {
         if v.access.is_settable() != settable {
             return Err(format!("`{}`: a {} must {}have a setter", v.name, v.causality.name(), if settable { "" } else { "not " }));
         }
-        for d in v.depends_on {
+        for d in &v.depends_on {
             match table.iter().find(|w| w.name == *d) {
                 Some(w) if w.causality == Causality::Parameter => {}
                 _ => return Err(format!("`{}` depends on `{d}`, which is not a parameter of the table", v.name)),
+            }
+        }
+        for d in &v.feedthrough {
+            match table.iter().find(|w| w.name == *d) {
+                Some(w) if w.causality == Causality::Input && v.causality == Causality::Output => {}
+                _ => return Err(format!("`{}` declares direct feedthrough from `{d}`: only outputs may, from inputs", v.name)),
             }
         }
     }

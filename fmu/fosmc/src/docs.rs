@@ -1,70 +1,23 @@
-//! Documentation generated from the variable tables: the README's FMU section (between the
-//! `<!-- fmu:start -->` / `<!-- fmu:end -->` markers) and each archive's `documentation/` files.
+//! The documentation text of the controller and plant FMUs: the README's FMU section (between the
+//! `<!-- fmu:start -->` / `<!-- fmu:end -->` markers), generated from the variable tables, and what goes
+//! into each archive's `documentation/`.
 //!
 //! `cargo run --release -p fosmc-fmu --bin package-fmus -- --update-readme` rewrites the README section;
-//! the test `fmu/tests/readme_sync.rs` fails when it is out of date.
+//! the test `fmu/fosmc/tests/readme_sync.rs` fails when it is out of date.
+
+use fmu_glue::docs::{self, markdown_table};
+use fmu_glue::Model;
 
 use crate::controller_model::ControllerModel;
-use crate::description::{guid, start_value, xml_escape};
-use crate::model::Model;
 use crate::plant_model::PlantModel;
-use crate::variables::{Access, Variable};
 
 /// Marker before the generated README section.
 pub const README_START: &str = "<!-- fmu:start -->";
 /// Marker after it.
 pub const README_END: &str = "<!-- fmu:end -->";
 
-/// Column titles of the variable tables.
-const COLUMNS: [&str; 8] = ["vr", "name", "causality", "variability", "type", "unit", "start", "description"];
-
-/// The cells of one table row.
-fn row<M: Model>(v: &Variable<M>) -> [String; 8] {
-    let ty = match &v.access {
-        Access::Enumeration { ty, .. } => format!("Enumeration ({})", ty.name),
-        other => other.type_name().to_string(),
-    };
-    let start = match (&v.access, start_value(v)) {
-        (Access::Enumeration { ty, .. }, Some(s)) => {
-            let name = s.parse().ok().and_then(|n| ty.item(n)).unwrap_or("?");
-            format!("{s} ({name})")
-        }
-        (_, Some(s)) => s,
-        (_, None) => "(calculated)".to_string(),
-    };
-    [
-        v.vr.to_string(),
-        v.name.to_string(),
-        v.causality.name().to_string(),
-        v.variability.name().to_string(),
-        ty,
-        v.unit().unwrap_or("").to_string(),
-        start,
-        v.description.to_string(),
-    ]
-}
-
-/// The variable table of `M` as Markdown, followed by its enumerations.
-pub fn markdown_table<M: Model>() -> String {
-    let mut s = format!("| {} |\n|{}\n", COLUMNS.join(" | "), "---|".repeat(COLUMNS.len()));
-    for v in M::variables() {
-        let cells = row(v);
-        // Values as code; the description (last column), "(calculated)" and empty cells as they are.
-        let cells: Vec<String> = cells
-            .iter()
-            .enumerate()
-            .map(|(i, c)| if i == 7 || c.is_empty() || c.starts_with('(') { c.clone() } else { format!("`{c}`") })
-            .collect();
-        s.push_str(&format!("| {} |\n", cells.join(" | ")));
-    }
-    for ty in M::enum_types() {
-        s.push_str(&format!("\nEnumeration `{}` ({}): {}.\n", ty.name, ty.description, ty.legend()));
-    }
-    s
-}
-
 /// The common text of the README section and the archives' documentation.
-const OVERVIEW: &str = "\
+pub const OVERVIEW: &str = "\
 `make fmus` (that is, `cargo run --release -p fosmc-fmu --bin package-fmus`) builds two FMI 2.0 Co-Simulation FMUs into \
 `target/fmu/`: `fosmc_controller.fmu` (the six controllers of the library) and `fosmc_plant.fmu` (the reference arm). \
 Each archive holds `modelDescription.xml`, `binaries/linux64/<modelIdentifier>.so` and `documentation/`. Both carry the \
@@ -106,57 +59,25 @@ defaults (SPEC).
 
 /// The README section between the markers (without them), generated from both tables.
 pub fn readme_section() -> String {
+    let (controller, plant) = (ControllerModel::start(), PlantModel::start());
     format!(
         "\n<!-- Generated from the variable tables: `cargo run --release -p fosmc-fmu --bin package-fmus -- --update-readme`. \
          A test checks it is in sync. -->\n\n{OVERVIEW}\n### Controller FMU `{}`\n\n{}\n### Plant FMU `{}`\n\n{}\n",
-        ControllerModel::info().identifier,
-        markdown_table::<ControllerModel>(),
-        PlantModel::info().identifier,
-        markdown_table::<PlantModel>(),
+        controller.info().identifier,
+        markdown_table(&controller),
+        plant.info().identifier,
+        markdown_table(&plant),
     )
 }
 
 /// The generated section inside `readme` (between the markers), if both markers are there.
 pub fn current_section(readme: &str) -> Option<&str> {
-    let start = readme.find(README_START)? + README_START.len();
-    let end = start + readme[start..].find(README_END)?;
-    Some(&readme[start..end])
+    docs::current_section(readme, README_START, README_END)
 }
 
 /// `readme` with its FMU section replaced by [`readme_section`]; None if the markers are missing.
 pub fn update_readme(readme: &str) -> Option<String> {
-    let start = readme.find(README_START)? + README_START.len();
-    let end = start + readme[start..].find(README_END)?;
-    Some(format!("{}{}{}", &readme[..start], readme_section(), &readme[end..]))
-}
-
-/// `documentation/_main.html` of model `M`: its description and variable table.
-pub fn html_documentation<M: Model>() -> String {
-    let info = M::info();
-    let mut rows = String::new();
-    for v in M::variables() {
-        let cells: String = row(v).iter().map(|c| format!("<td>{}</td>", xml_escape(c))).collect();
-        rows.push_str(&format!("<tr>{cells}</tr>\n"));
-    }
-    let header: String = COLUMNS.iter().map(|c| format!("<th>{c}</th>")).collect();
-    let enums: String = M::enum_types()
-        .iter()
-        .map(|ty| format!("<p>Enumeration <code>{}</code>: {}.</p>\n", ty.name, xml_escape(&ty.legend())))
-        .collect();
-    format!(
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{id}</title></head><body>\n<h1>{id}</h1>\n<p>{desc}</p>\n\
-         <p>GUID <code>{guid}</code>, fosmc {version}. See README.md beside this file for the semantics, LICENSE.txt for \
-         the licence.</p>\n<table border=\"1\">\n<tr>{header}</tr>\n{rows}</table>\n{enums}</body></html>\n",
-        id = info.identifier,
-        desc = xml_escape(info.description),
-        guid = guid::<M>(),
-        version = env!("CARGO_PKG_VERSION"),
-    )
-}
-
-/// `documentation/README.md` of model `M`.
-pub fn markdown_documentation<M: Model>() -> String {
-    format!("# {}\n\n{}\n\n{OVERVIEW}\n## Variables\n\n{}", M::info().identifier, M::info().description, markdown_table::<M>())
+    docs::replace_section(readme, README_START, README_END, &readme_section())
 }
 
 /// `documentation/LICENSE.txt`.

@@ -5,7 +5,7 @@ use fosmc_fmu::docs::{current_section, readme_section};
 
 #[test]
 fn readme_fmu_section_is_in_sync_with_the_tables() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md");
     let readme = std::fs::read_to_string(path).expect("README.md");
     let section = current_section(&readme).expect("README.md has the <!-- fmu:start --> / <!-- fmu:end --> markers");
     assert!(

@@ -1,0 +1,34 @@
+//! The two archives, `fosmc_controller.fmu` and `fosmc_plant.fmu`, each with this crate's cdylib under
+//! its model identifier (see [`fmu_glue::package`]).
+
+use std::path::{Path, PathBuf};
+
+use fmu_glue::package::{build_fmu, cdylib_file_name, find_cdylib as find, Contents};
+use fmu_glue::Model;
+
+use crate::docs::{LICENSE, OVERVIEW};
+use crate::{ControllerModel, PlantModel};
+
+/// The crate's library name (`libfosmc_fmu.so`).
+pub const LIB_NAME: &str = "fosmc_fmu";
+
+/// File name of this crate's shared library as cargo writes it.
+pub fn cdylib_name() -> String {
+    cdylib_file_name(LIB_NAME)
+}
+
+/// Find this crate's cdylib next to `exe` (a binary or test in `target/<profile>/` or its `deps/`).
+pub fn find_cdylib(exe: &Path) -> Option<PathBuf> {
+    find(exe, LIB_NAME)
+}
+
+/// Write the archive of `model` into `out_dir` as `<identifier>.fmu`.
+fn archive<M: Model>(model: &M, cdylib: &Path, out_dir: &Path) -> Result<PathBuf, String> {
+    let path = out_dir.join(format!("{}.fmu", model.info().identifier));
+    build_fmu(model, Contents { library: cdylib, overview: OVERVIEW, license: LICENSE, extra: &[] }, &path)
+}
+
+/// Both archives into `out_dir`: the controller's, then the plant's.
+pub fn build_all(cdylib: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, String> {
+    Ok(vec![archive(&ControllerModel::start(), cdylib, out_dir)?, archive(&PlantModel::start(), cdylib, out_dir)?])
+}

@@ -1,0 +1,85 @@
+//! What an FMU model is to the FMI glue: a variable table, its start values, and the actions the FMI
+//! state machine triggers (instantiation, initialization, one communication step, saving and restoring
+//! its state). Each FMU's own crate implements it for its equations; nothing there is FMI specific beyond
+//! the variable names.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+
+use crate::variables::{EnumType, Variable};
+
+/// Attributes of the `fmiModelDescription` and `DefaultExperiment` elements.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelInfo {
+    /// `modelIdentifier` (and `modelName`): the name of the shared library in the archive.
+    pub identifier: String,
+    /// One paragraph for the XML and the docs.
+    pub description: String,
+    /// `DefaultExperiment`: start, stop and step size [s].
+    pub default_experiment: (f64, f64, f64),
+}
+
+/// Why a call failed: a message for the host's logger.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelError(pub String);
+
+impl<E: std::error::Error> From<E> for ModelError {
+    fn from(e: E) -> Self {
+        ModelError(e.to_string())
+    }
+}
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// One FMU model.
+pub trait Model: Sized + 'static {
+    /// What `fmi2GetFMUstate` saves and `fmi2SerializeFMUstate` writes (as JSON, floats exact).
+    type State: Clone + Serialize + DeserializeOwned + 'static;
+
+    /// The model with every variable at its start value. `resources` is the FMU's `resources` folder
+    /// decoded from `fmuResourceLocation` (None when the host passed NULL). Called by `fmi2Instantiate`
+    /// and `fmi2Reset`, and by the packager (with the staged resources) to write the XML.
+    fn instantiate(resources: Option<&Path>) -> Result<Self, ModelError>;
+
+    /// Names and default experiment.
+    fn info(&self) -> ModelInfo;
+
+    /// The variable table. A table that does not depend on the instance is built once and shared.
+    fn variables(&self) -> Arc<[Variable<Self>]>;
+
+    /// Enumeration types the table refers to (for `TypeDefinitions`).
+    fn enum_types(&self) -> Vec<&'static EnumType>;
+
+    /// `fmi2ExitInitializationMode`: validate the parameters and build the library object. An error names
+    /// the FMU variable, its value and what was expected.
+    fn initialize(&mut self) -> Result<(), ModelError>;
+
+    /// Smallest time unit of a step [s]: a communication point must match the FMU's own time to a small
+    /// fraction of it.
+    fn time_quantum(&self) -> f64;
+
+    /// Time advanced since `fmi2ExitInitializationMode` [s], counted in steps so that it does not drift.
+    fn elapsed(&self) -> f64;
+
+    /// `fmi2DoStep` from the current time over `h`, the time already checked. `events` receives messages
+    /// for the `logEvents` category (e.g. a trial boundary).
+    fn do_step(&mut self, h: f64, events: &mut Vec<String>) -> Result<(), ModelError>;
+
+    /// Called after `fmi2SetReal`/`fmi2SetInteger`/`fmi2SetBoolean` wrote values, so that outputs with
+    /// direct feedthrough can follow their inputs. The default does nothing.
+    fn inputs_changed(&mut self) {}
+
+    /// A copy of everything `fmi2SetFMUstate` needs to come back to this moment.
+    fn save(&self) -> Self::State;
+
+    /// Come back to `state`. It may come from outside (`fmi2DeSerializeFMUstate`): check it against this
+    /// model's configuration before anything is changed, and refuse it with the reason.
+    fn restore(&mut self, state: &Self::State) -> Result<(), ModelError>;
+}

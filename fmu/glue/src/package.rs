@@ -1,0 +1,99 @@
+//! The `.fmu` archives: `modelDescription.xml`, `binaries/<platform>/<modelIdentifier>.so` (an FMU
+//! crate's cdylib, copied under the model's identifier), `documentation/` (`_main.html`, `README.md`,
+//! `LICENSE.txt`) and whatever else an FMU needs (`resources/`, further libraries, `licenses/`).
+//! Entries carry a fixed timestamp and a fixed order, so the same inputs give the same archive.
+
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, ZipWriter};
+
+use crate::description::model_description;
+use crate::docs::{html_documentation, markdown_documentation};
+use crate::model::Model;
+
+/// One more file of an archive.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArchiveFile {
+    /// Path inside the archive (`/`-separated, e.g. `resources/model.xml`).
+    pub path: String,
+    /// Content.
+    pub bytes: Vec<u8>,
+    /// Unix permissions (0o644 for data, 0o755 for libraries).
+    pub mode: u32,
+}
+
+/// What goes into an archive besides the generated files.
+#[derive(Debug, Clone, Copy)]
+pub struct Contents<'a> {
+    /// The model library (the FMU crate's cdylib), stored as `binaries/<platform>/<identifier>.so`.
+    pub library: &'a Path,
+    /// The semantics in Markdown, written into `documentation/README.md` before the variable table.
+    pub overview: &'a str,
+    /// `documentation/LICENSE.txt`.
+    pub license: &'a str,
+    /// Everything else.
+    pub extra: &'a [ArchiveFile],
+}
+
+/// File name of a cdylib called `lib_name` as cargo writes it (`lib<name>.so` on Linux).
+pub fn cdylib_file_name(lib_name: &str) -> String {
+    format!("{}{lib_name}{}", std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX)
+}
+
+/// The FMI 2.0 platform folder of this machine (`linux64`, ...).
+pub fn platform_folder() -> Result<&'static str, String> {
+    match (std::env::consts::OS, std::env::consts::ARCH) {
+        ("linux", "x86_64") | ("linux", "aarch64") => Ok("linux64"),
+        ("windows", "x86_64") => Ok("win64"),
+        ("macos", _) => Ok("darwin64"),
+        (os, arch) => Err(format!("no FMI 2.0 platform folder for {os}/{arch}")),
+    }
+}
+
+/// Find the cdylib `lib_name` next to `exe` (a binary or test in `target/<profile>/` or
+/// `target/<profile>/deps/`).
+pub fn find_cdylib(exe: &Path, lib_name: &str) -> Option<PathBuf> {
+    let name = cdylib_file_name(lib_name);
+    exe.ancestors().skip(1).take(3).map(|d| d.join(&name)).find(|p| p.is_file())
+}
+
+/// Write the archive of `model` (freshly instantiated: its values are the start values) to `path`.
+pub fn build_fmu<M: Model>(model: &M, contents: Contents<'_>, path: &Path) -> Result<PathBuf, String> {
+    let id = model.info().identifier;
+    let binary = std::fs::read(contents.library)
+        .map_err(|e| format!("cannot read the FMU library {}: {e}", contents.library.display()))?;
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    }
+    let file = File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+    let mut zip = ZipWriter::new(file);
+    let options = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
+    let generated = [
+        ArchiveFile { path: "modelDescription.xml".into(), bytes: model_description(model).into_bytes(), mode: 0o644 },
+        ArchiveFile {
+            path: format!("binaries/{}/{id}{}", platform_folder()?, std::env::consts::DLL_SUFFIX),
+            bytes: binary,
+            mode: 0o755,
+        },
+        ArchiveFile { path: "documentation/_main.html".into(), bytes: html_documentation(model).into_bytes(), mode: 0o644 },
+        ArchiveFile {
+            path: "documentation/README.md".into(),
+            bytes: markdown_documentation(model, contents.overview).into_bytes(),
+            mode: 0o644,
+        },
+        ArchiveFile { path: "documentation/LICENSE.txt".into(), bytes: contents.license.as_bytes().to_vec(), mode: 0o644 },
+    ];
+    for entry in generated.iter().chain(contents.extra) {
+        if generated.iter().filter(|g| g.path == entry.path).count() + contents.extra.iter().filter(|g| g.path == entry.path).count() > 1 {
+            return Err(format!("{}: two archive entries named {}", path.display(), entry.path));
+        }
+        zip.start_file(entry.path.as_str(), options.unix_permissions(entry.mode))
+            .map_err(|e| format!("{}: {}: {e}", path.display(), entry.path))?;
+        zip.write_all(&entry.bytes).map_err(|e| format!("{}: {}: {e}", path.display(), entry.path))?;
+    }
+    zip.finish().map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(path.to_path_buf())
+}

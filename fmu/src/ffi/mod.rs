@@ -1,7 +1,0 @@
-//! The C side: the standard unprefixed `fmi2*` symbols ([`exports`]) and the guards every one of them
-//! goes through ([`guard`]). This module holds the crate's `unsafe` code (pointer arguments from the
-//! host), apart from the one call of the host's logger in [`crate::logging`].
-
-pub mod exports;
-pub mod guard;
-pub mod types;
