@@ -34,24 +34,39 @@ $(PY): tests/requirements.txt
 venv: $(PY)
 
 # MuJoCo for the MuJoCo plant FMU (fmu/mujoco, mujoco-rs): the pinned wheel's libmujoco.so.3.17.0 (its
-# SONAME, so the FMU's library records exactly that file as NEEDED) copied into a link folder with the
+# SONAME, so the FMU's library records exactly that file as NEEDED) and its licence texts (Apache-2.0, and
+# the third-party notices; packaged into the FMU's licenses/) copied into a link folder with the
 # libmujoco.so link the linker looks for. .cargo/config.toml points MUJOCO_DYNAMIC_LINK_DIR here; every
 # cargo command that builds the workspace needs this folder first. Nothing is downloaded.
 MUJOCO_LIB_DIR := target/mujoco-lib
 MUJOCO_SO := libmujoco.so.3.17.0
 
+MUJOCO_WHEEL = $(firstword $(wildcard $(VENV)/lib/python3*/site-packages/mujoco) mujoco-wheel-missing-from-$(VENV))
+
 $(MUJOCO_LIB_DIR)/libmujoco.so: $(PY)
 	mkdir -p $(MUJOCO_LIB_DIR)
-	cp -f $(firstword $(wildcard $(VENV)/lib/python3*/site-packages/mujoco/$(MUJOCO_SO)) $(MUJOCO_SO)-missing-from-$(VENV)) $(MUJOCO_LIB_DIR)/$(MUJOCO_SO)
+	cp -f $(MUJOCO_WHEEL)/$(MUJOCO_SO) $(MUJOCO_LIB_DIR)/$(MUJOCO_SO)
+	cp -f $(MUJOCO_WHEEL)-*.dist-info/licenses/LICENSE $(MUJOCO_LIB_DIR)/LICENSE
+	cp -f $(MUJOCO_WHEEL)-*.dist-info/licenses/LICENSES_THIRD_PARTY.md $(MUJOCO_LIB_DIR)/LICENSES_THIRD_PARTY.md
 	ln -sf $(MUJOCO_SO) $@
 
 mujoco-lib: $(MUJOCO_LIB_DIR)/libmujoco.so
 
-# Both FMI 2.0 Co-Simulation FMUs into target/fmu/ (fosmc_controller.fmu, fosmc_plant.fmu).
+# Both FMI 2.0 Co-Simulation FMUs into target/fmu/ (fosmc_controller.fmu, fosmc_plant.fmu), and the MuJoCo FMU.
 # `cargo run` alone builds only the rlib the packager links, not the cdylib it packages: build both.
-fmus:
+fmus: mujoco-fmu
 	cargo build --release -p fosmc-fmu --lib
 	cargo run --release -p fosmc-fmu --bin package-fmus
+
+# The MuJoCo plant FMU of an MJCF (fmu/mujoco): `make mujoco-fmu MJCF=arm.xml OUT=arm.fmu`. The project's arm
+# is packaged with --plant-compat (the plant FMU's names and disturbance: a drop-in for fosmc_plant.fmu).
+MJCF ?= models/two_link_arm.xml
+OUT ?= target/fmu/fosmc_mujoco.fmu
+MUJOCO_FMU_OPTIONS ?= $(if $(filter models/two_link_arm.xml ./models/two_link_arm.xml,$(MJCF)),--plant-compat)
+
+mujoco-fmu: mujoco-lib
+	cargo build --release -p fosmc-mujoco-fmu --lib
+	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --mjcf $(MJCF) --out $(OUT) $(MUJOCO_FMU_OPTIONS)
 
 py-test: venv fmus
 	$(PY) -m pytest tests -q

@@ -11,7 +11,7 @@ fn main() {
         // mujoco-rs fails the build with its own message first.
         return;
     };
-    for kind in ["tests"] {
+    for kind in ["tests", "bins"] {
         println!("cargo::rustc-link-arg-{kind}=-Wl,-rpath,{dir}");
     }
 }

@@ -13,3 +13,10 @@ pub fn warning_text(warning: usize, info: i32) -> String {
     let text = unsafe { CStr::from_ptr(mujoco_rs::mujoco_c::mju_warningText(warning as i32, info.max(0) as usize)) };
     text.to_string_lossy().into_owned()
 }
+
+/// The version of the MuJoCo library loaded (`mj_versionString`), e.g. `3.17.0`.
+pub fn mujoco_version() -> String {
+    // SAFETY: mj_versionString takes no arguments and returns a pointer to a static NUL-terminated string.
+    let text = unsafe { CStr::from_ptr(mujoco_rs::mujoco_c::mj_versionString()) };
+    text.to_string_lossy().into_owned()
+}

@@ -1,5 +1,26 @@
-//! `fosmc_mujoco.fmu`: an FMI 2.0 Co-Simulation FMU whose physics is MuJoCo's `mj_step` on an MJCF model
-//! carried inside the FMU (`resources/model.xml`).
+//! # fosmc-mujoco-fmu — MuJoCo as an FMI 2.0 Co-Simulation FMU, from any MJCF arm
+//!
+//! `fosmc_mujoco.fmu` carries an MJCF model (`resources/model.xml` and the files it names), MuJoCo itself
+//! (`binaries/linux64/libmujoco.so.3.17.0`, found through the run path `$ORIGIN`) and this crate's
+//! library, which steps the model with `mj_step` behind the shared FMI glue (`fmu-glue`).
+//!
+//! - [`layout`]: what the FMU exposes of a compiled model (names by rule) or why it refuses it;
+//! - [`plant`]: the simulation (inputs held, trial restarts, warnings, `mj_getState`/`mj_setState`);
+//! - [`model`]: the [`fmu_glue::Model`] with the variable table built from the layout;
+//! - [`assets`] and [`package`]: the files an MJCF names, and the archive.
+//!
+//! The semantics for users are in `src/overview.md` (the FMU's `documentation/README.md` and the
+//! repository README's MuJoCo FMU section).
+
+pub mod assets;
 mod ffi;
 pub mod layout;
+pub mod model;
+pub mod package;
 pub mod plant;
+
+pub use model::MujocoModel;
+
+pub use ffi::mujoco_version;
+
+fmu_glue::export_fmi2!(MujocoModel);

@@ -1,0 +1,78 @@
+//! `package-mujoco-fmu`: package an MJCF model into a MuJoCo FMU, or regenerate the README's section.
+//!
+//! ```text
+//! package-mujoco-fmu [--mjcf models/two_link_arm.xml] [--out target/fmu/fosmc_mujoco.fmu] [--plant-compat]
+//!                    [--lib PATH] [--mujoco-dir DIR]
+//! package-mujoco-fmu --update-readme [README.md]
+//! ```
+//!
+//! The model library (this crate's cdylib) is found next to the executable unless `--lib` names it;
+//! libmujoco and its licence texts in `--mujoco-dir` (default `MUJOCO_DYNAMIC_LINK_DIR`, which
+//! `.cargo/config.toml` sets to `target/mujoco-lib`).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use fmu_glue::package::find_cdylib;
+use fosmc_mujoco_fmu::package::{package, update_readme, Inputs, ARM_MJCF};
+
+const USAGE: &str = "usage: package-mujoco-fmu [--mjcf FILE] [--out FILE] [--plant-compat] [--lib PATH] [--mujoco-dir DIR]\n       \
+                     package-mujoco-fmu --update-readme [README.md]";
+
+fn run() -> Result<(), String> {
+    let exe = std::env::current_exe().map_err(|e| format!("cannot locate this executable: {e}"))?;
+    let target = exe.parent().and_then(|p| p.parent()).map(PathBuf::from).unwrap_or_else(|| PathBuf::from("target"));
+    let mut mjcf = PathBuf::from(ARM_MJCF);
+    let mut out = target.join("fmu").join("fosmc_mujoco.fmu");
+    let mut plant_compat = false;
+    let mut lib = None;
+    let mut mujoco_dir = std::env::var_os("MUJOCO_DYNAMIC_LINK_DIR").map(PathBuf::from);
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        let mut value = |what: &str| args.next().map(PathBuf::from).ok_or_else(|| format!("{arg} needs {what}"));
+        match arg.as_str() {
+            "--mjcf" => mjcf = value("an MJCF file")?,
+            "--out" => out = value("an .fmu path")?,
+            "--lib" => lib = Some(value("a path")?),
+            "--mujoco-dir" => mujoco_dir = Some(value("a folder")?),
+            "--plant-compat" => plant_compat = true,
+            "--update-readme" => {
+                let path = args.next().map(PathBuf::from).unwrap_or_else(|| PathBuf::from("README.md"));
+                let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+                let workspace = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+                let updated = update_readme(&text, workspace).map_err(|e| format!("{}: {e}", path.display()))?;
+                std::fs::write(&path, updated).map_err(|e| format!("{}: {e}", path.display()))?;
+                println!("updated the MuJoCo FMU section of {}", path.display());
+                return Ok(());
+            }
+            "-h" | "--help" => {
+                println!("{USAGE}");
+                return Ok(());
+            }
+            other => return Err(format!("unknown argument `{other}`\n{USAGE}")),
+        }
+    }
+    let library = match lib {
+        Some(l) => l,
+        None => find_cdylib(&exe, "fosmc_mujoco_fmu").ok_or_else(|| {
+            format!(
+                "the FMU library is not next to {}: build it with `cargo build --release -p fosmc-mujoco-fmu --lib` or pass --lib",
+                exe.display()
+            )
+        })?,
+    };
+    let mujoco_dir = mujoco_dir.ok_or("no --mujoco-dir and no MUJOCO_DYNAMIC_LINK_DIR (run through cargo, or `make mujoco-lib`)")?;
+    let path = package(&mjcf, plant_compat, &Inputs { library, mujoco_dir }, &out)?;
+    println!("{}", path.display());
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("package-mujoco-fmu: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

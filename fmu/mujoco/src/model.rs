@@ -1,0 +1,270 @@
+//! The FMU model (`fosmc_mujoco`): the [`Plant`] of `resources/model.xml` behind a variable table built
+//! from the model by the rules of [`crate::layout`].
+//!
+//! **Value references.** With `--plant-compat` (the project's arm) they are the plant FMU's
+//! (`fosmc_plant.fmu`): parameters `disturbance_*` 7–10, `q1_0` … `dq2_0` 11–14, `step_size` 15,
+//! `trial_length` 16; inputs `tau1`, `tau2` 100, 101 (then `qfrc_*`); outputs `q1` … `dq2` 200–203 (then
+//! sensors); `steps_per_trial` 300; constants 400… Otherwise: parameters from 1 (`step_size`,
+//! `trial_length`, then per joint `q_<j>_0`, `dq_<j>_0`), inputs from 10000 (actuators, then joints),
+//! outputs from 20000 (per joint `q_<j>`, `dq_<j>`, then sensors), calculated 30000, constants 40000.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use fmu_glue::model::{Model, ModelError, ModelInfo};
+use fmu_glue::variables::{Access, EnumType, Initial, Variability, Variable};
+
+use crate::layout::Layout;
+use crate::plant::{load_model, Plant, PlantState};
+
+/// `modelIdentifier`: the model library is `binaries/linux64/fosmc_mujoco.so`.
+pub const IDENTIFIER: &str = "fosmc_mujoco";
+/// The MJCF inside the FMU, relative to `resources/`.
+pub const MODEL_FILE: &str = "model.xml";
+/// The packaging options inside the FMU, relative to `resources/`.
+pub const OPTIONS_FILE: &str = "fosmc_mujoco.json";
+
+/// How the FMU was packaged (`resources/fosmc_mujoco.json`): everything besides the MJCF that the
+/// variable table depends on, so `fmi2Instantiate` builds the table (and GUID) the packager built.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Options {
+    /// The project's arm with the plant FMU's names (`--plant-compat`).
+    pub plant_compat: bool,
+    /// File name of the MJCF it was packaged from (information).
+    pub source: String,
+}
+
+impl Options {
+    /// Read `resources/fosmc_mujoco.json`.
+    pub fn read(resources: &Path) -> Result<Options, String> {
+        let path = resources.join(OPTIONS_FILE);
+        let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read the FMU's {}: {e}", path.display()))?;
+        serde_json::from_str(&text).map_err(|e| format!("{} is invalid: {e}", path.display()))
+    }
+}
+
+/// The model of one FMU instance.
+pub struct MujocoModel {
+    pub plant: Plant,
+    options: Options,
+    table: Arc<[Variable<MujocoModel>]>,
+}
+
+impl std::fmt::Debug for MujocoModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MujocoModel").field("plant", &self.plant).field("options", &self.options).finish_non_exhaustive()
+    }
+}
+
+impl MujocoModel {
+    /// Load `resources/model.xml` with the options of `resources/fosmc_mujoco.json`.
+    pub fn from_resources(resources: &Path) -> Result<MujocoModel, String> {
+        let options = Options::read(resources)?;
+        let model = load_model(&resources.join(MODEL_FILE))?;
+        Self::new(model, options)
+    }
+
+    /// The model of an MJCF file outside an FMU (the packager checks a model with it before staging).
+    pub fn from_mjcf(path: &Path, plant_compat: bool) -> Result<MujocoModel, String> {
+        let source = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        Self::new(load_model(path)?, Options { plant_compat, source })
+    }
+
+    fn new(model: mujoco_rs::prelude::MjModel, options: Options) -> Result<MujocoModel, String> {
+        let plant = Plant::new(model, options.plant_compat)?;
+        let table = table(plant.layout()).into();
+        Ok(MujocoModel { plant, options, table })
+    }
+
+    pub fn options(&self) -> &Options {
+        &self.options
+    }
+
+    pub fn layout(&self) -> &Arc<Layout> {
+        self.plant.layout()
+    }
+}
+
+/// Value-reference bands: (parameters, inputs, outputs, calculated, constants).
+fn bands(compat: bool) -> [u32; 5] {
+    if compat { [11, 100, 200, 300, 400] } else { [1, 10_000, 20_000, 30_000, 40_000] }
+}
+
+type M = MujocoModel;
+
+fn table(layout: &Layout) -> Vec<Variable<M>> {
+    use Variable as V;
+    let compat = layout.plant_compat;
+    let [mut par, mut inp, mut out, calc, mut cons] = bands(compat);
+    let next = |counter: &mut u32| {
+        *counter += 1;
+        *counter - 1
+    };
+    let mut t = Vec::new();
+    let s = Some("s");
+    let nm = Some("N.m");
+    if compat {
+        // The plant FMU's disturbance parameters, same names, value references and meaning.
+        t.push(V::parameter(
+            7,
+            "disturbance_enabled",
+            "Apply the disturbance pulse F(t) on both joints (qfrc_applied -= F(t_n), held over the step)",
+            Access::boolean(|m: &M| m.plant.settings.disturbance.enabled, |m: &mut M, v| m.plant.settings.disturbance.enabled = v),
+        ));
+        t.push(V::parameter(8, "disturbance_amplitude", "Peak of F(t)", Access::real(nm, |m: &M| m.plant.settings.disturbance.amplitude, |m: &mut M, v| m.plant.settings.disturbance.amplitude = v)));
+        t.push(V::parameter(9, "disturbance_centre", "Time of the peak within a trial", Access::real(s, |m: &M| m.plant.settings.disturbance.centre, |m: &mut M, v| m.plant.settings.disturbance.centre = v)));
+        t.push(V::parameter(10, "disturbance_width", "Standard deviation of the pulse", Access::real(s, |m: &M| m.plant.settings.disturbance.width, |m: &mut M, v| m.plant.settings.disturbance.width = v)));
+    }
+    // All initial positions, then all initial velocities (the plant FMU's order).
+    let mut initial = Vec::new();
+    for (j, joint) in layout.joints.iter().enumerate() {
+        let pos = joint.kind.units().0;
+        initial.push(V::parameter(
+            0,
+            joint.q0.clone(),
+            format!("Initial position of {} joint `{}` (every trial)", joint.kind.name(), joint.element),
+            Access::real(Some(pos), move |m: &M| m.plant.settings.q0[j], move |m: &mut M, v| m.plant.settings.q0[j] = v),
+        ));
+    }
+    for (j, joint) in layout.joints.iter().enumerate() {
+        let vel = joint.kind.units().1;
+        initial.push(V::parameter(
+            0,
+            joint.dq0.clone(),
+            format!("Initial velocity of joint `{}`", joint.element),
+            Access::real(Some(vel), move |m: &M| m.plant.settings.dq0[j], move |m: &mut M, v| m.plant.settings.dq0[j] = v),
+        ));
+    }
+    let step = V::parameter(
+        0,
+        "step_size",
+        "The MJCF's timestep (checked: it must keep this value); h of fmi2DoStep must be a positive integer multiple",
+        Access::real(s, |m: &M| m.plant.settings.step_size, |m: &mut M, v| m.plant.settings.step_size = v),
+    );
+    let trial = V::parameter(
+        0,
+        "trial_length",
+        "Restart from the initial state every trial_length; 0 = never",
+        Access::real(s, |m: &M| m.plant.settings.trial_length, |m: &mut M, v| m.plant.settings.trial_length = v),
+    );
+    // The plant FMU's order (initial state, step_size, trial_length) with --plant-compat, else the FMU's
+    // own parameters first.
+    let params: Vec<_> = if compat { initial.into_iter().chain([step, trial]).collect() } else { [step, trial].into_iter().chain(initial).collect() };
+    for mut p in params {
+        p.vr = next(&mut par);
+        t.push(p);
+    }
+    for (i, a) in layout.actuators.iter().enumerate() {
+        let what = match a.unit {
+            Some(_) => format!("Generalised force of actuator `{}` ({}: a direct motor), held over the step", a.name, a.target),
+            None => format!("ctrl of actuator `{}` ({}), held over the step", a.name, a.target),
+        };
+        t.push(V::input(next(&mut inp), a.name.clone(), what, Access::real(a.unit, move |m: &M| m.plant.ctrl[i], move |m: &mut M, v| m.plant.ctrl[i] = v)));
+    }
+    for (j, joint) in layout.joints.iter().enumerate() {
+        let (_, _, force) = joint.kind.units();
+        t.push(V::input(
+            next(&mut inp),
+            joint.qfrc.clone(),
+            format!("Applied generalised force on joint `{}` (qfrc_applied), held over the step", joint.element),
+            Access::real(Some(force), move |m: &M| m.plant.qfrc[j], move |m: &mut M, v| m.plant.qfrc[j] = v),
+        ));
+    }
+    let (cont, calculated) = (Variability::Continuous, Initial::Calculated);
+    for (j, joint) in layout.joints.iter().enumerate() {
+        let pos = joint.kind.units().0;
+        let what = format!("Position of joint `{}` (qpos)", joint.element);
+        t.push(V::output(next(&mut out), joint.q.clone(), what, cont, calculated, Access::real_out(Some(pos), move |m: &M| m.plant.q(j))).depending_on(&[joint.q0.as_str()]));
+    }
+    for (j, joint) in layout.joints.iter().enumerate() {
+        let vel = joint.kind.units().1;
+        let what = format!("Velocity of joint `{}` (qvel)", joint.element);
+        t.push(V::output(next(&mut out), joint.dq.clone(), what, cont, calculated, Access::real_out(Some(vel), move |m: &M| m.plant.dq(j))).depending_on(&[joint.dq0.as_str()]));
+    }
+    let state_parameters: Vec<&str> = layout.joints.iter().flat_map(|j| [j.q0.as_str(), j.dq0.as_str()]).collect();
+    for sensor in &layout.sensors {
+        for (k, name) in sensor.names.iter().enumerate() {
+            let adr = sensor.adr + k;
+            let what = if sensor.names.len() == 1 {
+                format!("Sensor `{}` at the communication point", sensor.element)
+            } else {
+                format!("Value {} of sensor `{}` at the communication point", k + 1, sensor.element)
+            };
+            t.push(V::output(next(&mut out), name.clone(), what, cont, calculated, Access::real_out(None, move |m: &M| m.plant.sensor(adr))).depending_on(&state_parameters));
+        }
+    }
+    t.push(V::calculated(calc, "steps_per_trial", "round(trial_length / step_size); 0 = endless", &["trial_length", "step_size"], Access::integer_out(|m: &M| m.plant.steps_per_trial().min(i32::MAX as u64) as i32)));
+    t.push(V::constant(next(&mut cons), "library_version", "Version of the fosmc MuJoCo FMU", Access::string(|_: &M| env!("CARGO_PKG_VERSION").to_string())));
+    t.push(V::constant(next(&mut cons), "mujoco_version", "Version of the MuJoCo library inside (binaries/linux64/libmujoco.so.*)", Access::string(|_: &M| crate::ffi::mujoco_version())));
+    t
+}
+
+impl Model for MujocoModel {
+    type State = PlantState;
+
+    fn instantiate(resources: Option<&Path>) -> Result<Self, ModelError> {
+        let dir: PathBuf = resources
+            .ok_or_else(|| {
+                ModelError(format!(
+                    "fmuResourceLocation is NULL: the MuJoCo FMU loads its model from resources/{MODEL_FILE} of the FMU"
+                ))
+            })?
+            .to_path_buf();
+        MujocoModel::from_resources(&dir).map_err(ModelError)
+    }
+
+    fn info(&self) -> ModelInfo {
+        let l = self.layout();
+        let arm = if l.plant_compat { " (the project's two-link arm, a drop-in for fosmc_plant.fmu)" } else { "" };
+        ModelInfo {
+            identifier: IDENTIFIER.to_string(),
+            description: format!(
+                "MuJoCo {} mj_step on the MJCF model `{}`{arm}: {} actuators, {} joints, {} sensors; inputs held over \
+                 each step, restart every trial_length (fosmc).",
+                crate::ffi::mujoco_version(),
+                l.model_name,
+                l.actuators.len(),
+                l.joints.len(),
+                l.sensors.len()
+            ),
+            default_experiment: (0.0, if l.plant_compat { 10.0 * self.plant.settings.trial_length } else { 1.0 }, l.timestep),
+        }
+    }
+
+    fn variables(&self) -> Arc<[Variable<Self>]> {
+        Arc::clone(&self.table)
+    }
+
+    fn enum_types(&self) -> Vec<&'static EnumType> {
+        Vec::new()
+    }
+
+    fn initialize(&mut self) -> Result<(), ModelError> {
+        self.plant.initialize().map_err(ModelError)
+    }
+
+    fn time_quantum(&self) -> f64 {
+        self.layout().timestep
+    }
+
+    fn elapsed(&self) -> f64 {
+        self.plant.elapsed()
+    }
+
+    fn do_step(&mut self, h: f64, events: &mut Vec<String>) -> Result<(), ModelError> {
+        let result = self.plant.do_step(h, events);
+        events.extend(self.plant.take_warnings());
+        result.map_err(ModelError)
+    }
+
+    fn save(&self) -> PlantState {
+        self.plant.save()
+    }
+
+    fn restore(&mut self, state: &PlantState) -> Result<(), ModelError> {
+        self.plant.restore(state).map_err(ModelError)
+    }
+}

@@ -1,0 +1,135 @@
+//! Packaging an MJCF model into a MuJoCo FMU: check it against the rules, stage `resources/` (the MJCF as
+//! `model.xml`, every file it names, the options), compile the staged copy with MuJoCo, and write the
+//! archive with the model library, `libmujoco` beside it and MuJoCo's licence texts.
+
+use std::path::{Path, PathBuf};
+
+use fmu_glue::model::Model;
+use fmu_glue::package::{build_fmu, platform_folder, ArchiveFile, Contents};
+
+use crate::assets::referenced_files;
+use crate::model::{MujocoModel, Options, MODEL_FILE, OPTIONS_FILE};
+
+/// What the packager needs besides the MJCF.
+#[derive(Debug, Clone)]
+pub struct Inputs {
+    /// The FMU's model library (this crate's cdylib).
+    pub library: PathBuf,
+    /// The folder with `libmujoco.so.<version>` and MuJoCo's `LICENSE`, `LICENSES_THIRD_PARTY.md`
+    /// (`make mujoco-lib` fills `target/mujoco-lib`).
+    pub mujoco_dir: PathBuf,
+}
+
+/// The semantics, for the FMU's `documentation/README.md` (and the repository README).
+pub const OVERVIEW: &str = include_str!("overview.md");
+
+/// The licence of the FMU's own code.
+const LICENSE: &str = "fosmc MuJoCo FMU: MIT OR Apache-2.0 (the fosmc workspace licence).\n\
+MuJoCo (binaries/linux64/libmujoco.so.*): Apache-2.0, Copyright DeepMind Technologies Limited; the licence text and \
+the notices of the third-party code it contains are in licenses/ (taken from the mujoco wheel's dist-info).\n";
+
+/// The `libmujoco` file the model library records as NEEDED (the SONAME of the wheel's library).
+pub fn libmujoco_file_name() -> String {
+    format!("libmujoco.so.{}", crate::ffi::mujoco_version())
+}
+
+/// Stage `resources/` for `mjcf` into `dir`: the MJCF as `model.xml`, every file it names at its relative
+/// path, and the options. Returns the archive entries.
+pub fn stage_resources(mjcf: &Path, plant_compat: bool, dir: &Path) -> Result<Vec<ArchiveFile>, String> {
+    let source = mjcf.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let root = mjcf.parent().unwrap_or(Path::new("."));
+    let mut entries = Vec::new();
+    let mut add = |rel: &Path, bytes: Vec<u8>| -> Result<(), String> {
+        let path = dir.join(rel);
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent).map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
+        }
+        std::fs::write(&path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        let name = rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect::<Vec<_>>().join("/");
+        entries.push(ArchiveFile { path: format!("resources/{name}"), bytes, mode: 0o644 });
+        Ok(())
+    };
+    let read = |p: &Path| std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()));
+    add(Path::new(MODEL_FILE), read(mjcf)?)?;
+    let options = Options { plant_compat, source };
+    add(Path::new(OPTIONS_FILE), serde_json::to_vec_pretty(&options).map_err(|e| e.to_string())?)?;
+    for rel in referenced_files(mjcf)? {
+        if rel == Path::new(MODEL_FILE) || rel == Path::new(OPTIONS_FILE) {
+            return Err(format!(
+                "{} names a file `{}` at the top of its folder: that name is taken inside the FMU (resources/{MODEL_FILE} is \
+                 the main MJCF, resources/{OPTIONS_FILE} the options); rename it",
+                mjcf.display(),
+                rel.display()
+            ));
+        }
+        let from = root.join(&rel);
+        if !from.is_file() {
+            return Err(format!("{} names the file {} (relative to its folder), which does not exist", mjcf.display(), rel.display()));
+        }
+        add(&rel, read(&from)?)?;
+    }
+    Ok(entries)
+}
+
+/// Package `mjcf` into `out`. The model is checked against the FMU's rules first, then its staged copy
+/// is compiled by MuJoCo as `fmi2Instantiate` will (so a file the MJCF needs but the staging missed is
+/// an error here, not on the user's machine).
+pub fn package(mjcf: &Path, plant_compat: bool, inputs: &Inputs, out: &Path) -> Result<PathBuf, String> {
+    MujocoModel::from_mjcf(mjcf, plant_compat).map_err(|e| format!("{}: {e}", mjcf.display()))?;
+    let staging = tempfile::tempdir().map_err(|e| format!("cannot create a staging folder: {e}"))?;
+    let resources = staging.path().join("resources");
+    let mut extra = stage_resources(mjcf, plant_compat, &resources)?;
+    let model = MujocoModel::instantiate(Some(&resources)).map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
+    let libmujoco = libmujoco_file_name();
+    let read = |name: &str| {
+        let p = inputs.mujoco_dir.join(name);
+        std::fs::read(&p).map_err(|e| format!("cannot read {} (run `make mujoco-lib`): {e}", p.display()))
+    };
+    extra.push(ArchiveFile { path: format!("binaries/{}/{libmujoco}", platform_folder()?), bytes: read(&libmujoco)?, mode: 0o755 });
+    for (name, target) in [("LICENSE", "licenses/MuJoCo-LICENSE.txt"), ("LICENSES_THIRD_PARTY.md", "licenses/MuJoCo-LICENSES_THIRD_PARTY.md")] {
+        extra.push(ArchiveFile { path: target.into(), bytes: read(name)?, mode: 0o644 });
+    }
+    let contents = Contents { library: &inputs.library, overview: OVERVIEW, license: LICENSE, extra: &extra };
+    build_fmu(&model, contents, out)
+}
+
+/// Marker before the generated README section.
+pub const README_START: &str = "<!-- mujoco-fmu:start -->";
+/// Marker after it.
+pub const README_END: &str = "<!-- mujoco-fmu:end -->";
+
+/// The project's arm, relative to the workspace root.
+pub const ARM_MJCF: &str = "models/two_link_arm.xml";
+
+/// How to build one, for the README.
+const BUILDING: &str = "\
+```sh
+make mujoco-fmu                                              # models/two_link_arm.xml → target/fmu/fosmc_mujoco.fmu (--plant-compat)
+make mujoco-fmu MJCF=path/to/arm.xml OUT=target/fmu/arm.fmu  # any MJCF arm, the generic rules
+cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --mjcf arm.xml --out arm.fmu [--plant-compat]
+```
+
+`make fmus` builds it too. The MJCF and every file it names (meshes, textures, height fields, skins, `<include>`d \
+MJCF, below the MJCF's folder) go into `resources/`, the packaging options into `resources/fosmc_mujoco.json`; the \
+packager compiles the staged copy with MuJoCo before writing the archive. MuJoCo comes from the pinned wheel \
+(`mujoco==3.17.0` in `tests/requirements.txt`): `make mujoco-lib` copies its `libmujoco.so.3.17.0` and licence texts \
+into `target/mujoco-lib/`, where `.cargo/config.toml` points mujoco-rs (`MUJOCO_DYNAMIC_LINK_DIR`); nothing is \
+downloaded.
+";
+
+/// The README section between the markers (without them): the semantics, the commands and the table of the
+/// project's arm (`workspace`: the workspace root).
+pub fn readme_section(workspace: &Path) -> Result<String, String> {
+    let model = MujocoModel::from_mjcf(&workspace.join(ARM_MJCF), true)?;
+    Ok(format!(
+        "\n<!-- Generated: `cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --update-readme`. A test \
+         checks it is in sync. -->\n\n{BUILDING}\n{OVERVIEW}\n### MuJoCo FMU of `{ARM_MJCF}` (`--plant-compat`)\n\n{}",
+        fmu_glue::docs::markdown_table(&model)
+    ))
+}
+
+/// `readme` with its MuJoCo FMU section regenerated; an error if the markers are missing.
+pub fn update_readme(readme: &str, workspace: &Path) -> Result<String, String> {
+    fmu_glue::docs::replace_section(readme, README_START, README_END, &readme_section(workspace)?)
+        .ok_or_else(|| format!("no {README_START} / {README_END} markers"))
+}
