@@ -222,3 +222,29 @@ def loop():
 def trial_max():
     """`trial_max(record, column) -> {trial: max |column|}`."""
     return per_trial_max_abs
+
+
+# --------------------------------------------------------------------------------------------------
+# The MuJoCo plant FMU (fmu/mujoco): tests/test_mujoco_fmu.py, tests/test_mujoco.py
+# --------------------------------------------------------------------------------------------------
+
+MUJOCO_PACKAGER = TARGET / "release" / "package-mujoco-fmu"
+MUJOCO_LIB = TARGET / "mujoco-lib"
+
+
+def package_mujoco_fmu(mjcf: Path, out: Path, *options: str, check: bool = True) -> subprocess.CompletedProcess:
+    """Package `mjcf` into the MuJoCo FMU `out` (the packager is built by the `mujoco_fmu` fixture)."""
+    return subprocess.run([str(MUJOCO_PACKAGER), "--mjcf", str(mjcf), "--out", str(out), "--mujoco-dir",
+                           str(MUJOCO_LIB), *options], capture_output=True, text=True, check=check)
+
+
+@pytest.fixture(scope="session")
+def mujoco_fmu(fmu_paths) -> Path:
+    """`target/fmu/fosmc_mujoco.fmu` of the project's arm, freshly packaged as `make mujoco-fmu` does
+    (libmujoco's link folder, the cdylib and the packager first, so a bare pytest never packages a stale
+    library); the controller and plant FMUs too (`fmu_paths`)."""
+    subprocess.run(["make", "-s", "mujoco-lib"], cwd=REPO, check=True)
+    _cargo("build", "--release", "--quiet", "-p", "fosmc-mujoco-fmu")
+    out = FMU_DIR / "fosmc_mujoco.fmu"
+    package_mujoco_fmu(REPO / "models" / "two_link_arm.xml", out, "--plant-compat")
+    return out

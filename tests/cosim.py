@@ -8,7 +8,9 @@ Two closed loops are stepped together, sample by sample:
   over the step, one RK4 ``mujoco.mj_step`` per sample, qpos/qvel reset to the initial state at every
   trial boundary);
 - **fmu**: a second controller FMU instance drives the plant FMU (the Rust reference plant), which
-  restarts from its initial state by itself at every trial boundary.
+  restarts from its initial state by itself at every trial boundary;
+- **mujoco_fmu** (on request): a third controller FMU instance drives the MuJoCo plant FMU
+  (``fosmc_mujoco.fmu``, MuJoCo inside an FMU, a drop-in for the plant FMU), with the same parameters.
 
 Everything MuJoCo needs besides the MJCF (disturbance, initial state, step, trial length) is read from
 the plant FMU's ``modelDescription.xml`` start values, so both plants get the same inputs.
@@ -46,6 +48,7 @@ MJCF = REPO / "models" / "two_link_arm.xml"
 FMU_DIR = REPO / "target" / "fmu"
 CONTROLLER_FMU = FMU_DIR / "fosmc_controller.fmu"
 PLANT_FMU = FMU_DIR / "fosmc_plant.fmu"
+MUJOCO_FMU = FMU_DIR / "fosmc_mujoco.fmu"
 
 METHODS = ("ismc", "rism", "fism", "rfism", "fismsc", "rfismsc")
 #: The plant coefficients of SPEC §1 as the plant FMU names them (M, C, G use nu a b g1 g2 g).
@@ -55,6 +58,9 @@ TORQUE = ("tau1", "tau2")
 #: Controller outputs recorded every sample (tau first: the plant FMU reads its input from there).
 CONTROLLER_OUTPUTS = ("tau1", "tau2", "e1", "e2", "s1", "s2", "f_hat1", "f_hat2")
 LOOPS = ("mujoco", "fmu")
+#: Every loop `cosimulate` knows; the FMU plants (plant FMU, MuJoCo FMU) take the same parameters.
+ALL_LOOPS = LOOPS + ("mujoco_fmu",)
+FMU_PLANT_LOOPS = ("fmu", "mujoco_fmu")
 
 
 class FmuError(RuntimeError):
@@ -446,12 +452,13 @@ def cosimulate(
     controller_parameters: dict | None = None,
     plant_parameters: dict | None = None,
     mjcf: Path = MJCF,
+    mujoco_fmu: Path = MUJOCO_FMU,
 ) -> CosimResult:
-    """Run `trials` trials of `method` through the requested closed loops ("mujoco", "fmu"), all
-    stepped together in one loop over the samples."""
+    """Run `trials` trials of `method` through the requested closed loops ("mujoco", "fmu",
+    "mujoco_fmu"), all stepped together in one loop over the samples."""
     loops = tuple(loops)
-    if not loops or set(loops) - set(LOOPS):
-        raise ValueError(f"loops must be a non-empty subset of {LOOPS}")
+    if not loops or set(loops) - set(ALL_LOOPS):
+        raise ValueError(f"loops must be a non-empty subset of {ALL_LOOPS}")
     if method not in METHODS:
         raise ValueError(f"unknown method `{method}` (one of {', '.join(METHODS)})")
     plant = PlantSettings.from_fmu(plant_fmu, plant_parameters)
@@ -467,11 +474,13 @@ def cosimulate(
             opened.append(ctl[name])
         arm = MujocoArm(plant.initial_state, mjcf) if "mujoco" in loops else None
         h = _check_timing(next(iter(ctl.values())), plant, arm)
-        if "fmu" in loops:
-            plant_inst = Fmu(plant_fmu, "plant", plant.overrides)
-            opened.append(plant_inst)
-            if plant_inst.get_real("step_size") != h:
-                raise FmuError("plant FMU step_size differs from the controller's sample_time")
+        plants = {}
+        for name, path in (("fmu", plant_fmu), ("mujoco_fmu", mujoco_fmu)):
+            if name in loops:
+                plants[name] = Fmu(path, f"plant_{name}", plant.overrides)
+                opened.append(plants[name])
+                if plants[name].get_real("step_size") != h:
+                    raise FmuError(f"{path.name} step_size differs from the controller's sample_time")
 
         rec = {name: (np.empty((total, 4)), np.empty((total, len(CONTROLLER_OUTPUTS))), np.empty(total, dtype=np.int64))
                for name in loops}
@@ -485,8 +494,9 @@ def cosimulate(
             qpos, qvel = arm.data.qpos, arm.data.qvel
             xin = in_mj.values
             yout = out_mj.values
-        if "fmu" in loops:
-            c_fm = ctl["fmu"]
+        wired = []
+        for name, plant_inst in plants.items():
+            c_fm = ctl[name]
             in_fm = c_fm.port(STATE)
             out_fm = c_fm.port(CONTROLLER_OUTPUTS)
             p_out = plant_inst.port(STATE)
@@ -495,7 +505,7 @@ def cosimulate(
             # the first two controller outputs: no copies between the FMUs.
             in_fm.values, in_fm.ptr = p_out.values, p_out.ptr
             p_in.values, p_in.ptr = out_fm.values[:2], out_fm.ptr
-            x_fm, o_fm, k_fm = rec["fmu"]
+            wired.append((c_fm, in_fm, out_fm, plant_inst, p_out, p_in) + rec[name])
 
         for n in range(total):
             t = n * h
@@ -512,7 +522,7 @@ def cosimulate(
                 arm.step(yout[:2], F[k])
                 if k == N - 1:
                     arm.reset()
-            if "fmu" in loops:
+            for c_fm, in_fm, out_fm, plant_inst, p_out, p_in, x_fm, o_fm, k_fm in wired:
                 plant_inst.get(p_out)
                 c_fm.put(in_fm)
                 c_fm.do_step(t, h)
@@ -612,11 +622,12 @@ def write_trials_csv(path: Path, result: CosimResult) -> None:
                 f.write(f"{result.method},{k + 1},{j + 1}," + ",".join(repr(float(e[n][k, j])) for n in names) + "\n")
 
 
-COLOURS = {"mujoco": (120, 170, 230), "fmu": (200, 30, 30)}
+COLOURS = {"mujoco": (120, 170, 230), "fmu": (200, 30, 30), "mujoco_fmu": (40, 150, 40)}
 #: MuJoCo wide and light underneath, the plant FMU thin and dark on top: where they agree, a dark line
 #: runs inside a light band.
-WIDTHS = {"mujoco": 5, "fmu": 1}
-LABELS = {"mujoco": "controller FMU + MuJoCo", "fmu": "controller FMU + plant FMU"}
+WIDTHS = {"mujoco": 5, "fmu": 1, "mujoco_fmu": 3}
+LABELS = {"mujoco": "controller FMU + MuJoCo", "fmu": "controller FMU + plant FMU",
+          "mujoco_fmu": "controller FMU + MuJoCo FMU"}
 
 
 def _nice_ticks(lo: float, hi: float, n: int = 6):
@@ -826,10 +837,12 @@ def main(argv=None) -> int:
                     help=f"comma-separated methods or `all` ({', '.join(METHODS)}); default rfismsc")
     ap.add_argument("--trials", type=int, default=10, help="number of trials (default 10)")
     ap.add_argument("--out", type=Path, default=REPO / "results" / "cosim", help="output directory")
-    ap.add_argument("--loops", default="mujoco,fmu", help="closed loops to run: mujoco, fmu or both (default)")
+    ap.add_argument("--loops", default="mujoco,fmu",
+                    help="closed loops to run, comma-separated: mujoco, fmu (default: both), mujoco_fmu")
     ap.add_argument("--controller-fmu", type=Path, default=CONTROLLER_FMU)
     ap.add_argument("--plant-fmu", type=Path, default=PLANT_FMU)
     ap.add_argument("--mjcf", type=Path, default=MJCF)
+    ap.add_argument("--mujoco-fmu", type=Path, default=MUJOCO_FMU, help="the MuJoCo FMU of the mujoco_fmu loop")
     ap.add_argument("--set", action="append", metavar="NAME=VALUE",
                     help="controller FMU parameter (repeatable), e.g. --set model_scale=1")
     ap.add_argument("--plant-set", action="append", metavar="NAME=VALUE",
@@ -846,7 +859,7 @@ def main(argv=None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     for m in methods:
         r = cosimulate(m, args.trials, loops, args.controller_fmu, args.plant_fmu,
-                       _assignments(args.set), _assignments(args.plant_set), args.mjcf)
+                       _assignments(args.set), _assignments(args.plant_set), args.mjcf, args.mujoco_fmu)
         print(summary(r))
         written = [args.out / f"{m}_trials.csv"]
         write_trials_csv(written[0], r)

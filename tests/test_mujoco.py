@@ -207,14 +207,16 @@ _COSIM: dict = {}
 
 
 @pytest.fixture(scope="module")
-def closed_loop(controller_fmu, plant_fmu):
-    """Run (once per method) both closed loops for TRIALS trials."""
+def closed_loop(controller_fmu, plant_fmu, mujoco_fmu):
+    """Run (once per method) the three closed loops for TRIALS trials: controller FMU + Python MuJoCo,
+    + plant FMU, + MuJoCo FMU (`fosmc_mujoco.fmu`, tests/test_mujoco_fmu.py packages it)."""
 
     def get(method: str) -> cosim.CosimResult:
         if method not in _COSIM:
-            _COSIM[method] = cosim.cosimulate(method, TRIALS, controller_fmu=controller_fmu, plant_fmu=plant_fmu)
+            _COSIM[method] = cosim.cosimulate(method, TRIALS, cosim.ALL_LOOPS, controller_fmu=controller_fmu,
+                                              plant_fmu=plant_fmu, mujoco_fmu=mujoco_fmu)
             r = _COSIM[method]
-            print(f"{method}: {TRIALS} trials × 2 loops in {r.wall_time:.2f} s")
+            print(f"{method}: {TRIALS} trials × {len(cosim.ALL_LOOPS)} loops in {r.wall_time:.2f} s")
         return _COSIM[method]
 
     return get
@@ -250,6 +252,26 @@ def test_closed_loop_mujoco_against_plant_fmu(method, closed_loop):
 def test_closed_loop_mujoco_against_native(method, closed_loop, native_metrics):
     assert method in native_metrics, f"metrics.csv of `fosmc reproduce` has no rows for {method}"
     assert_agree(method, closed_loop(method).max_abs_e("mujoco"), native_metrics[method], "MuJoCo vs native")
+
+
+@pytest.mark.parametrize("method", cosim.METHODS)
+def test_closed_loop_mujoco_fmu_equals_python_mujoco(method, closed_loop):
+    """Controller FMU + MuJoCo FMU against controller FMU + the Python harness (same libmujoco, same
+    operations: ctrl and qfrc_applied = -F(t_n) held over one RK4 mj_step, resets at the boundaries):
+    per sample, q and q̇ within 1e-12 and the controller's outputs equal."""
+    r = closed_loop(method)
+    mj, fmu = r.loops["mujoco"], r.loops["mujoco_fmu"]
+    dq = np.abs(mj.x - fmu.x).max()
+    print(f"{method}: MuJoCo FMU vs Python MuJoCo, max |Δx| over {len(mj.t)} samples = {dq:.1e}")
+    assert dq <= 1e-12
+    assert np.abs(mj.out - fmu.out).max() <= 1e-9
+    np.testing.assert_array_equal(mj.trial, fmu.trial)
+
+
+@pytest.mark.parametrize("method", cosim.METHODS)
+def test_closed_loop_mujoco_fmu_against_plant_fmu(method, closed_loop):
+    r = closed_loop(method)
+    assert_agree(method, r.max_abs_e("mujoco_fmu"), r.max_abs_e("fmu"), "MuJoCo FMU vs plant FMU")
 
 
 def test_smooth_methods_agree_closely_not_vacuously(closed_loop):

@@ -1,0 +1,469 @@
+"""The MuJoCo plant FMU (`fosmc_mujoco.fmu`, fmu/mujoco): the archive and its run path, a master with no
+MuJoCo on its side, one fmpy container FMU of controller + MuJoCo FMU, a second MJCF (three links, sensors)
+packaged by the rules and checked against Python `mujoco` open loop, and the negative cases.
+
+The closed loops of every method (controller FMU + MuJoCo FMU against controller FMU + the Python MuJoCo
+harness, and against controller FMU + plant FMU) run in `tests/test_mujoco.py`, sharing its runs.
+
+Tolerances: 1e-12 (rad, rad/s, sensor units) wherever the FMU and Python `mujoco` run the same libmujoco
+on the same numbers: the FMU's library calls the same `mj_step` in the same order, so the difference is 0
+in practice; the bound leaves room for nothing but round-off.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import uuid
+import zipfile
+from pathlib import Path
+
+import attrs
+import fmpy
+import mujoco
+import numpy as np
+import pytest
+from fmpy import read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave
+from fmpy.validation import validate_fmu
+
+import cosim
+from conftest import DT, capturing_callbacks, package_mujoco_fmu as package
+
+LIBMUJOCO = "libmujoco.so.3.17.0"
+TOL = 1e-12
+ERROR = 3
+
+
+@pytest.fixture(scope="session")
+def unzipped_mujoco(mujoco_fmu, tmp_path_factory) -> Path:
+    return Path(fmpy.extract(str(mujoco_fmu), unzipdir=str(tmp_path_factory.mktemp("mujoco_fmu"))))
+
+
+def open_slave(unzipdir: Path, name: str, messages: list | None = None, guid: str | None = None) -> FMU2Slave:
+    md = read_model_description(str(unzipdir / "modelDescription.xml"))
+    s = FMU2Slave(guid=guid or md.guid, unzipDirectory=str(unzipdir), modelIdentifier="fosmc_mujoco", instanceName=name)
+    s.instantiate(callbacks=capturing_callbacks(messages if messages is not None else []))
+    s.vrs = {v.name: v.valueReference for v in md.modelVariables}
+    return s
+
+
+def initialised(s: FMU2Slave, parameters: dict | None = None) -> FMU2Slave:
+    for k, v in (parameters or {}).items():
+        (s.setBoolean if isinstance(v, bool) else s.setReal)([s.vrs[k]], [v])
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    return s
+
+
+# --------------------------------------------------------------------------------------------------
+# The archive
+# --------------------------------------------------------------------------------------------------
+
+
+def test_validate_fmu_finds_no_problem(mujoco_fmu):
+    assert validate_fmu(str(mujoco_fmu)) == []
+
+
+def test_archive_is_self_contained(mujoco_fmu, unzipped_mujoco):
+    names = set(zipfile.ZipFile(mujoco_fmu).namelist())
+    for n in ("modelDescription.xml", "binaries/linux64/fosmc_mujoco.so", f"binaries/linux64/{LIBMUJOCO}",
+              "resources/model.xml", "resources/fosmc_mujoco.json", "licenses/MuJoCo-LICENSE.txt",
+              "documentation/README.md"):
+        assert n in names, n
+    assert "Apache License" in (unzipped_mujoco / "licenses" / "MuJoCo-LICENSE.txt").read_text()
+    lib = unzipped_mujoco / "binaries" / "linux64" / "fosmc_mujoco.so"
+    dynamic = subprocess.run(["readelf", "-d", str(lib)], capture_output=True, text=True, check=True).stdout
+    assert "Library runpath: [$ORIGIN]" in dynamic, dynamic
+    assert f"Shared library: [{LIBMUJOCO}]" in dynamic, dynamic
+    # The file beside it has that SONAME, and the loader resolves it from the FMU's own folder.
+    own = subprocess.run(["readelf", "-d", str(lib.parent / LIBMUJOCO)], capture_output=True, text=True, check=True).stdout
+    assert f"Library soname: [{LIBMUJOCO}]" in own
+    env = {k: v for k, v in os.environ.items() if k != "LD_LIBRARY_PATH"}
+    ldd = subprocess.run(["ldd", str(lib)], capture_output=True, text=True, check=True, env=env).stdout
+    line = next(x for x in ldd.splitlines() if LIBMUJOCO in x)
+    assert f"=> {lib.parent / LIBMUJOCO} " in line, ldd
+
+
+def test_the_arm_is_a_drop_in_for_the_plant_fmu(mujoco_fmu):
+    """--plant-compat: every variable of the plant FMU but its coefficients (which are the MJCF's), with
+    the same value reference, causality, unit and start value."""
+    mine = {v.name: v for v in read_model_description(str(mujoco_fmu)).modelVariables}
+    plant = {v.name: v for v in read_model_description(str(cosim.PLANT_FMU)).modelVariables}
+    missing = set(plant) - set(mine)
+    assert missing == set(cosim.COEFFICIENTS), missing
+    for name in set(plant) - missing:
+        a, b = mine[name], plant[name]
+        if name == "library_version":
+            continue
+        assert (a.valueReference, a.causality, a.variability, a.type, a.unit, a.start) == \
+               (b.valueReference, b.causality, b.variability, b.type, b.unit, b.start), name
+
+
+SUBPROCESS_MASTER = r"""
+import json, sys
+import fmpy
+from fmpy.fmi2 import FMU2Slave
+fmu, unzipdir = sys.argv[1], sys.argv[2]
+fmpy.extract(fmu, unzipdir=unzipdir)
+md = fmpy.read_model_description(fmu)
+vr = {v.name: v.valueReference for v in md.modelVariables}
+s = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier="fosmc_mujoco", instanceName="alone")
+s.instantiate()
+s.setupExperiment(startTime=0.0)
+s.enterInitializationMode()
+s.exitInitializationMode()
+q1 = []
+for n in range(50):
+    s.setReal([vr["tau1"]], [100.0])
+    s.doStep(n * 1e-3, 1e-3)
+    q1.append(s.getReal([vr["q1"]])[0])
+maps = open("/proc/self/maps").read()
+loaded = sorted({line.split()[-1] for line in maps.splitlines() if "libmujoco" in line})
+s.terminate()
+s.freeInstance()
+print(json.dumps({"loaded": loaded, "mujoco_imported": "mujoco" in sys.modules, "q1": q1}))
+"""
+
+
+def test_a_master_without_mujoco_runs_it(mujoco_fmu, tmp_path):
+    """An fmpy master in its own process, no LD_LIBRARY_PATH, the `mujoco` package never imported: the FMU
+    loads the libmujoco inside the archive (the one fmpy extracted) and simulates."""
+    env = {k: v for k, v in os.environ.items() if k not in ("LD_LIBRARY_PATH", "PYTHONPATH")}
+    unzipdir = tmp_path / "extracted"
+    p = subprocess.run([sys.executable, "-c", SUBPROCESS_MASTER, str(mujoco_fmu), str(unzipdir)], capture_output=True,
+                       text=True, env=env, cwd=tmp_path, check=True)
+    out = json.loads(p.stdout.strip().splitlines()[-1])
+    assert not out["mujoco_imported"]
+    assert out["loaded"] == [str(unzipdir / "binaries" / "linux64" / LIBMUJOCO)], out["loaded"]
+    assert len(out["q1"]) == 50 and all(np.isfinite(out["q1"])) and out["q1"][-1] != out["q1"][0]
+
+
+# --------------------------------------------------------------------------------------------------
+# One fmpy container FMU: controller + MuJoCo FMU inside, no Python loop
+# --------------------------------------------------------------------------------------------------
+
+CONTAINER_TRIALS = 2
+
+
+def container_of(out: Path, controller: Path, plant: Path) -> Path:
+    """fmpy's container FMU (default settings) of plant and controller: connections plant → controller (q,
+    dq), then controller → plant (tau); container outputs q1, q2 (plant) and tau1, tau2 (controller).
+    fmpy 0.3.32's builder writes the FMI 2 type `Real` that its runtime refuses (it wants `Float64`) and its
+    runtime reserves value reference 0 for time: connectors are passed as Float64, `time` is declared first."""
+    from fmpy.container_fmu.cli import create_container_fmu
+    from fmpy.container_fmu.config import Component, Configuration, Connection
+    from fmpy.model_description import CoSimulation, DefaultExperiment, ModelDescription, ModelVariable, Unknown
+
+    cmd, pmd = read_model_description(str(controller)), read_model_description(str(plant))
+    cv, pv = {v.name: v for v in cmd.modelVariables}, {v.name: v for v in pmd.modelVariables}
+    ctrl = Component(name="controller", filename=controller, modelDescription=cmd)
+    arm = Component(name="plant", filename=plant, modelDescription=pmd)
+    md = ModelDescription(fmiVersion="2.0", modelName="fosmc_mujoco_loop", instantiationToken=f"{{{uuid.uuid4()}}}")
+    md.coSimulation = CoSimulation(modelIdentifier="container_fmu", fixedInternalStepSize=DT)
+    md.defaultExperiment = DefaultExperiment(startTime=0.0, stopTime=1.0, stepSize=DT)
+    variables = [ModelVariable(name="time", type="Real", causality="independent", variability="continuous")]
+    mappings = {}
+    for name, component, target in [("q1", arm, pv["q1"]), ("q2", arm, pv["q2"]), ("tau1", ctrl, cv["tau1"]),
+                                     ("tau2", ctrl, cv["tau2"])]:
+        v = ModelVariable(name=name, type="Real", causality="output", variability="continuous")
+        variables.append(v)
+        mappings[v] = [(component, target)]
+    md.modelVariables = variables
+    md.outputs = [Unknown(index=i + 1, variable=v) for i, v in enumerate(variables) if v.causality == "output"]
+
+    def f64(v):
+        return attrs.evolve(v, type="Float64")
+
+    connections = [Connection(arm, [f64(pv[n])], ctrl, [f64(cv[n])]) for n in cosim.STATE]
+    connections += [Connection(ctrl, [f64(cv[n])], arm, [f64(pv[n])]) for n in cosim.TORQUE]
+    config = Configuration(parallelDoStep=False, modelDescription=md, components=[arm, ctrl],
+                           connections=connections, variableMappings=mappings)
+    create_container_fmu(config, Path(tempfile.mkdtemp(dir=out.parent)), out)
+    return out
+
+
+def container_schedule(controller: Path, plant: Path, steps: int) -> np.ndarray:
+    """The container's schedule with the two FMUs driven from Python: connections once after
+    initialisation, then per step both doStep and the connections in their order. Rows: q1, q2 (plant),
+    tau1, tau2 (controller) at t_0 .. t_steps."""
+    ctrl, arm = cosim.Fmu(controller, "schedule_controller"), cosim.Fmu(plant, "schedule_plant")
+    try:
+        x, u_out, m_in, u_in = arm.port(cosim.STATE), ctrl.port(cosim.TORQUE), ctrl.port(cosim.STATE), arm.port(cosim.TORQUE)
+        rows = np.empty((steps + 1, 4))
+
+        def exchange(n):
+            m_in.values[:] = arm.get(x)
+            ctrl.put(m_in)
+            u_in.values[:] = ctrl.get(u_out)
+            arm.put(u_in)
+            rows[n] = np.concatenate([x.values[:2], u_in.values])
+
+        exchange(0)
+        for n in range(steps):
+            arm.do_step(n * DT, DT)
+            ctrl.do_step(n * DT, DT)
+            exchange(n + 1)
+        return rows
+    finally:
+        ctrl.close()
+        arm.close()
+
+
+def test_controller_and_mujoco_fmu_in_one_container(mujoco_fmu, tmp_path):
+    """Two trials of ismc inside fmpy's container FMU under fmpy's master equal the same schedule driven
+    from Python sample by sample (q within 1e-12 rad, tau within 1e-9 N·m), and the arm restarts at the
+    trial boundary inside the container."""
+    steps = CONTAINER_TRIALS * 5000
+    container = container_of(tmp_path / "loop.fmu", cosim.CONTROLLER_FMU, mujoco_fmu)
+    r = fmpy.simulate_fmu(str(container), stop_time=steps * DT, output_interval=DT, output=["q1", "q2", "tau1", "tau2"])
+    assert len(r) == steps + 1
+    ref = container_schedule(cosim.CONTROLLER_FMU, mujoco_fmu, steps)
+    for j, name in enumerate(("q1", "q2")):
+        assert np.abs(r[name] - ref[:, j]).max() <= TOL, name
+    for j, name in enumerate(("tau1", "tau2")):
+        assert np.abs(r[name] - ref[:, 2 + j]).max() <= 1e-9, name
+    # The arm tracks (the loop is closed inside the container) and restarts at t = 5 s.
+    q0 = cosim.PlantSettings.from_fmu(cosim.PLANT_FMU).initial_state
+    assert (r["q1"][5000], r["q2"][5000]) == q0[:2]
+    assert np.abs(r["q1"][:5000] - np.sin(3 * r["time"][:5000])).max() < 0.2
+
+
+# --------------------------------------------------------------------------------------------------
+# A second MJCF: three links, sensors, unnamed elements, a slide joint
+# --------------------------------------------------------------------------------------------------
+
+THREE_LINK = """<mujoco model="three_link">
+  <compiler angle="radian" inertiafromgeom="false"/>
+  <option timestep="0.002" integrator="RK4" gravity="0 0 -9.81"><flag contact="disable"/></option>
+  <default><joint axis="0 -1 0" damping="0.05"/><geom contype="0" conaffinity="0" mass="0"/></default>
+  <asset><mesh name="cube" file="meshes/cube.obj"/></asset>
+  <worldbody>
+    <body name="l1">
+      <joint name="j1"/>
+      <inertial pos="0.3 0 0" mass="2" diaginertia="0.01 0.06 0.06"/>
+      <geom type="capsule" fromto="0 0 0 0.6 0 0" size="0.03"/>
+      <body name="l2" pos="0.6 0 0">
+        <joint name="j2"/>
+        <inertial pos="0.25 0 0" mass="1.5" diaginertia="0.01 0.03 0.03"/>
+        <geom type="capsule" fromto="0 0 0 0.5 0 0" size="0.025"/>
+        <body name="l3" pos="0.5 0 0">
+          <joint/>
+          <inertial pos="0.2 0 0" mass="1" diaginertia="0.005 0.015 0.015"/>
+          <geom type="mesh" mesh="cube"/>
+          <body name="slider" pos="0.4 0 0">
+            <joint name="ext" type="slide" axis="1 0 0" stiffness="50"/>
+            <inertial pos="0 0 0" mass="0.3" diaginertia="0.001 0.001 0.001"/>
+            <site name="tip"/>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+  <actuator>
+    <motor name="u1" joint="j1"/>
+    <motor name="u2" joint="j2" gear="2"/>
+    <motor joint="j2"/>
+    <position name="ext_servo" joint="ext" kp="40"/>
+  </actuator>
+  <sensor>
+    <jointpos name="angle2" joint="j2"/>
+    <framepos name="tip_pos" objtype="site" objname="tip"/>
+    <actuatorfrc actuator="u1"/>
+  </sensor>
+</mujoco>
+"""
+CUBE_OBJ = "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
+
+
+@pytest.fixture(scope="module")
+def three_link(mujoco_fmu, tmp_path_factory):
+    """(MJCF path, packaged FMU path) of the three-link arm, the mesh in a subfolder."""
+    d = tmp_path_factory.mktemp("three_link")
+    (d / "meshes").mkdir()
+    (d / "meshes" / "cube.obj").write_text(CUBE_OBJ)
+    mjcf = d / "three_link.xml"
+    mjcf.write_text(THREE_LINK)
+    out = d / "three_link.fmu"
+    package(mjcf, out)
+    return mjcf, out
+
+
+def test_second_mjcf_follows_the_rules(three_link):
+    mjcf, fmu = three_link
+    assert validate_fmu(str(fmu)) == []
+    assert "resources/meshes/cube.obj" in zipfile.ZipFile(fmu).namelist()
+    v = {x.name: x for x in read_model_description(str(fmu)).modelVariables}
+    by = lambda causality: [x.name for x in v.values() if x.causality == causality]  # noqa: E731
+    assert by("input") == ["u1", "u2", "actuator2", "ext_servo", "qfrc_j1", "qfrc_j2", "qfrc_joint2", "qfrc_ext"]
+    assert by("output") == ["q_j1", "q_j2", "q_joint2", "q_ext", "dq_j1", "dq_j2", "dq_joint2", "dq_ext",
+                            "angle2", "tip_pos_1", "tip_pos_2", "tip_pos_3", "sensor2"]
+    assert by("parameter") == ["step_size", "trial_length", "q_j1_0", "q_j2_0", "q_joint2_0", "q_ext_0",
+                               "dq_j1_0", "dq_j2_0", "dq_joint2_0", "dq_ext_0"]
+    assert (v["q_ext"].unit, v["dq_ext"].unit, v["qfrc_ext"].unit) == ("m", "m/s", "N")
+    assert (v["q_j1"].unit, v["qfrc_j1"].unit, v["u1"].unit) == ("rad", "N.m", "N.m")
+    assert v["u2"].unit is None, "gear 2: ctrl is not the joint torque"
+    assert v["ext_servo"].unit is None and v["tip_pos_1"].unit is None
+    assert float(v["step_size"].start) == 0.002 and float(v["trial_length"].start) == 0.0
+    assert v["u1"].valueReference == 10000 and v["q_j1"].valueReference == 20000
+
+
+def test_second_mjcf_open_loop_equals_python_mujoco(three_link):
+    """A torque sequence (two mj_steps per fmi2DoStep, inputs held) into the FMU and into Python mujoco on
+    the same file (mj_step, then mj_forward for the sensors at the new state): every output within 1e-12."""
+    mjcf, fmu = three_link
+    unzip = Path(fmpy.extract(str(fmu), unzipdir=tempfile.mkdtemp(dir=mjcf.parent)))
+    s = initialised(open_slave(unzip, "three_link"), {"q_j2_0": 0.3, "dq_ext_0": 0.1})
+    m = mujoco.MjModel.from_xml_path(str(mjcf))
+    d = mujoco.MjData(m)
+    d.qpos[1] = 0.3
+    d.qvel[3] = 0.1
+    mujoco.mj_forward(m, d)
+    h, n_sub, n = 0.004, 2, 500
+    inputs = ["u1", "u2", "actuator2", "ext_servo", "qfrc_j1"]
+    outputs = ["q_j1", "q_j2", "q_joint2", "q_ext", "dq_j1", "dq_j2", "dq_joint2", "dq_ext", "angle2", "tip_pos_1",
+               "tip_pos_2", "tip_pos_3", "sensor2"]
+    in_vr, out_vr = [s.vrs[k] for k in inputs], [s.vrs[k] for k in outputs]
+    worst = 0.0
+    for k in range(n):
+        t = k * h
+        u = [20 * np.sin(3 * t), 5 * np.cos(2 * t), 2.0, 0.05 * np.sin(t), 1.0 if k % 50 < 25 else -1.0]
+        fmu_y = np.array(s.getReal(out_vr))
+        py_y = np.concatenate([d.qpos, d.qvel, d.sensordata])
+        worst = max(worst, float(np.abs(fmu_y - py_y).max()))
+        s.setReal(in_vr, u)
+        s.doStep(t, h)
+        d.ctrl[:] = u[:4]
+        d.qfrc_applied[:] = [u[4], 0.0, 0.0, 0.0]
+        for _ in range(n_sub):
+            mujoco.mj_step(m, d)
+        mujoco.mj_forward(m, d)
+    s.terminate()
+    s.freeInstance()
+    assert worst <= TOL, f"max |FMU - Python mujoco| = {worst:.3e}"
+    assert abs(d.qpos[0]) > 0.1, "the arm moved"
+
+
+# --------------------------------------------------------------------------------------------------
+# Negative cases
+# --------------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("mjcf, expected", [
+    ("<mujoco><worldbody><body><joint/></worldbody></mujoco>", "MuJoCo could not load"),
+    ("<mujoco><worldbody><body><freejoint name='float'/><geom size='.1'/></body></worldbody></mujoco>",
+     "joint `float` (id 0) is a free joint"),
+    ("<mujoco><worldbody><body><joint name='j'/><geom size='.1'/></body></worldbody></mujoco>", "no actuator"),
+    ("<mujoco><asset><mesh file='../outside.obj'/></asset><worldbody><body><joint name='j'/><geom size='.1'/></body>"
+     "</worldbody><actuator><motor joint='j'/></actuator></mujoco>", "names a file outside the model's folder"),
+    ("<mujoco><asset><mesh name='m' file='missing.obj'/></asset><worldbody><body><joint name='j'/>"
+     "<geom type='mesh' mesh='m'/></body></worldbody><actuator><motor joint='j'/></actuator></mujoco>", "missing.obj"),
+])
+def test_packaging_refuses_what_the_fmu_cannot_represent(mujoco_fmu, tmp_path, mjcf, expected):
+    (tmp_path / "model").mkdir()
+    (tmp_path / "outside.obj").write_text(CUBE_OBJ)  # MuJoCo finds it; the FMU's resources could not hold it
+    path = tmp_path / "model" / "bad.xml"
+    path.write_text(mjcf)
+    p = package(path, tmp_path / "bad.fmu", check=False)
+    assert p.returncode == 1 and expected in p.stderr, p.stderr
+    assert not (tmp_path / "bad.fmu").exists()
+
+
+def test_packaging_refuses_plant_compat_for_another_arm(three_link, tmp_path):
+    p = package(three_link[0], tmp_path / "x.fmu", "--plant-compat", check=False)
+    assert p.returncode == 1 and "--plant-compat: expected exactly two hinge joints" in p.stderr, p.stderr
+
+
+def test_missing_or_broken_model_at_instantiate(mujoco_fmu, tmp_path):
+    """fmi2Instantiate returns NULL with the reason (MuJoCo's own text for an invalid model) logged."""
+    for case in ("missing", "broken"):
+        unzip = Path(fmpy.extract(str(mujoco_fmu), unzipdir=str(tmp_path / case)))
+        model = unzip / "resources" / "model.xml"
+        if case == "missing":
+            model.unlink()
+        else:
+            model.write_text(model.read_text().replace("</worldbody>", ""))
+        messages = []
+        with pytest.raises(Exception, match="Failed to instantiate"):
+            open_slave(unzip, case, messages)
+        text = " ".join(m for st, _, m in messages if st >= ERROR)
+        assert ("does not exist" if case == "missing" else "MuJoCo could not load") in text, messages
+        if case == "broken":
+            assert "XML" in text, text
+
+
+def expect_error(s: FMU2Slave, messages: list, call, *parts: str) -> None:
+    with pytest.raises(FMICallException) as info:
+        call()
+    assert info.value.status == ERROR
+    text = [m for st, _, m in messages if st >= ERROR][-1]
+    for p in parts:
+        assert p in text, text
+
+
+def test_step_size_and_inputs_are_checked(unzipped_mujoco):
+    messages = []
+    s = initialised(open_slave(unzipped_mujoco, "checks", messages))
+    expect_error(s, messages, lambda: s.doStep(0.0, 1.5e-3), "positive integer multiple", "0.001")
+    s.reset()
+    initialised(s)
+    expect_error(s, messages, lambda: s.setReal([s.vrs["tau1"]], [float("nan")]), "tau1")
+    s.reset()
+    initialised(s)
+    # MuJoCo would zero this control and carry on; the FMU stops with MuJoCo's warning.
+    s.setReal([s.vrs["tau1"]], [1e12])
+    expect_error(s, messages, lambda: s.doStep(0.0, DT), "MuJoCo warning", "CTRL")
+    # A trial length that is not a whole number of steps away from 0 and a changed timestep are refused.
+    s.reset()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.setReal([s.vrs["step_size"]], [2e-3])
+    expect_error(s, messages, lambda: s.exitInitializationMode(), "`step_size` = 0.002", "MJCF's timestep 0.001")
+    s.freeInstance()
+
+
+def test_fmu_state_round_trip_and_tampering(unzipped_mujoco):
+    """Serialised state (MuJoCo's integration state + counters) restores the exact continuation; a state of
+    the wrong size is refused at fmi2DeSerializeFMUstate."""
+    messages = []
+    s = initialised(open_slave(unzipped_mujoco, "state", messages))
+    x_vr = [s.vrs[n] for n in cosim.STATE]
+    for n in range(200):
+        s.setReal([s.vrs["tau1"], s.vrs["tau2"]], [100.0, 40.0])
+        s.doStep(n * DT, DT)
+    blob = s.serializeFMUstate(s.getFMUstate())
+
+    def run():
+        out = []
+        for n in range(200, 300):
+            s.doStep(n * DT, DT)
+            out.append(s.getReal(x_vr))
+        return np.array(out)
+
+    first = run()
+    s.setFMUstate(s.deSerializeFMUstate(blob))
+    np.testing.assert_array_equal(run(), first)
+    doc = json.loads(bytes(blob).decode())
+    text = json.dumps(doc)
+    assert "physics" in text
+    # Remove one number of MuJoCo's state wherever the glue put it, then try to restore it.
+    def drop_one(node):
+        if isinstance(node, dict):
+            if "physics" in node:
+                node["physics"] = node["physics"][:-1]
+                return True
+            return any(drop_one(v) for v in node.values())
+        if isinstance(node, list):
+            return any(drop_one(v) for v in node)
+        return False
+
+    assert drop_one(doc)
+    tampered = json.dumps(doc).encode()
+    expect_error(s, messages, lambda: s.setFMUstate(s.deSerializeFMUstate(tampered)), "another model")
+    s.freeInstance()
