@@ -407,7 +407,8 @@ def expect_error(s: FMU2Slave, messages: list, call, *parts: str) -> None:
         assert p in text, text
 
 
-def test_step_size_and_inputs_are_checked(unzipped_mujoco):
+def test_step_size_and_inputs_are_checked(unzipped_mujoco, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
     messages = []
     s = initialised(open_slave(unzipped_mujoco, "checks", messages))
     expect_error(s, messages, lambda: s.doStep(0.0, 1.5e-3), "positive integer multiple", "0.001")
@@ -419,6 +420,7 @@ def test_step_size_and_inputs_are_checked(unzipped_mujoco):
     # MuJoCo would zero this control and carry on; the FMU stops with MuJoCo's warning.
     s.setReal([s.vrs["tau1"]], [1e12])
     expect_error(s, messages, lambda: s.doStep(0.0, DT), "MuJoCo warning", "CTRL")
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists(), "MuJoCo's log file in the host's working directory"
     # A trial length that is not a whole number of steps away from 0 and a changed timestep are refused.
     s.reset()
     s.setupExperiment(startTime=0.0)

@@ -96,6 +96,7 @@ pub fn load_model(path: &Path) -> Result<MjModel, String> {
     if !path.is_file() {
         return Err(format!("the MJCF model {} does not exist", path.display()));
     }
+    crate::ffi::no_log_file();
     MjModel::from_xml(path).map_err(|e| format!("MuJoCo could not load {}: {e}", path.display()))
 }
 
