@@ -11,7 +11,7 @@ fn main() {
         // mujoco-rs fails the build with its own message first.
         return;
     };
-    for kind in ["tests", "bins"] {
+    for kind in ["tests", "bins", "benches"] {
         println!("cargo::rustc-link-arg-{kind}=-Wl,-rpath,{dir}");
     }
 }
