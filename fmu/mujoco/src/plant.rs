@@ -250,7 +250,7 @@ impl Plant {
         }
         let dt = self.layout.timestep;
         let n = (h / dt).round();
-        if !(n >= 1.0) || (h - n * dt).abs() > STEP_MULTIPLE_TOLERANCE * dt {
+        if n.is_nan() || n < 1.0 || (h - n * dt).abs() > STEP_MULTIPLE_TOLERANCE * dt {
             return Err(format!(
                 "communicationStepSize h = {h} s must be a positive integer multiple of the MJCF timestep (parameter \
                  step_size) = {dt} s"

@@ -30,12 +30,10 @@ fn ten_trials_of_every_method_equal_the_bare_mujoco_harness() {
                 let x = arm.state();
                 let out = controller.sample(&Measurement { q: [x[0], x[1]], dq: [x[2], x[3]] }, None).unwrap();
                 arm.step(out.tau);
-                for j in 0..4 {
-                    worst = worst.max((s.x[j] - x[j]).abs());
-                }
+                worst = s.x.iter().zip(x).fold(worst, |w, (a, b)| w.max((a - b).abs()));
                 assert_eq!(s.trial as usize, trial + 1, "{method}: trial at sample {i}");
-                for j in 0..2 {
-                    max_e[j] = max_e[j].max(s.e[j].abs());
+                for (m, e) in max_e.iter_mut().zip(s.e) {
+                    *m = m.max(e.abs());
                 }
             }
             arm.reset();
