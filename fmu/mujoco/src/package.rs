@@ -128,8 +128,12 @@ pub fn readme_section(workspace: &Path) -> Result<String, String> {
     ))
 }
 
-/// `readme` with its MuJoCo FMU section regenerated; an error if the markers are missing.
-pub fn update_readme(readme: &str, workspace: &Path) -> Result<String, String> {
-    fmu_glue::docs::replace_section(readme, README_START, README_END, &readme_section(workspace)?)
-        .ok_or_else(|| format!("no {README_START} / {README_END} markers"))
+/// Regenerate the MuJoCo FMU section of the README at `path` (the workspace root is its folder).
+pub fn update_readme_file(path: &Path) -> Result<(), String> {
+    let context = |e: String| format!("{}: {e}", path.display());
+    let readme = std::fs::read_to_string(path).map_err(|e| context(e.to_string()))?;
+    let workspace = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let updated = fmu_glue::docs::replace_section(&readme, README_START, README_END, &readme_section(workspace)?)
+        .ok_or_else(|| context(format!("no {README_START} / {README_END} markers")))?;
+    std::fs::write(path, updated).map_err(|e| context(e.to_string()))
 }

@@ -14,7 +14,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use fmu_glue::package::find_cdylib;
-use fosmc_mujoco_fmu::package::{package, update_readme, Inputs, ARM_MJCF};
+use fosmc_mujoco_fmu::package::{package, update_readme_file, Inputs, ARM_MJCF};
 
 const USAGE: &str = "usage: package-mujoco-fmu [--mjcf FILE] [--out FILE] [--plant-compat] [--lib PATH] [--mujoco-dir DIR]\n       \
                      package-mujoco-fmu --update-readme [README.md]";
@@ -38,10 +38,7 @@ fn run() -> Result<(), String> {
             "--plant-compat" => plant_compat = true,
             "--update-readme" => {
                 let path = args.next().map(PathBuf::from).unwrap_or_else(|| PathBuf::from("README.md"));
-                let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-                let workspace = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
-                let updated = update_readme(&text, workspace).map_err(|e| format!("{}: {e}", path.display()))?;
-                std::fs::write(&path, updated).map_err(|e| format!("{}: {e}", path.display()))?;
+                update_readme_file(&path)?;
                 println!("updated the MuJoCo FMU section of {}", path.display());
                 return Ok(());
             }
@@ -52,15 +49,9 @@ fn run() -> Result<(), String> {
             other => return Err(format!("unknown argument `{other}`\n{USAGE}")),
         }
     }
-    let library = match lib {
-        Some(l) => l,
-        None => find_cdylib(&exe, "fosmc_mujoco_fmu").ok_or_else(|| {
-            format!(
-                "the FMU library is not next to {}: build it with `cargo build --release -p fosmc-mujoco-fmu --lib` or pass --lib",
-                exe.display()
-            )
-        })?,
-    };
+    let library = lib.or_else(|| find_cdylib(&exe, "fosmc_mujoco_fmu")).ok_or_else(|| {
+        format!("the FMU library is not next to {}: `cargo build --release -p fosmc-mujoco-fmu --lib`, or pass --lib", exe.display())
+    })?;
     let mujoco_dir = mujoco_dir.ok_or("no --mujoco-dir and no MUJOCO_DYNAMIC_LINK_DIR (run through cargo, or `make mujoco-lib`)")?;
     let path = package(&mjcf, plant_compat, &Inputs { library, mujoco_dir }, &out)?;
     println!("{}", path.display());
