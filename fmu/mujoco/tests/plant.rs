@@ -139,6 +139,7 @@ fn the_arm_follows_the_rust_plant_over_two_trials_with_the_disturbance() {
         }
         worst = worst.max((mj.q(0) - x.q[0]).abs()).max((mj.q(1) - x.q[1]).abs());
     }
+    eprintln!("MuJoCo (--plant-compat) vs the Rust plant, two trials: max |Δq| = {worst:e} rad");
     assert!(worst <= 1e-8, "max |Δq| = {worst:e} rad");
     assert!(worst > 0.0, "the disturbance and the torques moved the arm");
     assert_eq!(events.len(), 2, "{events:?}");
