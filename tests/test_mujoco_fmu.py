@@ -398,6 +398,16 @@ def test_missing_or_broken_model_at_instantiate(mujoco_fmu, tmp_path):
             assert "XML" in text, text
 
 
+def test_resource_location_with_escapes(mujoco_fmu, tmp_path):
+    """fmuResourceLocation is a file: URI; a folder with a space, a percent sign and a non-ASCII letter
+    reaches MuJoCo's loader decoded (fmpy passes it percent-escaped)."""
+    unzip = Path(fmpy.extract(str(mujoco_fmu), unzipdir=str(tmp_path / "a folder 100% grün")))
+    s = initialised(open_slave(unzip, "escapes"))
+    s.doStep(0.0, DT)
+    assert s.getReal([s.vrs["q2"]])[0] != 1.0
+    s.freeInstance()
+
+
 def expect_error(s: FMU2Slave, messages: list, call, *parts: str) -> None:
     with pytest.raises(FMICallException) as info:
         call()
