@@ -408,6 +408,24 @@ def test_resource_location_with_escapes(mujoco_fmu, tmp_path):
     s.freeInstance()
 
 
+def test_other_mujoco_warnings_reach_the_logger_as_warnings(mujoco_fmu, tmp_path):
+    """Contacts dropped for lack of arena memory: no error, the step goes on, and MuJoCo's warning reaches
+    the host's logger with status fmi2Warning, once per kind and step."""
+    boxes = "".join(f'<body pos="{0.25 * i} 0 0.1"><joint name="j{i}" type="slide" axis="0 0 1"/>'
+                    '<geom type="box" size=".1 .1 .1"/></body>' for i in range(20))
+    mjcf = tmp_path / "boxes.xml"
+    mjcf.write_text(f'<mujoco><size memory="40K"/><worldbody><geom type="plane" size="5 5 .1"/>{boxes}'
+                    '</worldbody><actuator><motor joint="j0"/></actuator></mujoco>')
+    package(mjcf, tmp_path / "boxes.fmu")
+    messages = []
+    s = initialised(open_slave(Path(fmpy.extract(str(tmp_path / "boxes.fmu"))), "boxes", messages))
+    s.doStep(0.0, 0.01)
+    warnings = [m for st, cat, m in messages if st == 1 and cat == "logStatusWarning"]
+    assert warnings and all("MuJoCo warning (" in w for w in warnings), messages
+    assert len(warnings) <= 2
+    s.freeInstance()
+
+
 def expect_error(s: FMU2Slave, messages: list, call, *parts: str) -> None:
     with pytest.raises(FMICallException) as info:
         call()

@@ -241,6 +241,9 @@ impl<M: Model> Instance<M> {
         for e in &events {
             self.logger.log(Fmi2Status::Ok, Category::Events, &format!("t = {} s: {e}", self.time()));
         }
+        for w in self.model.take_warnings() {
+            self.logger.log(Fmi2Status::Warning, Category::Warning, &format!("t = {} s: {w}", self.time()));
+        }
         result.map_err(|e| FmuError::error(format!("at t = {t} s: {}", e.0)))
     }
 

@@ -72,6 +72,12 @@ pub trait Model: Sized + 'static {
     /// for the `logEvents` category (e.g. a trial boundary).
     fn do_step(&mut self, h: f64, events: &mut Vec<String>) -> Result<(), ModelError>;
 
+    /// Warnings the last `do_step` raised that did not stop it (e.g. a physics engine's), drained: the glue
+    /// logs each under `logStatusWarning` (status fmi2Warning). The default has none.
+    fn take_warnings(&mut self) -> Vec<String> {
+        Vec::new()
+    }
+
     /// Called after `fmi2SetReal`/`fmi2SetInteger`/`fmi2SetBoolean` wrote values, so that outputs with
     /// direct feedthrough can follow their inputs. The default does nothing.
     fn inputs_changed(&mut self) {}

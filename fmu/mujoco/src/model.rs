@@ -255,9 +255,11 @@ impl Model for MujocoModel {
     }
 
     fn do_step(&mut self, h: f64, events: &mut Vec<String>) -> Result<(), ModelError> {
-        let result = self.plant.do_step(h, events);
-        events.extend(self.plant.take_warnings());
-        result.map_err(ModelError)
+        self.plant.do_step(h, events).map_err(ModelError)
+    }
+
+    fn take_warnings(&mut self) -> Vec<String> {
+        self.plant.take_warnings()
     }
 
     fn save(&self) -> PlantState {

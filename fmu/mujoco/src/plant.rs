@@ -263,6 +263,7 @@ impl Plant {
             ));
         }
         let layout = Arc::clone(&self.layout);
+        let at_start = self.warning_counts();
         self.data.ctrl_mut().copy_from_slice(&self.ctrl);
         for _ in 0..n as u64 {
             let f = self.settings.disturbance.at(self.counters.step_in_trial as f64 * dt);
@@ -286,6 +287,7 @@ impl Plant {
             }
         }
         self.refresh_sensors();
+        self.collect_warnings(&at_start);
         Ok(())
     }
 
@@ -293,29 +295,35 @@ impl Plant {
         std::array::from_fn(|i| self.data.warning()[i].number)
     }
 
-    /// Compare MuJoCo's warning counters with `before`: a resetting warning is an error (with MuJoCo's
-    /// text and the time), any other is kept for the log.
+    /// After one `mj_step`: a resetting warning raised by it is an error (MuJoCo's text, the trial and time).
     fn check_warnings(&mut self, before: &[i32; N_WARNINGS]) -> Result<(), String> {
         let now = self.warning_counts();
-        if now == *before {
-            return self.check_finite();
-        }
-        let t = self.counters.step_in_trial as f64 * self.layout.timestep;
-        for i in 0..N_WARNINGS {
-            if now[i] == before[i] {
-                continue;
-            }
-            let text = crate::ffi::warning_text(i, self.data.warning()[i].lastinfo);
-            let message = format!("MuJoCo warning at trial {} t = {t} s (mj_step {}): {text}", self.counters.trial, self.counters.steps + 1);
-            if RESETTING_WARNINGS.iter().any(|w| *w as usize == i) {
+        if now != *before {
+            if let Some(w) = RESETTING_WARNINGS.iter().map(|w| *w as usize).find(|&i| now[i] != before[i]) {
                 return Err(format!(
-                    "{message}; MuJoCo reset the simulation (or zeroed the control) by itself, so the FMU stops here \
-                     rather than continue from a state the master did not ask for"
+                    "{}; MuJoCo reset the simulation (or zeroed the control) by itself, so the FMU stops here rather than \
+                     continue from a state the master did not ask for",
+                    self.warning_message(w, now[w] - before[w])
                 ));
             }
-            self.warnings.push(message);
         }
         self.check_finite()
+    }
+
+    /// After a whole `fmi2DoStep`: every other warning MuJoCo raised during it, once per kind with its count.
+    fn collect_warnings(&mut self, at_start: &[i32; N_WARNINGS]) {
+        let now = self.warning_counts();
+        for i in (0..N_WARNINGS).filter(|&i| now[i] != at_start[i]) {
+            let message = self.warning_message(i, now[i] - at_start[i]);
+            self.warnings.push(message);
+        }
+    }
+
+    fn warning_message(&self, warning: usize, times: i32) -> String {
+        let text = crate::ffi::warning_text(warning, self.data.warning()[warning].lastinfo);
+        let t = self.counters.step_in_trial as f64 * self.layout.timestep;
+        let times = if times > 1 { format!(" ({times} times)") } else { String::new() };
+        format!("MuJoCo warning{times} at trial {} t = {t} s (mj_step {}): {text}", self.counters.trial, self.counters.steps + 1)
     }
 
     /// MuJoCo resets a bad state itself (and warns); this catches anything else non-finite.

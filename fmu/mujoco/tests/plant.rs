@@ -207,3 +207,27 @@ fn a_saved_state_continues_exactly_and_a_foreign_one_is_refused() {
     bad.settings.step_size = 2e-3;
     assert!(p.restore(&bad).unwrap_err().contains("step_size"));
 }
+
+#[test]
+fn other_mujoco_warnings_are_reported_once_per_kind_and_step() {
+    // 20 boxes on a plane with too small an arena: MuJoCo drops contacts and constraints (warnings
+    // CONTACTFULL, CNSTRFULL) but resets nothing; the step succeeds and each kind is reported once per
+    // fmi2DoStep with its count.
+    let boxes: String = (0..20)
+        .map(|i| format!(r#"<body pos="{} 0 0.1"><joint name="j{i}" type="slide" axis="0 0 1"/><geom type="box" size=".1 .1 .1"/></body>"#, 0.25 * i as f64))
+        .collect();
+    let mjcf = format!(
+        r#"<mujoco><size memory="40K"/><worldbody><geom type="plane" size="5 5 .1"/>{boxes}</worldbody>
+           <actuator><motor joint="j0"/></actuator></mujoco>"#
+    );
+    let mut p = Plant::new(compile(&mjcf).unwrap(), false).unwrap();
+    p.initialize().unwrap();
+    let h = p.layout().timestep;
+    let mut ev = Vec::new();
+    p.do_step(10.0 * h, &mut ev).expect("dropped contacts are no error");
+    let w = p.take_warnings();
+    assert!(!w.is_empty() && w.len() <= 2, "{w:?}");
+    assert!(w.iter().all(|m| m.starts_with("MuJoCo warning (") && m.contains("times)")), "{w:?}");
+    assert!(w.iter().any(|m| m.contains("arena memory")), "{w:?}");
+    assert!(p.take_warnings().is_empty(), "drained");
+}
