@@ -2,7 +2,8 @@
 //!
 //! - one `fmi2DoStep(t, 1 ms)` of `fosmc_mujoco.fmu` (the project's arm) through the `fmi` crate, against
 //!   one bare `mj_step` via mujoco-rs on the same model doing what the FMU does per step (ctrl and
-//!   qfrc_applied = -F(t_n) written, one `mj_step`, restart every 5000 steps);
+//!   qfrc_applied = -F(t_n) written, one `mj_step`, restart every 5000 steps), both with the torques
+//!   (10, 5) N·m held (the arm's states, hence MuJoCo's work, are then the same);
 //! - one closed-loop sample of controller FMU + MuJoCo FMU through the `fmi` crate (outputs → inputs,
 //!   both `fmi2DoStep`s), for ismc and rfismsc; samples per second = 1 / time.
 //!
@@ -13,6 +14,7 @@
 mod common;
 
 use std::hint::black_box;
+use std::time::Instant;
 
 use common::*;
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -30,7 +32,8 @@ fn step(c: &mut Criterion) {
         })
     });
     let pi = mujoco_import();
-    let plant = start(&pi, "bench-plant", &[]);
+    let mut plant = start(&pi, "bench-plant", &[]);
+    fmi::fmi2::instance::Common::set_real(&mut plant, &vrs(&pi, &["tau1", "tau2"]), &[10.0, 5.0]).expect("torques");
     let mut n = 0u64;
     g.bench_function("fmi2DoStep (fosmc_mujoco.fmu, fmi crate)", |b| {
         b.iter(|| {
@@ -39,6 +42,31 @@ fn step(c: &mut Criterion) {
         })
     });
     g.finish();
+}
+
+/// The overhead ratio measured pairwise, robust to a machine shared with other work: 30 rounds of 5000
+/// bare steps then 5000 `fmi2DoStep`s, the fastest round of each (printed, not a criterion figure).
+fn paired_overhead(_: &mut Criterion) {
+    let pi = mujoco_import();
+    let mut plant = start(&pi, "paired-plant", &[]);
+    fmi::fmi2::instance::Common::set_real(&mut plant, &vrs(&pi, &["tau1", "tau2"]), &[10.0, 5.0]).expect("torques");
+    let mut arm = Harness::new();
+    let (mut bare, mut fmu, mut n) = (f64::MAX, f64::MAX, 0u64);
+    for _ in 0..30 {
+        let t0 = Instant::now();
+        for _ in 0..5000 {
+            arm.step(black_box([10.0, 5.0]));
+        }
+        arm.reset();
+        bare = bare.min(t0.elapsed().as_secs_f64() / 5000.0);
+        let t0 = Instant::now();
+        for _ in 0..5000 {
+            plant.do_step(n as f64 * 1e-3, 1e-3, true).expect("step");
+            n += 1;
+        }
+        fmu = fmu.min(t0.elapsed().as_secs_f64() / 5000.0);
+    }
+    println!("paired (fastest of 30 rounds of 5000): bare mj_step {:.2} µs, fmi2DoStep {:.2} µs, ratio {:.2}", bare * 1e6, fmu * 1e6, fmu / bare);
 }
 
 fn closed_loop(c: &mut Criterion) {
@@ -51,5 +79,5 @@ fn closed_loop(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, step, closed_loop);
+criterion_group!(benches, paired_overhead, step, closed_loop);
 criterion_main!(benches);
