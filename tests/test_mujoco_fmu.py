@@ -382,18 +382,21 @@ def test_packaging_refuses_plant_compat_for_another_arm(three_link, tmp_path):
 
 def test_missing_or_broken_model_at_instantiate(mujoco_fmu, tmp_path):
     """fmi2Instantiate returns NULL with the reason (MuJoCo's own text for an invalid model) logged."""
-    for case in ("missing", "broken"):
+    for case in ("missing", "broken", "edited"):
         unzip = Path(fmpy.extract(str(mujoco_fmu), unzipdir=str(tmp_path / case)))
         model = unzip / "resources" / "model.xml"
         if case == "missing":
             model.unlink()
-        else:
+        elif case == "broken":
             model.write_text(model.read_text().replace("</worldbody>", ""))
+        else:  # valid, but not the model the modelDescription.xml describes (its mjcf_sha256, so its GUID)
+            model.write_text(model.read_text().replace('mass="12.5"', 'mass="13"'))
         messages = []
         with pytest.raises(Exception, match="Failed to instantiate"):
             open_slave(unzip, case, messages)
         text = " ".join(m for st, _, m in messages if st >= ERROR)
-        assert ("does not exist" if case == "missing" else "MuJoCo could not load") in text, messages
+        expected = {"missing": "does not exist", "broken": "MuJoCo could not load", "edited": "GUID"}[case]
+        assert expected in text, messages
         if case == "broken":
             assert "XML" in text, text
 

@@ -108,6 +108,7 @@ pub const OWN_NAMES: &[&str] = &[
     "steps_per_trial",
     "library_version",
     "mujoco_version",
+    "mjcf_sha256",
     "disturbance_enabled",
     "disturbance_amplitude",
     "disturbance_centre",

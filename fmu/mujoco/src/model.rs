@@ -50,6 +50,9 @@ impl Options {
 pub struct MujocoModel {
     pub plant: Plant,
     options: Options,
+    /// SHA-256 (hex) of the MJCF and every file it names: a constant of the table, so the GUID changes
+    /// with the model's files and an FMU whose files were edited after packaging refuses to instantiate.
+    mjcf_sha256: Arc<str>,
     table: Arc<[Variable<MujocoModel>]>,
 }
 
@@ -63,20 +66,20 @@ impl MujocoModel {
     /// Load `resources/model.xml` with the options of `resources/fosmc_mujoco.json`.
     pub fn from_resources(resources: &Path) -> Result<MujocoModel, String> {
         let options = Options::read(resources)?;
-        let model = load_model(&resources.join(MODEL_FILE))?;
-        Self::new(model, options)
+        Self::from_mjcf_with(&resources.join(MODEL_FILE), options)
     }
 
     /// The model of an MJCF file outside an FMU (the packager checks a model with it before staging).
     pub fn from_mjcf(path: &Path, plant_compat: bool) -> Result<MujocoModel, String> {
         let source = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        Self::new(load_model(path)?, Options { plant_compat, source })
+        Self::from_mjcf_with(path, Options { plant_compat, source })
     }
 
-    fn new(model: mujoco_rs::prelude::MjModel, options: Options) -> Result<MujocoModel, String> {
-        let plant = Plant::new(model, options.plant_compat)?;
+    fn from_mjcf_with(path: &Path, options: Options) -> Result<MujocoModel, String> {
+        let plant = Plant::new(load_model(path)?, options.plant_compat)?;
+        let mjcf_sha256 = files_sha256(path)?.into();
         let table = table(plant.layout()).into();
-        Ok(MujocoModel { plant, options, table })
+        Ok(MujocoModel { plant, options, mjcf_sha256, table })
     }
 
     pub fn options(&self) -> &Options {
@@ -86,6 +89,21 @@ impl MujocoModel {
     pub fn layout(&self) -> &Arc<Layout> {
         self.plant.layout()
     }
+}
+
+/// SHA-256 of `mjcf` and every file it names (relative path and content of each, in order), in hex.
+fn files_sha256(mjcf: &Path) -> Result<String, String> {
+    use sha2::{Digest, Sha256};
+    let root = mjcf.parent().unwrap_or(Path::new("."));
+    let mut hash = Sha256::new();
+    let read = |p: &Path| std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()));
+    hash.update(read(mjcf)?);
+    for rel in crate::assets::referenced_files(mjcf)? {
+        hash.update(rel.to_string_lossy().as_bytes());
+        hash.update([0]);
+        hash.update(read(&root.join(&rel))?);
+    }
+    Ok(hash.finalize().iter().map(|b| format!("{b:02x}")).collect())
 }
 
 /// Value-reference bands: (parameters, inputs, outputs, calculated, constants).
@@ -198,6 +216,12 @@ fn table(layout: &Layout) -> Vec<Variable<M>> {
     }
     t.push(V::calculated(calc, "steps_per_trial", "round(trial_length / step_size); 0 = endless", &["trial_length", "step_size"], Access::integer_out(|m: &M| m.plant.steps_per_trial().min(i32::MAX as u64) as i32)));
     t.push(V::constant(next(&mut cons), "library_version", "Version of the fosmc MuJoCo FMU", Access::string(|_: &M| env!("CARGO_PKG_VERSION").to_string())));
+    t.push(V::constant(
+        next(&mut cons),
+        "mjcf_sha256",
+        "SHA-256 of resources/model.xml and the files it names (in the GUID: edited model files are refused)",
+        Access::string(|m: &M| m.mjcf_sha256.to_string()),
+    ));
     t.push(V::constant(next(&mut cons), "mujoco_version", "Version of the MuJoCo library inside (binaries/linux64/libmujoco.so.*)", Access::string(|_: &M| crate::ffi::mujoco_version())));
     t
 }
