@@ -1,6 +1,7 @@
 """MuJoCo cross-validation (SPEC §6, §7): the MJCF arm against the SPEC's equations, against the plant FMU
 open loop, and controller FMU + MuJoCo against controller FMU + plant FMU and the native `reproduce`
-numbers, closed loop, for every method.
+numbers, closed loop, for every method; in the same runs, controller FMU + the MuJoCo FMU
+(`fosmc_mujoco.fmu`) against both (tests/test_mujoco_fmu.py tests the MuJoCo FMU itself).
 
 The plant coefficients (ν, a, b, g1, g2, g) come from the plant FMU's modelDescription.xml start values,
 never typed in here; tests/mjcf_parameters.rs ties the MJCF to `ArmParameters::default()` on the Rust
