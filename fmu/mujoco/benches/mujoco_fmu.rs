@@ -45,28 +45,42 @@ fn step(c: &mut Criterion) {
 }
 
 /// The overhead ratio measured pairwise, robust to a machine shared with other work: 30 rounds of 5000
-/// bare steps then 5000 `fmi2DoStep`s, the fastest round of each (printed, not a criterion figure).
+/// bare steps then 5000 `fmi2DoStep`s; the fastest round of each kind and the means (printed, not a
+/// criterion figure).
 fn paired_overhead(_: &mut Criterion) {
+    const ROUNDS: usize = 30;
+    const STEPS: u32 = 5000;
     let pi = mujoco_import();
     let mut plant = start(&pi, "paired-plant", &[]);
     fmi::fmi2::instance::Common::set_real(&mut plant, &vrs(&pi, &["tau1", "tau2"]), &[10.0, 5.0]).expect("torques");
     let mut arm = Harness::new();
-    let (mut bare, mut fmu, mut n) = (f64::MAX, f64::MAX, 0u64);
-    for _ in 0..30 {
+    let (mut bare, mut fmu, mut n) = (Vec::with_capacity(ROUNDS), Vec::with_capacity(ROUNDS), 0u64);
+    for _ in 0..ROUNDS {
         let t0 = Instant::now();
-        for _ in 0..5000 {
+        for _ in 0..STEPS {
             arm.step(black_box([10.0, 5.0]));
         }
         arm.reset();
-        bare = bare.min(t0.elapsed().as_secs_f64() / 5000.0);
+        bare.push(t0.elapsed().as_secs_f64() * 1e6 / f64::from(STEPS));
         let t0 = Instant::now();
-        for _ in 0..5000 {
+        for _ in 0..STEPS {
             plant.do_step(n as f64 * 1e-3, 1e-3, true).expect("step");
             n += 1;
         }
-        fmu = fmu.min(t0.elapsed().as_secs_f64() / 5000.0);
+        fmu.push(t0.elapsed().as_secs_f64() * 1e6 / f64::from(STEPS));
     }
-    println!("paired (fastest of 30 rounds of 5000): bare mj_step {:.2} µs, fmi2DoStep {:.2} µs, ratio {:.2}", bare * 1e6, fmu * 1e6, fmu / bare);
+    let min = |v: &[f64]| v.iter().copied().fold(f64::MAX, f64::min);
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    println!(
+        "paired, {ROUNDS} alternating rounds of {STEPS} steps: fastest round bare mj_step {:.2} µs, fmi2DoStep {:.2} µs \
+         (ratio {:.2}); means {:.2} µs, {:.2} µs (ratio {:.2})",
+        min(&bare),
+        min(&fmu),
+        min(&fmu) / min(&bare),
+        mean(&bare),
+        mean(&fmu),
+        mean(&fmu) / mean(&bare)
+    );
 }
 
 fn closed_loop(c: &mut Criterion) {
