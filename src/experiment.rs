@@ -127,6 +127,15 @@ pub struct Experiment {
 impl Experiment {
     /// Run every trial. Sample order per step: measure → controller → record → RK4 to t_(n+1).
     pub fn run(config: &ExperimentConfig) -> Result<Experiment> {
+        let mut trials = Vec::with_capacity(config.trials);
+        Self::for_each_trial(config, |record| trials.push(record))?;
+        Ok(Experiment { config: config.clone(), trials })
+    }
+
+    /// Run every trial like [`Experiment::run`], handing each finished trial to `on_trial` instead of
+    /// keeping them all (a sweep needs only the metrics). On an error (e.g. [`Error::NonFinite`]) the
+    /// trials handed over so far are the ones that finished; the failing one is the next.
+    pub fn for_each_trial(config: &ExperimentConfig, mut on_trial: impl FnMut(TrialRecord)) -> Result<()> {
         config.validate()?;
         let mut controller = Controller::new(config.controller.clone())?;
         let mut plant = TwoLinkArm::new(
@@ -136,7 +145,6 @@ impl Experiment {
             config.controller.sample_time,
         )?;
         let n = config.controller.samples_per_trial().expect("validated: trial_length > 0");
-        let mut trials = Vec::with_capacity(config.trials);
         for k in 1..=config.trials {
             plant.reset();
             let mut samples = Vec::with_capacity(n);
@@ -156,8 +164,8 @@ impl Experiment {
                 });
                 plant.step(out.tau)?;
             }
-            trials.push(TrialRecord { trial: k, samples });
+            on_trial(TrialRecord { trial: k, samples });
         }
-        Ok(Experiment { config: config.clone(), trials })
+        Ok(())
     }
 }

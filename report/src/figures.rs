@@ -21,7 +21,7 @@ struct Series {
     dashed: bool,
 }
 
-fn method_color(m: Method) -> RGBColor {
+pub(crate) fn method_color(m: Method) -> RGBColor {
     match m {
         Method::Ismc => RGBColor(31, 119, 180),
         Method::Rism => RGBColor(255, 127, 14),

@@ -8,10 +8,12 @@
 
 mod config;
 pub mod csv;
+#[cfg(feature = "figures")]
 pub mod figures;
 pub mod paper;
 mod pool;
 mod run;
+pub mod sweep;
 pub mod tables;
 pub mod verdict;
 
@@ -62,7 +64,14 @@ pub fn write_outputs(out: &Path, cmp: &Comparison, options: OutputOptions) -> Re
     if options.figures {
         std::fs::create_dir_all(&figures_dir)?;
     }
+    #[cfg(feature = "figures")]
     let figure_jobs = if options.figures { figures::jobs(cmp) } else { Vec::new() };
+    #[cfg(not(feature = "figures"))]
+    let figure_jobs: Vec<(&str, Box<dyn Fn(&Path) -> Result<()> + Send + Sync>)> = if options.figures {
+        return Err(Error::invalid("figures", "true", "false: this build has no `figures` feature"));
+    } else {
+        Vec::new()
+    };
     let mut paths: Vec<PathBuf> = figure_jobs.iter().map(|(name, _)| figures_dir.join(name)).collect();
     let mut trajectories: Vec<&[TrialRecord]> = Vec::new();
     if options.trajectories {

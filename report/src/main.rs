@@ -43,6 +43,32 @@ enum Command {
         #[arg(long, default_value = "results/simulate.csv")]
         out: PathBuf,
     },
+    /// Run a parameter sweep (methods × grid and/or random points) into DIR: runs.csv, summary.md, maps/.
+    /// Rerunning the same command resumes an interrupted sweep.
+    Sweep(SweepArgs),
+}
+
+/// Arguments of `fosmc sweep`.
+#[derive(Args)]
+struct SweepArgs {
+    /// Sweep spec (TOML: methods, [base], [axes], [random]; see README).
+    #[arg(long)]
+    config: PathBuf,
+    /// Output directory.
+    #[arg(long, default_value = "results/sweep")]
+    out: PathBuf,
+    /// Worker threads, each running whole runs sequentially (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Print run ID's complete configuration as a `reproduce` TOML file, and exit.
+    #[arg(long, value_name = "ID")]
+    show_run: Option<usize>,
+    /// Print every run (id, method, axis values) as CSV, and exit.
+    #[arg(long)]
+    list: bool,
+    /// Skip the PNG robustness maps.
+    #[arg(long)]
+    no_maps: bool,
 }
 
 /// Overrides of the SPEC defaults: a TOML file first, then these flags.
@@ -126,8 +152,57 @@ fn progress_bar(len: u64) -> ProgressBar {
     bar
 }
 
+fn sweep(args: SweepArgs) -> Result<()> {
+    use report::sweep::{self, SweepOptions, SweepSpec};
+    let spec = SweepSpec::from_toml_file(&args.config)?;
+    let columns = spec.columns();
+    if let Some(id) = args.show_run {
+        let run = spec.run(id).ok_or_else(|| Error::invalid("show-run", id, format!("a run id in 0..{}", spec.run_count())))?;
+        print!("{}", run.reproduce_toml(&columns));
+        return Ok(());
+    }
+    if args.list {
+        let head: Vec<String> = columns.iter().map(|c| sweep::cell(&toml::Value::String(c.clone()))).collect();
+        println!("run,method{}", head.iter().map(|c| format!(",{c}")).collect::<String>());
+        for p in 0..spec.run_count() {
+            let (method, point) = spec.method_and_point(p).expect("in range");
+            let values: String = spec.point_values(point).iter().map(|v| format!(",{}", sweep::cell(v))).collect();
+            println!("{p},{method}{values}");
+        }
+        return Ok(());
+    }
+    let start = Instant::now();
+    let bar = ProgressBar::new(spec.run_count() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} runs  {per_sec}  ETA {eta}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    let first = std::sync::Once::new();
+    let progress = |done: usize, _total: usize| {
+        bar.set_position(done as u64);
+        first.call_once(|| bar.reset_eta());
+    };
+    let options = SweepOptions { threads: args.threads.unwrap_or(0), maps: !args.no_maps };
+    let result = sweep::run_sweep(&spec, &args.out, options, &progress)?;
+    bar.finish_and_clear();
+    let secs = start.elapsed().as_secs_f64();
+    let rate = if secs > 0.0 { result.computed as f64 / secs } else { 0.0 };
+    eprintln!(
+        "{} runs ({} computed, {} already done) in {secs:.3} s ({rate:.2} runs/s on {} threads); wrote {} files into {}",
+        result.outcomes.len(),
+        result.computed,
+        result.outcomes.len() - result.computed,
+        sweep::thread_count(options.threads),
+        result.written.len(),
+        args.out.display()
+    );
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
+        Command::Sweep(args) => sweep(args),
         Command::Reproduce { settings, out, no_figures, no_trajectories } => {
             let cfg = settings.resolve()?;
             let start = Instant::now();
