@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use fosmc::error::Result;
 
-use super::rows::{format_block, run_one, RunOutcome};
+use super::rows::{format_block, header, run_one, RunOutcome};
 use super::spec::SweepSpec;
 use super::store::{write_atomically, RunsStore, RUNS_FILE};
 use super::summary;
@@ -70,14 +70,37 @@ pub fn run_sweep(spec: &SweepSpec, out: &Path, options: SweepOptions, progress: 
         outcome
     });
     results.into_iter().collect::<Result<Vec<()>>>()?;
+    let (outcomes, written) = finish(spec, store, out, options.maps)?;
+    Ok(SweepResult { outcomes, computed: pending.len(), written })
+}
+
+/// Close a sweep whose runs are all in `store` (see [`RunsStore::finish`]), write `summary.md` and,
+/// with `maps` and the `figures` feature, the maps. Returns the outcomes in run order and the files.
+pub fn finish(spec: &SweepSpec, store: RunsStore, out: &Path, maps: bool) -> Result<(Vec<RunOutcome>, Vec<PathBuf>)> {
     let outcomes = store.finish(spec)?;
     let mut written = vec![out.join(RUNS_FILE)];
     let summary_path = out.join("summary.md");
     write_atomically(&summary_path, summary::render(spec, &outcomes).as_bytes())?;
     written.push(summary_path);
     #[cfg(feature = "figures")]
-    if options.maps {
+    if maps {
         written.extend(super::maps::draw_all(spec, &outcomes, &out.join("maps"))?);
     }
-    Ok(SweepResult { outcomes, computed: pending.len(), written })
+    #[cfg(not(feature = "figures"))]
+    let _ = maps;
+    Ok((outcomes, written))
+}
+
+/// Run every run of `spec` on `threads` threads (0 = all cores) without a directory: the text
+/// `runs.csv` would have, byte for byte.
+pub fn run_in_memory(spec: &SweepSpec, threads: usize) -> Result<String> {
+    let blocks = run_parallel_on(thread_count(threads), spec.run_count(), |id| {
+        let run = spec.run(id).expect("ids below run_count are runs");
+        run_one(&run).map(|o| format_block(&run, &o))
+    });
+    let mut text = header(spec) + "\n";
+    for b in blocks {
+        text.push_str(&b?);
+    }
+    Ok(text)
 }

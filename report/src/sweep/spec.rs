@@ -79,7 +79,7 @@ pub struct SweepSpec {
 }
 
 /// One run: a method at one point of the sweep, with its complete configuration.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Run {
     /// Stable id (see [`SweepSpec`]).
     pub id: usize,
@@ -424,6 +424,20 @@ impl SweepSpec {
 }
 
 impl Run {
+    /// The run as self-contained TOML text, to send to another process or machine (a Dask worker):
+    /// [`Run::from_payload`] gives it back exactly (floats are written in round-trip form), so the
+    /// worker needs neither the spec nor to expand it again.
+    pub fn to_payload(&self) -> String {
+        toml::to_string(self).expect("a run serialises")
+    }
+
+    /// Read a run written by [`Run::to_payload`], checking its configuration as `reproduce` would.
+    pub fn from_payload(text: &str) -> Result<Run> {
+        let run: Run = toml::from_str(text).map_err(|e: toml::de::Error| Error::Config(format!("run payload: {e}")))?;
+        run.config.validate()?;
+        Ok(run)
+    }
+
     /// The run as a `reproduce` configuration file: `fosmc reproduce --config FILE` computes the same
     /// tracking metrics (the step test it adds is not part of a sweep).
     pub fn reproduce_toml(&self, columns: &[String]) -> String {

@@ -39,7 +39,8 @@ pub fn write_atomically(path: &Path, text: &[u8]) -> Result<()> {
     Ok(())
 }
 
-fn read_blocks(spec: &SweepSpec, text: &str) -> Result<Vec<Block>> {
+/// Parse a whole `runs.csv` text (header and blocks) of `spec`.
+pub fn read_blocks(spec: &SweepSpec, text: &str) -> Result<Vec<Block>> {
     let head = header(spec);
     let body = text.strip_prefix(&head).and_then(|t| t.strip_prefix('\n')).ok_or_else(|| {
         Error::Config(format!("{RUNS_FILE}: the header differs from this sweep's: expected `{head}`"))
