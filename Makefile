@@ -4,7 +4,7 @@ VENV := tests/.venv
 PY := $(VENV)/bin/python
 APT_PACKAGES := libclang-dev libfontconfig1-dev libfreetype-dev pkg-config fonts-dejavu-core
 
-.PHONY: reproduce test deps rust-test py-test fmus venv bench
+.PHONY: reproduce test deps rust-test py-test fmus venv bench python-module
 
 # Debian packages the build needs: libclang for the `fmi` importer's bindgen (tests); fontconfig, freetype,
 # pkg-config and a font for the text in the figures. Installed only when missing (we run as root).
@@ -39,5 +39,12 @@ fmus:
 	cargo build --release -p fosmc-fmu --lib
 	cargo run --release -p fosmc-fmu --bin package-fmus
 
-py-test: venv fmus
+# The Python module `fosmc` (python/: PyO3 + maturin) as an abi3 wheel into target/wheels, installed into
+# the test venv (a user: `pip install ./python`).
+python-module: venv
+	rm -f target/wheels/fosmc-*.whl
+	$(VENV)/bin/maturin build --release --quiet -m python/Cargo.toml -o target/wheels
+	$(PY) -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/fosmc-*.whl
+
+py-test: venv fmus python-module
 	$(PY) -m pytest tests -q

@@ -1,0 +1,199 @@
+"""The Python module `fosmc` (python/, installed into the venv by `make test`) against the `fosmc`
+command: one run, sweeps on local cores and on a 2-worker Dask LocalCluster (also with a worker killed
+mid-sweep), error messages, and the GIL released while Rust computes.
+
+Every comparison is exact (byte-identical runs.csv, equal floats): both paths run the same Rust code and
+the CSV holds shortest round-trip floats.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import os
+import signal
+import subprocess
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+import fosmc
+
+REPO = Path(__file__).resolve().parent.parent
+FOSMC = REPO / "target" / "release" / "fosmc"
+
+# 8 runs of 2 trials × 1 s; sample_time = 0.05 makes ismc diverge (a row with empty metrics).
+SPEC = """
+methods = ["ismc", "rfismsc"]
+[base]
+trials = 2
+[base.controller]
+trial_length = 1.0
+[axes]
+"controller.beta" = [0.6, 0.8]
+"controller.sample_time" = [0.001, 0.05]
+"""
+
+SPEC_DICT = {
+    "methods": ["ismc", "rfismsc"],
+    "base": {"trials": 2, "controller": {"trial_length": 1.0}},
+    "axes": {"controller.beta": [0.6, 0.8], "controller.sample_time": [0.001, 0.05]},
+}
+
+
+@pytest.fixture(scope="module")
+def cli(tmp_path_factory):
+    """The spec file and the CLI's runs.csv for it."""
+    subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "fosmc-report", "--bin", "fosmc"], cwd=REPO, check=True)
+    root = tmp_path_factory.mktemp("cli")
+    spec = root / "sweep.toml"
+    spec.write_text(SPEC)
+    subprocess.run([str(FOSMC), "sweep", "--no-maps", "--config", str(spec), "--out", str(root / "out")], check=True, capture_output=True)
+    return spec, (root / "out" / "runs.csv").read_text()
+
+
+def parse(text: str) -> list[dict]:
+    """runs.csv rows with the types fosmc.sweep returns (empty cells None, numbers as int/float)."""
+    rows = []
+    for r in csv.DictReader(io.StringIO(text)):
+        row = {}
+        for k, v in r.items():
+            if v == "":
+                row[k] = None
+            elif k in ("run", "trial", "joint"):
+                row[k] = int(v)
+            elif k == "method":
+                row[k] = v
+            else:
+                row[k] = float(v)
+        rows.append(row)
+    return rows
+
+
+def test_local_sweep_writes_the_cli_file_and_returns_its_rows(cli, tmp_path):
+    spec, expected = cli
+    rows = fosmc.sweep(spec, out=tmp_path / "py")
+    assert (tmp_path / "py" / "runs.csv").read_text() == expected
+    assert (tmp_path / "py" / "summary.md").is_file()
+    assert rows == parse(expected)
+    # The diverged run: ismc at sample_time 0.05 — empty metrics, a time, the joint None.
+    diverged = [r for r in rows if r["diverged_at"] is not None]
+    assert diverged and all(r["max_abs_e"] is None and r["joint"] is None for r in diverged)
+    # A dict spec, one thread, no output directory: the same rows.
+    assert fosmc.sweep(SPEC_DICT, threads=1) == rows
+
+
+def test_sweep_runs_and_run_reproduce_the_rows(cli):
+    spec, expected = cli
+    runs = fosmc.sweep_runs(spec)
+    assert [r["run"] for r in runs] == list(range(8))
+    assert [r["method"] for r in runs] == ["ismc"] * 4 + ["rfismsc"] * 4
+    assert runs[5]["values"] == {"controller.beta": 0.6, "controller.sample_time": 0.05}
+    rows = parse(expected)
+    for r in (runs[0], runs[6]):
+        result = fosmc.run(r["config"])
+        got = [dict(m, run=r["run"]) for m in result["metrics"]]
+        want = [{k: v for k, v in row.items() if k in got[0]} for row in rows if row["run"] == r["run"] and row["joint"]]
+        assert got == want
+        traj = result["trajectory"]
+        assert list(traj) == fosmc.TRAJECTORY_COLUMNS
+        assert traj["trial"].dtype.kind == "i" and traj["t"].dtype.kind == "f"
+        assert len(traj["t"]) == 2 * 1000
+        # max|e| of joint 1 in trial 2 from the trajectory equals the metric.
+        e1 = abs(traj["e1"][traj["trial"] == 2]).max()
+        assert e1 == result["metrics"][2]["max_abs_e"]
+    # A diverged run: the same trial and time as its runs.csv row.
+    result = fosmc.run(runs[7]["config"])
+    [row] = [row for row in rows if row["run"] == 7]
+    assert (result["diverged"]["trial"], result["diverged"]["time"]) == (row["trial"], row["diverged_at"])
+
+
+def test_run_reports_divergence_with_the_finished_trials():
+    result = fosmc.run({"method": "ismc", "trials": 2, "controller": {"trial_length": 1.0, "sample_time": 0.05}})
+    assert result["diverged"]["trial"] == 1 and 0 < result["diverged"]["time"] < 1.0
+    assert result["metrics"] == []
+
+
+def test_errors_are_value_errors_with_the_cli_message(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[axes]\n"controller.beta" = [0.5, 1.5]\n')
+    subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "fosmc-report", "--bin", "fosmc"], cwd=REPO, check=True)
+    cli = subprocess.run([str(FOSMC), "sweep", "--config", str(bad), "--out", str(tmp_path / "o")], capture_output=True, text=True)
+    assert cli.returncode != 0
+    message = cli.stderr.strip().removeprefix("error: ")
+    assert "controller.beta" in message and "1.5" in message and "(0, 1)" in message
+    with pytest.raises(ValueError) as e:
+        fosmc.sweep(bad)
+    assert str(e.value) == message
+    with pytest.raises(ValueError) as e:
+        fosmc.sweep_runs({"axes": {"controller.beta": [0.5, 1.5]}})
+    assert str(e.value) == message
+    with pytest.raises(ValueError, match="betta"):
+        fosmc.run({"method": "ismc", "controller": {"betta": 0.5}})
+    with pytest.raises(ValueError, match="invalid value for `beta`: 2"):
+        fosmc.run({"method": "ismc", "controller": {"beta": 2.0}})
+    with pytest.raises(ValueError, match="method"):
+        fosmc.run({"trials": 1})
+
+
+def test_the_gil_is_released_while_a_run_computes():
+    """A Python thread keeps running while another thread is inside fosmc.run (~0.1 s of Rust)."""
+    ticks = 0
+    done = threading.Event()
+
+    def count():
+        nonlocal ticks
+        while not done.is_set():
+            ticks += 1
+
+    counter = threading.Thread(target=count)
+    counter.start()
+    time.sleep(0.01)
+    before = ticks
+    start = time.perf_counter()
+    fosmc.run({"method": "rfismsc", "trials": 2})
+    elapsed = time.perf_counter() - start
+    during = ticks - before
+    done.set()
+    counter.join()
+    # Holding the GIL, the counter would get no time slice at all during the call.
+    assert elapsed > 0.02 and during > 1000, (elapsed, during)
+
+
+@pytest.fixture(scope="module")
+def dask_client():
+    distributed = pytest.importorskip("distributed")
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+    client = distributed.Client(cluster)
+    yield client
+    client.close()
+    cluster.close()
+
+
+def test_localcluster_sweep_equals_the_cli(cli, dask_client, tmp_path):
+    spec, expected = cli
+    rows = fosmc.sweep(spec, client=dask_client, out=tmp_path / "dask", batch_size=3)
+    assert (tmp_path / "dask" / "runs.csv").read_text() == expected
+    assert rows == parse(expected)
+    assert fosmc.sweep(SPEC_DICT, client=dask_client) == rows
+
+
+def test_a_worker_killed_mid_sweep_loses_and_duplicates_nothing(cli, dask_client, tmp_path):
+    spec, expected = cli
+    pids = dask_client.run(os.getpid)
+    killed = []
+
+    def kill_one(done, total):
+        if not killed:
+            assert done < total
+            victim = sorted(pids.values())[0]
+            os.kill(victim, signal.SIGKILL)
+            killed.append(victim)
+
+    fosmc.sweep(spec, client=dask_client, out=tmp_path / "kill", batch_size=1, progress=kill_one)
+    assert killed, "a worker was killed during the sweep"
+    # Exactly one complete row set per run, identical to the CLI (Store.finish checks completeness too).
+    assert (tmp_path / "kill" / "runs.csv").read_text() == expected
+    dask_client.wait_for_workers(2, timeout=60)
