@@ -69,14 +69,20 @@ impl Default for ReproduceConfig {
     }
 }
 
+/// Read the file at `path` and `parse` its text; read errors and [`Error::Config`] messages are prefixed
+/// with the file name (an out-of-range value keeps its own message, which names the field).
+pub(crate) fn parse_file<T>(path: &Path, parse: impl FnOnce(&str) -> Result<T>) -> Result<T> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::Config(format!("{}: {e}", path.display())))?;
+    parse(&text).map_err(|e| match e {
+        Error::Config(m) => Error::Config(format!("{}: {m}", path.display())),
+        other => other,
+    })
+}
+
 impl ReproduceConfig {
     /// Read a TOML file; unknown keys and out-of-range values are errors naming the key.
     pub fn from_toml_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Config(format!("{}: {e}", path.display())))?;
-        Self::from_toml_str(&text).map_err(|e| match e {
-            Error::Config(m) => Error::Config(format!("{}: {m}", path.display())),
-            other => other,
-        })
+        parse_file(path, Self::from_toml_str)
     }
 
     /// Parse TOML text and validate it.

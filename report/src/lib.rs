@@ -26,6 +26,10 @@ use fosmc::experiment::TrialRecord;
 
 use fosmc::error::{Error, Result};
 
+/// Without the `figures` feature there are no figure jobs; this is their (empty) type.
+#[cfg(not(feature = "figures"))]
+type NoFigure = (&'static str, Box<dyn Fn(&Path) -> Result<()> + Send + Sync>);
+
 /// What to write besides `tables.md`, `metrics.csv` and `step_metrics.csv`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct OutputOptions {
@@ -67,7 +71,7 @@ pub fn write_outputs(out: &Path, cmp: &Comparison, options: OutputOptions) -> Re
     #[cfg(feature = "figures")]
     let figure_jobs = if options.figures { figures::jobs(cmp) } else { Vec::new() };
     #[cfg(not(feature = "figures"))]
-    let figure_jobs: Vec<(&str, Box<dyn Fn(&Path) -> Result<()> + Send + Sync>)> = if options.figures {
+    let figure_jobs: Vec<NoFigure> = if options.figures {
         return Err(Error::invalid("figures", "true", "false: this build has no `figures` feature"));
     } else {
         Vec::new()

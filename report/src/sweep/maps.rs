@@ -46,7 +46,7 @@ fn labels(spec: &SweepSpec, axis: usize) -> Vec<String> {
 fn tick(labels: &[String], v: &SegmentValue<i32>) -> String {
     let every = labels.len().div_ceil(12).max(1);
     match v {
-        SegmentValue::CenterOf(i) if (*i as usize) < labels.len() && *i as usize % every == 0 => labels[*i as usize].clone(),
+        SegmentValue::CenterOf(i) if (*i as usize) < labels.len() && (*i as usize).is_multiple_of(every) => labels[*i as usize].clone(),
         _ => String::new(),
     }
 }

@@ -220,11 +220,7 @@ fn resolve(tree: &Table, methods: &[Method]) -> Result<ReproduceConfig> {
 impl SweepSpec {
     /// Read a spec file; errors are prefixed with the file name.
     pub fn from_toml_file(file: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(file).map_err(|e| Error::Config(format!("{}: {e}", file.display())))?;
-        Self::from_toml_str(&text).map_err(|e| match e {
-            Error::Config(m) => Error::Config(format!("{}: {m}", file.display())),
-            other => other,
-        })
+        crate::config::parse_file(file, Self::from_toml_str)
     }
 
     /// Parse TOML text.
