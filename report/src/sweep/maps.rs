@@ -23,6 +23,12 @@ const HEATMAP_SIZE: (u32, u32) = (900, 700);
 const LINE_SIZE: (u32, u32) = (1000, 650);
 const DIVERGED: RGBColor = RGBColor(120, 120, 120);
 
+/// A caption font size that fits `text` into `width` pixels (about 0.52 em per character), 11 to 18 px.
+fn caption_size(text: &str, width: u32) -> u32 {
+    let fit = (width.saturating_sub(20)) as f64 / (0.52 * text.chars().count().max(1) as f64);
+    fit.clamp(11.0, 18.0) as u32
+}
+
 fn plot_err<E: std::fmt::Debug>(e: E) -> Error {
     Error::Io(format!("plotting: {e:?}"))
 }
@@ -81,20 +87,25 @@ fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 /// Draw every map of a finished sweep into `dir`; returns the files. No maps with random axes (their
-/// points are not on a grid) or without grid axes.
+/// points are not on a grid) or without grid axes of two or more values.
 pub fn draw_all(spec: &SweepSpec, outcomes: &[RunOutcome], dir: &Path) -> Result<Vec<PathBuf>> {
     if spec.random.is_some() || spec.axes.is_empty() {
         return Ok(Vec::new());
     }
+    // An axis with one value is a constant: it gets no map of its own and no row or column in one.
+    let varied: Vec<usize> = (0..spec.axes.len()).filter(|&a| spec.axes[a].values.len() > 1).collect();
+    if varied.is_empty() {
+        return Ok(Vec::new());
+    }
     std::fs::create_dir_all(dir)?;
     let mut written = Vec::new();
-    for a in 0..spec.axes.len() {
+    for &a in &varied {
         let file = dir.join(format!("line_{}.png", slug(&spec.axes[a].path)));
         line_plot(spec, outcomes, a, &file)?;
         written.push(file);
     }
-    for a in 0..spec.axes.len() {
-        for b in a + 1..spec.axes.len() {
+    for (k, &a) in varied.iter().enumerate() {
+        for &b in &varied[k + 1..] {
             let cells = |m: usize| {
                 let (na, nb) = (spec.axes[a].values.len(), spec.axes[b].values.len());
                 (0..na).flat_map(move |i| (0..nb).map(move |j| (i, j))).map(move |(i, j)| (i, j, score(spec, outcomes, m, grid_point(spec, &[(a, i), (b, j)]))))
@@ -129,8 +140,9 @@ fn heatmap(spec: &SweepSpec, method: Method, (a, b): (usize, usize), cells: &[(u
     let (main, bar) = root.split_horizontally(HEATMAP_SIZE.0 - 170);
     let (la, lb) = (labels(spec, a), labels(spec, b));
     let title = format!("{method}: last-trial max|e| [rad]{}", others_text(spec, &[a, b]));
+    let size = caption_size(&title, main.dim_in_pixel().0);
     let mut chart = ChartBuilder::on(&main)
-        .caption(title, ("sans-serif", 18))
+        .caption(title, ("sans-serif", size))
         .margin(12)
         .x_label_area_size(55)
         .y_label_area_size(90)
@@ -198,12 +210,14 @@ fn line_plot(spec: &SweepSpec, outcomes: &[RunOutcome], a: usize, file: &Path) -
     let (lo, hi) = log_range(series.iter().flat_map(|(_, s)| s.iter().flatten().copied()));
     let root = BitMapBackend::new(file, LINE_SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(plot_err)?;
+    let (root, legend) = root.split_horizontally(LINE_SIZE.0 - 190);
     let title = format!("last-trial max|e| over {}{}", spec.axes[a].path, others_text(spec, &[a]));
+    let size = caption_size(&title, root.dim_in_pixel().0);
     // log10 of the score on a linear axis, labelled with the score itself: evenly spaced ticks at any range.
     let pad = (hi - lo) * 0.08;
     let y_range = (lo - pad)..(hi + pad);
     let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 18))
+        .caption(title, ("sans-serif", size))
         .margin(14)
         .x_label_area_size(55)
         .y_label_area_size(85)
@@ -223,33 +237,23 @@ fn line_plot(spec: &SweepSpec, outcomes: &[RunOutcome], a: usize, file: &Path) -
         .draw()
         .map_err(plot_err)?;
     let x = |i: usize| SegmentValue::CenterOf(i as i32);
+    let mut legend_row = 0;
     for (method, scores) in &series {
         let color = method_color(*method);
         let diverged = scores.iter().filter(|s| s.is_none()).count();
         let label = if diverged > 0 { format!("{method} ({diverged} diverged)") } else { method.to_string() };
         // One line per run of consecutive finite points, so a diverged point leaves a gap.
-        let mut first = true;
         for run in scores.iter().enumerate().collect::<Vec<_>>().split(|(_, s)| s.is_none()) {
             let pts: Vec<(SegmentValue<i32>, f64)> = run.iter().map(|(i, s)| (x(*i), s.expect("split at None").log10())).collect();
-            if pts.is_empty() {
-                continue;
-            }
-            let drawn = chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2))).map_err(plot_err)?;
-            if first {
-                drawn.label(label.clone()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
-                first = false;
-            }
+            chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2))).map_err(plot_err)?;
             chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, color.filled()))).map_err(plot_err)?;
         }
+        // The legend in its own panel beside the plot: it never covers a curve.
+        let y = 60 + 26 * legend_row;
+        legend.draw(&PathElement::new(vec![(10, y), (36, y)], color.stroke_width(3))).map_err(plot_err)?;
+        legend.draw(&Text::new(label, (44, y - 8), ("sans-serif", 15))).map_err(plot_err)?;
+        legend_row += 1;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 15))
-        .draw()
-        .map_err(plot_err)?;
     root.present().map_err(plot_err)
 }
 
