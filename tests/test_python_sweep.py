@@ -163,37 +163,71 @@ def test_the_gil_is_released_while_a_run_computes():
 
 
 @pytest.fixture(scope="module")
-def dask_client():
+def dask_cluster():
     distributed = pytest.importorskip("distributed")
     cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
     client = distributed.Client(cluster)
-    yield client
+    yield cluster, client
     client.close()
     cluster.close()
 
 
-def test_localcluster_sweep_equals_the_cli(cli, dask_client, tmp_path):
+def test_localcluster_sweep_equals_the_cli(cli, dask_cluster, tmp_path):
     spec, expected = cli
-    rows = fosmc.sweep(spec, client=dask_client, out=tmp_path / "dask", batch_size=3)
+    _, client = dask_cluster
+    rows = fosmc.sweep(spec, client=client, out=tmp_path / "dask", batch_size=3)
     assert (tmp_path / "dask" / "runs.csv").read_text() == expected
     assert rows == parse(expected)
-    assert fosmc.sweep(SPEC_DICT, client=dask_client) == rows
+    assert fosmc.sweep(SPEC_DICT, client=client) == rows
 
 
-def test_a_worker_killed_mid_sweep_loses_and_duplicates_nothing(cli, dask_client, tmp_path):
-    spec, expected = cli
-    pids = dask_client.run(os.getpid)
+def test_a_worker_killed_mid_sweep_loses_and_duplicates_nothing(cli, dask_cluster, tmp_path):  # noqa: ARG001 (cli builds the binary)
+    """SIGKILL the worker process computing the batch: Dask reschedules it (seen by a plugin on the
+    scheduler, which a LocalCluster runs in this process), and runs.csv still equals the CLI's."""
+    from distributed.diagnostics.plugin import SchedulerPlugin
+
+    cluster, client = dask_cluster
+    scheduler = cluster.scheduler
+    # The same sweep with 3 s trials, so that its one batch computes long enough (~0.5 s) to be killed.
+    spec = tmp_path / "long.toml"
+    spec.write_text(SPEC.replace("trial_length = 1.0", "trial_length = 3.0"))
+    subprocess.run([str(FOSMC), "sweep", "--no-maps", "--config", str(spec), "--out", str(tmp_path / "cli")], check=True, capture_output=True)
+    expected = (tmp_path / "cli" / "runs.csv").read_text()
+
+    class Transitions(SchedulerPlugin):
+        def __init__(self):
+            self.seen = []
+
+        def transition(self, key, start, finish, *args, **kwargs):
+            if "_dask_batch" in str(key):
+                self.seen.append((start, finish))
+
+    plugin = Transitions()
+    scheduler.add_plugin(plugin, name="fosmc-test-transitions")
+    pids = client.run(os.getpid)
     killed = []
+    stop = threading.Event()
 
-    def kill_one(done, total):
-        if not killed:
-            assert done < total
-            victim = sorted(pids.values())[0]
-            os.kill(victim, signal.SIGKILL)
-            killed.append(victim)
+    def kill_a_busy_worker():
+        # All 8 runs in one batch on one worker: kill that worker while it computes.
+        while not stop.is_set() and not killed:
+            busy = [addr for addr, ws in list(scheduler.workers.items()) if ws.processing and addr in pids]
+            if busy:
+                os.kill(pids[busy[0]], signal.SIGKILL)
+                killed.append(busy[0])
+            time.sleep(0.001)
 
-    fosmc.sweep(spec, client=dask_client, out=tmp_path / "kill", batch_size=1, progress=kill_one)
-    assert killed, "a worker was killed during the sweep"
+    killer = threading.Thread(target=kill_a_busy_worker)
+    killer.start()
+    try:
+        fosmc.sweep(spec, client=client, out=tmp_path / "kill", batch_size=8)
+    finally:
+        stop.set()
+        killer.join()
+        scheduler.remove_plugin(name="fosmc-test-transitions")
+    assert killed, "a busy worker was killed during the sweep"
+    # The batch it was computing went back from processing, and was computed again elsewhere.
+    assert any(start == "processing" and finish != "memory" for start, finish in plugin.seen), plugin.seen
     # Exactly one complete row set per run, identical to the CLI (Store.finish checks completeness too).
     assert (tmp_path / "kill" / "runs.csv").read_text() == expected
-    dask_client.wait_for_workers(2, timeout=60)
+    client.wait_for_workers(2, timeout=60)
