@@ -237,8 +237,7 @@ fn line_plot(spec: &SweepSpec, outcomes: &[RunOutcome], a: usize, file: &Path) -
         .draw()
         .map_err(plot_err)?;
     let x = |i: usize| SegmentValue::CenterOf(i as i32);
-    let mut legend_row = 0;
-    for (method, scores) in &series {
+    for (legend_row, (method, scores)) in series.iter().enumerate() {
         let color = method_color(*method);
         let diverged = scores.iter().filter(|s| s.is_none()).count();
         let label = if diverged > 0 { format!("{method} ({diverged} diverged)") } else { method.to_string() };
@@ -249,10 +248,9 @@ fn line_plot(spec: &SweepSpec, outcomes: &[RunOutcome], a: usize, file: &Path) -
             chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, color.filled()))).map_err(plot_err)?;
         }
         // The legend in its own panel beside the plot: it never covers a curve.
-        let y = 60 + 26 * legend_row;
+        let y = 60 + 26 * legend_row as i32;
         legend.draw(&PathElement::new(vec![(10, y), (36, y)], color.stroke_width(3))).map_err(plot_err)?;
         legend.draw(&Text::new(label, (44, y - 8), ("sans-serif", 15))).map_err(plot_err)?;
-        legend_row += 1;
     }
     root.present().map_err(plot_err)
 }

@@ -11,6 +11,7 @@
 //! max_abs_de,rmse_e,tv_u,hf_rms_u,diverged_at` (metrics as in `metrics.csv`, shortest round-trip
 //! floats), sorted by run id.
 
+mod generators;
 #[cfg(feature = "figures")]
 mod maps;
 mod path;
@@ -25,6 +26,7 @@ pub use path::cell;
 pub use random::{unit_samples, Sampling, SplitMix64};
 pub use rows::{format_block, header, run_one, Block, Divergence, RunOutcome, METRIC_COLUMNS};
 pub use runner::{finish, run_in_memory, run_sweep, thread_count, SweepOptions, SweepResult};
-pub use spec::{linspace, Axis, RandomAxis, RandomSpec, Run, SweepSpec};
+pub use generators::linspace;
+pub use spec::{Axis, RandomAxis, RandomSpec, Run, SweepSpec};
 pub use store::{read_blocks, write_atomically, RunsStore, RUNS_FILE, SPEC_FILE};
 pub use summary::render as render_summary;
