@@ -4,7 +4,7 @@ VENV := tests/.venv
 PY := $(VENV)/bin/python
 APT_PACKAGES := libclang-dev libfontconfig1-dev libfreetype-dev pkg-config fonts-dejavu-core
 
-.PHONY: reproduce test deps rust-test py-test fmus venv bench python-module
+.PHONY: reproduce test deps rust-test py-test fmus venv bench python-module mujoco-lib mujoco-fmu
 
 # Debian packages the build needs: libclang for the `fmi` importer's bindgen (tests); fontconfig, freetype,
 # pkg-config and a font for the text in the figures. Installed only when missing (we run as root).
@@ -19,12 +19,13 @@ reproduce: deps
 test: deps rust-test py-test
 
 # One build profile for everything (release): the experiments in the tests run in seconds, not minutes.
-rust-test:
+rust-test: mujoco-lib
 	cargo test --workspace --release
 
-bench: deps
+bench: deps mujoco-lib
 	cargo bench -p fosmc --bench benchmarks
 	cargo bench -p fosmc-report --bench reproduce
+	cargo bench -p fosmc-mujoco-fmu --bench mujoco_fmu
 
 $(PY): tests/requirements.txt
 	python3 -m venv $(VENV)
@@ -33,11 +34,40 @@ $(PY): tests/requirements.txt
 
 venv: $(PY)
 
-# Both FMI 2.0 Co-Simulation FMUs into target/fmu/ (fosmc_controller.fmu, fosmc_plant.fmu).
+# MuJoCo for the MuJoCo plant FMU (fmu/mujoco, mujoco-rs): the pinned wheel's libmujoco.so.3.17.0 (its
+# SONAME, so the FMU's library records exactly that file as NEEDED) and its licence texts (Apache-2.0, and
+# the third-party notices; packaged into the FMU's licenses/) copied into a link folder with the
+# libmujoco.so link the linker looks for. .cargo/config.toml points MUJOCO_DYNAMIC_LINK_DIR here; every
+# cargo command that builds the workspace needs this folder first. Nothing is downloaded.
+MUJOCO_LIB_DIR := target/mujoco-lib
+MUJOCO_SO := libmujoco.so.3.17.0
+
+MUJOCO_WHEEL = $(firstword $(wildcard $(VENV)/lib/python3*/site-packages/mujoco) mujoco-wheel-missing-from-$(VENV))
+
+$(MUJOCO_LIB_DIR)/libmujoco.so: $(PY)
+	mkdir -p $(MUJOCO_LIB_DIR)
+	cp -f $(MUJOCO_WHEEL)/$(MUJOCO_SO) $(MUJOCO_LIB_DIR)/$(MUJOCO_SO)
+	cp -f $(MUJOCO_WHEEL)-*.dist-info/licenses/LICENSE $(MUJOCO_LIB_DIR)/LICENSE
+	cp -f $(MUJOCO_WHEEL)-*.dist-info/licenses/LICENSES_THIRD_PARTY.md $(MUJOCO_LIB_DIR)/LICENSES_THIRD_PARTY.md
+	ln -sf $(MUJOCO_SO) $@
+
+mujoco-lib: $(MUJOCO_LIB_DIR)/libmujoco.so
+
+# Both FMI 2.0 Co-Simulation FMUs into target/fmu/ (fosmc_controller.fmu, fosmc_plant.fmu), and the MuJoCo FMU.
 # `cargo run` alone builds only the rlib the packager links, not the cdylib it packages: build both.
-fmus:
+fmus: mujoco-fmu
 	cargo build --release -p fosmc-fmu --lib
 	cargo run --release -p fosmc-fmu --bin package-fmus
+
+# The MuJoCo plant FMU of an MJCF (fmu/mujoco): `make mujoco-fmu MJCF=arm.xml OUT=arm.fmu`. The project's arm
+# is packaged with --plant-compat (the plant FMU's names and disturbance: a drop-in for fosmc_plant.fmu).
+MJCF ?= models/two_link_arm.xml
+OUT ?= target/fmu/fosmc_mujoco.fmu
+MUJOCO_FMU_OPTIONS ?= $(if $(filter models/two_link_arm.xml ./models/two_link_arm.xml,$(MJCF)),--plant-compat)
+
+mujoco-fmu: mujoco-lib
+	cargo build --release -p fosmc-mujoco-fmu --lib
+	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --mjcf $(MJCF) --out $(OUT) $(MUJOCO_FMU_OPTIONS)
 
 # The Python module `fosmc` (python/: PyO3 + maturin) as an abi3 wheel into target/wheels, installed into
 # the test venv (a user: `pip install ./python`).
