@@ -10,6 +10,7 @@ mod config;
 pub mod csv;
 pub mod figures;
 pub mod paper;
+pub mod plot;
 mod pool;
 mod run;
 pub mod tables;

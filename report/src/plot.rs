@@ -1,0 +1,478 @@
+//! Drawing helpers for the figures (plotters on an in-memory RGB canvas): panels of line series that stay
+//! inside their plot area, whatever the data.
+//!
+//! - A series is clipped to the panel's ranges in data coordinates (Liang–Barsky), so a value far outside (or
+//!   1e300) never reaches the pixel mapping; non-finite points are dropped and break the line there.
+//! - A dense series is reduced per pixel column to first, min, max, last (the M4 envelope): at most four
+//!   vertices per column, and the rasterised line is the one the full series would give, with no polygon
+//!   joins (every segment is drawn on its own, 1 px wide when the series has more points than half the
+//!   columns, else 2 px inside a 1 px inset).
+//! - Axis ticks are "nice" multiples (1, 2, 5 × 10^k) labelled with exactly the decimals the step needs: an
+//!   integer axis reads `1 2 … 10`, zero reads `0` (never `-0.0`), `25000` has no `.0`.
+//!
+//! [`Canvas`] renders into memory and reports every panel's plot rectangle, so a test can check where the
+//! pixels went; [`Figure::save_png`] writes the file.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use fosmc::error::{Error, Result};
+
+/// One panel's drawing area on a [`render`] canvas.
+pub type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+
+/// A pixel rectangle in canvas coordinates: x in `x0..x1`, y in `y0..y1` (end exclusive).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PlotRect {
+    pub x0: i32,
+    pub y0: i32,
+    pub x1: i32,
+    pub y1: i32,
+}
+
+impl PlotRect {
+    pub fn contains(&self, x: i32, y: i32) -> bool {
+        x >= self.x0 && x < self.x1 && y >= self.y0 && y < self.y1
+    }
+}
+
+/// How a series is stroked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stroke {
+    Solid,
+    /// Dashes of 6 px with 4 px gaps (a reference or target line).
+    Dashed,
+}
+
+/// One curve: legend label, points (x, y), colour, stroke.
+#[derive(Debug, Clone)]
+pub struct Series {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+    pub color: RGBColor,
+    pub stroke: Stroke,
+}
+
+/// A panel's title, axis labels and ranges. `y_range: None` fits the finite data inside `x_range` (5 % pad).
+/// An integer axis has ticks at integers only, labelled without decimals.
+#[derive(Debug, Clone)]
+pub struct Axes<'a> {
+    pub title: &'a str,
+    pub x_label: &'a str,
+    pub y_label: &'a str,
+    pub x_range: (f64, f64),
+    pub y_range: Option<(f64, f64)>,
+    pub x_integer: bool,
+    pub y_integer: bool,
+}
+
+impl<'a> Axes<'a> {
+    pub fn new(title: &'a str, x_label: &'a str, y_label: &'a str, x_range: (f64, f64)) -> Self {
+        Axes { title, x_label, y_label, x_range, y_range: None, x_integer: false, y_integer: false }
+    }
+}
+
+/// A rendered figure: RGB pixels and the plot rectangle of every panel drawn on it.
+pub struct Figure {
+    pub width: u32,
+    pub height: u32,
+    pub rgb: Vec<u8>,
+    pub plot_rects: Vec<PlotRect>,
+}
+
+impl Figure {
+    /// The colour of pixel (x, y).
+    pub fn pixel(&self, x: u32, y: u32) -> RGBColor {
+        let i = 3 * (y as usize * self.width as usize + x as usize);
+        RGBColor(self.rgb[i], self.rgb[i + 1], self.rgb[i + 2])
+    }
+
+    /// Pixels of exactly `color` outside every plot rectangle.
+    pub fn pixels_outside_plots(&self, color: RGBColor) -> usize {
+        let mut n = 0;
+        for y in 0..self.height {
+            for x in 0..self.width {
+                if self.pixel(x, y) == color && !self.plot_rects.iter().any(|r| r.contains(x as i32, y as i32)) {
+                    n += 1;
+                }
+            }
+        }
+        n
+    }
+
+    /// Pixels of exactly `color` anywhere.
+    pub fn pixels_of(&self, color: RGBColor) -> usize {
+        self.rgb.chunks_exact(3).filter(|p| p[0] == color.0 && p[1] == color.1 && p[2] == color.2).count()
+    }
+
+    pub fn save_png(&self, path: &Path) -> Result<()> {
+        let mut backend = BitMapBackend::new(path, (self.width, self.height));
+        backend.blit_bitmap((0, 0), (self.width, self.height), &self.rgb).map_err(plot_err)?;
+        backend.present().map_err(plot_err)
+    }
+}
+
+/// A white canvas split into `rows` panels stacked vertically; `draw` fills them and returns their plot
+/// rectangles (from [`panel`]).
+pub fn render(size: (u32, u32), rows: usize, draw: impl FnOnce(&[Area])  -> Result<Vec<PlotRect>>) -> Result<Figure> {
+    let mut rgb = vec![255u8; 3 * size.0 as usize * size.1 as usize];
+    let plot_rects = {
+        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+        let areas = root.split_evenly((rows, 1));
+        let rects = draw(&areas)?;
+        root.present().map_err(plot_err)?;
+        rects
+    };
+    Ok(Figure { width: size.0, height: size.1, rgb, plot_rects })
+}
+
+pub fn plot_err<E: std::fmt::Debug>(e: E) -> Error {
+    Error::Io(format!("plotting: {e:?}"))
+}
+
+/// A linear f64 axis whose tick marks (and mesh lines) are exactly the given values.
+struct Ticked {
+    lo: f64,
+    hi: f64,
+    ticks: Vec<f64>,
+}
+
+impl Ranged for Ticked {
+    type FormatOption = plotters::coord::ranged1d::DefaultFormatting;
+    type ValueType = f64;
+    fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
+        plotters::coord::types::RangedCoordf64::from(self.lo..self.hi).map(v, limit)
+    }
+    fn key_points<H: plotters::coord::ranged1d::KeyPointHint>(&self, hint: H) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            Vec::new()
+        } else {
+            self.ticks.clone()
+        }
+    }
+    fn range(&self) -> std::ops::Range<f64> {
+        self.lo..self.hi
+    }
+}
+
+/// Tick positions for `[lo, hi]`: multiples `k · step` with step 1, 2 or 5 × 10^n chosen for about `target`
+/// ticks (at least 1 on an integer axis), and the decimals the step needs.
+pub fn ticks(lo: f64, hi: f64, target: usize, integer: bool) -> (Vec<f64>, usize) {
+    if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
+        return (vec![lo], 0);
+    }
+    let raw = (hi - lo) / target.max(1) as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    let mut step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw * (1.0 - 1e-12)).unwrap_or(10.0 * mag);
+    if integer {
+        step = step.max(1.0).round();
+    }
+    let decimals = if step >= 1.0 { 0 } else { (-step.log10().floor()) as usize };
+    let (k0, k1) = ((lo / step - 1e-9).ceil() as i64, (hi / step + 1e-9).floor() as i64);
+    let ticks = (k0..=k1).map(|k| if k == 0 { 0.0 } else { k as f64 * step }).collect();
+    (ticks, decimals)
+}
+
+/// A tick label with `decimals` decimals; never `-0`.
+pub fn tick_label(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+        s.trim_start_matches('-').to_string()
+    } else {
+        s
+    }
+}
+
+/// The y range that fits the finite points of `series` with x inside `x_range`, padded by 5 %.
+pub fn fit_y(series: &[Series], x_range: (f64, f64)) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &(x, y) in series.iter().flat_map(|s| &s.points) {
+        if x >= x_range.0 && x <= x_range.1 && y.is_finite() {
+            lo = lo.min(y);
+            hi = hi.max(y);
+        }
+    }
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (-1.0, 1.0);
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-9 * lo.abs().max(hi.abs()).max(1.0));
+    (lo - pad, hi + pad)
+}
+
+/// Draw `series` on `area` with `axes`; returns the plot rectangle (canvas pixels).
+pub fn panel(area: &Area, axes: &Axes, series: &[Series]) -> Result<PlotRect> {
+    let (x0, x1) = axes.x_range;
+    let (y0, y1) = axes.y_range.unwrap_or_else(|| fit_y(series, axes.x_range));
+    let (xt, xd) = ticks(x0, x1, 10, axes.x_integer);
+    let (yt, yd) = ticks(y0, y1, 10, axes.y_integer);
+    let mut chart = ChartBuilder::on(area)
+        .caption(axes.title, ("sans-serif", 20))
+        .margin(8)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(Ticked { lo: x0, hi: x1, ticks: xt }, Ticked { lo: y0, hi: y1, ticks: yt })
+        .map_err(plot_err)?;
+    chart
+        .configure_mesh()
+        .x_desc(axes.x_label)
+        .y_desc(axes.y_label)
+        .x_label_formatter(&|v| tick_label(*v, xd))
+        .y_label_formatter(&|v| tick_label(*v, yd))
+        .bold_line_style(BLACK.mix(0.15))
+        .draw()
+        .map_err(plot_err)?;
+    let plot = chart.plotting_area();
+    let (px, py) = plot.get_pixel_range();
+    let rect = PlotRect { x0: px.start, y0: py.start, x1: px.end, y1: py.end };
+    let screen = plot.use_screen_coord();
+    for s in series {
+        let width: u32 = if s.stroke == Stroke::Solid && s.points.len() * 2 <= (rect.x1 - rect.x0) as usize { 2 } else { 1 };
+        for run in pixel_runs(&s.points, (x0, x1, y0, y1), rect, width as i32 - 1) {
+            match s.stroke {
+                Stroke::Solid => {
+                    for w in run.windows(2) {
+                        screen.draw(&PathElement::new(vec![w[0], w[1]], s.color.stroke_width(width))).map_err(plot_err)?;
+                    }
+                }
+                Stroke::Dashed => {
+                    for d in dashes(&run, 6.0, 4.0) {
+                        screen.draw(&PathElement::new(d, s.color.stroke_width(1))).map_err(plot_err)?;
+                    }
+                }
+            }
+        }
+        let color = s.color;
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+            .map_err(plot_err)?
+            .label(&s.label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(plot_err)?;
+    Ok(rect)
+}
+
+/// Clip the segment (a, b) to the box; None if nothing of it is inside (Liang–Barsky).
+fn clip(a: (f64, f64), b: (f64, f64), (x0, x1, y0, y1): (f64, f64, f64, f64)) -> Option<((f64, f64), (f64, f64))> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [(-dx, a.0 - x0), (dx, x1 - a.0), (-dy, a.1 - y0), (dy, y1 - a.1)] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+        }
+    }
+    if !(t0 <= t1) {
+        return None;
+    }
+    Some(((a.0 + t0 * dx, a.1 + t0 * dy), (a.0 + t1 * dx, a.1 + t1 * dy)))
+}
+
+/// The visible polylines of `points` in canvas pixels: non-finite points dropped (the line breaks there),
+/// segments clipped to the data box shrunk by `inset` pixels, each run reduced to first/min/max/last per
+/// pixel column.
+fn pixel_runs(points: &[(f64, f64)], (x0, x1, y0, y1): (f64, f64, f64, f64), rect: PlotRect, inset: i32) -> Vec<Vec<(i32, i32)>> {
+    let (w, h) = (f64::from((rect.x1 - rect.x0 - 1).max(1)), f64::from((rect.y1 - rect.y0 - 1).max(1)));
+    let (sx, sy) = ((x1 - x0) / w, (y1 - y0) / h);
+    let inset = f64::from(inset);
+    let bounds = (x0 + inset * sx, x1 - inset * sx, y0 + inset * sy, y1 - inset * sy);
+    let to_px = |(x, y): (f64, f64)| {
+        (rect.x0 + ((x - x0) / sx).round() as i32, rect.y1 - 1 - ((y - y0) / sy).round() as i32)
+    };
+    let mut runs: Vec<Vec<(i32, i32)>> = Vec::new();
+    let mut current: Vec<(i32, i32)> = Vec::new();
+    let finish = |current: &mut Vec<(i32, i32)>, runs: &mut Vec<Vec<(i32, i32)>>| {
+        if !current.is_empty() {
+            runs.push(m4(std::mem::take(current)));
+        }
+    };
+    let mut prev: Option<(f64, f64)> = None;
+    for &p in points {
+        if !(p.0.is_finite() && p.1.is_finite()) {
+            finish(&mut current, &mut runs);
+            prev = None;
+            continue;
+        }
+        if let Some(a) = prev {
+            match clip(a, p, bounds) {
+                Some((ca, cb)) => {
+                    let (pa, pb) = (to_px(ca), to_px(cb));
+                    if current.last() != Some(&pa) {
+                        finish(&mut current, &mut runs);
+                        current.push(pa);
+                    }
+                    current.push(pb);
+                    if cb != p {
+                        finish(&mut current, &mut runs);
+                    }
+                }
+                None => finish(&mut current, &mut runs),
+            }
+        }
+        prev = Some(p);
+    }
+    finish(&mut current, &mut runs);
+    runs
+}
+
+/// Per pixel column, keep the first, lowest, highest and last vertex (in drawing order).
+fn m4(run: Vec<(i32, i32)>) -> Vec<(i32, i32)> {
+    let mut out: Vec<(i32, i32)> = Vec::with_capacity(run.len().min(4 * 2048));
+    let mut i = 0;
+    while i < run.len() {
+        let col = run[i].0;
+        let mut j = i;
+        let (mut lo, mut hi) = (i, i);
+        while j < run.len() && run[j].0 == col {
+            if run[j].1 < run[lo].1 {
+                lo = j;
+            }
+            if run[j].1 > run[hi].1 {
+                hi = j;
+            }
+            j += 1;
+        }
+        let mut keep = [i, lo, hi, j - 1];
+        keep.sort_unstable();
+        for k in keep {
+            if out.last() != Some(&run[k]) {
+                out.push(run[k]);
+            }
+        }
+        i = j;
+    }
+    out
+}
+
+/// The "on" pieces of a dash pattern along a pixel polyline.
+fn dashes(run: &[(i32, i32)], on: f64, off: f64) -> Vec<Vec<(i32, i32)>> {
+    let mut out = Vec::new();
+    let mut piece: Vec<(i32, i32)> = Vec::new();
+    let (mut drawing, mut left) = (true, on);
+    for w in run.windows(2) {
+        let (a, b) = ((f64::from(w[0].0), f64::from(w[0].1)), (f64::from(w[1].0), f64::from(w[1].1)));
+        let len = (b.0 - a.0).hypot(b.1 - a.1);
+        let mut at = 0.0;
+        while at < len {
+            let step = left.min(len - at);
+            let p = |t: f64| ((a.0 + (b.0 - a.0) * t / len).round() as i32, (a.1 + (b.1 - a.1) * t / len).round() as i32);
+            if drawing {
+                if piece.is_empty() {
+                    piece.push(p(at));
+                }
+                piece.push(p(at + step));
+            }
+            at += step;
+            left -= step;
+            if left <= 0.0 {
+                if drawing && piece.len() > 1 {
+                    out.push(std::mem::take(&mut piece));
+                }
+                piece.clear();
+                drawing = !drawing;
+                left = if drawing { on } else { off };
+            }
+        }
+    }
+    if piece.len() > 1 {
+        out.push(piece);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_are_integers_on_integer_axes_and_never_negative_zero() {
+        let (t, d) = ticks(1.0, 10.0, 10, true);
+        let labels: Vec<String> = t.iter().map(|v| tick_label(*v, d)).collect();
+        assert_eq!(labels, ["1", "2", "3", "4", "5", "6", "7", "8", "9", "10"]);
+        let (t, d) = ticks(-1_000.0, 26_000.0, 10, false);
+        let labels: Vec<String> = t.iter().map(|v| tick_label(*v, d)).collect();
+        assert!(labels.contains(&"0".to_string()) && labels.contains(&"25000".to_string()), "{labels:?}");
+        assert!(labels.iter().all(|l| !l.contains('.')), "{labels:?}");
+        let (t, d) = ticks(-1.1, 1.1, 10, false);
+        let labels: Vec<String> = t.iter().map(|v| tick_label(*v, d)).collect();
+        assert_eq!(labels, ["-1.0", "-0.5", "0.0", "0.5", "1.0"]);
+        assert!(!labels.iter().any(|l| l == "-0.0" || l == "-0" || l.contains("0000000")), "{labels:?}");
+        assert_eq!(tick_label(-0.0004, 3), "0.000");
+    }
+
+    #[test]
+    fn clipping_keeps_segments_inside_the_box() {
+        let b = (0.0, 1.0, 0.0, 1.0);
+        assert_eq!(clip((-1.0, 0.5), (2.0, 0.5), b), Some(((0.0, 0.5), (1.0, 0.5))));
+        assert_eq!(clip((0.0, 2.0), (1.0, 3.0), b), None);
+        let ((ax, ay), (bx, by)) = clip((0.5, 0.5), (0.5, 1e300), b).unwrap();
+        assert_eq!((ax, ay, bx, by), (0.5, 0.5, 0.5, 1.0));
+    }
+
+    #[test]
+    fn m4_keeps_the_column_extremes_in_order() {
+        let run = vec![(0, 5), (0, 1), (0, 9), (0, 4), (1, 3), (2, 2), (2, 8)];
+        assert_eq!(m4(run), vec![(0, 5), (0, 1), (0, 9), (0, 4), (1, 3), (2, 2), (2, 8)]);
+        let run: Vec<(i32, i32)> = (0..1000).map(|i| (i / 100, if i % 2 == 0 { 0 } else { 50 + i % 7 })).collect();
+        let out = m4(run);
+        assert!(out.len() <= 40, "{}", out.len());
+        assert!(out.iter().any(|p| *p == (3, 56)));
+    }
+
+    /// The failure of issue 10: a series that reverses every sample, with values far outside, 1e300 and NaN,
+    /// on two stacked panels. Every pixel of the series colours stays inside the plot rectangles, and the
+    /// series is drawn.
+    #[test]
+    fn hostile_series_stay_inside_their_plot_area() {
+        let colors = [RGBColor(44, 160, 44), RGBColor(214, 39, 40)];
+        let mk = |c: RGBColor, sign: f64| Series {
+            label: "s".into(),
+            points: (0..5000)
+                .map(|i| {
+                    let t = i as f64 * 1e-3;
+                    let y = match i {
+                        1234 => f64::NAN,
+                        2000 => 1e300,
+                        2001 => f64::INFINITY,
+                        _ => sign * if i % 2 == 0 { 2.5e4 } else { -2.5e4 } * (1.0 + t.sin()),
+                    };
+                    (t, y)
+                })
+                .collect(),
+            color: c,
+            stroke: Stroke::Solid,
+        };
+        let series = [mk(colors[0], 1.0), mk(colors[1], -1.0)];
+        let fig = render((1000, 700), 2, |a| {
+            let mut axes = Axes::new("hostile", "t (s)", "u", (0.0, 5.0));
+            let r0 = panel(&a[0], &axes, &series)?;
+            axes.y_range = Some((-1e4, 1e4)); // most of the data outside
+            let r1 = panel(&a[1], &axes, &series)?;
+            Ok(vec![r0, r1])
+        })
+        .unwrap();
+        for c in colors {
+            assert_eq!(fig.pixels_outside_plots(c), 0, "pixels of {c:?} outside the plot areas");
+        }
+        // The second series, drawn last, fills most columns of both panels (two panels of ~900 columns × a
+        // few hundred rows); the first shows at least in the legend and where the second leaves it.
+        assert!(fig.pixels_of(colors[1]) > 100_000, "second series barely drawn: {} px", fig.pixels_of(colors[1]));
+        assert!(fig.pixels_of(colors[0]) > 50, "first series not drawn: {} px", fig.pixels_of(colors[0]));
+    }
+}
