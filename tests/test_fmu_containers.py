@@ -1,0 +1,257 @@
+"""Controller FMU + plant FMU inside third-party FMU containers, wired the way each tool wires by default,
+against the native closed loop (`fosmc simulate`: 10 trials, SPEC defaults), for every method.
+
+The containers (both FMI 2.0 Co-Simulation FMUs themselves, run by `fmpy.simulate_fmu` at the sample time):
+
+- **fmpy's container FMU** (`fmpy.container_fmu`, default settings: `parallelDoStep=False`). Its `doStep`
+  steps every component, then walks the connections in the order given, getting each source and setting
+  each destination (and once at `exitInitializationMode`). Listed plant → controller first, the controller
+  gets q(t_n) and — through its direct feedthrough — the plant reads the torque of the sample at t_n before
+  either steps again: the loop is the SPEC's.
+- **fmu-manipulation-toolbox's container, `sequential` mode**: the FMUs step one after the other in the
+  order they were embedded (controller, then plant), each one's inputs set just before its `doStep` from the
+  outputs just read from the previous ones. The SPEC's loop too, feedthrough or not.
+- **fmu-manipulation-toolbox's container, default schedule** (parallel, mono- or multi-threaded): it sets
+  every input from a buffer, steps every FMU, then reads every output into the buffer. The torque the plant
+  gets at t_n was read after the controller's step at t_(n-1), before q(t_n) existed: a one-sample delay that
+  no FMU can avoid. The test measures it and checks that it is exactly that delay.
+
+fmpy 0.3.32's container builder writes the FMI 2 type name `Real` for a connection between FMI 2 FMUs, which
+its own runtime refuses (`unknown variant Real, expected Float64`), and numbers the container's variables
+from 0 while the runtime reserves value reference 0 for time: `fmpy_container` passes the connectors as
+`Float64` and declares `time` first. Neither container maps an Enumeration by its type (fmpy's runtime has
+no Enumeration type at all), so `method` is declared as an Integer of the container and set with
+fmi2SetInteger, which is how FMI 2 sets an Enumeration anyway.
+
+Tolerances: q within 1e-12 rad (the brief's bound; the FMUs run the same code on the same numbers in the
+same order as the native loop, so in practice the difference is 0); torque within 1e-9 N·m at the sample it
+belongs to.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import subprocess
+import tempfile
+import uuid
+from pathlib import Path
+
+import attrs
+import fmpy
+import numpy as np
+import pytest
+from fmpy import read_model_description
+from fmpy.container_fmu.cli import create_container_fmu
+from fmpy.container_fmu.config import Component, Configuration, Connection
+from fmpy.model_description import CoSimulation, DefaultExperiment, ModelDescription, ModelVariable, Unknown
+
+from conftest import DT, FOSMC, FMU_DIR, METHODS, SAMPLES_PER_TRIAL, TRIALS, _cargo
+
+STATE = ("q1", "q2", "dq1", "dq2")
+TORQUE = ("tau1", "tau2")
+STOP = TRIALS * SAMPLES_PER_TRIAL * DT
+TOL_Q = 1e-12
+TOL_TAU = 1e-9
+
+
+# --------------------------------------------------------------------------------------------------
+# The native loop and the containers
+# --------------------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="session")
+def native(tmp_path_factory):
+    """`native(method)` → the structured array of `fosmc simulate --method <method>` (10 trials; row n is
+    the sample at t_n = n·dt: q before the step, u held over [t_n, t_n+dt))."""
+    _cargo("build", "--release", "--quiet", "-p", "fosmc-report", "--bin", "fosmc")
+    out = tmp_path_factory.mktemp("simulate")
+    cache = {}
+
+    def get(method: str):
+        if method not in cache:
+            path = out / f"{method}.csv"
+            subprocess.run([str(FOSMC), "simulate", "--method", method, "--out", str(path)], check=True,
+                           capture_output=True)
+            cache[method] = np.genfromtxt(path, delimiter=",", names=True)
+            assert len(cache[method]) == TRIALS * SAMPLES_PER_TRIAL
+        return cache[method]
+
+    return get
+
+
+def fmpy_container(out: Path, controller: Path, plant: Path) -> Path:
+    """fmpy's container FMU of plant and controller, default settings, connections plant → controller first.
+    Container variables: `method` (Integer parameter → the controller's `method`), outputs q1, q2 (plant)
+    and tau1, tau2 (controller)."""
+    cmd, pmd = read_model_description(str(controller)), read_model_description(str(plant))
+    cv, pv = {v.name: v for v in cmd.modelVariables}, {v.name: v for v in pmd.modelVariables}
+    ctrl = Component(name="controller", filename=controller, modelDescription=cmd)
+    arm = Component(name="plant", filename=plant, modelDescription=pmd)
+    md = ModelDescription(fmiVersion="2.0", modelName="fosmc_loop", instantiationToken=f"{{{uuid.uuid4()}}}")
+    md.coSimulation = CoSimulation(modelIdentifier="container_fmu", fixedInternalStepSize=DT)
+    md.defaultExperiment = DefaultExperiment(startTime=0.0, stopTime=STOP, stepSize=DT)
+    # Value reference 0 is the runtime's time: declare it first so that the others line up.
+    variables = [ModelVariable(name="time", type="Real", causality="independent", variability="continuous")]
+    mappings = {}
+
+    def expose(name, type_, causality, variability, component, target, start=None):
+        v = ModelVariable(name=name, type=type_, causality=causality, variability=variability)
+        v.start = start
+        variables.append(v)
+        mappings[v] = [(component, target)]
+
+    expose("method", "Integer", "parameter", "fixed", ctrl, cv["method"], start="1")
+    for n in ("q1", "q2"):
+        expose(n, "Real", "output", "continuous", arm, pv[n])
+    for n in TORQUE:
+        expose(n, "Real", "output", "continuous", ctrl, cv[n])
+    md.modelVariables = variables
+    md.outputs = [Unknown(index=i + 1, variable=v) for i, v in enumerate(variables) if v.causality == "output"]
+
+    def f64(v):  # the runtime's name of an FMI 2 Real (the builder would write "Real", which it refuses)
+        return attrs.evolve(v, type="Float64")
+
+    connections = [Connection(arm, [f64(pv[n])], ctrl, [f64(cv[n])]) for n in STATE]
+    connections += [Connection(ctrl, [f64(cv[n])], arm, [f64(pv[n])]) for n in TORQUE]
+    config = Configuration(parallelDoStep=False, modelDescription=md, components=[arm, ctrl],
+                           connections=connections, variableMappings=mappings)
+    create_container_fmu(config, Path(tempfile.mkdtemp(dir=out.parent)), out)
+    return out
+
+
+def toolbox_container(out: Path, sequential: bool, mt: bool = False) -> Path:
+    """fmu-manipulation-toolbox's container of controller and plant (embedded in that order), explicit links
+    q → controller, tau → plant; `method` exposed as an input, q1, q2, tau1, tau2 as outputs."""
+    from fmu_manipulation_toolbox.container import FMUContainer
+
+    ctrl, arm = "fosmc_controller.fmu", "fosmc_plant.fmu"
+    c = FMUContainer(out.stem, FMU_DIR, fmi_version=2)
+    c.get_fmu(ctrl)
+    c.get_fmu(arm)
+    for n in STATE:
+        c.add_link(arm, n, ctrl, n)
+    for n in TORQUE:
+        c.add_link(ctrl, n, arm, n)
+    c.add_input("method", ctrl, "method")
+    for n in ("q1", "q2"):
+        c.add_output(arm, n, n)
+    for n in TORQUE:
+        c.add_output(ctrl, n, n)
+    c.make_fmu(out, step_size=DT, sequential=sequential, mt=mt)
+    return out
+
+
+@pytest.fixture(scope="session")
+def containers(fmu_paths, tmp_path_factory) -> dict[str, Path]:
+    root = tmp_path_factory.mktemp("containers")
+    return {
+        "fmpy": fmpy_container(root / "fmpy_loop.fmu", fmu_paths["controller"], fmu_paths["plant"]),
+        "toolbox-sequential": toolbox_container(root / "toolbox_sequential.fmu", sequential=True),
+        "toolbox-default": toolbox_container(root / "toolbox_default.fmu", sequential=False),
+        "toolbox-mt": toolbox_container(root / "toolbox_mt.fmu", sequential=False, mt=True),
+    }
+
+
+def method_number(descriptions, method: str) -> int:
+    """The controller's number for `method`, read from its modelDescription (never typed in)."""
+    v = next(v for v in descriptions["controller"].modelVariables if v.name == "method")
+    if v.declaredType is not None and getattr(v.declaredType, "items", None):
+        return next(int(i.value) for i in v.declaredType.items if i.name == method)
+    return METHODS.index(method) + 1  # an Integer parameter numbers the methods in the SPEC's order
+
+
+def run(container: Path, method: int):
+    """50 s (10 trials) of the container under fmpy's co-simulation master, one row per sample time. A logger
+    of our own is passed so that fmpy registers it with its (process-wide) native logger proxy: without one,
+    the proxy may still point at the logger of an instance an earlier test freed."""
+    messages = []
+
+    def log(_env, _name, status, _category, message):
+        messages.append((status, message.decode(errors="replace")))
+
+    r = fmpy.simulate_fmu(str(container), stop_time=STOP, output_interval=DT, start_values={"method": method},
+                          output=["q1", "q2", *TORQUE], logger=log)
+    assert len(r) == TRIALS * SAMPLES_PER_TRIAL + 1
+    # Status 3 (fmi2Error) or worse from an FMU inside would have stopped the run; the container's own
+    # start-up chatter is logged at lower levels.
+    assert not [m for s, m in messages if s >= 3 and "fosmc" in m], messages
+    return r
+
+
+def max_abs_dq(r, nat) -> float:
+    n = len(nat)
+    return max(float(np.max(np.abs(r[j][:n] - nat[j]))) for j in ("q1", "q2"))
+
+
+# --------------------------------------------------------------------------------------------------
+# The tests
+# --------------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("method", METHODS)
+def test_fmpy_container_runs_the_native_loop(method, containers, descriptions, native):
+    nat = native(method)
+    r = run(containers["fmpy"], method_number(descriptions, method))
+    dq = max_abs_dq(r, nat)
+    assert dq <= TOL_Q, f"{method}: fmpy container max|dq| = {dq:.3e} rad vs fosmc simulate"
+    # After the exchange at t_n the controller's outputs are the sample at t_n (direct feedthrough).
+    n = len(nat)
+    for j, u in zip(TORQUE, ("u1", "u2")):
+        dtau = float(np.max(np.abs(r[j][:n] - nat[u])))
+        assert dtau <= TOL_TAU, f"{method}: {j} differs by {dtau:.3e} N.m from the native sample"
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_toolbox_sequential_container_runs_the_native_loop(method, containers, descriptions, native):
+    nat = native(method)
+    r = run(containers["toolbox-sequential"], method_number(descriptions, method))
+    dq = max_abs_dq(r, nat)
+    assert dq <= TOL_Q, f"{method}: toolbox sequential container max|dq| = {dq:.3e} rad vs fosmc simulate"
+    # The toolbox copies an FMU's outputs right after its doStep, so the container's tau at t_n is the torque
+    # held over [t_(n-1), t_n), 0 (the start value) at t_0.
+    n = len(nat)
+    for j, u in zip(TORQUE, ("u1", "u2")):
+        assert r[j][0] == 0.0
+        dtau = float(np.max(np.abs(r[j][1:n + 1] - nat[u])))
+        assert dtau <= TOL_TAU, f"{method}: {j} differs by {dtau:.3e} N.m from the native sample"
+
+
+def delayed_loop(open_fmu, method: str, steps: int) -> np.ndarray:
+    """The Jacobi loop the toolbox's default schedule runs, written out: at t_n the controller gets q(t_n), the
+    plant gets the torque read after the controller's previous step (0 at t_0). Returns q1, q2 per sample."""
+    ctrl = open_fmu("controller", f"delayed-ctrl-{method}", {"method": method})
+    plant = open_fmu("plant", f"delayed-plant-{method}")
+    u32, f64 = ctypes.c_uint, ctypes.c_double
+    x_vr = (u32 * 4)(*(plant.vrs[n] for n in STATE))
+    m_vr = (u32 * 4)(*(ctrl.vrs[n] for n in STATE))
+    tau_out = (u32 * 2)(*(ctrl.vrs[n] for n in TORQUE))
+    tau_in = (u32 * 2)(*(plant.vrs[n] for n in TORQUE))
+    x, tau = (f64 * 4)(), (f64 * 2)(0.0, 0.0)
+    c, p = ctrl.fmu, plant.fmu
+    q = np.empty((steps, 2))
+    for i in range(steps):
+        t = i * DT
+        p.fmi2GetReal(p.component, x_vr, 4, x)
+        q[i] = x[0], x[1]
+        c.fmi2SetReal(c.component, m_vr, 4, x)
+        p.fmi2SetReal(p.component, tau_in, 2, tau)
+        assert c.fmi2DoStep(c.component, t, DT, 1) == 0
+        assert p.fmi2DoStep(p.component, t, DT, 1) == 0
+        c.fmi2GetReal(c.component, tau_out, 2, tau)
+    return q
+
+
+@pytest.mark.parametrize("schedule", ["toolbox-default", "toolbox-mt"])
+def test_toolbox_default_schedule_delays_the_torque_by_one_sample(schedule, containers, descriptions, native,
+                                                                 open_fmu):
+    """What a buffer-then-exchange master does to the loop: the numbers are exactly those of the loop with the
+    torque one sample late, and they differ from the SPEC's loop by the amount the README states."""
+    method = "ismc"
+    nat = native(method)
+    r = run(containers[schedule], method_number(descriptions, method))
+    n = len(nat)
+    delayed = delayed_loop(open_fmu, method, n)
+    d_delayed = float(np.max(np.abs(np.column_stack([r["q1"][:n], r["q2"][:n]]) - delayed)))
+    assert d_delayed <= TOL_Q, f"{schedule}: differs from the one-sample-delay loop by {d_delayed:.3e} rad"
+    dq = max_abs_dq(r, nat)
+    print(f"{schedule}: max|dq| against fosmc simulate (ismc, 10 trials) = {dq:.3e} rad")
+    # The delay is visible (README: 7.5e-4 rad for ismc), not a rounding effect.
+    assert 1e-4 < dq < 1e-2, dq
