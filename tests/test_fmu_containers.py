@@ -206,17 +206,19 @@ def test_toolbox_sequential_container_runs_the_native_loop(method, containers, d
     dq = max_abs_dq(r, nat)
     assert dq <= TOL_Q, f"{method}: toolbox sequential container max|dq| = {dq:.3e} rad vs fosmc simulate"
     # The toolbox copies an FMU's outputs right after its doStep, so the container's tau at t_n is the torque
-    # held over [t_(n-1), t_n), 0 (the start value) at t_0.
+    # held over [t_(n-1), t_n); at t_0 it is the sample at t_0, read in initialization mode (feedthrough).
     n = len(nat)
     for j, u in zip(TORQUE, ("u1", "u2")):
-        assert r[j][0] == 0.0
+        assert r[j][0] == nat[u][0]
         dtau = float(np.max(np.abs(r[j][1:n + 1] - nat[u])))
         assert dtau <= TOL_TAU, f"{method}: {j} differs by {dtau:.3e} N.m from the native sample"
 
 
 def delayed_loop(open_fmu, method: str, steps: int) -> np.ndarray:
     """The Jacobi loop the toolbox's default schedule runs, written out: at t_n the controller gets q(t_n), the
-    plant gets the torque read after the controller's previous step (0 at t_0). Returns q1, q2 per sample."""
+    plant gets the torque read after the controller's previous step; at t_0 the one read after q(t_0) was set
+    (the toolbox reads every output once after initialization, and the feedthrough gives the sample at t_0).
+    Returns q1, q2 per sample."""
     ctrl = open_fmu("controller", f"delayed-ctrl-{method}", {"method": method})
     plant = open_fmu("plant", f"delayed-plant-{method}")
     u32, f64 = ctypes.c_uint, ctypes.c_double
@@ -226,6 +228,9 @@ def delayed_loop(open_fmu, method: str, steps: int) -> np.ndarray:
     tau_in = (u32 * 2)(*(plant.vrs[n] for n in TORQUE))
     x, tau = (f64 * 4)(), (f64 * 2)(0.0, 0.0)
     c, p = ctrl.fmu, plant.fmu
+    p.fmi2GetReal(p.component, x_vr, 4, x)
+    c.fmi2SetReal(c.component, m_vr, 4, x)
+    c.fmi2GetReal(c.component, tau_out, 2, tau)
     q = np.empty((steps, 2))
     for i in range(steps):
         t = i * DT

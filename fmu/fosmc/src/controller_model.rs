@@ -3,8 +3,17 @@
 //! One `fmi2DoStep(t, h)` is one [`fosmc::Controller::sample`] with the inputs held at `t`; its outputs
 //! hold for `[t, t + h)`. `h` must equal `sample_time`. With `trial_length = T > 0`, trial k covers
 //! `[(k-1)T, kT)`: the controller applies the learning update at each boundary by itself and evaluates
-//! its reference in trial-local time. Before the first step the outputs hold their start values (0, and
-//! `trial` = 1): nothing is computed until the first sample.
+//! its reference in trial-local time. Before the first sample the outputs hold their start values (0,
+//! and `trial` = 1).
+//!
+//! **Direct feedthrough.** The torque of the sample at `t` is a function of the measurement at `t`, so
+//! the outputs follow the inputs within a communication point: once inputs were set after a step (or in
+//! initialization mode), reading an output computes the sample at `t` from the state before it (once:
+//! reading again, or setting the same values again, changes nothing; setting other values recomputes it
+//! from the same state). `fmi2DoStep(t, h)` then commits that sample, computing it if no output was read.
+//! Until inputs are set again, the outputs keep the values of the last sample. A master that sets the
+//! inputs, steps, then reads (Gauss–Seidel) and one that reads before it steps (fmpy's container) run
+//! the same loop, bit for bit.
 
 use std::path::Path;
 use std::sync::{Arc, OnceLock};
@@ -96,6 +105,26 @@ fn count(value: i32, name: &str) -> Result<usize, ModelError> {
     usize::try_from(value).map_err(|_| ModelError(format!("invalid parameter `{name}` = {value}: expected an integer >= 0")))
 }
 
+/// A sample computed ahead of `fmi2DoStep` because an output was read after new inputs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct Pending {
+    /// The inputs it was computed from.
+    measurement: Measurement,
+    external: ReferenceSample,
+    out: ControlOutput,
+    /// The controller before the sample (to recompute it if the inputs change again).
+    before: Controller,
+}
+
+/// Whether two input sets are the same bits (a recomputation from equal inputs would give equal outputs).
+fn same_inputs(a: (&Measurement, &ReferenceSample), b: (&Measurement, &ReferenceSample)) -> bool {
+    fn bits(m: &Measurement, r: &ReferenceSample) -> [u64; 10] {
+        let v = [m.q[0], m.q[1], m.dq[0], m.dq[1], r.qd[0], r.qd[1], r.dqd[0], r.dqd[1], r.ddqd[0], r.ddqd[1]];
+        v.map(f64::to_bits)
+    }
+    bits(a.0, a.1) == bits(b.0, b.1)
+}
+
 /// State of the controller FMU: parameters, inputs, the last outputs and the controller itself.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ControllerModel {
@@ -106,10 +135,17 @@ pub struct ControllerModel {
     external: ReferenceSample,
     /// What the last `fmi2DoStep` computed (None before the first).
     output: Option<ControlOutput>,
-    /// Built at `fmi2ExitInitializationMode`.
+    /// Built at `fmi2ExitInitializationMode` (or when an output is read in initialization mode). With a
+    /// pending sample it has already taken that sample.
     controller: Option<Controller>,
-    /// Samples taken since initialization.
+    /// Samples committed since initialization.
     steps: u64,
+    /// Inputs were set since the last `fmi2DoStep` (or since instantiation); set by the input setters.
+    fresh_inputs: bool,
+    /// `fmi2ExitInitializationMode` succeeded.
+    initialized: bool,
+    /// The sample at the current communication point, computed ahead of `fmi2DoStep` (feedthrough).
+    pending: Option<Box<Pending>>,
 }
 
 impl ControllerModel {
@@ -118,8 +154,30 @@ impl ControllerModel {
         self.controller.as_ref()
     }
 
+    /// What the outputs show: the sample the current inputs give (if computed), else the last one.
     fn out(&self) -> ControlOutput {
-        self.output.unwrap_or(ControlOutput { trial: 1, ..ControlOutput::default() })
+        match &self.pending {
+            Some(p) if self.fresh_inputs && same_inputs((&p.measurement, &p.external), (&self.measurement, &self.external)) => p.out,
+            _ => self.output.unwrap_or(ControlOutput { trial: 1, ..ControlOutput::default() }),
+        }
+    }
+
+    /// The library configuration the parameters give, or the first invalid one named.
+    fn config_from_parameters(&self) -> Result<ControllerConfig, ModelError> {
+        let mut config = self.config.clone();
+        config.method = enum_item(&Method::ALL, self.ints.method, "method", &METHOD)?;
+        config.reference = enum_item(&Reference::ALL, self.ints.reference, "reference", &REFERENCE)?;
+        config.fractional.method =
+            enum_item(&FractionalMethod::ALL, self.ints.fractional_method, "fractional_method", &FRACTIONAL_METHOD)?;
+        config.fractional.memory_length = count(self.ints.memory_length, "memory_length")?;
+        config.fractional.oustaloup_order = count(self.ints.oustaloup_order, "oustaloup_order")?;
+        Ok(config)
+    }
+
+    /// Take the sample of the current inputs on `controller` (which advances).
+    fn sample_on(&self, controller: &mut Controller) -> Result<ControlOutput, ModelError> {
+        let external = (self.config.reference == Reference::External).then_some(&self.external);
+        Ok(controller.sample(&self.measurement, external)?)
     }
 
     /// round(T / dt), or 0 for an endless trial or values that do not make sense (yet).
@@ -152,12 +210,28 @@ macro_rules! real {
     };
 }
 
+/// `Access::Real` of an input: setting it marks the inputs as new (the outputs follow them).
+macro_rules! real_in {
+    ($unit:expr, |$m:ident| $place:expr) => {
+        Access::real($unit, |$m: &ControllerModel| $place, |$m: &mut ControllerModel, v: f64| {
+            $place = v;
+            $m.fresh_inputs = true;
+        })
+    };
+}
+
 /// A read-only Real output.
 macro_rules! real_out {
     ($unit:expr, |$m:ident| $value:expr) => {
         Access::real_out($unit, |$m: &ControllerModel| $value)
     };
 }
+
+/// Every input: the torque depends on the whole measurement (the nominal model couples the joints) and on
+/// the external reference when `reference = external`.
+const ALL_INPUTS: [&str; 10] = ["q1", "q2", "dq1", "dq2", "qd1", "qd2", "dqd1", "dqd2", "ddqd1", "ddqd2"];
+/// The inputs of one joint's surface (and of its network, which reads e, de and s).
+const JOINT_INPUTS: [[&str; 4]; 2] = [["q1", "dq1", "qd1", "dqd1"], ["q2", "dq2", "qd2", "dqd2"]];
 
 fn table() -> Vec<Variable<ControllerModel>> {
     use Variable as V;
@@ -193,28 +267,29 @@ fn table() -> Vec<Variable<ControllerModel>> {
         V::parameter(21, "keep_weights", "Keep the RBF weights from one trial to the next", Access::boolean(|m: &ControllerModel| m.config.keep_weights, |m: &mut ControllerModel, v| m.config.keep_weights = v)),
         V::parameter(22, "disturbance_feedforward", "Add the known disturbance F(t) to u (the paper's eq. 13)", Access::boolean(|m: &ControllerModel| m.config.disturbance_feedforward, |m: &mut ControllerModel, v| m.config.disturbance_feedforward = v)),
         // Inputs 100..: the measurement and the external reference.
-        V::input(100, "q1", "Measured angle of joint 1", real!(rad, |m| m.measurement.q[0])),
-        V::input(101, "q2", "Measured angle of joint 2 (relative to link 1)", real!(rad, |m| m.measurement.q[1])),
-        V::input(102, "dq1", "Measured rate of joint 1", real!(rad_s, |m| m.measurement.dq[0])),
-        V::input(103, "dq2", "Measured rate of joint 2", real!(rad_s, |m| m.measurement.dq[1])),
-        V::input(110, "qd1", "External reference angle, joint 1 (reference = external)", real!(rad, |m| m.external.qd[0])),
-        V::input(111, "qd2", "External reference angle, joint 2", real!(rad, |m| m.external.qd[1])),
-        V::input(112, "dqd1", "External reference rate, joint 1", real!(rad_s, |m| m.external.dqd[0])),
-        V::input(113, "dqd2", "External reference rate, joint 2", real!(rad_s, |m| m.external.dqd[1])),
-        V::input(114, "ddqd1", "External reference acceleration, joint 1", real!(rad_s2, |m| m.external.ddqd[0])),
-        V::input(115, "ddqd2", "External reference acceleration, joint 2", real!(rad_s2, |m| m.external.ddqd[1])),
-        // Outputs 200..: what the last sample computed, held until the next.
-        V::output(200, "tau1", "Torque of joint 1, held over [t, t+h)", disc, exact, real_out!(nm, |m| m.out().tau[0])),
-        V::output(201, "tau2", "Torque of joint 2", disc, exact, real_out!(nm, |m| m.out().tau[1])),
-        V::output(202, "e1", "Tracking error qd1 - q1 at the last sample", disc, exact, real_out!(rad, |m| m.out().e[0])),
-        V::output(203, "e2", "Tracking error qd2 - q2", disc, exact, real_out!(rad, |m| m.out().e[1])),
-        V::output(204, "de1", "Rate error dqd1 - dq1", disc, exact, real_out!(rad_s, |m| m.out().de[0])),
-        V::output(205, "de2", "Rate error dqd2 - dq2", disc, exact, real_out!(rad_s, |m| m.out().de[1])),
-        V::output(206, "s1", "Sliding surface of joint 1 (the method's own)", disc, exact, real_out!(None, |m| m.out().s[0])),
-        V::output(207, "s2", "Sliding surface of joint 2", disc, exact, real_out!(None, |m| m.out().s[1])),
-        V::output(208, "f_hat1", "RBF estimate of joint 1 (0 without the network)", disc, exact, real_out!(nm, |m| m.out().f_hat[0])),
-        V::output(209, "f_hat2", "RBF estimate of joint 2", disc, exact, real_out!(nm, |m| m.out().f_hat[1])),
-        V::output(210, "trial", "Trial of the last sample (1-based)", disc, exact, Access::integer_out(|m: &ControllerModel| m.out().trial.min(i32::MAX as usize) as i32)),
+        V::input(100, "q1", "Measured angle of joint 1", real_in!(rad, |m| m.measurement.q[0])),
+        V::input(101, "q2", "Measured angle of joint 2 (relative to link 1)", real_in!(rad, |m| m.measurement.q[1])),
+        V::input(102, "dq1", "Measured rate of joint 1", real_in!(rad_s, |m| m.measurement.dq[0])),
+        V::input(103, "dq2", "Measured rate of joint 2", real_in!(rad_s, |m| m.measurement.dq[1])),
+        V::input(110, "qd1", "External reference angle, joint 1 (reference = external)", real_in!(rad, |m| m.external.qd[0])),
+        V::input(111, "qd2", "External reference angle, joint 2", real_in!(rad, |m| m.external.qd[1])),
+        V::input(112, "dqd1", "External reference rate, joint 1", real_in!(rad_s, |m| m.external.dqd[0])),
+        V::input(113, "dqd2", "External reference rate, joint 2", real_in!(rad_s, |m| m.external.dqd[1])),
+        V::input(114, "ddqd1", "External reference acceleration, joint 1", real_in!(rad_s2, |m| m.external.ddqd[0])),
+        V::input(115, "ddqd2", "External reference acceleration, joint 2", real_in!(rad_s2, |m| m.external.ddqd[1])),
+        // Outputs 200..: the sample at the communication point (direct feedthrough from the inputs it
+        // uses), held over [t, t+h) and until inputs are set again.
+        V::output(200, "tau1", "Torque of joint 1 of the sample at t, held over [t, t+h)", disc, exact, real_out!(nm, |m| m.out().tau[0])).with_feedthrough(&ALL_INPUTS),
+        V::output(201, "tau2", "Torque of joint 2", disc, exact, real_out!(nm, |m| m.out().tau[1])).with_feedthrough(&ALL_INPUTS),
+        V::output(202, "e1", "Tracking error qd1 - q1 of the sample", disc, exact, real_out!(rad, |m| m.out().e[0])).with_feedthrough(&["q1", "qd1"]),
+        V::output(203, "e2", "Tracking error qd2 - q2", disc, exact, real_out!(rad, |m| m.out().e[1])).with_feedthrough(&["q2", "qd2"]),
+        V::output(204, "de1", "Rate error dqd1 - dq1", disc, exact, real_out!(rad_s, |m| m.out().de[0])).with_feedthrough(&["dq1", "dqd1"]),
+        V::output(205, "de2", "Rate error dqd2 - dq2", disc, exact, real_out!(rad_s, |m| m.out().de[1])).with_feedthrough(&["dq2", "dqd2"]),
+        V::output(206, "s1", "Sliding surface of joint 1 (the method's own)", disc, exact, real_out!(None, |m| m.out().s[0])).with_feedthrough(&JOINT_INPUTS[0]),
+        V::output(207, "s2", "Sliding surface of joint 2", disc, exact, real_out!(None, |m| m.out().s[1])).with_feedthrough(&JOINT_INPUTS[1]),
+        V::output(208, "f_hat1", "RBF estimate of joint 1 (0 without the network)", disc, exact, real_out!(nm, |m| m.out().f_hat[0])).with_feedthrough(&JOINT_INPUTS[0]),
+        V::output(209, "f_hat2", "RBF estimate of joint 2", disc, exact, real_out!(nm, |m| m.out().f_hat[1])).with_feedthrough(&JOINT_INPUTS[1]),
+        V::output(210, "trial", "Trial of the sample (1-based)", disc, exact, Access::integer_out(|m: &ControllerModel| m.out().trial.min(i32::MAX as usize) as i32)),
         // Calculated parameters 300..
         V::calculated(300, "samples_per_trial", "round(trial_length / sample_time); 0 = endless", &["trial_length", "sample_time"], Access::integer_out(|m: &ControllerModel| m.samples_per_trial())),
         // Constants 400..
@@ -266,18 +341,57 @@ impl Model for ControllerModel {
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {
-        let mut config = self.config.clone();
-        config.method = enum_item(&Method::ALL, self.ints.method, "method", &METHOD)?;
-        config.reference = enum_item(&Reference::ALL, self.ints.reference, "reference", &REFERENCE)?;
-        config.fractional.method =
-            enum_item(&FractionalMethod::ALL, self.ints.fractional_method, "fractional_method", &FRACTIONAL_METHOD)?;
-        config.fractional.memory_length = count(self.ints.memory_length, "memory_length")?;
-        config.fractional.oustaloup_order = count(self.ints.oustaloup_order, "oustaloup_order")?;
+        let config = self.config_from_parameters()?;
         // Controller::new validates the whole configuration; rename_fields gives its errors the FMU's names.
-        self.controller = Some(Controller::new(config.clone()).map_err(|e| rename_fields(e, fmu_name))?);
+        let fresh = Controller::new(config.clone()).map_err(|e| rename_fields(e, fmu_name))?;
+        // A sample read in initialization mode from these very parameters stays pending (the first
+        // fmi2DoStep commits it; `controller` already took it); anything else starts from the fresh one.
+        match self.pending.take() {
+            Some(p) if p.before == fresh && self.controller.is_some() => self.pending = Some(p),
+            _ => self.controller = Some(fresh),
+        }
+        self.initialized = true;
         self.config = config;
         self.output = None;
         self.steps = 0;
+        Ok(())
+    }
+
+    fn inputs_changed(&mut self) {
+        // (The input setters mark the inputs as new themselves: a parameter set is not a new measurement.)
+        if !self.initialized {
+            // Before initialization a set may have been a parameter: a sample read ahead is stale.
+            self.pending = None;
+            self.controller = None;
+        }
+    }
+
+    fn update_outputs(&mut self) -> Result<(), ModelError> {
+        if !self.fresh_inputs {
+            return Ok(());
+        }
+        if let Some(p) = &self.pending {
+            if same_inputs((&p.measurement, &p.external), (&self.measurement, &self.external)) {
+                return Ok(());
+            }
+        }
+        // The state before the sample: the one a pending sample started from, the running controller,
+        // or (in initialization mode) a controller from the parameters as they are now.
+        let before = match self.pending.take() {
+            Some(p) => p.before,
+            None => match &self.controller {
+                Some(c) => c.clone(),
+                None => match self.config_from_parameters().and_then(|c| Controller::new(c).map_err(|e| rename_fields(e, fmu_name))) {
+                    Ok(c) => c,
+                    // Invalid parameters: the outputs keep their start values; fmi2ExitInitializationMode names the problem.
+                    Err(_) => return Ok(()),
+                },
+            },
+        };
+        let mut after = before.clone();
+        let out = self.sample_on(&mut after)?;
+        self.controller = Some(after);
+        self.pending = Some(Box::new(Pending { measurement: self.measurement, external: self.external, out, before }));
         Ok(())
     }
 
@@ -297,9 +411,26 @@ impl Model for ControllerModel {
                  (one fmi2DoStep is one controller sample; canHandleVariableCommunicationStepSize = false)"
             )));
         }
-        let controller = self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
-        let external = (self.config.reference == Reference::External).then_some(&self.external);
-        let out = controller.sample(&self.measurement, external)?;
+        let out = match self.pending.take() {
+            // Computed ahead from these very inputs: commit it.
+            Some(p) if same_inputs((&p.measurement, &p.external), (&self.measurement, &self.external)) => p.out,
+            // The inputs changed after it was read: take the sample again from the state before it.
+            Some(p) => {
+                let mut controller = p.before;
+                let out = self.sample_on(&mut controller)?;
+                self.controller = Some(controller);
+                out
+            }
+            None => {
+                let mut controller =
+                    self.controller.take().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
+                let out = self.sample_on(&mut controller);
+                self.controller = Some(controller);
+                out?
+            }
+        };
+        self.fresh_inputs = false;
+        let controller = self.controller.as_ref().expect("set above");
         if controller.trial() != out.trial {
             events.push(format!(
                 "trial {} complete after {} samples: learning update applied, trial {} starts",
@@ -333,6 +464,9 @@ impl ControllerModel {
             output: None,
             controller: None,
             steps: 0,
+            fresh_inputs: false,
+            initialized: false,
+            pending: None,
         }
     }
 }

@@ -28,14 +28,27 @@ constants 400.
 - **Controller**: one `fmi2DoStep(t, h)` is one controller sample: it reads the inputs held at `t` and sets the outputs \
 for `[t, t+h)`. `h` must equal `sample_time` (relative tolerance 1e-6; `canHandleVariableCommunicationStepSize=\"false\"`). \
 With `trial_length = T > 0`, trial k covers `[(k-1)T, kT)`: the controller applies the learning update at each boundary \
-by itself and evaluates its reference in trial-local time. Before the first step the outputs hold their start values \
-(0, and `trial` = 1): nothing is computed before the first sample.
+by itself and evaluates its reference in trial-local time. Before the first sample the outputs hold their start values \
+(0, and `trial` = 1).
+- **Direct feedthrough** (`ModelStructure`: `tau*` depend on every input, `e*`, `de*`, `s*`, `f_hat*` on the inputs of \
+their joint): after inputs are set (in initialization mode or after a step), reading an output computes the sample at \
+`t` from the state before it; reading again or setting the same values again changes nothing, setting other values \
+recomputes it from the same state. `fmi2DoStep(t, h)` commits that sample exactly once (computing it if nothing was \
+read). After the step, and until inputs are set again, the outputs keep that sample's values.
 - **Plant**: `fmi2DoStep(t, h)` integrates `h / step_size` RK4 steps (`h` a positive integer multiple of `step_size`) \
 with `tau1`, `tau2` held. With `trial_length = T > 0` it restarts from the initial state at every boundary: after the \
 step that reaches k·T the outputs are the initial state again. Before the first step the outputs are the initial state.
-- **Master**: at t = n·dt, plant outputs → controller inputs, controller `fmi2DoStep(t, dt)`, `tau1`, `tau2` → plant \
-inputs, plant `fmi2DoStep(t, dt)`; ten trials need no resets and give the native library's numbers exactly \
-(`tests/test_fmu_cosim.py`).
+- **Masters**: any master that gives the controller q(t) before the plant reads the torque for `[t, t+dt)` runs the \
+SPEC's loop, and ten trials need no resets. Gauss–Seidel (plant outputs → controller inputs, controller \
+`fmi2DoStep(t, dt)`, `tau1`, `tau2` → plant inputs, plant `fmi2DoStep(t, dt)`) gives the native library's numbers \
+exactly (`tests/test_fmu_cosim.py`); so do fmpy's container FMU with its default settings (it steps every component, \
+then walks the connections in the order given: list plant → controller first, and the feedthrough hands the plant \
+the torque of q(t)) and fmu-manipulation-toolbox's container in `sequential` mode with the controller embedded first \
+(`tests/test_fmu_containers.py`: max |Δq| = 0 against `fosmc simulate` for all six methods, 10 trials; before the \
+feedthrough fmpy's container was off by 7.5e-4 rad for ismc, 6.2e-2 rad for fism). A master that reads every output \
+into a buffer before it sets any input (the toolbox's default schedule, mono- or multi-threaded, and Jacobi masters \
+generally) hands the plant the torque read after the controller's previous step: a one-sample delay no FMU can \
+avoid, 7.5e-4 rad for ismc over 10 trials (measured by the same test, which checks it is exactly that delay).
 - **Checks**: every call goes through one FMI 2.0 state machine (a call in the wrong state returns `fmi2Error` with a \
 logged message and changes nothing); the GUID at `fmi2Instantiate`; `fmi2DoStep`'s communication point (it must be the \
 FMU's own time) and step size; the parameters at `fmi2ExitInitializationMode` (the message names the variable, its value \

@@ -80,9 +80,9 @@ pub trait DynInstance {
     fn terminate(&mut self) -> CallResult;
     fn reset(&mut self) -> CallResult;
     fn do_step(&mut self, t: f64, h: f64) -> CallResult;
-    fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> CallResult;
-    fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> CallResult;
-    fn get_boolean(&self, vrs: &[u32], out: &mut [bool]) -> CallResult;
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult;
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult;
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult;
     fn get_string(&mut self, vrs: &[u32]) -> CallResult<Vec<*const std::ffi::c_char>>;
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult;
     fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult;
@@ -145,13 +145,13 @@ impl<M: Model> DynInstance for Instance<M> {
     fn do_step(&mut self, t: f64, h: f64) -> CallResult {
         Instance::do_step(self, t, h)
     }
-    fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> CallResult {
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
         Instance::get_real(self, vrs, out)
     }
-    fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> CallResult {
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
         Instance::get_integer(self, vrs, out)
     }
-    fn get_boolean(&self, vrs: &[u32], out: &mut [bool]) -> CallResult {
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult {
         Instance::get_boolean(self, vrs, out)
     }
     fn get_string(&mut self, vrs: &[u32]) -> CallResult<Vec<*const std::ffi::c_char>> {

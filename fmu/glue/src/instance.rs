@@ -281,8 +281,17 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// Let the model bring feedthrough outputs up to date before a read ([`Model::update_outputs`]).
+    fn prepare_read(&mut self) -> CallResult {
+        if matches!(self.mode, Mode::InitializationMode | Mode::StepComplete) {
+            self.model.update_outputs().map_err(|e| FmuError::error(e.0))?;
+        }
+        Ok(())
+    }
+
     /// `fmi2GetReal`.
-    pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> CallResult {
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
+        self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             let v = self.variable(*vr)?;
             match &v.access {
@@ -294,7 +303,8 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetInteger` (Integers and Enumerations).
-    pub fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> CallResult {
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
+        self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             let v = self.variable(*vr)?;
             match &v.access {
@@ -306,7 +316,8 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetBoolean`.
-    pub fn get_boolean(&self, vrs: &[u32], out: &mut [bool]) -> CallResult {
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult {
+        self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             let v = self.variable(*vr)?;
             match &v.access {
@@ -319,6 +330,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetString`: the strings stay valid until the next `fmi2GetString` on this instance.
     pub fn get_string(&mut self, vrs: &[u32]) -> CallResult<Vec<*const std::ffi::c_char>> {
+        self.prepare_read()?;
         let mut strings = Vec::with_capacity(vrs.len());
         for vr in vrs {
             let v = self.variable(*vr)?;

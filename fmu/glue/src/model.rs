@@ -76,6 +76,14 @@ pub trait Model: Sized + 'static {
     /// direct feedthrough can follow their inputs. The default does nothing.
     fn inputs_changed(&mut self) {}
 
+    /// Called before `fmi2Get*` reads values in `initializationMode` or `stepComplete`: a model whose
+    /// outputs have direct feedthrough computes here what the inputs set since the last step give (once;
+    /// reading twice must not advance anything). An error is the get's `fmi2Error`. The default does
+    /// nothing.
+    fn update_outputs(&mut self) -> Result<(), ModelError> {
+        Ok(())
+    }
+
     /// A copy of everything `fmi2SetFMUstate` needs to come back to this moment.
     fn save(&self) -> Self::State;
 
