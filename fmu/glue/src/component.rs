@@ -74,7 +74,7 @@ pub trait DynInstance {
     fn finish(&mut self, call: Call, result: CallResult<Fmi2Status>) -> Fmi2Status;
     fn fatal(&mut self, call: Call, what: &str) -> Fmi2Status;
     fn set_debug_logging(&mut self, logging_on: bool, categories: &[String]) -> CallResult;
-    fn setup_experiment(&mut self, start_time: f64) -> CallResult;
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult;
     fn enter_initialization_mode(&mut self) -> CallResult;
     fn exit_initialization_mode(&mut self) -> CallResult;
     fn terminate(&mut self) -> CallResult;
@@ -127,8 +127,8 @@ impl<M: Model> DynInstance for Instance<M> {
     fn set_debug_logging(&mut self, logging_on: bool, categories: &[String]) -> CallResult {
         Instance::set_debug_logging(self, logging_on, categories)
     }
-    fn setup_experiment(&mut self, start_time: f64) -> CallResult {
-        Instance::setup_experiment(self, start_time)
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult {
+        Instance::setup_experiment(self, start_time, stop_time)
     }
     fn enter_initialization_mode(&mut self) -> CallResult {
         Instance::enter_initialization_mode(self)

@@ -64,6 +64,9 @@ pub struct Snapshot<S> {
     pub mode: Mode,
     /// From `fmi2SetupExperiment`.
     pub start_time: f64,
+    /// From `fmi2SetupExperiment`, when defined.
+    #[serde(default)]
+    pub stop_time: Option<f64>,
     /// The model's own state ([`Model::save`]).
     pub model: S,
 }
@@ -74,6 +77,8 @@ pub struct Instance<M: Model> {
     logger: Logger,
     mode: Mode,
     start_time: f64,
+    /// `stopTime` when the host defined it: stepping past it is an error (FMI 2.0, `fmi2SetupExperiment`).
+    stop_time: Option<f64>,
     model: M,
     /// The model's variable table (fixed for the instance's life).
     table: Arc<[Variable<M>]>,
@@ -83,9 +88,29 @@ pub struct Instance<M: Model> {
     strings: Vec<CString>,
 }
 
-/// Time tolerance of a communication point, in units of the model's time quantum: a master that adds
-/// `h` up step by step drifts by ~n·ulp(t) (5e-10 s after 50 000 steps), far below this.
+/// Absolute time tolerance of a communication point, in units of the model's time quantum.
 pub const TIME_TOLERANCE: f64 = 1e-6;
+
+/// Relative time tolerance of a communication point (of the time itself). A master that adds `h = 1 ms`
+/// up step by step drifts from n·h by ~1.6e-10 relative after 10⁷ steps (1.6e-6 s at t = 10⁴ s, measured
+/// in the test below): an absolute 1e-6 h alone refuses it after ~3·10⁵ steps.
+pub const RELATIVE_TIME_TOLERANCE: f64 = 1e-9;
+
+/// The relative tolerance never exceeds this fraction of a time quantum, so a skipped or repeated step is
+/// always recognised (beyond t ≈ 10⁸ quanta a drifting master is refused rather than misread).
+pub const MAX_TIME_TOLERANCE: f64 = 0.1;
+
+/// At most this many internal steps (`h / time_quantum`) in one `fmi2DoStep`: a call asking for more
+/// (or a state with an absurd step size) is an `fmi2Error` instead of a call that does not return.
+pub const MAX_INTERNAL_STEPS: f64 = 1e6;
+
+/// Whether communication point `t` matches the FMU's time `now` for a model of time quantum `quantum`:
+/// within 1e-6 quantum, or within 1e-9 of the time, but never more than a tenth of a quantum.
+pub fn same_time(t: f64, now: f64, quantum: f64) -> bool {
+    let relative = (RELATIVE_TIME_TOLERANCE * t.abs().max(now.abs())).min(MAX_TIME_TOLERANCE * quantum);
+    let tolerance = (TIME_TOLERANCE * quantum).max(relative);
+    t.is_finite() && (t - now).abs() <= tolerance
+}
 
 impl<M: Model> Instance<M> {
     /// A new instance of `model` (as [`Model::instantiate`] built it from `resources`) in the
@@ -97,6 +122,7 @@ impl<M: Model> Instance<M> {
             logger,
             mode: Mode::Instantiated,
             start_time: 0.0,
+            stop_time: None,
             model,
             table,
             resources: resources.map(Path::to_path_buf),
@@ -181,12 +207,19 @@ impl<M: Model> Instance<M> {
         self.logger.set_debug_logging(logging_on, categories).map_err(FmuError::error)
     }
 
-    /// `fmi2SetupExperiment`: remember the start time (tolerance and stop time are not used).
-    pub fn setup_experiment(&mut self, start_time: f64) -> CallResult {
+    /// `fmi2SetupExperiment`: remember the start time and, when defined, the stop time (the tolerance is
+    /// not used by a fixed-step FMU).
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult {
         if !start_time.is_finite() {
             return Err(FmuError::error(format!("startTime = {start_time} is not finite")));
         }
+        if let Some(stop) = stop_time {
+            if !(stop.is_finite() && stop >= start_time) {
+                return Err(FmuError::error(format!("stopTime = {stop} must be a finite time >= startTime = {start_time}")));
+            }
+        }
         self.start_time = start_time;
+        self.stop_time = stop_time;
         Ok(())
     }
 
@@ -214,6 +247,7 @@ impl<M: Model> Instance<M> {
         self.model = M::instantiate(self.resources.as_deref()).map_err(|e| FmuError::error(e.0))?;
         self.table = self.model.variables();
         self.start_time = 0.0;
+        self.stop_time = None;
         self.mode = Mode::Instantiated;
         Ok(())
     }
@@ -229,12 +263,26 @@ impl<M: Model> Instance<M> {
             return Err(FmuError::error(format!("communicationStepSize h = {h} s must be a finite number > 0")));
         }
         let now = self.time();
-        let tolerance = TIME_TOLERANCE * self.model.time_quantum();
-        if !t.is_finite() || (t - now).abs() > tolerance {
+        let quantum = self.model.time_quantum();
+        if !same_time(t, now, quantum) {
             return Err(FmuError::error(format!(
                 "currentCommunicationPoint t = {t} s does not match this FMU's time {now} s: steps must follow each other \
                  without gaps or repeats (restore a saved FMU state to go back)"
             )));
+        }
+        let internal_steps = h / quantum;
+        if !(internal_steps <= MAX_INTERNAL_STEPS) {
+            return Err(FmuError::error(format!(
+                "communicationStepSize h = {h} s would take {internal_steps:e} internal steps of {quantum} s: at most \
+                 {MAX_INTERNAL_STEPS:e} per fmi2DoStep"
+            )));
+        }
+        if let Some(stop) = self.stop_time {
+            if !same_time(now + h, stop, quantum) && now + h > stop {
+                return Err(FmuError::error(format!(
+                    "a step of h = {h} s from t = {now} s goes past stopTime = {stop} s (fmi2SetupExperiment)"
+                )));
+            }
         }
         let mut events = Vec::new();
         let result = self.model.do_step(h, &mut events);
@@ -428,7 +476,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetFMUstate`: a copy of everything.
     pub fn snapshot(&self) -> Snapshot<M::State> {
-        Snapshot { guid: self.guid.clone(), mode: self.mode, start_time: self.start_time, model: self.model.save() }
+        Snapshot { guid: self.guid.clone(), mode: self.mode, start_time: self.start_time, stop_time: self.stop_time, model: self.model.save() }
     }
 
     /// `fmi2SetFMUstate`: back to a snapshot of this FMU (the mode included). The model checks its part
@@ -443,9 +491,15 @@ impl<M: Model> Instance<M> {
         if !snapshot.start_time.is_finite() {
             return Err(FmuError::error(format!("the FMU state has start time {}", snapshot.start_time)));
         }
+        if let Some(stop) = snapshot.stop_time {
+            if !(stop.is_finite() && stop >= snapshot.start_time) {
+                return Err(FmuError::error(format!("the FMU state has stop time {stop} (start time {})", snapshot.start_time)));
+            }
+        }
         self.model.restore(&snapshot.model).map_err(|e| FmuError::error(format!("the FMU state is refused: {}", e.0)))?;
         self.mode = snapshot.mode;
         self.start_time = snapshot.start_time;
+        self.stop_time = snapshot.stop_time;
         self.log(Fmi2Status::Ok, Category::Events, &format!("FMU state restored: t = {} s, state {}", self.time(), self.mode.name()));
         Ok(())
     }
@@ -470,5 +524,83 @@ impl<M: Model> Instance<M> {
             return Err(FmuError::error(format!("the serialised state is of GUID {}, this FMU is {}", header.guid, self.guid)));
         }
         serde_json::from_slice(bytes).map_err(not_ours)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::Counter;
+
+    fn running(dt: f64, stop_time: Option<f64>) -> Instance<Counter> {
+        let logger = Logger::new(None, std::ptr::null_mut(), "time", false);
+        let mut i = Instance::new("guid", logger, None, Counter { gain: 1.0, dt, ..Counter::default() });
+        i.setup_experiment(0.0, stop_time).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        i
+    }
+
+    /// Issue 10, item 3: a master that accumulates `t += 0.001` is accepted for 10⁷ steps (it was refused
+    /// at step 334,586 with an absolute tolerance of 1e-6 h); a skipped or repeated step is still refused.
+    #[test]
+    fn a_master_accumulating_its_time_is_accepted_for_ten_million_steps() {
+        let h = 1e-3;
+        let mut i = running(h, None);
+        let mut t = 0.0_f64;
+        let mut worst = 0.0_f64;
+        for n in 0..10_000_000u64 {
+            if let Err(e) = i.do_step(t, h) {
+                panic!("step {n} at t = {t} refused: {}", e.message);
+            }
+            t += h;
+            worst = worst.max((t - (n + 1) as f64 * h).abs());
+        }
+        assert_eq!(i.model().steps, 10_000_000);
+        assert!(worst > 1e-6 * h, "the master drifted by only {worst:e} s: the test would not test the tolerance");
+        assert!(i.do_step(t + h, h).is_err(), "a skipped step must be refused");
+        assert!(i.do_step(t - h, h).is_err(), "a repeated step must be refused");
+        assert!(i.do_step(t, h).is_ok());
+    }
+
+    #[test]
+    fn same_time_bounds() {
+        assert!(same_time(1.0, 1.0 + 1e-10, 1e-3));
+        assert!(!same_time(1.0, 1.001, 1e-3));
+        // The relative part is capped at a tenth of a quantum: at 1e9 s a whole step is not "the same time".
+        assert!(!same_time(1e9, 1e9 + 1e-3, 1e-3));
+        assert!(!same_time(f64::NAN, 0.0, 1e-3));
+    }
+
+    /// FMI 2.0 (`fmi2SetupExperiment`): with stopTime defined, a step past it is fmi2Error; up to it (within
+    /// the time tolerance) is fine.
+    #[test]
+    fn stepping_past_a_defined_stop_time_is_an_error() {
+        let mut i = running(0.1, Some(0.3));
+        let mut t = 0.0;
+        for _ in 0..3 {
+            i.do_step(t, 0.1).unwrap();
+            t += 0.1;
+        }
+        let e = i.do_step(t, 0.1).unwrap_err();
+        assert_eq!(e.status, Fmi2Status::Error);
+        assert!(e.message.contains("stopTime = 0.3"), "{}", e.message);
+        let logger = Logger::new(None, std::ptr::null_mut(), "stop", false);
+        let mut j = Instance::new("guid", logger, None, Counter::default());
+        assert!(j.setup_experiment(1.0, Some(0.5)).is_err(), "stopTime before startTime");
+    }
+
+    /// Item 4: a step that would take more than MAX_INTERNAL_STEPS internal steps is refused at once (a
+    /// state whose step size was edited to 1e-300 made fmi2DoStep loop for ever).
+    #[test]
+    fn a_step_of_too_many_internal_steps_is_refused() {
+        let mut i = running(1e-3, None);
+        let e = i.do_step(0.0, 1e4).unwrap_err();
+        assert!(e.message.contains("internal steps"), "{}", e.message);
+        let mut tiny = running(1e-300, None);
+        assert!(tiny.do_step(0.0, 1e-3).is_err());
+        let mut zero = running(0.0, None);
+        assert!(zero.do_step(0.0, 1e-3).is_err());
+        assert!(i.do_step(0.0, 1e3).is_ok(), "10^6 internal steps are allowed");
     }
 }

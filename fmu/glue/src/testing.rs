@@ -16,13 +16,15 @@ pub struct Counter {
     pub u: f64,
     pub y: f64,
     pub steps: u64,
+    /// The step (time quantum) [s].
+    pub dt: f64,
 }
 
 impl Model for Counter {
     type State = Counter;
 
     fn instantiate(_resources: Option<&Path>) -> Result<Self, ModelError> {
-        Ok(Counter { gain: 1.0, ..Counter::default() })
+        Ok(Counter { gain: 1.0, dt: 0.1, ..Counter::default() })
     }
 
     fn info(&self) -> ModelInfo {
@@ -51,16 +53,17 @@ impl Model for Counter {
     }
 
     fn time_quantum(&self) -> f64 {
-        0.1
+        self.dt
     }
 
     fn elapsed(&self) -> f64 {
-        self.steps as f64 * 0.1
+        self.steps as f64 * self.dt
     }
 
-    fn do_step(&mut self, _h: f64, _events: &mut Vec<String>) -> Result<(), ModelError> {
-        self.y += self.gain * self.u;
-        self.steps += 1;
+    fn do_step(&mut self, h: f64, _events: &mut Vec<String>) -> Result<(), ModelError> {
+        let n = (h / self.dt).round() as u64;
+        self.y += n as f64 * self.gain * self.u;
+        self.steps += n;
         Ok(())
     }
 

@@ -167,7 +167,7 @@ pub unsafe fn fmi2SetDebugLogging(
     }
 }
 
-/// Remember the start time (tolerance and stop time are not used by a fixed-step FMU).
+/// Remember the start time and the stop time (when defined); the tolerance is not used by a fixed-step FMU.
 pub unsafe fn fmi2SetupExperiment(
     c: Fmi2Component,
     tolerance_defined: Fmi2Boolean,
@@ -181,7 +181,7 @@ pub unsafe fn fmi2SetupExperiment(
             c,
             Call::SetupExperiment,
             || format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}"),
-            |inst| ok(inst.setup_experiment(start_time)),
+            |inst| ok(inst.setup_experiment(start_time, (stop_time_defined != FMI2_FALSE).then_some(stop_time))),
         )
     }
 }
