@@ -16,8 +16,24 @@ pub struct IterativeLearning {
 
 impl IterativeLearning {
     /// Learning over trials of `samples` samples with gain `L` [1/s].
+    ///
+    /// # Panics
+    /// If the profiles cannot be allocated; [`IterativeLearning::try_new`] reports that instead.
     pub fn new(gain: f64, samples: usize) -> Self {
-        IterativeLearning { gain, feedforward: vec![[0.0; 2]; samples], surface: vec![[0.0; 2]; samples] }
+        Self::try_new(gain, samples).expect("memory for the learning profiles")
+    }
+
+    /// As [`IterativeLearning::new`], with a failed allocation reported as an error naming the size.
+    pub fn try_new(gain: f64, samples: usize) -> crate::error::Result<Self> {
+        let zeros = |what: &str| -> crate::error::Result<Vec<Vec2>> {
+            let mut v = Vec::new();
+            v.try_reserve_exact(samples).map_err(|_| {
+                crate::error::Error::invalid("trial_length", format!("{samples} samples"), format!("a trial whose {what} profile fits in memory"))
+            })?;
+            v.resize(samples, [0.0; 2]);
+            Ok(v)
+        };
+        Ok(IterativeLearning { gain, feedforward: zeros("feed-forward")?, surface: zeros("surface")? })
     }
 
     /// Samples per trial (0: no learning, e.g. one endless trial).

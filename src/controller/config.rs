@@ -8,6 +8,10 @@ use crate::reference::Reference;
 
 /// Every setting of a controller, with the SPEC §3 defaults. Each field is also a TOML key
 /// (section `[controller]`) and, for the scalars, an FMU parameter.
+/// At most this many samples per trial (10⁷: 2 × 160 MB of learning profile): a larger trial, e.g.
+/// `sample_time = 1e-9` with the default 5 s, is refused by name instead of aborting on allocation.
+pub const MAX_SAMPLES_PER_TRIAL: usize = 10_000_000;
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ControllerConfig {
@@ -113,7 +117,28 @@ impl ControllerConfig {
                 format!("0 (endless) or at least one sample_time = {}", self.sample_time),
             ));
         }
+        if let Some(n) = self.samples_per_trial() {
+            if n > MAX_SAMPLES_PER_TRIAL {
+                return Err(Error::invalid(
+                    "trial_length",
+                    self.trial_length,
+                    format!(
+                        "at most {MAX_SAMPLES_PER_TRIAL} samples of sample_time = {} s per trial (it gives {n}; the learning \
+                         stores every sample of a trial)",
+                        self.sample_time
+                    ),
+                ));
+            }
+        }
         check::positive("model_scale", self.model_scale)?;
+        let nominal_finite = self.arm.scaled(self.model_scale).is_ok_and(|a| [a.nu, a.a, a.b, a.g1, a.g2].iter().all(|v| v.is_finite()));
+        if !nominal_finite {
+            return Err(Error::invalid(
+                "model_scale",
+                self.model_scale,
+                "a positive scale that keeps the nominal model model_scale·(nu, a, b, g1, g2) finite",
+            ));
+        }
         check::non_negative("boundary_layer", self.boundary_layer)?;
         self.fractional.validate(self.sample_time)?;
         self.arm.validate()?;

@@ -3,7 +3,7 @@
 mod config;
 mod method;
 
-pub use config::ControllerConfig;
+pub use config::{ControllerConfig, MAX_SAMPLES_PER_TRIAL};
 pub use method::{Method, ReachingLaw, Surface};
 
 use serde::{Deserialize, Serialize};
@@ -176,7 +176,7 @@ impl Controller {
         };
         let joints = [make_joint()?, make_joint()?];
         let samples_per_trial = config.samples_per_trial();
-        let learning = IterativeLearning::new(config.learning_gain, samples_per_trial.unwrap_or(0));
+        let learning = IterativeLearning::try_new(config.learning_gain, samples_per_trial.unwrap_or(0))?;
         Ok(Controller { config, nominal, joints, learning, samples_per_trial, trial: 1, sample: 0 })
     }
 

@@ -390,6 +390,22 @@ fn invalid_configs_are_rejected_naming_the_field() {
         (ControllerConfig { trial_length: 1e-4, ..d() }, "trial_length"),
         (ControllerConfig { trial_length: f64::NAN, ..d() }, "trial_length"),
         (ControllerConfig { model_scale: 0.0, ..d() }, "model_scale"),
+        // Issue 10: the nominal model overflows to infinity.
+        (ControllerConfig { model_scale: 1e308, ..d() }, "model_scale"),
+        // Issue 10: sizes that would abort the host on allocation (5e9 and 1e15 samples per trial).
+        (ControllerConfig { sample_time: 1e-9, ..d() }, "trial_length"),
+        (ControllerConfig { trial_length: 1e12, ..d() }, "trial_length"),
+        (
+            ControllerConfig {
+                fractional: crate::fractional::FractionalConfig {
+                    method: crate::fractional::FractionalMethod::ShortMemory,
+                    memory_length: usize::MAX / 2,
+                    ..Default::default()
+                },
+                ..d()
+            },
+            "fractional.memory_length",
+        ),
         (ControllerConfig { boundary_layer: -1.0, ..d() }, "boundary_layer"),
         (
             ControllerConfig {

@@ -87,9 +87,11 @@ impl FractionalConfig {
     /// Check the fields that matter for the chosen method (`dt` is the sample time the operators run at).
     pub fn validate(&self, dt: f64) -> Result<()> {
         match self.method {
-            FractionalMethod::ShortMemory if self.memory_length == 0 => {
-                Err(Error::invalid("fractional.memory_length", self.memory_length, "an integer >= 1"))
-            }
+            FractionalMethod::ShortMemory if self.memory_length == 0 || self.memory_length > MAX_MEMORY_LENGTH => Err(Error::invalid(
+                "fractional.memory_length",
+                self.memory_length,
+                format!("an integer in 1..={MAX_MEMORY_LENGTH}"),
+            )),
             FractionalMethod::Oustaloup => {
                 check::positive("fractional.oustaloup_low", self.oustaloup_low)?;
                 check::positive("fractional.oustaloup_high", self.oustaloup_high)?;
@@ -117,6 +119,9 @@ impl FractionalConfig {
         }
     }
 }
+
+/// Largest short-memory window (samples): the window's history is kept twice over.
+pub const MAX_MEMORY_LENGTH: usize = 10_000_000;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 enum Kernel {

@@ -333,9 +333,13 @@ impl Model for ControllerModel {
         self.clone()
     }
 
+    fn check_state(&self, state: &Self::State) -> Result<(), ModelError> {
+        // The library's checked `Deserialize` already refused a controller that contradicts its own
+        // configuration; what is checked here is the FMU's part around it.
+        state.check_consistency()
+    }
+
     fn restore(&mut self, state: &Self::State) -> Result<(), ModelError> {
-        // A state from outside was already checked by its deserialisation (the library's checked
-        // `Deserialize`); one from fmi2GetFMUstate is a copy of this model.
         *self = state.clone();
         Ok(())
     }
@@ -446,6 +450,51 @@ impl Model for ControllerModel {
 }
 
 impl ControllerModel {
+    /// A state (e.g. deserialised, possibly edited by hand) agrees with itself: the FMU's copy of the
+    /// configuration is the one its parameters give and the one of the library controller inside, the
+    /// sample counters fit together, the inputs are finite.
+    fn check_consistency(&self) -> Result<(), ModelError> {
+        let bad = |what: String| Err(ModelError(format!("inconsistent controller state: {what}")));
+        let m = &self.measurement;
+        let r = &self.external;
+        let inputs = [m.q[0], m.q[1], m.dq[0], m.dq[1], r.qd[0], r.qd[1], r.dqd[0], r.dqd[1], r.ddqd[0], r.ddqd[1]];
+        if !inputs.iter().all(|v| v.is_finite()) {
+            return bad(format!("inputs {inputs:?} are not all finite"));
+        }
+        let same_config = |c: &Controller, what: &str| -> Result<(), ModelError> {
+            if c.config() != &self.config {
+                return bad(format!("the {what} runs another configuration than the FMU's parameters"));
+            }
+            Ok(())
+        };
+        // The sample index (global, counted from the start) a controller will take next.
+        let next = |c: &Controller| -> u64 { (c.samples_per_trial().unwrap_or(0) * (c.trial() - 1) + c.sample_index()) as u64 };
+        if !self.initialized {
+            if self.steps != 0 || self.output.is_some() {
+                return bad("samples counted before initialization".into());
+            }
+            return Ok(());
+        }
+        let config = self.config_from_parameters()?;
+        if config != self.config {
+            return bad("its configuration is not the one its parameters give".into());
+        }
+        self.config.validate().map_err(|e| rename_fields(e, fmu_name))?;
+        let Some(controller) = &self.controller else { return bad("initialized without a controller".into()) };
+        same_config(controller, "controller")?;
+        match &self.pending {
+            None if next(controller) != self.steps => bad(format!("{} samples committed, the controller is at sample {}", self.steps, next(controller))),
+            Some(p) => {
+                same_config(&p.before, "controller before the pending sample")?;
+                if next(&p.before) != self.steps || next(controller) != self.steps + 1 {
+                    return bad(format!("the pending sample is not sample {} of the controller", self.steps));
+                }
+                Ok(())
+            }
+            None => Ok(()),
+        }
+    }
+
     /// Every parameter at the library's default (SPEC), nothing computed yet.
     pub fn start() -> Self {
         let config = ControllerConfig::default();

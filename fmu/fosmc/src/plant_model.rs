@@ -161,23 +161,17 @@ impl Model for PlantModel {
         self.clone()
     }
 
+    fn check_state(&self, state: &Self::State) -> Result<(), ModelError> {
+        state.check_consistency()
+    }
+
     fn restore(&mut self, state: &Self::State) -> Result<(), ModelError> {
-        // A state from outside was already checked by its deserialisation (the library's checked
-        // `Deserialize`); one from fmi2GetFMUstate is a copy of this model.
         *self = state.clone();
         Ok(())
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {
-        let c = &self.config;
-        let arm = TwoLinkArm::new(c.arm, c.disturbance, c.initial_state, self.step_size).map_err(|e| rename_fields(e, fmu_name))?;
-        fosmc::error::check::non_negative("trial_length", self.trial_length).map_err(|e| rename_fields(e, fmu_name))?;
-        if self.trial_length > 0.0 && self.trial_length < self.step_size {
-            return Err(ModelError(format!(
-                "invalid parameter `trial_length` = {}: expected 0 (no restarts) or at least step_size = {}",
-                self.trial_length, self.step_size
-            )));
-        }
+        let arm = self.validated_arm()?;
         self.arm = Some(arm);
         self.steps_per_trial = self.steps_per_trial_value();
         self.step_in_trial = 0;
@@ -219,6 +213,55 @@ impl Model for PlantModel {
 }
 
 impl PlantModel {
+    /// A fresh arm from the parameters, every one checked (as at `fmi2ExitInitializationMode`).
+    fn validated_arm(&self) -> Result<TwoLinkArm, ModelError> {
+        let c = &self.config;
+        let arm = TwoLinkArm::new(c.arm, c.disturbance, c.initial_state, self.step_size).map_err(|e| rename_fields(e, fmu_name))?;
+        fosmc::error::check::non_negative("trial_length", self.trial_length).map_err(|e| rename_fields(e, fmu_name))?;
+        if self.trial_length > 0.0 && self.trial_length < self.step_size {
+            return Err(ModelError(format!(
+                "invalid parameter `trial_length` = {}: expected 0 (no restarts) or at least step_size = {}",
+                self.trial_length, self.step_size
+            )));
+        }
+        Ok(arm)
+    }
+
+    /// A state (e.g. deserialised, possibly edited by hand) agrees with itself: valid parameters, the arm
+    /// inside built from them, counters that fit together, finite inputs.
+    fn check_consistency(&self) -> Result<(), ModelError> {
+        let bad = |what: String| Err(ModelError(format!("inconsistent plant state: {what}")));
+        if !self.tau.iter().all(|t| t.is_finite()) {
+            return bad(format!("input torques {:?} are not finite", self.tau));
+        }
+        let Some(arm) = &self.arm else {
+            return if self.steps == 0 && self.step_in_trial == 0 { Ok(()) } else { bad("steps counted before initialization".into()) };
+        };
+        let fresh = self.validated_arm()?;
+        if arm.parameters() != fresh.parameters() || arm.disturbance() != fresh.disturbance() || arm.dt().to_bits() != self.step_size.to_bits() {
+            return bad(format!("its arm (step {} s) contradicts its parameters (step_size = {} s)", arm.dt(), self.step_size));
+        }
+        let mut restarted = arm.clone();
+        restarted.reset();
+        if restarted.state() != self.config.initial_state {
+            return bad("its arm restarts from another initial state than q1_0 .. dq2_0".into());
+        }
+        if self.steps_per_trial != self.steps_per_trial_value() {
+            return bad(format!("steps per trial {:?}, but trial_length / step_size gives {:?}", self.steps_per_trial, self.steps_per_trial_value()));
+        }
+        let (trial, in_trial) = match self.steps_per_trial {
+            Some(n) if n > 0 => (self.steps / n + 1, self.steps % n),
+            _ => (1, self.steps),
+        };
+        if (self.trial, self.step_in_trial) != (trial, in_trial) || arm.time().to_bits() != (in_trial as f64 * self.step_size).to_bits() {
+            return bad(format!(
+                "{} steps give trial {trial} step {in_trial}, the state says trial {} step {} (arm at {} s)",
+                self.steps, self.trial, self.step_in_trial, arm.time()
+            ));
+        }
+        Ok(())
+    }
+
     /// Every parameter at the library's default (SPEC), nothing computed yet.
     pub fn start() -> Self {
         // The SPEC's trial: T and dt as the controller's defaults (5 s, 1 ms).

@@ -354,7 +354,7 @@ fn null_pointers_are_reported_never_dereferenced() {
 fn a_tampered_state_is_refused_at_deserialization() {
     // A hand-edited state whose controller claims a fractional reaching law (fism) but carries the
     // operators of ismc contradicts its own configuration: fmi2DeSerializeFMUstate refuses it with a
-    // logged reason (the instance enters the error state), and the process and other instances run on.
+    // logged reason (refused: the instance stays as it was), and the process and other instances run on.
     let ci = controller_import();
     let mut c = start_controller(&ci, "tampered", 1);
     let state = c.get_fmu_state().unwrap();

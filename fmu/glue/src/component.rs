@@ -52,7 +52,7 @@ impl SavedState {
     pub fn snapshot<M: Model>(&self, identifier: &str) -> Result<&Snapshot<M::State>, FmuError> {
         self.snapshot
             .downcast_ref::<Snapshot<M::State>>()
-            .ok_or_else(|| FmuError::error(format!("the FMU state belongs to {}, not to {identifier}", self.owner)))
+            .ok_or_else(|| FmuError::refused(format!("the FMU state belongs to {}, not to {identifier}", self.owner)))
     }
 
     /// Replace the snapshot (an `fmi2GetFMUstate` into an existing state).

@@ -480,23 +480,25 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetFMUstate`: back to a snapshot of this FMU (the mode included). The model checks its part
-    /// before anything changes.
+    /// before anything changes; a refused state leaves the instance as it was (not in the error state).
     pub fn restore(&mut self, snapshot: &Snapshot<M::State>) -> CallResult {
         if snapshot.guid != self.guid {
-            return Err(FmuError::error(format!("the FMU state is of GUID {}, this FMU is {}", snapshot.guid, self.guid)));
+            return Err(FmuError::refused(format!("the FMU state is of GUID {}, this FMU is {}", snapshot.guid, self.guid)));
         }
         if snapshot.mode == Mode::Fatal {
-            return Err(FmuError::error("the FMU state was taken in the fatal state"));
+            return Err(FmuError::refused("the FMU state was taken in the fatal state"));
         }
         if !snapshot.start_time.is_finite() {
-            return Err(FmuError::error(format!("the FMU state has start time {}", snapshot.start_time)));
+            return Err(FmuError::refused(format!("the FMU state has start time {}", snapshot.start_time)));
         }
         if let Some(stop) = snapshot.stop_time {
             if !(stop.is_finite() && stop >= snapshot.start_time) {
-                return Err(FmuError::error(format!("the FMU state has stop time {stop} (start time {})", snapshot.start_time)));
+                return Err(FmuError::refused(format!("the FMU state has stop time {stop} (start time {})", snapshot.start_time)));
             }
         }
-        self.model.restore(&snapshot.model).map_err(|e| FmuError::error(format!("the FMU state is refused: {}", e.0)))?;
+        let refuse = |e: crate::model::ModelError| FmuError::refused(format!("the FMU state is refused: {}", e.0));
+        self.model.check_state(&snapshot.model).map_err(refuse)?;
+        self.model.restore(&snapshot.model).map_err(refuse)?;
         self.mode = snapshot.mode;
         self.start_time = snapshot.start_time;
         self.stop_time = snapshot.stop_time;
@@ -513,7 +515,7 @@ impl<M: Model> Instance<M> {
     pub fn deserialize(&self, bytes: &[u8]) -> CallResult<Snapshot<M::State>> {
         let id = self.model.info().identifier;
         let not_ours =
-            |e: serde_json::Error| FmuError::error(format!("the {} bytes are not a serialised state of {id}: {e}", bytes.len()));
+            |e: serde_json::Error| FmuError::refused(format!("the {} bytes are not a serialised state of {id}: {e}", bytes.len()));
         // The GUID first, so that a state of another FMU is named as such.
         #[derive(Deserialize)]
         struct Header {
@@ -521,9 +523,11 @@ impl<M: Model> Instance<M> {
         }
         let header: Header = serde_json::from_slice(bytes).map_err(not_ours)?;
         if header.guid != self.guid {
-            return Err(FmuError::error(format!("the serialised state is of GUID {}, this FMU is {}", header.guid, self.guid)));
+            return Err(FmuError::refused(format!("the serialised state is of GUID {}, this FMU is {}", header.guid, self.guid)));
         }
-        serde_json::from_slice(bytes).map_err(not_ours)
+        let snapshot: Snapshot<M::State> = serde_json::from_slice(bytes).map_err(not_ours)?;
+        self.model.check_state(&snapshot.model).map_err(|e| FmuError::refused(format!("the serialised state is refused: {}", e.0)))?;
+        Ok(snapshot)
     }
 }
 

@@ -87,7 +87,14 @@ pub trait Model: Sized + 'static {
     /// A copy of everything `fmi2SetFMUstate` needs to come back to this moment.
     fn save(&self) -> Self::State;
 
-    /// Come back to `state`. It may come from outside (`fmi2DeSerializeFMUstate`): check it against this
-    /// model's configuration before anything is changed, and refuse it with the reason.
+    /// Whether `state` may be restored: it may come from outside (`fmi2DeSerializeFMUstate`, bytes edited
+    /// by hand), so check it against its own configuration (valid parameters, the library objects built
+    /// from them, counters that fit together) and refuse it with the reason. Called by
+    /// `fmi2DeSerializeFMUstate` and before every [`Model::restore`]. The default accepts everything.
+    fn check_state(&self, _state: &Self::State) -> Result<(), ModelError> {
+        Ok(())
+    }
+
+    /// Come back to `state` (already accepted by [`Model::check_state`]).
     fn restore(&mut self, state: &Self::State) -> Result<(), ModelError>;
 }

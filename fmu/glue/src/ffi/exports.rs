@@ -160,7 +160,7 @@ pub unsafe fn fmi2SetDebugLogging(
             let raw = slice_in(categories, n_categories, "categories[]")?;
             let names = raw
                 .iter()
-                .map(|s| string_arg(*s).ok_or_else(|| FmuError::error("a category name is NULL")))
+                .map(|s| string_arg(*s).ok_or_else(|| FmuError::refused("a category name is NULL")))
                 .collect::<Result<Vec<_>, _>>()?;
             ok(inst.set_debug_logging(logging_on != FMI2_FALSE, &names))
         })
@@ -363,7 +363,7 @@ pub unsafe fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, buffe
             let saved = saved_state(state, "FMUstate")?;
             let needed = serialized(inst, saved)?;
             if size < needed {
-                return Err(FmuError::error(format!("buffer of {size} bytes is too small: the state needs {needed} (fmi2SerializedFMUstateSize)")));
+                return Err(FmuError::refused(format!("buffer of {size} bytes is too small: the state needs {needed} (fmi2SerializedFMUstateSize)")));
             }
             let out = slice_out(buffer as *mut u8, needed, "serializedState[]")?;
             out.copy_from_slice(saved.serialized.as_deref().unwrap_or_default());

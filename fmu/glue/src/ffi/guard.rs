@@ -96,7 +96,9 @@ pub unsafe fn with_instance(
     }
 }
 
-/// A C array of `n` elements as a slice (NULL is allowed only for `n = 0`).
+/// A C array of `n` elements as a slice (NULL is allowed only for `n = 0`). Bad arguments are refused:
+/// the call returns `fmi2Error` and the instance stays as it was (argument errors say nothing about its
+/// health).
 ///
 /// # Safety
 /// A non-NULL `p` must point to `n` initialised elements valid for the call.
@@ -104,7 +106,7 @@ pub unsafe fn slice_in<'a, T>(p: *const T, n: usize, what: &str) -> CallResult<&
     if n == 0 {
         Ok(&[])
     } else if p.is_null() {
-        Err(FmuError::error(format!("argument {what} is NULL with {n} elements")))
+        Err(FmuError::refused(format!("argument {what} is NULL with {n} elements")))
     } else {
         // SAFETY: non-NULL with n elements by the caller's contract.
         Ok(unsafe { std::slice::from_raw_parts(p, n) })
@@ -119,7 +121,7 @@ pub unsafe fn slice_out<'a, T>(p: *mut T, n: usize, what: &str) -> CallResult<&'
     if n == 0 {
         Ok(&mut [])
     } else if p.is_null() {
-        Err(FmuError::error(format!("argument {what} is NULL with {n} elements")))
+        Err(FmuError::refused(format!("argument {what} is NULL with {n} elements")))
     } else {
         // SAFETY: non-NULL with n writable elements by the caller's contract.
         Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
@@ -132,7 +134,7 @@ pub unsafe fn slice_out<'a, T>(p: *mut T, n: usize, what: &str) -> CallResult<&'
 /// A non-NULL `p` must be valid for writes.
 pub unsafe fn out_param<'a, T>(p: *mut T, what: &str) -> CallResult<&'a mut T> {
     // SAFETY: checked for NULL; valid for writes by the caller's contract.
-    unsafe { p.as_mut() }.ok_or_else(|| FmuError::error(format!("argument {what} is NULL")))
+    unsafe { p.as_mut() }.ok_or_else(|| FmuError::refused(format!("argument {what} is NULL")))
 }
 
 /// A C string argument, if not NULL (invalid UTF-8 is replaced).
@@ -150,14 +152,14 @@ pub unsafe fn string_arg(s: Fmi2String) -> Option<String> {
 /// A non-NULL `state` must point to readable memory of a `SavedState`'s size (ours always do).
 pub unsafe fn saved_state<'a>(state: Fmi2FmuState, what: &str) -> CallResult<&'a mut SavedState> {
     if state.is_null() {
-        return Err(FmuError::error(format!("argument {what} is NULL")));
+        return Err(FmuError::refused(format!("argument {what} is NULL")));
     }
     // SAFETY: non-NULL and readable by the contract; the tag check rejects freed or foreign states.
     let saved = unsafe { &mut *(state as *mut SavedState) };
     if saved.is_valid() {
         Ok(saved)
     } else {
-        Err(FmuError::error(format!("{what} is not an FMU state of this FMU (or was freed)")))
+        Err(FmuError::refused(format!("{what} is not an FMU state of this FMU (or was freed)")))
     }
 }
 
