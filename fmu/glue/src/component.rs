@@ -18,10 +18,10 @@ use crate::model::{Model, ModelError};
 use crate::state_machine::{Call, Mode};
 
 /// A saved FMU state (`fmi2FMUstate`) of some model, behind `Any`, so that a state of one model given to
-/// an instance of another is reported rather than misread.
+/// an instance of another is reported rather than misread. The C ABI hands it out through a registry of
+/// live states ([`crate::ffi::guard::into_state`]).
+#[repr(C)]
 pub struct SavedState {
-    /// Tag to recognise our own pointers.
-    magic: u64,
     /// Model identifier it belongs to.
     pub owner: String,
     snapshot: Box<dyn Any>,
@@ -29,23 +29,10 @@ pub struct SavedState {
     pub serialized: Option<Vec<u8>>,
 }
 
-/// Tag of [`SavedState`].
-pub const SAVED_STATE_MAGIC: u64 = 0x666f_736d_6353_5441; // "fosmcSTA"
-
 impl SavedState {
     /// Wrap a snapshot of model `M`.
     pub fn new<M: Model>(owner: String, snapshot: Snapshot<M::State>) -> Self {
-        SavedState { magic: SAVED_STATE_MAGIC, owner, snapshot: Box::new(snapshot), serialized: None }
-    }
-
-    /// Whether the tag is intact (the pointer is one of ours and not freed).
-    pub fn is_valid(&self) -> bool {
-        self.magic == SAVED_STATE_MAGIC
-    }
-
-    /// Clear the tag before the memory is released.
-    pub fn invalidate(&mut self) {
-        self.magic = 0;
+        SavedState { owner, snapshot: Box::new(snapshot), serialized: None }
     }
 
     /// The snapshot, if it is of model `M`.

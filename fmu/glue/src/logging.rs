@@ -5,6 +5,7 @@
 //! switched them on (`loggingOn` at instantiation, or `fmi2SetDebugLogging`). A NULL logger is accepted:
 //! then errors go to stderr and everything else is dropped.
 
+use std::cell::RefCell;
 use std::ffi::CString;
 
 use crate::ffi::types::{Fmi2CallbackLogger, Fmi2ComponentEnvironment, Fmi2Status};
@@ -56,20 +57,76 @@ pub fn c_string(s: &str) -> CString {
     CString::new(s.replace('\0', "?")).expect("NULs were replaced")
 }
 
-/// The host's logger as given to `fmi2Instantiate`, and the debug switches.
+/// One message waiting for the host: status, category, text.
+pub type Message = (Fmi2Status, Category, String);
+
+/// Where messages go: the host's `fmi2CallbackLogger` (or stderr for errors when it is NULL).
 #[derive(Debug, Clone)]
-pub struct Logger {
+pub struct Sink {
     callback: Fmi2CallbackLogger,
     environment: Fmi2ComponentEnvironment,
     instance_name: CString,
+}
+
+impl Sink {
+    /// Send one message to the host now.
+    pub fn send(&self, status: Fmi2Status, category: Category, message: &str) {
+        match self.callback {
+            Some(callback) => {
+                let category = c_string(category.name());
+                let message = c_string(message);
+                // SAFETY: the host gave this function for exactly this use; every pointer passed is a
+                // valid NUL-terminated string that outlives the call, and "%s" consumes one of them.
+                unsafe {
+                    callback(self.environment, self.instance_name.as_ptr(), status, category.as_ptr(), c"%s".as_ptr(), message.as_ptr())
+                };
+            }
+            None if status >= Fmi2Status::Error => {
+                eprintln!("[{}] {}: {message}", self.instance_name.to_string_lossy(), status.name());
+            }
+            None => {}
+        }
+    }
+}
+
+/// The host's logger as given to `fmi2Instantiate`, and the debug switches.
+///
+/// [`Logger::log`] only queues a message; the C ABI delivers the queue ([`Logger::take_messages`] and
+/// [`Sink::send`]) after a call is finished and no reference into the instance is held any more, so a
+/// host logger that calls back into the FMU never meets an instance borrowed mutably.
+#[derive(Debug, Clone)]
+pub struct Logger {
+    sink: Sink,
     /// Which categories are switched on, in [`LOG_CATEGORIES`] order.
     enabled: [bool; LOG_CATEGORIES.len()],
+    queue: RefCell<Vec<Message>>,
 }
 
 impl Logger {
     /// A logger sending to `callback` (may be None) with `environment`, for `instance_name`.
     pub fn new(callback: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment, instance_name: &str, logging_on: bool) -> Self {
-        Logger { callback, environment, instance_name: c_string(instance_name), enabled: [logging_on; LOG_CATEGORIES.len()] }
+        Logger {
+            sink: Sink { callback, environment, instance_name: c_string(instance_name) },
+            enabled: [logging_on; LOG_CATEGORIES.len()],
+            queue: RefCell::new(Vec::new()),
+        }
+    }
+
+    /// Where the messages go.
+    pub fn sink(&self) -> Sink {
+        self.sink.clone()
+    }
+
+    /// The queued messages, oldest first (the queue is emptied).
+    pub fn take_messages(&self) -> Vec<Message> {
+        std::mem::take(&mut *self.queue.borrow_mut())
+    }
+
+    /// Deliver the queued messages now (for callers that hold no reference into an instance).
+    pub fn flush(&self) {
+        for (status, category, message) in self.take_messages() {
+            self.sink.send(status, category, &message);
+        }
     }
 
     /// `fmi2SetDebugLogging`: with no categories, switch all debug categories; otherwise the named ones.
@@ -98,25 +155,10 @@ impl Logger {
         category.always_on() || self.enabled[category.index()]
     }
 
-    /// Send `message` with `status` under `category` (if that category is on).
+    /// Queue `message` with `status` under `category` (if that category is on) for the host.
     pub fn log(&self, status: Fmi2Status, category: Category, message: &str) {
-        if !self.is_enabled(category) {
-            return;
-        }
-        match self.callback {
-            Some(callback) => {
-                let category = c_string(category.name());
-                let message = c_string(message);
-                // SAFETY: the host gave this function for exactly this use; every pointer passed is a
-                // valid NUL-terminated string that outlives the call, and "%s" consumes one of them.
-                unsafe {
-                    callback(self.environment, self.instance_name.as_ptr(), status, category.as_ptr(), c"%s".as_ptr(), message.as_ptr())
-                };
-            }
-            None if status >= Fmi2Status::Error => {
-                eprintln!("[{}] {}: {message}", self.instance_name.to_string_lossy(), status.name());
-            }
-            None => {}
+        if self.is_enabled(category) {
+            self.queue.borrow_mut().push((status, category, message.to_string()));
         }
     }
 }

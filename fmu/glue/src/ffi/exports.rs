@@ -9,7 +9,7 @@
 use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use super::guard::{out_param, saved_state, slice_in, slice_out, string_arg, with_instance, Handle};
+use super::guard::{into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle};
 use super::types::*;
 use crate::component::{instantiate, DynInstance, SavedState, Served};
 use crate::instance::FmuError;
@@ -97,6 +97,7 @@ pub unsafe fn fmi2Instantiate(
         let logger = Logger::new(logger_fn, environment, name.as_deref().unwrap_or("(NULL)"), logging_on != FMI2_FALSE);
         let fail = |logger: &Logger, message: &str| {
             logger.log(Fmi2Status::Error, Category::Error, &format!("fmi2Instantiate: {message}"));
+            logger.flush();
             std::ptr::null_mut()
         };
         if name.as_deref().is_none_or(str::is_empty) {
@@ -120,10 +121,17 @@ pub unsafe fn fmi2Instantiate(
                         instance.identifier()
                     )
                 });
-                Handle::into_component(instance)
+                logger.flush();
+                let (sink, messages) = (instance.logger().sink(), instance.logger().take_messages());
+                let c = Handle::into_component(instance);
+                for (status, category, message) in messages {
+                    sink.send(status, category, &message);
+                }
+                c
             }
             Err(message) => {
                 logger.log(Fmi2Status::Error, Category::Error, &message);
+                logger.flush();
                 std::ptr::null_mut()
             }
         }
@@ -141,7 +149,7 @@ pub unsafe fn fmi2FreeInstance(c: Fmi2Component) {
     }
     let status = unsafe { with_instance(c, Call::FreeInstance, String::new, |_| Ok(Fmi2Status::Ok)) };
     if status == Fmi2Status::Ok {
-        let released = catch_unwind(AssertUnwindSafe(|| unsafe { Handle::release(c) }));
+        let released = catch_unwind(AssertUnwindSafe(|| Handle::release(c)));
         if released.is_err() {
             eprintln!("fmu-glue: fmi2FreeInstance: internal error (panic) while freeing the instance");
         }
@@ -298,7 +306,7 @@ pub unsafe fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi
         with_instance(c, Call::GetFmuState, String::new, |inst| {
             let slot = out_param(state, "FMUstate")?;
             if slot.is_null() {
-                *slot = Box::into_raw(Box::new(inst.save_state())) as Fmi2FmuState;
+                *slot = into_state(inst.save_state());
             } else {
                 let saved = saved_state(*slot, "*FMUstate")?;
                 inst.save_state_into(saved);
@@ -325,9 +333,8 @@ pub unsafe fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fm
         with_instance(c, Call::FreeFmuState, String::new, |_inst| {
             let slot = out_param(state, "FMUstate")?;
             if !slot.is_null() {
-                let saved = saved_state(*slot, "*FMUstate")?;
-                saved.invalidate();
-                drop(Box::from_raw(saved as *mut SavedState));
+                saved_state(*slot, "*FMUstate")?;
+                release_state(*slot);
                 *slot = std::ptr::null_mut();
             }
             Ok(Fmi2Status::Ok)
@@ -380,7 +387,7 @@ pub unsafe fn fmi2DeSerializeFMUstate(c: Fmi2Component, buffer: *const Fmi2Byte,
             let slot = out_param(state, "FMUstate")?;
             let fresh = inst.deserialize_state(bytes)?;
             if slot.is_null() {
-                *slot = Box::into_raw(Box::new(fresh)) as Fmi2FmuState;
+                *slot = into_state(fresh);
             } else {
                 let saved = saved_state(*slot, "*FMUstate")?;
                 *saved = fresh;

@@ -3,8 +3,10 @@
 //! checks.
 
 use std::any::Any;
+use std::collections::HashSet;
 use std::ffi::{c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::{Mutex, MutexGuard, OnceLock};
 
 use super::types::{Fmi2Component, Fmi2FmuState, Fmi2Status, Fmi2String};
 use crate::component::{DynInstance, SavedState};
@@ -12,47 +14,75 @@ use crate::instance::{CallResult, FmuError};
 use crate::state_machine::Call;
 
 /// What `fmi2Component` points to.
+#[repr(C)]
 pub struct Handle {
-    magic: u64,
     /// The instance.
     pub instance: Box<dyn DynInstance>,
 }
 
-/// Tag of [`Handle`].
-const HANDLE_MAGIC: u64 = 0x666f_736d_6346_4d55; // "fosmcFMU"
+/// Addresses of the live instances and saved states this library handed out. A pointer is used only
+/// after it was found here, so a freed, foreign or garbage pointer is recognised without reading the
+/// memory behind it.
+struct Registry {
+    components: HashSet<usize>,
+    states: HashSet<usize>,
+}
+
+fn registry() -> MutexGuard<'static, Registry> {
+    static REGISTRY: OnceLock<Mutex<Registry>> = OnceLock::new();
+    REGISTRY
+        .get_or_init(|| Mutex::new(Registry { components: HashSet::new(), states: HashSet::new() }))
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+}
 
 impl Handle {
-    /// Box a new instance and hand out the pointer.
+    /// Box a new instance, register it and hand out the pointer.
     pub fn into_component(instance: Box<dyn DynInstance>) -> Fmi2Component {
-        Box::into_raw(Box::new(Handle { magic: HANDLE_MAGIC, instance })) as *mut c_void
+        let c = Box::into_raw(Box::new(Handle { instance })) as *mut c_void;
+        registry().components.insert(c as usize);
+        c
     }
 
-    /// Release an instance handed out by [`Handle::into_component`].
-    ///
-    /// # Safety
-    /// `c` must come from [`Handle::into_component`] and not have been released.
-    pub unsafe fn release(c: Fmi2Component) {
-        let handle = c as *mut Handle;
-        // SAFETY: by the caller's contract the pointer is a live Box<Handle>.
-        unsafe {
-            (*handle).magic = 0;
-            drop(Box::from_raw(handle));
+    /// Release an instance handed out by [`Handle::into_component`]; false (and nothing done) for a
+    /// pointer that is not a live instance.
+    pub fn release(c: Fmi2Component) -> bool {
+        if !registry().components.remove(&(c as usize)) {
+            return false;
         }
+        // SAFETY: it was registered by into_component (a Box<Handle>) and is unregistered now, once.
+        drop(unsafe { Box::from_raw(c as *mut Handle) });
+        true
     }
 }
 
-/// The handle behind `c`, or None for NULL or a pointer that is not (or no longer) one of ours.
+/// Register a saved state and hand out its pointer.
+pub fn into_state(saved: SavedState) -> Fmi2FmuState {
+    let p = Box::into_raw(Box::new(saved)) as Fmi2FmuState;
+    registry().states.insert(p as usize);
+    p
+}
+
+/// Free a saved state handed out by [`into_state`]; false for a pointer that is not a live state.
+pub fn release_state(state: Fmi2FmuState) -> bool {
+    if !registry().states.remove(&(state as usize)) {
+        return false;
+    }
+    // SAFETY: registered by into_state (a Box<SavedState>) and unregistered now, once.
+    drop(unsafe { Box::from_raw(state as *mut SavedState) });
+    true
+}
+
+/// The handle behind `c`, or None for NULL or a pointer that is not a live instance of this library.
 ///
 /// # Safety
-/// `c` must be NULL or point to readable memory of at least a `Handle`'s size; a pointer this FMU handed
-/// out (and did not free) always does.
+/// The host must not free or use the same instance on another thread during the call (FMI 2.0 2.1.4).
 pub unsafe fn handle<'a>(c: Fmi2Component) -> Option<&'a mut Handle> {
-    if c.is_null() {
+    if c.is_null() || !registry().components.contains(&(c as usize)) {
         return None;
     }
-    // SAFETY: non-NULL, and by the contract above readable as a Handle; the tag rejects freed handles.
-    let handle = unsafe { &mut *(c as *mut Handle) };
-    (handle.magic == HANDLE_MAGIC).then_some(handle)
+    // SAFETY: registered, so a live Box<Handle> of ours.
+    Some(unsafe { &mut *(c as *mut Handle) })
 }
 
 /// The text of a panic payload.
@@ -87,13 +117,20 @@ pub unsafe fn with_instance(
         instance.check(call)?;
         body(&mut *instance)
     }));
-    match outcome {
+    let status = match outcome {
         Ok(result) => instance.finish(call, result),
         Err(payload) => {
             let what = panic_message(payload.as_ref());
             instance.fatal(call, &what)
         }
+    };
+    // The messages go to the host only now, through a copy of its callback: no reference into the
+    // instance is used past this point, so a logger that calls back into the FMU is safe.
+    let (sink, messages) = (instance.logger().sink(), instance.logger().take_messages());
+    for (status, category, message) in messages {
+        sink.send(status, category, &message);
     }
+    status
 }
 
 /// A C array of `n` elements as a slice (NULL is allowed only for `n = 0`). Bad arguments are refused:
@@ -146,21 +183,19 @@ pub unsafe fn string_arg(s: Fmi2String) -> Option<String> {
     (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
 }
 
-/// The saved state behind an `fmi2FMUstate`, checked to be one of ours.
+/// The saved state behind an `fmi2FMUstate`, checked to be a live one of ours.
 ///
 /// # Safety
-/// A non-NULL `state` must point to readable memory of a `SavedState`'s size (ours always do).
+/// As [`handle`], for the state.
 pub unsafe fn saved_state<'a>(state: Fmi2FmuState, what: &str) -> CallResult<&'a mut SavedState> {
     if state.is_null() {
         return Err(FmuError::refused(format!("argument {what} is NULL")));
     }
-    // SAFETY: non-NULL and readable by the contract; the tag check rejects freed or foreign states.
-    let saved = unsafe { &mut *(state as *mut SavedState) };
-    if saved.is_valid() {
-        Ok(saved)
-    } else {
-        Err(FmuError::refused(format!("{what} is not an FMU state of this FMU (or was freed)")))
+    if !registry().states.contains(&(state as usize)) {
+        return Err(FmuError::refused(format!("{what} is not an FMU state of this FMU (or was freed)")));
     }
+    // SAFETY: registered by into_state, so a live Box<SavedState> of ours.
+    Ok(unsafe { &mut *(state as *mut SavedState) })
 }
 
 #[cfg(test)]
@@ -186,7 +221,8 @@ mod tests {
         assert_eq!(mode, Some(Mode::Fatal));
         let again = unsafe { with_instance(c, Call::SetReal, String::new, |_| Ok(Fmi2Status::Ok)) };
         assert_eq!(again, Fmi2Status::Error, "after fmi2Fatal only fmi2FreeInstance is allowed");
-        unsafe { Handle::release(c) };
+        assert!(Handle::release(c));
+        assert!(!Handle::release(c), "a second release of the same pointer is refused");
     }
 
     #[test]
