@@ -89,3 +89,19 @@ fn edited_controller_states_are_refused() {
     assert!(matches!(c.deserialize_fmu_state(b"\x00\xffgarbage"), Err(Fmi2Error::Error)));
     c.do_step(t, DT, true).expect("garbage bytes leave the instance healthy");
 }
+
+/// Issue 10: a state taken after a non-finite value (an overflowing sample leaves inf in the operators'
+/// histories) serialises and deserialises, and restoring it gives that moment back (the error state).
+#[test]
+fn a_state_with_non_finite_values_round_trips() {
+    let ci = controller_import();
+    let mut c = start_controller(&ci, "nan-ctrl", 6);
+    c.set_real(&vrs(&ci, &["q1", "q2", "dq1", "dq2"]), &[1e308, -1e308, 1e308, -1e308]).unwrap();
+    assert!(c.do_step(0.0, DT, true).is_err(), "the torque overflows");
+    let state = c.get_fmu_state().unwrap();
+    let bytes = c.serialize_fmu_state(&state).unwrap();
+    let text = String::from_utf8_lossy(&bytes).into_owned();
+    let back = c.deserialize_fmu_state(&bytes).unwrap_or_else(|e| panic!("{e:?}: {}", last_error("nan-ctrl").unwrap_or_default()));
+    assert_eq!(c.serialize_fmu_state(&back).unwrap(), bytes, "serialise(deserialise(b)) = b");
+    assert!(text.contains("NaN") || text.contains("inf"), "the state holds non-finite values (else this test tests nothing): {}", &text[..text.len().min(400)]);
+}

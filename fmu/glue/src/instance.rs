@@ -506,9 +506,10 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2SerializeFMUstate`: the snapshot as JSON (exact: floats round-trip).
+    /// `fmi2SerializeFMUstate`: the snapshot as JSON (exact: floats round-trip; non-finite ones are the
+    /// strings "NaN", "Infinity", "-Infinity", see [`crate::nan_safe`]).
     pub fn serialize(snapshot: &Snapshot<M::State>) -> CallResult<Vec<u8>> {
-        serde_json::to_vec(snapshot).map_err(|e| FmuError::error(format!("cannot serialise the FMU state: {e}")))
+        crate::nan_safe::to_vec(snapshot).map_err(|e| FmuError::error(format!("cannot serialise the FMU state: {e}")))
     }
 
     /// `fmi2DeSerializeFMUstate`: parse bytes written by [`Instance::serialize`] for this FMU.
@@ -525,7 +526,7 @@ impl<M: Model> Instance<M> {
         if header.guid != self.guid {
             return Err(FmuError::refused(format!("the serialised state is of GUID {}, this FMU is {}", header.guid, self.guid)));
         }
-        let snapshot: Snapshot<M::State> = serde_json::from_slice(bytes).map_err(not_ours)?;
+        let snapshot: Snapshot<M::State> = crate::nan_safe::from_slice(bytes).map_err(not_ours)?;
         self.model.check_state(&snapshot.model).map_err(|e| FmuError::refused(format!("the serialised state is refused: {}", e.0)))?;
         Ok(snapshot)
     }

@@ -10,6 +10,7 @@
 //! - [`variables`]: the variable table that drives get/set, [`description`] (`modelDescription.xml`,
 //!   GUID) and [`docs`] (README and archive documentation);
 //! - [`logging`]: messages to the host's logger by category;
+//! - [`nan_safe`]: the JSON of FMU states, non-finite floats included;
 //! - [`package`]: the `.fmu` archives.
 
 pub mod component;
@@ -19,6 +20,7 @@ pub mod ffi;
 pub mod instance;
 pub mod logging;
 pub mod model;
+pub mod nan_safe;
 pub mod package;
 pub mod state_machine;
 #[cfg(test)]
