@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import ctypes
+import re
 import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -97,13 +98,13 @@ class Slave:
         return next(v for v in self.description.modelVariables if v.name == name)
 
     def enum(self, name: str, item: str) -> int:
-        """Value of enumeration item `item` of variable `name` (from the XML, never typed in)."""
-        ty = self.variable(name).declaredType
-        return next(int(i.value) for i in ty.items if i.name == item)
+        """Value of item `item` of variable `name` (from the XML, never typed in): an Enumeration's
+        declared items, or the `1 = ismc, 2 = rism, ...` legend in an Integer's description."""
+        return items_of(self.variable(name))[item]
 
     def set(self, name: str, value) -> None:
         v = self.variable(name)
-        if isinstance(value, str) and v.type == "Enumeration":
+        if isinstance(value, str) and v.type in ("Enumeration", "Integer"):
             value = self.enum(name, value)
         {"Real": self.fmu.setReal, "Integer": self.fmu.setInteger, "Enumeration": self.fmu.setInteger,
          "Boolean": self.fmu.setBoolean, "String": self.fmu.setString}[v.type]([v.valueReference], [value])
@@ -120,6 +121,15 @@ class Slave:
         errors = self.errors()
         assert errors, "no error was logged"
         return errors[-1]
+
+
+def items_of(v) -> dict[str, int]:
+    """`{item name: value}` of a variable that numbers named items: an Enumeration's declared items, or the
+    `1 = ismc, 2 = rism, ...` legend in the description of an Integer (the controller's `method`,
+    `reference`, `fractional_method`)."""
+    if v.declaredType is not None and getattr(v.declaredType, "items", None):
+        return {i.name: int(i.value) for i in v.declaredType.items}
+    return {name: int(k) for k, name in re.findall(r"(\d+) = (\w+)", v.description or "")}
 
 
 def capturing_callbacks(messages: list) -> fmi2CallbackFunctions:

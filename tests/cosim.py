@@ -29,6 +29,7 @@ import argparse
 import atexit
 import ctypes
 import math
+import re
 import shutil
 import sys
 import tempfile
@@ -177,6 +178,9 @@ class Fmu:
         vr = [v.valueReference]
         if v.type == "Real":
             self.slave.setReal(vr, [float(value)])
+        elif v.type == "Integer" and isinstance(value, str) and not value.lstrip("-").isdigit():
+            # `method`, `reference`, `fractional_method`: Integers whose description lists their items.
+            self.slave.setInteger(vr, [self.enum_value(name, value)])
         elif v.type == "Integer":
             self.slave.setInteger(vr, [int(value)])
         elif v.type == "Boolean":
@@ -189,8 +193,13 @@ class Fmu:
             self.slave.setString(vr, [str(value)])
 
     def enum_value(self, name: str, value) -> int:
-        """The integer of Enumeration item `value` (a name, or an integer that must be an item)."""
-        items = {item.name: int(item.value) for item in self.variable(name).declaredType.items}
+        """The integer of item `value` (a name, or an integer that must be an item) of an Enumeration, or of
+        an Integer whose description lists its items (`1 = ismc, 2 = rism, ...`)."""
+        v = self.variable(name)
+        if v.declaredType is not None and getattr(v.declaredType, "items", None):
+            items = {item.name: int(item.value) for item in v.declaredType.items}
+        else:
+            items = {n: int(k) for k, n in re.findall(r"(\d+) = (\w+)", v.description or "")}
         if isinstance(value, str) and value in items:
             return items[value]
         if not isinstance(value, str) and int(value) in items.values():

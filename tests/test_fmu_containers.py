@@ -19,9 +19,8 @@ The containers (both FMI 2.0 Co-Simulation FMUs themselves, run by `fmpy.simulat
 fmpy 0.3.32's container builder writes the FMI 2 type name `Real` for a connection between FMI 2 FMUs, which
 its own runtime refuses (`unknown variant Real, expected Float64`), and numbers the container's variables
 from 0 while the runtime reserves value reference 0 for time: `fmpy_container` passes the connectors as
-`Float64` and declares `time` first. Neither container maps an Enumeration by its type (fmpy's runtime has
-no Enumeration type at all), so `method` is declared as an Integer of the container and set with
-fmi2SetInteger, which is how FMI 2 sets an Enumeration anyway.
+`Float64` and declares `time` first. `method` is an Integer of the controller (fmpy's runtime has no
+Enumeration type at all), exposed as an Integer of each container.
 
 Tolerances: q within 1e-12 rad (the brief's bound; the FMUs run the same code on the same numbers in the
 same order as the native loop, so in practice the difference is 0); torque within 1e-9 N·m at the sample it
@@ -45,7 +44,7 @@ from fmpy.container_fmu.cli import create_container_fmu
 from fmpy.container_fmu.config import Component, Configuration, Connection
 from fmpy.model_description import CoSimulation, DefaultExperiment, ModelDescription, ModelVariable, Unknown
 
-from conftest import DT, FOSMC, FMU_DIR, METHODS, SAMPLES_PER_TRIAL, TRIALS, _cargo
+from conftest import DT, FOSMC, FMU_DIR, METHODS, SAMPLES_PER_TRIAL, TRIALS, _cargo, items_of
 
 STATE = ("q1", "q2", "dq1", "dq2")
 TORQUE = ("tau1", "tau2")
@@ -153,10 +152,7 @@ def containers(fmu_paths, tmp_path_factory) -> dict[str, Path]:
 
 def method_number(descriptions, method: str) -> int:
     """The controller's number for `method`, read from its modelDescription (never typed in)."""
-    v = next(v for v in descriptions["controller"].modelVariables if v.name == "method")
-    if v.declaredType is not None and getattr(v.declaredType, "items", None):
-        return next(int(i.value) for i in v.declaredType.items if i.name == method)
-    return METHODS.index(method) + 1  # an Integer parameter numbers the methods in the SPEC's order
+    return items_of(next(v for v in descriptions["controller"].modelVariables if v.name == "method"))[method]
 
 
 def run(container: Path, method: int):

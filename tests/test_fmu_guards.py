@@ -74,7 +74,7 @@ def test_bad_value_reference(open_fmu, loop):
     c.fmu.reset()
     c.fmu.setupExperiment(startTime=0.0)
     c.fmu.enterInitializationMode()
-    expect_status(ERROR, c, lambda: c.fmu.setReal([c.vrs["method"]], [2.0]), "`method`", "Enumeration")
+    expect_status(ERROR, c, lambda: c.fmu.setReal([c.vrs["method"]], [2.0]), "`method`", "of type Integer")
     still_works(open_fmu, loop, "vr")
 
 

@@ -9,7 +9,7 @@ import numpy as np
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import DT
+from conftest import DT, items_of
 
 
 def test_validate_fmu_finds_no_problem(fmu_paths):
@@ -41,10 +41,13 @@ def test_model_description_announces_the_spec(descriptions):
         assert md.outputs and all(u.variable.causality == "output" for u in md.outputs)
         assert md.initialUnknowns, kind
     ctrl = {v.name: v for v in descriptions["controller"].modelVariables}
-    assert [i.name for i in ctrl["method"].declaredType.items] == ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"]
-    assert [i.name for i in ctrl["reference"].declaredType.items] == ["sine", "step", "external"]
-    assert [i.name for i in ctrl["fractional_method"].declaredType.items] == [
-        "grunwald_letnikov", "short_memory", "caputo", "oustaloup"]
+    # Integers, not Enumerations (issue 10: some masters ignore or reject Enumerations), with their items
+    # numbered in the description.
+    assert all(ctrl[n].type == "Integer" for n in ("method", "reference", "fractional_method"))
+    assert list(items_of(ctrl["method"]).items()) == [
+        ("ismc", 1), ("rism", 2), ("fism", 3), ("rfism", 4), ("fismsc", 5), ("rfismsc", 6)]
+    assert list(items_of(ctrl["reference"])) == ["sine", "step", "external"]
+    assert list(items_of(ctrl["fractional_method"])) == ["grunwald_letnikov", "short_memory", "caputo", "oustaloup"]
     assert ctrl["trial"].type == "Integer" and ctrl["keep_weights"].type == "Boolean"
     assert ctrl["tau1"].unit == "N.m" and ctrl["dq1"].unit == "rad/s"
 

@@ -30,14 +30,14 @@ use crate::rename_fields;
 /// communication points (fmpy does: `t_(n+1) - t_n`) is off by a few ulp of `t`, i.e. ~1e-12 relative.
 pub const STEP_SIZE_TOLERANCE: f64 = 1e-6;
 
-/// The `method` Enumeration (values 1..6 in the paper's order).
+/// The items of `method` (values 1..6 in the paper's order), an Integer parameter of the FMU.
 pub static METHOD: EnumType = EnumType {
     name: "Method",
     description: "Which of the six controllers (SPEC section 3)",
     items: || Method::ALL.iter().map(|m| (m.name(), m.paper_name())).collect(),
 };
 
-/// The `reference` Enumeration.
+/// The items of the `reference` Integer parameter.
 pub static REFERENCE: EnumType = EnumType {
     name: "Reference",
     description: "Which reference the controller tracks",
@@ -56,7 +56,7 @@ pub static REFERENCE: EnumType = EnumType {
     },
 };
 
-/// The `fractional_method` Enumeration.
+/// The items of the `fractional_method` Integer parameter.
 pub static FRACTIONAL_METHOD: EnumType = EnumType {
     name: "FractionalMethod",
     description: "How the fractional operators are evaluated",
@@ -244,7 +244,7 @@ fn table() -> Vec<Variable<ControllerModel>> {
     let (disc, exact) = (Variability::Discrete, Initial::Exact);
     vec![
         // Parameters 1..: SPEC section 3.
-        V::parameter(1, "method", "Controller: ismc, rism, fism, rfism, fismsc, rfismsc", Access::enumeration(&METHOD, |m: &ControllerModel| m.ints.method, |m: &mut ControllerModel, v| m.ints.method = v)),
+        V::parameter(1, "method", format!("Controller (Integer, not Enumeration: every master can set it): {}", METHOD.legend()), Access::integer(|m: &ControllerModel| m.ints.method, |m: &mut ControllerModel, v| m.ints.method = v)),
         V::parameter(2, "sample_time", "Sample time dt; every fmi2DoStep must have h = sample_time", real!(s, |m| m.config.sample_time)),
         V::parameter(3, "c1", "Surface gain c of joint 1", real!(per_s, |m| m.config.c[0])),
         V::parameter(4, "c2", "Surface gain c of joint 2", real!(per_s, |m| m.config.c[1])),
@@ -257,8 +257,8 @@ fn table() -> Vec<Variable<ControllerModel>> {
         V::parameter(11, "learning_gain", "Iterative learning gain L", real!(per_s, |m| m.config.learning_gain)),
         V::parameter(12, "trial_length", "Trial length T; 0 = one endless trial, no learning", real!(s, |m| m.config.trial_length)),
         V::parameter(13, "model_scale", "rho: the nominal model is rho (M, C, G); 1 = exact model", real!(None, |m| m.config.model_scale)),
-        V::parameter(14, "reference", "Reference: sine, step or external (inputs qd*)", Access::enumeration(&REFERENCE, |m: &ControllerModel| m.ints.reference, |m: &mut ControllerModel, v| m.ints.reference = v)),
-        V::parameter(15, "fractional_method", "Fractional operator discretisation", Access::enumeration(&FRACTIONAL_METHOD, |m: &ControllerModel| m.ints.fractional_method, |m: &mut ControllerModel, v| m.ints.fractional_method = v)),
+        V::parameter(14, "reference", format!("Reference (external: the inputs qd*): {}", REFERENCE.legend()), Access::integer(|m: &ControllerModel| m.ints.reference, |m: &mut ControllerModel, v| m.ints.reference = v)),
+        V::parameter(15, "fractional_method", format!("Fractional operator discretisation: {}", FRACTIONAL_METHOD.legend()), Access::integer(|m: &ControllerModel| m.ints.fractional_method, |m: &mut ControllerModel, v| m.ints.fractional_method = v)),
         V::parameter(16, "memory_length", "Window in samples for short_memory", Access::integer(|m: &ControllerModel| m.ints.memory_length, |m: &mut ControllerModel, v| m.ints.memory_length = v)),
         V::parameter(17, "oustaloup_low", "Lower band edge of the Oustaloup filter", real!(rad_s, |m| m.config.fractional.oustaloup_low)),
         V::parameter(18, "oustaloup_high", "Upper band edge of the Oustaloup filter", real!(rad_s, |m| m.config.fractional.oustaloup_high)),
@@ -326,7 +326,10 @@ impl Model for ControllerModel {
     }
 
     fn enum_types(&self) -> Vec<&'static EnumType> {
-        vec![&METHOD, &REFERENCE, &FRACTIONAL_METHOD]
+        // `method`, `reference` and `fractional_method` are Integers numbering these items (issue 10,
+        // item 2): libcosim/OSP ignores Enumeration variables and fmpy's container FMU cannot map them,
+        // while every master sets an Integer. The items are listed in the variables' descriptions.
+        Vec::new()
     }
 
     fn save(&self) -> Self::State {

@@ -60,7 +60,7 @@ fn bad_value_references_and_types_are_errors_and_reset_recovers() {
     expect_error(c.do_step(0.0, DT, true), "vr", &["illegal call sequence", "error"]);
     FmiInstance::reset(&mut c).expect("reset from error");
     FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None).unwrap();
-    expect_error(c.set_real(&[vr(&ci, "method")], &[2.0]), "vr", &["`method`", "Enumeration", "fmi2SetInteger"]);
+    expect_error(c.set_real(&[vr(&ci, "method")], &[2.0]), "vr", &["`method`", "of type Integer, not Real"]);
     FmiInstance::reset(&mut c).unwrap();
     expect_error(c.set_boolean(&[vr(&ci, "beta")], &[1]), "vr", &["`beta`", "Real", "not Boolean"]);
     FmiInstance::reset(&mut c).unwrap();

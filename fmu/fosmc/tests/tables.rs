@@ -44,14 +44,13 @@ fn tables_are_consistent_and_the_xml_parses() {
 }
 
 #[test]
-fn enumerations_follow_the_library_order() {
+fn item_numbers_follow_the_library_order() {
+    // `method` and `fractional_method` are Integers (issue 10, item 2) whose descriptions number the items.
     let xml = model_description(&fresh::<ControllerModel>());
-    for (i, m) in fosmc::Method::ALL.iter().enumerate() {
-        assert!(xml.contains(&format!("<Item name=\"{}\" value=\"{}\"", m.name(), i + 1)));
-    }
-    for (i, f) in fosmc::FractionalMethod::ALL.iter().enumerate() {
-        assert!(xml.contains(&format!("<Item name=\"{}\" value=\"{}\"", f.name(), i + 1)));
-    }
+    assert!(!xml.contains("<Enumeration"), "no Enumeration variables: every master can set the parameters");
+    let legend = |names: Vec<&str>| names.iter().enumerate().map(|(i, n)| format!("{} = {n}", i + 1)).collect::<Vec<_>>().join(", ");
+    assert!(xml.contains(&legend(fosmc::Method::ALL.iter().map(|m| m.name()).collect())));
+    assert!(xml.contains(&legend(fosmc::FractionalMethod::ALL.iter().map(|f| f.name()).collect())));
 }
 
 /// Setting one variable changes that variable only (no two table rows share a field by mistake).
