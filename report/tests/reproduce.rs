@@ -132,3 +132,17 @@ fn cli_simulate_writes_one_methods_trajectories() {
     assert!((first[14] - 55.9697).abs() < 5e-5 && (first[15] - 25.4214).abs() < 5e-5, "{first:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Issue 10, item 9: the controller's nominal arm is a TOML table of its own (defaults: the paper's arm),
+/// validated like the rest.
+#[test]
+fn toml_sets_the_controllers_nominal_arm() {
+    let cfg = ReproduceConfig::from_toml_str("[controller.arm]\nnu = 6.0\na = 4.5\nb = 3.0\n").unwrap();
+    assert_eq!((cfg.controller.arm.nu, cfg.controller.arm.a, cfg.controller.arm.b), (6.0, 4.5, 3.0));
+    assert_eq!(cfg.controller.arm.g1, 15.0, "unset fields keep the paper's values");
+    assert_eq!(cfg.plant.arm, fosmc::ArmParameters::default(), "the plant's arm is its own table");
+    match ReproduceConfig::from_toml_str("[controller.arm]\nb = 20.0\n").unwrap_err() {
+        Error::InvalidParameter { field, .. } => assert_eq!(field, "b"),
+        other => panic!("expected InvalidParameter, got {other:?}"),
+    }
+}

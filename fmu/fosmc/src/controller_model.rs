@@ -241,6 +241,7 @@ fn table() -> Vec<Variable<ControllerModel>> {
     let rad_s = Some("rad/s");
     let rad_s2 = Some("rad/s2");
     let nm = Some("N.m");
+    let (inertia, moment, accel) = (Some("kg.m2"), Some("kg.m"), Some("m/s2"));
     let (disc, exact) = (Variability::Discrete, Initial::Exact);
     vec![
         // Parameters 1..: SPEC section 3.
@@ -266,6 +267,14 @@ fn table() -> Vec<Variable<ControllerModel>> {
         V::parameter(20, "boundary_layer", "phi > 0 replaces sign(s) by sat(s/phi); 0 = pure sign", real!(None, |m| m.config.boundary_layer)),
         V::parameter(21, "keep_weights", "Keep the RBF weights from one trial to the next", Access::boolean(|m: &ControllerModel| m.config.keep_weights, |m: &mut ControllerModel, v| m.config.keep_weights = v)),
         V::parameter(22, "disturbance_feedforward", "Add the known disturbance F(t) to u (the paper's eq. 13)", Access::boolean(|m: &ControllerModel| m.config.disturbance_feedforward, |m: &mut ControllerModel, v| m.config.disturbance_feedforward = v)),
+        // The nominal arm (issue 10, item 9): the controller's model is model_scale × these (defaults: the
+        // paper's arm, the plant FMU's defaults). Appended with new value references.
+        V::parameter(23, "nu", "Nominal arm: nu of M(q) (eq. 35), scaled by model_scale", real!(inertia, |m| m.config.arm.nu)),
+        V::parameter(24, "a", "Nominal arm: a of M(q), scaled by model_scale", real!(inertia, |m| m.config.arm.a)),
+        V::parameter(25, "b", "Nominal arm: b of M(q) and C(q, dq), scaled by model_scale", real!(inertia, |m| m.config.arm.b)),
+        V::parameter(26, "g1", "Nominal arm: first gravity coefficient, scaled by model_scale", real!(moment, |m| m.config.arm.g1)),
+        V::parameter(27, "g2", "Nominal arm: second gravity coefficient, scaled by model_scale", real!(moment, |m| m.config.arm.g2)),
+        V::parameter(28, "g", "Nominal arm: gravitational acceleration", real!(accel, |m| m.config.arm.g)),
         // Inputs 100..: the measurement and the external reference.
         V::input(100, "q1", "Measured angle of joint 1", real_in!(rad, |m| m.measurement.q[0])),
         V::input(101, "q2", "Measured angle of joint 2 (relative to link 1)", real_in!(rad, |m| m.measurement.q[1])),

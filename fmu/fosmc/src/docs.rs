@@ -65,9 +65,10 @@ save/restore) and `logCalls` (every call), the last two when debug logging is on
 derivatives, `fmi2CancelStep`. `fmi2GetStatus`, `fmi2GetIntegerStatus` and `fmi2GetStringStatus` return `fmi2Discard` \
 (no step is ever pending); `fmi2GetRealStatus(fmi2LastSuccessfulTime)` and `fmi2GetBooleanStatus(fmi2Terminated)` answer.
 
-The controller's nominal model is `model_scale` × the library's default arm; the RBF centres and the disturbance model \
-used by `disturbance_feedforward` are the library's defaults (not FMU parameters). Start values are the library's \
-defaults (SPEC).
+The controller's nominal model is `model_scale` × its arm parameters `nu`, `a`, `b`, `g1`, `g2` (and `g`), whose \
+defaults are the paper's arm (the plant FMU's defaults): point them at another two-link arm to control it. The RBF \
+centres and the disturbance model used by `disturbance_feedforward` are the library's defaults (not FMU parameters). \
+Start values are the library's defaults (SPEC).
 ";
 
 /// The README section between the markers (without them), generated from both tables.

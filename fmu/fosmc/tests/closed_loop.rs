@@ -8,6 +8,7 @@
 mod common;
 
 use common::*;
+use fmi::fmi2::instance::Common;
 use fosmc::{Experiment, ExperimentConfig, Method};
 
 #[test]
@@ -92,4 +93,44 @@ fn an_external_reference_equals_the_internal_one() {
         external.extend(run_loop(&ci, &pi, &mut c, &mut p, step, 1, dt));
     }
     assert!(internal == external, "external reference run differs from the internal sine");
+}
+
+/// Issue 10, item 9: the controller FMU pointed at another two-link arm (its nominal arm parameters and
+/// the plant's set to the same lighter arm, model_scale = 1) runs the native loop of that arm exactly, and
+/// an arm whose M(q) is not positive definite is refused by name.
+#[test]
+fn the_controller_can_be_pointed_at_another_arm() {
+    let (ci, pi) = (controller_import(), plant_import());
+    let arm = fosmc::ArmParameters { nu: 6.0, a: 4.5, b: 3.0, g1: 7.0, g2: 4.0, g: 9.81 };
+    let mut config = ExperimentConfig { trials: 1, ..ExperimentConfig::paper_tracking(Method::Rfismsc) };
+    config.controller.arm = arm;
+    config.controller.model_scale = 1.0;
+    config.plant.arm = arm;
+    let native = Experiment::run(&config).expect("native run on the other arm");
+    let names = ["nu", "a", "b", "g1", "g2", "g"];
+    let values = [arm.nu, arm.a, arm.b, arm.g1, arm.g2, arm.g];
+    let mut ctrl = ci.instantiate_cs("other-arm-ctrl", false, false).unwrap();
+    ctrl.set_integer(&[vr(&ci, "method")], &[6]).unwrap();
+    ctrl.set_real(&vrs(&ci, &names), &values).unwrap();
+    ctrl.set_real(&[vr(&ci, "model_scale")], &[1.0]).unwrap();
+    fmi::traits::FmiInstance::enter_initialization_mode(&mut ctrl, None, 0.0, None).unwrap();
+    fmi::traits::FmiInstance::exit_initialization_mode(&mut ctrl).unwrap();
+    let mut plant = pi.instantiate_cs("other-arm-plant", false, false).unwrap();
+    plant.set_real(&vrs(&pi, &names), &values).unwrap();
+    fmi::traits::FmiInstance::enter_initialization_mode(&mut plant, None, 0.0, None).unwrap();
+    fmi::traits::FmiInstance::exit_initialization_mode(&mut plant).unwrap();
+    let cfg = &native.config.controller;
+    let fmu = run_loop(&ci, &pi, &mut ctrl, &mut plant, 0, cfg.samples_per_trial().unwrap(), cfg.sample_time);
+    for (i, s) in native.trials[0].samples.iter().enumerate() {
+        assert_eq!(fmu[i].tau, s.u, "tau at sample {i}");
+    }
+    let default_run = Experiment::run(&ExperimentConfig { trials: 1, ..ExperimentConfig::paper_tracking(Method::Rfismsc) }).unwrap();
+    assert_ne!(default_run.trials[0].samples[10].u, native.trials[0].samples[10].u, "the arm parameters matter");
+
+    let mut bad = ci.instantiate_cs("other-arm-bad", false, false).unwrap();
+    bad.set_real(&[vr(&ci, "b")], &[20.0]).unwrap();
+    fmi::traits::FmiInstance::enter_initialization_mode(&mut bad, None, 0.0, None).unwrap();
+    assert!(fmi::traits::FmiInstance::exit_initialization_mode(&mut bad).is_err());
+    let msg = last_error("other-arm-bad").unwrap();
+    assert!(msg.contains("`b` = 20") && msg.contains("positive definite"), "{msg}");
 }
