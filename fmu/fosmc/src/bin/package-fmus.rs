@@ -12,35 +12,40 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use clap::Parser;
+
 use fosmc_fmu::docs::update_readme;
 use fosmc_fmu::package::{build_all, find_cdylib};
 
-fn run() -> Result<(), String> {
-    let mut args = std::env::args().skip(1);
+/// Build the controller and plant FMUs, or regenerate the README's FMU section.
+#[derive(Parser, Debug)]
+#[command(name = "package-fmus", version)]
+struct Args {
+    /// Directory for the .fmu files [default: target/fmu next to this executable's profile directory].
+    #[arg(long, value_name = "DIR", conflicts_with = "update_readme")]
+    out: Option<PathBuf>,
+    /// The FMU shared library to package [default: libfosmc_fmu.so next to this executable].
+    #[arg(long, value_name = "PATH", conflicts_with = "update_readme")]
+    lib: Option<PathBuf>,
+    /// Rewrite the FMU section (between <!-- fmu:start --> and <!-- fmu:end -->) of this README instead.
+    #[arg(long, value_name = "README", num_args = 0..=1, default_missing_value = "README.md")]
+    update_readme: Option<PathBuf>,
+}
+
+fn run(args: Args) -> Result<(), String> {
+    if let Some(path) = args.update_readme {
+        let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let updated = update_readme(&text).ok_or_else(|| format!("{}: no <!-- fmu:start --> / <!-- fmu:end --> markers", path.display()))?;
+        std::fs::write(&path, updated).map_err(|e| format!("{}: {e}", path.display()))?;
+        println!("updated the FMU section of {}", path.display());
+        return Ok(());
+    }
     let exe = std::env::current_exe().map_err(|e| format!("cannot locate this executable: {e}"))?;
     // target/<profile>/package-fmus → target/fmu
-    let mut out = exe.parent().and_then(|p| p.parent()).map(|t| t.join("fmu")).unwrap_or_else(|| PathBuf::from("fmu"));
-    let mut lib = None;
-    while let Some(arg) = args.next() {
-        match arg.as_str() {
-            "--out" => out = PathBuf::from(args.next().ok_or("--out needs a directory")?),
-            "--lib" => lib = Some(PathBuf::from(args.next().ok_or("--lib needs a path")?)),
-            "--update-readme" => {
-                let path = PathBuf::from(args.next().unwrap_or_else(|| "README.md".into()));
-                let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-                let updated = update_readme(&text).ok_or_else(|| format!("{}: no <!-- fmu:start --> / <!-- fmu:end --> markers", path.display()))?;
-                std::fs::write(&path, updated).map_err(|e| format!("{}: {e}", path.display()))?;
-                println!("updated the FMU section of {}", path.display());
-                return Ok(());
-            }
-            "-h" | "--help" => {
-                println!("usage: package-fmus [--out DIR] [--lib PATH] | --update-readme [README.md]");
-                return Ok(());
-            }
-            other => return Err(format!("unknown argument `{other}` (try --help)")),
-        }
-    }
-    let lib = match lib {
+    let out = args
+        .out
+        .unwrap_or_else(|| exe.parent().and_then(|p| p.parent()).map(|t| t.join("fmu")).unwrap_or_else(|| PathBuf::from("fmu")));
+    let lib = match args.lib {
         Some(l) => l,
         None => find_cdylib(&exe).ok_or_else(|| {
             format!("the FMU library is not next to {}: build it with `cargo build --release -p fosmc-fmu` or pass --lib", exe.display())
@@ -53,7 +58,7 @@ fn run() -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    match run() {
+    match run(Args::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("package-fmus: {e}");
