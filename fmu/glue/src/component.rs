@@ -7,48 +7,15 @@
 //! `modelDescription.xml` of one FMU can never drive another. The C ABI ([`crate::ffi`]) then talks to
 //! it through [`DynInstance`].
 
-use std::any::Any;
 use std::path::Path;
 
 use crate::description::guid;
 use crate::ffi::types::Fmi2Status;
-use crate::instance::{CallResult, FmuError, Instance, Snapshot};
+use crate::instance::{CallResult, Instance};
+use crate::state::SavedState;
 use crate::logging::Logger;
 use crate::model::{Model, ModelError};
 use crate::state_machine::{Call, Mode};
-
-/// A saved FMU state (`fmi2FMUstate`) of some model, behind `Any`, so that a state of one model given to
-/// an instance of another is reported rather than misread. The C ABI hands it out through a registry of
-/// live states ([`crate::ffi::guard::into_state`]).
-#[repr(C)]
-pub struct SavedState {
-    /// Model identifier it belongs to.
-    pub owner: String,
-    snapshot: Box<dyn Any>,
-    /// Serialised bytes, cached between `fmi2SerializedFMUstateSize` and `fmi2SerializeFMUstate`.
-    pub serialized: Option<Vec<u8>>,
-}
-
-impl SavedState {
-    /// Wrap a snapshot of model `M`.
-    pub fn new<M: Model>(owner: String, snapshot: Snapshot<M::State>) -> Self {
-        SavedState { owner, snapshot: Box::new(snapshot), serialized: None }
-    }
-
-    /// The snapshot, if it is of model `M`.
-    pub fn snapshot<M: Model>(&self, identifier: &str) -> Result<&Snapshot<M::State>, FmuError> {
-        self.snapshot
-            .downcast_ref::<Snapshot<M::State>>()
-            .ok_or_else(|| FmuError::refused(format!("the FMU state belongs to {}, not to {identifier}", self.owner)))
-    }
-
-    /// Replace the snapshot (an `fmi2GetFMUstate` into an existing state).
-    pub fn replace<M: Model>(&mut self, owner: String, snapshot: Snapshot<M::State>) {
-        self.owner = owner;
-        self.snapshot = Box::new(snapshot);
-        self.serialized = None;
-    }
-}
 
 /// What the C ABI needs of an instance, whatever its model: [`Instance`]'s methods, object-safe.
 #[allow(missing_docs)] // each method is the `Instance` method of the same name

@@ -1,5 +1,5 @@
 //! One FMU instance: the shared state machine, the logger, and get/set through the variable table, around
-//! a [`Model`]. Everything here is safe Rust; [`crate::ffi`] converts the C arguments and calls it.
+//! a [`Model`] (its FMU state, saved, restored and serialised, is [`crate::state`]'s). Everything here is safe Rust; [`crate::ffi`] converts the C arguments and calls it.
 //!
 //! Error policy: a call refused by the state machine, or a function this FMU does not provide, returns
 //! `fmi2Error` with a logged reason and leaves the state unchanged. Any other `fmi2Error` (bad value
@@ -12,7 +12,6 @@ use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use serde::{Deserialize, Serialize};
 
 use crate::ffi::types::Fmi2Status;
 use crate::logging::{c_string, Category, Logger};
@@ -54,32 +53,15 @@ type SetterOf<M, T> = for<'a> fn(&'a Access<M>) -> Option<&'a Option<Setter<M, T
 /// What every instance method returns.
 pub type CallResult<T = ()> = Result<T, FmuError>;
 
-/// Everything `fmi2GetFMUstate` saves: the model's state (parameters, inputs, outputs, learned state)
-/// and the instance's time and mode. It is also what `fmi2SerializeFMUstate` writes, as JSON.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Snapshot<S> {
-    /// The GUID of the FMU it was taken from (checked on restore).
-    pub guid: String,
-    /// State-machine state at the time.
-    pub mode: Mode,
-    /// From `fmi2SetupExperiment`.
-    pub start_time: f64,
-    /// From `fmi2SetupExperiment`, when defined.
-    #[serde(default)]
-    pub stop_time: Option<f64>,
-    /// The model's own state ([`Model::save`]).
-    pub model: S,
-}
-
 /// An instance of model `M`.
 pub struct Instance<M: Model> {
-    guid: String,
-    logger: Logger,
-    mode: Mode,
-    start_time: f64,
+    pub(crate) guid: String,
+    pub(crate) logger: Logger,
+    pub(crate) mode: Mode,
+    pub(crate) start_time: f64,
     /// `stopTime` when the host defined it: stepping past it is an error (FMI 2.0, `fmi2SetupExperiment`).
-    stop_time: Option<f64>,
-    model: M,
+    pub(crate) stop_time: Option<f64>,
+    pub(crate) model: M,
     /// The model's variable table (fixed for the instance's life).
     table: Arc<[Variable<M>]>,
     /// Where the model was instantiated from (for `fmi2Reset`).
@@ -474,62 +456,6 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2GetFMUstate`: a copy of everything.
-    pub fn snapshot(&self) -> Snapshot<M::State> {
-        Snapshot { guid: self.guid.clone(), mode: self.mode, start_time: self.start_time, stop_time: self.stop_time, model: self.model.save() }
-    }
-
-    /// `fmi2SetFMUstate`: back to a snapshot of this FMU (the mode included). The model checks its part
-    /// before anything changes; a refused state leaves the instance as it was (not in the error state).
-    pub fn restore(&mut self, snapshot: &Snapshot<M::State>) -> CallResult {
-        if snapshot.guid != self.guid {
-            return Err(FmuError::refused(format!("the FMU state is of GUID {}, this FMU is {}", snapshot.guid, self.guid)));
-        }
-        if snapshot.mode == Mode::Fatal {
-            return Err(FmuError::refused("the FMU state was taken in the fatal state"));
-        }
-        if !snapshot.start_time.is_finite() {
-            return Err(FmuError::refused(format!("the FMU state has start time {}", snapshot.start_time)));
-        }
-        if let Some(stop) = snapshot.stop_time {
-            if !(stop.is_finite() && stop >= snapshot.start_time) {
-                return Err(FmuError::refused(format!("the FMU state has stop time {stop} (start time {})", snapshot.start_time)));
-            }
-        }
-        let refuse = |e: crate::model::ModelError| FmuError::refused(format!("the FMU state is refused: {}", e.0));
-        self.model.check_state(&snapshot.model).map_err(refuse)?;
-        self.model.restore(&snapshot.model).map_err(refuse)?;
-        self.mode = snapshot.mode;
-        self.start_time = snapshot.start_time;
-        self.stop_time = snapshot.stop_time;
-        self.log(Fmi2Status::Ok, Category::Events, &format!("FMU state restored: t = {} s, state {}", self.time(), self.mode.name()));
-        Ok(())
-    }
-
-    /// `fmi2SerializeFMUstate`: the snapshot as JSON (exact: floats round-trip; non-finite ones are the
-    /// strings "NaN", "Infinity", "-Infinity", see [`crate::nan_safe`]).
-    pub fn serialize(snapshot: &Snapshot<M::State>) -> CallResult<Vec<u8>> {
-        crate::nan_safe::to_vec(snapshot).map_err(|e| FmuError::error(format!("cannot serialise the FMU state: {e}")))
-    }
-
-    /// `fmi2DeSerializeFMUstate`: parse bytes written by [`Instance::serialize`] for this FMU.
-    pub fn deserialize(&self, bytes: &[u8]) -> CallResult<Snapshot<M::State>> {
-        let id = self.model.info().identifier;
-        let not_ours =
-            |e: serde_json::Error| FmuError::refused(format!("the {} bytes are not a serialised state of {id}: {e}", bytes.len()));
-        // The GUID first, so that a state of another FMU is named as such.
-        #[derive(Deserialize)]
-        struct Header {
-            guid: String,
-        }
-        let header: Header = serde_json::from_slice(bytes).map_err(not_ours)?;
-        if header.guid != self.guid {
-            return Err(FmuError::refused(format!("the serialised state is of GUID {}, this FMU is {}", header.guid, self.guid)));
-        }
-        let snapshot: Snapshot<M::State> = crate::nan_safe::from_slice(bytes).map_err(not_ours)?;
-        self.model.check_state(&snapshot.model).map_err(|e| FmuError::refused(format!("the serialised state is refused: {}", e.0)))?;
-        Ok(snapshot)
-    }
 }
 
 #[cfg(test)]

@@ -10,7 +10,7 @@
 //! - [`variables`]: the variable table that drives get/set, [`description`] (`modelDescription.xml`,
 //!   GUID) and [`docs`] (README and archive documentation);
 //! - [`logging`]: messages to the host's logger by category;
-//! - [`nan_safe`]: the JSON of FMU states, non-finite floats included;
+//! - [`state`]: the FMU state (save, check, restore, serialise), and [`nan_safe`] its JSON;
 //! - [`package`]: the `.fmu` archives.
 
 pub mod component;
@@ -22,6 +22,7 @@ pub mod logging;
 pub mod model;
 pub mod nan_safe;
 pub mod package;
+pub mod state;
 pub mod state_machine;
 #[cfg(test)]
 mod testing;

@@ -11,7 +11,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use super::guard::{into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle};
 use super::types::*;
-use crate::component::{instantiate, DynInstance, SavedState, Served};
+use crate::component::{instantiate, Served};
+use crate::state::serialized;
 use crate::instance::FmuError;
 use crate::logging::{Category, Logger};
 use crate::state_machine::Call;
@@ -340,15 +341,6 @@ pub unsafe fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fm
             Ok(Fmi2Status::Ok)
         })
     }
-}
-
-/// Serialise (or reuse the cached serialisation of) a saved state; returns its size.
-fn serialized(inst: &dyn DynInstance, saved: &mut SavedState) -> Result<usize, FmuError> {
-    if saved.serialized.is_none() {
-        let bytes = inst.serialize_state(saved)?;
-        saved.serialized = Some(bytes);
-    }
-    Ok(saved.serialized.as_ref().map_or(0, Vec::len))
 }
 
 /// Size in bytes of the serialised state.

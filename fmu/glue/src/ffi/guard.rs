@@ -9,7 +9,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
 use super::types::{Fmi2Component, Fmi2FmuState, Fmi2Status, Fmi2String};
-use crate::component::{DynInstance, SavedState};
+use crate::component::DynInstance;
+use crate::state::SavedState;
 use crate::instance::{CallResult, FmuError};
 use crate::state_machine::Call;
 
