@@ -50,15 +50,23 @@ into a buffer before it sets any input (the toolbox's default schedule, mono- or
 generally) hands the plant the torque read after the controller's previous step: a one-sample delay no FMU can \
 avoid, 7.5e-4 rad for ismc over 10 trials (measured by the same test, which checks it is exactly that delay).
 - **Checks**: every call goes through one FMI 2.0 state machine (a call in the wrong state returns `fmi2Error` with a \
-logged message and changes nothing); the GUID at `fmi2Instantiate`; `fmi2DoStep`'s communication point (it must be the \
-FMU's own time) and step size; the parameters at `fmi2ExitInitializationMode` (the message names the variable, its value \
-and what is allowed); non-finite values at `fmi2SetReal`. Any such error puts the instance into the error state, left by \
-`fmi2Reset` or `fmi2SetFMUstate`; a panic is caught and returns `fmi2Fatal`. NULL pointers are reported, never \
-dereferenced; a NULL logger and a NULL `fmuResourceLocation` are accepted. Instances are independent.
-- **FMU state**: `fmi2GetFMUstate`/`fmi2SetFMUstate` and `fmi2SerializeFMUstate`/`fmi2DeSerializeFMUstate` (JSON) save \
-and restore everything, the learned state included (RBF weights, fractional-operator histories, learned feed-forward). \
-A serialised state that contradicts its own configuration (edited by hand) is refused by `fmi2DeSerializeFMUstate` \
-with the reason logged.
+logged message and changes nothing); the GUID at `fmi2Instantiate`; `fmi2DoStep`'s communication point (the FMU's own \
+time within 1e-6 of a step or 1e-9 relative, never more than a tenth of a step, so a master that accumulates \
+`t += dt` runs 10⁷ steps and more), its step size, at most 10⁶ internal steps per call, and a defined `stopTime` \
+(stepping past it is `fmi2Error`); the parameters at `fmi2ExitInitializationMode` (the message names the variable, its \
+value and what is allowed; sizes are bounded, e.g. at most 10⁷ samples per trial, so no allocation can abort the host); \
+non-finite values at `fmi2SetReal`. Such an error puts the instance into the error state, left by `fmi2Reset` or \
+`fmi2SetFMUstate`; bad arguments (NULL pointers, a freed or foreign FMU state, a refused byte buffer) return \
+`fmi2Error` and leave the instance as it was; a panic is caught and returns `fmi2Fatal`. Instance and FMU-state \
+pointers are checked against a registry of live ones, never dereferenced to recognise them; messages reach the host's \
+logger after the call, so a logger may call back into the FMU. A NULL logger and a NULL `fmuResourceLocation` are \
+accepted. Instances are independent. A seeded fuzzer drives both FMUs through the C ABI (`fmu/fosmc/tests/fuzz.rs`).
+- **FMU state**: `fmi2GetFMUstate`/`fmi2SetFMUstate` and `fmi2SerializeFMUstate`/`fmi2DeSerializeFMUstate` (JSON; \
+non-finite values as the strings `NaN`, `Infinity`, `-Infinity`, so a state taken after an overflow restores too) save \
+and restore everything, the learned state included (RBF weights, fractional-operator histories, learned feed-forward, \
+a sample read ahead). A serialised state is checked against its own configuration before it is accepted (the \
+parameters valid, the library objects inside built from them, the FMU's copy of the configuration equal to the \
+controller's, the counters consistent); one edited by hand is refused with the reason logged.
 - **Logging**: categories `logStatusError` and `logStatusWarning` (always sent), `logEvents` (trial boundaries, state \
 save/restore) and `logCalls` (every call), the last two when debug logging is on.
 - **Not provided** (`fmi2Error` with a logged reason): directional derivatives, input interpolation, output \
