@@ -278,7 +278,7 @@ fn clip(a: (f64, f64), b: (f64, f64), (x0, x1, y0, y1): (f64, f64, f64, f64)) ->
             }
         }
     }
-    if !(t0 <= t1) {
+    if t0.is_nan() || t1.is_nan() || t0 > t1 {
         return None;
     }
     Some(((a.0 + t0 * dx, a.1 + t0 * dy), (a.0 + t1 * dx, a.1 + t1 * dy)))
@@ -432,7 +432,7 @@ mod tests {
         let run: Vec<(i32, i32)> = (0..1000).map(|i| (i / 100, if i % 2 == 0 { 0 } else { 50 + i % 7 })).collect();
         let out = m4(run);
         assert!(out.len() <= 40, "{}", out.len());
-        assert!(out.iter().any(|p| *p == (3, 56)));
+        assert!(out.contains(&(3, 56)));
     }
 
     /// The failure of issue 10: a series that reverses every sample, with values far outside, 1e300 and NaN,

@@ -85,6 +85,9 @@ fn kinds() -> Vec<Kind> {
     ]
 }
 
+/// A saved state: (pointer, mode, steps, outputs read then (None if not readable), tainted, values set).
+type Saved = (Fmi2FmuState, Mode, u64, Option<Vec<f64>>, bool, Vec<(u32, f64)>);
+
 /// One live instance and its shadow.
 struct Live {
     kind: usize,
@@ -95,8 +98,8 @@ struct Live {
     reals: Vec<(u32, f64)>,
     /// Extreme values were set: steps and reads may fail with fmi2Error.
     tainted: bool,
-    /// Saved states: (pointer, mode, steps, outputs read then (None if not readable), tainted).
-    states: Vec<(Fmi2FmuState, Mode, u64, Option<Vec<f64>>, bool, Vec<(u32, f64)>)>,
+    /// Saved states and the shadow of their moment.
+    states: Vec<Saved>,
     _env: Box<Cell<u32>>,
 }
 

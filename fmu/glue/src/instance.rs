@@ -253,7 +253,8 @@ impl<M: Model> Instance<M> {
             )));
         }
         let internal_steps = h / quantum;
-        if !(internal_steps <= MAX_INTERNAL_STEPS) {
+        // NaN (a zero or NaN quantum) is refused too.
+        if internal_steps.is_nan() || internal_steps > MAX_INTERNAL_STEPS {
             return Err(FmuError::error(format!(
                 "communicationStepSize h = {h} s would take {internal_steps:e} internal steps of {quantum} s: at most \
                  {MAX_INTERNAL_STEPS:e} per fmi2DoStep"
