@@ -178,36 +178,36 @@ def max_abs_dq(r, nat) -> float:
     return max(float(np.max(np.abs(r[j][:n] - nat[j]))) for j in ("q1", "q2"))
 
 
+def assert_native_loop(container: str, method: str, containers, descriptions, native, torque_lag: int):
+    """The container's run equals `fosmc simulate`: q within TOL_Q at every sample; the container's torque
+    output `torque_lag` samples after the native sample it belongs to, within TOL_TAU."""
+    nat = native(method)
+    r = run(containers[container], method_number(descriptions, method))
+    dq = max_abs_dq(r, nat)
+    assert dq <= TOL_Q, f"{method}: {container} container max|dq| = {dq:.3e} rad vs fosmc simulate"
+    n = len(nat)
+    for j, u in zip(TORQUE, ("u1", "u2")):
+        dtau = float(np.max(np.abs(r[j][torque_lag:n + torque_lag] - nat[u])))
+        assert dtau <= TOL_TAU, f"{method}: {container} {j} differs by {dtau:.3e} N.m from the native sample"
+    return r
+
+
 # --------------------------------------------------------------------------------------------------
 # The tests
 # --------------------------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("method", METHODS)
 def test_fmpy_container_runs_the_native_loop(method, containers, descriptions, native):
-    nat = native(method)
-    r = run(containers["fmpy"], method_number(descriptions, method))
-    dq = max_abs_dq(r, nat)
-    assert dq <= TOL_Q, f"{method}: fmpy container max|dq| = {dq:.3e} rad vs fosmc simulate"
     # After the exchange at t_n the controller's outputs are the sample at t_n (direct feedthrough).
-    n = len(nat)
-    for j, u in zip(TORQUE, ("u1", "u2")):
-        dtau = float(np.max(np.abs(r[j][:n] - nat[u])))
-        assert dtau <= TOL_TAU, f"{method}: {j} differs by {dtau:.3e} N.m from the native sample"
+    assert_native_loop("fmpy", method, containers, descriptions, native, torque_lag=0)
 
 
 @pytest.mark.parametrize("method", METHODS)
 def test_toolbox_sequential_container_runs_the_native_loop(method, containers, descriptions, native):
-    nat = native(method)
-    r = run(containers["toolbox-sequential"], method_number(descriptions, method))
-    dq = max_abs_dq(r, nat)
-    assert dq <= TOL_Q, f"{method}: toolbox sequential container max|dq| = {dq:.3e} rad vs fosmc simulate"
     # The toolbox copies an FMU's outputs right after its doStep, so the container's tau at t_n is the torque
     # held over [t_(n-1), t_n); at t_0 it is the sample at t_0, read in initialization mode (feedthrough).
-    n = len(nat)
-    for j, u in zip(TORQUE, ("u1", "u2")):
-        assert r[j][0] == nat[u][0]
-        dtau = float(np.max(np.abs(r[j][1:n + 1] - nat[u])))
-        assert dtau <= TOL_TAU, f"{method}: {j} differs by {dtau:.3e} N.m from the native sample"
+    r = assert_native_loop("toolbox-sequential", method, containers, descriptions, native, torque_lag=1)
+    assert all(r[j][0] == native(method)[u][0] for j, u in zip(TORQUE, ("u1", "u2")))
 
 
 def delayed_loop(open_fmu, method: str, steps: int) -> np.ndarray:

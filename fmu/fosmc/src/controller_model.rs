@@ -24,7 +24,7 @@ use fosmc::{ControlOutput, Controller, ControllerConfig, FractionalMethod, Measu
 
 use fmu_glue::{Access, EnumType, Initial, Model, ModelError, ModelInfo, Variability, Variable};
 
-use crate::rename_fields;
+use crate::{arm_parameters, rename_fields};
 
 /// Relative tolerance on `h == sample_time`. A master that computes `h` as the difference of two
 /// communication points (fmpy does: `t_(n+1) - t_n`) is off by a few ulp of `t`, i.e. ~1e-12 relative.
@@ -241,9 +241,8 @@ fn table() -> Vec<Variable<ControllerModel>> {
     let rad_s = Some("rad/s");
     let rad_s2 = Some("rad/s2");
     let nm = Some("N.m");
-    let (inertia, moment, accel) = (Some("kg.m2"), Some("kg.m"), Some("m/s2"));
     let (disc, exact) = (Variability::Discrete, Initial::Exact);
-    vec![
+    let mut table = vec![
         // Parameters 1..: SPEC section 3.
         V::parameter(1, "method", format!("Controller (Integer, not Enumeration: every master can set it): {}", METHOD.legend()), Access::integer(|m: &ControllerModel| m.ints.method, |m: &mut ControllerModel, v| m.ints.method = v)),
         V::parameter(2, "sample_time", "Sample time dt; every fmi2DoStep must have h = sample_time", real!(s, |m| m.config.sample_time)),
@@ -267,14 +266,6 @@ fn table() -> Vec<Variable<ControllerModel>> {
         V::parameter(20, "boundary_layer", "phi > 0 replaces sign(s) by sat(s/phi); 0 = pure sign", real!(None, |m| m.config.boundary_layer)),
         V::parameter(21, "keep_weights", "Keep the RBF weights from one trial to the next", Access::boolean(|m: &ControllerModel| m.config.keep_weights, |m: &mut ControllerModel, v| m.config.keep_weights = v)),
         V::parameter(22, "disturbance_feedforward", "Add the known disturbance F(t) to u (the paper's eq. 13)", Access::boolean(|m: &ControllerModel| m.config.disturbance_feedforward, |m: &mut ControllerModel, v| m.config.disturbance_feedforward = v)),
-        // The nominal arm (issue 10, item 9): the controller's model is model_scale × these (defaults: the
-        // paper's arm, the plant FMU's defaults). Appended with new value references.
-        V::parameter(23, "nu", "Nominal arm: nu of M(q) (eq. 35), scaled by model_scale", real!(inertia, |m| m.config.arm.nu)),
-        V::parameter(24, "a", "Nominal arm: a of M(q), scaled by model_scale", real!(inertia, |m| m.config.arm.a)),
-        V::parameter(25, "b", "Nominal arm: b of M(q) and C(q, dq), scaled by model_scale", real!(inertia, |m| m.config.arm.b)),
-        V::parameter(26, "g1", "Nominal arm: first gravity coefficient, scaled by model_scale", real!(moment, |m| m.config.arm.g1)),
-        V::parameter(27, "g2", "Nominal arm: second gravity coefficient, scaled by model_scale", real!(moment, |m| m.config.arm.g2)),
-        V::parameter(28, "g", "Nominal arm: gravitational acceleration", real!(accel, |m| m.config.arm.g)),
         // Inputs 100..: the measurement and the external reference.
         V::input(100, "q1", "Measured angle of joint 1", real_in!(rad, |m| m.measurement.q[0])),
         V::input(101, "q2", "Measured angle of joint 2 (relative to link 1)", real_in!(rad, |m| m.measurement.q[1])),
@@ -303,7 +294,11 @@ fn table() -> Vec<Variable<ControllerModel>> {
         V::calculated(300, "samples_per_trial", "round(trial_length / sample_time); 0 = endless", &["trial_length", "sample_time"], Access::integer_out(|m: &ControllerModel| m.samples_per_trial())),
         // Constants 400..
         V::constant(400, "library_version", "Version of the fosmc library inside", Access::string(|_: &ControllerModel| fosmc_version().to_string())),
-    ]
+    ];
+    // The nominal arm (issue 10, item 9), appended with new value references 23..28: the controller's
+    // model is model_scale × these (defaults: the paper's arm, the plant FMU's defaults).
+    table.extend(arm_parameters(23, "Nominal arm (the model is model_scale × nu, a, b, g1, g2): ", |m: &ControllerModel| m.config.arm, |m: &mut ControllerModel| &mut m.config.arm));
+    table
 }
 
 /// Version of the `fosmc` crate this FMU was built from (the workspace shares one version).

@@ -17,7 +17,8 @@ pub mod plant_model;
 pub use controller_model::ControllerModel;
 pub use plant_model::PlantModel;
 
-use fmu_glue::ModelError;
+use fmu_glue::{Access, ModelError, Variable};
+use fosmc::ArmParameters;
 
 fmu_glue::export_fmi2!(ControllerModel, PlantModel);
 
@@ -31,4 +32,27 @@ pub fn rename_fields(err: fosmc::Error, rename: fn(&str) -> Option<&'static str>
         }
         other => ModelError(other.to_string()),
     }
+}
+
+/// The six arm parameters `nu, a, b, g1, g2, g` (eq. 35) as FMU parameters with value references
+/// `first_vr ..= first_vr + 5`, each description prefixed by `prefix`: the plant FMU's arm and the
+/// controller FMU's nominal arm share their names, units and descriptions. `arm` reads the model's
+/// parameters, `arm_mut` writes them.
+pub fn arm_parameters<M: 'static>(first_vr: u32, prefix: &str, arm: fn(&M) -> ArmParameters, arm_mut: fn(&mut M) -> &mut ArmParameters) -> Vec<Variable<M>> {
+    type Field = fn(&mut ArmParameters) -> &mut f64;
+    let rows: [(&str, &str, &'static str, Field); 6] = [
+        ("nu", "nu of M(q) (eq. 35)", "kg.m2", |a| &mut a.nu),
+        ("a", "a = q01 of M(q)", "kg.m2", |a| &mut a.a),
+        ("b", "b = q02 of M(q) and C(q, dq)", "kg.m2", |a| &mut a.b),
+        ("g1", "First gravity coefficient (15)", "kg.m", |a| &mut a.g1),
+        ("g2", "Second gravity coefficient (8.75)", "kg.m", |a| &mut a.g2),
+        ("g", "Gravitational acceleration", "m/s2", |a| &mut a.g),
+    ];
+    rows.iter()
+        .zip(first_vr..)
+        .map(|(&(name, description, unit, field), vr)| {
+            let access = Access::real(Some(unit), move |m: &M| *field(&mut arm(m)), move |m: &mut M, v| *field(arm_mut(m)) = v);
+            Variable::parameter(vr, name, format!("{prefix}{description}"), access)
+        })
+        .collect()
 }

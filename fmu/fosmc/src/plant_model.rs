@@ -17,7 +17,7 @@ use fosmc::{ArmState, ControllerConfig, TwoLinkArm};
 use crate::controller_model::fosmc_version;
 use fmu_glue::{Access, EnumType, Initial, Model, ModelError, ModelInfo, Variability, Variable};
 
-use crate::rename_fields;
+use crate::{arm_parameters, rename_fields};
 
 /// Relative tolerance on `h` being an integer multiple of `step_size` (see
 /// [`crate::controller_model::STEP_SIZE_TOLERANCE`] for why it is not 0).
@@ -92,18 +92,10 @@ fn table() -> Vec<Variable<PlantModel>> {
     let rad = Some("rad");
     let rad_s = Some("rad/s");
     let nm = Some("N.m");
-    let inertia = Some("kg.m2");
-    let moment = Some("kg.m");
-    let accel = Some("m/s2");
     let (cont, calc) = (Variability::Continuous, Initial::Calculated);
-    vec![
-        // Parameters 1..: SPEC sections 1 and 2.
-        V::parameter(1, "nu", "nu of M(q) (eq. 35)", real!(inertia, |m| m.config.arm.nu)),
-        V::parameter(2, "a", "a = q01 of M(q)", real!(inertia, |m| m.config.arm.a)),
-        V::parameter(3, "b", "b = q02 of M(q) and C(q, dq)", real!(inertia, |m| m.config.arm.b)),
-        V::parameter(4, "g1", "First gravity coefficient (15)", real!(moment, |m| m.config.arm.g1)),
-        V::parameter(5, "g2", "Second gravity coefficient (8.75)", real!(moment, |m| m.config.arm.g2)),
-        V::parameter(6, "g", "Gravitational acceleration", real!(accel, |m| m.config.arm.g)),
+    // Parameters 1..: SPEC sections 1 and 2 (1-6: the arm).
+    let mut table = arm_parameters(1, "", |m: &PlantModel| m.config.arm, |m: &mut PlantModel| &mut m.config.arm);
+    table.extend([
         V::parameter(7, "disturbance_enabled", "Apply the disturbance pulse F(t) on both joints", Access::boolean(|m: &PlantModel| m.config.disturbance.enabled, |m: &mut PlantModel, v| m.config.disturbance.enabled = v)),
         V::parameter(8, "disturbance_amplitude", "Peak of F(t)", real!(nm, |m| m.config.disturbance.amplitude)),
         V::parameter(9, "disturbance_centre", "Time of the peak within a trial", real!(s, |m| m.config.disturbance.centre)),
@@ -127,7 +119,8 @@ fn table() -> Vec<Variable<PlantModel>> {
         V::calculated(300, "steps_per_trial", "round(trial_length / step_size); 0 = endless", &["trial_length", "step_size"], Access::integer_out(|m: &PlantModel| m.steps_per_trial_value().unwrap_or(0).min(i32::MAX as u64) as i32)),
         // Constants 400..
         V::constant(400, "library_version", "Version of the fosmc library inside", Access::string(|_: &PlantModel| fosmc_version().to_string())),
-    ]
+    ]);
+    table
 }
 
 impl Model for PlantModel {

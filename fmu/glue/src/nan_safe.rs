@@ -166,27 +166,22 @@ impl<S: ser::SerializeMap> ser::SerializeMap for Ser<S> {
     }
 }
 
-impl<S: ser::SerializeStruct> ser::SerializeStruct for Ser<S> {
-    type Ok = S::Ok;
-    type Error = S::Error;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, key: &'static str, v: &T) -> Result<(), S::Error> {
-        self.0.serialize_field(key, &Wrap(v))
-    }
-    fn end(self) -> Result<S::Ok, S::Error> {
-        self.0.end()
-    }
+macro_rules! keyed_compound {
+    ($($trait:ident),*) => {$(
+        impl<S: ser::$trait> ser::$trait for Ser<S> {
+            type Ok = S::Ok;
+            type Error = S::Error;
+            fn serialize_field<T: Serialize + ?Sized>(&mut self, key: &'static str, v: &T) -> Result<(), S::Error> {
+                self.0.serialize_field(key, &Wrap(v))
+            }
+            fn end(self) -> Result<S::Ok, S::Error> {
+                self.0.end()
+            }
+        }
+    )*};
 }
 
-impl<S: ser::SerializeStructVariant> ser::SerializeStructVariant for Ser<S> {
-    type Ok = S::Ok;
-    type Error = S::Error;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, key: &'static str, v: &T) -> Result<(), S::Error> {
-        self.0.serialize_field(key, &Wrap(v))
-    }
-    fn end(self) -> Result<S::Ok, S::Error> {
-        self.0.end()
-    }
-}
+keyed_compound!(SerializeStruct, SerializeStructVariant);
 
 // ------------------------------------------------------------------------------------------------
 // Reading: a Deserializer over a parsed JSON value that reads the strings back as floats.
