@@ -1,3 +1,4 @@
+#![cfg(feature = "figures")]
 //! The figures of a real run stay readable: every pixel of a method's colour lies inside a plot area (issue
 //! 10: the FISM/RFISM torques, which reverse almost every sample, covered titles, axes and the next panel).
 
