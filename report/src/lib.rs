@@ -11,6 +11,8 @@ pub mod csv;
 #[cfg(feature = "figures")]
 pub mod figures;
 pub mod paper;
+#[cfg(feature = "figures")]
+pub mod plot;
 mod pool;
 mod run;
 pub mod sweep;

@@ -60,7 +60,7 @@ fn bad_value_references_and_types_are_errors_and_reset_recovers() {
     expect_error(c.do_step(0.0, DT, true), "vr", &["illegal call sequence", "error"]);
     FmiInstance::reset(&mut c).expect("reset from error");
     FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None).unwrap();
-    expect_error(c.set_real(&[vr(&ci, "method")], &[2.0]), "vr", &["`method`", "Enumeration", "fmi2SetInteger"]);
+    expect_error(c.set_real(&[vr(&ci, "method")], &[2.0]), "vr", &["`method`", "of type Integer, not Real"]);
     FmiInstance::reset(&mut c).unwrap();
     expect_error(c.set_boolean(&[vr(&ci, "beta")], &[1]), "vr", &["`beta`", "Real", "not Boolean"]);
     FmiInstance::reset(&mut c).unwrap();
@@ -354,7 +354,7 @@ fn null_pointers_are_reported_never_dereferenced() {
 fn a_tampered_state_is_refused_at_deserialization() {
     // A hand-edited state whose controller claims a fractional reaching law (fism) but carries the
     // operators of ismc contradicts its own configuration: fmi2DeSerializeFMUstate refuses it with a
-    // logged reason (the instance enters the error state), and the process and other instances run on.
+    // logged reason (refused: the instance stays as it was), and the process and other instances run on.
     let ci = controller_import();
     let mut c = start_controller(&ci, "tampered", 1);
     let state = c.get_fmu_state().unwrap();

@@ -1,5 +1,5 @@
 //! One FMU instance: the shared state machine, the logger, and get/set through the variable table, around
-//! a [`Model`]. Everything here is safe Rust; [`crate::ffi`] converts the C arguments and calls it.
+//! a [`Model`] (its FMU state, saved, restored and serialised, is [`crate::state`]'s). Everything here is safe Rust; [`crate::ffi`] converts the C arguments and calls it.
 //!
 //! Error policy: a call refused by the state machine, or a function this FMU does not provide, returns
 //! `fmi2Error` with a logged reason and leaves the state unchanged. Any other `fmi2Error` (bad value
@@ -12,7 +12,6 @@ use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use serde::{Deserialize, Serialize};
 
 use crate::ffi::types::Fmi2Status;
 use crate::logging::{c_string, Category, Logger};
@@ -54,27 +53,15 @@ type SetterOf<M, T> = for<'a> fn(&'a Access<M>) -> Option<&'a Option<Setter<M, T
 /// What every instance method returns.
 pub type CallResult<T = ()> = Result<T, FmuError>;
 
-/// Everything `fmi2GetFMUstate` saves: the model's state (parameters, inputs, outputs, learned state)
-/// and the instance's time and mode. It is also what `fmi2SerializeFMUstate` writes, as JSON.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Snapshot<S> {
-    /// The GUID of the FMU it was taken from (checked on restore).
-    pub guid: String,
-    /// State-machine state at the time.
-    pub mode: Mode,
-    /// From `fmi2SetupExperiment`.
-    pub start_time: f64,
-    /// The model's own state ([`Model::save`]).
-    pub model: S,
-}
-
 /// An instance of model `M`.
 pub struct Instance<M: Model> {
-    guid: String,
-    logger: Logger,
-    mode: Mode,
-    start_time: f64,
-    model: M,
+    pub(crate) guid: String,
+    pub(crate) logger: Logger,
+    pub(crate) mode: Mode,
+    pub(crate) start_time: f64,
+    /// `stopTime` when the host defined it: stepping past it is an error (FMI 2.0, `fmi2SetupExperiment`).
+    pub(crate) stop_time: Option<f64>,
+    pub(crate) model: M,
     /// The model's variable table (fixed for the instance's life).
     table: Arc<[Variable<M>]>,
     /// Where the model was instantiated from (for `fmi2Reset`).
@@ -83,9 +70,29 @@ pub struct Instance<M: Model> {
     strings: Vec<CString>,
 }
 
-/// Time tolerance of a communication point, in units of the model's time quantum: a master that adds
-/// `h` up step by step drifts by ~n·ulp(t) (5e-10 s after 50 000 steps), far below this.
+/// Absolute time tolerance of a communication point, in units of the model's time quantum.
 pub const TIME_TOLERANCE: f64 = 1e-6;
+
+/// Relative time tolerance of a communication point (of the time itself). A master that adds `h = 1 ms`
+/// up step by step drifts from n·h by ~1.6e-10 relative after 10⁷ steps (1.6e-6 s at t = 10⁴ s, measured
+/// in the test below): an absolute 1e-6 h alone refuses it after ~3·10⁵ steps.
+pub const RELATIVE_TIME_TOLERANCE: f64 = 1e-9;
+
+/// The relative tolerance never exceeds this fraction of a time quantum, so a skipped or repeated step is
+/// always recognised (beyond t ≈ 10⁸ quanta a drifting master is refused rather than misread).
+pub const MAX_TIME_TOLERANCE: f64 = 0.1;
+
+/// At most this many internal steps (`h / time_quantum`) in one `fmi2DoStep`: a call asking for more
+/// (or a state with an absurd step size) is an `fmi2Error` instead of a call that does not return.
+pub const MAX_INTERNAL_STEPS: f64 = 1e6;
+
+/// Whether communication point `t` matches the FMU's time `now` for a model of time quantum `quantum`:
+/// within 1e-6 quantum, or within 1e-9 of the time, but never more than a tenth of a quantum.
+pub fn same_time(t: f64, now: f64, quantum: f64) -> bool {
+    let relative = (RELATIVE_TIME_TOLERANCE * t.abs().max(now.abs())).min(MAX_TIME_TOLERANCE * quantum);
+    let tolerance = (TIME_TOLERANCE * quantum).max(relative);
+    t.is_finite() && (t - now).abs() <= tolerance
+}
 
 impl<M: Model> Instance<M> {
     /// A new instance of `model` (as [`Model::instantiate`] built it from `resources`) in the
@@ -97,6 +104,7 @@ impl<M: Model> Instance<M> {
             logger,
             mode: Mode::Instantiated,
             start_time: 0.0,
+            stop_time: None,
             model,
             table,
             resources: resources.map(Path::to_path_buf),
@@ -181,12 +189,19 @@ impl<M: Model> Instance<M> {
         self.logger.set_debug_logging(logging_on, categories).map_err(FmuError::error)
     }
 
-    /// `fmi2SetupExperiment`: remember the start time (tolerance and stop time are not used).
-    pub fn setup_experiment(&mut self, start_time: f64) -> CallResult {
+    /// `fmi2SetupExperiment`: remember the start time and, when defined, the stop time (the tolerance is
+    /// not used by a fixed-step FMU).
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult {
         if !start_time.is_finite() {
             return Err(FmuError::error(format!("startTime = {start_time} is not finite")));
         }
+        if let Some(stop) = stop_time {
+            if !(stop.is_finite() && stop >= start_time) {
+                return Err(FmuError::error(format!("stopTime = {stop} must be a finite time >= startTime = {start_time}")));
+            }
+        }
         self.start_time = start_time;
+        self.stop_time = stop_time;
         Ok(())
     }
 
@@ -214,6 +229,7 @@ impl<M: Model> Instance<M> {
         self.model = M::instantiate(self.resources.as_deref()).map_err(|e| FmuError::error(e.0))?;
         self.table = self.model.variables();
         self.start_time = 0.0;
+        self.stop_time = None;
         self.mode = Mode::Instantiated;
         Ok(())
     }
@@ -229,12 +245,27 @@ impl<M: Model> Instance<M> {
             return Err(FmuError::error(format!("communicationStepSize h = {h} s must be a finite number > 0")));
         }
         let now = self.time();
-        let tolerance = TIME_TOLERANCE * self.model.time_quantum();
-        if !t.is_finite() || (t - now).abs() > tolerance {
+        let quantum = self.model.time_quantum();
+        if !same_time(t, now, quantum) {
             return Err(FmuError::error(format!(
                 "currentCommunicationPoint t = {t} s does not match this FMU's time {now} s: steps must follow each other \
                  without gaps or repeats (restore a saved FMU state to go back)"
             )));
+        }
+        let internal_steps = h / quantum;
+        // NaN (a zero or NaN quantum) is refused too.
+        if internal_steps.is_nan() || internal_steps > MAX_INTERNAL_STEPS {
+            return Err(FmuError::error(format!(
+                "communicationStepSize h = {h} s would take {internal_steps:e} internal steps of {quantum} s: at most \
+                 {MAX_INTERNAL_STEPS:e} per fmi2DoStep"
+            )));
+        }
+        if let Some(stop) = self.stop_time {
+            if !same_time(now + h, stop, quantum) && now + h > stop {
+                return Err(FmuError::error(format!(
+                    "a step of h = {h} s from t = {now} s goes past stopTime = {stop} s (fmi2SetupExperiment)"
+                )));
+            }
         }
         let mut events = Vec::new();
         let result = self.model.do_step(h, &mut events);
@@ -284,8 +315,17 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// Let the model bring feedthrough outputs up to date before a read ([`Model::update_outputs`]).
+    fn prepare_read(&mut self) -> CallResult {
+        if matches!(self.mode, Mode::InitializationMode | Mode::StepComplete) {
+            self.model.update_outputs().map_err(|e| FmuError::error(e.0))?;
+        }
+        Ok(())
+    }
+
     /// `fmi2GetReal`.
-    pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> CallResult {
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
+        self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             let v = self.variable(*vr)?;
             match &v.access {
@@ -297,7 +337,8 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetInteger` (Integers and Enumerations).
-    pub fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> CallResult {
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
+        self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             let v = self.variable(*vr)?;
             match &v.access {
@@ -309,7 +350,8 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetBoolean`.
-    pub fn get_boolean(&self, vrs: &[u32], out: &mut [bool]) -> CallResult {
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult {
+        self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             let v = self.variable(*vr)?;
             match &v.access {
@@ -322,6 +364,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetString`: the strings stay valid until the next `fmi2GetString` on this instance.
     pub fn get_string(&mut self, vrs: &[u32]) -> CallResult<Vec<*const std::ffi::c_char>> {
+        self.prepare_read()?;
         let mut strings = Vec::with_capacity(vrs.len());
         for vr in vrs {
             let v = self.variable(*vr)?;
@@ -417,49 +460,82 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2GetFMUstate`: a copy of everything.
-    pub fn snapshot(&self) -> Snapshot<M::State> {
-        Snapshot { guid: self.guid.clone(), mode: self.mode, start_time: self.start_time, model: self.model.save() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::Counter;
+
+    fn running(dt: f64, stop_time: Option<f64>) -> Instance<Counter> {
+        let logger = Logger::new(None, std::ptr::null_mut(), "time", false);
+        let mut i = Instance::new("guid", logger, None, Counter { gain: 1.0, dt, ..Counter::default() });
+        i.setup_experiment(0.0, stop_time).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        i
     }
 
-    /// `fmi2SetFMUstate`: back to a snapshot of this FMU (the mode included). The model checks its part
-    /// before anything changes.
-    pub fn restore(&mut self, snapshot: &Snapshot<M::State>) -> CallResult {
-        if snapshot.guid != self.guid {
-            return Err(FmuError::error(format!("the FMU state is of GUID {}, this FMU is {}", snapshot.guid, self.guid)));
+    /// Issue 10, item 3: a master that accumulates `t += 0.001` is accepted for 10⁷ steps (it was refused
+    /// at step 334,586 with an absolute tolerance of 1e-6 h); a skipped or repeated step is still refused.
+    #[test]
+    fn a_master_accumulating_its_time_is_accepted_for_ten_million_steps() {
+        let h = 1e-3;
+        let mut i = running(h, None);
+        let mut t = 0.0_f64;
+        let mut worst = 0.0_f64;
+        for n in 0..10_000_000u64 {
+            if let Err(e) = i.do_step(t, h) {
+                panic!("step {n} at t = {t} refused: {}", e.message);
+            }
+            t += h;
+            worst = worst.max((t - (n + 1) as f64 * h).abs());
         }
-        if snapshot.mode == Mode::Fatal {
-            return Err(FmuError::error("the FMU state was taken in the fatal state"));
-        }
-        if !snapshot.start_time.is_finite() {
-            return Err(FmuError::error(format!("the FMU state has start time {}", snapshot.start_time)));
-        }
-        self.model.restore(&snapshot.model).map_err(|e| FmuError::error(format!("the FMU state is refused: {}", e.0)))?;
-        self.mode = snapshot.mode;
-        self.start_time = snapshot.start_time;
-        self.log(Fmi2Status::Ok, Category::Events, &format!("FMU state restored: t = {} s, state {}", self.time(), self.mode.name()));
-        Ok(())
+        assert_eq!(i.model().steps, 10_000_000);
+        assert!(worst > 1e-6 * h, "the master drifted by only {worst:e} s: the test would not test the tolerance");
+        assert!(i.do_step(t + h, h).is_err(), "a skipped step must be refused");
+        assert!(i.do_step(t - h, h).is_err(), "a repeated step must be refused");
+        assert!(i.do_step(t, h).is_ok());
     }
 
-    /// `fmi2SerializeFMUstate`: the snapshot as JSON (exact: floats round-trip).
-    pub fn serialize(snapshot: &Snapshot<M::State>) -> CallResult<Vec<u8>> {
-        serde_json::to_vec(snapshot).map_err(|e| FmuError::error(format!("cannot serialise the FMU state: {e}")))
+    #[test]
+    fn same_time_bounds() {
+        assert!(same_time(1.0, 1.0 + 1e-10, 1e-3));
+        assert!(!same_time(1.0, 1.001, 1e-3));
+        // The relative part is capped at a tenth of a quantum: at 1e9 s a whole step is not "the same time".
+        assert!(!same_time(1e9, 1e9 + 1e-3, 1e-3));
+        assert!(!same_time(f64::NAN, 0.0, 1e-3));
     }
 
-    /// `fmi2DeSerializeFMUstate`: parse bytes written by [`Instance::serialize`] for this FMU.
-    pub fn deserialize(&self, bytes: &[u8]) -> CallResult<Snapshot<M::State>> {
-        let id = self.model.info().identifier;
-        let not_ours =
-            |e: serde_json::Error| FmuError::error(format!("the {} bytes are not a serialised state of {id}: {e}", bytes.len()));
-        // The GUID first, so that a state of another FMU is named as such.
-        #[derive(Deserialize)]
-        struct Header {
-            guid: String,
+    /// FMI 2.0 (`fmi2SetupExperiment`): with stopTime defined, a step past it is fmi2Error; up to it (within
+    /// the time tolerance) is fine.
+    #[test]
+    fn stepping_past_a_defined_stop_time_is_an_error() {
+        let mut i = running(0.1, Some(0.3));
+        let mut t = 0.0;
+        for _ in 0..3 {
+            i.do_step(t, 0.1).unwrap();
+            t += 0.1;
         }
-        let header: Header = serde_json::from_slice(bytes).map_err(not_ours)?;
-        if header.guid != self.guid {
-            return Err(FmuError::error(format!("the serialised state is of GUID {}, this FMU is {}", header.guid, self.guid)));
-        }
-        serde_json::from_slice(bytes).map_err(not_ours)
+        let e = i.do_step(t, 0.1).unwrap_err();
+        assert_eq!(e.status, Fmi2Status::Error);
+        assert!(e.message.contains("stopTime = 0.3"), "{}", e.message);
+        let logger = Logger::new(None, std::ptr::null_mut(), "stop", false);
+        let mut j = Instance::new("guid", logger, None, Counter::default());
+        assert!(j.setup_experiment(1.0, Some(0.5)).is_err(), "stopTime before startTime");
+    }
+
+    /// Item 4: a step that would take more than MAX_INTERNAL_STEPS internal steps is refused at once (a
+    /// state whose step size was edited to 1e-300 made fmi2DoStep loop for ever).
+    #[test]
+    fn a_step_of_too_many_internal_steps_is_refused() {
+        let mut i = running(1e-3, None);
+        let e = i.do_step(0.0, 1e4).unwrap_err();
+        assert!(e.message.contains("internal steps"), "{}", e.message);
+        let mut tiny = running(1e-300, None);
+        assert!(tiny.do_step(0.0, 1e-3).is_err());
+        let mut zero = running(0.0, None);
+        assert!(zero.do_step(0.0, 1e-3).is_err());
+        assert!(i.do_step(0.0, 1e3).is_ok(), "10^6 internal steps are allowed");
     }
 }

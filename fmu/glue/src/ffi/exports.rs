@@ -9,9 +9,10 @@
 use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use super::guard::{out_param, saved_state, slice_in, slice_out, string_arg, with_instance, Handle};
+use super::guard::{into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle};
 use super::types::*;
-use crate::component::{instantiate, DynInstance, SavedState, Served};
+use crate::component::{instantiate, Served};
+use crate::state::serialized;
 use crate::instance::FmuError;
 use crate::logging::{Category, Logger};
 use crate::state_machine::Call;
@@ -97,6 +98,7 @@ pub unsafe fn fmi2Instantiate(
         let logger = Logger::new(logger_fn, environment, name.as_deref().unwrap_or("(NULL)"), logging_on != FMI2_FALSE);
         let fail = |logger: &Logger, message: &str| {
             logger.log(Fmi2Status::Error, Category::Error, &format!("fmi2Instantiate: {message}"));
+            logger.flush();
             std::ptr::null_mut()
         };
         if name.as_deref().is_none_or(str::is_empty) {
@@ -120,10 +122,17 @@ pub unsafe fn fmi2Instantiate(
                         instance.identifier()
                     )
                 });
-                Handle::into_component(instance)
+                logger.flush();
+                let (sink, messages) = (instance.logger().sink(), instance.logger().take_messages());
+                let c = Handle::into_component(instance);
+                for (status, category, message) in messages {
+                    sink.send(status, category, &message);
+                }
+                c
             }
             Err(message) => {
                 logger.log(Fmi2Status::Error, Category::Error, &message);
+                logger.flush();
                 std::ptr::null_mut()
             }
         }
@@ -141,7 +150,7 @@ pub unsafe fn fmi2FreeInstance(c: Fmi2Component) {
     }
     let status = unsafe { with_instance(c, Call::FreeInstance, String::new, |_| Ok(Fmi2Status::Ok)) };
     if status == Fmi2Status::Ok {
-        let released = catch_unwind(AssertUnwindSafe(|| unsafe { Handle::release(c) }));
+        let released = catch_unwind(AssertUnwindSafe(|| Handle::release(c)));
         if released.is_err() {
             eprintln!("fmu-glue: fmi2FreeInstance: internal error (panic) while freeing the instance");
         }
@@ -160,14 +169,14 @@ pub unsafe fn fmi2SetDebugLogging(
             let raw = slice_in(categories, n_categories, "categories[]")?;
             let names = raw
                 .iter()
-                .map(|s| string_arg(*s).ok_or_else(|| FmuError::error("a category name is NULL")))
+                .map(|s| string_arg(*s).ok_or_else(|| FmuError::refused("a category name is NULL")))
                 .collect::<Result<Vec<_>, _>>()?;
             ok(inst.set_debug_logging(logging_on != FMI2_FALSE, &names))
         })
     }
 }
 
-/// Remember the start time (tolerance and stop time are not used by a fixed-step FMU).
+/// Remember the start time and the stop time (when defined); the tolerance is not used by a fixed-step FMU.
 pub unsafe fn fmi2SetupExperiment(
     c: Fmi2Component,
     tolerance_defined: Fmi2Boolean,
@@ -181,7 +190,7 @@ pub unsafe fn fmi2SetupExperiment(
             c,
             Call::SetupExperiment,
             || format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}"),
-            |inst| ok(inst.setup_experiment(start_time)),
+            |inst| ok(inst.setup_experiment(start_time, (stop_time_defined != FMI2_FALSE).then_some(stop_time))),
         )
     }
 }
@@ -298,7 +307,7 @@ pub unsafe fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi
         with_instance(c, Call::GetFmuState, String::new, |inst| {
             let slot = out_param(state, "FMUstate")?;
             if slot.is_null() {
-                *slot = Box::into_raw(Box::new(inst.save_state())) as Fmi2FmuState;
+                *slot = into_state(inst.save_state());
             } else {
                 let saved = saved_state(*slot, "*FMUstate")?;
                 inst.save_state_into(saved);
@@ -325,23 +334,13 @@ pub unsafe fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fm
         with_instance(c, Call::FreeFmuState, String::new, |_inst| {
             let slot = out_param(state, "FMUstate")?;
             if !slot.is_null() {
-                let saved = saved_state(*slot, "*FMUstate")?;
-                saved.invalidate();
-                drop(Box::from_raw(saved as *mut SavedState));
+                saved_state(*slot, "*FMUstate")?;
+                release_state(*slot);
                 *slot = std::ptr::null_mut();
             }
             Ok(Fmi2Status::Ok)
         })
     }
-}
-
-/// Serialise (or reuse the cached serialisation of) a saved state; returns its size.
-fn serialized(inst: &dyn DynInstance, saved: &mut SavedState) -> Result<usize, FmuError> {
-    if saved.serialized.is_none() {
-        let bytes = inst.serialize_state(saved)?;
-        saved.serialized = Some(bytes);
-    }
-    Ok(saved.serialized.as_ref().map_or(0, Vec::len))
 }
 
 /// Size in bytes of the serialised state.
@@ -363,7 +362,7 @@ pub unsafe fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, buffe
             let saved = saved_state(state, "FMUstate")?;
             let needed = serialized(inst, saved)?;
             if size < needed {
-                return Err(FmuError::error(format!("buffer of {size} bytes is too small: the state needs {needed} (fmi2SerializedFMUstateSize)")));
+                return Err(FmuError::refused(format!("buffer of {size} bytes is too small: the state needs {needed} (fmi2SerializedFMUstateSize)")));
             }
             let out = slice_out(buffer as *mut u8, needed, "serializedState[]")?;
             out.copy_from_slice(saved.serialized.as_deref().unwrap_or_default());
@@ -380,7 +379,7 @@ pub unsafe fn fmi2DeSerializeFMUstate(c: Fmi2Component, buffer: *const Fmi2Byte,
             let slot = out_param(state, "FMUstate")?;
             let fresh = inst.deserialize_state(bytes)?;
             if slot.is_null() {
-                *slot = Box::into_raw(Box::new(fresh)) as Fmi2FmuState;
+                *slot = into_state(fresh);
             } else {
                 let saved = saved_state(*slot, "*FMUstate")?;
                 *saved = fresh;
