@@ -30,7 +30,7 @@ pub fn grunwald_letnikov_offline(alpha: f64, dt: f64, x: &[f64]) -> Vec<f64> {
 /// Eight independent accumulators let the compiler vectorise; the order of summation is fixed, so the
 /// result is deterministic.
 #[inline]
-fn dot_reversed(w: &[f64], newest_last: &[f64]) -> f64 {
+pub(super) fn dot_reversed(w: &[f64], newest_last: &[f64]) -> f64 {
     let n = newest_last.len();
     let w = &w[..n];
     let mut acc = [0.0f64; 8];

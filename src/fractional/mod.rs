@@ -8,16 +8,20 @@
 //! D^α x(t_n) = dt^(-α) Σ_{j=0..n} w_j x_{n-j},   w_0 = 1,   w_j = w_{j-1} (1 - (α + 1)/j)
 //! ```
 //!
-//! The options are a short memory window, the Caputo form (the paper's eq. 23), and FOMCON's
-//! band-limited Oustaloup approximation discretised by Tustin.
+//! The options are a short memory window, the Caputo form (the paper's eq. 23), FOMCON's
+//! band-limited Oustaloup approximation discretised by Tustin, and `fast_grunwald_letnikov`: the same
+//! full-memory sum at constant cost per sample (a sum of exponentials for the old lags, `fast`).
 
+mod fast;
 mod grunwald;
 mod oustaloup;
+mod quadrature;
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check, Error, Result};
 pub use grunwald::{grunwald_letnikov_offline, grunwald_letnikov_weights};
+use fast::FastConvolution;
 use grunwald::Convolution;
 use oustaloup::OustaloupFilter;
 
@@ -36,12 +40,22 @@ pub enum FractionalMethod {
     Caputo,
     /// Oustaloup's band-limited rational approximation of s^α (FOMCON `oustapp`), Tustin-discretised.
     Oustaloup,
+    /// The full-memory Grünwald–Letnikov sum at constant cost and memory per sample: the last 64 lags
+    /// directly, the older ones through a sum of 178 exponentials (within 1e-10 · Σ_j |w_j x_(n-j)| of the
+    /// direct sum). Orders in (-1, 1).
+    FastGrunwaldLetnikov,
 }
 
 impl FractionalMethod {
     /// Every variant, in the FMU enumeration's order.
-    pub const ALL: [FractionalMethod; 4] =
-        [FractionalMethod::GrunwaldLetnikov, FractionalMethod::ShortMemory, FractionalMethod::Caputo, FractionalMethod::Oustaloup];
+    /// New variants are appended, so the FMU enumeration values of the others stay.
+    pub const ALL: [FractionalMethod; 5] = [
+        FractionalMethod::GrunwaldLetnikov,
+        FractionalMethod::ShortMemory,
+        FractionalMethod::Caputo,
+        FractionalMethod::Oustaloup,
+        FractionalMethod::FastGrunwaldLetnikov,
+    ];
 
     /// Name as in configs and the FMU.
     pub fn name(self) -> &'static str {
@@ -50,9 +64,23 @@ impl FractionalMethod {
             FractionalMethod::ShortMemory => "short_memory",
             FractionalMethod::Caputo => "caputo",
             FractionalMethod::Oustaloup => "oustaloup",
+            FractionalMethod::FastGrunwaldLetnikov => "fast_grunwald_letnikov",
         }
     }
+
+    /// Parse a name as [`FractionalMethod::name`] gives it; the error names `field` and lists the names.
+    pub fn from_name(field: &str, name: &str) -> Result<Self> {
+        FractionalMethod::ALL.into_iter().find(|m| m.name() == name).ok_or_else(|| {
+            let names: Vec<&str> = FractionalMethod::ALL.iter().map(|m| m.name()).collect();
+            Error::invalid(field, name, format!("one of {}", names.join(", ")))
+        })
+    }
 }
+
+/// Bytes of one `fast_grunwald_letnikov` operator, whatever its history length: 64 recursion weights,
+/// a doubled ring of the last 64 samples and 178 exponential modes of three values each (decay,
+/// coefficient, state), plus the struct (`FractionalDerivative` adds its order and the enum tag).
+pub const FAST_GRUNWALD_LETNIKOV_BYTES: usize = FastConvolution::STATE_BYTES;
 
 /// Settings of the fractional operators (SPEC §3). Defaults: full-memory GL; short memory of 1000
 /// samples; Oustaloup band [1e-3, 1e3] rad/s, order N = 5.
@@ -69,6 +97,9 @@ pub struct FractionalConfig {
     pub oustaloup_high: f64,
     /// Oustaloup order N (2N + 1 zero/pole pairs).
     pub oustaloup_order: usize,
+    /// With [`FractionalMethod::FastGrunwaldLetnikov`]: the Caputo form (for α > 0 act on `x - x(0)`),
+    /// as [`FractionalMethod::Caputo`] is for the direct sum. Default false (Riemann–Liouville).
+    pub fast_caputo: bool,
 }
 
 impl Default for FractionalConfig {
@@ -79,6 +110,7 @@ impl Default for FractionalConfig {
             oustaloup_low: 1e-3,
             oustaloup_high: 1e3,
             oustaloup_order: 5,
+            fast_caputo: false,
         }
     }
 }
@@ -122,6 +154,7 @@ impl FractionalConfig {
 enum Kernel {
     Convolution(Convolution),
     Oustaloup(OustaloupFilter),
+    Fast(FastConvolution),
 }
 
 /// An online fractional operator D^α: push one sample, get D^α at that sample (the current sample is
@@ -156,6 +189,12 @@ impl FractionalDerivative {
                     config.oustaloup_order,
                 ))
             }
+            FractionalMethod::FastGrunwaldLetnikov => {
+                if !(order > -1.0 && order < 1.0) {
+                    return Err(Error::invalid("fractional order", order, "an order in (-1, 1) for fast_grunwald_letnikov"));
+                }
+                Kernel::Fast(FastConvolution::new(order, dt, order > 0.0 && config.fast_caputo))
+            }
         };
         Ok(FractionalDerivative { order, kernel })
     }
@@ -171,6 +210,7 @@ impl FractionalDerivative {
         match &mut self.kernel {
             Kernel::Convolution(c) => c.push(x),
             Kernel::Oustaloup(f) => f.push(x),
+            Kernel::Fast(f) => f.push(x),
         }
     }
 
@@ -179,6 +219,7 @@ impl FractionalDerivative {
         match &mut self.kernel {
             Kernel::Convolution(c) => c.reset(),
             Kernel::Oustaloup(f) => f.reset(),
+            Kernel::Fast(f) => f.reset(),
         }
     }
 
@@ -190,6 +231,7 @@ impl FractionalDerivative {
             && match (&self.kernel, &reference.kernel) {
                 (Kernel::Convolution(a), Kernel::Convolution(b)) => a.same_operator_as(b),
                 (Kernel::Oustaloup(a), Kernel::Oustaloup(b)) => a.same_operator_as(b),
+                (Kernel::Fast(a), Kernel::Fast(b)) => a.same_operator_as(b),
                 _ => false,
             }
     }
@@ -199,9 +241,12 @@ impl FractionalDerivative {
         match &self.kernel {
             Kernel::Convolution(c) => c.memory(),
             Kernel::Oustaloup(f) => f.sections(),
+            Kernel::Fast(f) => f.memory(),
         }
     }
 }
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_fast;
