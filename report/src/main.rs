@@ -42,6 +42,9 @@ enum Command {
         /// Output CSV file (columns as in the README).
         #[arg(long, default_value = "results/simulate.csv")]
         out: PathBuf,
+        /// Write every N-th sample of each trial (samples 0, N, 2N, ...); 1 = every sample.
+        #[arg(long, default_value_t = 1)]
+        decimate: usize,
     },
     /// Run a parameter sweep (methods × grid and/or random points) into DIR: runs.csv, summary.md, maps/.
     /// Rerunning the same command resumes an interrupted sweep.
@@ -101,7 +104,7 @@ struct Settings {
     /// Boundary layer φ (0 = pure sign).
     #[arg(long)]
     boundary_layer: Option<f64>,
-    /// Fractional operator: grunwald_letnikov, short_memory, caputo, oustaloup.
+    /// Fractional operator: grunwald_letnikov, short_memory, caputo, oustaloup, fast_grunwald_letnikov.
     #[arg(long)]
     fractional_method: Option<String>,
     /// Trial length T [s].
@@ -133,9 +136,7 @@ impl Settings {
         apply(&mut c.boundary_layer, self.boundary_layer);
         apply(&mut c.trial_length, self.trial_length);
         if let Some(name) = &self.fractional_method {
-            c.fractional.method = FractionalMethod::ALL.into_iter().find(|m| m.name() == name).ok_or_else(|| {
-                Error::invalid("fractional_method", name, "one of grunwald_letnikov, short_memory, caputo, oustaloup")
-            })?;
+            c.fractional.method = FractionalMethod::from_name("fractional_method", name)?;
         }
         cfg.validate()?;
         Ok(cfg)
@@ -223,7 +224,10 @@ fn run(cli: Cli) -> Result<()> {
             eprintln!("wrote {} in {:.3} s", out.join("tables.md").display(), start.elapsed().as_secs_f64());
             Ok(())
         }
-        Command::Simulate { settings, step, out } => {
+        Command::Simulate { settings, step, out, decimate } => {
+            if decimate == 0 {
+                return Err(Error::invalid("--decimate", decimate, "an integer >= 1 (write every N-th sample; 1 = all)"));
+            }
             let cfg = settings.resolve()?;
             let method = match cfg.methods.as_slice() {
                 [m] => *m,
@@ -235,7 +239,7 @@ fn run(cli: Cli) -> Result<()> {
             if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
                 std::fs::create_dir_all(dir)?;
             }
-            report::csv::write_trajectories(&out, &result.trials)?;
+            report::csv::write_trajectories_every(&out, &result.trials, decimate)?;
             eprintln!("wrote {} ({} trials of {})", out.display(), result.trials.len(), method);
             Ok(())
         }

@@ -123,7 +123,8 @@ fn fast_equals_the_direct_sum_up_to_1e5_samples() {
     eprintln!("worst ratio over all: {worst:.2e}");
 }
 
-/// The same at 1e6 samples of history (about a minute in release: 13 orders × 4 inputs × 1e6 samples).
+/// The same at 1e6 samples of history (16 s in release: 13 orders × 4 inputs × 1e6 samples). Measured
+/// worst ratio 6.4e-13.
 #[test]
 #[ignore]
 fn fast_equals_the_direct_sum_at_1e6_samples() {

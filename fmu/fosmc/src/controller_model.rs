@@ -60,6 +60,7 @@ pub static FRACTIONAL_METHOD: EnumType = EnumType {
                     FractionalMethod::ShortMemory => "Grunwald-Letnikov over memory_length samples",
                     FractionalMethod::Caputo => "Caputo (derivative of x - x(0))",
                     FractionalMethod::Oustaloup => "Oustaloup band-limited filter, Tustin",
+                    FractionalMethod::FastGrunwaldLetnikov => "Grunwald-Letnikov, full memory at constant cost (sum of exponentials)",
                 };
                 (f.name(), d)
             })
