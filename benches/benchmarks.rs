@@ -1,5 +1,6 @@
-//! Criterion benchmarks: one controller sample per method (mid-trial), one plant RK4 step, one
-//! fractional-operator sample at history lengths 1e3, 1e4 and 1e5 for each operator kind. The whole
+//! Criterion benchmarks: one controller sample per method (mid-trial; the fractional methods also with
+//! `fast_grunwald_letnikov`, suffix `_fast`), one plant RK4 step, one fractional-operator sample at
+//! history lengths 1e3, 1e4 and 1e5 for each operator kind (and 1e6 for `fast_grunwald_letnikov`). The whole
 //! reproduce computation is benchmarked in the `fosmc-report` crate (`report/benches/reproduce.rs`).
 //!
 //! Operators with memory get more expensive as their history grows, so a benchmark that just called
@@ -40,8 +41,8 @@ const CONTROLLER_CHUNK: u64 = 100;
 
 /// A controller after `MID_TRIAL` closed-loop samples of trial 1 against the plant, plus the plant
 /// measurements of the next samples (recorded from the same closed loop), to be fed in order.
-fn mid_trial_controller(method: Method) -> (Controller, Vec<Measurement>) {
-    let mut ctl = Controller::new(ControllerConfig::for_method(method)).unwrap();
+fn mid_trial_controller(config: ControllerConfig) -> (Controller, Vec<Measurement>) {
+    let mut ctl = Controller::new(config).unwrap();
     let mut plant = TwoLinkArm::paper_default();
     let mut prepared = None;
     let mut next = Vec::new();
@@ -63,9 +64,16 @@ fn mid_trial_controller(method: Method) -> (Controller, Vec<Measurement>) {
 fn controller_sample(c: &mut Criterion) {
     let mut group = c.benchmark_group("controller_sample");
     group.warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2)).sample_size(50);
-    for method in Method::ALL {
-        let (prepared, next) = mid_trial_controller(method);
-        group.bench_function(BenchmarkId::from_parameter(method.name()), |b| {
+    let fast = FractionalConfig { method: FractionalMethod::FastGrunwaldLetnikov, ..FractionalConfig::default() };
+    let configs = Method::ALL
+        .into_iter()
+        .map(|m| (m.name().to_string(), ControllerConfig::for_method(m)))
+        .chain([Method::Fism, Method::Rfism, Method::Fismsc, Method::Rfismsc].into_iter().map(|m| {
+            (format!("{}_fast", m.name()), ControllerConfig { fractional: fast, ..ControllerConfig::for_method(m) })
+        }));
+    for (name, config) in configs {
+        let (prepared, next) = mid_trial_controller(config);
+        group.bench_function(BenchmarkId::from_parameter(name), |b| {
             b.iter_custom(|iters| {
                 time_in_chunks(iters, CONTROLLER_CHUNK, &prepared, |ctl, j| {
                     black_box(ctl.sample(black_box(&next[j as usize]), None).unwrap());
@@ -94,14 +102,16 @@ fn fractional_sample(c: &mut Criterion) {
     group.warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2)).sample_size(30);
     let signal = |j: usize| (3.0 * j as f64 * 1e-3).sin() + 0.1;
     for method in FractionalMethod::ALL {
-        for history in [1_000usize, 10_000, 100_000] {
+        // 1e6 samples of history only where a sample does not cost O(history) (1e6 direct: ≈ 0.3 ms).
+        let long = if method == FractionalMethod::FastGrunwaldLetnikov { &[1_000_000usize][..] } else { &[] };
+        for &history in [1_000usize, 10_000, 100_000].iter().chain(long) {
             let cfg = FractionalConfig { method, ..FractionalConfig::default() };
             let mut op = FractionalDerivative::new(0.3, 1e-3, &cfg).unwrap();
             for j in 0..history {
                 op.push(signal(j));
             }
             // Grow the history by ≤ 1 % per timed chunk.
-            let chunk = (history / 100) as u64;
+            let chunk = (history / 100).min(10_000) as u64;
             group.bench_with_input(BenchmarkId::new(method.name(), history), &op, |b, op| {
                 b.iter_custom(|iters| {
                     time_in_chunks(iters, chunk, op, |op, j| {

@@ -71,7 +71,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::grunwald::{dot_reversed, grunwald_letnikov_weights};
+use super::grunwald::grunwald_letnikov_weights;
+use super::kernels::{dot_reversed, update_modes};
 use super::quadrature::gauss_legendre;
 
 /// Lags summed directly with the recursion weights (the current sample included).
@@ -182,18 +183,10 @@ impl FastConvolution {
         self.scale * (direct + self.update_tail(leaving))
     }
 
-    /// y_k ← (y_k - d_k y_k) + x_(n-J) for every mode, then Σ_k C_k y_k (four accumulators, fixed order).
+    /// y_k ← (y_k - d_k y_k) + x_(n-J) for every mode, then Σ_k C_k y_k (fixed order: `kernels.rs`).
     #[inline]
     fn update_tail(&mut self, leaving: f64) -> f64 {
-        let mut acc = [0.0f64; 4];
-        let n = self.modes.len();
-        let (d, c, y) = (&self.decay[..n], &self.coefficients[..n], &mut self.modes[..n]);
-        for k in 0..n {
-            let yk = (y[k] - d[k] * y[k]) + leaving;
-            y[k] = yk;
-            acc[k % 4] += c[k] * yk;
-        }
-        (acc[0] + acc[2]) + (acc[1] + acc[3])
+        update_modes(&self.decay, &self.coefficients, &mut self.modes, leaving)
     }
 
     /// Same α, scale, Caputo flag and coefficients (bit for bit, so tampered coefficients are refused),

@@ -1,5 +1,7 @@
 use serde::{Deserialize, Serialize};
 
+use super::kernels::dot_reversed;
+
 /// Grünwald–Letnikov weights w_0..w_{n-1} by the recursion `w_j = w_{j-1} (1 - (α + 1)/j)` (SPEC §3: the
 /// recursion, not Gamma ratios, so no overflow for long histories).
 pub fn grunwald_letnikov_weights(alpha: f64, n: usize) -> Vec<f64> {
@@ -24,30 +26,6 @@ pub fn grunwald_letnikov_offline(alpha: f64, dt: f64, x: &[f64]) -> Vec<f64> {
     let w = grunwald_letnikov_weights(alpha, x.len());
     let scale = dt.powf(-alpha);
     (0..x.len()).map(|n| scale * (0..=n).map(|j| w[j] * x[n - j]).sum::<f64>()).collect()
-}
-
-/// `Σ_j w[j] · newest_last[len-1-j]`: the convolution of the weights with the history read newest-first.
-/// Eight independent accumulators let the compiler vectorise; the order of summation is fixed, so the
-/// result is deterministic.
-#[inline]
-pub(super) fn dot_reversed(w: &[f64], newest_last: &[f64]) -> f64 {
-    let n = newest_last.len();
-    let w = &w[..n];
-    let mut acc = [0.0f64; 8];
-    let wc = w.chunks_exact(8);
-    let hc = newest_last.rchunks_exact(8);
-    let (wr, hr) = (wc.remainder(), hc.remainder());
-    for (a, b) in wc.zip(hc) {
-        for i in 0..8 {
-            acc[i] += a[i] * b[7 - i];
-        }
-    }
-    // hr holds the oldest samples (the front of the history); wr the largest lags.
-    let mut tail = 0.0;
-    for (i, a) in wr.iter().enumerate() {
-        tail += a * hr[hr.len() - 1 - i];
-    }
-    ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail
 }
 
 /// Online GL convolution with full memory or a window, optionally on `x - x_0` (Caputo, α > 0).

@@ -14,6 +14,7 @@
 
 mod fast;
 mod grunwald;
+mod kernels;
 mod oustaloup;
 mod quadrature;
 

@@ -1,0 +1,152 @@
+//! The two inner loops of the fractional operators, compiled three times — for AVX-512, AVX2 and the
+//! x86-64 baseline (SSE2) — and chosen once per call by run-time CPU detection. Every variant performs the
+//! same IEEE operations in the same order (eight accumulators, no fused multiply-add, which Rust never
+//! forms on its own), so the results are bit-identical whatever the CPU; only the vector width changes.
+
+/// `Σ_j w[j] · newest_last[len-1-j]`: the convolution of the weights with the history read newest-first
+/// (`w.len() ≥ newest_last.len()`). Eight independent accumulators, combined in a fixed tree.
+#[inline(always)]
+fn dot_reversed_body(w: &[f64], newest_last: &[f64]) -> f64 {
+    let n = newest_last.len();
+    let w = &w[..n];
+    let mut acc = [0.0f64; 8];
+    let wc = w.chunks_exact(8);
+    let hc = newest_last.rchunks_exact(8);
+    let (wr, hr) = (wc.remainder(), hc.remainder());
+    for (a, b) in wc.zip(hc) {
+        for i in 0..8 {
+            acc[i] += a[i] * b[7 - i];
+        }
+    }
+    // hr holds the oldest samples (the front of the history); wr the largest lags.
+    let mut tail = 0.0;
+    for (i, a) in wr.iter().enumerate() {
+        tail += a * hr[hr.len() - 1 - i];
+    }
+    ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail
+}
+
+/// The exponential modes of `fast.rs`: `y_k ← (y_k - d_k y_k) + x` for every k, then `Σ_k c_k y_k`
+/// (eight accumulators over k mod 8 for the full chunks, then the rest in order).
+#[inline(always)]
+fn modes_body(d: &[f64], c: &[f64], y: &mut [f64], x: f64) -> f64 {
+    let n = y.len();
+    let (d, c) = (&d[..n], &c[..n]);
+    let mut acc = [0.0f64; 8];
+    let mut yc = y.chunks_exact_mut(8);
+    let (mut dc, mut cc) = (d.chunks_exact(8), c.chunks_exact(8));
+    for ((yv, dv), cv) in (&mut yc).zip(&mut dc).zip(&mut cc) {
+        for i in 0..8 {
+            let v = (yv[i] - dv[i] * yv[i]) + x;
+            yv[i] = v;
+            acc[i] += cv[i] * v;
+        }
+    }
+    let mut tail = 0.0;
+    for ((yv, dv), cv) in yc.into_remainder().iter_mut().zip(dc.remainder()).zip(cc.remainder()) {
+        let v = (*yv - dv * *yv) + x;
+        *yv = v;
+        tail += cv * v;
+    }
+    ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail
+}
+
+/// Which instruction set the machine has (detected once, cached by std).
+#[derive(Clone, Copy)]
+enum Isa {
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+    Baseline,
+}
+
+#[inline]
+fn isa() -> Isa {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            return Isa::Avx512;
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return Isa::Avx2;
+        }
+    }
+    Isa::Baseline
+}
+
+macro_rules! dispatch {
+    ($body:ident, $avx512:ident, $avx2:ident, ($($arg:ident: $ty:ty),*)) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f")]
+        fn $avx512($($arg: $ty),*) -> f64 {
+            $body($($arg),*)
+        }
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2")]
+        fn $avx2($($arg: $ty),*) -> f64 {
+            $body($($arg),*)
+        }
+    };
+}
+
+dispatch!(dot_reversed_body, dot_reversed_avx512, dot_reversed_avx2, (w: &[f64], newest_last: &[f64]));
+dispatch!(modes_body, modes_avx512, modes_avx2, (d: &[f64], c: &[f64], y: &mut [f64], x: f64));
+
+/// `Σ_j w[j] · newest_last[len-1-j]` (see [`dot_reversed_body`]); the same bits on every CPU.
+#[inline]
+pub(super) fn dot_reversed(w: &[f64], newest_last: &[f64]) -> f64 {
+    match isa() {
+        // SAFETY: the CPU has the instruction set the function was compiled for (detected above).
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { dot_reversed_avx512(w, newest_last) },
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { dot_reversed_avx2(w, newest_last) },
+        Isa::Baseline => dot_reversed_body(w, newest_last),
+    }
+}
+
+/// Update the exponential modes with `x` and return `Σ_k c_k y_k` (see [`modes_body`]).
+#[inline]
+pub(super) fn update_modes(d: &[f64], c: &[f64], y: &mut [f64], x: f64) -> f64 {
+    match isa() {
+        // SAFETY: as in `dot_reversed`.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { modes_avx512(d, c, y, x) },
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { modes_avx2(d, c, y, x) },
+        Isa::Baseline => modes_body(d, c, y, x),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every compiled variant gives the same bits as the baseline on the same inputs (rough data, every
+    /// length 0..300 so that every remainder path runs).
+    #[test]
+    fn every_variant_gives_the_same_bits() {
+        let data: Vec<f64> = (0..600).map(|j| ((j as f64) * 0.7312).sin() * (1.0 + (j % 7) as f64)).collect();
+        for n in 0..300 {
+            let (w, h) = (&data[..n], &data[300..300 + n]);
+            let base = dot_reversed_body(w, h).to_bits();
+            assert_eq!(dot_reversed(w, h).to_bits(), base, "n = {n}");
+            let d: Vec<f64> = data[..n].iter().map(|v| v.abs() / 8.0).collect();
+            let (mut y1, mut y2) = (data[100..100 + n].to_vec(), data[100..100 + n].to_vec());
+            let a = modes_body(&d, &data[200..200 + n], &mut y1, 0.37);
+            let b = update_modes(&d, &data[200..200 + n], &mut y2, 0.37);
+            assert_eq!(a.to_bits(), b.to_bits(), "n = {n}");
+            assert!(y1.iter().zip(&y2).all(|(p, q)| p.to_bits() == q.to_bits()));
+            #[cfg(target_arch = "x86_64")]
+            {
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    // SAFETY: detected.
+                    assert_eq!(unsafe { dot_reversed_avx2(w, h) }.to_bits(), base);
+                    let mut y3 = data[100..100 + n].to_vec();
+                    assert_eq!(unsafe { modes_avx2(&d, &data[200..200 + n], &mut y3, 0.37) }.to_bits(), a.to_bits());
+                }
+            }
+        }
+    }
+}
