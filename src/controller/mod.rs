@@ -252,31 +252,36 @@ impl Controller {
         };
         let cfg = &self.config;
         let a_ff = self.learning.feedforward(n);
-        let mut e = [0.0; 2];
-        let mut de = [0.0; 2];
-        let mut s = [0.0; 2];
-        let mut sw = [0.0; 2];
+        let e = [r.qd[0] - m.q[0], r.qd[1] - m.q[1]];
+        let de = [r.dqd[0] - m.dq[0], r.dqd[1] - m.dq[1]];
+        // The two joints' operators of one kind share their order, so each pair is pushed together
+        // (`FractionalDerivative::push_pair`: bit for bit two pushes, in one interleaved pass).
+        let [j0, j1] = &mut self.joints;
+        let integral = match (j0.surface_integral.as_mut(), j1.surface_integral.as_mut()) {
+            (Some(a), Some(b)) => Some(FractionalDerivative::push_pair(a, b, de[0], de[1])),
+            _ => None,
+        };
+        let s = [0, 1].map(|i| cfg.c[i] * e[i] + integral.map_or(de[i], |d| d[i]));
+        let sw = s.map(|v| switching(v, cfg.boundary_layer));
+        let reaching = [0, 1].map(|i| cfg.c[i] * de[i] + cfg.lambda * sw[i] + cfg.k * s[i]);
+        let mut derivative = |xa: f64, xb: f64| match (j0.reaching_derivative.as_mut(), j1.reaching_derivative.as_mut()) {
+            (Some(a), Some(b)) => FractionalDerivative::push_pair(a, b, xa, xb),
+            _ => unreachable!("Controller::new and the checked deserialisation build the operators each method needs"),
+        };
+        let a = match (cfg.method.surface(), cfg.method.reaching_law()) {
+            (Surface::Classic, ReachingLaw::Exponential) => reaching,
+            (Surface::Classic, ReachingLaw::Fractional) => {
+                let d = derivative(sw[0], sw[1]);
+                [0, 1].map(|i| cfg.c[i] * de[i] + cfg.k * d[i])
+            }
+            (Surface::Fractional, _) => derivative(reaching[0], reaching[1]),
+        };
         let mut acc = [0.0; 2];
         let mut f_hat = [0.0; 2];
         let mut robust = [0.0; 2];
         for i in 0..2 {
-            let joint = &mut self.joints[i];
-            e[i] = r.qd[i] - m.q[i];
-            de[i] = r.dqd[i] - m.dq[i];
-            let c = cfg.c[i];
-            s[i] = match joint.surface_integral.as_mut() {
-                Some(op) => c * e[i] + op.push(de[i]),
-                None => c * e[i] + de[i],
-            };
-            sw[i] = switching(s[i], cfg.boundary_layer);
-            let a = match (cfg.method.surface(), cfg.method.reaching_law(), joint.reaching_derivative.as_mut()) {
-                (Surface::Classic, ReachingLaw::Exponential, _) => c * de[i] + cfg.lambda * sw[i] + cfg.k * s[i],
-                (Surface::Classic, ReachingLaw::Fractional, Some(op)) => c * de[i] + cfg.k * op.push(sw[i]),
-                (Surface::Fractional, _, Some(op)) => op.push(c * de[i] + cfg.lambda * sw[i] + cfg.k * s[i]),
-                _ => unreachable!("Controller::new and the checked deserialisation build the operators each method needs"),
-            };
-            acc[i] = r.ddqd[i] + a + a_ff[i];
-            if let Some(net) = joint.rbf.as_mut() {
+            acc[i] = r.ddqd[i] + a[i] + a_ff[i];
+            if let Some(net) = self.joints[i].rbf.as_mut() {
                 f_hat[i] = net.output_then_adapt([e[i], de[i]], s[i], cfg.adaptation_gain, cfg.sample_time);
                 robust[i] = cfg.gamma * sw[i];
             }

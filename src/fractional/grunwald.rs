@@ -1,6 +1,6 @@
 use serde::{Deserialize, Serialize};
 
-use super::kernels::dot_reversed;
+use super::kernels::{dot_reversed, dot_reversed_pair};
 
 /// Grünwald–Letnikov weights w_0..w_{n-1} by the recursion `w_j = w_{j-1} (1 - (α + 1)/j)` (SPEC §3: the
 /// recursion, not Gamma ratios, so no overflow for long histories).
@@ -50,30 +50,57 @@ impl Convolution {
         Convolution { alpha, scale: dt.powf(-alpha), weights, history: Vec::new(), window, caputo, initial: None }
     }
 
+    /// Take sample x into the history (trimming a window, extending the weights) without summing.
     #[inline]
-    pub(super) fn push(&mut self, x: f64) -> f64 {
+    fn take(&mut self, x: f64) {
         let x0 = *self.initial.get_or_insert(x);
         let v = if self.caputo { x - x0 } else { x };
         self.history.push(v);
-        let active = match self.window {
+        match self.window {
             Some(l) => {
                 if self.history.len() >= 2 * l {
                     // Keep the last l - 1 samples plus room; amortised O(1) per push.
                     let cut = self.history.len() - l;
                     self.history.drain(..cut);
                 }
-                let len = self.history.len();
-                &self.history[len.saturating_sub(l)..]
             }
             None => {
                 if self.weights.len() < self.history.len() {
                     let target = (2 * self.weights.len()).max(self.history.len()).max(64);
                     extend_weights(&mut self.weights, self.alpha, target);
                 }
-                &self.history[..]
             }
-        };
-        self.scale * dot_reversed(&self.weights, active)
+        }
+    }
+
+    /// The samples the sum runs over, oldest first.
+    #[inline]
+    fn active(&self) -> &[f64] {
+        match self.window {
+            Some(l) => &self.history[self.history.len().saturating_sub(l)..],
+            None => &self.history[..],
+        }
+    }
+
+    #[inline]
+    pub(super) fn push(&mut self, x: f64) -> f64 {
+        self.take(x);
+        self.scale * dot_reversed(&self.weights, self.active())
+    }
+
+    /// `[a.push(xa), b.push(xb)]`, bit for bit, with both sums in one interleaved pass when the two
+    /// operators have the same weights and history length (two joints of one controller).
+    #[inline]
+    pub(super) fn push_pair(a: &mut Convolution, b: &mut Convolution, xa: f64, xb: f64) -> [f64; 2] {
+        a.take(xa);
+        b.take(xb);
+        let (ha, hb) = (a.active(), b.active());
+        if a.alpha.to_bits() == b.alpha.to_bits() && a.window == b.window && ha.len() == hb.len() {
+            let [sa, sb] = dot_reversed_pair(&a.weights, ha, hb);
+            [a.scale * sa, b.scale * sb]
+        } else {
+            [a.scale * dot_reversed(&a.weights, ha), b.scale * dot_reversed(&b.weights, hb)]
+        }
     }
 
     /// Same α, scale, window and Caputo flag, and weights that are the GL series (all of the window's, or

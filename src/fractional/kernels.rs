@@ -26,6 +26,34 @@ fn dot_reversed_body(w: &[f64], newest_last: &[f64]) -> f64 {
     ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail
 }
 
+/// Two [`dot_reversed_body`] sums with the same weights over two histories of one length, interleaved so
+/// that sixteen independent accumulator chains run at once (one sum alone is bound by the latency of its
+/// eight chains). Each sum performs exactly the operations of [`dot_reversed_body`], in its order.
+#[inline(always)]
+fn dot_reversed_pair_body(w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2] {
+    let n = first.len();
+    let (w, second) = (&w[..n], &second[..n]);
+    let mut acc = [[0.0f64; 8]; 2];
+    let wc = w.chunks_exact(8);
+    let (hc, gc) = (first.rchunks_exact(8), second.rchunks_exact(8));
+    let (wr, hr, gr) = (wc.remainder(), hc.remainder(), gc.remainder());
+    for ((a, b), c) in wc.zip(hc).zip(gc) {
+        for i in 0..8 {
+            acc[0][i] += a[i] * b[7 - i];
+            acc[1][i] += a[i] * c[7 - i];
+        }
+    }
+    let mut tail = [0.0f64; 2];
+    for (i, a) in wr.iter().enumerate() {
+        tail[0] += a * hr[hr.len() - 1 - i];
+        tail[1] += a * gr[gr.len() - 1 - i];
+    }
+    [0, 1].map(|k| {
+        let acc = &acc[k];
+        ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail[k]
+    })
+}
+
 /// The exponential modes of `fast.rs`: `y_k ← (y_k - d_k y_k) + x` for every k, then `Σ_k c_k y_k`
 /// (eight accumulators over k mod 8 for the full chunks, then the rest in order).
 #[inline(always)]
@@ -76,22 +104,23 @@ fn isa() -> Isa {
 }
 
 macro_rules! dispatch {
-    ($body:ident, $avx512:ident, $avx2:ident, ($($arg:ident: $ty:ty),*)) => {
+    ($body:ident, $avx512:ident, $avx2:ident, ($($arg:ident: $ty:ty),*) -> $ret:ty) => {
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f")]
-        fn $avx512($($arg: $ty),*) -> f64 {
+        fn $avx512($($arg: $ty),*) -> $ret {
             $body($($arg),*)
         }
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx2")]
-        fn $avx2($($arg: $ty),*) -> f64 {
+        fn $avx2($($arg: $ty),*) -> $ret {
             $body($($arg),*)
         }
     };
 }
 
-dispatch!(dot_reversed_body, dot_reversed_avx512, dot_reversed_avx2, (w: &[f64], newest_last: &[f64]));
-dispatch!(modes_body, modes_avx512, modes_avx2, (d: &[f64], c: &[f64], y: &mut [f64], x: f64));
+dispatch!(dot_reversed_body, dot_reversed_avx512, dot_reversed_avx2, (w: &[f64], newest_last: &[f64]) -> f64);
+dispatch!(dot_reversed_pair_body, dot_reversed_pair_avx512, dot_reversed_pair_avx2, (w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2]);
+dispatch!(modes_body, modes_avx512, modes_avx2, (d: &[f64], c: &[f64], y: &mut [f64], x: f64) -> f64);
 
 /// `Σ_j w[j] · newest_last[len-1-j]` (see [`dot_reversed_body`]); the same bits on every CPU.
 #[inline]
@@ -103,6 +132,20 @@ pub(super) fn dot_reversed(w: &[f64], newest_last: &[f64]) -> f64 {
         #[cfg(target_arch = "x86_64")]
         Isa::Avx2 => unsafe { dot_reversed_avx2(w, newest_last) },
         Isa::Baseline => dot_reversed_body(w, newest_last),
+    }
+}
+
+/// `[dot_reversed(w, first), dot_reversed(w, second)]`, bit for bit, in one interleaved pass
+/// (`first.len() == second.len()`).
+#[inline]
+pub(super) fn dot_reversed_pair(w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2] {
+    match isa() {
+        // SAFETY: as in `dot_reversed`.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { dot_reversed_pair_avx512(w, first, second) },
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { dot_reversed_pair_avx2(w, first, second) },
+        Isa::Baseline => dot_reversed_pair_body(w, first, second),
     }
 }
 
@@ -123,8 +166,8 @@ pub(super) fn update_modes(d: &[f64], c: &[f64], y: &mut [f64], x: f64) -> f64 {
 mod tests {
     use super::*;
 
-    /// Every compiled variant gives the same bits as the baseline on the same inputs (rough data, every
-    /// length 0..300 so that every remainder path runs).
+    /// Every compiled variant gives the same bits as the baseline on the same inputs, and the paired sum
+    /// the bits of two single sums (rough data, every length 0..300 so that every remainder path runs).
     #[test]
     fn every_variant_gives_the_same_bits() {
         let data: Vec<f64> = (0..600).map(|j| ((j as f64) * 0.7312).sin() * (1.0 + (j % 7) as f64)).collect();
@@ -132,6 +175,10 @@ mod tests {
             let (w, h) = (&data[..n], &data[300..300 + n]);
             let base = dot_reversed_body(w, h).to_bits();
             assert_eq!(dot_reversed(w, h).to_bits(), base, "n = {n}");
+            let g = &data[200..200 + n];
+            let pair = dot_reversed_pair(w, h, g).map(f64::to_bits);
+            assert_eq!(pair, [base, dot_reversed_body(w, g).to_bits()], "pair, n = {n}");
+            assert_eq!(dot_reversed_pair_body(w, h, g).map(f64::to_bits), pair);
             let d: Vec<f64> = data[..n].iter().map(|v| v.abs() / 8.0).collect();
             let (mut y1, mut y2) = (data[100..100 + n].to_vec(), data[100..100 + n].to_vec());
             let a = modes_body(&d, &data[200..200 + n], &mut y1, 0.37);

@@ -215,6 +215,17 @@ impl FractionalDerivative {
         }
     }
 
+    /// `[a.push(xa), b.push(xb)]`, bit for bit. Two full-memory (or equally windowed) Grünwald–Letnikov
+    /// operators of one order and history length — the two joints of a controller — are summed in one
+    /// interleaved pass, about twice the throughput of two pushes (`kernels.rs`).
+    #[inline]
+    pub fn push_pair(a: &mut FractionalDerivative, b: &mut FractionalDerivative, xa: f64, xb: f64) -> [f64; 2] {
+        match (&mut a.kernel, &mut b.kernel) {
+            (Kernel::Convolution(p), Kernel::Convolution(q)) => Convolution::push_pair(p, q, xa, xb),
+            _ => [a.push(xa), b.push(xb)],
+        }
+    }
+
     /// Forget the history (back to zero pre-history), e.g. at the start of a trial.
     pub fn reset(&mut self) {
         match &mut self.kernel {

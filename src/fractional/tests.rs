@@ -367,3 +367,24 @@ fn invalid_settings_are_rejected_with_the_field_named() {
     // Settings irrelevant to the chosen method are not checked.
     assert!(FractionalDerivative::new(0.3, 1e-3, &FractionalConfig { memory_length: 0, ..d }).is_ok());
 }
+
+/// `push_pair` is two pushes, bit for bit, for every method (the direct sums interleave; the others
+/// fall back), over a history long enough for weight extensions and window trims; and for two
+/// operators of different orders (no shared weights: the fallback).
+#[test]
+fn push_pair_is_two_pushes_bit_for_bit() {
+    let (x, y) = (rough_signal(2500), rough_signal(2600));
+    for method in FractionalMethod::ALL {
+        for (oa, ob) in [(0.3, 0.3), (-0.3, -0.3), (0.3, -0.3)] {
+            let cfg = FractionalConfig { method, memory_length: 300, ..FractionalConfig::default() };
+            let new = |o| FractionalDerivative::new(o, 1e-3, &cfg).unwrap();
+            let (mut a, mut b, mut c, mut d) = (new(oa), new(ob), new(oa), new(ob));
+            for n in 0..x.len() {
+                let pair = FractionalDerivative::push_pair(&mut a, &mut b, x[n], y[n + 100]);
+                let single = [c.push(x[n]), d.push(y[n + 100])];
+                assert_eq!(pair.map(f64::to_bits), single.map(f64::to_bits), "{method:?} ({oa}, {ob}) n = {n}");
+            }
+            assert_eq!((a, b), (c, d), "{method:?}: the states differ");
+        }
+    }
+}
