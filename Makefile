@@ -24,6 +24,7 @@ rust-test: mujoco-lib
 
 bench: deps mujoco-lib
 	cargo bench -p fosmc --bench benchmarks
+	cargo bench -p fosmc --bench endless
 	cargo bench -p fosmc-report --bench reproduce
 	cargo bench -p fosmc-mujoco-fmu --bench mujoco_fmu
 
