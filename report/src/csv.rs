@@ -29,7 +29,8 @@ impl Rows {
     /// Create `path` and write the header line.
     fn create(path: &Path, header: &str) -> std::io::Result<Rows> {
         let file = BufWriter::with_capacity(BUFFER, File::create(path)?);
-        let mut csv = ::csv::WriterBuilder::new().has_headers(false).from_writer(file);
+        // No field ever needs quoting (numbers and method names), so the writer skips the check.
+        let mut csv = ::csv::WriterBuilder::new().has_headers(false).quote_style(::csv::QuoteStyle::Never).from_writer(file);
         csv.write_record(header.split(','))?;
         Ok(Rows { csv, ryu: ryu::Buffer::new() })
     }

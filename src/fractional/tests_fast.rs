@@ -169,7 +169,7 @@ fn fast_memory_is_constant() {
     assert_eq!(op.memory(), 100_000);
     assert_eq!(FAST_GRUNWALD_LETNIKOV_BYTES, 726 * 8 + std::mem::size_of::<FastConvolution>());
     eprintln!("fast_grunwald_letnikov: {FAST_GRUNWALD_LETNIKOV_BYTES} bytes per operator");
-    assert!(FAST_GRUNWALD_LETNIKOV_BYTES < 6_200);
+    const { assert!(FAST_GRUNWALD_LETNIKOV_BYTES < 6_200) };
 }
 
 /// A saved fast operator (TOML) continues bit-identically after 5000 samples (the modes are in use); and

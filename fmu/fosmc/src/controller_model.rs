@@ -60,7 +60,9 @@ pub static FRACTIONAL_METHOD: EnumType = EnumType {
                     FractionalMethod::ShortMemory => "Grunwald-Letnikov over memory_length samples",
                     FractionalMethod::Caputo => "Caputo (derivative of x - x(0))",
                     FractionalMethod::Oustaloup => "Oustaloup band-limited filter, Tustin",
-                    FractionalMethod::FastGrunwaldLetnikov => "Grunwald-Letnikov, full memory at constant cost (sum of exponentials)",
+                    FractionalMethod::FastGrunwaldLetnikov => {
+                        "Grunwald-Letnikov, full memory at constant cost (sum of exponentials); for trial_length = 0"
+                    }
                 };
                 (f.name(), d)
             })
