@@ -44,7 +44,7 @@ def test_model_description_announces_the_spec(descriptions):
     assert [i.name for i in ctrl["method"].declaredType.items] == ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"]
     assert [i.name for i in ctrl["reference"].declaredType.items] == ["sine", "step", "external"]
     assert [i.name for i in ctrl["fractional_method"].declaredType.items] == [
-        "grunwald_letnikov", "short_memory", "caputo", "oustaloup"]
+        "grunwald_letnikov", "short_memory", "caputo", "oustaloup", "fast_grunwald_letnikov"]
     assert ctrl["trial"].type == "Integer" and ctrl["keep_weights"].type == "Boolean"
     assert ctrl["tau1"].unit == "N.m" and ctrl["dq1"].unit == "rad/s"
 

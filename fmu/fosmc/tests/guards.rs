@@ -138,7 +138,7 @@ fn invalid_parameters_are_named_at_exit_initialization() {
     let cases_int: [(&str, i32, &str); 4] = [
         ("method", 9, "one of 1 = ismc, 2 = rism, 3 = fism, 4 = rfism, 5 = fismsc, 6 = rfismsc"),
         ("reference", 0, "1 = sine, 2 = step, 3 = external"),
-        ("fractional_method", 5, "4 = oustaloup"),
+        ("fractional_method", 6, "5 = fast_grunwald_letnikov"),
         ("memory_length", -3, ">= 0"),
     ];
     for (name, value, expected) in cases_int {
