@@ -59,3 +59,40 @@ fn a_state_of_the_plant_is_refused_by_the_controller() {
     assert!(ctrl2.deserialize_fmu_state(b"not a state").is_err());
     assert!(last_error("state-garbage-ctrl").unwrap().contains("not a serialised state"));
 }
+
+/// One endless trial (`trial_length = 0`, plant restarting never) of RFISMSC with
+/// `fractional_method = fast_grunwald_letnikov`: a state saved after 3 s and deserialised into a fresh
+/// instance replays the next 2 s exactly (the exponential modes and the ring of recent samples are part
+/// of the state).
+#[test]
+fn fast_operator_state_round_trips_in_an_endless_run() {
+    use fmi::fmi2::instance::Common;
+    use fmi::traits::FmiInstance;
+    let (ci, pi) = (controller_import(), plant_import());
+    let start = |name: &str| {
+        let mut c = ci.instantiate_cs(name, false, false).expect("instantiate controller");
+        c.set_integer(&[vr(&ci, "method"), vr(&ci, "fractional_method")], &[6, 5]).expect("method, fractional_method");
+        c.set_real(&[vr(&ci, "trial_length")], &[0.0]).expect("trial_length");
+        FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None).expect("enter init");
+        FmiInstance::exit_initialization_mode(&mut c).expect("exit init");
+        c
+    };
+    let plant_endless = |name: &str| {
+        let mut p = pi.instantiate_cs(name, false, false).expect("instantiate plant");
+        p.set_real(&[vr(&pi, "trial_length")], &[0.0]).expect("trial_length");
+        FmiInstance::enter_initialization_mode(&mut p, None, 0.0, None).expect("enter init");
+        FmiInstance::exit_initialization_mode(&mut p).expect("exit init");
+        p
+    };
+    let (mut ctrl, mut plant) = (start("fast-ctrl"), plant_endless("fast-plant"));
+    run_loop(&ci, &pi, &mut ctrl, &mut plant, 0, 3000, DT);
+    let (cs, ps) = (ctrl.get_fmu_state().unwrap(), plant.get_fmu_state().unwrap());
+    let (c_bytes, p_bytes) = (ctrl.serialize_fmu_state(&cs).unwrap(), plant.serialize_fmu_state(&ps).unwrap());
+    let first = run_loop(&ci, &pi, &mut ctrl, &mut plant, 3000, 2000, DT);
+    let (mut ctrl2, mut plant2) = (start("fast-ctrl-2"), plant_endless("fast-plant-2"));
+    let (cs2, ps2) = (ctrl2.deserialize_fmu_state(&c_bytes).unwrap(), plant2.deserialize_fmu_state(&p_bytes).unwrap());
+    assert!(ctrl2.set_fmu_state(&cs2).ok().is_ok() && plant2.set_fmu_state(&ps2).ok().is_ok());
+    let replay = run_loop(&ci, &pi, &mut ctrl2, &mut plant2, 3000, 2000, DT);
+    assert_eq!(first, replay, "deserialised fast-operator state must replay exactly");
+    assert!(first.iter().all(|s| s.trial == 1), "one endless trial");
+}
