@@ -1,6 +1,6 @@
 use super::pool::run_parallel;
 use super::ReproduceConfig;
-use fosmc::controller::Method;
+use fosmc::controller::{Method, ReachingLaw, Surface};
 use fosmc::error::Result;
 use fosmc::experiment::Experiment;
 use fosmc::metrics::{StepMetrics, TrialMetrics};
@@ -59,8 +59,28 @@ impl Comparison {
         config.validate()?;
         let methods = &config.methods;
         let jobs: Vec<Job> = (0..methods.len()).flat_map(|i| [Job::Tracking(i), Job::Step(i)]).collect();
-        let finished = run_parallel(jobs.len(), |j| {
-            let experiment = match jobs[j] {
+        // Longest first, so that no long experiment starts last while the other threads idle: the
+        // direct fractional sums cost O(n) per sample and operator, so tracking runs with two operators
+        // per joint (fismsc, rfismsc) come first, then those with one, then the rest. The results are
+        // put back in job order, so the order of execution changes no number.
+        let cost = |job: &Job| {
+            // A step test is one short trial: after every tracking run.
+            let (method, trials) = match *job {
+                Job::Tracking(i) => (methods[i], config.trials),
+                Job::Step(i) => (methods[i], 0),
+            };
+            let operators = match (method.surface(), method.reaching_law()) {
+                (Surface::Fractional, _) => 2,
+                (Surface::Classic, ReachingLaw::Fractional) => 1,
+                (Surface::Classic, ReachingLaw::Exponential) => 0,
+            };
+            (trials, operators)
+        };
+        let mut order: Vec<usize> = (0..jobs.len()).collect();
+        order.sort_by_key(|&j| std::cmp::Reverse(cost(&jobs[j])));
+        let mut finished: Vec<Option<Result<Experiment>>> = (0..jobs.len()).map(|_| None).collect();
+        let ran = run_parallel(jobs.len(), |k| {
+            let experiment = match jobs[order[k]] {
                 Job::Tracking(i) => config.tracking(methods[i]),
                 Job::Step(i) => config.step_test(methods[i]),
             };
@@ -68,7 +88,10 @@ impl Comparison {
             progress();
             result
         });
-        let mut done = finished.into_iter();
+        for (k, result) in ran.into_iter().enumerate() {
+            finished[order[k]] = Some(result);
+        }
+        let mut done = finished.into_iter().map(|r| r.expect("every job ran"));
         let mut results = Vec::with_capacity(methods.len());
         for &method in methods {
             let tracking = done.next().expect("tracking job")?;
