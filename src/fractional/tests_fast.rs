@@ -5,8 +5,9 @@
 use super::fast::{exponential_sum, FastConvolution, DIRECT, MODES};
 use super::*;
 
-/// The orders of the bound tests: a grid over [-0.95, 0.95] with ±0.3, ±0.7, ±0.95, and 0.
-const ORDERS: [f64; 13] = [-0.95, -0.85, -0.7, -0.5, -0.3, -0.1, 0.0, 0.1, 0.3, 0.5, 0.7, 0.85, 0.95];
+/// The orders of the bound tests: a grid over [-0.95, 0.95] with ±0.3, ±0.7, ±0.95, and 0 and ±1e-3
+/// (sin πα → 0: the measure of (2) vanishes with α, and so must every tail weight).
+const ORDERS: [f64; 15] = [-0.95, -0.85, -0.7, -0.5, -0.3, -0.1, -1e-3, 0.0, 1e-3, 0.1, 0.3, 0.5, 0.7, 0.85, 0.95];
 
 fn fast(order: f64, dt: f64, caputo: bool) -> FractionalDerivative {
     let cfg = FractionalConfig { method: FractionalMethod::FastGrunwaldLetnikov, fast_caputo: caputo, ..FractionalConfig::default() };
@@ -115,7 +116,7 @@ fn check_bound(len: usize, checkpoints: &[usize]) -> f64 {
 /// direct window hands over to the modes), for every order of the grid and the four inputs. Tolerance
 /// 1e-10 · Σ_j |w_j x_{n-j}|, the issue's: on a smooth signal it is ≤ 1e-10 relative; on a sign-switching
 /// one Σ|w x| can be far above the sum itself, which is the honest scale of the rounding of any method.
-/// Measured worst ratio over all: 6.5e-14 (α = -0.95, step); ≤ 8e-15 for |α| ≤ 0.85. (Σ|w x| includes
+/// Measured worst ratio over all: 7.0e-14 (α = 1e-3, sin 3t; 6.5e-14 at α = -0.95, step). (Σ|w x| includes
 /// |w_0 x_n|, so the 1e-11 error of the tail weights shows up diluted.)
 #[test]
 fn fast_equals_the_direct_sum_up_to_1e5_samples() {
@@ -123,8 +124,8 @@ fn fast_equals_the_direct_sum_up_to_1e5_samples() {
     eprintln!("worst ratio over all: {worst:.2e}");
 }
 
-/// The same at 1e6 samples of history (16 s in release: 13 orders × 4 inputs × 1e6 samples). Measured
-/// worst ratio 6.4e-13.
+/// The same at 1e6 samples of history (10–20 s in release: 15 orders × 4 inputs × 1e6 samples).
+/// Measured worst ratio 6.4e-13.
 #[test]
 #[ignore]
 fn fast_equals_the_direct_sum_at_1e6_samples() {
