@@ -57,12 +57,13 @@
 //! known to a relative 1e-16/u_k (1e-4 at u_k = 1e-12!), which would shift the weights of lags
 //! `j ~ 1/u_k` by a relative `j · 1e-16`. So each mode stores `d_k = 1 - e^{-u_k} = -expm1(-u_k)` (full
 //! relative precision) and updates `y ← (y - d_k y) + x`: the recursion (3) with the exact node. The
-//! remaining rounding is ≈ ε per update, growing like √n in n updates (measured in the tests).
+//! remaining rounding is ≈ ε per update and mode; the tests bound the total: ≤ 6.4e-13 · Σ_j |w_j x_{n-j}|
+//! after 1e6 samples.
 //!
 //! **Range.** α ∈ (-1, 1) (the representation (2) needs α > -1; the controllers use α = ±(1 - β)).
-//! The weights are accurate for lags up to ~1e-2/u_0 = 1e10 samples (116 days at 1 ms); beyond that
-//! the rule on [0, u_0] no longer resolves `e^{-j u}` and the weights of those lags are approximated
-//! less well (for α > 0 they are below 1e-17 of w_1).
+//! The rule on [0, u_0] resolves `e^{-j u}` for lags up to ~1e-2/u_0 = 1e10 samples (116 days at 1 ms);
+//! beyond that the weights of those lags are approximated less well (they are below `j^(-1-α)/Γ(1-α)`
+//! ≈ 1e-10 of |w_1| there for α ≥ 0). Tested up to 2e7 lags (weights) and 1e6 samples (operator).
 //!
 //! **Caputo** (α > 0): the operator acts on `x - x(0)` exactly like the direct convolution.
 //!

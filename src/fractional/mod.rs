@@ -80,7 +80,8 @@ impl FractionalMethod {
 
 /// Bytes of one `fast_grunwald_letnikov` operator, whatever its history length: 64 recursion weights,
 /// a doubled ring of the last 64 samples and 178 exponential modes of three values each (decay,
-/// coefficient, state), plus the struct (`FractionalDerivative` adds its order and the enum tag).
+/// coefficient, state), plus the struct (`FractionalDerivative` adds its order and the enum tag):
+/// 726 · 8 + 168 = 5976 bytes on x86-64.
 pub const FAST_GRUNWALD_LETNIKOV_BYTES: usize = FastConvolution::STATE_BYTES;
 
 /// Settings of the fractional operators (SPEC §3). Defaults: full-memory GL; short memory of 1000
