@@ -87,9 +87,20 @@ pub fn write_outputs(out: &Path, cmp: &Comparison, options: OutputOptions) -> Re
             trajectories.push(&r.step.trials);
         }
     }
-    let outcomes = pool::run_parallel(paths.len(), |i| match figure_jobs.get(i) {
-        Some((_, draw)) => draw(&paths[i]),
-        None => csv::write_trajectories(&paths[i], trajectories[i - figure_jobs.len()]).map_err(Error::from),
+    // Largest jobs first, so that the pool does not end on one long file while the other threads idle: a
+    // trajectory file costs about its row count, a figure about as much as 20 000 rows (measured).
+    let cost = |i: usize| match i.checked_sub(figure_jobs.len()) {
+        None => 20_000,
+        Some(t) => trajectories[t].iter().map(|r| r.samples.len()).sum(),
+    };
+    let mut order: Vec<usize> = (0..paths.len()).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(cost(i)));
+    let outcomes = pool::run_parallel(paths.len(), |k| {
+        let i = order[k];
+        match figure_jobs.get(i) {
+            Some((_, draw)) => draw(&paths[i]),
+            None => csv::write_trajectories(&paths[i], trajectories[i - figure_jobs.len()]).map_err(Error::from),
+        }
     });
     outcomes.into_iter().collect::<Result<Vec<()>>>()?;
     written.extend(paths);
