@@ -2,8 +2,9 @@
 //! simulated time (1e6 samples), timing the first and the last 10 % of the run. With full memory the
 //! cost per sample grows with the history (O(n)); with the fast operator it must not: the bench prints
 //! both rates and their ratio and fails (exit code 1) when they differ by more than 20 %. Each 10 % is
-//! timed in blocks of 1 % of it, and the rate of the median block is reported, so that a burst of load
-//! from other processes on a shared machine does not pass for a trend.
+//! timed in blocks of 1 % of it, and the rate of the fastest block is reported (other processes on a
+//! shared machine can only slow a block down, so the fastest is the least disturbed; a median still moved
+//! by 30 % between the two halves of a run when the load changed).
 //!
 //! Run with `cargo bench -p fosmc --bench endless` (add `-- 200` for a 200 s run).
 
@@ -42,11 +43,8 @@ fn main() {
         }
     }
     let total = whole.elapsed().as_secs_f64();
-    let median = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
-    let rates = [median(&mut first), median(&mut last)];
+    let fastest = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+    let rates = [fastest(&first), fastest(&last)];
     let ratio = rates[1] / rates[0];
     println!(
         "fismsc + fast_grunwald_letnikov, {seconds} s ({n} samples) in {total:.2} s: first 10 % {:.3e} samples/s, last 10 % {:.3e} samples/s, last/first = {ratio:.3}",
