@@ -2,6 +2,11 @@
 //! x86-64 baseline (SSE2) — and chosen once per call by run-time CPU detection. Every variant performs the
 //! same IEEE operations in the same order (eight accumulators, no fused multiply-add, which Rust never
 //! forms on its own), so the results are bit-identical whatever the CPU; only the vector width changes.
+//!
+//! This file holds the control library's only `unsafe`: calling a `#[target_feature]` function, each
+//! call guarded by `is_x86_feature_detected!` for exactly that feature. It is worth it for the paired
+//! direct sums: a controller sample of FISMSC takes 1.75 µs with AVX-512 against 3.5 µs with SSE2
+//! (fastest of three criterion rounds side by side); the exponential modes gain nothing measurable.
 
 /// `Σ_j w[j] · newest_last[len-1-j]`: the convolution of the weights with the history read newest-first
 /// (`w.len() ≥ newest_last.len()`). Eight independent accumulators, combined in a fixed tree.
