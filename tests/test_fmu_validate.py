@@ -47,7 +47,8 @@ def test_model_description_announces_the_spec(descriptions):
     assert list(items_of(ctrl["method"]).items()) == [
         ("ismc", 1), ("rism", 2), ("fism", 3), ("rfism", 4), ("fismsc", 5), ("rfismsc", 6)]
     assert list(items_of(ctrl["reference"])) == ["sine", "step", "external"]
-    assert list(items_of(ctrl["fractional_method"])) == ["grunwald_letnikov", "short_memory", "caputo", "oustaloup"]
+    assert list(items_of(ctrl["fractional_method"])) == [
+        "grunwald_letnikov", "short_memory", "caputo", "oustaloup", "fast_grunwald_letnikov"]
     assert ctrl["trial"].type == "Integer" and ctrl["keep_weights"].type == "Boolean"
     assert ctrl["tau1"].unit == "N.m" and ctrl["dq1"].unit == "rad/s"
 
