@@ -435,12 +435,13 @@ impl Model for ControllerModel {
                 self.controller = Some(controller);
                 out
             }
+            // Sampled in place: a controller is over a kilobyte, and moving it out and back costs more
+            // than the whole ismc law.
             None => {
-                let mut controller =
-                    self.controller.take().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
-                let out = self.sample_on(&mut controller);
-                self.controller = Some(controller);
-                out?
+                let external = (self.config.reference == Reference::External).then_some(&self.external);
+                let controller =
+                    self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
+                controller.sample(&self.measurement, external)?
             }
         };
         self.fresh_inputs = false;

@@ -64,6 +64,8 @@ pub struct Instance<M: Model> {
     pub(crate) model: M,
     /// The model's variable table (fixed for the instance's life).
     table: Arc<[Variable<M>]>,
+    /// Position in `table` of every value reference, for the lookup every get and set makes.
+    by_vr: VrIndex,
     /// Where the model was instantiated from (for `fmi2Reset`).
     resources: Option<PathBuf>,
     /// Keeps the strings of the last `fmi2GetString` alive, as the standard requires.
@@ -94,6 +96,47 @@ pub fn same_time(t: f64, now: f64, quantum: f64) -> bool {
     t.is_finite() && (t - now).abs() <= tolerance
 }
 
+/// Value reference → position in the variable table. Value references below [`VrIndex::DENSE`] (all of
+/// them in the tables here) are looked up in a direct array; others by binary search.
+struct VrIndex {
+    /// `dense[vr]` = position + 1, 0 for none.
+    dense: Vec<u32>,
+    /// `(vr, position)` of the value references ≥ DENSE, sorted.
+    sparse: Vec<(u32, usize)>,
+}
+
+impl VrIndex {
+    /// Value references below this are indexed directly (at most 4 × 2^16 bytes per instance).
+    const DENSE: u32 = 1 << 16;
+
+    fn new<M>(table: &[Variable<M>]) -> Self {
+        let top = table.iter().map(|v| v.vr).filter(|&vr| vr < Self::DENSE).max().map_or(0, |m| m as usize + 1);
+        let mut dense = vec![0u32; top];
+        let mut sparse = Vec::new();
+        for (i, v) in table.iter().enumerate() {
+            if v.vr < Self::DENSE {
+                dense[v.vr as usize] = i as u32 + 1;
+            } else {
+                sparse.push((v.vr, i));
+            }
+        }
+        sparse.sort_unstable();
+        VrIndex { dense, sparse }
+    }
+
+    #[inline]
+    fn get(&self, vr: u32) -> Option<usize> {
+        if vr < Self::DENSE {
+            match self.dense.get(vr as usize) {
+                Some(&p) if p > 0 => Some(p as usize - 1),
+                _ => None,
+            }
+        } else {
+            self.sparse.binary_search_by_key(&vr, |(r, _)| *r).ok().map(|i| self.sparse[i].1)
+        }
+    }
+}
+
 impl<M: Model> Instance<M> {
     /// A new instance of `model` (as [`Model::instantiate`] built it from `resources`) in the
     /// `instantiated` state.
@@ -106,6 +149,7 @@ impl<M: Model> Instance<M> {
             start_time: 0.0,
             stop_time: None,
             model,
+            by_vr: VrIndex::new(&table),
             table,
             resources: resources.map(Path::to_path_buf),
             strings: Vec::new(),
@@ -228,6 +272,7 @@ impl<M: Model> Instance<M> {
     pub fn reset(&mut self) -> CallResult {
         self.model = M::instantiate(self.resources.as_deref()).map_err(|e| FmuError::error(e.0))?;
         self.table = self.model.variables();
+        self.by_vr = VrIndex::new(&self.table);
         self.start_time = 0.0;
         self.stop_time = None;
         self.mode = Mode::Instantiated;
@@ -278,10 +323,15 @@ impl<M: Model> Instance<M> {
         result.map_err(|e| FmuError::error(format!("at t = {t} s: {}", e.0)))
     }
 
-    fn variable(&self, vr: u32) -> CallResult<&Variable<M>> {
-        self.table.iter().find(|v| v.vr == vr).ok_or_else(|| {
+    /// Position of value reference `vr` in the table.
+    fn position(&self, vr: u32) -> CallResult<usize> {
+        self.by_vr.get(vr).ok_or_else(|| {
             FmuError::error(format!("unknown value reference {vr} (not in the modelDescription.xml of {})", self.model.info().identifier))
         })
+    }
+
+    fn variable(&self, vr: u32) -> CallResult<&Variable<M>> {
+        Ok(&self.table[self.position(vr)?])
     }
 
     fn wrong_type(v: &Variable<M>, wanted: &str) -> FmuError {
@@ -387,20 +437,19 @@ impl<M: Model> Instance<M> {
         pick: SetterOf<M, T>,
         check: impl Fn(&Variable<M>, T) -> CallResult,
     ) -> CallResult {
-        let table = Arc::clone(&self.table);
-        let mut setters = Vec::with_capacity(vrs.len());
+        // Check every value first (no allocation: the second pass looks the positions up again).
         for (vr, value) in vrs.iter().zip(values) {
             let v = self.variable(*vr)?;
             let Some(set) = pick(&v.access) else { return Err(Self::wrong_type(v, type_name)) };
             self.check_settable(v)?;
             check(v, *value)?;
             debug_assert!(set.is_some(), "check_table: settable variables have setters");
-            let index = table.iter().position(|w| w.vr == *vr).expect("found above");
-            setters.push((index, *value));
         }
-        for (index, value) in setters {
+        let table = Arc::clone(&self.table);
+        for (vr, value) in vrs.iter().zip(values) {
+            let index = self.position(*vr)?;
             if let Some(set) = pick(&table[index].access).and_then(Option::as_ref) {
-                set(&mut self.model, value);
+                set(&mut self.model, *value);
             }
         }
         if !vrs.is_empty() {

@@ -4,6 +4,7 @@
 
 use std::any::Any;
 use std::collections::HashSet;
+use std::hash::{BuildHasherDefault, Hasher};
 use std::ffi::{c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::{Mutex, MutexGuard, OnceLock};
@@ -25,14 +26,35 @@ pub struct Handle {
 /// after it was found here, so a freed, foreign or garbage pointer is recognised without reading the
 /// memory behind it.
 struct Registry {
-    components: HashSet<usize>,
-    states: HashSet<usize>,
+    components: HashSet<usize, BuildHasherDefault<AddressHasher>>,
+    states: HashSet<usize, BuildHasherDefault<AddressHasher>>,
+}
+
+/// A hasher for the registry's keys, heap addresses: every call looks one up, and SipHash (the default,
+/// built against hostile keys) costs more than the rest of the lookup. An address needs no protection
+/// against collisions chosen by an attacker: the host cannot pick our allocations' addresses.
+#[derive(Default)]
+struct AddressHasher(u64);
+
+impl Hasher for AddressHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 = (self.0 ^ u64::from(*b)).wrapping_mul(0x100_0000_01b3);
+        }
+    }
+    fn write_usize(&mut self, n: usize) {
+        // Allocations are 16-byte aligned: drop the low bits, then spread the rest (Fibonacci hashing).
+        self.0 = ((n as u64) >> 4).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
 }
 
 fn registry() -> MutexGuard<'static, Registry> {
     static REGISTRY: OnceLock<Mutex<Registry>> = OnceLock::new();
     REGISTRY
-        .get_or_init(|| Mutex::new(Registry { components: HashSet::new(), states: HashSet::new() }))
+        .get_or_init(|| Mutex::new(Registry { components: HashSet::default(), states: HashSet::default() }))
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner())
 }
@@ -127,9 +149,13 @@ pub unsafe fn with_instance(
     };
     // The messages go to the host only now, through a copy of its callback: no reference into the
     // instance is used past this point, so a logger that calls back into the FMU is safe.
-    let (sink, messages) = (instance.logger().sink(), instance.logger().take_messages());
-    for (status, category, message) in messages {
-        sink.send(status, category, &message);
+    // (The sink, which owns a copy of the instance name, is cloned only when there is something to send.)
+    let messages = instance.logger().take_messages();
+    if !messages.is_empty() {
+        let sink = instance.logger().sink();
+        for (status, category, message) in messages {
+            sink.send(status, category, &message);
+        }
     }
     status
 }
