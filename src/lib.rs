@@ -32,4 +32,4 @@ pub use fractional::{FractionalConfig, FractionalDerivative, FractionalMethod};
 pub use learning::IterativeLearning;
 pub use plant::{ArmParameters, ArmState, Disturbance, TwoLinkArm};
 pub use rbf::RbfNetwork;
-pub use reference::{Reference, ReferenceSample};
+pub use reference::{ArmReference, JointReference, JointSetpoint, Reference, ReferenceSample};

@@ -1,5 +1,9 @@
 //! Reference trajectories (SPEC §2): the paper's sine tracking task, the unit step, or one supplied
 //! from outside (an FMU input).
+//!
+//! [`Reference`] and [`ReferenceSample`] are the paper's two-joint references; [`ArmReference`] is the
+//! same three kinds for an n-joint arm, with a sine per joint ([`JointReference`]) and one
+//! [`JointSetpoint`] per joint and sample.
 
 use serde::{Deserialize, Serialize};
 
@@ -54,3 +58,7 @@ impl Reference {
         }
     }
 }
+
+mod arm;
+
+pub use arm::{ArmReference, JointReference, JointSetpoint};
