@@ -1,41 +1,76 @@
 //! Iterative learning across trials: the "iterative" in every method (SPEC §3).
 
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::linalg::Vec2;
 
 /// Acceleration-level P-type learning on the method's own surface:
 /// `a_ff,k(t_n) = a_ff,k-1(t_n) + L s_(k-1)(t_n)`, `a_ff,1 = 0`, applied between trials. Since
 /// `s = c e + ė`, this is a PD-type update on the error.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+///
+/// One learning array per joint, stored sample-major (the n joints of sample t_n side by side, so a
+/// sample reads one contiguous row). Serialised as one row per sample (`feedforward: [[a_1, …, a_n], …]`).
+#[derive(Debug, Clone, PartialEq)]
 pub struct IterativeLearning {
     gain: f64,
-    feedforward: Vec<Vec2>,
-    surface: Vec<Vec2>,
+    joints: usize,
+    feedforward: Vec<f64>,
+    surface: Vec<f64>,
 }
 
 impl IterativeLearning {
-    /// Learning over trials of `samples` samples with gain `L` [1/s].
+    /// Learning for the two-link arm over trials of `samples` samples with gain `L` [1/s].
     pub fn new(gain: f64, samples: usize) -> Self {
-        IterativeLearning { gain, feedforward: vec![[0.0; 2]; samples], surface: vec![[0.0; 2]; samples] }
+        Self::for_joints(gain, 2, samples)
+    }
+
+    /// Learning for `joints` joints over trials of `samples` samples with gain `L` [1/s].
+    pub fn for_joints(gain: f64, joints: usize, samples: usize) -> Self {
+        IterativeLearning { gain, joints, feedforward: vec![0.0; joints * samples], surface: vec![0.0; joints * samples] }
     }
 
     /// Samples per trial (0: no learning, e.g. one endless trial).
     pub fn samples(&self) -> usize {
-        self.feedforward.len()
+        self.feedforward.len().checked_div(self.joints).unwrap_or(0)
     }
 
-    /// a_ff,k(t_n) for the running trial (0 beyond the trial's length).
+    /// Number of joints.
+    pub fn joints(&self) -> usize {
+        self.joints
+    }
+
+    /// a_ff,k(t_n) of every joint for the running trial; `None` beyond the trial's length (read as 0).
+    #[inline]
+    pub fn feedforward_row(&self, n: usize) -> Option<&[f64]> {
+        self.feedforward.get(n * self.joints..(n + 1) * self.joints)
+    }
+
+    /// a_ff,k(t_n) of the two-link arm (0 beyond the trial's length).
     #[inline]
     pub fn feedforward(&self, n: usize) -> Vec2 {
-        self.feedforward.get(n).copied().unwrap_or([0.0; 2])
+        match self.feedforward_row(n) {
+            Some(&[a, b]) => [a, b],
+            _ => [0.0; 2],
+        }
     }
 
-    /// Remember s_k(t_n) for the next update.
+    /// Row `n` of the feed-forward (to read) and of the recorded surface (to fill) at once; `None`
+    /// beyond the trial's length.
     #[inline]
-    pub fn record(&mut self, n: usize, s: Vec2) {
-        if let Some(slot) = self.surface.get_mut(n) {
-            *slot = s;
+    pub fn rows(&mut self, n: usize) -> (Option<&[f64]>, Option<&mut [f64]>) {
+        let range = n * self.joints..(n + 1) * self.joints;
+        (self.feedforward.get(range.clone()), self.surface.get_mut(range))
+    }
+
+    /// Remember s_k(t_n) of every joint for the next update (ignored beyond the trial's length or for
+    /// a row of another length).
+    #[inline]
+    pub fn record(&mut self, n: usize, s: &[f64]) {
+        let joints = self.joints;
+        if let Some(slot) = self.surface.get_mut(n * joints..(n + 1) * joints) {
+            if slot.len() == s.len() {
+                slot.copy_from_slice(s);
+            }
         }
     }
 
@@ -43,22 +78,90 @@ impl IterativeLearning {
     /// trial never reached contributes 0).
     pub fn end_trial(&mut self) {
         for (ff, s) in self.feedforward.iter_mut().zip(self.surface.iter_mut()) {
-            ff[0] += self.gain * s[0];
-            ff[1] += self.gain * s[1];
-            *s = [0.0; 2];
+            *ff += self.gain * *s;
+            *s = 0.0;
         }
     }
 
-    /// Same gain and length as `reference`, with a recorded surface of that length too.
+    /// Same gain, joints and length as `reference`, with a recorded surface of that length too.
     pub fn same_learning_as(&self, reference: &IterativeLearning) -> bool {
         self.gain.to_bits() == reference.gain.to_bits()
+            && self.joints == reference.joints
             && self.feedforward.len() == reference.feedforward.len()
             && self.surface.len() == self.feedforward.len()
     }
 
-    /// The whole learned feed-forward, one entry per sample.
-    pub fn profile(&self) -> &[Vec2] {
+    /// The whole learned feed-forward, `joints` values per sample, sample-major.
+    pub fn profile(&self) -> &[f64] {
         &self.feedforward
+    }
+
+    /// The learned feed-forward of the two-link arm, one entry per sample (empty for another arm).
+    pub fn profile2(&self) -> &[Vec2] {
+        if self.joints == 2 {
+            self.feedforward.as_chunks::<2>().0
+        } else {
+            &[]
+        }
+    }
+}
+
+/// `values` as one row of `width` per sample.
+struct Rows<'a>(&'a [f64], usize);
+
+impl Serialize for Rows<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.0.chunks(self.1.max(1)))
+    }
+}
+
+impl Serialize for IterativeLearning {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct Saved<'a> {
+            gain: f64,
+            joints: usize,
+            feedforward: Rows<'a>,
+            surface: Rows<'a>,
+        }
+        Saved {
+            gain: self.gain,
+            joints: self.joints,
+            feedforward: Rows(&self.feedforward, self.joints),
+            surface: Rows(&self.surface, self.joints),
+        }
+        .serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for IterativeLearning {
+    /// Rows of `joints` values each (else an error naming the row), flattened.
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct Saved {
+            gain: f64,
+            joints: usize,
+            feedforward: Vec<Vec<f64>>,
+            surface: Vec<Vec<f64>>,
+        }
+        let saved = Saved::deserialize(d)?;
+        let flatten = |what: &str, rows: Vec<Vec<f64>>| -> Result<Vec<f64>, D::Error> {
+            if let Some((n, row)) = rows.iter().enumerate().find(|(_, r)| r.len() != saved.joints) {
+                return Err(serde::de::Error::custom(format!(
+                    "learning {what} row {n} has {} values, expected one per joint ({})",
+                    row.len(),
+                    saved.joints
+                )));
+            }
+            Ok(rows.into_iter().flatten().collect())
+        };
+        Ok(IterativeLearning {
+            gain: saved.gain,
+            joints: saved.joints,
+            feedforward: flatten("feedforward", saved.feedforward)?,
+            surface: flatten("surface", saved.surface)?,
+        })
     }
 }
 
@@ -75,7 +178,7 @@ mod tests {
         let s1: Vec<Vec2> = (0..5).map(|n| [0.1 * n as f64 - 0.2, -0.37 * n as f64]).collect();
         for (n, s) in s1.iter().enumerate() {
             assert_eq!(il.feedforward(n), [0.0, 0.0]);
-            il.record(n, *s);
+            il.record(n, s);
         }
         il.end_trial();
         for (n, s) in s1.iter().enumerate() {
@@ -83,13 +186,13 @@ mod tests {
         }
         let s2: Vec<Vec2> = (0..5).map(|n| [0.05, 0.01 * n as f64]).collect();
         for (n, s) in s2.iter().enumerate() {
-            il.record(n, *s);
+            il.record(n, s);
         }
         il.end_trial();
         for n in 0..5 {
             let want = [10.0 * s1[n][0] + 10.0 * s2[n][0], 10.0 * s1[n][1] + 10.0 * s2[n][1]];
             assert_eq!(il.feedforward(n), want);
-            assert_eq!(il.profile()[n], want);
+            assert_eq!(il.profile2()[n], want);
         }
     }
 
@@ -100,13 +203,13 @@ mod tests {
     fn shorter_records_contribute_zero() {
         let mut il = IterativeLearning::new(2.0, 6);
         for n in 0..6 {
-            il.record(n, [1.0, -1.0]);
+            il.record(n, &[1.0, -1.0]);
         }
         il.end_trial();
         for n in 0..2 {
-            il.record(n, [0.5, 0.25]);
+            il.record(n, &[0.5, 0.25]);
         }
-        il.record(6, [100.0, 100.0]);
+        il.record(6, &[100.0, 100.0]);
         il.end_trial();
         assert_eq!(il.feedforward(0), [3.0, -1.5]);
         assert_eq!(il.feedforward(1), [3.0, -1.5]);
@@ -118,7 +221,7 @@ mod tests {
         il.end_trial();
         assert_eq!(il.profile(), &before[..]);
         let mut none = IterativeLearning::new(10.0, 0);
-        none.record(0, [1.0, 1.0]);
+        none.record(0, &[1.0, 1.0]);
         none.end_trial();
         assert_eq!(none.feedforward(0), [0.0, 0.0]);
     }

@@ -26,7 +26,7 @@ pub mod plant;
 pub mod rbf;
 pub mod reference;
 
-pub use controller::{ControlOutput, Controller, ControllerConfig, Measurement, Method};
+pub use controller::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, ControlOutput, Controller, ControllerConfig, Measurement, Method};
 pub use error::{Error, Result};
 pub use experiment::{Experiment, ExperimentConfig, TrialRecord};
 pub use fractional::{FractionalConfig, FractionalDerivative, FractionalMethod};

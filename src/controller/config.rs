@@ -1,10 +1,10 @@
 use serde::{Deserialize, Serialize};
 
-use super::Method;
-use crate::error::{check, Error, Result};
+use super::{ArmControllerConfig, Method};
+use crate::error::{check, Result};
 use crate::fractional::FractionalConfig;
 use crate::plant::{ArmParameters, Disturbance};
-use crate::reference::Reference;
+use crate::reference::{ArmReference, Reference};
 
 /// Every setting of a controller, with the SPEC §3 defaults. Each field is also a TOML key
 /// (section `[controller]`) and, for the scalars, an FMU parameter.
@@ -89,44 +89,39 @@ impl ControllerConfig {
 
     /// Check every field; the error names the field, the value and the allowed range.
     pub fn validate(&self) -> Result<()> {
-        check::positive("sample_time", self.sample_time)?;
-        check::positive("c1", self.c[0])?;
-        check::positive("c2", self.c[1])?;
-        check::non_negative("lambda", self.lambda)?;
-        check::non_negative("k", self.k)?;
-        check::open_interval("beta", self.beta, 0.0, 1.0)?;
-        check::non_negative("gamma", self.gamma)?;
-        check::non_negative("adaptation_gain", self.adaptation_gain)?;
-        check::positive("rbf_width", self.rbf_width)?;
-        if self.rbf_centres.is_empty() {
-            return Err(Error::invalid("rbf_centres", "[]", "at least one centre"));
-        }
-        for (j, c) in self.rbf_centres.iter().enumerate() {
-            check::finite(&format!("rbf_centres[{j}]"), *c)?;
-        }
-        check::non_negative("learning_gain", self.learning_gain)?;
-        check::non_negative("trial_length", self.trial_length)?;
-        if self.trial_length > 0.0 && self.trial_length < self.sample_time {
-            return Err(Error::invalid(
-                "trial_length",
-                self.trial_length,
-                format!("0 (endless) or at least one sample_time = {}", self.sample_time),
-            ));
-        }
+        self.arm_config().validate_named(2, &|i, field| format!("{field}{}", i + 1))?;
         check::positive("model_scale", self.model_scale)?;
-        check::non_negative("boundary_layer", self.boundary_layer)?;
-        self.fractional.validate(self.sample_time)?;
         self.arm.validate()?;
-        self.disturbance.validate()?;
         Ok(())
+    }
+
+    /// The n-joint controller's configuration of the same controller (two joints; the reference is
+    /// supplied sample by sample by [`super::Controller`], with the paper's formulas).
+    pub fn arm_config(&self) -> ArmControllerConfig {
+        ArmControllerConfig {
+            method: self.method,
+            sample_time: self.sample_time,
+            c: self.c.to_vec(),
+            lambda: self.lambda,
+            k: self.k,
+            beta: self.beta,
+            gamma: self.gamma,
+            adaptation_gain: self.adaptation_gain,
+            rbf_width: self.rbf_width,
+            rbf_centres: self.rbf_centres.clone(),
+            learning_gain: self.learning_gain,
+            trial_length: self.trial_length,
+            reference: ArmReference::new(Reference::External, 2),
+            fractional: self.fractional,
+            boundary_layer: self.boundary_layer,
+            keep_weights: self.keep_weights,
+            disturbance_feedforward: self.disturbance_feedforward,
+            disturbance: self.disturbance,
+        }
     }
 
     /// N = round(T / dt) samples per trial (half-open [0, T)), or `None` for an endless trial.
     pub fn samples_per_trial(&self) -> Option<usize> {
-        if self.trial_length > 0.0 {
-            Some((self.trial_length / self.sample_time).round() as usize)
-        } else {
-            None
-        }
+        super::arm::samples_per_trial(self.trial_length, self.sample_time)
     }
 }

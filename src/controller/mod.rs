@@ -1,20 +1,19 @@
 //! The six controllers of the paper (SPEC §3), driven one sample at a time.
 
+pub mod arm;
 mod config;
 mod method;
 
+pub use arm::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, JointOutput};
 pub use config::ControllerConfig;
 pub use method::{Method, ReachingLaw, Surface};
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{ensure_finite, Error, Result};
-use crate::fractional::FractionalDerivative;
-use crate::learning::IterativeLearning;
 use crate::linalg::Vec2;
 use crate::plant::ArmParameters;
-use crate::rbf::RbfNetwork;
-use crate::reference::{Reference, ReferenceSample};
+use crate::reference::{JointSetpoint, Reference, ReferenceSample};
 
 /// What the controller measures at a sample: joint angles and rates.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -48,27 +47,6 @@ pub struct ControlOutput {
     pub sample: usize,
 }
 
-/// Per-joint memory of a controller: the fractional operators and the RBF network.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-struct JointLoop {
-    /// D^(β-1) ė in the FISMSC surface `s = c e + D^(β-1) ė` (eq. 24).
-    surface_integral: Option<FractionalDerivative>,
-    /// D^(1-β) of the reaching term: of `sign(s)` for FISM (eq. 32), of `c ė + λ sign(s) + k s` for FISMSC
-    /// (eq. 28; one operator on the sum, which equals three by linearity and costs a third).
-    reaching_derivative: Option<FractionalDerivative>,
-    rbf: Option<RbfNetwork>,
-}
-
-impl JointLoop {
-    fn reset(&mut self, keep_weights: bool) {
-        self.surface_integral.iter_mut().for_each(FractionalDerivative::reset);
-        self.reaching_derivative.iter_mut().for_each(FractionalDerivative::reset);
-        if !keep_weights {
-            self.rbf.iter_mut().for_each(RbfNetwork::reset);
-        }
-    }
-}
-
 /// One of the six controllers, with its iterative learning across trials.
 ///
 /// Call [`Controller::sample`] once per sample time with the measurement; it returns the torque to hold
@@ -78,66 +56,60 @@ impl JointLoop {
 /// run can be saved and resumed exactly (the FMU's get/set state). Deserialisation is checked: a saved
 /// state that contradicts its own configuration (e.g. edited by hand) is an
 /// [`Error::InconsistentState`], never a controller that could misbehave.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "SavedController")]
+///
+/// It is the n-joint [`ArmController`] over the analytic two-link arm (see [`arm`]'s design note), with
+/// the paper's reference formulas and the two-link names (`c1`, `measured q2`, `tau1`).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(try_from = "OwnedSaved")]
 pub struct Controller {
     config: ControllerConfig,
-    nominal: ArmParameters,
-    joints: [JointLoop; 2],
-    learning: IterativeLearning,
-    /// Samples per trial; `None` for one endless trial (no learning).
-    samples_per_trial: Option<usize>,
-    trial: usize,
-    sample: usize,
+    core: ArmController<ArmParameters>,
 }
 
 /// The serialised form of a [`Controller`], checked by [`Controller::try_from`] before it becomes one.
-#[derive(Deserialize)]
+#[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct SavedController {
-    config: ControllerConfig,
-    nominal: ArmParameters,
-    joints: [JointLoop; 2],
-    learning: IterativeLearning,
+struct SavedController<C, N, J, L> {
+    config: C,
+    nominal: N,
+    joints: J,
+    learning: L,
     samples_per_trial: Option<usize>,
     trial: usize,
     sample: usize,
 }
 
-impl TryFrom<SavedController> for Controller {
+type OwnedSaved = SavedController<ControllerConfig, ArmParameters, Vec<arm::JointLoop>, crate::learning::IterativeLearning>;
+
+impl Serialize for Controller {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        let st = self.core.state();
+        SavedController {
+            config: &self.config,
+            nominal: self.core.nominal(),
+            joints: &st.joints,
+            learning: &st.learning,
+            samples_per_trial: st.samples_per_trial,
+            trial: st.trial,
+            sample: st.sample,
+        }
+        .serialize(s)
+    }
+}
+
+impl TryFrom<OwnedSaved> for Controller {
     type Error = Error;
 
     /// Accept a saved state only if it is what [`Controller::new`] builds from its configuration, up to
     /// the learned values and histories.
-    fn try_from(s: SavedController) -> Result<Self> {
-        let fresh = Controller::new(s.config.clone())?;
-        let mismatch = |what: String| Err(Error::InconsistentState(format!("{what} does not match its configuration")));
-        if s.nominal != fresh.nominal {
-            return mismatch("the nominal model".into());
+    fn try_from(s: OwnedSaved) -> Result<Self> {
+        let mut fresh = Controller::new(s.config)?;
+        if s.nominal != *fresh.core.nominal() {
+            return Err(Error::InconsistentState("the nominal model does not match its configuration".into()));
         }
-        if s.samples_per_trial != fresh.samples_per_trial || !s.learning.same_learning_as(&fresh.learning) {
-            return mismatch("the trial length or the learned feed-forward".into());
-        }
-        if s.trial == 0 || s.samples_per_trial.is_some_and(|n| s.sample >= n) {
-            return mismatch(format!("trial {} sample {}", s.trial, s.sample));
-        }
-        fn same<T>(a: &Option<T>, b: &Option<T>, eq: impl Fn(&T, &T) -> bool) -> bool {
-            match (a, b) {
-                (Some(a), Some(b)) => eq(a, b),
-                (None, None) => true,
-                _ => false,
-            }
-        }
-        for (j, (a, b)) in s.joints.iter().zip(&fresh.joints).enumerate() {
-            if !same(&a.surface_integral, &b.surface_integral, FractionalDerivative::same_operator_as)
-                || !same(&a.reaching_derivative, &b.reaching_derivative, FractionalDerivative::same_operator_as)
-                || !same(&a.rbf, &b.rbf, RbfNetwork::same_network_as)
-            {
-                return mismatch(format!("joint {}'s fractional operators or RBF network", j + 1));
-            }
-        }
-        let SavedController { config, nominal, joints, learning, samples_per_trial, trial, sample } = s;
-        Ok(Controller { config, nominal, joints, learning, samples_per_trial, trial, sample })
+        let SavedController { joints, learning, samples_per_trial, trial, sample, .. } = s;
+        fresh.core.restore(ArmControllerState { joints, learning, samples_per_trial, trial, sample })?;
+        Ok(fresh)
     }
 }
 
@@ -160,24 +132,8 @@ impl Controller {
     pub fn new(config: ControllerConfig) -> Result<Self> {
         config.validate()?;
         let nominal = config.arm.scaled(config.model_scale)?;
-        let dt = config.sample_time;
-        let method = config.method;
-        let make_joint = || -> Result<JointLoop> {
-            let surface_integral = match method.surface() {
-                Surface::Fractional => Some(FractionalDerivative::new(config.beta - 1.0, dt, &config.fractional)?),
-                Surface::Classic => None,
-            };
-            let reaching_derivative = match method.reaching_law() {
-                ReachingLaw::Exponential if method.surface() == Surface::Classic => None,
-                _ => Some(FractionalDerivative::new(1.0 - config.beta, dt, &config.fractional)?),
-            };
-            let rbf = if method.uses_rbf() { Some(RbfNetwork::new(&config.rbf_centres, config.rbf_width)?) } else { None };
-            Ok(JointLoop { surface_integral, reaching_derivative, rbf })
-        };
-        let joints = [make_joint()?, make_joint()?];
-        let samples_per_trial = config.samples_per_trial();
-        let learning = IterativeLearning::new(config.learning_gain, samples_per_trial.unwrap_or(0));
-        Ok(Controller { config, nominal, joints, learning, samples_per_trial, trial: 1, sample: 0 })
+        let core = ArmController::new_validated(config.arm_config(), nominal)?;
+        Ok(Controller { config, core })
     }
 
     /// The configuration it runs.
@@ -187,33 +143,32 @@ impl Controller {
 
     /// The trial the next sample belongs to (1-based).
     pub fn trial(&self) -> usize {
-        self.trial
+        self.core.trial()
     }
 
     /// Index of the next sample within its trial.
     pub fn sample_index(&self) -> usize {
-        self.sample
+        self.core.sample_index()
     }
 
     /// Samples per trial (`None`: one endless trial).
     pub fn samples_per_trial(&self) -> Option<usize> {
-        self.samples_per_trial
+        self.core.samples_per_trial()
     }
 
     /// Global time of the next sample: `((k - 1) N + n) dt`.
     pub fn next_sample_time(&self) -> f64 {
-        let n = self.samples_per_trial.unwrap_or(0) * (self.trial - 1) + self.sample;
-        n as f64 * self.config.sample_time
+        self.core.next_sample_time()
     }
 
     /// The learned feed-forward a_ff over the current trial.
     pub fn learned_feedforward(&self) -> &[Vec2] {
-        self.learning.profile()
+        self.core.learning().profile2()
     }
 
     /// RBF weights of joint `joint` (0-based), if the method has a network.
     pub fn rbf_weights(&self, joint: usize) -> Option<&[f64]> {
-        self.joints.get(joint)?.rbf.as_ref().map(RbfNetwork::weights)
+        self.core.rbf_weights(joint)
     }
 
     /// Compute the torque for the next sample from the measurement, following SPEC §3's per-sample order:
@@ -226,8 +181,7 @@ impl Controller {
     /// torque (an overflow) is detected after the operators and weights took the sample: the controller
     /// is then not advanced, and should be rebuilt rather than fed the same sample again.
     pub fn sample(&mut self, m: &Measurement, external: Option<&ReferenceSample>) -> Result<ControlOutput> {
-        let n = self.sample;
-        let local_t = n as f64 * self.config.sample_time;
+        let local_t = self.core.sample_index() as f64 * self.config.sample_time;
         let global_t = self.next_sample_time();
         for (name, v) in [("measured q1", m.q[0]), ("measured q2", m.q[1]), ("measured dq1", m.dq[0]), ("measured dq2", m.dq[1])] {
             ensure_finite(name, global_t, v)?;
@@ -250,63 +204,30 @@ impl Controller {
             }
             other => other.at(local_t).expect("internal references are defined at every time"),
         };
-        let cfg = &self.config;
-        let a_ff = self.learning.feedforward(n);
-        let mut e = [0.0; 2];
-        let mut de = [0.0; 2];
-        let mut s = [0.0; 2];
-        let mut sw = [0.0; 2];
-        let mut acc = [0.0; 2];
-        let mut f_hat = [0.0; 2];
-        let mut robust = [0.0; 2];
-        for i in 0..2 {
-            let joint = &mut self.joints[i];
-            e[i] = r.qd[i] - m.q[i];
-            de[i] = r.dqd[i] - m.dq[i];
-            let c = cfg.c[i];
-            s[i] = match joint.surface_integral.as_mut() {
-                Some(op) => c * e[i] + op.push(de[i]),
-                None => c * e[i] + de[i],
-            };
-            sw[i] = switching(s[i], cfg.boundary_layer);
-            let a = match (cfg.method.surface(), cfg.method.reaching_law(), joint.reaching_derivative.as_mut()) {
-                (Surface::Classic, ReachingLaw::Exponential, _) => c * de[i] + cfg.lambda * sw[i] + cfg.k * s[i],
-                (Surface::Classic, ReachingLaw::Fractional, Some(op)) => c * de[i] + cfg.k * op.push(sw[i]),
-                (Surface::Fractional, _, Some(op)) => op.push(c * de[i] + cfg.lambda * sw[i] + cfg.k * s[i]),
-                _ => unreachable!("Controller::new and the checked deserialisation build the operators each method needs"),
-            };
-            acc[i] = r.ddqd[i] + a + a_ff[i];
-            if let Some(net) = joint.rbf.as_mut() {
-                f_hat[i] = net.output_then_adapt([e[i], de[i]], s[i], cfg.adaptation_gain, cfg.sample_time);
-                robust[i] = cfg.gamma * sw[i];
-            }
-        }
-        let mut tau = crate::linalg::add(self.nominal.mass_matrix(m.q).mul_vec(acc), self.nominal.bias_force(m.q, m.dq));
-        let f_known = if cfg.disturbance_feedforward { cfg.disturbance.at(local_t) } else { 0.0 };
-        for i in 0..2 {
-            tau[i] += f_hat[i] + robust[i] + f_known;
-        }
-        ensure_finite("tau1", global_t, tau[0])?;
-        ensure_finite("tau2", global_t, tau[1])?;
-        self.learning.record(n, s);
-        let out = ControlOutput { tau, reference: r, e, de, s, f_hat, a_ff, trial: self.trial, sample: n };
-        self.sample += 1;
-        if Some(self.sample) == self.samples_per_trial {
-            self.begin_next_trial();
-        }
-        Ok(out)
+        let setpoints = [0, 1].map(|i| JointSetpoint { qd: r.qd[i], dqd: r.dqd[i], ddqd: r.ddqd[i] });
+        let out = self.core.sample_checked(&m.q, &m.dq, &setpoints)?;
+        let [j0, j1] = out.joints.first_chunk::<2>().expect("the two-link core has two joints");
+        Ok(ControlOutput {
+            tau: *out.tau.first_chunk::<2>().expect("the two-link core has two joints"),
+            reference: r,
+            e: [j0.e, j1.e],
+            de: [j0.de, j1.de],
+            s: [j0.s, j1.s],
+            f_hat: [j0.f_hat, j1.f_hat],
+            a_ff: [j0.a_ff, j1.a_ff],
+            trial: out.trial,
+            sample: out.sample,
+        })
     }
 
     /// Close the running trial: apply the learning update and restart the operators (and the RBF weights
     /// unless `keep_weights`). [`Controller::sample`] calls it by itself at each trial boundary.
     pub fn begin_next_trial(&mut self) {
-        self.learning.end_trial();
-        let keep = self.config.keep_weights;
-        self.joints.iter_mut().for_each(|j| j.reset(keep));
-        self.trial += 1;
-        self.sample = 0;
+        self.core.begin_next_trial();
     }
 }
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_arm;

@@ -1,0 +1,602 @@
+//! The six controllers for an n-joint arm (issue 9): [`ArmController`] over any [`NominalModel`].
+//!
+//! # Design
+//!
+//! Everything in the paper's control laws is per joint except the nominal model. Joint i has its own
+//! surface gain `c_i`, its own fractional operators (`D^(β-1) ė_i` in the FISMSC surface, `D^(1-β)` of
+//! the reaching term), its own 2-m-1 RBF network on `(e_i, ė_i)` and its own learning array
+//! `a_ff,i(t_n)`; the scalars λ, k, β, γ, Γ, L, the RBF centres and width and the boundary layer are
+//! shared, as in the paper. One sample, for every joint i in order (SPEC §3's per-sample order):
+//!
+//! ```text
+//! e_i = q_d,i - q_i,  ė_i = q̇_d,i - q̇_i
+//! s_i = c_i e_i + ė_i                       (classic)      s_i = c_i e_i + D^(β-1) ė_i   (fractional)
+//! a_i = q̈_d,i + law_i(e_i, ė_i, s_i) + a_ff,i(t_n)          (the SPEC §3 table, per joint)
+//! f̂_i = W_iᵀ h(e_i, ė_i), then W_i ← W_i + dt Γ h s_i      (RBF variants)
+//! τ   = M̂(q) a + b̂(q, q̇)                                  (the nominal model: the one coupled step)
+//! τ_i += f̂_i + γ sign(s_i) + F(t)                          (robust term for the RBF variants; F only
+//!                                                            with `disturbance_feedforward`)
+//! ```
+//!
+//! and `s_i(t_n)` is recorded for the learning update `a_ff,i ← a_ff,i + L s_i` after the trial.
+//!
+//! **One core, two faces.** [`ArmController`] is the core: it owns the per-joint loops, the learning
+//! arrays (one contiguous row of n values per sample), the trial bookkeeping and an output buffer
+//! ([`ArmOutput`]) that every sample overwrites, so a sample allocates nothing. It is generic over the
+//! nominal model (static dispatch; `Box<dyn NominalModel>` works too). The two-link
+//! [`crate::Controller`] is this core over the analytic [`crate::ArmParameters`] with the paper's own
+//! reference formulas (`sin 3t`, `cos 3t`) passed in as setpoints: its configuration, its serialised
+//! form, its numbers (bit for bit: the same floating-point operations in the same order) and therefore
+//! the FMU and the report code are what they were.
+//!
+//! **The nominal model is a constructor argument**, not configuration: the analytic arm is
+//! `arm.scaled(ρ)`; an MJCF arm evaluated by MuJoCo is built outside this crate (`ρ · mj_inverse`,
+//! [`crate::nominal::Scaled`]) and passed in. Its number of joints must equal the configuration's.
+//!
+//! **State.** The learned and remembered state ([`ArmControllerState`]: operators' histories, RBF weights,
+//! learning arrays, trial and sample) is serde-serialisable and restored only after it is checked
+//! against the controller's own structure, as for the two-link controller.
+//!
+//! **Names.** Errors about a run-time quantity name it with the joint's label: `measured q2`, `tau3` by
+//! default (1-based), or `measured q_elbow`, `tau_elbow` after [`ArmController::with_joint_names`], the
+//! names of an FMU's variables.
+
+use serde::{Deserialize, Serialize};
+
+use super::{switching, Method, ReachingLaw, Surface};
+use crate::error::{check, ensure_finite, Error, Result};
+use crate::fractional::{FractionalConfig, FractionalDerivative};
+use crate::learning::IterativeLearning;
+use crate::nominal::{check_len, NominalModel};
+use crate::plant::Disturbance;
+use crate::rbf::RbfNetwork;
+use crate::reference::{ArmReference, JointSetpoint, Reference};
+
+/// Every setting of an n-joint controller, with the SPEC §3 defaults. The per-joint lists (`c`, the
+/// reference's joints) may be left empty in a file: [`ArmControllerConfig::resized`] fills them with
+/// the defaults for the arm's number of joints.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ArmControllerConfig {
+    /// Which of the six methods.
+    pub method: Method,
+    /// Controller sample time dt [s] (1e-3).
+    pub sample_time: f64,
+    /// Surface gain c_i of each joint (40 each).
+    pub c: Vec<f64>,
+    /// λ of the exponential reaching law (0.5).
+    pub lambda: f64,
+    /// k of the reaching laws (50).
+    pub k: f64,
+    /// Fractional order β, 0 < β < 1 (0.7).
+    pub beta: f64,
+    /// γ of the robust term γ sign(s) of the RBF variants [N·m] (0.5).
+    pub gamma: f64,
+    /// Γ of the adaptive law (eq. 14) (500).
+    pub adaptation_gain: f64,
+    /// Width b_j of the Gaussians (10).
+    pub rbf_width: f64,
+    /// Scalar centres c_j, each used for (e, ė) ({-1.5, -1, ..., 1.5}).
+    pub rbf_centres: Vec<f64>,
+    /// Learning gain L [1/s] (10).
+    pub learning_gain: f64,
+    /// Trial length T [s] (5); 0 = one endless trial, no learning.
+    pub trial_length: f64,
+    /// The reference: kind and each joint's parameters.
+    pub reference: ArmReference,
+    /// How the fractional operators are evaluated.
+    pub fractional: FractionalConfig,
+    /// Boundary layer φ: sign(s) → sat(s/φ) when φ > 0 (0: pure sign).
+    pub boundary_layer: f64,
+    /// Keep the RBF weights from one trial to the next (default: restart at 0).
+    pub keep_weights: bool,
+    /// Add the known disturbance F(t) to every joint's torque (default off).
+    pub disturbance_feedforward: bool,
+    /// The disturbance model, used only with `disturbance_feedforward`.
+    pub disturbance: Disturbance,
+}
+
+impl Default for ArmControllerConfig {
+    fn default() -> Self {
+        let two_link = super::ControllerConfig::default();
+        ArmControllerConfig {
+            method: two_link.method,
+            sample_time: two_link.sample_time,
+            c: Vec::new(),
+            lambda: two_link.lambda,
+            k: two_link.k,
+            beta: two_link.beta,
+            gamma: two_link.gamma,
+            adaptation_gain: two_link.adaptation_gain,
+            rbf_width: two_link.rbf_width,
+            rbf_centres: two_link.rbf_centres,
+            learning_gain: two_link.learning_gain,
+            trial_length: two_link.trial_length,
+            reference: ArmReference::default(),
+            fractional: two_link.fractional,
+            boundary_layer: two_link.boundary_layer,
+            keep_weights: two_link.keep_weights,
+            disturbance_feedforward: two_link.disturbance_feedforward,
+            disturbance: two_link.disturbance,
+        }
+    }
+}
+
+/// The default surface gain c_i (SPEC §3: c = diag(40, 40)).
+const DEFAULT_C: f64 = 40.0;
+
+impl ArmControllerConfig {
+    /// The SPEC defaults for `method` on an `n`-joint arm.
+    pub fn for_joints(method: Method, n: usize) -> Self {
+        ArmControllerConfig { method, ..Self::default() }.resized(n)
+    }
+
+    /// The same configuration with the per-joint lists that were left empty filled with the defaults
+    /// for `n` joints (lists of another length are kept, for [`ArmControllerConfig::validate`] to refuse).
+    pub fn resized(mut self, n: usize) -> Self {
+        if self.c.is_empty() {
+            self.c = vec![DEFAULT_C; n];
+        }
+        self.reference = self.reference.resized(n);
+        self
+    }
+
+    /// Number of joints it is configured for (the length of `c`).
+    pub fn joints(&self) -> usize {
+        self.c.len()
+    }
+
+    /// Check every field for an `n`-joint arm; per-joint fields are named `c[i]` and
+    /// `reference.joints[i].amplitude` etc.
+    pub fn validate(&self, n: usize) -> Result<()> {
+        self.validate_named(n, &|i, field| match field {
+            "c" => format!("c[{i}]"),
+            _ => format!("reference.joints[{i}].{field}"),
+        })
+    }
+
+    /// [`ArmControllerConfig::validate`] with the caller's names for the per-joint fields:
+    /// `name(i, field)` spells `field` (`c`, `amplitude`, `omega`, `phase`, `offset`, `step`) of joint `i`.
+    /// The scalar fields are named as in the struct.
+    pub fn validate_named(&self, n: usize, name: &dyn Fn(usize, &str) -> String) -> Result<()> {
+        if n == 0 {
+            return Err(Error::invalid("joints", 0, "an arm with at least one joint"));
+        }
+        check::positive("sample_time", self.sample_time)?;
+        if self.c.len() != n {
+            return Err(Error::invalid("c", format!("{} entries", self.c.len()), format!("one gain per joint of the arm ({n})")));
+        }
+        for (i, &c) in self.c.iter().enumerate() {
+            check::positive(&name(i, "c"), c)?;
+        }
+        check::non_negative("lambda", self.lambda)?;
+        check::non_negative("k", self.k)?;
+        check::open_interval("beta", self.beta, 0.0, 1.0)?;
+        check::non_negative("gamma", self.gamma)?;
+        check::non_negative("adaptation_gain", self.adaptation_gain)?;
+        check::positive("rbf_width", self.rbf_width)?;
+        if self.rbf_centres.is_empty() {
+            return Err(Error::invalid("rbf_centres", "[]", "at least one centre"));
+        }
+        for (j, c) in self.rbf_centres.iter().enumerate() {
+            check::finite(&format!("rbf_centres[{j}]"), *c)?;
+        }
+        check::non_negative("learning_gain", self.learning_gain)?;
+        check::non_negative("trial_length", self.trial_length)?;
+        if self.trial_length > 0.0 && self.trial_length < self.sample_time {
+            return Err(Error::invalid(
+                "trial_length",
+                self.trial_length,
+                format!("0 (endless) or at least one sample_time = {}", self.sample_time),
+            ));
+        }
+        self.reference.validate_named(n, name)?;
+        check::non_negative("boundary_layer", self.boundary_layer)?;
+        self.fractional.validate(self.sample_time)?;
+        self.disturbance.validate()?;
+        Ok(())
+    }
+
+    /// N = round(T / dt) samples per trial (half-open [0, T)), or `None` for an endless trial.
+    pub fn samples_per_trial(&self) -> Option<usize> {
+        samples_per_trial(self.trial_length, self.sample_time)
+    }
+}
+
+/// N = round(T / dt), or `None` for T = 0 (one endless trial).
+pub(crate) fn samples_per_trial(trial_length: f64, sample_time: f64) -> Option<usize> {
+    (trial_length > 0.0).then(|| (trial_length / sample_time).round() as usize)
+}
+
+/// Per-joint memory of a controller: the fractional operators and the RBF network.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(crate) struct JointLoop {
+    /// D^(β-1) ė in the FISMSC surface `s = c e + D^(β-1) ė` (eq. 24).
+    pub(crate) surface_integral: Option<FractionalDerivative>,
+    /// D^(1-β) of the reaching term: of `sign(s)` for FISM (eq. 32), of `c ė + λ sign(s) + k s` for FISMSC
+    /// (eq. 28; one operator on the sum, which equals three by linearity and costs a third).
+    pub(crate) reaching_derivative: Option<FractionalDerivative>,
+    pub(crate) rbf: Option<RbfNetwork>,
+}
+
+impl JointLoop {
+    fn new(config: &ArmControllerConfig) -> Result<Self> {
+        let (method, dt) = (config.method, config.sample_time);
+        let surface_integral = match method.surface() {
+            Surface::Fractional => Some(FractionalDerivative::new(config.beta - 1.0, dt, &config.fractional)?),
+            Surface::Classic => None,
+        };
+        let reaching_derivative = match method.reaching_law() {
+            ReachingLaw::Exponential if method.surface() == Surface::Classic => None,
+            _ => Some(FractionalDerivative::new(1.0 - config.beta, dt, &config.fractional)?),
+        };
+        let rbf = if method.uses_rbf() { Some(RbfNetwork::new(&config.rbf_centres, config.rbf_width)?) } else { None };
+        Ok(JointLoop { surface_integral, reaching_derivative, rbf })
+    }
+
+    fn reset(&mut self, keep_weights: bool) {
+        self.surface_integral.iter_mut().for_each(FractionalDerivative::reset);
+        self.reaching_derivative.iter_mut().for_each(FractionalDerivative::reset);
+        if !keep_weights {
+            self.rbf.iter_mut().for_each(RbfNetwork::reset);
+        }
+    }
+
+    /// Same operators and network as `fresh` (histories and weights may differ).
+    fn same_structure_as(&self, fresh: &JointLoop) -> bool {
+        fn same<T>(a: &Option<T>, b: &Option<T>, eq: impl Fn(&T, &T) -> bool) -> bool {
+            match (a, b) {
+                (Some(a), Some(b)) => eq(a, b),
+                (None, None) => true,
+                _ => false,
+            }
+        }
+        same(&self.surface_integral, &fresh.surface_integral, FractionalDerivative::same_operator_as)
+            && same(&self.reaching_derivative, &fresh.reaching_derivative, FractionalDerivative::same_operator_as)
+            && same(&self.rbf, &fresh.rbf, RbfNetwork::same_network_as)
+    }
+}
+
+/// What the controller computed for one joint at one sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct JointOutput {
+    /// The reference used.
+    pub setpoint: JointSetpoint,
+    /// e = q_d - q [rad].
+    pub e: f64,
+    /// ė = q̇_d - q̇ [rad/s].
+    pub de: f64,
+    /// Sliding surface s (the method's own).
+    pub s: f64,
+    /// RBF estimate f̂ [N·m] (0 for methods without the network).
+    pub f_hat: f64,
+    /// Learned feed-forward acceleration a_ff,k(t_n) [rad/s²].
+    pub a_ff: f64,
+    /// Robust term γ sign(s) [N·m] (0 for methods without the network).
+    pub robust: f64,
+}
+
+/// Everything an n-joint controller computed at one sample. Overwritten by every sample (no
+/// allocation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArmOutput {
+    /// Joint torques τ [N·m], to be held until the next sample.
+    pub tau: Vec<f64>,
+    /// Per joint: reference, e, ė, s, f̂, a_ff.
+    pub joints: Vec<JointOutput>,
+    /// Trial this sample belongs to (1-based).
+    pub trial: usize,
+    /// Sample index within the trial (0-based).
+    pub sample: usize,
+    /// Commanded accelerations q̈_d + a + a_ff handed to the nominal model (scratch).
+    acc: Vec<f64>,
+}
+
+impl ArmOutput {
+    fn zeros(n: usize) -> Self {
+        ArmOutput { tau: vec![0.0; n], joints: vec![JointOutput::default(); n], trial: 1, sample: 0, acc: vec![0.0; n] }
+    }
+}
+
+/// The learned and remembered state of an [`ArmController`]: what `fmi2GetFMUstate` saves.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArmControllerState {
+    pub(crate) joints: Vec<JointLoop>,
+    pub(crate) learning: IterativeLearning,
+    /// Samples per trial; `None` for one endless trial (no learning).
+    pub(crate) samples_per_trial: Option<usize>,
+    pub(crate) trial: usize,
+    pub(crate) sample: usize,
+}
+
+impl ArmControllerState {
+    /// Global time of the next sample, `((k - 1) N + n) dt`.
+    fn global_time(&self, dt: f64) -> f64 {
+        let n = self.samples_per_trial.unwrap_or(0) * (self.trial - 1) + self.sample;
+        n as f64 * dt
+    }
+
+    /// The trial of the next sample (1-based).
+    pub fn trial(&self) -> usize {
+        self.trial
+    }
+
+    /// Index of the next sample within its trial.
+    pub fn sample(&self) -> usize {
+        self.sample
+    }
+}
+
+/// One of the six controllers for an n-joint arm with nominal model `M` (see the module's design note).
+#[derive(Debug, Clone)]
+pub struct ArmController<M> {
+    config: ArmControllerConfig,
+    nominal: M,
+    state: ArmControllerState,
+    /// Joint labels in error messages: `1`, `2`, … or `_<name>`.
+    labels: Vec<String>,
+    out: ArmOutput,
+}
+
+impl<M: PartialEq> PartialEq for ArmController<M> {
+    /// Equal configuration, nominal model, labels and state (the output buffer is not compared).
+    fn eq(&self, other: &Self) -> bool {
+        self.config == other.config && self.nominal == other.nominal && self.state == other.state && self.labels == other.labels
+    }
+}
+
+impl<M: NominalModel> ArmController<M> {
+    /// A controller at the start of trial 1. The configuration is validated for the nominal model's
+    /// number of joints: a configuration for another number of joints is refused (field `c`).
+    pub fn new(config: ArmControllerConfig, nominal: M) -> Result<Self> {
+        let n = nominal.dof();
+        config.validate(n)?;
+        Self::new_validated(config, nominal)
+    }
+
+    /// [`ArmController::new`] for a configuration validated by the caller under its own names.
+    pub fn new_validated(config: ArmControllerConfig, nominal: M) -> Result<Self> {
+        let n = nominal.dof();
+        if config.joints() != n {
+            return Err(Error::invalid("c", format!("{} entries", config.joints()), format!("one gain per joint of the nominal model ({n})")));
+        }
+        let state = Self::fresh_state(&config, n)?;
+        Ok(ArmController { config, nominal, state, labels: (1..=n).map(|i| i.to_string()).collect(), out: ArmOutput::zeros(n) })
+    }
+
+    /// Name the joints in error messages (`measured q_<name>`, `tau_<name>`), e.g. after an MJCF's joints.
+    pub fn with_joint_names(mut self, names: &[impl AsRef<str>]) -> Result<Self> {
+        check_len_names(names.len(), self.dof())?;
+        self.labels = names.iter().map(|n| format!("_{}", n.as_ref())).collect();
+        Ok(self)
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.state.joints.len()
+    }
+
+    /// The configuration it runs.
+    pub fn config(&self) -> &ArmControllerConfig {
+        &self.config
+    }
+
+    /// The nominal model.
+    pub fn nominal(&self) -> &M {
+        &self.nominal
+    }
+
+    /// The nominal model, mutably (e.g. to evaluate it between samples).
+    pub fn nominal_mut(&mut self) -> &mut M {
+        &mut self.nominal
+    }
+
+    /// The trial the next sample belongs to (1-based).
+    pub fn trial(&self) -> usize {
+        self.state.trial
+    }
+
+    /// Index of the next sample within its trial.
+    pub fn sample_index(&self) -> usize {
+        self.state.sample
+    }
+
+    /// Samples per trial (`None`: one endless trial).
+    pub fn samples_per_trial(&self) -> Option<usize> {
+        self.state.samples_per_trial
+    }
+
+    /// Global time of the next sample: `((k - 1) N + n) dt`.
+    pub fn next_sample_time(&self) -> f64 {
+        self.state.global_time(self.config.sample_time)
+    }
+
+    /// The learning arrays: a_ff of every joint, one row of n values per sample of the trial.
+    pub fn learning(&self) -> &IterativeLearning {
+        &self.state.learning
+    }
+
+    /// RBF weights of joint `joint` (0-based), if the method has a network.
+    pub fn rbf_weights(&self, joint: usize) -> Option<&[f64]> {
+        self.state.joints.get(joint)?.rbf.as_ref().map(RbfNetwork::weights)
+    }
+
+    /// The last sample's output (zeros before the first).
+    pub fn output(&self) -> &ArmOutput {
+        &self.out
+    }
+
+    /// The learned and remembered state, for saving.
+    pub fn state(&self) -> &ArmControllerState {
+        &self.state
+    }
+
+    /// Continue from a saved state, after checking it against this controller's structure (operators,
+    /// networks, learning length, trial and sample counters); refused with
+    /// [`Error::InconsistentState`] naming what does not match.
+    pub fn restore(&mut self, state: ArmControllerState) -> Result<()> {
+        self.check_state(&state)?;
+        self.state = state;
+        Ok(())
+    }
+
+    /// Why `s` cannot be this controller's state, if it cannot.
+    pub(crate) fn check_state(&self, s: &ArmControllerState) -> Result<()> {
+        let fresh = Self::fresh_state(&self.config, self.dof())?;
+        let mismatch = |what: String| Err(Error::InconsistentState(format!("{what} does not match its configuration")));
+        if s.samples_per_trial != fresh.samples_per_trial || !s.learning.same_learning_as(&fresh.learning) {
+            return mismatch("the trial length or the learned feed-forward".into());
+        }
+        if s.trial == 0 || s.samples_per_trial.is_some_and(|n| s.sample >= n) {
+            return mismatch(format!("trial {} sample {}", s.trial, s.sample));
+        }
+        if s.joints.len() != fresh.joints.len() {
+            return mismatch(format!("the number of joints ({})", s.joints.len()));
+        }
+        for (j, (a, b)) in s.joints.iter().zip(&fresh.joints).enumerate() {
+            if !a.same_structure_as(b) {
+                return mismatch(format!("joint {}'s fractional operators or RBF network", j + 1));
+            }
+        }
+        Ok(())
+    }
+
+    fn fresh_state(config: &ArmControllerConfig, n: usize) -> Result<ArmControllerState> {
+        let joints = (0..n).map(|_| JointLoop::new(config)).collect::<Result<Vec<_>>>()?;
+        let samples_per_trial = config.samples_per_trial();
+        let learning = IterativeLearning::for_joints(config.learning_gain, n, samples_per_trial.unwrap_or(0));
+        Ok(ArmControllerState { joints, learning, samples_per_trial, trial: 1, sample: 0 })
+    }
+
+    /// Compute the torques for the next sample from the measured `q`, `q̇` (n entries each), following
+    /// SPEC §3's per-sample order (see the module's design note). `external` is the reference (one
+    /// setpoint per joint) when the configured reference is external; it is ignored otherwise.
+    ///
+    /// A non-finite measurement or external setpoint, or a slice of the wrong length, is rejected before
+    /// anything changes. A non-finite torque is detected after the operators, weights and learning took
+    /// the sample: the controller is then not advanced, and should be rebuilt. No allocation.
+    pub fn sample(&mut self, q: &[f64], dq: &[f64], external: Option<&[JointSetpoint]>) -> Result<&ArmOutput> {
+        let n = self.dof();
+        check_len("q", q, n)?;
+        check_len("dq", dq, n)?;
+        let global_t = self.next_sample_time();
+        for i in 0..n {
+            if !q[i].is_finite() {
+                ensure_finite(&format!("measured q{}", self.labels[i]), global_t, q[i])?;
+            }
+            if !dq[i].is_finite() {
+                ensure_finite(&format!("measured dq{}", self.labels[i]), global_t, dq[i])?;
+            }
+        }
+        if self.config.reference.kind == Reference::External {
+            let ext = external.ok_or_else(|| Error::invalid("reference", "external", "an external reference sample"))?;
+            if ext.len() != n {
+                return Err(Error::invalid("external reference", format!("{} setpoints", ext.len()), format!("{n}, one per joint")));
+            }
+            for (i, p) in ext.iter().enumerate() {
+                for (what, v) in [("qd", p.qd), ("dqd", p.dqd), ("ddqd", p.ddqd)] {
+                    if !v.is_finite() {
+                        ensure_finite(&format!("reference {what}{}", self.labels[i]), global_t, v)?;
+                    }
+                }
+            }
+            self.law(n, q, dq, Some(ext))?;
+        } else {
+            self.law(n, q, dq, None)?;
+        }
+        Ok(&self.out)
+    }
+
+    /// The control law on inputs the caller checked (finite, `N` = n entries each), with the setpoints
+    /// given. The two-link controller's path: it checks under its own names and computes the paper's
+    /// reference; `N` known at compile time lets the joint loop unroll.
+    #[inline]
+    pub(crate) fn sample_checked<const N: usize>(&mut self, q: &[f64; N], dq: &[f64; N], setpoints: &[JointSetpoint; N]) -> Result<&ArmOutput> {
+        self.law(N, q, dq, Some(setpoints))?;
+        Ok(&self.out)
+    }
+
+    /// One sample of the law for the `n` joints (the controller's own number; a constant when the caller
+    /// knows it), with the setpoints given (n of them) or, for `None`, from the configured reference.
+    #[inline]
+    fn law(&mut self, n: usize, q: &[f64], dq: &[f64], given: Option<&[JointSetpoint]>) -> Result<()> {
+        let n_sample = self.state.sample;
+        let local_t = n_sample as f64 * self.config.sample_time;
+        let cfg = &self.config;
+        let out = &mut self.out;
+        assert_eq!(n, self.state.joints.len(), "the law runs for the controller's own number of joints");
+        let joints = &mut self.state.joints[..n];
+        // Every slice cut to n up front, so the loop below indexes without bounds checks.
+        let (q, dq, c, given) = (&q[..n], &dq[..n], &cfg.c[..n], given.map(|g| &g[..n]));
+        let (a_ff, mut record) = self.state.learning.rows(n_sample);
+        let (a_ff, mut record) = (a_ff.map(|r| &r[..n]), record.as_deref_mut().map(|r| &mut r[..n]));
+        let (joints_out, acc) = (&mut out.joints[..n], &mut out.acc[..n]);
+        for i in 0..n {
+            let joint = &mut joints[i];
+            let r = match given {
+                Some(g) => g[i],
+                None => cfg.reference.setpoint(i, local_t).expect("validated: one reference entry per joint"),
+            };
+            let e = r.qd - q[i];
+            let de = r.dqd - dq[i];
+            let c = c[i];
+            let s = match joint.surface_integral.as_mut() {
+                Some(op) => c * e + op.push(de),
+                None => c * e + de,
+            };
+            let sw = switching(s, cfg.boundary_layer);
+            let a = match (cfg.method.surface(), cfg.method.reaching_law(), joint.reaching_derivative.as_mut()) {
+                (Surface::Classic, ReachingLaw::Exponential, _) => c * de + cfg.lambda * sw + cfg.k * s,
+                (Surface::Classic, ReachingLaw::Fractional, Some(op)) => c * de + cfg.k * op.push(sw),
+                (Surface::Fractional, _, Some(op)) => op.push(c * de + cfg.lambda * sw + cfg.k * s),
+                _ => unreachable!("the constructor and the checked restore build the operators each method needs"),
+            };
+            let ff = a_ff.map_or(0.0, |row| row[i]);
+            acc[i] = r.ddqd + a + ff;
+            let (f_hat, robust) = match joint.rbf.as_mut() {
+                Some(net) => (net.output_then_adapt([e, de], s, cfg.adaptation_gain, cfg.sample_time), cfg.gamma * sw),
+                None => (0.0, 0.0),
+            };
+            joints_out[i] = JointOutput { setpoint: r, e, de, s, f_hat, a_ff: ff, robust };
+            if let Some(row) = record.as_deref_mut() {
+                row[i] = s;
+            }
+        }
+        let tau = &mut out.tau[..n];
+        self.nominal.inverse_dynamics(q, dq, acc, tau)?;
+        let f_known = if cfg.disturbance_feedforward { cfg.disturbance.at(local_t) } else { 0.0 };
+        for i in 0..n {
+            tau[i] += joints_out[i].f_hat + joints_out[i].robust + f_known;
+        }
+        for (i, &t) in tau.iter().enumerate() {
+            if !t.is_finite() {
+                ensure_finite(&format!("tau{}", self.labels[i]), self.state.global_time(cfg.sample_time), t)?;
+            }
+        }
+        (out.trial, out.sample) = (self.state.trial, n_sample);
+        self.state.sample += 1;
+        if Some(self.state.sample) == self.state.samples_per_trial {
+            self.begin_next_trial();
+        }
+        Ok(())
+    }
+
+    /// Close the running trial: apply the learning update and restart the operators (and the RBF weights
+    /// unless `keep_weights`). [`ArmController::sample`] calls it by itself at each trial boundary.
+    pub fn begin_next_trial(&mut self) {
+        self.state.learning.end_trial();
+        let keep = self.config.keep_weights;
+        self.state.joints.iter_mut().for_each(|j| j.reset(keep));
+        self.state.trial += 1;
+        self.state.sample = 0;
+    }
+}
+
+fn check_len_names(got: usize, n: usize) -> Result<()> {
+    if got == n {
+        Ok(())
+    } else {
+        Err(Error::invalid("joint names", format!("{got} names"), format!("{n}, one per joint")))
+    }
+}

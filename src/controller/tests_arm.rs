@@ -1,0 +1,236 @@
+//! Tests of the n-joint core [`ArmController`]: it is per joint (a diagonal nominal model makes an
+//! n-joint controller n independent one-joint controllers, bit for bit), its public path equals the
+//! two-link controller's, sizes and names are checked, and its state saves and restores exactly.
+
+use super::*;
+use crate::error::Error;
+use crate::nominal::{check_len, NominalModel};
+use crate::plant::TwoLinkArm;
+use crate::reference::{ArmReference, JointReference};
+
+/// A decoupled arm: `τ_i = m_i a_i + d_i q̇_i + g_i cos q_i` (diagonal M, viscous damping, gravity).
+#[derive(Debug, Clone, PartialEq)]
+struct Diagonal {
+    m: Vec<f64>,
+    d: Vec<f64>,
+    g: Vec<f64>,
+}
+
+impl Diagonal {
+    fn joint(&self, i: usize) -> Diagonal {
+        Diagonal { m: vec![self.m[i]], d: vec![self.d[i]], g: vec![self.g[i]] }
+    }
+}
+
+impl NominalModel for Diagonal {
+    fn dof(&self) -> usize {
+        self.m.len()
+    }
+    fn inverse_dynamics(&mut self, q: &[f64], dq: &[f64], a: &[f64], tau: &mut [f64]) -> Result<()> {
+        for (name, s) in [("q", q), ("dq", dq), ("a", a)] {
+            check_len(name, s, self.dof())?;
+        }
+        for i in 0..self.dof() {
+            tau[i] = self.m[i] * a[i] + self.d[i] * dq[i] + self.g[i] * q[i].cos();
+        }
+        Ok(())
+    }
+}
+
+fn three_joints() -> Diagonal {
+    Diagonal { m: vec![2.0, 0.7, 0.05], d: vec![0.5, 0.3, 0.01], g: vec![30.0, 8.0, 0.2] }
+}
+
+fn reference3() -> ArmReference {
+    ArmReference {
+        kind: Reference::Sine,
+        joints: vec![
+            JointReference::default(),
+            JointReference { amplitude: 0.3, omega: 2.0, phase: 0.7, offset: -0.4, step: 0.5 },
+            JointReference { amplitude: 0.8, omega: 5.0, phase: -1.0, offset: 1.2, step: -1.0 },
+        ],
+    }
+}
+
+fn config3(method: Method) -> ArmControllerConfig {
+    ArmControllerConfig {
+        c: vec![40.0, 25.0, 60.0],
+        reference: reference3(),
+        trial_length: 0.05,
+        ..ArmControllerConfig::for_joints(method, 3)
+    }
+}
+
+/// Open-loop measurements near each joint's reference, rough enough that s changes sign.
+fn measured(r: &ArmReference, n: usize) -> (Vec<f64>, Vec<f64>) {
+    let t = (n % 50) as f64 * 1e-3;
+    (0..r.len())
+        .map(|i| {
+            let p = r.setpoint(i, t).unwrap();
+            let wobble = 0.02 * (37.0 * t + i as f64).sin() + 0.004 * (((n * 7 + i * 3) % 11) as f64 - 5.0) / 5.0;
+            (p.qd + wobble, p.dqd + 0.3 * (4.0 * t + i as f64).cos())
+        })
+        .unzip()
+}
+
+/// With a diagonal nominal model nothing couples the joints, so a three-joint controller is three
+/// one-joint controllers (each with its joint's gain, reference and model): every output of every
+/// joint is bit-identical, for every method, over three trials (learning and resets included).
+#[test]
+fn an_n_joint_controller_is_n_one_joint_controllers() {
+    for method in Method::ALL {
+        let cfg = config3(method);
+        let mut all = ArmController::new(cfg.clone(), three_joints()).unwrap();
+        let mut single: Vec<ArmController<Diagonal>> = (0..3)
+            .map(|i| {
+                let one = ArmControllerConfig {
+                    c: vec![cfg.c[i]],
+                    reference: ArmReference { kind: Reference::Sine, joints: vec![cfg.reference.joints[i]] },
+                    ..cfg.clone()
+                };
+                ArmController::new(one, three_joints().joint(i)).unwrap()
+            })
+            .collect();
+        let (mut sign_changes, mut last_s) = (0, 0.0);
+        for n in 0..150 {
+            let (q, dq) = measured(&cfg.reference, n);
+            let out = all.sample(&q, &dq, None).unwrap().clone();
+            for i in 0..3 {
+                let one = single[i].sample(&q[i..=i], &dq[i..=i], None).unwrap();
+                assert_eq!(out.tau[i].to_bits(), one.tau[0].to_bits(), "{method} n = {n} joint {i}: tau");
+                assert_eq!(out.joints[i], one.joints[0], "{method} n = {n} joint {i}");
+                assert_eq!((out.trial, out.sample), (one.trial, one.sample));
+            }
+            sign_changes += usize::from(out.joints[2].s * last_s < 0.0);
+            last_s = out.joints[2].s;
+        }
+        assert_eq!(all.trial(), 4, "{method}: three trials of 50 samples done");
+        assert!(all.learning().profile().iter().any(|&a| a != 0.0), "{method}: learned something");
+        assert!(sign_changes > 0, "{method}: the switching term took both signs");
+    }
+}
+
+/// The public n-joint path (inputs checked under its own names, external reference) gives the
+/// two-link controller's numbers bit for bit when handed the paper's reference.
+#[test]
+fn the_two_link_controller_is_the_core_over_the_analytic_arm() {
+    for method in Method::ALL {
+        let two = ControllerConfig { trial_length: 0.3, ..ControllerConfig::for_method(method) };
+        let mut paper = Controller::new(two.clone()).unwrap();
+        let nominal = two.arm.scaled(two.model_scale).unwrap();
+        let mut core = ArmController::new(two.arm_config(), nominal).unwrap();
+        let mut plant = TwoLinkArm::paper_default();
+        for n in 0..700 {
+            let x = plant.state();
+            let r = Reference::Sine.at((n % 300) as f64 * 1e-3).unwrap();
+            let sp = [0, 1].map(|i| JointSetpoint { qd: r.qd[i], dqd: r.dqd[i], ddqd: r.ddqd[i] });
+            let a = paper.sample(&Measurement { q: x.q, dq: x.dq }, None).unwrap();
+            let b = core.sample(&x.q, &x.dq, Some(&sp)).unwrap();
+            assert_eq!(a.tau.map(f64::to_bits), [b.tau[0].to_bits(), b.tau[1].to_bits()], "{method} n = {n}");
+            assert_eq!(a.s, [b.joints[0].s, b.joints[1].s]);
+            plant.step(a.tau).unwrap();
+            if n % 300 == 299 {
+                plant.reset();
+            }
+        }
+    }
+}
+
+#[test]
+fn sizes_are_checked_by_name() {
+    let field = |r: Result<ArmController<Diagonal>>| match r {
+        Err(Error::InvalidParameter { field, .. }) => field,
+        other => panic!("expected InvalidParameter, got {:?}", other.map(|_| ())),
+    };
+    // A configuration for two joints on a three-joint model, and the other way round.
+    let two = ArmControllerConfig::for_joints(Method::Ismc, 2);
+    assert_eq!(field(ArmController::new(two.clone(), three_joints())), "c");
+    assert_eq!(field(ArmController::new(config3(Method::Ismc), three_joints().joint(0))), "c");
+    // The reference must have one entry per joint too.
+    let short_ref = ArmControllerConfig { reference: ArmReference::new(Reference::Sine, 2), ..config3(Method::Ismc) };
+    assert_eq!(field(ArmController::new(short_ref, three_joints())), "reference.joints");
+    // Per-joint values are named with their joint.
+    let bad_c = ArmControllerConfig { c: vec![40.0, -1.0, 40.0], ..config3(Method::Ismc) };
+    assert_eq!(field(ArmController::new(bad_c, three_joints())), "c[1]");
+    let zero = Diagonal { m: vec![], d: vec![], g: vec![] };
+    assert_eq!(field(ArmController::new(ArmControllerConfig::default(), zero)), "joints");
+    // Empty lists in a file become the defaults of the arm.
+    let resized = ArmControllerConfig::default().resized(3);
+    assert_eq!((resized.c.clone(), resized.reference.len()), (vec![40.0; 3], 3));
+
+    let mut ctl = ArmController::new(config3(Method::Rfismsc), three_joints()).unwrap();
+    let before = ctl.clone();
+    let err = |r: Result<&ArmOutput>| r.map(|_| ()).unwrap_err();
+    assert!(matches!(err(ctl.sample(&[0.0; 2], &[0.0; 3], None)), Error::InvalidParameter { field, .. } if field == "q"));
+    assert!(matches!(err(ctl.sample(&[0.0; 3], &[0.0; 4], None)), Error::InvalidParameter { field, .. } if field == "dq"));
+    assert_eq!(ctl, before, "a refused sample changes nothing");
+}
+
+/// Run-time errors name the joint: `measured dq3` by default, `measured q_elbow` / `tau_wrist` after
+/// naming the joints; a missing or short external reference is refused.
+#[test]
+fn run_time_errors_name_the_joint() {
+    let mut ctl = ArmController::new(config3(Method::Ismc), three_joints()).unwrap();
+    let quantity = |r: Result<&ArmOutput>| match r.map(|_| ()) {
+        Err(Error::NonFinite { quantity, .. }) => quantity,
+        other => panic!("expected NonFinite, got {other:?}"),
+    };
+    assert_eq!(quantity(ctl.sample(&[0.0; 3], &[0.0, 0.0, f64::NAN], None)), "measured dq3");
+    let mut named = ArmController::new(config3(Method::Ismc), three_joints()).unwrap().with_joint_names(&["shoulder", "elbow", "wrist"]).unwrap();
+    assert_eq!(quantity(named.sample(&[0.0, f64::INFINITY, 0.0], &[0.0; 3], None)), "measured q_elbow");
+    // A model that returns an infinite torque on its last joint.
+    let huge = Diagonal { g: vec![30.0, 8.0, f64::MAX], m: vec![2.0, 0.7, f64::MAX], ..three_joints() };
+    let mut named = ArmController::new(config3(Method::Ismc), huge).unwrap().with_joint_names(&["shoulder", "elbow", "wrist"]).unwrap();
+    assert_eq!(quantity(named.sample(&[0.0; 3], &[0.0; 3], None)), "tau_wrist");
+    assert!(ArmController::new(config3(Method::Ismc), three_joints()).unwrap().with_joint_names(&["a", "b"]).is_err());
+
+    let ext_cfg = ArmControllerConfig { reference: ArmReference { kind: Reference::External, ..reference3() }, ..config3(Method::Ismc) };
+    let mut ext = ArmController::new(ext_cfg, three_joints()).unwrap();
+    assert!(matches!(ext.sample(&[0.0; 3], &[0.0; 3], None).map(|_| ()), Err(Error::InvalidParameter { field, .. }) if field == "reference"));
+    let sp = [JointSetpoint::default(); 2];
+    assert!(ext.sample(&[0.0; 3], &[0.0; 3], Some(&sp)).is_err());
+    let bad = [JointSetpoint::default(), JointSetpoint { ddqd: f64::NAN, ..JointSetpoint::default() }, JointSetpoint::default()];
+    assert_eq!(quantity(ext.sample(&[0.0; 3], &[0.0; 3], Some(&bad))), "reference ddqd2");
+    // The external reference equal to the configured sine gives the same torques.
+    let mut own = ArmController::new(config3(Method::Ismc), three_joints()).unwrap();
+    let at0: Vec<JointSetpoint> = reference3().at(0.0).unwrap();
+    let (q, dq) = measured(&reference3(), 0);
+    assert_eq!(ext.sample(&q, &dq, Some(&at0)).unwrap().tau, own.sample(&q, &dq, None).unwrap().tau);
+}
+
+/// The saved state (TOML: floats round-trip exactly) restores into a fresh controller, which then continues bit for bit; a state
+/// of another structure is refused, naming what does not match.
+#[test]
+fn state_round_trip_and_refusals() {
+    let mut ctl = ArmController::new(config3(Method::Rfismsc), three_joints()).unwrap();
+    for n in 0..73 {
+        let (q, dq) = measured(&reference3(), n);
+        ctl.sample(&q, &dq, None).unwrap();
+    }
+    let text = toml::to_string(ctl.state()).unwrap();
+    let mut back = ArmController::new(config3(Method::Rfismsc), three_joints()).unwrap();
+    back.restore(toml::from_str(&text).unwrap()).unwrap();
+    assert_eq!(back, ctl);
+    for n in 73..160 {
+        let (q, dq) = measured(&reference3(), n);
+        let a = ctl.sample(&q, &dq, None).unwrap().clone();
+        assert_eq!(&a, back.sample(&q, &dq, None).unwrap(), "n = {n}");
+    }
+    let saved: ArmControllerState = toml::from_str(&text).unwrap();
+    let refused = |cfg: ArmControllerConfig, model: Diagonal| {
+        let mut other = ArmController::new(cfg, model).unwrap();
+        match other.restore(saved.clone()) {
+            Err(Error::InconsistentState(msg)) => msg,
+            other => panic!("expected InconsistentState, got {other:?}"),
+        }
+    };
+    assert!(refused(config3(Method::Ismc), three_joints()).contains("joint 1"));
+    assert!(refused(ArmControllerConfig { trial_length: 0.1, ..config3(Method::Rfismsc) }, three_joints()).contains("trial length"));
+    let two = ArmControllerConfig { c: vec![40.0; 2], reference: ArmReference::new(Reference::Sine, 2), ..config3(Method::Rfismsc) };
+    assert!(refused(two, Diagonal { m: vec![1.0; 2], d: vec![0.0; 2], g: vec![0.0; 2] }).contains("learned feed-forward"));
+    // A learning row of the wrong width is refused by the deserialiser.
+    let mut wide: toml::Table = toml::from_str(&text).unwrap();
+    wide["learning"]["feedforward"].as_array_mut().unwrap()[0].as_array_mut().unwrap().push(0.0.into());
+    let err = toml::from_str::<ArmControllerState>(&toml::to_string(&wide).unwrap()).unwrap_err().to_string();
+    assert!(err.contains("row 0 has 4 values"), "{err}");
+}
