@@ -57,14 +57,19 @@ impl TrialMetrics {
     /// Metrics of `joint` (0-based) over a trial of length `duration` [s].
     pub fn of(record: &TrialRecord, joint: usize, duration: f64) -> Self {
         let s = &record.samples;
-        let e = s.iter().map(|x| x.e[joint]);
-        let u: Vec<f64> = s.iter().map(|x| x.u[joint]).collect();
+        let series = |f: fn(&crate::experiment::TrialSample) -> crate::linalg::Vec2| s.iter().map(|x| f(x)[joint]).collect::<Vec<f64>>();
+        Self::of_series(&series(|x| x.e), &series(|x| x.de), &series(|x| x.u), duration)
+    }
+
+    /// Metrics of one joint's error `e`, error rate `ė` and torque `u` series over a trial of length
+    /// `duration` [s].
+    pub fn of_series(e: &[f64], de: &[f64], u: &[f64], duration: f64) -> Self {
         TrialMetrics {
-            max_abs_e: e.clone().fold(0.0, |m, v| m.max(v.abs())),
-            max_abs_de: s.iter().fold(0.0, |m, x| m.max(x.de[joint].abs())),
-            rmse_e: rms(e),
-            tv_u: total_variation_per_second(&u, duration),
-            hf_rms_u: high_frequency_rms(&u, HF_WINDOW),
+            max_abs_e: e.iter().fold(0.0, |m, v| m.max(v.abs())),
+            max_abs_de: de.iter().fold(0.0, |m, v| m.max(v.abs())),
+            rmse_e: rms(e.iter().copied()),
+            tv_u: total_variation_per_second(u, duration),
+            hf_rms_u: high_frequency_rms(u, HF_WINDOW),
         }
     }
 }

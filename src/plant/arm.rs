@@ -103,6 +103,11 @@ impl TwoLinkArm {
         self.state
     }
 
+    /// Current state, borrowed.
+    pub fn state_ref(&self) -> &ArmState {
+        &self.state
+    }
+
     /// Time since the last reset [s].
     pub fn time(&self) -> f64 {
         self.samples as f64 * self.dt

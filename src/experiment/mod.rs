@@ -161,3 +161,5 @@ impl Experiment {
         Ok(Experiment { config: config.clone(), trials })
     }
 }
+
+pub mod arm;

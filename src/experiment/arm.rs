@@ -1,0 +1,202 @@
+//! Trials of an n-joint [`ArmController`] against an n-joint plant ([`ArmPlant`]): the n-joint
+//! counterpart of [`super::Experiment`], with the same per-sample order (measure → controller → record →
+//! advance the plant by one sample with the torque held) and the same metrics per trial and joint.
+
+use crate::controller::ArmController;
+use crate::error::{Error, Result};
+use crate::metrics::TrialMetrics;
+use crate::nominal::NominalModel;
+use crate::plant::TwoLinkArm;
+
+/// An n-joint plant advanced one controller sample at a time, the torques held over the sample. It owns
+/// whatever it adds by itself (a disturbance on trial-local time, damping, …); [`ArmPlant::reset`]
+/// restarts it, and its trial-local time, at a state.
+pub trait ArmPlant {
+    /// Number of joints n.
+    fn dof(&self) -> usize;
+    /// Restart at `(q, q̇)` with trial-local time 0.
+    fn reset(&mut self, q: &[f64], dq: &[f64]) -> Result<()>;
+    /// Current joint positions [rad] and velocities [rad/s].
+    fn state(&self) -> (&[f64], &[f64]);
+    /// Advance by one sample with the torques `tau` [N·m] held.
+    fn step(&mut self, tau: &[f64]) -> Result<()>;
+}
+
+/// The Rust-native two-link plant as an [`ArmPlant`] (its own disturbance and step size).
+impl ArmPlant for TwoLinkArm {
+    fn dof(&self) -> usize {
+        2
+    }
+
+    fn reset(&mut self, q: &[f64], dq: &[f64]) -> Result<()> {
+        crate::nominal::check_len("q", q, 2)?;
+        crate::nominal::check_len("dq", dq, 2)?;
+        TwoLinkArm::reset(self);
+        self.set_state(crate::plant::ArmState { q: [q[0], q[1]], dq: [dq[0], dq[1]] })
+    }
+
+    fn state(&self) -> (&[f64], &[f64]) {
+        let s = self.state_ref();
+        (&s.q, &s.dq)
+    }
+
+    fn step(&mut self, tau: &[f64]) -> Result<()> {
+        crate::nominal::check_len("tau", tau, 2)?;
+        TwoLinkArm::step(self, [tau[0], tau[1]]).map(|_| ())
+    }
+}
+
+/// Every sample of one trial, one series per joint (`q[i][n]` is joint i at sample n).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ArmTrial {
+    /// Trial number (1-based).
+    pub trial: usize,
+    /// Trial-local sample times t_n [s].
+    pub t: Vec<f64>,
+    /// Measured q [rad].
+    pub q: Vec<Vec<f64>>,
+    /// Measured q̇ [rad/s].
+    pub dq: Vec<Vec<f64>>,
+    /// Reference q_d [rad].
+    pub qd: Vec<Vec<f64>>,
+    /// e = q_d - q [rad].
+    pub e: Vec<Vec<f64>>,
+    /// ė [rad/s].
+    pub de: Vec<Vec<f64>>,
+    /// Sliding surface s.
+    pub s: Vec<Vec<f64>>,
+    /// Torque u [N·m] held over [t_n, t_n+1).
+    pub u: Vec<Vec<f64>>,
+    /// RBF estimate f̂ [N·m].
+    pub f_hat: Vec<Vec<f64>>,
+}
+
+impl ArmTrial {
+    fn with_capacity(trial: usize, joints: usize, samples: usize) -> Self {
+        let series = || vec![Vec::with_capacity(samples); joints];
+        ArmTrial {
+            trial,
+            t: Vec::with_capacity(samples),
+            q: series(),
+            dq: series(),
+            qd: series(),
+            e: series(),
+            de: series(),
+            s: series(),
+            u: series(),
+            f_hat: series(),
+        }
+    }
+
+    /// The SPEC §4 metrics of joint `joint` (0-based) over a trial of `duration` seconds.
+    pub fn metrics(&self, joint: usize, duration: f64) -> TrialMetrics {
+        TrialMetrics::of_series(&self.e[joint], &self.de[joint], &self.u[joint], duration)
+    }
+}
+
+/// Run `trials` trials of `controller` (configured with a finite trial length) against `plant`, each
+/// starting the plant at `(q0, q̇0)`. The controller applies its learning update at each trial boundary
+/// by itself; the plant is reset here. Sizes must agree (field `plant`).
+pub fn run_trials<M: NominalModel, P: ArmPlant>(
+    controller: &mut ArmController<M>,
+    plant: &mut P,
+    trials: usize,
+    q0: &[f64],
+    dq0: &[f64],
+) -> Result<Vec<ArmTrial>> {
+    let n = controller.dof();
+    if plant.dof() != n {
+        return Err(Error::invalid("plant", format!("{} joints", plant.dof()), format!("{n} joints, as the controller")));
+    }
+    let samples = controller
+        .samples_per_trial()
+        .ok_or_else(|| Error::invalid("trial_length", 0, "a finite trial length (> 0) for trials"))?;
+    let dt = controller.config().sample_time;
+    let mut out = Vec::with_capacity(trials);
+    for k in 1..=trials {
+        plant.reset(q0, dq0)?;
+        let mut rec = ArmTrial::with_capacity(k, n, samples);
+        for step in 0..samples {
+            let (q, dq) = plant.state();
+            let o = controller.sample(q, dq, None)?;
+            rec.t.push(step as f64 * dt);
+            for i in 0..n {
+                let j = &o.joints[i];
+                rec.q[i].push(q[i]);
+                rec.dq[i].push(dq[i]);
+                rec.qd[i].push(j.setpoint.qd);
+                rec.e[i].push(j.e);
+                rec.de[i].push(j.de);
+                rec.s[i].push(j.s);
+                rec.u[i].push(o.tau[i]);
+                rec.f_hat[i].push(j.f_hat);
+            }
+            let tau = &controller.output().tau;
+            plant.step(tau)?;
+        }
+        out.push(rec);
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller::{ArmControllerConfig, Method};
+    use crate::experiment::{Experiment, ExperimentConfig};
+    use crate::reference::{ArmReference, JointReference, Reference};
+
+    /// The runner against the two-link plant with the paper's reference written as two sines
+    /// (sin 3t, and cos 3t = sin(3t + π/2)): the same per-trial max|e| as the two-link [`Experiment`],
+    /// to 1e-9 rad (the two references differ by the rounding of sin(3t + π/2) vs cos 3t, ≈ 1e-16,
+    /// amplified by the closed loop), for ismc, and errors shrink over the trials.
+    #[test]
+    fn two_link_through_the_runner_matches_the_experiment() {
+        let method = Method::Ismc;
+        let cfg = ExperimentConfig { trials: 4, ..ExperimentConfig::paper_tracking(method) };
+        let paper = Experiment::run(&cfg).unwrap();
+        let arm_cfg = ArmControllerConfig {
+            reference: ArmReference {
+                kind: Reference::Sine,
+                joints: vec![
+                    JointReference { amplitude: 1.0, omega: 3.0, ..JointReference::default() },
+                    JointReference { amplitude: 1.0, omega: 3.0, phase: std::f64::consts::FRAC_PI_2, ..JointReference::default() },
+                ],
+            },
+            ..cfg.controller.arm_config()
+        };
+        let nominal = cfg.controller.arm.scaled(cfg.controller.model_scale).unwrap();
+        let mut controller = ArmController::new(arm_cfg, nominal).unwrap();
+        let mut plant = TwoLinkArm::paper_default();
+        let (q0, dq0) = controller.config().reference.initial_state().unwrap();
+        let trials = run_trials(&mut controller, &mut plant, 4, &q0, &dq0).unwrap();
+        let mut last = f64::INFINITY;
+        for (k, (a, b)) in paper.trials.iter().zip(&trials).enumerate() {
+            for joint in 0..2 {
+                let (ma, mb) = (TrialMetrics::of(a, joint, 5.0), b.metrics(joint, 5.0));
+                assert!((ma.max_abs_e - mb.max_abs_e).abs() <= 1e-9, "trial {} joint {joint}: {ma:?} vs {mb:?}", k + 1);
+            }
+            let worst = b.metrics(1, 5.0).max_abs_e;
+            assert!(worst < last, "trial {}: max|e2| {worst} not below {last}", k + 1);
+            last = worst;
+        }
+    }
+
+    #[test]
+    fn sizes_must_agree() {
+        let cfg = ArmControllerConfig::for_joints(Method::Ismc, 3);
+        struct Three;
+        impl NominalModel for Three {
+            fn dof(&self) -> usize {
+                3
+            }
+            fn inverse_dynamics(&mut self, _: &[f64], _: &[f64], a: &[f64], tau: &mut [f64]) -> Result<()> {
+                tau.copy_from_slice(a);
+                Ok(())
+            }
+        }
+        let mut controller = ArmController::new(cfg, Three).unwrap();
+        let err = run_trials(&mut controller, &mut TwoLinkArm::paper_default(), 1, &[0.0; 3], &[0.0; 3]).unwrap_err();
+        assert!(matches!(err, Error::InvalidParameter { ref field, .. } if field == "plant"), "{err}");
+    }
+}
