@@ -8,8 +8,13 @@
 //! - [`fractional`]: online fractional operators [`fractional::FractionalDerivative`].
 //! - [`rbf`]: the RBF network [`rbf::RbfNetwork`] and its adaptive law (eq. 14).
 //! - [`learning`]: [`learning::IterativeLearning`] across trials.
-//! - [`controller`]: the six methods behind one [`controller::Controller`], one sample at a time.
-//! - [`experiment`]: trials of a controller against the plant; [`metrics`]: what the paper reports.
+//! - [`controller`]: the six methods behind one [`controller::Controller`], one sample at a time; for any
+//!   n-joint arm, [`controller::ArmController`] over a [`nominal::NominalModel`] (the two-link controller
+//!   is that core over the analytic arm; design note in [`controller::arm`]).
+//! - [`nominal`]: the controller's inverse dynamics `τ = M̂(q) a + b̂(q, q̇)`; [`mod@reference`]: the
+//!   two-joint references and [`reference::ArmReference`] for n joints.
+//! - [`experiment`]: trials of a controller against the plant (and of an n-joint controller against any
+//!   [`experiment::arm::ArmPlant`]); [`metrics`]: what the paper reports.
 //!
 //! The library knows nothing of FMI, Python, files or plotting: the workspace's `fosmc-report` crate
 //! (`report/`: the `fosmc` command, tables, CSV, figures) and the `fmu/` crates adapt it.
