@@ -7,15 +7,19 @@
 //! - [`layout`]: what the FMU exposes of a compiled model (names by rule) or why it refuses it;
 //! - [`plant`]: the simulation (inputs held, trial restarts, warnings, `mj_getState`/`mj_setState`);
 //! - [`model`]: the [`fmu_glue::Model`] with the variable table built from the layout;
-//! - [`assets`] and [`package`]: the files an MJCF names, and the archive.
+//! - [`assets`] and [`package`]: the files an MJCF names, and the archive;
+//! - [`arm`] and [`nominal`]: an MJCF arm for the n-joint controller — its joints or why it cannot be
+//!   controlled, MuJoCo's inverse dynamics as the controller's nominal model, the plant as an `ArmPlant`.
 //!
 //! The semantics for users are in `src/overview.md` (the FMU's `documentation/README.md` and the
 //! repository README's MuJoCo FMU section).
 
+pub mod arm;
 pub mod assets;
 mod ffi;
 pub mod layout;
 pub mod model;
+pub mod nominal;
 pub mod package;
 pub mod plant;
 

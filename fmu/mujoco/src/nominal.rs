@@ -1,0 +1,84 @@
+//! The controller's nominal model of an MJCF arm: MuJoCo's inverse dynamics, `τ = M(q) a + b(q, q̇)`
+//! evaluated by `mj_inverse` at `qpos = q`, `qvel = q̇`, `qacc = a`.
+//!
+//! `b` is everything of `qfrc_inverse` that does not multiply `a`: Coriolis, centrifugal and gravity
+//! forces (`qfrc_bias`) minus the passive forces (joint damping and springs), so a damped arm's nominal
+//! model knows its damping. The model's own copy has its **constraints disabled** (joint limits,
+//! contacts, equality constraints): inverse dynamics of the free rigid-body system, which is what the
+//! control law's `M̂ a + Ĉ q̇ + Ĝ` stands for; a limit the plant runs into is a disturbance to the
+//! controller, not something its model cancels. Sensors are skipped.
+//!
+//! The uncertainty model `ρ · mj_inverse` is [`fosmc::nominal::Scaled`] around this (scaling every mass
+//! and inertia by ρ scales M, C and G by ρ; it scales damping and armature by ρ too). A separate nominal
+//! MJCF (the user's own model of their arm) is simply another [`MujocoNominal`].
+
+use std::sync::Arc;
+
+use mujoco_rs::mujoco_c::mjtDisableBit;
+use mujoco_rs::prelude::*;
+
+use fosmc::nominal::{check_len, NominalModel};
+
+use crate::arm::ControlledArm;
+
+/// MuJoCo's inverse dynamics of an MJCF arm (one hinge or slide joint per controlled joint).
+pub struct MujocoNominal {
+    data: MjData<Arc<MjModel>>,
+    /// `(qpos address, dof address)` of each joint, in the arm's joint order.
+    addresses: Vec<(usize, usize)>,
+}
+
+impl std::fmt::Debug for MujocoNominal {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MujocoNominal").field("addresses", &self.addresses).finish_non_exhaustive()
+    }
+}
+
+impl MujocoNominal {
+    /// The nominal model of `model`, whose joints must be `arm`'s (names, kinds and order): a nominal
+    /// MJCF that describes another arm is refused, naming the difference.
+    pub fn new(mut model: MjModel, arm: &ControlledArm) -> Result<MujocoNominal, String> {
+        let own = ControlledArm::of(&model)?;
+        arm.check_same_joints(&own)?;
+        model.opt_mut().disableflags |= mjtDisableBit::mjDSBL_CONSTRAINT as i32;
+        let addresses = own.joints.iter().map(|j| (j.qpos, j.dof)).collect();
+        let data = MjData::try_new(Arc::new(model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
+        Ok(MujocoNominal { data, addresses })
+    }
+}
+
+impl NominalModel for MujocoNominal {
+    fn dof(&self) -> usize {
+        self.addresses.len()
+    }
+
+    /// `qfrc_inverse` of `mj_inverse` (sensors skipped) at the joints' addresses.
+    fn inverse_dynamics(&mut self, q: &[f64], dq: &[f64], a: &[f64], tau: &mut [f64]) -> fosmc::Result<()> {
+        let n = self.addresses.len();
+        for (name, s) in [("q", q), ("dq", dq), ("a", a)] {
+            check_len(name, s, n)?;
+        }
+        check_len("tau", tau, n)?;
+        for (i, &(p, _)) in self.addresses.iter().enumerate() {
+            self.data.qpos_mut()[p] = q[i];
+        }
+        {
+            let qvel = self.data.qvel_mut();
+            for (i, &(_, d)) in self.addresses.iter().enumerate() {
+                qvel[d] = dq[i];
+            }
+        }
+        {
+            let qacc = self.data.qacc_mut();
+            for (i, &(_, d)) in self.addresses.iter().enumerate() {
+                qacc[d] = a[i];
+            }
+        }
+        self.data.inverse_skip(MjtStage::mjSTAGE_NONE, true);
+        let f = self.data.qfrc_inverse();
+        for (i, &(_, d)) in self.addresses.iter().enumerate() {
+            tau[i] = f[d];
+        }
+        Ok(())
+    }
+}

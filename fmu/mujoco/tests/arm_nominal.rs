@@ -1,0 +1,162 @@
+//! The n-joint controller with MuJoCo's inverse dynamics as its nominal model (issue 9):
+//! - on the project's two-link arm it computes the analytic controller's torques to 1e-9 N·m at every
+//!   sample of a 10-trial closed-loop run, for every method;
+//! - M̂ from MuJoCo equals the analytic M̂;
+//! - arms it cannot control are refused with the element named.
+
+use std::path::PathBuf;
+
+use mujoco_rs::prelude::*;
+
+use fosmc::nominal::{NominalModel, Scaled};
+use fosmc::{ArmController, ArmReference, Controller, ControllerConfig, JointSetpoint, Measurement, Method, Reference, TwoLinkArm};
+use fosmc_mujoco_fmu::arm::ControlledArm;
+use fosmc_mujoco_fmu::nominal::MujocoNominal;
+
+fn models() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models")
+}
+
+fn load(name: &str) -> MjModel {
+    MjModel::from_xml(models().join(name)).expect("the gallery MJCF loads")
+}
+
+fn nominal_of(name: &str) -> MujocoNominal {
+    let model = load(name);
+    let arm = ControlledArm::of(&model).unwrap();
+    MujocoNominal::new(model, &arm).unwrap()
+}
+
+/// Tolerance on the torques [N·m]: ρ·mj_inverse against ρ-scaled coefficients in the analytic formula
+/// differ by the rounding of two evaluations of quantities of order 10²–10³ (measured: ≤ 2.3e-12 N·m
+/// for ismc, rism, fismsc, rfismsc, ≤ 2.2e-11 N·m for the chattering fism and rfism, whose torques reach
+/// 10⁴ N·m), far below the issue's 1e-9.
+const TAU_TOL: f64 = 1e-9;
+
+/// Along the analytic controller's own closed loop (10 trials of 5 s against the Rust plant), the
+/// MuJoCo-nominal controller fed the same measurement and the same reference gives the same torque at
+/// every sample (all internal state — operators, weights, learning — depends on e and ė only, which are
+/// the same; only M̂ a + b̂ is evaluated differently).
+#[test]
+fn two_link_through_mujoco_equals_the_analytic_controller() {
+    for method in Method::ALL {
+        let cfg = ControllerConfig::for_method(method);
+        let mut analytic = Controller::new(cfg.clone()).unwrap();
+        let arm_cfg = cfg.arm_config();
+        assert_eq!(arm_cfg.reference.kind, Reference::External);
+        let nominal = Scaled::new(nominal_of("two_link_arm.xml"), cfg.model_scale).unwrap();
+        let mut through_mujoco = ArmController::new(arm_cfg, nominal).unwrap();
+        let mut plant = TwoLinkArm::paper_default();
+        let n = cfg.samples_per_trial().unwrap();
+        let mut worst: f64 = 0.0;
+        for trial in 0..10 {
+            plant.reset();
+            for step in 0..n {
+                let x = plant.state();
+                let r = Reference::Sine.at(step as f64 * cfg.sample_time).unwrap();
+                let sp = [0, 1].map(|i| JointSetpoint { qd: r.qd[i], dqd: r.dqd[i], ddqd: r.ddqd[i] });
+                let a = analytic.sample(&Measurement { q: x.q, dq: x.dq }, None).unwrap();
+                let b = through_mujoco.sample(&x.q, &x.dq, Some(&sp)).unwrap();
+                for i in 0..2 {
+                    let d = (a.tau[i] - b.tau[i]).abs();
+                    worst = worst.max(d);
+                    assert!(d <= TAU_TOL, "{method} trial {} sample {step} joint {}: {} vs {}", trial + 1, i + 1, a.tau[i], b.tau[i]);
+                }
+                plant.step(a.tau).unwrap();
+            }
+        }
+        assert_eq!(through_mujoco.trial(), 11);
+        eprintln!("{method}: max |Δτ| = {worst:e} N·m over 10 trials");
+    }
+}
+
+/// M̂(q) from MuJoCo (columns of τ(e_j) - τ(0)) equals ρ M(q) of eq. (35) to 1e-12 kg·m² at 1000
+/// pseudo-random states (entries up to ≈ 35; measured 2.8e-14), and b̂ equals ρ (C q̇ + G) to 1e-11 N·m
+/// (entries up to ≈ 250; measured 2.8e-13).
+#[test]
+fn mujoco_mass_matrix_and_bias_equal_the_analytic_ones() {
+    let rho = 0.8;
+    let mut mujoco = Scaled::new(nominal_of("two_link_arm.xml"), rho).unwrap();
+    let mut analytic = fosmc::ArmParameters::default().scaled(rho).unwrap();
+    let mut x = 0.318_309_886_f64;
+    let mut next = || {
+        x = (x * 7.123_456_789 + 0.1).fract();
+        6.0 * x - 3.0
+    };
+    let (mut dm, mut db): (f64, f64) = (0.0, 0.0);
+    for _ in 0..1000 {
+        let (q, dq) = ([next(), next()], [2.0 * next(), 2.0 * next()]);
+        dm = dm.max((mujoco.inertia_matrix(&q).unwrap() - NominalModel::inertia_matrix(&mut analytic, &q).unwrap()).amax());
+        db = db.max((mujoco.bias_forces(&q, &dq).unwrap() - NominalModel::bias_forces(&mut analytic, &q, &dq).unwrap()).amax());
+    }
+    assert!(dm <= 1e-12, "max |ΔM̂| = {dm:e}");
+    assert!(db <= 1e-11, "max |Δb̂| = {db:e}");
+    eprintln!("max |ΔM̂| = {dm:e} kg·m², max |Δb̂| = {db:e} N·m");
+}
+
+/// The gallery arms: damping is part of b̂ (Coriolis and centrifugal forces are even in q̇, damping odd,
+/// so b̂(q, q̇) - b̂(q, -q̇) = 2 D q̇ exactly, up to rounding of numbers of order 60 N·m: 1e-10 N·m), the joint
+/// limits are not (a state beyond every limit has the inverse dynamics of the model without limits), and
+/// M̂ is symmetric positive definite.
+#[test]
+fn gallery_nominal_models_include_damping_not_limits() {
+    for (name, damping) in [("three_link_arm.xml", vec![0.5, 0.3, 0.1]), ("six_joint_arm.xml", vec![1.0, 1.0, 0.6, 0.2, 0.2, 0.1])] {
+        let mut nominal = nominal_of(name);
+        let n = nominal.dof();
+        assert_eq!(n, damping.len());
+        let q: Vec<f64> = (0..n).map(|i| 0.3 - 0.1 * i as f64).collect();
+        let dq: Vec<f64> = (0..n).map(|i| 0.5 - 0.2 * i as f64).collect();
+        let minus: Vec<f64> = dq.iter().map(|v| -v).collect();
+        let b = nominal.bias_forces(&q, &dq).unwrap() - nominal.bias_forces(&q, &minus).unwrap();
+        for i in 0..n {
+            assert!((b[i] - 2.0 * damping[i] * dq[i]).abs() <= 1e-10, "{name} joint {i}: {} vs {}", b[i], 2.0 * damping[i] * dq[i]);
+        }
+        // Far beyond every limit (3.5 rad): still the smooth rigid-body inverse dynamics.
+        let beyond = vec![3.5; n];
+        let m = nominal.inertia_matrix(&beyond).unwrap();
+        let mut unlimited_model = load(name);
+        for l in unlimited_model.jnt_limited_mut().iter_mut() {
+            *l = false;
+        }
+        let arm = ControlledArm::of(&unlimited_model).unwrap();
+        let mut unlimited = MujocoNominal::new(unlimited_model, &arm).unwrap();
+        assert!((m.clone() - unlimited.inertia_matrix(&beyond).unwrap()).amax() <= 1e-12);
+        assert_eq!(nominal.bias_forces(&beyond, &dq).unwrap(), unlimited.bias_forces(&beyond, &dq).unwrap());
+        assert!((m.clone() - m.transpose()).amax() <= 1e-12);
+        assert!(m.symmetric_eigenvalues().min() > 1e-3, "{name}: M̂ positive definite");
+    }
+}
+
+fn refusal(xml: &str) -> String {
+    let model = MjModel::from_xml_string(xml).expect("test MJCF compiles");
+    ControlledArm::of(&model).unwrap_err()
+}
+
+#[test]
+fn arms_the_controller_cannot_drive_are_refused() {
+    let free = r#"<mujoco model="floating"><worldbody><body name="b"><freejoint name="float"/>
+        <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></worldbody>
+        <actuator><motor name="m" joint="float"/></actuator></mujoco>"#;
+    let e = refusal(free);
+    assert!(e.contains("`float`") && e.contains("free joint"), "{e}");
+    let passive = r#"<mujoco model="passive"><worldbody><body name="a"><joint name="driven" axis="0 1 0"/>
+        <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/><body name="b"><joint name="loose" axis="0 1 0"/>
+        <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></body></worldbody>
+        <actuator><motor name="m" joint="driven"/></actuator></mujoco>"#;
+    let e = refusal(passive);
+    assert!(e.contains("joint `loose`") && e.contains("no actuator"), "{e}");
+    let nothing = r#"<mujoco model="empty"><worldbody><body name="a"><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+        </body></worldbody></mujoco>"#;
+    assert!(refusal(nothing).contains("actuator"));
+    // A nominal model with other joints than the arm's.
+    let six = ControlledArm::of(&load("six_joint_arm.xml")).unwrap();
+    let e = MujocoNominal::new(load("three_link_arm.xml"), &six).unwrap_err();
+    assert!(e.contains("3 joints") && e.contains("6 joints") && e.contains("`wrist`"), "{e}");
+    // A reference outside a joint's range.
+    let three = ControlledArm::of(&load("three_link_arm.xml")).unwrap();
+    let mut reference = ArmReference::new(Reference::Sine, 3);
+    assert!(three.check_reference(&reference).is_ok());
+    reference.joints[2].offset = 2.2;
+    let e = three.check_reference(&reference).unwrap_err();
+    assert!(e.contains("joint `wrist`") && e.contains(", 2.7]") && e.contains("[-2.4, 2.4]"), "{e}");
+}
