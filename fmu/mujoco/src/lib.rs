@@ -9,13 +9,16 @@
 //! - [`model`]: the [`fmu_glue::Model`] with the variable table built from the layout;
 //! - [`assets`] and [`package`]: the files an MJCF names, and the archive;
 //! - [`arm`] and [`nominal`]: an MJCF arm for the n-joint controller — its joints or why it cannot be
-//!   controlled, MuJoCo's inverse dynamics as the controller's nominal model, the plant as an `ArmPlant`.
+//!   controlled, MuJoCo's inverse dynamics as the controller's nominal model, the plant as an `ArmPlant`;
+//! - [`controller_model`]: the controller FMU of an MJCF arm (`fosmc_arm_controller`), served by the same
+//!   library (`fmi2Instantiate` picks the model by its GUID).
 //!
 //! The semantics for users are in `src/overview.md` (the FMU's `documentation/README.md` and the
 //! repository README's MuJoCo FMU section).
 
 pub mod arm;
 pub mod assets;
+pub mod controller_model;
 mod ffi;
 pub mod layout;
 pub mod model;
@@ -23,8 +26,9 @@ pub mod nominal;
 pub mod package;
 pub mod plant;
 
+pub use controller_model::ArmControllerModel;
 pub use model::MujocoModel;
 
 pub use ffi::mujoco_version;
 
-fmu_glue::export_fmi2!(MujocoModel);
+fmu_glue::export_fmi2!(MujocoModel, ArmControllerModel);

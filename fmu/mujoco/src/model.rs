@@ -92,7 +92,7 @@ impl MujocoModel {
 }
 
 /// SHA-256 of `mjcf` and every file it names (relative path and content of each, in order), in hex.
-fn files_sha256(mjcf: &Path) -> Result<String, String> {
+pub(crate) fn files_sha256(mjcf: &Path) -> Result<String, String> {
     use sha2::{Digest, Sha256};
     let root = mjcf.parent().unwrap_or(Path::new("."));
     let mut hash = Sha256::new();

@@ -37,27 +37,37 @@ pub fn libmujoco_file_name() -> String {
 /// path, and the options. Returns the archive entries.
 pub fn stage_resources(mjcf: &Path, plant_compat: bool, dir: &Path) -> Result<Vec<ArchiveFile>, String> {
     let source = mjcf.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let root = mjcf.parent().unwrap_or(Path::new("."));
     let mut entries = Vec::new();
-    let mut add = |rel: &Path, bytes: Vec<u8>| -> Result<(), String> {
-        let path = dir.join(rel);
-        if let Some(parent) = path.parent() {
-            std::fs::create_dir_all(parent).map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
-        }
-        std::fs::write(&path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        let name = rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect::<Vec<_>>().join("/");
-        entries.push(ArchiveFile { path: format!("resources/{name}"), bytes, mode: 0o644 });
-        Ok(())
-    };
+    let options = serde_json::to_vec_pretty(&Options { plant_compat, source }).map_err(|e| e.to_string())?;
+    stage_file(dir, Path::new(OPTIONS_FILE), options, &mut entries)?;
+    stage_mjcf(mjcf, dir, Path::new(MODEL_FILE), &[MODEL_FILE, OPTIONS_FILE], &mut entries)?;
+    Ok(entries)
+}
+
+/// Write `bytes` to `dir/rel` and add it to `entries` as `resources/<rel>`.
+fn stage_file(dir: &Path, rel: &Path, bytes: Vec<u8>, entries: &mut Vec<ArchiveFile>) -> Result<(), String> {
+    let path = dir.join(rel);
+    if let Some(parent) = path.parent() {
+        std::fs::create_dir_all(parent).map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
+    }
+    std::fs::write(&path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    let name = rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect::<Vec<_>>().join("/");
+    entries.push(ArchiveFile { path: format!("resources/{name}"), bytes, mode: 0o644 });
+    Ok(())
+}
+
+/// Stage `mjcf` as `dir/<as_file>` and every file it names at its relative path beside it; a named
+/// file at the top of the folder must not take one of the `reserved` names.
+fn stage_mjcf(mjcf: &Path, dir: &Path, as_file: &Path, reserved: &[&str], entries: &mut Vec<ArchiveFile>) -> Result<(), String> {
+    let root = mjcf.parent().unwrap_or(Path::new("."));
+    let under = as_file.parent().unwrap_or(Path::new(""));
     let read = |p: &Path| std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()));
-    add(Path::new(MODEL_FILE), read(mjcf)?)?;
-    let options = Options { plant_compat, source };
-    add(Path::new(OPTIONS_FILE), serde_json::to_vec_pretty(&options).map_err(|e| e.to_string())?)?;
+    stage_file(dir, as_file, read(mjcf)?, entries)?;
     for rel in referenced_files(mjcf)? {
-        if rel == Path::new(MODEL_FILE) || rel == Path::new(OPTIONS_FILE) {
+        if reserved.iter().any(|r| rel == Path::new(r)) {
             return Err(format!(
                 "{} names a file `{}` at the top of its folder: that name is taken inside the FMU (resources/{MODEL_FILE} is \
-                 the main MJCF, resources/{OPTIONS_FILE} the options); rename it",
+                 the main MJCF, the others hold the options); rename it",
                 mjcf.display(),
                 rel.display()
             ));
@@ -66,9 +76,23 @@ pub fn stage_resources(mjcf: &Path, plant_compat: bool, dir: &Path) -> Result<Ve
         if !from.is_file() {
             return Err(format!("{} names the file {} (relative to its folder), which does not exist", mjcf.display(), rel.display()));
         }
-        add(&rel, read(&from)?)?;
+        stage_file(dir, &under.join(&rel), read(&from)?, entries)?;
     }
-    Ok(entries)
+    Ok(())
+}
+
+/// libmujoco (beside the model library) and MuJoCo's licence texts, for an archive.
+fn mujoco_files(inputs: &Inputs) -> Result<Vec<ArchiveFile>, String> {
+    let libmujoco = libmujoco_file_name();
+    let read = |name: &str| {
+        let p = inputs.mujoco_dir.join(name);
+        std::fs::read(&p).map_err(|e| format!("cannot read {} (run `make mujoco-lib`): {e}", p.display()))
+    };
+    let mut files = vec![ArchiveFile { path: format!("binaries/{}/{libmujoco}", platform_folder()?), bytes: read(&libmujoco)?, mode: 0o755 }];
+    for (name, target) in [("LICENSE", "licenses/MuJoCo-LICENSE.txt"), ("LICENSES_THIRD_PARTY.md", "licenses/MuJoCo-LICENSES_THIRD_PARTY.md")] {
+        files.push(ArchiveFile { path: target.into(), bytes: read(name)?, mode: 0o644 });
+    }
+    Ok(files)
 }
 
 /// Package `mjcf` into `out`. The model is checked against the FMU's rules first, then its staged copy
@@ -80,16 +104,35 @@ pub fn package(mjcf: &Path, plant_compat: bool, inputs: &Inputs, out: &Path) -> 
     let resources = staging.path().join("resources");
     let mut extra = stage_resources(mjcf, plant_compat, &resources)?;
     let model = MujocoModel::instantiate(Some(&resources)).map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
-    let libmujoco = libmujoco_file_name();
-    let read = |name: &str| {
-        let p = inputs.mujoco_dir.join(name);
-        std::fs::read(&p).map_err(|e| format!("cannot read {} (run `make mujoco-lib`): {e}", p.display()))
-    };
-    extra.push(ArchiveFile { path: format!("binaries/{}/{libmujoco}", platform_folder()?), bytes: read(&libmujoco)?, mode: 0o755 });
-    for (name, target) in [("LICENSE", "licenses/MuJoCo-LICENSE.txt"), ("LICENSES_THIRD_PARTY.md", "licenses/MuJoCo-LICENSES_THIRD_PARTY.md")] {
-        extra.push(ArchiveFile { path: target.into(), bytes: read(name)?, mode: 0o644 });
-    }
+    extra.extend(mujoco_files(inputs)?);
     let contents = Contents { library: &inputs.library, overview: OVERVIEW, license: LICENSE, extra: &extra };
+    build_fmu(&model, contents, out)
+}
+
+/// The semantics of the arm controller FMU, for its `documentation/README.md`.
+pub const CONTROLLER_OVERVIEW: &str = include_str!("controller_overview.md");
+
+/// Package the controller FMU of the MJCF arm `mjcf` into `out`, with the arm itself as the nominal model
+/// or, with `nominal`, that MJCF (staged under `resources/nominal/`). Both are checked first (an arm the
+/// controller cannot drive, or a nominal model of other joints, is refused), then the staged copy is
+/// instantiated as `fmi2Instantiate` will.
+pub fn package_controller(mjcf: &Path, nominal: Option<&Path>, inputs: &Inputs, out: &Path) -> Result<PathBuf, String> {
+    use crate::controller_model::{ArmControllerModel, Options as ControllerOptions, MODEL_FILE as ARM_FILE, OPTIONS_FILE as CONTROLLER_OPTIONS};
+    ArmControllerModel::from_mjcf(mjcf, nominal)?;
+    let staging = tempfile::tempdir().map_err(|e| format!("cannot create a staging folder: {e}"))?;
+    let resources = staging.path().join("resources");
+    let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let nominal_rel = nominal.map(|n| format!("nominal/{}", name(n)));
+    let options = ControllerOptions { source: name(mjcf), nominal: nominal_rel.clone() };
+    let mut extra = Vec::new();
+    stage_file(&resources, Path::new(CONTROLLER_OPTIONS), serde_json::to_vec_pretty(&options).map_err(|e| e.to_string())?, &mut extra)?;
+    stage_mjcf(mjcf, &resources, Path::new(ARM_FILE), &[ARM_FILE, CONTROLLER_OPTIONS, "nominal"], &mut extra)?;
+    if let (Some(n), Some(rel)) = (nominal, &nominal_rel) {
+        stage_mjcf(n, &resources, Path::new(rel), &[], &mut extra)?;
+    }
+    let model = ArmControllerModel::instantiate(Some(&resources)).map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
+    extra.extend(mujoco_files(inputs)?);
+    let contents = Contents { library: &inputs.library, overview: CONTROLLER_OVERVIEW, license: LICENSE, extra: &extra };
     build_fmu(&model, contents, out)
 }
 

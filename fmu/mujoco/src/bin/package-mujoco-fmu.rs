@@ -3,6 +3,7 @@
 //! ```text
 //! package-mujoco-fmu [--mjcf models/two_link_arm.xml] [--out target/fmu/fosmc_mujoco.fmu] [--plant-compat]
 //!                    [--lib PATH] [--mujoco-dir DIR]
+//! package-mujoco-fmu --controller --mjcf ARM.xml [--nominal NOMINAL.xml] [--out target/fmu/fosmc_arm_controller.fmu]
 //! package-mujoco-fmu --update-readme [README.md]
 //! ```
 //!
@@ -14,17 +15,20 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use fmu_glue::package::find_cdylib;
-use fosmc_mujoco_fmu::package::{package, update_readme_file, Inputs, ARM_MJCF};
+use fosmc_mujoco_fmu::package::{package, package_controller, update_readme_file, Inputs, ARM_MJCF};
 
 const USAGE: &str = "usage: package-mujoco-fmu [--mjcf FILE] [--out FILE] [--plant-compat] [--lib PATH] [--mujoco-dir DIR]\n       \
+                     package-mujoco-fmu --controller --mjcf ARM [--nominal NOMINAL] [--out FILE] [--lib PATH] [--mujoco-dir DIR]\n       \
                      package-mujoco-fmu --update-readme [README.md]";
 
 fn run() -> Result<(), String> {
     let exe = std::env::current_exe().map_err(|e| format!("cannot locate this executable: {e}"))?;
     let target = exe.parent().and_then(|p| p.parent()).map(PathBuf::from).unwrap_or_else(|| PathBuf::from("target"));
     let mut mjcf = PathBuf::from(ARM_MJCF);
-    let mut out = target.join("fmu").join("fosmc_mujoco.fmu");
+    let mut out = None;
     let mut plant_compat = false;
+    let mut controller = false;
+    let mut nominal = None;
     let mut lib = None;
     let mut mujoco_dir = std::env::var_os("MUJOCO_DYNAMIC_LINK_DIR").map(PathBuf::from);
     let mut args = std::env::args().skip(1);
@@ -32,7 +36,9 @@ fn run() -> Result<(), String> {
         let mut value = |what: &str| args.next().map(PathBuf::from).ok_or_else(|| format!("{arg} needs {what}"));
         match arg.as_str() {
             "--mjcf" => mjcf = value("an MJCF file")?,
-            "--out" => out = value("an .fmu path")?,
+            "--out" => out = Some(value("an .fmu path")?),
+            "--controller" => controller = true,
+            "--nominal" => nominal = Some(value("a nominal MJCF file")?),
             "--lib" => lib = Some(value("a path")?),
             "--mujoco-dir" => mujoco_dir = Some(value("a folder")?),
             "--plant-compat" => plant_compat = true,
@@ -53,7 +59,19 @@ fn run() -> Result<(), String> {
         format!("the FMU library is not next to {}: `cargo build --release -p fosmc-mujoco-fmu --lib`, or pass --lib", exe.display())
     })?;
     let mujoco_dir = mujoco_dir.ok_or("no --mujoco-dir and no MUJOCO_DYNAMIC_LINK_DIR (run through cargo, or `make mujoco-lib`)")?;
-    let path = package(&mjcf, plant_compat, &Inputs { library, mujoco_dir }, &out)?;
+    let inputs = Inputs { library, mujoco_dir };
+    let path = if controller {
+        if plant_compat {
+            return Err("--plant-compat is for the plant FMU, not --controller".into());
+        }
+        let out = out.unwrap_or_else(|| target.join("fmu").join("fosmc_arm_controller.fmu"));
+        package_controller(&mjcf, nominal.as_deref(), &inputs, &out)?
+    } else {
+        if nominal.is_some() {
+            return Err("--nominal needs --controller".into());
+        }
+        package(&mjcf, plant_compat, &inputs, &out.unwrap_or_else(|| target.join("fmu").join("fosmc_mujoco.fmu")))?
+    };
     println!("{}", path.display());
     Ok(())
 }

@@ -1,0 +1,475 @@
+//! The controller FMU of an MJCF arm (`fosmc_arm_controller`, issue 9): the n-joint
+//! [`fosmc::ArmController`] with MuJoCo's inverse dynamics of the arm as its nominal model
+//! (`ρ · mj_inverse` of `resources/model.xml`, or of a separate nominal MJCF), behind a variable table
+//! built from the MJCF's joints.
+//!
+//! **Variables.** The two-link controller FMU's scalar parameters with the same names (`method`,
+//! `sample_time`, `lambda`, `k`, `beta`, `gamma`, `Gamma`, `rbf_width`, `learning_gain`, `trial_length`,
+//! `model_scale`, `reference`, `fractional_method`, `memory_length`, `oustaloup_*`, `boundary_layer`,
+//! `keep_weights`, `disturbance_feedforward`), value references 1–20; per joint `<j>` (MJCF joint name,
+//! MuJoCo's order) the parameters `c_<j>`, `amplitude_<j>`, `omega_<j>`, `phase_<j>`, `offset_<j>`,
+//! `step_<j>` (100 + 10·i + 0…5), the inputs `q_<j>`, `dq_<j>` and, for `reference = external`, `qd_<j>`,
+//! `dqd_<j>`, `ddqd_<j>` (10000…), the outputs `tau_<j>`, `e_<j>`, `de_<j>`, `s_<j>`, `f_hat_<j>` and `trial`
+//! (20000…). `tau_<j>` is the joint's generalised force: connect it to the MuJoCo plant FMU's
+//! `qfrc_<j>`. One `fmi2DoStep(t, h)` is one controller sample with the inputs held at `t`
+//! (`h = sample_time`); the outputs are that sample's, held for `[t, t + h)`.
+//!
+//! **Refused** at packaging and at instantiation, naming the element: an arm the controller cannot drive
+//! ([`crate::arm::ControlledArm`]: free or ball joints, no joint, a joint without an actuator), a nominal
+//! MJCF whose joints are not the arm's, model files edited after packaging (their SHA-256 is in the GUID),
+//! and at `fmi2ExitInitializationMode` a reference outside a joint's range.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use fmu_glue::model::{Model, ModelError, ModelInfo};
+use fmu_glue::variables::{Access, EnumType, Initial, Variability, Variable};
+use fosmc::nominal::Scaled;
+use fosmc::{ArmController, ArmControllerConfig, ArmControllerState, FractionalMethod, JointSetpoint, Method, Reference};
+
+use crate::arm::ControlledArm;
+use crate::layout::JointKind;
+use crate::nominal::MujocoNominal;
+use crate::plant::load_model;
+
+/// `modelIdentifier`: the model library is `binaries/linux64/fosmc_arm_controller.so`.
+pub const IDENTIFIER: &str = "fosmc_arm_controller";
+/// The arm's MJCF inside the FMU, relative to `resources/`.
+pub const MODEL_FILE: &str = "model.xml";
+/// The packaging options inside the FMU, relative to `resources/`.
+pub const OPTIONS_FILE: &str = "fosmc_arm_controller.json";
+/// Relative tolerance on `h == sample_time` (as the two-link controller FMU's).
+pub const STEP_SIZE_TOLERANCE: f64 = 1e-6;
+
+/// How the FMU was packaged (`resources/fosmc_arm_controller.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Options {
+    /// File name of the arm's MJCF it was packaged from (information).
+    pub source: String,
+    /// The separate nominal MJCF, relative to `resources/` (`None`: the arm's own `model.xml`).
+    pub nominal: Option<String>,
+}
+
+impl Options {
+    /// Read `resources/fosmc_arm_controller.json`.
+    pub fn read(resources: &Path) -> Result<Options, String> {
+        let path = resources.join(OPTIONS_FILE);
+        let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read the FMU's {}: {e}", path.display()))?;
+        serde_json::from_str(&text).map_err(|e| format!("{} is invalid: {e}", path.display()))
+    }
+}
+
+/// The `method` Enumeration (the two-link controller FMU's).
+pub static METHOD: EnumType = EnumType {
+    name: "Method",
+    description: "Which of the six controllers (SPEC section 3)",
+    items: || Method::ALL.iter().map(|m| (m.name(), m.paper_name())).collect(),
+};
+
+/// The `reference` Enumeration.
+pub static REFERENCE: EnumType = EnumType {
+    name: "ArmReference",
+    description: "Which reference the controller tracks",
+    items: || {
+        Reference::ALL
+            .iter()
+            .map(|r| {
+                let d = match r {
+                    Reference::Sine => "per joint: offset_j + amplitude_j sin(omega_j t + phase_j) (trial-local time)",
+                    Reference::Step => "per joint: qd = step_j, zero rates",
+                    Reference::External => "the inputs qd_j, dqd_j, ddqd_j",
+                };
+                (r.name(), d)
+            })
+            .collect()
+    },
+};
+
+/// The `fractional_method` Enumeration.
+pub static FRACTIONAL_METHOD: EnumType = EnumType {
+    name: "FractionalMethod",
+    description: "How the fractional operators are evaluated",
+    items: || FractionalMethod::ALL.iter().map(|f| (f.name(), f.name())).collect(),
+};
+
+/// The integer-valued parameters, as the host set them until `fmi2ExitInitializationMode` checks them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct IntegerParameters {
+    method: i32,
+    reference: i32,
+    fractional_method: i32,
+    memory_length: i32,
+    oustaloup_order: i32,
+}
+
+/// 1-based position of `x` in `all`.
+fn enum_value<T: PartialEq>(all: &[T], x: &T) -> i32 {
+    all.iter().position(|a| a == x).map_or(0, |i| i as i32 + 1)
+}
+
+/// The item of `all` with 1-based `value`, or an error naming the variable.
+fn enum_item<T: Copy>(all: &[T], value: i32, name: &str, ty: &EnumType) -> Result<T, ModelError> {
+    usize::try_from(value)
+        .ok()
+        .and_then(|v| v.checked_sub(1))
+        .and_then(|i| all.get(i).copied())
+        .ok_or_else(|| ModelError(format!("invalid parameter `{name}` = {value}: expected one of {}", ty.legend())))
+}
+
+/// A non-negative integer parameter as usize, or an error naming it.
+fn count(value: i32, name: &str) -> Result<usize, ModelError> {
+    usize::try_from(value).map_err(|_| ModelError(format!("invalid parameter `{name}` = {value}: expected an integer >= 0")))
+}
+
+/// Library field name → FMU variable name, where they differ.
+fn fmu_name(field: &str) -> String {
+    match field {
+        "adaptation_gain" => "Gamma",
+        "fractional.memory_length" => "memory_length",
+        "fractional.oustaloup_low" => "oustaloup_low",
+        "fractional.oustaloup_high" => "oustaloup_high",
+        "fractional.oustaloup_order" => "oustaloup_order",
+        other => other,
+    }
+    .to_string()
+}
+
+/// A library error with the FMU's variable names.
+fn fmu_error(err: fosmc::Error) -> ModelError {
+    match err {
+        fosmc::Error::InvalidParameter { field, value, expected } => {
+            ModelError(format!("invalid parameter `{}` = {value}: expected {expected}", fmu_name(&field)))
+        }
+        other => ModelError(other.to_string()),
+    }
+}
+
+/// What the outputs show: the last sample's values (zeros and trial 1 before the first).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct Outputs {
+    tau: Vec<f64>,
+    e: Vec<f64>,
+    de: Vec<f64>,
+    s: Vec<f64>,
+    f_hat: Vec<f64>,
+    trial: usize,
+}
+
+impl Outputs {
+    fn zeros(n: usize) -> Self {
+        Outputs { tau: vec![0.0; n], e: vec![0.0; n], de: vec![0.0; n], s: vec![0.0; n], f_hat: vec![0.0; n], trial: 1 }
+    }
+}
+
+/// What `fmi2GetFMUstate` saves: parameters, inputs, outputs and the controller's learned state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerFmuState {
+    config: ArmControllerConfig,
+    model_scale: f64,
+    ints: IntegerParameters,
+    q: Vec<f64>,
+    dq: Vec<f64>,
+    external: Vec<JointSetpoint>,
+    outputs: Outputs,
+    /// The running controller's state (None before initialization).
+    controller: Option<ArmControllerState>,
+    steps: u64,
+}
+
+/// The controller of one FMU instance.
+pub struct ArmControllerModel {
+    arm: Arc<ControlledArm>,
+    /// The nominal MJCF (the arm's `model.xml` or the separate one), loaded at initialization.
+    nominal_file: PathBuf,
+    options: Options,
+    state: ControllerFmuState,
+    controller: Option<ArmController<Scaled<MujocoNominal>>>,
+    sha256: Arc<str>,
+    table: Arc<[Variable<ArmControllerModel>]>,
+}
+
+impl std::fmt::Debug for ArmControllerModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ArmControllerModel").field("arm", &self.arm).field("options", &self.options).finish_non_exhaustive()
+    }
+}
+
+impl ArmControllerModel {
+    /// Load `resources/model.xml` (and the nominal MJCF the options name) and check them.
+    pub fn from_resources(resources: &Path) -> Result<ArmControllerModel, String> {
+        let options = Options::read(resources)?;
+        let nominal = options.nominal.as_ref().map(|n| resources.join(n));
+        Self::from_files(&resources.join(MODEL_FILE), nominal.as_deref(), options)
+    }
+
+    /// The model of an arm MJCF (and a separate nominal MJCF) outside an FMU: the packager checks them
+    /// with it before staging.
+    pub fn from_mjcf(arm: &Path, nominal: Option<&Path>) -> Result<ArmControllerModel, String> {
+        let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let options = Options { source: name(arm), nominal: nominal.map(name) };
+        Self::from_files(arm, nominal, options)
+    }
+
+    fn from_files(arm_file: &Path, nominal: Option<&Path>, options: Options) -> Result<ArmControllerModel, String> {
+        let arm_model = load_model(arm_file)?;
+        let arm = Arc::new(ControlledArm::of(&arm_model).map_err(|e| format!("{}: {e}", arm_file.display()))?);
+        let nominal_file = nominal.unwrap_or(arm_file).to_path_buf();
+        // Check the nominal model now, so that a mismatch is refused at packaging and instantiation.
+        MujocoNominal::new(if nominal.is_some() { load_model(&nominal_file)? } else { arm_model }, &arm)?;
+        let mut sha = crate::model::files_sha256(arm_file)?;
+        if let Some(n) = nominal {
+            sha.push_str(&crate::model::files_sha256(n)?);
+        }
+        let n = arm.dof();
+        let config = ArmControllerConfig::for_joints(Method::Ismc, n);
+        let d = fosmc::ControllerConfig::default();
+        let ints = IntegerParameters {
+            method: enum_value(&Method::ALL, &config.method),
+            reference: enum_value(&Reference::ALL, &config.reference.kind),
+            fractional_method: enum_value(&FractionalMethod::ALL, &config.fractional.method),
+            memory_length: config.fractional.memory_length.min(i32::MAX as usize) as i32,
+            oustaloup_order: config.fractional.oustaloup_order.min(i32::MAX as usize) as i32,
+        };
+        let state = ControllerFmuState {
+            config,
+            model_scale: d.model_scale,
+            ints,
+            q: vec![0.0; n],
+            dq: vec![0.0; n],
+            external: vec![JointSetpoint::default(); n],
+            outputs: Outputs::zeros(n),
+            controller: None,
+            steps: 0,
+        };
+        let table = table(&arm).into();
+        Ok(ArmControllerModel { arm, nominal_file, options, state, controller: None, sha256: sha.into(), table })
+    }
+
+    /// The arm it controls.
+    pub fn arm(&self) -> &ControlledArm {
+        &self.arm
+    }
+
+    pub fn options(&self) -> &Options {
+        &self.options
+    }
+
+    /// round(T / dt), or 0 for an endless trial or values that do not make sense (yet).
+    fn samples_per_trial(&self) -> i32 {
+        let (t, dt) = (self.state.config.trial_length, self.state.config.sample_time);
+        if t > 0.0 && dt > 0.0 && t.is_finite() && dt.is_finite() { (t / dt).round().min(i32::MAX as f64) as i32 } else { 0 }
+    }
+
+    /// The configuration the parameters describe, checked, and the controller built from it.
+    fn build(&self) -> Result<(ArmControllerConfig, ArmController<Scaled<MujocoNominal>>), ModelError> {
+        let s = &self.state;
+        let mut config = s.config.clone();
+        config.method = enum_item(&Method::ALL, s.ints.method, "method", &METHOD)?;
+        config.reference.kind = enum_item(&Reference::ALL, s.ints.reference, "reference", &REFERENCE)?;
+        config.fractional.method = enum_item(&FractionalMethod::ALL, s.ints.fractional_method, "fractional_method", &FRACTIONAL_METHOD)?;
+        config.fractional.memory_length = count(s.ints.memory_length, "memory_length")?;
+        config.fractional.oustaloup_order = count(s.ints.oustaloup_order, "oustaloup_order")?;
+        let names = self.arm.names();
+        config.validate_named(names.len(), &|i, field| format!("{field}_{}", names[i])).map_err(fmu_error)?;
+        self.arm.check_reference(&config.reference).map_err(ModelError)?;
+        let model = load_model(&self.nominal_file).map_err(ModelError)?;
+        let nominal = Scaled::new(MujocoNominal::new(model, &self.arm).map_err(ModelError)?, s.model_scale).map_err(fmu_error)?;
+        let controller = ArmController::new_validated(config.clone(), nominal).map_err(fmu_error)?.with_joint_names(&names).map_err(fmu_error)?;
+        Ok((config, controller))
+    }
+}
+
+type M = ArmControllerModel;
+
+/// `Access::Real` of a place in the model's state.
+macro_rules! real {
+    ($unit:expr, |$m:ident| $place:expr) => {
+        Access::real($unit, move |$m: &M| $place, move |$m: &mut M, v: f64| $place = v)
+    };
+}
+
+fn table(arm: &ControlledArm) -> Vec<Variable<M>> {
+    use Variable as V;
+    let s = Some("s");
+    let per_s = Some("1/s");
+    let rad_s = Some("rad/s");
+    let rad_s2 = Some("rad/s2");
+    let nm = Some("N.m");
+    let mut t = vec![
+        V::parameter(1, "method", "Controller: ismc, rism, fism, rfism, fismsc, rfismsc", Access::enumeration(&METHOD, |m: &M| m.state.ints.method, |m: &mut M, v| m.state.ints.method = v)),
+        V::parameter(2, "sample_time", "Sample time dt; every fmi2DoStep must have h = sample_time", real!(s, |m| m.state.config.sample_time)),
+        V::parameter(3, "lambda", "lambda of the exponential reaching law", real!(rad_s2, |m| m.state.config.lambda)),
+        V::parameter(4, "k", "k of the reaching laws", real!(per_s, |m| m.state.config.k)),
+        V::parameter(5, "beta", "Fractional order beta, 0 < beta < 1", real!(None, |m| m.state.config.beta)),
+        V::parameter(6, "gamma", "gamma of the robust term gamma sign(s) (RBF variants)", real!(nm, |m| m.state.config.gamma)),
+        V::parameter(7, "Gamma", "Adaptation gain of the RBF weights (eq. 14)", real!(None, |m| m.state.config.adaptation_gain)),
+        V::parameter(8, "rbf_width", "Width b of the Gaussians", real!(None, |m| m.state.config.rbf_width)),
+        V::parameter(9, "learning_gain", "Iterative learning gain L", real!(per_s, |m| m.state.config.learning_gain)),
+        V::parameter(10, "trial_length", "Trial length T; 0 = one endless trial, no learning", real!(s, |m| m.state.config.trial_length)),
+        V::parameter(11, "model_scale", "rho: the nominal model is rho mj_inverse of the nominal MJCF; 1 = that model exactly", real!(None, |m| m.state.model_scale)),
+        V::parameter(12, "reference", "Reference: sine, step (parameters per joint) or external (inputs qd_*)", Access::enumeration(&REFERENCE, |m: &M| m.state.ints.reference, |m: &mut M, v| m.state.ints.reference = v)),
+        V::parameter(13, "fractional_method", "Fractional operator discretisation", Access::enumeration(&FRACTIONAL_METHOD, |m: &M| m.state.ints.fractional_method, |m: &mut M, v| m.state.ints.fractional_method = v)),
+        V::parameter(14, "memory_length", "Window in samples for short_memory", Access::integer(|m: &M| m.state.ints.memory_length, |m: &mut M, v| m.state.ints.memory_length = v)),
+        V::parameter(15, "oustaloup_low", "Lower band edge of the Oustaloup filter", real!(rad_s, |m| m.state.config.fractional.oustaloup_low)),
+        V::parameter(16, "oustaloup_high", "Upper band edge of the Oustaloup filter", real!(rad_s, |m| m.state.config.fractional.oustaloup_high)),
+        V::parameter(17, "oustaloup_order", "Oustaloup order N (2N+1 sections)", Access::integer(|m: &M| m.state.ints.oustaloup_order, |m: &mut M, v| m.state.ints.oustaloup_order = v)),
+        V::parameter(18, "boundary_layer", "phi > 0 replaces sign(s) by sat(s/phi); 0 = pure sign", real!(None, |m| m.state.config.boundary_layer)),
+        V::parameter(19, "keep_weights", "Keep the RBF weights from one trial to the next", Access::boolean(|m: &M| m.state.config.keep_weights, |m: &mut M, v| m.state.config.keep_weights = v)),
+        V::parameter(20, "disturbance_feedforward", "Add the known disturbance F(t) to every joint's torque", Access::boolean(|m: &M| m.state.config.disturbance_feedforward, |m: &mut M, v| m.state.config.disturbance_feedforward = v)),
+    ];
+    for (i, joint) in arm.joints.iter().enumerate() {
+        let (pos, vel, force) = joint.kind.units();
+        let acc = match joint.kind {
+            JointKind::Hinge => rad_s2,
+            JointKind::Slide => Some("m/s2"),
+        };
+        let j = &joint.name;
+        let vr = 100 + 10 * i as u32;
+        t.push(V::parameter(vr, format!("c_{j}"), format!("Surface gain c of joint `{j}`"), real!(per_s, |m| m.state.config.c[i])));
+        t.push(V::parameter(vr + 1, format!("amplitude_{j}"), format!("Sine reference amplitude of joint `{j}`"), real!(Some(pos), |m| m.state.config.reference.joints[i].amplitude)));
+        t.push(V::parameter(vr + 2, format!("omega_{j}"), format!("Sine reference angular frequency of joint `{j}`"), real!(rad_s, |m| m.state.config.reference.joints[i].omega)));
+        t.push(V::parameter(vr + 3, format!("phase_{j}"), format!("Sine reference phase of joint `{j}`"), real!(Some("rad"), |m| m.state.config.reference.joints[i].phase)));
+        t.push(V::parameter(vr + 4, format!("offset_{j}"), format!("Sine reference centre of joint `{j}`"), real!(Some(pos), |m| m.state.config.reference.joints[i].offset)));
+        t.push(V::parameter(vr + 5, format!("step_{j}"), format!("Step reference target of joint `{j}`"), real!(Some(pos), |m| m.state.config.reference.joints[i].step)));
+        let vr = 10_000 + 10 * i as u32;
+        t.push(V::input(vr, format!("q_{j}"), format!("Measured position of joint `{j}`"), real!(Some(pos), |m| m.state.q[i])));
+        t.push(V::input(vr + 1, format!("dq_{j}"), format!("Measured velocity of joint `{j}`"), real!(Some(vel), |m| m.state.dq[i])));
+        t.push(V::input(vr + 2, format!("qd_{j}"), format!("External reference position of joint `{j}` (reference = external)"), real!(Some(pos), |m| m.state.external[i].qd)));
+        t.push(V::input(vr + 3, format!("dqd_{j}"), format!("External reference velocity of joint `{j}`"), real!(Some(vel), |m| m.state.external[i].dqd)));
+        t.push(V::input(vr + 4, format!("ddqd_{j}"), format!("External reference acceleration of joint `{j}`"), real!(acc, |m| m.state.external[i].ddqd)));
+        let vr = 20_000 + 10 * i as u32;
+        let (disc, exact) = (Variability::Discrete, Initial::Exact);
+        let out = |vr: u32, name: String, what: String, unit: Option<&'static str>, get: fn(&Outputs) -> &Vec<f64>| {
+            V::output(vr, name, what, disc, exact, Access::real_out(unit, move |m: &M| get(&m.state.outputs)[i]))
+        };
+        t.push(out(vr, format!("tau_{j}"), format!("Generalised force on joint `{j}`, held over [t, t+h): connect to the plant's qfrc_{j}"), Some(force), |o| &o.tau));
+        t.push(out(vr + 1, format!("e_{j}"), format!("Tracking error of joint `{j}` at the last sample"), Some(pos), |o| &o.e));
+        t.push(out(vr + 2, format!("de_{j}"), format!("Velocity error of joint `{j}`"), Some(vel), |o| &o.de));
+        t.push(out(vr + 3, format!("s_{j}"), format!("Sliding surface of joint `{j}` (the method's own)"), None, |o| &o.s));
+        t.push(out(vr + 4, format!("f_hat_{j}"), format!("RBF estimate of joint `{j}` (0 without the network)"), Some(force), |o| &o.f_hat));
+    }
+    t.push(V::output(29_999, "trial", "Trial of the last sample (1-based)", Variability::Discrete, Initial::Exact, Access::integer_out(|m: &M| m.state.outputs.trial.min(i32::MAX as usize) as i32)));
+    t.push(V::calculated(30_000, "samples_per_trial", "round(trial_length / sample_time); 0 = endless", &["trial_length", "sample_time"], Access::integer_out(|m: &M| m.samples_per_trial())));
+    t.push(V::constant(40_000, "library_version", "Version of the fosmc library inside", Access::string(|_: &M| env!("CARGO_PKG_VERSION").to_string())));
+    t.push(V::constant(40_001, "model_sha256", "SHA-256 of the arm's (and the nominal) MJCF and the files they name (in the GUID)", Access::string(|m: &M| m.sha256.to_string())));
+    t.push(V::constant(40_002, "mujoco_version", "Version of the MuJoCo library inside (binaries/linux64/libmujoco.so.*)", Access::string(|_: &M| crate::ffi::mujoco_version())));
+    t.push(V::constant(40_003, "joints", "Number of joints n of the arm", Access::integer_out(|m: &M| m.arm.dof().min(i32::MAX as usize) as i32)));
+    t
+}
+
+impl Model for ArmControllerModel {
+    type State = ControllerFmuState;
+
+    fn instantiate(resources: Option<&Path>) -> Result<Self, ModelError> {
+        let dir = resources.ok_or_else(|| {
+            ModelError(format!("fmuResourceLocation is NULL: the arm controller FMU loads its arm from resources/{MODEL_FILE} of the FMU"))
+        })?;
+        ArmControllerModel::from_resources(dir).map_err(ModelError)
+    }
+
+    fn info(&self) -> ModelInfo {
+        let d = fosmc::ControllerConfig::default();
+        let nominal = match &self.options.nominal {
+            Some(n) => format!("the separate nominal MJCF `{n}`"),
+            None => "the arm's own MJCF".to_string(),
+        };
+        ModelInfo {
+            identifier: IDENTIFIER.to_string(),
+            description: format!(
+                "Fractional-order iterative sliding-mode controllers with an RBF network (fosmc) for the {}-joint MJCF arm \
+                 `{}`; nominal model rho * MuJoCo {} mj_inverse of {nominal}. One fmi2DoStep is one controller sample.",
+                self.arm.dof(),
+                self.arm.model_name,
+                crate::ffi::mujoco_version()
+            ),
+            default_experiment: (0.0, 10.0 * d.trial_length, d.sample_time),
+        }
+    }
+
+    fn variables(&self) -> Arc<[Variable<Self>]> {
+        Arc::clone(&self.table)
+    }
+
+    fn enum_types(&self) -> Vec<&'static EnumType> {
+        vec![&METHOD, &REFERENCE, &FRACTIONAL_METHOD]
+    }
+
+    fn initialize(&mut self) -> Result<(), ModelError> {
+        let (config, controller) = self.build()?;
+        self.state.config = config;
+        self.state.outputs = Outputs::zeros(self.arm.dof());
+        self.state.steps = 0;
+        self.controller = Some(controller);
+        Ok(())
+    }
+
+    fn time_quantum(&self) -> f64 {
+        self.state.config.sample_time
+    }
+
+    fn elapsed(&self) -> f64 {
+        self.state.steps as f64 * self.state.config.sample_time
+    }
+
+    fn do_step(&mut self, h: f64, events: &mut Vec<String>) -> Result<(), ModelError> {
+        let dt = self.state.config.sample_time;
+        if (h - dt).abs() > STEP_SIZE_TOLERANCE * dt {
+            return Err(ModelError(format!(
+                "communicationStepSize h = {h} s must equal the parameter sample_time = {dt} s \
+                 (one fmi2DoStep is one controller sample; canHandleVariableCommunicationStepSize = false)"
+            )));
+        }
+        let controller = self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
+        let s = &mut self.state;
+        let external = (s.config.reference.kind == Reference::External).then_some(&s.external[..]);
+        let out = controller.sample(&s.q, &s.dq, external).map_err(fmu_error)?;
+        let o = &mut s.outputs;
+        for (i, j) in out.joints.iter().enumerate() {
+            (o.tau[i], o.e[i], o.de[i], o.s[i], o.f_hat[i]) = (out.tau[i], j.e, j.de, j.s, j.f_hat);
+        }
+        let (trial, sample) = (out.trial, out.sample);
+        o.trial = trial;
+        if controller.trial() != trial {
+            events.push(format!(
+                "trial {trial} complete after {} samples: learning update applied, trial {} starts",
+                sample + 1,
+                controller.trial()
+            ));
+        }
+        s.steps += 1;
+        Ok(())
+    }
+
+    fn save(&self) -> ControllerFmuState {
+        ControllerFmuState { controller: self.controller.as_ref().map(|c| c.state().clone()), ..self.state.clone() }
+    }
+
+    /// Check the state against this FMU's arm (sizes) and its own configuration before using it.
+    fn restore(&mut self, state: &ControllerFmuState) -> Result<(), ModelError> {
+        let n = self.arm.dof();
+        let sizes = [state.config.c.len(), state.config.reference.len(), state.q.len(), state.dq.len(), state.external.len(), state.outputs.tau.len(), state.outputs.e.len(), state.outputs.de.len(), state.outputs.s.len(), state.outputs.f_hat.len()];
+        if sizes.iter().any(|&k| k != n) {
+            return Err(ModelError(format!("the saved state is of another arm (per-joint sizes {sizes:?}, this arm has {n} joints)")));
+        }
+        let previous = std::mem::replace(&mut self.state, state.clone());
+        let result = match &state.controller {
+            None => Ok(None),
+            Some(saved) => self.build().and_then(|(_, mut c)| c.restore(saved.clone()).map(|_| Some(c)).map_err(fmu_error)),
+        };
+        match result {
+            Ok(controller) => {
+                self.controller = controller;
+                self.state.controller = None;
+                Ok(())
+            }
+            Err(e) => {
+                self.state = previous;
+                Err(e)
+            }
+        }
+    }
+}
