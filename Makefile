@@ -4,7 +4,7 @@ VENV := tests/.venv
 PY := $(VENV)/bin/python
 APT_PACKAGES := libclang-dev libfontconfig1-dev libfreetype-dev pkg-config fonts-dejavu-core
 
-.PHONY: reproduce test deps rust-test py-test fmus venv bench python-module mujoco-lib mujoco-fmu
+.PHONY: reproduce test deps rust-test py-test fmus venv bench python-module mujoco-lib mujoco-fmu controller-fmu
 
 # Debian packages the build needs: libclang for the `fmi` importer's bindgen (tests); fontconfig, freetype,
 # pkg-config and a font for the text in the figures. Installed only when missing (we run as root).
@@ -75,6 +75,14 @@ python-module: venv
 	rm -f target/wheels/fosmc-*.whl
 	$(VENV)/bin/maturin build --release --quiet -m python/Cargo.toml -o target/wheels
 	$(PY) -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/fosmc-*.whl
+
+# The controller FMU of an MJCF arm (fmu/mujoco, issue 9): `make controller-fmu MJCF=arm.xml OUT=arm_controller.fmu`,
+# optionally NOMINAL=nominal.xml (a separate nominal MJCF; default: the arm's own, scaled by model_scale).
+CONTROLLER_OUT = $(if $(filter command line,$(origin OUT)),$(OUT),target/fmu/fosmc_arm_controller.fmu)
+
+controller-fmu: mujoco-lib
+	cargo build --release -p fosmc-mujoco-fmu --lib
+	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --controller --mjcf $(MJCF) --out $(CONTROLLER_OUT) $(if $(NOMINAL),--nominal $(NOMINAL))
 
 py-test: venv fmus python-module
 	$(PY) -m pytest tests -q

@@ -10,6 +10,7 @@
 //! - [`assets`] and [`package`]: the files an MJCF names, and the archive;
 //! - [`arm`] and [`nominal`]: an MJCF arm for the n-joint controller — its joints or why it cannot be
 //!   controlled, MuJoCo's inverse dynamics as the controller's nominal model, the plant as an `ArmPlant`;
+//! - [`experiment`]: the six methods on an MJCF arm natively (`arm-experiment`: metrics.csv, tables.md);
 //! - [`controller_model`]: the controller FMU of an MJCF arm (`fosmc_arm_controller`), served by the same
 //!   library (`fmi2Instantiate` picks the model by its GUID).
 //!
@@ -19,6 +20,7 @@
 pub mod arm;
 pub mod assets;
 pub mod controller_model;
+pub mod experiment;
 mod ffi;
 pub mod layout;
 pub mod model;

@@ -1,0 +1,245 @@
+"""The controller FMU of an MJCF arm (`make controller-fmu`, issue 9): the six-joint gallery arm, 10 trials,
+every method, closed loop controller FMU (nominal model 0.8 · mj_inverse of the MJCF) + MuJoCo plant FMU (the
+true model) driven by fmpy, with the disturbance pulse applied by the master on every joint's applied force.
+The errors shrink over the trials for ismc, rism, fismsc and rfismsc. Plus the archive, its variables
+(named from the MJCF joints), and the arms and nominal models it refuses.
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import time
+import zipfile
+from pathlib import Path
+
+import fmpy
+import numpy as np
+import pytest
+from fmpy import read_model_description
+from fmpy.fmi2 import FMU2Slave
+from fmpy.validation import validate_fmu
+
+from conftest import MUJOCO_LIB, MUJOCO_PACKAGER, REPO, capturing_callbacks, package_mujoco_fmu
+
+SIX = REPO / "models" / "six_joint_arm.xml"
+THREE = REPO / "models" / "three_link_arm.xml"
+JOINTS = ["base_yaw", "shoulder", "elbow", "wrist_roll", "wrist_pitch", "flange_roll"]
+METHODS = ("ismc", "rism", "fism", "rfism", "fismsc", "rfismsc")
+LEARNING = ("ismc", "rism", "fismsc", "rfismsc")
+DT = 1e-3
+TRIAL = 5.0
+N = 5000
+TRIALS = 10
+#: The gallery experiment's disturbance (models/README.md): the paper's pulse shape (centre 3 s, width
+#: 0.1 s) at 5 N·m on every joint — the paper's 1000 N·m is sized for an arm with ~35 kg·m² of inertia.
+AMPLITUDE, CENTRE, WIDTH = 5.0, 3.0, 0.1
+ERROR = 3
+
+
+def package_controller(mjcf: Path, out: Path, *options: str, check: bool = True) -> subprocess.CompletedProcess:
+    return subprocess.run([str(MUJOCO_PACKAGER), "--controller", "--mjcf", str(mjcf), "--out", str(out),
+                           "--mujoco-dir", str(MUJOCO_LIB), *options], capture_output=True, text=True, check=check)
+
+
+@pytest.fixture(scope="module")
+def six(mujoco_fmu, tmp_path_factory) -> dict[str, Path]:
+    """The six-joint arm's controller FMU and MuJoCo plant FMU, packaged and extracted (`mujoco_fmu` builds
+    the library and the packager)."""
+    d = tmp_path_factory.mktemp("six")
+    ctrl, plant = d / "six_controller.fmu", d / "six_plant.fmu"
+    package_controller(SIX, ctrl)
+    package_mujoco_fmu(SIX, plant)
+    return {"controller": ctrl, "plant": plant,
+            "controller_dir": Path(fmpy.extract(str(ctrl), unzipdir=str(d / "c"))),
+            "plant_dir": Path(fmpy.extract(str(plant), unzipdir=str(d / "p")))}
+
+
+def open_slave(unzipdir: Path, name: str, messages: list | None = None) -> FMU2Slave:
+    md = read_model_description(str(unzipdir / "modelDescription.xml"))
+    s = FMU2Slave(guid=md.guid, unzipDirectory=str(unzipdir), modelIdentifier=md.coSimulation.modelIdentifier,
+                  instanceName=name)
+    s.instantiate(callbacks=capturing_callbacks(messages if messages is not None else []))
+    s.vrs = {v.name: v.valueReference for v in md.modelVariables}
+    s.md = md
+    return s
+
+
+def initialised(s: FMU2Slave, reals: dict | None = None, ints: dict | None = None) -> FMU2Slave:
+    for k, v in (reals or {}).items():
+        s.setReal([s.vrs[k]], [v])
+    for k, v in (ints or {}).items():
+        s.setInteger([s.vrs[k]], [v])
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    return s
+
+
+def disturbance(t_local: float) -> float:
+    return AMPLITUDE * math.exp(-((t_local - CENTRE) ** 2) / (2 * WIDTH**2))
+
+
+def closed_loop(six, method: str) -> tuple[np.ndarray, np.ndarray, float]:
+    """10 trials; returns per-trial (max over joints of max|e|, max over joints of RMSE(e)) and the
+    closed-loop samples per second."""
+    ctrl = open_slave(six["controller_dir"], f"ctrl-{method}")
+    plant = open_slave(six["plant_dir"], f"plant-{method}")
+    method_value = METHODS.index(method) + 1
+    initialised(ctrl, ints={"method": method_value})
+    # Start on the reference: the default sine per joint, 0.5 sin(3t) about 0 → q(0) = 0, q̇(0) = 1.5.
+    initialised(plant, {"trial_length": TRIAL, **{f"dq_{j}_0": 1.5 for j in JOINTS}})
+    q_vr = [plant.vrs[f"q_{j}"] for j in JOINTS] + [plant.vrs[f"dq_{j}"] for j in JOINTS]
+    in_vr = [ctrl.vrs[f"q_{j}"] for j in JOINTS] + [ctrl.vrs[f"dq_{j}"] for j in JOINTS]
+    tau_vr = [ctrl.vrs[f"tau_{j}"] for j in JOINTS]
+    e_vr = [ctrl.vrs[f"e_{j}"] for j in JOINTS]
+    qfrc_vr = [plant.vrs[f"qfrc_{j}"] for j in JOINTS]
+    e = np.zeros((TRIALS, N, len(JOINTS)))
+    start = time.perf_counter()
+    for k in range(TRIALS):
+        for n in range(N):
+            t = (k * N + n) * DT
+            ctrl.setReal(in_vr, plant.getReal(q_vr))
+            ctrl.doStep(t, DT)
+            tau = ctrl.getReal(tau_vr)
+            e[k, n] = ctrl.getReal(e_vr)
+            f = disturbance(n * DT)
+            plant.setReal(qfrc_vr, [u - f for u in tau])
+            plant.doStep(t, DT)
+    rate = TRIALS * N / (time.perf_counter() - start)
+    for s in (ctrl, plant):
+        s.terminate()
+        s.freeInstance()
+    max_e = np.abs(e).max(axis=1).max(axis=1)
+    rmse = np.sqrt((e**2).mean(axis=1)).max(axis=1)
+    return max_e, rmse, rate
+
+
+@pytest.fixture(scope="module")
+def runs(six) -> dict[str, tuple[np.ndarray, np.ndarray, float]]:
+    return {m: closed_loop(six, m) for m in METHODS}
+
+
+def test_archive_is_valid_and_self_contained(six):
+    assert validate_fmu(str(six["controller"])) == []
+    names = zipfile.ZipFile(six["controller"]).namelist()
+    for f in ("binaries/linux64/fosmc_arm_controller.so", "binaries/linux64/libmujoco.so.3.17.0",
+              "resources/model.xml", "resources/fosmc_arm_controller.json", "licenses/MuJoCo-LICENSE.txt"):
+        assert f in names, names
+    so = six["controller_dir"] / "binaries" / "linux64" / "fosmc_arm_controller.so"
+    dynamic = subprocess.run(["readelf", "-d", str(so)], capture_output=True, text=True, check=True).stdout
+    assert "libmujoco.so.3.17.0" in dynamic and "$ORIGIN" in dynamic, dynamic
+
+
+def test_variables_are_named_from_the_mjcf_joints(six):
+    md = read_model_description(str(six["controller"]))
+    by_name = {v.name: v for v in md.modelVariables}
+    for j in JOINTS:
+        for name in (f"q_{j}", f"dq_{j}", f"qd_{j}", f"dqd_{j}", f"ddqd_{j}"):
+            assert by_name[name].causality == "input", name
+        for name in (f"tau_{j}", f"e_{j}", f"de_{j}", f"s_{j}", f"f_hat_{j}"):
+            assert by_name[name].causality == "output", name
+        for name in (f"c_{j}", f"amplitude_{j}", f"omega_{j}", f"phase_{j}", f"offset_{j}", f"step_{j}"):
+            assert by_name[name].causality == "parameter", name
+        assert by_name[f"tau_{j}"].unit == "N.m"
+    assert float(by_name["c_shoulder"].start) == 40.0 and float(by_name["amplitude_elbow"].start) == 0.5
+    two_link = {"method", "sample_time", "lambda", "k", "beta", "gamma", "Gamma", "rbf_width", "learning_gain",
+                "trial_length", "model_scale", "reference", "fractional_method", "memory_length", "boundary_layer",
+                "keep_weights", "disturbance_feedforward"}
+    assert two_link <= set(by_name)
+    assert int(by_name["joints"].start) == 6
+
+
+@pytest.mark.parametrize("method", LEARNING)
+def test_errors_shrink_over_the_trials(runs, method):
+    """RMSE(e) of the worst joint falls at every trial, and the last trial's max|e| is below the first's
+    (measured: e.g. ismc RMSE 0.0178 → 0.0025 rad, rfismsc 6.8e-5 → 4.7e-5 rad)."""
+    max_e, rmse, _ = runs[method]
+    assert np.all(np.diff(rmse) < 0), f"{method}: RMSE per trial {rmse}"
+    assert max_e[-1] < max_e[0], f"{method}: max|e| per trial {max_e}"
+
+
+def test_every_method_runs_and_stays_bounded(runs):
+    """fism and rfism are chattering-limited (SPEC §4), but stay within 0.6 rad of the reference."""
+    for method, (max_e, rmse, rate) in runs.items():
+        assert np.all(np.isfinite(max_e)) and max_e.max() < 0.6, (method, max_e)
+        print(f"{method}: max|e| {max_e[0]:.3g} → {max_e[-1]:.3g} rad, RMSE {rmse[0]:.3g} → {rmse[-1]:.3g} rad, "
+              f"{rate:.0f} closed-loop samples/s in fmpy")
+
+
+def test_the_fmu_is_the_library(six, runs):
+    """The FMU run equals the native one: `arm-experiment` (the same controller and plant in one Rust
+    process) prints the same per-trial max|e| to 1e-12 rad."""
+    out = subprocess.run([str(REPO / "target" / "release" / "arm-experiment"), "--mjcf", str(SIX), "--method", "ismc",
+                          "--disturbance-amplitude", str(AMPLITUDE), "--trials", str(TRIALS), "--print-max-e"],
+                         capture_output=True, text=True, check=True).stdout
+    native = np.array([float(x) for x in out.split()])
+    np.testing.assert_allclose(native, runs["ismc"][0], rtol=0, atol=1e-12)
+
+
+FREE_JOINT = """<mujoco model="floating"><worldbody><body name="b"><freejoint name="float"/>
+<inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></worldbody>
+<actuator><motor name="m" joint="float"/></actuator></mujoco>"""
+PASSIVE_JOINT = """<mujoco model="passive"><worldbody><body name="a"><joint name="driven" axis="0 1 0"/>
+<inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/><body name="b"><joint name="loose" axis="0 1 0"/>
+<inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></body></worldbody>
+<actuator><motor name="m" joint="driven"/></actuator></mujoco>"""
+
+
+@pytest.mark.parametrize("xml, expected", [(FREE_JOINT, ["`float`", "free joint"]),
+                                           (PASSIVE_JOINT, ["joint `loose`", "no actuator"])])
+def test_packaging_refuses_arms_it_cannot_drive(mujoco_fmu, tmp_path, xml, expected):
+    mjcf = tmp_path / "arm.xml"
+    mjcf.write_text(xml)
+    r = package_controller(mjcf, tmp_path / "arm.fmu", check=False)
+    assert r.returncode != 0 and not (tmp_path / "arm.fmu").exists()
+    for part in expected:
+        assert part in r.stderr, r.stderr
+
+
+def test_packaging_refuses_a_nominal_model_of_other_joints(mujoco_fmu, tmp_path):
+    r = package_controller(SIX, tmp_path / "x.fmu", "--nominal", str(THREE), check=False)
+    assert r.returncode != 0, r.stdout
+    assert "3 joints" in r.stderr and "6 joints" in r.stderr, r.stderr
+
+
+def test_a_separate_nominal_mjcf_is_packaged_and_used(mujoco_fmu, tmp_path):
+    """A nominal MJCF with other masses (the six-joint arm with a 20 % heavier tool) goes to
+    resources/nominal/; at ρ = 1 the first torque differs from the arm's own nominal model's."""
+    heavy = tmp_path / "heavy.xml"
+    heavy.write_text(SIX.read_text().replace('mass="0.5" diaginertia', 'mass="0.6" diaginertia'))
+    own, other = tmp_path / "own.fmu", tmp_path / "other.fmu"
+    package_controller(SIX, own)
+    package_controller(SIX, other, "--nominal", str(heavy))
+    assert "resources/nominal/heavy.xml" in zipfile.ZipFile(other).namelist()
+    first = []
+    for fmu in (own, other):
+        s = initialised(open_slave(Path(fmpy.extract(str(fmu), unzipdir=str(tmp_path / fmu.stem))), fmu.stem),
+                        {"model_scale": 1.0})
+        s.doStep(0.0, DT)
+        first.append(s.getReal([s.vrs["tau_shoulder"]])[0])
+        s.terminate()
+        s.freeInstance()
+    assert abs(first[0] - first[1]) > 0.1, first
+
+
+def test_edited_model_and_bad_parameters_are_refused(six, tmp_path):
+    unzip = Path(fmpy.extract(str(six["controller"]), unzipdir=str(tmp_path / "edited")))
+    model = unzip / "resources" / "model.xml"
+    model.write_text(model.read_text().replace('mass="4.0"', 'mass="4.5"'))
+    messages = []
+    with pytest.raises(Exception, match="Failed to instantiate"):
+        open_slave(unzip, "edited", messages)
+    assert "GUID" in " ".join(m for st, _, m in messages if st >= ERROR), messages
+    for reals, expected in [({"c_elbow": -1.0}, "`c_elbow` = -1"), ({"offset_wrist_pitch": 1.8}, "joint `wrist_pitch`"),
+                            ({"beta": 1.5}, "`beta` = 1.5")]:
+        messages = []
+        s = open_slave(six["controller_dir"], "bad", messages)
+        for k, v in reals.items():
+            s.setReal([s.vrs[k]], [v])
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        with pytest.raises(Exception):
+            s.exitInitializationMode()
+        assert expected in " ".join(m for st, _, m in messages if st >= ERROR), messages
+        s.freeInstance()
