@@ -26,6 +26,7 @@ bench: deps mujoco-lib
 	cargo bench -p fosmc --bench benchmarks
 	cargo bench -p fosmc-report --bench reproduce
 	cargo bench -p fosmc-mujoco-fmu --bench mujoco_fmu
+	cargo bench -p fosmc-mujoco-fmu --bench arm
 
 $(PY): tests/requirements.txt
 	python3 -m venv $(VENV)
