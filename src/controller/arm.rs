@@ -529,8 +529,8 @@ impl<M: NominalModel> ArmController<M> {
         let joints = &mut self.state.joints[..n];
         // Every slice cut to n up front, so the loop below indexes without bounds checks.
         let (q, dq, c, given) = (&q[..n], &dq[..n], &cfg.c[..n], given.map(|g| &g[..n]));
-        let (a_ff, mut record) = self.state.learning.rows(n_sample);
-        let (a_ff, mut record) = (a_ff.map(|r| &r[..n]), record.as_deref_mut().map(|r| &mut r[..n]));
+        let (a_ff, record) = self.state.learning.rows(n_sample);
+        let (a_ff, mut record) = (a_ff.map(|r| &r[..n]), record.map(|r| &mut r[..n]));
         let (joints_out, acc) = (&mut out.joints[..n], &mut out.acc[..n]);
         for i in 0..n {
             let joint = &mut joints[i];

@@ -93,7 +93,7 @@ fn start(import: &Fmi2Import, name: &str, ints: &[(&str, i32)], reals: &[(String
         i.set_integer(&vrs(import, &[k.to_string()]), &[*v]).expect("integer parameter");
     }
     for (k, v) in reals {
-        i.set_real(&vrs(import, &[k.clone()]), &[*v]).expect("real parameter");
+        i.set_real(&vrs(import, std::slice::from_ref(k)), &[*v]).expect("real parameter");
     }
     FmiInstance::enter_initialization_mode(&mut i, None, 0.0, None).expect("enter init");
     FmiInstance::exit_initialization_mode(&mut i).expect("exit init");

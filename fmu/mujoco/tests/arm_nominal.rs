@@ -78,7 +78,7 @@ fn mujoco_mass_matrix_and_bias_equal_the_analytic_ones() {
     let rho = 0.8;
     let mut mujoco = Scaled::new(nominal_of("two_link_arm.xml"), rho).unwrap();
     let mut analytic = fosmc::ArmParameters::default().scaled(rho).unwrap();
-    let mut x = 0.318_309_886_f64;
+    let mut x = 0.271_828_f64;
     let mut next = || {
         x = (x * 7.123_456_789 + 0.1).fract();
         6.0 * x - 3.0
