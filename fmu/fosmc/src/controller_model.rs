@@ -11,22 +11,13 @@ use std::sync::{Arc, OnceLock};
 
 use serde::{Deserialize, Serialize};
 
-use fosmc::{ControlOutput, Controller, ControllerConfig, FractionalMethod, Measurement, Method, Reference, ReferenceSample};
+use fosmc::{ControlOutput, Controller, ControllerConfig, Measurement, Reference, ReferenceSample};
 
 use fmu_glue::{Access, EnumType, Initial, Model, ModelError, ModelInfo, Variability, Variable};
 
 use crate::rename_fields;
-
-/// Relative tolerance on `h == sample_time`. A master that computes `h` as the difference of two
-/// communication points (fmpy does: `t_(n+1) - t_n`) is off by a few ulp of `t`, i.e. ~1e-12 relative.
-pub const STEP_SIZE_TOLERANCE: f64 = 1e-6;
-
-/// The `method` Enumeration (values 1..6 in the paper's order).
-pub static METHOD: EnumType = EnumType {
-    name: "Method",
-    description: "Which of the six controllers (SPEC section 3)",
-    items: || Method::ALL.iter().map(|m| (m.name(), m.paper_name())).collect(),
-};
+pub use fmu_vocabulary::{FRACTIONAL_METHOD, METHOD, STEP_SIZE_TOLERANCE};
+use fmu_vocabulary::{controller_fmu_name as fmu_name, IntegerParameters};
 
 /// The `reference` Enumeration.
 pub static REFERENCE: EnumType = EnumType {
@@ -46,55 +37,6 @@ pub static REFERENCE: EnumType = EnumType {
             .collect()
     },
 };
-
-/// The `fractional_method` Enumeration.
-pub static FRACTIONAL_METHOD: EnumType = EnumType {
-    name: "FractionalMethod",
-    description: "How the fractional operators are evaluated",
-    items: || {
-        FractionalMethod::ALL
-            .iter()
-            .map(|f| {
-                let d = match f {
-                    FractionalMethod::GrunwaldLetnikov => "Grunwald-Letnikov, full memory",
-                    FractionalMethod::ShortMemory => "Grunwald-Letnikov over memory_length samples",
-                    FractionalMethod::Caputo => "Caputo (derivative of x - x(0))",
-                    FractionalMethod::Oustaloup => "Oustaloup band-limited filter, Tustin",
-                };
-                (f.name(), d)
-            })
-            .collect()
-    },
-};
-
-/// The integer-valued parameters, kept as the host set them until `fmi2ExitInitializationMode` checks them.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-struct IntegerParameters {
-    method: i32,
-    reference: i32,
-    fractional_method: i32,
-    memory_length: i32,
-    oustaloup_order: i32,
-}
-
-/// 1-based position of `x` in `all`.
-fn enum_value<T: PartialEq>(all: &[T], x: &T) -> i32 {
-    all.iter().position(|a| a == x).map_or(0, |i| i as i32 + 1)
-}
-
-/// The item of `all` with 1-based `value`, or an error naming the variable.
-fn enum_item<T: Copy>(all: &[T], value: i32, name: &str, ty: &EnumType) -> Result<T, ModelError> {
-    usize::try_from(value)
-        .ok()
-        .and_then(|v| v.checked_sub(1))
-        .and_then(|i| all.get(i).copied())
-        .ok_or_else(|| ModelError(format!("invalid parameter `{name}` = {value}: expected one of {}", ty.legend())))
-}
-
-/// A non-negative integer parameter as usize, or an error naming it.
-fn count(value: i32, name: &str) -> Result<usize, ModelError> {
-    usize::try_from(value).map_err(|_| ModelError(format!("invalid parameter `{name}` = {value}: expected an integer >= 0")))
-}
 
 /// State of the controller FMU: parameters, inputs, the last outputs and the controller itself.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -131,18 +73,6 @@ impl ControllerModel {
             0
         }
     }
-}
-
-/// Library field name → FMU variable name, where they differ.
-fn fmu_name(field: &str) -> Option<&'static str> {
-    Some(match field {
-        "adaptation_gain" => "Gamma",
-        "fractional.memory_length" => "memory_length",
-        "fractional.oustaloup_low" => "oustaloup_low",
-        "fractional.oustaloup_high" => "oustaloup_high",
-        "fractional.oustaloup_order" => "oustaloup_order",
-        _ => return None,
-    })
 }
 
 /// `Access::Real` with a unit.
@@ -267,12 +197,7 @@ impl Model for ControllerModel {
 
     fn initialize(&mut self) -> Result<(), ModelError> {
         let mut config = self.config.clone();
-        config.method = enum_item(&Method::ALL, self.ints.method, "method", &METHOD)?;
-        config.reference = enum_item(&Reference::ALL, self.ints.reference, "reference", &REFERENCE)?;
-        config.fractional.method =
-            enum_item(&FractionalMethod::ALL, self.ints.fractional_method, "fractional_method", &FRACTIONAL_METHOD)?;
-        config.fractional.memory_length = count(self.ints.memory_length, "memory_length")?;
-        config.fractional.oustaloup_order = count(self.ints.oustaloup_order, "oustaloup_order")?;
+        (config.method, config.reference) = self.ints.decode(&REFERENCE, &mut config.fractional)?;
         // Controller::new validates the whole configuration; rename_fields gives its errors the FMU's names.
         self.controller = Some(Controller::new(config.clone()).map_err(|e| rename_fields(e, fmu_name))?);
         self.config = config;
@@ -318,13 +243,7 @@ impl ControllerModel {
     /// Every parameter at the library's default (SPEC), nothing computed yet.
     pub fn start() -> Self {
         let config = ControllerConfig::default();
-        let ints = IntegerParameters {
-            method: enum_value(&Method::ALL, &config.method),
-            reference: enum_value(&Reference::ALL, &config.reference),
-            fractional_method: enum_value(&FractionalMethod::ALL, &config.fractional.method),
-            memory_length: config.fractional.memory_length.min(i32::MAX as usize) as i32,
-            oustaloup_order: config.fractional.oustaloup_order.min(i32::MAX as usize) as i32,
-        };
+        let ints = IntegerParameters::of(config.method, config.reference, &config.fractional);
         ControllerModel {
             config,
             ints,

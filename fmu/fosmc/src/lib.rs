@@ -17,18 +17,6 @@ pub mod plant_model;
 pub use controller_model::ControllerModel;
 pub use plant_model::PlantModel;
 
-use fmu_glue::ModelError;
-
 fmu_glue::export_fmi2!(ControllerModel, PlantModel);
 
-/// Rewrite the library's field names in an error to the FMU's variable names (e.g.
-/// `adaptation_gain` → `Gamma`), using `rename` for the fields whose names differ.
-pub fn rename_fields(err: fosmc::Error, rename: fn(&str) -> Option<&'static str>) -> ModelError {
-    match err {
-        fosmc::Error::InvalidParameter { field, value, expected } => {
-            let name = rename(&field).map(str::to_string).unwrap_or(field);
-            ModelError(format!("invalid parameter `{name}` = {value}: expected {expected}"))
-        }
-        other => ModelError(other.to_string()),
-    }
-}
+pub use fmu_vocabulary::rename_fields;

@@ -27,7 +27,8 @@ use serde::{Deserialize, Serialize};
 use fmu_glue::model::{Model, ModelError, ModelInfo};
 use fmu_glue::variables::{Access, EnumType, Initial, Variability, Variable};
 use fosmc::nominal::Scaled;
-use fosmc::{ArmController, ArmControllerConfig, ArmControllerState, FractionalMethod, JointSetpoint, Method, Reference};
+use fmu_vocabulary::{controller_fmu_name, rename_fields, IntegerParameters, FRACTIONAL_METHOD, METHOD, STEP_SIZE_TOLERANCE};
+use fosmc::{ArmController, ArmControllerConfig, ArmControllerState, JointSetpoint, Method, Reference};
 
 use crate::arm::ControlledArm;
 use crate::layout::JointKind;
@@ -40,9 +41,6 @@ pub const IDENTIFIER: &str = "fosmc_arm_controller";
 pub const MODEL_FILE: &str = "model.xml";
 /// The packaging options inside the FMU, relative to `resources/`.
 pub const OPTIONS_FILE: &str = "fosmc_arm_controller.json";
-/// Relative tolerance on `h == sample_time` (as the two-link controller FMU's).
-pub const STEP_SIZE_TOLERANCE: f64 = 1e-6;
-
 /// How the FMU was packaged (`resources/fosmc_arm_controller.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -61,13 +59,6 @@ impl Options {
         serde_json::from_str(&text).map_err(|e| format!("{} is invalid: {e}", path.display()))
     }
 }
-
-/// The `method` Enumeration (the two-link controller FMU's).
-pub static METHOD: EnumType = EnumType {
-    name: "Method",
-    description: "Which of the six controllers (SPEC section 3)",
-    items: || Method::ALL.iter().map(|m| (m.name(), m.paper_name())).collect(),
-};
 
 /// The `reference` Enumeration.
 pub static REFERENCE: EnumType = EnumType {
@@ -88,63 +79,9 @@ pub static REFERENCE: EnumType = EnumType {
     },
 };
 
-/// The `fractional_method` Enumeration.
-pub static FRACTIONAL_METHOD: EnumType = EnumType {
-    name: "FractionalMethod",
-    description: "How the fractional operators are evaluated",
-    items: || FractionalMethod::ALL.iter().map(|f| (f.name(), f.name())).collect(),
-};
-
-/// The integer-valued parameters, as the host set them until `fmi2ExitInitializationMode` checks them.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-struct IntegerParameters {
-    method: i32,
-    reference: i32,
-    fractional_method: i32,
-    memory_length: i32,
-    oustaloup_order: i32,
-}
-
-/// 1-based position of `x` in `all`.
-fn enum_value<T: PartialEq>(all: &[T], x: &T) -> i32 {
-    all.iter().position(|a| a == x).map_or(0, |i| i as i32 + 1)
-}
-
-/// The item of `all` with 1-based `value`, or an error naming the variable.
-fn enum_item<T: Copy>(all: &[T], value: i32, name: &str, ty: &EnumType) -> Result<T, ModelError> {
-    usize::try_from(value)
-        .ok()
-        .and_then(|v| v.checked_sub(1))
-        .and_then(|i| all.get(i).copied())
-        .ok_or_else(|| ModelError(format!("invalid parameter `{name}` = {value}: expected one of {}", ty.legend())))
-}
-
-/// A non-negative integer parameter as usize, or an error naming it.
-fn count(value: i32, name: &str) -> Result<usize, ModelError> {
-    usize::try_from(value).map_err(|_| ModelError(format!("invalid parameter `{name}` = {value}: expected an integer >= 0")))
-}
-
-/// Library field name → FMU variable name, where they differ.
-fn fmu_name(field: &str) -> String {
-    match field {
-        "adaptation_gain" => "Gamma",
-        "fractional.memory_length" => "memory_length",
-        "fractional.oustaloup_low" => "oustaloup_low",
-        "fractional.oustaloup_high" => "oustaloup_high",
-        "fractional.oustaloup_order" => "oustaloup_order",
-        other => other,
-    }
-    .to_string()
-}
-
 /// A library error with the FMU's variable names.
 fn fmu_error(err: fosmc::Error) -> ModelError {
-    match err {
-        fosmc::Error::InvalidParameter { field, value, expected } => {
-            ModelError(format!("invalid parameter `{}` = {value}: expected {expected}", fmu_name(&field)))
-        }
-        other => ModelError(other.to_string()),
-    }
+    rename_fields(err, controller_fmu_name)
 }
 
 /// What the outputs show: the last sample's values (zeros and trial 1 before the first).
@@ -227,13 +164,7 @@ impl ArmControllerModel {
         let n = arm.dof();
         let config = ArmControllerConfig::for_joints(Method::Ismc, n);
         let d = fosmc::ControllerConfig::default();
-        let ints = IntegerParameters {
-            method: enum_value(&Method::ALL, &config.method),
-            reference: enum_value(&Reference::ALL, &config.reference.kind),
-            fractional_method: enum_value(&FractionalMethod::ALL, &config.fractional.method),
-            memory_length: config.fractional.memory_length.min(i32::MAX as usize) as i32,
-            oustaloup_order: config.fractional.oustaloup_order.min(i32::MAX as usize) as i32,
-        };
+        let ints = IntegerParameters::of(config.method, config.reference.kind, &config.fractional);
         let state = ControllerFmuState {
             config,
             model_scale: d.model_scale,
@@ -268,11 +199,7 @@ impl ArmControllerModel {
     fn build(&self) -> Result<(ArmControllerConfig, ArmController<Scaled<MujocoNominal>>), ModelError> {
         let s = &self.state;
         let mut config = s.config.clone();
-        config.method = enum_item(&Method::ALL, s.ints.method, "method", &METHOD)?;
-        config.reference.kind = enum_item(&Reference::ALL, s.ints.reference, "reference", &REFERENCE)?;
-        config.fractional.method = enum_item(&FractionalMethod::ALL, s.ints.fractional_method, "fractional_method", &FRACTIONAL_METHOD)?;
-        config.fractional.memory_length = count(s.ints.memory_length, "memory_length")?;
-        config.fractional.oustaloup_order = count(s.ints.oustaloup_order, "oustaloup_order")?;
+        (config.method, config.reference.kind) = s.ints.decode(&REFERENCE, &mut config.fractional)?;
         let names = self.arm.names();
         config.validate_named(names.len(), &|i, field| format!("{field}_{}", names[i])).map_err(fmu_error)?;
         self.arm.check_reference(&config.reference).map_err(ModelError)?;
