@@ -7,26 +7,102 @@ use crate::linalg::Vec2;
 /// Acceleration-level P-type learning on the method's own surface:
 /// `a_ff,k(t_n) = a_ff,k-1(t_n) + L s_(k-1)(t_n)`, `a_ff,1 = 0`, applied between trials. Since
 /// `s = c e + ė`, this is a PD-type update on the error.
-///
-/// One learning array per joint, stored sample-major (the n joints of sample t_n side by side, so a
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IterativeLearning {
+    gain: f64,
+    feedforward: Vec<Vec2>,
+    surface: Vec<Vec2>,
+}
+
+impl IterativeLearning {
+    /// Learning over trials of `samples` samples with gain `L` [1/s].
+    ///
+    /// # Panics
+    /// If the profiles cannot be allocated; [`IterativeLearning::try_new`] reports that instead.
+    pub fn new(gain: f64, samples: usize) -> Self {
+        Self::try_new(gain, samples).expect("memory for the learning profiles")
+    }
+
+    /// As [`IterativeLearning::new`], with a failed allocation reported as an error naming the size.
+    pub fn try_new(gain: f64, samples: usize) -> crate::error::Result<Self> {
+        let zeros = |what: &str| -> crate::error::Result<Vec<Vec2>> {
+            let mut v = Vec::new();
+            v.try_reserve_exact(samples).map_err(|_| {
+                crate::error::Error::invalid("trial_length", format!("{samples} samples"), format!("a trial whose {what} profile fits in memory"))
+            })?;
+            v.resize(samples, [0.0; 2]);
+            Ok(v)
+        };
+        Ok(IterativeLearning { gain, feedforward: zeros("feed-forward")?, surface: zeros("surface")? })
+    }
+
+    /// Samples per trial (0: no learning, e.g. one endless trial).
+    pub fn samples(&self) -> usize {
+        self.feedforward.len()
+    }
+
+    /// a_ff,k(t_n) for the running trial (0 beyond the trial's length).
+    #[inline]
+    pub fn feedforward(&self, n: usize) -> Vec2 {
+        self.feedforward.get(n).copied().unwrap_or([0.0; 2])
+    }
+
+    /// Remember s_k(t_n) for the next update.
+    #[inline]
+    pub fn record(&mut self, n: usize, s: Vec2) {
+        if let Some(slot) = self.surface.get_mut(n) {
+            *slot = s;
+        }
+    }
+
+    /// End of a trial: `a_ff ← a_ff + L s`, and clear the recorded surface (a sample that a shortened
+    /// trial never reached contributes 0).
+    pub fn end_trial(&mut self) {
+        for (ff, s) in self.feedforward.iter_mut().zip(self.surface.iter_mut()) {
+            ff[0] += self.gain * s[0];
+            ff[1] += self.gain * s[1];
+            *s = [0.0; 2];
+        }
+    }
+
+    /// Same gain and length as `reference`, with a recorded surface of that length too.
+    pub fn same_learning_as(&self, reference: &IterativeLearning) -> bool {
+        self.gain.to_bits() == reference.gain.to_bits()
+            && self.feedforward.len() == reference.feedforward.len()
+            && self.surface.len() == self.feedforward.len()
+    }
+
+    /// The whole learned feed-forward, one entry per sample.
+    pub fn profile(&self) -> &[Vec2] {
+        &self.feedforward
+    }
+}
+
+/// [`IterativeLearning`] for n joints (the n-joint [`crate::ArmController`]'s): the same update,
+/// one learning array per joint, stored sample-major (the n joints of sample t_n side by side, so a
 /// sample reads one contiguous row). Serialised as one row per sample (`feedforward: [[a_1, …, a_n], …]`).
 #[derive(Debug, Clone, PartialEq)]
-pub struct IterativeLearning {
+pub struct ArmLearning {
     gain: f64,
     joints: usize,
     feedforward: Vec<f64>,
     surface: Vec<f64>,
 }
 
-impl IterativeLearning {
-    /// Learning for the two-link arm over trials of `samples` samples with gain `L` [1/s].
-    pub fn new(gain: f64, samples: usize) -> Self {
-        Self::for_joints(gain, 2, samples)
-    }
-
+impl ArmLearning {
     /// Learning for `joints` joints over trials of `samples` samples with gain `L` [1/s].
-    pub fn for_joints(gain: f64, joints: usize, samples: usize) -> Self {
-        IterativeLearning { gain, joints, feedforward: vec![0.0; joints * samples], surface: vec![0.0; joints * samples] }
+    /// Failed allocations are reported as an error naming the size (as [`IterativeLearning::try_new`]).
+    pub fn try_new(gain: f64, joints: usize, samples: usize) -> crate::error::Result<Self> {
+        let len = joints.checked_mul(samples).unwrap_or(usize::MAX);
+        let zeros = |what: &str| -> crate::error::Result<Vec<f64>> {
+            let mut v = Vec::new();
+            v.try_reserve_exact(len).map_err(|_| {
+                crate::error::Error::invalid("trial_length", format!("{samples} samples of {joints} joints"), format!("a trial whose {what} profile fits in memory"))
+            })?;
+            v.resize(len, 0.0);
+            Ok(v)
+        };
+        Ok(ArmLearning { gain, joints, feedforward: zeros("feed-forward")?, surface: zeros("surface")? })
     }
 
     /// Samples per trial (0: no learning, e.g. one endless trial).
@@ -43,15 +119,6 @@ impl IterativeLearning {
     #[inline]
     pub fn feedforward_row(&self, n: usize) -> Option<&[f64]> {
         self.feedforward.get(n * self.joints..(n + 1) * self.joints)
-    }
-
-    /// a_ff,k(t_n) of the two-link arm (0 beyond the trial's length).
-    #[inline]
-    pub fn feedforward(&self, n: usize) -> Vec2 {
-        match self.feedforward_row(n) {
-            Some(&[a, b]) => [a, b],
-            _ => [0.0; 2],
-        }
     }
 
     /// Row `n` of the feed-forward (to read) and of the recorded surface (to fill) at once; `None`
@@ -84,7 +151,7 @@ impl IterativeLearning {
     }
 
     /// Same gain, joints and length as `reference`, with a recorded surface of that length too.
-    pub fn same_learning_as(&self, reference: &IterativeLearning) -> bool {
+    pub fn same_learning_as(&self, reference: &ArmLearning) -> bool {
         self.gain.to_bits() == reference.gain.to_bits()
             && self.joints == reference.joints
             && self.feedforward.len() == reference.feedforward.len()
@@ -96,14 +163,6 @@ impl IterativeLearning {
         &self.feedforward
     }
 
-    /// The learned feed-forward of the two-link arm, one entry per sample (empty for another arm).
-    pub fn profile2(&self) -> &[Vec2] {
-        if self.joints == 2 {
-            self.feedforward.as_chunks::<2>().0
-        } else {
-            &[]
-        }
-    }
 }
 
 /// `values` as one row of `width` per sample.
@@ -115,7 +174,7 @@ impl Serialize for Rows<'_> {
     }
 }
 
-impl Serialize for IterativeLearning {
+impl Serialize for ArmLearning {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         #[derive(Serialize)]
         struct Saved<'a> {
@@ -134,7 +193,7 @@ impl Serialize for IterativeLearning {
     }
 }
 
-impl<'de> Deserialize<'de> for IterativeLearning {
+impl<'de> Deserialize<'de> for ArmLearning {
     /// Rows of `joints` values each (else an error naming the row), flattened.
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         #[derive(Deserialize)]
@@ -156,7 +215,7 @@ impl<'de> Deserialize<'de> for IterativeLearning {
             }
             Ok(rows.into_iter().flatten().collect())
         };
-        Ok(IterativeLearning {
+        Ok(ArmLearning {
             gain: saved.gain,
             joints: saved.joints,
             feedforward: flatten("feedforward", saved.feedforward)?,
@@ -178,7 +237,7 @@ mod tests {
         let s1: Vec<Vec2> = (0..5).map(|n| [0.1 * n as f64 - 0.2, -0.37 * n as f64]).collect();
         for (n, s) in s1.iter().enumerate() {
             assert_eq!(il.feedforward(n), [0.0, 0.0]);
-            il.record(n, s);
+            il.record(n, *s);
         }
         il.end_trial();
         for (n, s) in s1.iter().enumerate() {
@@ -186,13 +245,13 @@ mod tests {
         }
         let s2: Vec<Vec2> = (0..5).map(|n| [0.05, 0.01 * n as f64]).collect();
         for (n, s) in s2.iter().enumerate() {
-            il.record(n, s);
+            il.record(n, *s);
         }
         il.end_trial();
         for n in 0..5 {
             let want = [10.0 * s1[n][0] + 10.0 * s2[n][0], 10.0 * s1[n][1] + 10.0 * s2[n][1]];
             assert_eq!(il.feedforward(n), want);
-            assert_eq!(il.profile2()[n], want);
+            assert_eq!(il.profile()[n], want);
         }
     }
 
@@ -203,13 +262,13 @@ mod tests {
     fn shorter_records_contribute_zero() {
         let mut il = IterativeLearning::new(2.0, 6);
         for n in 0..6 {
-            il.record(n, &[1.0, -1.0]);
+            il.record(n, [1.0, -1.0]);
         }
         il.end_trial();
         for n in 0..2 {
-            il.record(n, &[0.5, 0.25]);
+            il.record(n, [0.5, 0.25]);
         }
-        il.record(6, &[100.0, 100.0]);
+        il.record(6, [100.0, 100.0]);
         il.end_trial();
         assert_eq!(il.feedforward(0), [3.0, -1.5]);
         assert_eq!(il.feedforward(1), [3.0, -1.5]);
@@ -221,7 +280,7 @@ mod tests {
         il.end_trial();
         assert_eq!(il.profile(), &before[..]);
         let mut none = IterativeLearning::new(10.0, 0);
-        none.record(0, &[1.0, 1.0]);
+        none.record(0, [1.0, 1.0]);
         none.end_trial();
         assert_eq!(none.feedforward(0), [0.0, 0.0]);
     }

@@ -20,14 +20,16 @@
 //!
 //! and `s_i(t_n)` is recorded for the learning update `a_ff,i ← a_ff,i + L s_i` after the trial.
 //!
-//! **One core, two faces.** [`ArmController`] is the core: it owns the per-joint loops, the learning
-//! arrays (one contiguous row of n values per sample), the trial bookkeeping and an output buffer
-//! ([`ArmOutput`]) that every sample overwrites, so a sample allocates nothing. It is generic over the
-//! nominal model (static dispatch; `Box<dyn NominalModel>` works too). The two-link
-//! [`crate::Controller`] is this core over the analytic [`crate::ArmParameters`] with the paper's own
-//! reference formulas (`sin 3t`, `cos 3t`) passed in as setpoints: its configuration, its serialised
-//! form, its numbers (bit for bit: the same floating-point operations in the same order) and therefore
-//! the FMU and the report code are what they were.
+//! **The core and the two-link controller.** [`ArmController`] owns the per-joint loops, the learning
+//! arrays ([`crate::learning::ArmLearning`]: one contiguous row of n values per sample), the trial
+//! bookkeeping and an output buffer ([`ArmOutput`]) that every sample overwrites, so a sample allocates
+//! nothing. It is generic over the nominal model (static dispatch; `Box<dyn NominalModel>` works too).
+//! The two-link [`crate::Controller`] keeps its own copy of the law, written out for two joints: it
+//! pushes each pair of fractional operators together (`FractionalDerivative::push_pair`, one
+//! interleaved pass, about twice the throughput) and its configuration, serialised form, FMU and report
+//! code stay as they are. `tests_arm.rs` runs both over the analytic arm and requires the same numbers
+//! bit for bit, every method, across trials — the same floating-point operations in the same order.
+//! (The n-joint loop pushes the operators one joint at a time; pairing them is the next speed-up.)
 //!
 //! **The nominal model is a constructor argument**, not configuration: the analytic arm is
 //! `arm.scaled(ρ)`; an MJCF arm evaluated by MuJoCo is built outside this crate (`ρ · mj_inverse`,
@@ -46,7 +48,7 @@ use serde::{Deserialize, Serialize};
 use super::{switching, Method, ReachingLaw, Surface};
 use crate::error::{check, ensure_finite, Error, Result};
 use crate::fractional::{FractionalConfig, FractionalDerivative};
-use crate::learning::IterativeLearning;
+use crate::learning::ArmLearning;
 use crate::nominal::{check_len, NominalModel};
 use crate::plant::Disturbance;
 use crate::rbf::RbfNetwork;
@@ -190,6 +192,13 @@ impl ArmControllerConfig {
                 format!("0 (endless) or at least one sample_time = {}", self.sample_time),
             ));
         }
+        if let Some(samples) = self.samples_per_trial().filter(|&s| s > super::MAX_SAMPLES_PER_TRIAL) {
+            return Err(Error::invalid(
+                "trial_length",
+                self.trial_length,
+                format!("at most {} samples of sample_time = {} s per trial (it gives {samples})", super::MAX_SAMPLES_PER_TRIAL, self.sample_time),
+            ));
+        }
         self.reference.validate_named(n, name)?;
         check::non_negative("boundary_layer", self.boundary_layer)?;
         self.fractional.validate(self.sample_time)?;
@@ -303,7 +312,7 @@ impl ArmOutput {
 #[serde(deny_unknown_fields)]
 pub struct ArmControllerState {
     pub(crate) joints: Vec<JointLoop>,
-    pub(crate) learning: IterativeLearning,
+    pub(crate) learning: ArmLearning,
     /// Samples per trial; `None` for one endless trial (no learning).
     pub(crate) samples_per_trial: Option<usize>,
     pub(crate) trial: usize,
@@ -413,7 +422,7 @@ impl<M: NominalModel> ArmController<M> {
     }
 
     /// The learning arrays: a_ff of every joint, one row of n values per sample of the trial.
-    pub fn learning(&self) -> &IterativeLearning {
+    pub fn learning(&self) -> &ArmLearning {
         &self.state.learning
     }
 
@@ -465,7 +474,7 @@ impl<M: NominalModel> ArmController<M> {
     fn fresh_state(config: &ArmControllerConfig, n: usize) -> Result<ArmControllerState> {
         let joints = (0..n).map(|_| JointLoop::new(config)).collect::<Result<Vec<_>>>()?;
         let samples_per_trial = config.samples_per_trial();
-        let learning = IterativeLearning::for_joints(config.learning_gain, n, samples_per_trial.unwrap_or(0));
+        let learning = ArmLearning::try_new(config.learning_gain, n, samples_per_trial.unwrap_or(0))?;
         Ok(ArmControllerState { joints, learning, samples_per_trial, trial: 1, sample: 0 })
     }
 
@@ -505,15 +514,6 @@ impl<M: NominalModel> ArmController<M> {
         } else {
             self.law(n, q, dq, None)?;
         }
-        Ok(&self.out)
-    }
-
-    /// The control law on inputs the caller checked (finite, `N` = n entries each), with the setpoints
-    /// given. The two-link controller's path: it checks under its own names and computes the paper's
-    /// reference; `N` known at compile time lets the joint loop unroll.
-    #[inline]
-    pub(crate) fn sample_checked<const N: usize>(&mut self, q: &[f64; N], dq: &[f64; N], setpoints: &[JointSetpoint; N]) -> Result<&ArmOutput> {
-        self.law(N, q, dq, Some(setpoints))?;
         Ok(&self.out)
     }
 

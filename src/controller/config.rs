@@ -1,13 +1,17 @@
 use serde::{Deserialize, Serialize};
 
 use super::{ArmControllerConfig, Method};
-use crate::error::{check, Result};
+use crate::error::{check, Error, Result};
 use crate::fractional::FractionalConfig;
 use crate::plant::{ArmParameters, Disturbance};
 use crate::reference::{ArmReference, Reference};
 
 /// Every setting of a controller, with the SPEC §3 defaults. Each field is also a TOML key
 /// (section `[controller]`) and, for the scalars, an FMU parameter.
+/// At most this many samples per trial (10⁷: 2 × 160 MB of learning profile): a larger trial, e.g.
+/// `sample_time = 1e-9` with the default 5 s, is refused by name instead of aborting on allocation.
+pub const MAX_SAMPLES_PER_TRIAL: usize = 10_000_000;
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ControllerConfig {
@@ -89,14 +93,61 @@ impl ControllerConfig {
 
     /// Check every field; the error names the field, the value and the allowed range.
     pub fn validate(&self) -> Result<()> {
-        self.arm_config().validate_named(2, &|i, field| format!("{field}{}", i + 1))?;
+        check::positive("sample_time", self.sample_time)?;
+        check::positive("c1", self.c[0])?;
+        check::positive("c2", self.c[1])?;
+        check::non_negative("lambda", self.lambda)?;
+        check::non_negative("k", self.k)?;
+        check::open_interval("beta", self.beta, 0.0, 1.0)?;
+        check::non_negative("gamma", self.gamma)?;
+        check::non_negative("adaptation_gain", self.adaptation_gain)?;
+        check::positive("rbf_width", self.rbf_width)?;
+        if self.rbf_centres.is_empty() {
+            return Err(Error::invalid("rbf_centres", "[]", "at least one centre"));
+        }
+        for (j, c) in self.rbf_centres.iter().enumerate() {
+            check::finite(&format!("rbf_centres[{j}]"), *c)?;
+        }
+        check::non_negative("learning_gain", self.learning_gain)?;
+        check::non_negative("trial_length", self.trial_length)?;
+        if self.trial_length > 0.0 && self.trial_length < self.sample_time {
+            return Err(Error::invalid(
+                "trial_length",
+                self.trial_length,
+                format!("0 (endless) or at least one sample_time = {}", self.sample_time),
+            ));
+        }
+        if let Some(n) = self.samples_per_trial() {
+            if n > MAX_SAMPLES_PER_TRIAL {
+                return Err(Error::invalid(
+                    "trial_length",
+                    self.trial_length,
+                    format!(
+                        "at most {MAX_SAMPLES_PER_TRIAL} samples of sample_time = {} s per trial (it gives {n}; the learning \
+                         stores every sample of a trial)",
+                        self.sample_time
+                    ),
+                ));
+            }
+        }
         check::positive("model_scale", self.model_scale)?;
+        let nominal_finite = self.arm.scaled(self.model_scale).is_ok_and(|a| [a.nu, a.a, a.b, a.g1, a.g2].iter().all(|v| v.is_finite()));
+        if !nominal_finite {
+            return Err(Error::invalid(
+                "model_scale",
+                self.model_scale,
+                "a positive scale that keeps the nominal model model_scale·(nu, a, b, g1, g2) finite",
+            ));
+        }
+        check::non_negative("boundary_layer", self.boundary_layer)?;
+        self.fractional.validate(self.sample_time)?;
         self.arm.validate()?;
+        self.disturbance.validate()?;
         Ok(())
     }
 
     /// The n-joint controller's configuration of the same controller (two joints; the reference is
-    /// supplied sample by sample by [`super::Controller`], with the paper's formulas).
+    /// supplied sample by sample, with the paper's formulas).
     pub fn arm_config(&self) -> ArmControllerConfig {
         ArmControllerConfig {
             method: self.method,
@@ -122,6 +173,10 @@ impl ControllerConfig {
 
     /// N = round(T / dt) samples per trial (half-open [0, T)), or `None` for an endless trial.
     pub fn samples_per_trial(&self) -> Option<usize> {
-        super::arm::samples_per_trial(self.trial_length, self.sample_time)
+        if self.trial_length > 0.0 {
+            Some((self.trial_length / self.sample_time).round() as usize)
+        } else {
+            None
+        }
     }
 }

@@ -6,7 +6,7 @@ use super::*;
 use crate::error::Error;
 use crate::nominal::{check_len, NominalModel};
 use crate::plant::TwoLinkArm;
-use crate::reference::{ArmReference, JointReference};
+use crate::reference::{ArmReference, JointReference, JointSetpoint};
 
 /// A decoupled arm: `τ_i = m_i a_i + d_i q̇_i + g_i cos q_i` (diagonal M, viscous damping, gravity).
 #[derive(Debug, Clone, PartialEq)]

@@ -7,61 +7,15 @@
 //! `modelDescription.xml` of one FMU can never drive another. The C ABI ([`crate::ffi`]) then talks to
 //! it through [`DynInstance`].
 
-use std::any::Any;
 use std::path::Path;
 
 use crate::description::guid;
 use crate::ffi::types::Fmi2Status;
-use crate::instance::{CallResult, FmuError, Instance, Snapshot};
+use crate::instance::{CallResult, Instance};
+use crate::state::SavedState;
 use crate::logging::Logger;
 use crate::model::{Model, ModelError};
 use crate::state_machine::{Call, Mode};
-
-/// A saved FMU state (`fmi2FMUstate`) of some model, behind `Any`, so that a state of one model given to
-/// an instance of another is reported rather than misread.
-pub struct SavedState {
-    /// Tag to recognise our own pointers.
-    magic: u64,
-    /// Model identifier it belongs to.
-    pub owner: String,
-    snapshot: Box<dyn Any>,
-    /// Serialised bytes, cached between `fmi2SerializedFMUstateSize` and `fmi2SerializeFMUstate`.
-    pub serialized: Option<Vec<u8>>,
-}
-
-/// Tag of [`SavedState`].
-pub const SAVED_STATE_MAGIC: u64 = 0x666f_736d_6353_5441; // "fosmcSTA"
-
-impl SavedState {
-    /// Wrap a snapshot of model `M`.
-    pub fn new<M: Model>(owner: String, snapshot: Snapshot<M::State>) -> Self {
-        SavedState { magic: SAVED_STATE_MAGIC, owner, snapshot: Box::new(snapshot), serialized: None }
-    }
-
-    /// Whether the tag is intact (the pointer is one of ours and not freed).
-    pub fn is_valid(&self) -> bool {
-        self.magic == SAVED_STATE_MAGIC
-    }
-
-    /// Clear the tag before the memory is released.
-    pub fn invalidate(&mut self) {
-        self.magic = 0;
-    }
-
-    /// The snapshot, if it is of model `M`.
-    pub fn snapshot<M: Model>(&self, identifier: &str) -> Result<&Snapshot<M::State>, FmuError> {
-        self.snapshot
-            .downcast_ref::<Snapshot<M::State>>()
-            .ok_or_else(|| FmuError::error(format!("the FMU state belongs to {}, not to {identifier}", self.owner)))
-    }
-
-    /// Replace the snapshot (an `fmi2GetFMUstate` into an existing state).
-    pub fn replace<M: Model>(&mut self, owner: String, snapshot: Snapshot<M::State>) {
-        self.owner = owner;
-        self.snapshot = Box::new(snapshot);
-        self.serialized = None;
-    }
-}
 
 /// What the C ABI needs of an instance, whatever its model: [`Instance`]'s methods, object-safe.
 #[allow(missing_docs)] // each method is the `Instance` method of the same name
@@ -74,15 +28,15 @@ pub trait DynInstance {
     fn finish(&mut self, call: Call, result: CallResult<Fmi2Status>) -> Fmi2Status;
     fn fatal(&mut self, call: Call, what: &str) -> Fmi2Status;
     fn set_debug_logging(&mut self, logging_on: bool, categories: &[String]) -> CallResult;
-    fn setup_experiment(&mut self, start_time: f64) -> CallResult;
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult;
     fn enter_initialization_mode(&mut self) -> CallResult;
     fn exit_initialization_mode(&mut self) -> CallResult;
     fn terminate(&mut self) -> CallResult;
     fn reset(&mut self) -> CallResult;
     fn do_step(&mut self, t: f64, h: f64) -> CallResult;
-    fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> CallResult;
-    fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> CallResult;
-    fn get_boolean(&self, vrs: &[u32], out: &mut [bool]) -> CallResult;
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult;
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult;
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult;
     fn get_string(&mut self, vrs: &[u32]) -> CallResult<Vec<*const std::ffi::c_char>>;
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult;
     fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult;
@@ -127,8 +81,8 @@ impl<M: Model> DynInstance for Instance<M> {
     fn set_debug_logging(&mut self, logging_on: bool, categories: &[String]) -> CallResult {
         Instance::set_debug_logging(self, logging_on, categories)
     }
-    fn setup_experiment(&mut self, start_time: f64) -> CallResult {
-        Instance::setup_experiment(self, start_time)
+    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult {
+        Instance::setup_experiment(self, start_time, stop_time)
     }
     fn enter_initialization_mode(&mut self) -> CallResult {
         Instance::enter_initialization_mode(self)
@@ -145,13 +99,13 @@ impl<M: Model> DynInstance for Instance<M> {
     fn do_step(&mut self, t: f64, h: f64) -> CallResult {
         Instance::do_step(self, t, h)
     }
-    fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> CallResult {
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
         Instance::get_real(self, vrs, out)
     }
-    fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> CallResult {
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
         Instance::get_integer(self, vrs, out)
     }
-    fn get_boolean(&self, vrs: &[u32], out: &mut [bool]) -> CallResult {
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult {
         Instance::get_boolean(self, vrs, out)
     }
     fn get_string(&mut self, vrs: &[u32]) -> CallResult<Vec<*const std::ffi::c_char>> {

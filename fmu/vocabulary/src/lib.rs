@@ -16,14 +16,14 @@ use fosmc::{FractionalConfig, FractionalMethod, Method, Reference};
 /// communication points (fmpy does: `t_(n+1) - t_n`) is off by a few ulp of `t`, i.e. ~1e-12 relative.
 pub const STEP_SIZE_TOLERANCE: f64 = 1e-6;
 
-/// The `method` Enumeration (values 1..6 in the paper's order).
+/// The items of `method` (values 1..6 in the paper's order).
 pub static METHOD: EnumType = EnumType {
     name: "Method",
     description: "Which of the six controllers (SPEC section 3)",
     items: || Method::ALL.iter().map(|m| (m.name(), m.paper_name())).collect(),
 };
 
-/// The `fractional_method` Enumeration.
+/// The items of the `fractional_method` parameter.
 pub static FRACTIONAL_METHOD: EnumType = EnumType {
     name: "FractionalMethod",
     description: "How the fractional operators are evaluated",
@@ -36,6 +36,9 @@ pub static FRACTIONAL_METHOD: EnumType = EnumType {
                     FractionalMethod::ShortMemory => "Grunwald-Letnikov over memory_length samples",
                     FractionalMethod::Caputo => "Caputo (derivative of x - x(0))",
                     FractionalMethod::Oustaloup => "Oustaloup band-limited filter, Tustin",
+                    FractionalMethod::FastGrunwaldLetnikov => {
+                        "Grunwald-Letnikov, full memory at constant cost (sum of exponentials); for trial_length = 0"
+                    }
                 };
                 (f.name(), d)
             })
