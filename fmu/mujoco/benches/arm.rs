@@ -5,6 +5,7 @@
 //!   nominal model 0.8 · mj_inverse of `models/six_joint_arm.xml`), fed the measurements of a closed-loop
 //!   trial in order: over a long run the controller cycles through whole trials (5000 samples, its
 //!   fractional histories restarting with them), so the figure is the average over a trial;
+//!   `_fast`: the same with `fast_grunwald_letnikov` (full memory at constant cost);
 //! - `mj_inverse` alone (the nominal model's share);
 //! - one closed-loop sample of the six-joint controller FMU + the six-joint MuJoCo plant FMU through the
 //!   `fmi` crate (plant outputs → controller inputs, controller step, torques → plant, plant step), for
@@ -21,7 +22,7 @@ use mujoco_rs::prelude::*;
 
 use fosmc::experiment::arm::ArmPlant;
 use fosmc::nominal::{NominalModel, Scaled};
-use fosmc::{ArmController, ArmControllerConfig, Disturbance, Method};
+use fosmc::{ArmController, ArmControllerConfig, Disturbance, FractionalMethod, Method};
 use fosmc_mujoco_fmu::arm::{ControlledArm, MujocoArmPlant};
 use fosmc_mujoco_fmu::nominal::MujocoNominal;
 
@@ -29,16 +30,20 @@ fn six() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models/six_joint_arm.xml")
 }
 
-fn controller(method: Method) -> ArmController<Scaled<MujocoNominal>> {
+fn controller(method: Method, fast: bool) -> ArmController<Scaled<MujocoNominal>> {
     let model = MjModel::from_xml(six()).expect("six-joint arm");
     let arm = ControlledArm::of(&model).expect("controllable");
     let nominal = Scaled::new(MujocoNominal::new(model, &arm).expect("nominal"), 0.8).expect("scale");
-    ArmController::new(ArmControllerConfig::for_joints(method, arm.dof()), nominal).expect("controller")
+    let mut config = ArmControllerConfig::for_joints(method, arm.dof());
+    if fast {
+        config.fractional.method = FractionalMethod::FastGrunwaldLetnikov;
+    }
+    ArmController::new(config, nominal).expect("controller")
 }
 
 /// The measurements of one closed-loop trial of `method` against the MuJoCo plant (disturbance 5 N·m).
 fn one_trial(method: Method) -> Vec<(Vec<f64>, Vec<f64>)> {
-    let mut c = controller(method);
+    let mut c = controller(method, false);
     let mut plant = MujocoArmPlant::new(MjModel::from_xml(six()).expect("arm"), Disturbance { amplitude: 5.0, ..Disturbance::default() }).expect("plant");
     let (q0, dq0) = c.config().reference.initial_state().expect("sine");
     plant.reset(&q0, &dq0).expect("reset");
@@ -55,10 +60,12 @@ fn one_trial(method: Method) -> Vec<(Vec<f64>, Vec<f64>)> {
 
 fn controller_sample(c: &mut Criterion) {
     let mut g = c.benchmark_group("six_joint_controller_sample");
-    for method in Method::ALL {
+    let kinds = Method::ALL.iter().map(|&m| (m, false)).chain([Method::Fism, Method::Fismsc, Method::Rfismsc].map(|m| (m, true)));
+    for (method, fast) in kinds {
         let inputs = one_trial(method);
-        let mut ctl = controller(method);
-        g.bench_function(method.name(), |b| {
+        let mut ctl = controller(method, fast);
+        let name = if fast { format!("{}_fast", method.name()) } else { method.name().to_string() };
+        g.bench_function(name, |b| {
             b.iter(|| {
                 let (q, dq) = &inputs[ctl.sample_index()];
                 black_box(ctl.sample(black_box(q), black_box(dq), None).expect("sample").tau[0]);
