@@ -196,7 +196,12 @@ impl ArmControllerConfig {
             return Err(Error::invalid(
                 "trial_length",
                 self.trial_length,
-                format!("at most {} samples of sample_time = {} s per trial (it gives {samples})", super::MAX_SAMPLES_PER_TRIAL, self.sample_time),
+                format!(
+                    "at most {} samples of sample_time = {} s per trial (it gives {samples}; the learning stores every sample of a \
+                     trial)",
+                    super::MAX_SAMPLES_PER_TRIAL,
+                    self.sample_time
+                ),
             ));
         }
         self.reference.validate_named(n, name)?;
@@ -229,21 +234,25 @@ pub(crate) struct JointLoop {
 }
 
 impl JointLoop {
-    fn new(config: &ArmControllerConfig) -> Result<Self> {
-        let (method, dt) = (config.method, config.sample_time);
+    /// The operators and network `method` needs (shared by the two-link and the n-joint controller).
+    pub(crate) fn new(method: Method, beta: f64, dt: f64, fractional: &FractionalConfig, centres: &[f64], width: f64) -> Result<Self> {
         let surface_integral = match method.surface() {
-            Surface::Fractional => Some(FractionalDerivative::new(config.beta - 1.0, dt, &config.fractional)?),
+            Surface::Fractional => Some(FractionalDerivative::new(beta - 1.0, dt, fractional)?),
             Surface::Classic => None,
         };
         let reaching_derivative = match method.reaching_law() {
             ReachingLaw::Exponential if method.surface() == Surface::Classic => None,
-            _ => Some(FractionalDerivative::new(1.0 - config.beta, dt, &config.fractional)?),
+            _ => Some(FractionalDerivative::new(1.0 - beta, dt, fractional)?),
         };
-        let rbf = if method.uses_rbf() { Some(RbfNetwork::new(&config.rbf_centres, config.rbf_width)?) } else { None };
+        let rbf = if method.uses_rbf() { Some(RbfNetwork::new(centres, width)?) } else { None };
         Ok(JointLoop { surface_integral, reaching_derivative, rbf })
     }
 
-    fn reset(&mut self, keep_weights: bool) {
+    fn of(config: &ArmControllerConfig) -> Result<Self> {
+        Self::new(config.method, config.beta, config.sample_time, &config.fractional, &config.rbf_centres, config.rbf_width)
+    }
+
+    pub(crate) fn reset(&mut self, keep_weights: bool) {
         self.surface_integral.iter_mut().for_each(FractionalDerivative::reset);
         self.reaching_derivative.iter_mut().for_each(FractionalDerivative::reset);
         if !keep_weights {
@@ -252,7 +261,7 @@ impl JointLoop {
     }
 
     /// Same operators and network as `fresh` (histories and weights may differ).
-    fn same_structure_as(&self, fresh: &JointLoop) -> bool {
+    pub(crate) fn same_structure_as(&self, fresh: &JointLoop) -> bool {
         fn same<T>(a: &Option<T>, b: &Option<T>, eq: impl Fn(&T, &T) -> bool) -> bool {
             match (a, b) {
                 (Some(a), Some(b)) => eq(a, b),
@@ -472,7 +481,7 @@ impl<M: NominalModel> ArmController<M> {
     }
 
     fn fresh_state(config: &ArmControllerConfig, n: usize) -> Result<ArmControllerState> {
-        let joints = (0..n).map(|_| JointLoop::new(config)).collect::<Result<Vec<_>>>()?;
+        let joints = (0..n).map(|_| JointLoop::of(config)).collect::<Result<Vec<_>>>()?;
         let samples_per_trial = config.samples_per_trial();
         let learning = ArmLearning::try_new(config.learning_gain, n, samples_per_trial.unwrap_or(0))?;
         Ok(ArmControllerState { joints, learning, samples_per_trial, trial: 1, sample: 0 })

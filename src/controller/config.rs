@@ -93,43 +93,8 @@ impl ControllerConfig {
 
     /// Check every field; the error names the field, the value and the allowed range.
     pub fn validate(&self) -> Result<()> {
-        check::positive("sample_time", self.sample_time)?;
-        check::positive("c1", self.c[0])?;
-        check::positive("c2", self.c[1])?;
-        check::non_negative("lambda", self.lambda)?;
-        check::non_negative("k", self.k)?;
-        check::open_interval("beta", self.beta, 0.0, 1.0)?;
-        check::non_negative("gamma", self.gamma)?;
-        check::non_negative("adaptation_gain", self.adaptation_gain)?;
-        check::positive("rbf_width", self.rbf_width)?;
-        if self.rbf_centres.is_empty() {
-            return Err(Error::invalid("rbf_centres", "[]", "at least one centre"));
-        }
-        for (j, c) in self.rbf_centres.iter().enumerate() {
-            check::finite(&format!("rbf_centres[{j}]"), *c)?;
-        }
-        check::non_negative("learning_gain", self.learning_gain)?;
-        check::non_negative("trial_length", self.trial_length)?;
-        if self.trial_length > 0.0 && self.trial_length < self.sample_time {
-            return Err(Error::invalid(
-                "trial_length",
-                self.trial_length,
-                format!("0 (endless) or at least one sample_time = {}", self.sample_time),
-            ));
-        }
-        if let Some(n) = self.samples_per_trial() {
-            if n > MAX_SAMPLES_PER_TRIAL {
-                return Err(Error::invalid(
-                    "trial_length",
-                    self.trial_length,
-                    format!(
-                        "at most {MAX_SAMPLES_PER_TRIAL} samples of sample_time = {} s per trial (it gives {n}; the learning \
-                         stores every sample of a trial)",
-                        self.sample_time
-                    ),
-                ));
-            }
-        }
+        // Everything the n-joint configuration has (with the two-link names `c1`, `c2`), then the arm.
+        self.arm_config().validate_named(2, &|i, field| format!("{field}{}", i + 1))?;
         check::positive("model_scale", self.model_scale)?;
         let nominal_finite = self.arm.scaled(self.model_scale).is_ok_and(|a| [a.nu, a.a, a.b, a.g1, a.g2].iter().all(|v| v.is_finite()));
         if !nominal_finite {
@@ -139,10 +104,7 @@ impl ControllerConfig {
                 "a positive scale that keeps the nominal model model_scale·(nu, a, b, g1, g2) finite",
             ));
         }
-        check::non_negative("boundary_layer", self.boundary_layer)?;
-        self.fractional.validate(self.sample_time)?;
         self.arm.validate()?;
-        self.disturbance.validate()?;
         Ok(())
     }
 

@@ -5,6 +5,7 @@ mod config;
 mod method;
 
 pub use arm::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, JointOutput};
+use arm::JointLoop;
 pub use config::{ControllerConfig, MAX_SAMPLES_PER_TRIAL};
 pub use method::{Method, ReachingLaw, Surface};
 
@@ -48,27 +49,6 @@ pub struct ControlOutput {
     pub trial: usize,
     /// Sample index within the trial (0-based).
     pub sample: usize,
-}
-
-/// Per-joint memory of a controller: the fractional operators and the RBF network.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-struct JointLoop {
-    /// D^(β-1) ė in the FISMSC surface `s = c e + D^(β-1) ė` (eq. 24).
-    surface_integral: Option<FractionalDerivative>,
-    /// D^(1-β) of the reaching term: of `sign(s)` for FISM (eq. 32), of `c ė + λ sign(s) + k s` for FISMSC
-    /// (eq. 28; one operator on the sum, which equals three by linearity and costs a third).
-    reaching_derivative: Option<FractionalDerivative>,
-    rbf: Option<RbfNetwork>,
-}
-
-impl JointLoop {
-    fn reset(&mut self, keep_weights: bool) {
-        self.surface_integral.iter_mut().for_each(FractionalDerivative::reset);
-        self.reaching_derivative.iter_mut().for_each(FractionalDerivative::reset);
-        if !keep_weights {
-            self.rbf.iter_mut().for_each(RbfNetwork::reset);
-        }
-    }
 }
 
 /// One of the six controllers, with its iterative learning across trials.
@@ -127,18 +107,8 @@ impl TryFrom<SavedController> for Controller {
         if s.trial == 0 || s.samples_per_trial.is_some_and(|n| s.sample >= n) {
             return mismatch(format!("trial {} sample {}", s.trial, s.sample));
         }
-        fn same<T>(a: &Option<T>, b: &Option<T>, eq: impl Fn(&T, &T) -> bool) -> bool {
-            match (a, b) {
-                (Some(a), Some(b)) => eq(a, b),
-                (None, None) => true,
-                _ => false,
-            }
-        }
         for (j, (a, b)) in s.joints.iter().zip(&fresh.joints).enumerate() {
-            if !same(&a.surface_integral, &b.surface_integral, FractionalDerivative::same_operator_as)
-                || !same(&a.reaching_derivative, &b.reaching_derivative, FractionalDerivative::same_operator_as)
-                || !same(&a.rbf, &b.rbf, RbfNetwork::same_network_as)
-            {
+            if !a.same_structure_as(b) {
                 return mismatch(format!("joint {}'s fractional operators or RBF network", j + 1));
             }
         }
@@ -166,20 +136,8 @@ impl Controller {
     pub fn new(config: ControllerConfig) -> Result<Self> {
         config.validate()?;
         let nominal = config.arm.scaled(config.model_scale)?;
-        let dt = config.sample_time;
-        let method = config.method;
-        let make_joint = || -> Result<JointLoop> {
-            let surface_integral = match method.surface() {
-                Surface::Fractional => Some(FractionalDerivative::new(config.beta - 1.0, dt, &config.fractional)?),
-                Surface::Classic => None,
-            };
-            let reaching_derivative = match method.reaching_law() {
-                ReachingLaw::Exponential if method.surface() == Surface::Classic => None,
-                _ => Some(FractionalDerivative::new(1.0 - config.beta, dt, &config.fractional)?),
-            };
-            let rbf = if method.uses_rbf() { Some(RbfNetwork::new(&config.rbf_centres, config.rbf_width)?) } else { None };
-            Ok(JointLoop { surface_integral, reaching_derivative, rbf })
-        };
+        let make_joint =
+            || JointLoop::new(config.method, config.beta, config.sample_time, &config.fractional, &config.rbf_centres, config.rbf_width);
         let joints = [make_joint()?, make_joint()?];
         let samples_per_trial = config.samples_per_trial();
         let learning = IterativeLearning::try_new(config.learning_gain, samples_per_trial.unwrap_or(0))?;
