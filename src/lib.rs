@@ -10,7 +10,7 @@
 //! - [`learning`]: [`learning::IterativeLearning`] across trials.
 //! - [`controller`]: the six methods behind one [`controller::Controller`], one sample at a time; for any
 //!   n-joint arm, [`controller::ArmController`] over a [`nominal::NominalModel`] (the two-link controller
-//!   is that core over the analytic arm; design note in [`controller::arm`]).
+//!   gives that core's numbers bit for bit over the analytic arm; design note in [`controller::arm`]).
 //! - [`nominal`]: the controller's inverse dynamics `τ = M̂(q) a + b̂(q, q̇)`; [`mod@reference`]: the
 //!   two-joint references and [`reference::ArmReference`] for n joints.
 //! - [`experiment`]: trials of a controller against the plant (and of an n-joint controller against any
