@@ -93,7 +93,7 @@ impl ArmLearning {
     /// Learning for `joints` joints over trials of `samples` samples with gain `L` [1/s].
     /// Failed allocations are reported as an error naming the size (as [`IterativeLearning::try_new`]).
     pub fn try_new(gain: f64, joints: usize, samples: usize) -> crate::error::Result<Self> {
-        let len = joints.checked_mul(samples).unwrap_or(usize::MAX);
+        let len = joints.saturating_mul(samples);
         let zeros = |what: &str| -> crate::error::Result<Vec<f64>> {
             let mut v = Vec::new();
             v.try_reserve_exact(len).map_err(|_| {

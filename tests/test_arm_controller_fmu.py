@@ -148,6 +148,10 @@ def test_variables_are_named_from_the_mjcf_joints(six):
                 "keep_weights", "disturbance_feedforward"}
     assert two_link <= set(by_name)
     assert int(by_name["joints"].start) == 6
+    # As in the two-link controller FMU: Integers numbering the items their descriptions list.
+    for name in ("method", "reference", "fractional_method"):
+        assert by_name[name].type == "Integer", name
+    assert "rfismsc" in by_name["method"].description and "fast_grunwald_letnikov" in by_name["fractional_method"].description
 
 
 @pytest.mark.parametrize("method", LEARNING)

@@ -60,7 +60,7 @@ impl Options {
     }
 }
 
-/// The `reference` Enumeration.
+/// The items of the `reference` Integer parameter.
 pub static REFERENCE: EnumType = EnumType {
     name: "ArmReference",
     description: "Which reference the controller tracks",
@@ -227,7 +227,7 @@ fn table(arm: &ControlledArm) -> Vec<Variable<M>> {
     let rad_s2 = Some("rad/s2");
     let nm = Some("N.m");
     let mut t = vec![
-        V::parameter(1, "method", "Controller: ismc, rism, fism, rfism, fismsc, rfismsc", Access::enumeration(&METHOD, |m: &M| m.state.ints.method, |m: &mut M, v| m.state.ints.method = v)),
+        V::parameter(1, "method", format!("Controller (Integer, not Enumeration: every master can set it): {}", METHOD.legend()), Access::integer(|m: &M| m.state.ints.method, |m: &mut M, v| m.state.ints.method = v)),
         V::parameter(2, "sample_time", "Sample time dt; every fmi2DoStep must have h = sample_time", real!(s, |m| m.state.config.sample_time)),
         V::parameter(3, "lambda", "lambda of the exponential reaching law", real!(rad_s2, |m| m.state.config.lambda)),
         V::parameter(4, "k", "k of the reaching laws", real!(per_s, |m| m.state.config.k)),
@@ -238,8 +238,8 @@ fn table(arm: &ControlledArm) -> Vec<Variable<M>> {
         V::parameter(9, "learning_gain", "Iterative learning gain L", real!(per_s, |m| m.state.config.learning_gain)),
         V::parameter(10, "trial_length", "Trial length T; 0 = one endless trial, no learning", real!(s, |m| m.state.config.trial_length)),
         V::parameter(11, "model_scale", "rho: the nominal model is rho mj_inverse of the nominal MJCF; 1 = that model exactly", real!(None, |m| m.state.model_scale)),
-        V::parameter(12, "reference", "Reference: sine, step (parameters per joint) or external (inputs qd_*)", Access::enumeration(&REFERENCE, |m: &M| m.state.ints.reference, |m: &mut M, v| m.state.ints.reference = v)),
-        V::parameter(13, "fractional_method", "Fractional operator discretisation", Access::enumeration(&FRACTIONAL_METHOD, |m: &M| m.state.ints.fractional_method, |m: &mut M, v| m.state.ints.fractional_method = v)),
+        V::parameter(12, "reference", format!("Reference (sine and step: the parameters per joint; external: the inputs qd_*): {}", REFERENCE.legend()), Access::integer(|m: &M| m.state.ints.reference, |m: &mut M, v| m.state.ints.reference = v)),
+        V::parameter(13, "fractional_method", format!("Fractional operator discretisation: {}", FRACTIONAL_METHOD.legend()), Access::integer(|m: &M| m.state.ints.fractional_method, |m: &mut M, v| m.state.ints.fractional_method = v)),
         V::parameter(14, "memory_length", "Window in samples for short_memory", Access::integer(|m: &M| m.state.ints.memory_length, |m: &mut M, v| m.state.ints.memory_length = v)),
         V::parameter(15, "oustaloup_low", "Lower band edge of the Oustaloup filter", real!(rad_s, |m| m.state.config.fractional.oustaloup_low)),
         V::parameter(16, "oustaloup_high", "Upper band edge of the Oustaloup filter", real!(rad_s, |m| m.state.config.fractional.oustaloup_high)),
@@ -322,7 +322,10 @@ impl Model for ArmControllerModel {
     }
 
     fn enum_types(&self) -> Vec<&'static EnumType> {
-        vec![&METHOD, &REFERENCE, &FRACTIONAL_METHOD]
+        // `method`, `reference` and `fractional_method` are Integers numbering these items, as in the
+        // two-link controller FMU (libcosim/OSP ignores Enumeration variables); the items are listed in
+        // the variables' descriptions.
+        Vec::new()
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {
