@@ -1,6 +1,6 @@
 //! Iterative learning across trials: the "iterative" in every method (SPEC §3).
 
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::linalg::Vec2;
 
@@ -75,6 +75,152 @@ impl IterativeLearning {
     /// The whole learned feed-forward, one entry per sample.
     pub fn profile(&self) -> &[Vec2] {
         &self.feedforward
+    }
+}
+
+/// [`IterativeLearning`] for n joints (the n-joint [`crate::ArmController`]'s): the same update,
+/// one learning array per joint, stored sample-major (the n joints of sample t_n side by side, so a
+/// sample reads one contiguous row). Serialised as one row per sample (`feedforward: [[a_1, …, a_n], …]`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArmLearning {
+    gain: f64,
+    joints: usize,
+    feedforward: Vec<f64>,
+    surface: Vec<f64>,
+}
+
+impl ArmLearning {
+    /// Learning for `joints` joints over trials of `samples` samples with gain `L` [1/s].
+    /// Failed allocations are reported as an error naming the size (as [`IterativeLearning::try_new`]).
+    pub fn try_new(gain: f64, joints: usize, samples: usize) -> crate::error::Result<Self> {
+        let len = joints.saturating_mul(samples);
+        let zeros = |what: &str| -> crate::error::Result<Vec<f64>> {
+            let mut v = Vec::new();
+            v.try_reserve_exact(len).map_err(|_| {
+                crate::error::Error::invalid("trial_length", format!("{samples} samples of {joints} joints"), format!("a trial whose {what} profile fits in memory"))
+            })?;
+            v.resize(len, 0.0);
+            Ok(v)
+        };
+        Ok(ArmLearning { gain, joints, feedforward: zeros("feed-forward")?, surface: zeros("surface")? })
+    }
+
+    /// Samples per trial (0: no learning, e.g. one endless trial).
+    pub fn samples(&self) -> usize {
+        self.feedforward.len().checked_div(self.joints).unwrap_or(0)
+    }
+
+    /// Number of joints.
+    pub fn joints(&self) -> usize {
+        self.joints
+    }
+
+    /// a_ff,k(t_n) of every joint for the running trial; `None` beyond the trial's length (read as 0).
+    #[inline]
+    pub fn feedforward_row(&self, n: usize) -> Option<&[f64]> {
+        self.feedforward.get(n * self.joints..(n + 1) * self.joints)
+    }
+
+    /// Row `n` of the feed-forward (to read) and of the recorded surface (to fill) at once; `None`
+    /// beyond the trial's length.
+    #[inline]
+    pub fn rows(&mut self, n: usize) -> (Option<&[f64]>, Option<&mut [f64]>) {
+        let range = n * self.joints..(n + 1) * self.joints;
+        (self.feedforward.get(range.clone()), self.surface.get_mut(range))
+    }
+
+    /// Remember s_k(t_n) of every joint for the next update (ignored beyond the trial's length or for
+    /// a row of another length).
+    #[inline]
+    pub fn record(&mut self, n: usize, s: &[f64]) {
+        let joints = self.joints;
+        if let Some(slot) = self.surface.get_mut(n * joints..(n + 1) * joints) {
+            if slot.len() == s.len() {
+                slot.copy_from_slice(s);
+            }
+        }
+    }
+
+    /// End of a trial: `a_ff ← a_ff + L s`, and clear the recorded surface (a sample that a shortened
+    /// trial never reached contributes 0).
+    pub fn end_trial(&mut self) {
+        for (ff, s) in self.feedforward.iter_mut().zip(self.surface.iter_mut()) {
+            *ff += self.gain * *s;
+            *s = 0.0;
+        }
+    }
+
+    /// Same gain, joints and length as `reference`, with a recorded surface of that length too.
+    pub fn same_learning_as(&self, reference: &ArmLearning) -> bool {
+        self.gain.to_bits() == reference.gain.to_bits()
+            && self.joints == reference.joints
+            && self.feedforward.len() == reference.feedforward.len()
+            && self.surface.len() == self.feedforward.len()
+    }
+
+    /// The whole learned feed-forward, `joints` values per sample, sample-major.
+    pub fn profile(&self) -> &[f64] {
+        &self.feedforward
+    }
+
+}
+
+/// `values` as one row of `width` per sample.
+struct Rows<'a>(&'a [f64], usize);
+
+impl Serialize for Rows<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.0.chunks(self.1.max(1)))
+    }
+}
+
+impl Serialize for ArmLearning {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct Saved<'a> {
+            gain: f64,
+            joints: usize,
+            feedforward: Rows<'a>,
+            surface: Rows<'a>,
+        }
+        Saved {
+            gain: self.gain,
+            joints: self.joints,
+            feedforward: Rows(&self.feedforward, self.joints),
+            surface: Rows(&self.surface, self.joints),
+        }
+        .serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for ArmLearning {
+    /// Rows of `joints` values each (else an error naming the row), flattened.
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct Saved {
+            gain: f64,
+            joints: usize,
+            feedforward: Vec<Vec<f64>>,
+            surface: Vec<Vec<f64>>,
+        }
+        let saved = Saved::deserialize(d)?;
+        let flatten = |what: &str, rows: Vec<Vec<f64>>| -> Result<Vec<f64>, D::Error> {
+            if let Some((n, row)) = rows.iter().enumerate().find(|(_, r)| r.len() != saved.joints) {
+                return Err(serde::de::Error::custom(format!(
+                    "learning {what} row {n} has {} values, expected one per joint ({})",
+                    row.len(),
+                    saved.joints
+                )));
+            }
+            Ok(rows.into_iter().flatten().collect())
+        };
+        Ok(ArmLearning {
+            gain: saved.gain,
+            joints: saved.joints,
+            feedforward: flatten("feedforward", saved.feedforward)?,
+            surface: flatten("surface", saved.surface)?,
+        })
     }
 }
 

@@ -169,3 +169,5 @@ impl Experiment {
         Ok(())
     }
 }
+
+pub mod arm;
