@@ -18,6 +18,8 @@
 //!
 //! The library knows nothing of FMI, Python, files or plotting: the workspace's `fosmc-report` crate
 //! (`report/`: the `fosmc` command, tables, CSV, figures) and the `fmu/` crates adapt it.
+#![forbid(unsafe_code)] // the inner loops that need `unsafe` (CPU dispatch) are the fosmc-kernels crate
+
 
 pub mod controller;
 pub mod error;

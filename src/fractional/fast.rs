@@ -73,7 +73,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::grunwald::grunwald_letnikov_weights;
-use super::kernels::{dot_reversed, update_modes};
+use fosmc_kernels::{dot_reversed, update_modes};
 use super::quadrature::gauss_legendre;
 
 /// Lags summed directly with the recursion weights (the current sample included).
@@ -184,7 +184,7 @@ impl FastConvolution {
         self.scale * (direct + self.update_tail(leaving))
     }
 
-    /// y_k ← (y_k - d_k y_k) + x_(n-J) for every mode, then Σ_k C_k y_k (fixed order: `kernels.rs`).
+    /// y_k ← (y_k - d_k y_k) + x_(n-J) for every mode, then Σ_k C_k y_k (fixed order: `fosmc-kernels`).
     #[inline]
     fn update_tail(&mut self, leaving: f64) -> f64 {
         update_modes(&self.decay, &self.coefficients, &mut self.modes, leaving)

@@ -1,6 +1,6 @@
 use serde::{Deserialize, Serialize};
 
-use super::kernels::{dot_reversed, dot_reversed_pair};
+use fosmc_kernels::{dot_reversed, dot_reversed_pair};
 
 /// Grünwald–Letnikov weights w_0..w_{n-1} by the recursion `w_j = w_{j-1} (1 - (α + 1)/j)` (SPEC §3: the
 /// recursion, not Gamma ratios, so no overflow for long histories).

@@ -14,7 +14,6 @@
 
 mod fast;
 mod grunwald;
-mod kernels;
 mod oustaloup;
 mod quadrature;
 
@@ -223,7 +222,7 @@ impl FractionalDerivative {
 
     /// `[a.push(xa), b.push(xb)]`, bit for bit. Two full-memory (or equally windowed) Grünwald–Letnikov
     /// operators of one order and history length — the two joints of a controller — are summed in one
-    /// interleaved pass, about twice the throughput of two pushes (`kernels.rs`).
+    /// interleaved pass, about twice the throughput of two pushes (the `fosmc-kernels` crate).
     #[inline]
     pub fn push_pair(a: &mut FractionalDerivative, b: &mut FractionalDerivative, xa: f64, xb: f64) -> [f64; 2] {
         match (&mut a.kernel, &mut b.kernel) {

@@ -1,10 +1,14 @@
-//! The two inner loops of the fractional operators, compiled three times — for AVX-512, AVX2 and the
+//! # fosmc-kernels — the inner loops of the fractional operators
+//!
+//! The two inner loops of `fosmc`'s fractional operators, compiled three times — for AVX-512, AVX2 and the
 //! x86-64 baseline (SSE2) — and chosen once per call by run-time CPU detection. Every variant performs the
 //! same IEEE operations in the same order (eight accumulators, no fused multiply-add, which Rust never
 //! forms on its own), so the results are bit-identical whatever the CPU; only the vector width changes.
 //!
-//! This file holds the control library's only `unsafe`: calling a `#[target_feature]` function, each
-//! call guarded by `is_x86_feature_detected!` for exactly that feature. It is worth it for the paired
+//! They live in a crate of their own because of one `unsafe`: calling a `#[target_feature]` function, each
+//! call guarded by `is_x86_feature_detected!` for exactly that feature. The control library itself
+//! forbids `unsafe` (`#![forbid(unsafe_code)]`); the project's `unsafe` lives in the FFI layers and here,
+//! where it can be audited in one page. It is worth it for the paired
 //! direct sums: a controller sample of FISMSC takes 1.75 µs with AVX-512 against 3.5 µs with SSE2
 //! (fastest of three criterion rounds side by side); the exponential modes gain nothing measurable.
 
@@ -129,7 +133,7 @@ dispatch!(modes_body, modes_avx512, modes_avx2, (d: &[f64], c: &[f64], y: &mut [
 
 /// `Σ_j w[j] · newest_last[len-1-j]` (see [`dot_reversed_body`]); the same bits on every CPU.
 #[inline]
-pub(super) fn dot_reversed(w: &[f64], newest_last: &[f64]) -> f64 {
+pub fn dot_reversed(w: &[f64], newest_last: &[f64]) -> f64 {
     match isa() {
         // SAFETY: the CPU has the instruction set the function was compiled for (detected above).
         #[cfg(target_arch = "x86_64")]
@@ -143,7 +147,7 @@ pub(super) fn dot_reversed(w: &[f64], newest_last: &[f64]) -> f64 {
 /// `[dot_reversed(w, first), dot_reversed(w, second)]`, bit for bit, in one interleaved pass
 /// (`first.len() == second.len()`).
 #[inline]
-pub(super) fn dot_reversed_pair(w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2] {
+pub fn dot_reversed_pair(w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2] {
     match isa() {
         // SAFETY: as in `dot_reversed`.
         #[cfg(target_arch = "x86_64")]
@@ -156,7 +160,7 @@ pub(super) fn dot_reversed_pair(w: &[f64], first: &[f64], second: &[f64]) -> [f6
 
 /// Update the exponential modes with `x` and return `Σ_k c_k y_k` (see [`modes_body`]).
 #[inline]
-pub(super) fn update_modes(d: &[f64], c: &[f64], y: &mut [f64], x: f64) -> f64 {
+pub fn update_modes(d: &[f64], c: &[f64], y: &mut [f64], x: f64) -> f64 {
     match isa() {
         // SAFETY: as in `dot_reversed`.
         #[cfg(target_arch = "x86_64")]
