@@ -8,6 +8,7 @@ use fmu_glue::model::Model;
 use fmu_glue::package::{build_fmu, platform_folder, ArchiveFile, Contents};
 
 use crate::assets::referenced_files;
+use crate::controller_model::ArmControllerModel;
 use crate::model::{MujocoModel, Options, MODEL_FILE, OPTIONS_FILE};
 
 /// What the packager needs besides the MJCF.
@@ -117,23 +118,31 @@ pub const CONTROLLER_OVERVIEW: &str = include_str!("controller_overview.md");
 /// controller cannot drive, or a nominal model of other joints, is refused), then the staged copy is
 /// instantiated as `fmi2Instantiate` will.
 pub fn package_controller(mjcf: &Path, nominal: Option<&Path>, inputs: &Inputs, out: &Path) -> Result<PathBuf, String> {
-    use crate::controller_model::{ArmControllerModel, Options as ControllerOptions, MODEL_FILE as ARM_FILE, OPTIONS_FILE as CONTROLLER_OPTIONS};
     ArmControllerModel::from_mjcf(mjcf, nominal)?;
     let staging = tempfile::tempdir().map_err(|e| format!("cannot create a staging folder: {e}"))?;
     let resources = staging.path().join("resources");
-    let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let nominal_rel = nominal.map(|n| format!("nominal/{}", name(n)));
-    let options = ControllerOptions { source: name(mjcf), nominal: nominal_rel.clone() };
-    let mut extra = Vec::new();
-    stage_file(&resources, Path::new(CONTROLLER_OPTIONS), serde_json::to_vec_pretty(&options).map_err(|e| e.to_string())?, &mut extra)?;
-    stage_mjcf(mjcf, &resources, Path::new(ARM_FILE), &[ARM_FILE, CONTROLLER_OPTIONS, "nominal"], &mut extra)?;
-    if let (Some(n), Some(rel)) = (nominal, &nominal_rel) {
-        stage_mjcf(n, &resources, Path::new(rel), &[], &mut extra)?;
-    }
+    let mut extra = stage_controller_resources(mjcf, nominal, &resources)?;
     let model = ArmControllerModel::instantiate(Some(&resources)).map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
     extra.extend(mujoco_files(inputs)?);
     let contents = Contents { library: &inputs.library, overview: CONTROLLER_OVERVIEW, license: LICENSE, extra: &extra };
     build_fmu(&model, contents, out)
+}
+
+/// Stage the arm controller FMU's `resources/` for the arm `mjcf` (and the separate `nominal` MJCF, under
+/// `nominal/`) into `dir`: the arm as `model.xml`, every file they name, and the options. Returns the
+/// archive entries.
+pub fn stage_controller_resources(mjcf: &Path, nominal: Option<&Path>, dir: &Path) -> Result<Vec<ArchiveFile>, String> {
+    use crate::controller_model::{Options as ControllerOptions, MODEL_FILE as ARM_FILE, OPTIONS_FILE as CONTROLLER_OPTIONS};
+    let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let nominal_rel = nominal.map(|n| format!("nominal/{}", name(n)));
+    let options = ControllerOptions { source: name(mjcf), nominal: nominal_rel.clone() };
+    let mut extra = Vec::new();
+    stage_file(dir, Path::new(CONTROLLER_OPTIONS), serde_json::to_vec_pretty(&options).map_err(|e| e.to_string())?, &mut extra)?;
+    stage_mjcf(mjcf, dir, Path::new(ARM_FILE), &[ARM_FILE, CONTROLLER_OPTIONS, "nominal"], &mut extra)?;
+    if let (Some(n), Some(rel)) = (nominal, &nominal_rel) {
+        stage_mjcf(n, dir, Path::new(rel), &[], &mut extra)?;
+    }
+    Ok(extra)
 }
 
 /// Marker before the generated README section.
