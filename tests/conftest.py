@@ -33,6 +33,9 @@ METHODS = ("ismc", "rism", "fism", "rfism", "fismsc", "rfismsc")
 DT = 1e-3
 SAMPLES_PER_TRIAL = 5000
 TRIALS = 10
+# What a closed-loop container connects: the plant's measurement into the controller, the torque back.
+CONTAINER_STATE = ("q1", "q2", "dq1", "dq2")
+CONTAINER_TORQUE = ("tau1", "tau2")
 
 
 def _cargo(*args: str) -> None:
@@ -257,4 +260,55 @@ def mujoco_fmu(fmu_paths) -> Path:
     _cargo("build", "--release", "--quiet", "-p", "fosmc-mujoco-fmu")
     out = FMU_DIR / "fosmc_mujoco.fmu"
     package_mujoco_fmu(REPO / "models" / "two_link_arm.xml", out, "--plant-compat")
+    return out
+
+
+def fmpy_container(out: Path, controller: Path, plant: Path, stop: float, controller_parameters=()) -> Path:
+    """fmpy's container FMU (default settings) of `plant` and `controller`: connections plant → controller
+    (q1, q2, dq1, dq2) first, then controller → plant (tau1, tau2); container outputs q1, q2 (plant) and
+    tau1, tau2 (controller), and each `(name, start)` of `controller_parameters` exposed as an Integer
+    parameter of the controller. Two workarounds of fmpy 0.3.32's builder: it writes the FMI 2 type `Real`,
+    which its own runtime refuses (it wants `Float64`), and its runtime reserves value reference 0 for
+    time, so `time` is declared first."""
+    import tempfile
+    import uuid
+
+    import attrs
+    from fmpy.container_fmu.cli import create_container_fmu
+    from fmpy.container_fmu.config import Component, Configuration, Connection
+    from fmpy.model_description import CoSimulation, DefaultExperiment, ModelDescription, ModelVariable, Unknown
+
+    cmd, pmd = read_model_description(str(controller)), read_model_description(str(plant))
+    cv, pv = {v.name: v for v in cmd.modelVariables}, {v.name: v for v in pmd.modelVariables}
+    ctrl = Component(name="controller", filename=controller, modelDescription=cmd)
+    arm = Component(name="plant", filename=plant, modelDescription=pmd)
+    md = ModelDescription(fmiVersion="2.0", modelName=out.stem, instantiationToken=f"{{{uuid.uuid4()}}}")
+    md.coSimulation = CoSimulation(modelIdentifier="container_fmu", fixedInternalStepSize=DT)
+    md.defaultExperiment = DefaultExperiment(startTime=0.0, stopTime=stop, stepSize=DT)
+    variables = [ModelVariable(name="time", type="Real", causality="independent", variability="continuous")]
+    mappings = {}
+
+    def expose(name, type_, causality, variability, component, target, start=None):
+        v = ModelVariable(name=name, type=type_, causality=causality, variability=variability)
+        v.start = start
+        variables.append(v)
+        mappings[v] = [(component, target)]
+
+    for name, start in controller_parameters:
+        expose(name, "Integer", "parameter", "fixed", ctrl, cv[name], start=str(start))
+    for n in ("q1", "q2"):
+        expose(n, "Real", "output", "continuous", arm, pv[n])
+    for n in CONTAINER_TORQUE:
+        expose(n, "Real", "output", "continuous", ctrl, cv[n])
+    md.modelVariables = variables
+    md.outputs = [Unknown(index=i + 1, variable=v) for i, v in enumerate(variables) if v.causality == "output"]
+
+    def f64(v):
+        return attrs.evolve(v, type="Float64")
+
+    connections = [Connection(arm, [f64(pv[n])], ctrl, [f64(cv[n])]) for n in CONTAINER_STATE]
+    connections += [Connection(ctrl, [f64(cv[n])], arm, [f64(pv[n])]) for n in CONTAINER_TORQUE]
+    config = Configuration(parallelDoStep=False, modelDescription=md, components=[arm, ctrl],
+                           connections=connections, variableMappings=mappings)
+    create_container_fmu(config, Path(tempfile.mkdtemp(dir=out.parent)), out)
     return out

@@ -31,20 +31,13 @@ from __future__ import annotations
 
 import ctypes
 import subprocess
-import tempfile
-import uuid
 from pathlib import Path
 
-import attrs
 import fmpy
 import numpy as np
 import pytest
-from fmpy import read_model_description
-from fmpy.container_fmu.cli import create_container_fmu
-from fmpy.container_fmu.config import Component, Configuration, Connection
-from fmpy.model_description import CoSimulation, DefaultExperiment, ModelDescription, ModelVariable, Unknown
 
-from conftest import DT, FOSMC, FMU_DIR, METHODS, SAMPLES_PER_TRIAL, TRIALS, _cargo, items_of
+from conftest import DT, FOSMC, FMU_DIR, METHODS, SAMPLES_PER_TRIAL, TRIALS, _cargo, fmpy_container, items_of
 
 STATE = ("q1", "q2", "dq1", "dq2")
 TORQUE = ("tau1", "tau2")
@@ -77,46 +70,6 @@ def native(tmp_path_factory):
     return get
 
 
-def fmpy_container(out: Path, controller: Path, plant: Path) -> Path:
-    """fmpy's container FMU of plant and controller, default settings, connections plant → controller first.
-    Container variables: `method` (Integer parameter → the controller's `method`), outputs q1, q2 (plant)
-    and tau1, tau2 (controller)."""
-    cmd, pmd = read_model_description(str(controller)), read_model_description(str(plant))
-    cv, pv = {v.name: v for v in cmd.modelVariables}, {v.name: v for v in pmd.modelVariables}
-    ctrl = Component(name="controller", filename=controller, modelDescription=cmd)
-    arm = Component(name="plant", filename=plant, modelDescription=pmd)
-    md = ModelDescription(fmiVersion="2.0", modelName="fosmc_loop", instantiationToken=f"{{{uuid.uuid4()}}}")
-    md.coSimulation = CoSimulation(modelIdentifier="container_fmu", fixedInternalStepSize=DT)
-    md.defaultExperiment = DefaultExperiment(startTime=0.0, stopTime=STOP, stepSize=DT)
-    # Value reference 0 is the runtime's time: declare it first so that the others line up.
-    variables = [ModelVariable(name="time", type="Real", causality="independent", variability="continuous")]
-    mappings = {}
-
-    def expose(name, type_, causality, variability, component, target, start=None):
-        v = ModelVariable(name=name, type=type_, causality=causality, variability=variability)
-        v.start = start
-        variables.append(v)
-        mappings[v] = [(component, target)]
-
-    expose("method", "Integer", "parameter", "fixed", ctrl, cv["method"], start="1")
-    for n in ("q1", "q2"):
-        expose(n, "Real", "output", "continuous", arm, pv[n])
-    for n in TORQUE:
-        expose(n, "Real", "output", "continuous", ctrl, cv[n])
-    md.modelVariables = variables
-    md.outputs = [Unknown(index=i + 1, variable=v) for i, v in enumerate(variables) if v.causality == "output"]
-
-    def f64(v):  # the runtime's name of an FMI 2 Real (the builder would write "Real", which it refuses)
-        return attrs.evolve(v, type="Float64")
-
-    connections = [Connection(arm, [f64(pv[n])], ctrl, [f64(cv[n])]) for n in STATE]
-    connections += [Connection(ctrl, [f64(cv[n])], arm, [f64(pv[n])]) for n in TORQUE]
-    config = Configuration(parallelDoStep=False, modelDescription=md, components=[arm, ctrl],
-                           connections=connections, variableMappings=mappings)
-    create_container_fmu(config, Path(tempfile.mkdtemp(dir=out.parent)), out)
-    return out
-
-
 def toolbox_container(out: Path, sequential: bool, mt: bool = False) -> Path:
     """fmu-manipulation-toolbox's container of controller and plant (embedded in that order), explicit links
     q → controller, tau → plant; `method` exposed as an input, q1, q2, tau1, tau2 as outputs."""
@@ -143,7 +96,7 @@ def toolbox_container(out: Path, sequential: bool, mt: bool = False) -> Path:
 def containers(fmu_paths, tmp_path_factory) -> dict[str, Path]:
     root = tmp_path_factory.mktemp("containers")
     return {
-        "fmpy": fmpy_container(root / "fmpy_loop.fmu", fmu_paths["controller"], fmu_paths["plant"]),
+        "fmpy": fmpy_container(root / "fmpy_loop.fmu", fmu_paths["controller"], fmu_paths["plant"], STOP, [("method", 1)]),
         "toolbox-sequential": toolbox_container(root / "toolbox_sequential.fmu", sequential=True),
         "toolbox-default": toolbox_container(root / "toolbox_default.fmu", sequential=False),
         "toolbox-mt": toolbox_container(root / "toolbox_mt.fmu", sequential=False, mt=True),

@@ -18,11 +18,9 @@ import os
 import subprocess
 import sys
 import tempfile
-import uuid
 import zipfile
 from pathlib import Path
 
-import attrs
 import fmpy
 import mujoco
 import numpy as np
@@ -33,7 +31,7 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
 import cosim
-from conftest import DT, capturing_callbacks, package_mujoco_fmu as package
+from conftest import DT, capturing_callbacks, fmpy_container, package_mujoco_fmu as package
 
 LIBMUJOCO = "libmujoco.so.3.17.0"
 TOL = 1e-12
@@ -152,43 +150,6 @@ def test_a_master_without_mujoco_runs_it(mujoco_fmu, tmp_path):
 CONTAINER_TRIALS = 2
 
 
-def container_of(out: Path, controller: Path, plant: Path) -> Path:
-    """fmpy's container FMU (default settings) of plant and controller: connections plant → controller (q,
-    dq), then controller → plant (tau); container outputs q1, q2 (plant) and tau1, tau2 (controller).
-    fmpy 0.3.32's builder writes the FMI 2 type `Real` that its runtime refuses (it wants `Float64`) and its
-    runtime reserves value reference 0 for time: connectors are passed as Float64, `time` is declared first."""
-    from fmpy.container_fmu.cli import create_container_fmu
-    from fmpy.container_fmu.config import Component, Configuration, Connection
-    from fmpy.model_description import CoSimulation, DefaultExperiment, ModelDescription, ModelVariable, Unknown
-
-    cmd, pmd = read_model_description(str(controller)), read_model_description(str(plant))
-    cv, pv = {v.name: v for v in cmd.modelVariables}, {v.name: v for v in pmd.modelVariables}
-    ctrl = Component(name="controller", filename=controller, modelDescription=cmd)
-    arm = Component(name="plant", filename=plant, modelDescription=pmd)
-    md = ModelDescription(fmiVersion="2.0", modelName="fosmc_mujoco_loop", instantiationToken=f"{{{uuid.uuid4()}}}")
-    md.coSimulation = CoSimulation(modelIdentifier="container_fmu", fixedInternalStepSize=DT)
-    md.defaultExperiment = DefaultExperiment(startTime=0.0, stopTime=1.0, stepSize=DT)
-    variables = [ModelVariable(name="time", type="Real", causality="independent", variability="continuous")]
-    mappings = {}
-    for name, component, target in [("q1", arm, pv["q1"]), ("q2", arm, pv["q2"]), ("tau1", ctrl, cv["tau1"]),
-                                     ("tau2", ctrl, cv["tau2"])]:
-        v = ModelVariable(name=name, type="Real", causality="output", variability="continuous")
-        variables.append(v)
-        mappings[v] = [(component, target)]
-    md.modelVariables = variables
-    md.outputs = [Unknown(index=i + 1, variable=v) for i, v in enumerate(variables) if v.causality == "output"]
-
-    def f64(v):
-        return attrs.evolve(v, type="Float64")
-
-    connections = [Connection(arm, [f64(pv[n])], ctrl, [f64(cv[n])]) for n in cosim.STATE]
-    connections += [Connection(ctrl, [f64(cv[n])], arm, [f64(pv[n])]) for n in cosim.TORQUE]
-    config = Configuration(parallelDoStep=False, modelDescription=md, components=[arm, ctrl],
-                           connections=connections, variableMappings=mappings)
-    create_container_fmu(config, Path(tempfile.mkdtemp(dir=out.parent)), out)
-    return out
-
-
 def container_schedule(controller: Path, plant: Path, steps: int) -> np.ndarray:
     """The container's schedule with the two FMUs driven from Python: connections once after
     initialisation, then per step both doStep and the connections in their order. Rows: q1, q2 (plant),
@@ -221,7 +182,7 @@ def test_controller_and_mujoco_fmu_in_one_container(mujoco_fmu, tmp_path):
     from Python sample by sample (q within 1e-12 rad, tau within 1e-9 N·m), and the arm restarts at the
     trial boundary inside the container."""
     steps = CONTAINER_TRIALS * 5000
-    container = container_of(tmp_path / "loop.fmu", cosim.CONTROLLER_FMU, mujoco_fmu)
+    container = fmpy_container(tmp_path / "loop.fmu", cosim.CONTROLLER_FMU, mujoco_fmu, stop=1.0)
     r = fmpy.simulate_fmu(str(container), stop_time=steps * DT, output_interval=DT, output=["q1", "q2", "tau1", "tau2"])
     assert len(r) == steps + 1
     ref = container_schedule(cosim.CONTROLLER_FMU, mujoco_fmu, steps)
