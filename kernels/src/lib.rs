@@ -2,7 +2,8 @@
 //!
 //! The two inner loops of `fosmc`'s fractional operators, compiled three times — for AVX-512, AVX2 and the
 //! x86-64 baseline (SSE2) — and chosen once per call by run-time CPU detection. Every variant performs the
-//! same IEEE operations in the same order (eight accumulators, no fused multiply-add, which Rust never
+//! same IEEE operations in the same order (sixteen accumulators for the direct sums, eight for the
+//! exponential modes, no fused multiply-add, which Rust never
 //! forms on its own), so the results are bit-identical whatever the CPU; only the vector width changes.
 //!
 //! They live in a crate of their own because of one `unsafe`: calling a `#[target_feature]` function, each
@@ -12,19 +13,34 @@
 //! direct sums: a controller sample of FISMSC takes 1.75 µs with AVX-512 against 3.5 µs with SSE2
 //! (fastest of three criterion rounds side by side); the exponential modes gain nothing measurable.
 
+/// Independent accumulators of one direct sum: lag j goes to accumulator j mod `LANES`. Sixteen (two
+/// AVX-512 registers, four AVX2 ones) rather than eight, because a sum over a history that fits in L1 is
+/// bound by the latency of its addition chains, not by the loads: one sum of 1000 lags took 0.55× the
+/// time of the eight-chain loop, and 0.75× over 5000 lags, where the L2 bandwidth starts to bound it
+/// (`reproduce`'s histories grow to 5000; measured side by side on this machine).
+const LANES: usize = 16;
+
+/// The fixed tree that combines the accumulators: lanes i and i + 8, then the eight-lane tree.
+#[inline(always)]
+fn combine(acc: &[f64; LANES]) -> f64 {
+    let a = |i: usize| acc[i] + acc[i + 8];
+    ((a(0) + a(4)) + (a(1) + a(5))) + ((a(2) + a(6)) + (a(3) + a(7)))
+}
+
 /// `Σ_j w[j] · newest_last[len-1-j]`: the convolution of the weights with the history read newest-first
-/// (`w.len() ≥ newest_last.len()`). Eight independent accumulators, combined in a fixed tree.
+/// (`w.len() ≥ newest_last.len()`). [`LANES`] independent accumulators over the full chunks, combined in
+/// a fixed tree, then the lags of the last partial chunk in order.
 #[inline(always)]
 fn dot_reversed_body(w: &[f64], newest_last: &[f64]) -> f64 {
     let n = newest_last.len();
     let w = &w[..n];
-    let mut acc = [0.0f64; 8];
-    let wc = w.chunks_exact(8);
-    let hc = newest_last.rchunks_exact(8);
+    let mut acc = [0.0f64; LANES];
+    let wc = w.chunks_exact(LANES);
+    let hc = newest_last.rchunks_exact(LANES);
     let (wr, hr) = (wc.remainder(), hc.remainder());
     for (a, b) in wc.zip(hc) {
-        for i in 0..8 {
-            acc[i] += a[i] * b[7 - i];
+        for i in 0..LANES {
+            acc[i] += a[i] * b[LANES - 1 - i];
         }
     }
     // hr holds the oldest samples (the front of the history); wr the largest lags.
@@ -32,24 +48,24 @@ fn dot_reversed_body(w: &[f64], newest_last: &[f64]) -> f64 {
     for (i, a) in wr.iter().enumerate() {
         tail += a * hr[hr.len() - 1 - i];
     }
-    ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail
+    combine(&acc) + tail
 }
 
 /// Two [`dot_reversed_body`] sums with the same weights over two histories of one length, interleaved so
-/// that sixteen independent accumulator chains run at once (one sum alone is bound by the latency of its
-/// eight chains). Each sum performs exactly the operations of [`dot_reversed_body`], in its order.
+/// that twice as many independent accumulator chains run at once and the weights are loaded once. Each
+/// sum performs exactly the operations of [`dot_reversed_body`], in its order.
 #[inline(always)]
 fn dot_reversed_pair_body(w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2] {
     let n = first.len();
     let (w, second) = (&w[..n], &second[..n]);
-    let mut acc = [[0.0f64; 8]; 2];
-    let wc = w.chunks_exact(8);
-    let (hc, gc) = (first.rchunks_exact(8), second.rchunks_exact(8));
+    let mut acc = [[0.0f64; LANES]; 2];
+    let wc = w.chunks_exact(LANES);
+    let (hc, gc) = (first.rchunks_exact(LANES), second.rchunks_exact(LANES));
     let (wr, hr, gr) = (wc.remainder(), hc.remainder(), gc.remainder());
     for ((a, b), c) in wc.zip(hc).zip(gc) {
-        for i in 0..8 {
-            acc[0][i] += a[i] * b[7 - i];
-            acc[1][i] += a[i] * c[7 - i];
+        for i in 0..LANES {
+            acc[0][i] += a[i] * b[LANES - 1 - i];
+            acc[1][i] += a[i] * c[LANES - 1 - i];
         }
     }
     let mut tail = [0.0f64; 2];
@@ -57,10 +73,9 @@ fn dot_reversed_pair_body(w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2] 
         tail[0] += a * hr[hr.len() - 1 - i];
         tail[1] += a * gr[gr.len() - 1 - i];
     }
-    [0, 1].map(|k| {
-        let acc = &acc[k];
-        ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail[k]
-    })
+    // (Written as a map: the two-element array literal made LLVM vectorize the loop above 128 bits wide
+    // only, at half the speed.)
+    [0, 1].map(|k| combine(&acc[k]) + tail[k])
 }
 
 /// The exponential modes of `fast.rs`: `y_k ← (y_k - d_k y_k) + x` for every k, then `Σ_k c_k y_k`
@@ -174,6 +189,34 @@ pub fn update_modes(d: &[f64], c: &[f64], y: &mut [f64], x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The order of summation the doc comments state, written out plainly: lag j into accumulator
+    /// j mod 16 over the full chunks, the tree, then the lags of the partial chunk in order.
+    fn documented_order(w: &[f64], newest_last: &[f64]) -> f64 {
+        let n = newest_last.len();
+        let full = n / LANES * LANES;
+        let mut acc = [0.0f64; LANES];
+        for j in 0..full {
+            acc[j % LANES] += w[j] * newest_last[n - 1 - j];
+        }
+        let a: Vec<f64> = (0..8).map(|i| acc[i] + acc[i + 8]).collect();
+        let mut sum = ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]));
+        let mut tail = 0.0;
+        for j in full..n {
+            tail += w[j] * newest_last[n - 1 - j];
+        }
+        sum += tail;
+        sum
+    }
+
+    #[test]
+    fn the_sum_runs_in_the_documented_order() {
+        let data: Vec<f64> = (0..600).map(|j| ((j as f64) * 0.7312).sin() * (1.0 + (j % 7) as f64)).collect();
+        for n in 0..300 {
+            let (w, h) = (&data[..n], &data[300..300 + n]);
+            assert_eq!(dot_reversed(w, h).to_bits(), documented_order(w, h).to_bits(), "n = {n}");
+        }
+    }
 
     /// Every compiled variant gives the same bits as the baseline on the same inputs, and the paired sum
     /// the bits of two single sums (rough data, every length 0..300 so that every remainder path runs).

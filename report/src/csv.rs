@@ -1,9 +1,13 @@
-//! CSV output, streamed through the `csv` crate into a `BufWriter` (no file is built in memory first).
-//! Floats are written in the shortest form that reads back to the same f64 (ryu), so the files are exact
-//! and byte-identical from run to run.
+//! CSV output, streamed row by row into a `BufWriter` (no file is built in memory first). Floats are
+//! written in the shortest form that reads back to the same f64 (zmij: the same digits as ryu, ~1.5×
+//! faster on the trajectory files), so the files are exact and byte-identical from run to run.
+//!
+//! No field ever needs quoting (numbers and method names), so the rows are written directly rather
+//! than through a general CSV writer: on `reproduce`'s 5.1 M trajectory cells the `csv` crate's
+//! per-field checks cost about a fifth of the formatting.
 
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{BufWriter, Write};
 use std::path::Path;
 
 use super::Comparison;
@@ -16,48 +20,70 @@ pub const STEP_METRICS_HEADER: &str = "method,joint,overshoot_pct,rise_time_s,se
 /// Columns of a trajectory file: one row per trial and sample.
 pub const TRAJECTORY_HEADER: &str = "trial,t,q1,q2,dq1,dq2,qd1,qd2,e1,e2,de1,de2,s1,s2,u1,u2,f_hat1,f_hat2";
 
-/// Bytes of the buffer between the CSV writer and the file.
+/// Bytes of the buffer between the rows and the file.
 const BUFFER: usize = 1 << 17;
 
-/// A CSV writer whose records are written field by field; floats in shortest round-trip form.
+/// A CSV file written row by row: cells separated by commas, rows ended by `\n`; floats in shortest
+/// round-trip form. Cells must not contain commas, quotes or line breaks (none of ours do). A row is
+/// gathered in a small buffer and handed to the file's buffer whole (a `write_all` per cell made the
+/// copying cost as much as the formatting).
 struct Rows {
-    csv: ::csv::Writer<BufWriter<File>>,
-    ryu: ryu::Buffer,
+    file: BufWriter<File>,
+    row: Vec<u8>,
+    /// Cells in `row` so far (an empty first cell leaves `row` empty, so the count is kept apart).
+    cells: usize,
+    floats: zmij::Buffer,
 }
 
 impl Rows {
     /// Create `path` and write the header line.
     fn create(path: &Path, header: &str) -> std::io::Result<Rows> {
-        let file = BufWriter::with_capacity(BUFFER, File::create(path)?);
-        // No field ever needs quoting (numbers and method names), so the writer skips the check.
-        let mut csv = ::csv::WriterBuilder::new().has_headers(false).quote_style(::csv::QuoteStyle::Never).from_writer(file);
-        csv.write_record(header.split(','))?;
-        Ok(Rows { csv, ryu: ryu::Buffer::new() })
+        let mut rows = Rows { file: BufWriter::with_capacity(BUFFER, File::create(path)?), row: Vec::with_capacity(512), cells: 0, floats: zmij::Buffer::new() };
+        for cell in header.split(',') {
+            rows.text(cell);
+        }
+        rows.end_row()?;
+        Ok(rows)
     }
 
-    fn text(&mut self, s: &str) -> std::io::Result<()> {
-        Ok(self.csv.write_field(s)?)
+    #[inline]
+    fn separate(&mut self) {
+        if self.cells > 0 {
+            self.row.push(b',');
+        }
+        self.cells += 1;
     }
 
-    fn float(&mut self, v: f64) -> std::io::Result<()> {
-        Ok(self.csv.write_field(self.ryu.format(v))?)
+    #[inline]
+    fn text(&mut self, s: &str) {
+        self.separate();
+        self.row.extend_from_slice(s.as_bytes());
+    }
+
+    #[inline]
+    fn float(&mut self, v: f64) {
+        self.separate();
+        self.row.extend_from_slice(self.floats.format(v).as_bytes());
     }
 
     /// An empty cell for `None`.
-    fn optional(&mut self, v: Option<f64>) -> std::io::Result<()> {
+    fn optional(&mut self, v: Option<f64>) {
         match v {
             Some(v) => self.float(v),
-            None => self.text(""),
+            None => self.separate(),
         }
     }
 
     fn end_row(&mut self) -> std::io::Result<()> {
-        Ok(self.csv.write_record(None::<&[u8]>)?)
+        self.row.push(b'\n');
+        self.file.write_all(&self.row)?;
+        self.row.clear();
+        self.cells = 0;
+        Ok(())
     }
 
     fn finish(self) -> std::io::Result<()> {
-        let file = self.csv.into_inner().map_err(|e| std::io::Error::other(e.to_string()))?;
-        file.into_inner().map_err(|e| e.into_error())?;
+        self.file.into_inner().map_err(|e| e.into_error())?;
         Ok(())
     }
 }
@@ -68,11 +94,11 @@ pub fn write_metrics(path: &Path, cmp: &Comparison) -> std::io::Result<()> {
     for r in &cmp.results {
         for (k, trial) in r.metrics.iter().enumerate() {
             for (j, m) in trial.iter().enumerate() {
-                rows.text(r.method.name())?;
-                rows.text(&(k + 1).to_string())?;
-                rows.text(&(j + 1).to_string())?;
+                rows.text(r.method.name());
+                rows.text(&(k + 1).to_string());
+                rows.text(&(j + 1).to_string());
                 for v in [m.max_abs_e, m.max_abs_de, m.rmse_e, m.tv_u, m.hf_rms_u] {
-                    rows.float(v)?;
+                    rows.float(v);
                 }
                 rows.end_row()?;
             }
@@ -86,12 +112,12 @@ pub fn write_step_metrics(path: &Path, cmp: &Comparison) -> std::io::Result<()> 
     let mut rows = Rows::create(path, STEP_METRICS_HEADER)?;
     for r in &cmp.results {
         for (j, m) in r.step_metrics.iter().enumerate() {
-            rows.text(r.method.name())?;
-            rows.text(&(j + 1).to_string())?;
-            rows.float(m.overshoot_pct)?;
-            rows.optional(m.rise_time)?;
-            rows.optional(m.settling_time)?;
-            rows.float(m.rmse)?;
+            rows.text(r.method.name());
+            rows.text(&(j + 1).to_string());
+            rows.float(m.overshoot_pct);
+            rows.optional(m.rise_time);
+            rows.optional(m.settling_time);
+            rows.float(m.rmse);
             rows.end_row()?;
         }
     }
@@ -110,15 +136,41 @@ pub fn write_trajectories_every(path: &Path, trials: &[TrialRecord], every: usiz
     for tr in trials {
         let trial = tr.trial.to_string();
         for s in tr.samples.iter().step_by(every.max(1)) {
-            rows.text(&trial)?;
+            rows.text(&trial);
             for v in [
                 s.t, s.q[0], s.q[1], s.dq[0], s.dq[1], s.qd[0], s.qd[1], s.e[0], s.e[1], s.de[0], s.de[1], s.s[0], s.s[1],
                 s.u[0], s.u[1], s.f_hat[0], s.f_hat[1],
             ] {
-                rows.float(v)?;
+                rows.float(v);
             }
             rows.end_row()?;
         }
     }
     rows.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Rows;
+
+    /// Cells keep their columns whatever they hold: an empty first cell, text, floats (shortest
+    /// round-trip form, the special values as std prints them), a row per line.
+    #[test]
+    fn rows_keep_their_columns() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.csv");
+        let mut rows = Rows::create(&path, "a,b,c,d").unwrap();
+        rows.optional(None);
+        rows.text("x");
+        rows.float(0.1);
+        rows.float(-1e-7);
+        rows.end_row().unwrap();
+        rows.float(f64::NAN);
+        rows.float(f64::NEG_INFINITY);
+        rows.optional(Some(2.5));
+        rows.optional(None);
+        rows.end_row().unwrap();
+        rows.finish().unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "a,b,c,d\n,x,0.1,-1e-7\nNaN,-inf,2.5,\n");
+    }
 }

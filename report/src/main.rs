@@ -210,10 +210,9 @@ fn run(cli: Cli) -> Result<()> {
             let bar = progress_bar(2 * cfg.methods.len() as u64);
             bar.set_message("experiments");
             let tick = || bar.inc(1);
-            let cmp = report::Comparison::run(&cfg, &tick)?;
-            bar.set_message("writing tables, CSV and figures");
             let options = OutputOptions { figures: !no_figures, trajectories: !no_trajectories };
-            report::write_outputs(&out, &cmp, options)?;
+            // Each trajectory file is written as its experiment ends; the tables and figures follow.
+            let cmp = report::reproduce(&cfg, &out, options, &tick)?;
             bar.finish_and_clear();
             for r in &cmp.results {
                 eprintln!("{}", report::tables::summary_line(r));

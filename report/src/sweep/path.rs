@@ -74,7 +74,7 @@ pub fn set(root: &mut Table, path: &str, value: &Value) -> Result<Value> {
 /// as they are, anything else as inline TOML; quoted when it holds a comma, a quote or a line break.
 pub fn cell(value: &Value) -> String {
     let raw = match value {
-        Value::Float(f) => ryu::Buffer::new().format(*f).to_string(),
+        Value::Float(f) => zmij::Buffer::new().format(*f).to_string(),
         Value::Integer(i) => i.to_string(),
         Value::Boolean(b) => b.to_string(),
         Value::String(s) => s.clone(),

@@ -90,7 +90,7 @@ pub fn prefix(id: usize, method: Method, values: &[Value]) -> String {
 /// for a diverged run one line with the diverging trial, an empty joint, empty metrics and `diverged_at`.
 pub fn format_block(run: &Run, outcome: &RunOutcome) -> String {
     let prefix = prefix(run.id, run.method, &run.values);
-    let mut buf = ryu::Buffer::new();
+    let mut buf = zmij::Buffer::new();
     let mut out = String::new();
     for (k, trial) in outcome.trials.iter().enumerate() {
         for (j, m) in trial.iter().enumerate() {
