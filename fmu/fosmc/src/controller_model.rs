@@ -97,10 +97,24 @@ impl ControllerModel {
     }
 
     /// What the outputs show: the sample the current inputs give (if computed), else the last one.
-    fn out(&self) -> ControlOutput {
+    /// (A reference: each output variable reads one field, and copying the whole output for each cost
+    /// more than the rest of an `fmi2GetReal`.)
+    fn out(&self) -> &ControlOutput {
+        /// The outputs before the first sample: zeros, in trial 1.
+        static BEFORE_THE_FIRST_SAMPLE: ControlOutput = ControlOutput {
+            tau: [0.0; 2],
+            reference: ReferenceSample { qd: [0.0; 2], dqd: [0.0; 2], ddqd: [0.0; 2] },
+            e: [0.0; 2],
+            de: [0.0; 2],
+            s: [0.0; 2],
+            f_hat: [0.0; 2],
+            a_ff: [0.0; 2],
+            trial: 1,
+            sample: 0,
+        };
         match &self.pending {
-            Some(p) if self.fresh_inputs && same_inputs((&p.measurement, &p.external), (&self.measurement, &self.external)) => p.out,
-            _ => self.output.unwrap_or(ControlOutput { trial: 1, ..ControlOutput::default() }),
+            Some(p) if self.fresh_inputs && same_inputs((&p.measurement, &p.external), (&self.measurement, &self.external)) => &p.out,
+            _ => self.output.as_ref().unwrap_or(&BEFORE_THE_FIRST_SAMPLE),
         }
     }
 

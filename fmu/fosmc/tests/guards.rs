@@ -366,3 +366,38 @@ fn a_tampered_state_is_refused_at_deserialization() {
     let fresh = start_controller(&ci, "tampered-fresh", 1);
     fresh.do_step(0.0, DT, true).expect("an untouched instance runs");
 }
+
+/// A freed instance is refused even by the thread that called it last (the glue remembers the last
+/// instance it found live per thread, and must forget it when any instance is freed); instances used in
+/// turn each stay valid.
+#[test]
+fn a_freed_instance_is_refused_even_right_after_a_call() {
+    let ci = controller_import();
+    let lib = raw_binding(&ci, "fosmc_controller");
+    let cb = callbacks();
+    let cbp = &*cb as *const CallbackFunctions as *const binding::fmi2CallbackFunctions;
+    let guid = CString::new(ci.model_description().guid.clone()).unwrap();
+    let (ok, e) = (binding::fmi2Status_fmi2OK, binding::fmi2Status_fmi2Error);
+    unsafe {
+        let start = |name: &CString| {
+            let c = lib.fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), null(), cbp, 0, 0);
+            assert!(!c.is_null());
+            assert_eq!(lib.fmi2EnterInitializationMode(c), ok);
+            assert_eq!(lib.fmi2ExitInitializationMode(c), ok);
+            c
+        };
+        let (na, nb) = (CString::new("raw-turn-a").unwrap(), CString::new("raw-turn-b").unwrap());
+        let (a, b) = (start(&na), start(&nb));
+        for k in 0..3 {
+            assert_eq!(lib.fmi2DoStep(a, k as f64 * DT, DT, 1), ok);
+            assert_eq!(lib.fmi2DoStep(b, k as f64 * DT, DT, 1), ok);
+        }
+        assert_eq!(lib.fmi2DoStep(a, 3.0 * DT, DT, 1), ok, "a is the last instance this thread found");
+        lib.fmi2FreeInstance(a);
+        assert_eq!(lib.fmi2DoStep(a, 4.0 * DT, DT, 1), e, "a freed instance is refused");
+        assert_eq!(lib.fmi2GetReal(a, [200].as_ptr(), 1, [0.0].as_mut_ptr()), e);
+        assert_eq!(lib.fmi2DoStep(b, 3.0 * DT, DT, 1), ok, "the other instance is untouched");
+        lib.fmi2FreeInstance(b);
+        assert_eq!(lib.fmi2DoStep(b, 4.0 * DT, DT, 1), e);
+    }
+}

@@ -7,6 +7,8 @@ use std::collections::HashSet;
 use std::hash::{BuildHasherDefault, Hasher};
 use std::ffi::{c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
 use super::types::{Fmi2Component, Fmi2FmuState, Fmi2Status, Fmi2String};
@@ -51,6 +53,21 @@ impl Hasher for AddressHasher {
     }
 }
 
+/// Bumped (under the registry's lock) whenever an instance is registered or released, so that a
+/// thread's memory of the last instance it found live ([`LAST_FOUND`]) is trusted only while no
+/// instance has come or gone since.
+static GENERATION: AtomicU64 = AtomicU64::new(0);
+
+thread_local! {
+    /// `(address, generation)` of the last instance this thread found in the registry. A host calls
+    /// one instance many times in a row (set inputs, step, get outputs); taking the registry's lock for
+    /// each call cost a third of the glue's time per `fmi2DoStep` cycle (a Gauss–Seidel step of the
+    /// controller FMU through the `fmi` crate). Freeing an instance while it is being called is the host's
+    /// error by FMI 2.0 §2.1.4 (as with the lock, which is released before the call runs), so an
+    /// unchanged generation proves what a fresh lookup would.
+    static LAST_FOUND: Cell<(usize, u64)> = const { Cell::new((0, u64::MAX)) };
+}
+
 fn registry() -> MutexGuard<'static, Registry> {
     static REGISTRY: OnceLock<Mutex<Registry>> = OnceLock::new();
     REGISTRY
@@ -63,15 +80,21 @@ impl Handle {
     /// Box a new instance, register it and hand out the pointer.
     pub fn into_component(instance: Box<dyn DynInstance>) -> Fmi2Component {
         let c = Box::into_raw(Box::new(Handle { instance })) as *mut c_void;
-        registry().components.insert(c as usize);
+        let mut registry = registry();
+        registry.components.insert(c as usize);
+        GENERATION.fetch_add(1, Ordering::AcqRel);
         c
     }
 
     /// Release an instance handed out by [`Handle::into_component`]; false (and nothing done) for a
     /// pointer that is not a live instance.
     pub fn release(c: Fmi2Component) -> bool {
-        if !registry().components.remove(&(c as usize)) {
-            return false;
+        {
+            let mut registry = registry();
+            if !registry.components.remove(&(c as usize)) {
+                return false;
+            }
+            GENERATION.fetch_add(1, Ordering::AcqRel);
         }
         // SAFETY: it was registered by into_component (a Box<Handle>) and is unregistered now, once.
         drop(unsafe { Box::from_raw(c as *mut Handle) });
@@ -101,8 +124,17 @@ pub fn release_state(state: Fmi2FmuState) -> bool {
 /// # Safety
 /// The host must not free or use the same instance on another thread during the call (FMI 2.0 2.1.4).
 pub unsafe fn handle<'a>(c: Fmi2Component) -> Option<&'a mut Handle> {
-    if c.is_null() || !registry().components.contains(&(c as usize)) {
+    if c.is_null() {
         return None;
+    }
+    let address = c as usize;
+    if LAST_FOUND.get() != (address, GENERATION.load(Ordering::Acquire)) {
+        let registry = registry();
+        if !registry.components.contains(&address) {
+            return None;
+        }
+        // Read under the lock: no registration or release can come between the lookup and this.
+        LAST_FOUND.set((address, GENERATION.load(Ordering::Acquire)));
     }
     // SAFETY: registered, so a live Box<Handle> of ours.
     Some(unsafe { &mut *(c as *mut Handle) })
