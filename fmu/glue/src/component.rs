@@ -13,7 +13,7 @@ use crate::description::guid;
 use crate::ffi::types::Fmi2Status;
 use crate::instance::{CallResult, Instance};
 use crate::state::SavedState;
-use crate::logging::Logger;
+use crate::logging::{Logger, Message};
 use crate::model::{Model, ModelError};
 use crate::state_machine::{Call, Mode};
 
@@ -54,6 +54,11 @@ pub trait DynInstance {
     fn deserialize_state(&self, bytes: &[u8]) -> CallResult<SavedState>;
     /// Log under `logCalls`, formatting only when that category is on.
     fn log_call(&self, describe: &mut dyn FnMut() -> String);
+    /// The start of every guarded call: [`DynInstance::log_call`], then [`DynInstance::check`].
+    /// (One virtual call instead of two: the C ABI's per-call cost is a handful of these.)
+    fn begin(&self, call: Call, describe: &mut dyn FnMut() -> String) -> CallResult;
+    /// The end of every guarded call: [`DynInstance::finish`], and the messages queued for the host.
+    fn end(&mut self, call: Call, result: CallResult<Fmi2Status>) -> (Fmi2Status, Vec<Message>);
 }
 
 impl<M: Model> DynInstance for Instance<M> {
@@ -141,6 +146,14 @@ impl<M: Model> DynInstance for Instance<M> {
     }
     fn log_call(&self, describe: &mut dyn FnMut() -> String) {
         Instance::log_call(self, describe)
+    }
+    fn begin(&self, call: Call, describe: &mut dyn FnMut() -> String) -> CallResult {
+        Instance::log_call(self, describe);
+        Instance::check(self, call)
+    }
+    fn end(&mut self, call: Call, result: CallResult<Fmi2Status>) -> (Fmi2Status, Vec<Message>) {
+        let status = Instance::finish(self, call, result);
+        (status, Instance::logger(self).take_messages())
     }
 }
 

@@ -324,12 +324,14 @@ impl<M: Model> Instance<M> {
     }
 
     /// Position of value reference `vr` in the table.
+    #[inline]
     fn position(&self, vr: u32) -> CallResult<usize> {
         self.by_vr.get(vr).ok_or_else(|| {
             FmuError::error(format!("unknown value reference {vr} (not in the modelDescription.xml of {})", self.model.info().identifier))
         })
     }
 
+    #[inline]
     fn variable(&self, vr: u32) -> CallResult<&Variable<M>> {
         Ok(&self.table[self.position(vr)?])
     }
@@ -445,10 +447,11 @@ impl<M: Model> Instance<M> {
             check(v, *value)?;
             debug_assert!(set.is_some(), "check_table: settable variables have setters");
         }
-        let table = Arc::clone(&self.table);
+        // The table and the model are separate fields, so both can be borrowed at once (an Arc clone of
+        // the table here cost two atomic operations per call).
         for (vr, value) in vrs.iter().zip(values) {
-            let index = self.position(*vr)?;
-            if let Some(set) = pick(&table[index].access).and_then(Option::as_ref) {
+            let index = self.by_vr.get(*vr).ok_or_else(|| FmuError::error(format!("unknown value reference {vr}")))?;
+            if let Some(set) = pick(&self.table[index].access).and_then(Option::as_ref) {
                 set(&mut self.model, *value);
             }
         }

@@ -168,21 +168,19 @@ pub unsafe fn with_instance(
     let instance: &mut dyn DynInstance = handle.instance.as_mut();
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         let mut describe = Some(describe);
-        instance.log_call(&mut || format!("{}({})", call.name(), describe.take().map(|d| d()).unwrap_or_default()));
-        instance.check(call)?;
+        instance.begin(call, &mut || format!("{}({})", call.name(), describe.take().map(|d| d()).unwrap_or_default()))?;
         body(&mut *instance)
     }));
-    let status = match outcome {
-        Ok(result) => instance.finish(call, result),
+    let (status, messages) = match outcome {
+        Ok(result) => instance.end(call, result),
         Err(payload) => {
             let what = panic_message(payload.as_ref());
-            instance.fatal(call, &what)
+            (instance.fatal(call, &what), instance.logger().take_messages())
         }
     };
     // The messages go to the host only now, through a copy of its callback: no reference into the
     // instance is used past this point, so a logger that calls back into the FMU is safe.
     // (The sink, which owns a copy of the instance name, is cloned only when there is something to send.)
-    let messages = instance.logger().take_messages();
     if !messages.is_empty() {
         let sink = instance.logger().sink();
         for (status, category, message) in messages {
