@@ -9,6 +9,11 @@
 //!   columns, else 2 px inside a 1 px inset).
 //! - Axis ticks are "nice" multiples (1, 2, 5 × 10^k) labelled with exactly the decimals the step needs: an
 //!   integer axis reads `1 2 … 10`, zero reads `0` (never `-0.0`), `25000` has no `.0`.
+//! - A logarithmic y axis ([`Axes::y_log`]) is for metrics that differ by orders of magnitude between the
+//!   methods (an MJCF arm's max|e| spans 1e-4 to 1 rad): the series are drawn as log10 of the values (values
+//!   ≤ 0 break the line like non-finite ones) with ticks at 1, 2, 5 × 10^k (or decades only) labelled as
+//!   values (`0.01`, `2e-4`).
+//! - [`render_grid`] lays panels out in rows × columns (one panel per joint of an n-joint arm).
 //!
 //! [`Canvas`] renders into memory and reports every panel's plot rectangle, so a test can check where the
 //! pixels went; [`Figure::save_png`] writes the file.
@@ -66,11 +71,13 @@ pub struct Axes<'a> {
     pub y_range: Option<(f64, f64)>,
     pub x_integer: bool,
     pub y_integer: bool,
+    /// A log10 y axis (`y_range` then in data units, > 0; `y_integer` ignored).
+    pub y_log: bool,
 }
 
 impl<'a> Axes<'a> {
     pub fn new(title: &'a str, x_label: &'a str, y_label: &'a str, x_range: (f64, f64)) -> Self {
-        Axes { title, x_label, y_label, x_range, y_range: None, x_integer: false, y_integer: false }
+        Axes { title, x_label, y_label, x_range, y_range: None, x_integer: false, y_integer: false, y_log: false }
     }
 }
 
@@ -116,11 +123,17 @@ impl Figure {
 
 /// A white canvas split into `rows` panels stacked vertically; `draw` fills them and returns their plot
 /// rectangles (from [`panel`]).
-pub fn render(size: (u32, u32), rows: usize, draw: impl FnOnce(&[Area])  -> Result<Vec<PlotRect>>) -> Result<Figure> {
+pub fn render(size: (u32, u32), rows: usize, draw: impl FnOnce(&[Area]) -> Result<Vec<PlotRect>>) -> Result<Figure> {
+    render_grid(size, (rows, 1), draw)
+}
+
+/// A white canvas split into `rows × cols` panels, row by row (`areas[r * cols + c]`); `draw` fills them
+/// (or leaves some blank) and returns their plot rectangles.
+pub fn render_grid(size: (u32, u32), (rows, cols): (usize, usize), draw: impl FnOnce(&[Area]) -> Result<Vec<PlotRect>>) -> Result<Figure> {
     let mut rgb = vec![255u8; 3 * size.0 as usize * size.1 as usize];
     let plot_rects = {
         let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
-        let areas = root.split_evenly((rows, 1));
+        let areas = root.split_evenly((rows, cols));
         let rects = draw(&areas)?;
         root.present().map_err(plot_err)?;
         rects
@@ -175,6 +188,51 @@ pub fn ticks(lo: f64, hi: f64, target: usize, integer: bool) -> (Vec<f64>, usize
     (ticks, decimals)
 }
 
+/// Tick positions (log10 of the values) for a log axis over the exponents `[lo, hi]`: m · 10^k with m in
+/// {1} when the axis spans 4 decades or more (every j-th decade beyond 10), {1, 2, 5} from 1 decade, 1…9
+/// below; where that gives fewer than two ticks, two or more linear ticks of the values.
+pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
+        return vec![lo];
+    }
+    let span = hi - lo;
+    let mantissas: &[f64] = if span >= 4.0 { &[1.0] } else if span >= 1.0 { &[1.0, 2.0, 5.0] } else { &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0] };
+    let every = (span / 10.0).ceil().max(1.0) as i64;
+    let mut out = Vec::new();
+    for k in (lo.floor() as i64)..=(hi.ceil() as i64) {
+        if k.rem_euclid(every) != 0 {
+            continue;
+        }
+        for m in mantissas {
+            let v = m.log10() + k as f64;
+            if v >= lo - 1e-9 && v <= hi + 1e-9 {
+                out.push(v);
+            }
+        }
+    }
+    if out.len() < 2 {
+        let (values, _) = ticks(10f64.powf(lo), 10f64.powf(hi), 4, false);
+        out = values.into_iter().filter(|v| *v > 0.0).map(f64::log10).collect();
+    }
+    out
+}
+
+/// The label of a log-axis tick at exponent `v`: the value 10^v, plain from 0.001 to 1000 (`0.05`, `200`),
+/// else `m·e·k` (`2e-4`); three significant digits where the value is no m · 10^k.
+pub fn log_label(v: f64) -> String {
+    let k = (v + 1e-9).floor();
+    let m = 10f64.powf(v - k);
+    if (m - m.round()).abs() > 1e-6 {
+        return format!("{:.2e}", 10f64.powf(v));
+    }
+    let (m, k) = (m.round(), k as i32);
+    if (-3..=3).contains(&k) {
+        tick_label(m * 10f64.powi(k), (-k).max(0) as usize)
+    } else {
+        format!("{m}e{k}")
+    }
+}
+
 /// A tick label with `decimals` decimals; never `-0`.
 pub fn tick_label(v: f64, decimals: usize) -> String {
     let s = format!("{v:.decimals$}");
@@ -203,10 +261,23 @@ pub fn fit_y(series: &[Series], x_range: (f64, f64)) -> (f64, f64) {
 
 /// Draw `series` on `area` with `axes`; returns the plot rectangle (canvas pixels).
 pub fn panel(area: &Area, axes: &Axes, series: &[Series]) -> Result<PlotRect> {
+    let logged: Vec<Series>;
+    let series = if axes.y_log {
+        let log = |y: f64| if y > 0.0 { y.log10() } else { f64::NAN };
+        logged = series
+            .iter()
+            .map(|s| Series { label: s.label.clone(), points: s.points.iter().map(|&(x, y)| (x, log(y))).collect(), color: s.color, stroke: s.stroke })
+            .collect();
+        &logged[..]
+    } else {
+        series
+    };
     let (x0, x1) = axes.x_range;
-    let (y0, y1) = axes.y_range.unwrap_or_else(|| fit_y(series, axes.x_range));
+    let y_range = if axes.y_log { axes.y_range.map(|(a, b)| (a.log10(), b.log10())) } else { axes.y_range };
+    let (y0, y1) = y_range.unwrap_or_else(|| fit_y(series, axes.x_range));
     let (xt, xd) = ticks(x0, x1, 10, axes.x_integer);
-    let (yt, yd) = ticks(y0, y1, 10, axes.y_integer);
+    let (yt, yd) = if axes.y_log { (log_ticks(y0, y1), 0) } else { ticks(y0, y1, 10, axes.y_integer) };
+    let y_label = |v: &f64| if axes.y_log { log_label(*v) } else { tick_label(*v, yd) };
     let mut chart = ChartBuilder::on(area)
         .caption(axes.title, ("sans-serif", 20))
         .margin(8)
@@ -219,7 +290,7 @@ pub fn panel(area: &Area, axes: &Axes, series: &[Series]) -> Result<PlotRect> {
         .x_desc(axes.x_label)
         .y_desc(axes.y_label)
         .x_label_formatter(&|v| tick_label(*v, xd))
-        .y_label_formatter(&|v| tick_label(*v, yd))
+        .y_label_formatter(&y_label)
         .bold_line_style(BLACK.mix(0.15))
         .draw()
         .map_err(plot_err)?;
@@ -414,6 +485,21 @@ mod tests {
         assert_eq!(labels, ["-1.0", "-0.5", "0.0", "0.5", "1.0"]);
         assert!(!labels.iter().any(|l| l == "-0.0" || l == "-0" || l.contains("0000000")), "{labels:?}");
         assert_eq!(tick_label(-0.0004, 3), "0.000");
+    }
+
+    #[test]
+    fn log_ticks_are_values_of_one_two_five_times_a_power_of_ten() {
+        let labels = |lo: f64, hi: f64| log_ticks(lo.log10(), hi.log10()).iter().map(|v| log_label(*v)).collect::<Vec<_>>();
+        assert_eq!(labels(1e-5, 2.0), ["1e-5", "1e-4", "0.001", "0.01", "0.1", "1"]);
+        assert_eq!(labels(1.5e-4, 3e-2), ["2e-4", "5e-4", "0.001", "0.002", "0.005", "0.01", "0.02"]);
+        assert_eq!(labels(4.5e-5, 9.5e-5), ["5e-5", "6e-5", "7e-5", "8e-5", "9e-5"]);
+        // Less than one tick of the 1…9 pattern: linear ticks of the values.
+        let narrow = labels(2.02e-4, 2.09e-4);
+        assert!(narrow.len() >= 2 && narrow.iter().all(|l| l.contains("e-4")), "{narrow:?}");
+        // 30 decades: every third decade only.
+        assert_eq!(log_ticks(-30.0, 0.0).len(), 11);
+        assert_eq!(log_label(0.0), "1");
+        assert_eq!(log_label(2.0f64.log10() + 3.0), "2000");
     }
 
     #[test]
