@@ -7,6 +7,7 @@ use std::io::BufWriter;
 use std::path::Path;
 
 use super::Comparison;
+use fosmc::experiment::arm::ArmTrial;
 use fosmc::experiment::TrialRecord;
 
 /// Columns of `metrics.csv`: one row per method, trial and joint (both 1-based).
@@ -28,10 +29,15 @@ struct Rows {
 impl Rows {
     /// Create `path` and write the header line.
     fn create(path: &Path, header: &str) -> std::io::Result<Rows> {
+        Rows::create_with(path, header.split(','))
+    }
+
+    /// Create `path` and write a header line of these column names.
+    fn create_with<I: IntoIterator<Item = T>, T: AsRef<[u8]>>(path: &Path, header: I) -> std::io::Result<Rows> {
         let file = BufWriter::with_capacity(BUFFER, File::create(path)?);
         // No field ever needs quoting (numbers and method names), so the writer skips the check.
         let mut csv = ::csv::WriterBuilder::new().has_headers(false).quote_style(::csv::QuoteStyle::Never).from_writer(file);
-        csv.write_record(header.split(','))?;
+        csv.write_record(header)?;
         Ok(Rows { csv, ryu: ryu::Buffer::new() })
     }
 
@@ -116,6 +122,27 @@ pub fn write_trajectories_every(path: &Path, trials: &[TrialRecord], every: usiz
                 s.u[0], s.u[1], s.f_hat[0], s.f_hat[1],
             ] {
                 rows.float(v)?;
+            }
+            rows.end_row()?;
+        }
+    }
+    rows.finish()
+}
+
+/// An n-joint arm's trajectory file: every sample of every trial, columns `header`
+/// ([`crate::arm::trajectory_header`]: trial, t, then each quantity over the joints). The trials' sizes
+/// are the ones [`crate::arm::ArmRuns::new`] checked.
+pub fn write_arm_trajectories(path: &Path, header: &[String], trials: &[ArmTrial]) -> std::io::Result<()> {
+    let mut rows = Rows::create_with(path, header)?;
+    for tr in trials {
+        let trial = tr.trial.to_string();
+        for (i, &t) in tr.t.iter().enumerate() {
+            rows.text(&trial)?;
+            rows.float(t)?;
+            for group in [&tr.q, &tr.dq, &tr.qd, &tr.e, &tr.de, &tr.s, &tr.u, &tr.f_hat] {
+                for joint in group {
+                    rows.float(joint[i])?;
+                }
             }
             rows.end_row()?;
         }

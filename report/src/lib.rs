@@ -6,6 +6,9 @@
 //! lives here, so that the control library (and the FMUs built on it) depend on neither TOML, CSV nor a
 //! font stack.
 
+pub mod arm;
+#[cfg(feature = "figures")]
+pub mod arm_figures;
 mod config;
 pub mod csv;
 #[cfg(feature = "figures")]
@@ -24,13 +27,28 @@ use std::path::{Path, PathBuf};
 pub use config::{ReproduceConfig, StepTestConfig};
 pub use run::{Comparison, MethodResult};
 
-use fosmc::experiment::TrialRecord;
+use fosmc::error::Result;
 
-use fosmc::error::{Error, Result};
+/// One output file: its path, its cost (about its row count in two-link trajectory rows; a figure costs
+/// [`FIGURE_COST`]) and how to write it.
+type FileJob<'a> = (PathBuf, usize, Box<dyn Fn(&Path) -> Result<()> + Send + Sync + 'a>);
 
-/// Without the `figures` feature there are no figure jobs; this is their (empty) type.
-#[cfg(not(feature = "figures"))]
-type NoFigure = (&'static str, Box<dyn Fn(&Path) -> Result<()> + Send + Sync>);
+/// What a figure costs to draw and write, in trajectory rows (measured).
+#[cfg_attr(not(feature = "figures"), allow(dead_code))]
+const FIGURE_COST: usize = 20_000;
+
+/// Write every job's file on the pool, the largest first (so that the pool does not end on one long file
+/// while the other threads idle); returns the paths in job order.
+fn write_files(jobs: Vec<FileJob<'_>>) -> Result<Vec<PathBuf>> {
+    let mut order: Vec<usize> = (0..jobs.len()).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(jobs[i].1));
+    let outcomes = pool::run_parallel(jobs.len(), |k| {
+        let (path, _, write) = &jobs[order[k]];
+        write(path)
+    });
+    outcomes.into_iter().collect::<Result<Vec<()>>>()?;
+    Ok(jobs.into_iter().map(|(path, _, _)| path).collect())
+}
 
 /// What to write besides `tables.md`, `metrics.csv` and `step_metrics.csv`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -65,47 +83,30 @@ pub fn write_outputs(out: &Path, cmp: &Comparison, options: OutputOptions) -> Re
     csv::write_step_metrics(&step, cmp)?;
     written.push(step);
     // Figures and trajectory files are independent jobs; they share one pool.
-    let figures_dir = out.join("figures");
-    let trajectories_dir = out.join("trajectories");
+    let mut jobs: Vec<FileJob<'_>> = Vec::new();
     if options.figures {
-        std::fs::create_dir_all(&figures_dir)?;
+        #[cfg(not(feature = "figures"))]
+        return Err(fosmc::error::Error::invalid("figures", "true", "false: this build has no `figures` feature"));
+        #[cfg(feature = "figures")]
+        {
+            let dir = out.join("figures");
+            std::fs::create_dir_all(&dir)?;
+            for (name, draw) in figures::jobs(cmp) {
+                jobs.push((dir.join(name), FIGURE_COST, draw));
+            }
+        }
     }
-    #[cfg(feature = "figures")]
-    let figure_jobs = if options.figures { figures::jobs(cmp) } else { Vec::new() };
-    #[cfg(not(feature = "figures"))]
-    let figure_jobs: Vec<NoFigure> = if options.figures {
-        return Err(Error::invalid("figures", "true", "false: this build has no `figures` feature"));
-    } else {
-        Vec::new()
-    };
-    let mut paths: Vec<PathBuf> = figure_jobs.iter().map(|(name, _)| figures_dir.join(name)).collect();
-    let mut trajectories: Vec<&[TrialRecord]> = Vec::new();
     if options.trajectories {
-        std::fs::create_dir_all(&trajectories_dir)?;
+        let dir = out.join("trajectories");
+        std::fs::create_dir_all(&dir)?;
         for r in &cmp.results {
-            paths.push(trajectories_dir.join(format!("{}.csv", r.method)));
-            trajectories.push(&r.tracking.trials);
-            paths.push(trajectories_dir.join(format!("step_{}.csv", r.method)));
-            trajectories.push(&r.step.trials);
+            for (name, trials) in [(format!("{}.csv", r.method), &r.tracking.trials), (format!("step_{}.csv", r.method), &r.step.trials)] {
+                let cost = trials.iter().map(|t| t.samples.len()).sum();
+                jobs.push((dir.join(name), cost, Box::new(move |path: &Path| Ok(csv::write_trajectories(path, trials)?))));
+            }
         }
     }
-    // Largest jobs first, so that the pool does not end on one long file while the other threads idle: a
-    // trajectory file costs about its row count, a figure about as much as 20 000 rows (measured).
-    let cost = |i: usize| match i.checked_sub(figure_jobs.len()) {
-        None => 20_000,
-        Some(t) => trajectories[t].iter().map(|r| r.samples.len()).sum(),
-    };
-    let mut order: Vec<usize> = (0..paths.len()).collect();
-    order.sort_by_key(|&i| std::cmp::Reverse(cost(i)));
-    let outcomes = pool::run_parallel(paths.len(), |k| {
-        let i = order[k];
-        match figure_jobs.get(i) {
-            Some((_, draw)) => draw(&paths[i]),
-            None => csv::write_trajectories(&paths[i], trajectories[i - figure_jobs.len()]).map_err(Error::from),
-        }
-    });
-    outcomes.into_iter().collect::<Result<Vec<()>>>()?;
-    written.extend(paths);
+    written.extend(write_files(jobs)?);
     Ok(written)
 }
 
