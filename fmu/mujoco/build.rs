@@ -4,14 +4,9 @@
 //! - tests, benches and binaries get the link folder (`MUJOCO_DYNAMIC_LINK_DIR`, set by
 //!   `.cargo/config.toml`), so `cargo test` runs them without `LD_LIBRARY_PATH`.
 
+include!("link_dir_rpath.rs");
+
 fn main() {
-    println!("cargo::rerun-if-env-changed=MUJOCO_DYNAMIC_LINK_DIR");
     println!("cargo::rustc-link-arg-cdylib=-Wl,-rpath,$ORIGIN");
-    let Ok(dir) = std::env::var("MUJOCO_DYNAMIC_LINK_DIR") else {
-        // mujoco-rs fails the build with its own message first.
-        return;
-    };
-    for kind in ["tests", "bins", "benches"] {
-        println!("cargo::rustc-link-arg-{kind}=-Wl,-rpath,{dir}");
-    }
+    link_dir_rpath(&["tests", "bins", "benches"]);
 }

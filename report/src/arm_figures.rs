@@ -13,7 +13,7 @@
 use plotters::style::{RGBColor, BLACK};
 
 use super::arm::{ArmMethodRun, ArmRuns};
-use super::figures::{method_color, FigureDraw};
+use super::figures::{method_color, over_iterations, FigureDraw};
 use super::plot::{self, panel, Axes, Figure, Series, Stroke};
 use fosmc::controller::Method;
 use fosmc::error::Result;
@@ -109,16 +109,7 @@ fn torques(runs: &ArmRuns, pair: [Method; 2]) -> Result<Figure> {
 fn convergence(runs: &ArmRuns, what: &str, unit: &str, f: fn(&TrialMetrics) -> f64) -> Result<Figure> {
     let trials = runs.runs().iter().map(|r| r.trials.len()).max().unwrap_or(1);
     per_joint(runs, |j, area| {
-        let series: Vec<Series> = runs
-            .runs()
-            .iter()
-            .map(|r| Series {
-                label: r.method.paper_name().to_string(),
-                points: r.metrics.iter().enumerate().map(|(k, m)| ((k + 1) as f64, f(&m[j]))).collect(),
-                color: method_color(r.method),
-                stroke: Stroke::Solid,
-            })
-            .collect();
+        let series: Vec<Series> = runs.runs().iter().map(|r| over_iterations(r.method, r.metrics.iter().map(|m| f(&m[j])))).collect();
         let title = joint_title(runs, j, &format!("{what} over the iterations"));
         let axes = Axes { x_integer: true, y_log: true, ..Axes::new(&title, "iteration", unit, (1.0, (trials as f64).max(2.0))) };
         panel(area, &axes, &series)

@@ -89,18 +89,19 @@ fn torques(cmp: &Comparison, pair: [Method; 2]) -> Result<Figure> {
     })
 }
 
+/// A method's per-trial values against the iteration 1, 2, … (Fig. 7–10, and the arm's convergence).
+pub(crate) fn over_iterations(method: Method, values: impl Iterator<Item = f64>) -> Series {
+    Series {
+        label: method.paper_name().to_string(),
+        points: values.enumerate().map(|(k, v)| ((k + 1) as f64, v)).collect(),
+        color: method_color(method),
+        stroke: Stroke::Solid,
+    }
+}
+
 /// Fig. 7–10: a per-trial metric over the iterations, every method.
 fn convergence(cmp: &Comparison, joint: usize, what: &str, unit: &str, f: fn(&fosmc::metrics::TrialMetrics) -> f64) -> Result<Figure> {
-    let series: Vec<Series> = cmp
-        .results
-        .iter()
-        .map(|r| Series {
-            label: r.method.paper_name().to_string(),
-            points: r.metrics.iter().enumerate().map(|(k, m)| ((k + 1) as f64, f(&m[joint]))).collect(),
-            color: method_color(r.method),
-            stroke: Stroke::Solid,
-        })
-        .collect();
+    let series: Vec<Series> = cmp.results.iter().map(|r| over_iterations(r.method, r.metrics.iter().map(|m| f(&m[joint])))).collect();
     let n = cmp.config.trials as f64;
     let title = format!("Joint {} {what} over the iterations", joint + 1);
     let axes = Axes { x_integer: true, ..Axes::new(&title, "iteration", unit, (1.0, n.max(2.0))) };

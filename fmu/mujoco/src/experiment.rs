@@ -1,9 +1,11 @@
 //! The paper's comparison for an MJCF arm (issue 9): the six methods, trials of the n-joint controller
 //! (nominal model `ρ · mj_inverse` of the MJCF, or of a separate nominal MJCF) against MuJoCo's `mj_step`
 //! of the MJCF (the true model) with the disturbance pulse on every joint, natively in one process. The
-//! same per-trial, per-joint metrics as the paper's arm (SPEC §4), written as `metrics.csv` and
+//! same per-trial, per-joint metrics as the paper's arm (SPEC §4), rendered as `metrics.csv` and
 //! `tables.md` (Table 1/2 analogs per joint, convergence over the trials, and the paper's claims
-//! (a)–(c) stated from the numbers). The controller FMU + MuJoCo plant FMU loop gives the same numbers
+//! (a)–(c) stated from the numbers). The files, figures included, are written by the `arm-experiment`
+//! command of `arm/` (crate fosmc-arm), so that this crate, whose library is packaged into FMUs, links
+//! no plotting. The controller FMU + MuJoCo plant FMU loop gives the same numbers
 //! (tests/test_arm_controller_fmu.py).
 
 use std::fmt::Write as _;
@@ -210,16 +212,4 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
     let _ = writeln!(s, "- (b) the fractional variants lower chattering (worst joint, last trial): {}.", b.join("; "));
     let _ = writeln!(s, "- (c) errors shrink over the iterations: {}.", shrink.join("; "));
     s
-}
-
-/// Write `metrics.csv` and `tables.md` into `out`.
-pub fn write_outputs(cmp: &ArmComparison, out: &Path) -> Result<Vec<PathBuf>, String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let mut written = Vec::new();
-    for (name, text) in [("metrics.csv", metrics_csv(cmp)), ("tables.md", tables_md(cmp))] {
-        let path = out.join(name);
-        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-        written.push(path);
-    }
-    Ok(written)
 }

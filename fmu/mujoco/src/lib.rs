@@ -10,7 +10,8 @@
 //! - [`assets`] and [`package`]: the files an MJCF names, and the archive;
 //! - [`arm`] and [`nominal`]: an MJCF arm for the n-joint controller — its joints or why it cannot be
 //!   controlled, MuJoCo's inverse dynamics as the controller's nominal model, the plant as an `ArmPlant`;
-//! - [`experiment`]: the six methods on an MJCF arm natively (`arm-experiment`: metrics.csv, tables.md);
+//! - [`experiment`]: the six methods on an MJCF arm natively, and their metrics.csv and tables.md (the
+//!   `arm-experiment` command of `arm/` writes them, with the figures);
 //! - [`controller_model`]: the controller FMU of an MJCF arm (`fosmc_arm_controller`), served by the same
 //!   library (`fmi2Instantiate` picks the model by its GUID).
 //!

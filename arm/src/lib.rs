@@ -1,0 +1,36 @@
+//! # fosmc-arm — the paper's comparison on your own MJCF arm, with its report
+//!
+//! The `arm-experiment` command runs the six methods on an n-joint MJCF arm natively
+//! ([`fosmc_mujoco_fmu::experiment::run`]: the n-joint controller with `ρ · mj_inverse` as its nominal
+//! model, against MuJoCo's `mj_step` of the arm with the disturbance) and writes the same kind of report as
+//! `fosmc reproduce` for the paper's arm: `metrics.csv` and `tables.md` (made by fosmc-mujoco-fmu), the
+//! figures and the trajectory files (made by fosmc-report from the library's `ArmTrial`s). The command lives
+//! in a crate of its own so that the MuJoCo FMU crate, whose packaged library must stay self-contained,
+//! never links the plotting and font stack.
+
+use std::path::{Path, PathBuf};
+
+use fosmc_mujoco_fmu::experiment::{metrics_csv, tables_md, ArmComparison};
+use fosmc_report::arm::{self as report, ArmMethodRun, ArmRuns};
+
+pub use fosmc_report::OutputOptions;
+
+/// The report's view of a finished comparison: every method's trials named by the MJCF joints.
+pub fn runs(cmp: &ArmComparison) -> Result<ArmRuns<'_>, String> {
+    let runs = cmp.runs.iter().map(|r| ArmMethodRun { method: r.method, trials: &r.trials, metrics: &r.metrics }).collect();
+    ArmRuns::new(&cmp.arm.model_name, cmp.arm.names(), cmp.config.controller.trial_length, runs).map_err(|e| e.to_string())
+}
+
+/// Write the report of `cmp` into `out`: `metrics.csv`, `tables.md`, and as `options` asks the figures
+/// (`figures/*.png`) and the trajectory files (`trajectories/<method>.csv`); returns the files written.
+pub fn write_outputs(cmp: &ArmComparison, out: &Path, options: OutputOptions) -> Result<Vec<PathBuf>, String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let mut written = Vec::new();
+    for (name, text) in [("metrics.csv", metrics_csv(cmp)), ("tables.md", tables_md(cmp))] {
+        let path = out.join(name);
+        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        written.push(path);
+    }
+    written.extend(report::write_files_of(out, &runs(cmp)?, options).map_err(|e| format!("{}: {e}", out.display()))?);
+    Ok(written)
+}

@@ -1,0 +1,127 @@
+//! `arm-experiment`: the six methods on an MJCF arm, natively (the n-joint controller with MuJoCo's
+//! inverse dynamics as nominal model, against MuJoCo's `mj_step` of the arm), into `metrics.csv`,
+//! `tables.md`, `figures/*.png` and `trajectories/<method>.csv`.
+//!
+//! ```text
+//! arm-experiment [--config FILE.toml] [--mjcf ARM.xml] [--nominal NOMINAL.xml] [--method ismc,rism,...]
+//!                [--trials N] [--model-scale RHO] [--disturbance-amplitude F] [--out DIR] [--print-max-e]
+//!                [--no-figures] [--no-trajectories]
+//! ```
+//!
+//! Flags override the file. `--print-max-e` prints, instead of writing files, the worst joint's max|e| of
+//! every trial of the (first) method, one per line, in full precision (the FMU tests compare with it).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::Parser;
+use fosmc::Method;
+use fosmc_arm::{write_outputs, OutputOptions};
+use fosmc_mujoco_fmu::experiment::{run, ArmExperimentConfig};
+
+#[derive(Parser)]
+#[command(name = "arm-experiment", version, about = "The six methods on an n-joint MJCF arm (MuJoCo): tables, metrics, figures, trajectories")]
+struct Cli {
+    /// TOML file with any field of `ArmExperimentConfig` (models/*.toml); the flags below override it.
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
+    /// The arm's MJCF (the true model the plant simulates).
+    #[arg(long, value_name = "FILE")]
+    mjcf: Option<PathBuf>,
+    /// A separate nominal MJCF for the controller (default: the arm's own, scaled by the model scale).
+    #[arg(long, value_name = "FILE")]
+    nominal: Option<PathBuf>,
+    /// Methods to run, comma-separated (ismc, rism, fism, rfism, fismsc, rfismsc).
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    method: Vec<Method>,
+    /// Trials per method.
+    #[arg(long, value_name = "N")]
+    trials: Option<usize>,
+    /// ρ: the nominal model is ρ · mj_inverse.
+    #[arg(long, value_name = "RHO", allow_negative_numbers = true)]
+    model_scale: Option<f64>,
+    /// The disturbance pulse's amplitude on every joint [N·m].
+    #[arg(long, value_name = "F", allow_negative_numbers = true)]
+    disturbance_amplitude: Option<f64>,
+    /// Output directory.
+    #[arg(long, value_name = "DIR", default_value = "results/arm")]
+    out: PathBuf,
+    /// Print the worst joint's max|e| of every trial of the first method (full precision), write nothing.
+    #[arg(long)]
+    print_max_e: bool,
+    /// Skip the PNG figures.
+    #[arg(long)]
+    no_figures: bool,
+    /// Skip the per-sample trajectory CSV files.
+    #[arg(long)]
+    no_trajectories: bool,
+}
+
+impl Cli {
+    fn config(&self) -> Result<ArmExperimentConfig, String> {
+        let mut config = match &self.config {
+            Some(path) => ArmExperimentConfig::from_toml_file(path)?,
+            None => ArmExperimentConfig::default(),
+        };
+        if let Some(m) = &self.mjcf {
+            config.mjcf = m.clone();
+        }
+        if let Some(m) = &self.nominal {
+            config.nominal = Some(m.clone());
+        }
+        if !self.method.is_empty() {
+            config.methods = self.method.clone();
+        }
+        if let Some(t) = self.trials {
+            config.trials = t;
+        }
+        if let Some(rho) = self.model_scale {
+            config.model_scale = rho;
+        }
+        if let Some(f) = self.disturbance_amplitude {
+            config.disturbance.amplitude = f;
+        }
+        Ok(config)
+    }
+}
+
+fn run_cli(cli: &Cli) -> Result<(), String> {
+    let config = cli.config()?;
+    let start = Instant::now();
+    let cmp = run(&config)?;
+    if cli.print_max_e {
+        if let Some(r) = cmp.runs.first() {
+            for v in r.worst(|m| m.max_abs_e) {
+                println!("{v:?}");
+            }
+        }
+        return Ok(());
+    }
+    let ran = start.elapsed().as_secs_f64();
+    let options = OutputOptions { figures: !cli.no_figures, trajectories: !cli.no_trajectories };
+    let written = write_outputs(&cmp, &cli.out, options)?;
+    for path in &written {
+        println!("wrote {}", path.display());
+    }
+    println!(
+        "{} methods × {} trials on `{}` ({} joints): {ran:.1} s, files {:.1} s",
+        cmp.runs.len(),
+        config.trials,
+        cmp.arm.model_name,
+        cmp.arm.dof(),
+        start.elapsed().as_secs_f64() - ran
+    );
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run_cli(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("arm-experiment: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,129 @@
+//! `arm-experiment`'s report on the planar three-link gallery arm (2 trials of every method): the tables and
+//! metrics as before, and the figures as valid PNGs of the grid's size that show the methods' series, the
+//! trajectory files with one column per joint and quantity; the command's flags, and its refusals.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use fosmc::Method;
+use fosmc_arm::{write_outputs, OutputOptions};
+use fosmc_mujoco_fmu::experiment::{run, ArmComparison, ArmExperimentConfig};
+use fosmc_report::arm::trajectory_header;
+use fosmc_report::arm_figures::{size, FIRST_TRIAL_COLOR};
+use fosmc_report::figures::method_color;
+
+const TRIALS: usize = 2;
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn three_link() -> ArmComparison {
+    let mut config = ArmExperimentConfig::from_toml_file(&repo().join("models/three_link_arm.toml")).unwrap();
+    config.mjcf = repo().join(&config.mjcf);
+    config.trials = TRIALS;
+    run(&config).unwrap()
+}
+
+/// Width, height and RGB pixels of a PNG (8-bit RGB, as plotters writes).
+fn decode(path: &Path) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
+    let mut reader = decoder.read_info().unwrap_or_else(|e| panic!("{}: not a PNG: {e}", path.display()));
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!((info.color_type, info.bit_depth), (png::ColorType::Rgb, png::BitDepth::Eight), "{}", path.display());
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf)
+}
+
+#[test]
+fn the_report_writes_tables_metrics_figures_and_trajectories() {
+    let cmp = three_link();
+    let out = tempfile::tempdir().unwrap();
+    let written = write_outputs(&cmp, out.path(), OutputOptions::default()).unwrap();
+    let joints = cmp.arm.names();
+    assert_eq!(joints, ["shoulder", "elbow", "wrist"]);
+
+    let metrics = std::fs::read_to_string(out.path().join("metrics.csv")).unwrap();
+    assert_eq!(metrics.lines().count(), 1 + 6 * TRIALS * 3);
+    assert!(metrics.lines().nth(1).unwrap().starts_with("ismc,1,shoulder,"), "{metrics}");
+    let tables = std::fs::read_to_string(out.path().join("tables.md")).unwrap();
+    assert!(tables.contains("## Table 1 analog") && tables.contains("| method | shoulder | elbow | wrist |"), "{tables}");
+
+    let mut figures = vec!["position.png".to_string(), "error.png".into()];
+    figures.extend(Method::ALL.iter().map(|m| format!("error_{m}.png")));
+    figures.extend(["torque_ismc_rism.png", "torque_fism_rfism.png", "torque_fismsc_rfismsc.png", "max_abs_e.png", "max_abs_de.png"].map(String::from));
+    for name in &figures {
+        let path = out.path().join("figures").join(name);
+        assert!(written.contains(&path), "{name} not among the files written");
+        let (w, h, rgb) = decode(&path);
+        assert_eq!((w, h), size(3), "{name}");
+        let pixels: Vec<&[u8]> = rgb.chunks_exact(3).collect();
+        let white = pixels.iter().filter(|p| p == &&[255, 255, 255]).count();
+        assert!(white < pixels.len() * 97 / 100, "{name}: {white} of {} pixels white", pixels.len());
+        let colors: Vec<[u8; 3]> = Method::ALL.iter().map(|m| method_color(*m)).chain([FIRST_TRIAL_COLOR]).map(|c| [c.0, c.1, c.2]).collect();
+        let series = pixels.iter().filter(|p| colors.iter().any(|c| p == &c)).count();
+        assert!(series > 3 * 500, "{name}: only {series} pixels of the series colours");
+    }
+
+    let header = trajectory_header(&joints);
+    assert_eq!(header.len(), 2 + 8 * 3);
+    assert_eq!(header[2..5], ["q_shoulder", "q_elbow", "q_wrist"]);
+    for m in Method::ALL {
+        let path = out.path().join("trajectories").join(format!("{m}.csv"));
+        assert!(written.contains(&path));
+        let text = std::fs::read_to_string(&path).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(lines.next().unwrap(), header.join(","));
+        let rows: Vec<&str> = lines.collect();
+        let samples = cmp.runs[0].trials[0].t.len();
+        assert_eq!(rows.len(), TRIALS * samples, "{m}");
+        // The last row: trial 2's last sample, the wrist's torque as in the run.
+        let last: Vec<&str> = rows[rows.len() - 1].split(',').collect();
+        assert_eq!(last.len(), header.len());
+        let run = cmp.runs.iter().find(|r| r.method == m).unwrap();
+        let u_wrist: f64 = last[header.iter().position(|h| h == "u_wrist").unwrap()].parse().unwrap();
+        assert_eq!(u_wrist, run.trials[1].u[2][samples - 1], "{m}");
+        assert_eq!(last[0], "2");
+    }
+    assert_eq!(written.len(), 2 + figures.len() + 6);
+}
+
+fn arm_experiment(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_arm-experiment")).current_dir(repo()).args(args).output().unwrap()
+}
+
+#[test]
+fn the_command_writes_what_its_flags_ask_and_names_bad_values() {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().to_str().unwrap();
+    let o = arm_experiment(&["--config", "models/three_link_arm.toml", "--method", "ismc,rfismsc", "--trials", "1", "--out", dir, "--no-figures", "--no-trajectories"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut files: Vec<String> = std::fs::read_dir(out.path()).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    files.sort();
+    assert_eq!(files, ["metrics.csv", "tables.md"]);
+    assert_eq!(std::fs::read_to_string(out.path().join("metrics.csv")).unwrap().lines().count(), 1 + 2 * 3);
+
+    // --print-max-e: one worst-joint max|e| per trial, nothing written.
+    let o = arm_experiment(&["--config", "models/three_link_arm.toml", "--method", "ismc", "--trials", "2", "--print-max-e", "--out", &format!("{dir}/none")]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let values: Vec<f64> = String::from_utf8(o.stdout).unwrap().split_whitespace().map(|v| v.parse().unwrap()).collect();
+    assert!(values.len() == 2 && values.iter().all(|v| v.is_finite() && *v > 0.0), "{values:?}");
+    assert!(!out.path().join("none").exists());
+
+    for (args, expected) in [
+        (&["--trials", "abc"][..], &["--trials", "abc"][..]),
+        (&["--method", "ismc,pid"], &["pid"]),
+        (&["--model-scale", "-1", "--trials", "1"], &["model_scale", "-1"]),
+        (&["--trials", "0"], &["trials", "0"]),
+        (&["--mjcf", "models/missing.xml"], &["models/missing.xml"]),
+        (&["--bogus"], &["--bogus"]),
+    ] {
+        let o = arm_experiment(&[args, &["--out", dir]].concat());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{args:?} accepted");
+        for part in expected {
+            assert!(err.contains(part), "{args:?}: `{part}` not in {err}");
+        }
+    }
+}
