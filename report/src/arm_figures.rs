@@ -1,5 +1,6 @@
 //! The paper's kind of figures for an n-joint arm ([`ArmRuns`]), one panel per joint in a grid (1 column
-//! up to 3 joints, 2 up to 6, 3 up to 9, …), with the paper's method colours ([`method_color`]):
+//! up to 3 joints, 2 up to 6, 3 up to 9, …) under one legend for all panels, with the paper's method
+//! colours ([`method_color`]):
 //!
 //! - `position.png`: q and q_d of every joint, last trial, every method (Fig. 2/3);
 //! - `error.png`: e = q_d − q of every joint, last trial, every method (the methods compared);
@@ -14,7 +15,7 @@ use plotters::style::{RGBColor, BLACK};
 
 use super::arm::{ArmMethodRun, ArmRuns};
 use super::figures::{method_color, over_iterations, FigureDraw};
-use super::plot::{self, panel, Axes, Figure, Series, Stroke};
+use super::plot::{self, panel, Axes, Figure, LegendEntry, Series, Stroke, LEGEND_STRIP};
 use fosmc::controller::Method;
 use fosmc::error::Result;
 use fosmc::experiment::arm::ArmTrial;
@@ -35,17 +36,28 @@ pub fn grid(n: usize) -> (usize, usize) {
     (n.div_ceil(cols).max(1), cols)
 }
 
-/// The canvas size for `n` joints: the paper's 1000 × 700 for one panel, else the grid of [`PANEL`]s.
+/// The canvas size for `n` joints: the paper's 1000 × 700 for one panel, else the grid of [`PANEL`]s, under
+/// the legend strip.
 pub fn size(n: usize) -> (u32, u32) {
     let (rows, cols) = grid(n);
     let width = if cols == 1 { 1000 } else { PANEL.0 * cols as u32 };
-    (width, (PANEL.1 * rows as u32).max(700))
+    (width, (PANEL.1 * rows as u32).max(700) + LEGEND_STRIP)
 }
 
-/// One panel per joint: `draw(joint, area)`.
-fn per_joint(runs: &ArmRuns, draw: impl Fn(usize, &plot::Area) -> Result<plot::PlotRect>) -> Result<Figure> {
+/// One panel per joint, `draw(joint, area)`, under the figure's `legend`.
+fn per_joint(runs: &ArmRuns, legend: &[LegendEntry], draw: impl Fn(usize, &plot::Area) -> Result<plot::PlotRect>) -> Result<Figure> {
     let n = runs.joints().len();
-    plot::render_grid(size(n), grid(n), |areas| (0..n).map(|j| draw(j, &areas[j])).collect())
+    plot::render_grid(size(n), grid(n), legend, |areas| (0..n).map(|j| draw(j, &areas[j])).collect())
+}
+
+/// The legend of these methods' series.
+fn method_legend<'r>(methods: impl IntoIterator<Item = &'r ArmMethodRun<'r>>) -> Vec<LegendEntry> {
+    methods.into_iter().map(|r| (r.method.paper_name().to_string(), method_color(r.method), Stroke::Solid)).collect()
+}
+
+/// The axes of a panel over a trial's time (the figure has the legend).
+fn over_trial<'a>(title: &'a str, y_label: &'a str, runs: &ArmRuns) -> Axes<'a> {
+    Axes { legend: false, ..Axes::new(title, "t (s)", y_label, (0.0, runs.trial_length())) }
 }
 
 fn joint_title(runs: &ArmRuns, j: usize, what: &str) -> String {
@@ -63,34 +75,40 @@ fn method_series(r: &ArmMethodRun, trial: &ArmTrial, values: &[f64]) -> Series {
 
 /// q and q_d per joint, last trial, every method.
 fn position(runs: &ArmRuns) -> Result<Figure> {
-    per_joint(runs, |j, area| {
+    let mut legend = vec![("qd".to_string(), BLACK, Stroke::Dashed)];
+    legend.extend(method_legend(runs.runs()));
+    per_joint(runs, &legend, |j, area| {
         let first = runs.runs()[0].last();
         let mut series = vec![Series { stroke: Stroke::Dashed, ..over_time("qd".into(), BLACK, first, &first.qd[j]) }];
         series.extend(runs.runs().iter().map(|r| method_series(r, r.last(), &r.last().q[j])));
         let title = joint_title(runs, j, &format!("q and qd, trial {}", first.trial));
-        panel(area, &Axes::new(&title, "t (s)", "q (rad)", (0.0, runs.trial_length())), &series)
+        panel(area, &over_trial(&title, "q (rad)", runs), &series)
     })
 }
 
 /// e per joint, last trial, every method.
 fn error(runs: &ArmRuns) -> Result<Figure> {
-    per_joint(runs, |j, area| {
+    per_joint(runs, &method_legend(runs.runs()), |j, area| {
         let series: Vec<Series> = runs.runs().iter().map(|r| method_series(r, r.last(), &r.last().e[j])).collect();
         let title = joint_title(runs, j, &format!("e = qd - q, trial {}", runs.runs()[0].last().trial));
-        panel(area, &Axes::new(&title, "t (s)", "e (rad)", (0.0, runs.trial_length())), &series)
+        panel(area, &over_trial(&title, "e (rad)", runs), &series)
     })
 }
 
 /// e per joint of one method, first trial (grey) and last trial (the method's colour, drawn on top).
 fn error_first_last(runs: &ArmRuns, r: &ArmMethodRun) -> Result<Figure> {
     let (first, last) = (r.first(), r.last());
-    per_joint(runs, |j, area| {
-        let mut series = vec![over_time(format!("trial {}", first.trial), FIRST_TRIAL_COLOR, first, &first.e[j])];
+    let mut legend = vec![(format!("{} trial {}", r.method.paper_name(), first.trial), FIRST_TRIAL_COLOR, Stroke::Solid)];
+    if r.trials.len() > 1 {
+        legend.push((format!("{} trial {}", r.method.paper_name(), last.trial), method_color(r.method), Stroke::Solid));
+    }
+    per_joint(runs, &legend, |j, area| {
+        let mut series = vec![over_time(legend[0].0.clone(), FIRST_TRIAL_COLOR, first, &first.e[j])];
         if r.trials.len() > 1 {
-            series.push(over_time(format!("trial {}", last.trial), method_color(r.method), last, &last.e[j]));
+            series.push(over_time(legend[1].0.clone(), method_color(r.method), last, &last.e[j]));
         }
         let title = joint_title(runs, j, &format!("{} e, trial {} and {}", r.method.paper_name(), first.trial, last.trial));
-        panel(area, &Axes::new(&title, "t (s)", "e (rad)", (0.0, runs.trial_length())), &series)
+        panel(area, &over_trial(&title, "e (rad)", runs), &series)
     })
 }
 
@@ -98,20 +116,20 @@ fn error_first_last(runs: &ArmRuns, r: &ArmMethodRun) -> Result<Figure> {
 fn torques(runs: &ArmRuns, pair: [Method; 2]) -> Result<Figure> {
     let rs: Vec<&ArmMethodRun> = pair.iter().filter_map(|m| runs.get(*m)).collect();
     let names: Vec<&str> = rs.iter().map(|r| r.method.paper_name()).collect();
-    per_joint(runs, |j, area| {
+    per_joint(runs, &method_legend(rs.iter().copied()), |j, area| {
         let series: Vec<Series> = rs.iter().map(|r| method_series(r, r.last(), &r.last().u[j])).collect();
         let title = joint_title(runs, j, &format!("u under {}, last trial", names.join(" and ")));
-        panel(area, &Axes::new(&title, "t (s)", "u (N·m)", (0.0, runs.trial_length())), &series)
+        panel(area, &over_trial(&title, "u (N·m)", runs), &series)
     })
 }
 
 /// A per-trial metric per joint over the iterations, every method, log axis.
 fn convergence(runs: &ArmRuns, what: &str, unit: &str, f: fn(&TrialMetrics) -> f64) -> Result<Figure> {
     let trials = runs.runs().iter().map(|r| r.trials.len()).max().unwrap_or(1);
-    per_joint(runs, |j, area| {
+    per_joint(runs, &method_legend(runs.runs()), |j, area| {
         let series: Vec<Series> = runs.runs().iter().map(|r| over_iterations(r.method, r.metrics.iter().map(|m| f(&m[j])))).collect();
         let title = joint_title(runs, j, &format!("{what} over the iterations"));
-        let axes = Axes { x_integer: true, y_log: true, ..Axes::new(&title, "iteration", unit, (1.0, (trials as f64).max(2.0))) };
+        let axes = Axes { x_integer: true, y_log: true, legend: false, ..Axes::new(&title, "iteration", unit, (1.0, (trials as f64).max(2.0))) };
         panel(area, &axes, &series)
     })
 }

@@ -13,7 +13,9 @@
 //!   methods (an MJCF arm's max|e| spans 1e-4 to 1 rad): the series are drawn as log10 of the values (values
 //!   ≤ 0 break the line like non-finite ones) with ticks at 1, 2, 5 × 10^k (or decades only) labelled as
 //!   values (`0.01`, `2e-4`).
-//! - [`render_grid`] lays panels out in rows × columns (one panel per joint of an n-joint arm).
+//! - [`render_grid`] lays panels out in rows × columns (one panel per joint of an n-joint arm), optionally
+//!   under one legend for all panels in a strip at the top (the panels then draw none: six methods' legend
+//!   would cover a fifth of a 330 px panel).
 //!
 //! [`Canvas`] renders into memory and reports every panel's plot rectangle, so a test can check where the
 //! pixels went; [`Figure::save_png`] writes the file.
@@ -73,21 +75,31 @@ pub struct Axes<'a> {
     pub y_integer: bool,
     /// A log10 y axis (`y_range` then in data units, > 0; `y_integer` ignored).
     pub y_log: bool,
+    /// The legend in the plot area's upper right (off where the figure has one for all panels).
+    pub legend: bool,
 }
 
 impl<'a> Axes<'a> {
     pub fn new(title: &'a str, x_label: &'a str, y_label: &'a str, x_range: (f64, f64)) -> Self {
-        Axes { title, x_label, y_label, x_range, y_range: None, x_integer: false, y_integer: false, y_log: false }
+        Axes { title, x_label, y_label, x_range, y_range: None, x_integer: false, y_integer: false, y_log: false, legend: true }
     }
 }
 
-/// A rendered figure: RGB pixels and the plot rectangle of every panel drawn on it.
+/// A rendered figure: RGB pixels, the plot rectangle of every panel drawn on it, and the strip of the
+/// figure's legend if it has one.
 pub struct Figure {
     pub width: u32,
     pub height: u32,
     pub rgb: Vec<u8>,
     pub plot_rects: Vec<PlotRect>,
+    pub legend_rect: Option<PlotRect>,
 }
+
+/// One entry of a figure's legend: label, colour, stroke (as the series it names).
+pub type LegendEntry = (String, RGBColor, Stroke);
+
+/// Height of the legend strip of [`render_grid`] [px].
+pub const LEGEND_STRIP: u32 = 36;
 
 impl Figure {
     /// The colour of pixel (x, y).
@@ -96,12 +108,13 @@ impl Figure {
         RGBColor(self.rgb[i], self.rgb[i + 1], self.rgb[i + 2])
     }
 
-    /// Pixels of exactly `color` outside every plot rectangle.
+    /// Pixels of exactly `color` outside every plot rectangle (and outside the legend strip).
     pub fn pixels_outside_plots(&self, color: RGBColor) -> usize {
         let mut n = 0;
         for y in 0..self.height {
             for x in 0..self.width {
-                if self.pixel(x, y) == color && !self.plot_rects.iter().any(|r| r.contains(x as i32, y as i32)) {
+                let (xi, yi) = (x as i32, y as i32);
+                if self.pixel(x, y) == color && !self.plot_rects.iter().chain(&self.legend_rect).any(|r| r.contains(xi, yi)) {
                     n += 1;
                 }
             }
@@ -124,21 +137,64 @@ impl Figure {
 /// A white canvas split into `rows` panels stacked vertically; `draw` fills them and returns their plot
 /// rectangles (from [`panel`]).
 pub fn render(size: (u32, u32), rows: usize, draw: impl FnOnce(&[Area]) -> Result<Vec<PlotRect>>) -> Result<Figure> {
-    render_grid(size, (rows, 1), draw)
+    render_grid(size, (rows, 1), &[], draw)
 }
 
-/// A white canvas split into `rows × cols` panels, row by row (`areas[r * cols + c]`); `draw` fills them
-/// (or leaves some blank) and returns their plot rectangles.
-pub fn render_grid(size: (u32, u32), (rows, cols): (usize, usize), draw: impl FnOnce(&[Area]) -> Result<Vec<PlotRect>>) -> Result<Figure> {
+/// A white canvas split into `rows × cols` panels, row by row (`areas[r * cols + c]`), under a strip of
+/// [`LEGEND_STRIP`] px with `legend`'s entries side by side, centred (no strip if `legend` is empty); `draw`
+/// fills the panels (or leaves some blank) and returns their plot rectangles.
+pub fn render_grid(
+    size: (u32, u32),
+    (rows, cols): (usize, usize),
+    legend: &[LegendEntry],
+    draw: impl FnOnce(&[Area]) -> Result<Vec<PlotRect>>,
+) -> Result<Figure> {
     let mut rgb = vec![255u8; 3 * size.0 as usize * size.1 as usize];
+    let legend_rect = (!legend.is_empty()).then_some(PlotRect { x0: 0, y0: 0, x1: size.0 as i32, y1: LEGEND_STRIP as i32 });
     let plot_rects = {
         let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
-        let areas = root.split_evenly((rows, cols));
+        let panels = if legend.is_empty() {
+            root.clone()
+        } else {
+            let (strip, panels) = root.split_vertically(LEGEND_STRIP);
+            legend_strip(&strip, legend)?;
+            panels
+        };
+        let areas = panels.split_evenly((rows, cols));
         let rects = draw(&areas)?;
         root.present().map_err(plot_err)?;
         rects
     };
-    Ok(Figure { width: size.0, height: size.1, rgb, plot_rects })
+    Ok(Figure { width: size.0, height: size.1, rgb, plot_rects, legend_rect })
+}
+
+/// The entries side by side, centred in `strip`: a 24 px sample of the stroke, the label, 24 px of space.
+fn legend_strip(strip: &Area, legend: &[LegendEntry]) -> Result<()> {
+    let text = ("sans-serif", 18).into_font().color(&BLACK).pos(plotters::style::text_anchor::Pos::new(
+        plotters::style::text_anchor::HPos::Left,
+        plotters::style::text_anchor::VPos::Center,
+    ));
+    let widths: Vec<i32> = legend
+        .iter()
+        .map(|(label, _, _)| strip.estimate_text_size(label, &text).map(|(w, _)| 30 + w as i32 + 24).map_err(plot_err))
+        .collect::<Result<_>>()?;
+    let (w, h) = strip.dim_in_pixel();
+    let mut x = ((w as i32 - widths.iter().sum::<i32>()) / 2).max(4);
+    let y = h as i32 / 2;
+    for ((label, color, stroke), width) in legend.iter().zip(widths) {
+        let sample = vec![(x, y), (x + 24, y)];
+        match stroke {
+            Stroke::Solid => strip.draw(&PathElement::new(sample, color.stroke_width(3))).map_err(plot_err)?,
+            Stroke::Dashed => {
+                for d in dashes(&sample, 6.0, 4.0) {
+                    strip.draw(&PathElement::new(d, color.stroke_width(2))).map_err(plot_err)?;
+                }
+            }
+        }
+        strip.draw(&Text::new(label.as_str(), (x + 30, y), text.clone())).map_err(plot_err)?;
+        x += width;
+    }
+    Ok(())
 }
 
 pub fn plot_err<E: std::fmt::Debug>(e: E) -> Error {
@@ -314,20 +370,24 @@ pub fn panel(area: &Area, axes: &Axes, series: &[Series]) -> Result<PlotRect> {
                 }
             }
         }
-        let color = s.color;
-        chart
-            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
-            .map_err(plot_err)?
-            .label(&s.label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+        if axes.legend {
+            let color = s.color;
+            chart
+                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+                .map_err(plot_err)?
+                .label(&s.label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+        }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(plot_err)?;
+    if axes.legend {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(plot_err)?;
+    }
     Ok(rect)
 }
 

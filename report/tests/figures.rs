@@ -89,6 +89,8 @@ mod arm {
             let fig = draw().unwrap();
             assert_eq!((fig.width, fig.height), size(n), "{name}");
             assert_eq!(fig.plot_rects.len(), n, "{name}: one plot area per joint");
+            let strip = fig.legend_rect.unwrap_or_else(|| panic!("{name}: no legend strip"));
+            assert!(fig.plot_rects.iter().all(|r| r.y0 >= strip.y1), "{name}: a plot area reaches into the legend strip");
             for (a, ra) in fig.plot_rects.iter().enumerate() {
                 assert!(ra.x1 - ra.x0 > 300 && ra.y1 - ra.y0 > 150, "{name}: plot area {a} too small: {ra:?}");
                 for rb in &fig.plot_rects[a + 1..] {
