@@ -4,7 +4,7 @@ VENV := tests/.venv
 PY := $(VENV)/bin/python
 APT_PACKAGES := libclang-dev libfontconfig1-dev libfreetype-dev pkg-config fonts-dejavu-core
 
-.PHONY: reproduce test deps rust-test py-test fmus venv bench python-module mujoco-lib mujoco-fmu controller-fmu
+.PHONY: reproduce test deps rust-test py-test fmus venv bench python-module mujoco-lib mujoco-fmu controller-fmu arm-experiment
 
 # Debian packages the build needs: libclang for the `fmi` importer's bindgen (tests); fontconfig, freetype,
 # pkg-config and a font for the text in the figures. Installed only when missing (we run as root).
@@ -85,6 +85,15 @@ CONTROLLER_OUT = $(if $(filter command line,$(origin OUT)),$(OUT),target/fmu/fos
 controller-fmu: mujoco-lib
 	cargo build --release -p fosmc-mujoco-fmu --lib
 	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --controller --mjcf $(MJCF) --out $(CONTROLLER_OUT) $(if $(NOMINAL),--nominal $(NOMINAL))
+
+# The six methods on an MJCF arm natively, with its report (arm/, crate fosmc-arm, issue 9):
+# `make arm-experiment CONFIG=models/six_joint_arm.toml OUT=results/six_joint_arm` writes tables.md,
+# metrics.csv, figures/*.png and trajectories/<method>.csv; MJCF=arm.xml instead of (or over) a CONFIG, and
+# ARM_OPTIONS for any other flag of `arm-experiment --help` (e.g. "--trials 3 --no-trajectories").
+ARM_OUT = $(if $(filter command line,$(origin OUT)),$(OUT),results/arm)
+
+arm-experiment: deps mujoco-lib
+	cargo run --release -p fosmc-arm --bin arm-experiment -- $(if $(CONFIG),--config $(CONFIG)) $(if $(filter command line,$(origin MJCF)),--mjcf $(MJCF)) --out $(ARM_OUT) $(ARM_OPTIONS)
 
 py-test: venv fmus python-module
 	$(PY) -m pytest tests -q

@@ -243,6 +243,7 @@ def trial_max():
 
 MUJOCO_PACKAGER = TARGET / "release" / "package-mujoco-fmu"
 MUJOCO_LIB = TARGET / "mujoco-lib"
+ARM_EXPERIMENT = TARGET / "release" / "arm-experiment"
 
 
 def package_mujoco_fmu(mjcf: Path, out: Path, *options: str, check: bool = True) -> subprocess.CompletedProcess:
@@ -261,6 +262,15 @@ def mujoco_fmu(fmu_paths) -> Path:
     out = FMU_DIR / "fosmc_mujoco.fmu"
     package_mujoco_fmu(REPO / "models" / "two_link_arm.xml", out, "--plant-compat")
     return out
+
+
+@pytest.fixture(scope="session")
+def arm_experiment() -> Path:
+    """`target/release/arm-experiment` (crate fosmc-arm, arm/), freshly built: the six methods on an MJCF
+    arm natively, the same controller and MuJoCo plant in one Rust process."""
+    subprocess.run(["make", "-s", "mujoco-lib"], cwd=REPO, check=True)
+    _cargo("build", "--release", "--quiet", "-p", "fosmc-arm", "--bin", "arm-experiment")
+    return ARM_EXPERIMENT
 
 
 def fmpy_container(out: Path, controller: Path, plant: Path, stop: float, controller_parameters=()) -> Path:

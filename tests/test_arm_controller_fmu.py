@@ -171,10 +171,10 @@ def test_every_method_runs_and_stays_bounded(runs):
               f"{rate:.0f} closed-loop samples/s in fmpy")
 
 
-def test_the_fmu_is_the_library(six, runs):
+def test_the_fmu_is_the_library(six, runs, arm_experiment):
     """The FMU run equals the native one: `arm-experiment` (the same controller and plant in one Rust
     process) prints the same per-trial max|e| to 1e-12 rad."""
-    out = subprocess.run([str(REPO / "target" / "release" / "arm-experiment"), "--mjcf", str(SIX), "--method", "ismc",
+    out = subprocess.run([str(arm_experiment), "--mjcf", str(SIX), "--method", "ismc",
                           "--disturbance-amplitude", str(AMPLITUDE), "--trials", str(TRIALS), "--print-max-e"],
                          capture_output=True, text=True, check=True).stdout
     native = np.array([float(x) for x in out.split()])

@@ -8,8 +8,11 @@
 //! - `torque_<a>_<b>.png`: u of every joint under a method pair, last trial (Fig. 4–6);
 //! - `max_abs_e.png`, `max_abs_de.png`: max|e| and max|ė| of every joint over the iterations, every method
 //!   (Fig. 7–10), on a log axis: on an MJCF arm the methods' errors differ by orders of magnitude (e.g.
-//!   2e-4 rad for RISM against 3 rad for FISM on the six-joint arm's wrist), so a linear axis shows only
+//!   2e-4 rad for RISM against 3 rad for FISM at the six-joint arm's flange), so a linear axis shows only
 //!   the largest.
+//!
+//! Where several methods share a panel over time, the roughest series is drawn first and the smoothest on
+//! top.
 
 use plotters::style::{RGBColor, BLACK};
 
@@ -69,6 +72,14 @@ fn over_time(label: String, color: RGBColor, trial: &ArmTrial, values: &[f64]) -
     Series { label, points: trial.t.iter().copied().zip(values.iter().copied()).collect(), color, stroke: Stroke::Solid }
 }
 
+/// The methods' series of one panel in drawing order: the roughest (largest total variation) first, so
+/// that a smooth series is not buried under a chattering one (RISM's torque band covers ISMC's curve).
+fn smoothest_on_top(mut series: Vec<Series>) -> Vec<Series> {
+    let variation = |s: &Series| s.points.windows(2).map(|w| (w[1].1 - w[0].1).abs()).filter(|d| d.is_finite()).sum::<f64>();
+    series.sort_by(|a, b| variation(b).total_cmp(&variation(a)));
+    series
+}
+
 fn method_series(r: &ArmMethodRun, trial: &ArmTrial, values: &[f64]) -> Series {
     over_time(r.method.paper_name().to_string(), method_color(r.method), trial, values)
 }
@@ -80,7 +91,7 @@ fn position(runs: &ArmRuns) -> Result<Figure> {
     per_joint(runs, &legend, |j, area| {
         let first = runs.runs()[0].last();
         let mut series = vec![Series { stroke: Stroke::Dashed, ..over_time("qd".into(), BLACK, first, &first.qd[j]) }];
-        series.extend(runs.runs().iter().map(|r| method_series(r, r.last(), &r.last().q[j])));
+        series.extend(smoothest_on_top(runs.runs().iter().map(|r| method_series(r, r.last(), &r.last().q[j])).collect()));
         let title = joint_title(runs, j, &format!("q and qd, trial {}", first.trial));
         panel(area, &over_trial(&title, "q (rad)", runs), &series)
     })
@@ -89,7 +100,7 @@ fn position(runs: &ArmRuns) -> Result<Figure> {
 /// e per joint, last trial, every method.
 fn error(runs: &ArmRuns) -> Result<Figure> {
     per_joint(runs, &method_legend(runs.runs()), |j, area| {
-        let series: Vec<Series> = runs.runs().iter().map(|r| method_series(r, r.last(), &r.last().e[j])).collect();
+        let series = smoothest_on_top(runs.runs().iter().map(|r| method_series(r, r.last(), &r.last().e[j])).collect());
         let title = joint_title(runs, j, &format!("e = qd - q, trial {}", runs.runs()[0].last().trial));
         panel(area, &over_trial(&title, "e (rad)", runs), &series)
     })
@@ -117,7 +128,7 @@ fn torques(runs: &ArmRuns, pair: [Method; 2]) -> Result<Figure> {
     let rs: Vec<&ArmMethodRun> = pair.iter().filter_map(|m| runs.get(*m)).collect();
     let names: Vec<&str> = rs.iter().map(|r| r.method.paper_name()).collect();
     per_joint(runs, &method_legend(rs.iter().copied()), |j, area| {
-        let series: Vec<Series> = rs.iter().map(|r| method_series(r, r.last(), &r.last().u[j])).collect();
+        let series = smoothest_on_top(rs.iter().map(|r| method_series(r, r.last(), &r.last().u[j])).collect());
         let title = joint_title(runs, j, &format!("u under {}, last trial", names.join(" and ")));
         panel(area, &over_trial(&title, "u (N·m)", runs), &series)
     })
