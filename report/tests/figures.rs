@@ -127,5 +127,12 @@ mod arm {
         short[0].u[2].pop();
         assert!(err(ArmRuns::new("a", vec!["x", "y", "z"], 5.0, run(&short, &metrics))).contains("runs[ismc].trials[0].u"));
         assert!(ArmRuns::new("a", vec!["x", "y", "z"], 5.0, run(&trials, &metrics)).is_ok());
+        // A joint name that would break the trajectory file's header is refused before anything is written.
+        let runs = ArmRuns::new("a", vec!["x", "y,z", "w"], 5.0, run(&trials, &metrics)).unwrap();
+        let out = std::env::temp_dir().join(format!("fosmc-arm-refused-{}", std::process::id()));
+        let options = fosmc_report::OutputOptions { figures: false, trajectories: true };
+        let e = fosmc_report::arm::write_files_of(&out, &runs, options).unwrap_err().to_string();
+        assert!(e.contains("joints[1]") && e.contains("y,z"), "{e}");
+        assert!(!out.exists());
     }
 }
