@@ -6,6 +6,9 @@
 //! lives here, so that the control library (and the FMUs built on it) depend on neither TOML, CSV nor a
 //! font stack.
 
+pub mod arm;
+#[cfg(feature = "figures")]
+pub mod arm_figures;
 mod config;
 pub mod csv;
 #[cfg(feature = "figures")]
@@ -24,13 +27,28 @@ use std::path::{Path, PathBuf};
 pub use config::{ReproduceConfig, StepTestConfig};
 pub use run::{Comparison, Job, MethodResult};
 
-use fosmc::experiment::TrialRecord;
+use fosmc::error::Result;
 
-use fosmc::error::{Error, Result};
+/// One output file: its path, its cost (about its row count in two-link trajectory rows; a figure costs
+/// [`FIGURE_COST`]) and how to write it.
+type FileJob<'a> = (PathBuf, usize, Box<dyn Fn(&Path) -> Result<()> + Send + Sync + 'a>);
 
-/// Without the `figures` feature there are no figure jobs; this is their (empty) type.
-#[cfg(not(feature = "figures"))]
-type NoFigure = (&'static str, Box<dyn Fn(&Path) -> Result<()> + Send + Sync>);
+/// What a figure costs to draw and write, in trajectory rows (measured).
+#[cfg_attr(not(feature = "figures"), allow(dead_code))]
+const FIGURE_COST: usize = 20_000;
+
+/// Write every job's file on the pool, the largest first (so that the pool does not end on one long file
+/// while the other threads idle); returns the paths in job order.
+fn write_files(jobs: Vec<FileJob<'_>>) -> Result<Vec<PathBuf>> {
+    let mut order: Vec<usize> = (0..jobs.len()).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(jobs[i].1));
+    let outcomes = pool::run_parallel(jobs.len(), |k| {
+        let (path, _, write) = &jobs[order[k]];
+        write(path)
+    });
+    outcomes.into_iter().collect::<Result<Vec<()>>>()?;
+    Ok(jobs.into_iter().map(|(path, _, _)| path).collect())
+}
 
 /// What to write besides `tables.md`, `metrics.csv` and `step_metrics.csv`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -52,21 +70,18 @@ impl Default for OutputOptions {
 /// Layout: `tables.md`, `metrics.csv`, `step_metrics.csv`, `trajectories/<method>.csv` (every trial of the
 /// tracking experiment), `trajectories/step_<method>.csv`, `figures/fig*.png`.
 pub fn write_outputs(out: &Path, cmp: &Comparison, options: OutputOptions) -> Result<Vec<PathBuf>> {
-    let mut written = Vec::new();
+    let mut trajectories: Vec<FileJob<'_>> = Vec::new();
     if options.trajectories {
         std::fs::create_dir_all(out.join("trajectories"))?;
+        for r in &cmp.results {
+            let (tracking, step) = trajectory_paths(out, r.method);
+            for (path, trials) in [(tracking, &r.tracking.trials), (step, &r.step.trials)] {
+                let cost = trials.iter().map(|t| t.samples.len()).sum();
+                trajectories.push((path, cost, Box::new(move |path: &Path| Ok(csv::write_trajectories(path, trials)?))));
+            }
+        }
     }
-    let mut trajectory_files = Vec::new();
-    for r in &cmp.results {
-        let (tracking, step) = trajectory_paths(out, r.method);
-        trajectory_files.push((tracking, r.tracking.trials.as_slice()));
-        trajectory_files.push((step, r.step.trials.as_slice()));
-    }
-    if !options.trajectories {
-        trajectory_files.clear();
-    }
-    written.extend(write_summary_and_figures(out, cmp, options.figures, trajectory_files)?);
-    Ok(written)
+    write_summary_and_figures(out, cmp, options.figures, trajectories)
 }
 
 /// `trajectories/<method>.csv` and `trajectories/step_<method>.csv` under `out`.
@@ -75,14 +90,9 @@ fn trajectory_paths(out: &Path, method: fosmc::Method) -> (PathBuf, PathBuf) {
     (dir.join(format!("{method}.csv")), dir.join(format!("step_{method}.csv")))
 }
 
-/// `tables.md`, `metrics.csv`, `step_metrics.csv`, then the figures (if `figures`) and the given
-/// trajectory files as independent jobs of one pool; returns the files written.
-fn write_summary_and_figures(
-    out: &Path,
-    cmp: &Comparison,
-    figures: bool,
-    trajectory_files: Vec<(PathBuf, &[TrialRecord])>,
-) -> Result<Vec<PathBuf>> {
+/// `tables.md`, `metrics.csv`, `step_metrics.csv`, then the figures (if `figures`) and the `more` files as
+/// independent jobs of one pool; returns the files written.
+fn write_summary_and_figures(out: &Path, cmp: &Comparison, figures: bool, more: Vec<FileJob<'_>>) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(out)?;
     let mut written = Vec::new();
     let verdicts = verdict::all(cmp);
@@ -95,46 +105,30 @@ fn write_summary_and_figures(
     let step = out.join("step_metrics.csv");
     csv::write_step_metrics(&step, cmp)?;
     written.push(step);
-    let figures_dir = out.join("figures");
+    let mut jobs: Vec<FileJob<'_>> = Vec::new();
     if figures {
-        std::fs::create_dir_all(&figures_dir)?;
-    }
-    #[cfg(feature = "figures")]
-    let figure_jobs = if figures { figures::jobs(cmp) } else { Vec::new() };
-    #[cfg(not(feature = "figures"))]
-    let figure_jobs: Vec<NoFigure> = if figures {
-        return Err(Error::invalid("figures", "true", "false: this build has no `figures` feature"));
-    } else {
-        Vec::new()
-    };
-    let mut paths: Vec<PathBuf> = figure_jobs.iter().map(|(name, _)| figures_dir.join(name)).collect();
-    paths.extend(trajectory_files.iter().map(|(path, _)| path.clone()));
-    // Largest jobs first, so that the pool does not end on one long file while the other threads idle: a
-    // trajectory file costs about its row count, a figure about as much as 20 000 rows (measured).
-    let cost = |i: usize| match i.checked_sub(figure_jobs.len()) {
-        None => 20_000,
-        Some(t) => trajectory_files[t].1.iter().map(|r| r.samples.len()).sum(),
-    };
-    let mut order: Vec<usize> = (0..paths.len()).collect();
-    order.sort_by_key(|&i| std::cmp::Reverse(cost(i)));
-    let outcomes = pool::run_parallel(paths.len(), |k| {
-        let i = order[k];
-        match figure_jobs.get(i) {
-            Some((_, draw)) => draw(&paths[i]),
-            None => csv::write_trajectories(&paths[i], trajectory_files[i - figure_jobs.len()].1).map_err(Error::from),
+        #[cfg(not(feature = "figures"))]
+        return Err(fosmc::error::Error::invalid("figures", "true", "false: this build has no `figures` feature"));
+        #[cfg(feature = "figures")]
+        {
+            let dir = out.join("figures");
+            std::fs::create_dir_all(&dir)?;
+            for (name, draw) in figures::jobs(cmp) {
+                jobs.push((dir.join(name), FIGURE_COST, draw));
+            }
         }
-    });
-    outcomes.into_iter().collect::<Result<Vec<()>>>()?;
-    written.extend(paths);
+    }
+    jobs.extend(more);
+    written.extend(write_files(jobs)?);
     Ok(written)
 }
 
 /// Run the comparison and write its outputs into `out` (the files of [`write_outputs`], byte for byte).
 ///
 /// Each trajectory file is written by the worker that finished its experiment, while the other
-/// experiments still run (the CSV formatting is a third of `reproduce`'s CPU time: overlapping it with
-/// the computation is most of what two cores can give); the tables and figures need every method, so
-/// they follow.
+/// experiments still run (formatting the 5.1 M trajectory cells is about a quarter of `reproduce`'s CPU
+/// time, and overlapping it with the computation is what two cores can give); the tables and figures
+/// need every method, so they follow.
 pub fn reproduce(config: &ReproduceConfig, out: &Path, options: OutputOptions, progress: &(dyn Fn() + Sync)) -> Result<Comparison> {
     if options.trajectories {
         std::fs::create_dir_all(out.join("trajectories"))?;
@@ -148,7 +142,7 @@ pub fn reproduce(config: &ReproduceConfig, out: &Path, options: OutputOptions, p
             Job::Tracking(i) => trajectory_paths(out, methods[i]).0,
             Job::Step(i) => trajectory_paths(out, methods[i]).1,
         };
-        csv::write_trajectories(&path, &experiment.trials).map_err(Error::from)
+        Ok(csv::write_trajectories(&path, &experiment.trials)?)
     };
     let cmp = Comparison::run_with(config, progress, &write_trajectory)?;
     write_summary_and_figures(out, &cmp, options.figures, Vec::new())?;
