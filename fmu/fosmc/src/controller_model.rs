@@ -13,7 +13,8 @@
 //! from the same state). `fmi2DoStep(t, h)` then commits that sample, computing it if no output was read.
 //! Until inputs are set again, the outputs keep the values of the last sample. A master that sets the
 //! inputs, steps, then reads (Gauss–Seidel) and one that reads before it steps (fmpy's container) run
-//! the same loop, bit for bit.
+//! the same loop, bit for bit. The machinery is the glue's [`fmu_glue::Feedthrough`], shared with the
+//! MJCF-arm controller FMU; this file gives it the controller ([`Running`]) and the inputs ([`Inputs`]).
 
 use std::path::Path;
 use std::sync::{Arc, OnceLock};
@@ -22,7 +23,7 @@ use serde::{Deserialize, Serialize};
 
 use fosmc::{ControlOutput, Controller, ControllerConfig, Measurement, Reference, ReferenceSample};
 
-use fmu_glue::{Access, EnumType, Initial, Model, ModelError, ModelInfo, Variability, Variable};
+use fmu_glue::{Access, EnumType, Feedthrough, Initial, Model, ModelError, ModelInfo, SameBits, Sampler, Variability, Variable};
 
 use crate::{arm_parameters, rename_fields};
 pub use fmu_vocabulary::{FRACTIONAL_METHOD, METHOD, STEP_SIZE_TOLERANCE};
@@ -47,24 +48,72 @@ pub static REFERENCE: EnumType = EnumType {
     },
 };
 
-/// A sample computed ahead of `fmi2DoStep` because an output was read after new inputs.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-struct Pending {
-    /// The inputs it was computed from.
+/// The inputs a sample is computed from (the ten of [`ALL_INPUTS`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
     measurement: Measurement,
     external: ReferenceSample,
-    out: ControlOutput,
-    /// The controller before the sample (to recompute it if the inputs change again).
-    before: Controller,
 }
 
-/// Whether two input sets are the same bits (a recomputation from equal inputs would give equal outputs).
-fn same_inputs(a: (&Measurement, &ReferenceSample), b: (&Measurement, &ReferenceSample)) -> bool {
-    fn bits(m: &Measurement, r: &ReferenceSample) -> [u64; 10] {
-        let v = [m.q[0], m.q[1], m.dq[0], m.dq[1], r.qd[0], r.qd[1], r.dqd[0], r.dqd[1], r.ddqd[0], r.ddqd[1]];
-        v.map(f64::to_bits)
+impl Inputs {
+    fn values(&self) -> [f64; 10] {
+        let (m, r) = (&self.measurement, &self.external);
+        [m.q[0], m.q[1], m.dq[0], m.dq[1], r.qd[0], r.qd[1], r.dqd[0], r.dqd[1], r.ddqd[0], r.ddqd[1]]
     }
-    bits(a.0, a.1) == bits(b.0, b.1)
+}
+
+impl SameBits for Inputs {
+    fn same_bits(&self, other: &Self) -> bool {
+        self.values().same_bits(&other.values())
+    }
+}
+
+/// The configuration the parameters give (`config` with the Integer parameters decoded), or the first
+/// invalid one named.
+fn config_from(config: &ControllerConfig, ints: &IntegerParameters) -> Result<ControllerConfig, ModelError> {
+    let mut config = config.clone();
+    (config.method, config.reference) = ints.decode(&REFERENCE, &mut config.fractional)?;
+    Ok(config)
+}
+
+/// The running controller as the feedthrough machinery drives it: the model's controller, and the
+/// parameters that build one in initialization mode.
+struct Running<'a> {
+    controller: &'a mut Option<Controller>,
+    config: &'a ControllerConfig,
+    ints: &'a IntegerParameters,
+}
+
+impl Sampler<Controller, Inputs, Option<ControlOutput>> for Running<'_> {
+    fn before(&mut self) -> Result<Option<Controller>, ModelError> {
+        if let Some(c) = self.controller {
+            return Ok(Some(c.clone()));
+        }
+        // Initialization mode: a controller from the parameters as they are now.
+        match config_from(self.config, self.ints).and_then(|c| Controller::new(c).map_err(|e| rename_fields(e, fmu_name))) {
+            Ok(c) => {
+                *self.controller = Some(c.clone());
+                Ok(Some(c))
+            }
+            // Invalid parameters: the outputs keep their start values; fmi2ExitInitializationMode names the problem.
+            Err(_) => Ok(None),
+        }
+    }
+
+    fn rewind(&mut self, before: Controller) -> Result<(), ModelError> {
+        *self.controller = Some(before);
+        Ok(())
+    }
+
+    /// In place: a controller is over a kilobyte, and moving it out and back costs more than the whole
+    /// ismc law (this is `fmi2DoStep`'s path when nothing was read ahead).
+    fn sample(&mut self, inputs: &Inputs, out: &mut Option<ControlOutput>) -> Result<(), ModelError> {
+        let controller = self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
+        // The controller's own reference: in initialization mode the parameters' may not be decoded yet.
+        let external = (controller.config().reference == Reference::External).then_some(&inputs.external);
+        *out = Some(controller.sample(&inputs.measurement, external)?);
+        Ok(())
+    }
 }
 
 /// State of the controller FMU: parameters, inputs, the last outputs and the controller itself.
@@ -82,12 +131,11 @@ pub struct ControllerModel {
     controller: Option<Controller>,
     /// Samples committed since initialization.
     steps: u64,
-    /// Inputs were set since the last `fmi2DoStep` (or since instantiation); set by the input setters.
-    fresh_inputs: bool,
     /// `fmi2ExitInitializationMode` succeeded.
     initialized: bool,
-    /// The sample at the current communication point, computed ahead of `fmi2DoStep` (feedthrough).
-    pending: Option<Box<Pending>>,
+    /// Inputs set since the last step, and the sample at the current communication point computed
+    /// ahead of `fmi2DoStep` (direct feedthrough).
+    feedthrough: Feedthrough<Controller, Inputs, Option<ControlOutput>>,
 }
 
 impl ControllerModel {
@@ -98,23 +146,20 @@ impl ControllerModel {
 
     /// What the outputs show: the sample the current inputs give (if computed), else the last one.
     fn out(&self) -> ControlOutput {
-        match &self.pending {
-            Some(p) if self.fresh_inputs && same_inputs((&p.measurement, &p.external), (&self.measurement, &self.external)) => p.out,
+        match self.feedthrough.shown(&self.inputs()) {
+            Some(Some(out)) => *out,
             _ => self.output.unwrap_or(ControlOutput { trial: 1, ..ControlOutput::default() }),
         }
     }
 
-    /// The library configuration the parameters give, or the first invalid one named.
-    fn config_from_parameters(&self) -> Result<ControllerConfig, ModelError> {
-        let mut config = self.config.clone();
-        (config.method, config.reference) = self.ints.decode(&REFERENCE, &mut config.fractional)?;
-        Ok(config)
+    /// The inputs as they are now.
+    fn inputs(&self) -> Inputs {
+        Inputs { measurement: self.measurement, external: self.external }
     }
 
-    /// Take the sample of the current inputs on `controller` (which advances).
-    fn sample_on(&self, controller: &mut Controller) -> Result<ControlOutput, ModelError> {
-        let external = (self.config.reference == Reference::External).then_some(&self.external);
-        Ok(controller.sample(&self.measurement, external)?)
+    /// The library configuration the parameters give, or the first invalid one named.
+    fn config_from_parameters(&self) -> Result<ControllerConfig, ModelError> {
+        config_from(&self.config, &self.ints)
     }
 
     /// round(T / dt), or 0 for an endless trial or values that do not make sense (yet).
@@ -140,7 +185,7 @@ macro_rules! real_in {
     ($unit:expr, |$m:ident| $place:expr) => {
         Access::real($unit, |$m: &ControllerModel| $place, |$m: &mut ControllerModel, v: f64| {
             $place = v;
-            $m.fresh_inputs = true;
+            $m.feedthrough.inputs_set();
         })
     };
 }
@@ -282,9 +327,9 @@ impl Model for ControllerModel {
         let fresh = Controller::new(config.clone()).map_err(|e| rename_fields(e, fmu_name))?;
         // A sample read in initialization mode from these very parameters stays pending (the first
         // fmi2DoStep commits it; `controller` already took it); anything else starts from the fresh one.
-        match self.pending.take() {
-            Some(p) if p.before == fresh && self.controller.is_some() => self.pending = Some(p),
-            _ => self.controller = Some(fresh),
+        let running = self.controller.is_some();
+        if !self.feedthrough.keep_at_initialization(|before| running && *before == fresh) {
+            self.controller = Some(fresh);
         }
         self.initialized = true;
         self.config = config;
@@ -297,38 +342,15 @@ impl Model for ControllerModel {
         // (The input setters mark the inputs as new themselves: a parameter set is not a new measurement.)
         if !self.initialized {
             // Before initialization a set may have been a parameter: a sample read ahead is stale.
-            self.pending = None;
+            self.feedthrough.discard();
             self.controller = None;
         }
     }
 
     fn update_outputs(&mut self) -> Result<(), ModelError> {
-        if !self.fresh_inputs {
-            return Ok(());
-        }
-        if let Some(p) = &self.pending {
-            if same_inputs((&p.measurement, &p.external), (&self.measurement, &self.external)) {
-                return Ok(());
-            }
-        }
-        // The state before the sample: the one a pending sample started from, the running controller,
-        // or (in initialization mode) a controller from the parameters as they are now.
-        let before = match self.pending.take() {
-            Some(p) => p.before,
-            None => match &self.controller {
-                Some(c) => c.clone(),
-                None => match self.config_from_parameters().and_then(|c| Controller::new(c).map_err(|e| rename_fields(e, fmu_name))) {
-                    Ok(c) => c,
-                    // Invalid parameters: the outputs keep their start values; fmi2ExitInitializationMode names the problem.
-                    Err(_) => return Ok(()),
-                },
-            },
-        };
-        let mut after = before.clone();
-        let out = self.sample_on(&mut after)?;
-        self.controller = Some(after);
-        self.pending = Some(Box::new(Pending { measurement: self.measurement, external: self.external, out, before }));
-        Ok(())
+        let inputs = self.inputs();
+        let mut running = Running { controller: &mut self.controller, config: &self.config, ints: &self.ints };
+        self.feedthrough.read_ahead(&inputs, &self.output, &mut running)
     }
 
     fn time_quantum(&self) -> f64 {
@@ -347,27 +369,14 @@ impl Model for ControllerModel {
                  (one fmi2DoStep is one controller sample; canHandleVariableCommunicationStepSize = false)"
             )));
         }
-        let out = match self.pending.take() {
-            // Computed ahead from these very inputs: commit it.
-            Some(p) if same_inputs((&p.measurement, &p.external), (&self.measurement, &self.external)) => p.out,
-            // The inputs changed after it was read: take the sample again from the state before it.
-            Some(p) => {
-                let mut controller = p.before;
-                let out = self.sample_on(&mut controller)?;
-                self.controller = Some(controller);
-                out
-            }
-            // Sampled in place: a controller is over a kilobyte, and moving it out and back costs more
-            // than the whole ismc law.
-            None => {
-                let external = (self.config.reference == Reference::External).then_some(&self.external);
-                let controller =
-                    self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
-                controller.sample(&self.measurement, external)?
-            }
+        // The pending sample if it was read from these inputs, else the sample taken (again) — in place
+        // when nothing was read ahead (see `Running::sample`).
+        let inputs = self.inputs();
+        let mut running = Running { controller: &mut self.controller, config: &self.config, ints: &self.ints };
+        self.feedthrough.commit(&inputs, &mut self.output, &mut running)?;
+        let (Some(out), Some(controller)) = (self.output, &self.controller) else {
+            return Err(ModelError("the controller was not initialized".into()));
         };
-        self.fresh_inputs = false;
-        let controller = self.controller.as_ref().expect("set above");
         if controller.trial() != out.trial {
             events.push(format!(
                 "trial {} complete after {} samples: learning update applied, trial {} starts",
@@ -376,7 +385,6 @@ impl Model for ControllerModel {
                 controller.trial()
             ));
         }
-        self.output = Some(out);
         self.steps += 1;
         Ok(())
     }
@@ -415,17 +423,13 @@ impl ControllerModel {
         self.config.validate().map_err(|e| rename_fields(e, fmu_name))?;
         let Some(controller) = &self.controller else { return bad("initialized without a controller".into()) };
         same_config(controller, "controller")?;
-        match &self.pending {
-            None if next(controller) != self.steps => bad(format!("{} samples committed, the controller is at sample {}", self.steps, next(controller))),
-            Some(p) => {
-                same_config(&p.before, "controller before the pending sample")?;
-                if next(&p.before) != self.steps || next(controller) != self.steps + 1 {
-                    return bad(format!("the pending sample is not sample {} of the controller", self.steps));
-                }
-                Ok(())
+        if let Some(p) = self.feedthrough.pending() {
+            same_config(&p.before, "controller before the pending sample")?;
+            if p.out.is_none() {
+                return bad("the pending sample has no outputs".into());
             }
-            None => Ok(()),
         }
+        self.feedthrough.check(self.steps, next(controller), next).or_else(bad)
     }
 
     /// Every parameter at the library's default (SPEC), nothing computed yet.
@@ -440,9 +444,8 @@ impl ControllerModel {
             output: None,
             controller: None,
             steps: 0,
-            fresh_inputs: false,
             initialized: false,
-            pending: None,
+            feedthrough: Feedthrough::default(),
         }
     }
 }

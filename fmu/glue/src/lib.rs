@@ -9,6 +9,8 @@
 //!   get/set through the variable table, FMU state save/restore/serialise, the choice of the model by GUID;
 //! - [`variables`]: the variable table that drives get/set, [`description`] (`modelDescription.xml`,
 //!   GUID) and [`docs`] (README and archive documentation);
+//! - [`feedthrough`]: direct feedthrough of a sampled controller (the sample read ahead of `fmi2DoStep`,
+//!   committed by it), shared by the controller FMUs;
 //! - [`logging`]: messages to the host's logger by category;
 //! - [`state`]: the FMU state (save, check, restore, serialise), and [`nan_safe`] its JSON;
 //! - [`package`]: the `.fmu` archives.
@@ -16,6 +18,7 @@
 pub mod component;
 pub mod description;
 pub mod docs;
+pub mod feedthrough;
 pub mod ffi;
 pub mod instance;
 pub mod logging;
@@ -29,6 +32,7 @@ mod testing;
 pub mod variables;
 
 pub use component::{DynInstance, Served};
+pub use feedthrough::{Feedthrough, Pending, SameBits, Sampler};
 pub use instance::{FmuError, Instance};
 pub use model::{Model, ModelError, ModelInfo};
 pub use variables::{Access, Causality, EnumType, Initial, Variability, Variable};
