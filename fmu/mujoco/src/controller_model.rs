@@ -14,6 +14,19 @@
 //! `qfrc_<j>`. One `fmi2DoStep(t, h)` is one controller sample with the inputs held at `t`
 //! (`h = sample_time`); the outputs are that sample's, held for `[t, t + h)`.
 //!
+//! **Direct feedthrough**, as in the two-link controller FMU and with the same machinery (the glue's
+//! [`fmu_glue::Feedthrough`]): the torque of the sample at `t` is a function of the measurement at `t`,
+//! so once inputs were set after a step (or in initialization mode), reading an output computes the
+//! sample at `t` from the state before it — once: reading again or setting the same values again changes
+//! nothing, setting other values takes it again from the same state. `fmi2DoStep(t, h)` commits that
+//! sample (taking it in place if nothing was read ahead); until inputs are set again the outputs keep its
+//! values. So a master that sets the inputs, steps, then reads (Gauss–Seidel) and one that sets, reads,
+//! then steps (fmpy's container FMU, a `sequential` schedule) run the same loop, bit for bit. The
+//! modelDescription declares it: `tau_<j>` depends on every input (the nominal model couples the joints,
+//! and the external reference of every joint enters it), `e_<j>` on `q_<j>`, `qd_<j>`, `de_<j>` on
+//! `dq_<j>`, `dqd_<j>`, and `s_<j>`, `f_hat_<j>` on the four of joint `<j>`. A master that reads every
+//! output before it sets any input still sees the torque one sample late: no FMU can avoid that.
+//!
 //! **Refused** at packaging and at instantiation, naming the element: an arm the controller cannot drive
 //! ([`crate::arm::ControlledArm`]: free or ball joints, no joint, a joint without an actuator), a nominal
 //! MJCF whose joints are not the arm's, model files edited after packaging (their SHA-256 is in the GUID),
@@ -24,6 +37,7 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
+use fmu_glue::feedthrough::{Feedthrough, SameBits, Sampler};
 use fmu_glue::model::{Model, ModelError, ModelInfo};
 use fmu_glue::variables::{Access, EnumType, Initial, Variability, Variable};
 use fosmc::nominal::Scaled;
@@ -84,8 +98,9 @@ fn fmu_error(err: fosmc::Error) -> ModelError {
     rename_fields(err, controller_fmu_name)
 }
 
-/// What the outputs show: the last sample's values (zeros and trial 1 before the first).
+/// The outputs of one sample (zeros and trial 1 before the first).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct Outputs {
     tau: Vec<f64>,
     e: Vec<f64>,
@@ -93,13 +108,51 @@ struct Outputs {
     s: Vec<f64>,
     f_hat: Vec<f64>,
     trial: usize,
+    /// Index of the sample within its trial (for the trial-boundary event).
+    sample: usize,
 }
 
 impl Outputs {
     fn zeros(n: usize) -> Self {
-        Outputs { tau: vec![0.0; n], e: vec![0.0; n], de: vec![0.0; n], s: vec![0.0; n], f_hat: vec![0.0; n], trial: 1 }
+        Outputs { tau: vec![0.0; n], e: vec![0.0; n], de: vec![0.0; n], s: vec![0.0; n], f_hat: vec![0.0; n], trial: 1, sample: 0 }
+    }
+
+    fn sizes(&self) -> [usize; 5] {
+        [self.tau.len(), self.e.len(), self.de.len(), self.s.len(), self.f_hat.len()]
     }
 }
+
+/// The inputs a sample is computed from, per joint: the measurement and the external reference.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArmInputs {
+    q: Vec<f64>,
+    dq: Vec<f64>,
+    external: Vec<JointSetpoint>,
+}
+
+impl ArmInputs {
+    fn zeros(n: usize) -> Self {
+        ArmInputs { q: vec![0.0; n], dq: vec![0.0; n], external: vec![JointSetpoint::default(); n] }
+    }
+
+    fn sizes(&self) -> [usize; 3] {
+        [self.q.len(), self.dq.len(), self.external.len()]
+    }
+}
+
+impl SameBits for ArmInputs {
+    fn same_bits(&self, other: &Self) -> bool {
+        let setpoint = |p: &JointSetpoint| [p.qd, p.dqd, p.ddqd];
+        self.q.same_bits(&other.q)
+            && self.dq.same_bits(&other.dq)
+            && self.external.len() == other.external.len()
+            && self.external.iter().zip(&other.external).all(|(a, b)| setpoint(a).same_bits(&setpoint(b)))
+    }
+}
+
+/// The running controller of the FMU.
+type Controller = ArmController<Scaled<MujocoNominal>>;
 
 /// What `fmi2GetFMUstate` saves: parameters, inputs, outputs and the controller's learned state.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -108,13 +161,19 @@ pub struct ControllerFmuState {
     config: ArmControllerConfig,
     model_scale: f64,
     ints: IntegerParameters,
-    q: Vec<f64>,
-    dq: Vec<f64>,
-    external: Vec<JointSetpoint>,
+    inputs: ArmInputs,
+    /// The last committed sample's outputs.
     outputs: Outputs,
-    /// The running controller's state (None before initialization).
+    /// The running controller's state (None before initialization, unless an output was read in
+    /// initialization mode).
     controller: Option<ArmControllerState>,
+    /// Samples committed since initialization.
     steps: u64,
+    /// `fmi2ExitInitializationMode` succeeded.
+    initialized: bool,
+    /// Inputs set since the last step, and the sample at the current communication point computed ahead
+    /// of `fmi2DoStep` (direct feedthrough); the controller before it is kept as its state.
+    feedthrough: Feedthrough<ArmControllerState, ArmInputs, Outputs>,
 }
 
 /// The controller of one FMU instance.
@@ -124,7 +183,7 @@ pub struct ArmControllerModel {
     nominal_file: PathBuf,
     options: Options,
     state: ControllerFmuState,
-    controller: Option<ArmController<Scaled<MujocoNominal>>>,
+    controller: Option<Controller>,
     sha256: Arc<str>,
     table: Arc<[Variable<ArmControllerModel>]>,
 }
@@ -169,12 +228,12 @@ impl ArmControllerModel {
             config,
             model_scale: d.model_scale,
             ints,
-            q: vec![0.0; n],
-            dq: vec![0.0; n],
-            external: vec![JointSetpoint::default(); n],
+            inputs: ArmInputs::zeros(n),
             outputs: Outputs::zeros(n),
             controller: None,
             steps: 0,
+            initialized: false,
+            feedthrough: Feedthrough::default(),
         };
         let table = table(&arm).into();
         Ok(ArmControllerModel { arm, nominal_file, options, state, controller: None, sha256: sha.into(), table })
@@ -196,17 +255,95 @@ impl ArmControllerModel {
     }
 
     /// The configuration the parameters describe, checked, and the controller built from it.
-    fn build(&self) -> Result<(ArmControllerConfig, ArmController<Scaled<MujocoNominal>>), ModelError> {
-        let s = &self.state;
-        let mut config = s.config.clone();
-        (config.method, config.reference.kind) = s.ints.decode(&REFERENCE, &mut config.fractional)?;
+    fn build(&self) -> Result<(ArmControllerConfig, Controller), ModelError> {
+        self.parameters().build()
+    }
+
+    fn parameters(&self) -> Parameters<'_> {
+        Parameters { arm: &self.arm, nominal_file: &self.nominal_file, config: &self.state.config, ints: &self.state.ints, model_scale: self.state.model_scale }
+    }
+
+    /// What the outputs show: the sample the current inputs give (if read ahead), else the last one.
+    fn shown(&self) -> &Outputs {
+        self.state.feedthrough.shown(&self.state.inputs).unwrap_or(&self.state.outputs)
+    }
+}
+
+/// What builds a controller: the arm, its nominal MJCF and the parameters (borrowed apart from the
+/// feedthrough state, which drives the controller while they build it).
+struct Parameters<'a> {
+    arm: &'a ControlledArm,
+    nominal_file: &'a Path,
+    config: &'a ArmControllerConfig,
+    ints: &'a IntegerParameters,
+    model_scale: f64,
+}
+
+impl Parameters<'_> {
+    fn build(&self) -> Result<(ArmControllerConfig, Controller), ModelError> {
+        let mut config = self.config.clone();
+        (config.method, config.reference.kind) = self.ints.decode(&REFERENCE, &mut config.fractional)?;
         let names = self.arm.names();
         config.validate_named(names.len(), &|i, field| format!("{field}_{}", names[i])).map_err(fmu_error)?;
         self.arm.check_reference(&config.reference).map_err(ModelError)?;
-        let model = load_model(&self.nominal_file).map_err(ModelError)?;
-        let nominal = Scaled::new(MujocoNominal::new(model, &self.arm).map_err(ModelError)?, s.model_scale).map_err(fmu_error)?;
+        let model = load_model(self.nominal_file).map_err(ModelError)?;
+        let nominal = Scaled::new(MujocoNominal::new(model, self.arm).map_err(ModelError)?, self.model_scale).map_err(fmu_error)?;
         let controller = ArmController::new_validated(config.clone(), nominal).map_err(fmu_error)?.with_joint_names(&names).map_err(fmu_error)?;
         Ok((config, controller))
+    }
+}
+
+/// The running controller as the feedthrough machinery drives it.
+struct Running<'a> {
+    controller: &'a mut Option<Controller>,
+    parameters: Parameters<'a>,
+}
+
+/// A [`Running`] of the model `$m`, borrowing its fields apart from `$m.state.feedthrough`,
+/// `$m.state.inputs` and `$m.state.outputs`.
+macro_rules! running {
+    ($m:expr) => {
+        Running {
+            controller: &mut $m.controller,
+            parameters: Parameters { arm: &$m.arm, nominal_file: &$m.nominal_file, config: &$m.state.config, ints: &$m.state.ints, model_scale: $m.state.model_scale },
+        }
+    };
+}
+
+impl Sampler<ArmControllerState, ArmInputs, Outputs> for Running<'_> {
+    fn before(&mut self) -> Result<Option<ArmControllerState>, ModelError> {
+        if let Some(c) = self.controller {
+            return Ok(Some(c.state().clone()));
+        }
+        // Initialization mode: a controller from the parameters as they are now.
+        match self.parameters.build() {
+            Ok((_, c)) => {
+                let before = c.state().clone();
+                *self.controller = Some(c);
+                Ok(Some(before))
+            }
+            // Invalid parameters: the outputs keep their start values; fmi2ExitInitializationMode names the problem.
+            Err(_) => Ok(None),
+        }
+    }
+
+    fn rewind(&mut self, before: ArmControllerState) -> Result<(), ModelError> {
+        let controller = self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
+        controller.restore(before).map_err(fmu_error)
+    }
+
+    /// In place on the running controller, into the outputs' own buffers (no allocation): this is
+    /// `fmi2DoStep`'s path when nothing was read ahead.
+    fn sample(&mut self, inputs: &ArmInputs, o: &mut Outputs) -> Result<(), ModelError> {
+        let controller = self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
+        // The controller's own reference: in initialization mode the parameters' may not be decoded yet.
+        let external = (controller.config().reference.kind == Reference::External).then_some(&inputs.external[..]);
+        let out = controller.sample(&inputs.q, &inputs.dq, external).map_err(fmu_error)?;
+        for (i, j) in out.joints.iter().enumerate() {
+            (o.tau[i], o.e[i], o.de[i], o.s[i], o.f_hat[i]) = (out.tau[i], j.e, j.de, j.s, j.f_hat);
+        }
+        (o.trial, o.sample) = (out.trial, out.sample);
+        Ok(())
     }
 }
 
@@ -216,6 +353,16 @@ type M = ArmControllerModel;
 macro_rules! real {
     ($unit:expr, |$m:ident| $place:expr) => {
         Access::real($unit, move |$m: &M| $place, move |$m: &mut M, v: f64| $place = v)
+    };
+}
+
+/// `Access::Real` of an input: setting it marks the inputs as new (the outputs follow them).
+macro_rules! real_in {
+    ($unit:expr, |$m:ident| $place:expr) => {
+        Access::real($unit, move |$m: &M| $place, move |$m: &mut M, v: f64| {
+            $place = v;
+            $m.state.feedthrough.inputs_set();
+        })
     };
 }
 
@@ -248,6 +395,9 @@ fn table(arm: &ControlledArm) -> Vec<Variable<M>> {
         V::parameter(19, "keep_weights", "Keep the RBF weights from one trial to the next", Access::boolean(|m: &M| m.state.config.keep_weights, |m: &mut M, v| m.state.config.keep_weights = v)),
         V::parameter(20, "disturbance_feedforward", "Add the known disturbance F(t) to every joint's torque", Access::boolean(|m: &M| m.state.config.disturbance_feedforward, |m: &mut M, v| m.state.config.disturbance_feedforward = v)),
     ];
+    // tau of every joint depends on every input: the nominal model couples the joints, and the external
+    // reference of every joint enters it.
+    let all_inputs: Vec<String> = ["q", "dq", "qd", "dqd", "ddqd"].iter().flat_map(|k| arm.joints.iter().map(move |joint| format!("{k}_{}", joint.name))).collect();
     for (i, joint) in arm.joints.iter().enumerate() {
         let (pos, vel, force) = joint.kind.units();
         let acc = match joint.kind {
@@ -263,23 +413,26 @@ fn table(arm: &ControlledArm) -> Vec<Variable<M>> {
         t.push(V::parameter(vr + 4, format!("offset_{j}"), format!("Sine reference centre of joint `{j}`"), real!(Some(pos), |m| m.state.config.reference.joints[i].offset)));
         t.push(V::parameter(vr + 5, format!("step_{j}"), format!("Step reference target of joint `{j}`"), real!(Some(pos), |m| m.state.config.reference.joints[i].step)));
         let vr = 10_000 + 10 * i as u32;
-        t.push(V::input(vr, format!("q_{j}"), format!("Measured position of joint `{j}`"), real!(Some(pos), |m| m.state.q[i])));
-        t.push(V::input(vr + 1, format!("dq_{j}"), format!("Measured velocity of joint `{j}`"), real!(Some(vel), |m| m.state.dq[i])));
-        t.push(V::input(vr + 2, format!("qd_{j}"), format!("External reference position of joint `{j}` (reference = external)"), real!(Some(pos), |m| m.state.external[i].qd)));
-        t.push(V::input(vr + 3, format!("dqd_{j}"), format!("External reference velocity of joint `{j}`"), real!(Some(vel), |m| m.state.external[i].dqd)));
-        t.push(V::input(vr + 4, format!("ddqd_{j}"), format!("External reference acceleration of joint `{j}`"), real!(acc, |m| m.state.external[i].ddqd)));
+        t.push(V::input(vr, format!("q_{j}"), format!("Measured position of joint `{j}`"), real_in!(Some(pos), |m| m.state.inputs.q[i])));
+        t.push(V::input(vr + 1, format!("dq_{j}"), format!("Measured velocity of joint `{j}`"), real_in!(Some(vel), |m| m.state.inputs.dq[i])));
+        t.push(V::input(vr + 2, format!("qd_{j}"), format!("External reference position of joint `{j}` (reference = external)"), real_in!(Some(pos), |m| m.state.inputs.external[i].qd)));
+        t.push(V::input(vr + 3, format!("dqd_{j}"), format!("External reference velocity of joint `{j}`"), real_in!(Some(vel), |m| m.state.inputs.external[i].dqd)));
+        t.push(V::input(vr + 4, format!("ddqd_{j}"), format!("External reference acceleration of joint `{j}`"), real_in!(acc, |m| m.state.inputs.external[i].ddqd)));
+        // Outputs 20000…: the sample at the communication point (direct feedthrough from the inputs it
+        // uses, see the module documentation), held over [t, t+h) and until inputs are set again.
         let vr = 20_000 + 10 * i as u32;
         let (disc, exact) = (Variability::Discrete, Initial::Exact);
         let out = |vr: u32, name: String, what: String, unit: Option<&'static str>, get: fn(&Outputs) -> &Vec<f64>| {
-            V::output(vr, name, what, disc, exact, Access::real_out(unit, move |m: &M| get(&m.state.outputs)[i]))
+            V::output(vr, name, what, disc, exact, Access::real_out(unit, move |m: &M| get(m.shown())[i]))
         };
-        t.push(out(vr, format!("tau_{j}"), format!("Generalised force on joint `{j}`, held over [t, t+h): connect to the plant's qfrc_{j}"), Some(force), |o| &o.tau));
-        t.push(out(vr + 1, format!("e_{j}"), format!("Tracking error of joint `{j}` at the last sample"), Some(pos), |o| &o.e));
-        t.push(out(vr + 2, format!("de_{j}"), format!("Velocity error of joint `{j}`"), Some(vel), |o| &o.de));
-        t.push(out(vr + 3, format!("s_{j}"), format!("Sliding surface of joint `{j}` (the method's own)"), None, |o| &o.s));
-        t.push(out(vr + 4, format!("f_hat_{j}"), format!("RBF estimate of joint `{j}` (0 without the network)"), Some(force), |o| &o.f_hat));
+        let own = |kinds: &[&str]| kinds.iter().map(|k| format!("{k}_{j}")).collect::<Vec<_>>();
+        t.push(out(vr, format!("tau_{j}"), format!("Generalised force on joint `{j}` of the sample at t, held over [t, t+h): connect to the plant's qfrc_{j}"), Some(force), |o| &o.tau).with_feedthrough(&all_inputs));
+        t.push(out(vr + 1, format!("e_{j}"), format!("Tracking error of joint `{j}` of the sample"), Some(pos), |o| &o.e).with_feedthrough(&own(&["q", "qd"])));
+        t.push(out(vr + 2, format!("de_{j}"), format!("Velocity error of joint `{j}`"), Some(vel), |o| &o.de).with_feedthrough(&own(&["dq", "dqd"])));
+        t.push(out(vr + 3, format!("s_{j}"), format!("Sliding surface of joint `{j}` (the method's own)"), None, |o| &o.s).with_feedthrough(&own(&["q", "dq", "qd", "dqd"])));
+        t.push(out(vr + 4, format!("f_hat_{j}"), format!("RBF estimate of joint `{j}` (0 without the network)"), Some(force), |o| &o.f_hat).with_feedthrough(&own(&["q", "dq", "qd", "dqd"])));
     }
-    t.push(V::output(29_999, "trial", "Trial of the last sample (1-based)", Variability::Discrete, Initial::Exact, Access::integer_out(|m: &M| m.state.outputs.trial.min(i32::MAX as usize) as i32)));
+    t.push(V::output(29_999, "trial", "Trial of the sample (1-based)", Variability::Discrete, Initial::Exact, Access::integer_out(|m: &M| m.shown().trial.min(i32::MAX as usize) as i32)));
     t.push(V::calculated(30_000, "samples_per_trial", "round(trial_length / sample_time); 0 = endless", &["trial_length", "sample_time"], Access::integer_out(|m: &M| m.samples_per_trial())));
     t.push(V::constant(40_000, "library_version", "Version of the fosmc library inside", Access::string(|_: &M| env!("CARGO_PKG_VERSION").to_string())));
     t.push(V::constant(40_001, "model_sha256", "SHA-256 of the arm's (and the nominal) MJCF and the files they name (in the GUID)", Access::string(|m: &M| m.sha256.to_string())));
@@ -329,12 +482,33 @@ impl Model for ArmControllerModel {
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {
-        let (config, controller) = self.build()?;
+        let (config, fresh) = self.build()?;
+        // A sample read in initialization mode from these very parameters stays pending (the first
+        // fmi2DoStep commits it; the running controller already took it); anything else starts from
+        // the fresh controller.
+        let running = self.controller.as_ref().is_some_and(|c| c.config() == fresh.config() && c.nominal().scale() == fresh.nominal().scale());
+        if !self.state.feedthrough.keep_at_initialization(|before| running && before == fresh.state()) {
+            self.controller = Some(fresh);
+        }
         self.state.config = config;
         self.state.outputs = Outputs::zeros(self.arm.dof());
         self.state.steps = 0;
-        self.controller = Some(controller);
+        self.state.initialized = true;
         Ok(())
+    }
+
+    fn inputs_changed(&mut self) {
+        // (The input setters mark the inputs as new themselves: a parameter set is not a new measurement.)
+        if !self.state.initialized {
+            // Before initialization a set may have been a parameter: a sample read ahead is stale.
+            self.state.feedthrough.discard();
+            self.controller = None;
+        }
+    }
+
+    fn update_outputs(&mut self) -> Result<(), ModelError> {
+        let mut running = running!(self);
+        self.state.feedthrough.read_ahead(&self.state.inputs, &self.state.outputs, &mut running)
     }
 
     fn time_quantum(&self) -> f64 {
@@ -353,16 +527,12 @@ impl Model for ArmControllerModel {
                  (one fmi2DoStep is one controller sample; canHandleVariableCommunicationStepSize = false)"
             )));
         }
-        let controller = self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
-        let s = &mut self.state;
-        let external = (s.config.reference.kind == Reference::External).then_some(&s.external[..]);
-        let out = controller.sample(&s.q, &s.dq, external).map_err(fmu_error)?;
-        let o = &mut s.outputs;
-        for (i, j) in out.joints.iter().enumerate() {
-            (o.tau[i], o.e[i], o.de[i], o.s[i], o.f_hat[i]) = (out.tau[i], j.e, j.de, j.s, j.f_hat);
-        }
-        let (trial, sample) = (out.trial, out.sample);
-        o.trial = trial;
+        // The pending sample if it was read from these inputs, else the sample taken (again) — in place
+        // when nothing was read ahead (see `Running::sample`).
+        let mut running = running!(self);
+        self.state.feedthrough.commit(&self.state.inputs, &mut self.state.outputs, &mut running)?;
+        let controller = self.controller.as_ref().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
+        let (trial, sample) = (self.state.outputs.trial, self.state.outputs.sample);
         if controller.trial() != trial {
             events.push(format!(
                 "trial {trial} complete after {} samples: learning update applied, trial {} starts",
@@ -370,7 +540,7 @@ impl Model for ArmControllerModel {
                 controller.trial()
             ));
         }
-        s.steps += 1;
+        self.state.steps += 1;
         Ok(())
     }
 
@@ -381,14 +551,38 @@ impl Model for ArmControllerModel {
     /// Check the state against this FMU's arm (sizes) and its own configuration before using it.
     fn restore(&mut self, state: &ControllerFmuState) -> Result<(), ModelError> {
         let n = self.arm.dof();
-        let sizes = [state.config.c.len(), state.config.reference.len(), state.q.len(), state.dq.len(), state.external.len(), state.outputs.tau.len(), state.outputs.e.len(), state.outputs.de.len(), state.outputs.s.len(), state.outputs.f_hat.len()];
+        let mut sizes = vec![state.config.c.len(), state.config.reference.len()];
+        sizes.extend(state.inputs.sizes().into_iter().chain(state.outputs.sizes()));
+        if let Some(p) = state.feedthrough.pending() {
+            sizes.extend(p.inputs.sizes().into_iter().chain(p.out.sizes()));
+        }
         if sizes.iter().any(|&k| k != n) {
             return Err(ModelError(format!("the saved state is of another arm (per-joint sizes {sizes:?}, this arm has {n} joints)")));
+        }
+        let inconsistent = |what: String| Err(ModelError(format!("inconsistent arm controller state: {what}")));
+        match (&state.controller, state.initialized) {
+            (None, true) => return inconsistent("initialized without a controller".into()),
+            (None, false) if state.feedthrough.pending().is_some() => return inconsistent("a pending sample without a controller".into()),
+            (None, false) if state.steps != 0 => return inconsistent(format!("{} samples counted before initialization", state.steps)),
+            _ => {}
         }
         let previous = std::mem::replace(&mut self.state, state.clone());
         let result = match &state.controller {
             None => Ok(None),
-            Some(saved) => self.build().and_then(|(_, mut c)| c.restore(saved.clone()).map(|_| Some(c)).map_err(fmu_error)),
+            Some(saved) => self.build().and_then(|(_, mut c)| {
+                // The state before a pending sample must be one of this controller's too, and the
+                // counters must fit it (before it: `steps` samples; after it: one more).
+                if let Some(p) = state.feedthrough.pending() {
+                    c.restore(p.before.clone()).map_err(fmu_error)?;
+                }
+                c.restore(saved.clone()).map_err(fmu_error)?;
+                if state.initialized {
+                    let spt = c.samples_per_trial().unwrap_or(0) as u64;
+                    let next = |s: &ArmControllerState| spt * (s.trial() as u64 - 1) + s.sample() as u64;
+                    state.feedthrough.check(state.steps, next(saved), next).map_err(|e| ModelError(format!("inconsistent arm controller state: {e}")))?;
+                }
+                Ok(Some(c))
+            }),
         };
         match result {
             Ok(controller) => {
