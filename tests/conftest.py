@@ -263,11 +263,15 @@ def mujoco_fmu(fmu_paths) -> Path:
     return out
 
 
-def fmpy_container(out: Path, controller: Path, plant: Path, stop: float, controller_parameters=()) -> Path:
+def fmpy_container(out: Path, controller: Path, plant: Path, stop: float, controller_parameters=(), *,
+                   measured=None, torques=None, outputs=None, plant_parameters=()) -> Path:
     """fmpy's container FMU (default settings) of `plant` and `controller`: connections plant → controller
-    (q1, q2, dq1, dq2) first, then controller → plant (tau1, tau2); container outputs q1, q2 (plant) and
-    tau1, tau2 (controller), and each `(name, start)` of `controller_parameters` exposed as an Integer
-    parameter of the controller. Two workarounds of fmpy 0.3.32's builder: it writes the FMI 2 type `Real`,
+    (`measured`, pairs (plant output, controller input); default q1, q2, dq1, dq2) first, then controller →
+    plant (`torques`, pairs (controller output, plant input); default tau1, tau2); container outputs
+    `outputs`, pairs ("plant" or "controller", variable) exposed under the variable's name (default q1, q2
+    of the plant and tau1, tau2 of the controller); each `(name, start)` of `controller_parameters` exposed
+    as an Integer parameter of the controller, each `(name, start)` of `plant_parameters` as a Real
+    parameter of the plant. Two workarounds of fmpy 0.3.32's builder: it writes the FMI 2 type `Real`,
     which its own runtime refuses (it wants `Float64`), and its runtime reserves value reference 0 for
     time, so `time` is declared first."""
     import tempfile
@@ -294,20 +298,25 @@ def fmpy_container(out: Path, controller: Path, plant: Path, stop: float, contro
         variables.append(v)
         mappings[v] = [(component, target)]
 
+    measured = [(n, n) for n in CONTAINER_STATE] if measured is None else measured
+    torques = [(n, n) for n in CONTAINER_TORQUE] if torques is None else torques
+    if outputs is None:
+        outputs = [("plant", "q1"), ("plant", "q2")] + [("controller", n) for n in CONTAINER_TORQUE]
     for name, start in controller_parameters:
         expose(name, "Integer", "parameter", "fixed", ctrl, cv[name], start=str(start))
-    for n in ("q1", "q2"):
-        expose(n, "Real", "output", "continuous", arm, pv[n])
-    for n in CONTAINER_TORQUE:
-        expose(n, "Real", "output", "continuous", ctrl, cv[n])
+    for name, start in plant_parameters:
+        expose(name, "Real", "parameter", "fixed", arm, pv[name], start=repr(float(start)))
+    for side, n in outputs:
+        component, by_name = (arm, pv) if side == "plant" else (ctrl, cv)
+        expose(n, "Real", "output", "continuous", component, by_name[n])
     md.modelVariables = variables
     md.outputs = [Unknown(index=i + 1, variable=v) for i, v in enumerate(variables) if v.causality == "output"]
 
     def f64(v):
         return attrs.evolve(v, type="Float64")
 
-    connections = [Connection(arm, [f64(pv[n])], ctrl, [f64(cv[n])]) for n in CONTAINER_STATE]
-    connections += [Connection(ctrl, [f64(cv[n])], arm, [f64(pv[n])]) for n in CONTAINER_TORQUE]
+    connections = [Connection(arm, [f64(pv[a])], ctrl, [f64(cv[b])]) for a, b in measured]
+    connections += [Connection(ctrl, [f64(cv[a])], arm, [f64(pv[b])]) for a, b in torques]
     config = Configuration(parallelDoStep=False, modelDescription=md, components=[arm, ctrl],
                            connections=connections, variableMappings=mappings)
     create_container_fmu(config, Path(tempfile.mkdtemp(dir=out.parent)), out)

@@ -20,7 +20,7 @@ from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
-from conftest import MUJOCO_LIB, MUJOCO_PACKAGER, REPO, capturing_callbacks, package_mujoco_fmu
+from conftest import MUJOCO_LIB, MUJOCO_PACKAGER, REPO, capturing_callbacks, fmpy_container, package_mujoco_fmu
 
 SIX = REPO / "models" / "six_joint_arm.xml"
 THREE = REPO / "models" / "three_link_arm.xml"
@@ -179,6 +179,73 @@ def test_the_fmu_is_the_library(six, runs):
                          capture_output=True, text=True, check=True).stdout
     native = np.array([float(x) for x in out.split()])
     np.testing.assert_allclose(native, runs["ismc"][0], rtol=0, atol=1e-12)
+
+
+def test_model_structure_declares_the_direct_feedthrough(six):
+    """tau_<j> depends on every input (the nominal model couples the joints; the external reference of every
+    joint enters it), e_<j> on q_<j>, qd_<j>, de_<j> on dq_<j>, dqd_<j>, s_<j> and f_hat_<j> on the four of
+    joint <j>; trial on none."""
+    md = read_model_description(str(six["controller"]))
+    deps = {u.variable.name: {d.name for d in (u.dependencies or [])} for u in md.outputs}
+    every = {f"{k}_{j}" for k in ("q", "dq", "qd", "dqd", "ddqd") for j in JOINTS}
+    assert len(every) == 30
+    for j in JOINTS:
+        assert deps[f"tau_{j}"] == every, j
+        assert deps[f"e_{j}"] == {f"q_{j}", f"qd_{j}"}
+        assert deps[f"de_{j}"] == {f"dq_{j}", f"dqd_{j}"}
+        for name in (f"s_{j}", f"f_hat_{j}"):
+            assert deps[name] == {f"q_{j}", f"dq_{j}", f"qd_{j}", f"dqd_{j}"}, name
+    assert deps["trial"] == set()
+
+
+def arm_experiment_max_e(method: str, amplitude: float) -> np.ndarray:
+    """`arm-experiment --print-max-e`: per trial, the worst joint's max|e| of the native run (the same
+    controller and the MuJoCo plant of the MJCF in one Rust process)."""
+    out = subprocess.run([str(REPO / "target" / "release" / "arm-experiment"), "--mjcf", str(SIX), "--method", method,
+                          "--disturbance-amplitude", str(amplitude), "--trials", str(TRIALS), "--print-max-e"],
+                         capture_output=True, text=True, check=True).stdout
+    return np.array([float(x) for x in out.split()])
+
+
+@pytest.fixture(scope="module")
+def arm_container(six, tmp_path_factory) -> Path:
+    """fmpy's container FMU (default settings, conftest's builder) of the six-joint controller and MuJoCo plant
+    FMUs: connections plant q_<j>, dq_<j> → controller first, then controller tau_<j> → plant qfrc_<j>;
+    outputs e_<j>; `method` and the plant's trial length and initial rates (on the reference, as
+    `closed_loop`) exposed as parameters. No disturbance: a container connects variables, it has no master
+    of ours to subtract the pulse (the native run gets amplitude 0 too)."""
+    measured = [(f"{k}_{j}", f"{k}_{j}") for k in ("q", "dq") for j in JOINTS]
+    return fmpy_container(tmp_path_factory.mktemp("arm_container") / "arm_loop.fmu", six["controller"], six["plant"],
+                          TRIALS * TRIAL, [("method", 1)], measured=measured,
+                          torques=[(f"tau_{j}", f"qfrc_{j}") for j in JOINTS],
+                          outputs=[("controller", f"e_{j}") for j in JOINTS],
+                          plant_parameters=[("trial_length", TRIAL), *((f"dq_{j}_0", 1.5) for j in JOINTS)])
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_fmpy_container_runs_the_native_arm_loop(arm_container, method):
+    """Ten trials in fmpy's container FMU equal `arm-experiment` (no disturbance): per trial the worst joint's
+    max|e| to 1e-12 rad, the bound the two-link containers meet (there the difference is 0). The container
+    steps both FMUs, then walks the connections: the controller gets q(t_n), and its direct feedthrough
+    hands the plant the torque of that sample before either steps again — the native loop. Without the
+    feedthrough the plant would get the torque of the previous sample (a one-sample delay)."""
+    messages = []
+
+    def log(_env, _name, status, _category, message):
+        messages.append((status, message.decode(errors="replace")))
+
+    r = fmpy.simulate_fmu(str(arm_container), stop_time=TRIALS * TRIAL, output_interval=DT, logger=log,
+                          start_values={"method": METHODS.index(method) + 1}, output=[f"e_{j}" for j in JOINTS])
+    assert not [m for st, m in messages if st >= ERROR and "fosmc" in m], messages
+    # Row n holds the sample at t_n (row 0: read in initialization mode); the last row is trial 11's first.
+    assert len(r) == TRIALS * N + 1
+    e = np.column_stack([r[f"e_{j}"][:TRIALS * N] for j in JOINTS]).reshape(TRIALS, N, len(JOINTS))
+    container = np.abs(e).max(axis=1).max(axis=1)
+    native = arm_experiment_max_e(method, 0.0)
+    difference = float(np.max(np.abs(container - native)))
+    print(f"{method}: fmpy container vs arm-experiment, per-trial max|e|: max |Δ| = {difference:.3e} rad "
+          f"(max|e| {container[0]:.3g} → {container[-1]:.3g} rad)")
+    np.testing.assert_allclose(container, native, rtol=0, atol=1e-12)
 
 
 FREE_JOINT = """<mujoco model="floating"><worldbody><body name="b"><freejoint name="float"/>
