@@ -248,6 +248,38 @@ def test_fmpy_container_runs_the_native_arm_loop(arm_container, method):
     np.testing.assert_allclose(container, native, rtol=0, atol=1e-12)
 
 
+def test_a_one_sample_delay_is_what_the_container_test_would_catch(six):
+    """The tolerance above tells the loops apart: the Jacobi loop a container without the feedthrough runs (the
+    plant gets at t_n the torque read after the controller's step at t_(n-1), zeros at t_0), written out with
+    fmpy for ismc, differs from `arm-experiment` by 1.1e-7 rad on the per-trial max|e| (measured), five orders
+    above the 1e-12 rad the container meets (measured: 0)."""
+    ctrl, plant = open_slave(six["controller_dir"], "delayed-ctrl"), open_slave(six["plant_dir"], "delayed-plant")
+    initialised(ctrl, ints={"method": 1})
+    initialised(plant, {"trial_length": TRIAL, **{f"dq_{j}_0": 1.5 for j in JOINTS}})
+    q_vr = [plant.vrs[f"{k}_{j}"] for k in ("q", "dq") for j in JOINTS]
+    in_vr = [ctrl.vrs[f"{k}_{j}"] for k in ("q", "dq") for j in JOINTS]
+    out_vr = [ctrl.vrs[f"tau_{j}"] for j in JOINTS] + [ctrl.vrs[f"e_{j}"] for j in JOINTS]
+    qfrc_vr = [plant.vrs[f"qfrc_{j}"] for j in JOINTS]
+    tau = [0.0] * len(JOINTS)
+    e = np.zeros((TRIALS, N, len(JOINTS)))
+    for k in range(TRIALS):
+        for n in range(N):
+            t = (k * N + n) * DT
+            ctrl.setReal(in_vr, plant.getReal(q_vr))
+            plant.setReal(qfrc_vr, tau)
+            ctrl.doStep(t, DT)
+            plant.doStep(t, DT)
+            out = ctrl.getReal(out_vr)
+            tau, e[k, n] = out[:len(JOINTS)], out[len(JOINTS):]
+    for s in (ctrl, plant):
+        s.terminate()
+        s.freeInstance()
+    delayed = np.abs(e).max(axis=1).max(axis=1)
+    difference = float(np.max(np.abs(delayed - arm_experiment_max_e("ismc", 0.0))))
+    print(f"ismc, one-sample delay: per-trial max|e| differs from arm-experiment by {difference:.3e} rad")
+    assert difference > 1e-9, difference
+
+
 FREE_JOINT = """<mujoco model="floating"><worldbody><body name="b"><freejoint name="float"/>
 <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></worldbody>
 <actuator><motor name="m" joint="float"/></actuator></mujoco>"""
