@@ -14,7 +14,7 @@
 //! Until inputs are set again, the outputs keep the values of the last sample. A master that sets the
 //! inputs, steps, then reads (Gauss–Seidel) and one that reads before it steps (fmpy's container) run
 //! the same loop, bit for bit. The machinery is the glue's [`fmu_glue::Feedthrough`], shared with the
-//! MJCF-arm controller FMU; this file gives it the controller ([`Running`]) and the inputs ([`Inputs`]).
+//! MJCF-arm controller FMU; this file gives it the controller (`Running`) and the inputs (`Inputs`).
 
 use std::path::Path;
 use std::sync::{Arc, OnceLock};
