@@ -227,8 +227,10 @@ def test_fmpy_container_runs_the_native_arm_loop(arm_container, method):
     """Ten trials in fmpy's container FMU equal `arm-experiment` (no disturbance): per trial the worst joint's
     max|e| to 1e-12 rad, the bound the two-link containers meet (there the difference is 0). The container
     steps both FMUs, then walks the connections: the controller gets q(t_n), and its direct feedthrough
-    hands the plant the torque of that sample before either steps again — the native loop. Without the
-    feedthrough the plant would get the torque of the previous sample (a one-sample delay)."""
+    hands the plant the torque of that sample before either steps again — the native loop (measured: 0 for
+    every method). Without the feedthrough (read-ahead disabled) the plant gets the torque of the previous
+    sample, and the same test measured 1.1e-7 (ismc), 1.4e-5 (rism), 3.0e-3 (fism), 2.6e-3 (rfism), 2.2e-4
+    (fismsc), 9.1e-6 rad (rfismsc)."""
     messages = []
 
     def log(_env, _name, status, _category, message):
