@@ -217,7 +217,8 @@ fn a_state_taken_with_a_sample_read_ahead_restores_it() {
     // Edited: the pending sample's counters no longer fit, or it claims no input was set.
     let json: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
     assert!(json["model"]["feedthrough"]["pending"].is_object(), "the serialised state holds the pending sample");
-    let edits: [(&str, fn(&mut serde_json::Value)); 2] = [
+    type Edit = fn(&mut serde_json::Value);
+    let edits: [(&str, Edit); 2] = [
         ("steps", |v| v["model"]["steps"] = 3.into()),
         ("fresh", |v| v["model"]["feedthrough"]["fresh"] = false.into()),
     ];
