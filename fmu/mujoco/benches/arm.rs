@@ -135,6 +135,23 @@ fn closed_loop(c: &mut Criterion) {
                 n += 1;
             })
         });
+        // fmpy's container order: the torques read after the inputs are set and before the controller
+        // steps (direct feedthrough: the sample is read ahead, keeping a copy of the state before it).
+        let mut ctrl = start(&ci, &format!("ctrl-ahead-{name}"), &[("method", method)], &[]);
+        let mut plant = start(&pi, &format!("plant-ahead-{name}"), &[], &start_reals);
+        let mut n = 0u64;
+        g.bench_function(format!("controller FMU + MuJoCo FMU, read before the step, {name}"), |b| {
+            b.iter(|| {
+                let t = n as f64 * 1e-3;
+                plant.get_real(&x_vr, &mut x).expect("plant outputs");
+                ctrl.set_real(&m_vr, &x).expect("controller inputs");
+                ctrl.get_real(&tau_vr, &mut tau).expect("torques read ahead");
+                ctrl.do_step(t, 1e-3, true).expect("controller step");
+                plant.set_real(&qfrc_vr, &tau).expect("plant inputs");
+                plant.do_step(t, 1e-3, true).expect("plant step");
+                n += 1;
+            })
+        });
     }
     g.finish();
 }
