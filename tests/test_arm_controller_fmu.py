@@ -171,14 +171,19 @@ def test_every_method_runs_and_stays_bounded(runs):
               f"{rate:.0f} closed-loop samples/s in fmpy")
 
 
+def arm_experiment_max_e(method: str, amplitude: float) -> np.ndarray:
+    """`arm-experiment --print-max-e`: per trial, the worst joint's max|e| of the native run (the same
+    controller and the MuJoCo plant of the MJCF in one Rust process). The one place this file names the binary."""
+    out = subprocess.run([str(REPO / "target" / "release" / "arm-experiment"), "--mjcf", str(SIX), "--method", method,
+                          "--disturbance-amplitude", str(amplitude), "--trials", str(TRIALS), "--print-max-e"],
+                         capture_output=True, text=True, check=True).stdout
+    return np.array([float(x) for x in out.split()])
+
+
 def test_the_fmu_is_the_library(six, runs):
     """The FMU run equals the native one: `arm-experiment` (the same controller and plant in one Rust
     process) prints the same per-trial max|e| to 1e-12 rad."""
-    out = subprocess.run([str(REPO / "target" / "release" / "arm-experiment"), "--mjcf", str(SIX), "--method", "ismc",
-                          "--disturbance-amplitude", str(AMPLITUDE), "--trials", str(TRIALS), "--print-max-e"],
-                         capture_output=True, text=True, check=True).stdout
-    native = np.array([float(x) for x in out.split()])
-    np.testing.assert_allclose(native, runs["ismc"][0], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(arm_experiment_max_e("ismc", AMPLITUDE), runs["ismc"][0], rtol=0, atol=1e-12)
 
 
 def test_model_structure_declares_the_direct_feedthrough(six):
@@ -196,15 +201,6 @@ def test_model_structure_declares_the_direct_feedthrough(six):
         for name in (f"s_{j}", f"f_hat_{j}"):
             assert deps[name] == {f"q_{j}", f"dq_{j}", f"qd_{j}", f"dqd_{j}"}, name
     assert deps["trial"] == set()
-
-
-def arm_experiment_max_e(method: str, amplitude: float) -> np.ndarray:
-    """`arm-experiment --print-max-e`: per trial, the worst joint's max|e| of the native run (the same
-    controller and the MuJoCo plant of the MJCF in one Rust process)."""
-    out = subprocess.run([str(REPO / "target" / "release" / "arm-experiment"), "--mjcf", str(SIX), "--method", method,
-                          "--disturbance-amplitude", str(amplitude), "--trials", str(TRIALS), "--print-max-e"],
-                         capture_output=True, text=True, check=True).stdout
-    return np.array([float(x) for x in out.split()])
 
 
 @pytest.fixture(scope="module")
