@@ -50,7 +50,7 @@ pub static REFERENCE: EnumType = EnumType {
 
 /// The inputs a sample is computed from (the ten of [`ALL_INPUTS`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Inputs {
+struct Inputs {
     measurement: Measurement,
     external: ReferenceSample,
 }
