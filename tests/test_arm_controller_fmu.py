@@ -20,7 +20,7 @@ from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
-from conftest import MUJOCO_LIB, MUJOCO_PACKAGER, REPO, capturing_callbacks, package_mujoco_fmu
+from conftest import MUJOCO_LIB, MUJOCO_PACKAGER, REPO, capturing_callbacks, fmpy_container, package_mujoco_fmu
 
 SIX = REPO / "models" / "six_joint_arm.xml"
 THREE = REPO / "models" / "three_link_arm.xml"
@@ -171,14 +171,111 @@ def test_every_method_runs_and_stays_bounded(runs):
               f"{rate:.0f} closed-loop samples/s in fmpy")
 
 
+def arm_experiment_max_e(binary: Path, method: str, amplitude: float) -> np.ndarray:
+    """`arm-experiment --print-max-e`: per trial, the worst joint's max|e| of the native run (the same
+    controller and the MuJoCo plant of the MJCF in one Rust process); `binary` is the `arm_experiment` fixture."""
+    out = subprocess.run([str(binary), "--mjcf", str(SIX), "--method", method,
+                          "--disturbance-amplitude", str(amplitude), "--trials", str(TRIALS), "--print-max-e"],
+                         capture_output=True, text=True, check=True).stdout
+    return np.array([float(x) for x in out.split()])
+
+
 def test_the_fmu_is_the_library(six, runs, arm_experiment):
     """The FMU run equals the native one: `arm-experiment` (the same controller and plant in one Rust
     process) prints the same per-trial max|e| to 1e-12 rad."""
-    out = subprocess.run([str(arm_experiment), "--mjcf", str(SIX), "--method", "ismc",
-                          "--disturbance-amplitude", str(AMPLITUDE), "--trials", str(TRIALS), "--print-max-e"],
-                         capture_output=True, text=True, check=True).stdout
-    native = np.array([float(x) for x in out.split()])
-    np.testing.assert_allclose(native, runs["ismc"][0], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(arm_experiment_max_e(arm_experiment, "ismc", AMPLITUDE), runs["ismc"][0], rtol=0, atol=1e-12)
+
+
+def test_model_structure_declares_the_direct_feedthrough(six):
+    """tau_<j> depends on every input (the nominal model couples the joints; the external reference of every
+    joint enters it), e_<j> on q_<j>, qd_<j>, de_<j> on dq_<j>, dqd_<j>, s_<j> and f_hat_<j> on the four of
+    joint <j>; trial on none."""
+    md = read_model_description(str(six["controller"]))
+    deps = {u.variable.name: {d.name for d in (u.dependencies or [])} for u in md.outputs}
+    every = {f"{k}_{j}" for k in ("q", "dq", "qd", "dqd", "ddqd") for j in JOINTS}
+    assert len(every) == 30
+    for j in JOINTS:
+        assert deps[f"tau_{j}"] == every, j
+        assert deps[f"e_{j}"] == {f"q_{j}", f"qd_{j}"}
+        assert deps[f"de_{j}"] == {f"dq_{j}", f"dqd_{j}"}
+        for name in (f"s_{j}", f"f_hat_{j}"):
+            assert deps[name] == {f"q_{j}", f"dq_{j}", f"qd_{j}", f"dqd_{j}"}, name
+    assert deps["trial"] == set()
+
+
+@pytest.fixture(scope="module")
+def arm_container(six, tmp_path_factory) -> Path:
+    """fmpy's container FMU (default settings, conftest's builder) of the six-joint controller and MuJoCo plant
+    FMUs: connections plant q_<j>, dq_<j> → controller first, then controller tau_<j> → plant qfrc_<j>;
+    outputs e_<j>; `method` and the plant's trial length and initial rates (on the reference, as
+    `closed_loop`) exposed as parameters. No disturbance: a container connects variables, it has no master
+    of ours to subtract the pulse (the native run gets amplitude 0 too)."""
+    measured = [(f"{k}_{j}", f"{k}_{j}") for k in ("q", "dq") for j in JOINTS]
+    return fmpy_container(tmp_path_factory.mktemp("arm_container") / "arm_loop.fmu", six["controller"], six["plant"],
+                          TRIALS * TRIAL, [("method", 1)], measured=measured,
+                          torques=[(f"tau_{j}", f"qfrc_{j}") for j in JOINTS],
+                          outputs=[("controller", f"e_{j}") for j in JOINTS],
+                          plant_parameters=[("trial_length", TRIAL), *((f"dq_{j}_0", 1.5) for j in JOINTS)])
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_fmpy_container_runs_the_native_arm_loop(arm_container, method, arm_experiment):
+    """Ten trials in fmpy's container FMU equal `arm-experiment` (no disturbance): per trial the worst joint's
+    max|e| to 1e-12 rad, the bound the two-link containers meet (there the difference is 0). The container
+    steps both FMUs, then walks the connections: the controller gets q(t_n), and its direct feedthrough
+    hands the plant the torque of that sample before either steps again — the native loop (measured: 0 for
+    every method). Without the feedthrough (read-ahead disabled) the plant gets the torque of the previous
+    sample, and the same test measured 1.1e-7 (ismc), 1.4e-5 (rism), 3.0e-3 (fism), 2.6e-3 (rfism), 2.2e-4
+    (fismsc), 9.1e-6 rad (rfismsc)."""
+    messages = []
+
+    def log(_env, _name, status, _category, message):
+        messages.append((status, message.decode(errors="replace")))
+
+    r = fmpy.simulate_fmu(str(arm_container), stop_time=TRIALS * TRIAL, output_interval=DT, logger=log,
+                          start_values={"method": METHODS.index(method) + 1}, output=[f"e_{j}" for j in JOINTS])
+    assert not [m for st, m in messages if st >= ERROR and "fosmc" in m], messages
+    # Row n holds the sample at t_n (row 0: read in initialization mode); the last row is trial 11's first.
+    assert len(r) == TRIALS * N + 1
+    e = np.column_stack([r[f"e_{j}"][:TRIALS * N] for j in JOINTS]).reshape(TRIALS, N, len(JOINTS))
+    container = np.abs(e).max(axis=1).max(axis=1)
+    native = arm_experiment_max_e(arm_experiment, method, 0.0)
+    difference = float(np.max(np.abs(container - native)))
+    print(f"{method}: fmpy container vs arm-experiment, per-trial max|e|: max |Δ| = {difference:.3e} rad "
+          f"(max|e| {container[0]:.3g} → {container[-1]:.3g} rad)")
+    np.testing.assert_allclose(container, native, rtol=0, atol=1e-12)
+
+
+def test_a_one_sample_delay_is_what_the_container_test_would_catch(six, arm_experiment):
+    """The tolerance above tells the loops apart: the Jacobi loop a container without the feedthrough runs (the
+    plant gets at t_n the torque read after the controller's step at t_(n-1), zeros at t_0), written out with
+    fmpy for ismc, differs from `arm-experiment` by 1.1e-7 rad on the per-trial max|e| (measured), five orders
+    above the 1e-12 rad the container meets (measured: 0)."""
+    ctrl, plant = open_slave(six["controller_dir"], "delayed-ctrl"), open_slave(six["plant_dir"], "delayed-plant")
+    initialised(ctrl, ints={"method": 1})
+    initialised(plant, {"trial_length": TRIAL, **{f"dq_{j}_0": 1.5 for j in JOINTS}})
+    q_vr = [plant.vrs[f"{k}_{j}"] for k in ("q", "dq") for j in JOINTS]
+    in_vr = [ctrl.vrs[f"{k}_{j}"] for k in ("q", "dq") for j in JOINTS]
+    out_vr = [ctrl.vrs[f"tau_{j}"] for j in JOINTS] + [ctrl.vrs[f"e_{j}"] for j in JOINTS]
+    qfrc_vr = [plant.vrs[f"qfrc_{j}"] for j in JOINTS]
+    tau = [0.0] * len(JOINTS)
+    e = np.zeros((TRIALS, N, len(JOINTS)))
+    for k in range(TRIALS):
+        for n in range(N):
+            t = (k * N + n) * DT
+            ctrl.setReal(in_vr, plant.getReal(q_vr))
+            plant.setReal(qfrc_vr, tau)
+            ctrl.doStep(t, DT)
+            plant.doStep(t, DT)
+            out = ctrl.getReal(out_vr)
+            tau, e[k, n] = out[:len(JOINTS)], out[len(JOINTS):]
+    for s in (ctrl, plant):
+        s.terminate()
+        s.freeInstance()
+    delayed = np.abs(e).max(axis=1).max(axis=1)
+    difference = float(np.max(np.abs(delayed - arm_experiment_max_e(arm_experiment, "ismc", 0.0))))
+    print(f"ismc, one-sample delay: per-trial max|e| differs from arm-experiment by {difference:.3e} rad")
+    assert difference > 1e-9, difference
 
 
 FREE_JOINT = """<mujoco model="floating"><worldbody><body name="b"><freejoint name="float"/>
