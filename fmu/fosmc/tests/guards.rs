@@ -254,13 +254,32 @@ fn callbacks() -> Box<CallbackFunctions> {
     Box::<CallbackFunctions>::default()
 }
 
+/// The controller FMU's library opened directly, with host callbacks that log into the capture and the
+/// GUID of its modelDescription.xml.
+struct RawController {
+    _import: fmi::fmi2::import::Fmi2Import,
+    lib: binding::Fmi2Binding,
+    callbacks: Box<CallbackFunctions>,
+    guid: CString,
+}
+
+impl RawController {
+    fn load() -> RawController {
+        let import = controller_import();
+        let lib = raw_binding(&import, "fosmc_controller");
+        let guid = CString::new(import.model_description().guid.clone()).unwrap();
+        RawController { _import: import, lib, callbacks: callbacks(), guid }
+    }
+
+    fn callbacks(&self) -> *const binding::fmi2CallbackFunctions {
+        &*self.callbacks as *const CallbackFunctions as *const binding::fmi2CallbackFunctions
+    }
+}
+
 #[test]
 fn instantiate_checks_guid_type_and_name_and_accepts_nulls() {
-    let ci = controller_import();
-    let lib = raw_binding(&ci, "fosmc_controller");
-    let cb = callbacks();
-    let cbp = &*cb as *const CallbackFunctions as *const binding::fmi2CallbackFunctions;
-    let guid = CString::new(ci.model_description().guid.clone()).unwrap();
+    let raw = RawController::load();
+    let (lib, cbp, guid) = (&raw.lib, raw.callbacks(), &raw.guid);
     let name = |s: &str| CString::new(s).unwrap();
     unsafe {
         let wrong = name("{00000000-0000-0000-0000-000000000000}");
@@ -288,11 +307,8 @@ fn instantiate_checks_guid_type_and_name_and_accepts_nulls() {
 
 #[test]
 fn null_pointers_are_reported_never_dereferenced() {
-    let ci = controller_import();
-    let lib = raw_binding(&ci, "fosmc_controller");
-    let cb = callbacks();
-    let cbp = &*cb as *const CallbackFunctions as *const binding::fmi2CallbackFunctions;
-    let guid = CString::new(ci.model_description().guid.clone()).unwrap();
+    let raw = RawController::load();
+    let (lib, cbp, guid) = (&raw.lib, raw.callbacks(), &raw.guid);
     let e = binding::fmi2Status_fmi2Error;
     unsafe {
         // A NULL instance: every function refuses.
@@ -372,11 +388,8 @@ fn a_tampered_state_is_refused_at_deserialization() {
 /// turn each stay valid.
 #[test]
 fn a_freed_instance_is_refused_even_right_after_a_call() {
-    let ci = controller_import();
-    let lib = raw_binding(&ci, "fosmc_controller");
-    let cb = callbacks();
-    let cbp = &*cb as *const CallbackFunctions as *const binding::fmi2CallbackFunctions;
-    let guid = CString::new(ci.model_description().guid.clone()).unwrap();
+    let raw = RawController::load();
+    let (lib, cbp, guid) = (&raw.lib, raw.callbacks(), &raw.guid);
     let (ok, e) = (binding::fmi2Status_fmi2OK, binding::fmi2Status_fmi2Error);
     unsafe {
         let start = |name: &CString| {
