@@ -15,9 +15,9 @@
 
 /// Independent accumulators of one direct sum: lag j goes to accumulator j mod `LANES`. Sixteen (two
 /// AVX-512 registers, four AVX2 ones) rather than eight, because a sum over a history that fits in L1 is
-/// bound by the latency of its addition chains, not by the loads: one sum of 1000 lags took 0.55× the
-/// time of the eight-chain loop, and 0.75× over 5000 lags, where the L2 bandwidth starts to bound it
-/// (`reproduce`'s histories grow to 5000; measured side by side on this machine).
+/// bound by the latency of its addition chains, not by the loads: the paired sum over 1000 lags took
+/// 0.55× the time of the eight-chain loop, and 0.75× over 5000 lags, where the L2 bandwidth starts to
+/// bound it (`reproduce`'s histories grow to 5000; a micro-benchmark side by side on this machine).
 const LANES: usize = 16;
 
 /// The fixed tree that combines the accumulators: lanes i and i + 8, then the eight-lane tree.
@@ -73,8 +73,8 @@ fn dot_reversed_pair_body(w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2] 
         tail[0] += a * hr[hr.len() - 1 - i];
         tail[1] += a * gr[gr.len() - 1 - i];
     }
-    // (Written as a map: the two-element array literal made LLVM vectorize the loop above 128 bits wide
-    // only, at half the speed.)
+    // (Written as a map: with a two-element array literal here, LLVM vectorized the loop above with
+    // 128-bit registers only, at half the speed; checked in the disassembly.)
     [0, 1].map(|k| combine(&acc[k]) + tail[k])
 }
 

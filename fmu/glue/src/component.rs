@@ -24,8 +24,6 @@ pub trait DynInstance {
     fn mode(&self) -> Mode;
     fn time(&self) -> f64;
     fn logger(&self) -> &Logger;
-    fn check(&self, call: Call) -> CallResult;
-    fn finish(&mut self, call: Call, result: CallResult<Fmi2Status>) -> Fmi2Status;
     fn fatal(&mut self, call: Call, what: &str) -> Fmi2Status;
     fn set_debug_logging(&mut self, logging_on: bool, categories: &[String]) -> CallResult;
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult;
@@ -54,10 +52,12 @@ pub trait DynInstance {
     fn deserialize_state(&self, bytes: &[u8]) -> CallResult<SavedState>;
     /// Log under `logCalls`, formatting only when that category is on.
     fn log_call(&self, describe: &mut dyn FnMut() -> String);
-    /// The start of every guarded call: [`DynInstance::log_call`], then [`DynInstance::check`].
+    /// The start of every guarded call: [`DynInstance::log_call`], then the state machine
+    /// ([`Instance::check`]).
     /// (One virtual call instead of two: the C ABI's per-call cost is a handful of these.)
     fn begin(&self, call: Call, describe: &mut dyn FnMut() -> String) -> CallResult;
-    /// The end of every guarded call: [`DynInstance::finish`], and the messages queued for the host.
+    /// The end of every guarded call: the status of `result`, logged if an error ([`Instance::finish`]),
+    /// and the messages queued for the host.
     fn end(&mut self, call: Call, result: CallResult<Fmi2Status>) -> (Fmi2Status, Vec<Message>);
 }
 
@@ -73,12 +73,6 @@ impl<M: Model> DynInstance for Instance<M> {
     }
     fn logger(&self) -> &Logger {
         Instance::logger(self)
-    }
-    fn check(&self, call: Call) -> CallResult {
-        Instance::check(self, call)
-    }
-    fn finish(&mut self, call: Call, result: CallResult<Fmi2Status>) -> Fmi2Status {
-        Instance::finish(self, call, result)
     }
     fn fatal(&mut self, call: Call, what: &str) -> Fmi2Status {
         Instance::fatal(self, call, what)
