@@ -4,7 +4,7 @@ VENV := tests/.venv
 PY := $(VENV)/bin/python
 APT_PACKAGES := libclang-dev libfontconfig1-dev libfreetype-dev pkg-config fonts-dejavu-core
 
-.PHONY: reproduce test deps rust-test py-test fmus venv bench python-module mujoco-lib mujoco-fmu controller-fmu arm-experiment
+.PHONY: reproduce test deps rust-test py-test fmus venv bench python-module mujoco-lib mujoco-fmu controller-fmu doc arm-experiment
 
 # Debian packages the build needs: libclang for the `fmi` importer's bindgen (tests); fontconfig, freetype,
 # pkg-config and a font for the text in the figures. Installed only when missing (we run as root).
@@ -19,8 +19,12 @@ reproduce: deps
 test: deps rust-test py-test
 
 # One build profile for everything (release): the experiments in the tests run in seconds, not minutes.
-rust-test: mujoco-lib
+# The API docs are built too, with warnings as errors (a broken intra-doc link fails the run; ~10 s).
+rust-test: mujoco-lib doc
 	cargo test --workspace --release
+
+doc: mujoco-lib
+	RUSTDOCFLAGS="-D warnings" cargo doc --release --no-deps --workspace
 
 bench: deps mujoco-lib
 	cargo bench -p fosmc --bench benchmarks

@@ -8,11 +8,11 @@ use crate::experiment::TrialRecord;
 /// Metrics of one joint in one trial.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct TrialMetrics {
-    /// max_t |e| [rad].
+    /// max_t |e| \[rad\].
     pub max_abs_e: f64,
     /// max_t |ė| [rad/s].
     pub max_abs_de: f64,
-    /// RMSE of e [rad].
+    /// RMSE of e \[rad\].
     pub rmse_e: f64,
     /// Chattering as total variation of the torque per second, Σ|u_(n+1) - u_n| / T [N·m/s].
     pub tv_u: f64,
@@ -54,7 +54,7 @@ pub fn high_frequency_rms(u: &[f64], window: usize) -> f64 {
 }
 
 impl TrialMetrics {
-    /// Metrics of `joint` (0-based) over a trial of length `duration` [s].
+    /// Metrics of `joint` (0-based) over a trial of length `duration` \[s\].
     pub fn of(record: &TrialRecord, joint: usize, duration: f64) -> Self {
         let s = &record.samples;
         let series = |f: fn(&crate::experiment::TrialSample) -> crate::linalg::Vec2| s.iter().map(|x| f(x)[joint]).collect::<Vec<f64>>();
@@ -62,7 +62,7 @@ impl TrialMetrics {
     }
 
     /// Metrics of one joint's error `e`, error rate `ė` and torque `u` series over a trial of length
-    /// `duration` [s].
+    /// `duration` \[s\].
     pub fn of_series(e: &[f64], de: &[f64], u: &[f64], duration: f64) -> Self {
         TrialMetrics {
             max_abs_e: e.iter().fold(0.0, |m, v| m.max(v.abs())),
@@ -79,12 +79,12 @@ impl TrialMetrics {
 pub struct StepMetrics {
     /// max(0, max y - 1) · 100 [%].
     pub overshoot_pct: f64,
-    /// First t with y ≥ 0.9 minus first t with y ≥ 0.1 [s]; `None` if either is never reached.
+    /// First t with y ≥ 0.9 minus first t with y ≥ 0.1 \[s\]; `None` if either is never reached.
     pub rise_time: Option<f64>,
     /// 2 % settling time: the first sample after the last one with |y - 1| > 0.02; `Some(0)` if never
     /// outside, `None` if still outside at the end.
     pub settling_time: Option<f64>,
-    /// RMSE of e = 1 - y over the window [rad].
+    /// RMSE of e = 1 - y over the window \[rad\].
     pub rmse: f64,
 }
 

@@ -146,7 +146,7 @@ dispatch!(dot_reversed_body, dot_reversed_avx512, dot_reversed_avx2, (w: &[f64],
 dispatch!(dot_reversed_pair_body, dot_reversed_pair_avx512, dot_reversed_pair_avx2, (w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2]);
 dispatch!(modes_body, modes_avx512, modes_avx2, (d: &[f64], c: &[f64], y: &mut [f64], x: f64) -> f64);
 
-/// `Σ_j w[j] · newest_last[len-1-j]` (see [`dot_reversed_body`]); the same bits on every CPU.
+/// `Σ_j w[j] · newest_last[len-1-j]` (see `dot_reversed_body`); the same bits on every CPU.
 #[inline]
 pub fn dot_reversed(w: &[f64], newest_last: &[f64]) -> f64 {
     match isa() {
@@ -173,7 +173,7 @@ pub fn dot_reversed_pair(w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2] {
     }
 }
 
-/// Update the exponential modes with `x` and return `Σ_k c_k y_k` (see [`modes_body`]).
+/// Update the exponential modes with `x` and return `Σ_k c_k y_k` (see `modes_body`).
 #[inline]
 pub fn update_modes(d: &[f64], c: &[f64], y: &mut [f64], x: f64) -> f64 {
     match isa() {

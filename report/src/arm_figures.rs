@@ -39,7 +39,7 @@ pub fn grid(n: usize) -> (usize, usize) {
     (n.div_ceil(cols).max(1), cols)
 }
 
-/// The canvas size for `n` joints: the paper's 1000 × 700 for one panel, else the grid of [`PANEL`]s, under
+/// The canvas size for `n` joints: the paper's 1000 × 700 for one panel, else the grid of `PANEL`s, under
 /// the legend strip.
 pub fn size(n: usize) -> (u32, u32) {
     let (rows, cols) = grid(n);

@@ -12,7 +12,7 @@ use fosmc::reference::Reference;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StepTestConfig {
-    /// Length of the single trial [s] (2).
+    /// Length of the single trial \[s\] (2).
     pub duration: f64,
     /// Start state (at rest at q = 0).
     pub initial_state: ArmState,

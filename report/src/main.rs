@@ -54,7 +54,7 @@ enum Command {
 /// Arguments of `fosmc sweep`.
 #[derive(Args)]
 struct SweepArgs {
-    /// Sweep spec (TOML: methods, [base], [axes], [random]; see README).
+    /// Sweep spec (TOML: methods, `[base]`, `[axes]`, `[random]`; see README).
     #[arg(long)]
     config: PathBuf,
     /// Output directory.
@@ -107,7 +107,7 @@ struct Settings {
     /// Fractional operator: grunwald_letnikov, short_memory, caputo, oustaloup, fast_grunwald_letnikov.
     #[arg(long)]
     fractional_method: Option<String>,
-    /// Trial length T [s].
+    /// Trial length T \[s\].
     #[arg(long)]
     trial_length: Option<f64>,
 }

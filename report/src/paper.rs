@@ -18,7 +18,7 @@ pub struct ExtremaRow {
     pub joint2: (f64, f64),
 }
 
-/// Table 1: position error max_t |e| [rad], maximum and minimum over the iterations.
+/// Table 1: position error max_t |e| \[rad\], maximum and minimum over the iterations.
 pub const TABLE1_POSITION: [ExtremaRow; 6] = [
     ExtremaRow { method: Method::Ismc, joint1: (0.0248, 0.0150), joint2: (0.0629, 0.0171) },
     ExtremaRow { method: Method::Rism, joint1: (0.0219, 0.0076), joint2: (0.0703, 0.0157) },
@@ -38,7 +38,7 @@ pub const TABLE2_VELOCITY: [ExtremaRow; 6] = [
     ExtremaRow { method: Method::Rfismsc, joint1: (0.0812, 0.0492), joint2: (0.1418, 0.0309) },
 ];
 
-/// One joint of Table 3: overshoot [%], rise time [s], settling ("adjustment") time [s], RMSE [rad].
+/// One joint of Table 3: overshoot [%], rise time \[s\], settling ("adjustment") time \[s\], RMSE \[rad\].
 #[derive(Debug, Clone, Copy)]
 pub struct StepRow {
     /// Method (labels read in order, see the module docs).
@@ -47,11 +47,11 @@ pub struct StepRow {
     pub joint: usize,
     /// Overshoot σ [%].
     pub overshoot_pct: f64,
-    /// Rise time Tr [s].
+    /// Rise time Tr \[s\].
     pub rise_time: f64,
-    /// Settling time Ts [s].
+    /// Settling time Ts \[s\].
     pub settling_time: f64,
-    /// RMSE [rad].
+    /// RMSE \[rad\].
     pub rmse: f64,
 }
 

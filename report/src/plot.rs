@@ -17,7 +17,7 @@
 //!   under one legend for all panels in a strip at the top (the panels then draw none: six methods' legend
 //!   would cover a fifth of a 330 px panel).
 //!
-//! [`Canvas`] renders into memory and reports every panel's plot rectangle, so a test can check where the
+//! [`render`] and [`render_grid`] render into memory and report every panel's plot rectangle, so a test can check where the
 //! pixels went; [`Figure::save_png`] writes the file.
 
 use std::path::Path;
@@ -98,7 +98,7 @@ pub struct Figure {
 /// One entry of a figure's legend: label, colour, stroke (as the series it names).
 pub type LegendEntry = (String, RGBColor, Stroke);
 
-/// Height of the legend strip of [`render_grid`] [px].
+/// Height of the legend strip of [`render_grid`] \[px\].
 pub const LEGEND_STRIP: u32 = 36;
 
 impl Figure {

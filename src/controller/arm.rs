@@ -62,7 +62,7 @@ use crate::reference::{ArmReference, JointSetpoint, Reference};
 pub struct ArmControllerConfig {
     /// Which of the six methods.
     pub method: Method,
-    /// Controller sample time dt [s] (1e-3).
+    /// Controller sample time dt \[s\] (1e-3).
     pub sample_time: f64,
     /// Surface gain c_i of each joint (40 each).
     pub c: Vec<f64>,
@@ -82,7 +82,7 @@ pub struct ArmControllerConfig {
     pub rbf_centres: Vec<f64>,
     /// Learning gain L [1/s] (10).
     pub learning_gain: f64,
-    /// Trial length T [s] (5); 0 = one endless trial, no learning.
+    /// Trial length T \[s\] (5); 0 = one endless trial, no learning.
     pub trial_length: f64,
     /// The reference: kind and each joint's parameters.
     pub reference: ArmReference,
@@ -280,7 +280,7 @@ impl JointLoop {
 pub struct JointOutput {
     /// The reference used.
     pub setpoint: JointSetpoint,
-    /// e = q_d - q [rad].
+    /// e = q_d - q \[rad\].
     pub e: f64,
     /// ė = q̇_d - q̇ [rad/s].
     pub de: f64,

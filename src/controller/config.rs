@@ -17,7 +17,7 @@ pub const MAX_SAMPLES_PER_TRIAL: usize = 10_000_000;
 pub struct ControllerConfig {
     /// Which of the six methods.
     pub method: Method,
-    /// Controller sample time dt [s] (1e-3).
+    /// Controller sample time dt \[s\] (1e-3).
     pub sample_time: f64,
     /// Surface gains c = diag(c1, c2) (40, 40).
     pub c: [f64; 2],
@@ -37,7 +37,7 @@ pub struct ControllerConfig {
     pub rbf_centres: Vec<f64>,
     /// Learning gain L [1/s] (10).
     pub learning_gain: f64,
-    /// Trial length T [s] (5); 0 = one endless trial, no learning.
+    /// Trial length T \[s\] (5); 0 = one endless trial, no learning.
     pub trial_length: f64,
     /// ρ: the nominal model is ρ·(M, C, G) (0.8; 1 = exact model).
     pub model_scale: f64,

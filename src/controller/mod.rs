@@ -22,7 +22,7 @@ use crate::reference::{Reference, ReferenceSample};
 /// What the controller measures at a sample: joint angles and rates.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Measurement {
-    /// q [rad].
+    /// q \[rad\].
     pub q: Vec2,
     /// q̇ [rad/s].
     pub dq: Vec2,
@@ -35,7 +35,7 @@ pub struct ControlOutput {
     pub tau: Vec2,
     /// The reference used at this sample.
     pub reference: ReferenceSample,
-    /// e = qd - q [rad].
+    /// e = qd - q \[rad\].
     pub e: Vec2,
     /// ė = q̇d - q̇ [rad/s].
     pub de: Vec2,

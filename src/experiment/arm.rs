@@ -16,7 +16,7 @@ pub trait ArmPlant {
     fn dof(&self) -> usize;
     /// Restart at `(q, q̇)` with trial-local time 0.
     fn reset(&mut self, q: &[f64], dq: &[f64]) -> Result<()>;
-    /// Current joint positions [rad] and velocities [rad/s].
+    /// Current joint positions \[rad\] and velocities [rad/s].
     fn state(&self) -> (&[f64], &[f64]);
     /// Advance by one sample with the torques `tau` [N·m] held.
     fn step(&mut self, tau: &[f64]) -> Result<()>;
@@ -51,15 +51,15 @@ impl ArmPlant for TwoLinkArm {
 pub struct ArmTrial {
     /// Trial number (1-based).
     pub trial: usize,
-    /// Trial-local sample times t_n [s].
+    /// Trial-local sample times t_n \[s\].
     pub t: Vec<f64>,
-    /// Measured q [rad].
+    /// Measured q \[rad\].
     pub q: Vec<Vec<f64>>,
     /// Measured q̇ [rad/s].
     pub dq: Vec<Vec<f64>>,
-    /// Reference q_d [rad].
+    /// Reference q_d \[rad\].
     pub qd: Vec<Vec<f64>>,
-    /// e = q_d - q [rad].
+    /// e = q_d - q \[rad\].
     pub e: Vec<Vec<f64>>,
     /// ė [rad/s].
     pub de: Vec<Vec<f64>>,

@@ -86,15 +86,15 @@ impl ExperimentConfig {
 /// One sample of a trial: what the plant did and what the controller computed.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct TrialSample {
-    /// Trial-local time t_n [s].
+    /// Trial-local time t_n \[s\].
     pub t: f64,
-    /// Measured q [rad].
+    /// Measured q \[rad\].
     pub q: Vec2,
     /// Measured q̇ [rad/s].
     pub dq: Vec2,
-    /// Reference q_d [rad].
+    /// Reference q_d \[rad\].
     pub qd: Vec2,
-    /// e = q_d - q [rad].
+    /// e = q_d - q \[rad\].
     pub e: Vec2,
     /// ė [rad/s].
     pub de: Vec2,

@@ -4,7 +4,7 @@ use super::{rk4_step, ArmParameters, ContinuousSystem, Disturbance};
 use crate::error::{check, ensure_finite, Result};
 use crate::linalg::Vec2;
 
-/// State of the arm: joint angles [rad] and joint rates [rad/s].
+/// State of the arm: joint angles \[rad\] and joint rates [rad/s].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ArmState {
@@ -54,7 +54,7 @@ pub struct TwoLinkArm {
     dt: f64,
     initial: ArmState,
     state: ArmState,
-    /// Time since the last reset [s], kept as a sample count so it does not drift.
+    /// Time since the last reset \[s\], kept as a sample count so it does not drift.
     samples: u64,
 }
 
@@ -108,12 +108,12 @@ impl TwoLinkArm {
         &self.state
     }
 
-    /// Time since the last reset [s].
+    /// Time since the last reset \[s\].
     pub fn time(&self) -> f64 {
         self.samples as f64 * self.dt
     }
 
-    /// Integration step [s].
+    /// Integration step \[s\].
     pub fn dt(&self) -> f64 {
         self.dt
     }

@@ -11,9 +11,9 @@ pub struct Disturbance {
     pub enabled: bool,
     /// Peak torque [N·m].
     pub amplitude: f64,
-    /// Time of the peak within a trial [s].
+    /// Time of the peak within a trial \[s\].
     pub centre: f64,
-    /// Standard deviation of the pulse [s].
+    /// Standard deviation of the pulse \[s\].
     pub width: f64,
 }
 

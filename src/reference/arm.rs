@@ -23,15 +23,15 @@ use crate::error::{check, Error, Result};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct JointReference {
-    /// Sine amplitude A ≥ 0 [rad] (0.5).
+    /// Sine amplitude A ≥ 0 \[rad\] (0.5).
     pub amplitude: f64,
     /// Sine angular frequency ω ≥ 0 [rad/s] (3, the paper's `sin 3t`).
     pub omega: f64,
-    /// Sine phase φ [rad] (0).
+    /// Sine phase φ \[rad\] (0).
     pub phase: f64,
-    /// Centre of the sine [rad] (0).
+    /// Centre of the sine \[rad\] (0).
     pub offset: f64,
-    /// Target of the step [rad] (1, the paper's unit step).
+    /// Target of the step \[rad\] (1, the paper's unit step).
     pub step: f64,
 }
 
@@ -44,7 +44,7 @@ impl Default for JointReference {
 /// Desired position, velocity and acceleration of one joint at one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct JointSetpoint {
-    /// q_d [rad].
+    /// q_d \[rad\].
     pub qd: f64,
     /// q̇_d [rad/s].
     pub dqd: f64,

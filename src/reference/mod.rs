@@ -12,7 +12,7 @@ use crate::linalg::Vec2;
 /// Desired position, velocity and acceleration at one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct ReferenceSample {
-    /// q_d [rad].
+    /// q_d \[rad\].
     pub qd: Vec2,
     /// q̇_d [rad/s].
     pub dqd: Vec2,

@@ -28,9 +28,9 @@ pub const STEP_MULTIPLE_TOLERANCE: f64 = 1e-6;
 pub struct PlantModel {
     /// Coefficients, disturbance and initial state (defaults: SPEC sections 1 and 2).
     config: PlantConfig,
-    /// RK4 step [s].
+    /// RK4 step \[s\].
     step_size: f64,
-    /// T [s]; 0 = no restarts.
+    /// T \[s\]; 0 = no restarts.
     trial_length: f64,
     /// Input torques, held over each step.
     tau: [f64; 2],

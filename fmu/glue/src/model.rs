@@ -18,7 +18,7 @@ pub struct ModelInfo {
     pub identifier: String,
     /// One paragraph for the XML and the docs.
     pub description: String,
-    /// `DefaultExperiment`: start, stop and step size [s].
+    /// `DefaultExperiment`: start, stop and step size \[s\].
     pub default_experiment: (f64, f64, f64),
 }
 
@@ -61,11 +61,11 @@ pub trait Model: Sized + 'static {
     /// the FMU variable, its value and what was expected.
     fn initialize(&mut self) -> Result<(), ModelError>;
 
-    /// Smallest time unit of a step [s]: a communication point must match the FMU's own time to a small
+    /// Smallest time unit of a step \[s\]: a communication point must match the FMU's own time to a small
     /// fraction of it.
     fn time_quantum(&self) -> f64;
 
-    /// Time advanced since `fmi2ExitInitializationMode` [s], counted in steps so that it does not drift.
+    /// Time advanced since `fmi2ExitInitializationMode` \[s\], counted in steps so that it does not drift.
     fn elapsed(&self) -> f64;
 
     /// `fmi2DoStep` from the current time over `h`, the time already checked. `events` receives messages

@@ -16,7 +16,7 @@ pub struct Counter {
     pub u: f64,
     pub y: f64,
     pub steps: u64,
-    /// The step (time quantum) [s].
+    /// The step (time quantum) \[s\].
     pub dt: f64,
 }
 

@@ -35,7 +35,7 @@ pub struct ArmJoint {
 pub struct ControlledArm {
     /// `<mujoco model="...">`.
     pub model_name: String,
-    /// The MJCF's timestep [s].
+    /// The MJCF's timestep \[s\].
     pub timestep: f64,
     pub joints: Vec<ArmJoint>,
 }

@@ -92,7 +92,7 @@ pub struct Sensor {
 pub struct Layout {
     /// The MJCF's `<mujoco model="...">`.
     pub model_name: String,
-    /// The MJCF's `timestep` [s].
+    /// The MJCF's `timestep` \[s\].
     pub timestep: f64,
     pub actuators: Vec<Actuator>,
     pub joints: Vec<Joint>,

@@ -34,9 +34,9 @@ pub struct Settings {
     /// Initial position and velocity of each joint (layout order), every trial.
     pub q0: Vec<f64>,
     pub dq0: Vec<f64>,
-    /// Restart from the initial state every `trial_length` [s]; 0 = never.
+    /// Restart from the initial state every `trial_length` \[s\]; 0 = never.
     pub trial_length: f64,
-    /// Must equal the MJCF's timestep [s] (the FMU does not change the model).
+    /// Must equal the MJCF's timestep \[s\] (the FMU does not change the model).
     pub step_size: f64,
     /// F(t) on every joint as `qfrc_applied -= F(t_n)` (trial-local t_n), held over the step. Disabled
     /// unless the model is the project's arm.
@@ -173,7 +173,7 @@ impl Plant {
         if t > 0.0 && dt > 0.0 && t.is_finite() && dt.is_finite() { (t / dt).round() as u64 } else { 0 }
     }
 
-    /// Elapsed simulated time since initialisation [s], counted in steps.
+    /// Elapsed simulated time since initialisation \[s\], counted in steps.
     pub fn elapsed(&self) -> f64 {
         self.counters.steps as f64 * self.layout.timestep
     }

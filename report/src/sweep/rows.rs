@@ -25,7 +25,7 @@ pub const METRIC_COLUMNS: [&str; 5] = ["max_abs_e", "max_abs_de", "rmse_e", "tv_
 pub struct Divergence {
     /// The trial (1-based) in which it happened.
     pub trial: usize,
-    /// Trial-local time [s] of the sample where a state or torque became non-finite.
+    /// Trial-local time \[s\] of the sample where a state or torque became non-finite.
     pub time: f64,
 }
 
