@@ -29,7 +29,7 @@
 //! interleaved pass, about twice the throughput) and its configuration, serialised form, FMU and report
 //! code stay as they are. `tests_arm.rs` runs both over the analytic arm and requires the same numbers
 //! bit for bit, every method, across trials — the same floating-point operations in the same order.
-//! (The n-joint loop pushes the operators one joint at a time; pairing them is the next speed-up.)
+//! The n-joint loop pairs its joints the same way (joints 1–2, 3–4, …; an odd last one alone).
 //!
 //! **The nominal model is a constructor argument**, not configuration: the analytic arm is
 //! `arm.scaled(ρ)`; an MJCF arm evaluated by MuJoCo is built outside this crate (`ρ · mj_inverse`,
@@ -220,6 +220,21 @@ impl ArmControllerConfig {
 /// N = round(T / dt), or `None` for T = 0 (one endless trial).
 pub(crate) fn samples_per_trial(trial_length: f64, sample_time: f64) -> Option<usize> {
     (trial_length > 0.0).then(|| (trial_length / sample_time).round() as usize)
+}
+
+/// Push `x[0]` into `a` and `x[1]` into `b` (both operators of one kind, or `b` absent for an odd last
+/// joint, whose entry 1 is then a copy of entry 0); `None` when the method has no such operator.
+#[inline]
+fn push_joints(a: &mut Option<FractionalDerivative>, b: Option<&mut Option<FractionalDerivative>>, x: [f64; 2]) -> Option<[f64; 2]> {
+    let a = a.as_mut()?;
+    Some(match b {
+        Some(Some(b)) => FractionalDerivative::push_pair(a, b, x[0], x[1]),
+        Some(None) => unreachable!("the constructor and the checked restore give every joint the same operators"),
+        None => {
+            let v = a.push(x[0]);
+            [v, v]
+        }
+    })
 }
 
 /// Per-joint memory of a controller: the fractional operators and the RBF network.
@@ -541,36 +556,50 @@ impl<M: NominalModel> ArmController<M> {
         let (a_ff, record) = self.state.learning.rows(n_sample);
         let (a_ff, mut record) = (a_ff.map(|r| &r[..n]), record.map(|r| &mut r[..n]));
         let (joints_out, acc) = (&mut out.joints[..n], &mut out.acc[..n]);
-        for i in 0..n {
-            let joint = &mut joints[i];
-            let r = match given {
+        // Joints two at a time: the operators of one kind share their order, so each pair is pushed in one
+        // interleaved pass (`FractionalDerivative::push_pair`, bit for bit two pushes); an odd last joint
+        // alone. Each joint's own operations and their order are those of the one-joint loop.
+        let mut first = 0;
+        while first < n {
+            let pair = first + 1 < n;
+            let (head, rest) = joints.split_at_mut(first + 1);
+            let (j0, mut j1) = (&mut head[first], if pair { rest.first_mut() } else { None });
+            let idx = [first, if pair { first + 1 } else { first }];
+            let r = idx.map(|i| match given {
                 Some(g) => g[i],
                 None => cfg.reference.setpoint(i, local_t).expect("validated: one reference entry per joint"),
+            });
+            let e = [0, 1].map(|k| r[k].qd - q[idx[k]]);
+            let de = [0, 1].map(|k| r[k].dqd - dq[idx[k]]);
+            let c = idx.map(|i| c[i]);
+            let integral = push_joints(&mut j0.surface_integral, j1.as_deref_mut().map(|j| &mut j.surface_integral), de);
+            let s = [0, 1].map(|k| c[k] * e[k] + integral.map_or(de[k], |d| d[k]));
+            let sw = s.map(|v| switching(v, cfg.boundary_layer));
+            let reaching = [0, 1].map(|k| c[k] * de[k] + cfg.lambda * sw[k] + cfg.k * s[k]);
+            let a = match (cfg.method.surface(), cfg.method.reaching_law()) {
+                (Surface::Classic, ReachingLaw::Exponential) => reaching,
+                (Surface::Classic, ReachingLaw::Fractional) => {
+                    let d = push_joints(&mut j0.reaching_derivative, j1.as_deref_mut().map(|j| &mut j.reaching_derivative), sw)
+                        .expect("the constructor and the checked restore build the operators each method needs");
+                    [0, 1].map(|k| c[k] * de[k] + cfg.k * d[k])
+                }
+                (Surface::Fractional, _) => push_joints(&mut j0.reaching_derivative, j1.as_deref_mut().map(|j| &mut j.reaching_derivative), reaching)
+                    .expect("the constructor and the checked restore build the operators each method needs"),
             };
-            let e = r.qd - q[i];
-            let de = r.dqd - dq[i];
-            let c = c[i];
-            let s = match joint.surface_integral.as_mut() {
-                Some(op) => c * e + op.push(de),
-                None => c * e + de,
-            };
-            let sw = switching(s, cfg.boundary_layer);
-            let a = match (cfg.method.surface(), cfg.method.reaching_law(), joint.reaching_derivative.as_mut()) {
-                (Surface::Classic, ReachingLaw::Exponential, _) => c * de + cfg.lambda * sw + cfg.k * s,
-                (Surface::Classic, ReachingLaw::Fractional, Some(op)) => c * de + cfg.k * op.push(sw),
-                (Surface::Fractional, _, Some(op)) => op.push(c * de + cfg.lambda * sw + cfg.k * s),
-                _ => unreachable!("the constructor and the checked restore build the operators each method needs"),
-            };
-            let ff = a_ff.map_or(0.0, |row| row[i]);
-            acc[i] = r.ddqd + a + ff;
-            let (f_hat, robust) = match joint.rbf.as_mut() {
-                Some(net) => (net.output_then_adapt([e, de], s, cfg.adaptation_gain, cfg.sample_time), cfg.gamma * sw),
-                None => (0.0, 0.0),
-            };
-            joints_out[i] = JointOutput { setpoint: r, e, de, s, f_hat, a_ff: ff, robust };
-            if let Some(row) = record.as_deref_mut() {
-                row[i] = s;
+            for (k, joint) in [Some(j0), j1].into_iter().flatten().enumerate() {
+                let i = idx[k];
+                let ff = a_ff.map_or(0.0, |row| row[i]);
+                acc[i] = r[k].ddqd + a[k] + ff;
+                let (f_hat, robust) = match joint.rbf.as_mut() {
+                    Some(net) => (net.output_then_adapt([e[k], de[k]], s[k], cfg.adaptation_gain, cfg.sample_time), cfg.gamma * sw[k]),
+                    None => (0.0, 0.0),
+                };
+                joints_out[i] = JointOutput { setpoint: r[k], e: e[k], de: de[k], s: s[k], f_hat, a_ff: ff, robust };
+                if let Some(row) = record.as_deref_mut() {
+                    row[i] = s[k];
+                }
             }
+            first += 2;
         }
         let tau = &mut out.tau[..n];
         self.nominal.inverse_dynamics(q, dq, acc, tau)?;
