@@ -84,6 +84,42 @@ fn outputs_have_the_documented_schema_and_are_byte_identical_across_runs() {
     let _ = std::fs::remove_dir_all(&b);
 }
 
+/// `reproduce` writes each trajectory file as its experiment ends, on the worker that ran it; the same
+/// comparison written afterwards by `write_outputs` gives the same files, byte for byte, and the same list.
+#[test]
+fn pipelined_and_afterwards_writing_give_the_same_files() {
+    let cfg = small_config();
+    let (a, b) = (scratch("pipelined"), scratch("afterwards"));
+    let options = OutputOptions { figures: true, trajectories: true };
+    let cmp = report::reproduce(&cfg, &a, options, &|| {}).unwrap();
+    let written = report::write_outputs(&b, &report::Comparison::run(&cfg, &|| {}).unwrap(), options).unwrap();
+    let mut names: Vec<PathBuf> = written.iter().map(|p| p.strip_prefix(&b).unwrap().to_path_buf()).collect();
+    names.sort();
+    let mut found: Vec<PathBuf> = Vec::new();
+    for dir in ["", "trajectories", "figures"] {
+        for entry in std::fs::read_dir(a.join(dir)).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_file() {
+                found.push(path.strip_prefix(&a).unwrap().to_path_buf());
+            }
+        }
+    }
+    found.sort();
+    assert_eq!(found, names, "the pipelined run wrote other files than write_outputs lists");
+    for m in &cfg.methods {
+        for f in [format!("trajectories/{m}.csv"), format!("trajectories/step_{m}.csv")] {
+            assert!(names.contains(&PathBuf::from(&f)), "{f} missing");
+        }
+    }
+    assert!(names.iter().filter(|n| n.starts_with("figures")).count() >= 8, "{names:?}");
+    for name in &names {
+        assert_eq!(std::fs::read(a.join(name)).unwrap(), std::fs::read(b.join(name)).unwrap(), "{} differs", name.display());
+    }
+    assert_eq!(cmp.results.len(), cfg.methods.len());
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}
+
 #[test]
 fn metrics_csv_matches_the_in_memory_numbers_exactly() {
     // Shortest round-trip formatting: parsing the CSV gives back the very f64 values.
