@@ -27,24 +27,18 @@ use fmu_glue::{Access, EnumType, Feedthrough, Initial, Model, ModelError, ModelI
 
 use crate::{arm_parameters, rename_fields};
 pub use fmu_vocabulary::{FRACTIONAL_METHOD, METHOD, STEP_SIZE_TOLERANCE};
-use fmu_vocabulary::{controller_fmu_name as fmu_name, IntegerParameters};
+use fmu_vocabulary::{controller_fmu_name as fmu_name, reference_items, IntegerParameters};
 
 /// The items of the `reference` Integer parameter.
 pub static REFERENCE: EnumType = EnumType {
     name: "Reference",
     description: "Which reference the controller tracks",
     items: || {
-        Reference::ALL
-            .iter()
-            .map(|r| {
-                let d = match r {
-                    Reference::Sine => "q1d = sin 3t, q2d = cos 3t (trial-local time)",
-                    Reference::Step => "qd = [1, 1], zero rates",
-                    Reference::External => "the inputs qd1 .. ddqd2",
-                };
-                (r.name(), d)
-            })
-            .collect()
+        reference_items(|r| match r {
+            Reference::Sine => "q1d = sin 3t, q2d = cos 3t (trial-local time)",
+            Reference::Step => "qd = [1, 1], zero rates",
+            Reference::External => "the inputs qd1 .. ddqd2",
+        })
     },
 };
 

@@ -41,7 +41,7 @@ use fmu_glue::feedthrough::{Feedthrough, SameBits, Sampler};
 use fmu_glue::model::{Model, ModelError, ModelInfo};
 use fmu_glue::variables::{Access, EnumType, Initial, Variability, Variable};
 use fosmc::nominal::Scaled;
-use fmu_vocabulary::{controller_fmu_name, rename_fields, IntegerParameters, FRACTIONAL_METHOD, METHOD, STEP_SIZE_TOLERANCE};
+use fmu_vocabulary::{controller_fmu_name, reference_items, rename_fields, IntegerParameters, FRACTIONAL_METHOD, METHOD, STEP_SIZE_TOLERANCE};
 use fosmc::{ArmController, ArmControllerConfig, ArmControllerState, JointSetpoint, Method, Reference};
 
 use crate::arm::ControlledArm;
@@ -79,17 +79,11 @@ pub static REFERENCE: EnumType = EnumType {
     name: "ArmReference",
     description: "Which reference the controller tracks",
     items: || {
-        Reference::ALL
-            .iter()
-            .map(|r| {
-                let d = match r {
-                    Reference::Sine => "per joint: offset_j + amplitude_j sin(omega_j t + phase_j) (trial-local time)",
-                    Reference::Step => "per joint: qd = step_j, zero rates",
-                    Reference::External => "the inputs qd_j, dqd_j, ddqd_j",
-                };
-                (r.name(), d)
-            })
-            .collect()
+        reference_items(|r| match r {
+            Reference::Sine => "per joint: offset_j + amplitude_j sin(omega_j t + phase_j) (trial-local time)",
+            Reference::Step => "per joint: qd = step_j, zero rates",
+            Reference::External => "the inputs qd_j, dqd_j, ddqd_j",
+        })
     },
 };
 

@@ -23,6 +23,12 @@ pub static METHOD: EnumType = EnumType {
     items: || Method::ALL.iter().map(|m| (m.name(), m.paper_name())).collect(),
 };
 
+/// The items of a `reference` parameter, in `Reference::ALL` order, each described by `describe` (the
+/// two-link and the n-joint controller FMU describe their references in their own variables' names).
+pub fn reference_items(describe: fn(Reference) -> &'static str) -> Vec<(&'static str, &'static str)> {
+    Reference::ALL.iter().map(|&r| (r.name(), describe(r))).collect()
+}
+
 /// The items of the `fractional_method` parameter.
 pub static FRACTIONAL_METHOD: EnumType = EnumType {
     name: "FractionalMethod",
