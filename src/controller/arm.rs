@@ -565,10 +565,13 @@ impl<M: NominalModel> ArmController<M> {
             let (head, rest) = joints.split_at_mut(first + 1);
             let (j0, mut j1) = (&mut head[first], if pair { rest.first_mut() } else { None });
             let idx = [first, if pair { first + 1 } else { first }];
-            let r = idx.map(|i| match given {
+            let setpoint = |i: usize| match given {
                 Some(g) => g[i],
                 None => cfg.reference.setpoint(i, local_t).expect("validated: one reference entry per joint"),
-            });
+            };
+            // (An odd last joint's entry 1 is a copy: its reference is not evaluated twice.)
+            let r0 = setpoint(first);
+            let r = [r0, if pair { setpoint(first + 1) } else { r0 }];
             let e = [0, 1].map(|k| r[k].qd - q[idx[k]]);
             let de = [0, 1].map(|k| r[k].dqd - dq[idx[k]]);
             let c = idx.map(|i| c[i]);
