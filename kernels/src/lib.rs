@@ -1,10 +1,11 @@
 //! # fosmc-kernels — the inner loops of the fractional operators
 //!
-//! The two inner loops of `fosmc`'s fractional operators, compiled three times — for AVX-512, AVX2 and the
-//! x86-64 baseline (SSE2) — and chosen once per call by run-time CPU detection. Every variant performs the
-//! same IEEE operations in the same order (sixteen accumulators for the direct sums, eight for the
-//! exponential modes, no fused multiply-add, which Rust never
-//! forms on its own), so the results are bit-identical whatever the CPU; only the vector width changes.
+//! The inner loops of `fosmc`'s fractional operators — direct sums, the far sums of a block, exponential
+//! modes — compiled three times, for AVX-512, AVX2 and the x86-64 baseline (SSE2), and chosen once per call
+//! by run-time CPU detection. Every variant performs the same IEEE operations in the same order (sixteen
+//! accumulators for the direct sums, one chain per output for the far sums, eight accumulators for the
+//! exponential modes, no fused multiply-add, which Rust never forms on its own), so the results are
+//! bit-identical whatever the CPU; only the vector width changes.
 //!
 //! They live in a crate of their own because of one `unsafe`: calling a `#[target_feature]` function, each
 //! call guarded by `is_x86_feature_detected!` for exactly that feature. The control library itself
@@ -78,6 +79,54 @@ fn dot_reversed_pair_body(w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2] 
     [0, 1].map(|k| combine(&acc[k]) + tail[k])
 }
 
+/// Samples per block of far sums: at the first sample of each block, one pass over the history gives every
+/// sample of the block the contribution of the lags that reach back before the block (see [`far_sums`]).
+pub const BLOCK: usize = 64;
+
+/// `out[b] = Σ_{i<m} w[m + b - i] · history[i]` for `b` in `0..BLOCK` (`m = history.len()`,
+/// `w.len() ≥ m + BLOCK`): what the whole history contributes to the sums of the next [`BLOCK`] samples.
+/// Each output is one chain of additions over `i` ascending (the oldest sample, with the smallest weight,
+/// first); `G` outputs are accumulated per pass over the history, so that they stay in registers. The order
+/// of every output's chain does not depend on `G`, so every CPU variant gives the same bits.
+#[inline(always)]
+fn far_sums_body<const G: usize>(w: &[f64], history: &[f64], out: &mut [f64; BLOCK]) {
+    let m = history.len();
+    for g in (0..BLOCK).step_by(G) {
+        let mut acc = [0.0f64; G];
+        // Sample i (oldest first) meets the weights w[m - i + g ..][..G]: windows newest-start first.
+        let windows = w[1 + g..m + g + G].windows(G).rev();
+        for (x, win) in history.iter().zip(windows) {
+            let win: &[f64; G] = win.try_into().expect("windows of G");
+            for b in 0..G {
+                acc[b] += win[b] * x;
+            }
+        }
+        out[g..g + G].copy_from_slice(&acc);
+    }
+}
+
+/// Two [`far_sums_body`] blocks with the same weights over two histories of one length, the weights loaded
+/// once; each output performs exactly the operations of [`far_sums_body`], in its order.
+#[inline(always)]
+fn far_sums_pair_body<const G: usize>(w: &[f64], first: &[f64], second: &[f64], out: [&mut [f64; BLOCK]; 2]) {
+    let m = first.len();
+    let second = &second[..m];
+    let [out_first, out_second] = out;
+    for g in (0..BLOCK).step_by(G) {
+        let mut acc = [[0.0f64; G]; 2];
+        let windows = w[1 + g..m + g + G].windows(G).rev();
+        for ((x, y), win) in first.iter().zip(second).zip(windows) {
+            let win: &[f64; G] = win.try_into().expect("windows of G");
+            for b in 0..G {
+                acc[0][b] += win[b] * x;
+                acc[1][b] += win[b] * y;
+            }
+        }
+        out_first[g..g + G].copy_from_slice(&acc[0]);
+        out_second[g..g + G].copy_from_slice(&acc[1]);
+    }
+}
+
 /// The exponential modes of `fast.rs`: `y_k ← (y_k - d_k y_k) + x` for every k, then `Σ_k c_k y_k`
 /// (eight accumulators over k mod 8 for the full chunks, then the rest in order).
 #[inline(always)]
@@ -129,15 +178,19 @@ fn isa() -> Isa {
 
 macro_rules! dispatch {
     ($body:ident, $avx512:ident, $avx2:ident, ($($arg:ident: $ty:ty),*) -> $ret:ty) => {
+        dispatch!($body, $body, $avx512, $avx2, ($($arg: $ty),*) -> $ret);
+    };
+    // A body per instruction set (the far sums keep as many outputs in registers as the set has room for).
+    ($body512:path, $body2:path, $avx512:ident, $avx2:ident, ($($arg:ident: $ty:ty),*) -> $ret:ty) => {
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f")]
         fn $avx512($($arg: $ty),*) -> $ret {
-            $body($($arg),*)
+            $body512($($arg),*)
         }
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx2")]
         fn $avx2($($arg: $ty),*) -> $ret {
-            $body($($arg),*)
+            $body2($($arg),*)
         }
     };
 }
@@ -145,6 +198,9 @@ macro_rules! dispatch {
 dispatch!(dot_reversed_body, dot_reversed_avx512, dot_reversed_avx2, (w: &[f64], newest_last: &[f64]) -> f64);
 dispatch!(dot_reversed_pair_body, dot_reversed_pair_avx512, dot_reversed_pair_avx2, (w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2]);
 dispatch!(modes_body, modes_avx512, modes_avx2, (d: &[f64], c: &[f64], y: &mut [f64], x: f64) -> f64);
+// Outputs per pass: all 64 (eight AVX-512 registers per history) or 16 (four AVX2 ones), 8 with SSE2.
+dispatch!(far_sums_body::<64>, far_sums_body::<16>, far_sums_avx512, far_sums_avx2, (w: &[f64], history: &[f64], out: &mut [f64; BLOCK]) -> ());
+dispatch!(far_sums_pair_body::<64>, far_sums_pair_body::<16>, far_sums_pair_avx512, far_sums_pair_avx2, (w: &[f64], first: &[f64], second: &[f64], out: [&mut [f64; BLOCK]; 2]) -> ());
 
 /// `Σ_j w[j] · newest_last[len-1-j]` (see `dot_reversed_body`); the same bits on every CPU.
 #[inline]
@@ -170,6 +226,38 @@ pub fn dot_reversed_pair(w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2] {
         #[cfg(target_arch = "x86_64")]
         Isa::Avx2 => unsafe { dot_reversed_pair_avx2(w, first, second) },
         Isa::Baseline => dot_reversed_pair_body(w, first, second),
+    }
+}
+
+/// `out[b] = Σ_{i<m} w[m + b - i] · history[i]` for every `b < BLOCK` (`m = history.len()`): the part of
+/// the sums of samples `m .. m + BLOCK` that reaches back before sample `m` (see `far_sums_body`); the same
+/// bits on every CPU. Panics if `w.len() < m + BLOCK`.
+#[inline]
+pub fn far_sums(w: &[f64], history: &[f64], out: &mut [f64; BLOCK]) {
+    assert!(w.len() >= history.len() + BLOCK, "far_sums: {} weights for a history of {}", w.len(), history.len());
+    match isa() {
+        // SAFETY: as in `dot_reversed`.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { far_sums_avx512(w, history, out) },
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { far_sums_avx2(w, history, out) },
+        Isa::Baseline => far_sums_body::<8>(w, history, out),
+    }
+}
+
+/// `far_sums(w, first, out[0])` and `far_sums(w, second, out[1])`, bit for bit, in one pass
+/// (`first.len() == second.len()`).
+#[inline]
+pub fn far_sums_pair(w: &[f64], first: &[f64], second: &[f64], out: [&mut [f64; BLOCK]; 2]) {
+    assert!(w.len() >= first.len() + BLOCK, "far_sums_pair: {} weights for a history of {}", w.len(), first.len());
+    assert_eq!(first.len(), second.len(), "far_sums_pair: histories of different lengths");
+    match isa() {
+        // SAFETY: as in `dot_reversed`.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { far_sums_pair_avx512(w, first, second, out) },
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { far_sums_pair_avx2(w, first, second, out) },
+        Isa::Baseline => far_sums_pair_body::<8>(w, first, second, out),
     }
 }
 
@@ -216,6 +304,59 @@ mod tests {
             let (w, h) = (&data[..n], &data[300..300 + n]);
             assert_eq!(dot_reversed(w, h).to_bits(), documented_order(w, h).to_bits(), "n = {n}");
         }
+    }
+
+    /// The far sums in the order their doc comment states: each output one chain over the history,
+    /// oldest sample first.
+    fn far_documented_order(w: &[f64], history: &[f64]) -> [f64; BLOCK] {
+        let m = history.len();
+        let mut out = [0.0; BLOCK];
+        for (b, o) in out.iter_mut().enumerate() {
+            for (i, x) in history.iter().enumerate() {
+                *o += w[m + b - i] * x;
+            }
+        }
+        out
+    }
+
+    /// Every variant of the far sums (64, 16 and 8 outputs per pass, single and paired) gives the bits of
+    /// the documented order, for histories of every length 0..200 (every partial pass).
+    #[test]
+    fn far_sums_run_in_the_documented_order_on_every_variant() {
+        let data: Vec<f64> = (0..800).map(|j| ((j as f64) * 0.7312).sin() * (1.0 + (j % 7) as f64)).collect();
+        let bits = |v: &[f64; BLOCK]| v.map(f64::to_bits);
+        for m in 0..200 {
+            let (w, h, g) = (&data[..m + BLOCK], &data[300..300 + m], &data[550..550 + m]);
+            let expected = bits(&far_documented_order(w, h));
+            let mut out = [0.0; BLOCK];
+            far_sums(w, h, &mut out);
+            assert_eq!(bits(&out), expected, "m = {m}");
+            let mut out8 = [0.0; BLOCK];
+            far_sums_body::<8>(w, h, &mut out8);
+            assert_eq!(bits(&out8), expected, "8 per pass, m = {m}");
+            let (mut p, mut q) = ([0.0; BLOCK], [0.0; BLOCK]);
+            far_sums_pair(w, h, g, [&mut p, &mut q]);
+            assert_eq!([bits(&p), bits(&q)], [expected, bits(&far_documented_order(w, g))], "pair, m = {m}");
+            #[cfg(target_arch = "x86_64")]
+            {
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    let mut out16 = [0.0; BLOCK];
+                    // SAFETY: detected.
+                    unsafe { far_sums_avx2(w, h, &mut out16) };
+                    assert_eq!(bits(&out16), expected, "AVX2, m = {m}");
+                    let (mut p2, mut q2) = ([0.0; BLOCK], [0.0; BLOCK]);
+                    unsafe { far_sums_pair_avx2(w, h, g, [&mut p2, &mut q2]) };
+                    assert_eq!([bits(&p2), bits(&q2)], [bits(&p), bits(&q)], "AVX2 pair, m = {m}");
+                }
+            }
+        }
+    }
+
+    /// Too few weights for the block is refused with a message, not read out of bounds.
+    #[test]
+    #[should_panic(expected = "far_sums: 70 weights for a history of 10")]
+    fn far_sums_need_the_blocks_weights() {
+        far_sums(&[0.5; 70], &[1.0; 10], &mut [0.0; BLOCK]);
     }
 
     /// Every compiled variant gives the same bits as the baseline on the same inputs, and the paired sum

@@ -1,6 +1,6 @@
 use serde::{Deserialize, Serialize};
 
-use fosmc_kernels::{dot_reversed, dot_reversed_pair};
+use fosmc_kernels::{dot_reversed, dot_reversed_pair, far_sums, far_sums_pair, BLOCK};
 
 /// Grünwald–Letnikov weights w_0..w_{n-1} by the recursion `w_j = w_{j-1} (1 - (α + 1)/j)` (SPEC §3: the
 /// recursion, not Gamma ratios, so no overflow for long histories).
@@ -29,7 +29,20 @@ pub fn grunwald_letnikov_offline(alpha: f64, dt: f64, x: &[f64]) -> Vec<f64> {
 }
 
 /// Online GL convolution with full memory or a window, optionally on `x - x_0` (Caputo, α > 0).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+///
+/// **Full memory is summed in blocks** of [`BLOCK`] samples. For sample `k` of the block that starts at
+/// sample `m`, `Σ_{j=0..k} w_j x_{k-j}` is the direct sum over the block's samples `m..=k` (at most
+/// [`BLOCK`] lags) plus the block's far sum `Σ_{i<m} w_{k-i} x_i`, which is computed for all the block's
+/// samples at once at its first sample (`fosmc_kernels::far_sums`). The far sums are the same products
+/// as the per-sample direct sum, but one pass over the history serves 64 samples, so the history and the
+/// weights are read once per block instead of once per sample: the operator is about 3× faster on
+/// `reproduce`'s 5000-sample trials, where the per-sample sums were bound by the L2 bandwidth. The order
+/// of the additions differs from a single dot product (within rounding: ~1e-16 · Σ|w x|); the first block
+/// (`k < 64`) is summed exactly as before. The far sums derive from the history, so they are not
+/// serialised: a restored operator recomputes them, bit for bit, at its next sample.
+///
+/// A window (short memory) keeps the per-sample direct sum: its far part slides with every sample.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub(super) struct Convolution {
     alpha: f64,
     scale: f64,
@@ -39,6 +52,41 @@ pub(super) struct Convolution {
     window: Option<usize>,
     caputo: bool,
     initial: Option<f64>,
+    #[serde(skip)]
+    far: FarSums,
+}
+
+/// The far sums of one block (see [`Convolution`]): derived data, recomputed when missing.
+#[derive(Debug, Clone)]
+struct FarSums {
+    /// The block's first sample `m`, if the sums are those of the current history.
+    block: Option<usize>,
+    sums: [f64; BLOCK],
+}
+
+impl Default for FarSums {
+    fn default() -> Self {
+        FarSums { block: None, sums: [0.0; BLOCK] }
+    }
+}
+
+/// Equal operators and histories; the far sums are a function of those, so they are not compared.
+impl PartialEq for Convolution {
+    fn eq(&self, other: &Self) -> bool {
+        self.alpha == other.alpha
+            && self.scale == other.scale
+            && self.weights == other.weights
+            && self.history == other.history
+            && self.window == other.window
+            && self.caputo == other.caputo
+            && self.initial == other.initial
+    }
+}
+
+/// The first sample of the block that sample index `k` falls in.
+#[inline]
+fn block_start(k: usize) -> usize {
+    k / BLOCK * BLOCK
 }
 
 impl Convolution {
@@ -47,7 +95,7 @@ impl Convolution {
             Some(l) => grunwald_letnikov_weights(alpha, l),
             None => Vec::new(),
         };
-        Convolution { alpha, scale: dt.powf(-alpha), weights, history: Vec::new(), window, caputo, initial: None }
+        Convolution { alpha, scale: dt.powf(-alpha), weights, history: Vec::new(), window, caputo, initial: None, far: FarSums::default() }
     }
 
     /// Take sample x into the history (trimming a window, extending the weights) without summing.
@@ -65,8 +113,9 @@ impl Convolution {
                 }
             }
             None => {
-                if self.weights.len() < self.history.len() {
-                    let target = (2 * self.weights.len()).max(self.history.len()).max(64);
+                // The far sums of a block need the weights of its last sample's oldest lag.
+                if self.weights.len() < self.history.len() + BLOCK {
+                    let target = (2 * self.weights.len()).max(self.history.len() + BLOCK);
                     extend_weights(&mut self.weights, self.alpha, target);
                 }
             }
@@ -85,7 +134,26 @@ impl Convolution {
     #[inline]
     pub(super) fn push(&mut self, x: f64) -> f64 {
         self.take(x);
-        self.scale * dot_reversed(&self.weights, self.active())
+        self.scale * self.sum()
+    }
+
+    /// The sum over the history taken so far (its newest sample at lag 0).
+    #[inline]
+    fn sum(&mut self) -> f64 {
+        if self.window.is_some() {
+            return dot_reversed(&self.weights, self.active());
+        }
+        let k = self.history.len() - 1;
+        let m = block_start(k);
+        let near = dot_reversed(&self.weights, &self.history[m..]);
+        if m == 0 {
+            return near;
+        }
+        if self.far.block != Some(m) {
+            far_sums(&self.weights, &self.history[..m], &mut self.far.sums);
+            self.far.block = Some(m);
+        }
+        near + self.far.sums[k - m]
     }
 
     /// `[a.push(xa), b.push(xb)]`, bit for bit, with both sums in one interleaved pass when the two
@@ -94,13 +162,24 @@ impl Convolution {
     pub(super) fn push_pair(a: &mut Convolution, b: &mut Convolution, xa: f64, xb: f64) -> [f64; 2] {
         a.take(xa);
         b.take(xb);
-        let (ha, hb) = (a.active(), b.active());
-        if a.alpha.to_bits() == b.alpha.to_bits() && a.window == b.window && ha.len() == hb.len() {
-            let [sa, sb] = dot_reversed_pair(&a.weights, ha, hb);
-            [a.scale * sa, b.scale * sb]
-        } else {
-            [a.scale * dot_reversed(&a.weights, ha), b.scale * dot_reversed(&b.weights, hb)]
+        if a.alpha.to_bits() != b.alpha.to_bits() || a.window != b.window || a.history.len() != b.history.len() {
+            return [a.scale * a.sum(), b.scale * b.sum()];
         }
+        if a.window.is_some() {
+            let [sa, sb] = dot_reversed_pair(&a.weights, a.active(), b.active());
+            return [a.scale * sa, b.scale * sb];
+        }
+        let k = a.history.len() - 1;
+        let m = block_start(k);
+        let [na, nb] = dot_reversed_pair(&a.weights, &a.history[m..], &b.history[m..]);
+        if m == 0 {
+            return [a.scale * na, b.scale * nb];
+        }
+        if a.far.block != Some(m) || b.far.block != Some(m) {
+            far_sums_pair(&a.weights, &a.history[..m], &b.history[..m], [&mut a.far.sums, &mut b.far.sums]);
+            (a.far.block, b.far.block) = (Some(m), Some(m));
+        }
+        [a.scale * (na + a.far.sums[k - m]), b.scale * (nb + b.far.sums[k - m])]
     }
 
     /// Same α, scale, window and Caputo flag, and weights that are the GL series (all of the window's, or
@@ -121,6 +200,7 @@ impl Convolution {
     pub(super) fn reset(&mut self) {
         self.history.clear();
         self.initial = None;
+        self.far.block = None;
     }
 
     pub(super) fn memory(&self) -> usize {

@@ -46,6 +46,13 @@ fn run(op: &mut FractionalDerivative, x: &[f64]) -> Vec<f64> {
     x.iter().map(|&v| op.push(v)).collect()
 }
 
+/// `dt^-α Σ_j |w_j x_(n-j)|` at the last sample of `x`: the scale the rounding of a sum is measured in.
+fn sum_of_abs_terms(alpha: f64, dt: f64, x: &[f64]) -> f64 {
+    let w = grunwald_letnikov_weights(alpha, x.len());
+    let n = x.len() - 1;
+    dt.powf(-alpha) * (0..=n).map(|j| (w[j] * x[n - j]).abs()).sum::<f64>()
+}
+
 /// A deterministic, non-smooth test signal (a hash-like sequence in [-1, 1] plus a slow sine).
 fn rough_signal(n: usize) -> Vec<f64> {
     (0..n)
@@ -176,8 +183,9 @@ proptest! {
         }
     }
 
-    /// Short memory with a window at least as long as the history equals full memory bit for bit (same
-    /// weights, same summation), for any signal.
+    /// Short memory with a window at least as long as the history is full memory, for any signal: to
+    /// rounding, since full memory sums in blocks and the window sample by sample (bound 1e-13 of the sum
+    /// of |terms|; the first block, 64 samples, is summed alike and is bit-identical).
     #[test]
     fn short_memory_with_a_long_window_is_full_memory(
         alpha in -0.95f64..0.95,
@@ -187,15 +195,21 @@ proptest! {
         let cfg = FractionalConfig { method: FractionalMethod::ShortMemory, memory_length: x.len() + extra, ..FractionalConfig::default() };
         let mut short = FractionalDerivative::new(alpha, 1e-3, &cfg).unwrap();
         let mut full = gl(alpha, 1e-3);
-        for &v in &x {
-            prop_assert_eq!(short.push(v).to_bits(), full.push(v).to_bits());
+        for (n, &v) in x.iter().enumerate() {
+            let (a, b) = (short.push(v), full.push(v));
+            if n < 64 {
+                prop_assert_eq!(a.to_bits(), b.to_bits());
+            }
+            let abs = sum_of_abs_terms(alpha, 1e-3, &x[..=n]);
+            prop_assert!((a - b).abs() <= 1e-13 * abs, "n = {}: {} vs {}", n, a, b);
         }
     }
 }
 
-/// The same at the scale the controllers run (5000 samples, a 5000-sample window) and the worst-case
-/// D^α D^-α error over the whole trial (max|f| ≈ 2): measured 2.2e-14 (α = 0.3), 4.2e-14 (0.5),
-/// 1.4e-13 (0.7); bound 1e-12.
+/// The same at the scale the controllers run (5000 samples, a 5000-sample window: measured below) and the worst-case
+/// D^α D^-α error over the whole trial (max|f| ≈ 2): measured 3.3e-15 (α = 0.3), 2.0e-14 (0.5),
+/// 1.5e-13 (0.7) with the blocked sums (2.2e-14, 4.2e-14, 1.4e-13 per-sample); bound 1e-12. The window
+/// differs from full memory by 2.1e-15 of Σ|w x| (bound 1e-13).
 #[test]
 fn inverse_pair_and_long_window_over_a_whole_trial() {
     let x = rough_signal(5000);
@@ -208,9 +222,16 @@ fn inverse_pair_and_long_window_over_a_whole_trial() {
     let cfg = FractionalConfig { method: FractionalMethod::ShortMemory, memory_length: 5000, ..FractionalConfig::default() };
     let mut short = FractionalDerivative::new(0.3, 1e-3, &cfg).unwrap();
     let mut full = gl(0.3, 1e-3);
-    for &v in &x {
-        assert_eq!(short.push(v).to_bits(), full.push(v).to_bits());
+    let w = grunwald_letnikov_weights(0.3, x.len());
+    let mut worst = 0.0f64;
+    for (n, &v) in x.iter().enumerate() {
+        let (a, b) = (short.push(v), full.push(v));
+        // Relative to Σ|w_j x_(n-j)| (the scale dt^-α cancels); bound 1e-13, as in the property above.
+        let abs: f64 = (0..=n).map(|j| (w[j] * x[n - j]).abs()).sum::<f64>() * 1e-3f64.powf(-0.3);
+        worst = worst.max((a - b).abs() / abs);
     }
+    eprintln!("window 5000 vs full memory over 5000 samples: {worst:.2e} of Σ|w x|");
+    assert!(worst <= 1e-13, "{worst:e}");
     assert_eq!(short.memory(), 5000);
 }
 
@@ -385,6 +406,40 @@ fn push_pair_is_two_pushes_bit_for_bit() {
                 assert_eq!(pair.map(f64::to_bits), single.map(f64::to_bits), "{method:?} ({oa}, {ob}) n = {n}");
             }
             assert_eq!((a, b), (c, d), "{method:?}: the states differ");
+        }
+    }
+}
+
+/// The far sums of a block are derived data: an operator restored from its serialised form (exact JSON,
+/// as the FMU states are) in the
+/// middle of a block (where it has to recompute them), a clone, and one reset in the middle of a block and
+/// run again all continue bit for bit like an operator that never stopped, or a fresh one.
+#[test]
+fn far_sums_are_recomputed_exactly_after_restore_and_reset() {
+    let x = rough_signal(700);
+    for method in [FractionalMethod::GrunwaldLetnikov, FractionalMethod::Caputo] {
+        for alpha in [0.4, -0.6] {
+            let mut op = with_method(alpha, 1e-3, method);
+            for &v in &x[..150] {
+                op.push(v);
+            }
+            let mut restored: FractionalDerivative = serde_json::from_str(&serde_json::to_string(&op).unwrap()).unwrap();
+            let mut cloned = op.clone();
+            assert_eq!(restored, op);
+            for &v in &x[150..] {
+                let expected = op.push(v).to_bits();
+                assert_eq!(restored.push(v).to_bits(), expected, "{method:?} α = {alpha}");
+                assert_eq!(cloned.push(v).to_bits(), expected);
+            }
+            // Reset in the middle of block 64..128, the first one the new run computes far sums for.
+            let (mut again, mut fresh) = (with_method(alpha, 1e-3, method), with_method(alpha, 1e-3, method));
+            for &v in &x[300..400] {
+                again.push(v);
+            }
+            again.reset();
+            for &v in &x[..400] {
+                assert_eq!(again.push(v).to_bits(), fresh.push(v).to_bits(), "{method:?} α = {alpha} after reset");
+            }
         }
     }
 }
