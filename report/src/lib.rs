@@ -25,7 +25,7 @@ pub mod verdict;
 use std::path::{Path, PathBuf};
 
 pub use config::{ReproduceConfig, StepTestConfig};
-pub use run::{Comparison, Job, MethodResult};
+pub use run::{Comparison, MethodResult};
 
 use fosmc::error::Result;
 
@@ -36,6 +36,9 @@ type FileJob<'a> = (PathBuf, usize, Box<dyn Fn(&Path) -> Result<()> + Send + Syn
 /// What a figure costs to draw and write, in trajectory rows (measured).
 #[cfg_attr(not(feature = "figures"), allow(dead_code))]
 const FIGURE_COST: usize = 20_000;
+
+/// What `tables.md` (with the verdicts), `metrics.csv` or `step_metrics.csv` costs, in trajectory rows.
+const SUMMARY_COST: usize = 2_000;
 
 /// Write every job's file on the pool, the largest first (so that the pool does not end on one long file
 /// while the other threads idle); returns the paths in job order.
@@ -90,22 +93,15 @@ fn trajectory_paths(out: &Path, method: fosmc::Method) -> (PathBuf, PathBuf) {
     (dir.join(format!("{method}.csv")), dir.join(format!("step_{method}.csv")))
 }
 
-/// `tables.md`, `metrics.csv`, `step_metrics.csv`, then the figures (if `figures`) and the `more` files as
-/// independent jobs of one pool; returns the files written.
+/// `tables.md`, `metrics.csv`, `step_metrics.csv`, the figures (if `figures`) and the `more` files as
+/// independent jobs of one pool; returns the files written (in that order).
 fn write_summary_and_figures(out: &Path, cmp: &Comparison, figures: bool, more: Vec<FileJob<'_>>) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(out)?;
-    let mut written = Vec::new();
-    let verdicts = verdict::all(cmp);
-    let tables = out.join("tables.md");
-    std::fs::write(&tables, tables::render(cmp, &verdicts))?;
-    written.push(tables);
-    let metrics = out.join("metrics.csv");
-    csv::write_metrics(&metrics, cmp)?;
-    written.push(metrics);
-    let step = out.join("step_metrics.csv");
-    csv::write_step_metrics(&step, cmp)?;
-    written.push(step);
-    let mut jobs: Vec<FileJob<'_>> = Vec::new();
+    let mut jobs: Vec<FileJob<'_>> = vec![
+        (out.join("tables.md"), SUMMARY_COST, Box::new(|path: &Path| Ok(std::fs::write(path, tables::render(cmp, &verdict::all(cmp)))?))),
+        (out.join("metrics.csv"), SUMMARY_COST, Box::new(|path: &Path| Ok(csv::write_metrics(path, cmp)?))),
+        (out.join("step_metrics.csv"), SUMMARY_COST, Box::new(|path: &Path| Ok(csv::write_step_metrics(path, cmp)?))),
+    ];
     if figures {
         #[cfg(not(feature = "figures"))]
         return Err(fosmc::error::Error::invalid("figures", "true", "false: this build has no `figures` feature"));
@@ -119,32 +115,17 @@ fn write_summary_and_figures(out: &Path, cmp: &Comparison, figures: bool, more: 
         }
     }
     jobs.extend(more);
-    written.extend(write_files(jobs)?);
-    Ok(written)
+    write_files(jobs)
 }
 
-/// Run the comparison and write its outputs into `out` (the files of [`write_outputs`], byte for byte).
+/// Run the comparison and write its outputs into `out` (the files of [`write_outputs`]).
 ///
-/// Each trajectory file is written by the worker that finished its experiment, while the other
-/// experiments still run (formatting the 5.1 M trajectory cells is about a quarter of `reproduce`'s CPU
-/// time, and overlapping it with the computation is what two cores can give); the tables and figures
-/// need every method, so they follow.
+/// First every experiment (the longest first, on every core), then every file — trajectories, figures,
+/// tables — as one pool of jobs, the longest first: with all the output in one pool, neither phase ends
+/// with one thread busy and the others idle (writing each trajectory file as its experiment ended left a
+/// thread idle at the end of the experiments, and the tables a serial step before the figures).
 pub fn reproduce(config: &ReproduceConfig, out: &Path, options: OutputOptions, progress: &(dyn Fn() + Sync)) -> Result<Comparison> {
-    if options.trajectories {
-        std::fs::create_dir_all(out.join("trajectories"))?;
-    }
-    let methods = config.methods.clone();
-    let write_trajectory = |job: Job, experiment: &fosmc::experiment::Experiment| -> Result<()> {
-        if !options.trajectories {
-            return Ok(());
-        }
-        let path = match job {
-            Job::Tracking(i) => trajectory_paths(out, methods[i]).0,
-            Job::Step(i) => trajectory_paths(out, methods[i]).1,
-        };
-        Ok(csv::write_trajectories(&path, &experiment.trials)?)
-    };
-    let cmp = Comparison::run_with(config, progress, &write_trajectory)?;
-    write_summary_and_figures(out, &cmp, options.figures, Vec::new())?;
+    let cmp = Comparison::run(config, progress)?;
+    write_outputs(out, &cmp, options)?;
     Ok(cmp)
 }

@@ -48,7 +48,7 @@ pub struct Comparison {
 
 /// One experiment of a comparison: a method's tracking run or its step test.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Job {
+enum Job {
     /// The tracking experiment (all trials) of `methods[i]`.
     Tracking(usize),
     /// The unit-step test of `methods[i]`.
@@ -60,17 +60,6 @@ impl Comparison {
     /// Each experiment is sequential and independent, so the numbers do not depend on the scheduling.
     /// `progress` is called once per finished experiment.
     pub fn run(config: &ReproduceConfig, progress: &(dyn Fn() + Sync)) -> Result<Comparison> {
-        Comparison::run_with(config, progress, &|_, _| Ok(()))
-    }
-
-    /// [`Comparison::run`], calling `each_done(job, experiment)` on the worker thread as soon as each
-    /// experiment is done (before `progress`): `reproduce` writes a method's trajectory file there, so that
-    /// the files are written while the other experiments still run. An error of `each_done` is the run's.
-    pub fn run_with(
-        config: &ReproduceConfig,
-        progress: &(dyn Fn() + Sync),
-        each_done: &(dyn Fn(Job, &Experiment) -> Result<()> + Sync),
-    ) -> Result<Comparison> {
         config.validate()?;
         let methods = &config.methods;
         let jobs: Vec<Job> = (0..methods.len()).flat_map(|i| [Job::Tracking(i), Job::Step(i)]).collect();
@@ -99,7 +88,7 @@ impl Comparison {
                 Job::Tracking(i) => config.tracking(methods[i]),
                 Job::Step(i) => config.step_test(methods[i]),
             };
-            let result = Experiment::run(&experiment).and_then(|e| each_done(jobs[order[k]], &e).map(|()| e));
+            let result = Experiment::run(&experiment);
             progress();
             result
         });

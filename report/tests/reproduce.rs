@@ -84,12 +84,13 @@ fn outputs_have_the_documented_schema_and_are_byte_identical_across_runs() {
     let _ = std::fs::remove_dir_all(&b);
 }
 
-/// `reproduce` writes each trajectory file as its experiment ends, on the worker that ran it; the same
-/// comparison written afterwards by `write_outputs` gives the same files, byte for byte, and the same list.
+/// `reproduce` writes exactly the files `write_outputs` lists, and a second comparison of the same
+/// configuration written by `write_outputs` gives the same files, byte for byte (the pools' scheduling
+/// changes no output).
 #[test]
-fn pipelined_and_afterwards_writing_give_the_same_files() {
+fn reproduce_writes_the_listed_files_and_the_same_bytes_again() {
     let cfg = small_config();
-    let (a, b) = (scratch("pipelined"), scratch("afterwards"));
+    let (a, b) = (scratch("reproduced"), scratch("written"));
     let options = OutputOptions { figures: true, trajectories: true };
     let cmp = report::reproduce(&cfg, &a, options, &|| {}).unwrap();
     let written = report::write_outputs(&b, &report::Comparison::run(&cfg, &|| {}).unwrap(), options).unwrap();
@@ -105,7 +106,7 @@ fn pipelined_and_afterwards_writing_give_the_same_files() {
         }
     }
     found.sort();
-    assert_eq!(found, names, "the pipelined run wrote other files than write_outputs lists");
+    assert_eq!(found, names, "reproduce wrote other files than write_outputs lists");
     for m in &cfg.methods {
         for f in [format!("trajectories/{m}.csv"), format!("trajectories/step_{m}.csv")] {
             assert!(names.contains(&PathBuf::from(&f)), "{f} missing");
