@@ -3,16 +3,18 @@
 //! The inner loops of `fosmc`'s fractional operators — direct sums, the far sums of a block, exponential
 //! modes — compiled three times, for AVX-512, AVX2 and the x86-64 baseline (SSE2), and chosen once per call
 //! by run-time CPU detection. Every variant performs the same IEEE operations in the same order (sixteen
-//! accumulators for the direct sums, one chain per output for the far sums, eight accumulators for the
-//! exponential modes, no fused multiply-add, which Rust never forms on its own), so the results are
-//! bit-identical whatever the CPU; only the vector width changes.
+//! accumulators for the direct sums, one chain of fused multiply-adds per output for the far sums, eight
+//! accumulators for the exponential modes; no other fused multiply-add, which Rust never forms on its
+//! own), so the results are bit-identical whatever the CPU; only the vector width changes.
 //!
 //! They live in a crate of their own because of one `unsafe`: calling a `#[target_feature]` function, each
-//! call guarded by `is_x86_feature_detected!` for exactly that feature. The control library itself
+//! call guarded by `is_x86_feature_detected!` for exactly those features (AVX-512F or AVX2, each with FMA). The control library itself
 //! forbids `unsafe` (`#![forbid(unsafe_code)]`); the project's `unsafe` lives in the FFI layers and here,
 //! where it can be audited in one page. It is worth it for the paired
-//! direct sums: a controller sample of FISMSC takes 1.75 µs with AVX-512 against 3.5 µs with SSE2
-//! (fastest of three criterion rounds side by side); the exponential modes gain nothing measurable.
+//! direct sums: a controller sample of FISMSC took 1.75 µs with AVX-512 against 3.5 µs with SSE2
+//! (fastest of three criterion rounds side by side); the exponential modes gain nothing measurable. A CPU
+//! without FMA (x86-64 before 2013) runs the far sums through libm's software `fma`: the same bits, several
+//! times slower.
 
 /// Independent accumulators of one direct sum: lag j goes to accumulator j mod `LANES`. Sixteen (two
 /// AVX-512 registers, four AVX2 ones) rather than eight, because a sum over a history that fits in L1 is
@@ -85,9 +87,12 @@ pub const BLOCK: usize = 64;
 
 /// `out[b] = Σ_{i<m} w[m + b - i] · history[i]` for `b` in `0..BLOCK` (`m = history.len()`,
 /// `w.len() ≥ m + BLOCK`): what the whole history contributes to the sums of the next [`BLOCK`] samples.
-/// Each output is one chain of additions over `i` ascending (the oldest sample, with the smallest weight,
-/// first); `G` outputs are accumulated per pass over the history, so that they stay in registers. The order
-/// of every output's chain does not depend on `G`, so every CPU variant gives the same bits.
+/// Each output is one chain of fused multiply-adds over `i` ascending (the oldest sample, with the smallest
+/// weight, first); `G` outputs are accumulated per pass over the history, so that they stay in registers.
+/// The order of every output's chain does not depend on `G`, and a fused multiply-add is exact whatever
+/// the CPU (the AVX variants' instruction, the baseline's libm `fma`), so every variant gives the same
+/// bits. Fusing halves the arithmetic of this compute-bound loop (0.76× the time of a whole paired
+/// 5000-sample run, side by side).
 #[inline(always)]
 fn far_sums_body<const G: usize>(w: &[f64], history: &[f64], out: &mut [f64; BLOCK]) {
     let m = history.len();
@@ -98,7 +103,7 @@ fn far_sums_body<const G: usize>(w: &[f64], history: &[f64], out: &mut [f64; BLO
         for (x, win) in history.iter().zip(windows) {
             let win: &[f64; G] = win.try_into().expect("windows of G");
             for b in 0..G {
-                acc[b] += win[b] * x;
+                acc[b] = win[b].mul_add(*x, acc[b]);
             }
         }
         out[g..g + G].copy_from_slice(&acc);
@@ -118,8 +123,8 @@ fn far_sums_pair_body<const G: usize>(w: &[f64], first: &[f64], second: &[f64], 
         for ((x, y), win) in first.iter().zip(second).zip(windows) {
             let win: &[f64; G] = win.try_into().expect("windows of G");
             for b in 0..G {
-                acc[0][b] += win[b] * x;
-                acc[1][b] += win[b] * y;
+                acc[0][b] = win[b].mul_add(*x, acc[0][b]);
+                acc[1][b] = win[b].mul_add(*y, acc[1][b]);
             }
         }
         out_first[g..g + G].copy_from_slice(&acc[0]);
@@ -166,10 +171,11 @@ enum Isa {
 fn isa() -> Isa {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx512f") {
+        // Both with FMA (every AVX-512 CPU has it; the far sums fuse).
+        if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("fma") {
             return Isa::Avx512;
         }
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
             return Isa::Avx2;
         }
     }
@@ -183,12 +189,12 @@ macro_rules! dispatch {
     // A body per instruction set (the far sums keep as many outputs in registers as the set has room for).
     ($body512:path, $body2:path, $avx512:ident, $avx2:ident, ($($arg:ident: $ty:ty),*) -> $ret:ty) => {
         #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = "avx512f")]
+        #[target_feature(enable = "avx512f,fma")]
         fn $avx512($($arg: $ty),*) -> $ret {
             $body512($($arg),*)
         }
         #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = "avx2")]
+        #[target_feature(enable = "avx2,fma")]
         fn $avx2($($arg: $ty),*) -> $ret {
             $body2($($arg),*)
         }
@@ -306,14 +312,14 @@ mod tests {
         }
     }
 
-    /// The far sums in the order their doc comment states: each output one chain over the history,
-    /// oldest sample first.
+    /// The far sums in the order their doc comment states: each output one chain of fused multiply-adds
+    /// over the history, oldest sample first.
     fn far_documented_order(w: &[f64], history: &[f64]) -> [f64; BLOCK] {
         let m = history.len();
         let mut out = [0.0; BLOCK];
         for (b, o) in out.iter_mut().enumerate() {
             for (i, x) in history.iter().enumerate() {
-                *o += w[m + b - i] * x;
+                *o = w[m + b - i].mul_add(*x, *o);
             }
         }
         out
