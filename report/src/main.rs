@@ -211,7 +211,7 @@ fn run(cli: Cli) -> Result<()> {
             bar.set_message("experiments");
             let tick = || bar.inc(1);
             let options = OutputOptions { figures: !no_figures, trajectories: !no_trajectories };
-            // Each trajectory file is written as its experiment ends; the tables and figures follow.
+            // The experiments (the bar counts them), then every file in one pool.
             let cmp = report::reproduce(&cfg, &out, options, &tick)?;
             bar.finish_and_clear();
             for r in &cmp.results {
@@ -221,6 +221,9 @@ fn run(cli: Cli) -> Result<()> {
                 eprintln!("{}: {} — {}", v.claim, v.outcome.word(), v.summary);
             }
             eprintln!("wrote {} in {:.3} s", out.join("tables.md").display(), start.elapsed().as_secs_f64());
+            // The process ends here: its ~50 MB of trajectories go back to the system with it, rather than
+            // being freed piece by piece first (3–8 ms measured, after the work is done).
+            std::mem::forget(cmp);
             Ok(())
         }
         Command::Simulate { settings, step, out, decimate } => {
