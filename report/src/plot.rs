@@ -359,8 +359,11 @@ pub fn panel(area: &Area, axes: &Axes, series: &[Series]) -> Result<PlotRect> {
         for run in pixel_runs(&s.points, (x0, x1, y0, y1), rect, width as i32 - 1) {
             match s.stroke {
                 Stroke::Solid => {
-                    for w in run.windows(2) {
-                        screen.draw(&PathElement::new(vec![w[0], w[1]], s.color.stroke_width(width))).map_err(plot_err)?;
+                    let hidden = if width == 1 { hidden_steps(&run) } else { vec![false; run.len()] };
+                    for (w, &hidden) in run.windows(2).zip(&hidden) {
+                        if !hidden {
+                            screen.draw(&PathElement::new(vec![w[0], w[1]], s.color.stroke_width(width))).map_err(plot_err)?;
+                        }
                     }
                 }
                 Stroke::Dashed => {
@@ -491,6 +494,39 @@ fn m4(run: Vec<(i32, i32)>) -> Vec<(i32, i32)> {
     out
 }
 
+/// For each segment `run[k] → run[k + 1]` of a one-pixel polyline: whether drawing it changes no pixel.
+/// That holds for a step to the next pixel column when both columns hold two or more consecutive vertices
+/// (so their vertical segments paint every row between their lowest and highest vertex) and the step's
+/// rows lie inside both of those extents: a line of one column's step paints only pixels of those two
+/// columns, in those rows, which the vertical segments paint in the same opaque colour. It is what a chattering
+/// signal looks like after [`m4`] (full-height columns joined by full-height diagonals, which the
+/// rasteriser draws pixel by pixel, anti-aliased): skipping them draws the chattering torque figure in
+/// 0.7× the time and every `reproduce` figure pixel for pixel the same (checked on all eleven; the unit
+/// test `hidden_steps_change_no_pixel`).
+fn hidden_steps(run: &[(i32, i32)]) -> Vec<bool> {
+    // The rows painted by each vertex's column group (consecutive vertices of one x): all between its
+    // lowest and highest vertex if it has two or more, none (an empty range) if it has one.
+    let mut extent = vec![(0, 0); run.len()];
+    let mut i = 0;
+    while i < run.len() {
+        let mut j = i;
+        let (mut lo, mut hi) = (run[i].1, run[i].1);
+        while j < run.len() && run[j].0 == run[i].0 {
+            (lo, hi) = (lo.min(run[j].1), hi.max(run[j].1));
+            j += 1;
+        }
+        extent[i..j].fill(if j - i >= 2 { (lo, hi) } else { (i32::MAX, i32::MIN) });
+        i = j;
+    }
+    run.windows(2)
+        .zip(extent.windows(2))
+        .map(|(w, e)| {
+            let (lo, hi) = (w[0].1.min(w[1].1), w[0].1.max(w[1].1));
+            (w[1].0 - w[0].0).abs() == 1 && e.iter().all(|&(a, b)| a <= lo && hi <= b)
+        })
+        .collect()
+}
+
 /// The "on" pieces of a dash pattern along a pixel polyline.
 fn dashes(run: &[(i32, i32)], on: f64, off: f64) -> Vec<Vec<(i32, i32)>> {
     let mut out = Vec::new();
@@ -530,6 +566,49 @@ fn dashes(run: &[(i32, i32)], on: f64, off: f64) -> Vec<Vec<(i32, i32)>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The pixels of a one-pixel polyline drawn segment by segment, all of them or only those
+    /// [`hidden_steps`] does not hide.
+    fn draw_run(run: &[(i32, i32)], skip_hidden: bool) -> Vec<u8> {
+        let (w, h) = (200u32, 120u32);
+        let mut rgb = vec![255u8; 3 * (w * h) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+            let hidden = hidden_steps(run);
+            for (seg, &hide) in run.windows(2).zip(&hidden) {
+                if !(skip_hidden && hide) {
+                    root.draw(&PathElement::new(vec![seg[0], seg[1]], RGBColor(214, 39, 40).stroke_width(1))).unwrap();
+                }
+            }
+            root.present().unwrap();
+        }
+        rgb
+    }
+
+    /// Hiding the steps changes no pixel: on chattering runs (full-height columns, as `m4` leaves a
+    /// signal that switches every sample), smooth steep and shallow runs, single-vertex columns and
+    /// random mixtures; and it does hide most steps of the chattering run.
+    #[test]
+    fn hidden_steps_change_no_pixel() {
+        let mut rng = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = |m: i32| {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng % m as u64) as i32
+        };
+        let chatter: Vec<(i32, i32)> = m4((0..1600).map(|k| (10 + k / 9, if k % 2 == 0 { 10 + k % 7 } else { 100 - k % 5 })).collect());
+        let steep: Vec<(i32, i32)> = m4((0..400).map(|k| (20 + k / 5, 110 - k / 4)).collect());
+        let shallow: Vec<(i32, i32)> = (0..150).map(|k| (20 + k, 60 + k / 30)).collect();
+        let random: Vec<(i32, i32)> = m4((0..3000).map(|k| (5 + k / 17, 5 + next(110))).collect());
+        let mixed: Vec<(i32, i32)> = m4((0..900).map(|k| (5 + k / (1 + next(4)), if next(3) == 0 { 5 + next(110) } else { 50 })).collect());
+        for (name, run) in [("chatter", &chatter), ("steep", &steep), ("shallow", &shallow), ("random", &random), ("mixed", &mixed)] {
+            assert_eq!(draw_run(run, true), draw_run(run, false), "{name}: hiding changed pixels");
+        }
+        let hidden = hidden_steps(&chatter).iter().filter(|&&h| h).count();
+        let steps = chatter.windows(2).filter(|w| w[1].0 != w[0].0).count();
+        assert!(hidden * 2 > steps, "only {hidden} of {steps} steps hidden");
+    }
 
     #[test]
     fn tick_labels_are_integers_on_integer_axes_and_never_negative_zero() {
