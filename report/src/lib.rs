@@ -47,10 +47,21 @@ fn write_files(jobs: Vec<FileJob<'_>>) -> Result<Vec<PathBuf>> {
     order.sort_by_key(|&i| std::cmp::Reverse(jobs[i].1));
     let outcomes = pool::run_parallel(jobs.len(), |k| {
         let (path, _, write) = &jobs[order[k]];
+        remove_previous(path)?;
         write(path)
     });
     outcomes.into_iter().collect::<Result<Vec<()>>>()?;
     Ok(jobs.into_iter().map(|(path, _, _)| path).collect())
+}
+
+/// Remove the file a previous run left at `path`, if any. Writing a new file costs less than truncating
+/// the old one: ext4 flushes a file that was truncated and rewritten when it is closed (its guard against
+/// losing a replaced file's data), which made overwriting `reproduce`'s outputs cost about 5 % more CPU.
+fn remove_previous(path: &Path) -> std::io::Result<()> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(e),
+        _ => Ok(()),
+    }
 }
 
 /// What to write besides `tables.md`, `metrics.csv` and `step_metrics.csv`.

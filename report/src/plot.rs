@@ -127,10 +127,10 @@ impl Figure {
         self.rgb.chunks_exact(3).filter(|p| p[0] == color.0 && p[1] == color.1 && p[2] == color.2).count()
     }
 
+    /// Write the figure as an 8-bit RGB PNG.
     pub fn save_png(&self, path: &Path) -> Result<()> {
-        let mut backend = BitMapBackend::new(path, (self.width, self.height));
-        backend.blit_bitmap((0, 0), (self.width, self.height), &self.rgb).map_err(plot_err)?;
-        backend.present().map_err(plot_err)
+        image::save_buffer_with_format(path, &self.rgb, self.width, self.height, image::ColorType::Rgb8, image::ImageFormat::Png)
+            .map_err(plot_err)
     }
 }
 
