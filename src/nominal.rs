@@ -91,7 +91,8 @@ impl NominalModel for ArmParameters {
             }
             return Err(Error::invalid("tau", "a slice of another length", "2 entries, one per joint"));
         };
-        let [u0, u1] = crate::linalg::add(self.mass_matrix([q0, q1]).mul_vec([a0, a1]), self.bias_force([q0, q1], [dq0, dq1]));
+        let (mass, bias) = self.mass_and_bias([q0, q1], [dq0, dq1]);
+        let [u0, u1] = crate::linalg::add(mass.mul_vec([a0, a1]), bias);
         (*t0, *t1) = (u0, u1);
         Ok(())
     }

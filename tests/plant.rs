@@ -118,6 +118,19 @@ proptest! {
             prop_assert!((lhs - tau).abs() <= 1e-12 * (1.0 + tau.abs() + bias[i].abs() + m[i].abs()));
         }
     }
+
+    /// `mass_and_bias` (one `sin_cos`, what the plant and the controllers use) is `mass_matrix` and
+    /// `bias_force` bit for bit, over angles far beyond one turn.
+    #[test]
+    fn mass_and_bias_is_mass_matrix_and_bias_force_bit_for_bit(
+        q1 in -1e3f64..1e3, q2 in -1e3f64..1e3, dq1 in -50.0f64..50.0, dq2 in -50.0f64..50.0,
+    ) {
+        let p = params();
+        let (m, bias) = p.mass_and_bias([q1, q2], [dq1, dq2]);
+        let bits = |v: [f64; 2]| v.map(f64::to_bits);
+        prop_assert_eq!(m.0.map(bits), p.mass_matrix([q1, q2]).0.map(bits));
+        prop_assert_eq!(bits(bias), bits(p.bias_force([q1, q2], [dq1, dq2])));
+    }
 }
 
 /// The SPEC's formula for G and the energy at a hand-checked point, q = [0, 1], q̇ = [3, 0]:

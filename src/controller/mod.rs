@@ -250,7 +250,8 @@ impl Controller {
                 robust[i] = cfg.gamma * sw[i];
             }
         }
-        let mut tau = crate::linalg::add(self.nominal.mass_matrix(m.q).mul_vec(acc), self.nominal.bias_force(m.q, m.dq));
+        let (mass, bias) = self.nominal.mass_and_bias(m.q, m.dq);
+        let mut tau = crate::linalg::add(mass.mul_vec(acc), bias);
         let f_known = if cfg.disturbance_feedforward { cfg.disturbance.at(local_t) } else { 0.0 };
         for i in 0..2 {
             tau[i] += f_hat[i] + robust[i] + f_known;

@@ -64,10 +64,10 @@ impl ContinuousSystem<4, 2> for ArmParameters {
     fn derivative(&self, _t: f64, x: &[f64; 4], tau: &[f64; 2]) -> [f64; 4] {
         let q = [x[0], x[1]];
         let dq = [x[2], x[3]];
-        let bias = self.bias_force(q, dq);
+        let (m, bias) = self.mass_and_bias(q, dq);
         let rhs = [tau[0] - bias[0], tau[1] - bias[1]];
         // M is positive definite for validated parameters; NaN propagates and is caught by `step`.
-        let ddq = self.mass_matrix(q).solve_spd(rhs).unwrap_or([f64::NAN; 2]);
+        let ddq = m.solve_spd(rhs).unwrap_or([f64::NAN; 2]);
         [dq[0], dq[1], ddq[0], ddq[1]]
     }
 }

@@ -101,6 +101,20 @@ impl ArmParameters {
         [cq[0] + g[0], cq[1] + g[1]]
     }
 
+    /// `(M(q), C(q, q̇) q̇ + G(q))` at once: the same arithmetic as [`Self::mass_matrix`] and
+    /// [`Self::bias_force`], with sin q2 and cos q2 from one `sin_cos` (one libm call instead of two, in the
+    /// plant's four RK4 stages and every controller sample).
+    #[inline]
+    pub fn mass_and_bias(&self, q: Vec2, dq: Vec2) -> (Mat2, Vec2) {
+        let (s2, c2) = q[1].sin_cos();
+        let m12 = self.a + self.b * c2;
+        let m = Mat2([[self.nu + self.a + 2.0 * self.b * c2, m12], [m12, self.a]]);
+        let bs = self.b * s2;
+        let cq = Mat2([[-bs * dq[1], -bs * (dq[0] + dq[1])], [bs * dq[0], 0.0]]).mul_vec(dq);
+        let g = self.gravity(q);
+        (m, [cq[0] + g[0], cq[1] + g[1]])
+    }
+
     /// Total energy ½ q̇ᵀ M q̇ + g1 g sin q1 + g2 g sin(q1 + q2) (q = 0 is horizontal).
     pub fn energy(&self, q: Vec2, dq: Vec2) -> f64 {
         let mdq = self.mass_matrix(q).mul_vec(dq);
