@@ -105,7 +105,13 @@ impl Sampler<Controller, Inputs, Option<ControlOutput>> for Running<'_> {
         let controller = self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
         // The controller's own reference: in initialization mode the parameters' may not be decoded yet.
         let external = (controller.config().reference == Reference::External).then_some(&inputs.external);
-        *out = Some(controller.sample(&inputs.measurement, external)?);
+        // Written where it goes (`Option::insert` or the field itself): `*out = Some(..?)` moved the
+        // 160-byte output twice, through a temporary.
+        let sample = controller.sample(&inputs.measurement, external)?;
+        match out {
+            Some(slot) => *slot = sample,
+            None => *out = Some(sample),
+        }
         Ok(())
     }
 }
@@ -382,7 +388,8 @@ impl Model for ControllerModel {
         let inputs = self.inputs();
         let mut running = Running { controller: &mut self.controller, config: &self.config, ints: &self.ints };
         self.feedthrough.commit(&inputs, &mut self.output, &mut running)?;
-        let (Some(out), Some(controller)) = (self.output, &self.controller) else {
+        // By reference: the output is 160 bytes, and copying it was a memcpy call on every step.
+        let (Some(out), Some(controller)) = (&self.output, &self.controller) else {
             return Err(ModelError("the controller was not initialized".into()));
         };
         if controller.trial() != out.trial {

@@ -13,7 +13,7 @@ use crate::description::guid;
 use crate::ffi::types::Fmi2Status;
 use crate::instance::{CallResult, Instance};
 use crate::state::SavedState;
-use crate::logging::{Logger, Message};
+use crate::logging::Logger;
 use crate::model::{Model, ModelError};
 use crate::state_machine::{Call, Mode};
 
@@ -57,8 +57,9 @@ pub trait DynInstance {
     /// (One virtual call instead of two: the C ABI's per-call cost is a handful of these.)
     fn begin(&self, call: Call, describe: &mut dyn FnMut() -> String) -> CallResult;
     /// The end of every guarded call: the status of `result`, logged if an error ([`Instance::finish`]),
-    /// and the messages queued for the host.
-    fn end(&mut self, call: Call, result: CallResult<Fmi2Status>) -> (Fmi2Status, Vec<Message>);
+    /// and whether messages wait for the host ([`Logger::take_messages`]); a call that logged nothing
+    /// (the usual one) moves no queue.
+    fn end(&mut self, call: Call, result: CallResult<Fmi2Status>) -> (Fmi2Status, bool);
 }
 
 impl<M: Model> DynInstance for Instance<M> {
@@ -145,9 +146,9 @@ impl<M: Model> DynInstance for Instance<M> {
         Instance::log_call(self, describe);
         Instance::check(self, call)
     }
-    fn end(&mut self, call: Call, result: CallResult<Fmi2Status>) -> (Fmi2Status, Vec<Message>) {
+    fn end(&mut self, call: Call, result: CallResult<Fmi2Status>) -> (Fmi2Status, bool) {
         let status = Instance::finish(self, call, result);
-        (status, Instance::logger(self).take_messages())
+        (status, Instance::logger(self).has_messages())
     }
 }
 

@@ -15,6 +15,7 @@ use std::sync::Arc;
 
 use crate::ffi::types::Fmi2Status;
 use crate::logging::{c_string, Category, Logger};
+use crate::lookup::{Kind, Lookup, Slot};
 use crate::model::Model;
 use crate::state_machine::{Call, Mode};
 use crate::variables::{Access, Causality, Setter, Variability, Variable};
@@ -64,12 +65,18 @@ pub struct Instance<M: Model> {
     pub(crate) model: M,
     /// The model's variable table (fixed for the instance's life).
     table: Arc<[Variable<M>]>,
-    /// Position in `table` of every value reference, for the lookup every get and set makes.
-    by_vr: VrIndex,
+    /// Position, type and settability of every value reference, for the check every get and set makes.
+    lookup: Lookup,
     /// Where the model was instantiated from (for `fmi2Reset`).
     resources: Option<PathBuf>,
     /// Keeps the strings of the last `fmi2GetString` alive, as the standard requires.
     strings: Vec<CString>,
+}
+
+/// The error of a non-finite value set into `v`.
+#[cold]
+fn not_finite<M>(v: &Variable<M>, value: f64) -> FmuError {
+    FmuError::error(format!("`{}` = {value} rejected: values must be finite", v.name))
 }
 
 /// Absolute time tolerance of a communication point, in units of the model's time quantum.
@@ -96,47 +103,6 @@ pub fn same_time(t: f64, now: f64, quantum: f64) -> bool {
     t.is_finite() && (t - now).abs() <= tolerance
 }
 
-/// Value reference → position in the variable table. Value references below [`VrIndex::DENSE`] (all of
-/// them in the tables here) are looked up in a direct array; others by binary search.
-struct VrIndex {
-    /// `dense[vr]` = position + 1, 0 for none.
-    dense: Vec<u32>,
-    /// `(vr, position)` of the value references ≥ DENSE, sorted.
-    sparse: Vec<(u32, usize)>,
-}
-
-impl VrIndex {
-    /// Value references below this are indexed directly (at most 4 × 2^16 bytes per instance).
-    const DENSE: u32 = 1 << 16;
-
-    fn new<M>(table: &[Variable<M>]) -> Self {
-        let top = table.iter().map(|v| v.vr).filter(|&vr| vr < Self::DENSE).max().map_or(0, |m| m as usize + 1);
-        let mut dense = vec![0u32; top];
-        let mut sparse = Vec::new();
-        for (i, v) in table.iter().enumerate() {
-            if v.vr < Self::DENSE {
-                dense[v.vr as usize] = i as u32 + 1;
-            } else {
-                sparse.push((v.vr, i));
-            }
-        }
-        sparse.sort_unstable();
-        VrIndex { dense, sparse }
-    }
-
-    #[inline]
-    fn get(&self, vr: u32) -> Option<usize> {
-        if vr < Self::DENSE {
-            match self.dense.get(vr as usize) {
-                Some(&p) if p > 0 => Some(p as usize - 1),
-                _ => None,
-            }
-        } else {
-            self.sparse.binary_search_by_key(&vr, |(r, _)| *r).ok().map(|i| self.sparse[i].1)
-        }
-    }
-}
-
 impl<M: Model> Instance<M> {
     /// A new instance of `model` (as [`Model::instantiate`] built it from `resources`) in the
     /// `instantiated` state.
@@ -149,7 +115,7 @@ impl<M: Model> Instance<M> {
             start_time: 0.0,
             stop_time: None,
             model,
-            by_vr: VrIndex::new(&table),
+            lookup: Lookup::new(&table),
             table,
             resources: resources.map(Path::to_path_buf),
             strings: Vec::new(),
@@ -272,7 +238,7 @@ impl<M: Model> Instance<M> {
     pub fn reset(&mut self) -> CallResult {
         self.model = M::instantiate(self.resources.as_deref()).map_err(|e| FmuError::error(e.0))?;
         self.table = self.model.variables();
-        self.by_vr = VrIndex::new(&self.table);
+        self.lookup = Lookup::new(&self.table);
         self.start_time = 0.0;
         self.stop_time = None;
         self.mode = Mode::Instantiated;
@@ -323,19 +289,26 @@ impl<M: Model> Instance<M> {
         result.map_err(|e| FmuError::error(format!("at t = {t} s: {}", e.0)))
     }
 
-    /// Position of value reference `vr` in the table.
+    /// The slot of value reference `vr`, or the error naming it.
     #[inline]
-    fn position(&self, vr: u32) -> CallResult<usize> {
-        self.by_vr.get(vr).ok_or_else(|| {
-            FmuError::error(format!("unknown value reference {vr} (not in the modelDescription.xml of {})", self.model.info().identifier))
-        })
+    fn slot(&self, vr: u32) -> CallResult<Slot> {
+        match self.lookup.get(vr) {
+            Some(slot) => Ok(slot),
+            None => Err(self.unknown(vr)),
+        }
+    }
+
+    #[cold]
+    fn unknown(&self, vr: u32) -> FmuError {
+        FmuError::error(format!("unknown value reference {vr} (not in the modelDescription.xml of {})", self.model.info().identifier))
     }
 
     #[inline]
     fn variable(&self, vr: u32) -> CallResult<&Variable<M>> {
-        Ok(&self.table[self.position(vr)?])
+        Ok(&self.table[self.slot(vr)?.position as usize])
     }
 
+    #[cold]
     fn wrong_type(v: &Variable<M>, wanted: &str) -> FmuError {
         FmuError::error(format!(
             "value reference {} (`{}`) is of type {}, not {wanted}{}",
@@ -346,8 +319,9 @@ impl<M: Model> Instance<M> {
         ))
     }
 
-    /// Whether `v` may be set now (FMI 2.0 section 4.2.4): parameters until initialization ends, inputs
-    /// always, nothing else ever.
+    /// Why `v` may not be set now (FMI 2.0 section 4.2.4): parameters until initialization ends, inputs
+    /// always, nothing else ever. `Ok` if it may (the slot's `settable_in` says the same, in one bit).
+    #[cold]
     fn check_settable(&self, v: &Variable<M>) -> CallResult {
         match v.causality {
             Causality::Input => Ok(()),
@@ -367,7 +341,23 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// Why `vr` may not be set as a `type_name` (`kind`) now: unknown, another type, or not settable in
+    /// this state (the error of the first check that fails, as each set reports it).
+    #[cold]
+    fn refuse_set(&self, vr: u32, kind: Kind, type_name: &str) -> FmuError {
+        let v = match self.variable(vr) {
+            Ok(v) => v,
+            Err(e) => return e,
+        };
+        if self.lookup.get(vr).is_some_and(|s| s.kind != kind) {
+            return Self::wrong_type(v, type_name);
+        }
+        // The slot's bits are check_settable's rules, so this is its error.
+        self.check_settable(v).err().unwrap_or_else(|| FmuError::error(format!("`{}` cannot be set now", v.name)))
+    }
+
     /// Let the model bring feedthrough outputs up to date before a read ([`Model::update_outputs`]).
+    #[inline]
     fn prepare_read(&mut self) -> CallResult {
         if matches!(self.mode, Mode::InitializationMode | Mode::StepComplete) {
             self.model.update_outputs().map_err(|e| FmuError::error(e.0))?;
@@ -430,28 +420,28 @@ impl<M: Model> Instance<M> {
     }
 
     /// Write `values` to `vrs` with the setter `pick` finds in each variable: every variable is checked
-    /// (type, settable now, `check` on the value) before any is written, then the model hears of it.
+    /// (known, of `kind`, settable now: one slot and two bit tests; then `check` on the value) before any
+    /// is written, then the model hears of it.
     fn set_values<T: Copy>(
         &mut self,
         vrs: &[u32],
         values: &[T],
-        type_name: &str,
+        (kind, type_name): (Kind, &str),
         pick: SetterOf<M, T>,
         check: impl Fn(&Variable<M>, T) -> CallResult,
     ) -> CallResult {
-        // Check every value first (no allocation: the second pass looks the positions up again).
+        // Check every value first (no allocation: the second pass looks the slots up again).
         for (vr, value) in vrs.iter().zip(values) {
-            let v = self.variable(*vr)?;
-            let Some(set) = pick(&v.access) else { return Err(Self::wrong_type(v, type_name)) };
-            self.check_settable(v)?;
-            check(v, *value)?;
-            debug_assert!(set.is_some(), "check_table: settable variables have setters");
+            match self.lookup.get(*vr) {
+                Some(slot) if slot.settable(kind, self.mode) => check(&self.table[slot.position as usize], *value)?,
+                _ => return Err(self.refuse_set(*vr, kind, type_name)),
+            }
         }
         // The table and the model are separate fields, so both can be borrowed at once (an Arc clone of
         // the table here cost two atomic operations per call).
         for (vr, value) in vrs.iter().zip(values) {
-            let index = self.by_vr.get(*vr).ok_or_else(|| FmuError::error(format!("unknown value reference {vr}")))?;
-            if let Some(set) = pick(&self.table[index].access).and_then(Option::as_ref) {
+            let slot = self.slot(*vr)?;
+            if let Some(set) = pick(&self.table[slot.position as usize].access).and_then(Option::as_ref) {
                 set(&mut self.model, *value);
             }
         }
@@ -469,11 +459,11 @@ impl<M: Model> Instance<M> {
                 _ => None,
             }
         }
-        self.set_values(vrs, values, "Real", pick::<M>, |v, value: f64| {
+        self.set_values(vrs, values, (Kind::Real, "Real"), pick::<M>, |v, value: f64| {
             if value.is_finite() {
                 Ok(())
             } else {
-                Err(FmuError::error(format!("`{}` = {value} rejected: values must be finite", v.name)))
+                Err(not_finite(v, value))
             }
         })
     }
@@ -486,7 +476,7 @@ impl<M: Model> Instance<M> {
                 _ => None,
             }
         }
-        self.set_values(vrs, values, "Integer", pick::<M>, |_, _| Ok(()))
+        self.set_values(vrs, values, (Kind::Integer, "Integer"), pick::<M>, |_, _| Ok(()))
     }
 
     /// `fmi2SetBoolean`.
@@ -497,7 +487,7 @@ impl<M: Model> Instance<M> {
                 _ => None,
             }
         }
-        self.set_values(vrs, values, "Boolean", pick::<M>, |_, _| Ok(()))
+        self.set_values(vrs, values, (Kind::Boolean, "Boolean"), pick::<M>, |_, _| Ok(()))
     }
 
     /// `fmi2SetString`: no String variable is settable, so this only reports why.

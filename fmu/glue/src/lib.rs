@@ -22,6 +22,7 @@ pub mod feedthrough;
 pub mod ffi;
 pub mod instance;
 pub mod logging;
+mod lookup;
 pub mod model;
 pub mod nan_safe;
 pub mod package;

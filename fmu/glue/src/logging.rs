@@ -122,6 +122,12 @@ impl Logger {
         std::mem::take(&mut *self.queue.borrow_mut())
     }
 
+    /// Whether messages are queued.
+    #[inline]
+    pub fn has_messages(&self) -> bool {
+        !self.queue.borrow().is_empty()
+    }
+
     /// Deliver the queued messages now (for callers that hold no reference into an instance).
     pub fn flush(&self) {
         for (status, category, message) in self.take_messages() {

@@ -23,6 +23,12 @@ pub enum Mode {
 }
 
 impl Mode {
+    /// Its bit in a set of states ([`Call::allowed_mask`]).
+    #[inline]
+    pub const fn bit(self) -> u8 {
+        1 << self as u8
+    }
+
     /// Its name in the standard's figure.
     pub fn name(self) -> &'static str {
         match self {
@@ -74,6 +80,18 @@ pub enum Call {
 }
 
 impl Call {
+    /// Every call, in declaration order.
+    pub const ALL: [Call; 31] = {
+        use Call::*;
+        [
+            SetDebugLogging, FreeInstance, SetupExperiment, EnterInitializationMode, ExitInitializationMode, Terminate,
+            Reset, GetReal, GetInteger, GetBoolean, GetString, SetReal, SetInteger, SetBoolean, SetString, GetFmuState,
+            SetFmuState, FreeFmuState, SerializedFmuStateSize, SerializeFmuState, DeSerializeFmuState,
+            GetDirectionalDerivative, SetRealInputDerivatives, GetRealOutputDerivatives, DoStep, CancelStep, GetStatus,
+            GetRealStatus, GetIntegerStatus, GetBooleanStatus, GetStringStatus,
+        ]
+    };
+
     /// The C function's name.
     pub fn name(self) -> &'static str {
         match self {
@@ -112,7 +130,7 @@ impl Call {
     }
 
     /// The states in which the standard allows this call.
-    pub fn allowed_in(self) -> &'static [Mode] {
+    pub const fn allowed_in(self) -> &'static [Mode] {
         use Mode::*;
         // Everything but `Fatal` (and the never-entered step states).
         const ANY: &[Mode] = &[Instantiated, InitializationMode, StepComplete, Terminated, Error];
@@ -139,8 +157,54 @@ impl Call {
         }
     }
 
-    /// Whether the call is allowed in `mode`.
+    /// The states of [`Call::allowed_in`] as a bit set ([`Mode::bit`]), so that the check every call makes
+    /// is one AND instead of a search through a slice.
+    pub const fn allowed_mask(self) -> u8 {
+        let modes = self.allowed_in();
+        let mut mask = 0;
+        let mut i = 0;
+        while i < modes.len() {
+            mask |= modes[i].bit();
+            i += 1;
+        }
+        mask
+    }
+
+    /// Whether the call is allowed in `mode`: a bit of a table built at compile time from
+    /// [`Call::allowed_in`] (every guarded call asks this).
+    #[inline]
     pub fn is_allowed(self, mode: Mode) -> bool {
-        self.allowed_in().contains(&mode)
+        const MASKS: [u8; Call::ALL.len()] = {
+            let mut masks = [0; Call::ALL.len()];
+            let mut i = 0;
+            while i < Call::ALL.len() {
+                masks[Call::ALL[i] as usize] = Call::ALL[i].allowed_mask();
+                i += 1;
+            }
+            masks
+        };
+        MASKS[self as usize] & mode.bit() != 0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MODES: [Mode; 6] = [Mode::Instantiated, Mode::InitializationMode, Mode::StepComplete, Mode::Terminated, Mode::Error, Mode::Fatal];
+
+    /// The bit table says what the lists say, for every call in every state (and `ALL` is complete and in
+    /// order, so that the table is indexed right).
+    #[test]
+    fn the_bit_table_is_the_lists() {
+        for (i, call) in Call::ALL.iter().enumerate() {
+            assert_eq!(*call as usize, i, "{call:?} out of order in Call::ALL");
+            for mode in MODES {
+                assert_eq!(call.is_allowed(mode), call.allowed_in().contains(&mode), "{call:?} in {mode:?}");
+            }
+        }
+        // The last variant is the last of ALL: nothing was left out.
+        assert_eq!(Call::GetStringStatus as usize, Call::ALL.len() - 1);
+        assert!(Call::DoStep.is_allowed(Mode::StepComplete) && !Call::DoStep.is_allowed(Mode::Error));
     }
 }

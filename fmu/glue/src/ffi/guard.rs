@@ -13,6 +13,7 @@ use std::sync::{Mutex, MutexGuard, OnceLock};
 
 use super::types::{Fmi2Component, Fmi2FmuState, Fmi2Status, Fmi2String};
 use crate::component::DynInstance;
+use crate::logging::{Message, Sink};
 use crate::state::SavedState;
 use crate::instance::{CallResult, FmuError};
 use crate::state_machine::Call;
@@ -171,23 +172,33 @@ pub unsafe fn with_instance(
         instance.begin(call, &mut || format!("{}({})", call.name(), describe.take().map(|d| d()).unwrap_or_default()))?;
         body(&mut *instance)
     }));
-    let (status, messages) = match outcome {
-        Ok(result) => instance.end(call, result),
+    let status = match outcome {
+        Ok(result) => match instance.end(call, result) {
+            // The usual call: nothing to say, no queue to move.
+            (status, false) => return status,
+            (status, true) => status,
+        },
         Err(payload) => {
             let what = panic_message(payload.as_ref());
-            (instance.fatal(call, &what), instance.logger().take_messages())
+            instance.fatal(call, &what)
         }
     };
     // The messages go to the host only now, through a copy of its callback: no reference into the
     // instance is used past this point, so a logger that calls back into the FMU is safe.
     // (The sink, which owns a copy of the instance name, is cloned only when there is something to send.)
+    let messages = instance.logger().take_messages();
     if !messages.is_empty() {
-        let sink = instance.logger().sink();
-        for (status, category, message) in messages {
-            sink.send(status, category, &message);
-        }
+        deliver(instance.logger().sink(), messages);
     }
     status
+}
+
+/// Send queued messages to the host (out of line: most calls have none).
+#[cold]
+fn deliver(sink: Sink, messages: Vec<Message>) {
+    for (status, category, message) in messages {
+        sink.send(status, category, &message);
+    }
 }
 
 /// A C array of `n` elements as a slice (NULL is allowed only for `n = 0`). Bad arguments are refused:
