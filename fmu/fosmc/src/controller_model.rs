@@ -105,12 +105,16 @@ impl Sampler<Controller, Inputs, Option<ControlOutput>> for Running<'_> {
         let controller = self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
         // The controller's own reference: in initialization mode the parameters' may not be decoded yet.
         let external = (controller.config().reference == Reference::External).then_some(&inputs.external);
-        // Written where it goes (`Option::insert` or the field itself): `*out = Some(..?)` moved the
-        // 160-byte output twice, through a temporary.
-        let sample = controller.sample(&inputs.measurement, external)?;
+        // Copied once, from the result where it lies into the output: moving it out of the result
+        // (`*out = Some(..?)`) took three 160-byte memcpy calls, a fifth of the glue's time per step.
+        let result = controller.sample(&inputs.measurement, external);
+        let sample = match &result {
+            Ok(sample) => sample,
+            Err(e) => return Err(ModelError(e.to_string())),
+        };
         match out {
-            Some(slot) => *slot = sample,
-            None => *out = Some(sample),
+            Some(slot) => *slot = *sample,
+            None => *out = Some(*sample),
         }
         Ok(())
     }
@@ -160,7 +164,9 @@ impl ControllerModel {
             trial: 1,
             sample: 0,
         };
-        match self.feedthrough.shown(&self.inputs()) {
+        // (Without a pending sample the inputs are not even gathered: every output read asks this.)
+        let shown = if self.feedthrough.pending().is_some() { self.feedthrough.shown(&self.inputs()) } else { None };
+        match shown {
             Some(Some(out)) => out,
             _ => self.output.as_ref().unwrap_or(&BEFORE_THE_FIRST_SAMPLE),
         }
@@ -362,6 +368,10 @@ impl Model for ControllerModel {
     }
 
     fn update_outputs(&mut self) -> Result<(), ModelError> {
+        // No input set since the step: nothing to read ahead (the usual get after fmi2DoStep).
+        if !self.feedthrough.is_fresh() {
+            return Ok(());
+        }
         let inputs = self.inputs();
         let mut running = Running { controller: &mut self.controller, config: &self.config, ints: &self.ints };
         self.feedthrough.read_ahead(&inputs, &self.output, &mut running)

@@ -106,6 +106,14 @@ impl<C: Clone, I: SameBits + Clone, O: Clone> Feedthrough<C, I, O> {
         self.fresh = true;
     }
 
+    /// Whether inputs were set since the last step: until they are, [`Feedthrough::read_ahead`] has
+    /// nothing to do and [`Feedthrough::shown`] is None (callers check this first, before they gather
+    /// the inputs).
+    #[inline]
+    pub fn is_fresh(&self) -> bool {
+        self.fresh
+    }
+
     /// The pending sample, if one was read ahead.
     pub fn pending(&self) -> Option<&Pending<C, I, O>> {
         self.pending.as_deref()

@@ -15,7 +15,7 @@ use std::sync::Arc;
 
 use crate::ffi::types::Fmi2Status;
 use crate::logging::{c_string, Category, Logger};
-use crate::lookup::{Kind, Lookup, Slot};
+use crate::lookup::{Accessors, Lookup};
 use crate::model::Model;
 use crate::state_machine::{Call, Mode};
 use crate::variables::{Access, Causality, Setter, Variability, Variable};
@@ -48,8 +48,8 @@ impl FmuError {
     }
 }
 
-/// Finds the setter of type `T` in an [`Access`], if it is of that type.
-type SetterOf<M, T> = for<'a> fn(&'a Access<M>) -> Option<&'a Option<Setter<M, T>>>;
+/// Finds the setter of type `T` in a variable's [`Accessors`], if it is of that type.
+type SetterOf<M, T> = for<'a> fn(&'a Accessors<M>) -> Option<&'a Option<Setter<M, T>>>;
 
 /// What every instance method returns.
 pub type CallResult<T = ()> = Result<T, FmuError>;
@@ -66,11 +66,18 @@ pub struct Instance<M: Model> {
     /// The model's variable table (fixed for the instance's life).
     table: Arc<[Variable<M>]>,
     /// Position, type and settability of every value reference, for the check every get and set makes.
-    lookup: Lookup,
+    lookup: Lookup<M>,
     /// Where the model was instantiated from (for `fmi2Reset`).
     resources: Option<PathBuf>,
     /// Keeps the strings of the last `fmi2GetString` alive, as the standard requires.
     strings: Vec<CString>,
+}
+
+/// The error of a value that every value of its type passes (never built: Integers and Booleans have no
+/// invalid values).
+#[cold]
+fn unreachable_error() -> FmuError {
+    FmuError::error("internal error: a value of this type was refused")
 }
 
 /// The error of a non-finite value set into `v`.
@@ -98,6 +105,11 @@ pub const MAX_INTERNAL_STEPS: f64 = 1e6;
 /// Whether communication point `t` matches the FMU's time `now` for a model of time quantum `quantum`:
 /// within 1e-6 quantum, or within 1e-9 of the time, but never more than a tenth of a quantum.
 pub fn same_time(t: f64, now: f64, quantum: f64) -> bool {
+    // The usual case, a master that computes t as the FMU does: equal times are the same time whatever
+    // the tolerance (it is > 0 for a quantum > 0), without working it out.
+    if t == now && t.is_finite() && quantum > 0.0 {
+        return true;
+    }
     let relative = (RELATIVE_TIME_TOLERANCE * t.abs().max(now.abs())).min(MAX_TIME_TOLERANCE * quantum);
     let tolerance = (TIME_TOLERANCE * quantum).max(relative);
     t.is_finite() && (t - now).abs() <= tolerance
@@ -289,23 +301,15 @@ impl<M: Model> Instance<M> {
         result.map_err(|e| FmuError::error(format!("at t = {t} s: {}", e.0)))
     }
 
-    /// The slot of value reference `vr`, or the error naming it.
-    #[inline]
-    fn slot(&self, vr: u32) -> CallResult<Slot> {
-        match self.lookup.get(vr) {
-            Some(slot) => Ok(slot),
-            None => Err(self.unknown(vr)),
-        }
-    }
-
-    #[cold]
-    fn unknown(&self, vr: u32) -> FmuError {
-        FmuError::error(format!("unknown value reference {vr} (not in the modelDescription.xml of {})", self.model.info().identifier))
-    }
-
-    #[inline]
+    /// The variable of value reference `vr`, or the error naming it (the slow path: messages).
     fn variable(&self, vr: u32) -> CallResult<&Variable<M>> {
-        Ok(&self.table[self.slot(vr)?.position as usize])
+        match self.lookup.get(vr) {
+            Some(slot) => Ok(&self.table[slot.position as usize]),
+            None => Err(FmuError::error(format!(
+                "unknown value reference {vr} (not in the modelDescription.xml of {})",
+                self.model.info().identifier
+            ))),
+        }
     }
 
     #[cold]
@@ -317,6 +321,15 @@ impl<M: Model> Instance<M> {
             v.access.type_name(),
             if v.access.type_name() == "Enumeration" { " (use fmi2GetInteger/fmi2SetInteger)" } else { "" }
         ))
+    }
+
+    /// Why `vr` cannot be read as a `type_name`: unknown, or of another type.
+    #[cold]
+    fn refuse_get(&self, vr: u32, type_name: &str) -> FmuError {
+        match self.variable(vr) {
+            Ok(v) => Self::wrong_type(v, type_name),
+            Err(e) => e,
+        }
     }
 
     /// Why `v` may not be set now (FMI 2.0 section 4.2.4): parameters until initialization ends, inputs
@@ -341,15 +354,16 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Why `vr` may not be set as a `type_name` (`kind`) now: unknown, another type, or not settable in
-    /// this state (the error of the first check that fails, as each set reports it).
+    /// Why `vr` may not be set as a `type_name` now: unknown, of another type (`pick` finds no setter of
+    /// that type), or not settable in this state (the error of the first check that fails, as each set
+    /// reports it).
     #[cold]
-    fn refuse_set(&self, vr: u32, kind: Kind, type_name: &str) -> FmuError {
+    fn refuse_set<T>(&self, vr: u32, type_name: &str, pick: SetterOf<M, T>) -> FmuError {
         let v = match self.variable(vr) {
             Ok(v) => v,
             Err(e) => return e,
         };
-        if self.lookup.get(vr).is_some_and(|s| s.kind != kind) {
+        if self.lookup.get(vr).is_some_and(|s| pick(&s.access).is_none()) {
             return Self::wrong_type(v, type_name);
         }
         // The slot's bits are check_settable's rules, so this is its error.
@@ -369,10 +383,9 @@ impl<M: Model> Instance<M> {
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
         self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            let v = self.variable(*vr)?;
-            match &v.access {
-                Access::Real { get, .. } => *slot = get(&self.model),
-                _ => return Err(Self::wrong_type(v, "Real")),
+            match self.lookup.get(*vr).map(|s| &s.access) {
+                Some(Accessors::Real(get, _)) => *slot = get(&self.model),
+                _ => return Err(self.refuse_get(*vr, "Real")),
             }
         }
         Ok(())
@@ -382,10 +395,9 @@ impl<M: Model> Instance<M> {
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
         self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            let v = self.variable(*vr)?;
-            match &v.access {
-                Access::Integer { get, .. } | Access::Enumeration { get, .. } => *slot = get(&self.model),
-                _ => return Err(Self::wrong_type(v, "Integer")),
+            match self.lookup.get(*vr).map(|s| &s.access) {
+                Some(Accessors::Integer(get, _)) => *slot = get(&self.model),
+                _ => return Err(self.refuse_get(*vr, "Integer")),
             }
         }
         Ok(())
@@ -395,10 +407,9 @@ impl<M: Model> Instance<M> {
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult {
         self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            let v = self.variable(*vr)?;
-            match &v.access {
-                Access::Boolean { get, .. } => *slot = get(&self.model),
-                _ => return Err(Self::wrong_type(v, "Boolean")),
+            match self.lookup.get(*vr).map(|s| &s.access) {
+                Some(Accessors::Boolean(get, _)) => *slot = get(&self.model),
+                _ => return Err(self.refuse_get(*vr, "Boolean")),
             }
         }
         Ok(())
@@ -419,29 +430,31 @@ impl<M: Model> Instance<M> {
         Ok(self.strings.iter().map(|s| s.as_ptr()).collect())
     }
 
-    /// Write `values` to `vrs` with the setter `pick` finds in each variable: every variable is checked
-    /// (known, of `kind`, settable now: one slot and two bit tests; then `check` on the value) before any
-    /// is written, then the model hears of it.
+    /// Write `values` to `vrs` with the setter `pick` finds in each variable's slot: every variable is
+    /// checked (known, of the type, settable now, `valid` value) before any is written, then the model
+    /// hears of it. `invalid` names a refused value.
     fn set_values<T: Copy>(
         &mut self,
         vrs: &[u32],
         values: &[T],
-        (kind, type_name): (Kind, &str),
+        type_name: &str,
         pick: SetterOf<M, T>,
-        check: impl Fn(&Variable<M>, T) -> CallResult,
+        (valid, invalid): (fn(T) -> bool, fn(&Variable<M>, T) -> FmuError),
     ) -> CallResult {
         // Check every value first (no allocation: the second pass looks the slots up again).
         for (vr, value) in vrs.iter().zip(values) {
             match self.lookup.get(*vr) {
-                Some(slot) if slot.settable(kind, self.mode) => check(&self.table[slot.position as usize], *value)?,
-                _ => return Err(self.refuse_set(*vr, kind, type_name)),
+                Some(slot) if slot.settable_in(self.mode) && pick(&slot.access).is_some() => {
+                    if !valid(*value) {
+                        return Err(invalid(&self.table[slot.position as usize], *value));
+                    }
+                }
+                _ => return Err(self.refuse_set(*vr, type_name, pick)),
             }
         }
-        // The table and the model are separate fields, so both can be borrowed at once (an Arc clone of
-        // the table here cost two atomic operations per call).
+        // The slots and the model are separate fields, so both can be borrowed at once.
         for (vr, value) in vrs.iter().zip(values) {
-            let slot = self.slot(*vr)?;
-            if let Some(set) = pick(&self.table[slot.position as usize].access).and_then(Option::as_ref) {
+            if let Some(set) = self.lookup.get(*vr).and_then(|s| pick(&s.access)).and_then(Option::as_ref) {
                 set(&mut self.model, *value);
             }
         }
@@ -453,41 +466,35 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetReal`: every value must be finite; all are checked before any is written.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
-        fn pick<M>(a: &Access<M>) -> Option<&Option<Setter<M, f64>>> {
+        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, f64>>> {
             match a {
-                Access::Real { set, .. } => Some(set),
+                Accessors::Real(_, set) => Some(set),
                 _ => None,
             }
         }
-        self.set_values(vrs, values, (Kind::Real, "Real"), pick::<M>, |v, value: f64| {
-            if value.is_finite() {
-                Ok(())
-            } else {
-                Err(not_finite(v, value))
-            }
-        })
+        self.set_values(vrs, values, "Real", pick::<M>, (f64::is_finite, not_finite))
     }
 
     /// `fmi2SetInteger` (Integers and Enumerations; ranges are checked at initialization).
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
-        fn pick<M>(a: &Access<M>) -> Option<&Option<Setter<M, i32>>> {
+        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, i32>>> {
             match a {
-                Access::Integer { set, .. } | Access::Enumeration { set, .. } => Some(set),
+                Accessors::Integer(_, set) => Some(set),
                 _ => None,
             }
         }
-        self.set_values(vrs, values, (Kind::Integer, "Integer"), pick::<M>, |_, _| Ok(()))
+        self.set_values(vrs, values, "Integer", pick::<M>, (|_| true, |_, _| unreachable_error()))
     }
 
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
-        fn pick<M>(a: &Access<M>) -> Option<&Option<Setter<M, bool>>> {
+        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, bool>>> {
             match a {
-                Access::Boolean { set, .. } => Some(set),
+                Accessors::Boolean(_, set) => Some(set),
                 _ => None,
             }
         }
-        self.set_values(vrs, values, (Kind::Boolean, "Boolean"), pick::<M>, |_, _| Ok(()))
+        self.set_values(vrs, values, "Boolean", pick::<M>, (|_| true, |_, _| unreachable_error()))
     }
 
     /// `fmi2SetString`: no String variable is settable, so this only reports why.

@@ -1,90 +1,87 @@
-//! Value reference → variable, with what `fmi2Get*`/`fmi2Set*` check of it worked out once per table:
-//! its position, its base type as the get and set functions see it, and the states in which it may be
-//! set. A get or set then checks a value reference with one array load and two bit tests, and only a
-//! refused one goes back to the table to say why (the messages are [`crate::instance`]'s).
+//! Value reference → what `fmi2Get*`/`fmi2Set*` need of a variable, worked out once per table: its
+//! accessors (shared handles of the table's), its position in the table, and the states in which it may
+//! be set. A get or set then takes one array entry per value reference and calls the accessor in it;
+//! only a refused value reference goes back to the variable table to say why (the messages are
+//! [`crate::instance`]'s). Before, every value reference went through the table's 160-byte entries, a
+//! dependent load more on the path of every value.
 
 use crate::state_machine::Mode;
-use crate::variables::{Access, Causality, Variable};
+use crate::variables::{Access, Causality, Getter, Setter, Variable};
 
-/// The base type as the get/set functions group them: Integers and Enumerations share
-/// `fmi2GetInteger`/`fmi2SetInteger`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Kind {
+/// A variable's accessors as the get/set functions group the types: Integers and Enumerations share
+/// `fmi2GetInteger`/`fmi2SetInteger`; Strings are read through the table (they allocate anyway).
+pub(crate) enum Accessors<M> {
     /// `fmi2GetReal`/`fmi2SetReal`.
-    Real,
+    Real(Getter<M, f64>, Option<Setter<M, f64>>),
     /// `fmi2GetInteger`/`fmi2SetInteger` (Integer and Enumeration).
-    Integer,
+    Integer(Getter<M, i32>, Option<Setter<M, i32>>),
     /// `fmi2GetBoolean`/`fmi2SetBoolean`.
-    Boolean,
-    /// `fmi2GetString`/`fmi2SetString`.
+    Boolean(Getter<M, bool>, Option<Setter<M, bool>>),
+    /// `fmi2GetString`.
     String,
 }
 
-impl Kind {
-    fn of<M>(access: &Access<M>) -> Kind {
+impl<M> Accessors<M> {
+    fn of(access: &Access<M>) -> Self {
         match access {
-            Access::Real { .. } => Kind::Real,
-            Access::Integer { .. } | Access::Enumeration { .. } => Kind::Integer,
-            Access::Boolean { .. } => Kind::Boolean,
-            Access::String { .. } => Kind::String,
+            Access::Real { get, set, .. } => Accessors::Real(get.clone(), set.clone()),
+            Access::Integer { get, set } | Access::Enumeration { get, set, .. } => Accessors::Integer(get.clone(), set.clone()),
+            Access::Boolean { get, set } => Accessors::Boolean(get.clone(), set.clone()),
+            Access::String { .. } => Accessors::String,
         }
     }
 }
 
 /// What a get or set needs to know of one variable.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct Slot {
-    /// Position in the variable table.
+pub(crate) struct Slot<M> {
+    /// Its accessors.
+    pub access: Accessors<M>,
+    /// Position in the variable table (for messages).
     pub position: u32,
-    /// Its base type.
-    pub kind: Kind,
-    /// The states ([`Mode::bit`]) in which it may be set (FMI 2.0 section 4.2.4): every state for an
-    /// input, `instantiated` and `initializationMode` for a parameter, none otherwise.
+    /// The states ([`Mode::bit`]) in which it may be set (FMI 2.0 section 4.2.4), by causality alone as
+    /// `Instance::check_settable` decides: every state for an input, `instantiated` and
+    /// `initializationMode` for a parameter, none otherwise.
     pub settable_in: u8,
 }
 
-impl Slot {
-    fn of<M>(position: usize, v: &Variable<M>) -> Slot {
-        // By causality alone, as `Instance::check_settable` decides (a table whose parameters and inputs
-        // all have setters is what `check_table` accepts).
+impl<M> Slot<M> {
+    fn of(position: usize, v: &Variable<M>) -> Self {
         let settable_in = match v.causality {
             Causality::Input => u8::MAX,
             Causality::Parameter => Mode::Instantiated.bit() | Mode::InitializationMode.bit(),
             _ => 0,
         };
-        Slot { position: position as u32, kind: Kind::of(&v.access), settable_in }
+        Slot { access: Accessors::of(&v.access), position: position as u32, settable_in }
     }
 
-    /// Whether it is of `kind` and may be set in `mode`.
+    /// Whether it may be set in `mode`.
     #[inline]
-    pub fn settable(self, kind: Kind, mode: Mode) -> bool {
-        self.kind == kind && self.settable_in & mode.bit() != 0
+    pub fn settable_in(&self, mode: Mode) -> bool {
+        self.settable_in & mode.bit() != 0
     }
 }
 
-/// The slot of every value reference of a table. Value references below [`Lookup::DENSE`] (all of them
-/// in the tables here) are looked up in a direct array; others by binary search.
-pub(crate) struct Lookup {
+/// The slot of every value reference of a table: value references up to a bound that keeps the array
+/// small (all of them in the tables here) are looked up by index; others by binary search.
+pub(crate) struct Lookup<M> {
     /// `dense[vr]`: the slot of `vr`, None for a value reference the table does not have.
-    dense: Vec<Option<Slot>>,
-    /// `(vr, slot)` of the value references ≥ DENSE, sorted.
-    sparse: Vec<(u32, Slot)>,
+    dense: Vec<Option<Slot<M>>>,
+    /// `(vr, slot)` of the value references beyond `dense`, sorted.
+    sparse: Vec<(u32, Slot<M>)>,
 }
 
-impl Lookup {
-    /// Value references below this are indexed directly (at most 8 × 2^16 bytes per instance).
-    const DENSE: u32 = 1 << 16;
-
-    /// The slots of `table`.
-    pub fn new<M>(table: &[Variable<M>]) -> Self {
-        let top = table.iter().map(|v| v.vr).filter(|&vr| vr < Self::DENSE).max().map_or(0, |m| m as usize + 1);
-        let mut dense = vec![None; top];
+impl<M> Lookup<M> {
+    /// The slots of `table`. The array covers value references below 1024 + 8 per variable (at most
+    /// 2^16): a table with a few huge value references does not allocate for the gaps.
+    pub fn new(table: &[Variable<M>]) -> Self {
+        let bound = (1024 + 8 * table.len()).min(1 << 16);
+        let top = table.iter().map(|v| v.vr as usize).filter(|&vr| vr < bound).max().map_or(0, |m| m + 1);
+        let mut dense: Vec<Option<Slot<M>>> = (0..top).map(|_| None).collect();
         let mut sparse = Vec::new();
         for (i, v) in table.iter().enumerate() {
-            if v.vr < Self::DENSE {
-                dense[v.vr as usize] = Some(Slot::of(i, v));
-            } else {
-                sparse.push((v.vr, Slot::of(i, v)));
+            match dense.get_mut(v.vr as usize) {
+                Some(entry) => *entry = Some(Slot::of(i, v)),
+                None => sparse.push((v.vr, Slot::of(i, v))),
             }
         }
         sparse.sort_unstable_by_key(|(vr, _)| *vr);
@@ -93,11 +90,10 @@ impl Lookup {
 
     /// The slot of `vr`, None if the table has no such value reference.
     #[inline]
-    pub fn get(&self, vr: u32) -> Option<Slot> {
-        if vr < Self::DENSE {
-            self.dense.get(vr as usize).copied().flatten()
-        } else {
-            self.sparse.binary_search_by_key(&vr, |(r, _)| *r).ok().map(|i| self.sparse[i].1)
+    pub fn get(&self, vr: u32) -> Option<&Slot<M>> {
+        match self.dense.get(vr as usize) {
+            Some(slot) => slot.as_ref(),
+            None => self.sparse.binary_search_by_key(&vr, |(r, _)| *r).ok().map(|i| &self.sparse[i].1),
         }
     }
 }
@@ -107,7 +103,8 @@ mod tests {
     use super::*;
     use crate::variables::{Initial, Variability};
 
-    /// Each slot says what the table says: position, type, and settable exactly where the standard allows.
+    /// Each slot says what the table says: position, accessors of the right type that read and write the
+    /// model, and settable exactly where the standard allows; far value references are found too.
     #[test]
     fn slots_follow_the_table() {
         let table: Vec<Variable<f64>> = vec![
@@ -119,17 +116,26 @@ mod tests {
         let lookup = Lookup::new(&table);
         let all = [Mode::Instantiated, Mode::InitializationMode, Mode::StepComplete, Mode::Terminated, Mode::Error, Mode::Fatal];
         let p = lookup.get(3).unwrap();
-        assert_eq!((p.position, p.kind), (0, Kind::Real));
-        let settable: Vec<_> = all.iter().map(|m| p.settable(Kind::Real, *m)).collect();
+        assert_eq!(p.position, 0);
+        let settable: Vec<_> = all.iter().map(|m| p.settable_in(*m)).collect();
         assert_eq!(settable, [true, true, false, false, false, false]);
-        assert!(!p.settable(Kind::Integer, Mode::Instantiated), "a Real is not set as an Integer");
+        let mut model = 0.0;
+        match &p.access {
+            Accessors::Real(get, Some(set)) => {
+                set(&mut model, 2.5);
+                assert_eq!(get(&model), 2.5);
+            }
+            _ => panic!("p is a settable Real"),
+        }
         let u = lookup.get(7).unwrap();
-        assert!(all.iter().all(|m| u.settable(Kind::Boolean, *m)), "an input: the state machine alone decides");
+        assert!(all.iter().all(|m| u.settable_in(*m)), "an input: the state machine alone decides");
+        assert!(matches!(u.access, Accessors::Boolean(_, Some(_))));
         let y = lookup.get(70_000).unwrap();
-        assert_eq!((y.position, y.kind, y.settable_in), (2, Kind::Integer, 0));
-        assert_eq!(lookup.get(1).map(|s| (s.kind, s.settable_in)), Some((Kind::String, 0)));
+        assert_eq!((y.position, y.settable_in), (2, 0));
+        assert!(matches!(&y.access, Accessors::Integer(get, None) if get(&model) == 2));
+        assert!(matches!(lookup.get(1).map(|s| (&s.access, s.settable_in)), Some((Accessors::String, 0))));
         for missing in [0, 2, 8, 69_999, 70_001, u32::MAX] {
-            assert_eq!(lookup.get(missing), None, "vr {missing}");
+            assert!(lookup.get(missing).is_none(), "vr {missing}");
         }
     }
 }

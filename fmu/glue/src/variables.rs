@@ -6,6 +6,8 @@
 //! freshly instantiated model ([`crate::model::Model::instantiate`]), which is built from the library's
 //! defaults, so the XML cannot disagree with the library.
 
+use std::sync::Arc;
+
 /// FMI 2.0 `causality`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
@@ -106,10 +108,12 @@ impl EnumType {
     }
 }
 
-/// A reader of a variable of type `T` in model `M`.
-pub type Getter<M, T> = Box<dyn Fn(&M) -> T + Send + Sync>;
-/// A writer of a variable of type `T` in model `M`.
-pub type Setter<M, T> = Box<dyn Fn(&mut M, T) + Send + Sync>;
+/// A reader of a variable of type `T` in model `M`. Shared (`Arc`), so that an instance's lookup table
+/// holds its own handle of each accessor next to the checks of its value reference (no detour through
+/// the variable table on every get and set).
+pub type Getter<M, T> = Arc<dyn Fn(&M) -> T + Send + Sync>;
+/// A writer of a variable of type `T` in model `M` (shared as [`Getter`]).
+pub type Setter<M, T> = Arc<dyn Fn(&mut M, T) + Send + Sync>;
 
 /// How a variable is read and written, by FMI base type. The accessors are closures, so a table built at
 /// run time (e.g. from an MJCF) can capture the index it reads. Range checks of parameters happen at
@@ -161,22 +165,22 @@ impl<M> Access<M> {
         get: impl Fn(&M) -> f64 + Send + Sync + 'static,
         set: impl Fn(&mut M, f64) + Send + Sync + 'static,
     ) -> Self {
-        Access::Real { unit, get: Box::new(get), set: Some(Box::new(set)) }
+        Access::Real { unit, get: Arc::new(get), set: Some(Arc::new(set)) }
     }
 
     /// A read-only Real.
     pub fn real_out(unit: Option<&'static str>, get: impl Fn(&M) -> f64 + Send + Sync + 'static) -> Self {
-        Access::Real { unit, get: Box::new(get), set: None }
+        Access::Real { unit, get: Arc::new(get), set: None }
     }
 
     /// A settable Integer.
     pub fn integer(get: impl Fn(&M) -> i32 + Send + Sync + 'static, set: impl Fn(&mut M, i32) + Send + Sync + 'static) -> Self {
-        Access::Integer { get: Box::new(get), set: Some(Box::new(set)) }
+        Access::Integer { get: Arc::new(get), set: Some(Arc::new(set)) }
     }
 
     /// A read-only Integer.
     pub fn integer_out(get: impl Fn(&M) -> i32 + Send + Sync + 'static) -> Self {
-        Access::Integer { get: Box::new(get), set: None }
+        Access::Integer { get: Arc::new(get), set: None }
     }
 
     /// A settable Enumeration of type `ty`.
@@ -185,17 +189,17 @@ impl<M> Access<M> {
         get: impl Fn(&M) -> i32 + Send + Sync + 'static,
         set: impl Fn(&mut M, i32) + Send + Sync + 'static,
     ) -> Self {
-        Access::Enumeration { ty, get: Box::new(get), set: Some(Box::new(set)) }
+        Access::Enumeration { ty, get: Arc::new(get), set: Some(Arc::new(set)) }
     }
 
     /// A settable Boolean.
     pub fn boolean(get: impl Fn(&M) -> bool + Send + Sync + 'static, set: impl Fn(&mut M, bool) + Send + Sync + 'static) -> Self {
-        Access::Boolean { get: Box::new(get), set: Some(Box::new(set)) }
+        Access::Boolean { get: Arc::new(get), set: Some(Arc::new(set)) }
     }
 
     /// A read-only String.
     pub fn string(get: impl Fn(&M) -> String + Send + Sync + 'static) -> Self {
-        Access::String { get: Box::new(get) }
+        Access::String { get: Arc::new(get) }
     }
 
     /// FMI base type name: `Real`, `Integer`, `Enumeration`, `Boolean` or `String`.
