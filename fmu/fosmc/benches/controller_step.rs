@@ -4,18 +4,27 @@
 //! costs the same however many the benchmark takes; ismc and rism have no memory, and fismsc/rfismsc use
 //! `fast_grunwald_letnikov`, whose cost does not grow with the history.
 //!
+//! `direct/*` runs the same cycle through this crate's own `fmi2*` functions, called directly (no importer,
+//! no shared library): FMI minus direct is what the importer costs. `floor/*` are the calls that do
+//! nothing: `fmi2GetTypesPlatform` through the importer (its own cost per call: a function pointer, a
+//! status conversion; here a string conversion too) and `fmi2GetReal` of no values through the importer
+//! and directly (the guard every call passes: instance check, state machine, panic catching, status).
+//!
 //! Run with `cargo bench -p fosmc-fmu --bench controller_step`.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
 
+use std::ffi::CString;
 use std::hint::black_box;
+use std::ptr::{null, null_mut};
 use std::time::Duration;
 
 use common::{controller_import, vr, vrs};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use fmi::fmi2::instance::{CoSimulation, Common};
-use fmi::traits::FmiInstance;
+use fmi::traits::{FmiImport, FmiInstance};
+use fmu_glue::ffi::types::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_CO_SIMULATION, FMI2_TRUE};
 use fosmc::controller::Surface;
 use fosmc::{Controller, ControllerConfig, FractionalConfig, FractionalMethod, Measurement, Method, TwoLinkArm};
 
@@ -36,6 +45,30 @@ fn measurements(config: &ControllerConfig) -> Vec<Measurement> {
 /// 1-based item of `value` in an FMU enumeration that lists `all` in order.
 fn item<T: PartialEq>(all: &[T], value: &T) -> i32 {
     all.iter().position(|v| v == value).expect("listed") as i32 + 1
+}
+
+/// `fmi2OK`, or the benchmark stops naming the call.
+fn ok(status: Fmi2Status, what: &str) {
+    assert_eq!(status, Fmi2Status::Ok, "{what}");
+}
+
+/// An instance of the controller FMU of this crate's own `fmi2*` functions (the rlib linked into the
+/// benchmark, not the FMU's shared library), initialized with `method` and `items` as the FMI one.
+fn direct_instance(guid: &str, name: &str, import_vrs: (&[u32], &[u32]), items: &[i32]) -> Fmi2Component {
+    let (guid, name) = (CString::new(guid).unwrap(), CString::new(name).unwrap());
+    let callbacks = Fmi2CallbackFunctions { logger: None, allocate_memory: None, free_memory: None, step_finished: None, component_environment: null_mut() };
+    let (int_vrs, real_vrs) = import_vrs;
+    // SAFETY: the arguments are as FMI 2.0 specifies them: NUL-terminated strings, a callbacks struct that
+    // outlives the call (a NULL logger is accepted), arrays of the lengths passed.
+    unsafe {
+        let c = fosmc_fmu::fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), &callbacks, 0, 0);
+        assert!(!c.is_null(), "fmi2Instantiate");
+        ok(fosmc_fmu::fmi2SetInteger(c, int_vrs.as_ptr(), int_vrs.len(), items.as_ptr()), "fmi2SetInteger");
+        ok(fosmc_fmu::fmi2SetReal(c, real_vrs.as_ptr(), real_vrs.len(), [0.0].as_ptr()), "fmi2SetReal");
+        ok(fosmc_fmu::fmi2EnterInitializationMode(c), "fmi2EnterInitializationMode");
+        ok(fosmc_fmu::fmi2ExitInitializationMode(c), "fmi2ExitInitializationMode");
+        c
+    }
 }
 
 fn controller_step(c: &mut Criterion) {
@@ -80,6 +113,34 @@ fn controller_step(c: &mut Criterion) {
                 black_box(out)
             })
         });
+
+        let int_vrs = [vr(&import, "method"), vr(&import, "fractional_method")];
+        let direct = direct_instance(&import.model_description().guid, &format!("direct-{name}"), (&int_vrs, &[vr(&import, "trial_length")]), &items);
+        let mut n = 0usize;
+        group.bench_function(BenchmarkId::new("direct", &name), |b| {
+            b.iter(|| {
+                let m = &feed[n % feed.len()];
+                let values = black_box([m.q[0], m.q[1], m.dq[0], m.dq[1]]);
+                // SAFETY: a live instance of fosmc_fmu's; arrays of the lengths passed.
+                unsafe {
+                    ok(fosmc_fmu::fmi2SetReal(direct, inputs.as_ptr(), inputs.len(), values.as_ptr()), "fmi2SetReal");
+                    ok(fosmc_fmu::fmi2DoStep(direct, n as f64 * dt, dt, FMI2_TRUE), "fmi2DoStep");
+                    ok(fosmc_fmu::fmi2GetReal(direct, outputs.as_ptr(), outputs.len(), out.as_mut_ptr()), "fmi2GetReal");
+                }
+                n += 1;
+                black_box(out)
+            })
+        });
+        if method == Method::Ismc {
+            group.bench_function("floor/fmi2GetTypesPlatform", |b| b.iter(|| black_box(fmu.get_types_platform().len())));
+            group.bench_function("floor/fmi2GetReal-0", |b| b.iter(|| fmu.get_real(&[], &mut []).unwrap()));
+            group.bench_function("floor/direct-fmi2GetReal-0", |b| {
+                // SAFETY: a live instance; no values (NULL arrays are allowed with 0 elements).
+                b.iter(|| ok(unsafe { fosmc_fmu::fmi2GetReal(direct, null(), 0, null_mut()) }, "fmi2GetReal"))
+            });
+        }
+        // SAFETY: a live instance, freed once.
+        unsafe { fosmc_fmu::fmi2FreeInstance(direct) };
     }
     group.finish();
 }

@@ -113,11 +113,27 @@ impl Sampler<Controller, Inputs, Option<ControlOutput>> for Running<'_> {
             Err(e) => return Err(ModelError(e.to_string())),
         };
         match out {
-            Some(slot) => *slot = *sample,
+            Some(slot) => copy_output(slot, sample),
             None => *out = Some(*sample),
         }
         Ok(())
     }
+}
+
+/// `*to = *from` without libc's memcpy: LLVM turns a copy of the whole 160-byte output (or of all its
+/// fields in a row) into a memcpy call, here its AVX-512 variant, which with the stall of the reads of
+/// the freshly stored output that follow cost about as much as the rest of `fmi2DoStep`'s glue. Copied
+/// in two parts below the size LLVM copies inline, the first out of line so that the two are not
+/// merged again. The patterns name every field, so a new one cannot be forgotten.
+#[inline]
+fn copy_output(to: &mut ControlOutput, from: &ControlOutput) {
+    #[inline(never)]
+    fn head(to: &mut ControlOutput, from: &ControlOutput) {
+        (to.tau, to.reference, to.e, to.de) = (from.tau, from.reference, from.e, from.de);
+    }
+    let ControlOutput { tau: _, reference: _, e: _, de: _, s, f_hat, a_ff, trial, sample } = *from;
+    head(to, from);
+    (to.s, to.f_hat, to.a_ff, to.trial, to.sample) = (s, f_hat, a_ff, trial, sample);
 }
 
 /// State of the controller FMU: parameters, inputs, the last outputs and the controller itself.

@@ -17,6 +17,31 @@ use crate::logging::Logger;
 use crate::model::{Model, ModelError};
 use crate::state_machine::{Call, Mode};
 
+/// The calls a host makes at every communication point, with their arguments (already converted from
+/// C, or the error of that conversion, reported after the state machine's as for any other call):
+/// [`DynInstance::hot`] runs the whole call, its checks and its status in one virtual call.
+#[allow(missing_docs)] // each is the `fmi2*` function of the same name
+pub enum Hot<'a> {
+    GetReal(CallResult<(&'a [u32], &'a mut [f64])>),
+    GetInteger(CallResult<(&'a [u32], &'a mut [i32])>),
+    SetReal(CallResult<(&'a [u32], &'a [f64])>),
+    SetInteger(CallResult<(&'a [u32], &'a [i32])>),
+    DoStep { t: f64, h: f64 },
+}
+
+impl Hot<'_> {
+    /// The call it is.
+    pub fn call(&self) -> Call {
+        match self {
+            Hot::GetReal(_) => Call::GetReal,
+            Hot::GetInteger(_) => Call::GetInteger,
+            Hot::SetReal(_) => Call::SetReal,
+            Hot::SetInteger(_) => Call::SetInteger,
+            Hot::DoStep { .. } => Call::DoStep,
+        }
+    }
+}
+
 /// What the C ABI needs of an instance, whatever its model: [`Instance`]'s methods, object-safe.
 #[allow(missing_docs)] // each method is the `Instance` method of the same name
 pub trait DynInstance {
@@ -60,6 +85,9 @@ pub trait DynInstance {
     /// and whether messages wait for the host ([`Logger::take_messages`]); a call that logged nothing
     /// (the usual one) moves no queue.
     fn end(&mut self, call: Call, result: CallResult<Fmi2Status>) -> (Fmi2Status, bool);
+    /// A [`Hot`] call from start to end: [`DynInstance::begin`], the call, [`DynInstance::end`] (the
+    /// per-call cost of the C ABI was mostly these three virtual calls and their frames).
+    fn hot(&mut self, describe: &mut dyn FnMut() -> String, op: Hot<'_>) -> (Fmi2Status, bool);
 }
 
 impl<M: Model> DynInstance for Instance<M> {
@@ -148,6 +176,19 @@ impl<M: Model> DynInstance for Instance<M> {
     }
     fn end(&mut self, call: Call, result: CallResult<Fmi2Status>) -> (Fmi2Status, bool) {
         let status = Instance::finish(self, call, result);
+        (status, Instance::logger(self).has_messages())
+    }
+    fn hot(&mut self, describe: &mut dyn FnMut() -> String, op: Hot<'_>) -> (Fmi2Status, bool) {
+        let call = op.call();
+        Instance::log_call(self, describe);
+        let result = Instance::check(self, call).and_then(|()| match op {
+            Hot::GetReal(args) => args.and_then(|(vrs, out)| Instance::get_real(self, vrs, out)),
+            Hot::GetInteger(args) => args.and_then(|(vrs, out)| Instance::get_integer(self, vrs, out)),
+            Hot::SetReal(args) => args.and_then(|(vrs, values)| Instance::set_real(self, vrs, values)),
+            Hot::SetInteger(args) => args.and_then(|(vrs, values)| Instance::set_integer(self, vrs, values)),
+            Hot::DoStep { t, h } => Instance::do_step(self, t, h),
+        });
+        let status = Instance::finish(self, call, result.map(|()| Fmi2Status::Ok));
         (status, Instance::logger(self).has_messages())
     }
 }

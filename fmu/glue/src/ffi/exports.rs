@@ -9,9 +9,9 @@
 use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use super::guard::{into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle};
+use super::guard::{into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_hot, with_instance, Handle};
 use super::types::*;
-use crate::component::{instantiate, Served};
+use crate::component::{instantiate, Hot, Served};
 use crate::state::serialized;
 use crate::instance::FmuError;
 use crate::logging::{Category, Logger};
@@ -216,22 +216,20 @@ pub unsafe fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
 }
 
 /// Read Real variables.
+#[inline]
 pub unsafe fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Real) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetReal, || format!("nvr={nvr}"), |inst| {
-            let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
-            ok(inst.get_real(vrs, out))
-        })
+        let args = slice_in(vr, nvr, "vr[]").and_then(|vrs| Ok((vrs, slice_out(value, nvr, "value[]")?)));
+        with_hot(c, || format!("nvr={nvr}"), Hot::GetReal(args))
     }
 }
 
 /// Read Integer and Enumeration variables.
+#[inline]
 pub unsafe fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Integer) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetInteger, || format!("nvr={nvr}"), |inst| {
-            let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
-            ok(inst.get_integer(vrs, out))
-        })
+        let args = slice_in(vr, nvr, "vr[]").and_then(|vrs| Ok((vrs, slice_out(value, nvr, "value[]")?)));
+        with_hot(c, || format!("nvr={nvr}"), Hot::GetInteger(args))
     }
 }
 
@@ -261,22 +259,20 @@ pub unsafe fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr
 }
 
 /// Write Real parameters or inputs (all must be finite).
+#[inline]
 pub unsafe fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Real) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::SetReal, || format!("nvr={nvr}"), |inst| {
-            let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
-            ok(inst.set_real(vrs, values))
-        })
+        let args = slice_in(vr, nvr, "vr[]").and_then(|vrs| Ok((vrs, slice_in(value, nvr, "value[]")?)));
+        with_hot(c, || format!("nvr={nvr}"), Hot::SetReal(args))
     }
 }
 
 /// Write Integer or Enumeration parameters.
+#[inline]
 pub unsafe fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Integer) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::SetInteger, || format!("nvr={nvr}"), |inst| {
-            let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
-            ok(inst.set_integer(vrs, values))
-        })
+        let args = slice_in(vr, nvr, "vr[]").and_then(|vrs| Ok((vrs, slice_in(value, nvr, "value[]")?)));
+        with_hot(c, || format!("nvr={nvr}"), Hot::SetInteger(args))
     }
 }
 
@@ -437,20 +433,15 @@ pub unsafe fn fmi2GetRealOutputDerivatives(
 }
 
 /// One communication step from `t` over `h` (checked against the FMU's time and step rules).
+#[inline]
 pub unsafe fn fmi2DoStep(
     c: Fmi2Component,
     current_communication_point: Fmi2Real,
     communication_step_size: Fmi2Real,
     _no_set_fmu_state_prior_to_current_point: Fmi2Boolean,
 ) -> Fmi2Status {
-    unsafe {
-        with_instance(
-            c,
-            Call::DoStep,
-            || format!("currentCommunicationPoint={current_communication_point}, communicationStepSize={communication_step_size}"),
-            |inst| ok(inst.do_step(current_communication_point, communication_step_size)),
-        )
-    }
+    let (t, h) = (current_communication_point, communication_step_size);
+    unsafe { with_hot(c, || format!("currentCommunicationPoint={t}, communicationStepSize={h}"), Hot::DoStep { t, h }) }
 }
 
 /// Only allowed in `stepInProgress`, which this FMU never enters: always an illegal call.

@@ -12,7 +12,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
 use super::types::{Fmi2Component, Fmi2FmuState, Fmi2Status, Fmi2String};
-use crate::component::DynInstance;
+use crate::component::{DynInstance, Hot};
 use crate::logging::{Message, Sink};
 use crate::state::SavedState;
 use crate::instance::{CallResult, FmuError};
@@ -124,6 +124,7 @@ pub fn release_state(state: Fmi2FmuState) -> bool {
 ///
 /// # Safety
 /// The host must not free or use the same instance on another thread during the call (FMI 2.0 2.1.4).
+#[inline]
 pub unsafe fn handle<'a>(c: Fmi2Component) -> Option<&'a mut Handle> {
     if c.is_null() {
         return None;
@@ -162,22 +163,49 @@ pub unsafe fn with_instance(
     body: impl FnOnce(&mut dyn DynInstance) -> CallResult<Fmi2Status>,
 ) -> Fmi2Status {
     // SAFETY: forwarded contract.
-    let Some(handle) = (unsafe { handle(c) }) else {
-        eprintln!("fmu-glue: {}: the fmi2Component is NULL or not an instance of this FMU", call.name());
-        return Fmi2Status::Error;
-    };
+    let Some(handle) = (unsafe { handle(c) }) else { return not_an_instance(call) };
     let instance: &mut dyn DynInstance = handle.instance.as_mut();
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         let mut describe = Some(describe);
-        instance.begin(call, &mut || format!("{}({})", call.name(), describe.take().map(|d| d()).unwrap_or_default()))?;
-        body(&mut *instance)
+        let result = instance
+            .begin(call, &mut || format!("{}({})", call.name(), describe.take().map(|d| d()).unwrap_or_default()))
+            .and_then(|()| body(&mut *instance));
+        instance.end(call, result)
     }));
+    conclude(instance, call, outcome)
+}
+
+/// [`with_instance`] for the calls of every communication point ([`Hot`]): the same checks, logging and
+/// panic catching, with the call itself, its state-machine check and its status in one virtual call.
+///
+/// # Safety
+/// As [`handle`].
+#[inline]
+pub unsafe fn with_hot(c: Fmi2Component, describe: impl FnOnce() -> String, op: Hot<'_>) -> Fmi2Status {
+    let call = op.call();
+    // SAFETY: forwarded contract.
+    let Some(handle) = (unsafe { handle(c) }) else { return not_an_instance(call) };
+    let instance: &mut dyn DynInstance = handle.instance.as_mut();
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        let mut describe = Some(describe);
+        instance.hot(&mut || format!("{}({})", call.name(), describe.take().map(|d| d()).unwrap_or_default()), op)
+    }));
+    conclude(instance, call, outcome)
+}
+
+#[cold]
+fn not_an_instance(call: Call) -> Fmi2Status {
+    eprintln!("fmu-glue: {}: the fmi2Component is NULL or not an instance of this FMU", call.name());
+    Fmi2Status::Error
+}
+
+/// The status of a guarded call, from its outcome: a panic makes it fmi2Fatal; queued messages go out.
+#[inline]
+fn conclude(instance: &mut dyn DynInstance, call: Call, outcome: std::thread::Result<(Fmi2Status, bool)>) -> Fmi2Status {
     let status = match outcome {
-        Ok(result) => match instance.end(call, result) {
-            // The usual call: nothing to say, no queue to move.
-            (status, false) => return status,
-            (status, true) => status,
-        },
+        // The usual call: nothing to say, no queue to move.
+        Ok((status, false)) => return status,
+        Ok((status, true)) => status,
         Err(payload) => {
             let what = panic_message(payload.as_ref());
             instance.fatal(call, &what)
