@@ -86,8 +86,10 @@ pub trait DynInstance {
     /// (the usual one) moves no queue.
     fn end(&mut self, call: Call, result: CallResult<Fmi2Status>) -> (Fmi2Status, bool);
     /// A [`Hot`] call from start to end: [`DynInstance::begin`], the call, [`DynInstance::end`] (the
-    /// per-call cost of the C ABI was mostly these three virtual calls and their frames).
-    fn hot(&mut self, describe: &mut dyn FnMut() -> String, op: Hot<'_>) -> (Fmi2Status, bool);
+    /// per-call cost of the C ABI was mostly these three virtual calls and their frames). By reference:
+    /// a copy of the arguments into the call read them back before their stores had landed (a stall of
+    /// the store buffer on every call).
+    fn hot(&mut self, describe: &mut dyn FnMut() -> String, op: &mut Hot<'_>) -> (Fmi2Status, bool);
 }
 
 impl<M: Model> DynInstance for Instance<M> {
@@ -178,15 +180,16 @@ impl<M: Model> DynInstance for Instance<M> {
         let status = Instance::finish(self, call, result);
         (status, Instance::logger(self).has_messages())
     }
-    fn hot(&mut self, describe: &mut dyn FnMut() -> String, op: Hot<'_>) -> (Fmi2Status, bool) {
+    fn hot(&mut self, describe: &mut dyn FnMut() -> String, op: &mut Hot<'_>) -> (Fmi2Status, bool) {
         let call = op.call();
         Instance::log_call(self, describe);
         let result = Instance::check(self, call).and_then(|()| match op {
-            Hot::GetReal(args) => args.and_then(|(vrs, out)| Instance::get_real(self, vrs, out)),
-            Hot::GetInteger(args) => args.and_then(|(vrs, out)| Instance::get_integer(self, vrs, out)),
-            Hot::SetReal(args) => args.and_then(|(vrs, values)| Instance::set_real(self, vrs, values)),
-            Hot::SetInteger(args) => args.and_then(|(vrs, values)| Instance::set_integer(self, vrs, values)),
-            Hot::DoStep { t, h } => Instance::do_step(self, t, h),
+            Hot::GetReal(Ok((vrs, out))) => Instance::get_real(self, vrs, out),
+            Hot::GetInteger(Ok((vrs, out))) => Instance::get_integer(self, vrs, out),
+            Hot::SetReal(Ok((vrs, values))) => Instance::set_real(self, vrs, values),
+            Hot::SetInteger(Ok((vrs, values))) => Instance::set_integer(self, vrs, values),
+            Hot::GetReal(Err(e)) | Hot::GetInteger(Err(e)) | Hot::SetReal(Err(e)) | Hot::SetInteger(Err(e)) => Err(e.clone()),
+            Hot::DoStep { t, h } => Instance::do_step(self, *t, *h),
         });
         let status = Instance::finish(self, call, result.map(|()| Fmi2Status::Ok));
         (status, Instance::logger(self).has_messages())

@@ -167,36 +167,48 @@ impl<M: Model> Instance<M> {
     }
 
     /// The state machine: is `call` allowed now?
+    #[inline]
     pub fn check(&self, call: Call) -> CallResult {
         if call.is_allowed(self.mode) {
             Ok(())
         } else {
-            let allowed: Vec<_> = call.allowed_in().iter().map(|m| m.name()).collect();
-            Err(FmuError::refused(format!(
-                "{}: illegal call sequence: not allowed in state {} (allowed in: {})",
-                call.name(),
-                self.mode.name(),
-                if allowed.is_empty() { "none: this FMU never enters stepInProgress".to_string() } else { allowed.join(", ") }
-            )))
+            Err(self.illegal(call))
         }
     }
 
+    /// The error of a call the state machine refuses.
+    #[cold]
+    fn illegal(&self, call: Call) -> FmuError {
+        let allowed: Vec<_> = call.allowed_in().iter().map(|m| m.name()).collect();
+        FmuError::refused(format!(
+            "{}: illegal call sequence: not allowed in state {} (allowed in: {})",
+            call.name(),
+            self.mode.name(),
+            if allowed.is_empty() { "none: this FMU never enters stepInProgress".to_string() } else { allowed.join(", ") }
+        ))
+    }
+
     /// Turn the outcome of `call` into its status: log the error and move to the error state (or fatal).
+    #[inline]
     pub fn finish(&mut self, call: Call, result: CallResult<Fmi2Status>) -> Fmi2Status {
         match result {
             Ok(status) => status,
-            Err(e) => {
-                let message = if e.message.starts_with(call.name()) { e.message } else { format!("{}: {}", call.name(), e.message) };
-                let category = if e.status >= Fmi2Status::Error { Category::Error } else { Category::Warning };
-                self.logger.log(e.status, category, &message);
-                if e.status == Fmi2Status::Fatal {
-                    self.mode = Mode::Fatal;
-                } else if e.status == Fmi2Status::Error && !e.refused {
-                    self.mode = Mode::Error;
-                }
-                e.status
-            }
+            Err(e) => self.fail(call, e),
         }
+    }
+
+    /// [`Instance::finish`] of an error (out of line).
+    #[cold]
+    fn fail(&mut self, call: Call, e: FmuError) -> Fmi2Status {
+        let message = if e.message.starts_with(call.name()) { e.message } else { format!("{}: {}", call.name(), e.message) };
+        let category = if e.status >= Fmi2Status::Error { Category::Error } else { Category::Warning };
+        self.logger.log(e.status, category, &message);
+        if e.status == Fmi2Status::Fatal {
+            self.mode = Mode::Fatal;
+        } else if e.status == Fmi2Status::Error && !e.refused {
+            self.mode = Mode::Error;
+        }
+        e.status
     }
 
     /// A panic inside a call: log it and enter the fatal state.

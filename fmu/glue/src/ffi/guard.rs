@@ -126,20 +126,26 @@ pub fn release_state(state: Fmi2FmuState) -> bool {
 /// The host must not free or use the same instance on another thread during the call (FMI 2.0 2.1.4).
 #[inline]
 pub unsafe fn handle<'a>(c: Fmi2Component) -> Option<&'a mut Handle> {
-    if c.is_null() {
-        return None;
-    }
     let address = c as usize;
-    if LAST_FOUND.get() != (address, GENERATION.load(Ordering::Acquire)) {
-        let registry = registry();
-        if !registry.components.contains(&address) {
-            return None;
-        }
-        // Read under the lock: no registration or release can come between the lookup and this.
-        LAST_FOUND.set((address, GENERATION.load(Ordering::Acquire)));
+    // The thread's last instance, unchanged since (inline: every call asks); else the registry.
+    if c.is_null() || LAST_FOUND.get() != (address, GENERATION.load(Ordering::Acquire)) && !look_up(address) {
+        return None;
     }
     // SAFETY: registered, so a live Box<Handle> of ours.
     Some(unsafe { &mut *(c as *mut Handle) })
+}
+
+/// Whether `address` is a live instance (the registry, under its lock); remembered as this thread's last
+/// instance if so.
+#[cold]
+fn look_up(address: usize) -> bool {
+    let registry = registry();
+    if !registry.components.contains(&address) {
+        return false;
+    }
+    // Read under the lock: no registration or release can come between the lookup and this.
+    LAST_FOUND.set((address, GENERATION.load(Ordering::Acquire)));
+    true
 }
 
 /// The text of a panic payload.
@@ -181,14 +187,14 @@ pub unsafe fn with_instance(
 /// # Safety
 /// As [`handle`].
 #[inline]
-pub unsafe fn with_hot(c: Fmi2Component, describe: impl FnOnce() -> String, op: Hot<'_>) -> Fmi2Status {
+pub unsafe fn with_hot(c: Fmi2Component, describe: impl FnOnce() -> String, mut op: Hot<'_>) -> Fmi2Status {
     let call = op.call();
     // SAFETY: forwarded contract.
     let Some(handle) = (unsafe { handle(c) }) else { return not_an_instance(call) };
     let instance: &mut dyn DynInstance = handle.instance.as_mut();
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         let mut describe = Some(describe);
-        instance.hot(&mut || format!("{}({})", call.name(), describe.take().map(|d| d()).unwrap_or_default()), op)
+        instance.hot(&mut || format!("{}({})", call.name(), describe.take().map(|d| d()).unwrap_or_default()), &mut op)
     }));
     conclude(instance, call, outcome)
 }
@@ -202,10 +208,18 @@ fn not_an_instance(call: Call) -> Fmi2Status {
 /// The status of a guarded call, from its outcome: a panic makes it fmi2Fatal; queued messages go out.
 #[inline]
 fn conclude(instance: &mut dyn DynInstance, call: Call, outcome: std::thread::Result<(Fmi2Status, bool)>) -> Fmi2Status {
-    let status = match outcome {
+    match outcome {
         // The usual call: nothing to say, no queue to move.
-        Ok((status, false)) => return status,
-        Ok((status, true)) => status,
+        Ok((status, false)) => status,
+        other => conclude_and_deliver(instance, call, other),
+    }
+}
+
+/// [`conclude`] of a call that logged something or panicked (out of line).
+#[cold]
+fn conclude_and_deliver(instance: &mut dyn DynInstance, call: Call, outcome: std::thread::Result<(Fmi2Status, bool)>) -> Fmi2Status {
+    let status = match outcome {
+        Ok((status, _)) => status,
         Err(payload) => {
             let what = panic_message(payload.as_ref());
             instance.fatal(call, &what)
