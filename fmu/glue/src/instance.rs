@@ -275,6 +275,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2DoStep(t, h)`: check the communication point and the step, then advance the model.
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult {
         if !(h.is_finite() && h > 0.0) {
             return Err(FmuError::error(format!("communicationStepSize h = {h} s must be a finite number > 0")));
@@ -392,6 +393,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetReal`.
+    #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
         self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
@@ -404,6 +406,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetInteger` (Integers and Enumerations).
+    #[inline]
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
         self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
@@ -445,6 +448,7 @@ impl<M: Model> Instance<M> {
     /// Write `values` to `vrs` with the setter `pick` finds in each variable's slot: every variable is
     /// checked (known, of the type, settable now, `valid` value) before any is written, then the model
     /// hears of it. `invalid` names a refused value.
+    #[inline]
     fn set_values<T: Copy>(
         &mut self,
         vrs: &[u32],
@@ -477,6 +481,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetReal`: every value must be finite; all are checked before any is written.
+    #[inline]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
         fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, f64>>> {
             match a {
@@ -488,6 +493,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetInteger` (Integers and Enumerations; ranges are checked at initialization).
+    #[inline]
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
         fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, i32>>> {
             match a {

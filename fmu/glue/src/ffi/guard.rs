@@ -7,8 +7,7 @@ use std::collections::HashSet;
 use std::hash::{BuildHasherDefault, Hasher};
 use std::ffi::{c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
 use super::types::{Fmi2Component, Fmi2FmuState, Fmi2Status, Fmi2String};
@@ -54,20 +53,43 @@ impl Hasher for AddressHasher {
     }
 }
 
-/// Bumped (under the registry's lock) whenever an instance is registered or released, so that a
-/// thread's memory of the last instance it found live ([`LAST_FOUND`]) is trusted only while no
-/// instance has come or gone since.
-static GENERATION: AtomicU64 = AtomicU64::new(0);
+/// Instances found live in the registry, remembered so that the calls that follow skip its lock: a host
+/// calls one instance many times in a row (set inputs, step, get outputs), and the lock cost a third of
+/// the glue's time per `fmi2DoStep` cycle. Slot `address` ([`Found::slot`]) holds an address only
+/// while it is registered: it is written with an address just found in the registry and cleared when
+/// that address is released, both under the registry's lock, so an equal slot proves what a lookup would.
+/// Freeing an instance while it is being called is the host's error by FMI 2.0 §2.1.4 (as with the lock,
+/// which is released before the call runs). Several slots, so that hosts that call several instances
+/// (from one thread or several) keep each one's. A global cache instead of the thread-local one it
+/// replaces: a thread-local in a shared library is a call of `__tls_get_addr` on every access.
+struct Found([AtomicUsize; Found::SLOTS]);
 
-thread_local! {
-    /// `(address, generation)` of the last instance this thread found in the registry. A host calls
-    /// one instance many times in a row (set inputs, step, get outputs); taking the registry's lock for
-    /// each call cost a third of the glue's time per `fmi2DoStep` cycle (a Gauss–Seidel step of the
-    /// controller FMU through the `fmi` crate). Freeing an instance while it is being called is the host's
-    /// error by FMI 2.0 §2.1.4 (as with the lock, which is released before the call runs), so an
-    /// unchanged generation proves what a fresh lookup would.
-    static LAST_FOUND: Cell<(usize, u64)> = const { Cell::new((0, u64::MAX)) };
+impl Found {
+    const SLOTS: usize = 64;
+
+    fn slot(&self, address: usize) -> &AtomicUsize {
+        // Allocations are 16-byte aligned: drop the low bits, then spread the rest (Fibonacci hashing).
+        &self.0[((address as u64 >> 4).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 58) as usize]
+    }
+
+    /// Whether `address` is remembered as live.
+    #[inline]
+    fn contains(&self, address: usize) -> bool {
+        self.slot(address).load(Ordering::Acquire) == address
+    }
+
+    /// Remember `address`, just found in the registry (call it holding the registry's lock).
+    fn remember(&self, _registry: &Registry, address: usize) {
+        self.slot(address).store(address, Ordering::Release);
+    }
+
+    /// Forget `address`, being released (call it holding the registry's lock).
+    fn forget(&self, _registry: &Registry, address: usize) {
+        let _ = self.slot(address).compare_exchange(address, 0, Ordering::AcqRel, Ordering::Acquire);
+    }
 }
+
+static FOUND: Found = Found([const { AtomicUsize::new(0) }; Found::SLOTS]);
 
 fn registry() -> MutexGuard<'static, Registry> {
     static REGISTRY: OnceLock<Mutex<Registry>> = OnceLock::new();
@@ -81,9 +103,7 @@ impl Handle {
     /// Box a new instance, register it and hand out the pointer.
     pub fn into_component(instance: Box<dyn DynInstance>) -> Fmi2Component {
         let c = Box::into_raw(Box::new(Handle { instance })) as *mut c_void;
-        let mut registry = registry();
-        registry.components.insert(c as usize);
-        GENERATION.fetch_add(1, Ordering::AcqRel);
+        registry().components.insert(c as usize);
         c
     }
 
@@ -95,7 +115,7 @@ impl Handle {
             if !registry.components.remove(&(c as usize)) {
                 return false;
             }
-            GENERATION.fetch_add(1, Ordering::AcqRel);
+            FOUND.forget(&registry, c as usize);
         }
         // SAFETY: it was registered by into_component (a Box<Handle>) and is unregistered now, once.
         drop(unsafe { Box::from_raw(c as *mut Handle) });
@@ -127,24 +147,23 @@ pub fn release_state(state: Fmi2FmuState) -> bool {
 #[inline]
 pub unsafe fn handle<'a>(c: Fmi2Component) -> Option<&'a mut Handle> {
     let address = c as usize;
-    // The thread's last instance, unchanged since (inline: every call asks); else the registry.
-    if c.is_null() || LAST_FOUND.get() != (address, GENERATION.load(Ordering::Acquire)) && !look_up(address) {
+    // An instance found live before and not released since (inline: every call asks); else the registry.
+    if c.is_null() || !FOUND.contains(address) && !look_up(address) {
         return None;
     }
     // SAFETY: registered, so a live Box<Handle> of ours.
     Some(unsafe { &mut *(c as *mut Handle) })
 }
 
-/// Whether `address` is a live instance (the registry, under its lock); remembered as this thread's last
-/// instance if so.
+/// Whether `address` is a live instance (the registry, under its lock); remembered in [`FOUND`] if so.
 #[cold]
 fn look_up(address: usize) -> bool {
     let registry = registry();
     if !registry.components.contains(&address) {
         return false;
     }
-    // Read under the lock: no registration or release can come between the lookup and this.
-    LAST_FOUND.set((address, GENERATION.load(Ordering::Acquire)));
+    // Under the lock: no release can come between the lookup and this.
+    FOUND.remember(&registry, address);
     true
 }
 
@@ -333,6 +352,28 @@ mod tests {
         assert_eq!(again, Fmi2Status::Error, "after fmi2Fatal only fmi2FreeInstance is allowed");
         assert!(Handle::release(c));
         assert!(!Handle::release(c), "a second release of the same pointer is refused");
+    }
+
+    /// An instance found (and so remembered in FOUND) is no longer found once released, while the others
+    /// still are; a pointer that was never an instance is not found.
+    #[test]
+    fn a_released_instance_is_forgotten() {
+        let new = |name| {
+            let logger = Logger::new(None, std::ptr::null_mut(), name, false);
+            Handle::into_component(Box::new(Instance::new("guid", logger, None, Counter::default())))
+        };
+        let (a, b) = (new("a"), new("b"));
+        for _ in 0..2 {
+            assert!(unsafe { handle(a) }.is_some() && unsafe { handle(b) }.is_some());
+        }
+        assert!(Handle::release(a));
+        assert!(unsafe { handle(a) }.is_none(), "a freed instance must not be found (it was remembered)");
+        assert!(unsafe { handle(b) }.is_some());
+        let foreign = Box::into_raw(Box::new(0u64)) as Fmi2Component;
+        assert!(unsafe { handle(foreign) }.is_none());
+        drop(unsafe { Box::from_raw(foreign as *mut u64) });
+        assert!(Handle::release(b));
+        assert!(unsafe { handle(b) }.is_none());
     }
 
     #[test]
