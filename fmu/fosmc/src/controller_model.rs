@@ -131,8 +131,10 @@ fn copy_output(to: &mut ControlOutput, from: &ControlOutput) {
     fn head(to: &mut ControlOutput, from: &ControlOutput) {
         (to.tau, to.reference, to.e, to.de) = (from.tau, from.reference, from.e, from.de);
     }
-    let ControlOutput { tau: _, reference: _, e: _, de: _, s, f_hat, a_ff, trial, sample } = *from;
     head(to, from);
+    // After the call: `from` was just stored by the controller, and read at once its fields did not come
+    // from the store buffer (a 16-byte load of two 8-byte stores stalls until they land).
+    let ControlOutput { tau: _, reference: _, e: _, de: _, s, f_hat, a_ff, trial, sample } = *from;
     (to.s, to.f_hat, to.a_ff, to.trial, to.sample) = (s, f_hat, a_ff, trial, sample);
 }
 
