@@ -105,9 +105,37 @@ impl Sampler<Controller, Inputs, Option<ControlOutput>> for Running<'_> {
         let controller = self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
         // The controller's own reference: in initialization mode the parameters' may not be decoded yet.
         let external = (controller.config().reference == Reference::External).then_some(&inputs.external);
-        *out = Some(controller.sample(&inputs.measurement, external)?);
+        // Copied once, from the result where it lies into the output: moving it out of the result
+        // (`*out = Some(..?)`) took three 160-byte memcpy calls, a fifth of the glue's time per step.
+        let result = controller.sample(&inputs.measurement, external);
+        let sample = match &result {
+            Ok(sample) => sample,
+            Err(e) => return Err(ModelError(e.to_string())),
+        };
+        match out {
+            Some(slot) => copy_output(slot, sample),
+            None => *out = Some(*sample),
+        }
         Ok(())
     }
+}
+
+/// `*to = *from` without libc's memcpy: LLVM turns a copy of the whole 160-byte output (or of all its
+/// fields in a row) into a memcpy call, here its AVX-512 variant, which with the stall of the reads of
+/// the freshly stored output that follow cost about as much as the rest of `fmi2DoStep`'s glue. Copied
+/// in two parts below the size LLVM copies inline, the first out of line so that the two are not
+/// merged again. The patterns name every field, so a new one cannot be forgotten.
+#[inline]
+fn copy_output(to: &mut ControlOutput, from: &ControlOutput) {
+    #[inline(never)]
+    fn head(to: &mut ControlOutput, from: &ControlOutput) {
+        (to.tau, to.reference, to.e, to.de) = (from.tau, from.reference, from.e, from.de);
+    }
+    head(to, from);
+    // After the call: `from` was just stored by the controller, and read at once its fields did not come
+    // from the store buffer (a 16-byte load of two 8-byte stores stalls until they land).
+    let ControlOutput { tau: _, reference: _, e: _, de: _, s, f_hat, a_ff, trial, sample } = *from;
+    (to.s, to.f_hat, to.a_ff, to.trial, to.sample) = (s, f_hat, a_ff, trial, sample);
 }
 
 /// State of the controller FMU: parameters, inputs, the last outputs and the controller itself.
@@ -154,7 +182,9 @@ impl ControllerModel {
             trial: 1,
             sample: 0,
         };
-        match self.feedthrough.shown(&self.inputs()) {
+        // (Without a pending sample the inputs are not even gathered: every output read asks this.)
+        let shown = if self.feedthrough.pending().is_some() { self.feedthrough.shown(&self.inputs()) } else { None };
+        match shown {
             Some(Some(out)) => out,
             _ => self.output.as_ref().unwrap_or(&BEFORE_THE_FIRST_SAMPLE),
         }
@@ -356,6 +386,10 @@ impl Model for ControllerModel {
     }
 
     fn update_outputs(&mut self) -> Result<(), ModelError> {
+        // No input set since the step: nothing to read ahead (the usual get after fmi2DoStep).
+        if !self.feedthrough.is_fresh() {
+            return Ok(());
+        }
         let inputs = self.inputs();
         let mut running = Running { controller: &mut self.controller, config: &self.config, ints: &self.ints };
         self.feedthrough.read_ahead(&inputs, &self.output, &mut running)
@@ -382,7 +416,8 @@ impl Model for ControllerModel {
         let inputs = self.inputs();
         let mut running = Running { controller: &mut self.controller, config: &self.config, ints: &self.ints };
         self.feedthrough.commit(&inputs, &mut self.output, &mut running)?;
-        let (Some(out), Some(controller)) = (self.output, &self.controller) else {
+        // By reference: the output is 160 bytes, and copying it was a memcpy call on every step.
+        let (Some(out), Some(controller)) = (&self.output, &self.controller) else {
             return Err(ModelError("the controller was not initialized".into()));
         };
         if controller.trial() != out.trial {

@@ -15,6 +15,7 @@ use std::sync::Arc;
 
 use crate::ffi::types::Fmi2Status;
 use crate::logging::{c_string, Category, Logger};
+use crate::lookup::{Accessors, Lookup};
 use crate::model::Model;
 use crate::state_machine::{Call, Mode};
 use crate::variables::{Access, Causality, Setter, Variability, Variable};
@@ -47,8 +48,8 @@ impl FmuError {
     }
 }
 
-/// Finds the setter of type `T` in an [`Access`], if it is of that type.
-type SetterOf<M, T> = for<'a> fn(&'a Access<M>) -> Option<&'a Option<Setter<M, T>>>;
+/// Finds the setter of type `T` in a variable's [`Accessors`], if it is of that type.
+type SetterOf<M, T> = for<'a> fn(&'a Accessors<M>) -> Option<&'a Option<Setter<M, T>>>;
 
 /// What every instance method returns.
 pub type CallResult<T = ()> = Result<T, FmuError>;
@@ -64,12 +65,25 @@ pub struct Instance<M: Model> {
     pub(crate) model: M,
     /// The model's variable table (fixed for the instance's life).
     table: Arc<[Variable<M>]>,
-    /// Position in `table` of every value reference, for the lookup every get and set makes.
-    by_vr: VrIndex,
+    /// Position, type and settability of every value reference, for the check every get and set makes.
+    lookup: Lookup<M>,
     /// Where the model was instantiated from (for `fmi2Reset`).
     resources: Option<PathBuf>,
     /// Keeps the strings of the last `fmi2GetString` alive, as the standard requires.
     strings: Vec<CString>,
+}
+
+/// The error of a value that every value of its type passes (never built: Integers and Booleans have no
+/// invalid values).
+#[cold]
+fn unreachable_error() -> FmuError {
+    FmuError::error("internal error: a value of this type was refused")
+}
+
+/// The error of a non-finite value set into `v`.
+#[cold]
+fn not_finite<M>(v: &Variable<M>, value: f64) -> FmuError {
+    FmuError::error(format!("`{}` = {value} rejected: values must be finite", v.name))
 }
 
 /// Absolute time tolerance of a communication point, in units of the model's time quantum.
@@ -91,50 +105,14 @@ pub const MAX_INTERNAL_STEPS: f64 = 1e6;
 /// Whether communication point `t` matches the FMU's time `now` for a model of time quantum `quantum`:
 /// within 1e-6 quantum, or within 1e-9 of the time, but never more than a tenth of a quantum.
 pub fn same_time(t: f64, now: f64, quantum: f64) -> bool {
+    // The usual case, a master that computes t as the FMU does: equal times are the same time whatever
+    // the tolerance (it is > 0 for a quantum > 0), without working it out.
+    if t == now && t.is_finite() && quantum > 0.0 {
+        return true;
+    }
     let relative = (RELATIVE_TIME_TOLERANCE * t.abs().max(now.abs())).min(MAX_TIME_TOLERANCE * quantum);
     let tolerance = (TIME_TOLERANCE * quantum).max(relative);
     t.is_finite() && (t - now).abs() <= tolerance
-}
-
-/// Value reference → position in the variable table. Value references below [`VrIndex::DENSE`] (all of
-/// them in the tables here) are looked up in a direct array; others by binary search.
-struct VrIndex {
-    /// `dense[vr]` = position + 1, 0 for none.
-    dense: Vec<u32>,
-    /// `(vr, position)` of the value references ≥ DENSE, sorted.
-    sparse: Vec<(u32, usize)>,
-}
-
-impl VrIndex {
-    /// Value references below this are indexed directly (at most 4 × 2^16 bytes per instance).
-    const DENSE: u32 = 1 << 16;
-
-    fn new<M>(table: &[Variable<M>]) -> Self {
-        let top = table.iter().map(|v| v.vr).filter(|&vr| vr < Self::DENSE).max().map_or(0, |m| m as usize + 1);
-        let mut dense = vec![0u32; top];
-        let mut sparse = Vec::new();
-        for (i, v) in table.iter().enumerate() {
-            if v.vr < Self::DENSE {
-                dense[v.vr as usize] = i as u32 + 1;
-            } else {
-                sparse.push((v.vr, i));
-            }
-        }
-        sparse.sort_unstable();
-        VrIndex { dense, sparse }
-    }
-
-    #[inline]
-    fn get(&self, vr: u32) -> Option<usize> {
-        if vr < Self::DENSE {
-            match self.dense.get(vr as usize) {
-                Some(&p) if p > 0 => Some(p as usize - 1),
-                _ => None,
-            }
-        } else {
-            self.sparse.binary_search_by_key(&vr, |(r, _)| *r).ok().map(|i| self.sparse[i].1)
-        }
-    }
 }
 
 impl<M: Model> Instance<M> {
@@ -149,7 +127,7 @@ impl<M: Model> Instance<M> {
             start_time: 0.0,
             stop_time: None,
             model,
-            by_vr: VrIndex::new(&table),
+            lookup: Lookup::new(&table),
             table,
             resources: resources.map(Path::to_path_buf),
             strings: Vec::new(),
@@ -189,36 +167,48 @@ impl<M: Model> Instance<M> {
     }
 
     /// The state machine: is `call` allowed now?
+    #[inline]
     pub fn check(&self, call: Call) -> CallResult {
         if call.is_allowed(self.mode) {
             Ok(())
         } else {
-            let allowed: Vec<_> = call.allowed_in().iter().map(|m| m.name()).collect();
-            Err(FmuError::refused(format!(
-                "{}: illegal call sequence: not allowed in state {} (allowed in: {})",
-                call.name(),
-                self.mode.name(),
-                if allowed.is_empty() { "none: this FMU never enters stepInProgress".to_string() } else { allowed.join(", ") }
-            )))
+            Err(self.illegal(call))
         }
     }
 
+    /// The error of a call the state machine refuses.
+    #[cold]
+    fn illegal(&self, call: Call) -> FmuError {
+        let allowed: Vec<_> = call.allowed_in().iter().map(|m| m.name()).collect();
+        FmuError::refused(format!(
+            "{}: illegal call sequence: not allowed in state {} (allowed in: {})",
+            call.name(),
+            self.mode.name(),
+            if allowed.is_empty() { "none: this FMU never enters stepInProgress".to_string() } else { allowed.join(", ") }
+        ))
+    }
+
     /// Turn the outcome of `call` into its status: log the error and move to the error state (or fatal).
+    #[inline]
     pub fn finish(&mut self, call: Call, result: CallResult<Fmi2Status>) -> Fmi2Status {
         match result {
             Ok(status) => status,
-            Err(e) => {
-                let message = if e.message.starts_with(call.name()) { e.message } else { format!("{}: {}", call.name(), e.message) };
-                let category = if e.status >= Fmi2Status::Error { Category::Error } else { Category::Warning };
-                self.logger.log(e.status, category, &message);
-                if e.status == Fmi2Status::Fatal {
-                    self.mode = Mode::Fatal;
-                } else if e.status == Fmi2Status::Error && !e.refused {
-                    self.mode = Mode::Error;
-                }
-                e.status
-            }
+            Err(e) => self.fail(call, e),
         }
+    }
+
+    /// [`Instance::finish`] of an error (out of line).
+    #[cold]
+    fn fail(&mut self, call: Call, e: FmuError) -> Fmi2Status {
+        let message = if e.message.starts_with(call.name()) { e.message } else { format!("{}: {}", call.name(), e.message) };
+        let category = if e.status >= Fmi2Status::Error { Category::Error } else { Category::Warning };
+        self.logger.log(e.status, category, &message);
+        if e.status == Fmi2Status::Fatal {
+            self.mode = Mode::Fatal;
+        } else if e.status == Fmi2Status::Error && !e.refused {
+            self.mode = Mode::Error;
+        }
+        e.status
     }
 
     /// A panic inside a call: log it and enter the fatal state.
@@ -272,7 +262,7 @@ impl<M: Model> Instance<M> {
     pub fn reset(&mut self) -> CallResult {
         self.model = M::instantiate(self.resources.as_deref()).map_err(|e| FmuError::error(e.0))?;
         self.table = self.model.variables();
-        self.by_vr = VrIndex::new(&self.table);
+        self.lookup = Lookup::new(&self.table);
         self.start_time = 0.0;
         self.stop_time = None;
         self.mode = Mode::Instantiated;
@@ -285,6 +275,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2DoStep(t, h)`: check the communication point and the step, then advance the model.
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult {
         if !(h.is_finite() && h > 0.0) {
             return Err(FmuError::error(format!("communicationStepSize h = {h} s must be a finite number > 0")));
@@ -323,19 +314,18 @@ impl<M: Model> Instance<M> {
         result.map_err(|e| FmuError::error(format!("at t = {t} s: {}", e.0)))
     }
 
-    /// Position of value reference `vr` in the table.
-    #[inline]
-    fn position(&self, vr: u32) -> CallResult<usize> {
-        self.by_vr.get(vr).ok_or_else(|| {
-            FmuError::error(format!("unknown value reference {vr} (not in the modelDescription.xml of {})", self.model.info().identifier))
-        })
-    }
-
-    #[inline]
+    /// The variable of value reference `vr`, or the error naming it (the slow path: messages).
     fn variable(&self, vr: u32) -> CallResult<&Variable<M>> {
-        Ok(&self.table[self.position(vr)?])
+        match self.lookup.get(vr) {
+            Some(slot) => Ok(&self.table[slot.position as usize]),
+            None => Err(FmuError::error(format!(
+                "unknown value reference {vr} (not in the modelDescription.xml of {})",
+                self.model.info().identifier
+            ))),
+        }
     }
 
+    #[cold]
     fn wrong_type(v: &Variable<M>, wanted: &str) -> FmuError {
         FmuError::error(format!(
             "value reference {} (`{}`) is of type {}, not {wanted}{}",
@@ -346,8 +336,18 @@ impl<M: Model> Instance<M> {
         ))
     }
 
-    /// Whether `v` may be set now (FMI 2.0 section 4.2.4): parameters until initialization ends, inputs
-    /// always, nothing else ever.
+    /// Why `vr` cannot be read as a `type_name`: unknown, or of another type.
+    #[cold]
+    fn refuse_get(&self, vr: u32, type_name: &str) -> FmuError {
+        match self.variable(vr) {
+            Ok(v) => Self::wrong_type(v, type_name),
+            Err(e) => e,
+        }
+    }
+
+    /// Why `v` may not be set now (FMI 2.0 section 4.2.4): parameters until initialization ends, inputs
+    /// always, nothing else ever. `Ok` if it may (the slot's `settable_in` says the same, in one bit).
+    #[cold]
     fn check_settable(&self, v: &Variable<M>) -> CallResult {
         match v.causality {
             Causality::Input => Ok(()),
@@ -367,7 +367,24 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// Why `vr` may not be set as a `type_name` now: unknown, of another type (`pick` finds no setter of
+    /// that type), or not settable in this state (the error of the first check that fails, as each set
+    /// reports it).
+    #[cold]
+    fn refuse_set<T>(&self, vr: u32, type_name: &str, pick: SetterOf<M, T>) -> FmuError {
+        let v = match self.variable(vr) {
+            Ok(v) => v,
+            Err(e) => return e,
+        };
+        if self.lookup.get(vr).is_some_and(|s| pick(&s.access).is_none()) {
+            return Self::wrong_type(v, type_name);
+        }
+        // The slot's bits are check_settable's rules, so this is its error.
+        self.check_settable(v).err().unwrap_or_else(|| FmuError::error(format!("`{}` cannot be set now", v.name)))
+    }
+
     /// Let the model bring feedthrough outputs up to date before a read ([`Model::update_outputs`]).
+    #[inline]
     fn prepare_read(&mut self) -> CallResult {
         if matches!(self.mode, Mode::InitializationMode | Mode::StepComplete) {
             self.model.update_outputs().map_err(|e| FmuError::error(e.0))?;
@@ -376,26 +393,26 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetReal`.
+    #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
         self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            let v = self.variable(*vr)?;
-            match &v.access {
-                Access::Real { get, .. } => *slot = get(&self.model),
-                _ => return Err(Self::wrong_type(v, "Real")),
+            match self.lookup.get(*vr).map(|s| &s.access) {
+                Some(Accessors::Real(get, _)) => *slot = get(&self.model),
+                _ => return Err(self.refuse_get(*vr, "Real")),
             }
         }
         Ok(())
     }
 
     /// `fmi2GetInteger` (Integers and Enumerations).
+    #[inline]
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
         self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            let v = self.variable(*vr)?;
-            match &v.access {
-                Access::Integer { get, .. } | Access::Enumeration { get, .. } => *slot = get(&self.model),
-                _ => return Err(Self::wrong_type(v, "Integer")),
+            match self.lookup.get(*vr).map(|s| &s.access) {
+                Some(Accessors::Integer(get, _)) => *slot = get(&self.model),
+                _ => return Err(self.refuse_get(*vr, "Integer")),
             }
         }
         Ok(())
@@ -405,10 +422,9 @@ impl<M: Model> Instance<M> {
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult {
         self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            let v = self.variable(*vr)?;
-            match &v.access {
-                Access::Boolean { get, .. } => *slot = get(&self.model),
-                _ => return Err(Self::wrong_type(v, "Boolean")),
+            match self.lookup.get(*vr).map(|s| &s.access) {
+                Some(Accessors::Boolean(get, _)) => *slot = get(&self.model),
+                _ => return Err(self.refuse_get(*vr, "Boolean")),
             }
         }
         Ok(())
@@ -429,29 +445,32 @@ impl<M: Model> Instance<M> {
         Ok(self.strings.iter().map(|s| s.as_ptr()).collect())
     }
 
-    /// Write `values` to `vrs` with the setter `pick` finds in each variable: every variable is checked
-    /// (type, settable now, `check` on the value) before any is written, then the model hears of it.
+    /// Write `values` to `vrs` with the setter `pick` finds in each variable's slot: every variable is
+    /// checked (known, of the type, settable now, `valid` value) before any is written, then the model
+    /// hears of it. `invalid` names a refused value.
+    #[inline]
     fn set_values<T: Copy>(
         &mut self,
         vrs: &[u32],
         values: &[T],
         type_name: &str,
         pick: SetterOf<M, T>,
-        check: impl Fn(&Variable<M>, T) -> CallResult,
+        (valid, invalid): (fn(T) -> bool, fn(&Variable<M>, T) -> FmuError),
     ) -> CallResult {
-        // Check every value first (no allocation: the second pass looks the positions up again).
+        // Check every value first (no allocation: the second pass looks the slots up again).
         for (vr, value) in vrs.iter().zip(values) {
-            let v = self.variable(*vr)?;
-            let Some(set) = pick(&v.access) else { return Err(Self::wrong_type(v, type_name)) };
-            self.check_settable(v)?;
-            check(v, *value)?;
-            debug_assert!(set.is_some(), "check_table: settable variables have setters");
+            match self.lookup.get(*vr) {
+                Some(slot) if slot.settable_in(self.mode) && pick(&slot.access).is_some() => {
+                    if !valid(*value) {
+                        return Err(invalid(&self.table[slot.position as usize], *value));
+                    }
+                }
+                _ => return Err(self.refuse_set(*vr, type_name, pick)),
+            }
         }
-        // The table and the model are separate fields, so both can be borrowed at once (an Arc clone of
-        // the table here cost two atomic operations per call).
+        // The slots and the model are separate fields, so both can be borrowed at once.
         for (vr, value) in vrs.iter().zip(values) {
-            let index = self.by_vr.get(*vr).ok_or_else(|| FmuError::error(format!("unknown value reference {vr}")))?;
-            if let Some(set) = pick(&self.table[index].access).and_then(Option::as_ref) {
+            if let Some(set) = self.lookup.get(*vr).and_then(|s| pick(&s.access)).and_then(Option::as_ref) {
                 set(&mut self.model, *value);
             }
         }
@@ -462,42 +481,38 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetReal`: every value must be finite; all are checked before any is written.
+    #[inline]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
-        fn pick<M>(a: &Access<M>) -> Option<&Option<Setter<M, f64>>> {
+        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, f64>>> {
             match a {
-                Access::Real { set, .. } => Some(set),
+                Accessors::Real(_, set) => Some(set),
                 _ => None,
             }
         }
-        self.set_values(vrs, values, "Real", pick::<M>, |v, value: f64| {
-            if value.is_finite() {
-                Ok(())
-            } else {
-                Err(FmuError::error(format!("`{}` = {value} rejected: values must be finite", v.name)))
-            }
-        })
+        self.set_values(vrs, values, "Real", pick::<M>, (f64::is_finite, not_finite))
     }
 
     /// `fmi2SetInteger` (Integers and Enumerations; ranges are checked at initialization).
+    #[inline]
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
-        fn pick<M>(a: &Access<M>) -> Option<&Option<Setter<M, i32>>> {
+        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, i32>>> {
             match a {
-                Access::Integer { set, .. } | Access::Enumeration { set, .. } => Some(set),
+                Accessors::Integer(_, set) => Some(set),
                 _ => None,
             }
         }
-        self.set_values(vrs, values, "Integer", pick::<M>, |_, _| Ok(()))
+        self.set_values(vrs, values, "Integer", pick::<M>, (|_| true, |_, _| unreachable_error()))
     }
 
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
-        fn pick<M>(a: &Access<M>) -> Option<&Option<Setter<M, bool>>> {
+        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, bool>>> {
             match a {
-                Access::Boolean { set, .. } => Some(set),
+                Accessors::Boolean(_, set) => Some(set),
                 _ => None,
             }
         }
-        self.set_values(vrs, values, "Boolean", pick::<M>, |_, _| Ok(()))
+        self.set_values(vrs, values, "Boolean", pick::<M>, (|_| true, |_, _| unreachable_error()))
     }
 
     /// `fmi2SetString`: no String variable is settable, so this only reports why.
