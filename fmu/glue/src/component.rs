@@ -180,6 +180,9 @@ impl<M: Model> DynInstance for Instance<M> {
         let status = Instance::finish(self, call, result);
         (status, Instance::logger(self).has_messages())
     }
+    /// `Instance::get_real`, `set_real` (its `set_values`) and `do_step` are `#[inline(always)]` so that
+    /// they inline here: LLVM kept them out of line (one frame more per hot call, its six saved registers
+    /// and its result through memory).
     fn hot(&mut self, describe: &mut dyn FnMut() -> String, op: &mut Hot<'_>) -> (Fmi2Status, bool) {
         let call = op.call();
         Instance::log_call(self, describe);

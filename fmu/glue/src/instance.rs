@@ -15,14 +15,21 @@ use std::sync::Arc;
 
 use crate::ffi::types::Fmi2Status;
 use crate::logging::{c_string, Category, Logger};
-use crate::lookup::{Accessors, Lookup};
+use crate::lookup::{Accessors, Lookup, Set};
 use crate::model::Model;
 use crate::state_machine::{Call, Mode};
-use crate::variables::{Access, Causality, Setter, Variability, Variable};
+use crate::variables::{Access, Causality, Variability, Variable};
 
-/// A failed call: the status to return and the message for the host.
+/// A failed call: the status to return and the message for the host ([`Failure`], boxed). One pointer, so
+/// that a [`CallResult`] comes back in registers: a result of the unboxed 40 bytes was written to memory by
+/// every callee and read back by its caller at each of the hot calls' steps (state machine, get/set,
+/// step).
 #[derive(Debug, Clone, PartialEq)]
-pub struct FmuError {
+pub struct FmuError(Box<Failure>);
+
+/// What an [`FmuError`] says (its fields are read through it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
     /// `fmi2Error`, `fmi2Discard` or `fmi2Fatal`.
     pub status: Fmi2Status,
     /// Why (logged under `logStatusError`, or `logStatusWarning` for a discard).
@@ -31,25 +38,42 @@ pub struct FmuError {
     pub refused: bool,
 }
 
+impl std::ops::Deref for FmuError {
+    type Target = Failure;
+    fn deref(&self) -> &Failure {
+        &self.0
+    }
+}
+
 impl FmuError {
+    #[cold]
+    fn new(status: Fmi2Status, message: String, refused: bool) -> Self {
+        FmuError(Box::new(Failure { status, message, refused }))
+    }
+
     /// `fmi2Error`; the instance enters the error state.
     pub fn error(message: impl Into<String>) -> Self {
-        FmuError { status: Fmi2Status::Error, message: message.into(), refused: false }
+        Self::new(Fmi2Status::Error, message.into(), false)
     }
 
     /// `fmi2Error` for a call that was refused outright (wrong state, unsupported function).
     pub fn refused(message: impl Into<String>) -> Self {
-        FmuError { status: Fmi2Status::Error, message: message.into(), refused: true }
+        Self::new(Fmi2Status::Error, message.into(), true)
     }
 
     /// `fmi2Discard`: the information asked for is not available (status queries).
     pub fn discard(message: impl Into<String>) -> Self {
-        FmuError { status: Fmi2Status::Discard, message: message.into(), refused: true }
+        Self::new(Fmi2Status::Discard, message.into(), true)
+    }
+
+    /// What it says, unboxed.
+    pub fn into_failure(self) -> Failure {
+        *self.0
     }
 }
 
 /// Finds the setter of type `T` in a variable's [`Accessors`], if it is of that type.
-type SetterOf<M, T> = for<'a> fn(&'a Accessors<M>) -> Option<&'a Option<Setter<M, T>>>;
+type SetterOf<M, T> = for<'a> fn(&'a Accessors<M>) -> Option<&'a Option<Set<M, T>>>;
 
 /// What every instance method returns.
 pub type CallResult<T = ()> = Result<T, FmuError>;
@@ -200,6 +224,7 @@ impl<M: Model> Instance<M> {
     /// [`Instance::finish`] of an error (out of line).
     #[cold]
     fn fail(&mut self, call: Call, e: FmuError) -> Fmi2Status {
+        let e = e.into_failure();
         let message = if e.message.starts_with(call.name()) { e.message } else { format!("{}: {}", call.name(), e.message) };
         let category = if e.status >= Fmi2Status::Error { Category::Error } else { Category::Warning };
         self.logger.log(e.status, category, &message);
@@ -275,7 +300,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2DoStep(t, h)`: check the communication point and the step, then advance the model.
-    #[inline]
+    #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult {
         if !(h.is_finite() && h > 0.0) {
             return Err(FmuError::error(format!("communicationStepSize h = {h} s must be a finite number > 0")));
@@ -384,7 +409,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// Let the model bring feedthrough outputs up to date before a read ([`Model::update_outputs`]).
-    #[inline]
+    #[inline(always)]
     fn prepare_read(&mut self) -> CallResult {
         if matches!(self.mode, Mode::InitializationMode | Mode::StepComplete) {
             self.model.update_outputs().map_err(|e| FmuError::error(e.0))?;
@@ -393,12 +418,12 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetReal`.
-    #[inline]
+    #[inline(always)]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
         self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             match self.lookup.get(*vr).map(|s| &s.access) {
-                Some(Accessors::Real(get, _)) => *slot = get(&self.model),
+                Some(Accessors::Real(get, _)) => *slot = get.call(&self.model),
                 _ => return Err(self.refuse_get(*vr, "Real")),
             }
         }
@@ -411,7 +436,7 @@ impl<M: Model> Instance<M> {
         self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             match self.lookup.get(*vr).map(|s| &s.access) {
-                Some(Accessors::Integer(get, _)) => *slot = get(&self.model),
+                Some(Accessors::Integer(get, _)) => *slot = get.call(&self.model),
                 _ => return Err(self.refuse_get(*vr, "Integer")),
             }
         }
@@ -423,7 +448,7 @@ impl<M: Model> Instance<M> {
         self.prepare_read()?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             match self.lookup.get(*vr).map(|s| &s.access) {
-                Some(Accessors::Boolean(get, _)) => *slot = get(&self.model),
+                Some(Accessors::Boolean(get, _)) => *slot = get.call(&self.model),
                 _ => return Err(self.refuse_get(*vr, "Boolean")),
             }
         }
@@ -448,7 +473,7 @@ impl<M: Model> Instance<M> {
     /// Write `values` to `vrs` with the setter `pick` finds in each variable's slot: every variable is
     /// checked (known, of the type, settable now, `valid` value) before any is written, then the model
     /// hears of it. `invalid` names a refused value.
-    #[inline]
+    #[inline(always)]
     fn set_values<T: Copy>(
         &mut self,
         vrs: &[u32],
@@ -471,7 +496,7 @@ impl<M: Model> Instance<M> {
         // The slots and the model are separate fields, so both can be borrowed at once.
         for (vr, value) in vrs.iter().zip(values) {
             if let Some(set) = self.lookup.get(*vr).and_then(|s| pick(&s.access)).and_then(Option::as_ref) {
-                set(&mut self.model, *value);
+                set.call(&mut self.model, *value);
             }
         }
         if !vrs.is_empty() {
@@ -481,9 +506,9 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetReal`: every value must be finite; all are checked before any is written.
-    #[inline]
+    #[inline(always)]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
-        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, f64>>> {
+        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Set<M, f64>>> {
             match a {
                 Accessors::Real(_, set) => Some(set),
                 _ => None,
@@ -495,7 +520,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetInteger` (Integers and Enumerations; ranges are checked at initialization).
     #[inline]
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
-        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, i32>>> {
+        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Set<M, i32>>> {
             match a {
                 Accessors::Integer(_, set) => Some(set),
                 _ => None,
@@ -506,7 +531,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
-        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, bool>>> {
+        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Set<M, bool>>> {
             match a {
                 Accessors::Boolean(_, set) => Some(set),
                 _ => None,

@@ -34,9 +34,9 @@ pub mod variables;
 
 pub use component::{DynInstance, Served};
 pub use feedthrough::{Feedthrough, Pending, SameBits, Sampler};
-pub use instance::{FmuError, Instance};
+pub use instance::{Failure, FmuError, Instance};
 pub use model::{Model, ModelError, ModelInfo};
-pub use variables::{Access, Causality, EnumType, Initial, Variability, Variable};
+pub use variables::{Access, Causality, EnumType, Initial, RealFns, Variability, Variable};
 
 /// Export the standard unprefixed FMI 2.0 Co-Simulation functions from the cdylib that invokes it,
 /// serving the listed model types (each picked by its GUID at `fmi2Instantiate`):
