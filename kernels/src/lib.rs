@@ -8,9 +8,9 @@
 //! own), so the results are bit-identical whatever the CPU; only the vector width changes.
 //!
 //! They live in a crate of their own because of one `unsafe`: calling a `#[target_feature]` function, each
-//! call guarded by `is_x86_feature_detected!` for exactly those features (AVX-512F or AVX2, each with FMA). The control library itself
-//! forbids `unsafe` (`#![forbid(unsafe_code)]`); the project's `unsafe` lives in the FFI layers and here,
-//! where it can be audited in one page. It is worth it for the paired
+//! call guarded by `is_x86_feature_detected!` for exactly those features (AVX-512F or AVX2, each with
+//! FMA). The control library itself forbids `unsafe` (`#![forbid(unsafe_code)]`); the project's `unsafe`
+//! lives in the FFI layers and here, where it can be audited in one page. It is worth it for the paired
 //! direct sums: a controller sample of FISMSC took 1.75 µs with AVX-512 against 3.5 µs with SSE2
 //! (fastest of three criterion rounds side by side); the exponential modes gain nothing measurable. A CPU
 //! without FMA (x86-64 before 2013) runs the far sums through libm's software `fma`: the same bits, several

@@ -33,12 +33,12 @@ pub fn grunwald_letnikov_offline(alpha: f64, dt: f64, x: &[f64]) -> Vec<f64> {
 /// **Full memory is summed in blocks** of [`BLOCK`] samples. For sample `k` of the block that starts at
 /// sample `m`, `Σ_{j=0..k} w_j x_{k-j}` is the direct sum over the block's samples `m..=k` (at most
 /// [`BLOCK`] lags) plus the block's far sum `Σ_{i<m} w_{k-i} x_i`, which is computed for all the block's
-/// samples at once at its first sample (`fosmc_kernels::far_sums`). The far sums are the same products
-/// as the per-sample direct sum, but one pass over the history serves 64 samples, so the history and the
-/// weights are read once per block instead of once per sample: the operator is about 3× faster on
-/// `reproduce`'s 5000-sample trials, where the per-sample sums were bound by the L2 bandwidth. The order
-/// of the additions differs from a single dot product (within rounding: ~1e-16 · Σ|w x|); the first block
-/// (`k < 64`) is summed exactly as before. The far sums derive from the history, so they are not
+/// samples at once at its first sample (`fosmc_kernels::far_sums`). The far sums are the per-sample
+/// direct sum's products (as fused multiply-adds), but one pass over the history serves 64 samples, so the
+/// history and the weights are read once per block instead of once per sample: one operator sample costs
+/// 0.13–0.2× what it did at 1e3–1e5 samples of history (criterion, side by side), where the per-sample
+/// sums were bound by the L2 bandwidth. The order of the additions differs from a single dot product
+/// (within rounding: ~1e-16 · Σ|w x|); the first block (`k < 64`) is summed exactly as before. The far sums derive from the history, so they are not
 /// serialised: a restored operator recomputes them, bit for bit, at its next sample.
 ///
 /// A window (short memory) keeps the per-sample direct sum: its far part slides with every sample.
