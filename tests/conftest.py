@@ -274,14 +274,14 @@ def arm_experiment() -> Path:
 
 
 def fmpy_container(out: Path, controller: Path, plant: Path, stop: float, controller_parameters=(), *,
-                   measured=None, torques=None, outputs=None, plant_parameters=()) -> Path:
+                   measured=None, torques=None, outputs=None, plant_parameters=(), step: float = DT) -> Path:
     """fmpy's container FMU (default settings) of `plant` and `controller`: connections plant → controller
     (`measured`, pairs (plant output, controller input); default q1, q2, dq1, dq2) first, then controller →
     plant (`torques`, pairs (controller output, plant input); default tau1, tau2); container outputs
     `outputs`, pairs ("plant" or "controller", variable) exposed under the variable's name (default q1, q2
     of the plant and tau1, tau2 of the controller); each `(name, start)` of `controller_parameters` exposed
     as an Integer parameter of the controller, each `(name, start)` of `plant_parameters` as a Real
-    parameter of the plant. Two workarounds of fmpy 0.3.32's builder: it writes the FMI 2 type `Real`,
+    parameter of the plant; the container steps its components at `step`. Two workarounds of fmpy 0.3.32's builder: it writes the FMI 2 type `Real`,
     which its own runtime refuses (it wants `Float64`), and its runtime reserves value reference 0 for
     time, so `time` is declared first."""
     import tempfile
@@ -297,8 +297,8 @@ def fmpy_container(out: Path, controller: Path, plant: Path, stop: float, contro
     ctrl = Component(name="controller", filename=controller, modelDescription=cmd)
     arm = Component(name="plant", filename=plant, modelDescription=pmd)
     md = ModelDescription(fmiVersion="2.0", modelName=out.stem, instantiationToken=f"{{{uuid.uuid4()}}}")
-    md.coSimulation = CoSimulation(modelIdentifier="container_fmu", fixedInternalStepSize=DT)
-    md.defaultExperiment = DefaultExperiment(startTime=0.0, stopTime=stop, stepSize=DT)
+    md.coSimulation = CoSimulation(modelIdentifier="container_fmu", fixedInternalStepSize=step)
+    md.defaultExperiment = DefaultExperiment(startTime=0.0, stopTime=stop, stepSize=step)
     variables = [ModelVariable(name="time", type="Real", causality="independent", variability="continuous")]
     mappings = {}
 

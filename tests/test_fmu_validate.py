@@ -30,7 +30,7 @@ def test_model_description_announces_the_spec(descriptions):
         cs = md.coSimulation
         assert md.fmiVersion == "2.0"
         assert cs.modelIdentifier == f"fosmc_{kind}"
-        assert cs.canHandleVariableCommunicationStepSize is False
+        assert cs.canHandleVariableCommunicationStepSize is True
         assert cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
         assert cs.canNotUseMemoryManagementFunctions
         units = {u.name: u.baseUnit for u in md.unitDefinitions}

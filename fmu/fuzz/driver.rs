@@ -434,11 +434,9 @@ impl Fuzz {
                 let mut st: Fmi2FmuState = null_mut();
                 let s = unsafe { crate::fmu::fmi2GetFMUstate(c, &mut st) };
                 self.expect(s, Fmi2Status::Ok, "fmi2GetFMUstate");
+                // A read of the outputs that fails (extreme values make the sample due here non-finite) is
+                // refused: the mode stays, and reads of everything but the outputs keep working.
                 let outputs = if readable { self.outputs(i) } else { None };
-                if readable && outputs.is_none() {
-                    // A read that failed (extreme values) put it into the error state.
-                    self.after_error(i, false);
-                }
                 let l = &mut self.live[i];
                 let reals = l.reals.clone();
                 l.states.push((st, mode, l.steps, outputs, l.tainted, reals));

@@ -19,16 +19,24 @@ pub struct PlantConfig {
     pub disturbance: Disturbance,
     /// State at the start of every trial.
     pub initial_state: ArmState,
+    /// RK4 steps per controller sample (1): `m` steps of `sample_time / m` with the torque held over
+    /// the sample, what a co-simulation master stepping at `sample_time / m` gives the plant FMU.
+    pub substeps: usize,
 }
 
 impl Default for PlantConfig {
     fn default() -> Self {
-        PlantConfig { arm: ArmParameters::default(), disturbance: Disturbance::default(), initial_state: ArmState::tracking_start() }
+        PlantConfig {
+            arm: ArmParameters::default(),
+            disturbance: Disturbance::default(),
+            initial_state: ArmState::tracking_start(),
+            substeps: 1,
+        }
     }
 }
 
 /// A whole experiment: controller, plant and number of trials. The plant is stepped by RK4 at the
-/// controller's sample time, one step per sample.
+/// controller's sample time, one step per sample (or `plant.substeps` steps per sample).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ExperimentConfig {
@@ -76,6 +84,9 @@ impl ExperimentConfig {
         }
         if self.trials == 0 {
             return Err(Error::invalid("trials", self.trials, "an integer >= 1"));
+        }
+        if self.plant.substeps == 0 {
+            return Err(Error::invalid("plant.substeps", self.plant.substeps, "an integer >= 1 (RK4 steps per sample)"));
         }
         self.plant.arm.validate()?;
         self.plant.disturbance.validate()?;
@@ -125,7 +136,8 @@ pub struct Experiment {
 }
 
 impl Experiment {
-    /// Run every trial. Sample order per step: measure → controller → record → RK4 to t_(n+1).
+    /// Run every trial. Sample order per step: measure → controller → record → RK4 to t_(n+1) (in
+    /// `plant.substeps` steps with the torque held).
     pub fn run(config: &ExperimentConfig) -> Result<Experiment> {
         let mut trials = Vec::with_capacity(config.trials);
         Self::for_each_trial(config, |record| trials.push(record))?;
@@ -138,12 +150,12 @@ impl Experiment {
     pub fn for_each_trial(config: &ExperimentConfig, mut on_trial: impl FnMut(TrialRecord)) -> Result<()> {
         config.validate()?;
         let mut controller = Controller::new(config.controller.clone())?;
-        let mut plant = TwoLinkArm::new(
-            config.plant.arm,
-            config.plant.disturbance,
-            config.plant.initial_state,
-            config.controller.sample_time,
-        )?;
+        let dt = config.controller.sample_time;
+        let mut plant = TwoLinkArm::new(config.plant.arm, config.plant.disturbance, config.plant.initial_state, dt)?;
+        let substeps = config.plant.substeps;
+        // The sub-steps as a master cuts a sample interval into steps of dt/m: from j·(dt/m) over the
+        // rest of the interval's share, the last one ending on the next sample.
+        let part = dt / substeps as f64;
         let n = config.controller.samples_per_trial().expect("validated: trial_length > 0");
         for k in 1..=config.trials {
             plant.reset();
@@ -162,7 +174,15 @@ impl Experiment {
                     u: out.tau,
                     f_hat: out.f_hat,
                 });
-                plant.step(out.tau)?;
+                if substeps == 1 {
+                    plant.step(out.tau)?;
+                } else {
+                    for j in 0..substeps {
+                        let from = j as f64 * part;
+                        let last = j + 1 == substeps;
+                        plant.step_part(out.tau, from, if last { dt - from } else { part }, last)?;
+                    }
+                }
             }
             on_trial(TrialRecord { trial: k, samples });
         }

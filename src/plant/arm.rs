@@ -134,16 +134,27 @@ impl TwoLinkArm {
     /// Advance one step `dt` with the torque `u` held over it. `F(t_n)` is evaluated at the step's start
     /// and held too. A non-finite torque or resulting state is an error naming the quantity and time.
     pub fn step(&mut self, u: [f64; 2]) -> Result<ArmState> {
-        let t = self.time();
+        self.step_part(u, 0.0, self.dt, true)
+    }
+
+    /// Advance by `h` from `from` past the current sample time `t_n` (a step of a master that does not
+    /// step at `dt`: `0 <= from`, `from + h <= dt`), the torque and `F(t_n + from)` held over it. When
+    /// the step `completes` the sample interval, the time moves on to `t_(n+1)`; otherwise it stays at
+    /// `t_n` and the next part continues from `from + h`. A whole step (`from = 0`, `h = dt`) is
+    /// [`TwoLinkArm::step`] bit for bit.
+    pub fn step_part(&mut self, u: [f64; 2], from: f64, h: f64, completes: bool) -> Result<ArmState> {
+        let t = self.time() + from;
         ensure_finite("tau1", t, u[0])?;
         ensure_finite("tau2", t, u[1])?;
         let f = self.disturbance.at(t);
-        let x = rk4_step(&self.params, t, &self.state.to_array(), &[u[0] - f, u[1] - f], self.dt);
+        let x = rk4_step(&self.params, t, &self.state.to_array(), &[u[0] - f, u[1] - f], h);
         for (name, v) in ["q1", "q2", "dq1", "dq2"].iter().zip(x) {
-            ensure_finite(name, t + self.dt, v)?;
+            ensure_finite(name, t + h, v)?;
         }
         self.state = ArmState::from_array(x);
-        self.samples += 1;
+        if completes {
+            self.samples += 1;
+        }
         Ok(self.state)
     }
 }

@@ -1,14 +1,18 @@
 //! The controller FMU (`fosmc_controller`): [`fosmc::Controller`] behind the variable table of SPEC §5.
 //!
-//! One `fmi2DoStep(t, h)` is one [`fosmc::Controller::sample`] with the inputs held at `t`; its outputs
-//! hold for `[t, t + h)`. `h` must equal `sample_time`. With `trial_length = T > 0`, trial k covers
-//! `[(k-1)T, kT)`: the controller applies the learning update at each boundary by itself and evaluates
-//! its reference in trial-local time. Before the first sample the outputs hold their start values (0,
-//! and `trial` = 1).
+//! A sampled, zero-order-hold element on the grid `t_k = t_start + k·sample_time`: sample k is one
+//! [`fosmc::Controller::sample`] of the inputs at the first communication point at or after `t_k`, and
+//! its outputs hold until the next sample. A master on the grid (`h = sample_time`) takes one sample per
+//! `fmi2DoStep`; a finer one samples at the grid points it reaches and holds in between; a coarser one
+//! runs the samples its step spans on the inputs held from its start (the glue's clock decides,
+//! [`fmu_glue::clock`]). With `trial_length = T > 0`, trial k covers `[(k-1)T, kT)`: the controller
+//! applies the learning update at each boundary by itself and evaluates its reference in trial-local
+//! time. Before the first sample the outputs hold their start values (0, and `trial` = 1).
 //!
 //! **Direct feedthrough.** The torque of the sample at `t` is a function of the measurement at `t`, so
 //! the outputs follow the inputs within a communication point: once inputs were set after a step (or in
-//! initialization mode), reading an output computes the sample at `t` from the state before it (once:
+//! initialization mode) at a communication point where a sample is due, reading an output computes that
+//! sample from the state before it (once:
 //! reading again, or setting the same values again, changes nothing; setting other values recomputes it
 //! from the same state). `fmi2DoStep(t, h)` then commits that sample, computing it if no output was read.
 //! Until inputs are set again, the outputs keep the values of the last sample. A master that sets the
@@ -23,10 +27,10 @@ use serde::{Deserialize, Serialize};
 
 use fosmc::{ControlOutput, Controller, ControllerConfig, Measurement, Reference, ReferenceSample};
 
-use fmu_glue::{Access, EnumType, Feedthrough, Initial, Model, ModelError, ModelInfo, SameBits, Sampler, Variability, Variable};
+use fmu_glue::{Access, EnumType, Feedthrough, Initial, Model, ModelError, ModelInfo, SameBits, Sampler, Tick, Timing, Variability, Variable};
 
 use crate::{arm_parameters, rename_fields};
-pub use fmu_vocabulary::{FRACTIONAL_METHOD, METHOD, STEP_SIZE_TOLERANCE};
+pub use fmu_vocabulary::{FRACTIONAL_METHOD, METHOD};
 use fmu_vocabulary::{controller_fmu_name as fmu_name, reference_items, IntegerParameters};
 
 /// The items of the `reference` Integer parameter.
@@ -60,6 +64,16 @@ impl SameBits for Inputs {
     fn same_bits(&self, other: &Self) -> bool {
         self.values().same_bits(&other.values())
     }
+}
+
+/// A sample's error with the inputs it was taken from, the largest first named: a finite but absurd
+/// input (q2 = 1.8e308) gives a non-finite torque, and the message says where it came from.
+#[cold]
+fn with_inputs(e: ModelError, inputs: &Inputs) -> ModelError {
+    let values = inputs.values();
+    let (largest, value) = ALL_INPUTS.iter().zip(values).max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).expect("ten inputs");
+    let all: Vec<String> = ALL_INPUTS.iter().zip(values).map(|(n, v)| format!("{n} = {v}")).collect();
+    ModelError(format!("{} (from the inputs {}; the largest is {largest} = {value})", e.0, all.join(", ")))
 }
 
 /// The configuration the parameters give (`config` with the Integer parameters decoded), or the first
@@ -254,7 +268,7 @@ fn table() -> Vec<Variable<ControllerModel>> {
     let mut table = vec![
         // Parameters 1..: SPEC section 3.
         V::parameter(1, "method", format!("Controller (Integer, not Enumeration: every master can set it): {}", METHOD.legend()), Access::integer(|m: &ControllerModel| m.ints.method, |m: &mut ControllerModel, v| m.ints.method = v)),
-        V::parameter(2, "sample_time", "Sample time dt; every fmi2DoStep must have h = sample_time", real!(s, |m| m.config.sample_time)),
+        V::parameter(2, "sample_time", "Sample time dt: one sample at every grid point k·dt, outputs held in between (any master step)", real!(s, |m| m.config.sample_time)),
         V::parameter(3, "c1", "Surface gain c of joint 1", real!(per_s, |m| m.config.c[0])),
         V::parameter(4, "c2", "Surface gain c of joint 2", real!(per_s, |m| m.config.c[1])),
         V::parameter(5, "lambda", "lambda of the exponential reaching law", real!(rad_s2, |m| m.config.lambda)),
@@ -393,30 +407,24 @@ impl Model for ControllerModel {
         }
         let inputs = self.inputs();
         let mut running = Running { controller: &mut self.controller, config: &self.config, ints: &self.ints };
-        self.feedthrough.read_ahead(&inputs, &self.output, &mut running)
+        self.feedthrough.read_ahead(&inputs, &self.output, &mut running).map_err(|e| with_inputs(e, &inputs))
     }
 
-    fn time_quantum(&self) -> f64 {
-        self.config.sample_time
+    fn timing(&self) -> Timing {
+        Timing::Sampled { period: self.config.sample_time }
     }
 
-    fn elapsed(&self) -> f64 {
-        self.steps as f64 * self.config.sample_time
+    fn progress(state: &Self::State) -> (Timing, u64) {
+        (state.timing(), state.steps)
     }
 
-    fn do_step(&mut self, h: f64, events: &mut Vec<String>) -> Result<(), ModelError> {
-        let dt = self.config.sample_time;
-        if (h - dt).abs() > STEP_SIZE_TOLERANCE * dt {
-            return Err(ModelError(format!(
-                "communicationStepSize h = {h} s must equal the parameter sample_time = {dt} s \
-                 (one fmi2DoStep is one controller sample; canHandleVariableCommunicationStepSize = false)"
-            )));
-        }
+    fn step(&mut self, tick: Tick, events: &mut Vec<String>) -> Result<(), ModelError> {
+        let Tick::Sample { .. } = tick else { return Err(ModelError("internal error: the controller was integrated".into())) };
         // The pending sample if it was read from these inputs, else the sample taken (again) — in place
         // when nothing was read ahead (see `Running::sample`).
         let inputs = self.inputs();
         let mut running = Running { controller: &mut self.controller, config: &self.config, ints: &self.ints };
-        self.feedthrough.commit(&inputs, &mut self.output, &mut running)?;
+        self.feedthrough.commit(&inputs, &mut self.output, &mut running).map_err(|e| with_inputs(e, &inputs))?;
         // By reference: the output is 160 bytes, and copying it was a memcpy call on every step.
         let (Some(out), Some(controller)) = (&self.output, &self.controller) else {
             return Err(ModelError("the controller was not initialized".into()));

@@ -25,19 +25,32 @@ same shared library, which picks the model by the GUID (a SHA-256 of the variabl
 Value references are fixed numbers: parameters from 1, inputs from 100, outputs from 200, calculated parameters 300, \
 constants 400.
 
-- **Controller**: one `fmi2DoStep(t, h)` is one controller sample: it reads the inputs held at `t` and sets the outputs \
-for `[t, t+h)`. `h` must equal `sample_time` (relative tolerance 1e-6; `canHandleVariableCommunicationStepSize=\"false\"`). \
-With `trial_length = T > 0`, trial k covers `[(k-1)T, kT)`: the controller applies the learning update at each boundary \
+- **Time**: every FMU lives on its own grid `t_k = t_start + k·Δ` (Δ = the controller's `sample_time`, the plant's \
+`step_size`), counted by an integer, and `fmi2DoStep(t, h)` takes any `h > 0` \
+(`canHandleVariableCommunicationStepSize=\"true\"`): it advances to `t + h`, and a grid point within the time \
+tolerance of `t + h` counts as reached, so a remainder step of 1e-13 s or a master whose time drifts by a few ulps \
+never adds or drops a sample.
+- **Controller**: a sampled, zero-order-hold element. Sample k is taken at the first communication point at or after \
+`t_k`, on the inputs set there; its outputs hold until the next sample. A master step on the grid (`h = sample_time`) \
+takes one sample per `fmi2DoStep`; a finer one (0.5, 0.25, 0.1 ms) samples at the grid points it reaches and holds in \
+between; one that is no divisor (0.3 ms) samples at the first communication point after each grid point (noted once \
+under `logEvents`); a coarser one (2 ms) runs the samples its step spans on the inputs held from `t` (a \
+`logStatusWarning` once: the loop is undersampled). With `trial_length = T > 0`, trial k covers `[(k-1)T, kT)`: the controller applies the learning update at each boundary \
 by itself and evaluates its reference in trial-local time. Before the first sample the outputs hold their start values \
 (0, and `trial` = 1).
 - **Direct feedthrough** (`ModelStructure`: `tau*` depend on every input, `e*`, `de*`, `s*`, `f_hat*` on the inputs of \
-their joint): after inputs are set (in initialization mode or after a step), reading an output computes the sample at \
-`t` from the state before it; reading again or setting the same values again changes nothing, setting other values \
+their joint): at a communication point where a sample is due, once inputs are set (in initialization mode or after a \
+step), reading an output computes that sample from the state before it; reading again or setting the same values again changes nothing, setting other values \
 recomputes it from the same state. `fmi2DoStep(t, h)` commits that sample exactly once (computing it if nothing was \
-read). After the step, and until inputs are set again, the outputs keep that sample's values.
-- **Plant**: `fmi2DoStep(t, h)` integrates `h / step_size` RK4 steps (`h` a positive integer multiple of `step_size`) \
-with `tau1`, `tau2` held. With `trial_length = T > 0` it restarts from the initial state at every boundary: after the \
-step that reaches k·T the outputs are the initial state again. Before the first step the outputs are the initial state.
+read). After the step, and until the next sample, the outputs keep that sample's values; between grid points setting \
+inputs changes no output. A sample whose result is not finite (a finite but absurd input) is reported by the reads \
+of the outputs (`fmi2Error`, naming the inputs, the largest first; the instance stays usable) and by the step on \
+those inputs; reads of parameters and constants keep working.
+- **Plant**: `fmi2DoStep(t, h)` integrates over `[t, t + h]` with `tau1`, `tau2` held, in RK4 steps of at most \
+`step_size` aligned to its grid, a step that starts or ends between grid points shortened to fit: a master on the \
+grid gets the fixed-step numbers bit for bit, one at `step_size / m` the numbers of `[plant] substeps = m`. With \
+`trial_length = T > 0` it restarts from the initial state at every boundary, at the grid time k·T whatever the \
+master's steps: after the step that reaches k·T the outputs are the initial state again. Before the first step the outputs are the initial state.
 - **Masters**: any master that gives the controller q(t) before the plant reads the torque for `[t, t+dt)` runs the \
 SPEC's loop, and ten trials need no resets. Gauss–Seidel (plant outputs → controller inputs, controller \
 `fmi2DoStep(t, dt)`, `tau1`, `tau2` → plant inputs, plant `fmi2DoStep(t, dt)`) gives the native library's numbers \
@@ -52,7 +65,7 @@ avoid, 7.5e-4 rad for ismc over 10 trials (measured by the same test, which chec
 - **Checks**: every call goes through one FMI 2.0 state machine (a call in the wrong state returns `fmi2Error` with a \
 logged message and changes nothing); the GUID at `fmi2Instantiate`; `fmi2DoStep`'s communication point (the FMU's own \
 time within 1e-6 of a step or 1e-9 relative, never more than a tenth of a step, so a master that accumulates \
-`t += dt` runs 10⁷ steps and more), its step size, at most 10⁶ internal steps per call, and a defined `stopTime` \
+`t += dt` runs 10⁷ steps and more), its step size (finite, > 0, at most 10⁶ grid steps per call), and a defined `stopTime` \
 (stepping past it is `fmi2Error`); the parameters at `fmi2ExitInitializationMode` (the message names the variable, its \
 value and what is allowed; sizes are bounded, e.g. at most 10⁷ samples per trial, so no allocation can abort the host); \
 non-finite values at `fmi2SetReal`. Such an error puts the instance into the error state, left by `fmi2Reset` or \

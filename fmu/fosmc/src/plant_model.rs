@@ -1,10 +1,13 @@
 //! The plant FMU (`fosmc_plant`): the reference arm [`fosmc::TwoLinkArm`] behind a variable table.
 //!
-//! `fmi2DoStep(t, h)` integrates `h / step_size` RK4 steps (h must be a positive integer multiple of
-//! `step_size`) with the input torques held. With `trial_length = T > 0` the arm restarts from its initial
-//! state at every boundary k·T: after the step that reaches k·T the outputs are the initial state again,
-//! and the disturbance is evaluated in trial-local time. So controller FMU + plant FMU run the SPEC's
-//! trials with a plain master loop. Before the first step the outputs are the initial state.
+//! `fmi2DoStep(t, h)` integrates over `[t, t + h]` for any `h > 0` with the input torques held: RK4
+//! steps of `step_size` on the plant's grid `k·step_size`, a step that starts or ends between grid points
+//! shortened to fit (the glue cuts the step, [`fmu_glue::clock`]), so a master on the grid gets the
+//! fixed-step numbers bit for bit. With `trial_length = T > 0` the arm restarts from its initial state at
+//! every boundary k·T, at that grid point whatever the master's steps: after the step that reaches k·T
+//! the outputs are the initial state again, and the disturbance is evaluated in trial-local time. So
+//! controller FMU + plant FMU run the SPEC's trials with a plain master loop. Before the first step the
+//! outputs are the initial state.
 
 use std::path::Path;
 use std::sync::{Arc, OnceLock};
@@ -15,13 +18,9 @@ use fosmc::experiment::PlantConfig;
 use fosmc::{ArmState, ControllerConfig, TwoLinkArm};
 
 use crate::controller_model::fosmc_version;
-use fmu_glue::{Access, EnumType, Initial, Model, ModelError, ModelInfo, Variability, Variable};
+use fmu_glue::{Access, EnumType, Initial, Model, ModelError, ModelInfo, Tick, Timing, Variability, Variable};
 
 use crate::{arm_parameters, rename_fields};
-
-/// Relative tolerance on `h` being an integer multiple of `step_size` (see
-/// [`crate::controller_model::STEP_SIZE_TOLERANCE`] for why it is not 0).
-pub const STEP_MULTIPLE_TOLERANCE: f64 = 1e-6;
 
 /// State of the plant FMU.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -104,7 +103,7 @@ fn table() -> Vec<Variable<PlantModel>> {
         V::parameter(12, "q2_0", "Initial angle of joint 2", real!(rad, |m| m.config.initial_state.q[1])),
         V::parameter(13, "dq1_0", "Initial rate of joint 1", real!(rad_s, |m| m.config.initial_state.dq[0])),
         V::parameter(14, "dq2_0", "Initial rate of joint 2", real!(rad_s, |m| m.config.initial_state.dq[1])),
-        V::parameter(15, "step_size", "RK4 step; h of fmi2DoStep must be a positive integer multiple", real!(s, |m| m.step_size)),
+        V::parameter(15, "step_size", "RK4 step: the plant's grid (fmi2DoStep takes any h, cut at the grid points)", real!(s, |m| m.step_size)),
         V::parameter(16, "trial_length", "Restart from the initial state every trial_length; 0 = never", real!(s, |m| m.trial_length)),
         // Inputs 100..
         V::input(100, "tau1", "Torque of joint 1, held over the step", real!(nm, |m| m.tau[0])),
@@ -173,25 +172,19 @@ impl Model for PlantModel {
         Ok(())
     }
 
-    fn time_quantum(&self) -> f64 {
-        self.step_size
+    fn timing(&self) -> Timing {
+        Timing::Continuous { step: self.step_size }
     }
 
-    fn elapsed(&self) -> f64 {
-        self.steps as f64 * self.step_size
+    fn progress(state: &Self::State) -> (Timing, u64) {
+        (state.timing(), state.steps)
     }
 
-    fn do_step(&mut self, h: f64, events: &mut Vec<String>) -> Result<(), ModelError> {
-        let dt = self.step_size;
-        let n = (h / dt).round();
-        if n < 1.0 || (h - n * dt).abs() > STEP_MULTIPLE_TOLERANCE * dt {
-            return Err(ModelError(format!(
-                "communicationStepSize h = {h} s must be a positive integer multiple of the parameter step_size = {dt} s"
-            )));
-        }
+    fn step(&mut self, tick: Tick, events: &mut Vec<String>) -> Result<(), ModelError> {
+        let Tick::Span(span) = tick else { return Err(ModelError("internal error: the plant was sampled".into())) };
         let arm = self.arm.as_mut().ok_or_else(|| ModelError("the plant was not initialized".into()))?;
-        for _ in 0..n as u64 {
-            arm.step(self.tau)?;
+        arm.step_part(self.tau, span.from, span.h, span.completes)?;
+        if span.completes {
             self.steps += 1;
             self.step_in_trial += 1;
             if Some(self.step_in_trial) == self.steps_per_trial {

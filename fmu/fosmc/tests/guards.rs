@@ -94,8 +94,20 @@ fn fixed_parameters_cannot_change_after_initialization() {
 #[test]
 fn step_size_and_communication_point_are_checked() {
     let (ci, pi) = (controller_import(), plant_import());
+    // Any step h > 0 is taken (the FMU's own grid decides what it does); a NaN, infinite or negative
+    // one is refused, as is one of more than 10⁶ grid steps.
     let c = start_controller(&ci, "h", 1);
-    expect_error(c.do_step(0.0, 2e-3, true), "h", &["fmi2DoStep", "h = 0.002", "sample_time = 0.001"]);
+    let mut t = 0.0;
+    for h in [2e-3, 0.3e-3, 1.03e-13, 0.7e-3] {
+        c.do_step(t, h, true).unwrap_or_else(|e| panic!("h = {h} at t = {t}: {e:?}"));
+        t += h;
+    }
+    for (name, h) in [("h-nan", f64::NAN), ("h-inf", f64::INFINITY), ("h-neg", -1e-3)] {
+        let c = start_controller(&ci, name, 1);
+        expect_error(c.do_step(0.0, h, true), name, &["fmi2DoStep", "communicationStepSize", "> 0"]);
+    }
+    let c = start_controller(&ci, "h-huge", 1);
+    expect_error(c.do_step(0.0, 2e3, true), "h-huge", &["fmi2DoStep", "at most"]);
     let c = start_controller(&ci, "t", 1);
     expect_error(c.do_step(0.5, DT, true), "t", &["currentCommunicationPoint t = 0.5", "time 0 s"]);
     let c = start_controller(&ci, "h0", 1);
@@ -104,9 +116,12 @@ fn step_size_and_communication_point_are_checked() {
     let c = start_controller(&ci, "repeat", 1);
     c.do_step(0.0, DT, true).unwrap();
     expect_error(c.do_step(0.0, DT, true), "repeat", &["does not match this FMU's time 0.001 s"]);
-    // The plant takes positive integer multiples of step_size only.
+    // The plant integrates a step between its grid points, and then the communication point is where
+    // that step ended.
     let p = start_plant(&pi, "plant-h");
-    expect_error(p.do_step(0.0, 1.5e-3, true), "plant-h", &["positive integer multiple", "step_size = 0.001"]);
+    p.do_step(0.0, 1.5e-3, true).unwrap();
+    p.do_step(1.5e-3, 0.5e-3, true).unwrap();
+    expect_error(p.do_step(1e-3, 1e-3, true), "plant-h", &["does not match this FMU's time 0.002 s"]);
 }
 
 #[test]

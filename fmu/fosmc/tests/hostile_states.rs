@@ -59,9 +59,9 @@ fn edited_plant_states_are_refused_and_none_hangs() {
     let state = p.deserialize_fmu_state(&serde_json::to_vec(&v).unwrap()).expect("a consistent state is accepted");
     assert!(fmi::traits::FmiStatus::ok(p.set_fmu_state(&state)).is_ok());
     let started = std::time::Instant::now();
-    assert!(p.do_step(p_time(&v), DT, true).is_err(), "10^297 internal steps must be refused");
+    assert!(p.do_step(p_time(&v), DT, true).is_err(), "a step of 10^297 grid steps must be refused");
     assert!(started.elapsed().as_secs_f64() < 1.0);
-    assert!(last_error("hostile-plant").unwrap().contains("internal steps"));
+    assert!(last_error("hostile-plant").unwrap().contains("at most 1e6 per fmi2DoStep"));
     assert!(t > 0.0);
 }
 

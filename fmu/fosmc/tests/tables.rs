@@ -22,7 +22,7 @@ fn check<M: Model>() {
     assert_eq!(md.model_variables.variables.len(), vars.len());
     let cs = md.co_simulation.as_ref().expect("CoSimulation element");
     assert_eq!(cs.model_identifier, id);
-    assert_eq!(cs.can_handle_variable_communication_step_size, Some(false));
+    assert_eq!(cs.can_handle_variable_communication_step_size, Some(true), "any master step (the glue's clock)");
     assert_eq!((cs.can_get_and_set_fmu_state, cs.can_serialize_fmu_state), (Some(true), Some(true)));
     assert_eq!(cs.can_not_use_memory_management_functions, Some(true));
     // Every unit used is defined.

@@ -92,11 +92,19 @@ pub struct Feedthrough<C, I, O> {
     /// The sample at the current communication point, computed ahead of `fmi2DoStep`. Boxed: it holds a
     /// whole controller, and a model without one stays small.
     pending: Option<Box<Pending<C, I, O>>>,
+    /// Inputs whose sample could not be computed, and why: reading again with the same inputs reports
+    /// the same error without taking the sample again (the controller stays as it was before it).
+    #[serde(default = "none")]
+    failed: Option<Box<(I, String)>>,
+}
+
+fn none<T>() -> Option<T> {
+    None
 }
 
 impl<C, I, O> Default for Feedthrough<C, I, O> {
     fn default() -> Self {
-        Feedthrough { fresh: false, pending: None }
+        Feedthrough { fresh: false, pending: None, failed: None }
     }
 }
 
@@ -154,6 +162,11 @@ impl<C: Clone, I: SameBits + Clone, O: Clone> Feedthrough<C, I, O> {
         if !self.fresh {
             return Ok(());
         }
+        if let Some(failed) = &self.failed {
+            if failed.0.same_bits(inputs) {
+                return Err(ModelError(failed.1.clone()));
+            }
+        }
         let (before, mut out) = match self.pending.take() {
             Some(p) if p.inputs.same_bits(inputs) => {
                 self.pending = Some(p);
@@ -169,7 +182,14 @@ impl<C: Clone, I: SameBits + Clone, O: Clone> Feedthrough<C, I, O> {
                 None => return Ok(()),
             },
         };
-        sampler.sample(inputs, &mut out)?;
+        if let Err(e) = sampler.sample(inputs, &mut out) {
+            // A sample that failed half-way may have moved the controller: back to the state before it,
+            // so that the step (or other inputs) starts from there.
+            sampler.rewind(before)?;
+            self.failed = Some(Box::new((inputs.clone(), e.0.clone())));
+            return Err(e);
+        }
+        self.failed = None;
         self.pending = Some(Box::new(Pending { inputs: inputs.clone(), out, before }));
         Ok(())
     }
@@ -188,6 +208,7 @@ impl<C: Clone, I: SameBits + Clone, O: Clone> Feedthrough<C, I, O> {
             None => sampler.sample(inputs, last)?,
         }
         self.fresh = false;
+        self.failed = None;
         Ok(())
     }
 

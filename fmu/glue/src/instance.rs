@@ -13,10 +13,11 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 
+use crate::clock::{same_time, Clock, Target, Timing, MAX_GRID_STEPS};
 use crate::ffi::types::Fmi2Status;
 use crate::logging::{c_string, Category, Logger};
 use crate::lookup::{Accessors, Lookup, Set};
-use crate::model::Model;
+use crate::model::{Model, Tick};
 use crate::state_machine::{Call, Mode};
 use crate::variables::{Access, Causality, Variability, Variable};
 
@@ -75,6 +76,15 @@ impl FmuError {
 /// Finds the setter of type `T` in a variable's [`Accessors`], if it is of that type.
 type SetterOf<M, T> = for<'a> fn(&'a Accessors<M>) -> Option<&'a Option<Set<M, T>>>;
 
+/// Notes on how the master steps, each logged once per instance.
+#[derive(Debug, Clone, Copy, Default)]
+struct Notes {
+    /// A sample was taken after its grid point (a master step that is no divisor of the sample time).
+    late: bool,
+    /// A step spanned several samples (a master step longer than the sample time).
+    undersampled: bool,
+}
+
 /// What every instance method returns.
 pub type CallResult<T = ()> = Result<T, FmuError>;
 
@@ -86,6 +96,12 @@ pub struct Instance<M: Model> {
     pub(crate) start_time: f64,
     /// `stopTime` when the host defined it: stepping past it is an error (FMI 2.0, `fmi2SetupExperiment`).
     pub(crate) stop_time: Option<f64>,
+    /// The FMU's own time on the model's grid (from `t_start`; see [`crate::clock`]).
+    pub(crate) clock: Clock,
+    /// The model's timing, read when initialization ended (None before).
+    pub(crate) timing: Option<Timing>,
+    /// Which notes on the master's steps were logged (each once per instance).
+    notes: Notes,
     pub(crate) model: M,
     /// The model's variable table (fixed for the instance's life).
     table: Arc<[Variable<M>]>,
@@ -110,35 +126,6 @@ fn not_finite<M>(v: &Variable<M>, value: f64) -> FmuError {
     FmuError::error(format!("`{}` = {value} rejected: values must be finite", v.name))
 }
 
-/// Absolute time tolerance of a communication point, in units of the model's time quantum.
-pub const TIME_TOLERANCE: f64 = 1e-6;
-
-/// Relative time tolerance of a communication point (of the time itself). A master that adds `h = 1 ms`
-/// up step by step drifts from n·h by ~1.6e-10 relative after 10⁷ steps (1.6e-6 s at t = 10⁴ s, measured
-/// in the test below): an absolute 1e-6 h alone refuses it after ~3·10⁵ steps.
-pub const RELATIVE_TIME_TOLERANCE: f64 = 1e-9;
-
-/// The relative tolerance never exceeds this fraction of a time quantum, so a skipped or repeated step is
-/// always recognised (beyond t ≈ 10⁸ quanta a drifting master is refused rather than misread).
-pub const MAX_TIME_TOLERANCE: f64 = 0.1;
-
-/// At most this many internal steps (`h / time_quantum`) in one `fmi2DoStep`: a call asking for more
-/// (or a state with an absurd step size) is an `fmi2Error` instead of a call that does not return.
-pub const MAX_INTERNAL_STEPS: f64 = 1e6;
-
-/// Whether communication point `t` matches the FMU's time `now` for a model of time quantum `quantum`:
-/// within 1e-6 quantum, or within 1e-9 of the time, but never more than a tenth of a quantum.
-pub fn same_time(t: f64, now: f64, quantum: f64) -> bool {
-    // The usual case, a master that computes t as the FMU does: equal times are the same time whatever
-    // the tolerance (it is > 0 for a quantum > 0), without working it out.
-    if t == now && t.is_finite() && quantum > 0.0 {
-        return true;
-    }
-    let relative = (RELATIVE_TIME_TOLERANCE * t.abs().max(now.abs())).min(MAX_TIME_TOLERANCE * quantum);
-    let tolerance = (TIME_TOLERANCE * quantum).max(relative);
-    t.is_finite() && (t - now).abs() <= tolerance
-}
-
 impl<M: Model> Instance<M> {
     /// A new instance of `model` (as [`Model::instantiate`] built it from `resources`) in the
     /// `instantiated` state.
@@ -150,6 +137,9 @@ impl<M: Model> Instance<M> {
             mode: Mode::Instantiated,
             start_time: 0.0,
             stop_time: None,
+            clock: Clock::at(0.0),
+            timing: None,
+            notes: Notes::default(),
             model,
             lookup: Lookup::new(&table),
             table,
@@ -261,6 +251,7 @@ impl<M: Model> Instance<M> {
         }
         self.start_time = start_time;
         self.stop_time = stop_time;
+        self.clock = Clock::at(start_time);
         Ok(())
     }
 
@@ -273,6 +264,13 @@ impl<M: Model> Instance<M> {
     /// `fmi2ExitInitializationMode`: check every parameter and build the library object.
     pub fn exit_initialization_mode(&mut self) -> CallResult {
         self.model.initialize().map_err(|e| FmuError::error(e.0))?;
+        let timing = self.model.timing();
+        let dt = timing.grid_step();
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(FmuError::error(format!("the model's grid step is {dt} s: expected a finite step > 0")));
+        }
+        self.timing = Some(timing);
+        self.clock = Clock::at(self.start_time);
         self.mode = Mode::StepComplete;
         Ok(())
     }
@@ -290,53 +288,156 @@ impl<M: Model> Instance<M> {
         self.lookup = Lookup::new(&self.table);
         self.start_time = 0.0;
         self.stop_time = None;
+        self.clock = Clock::at(0.0);
+        self.timing = None;
+        self.notes = Notes::default();
         self.mode = Mode::Instantiated;
         Ok(())
     }
 
-    /// The current time: start time plus the steps taken.
+    /// The current time: on the model's grid, counted from the start time (the start time before
+    /// initialization).
     pub fn time(&self) -> f64 {
-        self.start_time + self.model.elapsed()
+        match self.timing {
+            Some(timing) => self.clock.now(timing.grid_step()),
+            None => self.start_time,
+        }
     }
 
-    /// `fmi2DoStep(t, h)`: check the communication point and the step, then advance the model.
+    /// The clock (for tests and tools).
+    pub fn clock(&self) -> &Clock {
+        &self.clock
+    }
+
+    /// Whether a sample of a sampled model is due at the current communication point (its outputs then
+    /// follow the inputs set here); always so in initialization mode, never for a continuous model.
+    #[inline]
+    fn sample_due(&self) -> bool {
+        match self.timing {
+            Some(Timing::Sampled { .. }) => self.clock.samples <= self.clock.k,
+            Some(Timing::Continuous { .. }) => false,
+            None => true,
+        }
+    }
+
+    /// `fmi2DoStep(t, h)`: check the communication point and the step, then advance the model over
+    /// `[t, t + h]` on its own grid ([`crate::clock`]).
     #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult {
         if !(h.is_finite() && h > 0.0) {
             return Err(FmuError::error(format!("communicationStepSize h = {h} s must be a finite number > 0")));
         }
-        let now = self.time();
-        let quantum = self.model.time_quantum();
-        if !same_time(t, now, quantum) {
+        let Some(timing) = self.timing else {
+            return Err(FmuError::error("the model was not initialized"));
+        };
+        let dt = timing.grid_step();
+        let now = self.clock.now(dt);
+        if !same_time(t, now, dt) {
             return Err(FmuError::error(format!(
                 "currentCommunicationPoint t = {t} s does not match this FMU's time {now} s: steps must follow each other \
                  without gaps or repeats (restore a saved FMU state to go back)"
             )));
         }
-        let internal_steps = h / quantum;
-        // NaN (a zero or NaN quantum) is refused too.
-        if internal_steps.is_nan() || internal_steps > MAX_INTERNAL_STEPS {
+        let grid_steps = h / dt;
+        if grid_steps > MAX_GRID_STEPS {
             return Err(FmuError::error(format!(
-                "communicationStepSize h = {h} s would take {internal_steps:e} internal steps of {quantum} s: at most \
-                 {MAX_INTERNAL_STEPS:e} per fmi2DoStep"
+                "communicationStepSize h = {h} s spans {grid_steps:e} steps of {dt} s: at most {MAX_GRID_STEPS:e} per fmi2DoStep"
             )));
         }
+        let end = t + h;
         if let Some(stop) = self.stop_time {
-            if !same_time(now + h, stop, quantum) && now + h > stop {
+            if end > stop && !same_time(end, stop, dt) {
                 return Err(FmuError::error(format!(
-                    "a step of h = {h} s from t = {now} s goes past stopTime = {stop} s (fmi2SetupExperiment)"
+                    "a step of h = {h} s from t = {t} s goes past stopTime = {stop} s (fmi2SetupExperiment)"
                 )));
             }
         }
+        let Some(to) = self.clock.locate(end, dt) else {
+            return Err(FmuError::error(format!("the step to t = {end} s lies outside this FMU's time line")));
+        };
         let mut events = Vec::new();
-        let result = self.model.do_step(h, &mut events);
+        let result = match timing {
+            Timing::Continuous { .. } => self.integrate(to, dt, &mut events),
+            Timing::Sampled { .. } => self.sample_until(to, h, dt, &mut events),
+        };
+        self.model.end_step();
         for e in &events {
-            self.logger.log(Fmi2Status::Ok, Category::Events, &format!("t = {} s: {e}", self.time()));
+            self.logger.log(Fmi2Status::Ok, Category::Events, e);
         }
         for w in self.model.take_warnings() {
             self.logger.log(Fmi2Status::Warning, Category::Warning, &format!("t = {} s: {w}", self.time()));
         }
         result.map_err(|e| FmuError::error(format!("at t = {t} s: {}", e.0)))
+    }
+
+    /// A continuous model over the spans to `to`; the clock follows each completed one.
+    #[inline(always)]
+    fn integrate(&mut self, to: Target, dt: f64, events: &mut Vec<String>) -> Result<(), crate::ModelError> {
+        for span in self.clock.spans(to, dt) {
+            let start = self.events_from(events);
+            self.model.step(Tick::Span(span), events)?;
+            self.stamp(events, start, self.clock.grid_time(span.k, dt) + span.from + span.h);
+        }
+        self.clock.advance(to, 0);
+        Ok(())
+    }
+
+    /// A sampled model: the samples a step to `to` runs, then the clock at `to`.
+    #[inline(always)]
+    fn sample_until(&mut self, to: Target, h: f64, dt: f64, events: &mut Vec<String>) -> Result<(), crate::ModelError> {
+        let samples = self.clock.samples(to);
+        if samples.due && self.clock.offset != 0.0 && !self.notes.late {
+            self.notes.late = true;
+            let grid = self.clock.grid_time(samples.first, dt);
+            events.push(format!(
+                "sample {} (grid point {grid} s) is taken at the communication point {} s: the master's step h = {h} s \
+                 is no divisor of sample_time = {dt} s, so each sample is taken at the first communication point at or \
+                 after its grid point",
+                samples.first,
+                self.clock.now(dt)
+            ));
+        }
+        if samples.end > samples.first + u64::from(samples.due) && !self.notes.undersampled {
+            self.notes.undersampled = true;
+            self.logger.log(
+                Fmi2Status::Warning,
+                Category::Warning,
+                &format!(
+                    "t = {} s: the master's step h = {h} s is longer than sample_time = {dt} s: the samples within a step \
+                     run on the inputs held from its start (the loop is undersampled)",
+                    self.clock.now(dt)
+                ),
+            );
+        }
+        for index in samples.first..samples.end {
+            let start = self.events_from(events);
+            self.model.step(Tick::Sample { index }, events)?;
+            self.clock.samples = index + 1;
+            self.stamp(events, start, self.clock.grid_time(index, dt));
+        }
+        self.clock.advance(to, samples.end);
+        Ok(())
+    }
+
+    /// Where the events of the next tick start.
+    #[inline(always)]
+    fn events_from(&self, events: &[String]) -> usize {
+        events.len()
+    }
+
+    /// Prefix the events since `start` with the time they belong to.
+    #[cold]
+    fn stamp_cold(events: &mut [String], start: usize, t: f64) {
+        for e in &mut events[start..] {
+            *e = format!("t = {t} s: {e}");
+        }
+    }
+
+    #[inline(always)]
+    fn stamp(&self, events: &mut [String], start: usize, t: f64) {
+        if events.len() > start {
+            Self::stamp_cold(events, start, t);
+        }
     }
 
     /// The variable of value reference `vr`, or the error naming it (the slow path: messages).
@@ -408,11 +509,18 @@ impl<M: Model> Instance<M> {
         self.check_settable(v).err().unwrap_or_else(|| FmuError::error(format!("`{}` cannot be set now", v.name)))
     }
 
-    /// Let the model bring feedthrough outputs up to date before a read ([`Model::update_outputs`]).
+    /// Let the model bring feedthrough outputs up to date before a read ([`Model::update_outputs`]): in
+    /// initialization mode or at a communication point where a sample is due, and only for a read that
+    /// asks for an output (parameters, calculated parameters and constants do not depend on the sample).
+    /// A failure is refused, not an error state: the outputs of those inputs cannot be computed, every
+    /// other read still works, and the step on those inputs is what fails.
     #[inline(always)]
-    fn prepare_read(&mut self) -> CallResult {
-        if matches!(self.mode, Mode::InitializationMode | Mode::StepComplete) {
-            self.model.update_outputs().map_err(|e| FmuError::error(e.0))?;
+    fn prepare_read(&mut self, vrs: &[u32]) -> CallResult {
+        if matches!(self.mode, Mode::InitializationMode | Mode::StepComplete)
+            && self.sample_due()
+            && vrs.iter().any(|vr| self.lookup.get(*vr).is_some_and(|s| s.is_output))
+        {
+            self.model.update_outputs().map_err(|e| FmuError::refused(e.0))?;
         }
         Ok(())
     }
@@ -420,7 +528,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetReal`.
     #[inline(always)]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
-        self.prepare_read()?;
+        self.prepare_read(vrs)?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             match self.lookup.get(*vr).map(|s| &s.access) {
                 Some(Accessors::Real(get, _)) => *slot = get.call(&self.model),
@@ -433,7 +541,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetInteger` (Integers and Enumerations).
     #[inline]
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
-        self.prepare_read()?;
+        self.prepare_read(vrs)?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             match self.lookup.get(*vr).map(|s| &s.access) {
                 Some(Accessors::Integer(get, _)) => *slot = get.call(&self.model),
@@ -445,7 +553,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetBoolean`.
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult {
-        self.prepare_read()?;
+        self.prepare_read(vrs)?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             match self.lookup.get(*vr).map(|s| &s.access) {
                 Some(Accessors::Boolean(get, _)) => *slot = get.call(&self.model),
@@ -457,7 +565,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetString`: the strings stay valid until the next `fmi2GetString` on this instance.
     pub fn get_string(&mut self, vrs: &[u32]) -> CallResult<Vec<*const std::ffi::c_char>> {
-        self.prepare_read()?;
+        self.prepare_read(vrs)?;
         let mut strings = Vec::with_capacity(vrs.len());
         for vr in vrs {
             let v = self.variable(*vr)?;
@@ -557,23 +665,28 @@ impl<M: Model> Instance<M> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testing::Counter;
+    use crate::testing::{Counter, Sampler};
 
-    fn running(dt: f64, stop_time: Option<f64>) -> Instance<Counter> {
+    fn running<M: Model>(model: M, stop_time: Option<f64>) -> Instance<M> {
         let logger = Logger::new(None, std::ptr::null_mut(), "time", false);
-        let mut i = Instance::new("guid", logger, None, Counter { gain: 1.0, dt, ..Counter::default() });
+        let mut i = Instance::new("guid", logger, None, model);
         i.setup_experiment(0.0, stop_time).unwrap();
         i.enter_initialization_mode().unwrap();
         i.exit_initialization_mode().unwrap();
         i
     }
 
-    /// Issue 10, item 3: a master that accumulates `t += 0.001` is accepted for 10⁷ steps (it was refused
-    /// at step 334,586 with an absolute tolerance of 1e-6 h); a skipped or repeated step is still refused.
+    fn counter(dt: f64) -> Counter {
+        Counter { gain: 1.0, dt, ..Counter::default() }
+    }
+
+    /// A master that accumulates `t += 0.001` is accepted for 10⁷ steps (an absolute tolerance of
+    /// 1e-6 h refused it at step 334,586), and each step is exactly one grid step; a skipped or repeated
+    /// step is still refused.
     #[test]
     fn a_master_accumulating_its_time_is_accepted_for_ten_million_steps() {
         let h = 1e-3;
-        let mut i = running(h, None);
+        let mut i = running(counter(h), None);
         let mut t = 0.0_f64;
         let mut worst = 0.0_f64;
         for n in 0..10_000_000u64 {
@@ -583,27 +696,18 @@ mod tests {
             t += h;
             worst = worst.max((t - (n + 1) as f64 * h).abs());
         }
-        assert_eq!(i.model().steps, 10_000_000);
+        assert_eq!((i.model().steps, i.model().partial), (10_000_000, 0));
         assert!(worst > 1e-6 * h, "the master drifted by only {worst:e} s: the test would not test the tolerance");
         assert!(i.do_step(t + h, h).is_err(), "a skipped step must be refused");
         assert!(i.do_step(t - h, h).is_err(), "a repeated step must be refused");
         assert!(i.do_step(t, h).is_ok());
     }
 
-    #[test]
-    fn same_time_bounds() {
-        assert!(same_time(1.0, 1.0 + 1e-10, 1e-3));
-        assert!(!same_time(1.0, 1.001, 1e-3));
-        // The relative part is capped at a tenth of a quantum: at 1e9 s a whole step is not "the same time".
-        assert!(!same_time(1e9, 1e9 + 1e-3, 1e-3));
-        assert!(!same_time(f64::NAN, 0.0, 1e-3));
-    }
-
     /// FMI 2.0 (`fmi2SetupExperiment`): with stopTime defined, a step past it is fmi2Error; up to it (within
     /// the time tolerance) is fine.
     #[test]
     fn stepping_past_a_defined_stop_time_is_an_error() {
-        let mut i = running(0.1, Some(0.3));
+        let mut i = running(counter(0.1), Some(0.3));
         let mut t = 0.0;
         for _ in 0..3 {
             i.do_step(t, 0.1).unwrap();
@@ -617,17 +721,62 @@ mod tests {
         assert!(j.setup_experiment(1.0, Some(0.5)).is_err(), "stopTime before startTime");
     }
 
-    /// Item 4: a step that would take more than MAX_INTERNAL_STEPS internal steps is refused at once (a
-    /// state whose step size was edited to 1e-300 made fmi2DoStep loop for ever).
+    /// A step that would span more than MAX_GRID_STEPS grid steps is refused at once (a state whose step
+    /// size was edited to 1e-300 made fmi2DoStep loop for ever); a zero grid step ends initialization
+    /// with an error.
     #[test]
-    fn a_step_of_too_many_internal_steps_is_refused() {
-        let mut i = running(1e-3, None);
+    fn a_step_of_too_many_grid_steps_is_refused() {
+        let mut i = running(counter(1e-3), None);
         let e = i.do_step(0.0, 1e4).unwrap_err();
-        assert!(e.message.contains("internal steps"), "{}", e.message);
-        let mut tiny = running(1e-300, None);
+        assert!(e.message.contains("at most"), "{}", e.message);
+        let mut tiny = running(counter(1e-300), None);
         assert!(tiny.do_step(0.0, 1e-3).is_err());
-        let mut zero = running(0.0, None);
-        assert!(zero.do_step(0.0, 1e-3).is_err());
-        assert!(i.do_step(0.0, 1e3).is_ok(), "10^6 internal steps are allowed");
+        let logger = Logger::new(None, std::ptr::null_mut(), "zero", false);
+        let mut zero = Instance::new("guid", logger, None, counter(0.0));
+        zero.enter_initialization_mode().unwrap();
+        assert!(zero.exit_initialization_mode().unwrap_err().message.contains("grid step"));
+        assert!(i.do_step(0.0, 1e3).is_ok(), "10^6 grid steps are allowed");
+    }
+
+    /// Any step size: a continuous model integrates exactly the time asked (its whole steps and the
+    /// parts of them), a remainder step of 1e-13 s adds nothing, and the clock stays on the grid.
+    #[test]
+    fn a_continuous_model_integrates_whatever_step_the_master_takes() {
+        let mut i = running(counter(1e-3), None);
+        let mut t = 0.0;
+        for h in [0.5e-3, 0.5e-3, 0.3e-3, 0.3e-3, 0.4e-3, 2e-3, 1.03e-13] {
+            i.do_step(t, h).unwrap();
+            t += h;
+        }
+        let m = i.model();
+        assert!((m.integrated - 4e-3).abs() < 1e-15, "{}", m.integrated);
+        assert_eq!((m.steps, i.clock().k, i.clock().offset), (4, 4, 0.0));
+    }
+
+    /// A sampled model: a sample at each grid point whatever the master's step, outputs held in
+    /// between, the feedthrough asked for only where a sample is due.
+    #[test]
+    fn a_sampled_model_samples_at_its_grid_points_only() {
+        let mut i = running(Sampler { dt: 1e-3, ..Sampler::default() }, None);
+        let mut t = 0.0;
+        let mut reads = Vec::new();
+        for _ in 0..8 {
+            i.set_real(&[100], &[t]).unwrap();
+            let mut y = [0.0];
+            i.get_real(&[200], &mut y).unwrap();
+            reads.push(y[0]);
+            i.do_step(t, 0.25e-3).unwrap();
+            t += 0.25e-3;
+        }
+        // Samples at 0 and 1 ms, each on the input set there; read ahead only at those two points.
+        assert_eq!(i.model().taken, vec![(0, 0.0), (1, 1e-3)]);
+        assert_eq!(i.model().peeks, 2);
+        assert_eq!(reads, vec![0.0, 0.0, 0.0, 0.0, 1e-3, 1e-3, 1e-3, 1e-3]);
+        // Coarser: the samples a step spans run on the input held from its start.
+        let mut j = running(Sampler { dt: 1e-3, ..Sampler::default() }, None);
+        j.set_real(&[100], &[5.0]).unwrap();
+        j.do_step(0.0, 3e-3).unwrap();
+        assert_eq!(j.model().taken, vec![(0, 5.0), (1, 5.0), (2, 5.0)]);
+        assert_eq!(j.clock().samples, 3);
     }
 }

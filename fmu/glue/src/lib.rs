@@ -7,6 +7,8 @@
 //!   code lives there), exported from a cdylib by [`export_fmi2!`];
 //! - [`state_machine`], [`instance`] and [`component`]: one FMI 2.0 state machine guarding every call,
 //!   get/set through the variable table, FMU state save/restore/serialise, the choice of the model by GUID;
+//! - [`clock`]: the FMU's own time on its model's grid, and how an `fmi2DoStep` of any size is cut into
+//!   the model's samples or integration steps;
 //! - [`variables`]: the variable table that drives get/set, [`description`] (`modelDescription.xml`,
 //!   GUID) and [`docs`] (README and archive documentation);
 //! - [`feedthrough`]: direct feedthrough of a sampled controller (the sample read ahead of `fmi2DoStep`,
@@ -15,6 +17,7 @@
 //! - [`state`]: the FMU state (save, check, restore, serialise), and [`nan_safe`] its JSON;
 //! - [`package`]: the `.fmu` archives.
 
+pub mod clock;
 pub mod component;
 pub mod description;
 pub mod docs;
@@ -35,7 +38,8 @@ pub mod variables;
 pub use component::{DynInstance, Served};
 pub use feedthrough::{Feedthrough, Pending, SameBits, Sampler};
 pub use instance::{Failure, FmuError, Instance};
-pub use model::{Model, ModelError, ModelInfo};
+pub use clock::{Span, Timing};
+pub use model::{Model, ModelError, ModelInfo, Tick};
 pub use variables::{Access, Causality, EnumType, Initial, RealFns, Variability, Variable};
 
 /// Export the standard unprefixed FMI 2.0 Co-Simulation functions from the cdylib that invokes it,

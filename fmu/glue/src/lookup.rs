@@ -93,6 +93,8 @@ pub(crate) struct Slot<M> {
     /// `Instance::check_settable` decides: every state for an input, `instantiated` and
     /// `initializationMode` for a parameter, none otherwise.
     pub settable_in: u8,
+    /// An output (whose value may follow the inputs through direct feedthrough).
+    pub is_output: bool,
 }
 
 impl<M> Slot<M> {
@@ -102,7 +104,7 @@ impl<M> Slot<M> {
             Causality::Parameter => Mode::Instantiated.bit() | Mode::InitializationMode.bit(),
             _ => 0,
         };
-        Slot { access: Accessors::of(&v.access), position: position as u32, settable_in }
+        Slot { access: Accessors::of(&v.access), position: position as u32, settable_in, is_output: v.causality == Causality::Output }
     }
 
     /// Whether it may be set in `mode`.

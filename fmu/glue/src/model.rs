@@ -9,6 +9,7 @@ use std::sync::Arc;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 
+use crate::clock::{Span, Timing};
 use crate::variables::{EnumType, Variable};
 
 /// Attributes of the `fmiModelDescription` and `DefaultExperiment` elements.
@@ -38,6 +39,19 @@ impl std::fmt::Display for ModelError {
     }
 }
 
+/// One tick of a model's clock (see [`Model::step`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Tick {
+    /// Take sample `index` (0-based, counted since initialization) on the inputs as they are now: those
+    /// set at the communication point, or held from the start of a step that spans several samples.
+    Sample {
+        /// The sample's index.
+        index: u64,
+    },
+    /// Integrate over one span of a grid interval with the inputs held.
+    Span(Span),
+}
+
 /// One FMU model.
 pub trait Model: Sized + 'static {
     /// What `fmi2GetFMUstate` saves and `fmi2SerializeFMUstate` writes (as JSON, floats exact).
@@ -61,18 +75,26 @@ pub trait Model: Sized + 'static {
     /// the FMU variable, its value and what was expected.
     fn initialize(&mut self) -> Result<(), ModelError>;
 
-    /// Smallest time unit of a step \[s\]: a communication point must match the FMU's own time to a small
-    /// fraction of it.
-    fn time_quantum(&self) -> f64;
+    /// How the model's time passes: its grid step Δ and whether it is sampled (outputs held between
+    /// samples) or continuous (integrated over whatever step the master asks). Read when initialization
+    /// ends and after a restored state; the glue owns the clock ([`crate::clock`]).
+    fn timing(&self) -> Timing;
 
-    /// Time advanced since `fmi2ExitInitializationMode` \[s\], counted in steps so that it does not drift.
-    fn elapsed(&self) -> f64;
+    /// One tick of the model's own clock, as the glue cuts an `fmi2DoStep` up ([`crate::clock`]): a
+    /// sample (sampled models), or one integration step within one grid interval (continuous models).
+    /// `events` receives messages for the `logEvents` category (e.g. a trial boundary).
+    fn step(&mut self, tick: Tick, events: &mut Vec<String>) -> Result<(), ModelError>;
 
-    /// `fmi2DoStep` from the current time over `h`, the time already checked. `events` receives messages
-    /// for the `logEvents` category (e.g. a trial boundary).
-    fn do_step(&mut self, h: f64, events: &mut Vec<String>) -> Result<(), ModelError>;
+    /// What a saved state says of the model's progress, for the glue to check its clock against: the
+    /// timing of the state's parameters and the grid intervals completed (continuous) or samples run
+    /// (sampled). Called only for states of an initialized model.
+    fn progress(state: &Self::State) -> (Timing, u64);
 
-    /// Warnings the last `do_step` raised that did not stop it (e.g. a physics engine's), drained: the glue
+    /// Called once after the last tick of an `fmi2DoStep` (also a failed one): what a model does once per
+    /// communication step (e.g. evaluate its sensors at the new state). The default does nothing.
+    fn end_step(&mut self) {}
+
+    /// Warnings the last `fmi2DoStep` raised that did not stop it (e.g. a physics engine's), drained: the glue
     /// logs each under `logStatusWarning` (status fmi2Warning). The default has none.
     fn take_warnings(&mut self) -> Vec<String> {
         Vec::new()
@@ -82,10 +104,12 @@ pub trait Model: Sized + 'static {
     /// direct feedthrough can follow their inputs. The default does nothing.
     fn inputs_changed(&mut self) {}
 
-    /// Called before `fmi2Get*` reads values in `initializationMode` or `stepComplete`: a model whose
-    /// outputs have direct feedthrough computes here what the inputs set since the last step give (once;
-    /// reading twice must not advance anything). An error is the get's `fmi2Error`. The default does
-    /// nothing.
+    /// Called before `fmi2GetReal`/`fmi2GetInteger` read an output in `initializationMode` or
+    /// `stepComplete` while a sample is due at the current communication point: a model whose outputs
+    /// have direct feedthrough computes here what the inputs set since the last step give (once; reading
+    /// twice must not advance anything). Between grid points it is not called: the outputs hold. An
+    /// error is the get's `fmi2Error` (refused: the instance stays usable, and reads of other variables
+    /// work). The default does nothing.
     fn update_outputs(&mut self) -> Result<(), ModelError> {
         Ok(())
     }

@@ -11,12 +11,14 @@ use std::any::Any;
 
 use serde::{Deserialize, Serialize};
 
+use crate::clock::Clock;
 use crate::component::DynInstance;
 use crate::instance::{CallResult, FmuError, Instance};
 use crate::logging::Category;
 use crate::ffi::types::Fmi2Status;
 use crate::model::Model;
 use crate::state_machine::Mode;
+use crate::clock::Timing;
 
 /// Everything `fmi2GetFMUstate` saves: the model's state (parameters, inputs, outputs, learned state)
 /// and the instance's time and mode. It is also what `fmi2SerializeFMUstate` writes, as JSON.
@@ -31,6 +33,8 @@ pub struct Snapshot<S> {
     /// From `fmi2SetupExperiment`, when defined.
     #[serde(default)]
     pub stop_time: Option<f64>,
+    /// The FMU's time on its model's grid.
+    pub clock: Clock,
     /// The model's own state ([`Model::save`]).
     pub model: S,
 }
@@ -71,7 +75,7 @@ impl SavedState {
 impl<M: Model> Instance<M> {
     /// `fmi2GetFMUstate`: a copy of everything.
     pub fn snapshot(&self) -> Snapshot<M::State> {
-        Snapshot { guid: self.guid.clone(), mode: self.mode, start_time: self.start_time, stop_time: self.stop_time, model: self.model.save() }
+        Snapshot { guid: self.guid.clone(), mode: self.mode, start_time: self.start_time, stop_time: self.stop_time, clock: self.clock, model: self.model.save() }
     }
 
     /// `fmi2SetFMUstate`: back to a snapshot of this FMU (the mode included). The model checks its part
@@ -93,12 +97,43 @@ impl<M: Model> Instance<M> {
         }
         let refuse = |e: crate::model::ModelError| FmuError::refused(format!("the FMU state is refused: {}", e.0));
         self.model.check_state(&snapshot.model).map_err(refuse)?;
+        let timing = Self::check_clock(snapshot).map_err(|e| FmuError::refused(format!("the FMU state is refused: {e}")))?;
         self.model.restore(&snapshot.model).map_err(refuse)?;
         self.mode = snapshot.mode;
         self.start_time = snapshot.start_time;
         self.stop_time = snapshot.stop_time;
+        self.clock = snapshot.clock;
+        self.timing = timing;
         self.log(Fmi2Status::Ok, Category::Events, &format!("FMU state restored: t = {} s, state {}", self.time(), self.mode.name()));
         Ok(())
+    }
+
+    /// The timing of a snapshot's model, once its clock is found to fit it: at the start time before
+    /// initialization, on the model's grid and at its progress after.
+    fn check_clock(snapshot: &Snapshot<M::State>) -> Result<Option<Timing>, String> {
+        let clock = &snapshot.clock;
+        if clock.start.to_bits() != snapshot.start_time.to_bits() {
+            return Err(format!("its clock starts at {} s, its start time is {} s", clock.start, snapshot.start_time));
+        }
+        if matches!(snapshot.mode, Mode::Instantiated | Mode::InitializationMode) {
+            return if *clock == Clock::at(snapshot.start_time) {
+                Ok(None)
+            } else {
+                Err(format!("its clock ran ({clock:?}) before initialization ended"))
+            };
+        }
+        let (timing, completed) = M::progress(&snapshot.model);
+        let dt = timing.grid_step();
+        if !(dt.is_finite() && dt > 0.0) {
+            // An error state before anything ran (e.g. invalid parameters at initialization) has no
+            // timing, and needs none: only a reset or a restore leave it.
+            if snapshot.mode == Mode::Error && *clock == Clock::at(snapshot.start_time) {
+                return Ok(None);
+            }
+            return Err(format!("its model's grid step is {dt} s"));
+        }
+        clock.check(timing, completed)?;
+        Ok(Some(timing))
     }
 
     /// `fmi2SerializeFMUstate`: the snapshot as JSON (exact: floats round-trip; non-finite ones are the
@@ -123,6 +158,7 @@ impl<M: Model> Instance<M> {
         }
         let snapshot: Snapshot<M::State> = crate::nan_safe::from_slice(bytes).map_err(not_ours)?;
         self.model.check_state(&snapshot.model).map_err(|e| FmuError::refused(format!("the serialised state is refused: {}", e.0)))?;
+        Self::check_clock(&snapshot).map_err(|e| FmuError::refused(format!("the serialised state is refused: {e}")))?;
         Ok(snapshot)
     }
 }

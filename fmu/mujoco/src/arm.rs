@@ -169,7 +169,10 @@ impl ArmPlant for MujocoArmPlant {
     fn step(&mut self, tau: &[f64]) -> fosmc::Result<()> {
         fosmc::nominal::check_len("tau", tau, self.q.len())?;
         self.plant.qfrc.copy_from_slice(tau);
-        self.plant.do_step(self.dt, &mut self.events).map_err(library_error)?;
+        // One whole timestep, as the MuJoCo FMU takes it on its grid.
+        let stepped = self.plant.advance(0.0, self.dt, true, &mut self.events);
+        self.plant.end_step();
+        stepped.map_err(library_error)?;
         self.events.clear();
         self.read_state();
         Ok(())

@@ -11,8 +11,9 @@
 //! `step_<j>` (100 + 10·i + 0…5), the inputs `q_<j>`, `dq_<j>` and, for `reference = external`, `qd_<j>`,
 //! `dqd_<j>`, `ddqd_<j>` (10000…), the outputs `tau_<j>`, `e_<j>`, `de_<j>`, `s_<j>`, `f_hat_<j>` and `trial`
 //! (20000…). `tau_<j>` is the joint's generalised force: connect it to the MuJoCo plant FMU's
-//! `qfrc_<j>`. One `fmi2DoStep(t, h)` is one controller sample with the inputs held at `t`
-//! (`h = sample_time`); the outputs are that sample's, held for `[t, t + h)`.
+//! `qfrc_<j>`. A sampled, zero-order-hold element on the grid `k·sample_time`, as the two-link
+//! controller FMU: a sample at the first communication point at or after each grid point, on the inputs
+//! set there, its outputs held until the next (the glue's clock, [`fmu_glue::clock`]).
 //!
 //! **Direct feedthrough**, as in the two-link controller FMU and with the same machinery (the glue's
 //! [`fmu_glue::Feedthrough`]): the torque of the sample at `t` is a function of the measurement at `t`,
@@ -38,10 +39,11 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 
 use fmu_glue::feedthrough::{Feedthrough, SameBits, Sampler};
-use fmu_glue::model::{Model, ModelError, ModelInfo};
+use fmu_glue::clock::Timing;
+use fmu_glue::model::{Model, ModelError, ModelInfo, Tick};
 use fmu_glue::variables::{Access, EnumType, Initial, Variability, Variable};
 use fosmc::nominal::Scaled;
-use fmu_vocabulary::{controller_fmu_name, reference_items, rename_fields, IntegerParameters, FRACTIONAL_METHOD, METHOD, STEP_SIZE_TOLERANCE};
+use fmu_vocabulary::{controller_fmu_name, reference_items, rename_fields, IntegerParameters, FRACTIONAL_METHOD, METHOD};
 use fosmc::{ArmController, ArmControllerConfig, ArmControllerState, JointSetpoint, Method, Reference};
 
 use crate::arm::ControlledArm;
@@ -369,7 +371,7 @@ fn table(arm: &ControlledArm) -> Vec<Variable<M>> {
     let nm = Some("N.m");
     let mut t = vec![
         V::parameter(1, "method", format!("Controller (Integer, not Enumeration: every master can set it): {}", METHOD.legend()), Access::integer(|m: &M| m.state.ints.method, |m: &mut M, v| m.state.ints.method = v)),
-        V::parameter(2, "sample_time", "Sample time dt; every fmi2DoStep must have h = sample_time", real!(s, |m| m.state.config.sample_time)),
+        V::parameter(2, "sample_time", "Sample time dt: one sample at every grid point k·dt, outputs held in between (any master step)", real!(s, |m| m.state.config.sample_time)),
         V::parameter(3, "lambda", "lambda of the exponential reaching law", real!(rad_s2, |m| m.state.config.lambda)),
         V::parameter(4, "k", "k of the reaching laws", real!(per_s, |m| m.state.config.k)),
         V::parameter(5, "beta", "Fractional order beta, 0 < beta < 1", real!(None, |m| m.state.config.beta)),
@@ -505,22 +507,16 @@ impl Model for ArmControllerModel {
         self.state.feedthrough.read_ahead(&self.state.inputs, &self.state.outputs, &mut running)
     }
 
-    fn time_quantum(&self) -> f64 {
-        self.state.config.sample_time
+    fn timing(&self) -> Timing {
+        Timing::Sampled { period: self.state.config.sample_time }
     }
 
-    fn elapsed(&self) -> f64 {
-        self.state.steps as f64 * self.state.config.sample_time
+    fn progress(state: &ControllerFmuState) -> (Timing, u64) {
+        (Timing::Sampled { period: state.config.sample_time }, state.steps)
     }
 
-    fn do_step(&mut self, h: f64, events: &mut Vec<String>) -> Result<(), ModelError> {
-        let dt = self.state.config.sample_time;
-        if (h - dt).abs() > STEP_SIZE_TOLERANCE * dt {
-            return Err(ModelError(format!(
-                "communicationStepSize h = {h} s must equal the parameter sample_time = {dt} s \
-                 (one fmi2DoStep is one controller sample; canHandleVariableCommunicationStepSize = false)"
-            )));
-        }
+    fn step(&mut self, tick: Tick, events: &mut Vec<String>) -> Result<(), ModelError> {
+        let Tick::Sample { .. } = tick else { return Err(ModelError("internal error: the controller was integrated".into())) };
         // The pending sample if it was read from these inputs, else the sample taken (again) — in place
         // when nothing was read ahead (see `Running::sample`).
         let mut running = running!(self);

@@ -13,7 +13,8 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use fmu_glue::model::{Model, ModelError, ModelInfo};
+use fmu_glue::clock::Timing;
+use fmu_glue::model::{Model, ModelError, ModelInfo, Tick};
 use fmu_glue::variables::{Access, EnumType, Initial, Variability, Variable};
 
 use crate::layout::Layout;
@@ -159,7 +160,7 @@ fn table(layout: &Layout) -> Vec<Variable<M>> {
     let step = V::parameter(
         0,
         "step_size",
-        "The MJCF's timestep (checked: it must keep this value); h of fmi2DoStep must be a positive integer multiple",
+        "The MJCF's timestep (checked: it must keep this value): the plant's grid (fmi2DoStep takes any h, cut at the grid points)",
         Access::real(s, |m: &M| m.plant.settings.step_size, |m: &mut M, v| m.plant.settings.step_size = v),
     );
     let trial = V::parameter(
@@ -270,16 +271,21 @@ impl Model for MujocoModel {
         self.plant.initialize().map_err(ModelError)
     }
 
-    fn time_quantum(&self) -> f64 {
-        self.layout().timestep
+    fn timing(&self) -> Timing {
+        Timing::Continuous { step: self.layout().timestep }
     }
 
-    fn elapsed(&self) -> f64 {
-        self.plant.elapsed()
+    fn progress(state: &PlantState) -> (Timing, u64) {
+        (Timing::Continuous { step: state.settings.step_size }, state.counters.steps)
     }
 
-    fn do_step(&mut self, h: f64, events: &mut Vec<String>) -> Result<(), ModelError> {
-        self.plant.do_step(h, events).map_err(ModelError)
+    fn step(&mut self, tick: Tick, events: &mut Vec<String>) -> Result<(), ModelError> {
+        let Tick::Span(span) = tick else { return Err(ModelError("internal error: the MuJoCo plant was sampled".into())) };
+        self.plant.advance(span.from, span.h, span.completes, events).map_err(ModelError)
+    }
+
+    fn end_step(&mut self) {
+        self.plant.end_step();
     }
 
     fn take_warnings(&mut self) -> Vec<String> {

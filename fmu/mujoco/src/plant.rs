@@ -13,11 +13,6 @@ use fosmc::Disturbance;
 
 use crate::layout::Layout;
 
-/// Relative tolerance on `h` being an integer multiple of the timestep (as the plant FMU's).
-pub const STEP_MULTIPLE_TOLERANCE: f64 = 1e-6;
-/// At most this many `mj_step` calls in one `fmi2DoStep` (1000 s at the arm's 1 ms): a larger `h` is
-/// refused rather than blocking the master for minutes.
-pub const MAX_STEPS_PER_CALL: u64 = 1_000_000;
 /// What `mj_getState` saves: MuJoCo's complete integration state (time, qpos, qvel, act, history,
 /// warmstart, ctrl, applied forces, equality flags, mocap, userdata, plugin state).
 pub const STATE_SPEC: u32 = mjtState::mjSTATE_INTEGRATION as u32;
@@ -73,7 +68,8 @@ pub struct PlantState {
 /// A compiled model with its data, inputs and parameters.
 pub struct Plant {
     layout: Arc<Layout>,
-    data: MjData<Arc<MjModel>>,
+    /// Owns its model: a step shorter than the timestep sets `opt.timestep` for that step.
+    data: MjData<Box<MjModel>>,
     pub settings: Settings,
     /// Inputs, held over each step: `ctrl` per actuator, applied generalised force per joint.
     pub ctrl: Vec<f64>,
@@ -83,6 +79,8 @@ pub struct Plant {
     steps_per_trial: Option<u64>,
     /// Warnings MuJoCo raised in the last call (MuJoCo's own text), for the host's log.
     warnings: Vec<String>,
+    /// MuJoCo's warning counters when the current communication step began (None between steps).
+    warnings_at_start: Option<[i32; N_WARNINGS]>,
 }
 
 impl std::fmt::Debug for Plant {
@@ -104,7 +102,7 @@ impl Plant {
     /// The plant of a compiled model, every parameter at its start value.
     pub fn new(model: MjModel, plant_compat: bool) -> Result<Plant, String> {
         let layout = Arc::new(Layout::of(&model, plant_compat)?);
-        let mut data = MjData::try_new(Arc::new(model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
+        let mut data = MjData::try_new(Box::new(model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
         let settings = if plant_compat {
             // The plant FMU's start values (SPEC §1, §2): the same defaults from the same library.
             let p = fosmc::experiment::PlantConfig::default();
@@ -136,6 +134,7 @@ impl Plant {
             counters: Counters::START,
             steps_per_trial: None,
             warnings: Vec::new(),
+            warnings_at_start: None,
         })
     }
 
@@ -171,11 +170,6 @@ impl Plant {
     pub fn steps_per_trial(&self) -> u64 {
         let (t, dt) = (self.settings.trial_length, self.settings.step_size);
         if t > 0.0 && dt > 0.0 && t.is_finite() && dt.is_finite() { (t / dt).round() as u64 } else { 0 }
-    }
-
-    /// Elapsed simulated time since initialisation \[s\], counted in steps.
-    pub fn elapsed(&self) -> f64 {
-        self.counters.steps as f64 * self.layout.timestep
     }
 
     fn check_settings(&self, s: &Settings) -> Result<(), String> {
@@ -240,42 +234,40 @@ impl Plant {
         }
     }
 
-    /// `fmi2DoStep` over `h`: h / timestep `mj_step` calls with the inputs held, the disturbance (project's
-    /// arm) evaluated at each step's start in trial-local time and held over it. `events` gets the trial
-    /// boundaries. Fails on a step size that is no positive integer multiple of the timestep, and on any
-    /// MuJoCo warning after which MuJoCo would have reset the simulation or zeroed a control.
-    pub fn do_step(&mut self, h: f64, events: &mut Vec<String>) -> Result<(), String> {
+    /// One `mj_step` of the communication step: from `from` past the current grid point over `h` (a
+    /// whole timestep when `from = 0` and `h` is the timestep; otherwise `opt.timestep` is set to `h` for
+    /// this one step and restored), with the inputs held and the disturbance (project's arm) evaluated
+    /// at the step's start in trial-local time. When the step `completes` the grid interval, the
+    /// counters move on and a trial boundary restarts the simulation (`events` gets it). Fails on any
+    /// MuJoCo warning after which MuJoCo would have reset the simulation or zeroed a control. Call
+    /// [`Plant::end_step`] after the last one of a communication step.
+    pub fn advance(&mut self, from: f64, h: f64, completes: bool, events: &mut Vec<String>) -> Result<(), String> {
         if !self.counters.initialized {
             return Err("the MuJoCo plant was not initialized".into());
         }
         let dt = self.layout.timestep;
-        let n = (h / dt).round();
-        if n.is_nan() || n < 1.0 || (h - n * dt).abs() > STEP_MULTIPLE_TOLERANCE * dt {
-            return Err(format!(
-                "communicationStepSize h = {h} s must be a positive integer multiple of the MJCF timestep (parameter \
-                 step_size) = {dt} s"
-            ));
-        }
-        if n > MAX_STEPS_PER_CALL as f64 {
-            return Err(format!(
-                "communicationStepSize h = {h} s needs {n} mj_step calls; at most {MAX_STEPS_PER_CALL} per fmi2DoStep \
-                 (split the step)"
-            ));
+        if self.warnings_at_start.is_none() {
+            self.warnings_at_start = Some(self.warning_counts());
         }
         let layout = Arc::clone(&self.layout);
-        let at_start = self.warning_counts();
         self.data.ctrl_mut().copy_from_slice(&self.ctrl);
-        for _ in 0..n as u64 {
-            let f = self.settings.disturbance.at(self.counters.step_in_trial as f64 * dt);
-            {
-                let qfrc = self.data.qfrc_applied_mut();
-                for (j, joint) in layout.joints.iter().enumerate() {
-                    qfrc[joint.dof] = self.qfrc[j] - f;
-                }
+        let f = self.settings.disturbance.at(self.counters.step_in_trial as f64 * dt + from);
+        {
+            let qfrc = self.data.qfrc_applied_mut();
+            for (j, joint) in layout.joints.iter().enumerate() {
+                qfrc[joint.dof] = self.qfrc[j] - f;
             }
-            let before = self.warning_counts();
+        }
+        let before = self.warning_counts();
+        if from == 0.0 && h == dt {
             self.data.step();
-            self.check_warnings(&before)?;
+        } else {
+            self.data.model_opt_mut().timestep = h;
+            self.data.step();
+            self.data.model_opt_mut().timestep = dt;
+        }
+        self.check_warnings(&before)?;
+        if completes {
             self.counters.steps += 1;
             self.counters.step_in_trial += 1;
             if Some(self.counters.step_in_trial) == self.steps_per_trial {
@@ -283,12 +275,18 @@ impl Plant {
                 self.counters.step_in_trial = 0;
                 self.counters.trial += 1;
                 events.push(format!("trial {} complete: restarted from the initial state", self.counters.trial - 1));
-                self.data.ctrl_mut().copy_from_slice(&self.ctrl);
             }
         }
-        self.refresh_sensors();
-        self.collect_warnings(&at_start);
         Ok(())
+    }
+
+    /// After the last [`Plant::advance`] of a communication step: the sensors at the new state, and the
+    /// warnings MuJoCo raised during the step for the host's log.
+    pub fn end_step(&mut self) {
+        if let Some(at_start) = self.warnings_at_start.take() {
+            self.refresh_sensors();
+            self.collect_warnings(&at_start);
+        }
     }
 
     fn warning_counts(&self) -> [i32; N_WARNINGS] {

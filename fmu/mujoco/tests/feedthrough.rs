@@ -226,8 +226,10 @@ fn a_state_taken_with_a_sample_read_ahead_restores_it() {
         let mut v = json.clone();
         edit(&mut v);
         assert!(fmu.c.set_fmu_state(&state).ok().is_ok());
-        let edited = fmu.c.deserialize_fmu_state(&serde_json::to_vec(&v).unwrap()).expect("well-formed bytes deserialise");
-        assert!(fmu.c.set_fmu_state(&edited).ok().is_err(), "an edited `{what}` was restored");
+        // Refused when deserialised (the glue's clock no longer fits the counters) or when restored.
+        if let Ok(edited) = fmu.c.deserialize_fmu_state(&serde_json::to_vec(&v).unwrap()) {
+            assert!(fmu.c.set_fmu_state(&edited).ok().is_err(), "an edited `{what}` was restored");
+        }
         fmu.c.do_step(t, DT, true).unwrap_or_else(|e| panic!("a refused `{what}` state broke the instance: {e:?}"));
         assert_eq!(fmu.read(), ahead, "a refused `{what}` state left the instance as it was");
     }

@@ -112,6 +112,14 @@ fn arm_plant() -> Plant {
     p
 }
 
+/// `n` whole timesteps as one communication step (what the FMU does for a master on its grid).
+fn steps(p: &mut Plant, n: usize, events: &mut Vec<String>) -> Result<(), String> {
+    let dt = p.layout().timestep;
+    let stepped = (0..n).try_for_each(|_| p.advance(0.0, dt, true, events));
+    p.end_step();
+    stepped
+}
+
 fn torque(n: usize) -> [f64; 2] {
     let t = n as f64 * 1e-3;
     [80.0 * (3.0 * t).sin() + 150.0, 30.0 * (2.0 * t).cos() + 50.0]
@@ -129,7 +137,7 @@ fn the_arm_follows_the_rust_plant_over_two_trials_with_the_disturbance() {
     for n in 0..10_000 {
         let u = torque(n % 5000);
         mj.ctrl.copy_from_slice(&u);
-        mj.do_step(1e-3, &mut events).unwrap();
+        steps(&mut mj, 1, &mut events).unwrap();
         let x = rust.step(u).unwrap();
         if n % 5000 == 4999 {
             rust.reset();
@@ -147,22 +155,55 @@ fn the_arm_follows_the_rust_plant_over_two_trials_with_the_disturbance() {
 }
 
 #[test]
-fn step_sizes_and_bad_states_are_errors_never_silent_resets() {
+fn a_step_shorter_than_the_timestep_is_mujoco_at_that_timestep() {
+    // Two half steps of the 1 ms arm (timestep set to 0.5 ms for each and restored) are, bit for bit,
+    // two whole steps of the same arm with a 0.5 ms timestep; a whole step after them is the 1 ms arm's.
+    let text = std::fs::read_to_string(arm_path()).unwrap();
+    assert!(text.contains(r#"timestep="0.001""#), "the arm's timestep moved: update this test");
+    let half = {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("half.xml");
+        std::fs::write(&path, text.replace(r#"timestep="0.001""#, r#"timestep="0.0005""#)).unwrap();
+        let mut p = Plant::new(load_model(&path).unwrap(), true).unwrap();
+        p.settings.step_size = 0.5e-3;
+        p.initialize().unwrap();
+        p
+    };
+    let (mut whole, mut half) = (arm_plant(), half);
+    let mut ev = Vec::new();
+    for n in 0..2000 {
+        let u = torque(n);
+        whole.ctrl.copy_from_slice(&u);
+        half.ctrl.copy_from_slice(&u);
+        whole.advance(0.0, 0.5e-3, false, &mut ev).unwrap();
+        whole.advance(0.5e-3, 1e-3 - 0.5e-3, true, &mut ev).unwrap();
+        whole.end_step();
+        steps(&mut half, 2, &mut ev).unwrap();
+        assert_eq!([whole.q(0), whole.q(1), whole.dq(0), whole.dq(1)], [half.q(0), half.q(1), half.dq(0), half.dq(1)], "sample {n}");
+    }
+    assert_eq!((whole.counters().steps, half.counters().steps), (2000, 4000));
+    let mut again = arm_plant();
+    let (a, b) = (whole.save(), again.save());
+    assert_eq!(a.physics.len(), b.physics.len());
+    again.restore(&a).unwrap();
+    steps(&mut whole, 1, &mut ev).unwrap();
+    steps(&mut again, 1, &mut ev).unwrap();
+    assert_eq!([whole.q(0), whole.dq(1)], [again.q(0), again.dq(1)], "the timestep was restored");
+}
+
+#[test]
+fn bad_states_are_errors_never_silent_resets() {
     let mut p = arm_plant();
     let mut ev = Vec::new();
-    for h in [1.5e-3, 0.0, -1e-3, f64::NAN, 2e3] {
-        let err = p.do_step(h, &mut ev).unwrap_err();
-        assert!(err.contains("communicationStepSize"), "{h}: {err}");
-    }
-    p.do_step(5e-3, &mut ev).unwrap();
+    steps(&mut p, 5, &mut ev).unwrap();
     assert_eq!(p.counters().steps, 5);
     // A control MuJoCo would zero (|ctrl| > 1e10) or an acceleration it would reset: fmi2Error.
     p.ctrl[0] = 1e12;
-    let err = p.do_step(1e-3, &mut ev).unwrap_err();
+    let err = steps(&mut p, 1, &mut ev).unwrap_err();
     assert!(err.contains("MuJoCo warning") && err.contains("reset the simulation"), "{err}");
     let mut p = arm_plant();
     p.ctrl[0] = 1e9;
-    let err = (0..1000).find_map(|_| p.do_step(1e-3, &mut ev).err()).expect("the arm blows up");
+    let err = (0..1000).find_map(|_| steps(&mut p, 1, &mut ev).err()).expect("the arm blows up");
     assert!(err.contains("MuJoCo warning"), "{err}");
 }
 
@@ -172,14 +213,14 @@ fn a_saved_state_continues_exactly_and_a_foreign_one_is_refused() {
     let mut ev = Vec::new();
     for n in 0..3100 {
         p.ctrl.copy_from_slice(&torque(n));
-        p.do_step(1e-3, &mut ev).unwrap();
+        steps(&mut p, 1, &mut ev).unwrap();
     }
     let saved = p.save();
     let run = |p: &mut Plant| {
         (3100..3300)
             .map(|n| {
                 p.ctrl.copy_from_slice(&torque(n));
-                p.do_step(1e-3, &mut Vec::new()).unwrap();
+                steps(p, 1, &mut Vec::new()).unwrap();
                 [p.q(0), p.q(1), p.dq(0), p.dq(1)]
             })
             .collect::<Vec<_>>()
@@ -222,9 +263,8 @@ fn other_mujoco_warnings_are_reported_once_per_kind_and_step() {
     );
     let mut p = Plant::new(compile(&mjcf).unwrap(), false).unwrap();
     p.initialize().unwrap();
-    let h = p.layout().timestep;
     let mut ev = Vec::new();
-    p.do_step(10.0 * h, &mut ev).expect("dropped contacts are no error");
+    steps(&mut p, 10, &mut ev).expect("dropped contacts are no error");
     let w = p.take_warnings();
     assert!(!w.is_empty() && w.len() <= 2, "{w:?}");
     assert!(w.iter().all(|m| m.starts_with("MuJoCo warning (") && m.contains("times)")), "{w:?}");

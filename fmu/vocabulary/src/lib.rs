@@ -3,18 +3,13 @@
 //! The two-link controller FMU (`fmu/fosmc`, `fosmc_controller`) and the controller FMU of an MJCF arm
 //! (`fmu/mujoco`, `fosmc_arm_controller`) have the same scalar parameters with the same names: the
 //! `method` and `fractional_method` Enumerations, the integer parameters kept as the host set them until
-//! `fmi2ExitInitializationMode` decodes them, the FMU names of the library's fields in error messages,
-//! and the tolerance on `h = sample_time`. Each FMU crate exports the `fmi2*` symbols from its own
-//! library, so neither can link the other: this plain library holds what they share.
+//! `fmi2ExitInitializationMode` decodes them, and the FMU names of the library's fields in error messages.
+//! Each FMU crate exports the `fmi2*` symbols from its own library, so neither can link the other: this plain library holds what they share.
 
 use serde::{Deserialize, Serialize};
 
 use fmu_glue::{EnumType, ModelError};
 use fosmc::{FractionalConfig, FractionalMethod, Method, Reference};
-
-/// Relative tolerance on `h == sample_time`. A master that computes `h` as the difference of two
-/// communication points (fmpy does: `t_(n+1) - t_n`) is off by a few ulp of `t`, i.e. ~1e-12 relative.
-pub const STEP_SIZE_TOLERANCE: f64 = 1e-6;
 
 /// The items of `method` (values 1..6 in the paper's order).
 pub static METHOD: EnumType = EnumType {

@@ -1,0 +1,383 @@
+//! The FMU's own clock: every model lives on a grid `t_k = t_start + k·Δ` (Δ the controller's
+//! `sample_time`, the plant's step, the MJCF timestep), counted by an integer and never by adding
+//! floats, so that a master's arithmetic (a time accumulated by `t += h`, a last step of 1e-13 s to reach
+//! the stop time, targets `(n+1)·h` that land a few ulps off the grid) never adds or drops a sample.
+//!
+//! `fmi2DoStep(t, H)` accepts any `H > 0` and advances to `T = t + H`. A grid point within the time
+//! tolerance of `T` counts as reached, and the clock then stands exactly on it. How a model spends the
+//! step depends on its [`Timing`]:
+//!
+//! - **Continuous** (plants): [`Clock::spans`] cuts `[now, T]` at the grid points into steps of at most
+//!   Δ, each within one grid interval: a full interval is exactly Δ (so a master on the grid gets the
+//!   numbers of a fixed-step run bit for bit), the first one may start off the grid and the last one is
+//!   shortened to end at `T`.
+//! - **Sampled** (controllers, zero-order hold): sample `j` fires at the first communication point at or
+//!   after its grid point `t_j`, on the inputs set there, and every output holds its value until the
+//!   next sample. When one step spans several grid points, all but the last are run within that step on
+//!   the inputs held from its start (an undersampled loop); the last is due at `T`. [`Clock::samples`]
+//!   says which samples a step runs.
+//!
+//! The clock is part of the FMU state (saved, serialised, checked on restore).
+
+use serde::{Deserialize, Serialize};
+
+/// Absolute time tolerance of a communication point, in units of the grid step.
+pub const TIME_TOLERANCE: f64 = 1e-6;
+
+/// Relative time tolerance of a communication point (of the time itself). A master that adds `h = 1 ms`
+/// up step by step drifts from n·h by ~1.6e-10 relative after 10⁷ steps (1.6e-6 s at t = 10⁴ s): an
+/// absolute 1e-6 Δ alone would refuse it after ~3·10⁵ steps.
+pub const RELATIVE_TIME_TOLERANCE: f64 = 1e-9;
+
+/// The relative tolerance never exceeds this fraction of a grid step, so that a skipped or repeated step
+/// is always recognised (beyond t ≈ 10⁸ steps a drifting master is refused rather than misread).
+pub const MAX_TIME_TOLERANCE: f64 = 0.1;
+
+/// At most this many grid steps in one `fmi2DoStep`: a call asking for more (or a state with an absurd
+/// step) is an `fmi2Error` instead of a call that does not return.
+pub const MAX_GRID_STEPS: f64 = 1e6;
+
+/// The tolerance within which two times are the same on a grid of step `dt` around time `t`: 1e-6 of a
+/// step, or 1e-9 of the time, but never more than a tenth of a step.
+pub fn tolerance(t: f64, dt: f64) -> f64 {
+    (TIME_TOLERANCE * dt).max((RELATIVE_TIME_TOLERANCE * t.abs()).min(MAX_TIME_TOLERANCE * dt))
+}
+
+/// Whether communication point `t` matches the FMU's time `now` on a grid of step `dt`.
+pub fn same_time(t: f64, now: f64, dt: f64) -> bool {
+    // The usual case, a master that computes t as the FMU does: equal times are the same time whatever
+    // the tolerance, without working it out.
+    if t == now && t.is_finite() && dt > 0.0 {
+        return true;
+    }
+    t.is_finite() && (t - now).abs() <= tolerance(t.abs().max(now.abs()), dt)
+}
+
+/// How a model's time passes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Timing {
+    /// A sampled element: one sample per grid point of step `period` \[s\], outputs held in between.
+    Sampled {
+        /// Δ: the sample time.
+        period: f64,
+    },
+    /// A continuous system integrated in steps of at most `step` \[s\], aligned to its grid.
+    Continuous {
+        /// Δ: the integration step.
+        step: f64,
+    },
+}
+
+impl Timing {
+    /// Δ, the grid step.
+    pub fn grid_step(&self) -> f64 {
+        match *self {
+            Timing::Sampled { period } => period,
+            Timing::Continuous { step } => step,
+        }
+    }
+}
+
+/// One integration step of a continuous model within grid interval `[t_k, t_(k+1)]`: from `t_k + from`
+/// over `h`. `completes` when it ends on `t_(k+1)` (then `from + h` is Δ up to rounding, and the model
+/// counts the interval as done: trial boundaries, step counters).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Span {
+    /// The grid interval (its start's index).
+    pub k: u64,
+    /// Offset of the step's start past `t_k` \[s\]; 0 on the grid.
+    pub from: f64,
+    /// Length of the step \[s\]: exactly Δ for a whole interval.
+    pub h: f64,
+    /// The step ends on the grid point `t_(k+1)`.
+    pub completes: bool,
+}
+
+/// What one `fmi2DoStep` of a sampled model runs: samples `first .. end`. The sample `first` is the one
+/// due at the communication point, on the inputs set there, when `due`; the others run within the step
+/// on the inputs held from its start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Samples {
+    /// Index of the first sample run.
+    pub first: u64,
+    /// One past the last sample run.
+    pub end: u64,
+    /// Sample `first` is due at the communication point itself (its grid point lies at or before it).
+    pub due: bool,
+}
+
+/// Where a step ends on the grid: `T = t_k + offset` with `0 <= offset < Δ` (0 when `T` is a grid point).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Target {
+    /// Index of the last grid point at or before `T`.
+    pub k: u64,
+    /// `T - t_k` \[s\].
+    pub offset: f64,
+}
+
+/// The FMU's time on its grid, and (sampled models) how many samples have run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Clock {
+    /// `t_start` \[s\] (`fmi2SetupExperiment`).
+    pub start: f64,
+    /// Index of the last grid point at or before the current time.
+    pub k: u64,
+    /// Current time past `t_k` \[s\], in `[0, Δ)`; 0 on the grid.
+    pub offset: f64,
+    /// Samples run so far (sampled models; continuous ones leave it at 0).
+    pub samples: u64,
+}
+
+impl Clock {
+    /// At `start`, on the grid, nothing run.
+    pub fn at(start: f64) -> Clock {
+        Clock { start, k: 0, offset: 0.0, samples: 0 }
+    }
+
+    /// The grid point `t_k`.
+    pub fn grid_time(&self, k: u64, dt: f64) -> f64 {
+        self.start + k as f64 * dt
+    }
+
+    /// The current time.
+    pub fn now(&self, dt: f64) -> f64 {
+        let t = self.grid_time(self.k, dt);
+        if self.offset == 0.0 { t } else { t + self.offset }
+    }
+
+    /// Where `T` lies on the grid, a grid point within the tolerance counting as reached; `None` when `T`
+    /// is before the start or not finite.
+    pub fn locate(&self, target: f64, dt: f64) -> Option<Target> {
+        let x = (target - self.start) / dt;
+        if !x.is_finite() || x < -0.5 {
+            return None;
+        }
+        let nearest = x.round().max(0.0);
+        if (target - self.grid_time(nearest as u64, dt)).abs() <= tolerance(target, dt) {
+            return Some(Target { k: nearest as u64, offset: 0.0 });
+        }
+        let k = x.floor().max(0.0) as u64;
+        let offset = target - self.grid_time(k, dt);
+        // Rounding can put the floor a step off when T lies just past a grid point beyond the tolerance.
+        Some(if offset >= dt { Target { k: k + 1, offset: target - self.grid_time(k + 1, dt) } } else { Target { k, offset: offset.max(0.0) } })
+    }
+
+    /// The integration steps of a continuous model from now to `to` (see [`Span`]), in order.
+    pub fn spans(&self, to: Target, dt: f64) -> impl Iterator<Item = Span> {
+        let (k0, off0) = (self.k, self.offset);
+        let mut k = k0;
+        let mut from = off0;
+        std::iter::from_fn(move || {
+            if (k, from) >= (to.k, to.offset) {
+                return None;
+            }
+            let span = if k < to.k {
+                // To the end of interval k: exactly Δ for a whole one.
+                let h = if from == 0.0 { dt } else { dt - from };
+                Span { k, from, h, completes: true }
+            } else {
+                Span { k, from, h: to.offset - from, completes: false }
+            };
+            if span.completes {
+                k += 1;
+                from = 0.0;
+            } else {
+                from = to.offset;
+            }
+            Some(span)
+        })
+    }
+
+    /// The samples a step to `to` runs (see [`Samples`]).
+    pub fn samples(&self, to: Target) -> Samples {
+        // Sample `samples` is due now if its grid point is at or before the current time.
+        let due = self.samples <= self.k;
+        // Within the step: every sample whose grid point lies before `to`'s last grid point; that one is
+        // due at `T` (or is the one just run, when the step stays within one interval).
+        let end = to.k.max(self.samples + u64::from(due));
+        Samples { first: self.samples, end, due }
+    }
+
+    /// Move to `to`, with `samples` run.
+    pub fn advance(&mut self, to: Target, samples: u64) {
+        self.k = to.k;
+        self.offset = to.offset;
+        self.samples = samples;
+    }
+
+    /// Whether the clock can be that of a model on a grid of step `dt` that has completed `intervals`
+    /// grid intervals (continuous) or run `samples` samples (sampled): a state from outside is checked
+    /// against its model before it is restored.
+    pub fn check(&self, timing: Timing, completed: u64) -> Result<(), String> {
+        let dt = timing.grid_step();
+        if !self.start.is_finite() {
+            return Err(format!("the clock starts at {}", self.start));
+        }
+        if !(self.offset.is_finite() && self.offset >= 0.0 && self.offset < dt) {
+            return Err(format!("the clock stands {} s past grid point {} (expected 0 <= offset < {dt} s)", self.offset, self.k));
+        }
+        match timing {
+            Timing::Continuous { .. } if self.k != completed => {
+                Err(format!("the clock is at grid point {}, the model has completed {completed} steps", self.k))
+            }
+            Timing::Sampled { .. } if self.samples != completed => {
+                Err(format!("the clock has run {} samples, the model {completed}", self.samples))
+            }
+            // After a step the next sample is the one due at the last grid point reached, or the one
+            // after it when that one already ran.
+            Timing::Sampled { .. } if !(self.samples == self.k || self.samples == self.k + 1) => Err(format!(
+                "the clock has run {} samples at grid point {}: expected {} or {}",
+                self.samples,
+                self.k,
+                self.k,
+                self.k + 1
+            )),
+            _ => Ok(()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run_continuous(clock: &mut Clock, dt: f64, t: f64, h: f64) -> Vec<Span> {
+        let to = clock.locate(t + h, dt).unwrap();
+        let spans: Vec<Span> = clock.spans(to, dt).collect();
+        clock.advance(to, 0);
+        spans
+    }
+
+    #[test]
+    fn a_grid_step_is_one_whole_span() {
+        let mut c = Clock::at(0.0);
+        for n in 0..5u64 {
+            let spans = run_continuous(&mut c, 1e-3, n as f64 * 1e-3, 1e-3);
+            assert_eq!(spans, vec![Span { k: n, from: 0.0, h: 1e-3, completes: true }]);
+        }
+        assert_eq!((c.k, c.offset), (5, 0.0));
+    }
+
+    #[test]
+    fn a_remainder_step_of_1e_13_adds_nothing() {
+        // OMSimulator's last step: its time summed to 9.999999999999897 after 10⁴ steps of 1 ms.
+        let dt = 1e-3;
+        let mut c = Clock::at(0.0);
+        let mut t = 0.0_f64;
+        let mut spans = 0;
+        for _ in 0..10_000 {
+            spans += run_continuous(&mut c, dt, t, dt).len();
+            t += dt;
+        }
+        assert_eq!((spans, c.k, c.offset), (10_000, 10_000, 0.0));
+        assert!(same_time(t, c.now(dt), dt), "{t} vs {}", c.now(dt));
+        let rest = 10.0 - t;
+        assert!(rest > 0.0 && rest < 1e-12, "{rest}");
+        assert!(run_continuous(&mut c, dt, t, rest).is_empty());
+        assert_eq!(c.now(dt), 10.0);
+        // A sampled model takes the sample due at the communication point (10 s, on the inputs set there),
+        // and no other: the step adds no grid point.
+        let s = Clock { samples: 10_000, ..c };
+        assert_eq!(s.samples(s.locate(t + rest, dt).unwrap()), Samples { first: 10_000, end: 10_001, due: true });
+    }
+
+    #[test]
+    fn finer_steps_split_each_interval_and_end_on_it() {
+        let dt = 1e-3;
+        let mut c = Clock::at(0.0);
+        let mut all = Vec::new();
+        let mut t = 0.0;
+        for _ in 0..4 {
+            all.extend(run_continuous(&mut c, dt, t, 0.5e-3));
+            t += 0.5e-3;
+        }
+        assert_eq!(all.len(), 4);
+        assert_eq!(all[0], Span { k: 0, from: 0.0, h: 0.5e-3, completes: false });
+        assert_eq!((all[1].k, all[1].from, all[1].completes), (0, 0.5e-3, true));
+        assert!((all[1].h - 0.5e-3).abs() < 1e-18);
+        assert_eq!((c.k, c.offset), (2, 0.0));
+    }
+
+    #[test]
+    fn a_step_that_is_no_divisor_cuts_at_the_grid_points() {
+        let dt = 1e-3;
+        let mut c = Clock::at(0.0);
+        let mut t = 0.0;
+        let mut spans = Vec::new();
+        for _ in 0..10 {
+            spans.extend(run_continuous(&mut c, dt, t, 0.3e-3));
+            t += 0.3e-3;
+        }
+        let total: f64 = spans.iter().map(|s| s.h).sum();
+        assert!((total - 3e-3).abs() < 1e-15, "{total}");
+        assert!(spans.iter().all(|s| s.h <= dt && s.from + s.h <= dt * (1.0 + 1e-12)));
+        assert_eq!(spans.iter().filter(|s| s.completes).count(), 3);
+        assert_eq!((c.k, c.offset), (3, 0.0), "3 ms is reached within the tolerance");
+    }
+
+    #[test]
+    fn coarser_steps_take_whole_intervals() {
+        let dt = 1e-3;
+        let mut c = Clock::at(0.0);
+        let spans = run_continuous(&mut c, dt, 0.0, 2.5e-3);
+        assert_eq!(spans.len(), 3);
+        assert!(spans[..2].iter().all(|s| s.h == dt && s.completes));
+        assert_eq!((spans[2].k, spans[2].from, spans[2].completes), (2, 0.0, false));
+    }
+
+    /// The samples of each step for master steps of `h`, as (first, end, due) per step.
+    fn sample_plan(h: f64, steps: usize) -> Vec<(u64, u64, bool)> {
+        let dt = 1e-3;
+        let mut c = Clock::at(0.0);
+        let mut t = 0.0;
+        (0..steps)
+            .map(|_| {
+                let to = c.locate(t + h, dt).unwrap();
+                let s = c.samples(to);
+                c.advance(to, s.end);
+                t += h;
+                (s.first, s.end, s.due)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn sampling_follows_the_grid_whatever_the_master_step() {
+        // On the grid: one due sample per step.
+        assert_eq!(sample_plan(1e-3, 3), vec![(0, 1, true), (1, 2, true), (2, 3, true)]);
+        // Finer: a sample at every grid point, held in between.
+        assert_eq!(sample_plan(0.5e-3, 4), vec![(0, 1, true), (1, 1, false), (1, 2, true), (2, 2, false)]);
+        // No divisor: sample 1 (grid point 1 ms) at the first communication point after it, 1.2 ms.
+        assert_eq!(
+            sample_plan(0.3e-3, 5),
+            vec![(0, 1, true), (1, 1, false), (1, 1, false), (1, 1, false), (1, 2, true)]
+        );
+        // Coarser: sample 1 runs within the step on the held inputs, sample 2 is due at 2 ms.
+        assert_eq!(sample_plan(2e-3, 2), vec![(0, 2, true), (2, 4, true)]);
+        assert_eq!(sample_plan(2.5e-3, 2), vec![(0, 2, true), (2, 5, true)]);
+    }
+
+    #[test]
+    fn same_time_bounds() {
+        assert!(same_time(1.0, 1.0 + 1e-10, 1e-3));
+        assert!(!same_time(1.0, 1.001, 1e-3));
+        // The relative part is capped at a tenth of a step: at 1e9 s a whole step is not "the same time".
+        assert!(!same_time(1e9, 1e9 + 1e-3, 1e-3));
+        assert!(!same_time(f64::NAN, 0.0, 1e-3));
+    }
+
+    #[test]
+    fn a_clock_from_outside_is_checked() {
+        let dt = Timing::Sampled { period: 1e-3 };
+        assert!(Clock { k: 3, samples: 3, ..Clock::at(0.0) }.check(dt, 3).is_ok());
+        assert!(Clock { k: 3, samples: 4, ..Clock::at(0.0) }.check(dt, 4).is_ok());
+        assert!(Clock { k: 3, samples: 5, ..Clock::at(0.0) }.check(dt, 5).is_err());
+        assert!(Clock { k: 3, samples: 3, ..Clock::at(0.0) }.check(dt, 2).is_err());
+        assert!(Clock { offset: 2e-3, ..Clock::at(0.0) }.check(dt, 0).is_err());
+        assert!(Clock { offset: f64::NAN, ..Clock::at(0.0) }.check(dt, 0).is_err());
+        let cont = Timing::Continuous { step: 1e-3 };
+        assert!(Clock { k: 7, ..Clock::at(0.0) }.check(cont, 7).is_ok());
+        assert!(Clock { k: 7, ..Clock::at(0.0) }.check(cont, 6).is_err());
+    }
+}
