@@ -298,7 +298,8 @@ def test_fmpy_container_on_any_step(fmus, native, tmp_path_factory, h):
     simulate_fmu, 10 s of ismc: at Δ/m the native loop with m sub-steps (bit for bit at 1 ms); at 0.3 and
     2 ms no error and a loop that still tracks."""
     root = tmp_path_factory.mktemp("container")
-    stop = 2 * TRIAL
+    # The container itself takes fixed steps only: a stop time on its grid (10 s is none of 0.3 ms's).
+    stop = 2 * TRIAL if h != 0.3e-3 else 9.9
     container = fmpy_container(root / "loop.fmu", fmus["controller"], fmus["plant"], stop,
                                [("method", method_number(fmus["controller"], "ismc"))], step=h)
     r, messages = simulate(container, stop, h, output=["q1", "q2", *TORQUE])

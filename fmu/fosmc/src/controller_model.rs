@@ -414,6 +414,10 @@ impl Model for ControllerModel {
         Timing::Sampled { period: self.config.sample_time }
     }
 
+    fn end_step(&mut self) {
+        self.feedthrough.step_ended();
+    }
+
     fn progress(state: &Self::State) -> (Timing, u64) {
         (state.timing(), state.steps)
     }

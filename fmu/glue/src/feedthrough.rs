@@ -114,6 +114,14 @@ impl<C: Clone, I: SameBits + Clone, O: Clone> Feedthrough<C, I, O> {
         self.fresh = true;
     }
 
+    /// The end of an `fmi2DoStep` (whether or not it took a sample): inputs set before it belong to the
+    /// communication point it left, so the outputs do not follow them at the next one. (A step between
+    /// grid points takes no sample; without this the inputs set there would be read ahead at the next
+    /// grid point, before the master set that point's own.)
+    pub fn step_ended(&mut self) {
+        self.fresh = false;
+    }
+
     /// Whether inputs were set since the last step: until they are, [`Feedthrough::read_ahead`] has
     /// nothing to do and [`Feedthrough::shown`] is None (callers check this first, before they gather
     /// the inputs).

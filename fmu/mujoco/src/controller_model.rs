@@ -511,6 +511,10 @@ impl Model for ArmControllerModel {
         Timing::Sampled { period: self.state.config.sample_time }
     }
 
+    fn end_step(&mut self) {
+        self.state.feedthrough.step_ended();
+    }
+
     fn progress(state: &ControllerFmuState) -> (Timing, u64) {
         (Timing::Sampled { period: state.config.sample_time }, state.steps)
     }
