@@ -4,7 +4,7 @@ VENV := tests/.venv
 PY := $(VENV)/bin/python
 APT_PACKAGES := libclang-dev libfontconfig1-dev libfreetype-dev pkg-config fonts-dejavu-core
 
-.PHONY: reproduce test deps rust-test py-test fmus venv bench python-module mujoco-lib mujoco-fmu controller-fmu doc arm-experiment
+.PHONY: reproduce test deps rust-test py-test fmus ssp venv bench python-module mujoco-lib mujoco-fmu controller-fmu doc arm-experiment
 
 # Debian packages the build needs: libclang for the `fmi` importer's bindgen (tests); fontconfig, freetype,
 # pkg-config and a font for the text in the figures. Installed only when missing (we run as root).
@@ -65,6 +65,12 @@ fmus: mujoco-fmu
 	cargo build --release -p fosmc-fmu --lib
 	cargo run --release -p fosmc-fmu --bin package-fmus
 
+# The closed loop as one SSP 1.0 archive, target/fmu/fosmc_loop.ssp (fmu/ssp): the controller FMU and the
+# MuJoCo plant FMU, their connections, the default experiment, one parameter set per method (.ssv) and one
+# variant SSD per method. Packaged from the FMUs just built.
+ssp: fmus
+	cargo run --release -p fosmc-ssp --bin package-ssp
+
 # The MuJoCo plant FMU of an MJCF (fmu/mujoco): `make mujoco-fmu MJCF=arm.xml OUT=arm.fmu`. The project's arm
 # is packaged with --plant-compat (the plant FMU's names and disturbance: a drop-in for fosmc_plant.fmu).
 MJCF ?= models/two_link_arm.xml
@@ -99,5 +105,5 @@ ARM_OUT = $(if $(filter command line,$(origin OUT)),$(OUT),results/arm)
 arm-experiment: deps mujoco-lib
 	cargo run --release -p fosmc-arm --bin arm-experiment -- $(if $(CONFIG),--config $(CONFIG)) $(if $(filter command line,$(origin MJCF)),--mjcf $(MJCF)) --out $(ARM_OUT) $(ARM_OPTIONS)
 
-py-test: venv fmus python-module
+py-test: venv fmus ssp python-module
 	$(PY) -m pytest tests -q

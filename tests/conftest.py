@@ -154,16 +154,20 @@ def capturing_callbacks(messages: list) -> fmi2CallbackFunctions:
 
 
 @pytest.fixture
-def open_fmu(unzipped, descriptions):
-    """Factory: `open_fmu("controller" | "plant", name, parameters=None, guid=None, init=True)` → an
-    instantiated `Slave`; parameters are set in `instantiated`, then (with `init`) setup at t = 0 and
-    initialisation. Instances are freed at the end of the test."""
+def open_fmu(unzipped, descriptions, request):
+    """Factory: `open_fmu("controller" | "plant" | "mujoco", name, parameters=None, guid=None, init=True)` →
+    an instantiated `Slave` ("mujoco": the MuJoCo plant FMU of the project's arm, packaged on first use);
+    parameters are set in `instantiated`, then (with `init`) setup at t = 0 and initialisation. Instances
+    are freed at the end of the test."""
     opened = []
 
     def make(kind: str, name: str, parameters: dict | None = None, guid: str | None = None, init: bool = True,
              logging_on: bool = False) -> Slave:
-        md = descriptions[kind]
-        fmu = FMU2Slave(guid=guid or md.guid, unzipDirectory=str(unzipped[kind]),
+        if kind == "mujoco":
+            directory, md = request.getfixturevalue("mujoco_unzipped")
+        else:
+            directory, md = unzipped[kind], descriptions[kind]
+        fmu = FMU2Slave(guid=guid or md.guid, unzipDirectory=str(directory),
                         modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
         slave = Slave(fmu=fmu, description=md)
         slave.callbacks = capturing_callbacks(slave.messages)
@@ -218,6 +222,62 @@ def master_loop(ctrl: Slave, plant: Slave, first_step: int, steps: int, dt: floa
     return record
 
 
+#: Columns of the lagged loop's record: the plant's state at t_n and the torque it holds over [t_n, t_n+dt).
+LAGGED_COLUMNS = ("q1", "q2", "dq1", "dq2", "tau1", "tau2")
+
+
+def lagged_loop(ctrl: Slave, plant: Slave, steps: int, lag: int, dt: float = DT) -> np.ndarray:
+    """The closed loop with the torque `lag` samples late: at t_n the controller gets q(t_n) and computes the
+    sample at t_n (read through its direct feedthrough), the plant gets the torque of the sample at
+    t_max(n - lag, 0), then both step. `lag = 0` is the SPEC's loop (`master_loop`'s numbers); `lag = 1` is
+    what a master that exchanges values only after stepping every FMU runs (Jacobi: the torque the plant gets
+    at t_n was read after the controller's step at t_(n-1)); at t_0 it holds the sample at t_0, which such a
+    master reads in initialization mode. Returns one row per step with `LAGGED_COLUMNS`."""
+    u32, f64 = ctypes.c_uint, ctypes.c_double
+    x_vr = (u32 * 4)(*(plant.vrs[n] for n in CONTAINER_STATE))
+    m_vr = (u32 * 4)(*(ctrl.vrs[n] for n in CONTAINER_STATE))
+    tau_out = (u32 * 2)(*(ctrl.vrs[n] for n in CONTAINER_TORQUE))
+    tau_in = (u32 * 2)(*(plant.vrs[n] for n in CONTAINER_TORQUE))
+    x, tau = (f64 * 4)(), (f64 * 2)()
+    c, p = ctrl.fmu, plant.fmu
+    cc, pc = c.component, p.component
+    samples = np.empty((steps, 2))
+    record = np.empty((steps, len(LAGGED_COLUMNS)))
+    for i in range(steps):
+        assert p.fmi2GetReal(pc, x_vr, 4, x) == 0
+        assert c.fmi2SetReal(cc, m_vr, 4, x) == 0
+        assert c.fmi2GetReal(cc, tau_out, 2, tau) == 0
+        samples[i] = tau
+        held = samples[max(i - lag, 0)]
+        tau[0], tau[1] = held
+        assert p.fmi2SetReal(pc, tau_in, 2, tau) == 0
+        assert c.fmi2DoStep(cc, i * dt, dt, 1) == 0
+        assert p.fmi2DoStep(pc, i * dt, dt, 1) == 0
+        record[i, :4] = x
+        record[i, 4:] = held
+    return record
+
+
+@pytest.fixture(scope="session")
+def native(tmp_path_factory):
+    """`native(method)` → the structured array of `fosmc simulate --method <method>` (10 trials; row n is
+    the sample at t_n = n·dt: q before the step, u held over [t_n, t_n+dt))."""
+    _cargo("build", "--release", "--quiet", "-p", "fosmc-report", "--bin", "fosmc")
+    out = tmp_path_factory.mktemp("simulate")
+    cache = {}
+
+    def get(method: str):
+        if method not in cache:
+            path = out / f"{method}.csv"
+            subprocess.run([str(FOSMC), "simulate", "--method", method, "--out", str(path)], check=True,
+                           capture_output=True)
+            cache[method] = np.genfromtxt(path, delimiter=",", names=True)
+            assert len(cache[method]) == TRIALS * SAMPLES_PER_TRIAL
+        return cache[method]
+
+    return get
+
+
 def per_trial_max_abs(record: np.ndarray, column: str) -> dict[int, float]:
     """`{trial: max |column|}` of a master-loop record."""
     j = LOOP_COLUMNS.index(column)
@@ -262,6 +322,13 @@ def mujoco_fmu(fmu_paths) -> Path:
     out = FMU_DIR / "fosmc_mujoco.fmu"
     package_mujoco_fmu(REPO / "models" / "two_link_arm.xml", out, "--plant-compat")
     return out
+
+
+@pytest.fixture(scope="session")
+def mujoco_unzipped(mujoco_fmu, tmp_path_factory):
+    """`(directory, modelDescription)` of the MuJoCo plant FMU, extracted once (for `open_fmu("mujoco", ...)`)."""
+    root = tmp_path_factory.mktemp("mujoco_fmu")
+    return Path(extract(str(mujoco_fmu), unzipdir=str(root))), read_model_description(str(mujoco_fmu))
 
 
 @pytest.fixture(scope="session")

@@ -29,15 +29,13 @@ belongs to.
 
 from __future__ import annotations
 
-import ctypes
-import subprocess
 from pathlib import Path
 
 import fmpy
 import numpy as np
 import pytest
 
-from conftest import DT, FOSMC, FMU_DIR, METHODS, SAMPLES_PER_TRIAL, TRIALS, _cargo, fmpy_container, items_of
+from conftest import DT, FMU_DIR, METHODS, SAMPLES_PER_TRIAL, TRIALS, fmpy_container, items_of, lagged_loop
 
 STATE = ("q1", "q2", "dq1", "dq2")
 TORQUE = ("tau1", "tau2")
@@ -49,26 +47,6 @@ TOL_TAU = 1e-9
 # --------------------------------------------------------------------------------------------------
 # The native loop and the containers
 # --------------------------------------------------------------------------------------------------
-
-@pytest.fixture(scope="session")
-def native(tmp_path_factory):
-    """`native(method)` → the structured array of `fosmc simulate --method <method>` (10 trials; row n is
-    the sample at t_n = n·dt: q before the step, u held over [t_n, t_n+dt))."""
-    _cargo("build", "--release", "--quiet", "-p", "fosmc-report", "--bin", "fosmc")
-    out = tmp_path_factory.mktemp("simulate")
-    cache = {}
-
-    def get(method: str):
-        if method not in cache:
-            path = out / f"{method}.csv"
-            subprocess.run([str(FOSMC), "simulate", "--method", method, "--out", str(path)], check=True,
-                           capture_output=True)
-            cache[method] = np.genfromtxt(path, delimiter=",", names=True)
-            assert len(cache[method]) == TRIALS * SAMPLES_PER_TRIAL
-        return cache[method]
-
-    return get
-
 
 def toolbox_container(out: Path, sequential: bool, mt: bool = False) -> Path:
     """fmu-manipulation-toolbox's container of controller and plant (embedded in that order), explicit links
@@ -164,33 +142,12 @@ def test_toolbox_sequential_container_runs_the_native_loop(method, containers, d
 
 
 def delayed_loop(open_fmu, method: str, steps: int) -> np.ndarray:
-    """The Jacobi loop the toolbox's default schedule runs, written out: at t_n the controller gets q(t_n), the
-    plant gets the torque read after the controller's previous step; at t_0 the one read after q(t_0) was set
-    (the toolbox reads every output once after initialization, and the feedthrough gives the sample at t_0).
-    Returns q1, q2 per sample."""
+    """The Jacobi loop the toolbox's default schedule runs, written out (`lagged_loop` with the torque one
+    sample late: the toolbox reads every output once after initialization, and the feedthrough gives the
+    sample at t_0). Returns q1, q2 per sample."""
     ctrl = open_fmu("controller", f"delayed-ctrl-{method}", {"method": method})
     plant = open_fmu("plant", f"delayed-plant-{method}")
-    u32, f64 = ctypes.c_uint, ctypes.c_double
-    x_vr = (u32 * 4)(*(plant.vrs[n] for n in STATE))
-    m_vr = (u32 * 4)(*(ctrl.vrs[n] for n in STATE))
-    tau_out = (u32 * 2)(*(ctrl.vrs[n] for n in TORQUE))
-    tau_in = (u32 * 2)(*(plant.vrs[n] for n in TORQUE))
-    x, tau = (f64 * 4)(), (f64 * 2)(0.0, 0.0)
-    c, p = ctrl.fmu, plant.fmu
-    p.fmi2GetReal(p.component, x_vr, 4, x)
-    c.fmi2SetReal(c.component, m_vr, 4, x)
-    c.fmi2GetReal(c.component, tau_out, 2, tau)
-    q = np.empty((steps, 2))
-    for i in range(steps):
-        t = i * DT
-        p.fmi2GetReal(p.component, x_vr, 4, x)
-        q[i] = x[0], x[1]
-        c.fmi2SetReal(c.component, m_vr, 4, x)
-        p.fmi2SetReal(p.component, tau_in, 2, tau)
-        assert c.fmi2DoStep(c.component, t, DT, 1) == 0
-        assert p.fmi2DoStep(p.component, t, DT, 1) == 0
-        c.fmi2GetReal(c.component, tau_out, 2, tau)
-    return q
+    return lagged_loop(ctrl, plant, steps, lag=1)[:, :2]
 
 
 @pytest.mark.parametrize("schedule", ["toolbox-default", "toolbox-mt"])
