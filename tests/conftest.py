@@ -226,13 +226,15 @@ def master_loop(ctrl: Slave, plant: Slave, first_step: int, steps: int, dt: floa
 LAGGED_COLUMNS = ("q1", "q2", "dq1", "dq2", "tau1", "tau2")
 
 
-def lagged_loop(ctrl: Slave, plant: Slave, steps: int, lag: int, dt: float = DT) -> np.ndarray:
+def lagged_loop(ctrl: Slave, plant: Slave, steps: int, lag: int, dt: float = DT, zero_start: bool = False) -> np.ndarray:
     """The closed loop with the torque `lag` samples late: at t_n the controller gets q(t_n) and computes the
     sample at t_n (read through its direct feedthrough), the plant gets the torque of the sample at
     t_max(n - lag, 0), then both step. `lag = 0` is the SPEC's loop (`master_loop`'s numbers); `lag = 1` is
     what a master that exchanges values only after stepping every FMU runs (Jacobi: the torque the plant gets
     at t_n was read after the controller's step at t_(n-1)); at t_0 it holds the sample at t_0, which such a
-    master reads in initialization mode. Returns one row per step with `LAGGED_COLUMNS`."""
+    master reads in initialization mode. With `zero_start` the loop starts as a master does that starts every
+    connection at 0 instead: the controller's first sample is computed from a zero measurement and the plant
+    holds zero torque until the lagged samples arrive. Returns one row per step with `LAGGED_COLUMNS`."""
     u32, f64 = ctypes.c_uint, ctypes.c_double
     x_vr = (u32 * 4)(*(plant.vrs[n] for n in CONTAINER_STATE))
     m_vr = (u32 * 4)(*(ctrl.vrs[n] for n in CONTAINER_STATE))
@@ -243,12 +245,13 @@ def lagged_loop(ctrl: Slave, plant: Slave, steps: int, lag: int, dt: float = DT)
     cc, pc = c.component, p.component
     samples = np.empty((steps, 2))
     record = np.empty((steps, len(LAGGED_COLUMNS)))
+    zeros = (f64 * 4)()
     for i in range(steps):
         assert p.fmi2GetReal(pc, x_vr, 4, x) == 0
-        assert c.fmi2SetReal(cc, m_vr, 4, x) == 0
+        assert c.fmi2SetReal(cc, m_vr, 4, zeros if zero_start and i == 0 else x) == 0
         assert c.fmi2GetReal(cc, tau_out, 2, tau) == 0
         samples[i] = tau
-        held = samples[max(i - lag, 0)]
+        held = samples[i - lag] if i >= lag else np.zeros(2) if zero_start else samples[0]
         tau[0], tau[1] = held
         assert p.fmi2SetReal(pc, tau_in, 2, tau) == 0
         assert c.fmi2DoStep(cc, i * dt, dt, 1) == 0
