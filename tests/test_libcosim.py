@@ -174,6 +174,7 @@ def test_libcosim_runs_the_loop_with_the_torque_one_sample_late(kind, method, li
     # Sample k of the controller's output is the torque the plant holds over step k.
     d_tau = max(float(np.max(np.abs(r[n][:STEPS] - late[:, 4 + j]))) for j, n in enumerate(CONTAINER_TORQUE))
     assert d_tau <= TOL_TAU, f"{kind}, {method}: torque differs by {d_tau:.3e} N.m"
+    print(f"libcosim ({kind}, {method}, 1 ms) vs the loop with lag 1: max|dx| = {d_state:.3e}, max|dtau| = {d_tau:.3e}")
     # No other lag fits: neither none (the SPEC's loop) nor two samples.
     for lag in (0, 2):
         other = lagged_loop(open_fmu("controller", f"lag{lag}-ctrl-{method}", {"method": method}),
@@ -314,6 +315,7 @@ def test_fmpy_simulates_the_ssp(method, ssp, libcosim_ssp, open_fmu):
     fm = np.column_stack([r[f"plant.{n}"][:STEPS] for n in CONTAINER_STATE])
     d = float(np.max(np.abs(fm - late[1:, :4])))
     assert d <= TOL_Q, f"{method}: fmpy's SSP run differs from the zero-start one-sample-late loop by {d:.3e}"
+    print(f"fmpy's SSP run vs the zero-start one-sample-late loop ({method}): max|dx| = {d:.3e}")
     d_lc = float(np.max(np.abs(fm[:, :2] - state(libcosim_ssp(None if method == "ismc" else method), STEPS + 1)[1:, :2])))
     print(f"fmpy's SSP run vs libcosim's ({method}, 10 trials): max|dq| = {d_lc:.3e} rad (the zero start)")
     assert d_lc > VISIBLE
