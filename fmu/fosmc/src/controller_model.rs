@@ -72,8 +72,9 @@ impl SameBits for Inputs {
 fn with_inputs(e: ModelError, inputs: &Inputs) -> ModelError {
     let values = inputs.values();
     let (largest, value) = ALL_INPUTS.iter().zip(values).max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).expect("ten inputs");
-    let all: Vec<String> = ALL_INPUTS.iter().zip(values).map(|(n, v)| format!("{n} = {v}")).collect();
-    ModelError(format!("{} (from the inputs {}; the largest is {largest} = {value})", e.0, all.join(", ")))
+    // `{:?}`: the shortest digits that give the value back, in exponent form when that is shorter.
+    let all: Vec<String> = ALL_INPUTS.iter().zip(values).map(|(n, v)| format!("{n} = {v:?}")).collect();
+    ModelError(format!("{} (from the inputs {}; the largest is {largest} = {value:?})", e.0, all.join(", ")))
 }
 
 /// The configuration the parameters give (`config` with the Integer parameters decoded), or the first

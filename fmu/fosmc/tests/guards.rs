@@ -429,3 +429,38 @@ fn a_freed_instance_is_refused_even_right_after_a_call() {
         assert_eq!(lib.fmi2DoStep(b, 4.0 * DT, DT, 1), e);
     }
 }
+
+/// A finite but absurd input (q2 = 1.7e308) makes the sample due at this communication point
+/// non-finite: reading an output says so, naming the input, and changes nothing; reads of parameters,
+/// calculated parameters and constants (every type) keep working; new inputs recover the outputs; a step
+/// on the absurd inputs is the error that ends it.
+#[test]
+fn a_non_finite_sample_is_reported_where_it_arises_and_other_reads_work() {
+    let ci = controller_import();
+    let mut c = start_controller(&ci, "absurd", 1);
+    let (q, tau) = (vrs(&ci, &["q1", "q2", "dq1", "dq2"]), vrs(&ci, &["tau1", "tau2"]));
+    c.set_real(&q, &[0.0, 1.7e308, 0.0, 0.0]).unwrap();
+    let mut out = [0.0; 2];
+    expect_error(c.get_real(&tau, &mut out), "absurd", &["fmi2GetReal", "tau", "q2 = 1.7e308", "the largest is q2"]);
+    let mut n = [0];
+    c.get_integer(&[vr(&ci, "samples_per_trial")], &mut n).expect("a calculated parameter reads");
+    assert_eq!(n, [5000]);
+    let mut b = [7];
+    c.get_boolean(&[vr(&ci, "keep_weights")], &mut b).expect("a Boolean parameter reads");
+    let mut s = [CString::default()];
+    c.get_string(&[vr(&ci, "library_version")], &mut s).expect("a constant reads");
+    let mut beta = [0.0];
+    c.get_real(&[vr(&ci, "beta")], &mut beta).expect("a Real parameter reads");
+    // Finite inputs: the sample is taken from the state before the failed one, as a fresh instance does.
+    c.set_real(&q, &[0.0, 1.0, 3.0, 0.0]).unwrap();
+    c.get_real(&tau, &mut out).expect("the outputs of finite inputs");
+    let fresh = start_controller(&ci, "absurd-fresh", 1);
+    let mut expected = [0.0; 2];
+    let mut fresh = fresh;
+    fresh.set_real(&q, &[0.0, 1.0, 3.0, 0.0]).unwrap();
+    fresh.get_real(&tau, &mut expected).unwrap();
+    assert_eq!(out.map(f64::to_bits), expected.map(f64::to_bits));
+    c.do_step(0.0, DT, true).expect("a step on finite inputs");
+    c.set_real(&q, &[0.0, 1.7e308, 0.0, 0.0]).unwrap();
+    expect_error(c.do_step(DT, DT, true), "absurd", &["fmi2DoStep", "q2 = 1.7e308"]);
+}
