@@ -1,7 +1,169 @@
-//! The few MuJoCo C calls mujoco-rs 7 leaves unsafe or unwrapped: the only `unsafe` of this crate (the
-//! FMI exports are `fmu_glue`'s).
+//! The few MuJoCo C calls mujoco-rs 7 leaves unsafe or unwrapped, and every call that steps or resets a
+//! model, through the fatal-error guard of `src/guard.c`: the only `unsafe` of this crate (the FMI exports
+//! are `fmu_glue`'s).
+//!
+//! **Fatal errors.** MuJoCo's `mju_error` (an arena that overflows in a step, an invalid state signature,
+//! ...) ends the process with MuJoCo's default handler, and with it the host that loaded the FMU. The guarded
+//! calls below ([`step`], [`forward`], [`inverse_skip`], [`reset_data`], [`set_state`]) return a
+//! [`FatalError`] with MuJoCo's text instead. After one the `mjData` is half-way through a computation
+//! (its arena stack still marked): the caller must treat it as invalid until [`reset_data`] succeeds.
+//! Not guarded, because they cannot reach `mju_error`: `mj_loadXML` (MuJoCo's compiler installs its own
+//! handler and returns the error text), `mj_makeData` (only on a failed allocation of an arena the compiler
+//! allocated already for the same model), `mj_getState`/`mj_stateSize` (only for an unknown signature; the
+//! FMU's is a constant), `mju_warningText` and `mj_versionString`.
 
-use std::ffi::CStr;
+use std::ffi::{c_char, c_int, CStr};
+use std::sync::Arc;
+
+use mujoco_rs::mujoco_c::{mjData, mjModel, mjtState};
+use mujoco_rs::prelude::{MjData, MjModel, MjtStage};
+
+/// The data of one compiled model, as the FMU's plant and nominal model hold it.
+pub type Data = MjData<Arc<MjModel>>;
+
+/// Room for MuJoCo's message (its subject is at most 1024 bytes, plus a body).
+const MESSAGE_LEN: usize = 2048;
+
+/// The functions of `src/guard.c`: each returns 0 when the MuJoCo call returned and 1 when MuJoCo raised a
+/// fatal error, whose text it wrote NUL-terminated into `message` (at most `length` bytes).
+mod guard {
+    use super::*;
+
+    unsafe extern "C" {
+        pub fn fosmc_mj_step(m: *const mjModel, d: *mut mjData, message: *mut c_char, length: usize) -> c_int;
+        pub fn fosmc_mj_forward(m: *const mjModel, d: *mut mjData, message: *mut c_char, length: usize) -> c_int;
+        pub fn fosmc_mj_inverseSkip(m: *const mjModel, d: *mut mjData, skipstage: c_int, skipsensor: c_int, message: *mut c_char, length: usize) -> c_int;
+        pub fn fosmc_mj_resetData(m: *const mjModel, d: *mut mjData, message: *mut c_char, length: usize) -> c_int;
+        pub fn fosmc_mj_setState(m: *const mjModel, d: *mut mjData, state: *const f64, sig: c_int, message: *mut c_char, length: usize) -> c_int;
+        pub fn fosmc_mj_log_message_layout(out: *mut usize);
+    }
+}
+
+/// A fatal MuJoCo error caught by the guard: the MuJoCo function called and MuJoCo's text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FatalError {
+    pub function: &'static str,
+    pub message: String,
+}
+
+impl std::fmt::Display for FatalError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "MuJoCo raised a fatal error in {}: {}", self.function, self.message)
+    }
+}
+
+/// Run one guarded call of `src/guard.c` with a message buffer; `call` gets the buffer and its length.
+fn guarded(function: &'static str, call: impl FnOnce(*mut c_char, usize) -> c_int) -> Result<(), FatalError> {
+    let mut message = [0 as c_char; MESSAGE_LEN];
+    if call(message.as_mut_ptr(), message.len()) == 0 {
+        return Ok(());
+    }
+    // The guard writes a NUL-terminated text (snprintf); the last byte is NUL whatever it wrote.
+    message[MESSAGE_LEN - 1] = 0;
+    // SAFETY: `message` is NUL-terminated (above) and lives until the copy is made.
+    let text = unsafe { CStr::from_ptr(message.as_ptr()) }.to_string_lossy().trim_end().to_string();
+    Err(FatalError { function, message: if text.is_empty() { "(no message)".to_string() } else { text } })
+}
+
+/// The model and data pointers of `data` for a guarded call.
+fn pointers(data: &mut Data) -> (*const mjModel, *mut mjData) {
+    let m: *const mjModel = data.model().ffi();
+    // SAFETY: the pointer is only handed to MuJoCo's own functions, which keep mjData's invariants (the
+    // ones mujoco-rs relies on: its sizes and buffers are the model's and are not reallocated).
+    let d: *mut mjData = unsafe { data.ffi_mut() };
+    (m, d)
+}
+
+/// `mj_step`, guarded.
+pub fn step(data: &mut Data) -> Result<(), FatalError> {
+    let (m, d) = pointers(data);
+    // SAFETY: `m` and `d` are a valid model and its own data, exclusively borrowed for the call; the
+    // buffer is valid for `length` bytes.
+    guarded("mj_step", |message, length| unsafe { guard::fosmc_mj_step(m, d, message, length) })
+}
+
+/// `mj_forward`, guarded.
+pub fn forward(data: &mut Data) -> Result<(), FatalError> {
+    let (m, d) = pointers(data);
+    // SAFETY: as in `step`.
+    guarded("mj_forward", |message, length| unsafe { guard::fosmc_mj_forward(m, d, message, length) })
+}
+
+/// `mj_inverseSkip(skip_stage, skip_sensor)`, guarded.
+pub fn inverse_skip(data: &mut Data, skip_stage: MjtStage, skip_sensor: bool) -> Result<(), FatalError> {
+    let (m, d) = pointers(data);
+    // SAFETY: as in `step`; the stage is a valid mjtStage.
+    guarded("mj_inverse", |message, length| unsafe { guard::fosmc_mj_inverseSkip(m, d, skip_stage as c_int, skip_sensor as c_int, message, length) })
+}
+
+/// `mj_resetData`, guarded: also what makes a data valid again after a [`FatalError`] (it empties the
+/// arena stack a fatal error left marked).
+pub fn reset_data(data: &mut Data) -> Result<(), FatalError> {
+    let (m, d) = pointers(data);
+    // SAFETY: as in `step`.
+    guarded("mj_resetData", |message, length| unsafe { guard::fosmc_mj_resetData(m, d, message, length) })
+}
+
+/// `mj_setState(state, spec)`, guarded, after the checks that keep it memory-safe: `state` has exactly
+/// `mj_stateSize(spec)` numbers (MuJoCo reads that many), and every history buffer's cursor in it is an
+/// index into its buffer (MuJoCo indexes the buffer with it in the next step). A refusal changes nothing.
+pub fn set_state(data: &mut Data, state: &[f64], spec: u32) -> Result<(), String> {
+    let model = data.model();
+    let expected = model.state_size(spec);
+    if state.len() != expected {
+        return Err(format!("the state has {} numbers, mj_stateSize of this model and signature {spec:#x} is {expected}", state.len()));
+    }
+    if spec & mjtState::mjSTATE_HISTORY as u32 != 0 {
+        // The state's parts are in the order of their bits: the history follows those of the lower bits.
+        let start = model.state_size(spec & (mjtState::mjSTATE_HISTORY as u32 - 1));
+        let history = &state[start..start + model.ffi().nhistory as usize];
+        let buffers = [("actuator", model.actuator_history(), model.actuator_historyadr()), ("sensor", model.sensor_history(), model.sensor_historyadr())];
+        for (kind, samples, addresses) in buffers {
+            for (id, (sample, &address)) in samples.iter().zip(addresses).enumerate() {
+                let n = sample[0];
+                if n <= 0 || address < 0 {
+                    continue;
+                }
+                let cursor = history.get(address as usize + 1).copied().unwrap_or(f64::NAN);
+                if !(cursor.fract() == 0.0 && cursor >= 0.0 && cursor <= f64::from(n - 1)) {
+                    return Err(format!(
+                        "the history buffer of {kind} {id} has the cursor {cursor}: expected an integer in 0..={}",
+                        n - 1
+                    ));
+                }
+            }
+        }
+    }
+    let (m, d) = pointers(data);
+    // SAFETY: as in `step`; `state` holds mj_stateSize(spec) numbers (checked above) and `spec` is a
+    // signature mj_stateSize accepted (mujoco-rs asserts it has no unknown bit).
+    guarded("mj_setState", |message, length| unsafe { guard::fosmc_mj_setState(m, d, state.as_ptr(), spec as c_int, message, length) })
+        .map_err(|e| e.to_string())
+}
+
+/// Whether `src/guard.c` declares `mjLogMessage` as the MuJoCo that mujoco-rs binds does: the guard reads
+/// the message MuJoCo hands it, so a different layout (another MuJoCo version) must stop the FMU before
+/// any guarded call. Checked once per process, at the first model load.
+pub fn check_guard_layout() -> Result<(), String> {
+    static LAYOUT: std::sync::OnceLock<[usize; 4]> = std::sync::OnceLock::new();
+    let c = *LAYOUT.get_or_init(|| {
+        let mut out = [0usize; 4];
+        // SAFETY: the function writes exactly four size_t into the array.
+        unsafe { guard::fosmc_mj_log_message_layout(out.as_mut_ptr()) };
+        out
+    });
+    let pointer = std::mem::size_of::<*const c_char>();
+    // level, topic (ints), subject[1024], then body, func, file (pointers), line (int), timestamp (bool).
+    let rust = [std::mem::size_of::<mujoco_rs::mujoco_c::mjLogMessage>(), 8, 8 + 1024 + pointer, 8 + 1024 + 3 * pointer + 4];
+    if c == rust {
+        Ok(())
+    } else {
+        Err(format!(
+            "the fatal-error guard was built for another MuJoCo: mjLogMessage (size, subject, func, timestamp) is {c:?} in \
+             src/guard.c, {rust:?} in mujoco-rs's bindings"
+        ))
+    }
+}
 
 /// MuJoCo's own text of warning `warning` (an `mjtWarning`) with its `lastinfo` (`mju_warningText`).
 pub fn warning_text(warning: usize, info: i32) -> String {

@@ -11,6 +11,10 @@
 //! The uncertainty model `ρ · mj_inverse` is [`fosmc::nominal::Scaled`] around this (scaling every mass
 //! and inertia by ρ scales M, C and G by ρ; it scales damping and armature by ρ too). A separate nominal
 //! MJCF (the user's own model of their arm) is simply another [`MujocoNominal`].
+//!
+//! `mj_inverse` runs through the fatal-error guard of [`crate::ffi`]: a fatal MuJoCo error (an arena too
+//! small) is an error of the sample, and the model's own data is reset at once (it is scratch: every call
+//! writes the whole state it is evaluated at).
 
 use std::sync::Arc;
 
@@ -20,10 +24,11 @@ use mujoco_rs::prelude::*;
 use fosmc::nominal::{check_len, NominalModel};
 
 use crate::arm::ControlledArm;
+use crate::ffi::Data;
 
 /// MuJoCo's inverse dynamics of an MJCF arm (one hinge or slide joint per controlled joint).
 pub struct MujocoNominal {
-    data: MjData<Arc<MjModel>>,
+    data: Data,
     /// `(qpos address, dof address)` of each joint, in the arm's joint order.
     addresses: Vec<(usize, usize)>,
 }
@@ -74,7 +79,11 @@ impl NominalModel for MujocoNominal {
                 qacc[d] = a[i];
             }
         }
-        self.data.inverse_skip(MjtStage::mjSTAGE_NONE, true);
+        if let Err(e) = crate::ffi::inverse_skip(&mut self.data, MjtStage::mjSTAGE_NONE, true) {
+            // The data was cut off half-way (its arena stack still marked): reset it for the next call.
+            let reset = crate::ffi::reset_data(&mut self.data).err().map_or(String::new(), |r| format!("; resetting its data failed too: {r}"));
+            return Err(fosmc::Error::Config(format!("the nominal model's inverse dynamics failed: {e}{reset}")));
+        }
         let f = self.data.qfrc_inverse();
         for (i, &(_, d)) in self.addresses.iter().enumerate() {
             tau[i] = f[d];

@@ -1,6 +1,11 @@
 //! The simulation behind the FMU: an MJCF model compiled by MuJoCo, stepped by `mj_step` with the inputs
 //! held, restarted from its initial state every trial, its whole integration state saved and restored
 //! through `mj_getState`/`mj_setState`. Nothing here knows FMI; [`crate::model`] puts a variable table on it.
+//!
+//! Every MuJoCo call that computes goes through the fatal-error guard of [`crate::ffi`]: a fatal MuJoCo
+//! error (e.g. an arena too small for a step) is an error of the call, and the data stays marked invalid
+//! (further steps refused) until a restart ([`Plant::initialize`]) or a restored state ([`Plant::restore`])
+//! replaces it.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -11,6 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use fosmc::Disturbance;
 
+use crate::ffi::{Data, FatalError};
 use crate::layout::Layout;
 
 /// Relative tolerance on `h` being an integer multiple of the timestep (as the plant FMU's).
@@ -73,7 +79,10 @@ pub struct PlantState {
 /// A compiled model with its data, inputs and parameters.
 pub struct Plant {
     layout: Arc<Layout>,
-    data: MjData<Arc<MjModel>>,
+    data: Data,
+    /// The fatal MuJoCo error after which `data` is invalid (a computation cut off half-way), until
+    /// `mj_resetData` replaces it.
+    invalid: Option<String>,
     pub settings: Settings,
     /// Inputs, held over each step: `ctrl` per actuator, applied generalised force per joint.
     pub ctrl: Vec<f64>,
@@ -97,6 +106,7 @@ pub fn load_model(path: &Path) -> Result<MjModel, String> {
         return Err(format!("the MJCF model {} does not exist", path.display()));
     }
     crate::ffi::no_log_file();
+    crate::ffi::check_guard_layout()?;
     MjModel::from_xml(path).map_err(|e| format!("MuJoCo could not load {}: {e}", path.display()))
 }
 
@@ -125,13 +135,14 @@ impl Plant {
             }
         };
         if !layout.sensors.is_empty() {
-            data.forward();
+            crate::ffi::forward(&mut data).map_err(|e| e.to_string())?;
         }
         Ok(Plant {
             ctrl: vec![0.0; layout.actuators.len()],
             qfrc: vec![0.0; layout.joints.len()],
             layout,
             data,
+            invalid: None,
             settings,
             counters: Counters::START,
             steps_per_trial: None,
@@ -178,6 +189,16 @@ impl Plant {
         self.counters.steps as f64 * self.layout.timestep
     }
 
+    /// What settings of another model would break: one initial position and velocity per joint.
+    fn check_sizes(&self, s: &Settings) -> Result<(), String> {
+        let joints = self.layout.joints.len();
+        if s.q0.len() != joints || s.dq0.len() != joints {
+            return Err(format!("the initial state has {} + {} values, the model {joints} joints", s.q0.len(), s.dq0.len()));
+        }
+        Ok(())
+    }
+
+    /// The parameters' rules, checked where they take effect (`fmi2ExitInitializationMode`).
     fn check_settings(&self, s: &Settings) -> Result<(), String> {
         let dt = self.layout.timestep;
         if s.step_size != dt {
@@ -196,11 +217,8 @@ impl Plant {
                 s.trial_length
             ));
         }
-        let joints = &self.layout.joints;
-        if s.q0.len() != joints.len() || s.dq0.len() != joints.len() {
-            return Err(format!("the initial state has {} + {} values, the model {} joints", s.q0.len(), s.dq0.len(), joints.len()));
-        }
-        for (j, joint) in joints.iter().enumerate() {
+        self.check_sizes(s)?;
+        for (j, joint) in self.layout.joints.iter().enumerate() {
             for (name, v) in [(&joint.q0, s.q0[j]), (&joint.dq0, s.dq0[j])] {
                 if !v.is_finite() {
                     return Err(format!("invalid parameter `{name}` = {v}: expected a finite number"));
@@ -213,31 +231,50 @@ impl Plant {
         Ok(())
     }
 
-    /// `fmi2ExitInitializationMode`: check the parameters, start the first trial.
+    /// `fmi2ExitInitializationMode`: check the parameters, start the first trial (which makes data that a
+    /// fatal MuJoCo error left invalid valid again).
     pub fn initialize(&mut self) -> Result<(), String> {
         self.check_settings(&self.settings)?;
         self.steps_per_trial = Some(self.steps_per_trial()).filter(|&n| n > 0);
         self.counters = Counters { initialized: true, ..Counters::START };
-        self.restart();
-        Ok(())
+        self.restart()
     }
 
     /// Back to the initial state at t = 0 (`mj_resetData`, then the initial qpos/qvel), sensors evaluated.
-    fn restart(&mut self) {
-        self.data.reset();
+    fn restart(&mut self) -> Result<(), String> {
+        let reset = crate::ffi::reset_data(&mut self.data);
+        self.guarded(reset)?;
+        self.invalid = None;
         for (j, joint) in self.layout.joints.iter().enumerate() {
             self.data.qpos_mut()[joint.qpos] = self.settings.q0[j];
             self.data.qvel_mut()[joint.dof] = self.settings.dq0[j];
         }
-        self.refresh_sensors();
+        self.refresh_sensors()
     }
 
     /// `mj_step` leaves `sensordata` at the state before its integration: evaluate the sensors at the
     /// new state, so that outputs and state belong to the same time (only models with sensors pay).
-    fn refresh_sensors(&mut self) {
+    fn refresh_sensors(&mut self) -> Result<(), String> {
         if !self.layout.sensors.is_empty() {
-            self.data.forward();
+            let forward = crate::ffi::forward(&mut self.data);
+            self.guarded(forward)?;
         }
+        Ok(())
+    }
+
+    /// The outcome of a guarded MuJoCo call: a fatal error marks the data invalid and is the error.
+    fn guarded(&mut self, outcome: Result<(), FatalError>) -> Result<(), String> {
+        outcome.map_err(|e| {
+            let message = e.to_string();
+            self.invalid = Some(message.clone());
+            format!(
+                "{message} (at trial {} t = {} s, mj_step {}); the MuJoCo data is invalid from here: reset the FMU or \
+                 restore a saved FMU state to go on",
+                self.counters.trial,
+                self.counters.step_in_trial as f64 * self.layout.timestep,
+                self.counters.steps + 1
+            )
+        })
     }
 
     /// `fmi2DoStep` over `h`: h / timestep `mj_step` calls with the inputs held, the disturbance (project's
@@ -247,6 +284,9 @@ impl Plant {
     pub fn do_step(&mut self, h: f64, events: &mut Vec<String>) -> Result<(), String> {
         if !self.counters.initialized {
             return Err("the MuJoCo plant was not initialized".into());
+        }
+        if let Some(error) = &self.invalid {
+            return Err(format!("the MuJoCo data is invalid since `{error}`: reset the FMU or restore a saved FMU state first"));
         }
         let dt = self.layout.timestep;
         let n = (h / dt).round();
@@ -274,19 +314,20 @@ impl Plant {
                 }
             }
             let before = self.warning_counts();
-            self.data.step();
+            let stepped = crate::ffi::step(&mut self.data);
+            self.guarded(stepped)?;
             self.check_warnings(&before)?;
             self.counters.steps += 1;
             self.counters.step_in_trial += 1;
             if Some(self.counters.step_in_trial) == self.steps_per_trial {
-                self.restart();
+                self.restart()?;
                 self.counters.step_in_trial = 0;
                 self.counters.trial += 1;
                 events.push(format!("trial {} complete: restarted from the initial state", self.counters.trial - 1));
                 self.data.ctrl_mut().copy_from_slice(&self.ctrl);
             }
         }
-        self.refresh_sensors();
+        self.refresh_sensors()?;
         self.collect_warnings(&at_start);
         Ok(())
     }
@@ -350,7 +391,9 @@ impl Plant {
     }
 
     /// Come back to `state`, checked first against this model (sizes, finiteness, counters); nothing is
-    /// changed when it is refused.
+    /// changed when it is refused. The parameters' rules hold only in a state taken after initialization:
+    /// one taken before it holds the parameters as they were set, checked when it is initialized (as a
+    /// fresh set would be). Data a fatal MuJoCo error left invalid is reset before the state is written.
     pub fn restore(&mut self, state: &PlantState) -> Result<(), String> {
         let expected = self.data.model().state_size(STATE_SPEC);
         if state.physics.len() != expected {
@@ -371,11 +414,15 @@ impl Plant {
                 return Err(format!("the saved state holds a non-finite {what} input ({x})"));
             }
         }
-        self.check_settings(&state.settings)?;
         let c = state.counters;
+        if c.initialized {
+            self.check_settings(&state.settings)?;
+        } else {
+            self.check_sizes(&state.settings)?;
+        }
         let spt = {
             let (t, dt) = (state.settings.trial_length, state.settings.step_size);
-            if t > 0.0 { Some((t / dt).round() as u64) } else { None }
+            if c.initialized && t > 0.0 { Some((t / dt).round() as u64) } else { None }
         };
         let counters_ok = c.trial >= 1
             && c.step_in_trial <= c.steps
@@ -384,13 +431,17 @@ impl Plant {
         if !counters_ok {
             return Err(format!("the saved counters are inconsistent: {c:?} with {:?} steps per trial", spt));
         }
-        self.data.set_state(&state.physics, STATE_SPEC).map_err(|e| format!("mj_setState refused the saved state: {e}"))?;
+        if self.invalid.is_some() {
+            let reset = crate::ffi::reset_data(&mut self.data);
+            self.guarded(reset)?;
+        }
+        crate::ffi::set_state(&mut self.data, &state.physics, STATE_SPEC).map_err(|e| format!("the saved MuJoCo state is refused: {e}"))?;
+        self.invalid = None;
         self.settings = state.settings.clone();
         self.ctrl.clone_from(&state.ctrl);
         self.qfrc.clone_from(&state.qfrc);
         self.counters = c;
-        self.steps_per_trial = if c.initialized { spt } else { None };
-        self.refresh_sensors();
-        Ok(())
+        self.steps_per_trial = spt;
+        self.refresh_sensors()
     }
 }
