@@ -3,12 +3,15 @@
 #![allow(dead_code)] // each test binary uses a part
 
 use std::path::PathBuf;
-use std::sync::{Mutex, OnceLock};
+use std::sync::OnceLock;
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiInstance};
 use fosmc_fmu::package::{build_all, find_cdylib};
+
+mod log_capture;
+pub use log_capture::*;
 
 /// The two `.fmu` files, packaged once per test binary into a temporary directory from the cdylib next
 /// to this test executable (cargo builds it with the tests: same crate, crate-type cdylib).
@@ -45,41 +48,6 @@ pub fn vr(import: &Fmi2Import, name: &str) -> u32 {
 /// Value references of several names.
 pub fn vrs(import: &Fmi2Import, names: &[&str]) -> Vec<u32> {
     names.iter().map(|n| vr(import, n)).collect()
-}
-
-/// Messages logged by FMU instances: `(instance name, level, message)`. The `fmi` crate forwards the
-/// FMU's logger callback to the `log` crate with the instance name as target.
-static MESSAGES: Mutex<Vec<(String, log::Level, String)>> = Mutex::new(Vec::new());
-
-struct Capture;
-
-impl log::Log for Capture {
-    fn enabled(&self, _: &log::Metadata) -> bool {
-        true
-    }
-    fn log(&self, record: &log::Record) {
-        MESSAGES.lock().unwrap().push((record.target().to_string(), record.level(), record.args().to_string()));
-    }
-    fn flush(&self) {}
-}
-
-/// Route `log` records into [`MESSAGES`] (once per process).
-pub fn install_log_capture() {
-    static ONCE: OnceLock<()> = OnceLock::new();
-    ONCE.get_or_init(|| {
-        log::set_logger(&Capture).expect("no other logger");
-        log::set_max_level(log::LevelFilter::Trace);
-    });
-}
-
-/// Messages logged so far by the instance called `instance` (instance names are unique per test).
-pub fn messages_of(instance: &str) -> Vec<(log::Level, String)> {
-    MESSAGES.lock().unwrap().iter().filter(|(t, _, _)| t == instance).map(|(_, l, m)| (*l, m.clone())).collect()
-}
-
-/// The last error message of `instance`, if any.
-pub fn last_error(instance: &str) -> Option<String> {
-    messages_of(instance).into_iter().rev().find(|(l, _)| *l == log::Level::Error).map(|(_, m)| m)
 }
 
 /// Instantiate, set the `method` enumeration (1-based), set up at t = 0 and initialise.

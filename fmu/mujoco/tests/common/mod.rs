@@ -7,13 +7,17 @@
 //! packager binary (cargo builds it for the tests), and nothing here links `fosmc_mujoco_fmu`.
 #![allow(dead_code)] // each test binary uses a part
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiInstance};
 use mujoco_rs::prelude::*;
+
+#[path = "../../../fosmc/tests/common/log_capture.rs"]
+mod log_capture;
+pub use log_capture::*;
 
 /// The project's arm (as `fosmc_mujoco_fmu::package::ARM_MJCF`).
 pub const ARM_MJCF: &str = "models/two_link_arm.xml";
@@ -32,22 +36,29 @@ pub fn fmu_paths() -> &'static (PathBuf, PathBuf) {
             let dir = tempfile::tempdir().expect("temp dir");
             let ctrl_lib = fosmc_fmu::package::find_cdylib(&exe).expect("libfosmc_fmu.so next to the test executable");
             let controller = fosmc_fmu::package::build_all(&ctrl_lib, dir.path()).expect("packaging the controller FMU")[0].clone();
-            let library = fmu_glue::package::find_cdylib(&exe, "fosmc_mujoco_fmu").expect("libfosmc_mujoco_fmu.so next to the test executable");
             let mujoco = dir.path().join("fosmc_mujoco.fmu");
-            let status = std::process::Command::new(env!("CARGO_BIN_EXE_package-mujoco-fmu"))
-                .arg("--mjcf")
-                .arg(workspace().join(ARM_MJCF))
-                .arg("--plant-compat")
-                .arg("--lib")
-                .arg(&library)
-                .args(["--mujoco-dir", env!("MUJOCO_DYNAMIC_LINK_DIR"), "--out"])
-                .arg(&mujoco)
-                .status()
-                .expect("run package-mujoco-fmu");
-            assert!(status.success(), "packaging the MuJoCo FMU");
+            package(&workspace().join(ARM_MJCF), &mujoco, &["--plant-compat"]);
             (dir, (controller, mujoco))
         })
         .1
+}
+
+/// Package `mjcf` into `out` with `package-mujoco-fmu` and the packaging `options` (`--plant-compat`,
+/// `--controller`), from the cdylib cargo built with this test binary.
+pub fn package(mjcf: &Path, out: &Path, options: &[&str]) {
+    let exe = std::env::current_exe().expect("test executable path");
+    let library = fmu_glue::package::find_cdylib(&exe, "fosmc_mujoco_fmu").expect("libfosmc_mujoco_fmu.so next to the test executable");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_package-mujoco-fmu"))
+        .arg("--mjcf")
+        .arg(mjcf)
+        .args(options)
+        .arg("--lib")
+        .arg(&library)
+        .args(["--mujoco-dir", env!("MUJOCO_DYNAMIC_LINK_DIR"), "--out"])
+        .arg(out)
+        .status()
+        .expect("run package-mujoco-fmu");
+    assert!(status.success(), "packaging {} with {options:?}", mjcf.display());
 }
 
 pub fn controller_import() -> Fmi2Import {
