@@ -96,3 +96,9 @@ fn fast_operator_state_round_trips_in_an_endless_run() {
     assert_eq!(first, replay, "deserialised fast-operator state must replay exactly");
     assert!(first.iter().all(|s| s.trial == 1), "one endless trial");
 }
+
+#[test]
+fn a_state_taken_in_initialization_mode_restores_with_its_unchecked_parameters() {
+    a_state_with_an_unchecked_parameter_restores(&controller_import(), "unchecked-ctrl", "trial_length", -2.76);
+    a_state_with_an_unchecked_parameter_restores(&plant_import(), "unchecked-plant", "trial_length", -2.76);
+}

@@ -10,8 +10,8 @@ use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiInstance};
 use fosmc_fmu::package::{build_all, find_cdylib};
 
-mod log_capture;
-pub use log_capture::*;
+mod shared;
+pub use shared::*;
 
 /// The two `.fmu` files, packaged once per test binary into a temporary directory from the cdylib next
 /// to this test executable (cargo builds it with the tests: same crate, crate-type cdylib).

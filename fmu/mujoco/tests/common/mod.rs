@@ -15,9 +15,9 @@ use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiInstance};
 use mujoco_rs::prelude::*;
 
-#[path = "../../../fosmc/tests/common/log_capture.rs"]
-mod log_capture;
-pub use log_capture::*;
+#[path = "../../../fosmc/tests/common/shared.rs"]
+mod shared;
+pub use shared::*;
 
 /// The project's arm (as `fosmc_mujoco_fmu::package::ARM_MJCF`).
 pub const ARM_MJCF: &str = "models/two_link_arm.xml";
