@@ -1,5 +1,5 @@
 //! A fatal MuJoCo error inside the MuJoCo FMU, through the `fmi` crate: two boxes on a plane in an MJCF
-//! whose arena (`<size memory="4K"/>`) is too small for the collision of a step. With MuJoCo's default
+//! whose arena (`<size memory="4K"/>`) is too small for the collision of a step ([`BOXES`]). With MuJoCo's default
 //! handler `mju_error` ends the process (this test binary); through the FMU's guard the step returns
 //! fmi2Error with MuJoCo's text logged, the process lives, a saved state or a reset recovers the instance
 //! (stepping on exactly as before), and other instances in the process run on.
@@ -22,26 +22,16 @@ use common::{install_log_capture, last_error, vrs};
 
 const DT: f64 = 1e-3;
 
-const BOXES: &str = r#"<mujoco model="boxes">
-  <size memory="4K"/>
-  <option timestep="0.001"/>
-  <worldbody>
-    <geom name="floor" type="plane" size="1 1 0.1"/>
-    <body name="a" pos="0 0 0.05"><joint name="za" type="slide" axis="0 0 1"/><geom type="box" size="0.05 0.05 0.05" mass="1"/></body>
-    <body name="b" pos="0.2 0 0.05"><joint name="zb" type="slide" axis="0 0 1"/><geom type="box" size="0.05 0.05 0.05" mass="1"/></body>
-  </worldbody>
-  <actuator><motor name="lift" joint="za"/></actuator>
-</mujoco>"#;
+/// The MJCF: two boxes on a plane, `<size memory="4K"/>`.
+const BOXES: &str = "tests/data/boxes_small_arena.xml";
 
 /// The MuJoCo FMU of [`BOXES`], packaged once per test binary.
 fn boxes() -> Fmi2Import {
     static PATH: OnceLock<(tempfile::TempDir, PathBuf)> = OnceLock::new();
     let (_, path) = PATH.get_or_init(|| {
         let dir = tempfile::tempdir().expect("temp dir");
-        let mjcf = dir.path().join("boxes.xml");
-        std::fs::write(&mjcf, BOXES).expect("writing the MJCF");
         let out = dir.path().join("boxes.fmu");
-        common::package(&mjcf, &out, &[]);
+        common::package(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(BOXES), &out, &[]);
         (dir, out)
     });
     install_log_capture();

@@ -231,3 +231,57 @@ fn other_mujoco_warnings_are_reported_once_per_kind_and_step() {
     assert!(w.iter().any(|m| m.contains("arena memory")), "{w:?}");
     assert!(p.take_warnings().is_empty(), "drained");
 }
+
+#[test]
+fn after_a_fatal_mujoco_error_steps_are_refused_until_a_restart_or_a_restored_state() {
+    // The boxes of tests/data/boxes_small_arena.xml: resting on the plane, the first mj_step overflows
+    // the 4 KB arena (MuJoCo's fatal error, caught by the guard).
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/boxes_small_arena.xml");
+    let mut p = Plant::new(load_model(&path).unwrap(), false).unwrap();
+    p.initialize().unwrap();
+    let saved = p.save();
+    let mut ev = Vec::new();
+    let err = p.do_step(1e-3, &mut ev).unwrap_err();
+    assert!(err.contains("fatal error in mj_step: mj_stackAlloc: out of memory") && err.contains("invalid from here"), "{err}");
+    // The data was cut off half-way through the step: no step runs on it.
+    let err = p.do_step(1e-3, &mut ev).unwrap_err();
+    assert!(err.contains("the MuJoCo data is invalid since") && err.contains("mj_stackAlloc"), "{err}");
+    // A restored state replaces it (the step fails again the same way, from valid data), and so does a
+    // restart: lifted, the boxes fall without error.
+    p.restore(&saved).unwrap();
+    let err = p.do_step(1e-3, &mut ev).unwrap_err();
+    assert!(err.contains("fatal error in mj_step"), "{err}");
+    p.settings.q0 = vec![0.5, 0.5];
+    p.initialize().unwrap();
+    p.do_step(0.1, &mut ev).expect("a free fall fits into the arena");
+    assert!(p.q(0) < 0.5 && p.q(0) > 0.4, "falling: {}", p.q(0));
+}
+
+#[test]
+fn a_history_cursor_outside_its_buffer_is_refused_before_it_is_written() {
+    // An actuator with a delay keeps a history buffer in the state; MuJoCo indexes the buffer with the
+    // cursor stored in it, so a state whose cursor points outside is refused and changes nothing.
+    let mut p = Plant::new(
+        compile(r#"<mujoco><option timestep="0.001"/><worldbody><body><joint name="j"/><geom size=".1" mass="1"/></body></worldbody>
+            <actuator><motor name="m" joint="j" nsample="3" delay="0.002"/></actuator></mujoco>"#)
+        .unwrap(),
+        false,
+    )
+    .unwrap();
+    p.initialize().unwrap();
+    p.ctrl[0] = 1.0;
+    let mut ev = Vec::new();
+    p.do_step(5e-3, &mut ev).unwrap();
+    let saved = p.save();
+    // time, qpos, qvel, then the history buffer: its user slot, then the cursor (nsample = 3: 0..=2).
+    assert!((0.0..=2.0).contains(&saved.physics[4]) && saved.physics[4].fract() == 0.0, "{:?}", saved.physics);
+    for cursor in [3.0, -1.0, 0.5] {
+        let mut bad = saved.clone();
+        bad.physics[4] = cursor;
+        let err = p.restore(&bad).unwrap_err();
+        assert!(err.contains(&format!("history buffer of actuator 0 has the cursor {cursor}")) && err.contains("0..=2"), "{err}");
+        assert_eq!(p.save(), saved, "a refused state changed the plant");
+    }
+    p.restore(&saved).unwrap();
+    p.do_step(5e-3, &mut ev).unwrap();
+}
