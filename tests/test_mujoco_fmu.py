@@ -461,3 +461,50 @@ def test_fmu_state_round_trip_and_tampering(unzipped_mujoco):
     tampered = json.dumps(doc).encode()
     expect_error(s, messages, lambda: s.setFMUstate(s.deSerializeFMUstate(tampered)), "another model")
     s.freeInstance()
+
+
+BOXES_SMALL_ARENA = Path(__file__).resolve().parent.parent / "fmu" / "mujoco" / "tests" / "data" / "boxes_small_arena.xml"
+
+FATAL_ERROR_MASTER = r"""
+import json, sys
+import fmpy
+fmu = sys.argv[1]
+messages = []
+
+def logger(_env, _name, status, category, message):
+    messages.append((status, category.decode(), message.decode()))
+
+out = {}
+try:
+    fmpy.simulate_fmu(fmu, stop_time=0.01, output_interval=1e-3, logger=logger)
+    out["resting"] = "no error"
+except Exception as e:
+    out["resting"] = f"{type(e).__name__}: {e}"
+    out["resting_status"] = getattr(e, "status", None)
+lifted = fmpy.simulate_fmu(fmu, stop_time=0.2, output_interval=1e-3, start_values={"q_za_0": 0.5, "q_zb_0": 0.5},
+                           logger=logger)
+out["lifted"] = [float(lifted["q_za"][0]), float(lifted["q_za"][-1]), len(lifted)]
+out["messages"] = messages
+print(json.dumps(out))
+"""
+
+
+def test_a_fatal_mujoco_error_is_an_error_and_the_process_lives(mujoco_fmu, tmp_path):
+    """Two boxes resting on a plane with `<size memory="4K"/>`: the first mj_step overflows MuJoCo's arena,
+    which MuJoCo treats as fatal (mju_error ends the process with its default handler: fmpy's
+    simulate_fmu exited with status 1). The FMU's step returns fmi2Error with MuJoCo's text logged, and
+    a second instance in the same process (the boxes lifted by 0.5 m, falling freely for 0.2 s, which fits
+    into the arena) simulates. In a subprocess, so that a regression ending the process fails this test
+    instead of ending pytest."""
+    fmu = tmp_path / "boxes.fmu"
+    package(BOXES_SMALL_ARENA, fmu)
+    p = subprocess.run([sys.executable, "-c", FATAL_ERROR_MASTER, str(fmu)], capture_output=True, text=True, cwd=tmp_path)
+    assert p.returncode == 0, f"the master process ended with status {p.returncode}:\n{p.stdout}\n{p.stderr}"
+    out = json.loads(p.stdout.strip().splitlines()[-1])
+    assert out["resting"].startswith("FMICallException") and "fmi2DoStep" in out["resting"], out["resting"]
+    assert out["resting_status"] == ERROR
+    errors = [m for st, cat, m in out["messages"] if st >= ERROR and cat == "logStatusError"]
+    assert any("MuJoCo raised a fatal error in mj_step" in m and "mj_stackAlloc: out of memory" in m for m in errors), errors
+    q0, q_end, samples = out["lifted"]
+    # Free fall from 0.5 m: 0.5 g t² = 0.196 m after 0.2 s (the integrator's error is far below 1 mm).
+    assert q0 == 0.5 and samples == 201 and abs(q_end - (0.5 - 0.5 * 9.81 * 0.2 ** 2)) < 1e-3, out["lifted"]
