@@ -9,7 +9,8 @@
 //! - no crash, no hang; every status is one the standard allows for the call in that state;
 //! - a call refused for its state or its arguments (NULL pointers, a freed or foreign FMU state, a
 //!   refused byte buffer) changes nothing; any other fmi2Error puts the instance into the error state;
-//! - fmi2Instantiate with a bad argument (name, GUID, type, resource location) returns NULL;
+//! - fmi2Instantiate with a bad argument (name, GUID, type, a resource location the model needs) returns
+//!   NULL;
 //! - values read back equal the values set (parameters and inputs);
 //! - a restored FMU state gives the outputs of the moment it was taken;
 //! - serialised states round-trip; truncated, bit-flipped and foreign bytes never hurt the instance.
@@ -197,6 +198,7 @@ impl Fuzz {
             1 => (Some(CString::new("").unwrap()), Some(good), 1, res),
             2 => (Some(CString::new("x").unwrap()), Some(CString::new("{not-a-guid}").unwrap()), 1, res),
             3 => (Some(CString::new("x").unwrap()), Some(good), 0, res),
+            // No file: URI: refused by a model loaded from its resources, a warning for one that needs none.
             4 => (Some(CString::new("x").unwrap()), Some(good), 1, Some(CString::new("http://example.org/r").unwrap())),
             5 => (Some(CString::new("x").unwrap()), None, 1, res),
             // A model loaded from its resources: none, or a folder that does not exist, is refused.
@@ -204,7 +206,7 @@ impl Fuzz {
             7 if needs => (Some(CString::new("x").unwrap()), Some(good), 1, Some(CString::new("file:///nonexistent/resources").unwrap())),
             _ => (Some(CString::new(format!("fuzz-{}", self.call)).unwrap()), Some(good), 1, Some(self.kinds[k].resources.clone())),
         };
-        let good = variant == 6 || (variant == 7 && !needs);
+        let good = variant == 6 || (matches!(variant, 4 | 7) && !needs);
         let env = Box::new(Cell::new(0u32));
         let cb = callbacks(&*env as *const Cell<u32> as *mut c_void);
         let p = |s: &Option<CString>| s.as_ref().map_or(null(), |s| s.as_ptr());

@@ -322,6 +322,8 @@ impl Model for ControllerModel {
         Ok(Self::start())
     }
 
+    const NEEDS_RESOURCES: bool = false;
+
     fn info(&self) -> ModelInfo {
         let d = ControllerConfig::default();
         ModelInfo {

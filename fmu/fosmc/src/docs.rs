@@ -59,8 +59,9 @@ non-finite values at `fmi2SetReal`. Such an error puts the instance into the err
 `fmi2SetFMUstate`; bad arguments (NULL pointers, a freed or foreign FMU state, a refused byte buffer) return \
 `fmi2Error` and leave the instance as it was; a panic is caught and returns `fmi2Fatal`. Instance and FMU-state \
 pointers are checked against a registry of live ones, never dereferenced to recognise them; messages reach the host's \
-logger after the call, so a logger may call back into the FMU. A NULL logger and a NULL `fmuResourceLocation` are \
-accepted. Instances are independent. A seeded fuzzer drives both FMUs through the C ABI (`fmu/fosmc/tests/fuzz.rs`).
+logger after the call, so a logger may call back into the FMU. A NULL logger is accepted, and any \
+`fmuResourceLocation` (these FMUs read no resources: one that is no local `file:` URI is logged as a warning). \
+Instances are independent. A seeded fuzzer drives both FMUs through the C ABI (`fmu/fosmc/tests/fuzz.rs`).
 - **FMU state**: `fmi2GetFMUstate`/`fmi2SetFMUstate` and `fmi2SerializeFMUstate`/`fmi2DeSerializeFMUstate` (JSON; \
 non-finite values as the strings `NaN`, `Infinity`, `-Infinity`, so a state taken after an overflow restores too) save \
 and restore everything, the learned state included (RBF weights, fractional-operator histories, learned feed-forward, \

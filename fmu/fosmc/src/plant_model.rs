@@ -130,6 +130,8 @@ impl Model for PlantModel {
         Ok(Self::start())
     }
 
+    const NEEDS_RESOURCES: bool = false;
+
     fn info(&self) -> ModelInfo {
         let d = ControllerConfig::default();
         ModelInfo {

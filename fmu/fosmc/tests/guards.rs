@@ -414,3 +414,30 @@ fn a_freed_instance_is_refused_even_right_after_a_call() {
         assert_eq!(lib.fmi2DoStep(b, 4.0 * DT, DT, 1), e);
     }
 }
+
+/// The controller reads no resources: a location that is no local `file:` URI (another scheme, empty,
+/// garbage) is logged as a warning naming it, and the instance works.
+#[test]
+fn a_resource_location_the_fmu_does_not_need_is_only_a_warning() {
+    let raw = RawController::load();
+    let (lib, cbp, guid) = (&raw.lib, raw.callbacks(), &raw.guid);
+    for (k, location) in ["http://example.org/fmus/controller/resources", "", "not a URI at all \u{7f}"].into_iter().enumerate() {
+        let name = format!("raw-location-{k}");
+        let (cname, clocation) = (CString::new(name.as_str()).unwrap(), CString::new(location).unwrap());
+        unsafe {
+            let c = lib.fmi2Instantiate(cname.as_ptr(), 1, guid.as_ptr(), clocation.as_ptr(), cbp, 0, 0);
+            assert!(!c.is_null(), "{location:?}: refused: {:?}", last_error(&name));
+            let warnings: Vec<String> = messages_of(&name).into_iter().filter(|(l, _)| *l == log::Level::Warn).map(|(_, m)| m).collect();
+            assert!(
+                warnings.iter().any(|m| m.contains(&format!("fmuResourceLocation `{location}`")) && m.contains("ignored, this FMU needs no resources")),
+                "{location:?}: {warnings:?}"
+            );
+            assert_eq!(lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), binding::fmi2Status_fmi2OK);
+            assert_eq!(lib.fmi2EnterInitializationMode(c), binding::fmi2Status_fmi2OK);
+            assert_eq!(lib.fmi2ExitInitializationMode(c), binding::fmi2Status_fmi2OK);
+            assert_eq!(lib.fmi2DoStep(c, 0.0, DT, 1), binding::fmi2Status_fmi2OK);
+            assert_eq!(lib.fmi2Reset(c), binding::fmi2Status_fmi2OK, "fmi2Reset re-instantiates without resources");
+            lib.fmi2FreeInstance(c);
+        }
+    }
+}

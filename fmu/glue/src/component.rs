@@ -212,12 +212,14 @@ pub struct Served {
     /// The GUID and identifier of the model built from `resources` (for the error listing the GUIDs a
     /// binary serves).
     pub describe: DescribeFn,
+    /// [`Model::NEEDS_RESOURCES`].
+    pub needs_resources: bool,
 }
 
 impl Served {
     /// The entry of model `M`.
     pub const fn of<M: Model>() -> Served {
-        Served { instantiate: instantiate_as::<M>, describe: describe_as::<M> }
+        Served { instantiate: instantiate_as::<M>, describe: describe_as::<M>, needs_resources: M::NEEDS_RESOURCES }
     }
 }
 

@@ -48,6 +48,12 @@ pub trait Model: Sized + 'static {
     /// and `fmi2Reset`, and by the packager (with the staged resources) to write the XML.
     fn instantiate(resources: Option<&Path>) -> Result<Self, ModelError>;
 
+    /// Whether the model reads files from the FMU's `resources` folder. One that needs none is
+    /// instantiated whatever `fmuResourceLocation` holds: a location that is no local `file:` URI is
+    /// logged under `logStatusWarning` and ignored (`resources` is None then). One that needs them is
+    /// refused with the location named.
+    const NEEDS_RESOURCES: bool = true;
+
     /// Names and default experiment.
     fn info(&self) -> ModelInfo;
 

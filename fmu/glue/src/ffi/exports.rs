@@ -77,8 +77,10 @@ pub fn fmi2GetVersion() -> *const c_char {
 
 /// Create an instance of whichever `served` model has the GUID `fmu_guid` (Co-Simulation only). Returns
 /// NULL, with a logged reason, for a NULL or empty instance name, Model Exchange, an unknown GUID, a
-/// resource location that is not a local `file:` URI, or a model that cannot be built from its
-/// resources. A NULL `fmu_resource_location` and NULL callbacks or logger are accepted.
+/// resource location that is not a local `file:` URI when a served model needs its resources
+/// ([`crate::Model::NEEDS_RESOURCES`]; for models that need none it is a logged warning), or a model that
+/// cannot be built from its resources. A NULL `fmu_resource_location` and NULL callbacks or logger are
+/// accepted.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn fmi2Instantiate(
     served: &[Served],
@@ -108,12 +110,18 @@ pub unsafe fn fmi2Instantiate(
             return fail(&logger, &format!("fmuType = {fmu_type}: this FMU implements Co-Simulation (1) only"));
         }
         let Some(guid) = guid else { return fail(&logger, "fmuGUID is NULL") };
-        let folder = match resources.as_deref().map(resource_folder).transpose() {
-            Ok(folder) => folder,
-            Err(message) => return fail(&logger, &message),
+        // Hosts pass all sorts of locations (an http: URI, an empty string); only a model that reads its
+        // resources is hurt by one it cannot read.
+        let (folder, ignored) = match resources.as_deref().map(resource_folder).transpose() {
+            Ok(folder) => (folder, None),
+            Err(message) if served.iter().any(|s| s.needs_resources) => return fail(&logger, &message),
+            Err(message) => (None, Some(message)),
         };
         match instantiate(served, &guid, folder.as_deref(), &logger) {
             Ok(instance) => {
+                if let Some(message) = ignored {
+                    logger.log(Fmi2Status::Warning, Category::Warning, &format!("fmi2Instantiate: {message}: ignored, this FMU needs no resources"));
+                }
                 instance.log_call(&mut || {
                     format!(
                         "fmi2Instantiate(instanceName={}, GUID={guid}, fmuResourceLocation={}) -> {}",
