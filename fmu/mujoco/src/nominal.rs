@@ -12,7 +12,7 @@
 //! and inertia by ρ scales M, C and G by ρ; it scales damping and armature by ρ too). A separate nominal
 //! MJCF (the user's own model of their arm) is simply another [`MujocoNominal`].
 //!
-//! `mj_inverse` runs through the fatal-error guard of [`crate::ffi`]: a fatal MuJoCo error (an arena too
+//! `mj_inverse` runs through the fatal-error guard of `crate::ffi`: a fatal MuJoCo error (an arena too
 //! small) is an error of the sample, and the model's own data is reset at once (it is scratch: every call
 //! writes the whole state it is evaluated at).
 

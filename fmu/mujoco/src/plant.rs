@@ -2,7 +2,7 @@
 //! held, restarted from its initial state every trial, its whole integration state saved and restored
 //! through `mj_getState`/`mj_setState`. Nothing here knows FMI; [`crate::model`] puts a variable table on it.
 //!
-//! Every MuJoCo call that computes goes through the fatal-error guard of [`crate::ffi`]: a fatal MuJoCo
+//! Every MuJoCo call that computes goes through the fatal-error guard of `crate::ffi`: a fatal MuJoCo
 //! error (e.g. an arena too small for a step) is an error of the call, and the data stays marked invalid
 //! (further steps refused) until a restart ([`Plant::initialize`]) or a restored state ([`Plant::restore`])
 //! replaces it.
