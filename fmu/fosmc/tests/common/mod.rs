@@ -11,6 +11,7 @@ use fmi::traits::{FmiImport, FmiInstance};
 use fosmc_fmu::package::{build_all, find_cdylib};
 
 mod shared;
+#[allow(unused_imports)] // each test binary uses a part
 pub use shared::*;
 
 /// The two `.fmu` files, packaged once per test binary into a temporary directory from the cdylib next

@@ -17,6 +17,7 @@ use mujoco_rs::prelude::*;
 
 #[path = "../../../fosmc/tests/common/shared.rs"]
 mod shared;
+#[allow(unused_imports)] // each test binary uses a part
 pub use shared::*;
 
 /// The project's arm (as `fosmc_mujoco_fmu::package::ARM_MJCF`).
