@@ -312,6 +312,7 @@ def test_fmpy_container_on_any_step(fmus, native, tmp_path_factory, h):
         n = np.round(times[idx] / DT).astype(int)
         keep = n < len(nat)
         worst = max(float(np.max(np.abs(r[j][idx[keep]] - nat[j][n[keep]]))) for j in ("q1", "q2"))
+        print(f"fmpy container h = {h}: max |Δq| = {worst:.3e} rad vs native substeps = {SUBSTEPS[h]}")
         assert worst <= (0.0 if h == DT else TOL_Q), worst
     else:
         nat = native("ismc", 1, 2)
@@ -320,6 +321,7 @@ def test_fmpy_container_on_any_step(fmus, native, tmp_path_factory, h):
         keep = n < len(nat)
         worst = max(float(np.max(np.abs(r[j][idx[keep]] - nat[j][n[keep]]))) for j in ("q1", "q2"))
         # Sampled late (0.3 ms) or undersampled (2 ms): the loop moves, but still tracks the sine.
+        print(f"fmpy container h = {h}: max |Δq| = {worst:.3e} rad vs the native 1 ms loop")
         assert worst < 0.05, worst
 
 

@@ -337,6 +337,8 @@ impl Model for ControllerModel {
         Ok(Self::start())
     }
 
+    const NEEDS_RESOURCES: bool = false;
+
     fn info(&self) -> ModelInfo {
         let d = ControllerConfig::default();
         ModelInfo {
@@ -415,8 +417,9 @@ impl Model for ControllerModel {
         Timing::Sampled { period: self.config.sample_time }
     }
 
-    fn end_step(&mut self) {
+    fn end_step(&mut self) -> Result<(), ModelError> {
         self.feedthrough.step_ended();
+        Ok(())
     }
 
     fn progress(state: &Self::State) -> (Timing, u64) {

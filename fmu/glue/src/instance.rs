@@ -360,7 +360,7 @@ impl<M: Model> Instance<M> {
             Timing::Continuous { .. } => self.integrate(to, dt, &mut events),
             Timing::Sampled { .. } => self.sample_until(to, h, dt, &mut events),
         };
-        self.model.end_step();
+        let result = result.and(self.model.end_step());
         for e in &events {
             self.logger.log(Fmi2Status::Ok, Category::Events, e);
         }

@@ -171,8 +171,8 @@ impl ArmPlant for MujocoArmPlant {
         self.plant.qfrc.copy_from_slice(tau);
         // One whole timestep, as the MuJoCo FMU takes it on its grid.
         let stepped = self.plant.advance(0.0, self.dt, true, &mut self.events);
-        self.plant.end_step();
-        stepped.map_err(library_error)?;
+        let ended = self.plant.end_step();
+        stepped.and(ended).map_err(library_error)?;
         self.events.clear();
         self.read_state();
         Ok(())

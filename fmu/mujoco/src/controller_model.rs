@@ -511,8 +511,9 @@ impl Model for ArmControllerModel {
         Timing::Sampled { period: self.state.config.sample_time }
     }
 
-    fn end_step(&mut self) {
+    fn end_step(&mut self) -> Result<(), ModelError> {
         self.state.feedthrough.step_ended();
+        Ok(())
     }
 
     fn progress(state: &ControllerFmuState) -> (Timing, u64) {
