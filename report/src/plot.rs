@@ -202,10 +202,10 @@ pub fn plot_err<E: std::fmt::Debug>(e: E) -> Error {
 }
 
 /// A linear f64 axis whose tick marks (and mesh lines) are exactly the given values.
-struct Ticked {
-    lo: f64,
-    hi: f64,
-    ticks: Vec<f64>,
+pub(crate) struct Ticked {
+    pub(crate) lo: f64,
+    pub(crate) hi: f64,
+    pub(crate) ticks: Vec<f64>,
 }
 
 impl Ranged for Ticked {

@@ -13,6 +13,8 @@
 
 mod generators;
 #[cfg(feature = "figures")]
+mod heatmap;
+#[cfg(feature = "figures")]
 mod maps;
 mod path;
 mod random;
