@@ -13,6 +13,7 @@ import io
 import os
 import signal
 import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -85,6 +86,52 @@ def test_local_sweep_writes_the_cli_file_and_returns_its_rows(cli, tmp_path):
     assert fosmc.sweep(SPEC_DICT, threads=1) == rows
 
 
+def test_sweep_out_writes_every_file_of_the_cli_byte_for_byte(cli, tmp_path):
+    """`fosmc.sweep(spec, out=DIR)` writes runs.csv, summary.md and sweep.toml exactly as
+    `fosmc sweep --config spec --out DIR2` (the `cli` fixture's directory) does, from the file and from the
+    equivalent dict spec; only the PNG maps (not built into the wheel) are missing."""
+    spec, _ = cli
+    cli_out = spec.parent / "out"
+    for name, given in (("file", spec), ("dict", SPEC_DICT)):
+        out = tmp_path / name
+        fosmc.sweep(given, out=out)
+        for f in ("runs.csv", "summary.md", "sweep.toml"):
+            assert (out / f).read_bytes() == (cli_out / f).read_bytes(), f"{name} spec: {f} differs from the CLI's"
+        assert sorted(p.name for p in out.iterdir()) == ["runs.csv", "summary.md", "sweep.toml"]
+
+
+def test_sweep_out_resumes_computing_only_the_missing_runs(cli, tmp_path):
+    """A finished runs.csv cut inside run 5's block (as a kill mid-write leaves it): rerunning keeps runs
+    0–4 as they are on disk, drops the torn line, computes runs 5–7, and yields the uninterrupted file byte
+    for byte. To see that the kept runs are not recomputed, one digit of run 0's max_abs_e is changed on
+    disk first: the rerun keeps the changed digit (a recomputation would restore it)."""
+    spec, _ = cli
+    out = tmp_path / "resume"
+    fosmc.sweep(spec, out=out)
+    runs = out / "runs.csv"
+    full = runs.read_text()
+    lines = full.splitlines(keepends=True)
+    first_of_5 = next(i for i, line in enumerate(lines) if line.startswith("5,"))
+    original = lines[1]
+    cells = original.split(",")
+    # max_abs_e is the 6th column after the 2 axis columns: run,method,beta,sample_time,trial,joint,max_abs_e
+    assert cells[0] == "0" and cells[6] not in ("", None)
+    digit = next(i for i, c in enumerate(cells[6]) if c in "123456789")
+    cells[6] = cells[6][:digit] + ("2" if cells[6][digit] == "1" else "1") + cells[6][digit + 1:]
+    tampered = ",".join(cells)
+    torn = lines[first_of_5][: len(lines[first_of_5]) // 2]
+    runs.write_text(lines[0] + tampered + "".join(lines[2:first_of_5]) + torn)
+    rows = fosmc.sweep(spec, out=out)
+    assert runs.read_text() == full.replace(original, tampered, 1), "kept runs recomputed, or missing ones differ"
+    assert rows == parse(full.replace(original, tampered, 1))
+    # Without the changed digit the resumed file is the uninterrupted one, and so are the other files.
+    runs.write_text(lines[0] + "".join(lines[1:first_of_5]) + torn)
+    fosmc.sweep(spec, out=out)
+    assert runs.read_text() == full
+    for f in ("summary.md", "sweep.toml"):
+        assert (out / f).read_bytes() == (spec.parent / "out" / f).read_bytes(), f
+
+
 def test_sweep_runs_and_run_reproduce_the_rows(cli):
     spec, expected = cli
     runs = fosmc.sweep_runs(spec)
@@ -138,8 +185,9 @@ def test_errors_are_value_errors_with_the_cli_message(tmp_path):
         fosmc.run({"trials": 1})
 
 
-def test_the_gil_is_released_while_a_run_computes():
-    """A Python thread keeps running while another thread is inside fosmc.run (~0.1 s of Rust)."""
+def _counted_during(call) -> tuple[float, float]:
+    """Run `call` on this thread while another Python thread counts; returns (counts per second during the
+    call, counts per second of the same thread with this one asleep)."""
     ticks = 0
     done = threading.Event()
 
@@ -148,18 +196,40 @@ def test_the_gil_is_released_while_a_run_computes():
         while not done.is_set():
             ticks += 1
 
+    # A thread waiting for the GIL asks for it after this interval: 1 ms instead of the default 5 ms, so a
+    # call that holds the GIL lets the counter run for at most about a millisecond before it starts.
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1e-3)
     counter = threading.Thread(target=count)
     counter.start()
-    time.sleep(0.01)
-    before = ticks
-    start = time.perf_counter()
-    fosmc.run({"method": "rfismsc", "trials": 2})
-    elapsed = time.perf_counter() - start
-    during = ticks - before
-    done.set()
-    counter.join()
-    # Holding the GIL, the counter would get no time slice at all during the call.
-    assert elapsed > 0.02 and during > 1000, (elapsed, during)
+    try:
+        # Its rate alone: this thread sleeps, so the counter holds the GIL the whole time.
+        before, start = ticks, time.perf_counter()
+        time.sleep(0.2)
+        alone = (ticks - before) / (time.perf_counter() - start)
+        before, start = ticks, time.perf_counter()
+        call()
+        elapsed = time.perf_counter() - start
+        during = (ticks - before) / elapsed
+    finally:
+        done.set()
+        counter.join()
+        sys.setswitchinterval(interval)
+    assert elapsed > 0.1, f"the call took only {elapsed:.3f} s: too short to measure"
+    return during, alone
+
+
+def test_the_gil_is_released_while_a_run_computes():
+    """A Python thread keeps counting at a good part of its own rate while another thread is inside
+    fosmc.run (10 trials of rfismsc, 0.3–0.8 s of Rust): at least a fifth of it (measured 0.37–0.59 in nine
+    runs at load average 9 on the 2 cores: the counter then competes for a core, not for the GIL). A call
+    that held the GIL would stop the counter but for a switch interval or two around it: the same
+    measurement around one that does (`sum` over a range, one C call that never gives the GIL up) must find
+    the counter below a tenth of its rate (measured 0.3–3.2 %), so the measurement tells the two apart."""
+    during, alone = _counted_during(lambda: fosmc.run({"method": "rfismsc", "trials": 10}))
+    assert during > 0.2 * alone, f"the counter ran at {during / alone:.1%} of its rate during fosmc.run"
+    held, alone_held = _counted_during(lambda: sum(range(15_000_000)))
+    assert held < 0.1 * alone_held, f"the counter ran at {held / alone_held:.1%} of its rate during sum(range)"
 
 
 @pytest.fixture(scope="module")
