@@ -65,7 +65,7 @@ fn the_readme_and_tables_md_state_the_verdicts_the_default_run_gives() {
     let (_, tables) = default_run();
     let readme = readme();
     for (claim, outcome, yes, total) in VERDICTS {
-        assert_eq!(tables_verdict(&tables, claim), (outcome.to_string(), yes, total), "tables.md, {claim}");
+        assert_eq!(tables_verdict(tables, claim), (outcome.to_string(), yes, total), "tables.md, {claim}");
         let (word, y, t) = readme_verdict(&readme, claim);
         assert_eq!((word.to_uppercase(), y, t), (outcome.to_string(), yes, total), "README, {claim}");
     }
@@ -96,7 +96,7 @@ fn the_numbers_the_readme_quotes_are_the_default_runs() {
     let (cmp, _) = default_run();
     let readme = readme();
     let (ismc, rism, fism, rfism, fismsc) =
-        (r(&cmp, Method::Ismc), r(&cmp, Method::Rism), r(&cmp, Method::Fism), r(&cmp, Method::Rfism), r(&cmp, Method::Fismsc));
+        (r(cmp, Method::Ismc), r(cmp, Method::Rism), r(cmp, Method::Fism), r(cmp, Method::Rfism), r(cmp, Method::Fismsc));
     let quotes = [
         // (a): the worst trial, and the two comparisons of the best trial that go the other way.
         format!("(RISM joint 2: {} vs {} rad)", f4(rism.max_over_trials(1, max_e)), f4(ismc.max_over_trials(1, max_e))),
@@ -124,10 +124,10 @@ fn the_numbers_the_readme_quotes_are_the_default_runs() {
     assert!(readme.contains("FISM and RFISM end lower than they start but not monotonically"));
     let monotone = |r: &MethodResult, j: usize| r.metrics.windows(2).all(|w| w[1][j].max_abs_e < w[0][j].max_abs_e);
     for m in [Method::Ismc, Method::Rism, Method::Fismsc, Method::Rfismsc] {
-        assert!(monotone(r(&cmp, m), 0) && monotone(r(&cmp, m), 1), "{m} does not decrease at every trial");
+        assert!(monotone(r(cmp, m), 0) && monotone(r(cmp, m), 1), "{m} does not decrease at every trial");
     }
     for m in [Method::Fism, Method::Rfism] {
-        let res = r(&cmp, m);
+        let res = r(cmp, m);
         assert!(!(monotone(res, 0) && monotone(res, 1)), "{m} now decreases at every trial");
         assert!((0..2).all(|j| res.last()[j].max_abs_e < res.metrics[0][j].max_abs_e), "{m} does not end lower");
     }
@@ -213,7 +213,7 @@ fn md_rows<'a>(tables: &'a str, heading: &str) -> Vec<Vec<&'a str>> {
 fn the_papers_numbers_in_tables_md_are_the_papers() {
     let (_, tables) = default_run();
     for (heading, paper) in [("## Table 1 analog", PAPER_TABLE1), ("## Table 2 analog", PAPER_TABLE2)] {
-        let rows = md_rows(&tables, heading);
+        let rows = md_rows(tables, heading);
         let printed = paper_rows(paper);
         assert_eq!(rows.len(), 12, "{heading}");
         for (row, (method, joint, values)) in rows.iter().zip(&printed) {
@@ -222,7 +222,7 @@ fn the_papers_numbers_in_tables_md_are_the_papers() {
             assert_eq!((row[3], row[5]), (values[0], values[1]), "{heading}: {method} joint {joint}");
         }
     }
-    let rows = md_rows(&tables, "## Table 3 analog");
+    let rows = md_rows(tables, "## Table 3 analog");
     let printed = paper_rows(PAPER_TABLE3);
     assert_eq!(rows.len(), 12);
     for (row, (method, joint, values)) in rows.iter().zip(&printed) {

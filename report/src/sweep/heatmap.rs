@@ -52,19 +52,20 @@ impl Heatmap {
     /// The colour range, log10 of the score: this map's own smallest and largest finite score (half a
     /// decade either side of a single value; (-1, 0) when every run diverged).
     pub fn range(&self) -> (f64, f64) {
-        let (lo, hi) = self
-            .cells
-            .iter()
-            .filter_map(|c| c.2)
-            .filter(|s| *s > 0.0 && s.is_finite())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v.log10()), hi.max(v.log10())));
-        if !lo.is_finite() {
-            (-1.0, 0.0)
-        } else if hi - lo < 1e-9 {
-            (lo - 0.5, hi + 0.5)
-        } else {
-            (lo, hi)
-        }
+        log_range(self.cells.iter().filter_map(|c| c.2).filter(|s| *s > 0.0 && s.is_finite()), 1e-9)
+    }
+}
+
+/// log10 of the smallest and largest of `values` (> 0); half a decade either side where they span less
+/// than `min_span` decades, (-1, 0) without values.
+pub fn log_range(values: impl Iterator<Item = f64>, min_span: f64) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v.log10()), hi.max(v.log10())));
+    if !lo.is_finite() {
+        (-1.0, 0.0)
+    } else if hi - lo < min_span {
+        (lo - 0.5, hi + 0.5)
+    } else {
+        (lo, hi)
     }
 }
 
@@ -140,7 +141,7 @@ pub fn value_text(v: f64, digits: usize) -> String {
 pub fn value_digits((lo, hi): (f64, f64)) -> usize {
     let (lo, hi) = (10f64.powf(lo), 10f64.powf(hi));
     let spread = hi - lo;
-    if !(spread > 0.0) {
+    if spread.is_nan() || spread <= 0.0 {
         return 3;
     }
     let lead = hi.log10().floor();
@@ -227,6 +228,8 @@ impl Writer<'_, '_> {
         rect.y1 + (0.24 * size as f64 / 1.24).ceil() as i32 + 1
     }
 
+    // Every text is placed by all of these; a struct of them would only be built anew at each call.
+    #[allow(clippy::too_many_arguments)]
     fn draw(&mut self, text: &str, size: u32, at: (i32, i32), anchor: (HPos, VPos), color: RGBColor, rotated: bool, cell: Option<usize>) -> Result<PlotRect> {
         let rect = self.rect(text, size, at, anchor, rotated)?;
         self.area.draw(&Text::new(text.to_string(), at, style(size, anchor, color, rotated))).map_err(plot_err)?;
@@ -253,7 +256,7 @@ impl Writer<'_, '_> {
         let mut lines: Vec<String> = Vec::new();
         for part in text.split_inclusive(", ") {
             match lines.last_mut() {
-                Some(line) if self.measure(&format!("{line}{part}").trim_end(), 12)?.0 + 4 <= width => line.push_str(part),
+                Some(line) if self.measure(format!("{line}{part}").trim_end(), 12)?.0 + 4 <= width => line.push_str(part),
                 _ => lines.push(part.to_string()),
             }
         }

@@ -70,17 +70,6 @@ fn score(spec: &SweepSpec, outcomes: &[RunOutcome], m: usize, g: usize) -> Optio
     outcomes[m * spec.points() + g].last_max_abs_e().filter(|s| *s > 0.0)
 }
 
-fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v.log10()), hi.max(v.log10())));
-    if !lo.is_finite() {
-        (-1.0, 0.0)
-    } else if hi - lo < 1e-3 {
-        (lo - 0.5, hi + 0.5)
-    } else {
-        (lo, hi)
-    }
-}
-
 /// Draw every map of a finished sweep into `dir`; returns the files. No maps with random axes (their
 /// points are not on a grid) or without grid axes of two or more values.
 pub fn draw_all(spec: &SweepSpec, outcomes: &[RunOutcome], dir: &Path) -> Result<Vec<PathBuf>> {
@@ -157,7 +146,8 @@ fn line_plot(spec: &SweepSpec, outcomes: &[RunOutcome], a: usize) -> Result<Figu
         .enumerate()
         .map(|(m, method)| (*method, (0..la.len()).map(|i| score(spec, outcomes, m, grid_point(spec, &[(a, i)]))).collect()))
         .collect();
-    let (lo, hi) = log_range(series.iter().flat_map(|(_, s)| s.iter().flatten().copied()));
+    // A flat line (within 1e-3 decades) keeps a decade of room instead of filling the height.
+    let (lo, hi) = heatmap::log_range(series.iter().flat_map(|(_, s)| s.iter().flatten().copied()), 1e-3);
     let legend_labels: Vec<String> = series
         .iter()
         .map(|(method, scores)| match scores.iter().filter(|s| s.is_none()).count() {
