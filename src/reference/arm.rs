@@ -13,6 +13,10 @@
 //! arm's ranges with [`ArmReference::bounds`]. The step holds `q_d,i = step_i` (default 1 rad, the
 //! paper's unit step) with zero rates. Since the sine starts at `(offset, A ω)`, an experiment starts the
 //! arm on the reference with [`ArmReference::initial_state`] (e(0) = ė(0) = 0, as in the paper).
+//!
+//! **Fitted to a joint's range** ([`JointReference::fitting`]): for an arm whose joints are limited
+//! somewhere else than about 0 (an MJCF's ranges and `qpos0`), the same sine moved and shrunk so that it
+//! stays inside the range with a margin; a joint where the defaults already fit gets them unchanged.
 
 use serde::{Deserialize, Serialize};
 
@@ -38,6 +42,32 @@ pub struct JointReference {
 impl Default for JointReference {
     fn default() -> Self {
         JointReference { amplitude: 0.5, omega: 3.0, phase: 0.0, offset: 0.0, step: 1.0 }
+    }
+}
+
+impl JointReference {
+    /// The default reference of a joint with the position range `range` (`None`: unlimited) whose rest
+    /// pose is `rest` (an MJCF's `qpos0`): [`JointReference::default`] moved and shrunk to fit the range.
+    /// With `w = hi - lo`:
+    ///
+    /// - amplitude `A = min(0.5, w/4)` and step size `S = min(1, w/4)`;
+    /// - offset `rest` when the sine's swing `rest ± A` and the step target `rest + S` keep a margin of
+    ///   at least A from either limit (`rest - 2A ≥ lo` and `rest + S + A ≤ hi`), else the middle
+    ///   `(lo + hi)/2` (which always keeps it, since `A, S ≤ w/4`);
+    /// - step target `offset + S` (the unit step, from the sine's centre);
+    /// - ω and φ the defaults (3 rad/s, 0).
+    ///
+    /// An unlimited joint gets offset `rest`, A = 0.5 and step `rest + 1`. So a joint at rest at 0 whose
+    /// range is at least 4 wide and holds [-1, 1.5] (every gallery arm's joint) gets exactly the defaults.
+    pub fn fitting(range: Option<(f64, f64)>, rest: f64) -> JointReference {
+        let d = JointReference::default();
+        let Some((lo, hi)) = range else {
+            return JointReference { offset: rest, step: rest + d.step, ..d };
+        };
+        let quarter = (hi - lo).max(0.0) / 4.0;
+        let (amplitude, step) = (d.amplitude.min(quarter), d.step.min(quarter));
+        let offset = if rest - 2.0 * amplitude >= lo && rest + step + amplitude <= hi { rest } else { 0.5 * (lo + hi) };
+        JointReference { amplitude, offset, step: offset + step, ..d }
     }
 }
 
@@ -253,6 +283,41 @@ mod tests {
         r.joints[0].step = f64::INFINITY;
         let names = ["shoulder", "elbow", "wrist"];
         assert_eq!(field(r.validate_named(3, &|i, f| format!("{f}_{}", names[i]))), "step_shoulder");
+    }
+
+    /// The fitted defaults: unchanged where the defaults fit, moved to the middle of a range that has no
+    /// room about the rest pose, shrunk to a quarter of a narrow range; the sine (offset ± A) and the step
+    /// always inside the range with a margin of at least A from either limit.
+    #[test]
+    fn fitting_a_joint_range() {
+        let d = JointReference::default();
+        assert_eq!(JointReference::fitting(None, 0.0), d);
+        assert_eq!(JointReference::fitting(Some((-2.5, 1.5)), 0.0), d, "a smallest range that holds the defaults");
+        assert_eq!(JointReference::fitting(Some((-1.0, 3.0)), 0.0), d, "another");
+        assert_eq!(JointReference::fitting(Some((-3.0, 3.0)), 0.0), d);
+        assert_eq!(JointReference::fitting(None, 0.25), JointReference { offset: 0.25, step: 1.25, ..d });
+        // qpos0 inside with the margin: kept as the centre; the step shrinks to a quarter of the range.
+        let r = JointReference::fitting(Some((-1.0, 1.2)), 0.0);
+        assert!(r == JointReference { step: r.step, ..d } && (r.step - 0.55).abs() < 1e-15, "{r:?}");
+        // Room for the sine but not for the step's margin: the middle.
+        assert_eq!(JointReference::fitting(Some((-3.0, 3.0)), 2.0), JointReference { offset: 0.0, ..d });
+        // The Kinova Jaco's joint_2: qpos0 = 0 lies below the range, so the sine swings about its middle.
+        let (lo, hi) = (0.820305, 5.462881);
+        assert_eq!(JointReference::fitting(Some((lo, hi)), 0.0), JointReference { offset: 0.5 * (lo + hi), step: 0.5 * (lo + hi) + 1.0, ..d });
+        // rest inside the range but too close to a limit for the swing's margin: the middle.
+        assert_eq!(JointReference::fitting(Some((-0.8, 3.0)), 0.0).offset, 1.1);
+        // A narrow range: A = w/4 about the middle.
+        let r = JointReference::fitting(Some((0.1, 0.5)), 0.0);
+        assert!((r.amplitude - 0.1).abs() < 1e-15 && (r.offset - 0.3).abs() < 1e-15 && (r.step - 0.4).abs() < 1e-15, "{r:?}");
+        // Every case: the reference stays inside with a margin of A.
+        for (lo, hi) in [(-3.0, 3.0), (0.82, 5.46), (0.1, 0.5), (-0.8, 3.0), (2.0, 2.0), (-10.0, -9.0)] {
+            for rest in [-20.0, -9.5, -1.0, 0.0, 0.3, 2.0, 5.0] {
+                let r = JointReference::fitting(Some((lo, hi)), rest);
+                let a = r.amplitude;
+                assert!(r.offset - 2.0 * a >= lo - 1e-12 && r.offset + 2.0 * a <= hi + 1e-12, "{lo} {hi} {rest}: {r:?}");
+                assert!(r.step >= lo && r.step <= hi - a + 1e-12, "{lo} {hi} {rest}: {r:?}");
+            }
+        }
     }
 
     /// TOML: omitted fields take the defaults, unknown keys are refused.

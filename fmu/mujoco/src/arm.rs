@@ -2,17 +2,23 @@
 //! ranges, or why it cannot be controlled), and the MuJoCo plant as an [`fosmc::experiment::arm::ArmPlant`]
 //! for native closed loops ([`MujocoArmPlant`]: reports, tests, benchmarks).
 //!
-//! **Rules** on top of the MuJoCo FMU's [`crate::layout`] (hinge and slide joints only, names by rule,
-//! at least one actuator): the arm has at least one joint, and every joint is driven by an actuator with
-//! a joint transmission on it — the controller commands a torque on every joint, and a passive joint
-//! cannot follow a reference. The controller's torque `tau_<joint>` goes to the plant FMU's applied-force
-//! input `qfrc_<joint>` of the same joint.
+//! **Rules** on top of the MuJoCo FMU's [`crate::layout`] (hinge and slide joints only, names by rule):
+//! the arm has at least one joint. The controller's torque `tau_<joint>` goes to the plant FMU's
+//! applied-force input `qfrc_<joint>` of the same joint (MuJoCo's `qfrc_applied`), never through an
+//! actuator, so an MJCF without any actuator (many arms, URDF conversions among them) is driven as it is.
+//! A model that declares actuators but leaves a joint without one (an actuator with a joint transmission
+//! on it) marks that joint passive, and a passive joint is refused: the controller would push it with a
+//! torque the model says it does not have.
+//!
+//! **Default reference**: each joint's sine fitted to its range about its `qpos0`
+//! ([`ControlledArm::default_reference`], the rule of [`fosmc::JointReference::fitting`]), so an arm
+//! whose joints are limited away from 0 runs on the defaults; the plant FMU starts there by default.
 
 use mujoco_rs::mujoco_c::mjtTrn;
 use mujoco_rs::prelude::*;
 
 use fosmc::experiment::arm::ArmPlant;
-use fosmc::{ArmReference, Disturbance};
+use fosmc::{ArmControllerConfig, ArmReference, Disturbance};
 
 use crate::layout::{JointKind, Layout};
 use crate::plant::Plant;
@@ -28,6 +34,8 @@ pub struct ArmJoint {
     pub dof: usize,
     /// `[lo, hi]` of a limited joint.
     pub range: Option<(f64, f64)>,
+    /// `qpos0`: the model's rest pose.
+    pub qpos0: f64,
 }
 
 /// The joints of an MJCF arm, in MuJoCo's order.
@@ -38,6 +46,8 @@ pub struct ControlledArm {
     /// The MJCF's timestep \[s\].
     pub timestep: f64,
     pub joints: Vec<ArmJoint>,
+    /// Each joint's default sine, fitted to its range ([`crate::layout::Layout::default_reference`]).
+    default_reference: ArmReference,
 }
 
 impl ControlledArm {
@@ -51,17 +61,40 @@ impl ControlledArm {
         let mut joints = Vec::with_capacity(layout.joints.len());
         for (id, j) in layout.joints.iter().enumerate() {
             let driven = (0..trn.len()).any(|a| trn[a] == mjtTrn::mjTRN_JOINT && trnid[a][0] == id as i32);
-            if !driven {
+            if !trn.is_empty() && !driven {
                 return Err(format!(
-                    "joint `{}` (id {id}) has no actuator: the controller commands a torque on every joint, so every \
-                     joint needs a motor (an <actuator> with joint=\"{}\"); add one, or fix the joint in the MJCF",
-                    j.element, j.element
+                    "joint `{}` (id {id}) has no actuator while the model has {} (a passive joint): the controller commands \
+                     a torque on every joint, so in a model with actuators every joint needs one (an <actuator> with \
+                     joint=\"{}\"); add one, fix the joint in the MJCF, or remove every actuator (the controller drives the \
+                     joints through qfrc_<joint> alone)",
+                    j.element,
+                    trn.len(),
+                    j.element
                 ));
             }
-            let range = model.jnt_limited()[id].then(|| (model.jnt_range()[id][0], model.jnt_range()[id][1]));
-            joints.push(ArmJoint { name: j.element.clone(), kind: j.kind, qpos: j.qpos, dof: j.dof, range });
+            joints.push(ArmJoint { name: j.element.clone(), kind: j.kind, qpos: j.qpos, dof: j.dof, range: j.range, qpos0: j.qpos0 });
         }
-        Ok(ControlledArm { model_name: layout.model_name.clone(), timestep: layout.timestep, joints })
+        let default_reference = layout.default_reference();
+        Ok(ControlledArm { model_name: layout.model_name.clone(), timestep: layout.timestep, joints, default_reference })
+    }
+
+    /// Each joint's default reference: the sine fitted to its range about its `qpos0`
+    /// ([`fosmc::JointReference::fitting`]); at t = 0 the plant FMU's default initial state.
+    pub fn default_reference(&self) -> &ArmReference {
+        &self.default_reference
+    }
+
+    /// The controller's defaults for this arm: `config` with the per-joint lists it leaves empty filled
+    /// (the reference with [`ControlledArm::default_reference`], the gains with the library's), and a
+    /// `sample_time` of 0 replaced by the MJCF's timestep (the plant's step).
+    pub fn defaults(&self, mut config: ArmControllerConfig) -> ArmControllerConfig {
+        if config.reference.joints.is_empty() {
+            config.reference.joints.clone_from(&self.default_reference.joints);
+        }
+        if config.sample_time == 0.0 {
+            config.sample_time = self.timestep;
+        }
+        config.resized(self.dof())
     }
 
     /// Number of joints n.
@@ -115,7 +148,8 @@ impl ControlledArm {
 /// The MuJoCo FMU's plant (`mj_step` on the MJCF, inputs held) as an n-joint [`ArmPlant`]: the torques go
 /// to the joints' applied forces (`qfrc_applied`), the disturbance `F(t)` (trial-local time) is
 /// subtracted on every joint as in the plant FMU of the project's arm, and one [`ArmPlant::step`] is one
-/// MJCF timestep.
+/// MJCF timestep, or the controller's sample time ([`MujocoArmPlant::with_sample_time`]: an integer
+/// number of timesteps, the torques held).
 pub struct MujocoArmPlant {
     plant: Plant,
     dt: f64,
@@ -132,6 +166,21 @@ impl MujocoArmPlant {
         let n = plant.layout().joints.len();
         let dt = plant.layout().timestep;
         Ok(MujocoArmPlant { plant, dt, q: vec![0.0; n], dq: vec![0.0; n], events: Vec::new() })
+    }
+
+    /// Each [`ArmPlant::step`] advances by `sample_time`, a positive integer multiple of the MJCF's
+    /// timestep (relative tolerance [`crate::plant::STEP_MULTIPLE_TOLERANCE`]), with the torques held.
+    pub fn with_sample_time(mut self, sample_time: f64) -> Result<MujocoArmPlant, String> {
+        let dt = self.plant.layout().timestep;
+        let n = (sample_time / dt).round();
+        if !(n >= 1.0 && (sample_time - n * dt).abs() <= crate::plant::STEP_MULTIPLE_TOLERANCE * dt) {
+            return Err(format!(
+                "invalid value for `sample_time`: {sample_time} s (expected a positive integer multiple of the MJCF's timestep \
+                 {dt} s, <option timestep=...>: the plant advances one sample by whole mj_step calls)"
+            ));
+        }
+        self.dt = sample_time;
+        Ok(self)
     }
 
     fn read_state(&mut self) {

@@ -27,8 +27,13 @@
 //! `dq_<j>`, `dqd_<j>`, and `s_<j>`, `f_hat_<j>` on the four of joint `<j>`. A master that reads every
 //! output before it sets any input still sees the torque one sample late: no FMU can avoid that.
 //!
+//! **Defaults for the arm**: `sample_time` is the MJCF's timestep (the MuJoCo plant FMU's step), and each
+//! joint's sine reference is fitted to its range about its `qpos0` ([`fosmc::JointReference::fitting`]),
+//! where the plant FMU starts by default; the other parameters are the library's.
+//!
 //! **Refused** at packaging and at instantiation, naming the element: an arm the controller cannot drive
-//! ([`crate::arm::ControlledArm`]: free or ball joints, no joint, a joint without an actuator), a nominal
+//! ([`crate::arm::ControlledArm`]: free or ball joints, no joint, a passive joint in a model with
+//! actuators), a nominal
 //! MJCF whose joints are not the arm's, model files edited after packaging (their SHA-256 is in the GUID),
 //! and at `fmi2ExitInitializationMode` a reference outside a joint's range.
 
@@ -215,7 +220,9 @@ impl ArmControllerModel {
             sha.push_str(&crate::model::files_sha256(n)?);
         }
         let n = arm.dof();
-        let config = ArmControllerConfig::for_joints(Method::Ismc, n);
+        // The library's defaults, but sampled at the MJCF's timestep (the plant FMU's step, so the pair runs
+        // together as packaged) and each joint's reference fitted to its range.
+        let config = arm.defaults(ArmControllerConfig { method: Method::Ismc, sample_time: arm.timestep, ..ArmControllerConfig::default() });
         let d = fosmc::ControllerConfig::default();
         let ints = IntegerParameters::of(config.method, config.reference.kind, &config.fractional);
         let state = ControllerFmuState {
@@ -369,7 +376,7 @@ fn table(arm: &ControlledArm) -> Vec<Variable<M>> {
     let nm = Some("N.m");
     let mut t = vec![
         V::parameter(1, "method", format!("Controller (Integer, not Enumeration: every master can set it): {}", METHOD.legend()), Access::integer(|m: &M| m.state.ints.method, |m: &mut M, v| m.state.ints.method = v)),
-        V::parameter(2, "sample_time", "Sample time dt; every fmi2DoStep must have h = sample_time", real!(s, |m| m.state.config.sample_time)),
+        V::parameter(2, "sample_time", "Sample time dt (default: the MJCF's timestep); every fmi2DoStep must have h = sample_time", real!(s, |m| m.state.config.sample_time)),
         V::parameter(3, "lambda", "lambda of the exponential reaching law", real!(rad_s2, |m| m.state.config.lambda)),
         V::parameter(4, "k", "k of the reaching laws", real!(per_s, |m| m.state.config.k)),
         V::parameter(5, "beta", "Fractional order beta, 0 < beta < 1", real!(None, |m| m.state.config.beta)),
@@ -460,7 +467,7 @@ impl Model for ArmControllerModel {
                 self.arm.model_name,
                 crate::ffi::mujoco_version()
             ),
-            default_experiment: (0.0, 10.0 * d.trial_length, d.sample_time),
+            default_experiment: (0.0, 10.0 * d.trial_length, self.arm.timestep),
         }
     }
 

@@ -36,7 +36,9 @@ pub struct ArmExperimentConfig {
     pub trials: usize,
     /// Which methods (all six).
     pub methods: Vec<Method>,
-    /// The controller; per-joint lists left out take the defaults for the arm.
+    /// The controller. Left out, the per-joint lists take the defaults for the arm (the reference each
+    /// joint's sine fitted to its range, [`ControlledArm::default_reference`]) and `sample_time` the MJCF's
+    /// timestep (so does `sample_time = 0`); a sample time given must be an integer multiple of it.
     pub controller: ArmControllerConfig,
     /// The pulse on every joint's applied force, trial-local time (the paper's shape at 5 N·m).
     pub disturbance: Disturbance,
@@ -50,7 +52,7 @@ impl Default for ArmExperimentConfig {
             model_scale: fosmc::ControllerConfig::default().model_scale,
             trials: 10,
             methods: Method::ALL.to_vec(),
-            controller: ArmControllerConfig::default(),
+            controller: ArmControllerConfig { sample_time: SAMPLE_TIME_OF_THE_MJCF, ..ArmControllerConfig::default() },
             disturbance: Disturbance { amplitude: 5.0, ..Disturbance::default() },
         }
     }
@@ -72,11 +74,24 @@ pub struct ArmComparison {
     pub runs: Vec<MethodRun>,
 }
 
+/// `controller.sample_time` of an [`ArmExperimentConfig`] that means "the MJCF's timestep" (the default).
+pub const SAMPLE_TIME_OF_THE_MJCF: f64 = 0.0;
+
 impl ArmExperimentConfig {
-    /// Read a TOML file; relative MJCF paths are taken relative to the working directory.
+    /// Read a TOML file; relative MJCF paths are taken relative to the working directory. A file that
+    /// leaves out `controller.sample_time` gets the MJCF's timestep (not the library's 1 ms), as the
+    /// default configuration does.
     pub fn from_toml_file(path: &Path) -> Result<Self, String> {
         let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+        let mut config: Self = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        // Parsed again as a table only to see whether the key is there: the struct's own default for a
+        // missing key is the library's 1 ms, which would run the controller off the plant's step.
+        let table: toml::Table = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let given = table.get("controller").and_then(|c| c.as_table()).is_some_and(|c| c.contains_key("sample_time"));
+        if !given {
+            config.controller.sample_time = SAMPLE_TIME_OF_THE_MJCF;
+        }
+        Ok(config)
     }
 }
 
@@ -92,13 +107,15 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
     let names = arm.names();
     let mut runs = Vec::new();
     for &method in &config.methods {
-        let cfg = ArmControllerConfig { method, ..config.controller.clone() }.resized(n);
+        let cfg = arm.defaults(ArmControllerConfig { method, ..config.controller.clone() });
         cfg.validate_named(n, &|i, field| format!("controller.{field}[{}] (joint `{}`)", i, names[i])).map_err(|e| e.to_string())?;
         arm.check_reference(&cfg.reference)?;
         let nominal_model = load_model(config.nominal.as_deref().unwrap_or(&config.mjcf))?;
         let nominal = Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
         let mut controller = ArmController::new_validated(cfg, nominal).map_err(|e| e.to_string())?.with_joint_names(&names).map_err(|e| e.to_string())?;
-        let mut plant = MujocoArmPlant::new(load_model(&config.mjcf)?, config.disturbance)?;
+        let mut plant = MujocoArmPlant::new(load_model(&config.mjcf)?, config.disturbance)?
+            .with_sample_time(controller.config().sample_time)
+            .map_err(|e| e.replace("`sample_time`", "`controller.sample_time`"))?;
         let (q0, dq0) = controller.config().reference.initial_state().unwrap_or_else(|| (vec![0.0; n], vec![0.0; n]));
         let trials = run_trials(&mut controller, &mut plant, config.trials, &q0, &dq0).map_err(|e| format!("{method}: {e}"))?;
         let duration = controller.config().trial_length;

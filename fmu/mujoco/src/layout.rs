@@ -2,20 +2,24 @@
 //! named by the rules below, or a refusal that names the element the FMU cannot represent.
 //!
 //! **Rules** (the variable table is built from these in [`crate::model`]):
-//! - each actuator: an input, its `ctrl`, named after the actuator;
+//! - each actuator: an input, its `ctrl`, named after the actuator (a model may have none: many arm
+//!   MJCFs, URDF conversions among them, declare no actuator, and are driven through `qfrc_<j>` alone);
 //! - each hinge or slide joint `j`: an input `qfrc_<j>` (applied generalised force, added to
 //!   `qfrc_applied`), outputs `q_<j>` and `dq_<j>` (`qpos`, `qvel`), parameters `q_<j>_0` and `dq_<j>_0`
-//!   (the initial state of every trial; start values: the model's `qpos0` and 0);
+//!   (the initial state of every trial; start values: the default reference of the arm controller at
+//!   t = 0, [`Layout::default_reference`], so that a plant and a controller FMU of the same MJCF start
+//!   on the reference with their defaults);
 //! - each sensor `s`: an output `s` if it has one value, else `s_1` … `s_<dim>`;
 //! - an element without a name is called `<kind><id>` with MuJoCo's 0-based id: `actuator0`, `joint1`,
 //!   `sensor2`;
 //! - with the project's arm (`--plant-compat`) the joints' outputs and initial-state parameters take
 //!   the plant FMU's names instead (`q1`, `q2`, `dq1`, `dq2`, `q1_0` … `dq2_0`, joints in MuJoCo's order).
 //!
-//! **Refused**: a free or ball joint (several `qpos` per joint, quaternions), a model without actuators,
-//! two variables with the same name (e.g. an actuator and a sensor both called `x`, or an element named
+//! **Refused**: a free or ball joint (several `qpos` per joint, quaternions), a model with neither an
+//! actuator nor a hinge or slide joint (the FMU would have no input), two variables with the same name (e.g. an actuator and a sensor both called `x`, or an element named
 //! like another's generated name), and, with `--plant-compat`, a model that is not the project's arm.
 
+use fosmc::{ArmReference, JointReference, Reference};
 use mujoco_rs::prelude::*;
 use mujoco_rs::mujoco_c::{mjtBias, mjtDyn, mjtGain, mjtIntegrator, mjtJoint, mjtTrn};
 
@@ -58,8 +62,10 @@ pub struct Joint {
     pub qfrc: String,
     pub q0: String,
     pub dq0: String,
-    /// `qpos0` of the joint (the start value of its initial position).
+    /// `qpos0` of the joint (the model's rest pose).
     pub qpos0: f64,
+    /// `[lo, hi]` of a limited joint (`jnt_range`).
+    pub range: Option<(f64, f64)>,
 }
 
 /// One actuator: an input, its `ctrl`.
@@ -157,12 +163,13 @@ impl Layout {
                 qpos,
                 dof,
                 qpos0: model.qpos0()[qpos],
+                range: model.jnt_limited()[id].then(|| (model.jnt_range()[id][0], model.jnt_range()[id][1])),
             });
         }
         let nu = model.actuator_trntype().len();
-        if nu == 0 {
-            return Err("the model has no actuator (<actuator> is empty or missing): the FMU's inputs are the actuators' \
-                        ctrl, so at least one is needed"
+        if nu == 0 && joints.is_empty() {
+            return Err("the model has no actuator and no hinge or slide joint: the FMU's inputs are the actuators' ctrl \
+                        and the joints' applied forces qfrc_<joint>, so it would have none"
                 .to_string());
         }
         let mut actuators = Vec::with_capacity(nu);
@@ -191,6 +198,13 @@ impl Layout {
         }
         layout.check_unique_names()?;
         Ok(layout)
+    }
+
+    /// The arm controller's default reference for these joints, each fitted to its range about its
+    /// `qpos0` ([`JointReference::fitting`]): the controller FMU's and `arm-experiment`'s default, and at
+    /// t = 0 the plant FMU's default initial state. The one place both take it from.
+    pub fn default_reference(&self) -> ArmReference {
+        ArmReference { kind: Reference::Sine, joints: self.joints.iter().map(|j| JointReference::fitting(j.range, j.qpos0)).collect() }
     }
 
     /// Every variable name with the element it comes from, in table order.

@@ -31,7 +31,8 @@ const N_WARNINGS: usize = mjtWarning::mjNWARNING as usize;
 /// The parameters: initial state, trial length, step, and (the project's arm only) the disturbance.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Settings {
-    /// Initial position and velocity of each joint (layout order), every trial.
+    /// Initial position and velocity of each joint (layout order), every trial; by default the arm
+    /// controller's default reference at t = 0 ([`Layout::default_reference`]).
     pub q0: Vec<f64>,
     pub dq0: Vec<f64>,
     /// Restart from the initial state every `trial_length` \[s\]; 0 = never.
@@ -116,9 +117,12 @@ impl Plant {
                 disturbance: p.disturbance,
             }
         } else {
+            // On the arm controller's default reference at t = 0 (fitted to the joint ranges), so that the
+            // plant and controller FMUs of one MJCF run together on their defaults, e(0) = ė(0) = 0.
+            let (q0, dq0) = layout.default_reference().initial_state().ok_or("internal error: the default reference (a sine) has no initial state")?;
             Settings {
-                q0: layout.joints.iter().map(|j| j.qpos0).collect(),
-                dq0: vec![0.0; layout.joints.len()],
+                q0,
+                dq0,
                 trial_length: 0.0,
                 step_size: layout.timestep,
                 disturbance: Disturbance::none(),
