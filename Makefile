@@ -33,9 +33,12 @@ bench: deps mujoco-lib
 	cargo bench -p fosmc-mujoco-fmu --bench mujoco_fmu
 	cargo bench -p fosmc-mujoco-fmu --bench arm
 
-$(PY): tests/requirements.txt
+# requirements-nodeps.txt: packages the tests take files from (the Jaco MJCF of dm-control), without their
+# dependency trees, which would conflict with requirements.txt's pins.
+$(PY): tests/requirements.txt tests/requirements-nodeps.txt
 	python3 -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r tests/requirements.txt
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps -r tests/requirements-nodeps.txt
 	touch $(PY)
 
 venv: $(PY)
