@@ -280,11 +280,15 @@ def test_second_mjcf_open_loop_equals_python_mujoco(three_link):
     the same file (mj_step, then mj_forward for the sensors at the new state): every output within 1e-12."""
     mjcf, fmu = three_link
     unzip = Path(fmpy.extract(str(fmu), unzipdir=tempfile.mkdtemp(dir=mjcf.parent)))
-    s = initialised(open_slave(unzip, "three_link"), {"q_j2_0": 0.3, "dq_ext_0": 0.1})
+    # Every initial state set (by default the plant starts on the arm controller's default sine, q̇ = 1.5).
+    joints = ["j1", "j2", "joint2", "ext"]
+    q0, dq0 = [0.0, 0.3, 0.0, 0.0], [0.0, 0.0, 0.0, 0.1]
+    s = initialised(open_slave(unzip, "three_link"), {**{f"q_{j}_0": v for j, v in zip(joints, q0)},
+                                                      **{f"dq_{j}_0": v for j, v in zip(joints, dq0)}})
     m = mujoco.MjModel.from_xml_path(str(mjcf))
     d = mujoco.MjData(m)
-    d.qpos[1] = 0.3
-    d.qvel[3] = 0.1
+    d.qpos[:] = q0
+    d.qvel[:] = dq0
     mujoco.mj_forward(m, d)
     h, n_sub, n = 0.004, 2, 500
     inputs = ["u1", "u2", "actuator2", "ext_servo", "qfrc_j1"]
@@ -320,7 +324,7 @@ def test_second_mjcf_open_loop_equals_python_mujoco(three_link):
     ("<mujoco><worldbody><body><joint/></worldbody></mujoco>", "MuJoCo could not load"),
     ("<mujoco><worldbody><body><freejoint name='float'/><geom size='.1'/></body></worldbody></mujoco>",
      "joint `float` (id 0) is a free joint"),
-    ("<mujoco><worldbody><body><joint name='j'/><geom size='.1'/></body></worldbody></mujoco>", "no actuator"),
+    ("<mujoco><worldbody><body><geom size='.1'/></body></worldbody></mujoco>", "no actuator and no hinge or slide joint"),
     ("<mujoco><asset><mesh file='../outside.obj'/></asset><worldbody><body><joint name='j'/><geom size='.1'/></body>"
      "</worldbody><actuator><motor joint='j'/></actuator></mujoco>", "names a file outside the model's folder"),
     ("<mujoco><asset><mesh name='m' file='missing.obj'/></asset><worldbody><body><joint name='j'/>"

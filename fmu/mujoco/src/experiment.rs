@@ -69,6 +69,7 @@ pub struct MethodRun {
 /// The whole comparison.
 #[derive(Debug, Clone)]
 pub struct ArmComparison {
+    /// The configuration that ran: the arm's defaults filled in ([`ControlledArm::defaults`]).
     pub config: ArmExperimentConfig,
     pub arm: ControlledArm,
     pub runs: Vec<MethodRun>,
@@ -105,9 +106,11 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
     let n = arm.dof();
     config.disturbance.validate().map_err(|e| e.to_string())?;
     let names = arm.names();
+    // The arm's defaults filled in once, so that the comparison records what ran (sample time, reference).
+    let config = ArmExperimentConfig { controller: arm.defaults(config.controller.clone()), ..config.clone() };
     let mut runs = Vec::new();
     for &method in &config.methods {
-        let cfg = arm.defaults(ArmControllerConfig { method, ..config.controller.clone() });
+        let cfg = ArmControllerConfig { method, ..config.controller.clone() };
         cfg.validate_named(n, &|i, field| format!("controller.{field}[{}] (joint `{}`)", i, names[i])).map_err(|e| e.to_string())?;
         arm.check_reference(&cfg.reference)?;
         let nominal_model = load_model(config.nominal.as_deref().unwrap_or(&config.mjcf))?;
@@ -122,7 +125,7 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
         let metrics = trials.iter().map(|t| (0..n).map(|j| t.metrics(j, duration)).collect()).collect();
         runs.push(MethodRun { method, trials, metrics });
     }
-    Ok(ArmComparison { config: config.clone(), arm, runs })
+    Ok(ArmComparison { config, arm, runs })
 }
 
 impl MethodRun {
@@ -158,12 +161,13 @@ fn decreasing(v: &[f64]) -> bool {
 pub fn tables_md(cmp: &ArmComparison) -> String {
     let c = &cmp.config;
     let mut s = format!(
-        "# The six methods on the MJCF arm `{}` ({} joints)\n\n{} trials of {} s; nominal model {} · mj_inverse of {}; \
+        "# The six methods on the MJCF arm `{}` ({} joints)\n\n{} trials of {} s at dt = {} s; nominal model {} · mj_inverse of {}; \
          disturbance {} N·m pulse at {} s (width {} s) on every joint. Joints: {}.\n\n",
         cmp.arm.model_name,
         cmp.arm.dof(),
         c.trials,
         c.controller.trial_length,
+        c.controller.sample_time,
         c.model_scale,
         c.nominal.as_ref().unwrap_or(&c.mjcf).display(),
         c.disturbance.amplitude,

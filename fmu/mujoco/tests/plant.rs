@@ -76,9 +76,13 @@ fn what_the_fmu_cannot_represent_is_refused_by_name() {
     let err = layout(ball).unwrap_err();
     assert!(err.contains("joint `joint0` (id 0) is a ball joint"), "{err}");
 
-    let none = r#"<mujoco><worldbody><body><joint name="j"/><geom size="0.1"/></body></worldbody></mujoco>"#;
-    let err = layout(none).unwrap_err();
-    assert!(err.contains("no actuator"), "{err}");
+    // No actuator is no refusal (the joints' qfrc_<j> are the inputs); nothing to drive at all is.
+    let unactuated = r#"<mujoco><worldbody><body><joint name="j"/><geom size="0.1"/></body></worldbody></mujoco>"#;
+    let l = layout(unactuated).unwrap();
+    assert!(l.actuators.is_empty() && l.joints[0].qfrc == "qfrc_j", "{l:?}");
+    let nothing = r#"<mujoco><worldbody><body><geom size="0.1"/></body></worldbody></mujoco>"#;
+    let err = layout(nothing).unwrap_err();
+    assert!(err.contains("no actuator and no hinge or slide joint"), "{err}");
 
     let twice = r#"<mujoco><worldbody><body><joint name="j"/><geom size="0.1"/></body></worldbody>
         <actuator><motor name="x" joint="j"/></actuator><sensor><jointpos name="x" joint="j"/></sensor></mujoco>"#;
