@@ -42,17 +42,21 @@ def package_controller(mjcf: Path, out: Path, *options: str, check: bool = True)
                            "--mujoco-dir", str(MUJOCO_LIB), *options], capture_output=True, text=True, check=check)
 
 
-@pytest.fixture(scope="module")
-def six(mujoco_fmu, tmp_path_factory) -> dict[str, Path]:
-    """The six-joint arm's controller FMU and MuJoCo plant FMU, packaged and extracted (`mujoco_fmu` builds
-    the library and the packager)."""
-    d = tmp_path_factory.mktemp("six")
-    ctrl, plant = d / "six_controller.fmu", d / "six_plant.fmu"
-    package_controller(SIX, ctrl)
-    package_mujoco_fmu(SIX, plant)
+def packaged_pair(mjcf: Path, d: Path) -> dict[str, Path]:
+    """The arm controller FMU and the MuJoCo plant FMU of `mjcf`, packaged into `d` and extracted (the
+    `mujoco_fmu` fixture builds the library and the packager)."""
+    ctrl, plant = d / f"{mjcf.stem}_controller.fmu", d / f"{mjcf.stem}_plant.fmu"
+    package_controller(mjcf, ctrl)
+    package_mujoco_fmu(mjcf, plant)
     return {"controller": ctrl, "plant": plant,
             "controller_dir": Path(fmpy.extract(str(ctrl), unzipdir=str(d / "c"))),
             "plant_dir": Path(fmpy.extract(str(plant), unzipdir=str(d / "p")))}
+
+
+@pytest.fixture(scope="module")
+def six(mujoco_fmu, tmp_path_factory) -> dict[str, Path]:
+    """The six-joint arm's controller FMU and MuJoCo plant FMU."""
+    return packaged_pair(SIX, tmp_path_factory.mktemp("six"))
 
 
 def open_slave(unzipdir: Path, name: str, messages: list | None = None) -> FMU2Slave:
@@ -80,36 +84,45 @@ def disturbance(t_local: float) -> float:
     return AMPLITUDE * math.exp(-((t_local - CENTRE) ** 2) / (2 * WIDTH**2))
 
 
-def closed_loop(six, method: str) -> tuple[np.ndarray, np.ndarray, float]:
-    """10 trials; returns per-trial (max over joints of max|e|, max over joints of RMSE(e)) and the
-    closed-loop samples per second."""
-    ctrl = open_slave(six["controller_dir"], f"ctrl-{method}")
-    plant = open_slave(six["plant_dir"], f"plant-{method}")
-    method_value = METHODS.index(method) + 1
-    initialised(ctrl, ints={"method": method_value})
-    # Start on the reference: the default sine per joint, 0.5 sin(3t) about 0 → q(0) = 0, q̇(0) = 1.5.
-    initialised(plant, {"trial_length": TRIAL, **{f"dq_{j}_0": 1.5 for j in JOINTS}})
-    q_vr = [plant.vrs[f"q_{j}"] for j in JOINTS] + [plant.vrs[f"dq_{j}"] for j in JOINTS]
-    in_vr = [ctrl.vrs[f"q_{j}"] for j in JOINTS] + [ctrl.vrs[f"dq_{j}"] for j in JOINTS]
-    tau_vr = [ctrl.vrs[f"tau_{j}"] for j in JOINTS]
-    e_vr = [ctrl.vrs[f"e_{j}"] for j in JOINTS]
-    qfrc_vr = [plant.vrs[f"qfrc_{j}"] for j in JOINTS]
-    e = np.zeros((TRIALS, N, len(JOINTS)))
-    start = time.perf_counter()
-    for k in range(TRIALS):
-        for n in range(N):
-            t = (k * N + n) * DT
+def master_loop(fmus, method: str, joints: list[str], dt: float, samples: int, trials: int,
+                plant_parameters: dict) -> np.ndarray:
+    """`trials` trials of `samples` samples of the controller and plant FMUs `fmus` (`packaged_pair`) in a
+    Gauss–Seidel master: at t_n the plant's q, q̇ into the controller, its step, its torque minus the
+    disturbance pulse F(t_n) (trial-local) into the plant's qfrc, the plant's step. The controller on its
+    defaults but `method`, the plant with `plant_parameters`. Returns e[trial, sample, joint]."""
+    ctrl = open_slave(fmus["controller_dir"], f"ctrl-{method}")
+    plant = open_slave(fmus["plant_dir"], f"plant-{method}")
+    initialised(ctrl, ints={"method": METHODS.index(method) + 1})
+    initialised(plant, plant_parameters)
+    q_vr = [plant.vrs[f"{k}_{j}"] for k in ("q", "dq") for j in joints]
+    in_vr = [ctrl.vrs[f"{k}_{j}"] for k in ("q", "dq") for j in joints]
+    tau_vr = [ctrl.vrs[f"tau_{j}"] for j in joints]
+    e_vr = [ctrl.vrs[f"e_{j}"] for j in joints]
+    qfrc_vr = [plant.vrs[f"qfrc_{j}"] for j in joints]
+    e = np.zeros((trials, samples, len(joints)))
+    for k in range(trials):
+        for n in range(samples):
+            t = (k * samples + n) * dt
             ctrl.setReal(in_vr, plant.getReal(q_vr))
-            ctrl.doStep(t, DT)
+            ctrl.doStep(t, dt)
             tau = ctrl.getReal(tau_vr)
             e[k, n] = ctrl.getReal(e_vr)
-            f = disturbance(n * DT)
+            f = disturbance(n * dt)
             plant.setReal(qfrc_vr, [u - f for u in tau])
-            plant.doStep(t, DT)
-    rate = TRIALS * N / (time.perf_counter() - start)
+            plant.doStep(t, dt)
     for s in (ctrl, plant):
         s.terminate()
         s.freeInstance()
+    return e
+
+
+def closed_loop(six, method: str) -> tuple[np.ndarray, np.ndarray, float]:
+    """10 trials; returns per-trial (max over joints of max|e|, max over joints of RMSE(e)) and the
+    closed-loop samples per second."""
+    start = time.perf_counter()
+    # Start on the reference: the default sine per joint, 0.5 sin(3t) about 0 → q(0) = 0, q̇(0) = 1.5.
+    e = master_loop(six, method, JOINTS, DT, N, TRIALS, {"trial_length": TRIAL, **{f"dq_{j}_0": 1.5 for j in JOINTS}})
+    rate = TRIALS * N / (time.perf_counter() - start)
     max_e = np.abs(e).max(axis=1).max(axis=1)
     rmse = np.sqrt((e**2).mean(axis=1)).max(axis=1)
     return max_e, rmse, rate

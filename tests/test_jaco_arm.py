@@ -9,7 +9,7 @@ The errors are small and shrink where the paper's claim (c) says they do, and `a
 same file gives the same per-trial, per-joint max|e|.
 
 Full 5 s trials (2500 samples each: the pulse at 3 s is inside, and `arm-experiment` has no trial-length
-flag); 6 methods × 3 trials take about 10 s in fmpy on this machine.
+flag); 6 methods × 3 trials take about 5 s in fmpy on this machine.
 """
 
 from __future__ import annotations
@@ -23,8 +23,7 @@ import fmpy
 import numpy as np
 import pytest
 
-from conftest import package_mujoco_fmu
-from test_arm_controller_fmu import METHODS, disturbance, initialised, open_slave, package_controller
+from test_arm_controller_fmu import METHODS, master_loop, packaged_pair
 
 JOINTS = [f"joint_{i}" for i in range(1, 7)]
 LIMITED = {"joint_2": (0.820305, 5.462881), "joint_3": (0.331613, 5.951573)}
@@ -56,46 +55,14 @@ def jaco_mjcf() -> Path:
 @pytest.fixture(scope="module")
 def jaco(mujoco_fmu, jaco_mjcf, tmp_path_factory) -> dict[str, Path]:
     """The Jaco's controller and MuJoCo plant FMUs, packaged from the wheel's file as it is, extracted."""
-    d = tmp_path_factory.mktemp("jaco")
-    ctrl, plant = d / "jaco_controller.fmu", d / "jaco_plant.fmu"
-    package_controller(jaco_mjcf, ctrl)
-    package_mujoco_fmu(jaco_mjcf, plant)
-    return {"controller": ctrl, "plant": plant,
-            "controller_dir": Path(fmpy.extract(str(ctrl), unzipdir=str(d / "c"))),
-            "plant_dir": Path(fmpy.extract(str(plant), unzipdir=str(d / "p")))}
-
-
-def closed_loop(jaco, method: str) -> np.ndarray:
-    """TRIALS trials on the FMUs' defaults; returns e[trial, sample, joint]."""
-    ctrl = open_slave(jaco["controller_dir"], f"jaco-ctrl-{method}")
-    plant = open_slave(jaco["plant_dir"], f"jaco-plant-{method}")
-    initialised(ctrl, ints={"method": METHODS.index(method) + 1})
-    initialised(plant, {"trial_length": TRIAL})
-    q_vr = [plant.vrs[f"{k}_{j}"] for k in ("q", "dq") for j in JOINTS]
-    in_vr = [ctrl.vrs[f"{k}_{j}"] for k in ("q", "dq") for j in JOINTS]
-    out_vr = [ctrl.vrs[f"tau_{j}"] for j in JOINTS] + [ctrl.vrs[f"e_{j}"] for j in JOINTS]
-    qfrc_vr = [plant.vrs[f"qfrc_{j}"] for j in JOINTS]
-    e = np.zeros((TRIALS, N, len(JOINTS)))
-    for k in range(TRIALS):
-        for n in range(N):
-            t = (k * N + n) * DT
-            ctrl.setReal(in_vr, plant.getReal(q_vr))
-            ctrl.doStep(t, DT)
-            out = ctrl.getReal(out_vr)
-            e[k, n] = out[len(JOINTS):]
-            f = disturbance(n * DT)
-            plant.setReal(qfrc_vr, [u - f for u in out[:len(JOINTS)]])
-            plant.doStep(t, DT)
-    for s in (ctrl, plant):
-        s.terminate()
-        s.freeInstance()
-    return e
+    return packaged_pair(jaco_mjcf, tmp_path_factory.mktemp("jaco"))
 
 
 @pytest.fixture(scope="module")
 def runs(jaco) -> dict[str, np.ndarray]:
-    """Per method, the FMU loop's max|e| per trial and joint, [trial, joint]."""
-    return {m: np.abs(closed_loop(jaco, m)).max(axis=1) for m in METHODS}
+    """Per method, the FMU loop's max|e| per trial and joint, [trial, joint]: the FMUs on their defaults, the
+    master setting only the plant's trial length (and applying the pulse)."""
+    return {m: np.abs(master_loop(jaco, m, JOINTS, DT, N, TRIALS, {"trial_length": TRIAL})).max(axis=1) for m in METHODS}
 
 
 @pytest.fixture(scope="module")
