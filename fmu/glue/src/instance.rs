@@ -352,8 +352,16 @@ impl<M: Model> Instance<M> {
                 )));
             }
         }
-        let Some(to) = self.clock.locate(end, dt) else {
-            return Err(FmuError::error(format!("the step to t = {end} s lies outside this FMU's time line")));
+        // A step that ends exactly on the next grid point (a master on the grid that computes its time as
+        // the FMU does) needs no search.
+        let next = self.clock.grid_time(self.clock.k + 1, dt);
+        let to = if end == next && self.clock.offset == 0.0 {
+            Target { k: self.clock.k + 1, offset: 0.0 }
+        } else {
+            match self.clock.locate(end, dt) {
+                Some(to) => to,
+                None => return Err(FmuError::error(format!("the step to t = {end} s lies outside this FMU's time line"))),
+            }
         };
         let mut events = Vec::new();
         let result = match timing {
@@ -516,11 +524,13 @@ impl<M: Model> Instance<M> {
     /// other read still works, and the step on those inputs is what fails.
     #[inline(always)]
     fn prepare_read(&mut self, vrs: &[u32]) -> CallResult {
-        if matches!(self.mode, Mode::InitializationMode | Mode::StepComplete)
-            && self.sample_due()
-            && vrs.iter().any(|vr| self.lookup.get(*vr).is_some_and(|s| s.is_output))
-        {
-            self.model.update_outputs().map_err(|e| FmuError::refused(e.0))?;
+        if matches!(self.mode, Mode::InitializationMode | Mode::StepComplete) && self.sample_due() {
+            if let Err(e) = self.model.update_outputs() {
+                // Looked at only on failure: the usual read pays nothing for it.
+                if vrs.iter().any(|vr| self.lookup.get(*vr).is_some_and(|s| s.is_output)) {
+                    return Err(FmuError::refused(e.0));
+                }
+            }
         }
         Ok(())
     }

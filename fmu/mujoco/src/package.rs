@@ -180,11 +180,17 @@ pub fn readme_section(workspace: &Path) -> Result<String, String> {
     ))
 }
 
-/// Regenerate the MuJoCo FMU section of the README at `path` (the workspace root is its folder).
+/// Regenerate the MuJoCo FMU section of the document at `path` (`docs/mujoco.md`; the workspace root is
+/// the nearest folder above it that holds `models/`).
 pub fn update_readme_file(path: &Path) -> Result<(), String> {
     let context = |e: String| format!("{}: {e}", path.display());
     let readme = std::fs::read_to_string(path).map_err(|e| context(e.to_string()))?;
-    let workspace = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let absolute = std::path::absolute(path).map_err(|e| context(e.to_string()))?;
+    let workspace = absolute
+        .ancestors()
+        .skip(1)
+        .find(|d| d.join("models").is_dir())
+        .ok_or_else(|| context("no folder above it holds models/".into()))?;
     let updated = fmu_glue::docs::replace_section(&readme, README_START, README_END, &readme_section(workspace)?)
         .ok_or_else(|| context(format!("no {README_START} / {README_END} markers")))?;
     std::fs::write(path, updated).map_err(|e| context(e.to_string()))

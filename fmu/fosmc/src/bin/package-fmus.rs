@@ -1,9 +1,9 @@
 //! `package-fmus`: build `fosmc_controller.fmu` and `fosmc_plant.fmu` (default into `target/fmu/`), or
-//! regenerate the README's FMU section.
+//! regenerate the FMU section of docs/fmus.md.
 //!
 //! ```text
 //! cargo run --release -p fosmc-fmu --bin package-fmus [-- --out DIR] [--lib PATH]
-//! cargo run --release -p fosmc-fmu --bin package-fmus -- --update-readme [README.md]
+//! cargo run --release -p fosmc-fmu --bin package-fmus -- --update-readme [docs/fmus.md]
 //! ```
 //!
 //! Cargo builds the crate's cdylib together with this binary; it is found next to the executable
@@ -17,7 +17,7 @@ use clap::Parser;
 use fosmc_fmu::docs::update_readme;
 use fosmc_fmu::package::{build_all, find_cdylib};
 
-/// Build the controller and plant FMUs, or regenerate the README's FMU section.
+/// Build the controller and plant FMUs, or regenerate the FMU section of docs/fmus.md.
 #[derive(Parser, Debug)]
 #[command(name = "package-fmus", version)]
 struct Args {
@@ -27,8 +27,8 @@ struct Args {
     /// The FMU shared library to package [default: libfosmc_fmu.so next to this executable].
     #[arg(long, value_name = "PATH", conflicts_with = "update_readme")]
     lib: Option<PathBuf>,
-    /// Rewrite the FMU section (between <!-- fmu:start --> and <!-- fmu:end -->) of this README instead.
-    #[arg(long, value_name = "README", num_args = 0..=1, default_missing_value = "README.md")]
+    /// Rewrite the FMU section (between <!-- fmu:start --> and <!-- fmu:end -->) of this document instead.
+    #[arg(long, value_name = "README", num_args = 0..=1, default_missing_value = "docs/fmus.md")]
     update_readme: Option<PathBuf>,
 }
 

@@ -1,10 +1,10 @@
-//! `package-mujoco-fmu`: package an MJCF model into a MuJoCo FMU, or regenerate the README's section.
+//! `package-mujoco-fmu`: package an MJCF model into a MuJoCo FMU, or regenerate the MuJoCo FMU section of docs/mujoco.md.
 //!
 //! ```text
 //! package-mujoco-fmu [--mjcf models/two_link_arm.xml] [--out target/fmu/fosmc_mujoco.fmu] [--plant-compat]
 //!                    [--lib PATH] [--mujoco-dir DIR]
 //! package-mujoco-fmu --controller --mjcf ARM.xml [--nominal NOMINAL.xml] [--out target/fmu/fosmc_arm_controller.fmu]
-//! package-mujoco-fmu --update-readme [README.md]
+//! package-mujoco-fmu --update-readme [docs/mujoco.md]
 //! ```
 //!
 //! The model library (this crate's cdylib) is found next to the executable unless `--lib` names it;
@@ -19,7 +19,7 @@ use fosmc_mujoco_fmu::package::{package, package_controller, update_readme_file,
 
 const USAGE: &str = "usage: package-mujoco-fmu [--mjcf FILE] [--out FILE] [--plant-compat] [--lib PATH] [--mujoco-dir DIR]\n       \
                      package-mujoco-fmu --controller --mjcf ARM [--nominal NOMINAL] [--out FILE] [--lib PATH] [--mujoco-dir DIR]\n       \
-                     package-mujoco-fmu --update-readme [README.md]";
+                     package-mujoco-fmu --update-readme [docs/mujoco.md]";
 
 fn run() -> Result<(), String> {
     let exe = std::env::current_exe().map_err(|e| format!("cannot locate this executable: {e}"))?;
@@ -43,7 +43,7 @@ fn run() -> Result<(), String> {
             "--mujoco-dir" => mujoco_dir = Some(value("a folder")?),
             "--plant-compat" => plant_compat = true,
             "--update-readme" => {
-                let path = args.next().map(PathBuf::from).unwrap_or_else(|| PathBuf::from("README.md"));
+                let path = args.next().map(PathBuf::from).unwrap_or_else(|| PathBuf::from("docs/mujoco.md"));
                 update_readme_file(&path)?;
                 println!("updated the MuJoCo FMU section of {}", path.display());
                 return Ok(());
