@@ -485,7 +485,7 @@ try:
 except Exception as e:
     out["resting"] = f"{type(e).__name__}: {e}"
     out["resting_status"] = getattr(e, "status", None)
-lifted = fmpy.simulate_fmu(fmu, stop_time=0.2, output_interval=1e-3, start_values={"q_za_0": 0.5, "q_zb_0": 0.5},
+lifted = fmpy.simulate_fmu(fmu, stop_time=0.2, output_interval=1e-3, start_values={"q_za_0": 0.5, "q_zb_0": 0.5, "dq_za_0": 0.0, "dq_zb_0": 0.0},
                            logger=logger)
 out["lifted"] = [float(lifted["q_za"][0]), float(lifted["q_za"][-1]), len(lifted)]
 out["messages"] = messages

@@ -41,7 +41,8 @@ fn boxes() -> Fmi2Import {
 /// Instantiated, both boxes `lift` m above the plane, initialised at t = 0.
 fn start(import: &Fmi2Import, name: &str, lift: f64) -> InstanceCS {
     let mut i = import.instantiate_cs(name, false, false).expect("instantiate");
-    i.set_real(&vrs(import, &["q_za_0", "q_zb_0"]), &[lift, lift]).expect("initial positions");
+    // At rest (the default initial velocity is the default reference's, which would throw the boxes up).
+    i.set_real(&vrs(import, &["q_za_0", "q_zb_0", "dq_za_0", "dq_zb_0"]), &[lift, lift, 0.0, 0.0]).expect("initial state");
     FmiInstance::enter_initialization_mode(&mut i, None, 0.0, None).expect("setup + enter init");
     FmiInstance::exit_initialization_mode(&mut i).expect("exit init");
     i
@@ -127,7 +128,7 @@ fn a_saved_state_or_a_reset_recovers_the_instance_exactly() {
 
     // fmi2Reset too: a fresh start in the air, as the first.
     FmiInstance::reset(&mut i).expect("fmi2Reset after the fatal error");
-    i.set_real(&vrs(&import, &["q_za_0", "q_zb_0"]), &[0.5, 0.5]).unwrap();
+    i.set_real(&vrs(&import, &["q_za_0", "q_zb_0", "dq_za_0", "dq_zb_0"]), &[0.5, 0.5, 0.0, 0.0]).unwrap();
     FmiInstance::enter_initialization_mode(&mut i, None, 0.0, None).unwrap();
     FmiInstance::exit_initialization_mode(&mut i).unwrap();
     let (after_reset, third, _) = run_until_error(&import, &mut i, 0, 100);

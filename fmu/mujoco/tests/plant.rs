@@ -296,6 +296,7 @@ fn after_a_fatal_mujoco_error_steps_are_refused_until_a_restart_or_a_restored_st
     let err = steps(&mut p, 1, &mut ev).unwrap_err();
     assert!(err.contains("fatal error in mj_step"), "{err}");
     p.settings.q0 = vec![0.5, 0.5];
+    p.settings.dq0 = vec![0.0, 0.0];
     p.initialize().unwrap();
     steps(&mut p, 100, &mut ev).expect("a free fall fits into the arena");
     assert!(p.q(0) < 0.5 && p.q(0) > 0.4, "falling: {}", p.q(0));
