@@ -401,3 +401,26 @@ def fmpy_container(out: Path, controller: Path, plant: Path, stop: float, contro
                            connections=connections, variableMappings=mappings)
     create_container_fmu(config, Path(tempfile.mkdtemp(dir=out.parent)), out)
     return out
+
+
+def toolbox_container(out: Path, sequential: bool, mt: bool = False, step: float = DT) -> Path:
+    """fmu-manipulation-toolbox's container of controller and plant (embedded in that order), explicit links
+    q → controller, tau → plant; `method` exposed as an input, q1, q2, tau1, tau2 as outputs; the container
+    steps its FMUs at `step`."""
+    from fmu_manipulation_toolbox.container import FMUContainer
+
+    ctrl, arm = "fosmc_controller.fmu", "fosmc_plant.fmu"
+    c = FMUContainer(out.stem, FMU_DIR, fmi_version=2)
+    c.get_fmu(ctrl)
+    c.get_fmu(arm)
+    for n in CONTAINER_STATE:
+        c.add_link(arm, n, ctrl, n)
+    for n in CONTAINER_TORQUE:
+        c.add_link(ctrl, n, arm, n)
+    c.add_input("method", ctrl, "method")
+    for n in ("q1", "q2"):
+        c.add_output(arm, n, n)
+    for n in CONTAINER_TORQUE:
+        c.add_output(ctrl, n, n)
+    c.make_fmu(out, step_size=step, sequential=sequential, mt=mt)
+    return out

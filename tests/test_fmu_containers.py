@@ -48,28 +48,6 @@ TOL_TAU = 1e-9
 # The native loop and the containers
 # --------------------------------------------------------------------------------------------------
 
-def toolbox_container(out: Path, sequential: bool, mt: bool = False) -> Path:
-    """fmu-manipulation-toolbox's container of controller and plant (embedded in that order), explicit links
-    q → controller, tau → plant; `method` exposed as an input, q1, q2, tau1, tau2 as outputs."""
-    from fmu_manipulation_toolbox.container import FMUContainer
-
-    ctrl, arm = "fosmc_controller.fmu", "fosmc_plant.fmu"
-    c = FMUContainer(out.stem, FMU_DIR, fmi_version=2)
-    c.get_fmu(ctrl)
-    c.get_fmu(arm)
-    for n in STATE:
-        c.add_link(arm, n, ctrl, n)
-    for n in TORQUE:
-        c.add_link(ctrl, n, arm, n)
-    c.add_input("method", ctrl, "method")
-    for n in ("q1", "q2"):
-        c.add_output(arm, n, n)
-    for n in TORQUE:
-        c.add_output(ctrl, n, n)
-    c.make_fmu(out, step_size=DT, sequential=sequential, mt=mt)
-    return out
-
-
 @pytest.fixture(scope="session")
 def containers(fmu_paths, tmp_path_factory) -> dict[str, Path]:
     root = tmp_path_factory.mktemp("containers")

@@ -29,7 +29,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-from conftest import DT, FOSMC, FMU_DIR, _cargo, capturing_callbacks, fmpy_container, items_of
+from conftest import DT, FOSMC, _cargo, capturing_callbacks, fmpy_container, items_of, toolbox_container
 
 #: Master steps [s]: on the grid, three divisors, no divisor, coarser.
 STEPS = (1e-3, 0.5e-3, 0.25e-3, 0.1e-3, 0.3e-3, 2e-3)
@@ -328,23 +328,9 @@ def test_fmpy_container_on_any_step(fmus, native, tmp_path_factory, h):
 def test_toolbox_container_at_half_the_sample_time(fmus, native, tmp_path_factory):
     """fmu-manipulation-toolbox's container, sequential schedule (controller, then plant), at 0.5 ms: the
     native loop with 2 sub-steps within 1e-12 rad."""
-    from fmu_manipulation_toolbox.container import FMUContainer
-
     root = tmp_path_factory.mktemp("toolbox")
     h = 0.5e-3
-    ctrl, arm = fmus["controller"].name, fmus["plant"].name
-    c = FMUContainer("toolbox_half", FMU_DIR, fmi_version=2)
-    c.get_fmu(ctrl)
-    c.get_fmu(arm)
-    for n in STATE:
-        c.add_link(arm, n, ctrl, n)
-    for n in TORQUE:
-        c.add_link(ctrl, n, arm, n)
-    c.add_input("method", ctrl, "method")
-    for n in ("q1", "q2"):
-        c.add_output(arm, n, n)
-    out = root / "toolbox_half.fmu"
-    c.make_fmu(out, step_size=h, sequential=True)
+    out = toolbox_container(root / "toolbox_half.fmu", sequential=True, step=h)
     stop = 2 * TRIAL
     r, messages = simulate(out, stop, h, output=["q1", "q2"],
                            start_values={"method": method_number(fmus["controller"], "rfismsc")})
