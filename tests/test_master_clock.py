@@ -127,6 +127,32 @@ def test_the_controller_alone_samples_at_its_grid_points_only(fmus, h):
         assert len(notes) <= 1, notes
 
 
+@pytest.fixture(scope="module")
+def arm_controller(mujoco_fmu, tmp_path_factory) -> Path:
+    """The controller FMU of the six-joint gallery arm (its sample time: the MJCF's 1 ms timestep)."""
+    from conftest import MUJOCO_LIB, MUJOCO_PACKAGER, REPO
+
+    out = tmp_path_factory.mktemp("arm") / "six_controller.fmu"
+    subprocess.run([str(MUJOCO_PACKAGER), "--controller", "--mjcf", str(REPO / "models" / "six_joint_arm.xml"), "--out",
+                    str(out), "--mujoco-dir", str(MUJOCO_LIB)], check=True, capture_output=True)
+    return out
+
+
+@pytest.mark.parametrize("h", STEPS, ids=lambda h: f"{h * 1e3:g}ms")
+def test_the_arm_controller_alone_samples_at_its_grid_points_only(arm_controller, h):
+    """The n-joint controller FMU keeps the same clock: its first joint's torque changes after exactly the
+    communication points at which a sample is due (every step when the step is coarser)."""
+    stop = 2.3
+    r, messages = simulate(arm_controller, stop, h, output=["tau_base_yaw"])
+    assert not errors_of(messages), errors_of(messages)
+    assert math.isclose(r["time"][-1], stop, abs_tol=1e-9)
+    changed = {i for i in range(len(r) - 1) if r["tau_base_yaw"][i + 1] != r["tau_base_yaw"][i]}
+    points = sample_points(stop, h)
+    grid = [k * DT for k in range(int(round(stop / DT)))]
+    due = {next(i for i, t in enumerate(points) if t >= t_k - 1e-9) for t_k in grid} if h <= DT else set(range(len(points)))
+    assert changed == due, (sorted(changed - due)[:5], sorted(due - changed)[:5])
+
+
 @pytest.mark.parametrize("kind", ("plant", "mujoco"))
 @pytest.mark.parametrize("h", STEPS, ids=lambda h: f"{h * 1e3:g}ms")
 def test_a_plant_alone_integrates_any_step_and_restarts_on_its_grid(fmus, kind, h):

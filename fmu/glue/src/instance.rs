@@ -378,7 +378,8 @@ impl<M: Model> Instance<M> {
         result.map_err(|e| FmuError::error(format!("at t = {t} s: {}", e.0)))
     }
 
-    /// A continuous model over the spans to `to`; the clock follows each completed one.
+    /// A continuous model over the spans to `to`, then the clock at `to` (after a failed span the instance
+    /// is in the error state, whose way out, a reset or a restore, sets the clock anew).
     #[inline(always)]
     fn integrate(&mut self, to: Target, dt: f64, events: &mut Vec<String>) -> Result<(), crate::ModelError> {
         for span in self.clock.spans(to, dt) {
@@ -420,6 +421,7 @@ impl<M: Model> Instance<M> {
         for index in samples.first..samples.end {
             let start = self.events_from(events);
             self.model.step(Tick::Sample { index }, events)?;
+            // Counted as each runs: a state taken after a failed sample says how many did.
             self.clock.samples = index + 1;
             self.stamp(events, start, self.clock.grid_time(index, dt));
         }
