@@ -35,7 +35,7 @@ import fmpy
 import numpy as np
 import pytest
 
-from conftest import DT, FMU_DIR, METHODS, SAMPLES_PER_TRIAL, TRIALS, fmpy_container, items_of, lagged_loop
+from conftest import DT, FMU_DIR, METHODS, SAMPLES_PER_TRIAL, TRIALS, fmpy_container, items_of, lagged_loop, toolbox_container
 
 STATE = ("q1", "q2", "dq1", "dq2")
 TORQUE = ("tau1", "tau2")

@@ -78,13 +78,16 @@ def test_bad_value_reference(open_fmu, loop):
     still_works(open_fmu, loop, "vr")
 
 
-def test_step_size_other_than_sample_time(open_fmu, loop):
+def test_bad_steps_and_communication_points(open_fmu, loop):
+    """Any step h > 0 is taken (tests/test_master_clock.py checks what each FMU does with it); a step that
+    is not finite or not positive, or one from another time than the FMU's, is refused."""
     c = open_fmu("controller", "bad-h")
-    expect_status(ERROR, c, lambda: c.fmu.doStep(0.0, 2 * DT), "h = 0.002", "sample_time = 0.001")
+    expect_status(ERROR, c, lambda: c.fmu.doStep(0.0, -DT), "h = -0.001", "finite number > 0")
     c2 = open_fmu("controller", "bad-t")
     expect_status(ERROR, c2, lambda: c2.fmu.doStep(1.0, DT), "currentCommunicationPoint t = 1", "time 0 s")
     p = open_fmu("plant", "bad-plant-h")
-    expect_status(ERROR, p, lambda: p.fmu.doStep(0.0, 0.5 * DT), "positive integer multiple of the parameter step_size")
+    p.fmu.doStep(0.0, 0.5 * DT)
+    expect_status(ERROR, p, lambda: p.fmu.doStep(0.0, DT), "does not match this FMU's time 0.0005 s")
     still_works(open_fmu, loop, "h")
 
 

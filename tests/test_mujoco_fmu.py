@@ -407,7 +407,10 @@ def test_step_size_and_inputs_are_checked(unzipped_mujoco, tmp_path, monkeypatch
     monkeypatch.chdir(tmp_path)
     messages = []
     s = initialised(open_slave(unzipped_mujoco, "checks", messages))
-    expect_error(s, messages, lambda: s.doStep(0.0, 1.5e-3), "positive integer multiple", "0.001")
+    # A step between grid points is integrated (one mj_step of 0.5 ms after a whole one); a step from
+    # another time than the FMU's is refused.
+    s.doStep(0.0, 1.5e-3)
+    expect_error(s, messages, lambda: s.doStep(1e-3, DT), "does not match this FMU's time 0.0015 s")
     s.reset()
     initialised(s)
     expect_error(s, messages, lambda: s.setReal([s.vrs["tau1"]], [float("nan")]), "tau1")
