@@ -35,9 +35,17 @@ fn combine(acc: &[f64; LANES]) -> f64 {
 /// a fixed tree, then the lags of the last partial chunk in order.
 #[inline(always)]
 fn dot_reversed_body(w: &[f64], newest_last: &[f64]) -> f64 {
+    let mut acc = [0.0f64; LANES];
+    let tail = accumulate(&mut acc, w, newest_last);
+    combine(&acc) + tail
+}
+
+/// The loop of [`dot_reversed_body`] into `acc` (lag j of `newest_last` into accumulator j mod [`LANES`],
+/// the weights from `w[0]`), returning the sum of the last partial chunk's lags in order.
+#[inline(always)]
+fn accumulate(acc: &mut [f64; LANES], w: &[f64], newest_last: &[f64]) -> f64 {
     let n = newest_last.len();
     let w = &w[..n];
-    let mut acc = [0.0f64; LANES];
     let wc = w.chunks_exact(LANES);
     let hc = newest_last.rchunks_exact(LANES);
     let (wr, hr) = (wc.remainder(), hc.remainder());
@@ -51,7 +59,53 @@ fn dot_reversed_body(w: &[f64], newest_last: &[f64]) -> f64 {
     for (i, a) in wr.iter().enumerate() {
         tail += a * hr[hr.len() - 1 - i];
     }
+    tail
+}
+
+/// `dot_reversed_body(w, older ++ [x])` without the concatenation: the newest chunk (x and the 15
+/// newest of `older`) from a copy on the stack, then the rest of `older` in place, so that a window of
+/// any length is summed as if `x` had been pushed onto it — the same operations in the same order.
+#[inline(always)]
+fn dot_reversed_pushed_body(w: &[f64], older: &[f64], x: f64) -> f64 {
+    let mut head = [0.0f64; LANES];
+    let Some(split) = older.len().checked_sub(LANES - 1) else {
+        head[..older.len()].copy_from_slice(older);
+        head[older.len()] = x;
+        return dot_reversed_body(w, &head[..older.len() + 1]);
+    };
+    head[..LANES - 1].copy_from_slice(&older[split..]);
+    head[LANES - 1] = x;
+    let mut acc = [0.0f64; LANES];
+    for i in 0..LANES {
+        acc[i] += w[i] * head[LANES - 1 - i];
+    }
+    let tail = accumulate(&mut acc, &w[LANES..=older.len()], &older[..split]);
     combine(&acc) + tail
+}
+
+/// [`dot_reversed_pushed_body`] of two histories of one length (each sum exactly as alone; see
+/// [`dot_reversed_pair_body`]).
+#[inline(always)]
+fn dot_reversed_pair_pushed_body(w: &[f64], first: &[f64], second: &[f64], x: [f64; 2]) -> [f64; 2] {
+    let n = first.len();
+    let second = &second[..n];
+    let mut head = [[0.0f64; LANES]; 2];
+    let Some(split) = n.checked_sub(LANES - 1) else {
+        head[0][..n].copy_from_slice(first);
+        head[1][..n].copy_from_slice(second);
+        (head[0][n], head[1][n]) = (x[0], x[1]);
+        return dot_reversed_pair_body(w, &head[0][..n + 1], &head[1][..n + 1]);
+    };
+    head[0][..LANES - 1].copy_from_slice(&first[split..]);
+    head[1][..LANES - 1].copy_from_slice(&second[split..]);
+    (head[0][LANES - 1], head[1][LANES - 1]) = (x[0], x[1]);
+    let mut acc = [[0.0f64; LANES]; 2];
+    for i in 0..LANES {
+        acc[0][i] += w[i] * head[0][LANES - 1 - i];
+        acc[1][i] += w[i] * head[1][LANES - 1 - i];
+    }
+    let tail = accumulate_pair(&mut acc, &w[LANES..=n], &first[..split], &second[..split]);
+    [0, 1].map(|k| combine(&acc[k]) + tail[k])
 }
 
 /// Two [`dot_reversed_body`] sums with the same weights over two histories of one length, interleaved so
@@ -59,9 +113,18 @@ fn dot_reversed_body(w: &[f64], newest_last: &[f64]) -> f64 {
 /// sum performs exactly the operations of [`dot_reversed_body`], in its order.
 #[inline(always)]
 fn dot_reversed_pair_body(w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2] {
+    let mut acc = [[0.0f64; LANES]; 2];
+    let tail = accumulate_pair(&mut acc, w, first, second);
+    // (Written as a map: with a two-element array literal here, LLVM vectorized the loop above with
+    // 128-bit registers only, at half the speed; checked in the disassembly.)
+    [0, 1].map(|k| combine(&acc[k]) + tail[k])
+}
+
+/// The loop of [`dot_reversed_pair_body`] into `acc` (see [`accumulate`]).
+#[inline(always)]
+fn accumulate_pair(acc: &mut [[f64; LANES]; 2], w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2] {
     let n = first.len();
     let (w, second) = (&w[..n], &second[..n]);
-    let mut acc = [[0.0f64; LANES]; 2];
     let wc = w.chunks_exact(LANES);
     let (hc, gc) = (first.rchunks_exact(LANES), second.rchunks_exact(LANES));
     let (wr, hr, gr) = (wc.remainder(), hc.remainder(), gc.remainder());
@@ -76,9 +139,7 @@ fn dot_reversed_pair_body(w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2] 
         tail[0] += a * hr[hr.len() - 1 - i];
         tail[1] += a * gr[gr.len() - 1 - i];
     }
-    // (Written as a map: with a two-element array literal here, LLVM vectorized the loop above with
-    // 128-bit registers only, at half the speed; checked in the disassembly.)
-    [0, 1].map(|k| combine(&acc[k]) + tail[k])
+    tail
 }
 
 /// Samples per block of far sums: at the first sample of each block, one pass over the history gives every
@@ -203,6 +264,8 @@ macro_rules! dispatch {
 
 dispatch!(dot_reversed_body, dot_reversed_avx512, dot_reversed_avx2, (w: &[f64], newest_last: &[f64]) -> f64);
 dispatch!(dot_reversed_pair_body, dot_reversed_pair_avx512, dot_reversed_pair_avx2, (w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2]);
+dispatch!(dot_reversed_pushed_body, dot_reversed_pushed_avx512, dot_reversed_pushed_avx2, (w: &[f64], older: &[f64], x: f64) -> f64);
+dispatch!(dot_reversed_pair_pushed_body, dot_reversed_pair_pushed_avx512, dot_reversed_pair_pushed_avx2, (w: &[f64], first: &[f64], second: &[f64], x: [f64; 2]) -> [f64; 2]);
 dispatch!(modes_body, modes_avx512, modes_avx2, (d: &[f64], c: &[f64], y: &mut [f64], x: f64) -> f64);
 // Outputs per pass: all 64 (eight AVX-512 registers per history) or 16 (four AVX2 ones), 8 with SSE2.
 dispatch!(far_sums_body::<64>, far_sums_body::<16>, far_sums_avx512, far_sums_avx2, (w: &[f64], history: &[f64], out: &mut [f64; BLOCK]) -> ());
@@ -232,6 +295,34 @@ pub fn dot_reversed_pair(w: &[f64], first: &[f64], second: &[f64]) -> [f64; 2] {
         #[cfg(target_arch = "x86_64")]
         Isa::Avx2 => unsafe { dot_reversed_pair_avx2(w, first, second) },
         Isa::Baseline => dot_reversed_pair_body(w, first, second),
+    }
+}
+
+/// `dot_reversed(w, older ++ [x])`, bit for bit, without building the concatenation: the value a sum
+/// would have if `x` were pushed onto the history, read without changing it (`w.len() > older.len()`).
+#[inline]
+pub fn dot_reversed_pushed(w: &[f64], older: &[f64], x: f64) -> f64 {
+    match isa() {
+        // SAFETY: as in `dot_reversed`.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { dot_reversed_pushed_avx512(w, older, x) },
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { dot_reversed_pushed_avx2(w, older, x) },
+        Isa::Baseline => dot_reversed_pushed_body(w, older, x),
+    }
+}
+
+/// `[dot_reversed_pushed(w, first, x[0]), dot_reversed_pushed(w, second, x[1])]`, bit for bit, in one
+/// interleaved pass (`first.len() == second.len()`).
+#[inline]
+pub fn dot_reversed_pair_pushed(w: &[f64], first: &[f64], second: &[f64], x: [f64; 2]) -> [f64; 2] {
+    match isa() {
+        // SAFETY: as in `dot_reversed`.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { dot_reversed_pair_pushed_avx512(w, first, second, x) },
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { dot_reversed_pair_pushed_avx2(w, first, second, x) },
+        Isa::Baseline => dot_reversed_pair_pushed_body(w, first, second, x),
     }
 }
 
@@ -391,6 +482,31 @@ mod tests {
                     assert_eq!(unsafe { dot_reversed_avx2(w, h) }.to_bits(), base);
                     let mut y3 = data[100..100 + n].to_vec();
                     assert_eq!(unsafe { modes_avx2(&d, &data[200..200 + n], &mut y3, 0.37) }.to_bits(), a.to_bits());
+                }
+            }
+        }
+    }
+
+    /// The pushed sums are the sums over the history with the sample appended, bit for bit, on every
+    /// variant, whatever the length (below, at and above one chunk of lanes, with a partial last chunk),
+    /// paired or not; -0.0 as the new sample included.
+    #[test]
+    fn pushed_sums_are_the_sums_of_the_extended_history() {
+        let data: Vec<f64> = (0..600).map(|j| ((j as f64) * 0.4177).cos() * (1.0 + (j % 5) as f64)).collect();
+        for n in 0..200 {
+            for x in [0.73, -0.0] {
+                let (w, h, g) = (&data[..n + 1], &data[300..300 + n], &data[100..100 + n]);
+                let extended = |older: &[f64], x: f64| -> Vec<f64> { older.iter().copied().chain([x]).collect() };
+                let want = [dot_reversed_body(w, &extended(h, x)).to_bits(), dot_reversed_body(w, &extended(g, -x)).to_bits()];
+                assert_eq!(dot_reversed_pushed(w, h, x).to_bits(), want[0], "n = {n}");
+                assert_eq!(dot_reversed_pushed_body(w, h, x).to_bits(), want[0], "baseline, n = {n}");
+                assert_eq!(dot_reversed_pair_pushed(w, h, g, [x, -x]).map(f64::to_bits), want, "pair, n = {n}");
+                assert_eq!(dot_reversed_pair_pushed_body(w, h, g, [x, -x]).map(f64::to_bits), want, "baseline pair, n = {n}");
+                #[cfg(target_arch = "x86_64")]
+                if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                    // SAFETY: detected.
+                    assert_eq!(unsafe { dot_reversed_pushed_avx2(w, h, x) }.to_bits(), want[0]);
+                    assert_eq!(unsafe { dot_reversed_pair_pushed_avx2(w, h, g, [x, -x]) }.map(f64::to_bits), want);
                 }
             }
         }
