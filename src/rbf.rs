@@ -55,6 +55,27 @@ impl RbfNetwork {
         f
     }
 
+    /// What [`RbfNetwork::output_then_adapt`] returns, without the update (the same additions in the same
+    /// order, so the same bits; [`RbfNetwork::output`] sums in another order).
+    #[inline]
+    pub fn peek(&self, x: [f64; 2]) -> f64 {
+        let mut f = 0.0;
+        for (w, &c) in self.weights.iter().zip(&self.centres) {
+            f += w * self.activation(x, c);
+        }
+        f
+    }
+
+    /// The update of [`RbfNetwork::output_then_adapt`] alone, `W ← W + dt Γ h s` (eq. 14), after its
+    /// output was peeked with the weights before it.
+    #[inline]
+    pub fn adapt(&mut self, x: [f64; 2], s: f64, gain: f64, dt: f64) {
+        let step = dt * gain * s;
+        for j in 0..self.weights.len() {
+            self.weights[j] += step * self.activation(x, self.centres[j]);
+        }
+    }
+
     /// f̂(x) with the current weights, no adaptation.
     pub fn output(&self, x: [f64; 2]) -> f64 {
         self.weights.iter().zip(&self.centres).map(|(w, &c)| w * self.activation(x, c)).sum()

@@ -237,6 +237,179 @@ fn push_joints(a: &mut Option<FractionalDerivative>, b: Option<&mut Option<Fract
     })
 }
 
+/// [`push_joints`]'s values without changing the operators.
+#[inline]
+fn peek_joints(a: &Option<FractionalDerivative>, b: Option<&Option<FractionalDerivative>>, x: [f64; 2]) -> Option<[f64; 2]> {
+    let a = a.as_ref()?;
+    Some(match b {
+        Some(Some(b)) => FractionalDerivative::peek_pair(a, b, x[0], x[1]),
+        Some(None) => unreachable!("the constructor and the checked restore give every joint the same operators"),
+        None => {
+            let v = a.peek(x[0]);
+            [v, v]
+        }
+    })
+}
+
+/// The operators left as [`push_joints`] leaves them, their values having been peeked.
+#[inline]
+fn commit_joints(a: &mut Option<FractionalDerivative>, b: Option<&mut Option<FractionalDerivative>>, x: [f64; 2]) {
+    let Some(a) = a.as_mut() else { return };
+    match b {
+        Some(Some(b)) => FractionalDerivative::commit_pair(a, b, x[0], x[1]),
+        Some(None) => unreachable!("the constructor and the checked restore give every joint the same operators"),
+        None => a.commit(x[0]),
+    }
+}
+
+/// How one sample meets the joints' operators and networks, a pair (`first`, `first + 1`) or an odd last
+/// joint at a time: [`TakeJoints`] advances them, [`PeekJoints`] reads what they would give.
+trait JointsOps {
+    /// D^(β-1) of the joints' ė (FISMSC surface), if the method has it.
+    fn integral(&mut self, first: usize, pair: bool, de: [f64; 2]) -> Option<[f64; 2]>;
+    /// D^(1-β) of the joints' reaching inputs, if the method has it.
+    fn derivative(&mut self, first: usize, pair: bool, x: [f64; 2]) -> Option<[f64; 2]>;
+    /// Joint `i`'s network output with the weights before this sample's update, if it has a network.
+    fn rbf(&mut self, i: usize, x: [f64; 2], s: f64, gain: f64, dt: f64) -> Option<f64>;
+}
+
+struct TakeJoints<'a>(&'a mut [JointLoop]);
+
+struct PeekJoints<'a>(&'a [JointLoop]);
+
+impl TakeJoints<'_> {
+    #[inline]
+    fn pair(&mut self, first: usize, pair: bool) -> (&mut JointLoop, Option<&mut JointLoop>) {
+        let (head, rest) = self.0.split_at_mut(first + 1);
+        (&mut head[first], if pair { rest.first_mut() } else { None })
+    }
+}
+
+impl JointsOps for TakeJoints<'_> {
+    #[inline]
+    fn integral(&mut self, first: usize, pair: bool, de: [f64; 2]) -> Option<[f64; 2]> {
+        let (j0, j1) = self.pair(first, pair);
+        push_joints(&mut j0.surface_integral, j1.map(|j| &mut j.surface_integral), de)
+    }
+    #[inline]
+    fn derivative(&mut self, first: usize, pair: bool, x: [f64; 2]) -> Option<[f64; 2]> {
+        let (j0, j1) = self.pair(first, pair);
+        push_joints(&mut j0.reaching_derivative, j1.map(|j| &mut j.reaching_derivative), x)
+    }
+    #[inline]
+    fn rbf(&mut self, i: usize, x: [f64; 2], s: f64, gain: f64, dt: f64) -> Option<f64> {
+        Some(self.0[i].rbf.as_mut()?.output_then_adapt(x, s, gain, dt))
+    }
+}
+
+impl JointsOps for PeekJoints<'_> {
+    #[inline]
+    fn integral(&mut self, first: usize, pair: bool, de: [f64; 2]) -> Option<[f64; 2]> {
+        peek_joints(&self.0[first].surface_integral, pair.then(|| &self.0[first + 1].surface_integral), de)
+    }
+    #[inline]
+    fn derivative(&mut self, first: usize, pair: bool, x: [f64; 2]) -> Option<[f64; 2]> {
+        peek_joints(&self.0[first].reaching_derivative, pair.then(|| &self.0[first + 1].reaching_derivative), x)
+    }
+    #[inline]
+    fn rbf(&mut self, i: usize, x: [f64; 2], _s: f64, _gain: f64, _dt: f64) -> Option<f64> {
+        Some(self.0[i].rbf.as_ref()?.peek(x))
+    }
+}
+
+/// What one sample's law of an [`ArmController`] reads besides the joints' memory and the nominal model.
+struct ArmLaw<'a> {
+    cfg: &'a ArmControllerConfig,
+    /// a_ff of every joint at this sample (`None` beyond the trial's length: 0).
+    a_ff: Option<&'a [f64]>,
+    labels: &'a [String],
+    trial: usize,
+    sample: usize,
+    global_t: f64,
+}
+
+impl ArmLaw<'_> {
+    /// One sample of the law for the `n` joints (the controller's own number; a constant when the caller
+    /// knows it) into `out`, with the setpoints given (n of them) or, for `None`, from the configured
+    /// reference; the operators and networks met through `ops`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn run<M: NominalModel>(
+        &self,
+        n: usize,
+        q: &[f64],
+        dq: &[f64],
+        given: Option<&[JointSetpoint]>,
+        nominal: &mut M,
+        out: &mut ArmOutput,
+        ops: &mut impl JointsOps,
+    ) -> Result<()> {
+        let n_sample = self.sample;
+        let local_t = n_sample as f64 * self.cfg.sample_time;
+        let cfg = self.cfg;
+        // Every slice cut to n up front, so the loop below indexes without bounds checks.
+        let (q, dq, c, given) = (&q[..n], &dq[..n], &cfg.c[..n], given.map(|g| &g[..n]));
+        let a_ff = self.a_ff.map(|r| &r[..n]);
+        let (joints_out, acc) = (&mut out.joints[..n], &mut out.acc[..n]);
+        // Joints two at a time: the operators of one kind share their order, so each pair is pushed in one
+        // interleaved pass (`FractionalDerivative::push_pair`, bit for bit two pushes); an odd last joint
+        // alone. Each joint's own operations and their order are those of the one-joint loop.
+        let mut first = 0;
+        while first < n {
+            let pair = first + 1 < n;
+            let idx = [first, if pair { first + 1 } else { first }];
+            let setpoint = |i: usize| match given {
+                Some(g) => g[i],
+                None => cfg.reference.setpoint(i, local_t).expect("validated: one reference entry per joint"),
+            };
+            // (An odd last joint's entry 1 is a copy: its reference is not evaluated twice.)
+            let r0 = setpoint(first);
+            let r = [r0, if pair { setpoint(first + 1) } else { r0 }];
+            let e = [0, 1].map(|k| r[k].qd - q[idx[k]]);
+            let de = [0, 1].map(|k| r[k].dqd - dq[idx[k]]);
+            let c = idx.map(|i| c[i]);
+            let integral = ops.integral(first, pair, de);
+            let s = [0, 1].map(|k| c[k] * e[k] + integral.map_or(de[k], |d| d[k]));
+            let sw = s.map(|v| switching(v, cfg.boundary_layer));
+            let reaching = [0, 1].map(|k| c[k] * de[k] + cfg.lambda * sw[k] + cfg.k * s[k]);
+            let a = match super::derivative_input(cfg.method, sw, reaching) {
+                None => reaching,
+                Some(x) => {
+                    let d = ops.derivative(first, pair, x).expect("the constructor and the checked restore build the operators each method needs");
+                    match cfg.method.surface() {
+                        Surface::Classic => [0, 1].map(|k| c[k] * de[k] + cfg.k * d[k]),
+                        Surface::Fractional => d,
+                    }
+                }
+            };
+            for k in 0..1 + pair as usize {
+                let i = idx[k];
+                let ff = a_ff.map_or(0.0, |row| row[i]);
+                acc[i] = r[k].ddqd + a[k] + ff;
+                let (f_hat, robust) = match ops.rbf(i, [e[k], de[k]], s[k], cfg.adaptation_gain, cfg.sample_time) {
+                    Some(f_hat) => (f_hat, cfg.gamma * sw[k]),
+                    None => (0.0, 0.0),
+                };
+                joints_out[i] = JointOutput { setpoint: r[k], e: e[k], de: de[k], s: s[k], f_hat, a_ff: ff, robust };
+            }
+            first += 2;
+        }
+        let tau = &mut out.tau[..n];
+        nominal.inverse_dynamics(q, dq, acc, tau)?;
+        let f_known = if cfg.disturbance_feedforward { cfg.disturbance.at(local_t) } else { 0.0 };
+        for i in 0..n {
+            tau[i] += joints_out[i].f_hat + joints_out[i].robust + f_known;
+        }
+        for (i, &t) in tau.iter().enumerate() {
+            if !t.is_finite() {
+                ensure_finite(&format!("tau{}", self.labels[i]), self.global_t, t)?;
+            }
+        }
+        (out.trial, out.sample) = (self.trial, n_sample);
+        Ok(())
+    }
+}
+
 /// Per-joint memory of a controller: the fractional operators and the RBF network.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub(crate) struct JointLoop {
@@ -370,6 +543,8 @@ pub struct ArmController<M> {
     /// Joint labels in error messages: `1`, `2`, … or `_<name>`.
     labels: Vec<String>,
     out: ArmOutput,
+    /// The output buffer holds a sample peeked at the current state, not yet committed.
+    peeked: bool,
 }
 
 impl<M: PartialEq> PartialEq for ArmController<M> {
@@ -395,7 +570,7 @@ impl<M: NominalModel> ArmController<M> {
             return Err(Error::invalid("c", format!("{} entries", config.joints()), format!("one gain per joint of the nominal model ({n})")));
         }
         let state = Self::fresh_state(&config, n)?;
-        Ok(ArmController { config, nominal, state, labels: (1..=n).map(|i| i.to_string()).collect(), out: ArmOutput::zeros(n) })
+        Ok(ArmController { config, nominal, state, labels: (1..=n).map(|i| i.to_string()).collect(), out: ArmOutput::zeros(n), peeked: false })
     }
 
     /// Name the joints in error messages (`measured q_<name>`, `tau_<name>`), e.g. after an MJCF's joints.
@@ -471,6 +646,7 @@ impl<M: NominalModel> ArmController<M> {
     pub fn restore(&mut self, state: ArmControllerState) -> Result<()> {
         self.check_state(&state)?;
         self.state = state;
+        self.peeked = false;
         Ok(())
     }
 
@@ -507,9 +683,86 @@ impl<M: NominalModel> ArmController<M> {
     /// setpoint per joint) when the configured reference is external; it is ignored otherwise.
     ///
     /// A non-finite measurement or external setpoint, or a slice of the wrong length, is rejected before
-    /// anything changes. A non-finite torque is detected after the operators, weights and learning took
-    /// the sample: the controller is then not advanced, and should be rebuilt. No allocation.
+    /// anything changes. A non-finite torque is detected after the operators and weights took the
+    /// sample: the controller is then not advanced, and should be rebuilt. No allocation.
+    ///
+    /// The same bits as [`ArmController::peek`] followed by [`ArmController::commit`].
     pub fn sample(&mut self, q: &[f64], dq: &[f64], external: Option<&[JointSetpoint]>) -> Result<&ArmOutput> {
+        self.evaluate::<true>(q, dq, external)?;
+        self.record();
+        self.advance();
+        Ok(&self.out)
+    }
+
+    /// What [`ArmController::sample`] would return, bit for bit, without changing the controller's state
+    /// ([`ArmController::state`]; on an error nothing changed): only the output buffer and the nominal
+    /// model's scratch are written. [`ArmController::commit`] then takes this sample.
+    pub fn peek(&mut self, q: &[f64], dq: &[f64], external: Option<&[JointSetpoint]>) -> Result<&ArmOutput> {
+        self.peeked = false;
+        self.evaluate::<false>(q, dq, external)?;
+        self.peeked = true;
+        Ok(&self.out)
+    }
+
+    /// Take the sample the last [`ArmController::peek`] computed (its output is [`ArmController::output`]):
+    /// the operators take their inputs (functions of each joint's ė and s), the networks adapt (eq. 14),
+    /// the surfaces are recorded for learning and the controller advances, as [`ArmController::sample`]
+    /// leaves it, without summing the operators again. Refused when no sample was peeked since the last
+    /// sample, commit or restore.
+    pub fn commit(&mut self) -> Result<&ArmOutput> {
+        if !std::mem::take(&mut self.peeked) {
+            return Err(Error::InconsistentState("a commit without a sample peeked at the controller's state".into()));
+        }
+        let cfg = &self.config;
+        let out = &self.out.joints;
+        let joints = &mut self.state.joints[..];
+        let n = joints.len();
+        let mut first = 0;
+        while first < n {
+            let pair = first + 1 < n;
+            let idx = [first, if pair { first + 1 } else { first }];
+            let (e, de, s) = (idx.map(|i| out[i].e), idx.map(|i| out[i].de), idx.map(|i| out[i].s));
+            let sw = s.map(|v| switching(v, cfg.boundary_layer));
+            let reaching = [0, 1].map(|k| cfg.c[idx[k]] * de[k] + cfg.lambda * sw[k] + cfg.k * s[k]);
+            let (head, rest) = joints.split_at_mut(first + 1);
+            let (j0, mut j1) = (&mut head[first], if pair { rest.first_mut() } else { None });
+            commit_joints(&mut j0.surface_integral, j1.as_deref_mut().map(|j| &mut j.surface_integral), de);
+            if let Some(x) = super::derivative_input(cfg.method, sw, reaching) {
+                commit_joints(&mut j0.reaching_derivative, j1.as_deref_mut().map(|j| &mut j.reaching_derivative), x);
+            }
+            for (k, joint) in [Some(j0), j1].into_iter().flatten().enumerate() {
+                if let Some(net) = joint.rbf.as_mut() {
+                    net.adapt([e[k], de[k]], s[k], cfg.adaptation_gain, cfg.sample_time);
+                }
+            }
+            first += 2;
+        }
+        self.record();
+        self.advance();
+        Ok(&self.out)
+    }
+
+    /// Record the surfaces of the sample in the output buffer for the learning update.
+    fn record(&mut self) {
+        if let (_, Some(row)) = self.state.learning.rows(self.state.sample) {
+            for (slot, joint) in row.iter_mut().zip(&self.out.joints) {
+                *slot = joint.s;
+            }
+        }
+    }
+
+    /// Count the sample taken; at the end of a trial, the learning update and the restart.
+    fn advance(&mut self) {
+        self.state.sample += 1;
+        if Some(self.state.sample) == self.state.samples_per_trial {
+            self.begin_next_trial();
+        }
+    }
+
+    /// Check the inputs and run the law into the output buffer: taking the sample (`TAKE`: the operators
+    /// and networks advance) or peeking it (nothing of the state changes).
+    #[inline]
+    fn evaluate<const TAKE: bool>(&mut self, q: &[f64], dq: &[f64], external: Option<&[JointSetpoint]>) -> Result<()> {
         let n = self.dof();
         check_len("q", q, n)?;
         check_len("dq", dq, n)?;
@@ -522,7 +775,7 @@ impl<M: NominalModel> ArmController<M> {
                 ensure_finite(&format!("measured dq{}", self.labels[i]), global_t, dq[i])?;
             }
         }
-        if self.config.reference.kind == Reference::External {
+        let given = if self.config.reference.kind == Reference::External {
             let ext = external.ok_or_else(|| Error::invalid("reference", "external", "an external reference sample"))?;
             if ext.len() != n {
                 return Err(Error::invalid("external reference", format!("{} setpoints", ext.len()), format!("{n}, one per joint")));
@@ -534,98 +787,23 @@ impl<M: NominalModel> ArmController<M> {
                     }
                 }
             }
-            self.law(n, q, dq, Some(ext))?;
+            Some(ext)
         } else {
-            self.law(n, q, dq, None)?;
+            None
+        };
+        let ArmController { config, nominal, state, labels, out, .. } = self;
+        let law = ArmLaw { cfg: config, a_ff: state.learning.feedforward_row(state.sample), labels, trial: state.trial, sample: state.sample, global_t };
+        if TAKE {
+            law.run(n, q, dq, given, nominal, out, &mut TakeJoints(&mut state.joints))
+        } else {
+            law.run(n, q, dq, given, nominal, out, &mut PeekJoints(&state.joints))
         }
-        Ok(&self.out)
-    }
-
-    /// One sample of the law for the `n` joints (the controller's own number; a constant when the caller
-    /// knows it), with the setpoints given (n of them) or, for `None`, from the configured reference.
-    #[inline]
-    fn law(&mut self, n: usize, q: &[f64], dq: &[f64], given: Option<&[JointSetpoint]>) -> Result<()> {
-        let n_sample = self.state.sample;
-        let local_t = n_sample as f64 * self.config.sample_time;
-        let cfg = &self.config;
-        let out = &mut self.out;
-        assert_eq!(n, self.state.joints.len(), "the law runs for the controller's own number of joints");
-        let joints = &mut self.state.joints[..n];
-        // Every slice cut to n up front, so the loop below indexes without bounds checks.
-        let (q, dq, c, given) = (&q[..n], &dq[..n], &cfg.c[..n], given.map(|g| &g[..n]));
-        let (a_ff, record) = self.state.learning.rows(n_sample);
-        let (a_ff, mut record) = (a_ff.map(|r| &r[..n]), record.map(|r| &mut r[..n]));
-        let (joints_out, acc) = (&mut out.joints[..n], &mut out.acc[..n]);
-        // Joints two at a time: the operators of one kind share their order, so each pair is pushed in one
-        // interleaved pass (`FractionalDerivative::push_pair`, bit for bit two pushes); an odd last joint
-        // alone. Each joint's own operations and their order are those of the one-joint loop.
-        let mut first = 0;
-        while first < n {
-            let pair = first + 1 < n;
-            let (head, rest) = joints.split_at_mut(first + 1);
-            let (j0, mut j1) = (&mut head[first], if pair { rest.first_mut() } else { None });
-            let idx = [first, if pair { first + 1 } else { first }];
-            let setpoint = |i: usize| match given {
-                Some(g) => g[i],
-                None => cfg.reference.setpoint(i, local_t).expect("validated: one reference entry per joint"),
-            };
-            // (An odd last joint's entry 1 is a copy: its reference is not evaluated twice.)
-            let r0 = setpoint(first);
-            let r = [r0, if pair { setpoint(first + 1) } else { r0 }];
-            let e = [0, 1].map(|k| r[k].qd - q[idx[k]]);
-            let de = [0, 1].map(|k| r[k].dqd - dq[idx[k]]);
-            let c = idx.map(|i| c[i]);
-            let integral = push_joints(&mut j0.surface_integral, j1.as_deref_mut().map(|j| &mut j.surface_integral), de);
-            let s = [0, 1].map(|k| c[k] * e[k] + integral.map_or(de[k], |d| d[k]));
-            let sw = s.map(|v| switching(v, cfg.boundary_layer));
-            let reaching = [0, 1].map(|k| c[k] * de[k] + cfg.lambda * sw[k] + cfg.k * s[k]);
-            let a = match (cfg.method.surface(), cfg.method.reaching_law()) {
-                (Surface::Classic, ReachingLaw::Exponential) => reaching,
-                (Surface::Classic, ReachingLaw::Fractional) => {
-                    let d = push_joints(&mut j0.reaching_derivative, j1.as_deref_mut().map(|j| &mut j.reaching_derivative), sw)
-                        .expect("the constructor and the checked restore build the operators each method needs");
-                    [0, 1].map(|k| c[k] * de[k] + cfg.k * d[k])
-                }
-                (Surface::Fractional, _) => push_joints(&mut j0.reaching_derivative, j1.as_deref_mut().map(|j| &mut j.reaching_derivative), reaching)
-                    .expect("the constructor and the checked restore build the operators each method needs"),
-            };
-            for (k, joint) in [Some(j0), j1].into_iter().flatten().enumerate() {
-                let i = idx[k];
-                let ff = a_ff.map_or(0.0, |row| row[i]);
-                acc[i] = r[k].ddqd + a[k] + ff;
-                let (f_hat, robust) = match joint.rbf.as_mut() {
-                    Some(net) => (net.output_then_adapt([e[k], de[k]], s[k], cfg.adaptation_gain, cfg.sample_time), cfg.gamma * sw[k]),
-                    None => (0.0, 0.0),
-                };
-                joints_out[i] = JointOutput { setpoint: r[k], e: e[k], de: de[k], s: s[k], f_hat, a_ff: ff, robust };
-                if let Some(row) = record.as_deref_mut() {
-                    row[i] = s[k];
-                }
-            }
-            first += 2;
-        }
-        let tau = &mut out.tau[..n];
-        self.nominal.inverse_dynamics(q, dq, acc, tau)?;
-        let f_known = if cfg.disturbance_feedforward { cfg.disturbance.at(local_t) } else { 0.0 };
-        for i in 0..n {
-            tau[i] += joints_out[i].f_hat + joints_out[i].robust + f_known;
-        }
-        for (i, &t) in tau.iter().enumerate() {
-            if !t.is_finite() {
-                ensure_finite(&format!("tau{}", self.labels[i]), self.state.global_time(cfg.sample_time), t)?;
-            }
-        }
-        (out.trial, out.sample) = (self.state.trial, n_sample);
-        self.state.sample += 1;
-        if Some(self.state.sample) == self.state.samples_per_trial {
-            self.begin_next_trial();
-        }
-        Ok(())
     }
 
     /// Close the running trial: apply the learning update and restart the operators (and the RBF weights
     /// unless `keep_weights`). [`ArmController::sample`] calls it by itself at each trial boundary.
     pub fn begin_next_trial(&mut self) {
+        self.peeked = false;
         self.state.learning.end_trial();
         let keep = self.config.keep_weights;
         self.state.joints.iter_mut().for_each(|j| j.reset(keep));

@@ -131,6 +131,164 @@ pub fn switching(x: f64, boundary_layer: f64) -> f64 {
     }
 }
 
+/// `sign(s)` (`sat(s/φ)` with a boundary layer) and the exponential reaching term `c ė + λ sign(s) + k s`
+/// of both joints (eq. 28's bracket).
+#[inline]
+fn reaching_terms(cfg: &ControllerConfig, de: Vec2, s: Vec2) -> (Vec2, Vec2) {
+    let sw = s.map(|v| switching(v, cfg.boundary_layer));
+    let reaching = [0, 1].map(|i| cfg.c[i] * de[i] + cfg.lambda * sw[i] + cfg.k * s[i]);
+    (sw, reaching)
+}
+
+/// What the reaching derivatives D^(1-β) act on, if the method has them: `sign(s)` for FISM (eq. 32),
+/// the whole reaching term for FISMSC (eq. 28; one operator on the sum, by linearity).
+#[inline]
+pub(crate) fn derivative_input<T>(method: Method, sw: T, reaching: T) -> Option<T> {
+    match (method.surface(), method.reaching_law()) {
+        (Surface::Classic, ReachingLaw::Exponential) => None,
+        (Surface::Classic, ReachingLaw::Fractional) => Some(sw),
+        (Surface::Fractional, _) => Some(reaching),
+    }
+}
+
+/// How one sample meets the two joints' operators and networks: [`Take`] advances them (a sample),
+/// [`Peek`] reads what they would give (the outputs before the sample is committed).
+trait JointOps {
+    /// D^(β-1) of both joints' ė (the FISMSC surface, eq. 24), if the method has it.
+    fn integral(&mut self, de: Vec2) -> Option<Vec2>;
+    /// D^(1-β) of both joints' reaching input.
+    fn derivative(&mut self, x: Vec2) -> Vec2;
+    /// Joint `i`'s network output f̂ with the weights before this sample's update, if it has a network.
+    fn rbf(&mut self, i: usize, x: [f64; 2], s: f64, gain: f64, dt: f64) -> Option<f64>;
+}
+
+/// The operators take the sample (each pair pushed together: `FractionalDerivative::push_pair`, bit for
+/// bit two pushes, in one interleaved pass), the networks adapt.
+struct Take<'a>(&'a mut [JointLoop; 2]);
+
+/// The values the operators and networks would give, nothing changed.
+struct Peek<'a>(&'a [JointLoop; 2]);
+
+const BUILT: &str = "Controller::new and the checked deserialisation build the operators each method needs";
+
+impl JointOps for Take<'_> {
+    #[inline]
+    fn integral(&mut self, de: Vec2) -> Option<Vec2> {
+        let [j0, j1] = &mut *self.0;
+        Some(FractionalDerivative::push_pair(j0.surface_integral.as_mut()?, j1.surface_integral.as_mut()?, de[0], de[1]))
+    }
+    #[inline]
+    fn derivative(&mut self, x: Vec2) -> Vec2 {
+        let [j0, j1] = &mut *self.0;
+        match (j0.reaching_derivative.as_mut(), j1.reaching_derivative.as_mut()) {
+            (Some(a), Some(b)) => FractionalDerivative::push_pair(a, b, x[0], x[1]),
+            _ => unreachable!("{BUILT}"),
+        }
+    }
+    #[inline]
+    fn rbf(&mut self, i: usize, x: [f64; 2], s: f64, gain: f64, dt: f64) -> Option<f64> {
+        Some(self.0[i].rbf.as_mut()?.output_then_adapt(x, s, gain, dt))
+    }
+}
+
+impl JointOps for Peek<'_> {
+    #[inline]
+    fn integral(&mut self, de: Vec2) -> Option<Vec2> {
+        let [j0, j1] = self.0;
+        Some(FractionalDerivative::peek_pair(j0.surface_integral.as_ref()?, j1.surface_integral.as_ref()?, de[0], de[1]))
+    }
+    #[inline]
+    fn derivative(&mut self, x: Vec2) -> Vec2 {
+        let [j0, j1] = self.0;
+        match (j0.reaching_derivative.as_ref(), j1.reaching_derivative.as_ref()) {
+            (Some(a), Some(b)) => FractionalDerivative::peek_pair(a, b, x[0], x[1]),
+            _ => unreachable!("{BUILT}"),
+        }
+    }
+    #[inline]
+    fn rbf(&mut self, i: usize, x: [f64; 2], _s: f64, _gain: f64, _dt: f64) -> Option<f64> {
+        Some(self.0[i].rbf.as_ref()?.peek(x))
+    }
+}
+
+/// Everything of a controller one sample's law reads besides the joints' memory.
+struct Law<'a> {
+    cfg: &'a ControllerConfig,
+    nominal: &'a ArmParameters,
+    learning: &'a IterativeLearning,
+    trial: usize,
+    /// The sample's index within its trial.
+    n: usize,
+    /// Its global time.
+    global_t: f64,
+}
+
+impl Law<'_> {
+    /// One sample's outputs (see [`Controller::sample`]), the operators and networks met through `ops`.
+    #[inline]
+    fn run(&self, m: &Measurement, external: Option<&ReferenceSample>, ops: &mut impl JointOps) -> Result<ControlOutput> {
+        let (n, global_t) = (self.n, self.global_t);
+        let local_t = n as f64 * self.cfg.sample_time;
+        for (name, v) in [("measured q1", m.q[0]), ("measured q2", m.q[1]), ("measured dq1", m.dq[0]), ("measured dq2", m.dq[1])] {
+            ensure_finite(name, global_t, v)?;
+        }
+        let r = match self.cfg.reference {
+            Reference::External => {
+                let r = external.ok_or_else(|| Error::invalid("reference", "external", "an external reference sample"))?;
+                let entries = [
+                    ("reference qd1", r.qd[0]),
+                    ("reference qd2", r.qd[1]),
+                    ("reference dqd1", r.dqd[0]),
+                    ("reference dqd2", r.dqd[1]),
+                    ("reference ddqd1", r.ddqd[0]),
+                    ("reference ddqd2", r.ddqd[1]),
+                ];
+                for (name, v) in entries {
+                    ensure_finite(name, global_t, v)?;
+                }
+                *r
+            }
+            other => other.at(local_t).expect("internal references are defined at every time"),
+        };
+        let cfg = self.cfg;
+        let a_ff = self.learning.feedforward(n);
+        let e = [r.qd[0] - m.q[0], r.qd[1] - m.q[1]];
+        let de = [r.dqd[0] - m.dq[0], r.dqd[1] - m.dq[1]];
+        let integral = ops.integral(de);
+        let s = [0, 1].map(|i| cfg.c[i] * e[i] + integral.map_or(de[i], |d| d[i]));
+        let (sw, reaching) = reaching_terms(cfg, de, s);
+        let a = match derivative_input(cfg.method, sw, reaching) {
+            None => reaching,
+            Some(x) => {
+                let d = ops.derivative(x);
+                match cfg.method.surface() {
+                    Surface::Classic => [0, 1].map(|i| cfg.c[i] * de[i] + cfg.k * d[i]),
+                    Surface::Fractional => d,
+                }
+            }
+        };
+        let mut acc = [0.0; 2];
+        let mut f_hat = [0.0; 2];
+        let mut robust = [0.0; 2];
+        for i in 0..2 {
+            acc[i] = r.ddqd[i] + a[i] + a_ff[i];
+            if let Some(f) = ops.rbf(i, [e[i], de[i]], s[i], cfg.adaptation_gain, cfg.sample_time) {
+                f_hat[i] = f;
+                robust[i] = cfg.gamma * sw[i];
+            }
+        }
+        let (mass, bias) = self.nominal.mass_and_bias(m.q, m.dq);
+        let mut tau = crate::linalg::add(mass.mul_vec(acc), bias);
+        let f_known = if cfg.disturbance_feedforward { cfg.disturbance.at(local_t) } else { 0.0 };
+        for i in 0..2 {
+            tau[i] += f_hat[i] + robust[i] + f_known;
+        }
+        ensure_finite("tau1", global_t, tau[0])?;
+        ensure_finite("tau2", global_t, tau[1])?;
+        Ok(ControlOutput { tau, reference: r, e, de, s, f_hat, a_ff, trial: self.trial, sample: n })
+    }
+}
+
 impl Controller {
     /// A controller at the start of trial 1; the configuration is validated first.
     pub fn new(config: ControllerConfig) -> Result<Self> {
@@ -189,82 +347,76 @@ impl Controller {
     /// A non-finite measurement or external reference is rejected before anything changes. A non-finite
     /// torque (an overflow) is detected after the operators and weights took the sample: the controller
     /// is then not advanced, and should be rebuilt rather than fed the same sample again.
+    ///
+    /// The same bits as [`Controller::peek`] followed by [`Controller::commit`] of its output.
     pub fn sample(&mut self, m: &Measurement, external: Option<&ReferenceSample>) -> Result<ControlOutput> {
-        let n = self.sample;
-        let local_t = n as f64 * self.config.sample_time;
-        let global_t = self.next_sample_time();
-        for (name, v) in [("measured q1", m.q[0]), ("measured q2", m.q[1]), ("measured dq1", m.dq[0]), ("measured dq2", m.dq[1])] {
-            ensure_finite(name, global_t, v)?;
+        let (law, joints) = self.law_and_joints();
+        let out = law.run(m, external, &mut Take(joints))?;
+        self.learning.record(out.sample, out.s);
+        self.advance();
+        Ok(out)
+    }
+
+    /// What [`Controller::sample`] would return for this measurement, bit for bit, without changing the
+    /// controller (its errors too: on an error nothing changed). Direct feedthrough computes the outputs
+    /// of a sample from its inputs before the step takes it ([`Controller::commit`]).
+    pub fn peek(&self, m: &Measurement, external: Option<&ReferenceSample>) -> Result<ControlOutput> {
+        self.law().run(m, external, &mut Peek(&self.joints))
+    }
+
+    /// Take the sample whose outputs [`Controller::peek`] returned (`out`, peeked at the controller's current
+    /// state): the operators take their inputs, the networks adapt (eq. 14), the surface is recorded for
+    /// learning and the controller advances, as [`Controller::sample`] leaves it — without summing the
+    /// operators again. The inputs of the operators are functions of `out`'s ė and s. An `out` of
+    /// another sample (trial and sample index) is refused before anything changes.
+    pub fn commit(&mut self, out: &ControlOutput) -> Result<()> {
+        if (out.trial, out.sample) != (self.trial, self.sample) {
+            return Err(Error::InconsistentState(format!(
+                "the output of trial {} sample {} committed at trial {} sample {}",
+                out.trial, out.sample, self.trial, self.sample
+            )));
         }
-        let r = match self.config.reference {
-            Reference::External => {
-                let r = external.ok_or_else(|| Error::invalid("reference", "external", "an external reference sample"))?;
-                let entries = [
-                    ("reference qd1", r.qd[0]),
-                    ("reference qd2", r.qd[1]),
-                    ("reference dqd1", r.dqd[0]),
-                    ("reference dqd2", r.dqd[1]),
-                    ("reference ddqd1", r.ddqd[0]),
-                    ("reference ddqd2", r.ddqd[1]),
-                ];
-                for (name, v) in entries {
-                    ensure_finite(name, global_t, v)?;
-                }
-                *r
-            }
-            other => other.at(local_t).expect("internal references are defined at every time"),
-        };
         let cfg = &self.config;
-        let a_ff = self.learning.feedforward(n);
-        let e = [r.qd[0] - m.q[0], r.qd[1] - m.q[1]];
-        let de = [r.dqd[0] - m.dq[0], r.dqd[1] - m.dq[1]];
-        // The two joints' operators of one kind share their order, so each pair is pushed together
-        // (`FractionalDerivative::push_pair`: bit for bit two pushes, in one interleaved pass).
+        let (e, de, s) = (out.e, out.de, out.s);
         let [j0, j1] = &mut self.joints;
-        let integral = match (j0.surface_integral.as_mut(), j1.surface_integral.as_mut()) {
-            (Some(a), Some(b)) => Some(FractionalDerivative::push_pair(a, b, de[0], de[1])),
-            _ => None,
-        };
-        let s = [0, 1].map(|i| cfg.c[i] * e[i] + integral.map_or(de[i], |d| d[i]));
-        let sw = s.map(|v| switching(v, cfg.boundary_layer));
-        let reaching = [0, 1].map(|i| cfg.c[i] * de[i] + cfg.lambda * sw[i] + cfg.k * s[i]);
-        let mut derivative = |xa: f64, xb: f64| match (j0.reaching_derivative.as_mut(), j1.reaching_derivative.as_mut()) {
-            (Some(a), Some(b)) => FractionalDerivative::push_pair(a, b, xa, xb),
-            _ => unreachable!("Controller::new and the checked deserialisation build the operators each method needs"),
-        };
-        let a = match (cfg.method.surface(), cfg.method.reaching_law()) {
-            (Surface::Classic, ReachingLaw::Exponential) => reaching,
-            (Surface::Classic, ReachingLaw::Fractional) => {
-                let d = derivative(sw[0], sw[1]);
-                [0, 1].map(|i| cfg.c[i] * de[i] + cfg.k * d[i])
-            }
-            (Surface::Fractional, _) => derivative(reaching[0], reaching[1]),
-        };
-        let mut acc = [0.0; 2];
-        let mut f_hat = [0.0; 2];
-        let mut robust = [0.0; 2];
-        for i in 0..2 {
-            acc[i] = r.ddqd[i] + a[i] + a_ff[i];
-            if let Some(net) = self.joints[i].rbf.as_mut() {
-                f_hat[i] = net.output_then_adapt([e[i], de[i]], s[i], cfg.adaptation_gain, cfg.sample_time);
-                robust[i] = cfg.gamma * sw[i];
+        if let (Some(a), Some(b)) = (j0.surface_integral.as_mut(), j1.surface_integral.as_mut()) {
+            FractionalDerivative::commit_pair(a, b, de[0], de[1]);
+        }
+        let (sw, reaching) = reaching_terms(cfg, de, s);
+        if let Some(x) = derivative_input(cfg.method, sw, reaching) {
+            match (j0.reaching_derivative.as_mut(), j1.reaching_derivative.as_mut()) {
+                (Some(a), Some(b)) => FractionalDerivative::commit_pair(a, b, x[0], x[1]),
+                _ => unreachable!("Controller::new and the checked deserialisation build the operators each method needs"),
             }
         }
-        let (mass, bias) = self.nominal.mass_and_bias(m.q, m.dq);
-        let mut tau = crate::linalg::add(mass.mul_vec(acc), bias);
-        let f_known = if cfg.disturbance_feedforward { cfg.disturbance.at(local_t) } else { 0.0 };
-        for i in 0..2 {
-            tau[i] += f_hat[i] + robust[i] + f_known;
+        for (i, joint) in self.joints.iter_mut().enumerate() {
+            if let Some(net) = joint.rbf.as_mut() {
+                net.adapt([e[i], de[i]], s[i], cfg.adaptation_gain, cfg.sample_time);
+            }
         }
-        ensure_finite("tau1", global_t, tau[0])?;
-        ensure_finite("tau2", global_t, tau[1])?;
-        self.learning.record(n, s);
-        let out = ControlOutput { tau, reference: r, e, de, s, f_hat, a_ff, trial: self.trial, sample: n };
+        self.learning.record(out.sample, s);
+        self.advance();
+        Ok(())
+    }
+
+    /// The law of the next sample, and the joints' memory it meets.
+    fn law_and_joints(&mut self) -> (Law<'_>, &mut [JointLoop; 2]) {
+        let global_t = self.next_sample_time();
+        let law = Law { cfg: &self.config, nominal: &self.nominal, learning: &self.learning, trial: self.trial, n: self.sample, global_t };
+        (law, &mut self.joints)
+    }
+
+    fn law(&self) -> Law<'_> {
+        let global_t = self.next_sample_time();
+        Law { cfg: &self.config, nominal: &self.nominal, learning: &self.learning, trial: self.trial, n: self.sample, global_t }
+    }
+
+    /// Count the sample taken; at the end of a trial, the learning update and the restart.
+    fn advance(&mut self) {
         self.sample += 1;
         if Some(self.sample) == self.samples_per_trial {
             self.begin_next_trial();
         }
-        Ok(out)
     }
 
     /// Close the running trial: apply the learning update and restart the operators (and the RBF weights

@@ -496,3 +496,70 @@ fn inconsistent_saved_states_are_refused() {
     let err = toml::from_str::<Controller>(&toml::to_string(&t).unwrap()).unwrap_err().to_string();
     assert!(err.contains("`beta`") && err.contains("1.5"), "{err}");
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 24, failure_persistence: None, ..Default::default() })]
+
+    /// Peek then commit is sample, bit for bit: for every method and discretisation (windows shorter
+    /// than the trials, so they wrap), with and without a boundary layer, across full-memory blocks and
+    /// trial boundaries (the learning update and the restart of the operators and networks). A peek
+    /// changes nothing (peeking other inputs first included), and the committed controller equals the
+    /// sampled one.
+    #[test]
+    fn peek_then_commit_is_sample(
+        method in proptest::sample::select(Method::ALL.to_vec()),
+        fractional in proptest::sample::select(crate::fractional::FractionalMethod::ALL.to_vec()),
+        trial_samples in 20usize..150,
+        phi in proptest::prop_oneof![proptest::strategy::Just(0.0), 0.01f64..0.1],
+        keep_weights in proptest::bool::ANY,
+        samples in 1usize..330,
+    ) {
+        let config = ControllerConfig {
+            trial_length: trial_samples as f64 * 1e-3,
+            boundary_layer: phi,
+            keep_weights,
+            fractional: crate::fractional::FractionalConfig { method: fractional, memory_length: 37, ..Default::default() },
+            ..ControllerConfig::for_method(method)
+        };
+        let mut sampled = Controller::new(config).unwrap();
+        let mut committed = sampled.clone();
+        for n in 0..samples {
+            let m = measurement(n);
+            let before = committed.clone();
+            let other = committed.peek(&measurement(n + 1), None).unwrap();
+            let out = committed.peek(&m, None).unwrap();
+            proptest::prop_assert_eq!(&committed, &before);
+            let want = sampled.sample(&m, None).unwrap();
+            proptest::prop_assert_eq!(bits(&out), bits(&want), "{} {:?} n = {}", method, fractional, n);
+            proptest::prop_assert_eq!((other.trial, other.sample), (out.trial, out.sample));
+            committed.commit(&out).unwrap();
+            proptest::prop_assert_eq!(&committed, &sampled, "{} n = {}", method, n);
+        }
+    }
+}
+
+/// Every number of an output by its bits (so that -0.0 and NaN compare exactly).
+fn bits(o: &ControlOutput) -> Vec<u64> {
+    let r = &o.reference;
+    [o.tau, r.qd, r.dqd, r.ddqd, o.e, o.de, o.s, o.f_hat, o.a_ff]
+        .iter()
+        .flatten()
+        .map(|v| v.to_bits())
+        .chain([o.trial as u64, o.sample as u64])
+        .collect()
+}
+
+/// A commit refuses the output of another sample; a peek that fails (a non-finite torque from absurd
+/// but finite inputs) leaves the controller as it was.
+#[test]
+fn commit_refuses_another_samples_output_and_a_failed_peek_changes_nothing() {
+    let mut c = controller(Method::Rfismsc);
+    let first = c.peek(&measurement(0), None).unwrap();
+    c.commit(&first).unwrap();
+    let before = c.clone();
+    assert!(matches!(c.commit(&first), Err(Error::InconsistentState(_))));
+    assert_eq!(c, before);
+    let absurd = Measurement { q: [0.0, 1.7e308], dq: [1.7e308, -1.7e308] };
+    assert!(c.peek(&absurd, None).is_err());
+    assert_eq!(c, before);
+}

@@ -234,3 +234,37 @@ fn state_round_trip_and_refusals() {
     let err = toml::from_str::<ArmControllerState>(&toml::to_string(&wide).unwrap()).unwrap_err().to_string();
     assert!(err.contains("row 0 has 4 values"), "{err}");
 }
+
+/// Peek then commit is sample for the n-joint controller too, bit for bit: three joints (a pair and an
+/// odd last one), every method and discretisation, across trials; a peek leaves the state as it was,
+/// and a commit without a peek is refused.
+#[test]
+fn peek_then_commit_is_sample() {
+    for method in Method::ALL {
+        for fractional in crate::fractional::FractionalMethod::ALL {
+            let cfg = ArmControllerConfig {
+                fractional: crate::fractional::FractionalConfig { method: fractional, memory_length: 29, ..Default::default() },
+                ..config3(method)
+            };
+            let mut sampled = ArmController::new(cfg.clone(), three_joints()).unwrap();
+            let mut committed = sampled.clone();
+            assert!(matches!(committed.commit(), Err(Error::InconsistentState(_))));
+            for n in 0..160 {
+                let (q, dq) = measured(&cfg.reference, n);
+                let before = committed.state().clone();
+                let (q2, dq2) = measured(&cfg.reference, n + 7);
+                committed.peek(&q2, &dq2, None).unwrap();
+                let peeked = committed.peek(&q, &dq, None).unwrap().clone();
+                assert_eq!(committed.state(), &before);
+                let want = sampled.sample(&q, &dq, None).unwrap().clone();
+                let tau_bits = |o: &ArmOutput| o.tau.iter().map(|t| t.to_bits()).collect::<Vec<_>>();
+                assert_eq!(tau_bits(&peeked), tau_bits(&want), "{method} {fractional:?} n = {n}");
+                assert_eq!(peeked, want, "{method} {fractional:?} n = {n}");
+                assert_eq!(committed.commit().unwrap(), &want);
+                assert_eq!(committed.state(), sampled.state(), "{method} {fractional:?} n = {n}");
+                assert!(committed.commit().is_err(), "committed once");
+            }
+            assert_eq!(committed.trial(), 4);
+        }
+    }
+}

@@ -73,7 +73,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::grunwald::grunwald_letnikov_weights;
-use fosmc_kernels::{dot_reversed, update_modes};
+use fosmc_kernels::{dot_reversed_pushed, dot_reversed, update_modes};
 use super::quadrature::gauss_legendre;
 
 /// Lags summed directly with the recursion weights (the current sample included).
@@ -182,6 +182,20 @@ impl FastConvolution {
         self.count += 1;
         let direct = dot_reversed(&self.weights, &self.recent[i + 1..i + 1 + DIRECT]);
         self.scale * (direct + self.update_tail(leaving))
+    }
+
+    /// What [`FastConvolution::push`]`(x)` would return, bit for bit, without changing anything: the
+    /// direct sum as if `x` had entered the ring, the modes updated in a copy on the stack.
+    #[inline]
+    pub(super) fn peek(&self, x: f64) -> f64 {
+        let x0 = self.initial.unwrap_or(x);
+        let v = if self.caputo { x - x0 } else { x };
+        let i = (self.count % DIRECT as u64) as usize;
+        let direct = dot_reversed_pushed(&self.weights, &self.recent[i + 1..i + DIRECT], v);
+        let mut modes = [0.0; MODES];
+        let modes = &mut modes[..self.modes.len()];
+        modes.copy_from_slice(&self.modes);
+        self.scale * (direct + update_modes(&self.decay, &self.coefficients, modes, self.recent[i]))
     }
 
     /// y_k ← (y_k - d_k y_k) + x_(n-J) for every mode, then Σ_k C_k y_k (fixed order: `fosmc-kernels`).

@@ -231,6 +231,55 @@ impl FractionalDerivative {
         }
     }
 
+    /// What [`FractionalDerivative::push`]`(x)` would return, bit for bit, without changing the operator:
+    /// a controller computes its outputs from the inputs first and takes the sample later (direct
+    /// feedthrough in an FMU), with [`FractionalDerivative::commit`].
+    #[inline]
+    pub fn peek(&self, x: f64) -> f64 {
+        match &self.kernel {
+            Kernel::Convolution(c) => c.peek(x),
+            Kernel::Oustaloup(f) => f.peek(x),
+            Kernel::Fast(f) => f.peek(x),
+        }
+    }
+
+    /// `[a.peek(xa), b.peek(xb)]`, bit for bit, in one interleaved pass where [`FractionalDerivative::push_pair`]
+    /// has one; the values `push_pair(a, b, xa, xb)` would return.
+    #[inline]
+    pub fn peek_pair(a: &FractionalDerivative, b: &FractionalDerivative, xa: f64, xb: f64) -> [f64; 2] {
+        match (&a.kernel, &b.kernel) {
+            (Kernel::Convolution(p), Kernel::Convolution(q)) => Convolution::peek_pair(p, q, xa, xb),
+            _ => [a.peek(xa), b.peek(xb)],
+        }
+    }
+
+    /// Take sample `x` whose value was peeked: the operator ends as [`FractionalDerivative::push`]`(x)`
+    /// leaves it, without summing where the kernel can skip the sum (the Grünwald–Letnikov ones).
+    #[inline]
+    pub fn commit(&mut self, x: f64) {
+        match &mut self.kernel {
+            Kernel::Convolution(c) => c.commit(x),
+            Kernel::Oustaloup(f) => {
+                f.push(x);
+            }
+            Kernel::Fast(f) => {
+                f.push(x);
+            }
+        }
+    }
+
+    /// `a.commit(xa)` and `b.commit(xb)`, the far sums of a full-memory pair in one pass.
+    #[inline]
+    pub fn commit_pair(a: &mut FractionalDerivative, b: &mut FractionalDerivative, xa: f64, xb: f64) {
+        match (&mut a.kernel, &mut b.kernel) {
+            (Kernel::Convolution(p), Kernel::Convolution(q)) => Convolution::commit_pair(p, q, xa, xb),
+            _ => {
+                a.commit(xa);
+                b.commit(xb);
+            }
+        }
+    }
+
     /// Forget the history (back to zero pre-history), e.g. at the start of a trial.
     pub fn reset(&mut self) {
         match &mut self.kernel {

@@ -61,6 +61,16 @@ impl OustaloupFilter {
         v
     }
 
+    /// What [`OustaloupFilter::push`]`(x)` would return, bit for bit, without changing the sections' states.
+    #[inline]
+    pub(super) fn peek(&self, x: f64) -> f64 {
+        let mut v = self.gain * x;
+        for s in &self.sections {
+            v = s.b0 * v + s.b1 * s.x_prev - s.a1 * s.y_prev;
+        }
+        v
+    }
+
     /// Same gain and section coefficients (the filter states may differ).
     pub(super) fn same_operator_as(&self, reference: &OustaloupFilter) -> bool {
         let coefficients = |s: &Section| [s.b0.to_bits(), s.b1.to_bits(), s.a1.to_bits()];

@@ -443,3 +443,81 @@ fn far_sums_are_recomputed_exactly_after_restore_and_reset() {
         }
     }
 }
+
+/// Every discretisation, with a short window (so that the window wraps within the tests' signals).
+fn every_operator(order: f64, window: usize) -> Vec<FractionalDerivative> {
+    FractionalMethod::ALL
+        .into_iter()
+        .filter(|m| !matches!(m, FractionalMethod::Oustaloup | FractionalMethod::FastGrunwaldLetnikov) || order.abs() < 1.0)
+        .map(|method| {
+            let cfg = FractionalConfig { method, memory_length: window, fast_caputo: true, ..FractionalConfig::default() };
+            FractionalDerivative::new(order, 1e-3, &cfg).unwrap()
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Peek, then commit, is push: the peeked value is the pushed one bit for bit, peeking changes
+    /// nothing, and a committed operator is the pushed one (its next values too), for every
+    /// discretisation and order, alone and paired (same order: the interleaved pass; or different
+    /// histories' lengths), across full-memory blocks (64 samples) and windows, through resets (trial
+    /// boundaries) and serde round trips (far sums not saved: a restored operator computes them itself).
+    #[test]
+    fn peek_then_commit_is_push(
+        order in prop_oneof![-0.95f64..-0.05, 0.05f64..0.95, Just(0.0), Just(-0.3)],
+        window in 1usize..90,
+        x in proptest::collection::vec(-10.0f64..10.0, 1..300),
+        resets in proptest::collection::vec(0usize..300, 0..3),
+        restore_at in 0usize..300,
+        lag in 0usize..3,
+    ) {
+        let ops = every_operator(order, window);
+        for op in ops {
+            let (mut pushed, mut peeked) = (op.clone(), op.clone());
+            let (mut pair_pushed, mut pair_peeked) = ([op.clone(), op.clone()], [op.clone(), op.clone()]);
+            // A pair whose second operator runs `lag` samples behind (different history lengths).
+            let mut lagging = [op.clone(), op.clone()];
+            for (n, &v) in x.iter().enumerate() {
+                if resets.contains(&n) {
+                    for o in [&mut pushed, &mut peeked].into_iter().chain(&mut pair_pushed).chain(&mut pair_peeked).chain(&mut lagging) {
+                        o.reset();
+                    }
+                }
+                if n == restore_at {
+                    peeked = serde_json::from_str(&serde_json::to_string(&peeked).unwrap()).unwrap();
+                    pair_peeked = serde_json::from_str(&serde_json::to_string(&pair_peeked).unwrap()).unwrap();
+                }
+                let before = peeked.clone();
+                let p = peeked.peek(v);
+                prop_assert_eq!(&peeked, &before);
+                let want = pushed.push(v);
+                prop_assert_eq!(p.to_bits(), want.to_bits(), "{:?} n = {}", op, n);
+                peeked.commit(v);
+                prop_assert_eq!(&peeked, &pushed);
+
+                let w = -0.5 * v + 1.0;
+                let [a, b] = &mut pair_peeked;
+                let got = FractionalDerivative::peek_pair(a, b, v, w);
+                FractionalDerivative::commit_pair(a, b, v, w);
+                let [c, d] = &mut pair_pushed;
+                let want = FractionalDerivative::push_pair(c, d, v, w);
+                prop_assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "pair n = {}", n);
+                prop_assert_eq!(&pair_peeked, &pair_pushed);
+
+                if n >= lag {
+                    let [a, b] = &mut lagging;
+                    let mut alone = [a.clone(), b.clone()];
+                    let got = FractionalDerivative::peek_pair(a, b, v, x[n - lag]);
+                    let want = [alone[0].push(v), alone[1].push(x[n - lag])];
+                    prop_assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "lagging pair n = {}", n);
+                    FractionalDerivative::commit_pair(a, b, v, x[n - lag]);
+                    prop_assert_eq!(&lagging, &alone);
+                } else {
+                    lagging[0].push(v);
+                }
+            }
+        }
+    }
+}
