@@ -12,9 +12,10 @@
 //! **Direct feedthrough.** The torque of the sample at `t` is a function of the measurement at `t`, so
 //! the outputs follow the inputs within a communication point: once inputs were set after a step (or in
 //! initialization mode) at a communication point where a sample is due, reading an output computes that
-//! sample from the state before it (once:
-//! reading again, or setting the same values again, changes nothing; setting other values recomputes it
-//! from the same state). `fmi2DoStep(t, h)` then commits that sample, computing it if no output was read.
+//! sample's outputs without changing the controller ([`fosmc::Controller::peek`]; once: reading again,
+//! or setting the same values again, changes nothing; setting other values computes them again from the
+//! same state). `fmi2DoStep(t, h)` then commits that sample ([`fosmc::Controller::commit`], without
+//! computing it again), or takes the sample if no output was read.
 //! Until inputs are set again, the outputs keep the values of the last sample. A master that sets the
 //! inputs, steps, then reads (Gauss–Seidel) and one that reads before it steps (fmpy's container) run
 //! the same loop, bit for bit. The machinery is the glue's [`fmu_glue::Feedthrough`], shared with the
@@ -92,46 +93,71 @@ struct Running<'a> {
     ints: &'a IntegerParameters,
 }
 
-impl Sampler<Controller, Inputs, Option<ControlOutput>> for Running<'_> {
-    fn before(&mut self) -> Result<Option<Controller>, ModelError> {
-        if let Some(c) = self.controller {
-            return Ok(Some(c.clone()));
-        }
-        // Initialization mode: a controller from the parameters as they are now.
-        match config_from(self.config, self.ints).and_then(|c| Controller::new(c).map_err(|e| rename_fields(e, fmu_name))) {
-            Ok(c) => {
-                *self.controller = Some(c.clone());
-                Ok(Some(c))
+impl Running<'_> {
+    /// The running controller (its own reference decides whether the external inputs are read: in
+    /// initialization mode the parameters' may not be decoded yet).
+    fn controller(&mut self) -> Result<&mut Controller, ModelError> {
+        self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))
+    }
+}
+
+/// The external reference a controller samples with, if its reference is external.
+fn external<'a>(controller: &Controller, inputs: &'a Inputs) -> Option<&'a ReferenceSample> {
+    (controller.config().reference == Reference::External).then_some(&inputs.external)
+}
+
+/// A sample's outputs into the outputs buffer, copied once from where they lie (see [`copy_output`]).
+#[inline]
+fn write_output(result: fosmc::Result<ControlOutput>, out: &mut Option<ControlOutput>) -> Result<(), ModelError> {
+    // Copied once, from the result where it lies into the output: moving it out of the result
+    // (`*out = Some(..?)`) took three 160-byte memcpy calls, a fifth of the glue's time per step.
+    let sample = match &result {
+        Ok(sample) => sample,
+        Err(e) => return Err(ModelError(e.to_string())),
+    };
+    match out {
+        Some(slot) => copy_output(slot, sample),
+        None => *out = Some(*sample),
+    }
+    Ok(())
+}
+
+impl Sampler<Inputs, Option<ControlOutput>> for Running<'_> {
+    fn peek(&mut self, inputs: &Inputs, out: &mut Option<ControlOutput>) -> Result<bool, ModelError> {
+        if self.controller.is_none() {
+            // Initialization mode: a controller from the parameters as they are now.
+            match config_from(self.config, self.ints).and_then(|c| Controller::new(c).map_err(|e| rename_fields(e, fmu_name))) {
+                Ok(c) => *self.controller = Some(c),
+                // Invalid parameters: the outputs keep their start values; fmi2ExitInitializationMode names the problem.
+                Err(_) => return Ok(false),
             }
-            // Invalid parameters: the outputs keep their start values; fmi2ExitInitializationMode names the problem.
-            Err(_) => Ok(None),
         }
+        let controller = self.controller()?;
+        write_output(controller.peek(&inputs.measurement, external(controller, inputs)), out)?;
+        Ok(true)
     }
 
-    fn rewind(&mut self, before: Controller) -> Result<(), ModelError> {
-        *self.controller = Some(before);
-        Ok(())
+    fn commit(&mut self, _inputs: &Inputs, out: &Option<ControlOutput>) -> Result<(), ModelError> {
+        let out = out.as_ref().ok_or_else(|| ModelError("internal error: a pending sample without outputs".into()))?;
+        self.controller()?.commit(out).map_err(|e| ModelError(e.to_string()))
     }
 
-    /// In place: a controller is over a kilobyte, and moving it out and back costs more than the whole
-    /// ismc law (this is `fmi2DoStep`'s path when nothing was read ahead).
+    /// In place: this is `fmi2DoStep`'s path when nothing was read ahead.
     fn sample(&mut self, inputs: &Inputs, out: &mut Option<ControlOutput>) -> Result<(), ModelError> {
-        let controller = self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
-        // The controller's own reference: in initialization mode the parameters' may not be decoded yet.
-        let external = (controller.config().reference == Reference::External).then_some(&inputs.external);
-        // Copied once, from the result where it lies into the output: moving it out of the result
-        // (`*out = Some(..?)`) took three 160-byte memcpy calls, a fifth of the glue's time per step.
-        let result = controller.sample(&inputs.measurement, external);
-        let sample = match &result {
-            Ok(sample) => sample,
-            Err(e) => return Err(ModelError(e.to_string())),
-        };
-        match out {
-            Some(slot) => copy_output(slot, sample),
-            None => *out = Some(*sample),
-        }
-        Ok(())
+        let controller = self.controller()?;
+        let external = external(controller, inputs);
+        write_output(controller.sample(&inputs.measurement, external), out)
     }
+}
+
+/// Equal outputs, every number by its bits.
+fn same_output_bits(a: &ControlOutput, b: &ControlOutput) -> bool {
+    let numbers = |o: &ControlOutput| {
+        let r = &o.reference;
+        [o.tau, r.qd, r.dqd, r.ddqd, o.e, o.de, o.s, o.f_hat, o.a_ff]
+    };
+    numbers(a).iter().flatten().zip(numbers(b).iter().flatten()).all(|(x, y)| x.to_bits() == y.to_bits())
+        && (a.trial, a.sample) == (b.trial, b.sample)
 }
 
 /// `*to = *from` without libc's memcpy: LLVM turns a copy of the whole 160-byte output (or of all its
@@ -162,8 +188,8 @@ pub struct ControllerModel {
     external: ReferenceSample,
     /// What the last `fmi2DoStep` computed (None before the first).
     output: Option<ControlOutput>,
-    /// Built at `fmi2ExitInitializationMode` (or when an output is read in initialization mode). With a
-    /// pending sample it has already taken that sample.
+    /// Built at `fmi2ExitInitializationMode` (or when an output is read in initialization mode). A
+    /// pending sample was peeked at it: it has not taken that sample yet.
     controller: Option<Controller>,
     /// Samples committed since initialization.
     steps: u64,
@@ -171,7 +197,7 @@ pub struct ControllerModel {
     initialized: bool,
     /// Inputs set since the last step, and the sample at the current communication point computed
     /// ahead of `fmi2DoStep` (direct feedthrough).
-    feedthrough: Feedthrough<Controller, Inputs, Option<ControlOutput>>,
+    feedthrough: Feedthrough<Inputs, Option<ControlOutput>>,
 }
 
 impl ControllerModel {
@@ -379,9 +405,10 @@ impl Model for ControllerModel {
         // Controller::new validates the whole configuration; rename_fields gives its errors the FMU's names.
         let fresh = Controller::new(config.clone()).map_err(|e| rename_fields(e, fmu_name))?;
         // A sample read in initialization mode from these very parameters stays pending (the first
-        // fmi2DoStep commits it; `controller` already took it); anything else starts from the fresh one.
-        let running = self.controller.is_some();
-        if !self.feedthrough.keep_at_initialization(|before| running && *before == fresh) {
+        // fmi2DoStep commits it; `controller` is the state it was peeked at); anything else starts from
+        // the fresh one.
+        let same = self.controller.as_ref() == Some(&fresh);
+        if !self.feedthrough.keep_at_initialization(same) {
             self.controller = Some(fresh);
         }
         self.initialized = true;
@@ -479,13 +506,17 @@ impl ControllerModel {
         self.config.validate().map_err(|e| rename_fields(e, fmu_name))?;
         let Some(controller) = &self.controller else { return bad("initialized without a controller".into()) };
         same_config(controller, "controller")?;
+        self.feedthrough.check(self.steps, next(controller)).or_else(bad)?;
         if let Some(p) = self.feedthrough.pending() {
-            same_config(&p.before, "controller before the pending sample")?;
-            if p.out.is_none() {
-                return bad("the pending sample has no outputs".into());
+            // Its outputs must be those its inputs give at the running controller: the step commits
+            // them without computing them again.
+            let peeked = controller.peek(&p.inputs.measurement, external(controller, &p.inputs));
+            match (&p.out, peeked) {
+                (Some(out), Ok(peeked)) if same_output_bits(out, &peeked) => {}
+                _ => return bad("the pending sample's outputs are not those of its inputs".into()),
             }
         }
-        self.feedthrough.check(self.steps, next(controller), next).or_else(bad)
+        Ok(())
     }
 
     /// Every parameter at the library's default (SPEC), nothing computed yet.

@@ -18,9 +18,10 @@
 //! **Direct feedthrough**, as in the two-link controller FMU and with the same machinery (the glue's
 //! [`fmu_glue::Feedthrough`]): the torque of the sample at `t` is a function of the measurement at `t`,
 //! so once inputs were set after a step (or in initialization mode), reading an output computes the
-//! sample at `t` from the state before it — once: reading again or setting the same values again changes
-//! nothing, setting other values takes it again from the same state. `fmi2DoStep(t, h)` commits that
-//! sample (taking it in place if nothing was read ahead); until inputs are set again the outputs keep its
+//! outputs of the sample at `t` without changing the controller ([`fosmc::ArmController::peek`]) — once:
+//! reading again or setting the same values again changes nothing, setting other values computes them
+//! again from the same state. `fmi2DoStep(t, h)` commits that sample ([`fosmc::ArmController::commit`],
+//! without computing it again; taking it in place if nothing was read ahead); until inputs are set again the outputs keep its
 //! values. So a master that sets the inputs, steps, then reads (Gauss–Seidel) and one that sets, reads,
 //! then steps (fmpy's container FMU, a `sequential` schedule) run the same loop, bit for bit. The
 //! modelDescription declares it: `tau_<j>` depends on every input (the nominal model couples the joints,
@@ -44,7 +45,7 @@ use fmu_glue::model::{Model, ModelError, ModelInfo, Tick};
 use fmu_glue::variables::{Access, EnumType, Initial, Variability, Variable};
 use fosmc::nominal::Scaled;
 use fmu_vocabulary::{controller_fmu_name, reference_items, rename_fields, IntegerParameters, FRACTIONAL_METHOD, METHOD};
-use fosmc::{ArmController, ArmControllerConfig, ArmControllerState, JointSetpoint, Method, Reference};
+use fosmc::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, JointSetpoint, Method, Reference};
 
 use crate::arm::ControlledArm;
 use crate::layout::JointKind;
@@ -108,6 +109,15 @@ struct Outputs {
     sample: usize,
 }
 
+impl SameBits for Outputs {
+    fn same_bits(&self, other: &Self) -> bool {
+        fn numbers(o: &Outputs) -> [&Vec<f64>; 5] {
+            [&o.tau, &o.e, &o.de, &o.s, &o.f_hat]
+        }
+        numbers(self).iter().zip(numbers(other)).all(|(a, b)| a.same_bits(b)) && (self.trial, self.sample) == (other.trial, other.sample)
+    }
+}
+
 impl Outputs {
     fn zeros(n: usize) -> Self {
         Outputs { tau: vec![0.0; n], e: vec![0.0; n], de: vec![0.0; n], s: vec![0.0; n], f_hat: vec![0.0; n], trial: 1, sample: 0 }
@@ -168,8 +178,8 @@ pub struct ControllerFmuState {
     /// `fmi2ExitInitializationMode` succeeded.
     initialized: bool,
     /// Inputs set since the last step, and the sample at the current communication point computed ahead
-    /// of `fmi2DoStep` (direct feedthrough); the controller before it is kept as its state.
-    feedthrough: Feedthrough<ArmControllerState, ArmInputs, Outputs>,
+    /// of `fmi2DoStep` (direct feedthrough), peeked at the running controller.
+    feedthrough: Feedthrough<ArmInputs, Outputs>,
 }
 
 /// The controller of one FMU instance.
@@ -306,39 +316,55 @@ macro_rules! running {
     };
 }
 
-impl Sampler<ArmControllerState, ArmInputs, Outputs> for Running<'_> {
-    fn before(&mut self) -> Result<Option<ArmControllerState>, ModelError> {
-        if let Some(c) = self.controller {
-            return Ok(Some(c.state().clone()));
-        }
-        // Initialization mode: a controller from the parameters as they are now.
-        match self.parameters.build() {
-            Ok((_, c)) => {
-                let before = c.state().clone();
-                *self.controller = Some(c);
-                Ok(Some(before))
+/// The external setpoints a controller samples with, if its reference is external (the controller's own
+/// reference decides: in initialization mode the parameters' may not be decoded yet).
+fn external<'a>(controller: &Controller, inputs: &'a ArmInputs) -> Option<&'a [JointSetpoint]> {
+    (controller.config().reference.kind == Reference::External).then_some(&inputs.external[..])
+}
+
+/// A sample's outputs into the outputs' own buffers (no allocation).
+fn write_outputs(out: &ArmOutput, o: &mut Outputs) {
+    for (i, j) in out.joints.iter().enumerate() {
+        (o.tau[i], o.e[i], o.de[i], o.s[i], o.f_hat[i]) = (out.tau[i], j.e, j.de, j.s, j.f_hat);
+    }
+    (o.trial, o.sample) = (out.trial, out.sample);
+}
+
+impl Running<'_> {
+    fn controller(&mut self) -> Result<&mut Controller, ModelError> {
+        self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))
+    }
+}
+
+impl Sampler<ArmInputs, Outputs> for Running<'_> {
+    /// Into the controller's output buffer, its state unchanged (`ArmController::peek`).
+    fn peek(&mut self, inputs: &ArmInputs, o: &mut Outputs) -> Result<bool, ModelError> {
+        if self.controller.is_none() {
+            // Initialization mode: a controller from the parameters as they are now.
+            match self.parameters.build() {
+                Ok((_, c)) => *self.controller = Some(c),
+                // Invalid parameters: the outputs keep their start values; fmi2ExitInitializationMode names the problem.
+                Err(_) => return Ok(false),
             }
-            // Invalid parameters: the outputs keep their start values; fmi2ExitInitializationMode names the problem.
-            Err(_) => Ok(None),
         }
+        let controller = self.controller()?;
+        let external = external(controller, inputs);
+        write_outputs(controller.peek(&inputs.q, &inputs.dq, external).map_err(fmu_error)?, o);
+        Ok(true)
     }
 
-    fn rewind(&mut self, before: ArmControllerState) -> Result<(), ModelError> {
-        let controller = self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
-        controller.restore(before).map_err(fmu_error)
+    /// The controller's last peek is the pending sample's (every read ahead peeks; a restored state
+    /// with a pending sample peeks it again).
+    fn commit(&mut self, _inputs: &ArmInputs, _out: &Outputs) -> Result<(), ModelError> {
+        self.controller()?.commit().map(|_| ()).map_err(fmu_error)
     }
 
     /// In place on the running controller, into the outputs' own buffers (no allocation): this is
     /// `fmi2DoStep`'s path when nothing was read ahead.
     fn sample(&mut self, inputs: &ArmInputs, o: &mut Outputs) -> Result<(), ModelError> {
-        let controller = self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
-        // The controller's own reference: in initialization mode the parameters' may not be decoded yet.
-        let external = (controller.config().reference.kind == Reference::External).then_some(&inputs.external[..]);
-        let out = controller.sample(&inputs.q, &inputs.dq, external).map_err(fmu_error)?;
-        for (i, j) in out.joints.iter().enumerate() {
-            (o.tau[i], o.e[i], o.de[i], o.s[i], o.f_hat[i]) = (out.tau[i], j.e, j.de, j.s, j.f_hat);
-        }
-        (o.trial, o.sample) = (out.trial, out.sample);
+        let controller = self.controller()?;
+        let external = external(controller, inputs);
+        write_outputs(controller.sample(&inputs.q, &inputs.dq, external).map_err(fmu_error)?, o);
         Ok(())
     }
 }
@@ -480,10 +506,12 @@ impl Model for ArmControllerModel {
     fn initialize(&mut self) -> Result<(), ModelError> {
         let (config, fresh) = self.build()?;
         // A sample read in initialization mode from these very parameters stays pending (the first
-        // fmi2DoStep commits it; the running controller already took it); anything else starts from
-        // the fresh controller.
-        let running = self.controller.as_ref().is_some_and(|c| c.config() == fresh.config() && c.nominal().scale() == fresh.nominal().scale());
-        if !self.state.feedthrough.keep_at_initialization(|before| running && before == fresh.state()) {
+        // fmi2DoStep commits it; the running controller is the state it was peeked at); anything else
+        // starts from the fresh controller.
+        let same = self.controller.as_ref().is_some_and(|c| {
+            c.config() == fresh.config() && c.nominal().scale() == fresh.nominal().scale() && c.state() == fresh.state()
+        });
+        if !self.state.feedthrough.keep_at_initialization(same) {
             self.controller = Some(fresh);
         }
         self.state.config = config;
@@ -564,16 +592,22 @@ impl Model for ArmControllerModel {
         let result = match &state.controller {
             None => Ok(None),
             Some(saved) => self.build().and_then(|(_, mut c)| {
-                // The state before a pending sample must be one of this controller's too, and the
-                // counters must fit it (before it: `steps` samples; after it: one more).
-                if let Some(p) = state.feedthrough.pending() {
-                    c.restore(p.before.clone()).map_err(fmu_error)?;
-                }
                 c.restore(saved.clone()).map_err(fmu_error)?;
                 if state.initialized {
                     let spt = c.samples_per_trial().unwrap_or(0) as u64;
-                    let next = |s: &ArmControllerState| spt * (s.trial() as u64 - 1) + s.sample() as u64;
-                    state.feedthrough.check(state.steps, next(saved), next).map_err(|e| ModelError(format!("inconsistent arm controller state: {e}")))?;
+                    let next = spt * (saved.trial() as u64 - 1) + saved.sample() as u64;
+                    state.feedthrough.check(state.steps, next).map_err(|e| ModelError(format!("inconsistent arm controller state: {e}")))?;
+                }
+                // A pending sample's outputs must be those its inputs give at this controller (the step
+                // commits them without computing them again); peeking them again leaves the controller
+                // ready to commit it.
+                if let Some(p) = state.feedthrough.pending() {
+                    let mut peeked = p.out.clone();
+                    let external = external(&c, &p.inputs);
+                    write_outputs(c.peek(&p.inputs.q, &p.inputs.dq, external).map_err(fmu_error)?, &mut peeked);
+                    if !peeked.same_bits(&p.out) {
+                        return Err(ModelError("inconsistent arm controller state: the pending sample's outputs are not those of its inputs".into()));
+                    }
                 }
                 Ok(Some(c))
             }),
