@@ -1,5 +1,5 @@
 //! Direct feedthrough of the controller FMU (issue 10, item 1): reading an output after new inputs gives
-//! the sample at the communication point, computed from the state before it; repeated reads and sets
+//! the sample at the communication point, peeked without changing the controller; repeated reads and sets
 //! advance nothing; `fmi2DoStep` commits the sample once. Checked against the native run, exactly (the
 //! same library code on the same numbers in the same order, see `closed_loop.rs`).
 
@@ -135,4 +135,47 @@ fn a_state_taken_with_a_sample_read_ahead_restores_it() {
     ctrl.do_step(0.0, 1e-3, true).unwrap();
     ctrl.get_real(&tau_out, &mut restored).unwrap();
     assert_eq!(restored, after);
+}
+
+/// The serialised state of a sample read ahead holds its inputs and outputs only (the controller is the
+/// running one: no copy of it), and its outputs are checked against its inputs when restored — the step
+/// commits them without computing them again — so an edited pending output or input is refused, and the
+/// instance steps on from where it was.
+#[test]
+fn a_pending_sample_is_inputs_and_outputs_checked_when_restored() {
+    let ci = controller_import();
+    let mut ctrl = start_controller(&ci, "pending-ctrl", 6);
+    let (m_vr, tau_out) = (vrs(&ci, &STATE), vrs(&ci, &["tau1", "tau2"]));
+    for n in 0..70 {
+        ctrl.set_real(&m_vr, &[0.01 * n as f64, 1.0, 3.0, -0.5]).unwrap();
+        ctrl.do_step(n as f64 * 1e-3, 1e-3, true).unwrap();
+    }
+    ctrl.set_real(&m_vr, &[0.3, 1.1, 2.0, 0.0]).unwrap();
+    let mut ahead = [0.0; 2];
+    ctrl.get_real(&tau_out, &mut ahead).unwrap();
+    let state = ctrl.get_fmu_state().unwrap();
+    let bytes = ctrl.serialize_fmu_state(&state).unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+    let pending = &json["model"]["feedthrough"]["pending"];
+    let keys: Vec<&str> = pending.as_object().expect("a pending sample").keys().map(String::as_str).collect();
+    assert_eq!(keys, ["inputs", "out"], "inputs and outputs only");
+    type Edit = fn(&mut serde_json::Value);
+    let edits: [(&str, Edit); 2] = [
+        ("the pending torque", |v| v["model"]["feedthrough"]["pending"]["out"]["tau"][0] = 1.5.into()),
+        ("the pending input", |v| v["model"]["feedthrough"]["pending"]["inputs"]["measurement"]["q"][0] = 0.31.into()),
+    ];
+    for (what, edit) in edits {
+        let mut v = json.clone();
+        edit(&mut v);
+        let refused = ctrl.deserialize_fmu_state(&serde_json::to_vec(&v).unwrap()).map(|s| ctrl.set_fmu_state(&s).ok());
+        assert!(!matches!(refused, Ok(Ok(_))), "{what} edited was accepted");
+        let msg = last_error("pending-ctrl").unwrap_or_default();
+        assert!(msg.contains("not those of its inputs"), "{what}: {msg}");
+    }
+    let mut shown = [0.0; 2];
+    ctrl.get_real(&tau_out, &mut shown).unwrap();
+    assert_eq!(shown, ahead, "the refused states left the pending sample as it was");
+    ctrl.do_step(70e-3, 1e-3, true).unwrap();
+    ctrl.get_real(&tau_out, &mut shown).unwrap();
+    assert_eq!(shown, ahead, "committed");
 }

@@ -185,7 +185,7 @@ fn reads_and_repeated_sets_advance_nothing_and_the_step_commits_once() {
 /// An FMU state taken with a sample read ahead (after the inputs were set, before the step) restores to
 /// the same outputs, and stepping from it gives the same next outputs as stepping from the original; so
 /// does the state serialised and deserialised. The state's checks see the pending sample: edited
-/// counters are refused at fmi2SetFMUstate, and the instance steps on.
+/// counters or pending outputs are refused at fmi2SetFMUstate, and the instance steps on.
 #[test]
 fn a_state_taken_with_a_sample_read_ahead_restores_it() {
     let import = import();
@@ -214,13 +214,17 @@ fn a_state_taken_with_a_sample_read_ahead_restores_it() {
         fmu.set(&measurement(8));
         assert_eq!(fmu.read(), next, "{what}: the sample after it");
     }
-    // Edited: the pending sample's counters no longer fit, or it claims no input was set.
+    // Edited: the counters no longer fit, it claims no input was set, or its outputs are not those of
+    // its inputs (the step commits them without computing them again).
     let json: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
-    assert!(json["model"]["feedthrough"]["pending"].is_object(), "the serialised state holds the pending sample");
+    let pending = json["model"]["feedthrough"]["pending"].as_object().expect("the serialised state holds the pending sample");
+    assert_eq!(pending.keys().map(String::as_str).collect::<Vec<_>>(), ["inputs", "out"], "its inputs and outputs only");
     type Edit = fn(&mut serde_json::Value);
-    let edits: [(&str, Edit); 2] = [
+    let edits: [(&str, Edit); 4] = [
         ("steps", |v| v["model"]["steps"] = 3.into()),
         ("fresh", |v| v["model"]["feedthrough"]["fresh"] = false.into()),
+        ("pending tau", |v| v["model"]["feedthrough"]["pending"]["out"]["tau"][0] = 1.5.into()),
+        ("pending q", |v| v["model"]["feedthrough"]["pending"]["inputs"]["q"][0] = 0.25.into()),
     ];
     for (what, edit) in edits {
         let mut v = json.clone();
