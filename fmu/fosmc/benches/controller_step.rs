@@ -145,5 +145,74 @@ fn controller_step(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, controller_step);
+/// A run of rfismsc with full memory (the default Grünwald–Letnikov), two trials of 5 s, through the
+/// importer in both orders of a sample: `set, step, read` (a Gauss–Seidel master) and `read-ahead then
+/// step` (set, read — the sample's outputs peeked before the step —, then fmi2DoStep, which commits it,
+/// as fmpy's container does). One iteration is the whole run on a fresh instance (the cost of a sample
+/// grows with the history, so both orders must cover the same samples); the two run alternately, and
+/// their outputs are checked bit for bit once. Reported per run of 10 000 samples.
+fn read_ahead(c: &mut Criterion) {
+    let import = controller_import();
+    let config = ControllerConfig::for_method(Method::Rfismsc);
+    let samples = 2 * config.samples_per_trial().expect("trials");
+    let feed: Vec<Measurement> = {
+        let mut ctl = Controller::new(config.clone()).unwrap();
+        let mut plant = TwoLinkArm::paper_default();
+        (0..samples)
+            .map(|n| {
+                if n > 0 && n % config.samples_per_trial().unwrap() == 0 {
+                    plant = TwoLinkArm::paper_default();
+                }
+                let x = plant.state();
+                let m = Measurement { q: x.q, dq: x.dq };
+                plant.step(ctl.sample(&m, None).unwrap().tau).unwrap();
+                m
+            })
+            .collect()
+    };
+    let dt = config.sample_time;
+    let inputs = vrs(&import, &["q1", "q2", "dq1", "dq2"]);
+    let outputs = vrs(&import, &["tau1", "tau2", "e1", "e2", "s1", "s2"]);
+    let method = [vr(&import, "method")];
+    let fresh = || {
+        let mut fmu = import.instantiate_cs("read-ahead", false, false).unwrap();
+        fmu.set_integer(&method, &[item(&Method::ALL, &Method::Rfismsc)]).unwrap();
+        FmiInstance::enter_initialization_mode(&mut fmu, None, 0.0, None).unwrap();
+        FmiInstance::exit_initialization_mode(&mut fmu).unwrap();
+        fmu
+    };
+    let run = |fmu: &mut fmi::fmi2::instance::InstanceCS, ahead: bool, record: &mut Vec<[f64; 6]>| {
+        let mut out = [0.0; 6];
+        for (n, m) in feed.iter().enumerate() {
+            fmu.set_real(&inputs, black_box(&[m.q[0], m.q[1], m.dq[0], m.dq[1]])).unwrap();
+            if ahead {
+                fmu.get_real(&outputs, &mut out).unwrap();
+                fmu.do_step(n as f64 * dt, dt, true).unwrap();
+            } else {
+                fmu.do_step(n as f64 * dt, dt, true).unwrap();
+                fmu.get_real(&outputs, &mut out).unwrap();
+            }
+            record.push(black_box(out));
+        }
+    };
+    let (mut after, mut before) = (Vec::with_capacity(samples), Vec::with_capacity(samples));
+    run(&mut fresh(), false, &mut after);
+    run(&mut fresh(), true, &mut before);
+    let bits = |v: &[[f64; 6]]| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert!(bits(&after) == bits(&before), "the two orders give the same outputs, bit for bit");
+    let mut group = c.benchmark_group("read_ahead");
+    group.sample_size(10).warm_up_time(Duration::from_millis(100)).measurement_time(Duration::from_secs(8));
+    for (name, ahead) in [("set, step, read", false), ("read-ahead then step", true)] {
+        group.bench_function(BenchmarkId::new(name, "rfismsc_full_2_trials"), |b| {
+            b.iter_batched_ref(
+                || (fresh(), Vec::with_capacity(samples)),
+                |(fmu, record)| run(fmu, ahead, record),
+                criterion::BatchSize::PerIteration,
+            )
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, controller_step, read_ahead);
 criterion_main!(benches);
