@@ -73,10 +73,19 @@ fn controller_sample(c: &mut Criterion) {
         }));
     for (name, config) in configs {
         let (prepared, next) = mid_trial_controller(config);
-        group.bench_function(BenchmarkId::from_parameter(name), |b| {
+        group.bench_function(BenchmarkId::from_parameter(&name), |b| {
             b.iter_custom(|iters| {
                 time_in_chunks(iters, CONTROLLER_CHUNK, &prepared, |ctl, j| {
                     black_box(ctl.sample(black_box(&next[j as usize]), None).unwrap());
+                })
+            })
+        });
+        // The same sample peeked, then committed (direct feedthrough's order in the FMU).
+        group.bench_function(BenchmarkId::new("peek_commit", &name), |b| {
+            b.iter_custom(|iters| {
+                time_in_chunks(iters, CONTROLLER_CHUNK, &prepared, |ctl, j| {
+                    let out = ctl.peek(black_box(&next[j as usize]), None).unwrap();
+                    ctl.commit(black_box(&out)).unwrap();
                 })
             })
         });
