@@ -172,6 +172,22 @@ impl FastConvolution {
 
     #[inline]
     pub(super) fn push(&mut self, x: f64) -> f64 {
+        let (i, tail) = self.take(x);
+        let direct = dot_reversed(&self.weights, &self.recent[i + 1..i + 1 + DIRECT]);
+        self.scale * (direct + tail)
+    }
+
+    /// Sample `x` into the ring and the modes, as [`FastConvolution::push`] takes it, without the direct
+    /// sum (its value was peeked).
+    #[inline]
+    pub(super) fn commit(&mut self, x: f64) {
+        self.take(x);
+    }
+
+    /// Write `x` into the ring and update the modes with the sample that leaves it; returns the ring
+    /// position written and the modes' sum.
+    #[inline]
+    fn take(&mut self, x: f64) -> (usize, f64) {
         let x0 = *self.initial.get_or_insert(x);
         let v = if self.caputo { x - x0 } else { x };
         let i = (self.count % DIRECT as u64) as usize;
@@ -180,8 +196,7 @@ impl FastConvolution {
         self.recent[i] = v;
         self.recent[i + DIRECT] = v;
         self.count += 1;
-        let direct = dot_reversed(&self.weights, &self.recent[i + 1..i + 1 + DIRECT]);
-        self.scale * (direct + self.update_tail(leaving))
+        (i, self.update_tail(leaving))
     }
 
     /// What [`FastConvolution::push`]`(x)` would return, bit for bit, without changing anything: the

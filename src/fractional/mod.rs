@@ -254,7 +254,8 @@ impl FractionalDerivative {
     }
 
     /// Take sample `x` whose value was peeked: the operator ends as [`FractionalDerivative::push`]`(x)`
-    /// leaves it, without summing where the kernel can skip the sum (the Grünwald–Letnikov ones).
+    /// leaves it, without the sums the state does not need (the Grünwald–Letnikov sums, the fast
+    /// operator's direct sum).
     #[inline]
     pub fn commit(&mut self, x: f64) {
         match &mut self.kernel {
@@ -262,9 +263,7 @@ impl FractionalDerivative {
             Kernel::Oustaloup(f) => {
                 f.push(x);
             }
-            Kernel::Fast(f) => {
-                f.push(x);
-            }
+            Kernel::Fast(f) => f.commit(x),
         }
     }
 
