@@ -7,6 +7,10 @@ then two controller instances replay them, alternating the orders ROUNDS times (
 counts). The outputs of the two orders must be bit-identical. Default: rfismsc, full-memory
 Grünwald–Letnikov, 2 trials of 5 s.
 
+Measured side by side (load ≈ 2, fastest of 3, two runs): set, step, read 3.4–3.5 µs/sample, read ahead
+3.7 µs (1.07–1.10×); the FMU that kept a copy of the controller before each sample read ahead and rewound to
+it: 3.4 µs against 10.7–10.9 µs (3.15×).
+
     tests/.venv/bin/python tests/bench_read_ahead.py [--method rfismsc] [--trials 2] [--rounds 2] [--fmu-dir DIR]
 """
 

@@ -150,7 +150,10 @@ fn controller_step(c: &mut Criterion) {
 /// step` (set, read — the sample's outputs peeked before the step —, then fmi2DoStep, which commits it,
 /// as fmpy's container does). One iteration is the whole run on a fresh instance (the cost of a sample
 /// grows with the history, so both orders must cover the same samples); the two run alternately, and
-/// their outputs are checked bit for bit once. Reported per run of 10 000 samples.
+/// their outputs are checked bit for bit once. Reported per run of 10 000 samples. Measured (load ≈ 2,
+/// five runs): 5.4–7.8 ms against 7.9–11.5 ms, 1.14–1.6× (typically 1.4×): the peek and the commit cost
+/// more than the fused sample (`controller_sample/peek_commit/rfismsc`: the RBF activations evaluated
+/// twice, the operators called twice).
 fn read_ahead(c: &mut Criterion) {
     let import = controller_import();
     let config = ControllerConfig::for_method(Method::Rfismsc);
