@@ -221,12 +221,13 @@ def _counted_during(call) -> tuple[float, float]:
 
 def test_the_gil_is_released_while_a_run_computes():
     """A Python thread keeps counting at a good part of its own rate while another thread is inside
-    fosmc.run (10 trials of rfismsc, 0.3–0.8 s of Rust): at least a fifth of it (measured 0.37–0.59 in nine
+    fosmc.run (40 trials of rfismsc: ≈ 0.3 s of Rust on an idle machine, long enough to measure; 10 took only
+    0.07 s there): at least a fifth of it (measured 0.37–0.59 in nine
     runs at load average 9 on the 2 cores: the counter then competes for a core, not for the GIL). A call
     that held the GIL would stop the counter but for a switch interval or two around it: the same
     measurement around one that does (`sum` over a range, one C call that never gives the GIL up) must find
     the counter below a tenth of its rate (measured 0.3–3.2 %), so the measurement tells the two apart."""
-    during, alone = _counted_during(lambda: fosmc.run({"method": "rfismsc", "trials": 10}))
+    during, alone = _counted_during(lambda: fosmc.run({"method": "rfismsc", "trials": 40}))
     assert during > 0.2 * alone, f"the counter ran at {during / alone:.1%} of its rate during fosmc.run"
     held, alone_held = _counted_during(lambda: sum(range(15_000_000)))
     assert held < 0.1 * alone_held, f"the counter ran at {held / alone_held:.1%} of its rate during sum(range)"
