@@ -59,21 +59,26 @@ $(MUJOCO_LIB_DIR)/libmujoco.so: $(PY)
 
 mujoco-lib: $(MUJOCO_LIB_DIR)/libmujoco.so
 
-# Both FMI 2.0 Co-Simulation FMUs into target/fmu/ (fosmc_controller.fmu, fosmc_plant.fmu), and the MuJoCo FMU.
+# Both FMI 2.0 Co-Simulation FMUs into target/fmu/ (fosmc_controller.fmu, fosmc_plant.fmu), and the MuJoCo FMU;
+# the same three in FMI 3.0 into target/fmu/fmi3/ under the same names.
 # `cargo run` alone builds only the rlib the packager links, not the cdylib it packages: build both.
 fmus: mujoco-fmu
 	cargo build --release -p fosmc-fmu --lib
 	cargo run --release -p fosmc-fmu --bin package-fmus
+	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --mjcf models/two_link_arm.xml --out target/fmu/fmi3/fosmc_mujoco.fmu --plant-compat --fmi 3
 
 # The MuJoCo plant FMU of an MJCF (fmu/mujoco): `make mujoco-fmu MJCF=arm.xml OUT=arm.fmu`. The project's arm
 # is packaged with --plant-compat (the plant FMU's names and disturbance: a drop-in for fosmc_plant.fmu).
+# FMI=3 packages the FMI 3.0 FMU instead (default OUT under target/fmu/fmi3/); the same for controller-fmu.
 MJCF ?= models/two_link_arm.xml
-OUT ?= target/fmu/fosmc_mujoco.fmu
+FMI ?= 2
+FMU_DIR = $(if $(filter 3,$(FMI)),target/fmu/fmi3,target/fmu)
+OUT ?= $(FMU_DIR)/fosmc_mujoco.fmu
 MUJOCO_FMU_OPTIONS ?= $(if $(filter models/two_link_arm.xml ./models/two_link_arm.xml,$(MJCF)),--plant-compat)
 
 mujoco-fmu: mujoco-lib
 	cargo build --release -p fosmc-mujoco-fmu --lib
-	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --mjcf $(MJCF) --out $(OUT) $(MUJOCO_FMU_OPTIONS)
+	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --mjcf $(MJCF) --out $(OUT) $(MUJOCO_FMU_OPTIONS) --fmi $(FMI)
 
 # The Python module `fosmc` (python/: PyO3 + maturin) as an abi3 wheel into target/wheels, installed into
 # the test venv (a user: `pip install ./python`).
@@ -84,11 +89,11 @@ python-module: venv
 
 # The controller FMU of an MJCF arm (fmu/mujoco, issue 9): `make controller-fmu MJCF=arm.xml OUT=arm_controller.fmu`,
 # optionally NOMINAL=nominal.xml (a separate nominal MJCF; default: the arm's own, scaled by model_scale).
-CONTROLLER_OUT = $(if $(filter command line,$(origin OUT)),$(OUT),target/fmu/fosmc_arm_controller.fmu)
+CONTROLLER_OUT = $(if $(filter command line,$(origin OUT)),$(OUT),$(FMU_DIR)/fosmc_arm_controller.fmu)
 
 controller-fmu: mujoco-lib
 	cargo build --release -p fosmc-mujoco-fmu --lib
-	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --controller --mjcf $(MJCF) --out $(CONTROLLER_OUT) $(if $(NOMINAL),--nominal $(NOMINAL))
+	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --controller --mjcf $(MJCF) --out $(CONTROLLER_OUT) $(if $(NOMINAL),--nominal $(NOMINAL)) --fmi $(FMI)
 
 # The six methods on an MJCF arm natively, with its report (arm/, crate fosmc-arm, issue 9):
 # `make arm-experiment CONFIG=models/six_joint_arm.toml OUT=results/six_joint_arm` writes tables.md,

@@ -21,6 +21,7 @@ use fmu_glue::{Access, Variable};
 use fosmc::ArmParameters;
 
 fmu_glue::export_fmi2!(ControllerModel, PlantModel);
+fmu_glue::export_fmi3!(ControllerModel, PlantModel);
 
 pub use fmu_vocabulary::rename_fields;
 

@@ -1,9 +1,9 @@
 //! The two archives, `fosmc_controller.fmu` and `fosmc_plant.fmu`, each with this crate's cdylib under
-//! its model identifier (see [`fmu_glue::package`]).
+//! its model identifier (see [`fmu_glue::package`]), in FMI 2.0 and (in `fmi3/` beside them) in FMI 3.0.
 
 use std::path::{Path, PathBuf};
 
-use fmu_glue::package::{build_fmu, cdylib_file_name, find_cdylib as find, Contents};
+use fmu_glue::package::{build_fmu_for, cdylib_file_name, find_cdylib as find, Contents, Standard};
 use fmu_glue::Model;
 
 use crate::docs::{LICENSE, OVERVIEW};
@@ -22,13 +22,23 @@ pub fn find_cdylib(exe: &Path) -> Option<PathBuf> {
     find(exe, LIB_NAME)
 }
 
-/// Write the archive of `model` into `out_dir` as `<identifier>.fmu`.
-fn archive<M: Model>(model: &M, cdylib: &Path, out_dir: &Path) -> Result<PathBuf, String> {
+/// Write the archive of `model` following `standard` into `out_dir` as `<identifier>.fmu`.
+fn archive<M: Model>(standard: Standard, model: &M, cdylib: &Path, out_dir: &Path) -> Result<PathBuf, String> {
     let path = out_dir.join(format!("{}.fmu", model.info().identifier));
-    build_fmu(model, Contents { library: cdylib, overview: OVERVIEW, license: LICENSE, extra: &[] }, &path)
+    build_fmu_for(standard, model, Contents { library: cdylib, overview: OVERVIEW, license: LICENSE, extra: &[] }, &path)
 }
 
-/// Both archives into `out_dir`: the controller's, then the plant's.
+/// Both FMI 2.0 archives into `out_dir`: the controller's, then the plant's.
 pub fn build_all(cdylib: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, String> {
-    Ok(vec![archive(&ControllerModel::start(), cdylib, out_dir)?, archive(&PlantModel::start(), cdylib, out_dir)?])
+    build_all_for(Standard::Fmi2, cdylib, out_dir)
+}
+
+/// Both archives following `standard` into `out_dir` (the same library serves both standards).
+pub fn build_all_for(standard: Standard, cdylib: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, String> {
+    Ok(vec![archive(standard, &ControllerModel::start(), cdylib, out_dir)?, archive(standard, &PlantModel::start(), cdylib, out_dir)?])
+}
+
+/// The folder of the FMI 3.0 archives beside the FMI 2.0 ones in `out_dir`, under the same file names.
+pub fn fmi3_dir(out_dir: &Path) -> PathBuf {
+    out_dir.join("fmi3")
 }

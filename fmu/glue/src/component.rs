@@ -20,13 +20,19 @@ use crate::state_machine::{Call, Mode};
 /// The calls a host makes at every communication point, with their arguments (already converted from
 /// C, or the error of that conversion, reported after the state machine's as for any other call):
 /// [`DynInstance::hot`] runs the whole call, its checks and its status in one virtual call.
-#[allow(missing_docs)] // each is the `fmi2*` function of the same name
+#[allow(missing_docs)] // each is the `fmi2*` or `fmi3*` function of the same name
 pub enum Hot<'a> {
     GetReal(CallResult<(&'a [u32], &'a mut [f64])>),
     GetInteger(CallResult<(&'a [u32], &'a mut [i32])>),
     SetReal(CallResult<(&'a [u32], &'a [f64])>),
     SetInteger(CallResult<(&'a [u32], &'a [i32])>),
     DoStep { t: f64, h: f64 },
+    GetFloat64(CallResult<(&'a [u32], &'a mut [f64])>),
+    GetInt32(CallResult<(&'a [u32], &'a mut [i32])>),
+    SetFloat64(CallResult<(&'a [u32], &'a [f64])>),
+    SetInt32(CallResult<(&'a [u32], &'a [i32])>),
+    /// `fmi3DoStep`: `fmi2DoStep`'s step, and the time it reached (`lastSuccessfulTime`).
+    Fmi3DoStep { t: f64, h: f64, reached: &'a mut f64 },
 }
 
 impl Hot<'_> {
@@ -38,6 +44,11 @@ impl Hot<'_> {
             Hot::SetReal(_) => Call::SetReal,
             Hot::SetInteger(_) => Call::SetInteger,
             Hot::DoStep { .. } => Call::DoStep,
+            Hot::GetFloat64(_) => Call::Fmi3GetFloat64,
+            Hot::GetInt32(_) => Call::Fmi3GetInt32,
+            Hot::SetFloat64(_) => Call::Fmi3SetFloat64,
+            Hot::SetInt32(_) => Call::Fmi3SetInt32,
+            Hot::Fmi3DoStep { .. } => Call::Fmi3DoStep,
         }
     }
 }
@@ -65,6 +76,9 @@ pub trait DynInstance {
     fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult;
     fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult;
     fn set_string(&mut self, vrs: &[u32]) -> CallResult;
+    /// The error of a get or set of `vrs` as a type no variable of this FMU has (FMI 3.0's `Float32`,
+    /// `Int8`, ...): Ok for none, else the error naming the first (unknown, or of another type).
+    fn refuse_type(&self, vrs: &[u32], type_name: &str) -> CallResult;
     /// `fmi2GetFMUstate` into a new saved state.
     fn save_state(&self) -> SavedState;
     /// `fmi2GetFMUstate` into an existing one.
@@ -153,6 +167,9 @@ impl<M: Model> DynInstance for Instance<M> {
     fn set_string(&mut self, vrs: &[u32]) -> CallResult {
         Instance::set_string(self, vrs)
     }
+    fn refuse_type(&self, vrs: &[u32], type_name: &str) -> CallResult {
+        Instance::refuse_type(self, vrs, type_name)
+    }
     fn save_state(&self) -> SavedState {
         SavedState::new::<M>(DynInstance::identifier(self), self.snapshot())
     }
@@ -187,12 +204,18 @@ impl<M: Model> DynInstance for Instance<M> {
         let call = op.call();
         Instance::log_call(self, describe);
         let result = Instance::check(self, call).and_then(|()| match op {
-            Hot::GetReal(Ok((vrs, out))) => Instance::get_real(self, vrs, out),
-            Hot::GetInteger(Ok((vrs, out))) => Instance::get_integer(self, vrs, out),
-            Hot::SetReal(Ok((vrs, values))) => Instance::set_real(self, vrs, values),
-            Hot::SetInteger(Ok((vrs, values))) => Instance::set_integer(self, vrs, values),
+            Hot::GetReal(Ok((vrs, out))) | Hot::GetFloat64(Ok((vrs, out))) => Instance::get_real(self, vrs, out),
+            Hot::GetInteger(Ok((vrs, out))) | Hot::GetInt32(Ok((vrs, out))) => Instance::get_integer(self, vrs, out),
+            Hot::SetReal(Ok((vrs, values))) | Hot::SetFloat64(Ok((vrs, values))) => Instance::set_real(self, vrs, values),
+            Hot::SetInteger(Ok((vrs, values))) | Hot::SetInt32(Ok((vrs, values))) => Instance::set_integer(self, vrs, values),
             Hot::GetReal(Err(e)) | Hot::GetInteger(Err(e)) | Hot::SetReal(Err(e)) | Hot::SetInteger(Err(e)) => Err(e.clone()),
+            Hot::GetFloat64(Err(e)) | Hot::GetInt32(Err(e)) | Hot::SetFloat64(Err(e)) | Hot::SetInt32(Err(e)) => Err(e.clone()),
             Hot::DoStep { t, h } => Instance::do_step(self, *t, *h),
+            Hot::Fmi3DoStep { t, h, reached } => {
+                let result = Instance::do_step(self, *t, *h);
+                **reached = Instance::time(self);
+                result
+            }
         });
         let status = Instance::finish(self, call, result.map(|()| Fmi2Status::Ok));
         (status, Instance::logger(self).has_messages())

@@ -98,6 +98,45 @@ fn type_element<M: Model>(model: &M, v: &Variable<M>) -> String {
     }
 }
 
+/// Whether `v` is an initial unknown (`ModelStructure`): an output or calculated parameter the FMU
+/// computes at initialization.
+pub(crate) fn is_initial_unknown<M>(v: &Variable<M>) -> bool {
+    v.initial == Some(Initial::Calculated) && matches!(v.causality, Causality::Output | Causality::CalculatedParameter)
+}
+
+/// `UnitDefinitions` of the `used` units (nothing if none), the same in FMI 2.0 and 3.0.
+pub(crate) fn unit_definitions(used: BTreeSet<&str>) -> String {
+    let mut x = String::new();
+    if !used.is_empty() {
+        let _ = writeln!(x, "  <UnitDefinitions>");
+        for (name, base) in UNITS.iter().filter(|(n, _)| used.contains(n)) {
+            let exps: String = base.iter().map(|(b, e)| format!(" {b}=\"{e}\"")).collect();
+            let _ = writeln!(x, "    <Unit name=\"{name}\">\n      <BaseUnit{exps}/>\n    </Unit>");
+        }
+        let _ = writeln!(x, "  </UnitDefinitions>");
+    }
+    x
+}
+
+/// `LogCategories` and `DefaultExperiment`, the same in FMI 2.0 and 3.0.
+pub(crate) fn log_categories_and_experiment(info: &crate::model::ModelInfo) -> String {
+    let mut x = String::new();
+    let _ = writeln!(x, "  <LogCategories>");
+    for (name, desc) in LOG_CATEGORIES {
+        let _ = writeln!(x, "    <Category name=\"{name}\" description=\"{}\"/>", xml_escape(desc));
+    }
+    let _ = writeln!(x, "  </LogCategories>");
+    let (start, stop, step) = info.default_experiment;
+    let _ = writeln!(
+        x,
+        "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
+        format_real(start),
+        format_real(stop),
+        format_real(step)
+    );
+    x
+}
+
 /// The whole `modelDescription.xml` of `model` (freshly instantiated: its values are the start values).
 pub fn model_description<M: Model>(model: &M) -> String {
     let info = model.info();
@@ -118,15 +157,7 @@ pub fn model_description<M: Model>(model: &M) -> String {
         info.identifier
     );
 
-    let used: BTreeSet<&str> = vars.iter().filter_map(|v| v.unit()).collect();
-    if !used.is_empty() {
-        let _ = writeln!(x, "  <UnitDefinitions>");
-        for (name, base) in UNITS.iter().filter(|(n, _)| used.contains(n)) {
-            let exps: String = base.iter().map(|(b, e)| format!(" {b}=\"{e}\"")).collect();
-            let _ = writeln!(x, "    <Unit name=\"{name}\">\n      <BaseUnit{exps}/>\n    </Unit>");
-        }
-        let _ = writeln!(x, "  </UnitDefinitions>");
-    }
+    x.push_str(&unit_definitions(vars.iter().filter_map(|v| v.unit()).collect()));
 
     let enum_types = model.enum_types();
     if !enum_types.is_empty() {
@@ -141,20 +172,7 @@ pub fn model_description<M: Model>(model: &M) -> String {
         let _ = writeln!(x, "  </TypeDefinitions>");
     }
 
-    let _ = writeln!(x, "  <LogCategories>");
-    for (name, desc) in LOG_CATEGORIES {
-        let _ = writeln!(x, "    <Category name=\"{name}\" description=\"{}\"/>", xml_escape(desc));
-    }
-    let _ = writeln!(x, "  </LogCategories>");
-
-    let (start, stop, step) = info.default_experiment;
-    let _ = writeln!(
-        x,
-        "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
-        format_real(start),
-        format_real(stop),
-        format_real(step)
-    );
+    x.push_str(&log_categories_and_experiment(&info));
 
     let _ = writeln!(x, "  <ModelVariables>");
     for (i, v) in vars.iter().enumerate() {
@@ -183,9 +201,7 @@ pub fn model_description<M: Model>(model: &M) -> String {
     let initial_unknowns: Vec<(usize, &Variable<M>)> = vars
         .iter()
         .enumerate()
-        .filter(|(_, v)| {
-            v.initial == Some(Initial::Calculated) && matches!(v.causality, Causality::Output | Causality::CalculatedParameter)
-        })
+        .filter(|(_, v)| is_initial_unknown(v))
         .map(|(i, v)| (i + 1, v))
         .collect();
     if !initial_unknowns.is_empty() {

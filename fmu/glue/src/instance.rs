@@ -540,6 +540,15 @@ impl<M: Model> Instance<M> {
         self.set_values(vrs, values, "Boolean", pick::<M>, (|_| true, |_, _| unreachable_error()))
     }
 
+    /// The error of a get or set of `vrs` as `type_name`, a base type no variable of the table has (FMI 3.0's
+    /// `Float32`, `Int8`, ...): none is Ok; else the error of the first, unknown or of another type.
+    pub fn refuse_type(&self, vrs: &[u32], type_name: &str) -> CallResult {
+        match vrs.first() {
+            Some(vr) => Err(self.refuse_get(*vr, type_name)),
+            None => Ok(()),
+        }
+    }
+
     /// `fmi2SetString`: no String variable is settable, so this only reports why.
     pub fn set_string(&mut self, vrs: &[u32]) -> CallResult {
         for vr in vrs {

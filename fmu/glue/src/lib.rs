@@ -1,4 +1,4 @@
-//! # fmu-glue — the FMI 2.0 Co-Simulation glue every fosmc FMU shares
+//! # fmu-glue — the FMI 2.0 (and 3.0) Co-Simulation glue every fosmc FMU shares
 //!
 //! Reference-FMUs style: each FMU crate holds only its equations and its variable table (a [`Model`]);
 //! everything FMI lives here, once:
@@ -13,13 +13,17 @@
 //!   committed by it), shared by the controller FMUs;
 //! - [`logging`]: messages to the host's logger by category;
 //! - [`state`]: the FMU state (save, check, restore, serialise), and [`nan_safe`] its JSON;
-//! - [`package`]: the `.fmu` archives.
+//! - [`package`]: the `.fmu` archives;
+//! - [`fmi3`]: FMI 3.0 Co-Simulation on the same instance, variable table and state machine: its
+//!   `fmi3*` functions (exported beside the `fmi2*` ones by [`export_fmi3!`]), its `modelDescription.xml`
+//!   and what else differs between the standards.
 
 pub mod component;
 pub mod description;
 pub mod docs;
 pub mod feedthrough;
 pub mod ffi;
+pub mod fmi3;
 pub mod instance;
 pub mod logging;
 mod lookup;

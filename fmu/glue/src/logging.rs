@@ -1,4 +1,4 @@
-//! Messages to the host through its `fmi2CallbackLogger`, by log category.
+//! Messages to the host through its `fmi2CallbackLogger` (FMI 3.0: `fmi3LogMessageCallback`), by log category.
 //!
 //! Errors and warnings always reach the host (categories `logStatusError`, `logStatusWarning`): an
 //! `fmi2Error` is never silent. The debug categories (`logEvents`, `logCalls`) are sent only when the host
@@ -9,6 +9,7 @@ use std::cell::RefCell;
 use std::ffi::CString;
 
 use crate::ffi::types::{Fmi2CallbackLogger, Fmi2ComponentEnvironment, Fmi2Status};
+use crate::fmi3::types::Fmi3LogMessageCallback;
 
 /// The log categories of `modelDescription.xml`: `(name, description)`.
 pub const LOG_CATEGORIES: [(&str, &str); 4] = [
@@ -60,19 +61,27 @@ pub fn c_string(s: &str) -> CString {
 /// One message waiting for the host: status, category, text.
 pub type Message = (Fmi2Status, Category, String);
 
-/// Where messages go: the host's `fmi2CallbackLogger` (or stderr for errors when it is NULL).
+/// The host's logger: FMI 2.0's `fmi2CallbackLogger` or FMI 3.0's `fmi3LogMessageCallback`, either NULL.
+#[derive(Debug, Clone, Copy)]
+enum Callback {
+    Fmi2(Fmi2CallbackLogger),
+    Fmi3(Fmi3LogMessageCallback),
+}
+
+/// Where messages go: the host's logger (or stderr for errors when it is NULL).
 #[derive(Debug, Clone)]
 pub struct Sink {
-    callback: Fmi2CallbackLogger,
+    callback: Callback,
     environment: Fmi2ComponentEnvironment,
     instance_name: CString,
 }
 
 impl Sink {
-    /// Send one message to the host now.
+    /// Send one message to the host now. An FMI 3.0 host reads it in FMI 3.0's words
+    /// ([`crate::fmi3::vocabulary`]).
     pub fn send(&self, status: Fmi2Status, category: Category, message: &str) {
         match self.callback {
-            Some(callback) => {
+            Callback::Fmi2(Some(callback)) => {
                 let category = c_string(category.name());
                 let message = c_string(message);
                 // SAFETY: the host gave this function for exactly this use; every pointer passed is a
@@ -81,10 +90,20 @@ impl Sink {
                     callback(self.environment, self.instance_name.as_ptr(), status, category.as_ptr(), c"%s".as_ptr(), message.as_ptr())
                 };
             }
-            None if status >= Fmi2Status::Error => {
-                eprintln!("[{}] {}: {message}", self.instance_name.to_string_lossy(), status.name());
+            Callback::Fmi3(Some(callback)) => {
+                let category = c_string(category.name());
+                let message = c_string(&crate::fmi3::vocabulary::translate(message));
+                // SAFETY: as above; FMI 3.0's logger takes the message itself (no format string).
+                unsafe { callback(self.environment, status.into(), category.as_ptr(), message.as_ptr()) };
             }
-            None => {}
+            Callback::Fmi2(None) | Callback::Fmi3(None) if status >= Fmi2Status::Error => {
+                let (status, message) = match self.callback {
+                    Callback::Fmi3(_) => ("fmi3Error or fmi3Fatal", crate::fmi3::vocabulary::translate(message)),
+                    Callback::Fmi2(_) => (status.name(), message.into()),
+                };
+                eprintln!("[{}] {status}: {message}", self.instance_name.to_string_lossy());
+            }
+            Callback::Fmi2(None) | Callback::Fmi3(None) => {}
         }
     }
 }
@@ -105,11 +124,25 @@ pub struct Logger {
 impl Logger {
     /// A logger sending to `callback` (may be None) with `environment`, for `instance_name`.
     pub fn new(callback: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment, instance_name: &str, logging_on: bool) -> Self {
+        Self::to(Callback::Fmi2(callback), environment, instance_name, logging_on)
+    }
+
+    /// A logger of an FMI 3.0 instance, sending to its `logMessage` callback (may be None).
+    pub fn new_fmi3(callback: Fmi3LogMessageCallback, environment: Fmi2ComponentEnvironment, instance_name: &str, logging_on: bool) -> Self {
+        Self::to(Callback::Fmi3(callback), environment, instance_name, logging_on)
+    }
+
+    fn to(callback: Callback, environment: Fmi2ComponentEnvironment, instance_name: &str, logging_on: bool) -> Self {
         Logger {
             sink: Sink { callback, environment, instance_name: c_string(instance_name) },
             enabled: [logging_on; LOG_CATEGORIES.len()],
             queue: RefCell::new(Vec::new()),
         }
+    }
+
+    /// Whether it is an FMI 3.0 instance's.
+    pub fn is_fmi3(&self) -> bool {
+        matches!(self.sink.callback, Callback::Fmi3(_))
     }
 
     /// Where the messages go.

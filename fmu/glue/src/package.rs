@@ -1,4 +1,4 @@
-//! The `.fmu` archives: `modelDescription.xml`, `binaries/<platform>/<modelIdentifier>.so` (an FMU
+//! The `.fmu` archives (FMI 2.0 or 3.0, [`Standard`]): `modelDescription.xml`, `binaries/<platform>/<modelIdentifier>.so` (an FMU
 //! crate's cdylib, copied under the model's identifier), `documentation/` (`_main.html`, `README.md`,
 //! `LICENSE.txt`) and whatever else an FMU needs (`resources/`, further libraries, `licenses/`).
 //! Entries carry a fixed timestamp and a fixed order, so the same inputs give the same archive.
@@ -43,6 +43,55 @@ pub fn cdylib_file_name(lib_name: &str) -> String {
     format!("{}{lib_name}{}", std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX)
 }
 
+/// Which standard an archive follows: its `modelDescription.xml` and its platform folder differ; the rest
+/// of the archive is the same.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Standard {
+    /// FMI 2.0 (`binaries/linux64/`).
+    Fmi2,
+    /// FMI 3.0 (`binaries/x86_64-linux/`).
+    Fmi3,
+}
+
+impl Standard {
+    /// From the `--fmi` option of the packagers: `2` or `3`.
+    pub fn parse(version: &str) -> Result<Standard, String> {
+        match version {
+            "2" | "2.0" => Ok(Standard::Fmi2),
+            "3" | "3.0" => Ok(Standard::Fmi3),
+            other => Err(format!("FMI version `{other}`: 2 or 3")),
+        }
+    }
+
+    /// The platform folder of this machine under `binaries/`.
+    pub fn platform_folder(self) -> Result<&'static str, String> {
+        match self {
+            Standard::Fmi2 => platform_folder(),
+            Standard::Fmi3 => fmi3_platform_folder(),
+        }
+    }
+
+    /// `modelDescription.xml` of `model` (freshly instantiated).
+    pub fn model_description<M: Model>(self, model: &M) -> Result<String, String> {
+        match self {
+            Standard::Fmi2 => Ok(model_description(model)),
+            Standard::Fmi3 => crate::fmi3::description::model_description(model),
+        }
+    }
+}
+
+/// The FMI 3.0 platform tuple of this machine (`x86_64-linux`, ...).
+pub fn fmi3_platform_folder() -> Result<&'static str, String> {
+    match (std::env::consts::OS, std::env::consts::ARCH) {
+        ("linux", "x86_64") => Ok("x86_64-linux"),
+        ("linux", "aarch64") => Ok("aarch64-linux"),
+        ("windows", "x86_64") => Ok("x86_64-windows"),
+        ("macos", "x86_64") => Ok("x86_64-darwin"),
+        ("macos", "aarch64") => Ok("aarch64-darwin"),
+        (os, arch) => Err(format!("no FMI 3.0 platform tuple for {os}/{arch}")),
+    }
+}
+
 /// The FMI 2.0 platform folder of this machine (`linux64`, ...).
 pub fn platform_folder() -> Result<&'static str, String> {
     match (std::env::consts::OS, std::env::consts::ARCH) {
@@ -60,9 +109,16 @@ pub fn find_cdylib(exe: &Path, lib_name: &str) -> Option<PathBuf> {
     exe.ancestors().skip(1).take(3).map(|d| d.join(&name)).find(|p| p.is_file())
 }
 
-/// Write the archive of `model` (freshly instantiated: its values are the start values) to `path`.
+/// Write the FMI 2.0 archive of `model` (freshly instantiated: its values are the start values) to `path`.
 pub fn build_fmu<M: Model>(model: &M, contents: Contents<'_>, path: &Path) -> Result<PathBuf, String> {
+    build_fmu_for(Standard::Fmi2, model, contents, path)
+}
+
+/// Write the archive of `model` following `standard` to `path` (FMI 3.0: the same archive but for
+/// `modelDescription.xml` and the platform folder).
+pub fn build_fmu_for<M: Model>(standard: Standard, model: &M, contents: Contents<'_>, path: &Path) -> Result<PathBuf, String> {
     let id = model.info().identifier;
+    let description = standard.model_description(model)?;
     let binary = std::fs::read(contents.library)
         .map_err(|e| format!("cannot read the FMU library {}: {e}", contents.library.display()))?;
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -72,9 +128,9 @@ pub fn build_fmu<M: Model>(model: &M, contents: Contents<'_>, path: &Path) -> Re
     let mut zip = ZipWriter::new(file);
     let options = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
     let generated = [
-        ArchiveFile { path: "modelDescription.xml".into(), bytes: model_description(model).into_bytes(), mode: 0o644 },
+        ArchiveFile { path: "modelDescription.xml".into(), bytes: description.into_bytes(), mode: 0o644 },
         ArchiveFile {
-            path: format!("binaries/{}/{id}{}", platform_folder()?, std::env::consts::DLL_SUFFIX),
+            path: format!("binaries/{}/{id}{}", standard.platform_folder()?, std::env::consts::DLL_SUFFIX),
             bytes: binary,
             mode: 0o755,
         },

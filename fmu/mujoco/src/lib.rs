@@ -35,3 +35,4 @@ pub use model::MujocoModel;
 pub use ffi::mujoco_version;
 
 fmu_glue::export_fmi2!(MujocoModel, ArmControllerModel);
+fmu_glue::export_fmi3!(MujocoModel, ArmControllerModel);

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use fmu_glue::model::Model;
-use fmu_glue::package::{build_fmu, platform_folder, ArchiveFile, Contents};
+use fmu_glue::package::{build_fmu_for, ArchiveFile, Contents, Standard};
 
 use crate::assets::referenced_files;
 use crate::controller_model::ArmControllerModel;
@@ -19,6 +19,8 @@ pub struct Inputs {
     /// The folder with `libmujoco.so.<version>` and MuJoCo's `LICENSE`, `LICENSES_THIRD_PARTY.md`
     /// (`make mujoco-lib` fills `target/mujoco-lib`).
     pub mujoco_dir: PathBuf,
+    /// FMI 2.0 or 3.0 (the same library serves both; only the XML and the platform folder differ).
+    pub standard: Standard,
 }
 
 /// The semantics, for the FMU's `documentation/README.md` (and the repository README).
@@ -89,7 +91,7 @@ fn mujoco_files(inputs: &Inputs) -> Result<Vec<ArchiveFile>, String> {
         let p = inputs.mujoco_dir.join(name);
         std::fs::read(&p).map_err(|e| format!("cannot read {} (run `make mujoco-lib`): {e}", p.display()))
     };
-    let mut files = vec![ArchiveFile { path: format!("binaries/{}/{libmujoco}", platform_folder()?), bytes: read(&libmujoco)?, mode: 0o755 }];
+    let mut files = vec![ArchiveFile { path: format!("binaries/{}/{libmujoco}", inputs.standard.platform_folder()?), bytes: read(&libmujoco)?, mode: 0o755 }];
     for (name, target) in [("LICENSE", "licenses/MuJoCo-LICENSE.txt"), ("LICENSES_THIRD_PARTY.md", "licenses/MuJoCo-LICENSES_THIRD_PARTY.md")] {
         files.push(ArchiveFile { path: target.into(), bytes: read(name)?, mode: 0o644 });
     }
@@ -107,7 +109,7 @@ pub fn package(mjcf: &Path, plant_compat: bool, inputs: &Inputs, out: &Path) -> 
     let model = MujocoModel::instantiate(Some(&resources)).map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
     extra.extend(mujoco_files(inputs)?);
     let contents = Contents { library: &inputs.library, overview: OVERVIEW, license: LICENSE, extra: &extra };
-    build_fmu(&model, contents, out)
+    build_fmu_for(inputs.standard, &model, contents, out)
 }
 
 /// The semantics of the arm controller FMU, for its `documentation/README.md`.
@@ -125,7 +127,7 @@ pub fn package_controller(mjcf: &Path, nominal: Option<&Path>, inputs: &Inputs, 
     let model = ArmControllerModel::instantiate(Some(&resources)).map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
     extra.extend(mujoco_files(inputs)?);
     let contents = Contents { library: &inputs.library, overview: CONTROLLER_OVERVIEW, license: LICENSE, extra: &extra };
-    build_fmu(&model, contents, out)
+    build_fmu_for(inputs.standard, &model, contents, out)
 }
 
 /// Stage the arm controller FMU's `resources/` for the arm `mjcf` (and the separate `nominal` MJCF, under

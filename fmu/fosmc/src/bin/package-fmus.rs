@@ -1,5 +1,5 @@
-//! `package-fmus`: build `fosmc_controller.fmu` and `fosmc_plant.fmu` (default into `target/fmu/`), or
-//! regenerate the README's FMU section.
+//! `package-fmus`: build `fosmc_controller.fmu` and `fosmc_plant.fmu` (default into `target/fmu/`, and
+//! their FMI 3.0 versions into `target/fmu/fmi3/`), or regenerate the README's FMU section.
 //!
 //! ```text
 //! cargo run --release -p fosmc-fmu --bin package-fmus [-- --out DIR] [--lib PATH]
@@ -15,13 +15,14 @@ use std::process::ExitCode;
 use clap::Parser;
 
 use fosmc_fmu::docs::update_readme;
-use fosmc_fmu::package::{build_all, find_cdylib};
+use fmu_glue::package::Standard;
+use fosmc_fmu::package::{build_all_for, find_cdylib, fmi3_dir};
 
 /// Build the controller and plant FMUs, or regenerate the README's FMU section.
 #[derive(Parser, Debug)]
 #[command(name = "package-fmus", version)]
 struct Args {
-    /// Directory for the .fmu files [default: target/fmu next to this executable's profile directory].
+    /// Directory for the .fmu files, the FMI 3.0 ones in its fmi3/ [default: target/fmu next to this executable's profile directory].
     #[arg(long, value_name = "DIR", conflicts_with = "update_readme")]
     out: Option<PathBuf>,
     /// The FMU shared library to package [default: libfosmc_fmu.so next to this executable].
@@ -51,7 +52,10 @@ fn run(args: Args) -> Result<(), String> {
             format!("the FMU library is not next to {}: build it with `cargo build --release -p fosmc-fmu` or pass --lib", exe.display())
         })?,
     };
-    for path in build_all(&lib, &out)? {
+    // FMI 2.0 into DIR, FMI 3.0 into DIR/fmi3 (the same file names; the same library serves both).
+    let fmi2 = build_all_for(Standard::Fmi2, &lib, &out)?;
+    let fmi3 = build_all_for(Standard::Fmi3, &lib, &fmi3_dir(&out))?;
+    for path in fmi2.iter().chain(&fmi3) {
         println!("{}", path.display());
     }
     Ok(())

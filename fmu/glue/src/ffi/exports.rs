@@ -11,7 +11,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use super::guard::{into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_hot, with_instance, Handle};
 use super::types::*;
-use crate::component::{instantiate, Hot, Served};
+use crate::component::{instantiate, DynInstance, Hot, Served};
 use crate::state::serialized;
 use crate::instance::FmuError;
 use crate::logging::{Category, Logger};
@@ -112,30 +112,10 @@ pub unsafe fn fmi2Instantiate(
             Ok(folder) => folder,
             Err(message) => return fail(&logger, &message),
         };
-        match instantiate(served, &guid, folder.as_deref(), &logger) {
-            Ok(instance) => {
-                instance.log_call(&mut || {
-                    format!(
-                        "fmi2Instantiate(instanceName={}, GUID={guid}, fmuResourceLocation={}) -> {}",
-                        name.clone().unwrap_or_default(),
-                        resources.as_deref().unwrap_or("NULL"),
-                        instance.identifier()
-                    )
-                });
-                logger.flush();
-                let (sink, messages) = (instance.logger().sink(), instance.logger().take_messages());
-                let c = Handle::into_component(instance);
-                for (status, category, message) in messages {
-                    sink.send(status, category, &message);
-                }
-                c
-            }
-            Err(message) => {
-                logger.log(Fmi2Status::Error, Category::Error, &message);
-                logger.flush();
-                std::ptr::null_mut()
-            }
-        }
+        let instance = instantiate(served, &guid, folder.as_deref(), &logger);
+        hand_out(instance, &logger, &mut || {
+            format!("fmi2Instantiate(instanceName={}, GUID={guid}, fmuResourceLocation={})", name.clone().unwrap_or_default(), resources.as_deref().unwrap_or("NULL"))
+        })
     }));
     outcome.unwrap_or_else(|payload| {
         eprintln!("fmu-glue: fmi2Instantiate: internal error (panic): {}", super::guard::panic_message(payload.as_ref()));
@@ -143,16 +123,43 @@ pub unsafe fn fmi2Instantiate(
     })
 }
 
+/// The handle of a new instance (`fmi2Instantiate`, `fmi3InstantiateCoSimulation`), its messages and the
+/// call (`describe`, under `logCalls`) delivered; or NULL with the error logged.
+pub(crate) fn hand_out(instance: Result<Box<dyn DynInstance>, String>, logger: &Logger, describe: &mut dyn FnMut() -> String) -> Fmi2Component {
+    match instance {
+        Ok(instance) => {
+            instance.log_call(&mut || format!("{} -> {}", describe(), instance.identifier()));
+            logger.flush();
+            let (sink, messages) = (instance.logger().sink(), instance.logger().take_messages());
+            let c = Handle::into_component(instance);
+            for (status, category, message) in messages {
+                sink.send(status, category, &message);
+            }
+            c
+        }
+        Err(message) => {
+            logger.log(Fmi2Status::Error, Category::Error, &message);
+            logger.flush();
+            std::ptr::null_mut()
+        }
+    }
+}
+
 /// Free an instance (NULL is ignored; a pointer that is not an instance is reported on stderr).
 pub unsafe fn fmi2FreeInstance(c: Fmi2Component) {
+    unsafe { free_instance(c, Call::FreeInstance) }
+}
+
+/// `fmi2FreeInstance` and `fmi3FreeInstance` (`call`).
+pub(crate) unsafe fn free_instance(c: Fmi2Component, call: Call) {
     if c.is_null() {
         return;
     }
-    let status = unsafe { with_instance(c, Call::FreeInstance, String::new, |_| Ok(Fmi2Status::Ok)) };
+    let status = unsafe { with_instance(c, call, String::new, |_| Ok(Fmi2Status::Ok)) };
     if status == Fmi2Status::Ok {
         let released = catch_unwind(AssertUnwindSafe(|| Handle::release(c)));
         if released.is_err() {
-            eprintln!("fmu-glue: fmi2FreeInstance: internal error (panic) while freeing the instance");
+            eprintln!("fmu-glue: {}: internal error (panic) while freeing the instance", call.name());
         }
     }
 }
@@ -164,14 +171,19 @@ pub unsafe fn fmi2SetDebugLogging(
     n_categories: usize,
     categories: *const Fmi2String,
 ) -> Fmi2Status {
+    unsafe { set_debug_logging(c, Call::SetDebugLogging, logging_on != FMI2_FALSE, n_categories, categories) }
+}
+
+/// `fmi2SetDebugLogging` and `fmi3SetDebugLogging` (`call`).
+pub(crate) unsafe fn set_debug_logging(c: Fmi2Component, call: Call, logging_on: bool, n_categories: usize, categories: *const Fmi2String) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::SetDebugLogging, || format!("loggingOn={logging_on}, nCategories={n_categories}"), |inst| {
+        with_instance(c, call, || format!("loggingOn={logging_on}, nCategories={n_categories}"), |inst| {
             let raw = slice_in(categories, n_categories, "categories[]")?;
             let names = raw
                 .iter()
                 .map(|s| string_arg(*s).ok_or_else(|| FmuError::refused("a category name is NULL")))
                 .collect::<Result<Vec<_>, _>>()?;
-            ok(inst.set_debug_logging(logging_on != FMI2_FALSE, &names))
+            ok(inst.set_debug_logging(logging_on, &names))
         })
     }
 }
@@ -235,22 +247,53 @@ pub unsafe fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nv
 
 /// Read Boolean variables.
 pub unsafe fn fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Boolean) -> Fmi2Status {
+    unsafe { get_boolean(c, Call::GetBoolean, vr, nvr, value, nvr, |v| if v { FMI2_TRUE } else { FMI2_FALSE }) }
+}
+
+/// `fmi2GetBoolean` and `fmi3GetBoolean` (`call`): `n_values` must be `nvr` (every variable is a
+/// scalar); `as_c` writes a value as the standard's Boolean.
+pub(crate) unsafe fn get_boolean<T>(
+    c: Fmi2Component,
+    call: Call,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+    n_values: usize,
+    as_c: fn(bool) -> T,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetBoolean, || format!("nvr={nvr}"), |inst| {
-            let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
+        with_instance(c, call, || format!("nvr={nvr}"), |inst| {
+            let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, n_values, "values[]")?);
+            scalars(nvr, n_values)?;
             let mut values = vec![false; nvr];
             inst.get_boolean(vrs, &mut values)?;
-            out.iter_mut().zip(values).for_each(|(o, v)| *o = if v { FMI2_TRUE } else { FMI2_FALSE });
+            out.iter_mut().zip(values).for_each(|(o, v)| *o = as_c(v));
             Ok(Fmi2Status::Ok)
         })
     }
 }
 
+/// `n_values` values for `nvr` value references: every variable of these FMUs is a scalar, so the two
+/// must be equal (FMI 2.0 passes one count for both).
+pub(crate) fn scalars(nvr: usize, n_values: usize) -> Result<(), FmuError> {
+    if n_values == nvr {
+        Ok(())
+    } else {
+        Err(FmuError::refused(format!("nValues = {n_values} for {nvr} value references: every variable is a scalar (one value each)")))
+    }
+}
+
 /// Read String variables (valid until the next `fmi2GetString` on this instance).
 pub unsafe fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2String) -> Fmi2Status {
+    unsafe { get_string(c, Call::GetString, vr, nvr, value, nvr) }
+}
+
+/// `fmi2GetString` and `fmi3GetString` (`call`).
+pub(crate) unsafe fn get_string(c: Fmi2Component, call: Call, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2String, n_values: usize) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetString, || format!("nvr={nvr}"), |inst| {
-            let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
+        with_instance(c, call, || format!("nvr={nvr}"), |inst| {
+            let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, n_values, "values[]")?);
+            scalars(nvr, n_values)?;
             let pointers = inst.get_string(vrs)?;
             out.copy_from_slice(&pointers);
             Ok(Fmi2Status::Ok)
@@ -278,10 +321,24 @@ pub unsafe fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nv
 
 /// Write Boolean parameters.
 pub unsafe fn fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Boolean) -> Fmi2Status {
+    unsafe { set_boolean(c, Call::SetBoolean, vr, nvr, value, nvr, |v| v != FMI2_FALSE) }
+}
+
+/// `fmi2SetBoolean` and `fmi3SetBoolean` (`call`); `from_c` reads the standard's Boolean.
+pub(crate) unsafe fn set_boolean<T: Copy>(
+    c: Fmi2Component,
+    call: Call,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    n_values: usize,
+    from_c: fn(T) -> bool,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::SetBoolean, || format!("nvr={nvr}"), |inst| {
-            let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
-            let values: Vec<bool> = values.iter().map(|v| *v != FMI2_FALSE).collect();
+        with_instance(c, call, || format!("nvr={nvr}"), |inst| {
+            let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, n_values, "values[]")?);
+            scalars(nvr, n_values)?;
+            let values: Vec<bool> = values.iter().map(|v| from_c(*v)).collect();
             ok(inst.set_boolean(vrs, &values))
         })
     }
@@ -289,9 +346,15 @@ pub unsafe fn fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nv
 
 /// Write String variables (none is settable: reports why).
 pub unsafe fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2String) -> Fmi2Status {
+    unsafe { set_string(c, Call::SetString, vr, nvr, value, nvr) }
+}
+
+/// `fmi2SetString` and `fmi3SetString` (`call`).
+pub(crate) unsafe fn set_string(c: Fmi2Component, call: Call, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2String, n_values: usize) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::SetString, || format!("nvr={nvr}"), |inst| {
-            let (vrs, _values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
+        with_instance(c, call, || format!("nvr={nvr}"), |inst| {
+            let (vrs, _values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, n_values, "values[]")?);
+            scalars(nvr, n_values)?;
             ok(inst.set_string(vrs))
         })
     }
@@ -299,8 +362,13 @@ pub unsafe fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr
 
 /// Save the whole state into `*state` (a new state when `*state` is NULL, else overwrite it).
 pub unsafe fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+    unsafe { get_fmu_state(c, Call::GetFmuState, state) }
+}
+
+/// `fmi2GetFMUstate` and `fmi3GetFMUState` (`call`).
+pub(crate) unsafe fn get_fmu_state(c: Fmi2Component, call: Call, state: *mut Fmi2FmuState) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetFmuState, String::new, |inst| {
+        with_instance(c, call, String::new, |inst| {
             let slot = out_param(state, "FMUstate")?;
             if slot.is_null() {
                 *slot = into_state(inst.save_state());
@@ -316,8 +384,13 @@ pub unsafe fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi
 
 /// Restore a state saved by `fmi2GetFMUstate` or `fmi2DeSerializeFMUstate` of the same FMU.
 pub unsafe fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
+    unsafe { set_fmu_state(c, Call::SetFmuState, state) }
+}
+
+/// `fmi2SetFMUstate` and `fmi3SetFMUState` (`call`).
+pub(crate) unsafe fn set_fmu_state(c: Fmi2Component, call: Call, state: Fmi2FmuState) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::SetFmuState, String::new, |inst| {
+        with_instance(c, call, String::new, |inst| {
             let saved = saved_state(state, "FMUstate")?;
             ok(inst.restore_state(saved))
         })
@@ -326,8 +399,13 @@ pub unsafe fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Stat
 
 /// Free a saved state and set `*state` to NULL (a NULL `*state` is a no-op).
 pub unsafe fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+    unsafe { free_fmu_state(c, Call::FreeFmuState, state) }
+}
+
+/// `fmi2FreeFMUstate` and `fmi3FreeFMUState` (`call`).
+pub(crate) unsafe fn free_fmu_state(c: Fmi2Component, call: Call, state: *mut Fmi2FmuState) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::FreeFmuState, String::new, |_inst| {
+        with_instance(c, call, String::new, |_inst| {
             let slot = out_param(state, "FMUstate")?;
             if !slot.is_null() {
                 saved_state(*slot, "*FMUstate")?;
@@ -341,8 +419,13 @@ pub unsafe fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fm
 
 /// Size in bytes of the serialised state.
 pub unsafe fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+    unsafe { serialized_fmu_state_size(c, Call::SerializedFmuStateSize, state, size) }
+}
+
+/// `fmi2SerializedFMUstateSize` and `fmi3SerializedFMUStateSize` (`call`).
+pub(crate) unsafe fn serialized_fmu_state_size(c: Fmi2Component, call: Call, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::SerializedFmuStateSize, String::new, |inst| {
+        with_instance(c, call, String::new, |inst| {
             let saved = saved_state(state, "FMUstate")?;
             let out = out_param(size, "size")?;
             *out = serialized(inst, saved)?;
@@ -353,14 +436,19 @@ pub unsafe fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, 
 
 /// Write the serialised state into `buffer` of `size` bytes (at least `fmi2SerializedFMUstateSize`).
 pub unsafe fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, buffer: *mut Fmi2Byte, size: usize) -> Fmi2Status {
+    unsafe { serialize_fmu_state(c, Call::SerializeFmuState, state, buffer as *mut u8, size) }
+}
+
+/// `fmi2SerializeFMUstate` and `fmi3SerializeFMUState` (`call`).
+pub(crate) unsafe fn serialize_fmu_state(c: Fmi2Component, call: Call, state: Fmi2FmuState, buffer: *mut u8, size: usize) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::SerializeFmuState, || format!("size={size}"), |inst| {
+        with_instance(c, call, || format!("size={size}"), |inst| {
             let saved = saved_state(state, "FMUstate")?;
             let needed = serialized(inst, saved)?;
             if size < needed {
                 return Err(FmuError::refused(format!("buffer of {size} bytes is too small: the state needs {needed} (fmi2SerializedFMUstateSize)")));
             }
-            let out = slice_out(buffer as *mut u8, needed, "serializedState[]")?;
+            let out = slice_out(buffer, needed, "serializedState[]")?;
             out.copy_from_slice(saved.serialized.as_deref().unwrap_or_default());
             Ok(Fmi2Status::Ok)
         })
@@ -369,9 +457,14 @@ pub unsafe fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, buffe
 
 /// Read a serialised state of this FMU into `*state` (new when `*state` is NULL, else overwritten).
 pub unsafe fn fmi2DeSerializeFMUstate(c: Fmi2Component, buffer: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status {
+    unsafe { deserialize_fmu_state(c, Call::DeSerializeFmuState, buffer as *const u8, size, state) }
+}
+
+/// `fmi2DeSerializeFMUstate` and `fmi3DeserializeFMUState` (`call`).
+pub(crate) unsafe fn deserialize_fmu_state(c: Fmi2Component, call: Call, buffer: *const u8, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::DeSerializeFmuState, || format!("size={size}"), |inst| {
-            let bytes = slice_in(buffer as *const u8, size, "serializedState[]")?;
+        with_instance(c, call, || format!("size={size}"), |inst| {
+            let bytes = slice_in(buffer, size, "serializedState[]")?;
             let slot = out_param(state, "FMUstate")?;
             let fresh = inst.deserialize_state(bytes)?;
             if slot.is_null() {

@@ -220,7 +220,8 @@ pub unsafe fn with_hot(c: Fmi2Component, describe: impl FnOnce() -> String, mut 
 
 #[cold]
 fn not_an_instance(call: Call) -> Fmi2Status {
-    eprintln!("fmu-glue: {}: the fmi2Component is NULL or not an instance of this FMU", call.name());
+    let handle = if call.is_fmi3() { "fmi3Instance" } else { "fmi2Component" };
+    eprintln!("fmu-glue: {}: the {handle} is NULL or not an instance of this FMU", call.name());
     Fmi2Status::Error
 }
 

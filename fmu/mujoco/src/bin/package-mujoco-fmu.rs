@@ -2,8 +2,8 @@
 //!
 //! ```text
 //! package-mujoco-fmu [--mjcf models/two_link_arm.xml] [--out target/fmu/fosmc_mujoco.fmu] [--plant-compat]
-//!                    [--lib PATH] [--mujoco-dir DIR]
-//! package-mujoco-fmu --controller --mjcf ARM.xml [--nominal NOMINAL.xml] [--out target/fmu/fosmc_arm_controller.fmu]
+//!                    [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR]
+//! package-mujoco-fmu --controller --mjcf ARM.xml [--nominal NOMINAL.xml] [--out target/fmu/fosmc_arm_controller.fmu] [--fmi 2|3]
 //! package-mujoco-fmu --update-readme [README.md]
 //! ```
 //!
@@ -14,11 +14,11 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use fmu_glue::package::find_cdylib;
+use fmu_glue::package::{find_cdylib, Standard};
 use fosmc_mujoco_fmu::package::{package, package_controller, update_readme_file, Inputs, ARM_MJCF};
 
-const USAGE: &str = "usage: package-mujoco-fmu [--mjcf FILE] [--out FILE] [--plant-compat] [--lib PATH] [--mujoco-dir DIR]\n       \
-                     package-mujoco-fmu --controller --mjcf ARM [--nominal NOMINAL] [--out FILE] [--lib PATH] [--mujoco-dir DIR]\n       \
+const USAGE: &str = "usage: package-mujoco-fmu [--mjcf FILE] [--out FILE] [--plant-compat] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR]\n       \
+                     package-mujoco-fmu --controller --mjcf ARM [--nominal NOMINAL] [--out FILE] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR]\n       \
                      package-mujoco-fmu --update-readme [README.md]";
 
 fn run() -> Result<(), String> {
@@ -31,6 +31,7 @@ fn run() -> Result<(), String> {
     let mut nominal = None;
     let mut lib = None;
     let mut mujoco_dir = std::env::var_os("MUJOCO_DYNAMIC_LINK_DIR").map(PathBuf::from);
+    let mut standard = Standard::Fmi2;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         let mut value = |what: &str| args.next().map(PathBuf::from).ok_or_else(|| format!("{arg} needs {what}"));
@@ -42,6 +43,7 @@ fn run() -> Result<(), String> {
             "--lib" => lib = Some(value("a path")?),
             "--mujoco-dir" => mujoco_dir = Some(value("a folder")?),
             "--plant-compat" => plant_compat = true,
+            "--fmi" => standard = Standard::parse(&value("2 or 3")?.to_string_lossy())?,
             "--update-readme" => {
                 let path = args.next().map(PathBuf::from).unwrap_or_else(|| PathBuf::from("README.md"));
                 update_readme_file(&path)?;
@@ -59,18 +61,23 @@ fn run() -> Result<(), String> {
         format!("the FMU library is not next to {}: `cargo build --release -p fosmc-mujoco-fmu --lib`, or pass --lib", exe.display())
     })?;
     let mujoco_dir = mujoco_dir.ok_or("no --mujoco-dir and no MUJOCO_DYNAMIC_LINK_DIR (run through cargo, or `make mujoco-lib`)")?;
-    let inputs = Inputs { library, mujoco_dir };
+    let inputs = Inputs { library, mujoco_dir, standard };
+    // FMI 3.0 archives default to target/fmu/fmi3/, under the FMI 2.0 ones' names.
+    let fmu_dir = match standard {
+        Standard::Fmi2 => target.join("fmu"),
+        Standard::Fmi3 => target.join("fmu").join("fmi3"),
+    };
     let path = if controller {
         if plant_compat {
             return Err("--plant-compat is for the plant FMU, not --controller".into());
         }
-        let out = out.unwrap_or_else(|| target.join("fmu").join("fosmc_arm_controller.fmu"));
+        let out = out.unwrap_or_else(|| fmu_dir.join("fosmc_arm_controller.fmu"));
         package_controller(&mjcf, nominal.as_deref(), &inputs, &out)?
     } else {
         if nominal.is_some() {
             return Err("--nominal needs --controller".into());
         }
-        package(&mjcf, plant_compat, &inputs, &out.unwrap_or_else(|| target.join("fmu").join("fosmc_mujoco.fmu")))?
+        package(&mjcf, plant_compat, &inputs, &out.unwrap_or_else(|| fmu_dir.join("fosmc_mujoco.fmu")))?
     };
     println!("{}", path.display());
     Ok(())

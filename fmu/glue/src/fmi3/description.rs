@@ -1,0 +1,249 @@
+//! The FMI 3.0 `modelDescription.xml` of a variable table: the same variables as FMI 2.0's (names, value
+//! references, units, start values, descriptions, causality, variability, initial), written in FMI 3.0's
+//! form (`instantiationToken`, typed elements `Float64`/`Int32`/`Boolean`/`String`, `ModelStructure` by
+//! value reference), plus the independent variable `time` that FMI 3.0 requires.
+//!
+//! Base types: FMI 2.0's Real is Float64, Integer is Int32 (the same 32-bit values through
+//! `fmi3GetInt32`/`fmi3SetInt32`), Boolean and String are themselves. An Enumeration variable is refused:
+//! FMI 3.0 reads Enumerations as Int64, which the glue does not serve (the tables number items in Integers
+//! instead). No table has structural parameters, so there is no Configuration Mode.
+
+use std::collections::BTreeSet;
+use std::fmt::Write as _;
+
+use crate::description::{guid, is_initial_unknown, log_categories_and_experiment, start_value, unit_definitions, xml_escape};
+use crate::model::Model;
+use crate::variables::{Access, Causality, Variable};
+
+/// Value reference of the independent variable `time` (FMI 3.0 requires exactly one independent variable;
+/// 0, which no table uses, and which fmpy's container also gives its time).
+pub const INDEPENDENT_VR: u32 = 0;
+
+/// The FMI 3.0 element name of a variable's base type.
+pub fn type_name<M>(access: &Access<M>) -> &'static str {
+    match access {
+        Access::Real { .. } => "Float64",
+        Access::Integer { .. } => "Int32",
+        Access::Enumeration { .. } => "Enumeration",
+        Access::Boolean { .. } => "Boolean",
+        Access::String { .. } => "String",
+    }
+}
+
+/// The value references of the variables called `names` in `table`, ascending.
+fn value_references<M>(table: &[Variable<M>], names: &[String]) -> String {
+    let mut found: Vec<u32> = names.iter().filter_map(|n| table.iter().find(|v| v.name == *n)).map(|v| v.vr).collect();
+    found.sort_unstable();
+    found.iter().map(u32::to_string).collect::<Vec<_>>().join(" ")
+}
+
+/// One variable's element.
+fn variable_element<M: Model>(model: &M, v: &Variable<M>) -> String {
+    let ty = type_name(&v.access);
+    let initial = v.initial.map(|i| format!(" initial=\"{}\"", i.name())).unwrap_or_default();
+    let unit = v.unit().map(|u| format!(" unit=\"{u}\"")).unwrap_or_default();
+    let attributes = format!(
+        "name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"{initial}{unit}",
+        xml_escape(&v.name),
+        v.vr,
+        xml_escape(&v.description),
+        v.causality.name(),
+        v.variability.name()
+    );
+    match (start_value(model, v), &v.access) {
+        // A String's start value is an element of its own in FMI 3.0.
+        (Some(start), Access::String { .. }) => format!("    <{ty} {attributes}>\n      <Start value=\"{}\"/>\n    </{ty}>", xml_escape(&start)),
+        (Some(start), _) => format!("    <{ty} {attributes} start=\"{}\"/>", xml_escape(&start)),
+        (None, _) => format!("    <{ty} {attributes}/>"),
+    }
+}
+
+/// The whole FMI 3.0 `modelDescription.xml` of `model` (freshly instantiated: its values are the start
+/// values), or why the table cannot be written in FMI 3.0.
+pub fn model_description<M: Model>(model: &M) -> Result<String, String> {
+    let info = model.info();
+    let vars = model.variables();
+    if let Some(v) = vars.iter().find(|v| matches!(v.access, Access::Enumeration { .. })) {
+        return Err(format!("{}: `{}` is an Enumeration, which the FMI 3.0 FMU does not serve (use an Integer)", info.identifier, v.name));
+    }
+    if let Some(v) = vars.iter().find(|v| v.vr == INDEPENDENT_VR) {
+        return Err(format!("{}: `{}` has value reference {INDEPENDENT_VR}, the FMI 3.0 independent variable `time`'s", info.identifier, v.name));
+    }
+    let mut x = String::new();
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="3.0" modelName="{id}" instantiationToken="{token}" description="{desc}" version="{version}" license="MIT OR Apache-2.0" generationTool="fosmc-fmu {version}" variableNamingConvention="flat">"#,
+        id = info.identifier,
+        token = guid(model),
+        desc = xml_escape(&info.description),
+        version = env!("CARGO_PKG_VERSION"),
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="false" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>"#,
+        info.identifier
+    );
+    // `time` is in seconds: "s" is defined whether or not a variable of the table uses it.
+    let used: BTreeSet<&str> = vars.iter().filter_map(|v| v.unit()).chain(["s"]).collect();
+    x.push_str(&unit_definitions(used));
+    x.push_str(&log_categories_and_experiment(&info));
+
+    let _ = writeln!(x, "  <ModelVariables>");
+    let _ = writeln!(
+        x,
+        "    <Float64 name=\"time\" valueReference=\"{INDEPENDENT_VR}\" description=\"Simulation time\" causality=\"independent\" variability=\"continuous\" unit=\"s\"/>"
+    );
+    for v in vars.iter() {
+        let _ = writeln!(x, "{}", variable_element(model, v));
+    }
+    let _ = writeln!(x, "  </ModelVariables>");
+
+    // As in FMI 2.0: an output depends on the inputs it follows directly (direct feedthrough; none listed:
+    // it depends on no input at the communication point), an initial unknown on the parameters it is
+    // computed from; FMI 3.0 names them by value reference.
+    let _ = writeln!(x, "  <ModelStructure>");
+    for v in vars.iter().filter(|v| v.causality == Causality::Output) {
+        let _ = writeln!(x, "    <Output valueReference=\"{}\" dependencies=\"{}\"/>", v.vr, value_references(&vars, &v.feedthrough));
+    }
+    for v in vars.iter().filter(|v| is_initial_unknown(v)) {
+        let _ = writeln!(x, "    <InitialUnknown valueReference=\"{}\" dependencies=\"{}\"/>", v.vr, value_references(&vars, &v.depends_on));
+    }
+    let _ = writeln!(x, "  </ModelStructure>\n</fmiModelDescription>");
+    Ok(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+    use std::sync::Arc;
+
+    use super::*;
+    use crate::model::{ModelError, ModelInfo};
+    use crate::testing::Counter;
+    use crate::variables::{EnumType, Initial, Variability};
+
+    /// A model of every base type and causality the tables use, around the glue's test model.
+    struct Every(Counter);
+
+    impl Model for Every {
+        type State = Counter;
+        fn instantiate(_: Option<&Path>) -> Result<Self, ModelError> {
+            Ok(Every(Counter::instantiate(None)?))
+        }
+        fn info(&self) -> ModelInfo {
+            ModelInfo { identifier: "every".into(), description: "a & b < c".into(), default_experiment: (0.0, 2.0, 0.5) }
+        }
+        fn variables(&self) -> Arc<[Variable<Self>]> {
+            Arc::from(vec![
+                Variable::parameter(1, "gain", "gain", Access::real(Some("N.m"), |m: &Every| m.0.gain, |m, v| m.0.gain = v)),
+                Variable::parameter(2, "n", "count", Access::integer(|_: &Every| 3, |_, _| {})),
+                Variable::parameter(3, "on", "switch", Access::boolean(|_: &Every| true, |_, _| {})),
+                Variable::input(100, "u", "input", Access::real(Some("rad"), |m: &Every| m.0.u, |m, v| m.0.u = v)),
+                Variable::input(101, "w", "input 2", Access::real(None, |m: &Every| m.0.u, |m, v| m.0.u = v)),
+                Variable::output(200, "y", "sum", Variability::Discrete, Initial::Exact, Access::real_out(Some("rad"), |m: &Every| m.0.y))
+                    .with_feedthrough(&["w", "u"]),
+                Variable::output(201, "z", "state", Variability::Continuous, Initial::Calculated, Access::real_out(None, |m: &Every| m.0.y))
+                    .depending_on(&["gain"]),
+                Variable::calculated(300, "k", "derived", &["n", "gain"], Access::integer_out(|_: &Every| 6)),
+                Variable::constant(400, "version", "\"quoted\"", Access::string(|_: &Every| "1.0 <x>".into())),
+            ])
+        }
+        fn enum_types(&self) -> Vec<&'static EnumType> {
+            Vec::new()
+        }
+        fn initialize(&mut self) -> Result<(), ModelError> {
+            Ok(())
+        }
+        fn time_quantum(&self) -> f64 {
+            self.0.time_quantum()
+        }
+        fn elapsed(&self) -> f64 {
+            self.0.elapsed()
+        }
+        fn do_step(&mut self, h: f64, events: &mut Vec<String>) -> Result<(), ModelError> {
+            self.0.do_step(h, events)
+        }
+        fn save(&self) -> Counter {
+            self.0.clone()
+        }
+        fn restore(&mut self, state: &Counter) -> Result<(), ModelError> {
+            self.0 = state.clone();
+            Ok(())
+        }
+    }
+
+    fn xml() -> String {
+        model_description(&Every::instantiate(None).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn header_and_capabilities() {
+        let x = xml();
+        let token = guid(&Every::instantiate(None).unwrap());
+        assert!(x.contains(&format!(r#"fmiVersion="3.0" modelName="every" instantiationToken="{token}" description="a &amp; b &lt; c""#)), "{x}");
+        assert!(!x.contains("guid="), "FMI 3.0 has no guid attribute");
+        for flag in [r#"canGetAndSetFMUState="true""#, r#"canSerializeFMUState="true""#, r#"hasEventMode="false""#, r#"mightReturnEarlyFromDoStep="false""#] {
+            assert!(x.contains(flag), "{flag}");
+        }
+        assert!(x.contains(r#"<DefaultExperiment startTime="0.0" stopTime="2.0" stepSize="0.5"/>"#));
+        assert!(x.contains(r#"<Category name="logCalls""#));
+    }
+
+    /// The same attributes as the FMI 2.0 XML, in FMI 3.0's typed elements; time first.
+    #[test]
+    fn variables_in_fmi3_form() {
+        let x = xml();
+        let lines: Vec<&str> = x.lines().map(str::trim).collect();
+        let find = |prefix: &str| *lines.iter().find(|l| l.starts_with(prefix)).unwrap_or_else(|| panic!("no {prefix} in\n{x}"));
+        assert_eq!(
+            find(r#"<Float64 name="time""#),
+            r#"<Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>"#
+        );
+        assert_eq!(
+            find(r#"<Float64 name="gain""#),
+            r#"<Float64 name="gain" valueReference="1" description="gain" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="1.0"/>"#
+        );
+        assert_eq!(find(r#"<Int32 name="n""#), r#"<Int32 name="n" valueReference="2" description="count" causality="parameter" variability="fixed" initial="exact" start="3"/>"#);
+        assert_eq!(
+            find(r#"<Boolean name="on""#),
+            r#"<Boolean name="on" valueReference="3" description="switch" causality="parameter" variability="fixed" initial="exact" start="true"/>"#
+        );
+        assert_eq!(find(r#"<Float64 name="u""#), r#"<Float64 name="u" valueReference="100" description="input" causality="input" variability="continuous" unit="rad" start="0.0"/>"#);
+        assert_eq!(
+            find(r#"<Float64 name="z""#),
+            r#"<Float64 name="z" valueReference="201" description="state" causality="output" variability="continuous" initial="calculated"/>"#,
+            "calculated: no start value"
+        );
+        assert_eq!(
+            find(r#"<String name="version""#),
+            r#"<String name="version" valueReference="400" description="&quot;quoted&quot;" causality="local" variability="constant" initial="exact">"#
+        );
+        assert!(x.contains("<Start value=\"1.0 &lt;x&gt;\"/>\n    </String>"), "a String's start is an element");
+        let time = lines.iter().position(|l| l.contains(r#"name="time""#)).unwrap();
+        assert!(lines.iter().position(|l| l.contains(r#"name="gain""#)).unwrap() > time);
+        // Units: the table's, and s for time.
+        assert!(x.contains(r#"<Unit name="s">"#) && x.contains(r#"<Unit name="N.m">"#) && x.contains(r#"<Unit name="rad">"#));
+    }
+
+    /// Outputs and initial unknowns by value reference: direct feedthrough and initial dependencies as in
+    /// FMI 2.0 (which writes indices), sorted.
+    #[test]
+    fn model_structure_by_value_reference() {
+        let x = xml();
+        let structure = &x[x.find("<ModelStructure>").unwrap()..];
+        assert_eq!(
+            structure,
+            "<ModelStructure>\n    <Output valueReference=\"200\" dependencies=\"100 101\"/>\n    <Output valueReference=\"201\" dependencies=\"\"/>\n    \
+             <InitialUnknown valueReference=\"201\" dependencies=\"1\"/>\n    <InitialUnknown valueReference=\"300\" dependencies=\"1 2\"/>\n  \
+             </ModelStructure>\n</fmiModelDescription>\n"
+        );
+    }
+
+    #[test]
+    fn the_test_model_has_one_independent_variable_and_no_clash() {
+        let x = model_description(&Counter::instantiate(None).unwrap()).unwrap();
+        assert_eq!(x.matches("causality=\"independent\"").count(), 1);
+        assert_eq!(x.matches("valueReference=\"0\"").count(), 1);
+    }
+}

@@ -1,0 +1,623 @@
+//! The FMI 3.0 Co-Simulation functions, named as the standard names them; [`crate::export_fmi3!`] makes
+//! them a cdylib's unprefixed `extern "C"` symbols beside the `fmi2*` ones. Each converts its C arguments
+//! (what differs from FMI 2.0: one-byte Booleans, `nValues`, `fmi3DoStep`'s out-parameters, a resource
+//! path instead of a URI, the logger) and calls the same guarded path as its FMI 2.0 twin
+//! ([`crate::ffi::guard`], the instance through [`crate::component::DynInstance`]), most through the
+//! shared bodies of [`crate::ffi::exports`] with its own [`Call`]. Every function of `fmi3Functions.h` is
+//! here: those of interfaces and features this FMU does not have (Model Exchange, Scheduled Execution,
+//! Event Mode, clocks, structural parameters, derivatives) check the instance and return `fmi3Error` with
+//! the reason logged, as the capability flags announce.
+#![allow(clippy::missing_safety_doc)] // every function: arguments as the FMI 3.0 standard specifies them
+#![allow(non_snake_case)] // the FMI names
+#![allow(clippy::too_many_arguments)] // the FMI signatures
+
+use std::ffi::c_char;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
+
+use super::description::INDEPENDENT_VR;
+use super::types::*;
+use crate::component::{instantiate, Hot, Served};
+use crate::ffi::exports::{self as two, hand_out, scalars};
+use crate::ffi::guard::{slice_in, slice_out, string_arg, with_hot, with_instance};
+use crate::instance::FmuError;
+use crate::logging::{Category, Logger};
+use crate::state_machine::Call;
+use crate::ffi::types::{Fmi2Status, Fmi2String};
+
+/// A call refused with `reason`, after the instance and the state machine were checked (the functions
+/// this FMU does not provide).
+unsafe fn not_provided(instance: Fmi3Instance, call: Call, reason: &'static str) -> Fmi3Status {
+    unsafe { with_instance(instance, call, String::new, |_| Err(FmuError::refused(format!("not provided by this FMU: {reason}")))) }.into()
+}
+
+/// A get or set of a base type no variable of this FMU has (`Float32`, `Int8`, ..., `Binary`, `Clock`):
+/// the arguments are checked, then none of the value references can be of that type.
+unsafe fn no_variable_of_type<T>(
+    instance: Fmi3Instance,
+    call: Call,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    values: *const T,
+    n_values: usize,
+    type_name: &'static str,
+) -> Fmi3Status {
+    unsafe {
+        with_instance(instance, call, || format!("nValueReferences={nvr}"), |inst| {
+            let vrs = slice_in(vr, nvr, "valueReferences[]")?;
+            slice_in(values, n_values, "values[]")?;
+            scalars(nvr, n_values)?;
+            inst.refuse_type(vrs, type_name).map(|()| Fmi2Status::Ok)
+        })
+    }
+    .into()
+}
+
+/// `"3.0"`.
+pub fn fmi3GetVersion() -> *const c_char {
+    c"3.0".as_ptr()
+}
+
+/// The resources folder `resourcePath` names: an absolute path (FMI 3.0 passes a file path with a trailing
+/// separator, not FMI 2.0's URI).
+pub fn resource_path(path: &str) -> Result<PathBuf, String> {
+    let folder = PathBuf::from(path);
+    if folder.is_absolute() {
+        Ok(folder)
+    } else {
+        Err(format!("resourcePath `{path}` is not an absolute path (FMI 3.0 passes the resources folder as a file path)"))
+    }
+}
+
+/// Create a Co-Simulation instance of whichever `served` model has the instantiation token `token` (the
+/// GUID of its variable table, as in FMI 2.0). NULL, with the reason logged, for a NULL or empty instance
+/// name, a NULL token or one of no model served, `eventModeUsed` (this FMU has no Event Mode), required
+/// intermediate variables (no intermediate update), a resource path that is not absolute, or a model that
+/// cannot be built from its resources. A NULL resource path and a NULL logger are accepted; the FMU never
+/// returns early, so `earlyReturnAllowed` changes nothing.
+pub unsafe fn fmi3InstantiateCoSimulation(
+    served: &[Served],
+    instance_name: Fmi3String,
+    instantiation_token: Fmi3String,
+    resource_path_arg: Fmi3String,
+    _visible: Fmi3Boolean,
+    logging_on: Fmi3Boolean,
+    event_mode_used: Fmi3Boolean,
+    _early_return_allowed: Fmi3Boolean,
+    required_intermediate_variables: *const Fmi3ValueReference,
+    n_required_intermediate_variables: usize,
+    instance_environment: Fmi3InstanceEnvironment,
+    log_message: Fmi3LogMessageCallback,
+    _intermediate_update: Fmi3IntermediateUpdateCallback,
+) -> Fmi3Instance {
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: the host passes NUL-terminated strings or NULL.
+        let (name, token, resources) = unsafe { (string_arg(instance_name), string_arg(instantiation_token), string_arg(resource_path_arg)) };
+        let logger = Logger::new_fmi3(log_message, instance_environment, name.as_deref().unwrap_or("(NULL)"), logging_on != FMI3_FALSE);
+        let fail = |message: &str| {
+            logger.log(Fmi2Status::Error, Category::Error, &format!("fmi3InstantiateCoSimulation: {message}"));
+            logger.flush();
+            std::ptr::null_mut()
+        };
+        if name.as_deref().is_none_or(str::is_empty) {
+            return fail("instanceName is NULL or empty");
+        }
+        let Some(token) = token else { return fail("instantiationToken is NULL") };
+        if event_mode_used != FMI3_FALSE {
+            return fail("eventModeUsed = true: this FMU has no Event Mode (hasEventMode = false)");
+        }
+        if n_required_intermediate_variables > 0 {
+            let _ = required_intermediate_variables;
+            return fail(&format!(
+                "{n_required_intermediate_variables} requiredIntermediateVariables: this FMU has no intermediate update \
+                 (providesIntermediateUpdate = false)"
+            ));
+        }
+        let folder = match resources.as_deref().map(resource_path).transpose() {
+            Ok(folder) => folder,
+            Err(message) => return fail(&message),
+        };
+        let instance = instantiate(served, &token, folder.as_deref(), &logger);
+        hand_out(instance, &logger, &mut || {
+            format!(
+                "fmi3InstantiateCoSimulation(instanceName={}, instantiationToken={token}, resourcePath={})",
+                name.clone().unwrap_or_default(),
+                resources.as_deref().unwrap_or("NULL")
+            )
+        })
+    }));
+    outcome.unwrap_or_else(|payload| {
+        eprintln!("fmu-glue: fmi3InstantiateCoSimulation: internal error (panic): {}", crate::ffi::guard::panic_message(payload.as_ref()));
+        std::ptr::null_mut()
+    })
+}
+
+/// NULL: this FMU is Co-Simulation only; the reason goes to `log_message` (if given).
+fn refuse_interface(function: &str, instance_name: Fmi3String, environment: Fmi3InstanceEnvironment, log_message: Fmi3LogMessageCallback) -> Fmi3Instance {
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: the host passes a NUL-terminated string or NULL.
+        let name = unsafe { string_arg(instance_name) };
+        let logger = Logger::new_fmi3(log_message, environment, name.as_deref().unwrap_or("(NULL)"), false);
+        logger.log(Fmi2Status::Error, Category::Error, &format!("{function}: this FMU implements Co-Simulation only (fmi3InstantiateCoSimulation)"));
+        logger.flush();
+    }));
+    if outcome.is_err() {
+        eprintln!("fmu-glue: {function}: internal error (panic)");
+    }
+    std::ptr::null_mut()
+}
+
+/// Not provided: NULL (Co-Simulation only).
+pub unsafe fn fmi3InstantiateModelExchange(
+    instance_name: Fmi3String,
+    _instantiation_token: Fmi3String,
+    _resource_path: Fmi3String,
+    _visible: Fmi3Boolean,
+    _logging_on: Fmi3Boolean,
+    instance_environment: Fmi3InstanceEnvironment,
+    log_message: Fmi3LogMessageCallback,
+) -> Fmi3Instance {
+    refuse_interface("fmi3InstantiateModelExchange", instance_name, instance_environment, log_message)
+}
+
+/// Not provided: NULL (Co-Simulation only).
+pub unsafe fn fmi3InstantiateScheduledExecution(
+    instance_name: Fmi3String,
+    _instantiation_token: Fmi3String,
+    _resource_path: Fmi3String,
+    _visible: Fmi3Boolean,
+    _logging_on: Fmi3Boolean,
+    instance_environment: Fmi3InstanceEnvironment,
+    log_message: Fmi3LogMessageCallback,
+    _clock_update: Fmi3ClockUpdateCallback,
+    _lock_preemption: Fmi3PreemptionCallback,
+    _unlock_preemption: Fmi3PreemptionCallback,
+) -> Fmi3Instance {
+    refuse_interface("fmi3InstantiateScheduledExecution", instance_name, instance_environment, log_message)
+}
+
+/// Free an instance (NULL is ignored).
+pub unsafe fn fmi3FreeInstance(instance: Fmi3Instance) {
+    unsafe { two::free_instance(instance, Call::Fmi3FreeInstance) }
+}
+
+/// Switch debug logging, for all categories (`nCategories = 0`) or the named ones.
+pub unsafe fn fmi3SetDebugLogging(instance: Fmi3Instance, logging_on: Fmi3Boolean, n_categories: usize, categories: *const Fmi3String) -> Fmi3Status {
+    unsafe { two::set_debug_logging(instance, Call::Fmi3SetDebugLogging, logging_on != FMI3_FALSE, n_categories, categories) }.into()
+}
+
+/// FMI 2.0's `fmi2SetupExperiment` and `fmi2EnterInitializationMode` in one: the start time and, when
+/// defined, the stop time (stepping past it is an error); the tolerance is not used by a fixed-step FMU.
+pub unsafe fn fmi3EnterInitializationMode(
+    instance: Fmi3Instance,
+    tolerance_defined: Fmi3Boolean,
+    tolerance: Fmi3Float64,
+    start_time: Fmi3Float64,
+    stop_time_defined: Fmi3Boolean,
+    stop_time: Fmi3Float64,
+) -> Fmi3Status {
+    let stop = (stop_time_defined != FMI3_FALSE).then_some(stop_time);
+    unsafe {
+        with_instance(
+            instance,
+            Call::Fmi3EnterInitializationMode,
+            || format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}"),
+            |inst| {
+                inst.setup_experiment(start_time, stop)?;
+                inst.enter_initialization_mode().map(|()| Fmi2Status::Ok)
+            },
+        )
+    }
+    .into()
+}
+
+/// Check every parameter and build the model; Step Mode follows (no Event Mode).
+pub unsafe fn fmi3ExitInitializationMode(instance: Fmi3Instance) -> Fmi3Status {
+    unsafe { with_instance(instance, Call::Fmi3ExitInitializationMode, String::new, |inst| inst.exit_initialization_mode().map(|()| Fmi2Status::Ok)) }.into()
+}
+
+/// Not provided (`hasEventMode="false"`).
+pub unsafe fn fmi3EnterEventMode(instance: Fmi3Instance) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3EnterEventMode, "this FMU has no Event Mode (hasEventMode = false)") }
+}
+
+/// Terminate the simulation run.
+pub unsafe fn fmi3Terminate(instance: Fmi3Instance) -> Fmi3Status {
+    unsafe { with_instance(instance, Call::Fmi3Terminate, String::new, |inst| inst.terminate().map(|()| Fmi2Status::Ok)) }.into()
+}
+
+/// Back to Instantiated with the start values.
+pub unsafe fn fmi3Reset(instance: Fmi3Instance) -> Fmi3Status {
+    unsafe { with_instance(instance, Call::Fmi3Reset, String::new, |inst| inst.reset().map(|()| Fmi2Status::Ok)) }.into()
+}
+
+/// `fmi3GetFloat64` with the independent variable `time` among the value references (out of the hot
+/// path: its value is the instance's time, which the variable table does not hold).
+#[cold]
+unsafe fn get_float64_with_time(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Float64) -> Fmi3Status {
+    unsafe {
+        with_instance(instance, Call::Fmi3GetFloat64, || format!("nValueReferences={nvr}"), |inst| {
+            let (vrs, out) = (slice_in(vr, nvr, "valueReferences[]")?, slice_out(values, nvr, "values[]")?);
+            for (vr, value) in vrs.iter().zip(out) {
+                if *vr == INDEPENDENT_VR {
+                    *value = inst.time();
+                } else {
+                    inst.get_real(std::slice::from_ref(vr), std::slice::from_mut(value))?;
+                }
+            }
+            Ok(Fmi2Status::Ok)
+        })
+    }
+    .into()
+}
+
+/// Read Float64 variables (FMI 2.0's Reals), and the independent variable `time`.
+#[inline]
+pub unsafe fn fmi3GetFloat64(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Float64, n_values: usize) -> Fmi3Status {
+    unsafe {
+        let args = slice_in(vr, nvr, "valueReferences[]").and_then(|vrs| {
+            scalars(nvr, n_values)?;
+            Ok((vrs, slice_out(values, nvr, "values[]")?))
+        });
+        if matches!(&args, Ok((vrs, _)) if vrs.contains(&INDEPENDENT_VR)) {
+            return get_float64_with_time(instance, vr, nvr, values);
+        }
+        with_hot(instance, || format!("nValueReferences={nvr}"), Hot::GetFloat64(args)).into()
+    }
+}
+
+/// Read Int32 variables (FMI 2.0's Integers).
+#[inline]
+pub unsafe fn fmi3GetInt32(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Int32, n_values: usize) -> Fmi3Status {
+    unsafe {
+        let args = slice_in(vr, nvr, "valueReferences[]").and_then(|vrs| {
+            scalars(nvr, n_values)?;
+            Ok((vrs, slice_out(values, nvr, "values[]")?))
+        });
+        with_hot(instance, || format!("nValueReferences={nvr}"), Hot::GetInt32(args)).into()
+    }
+}
+
+/// Read Boolean variables.
+pub unsafe fn fmi3GetBoolean(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Boolean, n_values: usize) -> Fmi3Status {
+    unsafe { two::get_boolean(instance, Call::Fmi3GetBoolean, vr, nvr, values, n_values, u8::from) }.into()
+}
+
+/// Read String variables (valid until the next `fmi3GetString` on this instance).
+pub unsafe fn fmi3GetString(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3String, n_values: usize) -> Fmi3Status {
+    unsafe { two::get_string(instance, Call::Fmi3GetString, vr, nvr, values as *mut Fmi2String, n_values) }.into()
+}
+
+/// The error of a set of the independent variable `time` (out of the hot path).
+#[cold]
+unsafe fn set_time(instance: Fmi3Instance, call: Call) -> Fmi3Status {
+    unsafe {
+        with_instance(instance, call, String::new, |_| {
+            Err(FmuError::error(format!("value reference {INDEPENDENT_VR} is the independent variable `time`: it cannot be set")))
+        })
+    }
+    .into()
+}
+
+/// Write Float64 parameters or inputs (all must be finite).
+#[inline]
+pub unsafe fn fmi3SetFloat64(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Float64, n_values: usize) -> Fmi3Status {
+    unsafe {
+        let args = slice_in(vr, nvr, "valueReferences[]").and_then(|vrs| {
+            scalars(nvr, n_values)?;
+            Ok((vrs, slice_in(values, nvr, "values[]")?))
+        });
+        if matches!(&args, Ok((vrs, _)) if vrs.contains(&INDEPENDENT_VR)) {
+            return set_time(instance, Call::Fmi3SetFloat64);
+        }
+        with_hot(instance, || format!("nValueReferences={nvr}"), Hot::SetFloat64(args)).into()
+    }
+}
+
+/// Write Int32 parameters.
+#[inline]
+pub unsafe fn fmi3SetInt32(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Int32, n_values: usize) -> Fmi3Status {
+    unsafe {
+        let args = slice_in(vr, nvr, "valueReferences[]").and_then(|vrs| {
+            scalars(nvr, n_values)?;
+            Ok((vrs, slice_in(values, nvr, "values[]")?))
+        });
+        with_hot(instance, || format!("nValueReferences={nvr}"), Hot::SetInt32(args)).into()
+    }
+}
+
+/// Write Boolean parameters (any byte but 0 is true).
+pub unsafe fn fmi3SetBoolean(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Boolean, n_values: usize) -> Fmi3Status {
+    unsafe { two::set_boolean(instance, Call::Fmi3SetBoolean, vr, nvr, values, n_values, |v| v != FMI3_FALSE) }.into()
+}
+
+/// Write String variables (none is settable: reports why).
+pub unsafe fn fmi3SetString(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3String, n_values: usize) -> Fmi3Status {
+    unsafe { two::set_string(instance, Call::Fmi3SetString, vr, nvr, values as *const Fmi2String, n_values) }.into()
+}
+
+/// The getters and setters of the base types no variable of these FMUs has: each checks its arguments
+/// and refuses any value reference (unknown, or of another type).
+macro_rules! no_variables_of {
+    ($($get:ident $set:ident $call_get:ident $call_set:ident $ty:ty, $name:literal;)+) => {$(
+        #[doc = concat!("No variable is of type ", $name, ": any value reference is refused.")]
+        pub unsafe fn $get(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut $ty, n_values: usize) -> Fmi3Status {
+            unsafe { no_variable_of_type(instance, Call::$call_get, vr, nvr, values as *const $ty, n_values, $name) }
+        }
+
+        #[doc = concat!("No variable is of type ", $name, ": any value reference is refused.")]
+        pub unsafe fn $set(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const $ty, n_values: usize) -> Fmi3Status {
+            unsafe { no_variable_of_type(instance, Call::$call_set, vr, nvr, values, n_values, $name) }
+        }
+    )+};
+}
+
+no_variables_of! {
+    fmi3GetFloat32 fmi3SetFloat32 Fmi3GetFloat32 Fmi3SetFloat32 f32, "Float32";
+    fmi3GetInt8 fmi3SetInt8 Fmi3GetInt8 Fmi3SetInt8 i8, "Int8";
+    fmi3GetUInt8 fmi3SetUInt8 Fmi3GetUInt8 Fmi3SetUInt8 u8, "UInt8";
+    fmi3GetInt16 fmi3SetInt16 Fmi3GetInt16 Fmi3SetInt16 i16, "Int16";
+    fmi3GetUInt16 fmi3SetUInt16 Fmi3GetUInt16 Fmi3SetUInt16 u16, "UInt16";
+    fmi3GetUInt32 fmi3SetUInt32 Fmi3GetUInt32 Fmi3SetUInt32 u32, "UInt32";
+    fmi3GetInt64 fmi3SetInt64 Fmi3GetInt64 Fmi3SetInt64 i64, "Int64";
+    fmi3GetUInt64 fmi3SetUInt64 Fmi3GetUInt64 Fmi3SetUInt64 u64, "UInt64";
+}
+
+/// No variable is of type Binary: any value reference is refused.
+pub unsafe fn fmi3GetBinary(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, value_sizes: *mut usize, values: *mut Fmi3Binary, n_values: usize) -> Fmi3Status {
+    let _ = value_sizes;
+    unsafe { no_variable_of_type(instance, Call::Fmi3GetBinary, vr, nvr, values as *const Fmi3Binary, n_values, "Binary") }
+}
+
+/// No variable is of type Binary: any value reference is refused.
+pub unsafe fn fmi3SetBinary(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, value_sizes: *const usize, values: *const Fmi3Binary, n_values: usize) -> Fmi3Status {
+    let _ = value_sizes;
+    unsafe { no_variable_of_type(instance, Call::Fmi3SetBinary, vr, nvr, values, n_values, "Binary") }
+}
+
+/// No clocks: any value reference is refused.
+pub unsafe fn fmi3GetClock(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Clock) -> Fmi3Status {
+    unsafe { no_variable_of_type(instance, Call::Fmi3GetClock, vr, nvr, values as *const Fmi3Clock, nvr, "Clock") }
+}
+
+/// No clocks: any value reference is refused.
+pub unsafe fn fmi3SetClock(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Clock) -> Fmi3Status {
+    unsafe { no_variable_of_type(instance, Call::Fmi3SetClock, vr, nvr, values, nvr, "Clock") }
+}
+
+/// Not provided (`providesPerElementDependencies="false"`: the dependencies are in `ModelStructure`).
+pub unsafe fn fmi3GetNumberOfVariableDependencies(instance: Fmi3Instance, _vr: Fmi3ValueReference, _n: *mut usize) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3GetNumberOfVariableDependencies, "providesPerElementDependencies = false (see ModelStructure)") }
+}
+
+/// Not provided (`providesPerElementDependencies="false"`).
+pub unsafe fn fmi3GetVariableDependencies(
+    instance: Fmi3Instance,
+    _dependent: Fmi3ValueReference,
+    _element_indices_of_dependent: *mut usize,
+    _independents: *mut Fmi3ValueReference,
+    _element_indices_of_independents: *mut usize,
+    _dependency_kinds: *mut Fmi3DependencyKind,
+    _n_dependencies: usize,
+) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3GetVariableDependencies, "providesPerElementDependencies = false (see ModelStructure)") }
+}
+
+/// Save the whole state into `*state` (a new state when `*state` is NULL, else overwrite it).
+pub unsafe fn fmi3GetFMUState(instance: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status {
+    unsafe { two::get_fmu_state(instance, Call::Fmi3GetFmuState, state) }.into()
+}
+
+/// Restore a state saved by `fmi3GetFMUState` or `fmi3DeserializeFMUState` of the same FMU.
+pub unsafe fn fmi3SetFMUState(instance: Fmi3Instance, state: Fmi3FmuState) -> Fmi3Status {
+    unsafe { two::set_fmu_state(instance, Call::Fmi3SetFmuState, state) }.into()
+}
+
+/// Free a saved state and set `*state` to NULL (a NULL `*state` is a no-op).
+pub unsafe fn fmi3FreeFMUState(instance: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status {
+    unsafe { two::free_fmu_state(instance, Call::Fmi3FreeFmuState, state) }.into()
+}
+
+/// Size in bytes of the serialised state.
+pub unsafe fn fmi3SerializedFMUStateSize(instance: Fmi3Instance, state: Fmi3FmuState, size: *mut usize) -> Fmi3Status {
+    unsafe { two::serialized_fmu_state_size(instance, Call::Fmi3SerializedFmuStateSize, state, size) }.into()
+}
+
+/// Write the serialised state into `serialized_state` of `size` bytes (at least `fmi3SerializedFMUStateSize`).
+pub unsafe fn fmi3SerializeFMUState(instance: Fmi3Instance, state: Fmi3FmuState, serialized_state: *mut Fmi3Byte, size: usize) -> Fmi3Status {
+    unsafe { two::serialize_fmu_state(instance, Call::Fmi3SerializeFmuState, state, serialized_state, size) }.into()
+}
+
+/// Read a serialised state of this FMU into `*state` (new when `*state` is NULL, else overwritten). The
+/// bytes are the FMI 2.0 FMU's: a state serialised by one is read by the other.
+pub unsafe fn fmi3DeserializeFMUState(instance: Fmi3Instance, serialized_state: *const Fmi3Byte, size: usize, state: *mut Fmi3FmuState) -> Fmi3Status {
+    unsafe { two::deserialize_fmu_state(instance, Call::Fmi3DeserializeFmuState, serialized_state, size, state) }.into()
+}
+
+/// Not provided (`providesDirectionalDerivatives="false"`).
+pub unsafe fn fmi3GetDirectionalDerivative(
+    instance: Fmi3Instance,
+    _unknowns: *const Fmi3ValueReference,
+    _n_unknowns: usize,
+    _knowns: *const Fmi3ValueReference,
+    _n_knowns: usize,
+    _seed: *const Fmi3Float64,
+    _n_seed: usize,
+    _sensitivity: *mut Fmi3Float64,
+    _n_sensitivity: usize,
+) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3GetDirectionalDerivative, "providesDirectionalDerivatives = false") }
+}
+
+/// Not provided (`providesAdjointDerivatives="false"`).
+pub unsafe fn fmi3GetAdjointDerivative(
+    instance: Fmi3Instance,
+    _unknowns: *const Fmi3ValueReference,
+    _n_unknowns: usize,
+    _knowns: *const Fmi3ValueReference,
+    _n_knowns: usize,
+    _seed: *const Fmi3Float64,
+    _n_seed: usize,
+    _sensitivity: *mut Fmi3Float64,
+    _n_sensitivity: usize,
+) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3GetAdjointDerivative, "providesAdjointDerivatives = false") }
+}
+
+/// Not provided: the variable tables have no structural parameters, so there is no Configuration Mode.
+pub unsafe fn fmi3EnterConfigurationMode(instance: Fmi3Instance) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3EnterConfigurationMode, "no structural parameters, so no Configuration Mode (set parameters in Instantiated or Initialization Mode)") }
+}
+
+/// Not provided: never in Configuration Mode.
+pub unsafe fn fmi3ExitConfigurationMode(instance: Fmi3Instance) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3ExitConfigurationMode, "no structural parameters, so no Configuration Mode") }
+}
+
+/// Refused: no clocks.
+pub unsafe fn fmi3GetIntervalDecimal(instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _intervals: *mut Fmi3Float64, _qualifiers: *mut Fmi3IntervalQualifier) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3GetIntervalDecimal, "no clocks") }
+}
+
+/// Refused: no clocks.
+pub unsafe fn fmi3GetIntervalFraction(
+    instance: Fmi3Instance,
+    _vr: *const Fmi3ValueReference,
+    _nvr: usize,
+    _counters: *mut u64,
+    _resolutions: *mut u64,
+    _qualifiers: *mut Fmi3IntervalQualifier,
+) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3GetIntervalFraction, "no clocks") }
+}
+
+/// Refused: no clocks.
+pub unsafe fn fmi3GetShiftDecimal(instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _shifts: *mut Fmi3Float64) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3GetShiftDecimal, "no clocks") }
+}
+
+/// Refused: no clocks.
+pub unsafe fn fmi3GetShiftFraction(instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _counters: *mut u64, _resolutions: *mut u64) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3GetShiftFraction, "no clocks") }
+}
+
+/// Refused: no clocks.
+pub unsafe fn fmi3SetIntervalDecimal(instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _intervals: *const Fmi3Float64) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3SetIntervalDecimal, "no clocks") }
+}
+
+/// Refused: no clocks.
+pub unsafe fn fmi3SetIntervalFraction(instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _counters: *const u64, _resolutions: *const u64) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3SetIntervalFraction, "no clocks") }
+}
+
+/// Refused: no clocks.
+pub unsafe fn fmi3SetShiftDecimal(instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _shifts: *const Fmi3Float64) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3SetShiftDecimal, "no clocks") }
+}
+
+/// Refused: no clocks.
+pub unsafe fn fmi3SetShiftFraction(instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _counters: *const u64, _resolutions: *const u64) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3SetShiftFraction, "no clocks") }
+}
+
+/// Not provided (`providesEvaluateDiscreteStates="false"`).
+pub unsafe fn fmi3EvaluateDiscreteStates(instance: Fmi3Instance) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3EvaluateDiscreteStates, "providesEvaluateDiscreteStates = false") }
+}
+
+/// Not provided: no Event Mode.
+pub unsafe fn fmi3UpdateDiscreteStates(
+    instance: Fmi3Instance,
+    _discrete_states_need_update: *mut Fmi3Boolean,
+    _terminate_simulation: *mut Fmi3Boolean,
+    _nominals_of_continuous_states_changed: *mut Fmi3Boolean,
+    _values_of_continuous_states_changed: *mut Fmi3Boolean,
+    _next_event_time_defined: *mut Fmi3Boolean,
+    _next_event_time: *mut Fmi3Float64,
+) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3UpdateDiscreteStates, "this FMU has no Event Mode (hasEventMode = false)") }
+}
+
+/// The Model Exchange functions, refused: this is a Co-Simulation FMU.
+macro_rules! model_exchange_only {
+    ($($name:ident $call:ident ($($arg:ident: $ty:ty),*);)+) => {$(
+        /// Model Exchange only: refused (a Co-Simulation instance).
+        pub unsafe fn $name(instance: Fmi3Instance, $($arg: $ty),*) -> Fmi3Status {
+            $(let _ = $arg;)*
+            unsafe { not_provided(instance, Call::$call, "a Model Exchange function (this FMU is Co-Simulation only)") }
+        }
+    )+};
+}
+
+model_exchange_only! {
+    fmi3EnterContinuousTimeMode Fmi3EnterContinuousTimeMode ();
+    fmi3CompletedIntegratorStep Fmi3CompletedIntegratorStep (no_set_fmu_state_prior: Fmi3Boolean, enter_event_mode: *mut Fmi3Boolean, terminate_simulation: *mut Fmi3Boolean);
+    fmi3SetTime Fmi3SetTime (time: Fmi3Float64);
+    fmi3SetContinuousStates Fmi3SetContinuousStates (states: *const Fmi3Float64, n: usize);
+    fmi3GetContinuousStateDerivatives Fmi3GetContinuousStateDerivatives (derivatives: *mut Fmi3Float64, n: usize);
+    fmi3GetEventIndicators Fmi3GetEventIndicators (indicators: *mut Fmi3Float64, n: usize);
+    fmi3GetContinuousStates Fmi3GetContinuousStates (states: *mut Fmi3Float64, n: usize);
+    fmi3GetNominalsOfContinuousStates Fmi3GetNominalsOfContinuousStates (nominals: *mut Fmi3Float64, n: usize);
+    fmi3GetNumberOfEventIndicators Fmi3GetNumberOfEventIndicators (n: *mut usize);
+    fmi3GetNumberOfContinuousStates Fmi3GetNumberOfContinuousStates (n: *mut usize);
+}
+
+/// Not provided: Step Mode follows `fmi3ExitInitializationMode` directly (no Event Mode).
+pub unsafe fn fmi3EnterStepMode(instance: Fmi3Instance) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3EnterStepMode, "this FMU has no Event Mode: fmi3ExitInitializationMode enters Step Mode") }
+}
+
+/// Not provided (`maxOutputDerivativeOrder="0"`).
+pub unsafe fn fmi3GetOutputDerivatives(
+    instance: Fmi3Instance,
+    _vr: *const Fmi3ValueReference,
+    _nvr: usize,
+    _orders: *const Fmi3Int32,
+    _values: *mut Fmi3Float64,
+    _n_values: usize,
+) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3GetOutputDerivatives, "maxOutputDerivativeOrder = 0") }
+}
+
+/// The error of an `fmi3DoStep` given a NULL out-parameter (out of the hot path).
+#[cold]
+unsafe fn do_step_null_argument(instance: Fmi3Instance, which: &'static str) -> Fmi3Status {
+    unsafe { with_instance(instance, Call::Fmi3DoStep, String::new, |_| Err(FmuError::refused(format!("argument {which} is NULL")))) }.into()
+}
+
+/// One communication step from `t` over `h`, checked as `fmi2DoStep` (the same step, through the same
+/// path): no event handling, no termination request and never an early return, so `lastSuccessfulTime` is
+/// `t + h` (the FMU's time after the step).
+#[inline]
+pub unsafe fn fmi3DoStep(
+    instance: Fmi3Instance,
+    current_communication_point: Fmi3Float64,
+    communication_step_size: Fmi3Float64,
+    _no_set_fmu_state_prior_to_current_point: Fmi3Boolean,
+    event_handling_needed: *mut Fmi3Boolean,
+    terminate_simulation: *mut Fmi3Boolean,
+    early_return: *mut Fmi3Boolean,
+    last_successful_time: *mut Fmi3Float64,
+) -> Fmi3Status {
+    let (t, h) = (current_communication_point, communication_step_size);
+    // SAFETY: non-NULL out-parameters are valid for writes (the standard's contract); NULL is refused.
+    let outs = unsafe { (event_handling_needed.as_mut(), terminate_simulation.as_mut(), early_return.as_mut(), last_successful_time.as_mut()) };
+    let (Some(event), Some(terminate), Some(early), Some(reached)) = outs else {
+        let which = [
+            (event_handling_needed.is_null(), "eventHandlingNeeded"),
+            (terminate_simulation.is_null(), "terminateSimulation"),
+            (early_return.is_null(), "earlyReturn"),
+            (last_successful_time.is_null(), "lastSuccessfulTime"),
+        ];
+        let name = which.iter().find(|(null, _)| *null).map_or("?", |(_, n)| n);
+        return unsafe { do_step_null_argument(instance, name) };
+    };
+    (*event, *terminate, *early) = (FMI3_FALSE, FMI3_FALSE, FMI3_FALSE);
+    unsafe { with_hot(instance, || format!("currentCommunicationPoint={t}, communicationStepSize={h}"), Hot::Fmi3DoStep { t, h, reached }) }.into()
+}
+
+/// Not provided: Scheduled Execution only.
+pub unsafe fn fmi3ActivateModelPartition(instance: Fmi3Instance, _clock_reference: Fmi3ValueReference, _activation_time: Fmi3Float64) -> Fmi3Status {
+    unsafe { not_provided(instance, Call::Fmi3ActivateModelPartition, "a Scheduled Execution function (this FMU is Co-Simulation only)") }
+}
