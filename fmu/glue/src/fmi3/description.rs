@@ -12,7 +12,7 @@ use std::collections::BTreeSet;
 use std::fmt::Write as _;
 
 use crate::description::{guid, is_initial_unknown, log_categories_and_experiment, start_value, unit_definitions, xml_escape};
-use crate::model::Model;
+use crate::model::{Model, ModelInfo};
 use crate::variables::{Access, Causality, Variable};
 
 /// Value reference of the independent variable `time` (FMI 3.0 requires exactly one independent variable;
@@ -37,8 +37,8 @@ fn value_references<M>(table: &[Variable<M>], names: &[String]) -> String {
     found.iter().map(u32::to_string).collect::<Vec<_>>().join(" ")
 }
 
-/// One variable's element.
-fn variable_element<M: Model>(model: &M, v: &Variable<M>) -> String {
+/// One variable's element; `start` is its start value as the XML writes it (None: no start value).
+fn variable_element<M>(v: &Variable<M>, start: Option<String>) -> String {
     let ty = type_name(&v.access);
     let initial = v.initial.map(|i| format!(" initial=\"{}\"", i.name())).unwrap_or_default();
     let unit = v.unit().map(|u| format!(" unit=\"{u}\"")).unwrap_or_default();
@@ -50,7 +50,7 @@ fn variable_element<M: Model>(model: &M, v: &Variable<M>) -> String {
         v.causality.name(),
         v.variability.name()
     );
-    match (start_value(model, v), &v.access) {
+    match (start, &v.access) {
         // A String's start value is an element of its own in FMI 3.0.
         (Some(start), Access::String { .. }) => format!("    <{ty} {attributes}>\n      <Start value=\"{}\"/>\n    </{ty}>", xml_escape(&start)),
         (Some(start), _) => format!("    <{ty} {attributes} start=\"{}\"/>", xml_escape(&start)),
@@ -61,8 +61,12 @@ fn variable_element<M: Model>(model: &M, v: &Variable<M>) -> String {
 /// The whole FMI 3.0 `modelDescription.xml` of `model` (freshly instantiated: its values are the start
 /// values), or why the table cannot be written in FMI 3.0.
 pub fn model_description<M: Model>(model: &M) -> Result<String, String> {
-    let info = model.info();
-    let vars = model.variables();
+    write(&model.info(), &model.variables(), &guid(model), |v| start_value(model, v))
+}
+
+/// The XML of the table `vars` of a model described by `info`, with instantiation token `token` and the
+/// start values `start` gives.
+fn write<M>(info: &ModelInfo, vars: &[Variable<M>], token: &str, start: impl Fn(&Variable<M>) -> Option<String>) -> Result<String, String> {
     if let Some(v) = vars.iter().find(|v| matches!(v.access, Access::Enumeration { .. })) {
         return Err(format!("{}: `{}` is an Enumeration, which the FMI 3.0 FMU does not serve (use an Integer)", info.identifier, v.name));
     }
@@ -75,7 +79,6 @@ pub fn model_description<M: Model>(model: &M) -> Result<String, String> {
         x,
         r#"<fmiModelDescription fmiVersion="3.0" modelName="{id}" instantiationToken="{token}" description="{desc}" version="{version}" license="MIT OR Apache-2.0" generationTool="fosmc-fmu {version}" variableNamingConvention="flat">"#,
         id = info.identifier,
-        token = guid(model),
         desc = xml_escape(&info.description),
         version = env!("CARGO_PKG_VERSION"),
     );
@@ -87,15 +90,15 @@ pub fn model_description<M: Model>(model: &M) -> Result<String, String> {
     // `time` is in seconds: "s" is defined whether or not a variable of the table uses it.
     let used: BTreeSet<&str> = vars.iter().filter_map(|v| v.unit()).chain(["s"]).collect();
     x.push_str(&unit_definitions(used));
-    x.push_str(&log_categories_and_experiment(&info));
+    x.push_str(&log_categories_and_experiment(info));
 
     let _ = writeln!(x, "  <ModelVariables>");
     let _ = writeln!(
         x,
         "    <Float64 name=\"time\" valueReference=\"{INDEPENDENT_VR}\" description=\"Simulation time\" causality=\"independent\" variability=\"continuous\" unit=\"s\"/>"
     );
-    for v in vars.iter() {
-        let _ = writeln!(x, "{}", variable_element(model, v));
+    for v in vars {
+        let _ = writeln!(x, "{}", variable_element(v, start(v)));
     }
     let _ = writeln!(x, "  </ModelVariables>");
 
@@ -104,10 +107,10 @@ pub fn model_description<M: Model>(model: &M) -> Result<String, String> {
     // computed from; FMI 3.0 names them by value reference.
     let _ = writeln!(x, "  <ModelStructure>");
     for v in vars.iter().filter(|v| v.causality == Causality::Output) {
-        let _ = writeln!(x, "    <Output valueReference=\"{}\" dependencies=\"{}\"/>", v.vr, value_references(&vars, &v.feedthrough));
+        let _ = writeln!(x, "    <Output valueReference=\"{}\" dependencies=\"{}\"/>", v.vr, value_references(vars, &v.feedthrough));
     }
     for v in vars.iter().filter(|v| is_initial_unknown(v)) {
-        let _ = writeln!(x, "    <InitialUnknown valueReference=\"{}\" dependencies=\"{}\"/>", v.vr, value_references(&vars, &v.depends_on));
+        let _ = writeln!(x, "    <InitialUnknown valueReference=\"{}\" dependencies=\"{}\"/>", v.vr, value_references(vars, &v.depends_on));
     }
     let _ = writeln!(x, "  </ModelStructure>\n</fmiModelDescription>");
     Ok(x)
@@ -115,73 +118,39 @@ pub fn model_description<M: Model>(model: &M) -> Result<String, String> {
 
 #[cfg(test)]
 mod tests {
-    use std::path::Path;
-    use std::sync::Arc;
-
     use super::*;
-    use crate::model::{ModelError, ModelInfo};
     use crate::testing::Counter;
-    use crate::variables::{EnumType, Initial, Variability};
+    use crate::variables::{Initial, Variability};
 
-    /// A model of every base type and causality the tables use, around the glue's test model.
-    struct Every(Counter);
+    /// A table of every base type and causality the tables use, on a plain value (no model needed: the
+    /// writer reads the table and the start values).
+    fn table() -> Vec<Variable<f64>> {
+        vec![
+            Variable::parameter(1, "gain", "gain", Access::real(Some("N.m"), |m: &f64| *m, |m, v| *m = v)),
+            Variable::parameter(2, "n", "count", Access::integer(|_: &f64| 3, |_, _| {})),
+            Variable::parameter(3, "on", "switch", Access::boolean(|_: &f64| true, |_, _| {})),
+            Variable::input(100, "u", "input", Access::real(Some("rad"), |_: &f64| 0.0, |_, _| {})),
+            Variable::input(101, "w", "input 2", Access::real(None, |_: &f64| 0.0, |_, _| {})),
+            Variable::output(200, "y", "sum", Variability::Discrete, Initial::Exact, Access::real_out(Some("rad"), |m: &f64| *m)).with_feedthrough(&["w", "u"]),
+            Variable::output(201, "z", "state", Variability::Continuous, Initial::Calculated, Access::real_out(None, |m: &f64| *m)).depending_on(&["gain"]),
+            Variable::calculated(300, "k", "derived", &["n", "gain"], Access::integer_out(|_: &f64| 6)),
+            Variable::constant(400, "version", "\"quoted\"", Access::string(|_: &f64| "1.0 <x>".into())),
+        ]
+    }
 
-    impl Model for Every {
-        type State = Counter;
-        fn instantiate(_: Option<&Path>) -> Result<Self, ModelError> {
-            Ok(Every(Counter::instantiate(None)?))
-        }
-        fn info(&self) -> ModelInfo {
-            ModelInfo { identifier: "every".into(), description: "a & b < c".into(), default_experiment: (0.0, 2.0, 0.5) }
-        }
-        fn variables(&self) -> Arc<[Variable<Self>]> {
-            Arc::from(vec![
-                Variable::parameter(1, "gain", "gain", Access::real(Some("N.m"), |m: &Every| m.0.gain, |m, v| m.0.gain = v)),
-                Variable::parameter(2, "n", "count", Access::integer(|_: &Every| 3, |_, _| {})),
-                Variable::parameter(3, "on", "switch", Access::boolean(|_: &Every| true, |_, _| {})),
-                Variable::input(100, "u", "input", Access::real(Some("rad"), |m: &Every| m.0.u, |m, v| m.0.u = v)),
-                Variable::input(101, "w", "input 2", Access::real(None, |m: &Every| m.0.u, |m, v| m.0.u = v)),
-                Variable::output(200, "y", "sum", Variability::Discrete, Initial::Exact, Access::real_out(Some("rad"), |m: &Every| m.0.y))
-                    .with_feedthrough(&["w", "u"]),
-                Variable::output(201, "z", "state", Variability::Continuous, Initial::Calculated, Access::real_out(None, |m: &Every| m.0.y))
-                    .depending_on(&["gain"]),
-                Variable::calculated(300, "k", "derived", &["n", "gain"], Access::integer_out(|_: &Every| 6)),
-                Variable::constant(400, "version", "\"quoted\"", Access::string(|_: &Every| "1.0 <x>".into())),
-            ])
-        }
-        fn enum_types(&self) -> Vec<&'static EnumType> {
-            Vec::new()
-        }
-        fn initialize(&mut self) -> Result<(), ModelError> {
-            Ok(())
-        }
-        fn time_quantum(&self) -> f64 {
-            self.0.time_quantum()
-        }
-        fn elapsed(&self) -> f64 {
-            self.0.elapsed()
-        }
-        fn do_step(&mut self, h: f64, events: &mut Vec<String>) -> Result<(), ModelError> {
-            self.0.do_step(h, events)
-        }
-        fn save(&self) -> Counter {
-            self.0.clone()
-        }
-        fn restore(&mut self, state: &Counter) -> Result<(), ModelError> {
-            self.0 = state.clone();
-            Ok(())
-        }
+    fn xml_of(vars: &[Variable<f64>]) -> Result<String, String> {
+        let info = ModelInfo { identifier: "every".into(), description: "a & b < c".into(), default_experiment: (0.0, 2.0, 0.5) };
+        write(&info, vars, "{token}", |v| v.has_start().then(|| v.access.format_value(&1.0)))
     }
 
     fn xml() -> String {
-        model_description(&Every::instantiate(None).unwrap()).unwrap()
+        xml_of(&table()).unwrap()
     }
 
     #[test]
     fn header_and_capabilities() {
         let x = xml();
-        let token = guid(&Every::instantiate(None).unwrap());
-        assert!(x.contains(&format!(r#"fmiVersion="3.0" modelName="every" instantiationToken="{token}" description="a &amp; b &lt; c""#)), "{x}");
+        assert!(x.contains(r#"fmiVersion="3.0" modelName="every" instantiationToken="{token}" description="a &amp; b &lt; c""#), "{x}");
         assert!(!x.contains("guid="), "FMI 3.0 has no guid attribute");
         for flag in [r#"canGetAndSetFMUState="true""#, r#"canSerializeFMUState="true""#, r#"hasEventMode="false""#, r#"mightReturnEarlyFromDoStep="false""#] {
             assert!(x.contains(flag), "{flag}");
@@ -240,10 +209,28 @@ mod tests {
         );
     }
 
+    /// What FMI 3.0 cannot take is refused with the variable named: an Enumeration (read as Int64 in FMI
+    /// 3.0), and value reference 0 (time's).
     #[test]
-    fn the_test_model_has_one_independent_variable_and_no_clash() {
-        let x = model_description(&Counter::instantiate(None).unwrap()).unwrap();
-        assert_eq!(x.matches("causality=\"independent\"").count(), 1);
-        assert_eq!(x.matches("valueReference=\"0\"").count(), 1);
+    fn enumerations_and_value_reference_zero_are_refused() {
+        static TY: crate::variables::EnumType = crate::variables::EnumType { name: "E", description: "e", items: || vec![("a", "A")] };
+        let mut vars = table();
+        vars.push(Variable::parameter(5, "choice", "", Access::enumeration(&TY, |_: &f64| 1, |_, _| {})));
+        assert!(xml_of(&vars).unwrap_err().contains("`choice` is an Enumeration"));
+        let mut vars = table();
+        vars.push(Variable::parameter(0, "zero", "", Access::real(None, |_: &f64| 0.0, |_, _| {})));
+        assert!(xml_of(&vars).unwrap_err().contains("`zero` has value reference 0"));
+    }
+
+    /// A model's FMI 3.0 XML carries its FMI 2.0 GUID as the token and agrees with the FMI 2.0 XML on the
+    /// step-size capability (the step rules are the same).
+    #[test]
+    fn a_model_in_both_standards() {
+        let model = Counter::instantiate(None).unwrap();
+        let (two, three) = (crate::description::model_description(&model), model_description(&model).unwrap());
+        assert!(three.contains(&format!("instantiationToken=\"{}\"", guid(&model))));
+        let flag = |x: &str| x.split("canHandleVariableCommunicationStepSize=\"").nth(1).map(|r| r[..4].to_string());
+        assert_eq!(flag(&two), flag(&three));
+        assert_eq!(three.matches("causality=\"independent\"").count(), 1);
     }
 }
