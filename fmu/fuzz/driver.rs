@@ -1,4 +1,4 @@
-//! The seeded random driver of FMI 2.0 call sequences through the C ABI (issue 10, item 6), shared by the
+//! The seeded random driver of FMI 2.0 (and FMI 3.0, [`Std`]) call sequences through the C ABI (issue 10, item 6), shared by the
 //! fuzz tests of the FMU crates (`fmu/fosmc/tests/fuzz.rs`, `fmu/mujoco/tests/fuzz.rs`; each includes this
 //! file with `#[path = "../../fuzz/driver.rs"] mod driver;`). It calls the exported `fmi2*` functions of
 //! the crate the test binary names `fmu` (`use fosmc_fmu as fmu;`: both crates export the same symbol
@@ -26,6 +26,7 @@ use std::ptr::{null, null_mut};
 
 use fmu_glue::description::guid;
 use fmu_glue::ffi::types::*;
+use fmu_glue::fmi3::types::{Fmi3InstanceEnvironment, Fmi3Status, Fmi3String};
 use fmu_glue::{Causality, Model, Variable};
 
 /// splitmix64: small, seedable, good enough to pick calls.
@@ -119,9 +120,18 @@ thread_local! {
 
 /// The host logger (non-variadic: it reads only the fixed arguments and the one "%s" argument the glue
 /// always passes, which the x86-64 System V ABI passes the same way). Now and then it calls back into the
-/// library (a status query that changes nothing), which the glue must allow: it holds no reference into
-/// the instance while the logger runs.
+/// library (a query that changes nothing), which the glue must allow: it holds no reference into the
+/// instance while the logger runs.
 unsafe extern "C" fn logger(env: Fmi2ComponentEnvironment, _name: Fmi2String, _status: Fmi2Status, _cat: Fmi2String, _fmt: Fmi2String, msg: *const c_char) {
+    unsafe { on_message(env, msg) }
+}
+
+/// FMI 3.0's logger (`fmi3LogMessageCallback`: no instance name, no format).
+unsafe extern "C" fn logger3(env: Fmi3InstanceEnvironment, _status: Fmi3Status, _cat: Fmi3String, msg: Fmi3String) {
+    unsafe { on_message(env, msg) }
+}
+
+unsafe fn on_message(env: *mut c_void, msg: *const c_char) {
     MESSAGES.with(|m| m.set(m.get() + 1));
     assert!(!msg.is_null());
     // SAFETY: the glue passes a NUL-terminated message.
@@ -132,17 +142,17 @@ unsafe extern "C" fn logger(env: Fmi2ComponentEnvironment, _name: Fmi2String, _s
         return;
     }
     if cell.get() % 7 == 0 {
-        let c = REENTER.with(|r| r.get());
+        let (c, standard) = REENTER.with(|r| r.get());
         let mut t = 0.0;
         // SAFETY: re-entry with a valid out-pointer; the handle is checked by the registry.
-        let s = unsafe { crate::fmu::fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
+        let s = unsafe { standard.time(c, &mut t) };
         assert!(matches!(s, Fmi2Status::Ok | Fmi2Status::Error), "re-entrant call returned {s:?}");
     }
     IN_LOGGER.with(|f| f.set(false));
 }
 
 thread_local! {
-    static REENTER: Cell<Fmi2Component> = const { Cell::new(null_mut()) };
+    static REENTER: Cell<(Fmi2Component, Std)> = const { Cell::new((null_mut(), Std::Fmi2)) };
 }
 
 type Variadic = unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, Fmi2Status, Fmi2String, Fmi2String, ...);
@@ -154,7 +164,204 @@ fn callbacks(env: *mut c_void) -> Fmi2CallbackFunctions {
     Fmi2CallbackFunctions { logger: Some(logger), allocate_memory: None, free_memory: None, step_finished: None, component_environment: env }
 }
 
+/// FMI 3.0's status as FMI 2.0's (the same numbers), so that the shadow checks both alike.
+fn status(s: Fmi3Status) -> Fmi2Status {
+    match s {
+        Fmi3Status::Ok => Fmi2Status::Ok,
+        Fmi3Status::Warning => Fmi2Status::Warning,
+        Fmi3Status::Discard => Fmi2Status::Discard,
+        Fmi3Status::Error => Fmi2Status::Error,
+        Fmi3Status::Fatal => Fmi2Status::Fatal,
+    }
+}
+
+/// Which standard's functions the driver calls (the same instance behind both): each call of the driver
+/// as FMI 2.0 or FMI 3.0 spells it, with FMI 3.0's status read as FMI 2.0's. Where the standards differ,
+/// the driver's expectations ask it ([`Std::time_readable`], [`Std::setup`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Std {
+    Fmi2,
+    Fmi3,
+}
+
+impl Std {
+    /// Instantiate: `bad_type` asks for what the FMU refuses at once (FMI 2.0: Model Exchange; FMI 3.0:
+    /// Event Mode); `resources` is the kind's `file:` URI, or a bad location of either standard's form.
+    unsafe fn instantiate(self, name: Option<&CString>, guid: Option<&CString>, bad_type: bool, resources: Option<&CString>, env: *mut c_void, logging_on: bool) -> Fmi2Component {
+        let p = |s: Option<&CString>| s.map_or(null(), |s| s.as_ptr());
+        match self {
+            Std::Fmi2 => {
+                let cb = callbacks(env);
+                unsafe { crate::fmu::fmi2Instantiate(p(name), if bad_type { 0 } else { 1 }, p(guid), p(resources), &cb, 0, i32::from(logging_on)) }
+            }
+            Std::Fmi3 => {
+                // FMI 3.0 passes the resources as a path: the URI's, without `file://`.
+                let path = resources.map(|r| {
+                    let uri = r.to_str().expect("UTF-8");
+                    CString::new(uri.strip_prefix("file://").unwrap_or("relative/resources")).unwrap()
+                });
+                unsafe {
+                    crate::fmu::fmi3InstantiateCoSimulation(p(name), p(guid), p(path.as_ref()), 0, u8::from(logging_on), u8::from(bad_type), 0, null(), 0, env, Some(logger3), None)
+                }
+            }
+        }
+    }
+
+    unsafe fn free_instance(self, c: Fmi2Component) {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2FreeInstance(c) },
+            Std::Fmi3 => unsafe { crate::fmu::fmi3FreeInstance(c) },
+        }
+    }
+
+    /// FMI 2.0: `fmi2SetupExperiment` (allowed when instantiated); FMI 3.0: `fmi3EnterConfigurationMode`,
+    /// always refused (no structural parameters). Returns the status and whether it must be fmi2OK.
+    unsafe fn setup(self, c: Fmi2Component, mode: Mode) -> (Fmi2Status, bool) {
+        match self {
+            Std::Fmi2 => (unsafe { crate::fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 1e6) }, mode == Mode::Instantiated),
+            Std::Fmi3 => (status(unsafe { crate::fmu::fmi3EnterConfigurationMode(c) }), false),
+        }
+    }
+
+    unsafe fn enter_initialization_mode(self, c: Fmi2Component) -> Fmi2Status {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2EnterInitializationMode(c) },
+            Std::Fmi3 => status(unsafe { crate::fmu::fmi3EnterInitializationMode(c, 0, 0.0, 0.0, 1, 1e6) }),
+        }
+    }
+
+    unsafe fn exit_initialization_mode(self, c: Fmi2Component) -> Fmi2Status {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2ExitInitializationMode(c) },
+            Std::Fmi3 => status(unsafe { crate::fmu::fmi3ExitInitializationMode(c) }),
+        }
+    }
+
+    /// A step; FMI 3.0's out-parameters must say: no event, no termination, no early return, and (when it
+    /// succeeded) the time t + h reached.
+    unsafe fn do_step(self, c: Fmi2Component, t: f64, h: f64) -> Fmi2Status {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2DoStep(c, t, h, 1) },
+            Std::Fmi3 => {
+                let (mut event, mut terminate, mut early, mut last) = (7u8, 7u8, 7u8, f64::NAN);
+                let s = status(unsafe { crate::fmu::fmi3DoStep(c, t, h, 1, &mut event, &mut terminate, &mut early, &mut last) });
+                if s == Fmi2Status::Ok {
+                    assert_eq!((event, terminate, early), (0, 0, 0), "fmi3DoStep's flags");
+                    assert!((last - (t + h)).abs() <= 1e-9 * (t + h).abs().max(1.0), "lastSuccessfulTime {last}, expected {}", t + h);
+                }
+                s
+            }
+        }
+    }
+
+    unsafe fn get_real(self, c: Fmi2Component, vr: *const u32, n: usize, out: *mut f64) -> Fmi2Status {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2GetReal(c, vr, n, out) },
+            Std::Fmi3 => status(unsafe { crate::fmu::fmi3GetFloat64(c, vr, n, out, n) }),
+        }
+    }
+
+    unsafe fn set_real(self, c: Fmi2Component, vr: *const u32, n: usize, values: *const f64) -> Fmi2Status {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2SetReal(c, vr, n, values) },
+            Std::Fmi3 => status(unsafe { crate::fmu::fmi3SetFloat64(c, vr, n, values, n) }),
+        }
+    }
+
+    unsafe fn get_integer(self, c: Fmi2Component, vr: *const u32, n: usize, out: *mut i32) -> Fmi2Status {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2GetInteger(c, vr, n, out) },
+            Std::Fmi3 => status(unsafe { crate::fmu::fmi3GetInt32(c, vr, n, out, n) }),
+        }
+    }
+
+    unsafe fn reset(self, c: Fmi2Component) -> Fmi2Status {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2Reset(c) },
+            Std::Fmi3 => status(unsafe { crate::fmu::fmi3Reset(c) }),
+        }
+    }
+
+    unsafe fn terminate(self, c: Fmi2Component) -> Fmi2Status {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2Terminate(c) },
+            Std::Fmi3 => status(unsafe { crate::fmu::fmi3Terminate(c) }),
+        }
+    }
+
+    unsafe fn get_state(self, c: Fmi2Component, st: *mut Fmi2FmuState) -> Fmi2Status {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2GetFMUstate(c, st) },
+            Std::Fmi3 => status(unsafe { crate::fmu::fmi3GetFMUState(c, st) }),
+        }
+    }
+
+    unsafe fn set_state(self, c: Fmi2Component, st: Fmi2FmuState) -> Fmi2Status {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2SetFMUstate(c, st) },
+            Std::Fmi3 => status(unsafe { crate::fmu::fmi3SetFMUState(c, st) }),
+        }
+    }
+
+    unsafe fn free_state(self, c: Fmi2Component, st: *mut Fmi2FmuState) -> Fmi2Status {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2FreeFMUstate(c, st) },
+            Std::Fmi3 => status(unsafe { crate::fmu::fmi3FreeFMUState(c, st) }),
+        }
+    }
+
+    unsafe fn state_size(self, c: Fmi2Component, st: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2SerializedFMUstateSize(c, st, size) },
+            Std::Fmi3 => status(unsafe { crate::fmu::fmi3SerializedFMUStateSize(c, st, size) }),
+        }
+    }
+
+    unsafe fn serialize(self, c: Fmi2Component, st: Fmi2FmuState, buffer: *mut u8, size: usize) -> Fmi2Status {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2SerializeFMUstate(c, st, buffer as *mut c_char, size) },
+            Std::Fmi3 => status(unsafe { crate::fmu::fmi3SerializeFMUState(c, st, buffer, size) }),
+        }
+    }
+
+    unsafe fn deserialize(self, c: Fmi2Component, buffer: *const u8, size: usize, st: *mut Fmi2FmuState) -> Fmi2Status {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2DeSerializeFMUstate(c, buffer as *const c_char, size, st) },
+            Std::Fmi3 => status(unsafe { crate::fmu::fmi3DeserializeFMUState(c, buffer, size, st) }),
+        }
+    }
+
+    /// The FMU's time: FMI 2.0's `fmi2GetRealStatus(fmi2LastSuccessfulTime)`, FMI 3.0's independent
+    /// variable (value reference 0).
+    unsafe fn time(self, c: Fmi2Component, t: *mut f64) -> Fmi2Status {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, t) },
+            Std::Fmi3 => status(unsafe { crate::fmu::fmi3GetFloat64(c, &0, 1, t, 1) }),
+        }
+    }
+
+    /// Whether [`Std::time`] answers in `mode` (FMI 2.0: after initialization; FMI 3.0: wherever variables
+    /// are read), and whether its value is the shadow's time there.
+    fn time_readable(self, mode: Mode) -> (bool, bool) {
+        match (self, mode) {
+            (_, Mode::Step | Mode::Terminated) => (true, true),
+            (Std::Fmi3, Mode::Init) => (true, true),
+            // After a failed step the FMU's time is not the shadow's.
+            (Std::Fmi3, Mode::Error) => (true, false),
+            _ => (false, false),
+        }
+    }
+
+    unsafe fn set_debug_logging(self, c: Fmi2Component, on: bool) -> Fmi2Status {
+        match self {
+            Std::Fmi2 => unsafe { crate::fmu::fmi2SetDebugLogging(c, i32::from(on), 0, null()) },
+            Std::Fmi3 => status(unsafe { crate::fmu::fmi3SetDebugLogging(c, u8::from(on), 0, null()) }),
+        }
+    }
+}
+
 struct Fuzz {
+    std: Std,
     seed: u64,
     call: u64,
     rng: Rng,
@@ -169,7 +376,7 @@ struct Fuzz {
 impl Fuzz {
     fn fail(&self, what: String) -> ! {
         let last = LAST.with(|l| l.borrow().clone());
-        panic!("fuzz seed {} call {}: {what} (last message logged: {last})", self.seed, self.call);
+        panic!("fuzz {:?} seed {} call {}: {what} (last message logged: {last})", self.std, self.seed, self.call);
     }
 
     fn expect(&self, got: Fmi2Status, want: Fmi2Status, what: &str) {
@@ -197,6 +404,7 @@ impl Fuzz {
             1 => (Some(CString::new("").unwrap()), Some(good), 1, res),
             2 => (Some(CString::new("x").unwrap()), Some(CString::new("{not-a-guid}").unwrap()), 1, res),
             3 => (Some(CString::new("x").unwrap()), Some(good), 0, res),
+            // FMI 2.0: not a file: URI; FMI 3.0: not an absolute path.
             4 => (Some(CString::new("x").unwrap()), Some(good), 1, Some(CString::new("http://example.org/r").unwrap())),
             5 => (Some(CString::new("x").unwrap()), None, 1, res),
             // A model loaded from its resources: none, or a folder that does not exist, is refused.
@@ -206,10 +414,9 @@ impl Fuzz {
         };
         let good = variant == 6 || (variant == 7 && !needs);
         let env = Box::new(Cell::new(0u32));
-        let cb = callbacks(&*env as *const Cell<u32> as *mut c_void);
-        let p = |s: &Option<CString>| s.as_ref().map_or(null(), |s| s.as_ptr());
+        let env_ptr = &*env as *const Cell<u32> as *mut c_void;
         // SAFETY: valid (or NULL) strings and callbacks that outlive the instance.
-        let c = unsafe { crate::fmu::fmi2Instantiate(p(&name), fmu_type, p(&guid), p(&resources), &cb, 0, self.rng.below(2) as i32) };
+        let c = unsafe { self.std.instantiate(name.as_ref(), guid.as_ref(), fmu_type != 1, resources.as_ref(), env_ptr, self.rng.below(2) == 1) };
         if good {
             if c.is_null() {
                 self.fail("a good fmi2Instantiate returned NULL".into());
@@ -225,13 +432,13 @@ impl Fuzz {
         for (st, ..) in &l.states {
             let mut s = *st;
             // SAFETY: a state of this instance, freed once.
-            let status = unsafe { crate::fmu::fmi2FreeFMUstate(l.c, &mut s) };
+            let status = unsafe { self.std.free_state(l.c, &mut s) };
             assert!(matches!(status, Fmi2Status::Ok | Fmi2Status::Error));
         }
         // SAFETY: a live instance, freed once.
-        unsafe { crate::fmu::fmi2FreeInstance(l.c) };
+        unsafe { self.std.free_instance(l.c) };
         // A freed pointer is recognised, not read.
-        let s = unsafe { crate::fmu::fmi2DoStep(l.c, 0.0, 1e-3, 1) };
+        let s = unsafe { self.std.do_step(l.c, 0.0, 1e-3) };
         self.expect(s, Fmi2Status::Error, "a call on a freed instance");
     }
 
@@ -241,7 +448,7 @@ impl Fuzz {
         let vrs: Vec<u32> = self.kinds[l.kind].vars.iter().filter(|v| v.1 == Causality::Output && v.2 == "Real").map(|v| v.0).collect();
         let mut out = vec![0.0; vrs.len()];
         // SAFETY: arrays of vrs.len() elements.
-        let s = unsafe { crate::fmu::fmi2GetReal(l.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        let s = unsafe { self.std.get_real(l.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         (s == Fmi2Status::Ok).then_some(out)
     }
 
@@ -253,7 +460,7 @@ impl Fuzz {
             return;
         }
         let i = self.rng.below(self.live.len());
-        REENTER.with(|r| r.set(self.live[i].c));
+        REENTER.with(|r| r.set((self.live[i].c, self.std)));
         let (c, mode, kind) = (self.live[i].c, self.live[i].mode, self.live[i].kind);
         self.calls_per_kind[kind] += 1;
         let k = self.kinds[kind].clone();
@@ -273,15 +480,16 @@ impl Fuzz {
         match op {
             0 if self.rng.chance(0.05) => self.free(i),
             1 => {
-                let s = unsafe { crate::fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 1e6) };
-                if mode == Mode::Instantiated {
+                // FMI 3.0 has no fmi2SetupExperiment: fmi3EnterConfigurationMode instead, always refused.
+                let (s, allowed) = unsafe { self.std.setup(c, mode) };
+                if allowed {
                     self.expect(s, Fmi2Status::Ok, "fmi2SetupExperiment");
                 } else {
-                    self.expect(s, Fmi2Status::Error, "fmi2SetupExperiment out of order");
+                    self.expect(s, Fmi2Status::Error, "fmi2SetupExperiment out of order, or fmi3EnterConfigurationMode");
                 }
             }
             2 => {
-                let s = unsafe { crate::fmu::fmi2EnterInitializationMode(c) };
+                let s = unsafe { self.std.enter_initialization_mode(c) };
                 if mode == Mode::Instantiated {
                     self.expect(s, Fmi2Status::Ok, "fmi2EnterInitializationMode");
                     self.live[i].mode = Mode::Init;
@@ -290,7 +498,7 @@ impl Fuzz {
                 }
             }
             3 | 4 => {
-                let s = unsafe { crate::fmu::fmi2ExitInitializationMode(c) };
+                let s = unsafe { self.std.exit_initialization_mode(c) };
                 if mode == Mode::Init {
                     self.expect(s, Fmi2Status::Ok, "fmi2ExitInitializationMode with valid parameters");
                     self.live[i].mode = Mode::Step;
@@ -309,7 +517,7 @@ impl Fuzz {
                     4 => (now, 1e9, false),
                     _ => (now, dt, true),
                 };
-                let s = unsafe { crate::fmu::fmi2DoStep(c, t, h, 1) };
+                let s = unsafe { self.std.do_step(c, t, h) };
                 if mode != Mode::Step {
                     self.expect(s, Fmi2Status::Error, "fmi2DoStep out of order");
                 } else if good && !self.live[i].tainted {
@@ -342,7 +550,7 @@ impl Fuzz {
                         None => return,
                     },
                 };
-                let s = unsafe { crate::fmu::fmi2SetReal(c, &vr, 1, &value) };
+                let s = unsafe { self.std.set_real(c, &vr, 1, &value) };
                 let allowed = match causality {
                     Causality::Input => settable,
                     _ => matches!(mode, Mode::Instantiated | Mode::Init),
@@ -357,7 +565,7 @@ impl Fuzz {
                     // model: undo it with a good value.
                     self.expect(s, Fmi2Status::Ok, "fmi2SetReal of a finite value");
                     let undo = good_param.expect("extreme values only on known parameters").1[0];
-                    let s = unsafe { crate::fmu::fmi2SetReal(c, &vr, 1, &undo) };
+                    let s = unsafe { self.std.set_real(c, &vr, 1, &undo) };
                     self.expect(s, Fmi2Status::Ok, "fmi2SetReal undo");
                     self.remember(i, vr, undo);
                 } else {
@@ -372,7 +580,7 @@ impl Fuzz {
                 // Read back what was set.
                 let Some(&(vr, v)) = (!self.live[i].reals.is_empty()).then(|| self.rng.pick(&self.live[i].reals)) else { return };
                 let mut got = 0.0;
-                let s = unsafe { crate::fmu::fmi2GetReal(c, &vr, 1, &mut got) };
+                let s = unsafe { self.std.get_real(c, &vr, 1, &mut got) };
                 if !readable {
                     self.expect(s, Fmi2Status::Error, "fmi2GetReal out of order");
                 } else if s == Fmi2Status::Ok {
@@ -391,7 +599,7 @@ impl Fuzz {
                 let mut n = [0i32; 1];
                 match self.rng.below(3) {
                     0 => {
-                        let s = unsafe { crate::fmu::fmi2GetReal(c, &99_999, 1, x.as_mut_ptr()) };
+                        let s = unsafe { self.std.get_real(c, &99_999, 1, x.as_mut_ptr()) };
                         self.expect(s, Fmi2Status::Error, "fmi2GetReal of an unknown vr");
                         if readable {
                             self.after_error(i, false);
@@ -399,7 +607,7 @@ impl Fuzz {
                     }
                     1 => {
                         let real = k.vars.iter().find(|v| v.2 == "Real").unwrap().0;
-                        let s = unsafe { crate::fmu::fmi2GetInteger(c, &real, 1, n.as_mut_ptr()) };
+                        let s = unsafe { self.std.get_integer(c, &real, 1, n.as_mut_ptr()) };
                         self.expect(s, Fmi2Status::Error, "fmi2GetInteger of a Real");
                         if readable {
                             self.after_error(i, false);
@@ -407,21 +615,21 @@ impl Fuzz {
                     }
                     _ => {
                         let real = k.vars.iter().find(|v| v.2 == "Real").unwrap().0;
-                        let s = unsafe { crate::fmu::fmi2GetReal(c, &real, 1, null_mut()) };
+                        let s = unsafe { self.std.get_real(c, &real, 1, null_mut()) };
                         self.expect(s, Fmi2Status::Error, "fmi2GetReal into NULL");
                         // Refused: the mode does not change (issue 10).
                     }
                 }
             }
             14 => {
-                let s = unsafe { crate::fmu::fmi2Reset(c) };
+                let s = unsafe { self.std.reset(c) };
                 self.expect(s, Fmi2Status::Ok, "fmi2Reset");
                 let l = &mut self.live[i];
                 (l.mode, l.steps, l.tainted) = (Mode::Instantiated, 0, false);
                 l.reals.clear();
             }
             15 => {
-                let s = unsafe { crate::fmu::fmi2Terminate(c) };
+                let s = unsafe { self.std.terminate(c) };
                 if mode == Mode::Step {
                     self.expect(s, Fmi2Status::Ok, "fmi2Terminate");
                     self.live[i].mode = Mode::Terminated;
@@ -432,7 +640,7 @@ impl Fuzz {
             16 => {
                 // Take a state; read the outputs of that moment.
                 let mut st: Fmi2FmuState = null_mut();
-                let s = unsafe { crate::fmu::fmi2GetFMUstate(c, &mut st) };
+                let s = unsafe { self.std.get_state(c, &mut st) };
                 self.expect(s, Fmi2Status::Ok, "fmi2GetFMUstate");
                 let outputs = if readable { self.outputs(i) } else { None };
                 if readable && outputs.is_none() {
@@ -450,7 +658,7 @@ impl Fuzz {
                 }
                 let j = self.rng.below(self.live[i].states.len());
                 let (st, smode, steps, outputs, tainted, reals) = self.live[i].states[j].clone();
-                let s = unsafe { crate::fmu::fmi2SetFMUstate(c, st) };
+                let s = unsafe { self.std.set_state(c, st) };
                 self.expect(s, Fmi2Status::Ok, "fmi2SetFMUstate of its own state");
                 {
                     let l = &mut self.live[i];
@@ -470,14 +678,14 @@ impl Fuzz {
                 }
                 let st = self.live[i].states[self.rng.below(self.live[i].states.len())].0;
                 let mut size = 0usize;
-                self.expect(unsafe { crate::fmu::fmi2SerializedFMUstateSize(c, st, &mut size) }, Fmi2Status::Ok, "size");
-                self.expect(unsafe { crate::fmu::fmi2SerializedFMUstateSize(c, st, null_mut()) }, Fmi2Status::Error, "size into NULL");
-                let mut buf = vec![0 as c_char; size];
+                self.expect(unsafe { self.std.state_size(c, st, &mut size) }, Fmi2Status::Ok, "size");
+                self.expect(unsafe { self.std.state_size(c, st, null_mut()) }, Fmi2Status::Error, "size into NULL");
+                let mut buf = vec![0u8; size];
                 if size > 0 {
-                    let s = unsafe { crate::fmu::fmi2SerializeFMUstate(c, st, buf.as_mut_ptr(), size - 1) };
+                    let s = unsafe { self.std.serialize(c, st, buf.as_mut_ptr(), size - 1) };
                     self.expect(s, Fmi2Status::Error, "a buffer one byte short");
                 }
-                self.expect(unsafe { crate::fmu::fmi2SerializeFMUstate(c, st, buf.as_mut_ptr(), size) }, Fmi2Status::Ok, "serialise");
+                self.expect(unsafe { self.std.serialize(c, st, buf.as_mut_ptr(), size) }, Fmi2Status::Ok, "serialise");
                 let variant = self.rng.below(4);
                 let mut bytes = buf.clone();
                 match variant {
@@ -486,16 +694,16 @@ impl Fuzz {
                         let at = self.rng.below(size.max(1));
                         bytes[at] ^= 1 << self.rng.below(7);
                     }
-                    3 => bytes = b"{\"guid\":\"{other}\",\"mode\":\"Error\",\"start_time\":0,\"model\":{}}".iter().map(|b| *b as c_char).collect(),
+                    3 => bytes = b"{\"guid\":\"{other}\",\"mode\":\"Error\",\"start_time\":0,\"model\":{}}".to_vec(),
                     _ => {}
                 }
                 let mut out: Fmi2FmuState = null_mut();
-                let s = unsafe { crate::fmu::fmi2DeSerializeFMUstate(c, bytes.as_ptr(), bytes.len(), &mut out) };
+                let s = unsafe { self.std.deserialize(c, bytes.as_ptr(), bytes.len(), &mut out) };
                 match (variant, s) {
                     (0, Fmi2Status::Ok) => {
                         // serialise(deserialise(b)) = b
-                        let mut again = vec![0 as c_char; size];
-                        self.expect(unsafe { crate::fmu::fmi2SerializeFMUstate(c, out, again.as_mut_ptr(), size) }, Fmi2Status::Ok, "re-serialise");
+                        let mut again = vec![0u8; size];
+                        self.expect(unsafe { self.std.serialize(c, out, again.as_mut_ptr(), size) }, Fmi2Status::Ok, "re-serialise");
                         if again != buf {
                             self.fail("serialise(deserialise(b)) != b".into());
                         }
@@ -505,9 +713,9 @@ impl Fuzz {
                     (_, other) => self.fail(format!("deserialising edited bytes returned {other:?}")),
                 }
                 if !out.is_null() {
-                    self.expect(unsafe { crate::fmu::fmi2FreeFMUstate(c, &mut out) }, Fmi2Status::Ok, "free a deserialised state");
+                    self.expect(unsafe { self.std.free_state(c, &mut out) }, Fmi2Status::Ok, "free a deserialised state");
                     // Freed: now refused, and the instance is unharmed.
-                    self.expect(unsafe { crate::fmu::fmi2SetFMUstate(c, out) }, Fmi2Status::Error, "NULL state");
+                    self.expect(unsafe { self.std.set_state(c, out) }, Fmi2Status::Error, "NULL state");
                 }
             }
             _ => {
@@ -515,28 +723,29 @@ impl Fuzz {
                 let mut t = 0.0;
                 match self.rng.below(4) {
                     0 => {
-                        let s = unsafe { crate::fmu::fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
-                        if matches!(mode, Mode::Step | Mode::Terminated) {
-                            self.expect(s, Fmi2Status::Ok, "fmi2GetRealStatus");
-                            if (t - now).abs() > 1e-9 * now.max(1.0) {
-                                self.fail(format!("last successful time {t}, expected {now}"));
+                        let s = unsafe { self.std.time(c, &mut t) };
+                        match self.std.time_readable(mode) {
+                            (true, exact) => {
+                                self.expect(s, Fmi2Status::Ok, "the FMU's time");
+                                if exact && (t - now).abs() > 1e-9 * now.max(1.0) {
+                                    self.fail(format!("time {t}, expected {now}"));
+                                }
                             }
-                        } else {
-                            self.expect(s, Fmi2Status::Error, "fmi2GetRealStatus out of order");
+                            (false, _) => self.expect(s, Fmi2Status::Error, "the FMU's time out of order"),
                         }
                     }
                     1 => {
-                        let s = unsafe { crate::fmu::fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, null_mut()) };
+                        let s = unsafe { self.std.time(c, null_mut()) };
                         self.expect(s, Fmi2Status::Error, "fmi2GetRealStatus into NULL");
                     }
                     2 => {
                         let mut local = 0u64;
                         let foreign = &mut local as *mut u64 as Fmi2FmuState;
-                        let s = unsafe { crate::fmu::fmi2SetFMUstate(c, foreign) };
+                        let s = unsafe { self.std.set_state(c, foreign) };
                         self.expect(s, Fmi2Status::Error, "a foreign FMU state pointer");
                     }
                     _ => {
-                        let s = unsafe { crate::fmu::fmi2SetDebugLogging(c, self.rng.below(2) as i32, 0, null()) };
+                        let s = unsafe { self.std.set_debug_logging(c, self.rng.below(2) == 1) };
                         self.expect(s, Fmi2Status::Ok, "fmi2SetDebugLogging");
                     }
                 }
@@ -555,8 +764,14 @@ impl Fuzz {
 const CALLS_PER_KIND: u64 = 60_000;
 
 /// Run the fuzzer on `kinds` (built afresh per seed) for every seed, `CALLS_PER_KIND` calls per seed and
-/// kind unless `FUZZ_CALLS` says how many per seed; assert at least 10⁵ calls on each kind.
+/// kind unless `FUZZ_CALLS` says how many per seed; assert at least 10⁵ calls on each kind. FMI 2.0's
+/// functions; [`run_as`] for FMI 3.0's.
 pub fn run(kinds: &dyn Fn() -> Vec<Kind>) {
+    run_as(Std::Fmi2, kinds)
+}
+
+/// [`run`] through the functions of `std`.
+pub fn run_as(std: Std, kinds: &dyn Fn() -> Vec<Kind>) {
     let names: Vec<&str> = kinds().iter().map(|k| k.name).collect();
     let default_calls = CALLS_PER_KIND * names.len() as u64;
     let seeds: Vec<u64> = std::env::var("FUZZ_SEEDS")
@@ -567,7 +782,7 @@ pub fn run(kinds: &dyn Fn() -> Vec<Kind>) {
     let mut total = vec![0u64; names.len()];
     for &seed in &seeds {
         let kinds = kinds();
-        let mut f = Fuzz { seed, call: 0, rng: Rng(seed), calls_per_kind: vec![0; kinds.len()], kinds, live: Vec::new(), steps_ok: 0, restores_compared: 0 };
+        let mut f = Fuzz { std, seed, call: 0, rng: Rng(seed), calls_per_kind: vec![0; kinds.len()], kinds, live: Vec::new(), steps_ok: 0, restores_compared: 0 };
         while f.call < calls {
             f.call += 1;
             f.step();
@@ -577,7 +792,7 @@ pub fn run(kinds: &dyn Fn() -> Vec<Kind>) {
         }
         let per_kind: Vec<String> = f.calls_per_kind.iter().zip(&names).map(|(n, k)| format!("{n} calls on {k} instances")).collect();
         eprintln!(
-            "fuzz seed {seed}: {} ({} steps taken, {} restores compared), {} log messages",
+            "fuzz {std:?} seed {seed}: {} ({} steps taken, {} restores compared), {} log messages",
             per_kind.join(", "),
             f.steps_ok,
             f.restores_compared,
@@ -588,6 +803,6 @@ pub fn run(kinds: &dyn Fn() -> Vec<Kind>) {
             *t += n;
         }
     }
-    eprintln!("fuzz: seeds {seeds:?}, {total:?} calls ({}) in {:.1} s", names.join(", "), started.elapsed().as_secs_f64());
+    eprintln!("fuzz {std:?}: seeds {seeds:?}, {total:?} calls ({}) in {:.1} s", names.join(", "), started.elapsed().as_secs_f64());
     assert!(total.iter().all(|&n| n >= 100_000 || calls < default_calls || seeds.len() < 3), "fewer than 10^5 calls per FMU kind: {total:?}");
 }

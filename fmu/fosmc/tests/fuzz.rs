@@ -1,5 +1,5 @@
 //! Fuzzing the controller and plant FMUs through the C ABI (issue 10, item 6): the seeded random driver of
-//! FMI 2.0 call sequences in `fmu/fuzz/driver.rs`, checked against a shadow of the FMI 2.0.4 state
+//! FMI 2.0 (and FMI 3.0) call sequences in `fmu/fuzz/driver.rs`, checked against a shadow of the FMI 2.0.4 state
 //! machine, on several live instances of both FMUs at once, ≥ 10⁵ calls on each.
 //! `FUZZ_SEEDS=1,2,3` and `FUZZ_CALLS=...` override the defaults; a failure names its seed.
 
@@ -24,4 +24,13 @@ fn kinds() -> Vec<Kind> {
 #[test]
 fn random_call_sequences_follow_the_fmi_state_machine() {
     driver::run(&kinds);
+}
+
+/// The same driver through the `fmi3*` functions of the same library (the same seeds and counts: ≥ 10⁵
+/// calls per kind), checked against the same shadow where the standards agree and FMI 3.0's rules where
+/// they differ (no fmi2SetupExperiment: fmi3EnterConfigurationMode is refused; the time is read as the
+/// independent variable; fmi3DoStep's out-parameters).
+#[test]
+fn random_fmi3_call_sequences_follow_the_fmi3_state_machine() {
+    driver::run_as(driver::Std::Fmi3, &kinds);
 }

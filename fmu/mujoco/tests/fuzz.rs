@@ -81,3 +81,12 @@ fn kinds() -> Vec<Kind> {
 fn random_call_sequences_follow_the_fmi_state_machine() {
     driver::run(&kinds);
 }
+
+/// The same driver through the `fmi3*` functions of the same library (the same seeds and counts: ≥ 10⁵
+/// calls per kind), checked against the same shadow where the standards agree and FMI 3.0's rules where
+/// they differ (no fmi2SetupExperiment: fmi3EnterConfigurationMode is refused; the time is read as the
+/// independent variable; fmi3DoStep's out-parameters).
+#[test]
+fn random_fmi3_call_sequences_follow_the_fmi3_state_machine() {
+    driver::run_as(driver::Std::Fmi3, &kinds);
+}
