@@ -31,8 +31,8 @@ pub enum Hot<'a> {
     GetInt32(CallResult<(&'a [u32], &'a mut [i32])>),
     SetFloat64(CallResult<(&'a [u32], &'a [f64])>),
     SetInt32(CallResult<(&'a [u32], &'a [i32])>),
-    /// `fmi3DoStep`: `fmi2DoStep`'s step, and the time it reached (`lastSuccessfulTime`).
-    Fmi3DoStep { t: f64, h: f64, reached: &'a mut f64 },
+    /// `fmi3DoStep`: `fmi2DoStep`'s step.
+    Fmi3DoStep { t: f64, h: f64 },
 }
 
 impl Hot<'_> {
@@ -210,12 +210,7 @@ impl<M: Model> DynInstance for Instance<M> {
             Hot::SetInteger(Ok((vrs, values))) | Hot::SetInt32(Ok((vrs, values))) => Instance::set_integer(self, vrs, values),
             Hot::GetReal(Err(e)) | Hot::GetInteger(Err(e)) | Hot::SetReal(Err(e)) | Hot::SetInteger(Err(e)) => Err(e.clone()),
             Hot::GetFloat64(Err(e)) | Hot::GetInt32(Err(e)) | Hot::SetFloat64(Err(e)) | Hot::SetInt32(Err(e)) => Err(e.clone()),
-            Hot::DoStep { t, h } => Instance::do_step(self, *t, *h),
-            Hot::Fmi3DoStep { t, h, reached } => {
-                let result = Instance::do_step(self, *t, *h);
-                **reached = Instance::time(self);
-                result
-            }
+            Hot::DoStep { t, h } | Hot::Fmi3DoStep { t, h } => Instance::do_step(self, *t, *h),
         });
         let status = Instance::finish(self, call, result.map(|()| Fmi2Status::Ok));
         (status, Instance::logger(self).has_messages())

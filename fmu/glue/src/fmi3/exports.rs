@@ -580,15 +580,19 @@ pub unsafe fn fmi3GetOutputDerivatives(
     unsafe { not_provided(instance, Call::Fmi3GetOutputDerivatives, "maxOutputDerivativeOrder = 0") }
 }
 
-/// The error of an `fmi3DoStep` given a NULL out-parameter (out of the hot path).
+/// The error of an `fmi3DoStep` given a NULL out-parameter (out of the hot path): the first of
+/// `eventHandlingNeeded`, `terminateSimulation`, `earlyReturn` that `null` says is NULL, else
+/// `lastSuccessfulTime`.
 #[cold]
-unsafe fn do_step_null_argument(instance: Fmi3Instance, which: &'static str) -> Fmi3Status {
+unsafe fn do_step_null_argument(instance: Fmi3Instance, null: [bool; 3]) -> Fmi3Status {
+    let names = ["eventHandlingNeeded", "terminateSimulation", "earlyReturn"];
+    let which = null.iter().zip(names).find(|(n, _)| **n).map_or("lastSuccessfulTime", |(_, name)| name);
     unsafe { with_instance(instance, Call::Fmi3DoStep, String::new, |_| Err(FmuError::refused(format!("argument {which} is NULL")))) }.into()
 }
 
 /// One communication step from `t` over `h`, checked as `fmi2DoStep` (the same step, through the same
 /// path): no event handling, no termination request and never an early return, so `lastSuccessfulTime` is
-/// `t + h` (the FMU's time after the step).
+/// `t + h`.
 #[inline]
 pub unsafe fn fmi3DoStep(
     instance: Fmi3Instance,
@@ -601,20 +605,15 @@ pub unsafe fn fmi3DoStep(
     last_successful_time: *mut Fmi3Float64,
 ) -> Fmi3Status {
     let (t, h) = (current_communication_point, communication_step_size);
-    // SAFETY: non-NULL out-parameters are valid for writes (the standard's contract); NULL is refused.
-    let outs = unsafe { (event_handling_needed.as_mut(), terminate_simulation.as_mut(), early_return.as_mut(), last_successful_time.as_mut()) };
-    let (Some(event), Some(terminate), Some(early), Some(reached)) = outs else {
-        let which = [
-            (event_handling_needed.is_null(), "eventHandlingNeeded"),
-            (terminate_simulation.is_null(), "terminateSimulation"),
-            (early_return.is_null(), "earlyReturn"),
-            (last_successful_time.is_null(), "lastSuccessfulTime"),
-        ];
-        let name = which.iter().find(|(null, _)| *null).map_or("?", |(_, n)| n);
-        return unsafe { do_step_null_argument(instance, name) };
-    };
-    (*event, *terminate, *early) = (FMI3_FALSE, FMI3_FALSE, FMI3_FALSE);
-    unsafe { with_hot(instance, || format!("currentCommunicationPoint={t}, communicationStepSize={h}"), Hot::Fmi3DoStep { t, h, reached }) }.into()
+    // One test for the four pointers (the hot path); which one is NULL is worked out only then.
+    if event_handling_needed.is_null() | terminate_simulation.is_null() | early_return.is_null() | last_successful_time.is_null() {
+        return unsafe { do_step_null_argument(instance, [event_handling_needed.is_null(), terminate_simulation.is_null(), early_return.is_null()]) };
+    }
+    // SAFETY: non-NULL (checked) out-parameters are valid for writes (the standard's contract). The step is
+    // taken whole or not at all (never an early return): t + h is the time reached (after a failed step the
+    // out-parameters are undefined, as the standard says).
+    unsafe { (*event_handling_needed, *terminate_simulation, *early_return, *last_successful_time) = (FMI3_FALSE, FMI3_FALSE, FMI3_FALSE, t + h) };
+    unsafe { with_hot(instance, || format!("currentCommunicationPoint={t}, communicationStepSize={h}"), Hot::Fmi3DoStep { t, h }) }.into()
 }
 
 /// Not provided: Scheduled Execution only.
