@@ -259,16 +259,19 @@ def test_closed_loop_equals_the_fmi2_loop(method, plant_kind, unzipped_both):
 
 def test_simulate_fmu_equals_fmi2(both):
     """fmpy's `simulate_fmu` of each FMI 3.0 FMU alone gives the FMI 2.0 FMU's result, value for value."""
-    runs = {
-        "controller": dict(stop_time=0.2, output=["tau1", "tau2", "e2", "trial"]),
-        "plant": dict(stop_time=5.5, output_interval=DT * 50, start_values={"trial_length": 5.0, "disturbance_enabled": False}),
-        "mujoco": dict(stop_time=5.5, output_interval=DT * 50, start_values={"trial_length": 5.0, "disturbance_enabled": False}),
-    }
-    for kind, options in runs.items():
+    runs = [
+        ("controller", dict(stop_time=0.2, output=["tau1", "tau2", "e2", "trial"])),
+        ("plant", dict(stop_time=5.5, output_interval=DT * 50, start_values={"trial_length": 5.0, "disturbance_enabled": False})),
+        ("mujoco", dict(stop_time=5.5, output_interval=DT * 50, start_values={"trial_length": 5.0, "disturbance_enabled": False})),
+        # Off the grid (the glue's clock, the same in both standards): samples held, RK4 steps cut at 1 ms.
+        ("controller", dict(stop_time=0.05, output_interval=0.3e-3, output=["tau1", "trial"])),
+        ("plant", dict(stop_time=0.3, output_interval=0.25e-3)),
+    ]
+    for kind, options in runs:
         two = simulate_fmu(str(both[kind][2]), **options)
         three = simulate_fmu(str(both[kind][3]), **options)
         assert three.dtype.names == two.dtype.names, kind
-        assert len(three) == len(two) > 100, kind
+        assert len(three) == len(two) > 100, (kind, len(two))
         for name in two.dtype.names:
             np.testing.assert_array_equal(three[name], two[name], err_msg=f"{kind}: {name}")
     r = simulate_fmu(str(both["controller"][3]), stop_time=0.2, output=["e2"])
