@@ -20,27 +20,13 @@ use std::hint::black_box;
 use std::ptr::{null, null_mut};
 use std::time::Duration;
 
-use common::{controller_import, vr, vrs};
+use common::{controller_import, measurements, vr, vrs};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::{FmiImport, FmiInstance};
 use fmu_glue::ffi::types::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_CO_SIMULATION, FMI2_TRUE};
 use fosmc::controller::Surface;
-use fosmc::{Controller, ControllerConfig, FractionalConfig, FractionalMethod, Measurement, Method, TwoLinkArm};
-
-/// 1000 plant states of a native closed loop of `config` (fed cyclically to both sides).
-fn measurements(config: &ControllerConfig) -> Vec<Measurement> {
-    let mut ctl = Controller::new(config.clone()).unwrap();
-    let mut plant = TwoLinkArm::paper_default();
-    (0..1000)
-        .map(|_| {
-            let x = plant.state();
-            let m = Measurement { q: x.q, dq: x.dq };
-            plant.step(ctl.sample(&m, None).unwrap().tau).unwrap();
-            m
-        })
-        .collect()
-}
+use fosmc::{Controller, ControllerConfig, FractionalConfig, FractionalMethod, Method};
 
 /// 1-based item of `value` in an FMU enumeration that lists `all` in order.
 fn item<T: PartialEq>(all: &[T], value: &T) -> i32 {

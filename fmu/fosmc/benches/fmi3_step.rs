@@ -13,27 +13,17 @@ use std::hint::black_box;
 use std::ptr::{null, null_mut};
 use std::time::{Duration, Instant};
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use common::measurements;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use fmu_glue::description::guid;
 use fmu_glue::ffi::types::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_CO_SIMULATION, FMI2_TRUE};
 use fmu_glue::fmi3::types::{Fmi3Instance, Fmi3Status};
 use fmu_glue::Model;
-use fosmc::{Controller, ControllerConfig, Measurement, Method, TwoLinkArm};
+use fosmc::{Controller, ControllerConfig, Measurement, Method};
 use fosmc_fmu::ControllerModel;
-
-/// 1000 plant states of a native closed loop of `config` (fed cyclically).
-fn measurements(config: &ControllerConfig) -> Vec<Measurement> {
-    let mut ctl = Controller::new(config.clone()).unwrap();
-    let mut plant = TwoLinkArm::paper_default();
-    (0..1000)
-        .map(|_| {
-            let x = plant.state();
-            let m = Measurement { q: x.q, dq: x.dq };
-            plant.step(ctl.sample(&m, None).unwrap().tau).unwrap();
-            m
-        })
-        .collect()
-}
 
 fn vr(name: &str) -> u32 {
     ControllerModel::start().variables().iter().find(|v| v.name == name).unwrap_or_else(|| panic!("no {name}")).vr

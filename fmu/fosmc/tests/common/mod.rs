@@ -140,3 +140,17 @@ pub fn run_loop(
     }
     record
 }
+
+/// 1000 plant states of a native closed loop of `config`, for the benchmarks to feed cyclically.
+pub fn measurements(config: &fosmc::ControllerConfig) -> Vec<fosmc::Measurement> {
+    let mut ctl = fosmc::Controller::new(config.clone()).unwrap();
+    let mut plant = fosmc::TwoLinkArm::paper_default();
+    (0..1000)
+        .map(|_| {
+            let x = plant.state();
+            let m = fosmc::Measurement { q: x.q, dq: x.dq };
+            plant.step(ctl.sample(&m, None).unwrap().tau).unwrap();
+            m
+        })
+        .collect()
+}

@@ -20,7 +20,7 @@ use super::types::*;
 use crate::component::{instantiate, Hot, Served};
 use crate::ffi::exports::{self as two, hand_out, scalars};
 use crate::ffi::guard::{slice_in, slice_out, string_arg, with_hot, with_instance};
-use crate::instance::FmuError;
+use crate::instance::{CallResult, FmuError};
 use crate::logging::{Category, Logger};
 use crate::state_machine::Call;
 use crate::ffi::types::{Fmi2Status, Fmi2String};
@@ -231,6 +231,22 @@ pub unsafe fn fmi3Reset(instance: Fmi3Instance) -> Fmi3Status {
     unsafe { with_instance(instance, Call::Fmi3Reset, String::new, |inst| inst.reset().map(|()| Fmi2Status::Ok)) }.into()
 }
 
+/// The arrays of a get as slices: `nValues` must be `nValueReferences` (every variable is a scalar).
+unsafe fn get_args<'a, T>(vr: *const Fmi3ValueReference, nvr: usize, values: *mut T, n_values: usize) -> CallResult<(&'a [u32], &'a mut [T])> {
+    // SAFETY: the host's arrays of the lengths it passes (NULL refused unless empty).
+    let vrs = unsafe { slice_in(vr, nvr, "valueReferences[]") }?;
+    scalars(nvr, n_values)?;
+    Ok((vrs, unsafe { slice_out(values, nvr, "values[]") }?))
+}
+
+/// The arrays of a set as slices (as [`get_args`]).
+unsafe fn set_args<'a, T>(vr: *const Fmi3ValueReference, nvr: usize, values: *const T, n_values: usize) -> CallResult<(&'a [u32], &'a [T])> {
+    // SAFETY: as get_args.
+    let vrs = unsafe { slice_in(vr, nvr, "valueReferences[]") }?;
+    scalars(nvr, n_values)?;
+    Ok((vrs, unsafe { slice_in(values, nvr, "values[]") }?))
+}
+
 /// `fmi3GetFloat64` with the independent variable `time` among the value references (out of the hot
 /// path: its value is the instance's time, which the variable table does not hold).
 #[cold]
@@ -255,10 +271,7 @@ unsafe fn get_float64_with_time(instance: Fmi3Instance, vr: *const Fmi3ValueRefe
 #[inline]
 pub unsafe fn fmi3GetFloat64(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Float64, n_values: usize) -> Fmi3Status {
     unsafe {
-        let args = slice_in(vr, nvr, "valueReferences[]").and_then(|vrs| {
-            scalars(nvr, n_values)?;
-            Ok((vrs, slice_out(values, nvr, "values[]")?))
-        });
+        let args = get_args(vr, nvr, values, n_values);
         if matches!(&args, Ok((vrs, _)) if vrs.contains(&INDEPENDENT_VR)) {
             return get_float64_with_time(instance, vr, nvr, values);
         }
@@ -270,10 +283,7 @@ pub unsafe fn fmi3GetFloat64(instance: Fmi3Instance, vr: *const Fmi3ValueReferen
 #[inline]
 pub unsafe fn fmi3GetInt32(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Int32, n_values: usize) -> Fmi3Status {
     unsafe {
-        let args = slice_in(vr, nvr, "valueReferences[]").and_then(|vrs| {
-            scalars(nvr, n_values)?;
-            Ok((vrs, slice_out(values, nvr, "values[]")?))
-        });
+        let args = get_args(vr, nvr, values, n_values);
         with_hot(instance, || format!("nValueReferences={nvr}"), Hot::GetInt32(args)).into()
     }
 }
@@ -303,10 +313,7 @@ unsafe fn set_time(instance: Fmi3Instance, call: Call) -> Fmi3Status {
 #[inline]
 pub unsafe fn fmi3SetFloat64(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Float64, n_values: usize) -> Fmi3Status {
     unsafe {
-        let args = slice_in(vr, nvr, "valueReferences[]").and_then(|vrs| {
-            scalars(nvr, n_values)?;
-            Ok((vrs, slice_in(values, nvr, "values[]")?))
-        });
+        let args = set_args(vr, nvr, values, n_values);
         if matches!(&args, Ok((vrs, _)) if vrs.contains(&INDEPENDENT_VR)) {
             return set_time(instance, Call::Fmi3SetFloat64);
         }
@@ -318,10 +325,7 @@ pub unsafe fn fmi3SetFloat64(instance: Fmi3Instance, vr: *const Fmi3ValueReferen
 #[inline]
 pub unsafe fn fmi3SetInt32(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Int32, n_values: usize) -> Fmi3Status {
     unsafe {
-        let args = slice_in(vr, nvr, "valueReferences[]").and_then(|vrs| {
-            scalars(nvr, n_values)?;
-            Ok((vrs, slice_in(values, nvr, "values[]")?))
-        });
+        let args = set_args(vr, nvr, values, n_values);
         with_hot(instance, || format!("nValueReferences={nvr}"), Hot::SetInt32(args)).into()
     }
 }
