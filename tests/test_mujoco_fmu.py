@@ -280,11 +280,15 @@ def test_second_mjcf_open_loop_equals_python_mujoco(three_link):
     the same file (mj_step, then mj_forward for the sensors at the new state): every output within 1e-12."""
     mjcf, fmu = three_link
     unzip = Path(fmpy.extract(str(fmu), unzipdir=tempfile.mkdtemp(dir=mjcf.parent)))
-    s = initialised(open_slave(unzip, "three_link"), {"q_j2_0": 0.3, "dq_ext_0": 0.1})
+    # Every initial state set (by default the plant starts on the arm controller's default sine, q̇ = 1.5).
+    joints = ["j1", "j2", "joint2", "ext"]
+    q0, dq0 = [0.0, 0.3, 0.0, 0.0], [0.0, 0.0, 0.0, 0.1]
+    s = initialised(open_slave(unzip, "three_link"), {**{f"q_{j}_0": v for j, v in zip(joints, q0)},
+                                                      **{f"dq_{j}_0": v for j, v in zip(joints, dq0)}})
     m = mujoco.MjModel.from_xml_path(str(mjcf))
     d = mujoco.MjData(m)
-    d.qpos[1] = 0.3
-    d.qvel[3] = 0.1
+    d.qpos[:] = q0
+    d.qvel[:] = dq0
     mujoco.mj_forward(m, d)
     h, n_sub, n = 0.004, 2, 500
     inputs = ["u1", "u2", "actuator2", "ext_servo", "qfrc_j1"]
@@ -320,7 +324,7 @@ def test_second_mjcf_open_loop_equals_python_mujoco(three_link):
     ("<mujoco><worldbody><body><joint/></worldbody></mujoco>", "MuJoCo could not load"),
     ("<mujoco><worldbody><body><freejoint name='float'/><geom size='.1'/></body></worldbody></mujoco>",
      "joint `float` (id 0) is a free joint"),
-    ("<mujoco><worldbody><body><joint name='j'/><geom size='.1'/></body></worldbody></mujoco>", "no actuator"),
+    ("<mujoco><worldbody><body><geom size='.1'/></body></worldbody></mujoco>", "no actuator and no hinge or slide joint"),
     ("<mujoco><asset><mesh file='../outside.obj'/></asset><worldbody><body><joint name='j'/><geom size='.1'/></body>"
      "</worldbody><actuator><motor joint='j'/></actuator></mujoco>", "names a file outside the model's folder"),
     ("<mujoco><asset><mesh name='m' file='missing.obj'/></asset><worldbody><body><joint name='j'/>"
@@ -461,3 +465,50 @@ def test_fmu_state_round_trip_and_tampering(unzipped_mujoco):
     tampered = json.dumps(doc).encode()
     expect_error(s, messages, lambda: s.setFMUstate(s.deSerializeFMUstate(tampered)), "another model")
     s.freeInstance()
+
+
+BOXES_SMALL_ARENA = Path(__file__).resolve().parent.parent / "fmu" / "mujoco" / "tests" / "data" / "boxes_small_arena.xml"
+
+FATAL_ERROR_MASTER = r"""
+import json, sys
+import fmpy
+fmu = sys.argv[1]
+messages = []
+
+def logger(_env, _name, status, category, message):
+    messages.append((status, category.decode(), message.decode()))
+
+out = {}
+try:
+    fmpy.simulate_fmu(fmu, stop_time=0.01, output_interval=1e-3, logger=logger)
+    out["resting"] = "no error"
+except Exception as e:
+    out["resting"] = f"{type(e).__name__}: {e}"
+    out["resting_status"] = getattr(e, "status", None)
+lifted = fmpy.simulate_fmu(fmu, stop_time=0.2, output_interval=1e-3, start_values={"q_za_0": 0.5, "q_zb_0": 0.5, "dq_za_0": 0.0, "dq_zb_0": 0.0},
+                           logger=logger)
+out["lifted"] = [float(lifted["q_za"][0]), float(lifted["q_za"][-1]), len(lifted)]
+out["messages"] = messages
+print(json.dumps(out))
+"""
+
+
+def test_a_fatal_mujoco_error_is_an_error_and_the_process_lives(mujoco_fmu, tmp_path):
+    """Two boxes resting on a plane with `<size memory="4K"/>`: the first mj_step overflows MuJoCo's arena,
+    which MuJoCo treats as fatal (mju_error ends the process with its default handler: fmpy's
+    simulate_fmu exited with status 1). The FMU's step returns fmi2Error with MuJoCo's text logged, and
+    a second instance in the same process (the boxes lifted by 0.5 m, falling freely for 0.2 s, which fits
+    into the arena) simulates. In a subprocess, so that a regression ending the process fails this test
+    instead of ending pytest."""
+    fmu = tmp_path / "boxes.fmu"
+    package(BOXES_SMALL_ARENA, fmu)
+    p = subprocess.run([sys.executable, "-c", FATAL_ERROR_MASTER, str(fmu)], capture_output=True, text=True, cwd=tmp_path)
+    assert p.returncode == 0, f"the master process ended with status {p.returncode}:\n{p.stdout}\n{p.stderr}"
+    out = json.loads(p.stdout.strip().splitlines()[-1])
+    assert out["resting"].startswith("FMICallException") and "fmi2DoStep" in out["resting"], out["resting"]
+    assert out["resting_status"] == ERROR
+    errors = [m for st, cat, m in out["messages"] if st >= ERROR and cat == "logStatusError"]
+    assert any("MuJoCo raised a fatal error in mj_step" in m and "mj_stackAlloc: out of memory" in m for m in errors), errors
+    q0, q_end, samples = out["lifted"]
+    # Free fall from 0.5 m: 0.5 g t² = 0.196 m after 0.2 s (the integrator's error is far below 1 mm).
+    assert q0 == 0.5 and samples == 201 and abs(q_end - (0.5 - 0.5 * 9.81 * 0.2 ** 2)) < 1e-3, out["lifted"]

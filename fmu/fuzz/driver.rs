@@ -9,7 +9,8 @@
 //! - no crash, no hang; every status is one the standard allows for the call in that state;
 //! - a call refused for its state or its arguments (NULL pointers, a freed or foreign FMU state, a
 //!   refused byte buffer) changes nothing; any other fmi2Error puts the instance into the error state;
-//! - fmi2Instantiate with a bad argument (name, GUID, type, resource location) returns NULL;
+//! - fmi2Instantiate with a bad argument (name, GUID, type, a resource location the model needs) returns
+//!   NULL;
 //! - values read back equal the values set (parameters and inputs);
 //! - a restored FMU state gives the outputs of the moment it was taken;
 //! - serialised states round-trip; truncated, bit-flipped and foreign bytes never hurt the instance.
@@ -404,7 +405,8 @@ impl Fuzz {
             1 => (Some(CString::new("").unwrap()), Some(good), 1, res),
             2 => (Some(CString::new("x").unwrap()), Some(CString::new("{not-a-guid}").unwrap()), 1, res),
             3 => (Some(CString::new("x").unwrap()), Some(good), 0, res),
-            // FMI 2.0: not a file: URI; FMI 3.0: not an absolute path.
+            // No file: URI (FMI 3.0: no absolute path): refused by a model loaded from its resources, a warning
+            // for one that needs none.
             4 => (Some(CString::new("x").unwrap()), Some(good), 1, Some(CString::new("http://example.org/r").unwrap())),
             5 => (Some(CString::new("x").unwrap()), None, 1, res),
             // A model loaded from its resources: none, or a folder that does not exist, is refused.
@@ -412,18 +414,18 @@ impl Fuzz {
             7 if needs => (Some(CString::new("x").unwrap()), Some(good), 1, Some(CString::new("file:///nonexistent/resources").unwrap())),
             _ => (Some(CString::new(format!("fuzz-{}", self.call)).unwrap()), Some(good), 1, Some(self.kinds[k].resources.clone())),
         };
-        let good = variant == 6 || (variant == 7 && !needs);
+        let good = variant == 6 || (matches!(variant, 4 | 7) && !needs);
         let env = Box::new(Cell::new(0u32));
         let env_ptr = &*env as *const Cell<u32> as *mut c_void;
         // SAFETY: valid (or NULL) strings and callbacks that outlive the instance.
         let c = unsafe { self.std.instantiate(name.as_ref(), guid.as_ref(), fmu_type != 1, resources.as_ref(), env_ptr, self.rng.below(2) == 1) };
         if good {
             if c.is_null() {
-                self.fail("a good fmi2Instantiate returned NULL".into());
+                self.fail("a good instantiation returned NULL".into());
             }
             self.live.push(Live { kind: k, c, mode: Mode::Instantiated, steps: 0, reals: Vec::new(), tainted: false, states: Vec::new(), _env: env });
         } else if !c.is_null() {
-            self.fail(format!("fmi2Instantiate with bad arguments (variant {variant}) returned an instance"));
+            self.fail(format!("an instantiation with bad arguments (variant {variant}) returned an instance"));
         }
     }
 

@@ -62,6 +62,12 @@ pub trait Model: Sized + 'static {
     /// and `fmi2Reset`, and by the packager (with the staged resources) to write the XML.
     fn instantiate(resources: Option<&Path>) -> Result<Self, ModelError>;
 
+    /// Whether the model reads files from the FMU's `resources` folder. One that needs none is
+    /// instantiated whatever `fmuResourceLocation` holds: a location that is no local `file:` URI is
+    /// logged under `logStatusWarning` and ignored (`resources` is None then). One that needs them is
+    /// refused with the location named.
+    const NEEDS_RESOURCES: bool = true;
+
     /// Names and default experiment.
     fn info(&self) -> ModelInfo;
 
@@ -91,8 +97,11 @@ pub trait Model: Sized + 'static {
     fn progress(state: &Self::State) -> (Timing, u64);
 
     /// Called once after the last tick of an `fmi2DoStep` (also a failed one): what a model does once per
-    /// communication step (e.g. evaluate its sensors at the new state). The default does nothing.
-    fn end_step(&mut self) {}
+    /// communication step (e.g. evaluate its sensors at the new state); an error is the step's. The
+    /// default does nothing.
+    fn end_step(&mut self) -> Result<(), ModelError> {
+        Ok(())
+    }
 
     /// Warnings the last `fmi2DoStep` raised that did not stop it (e.g. a physics engine's), drained: the glue
     /// logs each under `logStatusWarning` (status fmi2Warning). The default has none.

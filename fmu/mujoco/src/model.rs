@@ -284,8 +284,8 @@ impl Model for MujocoModel {
         self.plant.advance(span.from, span.h, span.completes, events).map_err(ModelError)
     }
 
-    fn end_step(&mut self) {
-        self.plant.end_step();
+    fn end_step(&mut self) -> Result<(), ModelError> {
+        self.plant.end_step().map_err(ModelError)
     }
 
     fn take_warnings(&mut self) -> Vec<String> {

@@ -1,9 +1,9 @@
 //! `package-fmus`: build `fosmc_controller.fmu` and `fosmc_plant.fmu` (default into `target/fmu/`, and
-//! their FMI 3.0 versions into `target/fmu/fmi3/`), or regenerate the README's FMU section.
+//! their FMI 3.0 versions into `target/fmu/fmi3/`), or regenerate the FMU section of docs/fmus.md.
 //!
 //! ```text
 //! cargo run --release -p fosmc-fmu --bin package-fmus [-- --out DIR] [--lib PATH]
-//! cargo run --release -p fosmc-fmu --bin package-fmus -- --update-readme [README.md]
+//! cargo run --release -p fosmc-fmu --bin package-fmus -- --update-readme [docs/fmus.md]
 //! ```
 //!
 //! Cargo builds the crate's cdylib together with this binary; it is found next to the executable
@@ -18,7 +18,7 @@ use fosmc_fmu::docs::update_readme;
 use fmu_glue::package::Standard;
 use fosmc_fmu::package::{build_all_for, find_cdylib, fmi3_dir};
 
-/// Build the controller and plant FMUs, or regenerate the README's FMU section.
+/// Build the controller and plant FMUs, or regenerate the FMU section of docs/fmus.md.
 #[derive(Parser, Debug)]
 #[command(name = "package-fmus", version)]
 struct Args {
@@ -28,8 +28,8 @@ struct Args {
     /// The FMU shared library to package [default: libfosmc_fmu.so next to this executable].
     #[arg(long, value_name = "PATH", conflicts_with = "update_readme")]
     lib: Option<PathBuf>,
-    /// Rewrite the FMU section (between <!-- fmu:start --> and <!-- fmu:end -->) of this README instead.
-    #[arg(long, value_name = "README", num_args = 0..=1, default_missing_value = "README.md")]
+    /// Rewrite the FMU section (between <!-- fmu:start --> and <!-- fmu:end -->) of this document instead.
+    #[arg(long, value_name = "README", num_args = 0..=1, default_missing_value = "docs/fmus.md")]
     update_readme: Option<PathBuf>,
 }
 

@@ -77,8 +77,10 @@ pub fn fmi2GetVersion() -> *const c_char {
 
 /// Create an instance of whichever `served` model has the GUID `fmu_guid` (Co-Simulation only). Returns
 /// NULL, with a logged reason, for a NULL or empty instance name, Model Exchange, an unknown GUID, a
-/// resource location that is not a local `file:` URI, or a model that cannot be built from its
-/// resources. A NULL `fmu_resource_location` and NULL callbacks or logger are accepted.
+/// resource location that is not a local `file:` URI when a served model needs its resources
+/// ([`crate::Model::NEEDS_RESOURCES`]; for models that need none it is a logged warning), or a model that
+/// cannot be built from its resources. A NULL `fmu_resource_location` and NULL callbacks or logger are
+/// accepted.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn fmi2Instantiate(
     served: &[Served],
@@ -108,11 +110,12 @@ pub unsafe fn fmi2Instantiate(
             return fail(&logger, &format!("fmuType = {fmu_type}: this FMU implements Co-Simulation (1) only"));
         }
         let Some(guid) = guid else { return fail(&logger, "fmuGUID is NULL") };
-        let folder = match resources.as_deref().map(resource_folder).transpose() {
-            Ok(folder) => folder,
+        let (folder, ignored) = match resources_to_use(served, resources.as_deref(), resource_folder) {
+            Ok(found) => found,
             Err(message) => return fail(&logger, &message),
         };
         let instance = instantiate(served, &guid, folder.as_deref(), &logger);
+        warn_ignored(&instance, &logger, "fmi2Instantiate", ignored);
         hand_out(instance, &logger, &mut || {
             format!("fmi2Instantiate(instanceName={}, GUID={guid}, fmuResourceLocation={})", name.clone().unwrap_or_default(), resources.as_deref().unwrap_or("NULL"))
         })
@@ -121,6 +124,28 @@ pub unsafe fn fmi2Instantiate(
         eprintln!("fmu-glue: fmi2Instantiate: internal error (panic): {}", super::guard::panic_message(payload.as_ref()));
         std::ptr::null_mut()
     })
+}
+
+/// The resources folder a host's `location` names (`parse`: FMI 2.0's URI or FMI 3.0's path), and the
+/// reason it was ignored. Hosts pass all sorts of locations (an http: URI, an empty string); only a model
+/// that reads its resources is hurt by one it cannot read: for such a model it is the error.
+pub(crate) fn resources_to_use(
+    served: &[Served],
+    location: Option<&str>,
+    parse: fn(&str) -> Result<std::path::PathBuf, String>,
+) -> Result<(Option<std::path::PathBuf>, Option<String>), String> {
+    match location.map(parse).transpose() {
+        Ok(folder) => Ok((folder, None)),
+        Err(message) if served.iter().any(|s| s.needs_resources) => Err(message),
+        Err(message) => Ok((None, Some(message))),
+    }
+}
+
+/// Log that the resource location was `ignored` (a model that needs no resources was instantiated).
+pub(crate) fn warn_ignored(instance: &Result<Box<dyn DynInstance>, String>, logger: &Logger, function: &str, ignored: Option<String>) {
+    if let (Ok(_), Some(message)) = (instance, ignored) {
+        logger.log(Fmi2Status::Warning, Category::Warning, &format!("{function}: {message}: ignored, this FMU needs no resources"));
+    }
 }
 
 /// The handle of a new instance (`fmi2Instantiate`, `fmi3InstantiateCoSimulation`), its messages and the

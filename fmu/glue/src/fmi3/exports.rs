@@ -18,7 +18,7 @@ use std::path::PathBuf;
 use super::description::INDEPENDENT_VR;
 use super::types::*;
 use crate::component::{instantiate, Hot, Served};
-use crate::ffi::exports::{self as two, hand_out, scalars};
+use crate::ffi::exports::{self as two, hand_out, resources_to_use, scalars, warn_ignored};
 use crate::ffi::guard::{slice_in, slice_out, string_arg, with_hot, with_instance};
 use crate::instance::{CallResult, FmuError};
 use crate::logging::{Category, Logger};
@@ -72,8 +72,9 @@ pub fn resource_path(path: &str) -> Result<PathBuf, String> {
 /// Create a Co-Simulation instance of whichever `served` model has the instantiation token `token` (the
 /// GUID of its variable table, as in FMI 2.0). NULL, with the reason logged, for a NULL or empty instance
 /// name, a NULL token or one of no model served, `eventModeUsed` (this FMU has no Event Mode), required
-/// intermediate variables (no intermediate update), a resource path that is not absolute, or a model that
-/// cannot be built from its resources. A NULL resource path and a NULL logger are accepted; the FMU never
+/// intermediate variables (no intermediate update), a resource path that is not absolute when a served
+/// model needs its resources (for one that needs none it is a logged warning), or a model that cannot be
+/// built from its resources. A NULL resource path and a NULL logger are accepted; the FMU never
 /// returns early, so `earlyReturnAllowed` changes nothing.
 pub unsafe fn fmi3InstantiateCoSimulation(
     served: &[Served],
@@ -113,11 +114,12 @@ pub unsafe fn fmi3InstantiateCoSimulation(
                  (providesIntermediateUpdate = false)"
             ));
         }
-        let folder = match resources.as_deref().map(resource_path).transpose() {
-            Ok(folder) => folder,
+        let (folder, ignored) = match resources_to_use(served, resources.as_deref(), resource_path) {
+            Ok(found) => found,
             Err(message) => return fail(&message),
         };
         let instance = instantiate(served, &token, folder.as_deref(), &logger);
+        warn_ignored(&instance, &logger, "fmi3InstantiateCoSimulation", ignored);
         hand_out(instance, &logger, &mut || {
             format!(
                 "fmi3InstantiateCoSimulation(instanceName={}, instantiationToken={token}, resourcePath={})",
