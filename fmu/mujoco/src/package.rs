@@ -19,8 +19,6 @@ pub struct Inputs {
     /// The folder with `libmujoco.so.<version>` and MuJoCo's `LICENSE`, `LICENSES_THIRD_PARTY.md`
     /// (`make mujoco-lib` fills `target/mujoco-lib`).
     pub mujoco_dir: PathBuf,
-    /// FMI 2.0 or 3.0 (the same library serves both; only the XML and the platform folder differ).
-    pub standard: Standard,
 }
 
 /// The semantics, for the FMU's `documentation/README.md` (and the repository README).
@@ -85,13 +83,13 @@ fn stage_mjcf(mjcf: &Path, dir: &Path, as_file: &Path, reserved: &[&str], entrie
 }
 
 /// libmujoco (beside the model library) and MuJoCo's licence texts, for an archive.
-fn mujoco_files(inputs: &Inputs) -> Result<Vec<ArchiveFile>, String> {
+fn mujoco_files(standard: Standard, inputs: &Inputs) -> Result<Vec<ArchiveFile>, String> {
     let libmujoco = libmujoco_file_name();
     let read = |name: &str| {
         let p = inputs.mujoco_dir.join(name);
         std::fs::read(&p).map_err(|e| format!("cannot read {} (run `make mujoco-lib`): {e}", p.display()))
     };
-    let mut files = vec![ArchiveFile { path: format!("binaries/{}/{libmujoco}", inputs.standard.platform_folder()?), bytes: read(&libmujoco)?, mode: 0o755 }];
+    let mut files = vec![ArchiveFile { path: format!("binaries/{}/{libmujoco}", standard.platform_folder()?), bytes: read(&libmujoco)?, mode: 0o755 }];
     for (name, target) in [("LICENSE", "licenses/MuJoCo-LICENSE.txt"), ("LICENSES_THIRD_PARTY.md", "licenses/MuJoCo-LICENSES_THIRD_PARTY.md")] {
         files.push(ArchiveFile { path: target.into(), bytes: read(name)?, mode: 0o644 });
     }
@@ -102,14 +100,20 @@ fn mujoco_files(inputs: &Inputs) -> Result<Vec<ArchiveFile>, String> {
 /// is compiled by MuJoCo as `fmi2Instantiate` will (so a file the MJCF needs but the staging missed is
 /// an error here, not on the user's machine).
 pub fn package(mjcf: &Path, plant_compat: bool, inputs: &Inputs, out: &Path) -> Result<PathBuf, String> {
+    package_for(Standard::Fmi2, mjcf, plant_compat, inputs, out)
+}
+
+/// [`package`] following `standard` (the same library serves FMI 2.0 and 3.0; only the XML and the
+/// platform folder differ).
+pub fn package_for(standard: Standard, mjcf: &Path, plant_compat: bool, inputs: &Inputs, out: &Path) -> Result<PathBuf, String> {
     MujocoModel::from_mjcf(mjcf, plant_compat).map_err(|e| format!("{}: {e}", mjcf.display()))?;
     let staging = tempfile::tempdir().map_err(|e| format!("cannot create a staging folder: {e}"))?;
     let resources = staging.path().join("resources");
     let mut extra = stage_resources(mjcf, plant_compat, &resources)?;
     let model = MujocoModel::instantiate(Some(&resources)).map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
-    extra.extend(mujoco_files(inputs)?);
+    extra.extend(mujoco_files(standard, inputs)?);
     let contents = Contents { library: &inputs.library, overview: OVERVIEW, license: LICENSE, extra: &extra };
-    build_fmu_for(inputs.standard, &model, contents, out)
+    build_fmu_for(standard, &model, contents, out)
 }
 
 /// The semantics of the arm controller FMU, for its `documentation/README.md`.
@@ -120,14 +124,19 @@ pub const CONTROLLER_OVERVIEW: &str = include_str!("controller_overview.md");
 /// controller cannot drive, or a nominal model of other joints, is refused), then the staged copy is
 /// instantiated as `fmi2Instantiate` will.
 pub fn package_controller(mjcf: &Path, nominal: Option<&Path>, inputs: &Inputs, out: &Path) -> Result<PathBuf, String> {
+    package_controller_for(Standard::Fmi2, mjcf, nominal, inputs, out)
+}
+
+/// [`package_controller`] following `standard`.
+pub fn package_controller_for(standard: Standard, mjcf: &Path, nominal: Option<&Path>, inputs: &Inputs, out: &Path) -> Result<PathBuf, String> {
     ArmControllerModel::from_mjcf(mjcf, nominal)?;
     let staging = tempfile::tempdir().map_err(|e| format!("cannot create a staging folder: {e}"))?;
     let resources = staging.path().join("resources");
     let mut extra = stage_controller_resources(mjcf, nominal, &resources)?;
     let model = ArmControllerModel::instantiate(Some(&resources)).map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
-    extra.extend(mujoco_files(inputs)?);
+    extra.extend(mujoco_files(standard, inputs)?);
     let contents = Contents { library: &inputs.library, overview: CONTROLLER_OVERVIEW, license: LICENSE, extra: &extra };
-    build_fmu_for(inputs.standard, &model, contents, out)
+    build_fmu_for(standard, &model, contents, out)
 }
 
 /// Stage the arm controller FMU's `resources/` for the arm `mjcf` (and the separate `nominal` MJCF, under

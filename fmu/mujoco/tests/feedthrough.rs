@@ -41,7 +41,7 @@ fn import() -> Fmi2Import {
         let exe = std::env::current_exe().expect("test executable path");
         let library = fmu_glue::package::find_cdylib(&exe, "fosmc_mujoco_fmu").expect("libfosmc_mujoco_fmu.so next to the test executable");
         let dir = tempfile::tempdir().expect("temp dir");
-        let inputs = Inputs { library, mujoco_dir: PathBuf::from(env!("MUJOCO_DYNAMIC_LINK_DIR")), standard: fmu_glue::package::Standard::Fmi2 };
+        let inputs = Inputs { library, mujoco_dir: PathBuf::from(env!("MUJOCO_DYNAMIC_LINK_DIR")) };
         let out = package_controller(&mjcf(), None, &inputs, &dir.path().join("six_controller.fmu")).expect("packaging the arm controller FMU");
         (dir, out)
     });

@@ -15,7 +15,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use fmu_glue::package::{find_cdylib, Standard};
-use fosmc_mujoco_fmu::package::{package, package_controller, update_readme_file, Inputs, ARM_MJCF};
+use fosmc_mujoco_fmu::package::{package_controller_for, package_for, update_readme_file, Inputs, ARM_MJCF};
 
 const USAGE: &str = "usage: package-mujoco-fmu [--mjcf FILE] [--out FILE] [--plant-compat] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR]\n       \
                      package-mujoco-fmu --controller --mjcf ARM [--nominal NOMINAL] [--out FILE] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR]\n       \
@@ -61,7 +61,7 @@ fn run() -> Result<(), String> {
         format!("the FMU library is not next to {}: `cargo build --release -p fosmc-mujoco-fmu --lib`, or pass --lib", exe.display())
     })?;
     let mujoco_dir = mujoco_dir.ok_or("no --mujoco-dir and no MUJOCO_DYNAMIC_LINK_DIR (run through cargo, or `make mujoco-lib`)")?;
-    let inputs = Inputs { library, mujoco_dir, standard };
+    let inputs = Inputs { library, mujoco_dir };
     // FMI 3.0 archives default to target/fmu/fmi3/, under the FMI 2.0 ones' names.
     let fmu_dir = match standard {
         Standard::Fmi2 => target.join("fmu"),
@@ -72,12 +72,12 @@ fn run() -> Result<(), String> {
             return Err("--plant-compat is for the plant FMU, not --controller".into());
         }
         let out = out.unwrap_or_else(|| fmu_dir.join("fosmc_arm_controller.fmu"));
-        package_controller(&mjcf, nominal.as_deref(), &inputs, &out)?
+        package_controller_for(standard, &mjcf, nominal.as_deref(), &inputs, &out)?
     } else {
         if nominal.is_some() {
             return Err("--nominal needs --controller".into());
         }
-        package(&mjcf, plant_compat, &inputs, &out.unwrap_or_else(|| fmu_dir.join("fosmc_mujoco.fmu")))?
+        package_for(standard, &mjcf, plant_compat, &inputs, &out.unwrap_or_else(|| fmu_dir.join("fosmc_mujoco.fmu")))?
     };
     println!("{}", path.display());
     Ok(())
