@@ -122,9 +122,9 @@ def test_the_controller_alone_samples_at_its_grid_points_only(fmus, h):
         due = set(range(len(points)))
     # The first sample's torque may equal the start value only by accident: the start is 0.
     assert changed == due, (sorted(changed - due)[:5], sorted(due - changed)[:5])
-    if h not in SUBSTEPS:
-        notes = [m for s, c, m in messages if "no divisor" in m or "undersampled" in m]
-        assert len(notes) <= 1, notes
+    # A coarser step is said once under logStatusWarning (always sent); no other step warns.
+    undersampled = [m for _, c, m in messages if c == "logStatusWarning" and "undersampled" in m]
+    assert len(undersampled) == (1 if h > DT else 0), undersampled
 
 
 @pytest.fixture(scope="module")

@@ -96,12 +96,7 @@ pub struct Feedthrough<I, O> {
     pending: Option<Box<Pending<I, O>>>,
     /// Inputs whose sample could not be computed, and why: reading again with the same inputs reports
     /// the same error without computing the sample again (a failed peek changed nothing).
-    #[serde(default = "none")]
     failed: Option<Box<(I, String)>>,
-}
-
-fn none<T>() -> Option<T> {
-    None
 }
 
 impl<I, O> Default for Feedthrough<I, O> {

@@ -383,9 +383,9 @@ impl<M: Model> Instance<M> {
     #[inline(always)]
     fn integrate(&mut self, to: Target, dt: f64, events: &mut Vec<String>) -> Result<(), crate::ModelError> {
         for span in self.clock.spans(to, dt) {
-            let start = self.events_from(events);
+            let start = events.len();
             self.model.step(Tick::Span(span), events)?;
-            self.stamp(events, start, self.clock.grid_time(span.k, dt) + span.from + span.h);
+            Self::stamp(events, start, self.clock.grid_time(span.k, dt) + span.from + span.h);
         }
         self.clock.advance(to, 0);
         Ok(())
@@ -419,34 +419,28 @@ impl<M: Model> Instance<M> {
             );
         }
         for index in samples.first..samples.end {
-            let start = self.events_from(events);
+            let start = events.len();
             self.model.step(Tick::Sample { index }, events)?;
             // Counted as each runs: a state taken after a failed sample says how many did.
             self.clock.samples = index + 1;
-            self.stamp(events, start, self.clock.grid_time(index, dt));
+            Self::stamp(events, start, self.clock.grid_time(index, dt));
         }
         self.clock.advance(to, samples.end);
         Ok(())
     }
 
-    /// Where the events of the next tick start.
+    /// Prefix the events from `start` on (those of one tick) with the time they belong to; a tick
+    /// rarely has any, so the formatting stays out of line.
     #[inline(always)]
-    fn events_from(&self, events: &[String]) -> usize {
-        events.len()
-    }
-
-    /// Prefix the events since `start` with the time they belong to.
-    #[cold]
-    fn stamp_cold(events: &mut [String], start: usize, t: f64) {
-        for e in &mut events[start..] {
-            *e = format!("t = {t} s: {e}");
+    fn stamp(events: &mut [String], start: usize, t: f64) {
+        #[cold]
+        fn prefix(events: &mut [String], t: f64) {
+            for e in events {
+                *e = format!("t = {t} s: {e}");
+            }
         }
-    }
-
-    #[inline(always)]
-    fn stamp(&self, events: &mut [String], start: usize, t: f64) {
         if events.len() > start {
-            Self::stamp_cold(events, start, t);
+            prefix(&mut events[start..], t);
         }
     }
 
