@@ -43,8 +43,9 @@ $(PY): tests/requirements.txt tests/requirements-nodeps.txt
 
 venv: $(PY)
 
-# MuJoCo for the MuJoCo plant FMU (fmu/mujoco, mujoco-rs): the pinned wheel's libmujoco.so.3.17.0 (its
-# SONAME, so the FMU's library records exactly that file as NEEDED) and its licence texts (Apache-2.0, and
+# MuJoCo for the MuJoCo crates (mujoco/, fmu/mujoco, report/arm; mujoco-rs): the pinned wheel's
+# libmujoco.so.3.17.0 (its SONAME, so the FMU's library records exactly that file as NEEDED) and its
+# licence texts (Apache-2.0, and
 # the third-party notices; packaged into the FMU's licenses/) copied into a link folder with the
 # libmujoco.so link the linker looks for. .cargo/config.toml points MUJOCO_DYNAMIC_LINK_DIR here; every
 # cargo command that builds the workspace needs this folder first. Nothing is downloaded.
@@ -64,9 +65,9 @@ mujoco-lib: $(MUJOCO_LIB_DIR)/libmujoco.so
 
 # Both FMI 2.0 Co-Simulation FMUs into target/fmu/ (fosmc_controller.fmu, fosmc_plant.fmu), and the MuJoCo FMU;
 # the same three in FMI 3.0 into target/fmu/fmi3/ under the same names.
-# `cargo run` alone builds only the rlib the packager links, not the cdylib it packages: build both.
+# The packager links the models (fmu/fosmc), not the shared library it packages (fmu/fosmc/cdylib): build both.
 fmus: mujoco-fmu
-	cargo build --release -p fosmc-fmu --lib
+	cargo build --release -p fosmc-fmu-cdylib
 	cargo run --release -p fosmc-fmu --bin package-fmus
 	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --mjcf models/two_link_arm.xml --out target/fmu/fmi3/fosmc_mujoco.fmu --plant-compat --fmi 3
 
@@ -76,8 +77,8 @@ fmus: mujoco-fmu
 ssp: fmus
 	cargo run --release -p fosmc-ssp --bin package-ssp
 
-# The MuJoCo plant FMU of an MJCF (fmu/mujoco): `make mujoco-fmu MJCF=arm.xml OUT=arm.fmu`. The project's arm
-# is packaged with --plant-compat (the plant FMU's names and disturbance: a drop-in for fosmc_plant.fmu).
+# The MuJoCo plant FMU of an MJCF (fmu/mujoco, its shared library fmu/mujoco/cdylib):
+# `make mujoco-fmu MJCF=arm.xml OUT=arm.fmu`. The project's arm is packaged with --plant-compat (the plant FMU's names and disturbance: a drop-in for fosmc_plant.fmu).
 # FMI=3 packages the FMI 3.0 FMU instead (default OUT under target/fmu/fmi3/); the same for controller-fmu.
 MJCF ?= models/two_link_arm.xml
 FMI ?= 2
@@ -86,7 +87,7 @@ OUT ?= $(FMU_DIR)/fosmc_mujoco.fmu
 MUJOCO_FMU_OPTIONS ?= $(if $(filter models/two_link_arm.xml ./models/two_link_arm.xml,$(MJCF)),--plant-compat)
 
 mujoco-fmu: mujoco-lib
-	cargo build --release -p fosmc-mujoco-fmu --lib
+	cargo build --release -p fosmc-mujoco-fmu-cdylib
 	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --mjcf $(MJCF) --out $(OUT) $(MUJOCO_FMU_OPTIONS) --fmi $(FMI)
 
 # The Python module `fosmc` (python/: PyO3 + maturin) as an abi3 wheel into target/wheels, installed into
@@ -96,15 +97,15 @@ python-module: venv
 	$(VENV)/bin/maturin build --release --quiet -m python/Cargo.toml -o target/wheels
 	$(PY) -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/fosmc-*.whl
 
-# The controller FMU of an MJCF arm (fmu/mujoco, issue 9): `make controller-fmu MJCF=arm.xml OUT=arm_controller.fmu`,
+# The controller FMU of an MJCF arm (fmu/mujoco): `make controller-fmu MJCF=arm.xml OUT=arm_controller.fmu`,
 # optionally NOMINAL=nominal.xml (a separate nominal MJCF; default: the arm's own, scaled by model_scale).
 CONTROLLER_OUT = $(if $(filter command line,$(origin OUT)),$(OUT),$(FMU_DIR)/fosmc_arm_controller.fmu)
 
 controller-fmu: mujoco-lib
-	cargo build --release -p fosmc-mujoco-fmu --lib
+	cargo build --release -p fosmc-mujoco-fmu-cdylib
 	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --controller --mjcf $(MJCF) --out $(CONTROLLER_OUT) $(if $(NOMINAL),--nominal $(NOMINAL)) --fmi $(FMI)
 
-# The six methods on an MJCF arm natively, with its report (arm/, crate fosmc-arm, issue 9):
+# The six methods on an MJCF arm natively, with its report (report/arm, crate fosmc-arm):
 # `make arm-experiment CONFIG=models/six_joint_arm.toml OUT=results/six_joint_arm` writes tables.md,
 # metrics.csv, figures/*.png and trajectories/<method>.csv; MJCF=arm.xml instead of (or over) a CONFIG, and
 # ARM_OPTIONS for any other flag of `arm-experiment --help` (e.g. "--trials 3 --no-trajectories").

@@ -45,9 +45,9 @@ def _cargo(*args: str) -> None:
 @pytest.fixture(scope="session")
 def fmu_paths() -> dict[str, Path]:
     """`{"controller": .../fosmc_controller.fmu, "plant": .../fosmc_plant.fmu}`, freshly packaged. The
-    cdylib is built first: `cargo run` of the packager alone rebuilds only the rlib it links, and would
-    package a stale shared library after a source change."""
-    _cargo("build", "--release", "--quiet", "-p", "fosmc-fmu", "--lib")
+    shared library (fmu/fosmc/cdylib) is built first: `cargo run` of the packager alone rebuilds only the
+    models it links, and would package a stale shared library after a source change."""
+    _cargo("build", "--release", "--quiet", "-p", "fosmc-fmu-cdylib")
     _cargo("run", "--release", "--quiet", "-p", "fosmc-fmu", "--bin", "package-fmus", "--", "--out", str(FMU_DIR))
     paths = {"controller": FMU_DIR / "fosmc_controller.fmu", "plant": FMU_DIR / "fosmc_plant.fmu"}
     for p in paths.values():
@@ -321,7 +321,7 @@ def mujoco_fmu(fmu_paths) -> Path:
     (libmujoco's link folder, the cdylib and the packager first, so a bare pytest never packages a stale
     library); the controller and plant FMUs too (`fmu_paths`)."""
     subprocess.run(["make", "-s", "mujoco-lib"], cwd=REPO, check=True)
-    _cargo("build", "--release", "--quiet", "-p", "fosmc-mujoco-fmu")
+    _cargo("build", "--release", "--quiet", "-p", "fosmc-mujoco-fmu", "-p", "fosmc-mujoco-fmu-cdylib")
     out = FMU_DIR / "fosmc_mujoco.fmu"
     package_mujoco_fmu(REPO / "models" / "two_link_arm.xml", out, "--plant-compat")
     return out
@@ -336,7 +336,7 @@ def mujoco_unzipped(mujoco_fmu, tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def arm_experiment() -> Path:
-    """`target/release/arm-experiment` (crate fosmc-arm, arm/), freshly built: the six methods on an MJCF
+    """`target/release/arm-experiment` (crate fosmc-arm, report/arm), freshly built: the six methods on an MJCF
     arm natively, the same controller and MuJoCo plant in one Rust process."""
     subprocess.run(["make", "-s", "mujoco-lib"], cwd=REPO, check=True)
     _cargo("build", "--release", "--quiet", "-p", "fosmc-arm", "--bin", "arm-experiment")

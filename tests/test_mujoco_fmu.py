@@ -470,7 +470,7 @@ def test_fmu_state_round_trip_and_tampering(unzipped_mujoco):
     s.freeInstance()
 
 
-BOXES_SMALL_ARENA = Path(__file__).resolve().parent.parent / "fmu" / "mujoco" / "tests" / "data" / "boxes_small_arena.xml"
+BOXES_SMALL_ARENA = Path(__file__).resolve().parent.parent / "mujoco" / "tests" / "data" / "boxes_small_arena.xml"
 
 FATAL_ERROR_MASTER = r"""
 import json, sys

@@ -1,8 +1,8 @@
 //! The seeded random driver of FMI 2.0 (and FMI 3.0, [`Std`]) call sequences through the C ABI (issue 10, item 6), shared by the
 //! fuzz tests of the FMU crates (`fmu/fosmc/tests/fuzz.rs`, `fmu/mujoco/tests/fuzz.rs`; each includes this
 //! file with `#[path = "../../fuzz/driver.rs"] mod driver;`). It calls the exported `fmi2*` functions of
-//! the crate the test binary names `fmu` (`use fosmc_fmu as fmu;`: both crates export the same symbol
-//! names, so one test binary links one of them), as a host calls them, on several live instances of the
+//! the shared library's crate the test binary names `fmu` (`use fosmc_fmu_cdylib as fmu;`: both
+//! libraries export the same symbol names, so one test binary links one of them), as a host calls them, on several live instances of the
 //! [`Kind`]s it is given at once. Every call is checked against a shadow of the FMI 2.0.4 Co-Simulation
 //! state machine (section 4.2.4) and of the values set:
 //!

@@ -26,7 +26,7 @@ use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::{FmiImport, FmiInstance};
 use fmu_glue::ffi::types::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_CO_SIMULATION, FMI2_TRUE};
 use fosmc::controller::Surface;
-use fosmc::{Controller, ControllerConfig, FractionalConfig, FractionalMethod, Method};
+use fosmc::{Controller, ControllerConfig, FractionalConfig, FractionalMethod, Measurement, Method, TwoLinkArm};
 
 /// 1-based item of `value` in an FMU enumeration that lists `all` in order.
 fn item<T: PartialEq>(all: &[T], value: &T) -> i32 {
@@ -47,12 +47,12 @@ fn direct_instance(guid: &str, name: &str, import_vrs: (&[u32], &[u32]), items: 
     // SAFETY: the arguments are as FMI 2.0 specifies them: NUL-terminated strings, a callbacks struct that
     // outlives the call (a NULL logger is accepted), arrays of the lengths passed.
     unsafe {
-        let c = fosmc_fmu::fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), &callbacks, 0, 0);
+        let c = fosmc_fmu_cdylib::fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), &callbacks, 0, 0);
         assert!(!c.is_null(), "fmi2Instantiate");
-        ok(fosmc_fmu::fmi2SetInteger(c, int_vrs.as_ptr(), int_vrs.len(), items.as_ptr()), "fmi2SetInteger");
-        ok(fosmc_fmu::fmi2SetReal(c, real_vrs.as_ptr(), real_vrs.len(), [0.0].as_ptr()), "fmi2SetReal");
-        ok(fosmc_fmu::fmi2EnterInitializationMode(c), "fmi2EnterInitializationMode");
-        ok(fosmc_fmu::fmi2ExitInitializationMode(c), "fmi2ExitInitializationMode");
+        ok(fosmc_fmu_cdylib::fmi2SetInteger(c, int_vrs.as_ptr(), int_vrs.len(), items.as_ptr()), "fmi2SetInteger");
+        ok(fosmc_fmu_cdylib::fmi2SetReal(c, real_vrs.as_ptr(), real_vrs.len(), [0.0].as_ptr()), "fmi2SetReal");
+        ok(fosmc_fmu_cdylib::fmi2EnterInitializationMode(c), "fmi2EnterInitializationMode");
+        ok(fosmc_fmu_cdylib::fmi2ExitInitializationMode(c), "fmi2ExitInitializationMode");
         c
     }
 }
@@ -109,9 +109,9 @@ fn controller_step(c: &mut Criterion) {
                 let values = black_box([m.q[0], m.q[1], m.dq[0], m.dq[1]]);
                 // SAFETY: a live instance of fosmc_fmu's; arrays of the lengths passed.
                 unsafe {
-                    ok(fosmc_fmu::fmi2SetReal(direct, inputs.as_ptr(), inputs.len(), values.as_ptr()), "fmi2SetReal");
-                    ok(fosmc_fmu::fmi2DoStep(direct, n as f64 * dt, dt, FMI2_TRUE), "fmi2DoStep");
-                    ok(fosmc_fmu::fmi2GetReal(direct, outputs.as_ptr(), outputs.len(), out.as_mut_ptr()), "fmi2GetReal");
+                    ok(fosmc_fmu_cdylib::fmi2SetReal(direct, inputs.as_ptr(), inputs.len(), values.as_ptr()), "fmi2SetReal");
+                    ok(fosmc_fmu_cdylib::fmi2DoStep(direct, n as f64 * dt, dt, FMI2_TRUE), "fmi2DoStep");
+                    ok(fosmc_fmu_cdylib::fmi2GetReal(direct, outputs.as_ptr(), outputs.len(), out.as_mut_ptr()), "fmi2GetReal");
                 }
                 n += 1;
                 black_box(out)
@@ -122,11 +122,11 @@ fn controller_step(c: &mut Criterion) {
             group.bench_function("floor/fmi2GetReal-0", |b| b.iter(|| fmu.get_real(&[], &mut []).unwrap()));
             group.bench_function("floor/direct-fmi2GetReal-0", |b| {
                 // SAFETY: a live instance; no values (NULL arrays are allowed with 0 elements).
-                b.iter(|| ok(unsafe { fosmc_fmu::fmi2GetReal(direct, null(), 0, null_mut()) }, "fmi2GetReal"))
+                b.iter(|| ok(unsafe { fosmc_fmu_cdylib::fmi2GetReal(direct, null(), 0, null_mut()) }, "fmi2GetReal"))
             });
         }
         // SAFETY: a live instance, freed once.
-        unsafe { fosmc_fmu::fmi2FreeInstance(direct) };
+        unsafe { fosmc_fmu_cdylib::fmi2FreeInstance(direct) };
     }
     group.finish();
 }

@@ -38,18 +38,18 @@ fn instances(method: Method) -> (Fmi2Component, Fmi3Instance) {
     // SAFETY: the arguments as the standards specify them: NUL-terminated strings, a callbacks struct that
     // outlives the call (NULL loggers are accepted), arrays of the lengths passed.
     unsafe {
-        let two = fosmc_fmu::fmi2Instantiate(c"bench-fmi2".as_ptr(), FMI2_CO_SIMULATION, token.as_ptr(), null(), &callbacks, 0, 0);
+        let two = fosmc_fmu_cdylib::fmi2Instantiate(c"bench-fmi2".as_ptr(), FMI2_CO_SIMULATION, token.as_ptr(), null(), &callbacks, 0, 0);
         assert!(!two.is_null());
-        assert_eq!(fosmc_fmu::fmi2SetInteger(two, &int_vr, 1, &method_item), Fmi2Status::Ok);
-        assert_eq!(fosmc_fmu::fmi2SetReal(two, &real_vr, 1, &0.0), Fmi2Status::Ok);
-        assert_eq!(fosmc_fmu::fmi2EnterInitializationMode(two), Fmi2Status::Ok);
-        assert_eq!(fosmc_fmu::fmi2ExitInitializationMode(two), Fmi2Status::Ok);
-        let three = fosmc_fmu::fmi3InstantiateCoSimulation(c"bench-fmi3".as_ptr(), token.as_ptr(), null(), 0, 0, 0, 0, null(), 0, null_mut(), None, None);
+        assert_eq!(fosmc_fmu_cdylib::fmi2SetInteger(two, &int_vr, 1, &method_item), Fmi2Status::Ok);
+        assert_eq!(fosmc_fmu_cdylib::fmi2SetReal(two, &real_vr, 1, &0.0), Fmi2Status::Ok);
+        assert_eq!(fosmc_fmu_cdylib::fmi2EnterInitializationMode(two), Fmi2Status::Ok);
+        assert_eq!(fosmc_fmu_cdylib::fmi2ExitInitializationMode(two), Fmi2Status::Ok);
+        let three = fosmc_fmu_cdylib::fmi3InstantiateCoSimulation(c"bench-fmi3".as_ptr(), token.as_ptr(), null(), 0, 0, 0, 0, null(), 0, null_mut(), None, None);
         assert!(!three.is_null());
-        assert_eq!(fosmc_fmu::fmi3SetInt32(three, &int_vr, 1, &method_item, 1), Fmi3Status::Ok);
-        assert_eq!(fosmc_fmu::fmi3SetFloat64(three, &real_vr, 1, &0.0, 1), Fmi3Status::Ok);
-        assert_eq!(fosmc_fmu::fmi3EnterInitializationMode(three, 0, 0.0, 0.0, 0, 0.0), Fmi3Status::Ok);
-        assert_eq!(fosmc_fmu::fmi3ExitInitializationMode(three), Fmi3Status::Ok);
+        assert_eq!(fosmc_fmu_cdylib::fmi3SetInt32(three, &int_vr, 1, &method_item, 1), Fmi3Status::Ok);
+        assert_eq!(fosmc_fmu_cdylib::fmi3SetFloat64(three, &real_vr, 1, &0.0, 1), Fmi3Status::Ok);
+        assert_eq!(fosmc_fmu_cdylib::fmi3EnterInitializationMode(three, 0, 0.0, 0.0, 0, 0.0), Fmi3Status::Ok);
+        assert_eq!(fosmc_fmu_cdylib::fmi3ExitInitializationMode(three), Fmi3Status::Ok);
         (two, three)
     }
 }
@@ -58,7 +58,7 @@ fn instances(method: Method) -> (Fmi2Component, Fmi3Instance) {
 #[inline(always)]
 fn step2(two: Fmi2Component, n: usize, dt: f64) {
     // SAFETY: a live instance.
-    let s = unsafe { fosmc_fmu::fmi2DoStep(two, n as f64 * dt, dt, FMI2_TRUE) };
+    let s = unsafe { fosmc_fmu_cdylib::fmi2DoStep(two, n as f64 * dt, dt, FMI2_TRUE) };
     assert_eq!(s, Fmi2Status::Ok);
 }
 
@@ -74,7 +74,7 @@ struct Outs {
 fn step3(three: Fmi3Instance, n: usize, dt: f64, outs: &mut Outs) {
     let [event, terminate, early] = &mut outs.flags;
     // SAFETY: a live instance; out-parameters valid for writes.
-    let s = unsafe { fosmc_fmu::fmi3DoStep(three, n as f64 * dt, dt, 1, event, terminate, early, &mut outs.last) };
+    let s = unsafe { fosmc_fmu_cdylib::fmi3DoStep(three, n as f64 * dt, dt, 1, event, terminate, early, &mut outs.last) };
     assert_eq!(s, Fmi3Status::Ok);
 }
 
@@ -177,9 +177,9 @@ fn fmi3_step(c: &mut Criterion) {
             let values = black_box([m.q[0], m.q[1], m.dq[0], m.dq[1]]);
             // SAFETY: a live instance; arrays of the lengths passed.
             unsafe {
-                assert_eq!(fosmc_fmu::fmi2SetReal(two, inputs.as_ptr(), 4, values.as_ptr()), Fmi2Status::Ok);
+                assert_eq!(fosmc_fmu_cdylib::fmi2SetReal(two, inputs.as_ptr(), 4, values.as_ptr()), Fmi2Status::Ok);
                 step2(two, n2, dt);
-                assert_eq!(fosmc_fmu::fmi2GetReal(two, outputs.as_ptr(), 6, out.as_mut_ptr()), Fmi2Status::Ok);
+                assert_eq!(fosmc_fmu_cdylib::fmi2GetReal(two, outputs.as_ptr(), 6, out.as_mut_ptr()), Fmi2Status::Ok);
             }
             n += 1;
             n2 += 1;
@@ -192,9 +192,9 @@ fn fmi3_step(c: &mut Criterion) {
             let values = black_box([m.q[0], m.q[1], m.dq[0], m.dq[1]]);
             // SAFETY: a live instance; arrays of the lengths passed.
             unsafe {
-                assert_eq!(fosmc_fmu::fmi3SetFloat64(three, inputs.as_ptr(), 4, values.as_ptr(), 4), Fmi3Status::Ok);
+                assert_eq!(fosmc_fmu_cdylib::fmi3SetFloat64(three, inputs.as_ptr(), 4, values.as_ptr(), 4), Fmi3Status::Ok);
                 step3(three, n3, dt, &mut outs);
-                assert_eq!(fosmc_fmu::fmi3GetFloat64(three, outputs.as_ptr(), 6, out.as_mut_ptr(), 6), Fmi3Status::Ok);
+                assert_eq!(fosmc_fmu_cdylib::fmi3GetFloat64(three, outputs.as_ptr(), 6, out.as_mut_ptr(), 6), Fmi3Status::Ok);
             }
             n += 1;
             n3 += 1;
@@ -203,8 +203,8 @@ fn fmi3_step(c: &mut Criterion) {
     });
     // SAFETY: live instances, freed once.
     unsafe {
-        fosmc_fmu::fmi2FreeInstance(two);
-        fosmc_fmu::fmi3FreeInstance(three);
+        fosmc_fmu_cdylib::fmi2FreeInstance(two);
+        fosmc_fmu_cdylib::fmi3FreeInstance(three);
     }
     group.finish();
 }

@@ -31,8 +31,8 @@ use fosmc::{ControlOutput, Controller, ControllerConfig, Measurement, Reference,
 use fmu_glue::{Access, EnumType, Feedthrough, Initial, Model, ModelError, ModelInfo, SameBits, Sampler, Tick, Timing, Variability, Variable};
 
 use crate::{arm_parameters, rename_fields};
-pub use fmu_vocabulary::{FRACTIONAL_METHOD, METHOD};
-use fmu_vocabulary::{controller_fmu_name as fmu_name, reference_items, IntegerParameters};
+pub use crate::controller_parameters::{FRACTIONAL_METHOD, METHOD};
+use crate::controller_parameters::{controller_fmu_name as fmu_name, reference_items, IntegerParameters};
 
 /// The items of the `reference` Integer parameter.
 pub static REFERENCE: EnumType = EnumType {

@@ -2,14 +2,18 @@
 //!
 //! One shared library serves two FMUs (SPEC §5): `fosmc_controller` ([`controller_model`], wrapping
 //! [`fosmc::Controller`]) and `fosmc_plant` ([`plant_model`], wrapping [`fosmc::TwoLinkArm`]). The binary
-//! is copied into each archive under its model identifier; `fmi2Instantiate` picks the model by the GUID
-//! the host passes.
+//! (the thin crate in `cdylib/`, fosmc-fmu-cdylib, which exports the C ABI of these two models) is copied
+//! into each archive under its model identifier; `fmi2Instantiate` picks the model by the GUID the host
+//! passes.
 //!
 //! This crate holds only the two models' equations and variable tables ([`fmu_glue::Model`]); the FMI
 //! state machine, guards, logging, XML, documentation and packaging are the shared `fmu-glue` crate's.
-//! [`docs`] writes the README section and the archives' documentation text, [`package`] the archives.
+//! [`controller_parameters`] holds what both controller FMUs (this two-link one and the MJCF arm's in
+//! `fmu/mujoco`) share; [`docs`] writes the README section and the archives' documentation text,
+//! [`package`] the archives.
 
 pub mod controller_model;
+pub mod controller_parameters;
 pub mod docs;
 pub mod package;
 pub mod plant_model;
@@ -20,10 +24,7 @@ pub use plant_model::PlantModel;
 use fmu_glue::{Access, Variable};
 use fosmc::ArmParameters;
 
-fmu_glue::export_fmi2!(ControllerModel, PlantModel);
-fmu_glue::export_fmi3!(ControllerModel, PlantModel);
-
-pub use fmu_vocabulary::rename_fields;
+pub use controller_parameters::rename_fields;
 
 /// The six arm parameters `nu, a, b, g1, g2, g` (eq. 35) as FMU parameters with value references
 /// `first_vr ..= first_vr + 5`, each description prefixed by `prefix`: the plant FMU's arm and the

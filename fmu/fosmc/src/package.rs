@@ -1,5 +1,5 @@
-//! The two archives, `fosmc_controller.fmu` and `fosmc_plant.fmu`, each with this crate's cdylib under
-//! its model identifier (see [`fmu_glue::package`]), in FMI 2.0 and (in `fmi3/` beside them) in FMI 3.0.
+//! The two archives, `fosmc_controller.fmu` and `fosmc_plant.fmu`, each with the FMUs' shared library
+//! (the cdylib of `cdylib/`) under its model identifier (see [`fmu_glue::package`]), in FMI 2.0 and (in `fmi3/` beside them) in FMI 3.0.
 
 use std::path::{Path, PathBuf};
 
@@ -9,15 +9,16 @@ use fmu_glue::Model;
 use crate::docs::{LICENSE, OVERVIEW};
 use crate::{ControllerModel, PlantModel};
 
-/// The crate's library name (`libfosmc_fmu.so`).
-pub const LIB_NAME: &str = "fosmc_fmu";
+/// The library name of the FMUs' shared library (`libfosmc_fmu_cdylib.so`, crate fosmc-fmu-cdylib in
+/// `cdylib/`).
+pub const LIB_NAME: &str = "fosmc_fmu_cdylib";
 
-/// File name of this crate's shared library as cargo writes it.
+/// File name of the FMUs' shared library as cargo writes it.
 pub fn cdylib_name() -> String {
     cdylib_file_name(LIB_NAME)
 }
 
-/// Find this crate's cdylib next to `exe` (a binary or test in `target/<profile>/` or its `deps/`).
+/// Find the FMUs' shared library next to `exe` (a binary or test in `target/<profile>/` or its `deps/`).
 pub fn find_cdylib(exe: &Path) -> Option<PathBuf> {
     find(exe, LIB_NAME)
 }

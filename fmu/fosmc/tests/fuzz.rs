@@ -3,7 +3,7 @@
 //! machine, on several live instances of both FMUs at once, ≥ 10⁵ calls on each.
 //! `FUZZ_SEEDS=1,2,3` and `FUZZ_CALLS=...` override the defaults; a failure names its seed.
 
-use fosmc_fmu as fmu;
+use fosmc_fmu_cdylib as fmu;
 use fosmc_fmu::{ControllerModel, PlantModel};
 
 #[path = "../../fuzz/driver.rs"]

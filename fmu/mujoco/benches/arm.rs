@@ -23,8 +23,8 @@ use mujoco_rs::prelude::*;
 use fosmc::experiment::arm::ArmPlant;
 use fosmc::nominal::{NominalModel, Scaled};
 use fosmc::{ArmController, ArmControllerConfig, Disturbance, FractionalMethod, Method};
-use fosmc_mujoco_fmu::arm::{ControlledArm, MujocoArmPlant};
-use fosmc_mujoco_fmu::nominal::MujocoNominal;
+use fosmc_mujoco::arm::{ControlledArm, MujocoArmPlant};
+use fosmc_mujoco::nominal::MujocoNominal;
 
 fn six() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models/six_joint_arm.xml")

@@ -34,7 +34,7 @@
 //! where the plant FMU starts by default; the other parameters are the library's.
 //!
 //! **Refused** at packaging and at instantiation, naming the element: an arm the controller cannot drive
-//! ([`crate::arm::ControlledArm`]: free or ball joints, no joint, a passive joint in a model with
+//! ([`fosmc_mujoco::arm::ControlledArm`]: free or ball joints, no joint, a passive joint in a model with
 //! actuators), a nominal
 //! MJCF whose joints are not the arm's, model files edited after packaging (their SHA-256 is in the GUID),
 //! and at `fmi2ExitInitializationMode` a reference outside a joint's range.
@@ -49,13 +49,13 @@ use fmu_glue::clock::Timing;
 use fmu_glue::model::{Model, ModelError, ModelInfo, Tick};
 use fmu_glue::variables::{Access, EnumType, Initial, Variability, Variable};
 use fosmc::nominal::Scaled;
-use fmu_vocabulary::{controller_fmu_name, reference_items, rename_fields, IntegerParameters, FRACTIONAL_METHOD, METHOD};
+use fosmc_fmu::controller_parameters::{controller_fmu_name, reference_items, rename_fields, IntegerParameters, FRACTIONAL_METHOD, METHOD};
 use fosmc::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, JointSetpoint, Method, Reference};
 
-use crate::arm::ControlledArm;
-use crate::layout::JointKind;
-use crate::nominal::MujocoNominal;
-use crate::plant::load_model;
+use fosmc_mujoco::arm::ControlledArm;
+use fosmc_mujoco::layout::JointKind;
+use fosmc_mujoco::nominal::MujocoNominal;
+use fosmc_mujoco::plant::load_model;
 
 /// `modelIdentifier`: the model library is `binaries/linux64/fosmc_arm_controller.so`.
 pub const IDENTIFIER: &str = "fosmc_arm_controller";
@@ -465,7 +465,7 @@ fn table(arm: &ControlledArm) -> Vec<Variable<M>> {
     t.push(V::calculated(30_000, "samples_per_trial", "round(trial_length / sample_time); 0 = endless", &["trial_length", "sample_time"], Access::integer_out(|m: &M| m.samples_per_trial())));
     t.push(V::constant(40_000, "library_version", "Version of the fosmc library inside", Access::string(|_: &M| env!("CARGO_PKG_VERSION").to_string())));
     t.push(V::constant(40_001, "model_sha256", "SHA-256 of the arm's (and the nominal) MJCF and the files they name (in the GUID)", Access::string(|m: &M| m.sha256.to_string())));
-    t.push(V::constant(40_002, "mujoco_version", "Version of the MuJoCo library inside (binaries/linux64/libmujoco.so.*)", Access::string(|_: &M| crate::ffi::mujoco_version())));
+    t.push(V::constant(40_002, "mujoco_version", "Version of the MuJoCo library inside (binaries/linux64/libmujoco.so.*)", Access::string(|_: &M| fosmc_mujoco::ffi::mujoco_version())));
     t.push(V::constant(40_003, "joints", "Number of joints n of the arm", Access::integer_out(|m: &M| m.arm.dof().min(i32::MAX as usize) as i32)));
     t
 }
@@ -493,7 +493,7 @@ impl Model for ArmControllerModel {
                  `{}`; nominal model rho * MuJoCo {} mj_inverse of {nominal}. One fmi2DoStep is one controller sample.",
                 self.arm.dof(),
                 self.arm.model_name,
-                crate::ffi::mujoco_version()
+                fosmc_mujoco::ffi::mujoco_version()
             ),
             default_experiment: (0.0, 10.0 * d.trial_length, self.arm.timestep),
         }

@@ -1,5 +1,5 @@
 //! The FMU model (`fosmc_mujoco`): the [`Plant`] of `resources/model.xml` behind a variable table built
-//! from the model by the rules of [`crate::layout`].
+//! from the model by the rules of [`fosmc_mujoco::layout`].
 //!
 //! **Value references.** With `--plant-compat` (the project's arm) they are the plant FMU's
 //! (`fosmc_plant.fmu`): parameters `disturbance_*` 7–10, `q1_0` … `dq2_0` 11–14, `step_size` 15,
@@ -17,8 +17,8 @@ use fmu_glue::clock::Timing;
 use fmu_glue::model::{Model, ModelError, ModelInfo, Tick};
 use fmu_glue::variables::{Access, EnumType, Initial, Variability, Variable};
 
-use crate::layout::Layout;
-use crate::plant::{load_model, Plant, PlantState};
+use fosmc_mujoco::layout::Layout;
+use fosmc_mujoco::plant::{load_model, Plant, PlantState};
 
 /// `modelIdentifier`: the model library is `binaries/linux64/fosmc_mujoco.so`.
 pub const IDENTIFIER: &str = "fosmc_mujoco";
@@ -223,7 +223,7 @@ fn table(layout: &Layout) -> Vec<Variable<M>> {
         "SHA-256 of resources/model.xml and the files it names (in the GUID: edited model files are refused)",
         Access::string(|m: &M| m.mjcf_sha256.to_string()),
     ));
-    t.push(V::constant(next(&mut cons), "mujoco_version", "Version of the MuJoCo library inside (binaries/linux64/libmujoco.so.*)", Access::string(|_: &M| crate::ffi::mujoco_version())));
+    t.push(V::constant(next(&mut cons), "mujoco_version", "Version of the MuJoCo library inside (binaries/linux64/libmujoco.so.*)", Access::string(|_: &M| fosmc_mujoco::ffi::mujoco_version())));
     t
 }
 
@@ -249,7 +249,7 @@ impl Model for MujocoModel {
             description: format!(
                 "MuJoCo {} mj_step on the MJCF model `{}`{arm}: {} actuators, {} joints, {} sensors; inputs held over \
                  each step, restart every trial_length (fosmc).",
-                crate::ffi::mujoco_version(),
+                fosmc_mujoco::ffi::mujoco_version(),
                 l.model_name,
                 l.actuators.len(),
                 l.joints.len(),

@@ -14,12 +14,16 @@ use crate::model::{MujocoModel, Options, MODEL_FILE, OPTIONS_FILE};
 /// What the packager needs besides the MJCF.
 #[derive(Debug, Clone)]
 pub struct Inputs {
-    /// The FMU's model library (this crate's cdylib).
+    /// The FMU's model library (the cdylib of `cdylib/`, [`LIB_NAME`]).
     pub library: PathBuf,
     /// The folder with `libmujoco.so.<version>` and MuJoCo's `LICENSE`, `LICENSES_THIRD_PARTY.md`
     /// (`make mujoco-lib` fills `target/mujoco-lib`).
     pub mujoco_dir: PathBuf,
 }
+
+/// The library name of the MuJoCo FMUs' shared library (`libfosmc_mujoco_fmu_cdylib.so`, crate
+/// fosmc-mujoco-fmu-cdylib in `cdylib/`).
+pub const LIB_NAME: &str = "fosmc_mujoco_fmu_cdylib";
 
 /// The semantics, for the FMU's `documentation/README.md` (and the repository README).
 pub const OVERVIEW: &str = include_str!("overview.md");
@@ -31,7 +35,7 @@ the notices of the third-party code it contains are in licenses/ (taken from the
 
 /// The `libmujoco` file the model library records as NEEDED (the SONAME of the wheel's library).
 pub fn libmujoco_file_name() -> String {
-    format!("libmujoco.so.{}", crate::ffi::mujoco_version())
+    format!("libmujoco.so.{}", fosmc_mujoco::ffi::mujoco_version())
 }
 
 /// Stage `resources/` for `mjcf` into `dir`: the MJCF as `model.xml`, every file it names at its relative

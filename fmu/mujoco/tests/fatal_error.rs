@@ -23,7 +23,7 @@ use common::{install_log_capture, last_error, vrs};
 const DT: f64 = 1e-3;
 
 /// The MJCF: two boxes on a plane, `<size memory="4K"/>`.
-const BOXES: &str = "tests/data/boxes_small_arena.xml";
+const BOXES: &str = "../../mujoco/tests/data/boxes_small_arena.xml";
 
 /// The MuJoCo FMU of [`BOXES`], packaged once per test binary.
 fn boxes() -> Fmi2Import {

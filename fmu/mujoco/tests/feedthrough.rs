@@ -18,8 +18,8 @@ use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiInstance, FmiStatus};
 use fosmc::nominal::Scaled;
 use fosmc::{ArmController, ArmControllerConfig, Method};
-use fosmc_mujoco_fmu::arm::ControlledArm;
-use fosmc_mujoco_fmu::nominal::MujocoNominal;
+use fosmc_mujoco::arm::ControlledArm;
+use fosmc_mujoco::nominal::MujocoNominal;
 use fosmc_mujoco_fmu::package::{package_controller, Inputs};
 use mujoco_rs::prelude::*;
 
@@ -39,7 +39,7 @@ fn import() -> Fmi2Import {
     static PATH: OnceLock<(tempfile::TempDir, PathBuf)> = OnceLock::new();
     let (_, path) = PATH.get_or_init(|| {
         let exe = std::env::current_exe().expect("test executable path");
-        let library = fmu_glue::package::find_cdylib(&exe, "fosmc_mujoco_fmu").expect("libfosmc_mujoco_fmu.so next to the test executable");
+        let library = fmu_glue::package::find_cdylib(&exe, fosmc_mujoco_fmu::package::LIB_NAME).expect("libfosmc_mujoco_fmu_cdylib.so next to the test executable");
         let dir = tempfile::tempdir().expect("temp dir");
         let inputs = Inputs { library, mujoco_dir: PathBuf::from(env!("MUJOCO_DYNAMIC_LINK_DIR")) };
         let out = package_controller(&mjcf(), None, &inputs, &dir.path().join("six_controller.fmu")).expect("packaging the arm controller FMU");

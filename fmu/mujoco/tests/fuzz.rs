@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use fmu_glue::Model;
-use fosmc_mujoco_fmu as fmu;
+use fosmc_mujoco_fmu_cdylib as fmu;
 use fosmc_mujoco_fmu::package::{stage_controller_resources, stage_resources};
 use fosmc_mujoco_fmu::{ArmControllerModel, MujocoModel};
 

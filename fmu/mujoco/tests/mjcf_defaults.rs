@@ -12,11 +12,11 @@ use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::schema::fmi2::{Causality, ScalarVariableElement};
 use fmi::traits::{FmiImport, FmiInstance};
 use fosmc::{ArmReference, JointReference, Method, Reference};
-use fosmc_mujoco_fmu::arm::ControlledArm;
-use fosmc_mujoco_fmu::experiment::{run, ArmExperimentConfig, SAMPLE_TIME_OF_THE_MJCF};
-use fosmc_mujoco_fmu::layout::Layout;
+use fosmc_mujoco::arm::ControlledArm;
+use fosmc_mujoco::experiment::{run, ArmExperimentConfig, SAMPLE_TIME_OF_THE_MJCF};
+use fosmc_mujoco::layout::Layout;
 use fosmc_mujoco_fmu::package::{package, package_controller, Inputs};
-use fosmc_mujoco_fmu::plant::load_model;
+use fosmc_mujoco::plant::load_model;
 
 /// The Jaco's joint_2 and joint_3 ranges; qpos0 = 0 lies outside both.
 const SHOULDER: (f64, f64) = (0.820305, 5.462881);
@@ -70,7 +70,7 @@ fn workspace() -> PathBuf {
 
 fn inputs() -> Inputs {
     let exe = std::env::current_exe().unwrap();
-    let library = fmu_glue::package::find_cdylib(&exe, "fosmc_mujoco_fmu").expect("libfosmc_mujoco_fmu.so next to the test executable");
+    let library = fmu_glue::package::find_cdylib(&exe, fosmc_mujoco_fmu::package::LIB_NAME).expect("libfosmc_mujoco_fmu_cdylib.so next to the test executable");
     Inputs { library, mujoco_dir: PathBuf::from(env!("MUJOCO_DYNAMIC_LINK_DIR")) }
 }
 

@@ -23,7 +23,7 @@
 use std::io::{Cursor, Read, Write};
 use std::path::Path;
 
-use fmu_vocabulary::enum_value;
+use fosmc_fmu::controller_parameters::enum_value;
 use fosmc::{ExperimentConfig, Method};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipArchive, ZipWriter};

@@ -6,8 +6,8 @@
 //! cargo run --release -p fosmc-fmu --bin package-fmus -- --update-readme [docs/fmus.md]
 //! ```
 //!
-//! Cargo builds the crate's cdylib together with this binary; it is found next to the executable
-//! (`target/release/libfosmc_fmu.so`) unless `--lib` names it.
+//! The FMUs' shared library (`cargo build --release -p fosmc-fmu-cdylib`) is found next to the
+//! executable (`target/release/libfosmc_fmu_cdylib.so`) unless `--lib` names it.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -25,7 +25,7 @@ struct Args {
     /// Directory for the .fmu files, the FMI 3.0 ones in its fmi3/ [default: target/fmu next to this executable's profile directory].
     #[arg(long, value_name = "DIR", conflicts_with = "update_readme")]
     out: Option<PathBuf>,
-    /// The FMU shared library to package [default: libfosmc_fmu.so next to this executable].
+    /// The FMU shared library to package [default: libfosmc_fmu_cdylib.so next to this executable].
     #[arg(long, value_name = "PATH", conflicts_with = "update_readme")]
     lib: Option<PathBuf>,
     /// Rewrite the FMU section (between <!-- fmu:start --> and <!-- fmu:end -->) of this document instead.
@@ -49,7 +49,7 @@ fn run(args: Args) -> Result<(), String> {
     let lib = match args.lib {
         Some(l) => l,
         None => find_cdylib(&exe).ok_or_else(|| {
-            format!("the FMU library is not next to {}: build it with `cargo build --release -p fosmc-fmu` or pass --lib", exe.display())
+            format!("the FMU library is not next to {}: build it with `cargo build --release -p fosmc-fmu-cdylib` or pass --lib", exe.display())
         })?,
     };
     // FMI 2.0 into DIR, FMI 3.0 into DIR/fmi3 (the same file names; the same library serves both).

@@ -21,7 +21,7 @@ pub fn fmu_paths() -> &'static (PathBuf, PathBuf) {
     &PATHS
         .get_or_init(|| {
             let exe = std::env::current_exe().expect("test executable path");
-            let lib = find_cdylib(&exe).unwrap_or_else(|| panic!("libfosmc_fmu.so not found next to {}", exe.display()));
+            let lib = find_cdylib(&exe).unwrap_or_else(|| panic!("libfosmc_fmu_cdylib.so not found next to {}", exe.display()));
             let dir = tempfile::tempdir().expect("temp dir");
             let paths = build_all(&lib, dir.path()).expect("packaging the FMUs");
             (dir, (paths[0].clone(), paths[1].clone()))

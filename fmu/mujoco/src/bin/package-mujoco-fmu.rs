@@ -7,7 +7,7 @@
 //! package-mujoco-fmu --update-readme [docs/mujoco.md]
 //! ```
 //!
-//! The model library (this crate's cdylib) is found next to the executable unless `--lib` names it;
+//! The model library (the cdylib of `fmu/mujoco/cdylib`) is found next to the executable unless `--lib` names it;
 //! libmujoco and its licence texts in `--mujoco-dir` (default `MUJOCO_DYNAMIC_LINK_DIR`, which
 //! `.cargo/config.toml` sets to `target/mujoco-lib`).
 
@@ -15,7 +15,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use fmu_glue::package::{find_cdylib, Standard};
-use fosmc_mujoco_fmu::package::{package_controller_for, package_for, update_readme_file, Inputs, ARM_MJCF};
+use fosmc_mujoco_fmu::package::{package_controller_for, package_for, update_readme_file, Inputs, ARM_MJCF, LIB_NAME};
 
 const USAGE: &str = "usage: package-mujoco-fmu [--mjcf FILE] [--out FILE] [--plant-compat] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR]\n       \
                      package-mujoco-fmu --controller --mjcf ARM [--nominal NOMINAL] [--out FILE] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR]\n       \
@@ -57,8 +57,8 @@ fn run() -> Result<(), String> {
             other => return Err(format!("unknown argument `{other}`\n{USAGE}")),
         }
     }
-    let library = lib.or_else(|| find_cdylib(&exe, "fosmc_mujoco_fmu")).ok_or_else(|| {
-        format!("the FMU library is not next to {}: `cargo build --release -p fosmc-mujoco-fmu --lib`, or pass --lib", exe.display())
+    let library = lib.or_else(|| find_cdylib(&exe, LIB_NAME)).ok_or_else(|| {
+        format!("the FMU library is not next to {}: `cargo build --release -p fosmc-mujoco-fmu-cdylib`, or pass --lib", exe.display())
     })?;
     let mujoco_dir = mujoco_dir.ok_or("no --mujoco-dir and no MUJOCO_DYNAMIC_LINK_DIR (run through cargo, or `make mujoco-lib`)")?;
     let inputs = Inputs { library, mujoco_dir };

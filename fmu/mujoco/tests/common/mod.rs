@@ -2,9 +2,9 @@
 //! project's arm, packaged once per test binary from the cdylibs cargo built with it, imported by the
 //! `fmi` crate; a plain master loop; a bare mujoco-rs harness doing what tests/cosim.py's does.
 //!
-//! Both FMU crates export the `fmi2*` symbols from their libraries, so one executable cannot link both
-//! rlibs: the controller FMU is packaged through `fosmc-fmu`'s rlib, the MuJoCo FMU by this crate's
-//! packager binary (cargo builds it for the tests), and nothing here links `fosmc_mujoco_fmu`.
+//! The controller FMU is packaged through `fosmc-fmu`'s rlib, the MuJoCo FMU by this crate's packager
+//! binary (cargo builds it for the tests); both from the shared libraries cargo built as the tests'
+//! dev-dependencies (`cdylib/` of each FMU crate).
 #![allow(dead_code)] // each test binary uses a part
 
 use std::path::{Path, PathBuf};
@@ -35,7 +35,7 @@ pub fn fmu_paths() -> &'static (PathBuf, PathBuf) {
         .get_or_init(|| {
             let exe = std::env::current_exe().expect("test executable path");
             let dir = tempfile::tempdir().expect("temp dir");
-            let ctrl_lib = fosmc_fmu::package::find_cdylib(&exe).expect("libfosmc_fmu.so next to the test executable");
+            let ctrl_lib = fosmc_fmu::package::find_cdylib(&exe).expect("libfosmc_fmu_cdylib.so next to the test executable");
             let controller = fosmc_fmu::package::build_all(&ctrl_lib, dir.path()).expect("packaging the controller FMU")[0].clone();
             let mujoco = dir.path().join("fosmc_mujoco.fmu");
             package(&workspace().join(ARM_MJCF), &mujoco, &["--plant-compat"]);
@@ -48,7 +48,7 @@ pub fn fmu_paths() -> &'static (PathBuf, PathBuf) {
 /// `--controller`), from the cdylib cargo built with this test binary.
 pub fn package(mjcf: &Path, out: &Path, options: &[&str]) {
     let exe = std::env::current_exe().expect("test executable path");
-    let library = fmu_glue::package::find_cdylib(&exe, "fosmc_mujoco_fmu").expect("libfosmc_mujoco_fmu.so next to the test executable");
+    let library = fmu_glue::package::find_cdylib(&exe, fosmc_mujoco_fmu::package::LIB_NAME).expect("libfosmc_mujoco_fmu_cdylib.so next to the test executable");
     let status = std::process::Command::new(env!("CARGO_BIN_EXE_package-mujoco-fmu"))
         .arg("--mjcf")
         .arg(mjcf)

@@ -6,8 +6,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use fosmc::Method;
+use fosmc_arm::tables::tables_md;
 use fosmc_arm::{write_outputs, OutputOptions};
-use fosmc_mujoco_fmu::experiment::{run, ArmComparison, ArmExperimentConfig};
+use fosmc_mujoco::experiment::{run, ArmComparison, ArmExperimentConfig};
 use fosmc_report::arm::trajectory_header;
 use fosmc_report::arm_figures::{size, FIRST_TRIAL_COLOR};
 use fosmc_report::figures::method_color;
@@ -15,7 +16,7 @@ use fosmc_report::figures::method_color;
 const TRIALS: usize = 2;
 
 fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
 fn three_link() -> ArmComparison {
@@ -124,6 +125,25 @@ fn the_command_writes_what_its_flags_ask_and_names_bad_values() {
         assert!(!o.status.success(), "{args:?} accepted");
         for part in expected {
             assert!(err.contains(part), "{args:?}: `{part}` not in {err}");
+        }
+    }
+}
+
+/// The gallery's TOML experiments (models/*.toml) load, fit their arms (references inside the joint
+/// ranges) and run: one trial of ismc each, tracking to within 0.2 rad, and their tables name every joint.
+#[test]
+fn gallery_experiments_run() {
+    for name in ["three_link_arm.toml", "six_joint_arm.toml"] {
+        let mut config = ArmExperimentConfig::from_toml_file(&repo().join("models").join(name)).unwrap();
+        config.mjcf = repo().join(&config.mjcf);
+        config.trials = 1;
+        config.methods = vec![Method::Ismc];
+        let cmp = run(&config).unwrap();
+        let worst = cmp.runs[0].worst(|m| m.max_abs_e)[0];
+        assert!(worst < 0.2, "{name}: max|e| {worst}");
+        let tables = tables_md(&cmp);
+        for joint in cmp.arm.names() {
+            assert!(tables.contains(joint), "{name}: {joint} in the tables");
         }
     }
 }

@@ -1,17 +1,20 @@
 //! # fosmc-arm — the paper's comparison on your own MJCF arm, with its report
 //!
 //! The `arm-experiment` command runs the six methods on an n-joint MJCF arm natively
-//! ([`fosmc_mujoco_fmu::experiment::run`]: the n-joint controller with `ρ · mj_inverse` as its nominal
+//! ([`fosmc_mujoco::experiment::run`]: the n-joint controller with `ρ · mj_inverse` as its nominal
 //! model, against MuJoCo's `mj_step` of the arm with the disturbance) and writes the same kind of report as
-//! `fosmc reproduce` for the paper's arm: `metrics.csv` and `tables.md` (made by fosmc-mujoco-fmu), the
-//! figures and the trajectory files (made by fosmc-report from the library's `ArmTrial`s). The command lives
-//! in a crate of its own so that the MuJoCo FMU crate, whose packaged library must stay self-contained,
-//! never links the plotting and font stack.
+//! `fosmc reproduce` for the paper's arm: `metrics.csv` and `tables.md` ([`tables`]), the figures and the
+//! trajectory files (made by fosmc-report from the library's `ArmTrial`s). The command lives in a crate of
+//! its own so that fosmc-report, which the `fosmc` command and the Python module build on, never links
+//! MuJoCo, and the MuJoCo crates, whose code is packaged into FMUs, never link the plotting and font stack.
+
+pub mod tables;
 
 use std::path::{Path, PathBuf};
 
-use fosmc_mujoco_fmu::experiment::{metrics_csv, tables_md, ArmComparison};
+use fosmc_mujoco::experiment::ArmComparison;
 use fosmc_report::arm::{self as report, ArmMethodRun, ArmRuns};
+use tables::{metrics_csv, tables_md};
 
 pub use fosmc_report::OutputOptions;
 

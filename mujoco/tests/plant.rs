@@ -5,11 +5,11 @@ use std::path::PathBuf;
 
 use fosmc::experiment::PlantConfig;
 use fosmc::TwoLinkArm;
-use fosmc_mujoco_fmu::layout::Layout;
-use fosmc_mujoco_fmu::plant::{load_model, Plant};
+use fosmc_mujoco::layout::Layout;
+use fosmc_mujoco::plant::{load_model, Plant};
 
 fn arm_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models/two_link_arm.xml")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/two_link_arm.xml")
 }
 
 /// Compile an MJCF text (written into a temporary folder).
@@ -235,7 +235,7 @@ fn a_saved_state_continues_exactly_and_a_foreign_one_is_refused() {
     assert_eq!(again[0], first[0]);
     assert_eq!(again, first);
     // Through JSON (as fmi2SerializeFMUstate does), too.
-    let back: fosmc_mujoco_fmu::plant::PlantState = serde_json::from_str(&serde_json::to_string(&saved).unwrap()).unwrap();
+    let back: fosmc_mujoco::plant::PlantState = serde_json::from_str(&serde_json::to_string(&saved).unwrap()).unwrap();
     p.restore(&back).unwrap();
     assert_eq!(run(&mut p), first);
 

@@ -18,7 +18,7 @@ use std::time::Instant;
 use clap::Parser;
 use fosmc::Method;
 use fosmc_arm::{write_outputs, OutputOptions};
-use fosmc_mujoco_fmu::experiment::{run, ArmExperimentConfig};
+use fosmc_mujoco::experiment::{run, ArmExperimentConfig};
 
 #[derive(Parser)]
 #[command(name = "arm-experiment", version, about = "The six methods on an n-joint MJCF arm (MuJoCo): tables, metrics, figures, trajectories")]

@@ -1,6 +1,6 @@
 //! The simulation behind the FMU: an MJCF model compiled by MuJoCo, stepped by `mj_step` with the inputs
 //! held, restarted from its initial state every trial, its whole integration state saved and restored
-//! through `mj_getState`/`mj_setState`. Nothing here knows FMI; [`crate::model`] puts a variable table on it.
+//! through `mj_getState`/`mj_setState`. Nothing here knows FMI; the MuJoCo FMU (`fosmc_mujoco_fmu::model`) puts a variable table on it.
 //!
 //! Every MuJoCo call that computes goes through the fatal-error guard of `crate::ffi`: a fatal MuJoCo
 //! error (e.g. an arena too small for a step) is an error of the call, and the data stays marked invalid

@@ -1,7 +1,7 @@
 //! What the FMU exposes of a compiled MJCF model: its actuators, hinge and slide joints and sensors,
 //! named by the rules below, or a refusal that names the element the FMU cannot represent.
 //!
-//! **Rules** (the variable table is built from these in [`crate::model`]):
+//! **Rules** (the MuJoCo FMU's variable table, `fosmc_mujoco_fmu::model` in `fmu/mujoco`, is built from these):
 //! - each actuator: an input, its `ctrl`, named after the actuator (a model may have none: many arm
 //!   MJCFs, URDF conversions among them, declare no actuator, and are driven through `qfrc_<j>` alone);
 //! - each hinge or slide joint `j`: an input `qfrc_<j>` (applied generalised force, added to

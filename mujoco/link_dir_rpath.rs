@@ -1,5 +1,5 @@
-// Shared by the build scripts of every crate whose binaries or tests link libmujoco (fmu/mujoco, arm/),
-// through `include!`: a build script can depend on no workspace crate.
+// Shared by the build scripts of every crate whose binaries or tests link libmujoco (mujoco/, fmu/mujoco,
+// report/arm), through `include!`: a build script can depend on no workspace crate.
 
 /// Give the cargo target kinds `kinds` (`tests`, `bins`, `benches`) the run path of libmujoco's link folder
 /// (`MUJOCO_DYNAMIC_LINK_DIR`, set by `.cargo/config.toml`), so that they run without `LD_LIBRARY_PATH`.

@@ -1,14 +1,11 @@
 //! The paper's comparison for an MJCF arm (issue 9): the six methods, trials of the n-joint controller
 //! (nominal model `ρ · mj_inverse` of the MJCF, or of a separate nominal MJCF) against MuJoCo's `mj_step`
 //! of the MJCF (the true model) with the disturbance pulse on every joint, natively in one process. The
-//! same per-trial, per-joint metrics as the paper's arm (SPEC §4), rendered as `metrics.csv` and
-//! `tables.md` (Table 1/2 analogs per joint, convergence over the trials, and the paper's claims
-//! (a)–(c) stated from the numbers). The files, figures included, are written by the `arm-experiment`
-//! command of `arm/` (crate fosmc-arm), so that this crate, whose library is packaged into FMUs, links
-//! no plotting. The controller FMU + MuJoCo plant FMU loop gives the same numbers
-//! (tests/test_arm_controller_fmu.py).
+//! same per-trial, per-joint metrics as the paper's arm (SPEC §4). Their report (`metrics.csv`,
+//! `tables.md`, the figures) is written by the `arm-experiment` command of `report/arm` (crate
+//! fosmc-arm), so that this crate, whose code is packaged into FMUs, links no plotting. The controller
+//! FMU + MuJoCo plant FMU loop gives the same numbers (tests/test_arm_controller_fmu.py).
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -133,104 +130,4 @@ impl MethodRun {
     pub fn worst(&self, f: impl Fn(&TrialMetrics) -> f64) -> Vec<f64> {
         self.metrics.iter().map(|row| row.iter().map(&f).fold(0.0, f64::max)).collect()
     }
-}
-
-/// `metrics.csv`: `method,trial,joint,max_abs_e,max_abs_de,rmse_e,tv_u,hf_rms_u` (joint by MJCF name).
-pub fn metrics_csv(cmp: &ArmComparison) -> String {
-    let mut s = String::from("method,trial,joint,max_abs_e,max_abs_de,rmse_e,tv_u,hf_rms_u\n");
-    for r in &cmp.runs {
-        for (k, row) in r.metrics.iter().enumerate() {
-            for (j, m) in row.iter().enumerate() {
-                let _ = writeln!(
-                    s,
-                    "{},{},{},{:?},{:?},{:?},{:?},{:?}",
-                    r.method, k + 1, cmp.arm.joints[j].name, m.max_abs_e, m.max_abs_de, m.rmse_e, m.tv_u, m.hf_rms_u
-                );
-            }
-        }
-    }
-    s
-}
-
-fn decreasing(v: &[f64]) -> bool {
-    v.windows(2).all(|w| w[1] < w[0])
-}
-
-/// `tables.md`: per joint, the max and min over the trials of max|e| and max|ė| (Table 1/2 analogs), the
-/// chattering of the last trial, the worst joint's max|e| and RMSE per trial, and the claims.
-pub fn tables_md(cmp: &ArmComparison) -> String {
-    let c = &cmp.config;
-    let mut s = format!(
-        "# The six methods on the MJCF arm `{}` ({} joints)\n\n{} trials of {} s at dt = {} s; nominal model {} · mj_inverse of {}; \
-         disturbance {} N·m pulse at {} s (width {} s) on every joint. Joints: {}.\n\n",
-        cmp.arm.model_name,
-        cmp.arm.dof(),
-        c.trials,
-        c.controller.trial_length,
-        c.controller.sample_time,
-        c.model_scale,
-        c.nominal.as_ref().unwrap_or(&c.mjcf).display(),
-        c.disturbance.amplitude,
-        c.disturbance.centre,
-        c.disturbance.width,
-        cmp.arm.names().join(", ")
-    );
-    for (title, f, unit) in [
-        ("Table 1 analog: max_t |e| over the trials (max / min)", (|m: &TrialMetrics| m.max_abs_e) as fn(&TrialMetrics) -> f64, "rad"),
-        ("Table 2 analog: max_t |ė| over the trials (max / min)", |m: &TrialMetrics| m.max_abs_de, "rad/s"),
-        ("Chattering: torque total variation per second, last trial", |m: &TrialMetrics| m.tv_u, "N·m/s"),
-    ] {
-        let _ = writeln!(s, "## {title} [{unit}]\n");
-        let _ = writeln!(s, "| method | {} |", cmp.arm.names().join(" | "));
-        let _ = writeln!(s, "|---|{}", "---|".repeat(cmp.arm.dof()));
-        for r in &cmp.runs {
-            let cells: Vec<String> = (0..cmp.arm.dof())
-                .map(|j| {
-                    let v: Vec<f64> = r.metrics.iter().map(|row| f(&row[j])).collect();
-                    if title.starts_with("Chattering") {
-                        format!("{:.3e}", v[v.len() - 1])
-                    } else {
-                        format!("{:.3e} / {:.3e}", v.iter().copied().fold(0.0, f64::max), v.iter().copied().fold(f64::INFINITY, f64::min))
-                    }
-                })
-                .collect();
-            let _ = writeln!(s, "| {} | {} |", r.method.paper_name(), cells.join(" | "));
-        }
-        s.push('\n');
-    }
-    let _ = writeln!(s, "## Convergence: the worst joint's max|e| and RMSE(e) per trial [rad]\n");
-    for r in &cmp.runs {
-        let fmt = |v: Vec<f64>| v.iter().map(|x| format!("{x:.3e}")).collect::<Vec<_>>().join(" → ");
-        let _ = writeln!(s, "- **{}** max|e|: {}\n  RMSE: {}", r.method.paper_name(), fmt(r.worst(|m| m.max_abs_e)), fmt(r.worst(|m| m.rmse_e)));
-    }
-    s.push_str("\n## The paper's claims on this arm\n\n");
-    let get = |m: Method| cmp.runs.iter().find(|r| r.method == m);
-    let last_worst = |r: &MethodRun, f: fn(&TrialMetrics) -> f64| *r.worst(f).last().unwrap_or(&f64::NAN);
-    let mut a = Vec::new();
-    let mut b = Vec::new();
-    for m in [Method::Rism, Method::Rfism, Method::Rfismsc] {
-        if let (Some(with), Some(without)) = (get(m), get(m.without_rbf())) {
-            let (x, y) = (last_worst(with, |t| t.max_abs_e), last_worst(without, |t| t.max_abs_e));
-            a.push(format!("{} {x:.3e} vs {} {y:.3e} rad ({})", m.paper_name(), m.without_rbf().paper_name(), if x < y { "lower" } else { "not lower" }));
-        }
-    }
-    for (frac, classic) in [(Method::Fism, Method::Ismc), (Method::Fismsc, Method::Ismc), (Method::Rfism, Method::Rism), (Method::Rfismsc, Method::Rism)] {
-        if let (Some(f), Some(c)) = (get(frac), get(classic)) {
-            let (x, y) = (last_worst(f, |t| t.tv_u), last_worst(c, |t| t.tv_u));
-            b.push(format!("{} {x:.3e} vs {} {y:.3e} N·m/s ({})", frac.paper_name(), classic.paper_name(), if x < y { "lower" } else { "not lower" }));
-        }
-    }
-    let shrink: Vec<String> = cmp
-        .runs
-        .iter()
-        .map(|r| {
-            let rm = r.worst(|m| m.rmse_e);
-            let word = if decreasing(&rm) { "falls at every trial" } else if rm.last() < rm.first() { "ends lower" } else { "does not fall" };
-            format!("{}: RMSE {word}", r.method.paper_name())
-        })
-        .collect();
-    let _ = writeln!(s, "- (a) the RBF variants lower the error (worst joint, last trial): {}.", a.join("; "));
-    let _ = writeln!(s, "- (b) the fractional variants lower chattering (worst joint, last trial): {}.", b.join("; "));
-    let _ = writeln!(s, "- (c) errors shrink over the iterations: {}.", shrink.join("; "));
-    s
 }

@@ -1,10 +1,10 @@
-//! # fosmc-fmu-vocabulary — what the two controller FMUs share
+//! What the two controller FMUs share.
 //!
 //! The two-link controller FMU (`fmu/fosmc`, `fosmc_controller`) and the controller FMU of an MJCF arm
-//! (`fmu/mujoco`, `fosmc_arm_controller`) have the same scalar parameters with the same names: the
-//! `method` and `fractional_method` Enumerations, the integer parameters kept as the host set them until
+//! (`fmu/mujoco`, `fosmc_arm_controller`) have the same scalar parameters with the same names, units and
+//! value references: the `method` and
+//! `fractional_method` Enumerations, the integer parameters kept as the host set them until
 //! `fmi2ExitInitializationMode` decodes them, and the FMU names of the library's fields in error messages.
-//! Each FMU crate exports the `fmi2*` symbols from its own library, so neither can link the other: this plain library holds what they share.
 
 use serde::{Deserialize, Serialize};
 
@@ -123,3 +123,4 @@ pub fn rename_fields(err: fosmc::Error, rename: fn(&str) -> Option<&'static str>
         other => ModelError(other.to_string()),
     }
 }
+

@@ -10,11 +10,11 @@ use mujoco_rs::prelude::*;
 
 use fosmc::nominal::{NominalModel, Scaled};
 use fosmc::{ArmController, ArmReference, Controller, ControllerConfig, JointSetpoint, Measurement, Method, Reference, TwoLinkArm};
-use fosmc_mujoco_fmu::arm::ControlledArm;
-use fosmc_mujoco_fmu::nominal::MujocoNominal;
+use fosmc_mujoco::arm::ControlledArm;
+use fosmc_mujoco::nominal::MujocoNominal;
 
 fn models() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models")
 }
 
 fn load(name: &str) -> MjModel {
@@ -159,24 +159,4 @@ fn arms_the_controller_cannot_drive_are_refused() {
     reference.joints[2].offset = 2.2;
     let e = three.check_reference(&reference).unwrap_err();
     assert!(e.contains("joint `wrist`") && e.contains(", 2.7]") && e.contains("[-2.4, 2.4]"), "{e}");
-}
-
-/// The gallery's TOML experiments (models/*.toml) load, fit their arms (references inside the joint
-/// ranges) and run: one trial of ismc each, tracking to within 0.2 rad, and their tables name every joint.
-#[test]
-fn gallery_experiments_run() {
-    use fosmc_mujoco_fmu::experiment::{run, tables_md, ArmExperimentConfig};
-    for name in ["three_link_arm.toml", "six_joint_arm.toml"] {
-        let mut config = ArmExperimentConfig::from_toml_file(&models().join(name)).unwrap();
-        config.mjcf = models().join("..").join(&config.mjcf);
-        config.trials = 1;
-        config.methods = vec![Method::Ismc];
-        let cmp = run(&config).unwrap();
-        let worst = cmp.runs[0].worst(|m| m.max_abs_e)[0];
-        assert!(worst < 0.2, "{name}: max|e| {worst}");
-        let tables = tables_md(&cmp);
-        for joint in cmp.arm.names() {
-            assert!(tables.contains(joint), "{name}: {joint} in the tables");
-        }
-    }
 }

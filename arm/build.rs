@@ -1,8 +1,0 @@
-//! The `arm-experiment` binary and the tests link libmujoco (through fosmc-mujoco-fmu): they get the run
-//! path of its link folder, as fmu/mujoco's own binaries do, so they run without `LD_LIBRARY_PATH`.
-
-include!("../fmu/mujoco/link_dir_rpath.rs");
-
-fn main() {
-    link_dir_rpath(&["tests", "bins"]);
-}
