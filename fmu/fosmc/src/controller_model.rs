@@ -32,7 +32,7 @@ use fmu_glue::{Access, EnumType, Feedthrough, Initial, Model, ModelError, ModelI
 
 use crate::{arm_parameters, rename_fields};
 pub use crate::controller_parameters::{FRACTIONAL_METHOD, METHOD};
-use crate::controller_parameters::{controller_fmu_name as fmu_name, reference_items, IntegerParameters};
+use crate::controller_parameters::{controller_fmu_name as fmu_name, controller_parameters, reference_items, Descriptions, IntegerParameters, Places};
 
 /// The items of the `reference` Integer parameter.
 pub static REFERENCE: EnumType = EnumType {
@@ -285,37 +285,27 @@ const JOINT_INPUTS: [[&str; 4]; 2] = [["q1", "dq1", "qd1", "dqd1"], ["q2", "dq2"
 
 fn table() -> Vec<Variable<ControllerModel>> {
     use Variable as V;
-    let s = Some("s");
     let per_s = Some("1/s");
     let rad = Some("rad");
     let rad_s = Some("rad/s");
     let rad_s2 = Some("rad/s2");
     let nm = Some("N.m");
     let (disc, exact) = (Variability::Discrete, Initial::Exact);
-    let mut table = vec![
-        // Parameters 1..: SPEC section 3.
-        V::parameter(1, "method", format!("Controller (Integer, not Enumeration: every master can set it): {}", METHOD.legend()), Access::integer(|m: &ControllerModel| m.ints.method, |m: &mut ControllerModel, v| m.ints.method = v)),
-        V::parameter(2, "sample_time", "Sample time dt: one sample at every grid point k·dt, outputs held in between (any master step)", real!(s, |m| m.config.sample_time)),
+    // Parameters 1..: SPEC section 3, the rows both controller FMUs share around the two gains of this arm.
+    let c = vec![
         V::parameter(3, "c1", "Surface gain c of joint 1", real!(per_s, |m| m.config.c[0])),
         V::parameter(4, "c2", "Surface gain c of joint 2", real!(per_s, |m| m.config.c[1])),
-        V::parameter(5, "lambda", "lambda of the exponential reaching law", real!(rad_s2, |m| m.config.lambda)),
-        V::parameter(6, "k", "k of the reaching laws", real!(per_s, |m| m.config.k)),
-        V::parameter(7, "beta", "Fractional order beta, 0 < beta < 1", real!(None, |m| m.config.beta)),
-        V::parameter(8, "gamma", "gamma of the robust term gamma sign(s) (RBF variants)", real!(nm, |m| m.config.gamma)),
-        V::parameter(9, "Gamma", "Adaptation gain of the RBF weights (eq. 14)", real!(None, |m| m.config.adaptation_gain)),
-        V::parameter(10, "rbf_width", "Width b of the Gaussians", real!(None, |m| m.config.rbf_width)),
-        V::parameter(11, "learning_gain", "Iterative learning gain L", real!(per_s, |m| m.config.learning_gain)),
-        V::parameter(12, "trial_length", "Trial length T; 0 = one endless trial, no learning", real!(s, |m| m.config.trial_length)),
-        V::parameter(13, "model_scale", "rho: the nominal model is rho (M, C, G); 1 = exact model", real!(None, |m| m.config.model_scale)),
-        V::parameter(14, "reference", format!("Reference (external: the inputs qd*): {}", REFERENCE.legend()), Access::integer(|m: &ControllerModel| m.ints.reference, |m: &mut ControllerModel, v| m.ints.reference = v)),
-        V::parameter(15, "fractional_method", format!("Fractional operator discretisation: {}", FRACTIONAL_METHOD.legend()), Access::integer(|m: &ControllerModel| m.ints.fractional_method, |m: &mut ControllerModel, v| m.ints.fractional_method = v)),
-        V::parameter(16, "memory_length", "Window in samples for short_memory", Access::integer(|m: &ControllerModel| m.ints.memory_length, |m: &mut ControllerModel, v| m.ints.memory_length = v)),
-        V::parameter(17, "oustaloup_low", "Lower band edge of the Oustaloup filter", real!(rad_s, |m| m.config.fractional.oustaloup_low)),
-        V::parameter(18, "oustaloup_high", "Upper band edge of the Oustaloup filter", real!(rad_s, |m| m.config.fractional.oustaloup_high)),
-        V::parameter(19, "oustaloup_order", "Oustaloup order N (2N+1 sections)", Access::integer(|m: &ControllerModel| m.ints.oustaloup_order, |m: &mut ControllerModel, v| m.ints.oustaloup_order = v)),
-        V::parameter(20, "boundary_layer", "phi > 0 replaces sign(s) by sat(s/phi); 0 = pure sign", real!(None, |m| m.config.boundary_layer)),
-        V::parameter(21, "keep_weights", "Keep the RBF weights from one trial to the next", Access::boolean(|m: &ControllerModel| m.config.keep_weights, |m: &mut ControllerModel, v| m.config.keep_weights = v)),
-        V::parameter(22, "disturbance_feedforward", "Add the known disturbance F(t) to u (the paper's eq. 13)", Access::boolean(|m: &ControllerModel| m.config.disturbance_feedforward, |m: &mut ControllerModel, v| m.config.disturbance_feedforward = v)),
+    ];
+    let places = Places { config: |m: &ControllerModel| &m.config, config_mut: |m: &mut ControllerModel| &mut m.config, ints: |m: &ControllerModel| &m.ints,
+        ints_mut: |m: &mut ControllerModel| &mut m.ints, model_scale: |m: &ControllerModel| m.config.model_scale, set_model_scale: |m: &mut ControllerModel, v| m.config.model_scale = v };
+    let descriptions = Descriptions {
+        sample_time: "Sample time dt: one sample at every grid point k·dt, outputs held in between (any master step)",
+        model_scale: "rho: the nominal model is rho (M, C, G); 1 = exact model",
+        reference: format!("Reference (external: the inputs qd*): {}", REFERENCE.legend()),
+        disturbance_feedforward: "Add the known disturbance F(t) to u (the paper's eq. 13)",
+    };
+    let mut table = controller_parameters(places, descriptions, c);
+    table.extend(vec![
         // Inputs 100..: the measurement and the external reference.
         V::input(100, "q1", "Measured angle of joint 1", real_in!(rad, |m| m.measurement.q[0])),
         V::input(101, "q2", "Measured angle of joint 2 (relative to link 1)", real_in!(rad, |m| m.measurement.q[1])),
@@ -344,7 +334,7 @@ fn table() -> Vec<Variable<ControllerModel>> {
         V::calculated(300, "samples_per_trial", "round(trial_length / sample_time); 0 = endless", &["trial_length", "sample_time"], Access::integer_out(|m: &ControllerModel| m.samples_per_trial())),
         // Constants 400..
         V::constant(400, "library_version", "Version of the fosmc library inside", Access::string(|_: &ControllerModel| fosmc_version().to_string())),
-    ];
+    ]);
     // The nominal arm (issue 10, item 9), appended with new value references 23..28: the controller's
     // model is model_scale × these (defaults: the paper's arm, the plant FMU's defaults).
     table.extend(arm_parameters(23, "Nominal arm (the model is model_scale × nu, a, b, g1, g2): ", |m: &ControllerModel| m.config.arm, |m: &mut ControllerModel| &mut m.config.arm));

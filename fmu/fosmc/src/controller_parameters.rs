@@ -2,14 +2,14 @@
 //!
 //! The two-link controller FMU (`fmu/fosmc`, `fosmc_controller`) and the controller FMU of an MJCF arm
 //! (`fmu/mujoco`, `fosmc_arm_controller`) have the same scalar parameters with the same names, units and
-//! value references: the `method` and
+//! value references: the one table of them ([`controller_parameters`]), the `method` and
 //! `fractional_method` Enumerations, the integer parameters kept as the host set them until
 //! `fmi2ExitInitializationMode` decodes them, and the FMU names of the library's fields in error messages.
 
 use serde::{Deserialize, Serialize};
 
-use fmu_glue::{EnumType, ModelError};
-use fosmc::{FractionalConfig, FractionalMethod, Method, Reference};
+use fmu_glue::{Access, EnumType, ModelError, Variable};
+use fosmc::{ArmControllerConfig, ControllerConfig, FractionalConfig, FractionalMethod, Method, Reference};
 
 /// The items of `method` (values 1..6 in the paper's order).
 pub static METHOD: EnumType = EnumType {
@@ -124,3 +124,166 @@ pub fn rename_fields(err: fosmc::Error, rename: fn(&str) -> Option<&'static str>
     }
 }
 
+/// A Real field both controller configurations have under the same name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RealField {
+    SampleTime,
+    Lambda,
+    K,
+    Beta,
+    Gamma,
+    AdaptationGain,
+    RbfWidth,
+    LearningGain,
+    TrialLength,
+    OustaloupLow,
+    OustaloupHigh,
+    BoundaryLayer,
+}
+
+/// A Boolean field both controller configurations have under the same name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FlagField {
+    KeepWeights,
+    DisturbanceFeedforward,
+}
+
+/// The fields of a controller configuration the shared parameters read and write: the two-link
+/// [`ControllerConfig`] and the n-joint [`ArmControllerConfig`] have each of them under the same name.
+/// They are two library types (two gains and ρ in the one, per-joint lists in the other), so the one
+/// table reaches their common fields through this trait rather than by a path into either.
+pub trait SharedFields: 'static {
+    fn real(&self, field: RealField) -> f64;
+    fn real_mut(&mut self, field: RealField) -> &mut f64;
+    fn flag(&self, field: FlagField) -> bool;
+    fn flag_mut(&mut self, field: FlagField) -> &mut bool;
+}
+
+/// The place of `field` in the configuration `c`, behind `$($by)*`: `&mut` for a reference to it, nothing
+/// for its value (one list of the fields for both).
+macro_rules! real_place {
+    ($c:ident, $field:expr, $($by:tt)*) => {
+        match $field {
+            RealField::SampleTime => $($by)* $c.sample_time,
+            RealField::Lambda => $($by)* $c.lambda,
+            RealField::K => $($by)* $c.k,
+            RealField::Beta => $($by)* $c.beta,
+            RealField::Gamma => $($by)* $c.gamma,
+            RealField::AdaptationGain => $($by)* $c.adaptation_gain,
+            RealField::RbfWidth => $($by)* $c.rbf_width,
+            RealField::LearningGain => $($by)* $c.learning_gain,
+            RealField::TrialLength => $($by)* $c.trial_length,
+            RealField::OustaloupLow => $($by)* $c.fractional.oustaloup_low,
+            RealField::OustaloupHigh => $($by)* $c.fractional.oustaloup_high,
+            RealField::BoundaryLayer => $($by)* $c.boundary_layer,
+        }
+    };
+}
+
+/// The same for a Boolean field.
+macro_rules! flag_place {
+    ($c:ident, $field:expr, $($by:tt)*) => {
+        match $field {
+            FlagField::KeepWeights => $($by)* $c.keep_weights,
+            FlagField::DisturbanceFeedforward => $($by)* $c.disturbance_feedforward,
+        }
+    };
+}
+
+/// [`SharedFields`] of a configuration type whose fields have the shared names.
+macro_rules! shared_fields {
+    ($($config:ty),+) => {$(
+        impl SharedFields for $config {
+            fn real(&self, field: RealField) -> f64 {
+                real_place!(self, field,)
+            }
+            fn real_mut(&mut self, field: RealField) -> &mut f64 {
+                real_place!(self, field, &mut)
+            }
+            fn flag(&self, field: FlagField) -> bool {
+                flag_place!(self, field,)
+            }
+            fn flag_mut(&mut self, field: FlagField) -> &mut bool {
+                flag_place!(self, field, &mut)
+            }
+        }
+    )+};
+}
+
+shared_fields!(ControllerConfig, ArmControllerConfig);
+
+/// Where a controller FMU `M` keeps what the shared parameters set: its configuration `C`, its
+/// [`IntegerParameters`] and the model scale ρ (a field of the two-link configuration; kept beside the
+/// configuration of the MJCF arm, whose nominal model is scaled outside it).
+pub struct Places<M, C> {
+    pub config: fn(&M) -> &C,
+    pub config_mut: fn(&mut M) -> &mut C,
+    pub ints: fn(&M) -> &IntegerParameters,
+    pub ints_mut: fn(&mut M) -> &mut IntegerParameters,
+    pub model_scale: fn(&M) -> f64,
+    pub set_model_scale: fn(&mut M, f64),
+}
+
+/// The descriptions the two controller FMUs word for their own model: what the sample time defaults to,
+/// what the nominal model is that `model_scale` scales, the references the `reference` items name (with
+/// the FMU's own Enumeration's legend), and where the known disturbance is added.
+pub struct Descriptions {
+    pub sample_time: &'static str,
+    pub model_scale: &'static str,
+    pub reference: String,
+    pub disturbance_feedforward: &'static str,
+}
+
+/// The scalar parameters of both controller FMUs, in their order in the variable table: `method` (1),
+/// `sample_time` (2), then the FMU's `own` parameters from 3 (the two-link FMU's `c1`, `c2`; the MJCF
+/// arm's per-joint gains have value references of their own), then `lambda` … `disturbance_feedforward`
+/// numbered on after them.
+pub fn controller_parameters<M: 'static, C: SharedFields>(places: Places<M, C>, descriptions: Descriptions, own: Vec<Variable<M>>) -> Vec<Variable<M>> {
+    use Variable as V;
+    use {FlagField as F, RealField as R};
+    let Places { config, config_mut, ints, ints_mut, model_scale, set_model_scale } = places;
+    let s = Some("s");
+    let per_s = Some("1/s");
+    let rad_s = Some("rad/s");
+    let rad_s2 = Some("rad/s2");
+    let nm = Some("N.m");
+    let real = |unit: Option<&'static str>, field: RealField| {
+        Access::real(unit, move |m: &M| config(m).real(field), move |m: &mut M, v| *config_mut(m).real_mut(field) = v)
+    };
+    let flag = |field: FlagField| Access::boolean(move |m: &M| config(m).flag(field), move |m: &mut M, v| *config_mut(m).flag_mut(field) = v);
+    type IntegerField = fn(&mut IntegerParameters) -> &mut i32;
+    // (IntegerParameters is Copy: a field is read from a copy.)
+    let integer = |field: IntegerField| Access::integer(move |m: &M| *field(&mut { *ints(m) }), move |m: &mut M, v| *field(ints_mut(m)) = v);
+    let (method, reference): (IntegerField, IntegerField) = (|i| &mut i.method, |i| &mut i.reference);
+    let (fractional_method, memory_length, oustaloup_order): (IntegerField, IntegerField, IntegerField) =
+        (|i| &mut i.fractional_method, |i| &mut i.memory_length, |i| &mut i.oustaloup_order);
+    let mut t = vec![
+        V::parameter(1, "method", format!("Controller (Integer, not Enumeration: every master can set it): {}", METHOD.legend()), integer(method)),
+        V::parameter(2, "sample_time", descriptions.sample_time, real(s, R::SampleTime)),
+    ];
+    let next = 3 + own.len() as u32;
+    t.extend(own);
+    let fractional = format!("Fractional operator discretisation: {}", FRACTIONAL_METHOD.legend());
+    let shared: [(&str, &str, Access<M>); 18] = [
+        ("lambda", "lambda of the exponential reaching law", real(rad_s2, R::Lambda)),
+        ("k", "k of the reaching laws", real(per_s, R::K)),
+        ("beta", "Fractional order beta, 0 < beta < 1", real(None, R::Beta)),
+        ("gamma", "gamma of the robust term gamma sign(s) (RBF variants)", real(nm, R::Gamma)),
+        ("Gamma", "Adaptation gain of the RBF weights (eq. 14)", real(None, R::AdaptationGain)),
+        ("rbf_width", "Width b of the Gaussians", real(None, R::RbfWidth)),
+        ("learning_gain", "Iterative learning gain L", real(per_s, R::LearningGain)),
+        ("trial_length", "Trial length T; 0 = one endless trial, no learning", real(s, R::TrialLength)),
+        ("model_scale", descriptions.model_scale, Access::real(None, model_scale, set_model_scale)),
+        ("reference", &descriptions.reference, integer(reference)),
+        ("fractional_method", &fractional, integer(fractional_method)),
+        ("memory_length", "Window in samples for short_memory", integer(memory_length)),
+        ("oustaloup_low", "Lower band edge of the Oustaloup filter", real(rad_s, R::OustaloupLow)),
+        ("oustaloup_high", "Upper band edge of the Oustaloup filter", real(rad_s, R::OustaloupHigh)),
+        ("oustaloup_order", "Oustaloup order N (2N+1 sections)", integer(oustaloup_order)),
+        ("boundary_layer", "phi > 0 replaces sign(s) by sat(s/phi); 0 = pure sign", real(None, R::BoundaryLayer)),
+        ("keep_weights", "Keep the RBF weights from one trial to the next", flag(F::KeepWeights)),
+        ("disturbance_feedforward", descriptions.disturbance_feedforward, flag(F::DisturbanceFeedforward)),
+    ];
+    t.extend(shared.into_iter().zip(next..).map(|((name, description, access), vr)| V::parameter(vr, name, description, access)));
+    t
+}

@@ -49,7 +49,7 @@ use fmu_glue::clock::Timing;
 use fmu_glue::model::{Model, ModelError, ModelInfo, Tick};
 use fmu_glue::variables::{Access, EnumType, Initial, Variability, Variable};
 use fosmc::nominal::Scaled;
-use fosmc_fmu::controller_parameters::{controller_fmu_name, reference_items, rename_fields, IntegerParameters, FRACTIONAL_METHOD, METHOD};
+use fosmc_fmu::controller_parameters::{controller_fmu_name, controller_parameters, reference_items, rename_fields, Descriptions, IntegerParameters, Places};
 use fosmc::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, JointSetpoint, Method, Reference};
 
 use fosmc_mujoco::arm::ControlledArm;
@@ -397,33 +397,18 @@ macro_rules! real_in {
 
 fn table(arm: &ControlledArm) -> Vec<Variable<M>> {
     use Variable as V;
-    let s = Some("s");
     let per_s = Some("1/s");
     let rad_s = Some("rad/s");
     let rad_s2 = Some("rad/s2");
-    let nm = Some("N.m");
-    let mut t = vec![
-        V::parameter(1, "method", format!("Controller (Integer, not Enumeration: every master can set it): {}", METHOD.legend()), Access::integer(|m: &M| m.state.ints.method, |m: &mut M, v| m.state.ints.method = v)),
-        V::parameter(2, "sample_time", "Sample time dt (default: the MJCF's timestep): one sample at every grid point k·dt, outputs held in between (any master step)", real!(s, |m| m.state.config.sample_time)),
-        V::parameter(3, "lambda", "lambda of the exponential reaching law", real!(rad_s2, |m| m.state.config.lambda)),
-        V::parameter(4, "k", "k of the reaching laws", real!(per_s, |m| m.state.config.k)),
-        V::parameter(5, "beta", "Fractional order beta, 0 < beta < 1", real!(None, |m| m.state.config.beta)),
-        V::parameter(6, "gamma", "gamma of the robust term gamma sign(s) (RBF variants)", real!(nm, |m| m.state.config.gamma)),
-        V::parameter(7, "Gamma", "Adaptation gain of the RBF weights (eq. 14)", real!(None, |m| m.state.config.adaptation_gain)),
-        V::parameter(8, "rbf_width", "Width b of the Gaussians", real!(None, |m| m.state.config.rbf_width)),
-        V::parameter(9, "learning_gain", "Iterative learning gain L", real!(per_s, |m| m.state.config.learning_gain)),
-        V::parameter(10, "trial_length", "Trial length T; 0 = one endless trial, no learning", real!(s, |m| m.state.config.trial_length)),
-        V::parameter(11, "model_scale", "rho: the nominal model is rho mj_inverse of the nominal MJCF; 1 = that model exactly", real!(None, |m| m.state.model_scale)),
-        V::parameter(12, "reference", format!("Reference (sine and step: the parameters per joint; external: the inputs qd_*): {}", REFERENCE.legend()), Access::integer(|m: &M| m.state.ints.reference, |m: &mut M, v| m.state.ints.reference = v)),
-        V::parameter(13, "fractional_method", format!("Fractional operator discretisation: {}", FRACTIONAL_METHOD.legend()), Access::integer(|m: &M| m.state.ints.fractional_method, |m: &mut M, v| m.state.ints.fractional_method = v)),
-        V::parameter(14, "memory_length", "Window in samples for short_memory", Access::integer(|m: &M| m.state.ints.memory_length, |m: &mut M, v| m.state.ints.memory_length = v)),
-        V::parameter(15, "oustaloup_low", "Lower band edge of the Oustaloup filter", real!(rad_s, |m| m.state.config.fractional.oustaloup_low)),
-        V::parameter(16, "oustaloup_high", "Upper band edge of the Oustaloup filter", real!(rad_s, |m| m.state.config.fractional.oustaloup_high)),
-        V::parameter(17, "oustaloup_order", "Oustaloup order N (2N+1 sections)", Access::integer(|m: &M| m.state.ints.oustaloup_order, |m: &mut M, v| m.state.ints.oustaloup_order = v)),
-        V::parameter(18, "boundary_layer", "phi > 0 replaces sign(s) by sat(s/phi); 0 = pure sign", real!(None, |m| m.state.config.boundary_layer)),
-        V::parameter(19, "keep_weights", "Keep the RBF weights from one trial to the next", Access::boolean(|m: &M| m.state.config.keep_weights, |m: &mut M, v| m.state.config.keep_weights = v)),
-        V::parameter(20, "disturbance_feedforward", "Add the known disturbance F(t) to every joint's torque", Access::boolean(|m: &M| m.state.config.disturbance_feedforward, |m: &mut M, v| m.state.config.disturbance_feedforward = v)),
-    ];
+    let places = Places { config: |m: &M| &m.state.config, config_mut: |m: &mut M| &mut m.state.config, ints: |m: &M| &m.state.ints,
+        ints_mut: |m: &mut M| &mut m.state.ints, model_scale: |m: &M| m.state.model_scale, set_model_scale: |m: &mut M, v| m.state.model_scale = v };
+    let descriptions = Descriptions {
+        sample_time: "Sample time dt (default: the MJCF's timestep): one sample at every grid point k·dt, outputs held in between (any master step)",
+        model_scale: "rho: the nominal model is rho mj_inverse of the nominal MJCF; 1 = that model exactly",
+        reference: format!("Reference (sine and step: the parameters per joint; external: the inputs qd_*): {}", REFERENCE.legend()),
+        disturbance_feedforward: "Add the known disturbance F(t) to every joint's torque",
+    };
+    let mut t = controller_parameters(places, descriptions, Vec::new());
     // tau of every joint depends on every input: the nominal model couples the joints, and the external
     // reference of every joint enters it.
     let all_inputs: Vec<String> = ["q", "dq", "qd", "dqd", "ddqd"].iter().flat_map(|k| arm.joints.iter().map(move |joint| format!("{k}_{}", joint.name))).collect();
