@@ -1,5 +1,6 @@
 //! The two archives, `fosmc_controller.fmu` and `fosmc_plant.fmu`, each with the FMUs' shared library
-//! (the cdylib of `cdylib/`) under its model identifier (see [`fmu_glue::package`]), in FMI 2.0 and (in `fmi3/` beside them) in FMI 3.0.
+//! (the cdylib of `cdylib/`) under its model identifier (see [`fmu_glue::package`]), in FMI 2.0 and (in
+//! `fmi3/` beside them) in FMI 3.0.
 
 use std::path::{Path, PathBuf};
 
