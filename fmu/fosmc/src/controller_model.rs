@@ -252,18 +252,17 @@ impl ControllerModel {
     }
 }
 
-/// `Access::Real` with a unit, of plain functions (the closures capture nothing): the glue calls them
-/// without a shared closure's indirections ([`fmu_glue::RealFns`]).
+/// `Access::Real` of a place in the model's state, with a unit.
 macro_rules! real {
     ($unit:expr, |$m:ident| $place:expr) => {
-        Access::real_fn($unit, |$m: &ControllerModel| $place, |$m: &mut ControllerModel, v: f64| $place = v)
+        Access::real($unit, |$m: &ControllerModel| $place, |$m: &mut ControllerModel, v: f64| $place = v)
     };
 }
 
 /// `Access::Real` of an input: setting it marks the inputs as new (the outputs follow them).
 macro_rules! real_in {
     ($unit:expr, |$m:ident| $place:expr) => {
-        Access::real_fn($unit, |$m: &ControllerModel| $place, |$m: &mut ControllerModel, v: f64| {
+        Access::real($unit, |$m: &ControllerModel| $place, |$m: &mut ControllerModel, v: f64| {
             $place = v;
             $m.feedthrough.inputs_set();
         })
@@ -273,7 +272,7 @@ macro_rules! real_in {
 /// A read-only Real output.
 macro_rules! real_out {
     ($unit:expr, |$m:ident| $value:expr) => {
-        Access::real_out_fn($unit, |$m: &ControllerModel| $value)
+        Access::real_out($unit, |$m: &ControllerModel| $value)
     };
 }
 

@@ -17,42 +17,6 @@ use crate::logging::Logger;
 use crate::model::{Model, ModelError};
 use crate::state_machine::{Call, Mode};
 
-/// The calls a host makes at every communication point, with their arguments (already converted from
-/// C, or the error of that conversion, reported after the state machine's as for any other call):
-/// [`DynInstance::hot`] runs the whole call, its checks and its status in one virtual call.
-#[allow(missing_docs)] // each is the `fmi2*` or `fmi3*` function of the same name
-pub enum Hot<'a> {
-    GetReal(CallResult<(&'a [u32], &'a mut [f64])>),
-    GetInteger(CallResult<(&'a [u32], &'a mut [i32])>),
-    SetReal(CallResult<(&'a [u32], &'a [f64])>),
-    SetInteger(CallResult<(&'a [u32], &'a [i32])>),
-    DoStep { t: f64, h: f64 },
-    GetFloat64(CallResult<(&'a [u32], &'a mut [f64])>),
-    GetInt32(CallResult<(&'a [u32], &'a mut [i32])>),
-    SetFloat64(CallResult<(&'a [u32], &'a [f64])>),
-    SetInt32(CallResult<(&'a [u32], &'a [i32])>),
-    /// `fmi3DoStep`: `fmi2DoStep`'s step.
-    Fmi3DoStep { t: f64, h: f64 },
-}
-
-impl Hot<'_> {
-    /// The call it is.
-    pub fn call(&self) -> Call {
-        match self {
-            Hot::GetReal(_) => Call::GetReal,
-            Hot::GetInteger(_) => Call::GetInteger,
-            Hot::SetReal(_) => Call::SetReal,
-            Hot::SetInteger(_) => Call::SetInteger,
-            Hot::DoStep { .. } => Call::DoStep,
-            Hot::GetFloat64(_) => Call::Fmi3GetFloat64,
-            Hot::GetInt32(_) => Call::Fmi3GetInt32,
-            Hot::SetFloat64(_) => Call::Fmi3SetFloat64,
-            Hot::SetInt32(_) => Call::Fmi3SetInt32,
-            Hot::Fmi3DoStep { .. } => Call::Fmi3DoStep,
-        }
-    }
-}
-
 /// What the C ABI needs of an instance, whatever its model: [`Instance`]'s methods, object-safe.
 #[allow(missing_docs)] // each method is the `Instance` method of the same name
 pub trait DynInstance {
@@ -99,11 +63,6 @@ pub trait DynInstance {
     /// and whether messages wait for the host ([`Logger::take_messages`]); a call that logged nothing
     /// (the usual one) moves no queue.
     fn end(&mut self, call: Call, result: CallResult<Fmi2Status>) -> (Fmi2Status, bool);
-    /// A [`Hot`] call from start to end: [`DynInstance::begin`], the call, [`DynInstance::end`] (the
-    /// per-call cost of the C ABI was mostly these three virtual calls and their frames). By reference:
-    /// a copy of the arguments into the call read them back before their stores had landed (a stall of
-    /// the store buffer on every call).
-    fn hot(&mut self, describe: &mut dyn FnMut() -> String, op: &mut Hot<'_>) -> (Fmi2Status, bool);
 }
 
 impl<M: Model> DynInstance for Instance<M> {
@@ -195,24 +154,6 @@ impl<M: Model> DynInstance for Instance<M> {
     }
     fn end(&mut self, call: Call, result: CallResult<Fmi2Status>) -> (Fmi2Status, bool) {
         let status = Instance::finish(self, call, result);
-        (status, Instance::logger(self).has_messages())
-    }
-    /// `Instance::get_real`, `set_real` (its `set_values`) and `do_step` are `#[inline(always)]` so that
-    /// they inline here: LLVM kept them out of line (one frame more per hot call, its six saved registers
-    /// and its result through memory).
-    fn hot(&mut self, describe: &mut dyn FnMut() -> String, op: &mut Hot<'_>) -> (Fmi2Status, bool) {
-        let call = op.call();
-        Instance::log_call(self, describe);
-        let result = Instance::check(self, call).and_then(|()| match op {
-            Hot::GetReal(Ok((vrs, out))) | Hot::GetFloat64(Ok((vrs, out))) => Instance::get_real(self, vrs, out),
-            Hot::GetInteger(Ok((vrs, out))) | Hot::GetInt32(Ok((vrs, out))) => Instance::get_integer(self, vrs, out),
-            Hot::SetReal(Ok((vrs, values))) | Hot::SetFloat64(Ok((vrs, values))) => Instance::set_real(self, vrs, values),
-            Hot::SetInteger(Ok((vrs, values))) | Hot::SetInt32(Ok((vrs, values))) => Instance::set_integer(self, vrs, values),
-            Hot::GetReal(Err(e)) | Hot::GetInteger(Err(e)) | Hot::SetReal(Err(e)) | Hot::SetInteger(Err(e)) => Err(e.clone()),
-            Hot::GetFloat64(Err(e)) | Hot::GetInt32(Err(e)) | Hot::SetFloat64(Err(e)) | Hot::SetInt32(Err(e)) => Err(e.clone()),
-            Hot::DoStep { t, h } | Hot::Fmi3DoStep { t, h } => Instance::do_step(self, *t, *h),
-        });
-        let status = Instance::finish(self, call, result.map(|()| Fmi2Status::Ok));
         (status, Instance::logger(self).has_messages())
     }
 }

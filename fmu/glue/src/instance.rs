@@ -16,10 +16,10 @@ use std::sync::Arc;
 use crate::clock::{same_time, Clock, Target, Timing, MAX_GRID_STEPS};
 use crate::ffi::types::Fmi2Status;
 use crate::logging::{c_string, Category, Logger};
-use crate::lookup::{Accessors, Lookup, Set};
+use crate::lookup::{Accessors, Lookup};
 use crate::model::{Model, Tick};
 use crate::state_machine::{Call, Mode};
-use crate::variables::{Access, Causality, Variability, Variable};
+use crate::variables::{Access, Causality, Setter, Variability, Variable};
 
 /// A failed call: the status to return and the message for the host ([`Failure`], boxed). One pointer, so
 /// that a [`CallResult`] comes back in registers: a result of the unboxed 40 bytes was written to memory by
@@ -74,7 +74,7 @@ impl FmuError {
 }
 
 /// Finds the setter of type `T` in a variable's [`Accessors`], if it is of that type.
-type SetterOf<M, T> = for<'a> fn(&'a Accessors<M>) -> Option<&'a Option<Set<M, T>>>;
+type SetterOf<M, T> = for<'a> fn(&'a Accessors<M>) -> Option<&'a Option<Setter<M, T>>>;
 
 /// Notes on how the master steps, each logged once per instance.
 #[derive(Debug, Clone, Copy, Default)]
@@ -537,7 +537,7 @@ impl<M: Model> Instance<M> {
         self.prepare_read(vrs)?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             match self.lookup.get(*vr).map(|s| &s.access) {
-                Some(Accessors::Real(get, _)) => *slot = get.call(&self.model),
+                Some(Accessors::Real(get, _)) => *slot = get(&self.model),
                 _ => return Err(self.refuse_get(*vr, "Real")),
             }
         }
@@ -550,7 +550,7 @@ impl<M: Model> Instance<M> {
         self.prepare_read(vrs)?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             match self.lookup.get(*vr).map(|s| &s.access) {
-                Some(Accessors::Integer(get, _)) => *slot = get.call(&self.model),
+                Some(Accessors::Integer(get, _)) => *slot = get(&self.model),
                 _ => return Err(self.refuse_get(*vr, "Integer")),
             }
         }
@@ -562,7 +562,7 @@ impl<M: Model> Instance<M> {
         self.prepare_read(vrs)?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
             match self.lookup.get(*vr).map(|s| &s.access) {
-                Some(Accessors::Boolean(get, _)) => *slot = get.call(&self.model),
+                Some(Accessors::Boolean(get, _)) => *slot = get(&self.model),
                 _ => return Err(self.refuse_get(*vr, "Boolean")),
             }
         }
@@ -610,7 +610,7 @@ impl<M: Model> Instance<M> {
         // The slots and the model are separate fields, so both can be borrowed at once.
         for (vr, value) in vrs.iter().zip(values) {
             if let Some(set) = self.lookup.get(*vr).and_then(|s| pick(&s.access)).and_then(Option::as_ref) {
-                set.call(&mut self.model, *value);
+                set(&mut self.model, *value);
             }
         }
         if !vrs.is_empty() {
@@ -622,7 +622,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetReal`: every value must be finite; all are checked before any is written.
     #[inline(always)]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
-        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Set<M, f64>>> {
+        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, f64>>> {
             match a {
                 Accessors::Real(_, set) => Some(set),
                 _ => None,
@@ -634,7 +634,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetInteger` (Integers and Enumerations; ranges are checked at initialization).
     #[inline]
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
-        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Set<M, i32>>> {
+        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, i32>>> {
             match a {
                 Accessors::Integer(_, set) => Some(set),
                 _ => None,
@@ -645,7 +645,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
-        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Set<M, bool>>> {
+        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, bool>>> {
             match a {
                 Accessors::Boolean(_, set) => Some(set),
                 _ => None,

@@ -44,7 +44,7 @@ pub use feedthrough::{Feedthrough, Pending, SameBits, Sampler};
 pub use instance::{Failure, FmuError, Instance};
 pub use clock::{Span, Timing};
 pub use model::{Model, ModelError, ModelInfo, Tick};
-pub use variables::{Access, Causality, EnumType, Initial, RealFns, Variability, Variable};
+pub use variables::{Access, Causality, EnumType, Initial, Variability, Variable};
 
 /// Export the standard unprefixed FMI 2.0 Co-Simulation functions from the cdylib that invokes it,
 /// serving the listed model types (each picked by its GUID at `fmi2Instantiate`):

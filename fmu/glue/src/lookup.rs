@@ -8,56 +8,15 @@
 use crate::state_machine::Mode;
 use crate::variables::{Access, Causality, Getter, Setter, Variable};
 
-/// A reader as a slot holds it: the model's plain function if it gave one ([`crate::RealFns`]), called
-/// straight from the slot, else the table's shared closure.
-pub(crate) enum Get<M, T> {
-    /// The model's function.
-    Plain(fn(&M) -> T),
-    /// The table's closure.
-    Shared(Getter<M, T>),
-}
-
-impl<M, T> Get<M, T> {
-    #[inline]
-    pub fn call(&self, model: &M) -> T {
-        match self {
-            Get::Plain(f) => f(model),
-            Get::Shared(f) => f(model),
-        }
-    }
-}
-
-/// A writer as a slot holds it (as [`Get`]).
-pub(crate) enum Set<M, T> {
-    /// The model's function.
-    Plain(fn(&mut M, T)),
-    /// The table's closure.
-    Shared(Setter<M, T>),
-}
-
-impl<M, T> Set<M, T> {
-    #[inline]
-    pub fn call(&self, model: &mut M, value: T) {
-        match self {
-            Set::Plain(f) => f(model, value),
-            Set::Shared(f) => f(model, value),
-        }
-    }
-}
-
-fn shared<M, T>(get: &Getter<M, T>, set: &Option<Setter<M, T>>) -> (Get<M, T>, Option<Set<M, T>>) {
-    (Get::Shared(get.clone()), set.clone().map(Set::Shared))
-}
-
 /// A variable's accessors as the get/set functions group the types: Integers and Enumerations share
 /// `fmi2GetInteger`/`fmi2SetInteger`; Strings are read through the table (they allocate anyway).
 pub(crate) enum Accessors<M> {
     /// `fmi2GetReal`/`fmi2SetReal`.
-    Real(Get<M, f64>, Option<Set<M, f64>>),
+    Real(Getter<M, f64>, Option<Setter<M, f64>>),
     /// `fmi2GetInteger`/`fmi2SetInteger` (Integer and Enumeration).
-    Integer(Get<M, i32>, Option<Set<M, i32>>),
+    Integer(Getter<M, i32>, Option<Setter<M, i32>>),
     /// `fmi2GetBoolean`/`fmi2SetBoolean`.
-    Boolean(Get<M, bool>, Option<Set<M, bool>>),
+    Boolean(Getter<M, bool>, Option<Setter<M, bool>>),
     /// `fmi2GetString`.
     String,
 }
@@ -65,19 +24,9 @@ pub(crate) enum Accessors<M> {
 impl<M> Accessors<M> {
     fn of(access: &Access<M>) -> Self {
         match access {
-            Access::Real { fns: Some((get, set)), .. } => Accessors::Real(Get::Plain(*get), set.map(Set::Plain)),
-            Access::Real { get, set, fns: None, .. } => {
-                let (get, set) = shared(get, set);
-                Accessors::Real(get, set)
-            }
-            Access::Integer { get, set } | Access::Enumeration { get, set, .. } => {
-                let (get, set) = shared(get, set);
-                Accessors::Integer(get, set)
-            }
-            Access::Boolean { get, set } => {
-                let (get, set) = shared(get, set);
-                Accessors::Boolean(get, set)
-            }
+            Access::Real { get, set, .. } => Accessors::Real(get.clone(), set.clone()),
+            Access::Integer { get, set } | Access::Enumeration { get, set, .. } => Accessors::Integer(get.clone(), set.clone()),
+            Access::Boolean { get, set } => Accessors::Boolean(get.clone(), set.clone()),
             Access::String { .. } => Accessors::String,
         }
     }
@@ -165,7 +114,7 @@ mod tests {
             Variable::input(7, "u", "", Access::boolean(|m| *m > 0.0, |m, v| *m = f64::from(u8::from(v)))),
             Variable::output(70_000, "y", "", Variability::Discrete, Initial::Exact, Access::integer_out(|m| *m as i32)),
             Variable::constant(1, "c", "", Access::string(|_| "c".into())),
-            Variable::input(4, "w", "", Access::real_fn(None, |m| -*m, |m, v| *m = -v)),
+            Variable::input(4, "w", "", Access::real(None, |m: &f64| -*m, |m, v| *m = -v)),
         ];
         let lookup = Lookup::new(&table);
         let all = [Mode::Instantiated, Mode::InitializationMode, Mode::StepComplete, Mode::Terminated, Mode::Error, Mode::Fatal];
@@ -174,28 +123,22 @@ mod tests {
         let settable: Vec<_> = all.iter().map(|m| p.settable_in(*m)).collect();
         assert_eq!(settable, [true, true, false, false, false, false]);
         let mut model = 0.0;
-        match &p.access {
-            Accessors::Real(get @ Get::Shared(_), Some(set @ Set::Shared(_))) => {
-                set.call(&mut model, 2.5);
-                assert_eq!(get.call(&model), 2.5);
+        for (vr, read) in [(3, 2.5), (4, -2.5)] {
+            match &lookup.get(vr).unwrap().access {
+                Accessors::Real(get, Some(set)) => {
+                    set(&mut model, read);
+                    assert_eq!(get(&model), read, "vr {vr}");
+                }
+                _ => panic!("vr {vr} is a settable Real"),
             }
-            _ => panic!("p is a settable Real of closures"),
         }
-        // The plain functions the model gave, not the table's closures of them.
-        match &lookup.get(4).unwrap().access {
-            Accessors::Real(get @ Get::Plain(_), Some(set @ Set::Plain(_))) => {
-                set.call(&mut model, 1.5);
-                assert_eq!((model, get.call(&model)), (-1.5, 1.5));
-                model = 2.5;
-            }
-            _ => panic!("w is a settable Real of plain functions"),
-        }
+        model = 2.5;
         let u = lookup.get(7).unwrap();
         assert!(all.iter().all(|m| u.settable_in(*m)), "an input: the state machine alone decides");
         assert!(matches!(u.access, Accessors::Boolean(_, Some(_))));
         let y = lookup.get(70_000).unwrap();
         assert_eq!((y.position, y.settable_in), (2, 0));
-        assert!(matches!(&y.access, Accessors::Integer(get, None) if get.call(&model) == 2));
+        assert!(matches!(&y.access, Accessors::Integer(get, None) if get(&model) == 2));
         assert!(matches!(lookup.get(1).map(|s| (&s.access, s.settable_in)), Some((Accessors::String, 0))));
         for missing in [0, 2, 8, 69_999, 70_001, u32::MAX] {
             assert!(lookup.get(missing).is_none(), "vr {missing}");

@@ -108,22 +108,17 @@ impl EnumType {
     }
 }
 
-/// A reader of a variable of type `T` in model `M`. Shared (`Arc`), so that an instance's lookup table
-/// holds its own handle of each accessor next to the checks of its value reference (no detour through
-/// the variable table on every get and set).
+/// A reader of a variable of type `T` in model `M`: the one kind of accessor every variable has, a closure,
+/// so that a table built at run time (e.g. from an MJCF) can capture what it reads (a joint's index, a
+/// field's function). Shared (`Arc`), so that an instance's lookup table holds its own handle of each
+/// accessor next to the checks of its value reference (no detour through the variable table on every get
+/// and set).
 pub type Getter<M, T> = Arc<dyn Fn(&M) -> T + Send + Sync>;
 /// A writer of a variable of type `T` in model `M` (shared as [`Getter`]).
 pub type Setter<M, T> = Arc<dyn Fn(&mut M, T) + Send + Sync>;
 
-/// A Real's reader and writer as plain functions (a closure that captures nothing is one). The gets and
-/// sets of every communication point call them straight from the lookup table's slot: a shared closure's
-/// call first loads its vtable, then the closure's alignment from it to step over the `Arc`'s counters, a
-/// chain of dependent loads on each of the ten values of a controller step.
-pub type RealFns<M> = (fn(&M) -> f64, Option<fn(&mut M, f64)>);
-
-/// How a variable is read and written, by FMI base type. The accessors are closures, so a table built at
-/// run time (e.g. from an MJCF) can capture the index it reads. Range checks of parameters happen at
-/// `fmi2ExitInitializationMode`.
+/// How a variable is read and written, by FMI base type, with its [`Getter`] and [`Setter`]. Range checks
+/// of parameters happen at `fmi2ExitInitializationMode`.
 pub enum Access<M> {
     /// `fmi2GetReal` / `fmi2SetReal`, with the unit of the value.
     Real {
@@ -133,9 +128,6 @@ pub enum Access<M> {
         get: Getter<M, f64>,
         /// Writer (None: read-only).
         set: Option<Setter<M, f64>>,
-        /// The same reader and writer as plain functions, when the model gave them so
-        /// ([`Access::real_fn`]): an instance's lookup table calls these (see [`RealFns`]).
-        fns: Option<RealFns<M>>,
     },
     /// `fmi2GetInteger` / `fmi2SetInteger`.
     Integer {
@@ -174,29 +166,12 @@ impl<M> Access<M> {
         get: impl Fn(&M) -> f64 + Send + Sync + 'static,
         set: impl Fn(&mut M, f64) + Send + Sync + 'static,
     ) -> Self {
-        Access::Real { unit, get: Arc::new(get), set: Some(Arc::new(set)), fns: None }
-    }
-
-    /// A settable Real of plain functions (non-capturing closures coerce to them): the same as
-    /// [`Access::real`], called without the shared closure's indirections on the hot path ([`RealFns`]).
-    pub fn real_fn(unit: Option<&'static str>, get: fn(&M) -> f64, set: fn(&mut M, f64)) -> Self
-    where
-        M: 'static,
-    {
-        Access::Real { unit, get: Arc::new(get), set: Some(Arc::new(set)), fns: Some((get, Some(set))) }
-    }
-
-    /// A read-only Real of a plain function ([`Access::real_fn`]).
-    pub fn real_out_fn(unit: Option<&'static str>, get: fn(&M) -> f64) -> Self
-    where
-        M: 'static,
-    {
-        Access::Real { unit, get: Arc::new(get), set: None, fns: Some((get, None)) }
+        Access::Real { unit, get: Arc::new(get), set: Some(Arc::new(set)) }
     }
 
     /// A read-only Real.
     pub fn real_out(unit: Option<&'static str>, get: impl Fn(&M) -> f64 + Send + Sync + 'static) -> Self {
-        Access::Real { unit, get: Arc::new(get), set: None, fns: None }
+        Access::Real { unit, get: Arc::new(get), set: None }
     }
 
     /// A settable Integer.

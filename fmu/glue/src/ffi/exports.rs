@@ -9,16 +9,16 @@
 use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use super::guard::{into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_hot, with_instance, Handle};
+use super::guard::{into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle};
 use super::types::*;
-use crate::component::{instantiate, DynInstance, Hot, Served};
+use crate::component::{instantiate, DynInstance, Served};
 use crate::state::serialized;
 use crate::instance::FmuError;
 use crate::logging::{Category, Logger};
 use crate::state_machine::Call;
 
 /// Shorthand: an instance call that returns `fmi2OK` when it succeeds.
-fn ok(r: Result<(), FmuError>) -> Result<Fmi2Status, FmuError> {
+pub(crate) fn ok(r: Result<(), FmuError>) -> Result<Fmi2Status, FmuError> {
     r.map(|()| Fmi2Status::Ok)
 }
 
@@ -256,8 +256,10 @@ pub unsafe fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
 #[inline]
 pub unsafe fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Real) -> Fmi2Status {
     unsafe {
-        let args = slice_in(vr, nvr, "vr[]").and_then(|vrs| Ok((vrs, slice_out(value, nvr, "value[]")?)));
-        with_hot(c, || format!("nvr={nvr}"), Hot::GetReal(args))
+        with_instance(c, Call::GetReal, || format!("nvr={nvr}"), |inst| {
+            let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
+            ok(inst.get_real(vrs, out))
+        })
     }
 }
 
@@ -265,8 +267,10 @@ pub unsafe fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: 
 #[inline]
 pub unsafe fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Integer) -> Fmi2Status {
     unsafe {
-        let args = slice_in(vr, nvr, "vr[]").and_then(|vrs| Ok((vrs, slice_out(value, nvr, "value[]")?)));
-        with_hot(c, || format!("nvr={nvr}"), Hot::GetInteger(args))
+        with_instance(c, Call::GetInteger, || format!("nvr={nvr}"), |inst| {
+            let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
+            ok(inst.get_integer(vrs, out))
+        })
     }
 }
 
@@ -330,8 +334,10 @@ pub(crate) unsafe fn get_string(c: Fmi2Component, call: Call, vr: *const Fmi2Val
 #[inline]
 pub unsafe fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Real) -> Fmi2Status {
     unsafe {
-        let args = slice_in(vr, nvr, "vr[]").and_then(|vrs| Ok((vrs, slice_in(value, nvr, "value[]")?)));
-        with_hot(c, || format!("nvr={nvr}"), Hot::SetReal(args))
+        with_instance(c, Call::SetReal, || format!("nvr={nvr}"), |inst| {
+            let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
+            ok(inst.set_real(vrs, values))
+        })
     }
 }
 
@@ -339,8 +345,10 @@ pub unsafe fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: 
 #[inline]
 pub unsafe fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Integer) -> Fmi2Status {
     unsafe {
-        let args = slice_in(vr, nvr, "vr[]").and_then(|vrs| Ok((vrs, slice_in(value, nvr, "value[]")?)));
-        with_hot(c, || format!("nvr={nvr}"), Hot::SetInteger(args))
+        with_instance(c, Call::SetInteger, || format!("nvr={nvr}"), |inst| {
+            let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
+            ok(inst.set_integer(vrs, values))
+        })
     }
 }
 
@@ -559,7 +567,7 @@ pub unsafe fn fmi2DoStep(
     _no_set_fmu_state_prior_to_current_point: Fmi2Boolean,
 ) -> Fmi2Status {
     let (t, h) = (current_communication_point, communication_step_size);
-    unsafe { with_hot(c, || format!("currentCommunicationPoint={t}, communicationStepSize={h}"), Hot::DoStep { t, h }) }
+    unsafe { with_instance(c, Call::DoStep, || format!("currentCommunicationPoint={t}, communicationStepSize={h}"), |inst| ok(inst.do_step(t, h))) }
 }
 
 /// Only allowed in `stepInProgress`, which this FMU never enters: always an illegal call.

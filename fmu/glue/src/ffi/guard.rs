@@ -11,7 +11,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
 use super::types::{Fmi2Component, Fmi2FmuState, Fmi2Status, Fmi2String};
-use crate::component::{DynInstance, Hot};
+use crate::component::DynInstance;
 use crate::logging::{Message, Sink};
 use crate::state::SavedState;
 use crate::instance::{CallResult, FmuError};
@@ -176,11 +176,16 @@ pub fn panic_message(payload: &(dyn Any + Send)) -> String {
         .unwrap_or_else(|| "unknown panic".to_string())
 }
 
-/// Run `body` for `call` on the instance behind `c`: check the handle and the state machine, log the call
-/// (`logCalls`), catch panics, and turn errors into a logged status (see [`crate::instance`]).
+/// Run `body` for `call` on the instance behind `c`: the one guarded path of every `fmi2*` and `fmi3*`
+/// function that takes an instance. It checks the handle (the live-instance registry) and the state
+/// machine, logs the call (`logCalls`), catches panics (fmi2Fatal), turns errors into a logged status (see
+/// [`crate::instance`]) and hands the queued messages to the host's logger. `body` converts the C
+/// arguments (after the state machine, so that an illegal call is reported as such whatever its
+/// arguments) and calls the instance.
 ///
 /// # Safety
 /// As [`handle`].
+#[inline]
 pub unsafe fn with_instance(
     c: Fmi2Component,
     call: Call,
@@ -196,24 +201,6 @@ pub unsafe fn with_instance(
             .begin(call, &mut || format!("{}({})", call.name(), describe.take().map(|d| d()).unwrap_or_default()))
             .and_then(|()| body(&mut *instance));
         instance.end(call, result)
-    }));
-    conclude(instance, call, outcome)
-}
-
-/// [`with_instance`] for the calls of every communication point ([`Hot`]): the same checks, logging and
-/// panic catching, with the call itself, its state-machine check and its status in one virtual call.
-///
-/// # Safety
-/// As [`handle`].
-#[inline]
-pub unsafe fn with_hot(c: Fmi2Component, describe: impl FnOnce() -> String, mut op: Hot<'_>) -> Fmi2Status {
-    let call = op.call();
-    // SAFETY: forwarded contract.
-    let Some(handle) = (unsafe { handle(c) }) else { return not_an_instance(call) };
-    let instance: &mut dyn DynInstance = handle.instance.as_mut();
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        let mut describe = Some(describe);
-        instance.hot(&mut || format!("{}({})", call.name(), describe.take().map(|d| d()).unwrap_or_default()), &mut op)
     }));
     conclude(instance, call, outcome)
 }

@@ -17,9 +17,9 @@ use std::path::PathBuf;
 
 use super::description::INDEPENDENT_VR;
 use super::types::*;
-use crate::component::{instantiate, Hot, Served};
-use crate::ffi::exports::{self as two, hand_out, resources_to_use, scalars, warn_ignored};
-use crate::ffi::guard::{slice_in, slice_out, string_arg, with_hot, with_instance};
+use crate::component::{instantiate, DynInstance, Served};
+use crate::ffi::exports::{self as two, hand_out, ok, resources_to_use, scalars, warn_ignored};
+use crate::ffi::guard::{slice_in, slice_out, string_arg, with_instance};
 use crate::instance::{CallResult, FmuError};
 use crate::logging::{Category, Logger};
 use crate::state_machine::Call;
@@ -47,7 +47,7 @@ unsafe fn no_variable_of_type<T>(
             let vrs = slice_in(vr, nvr, "valueReferences[]")?;
             slice_in(values, n_values, "values[]")?;
             scalars(nvr, n_values)?;
-            inst.refuse_type(vrs, type_name).map(|()| Fmi2Status::Ok)
+            ok(inst.refuse_type(vrs, type_name))
         })
     }
     .into()
@@ -206,7 +206,7 @@ pub unsafe fn fmi3EnterInitializationMode(
             || format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}"),
             |inst| {
                 inst.setup_experiment(start_time, stop)?;
-                inst.enter_initialization_mode().map(|()| Fmi2Status::Ok)
+                ok(inst.enter_initialization_mode())
             },
         )
     }
@@ -215,7 +215,7 @@ pub unsafe fn fmi3EnterInitializationMode(
 
 /// Check every parameter and build the model; Step Mode follows (no Event Mode).
 pub unsafe fn fmi3ExitInitializationMode(instance: Fmi3Instance) -> Fmi3Status {
-    unsafe { with_instance(instance, Call::Fmi3ExitInitializationMode, String::new, |inst| inst.exit_initialization_mode().map(|()| Fmi2Status::Ok)) }.into()
+    unsafe { with_instance(instance, Call::Fmi3ExitInitializationMode, String::new, |inst| ok(inst.exit_initialization_mode())) }.into()
 }
 
 /// Not provided (`hasEventMode="false"`).
@@ -225,12 +225,12 @@ pub unsafe fn fmi3EnterEventMode(instance: Fmi3Instance) -> Fmi3Status {
 
 /// Terminate the simulation run.
 pub unsafe fn fmi3Terminate(instance: Fmi3Instance) -> Fmi3Status {
-    unsafe { with_instance(instance, Call::Fmi3Terminate, String::new, |inst| inst.terminate().map(|()| Fmi2Status::Ok)) }.into()
+    unsafe { with_instance(instance, Call::Fmi3Terminate, String::new, |inst| ok(inst.terminate())) }.into()
 }
 
 /// Back to Instantiated with the start values.
 pub unsafe fn fmi3Reset(instance: Fmi3Instance) -> Fmi3Status {
-    unsafe { with_instance(instance, Call::Fmi3Reset, String::new, |inst| inst.reset().map(|()| Fmi2Status::Ok)) }.into()
+    unsafe { with_instance(instance, Call::Fmi3Reset, String::new, |inst| ok(inst.reset())) }.into()
 }
 
 /// The arrays of a get as slices: `nValues` must be `nValueReferences` (every variable is a scalar).
@@ -249,45 +249,45 @@ unsafe fn set_args<'a, T>(vr: *const Fmi3ValueReference, nvr: usize, values: *co
     Ok((vrs, unsafe { slice_in(values, nvr, "values[]") }?))
 }
 
-/// `fmi3GetFloat64` with the independent variable `time` among the value references (out of the hot
-/// path: its value is the instance's time, which the variable table does not hold).
+/// The values of `vrs` with the independent variable `time` among them (out of the usual read: its value is
+/// the instance's time, which the variable table does not hold).
 #[cold]
-unsafe fn get_float64_with_time(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Float64) -> Fmi3Status {
-    unsafe {
-        with_instance(instance, Call::Fmi3GetFloat64, || format!("nValueReferences={nvr}"), |inst| {
-            let (vrs, out) = (slice_in(vr, nvr, "valueReferences[]")?, slice_out(values, nvr, "values[]")?);
-            for (vr, value) in vrs.iter().zip(out) {
-                if *vr == INDEPENDENT_VR {
-                    *value = inst.time();
-                } else {
-                    inst.get_real(std::slice::from_ref(vr), std::slice::from_mut(value))?;
-                }
-            }
-            Ok(Fmi2Status::Ok)
-        })
+fn get_float64_with_time(inst: &mut dyn DynInstance, vrs: &[u32], out: &mut [f64]) -> CallResult {
+    for (vr, value) in vrs.iter().zip(out) {
+        if *vr == INDEPENDENT_VR {
+            *value = inst.time();
+        } else {
+            inst.get_real(std::slice::from_ref(vr), std::slice::from_mut(value))?;
+        }
     }
-    .into()
+    Ok(())
 }
 
 /// Read Float64 variables (FMI 2.0's Reals), and the independent variable `time`.
 #[inline]
 pub unsafe fn fmi3GetFloat64(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Float64, n_values: usize) -> Fmi3Status {
     unsafe {
-        let args = get_args(vr, nvr, values, n_values);
-        if matches!(&args, Ok((vrs, _)) if vrs.contains(&INDEPENDENT_VR)) {
-            return get_float64_with_time(instance, vr, nvr, values);
-        }
-        with_hot(instance, || format!("nValueReferences={nvr}"), Hot::GetFloat64(args)).into()
+        with_instance(instance, Call::Fmi3GetFloat64, || format!("nValueReferences={nvr}"), |inst| {
+            let (vrs, out) = get_args(vr, nvr, values, n_values)?;
+            if vrs.contains(&INDEPENDENT_VR) {
+                return ok(get_float64_with_time(inst, vrs, out));
+            }
+            ok(inst.get_real(vrs, out))
+        })
     }
+    .into()
 }
 
 /// Read Int32 variables (FMI 2.0's Integers).
 #[inline]
 pub unsafe fn fmi3GetInt32(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Int32, n_values: usize) -> Fmi3Status {
     unsafe {
-        let args = get_args(vr, nvr, values, n_values);
-        with_hot(instance, || format!("nValueReferences={nvr}"), Hot::GetInt32(args)).into()
+        with_instance(instance, Call::Fmi3GetInt32, || format!("nValueReferences={nvr}"), |inst| {
+            let (vrs, out) = get_args(vr, nvr, values, n_values)?;
+            ok(inst.get_integer(vrs, out))
+        })
     }
+    .into()
 }
 
 /// Read Boolean variables.
@@ -300,36 +300,37 @@ pub unsafe fn fmi3GetString(instance: Fmi3Instance, vr: *const Fmi3ValueReferenc
     unsafe { two::get_string(instance, Call::Fmi3GetString, vr, nvr, values as *mut Fmi2String, n_values) }.into()
 }
 
-/// The error of a set of the independent variable `time` (out of the hot path).
+/// The error of a set of the independent variable `time` (out of the usual set).
 #[cold]
-unsafe fn set_time(instance: Fmi3Instance, call: Call) -> Fmi3Status {
-    unsafe {
-        with_instance(instance, call, String::new, |_| {
-            Err(FmuError::error(format!("value reference {INDEPENDENT_VR} is the independent variable `time`: it cannot be set")))
-        })
-    }
-    .into()
+fn set_time() -> FmuError {
+    FmuError::error(format!("value reference {INDEPENDENT_VR} is the independent variable `time`: it cannot be set"))
 }
 
 /// Write Float64 parameters or inputs (all must be finite).
 #[inline]
 pub unsafe fn fmi3SetFloat64(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Float64, n_values: usize) -> Fmi3Status {
     unsafe {
-        let args = set_args(vr, nvr, values, n_values);
-        if matches!(&args, Ok((vrs, _)) if vrs.contains(&INDEPENDENT_VR)) {
-            return set_time(instance, Call::Fmi3SetFloat64);
-        }
-        with_hot(instance, || format!("nValueReferences={nvr}"), Hot::SetFloat64(args)).into()
+        with_instance(instance, Call::Fmi3SetFloat64, || format!("nValueReferences={nvr}"), |inst| {
+            let (vrs, values) = set_args(vr, nvr, values, n_values)?;
+            if vrs.contains(&INDEPENDENT_VR) {
+                return Err(set_time());
+            }
+            ok(inst.set_real(vrs, values))
+        })
     }
+    .into()
 }
 
 /// Write Int32 parameters.
 #[inline]
 pub unsafe fn fmi3SetInt32(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Int32, n_values: usize) -> Fmi3Status {
     unsafe {
-        let args = set_args(vr, nvr, values, n_values);
-        with_hot(instance, || format!("nValueReferences={nvr}"), Hot::SetInt32(args)).into()
+        with_instance(instance, Call::Fmi3SetInt32, || format!("nValueReferences={nvr}"), |inst| {
+            let (vrs, values) = set_args(vr, nvr, values, n_values)?;
+            ok(inst.set_integer(vrs, values))
+        })
     }
+    .into()
 }
 
 /// Write Boolean parameters (any byte but 0 is true).
@@ -619,7 +620,7 @@ pub unsafe fn fmi3DoStep(
     // taken whole or not at all (never an early return): t + h is the time reached (after a failed step the
     // out-parameters are undefined, as the standard says).
     unsafe { (*event_handling_needed, *terminate_simulation, *early_return, *last_successful_time) = (FMI3_FALSE, FMI3_FALSE, FMI3_FALSE, t + h) };
-    unsafe { with_hot(instance, || format!("currentCommunicationPoint={t}, communicationStepSize={h}"), Hot::Fmi3DoStep { t, h }) }.into()
+    unsafe { with_instance(instance, Call::Fmi3DoStep, || format!("currentCommunicationPoint={t}, communicationStepSize={h}"), |inst| ok(inst.do_step(t, h))) }.into()
 }
 
 /// Not provided: Scheduled Execution only.
