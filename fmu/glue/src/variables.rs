@@ -112,10 +112,23 @@ impl EnumType {
 /// so that a table built at run time (e.g. from an MJCF) can capture what it reads (a joint's index, a
 /// field's function). Shared (`Arc`), so that an instance's lookup table holds its own handle of each
 /// accessor next to the checks of its value reference (no detour through the variable table on every get
-/// and set).
-pub type Getter<M, T> = Arc<dyn Fn(&M) -> T + Send + Sync>;
+/// and set). Boxed inside the `Arc`: the `Arc` of a sized value keeps it at a fixed offset, so a call reads
+/// the closure's pointers and jumps, where an `Arc<dyn Fn>` first works out from the closure's alignment
+/// (read from its vtable) where the closure starts behind the counters, on each of the ten values of a
+/// controller step.
+pub type Getter<M, T> = Arc<Box<dyn Fn(&M) -> T + Send + Sync>>;
 /// A writer of a variable of type `T` in model `M` (shared as [`Getter`]).
-pub type Setter<M, T> = Arc<dyn Fn(&mut M, T) + Send + Sync>;
+pub type Setter<M, T> = Arc<Box<dyn Fn(&mut M, T) + Send + Sync>>;
+
+/// `get` as a [`Getter`].
+fn getter<M, T>(get: impl Fn(&M) -> T + Send + Sync + 'static) -> Getter<M, T> {
+    Arc::new(Box::new(get))
+}
+
+/// `set` as a [`Setter`].
+fn setter<M, T>(set: impl Fn(&mut M, T) + Send + Sync + 'static) -> Setter<M, T> {
+    Arc::new(Box::new(set))
+}
 
 /// How a variable is read and written, by FMI base type, with its [`Getter`] and [`Setter`]. Range checks
 /// of parameters happen at `fmi2ExitInitializationMode`.
@@ -166,22 +179,22 @@ impl<M> Access<M> {
         get: impl Fn(&M) -> f64 + Send + Sync + 'static,
         set: impl Fn(&mut M, f64) + Send + Sync + 'static,
     ) -> Self {
-        Access::Real { unit, get: Arc::new(get), set: Some(Arc::new(set)) }
+        Access::Real { unit, get: getter(get), set: Some(setter(set)) }
     }
 
     /// A read-only Real.
     pub fn real_out(unit: Option<&'static str>, get: impl Fn(&M) -> f64 + Send + Sync + 'static) -> Self {
-        Access::Real { unit, get: Arc::new(get), set: None }
+        Access::Real { unit, get: getter(get), set: None }
     }
 
     /// A settable Integer.
     pub fn integer(get: impl Fn(&M) -> i32 + Send + Sync + 'static, set: impl Fn(&mut M, i32) + Send + Sync + 'static) -> Self {
-        Access::Integer { get: Arc::new(get), set: Some(Arc::new(set)) }
+        Access::Integer { get: getter(get), set: Some(setter(set)) }
     }
 
     /// A read-only Integer.
     pub fn integer_out(get: impl Fn(&M) -> i32 + Send + Sync + 'static) -> Self {
-        Access::Integer { get: Arc::new(get), set: None }
+        Access::Integer { get: getter(get), set: None }
     }
 
     /// A settable Enumeration of type `ty`.
@@ -190,17 +203,17 @@ impl<M> Access<M> {
         get: impl Fn(&M) -> i32 + Send + Sync + 'static,
         set: impl Fn(&mut M, i32) + Send + Sync + 'static,
     ) -> Self {
-        Access::Enumeration { ty, get: Arc::new(get), set: Some(Arc::new(set)) }
+        Access::Enumeration { ty, get: getter(get), set: Some(setter(set)) }
     }
 
     /// A settable Boolean.
     pub fn boolean(get: impl Fn(&M) -> bool + Send + Sync + 'static, set: impl Fn(&mut M, bool) + Send + Sync + 'static) -> Self {
-        Access::Boolean { get: Arc::new(get), set: Some(Arc::new(set)) }
+        Access::Boolean { get: getter(get), set: Some(setter(set)) }
     }
 
     /// A read-only String.
     pub fn string(get: impl Fn(&M) -> String + Send + Sync + 'static) -> Self {
-        Access::String { get: Arc::new(get) }
+        Access::String { get: getter(get) }
     }
 
     /// FMI base type name: `Real`, `Integer`, `Enumeration`, `Boolean` or `String`.
