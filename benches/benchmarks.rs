@@ -14,8 +14,9 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use fosmc::controller::{Controller, ControllerConfig, Measurement, Method};
+use fosmc::controller::{ArmController, Controller, ControllerConfig, Measurement, Method};
 use fosmc::fractional::{FractionalConfig, FractionalDerivative, FractionalMethod};
+use fosmc::reference::JointSetpoint;
 use fosmc::plant::{rk4_step, ArmParameters, ArmState, Disturbance, TwoLinkArm};
 
 /// Time `iters` calls of `step` on fresh clones of `prepared`, `chunk` calls per clone.
@@ -72,11 +73,30 @@ fn controller_sample(c: &mut Criterion) {
             (format!("{}_fast", m.name()), ControllerConfig { fractional: fast, ..ControllerConfig::for_method(m) })
         }));
     for (name, config) in configs {
-        let (prepared, next) = mid_trial_controller(config);
+        let (prepared, next) = mid_trial_controller(config.clone());
         group.bench_function(BenchmarkId::from_parameter(&name), |b| {
             b.iter_custom(|iters| {
                 time_in_chunks(iters, CONTROLLER_CHUNK, &prepared, |ctl, j| {
                     black_box(ctl.sample(black_box(&next[j as usize]), None).unwrap());
+                })
+            })
+        });
+        // The n-joint core over the analytic arm, handed the paper's reference.
+        let mut core = ArmController::new(config.arm_config(), config.arm.scaled(config.model_scale).unwrap()).unwrap();
+        let mut plant = TwoLinkArm::paper_default();
+        for n in 0..MID_TRIAL {
+            let x = plant.state();
+            let r = config.reference.at(n as f64 * 1e-3).unwrap();
+            let sp = [0, 1].map(|i| JointSetpoint { qd: r.qd[i], dqd: r.dqd[i], ddqd: r.ddqd[i] });
+            let tau = core.sample(&x.q, &x.dq, Some(&sp)).unwrap().tau.clone();
+            plant.step([tau[0], tau[1]]).unwrap();
+        }
+        let sps: Vec<_> = (0..CONTROLLER_CHUNK as usize).map(|j| { let r = config.reference.at((MID_TRIAL + j) as f64 * 1e-3).unwrap(); [0, 1].map(|i| JointSetpoint { qd: r.qd[i], dqd: r.dqd[i], ddqd: r.ddqd[i] }) }).collect();
+        group.bench_function(BenchmarkId::new("core", &name), |b| {
+            b.iter_custom(|iters| {
+                time_in_chunks(iters, CONTROLLER_CHUNK, &core, |ctl, j| {
+                    let m = &next[j as usize];
+                    black_box(ctl.sample(black_box(&m.q), black_box(&m.dq), Some(&sps[j as usize])).unwrap());
                 })
             })
         });

@@ -688,6 +688,7 @@ impl<M: NominalModel> ArmController<M> {
     ///
     /// The same bits as [`ArmController::peek`] followed by [`ArmController::commit`].
     pub fn sample(&mut self, q: &[f64], dq: &[f64], external: Option<&[JointSetpoint]>) -> Result<&ArmOutput> {
+        self.peeked = false;
         self.evaluate::<true>(q, dq, external)?;
         self.record();
         self.advance();
@@ -713,6 +714,30 @@ impl<M: NominalModel> ArmController<M> {
         if !std::mem::take(&mut self.peeked) {
             return Err(Error::InconsistentState("a commit without a sample peeked at the controller's state".into()));
         }
+        self.take_buffered();
+        self.record();
+        self.advance();
+        Ok(&self.out)
+    }
+
+    /// Take the sample of the current state whose errors and surfaces are `e`, `de` and `s` (n each),
+    /// as [`ArmController::commit`] takes a peeked one: what the operators and networks take is a
+    /// function of these alone. For a caller that kept a peeked sample's outputs and not the buffer
+    /// (the two-link controller's `commit` of a saved output).
+    pub(crate) fn commit_surfaces(&mut self, e: &[f64], de: &[f64], s: &[f64]) -> Result<&ArmOutput> {
+        let n = self.dof();
+        for (name, v) in [("e", e), ("de", de), ("s", s)] {
+            check_len(name, v, n)?;
+        }
+        for (i, j) in self.out.joints.iter_mut().enumerate() {
+            (j.e, j.de, j.s) = (e[i], de[i], s[i]);
+        }
+        self.peeked = true;
+        self.commit()
+    }
+
+    /// The operators take the inputs of the sample in the output buffer, the networks adapt.
+    fn take_buffered(&mut self) {
         let cfg = &self.config;
         let out = &self.out.joints;
         let joints = &mut self.state.joints[..];
@@ -737,9 +762,6 @@ impl<M: NominalModel> ArmController<M> {
             }
             first += 2;
         }
-        self.record();
-        self.advance();
-        Ok(&self.out)
     }
 
     /// Record the surfaces of the sample in the output buffer for the learning update.

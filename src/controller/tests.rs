@@ -275,8 +275,8 @@ fn trial_boundary_applies_the_learning_update() {
         }
         assert_eq!((ctl.trial(), ctl.sample_index()), (2, 0));
         assert_eq!(ctl.next_sample_time(), 5.0);
-        for (n, (ff, s)) in ctl.learned_feedforward().iter().zip(&s1).enumerate() {
-            assert_eq!(*ff, [10.0 * s[0], 10.0 * s[1]], "n = {n}");
+        for (n, (ff, s)) in ctl.learned_feedforward().chunks(2).zip(&s1).enumerate() {
+            assert_eq!(ff, [10.0 * s[0], 10.0 * s[1]], "n = {n}");
         }
         if method.uses_rbf() {
             assert!(ctl.rbf_weights(0).unwrap().iter().all(|&w| w == 0.0));
@@ -465,7 +465,8 @@ fn non_finite_inputs_are_errors() {
 }
 
 /// A saved state edited so that it contradicts its configuration is refused with
-/// `Error::InconsistentState`, whatever was edited; an unedited one is accepted.
+/// `Error::InconsistentState`, whatever was edited; an unedited one is accepted. (The nominal model is
+/// not state: it is built from the configuration's arm and ρ.)
 #[test]
 fn inconsistent_saved_states_are_refused() {
     let mut c = Controller::new(ControllerConfig::for_method(Method::Rfismsc)).unwrap();
@@ -479,10 +480,10 @@ fn inconsistent_saved_states_are_refused() {
     type Edit = fn(&mut toml::Table);
     let edits: [(&str, Edit, &str); 5] = [
         ("method without its operators", |t| { t["config"]["method"] = "fism".into(); }, "joint 1"),
-        ("sample past the trial", |t| { t["sample"] = 5000.into(); }, "sample 5000"),
-        ("trial 0", |t| { t["trial"] = 0.into(); }, "trial 0"),
+        ("sample past the trial", |t| { t["state"]["sample"] = 5000.into(); }, "sample 5000"),
+        ("trial 0", |t| { t["state"]["trial"] = 0.into(); }, "trial 0"),
         ("beta without its weights", |t| { t["config"]["beta"] = 0.6.into(); }, "joint 1"),
-        ("model scale without its nominal model", |t| { t["config"]["model_scale"] = 1.0.into(); }, "nominal model"),
+        ("trial length without its learning", |t| { t["config"]["trial_length"] = 2.0.into(); }, "trial length"),
     ];
     for (what, edit, expected) in edits {
         let mut t = saved.clone();

@@ -247,7 +247,7 @@ fn controller_state_with_the_fast_operator() {
     }
     assert_eq!(back, ctl);
     let mut t = saved.clone();
-    let c = t["joints"][1]["reaching_derivative"]["kernel"]["Fast"]["coefficients"].as_array_mut().unwrap();
+    let c = t["state"]["joints"][1]["reaching_derivative"]["kernel"]["Fast"]["coefficients"].as_array_mut().unwrap();
     c[42] = toml::Value::Float(c[42].as_float().unwrap() * 1.000_001);
     let err = toml::from_str::<Controller>(&toml::to_string(&t).unwrap()).unwrap_err().to_string();
     assert!(err.contains("inconsistent saved state") && err.contains("joint 2"), "{err}");

@@ -26,7 +26,7 @@ use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::{FmiImport, FmiInstance};
 use fmu_glue::ffi::types::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_CO_SIMULATION, FMI2_TRUE};
 use fosmc::controller::Surface;
-use fosmc::{Controller, ControllerConfig, FractionalConfig, FractionalMethod, Method};
+use fosmc::{Controller, ControllerConfig, FractionalConfig, FractionalMethod, Measurement, Method, TwoLinkArm};
 
 /// 1-based item of `value` in an FMU enumeration that lists `all` in order.
 fn item<T: PartialEq>(all: &[T], value: &T) -> i32 {

@@ -513,8 +513,9 @@ impl ControllerModel {
         self.feedthrough.check(self.steps, next(controller)).or_else(bad)?;
         if let Some(p) = self.feedthrough.pending() {
             // Its outputs must be those its inputs give at the running controller: the step commits
-            // them without computing them again.
-            let peeked = controller.peek(&p.inputs.measurement, external(controller, &p.inputs));
+            // them without computing them again. (A peek writes the controller's output buffer, so the
+            // check, which runs once per restored state, peeks a copy.)
+            let peeked = controller.clone().peek(&p.inputs.measurement, external(controller, &p.inputs));
             match (&p.out, peeked) {
                 (Some(out), Ok(peeked)) if same_output_bits(out, &peeked) => {}
                 _ => return bad("the pending sample's outputs are not those of its inputs".into()),
