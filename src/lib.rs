@@ -8,9 +8,9 @@
 //! - [`fractional`]: online fractional operators [`fractional::FractionalDerivative`].
 //! - [`rbf`]: the RBF network [`rbf::RbfNetwork`] and its adaptive law (eq. 14).
 //! - [`learning`]: [`learning::IterativeLearning`] across trials.
-//! - [`controller`]: the six methods behind one [`controller::Controller`], one sample at a time; for any
-//!   n-joint arm, [`controller::ArmController`] over a [`nominal::NominalModel`] (the two-link controller
-//!   gives that core's numbers bit for bit over the analytic arm; design note in [`controller::arm`]).
+//! - [`controller`]: the six methods, one sample at a time: one law, [`controller::ArmController`], for an
+//!   arm of any number of joints over a [`nominal::NominalModel`]; [`controller::Controller`] is that law
+//!   on the paper's two-link arm (design note in [`controller::arm`]).
 //! - [`nominal`]: the controller's inverse dynamics `τ = M̂(q) a + b̂(q, q̇)`; [`mod@reference`]: the
 //!   two-joint references and [`reference::ArmReference`] for n joints.
 //! - [`experiment`]: trials of a controller against the plant (and of an n-joint controller against any

@@ -83,7 +83,7 @@ impl NominalModel for ArmParameters {
     }
 
     /// `mass_matrix(q).mul_vec(a) + bias_force(q, q̇)`, the two-link controller's own arithmetic.
-    #[inline]
+    #[inline(always)]
     fn inverse_dynamics(&mut self, q: &[f64], dq: &[f64], a: &[f64], tau: &mut [f64]) -> Result<()> {
         let (&[q0, q1], &[dq0, dq1], &[a0, a1], [t0, t1]) = (q, dq, a, tau) else {
             for (name, s) in [("q", q), ("dq", dq), ("a", a)] {

@@ -1,4 +1,4 @@
-//! The six controllers for an n-joint arm (issue 9): [`ArmController`] over any [`NominalModel`].
+//! The six controllers for an arm of any number of joints: [`ArmController`] over any [`NominalModel`].
 //!
 //! # Design
 //!
@@ -20,16 +20,16 @@
 //!
 //! and `s_i(t_n)` is recorded for the learning update `a_ff,i ← a_ff,i + L s_i` after the trial.
 //!
-//! **The core and the two-link controller.** [`ArmController`] owns the per-joint loops, the learning
-//! arrays ([`crate::learning::ArmLearning`]: one contiguous row of n values per sample), the trial
-//! bookkeeping and an output buffer ([`ArmOutput`]) that every sample overwrites, so a sample allocates
-//! nothing. It is generic over the nominal model (static dispatch; `Box<dyn NominalModel>` works too).
-//! The two-link [`crate::Controller`] keeps its own copy of the law, written out for two joints: it
-//! pushes each pair of fractional operators together (`FractionalDerivative::push_pair`, one
-//! interleaved pass, about twice the throughput) and its configuration, serialised form, FMU and report
-//! code stay as they are. `tests_arm.rs` runs both over the analytic arm and requires the same numbers
-//! bit for bit, every method, across trials — the same floating-point operations in the same order.
-//! The n-joint loop pairs its joints the same way (joints 1–2, 3–4, …; an odd last one alone).
+//! **One law for every arm.** [`ArmController`] owns the per-joint loops, the learning arrays
+//! ([`crate::learning::ArmLearning`]: one contiguous row of n values per sample), the trial bookkeeping
+//! and an output buffer ([`ArmOutput`]) that every sample overwrites, so a sample allocates nothing. It
+//! is generic over the nominal model (static dispatch; `Box<dyn NominalModel>` works too). The paper's
+//! two-link [`crate::Controller`] is this controller over the analytic arm, handed the paper's reference
+//! sample by sample; it adds only its configuration and typed two-joint inputs and outputs. The loop
+//! takes the joints two at a time (joints 1–2, 3–4, …; an odd last one alone) and pushes each pair of
+//! fractional operators together (`FractionalDerivative::push_pair`, one interleaved pass, about twice
+//! the throughput of two pushes, bit for bit the same); for exactly two joints it runs a copy with the
+//! count a constant, so the paper's arm keeps the speed of a law written out for two.
 //!
 //! **The nominal model is a constructor argument**, not configuration: the analytic arm is
 //! `arm.scaled(ρ)`; an MJCF arm evaluated by MuJoCo is built outside this crate (`ρ · mj_inverse`,
@@ -224,7 +224,7 @@ pub(crate) fn samples_per_trial(trial_length: f64, sample_time: f64) -> Option<u
 
 /// Push `x[0]` into `a` and `x[1]` into `b` (both operators of one kind, or `b` absent for an odd last
 /// joint, whose entry 1 is then a copy of entry 0); `None` when the method has no such operator.
-#[inline]
+#[inline(always)]
 fn push_joints(a: &mut Option<FractionalDerivative>, b: Option<&mut Option<FractionalDerivative>>, x: [f64; 2]) -> Option<[f64; 2]> {
     let a = a.as_mut()?;
     Some(match b {
@@ -238,7 +238,7 @@ fn push_joints(a: &mut Option<FractionalDerivative>, b: Option<&mut Option<Fract
 }
 
 /// [`push_joints`]'s values without changing the operators.
-#[inline]
+#[inline(always)]
 fn peek_joints(a: &Option<FractionalDerivative>, b: Option<&Option<FractionalDerivative>>, x: [f64; 2]) -> Option<[f64; 2]> {
     let a = a.as_ref()?;
     Some(match b {
@@ -252,7 +252,7 @@ fn peek_joints(a: &Option<FractionalDerivative>, b: Option<&Option<FractionalDer
 }
 
 /// The operators left as [`push_joints`] leaves them, their values having been peeked.
-#[inline]
+#[inline(always)]
 fn commit_joints(a: &mut Option<FractionalDerivative>, b: Option<&mut Option<FractionalDerivative>>, x: [f64; 2]) {
     let Some(a) = a.as_mut() else { return };
     match b {
@@ -333,7 +333,7 @@ impl ArmLaw<'_> {
     /// knows it) into `out`, with the setpoints given (n of them) or, for `None`, from the configured
     /// reference; the operators and networks met through `ops`.
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     fn run<M: NominalModel>(
         &self,
         n: usize,
@@ -400,8 +400,8 @@ impl ArmLaw<'_> {
         for i in 0..n {
             tau[i] += joints_out[i].f_hat + joints_out[i].robust + f_known;
         }
-        for (i, &t) in tau.iter().enumerate() {
-            if !t.is_finite() {
+        if !tau.iter().all(|t| t.is_finite()) {
+            for (i, &t) in tau.iter().enumerate() {
                 ensure_finite(&format!("tau{}", self.labels[i]), self.global_t, t)?;
             }
         }
@@ -422,7 +422,7 @@ pub(crate) struct JointLoop {
 }
 
 impl JointLoop {
-    /// The operators and network `method` needs (shared by the two-link and the n-joint controller).
+    /// The operators and network `method` needs.
     pub(crate) fn new(method: Method, beta: f64, dt: f64, fractional: &FractionalConfig, centres: &[f64], width: f64) -> Result<Self> {
         let surface_integral = match method.surface() {
             Surface::Fractional => Some(FractionalDerivative::new(beta - 1.0, dt, fractional)?),
@@ -767,8 +767,9 @@ impl<M: NominalModel> ArmController<M> {
     /// Record the surfaces of the sample in the output buffer for the learning update.
     fn record(&mut self) {
         if let (_, Some(row)) = self.state.learning.rows(self.state.sample) {
-            for (slot, joint) in row.iter_mut().zip(&self.out.joints) {
-                *slot = joint.s;
+            let joints = &self.out.joints[..row.len()];
+            for i in 0..row.len() {
+                row[i] = joints[i].s;
             }
         }
     }
@@ -785,6 +786,38 @@ impl<M: NominalModel> ArmController<M> {
     /// and networks advance) or peeking it (nothing of the state changes).
     #[inline]
     fn evaluate<const TAKE: bool>(&mut self, q: &[f64], dq: &[f64], external: Option<&[JointSetpoint]>) -> Result<()> {
+        self.evaluate_with::<TAKE, true>(q, dq, external)
+    }
+
+    /// [`ArmController::sample`] with the setpoints of an internal reference computed by the caller (the
+    /// two-link controller's paper reference, finite by construction: not checked again). The
+    /// configured reference must be external.
+    #[inline]
+    pub(crate) fn sample_computed(&mut self, q: &[f64], dq: &[f64], setpoints: &[JointSetpoint]) -> Result<&ArmOutput> {
+        self.peeked = false;
+        self.evaluate_with::<true, false>(q, dq, Some(setpoints))?;
+        self.record();
+        self.advance();
+        Ok(&self.out)
+    }
+
+    /// [`ArmController::peek`] with setpoints as for [`ArmController::sample_computed`].
+    #[inline]
+    pub(crate) fn peek_computed(&mut self, q: &[f64], dq: &[f64], setpoints: &[JointSetpoint]) -> Result<&ArmOutput> {
+        self.peeked = false;
+        self.evaluate_with::<false, false>(q, dq, Some(setpoints))?;
+        self.peeked = true;
+        Ok(&self.out)
+    }
+
+    /// [`ArmController::evaluate`], the external setpoints checked only with `CHECK_REFERENCE`.
+    #[inline]
+    fn evaluate_with<const TAKE: bool, const CHECK_REFERENCE: bool>(
+        &mut self,
+        q: &[f64],
+        dq: &[f64],
+        external: Option<&[JointSetpoint]>,
+    ) -> Result<()> {
         let n = self.dof();
         check_len("q", q, n)?;
         check_len("dq", dq, n)?;
@@ -802,7 +835,7 @@ impl<M: NominalModel> ArmController<M> {
             if ext.len() != n {
                 return Err(Error::invalid("external reference", format!("{} setpoints", ext.len()), format!("{n}, one per joint")));
             }
-            for (i, p) in ext.iter().enumerate() {
+            for (i, p) in ext.iter().enumerate().filter(|_| CHECK_REFERENCE) {
                 for (what, v) in [("qd", p.qd), ("dqd", p.dqd), ("ddqd", p.ddqd)] {
                     if !v.is_finite() {
                         ensure_finite(&format!("reference {what}{}", self.labels[i]), global_t, v)?;
@@ -815,8 +848,14 @@ impl<M: NominalModel> ArmController<M> {
         };
         let ArmController { config, nominal, state, labels, out, .. } = self;
         let law = ArmLaw { cfg: config, a_ff: state.learning.feedforward_row(state.sample), labels, trial: state.trial, sample: state.sample, global_t };
-        if TAKE {
+        // Two joints (the paper's arm) get a copy of the law with the count a constant: its loops unroll
+        // and its bounds checks go, which the two-link controller's cheapest methods need to keep their speed.
+        if TAKE && n == 2 {
+            law.run(2, q, dq, given, nominal, out, &mut TakeJoints(&mut state.joints))
+        } else if TAKE {
             law.run(n, q, dq, given, nominal, out, &mut TakeJoints(&mut state.joints))
+        } else if n == 2 {
+            law.run(2, q, dq, given, nominal, out, &mut PeekJoints(&state.joints))
         } else {
             law.run(n, q, dq, given, nominal, out, &mut PeekJoints(&state.joints))
         }

@@ -192,8 +192,10 @@ impl Controller {
     ///
     /// The same bits as [`Controller::peek`] followed by [`Controller::commit`] of its output.
     pub fn sample(&mut self, m: &Measurement, external: Option<&ReferenceSample>) -> Result<ControlOutput> {
-        let r = self.reference(external);
-        let out = self.core.sample(&m.q, &m.dq, r.as_ref().map(|r| &r[..]))?;
+        let out = match self.reference(external) {
+            Given::Computed(r) => self.core.sample_computed(&m.q, &m.dq, &r)?,
+            Given::External(r) => self.core.sample(&m.q, &m.dq, r.as_ref().map(|r| &r[..]))?,
+        };
         Ok(two_link_output(out))
     }
 
@@ -201,8 +203,10 @@ impl Controller {
     /// controller's state (its errors too: on an error nothing changed). Direct feedthrough computes the
     /// outputs of a sample from its inputs before the step takes it ([`Controller::commit`]).
     pub fn peek(&mut self, m: &Measurement, external: Option<&ReferenceSample>) -> Result<ControlOutput> {
-        let r = self.reference(external);
-        let out = self.core.peek(&m.q, &m.dq, r.as_ref().map(|r| &r[..]))?;
+        let out = match self.reference(external) {
+            Given::Computed(r) => self.core.peek_computed(&m.q, &m.dq, &r)?,
+            Given::External(r) => self.core.peek(&m.q, &m.dq, r.as_ref().map(|r| &r[..]))?,
+        };
         Ok(two_link_output(out))
     }
 
@@ -227,12 +231,14 @@ impl Controller {
     /// The reference of the next sample as the core takes it: the paper's formula at the trial-local
     /// time, or the external sample (checked by the core; `None` when it is missing).
     #[inline]
-    fn reference(&self, external: Option<&ReferenceSample>) -> Option<[JointSetpoint; 2]> {
-        let r = match self.config.reference {
-            Reference::External => *external?,
-            other => other.at(self.core.sample_index() as f64 * self.config.sample_time).expect("internal references are defined at every time"),
-        };
-        Some([0, 1].map(|i| JointSetpoint { qd: r.qd[i], dqd: r.dqd[i], ddqd: r.ddqd[i] }))
+    fn reference(&self, external: Option<&ReferenceSample>) -> Given {
+        let setpoints = |r: &ReferenceSample| [0, 1].map(|i| JointSetpoint { qd: r.qd[i], dqd: r.dqd[i], ddqd: r.ddqd[i] });
+        match self.config.reference {
+            Reference::External => Given::External(external.map(setpoints)),
+            other => Given::Computed(setpoints(
+                &other.at(self.core.sample_index() as f64 * self.config.sample_time).expect("internal references are defined at every time"),
+            )),
+        }
     }
 
     /// Close the running trial: apply the learning update and restart the operators (and the RBF weights
@@ -240,6 +246,14 @@ impl Controller {
     pub fn begin_next_trial(&mut self) {
         self.core.begin_next_trial();
     }
+}
+
+/// The setpoints a sample hands the core.
+enum Given {
+    /// The paper's reference, computed here.
+    Computed([JointSetpoint; 2]),
+    /// The caller's external reference, if it gave one (checked by the core).
+    External(Option<[JointSetpoint; 2]>),
 }
 
 /// The two-joint view of the core's output.

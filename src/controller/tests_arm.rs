@@ -1,6 +1,6 @@
 //! Tests of the n-joint core [`ArmController`]: it is per joint (a diagonal nominal model makes an
-//! n-joint controller n independent one-joint controllers, bit for bit), its public path equals the
-//! two-link controller's, sizes and names are checked, and its state saves and restores exactly.
+//! n-joint controller n independent one-joint controllers, bit for bit), its external-reference path
+//! equals the two-link controller's, sizes and names are checked, and its state saves and restores exactly.
 
 use super::*;
 use crate::error::Error;
@@ -111,7 +111,8 @@ fn an_n_joint_controller_is_n_one_joint_controllers() {
 }
 
 /// The public n-joint path (inputs checked under its own names, external reference) gives the
-/// two-link controller's numbers bit for bit when handed the paper's reference.
+/// two-link controller's numbers bit for bit when handed the paper's reference: the two-link
+/// controller's computed reference takes the same path as a checked external one.
 #[test]
 fn the_two_link_controller_is_the_core_over_the_analytic_arm() {
     for method in Method::ALL {

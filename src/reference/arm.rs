@@ -1,4 +1,4 @@
-//! References for an n-joint arm (issue 9): a sine per joint, a step per joint, or an external one.
+//! References for an n-joint arm: a sine per joint, a step per joint, or an external one.
 //!
 //! Joint i of a sine reference tracks
 //!
