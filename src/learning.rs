@@ -2,96 +2,23 @@
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use crate::linalg::Vec2;
 
-/// Acceleration-level P-type learning on the method's own surface:
+/// Acceleration-level P-type learning on the method's own surface, per joint:
 /// `a_ff,k(t_n) = a_ff,k-1(t_n) + L s_(k-1)(t_n)`, `a_ff,1 = 0`, applied between trials. Since
-/// `s = c e + ė`, this is a PD-type update on the error.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct IterativeLearning {
-    gain: f64,
-    feedforward: Vec<Vec2>,
-    surface: Vec<Vec2>,
-}
-
-impl IterativeLearning {
-    /// Learning over trials of `samples` samples with gain `L` [1/s].
-    ///
-    /// # Panics
-    /// If the profiles cannot be allocated; [`IterativeLearning::try_new`] reports that instead.
-    pub fn new(gain: f64, samples: usize) -> Self {
-        Self::try_new(gain, samples).expect("memory for the learning profiles")
-    }
-
-    /// As [`IterativeLearning::new`], with a failed allocation reported as an error naming the size.
-    pub fn try_new(gain: f64, samples: usize) -> crate::error::Result<Self> {
-        let zeros = |what: &str| -> crate::error::Result<Vec<Vec2>> {
-            let mut v = Vec::new();
-            v.try_reserve_exact(samples).map_err(|_| {
-                crate::error::Error::invalid("trial_length", format!("{samples} samples"), format!("a trial whose {what} profile fits in memory"))
-            })?;
-            v.resize(samples, [0.0; 2]);
-            Ok(v)
-        };
-        Ok(IterativeLearning { gain, feedforward: zeros("feed-forward")?, surface: zeros("surface")? })
-    }
-
-    /// Samples per trial (0: no learning, e.g. one endless trial).
-    pub fn samples(&self) -> usize {
-        self.feedforward.len()
-    }
-
-    /// a_ff,k(t_n) for the running trial (0 beyond the trial's length).
-    #[inline]
-    pub fn feedforward(&self, n: usize) -> Vec2 {
-        self.feedforward.get(n).copied().unwrap_or([0.0; 2])
-    }
-
-    /// Remember s_k(t_n) for the next update.
-    #[inline]
-    pub fn record(&mut self, n: usize, s: Vec2) {
-        if let Some(slot) = self.surface.get_mut(n) {
-            *slot = s;
-        }
-    }
-
-    /// End of a trial: `a_ff ← a_ff + L s`, and clear the recorded surface (a sample that a shortened
-    /// trial never reached contributes 0).
-    pub fn end_trial(&mut self) {
-        for (ff, s) in self.feedforward.iter_mut().zip(self.surface.iter_mut()) {
-            ff[0] += self.gain * s[0];
-            ff[1] += self.gain * s[1];
-            *s = [0.0; 2];
-        }
-    }
-
-    /// Same gain and length as `reference`, with a recorded surface of that length too.
-    pub fn same_learning_as(&self, reference: &IterativeLearning) -> bool {
-        self.gain.to_bits() == reference.gain.to_bits()
-            && self.feedforward.len() == reference.feedforward.len()
-            && self.surface.len() == self.feedforward.len()
-    }
-
-    /// The whole learned feed-forward, one entry per sample.
-    pub fn profile(&self) -> &[Vec2] {
-        &self.feedforward
-    }
-}
-
-/// [`IterativeLearning`] for n joints (the n-joint [`crate::ArmController`]'s): the same update,
-/// one learning array per joint, stored sample-major (the n joints of sample t_n side by side, so a
-/// sample reads one contiguous row). Serialised as one row per sample (`feedforward: [[a_1, …, a_n], …]`).
+/// `s = c e + ė`, this is a PD-type update on the error. One learning array per joint, stored
+/// sample-major (the n joints of sample t_n side by side, so a sample reads one contiguous row).
+/// Serialised as one row per sample (`feedforward: [[a_1, …, a_n], …]`).
 #[derive(Debug, Clone, PartialEq)]
-pub struct ArmLearning {
+pub struct IterativeLearning {
     gain: f64,
     joints: usize,
     feedforward: Vec<f64>,
     surface: Vec<f64>,
 }
 
-impl ArmLearning {
+impl IterativeLearning {
     /// Learning for `joints` joints over trials of `samples` samples with gain `L` [1/s].
-    /// Failed allocations are reported as an error naming the size (as [`IterativeLearning::try_new`]).
+    /// A failed allocation is reported as an error naming the size.
     pub fn try_new(gain: f64, joints: usize, samples: usize) -> crate::error::Result<Self> {
         let len = joints.saturating_mul(samples);
         let zeros = |what: &str| -> crate::error::Result<Vec<f64>> {
@@ -102,7 +29,7 @@ impl ArmLearning {
             v.resize(len, 0.0);
             Ok(v)
         };
-        Ok(ArmLearning { gain, joints, feedforward: zeros("feed-forward")?, surface: zeros("surface")? })
+        Ok(IterativeLearning { gain, joints, feedforward: zeros("feed-forward")?, surface: zeros("surface")? })
     }
 
     /// Samples per trial (0: no learning, e.g. one endless trial).
@@ -151,7 +78,7 @@ impl ArmLearning {
     }
 
     /// Same gain, joints and length as `reference`, with a recorded surface of that length too.
-    pub fn same_learning_as(&self, reference: &ArmLearning) -> bool {
+    pub fn same_learning_as(&self, reference: &IterativeLearning) -> bool {
         self.gain.to_bits() == reference.gain.to_bits()
             && self.joints == reference.joints
             && self.feedforward.len() == reference.feedforward.len()
@@ -174,7 +101,7 @@ impl Serialize for Rows<'_> {
     }
 }
 
-impl Serialize for ArmLearning {
+impl Serialize for IterativeLearning {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         #[derive(Serialize)]
         struct Saved<'a> {
@@ -193,7 +120,7 @@ impl Serialize for ArmLearning {
     }
 }
 
-impl<'de> Deserialize<'de> for ArmLearning {
+impl<'de> Deserialize<'de> for IterativeLearning {
     /// Rows of `joints` values each (else an error naming the row), flattened.
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         #[derive(Deserialize)]
@@ -215,7 +142,7 @@ impl<'de> Deserialize<'de> for ArmLearning {
             }
             Ok(rows.into_iter().flatten().collect())
         };
-        Ok(ArmLearning {
+        Ok(IterativeLearning {
             gain: saved.gain,
             joints: saved.joints,
             feedforward: flatten("feedforward", saved.feedforward)?,
@@ -229,59 +156,74 @@ mod tests {
     use super::*;
 
     /// After a trial, a_ff(t_n) = L s(t_n) exactly (0 + L s is one rounding, the same as the test's), and
-    /// the next trial adds to it.
+    /// the next trial adds to it, for every joint.
     #[test]
     fn update_after_a_trial_is_gain_times_surface() {
-        let mut il = IterativeLearning::new(10.0, 5);
-        assert_eq!(il.samples(), 5);
-        let s1: Vec<Vec2> = (0..5).map(|n| [0.1 * n as f64 - 0.2, -0.37 * n as f64]).collect();
+        let mut il = IterativeLearning::try_new(10.0, 2, 5).unwrap();
+        assert_eq!((il.samples(), il.joints()), (5, 2));
+        let s1: Vec<[f64; 2]> = (0..5).map(|n| [0.1 * n as f64 - 0.2, -0.37 * n as f64]).collect();
         for (n, s) in s1.iter().enumerate() {
-            assert_eq!(il.feedforward(n), [0.0, 0.0]);
-            il.record(n, *s);
+            assert_eq!(il.feedforward_row(n), Some(&[0.0, 0.0][..]));
+            il.record(n, s);
         }
         il.end_trial();
         for (n, s) in s1.iter().enumerate() {
-            assert_eq!(il.feedforward(n), [10.0 * s[0], 10.0 * s[1]]);
+            assert_eq!(il.feedforward_row(n), Some(&[10.0 * s[0], 10.0 * s[1]][..]));
         }
-        let s2: Vec<Vec2> = (0..5).map(|n| [0.05, 0.01 * n as f64]).collect();
+        let s2: Vec<[f64; 2]> = (0..5).map(|n| [0.05, 0.01 * n as f64]).collect();
         for (n, s) in s2.iter().enumerate() {
-            il.record(n, *s);
+            il.record(n, s);
         }
         il.end_trial();
         for n in 0..5 {
             let want = [10.0 * s1[n][0] + 10.0 * s2[n][0], 10.0 * s1[n][1] + 10.0 * s2[n][1]];
-            assert_eq!(il.feedforward(n), want);
-            assert_eq!(il.profile()[n], want);
+            assert_eq!(il.feedforward_row(n), Some(&want[..]));
+            assert_eq!(&il.profile()[2 * n..2 * n + 2], &want[..]);
         }
     }
 
     /// A trial that stopped early (only samples 0..2 recorded) leaves the rest unchanged, and the surface
     /// is cleared after each update, so a trial with no records changes nothing. Beyond the trial's
-    /// length `feedforward` is 0 and `record` is ignored.
+    /// length there is no row and `record` is ignored, as is a row of another length.
     #[test]
     fn shorter_records_contribute_zero() {
-        let mut il = IterativeLearning::new(2.0, 6);
+        let mut il = IterativeLearning::try_new(2.0, 2, 6).unwrap();
         for n in 0..6 {
-            il.record(n, [1.0, -1.0]);
+            il.record(n, &[1.0, -1.0]);
         }
         il.end_trial();
         for n in 0..2 {
-            il.record(n, [0.5, 0.25]);
+            il.record(n, &[0.5, 0.25]);
         }
-        il.record(6, [100.0, 100.0]);
+        il.record(6, &[100.0, 100.0]);
+        il.record(3, &[100.0, 100.0, 100.0]);
         il.end_trial();
-        assert_eq!(il.feedforward(0), [3.0, -1.5]);
-        assert_eq!(il.feedforward(1), [3.0, -1.5]);
+        assert_eq!(il.feedforward_row(0), Some(&[3.0, -1.5][..]));
+        assert_eq!(il.feedforward_row(1), Some(&[3.0, -1.5][..]));
         for n in 2..6 {
-            assert_eq!(il.feedforward(n), [2.0, -2.0], "n = {n}");
+            assert_eq!(il.feedforward_row(n), Some(&[2.0, -2.0][..]), "n = {n}");
         }
-        assert_eq!(il.feedforward(6), [0.0, 0.0]);
+        assert_eq!(il.feedforward_row(6), None);
         let before = il.profile().to_vec();
         il.end_trial();
         assert_eq!(il.profile(), &before[..]);
-        let mut none = IterativeLearning::new(10.0, 0);
-        none.record(0, [1.0, 1.0]);
+        let mut none = IterativeLearning::try_new(10.0, 2, 0).unwrap();
+        none.record(0, &[1.0, 1.0]);
         none.end_trial();
-        assert_eq!(none.feedforward(0), [0.0, 0.0]);
+        assert_eq!(none.feedforward_row(0), None);
+    }
+
+    /// The saved form is one row per sample; a row of another length is refused by name.
+    #[test]
+    fn saved_rows_are_checked() {
+        let mut il = IterativeLearning::try_new(10.0, 3, 2).unwrap();
+        il.record(1, &[0.5, -0.25, 2.0]);
+        il.end_trial();
+        let json = serde_json::to_string(&il).unwrap();
+        assert_eq!(json, r#"{"gain":10.0,"joints":3,"feedforward":[[0.0,0.0,0.0],[5.0,-2.5,20.0]],"surface":[[0.0,0.0,0.0],[0.0,0.0,0.0]]}"#);
+        assert_eq!(serde_json::from_str::<IterativeLearning>(&json).unwrap(), il);
+        let short = json.replacen("[5.0,-2.5,20.0]", "[5.0,-2.5]", 1);
+        let err = serde_json::from_str::<IterativeLearning>(&short).unwrap_err().to_string();
+        assert!(err.contains("feedforward row 1 has 2 values, expected one per joint (3)"), "{err}");
     }
 }

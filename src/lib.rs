@@ -13,8 +13,8 @@
 //!   on the paper's two-link arm (design note in [`controller::arm`]).
 //! - [`nominal`]: the controller's inverse dynamics `τ = M̂(q) a + b̂(q, q̇)`; [`mod@reference`]: the
 //!   two-joint references and [`reference::ArmReference`] for n joints.
-//! - [`experiment`]: trials of a controller against the plant (and of an n-joint controller against any
-//!   [`experiment::arm::ArmPlant`]); [`metrics`]: what the paper reports.
+//! - [`experiment`]: trials of a controller against a plant, one loop for the two-link arm and any
+//!   [`experiment::ArmPlant`]); [`metrics`]: what the paper reports.
 //!
 //! The library knows nothing of FMI, Python, files or plotting: the workspace's `fosmc-report` crate
 //! (`report/`: the `fosmc` command, tables, CSV, figures) and the `fmu/` crates adapt it.
@@ -35,7 +35,7 @@ pub mod reference;
 
 pub use controller::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, ControlOutput, Controller, ControllerConfig, Measurement, Method};
 pub use error::{Error, Result};
-pub use experiment::{Experiment, ExperimentConfig, TrialRecord};
+pub use experiment::{Experiment, ExperimentConfig, Trial};
 pub use fractional::{FractionalConfig, FractionalDerivative, FractionalMethod};
 pub use learning::IterativeLearning;
 pub use nominal::{NominalModel, Scaled};

@@ -3,7 +3,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::experiment::TrialRecord;
 
 /// Metrics of one joint in one trial.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -54,13 +53,6 @@ pub fn high_frequency_rms(u: &[f64], window: usize) -> f64 {
 }
 
 impl TrialMetrics {
-    /// Metrics of `joint` (0-based) over a trial of length `duration` \[s\].
-    pub fn of(record: &TrialRecord, joint: usize, duration: f64) -> Self {
-        let s = &record.samples;
-        let series = |f: fn(&crate::experiment::TrialSample) -> crate::linalg::Vec2| s.iter().map(|x| f(x)[joint]).collect::<Vec<f64>>();
-        Self::of_series(&series(|x| x.e), &series(|x| x.de), &series(|x| x.u), duration)
-    }
-
     /// Metrics of one joint's error `e`, error rate `ė` and torque `u` series over a trial of length
     /// `duration` \[s\].
     pub fn of_series(e: &[f64], de: &[f64], u: &[f64], duration: f64) -> Self {
@@ -109,19 +101,12 @@ impl StepMetrics {
             rmse: rms(y.iter().map(|v| 1.0 - v)),
         }
     }
-
-    /// Step metrics of `joint` in a step-test trial.
-    pub fn of_trial(record: &TrialRecord, joint: usize) -> Self {
-        let t: Vec<f64> = record.samples.iter().map(|s| s.t).collect();
-        let y: Vec<f64> = record.samples.iter().map(|s| s.q[joint]).collect();
-        Self::of(&t, &y)
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::experiment::TrialSample;
+    use crate::experiment::Trial;
 
     fn alternating(n: usize) -> Vec<f64> {
         (0..n).map(|i| if i % 2 == 0 { 1.0 } else { -1.0 }).collect()
@@ -194,16 +179,20 @@ mod tests {
     fn trial_metrics_on_a_hand_record() {
         let e = [0.1, -0.3, 0.2, 0.0];
         let u = [1.0, 4.0, 2.0, 2.0];
-        let samples = (0..4)
-            .map(|n| TrialSample { t: n as f64 * 0.5, e: [e[n], 0.0], de: [-e[n] * 2.0, 1.0], u: [u[n], 0.0], ..TrialSample::default() })
-            .collect();
-        let record = TrialRecord { trial: 1, samples };
-        let m = TrialMetrics::of(&record, 0, 2.0);
+        let record = Trial {
+            trial: 1,
+            t: (0..4).map(|n| n as f64 * 0.5).collect(),
+            e: vec![e.to_vec(), vec![0.0; 4]],
+            de: vec![e.iter().map(|v| -v * 2.0).collect(), vec![1.0; 4]],
+            u: vec![u.to_vec(), vec![0.0; 4]],
+            ..Trial::default()
+        };
+        let m = record.metrics(0, 2.0);
         assert_eq!(m.max_abs_e, 0.3);
         assert_eq!(m.max_abs_de, 0.6);
         assert!((m.rmse_e - (0.14f64 / 4.0).sqrt()).abs() < 1e-15);
         assert_eq!(m.tv_u, 2.5);
-        let m1 = TrialMetrics::of(&record, 1, 2.0);
+        let m1 = record.metrics(1, 2.0);
         assert_eq!((m1.max_abs_e, m1.max_abs_de, m1.rmse_e, m1.tv_u, m1.hf_rms_u), (0.0, 1.0, 0.0, 0.0, 0.0));
     }
 }

@@ -2,11 +2,11 @@
 //! settles, and the records have the SPEC's shape.
 
 use fosmc::error::Error;
-use fosmc::metrics::{StepMetrics, TrialMetrics};
+
 use fosmc::{ArmState, Experiment, ExperimentConfig, Method, Reference};
 
 fn max_abs_e(ex: &Experiment, joint: usize) -> Vec<f64> {
-    ex.trials.iter().map(|tr| TrialMetrics::of(tr, joint, 5.0).max_abs_e).collect()
+    ex.trials.iter().map(|tr| tr.metrics(joint, 5.0).max_abs_e).collect()
 }
 
 /// Per-trial max|e| over the 10 trials. Measured (joint 1 / joint 2, trial 1 → trial 10, rad):
@@ -52,9 +52,11 @@ fn fractional_reaching_law_methods_run_and_stay_bounded() {
 fn bits(ex: &Experiment) -> Vec<u64> {
     ex.trials
         .iter()
-        .flat_map(|tr| tr.samples.iter())
-        .flat_map(|s| [s.t, s.q[0], s.q[1], s.dq[0], s.dq[1], s.e[0], s.e[1], s.de[0], s.de[1], s.s[0], s.s[1], s.u[0], s.u[1], s.f_hat[0], s.f_hat[1]])
-        .map(f64::to_bits)
+        .flat_map(|tr| {
+            let series = [&tr.q, &tr.dq, &tr.e, &tr.de, &tr.s, &tr.u, &tr.f_hat];
+            std::iter::once(&tr.t).chain(series.into_iter().flatten()).flatten()
+        })
+        .map(|v| v.to_bits())
         .collect()
 }
 
@@ -76,20 +78,21 @@ fn trial_records_have_the_spec_shape() {
     let ex = Experiment::run(&ExperimentConfig { trials: 2, ..ExperimentConfig::paper_tracking(Method::Ismc) }).unwrap();
     for (k, tr) in ex.trials.iter().enumerate() {
         assert_eq!(tr.trial, k + 1);
-        assert_eq!(tr.samples.len(), 5000);
-        for (n, s) in tr.samples.iter().enumerate() {
-            assert_eq!(s.t, n as f64 * 1e-3);
+        assert_eq!(tr.len(), 5000);
+        for (n, t) in tr.t.iter().enumerate() {
+            assert_eq!(*t, n as f64 * 1e-3);
         }
-        let s0 = &tr.samples[0];
-        assert_eq!((s0.q, s0.dq), (ArmState::tracking_start().q, ArmState::tracking_start().dq));
-        assert_eq!((s0.e, s0.de), ([0.0; 2], [0.0; 2]));
-        let last = tr.samples.last().unwrap();
-        assert!((last.t - 4.999).abs() < 1e-12);
-        assert!((last.qd[0] - (3.0 * 4.999f64).sin()).abs() < 1e-12);
+        let start = ArmState::tracking_start();
+        for j in 0..2 {
+            assert_eq!((tr.q[j][0], tr.dq[j][0]), (start.q[j], start.dq[j]));
+            assert_eq!((tr.e[j][0], tr.de[j][0]), (0.0, 0.0));
+        }
+        assert!((tr.t[4999] - 4.999).abs() < 1e-12);
+        assert!((tr.qd[0][4999] - (3.0 * 4.999f64).sin()).abs() < 1e-12);
     }
     // Learning changed the torques of trial 2 from the first sample on (a_ff(0) = L s_1(0) = 0 at
     // n = 0, so compare a later sample).
-    assert_ne!(ex.trials[0].samples[100].u, ex.trials[1].samples[100].u);
+    assert_ne!([ex.trials[0].u[0][100], ex.trials[0].u[1][100]], [ex.trials[1].u[0][100], ex.trials[1].u[1][100]]);
 }
 
 /// The unit-step test (SPEC §2) for ISMC: one trial of 2 s from rest, qd = [1, 1]. Measured: overshoot
@@ -101,17 +104,17 @@ fn unit_step_settles_for_ismc() {
     assert_eq!(cfg.controller.reference, Reference::Step);
     let ex = Experiment::run(&cfg).unwrap();
     assert_eq!(ex.trials.len(), 1);
-    assert_eq!(ex.trials[0].samples.len(), 2000);
-    assert_eq!(ex.trials[0].samples[0].q, [0.0, 0.0]);
+    assert_eq!(ex.trials[0].len(), 2000);
+    assert_eq!([ex.trials[0].q[0][0], ex.trials[0].q[1][0]], [0.0, 0.0]);
     for joint in 0..2 {
-        let m = StepMetrics::of_trial(&ex.trials[0], joint);
+        let m = ex.trials[0].step_metrics(joint);
         eprintln!("ismc step joint {}: {m:?}", joint + 1);
         let settle = m.settling_time.expect("settles");
         assert!(settle < 0.3, "{m:?}");
         assert!(m.overshoot_pct < 2.0, "{m:?}");
         assert!(m.rise_time.unwrap() < 0.15, "{m:?}");
         assert!(m.rmse < 0.2, "{m:?}");
-        let y_end = ex.trials[0].samples.last().unwrap().q[joint];
+        let y_end = *ex.trials[0].q[joint].last().unwrap();
         assert!((y_end - 1.0).abs() < 0.02, "{y_end}");
     }
     // Every method's step experiment runs without error.

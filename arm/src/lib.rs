@@ -4,7 +4,7 @@
 //! ([`fosmc_mujoco_fmu::experiment::run`]: the n-joint controller with `ρ · mj_inverse` as its nominal
 //! model, against MuJoCo's `mj_step` of the arm with the disturbance) and writes the same kind of report as
 //! `fosmc reproduce` for the paper's arm: `metrics.csv` and `tables.md` (made by fosmc-mujoco-fmu), the
-//! figures and the trajectory files (made by fosmc-report from the library's `ArmTrial`s). The command lives
+//! figures and the trajectory files (made by fosmc-report from the library's `Trial`s). The command lives
 //! in a crate of its own so that the MuJoCo FMU crate, whose packaged library must stay self-contained,
 //! never links the plotting and font stack.
 

@@ -3,7 +3,7 @@
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyList};
 
-use fosmc::experiment::{Experiment, TrialRecord};
+use fosmc::experiment::{Experiment, Trial};
 use fosmc::metrics::TrialMetrics;
 use fosmc::{Error, Method};
 use fosmc_report::sweep::METRIC_COLUMNS;
@@ -30,12 +30,13 @@ fn config_of(config: &Bound<'_, PyDict>) -> PyResult<(ReproduceConfig, Method)> 
     Ok((cfg, method))
 }
 
-/// Little-endian bytes of a column (numpy reads them without a copy per element).
-fn column_bytes<'py>(py: Python<'py>, trials: &[TrialRecord], f: impl Fn(usize, &fosmc::experiment::TrialSample) -> f64) -> Bound<'py, PyBytes> {
-    let mut bytes = Vec::with_capacity(trials.iter().map(|t| t.samples.len() * 8).sum());
+/// Little-endian bytes of a column: `f(trial)` of every trial, one after the other (numpy reads them
+/// without a copy per element).
+fn column_bytes<'py>(py: Python<'py>, trials: &[Trial], f: impl Fn(&Trial) -> &[f64]) -> Bound<'py, PyBytes> {
+    let mut bytes = Vec::with_capacity(trials.iter().map(|t| t.len() * 8).sum());
     for t in trials {
-        for s in &t.samples {
-            bytes.extend_from_slice(&f(t.trial, s).to_le_bytes());
+        for v in f(t) {
+            bytes.extend_from_slice(&v.to_le_bytes());
         }
     }
     PyBytes::new(py, &bytes)
@@ -57,7 +58,7 @@ pub fn run<'py>(py: Python<'py>, config: &Bound<'py, PyDict>) -> PyResult<Bound<
         Err(Error::NonFinite { time, .. }) => Some((trials.len() + 1, time)),
         Err(e) => return Err(value_error(e)),
     };
-    let metrics: Vec<[TrialMetrics; 2]> = py.detach(|| trials.iter().map(|t| [0, 1].map(|j| TrialMetrics::of(t, j, duration))).collect());
+    let metrics: Vec<[TrialMetrics; 2]> = py.detach(|| trials.iter().map(|t| [0, 1].map(|j| t.metrics(j, duration))).collect());
     let rows = PyList::empty(py);
     for (k, trial) in metrics.iter().enumerate() {
         for (j, m) in trial.iter().enumerate() {
@@ -72,29 +73,29 @@ pub fn run<'py>(py: Python<'py>, config: &Bound<'py, PyDict>) -> PyResult<Bound<
         }
     }
     let trajectory = PyDict::new(py);
-    type Column = fn(usize, &fosmc::experiment::TrialSample) -> f64;
-    let columns: [(&str, Column); 18] = [
-        ("trial", |k, _| k as f64),
-        ("t", |_, s| s.t),
-        ("q1", |_, s| s.q[0]),
-        ("q2", |_, s| s.q[1]),
-        ("dq1", |_, s| s.dq[0]),
-        ("dq2", |_, s| s.dq[1]),
-        ("qd1", |_, s| s.qd[0]),
-        ("qd2", |_, s| s.qd[1]),
-        ("e1", |_, s| s.e[0]),
-        ("e2", |_, s| s.e[1]),
-        ("de1", |_, s| s.de[0]),
-        ("de2", |_, s| s.de[1]),
-        ("s1", |_, s| s.s[0]),
-        ("s2", |_, s| s.s[1]),
-        ("u1", |_, s| s.u[0]),
-        ("u2", |_, s| s.u[1]),
-        ("f_hat1", |_, s| s.f_hat[0]),
-        ("f_hat2", |_, s| s.f_hat[1]),
+    // The trial number as a column of its own, then each quantity per joint: the trajectory file's columns.
+    let numbers: Vec<Vec<f64>> = trials.iter().map(|t| vec![t.trial as f64; t.len()]).collect();
+    let mut bytes = Vec::with_capacity(trials.iter().map(|t| t.len() * 8).sum());
+    for v in numbers.iter().flatten() {
+        bytes.extend_from_slice(&v.to_le_bytes());
+    }
+    trajectory.set_item("trial", PyBytes::new(py, &bytes))?;
+    trajectory.set_item("t", column_bytes(py, &trials, |t| &t.t))?;
+    type Column = fn(&Trial) -> &Vec<Vec<f64>>;
+    let quantities: [(&str, Column); 8] = [
+        ("q", |t| &t.q),
+        ("dq", |t| &t.dq),
+        ("qd", |t| &t.qd),
+        ("e", |t| &t.e),
+        ("de", |t| &t.de),
+        ("s", |t| &t.s),
+        ("u", |t| &t.u),
+        ("f_hat", |t| &t.f_hat),
     ];
-    for (name, f) in columns {
-        trajectory.set_item(name, column_bytes(py, &trials, f))?;
+    for (name, f) in quantities {
+        for j in 0..2 {
+            trajectory.set_item(format!("{name}{}", j + 1), column_bytes(py, &trials, |t| &f(t)[j]))?;
+        }
     }
     let result = PyDict::new(py);
     result.set_item("method", method.name())?;

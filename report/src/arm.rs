@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use fosmc::controller::Method;
 use fosmc::error::{Error, Result};
-use fosmc::experiment::arm::ArmTrial;
+use fosmc::experiment::Trial;
 use fosmc::metrics::TrialMetrics;
 
 use super::{csv, write_files, FileJob, OutputOptions};
@@ -17,7 +17,7 @@ use super::{csv, write_files, FileJob, OutputOptions};
 #[derive(Debug, Clone, Copy)]
 pub struct ArmMethodRun<'a> {
     pub method: Method,
-    pub trials: &'a [ArmTrial],
+    pub trials: &'a [Trial],
     pub metrics: &'a [Vec<TrialMetrics>],
 }
 
@@ -98,12 +98,12 @@ impl<'a> ArmRuns<'a> {
 
 impl ArmMethodRun<'_> {
     /// The first trial (there is one: [`ArmRuns::new`] checks).
-    pub fn first(&self) -> &ArmTrial {
+    pub fn first(&self) -> &Trial {
         &self.trials[0]
     }
 
     /// The last trial.
-    pub fn last(&self) -> &ArmTrial {
+    pub fn last(&self) -> &Trial {
         &self.trials[self.trials.len() - 1]
     }
 }

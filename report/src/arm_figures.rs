@@ -21,7 +21,7 @@ use super::figures::{method_color, over_iterations, FigureDraw};
 use super::plot::{self, panel, Axes, Figure, LegendEntry, Series, Stroke, LEGEND_STRIP};
 use fosmc::controller::Method;
 use fosmc::error::Result;
-use fosmc::experiment::arm::ArmTrial;
+use fosmc::experiment::Trial;
 use fosmc::metrics::TrialMetrics;
 
 /// The colour of the first trial where it is drawn beside the last (which has the method's colour).
@@ -68,7 +68,7 @@ fn joint_title(runs: &ArmRuns, j: usize, what: &str) -> String {
 }
 
 /// A series over the samples of `trial`: `f(trial)[joint]` against t.
-fn over_time(label: String, color: RGBColor, trial: &ArmTrial, values: &[f64]) -> Series {
+fn over_time(label: String, color: RGBColor, trial: &Trial, values: &[f64]) -> Series {
     Series { label, points: trial.t.iter().copied().zip(values.iter().copied()).collect(), color, stroke: Stroke::Solid }
 }
 
@@ -80,7 +80,7 @@ fn smoothest_on_top(mut series: Vec<Series>) -> Vec<Series> {
     series
 }
 
-fn method_series(r: &ArmMethodRun, trial: &ArmTrial, values: &[f64]) -> Series {
+fn method_series(r: &ArmMethodRun, trial: &Trial, values: &[f64]) -> Series {
     over_time(r.method.paper_name().to_string(), method_color(r.method), trial, values)
 }
 

@@ -11,8 +11,7 @@ use std::io::{BufWriter, Write};
 use std::path::Path;
 
 use super::Comparison;
-use fosmc::experiment::arm::ArmTrial;
-use fosmc::experiment::TrialRecord;
+use fosmc::experiment::Trial;
 
 /// Columns of `metrics.csv`: one row per method, trial and joint (both 1-based).
 pub const METRICS_HEADER: &str = "method,trial,joint,max_abs_e,max_abs_de,rmse_e,tv_u,hf_rms_u";
@@ -169,47 +168,46 @@ pub fn write_step_metrics(path: &Path, cmp: &Comparison) -> std::io::Result<()> 
 }
 
 /// A trajectory file: every sample of every trial (columns [`TRAJECTORY_HEADER`]).
-pub fn write_trajectories(path: &Path, trials: &[TrialRecord]) -> std::io::Result<()> {
+pub fn write_trajectories(path: &Path, trials: &[Trial]) -> std::io::Result<()> {
     write_trajectories_every(path, trials, 1)
 }
 
 /// A trajectory file with every `every`-th sample of each trial (samples 0, every, 2·every, ... of the
 /// trial; `every` ≥ 1, 1 = all). The caller checks `every`; 0 is taken as 1.
-pub fn write_trajectories_every(path: &Path, trials: &[TrialRecord], every: usize) -> std::io::Result<()> {
-    let mut rows = Rows::create(path, TRAJECTORY_HEADER)?;
-    // The time and reference cells of each sample index (t, qd1, qd2), reused while their bits repeat.
-    let longest = trials.iter().map(|tr| tr.samples.len()).max().unwrap_or(0);
-    let mut cached = vec![[CachedCell::default(); 3]; longest.div_ceil(every.max(1))];
-    for tr in trials {
-        let trial = tr.trial.to_string();
-        for (s, cells) in tr.samples.iter().step_by(every.max(1)).zip(cached.iter_mut()) {
-            rows.text(&trial);
-            rows.float_cached(s.t, &mut cells[0]);
-            for v in [s.q[0], s.q[1], s.dq[0], s.dq[1]] {
-                rows.float(v);
-            }
-            rows.float_cached(s.qd[0], &mut cells[1]);
-            rows.float_cached(s.qd[1], &mut cells[2]);
-            for v in [s.e[0], s.e[1], s.de[0], s.de[1], s.s[0], s.s[1], s.u[0], s.u[1], s.f_hat[0], s.f_hat[1]] {
-                rows.float(v);
-            }
-            rows.end_row()?;
-        }
-    }
-    rows.finish()
+pub fn write_trajectories_every(path: &Path, trials: &[Trial], every: usize) -> std::io::Result<()> {
+    write_trials(Rows::create(path, TRAJECTORY_HEADER)?, trials, every)
 }
 
 /// An n-joint arm's trajectory file: every sample of every trial, columns `header`
 /// ([`crate::arm::trajectory_header`]: trial, t, then each quantity over the joints). The trials' sizes
 /// are the ones [`crate::arm::ArmRuns::new`] checked.
-pub fn write_arm_trajectories(path: &Path, header: &[String], trials: &[ArmTrial]) -> std::io::Result<()> {
-    let mut rows = Rows::create_with(path, header)?;
+pub fn write_arm_trajectories(path: &Path, header: &[String], trials: &[Trial]) -> std::io::Result<()> {
+    write_trials(Rows::create_with(path, header)?, trials, 1)
+}
+
+/// The rows of a trajectory file: per sample the trial, t, then q, q̇, q_d, e, ė, s, u, f̂, each over the
+/// joints.
+fn write_trials(mut rows: Rows, trials: &[Trial], every: usize) -> std::io::Result<()> {
+    let every = every.max(1);
+    // The time and reference cells of each sample index (t, then q_d of each joint), reused while their
+    // bits repeat from trial to trial.
+    let joints = trials.first().map_or(0, |t| t.qd.len());
+    let longest = trials.iter().map(Trial::len).max().unwrap_or(0);
+    let mut cached = vec![vec![CachedCell::default(); 1 + joints]; longest.div_ceil(every)];
     for tr in trials {
         let trial = tr.trial.to_string();
-        for (i, &t) in tr.t.iter().enumerate() {
+        for (i, cells) in (0..tr.len()).step_by(every).zip(cached.iter_mut()) {
             rows.text(&trial);
-            rows.float(t);
-            for group in [&tr.q, &tr.dq, &tr.qd, &tr.e, &tr.de, &tr.s, &tr.u, &tr.f_hat] {
+            rows.float_cached(tr.t[i], &mut cells[0]);
+            for group in [&tr.q, &tr.dq] {
+                for joint in group {
+                    rows.float(joint[i]);
+                }
+            }
+            for (joint, cell) in tr.qd.iter().zip(&mut cells[1..]) {
+                rows.float_cached(joint[i], cell);
+            }
+            for group in [&tr.e, &tr.de, &tr.s, &tr.u, &tr.f_hat] {
                 for joint in group {
                     rows.float(joint[i]);
                 }

@@ -9,7 +9,7 @@ use super::plot::{self, panel, Axes, Figure, Series, Stroke};
 use super::{Comparison, MethodResult};
 use fosmc::controller::Method;
 use fosmc::error::Result;
-use fosmc::experiment::TrialRecord;
+use fosmc::experiment::Trial;
 
 const SIZE: (u32, u32) = (1000, 700);
 
@@ -25,16 +25,17 @@ pub fn method_color(m: Method) -> RGBColor {
     }
 }
 
-fn series_of(r: &MethodResult, trial: &TrialRecord, f: impl Fn(&fosmc::experiment::TrialSample) -> f64) -> Series {
+/// Method `r`'s series `values` (one joint's, over the samples of `trial`) against t.
+fn series_of(r: &MethodResult, trial: &Trial, values: &[f64]) -> Series {
     Series {
         label: r.method.paper_name().to_string(),
-        points: trial.samples.iter().map(|s| (s.t, f(s))).collect(),
+        points: trial.t.iter().copied().zip(values.iter().copied()).collect(),
         color: method_color(r.method),
         stroke: Stroke::Solid,
     }
 }
 
-fn last_trial(r: &MethodResult) -> &TrialRecord {
+fn last_trial(r: &MethodResult) -> &Trial {
     r.tracking.trials.last().expect("at least one trial")
 }
 
@@ -48,16 +49,16 @@ fn tracking(cmp: &Comparison, joint: usize) -> Result<Figure> {
     let trial = last_trial(first);
     let mut series: Vec<Series> = vec![Series {
         label: format!("q{}d", joint + 1),
-        points: trial.samples.iter().map(|s| (s.t, s.qd[joint])).collect(),
+        points: trial.t.iter().copied().zip(trial.qd[joint].iter().copied()).collect(),
         color: BLACK,
         stroke: Stroke::Dashed,
     }];
-    series.extend(cmp.results.iter().map(|r| series_of(r, last_trial(r), |s| s.q[joint])));
+    series.extend(cmp.results.iter().map(|r| series_of(r, last_trial(r), &last_trial(r).q[joint])));
     let t_end = cmp.config.controller.trial_length;
     let centre = cmp.config.plant.disturbance.centre;
     // The paper's local amplification: a short window after the disturbance peak, where the methods differ.
     let zoom = ((centre - 0.05).max(0.0), (centre + 0.15).min(t_end));
-    let errors: Vec<Series> = cmp.results.iter().map(|r| series_of(r, last_trial(r), |s| s.e[joint])).collect();
+    let errors: Vec<Series> = cmp.results.iter().map(|r| series_of(r, last_trial(r), &last_trial(r).e[joint])).collect();
     let k = trial.trial;
     let (title, zoom_title, error_title) = (
         format!("Joint {} position tracking, trial {k}", joint + 1),
@@ -81,7 +82,7 @@ fn torques(cmp: &Comparison, pair: [Method; 2]) -> Result<Figure> {
     canvas(2, |a| {
         let mut rects = Vec::new();
         for (j, area) in a.iter().enumerate() {
-            let series: Vec<Series> = rs.iter().map(|r| series_of(r, last_trial(r), |s| s.u[j])).collect();
+            let series: Vec<Series> = rs.iter().map(|r| series_of(r, last_trial(r), &last_trial(r).u[j])).collect();
             let title = format!("Control torque u{} under {}, last trial", j + 1, names.join(" and "));
             rects.push(panel(area, &Axes::new(&title, "t (s)", "u (N·m)", (0.0, t_end)), &series)?);
         }
@@ -110,7 +111,7 @@ fn convergence(cmp: &Comparison, joint: usize, what: &str, unit: &str, f: fn(&fo
 
 /// Fig. 11/12: step responses of every method, one joint.
 fn step(cmp: &Comparison, joint: usize) -> Result<Figure> {
-    let mut series: Vec<Series> = cmp.results.iter().map(|r| series_of(r, &r.step.trials[0], |s| s.q[joint])).collect();
+    let mut series: Vec<Series> = cmp.results.iter().map(|r| series_of(r, &r.step.trials[0], &r.step.trials[0].q[joint])).collect();
     let t_end = cmp.config.step.duration;
     series.push(Series { label: "target".into(), points: vec![(0.0, 1.0), (t_end, 1.0)], color: BLACK, stroke: Stroke::Dashed });
     let title = format!("Unit step response of joint {}", joint + 1);

@@ -90,7 +90,7 @@ pub fn write_outputs(out: &Path, cmp: &Comparison, options: OutputOptions) -> Re
         for r in &cmp.results {
             let (tracking, step) = trajectory_paths(out, r.method);
             for (path, trials) in [(tracking, &r.tracking.trials), (step, &r.step.trials)] {
-                let cost = trials.iter().map(|t| t.samples.len()).sum();
+                let cost = trials.iter().map(|t| t.len()).sum();
                 trajectories.push((path, cost, Box::new(move |path: &Path| Ok(csv::write_trajectories(path, trials)?))));
             }
         }

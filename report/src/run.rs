@@ -104,9 +104,9 @@ impl Comparison {
             let metrics = tracking
                 .trials
                 .iter()
-                .map(|t| [TrialMetrics::of(t, 0, duration), TrialMetrics::of(t, 1, duration)])
+                .map(|t| [t.metrics(0, duration), t.metrics(1, duration)])
                 .collect();
-            let step_metrics = [StepMetrics::of_trial(&step.trials[0], 0), StepMetrics::of_trial(&step.trials[0], 1)];
+            let step_metrics = [step.trials[0].step_metrics(0), step.trials[0].step_metrics(1)];
             results.push(MethodResult { method, tracking, metrics, step, step_metrics });
         }
         Ok(Comparison { config: config.clone(), results })

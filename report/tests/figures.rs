@@ -32,7 +32,7 @@ mod arm {
     //! torque that reverses every sample at 1e4 N·m, 1e300, NaN, a zero metric for the log axis): every
     //! pixel of a series colour inside a plot area, one plot area per joint, no two overlapping.
 
-    use fosmc::experiment::arm::ArmTrial;
+    use fosmc::experiment::Trial;
     use fosmc::metrics::TrialMetrics;
     use fosmc::Method;
     use fosmc_report::arm::{ArmMethodRun, ArmRuns};
@@ -41,7 +41,7 @@ mod arm {
 
     const SAMPLES: usize = 2000;
 
-    fn trial(k: usize, n: usize, scale: f64) -> ArmTrial {
+    fn trial(k: usize, n: usize, scale: f64) -> Trial {
         let t: Vec<f64> = (0..SAMPLES).map(|i| i as f64 * 2.5e-3).collect();
         let per_joint = |f: &dyn Fn(usize, usize, f64) -> f64| -> Vec<Vec<f64>> {
             (0..n).map(|j| t.iter().enumerate().map(|(i, &t)| f(j, i, t)).collect()).collect()
@@ -51,7 +51,7 @@ mod arm {
             (1, 701) => 1e300,
             _ => scale * 10f64.powi(-(j as i32)) * (3.0 * t + j as f64).sin() / k as f64,
         });
-        ArmTrial {
+        Trial {
             trial: k,
             q: per_joint(&|j, _, t| (2.0 * t + j as f64).sin()),
             dq: per_joint(&|j, _, t| 2.0 * (2.0 * t + j as f64).cos()),
@@ -67,7 +67,7 @@ mod arm {
 
     fn check(n: usize) {
         let methods = Method::ALL;
-        let trials: Vec<Vec<ArmTrial>> = methods.iter().enumerate().map(|(m, _)| (1..=3).map(|k| trial(k, n, (m + 1) as f64)).collect()).collect();
+        let trials: Vec<Vec<Trial>> = methods.iter().enumerate().map(|(m, _)| (1..=3).map(|k| trial(k, n, (m + 1) as f64)).collect()).collect();
         let metrics: Vec<Vec<Vec<TrialMetrics>>> = trials
             .iter()
             .map(|ts| ts.iter().map(|t| (0..n).map(|j| TrialMetrics { max_abs_e: if j == 0 { 0.0 } else { t.metrics(j, 5.0).max_abs_e }, ..t.metrics(j, 5.0) }).collect()).collect())

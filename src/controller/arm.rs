@@ -21,7 +21,7 @@
 //! and `s_i(t_n)` is recorded for the learning update `a_ff,i ← a_ff,i + L s_i` after the trial.
 //!
 //! **One law for every arm.** [`ArmController`] owns the per-joint loops, the learning arrays
-//! ([`crate::learning::ArmLearning`]: one contiguous row of n values per sample), the trial bookkeeping
+//! ([`crate::learning::IterativeLearning`]: one contiguous row of n values per sample), the trial bookkeeping
 //! and an output buffer ([`ArmOutput`]) that every sample overwrites, so a sample allocates nothing. It
 //! is generic over the nominal model (static dispatch; `Box<dyn NominalModel>` works too). The paper's
 //! two-link [`crate::Controller`] is this controller over the analytic arm, handed the paper's reference
@@ -48,7 +48,7 @@ use serde::{Deserialize, Serialize};
 use super::{switching, Method, ReachingLaw, Surface};
 use crate::error::{check, ensure_finite, Error, Result};
 use crate::fractional::{FractionalConfig, FractionalDerivative};
-use crate::learning::ArmLearning;
+use crate::learning::IterativeLearning;
 use crate::nominal::{check_len, NominalModel};
 use crate::plant::Disturbance;
 use crate::rbf::RbfNetwork;
@@ -509,7 +509,7 @@ impl ArmOutput {
 #[serde(deny_unknown_fields)]
 pub struct ArmControllerState {
     pub(crate) joints: Vec<JointLoop>,
-    pub(crate) learning: ArmLearning,
+    pub(crate) learning: IterativeLearning,
     /// Samples per trial; `None` for one endless trial (no learning).
     pub(crate) samples_per_trial: Option<usize>,
     pub(crate) trial: usize,
@@ -621,7 +621,7 @@ impl<M: NominalModel> ArmController<M> {
     }
 
     /// The learning arrays: a_ff of every joint, one row of n values per sample of the trial.
-    pub fn learning(&self) -> &ArmLearning {
+    pub fn learning(&self) -> &IterativeLearning {
         &self.state.learning
     }
 
@@ -674,7 +674,7 @@ impl<M: NominalModel> ArmController<M> {
     fn fresh_state(config: &ArmControllerConfig, n: usize) -> Result<ArmControllerState> {
         let joints = (0..n).map(|_| JointLoop::of(config)).collect::<Result<Vec<_>>>()?;
         let samples_per_trial = config.samples_per_trial();
-        let learning = ArmLearning::try_new(config.learning_gain, n, samples_per_trial.unwrap_or(0))?;
+        let learning = IterativeLearning::try_new(config.learning_gain, n, samples_per_trial.unwrap_or(0))?;
         Ok(ArmControllerState { joints, learning, samples_per_trial, trial: 1, sample: 0 })
     }
 

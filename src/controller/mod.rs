@@ -199,6 +199,16 @@ impl Controller {
         Ok(two_link_output(out))
     }
 
+    /// [`Controller::sample`] on slices of two entries each, without an external reference (refused when
+    /// the configured reference is external), the output left in the n-joint controller's buffer: what
+    /// the trial loop ([`crate::experiment::for_each_trial`]) runs.
+    pub fn sample_joints(&mut self, q: &[f64], dq: &[f64]) -> Result<&ArmOutput> {
+        match self.reference(None) {
+            Given::Computed(r) => self.core.sample_computed(q, dq, &r),
+            Given::External(_) => self.core.sample(q, dq, None),
+        }
+    }
+
     /// What [`Controller::sample`] would return for this measurement, bit for bit, without changing the
     /// controller's state (its errors too: on an error nothing changed). Direct feedthrough computes the
     /// outputs of a sample from its inputs before the step takes it ([`Controller::commit`]).

@@ -1,11 +1,12 @@
-//! Trials of a controller against the reference plant (SPEC §2): the plant restarts from its initial
-//! state at every trial, the controller carries its learning across them.
+//! Trials of a controller against a plant (SPEC §2): the plant restarts from its initial state at every
+//! trial, the controller carries its learning across them. One loop ([`for_each_trial`]) runs any
+//! [`SampledController`] against any [`ArmPlant`]; [`Experiment`] is the paper's setting of it (the
+//! two-link controller against the reference plant, from an [`ExperimentConfig`]).
 
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{Controller, ControllerConfig, Measurement, Method};
+use crate::controller::{Controller, ControllerConfig, Method};
 use crate::error::{Error, Result};
-use crate::linalg::Vec2;
 use crate::plant::{ArmParameters, ArmState, Disturbance, TwoLinkArm};
 use crate::reference::Reference;
 
@@ -94,45 +95,13 @@ impl ExperimentConfig {
     }
 }
 
-/// One sample of a trial: what the plant did and what the controller computed.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct TrialSample {
-    /// Trial-local time t_n \[s\].
-    pub t: f64,
-    /// Measured q \[rad\].
-    pub q: Vec2,
-    /// Measured q̇ [rad/s].
-    pub dq: Vec2,
-    /// Reference q_d \[rad\].
-    pub qd: Vec2,
-    /// e = q_d - q \[rad\].
-    pub e: Vec2,
-    /// ė [rad/s].
-    pub de: Vec2,
-    /// Sliding surface s.
-    pub s: Vec2,
-    /// Torque u [N·m] held over [t_n, t_n+1).
-    pub u: Vec2,
-    /// RBF estimate f̂ [N·m].
-    pub f_hat: Vec2,
-}
-
-/// Every sample of one trial.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-pub struct TrialRecord {
-    /// Trial number (1-based).
-    pub trial: usize,
-    /// The samples t_0 .. t_(N-1).
-    pub samples: Vec<TrialSample>,
-}
-
 /// A finished experiment.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Experiment {
     /// What was run.
     pub config: ExperimentConfig,
     /// One record per trial.
-    pub trials: Vec<TrialRecord>,
+    pub trials: Vec<Trial>,
 }
 
 impl Experiment {
@@ -147,47 +116,54 @@ impl Experiment {
     /// Run every trial like [`Experiment::run`], handing each finished trial to `on_trial` instead of
     /// keeping them all (a sweep needs only the metrics). On an error (e.g. [`Error::NonFinite`]) the
     /// trials handed over so far are the ones that finished; the failing one is the next.
-    pub fn for_each_trial(config: &ExperimentConfig, mut on_trial: impl FnMut(TrialRecord)) -> Result<()> {
+    pub fn for_each_trial(config: &ExperimentConfig, on_trial: impl FnMut(Trial)) -> Result<()> {
         config.validate()?;
         let mut controller = Controller::new(config.controller.clone())?;
         let dt = config.controller.sample_time;
-        let mut plant = TwoLinkArm::new(config.plant.arm, config.plant.disturbance, config.plant.initial_state, dt)?;
-        let substeps = config.plant.substeps;
-        // The sub-steps as a master cuts a sample interval into steps of dt/m: from j·(dt/m) over the
-        // rest of the interval's share, the last one ending on the next sample.
-        let part = dt / substeps as f64;
-        let n = config.controller.samples_per_trial().expect("validated: trial_length > 0");
-        for k in 1..=config.trials {
-            plant.reset();
-            let mut samples = Vec::with_capacity(n);
-            for _ in 0..n {
-                let x = plant.state();
-                let out = controller.sample(&Measurement { q: x.q, dq: x.dq }, None)?;
-                samples.push(TrialSample {
-                    t: plant.time(),
-                    q: x.q,
-                    dq: x.dq,
-                    qd: out.reference.qd,
-                    e: out.e,
-                    de: out.de,
-                    s: out.s,
-                    u: out.tau,
-                    f_hat: out.f_hat,
-                });
-                if substeps == 1 {
-                    plant.step(out.tau)?;
-                } else {
-                    for j in 0..substeps {
-                        let from = j as f64 * part;
-                        let last = j + 1 == substeps;
-                        plant.step_part(out.tau, from, if last { dt - from } else { part }, last)?;
-                    }
-                }
-            }
-            on_trial(TrialRecord { trial: k, samples });
+        let arm = TwoLinkArm::new(config.plant.arm, config.plant.disturbance, config.plant.initial_state, dt)?;
+        let mut plant = SubSteppedArm { arm, substeps: config.plant.substeps };
+        let x0 = config.plant.initial_state;
+        for_each_trial(&mut controller, &mut plant, config.trials, &x0.q, &x0.dq, on_trial)
+    }
+}
+
+/// The two-link plant stepped as a co-simulation master stepping at `sample_time / m` steps the plant
+/// FMU: m RK4 steps per sample, from `j·(dt/m)` over the rest of the interval's share, the last one
+/// ending on the next sample (one whole step of dt for m = 1).
+struct SubSteppedArm {
+    arm: TwoLinkArm,
+    substeps: usize,
+}
+
+impl ArmPlant for SubSteppedArm {
+    fn dof(&self) -> usize {
+        2
+    }
+
+    fn reset(&mut self, q: &[f64], dq: &[f64]) -> Result<()> {
+        ArmPlant::reset(&mut self.arm, q, dq)
+    }
+
+    fn state(&self) -> (&[f64], &[f64]) {
+        ArmPlant::state(&self.arm)
+    }
+
+    fn step(&mut self, tau: &[f64]) -> Result<()> {
+        let (m, tau) = (self.substeps, [tau[0], tau[1]]);
+        if m == 1 {
+            return self.arm.step(tau).map(|_| ());
+        }
+        let dt = self.arm.dt();
+        let part = dt / m as f64;
+        for j in 0..m {
+            let from = j as f64 * part;
+            let last = j + 1 == m;
+            self.arm.step_part(tau, from, if last { dt - from } else { part }, last)?;
         }
         Ok(())
     }
 }
 
-pub mod arm;
+mod runner;
+
+pub use runner::{for_each_trial, run_trials, ArmPlant, SampledController, Trial};

@@ -22,14 +22,14 @@ fn ten_trials_of_every_method_equal_the_native_run() {
         let mut plant = start_plant(&pi, &format!("loop-plant-{method}"));
         let fmu = run_loop(&ci, &pi, &mut ctrl, &mut plant, 0, n * native.trials.len(), cfg.sample_time);
         for (trial, record) in native.trials.iter().enumerate() {
-            for (i, s) in record.samples.iter().enumerate() {
+            for i in 0..record.len() {
                 let f = fmu[trial * n + i];
                 assert_eq!(f.trial as usize, record.trial, "{method}: trial number at sample {i} of trial {}", record.trial);
-                assert_eq!(f.e, s.e, "{method}: e at trial {} sample {i}", record.trial);
-                assert_eq!(f.tau, s.u, "{method}: tau at trial {} sample {i}", record.trial);
+                assert_eq!(f.e, two(&record.e, i), "{method}: e at trial {} sample {i}", record.trial);
+                assert_eq!(f.tau, two(&record.u, i), "{method}: tau at trial {} sample {i}", record.trial);
             }
             let fmu_max = (0..2).map(|j| fmu[trial * n..(trial + 1) * n].iter().map(|f| f.e[j].abs()).fold(0.0, f64::max));
-            let native_max = (0..2).map(|j| fosmc::metrics::TrialMetrics::of(record, j, cfg.trial_length).max_abs_e);
+            let native_max = (0..2).map(|j| record.metrics(j, cfg.trial_length).max_abs_e);
             assert!(fmu_max.eq(native_max), "{method}: per-trial max|e| of trial {}", record.trial);
         }
     }
@@ -52,7 +52,7 @@ fn instances_in_one_process_are_independent() {
             (start_controller(&ci, &format!("indep-ctrl-{m}"), k), start_plant(&pi, &format!("indep-plant-{m}")))
         })
         .collect();
-    let n = native[0].trials[0].samples.len();
+    let n = native[0].trials[0].len();
     let mut records = [Vec::new(), Vec::new()];
     for step in 0..n {
         for (i, (c, p)) in loops.iter_mut().enumerate() {
@@ -60,7 +60,7 @@ fn instances_in_one_process_are_independent() {
         }
     }
     for (i, nat) in native.iter().enumerate() {
-        let e: Vec<[f64; 2]> = nat.trials[0].samples.iter().map(|s| s.e).collect();
+        let e: Vec<[f64; 2]> = (0..n).map(|i| two(&nat.trials[0].e, i)).collect();
         let f: Vec<[f64; 2]> = records[i].iter().map(|s| s.e).collect();
         assert!(e == f, "{}: interleaved instance differs from the native run", methods[i]);
     }
@@ -121,11 +121,11 @@ fn the_controller_can_be_pointed_at_another_arm() {
     fmi::traits::FmiInstance::exit_initialization_mode(&mut plant).unwrap();
     let cfg = &native.config.controller;
     let fmu = run_loop(&ci, &pi, &mut ctrl, &mut plant, 0, cfg.samples_per_trial().unwrap(), cfg.sample_time);
-    for (i, s) in native.trials[0].samples.iter().enumerate() {
-        assert_eq!(fmu[i].tau, s.u, "tau at sample {i}");
+    for i in 0..native.trials[0].len() {
+        assert_eq!(fmu[i].tau, two(&native.trials[0].u, i), "tau at sample {i}");
     }
     let default_run = Experiment::run(&ExperimentConfig { trials: 1, ..ExperimentConfig::paper_tracking(Method::Rfismsc) }).unwrap();
-    assert_ne!(default_run.trials[0].samples[10].u, native.trials[0].samples[10].u, "the arm parameters matter");
+    assert_ne!(two(&default_run.trials[0].u, 10), two(&native.trials[0].u, 10), "the arm parameters matter");
 
     let mut bad = ci.instantiate_cs("other-arm-bad", false, false).unwrap();
     bad.set_real(&[vr(&ci, "b")], &[20.0]).unwrap();

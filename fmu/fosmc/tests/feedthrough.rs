@@ -59,8 +59,8 @@ fn a_master_that_exchanges_after_stepping_runs_the_native_loop() {
         let k = Method::ALL.iter().position(|m| *m == method).unwrap() as i32 + 1;
         let fmu = exchange_after_step(&ci, &pi, k, &format!("exchange-{method}"), 2 * n, native.config.controller.sample_time);
         for (trial, record) in native.trials.iter().enumerate() {
-            for (i, s) in record.samples.iter().enumerate() {
-                assert_eq!(fmu[trial * n + i], s.u, "{method}: torque of trial {} sample {i}", record.trial);
+            for i in 0..record.len() {
+                assert_eq!(fmu[trial * n + i], two(&record.u, i), "{method}: torque of trial {} sample {i}", record.trial);
             }
         }
     }
@@ -81,7 +81,8 @@ fn reads_and_repeated_sets_advance_nothing_and_the_step_commits_once() {
     let e_vr = vrs(&ci, &["e1", "e2"]);
     let (mut x, mut tau, mut e) = ([0.0; 4], [0.0; 2], [0.0; 2]);
     let mut previous: Option<[f64; 2]> = None;
-    for (n, s) in native.trials[0].samples.iter().enumerate() {
+    for n in 0..native.trials[0].len() {
+        let u = two(&native.trials[0].u, n);
         let t = n as f64 * dt;
         // Until inputs are set, the outputs are those of the previous sample.
         ctrl.get_real(&tau_out, &mut tau).unwrap();
@@ -90,20 +91,20 @@ fn reads_and_repeated_sets_advance_nothing_and_the_step_commits_once() {
         let wrong = [x[0] + 0.1, x[1] - 0.2, x[2] * 2.0, -x[3]];
         ctrl.set_real(&m_vr, &wrong).unwrap();
         ctrl.get_real(&tau_out, &mut tau).unwrap();
-        assert_ne!(tau, s.u, "sample {n}: other inputs give another torque");
+        assert_ne!(tau, u, "sample {n}: other inputs give another torque");
         ctrl.set_real(&m_vr, &x).unwrap();
         for _ in 0..2 {
             ctrl.get_real(&tau_out, &mut tau).unwrap();
-            assert_eq!(tau, s.u, "sample {n}: torque read before the step");
+            assert_eq!(tau, u, "sample {n}: torque read before the step");
             ctrl.get_real(&e_vr, &mut e).unwrap();
-            assert_eq!(e, s.e, "sample {n}: e read before the step");
+            assert_eq!(e, two(&native.trials[0].e, n), "sample {n}: e read before the step");
         }
         ctrl.set_real(&m_vr, &x).unwrap();
         ctrl.get_real(&tau_out, &mut tau).unwrap();
-        assert_eq!(tau, s.u, "sample {n}: the same inputs set again");
+        assert_eq!(tau, u, "sample {n}: the same inputs set again");
         ctrl.do_step(t, dt, true).unwrap();
         ctrl.get_real(&tau_out, &mut tau).unwrap();
-        assert_eq!(tau, s.u, "sample {n}: after the step the outputs keep the sample's values");
+        assert_eq!(tau, u, "sample {n}: after the step the outputs keep the sample's values");
         plant.set_real(&tau_in, &tau).unwrap();
         plant.do_step(t, dt, true).unwrap();
         previous = Some(tau);

@@ -20,7 +20,7 @@ use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiInstance};
 use mujoco_rs::prelude::*;
 
-use fosmc::experiment::arm::ArmPlant;
+use fosmc::experiment::ArmPlant;
 use fosmc::nominal::{NominalModel, Scaled};
 use fosmc::{ArmController, ArmControllerConfig, Disturbance, FractionalMethod, Method};
 use fosmc_mujoco_fmu::arm::{ControlledArm, MujocoArmPlant};

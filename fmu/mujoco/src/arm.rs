@@ -1,5 +1,5 @@
 //! An MJCF arm as the n-joint controller sees it ([`ControlledArm`]: its joints, named, with their
-//! ranges, or why it cannot be controlled), and the MuJoCo plant as an [`fosmc::experiment::arm::ArmPlant`]
+//! ranges, or why it cannot be controlled), and the MuJoCo plant as an [`fosmc::experiment::ArmPlant`]
 //! for native closed loops ([`MujocoArmPlant`]: reports, tests, benchmarks).
 //!
 //! **Rules** on top of the MuJoCo FMU's [`crate::layout`] (hinge and slide joints only, names by rule):
@@ -17,7 +17,7 @@
 use mujoco_rs::mujoco_c::mjtTrn;
 use mujoco_rs::prelude::*;
 
-use fosmc::experiment::arm::ArmPlant;
+use fosmc::experiment::ArmPlant;
 use fosmc::{ArmControllerConfig, ArmReference, Disturbance};
 
 use crate::layout::{JointKind, Layout};

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use fosmc::experiment::arm::{run_trials, ArmTrial};
+use fosmc::experiment::{run_trials, Trial};
 use fosmc::metrics::TrialMetrics;
 use fosmc::nominal::Scaled;
 use fosmc::{ArmController, ArmControllerConfig, Disturbance, Method};
@@ -62,7 +62,7 @@ impl Default for ArmExperimentConfig {
 #[derive(Debug, Clone)]
 pub struct MethodRun {
     pub method: Method,
-    pub trials: Vec<ArmTrial>,
+    pub trials: Vec<Trial>,
     pub metrics: Vec<Vec<TrialMetrics>>,
 }
 

@@ -38,7 +38,7 @@ fn ten_trials_of_every_method_equal_the_bare_mujoco_harness() {
             }
             arm.reset();
             for (j, m) in max_e.iter().enumerate() {
-                let reference = fosmc::metrics::TrialMetrics::of(&native.trials[trial], j, cfg.trial_length).max_abs_e;
+                let reference = native.trials[trial].metrics(j, cfg.trial_length).max_abs_e;
                 let ok = match method {
                     Method::Fism | Method::Rfism => m.max(reference) / m.min(reference) <= 2.0,
                     _ => (m - reference).abs() <= 1e-6,

@@ -57,7 +57,7 @@ pub fn run_one(run: &Run) -> Result<RunOutcome> {
     let experiment = run.config.tracking(run.method);
     let duration = experiment.controller.trial_length;
     let mut trials = Vec::with_capacity(experiment.trials);
-    let result = Experiment::for_each_trial(&experiment, |t| trials.push([TrialMetrics::of(&t, 0, duration), TrialMetrics::of(&t, 1, duration)]));
+    let result = Experiment::for_each_trial(&experiment, |t| trials.push([t.metrics(0, duration), t.metrics(1, duration)]));
     let diverged = match result {
         Ok(()) => None,
         Err(Error::NonFinite { time, .. }) => Some(Divergence { trial: trials.len() + 1, time }),

@@ -123,3 +123,9 @@ pub fn measurements(config: &fosmc::ControllerConfig) -> Vec<fosmc::Measurement>
         })
         .collect()
 }
+
+/// Joints 1 and 2 of a trial's series `s` (one per joint) at sample `i`.
+#[allow(dead_code)]
+pub fn two(s: &[Vec<f64>], i: usize) -> [f64; 2] {
+    [s[0][i], s[1][i]]
+}

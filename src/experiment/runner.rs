@@ -1,12 +1,57 @@
-//! Trials of an n-joint [`ArmController`] against an n-joint plant ([`ArmPlant`]): the n-joint
-//! counterpart of [`super::Experiment`], with the same per-sample order (measure → controller → record →
-//! advance the plant by one sample with the torque held) and the same metrics per trial and joint.
+//! The trial loop: any controller that samples joint positions and rates ([`SampledController`])
+//! against any plant advanced one sample at a time ([`ArmPlant`]). Per sample: measure → controller →
+//! record → advance the plant by one sample with the torque held.
 
-use crate::controller::ArmController;
+use crate::controller::{ArmController, ArmOutput, Controller};
 use crate::error::{Error, Result};
-use crate::metrics::TrialMetrics;
+use crate::metrics::{StepMetrics, TrialMetrics};
 use crate::nominal::NominalModel;
 use crate::plant::TwoLinkArm;
+
+/// A controller the trial loop can run: one sample from the measured joint positions and rates (n
+/// each), the torques in [`ArmOutput::tau`], its reference its own.
+pub trait SampledController {
+    /// Number of joints n.
+    fn dof(&self) -> usize;
+    /// Sample time \[s\].
+    fn sample_time(&self) -> f64;
+    /// Samples per trial (`None`: one endless trial).
+    fn samples_per_trial(&self) -> Option<usize>;
+    /// One sample (see [`ArmController::sample`]).
+    fn sample(&mut self, q: &[f64], dq: &[f64]) -> Result<&ArmOutput>;
+}
+
+/// An n-joint controller with its own reference (an external one is refused by its `sample`).
+impl<M: NominalModel> SampledController for ArmController<M> {
+    fn dof(&self) -> usize {
+        ArmController::dof(self)
+    }
+    fn sample_time(&self) -> f64 {
+        self.config().sample_time
+    }
+    fn samples_per_trial(&self) -> Option<usize> {
+        ArmController::samples_per_trial(self)
+    }
+    fn sample(&mut self, q: &[f64], dq: &[f64]) -> Result<&ArmOutput> {
+        ArmController::sample(self, q, dq, None)
+    }
+}
+
+/// The paper's two-link controller, on its internal reference.
+impl SampledController for Controller {
+    fn dof(&self) -> usize {
+        2
+    }
+    fn sample_time(&self) -> f64 {
+        self.config().sample_time
+    }
+    fn samples_per_trial(&self) -> Option<usize> {
+        Controller::samples_per_trial(self)
+    }
+    fn sample(&mut self, q: &[f64], dq: &[f64]) -> Result<&ArmOutput> {
+        self.sample_joints(q, dq)
+    }
+}
 
 /// An n-joint plant advanced one controller sample at a time, the torques held over the sample. It owns
 /// whatever it adds by itself (a disturbance on trial-local time, damping, …); [`ArmPlant::reset`]
@@ -48,7 +93,7 @@ impl ArmPlant for TwoLinkArm {
 
 /// Every sample of one trial, one series per joint (`q[i][n]` is joint i at sample n).
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct ArmTrial {
+pub struct Trial {
     /// Trial number (1-based).
     pub trial: usize,
     /// Trial-local sample times t_n \[s\].
@@ -71,10 +116,10 @@ pub struct ArmTrial {
     pub f_hat: Vec<Vec<f64>>,
 }
 
-impl ArmTrial {
+impl Trial {
     fn with_capacity(trial: usize, joints: usize, samples: usize) -> Self {
         let series = || vec![Vec::with_capacity(samples); joints];
-        ArmTrial {
+        Trial {
             trial,
             t: Vec::with_capacity(samples),
             q: series(),
@@ -88,22 +133,46 @@ impl ArmTrial {
         }
     }
 
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// Whether it has no sample.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
     /// The SPEC §4 metrics of joint `joint` (0-based) over a trial of `duration` seconds.
     pub fn metrics(&self, joint: usize, duration: f64) -> TrialMetrics {
         TrialMetrics::of_series(&self.e[joint], &self.de[joint], &self.u[joint], duration)
     }
+
+    /// The unit-step metrics of joint `joint` (Table 3).
+    pub fn step_metrics(&self, joint: usize) -> StepMetrics {
+        StepMetrics::of(&self.t, &self.q[joint])
+    }
 }
 
 /// Run `trials` trials of `controller` (configured with a finite trial length) against `plant`, each
-/// starting the plant at `(q0, q̇0)`. The controller applies its learning update at each trial boundary
-/// by itself; the plant is reset here. Sizes must agree (field `plant`).
-pub fn run_trials<M: NominalModel, P: ArmPlant>(
-    controller: &mut ArmController<M>,
-    plant: &mut P,
+/// starting the plant at `(q0, q̇0)`, and keep them. The controller applies its learning update at each
+/// trial boundary by itself; the plant is reset here. Sizes must agree (field `plant`).
+pub fn run_trials(controller: &mut impl SampledController, plant: &mut impl ArmPlant, trials: usize, q0: &[f64], dq0: &[f64]) -> Result<Vec<Trial>> {
+    let mut out = Vec::with_capacity(trials);
+    for_each_trial(controller, plant, trials, q0, dq0, |t| out.push(t))?;
+    Ok(out)
+}
+
+/// [`run_trials`], handing each finished trial to `on_trial` instead of keeping them all. On an error the
+/// trials handed over so far are the ones that finished; the failing one is the next.
+pub fn for_each_trial(
+    controller: &mut impl SampledController,
+    plant: &mut impl ArmPlant,
     trials: usize,
     q0: &[f64],
     dq0: &[f64],
-) -> Result<Vec<ArmTrial>> {
+    mut on_trial: impl FnMut(Trial),
+) -> Result<()> {
     let n = controller.dof();
     if plant.dof() != n {
         return Err(Error::invalid("plant", format!("{} joints", plant.dof()), format!("{n} joints, as the controller")));
@@ -111,14 +180,13 @@ pub fn run_trials<M: NominalModel, P: ArmPlant>(
     let samples = controller
         .samples_per_trial()
         .ok_or_else(|| Error::invalid("trial_length", 0, "a finite trial length (> 0) for trials"))?;
-    let dt = controller.config().sample_time;
-    let mut out = Vec::with_capacity(trials);
+    let dt = controller.sample_time();
     for k in 1..=trials {
         plant.reset(q0, dq0)?;
-        let mut rec = ArmTrial::with_capacity(k, n, samples);
+        let mut rec = Trial::with_capacity(k, n, samples);
         for step in 0..samples {
             let (q, dq) = plant.state();
-            let o = controller.sample(q, dq, None)?;
+            let o = controller.sample(q, dq)?;
             rec.t.push(step as f64 * dt);
             for i in 0..n {
                 let j = &o.joints[i];
@@ -131,12 +199,11 @@ pub fn run_trials<M: NominalModel, P: ArmPlant>(
                 rec.u[i].push(o.tau[i]);
                 rec.f_hat[i].push(j.f_hat);
             }
-            let tau = &controller.output().tau;
-            plant.step(tau)?;
+            plant.step(&o.tau)?;
         }
-        out.push(rec);
+        on_trial(rec);
     }
-    Ok(out)
+    Ok(())
 }
 
 #[cfg(test)]
@@ -173,7 +240,7 @@ mod tests {
         let mut last = f64::INFINITY;
         for (k, (a, b)) in paper.trials.iter().zip(&trials).enumerate() {
             for joint in 0..2 {
-                let (ma, mb) = (TrialMetrics::of(a, joint, 5.0), b.metrics(joint, 5.0));
+                let (ma, mb) = (a.metrics(joint, 5.0), b.metrics(joint, 5.0));
                 assert!((ma.max_abs_e - mb.max_abs_e).abs() <= 1e-9, "trial {} joint {joint}: {ma:?} vs {mb:?}", k + 1);
             }
             let worst = b.metrics(1, 5.0).max_abs_e;
