@@ -66,6 +66,39 @@ impl RbfNetwork {
         f
     }
 
+    /// [`RbfNetwork::peek`], keeping the hidden layer h(x) in `hidden` (one value per centre) for
+    /// [`RbfNetwork::adapt_hidden`]: direct feedthrough peeks a sample and commits it later, and the
+    /// Gaussians are most of what a sample of the network costs.
+    #[inline]
+    pub fn peek_hidden(&self, x: [f64; 2], hidden: &mut [f64]) -> f64 {
+        let mut f = 0.0;
+        for ((w, &c), h) in self.weights.iter().zip(&self.centres).zip(hidden.iter_mut()) {
+            *h = self.activation(x, c);
+            f += w * *h;
+        }
+        f
+    }
+
+    /// [`RbfNetwork::adapt`] with the hidden layer [`RbfNetwork::peek_hidden`] kept for the same x: the
+    /// same bits.
+    #[inline]
+    pub fn adapt_hidden(&mut self, hidden: &[f64], s: f64, gain: f64, dt: f64) {
+        let step = dt * gain * s;
+        for (w, h) in self.weights.iter_mut().zip(hidden) {
+            *w += step * h;
+        }
+    }
+
+    /// Number of centres (hidden units).
+    pub fn len(&self) -> usize {
+        self.centres.len()
+    }
+
+    /// Whether it has no hidden unit (never: [`RbfNetwork::new`] refuses that).
+    pub fn is_empty(&self) -> bool {
+        self.centres.is_empty()
+    }
+
     /// The update of [`RbfNetwork::output_then_adapt`] alone, `W ← W + dt Γ h s` (eq. 14), after its
     /// output was peeked with the weights before it.
     #[inline]

@@ -275,7 +275,13 @@ trait JointsOps {
 
 struct TakeJoints<'a>(&'a mut [JointLoop]);
 
-struct PeekJoints<'a>(&'a [JointLoop]);
+/// The joints' memory read, and the hidden layers of their networks kept (`hidden`, `width` values per
+/// joint) for the commit.
+struct PeekJoints<'a> {
+    joints: &'a [JointLoop],
+    hidden: &'a mut [f64],
+    width: usize,
+}
 
 impl TakeJoints<'_> {
     #[inline]
@@ -305,15 +311,16 @@ impl JointsOps for TakeJoints<'_> {
 impl JointsOps for PeekJoints<'_> {
     #[inline]
     fn integral(&mut self, first: usize, pair: bool, de: [f64; 2]) -> Option<[f64; 2]> {
-        peek_joints(&self.0[first].surface_integral, pair.then(|| &self.0[first + 1].surface_integral), de)
+        peek_joints(&self.joints[first].surface_integral, pair.then(|| &self.joints[first + 1].surface_integral), de)
     }
     #[inline]
     fn derivative(&mut self, first: usize, pair: bool, x: [f64; 2]) -> Option<[f64; 2]> {
-        peek_joints(&self.0[first].reaching_derivative, pair.then(|| &self.0[first + 1].reaching_derivative), x)
+        peek_joints(&self.joints[first].reaching_derivative, pair.then(|| &self.joints[first + 1].reaching_derivative), x)
     }
     #[inline]
     fn rbf(&mut self, i: usize, x: [f64; 2], _s: f64, _gain: f64, _dt: f64) -> Option<f64> {
-        Some(self.0[i].rbf.as_ref()?.peek(x))
+        let net = self.joints[i].rbf.as_ref()?;
+        Some(net.peek_hidden(x, &mut self.hidden[i * self.width..(i + 1) * self.width]))
     }
 }
 
@@ -545,6 +552,11 @@ pub struct ArmController<M> {
     out: ArmOutput,
     /// The output buffer holds a sample peeked at the current state, not yet committed.
     peeked: bool,
+    /// The hidden layers of the networks at the peeked sample (one row of RBF centres per joint),
+    /// which its commit adapts the weights with instead of evaluating the Gaussians again; valid only
+    /// while the buffer's e and ė are the peeked ones.
+    hidden: Vec<f64>,
+    hidden_valid: bool,
 }
 
 impl<M: PartialEq> PartialEq for ArmController<M> {
@@ -570,7 +582,9 @@ impl<M: NominalModel> ArmController<M> {
             return Err(Error::invalid("c", format!("{} entries", config.joints()), format!("one gain per joint of the nominal model ({n})")));
         }
         let state = Self::fresh_state(&config, n)?;
-        Ok(ArmController { config, nominal, state, labels: (1..=n).map(|i| i.to_string()).collect(), out: ArmOutput::zeros(n), peeked: false })
+        let hidden = vec![0.0; n * config.rbf_centres.len()];
+        let labels = (1..=n).map(|i| i.to_string()).collect();
+        Ok(ArmController { config, nominal, state, labels, out: ArmOutput::zeros(n), peeked: false, hidden, hidden_valid: false })
     }
 
     /// Name the joints in error messages (`measured q_<name>`, `tau_<name>`), e.g. after an MJCF's joints.
@@ -647,6 +661,7 @@ impl<M: NominalModel> ArmController<M> {
         self.check_state(&state)?;
         self.state = state;
         self.peeked = false;
+        self.hidden_valid = false;
         Ok(())
     }
 
@@ -730,6 +745,10 @@ impl<M: NominalModel> ArmController<M> {
             check_len(name, v, n)?;
         }
         for (i, j) in self.out.joints.iter_mut().enumerate() {
+            // The kept hidden layers are those of the buffer's (e, ė): of other values, they go.
+            if (j.e.to_bits(), j.de.to_bits()) != (e[i].to_bits(), de[i].to_bits()) {
+                self.hidden_valid = false;
+            }
             (j.e, j.de, j.s) = (e[i], de[i], s[i]);
         }
         self.peeked = true;
@@ -739,6 +758,7 @@ impl<M: NominalModel> ArmController<M> {
     /// The operators take the inputs of the sample in the output buffer, the networks adapt.
     fn take_buffered(&mut self) {
         let cfg = &self.config;
+        let (hidden, width) = (std::mem::take(&mut self.hidden_valid).then_some(&self.hidden[..]), cfg.rbf_centres.len());
         let out = &self.out.joints;
         let joints = &mut self.state.joints[..];
         let n = joints.len();
@@ -757,7 +777,10 @@ impl<M: NominalModel> ArmController<M> {
             }
             for (k, joint) in [Some(j0), j1].into_iter().flatten().enumerate() {
                 if let Some(net) = joint.rbf.as_mut() {
-                    net.adapt([e[k], de[k]], s[k], cfg.adaptation_gain, cfg.sample_time);
+                    match hidden {
+                        Some(h) => net.adapt_hidden(&h[idx[k] * width..(idx[k] + 1) * width], s[k], cfg.adaptation_gain, cfg.sample_time),
+                        None => net.adapt([e[k], de[k]], s[k], cfg.adaptation_gain, cfg.sample_time),
+                    }
                 }
             }
             first += 2;
@@ -846,7 +869,9 @@ impl<M: NominalModel> ArmController<M> {
         } else {
             None
         };
-        let ArmController { config, nominal, state, labels, out, .. } = self;
+        let ArmController { config, nominal, state, labels, out, hidden, hidden_valid, .. } = self;
+        let width = config.rbf_centres.len();
+        *hidden_valid = false;
         let law = ArmLaw { cfg: config, a_ff: state.learning.feedforward_row(state.sample), labels, trial: state.trial, sample: state.sample, global_t };
         // Two joints (the paper's arm) get a copy of the law with the count a constant: its loops unroll
         // and its bounds checks go, which the two-link controller's cheapest methods need to keep their speed.
@@ -854,10 +879,15 @@ impl<M: NominalModel> ArmController<M> {
             law.run(2, q, dq, given, nominal, out, &mut TakeJoints(&mut state.joints))
         } else if TAKE {
             law.run(n, q, dq, given, nominal, out, &mut TakeJoints(&mut state.joints))
-        } else if n == 2 {
-            law.run(2, q, dq, given, nominal, out, &mut PeekJoints(&state.joints))
         } else {
-            law.run(n, q, dq, given, nominal, out, &mut PeekJoints(&state.joints))
+            let mut ops = PeekJoints { joints: &state.joints, hidden, width };
+            if n == 2 {
+                law.run(2, q, dq, given, nominal, out, &mut ops)?;
+            } else {
+                law.run(n, q, dq, given, nominal, out, &mut ops)?;
+            }
+            *hidden_valid = true;
+            Ok(())
         }
     }
 
@@ -865,6 +895,7 @@ impl<M: NominalModel> ArmController<M> {
     /// unless `keep_weights`). [`ArmController::sample`] calls it by itself at each trial boundary.
     pub fn begin_next_trial(&mut self) {
         self.peeked = false;
+        self.hidden_valid = false;
         self.state.learning.end_trial();
         let keep = self.config.keep_weights;
         self.state.joints.iter_mut().for_each(|j| j.reset(keep));
