@@ -1,4 +1,4 @@
-//! The six controllers for an n-joint arm (issue 9): [`ArmController`] over any [`NominalModel`].
+//! The six controllers for an arm of any number of joints: [`ArmController`] over any [`NominalModel`].
 //!
 //! # Design
 //!
@@ -20,16 +20,16 @@
 //!
 //! and `s_i(t_n)` is recorded for the learning update `a_ff,i ← a_ff,i + L s_i` after the trial.
 //!
-//! **The core and the two-link controller.** [`ArmController`] owns the per-joint loops, the learning
-//! arrays ([`crate::learning::ArmLearning`]: one contiguous row of n values per sample), the trial
-//! bookkeeping and an output buffer ([`ArmOutput`]) that every sample overwrites, so a sample allocates
-//! nothing. It is generic over the nominal model (static dispatch; `Box<dyn NominalModel>` works too).
-//! The two-link [`crate::Controller`] keeps its own copy of the law, written out for two joints: it
-//! pushes each pair of fractional operators together (`FractionalDerivative::push_pair`, one
-//! interleaved pass, about twice the throughput) and its configuration, serialised form, FMU and report
-//! code stay as they are. `tests_arm.rs` runs both over the analytic arm and requires the same numbers
-//! bit for bit, every method, across trials — the same floating-point operations in the same order.
-//! The n-joint loop pairs its joints the same way (joints 1–2, 3–4, …; an odd last one alone).
+//! **One law for every arm.** [`ArmController`] owns the per-joint loops, the learning arrays
+//! ([`crate::learning::IterativeLearning`]: one contiguous row of n values per sample), the trial bookkeeping
+//! and an output buffer ([`ArmOutput`]) that every sample overwrites, so a sample allocates nothing. It
+//! is generic over the nominal model (static dispatch; `Box<dyn NominalModel>` works too). The paper's
+//! two-link [`crate::Controller`] is this controller over the analytic arm, handed the paper's reference
+//! sample by sample; it adds only its configuration and typed two-joint inputs and outputs. The loop
+//! takes the joints two at a time (joints 1–2, 3–4, …; an odd last one alone) and pushes each pair of
+//! fractional operators together (`FractionalDerivative::push_pair`, one interleaved pass, about twice
+//! the throughput of two pushes, bit for bit the same); for exactly two joints it runs a copy with the
+//! count a constant, so the paper's arm keeps the speed of a law written out for two.
 //!
 //! **The nominal model is a constructor argument**, not configuration: the analytic arm is
 //! `arm.scaled(ρ)`; an MJCF arm evaluated by MuJoCo is built outside this crate (`ρ · mj_inverse`,
@@ -48,7 +48,7 @@ use serde::{Deserialize, Serialize};
 use super::{switching, Method, ReachingLaw, Surface};
 use crate::error::{check, ensure_finite, Error, Result};
 use crate::fractional::{FractionalConfig, FractionalDerivative};
-use crate::learning::ArmLearning;
+use crate::learning::IterativeLearning;
 use crate::nominal::{check_len, NominalModel};
 use crate::plant::Disturbance;
 use crate::rbf::RbfNetwork;
@@ -224,7 +224,7 @@ pub(crate) fn samples_per_trial(trial_length: f64, sample_time: f64) -> Option<u
 
 /// Push `x[0]` into `a` and `x[1]` into `b` (both operators of one kind, or `b` absent for an odd last
 /// joint, whose entry 1 is then a copy of entry 0); `None` when the method has no such operator.
-#[inline]
+#[inline(always)]
 fn push_joints(a: &mut Option<FractionalDerivative>, b: Option<&mut Option<FractionalDerivative>>, x: [f64; 2]) -> Option<[f64; 2]> {
     let a = a.as_mut()?;
     Some(match b {
@@ -238,7 +238,7 @@ fn push_joints(a: &mut Option<FractionalDerivative>, b: Option<&mut Option<Fract
 }
 
 /// [`push_joints`]'s values without changing the operators.
-#[inline]
+#[inline(always)]
 fn peek_joints(a: &Option<FractionalDerivative>, b: Option<&Option<FractionalDerivative>>, x: [f64; 2]) -> Option<[f64; 2]> {
     let a = a.as_ref()?;
     Some(match b {
@@ -252,7 +252,7 @@ fn peek_joints(a: &Option<FractionalDerivative>, b: Option<&Option<FractionalDer
 }
 
 /// The operators left as [`push_joints`] leaves them, their values having been peeked.
-#[inline]
+#[inline(always)]
 fn commit_joints(a: &mut Option<FractionalDerivative>, b: Option<&mut Option<FractionalDerivative>>, x: [f64; 2]) {
     let Some(a) = a.as_mut() else { return };
     match b {
@@ -275,7 +275,13 @@ trait JointsOps {
 
 struct TakeJoints<'a>(&'a mut [JointLoop]);
 
-struct PeekJoints<'a>(&'a [JointLoop]);
+/// The joints' memory read, and the hidden layers of their networks kept (`hidden`, `width` values per
+/// joint) for the commit.
+struct PeekJoints<'a> {
+    joints: &'a [JointLoop],
+    hidden: &'a mut [f64],
+    width: usize,
+}
 
 impl TakeJoints<'_> {
     #[inline]
@@ -305,15 +311,16 @@ impl JointsOps for TakeJoints<'_> {
 impl JointsOps for PeekJoints<'_> {
     #[inline]
     fn integral(&mut self, first: usize, pair: bool, de: [f64; 2]) -> Option<[f64; 2]> {
-        peek_joints(&self.0[first].surface_integral, pair.then(|| &self.0[first + 1].surface_integral), de)
+        peek_joints(&self.joints[first].surface_integral, pair.then(|| &self.joints[first + 1].surface_integral), de)
     }
     #[inline]
     fn derivative(&mut self, first: usize, pair: bool, x: [f64; 2]) -> Option<[f64; 2]> {
-        peek_joints(&self.0[first].reaching_derivative, pair.then(|| &self.0[first + 1].reaching_derivative), x)
+        peek_joints(&self.joints[first].reaching_derivative, pair.then(|| &self.joints[first + 1].reaching_derivative), x)
     }
     #[inline]
     fn rbf(&mut self, i: usize, x: [f64; 2], _s: f64, _gain: f64, _dt: f64) -> Option<f64> {
-        Some(self.0[i].rbf.as_ref()?.peek(x))
+        let net = self.joints[i].rbf.as_ref()?;
+        Some(net.peek_hidden(x, &mut self.hidden[i * self.width..(i + 1) * self.width]))
     }
 }
 
@@ -333,7 +340,7 @@ impl ArmLaw<'_> {
     /// knows it) into `out`, with the setpoints given (n of them) or, for `None`, from the configured
     /// reference; the operators and networks met through `ops`.
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     fn run<M: NominalModel>(
         &self,
         n: usize,
@@ -400,8 +407,8 @@ impl ArmLaw<'_> {
         for i in 0..n {
             tau[i] += joints_out[i].f_hat + joints_out[i].robust + f_known;
         }
-        for (i, &t) in tau.iter().enumerate() {
-            if !t.is_finite() {
+        if !tau.iter().all(|t| t.is_finite()) {
+            for (i, &t) in tau.iter().enumerate() {
                 ensure_finite(&format!("tau{}", self.labels[i]), self.global_t, t)?;
             }
         }
@@ -422,7 +429,7 @@ pub(crate) struct JointLoop {
 }
 
 impl JointLoop {
-    /// The operators and network `method` needs (shared by the two-link and the n-joint controller).
+    /// The operators and network `method` needs.
     pub(crate) fn new(method: Method, beta: f64, dt: f64, fractional: &FractionalConfig, centres: &[f64], width: f64) -> Result<Self> {
         let surface_integral = match method.surface() {
             Surface::Fractional => Some(FractionalDerivative::new(beta - 1.0, dt, fractional)?),
@@ -509,7 +516,7 @@ impl ArmOutput {
 #[serde(deny_unknown_fields)]
 pub struct ArmControllerState {
     pub(crate) joints: Vec<JointLoop>,
-    pub(crate) learning: ArmLearning,
+    pub(crate) learning: IterativeLearning,
     /// Samples per trial; `None` for one endless trial (no learning).
     pub(crate) samples_per_trial: Option<usize>,
     pub(crate) trial: usize,
@@ -545,6 +552,11 @@ pub struct ArmController<M> {
     out: ArmOutput,
     /// The output buffer holds a sample peeked at the current state, not yet committed.
     peeked: bool,
+    /// The hidden layers of the networks at the peeked sample (one row of RBF centres per joint),
+    /// which its commit adapts the weights with instead of evaluating the Gaussians again; valid only
+    /// while the buffer's e and ė are the peeked ones.
+    hidden: Vec<f64>,
+    hidden_valid: bool,
 }
 
 impl<M: PartialEq> PartialEq for ArmController<M> {
@@ -570,7 +582,9 @@ impl<M: NominalModel> ArmController<M> {
             return Err(Error::invalid("c", format!("{} entries", config.joints()), format!("one gain per joint of the nominal model ({n})")));
         }
         let state = Self::fresh_state(&config, n)?;
-        Ok(ArmController { config, nominal, state, labels: (1..=n).map(|i| i.to_string()).collect(), out: ArmOutput::zeros(n), peeked: false })
+        let hidden = vec![0.0; n * config.rbf_centres.len()];
+        let labels = (1..=n).map(|i| i.to_string()).collect();
+        Ok(ArmController { config, nominal, state, labels, out: ArmOutput::zeros(n), peeked: false, hidden, hidden_valid: false })
     }
 
     /// Name the joints in error messages (`measured q_<name>`, `tau_<name>`), e.g. after an MJCF's joints.
@@ -621,7 +635,7 @@ impl<M: NominalModel> ArmController<M> {
     }
 
     /// The learning arrays: a_ff of every joint, one row of n values per sample of the trial.
-    pub fn learning(&self) -> &ArmLearning {
+    pub fn learning(&self) -> &IterativeLearning {
         &self.state.learning
     }
 
@@ -647,6 +661,7 @@ impl<M: NominalModel> ArmController<M> {
         self.check_state(&state)?;
         self.state = state;
         self.peeked = false;
+        self.hidden_valid = false;
         Ok(())
     }
 
@@ -674,7 +689,7 @@ impl<M: NominalModel> ArmController<M> {
     fn fresh_state(config: &ArmControllerConfig, n: usize) -> Result<ArmControllerState> {
         let joints = (0..n).map(|_| JointLoop::of(config)).collect::<Result<Vec<_>>>()?;
         let samples_per_trial = config.samples_per_trial();
-        let learning = ArmLearning::try_new(config.learning_gain, n, samples_per_trial.unwrap_or(0))?;
+        let learning = IterativeLearning::try_new(config.learning_gain, n, samples_per_trial.unwrap_or(0))?;
         Ok(ArmControllerState { joints, learning, samples_per_trial, trial: 1, sample: 0 })
     }
 
@@ -688,6 +703,7 @@ impl<M: NominalModel> ArmController<M> {
     ///
     /// The same bits as [`ArmController::peek`] followed by [`ArmController::commit`].
     pub fn sample(&mut self, q: &[f64], dq: &[f64], external: Option<&[JointSetpoint]>) -> Result<&ArmOutput> {
+        self.peeked = false;
         self.evaluate::<true>(q, dq, external)?;
         self.record();
         self.advance();
@@ -713,7 +729,36 @@ impl<M: NominalModel> ArmController<M> {
         if !std::mem::take(&mut self.peeked) {
             return Err(Error::InconsistentState("a commit without a sample peeked at the controller's state".into()));
         }
+        self.take_buffered();
+        self.record();
+        self.advance();
+        Ok(&self.out)
+    }
+
+    /// Take the sample of the current state whose errors and surfaces are `e`, `de` and `s` (n each),
+    /// as [`ArmController::commit`] takes a peeked one: what the operators and networks take is a
+    /// function of these alone. For a caller that kept a peeked sample's outputs and not the buffer
+    /// (the two-link controller's `commit` of a saved output).
+    pub(crate) fn commit_surfaces(&mut self, e: &[f64], de: &[f64], s: &[f64]) -> Result<&ArmOutput> {
+        let n = self.dof();
+        for (name, v) in [("e", e), ("de", de), ("s", s)] {
+            check_len(name, v, n)?;
+        }
+        for (i, j) in self.out.joints.iter_mut().enumerate() {
+            // The kept hidden layers are those of the buffer's (e, ė): of other values, they go.
+            if (j.e.to_bits(), j.de.to_bits()) != (e[i].to_bits(), de[i].to_bits()) {
+                self.hidden_valid = false;
+            }
+            (j.e, j.de, j.s) = (e[i], de[i], s[i]);
+        }
+        self.peeked = true;
+        self.commit()
+    }
+
+    /// The operators take the inputs of the sample in the output buffer, the networks adapt.
+    fn take_buffered(&mut self) {
         let cfg = &self.config;
+        let (hidden, width) = (std::mem::take(&mut self.hidden_valid).then_some(&self.hidden[..]), cfg.rbf_centres.len());
         let out = &self.out.joints;
         let joints = &mut self.state.joints[..];
         let n = joints.len();
@@ -732,21 +777,22 @@ impl<M: NominalModel> ArmController<M> {
             }
             for (k, joint) in [Some(j0), j1].into_iter().flatten().enumerate() {
                 if let Some(net) = joint.rbf.as_mut() {
-                    net.adapt([e[k], de[k]], s[k], cfg.adaptation_gain, cfg.sample_time);
+                    match hidden {
+                        Some(h) => net.adapt_hidden(&h[idx[k] * width..(idx[k] + 1) * width], s[k], cfg.adaptation_gain, cfg.sample_time),
+                        None => net.adapt([e[k], de[k]], s[k], cfg.adaptation_gain, cfg.sample_time),
+                    }
                 }
             }
             first += 2;
         }
-        self.record();
-        self.advance();
-        Ok(&self.out)
     }
 
     /// Record the surfaces of the sample in the output buffer for the learning update.
     fn record(&mut self) {
         if let (_, Some(row)) = self.state.learning.rows(self.state.sample) {
-            for (slot, joint) in row.iter_mut().zip(&self.out.joints) {
-                *slot = joint.s;
+            let joints = &self.out.joints[..row.len()];
+            for i in 0..row.len() {
+                row[i] = joints[i].s;
             }
         }
     }
@@ -763,6 +809,38 @@ impl<M: NominalModel> ArmController<M> {
     /// and networks advance) or peeking it (nothing of the state changes).
     #[inline]
     fn evaluate<const TAKE: bool>(&mut self, q: &[f64], dq: &[f64], external: Option<&[JointSetpoint]>) -> Result<()> {
+        self.evaluate_with::<TAKE, true>(q, dq, external)
+    }
+
+    /// [`ArmController::sample`] with the setpoints of an internal reference computed by the caller (the
+    /// two-link controller's paper reference, finite by construction: not checked again). The
+    /// configured reference must be external.
+    #[inline]
+    pub(crate) fn sample_computed(&mut self, q: &[f64], dq: &[f64], setpoints: &[JointSetpoint]) -> Result<&ArmOutput> {
+        self.peeked = false;
+        self.evaluate_with::<true, false>(q, dq, Some(setpoints))?;
+        self.record();
+        self.advance();
+        Ok(&self.out)
+    }
+
+    /// [`ArmController::peek`] with setpoints as for [`ArmController::sample_computed`].
+    #[inline]
+    pub(crate) fn peek_computed(&mut self, q: &[f64], dq: &[f64], setpoints: &[JointSetpoint]) -> Result<&ArmOutput> {
+        self.peeked = false;
+        self.evaluate_with::<false, false>(q, dq, Some(setpoints))?;
+        self.peeked = true;
+        Ok(&self.out)
+    }
+
+    /// [`ArmController::evaluate`], the external setpoints checked only with `CHECK_REFERENCE`.
+    #[inline]
+    fn evaluate_with<const TAKE: bool, const CHECK_REFERENCE: bool>(
+        &mut self,
+        q: &[f64],
+        dq: &[f64],
+        external: Option<&[JointSetpoint]>,
+    ) -> Result<()> {
         let n = self.dof();
         check_len("q", q, n)?;
         check_len("dq", dq, n)?;
@@ -780,7 +858,7 @@ impl<M: NominalModel> ArmController<M> {
             if ext.len() != n {
                 return Err(Error::invalid("external reference", format!("{} setpoints", ext.len()), format!("{n}, one per joint")));
             }
-            for (i, p) in ext.iter().enumerate() {
+            for (i, p) in ext.iter().enumerate().filter(|_| CHECK_REFERENCE) {
                 for (what, v) in [("qd", p.qd), ("dqd", p.dqd), ("ddqd", p.ddqd)] {
                     if !v.is_finite() {
                         ensure_finite(&format!("reference {what}{}", self.labels[i]), global_t, v)?;
@@ -791,12 +869,25 @@ impl<M: NominalModel> ArmController<M> {
         } else {
             None
         };
-        let ArmController { config, nominal, state, labels, out, .. } = self;
+        let ArmController { config, nominal, state, labels, out, hidden, hidden_valid, .. } = self;
+        let width = config.rbf_centres.len();
+        *hidden_valid = false;
         let law = ArmLaw { cfg: config, a_ff: state.learning.feedforward_row(state.sample), labels, trial: state.trial, sample: state.sample, global_t };
-        if TAKE {
+        // Two joints (the paper's arm) get a copy of the law with the count a constant: its loops unroll
+        // and its bounds checks go, which the two-link controller's cheapest methods need to keep their speed.
+        if TAKE && n == 2 {
+            law.run(2, q, dq, given, nominal, out, &mut TakeJoints(&mut state.joints))
+        } else if TAKE {
             law.run(n, q, dq, given, nominal, out, &mut TakeJoints(&mut state.joints))
         } else {
-            law.run(n, q, dq, given, nominal, out, &mut PeekJoints(&state.joints))
+            let mut ops = PeekJoints { joints: &state.joints, hidden, width };
+            if n == 2 {
+                law.run(2, q, dq, given, nominal, out, &mut ops)?;
+            } else {
+                law.run(n, q, dq, given, nominal, out, &mut ops)?;
+            }
+            *hidden_valid = true;
+            Ok(())
         }
     }
 
@@ -804,6 +895,7 @@ impl<M: NominalModel> ArmController<M> {
     /// unless `keep_weights`). [`ArmController::sample`] calls it by itself at each trial boundary.
     pub fn begin_next_trial(&mut self) {
         self.peeked = false;
+        self.hidden_valid = false;
         self.state.learning.end_trial();
         let keep = self.config.keep_weights;
         self.state.joints.iter_mut().for_each(|j| j.reset(keep));

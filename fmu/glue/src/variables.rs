@@ -108,22 +108,30 @@ impl EnumType {
     }
 }
 
-/// A reader of a variable of type `T` in model `M`. Shared (`Arc`), so that an instance's lookup table
-/// holds its own handle of each accessor next to the checks of its value reference (no detour through
-/// the variable table on every get and set).
-pub type Getter<M, T> = Arc<dyn Fn(&M) -> T + Send + Sync>;
+/// A reader of a variable of type `T` in model `M`: the one kind of accessor every variable has, a closure,
+/// so that a table built at run time (e.g. from an MJCF) can capture what it reads (a joint's index, a
+/// field's function). Shared (`Arc`), so that an instance's lookup table holds its own handle of each
+/// accessor next to the checks of its value reference (no detour through the variable table on every get
+/// and set). Boxed inside the `Arc`: the `Arc` of a sized value keeps it at a fixed offset, so a call reads
+/// the closure's pointers and jumps, where an `Arc<dyn Fn>` first works out from the closure's alignment
+/// (read from its vtable) where the closure starts behind the counters, on each of the ten values of a
+/// controller step.
+pub type Getter<M, T> = Arc<Box<dyn Fn(&M) -> T + Send + Sync>>;
 /// A writer of a variable of type `T` in model `M` (shared as [`Getter`]).
-pub type Setter<M, T> = Arc<dyn Fn(&mut M, T) + Send + Sync>;
+pub type Setter<M, T> = Arc<Box<dyn Fn(&mut M, T) + Send + Sync>>;
 
-/// A Real's reader and writer as plain functions (a closure that captures nothing is one). The gets and
-/// sets of every communication point call them straight from the lookup table's slot: a shared closure's
-/// call first loads its vtable, then the closure's alignment from it to step over the `Arc`'s counters, a
-/// chain of dependent loads on each of the ten values of a controller step.
-pub type RealFns<M> = (fn(&M) -> f64, Option<fn(&mut M, f64)>);
+/// `get` as a [`Getter`].
+fn getter<M, T>(get: impl Fn(&M) -> T + Send + Sync + 'static) -> Getter<M, T> {
+    Arc::new(Box::new(get))
+}
 
-/// How a variable is read and written, by FMI base type. The accessors are closures, so a table built at
-/// run time (e.g. from an MJCF) can capture the index it reads. Range checks of parameters happen at
-/// `fmi2ExitInitializationMode`.
+/// `set` as a [`Setter`].
+fn setter<M, T>(set: impl Fn(&mut M, T) + Send + Sync + 'static) -> Setter<M, T> {
+    Arc::new(Box::new(set))
+}
+
+/// How a variable is read and written, by FMI base type, with its [`Getter`] and [`Setter`]. Range checks
+/// of parameters happen at `fmi2ExitInitializationMode`.
 pub enum Access<M> {
     /// `fmi2GetReal` / `fmi2SetReal`, with the unit of the value.
     Real {
@@ -133,9 +141,6 @@ pub enum Access<M> {
         get: Getter<M, f64>,
         /// Writer (None: read-only).
         set: Option<Setter<M, f64>>,
-        /// The same reader and writer as plain functions, when the model gave them so
-        /// ([`Access::real_fn`]): an instance's lookup table calls these (see [`RealFns`]).
-        fns: Option<RealFns<M>>,
     },
     /// `fmi2GetInteger` / `fmi2SetInteger`.
     Integer {
@@ -174,39 +179,22 @@ impl<M> Access<M> {
         get: impl Fn(&M) -> f64 + Send + Sync + 'static,
         set: impl Fn(&mut M, f64) + Send + Sync + 'static,
     ) -> Self {
-        Access::Real { unit, get: Arc::new(get), set: Some(Arc::new(set)), fns: None }
-    }
-
-    /// A settable Real of plain functions (non-capturing closures coerce to them): the same as
-    /// [`Access::real`], called without the shared closure's indirections on the hot path ([`RealFns`]).
-    pub fn real_fn(unit: Option<&'static str>, get: fn(&M) -> f64, set: fn(&mut M, f64)) -> Self
-    where
-        M: 'static,
-    {
-        Access::Real { unit, get: Arc::new(get), set: Some(Arc::new(set)), fns: Some((get, Some(set))) }
-    }
-
-    /// A read-only Real of a plain function ([`Access::real_fn`]).
-    pub fn real_out_fn(unit: Option<&'static str>, get: fn(&M) -> f64) -> Self
-    where
-        M: 'static,
-    {
-        Access::Real { unit, get: Arc::new(get), set: None, fns: Some((get, None)) }
+        Access::Real { unit, get: getter(get), set: Some(setter(set)) }
     }
 
     /// A read-only Real.
     pub fn real_out(unit: Option<&'static str>, get: impl Fn(&M) -> f64 + Send + Sync + 'static) -> Self {
-        Access::Real { unit, get: Arc::new(get), set: None, fns: None }
+        Access::Real { unit, get: getter(get), set: None }
     }
 
     /// A settable Integer.
     pub fn integer(get: impl Fn(&M) -> i32 + Send + Sync + 'static, set: impl Fn(&mut M, i32) + Send + Sync + 'static) -> Self {
-        Access::Integer { get: Arc::new(get), set: Some(Arc::new(set)) }
+        Access::Integer { get: getter(get), set: Some(setter(set)) }
     }
 
     /// A read-only Integer.
     pub fn integer_out(get: impl Fn(&M) -> i32 + Send + Sync + 'static) -> Self {
-        Access::Integer { get: Arc::new(get), set: None }
+        Access::Integer { get: getter(get), set: None }
     }
 
     /// A settable Enumeration of type `ty`.
@@ -215,17 +203,17 @@ impl<M> Access<M> {
         get: impl Fn(&M) -> i32 + Send + Sync + 'static,
         set: impl Fn(&mut M, i32) + Send + Sync + 'static,
     ) -> Self {
-        Access::Enumeration { ty, get: Arc::new(get), set: Some(Arc::new(set)) }
+        Access::Enumeration { ty, get: getter(get), set: Some(setter(set)) }
     }
 
     /// A settable Boolean.
     pub fn boolean(get: impl Fn(&M) -> bool + Send + Sync + 'static, set: impl Fn(&mut M, bool) + Send + Sync + 'static) -> Self {
-        Access::Boolean { get: Arc::new(get), set: Some(Arc::new(set)) }
+        Access::Boolean { get: getter(get), set: Some(setter(set)) }
     }
 
     /// A read-only String.
     pub fn string(get: impl Fn(&M) -> String + Send + Sync + 'static) -> Self {
-        Access::String { get: Arc::new(get) }
+        Access::String { get: getter(get) }
     }
 
     /// FMI base type name: `Real`, `Integer`, `Enumeration`, `Boolean` or `String`.

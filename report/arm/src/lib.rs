@@ -4,7 +4,7 @@
 //! ([`fosmc_mujoco::experiment::run`]: the n-joint controller with `ρ · mj_inverse` as its nominal
 //! model, against MuJoCo's `mj_step` of the arm with the disturbance) and writes the same kind of report as
 //! `fosmc reproduce` for the paper's arm: `metrics.csv` and `tables.md` ([`tables`]), the figures and the
-//! trajectory files (made by fosmc-report from the library's `ArmTrial`s). The command lives in a crate of
+//! trajectory files (made by fosmc-report from the library's `Trial`s). The command lives in a crate of
 //! its own so that fosmc-report, which the `fosmc` command and the Python module build on, never links
 //! MuJoCo, and the MuJoCo crates, whose code is packaged into FMUs, never link the plotting and font stack.
 
