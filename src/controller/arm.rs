@@ -50,77 +50,28 @@ use crate::error::{check, ensure_finite, Error, Result};
 use crate::fractional::{FractionalConfig, FractionalDerivative};
 use crate::learning::IterativeLearning;
 use crate::nominal::{check_len, NominalModel};
-use crate::plant::Disturbance;
+
 use crate::rbf::RbfNetwork;
 use crate::reference::{ArmReference, JointSetpoint, Reference};
 
-/// Every setting of an n-joint controller, with the SPEC §3 defaults. The per-joint lists (`c`, the
-/// reference's joints) may be left empty in a file: [`ArmControllerConfig::resized`] fills them with
-/// the defaults for the arm's number of joints.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ArmControllerConfig {
-    /// Which of the six methods.
-    pub method: Method,
-    /// Controller sample time dt \[s\] (1e-3).
-    pub sample_time: f64,
-    /// Surface gain c_i of each joint (40 each).
-    pub c: Vec<f64>,
-    /// λ of the exponential reaching law (0.5).
-    pub lambda: f64,
-    /// k of the reaching laws (50).
-    pub k: f64,
-    /// Fractional order β, 0 < β < 1 (0.7).
-    pub beta: f64,
-    /// γ of the robust term γ sign(s) of the RBF variants [N·m] (0.5).
-    pub gamma: f64,
-    /// Γ of the adaptive law (eq. 14) (500).
-    pub adaptation_gain: f64,
-    /// Width b_j of the Gaussians (10).
-    pub rbf_width: f64,
-    /// Scalar centres c_j, each used for (e, ė) ({-1.5, -1, ..., 1.5}).
-    pub rbf_centres: Vec<f64>,
-    /// Learning gain L [1/s] (10).
-    pub learning_gain: f64,
-    /// Trial length T \[s\] (5); 0 = one endless trial, no learning.
-    pub trial_length: f64,
-    /// The reference: kind and each joint's parameters.
-    pub reference: ArmReference,
-    /// How the fractional operators are evaluated.
-    pub fractional: FractionalConfig,
-    /// Boundary layer φ: sign(s) → sat(s/φ) when φ > 0 (0: pure sign).
-    pub boundary_layer: f64,
-    /// Keep the RBF weights from one trial to the next (default: restart at 0).
-    pub keep_weights: bool,
-    /// Add the known disturbance F(t) to every joint's torque (default off).
-    pub disturbance_feedforward: bool,
-    /// The disturbance model, used only with `disturbance_feedforward`.
-    pub disturbance: Disturbance,
+controller_config! {
+    /// Every setting of an n-joint controller, with the SPEC §3 defaults. The per-joint lists (`c`, the
+    /// reference's joints) may be left empty in a file: [`ArmControllerConfig::resized`] fills them with
+    /// the defaults for the arm's number of joints.
+    pub struct ArmControllerConfig {
+        /// Surface gain c_i of each joint (40 each).
+        c: Vec<f64>,
+        /// The reference: kind and each joint's parameters.
+        reference: ArmReference,
+        after_trial_length {}
+        before_disturbance {}
+    }
 }
 
 impl Default for ArmControllerConfig {
+    /// The two-link defaults (SPEC §3), the per-joint lists empty until [`ArmControllerConfig::resized`].
     fn default() -> Self {
-        let two_link = super::ControllerConfig::default();
-        ArmControllerConfig {
-            method: two_link.method,
-            sample_time: two_link.sample_time,
-            c: Vec::new(),
-            lambda: two_link.lambda,
-            k: two_link.k,
-            beta: two_link.beta,
-            gamma: two_link.gamma,
-            adaptation_gain: two_link.adaptation_gain,
-            rbf_width: two_link.rbf_width,
-            rbf_centres: two_link.rbf_centres,
-            learning_gain: two_link.learning_gain,
-            trial_length: two_link.trial_length,
-            reference: ArmReference::default(),
-            fractional: two_link.fractional,
-            boundary_layer: two_link.boundary_layer,
-            keep_weights: two_link.keep_weights,
-            disturbance_feedforward: two_link.disturbance_feedforward,
-            disturbance: two_link.disturbance,
-        }
+        copy_shared_settings!(&super::ControllerConfig::default(), ArmControllerConfig { c: Vec::new(), reference: ArmReference::default() })
     }
 }
 

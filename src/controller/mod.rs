@@ -1,5 +1,7 @@
 //! The six controllers of the paper (SPEC §3), driven one sample at a time.
 
+#[macro_use]
+mod settings;
 pub mod arm;
 mod config;
 mod method;
