@@ -17,7 +17,7 @@
 use plotters::style::{RGBColor, BLACK};
 
 use super::arm::{ArmMethodRun, ArmRuns};
-use super::figures::{method_color, over_iterations, FigureDraw};
+use super::figures::{self, method_color, over_iterations, over_time, FigureDraw};
 use super::plot::{self, panel, Axes, Figure, LegendEntry, Series, Stroke, LEGEND_STRIP};
 use fosmc::controller::Method;
 use fosmc::error::Result;
@@ -67,11 +67,6 @@ fn joint_title(runs: &ArmRuns, j: usize, what: &str) -> String {
     format!("{} (joint {}): {what}", runs.joints()[j], j + 1)
 }
 
-/// A series over the samples of `trial`: `f(trial)[joint]` against t.
-fn over_time(label: String, color: RGBColor, trial: &Trial, values: &[f64]) -> Series {
-    Series { label, points: trial.t.iter().copied().zip(values.iter().copied()).collect(), color, stroke: Stroke::Solid }
-}
-
 /// The methods' series of one panel in drawing order: the roughest (largest total variation) first, so
 /// that a smooth series is not buried under a chattering one (RISM's torque band covers ISMC's curve).
 fn smoothest_on_top(mut series: Vec<Series>) -> Vec<Series> {
@@ -81,7 +76,7 @@ fn smoothest_on_top(mut series: Vec<Series>) -> Vec<Series> {
 }
 
 fn method_series(r: &ArmMethodRun, trial: &Trial, values: &[f64]) -> Series {
-    over_time(r.method.paper_name().to_string(), method_color(r.method), trial, values)
+    figures::method_series(r.method, trial, values)
 }
 
 /// q and q_d per joint, last trial, every method.

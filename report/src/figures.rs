@@ -25,14 +25,19 @@ pub fn method_color(m: Method) -> RGBColor {
     }
 }
 
-/// Method `r`'s series `values` (one joint's, over the samples of `trial`) against t.
+/// A series over the samples of `trial`: `values` (one joint's) against t.
+pub(crate) fn over_time(label: String, color: RGBColor, trial: &Trial, values: &[f64]) -> Series {
+    Series { label, points: trial.t.iter().copied().zip(values.iter().copied()).collect(), color, stroke: Stroke::Solid }
+}
+
+/// Method `method`'s series `values` over the samples of `trial`, in its colour (every figure of both
+/// reports draws a method so).
+pub(crate) fn method_series(method: Method, trial: &Trial, values: &[f64]) -> Series {
+    over_time(method.paper_name().to_string(), method_color(method), trial, values)
+}
+
 fn series_of(r: &MethodResult, trial: &Trial, values: &[f64]) -> Series {
-    Series {
-        label: r.method.paper_name().to_string(),
-        points: trial.t.iter().copied().zip(values.iter().copied()).collect(),
-        color: method_color(r.method),
-        stroke: Stroke::Solid,
-    }
+    method_series(r.method, trial, values)
 }
 
 fn last_trial(r: &MethodResult) -> &Trial {
