@@ -766,7 +766,7 @@ impl<M: NominalModel> ArmController<M> {
     /// [`ArmController::sample`] with the setpoints of an internal reference computed by the caller (the
     /// two-link controller's paper reference, finite by construction: not checked again). The
     /// configured reference must be external.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn sample_computed(&mut self, q: &[f64], dq: &[f64], setpoints: &[JointSetpoint]) -> Result<&ArmOutput> {
         self.peeked = false;
         self.evaluate_with::<true, false>(q, dq, Some(setpoints))?;
@@ -776,7 +776,7 @@ impl<M: NominalModel> ArmController<M> {
     }
 
     /// [`ArmController::peek`] with setpoints as for [`ArmController::sample_computed`].
-    #[inline]
+    #[inline(always)]
     pub(crate) fn peek_computed(&mut self, q: &[f64], dq: &[f64], setpoints: &[JointSetpoint]) -> Result<&ArmOutput> {
         self.peeked = false;
         self.evaluate_with::<false, false>(q, dq, Some(setpoints))?;
@@ -785,14 +785,31 @@ impl<M: NominalModel> ArmController<M> {
     }
 
     /// [`ArmController::evaluate`], the external setpoints checked only with `CHECK_REFERENCE`.
-    #[inline]
+    #[inline(always)]
     fn evaluate_with<const TAKE: bool, const CHECK_REFERENCE: bool>(
         &mut self,
         q: &[f64],
         dq: &[f64],
         external: Option<&[JointSetpoint]>,
     ) -> Result<()> {
-        let n = self.dof();
+        // Two joints (the paper's arm) get a copy of the sample with the count a constant: its loops
+        // unroll and its bounds checks go, which the two-link controller's cheapest methods need to keep
+        // their speed.
+        match self.dof() {
+            2 => self.evaluate_sized::<TAKE, CHECK_REFERENCE>(2, q, dq, external),
+            n => self.evaluate_sized::<TAKE, CHECK_REFERENCE>(n, q, dq, external),
+        }
+    }
+
+    /// [`ArmController::evaluate_with`] for the controller's `n` joints.
+    #[inline(always)]
+    fn evaluate_sized<const TAKE: bool, const CHECK_REFERENCE: bool>(
+        &mut self,
+        n: usize,
+        q: &[f64],
+        dq: &[f64],
+        external: Option<&[JointSetpoint]>,
+    ) -> Result<()> {
         check_len("q", q, n)?;
         check_len("dq", dq, n)?;
         let global_t = self.next_sample_time();
@@ -824,19 +841,10 @@ impl<M: NominalModel> ArmController<M> {
         let width = config.rbf_centres.len();
         *hidden_valid = false;
         let law = ArmLaw { cfg: config, a_ff: state.learning.feedforward_row(state.sample), labels, trial: state.trial, sample: state.sample, global_t };
-        // Two joints (the paper's arm) get a copy of the law with the count a constant: its loops unroll
-        // and its bounds checks go, which the two-link controller's cheapest methods need to keep their speed.
-        if TAKE && n == 2 {
-            law.run(2, q, dq, given, nominal, out, &mut TakeJoints(&mut state.joints))
-        } else if TAKE {
+        if TAKE {
             law.run(n, q, dq, given, nominal, out, &mut TakeJoints(&mut state.joints))
         } else {
-            let mut ops = PeekJoints { joints: &state.joints, hidden, width };
-            if n == 2 {
-                law.run(2, q, dq, given, nominal, out, &mut ops)?;
-            } else {
-                law.run(n, q, dq, given, nominal, out, &mut ops)?;
-            }
+            law.run(n, q, dq, given, nominal, out, &mut PeekJoints { joints: &state.joints, hidden, width })?;
             *hidden_valid = true;
             Ok(())
         }
