@@ -295,7 +295,7 @@ def test_fmu_state_round_trip(unzipped_both):
     np.testing.assert_array_equal(closed_loop(ctrl, plant, n, 500), first)
     ctrl.fmu.freeFMUState(c_state)
     plant.fmu.freeFMUState(p_state)
-    assert json.loads(bytes(c_bytes))["model"]["controller"]["trial"] == 2
+    assert json.loads(bytes(c_bytes))["model"]["controller"]["state"]["trial"] == 2
 
     ctrl2 = Io(unzipped_both[("controller", 3)], 3, "s-ctrl-2", {"method": "ismc"})  # replaced by the state
     plant2 = Io(unzipped_both[("plant", 3)], 3, "s-plant-2", {"q1_0": 0.5})

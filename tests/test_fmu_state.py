@@ -42,7 +42,8 @@ def test_the_state_holds_the_learned_quantities(open_fmu, loop):
     plant = open_fmu("plant", "state-content-plant")
     loop(ctrl, plant, 0, N + 10)
     state = json.loads(ctrl.fmu.serializeFMUstate(ctrl.fmu.getFMUstate()))
-    c = state["model"]["controller"]
+    # The controller is saved as its configuration and the learned and remembered state of its law.
+    c = state["model"]["controller"]["state"]
     assert c["trial"] == 2 and c["sample"] == 10
     joint = c["joints"][0]
     assert any(w != 0.0 for w in joint["rbf"]["weights"]), "RBF weights"

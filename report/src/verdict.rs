@@ -77,7 +77,7 @@ impl JudgedRun<'_> {
     }
 }
 
-/// The runs the claims compare, and the labels of the joints in their evidence ("joint <label>").
+/// The runs the claims compare, and the labels of the joints in their evidence (`joint <label>`).
 #[derive(Debug, Clone)]
 pub struct Judged<'a> {
     /// Every method's run.
