@@ -134,7 +134,9 @@ fn convergence_table(out: &mut String, cmp: &Comparison, f: fn(&TrialMetrics) ->
     }
 }
 
-fn verdicts(out: &mut String, verdicts: &[Verdict]) {
+/// Each verdict: the claim and its outcome as a heading, the counts, one line per comparison (the
+/// two-link report and an n-joint arm's both write them so).
+pub fn verdicts(out: &mut String, verdicts: &[Verdict]) {
     for v in verdicts {
         let _ = writeln!(out, "### {} — **{}**\n\n{}\n", v.claim, v.outcome.word(), v.summary);
         for e in &v.evidence {

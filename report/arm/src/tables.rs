@@ -1,12 +1,12 @@
 //! The report of an MJCF-arm comparison besides its figures: `metrics.csv` and `tables.md` (Table 1/2
-//! analogs per joint, convergence over the trials, and the paper's claims (a)–(c) stated from the
-//! numbers).
+//! analogs per joint, convergence over the trials, and the paper's claims (a)–(c) judged per joint as for
+//! the two-link arm).
 
 use std::fmt::Write as _;
 
 use fosmc::metrics::TrialMetrics;
-use fosmc::Method;
-use fosmc_mujoco::experiment::{ArmComparison, MethodRun};
+use fosmc_mujoco::experiment::ArmComparison;
+use fosmc_report::verdict::{self, Judged, JudgedRun};
 
 /// `metrics.csv`: `method,trial,joint,max_abs_e,max_abs_de,rmse_e,tv_u,hf_rms_u` (joint by MJCF name).
 pub fn metrics_csv(cmp: &ArmComparison) -> String {
@@ -23,10 +23,6 @@ pub fn metrics_csv(cmp: &ArmComparison) -> String {
         }
     }
     s
-}
-
-fn decreasing(v: &[f64]) -> bool {
-    v.windows(2).all(|w| w[1] < w[0])
 }
 
 /// `tables.md`: per joint, the max and min over the trials of max|e| and max|ė| (Table 1/2 analogs), the
@@ -76,34 +72,12 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
         let fmt = |v: Vec<f64>| v.iter().map(|x| format!("{x:.3e}")).collect::<Vec<_>>().join(" → ");
         let _ = writeln!(s, "- **{}** max|e|: {}\n  RMSE: {}", r.method.paper_name(), fmt(r.worst(|m| m.max_abs_e)), fmt(r.worst(|m| m.rmse_e)));
     }
+    // The paper's claims judged as for the two-link arm, per joint (by MJCF name).
     s.push_str("\n## The paper's claims on this arm\n\n");
-    let get = |m: Method| cmp.runs.iter().find(|r| r.method == m);
-    let last_worst = |r: &MethodRun, f: fn(&TrialMetrics) -> f64| *r.worst(f).last().unwrap_or(&f64::NAN);
-    let mut a = Vec::new();
-    let mut b = Vec::new();
-    for m in [Method::Rism, Method::Rfism, Method::Rfismsc] {
-        if let (Some(with), Some(without)) = (get(m), get(m.without_rbf())) {
-            let (x, y) = (last_worst(with, |t| t.max_abs_e), last_worst(without, |t| t.max_abs_e));
-            a.push(format!("{} {x:.3e} vs {} {y:.3e} rad ({})", m.paper_name(), m.without_rbf().paper_name(), if x < y { "lower" } else { "not lower" }));
-        }
-    }
-    for (frac, classic) in [(Method::Fism, Method::Ismc), (Method::Fismsc, Method::Ismc), (Method::Rfism, Method::Rism), (Method::Rfismsc, Method::Rism)] {
-        if let (Some(f), Some(c)) = (get(frac), get(classic)) {
-            let (x, y) = (last_worst(f, |t| t.tv_u), last_worst(c, |t| t.tv_u));
-            b.push(format!("{} {x:.3e} vs {} {y:.3e} N·m/s ({})", frac.paper_name(), classic.paper_name(), if x < y { "lower" } else { "not lower" }));
-        }
-    }
-    let shrink: Vec<String> = cmp
-        .runs
-        .iter()
-        .map(|r| {
-            let rm = r.worst(|m| m.rmse_e);
-            let word = if decreasing(&rm) { "falls at every trial" } else if rm.last() < rm.first() { "ends lower" } else { "does not fall" };
-            format!("{}: RMSE {word}", r.method.paper_name())
-        })
-        .collect();
-    let _ = writeln!(s, "- (a) the RBF variants lower the error (worst joint, last trial): {}.", a.join("; "));
-    let _ = writeln!(s, "- (b) the fractional variants lower chattering (worst joint, last trial): {}.", b.join("; "));
-    let _ = writeln!(s, "- (c) errors shrink over the iterations: {}.", shrink.join("; "));
+    let judged = Judged {
+        runs: cmp.runs.iter().map(|r| JudgedRun { method: r.method, metrics: r.metrics.iter().map(Vec::as_slice).collect() }).collect(),
+        joints: cmp.arm.names().iter().map(|n| n.to_string()).collect(),
+    };
+    fosmc_report::tables::verdicts(&mut s, &verdict::tracking(&judged));
     s
 }
