@@ -14,10 +14,10 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use fosmc::controller::{ArmController, Controller, ControllerConfig, Measurement, Method};
+use fosmc::controller::{ArmController, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Method};
 use fosmc::fractional::{FractionalConfig, FractionalDerivative, FractionalMethod};
 use fosmc::reference::JointSetpoint;
-use fosmc::plant::{rk4_step, ArmParameters, ArmState, Disturbance, TwoLinkArm};
+use fosmc::plant::{rk4_step, TwoLinkParameters, TwoLinkState, Disturbance, TwoLinkArm};
 
 /// Time `iters` calls of `step` on fresh clones of `prepared`, `chunk` calls per clone.
 fn time_in_chunks<S: Clone>(iters: u64, chunk: u64, prepared: &S, mut step: impl FnMut(&mut S, u64)) -> Duration {
@@ -42,8 +42,8 @@ const CONTROLLER_CHUNK: u64 = 100;
 
 /// A controller after `MID_TRIAL` closed-loop samples of trial 1 against the plant, plus the plant
 /// measurements of the next samples (recorded from the same closed loop), to be fed in order.
-fn mid_trial_controller(config: ControllerConfig) -> (Controller, Vec<Measurement>) {
-    let mut ctl = Controller::new(config).unwrap();
+fn mid_trial_controller(config: TwoLinkControllerConfig) -> (TwoLinkController, Vec<TwoLinkMeasurement>) {
+    let mut ctl = TwoLinkController::new(config).unwrap();
     let mut plant = TwoLinkArm::paper_default();
     let mut prepared = None;
     let mut next = Vec::new();
@@ -52,7 +52,7 @@ fn mid_trial_controller(config: ControllerConfig) -> (Controller, Vec<Measuremen
             prepared = Some(ctl.clone());
         }
         let x = plant.state();
-        let m = Measurement { q: x.q, dq: x.dq };
+        let m = TwoLinkMeasurement { q: x.q, dq: x.dq };
         if n >= MID_TRIAL {
             next.push(m);
         }
@@ -68,9 +68,9 @@ fn controller_sample(c: &mut Criterion) {
     let fast = FractionalConfig { method: FractionalMethod::FastGrunwaldLetnikov, ..FractionalConfig::default() };
     let configs = Method::ALL
         .into_iter()
-        .map(|m| (m.name().to_string(), ControllerConfig::for_method(m)))
+        .map(|m| (m.name().to_string(), TwoLinkControllerConfig::for_method(m)))
         .chain([Method::Fism, Method::Rfism, Method::Fismsc, Method::Rfismsc].into_iter().map(|m| {
-            (format!("{}_fast", m.name()), ControllerConfig { fractional: fast, ..ControllerConfig::for_method(m) })
+            (format!("{}_fast", m.name()), TwoLinkControllerConfig { fractional: fast, ..TwoLinkControllerConfig::for_method(m) })
         }));
     for (name, config) in configs {
         let (prepared, next) = mid_trial_controller(config.clone());
@@ -118,10 +118,10 @@ fn plant_step(c: &mut Criterion) {
     group.warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
     // Free motion (u = 0, no disturbance) conserves energy, so the state stays bounded however many
     // steps criterion runs.
-    let mut arm = TwoLinkArm::new(ArmParameters::default(), Disturbance::none(), ArmState::tracking_start(), 1e-3).unwrap();
+    let mut arm = TwoLinkArm::new(TwoLinkParameters::default(), Disturbance::none(), TwoLinkState::tracking_start(), 1e-3).unwrap();
     group.bench_function("two_link_arm_step", |b| b.iter(|| black_box(arm.step(black_box([0.0, 0.0])).unwrap())));
-    let p = ArmParameters::default();
-    let x = ArmState::tracking_start().to_array();
+    let p = TwoLinkParameters::default();
+    let x = TwoLinkState::tracking_start().to_array();
     group.bench_function("rk4_step", |b| b.iter(|| black_box(rk4_step(&p, 0.0, black_box(&x), black_box(&[55.97, 25.42]), 1e-3))));
     group.finish();
 }

@@ -11,7 +11,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use fosmc::controller::{Controller, ControllerConfig, Measurement, Method};
+use fosmc::controller::{TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Method};
 use fosmc::fractional::{FractionalConfig, FractionalMethod};
 use fosmc::plant::TwoLinkArm;
 
@@ -19,9 +19,9 @@ fn main() {
     // `cargo bench` passes `--bench`; a number among the arguments is the run length in seconds.
     let seconds: f64 = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(1000.0);
     let fractional = FractionalConfig { method: FractionalMethod::FastGrunwaldLetnikov, ..FractionalConfig::default() };
-    let config = ControllerConfig { trial_length: seconds, fractional, ..ControllerConfig::for_method(Method::Fismsc) };
+    let config = TwoLinkControllerConfig { trial_length: seconds, fractional, ..TwoLinkControllerConfig::for_method(Method::Fismsc) };
     let n = config.samples_per_trial().expect("a finite trial");
-    let mut controller = Controller::new(config).expect("valid configuration");
+    let mut controller = TwoLinkController::new(config).expect("valid configuration");
     let mut plant = TwoLinkArm::paper_default();
     let tenth = n / 10;
     let block = (tenth / 100).max(1);
@@ -30,7 +30,7 @@ fn main() {
     let whole = Instant::now();
     for k in 0..n {
         let x = plant.state();
-        let out = controller.sample(&Measurement { q: x.q, dq: x.dq }, None).expect("finite loop");
+        let out = controller.sample(&TwoLinkMeasurement { q: x.q, dq: x.dq }, None).expect("finite loop");
         plant.step(black_box(out.tau)).expect("finite plant");
         if (k + 1) % block == 0 {
             let rate = block as f64 / start.elapsed().as_secs_f64();

@@ -20,7 +20,7 @@
       nu = m1 lc1^2 + I1 + m2 l1^2 = 13.33              =>  I1 = 13.33 - 3.125 - 8.75 = 1.455
 
   tests/mjcf_parameters.rs parses this file, derives nu, a, b, g1, g2, g and compares them with
-  fosmc::ArmParameters::default(); tests/test_mujoco.py compares mj_fullM and qfrc_bias with M(q) and
+  fosmc::TwoLinkParameters::default(); tests/test_mujoco.py compares mj_fullM and qfrc_bias with M(q) and
   C q' + G built from the plant FMU's coefficients.
 
   Every default that changes the dynamics is pinned: explicit <inertial> (inertiafromgeom false, no mass

@@ -9,7 +9,7 @@
 //! - [`rbf`]: the RBF network [`rbf::RbfNetwork`] and its adaptive law (eq. 14).
 //! - [`learning`]: [`learning::IterativeLearning`] across trials.
 //! - [`controller`]: the six methods, one sample at a time: one law, [`controller::ArmController`], for an
-//!   arm of any number of joints over a [`nominal::NominalModel`]; [`controller::Controller`] is that law
+//!   arm of any number of joints over a [`nominal::NominalModel`]; [`controller::TwoLinkController`] is that law
 //!   on the paper's two-link arm (design note in [`controller::arm`]).
 //! - [`nominal`]: the controller's inverse dynamics `τ = M̂(q) a + b̂(q, q̇)`; [`mod@reference`]: the
 //!   two-joint references and [`reference::ArmReference`] for n joints.
@@ -33,12 +33,12 @@ pub mod plant;
 pub mod rbf;
 pub mod reference;
 
-pub use controller::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, ControlOutput, Controller, ControllerConfig, Measurement, Method};
+pub use controller::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, TwoLinkOutput, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Method};
 pub use error::{Error, Result};
 pub use experiment::{Experiment, ExperimentConfig, Trial};
 pub use fractional::{FractionalConfig, FractionalDerivative, FractionalMethod};
 pub use learning::IterativeLearning;
 pub use nominal::{NominalModel, Scaled};
-pub use plant::{ArmParameters, ArmState, Disturbance, TwoLinkArm};
+pub use plant::{TwoLinkParameters, TwoLinkState, Disturbance, TwoLinkArm};
 pub use rbf::RbfNetwork;
 pub use reference::{ArmReference, JointReference, JointSetpoint, Reference, ReferenceSample};

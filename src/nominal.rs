@@ -5,8 +5,8 @@
 //! the only place where the joints are coupled, so it is the one thing an n-joint controller needs to
 //! know about its arm. [`NominalModel`] is that interface; its implementations:
 //!
-//! - [`ArmParameters`], the paper's analytic two-link arm: `M̂(q) a + (Ĉ q̇ + Ĝ)` computed exactly as
-//!   the two-link [`crate::Controller`] always has (`mass_matrix(q).mul_vec(a)` plus `bias_force(q, q̇)`),
+//! - [`TwoLinkParameters`], the paper's analytic two-link arm: `M̂(q) a + (Ĉ q̇ + Ĝ)` computed exactly as
+//!   the two-link [`crate::TwoLinkController`] always has (`mass_matrix(q).mul_vec(a)` plus `bias_force(q, q̇)`),
 //!   so its numbers are bit for bit the same through the trait. The controller's nominal model is
 //!   `arm.scaled(ρ)`: every coefficient scaled, before the arithmetic.
 //! - [`Scaled`]: `ρ · τ` of any model, the uncertainty model for a model that cannot scale its
@@ -25,7 +25,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::{Error, Result};
-use crate::plant::ArmParameters;
+use crate::plant::TwoLinkParameters;
 
 /// Inverse dynamics of an n-joint arm as the controller knows it.
 pub trait NominalModel {
@@ -77,7 +77,7 @@ pub fn check_len(name: &str, slice: &[f64], n: usize) -> Result<()> {
 }
 
 /// The two-link analytic arm of eq. (35) with these coefficients.
-impl NominalModel for ArmParameters {
+impl NominalModel for TwoLinkParameters {
     fn dof(&self) -> usize {
         2
     }
@@ -200,7 +200,7 @@ mod tests {
     }
 
     /// The analytic arm with only its inverse dynamics, so that the provided methods are the ones used.
-    struct OnlyInverse(ArmParameters);
+    struct OnlyInverse(TwoLinkParameters);
 
     impl NominalModel for OnlyInverse {
         fn dof(&self) -> usize {
@@ -215,7 +215,7 @@ mod tests {
     /// computes, `mass_matrix(q).mul_vec(a) + bias_force(q, q̇)`, at 1000 pseudo-random states.
     #[test]
     fn analytic_arm_is_bit_identical_to_the_two_link_arithmetic() {
-        let mut nominal = ArmParameters::default().scaled(0.8).unwrap();
+        let mut nominal = TwoLinkParameters::default().scaled(0.8).unwrap();
         let mut x = 0.123_456_789_f64;
         let mut next = || {
             x = (x * 3.987_654_321 + 0.5).fract();
@@ -264,7 +264,7 @@ mod tests {
             Err(Error::InvalidParameter { field, .. }) => field,
             other => panic!("expected InvalidParameter, got {other:?}"),
         };
-        let mut arm = ArmParameters::default();
+        let mut arm = TwoLinkParameters::default();
         let mut tau = [0.0; 2];
         assert_eq!(field(arm.inverse_dynamics(&[0.0; 3], &[0.0; 2], &[0.0; 2], &mut tau)), "q");
         assert_eq!(field(arm.inverse_dynamics(&[0.0; 2], &[0.0; 2], &[0.0; 1], &mut tau)), "a");

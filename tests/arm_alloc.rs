@@ -1,13 +1,13 @@
 //! No allocation per sample: once the first trial has grown the buffers it keeps (the full-memory
 //! fractional operators' histories keep their capacity across trial restarts), a sample of the n-joint
-//! [`ArmController`] or of the two-link [`Controller`] allocates nothing, for every method. Counted with
+//! [`ArmController`] or of the two-link [`TwoLinkController`] allocates nothing, for every method. Counted with
 //! a global allocator that counts this thread's allocations while a flag is set.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use fosmc::nominal::NominalModel;
-use fosmc::{ArmController, ArmControllerConfig, Controller, ControllerConfig, Measurement, Method};
+use fosmc::{ArmController, ArmControllerConfig, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Method};
 
 struct Counting;
 
@@ -96,11 +96,11 @@ fn n_joint_samples_do_not_allocate() {
 #[test]
 fn two_link_samples_do_not_allocate() {
     for method in Method::ALL {
-        let mut ctl = Controller::new(ControllerConfig { trial_length: SAMPLES as f64 * 1e-3, ..ControllerConfig::for_method(method) }).unwrap();
-        let inputs: Vec<Measurement> = (0..3 * SAMPLES)
+        let mut ctl = TwoLinkController::new(TwoLinkControllerConfig { trial_length: SAMPLES as f64 * 1e-3, ..TwoLinkControllerConfig::for_method(method) }).unwrap();
+        let inputs: Vec<TwoLinkMeasurement> = (0..3 * SAMPLES)
             .map(|n| {
                 let (q, dq) = measured(n, 2);
-                Measurement { q: [q[0], q[1]], dq: [dq[0], dq[1]] }
+                TwoLinkMeasurement { q: [q[0], q[1]], dq: [dq[0], dq[1]] }
             })
             .collect();
         for m in &inputs[..SAMPLES] {

@@ -302,7 +302,7 @@ class PlantSettings:
         if bad:
             raise FmuError(
                 f"plant coefficients {bad} cannot be overridden: the MuJoCo arm's come from the MJCF "
-                "(models/two_link_arm.xml), which tests/mjcf_parameters.rs ties to ArmParameters::default()"
+                "(models/two_link_arm.xml), which tests/mjcf_parameters.rs ties to TwoLinkParameters::default()"
             )
         names = COEFFICIENTS + (
             "disturbance_enabled", "disturbance_amplitude", "disturbance_centre", "disturbance_width",

@@ -3,7 +3,7 @@
 
 use fosmc::error::Error;
 
-use fosmc::{ArmState, Experiment, ExperimentConfig, Method, Reference};
+use fosmc::{TwoLinkState, Experiment, ExperimentConfig, Method, Reference};
 
 fn max_abs_e(ex: &Experiment, joint: usize) -> Vec<f64> {
     ex.trials.iter().map(|tr| tr.metrics(joint, 5.0).max_abs_e).collect()
@@ -82,7 +82,7 @@ fn trial_records_have_the_spec_shape() {
         for (n, t) in tr.t.iter().enumerate() {
             assert_eq!(*t, n as f64 * 1e-3);
         }
-        let start = ArmState::tracking_start();
+        let start = TwoLinkState::tracking_start();
         for j in 0..2 {
             assert_eq!((tr.q[j][0], tr.dq[j][0]), (start.q[j], start.dq[j]));
             assert_eq!((tr.e[j][0], tr.de[j][0]), (0.0, 0.0));

@@ -1,6 +1,6 @@
 //! The MuJoCo arm (`models/two_link_arm.xml`) and the Rust plant take their parameters from different
 //! files; this test derives the plant's coefficients from the MJCF and compares them with
-//! `fosmc::ArmParameters::default()`, so neither can change without the other (SPEC §6).
+//! `fosmc::TwoLinkParameters::default()`, so neither can change without the other (SPEC §6).
 //!
 //! For a planar two-link arm with parallel hinge axes (link i: mass m_i, centre of mass at distance lc_i
 //! from its hinge, moment of inertia I_i about the centre of mass around the hinge axis, l1 between the
@@ -19,7 +19,7 @@
 use std::collections::HashMap;
 use std::path::PathBuf;
 
-use fosmc::ArmParameters;
+use fosmc::TwoLinkParameters;
 use roxmltree::{Document, Node};
 
 type V3 = [f64; 3];
@@ -206,8 +206,8 @@ fn perp(v: V3, n: V3) -> V3 {
     sub(v, scale(dot(v, n), n))
 }
 
-/// ArmParameters derived from the MJCF, after checking every assumption the derivation relies on.
-fn derive(xml: &str) -> Check<ArmParameters> {
+/// TwoLinkParameters derived from the MJCF, after checking every assumption the derivation relies on.
+fn derive(xml: &str) -> Check<TwoLinkParameters> {
     let doc = Document::parse(xml).map_err(|e| format!("models/two_link_arm.xml is not well-formed XML: {e}"))?;
     let mjcf = Mjcf::new(&doc)?;
 
@@ -261,7 +261,7 @@ fn derive(xml: &str) -> Check<ArmParameters> {
         "{}: m1 = {m1}, lc1 = {lc1}, I1 = {i1}; {}: m2 = {m2}, lc2 = {lc2}, I2 = {i2}; l1 = {len1}; g = {g}",
         l1.name, l2.name
     );
-    Ok(ArmParameters {
+    Ok(TwoLinkParameters {
         nu: m1 * lc1 * lc1 + i1 + m2 * len1 * len1,
         a: m2 * lc2 * lc2 + i2,
         b: m2 * len1 * lc2,
@@ -271,7 +271,7 @@ fn derive(xml: &str) -> Check<ArmParameters> {
     })
 }
 
-fn compare(derived: &ArmParameters, expected: &ArmParameters) -> Check<()> {
+fn compare(derived: &TwoLinkParameters, expected: &TwoLinkParameters) -> Check<()> {
     let pairs = [
         ("nu", derived.nu, expected.nu),
         ("a", derived.a, expected.a),
@@ -286,14 +286,14 @@ fn compare(derived: &ArmParameters, expected: &ArmParameters) -> Check<()> {
             let within = (d - e).abs() <= REL_TOL * e.abs(); // false for NaN too
             !within
         })
-        .map(|(n, d, e)| format!("{n}: MJCF gives {d}, ArmParameters::default() has {e}"))
+        .map(|(n, d, e)| format!("{n}: MJCF gives {d}, TwoLinkParameters::default() has {e}"))
         .collect();
-    ensure!(bad.is_empty(), "models/two_link_arm.xml and ArmParameters::default() disagree:\n  {}", bad.join("\n  "));
+    ensure!(bad.is_empty(), "models/two_link_arm.xml and TwoLinkParameters::default() disagree:\n  {}", bad.join("\n  "));
     Ok(())
 }
 
 fn check(xml: &str) -> Check<()> {
-    compare(&derive(xml)?, &ArmParameters::default())
+    compare(&derive(xml)?, &TwoLinkParameters::default())
 }
 
 #[test]
@@ -301,7 +301,7 @@ fn mjcf_matches_arm_parameters_default() {
     let xml = std::fs::read_to_string(model_path()).expect("models/two_link_arm.xml is readable");
     let derived = derive(&xml).unwrap_or_else(|e| panic!("{e}"));
     eprintln!("derived from the MJCF: {derived:?}");
-    if let Err(e) = compare(&derived, &ArmParameters::default()) {
+    if let Err(e) = compare(&derived, &TwoLinkParameters::default()) {
         panic!("{e}");
     }
 }

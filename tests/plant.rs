@@ -3,21 +3,21 @@
 
 use fosmc::error::Error;
 use fosmc::linalg::Mat2;
-use fosmc::plant::{rk4_step, ArmParameters, ArmState, ContinuousSystem, Disturbance, TwoLinkArm};
+use fosmc::plant::{rk4_step, TwoLinkParameters, TwoLinkState, ContinuousSystem, Disturbance, TwoLinkArm};
 use proptest::prelude::*;
 
-fn params() -> ArmParameters {
-    ArmParameters::default()
+fn params() -> TwoLinkParameters {
+    TwoLinkParameters::default()
 }
 
 /// Ṁ(q, q̇) analytically: only M's cos q2 terms depend on q, so Ṁ = ∂M/∂q2 · q̇2.
-fn mass_matrix_rate(p: &ArmParameters, q: [f64; 2], dq: [f64; 2]) -> Mat2 {
+fn mass_matrix_rate(p: &TwoLinkParameters, q: [f64; 2], dq: [f64; 2]) -> Mat2 {
     let bs = p.b * q[1].sin() * dq[1];
     Mat2([[-2.0 * bs, -bs], [-bs, 0.0]])
 }
 
 /// Ṁ by a central difference of M along the motion, q ± h q̇.
-fn mass_matrix_rate_fd(p: &ArmParameters, q: [f64; 2], dq: [f64; 2], h: f64) -> Mat2 {
+fn mass_matrix_rate_fd(p: &TwoLinkParameters, q: [f64; 2], dq: [f64; 2], h: f64) -> Mat2 {
     let plus = p.mass_matrix([q[0] + h * dq[0], q[1] + h * dq[1]]).0;
     let minus = p.mass_matrix([q[0] - h * dq[0], q[1] - h * dq[1]]).0;
     Mat2(std::array::from_fn(|i| std::array::from_fn(|j| (plus[i][j] - minus[i][j]) / (2.0 * h))))
@@ -153,7 +153,7 @@ fn energy_and_gravity_at_the_tracking_start() {
 
 /// Free motion (u = 0, F = 0) from the tracking start for 5 s; returns max_t |E(t) - E(0)| / |E(0)|.
 fn relative_energy_drift(dt: f64) -> f64 {
-    let mut arm = TwoLinkArm::new(params(), Disturbance::none(), ArmState::tracking_start(), dt).unwrap();
+    let mut arm = TwoLinkArm::new(params(), Disturbance::none(), TwoLinkState::tracking_start(), dt).unwrap();
     let p = *arm.parameters();
     let x0 = arm.state();
     let e0 = p.energy(x0.q, x0.dq);
@@ -222,7 +222,7 @@ fn disturbance_is_held_over_the_step() {
     assert_eq!(d.at(3.0), 1000.0);
     assert!((d.at(3.1) - 1000.0 * (-0.5f64).exp()).abs() < 1e-9);
     assert_eq!(Disturbance::none().at(3.0), 0.0);
-    let mut arm = TwoLinkArm::new(p, d, ArmState::tracking_start(), 1e-3).unwrap();
+    let mut arm = TwoLinkArm::new(p, d, TwoLinkState::tracking_start(), 1e-3).unwrap();
     for _ in 0..3000 {
         arm.step([0.0, 0.0]).unwrap();
     }
@@ -233,7 +233,7 @@ fn disturbance_is_held_over_the_step() {
     assert_eq!(arm.step(u).unwrap().to_array(), expected);
     arm.reset();
     assert_eq!(arm.time(), 0.0);
-    assert_eq!(arm.state(), ArmState::tracking_start());
+    assert_eq!(arm.state(), TwoLinkState::tracking_start());
 }
 
 fn non_finite(err: Error) -> (String, f64) {
@@ -277,28 +277,28 @@ fn invalid_field(err: Error) -> String {
 
 #[test]
 fn invalid_parameters_are_rejected_with_the_field_named() {
-    let d = ArmParameters::default();
-    let cases: [(ArmParameters, &str); 9] = [
-        (ArmParameters { nu: -1.0, ..d }, "nu"),
-        (ArmParameters { nu: f64::NAN, ..d }, "nu"),
-        (ArmParameters { a: 0.0, ..d }, "a"),
-        (ArmParameters { b: -1.0, ..d }, "b"),
+    let d = TwoLinkParameters::default();
+    let cases: [(TwoLinkParameters, &str); 9] = [
+        (TwoLinkParameters { nu: -1.0, ..d }, "nu"),
+        (TwoLinkParameters { nu: f64::NAN, ..d }, "nu"),
+        (TwoLinkParameters { a: 0.0, ..d }, "a"),
+        (TwoLinkParameters { b: -1.0, ..d }, "b"),
         // b² ≥ a ν makes M singular at q2 = 0.
-        (ArmParameters { b: 11.0, ..d }, "b"),
-        (ArmParameters { g1: f64::INFINITY, ..d }, "g1"),
-        (ArmParameters { g2: f64::NAN, ..d }, "g2"),
-        (ArmParameters { g: f64::NAN, ..d }, "g"),
-        (ArmParameters { a: f64::NAN, ..d }, "a"),
+        (TwoLinkParameters { b: 11.0, ..d }, "b"),
+        (TwoLinkParameters { g1: f64::INFINITY, ..d }, "g1"),
+        (TwoLinkParameters { g2: f64::NAN, ..d }, "g2"),
+        (TwoLinkParameters { g: f64::NAN, ..d }, "g"),
+        (TwoLinkParameters { a: f64::NAN, ..d }, "a"),
     ];
     for (p, field) in cases {
         assert_eq!(invalid_field(p.validate().unwrap_err()), field, "{p:?}");
         assert_eq!(
-            invalid_field(TwoLinkArm::new(p, Disturbance::default(), ArmState::rest(), 1e-3).unwrap_err()),
+            invalid_field(TwoLinkArm::new(p, Disturbance::default(), TwoLinkState::rest(), 1e-3).unwrap_err()),
             field
         );
     }
-    assert!(ArmParameters::new(13.33, 8.98, 8.75, 15.0, 8.75, 9.8).is_ok());
-    assert_eq!(invalid_field(ArmParameters::new(13.33, 8.98, 8.75, 15.0, 8.75, f64::NAN).unwrap_err()), "g");
+    assert!(TwoLinkParameters::new(13.33, 8.98, 8.75, 15.0, 8.75, 9.8).is_ok());
+    assert_eq!(invalid_field(TwoLinkParameters::new(13.33, 8.98, 8.75, 15.0, 8.75, f64::NAN).unwrap_err()), "g");
     assert_eq!(invalid_field(d.scaled(0.0).unwrap_err()), "model_scale");
     assert_eq!(invalid_field(d.scaled(f64::NAN).unwrap_err()), "model_scale");
     // ρ scales every coefficient but g.
@@ -306,17 +306,17 @@ fn invalid_parameters_are_rejected_with_the_field_named() {
     assert_eq!((s.nu, s.a, s.b, s.g1, s.g2, s.g), (0.8 * 13.33, 0.8 * 8.98, 0.8 * 8.75, 12.0, 0.8 * 8.75, 9.8));
 
     let dist = Disturbance::default();
-    let arm = |dist: Disturbance, init: ArmState, dt: f64| TwoLinkArm::new(d, dist, init, dt).unwrap_err();
-    let start = ArmState::tracking_start();
+    let arm = |dist: Disturbance, init: TwoLinkState, dt: f64| TwoLinkArm::new(d, dist, init, dt).unwrap_err();
+    let start = TwoLinkState::tracking_start();
     assert_eq!(invalid_field(arm(Disturbance { width: 0.0, ..dist }, start, 1e-3)), "disturbance.width");
     assert_eq!(invalid_field(arm(Disturbance { amplitude: f64::NAN, ..dist }, start, 1e-3)), "disturbance.amplitude");
     assert_eq!(invalid_field(arm(Disturbance { centre: f64::INFINITY, ..dist }, start, 1e-3)), "disturbance.centre");
     assert_eq!(invalid_field(arm(dist, start, 0.0)), "dt");
     assert_eq!(invalid_field(arm(dist, start, -1e-3)), "dt");
     assert_eq!(invalid_field(arm(dist, start, f64::NAN)), "dt");
-    assert_eq!(invalid_field(arm(dist, ArmState { q: [0.0, f64::NAN], dq: [0.0; 2] }, 1e-3)), "initial_state.q2");
+    assert_eq!(invalid_field(arm(dist, TwoLinkState { q: [0.0, f64::NAN], dq: [0.0; 2] }, 1e-3)), "initial_state.q2");
     let mut ok = TwoLinkArm::paper_default();
-    let err = ok.set_state(ArmState { q: [0.0; 2], dq: [0.0, f64::INFINITY] }).unwrap_err();
+    let err = ok.set_state(TwoLinkState { q: [0.0; 2], dq: [0.0, f64::INFINITY] }).unwrap_err();
     assert_eq!(invalid_field(err), "state.dq2");
     assert_eq!(ok.state(), start);
 }

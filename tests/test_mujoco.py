@@ -4,7 +4,7 @@ numbers, closed loop, for every method; in the same runs, controller FMU + the M
 (`fosmc_mujoco.fmu`) against both (tests/test_mujoco_fmu.py tests the MuJoCo FMU itself).
 
 The plant coefficients (ν, a, b, g1, g2, g) come from the plant FMU's modelDescription.xml start values,
-never typed in here; tests/mjcf_parameters.rs ties the MJCF to `ArmParameters::default()` on the Rust
+never typed in here; tests/mjcf_parameters.rs ties the MJCF to `TwoLinkParameters::default()` on the Rust
 side. Needs the FMUs (`make fmus`) and builds the native binary with cargo if needed.
 """
 

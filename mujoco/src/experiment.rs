@@ -46,7 +46,7 @@ impl Default for ArmExperimentConfig {
         ArmExperimentConfig {
             mjcf: PathBuf::from("models/six_joint_arm.xml"),
             nominal: None,
-            model_scale: fosmc::ControllerConfig::default().model_scale,
+            model_scale: fosmc::TwoLinkControllerConfig::default().model_scale,
             trials: 10,
             methods: Method::ALL.to_vec(),
             controller: ArmControllerConfig { sample_time: SAMPLE_TIME_OF_THE_MJCF, ..ArmControllerConfig::default() },

@@ -120,7 +120,7 @@ impl Plant {
             Settings {
                 q0: p.initial_state.q.to_vec(),
                 dq0: p.initial_state.dq.to_vec(),
-                trial_length: fosmc::ControllerConfig::default().trial_length,
+                trial_length: fosmc::TwoLinkControllerConfig::default().trial_length,
                 step_size: layout.timestep,
                 disturbance: p.disturbance,
             }

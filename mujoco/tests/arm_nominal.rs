@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use mujoco_rs::prelude::*;
 
 use fosmc::nominal::{NominalModel, Scaled};
-use fosmc::{ArmController, ArmReference, Controller, ControllerConfig, JointSetpoint, Measurement, Method, Reference, TwoLinkArm};
+use fosmc::{ArmController, ArmReference, TwoLinkController, TwoLinkControllerConfig, JointSetpoint, TwoLinkMeasurement, Method, Reference, TwoLinkArm};
 use fosmc_mujoco::arm::ControlledArm;
 use fosmc_mujoco::nominal::MujocoNominal;
 
@@ -40,8 +40,8 @@ const TAU_TOL: f64 = 1e-9;
 #[test]
 fn two_link_through_mujoco_equals_the_analytic_controller() {
     for method in Method::ALL {
-        let cfg = ControllerConfig::for_method(method);
-        let mut analytic = Controller::new(cfg.clone()).unwrap();
+        let cfg = TwoLinkControllerConfig::for_method(method);
+        let mut analytic = TwoLinkController::new(cfg.clone()).unwrap();
         let arm_cfg = cfg.arm_config();
         assert_eq!(arm_cfg.reference.kind, Reference::External);
         let nominal = Scaled::new(nominal_of("two_link_arm.xml"), cfg.model_scale).unwrap();
@@ -55,7 +55,7 @@ fn two_link_through_mujoco_equals_the_analytic_controller() {
                 let x = plant.state();
                 let r = Reference::Sine.at(step as f64 * cfg.sample_time).unwrap();
                 let sp = [0, 1].map(|i| JointSetpoint { qd: r.qd[i], dqd: r.dqd[i], ddqd: r.ddqd[i] });
-                let a = analytic.sample(&Measurement { q: x.q, dq: x.dq }, None).unwrap();
+                let a = analytic.sample(&TwoLinkMeasurement { q: x.q, dq: x.dq }, None).unwrap();
                 let b = through_mujoco.sample(&x.q, &x.dq, Some(&sp)).unwrap();
                 for i in 0..2 {
                     let d = (a.tau[i] - b.tau[i]).abs();
@@ -77,7 +77,7 @@ fn two_link_through_mujoco_equals_the_analytic_controller() {
 fn mujoco_mass_matrix_and_bias_equal_the_analytic_ones() {
     let rho = 0.8;
     let mut mujoco = Scaled::new(nominal_of("two_link_arm.xml"), rho).unwrap();
-    let mut analytic = fosmc::ArmParameters::default().scaled(rho).unwrap();
+    let mut analytic = fosmc::TwoLinkParameters::default().scaled(rho).unwrap();
     let mut x = 0.271_828_f64;
     let mut next = || {
         x = (x * 7.123_456_789 + 0.1).fract();

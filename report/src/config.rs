@@ -2,10 +2,10 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use fosmc::controller::{ControllerConfig, Method};
+use fosmc::controller::{TwoLinkControllerConfig, Method};
 use fosmc::error::{check, Error, Result};
 use fosmc::experiment::{ExperimentConfig, PlantConfig};
-use fosmc::plant::ArmState;
+use fosmc::plant::TwoLinkState;
 use fosmc::reference::Reference;
 
 /// Settings of the unit-step test (Table 3, SPEC §2).
@@ -15,12 +15,12 @@ pub struct StepTestConfig {
     /// Length of the single trial \[s\] (2).
     pub duration: f64,
     /// Start state (at rest at q = 0).
-    pub initial_state: ArmState,
+    pub initial_state: TwoLinkState,
 }
 
 impl Default for StepTestConfig {
     fn default() -> Self {
-        StepTestConfig { duration: 2.0, initial_state: ArmState::rest() }
+        StepTestConfig { duration: 2.0, initial_state: TwoLinkState::rest() }
     }
 }
 
@@ -49,7 +49,7 @@ pub struct ReproduceConfig {
     /// Methods to run (all six).
     pub methods: Vec<Method>,
     /// Controller settings shared by every method.
-    pub controller: ControllerConfig,
+    pub controller: TwoLinkControllerConfig,
     /// The plant of the tracking experiment.
     pub plant: PlantConfig,
     /// The unit-step test.
@@ -109,7 +109,7 @@ impl ReproduceConfig {
     /// The tracking experiment of `method` (sine reference, `trials` trials).
     pub fn tracking(&self, method: Method) -> ExperimentConfig {
         ExperimentConfig {
-            controller: ControllerConfig { method, reference: Reference::Sine, ..self.controller.clone() },
+            controller: TwoLinkControllerConfig { method, reference: Reference::Sine, ..self.controller.clone() },
             plant: self.plant,
             trials: self.trials,
         }
@@ -118,7 +118,7 @@ impl ReproduceConfig {
     /// The unit-step test of `method`: one trial, no learned feed-forward, the network adapting online.
     pub fn step_test(&self, method: Method) -> ExperimentConfig {
         ExperimentConfig {
-            controller: ControllerConfig {
+            controller: TwoLinkControllerConfig {
                 method,
                 reference: Reference::Step,
                 trial_length: self.step.duration,

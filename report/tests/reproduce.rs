@@ -177,7 +177,7 @@ fn toml_sets_the_controllers_nominal_arm() {
     let cfg = ReproduceConfig::from_toml_str("[controller.arm]\nnu = 6.0\na = 4.5\nb = 3.0\n").unwrap();
     assert_eq!((cfg.controller.arm.nu, cfg.controller.arm.a, cfg.controller.arm.b), (6.0, 4.5, 3.0));
     assert_eq!(cfg.controller.arm.g1, 15.0, "unset fields keep the paper's values");
-    assert_eq!(cfg.plant.arm, fosmc::ArmParameters::default(), "the plant's arm is its own table");
+    assert_eq!(cfg.plant.arm, fosmc::TwoLinkParameters::default(), "the plant's arm is its own table");
     match ReproduceConfig::from_toml_str("[controller.arm]\nb = 20.0\n").unwrap_err() {
         Error::InvalidParameter { field, .. } => assert_eq!(field, "b"),
         other => panic!("expected InvalidParameter, got {other:?}"),

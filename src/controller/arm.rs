@@ -24,7 +24,7 @@
 //! ([`crate::learning::IterativeLearning`]: one contiguous row of n values per sample), the trial bookkeeping
 //! and an output buffer ([`ArmOutput`]) that every sample overwrites, so a sample allocates nothing. It
 //! is generic over the nominal model (static dispatch; `Box<dyn NominalModel>` works too). The paper's
-//! two-link [`crate::Controller`] is this controller over the analytic arm, handed the paper's reference
+//! two-link [`crate::TwoLinkController`] is this controller over the analytic arm, handed the paper's reference
 //! sample by sample; it adds only its configuration and typed two-joint inputs and outputs. The loop
 //! takes the joints two at a time (joints 1–2, 3–4, …; an odd last one alone) and pushes each pair of
 //! fractional operators together (`FractionalDerivative::push_pair`, one interleaved pass, about twice
@@ -71,7 +71,7 @@ controller_config! {
 impl Default for ArmControllerConfig {
     /// The two-link defaults (SPEC §3), the per-joint lists empty until [`ArmControllerConfig::resized`].
     fn default() -> Self {
-        copy_shared_settings!(&super::ControllerConfig::default(), ArmControllerConfig { c: Vec::new(), reference: ArmReference::default() })
+        copy_shared_settings!(&super::TwoLinkControllerConfig::default(), ArmControllerConfig { c: Vec::new(), reference: ArmReference::default() })
     }
 }
 

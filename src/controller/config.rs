@@ -1,7 +1,7 @@
 use super::{ArmControllerConfig, Method};
 use crate::error::{check, Error, Result};
 use crate::fractional::FractionalConfig;
-use crate::plant::{ArmParameters, Disturbance};
+use crate::plant::{TwoLinkParameters, Disturbance};
 use crate::reference::{ArmReference, Reference};
 
 /// At most this many samples per trial (10⁷: 2 × 160 MB of learning profile): a larger trial, e.g.
@@ -11,7 +11,7 @@ pub const MAX_SAMPLES_PER_TRIAL: usize = 10_000_000;
 controller_config! {
     /// Every setting of the paper's two-link controller, with the SPEC §3 defaults. Each field is also a
     /// TOML key (section `[controller]`) and, for the scalars, an FMU parameter.
-    pub struct ControllerConfig {
+    pub struct TwoLinkControllerConfig {
         /// Surface gains c = diag(c1, c2) (40, 40).
         c: [f64; 2],
         /// Which reference to track.
@@ -22,14 +22,14 @@ controller_config! {
         }
         before_disturbance {
             /// The arm coefficients the nominal model is scaled from.
-            arm: ArmParameters,
+            arm: TwoLinkParameters,
         }
     }
 }
 
-impl Default for ControllerConfig {
+impl Default for TwoLinkControllerConfig {
     fn default() -> Self {
-        ControllerConfig {
+        TwoLinkControllerConfig {
             method: Method::Ismc,
             sample_time: 1e-3,
             c: [40.0, 40.0],
@@ -48,16 +48,16 @@ impl Default for ControllerConfig {
             boundary_layer: 0.0,
             keep_weights: false,
             disturbance_feedforward: false,
-            arm: ArmParameters::default(),
+            arm: TwoLinkParameters::default(),
             disturbance: Disturbance::default(),
         }
     }
 }
 
-impl ControllerConfig {
+impl TwoLinkControllerConfig {
     /// The SPEC defaults for `method`.
     pub fn for_method(method: Method) -> Self {
-        ControllerConfig { method, ..Self::default() }
+        TwoLinkControllerConfig { method, ..Self::default() }
     }
 
     /// Check every field; the error names the field, the value and the allowed range.

@@ -7,19 +7,19 @@ mod config;
 mod method;
 
 pub use arm::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, JointOutput};
-pub use config::{ControllerConfig, MAX_SAMPLES_PER_TRIAL};
+pub use config::{TwoLinkControllerConfig, MAX_SAMPLES_PER_TRIAL};
 pub use method::{Method, ReachingLaw, Surface};
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::linalg::Vec2;
-use crate::plant::ArmParameters;
+use crate::plant::TwoLinkParameters;
 use crate::reference::{JointSetpoint, Reference, ReferenceSample};
 
 /// What the controller measures at a sample: joint angles and rates.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct Measurement {
+pub struct TwoLinkMeasurement {
     /// q \[rad\].
     pub q: Vec2,
     /// q̇ [rad/s].
@@ -28,7 +28,7 @@ pub struct Measurement {
 
 /// Everything the controller computed at one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct ControlOutput {
+pub struct TwoLinkOutput {
     /// Joint torques u [N·m], to be held until the next sample.
     pub tau: Vec2,
     /// The reference used at this sample.
@@ -51,7 +51,7 @@ pub struct ControlOutput {
 
 /// One of the six controllers on the paper's two-link arm, with its iterative learning across trials.
 ///
-/// Call [`Controller::sample`] once per sample time with the measurement; it returns the torque to hold
+/// Call [`TwoLinkController::sample`] once per sample time with the measurement; it returns the torque to hold
 /// until the next sample. With `trial_length = T > 0` the controller counts samples, and after the last
 /// sample of a trial it applies the learning update and restarts its operators (and, by default, the
 /// RBF weights): the caller only has to restart the plant. The whole struct is serde-serialisable, so a
@@ -60,49 +60,49 @@ pub struct ControlOutput {
 /// [`Error::InconsistentState`], never a controller that could misbehave.
 ///
 /// The law is the one of [`ArmController`], the controller of any number of joints, here over the
-/// paper's analytic arm scaled by ρ ([`ArmParameters::scaled`]) and handed the paper's reference sample
+/// paper's analytic arm scaled by ρ ([`TwoLinkParameters::scaled`]) and handed the paper's reference sample
 /// by sample: this type adds only the two-link configuration (`c1`, `c2`, the arm, ρ, the paper's
 /// references) and typed two-joint inputs and outputs.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Controller {
-    config: ControllerConfig,
-    core: ArmController<ArmParameters>,
+pub struct TwoLinkController {
+    config: TwoLinkControllerConfig,
+    core: ArmController<TwoLinkParameters>,
 }
 
-/// The serialised form of a [`Controller`]: its configuration and the core's learned and remembered
-/// state, checked by [`Controller::try_from`] before it becomes one.
+/// The serialised form of a [`TwoLinkController`]: its configuration and the core's learned and remembered
+/// state, checked by [`TwoLinkController::try_from`] before it becomes one.
 #[derive(Serialize)]
 struct SavedRef<'a> {
-    config: &'a ControllerConfig,
+    config: &'a TwoLinkControllerConfig,
     state: &'a ArmControllerState,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SavedController {
-    config: ControllerConfig,
+    config: TwoLinkControllerConfig,
     state: ArmControllerState,
 }
 
-impl Serialize for Controller {
+impl Serialize for TwoLinkController {
     fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
         SavedRef { config: &self.config, state: self.core.state() }.serialize(s)
     }
 }
 
-impl<'de> Deserialize<'de> for Controller {
+impl<'de> Deserialize<'de> for TwoLinkController {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        Controller::try_from(SavedController::deserialize(d)?).map_err(serde::de::Error::custom)
+        TwoLinkController::try_from(SavedController::deserialize(d)?).map_err(serde::de::Error::custom)
     }
 }
 
-impl TryFrom<SavedController> for Controller {
+impl TryFrom<SavedController> for TwoLinkController {
     type Error = Error;
 
-    /// Accept a saved state only if it is what [`Controller::new`] builds from its configuration, up to
+    /// Accept a saved state only if it is what [`TwoLinkController::new`] builds from its configuration, up to
     /// the learned values and histories ([`ArmController::restore`]'s checks).
     fn try_from(s: SavedController) -> Result<Self> {
-        let mut controller = Controller::new(s.config)?;
+        let mut controller = TwoLinkController::new(s.config)?;
         controller.core.restore(s.state)?;
         Ok(controller)
     }
@@ -133,22 +133,22 @@ pub(crate) fn derivative_input<T>(method: Method, sw: T, reaching: T) -> Option<
     }
 }
 
-impl Controller {
+impl TwoLinkController {
     /// A controller at the start of trial 1; the configuration is validated first.
-    pub fn new(config: ControllerConfig) -> Result<Self> {
+    pub fn new(config: TwoLinkControllerConfig) -> Result<Self> {
         config.validate()?;
         let nominal = config.arm.scaled(config.model_scale)?;
         let core = ArmController::new_validated(config.arm_config(), nominal)?;
-        Ok(Controller { config, core })
+        Ok(TwoLinkController { config, core })
     }
 
     /// The configuration it runs.
-    pub fn config(&self) -> &ControllerConfig {
+    pub fn config(&self) -> &TwoLinkControllerConfig {
         &self.config
     }
 
     /// The n-joint controller it runs (two joints, the reference handed in).
-    pub fn core(&self) -> &ArmController<ArmParameters> {
+    pub fn core(&self) -> &ArmController<TwoLinkParameters> {
         &self.core
     }
 
@@ -192,8 +192,8 @@ impl Controller {
     /// torque (an overflow) is detected after the operators and weights took the sample: the controller
     /// is then not advanced, and should be rebuilt rather than fed the same sample again.
     ///
-    /// The same bits as [`Controller::peek`] followed by [`Controller::commit`] of its output.
-    pub fn sample(&mut self, m: &Measurement, external: Option<&ReferenceSample>) -> Result<ControlOutput> {
+    /// The same bits as [`TwoLinkController::peek`] followed by [`TwoLinkController::commit`] of its output.
+    pub fn sample(&mut self, m: &TwoLinkMeasurement, external: Option<&ReferenceSample>) -> Result<TwoLinkOutput> {
         let out = match self.reference(external) {
             Given::Computed(r) => self.core.sample_computed(&m.q, &m.dq, &r)?,
             Given::External(r) => self.core.sample(&m.q, &m.dq, r.as_ref().map(|r| &r[..]))?,
@@ -201,7 +201,7 @@ impl Controller {
         Ok(two_link_output(out))
     }
 
-    /// [`Controller::sample`] on slices of two entries each, without an external reference (refused when
+    /// [`TwoLinkController::sample`] on slices of two entries each, without an external reference (refused when
     /// the configured reference is external), the output left in the n-joint controller's buffer: what
     /// the trial loop ([`crate::experiment::for_each_trial`]) runs.
     pub fn sample_joints(&mut self, q: &[f64], dq: &[f64]) -> Result<&ArmOutput> {
@@ -211,10 +211,10 @@ impl Controller {
         }
     }
 
-    /// What [`Controller::sample`] would return for this measurement, bit for bit, without changing the
+    /// What [`TwoLinkController::sample`] would return for this measurement, bit for bit, without changing the
     /// controller's state (its errors too: on an error nothing changed). Direct feedthrough computes the
-    /// outputs of a sample from its inputs before the step takes it ([`Controller::commit`]).
-    pub fn peek(&mut self, m: &Measurement, external: Option<&ReferenceSample>) -> Result<ControlOutput> {
+    /// outputs of a sample from its inputs before the step takes it ([`TwoLinkController::commit`]).
+    pub fn peek(&mut self, m: &TwoLinkMeasurement, external: Option<&ReferenceSample>) -> Result<TwoLinkOutput> {
         let out = match self.reference(external) {
             Given::Computed(r) => self.core.peek_computed(&m.q, &m.dq, &r)?,
             Given::External(r) => self.core.peek(&m.q, &m.dq, r.as_ref().map(|r| &r[..]))?,
@@ -222,12 +222,12 @@ impl Controller {
         Ok(two_link_output(out))
     }
 
-    /// Take the sample whose outputs [`Controller::peek`] returned (`out`, peeked at the controller's current
+    /// Take the sample whose outputs [`TwoLinkController::peek`] returned (`out`, peeked at the controller's current
     /// state): the operators take their inputs, the networks adapt (eq. 14), the surface is recorded for
-    /// learning and the controller advances, as [`Controller::sample`] leaves it — without summing the
+    /// learning and the controller advances, as [`TwoLinkController::sample`] leaves it — without summing the
     /// operators again. The inputs of the operators are functions of `out`'s e, ė and s. An `out` of
     /// another sample (trial and sample index) is refused before anything changes.
-    pub fn commit(&mut self, out: &ControlOutput) -> Result<()> {
+    pub fn commit(&mut self, out: &TwoLinkOutput) -> Result<()> {
         if (out.trial, out.sample) != (self.trial(), self.sample_index()) {
             return Err(Error::InconsistentState(format!(
                 "the output of trial {} sample {} committed at trial {} sample {}",
@@ -254,7 +254,7 @@ impl Controller {
     }
 
     /// Close the running trial: apply the learning update and restart the operators (and the RBF weights
-    /// unless `keep_weights`). [`Controller::sample`] calls it by itself at each trial boundary.
+    /// unless `keep_weights`). [`TwoLinkController::sample`] calls it by itself at each trial boundary.
     pub fn begin_next_trial(&mut self) {
         self.core.begin_next_trial();
     }
@@ -270,10 +270,10 @@ enum Given {
 
 /// The two-joint view of the core's output.
 #[inline]
-fn two_link_output(o: &ArmOutput) -> ControlOutput {
+fn two_link_output(o: &ArmOutput) -> TwoLinkOutput {
     let j = &o.joints[..2];
     let pair = |f: fn(&JointOutput) -> f64| [f(&j[0]), f(&j[1])];
-    ControlOutput {
+    TwoLinkOutput {
         tau: [o.tau[0], o.tau[1]],
         reference: ReferenceSample { qd: pair(|j| j.setpoint.qd), dqd: pair(|j| j.setpoint.dqd), ddqd: pair(|j| j.setpoint.ddqd) },
         e: pair(|j| j.e),

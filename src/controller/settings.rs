@@ -1,5 +1,5 @@
 //! The settings every controller of the six methods has, written once for the two configurations: the
-//! paper's two-link [`super::ControllerConfig`] and the n-joint [`super::ArmControllerConfig`]. Each is a
+//! paper's two-link [`super::TwoLinkControllerConfig`] and the n-joint [`super::ArmControllerConfig`]. Each is a
 //! flat TOML table (`[controller]`), refusing unknown keys; serde's `flatten` would refuse
 //! `deny_unknown_fields`, so the shared fields are spliced into each struct by [`controller_config!`]
 //! rather than nested in one, and [`copy_shared_settings!`] builds one configuration from the other.

@@ -9,11 +9,11 @@ use crate::plant::Disturbance;
 use crate::reference::Reference;
 
 /// An open-loop measurement sequence near the sine reference, rough enough that s changes sign.
-fn measurement(n: usize) -> Measurement {
+fn measurement(n: usize) -> TwoLinkMeasurement {
     let t = n as f64 * 1e-3;
     let r = Reference::Sine.at(t).unwrap();
     let wobble = |i: usize| 0.02 * (37.0 * t + i as f64).sin() + 0.004 * (((n * 7 + i * 3) % 11) as f64 - 5.0) / 5.0;
-    Measurement {
+    TwoLinkMeasurement {
         q: [r.qd[0] + wobble(0), r.qd[1] + wobble(1)],
         dq: [r.dqd[0] + 0.3 * (4.0 * t).cos(), r.dqd[1] - 0.2 * (6.0 * t + 1.0).sin()],
     }
@@ -86,7 +86,7 @@ impl Direct {
     }
 
     /// Returns (τ, s, commanded acceleration a without q̈d).
-    fn sample(&mut self, m: &Measurement) -> ([f64; 2], [f64; 2], [f64; 2]) {
+    fn sample(&mut self, m: &TwoLinkMeasurement) -> ([f64; 2], [f64; 2], [f64; 2]) {
         let (c, lambda, k, gamma, big_gamma, dt) = (40.0, 0.5, 50.0, 0.5, 500.0, 1e-3);
         let t = self.n as f64 * dt;
         let (qd, dqd, ddqd) = ([(3.0 * t).sin(), (3.0 * t).cos()], [3.0 * (3.0 * t).cos(), -3.0 * (3.0 * t).sin()], [
@@ -139,8 +139,8 @@ impl Direct {
     }
 }
 
-fn controller(method: Method) -> Controller {
-    Controller::new(ControllerConfig::for_method(method)).unwrap()
+fn controller(method: Method) -> TwoLinkController {
+    TwoLinkController::new(TwoLinkControllerConfig::for_method(method)).unwrap()
 }
 
 /// The default scenario (ρ = 0.8), first sample, q = [0, 1], q̇ = [3, 0]: e = ė = s = 0, so
@@ -151,14 +151,14 @@ fn controller(method: Method) -> Controller {
 #[test]
 fn first_torque_of_ismc_by_hand() {
     let mut ctl = controller(Method::Ismc);
-    let out = ctl.sample(&Measurement { q: [0.0, 1.0], dq: [3.0, 0.0] }, None).unwrap();
+    let out = ctl.sample(&TwoLinkMeasurement { q: [0.0, 1.0], dq: [3.0, 0.0] }, None).unwrap();
     assert!((out.tau[0] - 55.9697).abs() < 5e-5 && (out.tau[1] - 25.4214).abs() < 5e-5, "u(0) = {:?}", out.tau);
     assert_eq!((out.e, out.de, out.s), ([0.0; 2], [0.0; 2], [0.0; 2]));
     assert_eq!((out.trial, out.sample, out.a_ff, out.f_hat), (1, 0, [0.0; 2], [0.0; 2]));
     // With e = ė = s = 0 all six methods command the same torque at the first sample (the RBF output
     // is 0 with W = 0 and γ sign(0) = 0).
     for method in Method::ALL {
-        let out2 = controller(method).sample(&Measurement { q: [0.0, 1.0], dq: [3.0, 0.0] }, None).unwrap();
+        let out2 = controller(method).sample(&TwoLinkMeasurement { q: [0.0, 1.0], dq: [3.0, 0.0] }, None).unwrap();
         assert_eq!(out2.tau, out.tau, "{method}");
     }
 }
@@ -185,10 +185,10 @@ fn switching_is_sign_with_sign_of_zero_zero() {
 /// Relative tolerance 1e-13: both sides evaluate the same sums in different orders.
 #[test]
 fn ismc_and_rism_at_one_state_by_formula() {
-    let m = Measurement { q: [0.1, 0.9], dq: [2.5, 0.3] };
+    let m = TwoLinkMeasurement { q: [0.1, 0.9], dq: [2.5, 0.3] };
     let s = [40.0 * -0.1 + 0.5, 40.0 * 0.1 - 0.3];
     let a = [0.0 + 40.0 * 0.5 - 0.5 + 50.0 * s[0], -9.0 + 40.0 * -0.3 + 0.5 + 50.0 * s[1]];
-    let p = ArmParameters::default().scaled(0.8).unwrap();
+    let p = TwoLinkParameters::default().scaled(0.8).unwrap();
     let mass = p.mass_matrix(m.q).mul_vec(a);
     let bias = p.bias_force(m.q, m.dq);
     let u = [mass[0] + bias[0], mass[1] + bias[1]];
@@ -215,9 +215,9 @@ fn ismc_and_rism_at_one_state_by_formula() {
 fn every_method_matches_the_spec_table() {
     for phi in [0.0, 0.05] {
         for method in Method::ALL {
-            let cfg = ControllerConfig { boundary_layer: phi, ..ControllerConfig::for_method(method) };
-            let mut ctl = Controller::new(cfg).unwrap();
-            let nominal = ArmParameters::default().scaled(0.8).unwrap();
+            let cfg = TwoLinkControllerConfig { boundary_layer: phi, ..TwoLinkControllerConfig::for_method(method) };
+            let mut ctl = TwoLinkController::new(cfg).unwrap();
+            let nominal = TwoLinkParameters::default().scaled(0.8).unwrap();
             let mut direct = Direct::new(method, phi);
             let mut sign_changes = 0;
             let mut last_sign = 0.0;
@@ -291,14 +291,14 @@ fn trial_boundary_applies_the_learning_update() {
         assert_eq!(out.f_hat, first.f_hat);
         // The torque differs from trial 1's first one by M̂(q) a_ff.
         let m = measurement(0);
-        let extra = ArmParameters::default().scaled(0.8).unwrap().mass_matrix(m.q).mul_vec(out.a_ff);
+        let extra = TwoLinkParameters::default().scaled(0.8).unwrap().mass_matrix(m.q).mul_vec(out.a_ff);
         for i in 0..2 {
             assert!((out.tau[i] - first.tau[i] - extra[i]).abs() <= 1e-12 * out.tau[i].abs().max(1.0));
         }
         assert!(out.a_ff != [0.0; 2]);
     }
 
-    let mut keep = Controller::new(ControllerConfig { keep_weights: true, trial_length: 0.01, ..ControllerConfig::for_method(Method::Rism) }).unwrap();
+    let mut keep = TwoLinkController::new(TwoLinkControllerConfig { keep_weights: true, trial_length: 0.01, ..TwoLinkControllerConfig::for_method(Method::Rism) }).unwrap();
     for n in 0..10 {
         keep.sample(&measurement(n), None).unwrap();
     }
@@ -306,7 +306,7 @@ fn trial_boundary_applies_the_learning_update() {
     assert!(keep.rbf_weights(1).unwrap().iter().all(|&w| w != 0.0));
 
     // trial_length = 0: one endless trial, no learning.
-    let mut endless = Controller::new(ControllerConfig { trial_length: 0.0, ..ControllerConfig::default() }).unwrap();
+    let mut endless = TwoLinkController::new(TwoLinkControllerConfig { trial_length: 0.0, ..TwoLinkControllerConfig::default() }).unwrap();
     for n in 0..6000 {
         let out = endless.sample(&measurement(n % 5000), None).unwrap();
         assert_eq!((out.trial, out.a_ff), (1, [0.0; 2]));
@@ -320,13 +320,13 @@ fn trial_boundary_applies_the_learning_update() {
 #[test]
 fn serde_round_trip_mid_run_is_bit_identical() {
     for method in Method::ALL {
-        let cfg = ControllerConfig { trial_length: 1.0, ..ControllerConfig::for_method(method) };
-        let mut ctl = Controller::new(cfg).unwrap();
+        let cfg = TwoLinkControllerConfig { trial_length: 1.0, ..TwoLinkControllerConfig::for_method(method) };
+        let mut ctl = TwoLinkController::new(cfg).unwrap();
         for n in 0..1234 {
             ctl.sample(&measurement(n), None).unwrap();
         }
         let text = toml::to_string(&ctl).unwrap();
-        let mut back: Controller = toml::from_str(&text).unwrap();
+        let mut back: TwoLinkController = toml::from_str(&text).unwrap();
         assert_eq!(back, ctl, "{method}");
         for n in 1234..2100 {
             let m = measurement(n % 1000);
@@ -345,8 +345,8 @@ fn serde_round_trip_mid_run_is_bit_identical() {
 fn disturbance_feedforward_adds_f() {
     let mut plain = controller(Method::Ismc);
     let mut with_f =
-        Controller::new(ControllerConfig { disturbance_feedforward: true, model_scale: 1.0, ..ControllerConfig::default() }).unwrap();
-    let mut exact = Controller::new(ControllerConfig { model_scale: 1.0, ..ControllerConfig::default() }).unwrap();
+        TwoLinkController::new(TwoLinkControllerConfig { disturbance_feedforward: true, model_scale: 1.0, ..TwoLinkControllerConfig::default() }).unwrap();
+    let mut exact = TwoLinkController::new(TwoLinkControllerConfig { model_scale: 1.0, ..TwoLinkControllerConfig::default() }).unwrap();
     for n in 0..3001 {
         let m = measurement(n);
         let (a, b) = (exact.sample(&m, None).unwrap(), with_f.sample(&m, None).unwrap());
@@ -361,7 +361,7 @@ fn disturbance_feedforward_adds_f() {
     }
 }
 
-fn invalid_field(r: Result<Controller>) -> String {
+fn invalid_field(r: Result<TwoLinkController>) -> String {
     match r {
         Err(Error::InvalidParameter { field, .. }) => field,
         other => panic!("expected InvalidParameter, got {other:?}"),
@@ -370,33 +370,33 @@ fn invalid_field(r: Result<Controller>) -> String {
 
 #[test]
 fn invalid_configs_are_rejected_naming_the_field() {
-    let d = ControllerConfig::default;
-    let cases: Vec<(ControllerConfig, &str)> = vec![
-        (ControllerConfig { beta: 1.2, ..d() }, "beta"),
-        (ControllerConfig { beta: 0.0, ..d() }, "beta"),
-        (ControllerConfig { beta: f64::NAN, ..d() }, "beta"),
-        (ControllerConfig { k: -1.0, ..d() }, "k"),
-        (ControllerConfig { sample_time: 0.0, ..d() }, "sample_time"),
-        (ControllerConfig { sample_time: f64::NAN, ..d() }, "sample_time"),
-        (ControllerConfig { lambda: f64::NAN, ..d() }, "lambda"),
-        (ControllerConfig { c: [40.0, f64::NAN], ..d() }, "c2"),
-        (ControllerConfig { c: [0.0, 40.0], ..d() }, "c1"),
-        (ControllerConfig { gamma: -0.5, ..d() }, "gamma"),
-        (ControllerConfig { adaptation_gain: f64::INFINITY, ..d() }, "adaptation_gain"),
-        (ControllerConfig { rbf_width: 0.0, ..d() }, "rbf_width"),
-        (ControllerConfig { rbf_centres: vec![], ..d() }, "rbf_centres"),
-        (ControllerConfig { rbf_centres: vec![0.0, f64::NAN], ..d() }, "rbf_centres[1]"),
-        (ControllerConfig { learning_gain: -10.0, ..d() }, "learning_gain"),
-        (ControllerConfig { trial_length: 1e-4, ..d() }, "trial_length"),
-        (ControllerConfig { trial_length: f64::NAN, ..d() }, "trial_length"),
-        (ControllerConfig { model_scale: 0.0, ..d() }, "model_scale"),
+    let d = TwoLinkControllerConfig::default;
+    let cases: Vec<(TwoLinkControllerConfig, &str)> = vec![
+        (TwoLinkControllerConfig { beta: 1.2, ..d() }, "beta"),
+        (TwoLinkControllerConfig { beta: 0.0, ..d() }, "beta"),
+        (TwoLinkControllerConfig { beta: f64::NAN, ..d() }, "beta"),
+        (TwoLinkControllerConfig { k: -1.0, ..d() }, "k"),
+        (TwoLinkControllerConfig { sample_time: 0.0, ..d() }, "sample_time"),
+        (TwoLinkControllerConfig { sample_time: f64::NAN, ..d() }, "sample_time"),
+        (TwoLinkControllerConfig { lambda: f64::NAN, ..d() }, "lambda"),
+        (TwoLinkControllerConfig { c: [40.0, f64::NAN], ..d() }, "c2"),
+        (TwoLinkControllerConfig { c: [0.0, 40.0], ..d() }, "c1"),
+        (TwoLinkControllerConfig { gamma: -0.5, ..d() }, "gamma"),
+        (TwoLinkControllerConfig { adaptation_gain: f64::INFINITY, ..d() }, "adaptation_gain"),
+        (TwoLinkControllerConfig { rbf_width: 0.0, ..d() }, "rbf_width"),
+        (TwoLinkControllerConfig { rbf_centres: vec![], ..d() }, "rbf_centres"),
+        (TwoLinkControllerConfig { rbf_centres: vec![0.0, f64::NAN], ..d() }, "rbf_centres[1]"),
+        (TwoLinkControllerConfig { learning_gain: -10.0, ..d() }, "learning_gain"),
+        (TwoLinkControllerConfig { trial_length: 1e-4, ..d() }, "trial_length"),
+        (TwoLinkControllerConfig { trial_length: f64::NAN, ..d() }, "trial_length"),
+        (TwoLinkControllerConfig { model_scale: 0.0, ..d() }, "model_scale"),
         // Issue 10: the nominal model overflows to infinity.
-        (ControllerConfig { model_scale: 1e308, ..d() }, "model_scale"),
+        (TwoLinkControllerConfig { model_scale: 1e308, ..d() }, "model_scale"),
         // Issue 10: sizes that would abort the host on allocation (5e9 and 1e15 samples per trial).
-        (ControllerConfig { sample_time: 1e-9, ..d() }, "trial_length"),
-        (ControllerConfig { trial_length: 1e12, ..d() }, "trial_length"),
+        (TwoLinkControllerConfig { sample_time: 1e-9, ..d() }, "trial_length"),
+        (TwoLinkControllerConfig { trial_length: 1e12, ..d() }, "trial_length"),
         (
-            ControllerConfig {
+            TwoLinkControllerConfig {
                 fractional: crate::fractional::FractionalConfig {
                     method: crate::fractional::FractionalMethod::ShortMemory,
                     memory_length: usize::MAX / 2,
@@ -406,9 +406,9 @@ fn invalid_configs_are_rejected_naming_the_field() {
             },
             "fractional.memory_length",
         ),
-        (ControllerConfig { boundary_layer: -1.0, ..d() }, "boundary_layer"),
+        (TwoLinkControllerConfig { boundary_layer: -1.0, ..d() }, "boundary_layer"),
         (
-            ControllerConfig {
+            TwoLinkControllerConfig {
                 method: Method::Fism,
                 fractional: crate::fractional::FractionalConfig {
                     method: crate::fractional::FractionalMethod::ShortMemory,
@@ -419,15 +419,15 @@ fn invalid_configs_are_rejected_naming_the_field() {
             },
             "fractional.memory_length",
         ),
-        (ControllerConfig { arm: ArmParameters { b: 20.0, ..ArmParameters::default() }, ..d() }, "b"),
-        (ControllerConfig { disturbance: Disturbance { width: 0.0, ..Disturbance::default() }, ..d() }, "disturbance.width"),
+        (TwoLinkControllerConfig { arm: TwoLinkParameters { b: 20.0, ..TwoLinkParameters::default() }, ..d() }, "b"),
+        (TwoLinkControllerConfig { disturbance: Disturbance { width: 0.0, ..Disturbance::default() }, ..d() }, "disturbance.width"),
     ];
     for (cfg, field) in cases {
         assert!(matches!(cfg.validate(), Err(Error::InvalidParameter { field: f, .. }) if f == field), "{cfg:?}");
-        assert_eq!(invalid_field(Controller::new(cfg.clone())), field, "{cfg:?}");
+        assert_eq!(invalid_field(TwoLinkController::new(cfg.clone())), field, "{cfg:?}");
     }
-    assert!(ControllerConfig::default().validate().is_ok());
-    let msg = Controller::new(ControllerConfig { beta: 1.2, ..d() }).unwrap_err().to_string();
+    assert!(TwoLinkControllerConfig::default().validate().is_ok());
+    let msg = TwoLinkController::new(TwoLinkControllerConfig { beta: 1.2, ..d() }).unwrap_err().to_string();
     assert!(msg.contains("beta") && msg.contains("1.2"), "{msg}");
 }
 
@@ -435,12 +435,12 @@ fn invalid_configs_are_rejected_naming_the_field() {
 /// does not advance the controller. A missing or non-finite external reference is an error too.
 #[test]
 fn non_finite_inputs_are_errors() {
-    let mut ctl = Controller::new(ControllerConfig { trial_length: 0.01, ..ControllerConfig::default() }).unwrap();
+    let mut ctl = TwoLinkController::new(TwoLinkControllerConfig { trial_length: 0.01, ..TwoLinkControllerConfig::default() }).unwrap();
     for n in 0..13 {
         ctl.sample(&measurement(n), None).unwrap();
     }
     let before = ctl.clone();
-    let bad = Measurement { q: [0.0, 1.0], dq: [f64::NAN, 0.0] };
+    let bad = TwoLinkMeasurement { q: [0.0, 1.0], dq: [f64::NAN, 0.0] };
     match ctl.sample(&bad, None) {
         Err(Error::NonFinite { quantity, time, value }) => {
             assert_eq!(quantity, "measured dq1");
@@ -449,12 +449,12 @@ fn non_finite_inputs_are_errors() {
         }
         other => panic!("expected NonFinite, got {other:?}"),
     }
-    let inf = Measurement { q: [0.0, f64::INFINITY], dq: [0.0, 0.0] };
+    let inf = TwoLinkMeasurement { q: [0.0, f64::INFINITY], dq: [0.0, 0.0] };
     assert!(matches!(ctl.sample(&inf, None), Err(Error::NonFinite { quantity, .. }) if quantity == "measured q2"));
     assert_eq!(ctl, before);
 
-    let mut ext = Controller::new(ControllerConfig { reference: Reference::External, ..ControllerConfig::default() }).unwrap();
-    let m = Measurement { q: [0.0, 1.0], dq: [3.0, 0.0] };
+    let mut ext = TwoLinkController::new(TwoLinkControllerConfig { reference: Reference::External, ..TwoLinkControllerConfig::default() }).unwrap();
+    let m = TwoLinkMeasurement { q: [0.0, 1.0], dq: [3.0, 0.0] };
     assert!(matches!(ext.sample(&m, None), Err(Error::InvalidParameter { field, .. }) if field == "reference"));
     let bad_ref = ReferenceSample { ddqd: [f64::NAN, 0.0], ..ReferenceSample::default() };
     assert!(matches!(ext.sample(&m, Some(&bad_ref)), Err(Error::NonFinite { quantity, .. }) if quantity == "reference ddqd1"));
@@ -469,12 +469,12 @@ fn non_finite_inputs_are_errors() {
 /// not state: it is built from the configuration's arm and ρ.)
 #[test]
 fn inconsistent_saved_states_are_refused() {
-    let mut c = Controller::new(ControllerConfig::for_method(Method::Rfismsc)).unwrap();
+    let mut c = TwoLinkController::new(TwoLinkControllerConfig::for_method(Method::Rfismsc)).unwrap();
     for _ in 0..10 {
-        c.sample(&Measurement { q: [0.0, 1.0], dq: [3.0, 0.0] }, None).unwrap();
+        c.sample(&TwoLinkMeasurement { q: [0.0, 1.0], dq: [3.0, 0.0] }, None).unwrap();
     }
     let saved: toml::Table = toml::from_str(&toml::to_string(&c).unwrap()).unwrap();
-    let back: Controller = toml::from_str(&toml::to_string(&saved).unwrap()).unwrap();
+    let back: TwoLinkController = toml::from_str(&toml::to_string(&saved).unwrap()).unwrap();
     assert_eq!(back, c);
 
     type Edit = fn(&mut toml::Table);
@@ -488,13 +488,13 @@ fn inconsistent_saved_states_are_refused() {
     for (what, edit, expected) in edits {
         let mut t = saved.clone();
         edit(&mut t);
-        let err = toml::from_str::<Controller>(&toml::to_string(&t).unwrap()).unwrap_err().to_string();
+        let err = toml::from_str::<TwoLinkController>(&toml::to_string(&t).unwrap()).unwrap_err().to_string();
         assert!(err.contains("inconsistent saved state") && err.contains(expected), "{what}: {err}");
     }
     // An invalid configuration inside a saved state is named like any invalid configuration.
     let mut t = saved.clone();
     t["config"]["beta"] = 1.5.into();
-    let err = toml::from_str::<Controller>(&toml::to_string(&t).unwrap()).unwrap_err().to_string();
+    let err = toml::from_str::<TwoLinkController>(&toml::to_string(&t).unwrap()).unwrap_err().to_string();
     assert!(err.contains("`beta`") && err.contains("1.5"), "{err}");
 }
 
@@ -515,14 +515,14 @@ proptest::proptest! {
         keep_weights in proptest::bool::ANY,
         samples in 1usize..330,
     ) {
-        let config = ControllerConfig {
+        let config = TwoLinkControllerConfig {
             trial_length: trial_samples as f64 * 1e-3,
             boundary_layer: phi,
             keep_weights,
             fractional: crate::fractional::FractionalConfig { method: fractional, memory_length: 37, ..Default::default() },
-            ..ControllerConfig::for_method(method)
+            ..TwoLinkControllerConfig::for_method(method)
         };
-        let mut sampled = Controller::new(config).unwrap();
+        let mut sampled = TwoLinkController::new(config).unwrap();
         let mut committed = sampled.clone();
         for n in 0..samples {
             let m = measurement(n);
@@ -540,7 +540,7 @@ proptest::proptest! {
 }
 
 /// Every number of an output by its bits (so that -0.0 and NaN compare exactly).
-fn bits(o: &ControlOutput) -> Vec<u64> {
+fn bits(o: &TwoLinkOutput) -> Vec<u64> {
     let r = &o.reference;
     [o.tau, r.qd, r.dqd, r.ddqd, o.e, o.de, o.s, o.f_hat, o.a_ff]
         .iter()
@@ -560,7 +560,7 @@ fn commit_refuses_another_samples_output_and_a_failed_peek_changes_nothing() {
     let before = c.clone();
     assert!(matches!(c.commit(&first), Err(Error::InconsistentState(_))));
     assert_eq!(c, before);
-    let absurd = Measurement { q: [0.0, 1.7e308], dq: [1.7e308, -1.7e308] };
+    let absurd = TwoLinkMeasurement { q: [0.0, 1.7e308], dq: [1.7e308, -1.7e308] };
     assert!(c.peek(&absurd, None).is_err());
     assert_eq!(c, before);
 }

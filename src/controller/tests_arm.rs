@@ -116,8 +116,8 @@ fn an_n_joint_controller_is_n_one_joint_controllers() {
 #[test]
 fn the_two_link_controller_is_the_core_over_the_analytic_arm() {
     for method in Method::ALL {
-        let two = ControllerConfig { trial_length: 0.3, ..ControllerConfig::for_method(method) };
-        let mut paper = Controller::new(two.clone()).unwrap();
+        let two = TwoLinkControllerConfig { trial_length: 0.3, ..TwoLinkControllerConfig::for_method(method) };
+        let mut paper = TwoLinkController::new(two.clone()).unwrap();
         let nominal = two.arm.scaled(two.model_scale).unwrap();
         let mut core = ArmController::new(two.arm_config(), nominal).unwrap();
         let mut plant = TwoLinkArm::paper_default();
@@ -125,7 +125,7 @@ fn the_two_link_controller_is_the_core_over_the_analytic_arm() {
             let x = plant.state();
             let r = Reference::Sine.at((n % 300) as f64 * 1e-3).unwrap();
             let sp = [0, 1].map(|i| JointSetpoint { qd: r.qd[i], dqd: r.dqd[i], ddqd: r.ddqd[i] });
-            let a = paper.sample(&Measurement { q: x.q, dq: x.dq }, None).unwrap();
+            let a = paper.sample(&TwoLinkMeasurement { q: x.q, dq: x.dq }, None).unwrap();
             let b = core.sample(&x.q, &x.dq, Some(&sp)).unwrap();
             assert_eq!(a.tau.map(f64::to_bits), [b.tau[0].to_bits(), b.tau[1].to_bits()], "{method} n = {n}");
             assert_eq!(a.s, [b.joints[0].s, b.joints[1].s]);

@@ -5,9 +5,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{Controller, ControllerConfig, Method};
+use crate::controller::{TwoLinkController, TwoLinkControllerConfig, Method};
 use crate::error::{Error, Result};
-use crate::plant::{ArmParameters, ArmState, Disturbance, TwoLinkArm};
+use crate::plant::{TwoLinkParameters, TwoLinkState, Disturbance, TwoLinkArm};
 use crate::reference::Reference;
 
 /// The plant side of an experiment.
@@ -15,11 +15,11 @@ use crate::reference::Reference;
 #[serde(deny_unknown_fields, default)]
 pub struct PlantConfig {
     /// True coefficients of the arm.
-    pub arm: ArmParameters,
+    pub arm: TwoLinkParameters,
     /// The disturbance pulse (unknown to the controller).
     pub disturbance: Disturbance,
     /// State at the start of every trial.
-    pub initial_state: ArmState,
+    pub initial_state: TwoLinkState,
     /// RK4 steps per controller sample (1): `m` steps of `sample_time / m` with the torque held over
     /// the sample, what a co-simulation master stepping at `sample_time / m` gives the plant FMU.
     pub substeps: usize,
@@ -28,9 +28,9 @@ pub struct PlantConfig {
 impl Default for PlantConfig {
     fn default() -> Self {
         PlantConfig {
-            arm: ArmParameters::default(),
+            arm: TwoLinkParameters::default(),
             disturbance: Disturbance::default(),
-            initial_state: ArmState::tracking_start(),
+            initial_state: TwoLinkState::tracking_start(),
             substeps: 1,
         }
     }
@@ -42,7 +42,7 @@ impl Default for PlantConfig {
 #[serde(deny_unknown_fields, default)]
 pub struct ExperimentConfig {
     /// The controller (its `trial_length` is the trial length, its `sample_time` the plant's step).
-    pub controller: ControllerConfig,
+    pub controller: TwoLinkControllerConfig,
     /// The plant.
     pub plant: PlantConfig,
     /// Number of trials (10).
@@ -51,25 +51,25 @@ pub struct ExperimentConfig {
 
 impl Default for ExperimentConfig {
     fn default() -> Self {
-        ExperimentConfig { controller: ControllerConfig::default(), plant: PlantConfig::default(), trials: 10 }
+        ExperimentConfig { controller: TwoLinkControllerConfig::default(), plant: PlantConfig::default(), trials: 10 }
     }
 }
 
 impl ExperimentConfig {
     /// The paper's tracking experiment for `method` (SPEC §2 defaults: sine reference, 10 trials of 5 s).
     pub fn paper_tracking(method: Method) -> Self {
-        ExperimentConfig { controller: ControllerConfig::for_method(method), ..Self::default() }
+        ExperimentConfig { controller: TwoLinkControllerConfig::for_method(method), ..Self::default() }
     }
 
     /// The paper's unit-step test (Table 3): qd = [1, 1] from rest at q = 0, one trial of 2 s.
     pub fn paper_step(method: Method) -> Self {
         ExperimentConfig {
-            controller: ControllerConfig {
+            controller: TwoLinkControllerConfig {
                 reference: Reference::Step,
                 trial_length: 2.0,
-                ..ControllerConfig::for_method(method)
+                ..TwoLinkControllerConfig::for_method(method)
             },
-            plant: PlantConfig { initial_state: ArmState::rest(), ..PlantConfig::default() },
+            plant: PlantConfig { initial_state: TwoLinkState::rest(), ..PlantConfig::default() },
             trials: 1,
         }
     }
@@ -118,7 +118,7 @@ impl Experiment {
     /// trials handed over so far are the ones that finished; the failing one is the next.
     pub fn for_each_trial(config: &ExperimentConfig, on_trial: impl FnMut(Trial)) -> Result<()> {
         config.validate()?;
-        let mut controller = Controller::new(config.controller.clone())?;
+        let mut controller = TwoLinkController::new(config.controller.clone())?;
         let dt = config.controller.sample_time;
         let arm = TwoLinkArm::new(config.plant.arm, config.plant.disturbance, config.plant.initial_state, dt)?;
         let mut plant = SubSteppedArm { arm, substeps: config.plant.substeps };

@@ -2,7 +2,7 @@
 //! against any plant advanced one sample at a time ([`ArmPlant`]). Per sample: measure → controller →
 //! record → advance the plant by one sample with the torque held.
 
-use crate::controller::{ArmController, ArmOutput, Controller};
+use crate::controller::{ArmController, ArmOutput, TwoLinkController};
 use crate::error::{Error, Result};
 use crate::metrics::{StepMetrics, TrialMetrics};
 use crate::nominal::NominalModel;
@@ -38,7 +38,7 @@ impl<M: NominalModel> SampledController for ArmController<M> {
 }
 
 /// The paper's two-link controller, on its internal reference.
-impl SampledController for Controller {
+impl SampledController for TwoLinkController {
     fn dof(&self) -> usize {
         2
     }
@@ -46,7 +46,7 @@ impl SampledController for Controller {
         self.config().sample_time
     }
     fn samples_per_trial(&self) -> Option<usize> {
-        Controller::samples_per_trial(self)
+        TwoLinkController::samples_per_trial(self)
     }
     fn sample(&mut self, q: &[f64], dq: &[f64]) -> Result<&ArmOutput> {
         self.sample_joints(q, dq)
@@ -77,7 +77,7 @@ impl ArmPlant for TwoLinkArm {
         crate::nominal::check_len("q", q, 2)?;
         crate::nominal::check_len("dq", dq, 2)?;
         TwoLinkArm::reset(self);
-        self.set_state(crate::plant::ArmState { q: [q[0], q[1]], dq: [dq[0], dq[1]] })
+        self.set_state(crate::plant::TwoLinkState { q: [q[0], q[1]], dq: [dq[0], dq[1]] })
     }
 
     fn state(&self) -> (&[f64], &[f64]) {

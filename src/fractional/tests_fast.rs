@@ -228,19 +228,19 @@ fn fast_rejects_orders_outside_minus_one_one() {
 /// saved state whose fast coefficients were edited is refused as inconsistent.
 #[test]
 fn controller_state_with_the_fast_operator() {
-    use crate::controller::{Controller, ControllerConfig, Measurement, Method};
+    use crate::controller::{TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Method};
     let fractional = FractionalConfig { method: FractionalMethod::FastGrunwaldLetnikov, ..FractionalConfig::default() };
-    let cfg = ControllerConfig { trial_length: 4.0, fractional, ..ControllerConfig::for_method(Method::Rfismsc) };
+    let cfg = TwoLinkControllerConfig { trial_length: 4.0, fractional, ..TwoLinkControllerConfig::for_method(Method::Rfismsc) };
     let measure = |n: usize| {
         let t = n as f64 * 1e-3;
-        Measurement { q: [0.9 * (3.0 * t).sin(), 1.1 * (3.0 * t).cos()], dq: [2.8 * (3.0 * t).cos(), -3.1 * (3.0 * t).sin()] }
+        TwoLinkMeasurement { q: [0.9 * (3.0 * t).sin(), 1.1 * (3.0 * t).cos()], dq: [2.8 * (3.0 * t).cos(), -3.1 * (3.0 * t).sin()] }
     };
-    let mut ctl = Controller::new(cfg).unwrap();
+    let mut ctl = TwoLinkController::new(cfg).unwrap();
     for n in 0..3000 {
         ctl.sample(&measure(n), None).unwrap();
     }
     let saved: toml::Table = toml::from_str(&toml::to_string(&ctl).unwrap()).unwrap();
-    let mut back: Controller = toml::from_str(&toml::to_string(&saved).unwrap()).unwrap();
+    let mut back: TwoLinkController = toml::from_str(&toml::to_string(&saved).unwrap()).unwrap();
     for n in 3000..5500 {
         let (a, b) = (ctl.sample(&measure(n), None).unwrap(), back.sample(&measure(n), None).unwrap());
         assert_eq!(a.tau.map(f64::to_bits), b.tau.map(f64::to_bits), "n = {n}");
@@ -249,6 +249,6 @@ fn controller_state_with_the_fast_operator() {
     let mut t = saved.clone();
     let c = t["state"]["joints"][1]["reaching_derivative"]["kernel"]["Fast"]["coefficients"].as_array_mut().unwrap();
     c[42] = toml::Value::Float(c[42].as_float().unwrap() * 1.000_001);
-    let err = toml::from_str::<Controller>(&toml::to_string(&t).unwrap()).unwrap_err().to_string();
+    let err = toml::from_str::<TwoLinkController>(&toml::to_string(&t).unwrap()).unwrap_err().to_string();
     assert!(err.contains("inconsistent saved state") && err.contains("joint 2"), "{err}");
 }

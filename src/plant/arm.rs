@@ -1,29 +1,29 @@
 use serde::{Deserialize, Serialize};
 
-use super::{rk4_step, ArmParameters, ContinuousSystem, Disturbance};
+use super::{rk4_step, TwoLinkParameters, ContinuousSystem, Disturbance};
 use crate::error::{check, ensure_finite, Result};
 use crate::linalg::Vec2;
 
 /// State of the arm: joint angles \[rad\] and joint rates [rad/s].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ArmState {
+pub struct TwoLinkState {
     /// Joint angles q = [q1, q2] (q2 relative to link 1).
     pub q: Vec2,
     /// Joint rates q̇.
     pub dq: Vec2,
 }
 
-impl ArmState {
+impl TwoLinkState {
     /// The initial state of every tracking trial (SPEC §2): q = [0, 1], q̇ = [3, 0], equal to the sine
     /// reference at t = 0.
     pub fn tracking_start() -> Self {
-        ArmState { q: [0.0, 1.0], dq: [3.0, 0.0] }
+        TwoLinkState { q: [0.0, 1.0], dq: [3.0, 0.0] }
     }
 
     /// At rest at q = [0, 0] (the unit-step test).
     pub fn rest() -> Self {
-        ArmState { q: [0.0, 0.0], dq: [0.0, 0.0] }
+        TwoLinkState { q: [0.0, 0.0], dq: [0.0, 0.0] }
     }
 
     /// As `[q1, q2, q̇1, q̇2]`.
@@ -33,7 +33,7 @@ impl ArmState {
 
     /// From `[q1, q2, q̇1, q̇2]`.
     pub fn from_array(x: [f64; 4]) -> Self {
-        ArmState { q: [x[0], x[1]], dq: [x[2], x[3]] }
+        TwoLinkState { q: [x[0], x[1]], dq: [x[2], x[3]] }
     }
 
     /// Every entry must be finite; the error names the field.
@@ -49,18 +49,18 @@ impl ArmState {
 /// integrated by RK4 at a fixed step with `u` and `F` held over the step (SPEC §1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TwoLinkArm {
-    params: ArmParameters,
+    params: TwoLinkParameters,
     disturbance: Disturbance,
     dt: f64,
-    initial: ArmState,
-    state: ArmState,
+    initial: TwoLinkState,
+    state: TwoLinkState,
     /// Time since the last reset \[s\], kept as a sample count so it does not drift.
     samples: u64,
 }
 
 /// The ODE in the form every system of the crate shares: the input is the net generalised force
 /// `u - F·[1, 1]` already held for the step.
-impl ContinuousSystem<4, 2> for ArmParameters {
+impl ContinuousSystem<4, 2> for TwoLinkParameters {
     fn derivative(&self, _t: f64, x: &[f64; 4], tau: &[f64; 2]) -> [f64; 4] {
         let q = [x[0], x[1]];
         let dq = [x[2], x[3]];
@@ -74,7 +74,7 @@ impl ContinuousSystem<4, 2> for ArmParameters {
 
 impl TwoLinkArm {
     /// A validated arm starting (and restarting) from `initial`, stepped at `dt`.
-    pub fn new(params: ArmParameters, disturbance: Disturbance, initial: ArmState, dt: f64) -> Result<Self> {
+    pub fn new(params: TwoLinkParameters, disturbance: Disturbance, initial: TwoLinkState, dt: f64) -> Result<Self> {
         params.validate()?;
         disturbance.validate()?;
         initial.validate("initial_state")?;
@@ -84,12 +84,12 @@ impl TwoLinkArm {
 
     /// The paper's plant with the SPEC defaults: 1 ms step, the disturbance on, the tracking start state.
     pub fn paper_default() -> Self {
-        Self::new(ArmParameters::default(), Disturbance::default(), ArmState::tracking_start(), 1e-3)
+        Self::new(TwoLinkParameters::default(), Disturbance::default(), TwoLinkState::tracking_start(), 1e-3)
             .expect("defaults are valid")
     }
 
     /// Coefficients.
-    pub fn parameters(&self) -> &ArmParameters {
+    pub fn parameters(&self) -> &TwoLinkParameters {
         &self.params
     }
 
@@ -99,12 +99,12 @@ impl TwoLinkArm {
     }
 
     /// Current state.
-    pub fn state(&self) -> ArmState {
+    pub fn state(&self) -> TwoLinkState {
         self.state
     }
 
     /// Current state, borrowed.
-    pub fn state_ref(&self) -> &ArmState {
+    pub fn state_ref(&self) -> &TwoLinkState {
         &self.state
     }
 
@@ -125,7 +125,7 @@ impl TwoLinkArm {
     }
 
     /// Overwrite the state (e.g. from a master algorithm); it must be finite.
-    pub fn set_state(&mut self, state: ArmState) -> Result<()> {
+    pub fn set_state(&mut self, state: TwoLinkState) -> Result<()> {
         state.validate("state")?;
         self.state = state;
         Ok(())
@@ -133,7 +133,7 @@ impl TwoLinkArm {
 
     /// Advance one step `dt` with the torque `u` held over it. `F(t_n)` is evaluated at the step's start
     /// and held too. A non-finite torque or resulting state is an error naming the quantity and time.
-    pub fn step(&mut self, u: [f64; 2]) -> Result<ArmState> {
+    pub fn step(&mut self, u: [f64; 2]) -> Result<TwoLinkState> {
         self.step_part(u, 0.0, self.dt, true)
     }
 
@@ -142,7 +142,7 @@ impl TwoLinkArm {
     /// the step `completes` the sample interval, the time moves on to `t_(n+1)`; otherwise it stays at
     /// `t_n` and the next part continues from `from + h`. A whole step (`from = 0`, `h = dt`) is
     /// [`TwoLinkArm::step`] bit for bit.
-    pub fn step_part(&mut self, u: [f64; 2], from: f64, h: f64, completes: bool) -> Result<ArmState> {
+    pub fn step_part(&mut self, u: [f64; 2], from: f64, h: f64, completes: bool) -> Result<TwoLinkState> {
         let t = self.time() + from;
         ensure_finite("tau1", t, u[0])?;
         ensure_finite("tau2", t, u[1])?;
@@ -151,7 +151,7 @@ impl TwoLinkArm {
         for (name, v) in ["q1", "q2", "dq1", "dq2"].iter().zip(x) {
             ensure_finite(name, t + h, v)?;
         }
-        self.state = ArmState::from_array(x);
+        self.state = TwoLinkState::from_array(x);
         if completes {
             self.samples += 1;
         }

@@ -6,7 +6,7 @@ mod disturbance;
 mod integrator;
 mod parameters;
 
-pub use arm::{ArmState, TwoLinkArm};
+pub use arm::{TwoLinkState, TwoLinkArm};
 pub use disturbance::Disturbance;
 pub use integrator::{rk4_step, ContinuousSystem};
-pub use parameters::ArmParameters;
+pub use parameters::TwoLinkParameters;

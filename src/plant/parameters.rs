@@ -13,10 +13,10 @@ use crate::linalg::{Mat2, Vec2};
 ///
 /// with ν = 13.33, a = 8.98 (the paper's q01), b = 8.75 (q02), g1 = 15, g2 = 8.75 and g = 9.8.
 /// The controller's nominal model is the same structure with every coefficient but `g` scaled by ρ
-/// ([`ArmParameters::scaled`]).
+/// ([`TwoLinkParameters::scaled`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
-pub struct ArmParameters {
+pub struct TwoLinkParameters {
     /// ν [kg·m²].
     pub nu: f64,
     /// a = q01 [kg·m²].
@@ -31,17 +31,17 @@ pub struct ArmParameters {
     pub g: f64,
 }
 
-impl Default for ArmParameters {
+impl Default for TwoLinkParameters {
     fn default() -> Self {
-        ArmParameters { nu: 13.33, a: 8.98, b: 8.75, g1: 15.0, g2: 8.75, g: 9.8 }
+        TwoLinkParameters { nu: 13.33, a: 8.98, b: 8.75, g1: 15.0, g2: 8.75, g: 9.8 }
     }
 }
 
-impl ArmParameters {
+impl TwoLinkParameters {
     /// Checked constructor: every coefficient finite, ν, a, b > 0, `a·ν > b²`-style positivity is
-    /// checked through [`ArmParameters::validate`].
+    /// checked through [`TwoLinkParameters::validate`].
     pub fn new(nu: f64, a: f64, b: f64, g1: f64, g2: f64, g: f64) -> Result<Self> {
-        let p = ArmParameters { nu, a, b, g1, g2, g };
+        let p = TwoLinkParameters { nu, a, b, g1, g2, g };
         p.validate()?;
         Ok(p)
     }
@@ -65,7 +65,7 @@ impl ArmParameters {
     /// The nominal model the controller knows: every coefficient but g multiplied by ρ (SPEC §3).
     pub fn scaled(&self, rho: f64) -> Result<Self> {
         check::positive("model_scale", rho)?;
-        Ok(ArmParameters {
+        Ok(TwoLinkParameters {
             nu: rho * self.nu,
             a: rho * self.a,
             b: rho * self.b,

@@ -1,5 +1,5 @@
 //! One controller sample through the FMI 2.0 interface — `fmi2SetReal` (q, q̇), `fmi2DoStep`,
-//! `fmi2GetReal` (τ, e, s) driven by the `fmi` crate importer — against the native `Controller::sample` on
+//! `fmi2GetReal` (τ, e, s) driven by the `fmi` crate importer — against the native `TwoLinkController::sample` on
 //! the same configuration and inputs. Both run one endless trial (`trial_length = 0`), so that a sample
 //! costs the same however many the benchmark takes; ismc and rism have no memory, and fismsc/rfismsc use
 //! `fast_grunwald_letnikov`, whose cost does not grow with the history.
@@ -26,7 +26,7 @@ use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::{FmiImport, FmiInstance};
 use fmu_glue::ffi::types::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_CO_SIMULATION, FMI2_TRUE};
 use fosmc::controller::Surface;
-use fosmc::{Controller, ControllerConfig, FractionalConfig, FractionalMethod, Measurement, Method, TwoLinkArm};
+use fosmc::{TwoLinkController, TwoLinkControllerConfig, FractionalConfig, FractionalMethod, TwoLinkMeasurement, Method, TwoLinkArm};
 
 /// 1-based item of `value` in an FMU enumeration that lists `all` in order.
 fn item<T: PartialEq>(all: &[T], value: &T) -> i32 {
@@ -64,12 +64,12 @@ fn controller_step(c: &mut Criterion) {
     let fast = FractionalConfig { method: FractionalMethod::FastGrunwaldLetnikov, ..FractionalConfig::default() };
     for method in [Method::Ismc, Method::Rism, Method::Fismsc, Method::Rfismsc] {
         let fractional = if method.surface() == Surface::Fractional { fast } else { FractionalConfig::default() };
-        let config = ControllerConfig { trial_length: 0.0, fractional, ..ControllerConfig::for_method(method) };
+        let config = TwoLinkControllerConfig { trial_length: 0.0, fractional, ..TwoLinkControllerConfig::for_method(method) };
         let feed = measurements(&config);
         let dt = config.sample_time;
         let name = if method.surface() == Surface::Fractional { format!("{method}_fast") } else { method.to_string() };
 
-        let mut native = Controller::new(config.clone()).unwrap();
+        let mut native = TwoLinkController::new(config.clone()).unwrap();
         let mut n = 0usize;
         group.bench_function(BenchmarkId::new("native", &name), |b| {
             b.iter(|| {
@@ -142,10 +142,10 @@ fn controller_step(c: &mut Criterion) {
 /// twice, the operators called twice).
 fn read_ahead(c: &mut Criterion) {
     let import = controller_import();
-    let config = ControllerConfig::for_method(Method::Rfismsc);
+    let config = TwoLinkControllerConfig::for_method(Method::Rfismsc);
     let samples = 2 * config.samples_per_trial().expect("trials");
-    let feed: Vec<Measurement> = {
-        let mut ctl = Controller::new(config.clone()).unwrap();
+    let feed: Vec<TwoLinkMeasurement> = {
+        let mut ctl = TwoLinkController::new(config.clone()).unwrap();
         let mut plant = TwoLinkArm::paper_default();
         (0..samples)
             .map(|n| {
@@ -153,7 +153,7 @@ fn read_ahead(c: &mut Criterion) {
                     plant = TwoLinkArm::paper_default();
                 }
                 let x = plant.state();
-                let m = Measurement { q: x.q, dq: x.dq };
+                let m = TwoLinkMeasurement { q: x.q, dq: x.dq };
                 plant.step(ctl.sample(&m, None).unwrap().tau).unwrap();
                 m
             })

@@ -22,7 +22,7 @@ use fmu_glue::description::guid;
 use fmu_glue::ffi::types::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_CO_SIMULATION, FMI2_TRUE};
 use fmu_glue::fmi3::types::{Fmi3Instance, Fmi3Status};
 use fmu_glue::Model;
-use fosmc::{Controller, ControllerConfig, Measurement, Method};
+use fosmc::{TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Method};
 use fosmc_fmu::ControllerModel;
 
 fn vr(name: &str) -> u32 {
@@ -82,13 +82,13 @@ fn fmi3_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("fmi3_vs_fmi2");
     group.warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(3)).sample_size(40);
     let method = Method::Ismc;
-    let config = ControllerConfig { trial_length: 0.0, ..ControllerConfig::for_method(method) };
+    let config = TwoLinkControllerConfig { trial_length: 0.0, ..TwoLinkControllerConfig::for_method(method) };
     let feed = measurements(&config);
     let dt = config.sample_time;
     let inputs = [vr("q1"), vr("q2"), vr("dq1"), vr("dq2")];
     let outputs = [vr("tau1"), vr("tau2"), vr("e1"), vr("e2"), vr("s1"), vr("s2")];
 
-    let mut native = Controller::new(config.clone()).unwrap();
+    let mut native = TwoLinkController::new(config.clone()).unwrap();
     let held = feed[0];
     group.bench_function(BenchmarkId::new("native", "ismc"), |b| b.iter(|| black_box(native.sample(black_box(&held), None).unwrap().tau)));
 
@@ -113,8 +113,8 @@ fn fmi3_step(c: &mut Criterion) {
     // turns first), each block timed on its own, so that the three see the same load; the overhead of a
     // standard is its time minus native's.
     const BLOCK: usize = 64;
-    let zeros = Measurement::default();
-    let mut alone = Controller::new(config.clone()).unwrap();
+    let zeros = TwoLinkMeasurement::default();
+    let mut alone = TwoLinkController::new(config.clone()).unwrap();
     let mut rounds: Vec<[Duration; 3]> = Vec::new();
     group.bench_function(BenchmarkId::new("interleaved/native+fmi2DoStep+fmi3DoStep", "ismc"), |b| {
         b.iter_custom(|iters| {

@@ -1,7 +1,7 @@
-//! The controller FMU (`fosmc_controller`): [`fosmc::Controller`] behind the variable table of SPEC §5.
+//! The controller FMU (`fosmc_controller`): [`fosmc::TwoLinkController`] behind the variable table of SPEC §5.
 //!
 //! A sampled, zero-order-hold element on the grid `t_k = t_start + k·sample_time`: sample k is one
-//! [`fosmc::Controller::sample`] of the inputs at the first communication point at or after `t_k`, and
+//! [`fosmc::TwoLinkController::sample`] of the inputs at the first communication point at or after `t_k`, and
 //! its outputs hold until the next sample. A master on the grid (`h = sample_time`) takes one sample per
 //! `fmi2DoStep`; a finer one samples at the grid points it reaches and holds in between; a coarser one
 //! runs the samples its step spans on the inputs held from its start (the glue's clock decides,
@@ -12,9 +12,9 @@
 //! **Direct feedthrough.** The torque of the sample at `t` is a function of the measurement at `t`, so
 //! the outputs follow the inputs within a communication point: once inputs were set after a step (or in
 //! initialization mode) at a communication point where a sample is due, reading an output computes that
-//! sample's outputs without changing the controller ([`fosmc::Controller::peek`]; once: reading again,
+//! sample's outputs without changing the controller ([`fosmc::TwoLinkController::peek`]; once: reading again,
 //! or setting the same values again, changes nothing; setting other values computes them again from the
-//! same state). `fmi2DoStep(t, h)` then commits that sample ([`fosmc::Controller::commit`], without
+//! same state). `fmi2DoStep(t, h)` then commits that sample ([`fosmc::TwoLinkController::commit`], without
 //! computing it again), or takes the sample if no output was read.
 //! Until inputs are set again, the outputs keep the values of the last sample. A master that sets the
 //! inputs, steps, then reads (Gauss–Seidel) and one that reads before it steps (fmpy's container) run
@@ -26,7 +26,7 @@ use std::sync::{Arc, OnceLock};
 
 use serde::{Deserialize, Serialize};
 
-use fosmc::{ControlOutput, Controller, ControllerConfig, Measurement, Reference, ReferenceSample};
+use fosmc::{TwoLinkOutput, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Reference, ReferenceSample};
 
 use fmu_glue::{Access, EnumType, Feedthrough, Initial, Model, ModelError, ModelInfo, SameBits, Sampler, Tick, Timing, Variability, Variable};
 
@@ -50,7 +50,7 @@ pub static REFERENCE: EnumType = EnumType {
 /// The inputs a sample is computed from (the ten of [`ALL_INPUTS`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 struct Inputs {
-    measurement: Measurement,
+    measurement: TwoLinkMeasurement,
     external: ReferenceSample,
 }
 
@@ -80,7 +80,7 @@ fn with_inputs(e: ModelError, inputs: &Inputs) -> ModelError {
 
 /// The configuration the parameters give (`config` with the Integer parameters decoded), or the first
 /// invalid one named.
-fn config_from(config: &ControllerConfig, ints: &IntegerParameters) -> Result<ControllerConfig, ModelError> {
+fn config_from(config: &TwoLinkControllerConfig, ints: &IntegerParameters) -> Result<TwoLinkControllerConfig, ModelError> {
     let mut config = config.clone();
     (config.method, config.reference) = ints.decode(&REFERENCE, &mut config.fractional)?;
     Ok(config)
@@ -89,27 +89,27 @@ fn config_from(config: &ControllerConfig, ints: &IntegerParameters) -> Result<Co
 /// The running controller as the feedthrough machinery drives it: the model's controller, and the
 /// parameters that build one in initialization mode.
 struct Running<'a> {
-    controller: &'a mut Option<Controller>,
-    config: &'a ControllerConfig,
+    controller: &'a mut Option<TwoLinkController>,
+    config: &'a TwoLinkControllerConfig,
     ints: &'a IntegerParameters,
 }
 
 impl Running<'_> {
     /// The running controller (its own reference decides whether the external inputs are read: in
     /// initialization mode the parameters' may not be decoded yet).
-    fn controller(&mut self) -> Result<&mut Controller, ModelError> {
+    fn controller(&mut self) -> Result<&mut TwoLinkController, ModelError> {
         self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))
     }
 }
 
 /// The external reference a controller samples with, if its reference is external.
-fn external<'a>(controller: &Controller, inputs: &'a Inputs) -> Option<&'a ReferenceSample> {
+fn external<'a>(controller: &TwoLinkController, inputs: &'a Inputs) -> Option<&'a ReferenceSample> {
     (controller.config().reference == Reference::External).then_some(&inputs.external)
 }
 
 /// A sample's outputs into the outputs buffer, copied once from where they lie (see [`copy_output`]).
 #[inline]
-fn write_output(result: fosmc::Result<ControlOutput>, out: &mut Option<ControlOutput>) -> Result<(), ModelError> {
+fn write_output(result: fosmc::Result<TwoLinkOutput>, out: &mut Option<TwoLinkOutput>) -> Result<(), ModelError> {
     // Copied once, from the result where it lies into the output: moving it out of the result
     // (`*out = Some(..?)`) took three 160-byte memcpy calls, a fifth of the glue's time per step.
     let sample = match &result {
@@ -123,11 +123,11 @@ fn write_output(result: fosmc::Result<ControlOutput>, out: &mut Option<ControlOu
     Ok(())
 }
 
-impl Sampler<Inputs, Option<ControlOutput>> for Running<'_> {
-    fn peek(&mut self, inputs: &Inputs, out: &mut Option<ControlOutput>) -> Result<bool, ModelError> {
+impl Sampler<Inputs, Option<TwoLinkOutput>> for Running<'_> {
+    fn peek(&mut self, inputs: &Inputs, out: &mut Option<TwoLinkOutput>) -> Result<bool, ModelError> {
         if self.controller.is_none() {
             // Initialization mode: a controller from the parameters as they are now.
-            match config_from(self.config, self.ints).and_then(|c| Controller::new(c).map_err(|e| rename_fields(e, fmu_name))) {
+            match config_from(self.config, self.ints).and_then(|c| TwoLinkController::new(c).map_err(|e| rename_fields(e, fmu_name))) {
                 Ok(c) => *self.controller = Some(c),
                 // Invalid parameters: the outputs keep their start values; fmi2ExitInitializationMode names the problem.
                 Err(_) => return Ok(false),
@@ -138,13 +138,13 @@ impl Sampler<Inputs, Option<ControlOutput>> for Running<'_> {
         Ok(true)
     }
 
-    fn commit(&mut self, _inputs: &Inputs, out: &Option<ControlOutput>) -> Result<(), ModelError> {
+    fn commit(&mut self, _inputs: &Inputs, out: &Option<TwoLinkOutput>) -> Result<(), ModelError> {
         let out = out.as_ref().ok_or_else(|| ModelError("internal error: a pending sample without outputs".into()))?;
         self.controller()?.commit(out).map_err(|e| ModelError(e.to_string()))
     }
 
     /// In place: this is `fmi2DoStep`'s path when nothing was read ahead.
-    fn sample(&mut self, inputs: &Inputs, out: &mut Option<ControlOutput>) -> Result<(), ModelError> {
+    fn sample(&mut self, inputs: &Inputs, out: &mut Option<TwoLinkOutput>) -> Result<(), ModelError> {
         let controller = self.controller()?;
         let external = external(controller, inputs);
         write_output(controller.sample(&inputs.measurement, external), out)
@@ -152,8 +152,8 @@ impl Sampler<Inputs, Option<ControlOutput>> for Running<'_> {
 }
 
 /// Equal outputs, every number by its bits.
-fn same_output_bits(a: &ControlOutput, b: &ControlOutput) -> bool {
-    let numbers = |o: &ControlOutput| {
+fn same_output_bits(a: &TwoLinkOutput, b: &TwoLinkOutput) -> bool {
+    let numbers = |o: &TwoLinkOutput| {
         let r = &o.reference;
         [o.tau, r.qd, r.dqd, r.ddqd, o.e, o.de, o.s, o.f_hat, o.a_ff]
     };
@@ -167,15 +167,15 @@ fn same_output_bits(a: &ControlOutput, b: &ControlOutput) -> bool {
 /// in two parts below the size LLVM copies inline, the first out of line so that the two are not
 /// merged again. The patterns name every field, so a new one cannot be forgotten.
 #[inline]
-fn copy_output(to: &mut ControlOutput, from: &ControlOutput) {
+fn copy_output(to: &mut TwoLinkOutput, from: &TwoLinkOutput) {
     #[inline(never)]
-    fn head(to: &mut ControlOutput, from: &ControlOutput) {
+    fn head(to: &mut TwoLinkOutput, from: &TwoLinkOutput) {
         (to.tau, to.reference, to.e, to.de) = (from.tau, from.reference, from.e, from.de);
     }
     head(to, from);
     // After the call: `from` was just stored by the controller, and read at once its fields did not come
     // from the store buffer (a 16-byte load of two 8-byte stores stalls until they land).
-    let ControlOutput { tau: _, reference: _, e: _, de: _, s, f_hat, a_ff, trial, sample } = *from;
+    let TwoLinkOutput { tau: _, reference: _, e: _, de: _, s, f_hat, a_ff, trial, sample } = *from;
     (to.s, to.f_hat, to.a_ff, to.trial, to.sample) = (s, f_hat, a_ff, trial, sample);
 }
 
@@ -183,36 +183,36 @@ fn copy_output(to: &mut ControlOutput, from: &ControlOutput) {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ControllerModel {
     /// Real and Boolean parameters, in the library's own struct (defaults: SPEC).
-    config: ControllerConfig,
+    config: TwoLinkControllerConfig,
     ints: IntegerParameters,
-    measurement: Measurement,
+    measurement: TwoLinkMeasurement,
     external: ReferenceSample,
     /// What the last `fmi2DoStep` computed (None before the first).
-    output: Option<ControlOutput>,
+    output: Option<TwoLinkOutput>,
     /// Built at `fmi2ExitInitializationMode` (or when an output is read in initialization mode). A
     /// pending sample was peeked at it: it has not taken that sample yet.
-    controller: Option<Controller>,
+    controller: Option<TwoLinkController>,
     /// Samples committed since initialization.
     steps: u64,
     /// `fmi2ExitInitializationMode` succeeded.
     initialized: bool,
     /// Inputs set since the last step, and the sample at the current communication point computed
     /// ahead of `fmi2DoStep` (direct feedthrough).
-    feedthrough: Feedthrough<Inputs, Option<ControlOutput>>,
+    feedthrough: Feedthrough<Inputs, Option<TwoLinkOutput>>,
 }
 
 impl ControllerModel {
     /// The running controller, if initialized (for tests and tools).
-    pub fn controller(&self) -> Option<&Controller> {
+    pub fn controller(&self) -> Option<&TwoLinkController> {
         self.controller.as_ref()
     }
 
     /// What the outputs show: the sample the current inputs give (if computed), else the last one.
     /// (A reference: each output variable reads one field, and copying the whole output for each cost
     /// more than the rest of an `fmi2GetReal`.)
-    fn out(&self) -> &ControlOutput {
+    fn out(&self) -> &TwoLinkOutput {
         /// The outputs before the first sample: zeros, in trial 1.
-        static BEFORE_THE_FIRST_SAMPLE: ControlOutput = ControlOutput {
+        static BEFORE_THE_FIRST_SAMPLE: TwoLinkOutput = TwoLinkOutput {
             tau: [0.0; 2],
             reference: ReferenceSample { qd: [0.0; 2], dqd: [0.0; 2], ddqd: [0.0; 2] },
             e: [0.0; 2],
@@ -237,7 +237,7 @@ impl ControllerModel {
     }
 
     /// The library configuration the parameters give, or the first invalid one named.
-    fn config_from_parameters(&self) -> Result<ControllerConfig, ModelError> {
+    fn config_from_parameters(&self) -> Result<TwoLinkControllerConfig, ModelError> {
         config_from(&self.config, &self.ints)
     }
 
@@ -355,7 +355,7 @@ impl Model for ControllerModel {
     const NEEDS_RESOURCES: bool = false;
 
     fn info(&self) -> ModelInfo {
-        let d = ControllerConfig::default();
+        let d = TwoLinkControllerConfig::default();
         ModelInfo {
             identifier: "fosmc_controller".into(),
             description: "Fractional-order iterative sliding-mode controller with an RBF network for a two-link arm \
@@ -394,8 +394,8 @@ impl Model for ControllerModel {
 
     fn initialize(&mut self) -> Result<(), ModelError> {
         let config = self.config_from_parameters()?;
-        // Controller::new validates the whole configuration; rename_fields gives its errors the FMU's names.
-        let fresh = Controller::new(config.clone()).map_err(|e| rename_fields(e, fmu_name))?;
+        // TwoLinkController::new validates the whole configuration; rename_fields gives its errors the FMU's names.
+        let fresh = TwoLinkController::new(config.clone()).map_err(|e| rename_fields(e, fmu_name))?;
         // A sample read in initialization mode from these very parameters stays pending (the first
         // fmi2DoStep commits it; `controller` is the state it was peeked at); anything else starts from
         // the fresh one.
@@ -478,14 +478,14 @@ impl ControllerModel {
         if !inputs.iter().all(|v| v.is_finite()) {
             return bad(format!("inputs {inputs:?} are not all finite"));
         }
-        let same_config = |c: &Controller, what: &str| -> Result<(), ModelError> {
+        let same_config = |c: &TwoLinkController, what: &str| -> Result<(), ModelError> {
             if c.config() != &self.config {
                 return bad(format!("the {what} runs another configuration than the FMU's parameters"));
             }
             Ok(())
         };
         // The sample index (global, counted from the start) a controller will take next.
-        let next = |c: &Controller| -> u64 { (c.samples_per_trial().unwrap_or(0) * (c.trial() - 1) + c.sample_index()) as u64 };
+        let next = |c: &TwoLinkController| -> u64 { (c.samples_per_trial().unwrap_or(0) * (c.trial() - 1) + c.sample_index()) as u64 };
         if !self.initialized {
             if self.steps != 0 || self.output.is_some() {
                 return bad("samples counted before initialization".into());
@@ -515,12 +515,12 @@ impl ControllerModel {
 
     /// Every parameter at the library's default (SPEC), nothing computed yet.
     pub fn start() -> Self {
-        let config = ControllerConfig::default();
+        let config = TwoLinkControllerConfig::default();
         let ints = IntegerParameters::of(config.method, config.reference, &config.fractional);
         ControllerModel {
             config,
             ints,
-            measurement: Measurement::default(),
+            measurement: TwoLinkMeasurement::default(),
             external: ReferenceSample::default(),
             output: None,
             controller: None,

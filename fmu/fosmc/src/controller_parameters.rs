@@ -9,7 +9,7 @@
 use serde::{Deserialize, Serialize};
 
 use fmu_glue::{Access, EnumType, ModelError, Variable};
-use fosmc::{ArmControllerConfig, ControllerConfig, FractionalConfig, FractionalMethod, Method, Reference};
+use fosmc::{ArmControllerConfig, TwoLinkControllerConfig, FractionalConfig, FractionalMethod, Method, Reference};
 
 /// The items of `method` (values 1..6 in the paper's order).
 pub static METHOD: EnumType = EnumType {
@@ -149,7 +149,7 @@ pub enum FlagField {
 }
 
 /// The fields of a controller configuration the shared parameters read and write: the two-link
-/// [`ControllerConfig`] and the n-joint [`ArmControllerConfig`] have each of them under the same name.
+/// [`TwoLinkControllerConfig`] and the n-joint [`ArmControllerConfig`] have each of them under the same name.
 /// They are two library types (two gains and ρ in the one, per-joint lists in the other), so the one
 /// table reaches their common fields through this trait rather than by a path into either.
 pub trait SharedFields: 'static {
@@ -210,7 +210,7 @@ macro_rules! shared_fields {
     )+};
 }
 
-shared_fields!(ControllerConfig, ArmControllerConfig);
+shared_fields!(TwoLinkControllerConfig, ArmControllerConfig);
 
 /// Where a controller FMU `M` keeps what the shared parameters set: its configuration `C`, its
 /// [`IntegerParameters`] and the model scale ρ (a field of the two-link configuration; kept beside the

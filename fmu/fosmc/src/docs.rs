@@ -40,9 +40,9 @@ by itself and evaluates its reference in trial-local time. Before the first samp
 (0, and `trial` = 1).
 - **Direct feedthrough** (`ModelStructure`: `tau*` depend on every input, `e*`, `de*`, `s*`, `f_hat*` on the inputs of \
 their joint): at a communication point where a sample is due, once inputs are set (in initialization mode or after a \
-step), reading an output computes that sample's outputs without changing the controller (`Controller::peek`: the same \
+step), reading an output computes that sample's outputs without changing the controller (`TwoLinkController::peek`: the same \
 bits as the sample); reading again or setting the same values again changes nothing, setting other values computes them \
-again from the same state. `fmi2DoStep(t, h)` commits that sample exactly once (`Controller::commit`, without \
+again from the same state. `fmi2DoStep(t, h)` commits that sample exactly once (`TwoLinkController::commit`, without \
 computing it again; taking the sample if nothing was read). After the step, and until the next sample, the outputs keep that sample's values; between grid points setting \
 inputs changes no output. A sample whose result is not finite (a finite but absurd input) is reported by the reads \
 of the outputs (`fmi2Error`, naming the inputs, the largest first; the instance stays usable) and by the step on \

@@ -1,7 +1,7 @@
 //! # fosmc-fmu — the controller and the plant of `fosmc` as FMI 2.0 Co-Simulation FMUs
 //!
 //! One shared library serves two FMUs (SPEC §5): `fosmc_controller` ([`controller_model`], wrapping
-//! [`fosmc::Controller`]) and `fosmc_plant` ([`plant_model`], wrapping [`fosmc::TwoLinkArm`]). The binary
+//! [`fosmc::TwoLinkController`]) and `fosmc_plant` ([`plant_model`], wrapping [`fosmc::TwoLinkArm`]). The binary
 //! (the thin crate in `cdylib/`, fosmc-fmu-cdylib, which exports the C ABI of these two models) is copied
 //! into each archive under its model identifier; `fmi2Instantiate` picks the model by the GUID the host
 //! passes.
@@ -22,7 +22,7 @@ pub use controller_model::ControllerModel;
 pub use plant_model::PlantModel;
 
 use fmu_glue::{Access, Variable};
-use fosmc::ArmParameters;
+use fosmc::TwoLinkParameters;
 
 pub use controller_parameters::rename_fields;
 
@@ -30,8 +30,8 @@ pub use controller_parameters::rename_fields;
 /// `first_vr ..= first_vr + 5`, each description prefixed by `prefix`: the plant FMU's arm and the
 /// controller FMU's nominal arm share their names, units and descriptions. `arm` reads the model's
 /// parameters, `arm_mut` writes them.
-pub fn arm_parameters<M: 'static>(first_vr: u32, prefix: &str, arm: fn(&M) -> ArmParameters, arm_mut: fn(&mut M) -> &mut ArmParameters) -> Vec<Variable<M>> {
-    type Field = fn(&mut ArmParameters) -> &mut f64;
+pub fn arm_parameters<M: 'static>(first_vr: u32, prefix: &str, arm: fn(&M) -> TwoLinkParameters, arm_mut: fn(&mut M) -> &mut TwoLinkParameters) -> Vec<Variable<M>> {
+    type Field = fn(&mut TwoLinkParameters) -> &mut f64;
     let rows: [(&str, &str, &'static str, Field); 6] = [
         ("nu", "nu of M(q) (eq. 35)", "kg.m2", |a| &mut a.nu),
         ("a", "a = q01 of M(q)", "kg.m2", |a| &mut a.a),

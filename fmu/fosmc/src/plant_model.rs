@@ -15,7 +15,7 @@ use std::sync::{Arc, OnceLock};
 use serde::{Deserialize, Serialize};
 
 use fosmc::experiment::PlantConfig;
-use fosmc::{ArmState, ControllerConfig, TwoLinkArm};
+use fosmc::{TwoLinkState, TwoLinkControllerConfig, TwoLinkArm};
 
 use crate::controller_model::fosmc_version;
 use fmu_glue::{Access, EnumType, Initial, Model, ModelError, ModelInfo, Tick, Timing, Variability, Variable};
@@ -47,7 +47,7 @@ pub struct PlantModel {
 
 impl PlantModel {
     /// The state the outputs show: the arm's, or the initial state before initialization.
-    fn state(&self) -> ArmState {
+    fn state(&self) -> TwoLinkState {
         self.arm.as_ref().map_or(self.config.initial_state, TwoLinkArm::state)
     }
 
@@ -132,7 +132,7 @@ impl Model for PlantModel {
     const NEEDS_RESOURCES: bool = false;
 
     fn info(&self) -> ModelInfo {
-        let d = ControllerConfig::default();
+        let d = TwoLinkControllerConfig::default();
         ModelInfo {
             identifier: "fosmc_plant".into(),
             description: "Two-link arm of the paper's eqs. (1) and (35) with the Gaussian disturbance pulse, \
@@ -253,7 +253,7 @@ impl PlantModel {
     /// Every parameter at the library's default (SPEC), nothing computed yet.
     pub fn start() -> Self {
         // The SPEC's trial: T and dt as the controller's defaults (5 s, 1 ms).
-        let d = ControllerConfig::default();
+        let d = TwoLinkControllerConfig::default();
         PlantModel {
             config: PlantConfig::default(),
             step_size: d.sample_time,

@@ -101,7 +101,7 @@ fn an_external_reference_equals_the_internal_one() {
 #[test]
 fn the_controller_can_be_pointed_at_another_arm() {
     let (ci, pi) = (controller_import(), plant_import());
-    let arm = fosmc::ArmParameters { nu: 6.0, a: 4.5, b: 3.0, g1: 7.0, g2: 4.0, g: 9.81 };
+    let arm = fosmc::TwoLinkParameters { nu: 6.0, a: 4.5, b: 3.0, g1: 7.0, g2: 4.0, g: 9.81 };
     let mut config = ExperimentConfig { trials: 1, ..ExperimentConfig::paper_tracking(Method::Rfismsc) };
     config.controller.arm = arm;
     config.controller.model_scale = 1.0;

@@ -163,7 +163,7 @@ impl SameBits for ArmInputs {
 }
 
 /// The running controller of the FMU.
-type Controller = ArmController<Scaled<MujocoNominal>>;
+type TwoLinkController = ArmController<Scaled<MujocoNominal>>;
 
 /// What `fmi2GetFMUstate` saves: parameters, inputs, outputs and the controller's learned state.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -194,7 +194,7 @@ pub struct ArmControllerModel {
     nominal_file: PathBuf,
     options: Options,
     state: ControllerFmuState,
-    controller: Option<Controller>,
+    controller: Option<TwoLinkController>,
     sha256: Arc<str>,
     table: Arc<[Variable<ArmControllerModel>]>,
 }
@@ -235,7 +235,7 @@ impl ArmControllerModel {
         // The library's defaults, but sampled at the MJCF's timestep (the plant FMU's step, so the pair runs
         // together as packaged) and each joint's reference fitted to its range.
         let config = arm.defaults(ArmControllerConfig { method: Method::Ismc, sample_time: arm.timestep, ..ArmControllerConfig::default() });
-        let d = fosmc::ControllerConfig::default();
+        let d = fosmc::TwoLinkControllerConfig::default();
         let ints = IntegerParameters::of(config.method, config.reference.kind, &config.fractional);
         let state = ControllerFmuState {
             config,
@@ -268,7 +268,7 @@ impl ArmControllerModel {
     }
 
     /// The configuration the parameters describe, checked, and the controller built from it.
-    fn build(&self) -> Result<(ArmControllerConfig, Controller), ModelError> {
+    fn build(&self) -> Result<(ArmControllerConfig, TwoLinkController), ModelError> {
         self.parameters().build()
     }
 
@@ -293,7 +293,7 @@ struct Parameters<'a> {
 }
 
 impl Parameters<'_> {
-    fn build(&self) -> Result<(ArmControllerConfig, Controller), ModelError> {
+    fn build(&self) -> Result<(ArmControllerConfig, TwoLinkController), ModelError> {
         let mut config = self.config.clone();
         (config.method, config.reference.kind) = self.ints.decode(&REFERENCE, &mut config.fractional)?;
         let names = self.arm.names();
@@ -308,7 +308,7 @@ impl Parameters<'_> {
 
 /// The running controller as the feedthrough machinery drives it.
 struct Running<'a> {
-    controller: &'a mut Option<Controller>,
+    controller: &'a mut Option<TwoLinkController>,
     parameters: Parameters<'a>,
 }
 
@@ -325,7 +325,7 @@ macro_rules! running {
 
 /// The external setpoints a controller samples with, if its reference is external (the controller's own
 /// reference decides: in initialization mode the parameters' may not be decoded yet).
-fn external<'a>(controller: &Controller, inputs: &'a ArmInputs) -> Option<&'a [JointSetpoint]> {
+fn external<'a>(controller: &TwoLinkController, inputs: &'a ArmInputs) -> Option<&'a [JointSetpoint]> {
     (controller.config().reference.kind == Reference::External).then_some(&inputs.external[..])
 }
 
@@ -338,7 +338,7 @@ fn write_outputs(out: &ArmOutput, o: &mut Outputs) {
 }
 
 impl Running<'_> {
-    fn controller(&mut self) -> Result<&mut Controller, ModelError> {
+    fn controller(&mut self) -> Result<&mut TwoLinkController, ModelError> {
         self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))
     }
 }
@@ -466,7 +466,7 @@ impl Model for ArmControllerModel {
     }
 
     fn info(&self) -> ModelInfo {
-        let d = fosmc::ControllerConfig::default();
+        let d = fosmc::TwoLinkControllerConfig::default();
         let nominal = match &self.options.nominal {
             Some(n) => format!("the separate nominal MJCF `{n}`"),
             None => "the arm's own MJCF".to_string(),

@@ -9,7 +9,7 @@
 mod common;
 
 use common::*;
-use fosmc::{Controller, Experiment, ExperimentConfig, Measurement, Method};
+use fosmc::{TwoLinkController, Experiment, ExperimentConfig, TwoLinkMeasurement, Method};
 
 #[test]
 fn ten_trials_of_every_method_equal_the_bare_mujoco_harness() {
@@ -20,7 +20,7 @@ fn ten_trials_of_every_method_equal_the_bare_mujoco_harness() {
         let n = cfg.samples_per_trial().unwrap();
         let trials = native.trials.len();
         let mut fmu = Loop::new(&ci, &pi, &method.to_string(), k as i32 + 1);
-        let mut controller = Controller::new(cfg.clone()).unwrap();
+        let mut controller = TwoLinkController::new(cfg.clone()).unwrap();
         let mut arm = Harness::new();
         let mut worst: f64 = 0.0;
         for trial in 0..trials {
@@ -28,7 +28,7 @@ fn ten_trials_of_every_method_equal_the_bare_mujoco_harness() {
             for i in 0..n {
                 let s = fmu.sample(cfg.sample_time);
                 let x = arm.state();
-                let out = controller.sample(&Measurement { q: [x[0], x[1]], dq: [x[2], x[3]] }, None).unwrap();
+                let out = controller.sample(&TwoLinkMeasurement { q: [x[0], x[1]], dq: [x[2], x[3]] }, None).unwrap();
                 arm.step(out.tau);
                 worst = s.x.iter().zip(x).fold(worst, |w, (a, b)| w.max((a - b).abs()));
                 assert_eq!(s.trial as usize, trial + 1, "{method}: trial at sample {i}");

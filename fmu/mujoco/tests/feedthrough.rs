@@ -61,7 +61,7 @@ fn names(kind: &str) -> Vec<String> {
 fn native(method: Method) -> ArmController<Scaled<MujocoNominal>> {
     let model = MjModel::from_xml(mjcf()).expect("the arm compiles");
     let arm = ControlledArm::of(&model).unwrap();
-    let rho = fosmc::ControllerConfig::default().model_scale;
+    let rho = fosmc::TwoLinkControllerConfig::default().model_scale;
     let nominal = Scaled::new(MujocoNominal::new(model, &arm).unwrap(), rho).unwrap();
     let config = ArmControllerConfig { trial_length: TRIAL, ..ArmControllerConfig::for_joints(method, JOINTS.len()) };
     ArmController::new(config, nominal).unwrap().with_joint_names(&arm.names()).unwrap()

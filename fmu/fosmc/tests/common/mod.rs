@@ -111,13 +111,13 @@ pub fn run_loop(
 }
 
 /// 1000 plant states of a native closed loop of `config`, for the benchmarks to feed cyclically.
-pub fn measurements(config: &fosmc::ControllerConfig) -> Vec<fosmc::Measurement> {
-    let mut ctl = fosmc::Controller::new(config.clone()).unwrap();
+pub fn measurements(config: &fosmc::TwoLinkControllerConfig) -> Vec<fosmc::TwoLinkMeasurement> {
+    let mut ctl = fosmc::TwoLinkController::new(config.clone()).unwrap();
     let mut plant = fosmc::TwoLinkArm::paper_default();
     (0..1000)
         .map(|_| {
             let x = plant.state();
-            let m = fosmc::Measurement { q: x.q, dq: x.dq };
+            let m = fosmc::TwoLinkMeasurement { q: x.q, dq: x.dq };
             plant.step(ctl.sample(&m, None).unwrap().tau).unwrap();
             m
         })

@@ -145,7 +145,7 @@ impl Loop {
 pub struct Harness {
     data: MjData<Box<MjModel>>,
     disturbance: fosmc::Disturbance,
-    x0: fosmc::ArmState,
+    x0: fosmc::TwoLinkState,
     dt: f64,
     pub k: usize,
 }
