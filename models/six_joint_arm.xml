@@ -1,5 +1,5 @@
 <!--
-  Spatial six-joint arm of the arm gallery (issue 9; documented in models/README.md): an anthropomorphic
+  Spatial six-joint arm of the arm gallery (documented in models/README.md): an anthropomorphic
   arm (base yaw, shoulder and elbow pitch, a roll-pitch-roll wrist) on a fixed 0.4 m pillar.
 
   At q = 0 the arm is stretched out horizontally along +x. Pitch axes are -y (a positive angle lifts the

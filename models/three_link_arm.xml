@@ -1,5 +1,5 @@
 <!--
-  Planar three-link arm of the arm gallery (issue 9; documented in models/README.md).
+  Planar three-link arm of the arm gallery (documented in models/README.md).
 
   Same conventions as two_link_arm.xml: the arm moves in the vertical x-z plane (gravity -z), every hinge
   axis is -y so a positive angle lifts the arm, q = 0 is horizontal, and each angle is relative to the

@@ -1,4 +1,4 @@
-"""The controller FMU of an MJCF arm (`make controller-fmu`, issue 9): the six-joint gallery arm, 10 trials,
+"""The controller FMU of an MJCF arm (`make controller-fmu`): the six-joint gallery arm, 10 trials,
 every method, closed loop controller FMU (nominal model 0.8 · mj_inverse of the MJCF) + MuJoCo plant FMU (the
 true model) driven by fmpy, with the disturbance pulse applied by the master on every joint's applied force.
 The errors shrink over the trials for ismc, rism, fismsc and rfismsc. Plus the archive, its variables

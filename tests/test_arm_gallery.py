@@ -1,4 +1,4 @@
-"""The arm gallery (models/README.md, issue 9): the planar three-link and the spatial six-joint MJCF arms
+"""The arm gallery (models/README.md): the planar three-link and the spatial six-joint MJCF arms
 load with the documented structure and parameters, have a positive definite mass matrix across their
 joint ranges, and move sanely when left alone (they fall, lose energy through their damping, stay
 inside their joint limits, and conserve energy to RK4's accuracy once damping and limits are off).

@@ -41,7 +41,7 @@ def test_model_description_announces_the_spec(descriptions):
         assert md.outputs and all(u.variable.causality == "output" for u in md.outputs)
         assert md.initialUnknowns, kind
     ctrl = {v.name: v for v in descriptions["controller"].modelVariables}
-    # Integers, not Enumerations (issue 10: some masters ignore or reject Enumerations), with their items
+    # Integers, not Enumerations (some masters ignore or reject Enumerations), with their items
     # numbered in the description.
     assert all(ctrl[n].type == "Integer" for n in ("method", "reference", "fractional_method"))
     assert list(items_of(ctrl["method"]).items()) == [

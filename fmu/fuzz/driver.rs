@@ -1,4 +1,4 @@
-//! The seeded random driver of FMI 2.0 (and FMI 3.0, [`Std`]) call sequences through the C ABI (issue 10, item 6), shared by the
+//! The seeded random driver of FMI 2.0 (and FMI 3.0, [`Std`]) call sequences through the C ABI, shared by the
 //! fuzz tests of the FMU crates (`fmu/fosmc/tests/fuzz.rs`, `fmu/mujoco/tests/fuzz.rs`; each includes this
 //! file with `#[path = "../../fuzz/driver.rs"] mod driver;`). It calls the exported `fmi2*` functions of
 //! the shared library's crate the test binary names `fmu` (`use fosmc_fmu_cdylib as fmu;`: both
@@ -619,7 +619,7 @@ impl Fuzz {
                         let real = k.vars.iter().find(|v| v.2 == "Real").unwrap().0;
                         let s = unsafe { self.std.get_real(c, &real, 1, null_mut()) };
                         self.expect(s, Fmi2Status::Error, "fmi2GetReal into NULL");
-                        // Refused: the mode does not change (issue 10).
+                        // Refused: the mode does not change.
                     }
                 }
             }

@@ -1,4 +1,4 @@
-//! The paper's comparison for an MJCF arm (issue 9): the six methods, trials of the n-joint controller
+//! The paper's comparison for an MJCF arm: the six methods, trials of the n-joint controller
 //! (nominal model `ρ · mj_inverse` of the MJCF, or of a separate nominal MJCF) against MuJoCo's `mj_step`
 //! of the MJCF (the true model) with the disturbance pulse on every joint, natively in one process. The
 //! same per-trial, per-joint metrics as the paper's arm (SPEC §4). Their report (`metrics.csv`,

@@ -1,4 +1,4 @@
-//! The n-joint controller with MuJoCo's inverse dynamics as its nominal model (issue 9):
+//! The n-joint controller with MuJoCo's inverse dynamics as its nominal model:
 //! - on the project's two-link arm it computes the analytic controller's torques to 1e-9 N·m at every
 //!   sample of a 10-trial closed-loop run, for every method;
 //! - M̂ from MuJoCo equals the analytic M̂;

@@ -660,7 +660,7 @@ mod tests {
         assert!(out.contains(&(3, 56)));
     }
 
-    /// The failure of issue 10: a series that reverses every sample, with values far outside, 1e300 and NaN,
+    /// A failure seen before: a series that reverses every sample, with values far outside, 1e300 and NaN,
     /// on two stacked panels. Every pixel of the series colours stays inside the plot rectangles, and the
     /// series is drawn.
     #[test]

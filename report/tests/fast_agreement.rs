@@ -1,5 +1,5 @@
 //! `fast_grunwald_letnikov` against the default full-memory Grünwald–Letnikov on the whole `reproduce`
-//! comparison (issue 11, item 3): the Table 1–3 values of FISMSC and RFISMSC agree to 1e-6 relative;
+//! comparison: the Table 1–3 values of FISMSC and RFISMSC agree to 1e-6 relative;
 //! FISM and RFISM, whose D^(1-β) acts on a sign(s) that switches every sample, only in order of magnitude
 //! (the measured differences are printed and stated in the README).
 

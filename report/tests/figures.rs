@@ -1,6 +1,6 @@
 #![cfg(feature = "figures")]
-//! The figures of a real run stay readable: every pixel of a method's colour lies inside a plot area (issue
-//! 10: the FISM/RFISM torques, which reverse almost every sample, covered titles, axes and the next panel).
+//! The figures of a real run stay readable: every pixel of a method's colour lies inside a plot area
+//! (the FISM/RFISM torques, which reverse almost every sample, covered titles, axes and the next panel).
 
 use fosmc::Method;
 use fosmc_report::figures::{figures, method_color};
@@ -28,7 +28,7 @@ fn every_figure_keeps_its_series_inside_the_plot_areas() {
 }
 
 mod arm {
-    //! The n-joint arm figures (issue 9) on synthetic trials of 3 and 6 joints with hostile values (a
+    //! The n-joint arm figures on synthetic trials of 3 and 6 joints with hostile values (a
     //! torque that reverses every sample at 1e4 N·m, 1e300, NaN, a zero metric for the log axis): every
     //! pixel of a series colour inside a plot area, one plot area per joint, no two overlapping.
 

@@ -334,7 +334,7 @@ fn table() -> Vec<Variable<ControllerModel>> {
         // Constants 400..
         V::constant(400, "library_version", "Version of the fosmc library inside", Access::string(|_: &ControllerModel| fosmc_version().to_string())),
     ]);
-    // The nominal arm (issue 10, item 9), appended with new value references 23..28: the controller's
+    // The nominal arm, appended with new value references 23..28: the controller's
     // model is model_scale × these (defaults: the paper's arm, the plant FMU's defaults).
     table.extend(arm_parameters(23, "Nominal arm (the model is model_scale × nu, a, b, g1, g2): ", |m: &ControllerModel| m.config.arm, |m: &mut ControllerModel| &mut m.config.arm));
     table
@@ -371,8 +371,7 @@ impl Model for ControllerModel {
     }
 
     fn enum_types(&self) -> Vec<&'static EnumType> {
-        // `method`, `reference` and `fractional_method` are Integers numbering these items (issue 10,
-        // item 2): libcosim/OSP ignores Enumeration variables and fmpy's container FMU cannot map them,
+        // `method`, `reference` and `fractional_method` are Integers numbering these items: libcosim/OSP ignores Enumeration variables and fmpy's container FMU cannot map them,
         // while every master sets an Integer. The items are listed in the variables' descriptions.
         Vec::new()
     }

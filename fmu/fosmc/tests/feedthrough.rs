@@ -1,4 +1,4 @@
-//! Direct feedthrough of the controller FMU (issue 10, item 1): reading an output after new inputs gives
+//! Direct feedthrough of the controller FMU: reading an output after new inputs gives
 //! the sample at the communication point, peeked without changing the controller; repeated reads and sets
 //! advance nothing; `fmi2DoStep` commits the sample once. Checked against the native run, exactly (the
 //! same library code on the same numbers in the same order, see `closed_loop.rs`).

@@ -1,4 +1,4 @@
-//! Fuzzing the controller and plant FMUs through the C ABI (issue 10, item 6): the seeded random driver of
+//! Fuzzing the controller and plant FMUs through the C ABI: the seeded random driver of
 //! FMI 2.0 (and FMI 3.0) call sequences in `fmu/fuzz/driver.rs`, checked against a shadow of the FMI 2.0.4 state
 //! machine, on several live instances of both FMUs at once, ≥ 10⁵ calls on each.
 //! `FUZZ_SEEDS=1,2,3` and `FUZZ_CALLS=...` override the defaults; a failure names its seed.

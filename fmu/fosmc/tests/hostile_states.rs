@@ -1,4 +1,4 @@
-//! Hostile FMU states (issue 10, item 4): serialised states edited by hand are checked against their own
+//! Hostile FMU states: serialised states edited by hand are checked against their own
 //! configuration at `fmi2DeSerializeFMUstate` (every FMU), refused with the reason, and a refused buffer
 //! leaves a healthy instance healthy; no edited state can make `fmi2DoStep` run for ever.
 
@@ -39,7 +39,7 @@ fn edited_plant_states_are_refused_and_none_hangs() {
     p.set_real(&vrs(&pi, &["tau1", "tau2"]), &[1.0, -1.0]).unwrap();
     p.do_step(0.0, DT, true).unwrap();
     let mut t = DT;
-    // The step size alone: the arm inside still has 1 ms (issue 10: this state made fmi2DoStep loop).
+    // The step size alone: the arm inside still has 1 ms (this state made fmi2DoStep loop).
     refused(&mut p, "hostile-plant", t, |v| v["model"]["step_size"] = 1e-300.into(), &["fmi2DeSerializeFMUstate", "inconsistent plant state", "step_size"]);
     t += DT;
     refused(&mut p, "hostile-plant", t, |v| v["model"]["steps"] = 7.into(), &["inconsistent plant state", "7 steps"]);
@@ -76,7 +76,7 @@ fn edited_controller_states_are_refused() {
     c.set_real(&vrs(&ci, &["q1", "q2", "dq1", "dq2"]), &[0.0, 1.0, 3.0, 0.0]).unwrap();
     c.do_step(0.0, DT, true).unwrap();
     let mut t = DT;
-    // The FMU's own copy of the configuration against the library controller inside (issue 10).
+    // The FMU's own copy of the configuration against the library controller inside.
     refused(&mut c, "hostile-ctrl", t, |v| v["model"]["config"]["beta"] = 0.6.into(), &["inconsistent controller state", "configuration"]);
     t += DT;
     refused(&mut c, "hostile-ctrl", t, |v| v["model"]["ints"]["method"] = 1.into(), &["inconsistent controller state", "parameters give"]);

@@ -45,7 +45,7 @@ fn tables_are_consistent_and_the_xml_parses() {
 
 #[test]
 fn item_numbers_follow_the_library_order() {
-    // `method` and `fractional_method` are Integers (issue 10, item 2) whose descriptions number the items.
+    // `method` and `fractional_method` are Integers whose descriptions number the items.
     let xml = model_description(&fresh::<ControllerModel>());
     assert!(!xml.contains("<Enumeration"), "no Enumeration variables: every master can set the parameters");
     let legend = |names: Vec<&str>| names.iter().enumerate().map(|(i, n)| format!("{} = {n}", i + 1)).collect::<Vec<_>>().join(", ");

@@ -1,5 +1,5 @@
-//! Criterion benchmarks of the n-joint controller on the six-joint gallery arm (issue 9;
-//! `cargo bench -p fosmc-mujoco-fmu --bench arm`, or `make bench`):
+//! Criterion benchmarks of the n-joint controller on the six-joint gallery arm
+//! (`cargo bench -p fosmc-mujoco-fmu --bench arm`, or `make bench`):
 //!
 //! - one controller sample per method, MuJoCo inverse dynamics included (`ArmController` with the
 //!   nominal model 0.8 · mj_inverse of `models/six_joint_arm.xml`), fed the measurements of a closed-loop

@@ -1,4 +1,4 @@
-//! The controller FMU of an MJCF arm (`fosmc_arm_controller`, issue 9): the n-joint
+//! The controller FMU of an MJCF arm (`fosmc_arm_controller`): the n-joint
 //! [`fosmc::ArmController`] with MuJoCo's inverse dynamics of the arm as its nominal model
 //! (`ρ · mj_inverse` of `resources/model.xml`, or of a separate nominal MJCF), behind a variable table
 //! built from the MJCF's joints.

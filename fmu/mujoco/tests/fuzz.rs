@@ -1,4 +1,4 @@
-//! Fuzzing the MuJoCo plant FMU through the C ABI (issue 10, item 6): the seeded random driver of FMI 2.0
+//! Fuzzing the MuJoCo plant FMU through the C ABI: the seeded random driver of FMI 2.0
 //! call sequences in `fmu/fuzz/driver.rs` (the one the controller and plant FMUs are fuzzed with), checked
 //! against a shadow of the FMI 2.0.4 state machine, on several live instances at once, ≥ 10⁵ calls on each
 //! kind: the project's arm `models/two_link_arm.xml` packaged with `--plant-compat` (the drop-in for
