@@ -1,4 +1,4 @@
-//! The report of an n-joint arm: the trials of `fosmc::experiment::arm` per method, named by
+//! The report of an n-joint arm: the trials of `fosmc::experiment::run_trials` per method, named by
 //! joint, drawn as the paper's kind of figures ([`crate::arm_figures`]) and written as per-sample trajectory
 //! CSV files. Whoever ran the trials builds an [`ArmRuns`] (the `arm-experiment` command of `report/arm/`
 //! on MuJoCo); this crate sees only the library's types, so it needs no MuJoCo, and the MuJoCo crates need
