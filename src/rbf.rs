@@ -89,16 +89,6 @@ impl RbfNetwork {
         }
     }
 
-    /// Number of centres (hidden units).
-    pub fn len(&self) -> usize {
-        self.centres.len()
-    }
-
-    /// Whether it has no hidden unit (never: [`RbfNetwork::new`] refuses that).
-    pub fn is_empty(&self) -> bool {
-        self.centres.is_empty()
-    }
-
     /// The update of [`RbfNetwork::output_then_adapt`] alone, `W ← W + dt Γ h s` (eq. 14), after its
     /// output was peeked with the weights before it.
     #[inline]

@@ -74,10 +74,10 @@ pub fn run<'py>(py: Python<'py>, config: &Bound<'py, PyDict>) -> PyResult<Bound<
     }
     let trajectory = PyDict::new(py);
     // The trial number as a column of its own, then each quantity per joint: the trajectory file's columns.
-    let numbers: Vec<Vec<f64>> = trials.iter().map(|t| vec![t.trial as f64; t.len()]).collect();
     let mut bytes = Vec::with_capacity(trials.iter().map(|t| t.len() * 8).sum());
-    for v in numbers.iter().flatten() {
-        bytes.extend_from_slice(&v.to_le_bytes());
+    for t in &trials {
+        let number = (t.trial as f64).to_le_bytes();
+        (0..t.len()).for_each(|_| bytes.extend_from_slice(&number));
     }
     trajectory.set_item("trial", PyBytes::new(py, &bytes))?;
     trajectory.set_item("t", column_bytes(py, &trials, |t| &t.t))?;

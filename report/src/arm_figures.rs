@@ -17,11 +17,11 @@
 use plotters::style::{RGBColor, BLACK};
 
 use super::arm::{ArmMethodRun, ArmRuns};
-use super::figures::{self, method_color, over_iterations, over_time, FigureDraw};
+use super::figures::{method_color, method_series, over_iterations, over_time, FigureDraw};
 use super::plot::{self, panel, Axes, Figure, LegendEntry, Series, Stroke, LEGEND_STRIP};
 use fosmc::controller::Method;
 use fosmc::error::Result;
-use fosmc::experiment::Trial;
+
 use fosmc::metrics::TrialMetrics;
 
 /// The colour of the first trial where it is drawn beside the last (which has the method's colour).
@@ -75,10 +75,6 @@ fn smoothest_on_top(mut series: Vec<Series>) -> Vec<Series> {
     series
 }
 
-fn method_series(r: &ArmMethodRun, trial: &Trial, values: &[f64]) -> Series {
-    figures::method_series(r.method, trial, values)
-}
-
 /// q and q_d per joint, last trial, every method.
 fn position(runs: &ArmRuns) -> Result<Figure> {
     let mut legend = vec![("qd".to_string(), BLACK, Stroke::Dashed)];
@@ -86,7 +82,7 @@ fn position(runs: &ArmRuns) -> Result<Figure> {
     per_joint(runs, &legend, |j, area| {
         let first = runs.runs()[0].last();
         let mut series = vec![Series { stroke: Stroke::Dashed, ..over_time("qd".into(), BLACK, first, &first.qd[j]) }];
-        series.extend(smoothest_on_top(runs.runs().iter().map(|r| method_series(r, r.last(), &r.last().q[j])).collect()));
+        series.extend(smoothest_on_top(runs.runs().iter().map(|r| method_series(r.method, r.last(), &r.last().q[j])).collect()));
         let title = joint_title(runs, j, &format!("q and qd, trial {}", first.trial));
         panel(area, &over_trial(&title, "q (rad)", runs), &series)
     })
@@ -95,7 +91,7 @@ fn position(runs: &ArmRuns) -> Result<Figure> {
 /// e per joint, last trial, every method.
 fn error(runs: &ArmRuns) -> Result<Figure> {
     per_joint(runs, &method_legend(runs.runs()), |j, area| {
-        let series = smoothest_on_top(runs.runs().iter().map(|r| method_series(r, r.last(), &r.last().e[j])).collect());
+        let series = smoothest_on_top(runs.runs().iter().map(|r| method_series(r.method, r.last(), &r.last().e[j])).collect());
         let title = joint_title(runs, j, &format!("e = qd - q, trial {}", runs.runs()[0].last().trial));
         panel(area, &over_trial(&title, "e (rad)", runs), &series)
     })
@@ -123,7 +119,7 @@ fn torques(runs: &ArmRuns, pair: [Method; 2]) -> Result<Figure> {
     let rs: Vec<&ArmMethodRun> = pair.iter().filter_map(|m| runs.get(*m)).collect();
     let names: Vec<&str> = rs.iter().map(|r| r.method.paper_name()).collect();
     per_joint(runs, &method_legend(rs.iter().copied()), |j, area| {
-        let series = smoothest_on_top(rs.iter().map(|r| method_series(r, r.last(), &r.last().u[j])).collect());
+        let series = smoothest_on_top(rs.iter().map(|r| method_series(r.method, r.last(), &r.last().u[j])).collect());
         let title = joint_title(runs, j, &format!("u under {}, last trial", names.join(" and ")));
         panel(area, &over_trial(&title, "u (N·m)", runs), &series)
     })

@@ -36,10 +36,6 @@ pub(crate) fn method_series(method: Method, trial: &Trial, values: &[f64]) -> Se
     over_time(method.paper_name().to_string(), method_color(method), trial, values)
 }
 
-fn series_of(r: &MethodResult, trial: &Trial, values: &[f64]) -> Series {
-    method_series(r.method, trial, values)
-}
-
 fn last_trial(r: &MethodResult) -> &Trial {
     r.tracking.trials.last().expect("at least one trial")
 }
@@ -58,12 +54,12 @@ fn tracking(cmp: &Comparison, joint: usize) -> Result<Figure> {
         color: BLACK,
         stroke: Stroke::Dashed,
     }];
-    series.extend(cmp.results.iter().map(|r| series_of(r, last_trial(r), &last_trial(r).q[joint])));
+    series.extend(cmp.results.iter().map(|r| method_series(r.method, last_trial(r), &last_trial(r).q[joint])));
     let t_end = cmp.config.controller.trial_length;
     let centre = cmp.config.plant.disturbance.centre;
     // The paper's local amplification: a short window after the disturbance peak, where the methods differ.
     let zoom = ((centre - 0.05).max(0.0), (centre + 0.15).min(t_end));
-    let errors: Vec<Series> = cmp.results.iter().map(|r| series_of(r, last_trial(r), &last_trial(r).e[joint])).collect();
+    let errors: Vec<Series> = cmp.results.iter().map(|r| method_series(r.method, last_trial(r), &last_trial(r).e[joint])).collect();
     let k = trial.trial;
     let (title, zoom_title, error_title) = (
         format!("Joint {} position tracking, trial {k}", joint + 1),
@@ -87,7 +83,7 @@ fn torques(cmp: &Comparison, pair: [Method; 2]) -> Result<Figure> {
     canvas(2, |a| {
         let mut rects = Vec::new();
         for (j, area) in a.iter().enumerate() {
-            let series: Vec<Series> = rs.iter().map(|r| series_of(r, last_trial(r), &last_trial(r).u[j])).collect();
+            let series: Vec<Series> = rs.iter().map(|r| method_series(r.method, last_trial(r), &last_trial(r).u[j])).collect();
             let title = format!("Control torque u{} under {}, last trial", j + 1, names.join(" and "));
             rects.push(panel(area, &Axes::new(&title, "t (s)", "u (N·m)", (0.0, t_end)), &series)?);
         }
@@ -116,7 +112,7 @@ fn convergence(cmp: &Comparison, joint: usize, what: &str, unit: &str, f: fn(&fo
 
 /// Fig. 11/12: step responses of every method, one joint.
 fn step(cmp: &Comparison, joint: usize) -> Result<Figure> {
-    let mut series: Vec<Series> = cmp.results.iter().map(|r| series_of(r, &r.step.trials[0], &r.step.trials[0].q[joint])).collect();
+    let mut series: Vec<Series> = cmp.results.iter().map(|r| method_series(r.method, &r.step.trials[0], &r.step.trials[0].q[joint])).collect();
     let t_end = cmp.config.step.duration;
     series.push(Series { label: "target".into(), points: vec![(0.0, 1.0), (t_end, 1.0)], color: BLACK, stroke: Stroke::Dashed });
     let title = format!("Unit step response of joint {}", joint + 1);
