@@ -63,7 +63,12 @@ controller_config! {
         c: Vec<f64>,
         /// The reference: kind and each joint's parameters.
         reference: ArmReference,
-        after_trial_length {}
+        after_trial_length {
+            /// Torque limit of each joint [N·m] (a motor's `ctrlrange` × `gear`, a `forcerange`, …): every
+            /// method's torque saturates at ±limit. Empty: no limit (the paper's arm); else one per joint,
+            /// each > 0 (`inf` for a joint without a limit).
+            torque_limit: Vec<f64>,
+        }
         before_disturbance {}
     }
 }
@@ -71,7 +76,7 @@ controller_config! {
 impl Default for ArmControllerConfig {
     /// The two-link defaults (SPEC §3), the per-joint lists empty until [`ArmControllerConfig::resized`].
     fn default() -> Self {
-        copy_shared_settings!(&super::TwoLinkControllerConfig::default(), ArmControllerConfig { c: Vec::new(), reference: ArmReference::default() })
+        copy_shared_settings!(&super::TwoLinkControllerConfig::default(), ArmControllerConfig { c: Vec::new(), reference: ArmReference::default(), torque_limit: Vec::new() })
     }
 }
 
@@ -103,7 +108,7 @@ impl ArmControllerConfig {
     /// `reference.joints[i].amplitude` etc.
     pub fn validate(&self, n: usize) -> Result<()> {
         self.validate_named(n, &|i, field| match field {
-            "c" => format!("c[{i}]"),
+            "c" | "torque_limit" => format!("{field}[{i}]"),
             _ => format!("reference.joints[{i}].{field}"),
         })
     }
@@ -121,6 +126,18 @@ impl ArmControllerConfig {
         }
         for (i, &c) in self.c.iter().enumerate() {
             check::positive(&name(i, "c"), c)?;
+        }
+        if !self.torque_limit.is_empty() && self.torque_limit.len() != n {
+            return Err(Error::invalid(
+                "torque_limit",
+                format!("{} entries", self.torque_limit.len()),
+                format!("none (no limit) or one limit per joint of the arm ({n})"),
+            ));
+        }
+        for (i, &l) in self.torque_limit.iter().enumerate() {
+            if l.is_nan() || l <= 0.0 {
+                return Err(Error::invalid(name(i, "torque_limit"), l, "a torque limit > 0 (inf: no limit)"));
+            }
         }
         check::non_negative("lambda", self.lambda)?;
         check::non_negative("k", self.k)?;
@@ -358,8 +375,16 @@ impl ArmLaw<'_> {
         for i in 0..n {
             tau[i] += joints_out[i].f_hat + joints_out[i].robust + f_known;
         }
-        if !tau.iter().all(|t| t.is_finite()) {
-            for (i, &t) in tau.iter().enumerate() {
+        // The demanded torque is kept; the applied one saturates at the joint's limit.
+        let demanded = &mut out.tau_demanded[..n];
+        demanded.copy_from_slice(tau);
+        if let Some(limits) = (!cfg.torque_limit.is_empty()).then(|| &cfg.torque_limit[..n]) {
+            for i in 0..n {
+                tau[i] = tau[i].clamp(-limits[i], limits[i]);
+            }
+        }
+        if !demanded.iter().all(|t| t.is_finite()) {
+            for (i, &t) in demanded.iter().enumerate() {
                 ensure_finite(&format!("tau{}", self.labels[i]), self.global_t, t)?;
             }
         }
@@ -444,8 +469,11 @@ pub struct JointOutput {
 /// allocation).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ArmOutput {
-    /// Joint torques τ [N·m], to be held until the next sample.
+    /// Joint torques τ [N·m] applied, to be held until the next sample: the demanded ones saturated at
+    /// the configured torque limits.
     pub tau: Vec<f64>,
+    /// Joint torques the law demanded before saturation [N·m] (= `tau` without a limit).
+    pub tau_demanded: Vec<f64>,
     /// Per joint: reference, e, ė, s, f̂, a_ff.
     pub joints: Vec<JointOutput>,
     /// Trial this sample belongs to (1-based).
@@ -458,7 +486,7 @@ pub struct ArmOutput {
 
 impl ArmOutput {
     fn zeros(n: usize) -> Self {
-        ArmOutput { tau: vec![0.0; n], joints: vec![JointOutput::default(); n], trial: 1, sample: 0, acc: vec![0.0; n] }
+        ArmOutput { tau: vec![0.0; n], tau_demanded: vec![0.0; n], joints: vec![JointOutput::default(); n], trial: 1, sample: 0, acc: vec![0.0; n] }
     }
 }
 
