@@ -485,7 +485,7 @@ pub struct ArmOutput {
 }
 
 impl ArmOutput {
-    fn zeros(n: usize) -> Self {
+    pub(crate) fn zeros(n: usize) -> Self {
         ArmOutput { tau: vec![0.0; n], tau_demanded: vec![0.0; n], joints: vec![JointOutput::default(); n], trial: 1, sample: 0, acc: vec![0.0; n] }
     }
 }

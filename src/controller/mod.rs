@@ -3,10 +3,12 @@
 #[macro_use]
 mod settings;
 pub mod arm;
+pub mod computed_torque;
 mod config;
 mod method;
 
 pub use arm::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, JointOutput};
+pub use computed_torque::{ComputedTorquePd, ComputedTorquePdConfig};
 pub use config::{TwoLinkControllerConfig, MAX_SAMPLES_PER_TRIAL};
 pub use method::{Method, ReachingLaw, Surface};
 
