@@ -4,7 +4,7 @@ VENV := tests/.venv
 PY := $(VENV)/bin/python
 APT_PACKAGES := libclang-dev libfontconfig1-dev libfreetype-dev pkg-config fonts-dejavu-core
 
-.PHONY: reproduce test deps rust-test py-test fmus ssp venv bench python-module mujoco-lib mujoco-fmu controller-fmu doc arm-experiment
+.PHONY: tune reproduce test deps rust-test py-test fmus ssp venv bench python-module mujoco-lib mujoco-fmu controller-fmu doc arm-experiment
 
 # Debian packages the build needs: libclang for the `fmi` importer's bindgen (tests); fontconfig, freetype,
 # pkg-config and a font for the text in the figures. Installed only when missing (we run as root).
@@ -113,6 +113,13 @@ ARM_OUT = $(if $(filter command line,$(origin OUT)),$(OUT),results/arm)
 
 arm-experiment: deps mujoco-lib
 	cargo run --release -p fosmc-arm --bin arm-experiment -- $(if $(CONFIG),--config $(CONFIG)) $(if $(filter command line,$(origin MJCF)),--mjcf $(MJCF)) --out $(ARM_OUT) $(ARM_OPTIONS)
+
+# Each method's gains searched on an MJCF arm (report/arm, `tune --help`): `make tune MJCF=arm.xml` writes
+# results/tune/<method>.toml (for `make arm-experiment CONFIG=...`) and results/tune/tune.md.
+TUNE_OUT = $(if $(filter command line,$(origin OUT)),$(OUT),results/tune)
+
+tune: deps mujoco-lib
+	cargo run --release -p fosmc-arm --bin tune -- $(if $(CONFIG),--config $(CONFIG)) $(if $(filter command line,$(origin MJCF)),--mjcf $(MJCF)) --out $(TUNE_OUT) $(TUNE_OPTIONS)
 
 py-test: venv fmus ssp python-module
 	$(PY) -m pytest tests -q

@@ -25,6 +25,8 @@ pub mod verdict;
 use std::path::{Path, PathBuf};
 
 pub use config::{ReproduceConfig, StepTestConfig};
+/// The sweep engine's work pool: independent jobs on all cores, results in job order.
+pub use pool::run_parallel_on;
 pub use run::{Comparison, MethodResult};
 
 use fosmc::error::Result;

@@ -9,6 +9,7 @@
 //! MuJoCo, and the MuJoCo crates, whose code is packaged into FMUs, never link the plotting and font stack.
 
 pub mod tables;
+pub mod tune;
 
 use std::path::{Path, PathBuf};
 
