@@ -19,6 +19,9 @@ controller_config! {
         after_trial_length {
             /// ρ: the nominal model is ρ·(M, C, G) (0.8; 1 = exact model).
             model_scale: f64,
+            /// Torque limit of each joint [N·m] (empty: none, the paper's arm); every method's torque
+            /// saturates at it, as on an MJCF arm (a sweep can map the methods against it).
+            torque_limit: Vec<f64>,
         }
         before_disturbance {
             /// The arm coefficients the nominal model is scaled from.
@@ -43,6 +46,7 @@ impl Default for TwoLinkControllerConfig {
             learning_gain: 10.0,
             trial_length: 5.0,
             model_scale: 0.8,
+            torque_limit: Vec::new(),
             reference: Reference::Sine,
             fractional: FractionalConfig::default(),
             boundary_layer: 0.0,
@@ -80,7 +84,7 @@ impl TwoLinkControllerConfig {
     /// The n-joint controller's configuration of the same controller (two joints; the reference is
     /// supplied sample by sample, with the paper's formulas).
     pub fn arm_config(&self) -> ArmControllerConfig {
-        copy_shared_settings!(self, ArmControllerConfig { c: self.c.to_vec(), reference: ArmReference::new(Reference::External, 2), torque_limit: Vec::new() })
+        copy_shared_settings!(self, ArmControllerConfig { c: self.c.to_vec(), reference: ArmReference::new(Reference::External, 2), torque_limit: self.torque_limit.clone() })
     }
 
     /// N = round(T / dt) samples per trial (half-open [0, T)), or `None` for an endless trial.
