@@ -31,6 +31,30 @@
 //! the throughput of two pushes, bit for bit the same); for exactly two joints it runs a copy with the
 //! count a constant, so the paper's arm keeps the speed of a law written out for two.
 //!
+//! **Torque limits and anti-windup.** With `torque_limit` set, every method's torque τ_i (the sum above,
+//! kept as `tau_demanded`) is clamped at ±limit_i before it is applied (`tau`). The anti-windup is
+//! *conditional integration* (clamping): at a sample where joint i's demanded torque is past its limit
+//! and s_i drives it further out (τ_i > limit_i with s_i > 0, or τ_i < -limit_i with s_i < 0), the
+//! joint's two memories that integrate s — the RBF weights (eq. 14: W_i ← W_i + dt Γ h s_i) and the
+//! learning record (a_ff,i ← a_ff,i + L s_i after the trial; 0 is recorded) — skip the sample
+//! (`JointOutput::adaptation_held`). A positive s raises the joint's torque through every adapted term
+//! (f̂ grows by dt Γ s |h|², a_ff by L s and reaches τ through M̂_ii > 0), so what is skipped is exactly
+//! the growth against a limit the torque cannot push through; a saturated sample whose s points back
+//! inside still adapts, so the memories can unwind. Clamping was chosen over back-calculation because
+//! neither memory has a single gain to feed the excess back through (the network's update is spread
+//! over its Gaussians, the learning acts a trial later), and it needs no tuning constant.
+//!
+//! The fractional operators are not held. D^(β-1) ė (the FISMSC surface, eq. 24) is a filter of the
+//! *measured* error: it is part of the definition of s, and freezing it would make s another surface
+//! than the one the law drives to 0; its value reflects the real error, saturated or not. D^(1-β) of the
+//! reaching term (eqs. 28, 32) is a derivative of positive order 1-β: its response to a held input
+//! decays (its weights sum to 0), so it has no state that grows while the torque is pinned. Neither
+//! integrates the controller's own output, which is what winds up.
+//!
+//! The hold is decided after the nominal model (it needs τ): with limits, `sample` therefore keeps
+//! each network's hidden layer and adapts after the clamp (the same bits as adapting as it outputs);
+//! without limits nothing is ever held and the network adapts in the same pass as before.
+//!
 //! **The nominal model is a constructor argument**, not configuration: the analytic arm is
 //! `arm.scaled(ρ)`; an MJCF arm evaluated by MuJoCo is built outside this crate (`ρ · mj_inverse`,
 //! [`crate::nominal::Scaled`]) and passed in. Its number of joints must equal the configuration's.
@@ -239,9 +263,20 @@ trait JointsOps {
     fn derivative(&mut self, first: usize, pair: bool, x: [f64; 2]) -> Option<[f64; 2]>;
     /// Joint `i`'s network output with the weights before this sample's update, if it has a network.
     fn rbf(&mut self, i: usize, x: [f64; 2], s: f64, gain: f64, dt: f64) -> Option<f64>;
+    /// Once the torques are known: the deferred eq. (14) update of every joint whose adaptation is not
+    /// held by the anti-windup (nothing when the updates were not deferred, or are only peeked).
+    fn adapt_deferred(&mut self, joints: &[JointOutput], gain: f64, dt: f64);
 }
 
-struct TakeJoints<'a>(&'a mut [JointLoop]);
+/// The joints' memory advanced by the sample. With torque limits (`defer`), the networks' updates wait
+/// for the saturation of the torques they feed (the hidden layers kept in `hidden`, `width` per joint);
+/// without, each network adapts as it outputs, in one pass over its Gaussians.
+struct TakeJoints<'a> {
+    joints: &'a mut [JointLoop],
+    defer: bool,
+    hidden: &'a mut [f64],
+    width: usize,
+}
 
 /// The joints' memory read, and the hidden layers of their networks kept (`hidden`, `width` values per
 /// joint) for the commit.
@@ -254,7 +289,7 @@ struct PeekJoints<'a> {
 impl TakeJoints<'_> {
     #[inline]
     fn pair(&mut self, first: usize, pair: bool) -> (&mut JointLoop, Option<&mut JointLoop>) {
-        let (head, rest) = self.0.split_at_mut(first + 1);
+        let (head, rest) = self.joints.split_at_mut(first + 1);
         (&mut head[first], if pair { rest.first_mut() } else { None })
     }
 }
@@ -272,7 +307,23 @@ impl JointsOps for TakeJoints<'_> {
     }
     #[inline]
     fn rbf(&mut self, i: usize, x: [f64; 2], s: f64, gain: f64, dt: f64) -> Option<f64> {
-        Some(self.0[i].rbf.as_mut()?.output_then_adapt(x, s, gain, dt))
+        let net = self.joints[i].rbf.as_mut()?;
+        Some(if self.defer {
+            net.peek_hidden(x, &mut self.hidden[i * self.width..(i + 1) * self.width])
+        } else {
+            net.output_then_adapt(x, s, gain, dt)
+        })
+    }
+    #[inline]
+    fn adapt_deferred(&mut self, joints: &[JointOutput], gain: f64, dt: f64) {
+        if !self.defer {
+            return;
+        }
+        for (i, (joint, out)) in self.joints.iter_mut().zip(joints).enumerate() {
+            if let Some(net) = joint.rbf.as_mut().filter(|_| !out.adaptation_held) {
+                net.adapt_hidden(&self.hidden[i * self.width..(i + 1) * self.width], out.s, gain, dt);
+            }
+        }
     }
 }
 
@@ -290,6 +341,8 @@ impl JointsOps for PeekJoints<'_> {
         let net = self.joints[i].rbf.as_ref()?;
         Some(net.peek_hidden(x, &mut self.hidden[i * self.width..(i + 1) * self.width]))
     }
+    #[inline]
+    fn adapt_deferred(&mut self, _joints: &[JointOutput], _gain: f64, _dt: f64) {}
 }
 
 /// What one sample's law of an [`ArmController`] reads besides the joints' memory and the nominal model.
@@ -365,7 +418,7 @@ impl ArmLaw<'_> {
                     Some(f_hat) => (f_hat, cfg.gamma * sw[k]),
                     None => (0.0, 0.0),
                 };
-                joints_out[i] = JointOutput { setpoint: r[k], e: e[k], de: de[k], s: s[k], f_hat, a_ff: ff, robust };
+                joints_out[i] = JointOutput { setpoint: r[k], e: e[k], de: de[k], s: s[k], f_hat, a_ff: ff, robust, adaptation_held: false };
             }
             first += 2;
         }
@@ -375,13 +428,17 @@ impl ArmLaw<'_> {
         for i in 0..n {
             tau[i] += joints_out[i].f_hat + joints_out[i].robust + f_known;
         }
-        // The demanded torque is kept; the applied one saturates at the joint's limit.
+        // The demanded torque is kept; the applied one saturates at the joint's limit, and the joint's
+        // adaptation is held where it would push the torque further past the limit (the module's
+        // anti-windup note).
         let demanded = &mut out.tau_demanded[..n];
         demanded.copy_from_slice(tau);
         if let Some(limits) = (!cfg.torque_limit.is_empty()).then(|| &cfg.torque_limit[..n]) {
             for i in 0..n {
                 tau[i] = tau[i].clamp(-limits[i], limits[i]);
+                joints_out[i].adaptation_held = winds_up(demanded[i], limits[i], joints_out[i].s);
             }
+            ops.adapt_deferred(&*joints_out, cfg.adaptation_gain, cfg.sample_time);
         }
         if !demanded.iter().all(|t| t.is_finite()) {
             for (i, &t) in demanded.iter().enumerate() {
@@ -391,6 +448,14 @@ impl ArmLaw<'_> {
         (out.trial, out.sample) = (self.trial, n_sample);
         Ok(())
     }
+}
+
+/// The clamping condition of the anti-windup: the demanded torque is past the limit and the surface `s`
+/// drives it further out (a positive s raises the joint's torque through every adapted term: λ sign(s) + k s
+/// and a_ff ← a_ff + L s through M̂_ii > 0, f̂ by dt Γ s |h|², γ sign(s)). False for a NaN torque.
+#[inline(always)]
+fn winds_up(demanded: f64, limit: f64, s: f64) -> bool {
+    (demanded > limit && s > 0.0) || (demanded < -limit && s < 0.0)
 }
 
 /// Per-joint memory of a controller: the fractional operators and the RBF network.
@@ -463,6 +528,10 @@ pub struct JointOutput {
     pub a_ff: f64,
     /// Robust term γ sign(s) [N·m] (0 for methods without the network).
     pub robust: f64,
+    /// Anti-windup: the demanded torque is past the joint's limit and s drives it further out, so this
+    /// sample neither adapts the joint's RBF weights nor records its s for learning (0 is recorded).
+    /// Always false without torque limits.
+    pub adaptation_held: bool,
 }
 
 /// Everything an n-joint controller computed at one sample. Overwritten by every sample (no
@@ -717,8 +786,13 @@ impl<M: NominalModel> ArmController<M> {
     /// Take the sample of the current state whose errors and surfaces are `e`, `de` and `s` (n each),
     /// as [`ArmController::commit`] takes a peeked one: what the operators and networks take is a
     /// function of these alone. For a caller that kept a peeked sample's outputs and not the buffer
-    /// (the two-link controller's `commit` of a saved output).
+    /// (the two-link controller's `commit` of a saved output). Only for a controller without torque
+    /// limits, where no adaptation is held: with limits, whether a joint's adaptation is held depends on
+    /// its demanded torque, which these values do not carry, and the call is refused.
     pub(crate) fn commit_surfaces(&mut self, e: &[f64], de: &[f64], s: &[f64]) -> Result<&ArmOutput> {
+        if !self.config.torque_limit.is_empty() {
+            return Err(Error::InconsistentState("a commit of surfaces alone on a controller with torque limits (commit the peeked output)".into()));
+        }
         let n = self.dof();
         for (name, v) in [("e", e), ("de", de), ("s", s)] {
             check_len(name, v, n)?;
@@ -728,7 +802,7 @@ impl<M: NominalModel> ArmController<M> {
             if (j.e.to_bits(), j.de.to_bits()) != (e[i].to_bits(), de[i].to_bits()) {
                 self.hidden_valid = false;
             }
-            (j.e, j.de, j.s) = (e[i], de[i], s[i]);
+            (j.e, j.de, j.s, j.adaptation_held) = (e[i], de[i], s[i], false);
         }
         self.peeked = true;
         self.commit()
@@ -755,7 +829,7 @@ impl<M: NominalModel> ArmController<M> {
                 commit_joints(&mut j0.reaching_derivative, j1.as_deref_mut().map(|j| &mut j.reaching_derivative), x);
             }
             for (k, joint) in [Some(j0), j1].into_iter().flatten().enumerate() {
-                if let Some(net) = joint.rbf.as_mut() {
+                if let Some(net) = joint.rbf.as_mut().filter(|_| !out[idx[k]].adaptation_held) {
                     match hidden {
                         Some(h) => net.adapt_hidden(&h[idx[k] * width..(idx[k] + 1) * width], s[k], cfg.adaptation_gain, cfg.sample_time),
                         None => net.adapt([e[k], de[k]], s[k], cfg.adaptation_gain, cfg.sample_time),
@@ -771,7 +845,7 @@ impl<M: NominalModel> ArmController<M> {
         if let (_, Some(row)) = self.state.learning.rows(self.state.sample) {
             let joints = &self.out.joints[..row.len()];
             for i in 0..row.len() {
-                row[i] = joints[i].s;
+                row[i] = if joints[i].adaptation_held { 0.0 } else { joints[i].s };
             }
         }
     }
@@ -870,7 +944,8 @@ impl<M: NominalModel> ArmController<M> {
         *hidden_valid = false;
         let law = ArmLaw { cfg: config, a_ff: state.learning.feedforward_row(state.sample), labels, trial: state.trial, sample: state.sample, global_t };
         if TAKE {
-            law.run(n, q, dq, given, nominal, out, &mut TakeJoints(&mut state.joints))
+            let defer = !config.torque_limit.is_empty();
+            law.run(n, q, dq, given, nominal, out, &mut TakeJoints { joints: &mut state.joints, defer, hidden, width })
         } else {
             law.run(n, q, dq, given, nominal, out, &mut PeekJoints { joints: &state.joints, hidden, width })?;
             *hidden_valid = true;

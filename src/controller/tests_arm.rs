@@ -237,14 +237,17 @@ fn state_round_trip_and_refusals() {
 }
 
 /// Peek then commit is sample for the n-joint controller too, bit for bit: three joints (a pair and an
-/// odd last one), every method and discretisation, across trials; a peek leaves the state as it was,
+/// odd last one), every method and discretisation, with and without torque limits (the anti-windup's
+/// held joints included), across trials; a peek leaves the state as it was,
 /// and a commit without a peek is refused.
 #[test]
 fn peek_then_commit_is_sample() {
     for method in Method::ALL {
         for fractional in crate::fractional::FractionalMethod::ALL {
+          for torque_limit in [Vec::new(), limits3(method)] {
             let cfg = ArmControllerConfig {
                 fractional: crate::fractional::FractionalConfig { method: fractional, memory_length: 29, ..Default::default() },
+                torque_limit,
                 ..config3(method)
             };
             let mut sampled = ArmController::new(cfg.clone(), three_joints()).unwrap();
@@ -266,6 +269,94 @@ fn peek_then_commit_is_sample() {
                 assert!(committed.commit().is_err(), "committed once");
             }
             assert_eq!(committed.trial(), 4);
+          }
         }
     }
+}
+
+/// Torque limits that `method`'s demands on the open-loop measurements of [`measured`] exceed at about
+/// half the samples of each joint: the median of each joint's |demanded torque| over 150 samples
+/// without a limit.
+fn limits3(method: Method) -> Vec<f64> {
+    let cfg = config3(method);
+    let mut ctl = ArmController::new(cfg.clone(), three_joints()).unwrap();
+    let mut demands = vec![Vec::new(); 3];
+    for n in 0..150 {
+        let (q, dq) = measured(&cfg.reference, n);
+        let out = ctl.sample(&q, &dq, None).unwrap();
+        for (i, d) in demands.iter_mut().enumerate() {
+            d.push(out.tau_demanded[i].abs());
+        }
+    }
+    demands.into_iter().map(|mut d| { d.sort_by(f64::total_cmp); d[d.len() / 2] }).collect()
+}
+
+/// With torque limits every method's applied torque is its demanded one clamped at the limit, and the
+/// anti-windup holds a joint exactly at the samples where the demand is past the limit and s drives it
+/// further out: there the joint's RBF weights do not move and its learning records 0; elsewhere they
+/// take the sample as without limits (the weights move by dt Γ s h, the learning records s).
+#[test]
+fn saturated_samples_hold_the_adaptation() {
+    let mut saturated_back = 0;
+    for method in Method::ALL {
+        let limits = limits3(method);
+        let cfg = ArmControllerConfig { torque_limit: limits.clone(), ..config3(method) };
+        let mut ctl = ArmController::new(cfg.clone(), three_joints()).unwrap();
+        let (mut held, mut saturated_free, mut free) = ([0usize; 3], [0usize; 3], [0usize; 3]);
+        for n in 0..150 {
+            let (q, dq) = measured(&cfg.reference, n);
+            let before = ctl.state().clone();
+            let row = ctl.sample_index();
+            let out = ctl.sample(&q, &dq, None).unwrap().clone();
+            let mut learning = ctl.state().learning.clone();
+            for i in 0..3 {
+                let (d, l, s) = (out.tau_demanded[i], limits[i], out.joints[i].s);
+                assert_eq!(out.tau[i].to_bits(), d.clamp(-l, l).to_bits(), "{method} n = {n} joint {i}");
+                let pushes_out = (d > l && s > 0.0) || (d < -l && s < 0.0);
+                assert_eq!(out.joints[i].adaptation_held, pushes_out, "{method} n = {n} joint {i}");
+                if pushes_out {
+                    held[i] += 1;
+                } else if d.abs() > l {
+                    saturated_free[i] += 1;
+                } else {
+                    free[i] += 1;
+                }
+                // The last sample of a trial has already been learned from: its row is cleared.
+                if row + 1 < 50 {
+                    let recorded = learning.rows(row).1.unwrap()[i];
+                    assert_eq!(recorded.to_bits(), if pushes_out { 0.0f64 } else { s }.to_bits(), "{method} n = {n} joint {i}");
+                }
+                if let (Some(w0), Some(w1)) = (before.joints[i].rbf.as_ref(), ctl.state().joints[i].rbf.as_ref()) {
+                    if row + 1 < 50 {
+                        assert_eq!(w0.weights() == w1.weights(), pushes_out || s == 0.0, "{method} n = {n} joint {i}: weights");
+                    }
+                }
+            }
+        }
+        for i in 0..3 {
+            assert!(held[i] > 0 && free[i] > 0, "{method} joint {i}: held {} free {} (the limit must bite at some samples only)", held[i], free[i]);
+        }
+        saturated_back += saturated_free.iter().sum::<usize>();
+    }
+    assert!(saturated_back > 0, "no saturated sample whose s drives the torque back");
+}
+
+/// Without a torque limit nothing is ever held; with limits, a commit of surfaces alone (which carry no
+/// demanded torque) is refused rather than guessing the anti-windup.
+#[test]
+fn no_limit_holds_nothing_and_surfaces_alone_need_no_limit() {
+    let cfg = config3(Method::Rfismsc);
+    let mut free = ArmController::new(cfg.clone(), three_joints()).unwrap();
+    for n in 0..60 {
+        let (q, dq) = measured(&cfg.reference, n);
+        let out = free.sample(&q, &dq, None).unwrap();
+        assert!(out.joints.iter().all(|j| !j.adaptation_held));
+        assert_eq!(out.tau, out.tau_demanded);
+    }
+    let mut limited = ArmController::new(ArmControllerConfig { torque_limit: limits3(Method::Rfismsc), ..cfg.clone() }, three_joints()).unwrap();
+    let (q, dq) = measured(&cfg.reference, 0);
+    let out = limited.peek(&q, &dq, None).unwrap().clone();
+    let pick = |f: fn(&JointOutput) -> f64| out.joints.iter().map(f).collect::<Vec<_>>();
+    let err = limited.commit_surfaces(&pick(|j| j.e), &pick(|j| j.de), &pick(|j| j.s)).unwrap_err();
+    assert!(matches!(err, Error::InconsistentState(ref m) if m.contains("torque limits")), "{err}");
 }
