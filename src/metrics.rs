@@ -66,6 +66,30 @@ impl TrialMetrics {
     }
 }
 
+/// How hard one joint's torque pressed against its limit in one trial (an arm with torque limits; the
+/// paper's arm has none, and its report has no such metric).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct SaturationMetrics {
+    /// max_t |u_demanded| / limit: above 1 the law asked for more than the joint can give (0 for an
+    /// infinite limit).
+    pub peak_demand_ratio: f64,
+    /// Share of the samples whose demanded torque was past the limit, so that the applied one was
+    /// clamped, in [0, 1].
+    pub saturated_share: f64,
+}
+
+impl SaturationMetrics {
+    /// Metrics of one joint's demanded torque series against its limit (> 0, `inf` allowed).
+    pub fn of_series(demanded: &[f64], limit: f64) -> Self {
+        let peak = demanded.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+        let saturated = demanded.iter().filter(|v| v.abs() > limit).count();
+        SaturationMetrics {
+            peak_demand_ratio: peak / limit,
+            saturated_share: if demanded.is_empty() { 0.0 } else { saturated as f64 / demanded.len() as f64 },
+        }
+    }
+}
+
 /// The unit-step metrics of Table 3 for one joint.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct StepMetrics {
@@ -194,5 +218,27 @@ mod tests {
         assert_eq!(m.tv_u, 2.5);
         let m1 = record.metrics(1, 2.0);
         assert_eq!((m1.max_abs_e, m1.max_abs_de, m1.rmse_e, m1.tv_u, m1.hf_rms_u), (0.0, 1.0, 0.0, 0.0, 0.0));
+        // No torque limit: no saturation metrics.
+        assert_eq!(record.saturation(0), None);
+    }
+
+    /// Demands 1, -4, 2.5, 2 against a limit of 2: the peak |u| / limit is 4 / 2 = 2 (exact), and two
+    /// of the four samples (-4 and 2.5; 2 is at the limit, not past it) are saturated. An infinite
+    /// limit gives 0 and 0; a trial with limits gives the metric of each joint's own limit.
+    #[test]
+    fn saturation_metrics_on_a_hand_record() {
+        let demanded = [1.0, -4.0, 2.5, 2.0];
+        assert_eq!(SaturationMetrics::of_series(&demanded, 2.0), SaturationMetrics { peak_demand_ratio: 2.0, saturated_share: 0.5 });
+        assert_eq!(SaturationMetrics::of_series(&demanded, f64::INFINITY), SaturationMetrics::default());
+        assert_eq!(SaturationMetrics::of_series(&[], 2.0), SaturationMetrics::default());
+        let record = Trial {
+            trial: 1,
+            t: vec![0.0, 0.5, 1.0, 1.5],
+            u_demanded: vec![demanded.to_vec(), vec![0.5; 4]],
+            torque_limit: vec![2.0, 0.25],
+            ..Trial::default()
+        };
+        assert_eq!(record.saturation(0), Some(SaturationMetrics { peak_demand_ratio: 2.0, saturated_share: 0.5 }));
+        assert_eq!(record.saturation(1), Some(SaturationMetrics { peak_demand_ratio: 2.0, saturated_share: 1.0 }));
     }
 }

@@ -60,7 +60,7 @@ impl<'a> ArmRuns<'a> {
                 if samples == 0 {
                     return Err(Error::invalid(field(&format!("trials[{k}].t")), "no samples", "at least one sample"));
                 }
-                for (name, series) in [("q", &t.q), ("dq", &t.dq), ("qd", &t.qd), ("e", &t.e), ("de", &t.de), ("s", &t.s), ("u", &t.u), ("f_hat", &t.f_hat)] {
+                for (name, series) in [("q", &t.q), ("dq", &t.dq), ("qd", &t.qd), ("e", &t.e), ("de", &t.de), ("s", &t.s), ("u", &t.u), ("f_hat", &t.f_hat), ("u_demanded", &t.u_demanded)] {
                     if series.len() != n || series.iter().any(|s| s.len() != samples) {
                         return Err(Error::invalid(
                             field(&format!("trials[{k}].{name}")),
@@ -109,10 +109,12 @@ impl ArmMethodRun<'_> {
 }
 
 /// The columns of an arm's trajectory file, named like the arm controller FMU's variables:
-/// `trial,t,q_<j>…,dq_<j>…,qd_<j>…,e_<j>…,de_<j>…,s_<j>…,u_<j>…,f_hat_<j>…` (each group over the joints).
+/// `trial,t,q_<j>…,dq_<j>…,qd_<j>…,e_<j>…,de_<j>…,s_<j>…,u_<j>…,f_hat_<j>…,u_demanded_<j>…` (each group
+/// over the joints; `u` is the torque applied, after saturation at the joint's limit, `u_demanded` the
+/// one the law asked for).
 pub fn trajectory_header(joints: &[&str]) -> Vec<String> {
     let mut h = vec!["trial".to_string(), "t".to_string()];
-    for group in ["q", "dq", "qd", "e", "de", "s", "u", "f_hat"] {
+    for group in ["q", "dq", "qd", "e", "de", "s", "u", "f_hat", "u_demanded"] {
         h.extend(joints.iter().map(|j| format!("{group}_{j}")));
     }
     h
@@ -146,7 +148,7 @@ pub fn write_files_of(out: &Path, runs: &ArmRuns, options: OutputOptions) -> Res
             let header = header.clone();
             let trials = r.trials;
             // In rows of the two-link file (17 values), the unit of the pool's costs.
-            let cost = trials.iter().map(|t| t.t.len() * (2 + 8 * runs.joints.len()) / 17).sum();
+            let cost = trials.iter().map(|t| t.t.len() * (2 + 9 * runs.joints.len()) / 17).sum();
             jobs.push((dir.join(format!("{}.csv", r.method)), cost, Box::new(move |path: &Path| Ok(csv::write_arm_trajectories(path, &header, trials)?))));
         }
     }

@@ -175,19 +175,19 @@ pub fn write_trajectories(path: &Path, trials: &[Trial]) -> std::io::Result<()> 
 /// A trajectory file with every `every`-th sample of each trial (samples 0, every, 2·every, ... of the
 /// trial; `every` ≥ 1, 1 = all). The caller checks `every`; 0 is taken as 1.
 pub fn write_trajectories_every(path: &Path, trials: &[Trial], every: usize) -> std::io::Result<()> {
-    write_trials(Rows::create(path, TRAJECTORY_HEADER)?, trials, every)
+    write_trials(Rows::create(path, TRAJECTORY_HEADER)?, trials, every, false)
 }
 
 /// An n-joint arm's trajectory file: every sample of every trial, columns `header`
 /// ([`crate::arm::trajectory_header`]: trial, t, then each quantity over the joints). The trials' sizes
 /// are the ones [`crate::arm::ArmRuns::new`] checked.
 pub fn write_arm_trajectories(path: &Path, header: &[String], trials: &[Trial]) -> std::io::Result<()> {
-    write_trials(Rows::create_with(path, header)?, trials, 1)
+    write_trials(Rows::create_with(path, header)?, trials, 1, true)
 }
 
-/// The rows of a trajectory file: per sample the trial, t, then q, q̇, q_d, e, ė, s, u, f̂, each over the
-/// joints.
-fn write_trials(mut rows: Rows, trials: &[Trial], every: usize) -> std::io::Result<()> {
+/// The rows of a trajectory file: per sample the trial, t, then q, q̇, q_d, e, ė, s, u, f̂, and with
+/// `demanded` the demanded torque, each over the joints.
+fn write_trials(mut rows: Rows, trials: &[Trial], every: usize, demanded: bool) -> std::io::Result<()> {
     let every = every.max(1);
     // The time and reference cells of each sample index (t, then q_d of each joint), reused while their
     // bits repeat from trial to trial.
@@ -209,6 +209,11 @@ fn write_trials(mut rows: Rows, trials: &[Trial], every: usize) -> std::io::Resu
             }
             for group in [&tr.e, &tr.de, &tr.s, &tr.u, &tr.f_hat] {
                 for joint in group {
+                    rows.float(joint[i]);
+                }
+            }
+            if demanded {
+                for joint in &tr.u_demanded {
                     rows.float(joint[i]);
                 }
             }

@@ -61,6 +61,8 @@ mod arm {
             s: per_joint(&|_, _, _| 0.0),
             u: per_joint(&|j, i, _| if i % 2 == 0 { 1e4 } else { -1e4 } * (j + 1) as f64 * scale),
             f_hat: per_joint(&|_, _, _| 0.0),
+            u_demanded: per_joint(&|j, i, _| if i % 2 == 0 { 1e4 } else { -1e4 } * (j + 1) as f64 * scale),
+            torque_limit: Vec::new(),
             t,
         }
     }

@@ -4,7 +4,7 @@
 
 use crate::controller::{ArmController, ArmOutput, TwoLinkController};
 use crate::error::{Error, Result};
-use crate::metrics::{StepMetrics, TrialMetrics};
+use crate::metrics::{SaturationMetrics, StepMetrics, TrialMetrics};
 use crate::nominal::NominalModel;
 use crate::plant::TwoLinkArm;
 
@@ -19,6 +19,10 @@ pub trait SampledController {
     fn samples_per_trial(&self) -> Option<usize>;
     /// One sample (see [`ArmController::sample`]).
     fn sample(&mut self, q: &[f64], dq: &[f64]) -> Result<&ArmOutput>;
+    /// The torque limit of each joint (empty: none), kept in each trial's record for its metrics.
+    fn torque_limit(&self) -> &[f64] {
+        &[]
+    }
 }
 
 /// An n-joint controller with its own reference (an external one is refused by its `sample`).
@@ -34,6 +38,9 @@ impl<M: NominalModel> SampledController for ArmController<M> {
     }
     fn sample(&mut self, q: &[f64], dq: &[f64]) -> Result<&ArmOutput> {
         ArmController::sample(self, q, dq, None)
+    }
+    fn torque_limit(&self) -> &[f64] {
+        &self.config().torque_limit
     }
 }
 
@@ -110,10 +117,14 @@ pub struct Trial {
     pub de: Vec<Vec<f64>>,
     /// Sliding surface s.
     pub s: Vec<Vec<f64>>,
-    /// Torque u [N·m] held over [t_n, t_n+1).
+    /// Torque u [N·m] applied (after saturation at the torque limit), held over [t_n, t_n+1).
     pub u: Vec<Vec<f64>>,
+    /// Torque the law demanded before saturation [N·m] (= `u` without a limit).
+    pub u_demanded: Vec<Vec<f64>>,
     /// RBF estimate f̂ [N·m].
     pub f_hat: Vec<Vec<f64>>,
+    /// The controller's torque limit of each joint [N·m] (empty: none, as on the paper's arm).
+    pub torque_limit: Vec<f64>,
 }
 
 impl Trial {
@@ -129,7 +140,9 @@ impl Trial {
             de: series(),
             s: series(),
             u: series(),
+            u_demanded: series(),
             f_hat: series(),
+            torque_limit: Vec::new(),
         }
     }
 
@@ -146,6 +159,12 @@ impl Trial {
     /// The SPEC §4 metrics of joint `joint` (0-based) over a trial of `duration` seconds.
     pub fn metrics(&self, joint: usize, duration: f64) -> TrialMetrics {
         TrialMetrics::of_series(&self.e[joint], &self.de[joint], &self.u[joint], duration)
+    }
+
+    /// How hard joint `joint` (0-based) pressed against its torque limit: `None` without limits.
+    pub fn saturation(&self, joint: usize) -> Option<SaturationMetrics> {
+        let limit = *self.torque_limit.get(joint)?;
+        Some(SaturationMetrics::of_series(&self.u_demanded[joint], limit))
     }
 
     /// The unit-step metrics of joint `joint` (Table 3).
@@ -184,6 +203,7 @@ pub fn for_each_trial(
     for k in 1..=trials {
         plant.reset(q0, dq0)?;
         let mut rec = Trial::with_capacity(k, n, samples);
+        rec.torque_limit = controller.torque_limit().to_vec();
         for step in 0..samples {
             let (q, dq) = plant.state();
             let o = controller.sample(q, dq)?;
@@ -197,6 +217,7 @@ pub fn for_each_trial(
                 rec.de[i].push(j.de);
                 rec.s[i].push(j.s);
                 rec.u[i].push(o.tau[i]);
+                rec.u_demanded[i].push(o.tau_demanded[i]);
                 rec.f_hat[i].push(j.f_hat);
             }
             plant.step(&o.tau)?;
@@ -209,7 +230,7 @@ pub fn for_each_trial(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::controller::{ArmControllerConfig, Method};
+    use crate::controller::{ArmControllerConfig, Method, TwoLinkControllerConfig};
     use crate::experiment::{Experiment, ExperimentConfig};
     use crate::reference::{ArmReference, JointReference, Reference};
 
@@ -247,6 +268,42 @@ mod tests {
             assert!(worst < last, "trial {}: max|e2| {worst} not below {last}", k + 1);
             last = worst;
         }
+    }
+
+    /// A limited arm through the runner: each trial keeps the controller's limits, the demanded torque as
+    /// a series of its own and the applied one clamped at the limit; the paper's arm limited to 40 and
+    /// 15 N·m (its torques reach about 56 and 25 N·m) saturates at some samples of each joint and not
+    /// at others, and the two-link controller (no limit) records the same series twice.
+    #[test]
+    fn limited_trials_keep_the_demanded_torque_and_its_metrics() {
+        let two = TwoLinkControllerConfig { trial_length: 1.0, ..TwoLinkControllerConfig::for_method(Method::Rfismsc) };
+        let arm_cfg = ArmControllerConfig {
+            reference: ArmReference {
+                kind: Reference::Sine,
+                joints: vec![
+                    JointReference { amplitude: 1.0, omega: 3.0, ..JointReference::default() },
+                    JointReference { amplitude: 1.0, omega: 3.0, phase: std::f64::consts::FRAC_PI_2, ..JointReference::default() },
+                ],
+            },
+            torque_limit: vec![40.0, 15.0],
+            ..two.arm_config()
+        };
+        let mut controller = ArmController::new(arm_cfg, two.arm.scaled(two.model_scale).unwrap()).unwrap();
+        let (q0, dq0) = controller.config().reference.initial_state().unwrap();
+        let trials = run_trials(&mut controller, &mut TwoLinkArm::paper_default(), 2, &q0, &dq0).unwrap();
+        for t in &trials {
+            assert_eq!(t.torque_limit, [40.0, 15.0]);
+            for (i, limit) in [40.0f64, 15.0].into_iter().enumerate() {
+                for (u, d) in t.u[i].iter().zip(&t.u_demanded[i]) {
+                    assert_eq!(u.to_bits(), d.clamp(-limit, limit).to_bits());
+                }
+                let m = t.saturation(i).unwrap();
+                assert!(m.peak_demand_ratio > 1.0 && m.saturated_share > 0.0 && m.saturated_share < 1.0, "trial {} joint {i}: {m:?}", t.trial);
+            }
+        }
+        let mut paper = TwoLinkController::new(two).unwrap();
+        let free = run_trials(&mut paper, &mut TwoLinkArm::paper_default(), 1, &q0, &dq0).unwrap();
+        assert_eq!((free[0].u_demanded == free[0].u, free[0].saturation(0)), (true, None));
     }
 
     #[test]

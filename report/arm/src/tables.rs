@@ -4,20 +4,33 @@
 
 use std::fmt::Write as _;
 
-use fosmc::metrics::TrialMetrics;
+use fosmc::metrics::{SaturationMetrics, TrialMetrics};
 use fosmc_mujoco::experiment::ArmComparison;
 use fosmc_report::verdict::{self, Judged, JudgedRun};
 
-/// `metrics.csv`: `method,trial,joint,max_abs_e,max_abs_de,rmse_e,tv_u,hf_rms_u` (joint by MJCF name).
+/// `metrics.csv`: `method,trial,joint,max_abs_e,max_abs_de,rmse_e,tv_u,hf_rms_u,peak_u_ratio,saturated_share`
+/// (joint by MJCF name; `tv_u` of the applied torque; the last two — peak |u_demanded| / limit and the share
+/// of samples past the limit — empty for a joint without a torque limit).
 pub fn metrics_csv(cmp: &ArmComparison) -> String {
-    let mut s = String::from("method,trial,joint,max_abs_e,max_abs_de,rmse_e,tv_u,hf_rms_u\n");
+    let mut s = String::from("method,trial,joint,max_abs_e,max_abs_de,rmse_e,tv_u,hf_rms_u,peak_u_ratio,saturated_share\n");
     for r in &cmp.runs {
         for (k, row) in r.metrics.iter().enumerate() {
             for (j, m) in row.iter().enumerate() {
+                let saturation = r.trials.get(k).and_then(|t| t.saturation(j));
+                let cell = |f: fn(&SaturationMetrics) -> f64| saturation.as_ref().map_or(String::new(), |m| format!("{:?}", f(m)));
                 let _ = writeln!(
                     s,
-                    "{},{},{},{:?},{:?},{:?},{:?},{:?}",
-                    r.method, k + 1, cmp.arm.joints[j].name, m.max_abs_e, m.max_abs_de, m.rmse_e, m.tv_u, m.hf_rms_u
+                    "{},{},{},{:?},{:?},{:?},{:?},{:?},{},{}",
+                    r.method,
+                    k + 1,
+                    cmp.arm.joints[j].name,
+                    m.max_abs_e,
+                    m.max_abs_de,
+                    m.rmse_e,
+                    m.tv_u,
+                    m.hf_rms_u,
+                    cell(|m| m.peak_demand_ratio),
+                    cell(|m| m.saturated_share)
                 );
             }
         }
@@ -25,8 +38,26 @@ pub fn metrics_csv(cmp: &ArmComparison) -> String {
     s
 }
 
+/// The saturation table of `tables.md`: per method and joint, the last trial's peak |u_demanded| / limit
+/// and share of saturated samples; nothing when no joint has a limit.
+fn saturation_table(s: &mut String, cmp: &ArmComparison) {
+    let Some(limits) = cmp.runs.iter().find_map(|r| r.trials.last()).map(|t| t.torque_limit.clone()).filter(|l| !l.is_empty()) else { return };
+    let _ = writeln!(s, "## Saturation, last trial: peak |u_demanded| / limit, share of samples past the limit\n");
+    let limits: Vec<String> = limits.iter().map(|l| format!("{l:.3e}")).collect();
+    let _ = writeln!(s, "Torque limits [N·m]: {}.\n", limits.join(", "));
+    let _ = writeln!(s, "| method | {} |", cmp.arm.names().join(" | "));
+    let _ = writeln!(s, "|---|{}", "---|".repeat(cmp.arm.dof()));
+    for r in &cmp.runs {
+        let cells: Vec<String> = (0..cmp.arm.dof())
+            .map(|j| r.trials.last().and_then(|t| t.saturation(j)).map_or("–".into(), |m| format!("{:.3} / {:.1} %", m.peak_demand_ratio, 100.0 * m.saturated_share)))
+            .collect();
+        let _ = writeln!(s, "| {} | {} |", r.method.paper_name(), cells.join(" | "));
+    }
+    s.push('\n');
+}
+
 /// `tables.md`: per joint, the max and min over the trials of max|e| and max|ė| (Table 1/2 analogs), the
-/// chattering of the last trial, the worst joint's max|e| and RMSE per trial, and the claims.
+/// chattering of the last trial, the saturation of the last trial (with torque limits), the worst joint's max|e| and RMSE per trial, and the claims.
 pub fn tables_md(cmp: &ArmComparison) -> String {
     let c = &cmp.config;
     let mut s = format!(
@@ -67,6 +98,7 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
         }
         s.push('\n');
     }
+    saturation_table(&mut s, cmp);
     let _ = writeln!(s, "## Convergence: the worst joint's max|e| and RMSE(e) per trial [rad]\n");
     for r in &cmp.runs {
         let fmt = |v: Vec<f64>| v.iter().map(|x| format!("{x:.3e}")).collect::<Vec<_>>().join(" → ");

@@ -68,7 +68,7 @@ fn the_report_writes_tables_metrics_figures_and_trajectories() {
     }
 
     let header = trajectory_header(&joints);
-    assert_eq!(header.len(), 2 + 8 * 3);
+    assert_eq!(header.len(), 2 + 9 * 3);
     assert_eq!(header[2..5], ["q_shoulder", "q_elbow", "q_wrist"]);
     for m in Method::ALL {
         let path = out.path().join("trajectories").join(format!("{m}.csv"));
