@@ -11,6 +11,8 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 #[derive(Debug, Clone, PartialEq)]
 pub struct IterativeLearning {
     gain: f64,
+    /// L_i of each joint, when they differ from `gain` (empty: `gain` on every joint).
+    joint_gains: Vec<f64>,
     joints: usize,
     feedforward: Vec<f64>,
     surface: Vec<f64>,
@@ -29,7 +31,15 @@ impl IterativeLearning {
             v.resize(len, 0.0);
             Ok(v)
         };
-        Ok(IterativeLearning { gain, joints, feedforward: zeros("feed-forward")?, surface: zeros("surface")? })
+        Ok(IterativeLearning { gain, joint_gains: Vec::new(), joints, feedforward: zeros("feed-forward")?, surface: zeros("surface")? })
+    }
+
+    /// The same learning with gain `gains[i]` on joint i (one per joint; another length is ignored).
+    pub fn with_joint_gains(mut self, gains: Vec<f64>) -> Self {
+        if gains.len() == self.joints {
+            self.joint_gains = gains;
+        }
+        self
     }
 
     /// Samples per trial (0: no learning, e.g. one endless trial).
@@ -71,15 +81,27 @@ impl IterativeLearning {
     /// End of a trial: `a_ff ← a_ff + L s`, and clear the recorded surface (a sample that a shortened
     /// trial never reached contributes 0).
     pub fn end_trial(&mut self) {
-        for (ff, s) in self.feedforward.iter_mut().zip(self.surface.iter_mut()) {
-            *ff += self.gain * *s;
-            *s = 0.0;
+        if self.joint_gains.is_empty() {
+            for (ff, s) in self.feedforward.iter_mut().zip(self.surface.iter_mut()) {
+                *ff += self.gain * *s;
+                *s = 0.0;
+            }
+            return;
+        }
+        let joints = self.joints;
+        for (ff, s) in self.feedforward.chunks_exact_mut(joints).zip(self.surface.chunks_exact_mut(joints)) {
+            for ((ff, s), gain) in ff.iter_mut().zip(s.iter_mut()).zip(&self.joint_gains) {
+                *ff += gain * *s;
+                *s = 0.0;
+            }
         }
     }
 
     /// Same gain, joints and length as `reference`, with a recorded surface of that length too.
     pub fn same_learning_as(&self, reference: &IterativeLearning) -> bool {
         self.gain.to_bits() == reference.gain.to_bits()
+            && self.joint_gains.len() == reference.joint_gains.len()
+            && self.joint_gains.iter().zip(&reference.joint_gains).all(|(a, b)| a.to_bits() == b.to_bits())
             && self.joints == reference.joints
             && self.feedforward.len() == reference.feedforward.len()
             && self.surface.len() == self.feedforward.len()
@@ -106,12 +128,15 @@ impl Serialize for IterativeLearning {
         #[derive(Serialize)]
         struct Saved<'a> {
             gain: f64,
+            #[serde(skip_serializing_if = "<[f64]>::is_empty")]
+            joint_gains: &'a [f64],
             joints: usize,
             feedforward: Rows<'a>,
             surface: Rows<'a>,
         }
         Saved {
             gain: self.gain,
+            joint_gains: &self.joint_gains,
             joints: self.joints,
             feedforward: Rows(&self.feedforward, self.joints),
             surface: Rows(&self.surface, self.joints),
@@ -127,6 +152,8 @@ impl<'de> Deserialize<'de> for IterativeLearning {
         #[serde(deny_unknown_fields)]
         struct Saved {
             gain: f64,
+            #[serde(default)]
+            joint_gains: Vec<f64>,
             joints: usize,
             feedforward: Vec<Vec<f64>>,
             surface: Vec<Vec<f64>>,
@@ -144,6 +171,7 @@ impl<'de> Deserialize<'de> for IterativeLearning {
         };
         Ok(IterativeLearning {
             gain: saved.gain,
+            joint_gains: saved.joint_gains,
             joints: saved.joints,
             feedforward: flatten("feedforward", saved.feedforward)?,
             surface: flatten("surface", saved.surface)?,

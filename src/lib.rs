@@ -33,12 +33,12 @@ pub mod plant;
 pub mod rbf;
 pub mod reference;
 
-pub use controller::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, TwoLinkOutput, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Method};
+pub use controller::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, JointGains, SizedGains, TwoLinkOutput, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Method};
 pub use error::{Error, Result};
 pub use experiment::{Experiment, ExperimentConfig, Trial};
 pub use fractional::{FractionalConfig, FractionalDerivative, FractionalMethod};
 pub use learning::IterativeLearning;
 pub use nominal::{NominalModel, Scaled};
-pub use plant::{TwoLinkParameters, TwoLinkState, Disturbance, TwoLinkArm};
+pub use plant::{TwoLinkParameters, TwoLinkState, Disturbance, JointDisturbance, TwoLinkArm};
 pub use rbf::RbfNetwork;
 pub use reference::{ArmReference, JointReference, JointSetpoint, Reference, ReferenceSample};

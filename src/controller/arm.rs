@@ -92,6 +92,9 @@ controller_config! {
             /// method's torque saturates at ±limit. Empty: no limit (the paper's arm); else one per joint,
             /// each > 0 (`inf` for a joint without a limit).
             torque_limit: Vec<f64>,
+            /// Per-joint values of the scalar gains (`[controller.per_joint]`): a list left empty gives
+            /// every joint the scalar ([`ArmControllerConfig::sized`] fills them for an arm).
+            per_joint: JointGains,
         }
         before_disturbance {}
     }
@@ -100,7 +103,78 @@ controller_config! {
 impl Default for ArmControllerConfig {
     /// The two-link defaults (SPEC §3), the per-joint lists empty until [`ArmControllerConfig::resized`].
     fn default() -> Self {
-        copy_shared_settings!(&super::TwoLinkControllerConfig::default(), ArmControllerConfig { c: Vec::new(), reference: ArmReference::default(), torque_limit: Vec::new() })
+        copy_shared_settings!(&super::TwoLinkControllerConfig::default(), ArmControllerConfig {
+            c: Vec::new(),
+            reference: ArmReference::default(),
+            torque_limit: Vec::new(),
+            per_joint: JointGains::default(),
+        })
+    }
+}
+
+/// Per-joint values of the gains the paper shares between its joints, each list empty (the scalar of
+/// [`ArmControllerConfig`] on every joint) or one entry per joint. The fractional order β stays shared:
+/// every joint's operators have the same order (and the pairs of joints push together).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct JointGains {
+    /// λ_i of the exponential reaching law [rad/s²].
+    pub lambda: Vec<f64>,
+    /// k_i of the reaching laws [1/s].
+    pub k: Vec<f64>,
+    /// γ_i of the robust term of the RBF variants [N·m].
+    pub gamma: Vec<f64>,
+    /// Γ_i of the adaptive law (eq. 14).
+    pub adaptation_gain: Vec<f64>,
+    /// Width b of joint i's Gaussians.
+    pub rbf_width: Vec<f64>,
+    /// Joint i's scalar centres, as many as `rbf_centres` has.
+    pub rbf_centres: Vec<Vec<f64>>,
+    /// Learning gain L_i [1/s].
+    pub learning_gain: Vec<f64>,
+    /// Boundary layer φ_i (0: pure sign).
+    pub boundary_layer: Vec<f64>,
+}
+
+/// The gains one joint's law reads at every sample, resolved from the scalars and the per-joint lists.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct JointGain {
+    pub(crate) lambda: f64,
+    pub(crate) k: f64,
+    pub(crate) gamma: f64,
+    pub(crate) adaptation_gain: f64,
+    pub(crate) boundary_layer: f64,
+}
+
+impl ArmControllerConfig {
+    /// Joint `i`'s value of a gain: its entry of the per-joint list, or the scalar if the list is empty.
+    fn joint_value(list: &[f64], scalar: f64, i: usize) -> f64 {
+        list.get(i).copied().unwrap_or(scalar)
+    }
+
+    /// λ, k, γ, Γ and φ of each of the `n` joints.
+    pub(crate) fn joint_gains(&self, n: usize) -> Vec<JointGain> {
+        let p = &self.per_joint;
+        (0..n)
+            .map(|i| JointGain {
+                lambda: Self::joint_value(&p.lambda, self.lambda, i),
+                k: Self::joint_value(&p.k, self.k, i),
+                gamma: Self::joint_value(&p.gamma, self.gamma, i),
+                adaptation_gain: Self::joint_value(&p.adaptation_gain, self.adaptation_gain, i),
+                boundary_layer: Self::joint_value(&p.boundary_layer, self.boundary_layer, i),
+            })
+            .collect()
+    }
+
+    /// Joint `i`'s RBF centres and width.
+    pub(crate) fn joint_rbf(&self, i: usize) -> (&[f64], f64) {
+        let centres = self.per_joint.rbf_centres.get(i).map_or(&self.rbf_centres[..], |c| &c[..]);
+        (centres, Self::joint_value(&self.per_joint.rbf_width, self.rbf_width, i))
+    }
+
+    /// Joint `i`'s learning gain.
+    pub(crate) fn joint_learning_gain(&self, i: usize) -> f64 {
+        Self::joint_value(&self.per_joint.learning_gain, self.learning_gain, i)
     }
 }
 
@@ -198,6 +272,7 @@ impl ArmControllerConfig {
         }
         self.reference.validate_named(n, name)?;
         check::non_negative("boundary_layer", self.boundary_layer)?;
+        self.validate_per_joint(n)?;
         self.fractional.validate(self.sample_time)?;
         self.disturbance.validate()?;
         Ok(())
@@ -206,6 +281,49 @@ impl ArmControllerConfig {
     /// N = round(T / dt) samples per trial (half-open [0, T)), or `None` for an endless trial.
     pub fn samples_per_trial(&self) -> Option<usize> {
         samples_per_trial(self.trial_length, self.sample_time)
+    }
+
+    /// The per-joint lists: each empty or one entry per joint, every entry in its scalar's range; named
+    /// `per_joint.gamma[3]` etc.
+    fn validate_per_joint(&self, n: usize) -> Result<()> {
+        let p = &self.per_joint;
+        let lists: [(&str, &[f64], fn(&str, f64) -> Result<()>); 7] = [
+            ("lambda", &p.lambda, check::non_negative),
+            ("k", &p.k, check::non_negative),
+            ("gamma", &p.gamma, check::non_negative),
+            ("adaptation_gain", &p.adaptation_gain, check::non_negative),
+            ("rbf_width", &p.rbf_width, check::positive),
+            ("learning_gain", &p.learning_gain, check::non_negative),
+            ("boundary_layer", &p.boundary_layer, check::non_negative),
+        ];
+        let length = |field: &str, len: usize| {
+            if len == 0 || len == n {
+                Ok(())
+            } else {
+                Err(Error::invalid(format!("per_joint.{field}"), format!("{len} entries"), format!("none (the scalar `{field}` on every joint) or one per joint of the arm ({n})")))
+            }
+        };
+        for (field, list, check) in lists {
+            length(field, list.len())?;
+            for (i, &v) in list.iter().enumerate() {
+                check(&format!("per_joint.{field}[{i}]"), v)?;
+            }
+        }
+        length("rbf_centres", p.rbf_centres.len())?;
+        let width = self.rbf_centres.len();
+        for (i, centres) in p.rbf_centres.iter().enumerate() {
+            if centres.len() != width {
+                return Err(Error::invalid(
+                    format!("per_joint.rbf_centres[{i}]"),
+                    format!("{} centres", centres.len()),
+                    format!("as many centres as `rbf_centres` ({width})"),
+                ));
+            }
+            for (j, &c) in centres.iter().enumerate() {
+                check::finite(&format!("per_joint.rbf_centres[{i}][{j}]"), c)?;
+            }
+        }
+        Ok(())
     }
 }
 
@@ -265,7 +383,7 @@ trait JointsOps {
     fn rbf(&mut self, i: usize, x: [f64; 2], s: f64, gain: f64, dt: f64) -> Option<f64>;
     /// Once the torques are known: the deferred eq. (14) update of every joint whose adaptation is not
     /// held by the anti-windup (nothing when the updates were not deferred, or are only peeked).
-    fn adapt_deferred(&mut self, joints: &[JointOutput], gain: f64, dt: f64);
+    fn adapt_deferred(&mut self, joints: &[JointOutput], gains: &[JointGain], dt: f64);
 }
 
 /// The joints' memory advanced by the sample. With torque limits (`defer`), the networks' updates wait
@@ -315,13 +433,13 @@ impl JointsOps for TakeJoints<'_> {
         })
     }
     #[inline]
-    fn adapt_deferred(&mut self, joints: &[JointOutput], gain: f64, dt: f64) {
+    fn adapt_deferred(&mut self, joints: &[JointOutput], gains: &[JointGain], dt: f64) {
         if !self.defer {
             return;
         }
-        for (i, (joint, out)) in self.joints.iter_mut().zip(joints).enumerate() {
+        for (i, ((joint, out), g)) in self.joints.iter_mut().zip(joints).zip(gains).enumerate() {
             if let Some(net) = joint.rbf.as_mut().filter(|_| !out.adaptation_held) {
-                net.adapt_hidden(&self.hidden[i * self.width..(i + 1) * self.width], out.s, gain, dt);
+                net.adapt_hidden(&self.hidden[i * self.width..(i + 1) * self.width], out.s, g.adaptation_gain, dt);
             }
         }
     }
@@ -342,12 +460,14 @@ impl JointsOps for PeekJoints<'_> {
         Some(net.peek_hidden(x, &mut self.hidden[i * self.width..(i + 1) * self.width]))
     }
     #[inline]
-    fn adapt_deferred(&mut self, _joints: &[JointOutput], _gain: f64, _dt: f64) {}
+    fn adapt_deferred(&mut self, _joints: &[JointOutput], _gains: &[JointGain], _dt: f64) {}
 }
 
 /// What one sample's law of an [`ArmController`] reads besides the joints' memory and the nominal model.
 struct ArmLaw<'a> {
     cfg: &'a ArmControllerConfig,
+    /// Each joint's gains.
+    gains: &'a [JointGain],
     /// a_ff of every joint at this sample (`None` beyond the trial's length: 0).
     a_ff: Option<&'a [f64]>,
     labels: &'a [String],
@@ -376,7 +496,7 @@ impl ArmLaw<'_> {
         let local_t = n_sample as f64 * self.cfg.sample_time;
         let cfg = self.cfg;
         // Every slice cut to n up front, so the loop below indexes without bounds checks.
-        let (q, dq, c, given) = (&q[..n], &dq[..n], &cfg.c[..n], given.map(|g| &g[..n]));
+        let (q, dq, c, given, gains) = (&q[..n], &dq[..n], &cfg.c[..n], given.map(|g| &g[..n]), &self.gains[..n]);
         let a_ff = self.a_ff.map(|r| &r[..n]);
         let (joints_out, acc) = (&mut out.joints[..n], &mut out.acc[..n]);
         // Joints two at a time: the operators of one kind share their order, so each pair is pushed in one
@@ -396,16 +516,17 @@ impl ArmLaw<'_> {
             let e = [0, 1].map(|k| r[k].qd - q[idx[k]]);
             let de = [0, 1].map(|k| r[k].dqd - dq[idx[k]]);
             let c = idx.map(|i| c[i]);
+            let g = idx.map(|i| gains[i]);
             let integral = ops.integral(first, pair, de);
             let s = [0, 1].map(|k| c[k] * e[k] + integral.map_or(de[k], |d| d[k]));
-            let sw = s.map(|v| switching(v, cfg.boundary_layer));
-            let reaching = [0, 1].map(|k| c[k] * de[k] + cfg.lambda * sw[k] + cfg.k * s[k]);
+            let sw = [0, 1].map(|k| switching(s[k], g[k].boundary_layer));
+            let reaching = [0, 1].map(|k| c[k] * de[k] + g[k].lambda * sw[k] + g[k].k * s[k]);
             let a = match super::derivative_input(cfg.method, sw, reaching) {
                 None => reaching,
                 Some(x) => {
                     let d = ops.derivative(first, pair, x).expect("the constructor and the checked restore build the operators each method needs");
                     match cfg.method.surface() {
-                        Surface::Classic => [0, 1].map(|k| c[k] * de[k] + cfg.k * d[k]),
+                        Surface::Classic => [0, 1].map(|k| c[k] * de[k] + g[k].k * d[k]),
                         Surface::Fractional => d,
                     }
                 }
@@ -414,8 +535,8 @@ impl ArmLaw<'_> {
                 let i = idx[k];
                 let ff = a_ff.map_or(0.0, |row| row[i]);
                 acc[i] = r[k].ddqd + a[k] + ff;
-                let (f_hat, robust) = match ops.rbf(i, [e[k], de[k]], s[k], cfg.adaptation_gain, cfg.sample_time) {
-                    Some(f_hat) => (f_hat, cfg.gamma * sw[k]),
+                let (f_hat, robust) = match ops.rbf(i, [e[k], de[k]], s[k], g[k].adaptation_gain, cfg.sample_time) {
+                    Some(f_hat) => (f_hat, g[k].gamma * sw[k]),
                     None => (0.0, 0.0),
                 };
                 joints_out[i] = JointOutput { setpoint: r[k], e: e[k], de: de[k], s: s[k], f_hat, a_ff: ff, robust, adaptation_held: false };
@@ -438,7 +559,7 @@ impl ArmLaw<'_> {
                 tau[i] = tau[i].clamp(-limits[i], limits[i]);
                 joints_out[i].adaptation_held = winds_up(demanded[i], limits[i], joints_out[i].s);
             }
-            ops.adapt_deferred(&*joints_out, cfg.adaptation_gain, cfg.sample_time);
+            ops.adapt_deferred(&*joints_out, gains, cfg.sample_time);
         }
         if !demanded.iter().all(|t| t.is_finite()) {
             for (i, &t) in demanded.iter().enumerate() {
@@ -484,8 +605,10 @@ impl JointLoop {
         Ok(JointLoop { surface_integral, reaching_derivative, rbf })
     }
 
-    fn of(config: &ArmControllerConfig) -> Result<Self> {
-        Self::new(config.method, config.beta, config.sample_time, &config.fractional, &config.rbf_centres, config.rbf_width)
+    /// Joint `joint`'s operators and network under `config`.
+    fn of(config: &ArmControllerConfig, joint: usize) -> Result<Self> {
+        let (centres, width) = config.joint_rbf(joint);
+        Self::new(config.method, config.beta, config.sample_time, &config.fractional, centres, width)
     }
 
     pub(crate) fn reset(&mut self, keep_weights: bool) {
@@ -605,6 +728,8 @@ pub struct ArmController<M> {
     /// while the buffer's e and ė are the peeked ones.
     hidden: Vec<f64>,
     hidden_valid: bool,
+    /// Each joint's gains, resolved from the configuration once.
+    gains: Vec<JointGain>,
 }
 
 impl<M: PartialEq> PartialEq for ArmController<M> {
@@ -632,7 +757,8 @@ impl<M: NominalModel> ArmController<M> {
         let state = Self::fresh_state(&config, n)?;
         let hidden = vec![0.0; n * config.rbf_centres.len()];
         let labels = (1..=n).map(|i| i.to_string()).collect();
-        Ok(ArmController { config, nominal, state, labels, out: ArmOutput::zeros(n), peeked: false, hidden, hidden_valid: false })
+        let gains = config.joint_gains(n);
+        Ok(ArmController { config, nominal, state, labels, out: ArmOutput::zeros(n), peeked: false, hidden, hidden_valid: false, gains })
     }
 
     /// Name the joints in error messages (`measured q_<name>`, `tau_<name>`), e.g. after an MJCF's joints.
@@ -735,9 +861,12 @@ impl<M: NominalModel> ArmController<M> {
     }
 
     fn fresh_state(config: &ArmControllerConfig, n: usize) -> Result<ArmControllerState> {
-        let joints = (0..n).map(|_| JointLoop::of(config)).collect::<Result<Vec<_>>>()?;
+        let joints = (0..n).map(|i| JointLoop::of(config, i)).collect::<Result<Vec<_>>>()?;
         let samples_per_trial = config.samples_per_trial();
-        let learning = IterativeLearning::try_new(config.learning_gain, n, samples_per_trial.unwrap_or(0))?;
+        let mut learning = IterativeLearning::try_new(config.learning_gain, n, samples_per_trial.unwrap_or(0))?;
+        if !config.per_joint.learning_gain.is_empty() {
+            learning = learning.with_joint_gains((0..n).map(|i| config.joint_learning_gain(i)).collect());
+        }
         Ok(ArmControllerState { joints, learning, samples_per_trial, trial: 1, sample: 0 })
     }
 
@@ -820,8 +949,9 @@ impl<M: NominalModel> ArmController<M> {
             let pair = first + 1 < n;
             let idx = [first, if pair { first + 1 } else { first }];
             let (e, de, s) = (idx.map(|i| out[i].e), idx.map(|i| out[i].de), idx.map(|i| out[i].s));
-            let sw = s.map(|v| switching(v, cfg.boundary_layer));
-            let reaching = [0, 1].map(|k| cfg.c[idx[k]] * de[k] + cfg.lambda * sw[k] + cfg.k * s[k]);
+            let g = idx.map(|i| self.gains[i]);
+            let sw = [0, 1].map(|k| switching(s[k], g[k].boundary_layer));
+            let reaching = [0, 1].map(|k| cfg.c[idx[k]] * de[k] + g[k].lambda * sw[k] + g[k].k * s[k]);
             let (head, rest) = joints.split_at_mut(first + 1);
             let (j0, mut j1) = (&mut head[first], if pair { rest.first_mut() } else { None });
             commit_joints(&mut j0.surface_integral, j1.as_deref_mut().map(|j| &mut j.surface_integral), de);
@@ -831,8 +961,8 @@ impl<M: NominalModel> ArmController<M> {
             for (k, joint) in [Some(j0), j1].into_iter().flatten().enumerate() {
                 if let Some(net) = joint.rbf.as_mut().filter(|_| !out[idx[k]].adaptation_held) {
                     match hidden {
-                        Some(h) => net.adapt_hidden(&h[idx[k] * width..(idx[k] + 1) * width], s[k], cfg.adaptation_gain, cfg.sample_time),
-                        None => net.adapt([e[k], de[k]], s[k], cfg.adaptation_gain, cfg.sample_time),
+                        Some(h) => net.adapt_hidden(&h[idx[k] * width..(idx[k] + 1) * width], s[k], g[k].adaptation_gain, cfg.sample_time),
+                        None => net.adapt([e[k], de[k]], s[k], g[k].adaptation_gain, cfg.sample_time),
                     }
                 }
             }
@@ -939,10 +1069,10 @@ impl<M: NominalModel> ArmController<M> {
         } else {
             None
         };
-        let ArmController { config, nominal, state, labels, out, hidden, hidden_valid, .. } = self;
+        let ArmController { config, nominal, state, labels, out, hidden, hidden_valid, gains, .. } = self;
         let width = config.rbf_centres.len();
         *hidden_valid = false;
-        let law = ArmLaw { cfg: config, a_ff: state.learning.feedforward_row(state.sample), labels, trial: state.trial, sample: state.sample, global_t };
+        let law = ArmLaw { cfg: config, gains, a_ff: state.learning.feedforward_row(state.sample), labels, trial: state.trial, sample: state.sample, global_t };
         if TAKE {
             let defer = !config.torque_limit.is_empty();
             law.run(n, q, dq, given, nominal, out, &mut TakeJoints { joints: &mut state.joints, defer, hidden, width })

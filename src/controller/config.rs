@@ -80,7 +80,10 @@ impl TwoLinkControllerConfig {
     /// The n-joint controller's configuration of the same controller (two joints; the reference is
     /// supplied sample by sample, with the paper's formulas).
     pub fn arm_config(&self) -> ArmControllerConfig {
-        copy_shared_settings!(self, ArmControllerConfig { c: self.c.to_vec(), reference: ArmReference::new(Reference::External, 2), torque_limit: Vec::new() })
+        copy_shared_settings!(self, ArmControllerConfig { c: self.c.to_vec(), reference: ArmReference::new(Reference::External, 2),
+            torque_limit: Vec::new(),
+            per_joint: super::JointGains::default(),
+        })
     }
 
     /// N = round(T / dt) samples per trial (half-open [0, T)), or `None` for an endless trial.

@@ -5,10 +5,12 @@ mod settings;
 pub mod arm;
 mod config;
 mod method;
+pub mod sizing;
 
-pub use arm::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, JointOutput};
+pub use arm::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, JointGains, JointOutput};
 pub use config::{TwoLinkControllerConfig, MAX_SAMPLES_PER_TRIAL};
 pub use method::{Method, ReachingLaw, Surface};
+pub use sizing::{JointSizing, SizedGains};
 
 use serde::{Deserialize, Serialize};
 

@@ -360,3 +360,87 @@ fn no_limit_holds_nothing_and_surfaces_alone_need_no_limit() {
     let err = limited.commit_surfaces(&pick(|j| j.e), &pick(|j| j.de), &pick(|j| j.s)).unwrap_err();
     assert!(matches!(err, Error::InconsistentState(ref m) if m.contains("torque limits")), "{err}");
 }
+
+/// Per-joint gains: a three-joint controller whose every per-joint list differs from joint to joint is,
+/// bit for bit, three one-joint controllers each given its joint's values as the scalars (over three
+/// trials, the learning and the networks included).
+#[test]
+fn per_joint_gains_are_each_joints_scalars() {
+    let per_joint = JointGains {
+        lambda: vec![0.5, 2.0, 0.1],
+        k: vec![50.0, 20.0, 80.0],
+        gamma: vec![0.5, 0.05, 0.002],
+        adaptation_gain: vec![500.0, 60.0, 3.0],
+        rbf_width: vec![10.0, 2.0, 0.5],
+        rbf_centres: vec![vec![-1.0, 0.0, 1.0], vec![-0.2, 0.0, 0.3], vec![-3.0, 0.5, 2.0]],
+        learning_gain: vec![10.0, 4.0, 1.5],
+        boundary_layer: vec![0.0, 0.05, 0.3],
+    };
+    for method in Method::ALL {
+        let cfg = ArmControllerConfig { per_joint: per_joint.clone(), rbf_centres: vec![0.0; 3], ..config3(method) };
+        let mut all = ArmController::new(cfg.clone(), three_joints()).unwrap();
+        let mut single: Vec<ArmController<Diagonal>> = (0..3)
+            .map(|i| {
+                let one = ArmControllerConfig {
+                    c: vec![cfg.c[i]],
+                    reference: ArmReference { kind: Reference::Sine, joints: vec![cfg.reference.joints[i]] },
+                    lambda: per_joint.lambda[i],
+                    k: per_joint.k[i],
+                    gamma: per_joint.gamma[i],
+                    adaptation_gain: per_joint.adaptation_gain[i],
+                    rbf_width: per_joint.rbf_width[i],
+                    rbf_centres: per_joint.rbf_centres[i].clone(),
+                    learning_gain: per_joint.learning_gain[i],
+                    boundary_layer: per_joint.boundary_layer[i],
+                    per_joint: JointGains::default(),
+                    ..cfg.clone()
+                };
+                ArmController::new(one, three_joints().joint(i)).unwrap()
+            })
+            .collect();
+        for n in 0..150 {
+            let (q, dq) = measured(&cfg.reference, n);
+            let out = all.sample(&q, &dq, None).unwrap().clone();
+            for i in 0..3 {
+                let one = single[i].sample(&q[i..=i], &dq[i..=i], None).unwrap();
+                assert_eq!(out.tau[i].to_bits(), one.tau[0].to_bits(), "{method} n = {n} joint {i}: tau");
+                assert_eq!(out.joints[i], one.joints[0], "{method} n = {n} joint {i}");
+            }
+        }
+        for i in 0..3 {
+            assert_eq!(all.rbf_weights(i), single[i].rbf_weights(0), "{method} joint {i}");
+        }
+        // The learned feed-forward of joint i is the one-joint controller's, row by row.
+        let ff = all.learning().profile();
+        for i in 0..3 {
+            let mine: Vec<f64> = ff.chunks(3).map(|row| row[i]).collect();
+            assert_eq!(mine, single[i].learning().profile(), "{method} joint {i}: learning");
+        }
+        // The state with per-joint learning gains saves and restores.
+        let json = serde_json::to_string(all.state()).unwrap();
+        let mut back = ArmController::new(cfg.clone(), three_joints()).unwrap();
+        back.restore(serde_json::from_str(&json).unwrap()).unwrap();
+        assert_eq!(back.state(), all.state());
+    }
+}
+
+/// The per-joint lists are checked by name: a list of another length than the arm's joints, an entry
+/// out of its scalar's range, a joint's centres of another count than `rbf_centres`.
+#[test]
+fn per_joint_lists_are_checked_by_name() {
+    let field = |p: JointGains| match ArmController::new(ArmControllerConfig { per_joint: p, ..config3(Method::Rfismsc) }, three_joints()) {
+        Err(Error::InvalidParameter { field, .. }) => field,
+        other => panic!("expected InvalidParameter, got {:?}", other.map(|_| ())),
+    };
+    assert_eq!(field(JointGains { gamma: vec![0.5, 0.5], ..JointGains::default() }), "per_joint.gamma");
+    assert_eq!(field(JointGains { gamma: vec![0.5, 0.5, -1.0], ..JointGains::default() }), "per_joint.gamma[2]");
+    assert_eq!(field(JointGains { k: vec![1.0, f64::NAN, 1.0], ..JointGains::default() }), "per_joint.k[1]");
+    assert_eq!(field(JointGains { rbf_width: vec![1.0, 0.0, 1.0], ..JointGains::default() }), "per_joint.rbf_width[1]");
+    assert_eq!(field(JointGains { boundary_layer: vec![0.0; 4], ..JointGains::default() }), "per_joint.boundary_layer");
+    assert_eq!(field(JointGains { rbf_centres: vec![vec![0.0; 7], vec![0.0; 6], vec![0.0; 7]], ..JointGains::default() }), "per_joint.rbf_centres[1]");
+    assert_eq!(field(JointGains { rbf_centres: vec![vec![0.0; 7], vec![0.0, f64::INFINITY, 0.0, 0.0, 0.0, 0.0, 0.0], vec![0.0; 7]], ..JointGains::default() }), "per_joint.rbf_centres[1][1]");
+    // A TOML file sets them in `[per_joint]` under the controller's table; unknown keys are refused.
+    let cfg: ArmControllerConfig = toml::from_str("[per_joint]\ngamma = [0.5, 0.1, 0.01]\n").unwrap();
+    assert_eq!(cfg.per_joint.gamma, [0.5, 0.1, 0.01]);
+    assert!(toml::from_str::<ArmControllerConfig>("[per_joint]\ngama = [0.5]\n").is_err());
+}

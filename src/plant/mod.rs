@@ -7,6 +7,6 @@ mod integrator;
 mod parameters;
 
 pub use arm::{TwoLinkState, TwoLinkArm};
-pub use disturbance::Disturbance;
+pub use disturbance::{Disturbance, JointDisturbance};
 pub use integrator::{rk4_step, ContinuousSystem};
 pub use parameters::TwoLinkParameters;

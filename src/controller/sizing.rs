@@ -1,0 +1,447 @@
+//! Gains sized to the arm: every gain of every method set per joint, in the arm's own units, from the
+//! nominal model (each joint's inertia and gravity torque along the configured reference), the torque
+//! limit and the sample time — the paper's values on the paper's arm, bit for bit.
+//!
+//! # The rules
+//!
+//! Along one trial of the configured reference (sine or step; [`SIZING_POINTS`] evenly spaced times over
+//! `trial_length`, 5 s for an endless trial) the nominal model gives, for each joint i, the largest
+//! diagonal inertia `M̂_ii(q_d)` and the largest gravity torque `|b̂_i(q_d, 0)|` (gravity and, for a MuJoCo
+//! model, springs). The arm's inertia is `m_i = max M̂_ii / ρ` (the nominal model is ρ times the arm).
+//! The paper's arm is measured the same way along its own reference (`q_d = [sin 3t, cos 3t]`, 5 s):
+//! `m_paper = [max M_11, max M_22] = [ν + a + 2b, a] = [39.81, 8.98]` kg·m².
+//!
+//! - **Inertia ratio** `σ_i = m_i / m_paper,j`, rounded to 2 significant digits, where j is the paper's
+//!   joint 1 (the base, carrying the whole arm) for the arm's first joint and the paper's joint 2 (the
+//!   distal one) for every other joint. The rounding makes the ratio exactly 1 on the paper's arm, whose
+//!   inertia through the ρ-scaled coefficients differs from the paper's by a few ulps.
+//! - **Torque-unit gains** scale with σ_i, so that they do to a joint's acceleration what the paper's do
+//!   to its arm's: the robust term γ_i = σ_i γ [N·m], the adaptation gain Γ_i = σ_i Γ (the network's
+//!   output f̂ = Wᵀh is a torque), and the disturbance pulse `F_i(t) = σ_i F(t)`
+//!   ([`crate::plant::JointDisturbance`]).
+//! - **Acceleration-unit gains** (c, λ, k, the learning gain L, whose a_ff is an acceleration) are
+//!   arm-independent: the law's τ = M̂ a + b̂ turns them into the arm's torques. They only have to
+//!   respect the sample rate: c_i and k_i are capped at `π / (10 dt)`, a twentieth of the sample rate
+//!   2π/dt (314 rad/s at the paper's 1 ms, above its c = 40 and k = 50).
+//! - **RBF centres and width** stay the paper's: the network's inputs (e, ė) are in the joint's own
+//!   units (rad, rad/s for a hinge), whatever the arm's masses; only its output, a torque, scales (Γ_i).
+//! - **Boundary layer.** The switching terms flip by `A_i = 2 (M̂_ii a_sw + γ_i)` [N·m] when s changes
+//!   sign, with the switching acceleration a_sw = λ (ISMC, RISM), k dt^(β-1) (FISM, RFISM: the first
+//!   weight of D^(1-β) of sign(s)) or λ dt^(β-1) (FISMSC, RFISMSC), and γ_i only for the RBF variants.
+//!   The torque left for them is the headroom `H_i = limit_i - max |gravity_i|` (at least a tenth of the
+//!   limit). When `A_i` exceeds [`SWITCHING_SHARE`] of the headroom, sign(s) becomes sat(s/φ_i) with
+//!   `φ_i = a_sw dt · A_i / (SWITCHING_SHARE · H_i)`: sliding with a pure sign moves s by about a_sw dt
+//!   per sample, and inside this layer such a step changes the switching torque by only
+//!   SWITCHING_SHARE · H_i / 2, so the torque no longer bangs between the limits at the sample rate.
+//!   Otherwise (the switching is small against the limit, or there is no limit, as on the paper's arm)
+//!   φ_i is the configured `boundary_layer` (0: the paper's pure sign). A computed φ_i below the
+//!   configured one is raised to it.
+//!
+//! The chosen values and what they came from are [`SizedGains::joints`]; [`SizedGains::table`] prints
+//! them and [`SizedGains::to_toml`] writes the `[controller]` table a user can edit and pass back.
+
+use std::fmt::Write as _;
+
+use super::{ArmControllerConfig, JointGains, Method, ReachingLaw, Surface};
+use crate::error::{Error, Result};
+use crate::nominal::NominalModel;
+use crate::plant::{Disturbance, JointDisturbance, TwoLinkParameters};
+use crate::reference::{ArmReference, JointReference, Reference};
+
+/// Times along one trial of the reference at which the nominal model is evaluated.
+pub const SIZING_POINTS: usize = 500;
+
+/// Share of a joint's torque headroom the switching terms may flip by before a boundary layer is used.
+pub const SWITCHING_SHARE: f64 = 0.1;
+
+/// The trial over which an endless trial's reference is measured, and the paper's [s].
+const PAPER_TRIAL: f64 = 5.0;
+
+/// The highest surface gain c and reaching gain k at sample time `dt`: π / (10 dt), a twentieth of the
+/// sample rate 2π/dt.
+pub fn bandwidth_cap(dt: f64) -> f64 {
+    std::f64::consts::PI / (10.0 * dt)
+}
+
+/// What one joint's gains were sized from, and the switching they give.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointSizing {
+    /// max M̂_ii along the reference: the controller's inertia [kg·m²].
+    pub nominal_inertia: f64,
+    /// max |b̂_i(q_d, 0)| along the reference: the gravity torque to hold [N·m].
+    pub gravity: f64,
+    /// The torque limit (`inf`: none) [N·m].
+    pub torque_limit: f64,
+    /// The paper's inertia this joint is compared to [kg·m²].
+    pub paper_inertia: f64,
+    /// σ_i = (M̂_ii / ρ) / m_paper, 2 significant digits.
+    pub sigma: f64,
+    /// The switching acceleration a_sw [rad/s²].
+    pub switching_acceleration: f64,
+    /// A_i: the torque the switching terms flip by [N·m].
+    pub switching_amplitude: f64,
+    /// H_i: the torque left beside gravity [N·m] (`inf` without a limit).
+    pub headroom: f64,
+}
+
+/// A configuration sized to an arm ([`ArmControllerConfig::sized`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SizedGains {
+    /// The configuration with every per-joint list filled.
+    pub config: ArmControllerConfig,
+    /// The disturbance pulse sized to each joint.
+    pub disturbance: JointDisturbance,
+    /// What each joint's gains came from.
+    pub joints: Vec<JointSizing>,
+}
+
+/// `x` rounded to 2 significant digits (decimal, as printed).
+fn two_digits(x: f64) -> f64 {
+    format!("{x:.1e}").parse().expect("a finite number prints as a number")
+}
+
+/// Per joint, the largest M̂_ii and |b̂_i(q, 0)| at the setpoints of `reference` over `trial` seconds.
+fn along_reference(nominal: &mut impl NominalModel, reference: &ArmReference, trial: f64) -> Result<(Vec<f64>, Vec<f64>)> {
+    let n = nominal.dof();
+    let (mut inertia, mut gravity) = (vec![0.0f64; n], vec![0.0f64; n]);
+    let zero = vec![0.0; n];
+    for p in 0..SIZING_POINTS {
+        let t = p as f64 * trial / SIZING_POINTS as f64;
+        let q: Vec<f64> = (0..n)
+            .map(|i| reference.setpoint(i, t).map(|s| s.qd).ok_or_else(|| Error::invalid("reference", "external", "a sine or step reference to size the gains along")))
+            .collect::<Result<_>>()?;
+        let m = nominal.inertia_matrix(&q)?;
+        let b = nominal.bias_forces(&q, &zero)?;
+        for i in 0..n {
+            inertia[i] = inertia[i].max(m[(i, i)]);
+            gravity[i] = gravity[i].max(b[i].abs());
+        }
+    }
+    Ok((inertia, gravity))
+}
+
+/// The paper's arm along its reference: [max M_11, max M_22].
+fn paper_inertia() -> Result<[f64; 2]> {
+    let reference = ArmReference {
+        kind: Reference::Sine,
+        joints: vec![
+            JointReference { amplitude: 1.0, omega: 3.0, ..JointReference::default() },
+            JointReference { amplitude: 1.0, omega: 3.0, phase: std::f64::consts::FRAC_PI_2, ..JointReference::default() },
+        ],
+    };
+    let (m, _) = along_reference(&mut TwoLinkParameters::default(), &reference, PAPER_TRIAL)?;
+    Ok([m[0], m[1]])
+}
+
+/// The switching acceleration of `method`: what one sign(s) of the reaching law adds to a [rad/s²].
+fn switching_acceleration(method: Method, lambda: f64, k: f64, beta: f64, dt: f64) -> f64 {
+    match (method.surface(), method.reaching_law()) {
+        (Surface::Classic, ReachingLaw::Exponential) => lambda,
+        (Surface::Classic, ReachingLaw::Fractional) => k * dt.powf(beta - 1.0),
+        (Surface::Fractional, _) => lambda * dt.powf(beta - 1.0),
+    }
+}
+
+impl ArmControllerConfig {
+    /// This configuration sized to the arm whose nominal model is `nominal` (ρ = `model_scale` times the
+    /// arm), by the rules of [`crate::controller::sizing`]: every per-joint list filled, c and k capped
+    /// for the sample rate, and `pulse` (the paper's shape and amplitude) sized to each joint. The
+    /// configured scalars are the paper's values the rules start from; `torque_limit` the arm's limits.
+    /// Refused, naming the field: a configuration invalid for the arm, an external reference, a
+    /// nominal model whose inertia along the reference is not positive and finite.
+    pub fn sized(self, nominal: &mut impl NominalModel, model_scale: f64, pulse: Disturbance) -> Result<SizedGains> {
+        let n = nominal.dof();
+        let mut cfg = self.resized(n);
+        cfg.validate(n)?;
+        crate::error::check::positive("model_scale", model_scale)?;
+        pulse.validate()?;
+        if cfg.reference.kind == Reference::External {
+            return Err(Error::invalid("reference", "external", "a sine or step reference to size the gains along"));
+        }
+        let trial = if cfg.trial_length > 0.0 { cfg.trial_length } else { PAPER_TRIAL };
+        let (inertia, gravity) = along_reference(nominal, &cfg.reference, trial)?;
+        let paper = paper_inertia()?;
+        let dt = cfg.sample_time;
+        let cap = bandwidth_cap(dt);
+        let gains = cfg.joint_gains(n);
+        let mut per_joint = JointGains::default();
+        let mut joints = Vec::with_capacity(n);
+        let mut c = Vec::with_capacity(n);
+        for i in 0..n {
+            let m = inertia[i];
+            if !(m > 0.0 && m.is_finite()) {
+                return Err(Error::invalid(format!("nominal inertia M[{i}][{i}]"), m, "a positive, finite inertia along the reference"));
+            }
+            let paper_inertia = paper[i.min(1)];
+            let sigma = two_digits(m / model_scale / paper_inertia);
+            let g = gains[i];
+            let (k, lambda) = (g.k.min(cap), g.lambda);
+            let gamma = sigma * g.gamma;
+            let adaptation_gain = sigma * g.adaptation_gain;
+            let a_sw = switching_acceleration(cfg.method, lambda, k, cfg.beta, dt);
+            let robust = if cfg.method.uses_rbf() { gamma } else { 0.0 };
+            let amplitude = 2.0 * (m * a_sw + robust);
+            let limit = cfg.torque_limit.get(i).copied().unwrap_or(f64::INFINITY);
+            let headroom = (limit - gravity[i]).max(0.1 * limit);
+            let boundary_layer = if limit.is_finite() && amplitude > SWITCHING_SHARE * headroom {
+                (a_sw * dt * amplitude / (SWITCHING_SHARE * headroom)).max(g.boundary_layer)
+            } else {
+                g.boundary_layer
+            };
+            let (centres, width) = cfg.joint_rbf(i);
+            c.push(cfg.c[i].min(cap));
+            per_joint.lambda.push(lambda);
+            per_joint.k.push(k);
+            per_joint.gamma.push(gamma);
+            per_joint.adaptation_gain.push(adaptation_gain);
+            per_joint.rbf_width.push(width);
+            per_joint.rbf_centres.push(centres.to_vec());
+            per_joint.learning_gain.push(cfg.joint_learning_gain(i));
+            per_joint.boundary_layer.push(boundary_layer);
+            joints.push(JointSizing {
+                nominal_inertia: m,
+                gravity: gravity[i],
+                torque_limit: limit,
+                paper_inertia,
+                sigma,
+                switching_acceleration: a_sw,
+                switching_amplitude: amplitude,
+                headroom,
+            });
+        }
+        let disturbance = JointDisturbance { pulse, amplitude: joints.iter().map(|j| j.sigma * pulse.amplitude).collect() };
+        cfg.c = c;
+        cfg.per_joint = per_joint;
+        cfg.validate(n)?;
+        Ok(SizedGains { config: cfg, disturbance, joints })
+    }
+}
+
+impl SizedGains {
+    /// The chosen values as a Markdown table, one row per joint (`names`: the joints' names, else
+    /// 1-based numbers).
+    pub fn table(&self, names: &[impl AsRef<str>]) -> String {
+        let cfg = &self.config;
+        let p = &cfg.per_joint;
+        let mut s = format!(
+            "Gains sized to the arm ({}, dt = {} s; rules: σ = inertia / the paper's, 2 digits; γ, Γ and the pulse × σ; c, k ≤ π/(10 dt); \
+             φ > 0 where the switching torque A exceeds {} of the headroom H = limit − gravity)\n\n",
+            cfg.method,
+            cfg.sample_time,
+            SWITCHING_SHARE
+        );
+        s.push_str("| joint | M̂_ii [kg·m²] | gravity [N·m] | limit [N·m] | σ | c | λ | k | γ [N·m] | Γ | L | φ | A [N·m] | H [N·m] | pulse [N·m] |\n");
+        s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+        for (i, j) in self.joints.iter().enumerate() {
+            let name = names.get(i).map_or_else(|| (i + 1).to_string(), |n| n.as_ref().to_string());
+            let _ = writeln!(
+                s,
+                "| {name} | {:.3e} | {:.3e} | {:.3e} | {} | {} | {} | {} | {} | {} | {} | {:.3e} | {:.3e} | {:.3e} | {} |",
+                j.nominal_inertia,
+                j.gravity,
+                j.torque_limit,
+                j.sigma,
+                cfg.c[i],
+                p.lambda[i],
+                p.k[i],
+                p.gamma[i],
+                p.adaptation_gain[i],
+                p.learning_gain[i],
+                p.boundary_layer[i],
+                j.switching_amplitude,
+                j.headroom,
+                self.disturbance.amplitude[i]
+            );
+        }
+        s
+    }
+
+    /// The whole `[controller]` table of the sized configuration (the per-joint lists in
+    /// `[controller.per_joint]`), for a configuration file a user can edit and pass back: it reads back
+    /// as this configuration, bit for bit. The per-joint pulse amplitudes are a comment: the pulse is the
+    /// plant's, not the controller's.
+    pub fn to_toml(&self) -> Result<String> {
+        #[derive(serde::Serialize)]
+        struct File<'a> {
+            controller: &'a ArmControllerConfig,
+        }
+        let table = toml::to_string(&File { controller: &self.config }).map_err(|e| Error::Config(format!("the sized configuration as TOML: {e}")))?;
+        let amplitudes: Vec<String> = self.disturbance.amplitude.iter().map(|a| format!("{a:?}")).collect();
+        Ok(format!(
+            "# Gains sized to the arm by fosmc (ArmControllerConfig::sized; the rules: docs/library.md, \"Gains sized to the arm\").\n\
+             # Edit and pass back: every per-joint list has one entry per joint.\n\
+             # The disturbance pulse sized to each joint [N·m]: [{}]\n\n{table}",
+            amplitudes.join(", ")
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller::{ArmController, TwoLinkControllerConfig};
+    use crate::nominal::check_len;
+    use crate::plant::TwoLinkArm;
+
+    /// The paper's setting as an n-joint configuration: its gains, its reference as two sines.
+    fn paper_config(method: Method) -> ArmControllerConfig {
+        ArmControllerConfig {
+            reference: ArmReference {
+                kind: Reference::Sine,
+                joints: vec![
+                    JointReference { amplitude: 1.0, omega: 3.0, ..JointReference::default() },
+                    JointReference { amplitude: 1.0, omega: 3.0, phase: std::f64::consts::FRAC_PI_2, ..JointReference::default() },
+                ],
+            },
+            ..TwoLinkControllerConfig::for_method(method).arm_config()
+        }
+    }
+
+    fn paper_nominal() -> TwoLinkParameters {
+        TwoLinkParameters::default().scaled(0.8).unwrap()
+    }
+
+    /// A decoupled arm with constant inertias `m` and gravity torques `g cos q`.
+    struct Diagonal {
+        m: Vec<f64>,
+        g: Vec<f64>,
+    }
+
+    impl NominalModel for Diagonal {
+        fn dof(&self) -> usize {
+            self.m.len()
+        }
+        fn inverse_dynamics(&mut self, q: &[f64], dq: &[f64], a: &[f64], tau: &mut [f64]) -> Result<()> {
+            for (name, s) in [("q", q), ("dq", dq), ("a", a)] {
+                check_len(name, s, self.dof())?;
+            }
+            for i in 0..self.dof() {
+                tau[i] = self.m[i] * a[i] + self.g[i] * q[i].cos();
+            }
+            Ok(())
+        }
+    }
+
+    /// On the paper's arm (the analytic model scaled by ρ = 0.8, its reference, no torque limit) the
+    /// sized gains are the paper's, bit for bit, for every method: σ = 1, c, λ, k, γ, Γ, L, the centres and
+    /// width as configured, φ = 0, the pulse the configured one; and a trial of the sized controller is
+    /// the unsized one's, bit for bit.
+    #[test]
+    fn the_papers_arm_gets_the_papers_gains() {
+        for method in Method::ALL {
+            let cfg = paper_config(method);
+            let sized = cfg.clone().sized(&mut paper_nominal(), 0.8, Disturbance::default()).unwrap();
+            assert_eq!(sized.joints.iter().map(|j| j.sigma).collect::<Vec<_>>(), [1.0, 1.0], "{method}");
+            let s = &sized.config;
+            assert_eq!(s.c, cfg.c);
+            let p = &s.per_joint;
+            for (got, want) in [
+                (&p.lambda, cfg.lambda),
+                (&p.k, cfg.k),
+                (&p.gamma, cfg.gamma),
+                (&p.adaptation_gain, cfg.adaptation_gain),
+                (&p.learning_gain, cfg.learning_gain),
+                (&p.rbf_width, cfg.rbf_width),
+                (&p.boundary_layer, 0.0),
+            ] {
+                assert_eq!(got.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), [want.to_bits(); 2], "{method}");
+            }
+            assert_eq!(p.rbf_centres, [cfg.rbf_centres.clone(), cfg.rbf_centres.clone()]);
+            assert_eq!(sized.disturbance.amplitude, [Disturbance::default().amplitude; 2]);
+            let run = |c: ArmControllerConfig| {
+                let mut ctl = ArmController::new(ArmControllerConfig { trial_length: 0.5, ..c }, paper_nominal()).unwrap();
+                let mut plant = TwoLinkArm::paper_default();
+                let mut bits = Vec::new();
+                for _ in 0..500 {
+                    let x = plant.state();
+                    let tau = ctl.sample(&x.q, &x.dq, None).unwrap().tau.clone();
+                    bits.extend(tau.iter().map(|t| t.to_bits()));
+                    plant.step([tau[0], tau[1]]).unwrap();
+                }
+                (bits, ctl.learning().profile().to_vec())
+            };
+            assert_eq!(run(sized.config.clone()), run(cfg), "{method}");
+        }
+    }
+
+    /// A light wrist (a hundredth of the paper's distal inertia) gets a hundredth of the torque-unit
+    /// gains and of the pulse; the base joint at the paper's base inertia keeps the paper's; the
+    /// acceleration-unit gains do not change. (σ is exact here: 0.01 · 8.98 / 8.98 rounds to 0.01.)
+    #[test]
+    fn a_light_wrist_gets_proportionally_smaller_torque_gains() {
+        let paper = paper_inertia().unwrap();
+        let mut arm = Diagonal { m: vec![0.8 * paper[0], 0.8 * 0.01 * paper[1]], g: vec![100.0, 0.1] };
+        let cfg = ArmControllerConfig { method: Method::Rfismsc, ..paper_config(Method::Rfismsc) };
+        let sized = cfg.clone().sized(&mut arm, 0.8, Disturbance { amplitude: 5.0, ..Disturbance::default() }).unwrap();
+        assert_eq!(sized.joints.iter().map(|j| j.sigma).collect::<Vec<_>>(), [1.0, 0.01]);
+        let p = &sized.config.per_joint;
+        assert_eq!(p.gamma, [0.5, 0.01 * 0.5]);
+        assert_eq!(p.adaptation_gain, [500.0, 0.01 * 500.0]);
+        assert_eq!(sized.disturbance.amplitude, [5.0, 0.01 * 5.0]);
+        assert_eq!((p.lambda.clone(), p.k.clone(), p.learning_gain.clone()), (vec![0.5; 2], vec![50.0; 2], vec![10.0; 2]));
+        // max |0.1 cos q2| along q2 = cos 3t is 0.1 at q2 = 0, which the 500-point grid (steps of 0.01 s,
+        // at most 0.015 rad from q2 = 0) misses by at most 0.1 (1 - cos 0.015) ≈ 1.1e-5.
+        assert!((sized.joints[1].gravity - 0.1).abs() <= 1.2e-5, "{:?}", sized.joints[1]);
+        // The table names every joint and the TOML reads back as the sized configuration, bit for bit.
+        let table = sized.table(&["shoulder", "wrist"]);
+        assert!(table.contains("| shoulder |") && table.contains("| wrist |") && table.contains("| 0.01 |"), "{table}");
+        #[derive(serde::Deserialize)]
+        struct File {
+            controller: ArmControllerConfig,
+        }
+        let text = sized.to_toml().unwrap();
+        let back: File = toml::from_str(&text).unwrap();
+        assert_eq!(back.controller, sized.config, "{text}");
+        assert!(text.contains("[controller.per_joint]"), "{text}");
+    }
+
+    /// With a torque limit the switching terms get a boundary layer where their flip A exceeds a tenth
+    /// of the headroom H = limit − gravity: φ = a_sw dt A / (0.1 H) (FISM at the paper's gains on a
+    /// 20 N·m joint: a_sw = k dt^(β-1)); a limit far above the switching keeps the pure sign; the
+    /// sample rate caps c and k at π/(10 dt).
+    #[test]
+    fn limits_and_the_sample_rate_shape_the_switching() {
+        let mut arm = Diagonal { m: vec![2.0], g: vec![5.0] };
+        let one = |method, limit: f64, dt: f64| ArmControllerConfig {
+            torque_limit: vec![limit],
+            sample_time: dt,
+            reference: ArmReference { kind: Reference::Sine, joints: vec![JointReference { amplitude: 0.5, omega: 2.0, ..JointReference::default() }] },
+            ..ArmControllerConfig::for_joints(method, 1)
+        };
+        let sized = one(Method::Fism, 20.0, 1e-3).sized(&mut arm, 0.8, Disturbance::default()).unwrap();
+        let j = sized.joints[0];
+        let a_sw = 50.0 * 1e-3f64.powf(0.7 - 1.0);
+        assert_eq!(j.switching_acceleration, a_sw);
+        assert_eq!(j.switching_amplitude, 2.0 * (2.0 * a_sw));
+        assert_eq!(j.headroom, 20.0 - 5.0);
+        let want = a_sw * 1e-3 * j.switching_amplitude / (SWITCHING_SHARE * 15.0);
+        assert_eq!(sized.config.per_joint.boundary_layer, [want]);
+        assert!(want > 0.0);
+        // ISMC's switching flips by 2 · 2 · 0.5 = 2 N·m, below a tenth of 1000 − 5: the pure sign.
+        let roomy = one(Method::Ismc, 1000.0, 1e-3).sized(&mut arm, 0.8, Disturbance::default()).unwrap();
+        assert_eq!(roomy.config.per_joint.boundary_layer, [0.0]);
+        // No limit: no layer, however large the switching.
+        let free = ArmControllerConfig { torque_limit: Vec::new(), ..one(Method::Fism, 1.0, 1e-3) }.sized(&mut arm, 0.8, Disturbance::default()).unwrap();
+        assert_eq!((free.config.per_joint.boundary_layer.clone(), free.joints[0].headroom), (vec![0.0], f64::INFINITY));
+        // At dt = 20 ms the cap π/(10 dt) ≈ 15.7 rad/s binds c and k.
+        let slow = one(Method::Ismc, 1000.0, 0.02).sized(&mut arm, 0.8, Disturbance::default()).unwrap();
+        assert_eq!((slow.config.c[0], slow.config.per_joint.k[0]), (bandwidth_cap(0.02), bandwidth_cap(0.02)));
+    }
+
+    /// What cannot be sized is refused by name: an external reference, a model without inertia, an
+    /// invalid configuration.
+    #[test]
+    fn what_cannot_be_sized_is_refused_by_name() {
+        let field = |r: Result<SizedGains>| match r {
+            Err(Error::InvalidParameter { field, .. }) => field,
+            other => panic!("expected InvalidParameter, got {:?}", other.map(|_| ())),
+        };
+        let external = TwoLinkControllerConfig::default().arm_config();
+        assert_eq!(field(external.sized(&mut paper_nominal(), 0.8, Disturbance::default())), "reference");
+        let mut massless = Diagonal { m: vec![1.0, 0.0], g: vec![0.0, 0.0] };
+        assert_eq!(field(paper_config(Method::Ismc).sized(&mut massless, 0.8, Disturbance::default())), "nominal inertia M[1][1]");
+        let negative = ArmControllerConfig { gamma: -1.0, ..paper_config(Method::Rism) };
+        assert_eq!(field(negative.sized(&mut paper_nominal(), 0.8, Disturbance::default())), "gamma");
+        assert_eq!(field(paper_config(Method::Ismc).sized(&mut paper_nominal(), 0.0, Disturbance::default())), "model_scale");
+    }
+}
