@@ -912,26 +912,24 @@ impl<M: NominalModel> ArmController<M> {
         Ok(&self.out)
     }
 
-    /// Take the sample of the current state whose errors and surfaces are `e`, `de` and `s` (n each),
-    /// as [`ArmController::commit`] takes a peeked one: what the operators and networks take is a
-    /// function of these alone. For a caller that kept a peeked sample's outputs and not the buffer
-    /// (the two-link controller's `commit` of a saved output). Only for a controller without torque
-    /// limits, where no adaptation is held: with limits, whether a joint's adaptation is held depends on
-    /// its demanded torque, which these values do not carry, and the call is refused.
-    pub(crate) fn commit_surfaces(&mut self, e: &[f64], de: &[f64], s: &[f64]) -> Result<&ArmOutput> {
-        if !self.config.torque_limit.is_empty() {
-            return Err(Error::InconsistentState("a commit of surfaces alone on a controller with torque limits (commit the peeked output)".into()));
-        }
+    /// Take the sample of the current state whose errors, surfaces and demanded torques are `e`, `de`,
+    /// `s` and `demanded` (n each), as [`ArmController::commit`] takes a peeked one: what the operators
+    /// and networks take is a function of e, ė and s, and whether a joint's adaptation is held (the
+    /// anti-windup) of its s and demanded torque. For a caller that kept a peeked sample's outputs and
+    /// not the buffer (the two-link controller's `commit` of a saved output).
+    pub(crate) fn commit_surfaces(&mut self, e: &[f64], de: &[f64], s: &[f64], demanded: &[f64]) -> Result<&ArmOutput> {
         let n = self.dof();
-        for (name, v) in [("e", e), ("de", de), ("s", s)] {
+        for (name, v) in [("e", e), ("de", de), ("s", s), ("tau_demanded", demanded)] {
             check_len(name, v, n)?;
         }
+        let limits = &self.config.torque_limit;
         for (i, j) in self.out.joints.iter_mut().enumerate() {
             // The kept hidden layers are those of the buffer's (e, ė): of other values, they go.
             if (j.e.to_bits(), j.de.to_bits()) != (e[i].to_bits(), de[i].to_bits()) {
                 self.hidden_valid = false;
             }
-            (j.e, j.de, j.s, j.adaptation_held) = (e[i], de[i], s[i], false);
+            let held = limits.get(i).is_some_and(|&l| winds_up(demanded[i], l, s[i]));
+            (j.e, j.de, j.s, j.adaptation_held) = (e[i], de[i], s[i], held);
         }
         self.peeked = true;
         self.commit()

@@ -31,8 +31,12 @@ pub struct TwoLinkMeasurement {
 /// Everything the controller computed at one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct TwoLinkOutput {
-    /// Joint torques u [N·m], to be held until the next sample.
+    /// Joint torques u [N·m] applied (saturated at the torque limits), to be held until the next sample.
     pub tau: Vec2,
+    /// Joint torques the law demanded before saturation [N·m] (= `tau` without limits); a commit
+    /// decides the anti-windup from it.
+    #[serde(default)]
+    pub tau_demanded: Vec2,
     /// The reference used at this sample.
     pub reference: ReferenceSample,
     /// e = qd - q \[rad\].
@@ -227,7 +231,8 @@ impl TwoLinkController {
     /// Take the sample whose outputs [`TwoLinkController::peek`] returned (`out`, peeked at the controller's current
     /// state): the operators take their inputs, the networks adapt (eq. 14), the surface is recorded for
     /// learning and the controller advances, as [`TwoLinkController::sample`] leaves it — without summing the
-    /// operators again. The inputs of the operators are functions of `out`'s e, ė and s. An `out` of
+    /// operators again. The inputs of the operators are functions of `out`'s e, ė and s, the anti-windup of its
+    /// s and demanded torque. An `out` of
     /// another sample (trial and sample index) is refused before anything changes.
     pub fn commit(&mut self, out: &TwoLinkOutput) -> Result<()> {
         if (out.trial, out.sample) != (self.trial(), self.sample_index()) {
@@ -239,7 +244,7 @@ impl TwoLinkController {
                 self.sample_index()
             )));
         }
-        self.core.commit_surfaces(&out.e, &out.de, &out.s).map(|_| ())
+        self.core.commit_surfaces(&out.e, &out.de, &out.s, &out.tau_demanded).map(|_| ())
     }
 
     /// The reference of the next sample as the core takes it: the paper's formula at the trial-local
@@ -277,6 +282,7 @@ fn two_link_output(o: &ArmOutput) -> TwoLinkOutput {
     let pair = |f: fn(&JointOutput) -> f64| [f(&j[0]), f(&j[1])];
     TwoLinkOutput {
         tau: [o.tau[0], o.tau[1]],
+        tau_demanded: [o.tau_demanded[0], o.tau_demanded[1]],
         reference: ReferenceSample { qd: pair(|j| j.setpoint.qd), dqd: pair(|j| j.setpoint.dqd), ddqd: pair(|j| j.setpoint.ddqd) },
         e: pair(|j| j.e),
         de: pair(|j| j.de),

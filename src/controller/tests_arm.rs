@@ -341,10 +341,11 @@ fn saturated_samples_hold_the_adaptation() {
     assert!(saturated_back > 0, "no saturated sample whose s drives the torque back");
 }
 
-/// Without a torque limit nothing is ever held; with limits, a commit of surfaces alone (which carry no
-/// demanded torque) is refused rather than guessing the anti-windup.
+/// Without a torque limit nothing is ever held; with limits, a commit of a kept output's surfaces and
+/// demanded torques (the two-link controller's commit) decides the anti-windup as the sample does: the
+/// same state, bit for bit, even after other inputs were peeked in between.
 #[test]
-fn no_limit_holds_nothing_and_surfaces_alone_need_no_limit() {
+fn no_limit_holds_nothing_and_kept_outputs_commit_as_samples() {
     let cfg = config3(Method::Rfismsc);
     let mut free = ArmController::new(cfg.clone(), three_joints()).unwrap();
     for n in 0..60 {
@@ -353,12 +354,22 @@ fn no_limit_holds_nothing_and_surfaces_alone_need_no_limit() {
         assert!(out.joints.iter().all(|j| !j.adaptation_held));
         assert_eq!(out.tau, out.tau_demanded);
     }
-    let mut limited = ArmController::new(ArmControllerConfig { torque_limit: limits3(Method::Rfismsc), ..cfg.clone() }, three_joints()).unwrap();
-    let (q, dq) = measured(&cfg.reference, 0);
-    let out = limited.peek(&q, &dq, None).unwrap().clone();
-    let pick = |f: fn(&JointOutput) -> f64| out.joints.iter().map(f).collect::<Vec<_>>();
-    let err = limited.commit_surfaces(&pick(|j| j.e), &pick(|j| j.de), &pick(|j| j.s)).unwrap_err();
-    assert!(matches!(err, Error::InconsistentState(ref m) if m.contains("torque limits")), "{err}");
+    let limited_cfg = ArmControllerConfig { torque_limit: limits3(Method::Rfismsc), ..cfg.clone() };
+    let mut sampled = ArmController::new(limited_cfg.clone(), three_joints()).unwrap();
+    let mut committed = sampled.clone();
+    let mut held = 0;
+    for n in 0..150 {
+        let (q, dq) = measured(&cfg.reference, n);
+        let out = committed.peek(&q, &dq, None).unwrap().clone();
+        let (q2, dq2) = measured(&cfg.reference, n + 3);
+        committed.peek(&q2, &dq2, None).unwrap();
+        let pick = |f: fn(&JointOutput) -> f64| out.joints.iter().map(f).collect::<Vec<_>>();
+        committed.commit_surfaces(&pick(|j| j.e), &pick(|j| j.de), &pick(|j| j.s), &out.tau_demanded).unwrap();
+        let want = sampled.sample(&q, &dq, None).unwrap();
+        held += want.joints.iter().filter(|j| j.adaptation_held).count();
+        assert_eq!(committed.state(), sampled.state(), "n = {n}");
+    }
+    assert!(held > 0, "the limits held some adaptation");
 }
 
 /// Per-joint gains: a three-joint controller whose every per-joint list differs from joint to joint is,

@@ -155,13 +155,13 @@ impl Sampler<Inputs, Option<TwoLinkOutput>> for Running<'_> {
 fn same_output_bits(a: &TwoLinkOutput, b: &TwoLinkOutput) -> bool {
     let numbers = |o: &TwoLinkOutput| {
         let r = &o.reference;
-        [o.tau, r.qd, r.dqd, r.ddqd, o.e, o.de, o.s, o.f_hat, o.a_ff]
+        [o.tau, o.tau_demanded, r.qd, r.dqd, r.ddqd, o.e, o.de, o.s, o.f_hat, o.a_ff]
     };
     numbers(a).iter().flatten().zip(numbers(b).iter().flatten()).all(|(x, y)| x.to_bits() == y.to_bits())
         && (a.trial, a.sample) == (b.trial, b.sample)
 }
 
-/// `*to = *from` without libc's memcpy: LLVM turns a copy of the whole 160-byte output (or of all its
+/// `*to = *from` without libc's memcpy: LLVM turns a copy of the whole 176-byte output (or of all its
 /// fields in a row) into a memcpy call, here its AVX-512 variant, which with the stall of the reads of
 /// the freshly stored output that follow cost about as much as the rest of `fmi2DoStep`'s glue. Copied
 /// in two parts below the size LLVM copies inline, the first out of line so that the two are not
@@ -175,8 +175,8 @@ fn copy_output(to: &mut TwoLinkOutput, from: &TwoLinkOutput) {
     head(to, from);
     // After the call: `from` was just stored by the controller, and read at once its fields did not come
     // from the store buffer (a 16-byte load of two 8-byte stores stalls until they land).
-    let TwoLinkOutput { tau: _, reference: _, e: _, de: _, s, f_hat, a_ff, trial, sample } = *from;
-    (to.s, to.f_hat, to.a_ff, to.trial, to.sample) = (s, f_hat, a_ff, trial, sample);
+    let TwoLinkOutput { tau: _, tau_demanded, reference: _, e: _, de: _, s, f_hat, a_ff, trial, sample } = *from;
+    (to.tau_demanded, to.s, to.f_hat, to.a_ff, to.trial, to.sample) = (tau_demanded, s, f_hat, a_ff, trial, sample);
 }
 
 /// State of the controller FMU: parameters, inputs, the last outputs and the controller itself.
@@ -214,6 +214,7 @@ impl ControllerModel {
         /// The outputs before the first sample: zeros, in trial 1.
         static BEFORE_THE_FIRST_SAMPLE: TwoLinkOutput = TwoLinkOutput {
             tau: [0.0; 2],
+            tau_demanded: [0.0; 2],
             reference: ReferenceSample { qd: [0.0; 2], dqd: [0.0; 2], ddqd: [0.0; 2] },
             e: [0.0; 2],
             de: [0.0; 2],
