@@ -172,6 +172,15 @@ impl MujocoArmPlant {
         Ok(MujocoArmPlant { plant, timesteps: 1, q: vec![0.0; n], dq: vec![0.0; n], events: Vec::new() })
     }
 
+    /// The disturbance pulse with its own peak on each joint (`disturbance.amplitude`: one per joint, or
+    /// empty for the pulse's amplitude on every joint), e.g. [`fosmc::SizedGains::disturbance`].
+    pub fn with_joint_disturbance(mut self, disturbance: fosmc::JointDisturbance) -> Result<MujocoArmPlant, String> {
+        disturbance.validate(self.q.len()).map_err(|e| e.to_string())?;
+        self.plant.settings.disturbance = disturbance.pulse;
+        self.plant.disturbance_amplitude = disturbance.amplitude;
+        Ok(self)
+    }
+
     /// Each [`ArmPlant::step`] advances by `sample_time`, a positive integer multiple of the MJCF's
     /// timestep (relative tolerance [`SAMPLE_TIME_TOLERANCE`]), with the torques held.
     pub fn with_sample_time(mut self, sample_time: f64) -> Result<MujocoArmPlant, String> {

@@ -84,6 +84,9 @@ pub struct Plant {
     /// Inputs, held over each step: `ctrl` per actuator, applied generalised force per joint.
     pub ctrl: Vec<f64>,
     pub qfrc: Vec<f64>,
+    /// The disturbance's peak on each joint (the pulse sized per joint, [`fosmc::JointDisturbance`]);
+    /// empty: `settings.disturbance.amplitude` on every joint.
+    pub disturbance_amplitude: Vec<f64>,
     counters: Counters,
     /// round(trial_length / step_size), None = endless (set at initialisation).
     steps_per_trial: Option<u64>,
@@ -142,6 +145,7 @@ impl Plant {
         Ok(Plant {
             ctrl: vec![0.0; layout.actuators.len()],
             qfrc: vec![0.0; layout.joints.len()],
+            disturbance_amplitude: Vec::new(),
             layout,
             data,
             invalid: None,
@@ -295,10 +299,15 @@ impl Plant {
         }
         let layout = Arc::clone(&self.layout);
         self.data.ctrl_mut().copy_from_slice(&self.ctrl);
-        let f = self.settings.disturbance.at(self.counters.step_in_trial as f64 * dt + from);
+        let t = self.counters.step_in_trial as f64 * dt + from;
+        let f = self.settings.disturbance.at(t);
         {
             let qfrc = self.data.qfrc_applied_mut();
             for (j, joint) in layout.joints.iter().enumerate() {
+                let f = match self.disturbance_amplitude.get(j) {
+                    Some(&amplitude) => Disturbance { amplitude, ..self.settings.disturbance }.at(t),
+                    None => f,
+                };
                 qfrc[joint.dof] = self.qfrc[j] - f;
             }
         }

@@ -160,3 +160,65 @@ fn arms_the_controller_cannot_drive_are_refused() {
     let e = three.check_reference(&reference).unwrap_err();
     assert!(e.contains("joint `wrist`") && e.contains(", 2.7]") && e.contains("[-2.4, 2.4]"), "{e}");
 }
+
+/// Sizing through MuJoCo: the paper's arm as an MJCF (0.8 · mj_inverse) gets the paper's gains bit for
+/// bit (σ = 1 on both joints: the rounding to 2 digits absorbs mj_inverse's ulps); the six-joint gallery
+/// arm gets a positive, finite σ per joint, its torque-unit gains and pulse scaled by it.
+#[test]
+fn gains_sized_through_mujoco() {
+    let paper = fosmc::ArmControllerConfig {
+        reference: ArmReference {
+            kind: Reference::Sine,
+            joints: vec![
+                fosmc::JointReference { amplitude: 1.0, omega: 3.0, ..Default::default() },
+                fosmc::JointReference { amplitude: 1.0, omega: 3.0, phase: std::f64::consts::FRAC_PI_2, ..Default::default() },
+            ],
+        },
+        ..TwoLinkControllerConfig::for_method(Method::Rfismsc).arm_config()
+    };
+    let mut nominal = Scaled::new(nominal_of("two_link_arm.xml"), 0.8).unwrap();
+    let sized = paper.clone().sized(&mut nominal, 0.8, fosmc::Disturbance::default()).unwrap();
+    assert_eq!(sized.joints.iter().map(|j| j.sigma).collect::<Vec<_>>(), [1.0, 1.0]);
+    assert_eq!((sized.config.per_joint.gamma.clone(), sized.config.per_joint.adaptation_gain.clone()), (vec![paper.gamma; 2], vec![paper.adaptation_gain; 2]));
+
+    let model = load("six_joint_arm.xml");
+    let arm = ControlledArm::of(&model).unwrap();
+    let cfg = arm.defaults(fosmc::ArmControllerConfig { method: Method::Rfismsc, sample_time: 0.0, ..Default::default() });
+    let mut six = Scaled::new(MujocoNominal::new(model, &arm).unwrap(), 0.8).unwrap();
+    let pulse = fosmc::Disturbance { amplitude: 5.0, ..Default::default() };
+    let sized = cfg.clone().sized(&mut six, 0.8, pulse).unwrap();
+    eprintln!("{}", sized.table(&arm.names()));
+    for (i, j) in sized.joints.iter().enumerate() {
+        assert!(j.sigma > 0.0 && j.sigma.is_finite(), "joint {i}: {j:?}");
+        assert_eq!(sized.config.per_joint.gamma[i], j.sigma * cfg.gamma);
+        assert_eq!(sized.disturbance.amplitude[i], j.sigma * 5.0);
+    }
+}
+
+/// The MuJoCo arm plant applies a pulse per joint: amplitudes all equal to the pulse's give the uniform
+/// pulse's trajectory bit for bit, and a joint given no pulse moves otherwise; a list of another length
+/// is refused by name.
+#[test]
+fn the_mujoco_plant_applies_a_pulse_per_joint() {
+    use fosmc::experiment::ArmPlant;
+    use fosmc_mujoco::arm::MujocoArmPlant;
+    let pulse = fosmc::Disturbance { enabled: true, amplitude: 2.0, centre: 0.01, width: 0.005 };
+    let run = |amplitude: Vec<f64>| {
+        let mut plant = MujocoArmPlant::new(load("six_joint_arm.xml"), pulse).unwrap();
+        if !amplitude.is_empty() {
+            plant = plant.with_joint_disturbance(fosmc::JointDisturbance { pulse, amplitude }).unwrap();
+        }
+        plant.reset(&[0.0; 6], &[0.0; 6]).unwrap();
+        let mut bits = Vec::new();
+        for _ in 0..30 {
+            plant.step(&[0.0; 6]).unwrap();
+            bits.extend(plant.state().0.iter().map(|q| q.to_bits()));
+        }
+        bits
+    };
+    let uniform = run(Vec::new());
+    assert_eq!(run(vec![2.0; 6]), uniform);
+    assert_ne!(run(vec![2.0, 2.0, 2.0, 2.0, 2.0, 0.0]), uniform);
+    let err = MujocoArmPlant::new(load("six_joint_arm.xml"), pulse).unwrap().with_joint_disturbance(fosmc::JointDisturbance { pulse, amplitude: vec![1.0; 2] }).err().unwrap();
+    assert!(err.contains("disturbance.amplitude"), "{err}");
+}

@@ -100,6 +100,15 @@ fn two_digits(x: f64) -> f64 {
     format!("{x:.1e}").parse().expect("a finite number prints as a number")
 }
 
+/// `x` to 4 significant digits for a table (the TOML keeps every digit).
+fn four_digits(x: f64) -> String {
+    if x.is_finite() {
+        format!("{}", format!("{x:.3e}").parse::<f64>().expect("a finite number prints as a number"))
+    } else {
+        format!("{x}")
+    }
+}
+
 /// Per joint, the largest M̂_ii and |b̂_i(q, 0)| at the setpoints of `reference` over `trial` seconds.
 fn along_reference(nominal: &mut impl NominalModel, reference: &ArmReference, trial: f64) -> Result<(Vec<f64>, Vec<f64>)> {
     let n = nominal.dof();
@@ -236,21 +245,21 @@ impl SizedGains {
             let name = names.get(i).map_or_else(|| (i + 1).to_string(), |n| n.as_ref().to_string());
             let _ = writeln!(
                 s,
-                "| {name} | {:.3e} | {:.3e} | {:.3e} | {} | {} | {} | {} | {} | {} | {} | {:.3e} | {:.3e} | {:.3e} | {} |",
-                j.nominal_inertia,
-                j.gravity,
-                j.torque_limit,
+                "| {name} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                four_digits(j.nominal_inertia),
+                four_digits(j.gravity),
+                four_digits(j.torque_limit),
                 j.sigma,
-                cfg.c[i],
-                p.lambda[i],
-                p.k[i],
-                p.gamma[i],
-                p.adaptation_gain[i],
-                p.learning_gain[i],
-                p.boundary_layer[i],
-                j.switching_amplitude,
-                j.headroom,
-                self.disturbance.amplitude[i]
+                four_digits(cfg.c[i]),
+                four_digits(p.lambda[i]),
+                four_digits(p.k[i]),
+                four_digits(p.gamma[i]),
+                four_digits(p.adaptation_gain[i]),
+                four_digits(p.learning_gain[i]),
+                four_digits(p.boundary_layer[i]),
+                four_digits(j.switching_amplitude),
+                four_digits(j.headroom),
+                four_digits(self.disturbance.amplitude[i])
             );
         }
         s
