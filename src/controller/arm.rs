@@ -31,6 +31,30 @@
 //! the throughput of two pushes, bit for bit the same); for exactly two joints it runs a copy with the
 //! count a constant, so the paper's arm keeps the speed of a law written out for two.
 //!
+//! **Torque limits and anti-windup.** With `torque_limit` set, every method's torque τ_i (the sum above,
+//! kept as `tau_demanded`) is clamped at ±limit_i before it is applied (`tau`). The anti-windup is
+//! *conditional integration* (clamping): at a sample where joint i's demanded torque is past its limit
+//! and s_i drives it further out (τ_i > limit_i with s_i > 0, or τ_i < -limit_i with s_i < 0), the
+//! joint's two memories that integrate s — the RBF weights (eq. 14: W_i ← W_i + dt Γ h s_i) and the
+//! learning record (a_ff,i ← a_ff,i + L s_i after the trial; 0 is recorded) — skip the sample
+//! (`JointOutput::adaptation_held`). A positive s raises the joint's torque through every adapted term
+//! (f̂ grows by dt Γ s |h|², a_ff by L s and reaches τ through M̂_ii > 0), so what is skipped is exactly
+//! the growth against a limit the torque cannot push through; a saturated sample whose s points back
+//! inside still adapts, so the memories can unwind. Clamping was chosen over back-calculation because
+//! neither memory has a single gain to feed the excess back through (the network's update is spread
+//! over its Gaussians, the learning acts a trial later), and it needs no tuning constant.
+//!
+//! The fractional operators are not held. D^(β-1) ė (the FISMSC surface, eq. 24) is a filter of the
+//! *measured* error: it is part of the definition of s, and freezing it would make s another surface
+//! than the one the law drives to 0; its value reflects the real error, saturated or not. D^(1-β) of the
+//! reaching term (eqs. 28, 32) is a derivative of positive order 1-β: its response to a held input
+//! decays (its weights sum to 0), so it has no state that grows while the torque is pinned. Neither
+//! integrates the controller's own output, which is what winds up.
+//!
+//! The hold is decided after the nominal model (it needs τ): with limits, `sample` therefore keeps
+//! each network's hidden layer and adapts after the clamp (the same bits as adapting as it outputs);
+//! without limits nothing is ever held and the network adapts in the same pass as before.
+//!
 //! **The nominal model is a constructor argument**, not configuration: the analytic arm is
 //! `arm.scaled(ρ)`; an MJCF arm evaluated by MuJoCo is built outside this crate (`ρ · mj_inverse`,
 //! [`crate::nominal::Scaled`]) and passed in. Its number of joints must equal the configuration's.
@@ -68,6 +92,9 @@ controller_config! {
             /// method's torque saturates at ±limit. Empty: no limit (the paper's arm); else one per joint,
             /// each > 0 (`inf` for a joint without a limit).
             torque_limit: Vec<f64>,
+            /// Per-joint values of the scalar gains (`[controller.per_joint]`): a list left empty gives
+            /// every joint the scalar ([`ArmControllerConfig::sized`] fills them for an arm).
+            per_joint: JointGains,
         }
         before_disturbance {}
     }
@@ -76,7 +103,78 @@ controller_config! {
 impl Default for ArmControllerConfig {
     /// The two-link defaults (SPEC §3), the per-joint lists empty until [`ArmControllerConfig::resized`].
     fn default() -> Self {
-        copy_shared_settings!(&super::TwoLinkControllerConfig::default(), ArmControllerConfig { c: Vec::new(), reference: ArmReference::default(), torque_limit: Vec::new() })
+        copy_shared_settings!(&super::TwoLinkControllerConfig::default(), ArmControllerConfig {
+            c: Vec::new(),
+            reference: ArmReference::default(),
+            torque_limit: Vec::new(),
+            per_joint: JointGains::default(),
+        })
+    }
+}
+
+/// Per-joint values of the gains the paper shares between its joints, each list empty (the scalar of
+/// [`ArmControllerConfig`] on every joint) or one entry per joint. The fractional order β stays shared:
+/// every joint's operators have the same order (and the pairs of joints push together).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct JointGains {
+    /// λ_i of the exponential reaching law [rad/s²].
+    pub lambda: Vec<f64>,
+    /// k_i of the reaching laws [1/s].
+    pub k: Vec<f64>,
+    /// γ_i of the robust term of the RBF variants [N·m].
+    pub gamma: Vec<f64>,
+    /// Γ_i of the adaptive law (eq. 14).
+    pub adaptation_gain: Vec<f64>,
+    /// Width b of joint i's Gaussians.
+    pub rbf_width: Vec<f64>,
+    /// Joint i's scalar centres, as many as `rbf_centres` has.
+    pub rbf_centres: Vec<Vec<f64>>,
+    /// Learning gain L_i [1/s].
+    pub learning_gain: Vec<f64>,
+    /// Boundary layer φ_i (0: pure sign).
+    pub boundary_layer: Vec<f64>,
+}
+
+/// The gains one joint's law reads at every sample, resolved from the scalars and the per-joint lists.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct JointGain {
+    pub(crate) lambda: f64,
+    pub(crate) k: f64,
+    pub(crate) gamma: f64,
+    pub(crate) adaptation_gain: f64,
+    pub(crate) boundary_layer: f64,
+}
+
+impl ArmControllerConfig {
+    /// Joint `i`'s value of a gain: its entry of the per-joint list, or the scalar if the list is empty.
+    fn joint_value(list: &[f64], scalar: f64, i: usize) -> f64 {
+        list.get(i).copied().unwrap_or(scalar)
+    }
+
+    /// λ, k, γ, Γ and φ of each of the `n` joints.
+    pub(crate) fn joint_gains(&self, n: usize) -> Vec<JointGain> {
+        let p = &self.per_joint;
+        (0..n)
+            .map(|i| JointGain {
+                lambda: Self::joint_value(&p.lambda, self.lambda, i),
+                k: Self::joint_value(&p.k, self.k, i),
+                gamma: Self::joint_value(&p.gamma, self.gamma, i),
+                adaptation_gain: Self::joint_value(&p.adaptation_gain, self.adaptation_gain, i),
+                boundary_layer: Self::joint_value(&p.boundary_layer, self.boundary_layer, i),
+            })
+            .collect()
+    }
+
+    /// Joint `i`'s RBF centres and width.
+    pub(crate) fn joint_rbf(&self, i: usize) -> (&[f64], f64) {
+        let centres = self.per_joint.rbf_centres.get(i).map_or(&self.rbf_centres[..], |c| &c[..]);
+        (centres, Self::joint_value(&self.per_joint.rbf_width, self.rbf_width, i))
+    }
+
+    /// Joint `i`'s learning gain.
+    pub(crate) fn joint_learning_gain(&self, i: usize) -> f64 {
+        Self::joint_value(&self.per_joint.learning_gain, self.learning_gain, i)
     }
 }
 
@@ -174,6 +272,7 @@ impl ArmControllerConfig {
         }
         self.reference.validate_named(n, name)?;
         check::non_negative("boundary_layer", self.boundary_layer)?;
+        self.validate_per_joint(n)?;
         self.fractional.validate(self.sample_time)?;
         self.disturbance.validate()?;
         Ok(())
@@ -182,6 +281,49 @@ impl ArmControllerConfig {
     /// N = round(T / dt) samples per trial (half-open [0, T)), or `None` for an endless trial.
     pub fn samples_per_trial(&self) -> Option<usize> {
         samples_per_trial(self.trial_length, self.sample_time)
+    }
+
+    /// The per-joint lists: each empty or one entry per joint, every entry in its scalar's range; named
+    /// `per_joint.gamma[3]` etc.
+    fn validate_per_joint(&self, n: usize) -> Result<()> {
+        let p = &self.per_joint;
+        let lists: [(&str, &[f64], fn(&str, f64) -> Result<()>); 7] = [
+            ("lambda", &p.lambda, check::non_negative),
+            ("k", &p.k, check::non_negative),
+            ("gamma", &p.gamma, check::non_negative),
+            ("adaptation_gain", &p.adaptation_gain, check::non_negative),
+            ("rbf_width", &p.rbf_width, check::positive),
+            ("learning_gain", &p.learning_gain, check::non_negative),
+            ("boundary_layer", &p.boundary_layer, check::non_negative),
+        ];
+        let length = |field: &str, len: usize| {
+            if len == 0 || len == n {
+                Ok(())
+            } else {
+                Err(Error::invalid(format!("per_joint.{field}"), format!("{len} entries"), format!("none (the scalar `{field}` on every joint) or one per joint of the arm ({n})")))
+            }
+        };
+        for (field, list, check) in lists {
+            length(field, list.len())?;
+            for (i, &v) in list.iter().enumerate() {
+                check(&format!("per_joint.{field}[{i}]"), v)?;
+            }
+        }
+        length("rbf_centres", p.rbf_centres.len())?;
+        let width = self.rbf_centres.len();
+        for (i, centres) in p.rbf_centres.iter().enumerate() {
+            if centres.len() != width {
+                return Err(Error::invalid(
+                    format!("per_joint.rbf_centres[{i}]"),
+                    format!("{} centres", centres.len()),
+                    format!("as many centres as `rbf_centres` ({width})"),
+                ));
+            }
+            for (j, &c) in centres.iter().enumerate() {
+                check::finite(&format!("per_joint.rbf_centres[{i}][{j}]"), c)?;
+            }
+        }
+        Ok(())
     }
 }
 
@@ -239,9 +381,20 @@ trait JointsOps {
     fn derivative(&mut self, first: usize, pair: bool, x: [f64; 2]) -> Option<[f64; 2]>;
     /// Joint `i`'s network output with the weights before this sample's update, if it has a network.
     fn rbf(&mut self, i: usize, x: [f64; 2], s: f64, gain: f64, dt: f64) -> Option<f64>;
+    /// Once the torques are known: the deferred eq. (14) update of every joint whose adaptation is not
+    /// held by the anti-windup (nothing when the updates were not deferred, or are only peeked).
+    fn adapt_deferred(&mut self, joints: &[JointOutput], gains: &[JointGain], dt: f64);
 }
 
-struct TakeJoints<'a>(&'a mut [JointLoop]);
+/// The joints' memory advanced by the sample. With torque limits (`defer`), the networks' updates wait
+/// for the saturation of the torques they feed (the hidden layers kept in `hidden`, `width` per joint);
+/// without, each network adapts as it outputs, in one pass over its Gaussians.
+struct TakeJoints<'a> {
+    joints: &'a mut [JointLoop],
+    defer: bool,
+    hidden: &'a mut [f64],
+    width: usize,
+}
 
 /// The joints' memory read, and the hidden layers of their networks kept (`hidden`, `width` values per
 /// joint) for the commit.
@@ -254,7 +407,7 @@ struct PeekJoints<'a> {
 impl TakeJoints<'_> {
     #[inline]
     fn pair(&mut self, first: usize, pair: bool) -> (&mut JointLoop, Option<&mut JointLoop>) {
-        let (head, rest) = self.0.split_at_mut(first + 1);
+        let (head, rest) = self.joints.split_at_mut(first + 1);
         (&mut head[first], if pair { rest.first_mut() } else { None })
     }
 }
@@ -272,7 +425,23 @@ impl JointsOps for TakeJoints<'_> {
     }
     #[inline]
     fn rbf(&mut self, i: usize, x: [f64; 2], s: f64, gain: f64, dt: f64) -> Option<f64> {
-        Some(self.0[i].rbf.as_mut()?.output_then_adapt(x, s, gain, dt))
+        let net = self.joints[i].rbf.as_mut()?;
+        Some(if self.defer {
+            net.peek_hidden(x, &mut self.hidden[i * self.width..(i + 1) * self.width])
+        } else {
+            net.output_then_adapt(x, s, gain, dt)
+        })
+    }
+    #[inline]
+    fn adapt_deferred(&mut self, joints: &[JointOutput], gains: &[JointGain], dt: f64) {
+        if !self.defer {
+            return;
+        }
+        for (i, ((joint, out), g)) in self.joints.iter_mut().zip(joints).zip(gains).enumerate() {
+            if let Some(net) = joint.rbf.as_mut().filter(|_| !out.adaptation_held) {
+                net.adapt_hidden(&self.hidden[i * self.width..(i + 1) * self.width], out.s, g.adaptation_gain, dt);
+            }
+        }
     }
 }
 
@@ -290,11 +459,15 @@ impl JointsOps for PeekJoints<'_> {
         let net = self.joints[i].rbf.as_ref()?;
         Some(net.peek_hidden(x, &mut self.hidden[i * self.width..(i + 1) * self.width]))
     }
+    #[inline]
+    fn adapt_deferred(&mut self, _joints: &[JointOutput], _gains: &[JointGain], _dt: f64) {}
 }
 
 /// What one sample's law of an [`ArmController`] reads besides the joints' memory and the nominal model.
 struct ArmLaw<'a> {
     cfg: &'a ArmControllerConfig,
+    /// Each joint's gains.
+    gains: &'a [JointGain],
     /// a_ff of every joint at this sample (`None` beyond the trial's length: 0).
     a_ff: Option<&'a [f64]>,
     labels: &'a [String],
@@ -323,7 +496,7 @@ impl ArmLaw<'_> {
         let local_t = n_sample as f64 * self.cfg.sample_time;
         let cfg = self.cfg;
         // Every slice cut to n up front, so the loop below indexes without bounds checks.
-        let (q, dq, c, given) = (&q[..n], &dq[..n], &cfg.c[..n], given.map(|g| &g[..n]));
+        let (q, dq, c, given, gains) = (&q[..n], &dq[..n], &cfg.c[..n], given.map(|g| &g[..n]), &self.gains[..n]);
         let a_ff = self.a_ff.map(|r| &r[..n]);
         let (joints_out, acc) = (&mut out.joints[..n], &mut out.acc[..n]);
         // Joints two at a time: the operators of one kind share their order, so each pair is pushed in one
@@ -343,16 +516,17 @@ impl ArmLaw<'_> {
             let e = [0, 1].map(|k| r[k].qd - q[idx[k]]);
             let de = [0, 1].map(|k| r[k].dqd - dq[idx[k]]);
             let c = idx.map(|i| c[i]);
+            let g = idx.map(|i| gains[i]);
             let integral = ops.integral(first, pair, de);
             let s = [0, 1].map(|k| c[k] * e[k] + integral.map_or(de[k], |d| d[k]));
-            let sw = s.map(|v| switching(v, cfg.boundary_layer));
-            let reaching = [0, 1].map(|k| c[k] * de[k] + cfg.lambda * sw[k] + cfg.k * s[k]);
+            let sw = [0, 1].map(|k| switching(s[k], g[k].boundary_layer));
+            let reaching = [0, 1].map(|k| c[k] * de[k] + g[k].lambda * sw[k] + g[k].k * s[k]);
             let a = match super::derivative_input(cfg.method, sw, reaching) {
                 None => reaching,
                 Some(x) => {
                     let d = ops.derivative(first, pair, x).expect("the constructor and the checked restore build the operators each method needs");
                     match cfg.method.surface() {
-                        Surface::Classic => [0, 1].map(|k| c[k] * de[k] + cfg.k * d[k]),
+                        Surface::Classic => [0, 1].map(|k| c[k] * de[k] + g[k].k * d[k]),
                         Surface::Fractional => d,
                     }
                 }
@@ -361,11 +535,11 @@ impl ArmLaw<'_> {
                 let i = idx[k];
                 let ff = a_ff.map_or(0.0, |row| row[i]);
                 acc[i] = r[k].ddqd + a[k] + ff;
-                let (f_hat, robust) = match ops.rbf(i, [e[k], de[k]], s[k], cfg.adaptation_gain, cfg.sample_time) {
-                    Some(f_hat) => (f_hat, cfg.gamma * sw[k]),
+                let (f_hat, robust) = match ops.rbf(i, [e[k], de[k]], s[k], g[k].adaptation_gain, cfg.sample_time) {
+                    Some(f_hat) => (f_hat, g[k].gamma * sw[k]),
                     None => (0.0, 0.0),
                 };
-                joints_out[i] = JointOutput { setpoint: r[k], e: e[k], de: de[k], s: s[k], f_hat, a_ff: ff, robust };
+                joints_out[i] = JointOutput { setpoint: r[k], e: e[k], de: de[k], s: s[k], f_hat, a_ff: ff, robust, adaptation_held: false };
             }
             first += 2;
         }
@@ -375,13 +549,17 @@ impl ArmLaw<'_> {
         for i in 0..n {
             tau[i] += joints_out[i].f_hat + joints_out[i].robust + f_known;
         }
-        // The demanded torque is kept; the applied one saturates at the joint's limit.
+        // The demanded torque is kept; the applied one saturates at the joint's limit, and the joint's
+        // adaptation is held where it would push the torque further past the limit (the module's
+        // anti-windup note).
         let demanded = &mut out.tau_demanded[..n];
         demanded.copy_from_slice(tau);
         if let Some(limits) = (!cfg.torque_limit.is_empty()).then(|| &cfg.torque_limit[..n]) {
             for i in 0..n {
                 tau[i] = tau[i].clamp(-limits[i], limits[i]);
+                joints_out[i].adaptation_held = winds_up(demanded[i], limits[i], joints_out[i].s);
             }
+            ops.adapt_deferred(&*joints_out, gains, cfg.sample_time);
         }
         if !demanded.iter().all(|t| t.is_finite()) {
             for (i, &t) in demanded.iter().enumerate() {
@@ -391,6 +569,14 @@ impl ArmLaw<'_> {
         (out.trial, out.sample) = (self.trial, n_sample);
         Ok(())
     }
+}
+
+/// The clamping condition of the anti-windup: the demanded torque is past the limit and the surface `s`
+/// drives it further out (a positive s raises the joint's torque through every adapted term: λ sign(s) + k s
+/// and a_ff ← a_ff + L s through M̂_ii > 0, f̂ by dt Γ s |h|², γ sign(s)). False for a NaN torque.
+#[inline(always)]
+fn winds_up(demanded: f64, limit: f64, s: f64) -> bool {
+    (demanded > limit && s > 0.0) || (demanded < -limit && s < 0.0)
 }
 
 /// Per-joint memory of a controller: the fractional operators and the RBF network.
@@ -419,8 +605,10 @@ impl JointLoop {
         Ok(JointLoop { surface_integral, reaching_derivative, rbf })
     }
 
-    fn of(config: &ArmControllerConfig) -> Result<Self> {
-        Self::new(config.method, config.beta, config.sample_time, &config.fractional, &config.rbf_centres, config.rbf_width)
+    /// Joint `joint`'s operators and network under `config`.
+    fn of(config: &ArmControllerConfig, joint: usize) -> Result<Self> {
+        let (centres, width) = config.joint_rbf(joint);
+        Self::new(config.method, config.beta, config.sample_time, &config.fractional, centres, width)
     }
 
     pub(crate) fn reset(&mut self, keep_weights: bool) {
@@ -463,6 +651,10 @@ pub struct JointOutput {
     pub a_ff: f64,
     /// Robust term γ sign(s) [N·m] (0 for methods without the network).
     pub robust: f64,
+    /// Anti-windup: the demanded torque is past the joint's limit and s drives it further out, so this
+    /// sample neither adapts the joint's RBF weights nor records its s for learning (0 is recorded).
+    /// Always false without torque limits.
+    pub adaptation_held: bool,
 }
 
 /// Everything an n-joint controller computed at one sample. Overwritten by every sample (no
@@ -536,6 +728,8 @@ pub struct ArmController<M> {
     /// while the buffer's e and ė are the peeked ones.
     hidden: Vec<f64>,
     hidden_valid: bool,
+    /// Each joint's gains, resolved from the configuration once.
+    gains: Vec<JointGain>,
 }
 
 impl<M: PartialEq> PartialEq for ArmController<M> {
@@ -563,7 +757,8 @@ impl<M: NominalModel> ArmController<M> {
         let state = Self::fresh_state(&config, n)?;
         let hidden = vec![0.0; n * config.rbf_centres.len()];
         let labels = (1..=n).map(|i| i.to_string()).collect();
-        Ok(ArmController { config, nominal, state, labels, out: ArmOutput::zeros(n), peeked: false, hidden, hidden_valid: false })
+        let gains = config.joint_gains(n);
+        Ok(ArmController { config, nominal, state, labels, out: ArmOutput::zeros(n), peeked: false, hidden, hidden_valid: false, gains })
     }
 
     /// Name the joints in error messages (`measured q_<name>`, `tau_<name>`), e.g. after an MJCF's joints.
@@ -666,9 +861,12 @@ impl<M: NominalModel> ArmController<M> {
     }
 
     fn fresh_state(config: &ArmControllerConfig, n: usize) -> Result<ArmControllerState> {
-        let joints = (0..n).map(|_| JointLoop::of(config)).collect::<Result<Vec<_>>>()?;
+        let joints = (0..n).map(|i| JointLoop::of(config, i)).collect::<Result<Vec<_>>>()?;
         let samples_per_trial = config.samples_per_trial();
-        let learning = IterativeLearning::try_new(config.learning_gain, n, samples_per_trial.unwrap_or(0))?;
+        let mut learning = IterativeLearning::try_new(config.learning_gain, n, samples_per_trial.unwrap_or(0))?;
+        if !config.per_joint.learning_gain.is_empty() {
+            learning = learning.with_joint_gains((0..n).map(|i| config.joint_learning_gain(i)).collect());
+        }
         Ok(ArmControllerState { joints, learning, samples_per_trial, trial: 1, sample: 0 })
     }
 
@@ -714,21 +912,24 @@ impl<M: NominalModel> ArmController<M> {
         Ok(&self.out)
     }
 
-    /// Take the sample of the current state whose errors and surfaces are `e`, `de` and `s` (n each),
-    /// as [`ArmController::commit`] takes a peeked one: what the operators and networks take is a
-    /// function of these alone. For a caller that kept a peeked sample's outputs and not the buffer
-    /// (the two-link controller's `commit` of a saved output).
-    pub(crate) fn commit_surfaces(&mut self, e: &[f64], de: &[f64], s: &[f64]) -> Result<&ArmOutput> {
+    /// Take the sample of the current state whose errors, surfaces and demanded torques are `e`, `de`,
+    /// `s` and `demanded` (n each), as [`ArmController::commit`] takes a peeked one: what the operators
+    /// and networks take is a function of e, ė and s, and whether a joint's adaptation is held (the
+    /// anti-windup) of its s and demanded torque. For a caller that kept a peeked sample's outputs and
+    /// not the buffer (the two-link controller's `commit` of a saved output).
+    pub(crate) fn commit_surfaces(&mut self, e: &[f64], de: &[f64], s: &[f64], demanded: &[f64]) -> Result<&ArmOutput> {
         let n = self.dof();
-        for (name, v) in [("e", e), ("de", de), ("s", s)] {
+        for (name, v) in [("e", e), ("de", de), ("s", s), ("tau_demanded", demanded)] {
             check_len(name, v, n)?;
         }
+        let limits = &self.config.torque_limit;
         for (i, j) in self.out.joints.iter_mut().enumerate() {
             // The kept hidden layers are those of the buffer's (e, ė): of other values, they go.
             if (j.e.to_bits(), j.de.to_bits()) != (e[i].to_bits(), de[i].to_bits()) {
                 self.hidden_valid = false;
             }
-            (j.e, j.de, j.s) = (e[i], de[i], s[i]);
+            let held = limits.get(i).is_some_and(|&l| winds_up(demanded[i], l, s[i]));
+            (j.e, j.de, j.s, j.adaptation_held) = (e[i], de[i], s[i], held);
         }
         self.peeked = true;
         self.commit()
@@ -746,8 +947,9 @@ impl<M: NominalModel> ArmController<M> {
             let pair = first + 1 < n;
             let idx = [first, if pair { first + 1 } else { first }];
             let (e, de, s) = (idx.map(|i| out[i].e), idx.map(|i| out[i].de), idx.map(|i| out[i].s));
-            let sw = s.map(|v| switching(v, cfg.boundary_layer));
-            let reaching = [0, 1].map(|k| cfg.c[idx[k]] * de[k] + cfg.lambda * sw[k] + cfg.k * s[k]);
+            let g = idx.map(|i| self.gains[i]);
+            let sw = [0, 1].map(|k| switching(s[k], g[k].boundary_layer));
+            let reaching = [0, 1].map(|k| cfg.c[idx[k]] * de[k] + g[k].lambda * sw[k] + g[k].k * s[k]);
             let (head, rest) = joints.split_at_mut(first + 1);
             let (j0, mut j1) = (&mut head[first], if pair { rest.first_mut() } else { None });
             commit_joints(&mut j0.surface_integral, j1.as_deref_mut().map(|j| &mut j.surface_integral), de);
@@ -755,10 +957,10 @@ impl<M: NominalModel> ArmController<M> {
                 commit_joints(&mut j0.reaching_derivative, j1.as_deref_mut().map(|j| &mut j.reaching_derivative), x);
             }
             for (k, joint) in [Some(j0), j1].into_iter().flatten().enumerate() {
-                if let Some(net) = joint.rbf.as_mut() {
+                if let Some(net) = joint.rbf.as_mut().filter(|_| !out[idx[k]].adaptation_held) {
                     match hidden {
-                        Some(h) => net.adapt_hidden(&h[idx[k] * width..(idx[k] + 1) * width], s[k], cfg.adaptation_gain, cfg.sample_time),
-                        None => net.adapt([e[k], de[k]], s[k], cfg.adaptation_gain, cfg.sample_time),
+                        Some(h) => net.adapt_hidden(&h[idx[k] * width..(idx[k] + 1) * width], s[k], g[k].adaptation_gain, cfg.sample_time),
+                        None => net.adapt([e[k], de[k]], s[k], g[k].adaptation_gain, cfg.sample_time),
                     }
                 }
             }
@@ -771,7 +973,7 @@ impl<M: NominalModel> ArmController<M> {
         if let (_, Some(row)) = self.state.learning.rows(self.state.sample) {
             let joints = &self.out.joints[..row.len()];
             for i in 0..row.len() {
-                row[i] = joints[i].s;
+                row[i] = if joints[i].adaptation_held { 0.0 } else { joints[i].s };
             }
         }
     }
@@ -865,12 +1067,13 @@ impl<M: NominalModel> ArmController<M> {
         } else {
             None
         };
-        let ArmController { config, nominal, state, labels, out, hidden, hidden_valid, .. } = self;
+        let ArmController { config, nominal, state, labels, out, hidden, hidden_valid, gains, .. } = self;
         let width = config.rbf_centres.len();
         *hidden_valid = false;
-        let law = ArmLaw { cfg: config, a_ff: state.learning.feedforward_row(state.sample), labels, trial: state.trial, sample: state.sample, global_t };
+        let law = ArmLaw { cfg: config, gains, a_ff: state.learning.feedforward_row(state.sample), labels, trial: state.trial, sample: state.sample, global_t };
         if TAKE {
-            law.run(n, q, dq, given, nominal, out, &mut TakeJoints(&mut state.joints))
+            let defer = !config.torque_limit.is_empty();
+            law.run(n, q, dq, given, nominal, out, &mut TakeJoints { joints: &mut state.joints, defer, hidden, width })
         } else {
             law.run(n, q, dq, given, nominal, out, &mut PeekJoints { joints: &state.joints, hidden, width })?;
             *hidden_valid = true;

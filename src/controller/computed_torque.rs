@@ -123,6 +123,10 @@ impl<M: NominalModel> SampledController for ComputedTorquePd<M> {
         self.samples_per_trial
     }
 
+    fn torque_limit(&self) -> &[f64] {
+        &self.config.torque_limit
+    }
+
     fn sample(&mut self, q: &[f64], dq: &[f64]) -> Result<&ArmOutput> {
         let n = self.nominal.dof();
         check_len("q", q, n)?;

@@ -237,14 +237,17 @@ fn state_round_trip_and_refusals() {
 }
 
 /// Peek then commit is sample for the n-joint controller too, bit for bit: three joints (a pair and an
-/// odd last one), every method and discretisation, across trials; a peek leaves the state as it was,
+/// odd last one), every method and discretisation, with and without torque limits (the anti-windup's
+/// held joints included), across trials; a peek leaves the state as it was,
 /// and a commit without a peek is refused.
 #[test]
 fn peek_then_commit_is_sample() {
     for method in Method::ALL {
         for fractional in crate::fractional::FractionalMethod::ALL {
+          for torque_limit in [Vec::new(), limits3(method)] {
             let cfg = ArmControllerConfig {
                 fractional: crate::fractional::FractionalConfig { method: fractional, memory_length: 29, ..Default::default() },
+                torque_limit,
                 ..config3(method)
             };
             let mut sampled = ArmController::new(cfg.clone(), three_joints()).unwrap();
@@ -266,6 +269,189 @@ fn peek_then_commit_is_sample() {
                 assert!(committed.commit().is_err(), "committed once");
             }
             assert_eq!(committed.trial(), 4);
+          }
         }
     }
+}
+
+/// Torque limits that `method`'s demands on the open-loop measurements of [`measured`] exceed at about
+/// half the samples of each joint: the median of each joint's |demanded torque| over 150 samples
+/// without a limit.
+fn limits3(method: Method) -> Vec<f64> {
+    let cfg = config3(method);
+    let mut ctl = ArmController::new(cfg.clone(), three_joints()).unwrap();
+    let mut demands = vec![Vec::new(); 3];
+    for n in 0..150 {
+        let (q, dq) = measured(&cfg.reference, n);
+        let out = ctl.sample(&q, &dq, None).unwrap();
+        for (i, d) in demands.iter_mut().enumerate() {
+            d.push(out.tau_demanded[i].abs());
+        }
+    }
+    demands.into_iter().map(|mut d| { d.sort_by(f64::total_cmp); d[d.len() / 2] }).collect()
+}
+
+/// With torque limits every method's applied torque is its demanded one clamped at the limit, and the
+/// anti-windup holds a joint exactly at the samples where the demand is past the limit and s drives it
+/// further out: there the joint's RBF weights do not move and its learning records 0; elsewhere they
+/// take the sample as without limits (the weights move by dt Γ s h, the learning records s).
+#[test]
+fn saturated_samples_hold_the_adaptation() {
+    let mut saturated_back = 0;
+    for method in Method::ALL {
+        let limits = limits3(method);
+        let cfg = ArmControllerConfig { torque_limit: limits.clone(), ..config3(method) };
+        let mut ctl = ArmController::new(cfg.clone(), three_joints()).unwrap();
+        let (mut held, mut saturated_free, mut free) = ([0usize; 3], [0usize; 3], [0usize; 3]);
+        for n in 0..150 {
+            let (q, dq) = measured(&cfg.reference, n);
+            let before = ctl.state().clone();
+            let row = ctl.sample_index();
+            let out = ctl.sample(&q, &dq, None).unwrap().clone();
+            let mut learning = ctl.state().learning.clone();
+            for i in 0..3 {
+                let (d, l, s) = (out.tau_demanded[i], limits[i], out.joints[i].s);
+                assert_eq!(out.tau[i].to_bits(), d.clamp(-l, l).to_bits(), "{method} n = {n} joint {i}");
+                let pushes_out = (d > l && s > 0.0) || (d < -l && s < 0.0);
+                assert_eq!(out.joints[i].adaptation_held, pushes_out, "{method} n = {n} joint {i}");
+                if pushes_out {
+                    held[i] += 1;
+                } else if d.abs() > l {
+                    saturated_free[i] += 1;
+                } else {
+                    free[i] += 1;
+                }
+                // The last sample of a trial has already been learned from: its row is cleared.
+                if row + 1 < 50 {
+                    let recorded = learning.rows(row).1.unwrap()[i];
+                    assert_eq!(recorded.to_bits(), if pushes_out { 0.0f64 } else { s }.to_bits(), "{method} n = {n} joint {i}");
+                }
+                if let (Some(w0), Some(w1)) = (before.joints[i].rbf.as_ref(), ctl.state().joints[i].rbf.as_ref()) {
+                    if row + 1 < 50 {
+                        assert_eq!(w0.weights() == w1.weights(), pushes_out || s == 0.0, "{method} n = {n} joint {i}: weights");
+                    }
+                }
+            }
+        }
+        for i in 0..3 {
+            assert!(held[i] > 0 && free[i] > 0, "{method} joint {i}: held {} free {} (the limit must bite at some samples only)", held[i], free[i]);
+        }
+        saturated_back += saturated_free.iter().sum::<usize>();
+    }
+    assert!(saturated_back > 0, "no saturated sample whose s drives the torque back");
+}
+
+/// Without a torque limit nothing is ever held; with limits, a commit of a kept output's surfaces and
+/// demanded torques (the two-link controller's commit) decides the anti-windup as the sample does: the
+/// same state, bit for bit, even after other inputs were peeked in between.
+#[test]
+fn no_limit_holds_nothing_and_kept_outputs_commit_as_samples() {
+    let cfg = config3(Method::Rfismsc);
+    let mut free = ArmController::new(cfg.clone(), three_joints()).unwrap();
+    for n in 0..60 {
+        let (q, dq) = measured(&cfg.reference, n);
+        let out = free.sample(&q, &dq, None).unwrap();
+        assert!(out.joints.iter().all(|j| !j.adaptation_held));
+        assert_eq!(out.tau, out.tau_demanded);
+    }
+    let limited_cfg = ArmControllerConfig { torque_limit: limits3(Method::Rfismsc), ..cfg.clone() };
+    let mut sampled = ArmController::new(limited_cfg.clone(), three_joints()).unwrap();
+    let mut committed = sampled.clone();
+    let mut held = 0;
+    for n in 0..150 {
+        let (q, dq) = measured(&cfg.reference, n);
+        let out = committed.peek(&q, &dq, None).unwrap().clone();
+        let (q2, dq2) = measured(&cfg.reference, n + 3);
+        committed.peek(&q2, &dq2, None).unwrap();
+        let pick = |f: fn(&JointOutput) -> f64| out.joints.iter().map(f).collect::<Vec<_>>();
+        committed.commit_surfaces(&pick(|j| j.e), &pick(|j| j.de), &pick(|j| j.s), &out.tau_demanded).unwrap();
+        let want = sampled.sample(&q, &dq, None).unwrap();
+        held += want.joints.iter().filter(|j| j.adaptation_held).count();
+        assert_eq!(committed.state(), sampled.state(), "n = {n}");
+    }
+    assert!(held > 0, "the limits held some adaptation");
+}
+
+/// Per-joint gains: a three-joint controller whose every per-joint list differs from joint to joint is,
+/// bit for bit, three one-joint controllers each given its joint's values as the scalars (over three
+/// trials, the learning and the networks included).
+#[test]
+fn per_joint_gains_are_each_joints_scalars() {
+    let per_joint = JointGains {
+        lambda: vec![0.5, 2.0, 0.1],
+        k: vec![50.0, 20.0, 80.0],
+        gamma: vec![0.5, 0.05, 0.002],
+        adaptation_gain: vec![500.0, 60.0, 3.0],
+        rbf_width: vec![10.0, 2.0, 0.5],
+        rbf_centres: vec![vec![-1.0, 0.0, 1.0], vec![-0.2, 0.0, 0.3], vec![-3.0, 0.5, 2.0]],
+        learning_gain: vec![10.0, 4.0, 1.5],
+        boundary_layer: vec![0.0, 0.05, 0.3],
+    };
+    for method in Method::ALL {
+        let cfg = ArmControllerConfig { per_joint: per_joint.clone(), rbf_centres: vec![0.0; 3], ..config3(method) };
+        let mut all = ArmController::new(cfg.clone(), three_joints()).unwrap();
+        let mut single: Vec<ArmController<Diagonal>> = (0..3)
+            .map(|i| {
+                let one = ArmControllerConfig {
+                    c: vec![cfg.c[i]],
+                    reference: ArmReference { kind: Reference::Sine, joints: vec![cfg.reference.joints[i]] },
+                    lambda: per_joint.lambda[i],
+                    k: per_joint.k[i],
+                    gamma: per_joint.gamma[i],
+                    adaptation_gain: per_joint.adaptation_gain[i],
+                    rbf_width: per_joint.rbf_width[i],
+                    rbf_centres: per_joint.rbf_centres[i].clone(),
+                    learning_gain: per_joint.learning_gain[i],
+                    boundary_layer: per_joint.boundary_layer[i],
+                    per_joint: JointGains::default(),
+                    ..cfg.clone()
+                };
+                ArmController::new(one, three_joints().joint(i)).unwrap()
+            })
+            .collect();
+        for n in 0..150 {
+            let (q, dq) = measured(&cfg.reference, n);
+            let out = all.sample(&q, &dq, None).unwrap().clone();
+            for i in 0..3 {
+                let one = single[i].sample(&q[i..=i], &dq[i..=i], None).unwrap();
+                assert_eq!(out.tau[i].to_bits(), one.tau[0].to_bits(), "{method} n = {n} joint {i}: tau");
+                assert_eq!(out.joints[i], one.joints[0], "{method} n = {n} joint {i}");
+            }
+        }
+        for i in 0..3 {
+            assert_eq!(all.rbf_weights(i), single[i].rbf_weights(0), "{method} joint {i}");
+        }
+        // The learned feed-forward of joint i is the one-joint controller's, row by row.
+        let ff = all.learning().profile();
+        for i in 0..3 {
+            let mine: Vec<f64> = ff.chunks(3).map(|row| row[i]).collect();
+            assert_eq!(mine, single[i].learning().profile(), "{method} joint {i}: learning");
+        }
+        // The state with per-joint learning gains saves and restores.
+        let json = serde_json::to_string(all.state()).unwrap();
+        let mut back = ArmController::new(cfg.clone(), three_joints()).unwrap();
+        back.restore(serde_json::from_str(&json).unwrap()).unwrap();
+        assert_eq!(back.state(), all.state());
+    }
+}
+
+/// The per-joint lists are checked by name: a list of another length than the arm's joints, an entry
+/// out of its scalar's range, a joint's centres of another count than `rbf_centres`.
+#[test]
+fn per_joint_lists_are_checked_by_name() {
+    let field = |p: JointGains| match ArmController::new(ArmControllerConfig { per_joint: p, ..config3(Method::Rfismsc) }, three_joints()) {
+        Err(Error::InvalidParameter { field, .. }) => field,
+        other => panic!("expected InvalidParameter, got {:?}", other.map(|_| ())),
+    };
+    assert_eq!(field(JointGains { gamma: vec![0.5, 0.5], ..JointGains::default() }), "per_joint.gamma");
+    assert_eq!(field(JointGains { gamma: vec![0.5, 0.5, -1.0], ..JointGains::default() }), "per_joint.gamma[2]");
+    assert_eq!(field(JointGains { k: vec![1.0, f64::NAN, 1.0], ..JointGains::default() }), "per_joint.k[1]");
+    assert_eq!(field(JointGains { rbf_width: vec![1.0, 0.0, 1.0], ..JointGains::default() }), "per_joint.rbf_width[1]");
+    assert_eq!(field(JointGains { boundary_layer: vec![0.0; 4], ..JointGains::default() }), "per_joint.boundary_layer");
+    assert_eq!(field(JointGains { rbf_centres: vec![vec![0.0; 7], vec![0.0; 6], vec![0.0; 7]], ..JointGains::default() }), "per_joint.rbf_centres[1]");
+    assert_eq!(field(JointGains { rbf_centres: vec![vec![0.0; 7], vec![0.0, f64::INFINITY, 0.0, 0.0, 0.0, 0.0, 0.0], vec![0.0; 7]], ..JointGains::default() }), "per_joint.rbf_centres[1][1]");
+    // A TOML file sets them in `[per_joint]` under the controller's table; unknown keys are refused.
+    let cfg: ArmControllerConfig = toml::from_str("[per_joint]\ngamma = [0.5, 0.1, 0.01]\n").unwrap();
+    assert_eq!(cfg.per_joint.gamma, [0.5, 0.1, 0.01]);
+    assert!(toml::from_str::<ArmControllerConfig>("[per_joint]\ngama = [0.5]\n").is_err());
 }
