@@ -4,7 +4,8 @@ VENV := tests/.venv
 PY := $(VENV)/bin/python
 APT_PACKAGES := libclang-dev libfontconfig1-dev libfreetype-dev pkg-config fonts-dejavu-core
 
-.PHONY: reproduce test deps rust-test py-test fmus ssp venv bench python-module mujoco-lib mujoco-fmu controller-fmu doc arm-experiment
+.PHONY: reproduce test deps rust-test py-test fmus ssp venv bench python-module mujoco-lib mujoco-fmu controller-fmu doc arm-experiment \
+	win64-deps mujoco-win64 win64-libs win64-test cross-check
 
 # Debian packages the build needs: libclang for the `fmi` importer's bindgen (tests); fontconfig, freetype,
 # pkg-config and a font for the text in the figures. Installed only when missing (we run as root).
@@ -63,13 +64,58 @@ $(MUJOCO_LIB_DIR)/libmujoco.so: $(PY)
 
 mujoco-lib: $(MUJOCO_LIB_DIR)/libmujoco.so
 
+# The platforms every FMU carries: `make fmus PLATFORMS=linux64` builds this machine's only (no MinGW, no
+# Wine, no Windows MuJoCo). win64 is cross-compiled (x86_64-pc-windows-gnu through rustup, MinGW-w64's
+# linker from Debian; .cargo/config.toml links the C runtime statically) and tested under Wine (win64-test).
+PLATFORMS ?= linux64 win64
+WIN64 := $(filter win64,$(PLATFORMS))
+WIN64_TARGET := x86_64-pc-windows-gnu
+WIN64_LIB_DIR := target/$(WIN64_TARGET)/release
+WIN64_APT_PACKAGES := gcc-mingw-w64-x86-64 mingw-w64-tools wine64
+# Debian's wine64 package installs the 64-bit loader here (the `wine` wrapper is another package).
+WINE ?= /usr/lib/wine/wine64
+# Wine's own prefix (created on its first start, ~20 s), kept in target/ so nothing outside the tree changes.
+WINE_ENV = WINEPREFIX=$(abspath target/wine) WINEDEBUG=-all WINEDLLOVERRIDES="mscoree,mshtml="
+
+# MinGW-w64 (the linker; gendef and dlltool for the import library), Wine (the tests) and the Rust target,
+# each only when missing (we run as root).
+win64-deps:
+	@if ! dpkg -s $(WIN64_APT_PACKAGES) >/dev/null 2>&1; then \
+		apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $(WIN64_APT_PACKAGES); \
+	fi
+	@rustup target list --installed | grep -qx $(WIN64_TARGET) || rustup target add $(WIN64_TARGET)
+
+# MuJoCo for Windows: mujoco.dll from the pinned win_amd64 wheel (tests/requirements-win64.txt, fetched from
+# PyPI like the venv), its licence texts, and the import library mujoco.lib that mujoco-rs looks for in
+# MUJOCO_DYNAMIC_LINK_DIR (MinGW's ld takes it for -lmujoco), made from the DLL's export table.
+MUJOCO_WIN64_DIR := target/mujoco-win64
+
+$(MUJOCO_WIN64_DIR)/mujoco.lib: tests/requirements-win64.txt | $(PY) win64-deps
+	rm -rf $(MUJOCO_WIN64_DIR) && mkdir -p $(MUJOCO_WIN64_DIR)/wheel
+	$(PY) -m pip download --quiet --disable-pip-version-check --no-deps --only-binary=:all: --platform win_amd64 \
+		--python-version 3.11 --implementation cp -r tests/requirements-win64.txt -d $(MUJOCO_WIN64_DIR)/wheel
+	cd $(MUJOCO_WIN64_DIR) && unzip -q -o -j wheel/mujoco-*.whl mujoco/mujoco.dll \
+		'mujoco-*.dist-info/licenses/LICENSE' 'mujoco-*.dist-info/licenses/LICENSES_THIRD_PARTY.md'
+	cd $(MUJOCO_WIN64_DIR) && gendef mujoco.dll 2>/dev/null && x86_64-w64-mingw32-dlltool -d mujoco.def -D mujoco.dll -l mujoco.lib
+
+mujoco-win64: $(MUJOCO_WIN64_DIR)/mujoco.lib
+
+# The two FMU libraries for Windows (fosmc_fmu_cdylib.dll, fosmc_mujoco_fmu_cdylib.dll) into
+# target/x86_64-pc-windows-gnu/release/, linked against the Windows MuJoCo.
+win64-libs: mujoco-win64
+	MUJOCO_DYNAMIC_LINK_DIR=$(abspath $(MUJOCO_WIN64_DIR)) cargo build --release --target $(WIN64_TARGET) -p fosmc-fmu-cdylib -p fosmc-mujoco-fmu-cdylib
+
+# The packagers' options for the win64 half of an archive (empty with PLATFORMS=linux64).
+WIN64_FMU_OPTIONS = $(if $(WIN64),--win64-lib $(WIN64_LIB_DIR)/fosmc_fmu_cdylib.dll)
+WIN64_MUJOCO_OPTIONS = $(if $(WIN64),--win64-lib $(WIN64_LIB_DIR)/fosmc_mujoco_fmu_cdylib.dll --win64-mujoco-dir $(MUJOCO_WIN64_DIR))
+
 # Both FMI 2.0 Co-Simulation FMUs into target/fmu/ (fosmc_controller.fmu, fosmc_plant.fmu), and the MuJoCo FMU;
 # the same three in FMI 3.0 into target/fmu/fmi3/ under the same names.
 # The packager links the models (fmu/fosmc), not the shared library it packages (fmu/fosmc/cdylib): build both.
 fmus: mujoco-fmu
 	cargo build --release -p fosmc-fmu-cdylib
-	cargo run --release -p fosmc-fmu --bin package-fmus
-	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --mjcf models/two_link_arm.xml --out target/fmu/fmi3/fosmc_mujoco.fmu --plant-compat --fmi 3
+	cargo run --release -p fosmc-fmu --bin package-fmus -- $(WIN64_FMU_OPTIONS)
+	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --mjcf models/two_link_arm.xml --out target/fmu/fmi3/fosmc_mujoco.fmu --plant-compat --fmi 3 $(WIN64_MUJOCO_OPTIONS)
 
 # The closed loop as one SSP 1.0 archive, target/fmu/fosmc_loop.ssp (fmu/ssp): the controller FMU and the
 # MuJoCo plant FMU, their connections, the default experiment, one parameter set per method (.ssv) and one
@@ -86,9 +132,9 @@ FMU_DIR = $(if $(filter 3,$(FMI)),target/fmu/fmi3,target/fmu)
 OUT ?= $(FMU_DIR)/fosmc_mujoco.fmu
 MUJOCO_FMU_OPTIONS ?= $(if $(filter models/two_link_arm.xml ./models/two_link_arm.xml,$(MJCF)),--plant-compat)
 
-mujoco-fmu: mujoco-lib
+mujoco-fmu: mujoco-lib $(if $(WIN64),win64-libs)
 	cargo build --release -p fosmc-mujoco-fmu-cdylib
-	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --mjcf $(MJCF) --out $(OUT) $(MUJOCO_FMU_OPTIONS) --fmi $(FMI)
+	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --mjcf $(MJCF) --out $(OUT) $(MUJOCO_FMU_OPTIONS) --fmi $(FMI) $(WIN64_MUJOCO_OPTIONS)
 
 # The Python module `fosmc` (python/: PyO3 + maturin) as an abi3 wheel into target/wheels, installed into
 # the test venv (a user: `pip install ./python`).
@@ -101,9 +147,9 @@ python-module: venv
 # optionally NOMINAL=nominal.xml (a separate nominal MJCF; default: the arm's own, scaled by model_scale).
 CONTROLLER_OUT = $(if $(filter command line,$(origin OUT)),$(OUT),$(FMU_DIR)/fosmc_arm_controller.fmu)
 
-controller-fmu: mujoco-lib
+controller-fmu: mujoco-lib $(if $(WIN64),win64-libs)
 	cargo build --release -p fosmc-mujoco-fmu-cdylib
-	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --controller --mjcf $(MJCF) --out $(CONTROLLER_OUT) $(if $(NOMINAL),--nominal $(NOMINAL)) --fmi $(FMI)
+	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --controller --mjcf $(MJCF) --out $(CONTROLLER_OUT) $(if $(NOMINAL),--nominal $(NOMINAL)) --fmi $(FMI) $(WIN64_MUJOCO_OPTIONS)
 
 # The six methods on an MJCF arm natively, with its report (report/arm, crate fosmc-arm):
 # `make arm-experiment CONFIG=models/six_joint_arm.toml OUT=results/six_joint_arm` writes tables.md,

@@ -1,6 +1,7 @@
 //! The `.fmu` archives (FMI 2.0 or 3.0, [`Standard`]): `modelDescription.xml`, `binaries/<platform>/<modelIdentifier>.so` (an FMU
 //! crate's cdylib, copied under the model's identifier), `documentation/` (`_main.html`, `README.md`,
-//! `LICENSE.txt`) and whatever else an FMU needs (`resources/`, further libraries, `licenses/`).
+//! `LICENSE.txt`) and whatever else an FMU needs (`resources/`, further libraries, `licenses/`; the library
+//! cross-compiled for another [`Platform`], [`Platform::library_entry`]).
 //! Entries carry a fixed timestamp and a fixed order, so the same inputs give the same archive.
 
 use std::fs::File;
@@ -99,6 +100,43 @@ pub fn platform_folder() -> Result<&'static str, String> {
         ("windows", "x86_64") => Ok("win64"),
         ("macos", _) => Ok("darwin64"),
         (os, arch) => Err(format!("no FMI 2.0 platform folder for {os}/{arch}")),
+    }
+}
+
+/// A platform an archive can carry the model library for besides this machine's: the one cross-compiled
+/// platform the packagers know (`x86_64-pc-windows-gnu`, built on Linux with MinGW-w64).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Platform {
+    /// 64-bit Linux (`binaries/linux64/`, `binaries/x86_64-linux/`; `.so`).
+    Linux64,
+    /// 64-bit Windows (`binaries/win64/`, `binaries/x86_64-windows/`; `.dll`).
+    Win64,
+}
+
+impl Platform {
+    /// Its folder under `binaries/` in an archive following `standard`.
+    pub fn folder(self, standard: Standard) -> &'static str {
+        match (self, standard) {
+            (Platform::Linux64, Standard::Fmi2) => "linux64",
+            (Platform::Linux64, Standard::Fmi3) => "x86_64-linux",
+            (Platform::Win64, Standard::Fmi2) => "win64",
+            (Platform::Win64, Standard::Fmi3) => "x86_64-windows",
+        }
+    }
+
+    /// The file name ending of its shared libraries.
+    pub fn library_suffix(self) -> &'static str {
+        match self {
+            Platform::Linux64 => ".so",
+            Platform::Win64 => ".dll",
+        }
+    }
+
+    /// The archive entry of the model library `identifier` for this platform, read from `library`:
+    /// `binaries/<folder>/<identifier><suffix>`.
+    pub fn library_entry(self, standard: Standard, identifier: &str, library: &Path) -> Result<ArchiveFile, String> {
+        let bytes = std::fs::read(library).map_err(|e| format!("cannot read the {self:?} FMU library {}: {e}", library.display()))?;
+        Ok(ArchiveFile { path: format!("binaries/{}/{identifier}{}", self.folder(standard), self.library_suffix()), bytes, mode: 0o755 })
     }
 }
 

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use fmu_glue::model::Model;
-use fmu_glue::package::{build_fmu_for, ArchiveFile, Contents, Standard};
+use fmu_glue::package::{build_fmu_for, ArchiveFile, Contents, Platform, Standard};
 
 use crate::assets::referenced_files;
 use crate::controller_model::ArmControllerModel;
@@ -21,6 +21,19 @@ pub struct Inputs {
     pub mujoco_dir: PathBuf,
 }
 
+/// The Windows half of an archive that carries both platforms.
+#[derive(Debug, Clone)]
+pub struct Win64Inputs {
+    /// The model library cross-compiled for Windows (`fosmc_mujoco_fmu_cdylib.dll`).
+    pub library: PathBuf,
+    /// The folder with the `mujoco.dll` it imports (from the pinned `win_amd64` wheel; the Makefile's
+    /// `mujoco-win64` fills `target/mujoco-win64`).
+    pub mujoco_dir: PathBuf,
+}
+
+/// The MuJoCo library of Windows, under the name the model library imports it by.
+pub const MUJOCO_DLL: &str = "mujoco.dll";
+
 /// The library name of the MuJoCo FMUs' shared library (`libfosmc_mujoco_fmu_cdylib.so`, crate
 /// fosmc-mujoco-fmu-cdylib in `cdylib/`).
 pub const LIB_NAME: &str = "fosmc_mujoco_fmu_cdylib";
@@ -30,7 +43,7 @@ pub const OVERVIEW: &str = include_str!("overview.md");
 
 /// The licence of the FMU's own code.
 const LICENSE: &str = "fosmc MuJoCo FMU: MIT OR Apache-2.0 (the fosmc workspace licence).\n\
-MuJoCo (binaries/linux64/libmujoco.so.*): Apache-2.0, Copyright DeepMind Technologies Limited; the licence text and \
+MuJoCo (binaries/<platform>/libmujoco.so.*, binaries/<platform>/mujoco.dll): Apache-2.0, Copyright DeepMind Technologies Limited; the licence text and \
 the notices of the third-party code it contains are in licenses/ (taken from the mujoco wheel's dist-info).\n";
 
 /// The `libmujoco` file the model library records as NEEDED (the SONAME of the wheel's library).
@@ -86,14 +99,23 @@ fn stage_mjcf(mjcf: &Path, dir: &Path, as_file: &Path, reserved: &[&str], entrie
     Ok(())
 }
 
-/// libmujoco (beside the model library) and MuJoCo's licence texts, for an archive.
-fn mujoco_files(standard: Standard, inputs: &Inputs) -> Result<Vec<ArchiveFile>, String> {
+/// libmujoco (beside the model library) and MuJoCo's licence texts, for an archive; with `win64`, the
+/// Windows model library and `mujoco.dll` beside it too.
+fn mujoco_files(standard: Standard, inputs: &Inputs, win64: Option<&Win64Inputs>, identifier: &str) -> Result<Vec<ArchiveFile>, String> {
     let libmujoco = libmujoco_file_name();
     let read = |name: &str| {
         let p = inputs.mujoco_dir.join(name);
         std::fs::read(&p).map_err(|e| format!("cannot read {} (run `make mujoco-lib`): {e}", p.display()))
     };
     let mut files = vec![ArchiveFile { path: format!("binaries/{}/{libmujoco}", standard.platform_folder()?), bytes: read(&libmujoco)?, mode: 0o755 }];
+    if let Some(win64) = win64 {
+        files.push(Platform::Win64.library_entry(standard, identifier, &win64.library)?);
+        // Beside the model library, where an importer that loads it with its own folder on the DLL search
+        // path (as the standard asks) finds the DLL it imports.
+        let dll = win64.mujoco_dir.join(MUJOCO_DLL);
+        let bytes = std::fs::read(&dll).map_err(|e| format!("cannot read {} (run `make mujoco-win64`): {e}", dll.display()))?;
+        files.push(ArchiveFile { path: format!("binaries/{}/{MUJOCO_DLL}", Platform::Win64.folder(standard)), bytes, mode: 0o755 });
+    }
     for (name, target) in [("LICENSE", "licenses/MuJoCo-LICENSE.txt"), ("LICENSES_THIRD_PARTY.md", "licenses/MuJoCo-LICENSES_THIRD_PARTY.md")] {
         files.push(ArchiveFile { path: target.into(), bytes: read(name)?, mode: 0o644 });
     }
@@ -110,12 +132,17 @@ pub fn package(mjcf: &Path, plant_compat: bool, inputs: &Inputs, out: &Path) -> 
 /// [`package`] following `standard` (the same library serves FMI 2.0 and 3.0; only the XML and the
 /// platform folder differ).
 pub fn package_for(standard: Standard, mjcf: &Path, plant_compat: bool, inputs: &Inputs, out: &Path) -> Result<PathBuf, String> {
+    package_with(standard, mjcf, plant_compat, inputs, None, out)
+}
+
+/// [`package_for`], with the Windows build beside this machine's when `win64` is given.
+pub fn package_with(standard: Standard, mjcf: &Path, plant_compat: bool, inputs: &Inputs, win64: Option<&Win64Inputs>, out: &Path) -> Result<PathBuf, String> {
     MujocoModel::from_mjcf(mjcf, plant_compat).map_err(|e| format!("{}: {e}", mjcf.display()))?;
     let staging = tempfile::tempdir().map_err(|e| format!("cannot create a staging folder: {e}"))?;
     let resources = staging.path().join("resources");
     let mut extra = stage_resources(mjcf, plant_compat, &resources)?;
     let model = MujocoModel::instantiate(Some(&resources)).map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
-    extra.extend(mujoco_files(standard, inputs)?);
+    extra.extend(mujoco_files(standard, inputs, win64, &model.info().identifier)?);
     let contents = Contents { library: &inputs.library, overview: OVERVIEW, license: LICENSE, extra: &extra };
     build_fmu_for(standard, &model, contents, out)
 }
@@ -133,12 +160,24 @@ pub fn package_controller(mjcf: &Path, nominal: Option<&Path>, inputs: &Inputs, 
 
 /// [`package_controller`] following `standard`.
 pub fn package_controller_for(standard: Standard, mjcf: &Path, nominal: Option<&Path>, inputs: &Inputs, out: &Path) -> Result<PathBuf, String> {
+    package_controller_with(standard, mjcf, nominal, inputs, None, out)
+}
+
+/// [`package_controller_for`], with the Windows build beside this machine's when `win64` is given.
+pub fn package_controller_with(
+    standard: Standard,
+    mjcf: &Path,
+    nominal: Option<&Path>,
+    inputs: &Inputs,
+    win64: Option<&Win64Inputs>,
+    out: &Path,
+) -> Result<PathBuf, String> {
     ArmControllerModel::from_mjcf(mjcf, nominal)?;
     let staging = tempfile::tempdir().map_err(|e| format!("cannot create a staging folder: {e}"))?;
     let resources = staging.path().join("resources");
     let mut extra = stage_controller_resources(mjcf, nominal, &resources)?;
     let model = ArmControllerModel::instantiate(Some(&resources)).map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
-    extra.extend(mujoco_files(standard, inputs)?);
+    extra.extend(mujoco_files(standard, inputs, win64, &model.info().identifier)?);
     let contents = Contents { library: &inputs.library, overview: CONTROLLER_OVERVIEW, license: LICENSE, extra: &extra };
     build_fmu_for(standard, &model, contents, out)
 }

@@ -2,7 +2,7 @@
 //! their FMI 3.0 versions into `target/fmu/fmi3/`), or regenerate the FMU section of docs/fmus.md.
 //!
 //! ```text
-//! cargo run --release -p fosmc-fmu --bin package-fmus [-- --out DIR] [--lib PATH]
+//! cargo run --release -p fosmc-fmu --bin package-fmus [-- --out DIR] [--lib PATH] [--win64-lib DLL]
 //! cargo run --release -p fosmc-fmu --bin package-fmus -- --update-readme [docs/fmus.md]
 //! ```
 //!
@@ -16,7 +16,7 @@ use clap::Parser;
 
 use fosmc_fmu::docs::update_readme;
 use fmu_glue::package::Standard;
-use fosmc_fmu::package::{build_all_for, find_cdylib, fmi3_dir};
+use fosmc_fmu::package::{build_all_with, find_cdylib, fmi3_dir};
 
 /// Build the controller and plant FMUs, or regenerate the FMU section of docs/fmus.md.
 #[derive(Parser, Debug)]
@@ -28,6 +28,10 @@ struct Args {
     /// The FMU shared library to package [default: libfosmc_fmu_cdylib.so next to this executable].
     #[arg(long, value_name = "PATH", conflicts_with = "update_readme")]
     lib: Option<PathBuf>,
+    /// The same library cross-compiled for Windows (`fosmc_fmu_cdylib.dll`), packaged into binaries/win64/
+    /// (FMI 3.0: binaries/x86_64-windows/) beside this machine's [default: none, this machine's platform only].
+    #[arg(long, value_name = "PATH", conflicts_with = "update_readme")]
+    win64_lib: Option<PathBuf>,
     /// Rewrite the FMU section (between <!-- fmu:start --> and <!-- fmu:end -->) of this document instead.
     #[arg(long, value_name = "README", num_args = 0..=1, default_missing_value = "docs/fmus.md")]
     update_readme: Option<PathBuf>,
@@ -53,8 +57,9 @@ fn run(args: Args) -> Result<(), String> {
         })?,
     };
     // FMI 2.0 into DIR, FMI 3.0 into DIR/fmi3 (the same file names; the same library serves both).
-    let fmi2 = build_all_for(Standard::Fmi2, &lib, &out)?;
-    let fmi3 = build_all_for(Standard::Fmi3, &lib, &fmi3_dir(&out))?;
+    let win64 = args.win64_lib.as_deref();
+    let fmi2 = build_all_with(Standard::Fmi2, &lib, win64, &out)?;
+    let fmi3 = build_all_with(Standard::Fmi3, &lib, win64, &fmi3_dir(&out))?;
     for path in fmi2.iter().chain(&fmi3) {
         println!("{}", path.display());
     }

@@ -61,7 +61,14 @@ pub fn resource_folder(uri: &str) -> Result<std::path::PathBuf, String> {
         std::path::PathBuf::from(std::ffi::OsString::from_vec(decoded))
     };
     #[cfg(not(unix))]
-    let path = std::path::PathBuf::from(String::from_utf8(decoded).map_err(|_| bad("is not UTF-8 once decoded"))?);
+    let path = {
+        let text = String::from_utf8(decoded).map_err(|_| bad("is not UTF-8 once decoded"))?;
+        // A Windows path in a URI keeps the slash before its drive (`file:///C:/a/b` names `C:/a/b`); as
+        // a path, `/C:/a/b` would be relative to the current drive's root.
+        let is_drive = |b: &[u8]| b.len() >= 3 && b[0] == b'/' && b[1].is_ascii_alphabetic() && b[2] == b':';
+        let text = if is_drive(text.as_bytes()) { text[1..].to_string() } else { text };
+        std::path::PathBuf::from(text)
+    };
     Ok(path)
 }
 

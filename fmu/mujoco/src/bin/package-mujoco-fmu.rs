@@ -2,23 +2,24 @@
 //!
 //! ```text
 //! package-mujoco-fmu [--mjcf models/two_link_arm.xml] [--out target/fmu/fosmc_mujoco.fmu] [--plant-compat]
-//!                    [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR]
+//!                    [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR] [--win64-lib DLL --win64-mujoco-dir DIR]
 //! package-mujoco-fmu --controller --mjcf ARM.xml [--nominal NOMINAL.xml] [--out target/fmu/fosmc_arm_controller.fmu] [--fmi 2|3]
 //! package-mujoco-fmu --update-readme [docs/mujoco.md]
 //! ```
 //!
 //! The model library (the cdylib of `fmu/mujoco/cdylib`) is found next to the executable unless `--lib` names it;
 //! libmujoco and its licence texts in `--mujoco-dir` (default `MUJOCO_DYNAMIC_LINK_DIR`, which
-//! `.cargo/config.toml` sets to `target/mujoco-lib`).
+//! `.cargo/config.toml` sets to `target/mujoco-lib`). With `--win64-lib` (the model library cross-compiled for
+//! Windows) and `--win64-mujoco-dir` (the folder with `mujoco.dll`) the archive carries win64 beside linux64.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use fmu_glue::package::{find_cdylib, Standard};
-use fosmc_mujoco_fmu::package::{package_controller_for, package_for, update_readme_file, Inputs, ARM_MJCF, LIB_NAME};
+use fosmc_mujoco_fmu::package::{package_controller_with, package_with, update_readme_file, Inputs, Win64Inputs, ARM_MJCF, LIB_NAME};
 
-const USAGE: &str = "usage: package-mujoco-fmu [--mjcf FILE] [--out FILE] [--plant-compat] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR]\n       \
-                     package-mujoco-fmu --controller --mjcf ARM [--nominal NOMINAL] [--out FILE] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR]\n       \
+const USAGE: &str = "usage: package-mujoco-fmu [--mjcf FILE] [--out FILE] [--plant-compat] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR] [--win64-lib DLL --win64-mujoco-dir DIR]\n       \
+                     package-mujoco-fmu --controller --mjcf ARM [--nominal NOMINAL] [--out FILE] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR] [--win64-lib DLL --win64-mujoco-dir DIR]\n       \
                      package-mujoco-fmu --update-readme [docs/mujoco.md]";
 
 fn run() -> Result<(), String> {
@@ -32,6 +33,8 @@ fn run() -> Result<(), String> {
     let mut lib = None;
     let mut mujoco_dir = std::env::var_os("MUJOCO_DYNAMIC_LINK_DIR").map(PathBuf::from);
     let mut standard = Standard::Fmi2;
+    let mut win64_lib = None;
+    let mut win64_mujoco_dir = None;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         let mut value = |what: &str| args.next().map(PathBuf::from).ok_or_else(|| format!("{arg} needs {what}"));
@@ -42,6 +45,8 @@ fn run() -> Result<(), String> {
             "--nominal" => nominal = Some(value("a nominal MJCF file")?),
             "--lib" => lib = Some(value("a path")?),
             "--mujoco-dir" => mujoco_dir = Some(value("a folder")?),
+            "--win64-lib" => win64_lib = Some(value("the Windows model library (.dll)")?),
+            "--win64-mujoco-dir" => win64_mujoco_dir = Some(value("the folder with mujoco.dll")?),
             "--plant-compat" => plant_compat = true,
             "--fmi" => standard = Standard::parse(&value("2 or 3")?.to_string_lossy())?,
             "--update-readme" => {
@@ -62,6 +67,12 @@ fn run() -> Result<(), String> {
     })?;
     let mujoco_dir = mujoco_dir.ok_or("no --mujoco-dir and no MUJOCO_DYNAMIC_LINK_DIR (run through cargo, or `make mujoco-lib`)")?;
     let inputs = Inputs { library, mujoco_dir };
+    let win64 = match (win64_lib, win64_mujoco_dir) {
+        (Some(library), Some(mujoco_dir)) => Some(Win64Inputs { library, mujoco_dir }),
+        (None, None) => None,
+        (Some(_), None) => return Err("--win64-lib needs --win64-mujoco-dir (the folder with mujoco.dll)".into()),
+        (None, Some(_)) => return Err("--win64-mujoco-dir needs --win64-lib (the Windows model library)".into()),
+    };
     // FMI 3.0 archives default to target/fmu/fmi3/, under the FMI 2.0 ones' names.
     let fmu_dir = match standard {
         Standard::Fmi2 => target.join("fmu"),
@@ -72,12 +83,12 @@ fn run() -> Result<(), String> {
             return Err("--plant-compat is for the plant FMU, not --controller".into());
         }
         let out = out.unwrap_or_else(|| fmu_dir.join("fosmc_arm_controller.fmu"));
-        package_controller_for(standard, &mjcf, nominal.as_deref(), &inputs, &out)?
+        package_controller_with(standard, &mjcf, nominal.as_deref(), &inputs, win64.as_ref(), &out)?
     } else {
         if nominal.is_some() {
             return Err("--nominal needs --controller".into());
         }
-        package_for(standard, &mjcf, plant_compat, &inputs, &out.unwrap_or_else(|| fmu_dir.join("fosmc_mujoco.fmu")))?
+        package_with(standard, &mjcf, plant_compat, &inputs, win64.as_ref(), &out.unwrap_or_else(|| fmu_dir.join("fosmc_mujoco.fmu")))?
     };
     println!("{}", path.display());
     Ok(())
