@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 APT_PACKAGES := libclang-dev libfontconfig1-dev libfreetype-dev pkg-config fonts-dejavu-core
 
 .PHONY: reproduce test deps rust-test py-test fmus ssp venv bench python-module mujoco-lib mujoco-fmu controller-fmu doc arm-experiment \
-	win64-deps mujoco-win64 win64-libs win64-test cross-check
+	win64-deps mujoco-win64 win64-libs test-master cross-check
 
 # Debian packages the build needs: libclang for the `fmi` importer's bindgen (tests); fontconfig, freetype,
 # pkg-config and a font for the text in the figures. Installed only when missing (we run as root).
@@ -105,6 +105,20 @@ mujoco-win64: $(MUJOCO_WIN64_DIR)/mujoco.lib
 win64-libs: mujoco-win64
 	MUJOCO_DYNAMIC_LINK_DIR=$(abspath $(MUJOCO_WIN64_DIR)) cargo build --release --target $(WIN64_TARGET) -p fosmc-fmu-cdylib -p fosmc-mujoco-fmu-cdylib
 
+# The test master (fmu/test-master) for both platforms: the Windows one runs under Wine
+# (tests/test_win64.py). bindgen (the `fmi` crate's FMI headers) parses MinGW's headers with libclang,
+# which needs its own intrinsics headers named for this target. The stand-in bcryptprimitives.dll (see its
+# source) goes beside the Windows executable, for Wine 8 only.
+TEST_MASTER_WIN64 := $(WIN64_LIB_DIR)/fmu-test-master.exe
+CLANG_INCLUDE = $(firstword $(wildcard /usr/lib/llvm-*/lib/clang/*/include))
+
+test-master: deps $(if $(WIN64),win64-deps)
+	cargo build --release -p fosmc-fmu-test-master
+ifneq ($(WIN64),)
+	BINDGEN_EXTRA_CLANG_ARGS_x86_64_pc_windows_gnu="-isystem $(CLANG_INCLUDE)" cargo build --release --target $(WIN64_TARGET) -p fosmc-fmu-test-master
+	x86_64-w64-mingw32-gcc -O2 -shared -static-libgcc -o $(WIN64_LIB_DIR)/bcryptprimitives.dll fmu/test-master/wine/bcryptprimitives.c -ladvapi32
+endif
+
 # The packagers' options for the win64 half of an archive (empty with PLATFORMS=linux64).
 WIN64_FMU_OPTIONS = $(if $(WIN64),--win64-lib $(WIN64_LIB_DIR)/fosmc_fmu_cdylib.dll)
 WIN64_MUJOCO_OPTIONS = $(if $(WIN64),--win64-lib $(WIN64_LIB_DIR)/fosmc_mujoco_fmu_cdylib.dll --win64-mujoco-dir $(MUJOCO_WIN64_DIR))
@@ -160,5 +174,5 @@ ARM_OUT = $(if $(filter command line,$(origin OUT)),$(OUT),results/arm)
 arm-experiment: deps mujoco-lib
 	cargo run --release -p fosmc-arm --bin arm-experiment -- $(if $(CONFIG),--config $(CONFIG)) $(if $(filter command line,$(origin MJCF)),--mjcf $(MJCF)) --out $(ARM_OUT) $(ARM_OPTIONS)
 
-py-test: venv fmus ssp python-module
+py-test: venv fmus ssp python-module test-master
 	$(PY) -m pytest tests -q
