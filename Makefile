@@ -119,6 +119,22 @@ ifneq ($(WIN64),)
 	x86_64-w64-mingw32-gcc -O2 -shared -static-libgcc -o $(WIN64_LIB_DIR)/bcryptprimitives.dll fmu/test-master/wine/bcryptprimitives.c -ladvapi32
 endif
 
+# The FMI Cross-Check layout of the FMUs just built (FMI 2.0 and 3.0 under
+# target/cross-check/fmus/<2.0|3.0>/cs/<linux64|win64>/fosmc/<version>/<model>/: the .fmu, _in.csv, _ref.csv,
+# _ref.opt, ReadMe.txt), each platform's part written by the test master from its own run of the loops
+# (the win64 part under Wine). tests/test_cross_check.py validates it with fmpy.
+CROSS_CHECK_DIR := target/cross-check
+WINE_PATH = Z:$(subst /,\,$(abspath $(1)))
+
+cross-check: fmus test-master
+	rm -rf $(CROSS_CHECK_DIR) && mkdir -p $(CROSS_CHECK_DIR)
+	mkdir -p target/test-master && target/release/fmu-test-master --fmu-dir target/fmu --out target/test-master/linux64-loops.csv --cross-check $(CROSS_CHECK_DIR)
+ifneq ($(WIN64),)
+	mkdir -p target/wine
+	$(WINE_ENV) $(WINE) $(TEST_MASTER_WIN64) --fmu-dir '$(call WINE_PATH,target/fmu)' --out '$(call WINE_PATH,target/test-master/win64-loops.csv)' \
+		--cross-check '$(call WINE_PATH,$(CROSS_CHECK_DIR))'
+endif
+
 # The packagers' options for the win64 half of an archive (empty with PLATFORMS=linux64).
 WIN64_FMU_OPTIONS = $(if $(WIN64),--win64-lib $(WIN64_LIB_DIR)/fosmc_fmu_cdylib.dll)
 WIN64_MUJOCO_OPTIONS = $(if $(WIN64),--win64-lib $(WIN64_LIB_DIR)/fosmc_mujoco_fmu_cdylib.dll --win64-mujoco-dir $(MUJOCO_WIN64_DIR))
@@ -174,5 +190,5 @@ ARM_OUT = $(if $(filter command line,$(origin OUT)),$(OUT),results/arm)
 arm-experiment: deps mujoco-lib
 	cargo run --release -p fosmc-arm --bin arm-experiment -- $(if $(CONFIG),--config $(CONFIG)) $(if $(filter command line,$(origin MJCF)),--mjcf $(MJCF)) --out $(ARM_OUT) $(ARM_OPTIONS)
 
-py-test: venv fmus ssp python-module test-master
+py-test: venv fmus ssp python-module test-master cross-check
 	$(PY) -m pytest tests -q

@@ -4,7 +4,7 @@
 //! `.fmu` files, and the two result files are compared (`tests/test_win64.py`).
 //!
 //! ```text
-//! fmu-test-master --fmu-dir target/fmu --out results.csv [--trial-length 5] [--trials 2]
+//! fmu-test-master --fmu-dir target/fmu --out results.csv [--trial-length 5] [--trials 2] [--cross-check target/cross-check]
 //! ```
 //!
 //! For each plant FMU (`fosmc_plant.fmu`, the Rust arm; `fosmc_mujoco.fmu`, MuJoCo) and each of the six
@@ -16,6 +16,8 @@
 //! (on one platform the same binary runs the same operations), else the master fails. Every instance is
 //! terminated and freed. The file written holds every step of the first run:
 //! `plant,method,step,trial,q1,q2,dq1,dq2,tau1,tau2` (values as Rust's shortest round-trip decimal).
+//! With `--cross-check DIR` it also writes this platform's part of the FMI Cross-Check layout from the
+//! ismc loops' first trial (`write_cross_check`).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -49,12 +51,23 @@ impl log::Log for StderrLog {
     fn flush(&self) {}
 }
 
-/// One step of the closed loop: the plant's state after it and the torque held over it.
+/// The controller's Real outputs, in this order (its `trial`, an Integer, is read apart).
+const CONTROLLER_OUTPUTS: [&str; 10] = ["tau1", "tau2", "e1", "e2", "de1", "de2", "s1", "s2", "f_hat1", "f_hat2"];
+
+/// One step of the closed loop: the plant's state before it (the controller's inputs), the controller's
+/// outputs ([`CONTROLLER_OUTPUTS`]: the torque held over the step first) and the plant's state after it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Row {
     trial: i32,
+    x_before: [f64; 4],
+    outputs: [f64; 10],
     x: [f64; 4],
-    tau: [f64; 2],
+}
+
+impl Row {
+    fn tau(&self) -> [f64; 2] {
+        [self.outputs[0], self.outputs[1]]
+    }
 }
 
 /// The two imported FMUs of one loop and the value references the master exchanges.
@@ -101,23 +114,23 @@ impl Pair<'_> {
     fn run(&self, c: &mut InstanceCS, p: &mut InstanceCS, from: usize, to: usize) -> Result<Vec<Row>, String> {
         let x_vr = vrs(self.plant, &["q1", "q2", "dq1", "dq2"])?;
         let m_vr = vrs(self.controller, &["q1", "q2", "dq1", "dq2"])?;
-        let tau_out = vrs(self.controller, &["tau1", "tau2"])?;
+        let out_vr = vrs(self.controller, &CONTROLLER_OUTPUTS)?;
         let trial_vr = [vr(self.controller, "trial")?];
         let tau_in = vrs(self.plant, &["tau1", "tau2"])?;
-        let (mut x, mut tau, mut trial) = ([0.0; 4], [0.0; 2], [0]);
+        let (mut x_before, mut x, mut outputs, mut trial) = ([0.0; 4], [0.0; 4], [0.0; 10], [0]);
         let mut rows = Vec::with_capacity(to - from);
         for n in from..to {
             let t = n as f64 * DT;
             let at = |what: &str| format!("step {n}: {what}");
-            p.get_real(&x_vr, &mut x).map_err(failed(&at("plant outputs")))?;
-            c.set_real(&m_vr, &x).map_err(failed(&at("controller inputs")))?;
+            p.get_real(&x_vr, &mut x_before).map_err(failed(&at("plant outputs")))?;
+            c.set_real(&m_vr, &x_before).map_err(failed(&at("controller inputs")))?;
             c.do_step(t, DT, true).map_err(failed(&at("controller fmi2DoStep")))?;
-            c.get_real(&tau_out, &mut tau).map_err(failed(&at("controller torques")))?;
+            c.get_real(&out_vr, &mut outputs).map_err(failed(&at("controller outputs")))?;
             c.get_integer(&trial_vr, &mut trial).map_err(failed(&at("controller trial")))?;
-            p.set_real(&tau_in, &tau).map_err(failed(&at("plant inputs")))?;
+            p.set_real(&tau_in, &outputs[..2]).map_err(failed(&at("plant inputs")))?;
             p.do_step(t, DT, true).map_err(failed(&at("plant fmi2DoStep")))?;
             p.get_real(&x_vr, &mut x).map_err(failed(&at("plant outputs after the step")))?;
-            rows.push(Row { trial: trial[0], x, tau });
+            rows.push(Row { trial: trial[0], x_before, outputs, x });
         }
         Ok(rows)
     }
@@ -176,23 +189,122 @@ fn import(dir: &Path, name: &str) -> Result<Fmi2Import, String> {
     Ok(import)
 }
 
+/// The FMI Cross-Check's experiment: the FMUs' defaults (the controller's method 1 = ismc, trial length
+/// 5 s), the first second of the first trial at the sample time. fmpy runs a Co-Simulation FMU with the
+/// default experiment's step doubled until the run has at most 1000 steps: 1 s keeps it at the sample
+/// time (1 ms), so its run samples the controller as the loop did; 1000 input rows are also the most the
+/// cross-check takes without a warning.
+const CROSS_CHECK_STOP: f64 = 1.0;
+/// The FMUs' default trial length (s), which the cross-check's loop must run with.
+const DEFAULT_TRIAL_LENGTH: f64 = 5.0;
+/// Every second sample into `_ref.csv` (2 ms: about 500 rows); `_in.csv` has every sample, so that an
+/// importer replays the loop's inputs exactly.
+const CROSS_CHECK_OUTPUT_EVERY: usize = 2;
+
+/// Write one model's folder of the cross-check layout: the `.fmu`, `_in.csv`, `_ref.csv`, `_ref.opt`,
+/// `ReadMe.txt`.
+fn cross_check_model(folder: &Path, fmu: &Path, model: &str, inputs: &str, reference: &str, readme: &str) -> Result<(), String> {
+    let io = |p: &Path, e: std::io::Error| format!("cannot write {}: {e}", p.display());
+    std::fs::create_dir_all(folder).map_err(|e| io(folder, e))?;
+    let copy = folder.join(format!("{model}.fmu"));
+    std::fs::copy(fmu, &copy).map_err(|e| format!("cannot copy {} to {}: {e}", fmu.display(), copy.display()))?;
+    let opt = format!("StartTime, 0.0\nStopTime, {CROSS_CHECK_STOP:?}\nStepSize, {DT:?}\nRelTol, 1e-6\n");
+    for (suffix, text) in [("_in.csv", inputs), ("_ref.csv", reference), ("_ref.opt", opt.as_str())] {
+        let path = folder.join(format!("{model}{suffix}"));
+        std::fs::write(&path, text).map_err(|e| io(&path, e))?;
+    }
+    let path = folder.join("ReadMe.txt");
+    std::fs::write(&path, readme).map_err(|e| io(&path, e))
+}
+
+/// The FMI Cross-Check layout of this platform under `dir` (`fmus/<2.0|3.0>/cs/<platform>/fosmc/<version>/
+/// <model>/`), from the ismc loops' first trial: the controller with the inputs of its loop with the Rust
+/// plant, each plant with the torques of its loop.
+fn write_cross_check(dir: &Path, fmu_dir: &Path, loops: &[(&str, Vec<Row>)]) -> Result<(), String> {
+    let platform = if cfg!(windows) { "win64" } else { "linux64" };
+    let steps = (CROSS_CHECK_STOP / DT).round() as usize;
+    let time = |n: usize| n as f64 * DT;
+    let first_trial = |plant: &str| -> Result<&[Row], String> {
+        let rows = &loops.iter().find(|(p, _)| *p == plant).ok_or_else(|| format!("no ismc loop with {plant}"))?.1;
+        rows.get(..steps).ok_or_else(|| format!("the cross-check needs {steps} steps, the run has {}", rows.len()))
+    };
+    let version = env!("CARGO_PKG_VERSION");
+    let mut models = Vec::new();
+    // _in.csv: one row per communication point t_0 … t_{n-1}; the last holds over the last step (an importer
+    // holds an input after its last row).
+
+    let rows = first_trial("fosmc_plant")?;
+    // The external reference inputs (qd1 … ddqd2) stay at their start values, 0: the default reference
+    // (the sine) ignores them. The validator asks for every input in _in.csv, every output in _ref.csv.
+    let mut inputs = String::from("time,q1,q2,dq1,dq2,qd1,qd2,dqd1,dqd2,ddqd1,ddqd2\n");
+    let external_zero = ",0,0,0,0,0,0";
+    for (n, r) in rows.iter().enumerate() {
+        let [q1, q2, dq1, dq2] = r.x_before;
+        writeln!(inputs, "{:?},{q1:e},{q2:e},{dq1:e},{dq2:e}{external_zero}", time(n)).expect("writing to a String");
+    }
+    let mut reference = format!("time,{},trial\n", CONTROLLER_OUTPUTS.join(","));
+    for (n, r) in rows.iter().enumerate().step_by(CROSS_CHECK_OUTPUT_EVERY) {
+        let values: Vec<String> = r.outputs.iter().map(|v| format!("{v:e}")).collect();
+        writeln!(reference, "{:?},{},{}", time(n), values.join(","), r.trial).expect("writing to a String");
+    }
+    models.push(("fosmc_controller", inputs, reference, "the controller (method 1 = ismc, its default) of the loop with fosmc_plant: _in.csv holds the plant's state at every sample, _ref.csv all its outputs (torques, errors, surfaces, RBF estimates, trial)"));
+
+    for plant in PLANTS {
+        let rows = first_trial(plant)?;
+        // The MuJoCo plant's external joint forces stay at their start values, 0.
+        let (header, external_zero) = if plant == "fosmc_mujoco" { ("time,tau1,tau2,qfrc_shoulder,qfrc_elbow\n", ",0,0") } else { ("time,tau1,tau2\n", "") };
+        let mut inputs = String::from(header);
+        for (n, r) in rows.iter().enumerate() {
+            let [tau1, tau2] = r.tau();
+            writeln!(inputs, "{:?},{tau1:e},{tau2:e}{external_zero}", time(n)).expect("writing to a String");
+        }
+        let mut reference = String::from("time,q1,q2,dq1,dq2\n");
+        for (n, r) in rows.iter().enumerate().step_by(CROSS_CHECK_OUTPUT_EVERY) {
+            let [q1, q2, dq1, dq2] = r.x_before;
+            writeln!(reference, "{:?},{q1:e},{q2:e},{dq1:e},{dq2:e}", time(n)).expect("writing to a String");
+        }
+        let [q1, q2, dq1, dq2] = rows[steps - 1].x;
+        writeln!(reference, "{:?},{q1:e},{q2:e},{dq1:e},{dq2:e}", time(steps)).expect("writing to a String");
+        models.push((plant, inputs, reference, "the plant driven by the controller (ismc) in closed loop: _in.csv holds the torque of every sample (held over it), _ref.csv the joint angles and rates"));
+    }
+
+    for (model, inputs, reference, what) in &models {
+        let readme = format!(
+            "{model} {version} (fosmc), FMI Co-Simulation, {platform}.\n\n\
+             Experiment: the FMU's default parameters, 0 to {CROSS_CHECK_STOP} s (the first second of the first trial) with a \
+             communication step of {DT} s (fmpy's default for a run of at most 1000 steps). This is {what}. _in.csv has every communication point; _ref.csv one row every {} s. Written by \
+             fmu-test-master (fosmc's fmu/test-master) from its Gauss-Seidel run of the closed loop with this platform's \
+             binaries of the FMUs, through the FMI 2.0 C ABI. The FMI 3.0 archive carries the same library; the reference \
+             beside it is that of the FMI 2.0 run.\n",
+            CROSS_CHECK_OUTPUT_EVERY as f64 * DT
+        );
+        for (fmi, source) in [("2.0", fmu_dir.join(format!("{model}.fmu"))), ("3.0", fmu_dir.join("fmi3").join(format!("{model}.fmu")))] {
+            let folder = dir.join("fmus").join(fmi).join("cs").join(platform).join("fosmc").join(version).join(model);
+            cross_check_model(&folder, &source, model, inputs, reference, &readme)?;
+        }
+    }
+    Ok(())
+}
+
 struct Args {
     fmu_dir: PathBuf,
     out: PathBuf,
     trial_length: f64,
     trials: usize,
+    cross_check: Option<PathBuf>,
 }
 
-const USAGE: &str = "usage: fmu-test-master --fmu-dir DIR --out FILE [--trial-length SECONDS] [--trials N]";
+const USAGE: &str = "usage: fmu-test-master --fmu-dir DIR --out FILE [--trial-length SECONDS] [--trials N] [--cross-check DIR]";
 
 fn parse_args() -> Result<Args, String> {
-    let (mut fmu_dir, mut out, mut trial_length, mut trials) = (None, None, 5.0, 2);
+    let (mut fmu_dir, mut out, mut trial_length, mut trials, mut cross_check) = (None, None, 5.0, 2, None);
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         let mut value = |what: &str| args.next().ok_or_else(|| format!("{arg} needs {what}\n{USAGE}"));
         match arg.as_str() {
             "--fmu-dir" => fmu_dir = Some(PathBuf::from(value("a folder")?)),
             "--out" => out = Some(PathBuf::from(value("a file")?)),
+            "--cross-check" => cross_check = Some(PathBuf::from(value("a folder")?)),
             "--trial-length" => {
                 let v = value("a number of seconds")?;
                 trial_length = v.parse().ok().filter(|t: &f64| t.is_finite() && *t >= 10.0 * DT).ok_or_else(|| {
@@ -207,7 +319,17 @@ fn parse_args() -> Result<Args, String> {
             other => return Err(format!("unknown argument `{other}`\n{USAGE}")),
         }
     }
-    Ok(Args { fmu_dir: fmu_dir.ok_or(format!("--fmu-dir is required\n{USAGE}"))?, out: out.ok_or(format!("--out is required\n{USAGE}"))?, trial_length, trials })
+    // The cross-check's FMUs run with their defaults: the loop must be the defaults' (a 5 s trial).
+    if cross_check.is_some() && trial_length != DEFAULT_TRIAL_LENGTH {
+        return Err(format!("--cross-check needs the FMUs' default trial length, --trial-length {DEFAULT_TRIAL_LENGTH} (given {trial_length})"));
+    }
+    Ok(Args {
+        fmu_dir: fmu_dir.ok_or(format!("--fmu-dir is required\n{USAGE}"))?,
+        out: out.ok_or(format!("--out is required\n{USAGE}"))?,
+        trial_length,
+        trials,
+        cross_check,
+    })
 }
 
 fn run() -> Result<(), String> {
@@ -217,6 +339,7 @@ fn run() -> Result<(), String> {
     let steps = (args.trial_length / DT).round() as usize * args.trials;
     let controller = import(&args.fmu_dir, "fosmc_controller")?;
     let mut csv = String::from("plant,method,step,trial,q1,q2,dq1,dq2,tau1,tau2\n");
+    let mut ismc_loops = Vec::new();
     for plant_name in PLANTS {
         let plant = import(&args.fmu_dir, plant_name)?;
         for (method, method_name) in METHODS {
@@ -224,13 +347,20 @@ fn run() -> Result<(), String> {
             let rows = closed_loop(&pair, steps).map_err(|e| format!("{plant_name}, {method_name}: {e}"))?;
             for (n, r) in rows.iter().enumerate() {
                 let [q1, q2, dq1, dq2] = r.x;
-                let [tau1, tau2] = r.tau;
+                let [tau1, tau2] = r.tau();
                 writeln!(csv, "{plant_name},{method_name},{n},{},{q1:e},{q2:e},{dq1:e},{dq2:e},{tau1:e},{tau2:e}", r.trial).expect("writing to a String");
             }
             eprintln!("{plant_name} {method_name}: {steps} steps, FMU states restored and deserialised at step {}", steps / 2);
+            if method == 1 {
+                ismc_loops.push((plant_name, rows));
+            }
         }
     }
-    std::fs::write(&args.out, csv).map_err(|e| format!("cannot write {}: {e}", args.out.display()))
+    std::fs::write(&args.out, csv).map_err(|e| format!("cannot write {}: {e}", args.out.display()))?;
+    if let Some(dir) = &args.cross_check {
+        write_cross_check(dir, &args.fmu_dir, &ismc_loops)?;
+    }
+    Ok(())
 }
 
 fn main() -> ExitCode {

@@ -1,0 +1,149 @@
+"""The win64 binaries of the FMUs, tested here: every shipped DLL imports only what a Windows machine has,
+and the Windows test master (fmu/test-master built for x86_64-pc-windows-gnu) runs under Wine 8 every
+loop the Linux one runs (both plants, six methods, two 5 s trials, FMU states restored and deserialised
+halfway) with the win64 DLLs of the same `.fmu` files, to the Linux numbers.
+
+`make test` builds what it needs first (`make fmus test-master cross-check`); the FMUs are the FMI 2.0
+ones of target/cross-check (both platforms in each archive).
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import shutil
+import subprocess
+import zipfile
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+TARGET = REPO / "target"
+CROSS_CHECK = TARGET / "cross-check" / "fmus"
+WIN64_BIN = TARGET / "x86_64-pc-windows-gnu" / "release"
+MASTER_LINUX = TARGET / "release" / "fmu-test-master"
+MASTER_WIN64 = WIN64_BIN / "fmu-test-master.exe"
+WINE = "/usr/lib/wine/wine64"
+MODELS = ("fosmc_controller", "fosmc_plant", "fosmc_mujoco")
+METHODS = ("ismc", "rism", "fism", "rfism", "fismsc", "rfismsc")
+
+# Windows' own DLLs (every Windows 10 and later has them): what Rust's standard library and MinGW-w64's
+# static C runtime import.
+SYSTEM_DLLS = {"kernel32.dll", "ntdll.dll", "msvcrt.dll", "userenv.dll", "ws2_32.dll", "bcryptprimitives.dll",
+               "api-ms-win-core-synch-l1-2-0.dll", "advapi32.dll"}
+# mujoco.dll as DeepMind builds it (MSVC) imports the Universal C Runtime (part of Windows 10) and the
+# Visual C++ 2015-2022 runtime, which the mujoco wheel relies on too.
+UCRT_PREFIX = "api-ms-win-crt-"
+VC_RUNTIME = {"msvcp140.dll", "msvcp140_atomic_wait.dll", "vcruntime140.dll", "vcruntime140_1.dll"}
+
+
+def fmu_files() -> list[Path]:
+    found = sorted(CROSS_CHECK.glob("*/cs/win64/fosmc/*/*/*.fmu"))
+    if not found:
+        pytest.fail(f"no win64 FMU under {CROSS_CHECK}: run `make cross-check` (win64 needs the default PLATFORMS)")
+    return found
+
+
+def imports(dll: Path) -> set[str]:
+    """The DLL names in the import table of `dll` (MinGW's objdump)."""
+    text = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", str(dll)], capture_output=True, text=True, check=True).stdout
+    return {line.split("DLL Name:")[1].strip().lower() for line in text.splitlines() if "DLL Name:" in line}
+
+
+def test_every_fmu_carries_both_platforms():
+    for fmu in fmu_files():
+        names = set(zipfile.ZipFile(fmu).namelist())
+        model = fmu.stem
+        linux, windows = ("linux64", "win64") if "/2.0/" in str(fmu) else ("x86_64-linux", "x86_64-windows")
+        assert {f"binaries/{linux}/{model}.so", f"binaries/{windows}/{model}.dll"} <= names, fmu
+        if model == "fosmc_mujoco":
+            assert {f"binaries/{linux}/libmujoco.so.3.17.0", f"binaries/{windows}/mujoco.dll"} <= names, fmu
+
+
+def test_every_shipped_dll_imports_only_windows_dlls_and_mujoco(tmp_path):
+    """The model libraries link MinGW's runtime statically (.cargo/config.toml): they import Windows' own
+    DLLs and, for the MuJoCo FMUs, mujoco.dll beside them; mujoco.dll imports Windows' and MSVC's runtime."""
+    checked = defaultdict(int)
+    for fmu in fmu_files():
+        with zipfile.ZipFile(fmu) as z:
+            for name in z.namelist():
+                if not name.endswith(".dll"):
+                    continue
+                dll = tmp_path / fmu.parent.name / name
+                dll.parent.mkdir(parents=True, exist_ok=True)
+                dll.write_bytes(z.read(name))
+                found = imports(dll)
+                if dll.name == "mujoco.dll":
+                    other = {d for d in found - SYSTEM_DLLS - VC_RUNTIME if not d.startswith(UCRT_PREFIX)}
+                else:
+                    other = found - SYSTEM_DLLS - {"mujoco.dll"}
+                    assert ("mujoco.dll" in found) == (fmu.stem == "fosmc_mujoco"), (fmu, name, found)
+                assert other == set(), (fmu, name, other)
+                checked[dll.name] += 1
+    # FMI 2.0 and 3.0: each model library twice, mujoco.dll in both MuJoCo FMUs.
+    assert checked == {"fosmc_controller.dll": 2, "fosmc_plant.dll": 2, "fosmc_mujoco.dll": 2, "mujoco.dll": 2}
+
+
+def wine_path(path: Path) -> str:
+    """`path` as Windows code under Wine sees it (Wine maps drive Z: to /)."""
+    return "Z:" + str(path.resolve()).replace("/", "\\")
+
+
+def read_loops(path: Path) -> dict[tuple[str, str], np.ndarray]:
+    """`(plant, method) -> rows of q1, q2, dq1, dq2, tau1, tau2` of a test master's result file."""
+    loops = defaultdict(list)
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            loops[row["plant"], row["method"]].append([float(row[k]) for k in ("q1", "q2", "dq1", "dq2", "tau1", "tau2")])
+    return {k: np.array(v) for k, v in loops.items()}
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory) -> dict[str, dict[tuple[str, str], np.ndarray]]:
+    """Both masters' runs of the FMI 2.0 FMUs of the cross-check layout (the same archives)."""
+    for exe in (MASTER_LINUX, MASTER_WIN64):
+        if not exe.is_file():
+            pytest.fail(f"{exe} is missing: run `make test-master`")
+    fmus = tmp_path_factory.mktemp("fmus")
+    for model in MODELS:
+        (src,) = CROSS_CHECK.glob(f"2.0/cs/linux64/fosmc/*/{model}/{model}.fmu")
+        shutil.copy(src, fmus / f"{model}.fmu")
+    out = tmp_path_factory.mktemp("runs")
+    subprocess.run([str(MASTER_LINUX), "--fmu-dir", str(fmus), "--out", str(out / "linux64.csv")], check=True, capture_output=True)
+    env = dict(os.environ, WINEPREFIX=str(TARGET / "wine"), WINEDEBUG="-all", WINEDLLOVERRIDES="mscoree,mshtml=")
+    (TARGET / "wine").mkdir(exist_ok=True)
+    wine = subprocess.run([WINE, str(MASTER_WIN64), "--fmu-dir", wine_path(fmus), "--out", wine_path(out / "win64.csv")],
+                          env=env, capture_output=True, text=True, timeout=600)
+    assert wine.returncode == 0, wine.stderr[-3000:]
+    return {"linux64": read_loops(out / "linux64.csv"), "win64": read_loops(out / "win64.csv")}
+
+
+def test_wine_runs_every_loop_and_restores_every_state(runs):
+    """The master exits 0 only if every call succeeded and both replays from the saved FMU states (set
+    directly, and deserialised into fresh instances) gave its first run's second half bit for bit."""
+    assert sorted(runs["win64"]) == sorted(runs["linux64"]) == sorted((p, m) for p in ("fosmc_plant", "fosmc_mujoco") for m in METHODS)
+    for key, rows in runs["win64"].items():
+        assert rows.shape == (10_000, 6) and np.isfinite(rows).all(), key
+
+
+# The Windows libraries' sin, cos, exp, pow, ln and expm1 are MinGW-w64's C runtime's, not glibc's: for a
+# small fraction of arguments they round the other way in the last bit (the first difference of a loop is
+# one of those, ~1e-17 rad). Ten of the twelve loops stay within 1e-12 rad over both trials (at most
+# 2e-14 measured). rfism (RBF network + fractional surface + the pure sign(s) of the robust term) amplifies
+# it: from the disturbance pulse (t = 3 s) on, sign(s) switches at a sample a step apart on the two
+# platforms where s passes through zero, and the difference grows to 2e-9 rad in the first trial and
+# 4e-8 rad in the second (measured); bounded here at 1e-6 rad.
+LAST_BIT = 1e-15  # rad: a few ulp of angles of order 1
+TOLERANCE = defaultdict(lambda: 1e-12, {"rfism": 1e-6})  # rad
+
+
+def test_wine_results_equal_linux_to_the_last_bits_of_the_math_libraries(runs):
+    for key, linux in runs["linux64"].items():
+        dq = np.abs(runs["win64"][key][:, :2] - linux[:, :2]).max(axis=1)
+        differs = np.flatnonzero(dq > 0)
+        if differs.size:
+            assert dq[differs[0]] <= LAST_BIT, (key, differs[0], dq[differs[0]])
+        assert dq.max() <= TOLERANCE[key[1]], (key, dq.max())
