@@ -86,16 +86,17 @@ win64-deps:
 	@rustup target list --installed | grep -qx $(WIN64_TARGET) || rustup target add $(WIN64_TARGET)
 
 # MuJoCo for Windows: mujoco.dll from the pinned win_amd64 wheel (tests/requirements-win64.txt, fetched from
-# PyPI like the venv), its licence texts, and the import library mujoco.lib that mujoco-rs looks for in
-# MUJOCO_DYNAMIC_LINK_DIR (MinGW's ld takes it for -lmujoco), made from the DLL's export table.
+# PyPI like the venv; the same release as libmujoco, so the FMUs' licences/ cover it), and the import library
+# mujoco.lib that mujoco-rs looks for in MUJOCO_DYNAMIC_LINK_DIR (MinGW's ld takes it for -lmujoco), made
+# from the DLL's export table.
 MUJOCO_WIN64_DIR := target/mujoco-win64
 
 $(MUJOCO_WIN64_DIR)/mujoco.lib: tests/requirements-win64.txt | $(PY) win64-deps
 	rm -rf $(MUJOCO_WIN64_DIR) && mkdir -p $(MUJOCO_WIN64_DIR)/wheel
 	$(PY) -m pip download --quiet --disable-pip-version-check --no-deps --only-binary=:all: --platform win_amd64 \
 		--python-version 3.11 --implementation cp -r tests/requirements-win64.txt -d $(MUJOCO_WIN64_DIR)/wheel
-	cd $(MUJOCO_WIN64_DIR) && unzip -q -o -j wheel/mujoco-*.whl mujoco/mujoco.dll \
-		'mujoco-*.dist-info/licenses/LICENSE' 'mujoco-*.dist-info/licenses/LICENSES_THIRD_PARTY.md'
+	cd $(MUJOCO_WIN64_DIR) && $(abspath $(PY)) -c 'import glob, zipfile; \
+		open("mujoco.dll", "wb").write(zipfile.ZipFile(glob.glob("wheel/mujoco-*.whl")[0]).read("mujoco/mujoco.dll"))'
 	cd $(MUJOCO_WIN64_DIR) && gendef mujoco.dll 2>/dev/null && x86_64-w64-mingw32-dlltool -d mujoco.def -D mujoco.dll -l mujoco.lib
 
 mujoco-win64: $(MUJOCO_WIN64_DIR)/mujoco.lib

@@ -40,6 +40,11 @@ UCRT_PREFIX = "api-ms-win-crt-"
 VC_RUNTIME = {"msvcp140.dll", "msvcp140_atomic_wait.dll", "vcruntime140.dll", "vcruntime140_1.dll"}
 
 
+# `make test PLATFORMS=linux64` builds no Windows binaries (make passes its command-line variables on).
+if "win64" not in os.environ.get("PLATFORMS", "win64").split():
+    pytest.skip("built with PLATFORMS=linux64: no win64 binaries", allow_module_level=True)
+
+
 def fmu_files() -> list[Path]:
     found = sorted(CROSS_CHECK.glob("*/cs/win64/fosmc/*/*/*.fmu"))
     if not found:

@@ -20,7 +20,8 @@ pub const README_END: &str = "<!-- fmu:end -->";
 pub const OVERVIEW: &str = "\
 `make fmus` (that is, `cargo run --release -p fosmc-fmu --bin package-fmus`) builds two FMI 2.0 Co-Simulation FMUs into \
 `target/fmu/`: `fosmc_controller.fmu` (the six controllers of the library) and `fosmc_plant.fmu` (the reference arm). \
-Each archive holds `modelDescription.xml`, `binaries/linux64/<modelIdentifier>.so` and `documentation/`. Both carry the \
+Each archive holds `modelDescription.xml`, `binaries/linux64/<modelIdentifier>.so`, `binaries/win64/<modelIdentifier>.dll` \
+(cross-compiled; not with `make fmus PLATFORMS=linux64`) and `documentation/`. Both carry the \
 same shared library, which picks the model by the GUID (a SHA-256 of the variable table) passed to `fmi2Instantiate`. \
 Value references are fixed numbers: parameters from 1, inputs from 100, outputs from 200, calculated parameters 300, \
 constants 400.
