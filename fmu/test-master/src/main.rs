@@ -179,8 +179,9 @@ fn import(dir: &Path, name: &str) -> Result<Fmi2Import, String> {
     let import: Fmi2Import = fmi::import::from_path(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     if cfg!(windows) {
         // A library an FMU's model library imports (the MuJoCo FMUs' mujoco.dll) lies beside it; Windows
-        // looks for it on the DLL search path, which PATH ends: an importer puts the binaries folder there
-        // (as fmpy does) before loading the model library. The `fmi` crate loads it at instantiation.
+        // looks for it on the DLL search path, which PATH ends: an importer has that folder searched (fmpy
+        // loads the model library from inside it, with ctypes searching the library's folder); this one
+        // puts it on PATH before the `fmi` crate loads the model library (at instantiation).
         let binaries = import.archive_path().join("binaries").join("win64");
         let path = std::env::var_os("PATH").unwrap_or_default();
         let joined = std::env::join_paths(std::iter::once(binaries).chain(std::env::split_paths(&path))).map_err(|e| format!("PATH: {e}"))?;
