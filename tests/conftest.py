@@ -29,6 +29,7 @@ REPO = Path(__file__).resolve().parent.parent
 TARGET = REPO / "target"
 FMU_DIR = TARGET / "fmu"
 FOSMC = TARGET / "release" / "fosmc"
+WIN64_FMU_LIB = TARGET / "x86_64-pc-windows-gnu" / "release" / "fosmc_fmu_cdylib.dll"
 METHODS = ("ismc", "rism", "fism", "rfism", "fismsc", "rfismsc")
 DT = 1e-3
 SAMPLES_PER_TRIAL = 5000
@@ -48,7 +49,9 @@ def fmu_paths() -> dict[str, Path]:
     shared library (fmu/fosmc/cdylib) is built first: `cargo run` of the packager alone rebuilds only the
     models it links, and would package a stale shared library after a source change."""
     _cargo("build", "--release", "--quiet", "-p", "fosmc-fmu-cdylib")
-    _cargo("run", "--release", "--quiet", "-p", "fosmc-fmu", "--bin", "package-fmus", "--", "--out", str(FMU_DIR))
+    # With the Windows library `make fmus` cross-compiled (pytest does not), as `make fmus` packages them.
+    win64 = ["--win64-lib", str(WIN64_FMU_LIB)] if WIN64_FMU_LIB.is_file() else []
+    _cargo("run", "--release", "--quiet", "-p", "fosmc-fmu", "--bin", "package-fmus", "--", "--out", str(FMU_DIR), *win64)
     paths = {"controller": FMU_DIR / "fosmc_controller.fmu", "plant": FMU_DIR / "fosmc_plant.fmu"}
     for p in paths.values():
         assert p.is_file(), f"{p} was not built"
@@ -323,7 +326,10 @@ def mujoco_fmu(fmu_paths) -> Path:
     subprocess.run(["make", "-s", "mujoco-lib"], cwd=REPO, check=True)
     _cargo("build", "--release", "--quiet", "-p", "fosmc-mujoco-fmu", "-p", "fosmc-mujoco-fmu-cdylib")
     out = FMU_DIR / "fosmc_mujoco.fmu"
-    package_mujoco_fmu(REPO / "models" / "two_link_arm.xml", out, "--plant-compat")
+    # With the Windows library and mujoco.dll `make fmus` prepared (pytest does not cross-compile).
+    win64_lib, win64_mujoco = TARGET / "x86_64-pc-windows-gnu" / "release" / "fosmc_mujoco_fmu_cdylib.dll", TARGET / "mujoco-win64"
+    win64 = ["--win64-lib", str(win64_lib), "--win64-mujoco-dir", str(win64_mujoco)] if (win64_mujoco / "mujoco.dll").is_file() and win64_lib.is_file() else []
+    package_mujoco_fmu(REPO / "models" / "two_link_arm.xml", out, "--plant-compat", *win64)
     return out
 
 
