@@ -92,6 +92,40 @@ def test_every_shipped_dll_imports_only_windows_dlls_and_mujoco(tmp_path):
     assert checked == {"fosmc_controller.dll": 2, "fosmc_plant.dll": 2, "fosmc_mujoco.dll": 2, "mujoco.dll": 2}
 
 
+def dll_exports(dll: Path) -> set[str]:
+    """The names in the export table of `dll` (MinGW's objdump: the lines after `[Ordinal/Name Pointer] Table`)."""
+    lines = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", str(dll)], capture_output=True, text=True, check=True).stdout.splitlines()
+    start = next(i for i, line in enumerate(lines) if "[Ordinal/Name Pointer] Table" in line) + 1
+    names = set()
+    for line in lines[start:]:
+        if not line.strip().startswith("["):
+            break
+        names.add(line.split()[-1])
+    return names
+
+
+def so_exports(so: Path) -> set[str]:
+    text = subprocess.run(["nm", "-D", "--defined-only", str(so)], capture_output=True, text=True, check=True).stdout
+    return {line.split()[-1] for line in text.splitlines() if line.split()[-1].startswith("fmi")}
+
+
+def test_every_win64_library_exports_the_linux64_librarys_fmi_functions(tmp_path):
+    """The FMI 3.0 entry points are not run under Wine (the `fmi` crate's FMI 3.0 importer refuses these model
+    descriptions: its schema rejects the `unit` of a `Float64`); every one of them, and every FMI 2.0 one, is
+    exported by the Windows library as by the Linux one."""
+    for fmu in fmu_files():
+        model = fmu.stem
+        linux, windows = ("linux64", "win64") if "/2.0/" in str(fmu) else ("x86_64-linux", "x86_64-windows")
+        unpacked = tmp_path / fmu.relative_to(CROSS_CHECK).parts[0]  # one folder per FMI version
+        with zipfile.ZipFile(fmu) as z:
+            z.extract(f"binaries/{linux}/{model}.so", unpacked)
+            z.extract(f"binaries/{windows}/{model}.dll", unpacked)
+        root = unpacked / "binaries"
+        exported = so_exports(root / linux / f"{model}.so")
+        assert {n for n in exported if n.startswith("fmi2")} and {n for n in exported if n.startswith("fmi3")}, (fmu, exported)
+        assert dll_exports(root / windows / f"{model}.dll") == exported, fmu
+
+
 def wine_path(path: Path) -> str:
     """`path` as Windows code under Wine sees it (Wine maps drive Z: to /)."""
     return "Z:" + str(path.resolve()).replace("/", "\\")
