@@ -141,7 +141,8 @@ WIN64_FMU_OPTIONS = $(if $(WIN64),--win64-lib $(WIN64_LIB_DIR)/fosmc_fmu_cdylib.
 WIN64_MUJOCO_OPTIONS = $(if $(WIN64),--win64-lib $(WIN64_LIB_DIR)/fosmc_mujoco_fmu_cdylib.dll --win64-mujoco-dir $(MUJOCO_WIN64_DIR))
 
 # Both FMI 2.0 Co-Simulation FMUs into target/fmu/ (fosmc_controller.fmu, fosmc_plant.fmu), and the MuJoCo FMU;
-# the same three in FMI 3.0 into target/fmu/fmi3/ under the same names.
+# the same three in FMI 3.0 into target/fmu/fmi3/ under the same names; each with the PLATFORMS above
+# (linux64 and win64 by default).
 # The packager links the models (fmu/fosmc), not the shared library it packages (fmu/fosmc/cdylib): build both.
 fmus: mujoco-fmu
 	cargo build --release -p fosmc-fmu-cdylib
