@@ -1,27 +1,33 @@
 //! An MJCF arm as the n-joint controller sees it ([`ControlledArm`]: its joints, named, with their
-//! ranges, or why it cannot be controlled), and the MuJoCo plant as an [`fosmc::experiment::ArmPlant`]
-//! for native closed loops ([`MujocoArmPlant`]: reports, tests, benchmarks).
+//! ranges and torque limits, or why it cannot be controlled), and the MuJoCo plant as an
+//! [`fosmc::experiment::ArmPlant`] for native closed loops ([`MujocoArmPlant`]: reports, tests, benchmarks).
 //!
-//! **Rules** on top of the MuJoCo FMU's [`crate::layout`] (hinge and slide joints only, names by rule):
-//! the arm has at least one joint. The controller's torque `tau_<joint>` goes to the plant FMU's
-//! applied-force input `qfrc_<joint>` of the same joint (MuJoCo's `qfrc_applied`), never through an
-//! actuator, so an MJCF without any actuator (many arms, URDF conversions among them) is driven as it is.
-//! A model that declares actuators but leaves a joint without one (an actuator with a joint transmission
-//! on it) marks that joint passive, and a passive joint is refused: the controller would push it with a
-//! torque the model says it does not have.
+//! **The controlled joints** are the actuated hinge and slide joints of the model (or every hinge and
+//! slide joint of a model whose actuators drive none, e.g. one without actuators), or the ones the user
+//! names ([`ControlledArm::of_joints`]). Everything else — free and ball joints of objects, hinge and
+//! slide joints nothing actuates — is the scene: the plant simulates it (from `qpos0` at rest every
+//! trial), the controller leaves it alone, the nominal model holds it at `qpos0` at rest
+//! ([`crate::nominal`]).
+//!
+//! **Torques** go through the joint's actuator where it has one (`ctrl = τ / (gear × gain)`, so MuJoCo's
+//! clamping and the controller's saturation agree), else to `qfrc_applied` ([`crate::layout`]); a servo
+//! actuator is switched off for torque control (a motor on its gear, its forcerange the limit). A joint
+//! whose actuator has activation dynamics is refused, naming the actuator. Each joint's **torque limit**
+//! is the tightest of its motor's ctrlrange × gear, its actuator's forcerange × gear and its own
+//! actuatorfrcrange that apply ([`ArmJoint::torque_limit`]), and it is the controller's default
+//! `torque_limit` ([`ControlledArm::defaults`]).
 //!
 //! **Default reference**: each joint's sine fitted to its range about its `qpos0`
 //! ([`ControlledArm::default_reference`], the rule of [`fosmc::JointReference::fitting`]), so an arm
 //! whose joints are limited away from 0 runs on the defaults; the plant FMU starts there by default.
 
-use mujoco_rs::mujoco_c::mjtTrn;
 use mujoco_rs::prelude::*;
 
 use fosmc::experiment::ArmPlant;
 use fosmc::{ArmControllerConfig, ArmReference, Disturbance};
 
 use crate::layout::{JointKind, Layout};
-use crate::plant::Plant;
+use crate::plant::{ContactCount, Plant};
 
 /// One controlled joint.
 #[derive(Debug, Clone, PartialEq)]
@@ -36,6 +42,16 @@ pub struct ArmJoint {
     pub range: Option<(f64, f64)>,
     /// `qpos0`: the model's rest pose.
     pub qpos0: f64,
+    /// Index in the model's hinge and slide joints ([`crate::layout::Layout::joints`]).
+    pub index: usize,
+    /// MuJoCo's joint id.
+    pub id: usize,
+    /// The largest |torque| the MJCF lets the joint's actuator exert (ctrlrange × gear, forcerange × gear,
+    /// the joint's actuatorfrcrange: the tightest that applies) \[N·m or N\]; None: no limit.
+    pub torque_limit: Option<f64>,
+    /// The actuator the torque goes through (None: `qfrc_applied`), and the servo kind it was if the
+    /// plant switched it off for torque control.
+    pub actuator: Option<(String, Option<&'static str>)>,
 }
 
 /// The joints of an MJCF arm, in MuJoCo's order.
@@ -51,31 +67,99 @@ pub struct ControlledArm {
 }
 
 impl ControlledArm {
-    /// The controlled joints of `model`, or why the controller cannot drive it (naming the element).
+    /// The controlled joints of `model` by default (its actuated hinge and slide joints), or why the
+    /// controller cannot drive it (naming the element).
     pub fn of(model: &MjModel) -> Result<ControlledArm, String> {
+        Self::of_joints(model, None)
+    }
+
+    /// The joints `names` of `model` (MJCF names, in this order), or by default (`None` or empty) its
+    /// actuated hinge and slide joints in MuJoCo's order; or why the controller cannot drive them.
+    pub fn of_joints(model: &MjModel, names: Option<&[String]>) -> Result<ControlledArm, String> {
         let layout = Layout::of(model, false)?;
         if layout.joints.is_empty() {
             return Err("the model has no hinge or slide joint: there is nothing for the controller to drive".into());
         }
-        let (trn, trnid) = (model.actuator_trntype(), model.actuator_trnid());
-        let mut joints = Vec::with_capacity(layout.joints.len());
-        for (id, j) in layout.joints.iter().enumerate() {
-            let driven = (0..trn.len()).any(|a| trn[a] == mjtTrn::mjTRN_JOINT && trnid[a][0] == id as i32);
-            if !trn.is_empty() && !driven {
+        let chosen: Vec<usize> = match names.filter(|n| !n.is_empty()) {
+            None => layout.default_controlled(),
+            Some(names) => {
+                let mut chosen = Vec::with_capacity(names.len());
+                for name in names {
+                    let Some(j) = layout.joints.iter().position(|j| &j.element == name) else {
+                        let what = match layout.multi_joints.iter().find(|j| &j.element == name) {
+                            Some(m) => format!("a {} joint (several qpos, no single torque): only hinge and slide joints can be controlled", m.kind),
+                            None => "not a joint of the model".to_string(),
+                        };
+                        let candidates = layout.joints.iter().map(|j| j.element.as_str()).collect::<Vec<_>>().join(", ");
+                        return Err(format!("invalid value for `joints`: `{name}` is {what} (its hinge and slide joints: {candidates})"));
+                    };
+                    if chosen.contains(&j) {
+                        return Err(format!("invalid value for `joints`: `{name}` is named twice"));
+                    }
+                    chosen.push(j);
+                }
+                chosen
+            }
+        };
+        let mut joints = Vec::with_capacity(chosen.len());
+        for &index in &chosen {
+            let j = &layout.joints[index];
+            if let Some(why) = &j.blocked {
+                return Err(format!("joint `{}` cannot be torque-controlled: {why}", j.element));
+            }
+            if j.torque_limit == Some(0.0) {
+                let by = j.drive.as_ref().map_or("its actuatorfrcrange".to_string(), |d| format!("actuator `{}`", d.name));
                 return Err(format!(
-                    "joint `{}` (id {id}) has no actuator while the model has {} (a passive joint): the controller commands \
-                     a torque on every joint, so in a model with actuators every joint needs one (an <actuator> with \
-                     joint=\"{}\"); add one, fix the joint in the MJCF, or remove every actuator (the controller drives the \
-                     joints through qfrc_<joint> alone)",
-                    j.element,
-                    trn.len(),
+                    "joint `{}`: {by} can only push one way (its ctrlrange, forcerange or actuatorfrcrange does not contain \
+                     both signs): the controller needs a torque of either sign; widen the range in the MJCF",
                     j.element
                 ));
             }
-            joints.push(ArmJoint { name: j.element.clone(), kind: j.kind, qpos: j.qpos, dof: j.dof, range: j.range, qpos0: j.qpos0 });
+            joints.push(ArmJoint {
+                name: j.element.clone(),
+                kind: j.kind,
+                qpos: j.qpos,
+                dof: j.dof,
+                range: j.range,
+                qpos0: j.qpos0,
+                index,
+                id: j.id,
+                torque_limit: j.torque_limit,
+                actuator: j.drive.as_ref().map(|d| (d.name.clone(), d.switched_off_servo)),
+            });
         }
-        let default_reference = layout.default_reference();
+        let default_reference = ArmReference {
+            kind: fosmc::Reference::Sine,
+            joints: joints.iter().map(|j| fosmc::JointReference::fitting(j.range, j.qpos0)).collect(),
+        };
         Ok(ControlledArm { model_name: layout.model_name.clone(), timestep: layout.timestep, joints, default_reference })
+    }
+
+    /// Each joint's torque limit for [`ArmControllerConfig::torque_limit`]: empty when no joint has one
+    /// (the library's "no limit", so an arm without limits runs as before), else one per joint, `inf`
+    /// for a joint without.
+    pub fn torque_limits(&self) -> Vec<f64> {
+        if self.joints.iter().all(|j| j.torque_limit.is_none()) {
+            return Vec::new();
+        }
+        self.joints.iter().map(|j| j.torque_limit.unwrap_or(f64::INFINITY)).collect()
+    }
+
+    /// Which MuJoCo bodies belong to the arm: the bodies a controlled joint moves (its body and the
+    /// bodies below it), one flag per body.
+    pub fn bodies(&self, model: &MjModel) -> Vec<bool> {
+        let parent = model.body_parentid();
+        let mut moved = vec![false; parent.len()];
+        for j in &self.joints {
+            moved[model.jnt_bodyid()[j.id] as usize] = true;
+        }
+        // Bodies come after their parents in MuJoCo's order.
+        for b in 1..parent.len() {
+            if moved[parent[b] as usize] {
+                moved[b] = true;
+            }
+        }
+        moved
     }
 
     /// Each joint's default reference: the sine fitted to its range about its `qpos0`
@@ -85,11 +169,15 @@ impl ControlledArm {
     }
 
     /// The controller's defaults for this arm: `config` with the per-joint lists it leaves empty filled
-    /// (the reference with [`ControlledArm::default_reference`], the gains with the library's), and a
-    /// `sample_time` of 0 replaced by the MJCF's timestep (the plant's step).
+    /// (the reference with [`ControlledArm::default_reference`], the torque limits with the MJCF's,
+    /// [`ControlledArm::torque_limits`], the gains with the library's), and a `sample_time` of 0 replaced
+    /// by the MJCF's timestep (the plant's step).
     pub fn defaults(&self, mut config: ArmControllerConfig) -> ArmControllerConfig {
         if config.reference.joints.is_empty() {
             config.reference.joints.clone_from(&self.default_reference.joints);
+        }
+        if config.torque_limit.is_empty() {
+            config.torque_limit = self.torque_limits();
         }
         if config.sample_time == 0.0 {
             config.sample_time = self.timestep;
@@ -149,27 +237,50 @@ impl ControlledArm {
 /// TOML file as a decimal is a few ulps off the product.
 pub const SAMPLE_TIME_TOLERANCE: f64 = 1e-6;
 
-/// The MuJoCo FMU's plant (`mj_step` on the MJCF, inputs held) as an n-joint [`ArmPlant`]: the torques go
-/// to the joints' applied forces (`qfrc_applied`), the disturbance `F(t)` (trial-local time) is
-/// subtracted on every joint as in the plant FMU of the project's arm, and one [`ArmPlant::step`] is one
-/// MJCF timestep, or the controller's sample time ([`MujocoArmPlant::with_sample_time`]: an integer
-/// number of timesteps, the torques held).
+/// The MuJoCo FMU's plant (`mj_step` on the MJCF, inputs held) as an n-joint [`ArmPlant`] of the
+/// controlled joints: their torques go through their actuators or to `qfrc_applied` ([`crate::layout`]),
+/// the disturbance `F(t)` (trial-local time) is subtracted on every controlled joint as in the plant FMU
+/// of the project's arm, the scene's joints start at `qpos0` at rest every trial and get no torque, and
+/// one [`ArmPlant::step`] is one MJCF timestep, or the controller's sample time
+/// ([`MujocoArmPlant::with_sample_time`]: an integer number of timesteps, the torques held). The contacts
+/// the arm's bodies make are counted per trial ([`MujocoArmPlant::contacts`]).
 pub struct MujocoArmPlant {
     plant: Plant,
+    /// Index of each controlled joint in the plant's joints.
+    index: Vec<usize>,
     /// Whole timesteps per [`ArmPlant::step`].
     timesteps: u32,
     q: Vec<f64>,
     dq: Vec<f64>,
     events: Vec<String>,
+    /// Samples into the running trial, and trials started.
+    sample: u64,
+    trials: u64,
+    /// Per trial started, the arm's contacts.
+    contacts: Vec<ContactCount>,
 }
 
 impl MujocoArmPlant {
-    /// The plant of `model` with `disturbance` on every joint.
-    pub fn new(model: MjModel, disturbance: Disturbance) -> Result<MujocoArmPlant, String> {
+    /// The plant of `model` for the joints of `arm` (found in `model` by name), with `disturbance` on
+    /// each of them.
+    pub fn new(model: MjModel, arm: &ControlledArm, disturbance: Disturbance) -> Result<MujocoArmPlant, String> {
+        let bodies = arm.bodies(&model);
         let mut plant = Plant::new(model, false)?;
         plant.settings.disturbance = disturbance;
-        let n = plant.layout().joints.len();
-        Ok(MujocoArmPlant { plant, timesteps: 1, q: vec![0.0; n], dq: vec![0.0; n], events: Vec::new() })
+        let index: Vec<usize> = arm
+            .joints
+            .iter()
+            .map(|j| plant.layout().joints.iter().position(|p| p.element == j.name).ok_or_else(|| format!("the plant's model has no joint `{}`", j.name)))
+            .collect::<Result<_, _>>()?;
+        let all = plant.layout().joints.len();
+        plant.disturb_only((0..all).map(|k| index.contains(&k)).collect())?;
+        plant.count_contacts(bodies);
+        // The scene's joints at rest at qpos0 every trial.
+        for (k, joint) in plant.layout().joints.clone().iter().enumerate() {
+            (plant.settings.q0[k], plant.settings.dq0[k]) = (joint.qpos0, 0.0);
+        }
+        let n = index.len();
+        Ok(MujocoArmPlant { plant, index, timesteps: 1, q: vec![0.0; n], dq: vec![0.0; n], events: Vec::new(), sample: 0, trials: 0, contacts: Vec::new() })
     }
 
     /// Each [`ArmPlant::step`] advances by `sample_time`, a positive integer multiple of the MJCF's
@@ -187,10 +298,40 @@ impl MujocoArmPlant {
         Ok(self)
     }
 
+    /// Per trial started (1-based order), the contacts the arm's bodies made with each other or the
+    /// scene: `mj_step`s with a contact, and the first.
+    pub fn contacts(&self) -> &[ContactCount] {
+        &self.contacts
+    }
+
+    /// Trial (1-based) and trial-local time \[s\] of the sample the plant is at.
+    pub fn position(&self) -> (u64, f64) {
+        (self.trials.max(1), self.sample as f64 * f64::from(self.timesteps) * self.plant.layout().timestep)
+    }
+
+    /// A trial was started (the plant was reset at least once).
+    pub fn started(&self) -> bool {
+        self.trials > 0
+    }
+
+    /// The controlled joint (index) a MuJoCo dof address belongs to.
+    pub fn joint_of_dof(&self, dof: usize) -> Option<usize> {
+        self.index.iter().position(|&k| self.plant.layout().joints[k].dof == dof)
+    }
+
     fn read_state(&mut self) {
-        for j in 0..self.q.len() {
-            self.q[j] = self.plant.q(j);
-            self.dq[j] = self.plant.dq(j);
+        for (j, &k) in self.index.iter().enumerate() {
+            self.q[j] = self.plant.q(k);
+            self.dq[j] = self.plant.dq(k);
+        }
+    }
+
+    fn drain_contacts(&mut self) {
+        if let (Some(c), Some(last)) = (self.plant.take_contacts(), self.contacts.last_mut()) {
+            last.steps += c.steps;
+            if last.first.is_none() {
+                last.first = c.first;
+            }
         }
     }
 }
@@ -207,10 +348,16 @@ impl ArmPlant for MujocoArmPlant {
     fn reset(&mut self, q: &[f64], dq: &[f64]) -> fosmc::Result<()> {
         fosmc::nominal::check_len("q", q, self.q.len())?;
         fosmc::nominal::check_len("dq", dq, self.q.len())?;
-        self.plant.settings.q0 = q.to_vec();
-        self.plant.settings.dq0 = dq.to_vec();
+        for (j, &k) in self.index.iter().enumerate() {
+            self.plant.settings.q0[k] = q[j];
+            self.plant.settings.dq0[k] = dq[j];
+        }
         self.plant.settings.trial_length = 0.0;
         self.plant.initialize().map_err(library_error)?;
+        let _ = self.plant.take_contacts();
+        self.trials += 1;
+        self.sample = 0;
+        self.contacts.push(ContactCount::default());
         self.read_state();
         Ok(())
     }
@@ -221,13 +368,17 @@ impl ArmPlant for MujocoArmPlant {
 
     fn step(&mut self, tau: &[f64]) -> fosmc::Result<()> {
         fosmc::nominal::check_len("tau", tau, self.q.len())?;
-        self.plant.qfrc.copy_from_slice(tau);
+        for (j, &k) in self.index.iter().enumerate() {
+            self.plant.qfrc[k] = tau[j];
+        }
         // Whole timesteps, as the MuJoCo FMU takes them on its grid for a master at the sample time.
         let dt = self.plant.layout().timestep;
         let stepped = (0..self.timesteps).try_for_each(|_| self.plant.advance(0.0, dt, true, &mut self.events));
         let ended = self.plant.end_step();
+        self.drain_contacts();
         stepped.and(ended).map_err(library_error)?;
         self.events.clear();
+        self.sample += 1;
         self.read_state();
         Ok(())
     }

@@ -195,3 +195,32 @@ pub fn no_log_file() {
         unsafe { mujoco_rs::prelude::set_log_config(config) };
     });
 }
+
+/// Switch servo actuator `id` of a compiled `model` off for torque control: a motor on the same gear
+/// (fixed gain 1, no bias, its ctrlrange, a setpoint range, no longer applied), its forcerange kept. Only
+/// for a stateless actuator (no activation dynamics): `None` is returned, and nothing changed, otherwise
+/// or for an id out of range.
+pub fn make_motor(model: &mut MjModel, id: usize) -> Option<()> {
+    if id >= model.actuator_biastype().len() || model.actuator_actadr()[id] >= 0 || model.actuator_dyntype()[id] != mujoco_rs::mujoco_c::mjtDyn::mjDYN_NONE {
+        return None;
+    }
+    // SAFETY: `id` < nu (checked above), so every write below is inside the model's own arrays of nu
+    // entries (mjNGAIN and mjNBIAS per actuator for the parameters); the values written are valid enum
+    // values and plain numbers, and a stateless actuator with a fixed gain and no bias is one MuJoCo's
+    // compiler makes for <motor> itself.
+    unsafe {
+        let m = model.ffi_mut();
+        *m.actuator_gaintype.add(id) = mujoco_rs::mujoco_c::mjtGain::mjGAIN_FIXED as i32;
+        *m.actuator_biastype.add(id) = mujoco_rs::mujoco_c::mjtBias::mjBIAS_NONE as i32;
+        let gain = m.actuator_gainprm.add(id * mujoco_rs::mujoco_c::mjNGAIN as usize);
+        let bias = m.actuator_biasprm.add(id * mujoco_rs::mujoco_c::mjNBIAS as usize);
+        for k in 0..mujoco_rs::mujoco_c::mjNGAIN as usize {
+            *gain.add(k) = if k == 0 { 1.0 } else { 0.0 };
+        }
+        for k in 0..mujoco_rs::mujoco_c::mjNBIAS as usize {
+            *bias.add(k) = 0.0;
+        }
+        *m.actuator_ctrllimited.add(id) = false;
+    }
+    Some(())
+}

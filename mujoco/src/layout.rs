@@ -4,18 +4,30 @@
 //! **Rules** (the MuJoCo FMU's variable table, `fosmc_mujoco_fmu::model` in `fmu/mujoco`, is built from these):
 //! - each actuator: an input, its `ctrl`, named after the actuator (a model may have none: many arm
 //!   MJCFs, URDF conversions among them, declare no actuator, and are driven through `qfrc_<j>` alone);
-//! - each hinge or slide joint `j`: an input `qfrc_<j>` (applied generalised force, added to
-//!   `qfrc_applied`), outputs `q_<j>` and `dq_<j>` (`qpos`, `qvel`), parameters `q_<j>_0` and `dq_<j>_0`
-//!   (the initial state of every trial; start values: the default reference of the arm controller at
-//!   t = 0, [`Layout::default_reference`], so that a plant and a controller FMU of the same MJCF start
-//!   on the reference with their defaults);
+//! - each hinge or slide joint `j`: an input `qfrc_<j>`, the generalised force on the joint: through the
+//!   joint's actuator where it has one (the first with a joint transmission on it: its `ctrl` gets
+//!   `qfrc_<j> / (gear × gain)` added to the actuator's own input, so that MuJoCo's ctrlrange and
+//!   forcerange clamp it), else added to `qfrc_applied`; outputs `q_<j>` and `dq_<j>` (`qpos`, `qvel`),
+//!   parameters `q_<j>_0` and `dq_<j>_0` (the initial state of every trial; start values: for the
+//!   joints a torque controller drives by default, [`Layout::default_controlled`], the default reference
+//!   of the arm controller at t = 0, [`Layout::default_reference`], so that a plant and a controller FMU
+//!   of the same MJCF start on the reference with their defaults; for the others `qpos0` at rest);
+//! - servo actuators (`position`, `velocity`, `general` with a bias) on a joint are **switched off for
+//!   torque control**: the plant compiles each into a motor on the same gear (gain 1, no bias, its
+//!   ctrlrange, a setpoint range, dropped, its forcerange kept as the torque limit), so a servo never
+//!   fights the torque on `qfrc_<j>`; an actuator with activation dynamics is left as it is and its
+//!   joint's `qfrc_<j>` goes to `qfrc_applied` ([`Joint::blocked`] says why);
+//! - each free or ball joint `j` (an object of the scene): outputs `q_<j>_x`, `_y`, `_z` (free only),
+//!   `q_<j>_qw` … `q_<j>_qz` (the quaternion) and `dq_<j>_1` … (one per dof), no input: it starts at
+//!   `qpos0` at rest every trial;
 //! - each sensor `s`: an output `s` if it has one value, else `s_1` … `s_<dim>`;
 //! - an element without a name is called `<kind><id>` with MuJoCo's 0-based id: `actuator0`, `joint1`,
 //!   `sensor2`;
 //! - with the project's arm (`--plant-compat`) the joints' outputs and initial-state parameters take
-//!   the plant FMU's names instead (`q1`, `q2`, `dq1`, `dq2`, `q1_0` … `dq2_0`, joints in MuJoCo's order).
+//!   the plant FMU's names instead (`q1`, `q2`, `dq1`, `dq2`, `q1_0` … `dq2_0`, joints in MuJoCo's order),
+//!   and nothing is routed or switched off (the plant FMU's inputs `tau1`, `tau2` and `qfrc_<j>` as they are).
 //!
-//! **Refused**: a free or ball joint (several `qpos` per joint, quaternions), a model with neither an
+//! **Refused**: a model with neither an
 //! actuator nor a hinge or slide joint (the FMU would have no input), two variables with the same name (e.g. an actuator and a sensor both called `x`, or an element named
 //! like another's generated name), and, with `--plant-compat`, a model that is not the project's arm.
 
@@ -52,6 +64,8 @@ impl JointKind {
 pub struct Joint {
     /// MJCF name (or `joint<id>`).
     pub element: String,
+    /// MuJoCo's joint id.
+    pub id: usize,
     pub kind: JointKind,
     /// Address in `qpos` and in `qvel` (= `qfrc_applied`).
     pub qpos: usize,
@@ -66,6 +80,46 @@ pub struct Joint {
     pub qpos0: f64,
     /// `[lo, hi]` of a limited joint (`jnt_range`).
     pub range: Option<(f64, f64)>,
+    /// How a generalised force `qfrc_<joint>` reaches the joint: through its actuator, or (none)
+    /// as MuJoCo's `qfrc_applied`.
+    pub drive: Option<Drive>,
+    /// The largest |generalised force| the model lets the joint's actuator exert (the tightest of
+    /// ctrlrange × gear, forcerange × gear and the joint's actuatorfrcrange that apply); None: no limit.
+    pub torque_limit: Option<f64>,
+    /// Why no torque can be routed to this joint although an actuator drives it (an actuator with an
+    /// activation state: a filter, an integrator, a muscle); None when it can.
+    pub blocked: Option<String>,
+    /// An actuator with a joint transmission drives it.
+    pub actuated: bool,
+}
+
+/// The actuator a joint's generalised force goes through: `ctrl = qfrc / torque_per_ctrl` (added to the
+/// actuator's own input), so that MuJoCo's clamping of ctrl and force applies to it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drive {
+    /// Actuator id (its `ctrl` address).
+    pub actuator: usize,
+    /// The actuator's name (or `actuator<id>`).
+    pub name: String,
+    /// Generalised force per unit of ctrl: gear × gain.
+    pub torque_per_ctrl: f64,
+    /// The servo kind (`position`, `velocity`, `general with a bias`) this actuator was before the plant
+    /// switched it off for torque control (a motor on the same gear, its forcerange kept); None: a motor.
+    pub switched_off_servo: Option<&'static str>,
+}
+
+/// A free or ball joint: several `qpos` per joint (a quaternion), outputs only, never controlled.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MultiJoint {
+    /// MJCF name (or `joint<id>`).
+    pub element: String,
+    /// `free` or `ball`.
+    pub kind: &'static str,
+    pub qpos: usize,
+    pub dof: usize,
+    /// Output names: one per `qpos` (`q_<j>_x`, …, `q_<j>_qw`, …) and one per dof (`dq_<j>_1`, …).
+    pub q: Vec<String>,
+    pub dq: Vec<String>,
 }
 
 /// One actuator: an input, its `ctrl`.
@@ -102,6 +156,8 @@ pub struct Layout {
     pub timestep: f64,
     pub actuators: Vec<Actuator>,
     pub joints: Vec<Joint>,
+    /// Free and ball joints (objects in the arm's scene): simulated, their state an output.
+    pub multi_joints: Vec<MultiJoint>,
     pub sensors: Vec<Sensor>,
     /// The project's arm with the plant FMU's names and disturbance (`--plant-compat`).
     pub plant_compat: bool,
@@ -132,17 +188,31 @@ impl Layout {
     /// The layout of `model`, or why the FMU cannot represent it (naming the element).
     pub fn of(model: &MjModel, plant_compat: bool) -> Result<Layout, String> {
         let mut joints = Vec::new();
+        let mut multi_joints = Vec::new();
         for (id, ty) in model.jnt_type().iter().enumerate() {
             let element = element_name(model, MjtObjBase::mjOBJ_JOINT, "joint", id);
             let kind = match ty {
                 mjtJoint::mjJNT_HINGE => JointKind::Hinge,
                 mjtJoint::mjJNT_SLIDE => JointKind::Slide,
                 other => {
-                    let what = if *other == mjtJoint::mjJNT_FREE { "free" } else { "ball" };
-                    return Err(format!(
-                        "joint `{element}` (id {id}) is a {what} joint: the FMU represents hinge and slide joints only \
-                         (one qpos and one qvel each); model it with hinge/slide joints or leave it out"
-                    ));
+                    if plant_compat {
+                        return Err(format!("--plant-compat: joint `{element}` (id {id}) is a free or ball joint"));
+                    }
+                    // Position then quaternion (free), or the quaternion alone (ball); one velocity per dof.
+                    let (kind, q_parts, nv): (&'static str, &[&str], usize) = if *other == mjtJoint::mjJNT_FREE {
+                        ("free", &["x", "y", "z", "qw", "qx", "qy", "qz"], 6)
+                    } else {
+                        ("ball", &["qw", "qx", "qy", "qz"], 3)
+                    };
+                    multi_joints.push(MultiJoint {
+                        q: q_parts.iter().map(|p| format!("q_{element}_{p}")).collect(),
+                        dq: (1..=nv).map(|k| format!("dq_{element}_{k}")).collect(),
+                        element,
+                        kind,
+                        qpos: model.jnt_qposadr()[id] as usize,
+                        dof: model.jnt_dofadr()[id] as usize,
+                    });
+                    continue;
                 }
             };
             let qpos = model.jnt_qposadr()[id] as usize;
@@ -152,7 +222,15 @@ impl Layout {
             } else {
                 (format!("q_{element}"), format!("dq_{element}"))
             };
+            let (drive, torque_limit, blocked) = drive_of(model, id, plant_compat);
+            let actuated = (0..model.actuator_trntype().len())
+                .any(|a| model.actuator_trntype()[a] == mjtTrn::mjTRN_JOINT && model.actuator_trnid()[a][0] == id as i32);
             joints.push(Joint {
+                id,
+                actuated,
+                drive,
+                torque_limit,
+                blocked,
                 qfrc: format!("qfrc_{element}"),
                 q0: format!("{q}_0"),
                 dq0: format!("{dq}_0"),
@@ -190,6 +268,7 @@ impl Layout {
             timestep: model.opt().timestep,
             actuators,
             joints,
+            multi_joints,
             sensors,
             plant_compat,
         };
@@ -207,6 +286,15 @@ impl Layout {
         ArmReference { kind: Reference::Sine, joints: self.joints.iter().map(|j| JointReference::fitting(j.range, j.qpos0)).collect() }
     }
 
+    /// The joints (indices into [`Layout::joints`]) a torque controller drives unless told otherwise: the
+    /// actuated hinge and slide joints, or, in a model whose actuators drive none of them (no actuator
+    /// at all, many arm MJCFs among them), every hinge and slide joint. The others (an object on slide
+    /// joints, a door's hinge) are the scene's: simulated, left alone.
+    pub fn default_controlled(&self) -> Vec<usize> {
+        let actuated: Vec<usize> = (0..self.joints.len()).filter(|&j| self.joints[j].actuated).collect();
+        if actuated.is_empty() { (0..self.joints.len()).collect() } else { actuated }
+    }
+
     /// Every variable name with the element it comes from, in table order.
     pub fn names(&self) -> Vec<(String, String)> {
         let mut out: Vec<(String, String)> = OWN_NAMES
@@ -221,6 +309,11 @@ impl Layout {
             let by = format!("joint `{}` (id {id})", j.element);
             for n in [&j.q, &j.dq, &j.qfrc, &j.q0, &j.dq0] {
                 out.push((n.clone(), by.clone()));
+            }
+        }
+        for j in &self.multi_joints {
+            for n in j.q.iter().chain(&j.dq) {
+                out.push((n.clone(), format!("{} joint `{}`", j.kind, j.element)));
             }
         }
         for (id, s) in self.sensors.iter().enumerate() {
@@ -285,7 +378,9 @@ fn actuator_unit(model: &MjModel, id: usize, joints: &[Joint]) -> (Option<&'stat
     if trn != mjtTrn::mjTRN_JOINT || target_id < 0 {
         return (None, format!("a {trn:?} transmission"));
     }
-    let joint = &joints[target_id as usize];
+    let Some(joint) = joints.iter().find(|j| j.id == target_id as usize) else {
+        return (None, format!("a {} joint", if model.jnt_type()[target_id as usize] == mjtJoint::mjJNT_FREE { "free" } else { "ball" }));
+    };
     let target = format!("joint `{}`", joint.element);
     let gear = model.actuator_gear()[id];
     let direct = model.actuator_dyntype()[id] == mjtDyn::mjDYN_NONE
@@ -294,4 +389,75 @@ fn actuator_unit(model: &MjModel, id: usize, joints: &[Joint]) -> (Option<&'stat
         && model.actuator_biastype()[id] == mjtBias::mjBIAS_NONE
         && gear[0] == 1.0;
     (direct.then(|| joint.kind.units().2), target)
+}
+
+/// The servo kind of actuator `id` (`position`, `velocity`, `general with a bias`), None for a motor
+/// (no bias). A servo's bias pulls the joint to its ctrl setpoint: under torque control it would fight
+/// the controller, so the plant switches it off ([`crate::ffi::make_motor`]).
+pub fn servo_kind(model: &MjModel, id: usize) -> Option<&'static str> {
+    if model.actuator_biastype()[id] == mjtBias::mjBIAS_NONE {
+        return None;
+    }
+    let (gain, bias) = (model.actuator_gainprm()[id], model.actuator_biasprm()[id]);
+    let affine = model.actuator_gaintype()[id] == mjtGain::mjGAIN_FIXED && model.actuator_biastype()[id] == mjtBias::mjBIAS_AFFINE;
+    Some(if affine && bias[0] == 0.0 && bias[1] == -gain[0] && gain[0] != 0.0 {
+        "position"
+    } else if affine && bias[0] == 0.0 && bias[1] == 0.0 && bias[2] == -gain[0] && gain[0] != 0.0 {
+        "velocity"
+    } else {
+        "general with a bias"
+    })
+}
+
+/// The symmetric limit of a range `[lo, hi]` scaled by `scale`: the largest |x| both signs reach.
+fn symmetric(range: [f64; 2], scale: f64) -> f64 {
+    (range[0] * scale).abs().min((range[1] * scale).abs()) * if range[0] < 0.0 && range[1] > 0.0 { 1.0 } else { 0.0 }
+}
+
+/// How joint `joint` is driven (the first actuator with a joint transmission on it, MuJoCo's order), its
+/// torque limit, and why a torque cannot be routed through its actuator (activation dynamics). The
+/// project's arm (`plant_compat`) keeps its own inputs: nothing is routed.
+fn drive_of(model: &MjModel, joint: usize, plant_compat: bool) -> (Option<Drive>, Option<f64>, Option<String>) {
+    let (trn, trnid) = (model.actuator_trntype(), model.actuator_trnid());
+    let mut limit: Option<f64> = None;
+    let mut tighten = |l: f64| limit = Some(limit.map_or(l, |x: f64| x.min(l)));
+    if model.jnt_actfrclimited()[joint] {
+        tighten(symmetric(model.jnt_actfrcrange()[joint], 1.0));
+    }
+    let Some(a) = (0..trn.len()).find(|&a| trn[a] == mjtTrn::mjTRN_JOINT && trnid[a][0] == joint as i32) else {
+        return (None, limit, None);
+    };
+    let name = element_name(model, MjtObjBase::mjOBJ_ACTUATOR, "actuator", a);
+    if plant_compat {
+        return (None, limit, None);
+    }
+    if model.actuator_dyntype()[a] != mjtDyn::mjDYN_NONE || model.actuator_actadr()[a] >= 0 {
+        return (None, limit, Some(format!(
+            "actuator `{name}` (id {a}) on it has activation dynamics ({:?}): a torque cannot be passed through it sample by \
+             sample; replace it in the MJCF by <motor joint=\"{}\" gear=\"...\" ctrlrange=\"...\"/>, or leave the joint out \
+             of the controlled joints",
+            model.actuator_dyntype()[a],
+            element_name(model, MjtObjBase::mjOBJ_JOINT, "joint", joint)
+        )));
+    }
+    let gear = model.actuator_gear()[a][0];
+    let servo = servo_kind(model, a);
+    // A switched-off servo is a motor of gain 1 on its gear; a motor keeps its gain.
+    let gain = if servo.is_some() { 1.0 } else { model.actuator_gainprm()[a][0] };
+    let motor_like = servo.is_some() || model.actuator_gaintype()[a] == mjtGain::mjGAIN_FIXED;
+    if !motor_like || gear * gain == 0.0 {
+        return (None, limit, Some(format!(
+            "actuator `{name}` (id {a}) on it is not a motor (gain type {:?}, gear {gear}, gain {gain}): its force is not a \
+             fixed multiple of ctrl; replace it by a <motor>, or leave the joint out of the controlled joints",
+            model.actuator_gaintype()[a]
+        )));
+    }
+    // ctrlrange bounds a motor's torque (a servo's ctrlrange is a setpoint range: it is dropped with the servo).
+    if servo.is_none() && model.actuator_ctrllimited()[a] {
+        tighten(symmetric(model.actuator_ctrlrange()[a], gear * gain));
+    }
+    if model.actuator_forcelimited()[a] {
+        tighten(symmetric(model.actuator_forcerange()[a], gear));
+    }
+    (Some(Drive { actuator: a, name, torque_per_ctrl: gear * gain, switched_off_servo: servo }), limit, None)
 }

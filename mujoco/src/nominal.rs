@@ -12,6 +12,11 @@
 //! and inertia by ρ scales M, C and G by ρ; it scales damping and armature by ρ too). A separate nominal
 //! MJCF (the user's own model of their arm) is simply another [`MujocoNominal`].
 //!
+//! **The scene's dofs** (free and ball joints of objects, joints the controller leaves alone) are held
+//! at the model's `qpos0` at rest with zero acceleration in every call (the controller does not measure
+//! them, and with constraints disabled they exert nothing on the arm but through the rigid-body
+//! coupling of a shared chain): `τ` is read at the controlled dofs only.
+//!
 //! `mj_inverse` runs through the fatal-error guard of `crate::ffi`: a fatal MuJoCo error (an arena too
 //! small) is an error of the sample, and the model's own data is reset at once (it is scratch: every call
 //! writes the whole state it is evaluated at).
@@ -42,7 +47,13 @@ impl MujocoNominal {
     /// The nominal model of `model`, whose joints must be `arm`'s (names, kinds and order): a nominal
     /// MJCF that describes another arm is refused, naming the difference.
     pub fn new(mut model: MjModel, arm: &ControlledArm) -> Result<MujocoNominal, String> {
-        let own = ControlledArm::of(&model)?;
+        // The arm's joints by name: the nominal MJCF may rank its joints as controlled or not otherwise.
+        let names: Vec<String> = arm.names().iter().map(|n| n.to_string()).collect();
+        let own = match ControlledArm::of_joints(&model, Some(&names)) {
+            Ok(own) => own,
+            // Missing joints: say how the two models differ.
+            Err(e) => return Err(ControlledArm::of(&model).and_then(|other| arm.check_same_joints(&other)).err().unwrap_or(e)),
+        };
         arm.check_same_joints(&own)?;
         model.opt_mut().disableflags |= mjtDisableBit::mjDSBL_CONSTRAINT as i32;
         let addresses = own.joints.iter().map(|j| (j.qpos, j.dof)).collect();

@@ -72,6 +72,29 @@ pub struct PlantState {
     pub physics: Vec<f64>,
 }
 
+/// The contacts that involve the counted bodies ([`Plant::count_contacts`]).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ContactCount {
+    /// `mj_step`s with at least one such contact.
+    pub steps: u64,
+    /// The first one: trial, trial-local time of the step's start \[s\], the two bodies.
+    pub first: Option<FirstContact>,
+}
+
+/// The first contact counted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FirstContact {
+    pub trial: u64,
+    pub time: f64,
+    pub bodies: (String, String),
+}
+
+#[derive(Debug, Clone, Default)]
+struct ContactLog {
+    bodies: Vec<bool>,
+    count: ContactCount,
+}
+
 /// A compiled model with its data, inputs and parameters.
 pub struct Plant {
     layout: Arc<Layout>,
@@ -84,6 +107,12 @@ pub struct Plant {
     /// Inputs, held over each step: `ctrl` per actuator, applied generalised force per joint.
     pub ctrl: Vec<f64>,
     pub qfrc: Vec<f64>,
+    /// The ctrl MuJoCo gets: the actuators' inputs plus the joints' routed generalised forces.
+    ctrl_applied: Vec<f64>,
+    /// Which joints the disturbance F(t) acts on (all by default).
+    disturbed: Vec<bool>,
+    /// Contact counting, when asked for ([`Plant::count_contacts`]).
+    contacts: Option<ContactLog>,
     counters: Counters,
     /// round(trial_length / step_size), None = endless (set at initialisation).
     steps_per_trial: Option<u64>,
@@ -113,6 +142,10 @@ impl Plant {
     /// The plant of a compiled model, every parameter at its start value.
     pub fn new(model: MjModel, plant_compat: bool) -> Result<Plant, String> {
         let layout = Arc::new(Layout::of(&model, plant_compat)?);
+        let mut model = model;
+        for drive in layout.joints.iter().filter_map(|j| j.drive.as_ref()).filter(|d| d.switched_off_servo.is_some()) {
+            crate::ffi::make_motor(&mut model, drive.actuator).ok_or_else(|| format!("internal error: actuator `{}` could not be switched off", drive.name))?;
+        }
         let mut data = MjData::try_new(Box::new(model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
         let settings = if plant_compat {
             // The plant FMU's start values (SPEC §1, §2): the same defaults from the same library.
@@ -127,7 +160,12 @@ impl Plant {
         } else {
             // On the arm controller's default reference at t = 0 (fitted to the joint ranges), so that the
             // plant and controller FMUs of one MJCF run together on their defaults, e(0) = ė(0) = 0.
-            let (q0, dq0) = layout.default_reference().initial_state().ok_or("internal error: the default reference (a sine) has no initial state")?;
+            let (mut q0, mut dq0) = layout.default_reference().initial_state().ok_or("internal error: the default reference (a sine) has no initial state")?;
+            // The scene's joints (not driven by default) start at the model's rest pose, at rest.
+            let controlled = layout.default_controlled();
+            for (j, joint) in layout.joints.iter().enumerate().filter(|(j, _)| !controlled.contains(j)) {
+                (q0[j], dq0[j]) = (joint.qpos0, 0.0);
+            }
             Settings {
                 q0,
                 dq0,
@@ -141,7 +179,10 @@ impl Plant {
         }
         Ok(Plant {
             ctrl: vec![0.0; layout.actuators.len()],
+            ctrl_applied: vec![0.0; layout.actuators.len()],
             qfrc: vec![0.0; layout.joints.len()],
+            disturbed: vec![true; layout.joints.len()],
+            contacts: None,
             layout,
             data,
             invalid: None,
@@ -174,6 +215,17 @@ impl Plant {
     /// Velocity of joint `j`.
     pub fn dq(&self, j: usize) -> f64 {
         if self.counters.initialized { self.data.qvel()[self.layout.joints[j].dof] } else { self.settings.dq0[j] }
+    }
+
+    /// `qpos[adr]` (free and ball joints: position and quaternion components): the simulation's, or the
+    /// model's `qpos0` before initialisation (the state every trial starts from).
+    pub fn qpos_at(&self, adr: usize) -> f64 {
+        if self.counters.initialized { self.data.qpos()[adr] } else { self.data.model().qpos0()[adr] }
+    }
+
+    /// `qvel[adr]`: the simulation's, 0 before initialisation.
+    pub fn qvel_at(&self, adr: usize) -> f64 {
+        if self.counters.initialized { self.data.qvel()[adr] } else { 0.0 }
     }
 
     /// `sensordata[adr]`, evaluated at the current state.
@@ -294,14 +346,23 @@ impl Plant {
             self.warnings_at_start = Some(self.warning_counts());
         }
         let layout = Arc::clone(&self.layout);
-        self.data.ctrl_mut().copy_from_slice(&self.ctrl);
         let f = self.settings.disturbance.at(self.counters.step_in_trial as f64 * dt + from);
+        self.ctrl_applied.copy_from_slice(&self.ctrl);
         {
             let qfrc = self.data.qfrc_applied_mut();
             for (j, joint) in layout.joints.iter().enumerate() {
-                qfrc[joint.dof] = self.qfrc[j] - f;
+                let force = if self.disturbed[j] { self.qfrc[j] - f } else { self.qfrc[j] };
+                match &joint.drive {
+                    // Through the actuator, so that MuJoCo clamps it at its ctrlrange and forcerange.
+                    Some(drive) => {
+                        self.ctrl_applied[drive.actuator] += force / drive.torque_per_ctrl;
+                        qfrc[joint.dof] = 0.0;
+                    }
+                    None => qfrc[joint.dof] = force,
+                }
             }
         }
+        self.data.ctrl_mut().copy_from_slice(&self.ctrl_applied);
         let before = self.warning_counts();
         let stepped = if from == 0.0 && h == dt {
             crate::ffi::step(&mut self.data)
@@ -314,6 +375,9 @@ impl Plant {
         };
         self.guarded(stepped)?;
         self.check_warnings(&before)?;
+        if self.contacts.is_some() {
+            self.log_contacts(from);
+        }
         if completes {
             self.counters.steps += 1;
             self.counters.step_in_trial += 1;
@@ -325,6 +389,50 @@ impl Plant {
             }
         }
         Ok(())
+    }
+
+    /// The disturbance F(t) acts on the joints marked `true` only (layout order), e.g. the controlled
+    /// joints of an arm in a scene.
+    pub fn disturb_only(&mut self, joints: Vec<bool>) -> Result<(), String> {
+        if joints.len() != self.disturbed.len() {
+            return Err(format!("{} joints marked for the disturbance, the model has {}", joints.len(), self.disturbed.len()));
+        }
+        self.disturbed = joints;
+        Ok(())
+    }
+
+    /// Count, from now on, the contacts that involve a body marked `true` in `bodies` (one per MuJoCo
+    /// body): after every `mj_step`, the contacts of the state it started from (MuJoCo's collision of
+    /// that step).
+    pub fn count_contacts(&mut self, bodies: Vec<bool>) {
+        self.contacts = Some(ContactLog { bodies, ..ContactLog::default() });
+    }
+
+    /// The contacts counted since [`Plant::count_contacts`] or the last call, drained.
+    pub fn take_contacts(&mut self) -> Option<ContactCount> {
+        self.contacts.as_mut().map(|log| std::mem::take(&mut log.count))
+    }
+
+    fn log_contacts(&mut self, from: f64) {
+        let Some(log) = self.contacts.as_mut() else { return };
+        let model = self.data.model();
+        let geom_body = model.geom_bodyid();
+        let mut touching = false;
+        for c in self.data.contact() {
+            let (b1, b2) = (geom_body[c.geom1.max(0) as usize] as usize, geom_body[c.geom2.max(0) as usize] as usize);
+            if c.geom1 < 0 || c.geom2 < 0 || !(log.bodies[b1] || log.bodies[b2]) {
+                continue;
+            }
+            touching = true;
+            if log.count.first.is_none() {
+                let name = |b: usize| model.id_to_name(MjtObjBase::mjOBJ_BODY, b).filter(|n| !n.is_empty()).map_or(format!("body{b}"), str::to_string);
+                let t = self.counters.step_in_trial as f64 * self.layout.timestep + from;
+                log.count.first = Some(FirstContact { trial: self.counters.trial, time: t, bodies: (name(b1), name(b2)) });
+            }
+        }
+        if touching {
+            log.count.steps += 1;
+        }
     }
 
     /// After the last [`Plant::advance`] of a communication step: the sensors at the new state, and the

@@ -138,16 +138,32 @@ fn arms_the_controller_cannot_drive_are_refused() {
         <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></worldbody>
         <actuator><motor name="m" joint="float"/></actuator></mujoco>"#;
     let e = refusal(free);
-    assert!(e.contains("`float`") && e.contains("free joint"), "{e}");
-    let passive = r#"<mujoco model="passive"><worldbody><body name="a"><joint name="driven" axis="0 1 0"/>
-        <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/><body name="b"><joint name="loose" axis="0 1 0"/>
-        <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></body></worldbody>
+    assert!(e.contains("no hinge or slide joint"), "{e}");
+    // A joint named for control that is a free joint, or no joint at all.
+    let scene = r#"<mujoco model="scene"><worldbody><body name="a"><joint name="driven" axis="0 1 0"/>
+        <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body><body name="box"><freejoint name="float"/>
+        <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></worldbody>
         <actuator><motor name="m" joint="driven"/></actuator></mujoco>"#;
-    let e = refusal(passive);
-    assert!(e.contains("joint `loose`") && e.contains("no actuator"), "{e}");
+    let model = MjModel::from_xml_string(scene).expect("test MJCF compiles");
+    let e = ControlledArm::of_joints(&model, Some(&["float".to_string()])).unwrap_err();
+    assert!(e.contains("`float` is a free joint") && e.contains("joints: driven"), "{e}");
+    let e = ControlledArm::of_joints(&model, Some(&["elbow".to_string()])).unwrap_err();
+    assert!(e.contains("`elbow` is not a joint of the model"), "{e}");
+    // An actuator with activation dynamics cannot pass a torque sample by sample: refused, naming it.
+    let filtered = r#"<mujoco model="filtered"><worldbody><body name="a"><joint name="j" axis="0 1 0"/>
+        <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></worldbody>
+        <actuator><position name="slow" joint="j" kp="10" timeconst="0.1"/></actuator></mujoco>"#;
+    let e = refusal(filtered);
+    assert!(e.contains("joint `j`") && e.contains("actuator `slow`") && e.contains("activation dynamics") && e.contains("<motor"), "{e}");
+    // A motor that can only push one way.
+    let one_way = r#"<mujoco model="one_way"><worldbody><body name="a"><joint name="j" axis="0 1 0"/>
+        <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></worldbody>
+        <actuator><motor name="push" joint="j" ctrlrange="0 1"/></actuator></mujoco>"#;
+    let e = refusal(one_way);
+    assert!(e.contains("joint `j`") && e.contains("actuator `push`") && e.contains("one way"), "{e}");
     let nothing = r#"<mujoco model="empty"><worldbody><body name="a"><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
         </body></worldbody></mujoco>"#;
-    assert!(refusal(nothing).contains("actuator"));
+    assert!(refusal(nothing).contains("no hinge or slide joint"));
     // A nominal model with other joints than the arm's.
     let six = ControlledArm::of(&load("six_joint_arm.xml")).unwrap();
     let e = MujocoNominal::new(load("three_link_arm.xml"), &six).unwrap_err();
@@ -159,4 +175,48 @@ fn arms_the_controller_cannot_drive_are_refused() {
     reference.joints[2].offset = 2.2;
     let e = three.check_reference(&reference).unwrap_err();
     assert!(e.contains("joint `wrist`") && e.contains(", 2.7]") && e.contains("[-2.4, 2.4]"), "{e}");
+}
+
+/// The controlled joints of an arm in a scene: the actuated ones; a passive joint and a free body are the
+/// scene's. Each joint's torque limit is the tightest of ctrlrange × gear, forcerange × gear and the
+/// joint's actuatorfrcrange that apply (values chosen so that each rule is the tightest once).
+#[test]
+fn the_arm_in_its_scene_and_its_torque_limits() {
+    let xml = r#"<mujoco model="scene"><worldbody>
+        <body name="l1"><joint name="a" axis="0 1 0"/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+          <body name="l2"><joint name="b" axis="0 1 0" actuatorfrcrange="-3 3"/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+            <body name="l3"><joint name="c" axis="0 1 0"/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+              <body name="l4"><joint name="loose" axis="0 1 0"/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>
+                <body name="l5"><joint name="d" axis="0 1 0"/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body>
+              </body>
+            </body>
+          </body>
+        </body>
+        <body name="box"><freejoint name="float"/><inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body>
+        </worldbody>
+        <actuator>
+          <motor name="ma" joint="a" gear="10" ctrlrange="-2 3"/>
+          <motor name="mb" joint="b" gear="2" ctrlrange="-5 5"/>
+          <position name="sc" joint="c" kp="50" gear="4" forcerange="-1.5 2" ctrlrange="-1 1"/>
+          <motor name="md" joint="d"/>
+        </actuator></mujoco>"#;
+    let model = MjModel::from_xml_string(xml).expect("test MJCF compiles");
+    let arm = ControlledArm::of(&model).unwrap();
+    assert_eq!(arm.names(), ["a", "b", "c", "d"]);
+    let limits: Vec<Option<f64>> = arm.joints.iter().map(|j| j.torque_limit).collect();
+    // a: ctrlrange [-2, 3] × gear 10 → 20 (the sign that reaches less); b: actuatorfrcrange 3 < 5 × 2;
+    // c: a servo's ctrlrange is a setpoint, its forcerange [-1.5, 2] × gear 4 → 6; d: none.
+    assert_eq!(limits, [Some(20.0), Some(3.0), Some(6.0), None]);
+    assert_eq!(arm.torque_limits(), [20.0, 3.0, 6.0, f64::INFINITY]);
+    assert_eq!(arm.joints[2].actuator, Some(("sc".to_string(), Some("position"))));
+    // The arm's bodies: the ones its joints move (l4 too, carried by c); not the world nor the box.
+    let bodies = arm.bodies(&model);
+    let name = |b: usize| model.id_to_name(mujoco_rs::prelude::MjtObjBase::mjOBJ_BODY, b).unwrap_or("").to_string();
+    let arm_bodies: Vec<String> = (0..bodies.len()).filter(|&b| bodies[b]).map(name).collect();
+    assert_eq!(arm_bodies, ["l1", "l2", "l3", "l4", "l5"]);
+    // The nominal model works on the controlled dofs, the others held at rest.
+    let mut nominal = MujocoNominal::new(model, &arm).unwrap();
+    let mut tau = [0.0; 4];
+    nominal.inverse_dynamics(&[0.1, 0.2, 0.3, 0.4], &[0.0; 4], &[1.0, 0.0, 0.0, 0.0], &mut tau).unwrap();
+    assert!(tau.iter().all(|t| t.is_finite()) && tau[0] > 0.0, "{tau:?}");
 }

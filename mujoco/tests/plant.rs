@@ -66,15 +66,18 @@ fn unnamed_elements_are_named_by_kind_and_id_and_vector_sensors_per_value() {
 
 #[test]
 fn what_the_fmu_cannot_represent_is_refused_by_name() {
+    // Free and ball joints are the scene's: outputs per qpos and qvel component, no input.
     let free = r#"<mujoco><worldbody><body name="ball"><freejoint name="float"/><geom size="0.1"/></body></worldbody>
         <actuator><motor name="m" site="s"/></actuator></mujoco>"#;
     let free = free.replace(r#"<geom size="0.1"/>"#, r#"<geom size="0.1"/><site name="s"/>"#);
-    let err = layout(&free).unwrap_err();
-    assert!(err.contains("joint `float` (id 0) is a free joint"), "{err}");
-
-    let ball = r#"<mujoco><worldbody><body><joint type="ball"/><geom size="0.1"/></body></worldbody></mujoco>"#;
-    let err = layout(ball).unwrap_err();
-    assert!(err.contains("joint `joint0` (id 0) is a ball joint"), "{err}");
+    let l = layout(&free).unwrap();
+    assert_eq!(l.multi_joints[0].q, ["q_float_x", "q_float_y", "q_float_z", "q_float_qw", "q_float_qx", "q_float_qy", "q_float_qz"]);
+    assert_eq!(l.multi_joints[0].dq.len(), 6);
+    let ball = r#"<mujoco><worldbody><body><joint type="ball"/><geom size="0.1"/></body>
+        <body><joint name="h"/><geom size="0.1"/></body></worldbody></mujoco>"#;
+    let l = layout(ball).unwrap();
+    assert_eq!((l.multi_joints[0].q.len(), l.multi_joints[0].dq.len(), l.multi_joints[0].kind), (4, 3, "ball"));
+    assert_eq!((l.joints[0].element.as_str(), l.joints[0].id, l.joints[0].qpos, l.joints[0].dof), ("h", 1, 4, 3));
 
     // No actuator is no refusal (the joints' qfrc_<j> are the inputs); nothing to drive at all is.
     let unactuated = r#"<mujoco><worldbody><body><joint name="j"/><geom size="0.1"/></body></worldbody></mujoco>"#;

@@ -44,7 +44,9 @@ fn controller(method: Method, fast: bool) -> ArmController<Scaled<MujocoNominal>
 /// The measurements of one closed-loop trial of `method` against the MuJoCo plant (disturbance 5 N·m).
 fn one_trial(method: Method) -> Vec<(Vec<f64>, Vec<f64>)> {
     let mut c = controller(method, false);
-    let mut plant = MujocoArmPlant::new(MjModel::from_xml(six()).expect("arm"), Disturbance { amplitude: 5.0, ..Disturbance::default() }).expect("plant");
+    let model = MjModel::from_xml(six()).expect("arm");
+    let arm = ControlledArm::of(&model).expect("controllable");
+    let mut plant = MujocoArmPlant::new(model, &arm, Disturbance { amplitude: 5.0, ..Disturbance::default() }).expect("plant");
     let (q0, dq0) = c.config().reference.initial_state().expect("sine");
     plant.reset(&q0, &dq0).expect("reset");
     (0..5000)

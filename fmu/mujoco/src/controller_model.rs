@@ -8,7 +8,10 @@
 //! `model_scale`, `reference`, `fractional_method`, `memory_length`, `oustaloup_*`, `boundary_layer`,
 //! `keep_weights`, `disturbance_feedforward`), value references 1–20; per joint `<j>` (MJCF joint name,
 //! MuJoCo's order) the parameters `c_<j>`, `amplitude_<j>`, `omega_<j>`, `phase_<j>`, `offset_<j>`,
-//! `step_<j>` (100 + 10·i + 0…5), the inputs `q_<j>`, `dq_<j>` and, for `reference = external`, `qd_<j>`,
+//! `step_<j>`, `tau_max_<j>` (100 + 10·i + 0…6; `tau_max_<j>` is the joint's torque limit, every method's
+//! `tau_<j>` saturating at ±`tau_max_<j>`, its start the MJCF's limit — the tightest of the joint's motor
+//! ctrlrange × gear, its actuator's forcerange × gear and its actuatorfrcrange — and **0 meaning no limit**,
+//! the start of a joint the MJCF sets none for), the inputs `q_<j>`, `dq_<j>` and, for `reference = external`, `qd_<j>`,
 //! `dqd_<j>`, `ddqd_<j>` (10000…), the outputs `tau_<j>`, `e_<j>`, `de_<j>`, `s_<j>`, `f_hat_<j>` and `trial`
 //! (20000…). `tau_<j>` is the joint's generalised force: connect it to the MuJoCo plant FMU's
 //! `qfrc_<j>`. A sampled, zero-order-hold element on the grid `k·sample_time`, as the two-link
@@ -34,8 +37,9 @@
 //! where the plant FMU starts by default; the other parameters are the library's.
 //!
 //! **Refused** at packaging and at instantiation, naming the element: an arm the controller cannot drive
-//! ([`fosmc_mujoco::arm::ControlledArm`]: free or ball joints, no joint, a passive joint in a model with
-//! actuators), a nominal
+//! ([`fosmc_mujoco::arm::ControlledArm`]: no hinge or slide joint, a controlled joint whose actuator has
+//! activation dynamics or pushes one way only; the controlled joints are the MJCF's actuated hinge and
+//! slide joints, or all of them in a model without actuators on them, the rest being the scene), a nominal
 //! MJCF whose joints are not the arm's, model files edited after packaging (their SHA-256 is in the GUID),
 //! and at `fmi2ExitInitializationMode` a reference outside a joint's range.
 
@@ -234,7 +238,12 @@ impl ArmControllerModel {
         let n = arm.dof();
         // The library's defaults, but sampled at the MJCF's timestep (the plant FMU's step, so the pair runs
         // together as packaged) and each joint's reference fitted to its range.
-        let config = arm.defaults(ArmControllerConfig { method: Method::Ismc, sample_time: arm.timestep, ..ArmControllerConfig::default() });
+        let mut config = arm.defaults(ArmControllerConfig { method: Method::Ismc, sample_time: arm.timestep, ..ArmControllerConfig::default() });
+        // One limit per joint behind the `tau_max_<j>` parameters; `inf` (the parameter's 0) where the
+        // MJCF sets none: saturating at ±inf changes no torque.
+        if config.torque_limit.is_empty() {
+            config.torque_limit = vec![f64::INFINITY; n];
+        }
         let d = fosmc::TwoLinkControllerConfig::default();
         let ints = IntegerParameters::of(config.method, config.reference.kind, &config.fractional);
         let state = ControllerFmuState {
@@ -297,7 +306,16 @@ impl Parameters<'_> {
         let mut config = self.config.clone();
         (config.method, config.reference.kind) = self.ints.decode(&REFERENCE, &mut config.fractional)?;
         let names = self.arm.names();
-        config.validate_named(names.len(), &|i, field| format!("{field}_{}", names[i])).map_err(fmu_error)?;
+        // tau_max_<j> = 0 means "no limit" (stored as inf); anything else must be a limit > 0.
+        for (i, &l) in config.torque_limit.iter().enumerate() {
+            if l.is_nan() || l < 0.0 {
+                return Err(ModelError(format!(
+                    "invalid value for `tau_max_{}`: {l} (expected 0 for no limit, or the joint's torque limit > 0)",
+                    names[i]
+                )));
+            }
+        }
+        config.validate_named(names.len(), &|i, field| if field == "torque_limit" { format!("tau_max_{}", names[i]) } else { format!("{field}_{}", names[i]) }).map_err(fmu_error)?;
         self.arm.check_reference(&config.reference).map_err(ModelError)?;
         let model = load_model(self.nominal_file).map_err(ModelError)?;
         let nominal = Scaled::new(MujocoNominal::new(model, self.arm).map_err(ModelError)?, self.model_scale).map_err(fmu_error)?;
@@ -426,6 +444,22 @@ fn table(arm: &ControlledArm) -> Vec<Variable<M>> {
         t.push(V::parameter(vr + 3, format!("phase_{j}"), format!("Sine reference phase of joint `{j}`"), real!(Some("rad"), |m| m.state.config.reference.joints[i].phase)));
         t.push(V::parameter(vr + 4, format!("offset_{j}"), format!("Sine reference centre of joint `{j}`"), real!(Some(pos), |m| m.state.config.reference.joints[i].offset)));
         t.push(V::parameter(vr + 5, format!("step_{j}"), format!("Step reference target of joint `{j}`"), real!(Some(pos), |m| m.state.config.reference.joints[i].step)));
+        // 0 = no limit: FMI 2.0 has no portable infinity for a start value.
+        let limit_from = match (&joint.torque_limit, &joint.actuator) {
+            (Some(_), Some((a, _))) => format!("start: the MJCF's limit for it, through actuator `{a}`"),
+            (Some(_), None) => "start: the joint's actuatorfrcrange in the MJCF".to_string(),
+            (None, _) => "start: 0, the MJCF sets no limit".to_string(),
+        };
+        t.push(V::parameter(
+            vr + 6,
+            format!("tau_max_{j}"),
+            format!("Torque limit of joint `{j}`: every method's tau_{j} saturates at +-tau_max_{j}; 0 = no limit ({limit_from})"),
+            Access::real(
+                Some(force),
+                move |m: &M| { let l = m.state.config.torque_limit[i]; if l.is_finite() { l } else { 0.0 } },
+                move |m: &mut M, v: f64| m.state.config.torque_limit[i] = if v == 0.0 { f64::INFINITY } else { v },
+            ),
+        ));
         let vr = 10_000 + 10 * i as u32;
         t.push(V::input(vr, format!("q_{j}"), format!("Measured position of joint `{j}`"), real_in!(Some(pos), |m| m.state.inputs.q[i])));
         t.push(V::input(vr + 1, format!("dq_{j}"), format!("Measured velocity of joint `{j}`"), real_in!(Some(vel), |m| m.state.inputs.dq[i])));
@@ -566,7 +600,7 @@ impl Model for ArmControllerModel {
     /// Check the state against this FMU's arm (sizes) and its own configuration before using it.
     fn restore(&mut self, state: &ControllerFmuState) -> Result<(), ModelError> {
         let n = self.arm.dof();
-        let mut sizes = vec![state.config.c.len(), state.config.reference.len()];
+        let mut sizes = vec![state.config.c.len(), state.config.reference.len(), state.config.torque_limit.len()];
         sizes.extend(state.inputs.sizes().into_iter().chain(state.outputs.sizes()));
         if let Some(p) = state.feedthrough.pending() {
             sizes.extend(p.inputs.sizes().into_iter().chain(p.out.sizes()));

@@ -188,7 +188,13 @@ fn table(layout: &Layout) -> Vec<Variable<M>> {
         t.push(V::input(
             next(&mut inp),
             joint.qfrc.clone(),
-            format!("Applied generalised force on joint `{}` (qfrc_applied), held over the step", joint.element),
+            match &joint.drive {
+                Some(d) => format!(
+                    "Generalised force on joint `{}` through actuator `{}` (ctrl += qfrc / {}: clamped at its ranges), held over the step",
+                    joint.element, d.name, d.torque_per_ctrl
+                ),
+                None => format!("Applied generalised force on joint `{}` (qfrc_applied), held over the step", joint.element),
+            },
             Access::real(Some(force), move |m: &M| m.plant.qfrc[j], move |m: &mut M, v| m.plant.qfrc[j] = v),
         ));
     }
@@ -202,6 +208,19 @@ fn table(layout: &Layout) -> Vec<Variable<M>> {
         let vel = joint.kind.units().1;
         let what = format!("Velocity of joint `{}` (qvel)", joint.element);
         t.push(V::output(next(&mut out), joint.dq.clone(), what, cont, calculated, Access::real_out(Some(vel), move |m: &M| m.plant.dq(j))).depending_on(&[joint.dq0.as_str()]));
+    }
+    // Free and ball joints of the scene: every qpos (position, quaternion) and qvel component.
+    for joint in &layout.multi_joints {
+        for (k, name) in joint.q.iter().enumerate() {
+            let adr = joint.qpos + k;
+            let what = format!("qpos component {} of {} joint `{}`", k + 1, joint.kind, joint.element);
+            t.push(V::output(next(&mut out), name.clone(), what, cont, calculated, Access::real_out(None, move |m: &M| m.plant.qpos_at(adr))));
+        }
+        for (k, name) in joint.dq.iter().enumerate() {
+            let adr = joint.dof + k;
+            let what = format!("qvel component {} of {} joint `{}`", k + 1, joint.kind, joint.element);
+            t.push(V::output(next(&mut out), name.clone(), what, cont, calculated, Access::real_out(None, move |m: &M| m.plant.qvel_at(adr))));
+        }
     }
     let state_parameters: Vec<&str> = layout.joints.iter().flat_map(|j| [j.q0.as_str(), j.dq0.as_str()]).collect();
     for sensor in &layout.sensors {

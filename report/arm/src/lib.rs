@@ -20,7 +20,8 @@ pub use fosmc_report::OutputOptions;
 
 /// The report's view of a finished comparison: every method's trials named by the MJCF joints.
 pub fn runs(cmp: &ArmComparison) -> Result<ArmRuns<'_>, String> {
-    let runs = cmp.runs.iter().map(|r| ArmMethodRun { method: r.method, trials: &r.trials, metrics: &r.metrics }).collect();
+    // A method that diverged before finishing a trial has nothing to plot.
+    let runs = cmp.runs.iter().filter(|r| !r.trials.is_empty()).map(|r| ArmMethodRun { method: r.method, trials: &r.trials, metrics: &r.metrics }).collect();
     ArmRuns::new(&cmp.arm.model_name, cmp.arm.names(), cmp.config.controller.trial_length, runs).map_err(|e| e.to_string())
 }
 

@@ -4,11 +4,13 @@
 //!
 //! ```text
 //! arm-experiment [--config FILE.toml] [--mjcf ARM.xml] [--nominal NOMINAL.xml] [--method ismc,rism,...]
-//!                [--trials N] [--model-scale RHO] [--disturbance-amplitude F] [--out DIR] [--print-max-e]
-//!                [--no-figures] [--no-trajectories]
+//!                [--trials N] [--model-scale RHO] [--disturbance-amplitude F] [--joints a,b,c] [--out DIR]
+//!                [--print-max-e] [--no-figures] [--no-trajectories]
 //! ```
 //!
-//! Flags override the file. `--print-max-e` prints, instead of writing files, the worst joint's max|e| of
+//! Flags override the file. **Exit status**: 0 when every method finished its trials, 2 when one or more
+//! diverged (a non-finite torque or state, or a MuJoCo instability: the report is written all the same,
+//! and names them with trial, time, joint and reason), 1 on an error (nothing run or written). `--print-max-e` prints, instead of writing files, the worst joint's max|e| of
 //! every trial of the (first) method, one per line, in full precision (the FMU tests compare with it).
 
 use std::path::PathBuf;
@@ -44,6 +46,9 @@ struct Cli {
     /// The disturbance pulse's amplitude on every joint [N·m].
     #[arg(long, value_name = "F", allow_negative_numbers = true)]
     disturbance_amplitude: Option<f64>,
+    /// The joints to control, comma-separated MJCF names (default: the actuated hinge and slide joints).
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    joints: Vec<String>,
     /// Output directory.
     #[arg(long, value_name = "DIR", default_value = "results/arm")]
     out: PathBuf,
@@ -82,21 +87,31 @@ impl Cli {
         if let Some(f) = self.disturbance_amplitude {
             config.disturbance.amplitude = f;
         }
+        if !self.joints.is_empty() {
+            config.joints = self.joints.clone();
+        }
         Ok(config)
     }
 }
 
-fn run_cli(cli: &Cli) -> Result<(), String> {
+/// Whether a method diverged (the exit status says so).
+struct Diverged(bool);
+
+fn run_cli(cli: &Cli) -> Result<Diverged, String> {
     let config = cli.config()?;
     let start = Instant::now();
     let cmp = run(&config)?;
+    let diverged = Diverged(cmp.runs.iter().any(|r| r.diverged.is_some()));
     if cli.print_max_e {
         if let Some(r) = cmp.runs.first() {
             for v in r.worst(|m| m.max_abs_e) {
                 println!("{v:?}");
             }
+            if let Some(d) = &r.diverged {
+                eprintln!("arm-experiment: {}: {}", r.method, fosmc_arm::tables::divergence_text(d));
+            }
         }
-        return Ok(());
+        return Ok(diverged);
     }
     let ran = start.elapsed().as_secs_f64();
     let options = OutputOptions { figures: !cli.no_figures, trajectories: !cli.no_trajectories };
@@ -105,20 +120,34 @@ fn run_cli(cli: &Cli) -> Result<(), String> {
         println!("wrote {}", path.display());
     }
     println!(
-        "{} methods × {} trials on `{}` ({} joints): {ran:.1} s, files {:.1} s",
+        "{} methods × {} trials on `{}` ({} joints: {}): {ran:.1} s, files {:.1} s",
         cmp.runs.len(),
         config.trials,
         cmp.arm.model_name,
         cmp.arm.dof(),
+        cmp.arm.names().join(", "),
         start.elapsed().as_secs_f64() - ran
     );
-    Ok(())
+    for r in &cmp.runs {
+        let last = r.worst(|m| m.max_abs_e).last().map_or("-".to_string(), |e| format!("{e:.3e} rad"));
+        let contacts = r.contacts.iter().map(|c| c.steps).sum::<u64>();
+        let status = r.diverged.as_ref().map_or(String::new(), |d| format!("; {}", fosmc_arm::tables::divergence_text(d)));
+        println!("  {}: worst joint's max|e| in the last trial finished {last}; {contacts} mj_steps with a contact of the arm{status}", r.method);
+        if contacts > 0 {
+            println!("    contacts: {}", fosmc_arm::tables::contact_text(&r.contacts));
+        }
+    }
+    Ok(diverged)
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run_cli(&cli) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(Diverged(false)) => ExitCode::SUCCESS,
+        Ok(Diverged(true)) => {
+            eprintln!("arm-experiment: one or more methods diverged (see above and tables.md)");
+            ExitCode::from(2)
+        }
         Err(e) => {
             eprintln!("arm-experiment: {e}");
             ExitCode::FAILURE

@@ -44,6 +44,7 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
         c.disturbance.width,
         cmp.arm.names().join(", ")
     );
+    arm_section(&mut s, cmp);
     for (title, f, unit) in [
         ("Table 1 analog: max_t |e| over the trials (max / min)", (|m: &TrialMetrics| m.max_abs_e) as fn(&TrialMetrics) -> f64, "rad"),
         ("Table 2 analog: max_t |ė| over the trials (max / min)", |m: &TrialMetrics| m.max_abs_de, "rad/s"),
@@ -52,7 +53,7 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
         let _ = writeln!(s, "## {title} [{unit}]\n");
         let _ = writeln!(s, "| method | {} |", cmp.arm.names().join(" | "));
         let _ = writeln!(s, "|---|{}", "---|".repeat(cmp.arm.dof()));
-        for r in &cmp.runs {
+        for r in cmp.runs.iter().filter(|r| !r.metrics.is_empty()) {
             let cells: Vec<String> = (0..cmp.arm.dof())
                 .map(|j| {
                     let v: Vec<f64> = r.metrics.iter().map(|row| f(&row[j])).collect();
@@ -72,12 +73,101 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
         let fmt = |v: Vec<f64>| v.iter().map(|x| format!("{x:.3e}")).collect::<Vec<_>>().join(" → ");
         let _ = writeln!(s, "- **{}** max|e|: {}\n  RMSE: {}", r.method.paper_name(), fmt(r.worst(|m| m.max_abs_e)), fmt(r.worst(|m| m.rmse_e)));
     }
-    // The paper's claims judged as for the two-link arm, per joint (by MJCF name).
+    limits_section(&mut s, cmp);
+    contacts_section(&mut s, cmp);
+    divergence_section(&mut s, cmp);
+    // The paper's claims judged as for the two-link arm, per joint (by MJCF name), on the methods that
+    // finished every trial.
     s.push_str("\n## The paper's claims on this arm\n\n");
     let judged = Judged {
-        runs: cmp.runs.iter().map(|r| JudgedRun { method: r.method, metrics: r.metrics.iter().map(Vec::as_slice).collect() }).collect(),
+        runs: cmp.runs.iter().filter(|r| r.diverged.is_none()).map(|r| JudgedRun { method: r.method, metrics: r.metrics.iter().map(Vec::as_slice).collect() }).collect(),
         joints: cmp.arm.names().iter().map(|n| n.to_string()).collect(),
     };
     fosmc_report::tables::verdicts(&mut s, &verdict::tracking(&judged));
     s
+}
+
+/// The controlled joints: kind, how the torque reaches them, their torque limit; and the scene's joints.
+fn arm_section(s: &mut String, cmp: &ArmComparison) {
+    let _ = writeln!(s, "## The controlled joints\n\n| joint | kind | torque through | torque limit |\n|---|---|---|---|");
+    for j in &cmp.arm.joints {
+        let through = match &j.actuator {
+            Some((name, None)) => format!("actuator `{name}` (ctrl = τ / (gear × gain))"),
+            Some((name, Some(servo))) => format!("actuator `{name}`, a {servo} servo switched off for torque control (a motor on its gear)"),
+            None => "qfrc_applied".to_string(),
+        };
+        let limit = j.torque_limit.map_or("none".to_string(), |l| format!("{l} {}", j.kind.units().2));
+        let _ = writeln!(s, "| {} | {} | {through} | {limit} |", j.name, j.kind.name());
+    }
+    s.push('\n');
+}
+
+/// Per method and joint, the last trial's peak |applied u| / limit and share of samples at the limit.
+fn limits_section(s: &mut String, cmp: &ArmComparison) {
+    let limits = &cmp.config.controller.torque_limit;
+    if limits.is_empty() {
+        return;
+    }
+    let _ = writeln!(s, "\n## Torque: the last trial's peak |u| / limit (share of samples at the limit)\n");
+    let _ = writeln!(s, "| method | {} |", cmp.arm.names().join(" | "));
+    let _ = writeln!(s, "|---|{}", "---|".repeat(cmp.arm.dof()));
+    for r in &cmp.runs {
+        let Some(t) = r.trials.last() else { continue };
+        let cells: Vec<String> = (0..cmp.arm.dof())
+            .map(|j| {
+                let peak = t.u[j].iter().fold(0.0_f64, |m, u| m.max(u.abs()));
+                if limits[j].is_finite() {
+                    let at = t.u[j].iter().filter(|u| u.abs() >= limits[j]).count() as f64 / t.u[j].len().max(1) as f64;
+                    format!("{:.3} ({:.1} %)", peak / limits[j], 100.0 * at)
+                } else {
+                    format!("{peak:.3e} (no limit)")
+                }
+            })
+            .collect();
+        let _ = writeln!(s, "| {} | {} |", r.method.paper_name(), cells.join(" | "));
+    }
+}
+
+/// Per method and trial, the mj_steps with a contact of the arm's bodies, and the first.
+fn contacts_section(s: &mut String, cmp: &ArmComparison) {
+    let _ = writeln!(s, "\n## Contacts of the arm with itself or its scene\n");
+    if cmp.runs.iter().all(|r| r.contacts.iter().all(|c| c.steps == 0)) {
+        let _ = writeln!(s, "None in any trial.");
+        return;
+    }
+    for r in &cmp.runs {
+        let _ = writeln!(s, "- **{}**: {}", r.method.paper_name(), contact_text(&r.contacts));
+    }
+}
+
+/// "trial 1: 12 steps (first at 0.25 s: `a` – `b`); trial 2: none".
+pub fn contact_text(contacts: &[fosmc_mujoco::plant::ContactCount]) -> String {
+    contacts
+        .iter()
+        .enumerate()
+        .map(|(k, c)| match &c.first {
+            Some(f) if c.steps > 0 => format!("trial {}: {} mj_steps in contact (first at t = {} s: `{}` – `{}`)", k + 1, c.steps, f.time, f.bodies.0, f.bodies.1),
+            _ => format!("trial {}: none", k + 1),
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// The methods that diverged: trial, time, joint, reason.
+fn divergence_section(s: &mut String, cmp: &ArmComparison) {
+    let _ = writeln!(s, "\n## Divergence\n");
+    let diverged: Vec<_> = cmp.runs.iter().filter_map(|r| r.diverged.as_ref().map(|d| (r.method, d))).collect();
+    if diverged.is_empty() {
+        let _ = writeln!(s, "No method diverged.");
+        return;
+    }
+    for (m, d) in diverged {
+        let _ = writeln!(s, "- **{}**: {}", m.paper_name(), divergence_text(d));
+    }
+}
+
+/// "diverged in trial 2 at t = 1.234 s (joint `j`): reason".
+pub fn divergence_text(d: &fosmc_mujoco::experiment::Divergence) -> String {
+    let joint = d.joint.as_ref().map_or(String::new(), |j| format!(" (joint `{j}`)"));
+    format!("diverged in trial {} at t = {} s{joint}: {}", d.trial, d.time, d.reason)
 }
