@@ -146,6 +146,7 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
         let diverged = match outcome {
             Ok(()) => None,
             Err(fosmc::Error::Config(reason)) if trials.is_empty() && !plant.started() => return Err(format!("{method}: {reason}")),
+            Err(fosmc::Error::Config(reason)) => Some(divergence(&plant, &arm, reason)),
             Err(e) => Some(divergence(&plant, &arm, e.to_string())),
         };
         let duration = controller.config().trial_length;

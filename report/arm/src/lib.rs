@@ -35,6 +35,10 @@ pub fn write_outputs(cmp: &ArmComparison, out: &Path, options: OutputOptions) ->
         std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         written.push(path);
     }
+    // Nothing to plot when every method diverged in its first trial: the tables say so.
+    if cmp.runs.iter().all(|r| r.trials.is_empty()) {
+        return Ok(written);
+    }
     written.extend(report::write_files_of(out, &runs(cmp)?, options).map_err(|e| format!("{}: {e}", out.display()))?);
     Ok(written)
 }

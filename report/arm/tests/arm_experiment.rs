@@ -147,3 +147,34 @@ fn gallery_experiments_run() {
         }
     }
 }
+
+/// A divergence is a result: a pulse of 1e12 N·m makes MuJoCo's controls (and accelerations) blow past
+/// its bound of 1e10, so every method stops in its first trial, near the pulse's centre (3 s) — and each
+/// is recorded on its own (the run goes on to the next), the report is written with the trial, time,
+/// joint and MuJoCo's text, and the exit status is 2.
+#[test]
+fn a_diverged_method_is_a_result() {
+    let out = tempfile::tempdir().unwrap();
+    let mjcf = repo().join("models/three_link_arm.xml");
+    let o = arm_experiment(&[
+        "--mjcf", mjcf.to_str().unwrap(), "--trials", "2", "--disturbance-amplitude", "1e12", "--no-figures", "--out", out.path().to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stdout}\n{stderr}");
+    assert!(stderr.contains("one or more methods diverged"), "{stderr}");
+    let tables = std::fs::read_to_string(out.path().join("tables.md")).unwrap();
+    let section = tables.split("## Divergence").nth(1).unwrap().split("\n## ").next().unwrap();
+    for m in Method::ALL {
+        let line = section.lines().find(|l| l.starts_with(&format!("- **{}**", m.paper_name()))).unwrap_or_else(|| panic!("{m}: {section}"));
+        assert!(line.contains("diverged in trial 1 at t = ") && line.contains("MuJoCo warning"), "{line}");
+        // The pulse's rising flank: the velocity it builds passes MuJoCo's bound of 1e10 at 2.46 s (measured),
+        // long after the loop ran fine and before the centre.
+        let t: f64 = line.split("at t = ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+        assert!((2.0..=3.0).contains(&t), "{line}");
+        assert!(line.contains("(joint `"), "the joint of MuJoCo's DOF is named: {line}");
+        assert!(stdout.contains(&format!("  {m}: ")), "{stdout}");
+    }
+    // The claims are judged on the methods that finished: none here.
+    assert!(out.path().join("metrics.csv").exists());
+}

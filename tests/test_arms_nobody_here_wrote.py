@@ -1,0 +1,225 @@
+"""Arms nobody here wrote, as they are published (tests/requirements-nodeps.txt, installed without their
+dependencies): gymnasium 1.4.0's Pusher (`pusher_v5.xml`: a 7-joint arm with motors limited to ±2 N·m, a
+table, an object and a goal on slide joints nothing actuates, Euler at 10 ms, no gravity), the Franka Panda
+of gymnasium-robotics 1.4.2 in its kitchen (`kitchen_franka/kitchen_assets/kitchen_env_model.xml`: 7 arm
+joints and 2 finger slides driven by `position` servos with `forcerange`, STL meshes, a kettle on a free
+joint, doors, knobs and a microwave on passive joints), and dm-control's Kinova Jaco (no actuator, no limit).
+
+`arm-experiment --trials 3` on each, on its defaults: the controlled joints are the arm's (its actuated
+hinge and slide joints), the torque limits are the MJCF's (computed here with Python mujoco from the
+published fields), every method runs its 3 trials (or is reported as diverged, with the exit status 2),
+no sample's applied torque lies beyond its limit (from the trajectories), the contacts the arm makes are
+reported. The worst joint's last-trial max|e| per arm and method is printed (`-s`): the defaults' gains
+are the library's, sized for the paper's arm, so tracking is asserted only on the Jaco, where it holds.
+The controller and MuJoCo plant FMUs of the Pusher in fmpy equal `arm-experiment` to 1e-12 rad.
+"""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+import re
+import subprocess
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from test_arm_controller_fmu import METHODS, master_loop, packaged_pair
+
+TRIALS = 3
+#: The issue's goal for the worst joint's last-trial max|e| on the defaults [rad].
+GOAL = 0.05
+#: FMU loop vs `arm-experiment`: the same controller and the same mj_step sequence through the same
+#: actuators (measured: 0).
+NATIVE_TOLERANCE = 1e-12
+
+
+def package_file(package: str, *parts: str) -> Path:
+    spec = importlib.util.find_spec(package)  # locates the package without importing it (nor its deps)
+    if spec is None or not spec.submodule_search_locations:
+        pytest.fail(f"{package} is not installed in the test venv: `make venv` installs tests/requirements-nodeps.txt")
+    path = Path(list(spec.submodule_search_locations)[0]).joinpath(*parts)
+    assert path.is_file(), path
+    return path
+
+
+ARMS = {
+    "pusher": ("gymnasium", "envs", "mujoco", "assets", "pusher_v5.xml"),
+    "franka_kitchen": ("gymnasium_robotics", "envs", "assets", "kitchen_franka", "kitchen_assets", "kitchen_env_model.xml"),
+    "jaco": ("dm_control", "third_party", "kinova", "jaco_arm.xml"),
+}
+#: The arm's joints, as the MJCFs name them (MuJoCo's order).
+ARM_JOINTS = {
+    "pusher": ["r_shoulder_pan_joint", "r_shoulder_lift_joint", "r_upper_arm_roll_joint", "r_elbow_flex_joint",
+               "r_forearm_roll_joint", "r_wrist_flex_joint", "r_wrist_roll_joint"],
+    "franka_kitchen": [f"robot:panda0_joint{i}" for i in range(1, 8)] + ["robot:panda0_finger_joint1", "robot:panda0_finger_joint2"],
+    "jaco": [f"joint_{i}" for i in range(1, 7)],
+}
+
+
+def mjcf_limits(path: Path, joints: list[str]) -> dict[str, float | None]:
+    """Each joint's torque limit from the published fields, independently of the Rust code: the first
+    actuator on the joint, ctrlrange × gear (motors only: a servo's ctrlrange is a setpoint range),
+    forcerange × gear, the joint's actuatorfrcrange; the tightest symmetric bound that applies."""
+    m = mujoco.MjModel.from_xml_path(str(path))
+    out = {}
+    for name in joints:
+        j = m.joint(name).id
+        bounds = []
+        if m.jnt_actfrclimited[j]:
+            lo, hi = m.jnt_actfrcrange[j]
+            bounds.append(min(-lo, hi))
+        acts = [a for a in range(m.nu) if m.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT and m.actuator_trnid[a][0] == j]
+        if acts:
+            a = acts[0]
+            gear = abs(m.actuator_gear[a][0])
+            servo = m.actuator_biastype[a] != mujoco.mjtBias.mjBIAS_NONE
+            if m.actuator_ctrllimited[a] and not servo:
+                lo, hi = m.actuator_ctrlrange[a] * gear * m.actuator_gainprm[a][0]
+                bounds.append(min(-lo, hi))
+            if m.actuator_forcelimited[a]:
+                lo, hi = m.actuator_forcerange[a] * gear
+                bounds.append(min(-lo, hi))
+        out[name] = min(bounds) if bounds else None
+    return out
+
+
+@pytest.fixture(scope="module")
+def experiments(arm_experiment, tmp_path_factory) -> dict[str, dict]:
+    """`arm-experiment --mjcf <arm> --trials 3` on its defaults, per arm: exit status, stdout, tables.md,
+    max|e| [method][trial, joint] from metrics.csv, and the trajectories' applied torque per method."""
+    results = {}
+    for arm, parts in ARMS.items():
+        mjcf = package_file(*parts)
+        out = tmp_path_factory.mktemp(arm)
+        p = subprocess.run([str(arm_experiment), "--mjcf", str(mjcf), "--trials", str(TRIALS), "--no-figures",
+                            "--out", str(out)], capture_output=True, text=True)
+        assert p.returncode in (0, 2), p.stderr
+        joints = ARM_JOINTS[arm]
+        max_e = {m: np.full((TRIALS, len(joints)), np.nan) for m in METHODS}
+        with open(out / "metrics.csv", newline="") as f:
+            for r in csv.DictReader(f):
+                max_e[r["method"]][int(r["trial"]) - 1, joints.index(r["joint"])] = float(r["max_abs_e"])
+        u = {}
+        for m in METHODS:
+            path = out / "trajectories" / f"{m}.csv"
+            if path.exists():
+                with open(path, newline="") as f:
+                    rows = list(csv.DictReader(f))
+                u[m] = np.array([[float(r[f"u_{j}"]) for j in joints] for r in rows])
+        results[arm] = dict(mjcf=mjcf, status=p.returncode, stdout=p.stdout, stderr=p.stderr,
+                            tables=(out / "tables.md").read_text(), max_e=max_e, u=u)
+    return results
+
+
+def diverged(tables: str) -> list[str]:
+    section = tables.split("## Divergence", 1)[1].split("\n## ", 1)[0]
+    return re.findall(r"^- \*\*(\w+)\*\*: diverged in trial", section, flags=re.M)
+
+
+@pytest.mark.parametrize("arm", ARMS)
+def test_the_controlled_joints_are_the_arms(experiments, arm):
+    """The controlled joints are the arm's actuated joints; the scene's (the Pusher's object and goal
+    slides, the kitchen's doors, knobs and kettle) are not."""
+    r = experiments[arm]
+    assert f"Joints: {', '.join(ARM_JOINTS[arm])}." in r["tables"], r["tables"][:2000]
+    assert f"({len(ARM_JOINTS[arm])} joints: {', '.join(ARM_JOINTS[arm])})" in r["stdout"], r["stdout"]
+
+
+@pytest.mark.parametrize("arm", ARMS)
+def test_the_torque_limits_are_the_mjcfs(experiments, arm):
+    """tables.md's joint table gives, per joint, the limit computed here from the MJCF ("none" for the Jaco)."""
+    r = experiments[arm]
+    expected = mjcf_limits(r["mjcf"], ARM_JOINTS[arm])
+    rows = {row[0]: row for row in ([c.strip() for c in line.strip().strip("|").split("|")]
+                                    for line in r["tables"].splitlines() if line.startswith("| ") and line.count("|") == 5)}
+    for j, limit in expected.items():
+        cell = rows[j][3]
+        if limit is None:
+            assert cell == "none", (j, cell)
+        else:
+            assert float(cell.split()[0]) == limit, (j, cell, limit)
+    if arm == "franka_kitchen":
+        assert "a position servo switched off for torque control" in rows[ARM_JOINTS[arm][0]][2]
+    print(f"{arm}: limits {expected}")
+
+
+@pytest.mark.parametrize("arm", ARMS)
+def test_every_method_runs_within_the_limits(experiments, arm):
+    """Every method finishes its 3 trials or is reported as diverged (and then the exit status is 2); no
+    sample's applied torque (the trajectories' u_<j>) lies beyond its joint's limit (the saturation is a
+    clamp: exactly at the limit at most, no tolerance)."""
+    r = experiments[arm]
+    gone = diverged(r["tables"])
+    assert (r["status"] == 2) == bool(gone), (r["status"], gone, r["stderr"])
+    limits = mjcf_limits(r["mjcf"], ARM_JOINTS[arm])
+    bound = np.array([np.inf if v is None else v for v in limits.values()])
+    for m in METHODS:
+        if m in gone:
+            continue
+        assert m in r["u"], m
+        assert r["u"][m].shape[0] == TRIALS * round(5.0 / mujoco.MjModel.from_xml_path(str(r["mjcf"])).opt.timestep), m
+        peak = np.abs(r["u"][m]).max(axis=0)
+        assert np.all(peak <= bound), (m, peak, bound)
+        assert np.all(np.isfinite(r["max_e"][m])), m
+
+
+@pytest.mark.parametrize("arm", ARMS)
+def test_contacts_are_reported(experiments, arm):
+    """tables.md has the contacts section; the Pusher's arm meets its table (measured: in every trial of
+    every method), the Jaco alone meets nothing."""
+    r = experiments[arm]
+    section = r["tables"].split("## Contacts of the arm with itself or its scene", 1)[1].split("\n## ", 1)[0]
+    print(f"{arm}: contacts\n{section.strip()}")
+    if arm == "jaco":
+        assert "None in any trial." in section
+    else:
+        assert "mj_steps in contact (first at t = " in section, section
+
+
+def test_the_table_of_errors(experiments):
+    """The worst joint's last-trial max|e| [rad] and peak |u| / limit per arm and method, printed for the
+    report; asserted below GOAL on the Jaco only (the defaults' gains are not yet sized per arm)."""
+    lines = [f"{'arm':16} {'method':8} {'last max|e|':>12} {'peak |u|/limit':>15} status"]
+    for arm, r in experiments.items():
+        gone = diverged(r["tables"])
+        limits = mjcf_limits(r["mjcf"], ARM_JOINTS[arm])
+        bound = np.array([np.inf if v is None else v for v in limits.values()])
+        for m in METHODS:
+            finished = r["max_e"][m][~np.isnan(r["max_e"][m]).any(axis=1)]
+            last = finished[-1].max() if len(finished) else float("nan")
+            ratio = (np.abs(r["u"][m]).max(axis=0) / bound).max() if m in r["u"] and np.isfinite(bound).any() else None
+            cell = "no limit" if ratio is None else f"{ratio:.3f}"
+            lines.append(f"{arm:16} {m:8} {last:12.3e} {cell:>15} {'diverged' if m in gone else 'ok'}")
+            if arm == "jaco":
+                assert last < GOAL, (m, last)
+    print("\n" + "\n".join(lines))
+
+
+@pytest.fixture(scope="module")
+def pusher_pair(mujoco_fmu, tmp_path_factory) -> dict[str, Path]:
+    return packaged_pair(package_file(*ARMS["pusher"]), tmp_path_factory.mktemp("pusher"))
+
+
+def test_pusher_fmu_pair_equals_arm_experiment(pusher_pair, experiments):
+    """The Pusher's controller and plant FMUs on their defaults in fmpy (the plant's motors fed through
+    qfrc_<j>, the object and goal left alone, the controller's tau_max_<j> = 2 N·m from the MJCF): per
+    method, trial and joint the same max|e| as `arm-experiment`, to NATIVE_TOLERANCE."""
+    import fmpy
+
+    ctrl = {v.name: v for v in fmpy.read_model_description(str(pusher_pair["controller"])).modelVariables}
+    plant = {v.name: v for v in fmpy.read_model_description(str(pusher_pair["plant"])).modelVariables}
+    joints = ARM_JOINTS["pusher"]
+    assert all(float(ctrl[f"tau_max_{j}"].start) == 2.0 for j in joints)
+    assert "through actuator" in plant[f"qfrc_{joints[0]}"].description
+    assert float(plant["q_obj_slidex_0"].start) == 0.0 and float(plant["dq_obj_slidex_0"].start) == 0.0
+    dt = 0.01
+    n = round(5.0 / dt)
+    for m in METHODS:
+        e = master_loop(pusher_pair, m, joints, dt, n, TRIALS, {"trial_length": n * dt})
+        fmu = np.abs(e).max(axis=1)
+        difference = float(np.max(np.abs(fmu - experiments["pusher"]["max_e"][m])))
+        print(f"pusher {m}: FMU loop vs arm-experiment, max |Δ max|e|| = {difference:.3e} rad")
+        np.testing.assert_allclose(fmu, experiments["pusher"]["max_e"][m], rtol=0, atol=NATIVE_TOLERANCE, err_msg=m)
