@@ -316,8 +316,13 @@ PASSIVE_JOINT = """<mujoco model="passive"><worldbody><body name="a"><joint name
 <actuator><motor name="m" joint="driven"/></actuator></mujoco>"""
 
 
-@pytest.mark.parametrize("xml, expected", [(FREE_JOINT, ["`float`", "free joint"]),
-                                           (PASSIVE_JOINT, ["joint `loose`", "no actuator"])])
+FILTERED = """<mujoco model="filtered"><worldbody><body name="a"><joint name="j" axis="0 1 0"/>
+<inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></worldbody>
+<actuator><position name="slow" joint="j" kp="10" timeconst="0.1"/></actuator></mujoco>"""
+
+
+@pytest.mark.parametrize("xml, expected", [(FREE_JOINT, ["no hinge or slide joint"]),
+                                           (FILTERED, ["joint `j`", "actuator `slow`", "activation dynamics"])])
 def test_packaging_refuses_arms_it_cannot_drive(mujoco_fmu, tmp_path, xml, expected):
     mjcf = tmp_path / "arm.xml"
     mjcf.write_text(xml)
@@ -325,6 +330,22 @@ def test_packaging_refuses_arms_it_cannot_drive(mujoco_fmu, tmp_path, xml, expec
     assert r.returncode != 0 and not (tmp_path / "arm.fmu").exists()
     for part in expected:
         assert part in r.stderr, r.stderr
+
+
+def test_a_passive_joint_is_the_scenes(mujoco_fmu, tmp_path):
+    """In a model with actuators, a joint without one is the scene's: the controller FMU drives the actuated
+    joint only; the plant FMU has an input for both, and starts the passive one at qpos0 at rest."""
+    mjcf = tmp_path / "arm.xml"
+    mjcf.write_text(PASSIVE_JOINT)
+    pair = packaged_pair(mjcf, tmp_path)
+    ctrl = {v.name: v for v in read_model_description(str(pair["controller"])).modelVariables}
+    plant = {v.name: v for v in read_model_description(str(pair["plant"])).modelVariables}
+    assert [n for n, v in ctrl.items() if v.causality == "input" and n.startswith("q_")] == ["q_driven"]
+    assert float(ctrl["tau_max_driven"].start) == 0.0, "no limit in the MJCF: 0"
+    assert [n for n, v in plant.items() if v.causality == "input"] == ["m", "qfrc_driven", "qfrc_loose"]
+    assert "through actuator `m`" in plant["qfrc_driven"].description
+    assert (float(plant["q_loose_0"].start), float(plant["dq_loose_0"].start)) == (0.0, 0.0)
+    assert float(plant["dq_driven_0"].start) == 1.5
 
 
 def test_packaging_refuses_a_nominal_model_of_other_joints(mujoco_fmu, tmp_path):

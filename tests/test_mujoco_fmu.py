@@ -277,7 +277,9 @@ def test_second_mjcf_follows_the_rules(three_link):
 
 def test_second_mjcf_open_loop_equals_python_mujoco(three_link):
     """A torque sequence (two mj_steps per fmi2DoStep, inputs held) into the FMU and into Python mujoco on
-    the same file (mj_step, then mj_forward for the sensors at the new state): every output within 1e-12."""
+    the same file (mj_step, then mj_forward for the sensors at the new state): every output within 1e-12.
+    The FMU's rules for torque control are applied to the Python model by hand: the position servo
+    switched off (a motor on its gear), a joint's qfrc_<j> added to the ctrl of its actuator."""
     mjcf, fmu = three_link
     unzip = Path(fmpy.extract(str(fmu), unzipdir=tempfile.mkdtemp(dir=mjcf.parent)))
     # Every initial state set (by default the plant starts on the arm controller's default sine, q̇ = 1.5).
@@ -286,6 +288,14 @@ def test_second_mjcf_open_loop_equals_python_mujoco(three_link):
     s = initialised(open_slave(unzip, "three_link"), {**{f"q_{j}_0": v for j, v in zip(joints, q0)},
                                                       **{f"dq_{j}_0": v for j, v in zip(joints, dq0)}})
     m = mujoco.MjModel.from_xml_path(str(mjcf))
+    # The FMU switches the position servo off for torque control: a motor on its gear (gain 1, no bias,
+    # its ctrlrange dropped), so ext_servo's input is a force.
+    servo = m.actuator("ext_servo").id
+    m.actuator_biastype[servo] = mujoco.mjtBias.mjBIAS_NONE
+    m.actuator_gainprm[servo, :] = 0.0
+    m.actuator_gainprm[servo, 0] = 1.0
+    m.actuator_biasprm[servo, :] = 0.0
+    m.actuator_ctrllimited[servo] = 0
     d = mujoco.MjData(m)
     d.qpos[:] = q0
     d.qvel[:] = dq0
@@ -304,8 +314,8 @@ def test_second_mjcf_open_loop_equals_python_mujoco(three_link):
         worst = max(worst, float(np.abs(fmu_y - py_y).max()))
         s.setReal(in_vr, u)
         s.doStep(t, h)
-        d.ctrl[:] = u[:4]
-        d.qfrc_applied[:] = [u[4], 0.0, 0.0, 0.0]
+        # qfrc_j1 goes through j1's motor u1 (gear 1, gain 1): added to its ctrl.
+        d.ctrl[:] = [u[0] + u[4], *u[1:4]]
         for _ in range(n_sub):
             mujoco.mj_step(m, d)
         mujoco.mj_forward(m, d)
@@ -315,6 +325,63 @@ def test_second_mjcf_open_loop_equals_python_mujoco(three_link):
     assert abs(d.qpos[0]) > 0.1, "the arm moved"
 
 
+SCENE = """<mujoco model="scene">
+  <option timestep="0.002"/>
+  <worldbody>
+    <geom name="floor" type="plane" size="2 2 .1"/>
+    <body name="link" pos="0 0 1"><joint name="hinge" axis="0 1 0" damping="0.1"/>
+      <geom type="capsule" fromto="0 0 0 0.4 0 0" size="0.03"/>
+      <body name="ball_link" pos="0.4 0 0"><joint name="wrist" type="ball" damping="0.05"/>
+        <geom type="capsule" fromto="0 0 0 0 0 -0.2" size="0.02"/></body>
+    </body>
+    <body name="box" pos="0.6 0 0.5"><freejoint name="box"/><geom type="box" size=".05 .05 .05"/></body>
+  </worldbody>
+  <actuator><motor name="m" joint="hinge" gear="2" ctrlrange="-3 3"/></actuator>
+</mujoco>
+"""
+
+
+def test_free_and_ball_joints_are_outputs_and_state(mujoco_fmu, tmp_path):
+    """A scene with nq != nv: a hinge arm with a ball-jointed wrist, a box on a free joint that falls onto
+    the floor. The FMU outputs every qpos (quaternions included) and qvel component, equal to Python
+    mujoco's within TOL over 300 steps (qfrc_hinge through the motor: ctrl = qfrc / gear, clamped at the
+    ctrlrange by MuJoCo in both); an FMU state taken half-way and restored gives the same second half."""
+    mjcf = tmp_path / "scene.xml"
+    mjcf.write_text(SCENE)
+    package(mjcf, tmp_path / "scene.fmu")
+    unzip = Path(fmpy.extract(str(tmp_path / "scene.fmu"), unzipdir=str(tmp_path / "x")))
+    s = initialised(open_slave(unzip, "scene"), {"q_hinge_0": 0.0, "dq_hinge_0": 0.0})
+    names = ["q_hinge", "q_wrist_qw", "q_wrist_qx", "q_wrist_qy", "q_wrist_qz",
+             "q_box_x", "q_box_y", "q_box_z", "q_box_qw", "q_box_qx", "q_box_qy", "q_box_qz"]
+    dnames = ["dq_hinge", "dq_wrist_1", "dq_wrist_2", "dq_wrist_3"] + [f"dq_box_{k}" for k in range(1, 7)]
+    out_vr = [s.vrs[n] for n in names + dnames]
+    m = mujoco.MjModel.from_xml_path(str(mjcf))
+    d = mujoco.MjData(m)
+    assert (m.nq, m.nv) == (12, 10)
+    torque = lambda k: 8.0 * np.sin(0.05 * k)  # noqa: E731  (beyond the motor's 3 × 2 = 6 N·m at times)
+    worst, saved, second_half = 0.0, None, []
+    for k in range(300):
+        if k == 150:
+            saved = s.getFMUstate()
+        y = np.array(s.getReal(out_vr))
+        if k >= 150:
+            second_half.append(y)
+        worst = max(worst, float(np.abs(y - np.concatenate([d.qpos, d.qvel])).max()))
+        s.setReal([s.vrs["qfrc_hinge"]], [torque(k)])
+        s.doStep(k * 0.002, 0.002)
+        d.ctrl[0] = torque(k) / 2.0
+        mujoco.mj_step(m, d)
+    assert worst <= TOL, f"max |FMU - Python mujoco| = {worst:.3e}"
+    assert d.qpos[7] < 0.1 and d.ncon > 0, "the box fell onto the floor"
+    s.setFMUstate(saved)
+    for k in range(150, 300):
+        assert np.array_equal(np.array(s.getReal(out_vr)), second_half[k - 150]), k
+        s.setReal([s.vrs["qfrc_hinge"]], [torque(k)])
+        s.doStep(k * 0.002, 0.002)
+    s.terminate()
+    s.freeInstance()
+
+
 # --------------------------------------------------------------------------------------------------
 # Negative cases
 # --------------------------------------------------------------------------------------------------
@@ -322,8 +389,6 @@ def test_second_mjcf_open_loop_equals_python_mujoco(three_link):
 
 @pytest.mark.parametrize("mjcf, expected", [
     ("<mujoco><worldbody><body><joint/></worldbody></mujoco>", "MuJoCo could not load"),
-    ("<mujoco><worldbody><body><freejoint name='float'/><geom size='.1'/></body></worldbody></mujoco>",
-     "joint `float` (id 0) is a free joint"),
     ("<mujoco><worldbody><body><geom size='.1'/></body></worldbody></mujoco>", "no actuator and no hinge or slide joint"),
     ("<mujoco><asset><mesh file='../outside.obj'/></asset><worldbody><body><joint name='j'/><geom size='.1'/></body>"
      "</worldbody><actuator><motor joint='j'/></actuator></mujoco>", "names a file outside the model's folder"),
