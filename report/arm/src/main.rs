@@ -128,6 +128,9 @@ fn run_cli(cli: &Cli) -> Result<Diverged, String> {
         cmp.arm.names().join(", "),
         start.elapsed().as_secs_f64() - ran
     );
+    let limit = |j: usize| cmp.config.controller.torque_limit.get(j).copied().filter(|l| l.is_finite());
+    let limits: Vec<String> = cmp.arm.joints.iter().enumerate().map(|(j, joint)| format!("{} {}", joint.name, limit(j).map_or("none".to_string(), |l| format!("±{l}")))).collect();
+    println!("  torque limits: {}", limits.join(", "));
     for r in &cmp.runs {
         let last = r.worst(|m| m.max_abs_e).last().map_or("-".to_string(), |e| format!("{e:.3e} rad"));
         let contacts = r.contacts.iter().map(|c| c.steps).sum::<u64>();

@@ -31,7 +31,7 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
     let c = &cmp.config;
     let mut s = format!(
         "# The six methods on the MJCF arm `{}` ({} joints)\n\n{} trials of {} s at dt = {} s; nominal model {} · mj_inverse of {}; \
-         disturbance {} N·m pulse at {} s (width {} s) on every joint. Joints: {}.\n\n",
+         disturbance {} N·m pulse at {} s (width {} s) on every controlled joint. Joints: {}.\n\n",
         cmp.arm.model_name,
         cmp.arm.dof(),
         c.trials,
