@@ -129,7 +129,7 @@ fn run_cli(cli: &Cli) -> Result<Diverged, String> {
         start.elapsed().as_secs_f64() - ran
     );
     let limit = |j: usize| cmp.config.controller.torque_limit.get(j).copied().filter(|l| l.is_finite());
-    let limits: Vec<String> = cmp.arm.joints.iter().enumerate().map(|(j, joint)| format!("{} {}", joint.name, limit(j).map_or("none".to_string(), |l| format!("±{l}")))).collect();
+    let limits: Vec<String> = cmp.arm.joints.iter().enumerate().map(|(j, joint)| format!("{} {}", joint.name, limit(j).map_or("none".to_string(), |l| format!("±{}", fosmc_arm::tables::number(l))))).collect();
     println!("  torque limits: {}", limits.join(", "));
     for r in &cmp.runs {
         let last = r.worst(|m| m.max_abs_e).last().map_or("-".to_string(), |e| format!("{e:.3e} rad"));

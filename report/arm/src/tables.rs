@@ -96,7 +96,7 @@ fn arm_section(s: &mut String, cmp: &ArmComparison) {
             Some((name, Some(servo))) => format!("actuator `{name}`, a {servo} servo switched off for torque control (a motor on its gear)"),
             None => "qfrc_applied".to_string(),
         };
-        let limit = j.torque_limit.map_or("none".to_string(), |l| format!("{l} {}", j.kind.units().2));
+        let limit = j.torque_limit.map_or("none".to_string(), |l| format!("{} {}", number(l), j.kind.units().2));
         let _ = writeln!(s, "| {} | {} | {through} | {limit} |", j.name, j.kind.name());
     }
     s.push('\n');
@@ -170,4 +170,9 @@ fn divergence_section(s: &mut String, cmp: &ArmComparison) {
 pub fn divergence_text(d: &fosmc_mujoco::experiment::Divergence) -> String {
     let joint = d.joint.as_ref().map_or(String::new(), |j| format!(" (joint `{j}`)"));
     format!("diverged in trial {} at t = {} s{joint}: {}", d.trial, d.time, d.reason)
+}
+
+/// A limit as written: plainly, or in exponent form when it is large (a limit of 1e300 set to mean none).
+pub fn number(x: f64) -> String {
+    if x.abs() >= 1e6 { format!("{x:e}") } else { format!("{x}") }
 }
