@@ -306,7 +306,10 @@ impl MujocoArmPlant {
 
     /// Trial (1-based) and trial-local time \[s\] of the sample the plant is at.
     pub fn position(&self) -> (u64, f64) {
-        (self.trials.max(1), self.sample as f64 * f64::from(self.timesteps) * self.plant.layout().timestep)
+        // Rounded to the nanosecond: a product of the sample count and the timestep prints with a tail of
+        // rounding digits otherwise (0.17400000000000002 s).
+        let t = self.sample as f64 * f64::from(self.timesteps) * self.plant.layout().timestep;
+        (self.trials.max(1), (t * 1e9).round() / 1e9)
     }
 
     /// A trial was started (the plant was reset at least once).

@@ -426,7 +426,7 @@ impl Plant {
             touching = true;
             if log.count.first.is_none() {
                 let name = |b: usize| model.id_to_name(MjtObjBase::mjOBJ_BODY, b).filter(|n| !n.is_empty()).map_or(format!("body{b}"), str::to_string);
-                let t = self.counters.step_in_trial as f64 * self.layout.timestep + from;
+                let t = ((self.counters.step_in_trial as f64 * self.layout.timestep + from) * 1e9).round() / 1e9;
                 log.count.first = Some(FirstContact { trial: self.counters.trial, time: t, bodies: (name(b1), name(b2)) });
             }
         }

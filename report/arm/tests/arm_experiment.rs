@@ -178,3 +178,43 @@ fn a_diverged_method_is_a_result() {
     // The claims are judged on the methods that finished: none here.
     assert!(out.path().join("metrics.csv").exists());
 }
+
+/// A light arm (two links of 50 g) on the library's default gains, sized for the paper's arm: at the time
+/// of writing rism, rfism and rfismsc diverge on it (their robust terms, in N·m, are violent for 1e-3 kg·m²)
+/// while ismc, fism and fismsc finish. Whichever diverge, the others run to their last trial, each diverged
+/// one is named in tables.md with its trial, time, joint and MuJoCo's text, the claims are judged on the
+/// methods that finished, and the exit status is 2.
+#[test]
+fn one_method_diverging_leaves_the_others_running() {
+    let out = tempfile::tempdir().unwrap();
+    let mjcf = out.path().join("light.xml");
+    std::fs::write(
+        &mjcf,
+        r#"<mujoco model="light"><option timestep="0.002"/><worldbody>
+        <body name="l1"><joint name="j1" axis="0 1 0" damping="0.01"/><inertial pos="0.1 0 0" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>
+        <body name="l2" pos="0.2 0 0"><joint name="j2" axis="0 1 0" damping="0.01"/><inertial pos="0.1 0 0" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>
+        </body></body></worldbody></mujoco>"#,
+    )
+    .unwrap();
+    let dir = out.path().join("report");
+    let o = arm_experiment(&["--mjcf", mjcf.to_str().unwrap(), "--trials", "3", "--disturbance-amplitude", "0", "--no-figures", "--no-trajectories", "--out", dir.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let tables = std::fs::read_to_string(dir.join("tables.md")).unwrap();
+    let section = tables.split("## Divergence").nth(1).unwrap().split("\n## ").next().unwrap();
+    let diverged: Vec<Method> = Method::ALL.into_iter().filter(|m| section.contains(&format!("- **{}**: diverged in trial", m.paper_name()))).collect();
+    println!("diverged: {diverged:?}");
+    assert!(!diverged.is_empty() && diverged.len() < Method::ALL.len(), "{section}");
+    assert_eq!(o.status.code(), Some(2), "{stdout}");
+    let metrics = std::fs::read_to_string(dir.join("metrics.csv")).unwrap();
+    for m in Method::ALL {
+        let rows = metrics.lines().filter(|l| l.starts_with(&format!("{m},"))).count();
+        if diverged.contains(&m) {
+            assert!(rows < 3 * 2, "{m}: {rows} rows");
+            let line = section.lines().find(|l| l.starts_with(&format!("- **{}**", m.paper_name()))).unwrap();
+            assert!(line.contains("(joint `j1`)") || line.contains("(joint `j2`)"), "{line}");
+        } else {
+            assert_eq!(rows, 3 * 2, "{m} finished its 3 trials of 2 joints");
+            assert!(!section.contains(&format!("**{}**", m.paper_name())), "{section}");
+        }
+    }
+}
