@@ -223,3 +223,20 @@ def test_pusher_fmu_pair_equals_arm_experiment(pusher_pair, experiments):
         difference = float(np.max(np.abs(fmu - experiments["pusher"]["max_e"][m])))
         print(f"pusher {m}: FMU loop vs arm-experiment, max |Δ max|e|| = {difference:.3e} rad")
         np.testing.assert_allclose(fmu, experiments["pusher"]["max_e"][m], rtol=0, atol=NATIVE_TOLERANCE, err_msg=m)
+
+
+def test_the_controller_fmu_controls_the_joints_named(mujoco_fmu, tmp_path):
+    """`package-mujoco-fmu --controller --joints a,b`: the controller FMU drives those joints (in that order)
+    and no other; a name that is not a hinge or slide joint of the MJCF is refused, naming it."""
+    from fmpy import read_model_description
+
+    from test_arm_controller_fmu import package_controller
+
+    pusher = package_file(*ARMS["pusher"])
+    named = ["r_elbow_flex_joint", "r_shoulder_pan_joint"]
+    package_controller(pusher, tmp_path / "two.fmu", "--joints", ",".join(named))
+    v = {x.name: x for x in read_model_description(str(tmp_path / "two.fmu")).modelVariables}
+    assert [n for n, x in v.items() if x.causality == "input" and n.startswith("q_")] == [f"q_{j}" for j in named]
+    assert [float(v[f"tau_max_{j}"].start) for j in named] == [2.0, 2.0]
+    r = package_controller(pusher, tmp_path / "bad.fmu", "--joints", "obj_slidex,goal", check=False)
+    assert r.returncode != 0 and "`goal` is not a joint of the model" in r.stderr, r.stderr

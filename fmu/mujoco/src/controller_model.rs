@@ -75,6 +75,10 @@ pub struct Options {
     pub source: String,
     /// The separate nominal MJCF, relative to `resources/` (`None`: the arm's own `model.xml`).
     pub nominal: Option<String>,
+    /// The controlled joints by MJCF name, as packaged (`--joints`); empty: the MJCF's actuated hinge and
+    /// slide joints (or all of them in a model whose actuators drive none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub joints: Vec<String>,
 }
 
 impl Options {
@@ -220,14 +224,19 @@ impl ArmControllerModel {
     /// The model of an arm MJCF (and a separate nominal MJCF) outside an FMU: the packager checks them
     /// with it before staging.
     pub fn from_mjcf(arm: &Path, nominal: Option<&Path>) -> Result<ArmControllerModel, String> {
+        Self::from_mjcf_joints(arm, nominal, &[])
+    }
+
+    /// [`ArmControllerModel::from_mjcf`] controlling the joints `joints` (MJCF names; empty: the default ones).
+    pub fn from_mjcf_joints(arm: &Path, nominal: Option<&Path>, joints: &[String]) -> Result<ArmControllerModel, String> {
         let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let options = Options { source: name(arm), nominal: nominal.map(name) };
+        let options = Options { source: name(arm), nominal: nominal.map(name), joints: joints.to_vec() };
         Self::from_files(arm, nominal, options)
     }
 
     fn from_files(arm_file: &Path, nominal: Option<&Path>, options: Options) -> Result<ArmControllerModel, String> {
         let arm_model = load_model(arm_file)?;
-        let arm = Arc::new(ControlledArm::of(&arm_model).map_err(|e| format!("{}: {e}", arm_file.display()))?);
+        let arm = Arc::new(ControlledArm::of_joints(&arm_model, Some(&options.joints)).map_err(|e| format!("{}: {e}", arm_file.display()))?);
         let nominal_file = nominal.unwrap_or(arm_file).to_path_buf();
         // Check the nominal model now, so that a mismatch is refused at packaging and instantiation.
         MujocoNominal::new(if nominal.is_some() { load_model(&nominal_file)? } else { arm_model }, &arm)?;

@@ -133,10 +133,16 @@ pub fn package_controller(mjcf: &Path, nominal: Option<&Path>, inputs: &Inputs, 
 
 /// [`package_controller`] following `standard`.
 pub fn package_controller_for(standard: Standard, mjcf: &Path, nominal: Option<&Path>, inputs: &Inputs, out: &Path) -> Result<PathBuf, String> {
-    ArmControllerModel::from_mjcf(mjcf, nominal)?;
+    package_controller_joints_for(standard, mjcf, nominal, &[], inputs, out)
+}
+
+/// [`package_controller_for`] controlling the joints `joints` (MJCF names; empty: the MJCF's actuated
+/// hinge and slide joints).
+pub fn package_controller_joints_for(standard: Standard, mjcf: &Path, nominal: Option<&Path>, joints: &[String], inputs: &Inputs, out: &Path) -> Result<PathBuf, String> {
+    ArmControllerModel::from_mjcf_joints(mjcf, nominal, joints)?;
     let staging = tempfile::tempdir().map_err(|e| format!("cannot create a staging folder: {e}"))?;
     let resources = staging.path().join("resources");
-    let mut extra = stage_controller_resources(mjcf, nominal, &resources)?;
+    let mut extra = stage_controller_resources_joints(mjcf, nominal, joints, &resources)?;
     let model = ArmControllerModel::instantiate(Some(&resources)).map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
     extra.extend(mujoco_files(standard, inputs)?);
     let contents = Contents { library: &inputs.library, overview: CONTROLLER_OVERVIEW, license: LICENSE, extra: &extra };
@@ -147,10 +153,15 @@ pub fn package_controller_for(standard: Standard, mjcf: &Path, nominal: Option<&
 /// `nominal/`) into `dir`: the arm as `model.xml`, every file they name, and the options. Returns the
 /// archive entries.
 pub fn stage_controller_resources(mjcf: &Path, nominal: Option<&Path>, dir: &Path) -> Result<Vec<ArchiveFile>, String> {
+    stage_controller_resources_joints(mjcf, nominal, &[], dir)
+}
+
+/// [`stage_controller_resources`] with the controlled joints `joints` recorded in the options.
+pub fn stage_controller_resources_joints(mjcf: &Path, nominal: Option<&Path>, joints: &[String], dir: &Path) -> Result<Vec<ArchiveFile>, String> {
     use crate::controller_model::{Options as ControllerOptions, MODEL_FILE as ARM_FILE, OPTIONS_FILE as CONTROLLER_OPTIONS};
     let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let nominal_rel = nominal.map(|n| format!("nominal/{}", name(n)));
-    let options = ControllerOptions { source: name(mjcf), nominal: nominal_rel.clone() };
+    let options = ControllerOptions { source: name(mjcf), nominal: nominal_rel.clone(), joints: joints.to_vec() };
     let mut extra = Vec::new();
     stage_file(dir, Path::new(CONTROLLER_OPTIONS), serde_json::to_vec_pretty(&options).map_err(|e| e.to_string())?, &mut extra)?;
     stage_mjcf(mjcf, dir, Path::new(ARM_FILE), &[ARM_FILE, CONTROLLER_OPTIONS, "nominal"], &mut extra)?;

@@ -3,7 +3,7 @@
 //! ```text
 //! package-mujoco-fmu [--mjcf models/two_link_arm.xml] [--out target/fmu/fosmc_mujoco.fmu] [--plant-compat]
 //!                    [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR]
-//! package-mujoco-fmu --controller --mjcf ARM.xml [--nominal NOMINAL.xml] [--out target/fmu/fosmc_arm_controller.fmu] [--fmi 2|3]
+//! package-mujoco-fmu --controller --mjcf ARM.xml [--nominal NOMINAL.xml] [--joints a,b,c] [--out target/fmu/fosmc_arm_controller.fmu] [--fmi 2|3]
 //! package-mujoco-fmu --update-readme [docs/mujoco.md]
 //! ```
 //!
@@ -15,10 +15,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use fmu_glue::package::{find_cdylib, Standard};
-use fosmc_mujoco_fmu::package::{package_controller_for, package_for, update_readme_file, Inputs, ARM_MJCF, LIB_NAME};
+use fosmc_mujoco_fmu::package::{package_controller_joints_for, package_for, update_readme_file, Inputs, ARM_MJCF, LIB_NAME};
 
 const USAGE: &str = "usage: package-mujoco-fmu [--mjcf FILE] [--out FILE] [--plant-compat] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR]\n       \
-                     package-mujoco-fmu --controller --mjcf ARM [--nominal NOMINAL] [--out FILE] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR]\n       \
+                     package-mujoco-fmu --controller --mjcf ARM [--nominal NOMINAL] [--joints a,b,c] [--out FILE] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR]\n       \
                      package-mujoco-fmu --update-readme [docs/mujoco.md]";
 
 fn run() -> Result<(), String> {
@@ -29,6 +29,7 @@ fn run() -> Result<(), String> {
     let mut plant_compat = false;
     let mut controller = false;
     let mut nominal = None;
+    let mut joints: Vec<String> = Vec::new();
     let mut lib = None;
     let mut mujoco_dir = std::env::var_os("MUJOCO_DYNAMIC_LINK_DIR").map(PathBuf::from);
     let mut standard = Standard::Fmi2;
@@ -40,6 +41,7 @@ fn run() -> Result<(), String> {
             "--out" => out = Some(value("an .fmu path")?),
             "--controller" => controller = true,
             "--nominal" => nominal = Some(value("a nominal MJCF file")?),
+            "--joints" => joints = value("comma-separated joint names")?.to_string_lossy().split(',').map(str::to_string).collect(),
             "--lib" => lib = Some(value("a path")?),
             "--mujoco-dir" => mujoco_dir = Some(value("a folder")?),
             "--plant-compat" => plant_compat = true,
@@ -72,10 +74,10 @@ fn run() -> Result<(), String> {
             return Err("--plant-compat is for the plant FMU, not --controller".into());
         }
         let out = out.unwrap_or_else(|| fmu_dir.join("fosmc_arm_controller.fmu"));
-        package_controller_for(standard, &mjcf, nominal.as_deref(), &inputs, &out)?
+        package_controller_joints_for(standard, &mjcf, nominal.as_deref(), &joints, &inputs, &out)?
     } else {
-        if nominal.is_some() {
-            return Err("--nominal needs --controller".into());
+        if nominal.is_some() || !joints.is_empty() {
+            return Err("--nominal and --joints need --controller".into());
         }
         package_for(standard, &mjcf, plant_compat, &inputs, &out.unwrap_or_else(|| fmu_dir.join("fosmc_mujoco.fmu")))?
     };
