@@ -21,7 +21,8 @@ pub use fosmc_report::OutputOptions;
 
 /// The report's view of a finished comparison: every method's trials named by the MJCF joints.
 pub fn runs(cmp: &ArmComparison) -> Result<ArmRuns<'_>, String> {
-    let runs = cmp.runs.iter().map(|r| ArmMethodRun { method: r.method, trials: &r.trials, metrics: &r.metrics }).collect();
+    // A method that diverged before finishing a trial has nothing to plot.
+    let runs = cmp.runs.iter().filter(|r| !r.trials.is_empty()).map(|r| ArmMethodRun { method: r.method, trials: &r.trials, metrics: &r.metrics }).collect();
     ArmRuns::new(&cmp.arm.model_name, cmp.arm.names(), cmp.config.controller.trial_length, runs).map_err(|e| e.to_string())
 }
 
@@ -34,6 +35,10 @@ pub fn write_outputs(cmp: &ArmComparison, out: &Path, options: OutputOptions) ->
         let path = out.join(name);
         std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         written.push(path);
+    }
+    // Nothing to plot when every method diverged in its first trial: the tables say so.
+    if cmp.runs.iter().all(|r| r.trials.is_empty()) {
+        return Ok(written);
     }
     written.extend(report::write_files_of(out, &runs(cmp)?, options).map_err(|e| format!("{}: {e}", out.display()))?);
     Ok(written)
