@@ -1,0 +1,178 @@
+//! # fosmc-video — the arm moving, rendered from its recorded trajectory
+//!
+//! A trajectory CSV the project writes ([`trajectory`]) is replayed on its MJCF: each frame sets `qpos`
+//! from the recorded q and runs `mj_forward` (no dynamics are stepped, so a video never changes a number),
+//! draws the reference q_d as a translucent ghost arm, and captions method, trial, time and the worst
+//! joint's |e| with MuJoCo's overlay font. MuJoCo's own renderer draws offscreen in a surfaceless EGL
+//! context ([`ffi`], Mesa's software rasteriser where there is no GPU); ffmpeg encodes ([`encode`]).
+//!
+//! [`render_video`] writes `<name>.mp4` (H.264, real time at `fps`), `<name>.gif` (a small preview)
+//! and `<name>.frames.csv` (per frame: the trial, the time, the CSV data row shown and the camera, so a
+//! test or a user can project any point of the model onto the frame).
+
+pub mod encode;
+pub mod ffi;
+pub mod render;
+pub mod trajectory;
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+pub use render::{FrameOptions, GlCamera, Renderer};
+pub use trajectory::{read_csv, Segment, Trajectory};
+
+/// Which trials of a file go into its video.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Trials {
+    /// The first and the last (one, if the file has one): before and after the learning.
+    FirstAndLast,
+    /// Every trial, in file order.
+    All,
+}
+
+/// Everything a video is made with.
+#[derive(Debug, Clone)]
+pub struct VideoOptions {
+    pub frame: FrameOptions,
+    /// Frames per second of video time; the video runs in real time (one second of video per simulated second).
+    pub fps: u32,
+    pub trials: Trials,
+    /// The caption's method (e.g. `rfismsc`); the file name's stem by default.
+    pub label: String,
+    /// Write the GIF preview.
+    pub gif: bool,
+    /// The preview's width in pixels and frame rate.
+    pub gif_width: u32,
+    pub gif_fps: u32,
+    /// Print progress on standard error.
+    pub progress: bool,
+}
+
+impl Default for VideoOptions {
+    fn default() -> Self {
+        VideoOptions { frame: FrameOptions::default(), fps: 30, trials: Trials::FirstAndLast, label: String::new(), gif: true, gif_width: 320, gif_fps: 10, progress: true }
+    }
+}
+
+/// What [`render_video`] wrote.
+#[derive(Debug, Clone)]
+pub struct VideoReport {
+    pub mp4: PathBuf,
+    pub gif: Option<PathBuf>,
+    pub frames_csv: PathBuf,
+    pub frames: usize,
+    /// Video length \[s\] (frames / fps).
+    pub seconds: f64,
+    /// Wall time: drawing and encoding the MP4, then the GIF \[s\].
+    pub render_seconds: f64,
+    pub gif_seconds: f64,
+}
+
+/// Columns of `<name>.frames.csv`: frame (0-based), the trial shown (empty without a `trial` column), its
+/// time, the CSV data row (0-based, after the header) shown, and the frame's camera ([`GlCamera`]).
+pub const FRAMES_HEADER: &str = "frame,trial,t,row,pos_x,pos_y,pos_z,forward_x,forward_y,forward_z,up_x,up_y,up_z,frustum_center,frustum_bottom,frustum_top,frustum_near,orthographic";
+
+/// The number of frames of a segment: its duration at `fps`, rounded (a 5 s trial at 30 fps: 150), at least one.
+pub fn frame_count(segment: &Segment, fps: u32) -> usize {
+    ((segment.duration() * f64::from(fps)).round() as usize).max(1)
+}
+
+/// Render the trajectory `csv` of the arm `mjcf` into `out_dir/<name>.mp4` (and `.gif`, `.frames.csv`).
+pub fn render_video(mjcf: &Path, csv: &Path, out_dir: &Path, name: &str, options: &VideoOptions) -> Result<VideoReport, String> {
+    if options.fps == 0 || options.fps > 240 {
+        return Err(format!("--fps {}: expected a frame rate in 1..=240", options.fps));
+    }
+    if options.gif && (options.gif_fps == 0 || options.gif_fps > options.fps || options.gif_width < 16 || options.gif_width % 2 != 0) {
+        return Err(format!(
+            "GIF preview {} px at {} fps: expected an even width of at least 16 px and a frame rate in 1..={} (the video's)",
+            options.gif_width, options.gif_fps, options.fps
+        ));
+    }
+    let start = Instant::now();
+    let mut renderer = Renderer::new(mjcf, &options.frame)?;
+    let joints: Vec<String> = renderer.arm().joints.iter().map(|j| j.name.clone()).collect();
+    let units: Vec<&str> = renderer.arm().joints.iter().map(|j| j.kind.units().0).collect();
+    let trajectory = read_csv(csv, &joints)?;
+    let last_trial = trajectory.segments.iter().filter_map(|s| s.trial).max();
+    let segments: Vec<&Segment> = match options.trials {
+        Trials::All => trajectory.segments.iter().collect(),
+        Trials::FirstAndLast => {
+            let s = &trajectory.segments;
+            if s.len() > 1 { vec![&s[0], &s[s.len() - 1]] } else { vec![&s[0]] }
+        }
+    };
+    let total: usize = segments.iter().map(|s| frame_count(s, options.fps)).sum();
+    std::fs::create_dir_all(out_dir).map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
+    let mp4 = out_dir.join(format!("{name}.mp4"));
+    let frames_csv = out_dir.join(format!("{name}.frames.csv"));
+    let mut frames_file = std::io::BufWriter::new(std::fs::File::create(&frames_csv).map_err(|e| format!("cannot create {}: {e}", frames_csv.display()))?);
+    let io = |e: std::io::Error| format!("writing {}: {e}", frames_csv.display());
+    writeln!(frames_file, "{FRAMES_HEADER}").map_err(io)?;
+    let (w, h) = (options.frame.width, options.frame.height);
+    let mut encoder = encode::Mp4Encoder::start(&mp4, w, h, options.fps)?;
+    let label = if options.label.is_empty() { name } else { &options.label };
+    if options.progress {
+        eprintln!("{label}: {total} frames of {w}x{h} at {} fps from {} ({})", options.fps, csv.display(), renderer.gl_vendor());
+    }
+    let mut frame = 0usize;
+    for segment in &segments {
+        let trial_text = match (segment.trial, last_trial) {
+            (Some(k), Some(n)) => format!("{k} of {n}"),
+            _ => "whole run".to_string(),
+        };
+        for k in 0..frame_count(segment, options.fps) {
+            let tau = k as f64 / f64::from(options.fps);
+            let i = segment.sample_at(tau);
+            let q = &segment.q[i];
+            let qd = segment.qd.as_ref().map(|v| v[i].as_slice());
+            let mut names = String::from("method\ntrial\ntime");
+            let mut values = format!("{}\n{trial_text}\n{:.3} s", label.to_uppercase(), segment.t[i]);
+            if let Some(e) = segment.e.as_ref().map(|v| &v[i]) {
+                // The worst joint at this instant: the largest |e_j|, named.
+                let (j, v) = e.iter().enumerate().fold((0, 0.0f64), |best, (j, v)| if v.abs() > best.1 { (j, v.abs()) } else { best });
+                names.push_str("\nworst |e|");
+                values.push_str(&format!("\n{v:.2e} {} ({})", units[j], joints[j]));
+            }
+            if qd.is_some() && options.frame.ghost {
+                names.push_str("\nghost");
+                values.push_str("\nreference q_d");
+            }
+            let rgb = renderer.draw(q, qd, Some((&names, &values)))?;
+            encoder.push(rgb)?;
+            let c = renderer.gl_camera();
+            writeln!(
+                frames_file,
+                "{frame},{},{:?},{},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{:?},{}",
+                segment.trial.map(|t| t.to_string()).unwrap_or_default(),
+                segment.t[i],
+                segment.rows[i],
+                c.pos[0], c.pos[1], c.pos[2],
+                c.forward[0], c.forward[1], c.forward[2],
+                c.up[0], c.up[1], c.up[2],
+                c.frustum_center, c.frustum_bottom, c.frustum_top, c.frustum_near,
+                u8::from(c.orthographic)
+            )
+            .map_err(io)?;
+            frame += 1;
+            if options.progress && (frame % 15 == 0 || frame == total) {
+                eprint!("\r{label}: frame {frame}/{total} ({:.1} s)", start.elapsed().as_secs_f64());
+            }
+        }
+    }
+    frames_file.flush().map_err(io)?;
+    let frames = encoder.finish()?;
+    let render_seconds = start.elapsed().as_secs_f64();
+    if options.progress {
+        eprintln!();
+    }
+    let gif_start = Instant::now();
+    let gif = if options.gif {
+        let gif = out_dir.join(format!("{name}.gif"));
+        encode::gif_preview(&mp4, &gif, options.gif_width, options.gif_fps)?;
+        Some(gif)
+    } else {
+        None
+    };
+    Ok(VideoReport { mp4, gif, frames_csv, frames, seconds: frames as f64 / f64::from(options.fps), render_seconds, gif_seconds: gif_start.elapsed().as_secs_f64() })
+}
