@@ -83,7 +83,7 @@ pub fn render_video(mjcf: &Path, csv: &Path, out_dir: &Path, name: &str, options
     if options.fps == 0 || options.fps > 240 {
         return Err(format!("--fps {}: expected a frame rate in 1..=240", options.fps));
     }
-    if options.gif && (options.gif_fps == 0 || options.gif_fps > options.fps || options.gif_width < 16 || options.gif_width % 2 != 0) {
+    if options.gif && (options.gif_fps == 0 || options.gif_fps > options.fps || options.gif_width < 16 || !options.gif_width.is_multiple_of(2)) {
         return Err(format!(
             "GIF preview {} px at {} fps: expected an even width of at least 16 px and a frame rate in 1..={} (the video's)",
             options.gif_width, options.gif_fps, options.fps
@@ -155,7 +155,7 @@ pub fn render_video(mjcf: &Path, csv: &Path, out_dir: &Path, name: &str, options
             )
             .map_err(io)?;
             frame += 1;
-            if options.progress && (frame % 15 == 0 || frame == total) {
+            if options.progress && (frame.is_multiple_of(15) || frame == total) {
                 eprint!("\r{label}: frame {frame}/{total} ({:.1} s)", start.elapsed().as_secs_f64());
             }
         }

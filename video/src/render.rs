@@ -142,8 +142,6 @@ impl Renderer {
             camera.distance = 1.1 * reach / (0.5 * fovy).sin();
         }
         let gl = GlContext::new()?;
-        // SAFETY-free: mujoco-rs marks MjrContext::new unsafe for its precondition, a current GL context
-        // on this thread, which `gl` is (and stays until after `context` is dropped: field order).
         let mut context = make_context(data.model());
         let (w, h) = (options.width as i32, options.height as i32);
         let off = (context.ffi().offWidth, context.ffi().offHeight);
@@ -239,7 +237,7 @@ fn ascii(s: &str) -> String {
 }
 
 fn check_size(name: &str, v: u32) -> Result<(), String> {
-    if v < 16 || v > 4096 || v % 2 != 0 {
+    if !(16..=4096).contains(&v) || !v.is_multiple_of(2) {
         return Err(format!("--{name} {v}: expected an even number of pixels in 16..=4096 (H.264 in yuv420p needs even sizes)"));
     }
     Ok(())
