@@ -5,8 +5,11 @@
 //! ```text
 //! arm-experiment [--config FILE.toml] [--mjcf ARM.xml] [--nominal NOMINAL.xml] [--method ismc,rism,...]
 //!                [--trials N] [--model-scale RHO] [--disturbance-amplitude F] [--out DIR] [--print-max-e]
-//!                [--no-figures] [--no-trajectories]
+//!                [--no-figures] [--no-trajectories] [--video] [--camera NAME]
 //! ```
+//!
+//! `--video` renders each method's first and last trial from its trajectory file into
+//! `videos/<method>.mp4` and `.gif` (see docs/video.md).
 //!
 //! Flags override the file. `--print-max-e` prints, instead of writing files, the worst joint's max|e| of
 //! every trial of the (first) method, one per line, in full precision (the FMU tests compare with it).
@@ -56,6 +59,12 @@ struct Cli {
     /// Skip the per-sample trajectory CSV files.
     #[arg(long)]
     no_trajectories: bool,
+    /// Render each method's first and last trial into videos/<method>.mp4 and .gif (from the trajectory files).
+    #[arg(long)]
+    video: bool,
+    /// The MJCF camera the videos are shot from (default: a free camera framing the arm's reach).
+    #[arg(long, value_name = "NAME", requires = "video")]
+    camera: Option<String>,
 }
 
 impl Cli {
@@ -88,6 +97,9 @@ impl Cli {
 
 fn run_cli(cli: &Cli) -> Result<(), String> {
     let config = cli.config()?;
+    if cli.video && cli.no_trajectories {
+        return Err("--video with --no-trajectories: the videos are rendered from the trajectory files; drop one of the two".into());
+    }
     let start = Instant::now();
     let cmp = run(&config)?;
     if cli.print_max_e {
@@ -112,6 +124,18 @@ fn run_cli(cli: &Cli) -> Result<(), String> {
         cmp.arm.dof(),
         start.elapsed().as_secs_f64() - ran
     );
+    if cli.video {
+        let options = fosmc_video::VideoOptions {
+            frame: fosmc_video::FrameOptions { camera: cli.camera.clone(), ..Default::default() },
+            ..Default::default()
+        };
+        for r in &cmp.runs {
+            let name = r.method.to_string();
+            let csv = cli.out.join("trajectories").join(format!("{name}.csv"));
+            let v = fosmc_video::render_video(&config.mjcf, &csv, &cli.out.join("videos"), &name, &fosmc_video::VideoOptions { label: name.clone(), ..options.clone() })?;
+            println!("wrote {} ({} frames, {:.1} s) and {}", v.mp4.display(), v.frames, v.render_seconds, v.gif.map(|g| g.display().to_string()).unwrap_or_default());
+        }
+    }
     Ok(())
 }
 
