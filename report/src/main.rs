@@ -31,6 +31,13 @@ enum Command {
         /// Skip the per-sample trajectory CSV files.
         #[arg(long)]
         no_trajectories: bool,
+        /// Render each method's first and last trial on models/two_link_arm.xml into videos/<method>.mp4
+        /// and .gif (runs `render-trajectory`, crate fosmc-video; see docs/video.md).
+        #[arg(long)]
+        video: bool,
+        /// The MJCF camera the videos are shot from (default: a free camera framing the arm's reach).
+        #[arg(long, value_name = "NAME", requires = "video")]
+        camera: Option<String>,
     },
     /// Run one method's tracking experiment (or its step test) and write its trajectory CSV.
     Simulate {
@@ -204,8 +211,11 @@ fn sweep(args: SweepArgs) -> Result<()> {
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Sweep(args) => sweep(args),
-        Command::Reproduce { settings, out, no_figures, no_trajectories } => {
+        Command::Reproduce { settings, out, no_figures, no_trajectories, video, camera } => {
             let cfg = settings.resolve()?;
+            if video && no_trajectories {
+                return Err(Error::invalid("--video", "with --no-trajectories", "the trajectory files: the videos are rendered from them"));
+            }
             let start = Instant::now();
             let bar = progress_bar(2 * cfg.methods.len() as u64);
             bar.set_message("experiments");
@@ -221,6 +231,10 @@ fn run(cli: Cli) -> Result<()> {
                 eprintln!("{}: {} — {}", v.claim, v.outcome.word(), v.summary);
             }
             eprintln!("wrote {} in {:.3} s", out.join("tables.md").display(), start.elapsed().as_secs_f64());
+            if video {
+                let csvs: Vec<PathBuf> = cfg.methods.iter().map(|m| out.join("trajectories").join(format!("{m}.csv"))).collect();
+                render_videos(&csvs, &out.join("videos"), camera.as_deref())?;
+            }
             // The process ends here: its ~50 MB of trajectories go back to the system with it, rather than
             // being freed piece by piece first (3–8 ms measured, after the work is done).
             std::mem::forget(cmp);
@@ -246,6 +260,36 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// The videos of `fosmc reproduce --video`: `render-trajectory` (beside this executable, else on PATH)
+/// on the paper's arm, `models/two_link_arm.xml`. A separate process, so that this command links no
+/// MuJoCo and no GL, and a run without `--video` costs what it did.
+fn render_videos(csvs: &[PathBuf], out: &std::path::Path, camera: Option<&str>) -> Result<()> {
+    let beside = std::env::current_exe().ok().map(|e| e.with_file_name("render-trajectory")).filter(|p| p.is_file());
+    let program = beside.unwrap_or_else(|| PathBuf::from("render-trajectory"));
+    let in_tree = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../models/two_link_arm.xml"));
+    let mjcf = [PathBuf::from("models/two_link_arm.xml"), in_tree].into_iter().find(|p| p.is_file()).ok_or_else(|| {
+        Error::invalid("--video", "models/two_link_arm.xml", "the paper's arm's MJCF in the working directory or the source tree")
+    })?;
+    let mut command = std::process::Command::new(&program);
+    command.arg("--mjcf").arg(&mjcf).arg("--out").arg(out);
+    for csv in csvs {
+        command.arg("--csv").arg(csv);
+    }
+    if let Some(c) = camera {
+        command.args(["--camera", c]);
+    }
+    let status = command.status().map_err(|e| {
+        Error::Io(format!(
+            "--video runs {} ({e}): build it with `cargo build --release -p fosmc-video` (`make video-deps` installs Mesa's EGL and ffmpeg)",
+            program.display()
+        ))
+    })?;
+    if !status.success() {
+        return Err(Error::Io(format!("{} failed ({status}); its message is above", program.display())));
+    }
+    Ok(())
 }
 
 fn main() -> ExitCode {
