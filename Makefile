@@ -4,7 +4,7 @@ VENV := tests/.venv
 PY := $(VENV)/bin/python
 APT_PACKAGES := libclang-dev libfontconfig1-dev libfreetype-dev pkg-config fonts-dejavu-core
 
-.PHONY: reproduce test deps rust-test py-test fmus ssp venv bench python-module mujoco-lib mujoco-fmu controller-fmu doc arm-experiment
+.PHONY: reproduce test deps rust-test py-test fmus ssp venv bench python-module mujoco-lib mujoco-fmu controller-fmu doc arm-experiment video-deps video
 
 # Debian packages the build needs: libclang for the `fmi` importer's bindgen (tests); fontconfig, freetype,
 # pkg-config and a font for the text in the figures. Installed only when missing (we run as root).
@@ -15,6 +15,22 @@ deps:
 
 reproduce: deps
 	cargo run --release -- reproduce
+
+# The videos (video/, `--video` of `fosmc reproduce` and `arm-experiment`, `render-trajectory`): MuJoCo's
+# renderer offscreen in a surfaceless EGL context needs Mesa's EGL (libegl1, libegl-mesa0) and its software
+# rasteriser (libgl1-mesa-dri; no display, no GPU); ffmpeg encodes H.264 (libx264) and the GIF. Installed
+# only when missing.
+VIDEO_APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri ffmpeg
+
+video-deps:
+	@if ! dpkg -s $(VIDEO_APT_PACKAGES) >/dev/null 2>&1; then \
+		apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $(VIDEO_APT_PACKAGES); \
+	fi
+
+# `make reproduce` with a video of each method's first and last trial: results/videos/<method>.mp4, .gif.
+video: deps video-deps mujoco-lib
+	cargo build --release -p fosmc-video
+	cargo run --release -- reproduce --video
 
 test: deps rust-test py-test
 
@@ -114,5 +130,5 @@ ARM_OUT = $(if $(filter command line,$(origin OUT)),$(OUT),results/arm)
 arm-experiment: deps mujoco-lib
 	cargo run --release -p fosmc-arm --bin arm-experiment -- $(if $(CONFIG),--config $(CONFIG)) $(if $(filter command line,$(origin MJCF)),--mjcf $(MJCF)) --out $(ARM_OUT) $(ARM_OPTIONS)
 
-py-test: venv fmus ssp python-module
+py-test: venv video-deps fmus ssp python-module
 	$(PY) -m pytest tests -q
