@@ -31,7 +31,7 @@ enum Command {
         /// Skip the per-sample trajectory CSV files.
         #[arg(long)]
         no_trajectories: bool,
-        /// Render each method's first and last trial on models/two_link_arm.xml into videos/<method>.mp4
+        /// Render each method's first and last trial on models/two_link_arm.xml into videos/METHOD.mp4
         /// and .gif (runs `render-trajectory`, crate fosmc-video; see docs/video.md).
         #[arg(long)]
         video: bool,

@@ -59,7 +59,7 @@ struct Cli {
     /// Skip the per-sample trajectory CSV files.
     #[arg(long)]
     no_trajectories: bool,
-    /// Render each method's first and last trial into videos/<method>.mp4 and .gif (from the trajectory files).
+    /// Render each method's first and last trial into videos/METHOD.mp4 and .gif (from the trajectory files).
     #[arg(long)]
     video: bool,
     /// The MJCF camera the videos are shot from (default: a free camera framing the arm's reach).
