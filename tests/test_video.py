@@ -7,8 +7,8 @@ target/test-video-stills/ for a person to look at.
 
 Tolerances: the end effector found in the image (the orange link's pixel farthest from the elbow's
 projection) lies within 6 px of the tip site's projection. The farthest pixel is the capsule's end cap,
-one capsule radius (0.03 m, 3 px at this camera's 99 px/m) beyond the site, and anti-aliasing and the
-H.264 encoding (yuv420p halves the colour resolution) blur the edge by up to 2 px more: 3 + 2 rounded up.
+one capsule radius (0.03 m, 3.3 px at this camera's 110 px/m) beyond the site, and anti-aliasing and the
+H.264 encoding (yuv420p halves the colour resolution) blur the edge by up to 2 px more: 3.3 + 2, rounded up.
 """
 
 from __future__ import annotations
@@ -168,6 +168,7 @@ def test_end_effector_pixel_follows_the_projected_tip(videos):
         errors.append(np.linalg.norm(found - p_tip))
         projected.append(p_tip)
     errors = np.array(errors)
+    print(f"end effector: image vs projection, max {errors.max():.2f} px, mean {errors.mean():.2f} px")
     assert errors.max() <= TIP_TOLERANCE_PX, errors.round(2)
     # The comparison means something only if the tip travels: over 20 px within the video.
     path = np.array(projected)

@@ -135,11 +135,12 @@ impl Renderer {
         let mut camera = camera;
         let (anchor, reach) = reach(&data, &arm);
         if options.camera.is_none() && reach > 0.0 {
-            // The first joint's anchor in the middle, the reach filling the frame's height with a tenth to
-            // spare; the viewing direction is the MJCF's `<visual><global azimuth elevation>`.
+            // The first joint's anchor in the middle, the disc of the reach about it (in the plane through
+            // the anchor facing the camera) filling the frame's height with 8 % to spare; the viewing
+            // direction is the MJCF's `<visual><global azimuth elevation>`.
             let fovy = f64::from(data.model().vis().global.fovy).to_radians();
             camera.lookat = anchor;
-            camera.distance = 1.1 * reach / (0.5 * fovy).sin();
+            camera.distance = 1.08 * reach / (0.5 * fovy).tan();
         }
         let gl = GlContext::new()?;
         let mut context = make_context(data.model());
