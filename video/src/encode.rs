@@ -1,6 +1,6 @@
 //! Encoding by Debian's `ffmpeg`: raw RGB frames on its standard input → H.264 (libx264, yuv420p, the
-//! index up front with `+faststart`, so a browser plays the file while it loads); the GIF preview from
-//! the MP4 with a palette of its own.
+//! index up front with `+faststart`, so a browser plays the file while it loads), and the GIF preview
+//! with a palette of its own, both fed the same frames.
 
 use std::io::Write;
 use std::path::Path;
@@ -8,29 +8,53 @@ use std::process::{Child, ChildStdin, Command, Stdio};
 
 const MISSING: &str = "ffmpeg was not found on PATH: install Debian's ffmpeg (`make video-deps`)";
 
-/// An ffmpeg process encoding the frames written to it into an MP4.
-pub struct Mp4Encoder {
+/// An ffmpeg process encoding the frames written to it: an MP4, or a GIF preview.
+pub struct Encoder {
     child: Child,
     stdin: Option<ChildStdin>,
     frame_bytes: usize,
     frames: usize,
+    what: &'static str,
 }
 
-impl Mp4Encoder {
-    /// Start ffmpeg writing `path` from `width` × `height` RGB frames at `fps`.
-    pub fn start(path: &Path, width: u32, height: u32, fps: u32) -> Result<Mp4Encoder, String> {
-        let mut child = Command::new("ffmpeg")
-            .args(["-hide_banner", "-loglevel", "error", "-nostdin", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24"])
-            .args(["-video_size", &format!("{width}x{height}"), "-framerate", &fps.to_string(), "-i", "pipe:0"])
-            .args(["-c:v", "libx264", "-preset", "medium", "-crf", "23", "-pix_fmt", "yuv420p", "-movflags", "+faststart"])
-            .arg(path)
+/// ffmpeg reading `width` × `height` RGB frames at `fps` from its standard input.
+fn raw_input(width: u32, height: u32, fps: u32) -> Command {
+    let mut c = Command::new("ffmpeg");
+    c.args(["-hide_banner", "-loglevel", "error", "-nostdin", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24"])
+        .args(["-video_size", &format!("{width}x{height}"), "-framerate", &fps.to_string(), "-i", "pipe:0"]);
+    c
+}
+
+impl Encoder {
+    /// Start ffmpeg writing the MP4 `path` (H.264) from `width` × `height` RGB frames at `fps`.
+    pub fn mp4(path: &Path, width: u32, height: u32, fps: u32) -> Result<Encoder, String> {
+        let mut c = raw_input(width, height, fps);
+        c.args(["-c:v", "libx264", "-preset", "medium", "-crf", "23", "-pix_fmt", "yuv420p", "-movflags", "+faststart"]).arg(path);
+        Encoder::spawn(c, width, height, "H.264")
+    }
+
+    /// Start ffmpeg writing the GIF preview `path` from the same frames: `gif_fps` frames a second,
+    /// `gif_width` pixels wide (height in proportion), one 64-colour palette for the whole clip. Fed the
+    /// rendered frames rather than the MP4's decoded ones, whose static backdrop the encoding noise
+    /// changes a little every frame (the GIF then stores every pixel of every frame again).
+    pub fn gif(path: &Path, width: u32, height: u32, fps: u32, gif_width: u32, gif_fps: u32) -> Result<Encoder, String> {
+        let filter = format!(
+            "fps={gif_fps},scale={gif_width}:-2:flags=lanczos,split[a][b];[a]palettegen=max_colors=64:stats_mode=diff[p];[b][p]paletteuse=dither=bayer:bayer_scale=4:diff_mode=rectangle"
+        );
+        let mut c = raw_input(width, height, fps);
+        c.args(["-vf", &filter, "-loop", "0"]).arg(path);
+        Encoder::spawn(c, width, height, "the GIF")
+    }
+
+    fn spawn(mut c: Command, width: u32, height: u32, what: &'static str) -> Result<Encoder, String> {
+        let mut child = c
             .stdin(Stdio::piped())
             .stdout(Stdio::null())
             .stderr(Stdio::piped())
             .spawn()
             .map_err(|e| if e.kind() == std::io::ErrorKind::NotFound { MISSING.to_string() } else { format!("cannot start ffmpeg: {e}") })?;
         let stdin = child.stdin.take();
-        Ok(Mp4Encoder { child, stdin, frame_bytes: 3 * (width * height) as usize, frames: 0 })
+        Ok(Encoder { child, stdin, frame_bytes: 3 * (width * height) as usize, frames: 0, what })
     }
 
     /// Hand ffmpeg one frame (RGB rows from the top).
@@ -64,23 +88,6 @@ impl Mp4Encoder {
         if let Some(mut err) = self.child.stderr.take() {
             let _ = std::io::Read::read_to_string(&mut err, &mut text);
         }
-        format!("ffmpeg failed encoding H.264: {}", text.trim())
+        format!("ffmpeg failed encoding {}: {}", self.what, text.trim())
     }
-}
-
-/// A GIF preview of `mp4`: `fps` frames a second, `width` pixels wide (height in proportion), 64 colours.
-pub fn gif_preview(mp4: &Path, gif: &Path, width: u32, fps: u32) -> Result<(), String> {
-    let filter = format!("fps={fps},scale={width}:-2:flags=lanczos,split[a][b];[a]palettegen=max_colors=64:stats_mode=diff[p];[b][p]paletteuse=dither=bayer:bayer_scale=4");
-    let out = Command::new("ffmpeg")
-        .args(["-hide_banner", "-loglevel", "error", "-nostdin", "-y", "-i"])
-        .arg(mp4)
-        .args(["-vf", &filter, "-loop", "0"])
-        .arg(gif)
-        .stdin(Stdio::null())
-        .output()
-        .map_err(|e| if e.kind() == std::io::ErrorKind::NotFound { MISSING.to_string() } else { format!("cannot start ffmpeg: {e}") })?;
-    if !out.status.success() {
-        return Err(format!("ffmpeg failed writing the GIF {}: {}", gif.display(), String::from_utf8_lossy(&out.stderr).trim()));
-    }
-    Ok(())
 }

@@ -64,8 +64,9 @@ pub struct VideoReport {
     pub frames: usize,
     /// Video length \[s\] (frames / fps).
     pub seconds: f64,
-    /// Wall time: drawing and encoding the MP4, then the GIF \[s\].
+    /// Wall time: drawing and encoding the MP4 (the GIF's frames handed over meanwhile) \[s\].
     pub render_seconds: f64,
+    /// Wall time the GIF took after the last frame (its palette, then the file) \[s\].
     pub gif_seconds: f64,
 }
 
@@ -110,7 +111,9 @@ pub fn render_video(mjcf: &Path, csv: &Path, out_dir: &Path, name: &str, options
     let io = |e: std::io::Error| format!("writing {}: {e}", frames_csv.display());
     writeln!(frames_file, "{FRAMES_HEADER}").map_err(io)?;
     let (w, h) = (options.frame.width, options.frame.height);
-    let mut encoder = encode::Mp4Encoder::start(&mp4, w, h, options.fps)?;
+    let mut encoder = encode::Encoder::mp4(&mp4, w, h, options.fps)?;
+    let gif = options.gif.then(|| out_dir.join(format!("{name}.gif")));
+    let mut gif_encoder = gif.as_ref().map(|g| encode::Encoder::gif(g, w, h, options.fps, options.gif_width, options.gif_fps)).transpose()?;
     let label = if options.label.is_empty() { name } else { &options.label };
     if options.progress {
         eprintln!("{label}: {total} frames of {w}x{h} at {} fps from {} ({})", options.fps, csv.display(), renderer.gl_vendor());
@@ -140,6 +143,9 @@ pub fn render_video(mjcf: &Path, csv: &Path, out_dir: &Path, name: &str, options
             }
             let rgb = renderer.draw(q, qd, Some((&names, &values)))?;
             encoder.push(rgb)?;
+            if let Some(g) = gif_encoder.as_mut() {
+                g.push(rgb)?;
+            }
             let c = renderer.gl_camera();
             writeln!(
                 frames_file,
@@ -166,13 +172,10 @@ pub fn render_video(mjcf: &Path, csv: &Path, out_dir: &Path, name: &str, options
     if options.progress {
         eprintln!();
     }
+    // The GIF's palette is made from the whole clip, so its ffmpeg writes only once all frames are in.
     let gif_start = Instant::now();
-    let gif = if options.gif {
-        let gif = out_dir.join(format!("{name}.gif"));
-        encode::gif_preview(&mp4, &gif, options.gif_width, options.gif_fps)?;
-        Some(gif)
-    } else {
-        None
-    };
+    if let Some(g) = gif_encoder {
+        g.finish()?;
+    }
     Ok(VideoReport { mp4, gif, frames_csv, frames, seconds: frames as f64 / f64::from(options.fps), render_seconds, gif_seconds: gif_start.elapsed().as_secs_f64() })
 }
