@@ -1,6 +1,7 @@
 //! The crate's only `unsafe`: an OpenGL context without a display (EGL's surfaceless platform, Mesa's
-//! software rasteriser on a machine without a GPU), and the one scene call mujoco-rs leaves unwrapped
-//! (`mjv_addGeoms`, which draws the reference arm into the same scene).
+//! software rasteriser on a machine without a GPU), MuJoCo's rendering context on it, and the scene calls
+//! mujoco-rs leaves unsafe (`mjv_addGeoms`, which draws the reference arm into the same scene; a geom of
+//! our own, the backdrop; a rendering flag).
 //!
 //! libEGL is opened at run time (`libEGL.so.1`, Debian's `libegl1` with Mesa's `libegl-mesa0`), so the
 //! binaries link no GL library and a run without a video never loads one.
@@ -9,7 +10,7 @@ use khronos_egl as egl;
 use mujoco_rs::mujoco_c::{mjtCatBit, mjtGeom, mjvGeom, mjv_addGeoms};
 use mujoco_rs::prelude::MjtGeom;
 use fosmc_mujoco::ffi::Data;
-use mujoco_rs::prelude::{MjModel, MjvOption, MjvPerturb, MjvScene};
+use mujoco_rs::prelude::{MjModel, MjrContext, MjvOption, MjvPerturb, MjvScene};
 
 /// `EGL_PLATFORM_SURFACELESS_MESA` (EGL_MESA_platform_surfaceless): a display that needs no window
 /// system and no device; MuJoCo renders into its own framebuffer object.
@@ -140,4 +141,13 @@ pub fn set_scene_flag(scene: &mut MjvScene, flag: usize, on: bool) {
     if let Some(f) = flags.get_mut(flag) {
         *f = u8::from(on);
     }
+}
+
+/// `mjr_makeContext` for `model` on `gl`, which is current on this thread (made so by [`GlContext::new`],
+/// and never released before it is dropped). The caller must drop the `MjrContext` before `gl`, on this
+/// thread (the renderer's field order; neither is `Send`).
+pub fn make_context(_gl: &GlContext, model: &MjModel) -> MjrContext {
+    // SAFETY: a GL context is current on this thread (`gl`, as above); the caller keeps the MjrContext on
+    // this thread and drops it while `gl` is still alive and current.
+    unsafe { MjrContext::new(model) }
 }

@@ -9,7 +9,7 @@ use fosmc_mujoco::plant::load_model;
 use mujoco_rs::mujoco_c::mjvGLCamera;
 use mujoco_rs::prelude::*;
 
-use crate::ffi::{add_backdrop, add_ghost, GlContext};
+use crate::ffi::{add_backdrop, add_ghost, make_context, GlContext};
 
 /// The ghost's colour: green, a quarter opaque, so the arm shows through it where they overlap.
 pub const GHOST_RGBA: [f32; 4] = [0.20, 0.80, 0.30, 0.25];
@@ -143,7 +143,7 @@ impl Renderer {
             camera.distance = 1.08 * reach / (0.5 * fovy).tan();
         }
         let gl = GlContext::new()?;
-        let mut context = make_context(data.model());
+        let mut context = make_context(&gl, data.model());
         let (w, h) = (options.width as i32, options.height as i32);
         let off = (context.ffi().offWidth, context.ffi().offHeight);
         if off.0 < w || off.1 < h {
@@ -253,13 +253,6 @@ fn camera_names(model: &MjModel) -> Vec<String> {
 /// Turn the scene's shadow rendering on or off.
 fn set_shadows(scene: &mut MjvScene, on: bool) {
     crate::ffi::set_scene_flag(scene, mujoco_rs::mujoco_c::mjtRndFlag::mjRND_SHADOW as usize, on);
-}
-
-/// `mjr_makeContext` for `model` on the current GL context.
-fn make_context(model: &MjModel) -> MjrContext {
-    // SAFETY: only called by `Renderer::new` right after `GlContext::new` made a context current on this
-    // thread; the renderer keeps both on this thread (it is not `Send`) and drops the MjrContext first.
-    unsafe { MjrContext::new(model) }
 }
 
 /// Set the arm's joints to `q` and compute the kinematics (`mj_forward`, guarded).
