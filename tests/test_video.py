@@ -145,18 +145,18 @@ def test_reference_ghost_is_drawn(videos):
     assert green(shown[k]) > 300 and green(bare[k]) < 20, (green(shown[k]), green(bare[k]))
 
 
-def test_end_effector_pixel_follows_the_projected_tip(videos):
-    frames = decode(videos["bare"])
-    stills(frames, "bare")
-    rows = frame_rows(videos["bare_frames"])
-    with open(videos["csv"], newline="") as f:
+def tip_offsets(frames: np.ndarray, rows: list[dict], csv_path: Path, mjcf: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Per frame: the distance [px] from the end effector found in the image (the orange pixel farthest
+    from the elbow's projection) to the projection of the `tip` site, which Python `mujoco` places from
+    the CSV row the frame shows; and that projection."""
+    with open(csv_path, newline="") as f:
         samples = list(csv.DictReader(f))
-    model = mujoco.MjModel.from_xml_path(str(MJCF))
+    model = mujoco.MjModel.from_xml_path(str(mjcf))
     data = mujoco.MjData(model)
     tip, elbow = model.site("tip").id, model.body("link2").id
     adr = [model.joint(n).qposadr[0] for n in ("shoulder", "elbow")]
     errors, projected = [], []
-    for frame, row in zip(frames, rows):
+    for frame, row in zip(frames, rows, strict=True):
         sample = samples[int(row["row"])]
         data.qpos[adr] = [float(sample["q1"]), float(sample["q2"])]
         mujoco.mj_kinematics(model, data)
@@ -167,11 +167,16 @@ def test_end_effector_pixel_follows_the_projected_tip(videos):
         found = pixels[np.argmax(np.linalg.norm(pixels - p_elbow, axis=1))]
         errors.append(np.linalg.norm(found - p_tip))
         projected.append(p_tip)
-    errors = np.array(errors)
+    return np.array(errors), np.array(projected)
+
+
+def test_end_effector_pixel_follows_the_projected_tip(videos):
+    frames = decode(videos["bare"])
+    stills(frames, "bare")
+    errors, path = tip_offsets(frames, frame_rows(videos["bare_frames"]), videos["csv"], MJCF)
     print(f"end effector: image vs projection, max {errors.max():.2f} px, mean {errors.mean():.2f} px")
     assert errors.max() <= TIP_TOLERANCE_PX, errors.round(2)
     # The comparison means something only if the tip travels: over 20 px within the video.
-    path = np.array(projected)
     assert np.linalg.norm(path.max(axis=0) - path.min(axis=0)) > 20
 
 
@@ -194,6 +199,31 @@ def test_fmpy_result_of_the_fmu_pair_renders(fmu_paths, tmp_path):
     f = frames[-1].astype(int)
     assert (f.max(axis=2) - f.min(axis=2) > 60).sum() > 300
     assert ((f[..., 1] - f[..., 0] > 30) & (f[..., 1] - f[..., 2] > 10)).sum() > 300
+
+
+def test_camera_of_the_mjcf(videos, tmp_path):
+    """`--camera NAME` shoots from the MJCF's camera: the frames' camera is where the model puts it, and
+    the tip still projects onto link 2's end."""
+    xml = MJCF.read_text().replace('<light name="light"', '<camera name="front" pos="1 -4 1" xyaxes="1 0 0 0 0.2 1"/>\n    <light name="light"')
+    mjcf = tmp_path / "two_link_arm_camera.xml"
+    mjcf.write_text(xml)
+    run(RENDER, "--mjcf", mjcf, "--csv", videos["csv"], "--out", tmp_path, "--camera", "front", "--no-reference", "--no-gif")
+    rows = frame_rows(tmp_path / "rfismsc.frames.csv")
+    model = mujoco.MjModel.from_xml_path(str(mjcf))
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    cam = model.camera("front").id
+    # The GL camera is the model's camera (float32 in MuJoCo's mjvGLCamera: 1e-5 m).
+    np.testing.assert_allclose([float(rows[0][f"pos_{a}"]) for a in "xyz"], data.cam_xpos[cam], atol=1e-5)
+    np.testing.assert_allclose([float(rows[0][f"forward_{a}"]) for a in "xyz"], -data.cam_xmat[cam].reshape(3, 3)[:, 2], atol=1e-5)
+    frames = decode(tmp_path / "rfismsc.mp4")
+    stills(frames, "camera_front")
+    assert len(frames) == 60
+    # This camera is nearer than the free one (about 4.1 m from the arm's plane, not 5.3 m): 141 px/m, so
+    # the end cap lies 0.03 m = 4.2 px beyond the site; with the same 2 px of blur, 7 px rounded up.
+    errors, _ = tip_offsets(frames, rows, videos["csv"], mjcf)
+    print(f"--camera front: image vs projection, max {errors.max():.2f} px, mean {errors.mean():.2f} px")
+    assert errors.max() <= 7.0, errors.round(2)
 
 
 def test_bad_input_is_refused_with_the_field_named(videos, tmp_path):
