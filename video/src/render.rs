@@ -114,7 +114,7 @@ impl Renderer {
         check_size("height", options.height)?;
         let model = load_model(mjcf)?;
         let arm = ControlledArm::of(&model).map_err(|e| format!("{}: {e}", mjcf.display()))?;
-        let camera = match &options.camera {
+        let mut camera = match &options.camera {
             Some(name) => {
                 let id = model.name_to_id(MjtObjBase::mjOBJ_CAMERA, name).ok_or_else(|| {
                     let names = camera_names(&model);
@@ -132,7 +132,6 @@ impl Renderer {
         let mut data = MjData::try_new(Box::new(model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
         let ghost = MjData::try_new(Box::new(ghost_model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
         forward(&mut data).map_err(|e| e.to_string())?;
-        let mut camera = camera;
         let (anchor, reach) = reach(&data, &arm);
         if options.camera.is_none() && reach > 0.0 {
             // The first joint's anchor in the middle, the disc of the reach about it (in the plane through
@@ -153,12 +152,11 @@ impl Renderer {
         context.change_font(if options.width >= 960 { MjtFontScale::mjFONTSCALE_200 } else { MjtFontScale::mjFONTSCALE_150 });
         // Room for the arm twice (the ghost) and its decorations.
         let ngeom = data.model().ffi().ngeom as usize;
-        let scene = MjvScene::new(data.model(), 2 * ngeom + 2 * data.model().ffi().nsite as usize + 100);
+        let mut scene = MjvScene::new(data.model(), 2 * ngeom + 2 * data.model().ffi().nsite as usize + 100);
         let pixels = vec![0u8; 3 * (options.width * options.height) as usize];
         let flipped = pixels.clone();
         let viewport = MjrRectangle::new(0, 0, w, h);
         // No shadows: the arm's shadow on the backdrop reads as a second arm (and costs a depth pass).
-        let mut scene = scene;
         set_shadows(&mut scene, false);
         Ok(Renderer { context, scene, gl, data, ghost, arm, anchor, reach, camera, option: MjvOption::default(), options: options.clone(), viewport, pixels, flipped })
     }
