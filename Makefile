@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 APT_PACKAGES := libclang-dev libfontconfig1-dev libfreetype-dev pkg-config fonts-dejavu-core
 
 .PHONY: reproduce test deps rust-test py-test fmus ssp venv bench python-module mujoco-lib mujoco-fmu controller-fmu doc arm-experiment \
-	tune win64-deps mujoco-win64 win64-libs test-master cross-check
+	tune win64-deps mujoco-win64 win64-libs test-master cross-check video-deps video
 
 # Debian packages the build needs: libclang for the `fmi` importer's bindgen (tests); fontconfig, freetype,
 # pkg-config and a font for the text in the figures. Installed only when missing (we run as root).
@@ -16,6 +16,22 @@ deps:
 
 reproduce: deps
 	cargo run --release -- reproduce
+
+# The videos (video/, `--video` of `fosmc reproduce` and `arm-experiment`, `render-trajectory`): MuJoCo's
+# renderer offscreen in a surfaceless EGL context needs Mesa's EGL (libegl1, libegl-mesa0) and its software
+# rasteriser (libgl1-mesa-dri; no display, no GPU); ffmpeg encodes H.264 (libx264) and the GIF. Installed
+# only when missing.
+VIDEO_APT_PACKAGES := libegl1 libegl-mesa0 libgl1-mesa-dri ffmpeg
+
+video-deps:
+	@if ! dpkg -s $(VIDEO_APT_PACKAGES) >/dev/null 2>&1; then \
+		apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $(VIDEO_APT_PACKAGES); \
+	fi
+
+# `make reproduce` with a video of each method's first and last trial: results/videos/<method>.mp4, .gif.
+video: deps video-deps mujoco-lib
+	cargo build --release -p fosmc-video
+	cargo run --release -- reproduce --video
 
 test: deps rust-test py-test
 
@@ -199,5 +215,5 @@ TUNE_OUT = $(if $(filter command line,$(origin OUT)),$(OUT),results/tune)
 tune: deps mujoco-lib
 	cargo run --release -p fosmc-arm --bin tune -- $(if $(CONFIG),--config $(CONFIG)) $(if $(filter command line,$(origin MJCF)),--mjcf $(MJCF)) --out $(TUNE_OUT) $(TUNE_OPTIONS)
 
-py-test: venv fmus ssp python-module test-master cross-check
+py-test: venv video-deps fmus ssp python-module test-master cross-check
 	$(PY) -m pytest tests -q

@@ -5,13 +5,16 @@
 //! ```text
 //! arm-experiment [--config FILE.toml] [--mjcf ARM.xml] [--nominal NOMINAL.xml] [--method ismc,rism,...]
 //!                [--trials N] [--model-scale RHO] [--disturbance-amplitude F] [--joints a,b,c] [--out DIR]
-//!                [--print-max-e] [--no-figures] [--no-trajectories]
+//!                [--print-max-e] [--no-figures] [--no-trajectories] [--video] [--camera NAME]
 //! ```
 //!
 //! Flags override the file. **Exit status**: 0 when every method finished its trials, 2 when one or more
 //! diverged (a non-finite torque or state, or a MuJoCo instability: the report is written all the same,
 //! and names them with trial, time, joint and reason), 1 on an error (nothing run or written). `--print-max-e` prints, instead of writing files, the worst joint's max|e| of
 //! every trial of the (first) method, one per line, in full precision (the FMU tests compare with it).
+//!
+//! `--video` renders each method's first and last trial from its trajectory file into
+//! `videos/<method>.mp4` and `.gif` (see docs/video.md).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -61,6 +64,12 @@ struct Cli {
     /// Skip the per-sample trajectory CSV files.
     #[arg(long)]
     no_trajectories: bool,
+    /// Render each method's first and last trial into videos/METHOD.mp4 and .gif (from the trajectory files).
+    #[arg(long)]
+    video: bool,
+    /// The MJCF camera the videos are shot from (default: a free camera framing the arm's reach).
+    #[arg(long, value_name = "NAME", requires = "video")]
+    camera: Option<String>,
 }
 
 impl Cli {
@@ -99,6 +108,9 @@ struct Diverged(bool);
 
 fn run_cli(cli: &Cli) -> Result<Diverged, String> {
     let config = cli.config()?;
+    if cli.video && cli.no_trajectories {
+        return Err("--video with --no-trajectories: the videos are rendered from the trajectory files; drop one of the two".into());
+    }
     let start = Instant::now();
     let cmp = run(&config)?;
     let diverged = Diverged(cmp.runs.iter().any(|r| r.diverged.is_some()));
@@ -128,6 +140,18 @@ fn run_cli(cli: &Cli) -> Result<Diverged, String> {
         cmp.arm.names().join(", "),
         start.elapsed().as_secs_f64() - ran
     );
+    if cli.video {
+        let options = fosmc_video::VideoOptions {
+            frame: fosmc_video::FrameOptions { camera: cli.camera.clone(), ..Default::default() },
+            ..Default::default()
+        };
+        for r in &cmp.runs {
+            let name = r.method.to_string();
+            let csv = cli.out.join("trajectories").join(format!("{name}.csv"));
+            let v = fosmc_video::render_video(&config.mjcf, &csv, &cli.out.join("videos"), &name, &fosmc_video::VideoOptions { label: name.clone(), ..options.clone() })?;
+            println!("wrote {} ({} frames, {:.1} s) and {}", v.mp4.display(), v.frames, v.render_seconds, v.gif.map(|g| g.display().to_string()).unwrap_or_default());
+        }
+    }
     let limit = |j: usize| cmp.config.controller.torque_limit.get(j).copied().filter(|l| l.is_finite());
     let limits: Vec<String> = cmp.arm.joints.iter().enumerate().map(|(j, joint)| format!("{} {}", joint.name, limit(j).map_or("none".to_string(), |l| format!("±{}", fosmc_arm::tables::number(l))))).collect();
     println!("  torque limits: {}", limits.join(", "));
