@@ -33,7 +33,7 @@ pub mod plant;
 pub mod rbf;
 pub mod reference;
 
-pub use controller::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, JointGains, SizedGains, TwoLinkOutput, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Method};
+pub use controller::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, ComputedTorquePd, ComputedTorquePdConfig, JointGains, SizedGains, TwoLinkOutput, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Method};
 pub use error::{Error, Result};
 pub use experiment::{Experiment, ExperimentConfig, Trial};
 pub use fractional::{FractionalConfig, FractionalDerivative, FractionalMethod};

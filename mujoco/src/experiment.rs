@@ -43,6 +43,12 @@ pub struct ArmExperimentConfig {
     /// The joints to control, by MJCF name (empty: the model's actuated hinge and slide joints, or all
     /// of them in a model without actuators on them); the others are the scene's, simulated and left alone.
     pub joints: Vec<String>,
+    /// Size every gain and the disturbance pulse to the arm before each method runs
+    /// ([`ArmControllerConfig::sized`]: the configured gains are the paper's values the rules start
+    /// from; the paper's values on the paper's arm). On by default; a file that holds gains already
+    /// sized (what `tune` and [`MethodRun::sized`] write) says `false`, since sizing them again would
+    /// scale them twice.
+    pub size_gains: bool,
 }
 
 impl Default for ArmExperimentConfig {
@@ -56,6 +62,7 @@ impl Default for ArmExperimentConfig {
             controller: ArmControllerConfig { sample_time: SAMPLE_TIME_OF_THE_MJCF, ..ArmControllerConfig::default() },
             disturbance: Disturbance { amplitude: 5.0, ..Disturbance::default() },
             joints: Vec::new(),
+            size_gains: true,
         }
     }
 }
@@ -70,6 +77,8 @@ pub struct MethodRun {
     /// Per trial started, the contacts the arm made with itself or its scene.
     pub contacts: Vec<ContactCount>,
     pub diverged: Option<Divergence>,
+    /// The gains and pulse this method ran with, as sized to the arm (`None` with `size_gains = false`).
+    pub sized: Option<fosmc::SizedGains>,
 }
 
 /// Where and why a method's run stopped: a non-finite torque or state, or a MuJoCo instability (a
@@ -92,7 +101,66 @@ pub struct ArmComparison {
     pub config: ArmExperimentConfig,
     pub arm: ControlledArm,
     pub runs: Vec<MethodRun>,
+    /// The computed-torque PD on the same arm, reference, limits and pulse ([`reference_point`]).
+    pub reference_point: Option<ReferencePointRun>,
 }
+
+/// The reference point's trials: a textbook computed-torque PD ([`fosmc::ComputedTorquePd`], ω_n = 50
+/// rad/s capped at a tenth of the sample rate, ζ = 1) over the same nominal model, reference and torque
+/// limits, against the same plant and pulse as the methods. What it reaches tells whether the reference
+/// can be tracked within the arm's limits at all: when the PD fails too, the reference (a pose the arm
+/// cannot hold, a swing into the scene) is the problem, not the methods.
+#[derive(Debug, Clone)]
+pub struct ReferencePointRun {
+    /// ω_n it ran with [rad/s].
+    pub natural_frequency: f64,
+    pub trials: Vec<Trial>,
+    pub metrics: Vec<Vec<TrialMetrics>>,
+    pub contacts: Vec<ContactCount>,
+    pub diverged: Option<Divergence>,
+}
+
+impl ReferencePointRun {
+    /// Per trial: the worst joint's `f`.
+    pub fn worst(&self, f: impl Fn(&TrialMetrics) -> f64) -> Vec<f64> {
+        self.metrics.iter().map(|row| row.iter().map(&f).fold(0.0, f64::max)).collect()
+    }
+}
+
+/// The reference point of `config` (its arm's defaults filled in) on `arm`, with the pulse `pulse` per
+/// joint (the methods' sized pulse, or the configured one on every joint).
+pub fn reference_point(config: &ArmExperimentConfig, arm: &ControlledArm, pulse: fosmc::JointDisturbance) -> Result<ReferencePointRun, String> {
+    let n = arm.dof();
+    let c = &config.controller;
+    let natural_frequency = REFERENCE_POINT_BANDWIDTH.min(0.1 * 2.0 * std::f64::consts::PI / c.sample_time);
+    let pd_config = fosmc::ComputedTorquePdConfig {
+        sample_time: c.sample_time,
+        natural_frequency,
+        damping_ratio: 1.0,
+        trial_length: c.trial_length,
+        reference: c.reference.clone(),
+        torque_limit: c.torque_limit.clone(),
+    };
+    let nominal_model = load_model(config.nominal.as_deref().unwrap_or(&config.mjcf))?;
+    let nominal = Scaled::new(MujocoNominal::new(nominal_model, arm)?, config.model_scale).map_err(|e| e.to_string())?;
+    let mut pd = fosmc::ComputedTorquePd::new(pd_config, nominal).map_err(|e| format!("the reference point: {e}"))?;
+    let mut plant = MujocoArmPlant::new(load_model(&config.mjcf)?, arm, config.disturbance)?
+        .with_sample_time(c.sample_time)
+        .map_err(|e| e.replace("`sample_time`", "`controller.sample_time`"))?
+        .with_joint_disturbance(pulse)?;
+    let (q0, dq0) = c.reference.initial_state().unwrap_or_else(|| (vec![0.0; n], vec![0.0; n]));
+    let mut trials = Vec::with_capacity(config.trials);
+    let diverged = match for_each_trial(&mut pd, &mut plant, config.trials, &q0, &dq0, |t| trials.push(t)) {
+        Ok(()) => None,
+        Err(fosmc::Error::Config(reason)) | Err(fosmc::Error::Io(reason)) => Some(divergence(&plant, arm, reason)),
+        Err(e) => Some(divergence(&plant, arm, e.to_string())),
+    };
+    let metrics = trials.iter().map(|t| (0..n).map(|j| t.metrics(j, c.trial_length)).collect()).collect();
+    Ok(ReferencePointRun { natural_frequency, trials, metrics, contacts: plant.contacts().to_vec(), diverged })
+}
+
+/// The reference point's natural frequency ω_n [rad/s], a textbook choice for a 1–2 ms loop.
+pub const REFERENCE_POINT_BANDWIDTH: f64 = 50.0;
 
 /// `controller.sample_time` of an [`ArmExperimentConfig`] that means "the MJCF's timestep" (the default).
 pub const SAMPLE_TIME_OF_THE_MJCF: f64 = 0.0;
@@ -127,18 +195,38 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
     let names = arm.names();
     // The arm's defaults filled in once, so that the comparison records what ran (sample time, reference,
     // torque limits).
-    let config = ArmExperimentConfig { controller: arm.defaults(config.controller.clone()), ..config.clone() };
+    let defaulted_reference = config.controller.reference.joints.is_empty();
+    let mut config = ArmExperimentConfig { controller: arm.defaults(config.controller.clone()), ..config.clone() };
+    // The default reference sized to the arm too: each joint's swing cut to what half its torque limit
+    // follows ([`fosmc::controller::sizing::fit_reference_to_limits`]); a reference given is kept.
+    if config.size_gains && defaulted_reference {
+        let nominal_model = load_model(config.nominal.as_deref().unwrap_or(&config.mjcf))?;
+        let mut nominal = Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
+        let c = &config.controller;
+        config.controller.reference =
+            fosmc::controller::sizing::fit_reference_to_limits(&c.reference, &mut nominal, config.model_scale, &c.torque_limit, c.trial_length)
+                .map_err(|e| format!("fitting the default reference to the torque limits: {e}"))?;
+    }
     let mut runs = Vec::new();
     for &method in &config.methods {
         let cfg = ArmControllerConfig { method, ..config.controller.clone() };
         cfg.validate_named(n, &|i, field| format!("controller.{field}[{}] (joint `{}`)", i, names[i])).map_err(|e| e.to_string())?;
         arm.check_reference(&cfg.reference)?;
         let nominal_model = load_model(config.nominal.as_deref().unwrap_or(&config.mjcf))?;
-        let nominal = Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
+        let mut nominal = Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
+        let (cfg, sized) = if config.size_gains {
+            let sized = cfg.sized(&mut nominal, config.model_scale, config.disturbance).map_err(|e| format!("{method}: sizing the gains to the arm: {e}"))?;
+            (sized.config.clone(), Some(sized))
+        } else {
+            (cfg, None)
+        };
         let mut controller = ArmController::new_validated(cfg, nominal).map_err(|e| e.to_string())?.with_joint_names(&names).map_err(|e| e.to_string())?;
         let mut plant = MujocoArmPlant::new(load_model(&config.mjcf)?, &arm, config.disturbance)?
             .with_sample_time(controller.config().sample_time)
             .map_err(|e| e.replace("`sample_time`", "`controller.sample_time`"))?;
+        if let Some(sized) = &sized {
+            plant = plant.with_joint_disturbance(sized.disturbance.clone())?;
+        }
         let (q0, dq0) = controller.config().reference.initial_state().unwrap_or_else(|| (vec![0.0; n], vec![0.0; n]));
         let mut trials = Vec::with_capacity(config.trials);
         // A divergence is a result of the method, not an error of the run: the trials it finished are kept.
@@ -151,9 +239,12 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
         };
         let duration = controller.config().trial_length;
         let metrics = trials.iter().map(|t| (0..n).map(|j| t.metrics(j, duration)).collect()).collect();
-        runs.push(MethodRun { method, trials, metrics, contacts: plant.contacts().to_vec(), diverged });
+        runs.push(MethodRun { method, trials, metrics, contacts: plant.contacts().to_vec(), diverged, sized });
     }
-    Ok(ArmComparison { config, arm, runs })
+    // The pulse the methods met (sized per joint, or the configured one on every joint).
+    let pulse = runs.iter().find_map(|r| r.sized.as_ref().map(|s| s.disturbance.clone())).unwrap_or_else(|| fosmc::JointDisturbance::uniform(config.disturbance));
+    let reference_point = if config.controller.reference.kind == fosmc::Reference::External { None } else { Some(reference_point(&config, &arm, pulse)?) };
+    Ok(ArmComparison { config, arm, runs, reference_point })
 }
 
 /// Where the run of `plant` stopped, and the joint the failure names: `tau_<joint>` or `q_<joint>` /

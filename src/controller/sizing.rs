@@ -151,6 +151,71 @@ fn switching_acceleration(method: Method, lambda: f64, k: f64, beta: f64, dt: f6
     }
 }
 
+/// Share of a joint's torque limit the default reference's own torque may take: the rest is left for
+/// the feedback, the learning and the disturbance.
+pub const REFERENCE_SHARE: f64 = 0.5;
+
+/// Passes of [`fit_reference_to_limits`]: the torque along a sine is about linear in its amplitude
+/// (inertia, damping, Coriolis at small amplitudes), so a few rescalings settle it.
+const REFERENCE_PASSES: usize = 4;
+
+/// The peak torque `max_t |τ_ff,i|` the nominal model needs to follow `reference` over `trial` seconds,
+/// `τ_ff = M̂(q_d) q̈_d + b̂(q_d, q̇_d)` (gravity, damping and Coriolis in b̂), per joint.
+pub fn reference_torque(nominal: &mut impl NominalModel, reference: &ArmReference, trial: f64) -> Result<Vec<f64>> {
+    let n = nominal.dof();
+    let mut peak = vec![0.0f64; n];
+    let (mut q, mut dq, mut ddq, mut tau) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for p in 0..SIZING_POINTS {
+        let t = p as f64 * trial / SIZING_POINTS as f64;
+        for i in 0..n {
+            let s = reference.setpoint(i, t).ok_or_else(|| Error::invalid("reference", "external", "a sine or step reference"))?;
+            (q[i], dq[i], ddq[i]) = (s.qd, s.dqd, s.ddqd);
+        }
+        nominal.inverse_dynamics(&q, &dq, &ddq, &mut tau)?;
+        for i in 0..n {
+            peak[i] = peak[i].max(tau[i].abs());
+        }
+    }
+    Ok(peak)
+}
+
+/// `reference` with each joint's sine amplitude shrunk until the torque the nominal model needs to follow
+/// it stays within [`REFERENCE_SHARE`] of the joint's limit ([`reference_torque`]); joints without a
+/// limit, and joints already within it, keep their amplitude. A joint whose limit its gravity torque
+/// alone exceeds cannot be helped by a smaller swing: it keeps the smallest amplitude tried, and the run
+/// will show it saturate. Only for a sine (a step is returned as it is). `model_scale` ρ: the nominal model
+/// is ρ times the arm, so the arm's own torque is the nominal one divided by ρ.
+pub fn fit_reference_to_limits(
+    reference: &ArmReference,
+    nominal: &mut impl NominalModel,
+    model_scale: f64,
+    torque_limit: &[f64],
+    trial: f64,
+) -> Result<ArmReference> {
+    let mut fitted = reference.clone();
+    if reference.kind != Reference::Sine || torque_limit.is_empty() {
+        return Ok(fitted);
+    }
+    crate::error::check::positive("model_scale", model_scale)?;
+    let trial = if trial > 0.0 { trial } else { PAPER_TRIAL };
+    for _ in 0..REFERENCE_PASSES {
+        let peak = reference_torque(nominal, &fitted, trial)?;
+        let mut changed = false;
+        for (i, joint) in fitted.joints.iter_mut().enumerate() {
+            let allowed = REFERENCE_SHARE * torque_limit.get(i).copied().unwrap_or(f64::INFINITY);
+            let needed = peak[i] / model_scale;
+            if needed > allowed && joint.amplitude > 0.0 {
+                joint.amplitude *= allowed / needed;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    Ok(fitted)
+}
+
 impl ArmControllerConfig {
     /// This configuration sized to the arm whose nominal model is `nominal` (ρ = `model_scale` times the
     /// arm), by the rules of [`crate::controller::sizing`]: every per-joint list filled, c and k capped

@@ -164,6 +164,11 @@ fn run_cli(cli: &Cli) -> Result<Diverged, String> {
             println!("    contacts: {}", fosmc_arm::tables::contact_text(&r.contacts));
         }
     }
+    if let Some(p) = &cmp.reference_point {
+        let last = p.worst(|m| m.max_abs_e).last().map_or("-".to_string(), |e| format!("{e:.3e} rad"));
+        let status = p.diverged.as_ref().map_or(String::new(), |d| format!("; {}", fosmc_arm::tables::divergence_text(d)));
+        println!("  reference point (computed-torque PD, ω_n = {} rad/s): worst joint's max|e| in the last trial finished {last}{status}", p.natural_frequency);
+    }
     Ok(diverged)
 }
 
