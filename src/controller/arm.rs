@@ -423,7 +423,9 @@ impl JointsOps for TakeJoints<'_> {
         let (j0, j1) = self.pair(first, pair);
         push_joints(&mut j0.reaching_derivative, j1.map(|j| &mut j.reaching_derivative), x)
     }
-    #[inline]
+    // Always inlined: a method without a network must see the `None` and drop the call (it did not once
+    // this grew the deferred branch).
+    #[inline(always)]
     fn rbf(&mut self, i: usize, x: [f64; 2], s: f64, gain: f64, dt: f64) -> Option<f64> {
         let net = self.joints[i].rbf.as_mut()?;
         Some(if self.defer {
@@ -454,7 +456,7 @@ impl JointsOps for PeekJoints<'_> {
     fn derivative(&mut self, first: usize, pair: bool, x: [f64; 2]) -> Option<[f64; 2]> {
         peek_joints(&self.joints[first].reaching_derivative, pair.then(|| &self.joints[first + 1].reaching_derivative), x)
     }
-    #[inline]
+    #[inline(always)]
     fn rbf(&mut self, i: usize, x: [f64; 2], _s: f64, _gain: f64, _dt: f64) -> Option<f64> {
         let net = self.joints[i].rbf.as_ref()?;
         Some(net.peek_hidden(x, &mut self.hidden[i * self.width..(i + 1) * self.width]))
@@ -468,6 +470,8 @@ struct ArmLaw<'a> {
     cfg: &'a ArmControllerConfig,
     /// Each joint's gains.
     gains: &'a [JointGain],
+    /// Every joint has the scalars (`gains` need not be read).
+    uniform_gains: bool,
     /// a_ff of every joint at this sample (`None` beyond the trial's length: 0).
     a_ff: Option<&'a [f64]>,
     labels: &'a [String],
@@ -498,6 +502,7 @@ impl ArmLaw<'_> {
         // Every slice cut to n up front, so the loop below indexes without bounds checks.
         let (q, dq, c, given, gains) = (&q[..n], &dq[..n], &cfg.c[..n], given.map(|g| &g[..n]), &self.gains[..n]);
         let a_ff = self.a_ff.map(|r| &r[..n]);
+        let scalar = JointGain { lambda: cfg.lambda, k: cfg.k, gamma: cfg.gamma, adaptation_gain: cfg.adaptation_gain, boundary_layer: cfg.boundary_layer };
         let (joints_out, acc) = (&mut out.joints[..n], &mut out.acc[..n]);
         // Joints two at a time: the operators of one kind share their order, so each pair is pushed in one
         // interleaved pass (`FractionalDerivative::push_pair`, bit for bit two pushes); an odd last joint
@@ -516,7 +521,9 @@ impl ArmLaw<'_> {
             let e = [0, 1].map(|k| r[k].qd - q[idx[k]]);
             let de = [0, 1].map(|k| r[k].dqd - dq[idx[k]]);
             let c = idx.map(|i| c[i]);
-            let g = idx.map(|i| gains[i]);
+            // With the scalars on every joint (the paper's arm) they are read as loop invariants, which
+            // the cheapest methods' speed needs.
+            let g = if self.uniform_gains { [scalar; 2] } else { idx.map(|i| gains[i]) };
             let integral = ops.integral(first, pair, de);
             let s = [0, 1].map(|k| c[k] * e[k] + integral.map_or(de[k], |d| d[k]));
             let sw = [0, 1].map(|k| switching(s[k], g[k].boundary_layer));
@@ -554,12 +561,8 @@ impl ArmLaw<'_> {
         // anti-windup note).
         let demanded = &mut out.tau_demanded[..n];
         demanded.copy_from_slice(tau);
-        if let Some(limits) = (!cfg.torque_limit.is_empty()).then(|| &cfg.torque_limit[..n]) {
-            for i in 0..n {
-                tau[i] = tau[i].clamp(-limits[i], limits[i]);
-                joints_out[i].adaptation_held = winds_up(demanded[i], limits[i], joints_out[i].s);
-            }
-            ops.adapt_deferred(&*joints_out, gains, cfg.sample_time);
+        if !cfg.torque_limit.is_empty() {
+            saturate(&cfg.torque_limit[..n], tau, demanded, joints_out, gains, cfg.sample_time, ops);
         }
         if !demanded.iter().all(|t| t.is_finite()) {
             for (i, &t) in demanded.iter().enumerate() {
@@ -569,6 +572,18 @@ impl ArmLaw<'_> {
         (out.trial, out.sample) = (self.trial, n_sample);
         Ok(())
     }
+}
+
+/// The torques `tau` (the `demanded` ones) clamped at the `limits`, each joint's anti-windup hold
+/// decided, and the deferred network updates of the joints not held. Out of line: an arm without
+/// limits (the paper's) keeps the sample's code as small as it was without them.
+#[inline(never)]
+fn saturate(limits: &[f64], tau: &mut [f64], demanded: &[f64], joints: &mut [JointOutput], gains: &[JointGain], dt: f64, ops: &mut impl JointsOps) {
+    for i in 0..limits.len() {
+        tau[i] = tau[i].clamp(-limits[i], limits[i]);
+        joints[i].adaptation_held = winds_up(demanded[i], limits[i], joints[i].s);
+    }
+    ops.adapt_deferred(joints, gains, dt);
 }
 
 /// The clamping condition of the anti-windup: the demanded torque is past the limit and the surface `s`
@@ -730,6 +745,8 @@ pub struct ArmController<M> {
     hidden_valid: bool,
     /// Each joint's gains, resolved from the configuration once.
     gains: Vec<JointGain>,
+    /// No per-joint list of λ, k, γ, Γ, φ is set: every joint has the scalars.
+    uniform_gains: bool,
 }
 
 impl<M: PartialEq> PartialEq for ArmController<M> {
@@ -758,7 +775,9 @@ impl<M: NominalModel> ArmController<M> {
         let hidden = vec![0.0; n * config.rbf_centres.len()];
         let labels = (1..=n).map(|i| i.to_string()).collect();
         let gains = config.joint_gains(n);
-        Ok(ArmController { config, nominal, state, labels, out: ArmOutput::zeros(n), peeked: false, hidden, hidden_valid: false, gains })
+        let p = &config.per_joint;
+        let uniform_gains = [&p.lambda, &p.k, &p.gamma, &p.adaptation_gain, &p.boundary_layer].iter().all(|l| l.is_empty());
+        Ok(ArmController { config, nominal, state, labels, out: ArmOutput::zeros(n), peeked: false, hidden, hidden_valid: false, gains, uniform_gains })
     }
 
     /// Name the joints in error messages (`measured q_<name>`, `tau_<name>`), e.g. after an MJCF's joints.
@@ -1067,10 +1086,10 @@ impl<M: NominalModel> ArmController<M> {
         } else {
             None
         };
-        let ArmController { config, nominal, state, labels, out, hidden, hidden_valid, gains, .. } = self;
+        let ArmController { config, nominal, state, labels, out, hidden, hidden_valid, gains, uniform_gains, .. } = self;
         let width = config.rbf_centres.len();
         *hidden_valid = false;
-        let law = ArmLaw { cfg: config, gains, a_ff: state.learning.feedforward_row(state.sample), labels, trial: state.trial, sample: state.sample, global_t };
+        let law = ArmLaw { cfg: config, gains, uniform_gains: *uniform_gains, a_ff: state.learning.feedforward_row(state.sample), labels, trial: state.trial, sample: state.sample, global_t };
         if TAKE {
             let defer = !config.torque_limit.is_empty();
             law.run(n, q, dq, given, nominal, out, &mut TakeJoints { joints: &mut state.joints, defer, hidden, width })

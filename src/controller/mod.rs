@@ -275,8 +275,9 @@ enum Given {
     External(Option<[JointSetpoint; 2]>),
 }
 
-/// The two-joint view of the core's output.
-#[inline]
+/// The two-joint view of the core's output (always inlined: out of line it costs a tenth of the
+/// cheapest method's sample).
+#[inline(always)]
 fn two_link_output(o: &ArmOutput) -> TwoLinkOutput {
     let j = &o.joints[..2];
     let pair = |f: fn(&JointOutput) -> f64| [f(&j[0]), f(&j[1])];

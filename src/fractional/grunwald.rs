@@ -107,7 +107,9 @@ impl Convolution {
     }
 
     /// Take sample x into the history (trimming a window, extending the weights) without summing.
-    #[inline]
+    /// Always inlined: the controller's sample calls it once per operator, and the compiler's heuristics
+    /// left it out of line as the crate grew (30 instructions a sample of the fractional methods).
+    #[inline(always)]
     fn take(&mut self, x: f64) {
         let x0 = *self.initial.get_or_insert(x);
         let v = if self.caputo { x - x0 } else { x };
