@@ -51,7 +51,8 @@ fn main() {
         ctl.sample(&m.0, &m.1, None).unwrap();
     }
     let mut best = f64::INFINITY;
-    for _ in 0..2000 {
+    let runs = if std::env::var_os("COUNT").is_some() { 1 } else { 2000 };
+    for _ in 0..runs {
         let mut c = ctl.clone();
         let start = Instant::now();
         black_box(timed(&mut c, &feed[2500..]));

@@ -470,8 +470,6 @@ struct ArmLaw<'a> {
     cfg: &'a ArmControllerConfig,
     /// Each joint's gains.
     gains: &'a [JointGain],
-    /// Every joint has the scalars (`gains` need not be read).
-    uniform_gains: bool,
     /// a_ff of every joint at this sample (`None` beyond the trial's length: 0).
     a_ff: Option<&'a [f64]>,
     labels: &'a [String],
@@ -486,7 +484,7 @@ impl ArmLaw<'_> {
     /// reference; the operators and networks met through `ops`.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn run<M: NominalModel>(
+    fn run<M: NominalModel, const UNIFORM: bool>(
         &self,
         n: usize,
         q: &[f64],
@@ -523,7 +521,7 @@ impl ArmLaw<'_> {
             let c = idx.map(|i| c[i]);
             // With the scalars on every joint (the paper's arm) they are read as loop invariants, which
             // the cheapest methods' speed needs.
-            let g = if self.uniform_gains { [scalar; 2] } else { idx.map(|i| gains[i]) };
+            let g = if UNIFORM { [scalar; 2] } else { idx.map(|i| gains[i]) };
             let integral = ops.integral(first, pair, de);
             let s = [0, 1].map(|k| c[k] * e[k] + integral.map_or(de[k], |d| d[k]));
             let sw = [0, 1].map(|k| switching(s[k], g[k].boundary_layer));
@@ -1007,7 +1005,7 @@ impl<M: NominalModel> ArmController<M> {
 
     /// Check the inputs and run the law into the output buffer: taking the sample (`TAKE`: the operators
     /// and networks advance) or peeking it (nothing of the state changes).
-    #[inline]
+    #[inline(always)]
     fn evaluate<const TAKE: bool>(&mut self, q: &[f64], dq: &[f64], external: Option<&[JointSetpoint]>) -> Result<()> {
         self.evaluate_with::<TAKE, true>(q, dq, external)
     }
@@ -1018,7 +1016,7 @@ impl<M: NominalModel> ArmController<M> {
     #[inline(always)]
     pub(crate) fn sample_computed(&mut self, q: &[f64], dq: &[f64], setpoints: &[JointSetpoint]) -> Result<&ArmOutput> {
         self.peeked = false;
-        self.evaluate_with::<true, false>(q, dq, Some(setpoints))?;
+        self.evaluate_two_link::<true>(q, dq, setpoints)?;
         self.record();
         self.advance();
         Ok(&self.out)
@@ -1028,7 +1026,7 @@ impl<M: NominalModel> ArmController<M> {
     #[inline(always)]
     pub(crate) fn peek_computed(&mut self, q: &[f64], dq: &[f64], setpoints: &[JointSetpoint]) -> Result<&ArmOutput> {
         self.peeked = false;
-        self.evaluate_with::<false, false>(q, dq, Some(setpoints))?;
+        self.evaluate_two_link::<false>(q, dq, setpoints)?;
         self.peeked = true;
         Ok(&self.out)
     }
@@ -1044,15 +1042,35 @@ impl<M: NominalModel> ArmController<M> {
         // Two joints (the paper's arm) get a copy of the sample with the count a constant: its loops
         // unroll and its bounds checks go, which the two-link controller's cheapest methods need to keep
         // their speed.
-        match self.dof() {
-            2 => self.evaluate_sized::<TAKE, CHECK_REFERENCE>(2, q, dq, external),
-            n => self.evaluate_sized::<TAKE, CHECK_REFERENCE>(n, q, dq, external),
+        // Gains that are the scalars on every joint get copies of their own, reading them as loop
+        // invariants (per-joint gains cost a branch or a load per joint otherwise).
+        match (self.dof(), self.uniform_gains) {
+            (2, true) => self.evaluate_sized::<TAKE, CHECK_REFERENCE, true>(2, q, dq, external),
+            (n, true) => self.evaluate_sized::<TAKE, CHECK_REFERENCE, true>(n, q, dq, external),
+            (n, false) => self.evaluate_sized::<TAKE, CHECK_REFERENCE, false>(n, q, dq, external),
         }
+    }
+
+    /// The two-link controller's sample ([`ArmController::sample_computed`]): two joints with the scalar
+    /// gains, which is all its configuration can give, inlined alone; anything else (never, but
+    /// checked) out of line, so that the copies it does not need do not weigh on its code.
+    #[inline(always)]
+    fn evaluate_two_link<const TAKE: bool>(&mut self, q: &[f64], dq: &[f64], setpoints: &[JointSetpoint]) -> Result<()> {
+        if self.dof() == 2 && self.uniform_gains {
+            self.evaluate_sized::<TAKE, false, true>(2, q, dq, Some(setpoints))
+        } else {
+            self.evaluate_general::<TAKE>(q, dq, setpoints)
+        }
+    }
+
+    #[inline(never)]
+    fn evaluate_general<const TAKE: bool>(&mut self, q: &[f64], dq: &[f64], setpoints: &[JointSetpoint]) -> Result<()> {
+        self.evaluate_with::<TAKE, false>(q, dq, Some(setpoints))
     }
 
     /// [`ArmController::evaluate_with`] for the controller's `n` joints.
     #[inline(always)]
-    fn evaluate_sized<const TAKE: bool, const CHECK_REFERENCE: bool>(
+    fn evaluate_sized<const TAKE: bool, const CHECK_REFERENCE: bool, const UNIFORM: bool>(
         &mut self,
         n: usize,
         q: &[f64],
@@ -1086,15 +1104,15 @@ impl<M: NominalModel> ArmController<M> {
         } else {
             None
         };
-        let ArmController { config, nominal, state, labels, out, hidden, hidden_valid, gains, uniform_gains, .. } = self;
+        let ArmController { config, nominal, state, labels, out, hidden, hidden_valid, gains, .. } = self;
         let width = config.rbf_centres.len();
         *hidden_valid = false;
-        let law = ArmLaw { cfg: config, gains, uniform_gains: *uniform_gains, a_ff: state.learning.feedforward_row(state.sample), labels, trial: state.trial, sample: state.sample, global_t };
+        let law = ArmLaw { cfg: config, gains, a_ff: state.learning.feedforward_row(state.sample), labels, trial: state.trial, sample: state.sample, global_t };
         if TAKE {
             let defer = !config.torque_limit.is_empty();
-            law.run(n, q, dq, given, nominal, out, &mut TakeJoints { joints: &mut state.joints, defer, hidden, width })
+            law.run::<M, UNIFORM>(n, q, dq, given, nominal, out, &mut TakeJoints { joints: &mut state.joints, defer, hidden, width })
         } else {
-            law.run(n, q, dq, given, nominal, out, &mut PeekJoints { joints: &state.joints, hidden, width })?;
+            law.run::<M, UNIFORM>(n, q, dq, given, nominal, out, &mut PeekJoints { joints: &state.joints, hidden, width })?;
             *hidden_valid = true;
             Ok(())
         }
