@@ -5,8 +5,9 @@
 //! Everything in the paper's control laws is per joint except the nominal model. Joint i has its own
 //! surface gain `c_i`, its own fractional operators (`D^(β-1) ė_i` in the FISMSC surface, `D^(1-β)` of
 //! the reaching term), its own 2-m-1 RBF network on `(e_i, ė_i)` and its own learning array
-//! `a_ff,i(t_n)`; the scalars λ, k, β, γ, Γ, L, the RBF centres and width and the boundary layer are
-//! shared, as in the paper. One sample, for every joint i in order (SPEC §3's per-sample order):
+//! `a_ff,i(t_n)`; the scalars λ, k, γ, Γ, L, the RBF centres and width and the boundary layer are
+//! shared, as in the paper, unless `per_joint` gives joint i its own ([`JointGains`]; β stays shared).
+//! One sample, for every joint i in order (SPEC §3's per-sample order):
 //!
 //! ```text
 //! e_i = q_d,i - q_i,  ė_i = q̇_d,i - q̇_i
