@@ -924,7 +924,11 @@ impl<M: NominalModel> ArmController<M> {
         if !std::mem::take(&mut self.peeked) {
             return Err(Error::InconsistentState("a commit without a sample peeked at the controller's state".into()));
         }
-        self.take_buffered();
+        if self.uniform_gains {
+            self.take_buffered::<true>();
+        } else {
+            self.take_buffered::<false>();
+        }
         self.record();
         self.advance();
         Ok(&self.out)
@@ -954,8 +958,11 @@ impl<M: NominalModel> ArmController<M> {
     }
 
     /// The operators take the inputs of the sample in the output buffer, the networks adapt.
-    fn take_buffered(&mut self) {
+    /// (`UNIFORM`: every joint has the scalar gains, read as loop invariants.)
+    #[inline(always)]
+    fn take_buffered<const UNIFORM: bool>(&mut self) {
         let cfg = &self.config;
+        let scalar = JointGain { lambda: cfg.lambda, k: cfg.k, gamma: cfg.gamma, adaptation_gain: cfg.adaptation_gain, boundary_layer: cfg.boundary_layer };
         let (hidden, width) = (std::mem::take(&mut self.hidden_valid).then_some(&self.hidden[..]), cfg.rbf_centres.len());
         let out = &self.out.joints;
         let joints = &mut self.state.joints[..];
@@ -965,7 +972,7 @@ impl<M: NominalModel> ArmController<M> {
             let pair = first + 1 < n;
             let idx = [first, if pair { first + 1 } else { first }];
             let (e, de, s) = (idx.map(|i| out[i].e), idx.map(|i| out[i].de), idx.map(|i| out[i].s));
-            let g = idx.map(|i| self.gains[i]);
+            let g = if UNIFORM { [scalar; 2] } else { idx.map(|i| self.gains[i]) };
             let sw = [0, 1].map(|k| switching(s[k], g[k].boundary_layer));
             let reaching = [0, 1].map(|k| cfg.c[idx[k]] * de[k] + g[k].lambda * sw[k] + g[k].k * s[k]);
             let (head, rest) = joints.split_at_mut(first + 1);
