@@ -5,8 +5,9 @@
 //! Everything in the paper's control laws is per joint except the nominal model. Joint i has its own
 //! surface gain `c_i`, its own fractional operators (`D^(β-1) ė_i` in the FISMSC surface, `D^(1-β)` of
 //! the reaching term), its own 2-m-1 RBF network on `(e_i, ė_i)` and its own learning array
-//! `a_ff,i(t_n)`; the scalars λ, k, β, γ, Γ, L, the RBF centres and width and the boundary layer are
-//! shared, as in the paper. One sample, for every joint i in order (SPEC §3's per-sample order):
+//! `a_ff,i(t_n)`; the scalars λ, k, γ, Γ, L, the RBF centres and width and the boundary layer are
+//! shared, as in the paper, unless `per_joint` gives joint i its own ([`JointGains`]; β stays shared).
+//! One sample, for every joint i in order (SPEC §3's per-sample order):
 //!
 //! ```text
 //! e_i = q_d,i - q_i,  ė_i = q̇_d,i - q̇_i
@@ -423,7 +424,9 @@ impl JointsOps for TakeJoints<'_> {
         let (j0, j1) = self.pair(first, pair);
         push_joints(&mut j0.reaching_derivative, j1.map(|j| &mut j.reaching_derivative), x)
     }
-    #[inline]
+    // Always inlined: a method without a network must see the `None` and drop the call (it did not once
+    // this grew the deferred branch).
+    #[inline(always)]
     fn rbf(&mut self, i: usize, x: [f64; 2], s: f64, gain: f64, dt: f64) -> Option<f64> {
         let net = self.joints[i].rbf.as_mut()?;
         Some(if self.defer {
@@ -454,7 +457,7 @@ impl JointsOps for PeekJoints<'_> {
     fn derivative(&mut self, first: usize, pair: bool, x: [f64; 2]) -> Option<[f64; 2]> {
         peek_joints(&self.joints[first].reaching_derivative, pair.then(|| &self.joints[first + 1].reaching_derivative), x)
     }
-    #[inline]
+    #[inline(always)]
     fn rbf(&mut self, i: usize, x: [f64; 2], _s: f64, _gain: f64, _dt: f64) -> Option<f64> {
         let net = self.joints[i].rbf.as_ref()?;
         Some(net.peek_hidden(x, &mut self.hidden[i * self.width..(i + 1) * self.width]))
@@ -482,7 +485,7 @@ impl ArmLaw<'_> {
     /// reference; the operators and networks met through `ops`.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn run<M: NominalModel>(
+    fn run<M: NominalModel, const UNIFORM: bool>(
         &self,
         n: usize,
         q: &[f64],
@@ -498,6 +501,7 @@ impl ArmLaw<'_> {
         // Every slice cut to n up front, so the loop below indexes without bounds checks.
         let (q, dq, c, given, gains) = (&q[..n], &dq[..n], &cfg.c[..n], given.map(|g| &g[..n]), &self.gains[..n]);
         let a_ff = self.a_ff.map(|r| &r[..n]);
+        let scalar = JointGain { lambda: cfg.lambda, k: cfg.k, gamma: cfg.gamma, adaptation_gain: cfg.adaptation_gain, boundary_layer: cfg.boundary_layer };
         let (joints_out, acc) = (&mut out.joints[..n], &mut out.acc[..n]);
         // Joints two at a time: the operators of one kind share their order, so each pair is pushed in one
         // interleaved pass (`FractionalDerivative::push_pair`, bit for bit two pushes); an odd last joint
@@ -516,7 +520,9 @@ impl ArmLaw<'_> {
             let e = [0, 1].map(|k| r[k].qd - q[idx[k]]);
             let de = [0, 1].map(|k| r[k].dqd - dq[idx[k]]);
             let c = idx.map(|i| c[i]);
-            let g = idx.map(|i| gains[i]);
+            // With the scalars on every joint (the paper's arm) they are read as loop invariants, which
+            // the cheapest methods' speed needs.
+            let g = if UNIFORM { [scalar; 2] } else { idx.map(|i| gains[i]) };
             let integral = ops.integral(first, pair, de);
             let s = [0, 1].map(|k| c[k] * e[k] + integral.map_or(de[k], |d| d[k]));
             let sw = [0, 1].map(|k| switching(s[k], g[k].boundary_layer));
@@ -554,12 +560,8 @@ impl ArmLaw<'_> {
         // anti-windup note).
         let demanded = &mut out.tau_demanded[..n];
         demanded.copy_from_slice(tau);
-        if let Some(limits) = (!cfg.torque_limit.is_empty()).then(|| &cfg.torque_limit[..n]) {
-            for i in 0..n {
-                tau[i] = tau[i].clamp(-limits[i], limits[i]);
-                joints_out[i].adaptation_held = winds_up(demanded[i], limits[i], joints_out[i].s);
-            }
-            ops.adapt_deferred(&*joints_out, gains, cfg.sample_time);
+        if !cfg.torque_limit.is_empty() {
+            saturate(&cfg.torque_limit[..n], tau, demanded, joints_out, gains, cfg.sample_time, ops);
         }
         if !demanded.iter().all(|t| t.is_finite()) {
             for (i, &t) in demanded.iter().enumerate() {
@@ -569,6 +571,18 @@ impl ArmLaw<'_> {
         (out.trial, out.sample) = (self.trial, n_sample);
         Ok(())
     }
+}
+
+/// The torques `tau` (the `demanded` ones) clamped at the `limits`, each joint's anti-windup hold
+/// decided, and the deferred network updates of the joints not held. Out of line: an arm without
+/// limits (the paper's) keeps the sample's code as small as it was without them.
+#[inline(never)]
+fn saturate(limits: &[f64], tau: &mut [f64], demanded: &[f64], joints: &mut [JointOutput], gains: &[JointGain], dt: f64, ops: &mut impl JointsOps) {
+    for i in 0..limits.len() {
+        tau[i] = tau[i].clamp(-limits[i], limits[i]);
+        joints[i].adaptation_held = winds_up(demanded[i], limits[i], joints[i].s);
+    }
+    ops.adapt_deferred(joints, gains, dt);
 }
 
 /// The clamping condition of the anti-windup: the demanded torque is past the limit and the surface `s`
@@ -730,6 +744,8 @@ pub struct ArmController<M> {
     hidden_valid: bool,
     /// Each joint's gains, resolved from the configuration once.
     gains: Vec<JointGain>,
+    /// No per-joint list of λ, k, γ, Γ, φ is set: every joint has the scalars.
+    uniform_gains: bool,
 }
 
 impl<M: PartialEq> PartialEq for ArmController<M> {
@@ -758,7 +774,9 @@ impl<M: NominalModel> ArmController<M> {
         let hidden = vec![0.0; n * config.rbf_centres.len()];
         let labels = (1..=n).map(|i| i.to_string()).collect();
         let gains = config.joint_gains(n);
-        Ok(ArmController { config, nominal, state, labels, out: ArmOutput::zeros(n), peeked: false, hidden, hidden_valid: false, gains })
+        let p = &config.per_joint;
+        let uniform_gains = [&p.lambda, &p.k, &p.gamma, &p.adaptation_gain, &p.boundary_layer].iter().all(|l| l.is_empty());
+        Ok(ArmController { config, nominal, state, labels, out: ArmOutput::zeros(n), peeked: false, hidden, hidden_valid: false, gains, uniform_gains })
     }
 
     /// Name the joints in error messages (`measured q_<name>`, `tau_<name>`), e.g. after an MJCF's joints.
@@ -906,7 +924,11 @@ impl<M: NominalModel> ArmController<M> {
         if !std::mem::take(&mut self.peeked) {
             return Err(Error::InconsistentState("a commit without a sample peeked at the controller's state".into()));
         }
-        self.take_buffered();
+        if self.uniform_gains {
+            self.take_buffered::<true>();
+        } else {
+            self.take_buffered::<false>();
+        }
         self.record();
         self.advance();
         Ok(&self.out)
@@ -936,8 +958,11 @@ impl<M: NominalModel> ArmController<M> {
     }
 
     /// The operators take the inputs of the sample in the output buffer, the networks adapt.
-    fn take_buffered(&mut self) {
+    /// (`UNIFORM`: every joint has the scalar gains, read as loop invariants.)
+    #[inline(always)]
+    fn take_buffered<const UNIFORM: bool>(&mut self) {
         let cfg = &self.config;
+        let scalar = JointGain { lambda: cfg.lambda, k: cfg.k, gamma: cfg.gamma, adaptation_gain: cfg.adaptation_gain, boundary_layer: cfg.boundary_layer };
         let (hidden, width) = (std::mem::take(&mut self.hidden_valid).then_some(&self.hidden[..]), cfg.rbf_centres.len());
         let out = &self.out.joints;
         let joints = &mut self.state.joints[..];
@@ -947,7 +972,7 @@ impl<M: NominalModel> ArmController<M> {
             let pair = first + 1 < n;
             let idx = [first, if pair { first + 1 } else { first }];
             let (e, de, s) = (idx.map(|i| out[i].e), idx.map(|i| out[i].de), idx.map(|i| out[i].s));
-            let g = idx.map(|i| self.gains[i]);
+            let g = if UNIFORM { [scalar; 2] } else { idx.map(|i| self.gains[i]) };
             let sw = [0, 1].map(|k| switching(s[k], g[k].boundary_layer));
             let reaching = [0, 1].map(|k| cfg.c[idx[k]] * de[k] + g[k].lambda * sw[k] + g[k].k * s[k]);
             let (head, rest) = joints.split_at_mut(first + 1);
@@ -988,7 +1013,7 @@ impl<M: NominalModel> ArmController<M> {
 
     /// Check the inputs and run the law into the output buffer: taking the sample (`TAKE`: the operators
     /// and networks advance) or peeking it (nothing of the state changes).
-    #[inline]
+    #[inline(always)]
     fn evaluate<const TAKE: bool>(&mut self, q: &[f64], dq: &[f64], external: Option<&[JointSetpoint]>) -> Result<()> {
         self.evaluate_with::<TAKE, true>(q, dq, external)
     }
@@ -999,7 +1024,7 @@ impl<M: NominalModel> ArmController<M> {
     #[inline(always)]
     pub(crate) fn sample_computed(&mut self, q: &[f64], dq: &[f64], setpoints: &[JointSetpoint]) -> Result<&ArmOutput> {
         self.peeked = false;
-        self.evaluate_with::<true, false>(q, dq, Some(setpoints))?;
+        self.evaluate_two_link::<true>(q, dq, setpoints)?;
         self.record();
         self.advance();
         Ok(&self.out)
@@ -1009,7 +1034,7 @@ impl<M: NominalModel> ArmController<M> {
     #[inline(always)]
     pub(crate) fn peek_computed(&mut self, q: &[f64], dq: &[f64], setpoints: &[JointSetpoint]) -> Result<&ArmOutput> {
         self.peeked = false;
-        self.evaluate_with::<false, false>(q, dq, Some(setpoints))?;
+        self.evaluate_two_link::<false>(q, dq, setpoints)?;
         self.peeked = true;
         Ok(&self.out)
     }
@@ -1025,15 +1050,35 @@ impl<M: NominalModel> ArmController<M> {
         // Two joints (the paper's arm) get a copy of the sample with the count a constant: its loops
         // unroll and its bounds checks go, which the two-link controller's cheapest methods need to keep
         // their speed.
-        match self.dof() {
-            2 => self.evaluate_sized::<TAKE, CHECK_REFERENCE>(2, q, dq, external),
-            n => self.evaluate_sized::<TAKE, CHECK_REFERENCE>(n, q, dq, external),
+        // Gains that are the scalars on every joint get copies of their own, reading them as loop
+        // invariants (per-joint gains cost a branch or a load per joint otherwise).
+        match (self.dof(), self.uniform_gains) {
+            (2, true) => self.evaluate_sized::<TAKE, CHECK_REFERENCE, true>(2, q, dq, external),
+            (n, true) => self.evaluate_sized::<TAKE, CHECK_REFERENCE, true>(n, q, dq, external),
+            (n, false) => self.evaluate_sized::<TAKE, CHECK_REFERENCE, false>(n, q, dq, external),
         }
+    }
+
+    /// The two-link controller's sample ([`ArmController::sample_computed`]): two joints with the scalar
+    /// gains, which is all its configuration can give, inlined alone; anything else (never, but
+    /// checked) out of line, so that the copies it does not need do not weigh on its code.
+    #[inline(always)]
+    fn evaluate_two_link<const TAKE: bool>(&mut self, q: &[f64], dq: &[f64], setpoints: &[JointSetpoint]) -> Result<()> {
+        if self.dof() == 2 && self.uniform_gains {
+            self.evaluate_sized::<TAKE, false, true>(2, q, dq, Some(setpoints))
+        } else {
+            self.evaluate_general::<TAKE>(q, dq, setpoints)
+        }
+    }
+
+    #[inline(never)]
+    fn evaluate_general<const TAKE: bool>(&mut self, q: &[f64], dq: &[f64], setpoints: &[JointSetpoint]) -> Result<()> {
+        self.evaluate_with::<TAKE, false>(q, dq, Some(setpoints))
     }
 
     /// [`ArmController::evaluate_with`] for the controller's `n` joints.
     #[inline(always)]
-    fn evaluate_sized<const TAKE: bool, const CHECK_REFERENCE: bool>(
+    fn evaluate_sized<const TAKE: bool, const CHECK_REFERENCE: bool, const UNIFORM: bool>(
         &mut self,
         n: usize,
         q: &[f64],
@@ -1073,9 +1118,9 @@ impl<M: NominalModel> ArmController<M> {
         let law = ArmLaw { cfg: config, gains, a_ff: state.learning.feedforward_row(state.sample), labels, trial: state.trial, sample: state.sample, global_t };
         if TAKE {
             let defer = !config.torque_limit.is_empty();
-            law.run(n, q, dq, given, nominal, out, &mut TakeJoints { joints: &mut state.joints, defer, hidden, width })
+            law.run::<M, UNIFORM>(n, q, dq, given, nominal, out, &mut TakeJoints { joints: &mut state.joints, defer, hidden, width })
         } else {
-            law.run(n, q, dq, given, nominal, out, &mut PeekJoints { joints: &state.joints, hidden, width })?;
+            law.run::<M, UNIFORM>(n, q, dq, given, nominal, out, &mut PeekJoints { joints: &state.joints, hidden, width })?;
             *hidden_valid = true;
             Ok(())
         }
