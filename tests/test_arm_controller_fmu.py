@@ -203,7 +203,7 @@ def test_every_method_runs_and_stays_bounded(runs):
 def arm_experiment_max_e(binary: Path, method: str, amplitude: float) -> np.ndarray:
     """`arm-experiment --print-max-e`: per trial, the worst joint's max|e| of the native run (the same
     controller and the MuJoCo plant of the MJCF in one Rust process); `binary` is the `arm_experiment` fixture."""
-    out = subprocess.run([str(binary), "--mjcf", str(SIX), "--method", method,
+    out = subprocess.run([str(binary), "--mjcf", str(SIX), "--no-sizing", "--method", method,
                           "--disturbance-amplitude", str(amplitude), "--trials", str(TRIALS), "--print-max-e"],
                          capture_output=True, text=True, check=True).stdout
     return np.array([float(x) for x in out.split()])

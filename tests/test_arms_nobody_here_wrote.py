@@ -9,9 +9,13 @@ joint, doors, knobs and a microwave on passive joints), and dm-control's Kinova 
 hinge and slide joints), the torque limits are the MJCF's (computed here with Python mujoco from the
 published fields), every method runs its 3 trials (or is reported as diverged, with the exit status 2),
 no sample's applied torque lies beyond its limit (from the trajectories), the contacts the arm makes are
-reported. The worst joint's last-trial max|e| per arm and method is printed (`-s`): the defaults' gains
-are the library's, sized for the paper's arm, so tracking is asserted only on the Jaco, where it holds.
-The controller and MuJoCo plant FMUs of the Pusher in fmpy equal `arm-experiment` to 1e-12 rad.
+reported. The defaults are sized to each arm (gains, pulse, and the default reference's swing cut to half
+the torque limits); the worst joint's last-trial max|e| per arm and method is printed (`-s`) beside the
+computed-torque PD reference point, and asserted below GOAL where it holds (EXPECTED_TO_TRACK); where a
+method misses it, the reference point must miss it too (the reference, in contact with the scene, is then
+the problem) or the method is one of the two whose fractional reaching law chatters (fism, rfism).
+The controller and MuJoCo plant FMUs of the Pusher in fmpy on their defaults (not sized: the FMU's
+defaults are the configured gains) equal `arm-experiment --no-sizing` to 1e-12 rad.
 """
 
 from __future__ import annotations
@@ -34,6 +38,14 @@ GOAL = 0.05
 #: FMU loop vs `arm-experiment`: the same controller and the same mj_step sequence through the same
 #: actuators (measured: 0).
 NATIVE_TOLERANCE = 1e-12
+#: Per arm, the methods whose last trial is below GOAL on the sized defaults (measured: Pusher 6.6e-4 –
+#: 9.5e-4 rad, Jaco 1.7e-4 – 8.5e-3 rad; the Franka's arm is in contact with its kitchen from the start
+#: and no method, nor the reference point, gets below 0.14 rad).
+EXPECTED_TO_TRACK = {
+    "pusher": ["ismc", "rism", "fismsc", "rfismsc"],
+    "franka_kitchen": [],
+    "jaco": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
+}
 
 
 def package_file(package: str, *parts: str) -> Path:
@@ -109,9 +121,27 @@ def experiments(arm_experiment, tmp_path_factory) -> dict[str, dict]:
                 with open(path, newline="") as f:
                     rows = list(csv.DictReader(f))
                 u[m] = np.array([[float(r[f"u_{j}"]) for j in joints] for r in rows])
+        point = re.search(r"reference point \(computed-torque PD.*?\): worst joint's max\|e\| in the last trial finished (\S+) rad", p.stdout)
         results[arm] = dict(mjcf=mjcf, status=p.returncode, stdout=p.stdout, stderr=p.stderr,
-                            tables=(out / "tables.md").read_text(), max_e=max_e, u=u)
+                            tables=(out / "tables.md").read_text(), max_e=max_e, u=u,
+                            reference_point=float(point.group(1)) if point else float("nan"))
     return results
+
+
+@pytest.fixture(scope="module")
+def unsized_pusher(arm_experiment, tmp_path_factory) -> dict[str, np.ndarray]:
+    """`arm-experiment --no-sizing` on the Pusher: per method, max|e| [trial, joint], what the FMU pair on its
+    defaults must equal."""
+    out = tmp_path_factory.mktemp("pusher-unsized")
+    p = subprocess.run([str(arm_experiment), "--mjcf", str(package_file(*ARMS["pusher"])), "--no-sizing", "--trials", str(TRIALS),
+                        "--no-figures", "--no-trajectories", "--out", str(out)], capture_output=True, text=True)
+    assert p.returncode in (0, 2), p.stderr
+    joints = ARM_JOINTS["pusher"]
+    max_e = {m: np.full((TRIALS, len(joints)), np.nan) for m in METHODS}
+    with open(out / "metrics.csv", newline="") as f:
+        for r in csv.DictReader(f):
+            max_e[r["method"]][int(r["trial"]) - 1, joints.index(r["joint"])] = float(r["max_abs_e"])
+    return max_e
 
 
 def diverged(tables: str) -> list[str]:
@@ -181,7 +211,8 @@ def test_contacts_are_reported(experiments, arm):
 
 def test_the_table_of_errors(experiments):
     """The worst joint's last-trial max|e| [rad] and peak |u| / limit per arm and method, printed for the
-    report; asserted below GOAL on the Jaco only (the defaults' gains are not yet sized per arm)."""
+    report beside the reference point; below GOAL for EXPECTED_TO_TRACK, and where a method misses GOAL
+    (other than fism and rfism), the reference point misses it too."""
     lines = [f"{'arm':16} {'method':8} {'last max|e|':>12} {'peak |u|/limit':>15} status"]
     for arm, r in experiments.items():
         gone = diverged(r["tables"])
@@ -193,9 +224,29 @@ def test_the_table_of_errors(experiments):
             ratio = (np.abs(r["u"][m]).max(axis=0) / bound).max() if m in r["u"] and np.isfinite(bound).any() else None
             cell = "no limit" if ratio is None else f"{ratio:.3f}"
             lines.append(f"{arm:16} {m:8} {last:12.3e} {cell:>15} {'diverged' if m in gone else 'ok'}")
-            if arm == "jaco":
-                assert last < GOAL, (m, last)
+            if m in EXPECTED_TO_TRACK[arm]:
+                assert last < GOAL, (arm, m, last)
+            elif m not in ("fism", "rfism") and last >= GOAL:
+                assert r["reference_point"] >= GOAL, (arm, m, last, r["reference_point"])
+        lines.append(f"{arm:16} {'ct-pd':8} {r['reference_point']:12.3e} {'':>15} reference point")
     print("\n" + "\n".join(lines))
+
+
+#: Where the last trial is worse than the first (measured): the Pusher's RISM, 6.63e-4 → 6.76e-4 rad (+2.0 %),
+#: its error the pulse's peak on the pan joint, which its network, restarted every trial, meets anew.
+LEARNING_EXCEPTIONS = {("pusher", "rism")}
+
+
+@pytest.mark.parametrize("arm", ["pusher", "jaco"])
+def test_learning_does_not_make_it_worse(experiments, arm):
+    """ismc, rism, fismsc and rfismsc: the last trial's worst max|e| no worse than the first's (strict, no
+    tolerance), except the measured LEARNING_EXCEPTIONS, which are printed."""
+    for m in ["ismc", "rism", "fismsc", "rfismsc"]:
+        worst = experiments[arm]["max_e"][m].max(axis=1)
+        print(f"{arm} {m}: worst max|e| per trial {worst}")
+        if (arm, m) in LEARNING_EXCEPTIONS:
+            continue
+        assert worst[-1] <= worst[0], (arm, m, worst)
 
 
 @pytest.fixture(scope="module")
@@ -203,10 +254,10 @@ def pusher_pair(mujoco_fmu, tmp_path_factory) -> dict[str, Path]:
     return packaged_pair(package_file(*ARMS["pusher"]), tmp_path_factory.mktemp("pusher"))
 
 
-def test_pusher_fmu_pair_equals_arm_experiment(pusher_pair, experiments):
+def test_pusher_fmu_pair_equals_arm_experiment(pusher_pair, unsized_pusher):
     """The Pusher's controller and plant FMUs on their defaults in fmpy (the plant's motors fed through
     qfrc_<j>, the object and goal left alone, the controller's tau_max_<j> = 2 N·m from the MJCF): per
-    method, trial and joint the same max|e| as `arm-experiment`, to NATIVE_TOLERANCE."""
+    method, trial and joint the same max|e| as `arm-experiment --no-sizing`, to NATIVE_TOLERANCE."""
     import fmpy
 
     ctrl = {v.name: v for v in fmpy.read_model_description(str(pusher_pair["controller"])).modelVariables}
@@ -220,9 +271,9 @@ def test_pusher_fmu_pair_equals_arm_experiment(pusher_pair, experiments):
     for m in METHODS:
         e = master_loop(pusher_pair, m, joints, dt, n, TRIALS, {"trial_length": n * dt})
         fmu = np.abs(e).max(axis=1)
-        difference = float(np.max(np.abs(fmu - experiments["pusher"]["max_e"][m])))
+        difference = float(np.max(np.abs(fmu - unsized_pusher[m])))
         print(f"pusher {m}: FMU loop vs arm-experiment, max |Δ max|e|| = {difference:.3e} rad")
-        np.testing.assert_allclose(fmu, experiments["pusher"]["max_e"][m], rtol=0, atol=NATIVE_TOLERANCE, err_msg=m)
+        np.testing.assert_allclose(fmu, unsized_pusher[m], rtol=0, atol=NATIVE_TOLERANCE, err_msg=m)
 
 
 def test_the_controller_fmu_controls_the_joints_named(mujoco_fmu, tmp_path):

@@ -70,7 +70,7 @@ def native(arm_experiment, jaco_mjcf, tmp_path_factory) -> dict[str, np.ndarray]
     """`arm-experiment --mjcf <jaco> --trials 3` on its defaults: per method, max|e| [trial, joint] from
     metrics.csv (shortest round-trip floats, so `float` gives the exact f64)."""
     out = tmp_path_factory.mktemp("jaco_native")
-    subprocess.run([str(arm_experiment), "--mjcf", str(jaco_mjcf), "--trials", str(TRIALS), "--no-figures",
+    subprocess.run([str(arm_experiment), "--mjcf", str(jaco_mjcf), "--no-sizing", "--trials", str(TRIALS), "--no-figures",
                     "--no-trajectories", "--out", str(out)], check=True, capture_output=True, text=True)
     table = {m: np.full((TRIALS, len(JOINTS)), np.nan) for m in METHODS}
     with open(out / "metrics.csv", newline="") as f:

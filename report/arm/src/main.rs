@@ -64,6 +64,10 @@ struct Cli {
     /// Skip the per-sample trajectory CSV files.
     #[arg(long)]
     no_trajectories: bool,
+    /// Run the gains, the pulse and the default reference as configured instead of sized to the arm
+    /// (`size_gains = false`): what the controller FMU's defaults are.
+    #[arg(long)]
+    no_sizing: bool,
     /// Render each method's first and last trial into videos/METHOD.mp4 and .gif (from the trajectory files).
     #[arg(long)]
     video: bool,
@@ -92,6 +96,9 @@ impl Cli {
         }
         if let Some(rho) = self.model_scale {
             config.model_scale = rho;
+        }
+        if self.no_sizing {
+            config.size_gains = false;
         }
         if let Some(f) = self.disturbance_amplitude {
             config.disturbance.amplitude = f;

@@ -75,6 +75,10 @@ pub fn scaled(config: &ArmControllerConfig, candidate: Candidate) -> ArmControll
     c.lambda *= candidate.bandwidth;
     c.gamma *= candidate.torque;
     c.adaptation_gain *= candidate.torque;
+    // Per-joint values, where a file gives them, scale the same way.
+    let p = &mut c.per_joint;
+    p.k.iter_mut().chain(p.lambda.iter_mut()).for_each(|v| *v *= candidate.bandwidth);
+    p.gamma.iter_mut().chain(p.adaptation_gain.iter_mut()).for_each(|v| *v *= candidate.torque);
     c
 }
 
@@ -101,17 +105,27 @@ fn share_at_limit(u: &[f64], limit: f64) -> f64 {
     u.iter().filter(|v| v.abs() >= limit).count() as f64 / u.len() as f64
 }
 
-/// The arm's controller defaults for `config` (what `arm-experiment` runs when the file leaves them out).
-pub fn sized_defaults(config: &ArmExperimentConfig) -> Result<ArmControllerConfig, String> {
+/// The starting point of the search: `config`'s controller with its surface gains filled for the arm
+/// (so that they can be scaled) and its sample time the one that will run; the reference is left as the
+/// file gives it, so that a default reference is still fitted to the limits by the run, and the gains
+/// are the values the run sizes to the arm (`size_gains`) or runs as they are.
+pub fn starting_point(config: &ArmExperimentConfig) -> Result<ArmControllerConfig, String> {
     let model = load_model(&config.mjcf)?;
-    let arm = ControlledArm::of(&model).map_err(|e| format!("{}: {e}", config.mjcf.display()))?;
-    Ok(arm.defaults(config.controller.clone()))
+    let arm = ControlledArm::of_joints(&model, Some(&config.joints)).map_err(|e| format!("{}: {e}", config.mjcf.display()))?;
+    let mut base = config.controller.clone();
+    if base.c.is_empty() {
+        base.c = ArmControllerConfig::for_joints(base.method, arm.dof()).c;
+    }
+    if base.sample_time == 0.0 {
+        base.sample_time = arm.defaults(config.controller.clone()).sample_time;
+    }
+    Ok(base)
 }
 
 /// Run every candidate of every method of `config` on `threads` threads (0: all cores); `progress(done,
 /// total, outcome)` after each. Outcomes in method order, then grid order.
 pub fn search(config: &ArmExperimentConfig, threads: usize, progress: &(dyn Fn(usize, usize, &Outcome) + Sync)) -> Result<Vec<Outcome>, String> {
-    let base = sized_defaults(config)?;
+    let base = starting_point(config)?;
     let jobs: Vec<(Method, Candidate)> =
         config.methods.iter().flat_map(|&m| candidates(&ArmControllerConfig { method: m, ..base.clone() }).into_iter().map(move |c| (m, c))).collect();
     if jobs.is_empty() {

@@ -179,7 +179,8 @@ fn a_diverged_method_is_a_result() {
     assert!(out.path().join("metrics.csv").exists());
 }
 
-/// A light arm (two links of 50 g) on the library's default gains, sized for the paper's arm: at the time
+/// A light arm (two links of 50 g) on the library's default gains unsized (`--no-sizing`: the paper's
+/// values as they are, sized for the paper's arm; sized to this arm none diverges): at the time
 /// of writing rism, rfism and rfismsc diverge on it (their robust terms, in N·m, are violent for 1e-3 kg·m²)
 /// while ismc, fism and fismsc finish. Whichever diverge, the others run to their last trial, each diverged
 /// one is named in tables.md with its trial, time, joint and MuJoCo's text, the claims are judged on the
@@ -197,7 +198,7 @@ fn one_method_diverging_leaves_the_others_running() {
     )
     .unwrap();
     let dir = out.path().join("report");
-    let o = arm_experiment(&["--mjcf", mjcf.to_str().unwrap(), "--trials", "3", "--disturbance-amplitude", "0", "--no-figures", "--no-trajectories", "--out", dir.to_str().unwrap()]);
+    let o = arm_experiment(&["--mjcf", mjcf.to_str().unwrap(), "--no-sizing", "--trials", "3", "--disturbance-amplitude", "0", "--no-figures", "--no-trajectories", "--out", dir.to_str().unwrap()]);
     let stdout = String::from_utf8_lossy(&o.stdout);
     let tables = std::fs::read_to_string(dir.join("tables.md")).unwrap();
     let section = tables.split("## Divergence").nth(1).unwrap().split("\n## ").next().unwrap();
