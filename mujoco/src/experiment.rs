@@ -49,6 +49,9 @@ pub struct ArmExperimentConfig {
     /// sized (what `tune` and [`MethodRun::sized`] write) says `false`, since sizing them again would
     /// scale them twice.
     pub size_gains: bool,
+    /// The pulse's peak on each controlled joint [N·m] (empty: `disturbance.amplitude` on every one); used
+    /// without `size_gains` (sizing computes its own), e.g. in the files a sized run writes back.
+    pub disturbance_per_joint: Vec<f64>,
 }
 
 impl Default for ArmExperimentConfig {
@@ -63,6 +66,7 @@ impl Default for ArmExperimentConfig {
             disturbance: Disturbance { amplitude: 5.0, ..Disturbance::default() },
             joints: Vec::new(),
             size_gains: true,
+            disturbance_per_joint: Vec::new(),
         }
     }
 }
@@ -224,9 +228,10 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
         let mut plant = MujocoArmPlant::new(load_model(&config.mjcf)?, &arm, config.disturbance)?
             .with_sample_time(controller.config().sample_time)
             .map_err(|e| e.replace("`sample_time`", "`controller.sample_time`"))?;
-        if let Some(sized) = &sized {
-            plant = plant.with_joint_disturbance(sized.disturbance.clone())?;
-        }
+        plant = plant.with_joint_disturbance(match &sized {
+            Some(sized) => sized.disturbance.clone(),
+            None => configured_pulse(&config),
+        })?;
         let (q0, dq0) = controller.config().reference.initial_state().unwrap_or_else(|| (vec![0.0; n], vec![0.0; n]));
         let mut trials = Vec::with_capacity(config.trials);
         // A divergence is a result of the method, not an error of the run: the trials it finished are kept.
@@ -242,9 +247,27 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
         runs.push(MethodRun { method, trials, metrics, contacts: plant.contacts().to_vec(), diverged, sized });
     }
     // The pulse the methods met (sized per joint, or the configured one on every joint).
-    let pulse = runs.iter().find_map(|r| r.sized.as_ref().map(|s| s.disturbance.clone())).unwrap_or_else(|| fosmc::JointDisturbance::uniform(config.disturbance));
+    let pulse = runs.iter().find_map(|r| r.sized.as_ref().map(|s| s.disturbance.clone())).unwrap_or_else(|| configured_pulse(&config));
     let reference_point = if config.controller.reference.kind == fosmc::Reference::External { None } else { Some(reference_point(&config, &arm, pulse)?) };
     Ok(ArmComparison { config, arm, runs, reference_point })
+}
+
+/// The pulse as configured: `disturbance_per_joint` where given, else the amplitude on every joint.
+fn configured_pulse(config: &ArmExperimentConfig) -> fosmc::JointDisturbance {
+    fosmc::JointDisturbance { pulse: config.disturbance, amplitude: config.disturbance_per_joint.clone() }
+}
+
+impl MethodRun {
+    /// The configuration that runs this method again, bit for bit, with every value it ran with written
+    /// out (the sized gains, the fitted reference, the pulse per joint) and `size_gains = false`: the file
+    /// a user edits and passes back (`arm-experiment --config`, `tune --config`).
+    pub fn rerun_config(&self, config: &ArmExperimentConfig) -> ArmExperimentConfig {
+        let (controller, per_joint) = match &self.sized {
+            Some(s) => (s.config.clone(), s.disturbance.amplitude.clone()),
+            None => (ArmControllerConfig { method: self.method, ..config.controller.clone() }, config.disturbance_per_joint.clone()),
+        };
+        ArmExperimentConfig { methods: vec![self.method], controller, size_gains: false, disturbance_per_joint: per_joint, ..config.clone() }
+    }
 }
 
 /// Where the run of `plant` stopped, and the joint the failure names: `tau_<joint>` or `q_<joint>` /

@@ -40,6 +40,20 @@ pub fn write_outputs(cmp: &ArmComparison, out: &Path, options: OutputOptions) ->
     if cmp.runs.iter().all(|r| r.trials.is_empty()) {
         return Ok(written);
     }
+    // Per method, the configuration it ran with, every value written out: edit and pass back.
+    let configs = out.join("configs");
+    std::fs::create_dir_all(&configs).map_err(|e| format!("cannot create {}: {e}", configs.display()))?;
+    for r in &cmp.runs {
+        let path = configs.join(format!("{}.toml", r.method));
+        let body = toml::to_string(&r.rerun_config(&cmp.config)).map_err(|e| format!("{}: {e}", path.display()))?;
+        let text = format!(
+            "# {} as `arm-experiment` ran it on `{}`: the gains sized to the arm, the reference and the pulse per joint written\n\
+             # out, `size_gains = false` so they run as they are. `arm-experiment --config THIS.toml` runs it again.\n{body}",
+            r.method, cmp.arm.model_name
+        );
+        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        written.push(path);
+    }
     written.extend(report::write_files_of(out, &runs(cmp)?, options).map_err(|e| format!("{}: {e}", out.display()))?);
     Ok(written)
 }

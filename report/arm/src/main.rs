@@ -132,6 +132,12 @@ fn run_cli(cli: &Cli) -> Result<Diverged, String> {
         }
         return Ok(diverged);
     }
+    // The values each method ran with (sized to the arm, unless `--no-sizing`), also in tables.md.
+    for r in &cmp.runs {
+        if let Some(sized) = &r.sized {
+            println!("{}", sized.table(&cmp.arm.names()));
+        }
+    }
     let ran = start.elapsed().as_secs_f64();
     let options = OutputOptions { figures: !cli.no_figures, trajectories: !cli.no_trajectories };
     let written = write_outputs(&cmp, &cli.out, options)?;

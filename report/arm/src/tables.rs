@@ -106,6 +106,8 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
         let _ = writeln!(s, "- **{}** max|e|: {}\n  RMSE: {}", r.method.paper_name(), fmt(r.worst(|m| m.max_abs_e)), fmt(r.worst(|m| m.rmse_e)));
     }
     limits_section(&mut s, cmp);
+    reference_point_section(&mut s, cmp);
+    sizing_section(&mut s, cmp);
     contacts_section(&mut s, cmp);
     divergence_section(&mut s, cmp);
     // The paper's claims judged as for the two-link arm, per joint (by MJCF name), on the methods that
@@ -117,6 +119,45 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
     };
     fosmc_report::tables::verdicts(&mut s, &verdict::tracking(&judged));
     s
+}
+
+/// The computed-torque PD on the same arm, reference, limits and pulse: what the reference asks of the arm.
+fn reference_point_section(s: &mut String, cmp: &ArmComparison) {
+    let Some(p) = &cmp.reference_point else { return };
+    let _ = writeln!(
+        s,
+        "\n## Reference point: a computed-torque PD (ω_n = {} rad/s, ζ = 1) on the same nominal model, reference, limits and pulse\n",
+        p.natural_frequency
+    );
+    let fmt = |v: Vec<f64>| v.iter().map(|x| format!("{x:.3e}")).collect::<Vec<_>>().join(" → ");
+    let _ = writeln!(s, "- max|e| of the worst joint per trial: {} rad", fmt(p.worst(|m| m.max_abs_e)));
+    if let Some(last) = p.trials.last() {
+        let shares: Vec<String> = (0..cmp.arm.dof()).filter_map(|j| last.saturation(j).map(|m| format!("{:.1} %", 100.0 * m.saturated_share))).collect();
+        if !shares.is_empty() {
+            let _ = writeln!(s, "- share of the last trial's samples at the torque limit, per joint: {}", shares.join(", "));
+        }
+    }
+    if let Some(d) = &p.diverged {
+        let _ = writeln!(s, "- {}", divergence_text(d));
+    }
+    let _ = writeln!(
+        s,
+        "\nWhere the methods miss and this PD misses too, the reference (a swing the limits cannot drive, a pose in contact with \
+         the scene) is the problem rather than the methods."
+    );
+}
+
+/// The gains each method ran with, sized to the arm (with `size_gains`), and what they came from.
+fn sizing_section(s: &mut String, cmp: &ArmComparison) {
+    let sized: Vec<_> = cmp.runs.iter().filter_map(|r| r.sized.as_ref().map(|g| (r.method, g))).collect();
+    if sized.is_empty() {
+        let _ = writeln!(s, "\n## Gains\n\nAs configured (`size_gains = false`); each method's file is `configs/<method>.toml`.");
+        return;
+    }
+    let _ = writeln!(s, "\n## Gains sized to the arm\n\nEach method's whole configuration, to edit and pass back: `configs/<method>.toml`.\n");
+    for (method, g) in sized {
+        let _ = writeln!(s, "### {}\n\n{}", method.paper_name(), g.table(&cmp.arm.names()));
+    }
 }
 
 /// The controlled joints: kind, how the torque reaches them, their torque limit; and the scene's joints.

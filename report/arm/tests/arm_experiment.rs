@@ -87,7 +87,8 @@ fn the_report_writes_tables_metrics_figures_and_trajectories() {
         assert_eq!(u_wrist, run.trials[1].u[2][samples - 1], "{m}");
         assert_eq!(last[0], "2");
     }
-    assert_eq!(written.len(), 2 + figures.len() + 6);
+    // tables.md, metrics.csv, the figures, a trajectory file and a configuration file per method.
+    assert_eq!(written.len(), 2 + figures.len() + 6 + 6);
 }
 
 fn arm_experiment(args: &[&str]) -> std::process::Output {
@@ -102,7 +103,7 @@ fn the_command_writes_what_its_flags_ask_and_names_bad_values() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let mut files: Vec<String> = std::fs::read_dir(out.path()).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
     files.sort();
-    assert_eq!(files, ["metrics.csv", "tables.md"]);
+    assert_eq!(files, ["configs", "metrics.csv", "tables.md"]);
     assert_eq!(std::fs::read_to_string(out.path().join("metrics.csv")).unwrap().lines().count(), 1 + 2 * 3);
 
     // --print-max-e: one worst-joint max|e| per trial, nothing written.
@@ -217,5 +218,28 @@ fn one_method_diverging_leaves_the_others_running() {
             assert_eq!(rows, 3 * 2, "{m} finished its 3 trials of 2 joints");
             assert!(!section.contains(&format!("**{}**", m.paper_name())), "{section}");
         }
+    }
+}
+
+/// Each method's `configs/<method>.toml` (the gains sized to the arm, the reference fitted to the limits,
+/// the pulse per joint, `size_gains = false`) runs the method again to the bit: the file is the run.
+#[test]
+fn the_written_configuration_reruns_the_method() {
+    let mut config = ArmExperimentConfig::from_toml_file(&repo().join("models/three_link_arm.toml")).unwrap();
+    config.mjcf = repo().join(&config.mjcf);
+    config.trials = TRIALS;
+    config.methods = vec![Method::Rfismsc, Method::Fism];
+    config.controller.reference.joints.clear();
+    let cmp = run(&config).unwrap();
+    assert!(cmp.runs.iter().all(|r| r.sized.is_some()));
+    let out = tempfile::tempdir().unwrap();
+    write_outputs(&cmp, out.path(), OutputOptions { figures: false, trajectories: false }).unwrap();
+    let tables = std::fs::read_to_string(out.path().join("tables.md")).unwrap();
+    assert!(tables.contains("## Gains sized to the arm") && tables.contains("## Reference point"), "{tables}");
+    for r in &cmp.runs {
+        let again = run(&ArmExperimentConfig::from_toml_file(&out.path().join("configs").join(format!("{}.toml", r.method))).unwrap()).unwrap();
+        assert!(!again.config.size_gains);
+        let bits = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+        assert_eq!(bits(again.runs[0].worst(|m| m.max_abs_e)), bits(r.worst(|m| m.max_abs_e)), "{}", r.method);
     }
 }
