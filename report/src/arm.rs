@@ -1,17 +1,14 @@
 //! The report of an n-joint arm: the trials of `fosmc::experiment::run_trials` per method, named by
 //! joint, drawn as the paper's kind of figures ([`crate::arm_figures`]) and written as per-sample trajectory
-//! CSV files. Whoever ran the trials builds an [`ArmRuns`] (the `arm-experiment` command of `report/arm/`
+//! CSV files (both by [`crate::write_arm_files`]). Whoever ran the trials builds an [`ArmRuns`] (the `arm-experiment` command of `report/arm/`
 //! on MuJoCo); this crate sees only the library's types, so it needs no MuJoCo, and the MuJoCo crates need
 //! no plotting.
-
-use std::path::{Path, PathBuf};
 
 use fosmc::controller::Method;
 use fosmc::error::{Error, Result};
 use fosmc::experiment::Trial;
 use fosmc::metrics::TrialMetrics;
 
-use super::{csv, write_files, FileJob, OutputOptions};
 
 /// One method's trials (`trials[k]`, trial k + 1) and their metrics (`metrics[trial][joint]`).
 #[derive(Debug, Clone, Copy)]
@@ -116,39 +113,4 @@ pub fn trajectory_header(joints: &[&str]) -> Vec<String> {
         h.extend(joints.iter().map(|j| format!("{group}_{j}")));
     }
     h
-}
-
-/// Write the figures (`figures/*.png`, see [`crate::arm_figures`]) and trajectory files
-/// (`trajectories/<method>.csv`, every sample of every trial) that `options` asks for into `out`; returns
-/// the files written. A joint name the CSV cannot carry unquoted (`,`, `"`, a line break) is refused.
-pub fn write_files_of(out: &Path, runs: &ArmRuns, options: OutputOptions) -> Result<Vec<PathBuf>> {
-    let mut jobs: Vec<FileJob<'_>> = Vec::new();
-    if options.figures {
-        #[cfg(not(feature = "figures"))]
-        return Err(Error::invalid("figures", "true", "false: this build has no `figures` feature"));
-        #[cfg(feature = "figures")]
-        {
-            let dir = out.join("figures");
-            std::fs::create_dir_all(&dir)?;
-            for (name, draw) in crate::arm_figures::figures(runs) {
-                jobs.push((dir.join(name), super::FIGURE_COST, Box::new(move |path: &Path| draw()?.save_png(path))));
-            }
-        }
-    }
-    if options.trajectories {
-        if let Some((i, j)) = runs.joints.iter().enumerate().find(|(_, j)| j.contains([',', '"', '\n', '\r'])) {
-            return Err(Error::invalid(format!("joints[{i}]"), j, "a joint name without `,`, `\"` or line breaks (it names CSV columns)"));
-        }
-        let dir = out.join("trajectories");
-        std::fs::create_dir_all(&dir)?;
-        let header = trajectory_header(&runs.joints);
-        for r in &runs.runs {
-            let header = header.clone();
-            let trials = r.trials;
-            // In rows of the two-link file (17 values), the unit of the pool's costs.
-            let cost = trials.iter().map(|t| t.t.len() * (2 + 8 * runs.joints.len()) / 17).sum();
-            jobs.push((dir.join(format!("{}.csv", r.method)), cost, Box::new(move |path: &Path| Ok(csv::write_arm_trajectories(path, &header, trials)?))));
-        }
-    }
-    write_files(jobs)
 }

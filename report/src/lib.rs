@@ -140,3 +140,38 @@ pub fn reproduce(config: &ReproduceConfig, out: &Path, options: OutputOptions, p
     write_outputs(out, &cmp, options)?;
     Ok(cmp)
 }
+
+/// The files of an n-joint arm's report ([`arm::ArmRuns`]): write the figures (`figures/*.png`, see
+/// `arm_figures`) and trajectory files (`trajectories/<method>.csv`, every sample of every trial) that
+/// `options` asks for into `out`; returns the files written. A joint name the CSV cannot carry unquoted (`,`, `"`, a line break) is refused.
+pub fn write_arm_files(out: &Path, runs: &arm::ArmRuns, options: OutputOptions) -> Result<Vec<PathBuf>> {
+    let mut jobs: Vec<FileJob<'_>> = Vec::new();
+    if options.figures {
+        #[cfg(not(feature = "figures"))]
+        return Err(fosmc::error::Error::invalid("figures", "true", "false: this build has no `figures` feature"));
+        #[cfg(feature = "figures")]
+        {
+            let dir = out.join("figures");
+            std::fs::create_dir_all(&dir)?;
+            for (name, draw) in crate::arm_figures::figures(runs) {
+                jobs.push((dir.join(name), FIGURE_COST, Box::new(move |path: &Path| draw()?.save_png(path))));
+            }
+        }
+    }
+    if options.trajectories {
+        if let Some((i, j)) = runs.joints().iter().enumerate().find(|(_, j)| j.contains([',', '"', '\n', '\r'])) {
+            return Err(fosmc::error::Error::invalid(format!("joints[{i}]"), j, "a joint name without `,`, `\"` or line breaks (it names CSV columns)"));
+        }
+        let dir = out.join("trajectories");
+        std::fs::create_dir_all(&dir)?;
+        let header = arm::trajectory_header(runs.joints());
+        for r in runs.runs() {
+            let header = header.clone();
+            let trials = r.trials;
+            // In rows of the two-link file (17 values), the unit of the pool's costs.
+            let cost = trials.iter().map(|t| t.t.len() * (2 + 8 * runs.joints().len()) / 17).sum();
+            jobs.push((dir.join(format!("{}.csv", r.method)), cost, Box::new(move |path: &Path| Ok(csv::write_arm_trajectories(path, &header, trials)?))));
+        }
+    }
+    write_files(jobs)
+}

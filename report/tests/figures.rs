@@ -131,7 +131,7 @@ mod arm {
         let runs = ArmRuns::new("a", vec!["x", "y,z", "w"], 5.0, run(&trials, &metrics)).unwrap();
         let out = std::env::temp_dir().join(format!("fosmc-arm-refused-{}", std::process::id()));
         let options = fosmc_report::OutputOptions { figures: false, trajectories: true };
-        let e = fosmc_report::arm::write_files_of(&out, &runs, options).unwrap_err().to_string();
+        let e = fosmc_report::write_arm_files(&out, &runs, options).unwrap_err().to_string();
         assert!(e.contains("joints[1]") && e.contains("y,z"), "{e}");
         assert!(!out.exists());
     }

@@ -223,3 +223,13 @@ pub fn instantiate(served: &[Served], guid_given: &str, resources: Option<&Path>
     }
     Err(message)
 }
+
+/// Serialise (or reuse the cached serialisation of) a saved state; returns its size.
+pub fn serialized(inst: &dyn DynInstance, saved: &mut SavedState) -> CallResult<usize> {
+    if saved.serialized.is_none() {
+        let bytes = inst.serialize_state(saved)?;
+        saved.serialized = Some(bytes);
+    }
+    Ok(saved.serialized.as_ref().map_or(0, Vec::len))
+}
+

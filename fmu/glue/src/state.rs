@@ -12,7 +12,6 @@ use std::any::Any;
 use serde::{Deserialize, Serialize};
 
 use crate::clock::Clock;
-use crate::component::DynInstance;
 use crate::instance::{CallResult, FmuError, Instance};
 use crate::logging::Category;
 use crate::ffi::types::Fmi2Status;
@@ -162,13 +161,3 @@ impl<M: Model> Instance<M> {
         Ok(snapshot)
     }
 }
-
-/// Serialise (or reuse the cached serialisation of) a saved state; returns its size.
-pub fn serialized(inst: &dyn DynInstance, saved: &mut SavedState) -> Result<usize, FmuError> {
-    if saved.serialized.is_none() {
-        let bytes = inst.serialize_state(saved)?;
-        saved.serialized = Some(bytes);
-    }
-    Ok(saved.serialized.as_ref().map_or(0, Vec::len))
-}
-

@@ -13,7 +13,7 @@ pub mod tables;
 use std::path::{Path, PathBuf};
 
 use fosmc_mujoco::experiment::ArmComparison;
-use fosmc_report::arm::{self as report, ArmMethodRun, ArmRuns};
+use fosmc_report::arm::{ArmMethodRun, ArmRuns};
 use tables::{metrics_csv, tables_md};
 
 pub use fosmc_report::OutputOptions;
@@ -34,6 +34,6 @@ pub fn write_outputs(cmp: &ArmComparison, out: &Path, options: OutputOptions) ->
         std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         written.push(path);
     }
-    written.extend(report::write_files_of(out, &runs(cmp)?, options).map_err(|e| format!("{}: {e}", out.display()))?);
+    written.extend(fosmc_report::write_arm_files(out, &runs(cmp)?, options).map_err(|e| format!("{}: {e}", out.display()))?);
     Ok(written)
 }

@@ -7,9 +7,9 @@ use fosmc::controller::Method;
 use fosmc::error::{Error, Result};
 use toml::{Table, Value};
 
-use super::generators::{axis_values, random_spec, spec_error};
+use super::generators::{axis_values, random_spec, spec_error, RandomSpec};
 use super::path;
-use super::random::{unit_samples, Sampling};
+use super::random::unit_samples;
 use crate::ReproduceConfig;
 
 /// One grid axis: a configuration path and the values it takes, in order.
@@ -19,43 +19,6 @@ pub struct Axis {
     pub path: String,
     /// The values, each already of the field's type.
     pub values: Vec<Value>,
-}
-
-/// One random axis: a float field drawn from `[lo, hi]`, linearly or logarithmically.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RandomAxis {
-    /// Dotted path of a float field.
-    pub path: String,
-    /// Lower end of the range.
-    pub lo: f64,
-    /// Upper end of the range (> lo).
-    pub hi: f64,
-    /// Draw log-uniformly (`loguniform`; lo > 0) instead of uniformly.
-    pub log: bool,
-}
-
-impl RandomAxis {
-    /// The value at the unit coordinate `u` ∈ [0, 1).
-    pub fn at(&self, u: f64) -> f64 {
-        if self.log {
-            (self.lo.ln() + u * (self.hi.ln() - self.lo.ln())).exp()
-        } else {
-            self.lo + u * (self.hi - self.lo)
-        }
-    }
-}
-
-/// The `[random]` section: `n` seeded samples of the random axes.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RandomSpec {
-    /// Number of samples (>= 1).
-    pub n: usize,
-    /// Seed of the generator.
-    pub seed: u64,
-    /// Uniform or Latin hypercube.
-    pub sampling: Sampling,
-    /// The axes drawn.
-    pub axes: Vec<RandomAxis>,
 }
 
 /// A parsed and fully validated sweep.

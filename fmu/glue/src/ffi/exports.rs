@@ -11,8 +11,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use super::guard::{into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle};
 use super::types::*;
-use crate::component::{instantiate, DynInstance, Served};
-use crate::state::serialized;
+use crate::component::{instantiate, serialized, DynInstance, Served};
 use crate::instance::FmuError;
 use crate::logging::{Category, Logger};
 use crate::state_machine::Call;
