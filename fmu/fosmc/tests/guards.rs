@@ -124,6 +124,36 @@ fn step_size_and_communication_point_are_checked() {
     expect_error(p.do_step(1e-3, 1e-3, true), "plant-h", &["does not match this FMU's time 0.002 s"]);
 }
 
+/// The one time rule through the C ABI, at start times where a double is coarse (a Unix time, 10¹² s):
+/// a master that accumulates `t += h` (drifting 145 µs from the grid within 2,000 steps at 1.7e9 s) and
+/// one that steps to `t0 + n·h`, switching between the two, never has a point refused. 3,000 steps, a
+/// millionth of the clock test's run through the clock logic alone.
+#[test]
+fn either_master_convention_at_any_start_time() {
+    let (ci, pi) = (controller_import(), plant_import());
+    for start in [0.0, 1e-9, 1.7e9, 1e12] {
+        for (kind, mut instance) in [("controller", ci.instantiate_cs("clock-c", false, false).unwrap()), ("plant", pi.instantiate_cs("clock-p", false, false).unwrap())] {
+            if kind == "controller" {
+                instance.set_integer(&[vr(&ci, "method")], &[1]).unwrap();
+            }
+            FmiInstance::enter_initialization_mode(&mut instance, None, start, None).unwrap();
+            FmiInstance::exit_initialization_mode(&mut instance).unwrap();
+            let mut t = start;
+            for n in 0..3_000u32 {
+                // Runs of 1,000 accumulated steps, then 1,000 to exact targets, then accumulated again.
+                let h = if (n / 1_000) % 2 == 0 {
+                    DT
+                } else {
+                    t = start + f64::from(n) * DT;
+                    (start + f64::from(n + 1) * DT) - t
+                };
+                instance.do_step(t, h, true).unwrap_or_else(|e| panic!("{kind} from {start} s, step {n} at t = {t} s: {e:?}"));
+                t += h;
+            }
+        }
+    }
+}
+
 #[test]
 fn non_finite_inputs_are_rejected() {
     let (ci, pi) = (controller_import(), plant_import());

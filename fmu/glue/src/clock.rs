@@ -21,36 +21,43 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Absolute time tolerance of a communication point, in units of the grid step.
+/// Time tolerance of a communication point in units of the grid step, where a double resolves finer.
 pub const TIME_TOLERANCE: f64 = 1e-6;
 
-/// Relative time tolerance of a communication point (of the time itself). A master that adds `h = 1 ms`
-/// up step by step drifts from n·h by ~1.6e-10 relative after 10⁷ steps (1.6e-6 s at t = 10⁴ s): an
-/// absolute 1e-6 Δ alone would refuse it after ~3·10⁵ steps.
-pub const RELATIVE_TIME_TOLERANCE: f64 = 1e-9;
+/// Time tolerance of a communication point in units of the double's resolution (ulp) at that time: two
+/// roundings apart, as `t0 + n·h` computed by the master and by the FMU can be (each rounds once to the
+/// nearest double, so they differ by at most one ulp; one more for a master whose `n·h` is rounded too).
+pub const ULP_TOLERANCE: f64 = 2.0;
 
-/// The relative tolerance never exceeds this fraction of a grid step, so that a skipped or repeated step
-/// is always recognised (beyond t ≈ 10⁸ steps a drifting master is refused rather than misread).
-pub const MAX_TIME_TOLERANCE: f64 = 0.1;
+/// The coarsest double resolution a grid can live with, in grid steps: beyond it (Δ = 1 ms past about
+/// 1.1·10¹² s = 2⁴⁰ s) two neighbouring grid points are fewer than 8 doubles apart and a tolerance of
+/// [`ULP_TOLERANCE`] ulps would no longer tell a step from the next one.
+pub const MAX_ULP: f64 = 0.125;
 
 /// At most this many grid steps in one `fmi2DoStep`: a call asking for more (or a state with an absurd
 /// step) is an `fmi2Error` instead of a call that does not return.
 pub const MAX_GRID_STEPS: f64 = 1e6;
 
-/// The tolerance within which two times are the same on a grid of step `dt` around time `t`: 1e-6 of a
-/// step, or 1e-9 of the time, but never more than a tenth of a step.
-pub fn tolerance(t: f64, dt: f64) -> f64 {
-    (TIME_TOLERANCE * dt).max((RELATIVE_TIME_TOLERANCE * t.abs()).min(MAX_TIME_TOLERANCE * dt))
+/// The spacing of doubles at `t` (its unit in the last place).
+pub fn ulp(t: f64) -> f64 {
+    let a = t.abs();
+    a.next_up() - a
 }
 
-/// Whether communication point `t` matches the FMU's time `now` on a grid of step `dt`.
-pub fn same_time(t: f64, now: f64, dt: f64) -> bool {
+/// The tolerance within which two times around `t` are the same on a grid of step `dt`: 1e-6 of a step,
+/// or two ulps of `t` where a double resolves more coarsely than that.
+pub fn tolerance(t: f64, dt: f64) -> f64 {
+    (TIME_TOLERANCE * dt).max(ULP_TOLERANCE * ulp(t))
+}
+
+/// Whether communication point `t` is the time `reference` on a grid of step `dt`.
+pub fn same_time(t: f64, reference: f64, dt: f64) -> bool {
     // The usual case, a master that computes t as the FMU does: equal times are the same time whatever
     // the tolerance, without working it out.
-    if t == now && t.is_finite() && dt > 0.0 {
+    if t == reference && t.is_finite() && dt > 0.0 {
         return true;
     }
-    t.is_finite() && (t - now).abs() <= tolerance(t.abs().max(now.abs()), dt)
+    t.is_finite() && (t - reference).abs() <= tolerance(t.abs().max(reference.abs()), dt)
 }
 
 /// How a model's time passes.
@@ -127,12 +134,16 @@ pub struct Clock {
     pub offset: f64,
     /// Samples run so far (sampled models; continuous ones leave it at 0).
     pub samples: u64,
+    /// Where the master said the last step ends, `t + h` as it computed it (the start time before the
+    /// first step): a master that accumulates its time starts the next step there, however far its sum
+    /// has drifted from the grid.
+    pub master_end: f64,
 }
 
 impl Clock {
     /// At `start`, on the grid, nothing run.
     pub fn at(start: f64) -> Clock {
-        Clock { start, k: 0, offset: 0.0, samples: 0 }
+        Clock { start, k: 0, offset: 0.0, samples: 0, master_end: start }
     }
 
     /// The grid point `t_k`.
@@ -146,21 +157,56 @@ impl Clock {
         if self.offset == 0.0 { t } else { t + self.offset }
     }
 
-    /// Where `T` lies on the grid, a grid point within the tolerance counting as reached; `None` when `T`
-    /// is before the start or not finite.
-    pub fn locate(&self, target: f64, dt: f64) -> Option<Target> {
-        let x = (target - self.start) / dt;
-        if !x.is_finite() || x < -0.5 {
-            return None;
+    /// The time at grid position `to`.
+    pub fn time_at(&self, to: Target, dt: f64) -> f64 {
+        let t = self.grid_time(to.k, dt);
+        if to.offset == 0.0 { t } else { t + to.offset }
+    }
+
+    /// Where a step `fmi2DoStep(t, h)` from the current time ends, or why it cannot be taken. The one
+    /// time rule: the FMU's time is `start + k·Δ` (plus an offset within the interval) on its own grid,
+    /// with `k` an integer; `t` is accepted when it is that time or the master's own end of the last step
+    /// ([`Clock::master_end`]), each within [`tolerance`] (so both master conventions, `t0 + n·h` and an
+    /// accumulated `t += h`, mixed or not, are accepted at any start time). The step advances the FMU's
+    /// own time by `h`, worked out within the grid interval (never at the magnitude of `t`), and a grid
+    /// point within the tolerance of its end counts as reached.
+    pub fn plan(&self, t: f64, h: f64, dt: f64) -> Result<Target, String> {
+        let now = self.now(dt);
+        if !(same_time(t, now, dt) || same_time(t, self.master_end, dt)) {
+            return Err(format!(
+                "currentCommunicationPoint t = {t} s does not match this FMU's time {now} s: steps must follow each other \
+                 without gaps or repeats (restore a saved FMU state to go back)"
+            ));
         }
-        let nearest = x.round().max(0.0);
-        if (target - self.grid_time(nearest as u64, dt)).abs() <= tolerance(target, dt) {
-            return Some(Target { k: nearest as u64, offset: 0.0 });
+        let resolution = ulp(now.abs().max(t.abs() + h));
+        if resolution > MAX_ULP * dt {
+            return Err(format!(
+                "at t = {now} s a double resolves only {resolution:e} s, more than {MAX_ULP} of the grid step {dt} s: \
+                 the grid cannot be kept there (start the run at a smaller time)"
+            ));
         }
-        let k = x.floor().max(0.0) as u64;
-        let offset = target - self.grid_time(k, dt);
-        // Rounding can put the floor a step off when T lies just past a grid point beyond the tolerance.
-        Some(if offset >= dt { Target { k: k + 1, offset: target - self.grid_time(k + 1, dt) } } else { Target { k, offset: offset.max(0.0) } })
+        // A whole grid step from a grid point (a master on the grid) needs no search.
+        if h == dt && self.offset == 0.0 {
+            return Ok(Target { k: self.k + 1, offset: 0.0 });
+        }
+        let past = self.offset + h;
+        let x = past / dt;
+        if !x.is_finite() {
+            return Err(format!("the step to t = {} s lies outside this FMU's time line", t + h));
+        }
+        let tol = tolerance(now.abs() + h, dt);
+        let nearest = x.round();
+        if (past - nearest * dt).abs() <= tol {
+            return Ok(Target { k: self.k + nearest as u64, offset: 0.0 });
+        }
+        let whole = x.floor();
+        let offset = past - whole * dt;
+        // Rounding can put the floor a step off when the end lies just past a grid point.
+        Ok(if offset >= dt {
+            Target { k: self.k + whole as u64 + 1, offset: offset - dt }
+        } else {
+            Target { k: self.k + whole as u64, offset: offset.max(0.0) }
+        })
     }
 
     /// The integration steps of a continuous model from now to `to` (see [`Span`]), in order.
@@ -214,6 +260,9 @@ impl Clock {
         if !self.start.is_finite() {
             return Err(format!("the clock starts at {}", self.start));
         }
+        if !self.master_end.is_finite() {
+            return Err(format!("the master's last step ends at {} s", self.master_end));
+        }
         if !(self.offset.is_finite() && self.offset >= 0.0 && self.offset < dt) {
             return Err(format!("the clock stands {} s past grid point {} (expected 0 <= offset < {dt} s)", self.offset, self.k));
         }
@@ -243,9 +292,10 @@ mod tests {
     use super::*;
 
     fn run_continuous(clock: &mut Clock, dt: f64, t: f64, h: f64) -> Vec<Span> {
-        let to = clock.locate(t + h, dt).unwrap();
+        let to = clock.plan(t, h, dt).unwrap();
         let spans: Vec<Span> = clock.spans(to, dt).collect();
         clock.advance(to, 0);
+        clock.master_end = t + h;
         spans
     }
 
@@ -279,7 +329,7 @@ mod tests {
         // A sampled model takes the sample due at the communication point (10 s, on the inputs set there),
         // and no other: the step adds no grid point.
         let s = Clock { samples: 10_000, ..c };
-        assert_eq!(s.samples(s.locate(t + rest, dt).unwrap()), Samples { first: 10_000, end: 10_001, due: true });
+        assert_eq!(s.samples(s.plan(t, rest, dt).unwrap()), Samples { first: 10_000, end: 10_001, due: true });
     }
 
     #[test]
@@ -333,9 +383,10 @@ mod tests {
         let mut t = 0.0;
         (0..steps)
             .map(|_| {
-                let to = c.locate(t + h, dt).unwrap();
+                let to = c.plan(t, h, dt).unwrap();
                 let s = c.samples(to);
                 c.advance(to, s.end);
+                c.master_end = t + h;
                 t += h;
                 (s.first, s.end, s.due)
             })
@@ -362,8 +413,11 @@ mod tests {
     fn same_time_bounds() {
         assert!(same_time(1.0, 1.0 + 1e-10, 1e-3));
         assert!(!same_time(1.0, 1.001, 1e-3));
-        // The relative part is capped at a tenth of a step: at 1e9 s a whole step is not "the same time".
+        // Two ulps where a double is coarser than 1e-6 of a step: at 1e9 s (ulp 1.2e-7 s) a whole step is
+        // not "the same time", two ulps are.
         assert!(!same_time(1e9, 1e9 + 1e-3, 1e-3));
+        assert!(same_time(1e9, 1e9 + 2.0 * ulp(1e9), 1e-3));
+        assert!(!same_time(1e9, 1e9 + 3.0 * ulp(1e9), 1e-3));
         assert!(!same_time(f64::NAN, 0.0, 1e-3));
     }
 
@@ -379,5 +433,92 @@ mod tests {
         let cont = Timing::Continuous { step: 1e-3 };
         assert!(Clock { k: 7, ..Clock::at(0.0) }.check(cont, 7).is_ok());
         assert!(Clock { k: 7, ..Clock::at(0.0) }.check(cont, 6).is_err());
+    }
+
+    /// How a master computes its communication points.
+    #[derive(Clone, Copy, Debug)]
+    enum Convention {
+        /// `t += h`, the sum rounded at every step.
+        Accumulate,
+        /// `t = t0 + n·h`, rounded once.
+        Targets,
+        /// Either, switching every few steps (by a fixed pattern).
+        Mixed,
+    }
+
+    /// `steps` steps of `h = Δ` from `start` by a master of `convention`, through the clock's rule alone
+    /// ([`Clock::plan`] and [`Clock::advance`], as `fmi2DoStep` uses them): every point must be accepted
+    /// and the FMU must end exactly on grid point `steps` (its own time `start + steps·Δ`, bit for bit).
+    fn run_master(start: f64, convention: Convention, steps: u64) {
+        let dt = 1e-3;
+        let mut c = Clock::at(start);
+        let mut t = start;
+        for n in 0..steps {
+            let accumulate = match convention {
+                Convention::Accumulate => true,
+                Convention::Targets => false,
+                // A pattern of runs of 1 to 7 steps of each convention.
+                Convention::Mixed => (n / (1 + n % 7)) % 2 == 0,
+            };
+            // A master of targets steps to the next one, `h = t0 + (n+1)·h - t`, a few ulps off Δ far
+            // from 0; an accumulating one passes Δ itself.
+            let h = if accumulate {
+                dt
+            } else {
+                t = start + n as f64 * dt;
+                (start + (n + 1) as f64 * dt) - t
+            };
+            let to = c.plan(t, h, dt).unwrap_or_else(|e| panic!("start {start} s, {convention:?}, step {n}: {e}"));
+            assert_eq!((to.k, to.offset), (n + 1, 0.0), "start {start} s, {convention:?}, step {n}");
+            c.advance(to, to.k);
+            c.master_end = t + h;
+            t += h;
+        }
+        assert_eq!(c.now(dt).to_bits(), (start + steps as f64 * dt).to_bits(), "start {start} s, {convention:?}");
+    }
+
+    /// The one time rule at the start times of a run from 0, of a tiny offset, of a Unix time (where an
+    /// accumulating master drifts 145 µs from the grid within 2,000 steps of 1 ms) and of 10¹² s (where a
+    /// double resolves 0.12 ms, an eighth of the step), both master conventions and their mix, 10⁷ steps.
+    #[test]
+    fn one_time_rule_at_any_start_time_for_either_master_convention() {
+        for start in [0.0, 1e-9, 1.7e9, 1e12] {
+            for convention in [Convention::Accumulate, Convention::Targets, Convention::Mixed] {
+                run_master(start, convention, 10_000_000);
+            }
+        }
+    }
+
+    /// The drift that the rule absorbs is real: an accumulating master at 1.7e9 s is more than a tenth of a
+    /// step off the grid after 2,000 steps (the old relative tolerance's cap), and the FMU still accepts
+    /// both its point and the exact grid point.
+    #[test]
+    fn a_drifting_master_and_the_exact_grid_point_are_both_accepted() {
+        let (start, dt) = (1.7e9, 1e-3);
+        let mut c = Clock::at(start);
+        let mut t = start;
+        for _ in 0..2_000 {
+            let to = c.plan(t, dt, dt).unwrap();
+            c.advance(to, to.k);
+            c.master_end = t + dt;
+            t += dt;
+        }
+        let exact = start + 2_000.0 * dt;
+        assert!((t - exact).abs() > 1e-4, "drift {} s", t - exact);
+        assert_eq!(c.now(dt), exact);
+        assert_eq!(c.plan(t, dt, dt).unwrap().k, 2_001);
+        assert_eq!(c.plan(exact, dt, dt).unwrap().k, 2_001);
+        // A repeated or skipped step is neither.
+        assert!(c.plan(exact - dt, dt, dt).unwrap_err().contains("does not match this FMU's time 1700000002 s"));
+        assert!(c.plan(exact + dt, dt, dt).is_err());
+    }
+
+    /// Where a double cannot hold the grid (Δ = 1 ms at 10¹⁴ s, ulp 0.016 s) a step is refused with the
+    /// reason, not taken on a grid it cannot see.
+    #[test]
+    fn a_time_too_coarse_for_the_grid_is_refused() {
+        let c = Clock::at(1e14);
+        let e = c.plan(1e14, 1e-3, 1e-3).unwrap_err();
+        assert!(e.contains("a double resolves only") && e.contains("grid step 0.001 s"), "{e}");
     }
 }

@@ -331,38 +331,22 @@ impl<M: Model> Instance<M> {
             return Err(FmuError::error("the model was not initialized"));
         };
         let dt = timing.grid_step();
-        let now = self.clock.now(dt);
-        if !same_time(t, now, dt) {
-            return Err(FmuError::error(format!(
-                "currentCommunicationPoint t = {t} s does not match this FMU's time {now} s: steps must follow each other \
-                 without gaps or repeats (restore a saved FMU state to go back)"
-            )));
-        }
         let grid_steps = h / dt;
         if grid_steps > MAX_GRID_STEPS {
             return Err(FmuError::error(format!(
                 "communicationStepSize h = {h} s spans {grid_steps:e} steps of {dt} s: at most {MAX_GRID_STEPS:e} per fmi2DoStep"
             )));
         }
-        let end = t + h;
+        let to = self.clock.plan(t, h, dt).map_err(FmuError::error)?;
         if let Some(stop) = self.stop_time {
+            let end = self.clock.time_at(to, dt);
             if end > stop && !same_time(end, stop, dt) {
                 return Err(FmuError::error(format!(
                     "a step of h = {h} s from t = {t} s goes past stopTime = {stop} s (fmi2SetupExperiment)"
                 )));
             }
         }
-        // A step that ends exactly on the next grid point (a master on the grid that computes its time as
-        // the FMU does) needs no search.
-        let next = self.clock.grid_time(self.clock.k + 1, dt);
-        let to = if end == next && self.clock.offset == 0.0 {
-            Target { k: self.clock.k + 1, offset: 0.0 }
-        } else {
-            match self.clock.locate(end, dt) {
-                Some(to) => to,
-                None => return Err(FmuError::error(format!("the step to t = {end} s lies outside this FMU's time line"))),
-            }
-        };
+        self.clock.master_end = t + h;
         let mut events = Vec::new();
         let result = match timing {
             Timing::Continuous { .. } => self.integrate(to, dt, &mut events),
