@@ -43,312 +43,165 @@ impl Mode {
     }
 }
 
-/// Every function of the FMI 2.0 and FMI 3.0 CS APIs that takes an instance.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[allow(missing_docs)]
-pub enum Call {
-    SetDebugLogging,
-    FreeInstance,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFmuState,
-    SetFmuState,
-    FreeFmuState,
-    SerializedFmuStateSize,
-    SerializeFmuState,
-    DeSerializeFmuState,
-    GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
-    // FMI 3.0 Co-Simulation: every function of `fmi3Functions.h` that takes an instance, named by the
-    // standard's name without `fmi3` (the Model Exchange, Scheduled Execution, clock and event functions
-    // too: they are exported, and refused with the reason).
-    Fmi3SetDebugLogging,
-    Fmi3EnterInitializationMode,
-    Fmi3ExitInitializationMode,
-    Fmi3EnterEventMode,
-    Fmi3Terminate,
-    Fmi3Reset,
-    Fmi3GetFloat32,
-    Fmi3GetFloat64,
-    Fmi3GetInt8,
-    Fmi3GetUInt8,
-    Fmi3GetInt16,
-    Fmi3GetUInt16,
-    Fmi3GetInt32,
-    Fmi3GetUInt32,
-    Fmi3GetInt64,
-    Fmi3GetUInt64,
-    Fmi3GetBoolean,
-    Fmi3GetString,
-    Fmi3GetBinary,
-    Fmi3GetClock,
-    Fmi3SetFloat32,
-    Fmi3SetFloat64,
-    Fmi3SetInt8,
-    Fmi3SetUInt8,
-    Fmi3SetInt16,
-    Fmi3SetUInt16,
-    Fmi3SetInt32,
-    Fmi3SetUInt32,
-    Fmi3SetInt64,
-    Fmi3SetUInt64,
-    Fmi3SetBoolean,
-    Fmi3SetString,
-    Fmi3SetBinary,
-    Fmi3SetClock,
-    Fmi3GetNumberOfVariableDependencies,
-    Fmi3GetVariableDependencies,
-    Fmi3GetFmuState,
-    Fmi3SetFmuState,
-    Fmi3FreeFmuState,
-    Fmi3SerializedFmuStateSize,
-    Fmi3SerializeFmuState,
-    Fmi3DeserializeFmuState,
-    Fmi3GetDirectionalDerivative,
-    Fmi3GetAdjointDerivative,
-    Fmi3EnterConfigurationMode,
-    Fmi3ExitConfigurationMode,
-    Fmi3GetIntervalDecimal,
-    Fmi3GetIntervalFraction,
-    Fmi3GetShiftDecimal,
-    Fmi3GetShiftFraction,
-    Fmi3SetIntervalDecimal,
-    Fmi3SetIntervalFraction,
-    Fmi3SetShiftDecimal,
-    Fmi3SetShiftFraction,
-    Fmi3EvaluateDiscreteStates,
-    Fmi3UpdateDiscreteStates,
-    Fmi3EnterContinuousTimeMode,
-    Fmi3CompletedIntegratorStep,
-    Fmi3SetTime,
-    Fmi3SetContinuousStates,
-    Fmi3GetContinuousStateDerivatives,
-    Fmi3GetEventIndicators,
-    Fmi3GetContinuousStates,
-    Fmi3GetNominalsOfContinuousStates,
-    Fmi3GetNumberOfEventIndicators,
-    Fmi3GetNumberOfContinuousStates,
-    Fmi3EnterStepMode,
-    Fmi3GetOutputDerivatives,
-    Fmi3DoStep,
-    Fmi3ActivateModelPartition,
-    Fmi3FreeInstance,
+/// Generates, from one table of `Variant c_name allowed_states;` rows, the [`Call`] enum, [`Call::ALL`],
+/// [`Call::name`] (the C function's name, as the standard spells it) and [`Call::allowed_in`].
+macro_rules! calls {
+    ($($variant:ident $name:ident $allowed:ident;)+) => {
+        /// Every function of the FMI 2.0 and FMI 3.0 CS APIs that takes an instance (FMI 3.0's named by the
+        /// standard's name with `Fmi3` for `fmi3`; its Model Exchange, Scheduled Execution, clock and event
+        /// functions too: they are exported, and refused with the reason).
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        #[allow(missing_docs)]
+        pub enum Call {
+            $($variant,)+
+        }
+
+        impl Call {
+            /// Every call, in declaration order.
+            pub const ALL: &'static [Call] = &[$(Call::$variant),+];
+
+            /// The C function's name.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(Call::$variant => stringify!($name),)+
+                }
+            }
+
+            /// The states in which the standard allows this call.
+            pub const fn allowed_in(self) -> &'static [Mode] {
+                match self {
+                    $(Call::$variant => $allowed,)+
+                }
+            }
+        }
+    };
+}
+
+use Mode::*;
+/// Everything but `Fatal` (and the never-entered step states).
+const ANY: &[Mode] = &[Instantiated, InitializationMode, StepComplete, Terminated, Error];
+/// Every state: only `fmi2FreeInstance` is allowed in `Fatal`.
+const ALWAYS: &[Mode] = &[Instantiated, InitializationMode, StepComplete, Terminated, Error, Fatal];
+const READ: &[Mode] = &[InitializationMode, StepComplete, Terminated, Error];
+const WRITE: &[Mode] = &[Instantiated, InitializationMode, StepComplete];
+const INSTANTIATED: &[Mode] = &[Instantiated];
+const INITIALIZATION: &[Mode] = &[InitializationMode];
+const STEP: &[Mode] = &[StepComplete];
+const STATUS: &[Mode] = &[StepComplete, Terminated];
+const AFTER_STEP: &[Mode] = &[StepComplete, Terminated, Error];
+/// Only in stepInProgress, which this FMU never enters (`fmi2CancelStep`).
+const NEVER: &[Mode] = &[];
+
+// FMI 3.0 Co-Simulation without Event Mode (`hasEventMode="false"`): Step Mode is stepComplete, the other
+// states are the same. What this FMU does not provide (configuration mode: no structural parameters; event
+// mode, clocks, derivatives, Model Exchange, Scheduled Execution) is allowed in every state (ANY), so that
+// the call is refused with its reason rather than as an illegal sequence (as fmi2GetDirectionalDerivative).
+calls! {
+    SetDebugLogging fmi2SetDebugLogging ANY;
+    FreeInstance fmi2FreeInstance ALWAYS;
+    SetupExperiment fmi2SetupExperiment INSTANTIATED;
+    EnterInitializationMode fmi2EnterInitializationMode INSTANTIATED;
+    ExitInitializationMode fmi2ExitInitializationMode INITIALIZATION;
+    Terminate fmi2Terminate STEP;
+    Reset fmi2Reset ANY;
+    GetReal fmi2GetReal READ;
+    GetInteger fmi2GetInteger READ;
+    GetBoolean fmi2GetBoolean READ;
+    GetString fmi2GetString READ;
+    SetReal fmi2SetReal WRITE;
+    SetInteger fmi2SetInteger WRITE;
+    SetBoolean fmi2SetBoolean WRITE;
+    SetString fmi2SetString WRITE;
+    GetFmuState fmi2GetFMUstate ANY;
+    SetFmuState fmi2SetFMUstate ANY;
+    FreeFmuState fmi2FreeFMUstate ANY;
+    SerializedFmuStateSize fmi2SerializedFMUstateSize ANY;
+    SerializeFmuState fmi2SerializeFMUstate ANY;
+    DeSerializeFmuState fmi2DeSerializeFMUstate ANY;
+    GetDirectionalDerivative fmi2GetDirectionalDerivative READ;
+    SetRealInputDerivatives fmi2SetRealInputDerivatives WRITE;
+    GetRealOutputDerivatives fmi2GetRealOutputDerivatives AFTER_STEP;
+    DoStep fmi2DoStep STEP;
+    CancelStep fmi2CancelStep NEVER;
+    GetStatus fmi2GetStatus STATUS;
+    GetRealStatus fmi2GetRealStatus STATUS;
+    GetIntegerStatus fmi2GetIntegerStatus STATUS;
+    GetBooleanStatus fmi2GetBooleanStatus STATUS;
+    GetStringStatus fmi2GetStringStatus STATUS;
+    Fmi3SetDebugLogging fmi3SetDebugLogging ANY;
+    Fmi3EnterInitializationMode fmi3EnterInitializationMode INSTANTIATED;
+    Fmi3ExitInitializationMode fmi3ExitInitializationMode INITIALIZATION;
+    Fmi3EnterEventMode fmi3EnterEventMode ANY;
+    Fmi3Terminate fmi3Terminate STEP;
+    Fmi3Reset fmi3Reset ANY;
+    Fmi3GetFloat32 fmi3GetFloat32 READ;
+    Fmi3GetFloat64 fmi3GetFloat64 READ;
+    Fmi3GetInt8 fmi3GetInt8 READ;
+    Fmi3GetUInt8 fmi3GetUInt8 READ;
+    Fmi3GetInt16 fmi3GetInt16 READ;
+    Fmi3GetUInt16 fmi3GetUInt16 READ;
+    Fmi3GetInt32 fmi3GetInt32 READ;
+    Fmi3GetUInt32 fmi3GetUInt32 READ;
+    Fmi3GetInt64 fmi3GetInt64 READ;
+    Fmi3GetUInt64 fmi3GetUInt64 READ;
+    Fmi3GetBoolean fmi3GetBoolean READ;
+    Fmi3GetString fmi3GetString READ;
+    Fmi3GetBinary fmi3GetBinary READ;
+    Fmi3GetClock fmi3GetClock READ;
+    Fmi3SetFloat32 fmi3SetFloat32 WRITE;
+    Fmi3SetFloat64 fmi3SetFloat64 WRITE;
+    Fmi3SetInt8 fmi3SetInt8 WRITE;
+    Fmi3SetUInt8 fmi3SetUInt8 WRITE;
+    Fmi3SetInt16 fmi3SetInt16 WRITE;
+    Fmi3SetUInt16 fmi3SetUInt16 WRITE;
+    Fmi3SetInt32 fmi3SetInt32 WRITE;
+    Fmi3SetUInt32 fmi3SetUInt32 WRITE;
+    Fmi3SetInt64 fmi3SetInt64 WRITE;
+    Fmi3SetUInt64 fmi3SetUInt64 WRITE;
+    Fmi3SetBoolean fmi3SetBoolean WRITE;
+    Fmi3SetString fmi3SetString WRITE;
+    Fmi3SetBinary fmi3SetBinary WRITE;
+    Fmi3SetClock fmi3SetClock WRITE;
+    Fmi3GetNumberOfVariableDependencies fmi3GetNumberOfVariableDependencies ANY;
+    Fmi3GetVariableDependencies fmi3GetVariableDependencies ANY;
+    Fmi3GetFmuState fmi3GetFMUState ANY;
+    Fmi3SetFmuState fmi3SetFMUState ANY;
+    Fmi3FreeFmuState fmi3FreeFMUState ANY;
+    Fmi3SerializedFmuStateSize fmi3SerializedFMUStateSize ANY;
+    Fmi3SerializeFmuState fmi3SerializeFMUState ANY;
+    Fmi3DeserializeFmuState fmi3DeserializeFMUState ANY;
+    Fmi3GetDirectionalDerivative fmi3GetDirectionalDerivative ANY;
+    Fmi3GetAdjointDerivative fmi3GetAdjointDerivative ANY;
+    Fmi3EnterConfigurationMode fmi3EnterConfigurationMode ANY;
+    Fmi3ExitConfigurationMode fmi3ExitConfigurationMode ANY;
+    Fmi3GetIntervalDecimal fmi3GetIntervalDecimal ANY;
+    Fmi3GetIntervalFraction fmi3GetIntervalFraction ANY;
+    Fmi3GetShiftDecimal fmi3GetShiftDecimal ANY;
+    Fmi3GetShiftFraction fmi3GetShiftFraction ANY;
+    Fmi3SetIntervalDecimal fmi3SetIntervalDecimal ANY;
+    Fmi3SetIntervalFraction fmi3SetIntervalFraction ANY;
+    Fmi3SetShiftDecimal fmi3SetShiftDecimal ANY;
+    Fmi3SetShiftFraction fmi3SetShiftFraction ANY;
+    Fmi3EvaluateDiscreteStates fmi3EvaluateDiscreteStates ANY;
+    Fmi3UpdateDiscreteStates fmi3UpdateDiscreteStates ANY;
+    Fmi3EnterContinuousTimeMode fmi3EnterContinuousTimeMode ANY;
+    Fmi3CompletedIntegratorStep fmi3CompletedIntegratorStep ANY;
+    Fmi3SetTime fmi3SetTime ANY;
+    Fmi3SetContinuousStates fmi3SetContinuousStates ANY;
+    Fmi3GetContinuousStateDerivatives fmi3GetContinuousStateDerivatives ANY;
+    Fmi3GetEventIndicators fmi3GetEventIndicators ANY;
+    Fmi3GetContinuousStates fmi3GetContinuousStates ANY;
+    Fmi3GetNominalsOfContinuousStates fmi3GetNominalsOfContinuousStates ANY;
+    Fmi3GetNumberOfEventIndicators fmi3GetNumberOfEventIndicators ANY;
+    Fmi3GetNumberOfContinuousStates fmi3GetNumberOfContinuousStates ANY;
+    Fmi3EnterStepMode fmi3EnterStepMode ANY;
+    Fmi3GetOutputDerivatives fmi3GetOutputDerivatives ANY;
+    Fmi3DoStep fmi3DoStep STEP;
+    Fmi3ActivateModelPartition fmi3ActivateModelPartition ANY;
+    Fmi3FreeInstance fmi3FreeInstance ALWAYS;
 }
 
 impl Call {
-    /// Every call, in declaration order.
-    pub const ALL: [Call; 102] = {
-        use Call::*;
-        [
-            SetDebugLogging, FreeInstance, SetupExperiment, EnterInitializationMode, ExitInitializationMode, Terminate,
-            Reset, GetReal, GetInteger, GetBoolean, GetString, SetReal, SetInteger, SetBoolean, SetString, GetFmuState,
-            SetFmuState, FreeFmuState, SerializedFmuStateSize, SerializeFmuState, DeSerializeFmuState,
-            GetDirectionalDerivative, SetRealInputDerivatives, GetRealOutputDerivatives, DoStep, CancelStep, GetStatus,
-            GetRealStatus, GetIntegerStatus, GetBooleanStatus, GetStringStatus,
-            Fmi3SetDebugLogging, Fmi3EnterInitializationMode, Fmi3ExitInitializationMode, Fmi3EnterEventMode,
-            Fmi3Terminate, Fmi3Reset, Fmi3GetFloat32, Fmi3GetFloat64, Fmi3GetInt8, Fmi3GetUInt8, Fmi3GetInt16,
-            Fmi3GetUInt16, Fmi3GetInt32, Fmi3GetUInt32, Fmi3GetInt64, Fmi3GetUInt64, Fmi3GetBoolean, Fmi3GetString,
-            Fmi3GetBinary, Fmi3GetClock, Fmi3SetFloat32, Fmi3SetFloat64, Fmi3SetInt8, Fmi3SetUInt8, Fmi3SetInt16,
-            Fmi3SetUInt16, Fmi3SetInt32, Fmi3SetUInt32, Fmi3SetInt64, Fmi3SetUInt64, Fmi3SetBoolean, Fmi3SetString,
-            Fmi3SetBinary, Fmi3SetClock, Fmi3GetNumberOfVariableDependencies, Fmi3GetVariableDependencies,
-            Fmi3GetFmuState, Fmi3SetFmuState, Fmi3FreeFmuState, Fmi3SerializedFmuStateSize, Fmi3SerializeFmuState,
-            Fmi3DeserializeFmuState, Fmi3GetDirectionalDerivative, Fmi3GetAdjointDerivative,
-            Fmi3EnterConfigurationMode, Fmi3ExitConfigurationMode, Fmi3GetIntervalDecimal, Fmi3GetIntervalFraction,
-            Fmi3GetShiftDecimal, Fmi3GetShiftFraction, Fmi3SetIntervalDecimal, Fmi3SetIntervalFraction,
-            Fmi3SetShiftDecimal, Fmi3SetShiftFraction, Fmi3EvaluateDiscreteStates, Fmi3UpdateDiscreteStates,
-            Fmi3EnterContinuousTimeMode, Fmi3CompletedIntegratorStep, Fmi3SetTime, Fmi3SetContinuousStates,
-            Fmi3GetContinuousStateDerivatives, Fmi3GetEventIndicators, Fmi3GetContinuousStates,
-            Fmi3GetNominalsOfContinuousStates, Fmi3GetNumberOfEventIndicators, Fmi3GetNumberOfContinuousStates,
-            Fmi3EnterStepMode, Fmi3GetOutputDerivatives, Fmi3DoStep, Fmi3ActivateModelPartition, Fmi3FreeInstance,
-        ]
-    };
-
-    /// The C function's name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Call::SetDebugLogging => "fmi2SetDebugLogging",
-            Call::FreeInstance => "fmi2FreeInstance",
-            Call::SetupExperiment => "fmi2SetupExperiment",
-            Call::EnterInitializationMode => "fmi2EnterInitializationMode",
-            Call::ExitInitializationMode => "fmi2ExitInitializationMode",
-            Call::Terminate => "fmi2Terminate",
-            Call::Reset => "fmi2Reset",
-            Call::GetReal => "fmi2GetReal",
-            Call::GetInteger => "fmi2GetInteger",
-            Call::GetBoolean => "fmi2GetBoolean",
-            Call::GetString => "fmi2GetString",
-            Call::SetReal => "fmi2SetReal",
-            Call::SetInteger => "fmi2SetInteger",
-            Call::SetBoolean => "fmi2SetBoolean",
-            Call::SetString => "fmi2SetString",
-            Call::GetFmuState => "fmi2GetFMUstate",
-            Call::SetFmuState => "fmi2SetFMUstate",
-            Call::FreeFmuState => "fmi2FreeFMUstate",
-            Call::SerializedFmuStateSize => "fmi2SerializedFMUstateSize",
-            Call::SerializeFmuState => "fmi2SerializeFMUstate",
-            Call::DeSerializeFmuState => "fmi2DeSerializeFMUstate",
-            Call::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
-            Call::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
-            Call::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
-            Call::DoStep => "fmi2DoStep",
-            Call::CancelStep => "fmi2CancelStep",
-            Call::GetStatus => "fmi2GetStatus",
-            Call::GetRealStatus => "fmi2GetRealStatus",
-            Call::GetIntegerStatus => "fmi2GetIntegerStatus",
-            Call::GetBooleanStatus => "fmi2GetBooleanStatus",
-            Call::GetStringStatus => "fmi2GetStringStatus",
-            Call::Fmi3SetDebugLogging => "fmi3SetDebugLogging",
-            Call::Fmi3EnterInitializationMode => "fmi3EnterInitializationMode",
-            Call::Fmi3ExitInitializationMode => "fmi3ExitInitializationMode",
-            Call::Fmi3EnterEventMode => "fmi3EnterEventMode",
-            Call::Fmi3Terminate => "fmi3Terminate",
-            Call::Fmi3Reset => "fmi3Reset",
-            Call::Fmi3GetFloat32 => "fmi3GetFloat32",
-            Call::Fmi3GetFloat64 => "fmi3GetFloat64",
-            Call::Fmi3GetInt8 => "fmi3GetInt8",
-            Call::Fmi3GetUInt8 => "fmi3GetUInt8",
-            Call::Fmi3GetInt16 => "fmi3GetInt16",
-            Call::Fmi3GetUInt16 => "fmi3GetUInt16",
-            Call::Fmi3GetInt32 => "fmi3GetInt32",
-            Call::Fmi3GetUInt32 => "fmi3GetUInt32",
-            Call::Fmi3GetInt64 => "fmi3GetInt64",
-            Call::Fmi3GetUInt64 => "fmi3GetUInt64",
-            Call::Fmi3GetBoolean => "fmi3GetBoolean",
-            Call::Fmi3GetString => "fmi3GetString",
-            Call::Fmi3GetBinary => "fmi3GetBinary",
-            Call::Fmi3GetClock => "fmi3GetClock",
-            Call::Fmi3SetFloat32 => "fmi3SetFloat32",
-            Call::Fmi3SetFloat64 => "fmi3SetFloat64",
-            Call::Fmi3SetInt8 => "fmi3SetInt8",
-            Call::Fmi3SetUInt8 => "fmi3SetUInt8",
-            Call::Fmi3SetInt16 => "fmi3SetInt16",
-            Call::Fmi3SetUInt16 => "fmi3SetUInt16",
-            Call::Fmi3SetInt32 => "fmi3SetInt32",
-            Call::Fmi3SetUInt32 => "fmi3SetUInt32",
-            Call::Fmi3SetInt64 => "fmi3SetInt64",
-            Call::Fmi3SetUInt64 => "fmi3SetUInt64",
-            Call::Fmi3SetBoolean => "fmi3SetBoolean",
-            Call::Fmi3SetString => "fmi3SetString",
-            Call::Fmi3SetBinary => "fmi3SetBinary",
-            Call::Fmi3SetClock => "fmi3SetClock",
-            Call::Fmi3GetNumberOfVariableDependencies => "fmi3GetNumberOfVariableDependencies",
-            Call::Fmi3GetVariableDependencies => "fmi3GetVariableDependencies",
-            Call::Fmi3GetFmuState => "fmi3GetFMUState",
-            Call::Fmi3SetFmuState => "fmi3SetFMUState",
-            Call::Fmi3FreeFmuState => "fmi3FreeFMUState",
-            Call::Fmi3SerializedFmuStateSize => "fmi3SerializedFMUStateSize",
-            Call::Fmi3SerializeFmuState => "fmi3SerializeFMUState",
-            Call::Fmi3DeserializeFmuState => "fmi3DeserializeFMUState",
-            Call::Fmi3GetDirectionalDerivative => "fmi3GetDirectionalDerivative",
-            Call::Fmi3GetAdjointDerivative => "fmi3GetAdjointDerivative",
-            Call::Fmi3EnterConfigurationMode => "fmi3EnterConfigurationMode",
-            Call::Fmi3ExitConfigurationMode => "fmi3ExitConfigurationMode",
-            Call::Fmi3GetIntervalDecimal => "fmi3GetIntervalDecimal",
-            Call::Fmi3GetIntervalFraction => "fmi3GetIntervalFraction",
-            Call::Fmi3GetShiftDecimal => "fmi3GetShiftDecimal",
-            Call::Fmi3GetShiftFraction => "fmi3GetShiftFraction",
-            Call::Fmi3SetIntervalDecimal => "fmi3SetIntervalDecimal",
-            Call::Fmi3SetIntervalFraction => "fmi3SetIntervalFraction",
-            Call::Fmi3SetShiftDecimal => "fmi3SetShiftDecimal",
-            Call::Fmi3SetShiftFraction => "fmi3SetShiftFraction",
-            Call::Fmi3EvaluateDiscreteStates => "fmi3EvaluateDiscreteStates",
-            Call::Fmi3UpdateDiscreteStates => "fmi3UpdateDiscreteStates",
-            Call::Fmi3EnterContinuousTimeMode => "fmi3EnterContinuousTimeMode",
-            Call::Fmi3CompletedIntegratorStep => "fmi3CompletedIntegratorStep",
-            Call::Fmi3SetTime => "fmi3SetTime",
-            Call::Fmi3SetContinuousStates => "fmi3SetContinuousStates",
-            Call::Fmi3GetContinuousStateDerivatives => "fmi3GetContinuousStateDerivatives",
-            Call::Fmi3GetEventIndicators => "fmi3GetEventIndicators",
-            Call::Fmi3GetContinuousStates => "fmi3GetContinuousStates",
-            Call::Fmi3GetNominalsOfContinuousStates => "fmi3GetNominalsOfContinuousStates",
-            Call::Fmi3GetNumberOfEventIndicators => "fmi3GetNumberOfEventIndicators",
-            Call::Fmi3GetNumberOfContinuousStates => "fmi3GetNumberOfContinuousStates",
-            Call::Fmi3EnterStepMode => "fmi3EnterStepMode",
-            Call::Fmi3GetOutputDerivatives => "fmi3GetOutputDerivatives",
-            Call::Fmi3DoStep => "fmi3DoStep",
-            Call::Fmi3ActivateModelPartition => "fmi3ActivateModelPartition",
-            Call::Fmi3FreeInstance => "fmi3FreeInstance",
-        }
-    }
-
-    /// The states in which the standard allows this call.
-    pub const fn allowed_in(self) -> &'static [Mode] {
-        use Mode::*;
-        // Everything but `Fatal` (and the never-entered step states).
-        const ANY: &[Mode] = &[Instantiated, InitializationMode, StepComplete, Terminated, Error];
-        const READ: &[Mode] = &[InitializationMode, StepComplete, Terminated, Error];
-        match self {
-            Call::SetDebugLogging | Call::Reset => ANY,
-            Call::FreeInstance => &[Instantiated, InitializationMode, StepComplete, Terminated, Error, Fatal],
-            Call::GetFmuState | Call::SetFmuState | Call::FreeFmuState => ANY,
-            Call::SerializedFmuStateSize | Call::SerializeFmuState | Call::DeSerializeFmuState => ANY,
-            Call::SetupExperiment | Call::EnterInitializationMode => &[Instantiated],
-            Call::ExitInitializationMode => &[InitializationMode],
-            Call::Terminate => &[StepComplete],
-            Call::GetReal | Call::GetInteger | Call::GetBoolean | Call::GetString => READ,
-            Call::GetDirectionalDerivative => READ,
-            Call::SetReal | Call::SetInteger | Call::SetBoolean | Call::SetString => &[Instantiated, InitializationMode, StepComplete],
-            Call::SetRealInputDerivatives => &[Instantiated, InitializationMode, StepComplete],
-            Call::GetRealOutputDerivatives => &[StepComplete, Terminated, Error],
-            Call::DoStep => &[StepComplete],
-            // Only in stepInProgress, which this FMU never enters.
-            Call::CancelStep => &[],
-            Call::GetStatus | Call::GetRealStatus | Call::GetIntegerStatus | Call::GetBooleanStatus | Call::GetStringStatus => {
-                &[StepComplete, Terminated]
-            }
-            // FMI 3.0 Co-Simulation without Event Mode (`hasEventMode="false"`): Step Mode is stepComplete,
-            // the other states are the same.
-            Call::Fmi3FreeInstance => &[Instantiated, InitializationMode, StepComplete, Terminated, Error, Fatal],
-            Call::Fmi3SetDebugLogging | Call::Fmi3Reset => ANY,
-            Call::Fmi3GetFmuState | Call::Fmi3SetFmuState | Call::Fmi3FreeFmuState => ANY,
-            Call::Fmi3SerializedFmuStateSize | Call::Fmi3SerializeFmuState | Call::Fmi3DeserializeFmuState => ANY,
-            Call::Fmi3EnterInitializationMode => &[Instantiated],
-            Call::Fmi3ExitInitializationMode => &[InitializationMode],
-            Call::Fmi3Terminate | Call::Fmi3DoStep => &[StepComplete],
-            Call::Fmi3GetFloat32 | Call::Fmi3GetFloat64 | Call::Fmi3GetInt8 | Call::Fmi3GetUInt8 | Call::Fmi3GetInt16
-            | Call::Fmi3GetUInt16 | Call::Fmi3GetInt32 | Call::Fmi3GetUInt32 | Call::Fmi3GetInt64 | Call::Fmi3GetUInt64
-            | Call::Fmi3GetBoolean | Call::Fmi3GetString | Call::Fmi3GetBinary | Call::Fmi3GetClock => READ,
-            Call::Fmi3SetFloat32 | Call::Fmi3SetFloat64 | Call::Fmi3SetInt8 | Call::Fmi3SetUInt8 | Call::Fmi3SetInt16
-            | Call::Fmi3SetUInt16 | Call::Fmi3SetInt32 | Call::Fmi3SetUInt32 | Call::Fmi3SetInt64 | Call::Fmi3SetUInt64
-            | Call::Fmi3SetBoolean | Call::Fmi3SetString | Call::Fmi3SetBinary | Call::Fmi3SetClock => {
-                &[Instantiated, InitializationMode, StepComplete]
-            }
-            // What this FMU does not provide (configuration mode: no structural parameters; event mode, clocks,
-            // derivatives, Model Exchange, Scheduled Execution): allowed in every state, so that the call is
-            // refused with its reason rather than as an illegal sequence (as fmi2GetDirectionalDerivative).
-            Call::Fmi3EnterEventMode | Call::Fmi3GetNumberOfVariableDependencies | Call::Fmi3GetVariableDependencies
-            | Call::Fmi3GetDirectionalDerivative | Call::Fmi3GetAdjointDerivative | Call::Fmi3EnterConfigurationMode
-            | Call::Fmi3ExitConfigurationMode | Call::Fmi3GetIntervalDecimal | Call::Fmi3GetIntervalFraction
-            | Call::Fmi3GetShiftDecimal | Call::Fmi3GetShiftFraction | Call::Fmi3SetIntervalDecimal
-            | Call::Fmi3SetIntervalFraction | Call::Fmi3SetShiftDecimal | Call::Fmi3SetShiftFraction
-            | Call::Fmi3EvaluateDiscreteStates | Call::Fmi3UpdateDiscreteStates | Call::Fmi3EnterContinuousTimeMode
-            | Call::Fmi3CompletedIntegratorStep | Call::Fmi3SetTime | Call::Fmi3SetContinuousStates
-            | Call::Fmi3GetContinuousStateDerivatives | Call::Fmi3GetEventIndicators | Call::Fmi3GetContinuousStates
-            | Call::Fmi3GetNominalsOfContinuousStates | Call::Fmi3GetNumberOfEventIndicators
-            | Call::Fmi3GetNumberOfContinuousStates | Call::Fmi3EnterStepMode | Call::Fmi3GetOutputDerivatives
-            | Call::Fmi3ActivateModelPartition => ANY,
-        }
-    }
-
     /// Whether it is a function of FMI 3.0 (`fmi3*`; the others are FMI 2.0's).
     pub const fn is_fmi3(self) -> bool {
         self as usize >= Call::Fmi3SetDebugLogging as usize

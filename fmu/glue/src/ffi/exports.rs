@@ -510,51 +510,37 @@ pub(crate) unsafe fn deserialize_fmu_state(c: Fmi2Component, call: Call, buffer:
     }
 }
 
-/// Not provided (`providesDirectionalDerivative="false"`): fmi2Error.
-pub unsafe fn fmi2GetDirectionalDerivative(
-    c: Fmi2Component,
-    _v_unknown: *const Fmi2ValueReference,
-    _n_unknown: usize,
-    _v_known: *const Fmi2ValueReference,
-    _n_known: usize,
-    _dv_known: *const Fmi2Real,
-    _dv_unknown: *mut Fmi2Real,
-) -> Fmi2Status {
-    unsafe {
-        with_instance(c, Call::GetDirectionalDerivative, String::new, |_| {
-            Err(FmuError::refused("not provided by this FMU (providesDirectionalDerivative = false)"))
-        })
-    }
+/// The one path of every function this FMU does not provide: the instance and the state machine are
+/// checked, then the call is refused with `reason` (the capability flag or the interface that says so).
+pub(crate) unsafe fn not_provided(c: Fmi2Component, call: Call, reason: &'static str) -> Fmi2Status {
+    let refuse = |_: &mut dyn DynInstance| Err(FmuError::refused(format!("not provided by this FMU: {reason}")));
+    unsafe { with_instance(c, call, String::new, refuse) }
 }
 
-/// Not provided (`canInterpolateInputs="false"`): fmi2Error.
-pub unsafe fn fmi2SetRealInputDerivatives(
-    c: Fmi2Component,
-    _vr: *const Fmi2ValueReference,
-    _nvr: usize,
-    _order: *const Fmi2Integer,
-    _value: *const Fmi2Real,
-) -> Fmi2Status {
-    unsafe {
-        with_instance(c, Call::SetRealInputDerivatives, String::new, |_| {
-            Err(FmuError::refused("not provided by this FMU (canInterpolateInputs = false: inputs are held over a step)"))
-        })
-    }
+/// The functions this FMU does not provide, from one table per standard (`name Call "reason" (arguments);`,
+/// the arguments unread): each goes through [`not_provided`] and returns the standard's status type.
+macro_rules! not_provided_functions {
+    ($status:ty; $($name:ident $call:ident $reason:literal ($($arg:ident: $ty:ty),* $(,)?);)+) => {$(
+        #[doc = concat!("Not provided: ", $reason, ".")]
+        pub unsafe fn $name(c: $crate::ffi::types::Fmi2Component, $($arg: $ty),*) -> $status {
+            $(let _ = $arg;)*
+            <$status>::from(unsafe { $crate::ffi::exports::not_provided(c, $crate::state_machine::Call::$call, $reason) })
+        }
+    )+};
 }
+pub(crate) use not_provided_functions;
 
-/// Not provided (`maxOutputDerivativeOrder="0"`): fmi2Error.
-pub unsafe fn fmi2GetRealOutputDerivatives(
-    c: Fmi2Component,
-    _vr: *const Fmi2ValueReference,
-    _nvr: usize,
-    _order: *const Fmi2Integer,
-    _value: *mut Fmi2Real,
-) -> Fmi2Status {
-    unsafe {
-        with_instance(c, Call::GetRealOutputDerivatives, String::new, |_| {
-            Err(FmuError::refused("not provided by this FMU (maxOutputDerivativeOrder = 0)"))
-        })
-    }
+not_provided_functions! { Fmi2Status;
+    fmi2GetDirectionalDerivative GetDirectionalDerivative "providesDirectionalDerivative = false" (
+        v_unknown: *const Fmi2ValueReference, n_unknown: usize, v_known: *const Fmi2ValueReference, n_known: usize,
+        dv_known: *const Fmi2Real, dv_unknown: *mut Fmi2Real,
+    );
+    fmi2SetRealInputDerivatives SetRealInputDerivatives "canInterpolateInputs = false: inputs are held over a step" (
+        vr: *const Fmi2ValueReference, nvr: usize, order: *const Fmi2Integer, value: *const Fmi2Real,
+    );
+    fmi2GetRealOutputDerivatives GetRealOutputDerivatives "maxOutputDerivativeOrder = 0" (
+        vr: *const Fmi2ValueReference, nvr: usize, order: *const Fmi2Integer, value: *mut Fmi2Real,
+    );
 }
 
 /// One communication step from `t` over `h` (checked against the FMU's time and step rules).

@@ -25,12 +25,6 @@ use crate::logging::{Category, Logger};
 use crate::state_machine::Call;
 use crate::ffi::types::{Fmi2Status, Fmi2String};
 
-/// A call refused with `reason`, after the instance and the state machine were checked (the functions
-/// this FMU does not provide).
-unsafe fn not_provided(instance: Fmi3Instance, call: Call, reason: &'static str) -> Fmi3Status {
-    unsafe { with_instance(instance, call, String::new, |_| Err(FmuError::refused(format!("not provided by this FMU: {reason}")))) }.into()
-}
-
 /// A get or set of a base type no variable of this FMU has (`Float32`, `Int8`, ..., `Binary`, `Clock`):
 /// the arguments are checked, then none of the value references can be of that type.
 unsafe fn no_variable_of_type<T>(
@@ -218,11 +212,6 @@ pub unsafe fn fmi3ExitInitializationMode(instance: Fmi3Instance) -> Fmi3Status {
     unsafe { with_instance(instance, Call::Fmi3ExitInitializationMode, String::new, |inst| ok(inst.exit_initialization_mode())) }.into()
 }
 
-/// Not provided (`hasEventMode="false"`).
-pub unsafe fn fmi3EnterEventMode(instance: Fmi3Instance) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3EnterEventMode, "this FMU has no Event Mode (hasEventMode = false)") }
-}
-
 /// Terminate the simulation run.
 pub unsafe fn fmi3Terminate(instance: Fmi3Instance) -> Fmi3Status {
     unsafe { with_instance(instance, Call::Fmi3Terminate, String::new, |inst| ok(inst.terminate())) }.into()
@@ -392,24 +381,6 @@ pub unsafe fn fmi3SetClock(instance: Fmi3Instance, vr: *const Fmi3ValueReference
     unsafe { no_variable_of_type(instance, Call::Fmi3SetClock, vr, nvr, values, nvr, "Clock") }
 }
 
-/// Not provided (`providesPerElementDependencies="false"`: the dependencies are in `ModelStructure`).
-pub unsafe fn fmi3GetNumberOfVariableDependencies(instance: Fmi3Instance, _vr: Fmi3ValueReference, _n: *mut usize) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3GetNumberOfVariableDependencies, "providesPerElementDependencies = false (see ModelStructure)") }
-}
-
-/// Not provided (`providesPerElementDependencies="false"`).
-pub unsafe fn fmi3GetVariableDependencies(
-    instance: Fmi3Instance,
-    _dependent: Fmi3ValueReference,
-    _element_indices_of_dependent: *mut usize,
-    _independents: *mut Fmi3ValueReference,
-    _element_indices_of_independents: *mut usize,
-    _dependency_kinds: *mut Fmi3DependencyKind,
-    _n_dependencies: usize,
-) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3GetVariableDependencies, "providesPerElementDependencies = false (see ModelStructure)") }
-}
-
 /// Save the whole state into `*state` (a new state when `*state` is NULL, else overwrite it).
 pub unsafe fn fmi3GetFMUState(instance: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status {
     unsafe { two::get_fmu_state(instance, Call::Fmi3GetFmuState, state) }.into()
@@ -441,150 +412,90 @@ pub unsafe fn fmi3DeserializeFMUState(instance: Fmi3Instance, serialized_state: 
     unsafe { two::deserialize_fmu_state(instance, Call::Fmi3DeserializeFmuState, serialized_state, size, state) }.into()
 }
 
-/// Not provided (`providesDirectionalDerivatives="false"`).
-pub unsafe fn fmi3GetDirectionalDerivative(
-    instance: Fmi3Instance,
-    _unknowns: *const Fmi3ValueReference,
-    _n_unknowns: usize,
-    _knowns: *const Fmi3ValueReference,
-    _n_knowns: usize,
-    _seed: *const Fmi3Float64,
-    _n_seed: usize,
-    _sensitivity: *mut Fmi3Float64,
-    _n_sensitivity: usize,
-) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3GetDirectionalDerivative, "providesDirectionalDerivatives = false") }
-}
-
-/// Not provided (`providesAdjointDerivatives="false"`).
-pub unsafe fn fmi3GetAdjointDerivative(
-    instance: Fmi3Instance,
-    _unknowns: *const Fmi3ValueReference,
-    _n_unknowns: usize,
-    _knowns: *const Fmi3ValueReference,
-    _n_knowns: usize,
-    _seed: *const Fmi3Float64,
-    _n_seed: usize,
-    _sensitivity: *mut Fmi3Float64,
-    _n_sensitivity: usize,
-) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3GetAdjointDerivative, "providesAdjointDerivatives = false") }
-}
-
-/// Not provided: the variable tables have no structural parameters, so there is no Configuration Mode.
-pub unsafe fn fmi3EnterConfigurationMode(instance: Fmi3Instance) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3EnterConfigurationMode, "no structural parameters, so no Configuration Mode (set parameters in Instantiated or Initialization Mode)") }
-}
-
-/// Not provided: never in Configuration Mode.
-pub unsafe fn fmi3ExitConfigurationMode(instance: Fmi3Instance) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3ExitConfigurationMode, "no structural parameters, so no Configuration Mode") }
-}
-
-/// Refused: no clocks.
-pub unsafe fn fmi3GetIntervalDecimal(instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _intervals: *mut Fmi3Float64, _qualifiers: *mut Fmi3IntervalQualifier) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3GetIntervalDecimal, "no clocks") }
-}
-
-/// Refused: no clocks.
-pub unsafe fn fmi3GetIntervalFraction(
-    instance: Fmi3Instance,
-    _vr: *const Fmi3ValueReference,
-    _nvr: usize,
-    _counters: *mut u64,
-    _resolutions: *mut u64,
-    _qualifiers: *mut Fmi3IntervalQualifier,
-) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3GetIntervalFraction, "no clocks") }
-}
-
-/// Refused: no clocks.
-pub unsafe fn fmi3GetShiftDecimal(instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _shifts: *mut Fmi3Float64) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3GetShiftDecimal, "no clocks") }
-}
-
-/// Refused: no clocks.
-pub unsafe fn fmi3GetShiftFraction(instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _counters: *mut u64, _resolutions: *mut u64) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3GetShiftFraction, "no clocks") }
-}
-
-/// Refused: no clocks.
-pub unsafe fn fmi3SetIntervalDecimal(instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _intervals: *const Fmi3Float64) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3SetIntervalDecimal, "no clocks") }
-}
-
-/// Refused: no clocks.
-pub unsafe fn fmi3SetIntervalFraction(instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _counters: *const u64, _resolutions: *const u64) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3SetIntervalFraction, "no clocks") }
-}
-
-/// Refused: no clocks.
-pub unsafe fn fmi3SetShiftDecimal(instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _shifts: *const Fmi3Float64) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3SetShiftDecimal, "no clocks") }
-}
-
-/// Refused: no clocks.
-pub unsafe fn fmi3SetShiftFraction(instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _counters: *const u64, _resolutions: *const u64) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3SetShiftFraction, "no clocks") }
-}
-
-/// Not provided (`providesEvaluateDiscreteStates="false"`).
-pub unsafe fn fmi3EvaluateDiscreteStates(instance: Fmi3Instance) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3EvaluateDiscreteStates, "providesEvaluateDiscreteStates = false") }
-}
-
-/// Not provided: no Event Mode.
-pub unsafe fn fmi3UpdateDiscreteStates(
-    instance: Fmi3Instance,
-    _discrete_states_need_update: *mut Fmi3Boolean,
-    _terminate_simulation: *mut Fmi3Boolean,
-    _nominals_of_continuous_states_changed: *mut Fmi3Boolean,
-    _values_of_continuous_states_changed: *mut Fmi3Boolean,
-    _next_event_time_defined: *mut Fmi3Boolean,
-    _next_event_time: *mut Fmi3Float64,
-) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3UpdateDiscreteStates, "this FMU has no Event Mode (hasEventMode = false)") }
-}
-
-/// The Model Exchange functions, refused: this is a Co-Simulation FMU.
-macro_rules! model_exchange_only {
-    ($($name:ident $call:ident ($($arg:ident: $ty:ty),*);)+) => {$(
-        /// Model Exchange only: refused (a Co-Simulation instance).
-        pub unsafe fn $name(instance: Fmi3Instance, $($arg: $ty),*) -> Fmi3Status {
-            $(let _ = $arg;)*
-            unsafe { not_provided(instance, Call::$call, "a Model Exchange function (this FMU is Co-Simulation only)") }
-        }
-    )+};
-}
-
-model_exchange_only! {
-    fmi3EnterContinuousTimeMode Fmi3EnterContinuousTimeMode ();
-    fmi3CompletedIntegratorStep Fmi3CompletedIntegratorStep (no_set_fmu_state_prior: Fmi3Boolean, enter_event_mode: *mut Fmi3Boolean, terminate_simulation: *mut Fmi3Boolean);
-    fmi3SetTime Fmi3SetTime (time: Fmi3Float64);
-    fmi3SetContinuousStates Fmi3SetContinuousStates (states: *const Fmi3Float64, n: usize);
-    fmi3GetContinuousStateDerivatives Fmi3GetContinuousStateDerivatives (derivatives: *mut Fmi3Float64, n: usize);
-    fmi3GetEventIndicators Fmi3GetEventIndicators (indicators: *mut Fmi3Float64, n: usize);
-    fmi3GetContinuousStates Fmi3GetContinuousStates (states: *mut Fmi3Float64, n: usize);
-    fmi3GetNominalsOfContinuousStates Fmi3GetNominalsOfContinuousStates (nominals: *mut Fmi3Float64, n: usize);
-    fmi3GetNumberOfEventIndicators Fmi3GetNumberOfEventIndicators (n: *mut usize);
-    fmi3GetNumberOfContinuousStates Fmi3GetNumberOfContinuousStates (n: *mut usize);
-}
-
-/// Not provided: Step Mode follows `fmi3ExitInitializationMode` directly (no Event Mode).
-pub unsafe fn fmi3EnterStepMode(instance: Fmi3Instance) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3EnterStepMode, "this FMU has no Event Mode: fmi3ExitInitializationMode enters Step Mode") }
-}
-
-/// Not provided (`maxOutputDerivativeOrder="0"`).
-pub unsafe fn fmi3GetOutputDerivatives(
-    instance: Fmi3Instance,
-    _vr: *const Fmi3ValueReference,
-    _nvr: usize,
-    _orders: *const Fmi3Int32,
-    _values: *mut Fmi3Float64,
-    _n_values: usize,
-) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3GetOutputDerivatives, "maxOutputDerivativeOrder = 0") }
+// What this FMU does not provide, one row a function: its name, its call, its arguments (unread) and why.
+crate::ffi::exports::not_provided_functions! { Fmi3Status;
+    fmi3EnterEventMode Fmi3EnterEventMode "this FMU has no Event Mode (hasEventMode = false)" ();
+    fmi3GetNumberOfVariableDependencies Fmi3GetNumberOfVariableDependencies "providesPerElementDependencies = false (see ModelStructure)" (
+        vr: Fmi3ValueReference, n: *mut usize
+    );
+    fmi3GetVariableDependencies Fmi3GetVariableDependencies "providesPerElementDependencies = false (see ModelStructure)" (
+        dependent: Fmi3ValueReference, element_indices_of_dependent: *mut usize, independents: *mut Fmi3ValueReference,
+        element_indices_of_independents: *mut usize, dependency_kinds: *mut Fmi3DependencyKind, n_dependencies: usize
+    );
+    fmi3GetDirectionalDerivative Fmi3GetDirectionalDerivative "providesDirectionalDerivatives = false" (
+        unknowns: *const Fmi3ValueReference, n_unknowns: usize, knowns: *const Fmi3ValueReference, n_knowns: usize,
+        seed: *const Fmi3Float64, n_seed: usize, sensitivity: *mut Fmi3Float64, n_sensitivity: usize
+    );
+    fmi3GetAdjointDerivative Fmi3GetAdjointDerivative "providesAdjointDerivatives = false" (
+        unknowns: *const Fmi3ValueReference, n_unknowns: usize, knowns: *const Fmi3ValueReference, n_knowns: usize,
+        seed: *const Fmi3Float64, n_seed: usize, sensitivity: *mut Fmi3Float64, n_sensitivity: usize
+    );
+    fmi3EnterConfigurationMode Fmi3EnterConfigurationMode "no structural parameters, so no Configuration Mode (set parameters in Instantiated or Initialization Mode)" ();
+    fmi3ExitConfigurationMode Fmi3ExitConfigurationMode "no structural parameters, so no Configuration Mode" ();
+    fmi3GetIntervalDecimal Fmi3GetIntervalDecimal "no clocks" (
+        vr: *const Fmi3ValueReference, nvr: usize, intervals: *mut Fmi3Float64, qualifiers: *mut Fmi3IntervalQualifier
+    );
+    fmi3GetIntervalFraction Fmi3GetIntervalFraction "no clocks" (
+        vr: *const Fmi3ValueReference, nvr: usize, counters: *mut u64, resolutions: *mut u64,
+        qualifiers: *mut Fmi3IntervalQualifier
+    );
+    fmi3GetShiftDecimal Fmi3GetShiftDecimal "no clocks" (
+        vr: *const Fmi3ValueReference, nvr: usize, shifts: *mut Fmi3Float64
+    );
+    fmi3GetShiftFraction Fmi3GetShiftFraction "no clocks" (
+        vr: *const Fmi3ValueReference, nvr: usize, counters: *mut u64, resolutions: *mut u64
+    );
+    fmi3SetIntervalDecimal Fmi3SetIntervalDecimal "no clocks" (
+        vr: *const Fmi3ValueReference, nvr: usize, intervals: *const Fmi3Float64
+    );
+    fmi3SetIntervalFraction Fmi3SetIntervalFraction "no clocks" (
+        vr: *const Fmi3ValueReference, nvr: usize, counters: *const u64, resolutions: *const u64
+    );
+    fmi3SetShiftDecimal Fmi3SetShiftDecimal "no clocks" (
+        vr: *const Fmi3ValueReference, nvr: usize, shifts: *const Fmi3Float64
+    );
+    fmi3SetShiftFraction Fmi3SetShiftFraction "no clocks" (
+        vr: *const Fmi3ValueReference, nvr: usize, counters: *const u64, resolutions: *const u64
+    );
+    fmi3EvaluateDiscreteStates Fmi3EvaluateDiscreteStates "providesEvaluateDiscreteStates = false" ();
+    fmi3UpdateDiscreteStates Fmi3UpdateDiscreteStates "this FMU has no Event Mode (hasEventMode = false)" (
+        discrete_states_need_update: *mut Fmi3Boolean, terminate_simulation: *mut Fmi3Boolean,
+        nominals_of_continuous_states_changed: *mut Fmi3Boolean, values_of_continuous_states_changed: *mut Fmi3Boolean,
+        next_event_time_defined: *mut Fmi3Boolean, next_event_time: *mut Fmi3Float64
+    );
+    fmi3EnterStepMode Fmi3EnterStepMode "this FMU has no Event Mode: fmi3ExitInitializationMode enters Step Mode" ();
+    fmi3GetOutputDerivatives Fmi3GetOutputDerivatives "maxOutputDerivativeOrder = 0" (
+        vr: *const Fmi3ValueReference, nvr: usize, orders: *const Fmi3Int32, values: *mut Fmi3Float64, n_values: usize
+    );
+    fmi3ActivateModelPartition Fmi3ActivateModelPartition "a Scheduled Execution function (this FMU is Co-Simulation only)" (
+        clock_reference: Fmi3ValueReference, activation_time: Fmi3Float64
+    );
+    fmi3EnterContinuousTimeMode Fmi3EnterContinuousTimeMode "a Model Exchange function (this FMU is Co-Simulation only)" ();
+    fmi3CompletedIntegratorStep Fmi3CompletedIntegratorStep "a Model Exchange function (this FMU is Co-Simulation only)" (
+        no_set_fmu_state_prior: Fmi3Boolean, enter_event_mode: *mut Fmi3Boolean, terminate_simulation: *mut Fmi3Boolean
+    );
+    fmi3SetTime Fmi3SetTime "a Model Exchange function (this FMU is Co-Simulation only)" (time: Fmi3Float64);
+    fmi3SetContinuousStates Fmi3SetContinuousStates "a Model Exchange function (this FMU is Co-Simulation only)" (
+        states: *const Fmi3Float64, n: usize
+    );
+    fmi3GetContinuousStateDerivatives Fmi3GetContinuousStateDerivatives "a Model Exchange function (this FMU is Co-Simulation only)" (
+        derivatives: *mut Fmi3Float64, n: usize
+    );
+    fmi3GetEventIndicators Fmi3GetEventIndicators "a Model Exchange function (this FMU is Co-Simulation only)" (
+        indicators: *mut Fmi3Float64, n: usize
+    );
+    fmi3GetContinuousStates Fmi3GetContinuousStates "a Model Exchange function (this FMU is Co-Simulation only)" (
+        states: *mut Fmi3Float64, n: usize
+    );
+    fmi3GetNominalsOfContinuousStates Fmi3GetNominalsOfContinuousStates "a Model Exchange function (this FMU is Co-Simulation only)" (
+        nominals: *mut Fmi3Float64, n: usize
+    );
+    fmi3GetNumberOfEventIndicators Fmi3GetNumberOfEventIndicators "a Model Exchange function (this FMU is Co-Simulation only)" (
+        n: *mut usize
+    );
+    fmi3GetNumberOfContinuousStates Fmi3GetNumberOfContinuousStates "a Model Exchange function (this FMU is Co-Simulation only)" (
+        n: *mut usize
+    );
 }
 
 /// The error of an `fmi3DoStep` given a NULL out-parameter (out of the hot path): the first of
@@ -621,11 +532,6 @@ pub unsafe fn fmi3DoStep(
     // out-parameters are undefined, as the standard says).
     unsafe { (*event_handling_needed, *terminate_simulation, *early_return, *last_successful_time) = (FMI3_FALSE, FMI3_FALSE, FMI3_FALSE, t + h) };
     unsafe { with_instance(instance, Call::Fmi3DoStep, || format!("currentCommunicationPoint={t}, communicationStepSize={h}"), |inst| ok(inst.do_step(t, h))) }.into()
-}
-
-/// Not provided: Scheduled Execution only.
-pub unsafe fn fmi3ActivateModelPartition(instance: Fmi3Instance, _clock_reference: Fmi3ValueReference, _activation_time: Fmi3Float64) -> Fmi3Status {
-    unsafe { not_provided(instance, Call::Fmi3ActivateModelPartition, "a Scheduled Execution function (this FMU is Co-Simulation only)") }
 }
 
 #[cfg(test)]
