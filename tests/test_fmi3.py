@@ -14,7 +14,6 @@ identical (tolerance 0) for the same reason.
 from __future__ import annotations
 
 import ctypes
-import json
 import zipfile
 from pathlib import Path
 
@@ -26,6 +25,7 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave, fmi3Boolean, fmi3Float64, fmi3True
 from fmpy.validation import validate_fmu
 
+import state_bytes
 from conftest import DT, FMU_DIR, REPO, SAMPLES_PER_TRIAL, capturing_callbacks, items_of, package_mujoco_fmu
 
 TOL = 1e-12
@@ -295,7 +295,7 @@ def test_fmu_state_round_trip(unzipped_both):
     np.testing.assert_array_equal(closed_loop(ctrl, plant, n, 500), first)
     ctrl.fmu.freeFMUState(c_state)
     plant.fmu.freeFMUState(p_state)
-    assert json.loads(bytes(c_bytes))["model"]["controller"]["state"]["trial"] == 2
+    assert state_bytes.decode(c_bytes)[1]["model"]["controller"]["state"]["trial"] == 2
 
     ctrl2 = Io(unzipped_both[("controller", 3)], 3, "s-ctrl-2", {"method": "ismc"})  # replaced by the state
     plant2 = Io(unzipped_both[("plant", 3)], 3, "s-plant-2", {"q1_0": 0.5})

@@ -4,13 +4,13 @@ healthy instance still works afterwards, in the same process)."""
 
 from __future__ import annotations
 
-import json
 import math
 
 import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 
+import state_bytes
 from conftest import DT, capturing_callbacks
 
 ERROR, DISCARD = 3, 2
@@ -128,9 +128,9 @@ def test_tampered_state_is_refused_at_deserialization(open_fmu, loop):
     # instead of handing back a state that could misbehave. (A panic becoming fmi2Fatal is tested on the
     # FMU's call guard itself, `fmu/glue/src/ffi/guard.rs`: no model path is known to panic.)
     c = open_fmu("controller", "tampered")
-    data = json.loads(c.fmu.serializeFMUstate(c.fmu.getFMUstate()))
+    guid, data = state_bytes.decode(c.fmu.serializeFMUstate(c.fmu.getFMUstate()))
     data["model"]["controller"]["config"]["method"] = "fism"
-    expect_status(ERROR, c, lambda: c.fmu.deSerializeFMUstate(json.dumps(data).encode()),
+    expect_status(ERROR, c, lambda: c.fmu.deSerializeFMUstate(state_bytes.encode(guid, data)),
                   "fmi2DeSerializeFMUstate", "inconsistent saved state", "joint 1")
     still_works(open_fmu, loop, "tampered")
 

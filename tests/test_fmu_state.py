@@ -4,10 +4,10 @@ form round-trips every f64), also via bytes into fresh instances."""
 
 from __future__ import annotations
 
-import json
 
 import numpy as np
 
+import state_bytes
 from conftest import SAMPLES_PER_TRIAL as N
 
 
@@ -41,7 +41,7 @@ def test_the_state_holds_the_learned_quantities(open_fmu, loop):
     ctrl = open_fmu("controller", "state-content", {"method": "rfismsc"})
     plant = open_fmu("plant", "state-content-plant")
     loop(ctrl, plant, 0, N + 10)
-    state = json.loads(ctrl.fmu.serializeFMUstate(ctrl.fmu.getFMUstate()))
+    _, state = state_bytes.decode(ctrl.fmu.serializeFMUstate(ctrl.fmu.getFMUstate()))
     # The controller is saved as its configuration and the learned and remembered state of its law.
     c = state["model"]["controller"]["state"]
     assert c["trial"] == 2 and c["sample"] == 10

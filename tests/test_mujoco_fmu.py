@@ -31,6 +31,7 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
 import cosim
+import state_bytes
 from conftest import DT, capturing_callbacks, fmpy_container, package_mujoco_fmu as package
 
 LIBMUJOCO = "libmujoco.so.3.17.0"
@@ -450,7 +451,7 @@ def test_fmu_state_round_trip_and_tampering(unzipped_mujoco):
     first = run()
     s.setFMUstate(s.deSerializeFMUstate(blob))
     np.testing.assert_array_equal(run(), first)
-    doc = json.loads(bytes(blob).decode())
+    guid, doc = state_bytes.decode(blob)
     text = json.dumps(doc)
     assert "physics" in text
     # Remove one number of MuJoCo's state wherever the glue put it, then try to restore it.
@@ -465,7 +466,7 @@ def test_fmu_state_round_trip_and_tampering(unzipped_mujoco):
         return False
 
     assert drop_one(doc)
-    tampered = json.dumps(doc).encode()
+    tampered = state_bytes.encode(guid, doc)
     expect_error(s, messages, lambda: s.setFMUstate(s.deSerializeFMUstate(tampered)), "another model")
     s.freeInstance()
 

@@ -76,9 +76,11 @@ pointers are checked against a registry of live ones, never dereferenced to reco
 logger after the call, so a logger may call back into the FMU. A NULL logger is accepted, and any \
 `fmuResourceLocation` (these FMUs read no resources: one that is no local `file:` URI is logged as a warning). \
 Instances are independent. A seeded fuzzer drives both FMUs through the C ABI (`fmu/fosmc/tests/fuzz.rs`).
-- **FMU state**: `fmi2GetFMUstate`/`fmi2SetFMUstate` and `fmi2SerializeFMUstate`/`fmi2DeSerializeFMUstate` (JSON; \
-non-finite values as the strings `NaN`, `Infinity`, `-Infinity`, so a state taken after an overflow restores too) save \
-and restore everything, the learned state included (RBF weights, fractional-operator histories, learned feed-forward, \
+- **FMU state**: `fmi2GetFMUstate`/`fmi2SetFMUstate` and `fmi2SerializeFMUstate`/`fmi2DeSerializeFMUstate` (binary: \
+the header `FMUSTATE`, a format version, the model's GUID, the body's length and a checksum, then the state as CBOR, \
+every float bit for bit, NaN payloads included, so a state taken after an overflow restores too; bytes of another \
+model, another format version, truncated or altered are refused naming what differs; `tests/state_bytes.py` and \
+`fmu_glue::state::{decode, encode}` read and write them for tools and tests) save and restore everything, the learned state included (RBF weights, fractional-operator histories, learned feed-forward, \
 a sample read ahead). A serialised state is checked against its own configuration before it is accepted (the \
 parameters valid, the library objects inside built from them, the FMU's copy of the configuration equal to the \
 controller's, the counters consistent); one edited by hand is refused with the reason logged.

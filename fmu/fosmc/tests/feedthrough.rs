@@ -156,7 +156,7 @@ fn a_pending_sample_is_inputs_and_outputs_checked_when_restored() {
     ctrl.get_real(&tau_out, &mut ahead).unwrap();
     let state = ctrl.get_fmu_state().unwrap();
     let bytes = ctrl.serialize_fmu_state(&state).unwrap();
-    let json: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+    let (guid, json) = state_value(&bytes);
     let pending = &json["model"]["feedthrough"]["pending"];
     let keys: Vec<&str> = pending.as_object().expect("a pending sample").keys().map(String::as_str).collect();
     assert_eq!(keys, ["inputs", "out"], "inputs and outputs only");
@@ -168,7 +168,7 @@ fn a_pending_sample_is_inputs_and_outputs_checked_when_restored() {
     for (what, edit) in edits {
         let mut v = json.clone();
         edit(&mut v);
-        let refused = ctrl.deserialize_fmu_state(&serde_json::to_vec(&v).unwrap()).map(|s| ctrl.set_fmu_state(&s).ok());
+        let refused = ctrl.deserialize_fmu_state(&state_bytes(&guid, &v)).map(|s| ctrl.set_fmu_state(&s).ok());
         assert!(!matches!(refused, Ok(Ok(_))), "{what} edited was accepted");
         let msg = last_error("pending-ctrl").unwrap_or_default();
         assert!(msg.contains("not those of its inputs"), "{what}: {msg}");

@@ -1,7 +1,7 @@
 //! fmi2GetFMUstate / fmi2SetFMUstate and (de)serialisation, through the `fmi` crate: a state saved after
 //! trial 5 and restored reproduces trials 6–10 exactly, also when it went through bytes and into fresh
 //! instances. Tolerance: exact (0): the whole learned state (RBF weights, fractional histories, a_ff)
-//! is restored, and serde_json round-trips every f64 exactly (`float_roundtrip`).
+//! is restored, and the state's bytes (the glue's CBOR) round-trip every f64 exactly.
 
 mod common;
 

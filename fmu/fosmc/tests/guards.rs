@@ -419,11 +419,10 @@ fn a_tampered_state_is_refused_at_deserialization() {
     let ci = controller_import();
     let mut c = start_controller(&ci, "tampered", 1);
     let state = c.get_fmu_state().unwrap();
-    let bytes = c.serialize_fmu_state(&state).unwrap();
-    let text = String::from_utf8(bytes).unwrap();
-    let tampered = text.replacen("\"method\":\"ismc\"", "\"method\":\"fism\"", 2);
-    assert_ne!(tampered, text);
-    expect_error(c.deserialize_fmu_state(tampered.as_bytes()).map(|_| ()), "tampered", &["fmi2DeSerializeFMUstate", "inconsistent saved state", "joint 1"]);
+    let (guid, mut v) = state_value(&c.serialize_fmu_state(&state).unwrap());
+    assert_eq!(v["model"]["controller"]["config"]["method"], "ismc");
+    v["model"]["controller"]["config"]["method"] = "fism".into();
+    expect_error(c.deserialize_fmu_state(&state_bytes(&guid, &v)).map(|_| ()), "tampered", &["fmi2DeSerializeFMUstate", "inconsistent saved state", "joint 1"]);
     let fresh = start_controller(&ci, "tampered-fresh", 1);
     fresh.do_step(0.0, DT, true).expect("an untouched instance runs");
 }

@@ -11,18 +11,18 @@ use serde_json::Value;
 
 const DT: f64 = 1e-3;
 
-/// The instance's state, serialised and parsed.
-fn state_json(c: &mut InstanceCS) -> Value {
+/// The instance's state, serialised and decoded (its GUID, its contents).
+fn state_json(c: &mut InstanceCS) -> (String, Value) {
     let state = c.get_fmu_state().unwrap();
-    serde_json::from_slice(&c.serialize_fmu_state(&state).unwrap()).unwrap()
+    state_value(&c.serialize_fmu_state(&state).unwrap())
 }
 
 /// `edit` applied to the instance's serialised state, then deserialised: must be refused with every one
 /// of `parts` in the logged message, and the instance must step on afterwards.
 fn refused(c: &mut InstanceCS, instance: &str, t: f64, edit: impl Fn(&mut Value), parts: &[&str]) {
-    let mut v = state_json(c);
+    let (guid, mut v) = state_json(c);
     edit(&mut v);
-    let bytes = serde_json::to_vec(&v).unwrap();
+    let bytes = state_bytes(&guid, &v);
     let result = c.deserialize_fmu_state(&bytes);
     assert!(matches!(result, Err(Fmi2Error::Error)), "{instance}: an edited state was accepted");
     let msg = last_error(instance).unwrap();
@@ -48,7 +48,7 @@ fn edited_plant_states_are_refused_and_none_hangs() {
     t += DT;
     // Edited consistently (arm and parameter), the state is accepted, and the step is refused at once
     // instead of taking 10^297 RK4 steps.
-    let mut v = state_json(&mut p);
+    let (guid, mut v) = state_json(&mut p);
     v["model"]["step_size"] = 1e-300.into();
     v["model"]["arm"]["dt"] = 1e-300.into();
     v["model"]["steps_per_trial"] = Value::Null;
@@ -56,7 +56,7 @@ fn edited_plant_states_are_refused_and_none_hangs() {
     v["model"]["trial"] = 1.into();
     v["model"]["steps"] = v["model"]["step_in_trial"].clone();
     v["model"]["arm"]["samples"] = v["model"]["step_in_trial"].clone();
-    let state = p.deserialize_fmu_state(&serde_json::to_vec(&v).unwrap()).expect("a consistent state is accepted");
+    let state = p.deserialize_fmu_state(&state_bytes(&guid, &v)).expect("a consistent state is accepted");
     assert!(fmi::traits::FmiStatus::ok(p.set_fmu_state(&state)).is_ok());
     let started = std::time::Instant::now();
     assert!(p.do_step(p_time(&v), DT, true).is_err(), "a step of 10^297 grid steps must be refused");
@@ -100,8 +100,19 @@ fn a_state_with_non_finite_values_round_trips() {
     assert!(c.do_step(0.0, DT, true).is_err(), "the torque overflows");
     let state = c.get_fmu_state().unwrap();
     let bytes = c.serialize_fmu_state(&state).unwrap();
-    let text = String::from_utf8_lossy(&bytes).into_owned();
     let back = c.deserialize_fmu_state(&bytes).unwrap_or_else(|e| panic!("{e:?}: {}", last_error("nan-ctrl").unwrap_or_default()));
     assert_eq!(c.serialize_fmu_state(&back).unwrap(), bytes, "serialise(deserialise(b)) = b");
-    assert!(text.contains("NaN") || text.contains("inf"), "the state holds non-finite values (else this test tests nothing): {}", &text[..text.len().min(400)]);
+    let (_, contents): (String, ciborium::Value) = fmu_glue::state::decode(&bytes).unwrap();
+    assert!(non_finite(&contents) > 0, "the state holds non-finite values (else this test tests nothing)");
+}
+
+/// How many floats of a decoded state are not finite.
+fn non_finite(v: &ciborium::Value) -> usize {
+    match v {
+        ciborium::Value::Float(x) => usize::from(!x.is_finite()),
+        ciborium::Value::Array(items) => items.iter().map(non_finite).sum(),
+        ciborium::Value::Map(entries) => entries.iter().map(|(k, v)| non_finite(k) + non_finite(v)).sum(),
+        ciborium::Value::Tag(_, inner) => non_finite(inner),
+        _ => 0,
+    }
 }

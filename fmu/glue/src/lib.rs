@@ -14,7 +14,7 @@
 //! - [`feedthrough`]: direct feedthrough of a sampled controller (the sample read ahead of `fmi2DoStep`,
 //!   committed by it), shared by the controller FMUs;
 //! - [`logging`]: messages to the host's logger by category;
-//! - [`state`]: the FMU state (save, check, restore, serialise), and [`nan_safe`] its JSON;
+//! - [`state`]: the FMU state (save, check, restore, serialise: versioned CBOR behind a header);
 //! - [`package`]: the `.fmu` archives;
 //! - [`fmi3`]: FMI 3.0 Co-Simulation on the same instance, variable table and state machine: its
 //!   `fmi3*` functions (exported beside the `fmi2*` ones by [`export_fmi3!`]), its `modelDescription.xml`
@@ -31,7 +31,6 @@ pub mod instance;
 pub mod logging;
 mod lookup;
 pub mod model;
-pub mod nan_safe;
 pub mod package;
 pub mod state;
 pub mod state_machine;

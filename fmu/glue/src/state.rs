@@ -1,7 +1,8 @@
 //! The FMU state, in one place: what `fmi2GetFMUstate` saves ([`Snapshot`]), what an `fmi2FMUstate`
-//! points to ([`SavedState`]), saving, checking and restoring it, and its serialisation (JSON that keeps
-//! non-finite floats, [`crate::nan_safe`]). The C ABI's `fmi2*FMUstate` functions ([`crate::ffi::exports`])
-//! only convert pointers and call these.
+//! points to ([`SavedState`]), saving, checking and restoring it, and its serialisation ([`encode`],
+//! [`open`]: a header naming the format, its version and the model's GUID, a checksum, then the snapshot
+//! as CBOR). The C ABI's `fmi2*FMUstate` functions ([`crate::ffi::exports`]) only convert pointers and
+//! call these.
 //!
 //! A state may come from outside (`fmi2DeSerializeFMUstate` of bytes edited by hand, truncated, of
 //! another FMU): it is checked whole ([`Model::check_state`]) before anything changes, and a refused
@@ -20,7 +21,7 @@ use crate::state_machine::Mode;
 use crate::clock::Timing;
 
 /// Everything `fmi2GetFMUstate` saves: the model's state (parameters, inputs, outputs, learned state)
-/// and the instance's time and mode. It is also what `fmi2SerializeFMUstate` writes, as JSON.
+/// and the instance's time and mode. It is also what `fmi2SerializeFMUstate` writes ([`encode`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot<S> {
     /// The GUID of the FMU it was taken from (checked on restore).
@@ -135,29 +136,193 @@ impl<M: Model> Instance<M> {
         Ok(Some(timing))
     }
 
-    /// `fmi2SerializeFMUstate`: the snapshot as JSON (exact: floats round-trip; non-finite ones are the
-    /// strings "NaN", "Infinity", "-Infinity", see [`crate::nan_safe`]).
+    /// `fmi2SerializeFMUstate`: the snapshot's bytes ([`encode`]).
     pub fn serialize(snapshot: &Snapshot<M::State>) -> CallResult<Vec<u8>> {
-        crate::nan_safe::to_vec(snapshot).map_err(|e| FmuError::error(format!("cannot serialise the FMU state: {e}")))
+        encode(&snapshot.guid, snapshot).map_err(|e| FmuError::error(format!("cannot serialise the FMU state: {e}")))
     }
 
-    /// `fmi2DeSerializeFMUstate`: parse bytes written by [`Instance::serialize`] for this FMU.
+    /// `fmi2DeSerializeFMUstate`: read bytes written by [`Instance::serialize`] for this FMU: the header
+    /// first, so that bytes of another FMU, another format version, truncated or altered are named as such.
     pub fn deserialize(&self, bytes: &[u8]) -> CallResult<Snapshot<M::State>> {
         let id = self.model.info().identifier;
-        let not_ours =
-            |e: serde_json::Error| FmuError::refused(format!("the {} bytes are not a serialised state of {id}: {e}", bytes.len()));
-        // The GUID first, so that a state of another FMU is named as such.
-        #[derive(Deserialize)]
-        struct Header {
-            guid: String,
+        let not_ours = |e: StateBytesError| {
+            FmuError::refused(format!("the {} bytes are not a serialised state of {id}: {e}", bytes.len()))
+        };
+        let (guid, body) = open(bytes).map_err(not_ours)?;
+        let other = |guid: &str| {
+            FmuError::refused(format!("the serialised state is of GUID {guid}, this FMU is {}", self.guid))
+        };
+        if guid != self.guid {
+            return Err(other(guid));
         }
-        let header: Header = serde_json::from_slice(bytes).map_err(not_ours)?;
-        if header.guid != self.guid {
-            return Err(FmuError::refused(format!("the serialised state is of GUID {}, this FMU is {}", header.guid, self.guid)));
+        let snapshot: Snapshot<M::State> = decode_body(body).map_err(not_ours)?;
+        if snapshot.guid != self.guid {
+            return Err(other(&snapshot.guid));
         }
-        let snapshot: Snapshot<M::State> = crate::nan_safe::from_slice(bytes).map_err(not_ours)?;
-        self.model.check_state(&snapshot.model).map_err(|e| FmuError::refused(format!("the serialised state is refused: {}", e.0)))?;
-        Self::check_clock(&snapshot).map_err(|e| FmuError::refused(format!("the serialised state is refused: {e}")))?;
+        let refused = |e: String| FmuError::refused(format!("the serialised state is refused: {e}"));
+        self.model.check_state(&snapshot.model).map_err(|e| refused(e.0))?;
+        Self::check_clock(&snapshot).map_err(refused)?;
         Ok(snapshot)
+    }
+}
+
+/// The first bytes of every serialised FMU state.
+pub const MAGIC: [u8; 8] = *b"FMUSTATE";
+
+/// The version of the layout below and of the snapshot's encoding; bytes of another version are refused.
+pub const FORMAT_VERSION: u16 = 1;
+
+/// Bytes of the checksum: the first of the SHA-256 of the GUID and the body (an accidental or careless
+/// edit is caught; this is no protection against a deliberate one, which the model's checks are for).
+const CHECKSUM_LEN: usize = 8;
+
+/// Why bytes are not a serialised FMU state (before its contents are checked against the model).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum StateBytesError {
+    /// Too short for the header, or another format altogether.
+    #[error("they do not begin with the FMU state header `FMUSTATE`")]
+    NotAState,
+    /// Written by another version of the format.
+    #[error("they are of format version {found}, this FMU reads version {FORMAT_VERSION}")]
+    Version {
+        /// The version the bytes say.
+        found: u16,
+    },
+    /// Fewer bytes than the header announces.
+    #[error("they are truncated: {len} bytes of {needed}")]
+    Truncated {
+        /// How many there are.
+        len: usize,
+        /// How many the header announces.
+        needed: usize,
+    },
+    /// More bytes than the header announces.
+    #[error("they go on {extra} bytes past the end the header announces")]
+    Trailing {
+        /// How many are left over.
+        extra: usize,
+    },
+    /// The checksum does not match the GUID and body.
+    #[error("they were altered: the checksum does not match the contents")]
+    Altered,
+    /// The GUID is not UTF-8.
+    #[error("their GUID is not UTF-8")]
+    Guid,
+    /// The body is not CBOR of the expected shape.
+    #[error("their contents cannot be read: {0}")]
+    Body(String),
+}
+
+fn checksum(guid: &[u8], body: &[u8]) -> [u8; CHECKSUM_LEN] {
+    use sha2::{Digest, Sha256};
+    let digest = Sha256::new().chain_update(guid).chain_update(body).finalize();
+    let mut sum = [0; CHECKSUM_LEN];
+    sum.copy_from_slice(&digest[..CHECKSUM_LEN]);
+    sum
+}
+
+/// The serialised state of `value` for the model of `guid`: `FMUSTATE`, the format version (u16), the
+/// GUID's length (u16) and bytes, the body's length (u64), the checksum, the body (CBOR of `value`).
+/// Integers are little-endian. Also for tools and tests that edit a state ([`decode`]).
+pub fn encode<T: Serialize>(guid: &str, value: &T) -> Result<Vec<u8>, StateBytesError> {
+    let mut body = Vec::new();
+    ciborium::into_writer(value, &mut body).map_err(|e| StateBytesError::Body(e.to_string()))?;
+    let guid_len = u16::try_from(guid.len()).map_err(|_| StateBytesError::Guid)?;
+    let mut bytes = Vec::with_capacity(MAGIC.len() + 12 + guid.len() + CHECKSUM_LEN + body.len());
+    bytes.extend_from_slice(&MAGIC);
+    bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    bytes.extend_from_slice(&guid_len.to_le_bytes());
+    bytes.extend_from_slice(guid.as_bytes());
+    bytes.extend_from_slice(&(body.len() as u64).to_le_bytes());
+    bytes.extend_from_slice(&checksum(guid.as_bytes(), &body));
+    bytes.extend_from_slice(&body);
+    Ok(bytes)
+}
+
+/// The GUID and the body of a serialised state, its header and checksum checked.
+pub fn open(bytes: &[u8]) -> Result<(&str, &[u8]), StateBytesError> {
+    let (magic, rest) = bytes.split_at_checked(MAGIC.len()).ok_or(StateBytesError::NotAState)?;
+    if magic != MAGIC {
+        return Err(StateBytesError::NotAState);
+    }
+    let truncated = |needed: usize| StateBytesError::Truncated { len: bytes.len(), needed };
+    let (version, rest) = rest.split_first_chunk::<2>().ok_or(truncated(MAGIC.len() + 2))?;
+    let found = u16::from_le_bytes(*version);
+    if found != FORMAT_VERSION {
+        return Err(StateBytesError::Version { found });
+    }
+    let (guid_len, rest) = rest.split_first_chunk::<2>().ok_or(truncated(MAGIC.len() + 4))?;
+    let guid_len = usize::from(u16::from_le_bytes(*guid_len));
+    let head = MAGIC.len() + 4 + guid_len + 8 + CHECKSUM_LEN;
+    let (guid, rest) = rest.split_at_checked(guid_len).ok_or(truncated(head))?;
+    let (body_len, rest) = rest.split_first_chunk::<8>().ok_or(truncated(head))?;
+    let (sum, body) = rest.split_first_chunk::<CHECKSUM_LEN>().ok_or(truncated(head))?;
+    let body_len = usize::try_from(u64::from_le_bytes(*body_len)).unwrap_or(usize::MAX);
+    if body.len() < body_len {
+        return Err(truncated(head.saturating_add(body_len)));
+    }
+    if body.len() > body_len {
+        return Err(StateBytesError::Trailing { extra: body.len() - body_len });
+    }
+    if *sum != checksum(guid, body) {
+        return Err(StateBytesError::Altered);
+    }
+    Ok((std::str::from_utf8(guid).map_err(|_| StateBytesError::Guid)?, body))
+}
+
+fn decode_body<T: serde::de::DeserializeOwned>(body: &[u8]) -> Result<T, StateBytesError> {
+    ciborium::from_reader(body).map_err(|e| StateBytesError::Body(e.to_string()))
+}
+
+/// The GUID and the body of serialised state bytes, read as `T` (the model's [`Snapshot`], or any
+/// self-describing value, e.g. `serde_json::Value` for a tool or a test that edits the state and writes it
+/// back with [`encode`]).
+pub fn decode<T: serde::de::DeserializeOwned>(bytes: &[u8]) -> Result<(String, T), StateBytesError> {
+    let (guid, body) = open(bytes)?;
+    Ok((guid.to_string(), decode_body(body)?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bytes() -> Vec<u8> {
+        let floats = vec![f64::NAN, -f64::NAN, f64::from_bits(0x7ff0_0000_0000_0001), f64::from_bits(0xfff8_dead_beef_0001), -0.0, 1e-310, 0.1, f64::INFINITY];
+        encode("{guid}", &floats).unwrap()
+    }
+
+    /// Every f64 comes back bit for bit: NaNs of either sign, quiet or signalling, with their payloads,
+    /// negative zero, subnormals (compared by their bits: no tolerance).
+    #[test]
+    fn every_float_round_trips_bit_for_bit() {
+        let (guid, back): (String, Vec<f64>) = decode(&bytes()).unwrap();
+        let want = [0x7ff8_0000_0000_0000, 0xfff8_0000_0000_0000, 0x7ff0_0000_0000_0001, 0xfff8_dead_beef_0001];
+        assert_eq!(guid, "{guid}");
+        assert_eq!(back[..4].iter().map(|x| x.to_bits()).collect::<Vec<_>>(), want);
+        assert_eq!(back[4].to_bits(), (-0.0f64).to_bits());
+        assert_eq!((back[5], back[6], back[7]), (1e-310, 0.1, f64::INFINITY));
+    }
+
+    /// Bytes of another format, another version, truncated, too long or altered are refused, each with
+    /// what differs.
+    #[test]
+    fn what_differs_is_named() {
+        let good = bytes();
+        assert_eq!(open(b"{\"guid\": 1}").unwrap_err(), StateBytesError::NotAState);
+        assert_eq!(open(&good[..5]).unwrap_err(), StateBytesError::NotAState);
+        let mut version = good.clone();
+        version[8] = 2;
+        assert_eq!(open(&version).unwrap_err().to_string(), "they are of format version 2, this FMU reads version 1");
+        let short = &good[..good.len() - 3];
+        assert_eq!(open(short).unwrap_err(), StateBytesError::Truncated { len: good.len() - 3, needed: good.len() });
+        assert!(matches!(open(&good[..12]).unwrap_err(), StateBytesError::Truncated { len: 12, .. }));
+        let mut long = good.clone();
+        long.push(0);
+        assert_eq!(open(&long).unwrap_err(), StateBytesError::Trailing { extra: 1 });
+        let mut altered = good.clone();
+        *altered.last_mut().unwrap() ^= 1;
+        assert_eq!(open(&altered).unwrap_err(), StateBytesError::Altered);
+        assert!(open(&good).is_ok());
     }
 }

@@ -216,7 +216,7 @@ fn a_state_taken_with_a_sample_read_ahead_restores_it() {
     }
     // Edited: the counters no longer fit, it claims no input was set, or its outputs are not those of
     // its inputs (the step commits them without computing them again).
-    let json: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+    let (guid, json): (String, serde_json::Value) = fmu_glue::state::decode(&bytes).unwrap();
     let pending = json["model"]["feedthrough"]["pending"].as_object().expect("the serialised state holds the pending sample");
     assert_eq!(pending.keys().map(String::as_str).collect::<Vec<_>>(), ["inputs", "out"], "its inputs and outputs only");
     type Edit = fn(&mut serde_json::Value);
@@ -231,7 +231,7 @@ fn a_state_taken_with_a_sample_read_ahead_restores_it() {
         edit(&mut v);
         assert!(fmu.c.set_fmu_state(&state).ok().is_ok());
         // Refused when deserialised (the glue's clock no longer fits the counters) or when restored.
-        if let Ok(edited) = fmu.c.deserialize_fmu_state(&serde_json::to_vec(&v).unwrap()) {
+        if let Ok(edited) = fmu.c.deserialize_fmu_state(&fmu_glue::state::encode(&guid, &v).unwrap()) {
             assert!(fmu.c.set_fmu_state(&edited).ok().is_err(), "an edited `{what}` was restored");
         }
         fmu.c.do_step(t, DT, true).unwrap_or_else(|e| panic!("a refused `{what}` state broke the instance: {e:?}"));

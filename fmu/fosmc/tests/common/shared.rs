@@ -67,3 +67,15 @@ pub fn a_state_with_an_unchecked_parameter_restores(import: &Fmi2Import, instanc
     let message = last_error(instance).expect("the refusal is logged");
     assert!(message.contains(&format!("`{parameter}` = {value}")), "{instance}: {message}");
 }
+
+/// A serialised FMU state as a value to edit by hand, and the GUID of its header (the glue's
+/// `fmu_glue::state::decode`; its floats must be finite, which JSON can hold).
+pub fn state_value(bytes: &[u8]) -> (String, serde_json::Value) {
+    fmu_glue::state::decode(bytes).expect("a serialised FMU state")
+}
+
+/// The bytes of an edited state, header and checksum written anew, so that what refuses it is the
+/// model's own check of its contents.
+pub fn state_bytes(guid: &str, v: &serde_json::Value) -> Vec<u8> {
+    fmu_glue::state::encode(guid, v).expect("an encodable state")
+}
