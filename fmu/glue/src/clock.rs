@@ -170,20 +170,14 @@ impl Clock {
     /// accumulated `t += h`, mixed or not, are accepted at any start time). The step advances the FMU's
     /// own time by `h`, worked out within the grid interval (never at the magnitude of `t`), and a grid
     /// point within the tolerance of its end counts as reached.
-    pub fn plan(&self, t: f64, h: f64, dt: f64) -> Result<Target, String> {
+    pub fn plan(&self, t: f64, h: f64, dt: f64) -> Result<Target, ClockError> {
         let now = self.now(dt);
         if !(same_time(t, now, dt) || same_time(t, self.master_end, dt)) {
-            return Err(format!(
-                "currentCommunicationPoint t = {t} s does not match this FMU's time {now} s: steps must follow each other \
-                 without gaps or repeats (restore a saved FMU state to go back)"
-            ));
+            return Err(ClockError::NotNow { t, now });
         }
         let resolution = ulp(now.abs().max(t.abs() + h));
         if resolution > MAX_ULP * dt {
-            return Err(format!(
-                "at t = {now} s a double resolves only {resolution:e} s, more than {MAX_ULP} of the grid step {dt} s: \
-                 the grid cannot be kept there (start the run at a smaller time)"
-            ));
+            return Err(ClockError::TooCoarse { now, resolution, dt });
         }
         // A whole grid step from a grid point (a master on the grid) needs no search.
         if h == dt && self.offset == 0.0 {
@@ -192,7 +186,7 @@ impl Clock {
         let past = self.offset + h;
         let x = past / dt;
         if !x.is_finite() {
-            return Err(format!("the step to t = {} s lies outside this FMU's time line", t + h));
+            return Err(ClockError::OutsideTimeLine { end: t + h });
         }
         let tol = tolerance(now.abs() + h, dt);
         let nearest = x.round();
@@ -255,34 +249,107 @@ impl Clock {
     /// Whether the clock can be that of a model on a grid of step `dt` that has completed `intervals`
     /// grid intervals (continuous) or run `samples` samples (sampled): a state from outside is checked
     /// against its model before it is restored.
-    pub fn check(&self, timing: Timing, completed: u64) -> Result<(), String> {
+    pub fn check(&self, timing: Timing, completed: u64) -> Result<(), ClockError> {
         let dt = timing.grid_step();
         if !self.start.is_finite() {
-            return Err(format!("the clock starts at {}", self.start));
+            return Err(ClockError::Start { start: self.start });
         }
         if !self.master_end.is_finite() {
-            return Err(format!("the master's last step ends at {} s", self.master_end));
+            return Err(ClockError::MasterEnd { end: self.master_end });
         }
         if !(self.offset.is_finite() && self.offset >= 0.0 && self.offset < dt) {
-            return Err(format!("the clock stands {} s past grid point {} (expected 0 <= offset < {dt} s)", self.offset, self.k));
+            return Err(ClockError::Offset { offset: self.offset, k: self.k, dt });
         }
-        match timing {
-            Timing::Continuous { .. } if self.k != completed => {
-                Err(format!("the clock is at grid point {}, the model has completed {completed} steps", self.k))
-            }
-            Timing::Sampled { .. } if self.samples != completed => {
-                Err(format!("the clock has run {} samples, the model {completed}", self.samples))
-            }
+        let wrong = match timing {
+            Timing::Continuous { .. } => self.k != completed,
             // After a step the next sample is the one due at the last grid point reached, or the one
             // after it when that one already ran.
-            Timing::Sampled { .. } if !(self.samples == self.k || self.samples == self.k + 1) => Err(format!(
-                "the clock has run {} samples at grid point {}: expected {} or {}",
-                self.samples,
-                self.k,
-                self.k,
-                self.k + 1
-            )),
-            _ => Ok(()),
+            Timing::Sampled { .. } => self.samples != completed || !(self.samples == self.k || self.samples == self.k + 1),
+        };
+        if wrong {
+            return Err(ClockError::Progress { timing, k: self.k, samples: self.samples, completed });
+        }
+        Ok(())
+    }
+}
+
+/// Why a step cannot be taken ([`Clock::plan`]) or a clock from outside does not fit its model
+/// ([`Clock::check`]); each names the offending values.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ClockError {
+    /// The communication point is neither the FMU's time nor the master's end of the last step.
+    #[error(
+        "currentCommunicationPoint t = {t} s does not match this FMU's time {now} s: steps must follow each other \
+         without gaps or repeats (restore a saved FMU state to go back)"
+    )]
+    NotNow {
+        /// The communication point \[s\].
+        t: f64,
+        /// The FMU's time \[s\].
+        now: f64,
+    },
+    /// A double is too coarse there to keep the grid.
+    #[error(
+        "at t = {now} s a double resolves only {resolution:e} s, more than {MAX_ULP} of the grid step {dt} s: \
+         the grid cannot be kept there (start the run at a smaller time)"
+    )]
+    TooCoarse {
+        /// The FMU's time \[s\].
+        now: f64,
+        /// The spacing of doubles there \[s\].
+        resolution: f64,
+        /// The grid step \[s\].
+        dt: f64,
+    },
+    /// The step's end is no finite number of grid steps away.
+    #[error("the step to t = {end} s lies outside this FMU's time line")]
+    OutsideTimeLine {
+        /// Where the master says the step ends \[s\].
+        end: f64,
+    },
+    /// The clock starts at no finite time.
+    #[error("the clock starts at {start}")]
+    Start {
+        /// Its start \[s\].
+        start: f64,
+    },
+    /// The master's last end is no finite time.
+    #[error("the master's last step ends at {end} s")]
+    MasterEnd {
+        /// That end \[s\].
+        end: f64,
+    },
+    /// The offset within the grid interval is outside `[0, Δ)`.
+    #[error("the clock stands {offset} s past grid point {k} (expected 0 <= offset < {dt} s)")]
+    Offset {
+        /// The offset \[s\].
+        offset: f64,
+        /// The grid point.
+        k: u64,
+        /// Δ \[s\].
+        dt: f64,
+    },
+    /// The grid point or the samples run do not fit the model's progress.
+    #[error("{}", progress_message(*timing, *k, *samples, *completed))]
+    Progress {
+        /// The model's timing.
+        timing: Timing,
+        /// The clock's grid point.
+        k: u64,
+        /// The clock's samples run.
+        samples: u64,
+        /// What the model has completed (grid intervals, or samples).
+        completed: u64,
+    },
+}
+
+fn progress_message(timing: Timing, k: u64, samples: u64, completed: u64) -> String {
+    match timing {
+        Timing::Continuous { .. } => format!("the clock is at grid point {k}, the model has completed {completed} steps"),
+        Timing::Sampled { .. } if samples != completed => format!("the clock has run {samples} samples, the model {completed}"),
+        Timing::Sampled { .. } => {
+            format!("the clock has run {samples} samples at grid point {k}: expected {k} or {}", k + 1)
         }
     }
 }
@@ -509,7 +576,7 @@ mod tests {
         assert_eq!(c.plan(t, dt, dt).unwrap().k, 2_001);
         assert_eq!(c.plan(exact, dt, dt).unwrap().k, 2_001);
         // A repeated or skipped step is neither.
-        assert!(c.plan(exact - dt, dt, dt).unwrap_err().contains("does not match this FMU's time 1700000002 s"));
+        assert!(c.plan(exact - dt, dt, dt).unwrap_err().to_string().contains("does not match this FMU's time 1700000002 s"));
         assert!(c.plan(exact + dt, dt, dt).is_err());
     }
 
@@ -518,7 +585,7 @@ mod tests {
     #[test]
     fn a_time_too_coarse_for_the_grid_is_refused() {
         let c = Clock::at(1e14);
-        let e = c.plan(1e14, 1e-3, 1e-3).unwrap_err();
+        let e = c.plan(1e14, 1e-3, 1e-3).unwrap_err().to_string();
         assert!(e.contains("a double resolves only") && e.contains("grid step 0.001 s"), "{e}");
     }
 }

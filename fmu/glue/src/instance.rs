@@ -46,6 +46,14 @@ impl std::ops::Deref for FmuError {
     }
 }
 
+impl std::fmt::Display for FmuError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.status.name(), self.message)
+    }
+}
+
+impl std::error::Error for FmuError {}
+
 impl FmuError {
     #[cold]
     fn new(status: Fmi2Status, message: String, refused: bool) -> Self {
@@ -235,7 +243,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetDebugLogging`.
     pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[String]) -> CallResult {
-        self.logger.set_debug_logging(logging_on, categories).map_err(FmuError::error)
+        self.logger.set_debug_logging(logging_on, categories).map_err(|e| FmuError::error(e.to_string()))
     }
 
     /// `fmi2SetupExperiment`: remember the start time and, when defined, the stop time (the tolerance is
@@ -337,7 +345,7 @@ impl<M: Model> Instance<M> {
                 "communicationStepSize h = {h} s spans {grid_steps:e} steps of {dt} s: at most {MAX_GRID_STEPS:e} per fmi2DoStep"
             )));
         }
-        let to = self.clock.plan(t, h, dt).map_err(FmuError::error)?;
+        let to = self.clock.plan(t, h, dt).map_err(|e| FmuError::error(e.to_string()))?;
         if let Some(stop) = self.stop_time {
             let end = self.clock.time_at(to, dt);
             if end > stop && !same_time(end, stop, dt) {

@@ -170,17 +170,17 @@ impl Logger {
 
     /// `fmi2SetDebugLogging`: with no categories, switch all debug categories; otherwise the named ones.
     /// An unknown name is an error naming it (nothing is changed then).
-    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[String]) -> Result<(), String> {
+    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[String]) -> Result<(), UnknownCategory> {
         if categories.is_empty() {
             self.enabled = [logging_on; LOG_CATEGORIES.len()];
             return Ok(());
         }
         let mut indices = Vec::with_capacity(categories.len());
         for name in categories {
-            let i = LOG_CATEGORIES.iter().position(|(n, _)| n == name).ok_or_else(|| {
-                let known: Vec<_> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
-                format!("unknown log category `{name}` (known: {})", known.join(", "))
-            })?;
+            let i = LOG_CATEGORIES
+                .iter()
+                .position(|(n, _)| n == name)
+                .ok_or_else(|| UnknownCategory { name: name.clone() })?;
             indices.push(i);
         }
         for i in indices {
@@ -200,4 +200,12 @@ impl Logger {
             self.queue.borrow_mut().push((status, category, message.to_string()));
         }
     }
+}
+
+/// A log category `fmi2SetDebugLogging` was given that the FMU does not have.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown log category `{name}` (known: {})", LOG_CATEGORIES.map(|(n, _)| n).join(", "))]
+pub struct UnknownCategory {
+    /// The name given.
+    pub name: String,
 }

@@ -132,7 +132,7 @@ impl<M: Model> Instance<M> {
             }
             return Err(format!("its model's grid step is {dt} s"));
         }
-        clock.check(timing, completed)?;
+        clock.check(timing, completed).map_err(|e| e.to_string())?;
         Ok(Some(timing))
     }
 

@@ -30,7 +30,7 @@ fn other_uris_are_refused_by_name() {
         ("file:///tmp/bad%zzescape", "bad percent-escape"),
         ("file:///tmp/truncated%2", "bad percent-escape"),
     ] {
-        let err = resource_folder(uri).unwrap_err();
+        let err = resource_folder(uri).unwrap_err().to_string();
         assert!(err.contains(uri) && err.contains(why), "{uri}: {err}");
     }
 }

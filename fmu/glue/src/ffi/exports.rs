@@ -21,25 +21,71 @@ pub(crate) fn ok(r: Result<(), FmuError>) -> Result<Fmi2Status, FmuError> {
     r.map(|()| Fmi2Status::Ok)
 }
 
+/// Why the host's resource location names no local folder.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ResourceError {
+    /// Another URI scheme.
+    #[error("fmuResourceLocation `{uri}` is not a file: URI")]
+    NotFile {
+        /// The location given.
+        uri: String,
+    },
+    /// A file on another host.
+    #[error("fmuResourceLocation `{uri}` names the host `{host}`: only local files can be read")]
+    Host {
+        /// The location given.
+        uri: String,
+        /// The host it names.
+        host: String,
+    },
+    /// A relative path.
+    #[error("fmuResourceLocation `{uri}` is not an absolute path")]
+    Relative {
+        /// The location given.
+        uri: String,
+    },
+    /// A `%` not followed by two hexadecimal digits.
+    #[error("fmuResourceLocation `{uri}` has a bad percent-escape at byte {at}")]
+    Escape {
+        /// The location given.
+        uri: String,
+        /// Where the escape starts.
+        at: usize,
+    },
+    /// A path that is not UTF-8 where paths must be.
+    #[error("fmuResourceLocation `{uri}` is not UTF-8 once decoded")]
+    NotUtf8 {
+        /// The location given.
+        uri: String,
+    },
+    /// FMI 3.0's resource path, relative.
+    #[error("resourcePath `{path}` is not an absolute path (FMI 3.0 passes the resources folder as a file path)")]
+    RelativePath {
+        /// The path given.
+        path: String,
+    },
+}
+
 /// The local folder a `file:` URI names (`file:///a/b%20c`, `file:/a/b`, `file://localhost/a/b`), with
 /// its percent-escapes decoded. Anything else (another scheme, another host, a bad escape) is an error
 /// naming the URI.
-pub fn resource_folder(uri: &str) -> Result<std::path::PathBuf, String> {
-    let bad = |why: &str| format!("fmuResourceLocation `{uri}` {why}");
-    let rest = uri.strip_prefix("file:").ok_or_else(|| bad("is not a file: URI"))?;
+pub fn resource_folder(uri: &str) -> Result<std::path::PathBuf, ResourceError> {
+    let uri_owned = || uri.to_string();
+    let rest = uri.strip_prefix("file:").ok_or_else(|| ResourceError::NotFile { uri: uri_owned() })?;
     let path = match rest.strip_prefix("//") {
         Some(authority_and_path) => {
             let slash = authority_and_path.find('/').unwrap_or(authority_and_path.len());
             let (host, path) = authority_and_path.split_at(slash);
             if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
-                return Err(bad(&format!("names the host `{host}`: only local files can be read")));
+                return Err(ResourceError::Host { uri: uri_owned(), host: host.to_string() });
             }
             path
         }
         None => rest,
     };
     if !path.starts_with('/') {
-        return Err(bad("is not an absolute path"));
+        return Err(ResourceError::Relative { uri: uri_owned() });
     }
     let bytes = path.as_bytes();
     let mut decoded = Vec::with_capacity(bytes.len());
@@ -47,7 +93,7 @@ pub fn resource_folder(uri: &str) -> Result<std::path::PathBuf, String> {
     while i < bytes.len() {
         if bytes[i] == b'%' {
             let hex = bytes.get(i + 1..i + 3).and_then(|h| std::str::from_utf8(h).ok()).and_then(|h| u8::from_str_radix(h, 16).ok());
-            decoded.push(hex.ok_or_else(|| bad(&format!("has a bad percent-escape at byte {i}")))?);
+            decoded.push(hex.ok_or_else(|| ResourceError::Escape { uri: uri_owned(), at: i })?);
             i += 3;
         } else {
             decoded.push(bytes[i]);
@@ -60,7 +106,7 @@ pub fn resource_folder(uri: &str) -> Result<std::path::PathBuf, String> {
         std::path::PathBuf::from(std::ffi::OsString::from_vec(decoded))
     };
     #[cfg(not(unix))]
-    let path = std::path::PathBuf::from(String::from_utf8(decoded).map_err(|_| bad("is not UTF-8 once decoded"))?);
+    let path = std::path::PathBuf::from(String::from_utf8(decoded).map_err(|_| ResourceError::NotUtf8 { uri: uri_owned() })?);
     Ok(path)
 }
 
@@ -131,12 +177,12 @@ pub unsafe fn fmi2Instantiate(
 pub(crate) fn resources_to_use(
     served: &[Served],
     location: Option<&str>,
-    parse: fn(&str) -> Result<std::path::PathBuf, String>,
+    parse: fn(&str) -> Result<std::path::PathBuf, ResourceError>,
 ) -> Result<(Option<std::path::PathBuf>, Option<String>), String> {
     match location.map(parse).transpose() {
         Ok(folder) => Ok((folder, None)),
-        Err(message) if served.iter().any(|s| s.needs_resources) => Err(message),
-        Err(message) => Ok((None, Some(message))),
+        Err(e) if served.iter().any(|s| s.needs_resources) => Err(e.to_string()),
+        Err(e) => Ok((None, Some(e.to_string()))),
     }
 }
 

@@ -18,7 +18,7 @@ use std::path::PathBuf;
 use super::description::INDEPENDENT_VR;
 use super::types::*;
 use crate::component::{instantiate, DynInstance, Served};
-use crate::ffi::exports::{self as two, hand_out, ok, resources_to_use, scalars, warn_ignored};
+use crate::ffi::exports::{self as two, hand_out, ok, resources_to_use, scalars, warn_ignored, ResourceError};
 use crate::ffi::guard::{slice_in, slice_out, string_arg, with_instance};
 use crate::instance::{CallResult, FmuError};
 use crate::logging::{Category, Logger};
@@ -54,12 +54,12 @@ pub fn fmi3GetVersion() -> *const c_char {
 
 /// The resources folder `resourcePath` names: an absolute path (FMI 3.0 passes a file path with a trailing
 /// separator, not FMI 2.0's URI).
-pub fn resource_path(path: &str) -> Result<PathBuf, String> {
+pub fn resource_path(path: &str) -> Result<PathBuf, ResourceError> {
     let folder = PathBuf::from(path);
     if folder.is_absolute() {
         Ok(folder)
     } else {
-        Err(format!("resourcePath `{path}` is not an absolute path (FMI 3.0 passes the resources folder as a file path)"))
+        Err(ResourceError::RelativePath { path: path.to_string() })
     }
 }
 
