@@ -35,7 +35,11 @@ fn wrong_call_order_is_refused_and_changes_nothing() {
     let ci = controller_import();
     let mut c = instantiated(&ci, "order");
     expect_error(c.do_step(0.0, DT, true), "order", &["fmi2DoStep", "illegal call sequence", "instantiated"]);
-    expect_error(Common::exit_initialization_mode(&mut c), "order", &["fmi2ExitInitializationMode", "illegal call sequence"]);
+    expect_error(
+        Common::exit_initialization_mode(&mut c),
+        "order",
+        &["fmi2ExitInitializationMode", "illegal call sequence"],
+    );
     expect_error(Common::terminate(&mut c), "order", &["fmi2Terminate", "illegal call sequence"]);
     let mut x = [0.0];
     expect_error(c.get_real(&[vr(&ci, "beta")], &mut x), "order", &["fmi2GetReal", "instantiated"]);
@@ -132,7 +136,10 @@ fn step_size_and_communication_point_are_checked() {
 fn either_master_convention_at_any_start_time() {
     let (ci, pi) = (controller_import(), plant_import());
     for start in [0.0, 1e-9, 1.7e9, 1e12] {
-        for (kind, mut instance) in [("controller", ci.instantiate_cs("clock-c", false, false).unwrap()), ("plant", pi.instantiate_cs("clock-p", false, false).unwrap())] {
+        for (kind, mut instance) in [
+            ("controller", ci.instantiate_cs("clock-c", false, false).unwrap()),
+            ("plant", pi.instantiate_cs("clock-p", false, false).unwrap()),
+        ] {
             if kind == "controller" {
                 instance.set_integer(&[vr(&ci, "method")], &[1]).unwrap();
             }
@@ -147,7 +154,9 @@ fn either_master_convention_at_any_start_time() {
                     t = start + f64::from(n) * DT;
                     (start + f64::from(n + 1) * DT) - t
                 };
-                instance.do_step(t, h, true).unwrap_or_else(|e| panic!("{kind} from {start} s, step {n} at t = {t} s: {e:?}"));
+                instance
+                    .do_step(t, h, true)
+                    .unwrap_or_else(|e| panic!("{kind} from {start} s, step {n} at t = {t} s: {e:?}"));
                 t += h;
             }
         }
@@ -178,7 +187,11 @@ fn invalid_parameters_are_named_at_exit_initialization() {
         let mut c = instantiated(&ci, &inst);
         c.set_real(&[vr(&ci, name)], &[value]).unwrap();
         FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None).unwrap();
-        expect_error(FmiInstance::exit_initialization_mode(&mut c), &inst, &["fmi2ExitInitializationMode", &format!("`{name}` = {value}"), expected]);
+        expect_error(
+            FmiInstance::exit_initialization_mode(&mut c),
+            &inst,
+            &["fmi2ExitInitializationMode", &format!("`{name}` = {value}"), expected],
+        );
     }
     let cases_int: [(&str, i32, &str); 4] = [
         ("method", 9, "one of 1 = ismc, 2 = rism, 3 = fism, 4 = rfism, 5 = fismsc, 6 = rfismsc"),
@@ -236,7 +249,11 @@ fn strings_booleans_and_debug_logging() {
     c.set_boolean(&[kw], &[1]).unwrap();
     c.get_boolean(&[kw], &mut b).unwrap();
     assert_eq!(b, [1]);
-    expect_error(Common::set_debug_logging(&mut c, true, &["logNothing"]), "types", &["unknown log category `logNothing`"]);
+    expect_error(
+        Common::set_debug_logging(&mut c, true, &["logNothing"]),
+        "types",
+        &["unknown log category `logNothing`"],
+    );
 
     // logEvents reports the trial boundary of a short trial.
     let mut c = instantiated(&ci, "events");
@@ -291,7 +308,9 @@ fn plant_restarts_at_each_boundary_and_takes_multiple_steps() {
 // ---- Raw C calls: what the `fmi` crate never does (NULLs, a wrong GUID, Model Exchange). ----
 
 fn raw_binding(import: &fmi::fmi2::import::Fmi2Import, id: &str) -> binding::Fmi2Binding {
-    unsafe { binding::Fmi2Binding::new(import.archive_path().join(format!("binaries/linux64/{id}.so"))).expect("dlopen") }
+    unsafe {
+        binding::Fmi2Binding::new(import.archive_path().join(format!("binaries/linux64/{id}.so"))).expect("dlopen")
+    }
 }
 
 fn callbacks() -> Box<CallbackFunctions> {
@@ -328,14 +347,32 @@ fn instantiate_checks_guid_type_and_name_and_accepts_nulls() {
     let name = |s: &str| CString::new(s).unwrap();
     unsafe {
         let wrong = name("{00000000-0000-0000-0000-000000000000}");
-        let c = lib.fmi2Instantiate(name("raw-guid").as_ptr(), binding::fmi2Type_fmi2CoSimulation, wrong.as_ptr(), null(), cbp, 0, 0);
+        let c = lib.fmi2Instantiate(
+            name("raw-guid").as_ptr(),
+            binding::fmi2Type_fmi2CoSimulation,
+            wrong.as_ptr(),
+            null(),
+            cbp,
+            0,
+            0,
+        );
         assert!(c.is_null());
         let msg = last_error("raw-guid").expect("logged");
         assert!(msg.contains("GUID {00000000-0000-0000-0000-000000000000} is not one of this binary's"), "{msg}");
-        let c = lib.fmi2Instantiate(name("raw-me").as_ptr(), binding::fmi2Type_fmi2ModelExchange, guid.as_ptr(), null(), cbp, 0, 0);
+        let c = lib.fmi2Instantiate(
+            name("raw-me").as_ptr(),
+            binding::fmi2Type_fmi2ModelExchange,
+            guid.as_ptr(),
+            null(),
+            cbp,
+            0,
+            0,
+        );
         assert!(c.is_null());
         assert!(last_error("raw-me").unwrap().contains("Co-Simulation (1) only"));
-        assert!(lib.fmi2Instantiate(null(), binding::fmi2Type_fmi2CoSimulation, guid.as_ptr(), null(), cbp, 0, 0).is_null());
+        assert!(lib
+            .fmi2Instantiate(null(), binding::fmi2Type_fmi2CoSimulation, guid.as_ptr(), null(), cbp, 0, 0)
+            .is_null());
         assert!(lib.fmi2Instantiate(name("raw-noguid").as_ptr(), 1, null(), null(), cbp, 0, 0).is_null());
         // NULL callbacks and NULL resource location are accepted; the instance works.
         let c = lib.fmi2Instantiate(name("raw-nulls").as_ptr(), 1, guid.as_ptr(), null(), null(), 0, 0);
@@ -387,7 +424,11 @@ fn null_pointers_are_reported_never_dereferenced() {
         assert_eq!(lib.fmi2SerializedFMUstateSize(c, null_mut(), &mut size), e);
         assert_eq!(lib.fmi2Reset(c), binding::fmi2Status_fmi2OK);
         let mut null_state: binding::fmi2FMUstate = null_mut();
-        assert_eq!(lib.fmi2FreeFMUstate(c, &mut null_state), binding::fmi2Status_fmi2OK, "freeing a NULL state is a no-op");
+        assert_eq!(
+            lib.fmi2FreeFMUstate(c, &mut null_state),
+            binding::fmi2Status_fmi2OK,
+            "freeing a NULL state is a no-op"
+        );
         // A state buffer that is too small is refused with the size needed.
         let mut st: binding::fmi2FMUstate = null_mut();
         assert_eq!(lib.fmi2GetFMUstate(c, &mut st), binding::fmi2Status_fmi2OK);
@@ -422,7 +463,11 @@ fn a_tampered_state_is_refused_at_deserialization() {
     let (guid, mut v) = state_value(&c.serialize_fmu_state(&state).unwrap());
     assert_eq!(v["model"]["controller"]["config"]["method"], "ismc");
     v["model"]["controller"]["config"]["method"] = "fism".into();
-    expect_error(c.deserialize_fmu_state(&state_bytes(&guid, &v)).map(|_| ()), "tampered", &["fmi2DeSerializeFMUstate", "inconsistent saved state", "joint 1"]);
+    expect_error(
+        c.deserialize_fmu_state(&state_bytes(&guid, &v)).map(|_| ()),
+        "tampered",
+        &["fmi2DeSerializeFMUstate", "inconsistent saved state", "joint 1"],
+    );
     let fresh = start_controller(&ci, "tampered-fresh", 1);
     fresh.do_step(0.0, DT, true).expect("an untouched instance runs");
 }
@@ -500,15 +545,19 @@ fn a_non_finite_sample_is_reported_where_it_arises_and_other_reads_work() {
 fn a_resource_location_the_fmu_does_not_need_is_only_a_warning() {
     let raw = RawController::load();
     let (lib, cbp, guid) = (&raw.lib, raw.callbacks(), &raw.guid);
-    for (k, location) in ["http://example.org/fmus/controller/resources", "", "not a URI at all \u{7f}"].into_iter().enumerate() {
+    for (k, location) in
+        ["http://example.org/fmus/controller/resources", "", "not a URI at all \u{7f}"].into_iter().enumerate()
+    {
         let name = format!("raw-location-{k}");
         let (cname, clocation) = (CString::new(name.as_str()).unwrap(), CString::new(location).unwrap());
         unsafe {
             let c = lib.fmi2Instantiate(cname.as_ptr(), 1, guid.as_ptr(), clocation.as_ptr(), cbp, 0, 0);
             assert!(!c.is_null(), "{location:?}: refused: {:?}", last_error(&name));
-            let warnings: Vec<String> = messages_of(&name).into_iter().filter(|(l, _)| *l == log::Level::Warn).map(|(_, m)| m).collect();
+            let warnings: Vec<String> =
+                messages_of(&name).into_iter().filter(|(l, _)| *l == log::Level::Warn).map(|(_, m)| m).collect();
             assert!(
-                warnings.iter().any(|m| m.contains(&format!("fmuResourceLocation `{location}`")) && m.contains("ignored, this FMU needs no resources")),
+                warnings.iter().any(|m| m.contains(&format!("fmuResourceLocation `{location}`"))
+                    && m.contains("ignored, this FMU needs no resources")),
                 "{location:?}: {warnings:?}"
             );
             assert_eq!(lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), binding::fmi2Status_fmi2OK);

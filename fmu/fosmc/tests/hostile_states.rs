@@ -40,7 +40,13 @@ fn edited_plant_states_are_refused_and_none_hangs() {
     p.do_step(0.0, DT, true).unwrap();
     let mut t = DT;
     // The step size alone: the arm inside still has 1 ms (this state made fmi2DoStep loop).
-    refused(&mut p, "hostile-plant", t, |v| v["model"]["step_size"] = 1e-300.into(), &["fmi2DeSerializeFMUstate", "inconsistent plant state", "step_size"]);
+    refused(
+        &mut p,
+        "hostile-plant",
+        t,
+        |v| v["model"]["step_size"] = 1e-300.into(),
+        &["fmi2DeSerializeFMUstate", "inconsistent plant state", "step_size"],
+    );
     t += DT;
     refused(&mut p, "hostile-plant", t, |v| v["model"]["steps"] = 7.into(), &["inconsistent plant state", "7 steps"]);
     t += DT;
@@ -77,11 +83,29 @@ fn edited_controller_states_are_refused() {
     c.do_step(0.0, DT, true).unwrap();
     let mut t = DT;
     // The FMU's own copy of the configuration against the library controller inside.
-    refused(&mut c, "hostile-ctrl", t, |v| v["model"]["config"]["beta"] = 0.6.into(), &["inconsistent controller state", "configuration"]);
+    refused(
+        &mut c,
+        "hostile-ctrl",
+        t,
+        |v| v["model"]["config"]["beta"] = 0.6.into(),
+        &["inconsistent controller state", "configuration"],
+    );
     t += DT;
-    refused(&mut c, "hostile-ctrl", t, |v| v["model"]["ints"]["method"] = 1.into(), &["inconsistent controller state", "parameters give"]);
+    refused(
+        &mut c,
+        "hostile-ctrl",
+        t,
+        |v| v["model"]["ints"]["method"] = 1.into(),
+        &["inconsistent controller state", "parameters give"],
+    );
     t += DT;
-    refused(&mut c, "hostile-ctrl", t, |v| v["model"]["steps"] = 99.into(), &["inconsistent controller state", "99 samples"]);
+    refused(
+        &mut c,
+        "hostile-ctrl",
+        t,
+        |v| v["model"]["steps"] = 99.into(),
+        &["inconsistent controller state", "99 samples"],
+    );
     t += DT;
     refused(&mut c, "hostile-ctrl", t, |v| v["guid"] = "{not this one}".into(), &["GUID"]);
     t += DT;
@@ -100,7 +124,9 @@ fn a_state_with_non_finite_values_round_trips() {
     assert!(c.do_step(0.0, DT, true).is_err(), "the torque overflows");
     let state = c.get_fmu_state().unwrap();
     let bytes = c.serialize_fmu_state(&state).unwrap();
-    let back = c.deserialize_fmu_state(&bytes).unwrap_or_else(|e| panic!("{e:?}: {}", last_error("nan-ctrl").unwrap_or_default()));
+    let back = c
+        .deserialize_fmu_state(&bytes)
+        .unwrap_or_else(|e| panic!("{e:?}: {}", last_error("nan-ctrl").unwrap_or_default()));
     assert_eq!(c.serialize_fmu_state(&back).unwrap(), bytes, "serialise(deserialise(b)) = b");
     let (_, contents): (String, ciborium::Value) = fmu_glue::state::decode(&bytes).unwrap();
     assert!(non_finite(&contents) > 0, "the state holds non-finite values (else this test tests nothing)");

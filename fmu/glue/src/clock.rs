@@ -154,13 +154,21 @@ impl Clock {
     /// The current time.
     pub fn now(&self, dt: f64) -> f64 {
         let t = self.grid_time(self.k, dt);
-        if self.offset == 0.0 { t } else { t + self.offset }
+        if self.offset == 0.0 {
+            t
+        } else {
+            t + self.offset
+        }
     }
 
     /// The time at grid position `to`.
     pub fn time_at(&self, to: Target, dt: f64) -> f64 {
         let t = self.grid_time(to.k, dt);
-        if to.offset == 0.0 { t } else { t + to.offset }
+        if to.offset == 0.0 {
+            t
+        } else {
+            t + to.offset
+        }
     }
 
     /// Where a step `fmi2DoStep(t, h)` from the current time ends, or why it cannot be taken. The one
@@ -264,7 +272,9 @@ impl Clock {
             Timing::Continuous { .. } => self.k != completed,
             // After a step the next sample is the one due at the last grid point reached, or the one
             // after it when that one already ran.
-            Timing::Sampled { .. } => self.samples != completed || !(self.samples == self.k || self.samples == self.k + 1),
+            Timing::Sampled { .. } => {
+                self.samples != completed || !(self.samples == self.k || self.samples == self.k + 1)
+            }
         };
         if wrong {
             return Err(ClockError::Progress { timing, k: self.k, samples: self.samples, completed });
@@ -346,8 +356,12 @@ pub enum ClockError {
 
 fn progress_message(timing: Timing, k: u64, samples: u64, completed: u64) -> String {
     match timing {
-        Timing::Continuous { .. } => format!("the clock is at grid point {k}, the model has completed {completed} steps"),
-        Timing::Sampled { .. } if samples != completed => format!("the clock has run {samples} samples, the model {completed}"),
+        Timing::Continuous { .. } => {
+            format!("the clock is at grid point {k}, the model has completed {completed} steps")
+        }
+        Timing::Sampled { .. } if samples != completed => {
+            format!("the clock has run {samples} samples, the model {completed}")
+        }
         Timing::Sampled { .. } => {
             format!("the clock has run {samples} samples at grid point {k}: expected {k} or {}", k + 1)
         }
@@ -576,7 +590,11 @@ mod tests {
         assert_eq!(c.plan(t, dt, dt).unwrap().k, 2_001);
         assert_eq!(c.plan(exact, dt, dt).unwrap().k, 2_001);
         // A repeated or skipped step is neither.
-        assert!(c.plan(exact - dt, dt, dt).unwrap_err().to_string().contains("does not match this FMU's time 1700000002 s"));
+        assert!(c
+            .plan(exact - dt, dt, dt)
+            .unwrap_err()
+            .to_string()
+            .contains("does not match this FMU's time 1700000002 s"));
         assert!(c.plan(exact + dt, dt, dt).is_err());
     }
 

@@ -12,9 +12,9 @@ use std::path::Path;
 use crate::description::guid;
 use crate::ffi::types::Fmi2Status;
 use crate::instance::{CallResult, Instance};
-use crate::state::SavedState;
 use crate::logging::Logger;
 use crate::model::{Model, ModelError};
+use crate::state::SavedState;
 use crate::state_machine::{Call, Mode};
 
 /// What the C ABI needs of an instance, whatever its model: [`Instance`]'s methods, object-safe.
@@ -182,7 +182,11 @@ impl Served {
     }
 }
 
-fn instantiate_as<M: Model>(guid_given: &str, resources: Option<&Path>, logger: &Logger) -> Result<Option<Box<dyn DynInstance>>, ModelError> {
+fn instantiate_as<M: Model>(
+    guid_given: &str,
+    resources: Option<&Path>,
+    logger: &Logger,
+) -> Result<Option<Box<dyn DynInstance>>, ModelError> {
     let model = M::instantiate(resources)?;
     if guid(&model) != guid_given {
         return Ok(None);
@@ -197,7 +201,12 @@ fn describe_as<M: Model>(resources: Option<&Path>) -> Result<(String, String), M
 
 /// The instance of whichever `served` model has the host's GUID. With one model served, its own error
 /// (e.g. MuJoCo's text for a broken model) is the message; otherwise the message lists the GUIDs served.
-pub fn instantiate(served: &[Served], guid_given: &str, resources: Option<&Path>, logger: &Logger) -> Result<Box<dyn DynInstance>, String> {
+pub fn instantiate(
+    served: &[Served],
+    guid_given: &str,
+    resources: Option<&Path>,
+    logger: &Logger,
+) -> Result<Box<dyn DynInstance>, String> {
     let mut problems = Vec::new();
     for s in served {
         match (s.instantiate)(guid_given, resources, logger) {
@@ -209,11 +218,8 @@ pub fn instantiate(served: &[Served], guid_given: &str, resources: Option<&Path>
     if served.len() == 1 && !problems.is_empty() {
         return Err(format!("fmi2Instantiate: {}", problems.join("; ")));
     }
-    let known: Vec<String> = served
-        .iter()
-        .filter_map(|s| (s.describe)(resources).ok())
-        .map(|(g, id)| format!("{g} ({id})"))
-        .collect();
+    let known: Vec<String> =
+        served.iter().filter_map(|s| (s.describe)(resources).ok()).map(|(g, id)| format!("{g} ({id})")).collect();
     let mut message = format!(
         "fmi2Instantiate: GUID {guid_given} is not one of this binary's: {} (modelDescription.xml and binary do not match)",
         if known.is_empty() { "none could be built".to_string() } else { known.join(", ") }
@@ -232,4 +238,3 @@ pub fn serialized(inst: &dyn DynInstance, saved: &mut SavedState) -> CallResult<
     }
     Ok(saved.serialized.as_ref().map_or(0, Vec::len))
 }
-

@@ -12,7 +12,6 @@ use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-
 use crate::clock::{same_time, Clock, Target, Timing, MAX_GRID_STEPS};
 use crate::ffi::types::Fmi2Status;
 use crate::logging::{c_string, Category, Logger};
@@ -83,6 +82,9 @@ impl FmuError {
 
 /// Finds the setter of type `T` in a variable's [`Accessors`], if it is of that type.
 type SetterOf<M, T> = for<'a> fn(&'a Accessors<M>) -> Option<&'a Option<Setter<M, T>>>;
+
+/// Whether a value of type `T` may be set, and the error naming a refused one.
+type ValueCheck<M, T> = (fn(T) -> bool, fn(&Variable<M>, T) -> FmuError);
 
 /// Notes on how the master steps, each logged once per instance.
 #[derive(Debug, Clone, Copy, Default)]
@@ -206,7 +208,11 @@ impl<M: Model> Instance<M> {
             "{}: illegal call sequence: not allowed in state {} (allowed in: {})",
             call.name(),
             self.mode.name(),
-            if allowed.is_empty() { "none: this FMU never enters stepInProgress".to_string() } else { allowed.join(", ") }
+            if allowed.is_empty() {
+                "none: this FMU never enters stepInProgress".to_string()
+            } else {
+                allowed.join(", ")
+            }
         ))
     }
 
@@ -223,7 +229,8 @@ impl<M: Model> Instance<M> {
     #[cold]
     fn fail(&mut self, call: Call, e: FmuError) -> Fmi2Status {
         let e = e.into_failure();
-        let message = if e.message.starts_with(call.name()) { e.message } else { format!("{}: {}", call.name(), e.message) };
+        let message =
+            if e.message.starts_with(call.name()) { e.message } else { format!("{}: {}", call.name(), e.message) };
         let category = if e.status >= Fmi2Status::Error { Category::Error } else { Category::Warning };
         self.logger.log(e.status, category, &message);
         if e.status == Fmi2Status::Fatal {
@@ -237,7 +244,11 @@ impl<M: Model> Instance<M> {
     /// A panic inside a call: log it and enter the fatal state.
     pub fn fatal(&mut self, call: Call, what: &str) -> Fmi2Status {
         self.mode = Mode::Fatal;
-        self.logger.log(Fmi2Status::Fatal, Category::Error, &format!("{}: internal error (panic): {what}", call.name()));
+        self.logger.log(
+            Fmi2Status::Fatal,
+            Category::Error,
+            &format!("{}: internal error (panic): {what}", call.name()),
+        );
         Fmi2Status::Fatal
     }
 
@@ -254,7 +265,9 @@ impl<M: Model> Instance<M> {
         }
         if let Some(stop) = stop_time {
             if !(stop.is_finite() && stop >= start_time) {
-                return Err(FmuError::error(format!("stopTime = {stop} must be a finite time >= startTime = {start_time}")));
+                return Err(FmuError::error(format!(
+                    "stopTime = {stop} must be a finite time >= startTime = {start_time}"
+                )));
             }
         }
         self.start_time = start_time;
@@ -586,7 +599,7 @@ impl<M: Model> Instance<M> {
         values: &[T],
         type_name: &str,
         pick: SetterOf<M, T>,
-        (valid, invalid): (fn(T) -> bool, fn(&Variable<M>, T) -> FmuError),
+        (valid, invalid): ValueCheck<M, T>,
     ) -> CallResult {
         // Check every value first (no allocation: the second pass looks the slots up again).
         for (vr, value) in vrs.iter().zip(values) {
@@ -666,7 +679,6 @@ impl<M: Model> Instance<M> {
         }
         Ok(())
     }
-
 }
 
 #[cfg(test)]

@@ -38,10 +38,10 @@ pub mod state_machine;
 mod testing;
 pub mod variables;
 
+pub use clock::{Span, Timing};
 pub use component::{DynInstance, Served};
 pub use feedthrough::{Feedthrough, Pending, SameBits, Sampler};
 pub use instance::{Failure, FmuError, Instance};
-pub use clock::{Span, Timing};
 pub use model::{Model, ModelError, ModelInfo, Tick};
 pub use variables::{Access, Causality, EnumType, Initial, Variability, Variable};
 

@@ -87,7 +87,14 @@ impl Sink {
                 // SAFETY: the host gave this function for exactly this use; every pointer passed is a
                 // valid NUL-terminated string that outlives the call, and "%s" consumes one of them.
                 unsafe {
-                    callback(self.environment, self.instance_name.as_ptr(), status, category.as_ptr(), c"%s".as_ptr(), message.as_ptr())
+                    callback(
+                        self.environment,
+                        self.instance_name.as_ptr(),
+                        status,
+                        category.as_ptr(),
+                        c"%s".as_ptr(),
+                        message.as_ptr(),
+                    )
                 };
             }
             Callback::Fmi3(Some(callback)) => {
@@ -123,12 +130,22 @@ pub struct Logger {
 
 impl Logger {
     /// A logger sending to `callback` (may be None) with `environment`, for `instance_name`.
-    pub fn new(callback: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment, instance_name: &str, logging_on: bool) -> Self {
+    pub fn new(
+        callback: Fmi2CallbackLogger,
+        environment: Fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
         Self::to(Callback::Fmi2(callback), environment, instance_name, logging_on)
     }
 
     /// A logger of an FMI 3.0 instance, sending to its `logMessage` callback (may be None).
-    pub fn new_fmi3(callback: Fmi3LogMessageCallback, environment: Fmi2ComponentEnvironment, instance_name: &str, logging_on: bool) -> Self {
+    pub fn new_fmi3(
+        callback: Fmi3LogMessageCallback,
+        environment: Fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
         Self::to(Callback::Fmi3(callback), environment, instance_name, logging_on)
     }
 

@@ -13,12 +13,12 @@ use std::any::Any;
 use serde::{Deserialize, Serialize};
 
 use crate::clock::Clock;
+use crate::clock::Timing;
+use crate::ffi::types::Fmi2Status;
 use crate::instance::{CallResult, FmuError, Instance};
 use crate::logging::Category;
-use crate::ffi::types::Fmi2Status;
 use crate::model::Model;
 use crate::state_machine::Mode;
-use crate::clock::Timing;
 
 /// Everything `fmi2GetFMUstate` saves: the model's state (parameters, inputs, outputs, learned state)
 /// and the instance's time and mode. It is also what `fmi2SerializeFMUstate` writes ([`encode`]).
@@ -75,14 +75,24 @@ impl SavedState {
 impl<M: Model> Instance<M> {
     /// `fmi2GetFMUstate`: a copy of everything.
     pub fn snapshot(&self) -> Snapshot<M::State> {
-        Snapshot { guid: self.guid.clone(), mode: self.mode, start_time: self.start_time, stop_time: self.stop_time, clock: self.clock, model: self.model.save() }
+        Snapshot {
+            guid: self.guid.clone(),
+            mode: self.mode,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            clock: self.clock,
+            model: self.model.save(),
+        }
     }
 
     /// `fmi2SetFMUstate`: back to a snapshot of this FMU (the mode included). The model checks its part
     /// before anything changes; a refused state leaves the instance as it was (not in the error state).
     pub fn restore(&mut self, snapshot: &Snapshot<M::State>) -> CallResult {
         if snapshot.guid != self.guid {
-            return Err(FmuError::refused(format!("the FMU state is of GUID {}, this FMU is {}", snapshot.guid, self.guid)));
+            return Err(FmuError::refused(format!(
+                "the FMU state is of GUID {}, this FMU is {}",
+                snapshot.guid, self.guid
+            )));
         }
         if snapshot.mode == Mode::Fatal {
             return Err(FmuError::refused("the FMU state was taken in the fatal state"));
@@ -92,19 +102,27 @@ impl<M: Model> Instance<M> {
         }
         if let Some(stop) = snapshot.stop_time {
             if !(stop.is_finite() && stop >= snapshot.start_time) {
-                return Err(FmuError::refused(format!("the FMU state has stop time {stop} (start time {})", snapshot.start_time)));
+                return Err(FmuError::refused(format!(
+                    "the FMU state has stop time {stop} (start time {})",
+                    snapshot.start_time
+                )));
             }
         }
         let refuse = |e: crate::model::ModelError| FmuError::refused(format!("the FMU state is refused: {}", e.0));
         self.model.check_state(&snapshot.model).map_err(refuse)?;
-        let timing = Self::check_clock(snapshot).map_err(|e| FmuError::refused(format!("the FMU state is refused: {e}")))?;
+        let timing =
+            Self::check_clock(snapshot).map_err(|e| FmuError::refused(format!("the FMU state is refused: {e}")))?;
         self.model.restore(&snapshot.model).map_err(refuse)?;
         self.mode = snapshot.mode;
         self.start_time = snapshot.start_time;
         self.stop_time = snapshot.stop_time;
         self.clock = snapshot.clock;
         self.timing = timing;
-        self.log(Fmi2Status::Ok, Category::Events, &format!("FMU state restored: t = {} s, state {}", self.time(), self.mode.name()));
+        self.log(
+            Fmi2Status::Ok,
+            Category::Events,
+            &format!("FMU state restored: t = {} s, state {}", self.time(), self.mode.name()),
+        );
         Ok(())
     }
 
@@ -288,7 +306,16 @@ mod tests {
     use super::*;
 
     fn bytes() -> Vec<u8> {
-        let floats = vec![f64::NAN, -f64::NAN, f64::from_bits(0x7ff0_0000_0000_0001), f64::from_bits(0xfff8_dead_beef_0001), -0.0, 1e-310, 0.1, f64::INFINITY];
+        let floats = vec![
+            f64::NAN,
+            -f64::NAN,
+            f64::from_bits(0x7ff0_0000_0000_0001),
+            f64::from_bits(0xfff8_dead_beef_0001),
+            -0.0,
+            1e-310,
+            0.1,
+            f64::INFINITY,
+        ];
         encode("{guid}", &floats).unwrap()
     }
 

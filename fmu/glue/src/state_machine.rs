@@ -241,7 +241,8 @@ impl Call {
 mod tests {
     use super::*;
 
-    const MODES: [Mode; 6] = [Mode::Instantiated, Mode::InitializationMode, Mode::StepComplete, Mode::Terminated, Mode::Error, Mode::Fatal];
+    const MODES: [Mode; 6] =
+        [Mode::Instantiated, Mode::InitializationMode, Mode::StepComplete, Mode::Terminated, Mode::Error, Mode::Fatal];
 
     /// The bit table says what the lists say, for every call in every state (and `ALL` is complete and in
     /// order, so that the table is indexed right).

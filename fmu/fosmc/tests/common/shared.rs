@@ -49,21 +49,34 @@ pub fn last_error(instance: &str) -> Option<String> {
 /// and fmi2ExitInitializationMode still refuses it, naming the parameter and the value.
 pub fn a_state_with_an_unchecked_parameter_restores(import: &Fmi2Import, instance: &str, parameter: &str, value: f64) {
     install_log_capture();
-    let vr = import.model_description().model_variable_by_name(parameter).unwrap_or_else(|_| panic!("no variable {parameter}")).value_reference;
+    let vr = import
+        .model_description()
+        .model_variable_by_name(parameter)
+        .unwrap_or_else(|_| panic!("no variable {parameter}"))
+        .value_reference;
     let mut c = import.instantiate_cs(instance, false, false).expect("instantiate");
     FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None).expect("setup + enter init");
     c.set_real(&[vr], &[value]).expect("a parameter may hold anything until initialization ends");
     let state = c.get_fmu_state().expect("fmi2GetFMUstate");
     let bytes = c.serialize_fmu_state(&state).expect("fmi2SerializeFMUstate");
-    let deserialized = c.deserialize_fmu_state(&bytes).unwrap_or_else(|e| panic!("{instance}: fmi2DeSerializeFMUstate: {e:?} {:?}", last_error(instance)));
+    let deserialized = c
+        .deserialize_fmu_state(&bytes)
+        .unwrap_or_else(|e| panic!("{instance}: fmi2DeSerializeFMUstate: {e:?} {:?}", last_error(instance)));
     for (what, s) in [("fmi2GetFMUstate", &state), ("serialised and deserialised", &deserialized)] {
-        assert!(c.set_fmu_state(s).ok().is_ok(), "{instance}: its own state ({what}) is refused: {:?}", last_error(instance));
+        assert!(
+            c.set_fmu_state(s).ok().is_ok(),
+            "{instance}: its own state ({what}) is refused: {:?}",
+            last_error(instance)
+        );
         let mut v = [0.0];
         c.get_real(&[vr], &mut v).expect("fmi2GetReal in initialization mode");
         assert_eq!(v[0], value, "{instance}: `{parameter}` restored as set ({what})");
     }
     let result = FmiInstance::exit_initialization_mode(&mut c);
-    assert!(matches!(result, Err(Fmi2Error::Error)), "{instance}: `{parameter}` = {value} was accepted at fmi2ExitInitializationMode");
+    assert!(
+        matches!(result, Err(Fmi2Error::Error)),
+        "{instance}: `{parameter}` = {value} was accepted at fmi2ExitInitializationMode"
+    );
     let message = last_error(instance).expect("the refusal is logged");
     assert!(message.contains(&format!("`{parameter}` = {value}")), "{instance}: {message}");
 }

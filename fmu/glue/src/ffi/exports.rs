@@ -9,7 +9,9 @@
 use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use super::guard::{into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle};
+use super::guard::{
+    into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle,
+};
 use super::types::*;
 use crate::component::{instantiate, serialized, DynInstance, Served};
 use crate::instance::FmuError;
@@ -92,7 +94,10 @@ pub fn resource_folder(uri: &str) -> Result<std::path::PathBuf, ResourceError> {
     let mut i = 0;
     while i < bytes.len() {
         if bytes[i] == b'%' {
-            let hex = bytes.get(i + 1..i + 3).and_then(|h| std::str::from_utf8(h).ok()).and_then(|h| u8::from_str_radix(h, 16).ok());
+            let hex = bytes
+                .get(i + 1..i + 3)
+                .and_then(|h| std::str::from_utf8(h).ok())
+                .and_then(|h| u8::from_str_radix(h, 16).ok());
             decoded.push(hex.ok_or_else(|| ResourceError::Escape { uri: uri_owned(), at: i })?);
             i += 3;
         } else {
@@ -106,7 +111,8 @@ pub fn resource_folder(uri: &str) -> Result<std::path::PathBuf, ResourceError> {
         std::path::PathBuf::from(std::ffi::OsString::from_vec(decoded))
     };
     #[cfg(not(unix))]
-    let path = std::path::PathBuf::from(String::from_utf8(decoded).map_err(|_| ResourceError::NotUtf8 { uri: uri_owned() })?);
+    let path =
+        std::path::PathBuf::from(String::from_utf8(decoded).map_err(|_| ResourceError::NotUtf8 { uri: uri_owned() })?);
     Ok(path)
 }
 
@@ -139,9 +145,11 @@ pub unsafe fn fmi2Instantiate(
 ) -> Fmi2Component {
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: the host passes NUL-terminated strings or NULL, and a valid callbacks struct or NULL.
-        let (name, guid, resources) = unsafe { (string_arg(instance_name), string_arg(fmu_guid), string_arg(fmu_resource_location)) };
+        let (name, guid, resources) =
+            unsafe { (string_arg(instance_name), string_arg(fmu_guid), string_arg(fmu_resource_location)) };
         let callbacks = unsafe { functions.as_ref() }.copied();
-        let (logger_fn, environment) = callbacks.map_or((None, std::ptr::null_mut()), |f| (f.logger, f.component_environment));
+        let (logger_fn, environment) =
+            callbacks.map_or((None, std::ptr::null_mut()), |f| (f.logger, f.component_environment));
         let logger = Logger::new(logger_fn, environment, name.as_deref().unwrap_or("(NULL)"), logging_on != FMI2_FALSE);
         let fail = |logger: &Logger, message: &str| {
             logger.log(Fmi2Status::Error, Category::Error, &format!("fmi2Instantiate: {message}"));
@@ -162,11 +170,18 @@ pub unsafe fn fmi2Instantiate(
         let instance = instantiate(served, &guid, folder.as_deref(), &logger);
         warn_ignored(&instance, &logger, "fmi2Instantiate", ignored);
         hand_out(instance, &logger, &mut || {
-            format!("fmi2Instantiate(instanceName={}, GUID={guid}, fmuResourceLocation={})", name.clone().unwrap_or_default(), resources.as_deref().unwrap_or("NULL"))
+            format!(
+                "fmi2Instantiate(instanceName={}, GUID={guid}, fmuResourceLocation={})",
+                name.clone().unwrap_or_default(),
+                resources.as_deref().unwrap_or("NULL")
+            )
         })
     }));
     outcome.unwrap_or_else(|payload| {
-        eprintln!("fmu-glue: fmi2Instantiate: internal error (panic): {}", super::guard::panic_message(payload.as_ref()));
+        eprintln!(
+            "fmu-glue: fmi2Instantiate: internal error (panic): {}",
+            super::guard::panic_message(payload.as_ref())
+        );
         std::ptr::null_mut()
     })
 }
@@ -187,15 +202,28 @@ pub(crate) fn resources_to_use(
 }
 
 /// Log that the resource location was `ignored` (a model that needs no resources was instantiated).
-pub(crate) fn warn_ignored(instance: &Result<Box<dyn DynInstance>, String>, logger: &Logger, function: &str, ignored: Option<String>) {
+pub(crate) fn warn_ignored(
+    instance: &Result<Box<dyn DynInstance>, String>,
+    logger: &Logger,
+    function: &str,
+    ignored: Option<String>,
+) {
     if let (Ok(_), Some(message)) = (instance, ignored) {
-        logger.log(Fmi2Status::Warning, Category::Warning, &format!("{function}: {message}: ignored, this FMU needs no resources"));
+        logger.log(
+            Fmi2Status::Warning,
+            Category::Warning,
+            &format!("{function}: {message}: ignored, this FMU needs no resources"),
+        );
     }
 }
 
 /// The handle of a new instance (`fmi2Instantiate`, `fmi3InstantiateCoSimulation`), its messages and the
 /// call (`describe`, under `logCalls`) delivered; or NULL with the error logged.
-pub(crate) fn hand_out(instance: Result<Box<dyn DynInstance>, String>, logger: &Logger, describe: &mut dyn FnMut() -> String) -> Fmi2Component {
+pub(crate) fn hand_out(
+    instance: Result<Box<dyn DynInstance>, String>,
+    logger: &Logger,
+    describe: &mut dyn FnMut() -> String,
+) -> Fmi2Component {
     match instance {
         Ok(instance) => {
             instance.log_call(&mut || format!("{} -> {}", describe(), instance.identifier()));
@@ -245,16 +273,27 @@ pub unsafe fn fmi2SetDebugLogging(
 }
 
 /// `fmi2SetDebugLogging` and `fmi3SetDebugLogging` (`call`).
-pub(crate) unsafe fn set_debug_logging(c: Fmi2Component, call: Call, logging_on: bool, n_categories: usize, categories: *const Fmi2String) -> Fmi2Status {
+pub(crate) unsafe fn set_debug_logging(
+    c: Fmi2Component,
+    call: Call,
+    logging_on: bool,
+    n_categories: usize,
+    categories: *const Fmi2String,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, call, || format!("loggingOn={logging_on}, nCategories={n_categories}"), |inst| {
-            let raw = slice_in(categories, n_categories, "categories[]")?;
-            let names = raw
-                .iter()
-                .map(|s| string_arg(*s).ok_or_else(|| FmuError::refused("a category name is NULL")))
-                .collect::<Result<Vec<_>, _>>()?;
-            ok(inst.set_debug_logging(logging_on, &names))
-        })
+        with_instance(
+            c,
+            call,
+            || format!("loggingOn={logging_on}, nCategories={n_categories}"),
+            |inst| {
+                let raw = slice_in(categories, n_categories, "categories[]")?;
+                let names = raw
+                    .iter()
+                    .map(|s| string_arg(*s).ok_or_else(|| FmuError::refused("a category name is NULL")))
+                    .collect::<Result<Vec<_>, _>>()?;
+                ok(inst.set_debug_logging(logging_on, &names))
+            },
+        )
     }
 }
 
@@ -271,7 +310,9 @@ pub unsafe fn fmi2SetupExperiment(
         with_instance(
             c,
             Call::SetupExperiment,
-            || format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}"),
+            || {
+                format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}")
+            },
             |inst| ok(inst.setup_experiment(start_time, (stop_time_defined != FMI2_FALSE).then_some(stop_time))),
         )
     }
@@ -299,28 +340,53 @@ pub unsafe fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
 
 /// Read Real variables.
 #[inline]
-pub unsafe fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Real) -> Fmi2Status {
+pub unsafe fn fmi2GetReal(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2Real,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetReal, || format!("nvr={nvr}"), |inst| {
-            let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
-            ok(inst.get_real(vrs, out))
-        })
+        with_instance(
+            c,
+            Call::GetReal,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
+                ok(inst.get_real(vrs, out))
+            },
+        )
     }
 }
 
 /// Read Integer and Enumeration variables.
 #[inline]
-pub unsafe fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Integer) -> Fmi2Status {
+pub unsafe fn fmi2GetInteger(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2Integer,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetInteger, || format!("nvr={nvr}"), |inst| {
-            let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
-            ok(inst.get_integer(vrs, out))
-        })
+        with_instance(
+            c,
+            Call::GetInteger,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
+                ok(inst.get_integer(vrs, out))
+            },
+        )
     }
 }
 
 /// Read Boolean variables.
-pub unsafe fn fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Boolean) -> Fmi2Status {
+pub unsafe fn fmi2GetBoolean(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
     unsafe { get_boolean(c, Call::GetBoolean, vr, nvr, value, nvr, |v| if v { FMI2_TRUE } else { FMI2_FALSE }) }
 }
 
@@ -336,14 +402,19 @@ pub(crate) unsafe fn get_boolean<T>(
     as_c: fn(bool) -> T,
 ) -> Fmi2Status {
     unsafe {
-        with_instance(c, call, || format!("nvr={nvr}"), |inst| {
-            let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, n_values, "values[]")?);
-            scalars(nvr, n_values)?;
-            let mut values = vec![false; nvr];
-            inst.get_boolean(vrs, &mut values)?;
-            out.iter_mut().zip(values).for_each(|(o, v)| *o = as_c(v));
-            Ok(Fmi2Status::Ok)
-        })
+        with_instance(
+            c,
+            call,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, n_values, "values[]")?);
+                scalars(nvr, n_values)?;
+                let mut values = vec![false; nvr];
+                inst.get_boolean(vrs, &mut values)?;
+                out.iter_mut().zip(values).for_each(|(o, v)| *o = as_c(v));
+                Ok(Fmi2Status::Ok)
+            },
+        )
     }
 }
 
@@ -353,52 +424,96 @@ pub(crate) fn scalars(nvr: usize, n_values: usize) -> Result<(), FmuError> {
     if n_values == nvr {
         Ok(())
     } else {
-        Err(FmuError::refused(format!("nValues = {n_values} for {nvr} value references: every variable is a scalar (one value each)")))
+        Err(FmuError::refused(format!(
+            "nValues = {n_values} for {nvr} value references: every variable is a scalar (one value each)"
+        )))
     }
 }
 
 /// Read String variables (valid until the next `fmi2GetString` on this instance).
-pub unsafe fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2String) -> Fmi2Status {
+pub unsafe fn fmi2GetString(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2String,
+) -> Fmi2Status {
     unsafe { get_string(c, Call::GetString, vr, nvr, value, nvr) }
 }
 
 /// `fmi2GetString` and `fmi3GetString` (`call`).
-pub(crate) unsafe fn get_string(c: Fmi2Component, call: Call, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2String, n_values: usize) -> Fmi2Status {
+pub(crate) unsafe fn get_string(
+    c: Fmi2Component,
+    call: Call,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2String,
+    n_values: usize,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, call, || format!("nvr={nvr}"), |inst| {
-            let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, n_values, "values[]")?);
-            scalars(nvr, n_values)?;
-            let pointers = inst.get_string(vrs)?;
-            out.copy_from_slice(&pointers);
-            Ok(Fmi2Status::Ok)
-        })
+        with_instance(
+            c,
+            call,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, n_values, "values[]")?);
+                scalars(nvr, n_values)?;
+                let pointers = inst.get_string(vrs)?;
+                out.copy_from_slice(&pointers);
+                Ok(Fmi2Status::Ok)
+            },
+        )
     }
 }
 
 /// Write Real parameters or inputs (all must be finite).
 #[inline]
-pub unsafe fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Real) -> Fmi2Status {
+pub unsafe fn fmi2SetReal(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Real,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::SetReal, || format!("nvr={nvr}"), |inst| {
-            let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
-            ok(inst.set_real(vrs, values))
-        })
+        with_instance(
+            c,
+            Call::SetReal,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
+                ok(inst.set_real(vrs, values))
+            },
+        )
     }
 }
 
 /// Write Integer or Enumeration parameters.
 #[inline]
-pub unsafe fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Integer) -> Fmi2Status {
+pub unsafe fn fmi2SetInteger(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Integer,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::SetInteger, || format!("nvr={nvr}"), |inst| {
-            let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
-            ok(inst.set_integer(vrs, values))
-        })
+        with_instance(
+            c,
+            Call::SetInteger,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
+                ok(inst.set_integer(vrs, values))
+            },
+        )
     }
 }
 
 /// Write Boolean parameters.
-pub unsafe fn fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Boolean) -> Fmi2Status {
+pub unsafe fn fmi2SetBoolean(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Boolean,
+) -> Fmi2Status {
     unsafe { set_boolean(c, Call::SetBoolean, vr, nvr, value, nvr, |v| v != FMI2_FALSE) }
 }
 
@@ -413,28 +528,50 @@ pub(crate) unsafe fn set_boolean<T: Copy>(
     from_c: fn(T) -> bool,
 ) -> Fmi2Status {
     unsafe {
-        with_instance(c, call, || format!("nvr={nvr}"), |inst| {
-            let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, n_values, "values[]")?);
-            scalars(nvr, n_values)?;
-            let values: Vec<bool> = values.iter().map(|v| from_c(*v)).collect();
-            ok(inst.set_boolean(vrs, &values))
-        })
+        with_instance(
+            c,
+            call,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, n_values, "values[]")?);
+                scalars(nvr, n_values)?;
+                let values: Vec<bool> = values.iter().map(|v| from_c(*v)).collect();
+                ok(inst.set_boolean(vrs, &values))
+            },
+        )
     }
 }
 
 /// Write String variables (none is settable: reports why).
-pub unsafe fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2String) -> Fmi2Status {
+pub unsafe fn fmi2SetString(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2String,
+) -> Fmi2Status {
     unsafe { set_string(c, Call::SetString, vr, nvr, value, nvr) }
 }
 
 /// `fmi2SetString` and `fmi3SetString` (`call`).
-pub(crate) unsafe fn set_string(c: Fmi2Component, call: Call, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2String, n_values: usize) -> Fmi2Status {
+pub(crate) unsafe fn set_string(
+    c: Fmi2Component,
+    call: Call,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2String,
+    n_values: usize,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, call, || format!("nvr={nvr}"), |inst| {
-            let (vrs, _values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, n_values, "values[]")?);
-            scalars(nvr, n_values)?;
-            ok(inst.set_string(vrs))
-        })
+        with_instance(
+            c,
+            call,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let (vrs, _values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, n_values, "values[]")?);
+                scalars(nvr, n_values)?;
+                ok(inst.set_string(vrs))
+            },
+        )
     }
 }
 
@@ -501,7 +638,12 @@ pub unsafe fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, 
 }
 
 /// `fmi2SerializedFMUstateSize` and `fmi3SerializedFMUStateSize` (`call`).
-pub(crate) unsafe fn serialized_fmu_state_size(c: Fmi2Component, call: Call, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+pub(crate) unsafe fn serialized_fmu_state_size(
+    c: Fmi2Component,
+    call: Call,
+    state: Fmi2FmuState,
+    size: *mut usize,
+) -> Fmi2Status {
     unsafe {
         with_instance(c, call, String::new, |inst| {
             let saved = saved_state(state, "FMUstate")?;
@@ -513,46 +655,80 @@ pub(crate) unsafe fn serialized_fmu_state_size(c: Fmi2Component, call: Call, sta
 }
 
 /// Write the serialised state into `buffer` of `size` bytes (at least `fmi2SerializedFMUstateSize`).
-pub unsafe fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, buffer: *mut Fmi2Byte, size: usize) -> Fmi2Status {
+pub unsafe fn fmi2SerializeFMUstate(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    buffer: *mut Fmi2Byte,
+    size: usize,
+) -> Fmi2Status {
     unsafe { serialize_fmu_state(c, Call::SerializeFmuState, state, buffer as *mut u8, size) }
 }
 
 /// `fmi2SerializeFMUstate` and `fmi3SerializeFMUState` (`call`).
-pub(crate) unsafe fn serialize_fmu_state(c: Fmi2Component, call: Call, state: Fmi2FmuState, buffer: *mut u8, size: usize) -> Fmi2Status {
+pub(crate) unsafe fn serialize_fmu_state(
+    c: Fmi2Component,
+    call: Call,
+    state: Fmi2FmuState,
+    buffer: *mut u8,
+    size: usize,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, call, || format!("size={size}"), |inst| {
-            let saved = saved_state(state, "FMUstate")?;
-            let needed = serialized(inst, saved)?;
-            if size < needed {
-                return Err(FmuError::refused(format!("buffer of {size} bytes is too small: the state needs {needed} (fmi2SerializedFMUstateSize)")));
-            }
-            let out = slice_out(buffer, needed, "serializedState[]")?;
-            out.copy_from_slice(saved.serialized.as_deref().unwrap_or_default());
-            Ok(Fmi2Status::Ok)
-        })
+        with_instance(
+            c,
+            call,
+            || format!("size={size}"),
+            |inst| {
+                let saved = saved_state(state, "FMUstate")?;
+                let needed = serialized(inst, saved)?;
+                if size < needed {
+                    return Err(FmuError::refused(format!(
+                        "buffer of {size} bytes is too small: the state needs {needed} (fmi2SerializedFMUstateSize)"
+                    )));
+                }
+                let out = slice_out(buffer, needed, "serializedState[]")?;
+                out.copy_from_slice(saved.serialized.as_deref().unwrap_or_default());
+                Ok(Fmi2Status::Ok)
+            },
+        )
     }
 }
 
 /// Read a serialised state of this FMU into `*state` (new when `*state` is NULL, else overwritten).
-pub unsafe fn fmi2DeSerializeFMUstate(c: Fmi2Component, buffer: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn fmi2DeSerializeFMUstate(
+    c: Fmi2Component,
+    buffer: *const Fmi2Byte,
+    size: usize,
+    state: *mut Fmi2FmuState,
+) -> Fmi2Status {
     unsafe { deserialize_fmu_state(c, Call::DeSerializeFmuState, buffer as *const u8, size, state) }
 }
 
 /// `fmi2DeSerializeFMUstate` and `fmi3DeserializeFMUState` (`call`).
-pub(crate) unsafe fn deserialize_fmu_state(c: Fmi2Component, call: Call, buffer: *const u8, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status {
+pub(crate) unsafe fn deserialize_fmu_state(
+    c: Fmi2Component,
+    call: Call,
+    buffer: *const u8,
+    size: usize,
+    state: *mut Fmi2FmuState,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, call, || format!("size={size}"), |inst| {
-            let bytes = slice_in(buffer, size, "serializedState[]")?;
-            let slot = out_param(state, "FMUstate")?;
-            let fresh = inst.deserialize_state(bytes)?;
-            if slot.is_null() {
-                *slot = into_state(fresh);
-            } else {
-                let saved = saved_state(*slot, "*FMUstate")?;
-                *saved = fresh;
-            }
-            Ok(Fmi2Status::Ok)
-        })
+        with_instance(
+            c,
+            call,
+            || format!("size={size}"),
+            |inst| {
+                let bytes = slice_in(buffer, size, "serializedState[]")?;
+                let slot = out_param(state, "FMUstate")?;
+                let fresh = inst.deserialize_state(bytes)?;
+                if slot.is_null() {
+                    *slot = into_state(fresh);
+                } else {
+                    let saved = saved_state(*slot, "*FMUstate")?;
+                    *saved = fresh;
+                }
+                Ok(Fmi2Status::Ok)
+            },
+        )
     }
 }
 
@@ -598,7 +774,14 @@ pub unsafe fn fmi2DoStep(
     _no_set_fmu_state_prior_to_current_point: Fmi2Boolean,
 ) -> Fmi2Status {
     let (t, h) = (current_communication_point, communication_step_size);
-    unsafe { with_instance(c, Call::DoStep, || format!("currentCommunicationPoint={t}, communicationStepSize={h}"), |inst| ok(inst.do_step(t, h))) }
+    unsafe {
+        with_instance(
+            c,
+            Call::DoStep,
+            || format!("currentCommunicationPoint={t}, communicationStepSize={h}"),
+            |inst| ok(inst.do_step(t, h)),
+        )
+    }
 }
 
 /// Only allowed in `stepInProgress`, which this FMU never enters: always an illegal call.
@@ -607,63 +790,90 @@ pub unsafe fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
 }
 
 fn no_async_status(kind: c_int) -> FmuError {
-    FmuError::discard(format!("status kind {kind} is not available: fmi2DoStep runs synchronously and never returns fmi2Pending"))
+    FmuError::discard(format!(
+        "status kind {kind} is not available: fmi2DoStep runs synchronously and never returns fmi2Pending"
+    ))
 }
 
 /// `fmi2DoStepStatus`: never pending, so fmi2Discard.
 pub unsafe fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetStatus, || format!("kind={kind}"), |_| {
-            out_param(value, "value")?;
-            Err(no_async_status(kind))
-        })
+        with_instance(
+            c,
+            Call::GetStatus,
+            || format!("kind={kind}"),
+            |_| {
+                out_param(value, "value")?;
+                Err(no_async_status(kind))
+            },
+        )
     }
 }
 
 /// `fmi2LastSuccessfulTime`: the FMU's current time.
 pub unsafe fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Real) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetRealStatus, || format!("kind={kind}"), |inst| {
-            let out = out_param(value, "value")?;
-            if kind != FMI2_LAST_SUCCESSFUL_TIME {
-                return Err(no_async_status(kind));
-            }
-            *out = inst.time();
-            Ok(Fmi2Status::Ok)
-        })
+        with_instance(
+            c,
+            Call::GetRealStatus,
+            || format!("kind={kind}"),
+            |inst| {
+                let out = out_param(value, "value")?;
+                if kind != FMI2_LAST_SUCCESSFUL_TIME {
+                    return Err(no_async_status(kind));
+                }
+                *out = inst.time();
+                Ok(Fmi2Status::Ok)
+            },
+        )
     }
 }
 
 /// No Integer status kinds exist: fmi2Discard.
 pub unsafe fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Integer) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetIntegerStatus, || format!("kind={kind}"), |_| {
-            out_param(value, "value")?;
-            Err(no_async_status(kind))
-        })
+        with_instance(
+            c,
+            Call::GetIntegerStatus,
+            || format!("kind={kind}"),
+            |_| {
+                out_param(value, "value")?;
+                Err(no_async_status(kind))
+            },
+        )
     }
 }
 
 /// `fmi2Terminated`: false (the FMU never asks to stop).
 pub unsafe fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetBooleanStatus, || format!("kind={kind}"), |_| {
-            let out = out_param(value, "value")?;
-            if kind != FMI2_TERMINATED {
-                return Err(no_async_status(kind));
-            }
-            *out = FMI2_FALSE;
-            Ok(Fmi2Status::Ok)
-        })
+        with_instance(
+            c,
+            Call::GetBooleanStatus,
+            || format!("kind={kind}"),
+            |_| {
+                let out = out_param(value, "value")?;
+                if kind != FMI2_TERMINATED {
+                    return Err(no_async_status(kind));
+                }
+                *out = FMI2_FALSE;
+                Ok(Fmi2Status::Ok)
+            },
+        )
     }
 }
 
 /// `fmi2PendingStatus`: never pending, so fmi2Discard.
 pub unsafe fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetStringStatus, || format!("kind={kind}"), |_| {
-            out_param(value, "value")?;
-            Err(no_async_status(kind))
-        })
+        with_instance(
+            c,
+            Call::GetStringStatus,
+            || format!("kind={kind}"),
+            |_| {
+                out_param(value, "value")?;
+                Err(no_async_status(kind))
+            },
+        )
     }
 }

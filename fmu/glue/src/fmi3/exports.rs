@@ -20,10 +20,10 @@ use super::types::*;
 use crate::component::{instantiate, DynInstance, Served};
 use crate::ffi::exports::{self as two, hand_out, ok, resources_to_use, scalars, warn_ignored, ResourceError};
 use crate::ffi::guard::{slice_in, slice_out, string_arg, with_instance};
+use crate::ffi::types::{Fmi2Status, Fmi2String};
 use crate::instance::{CallResult, FmuError};
 use crate::logging::{Category, Logger};
 use crate::state_machine::Call;
-use crate::ffi::types::{Fmi2Status, Fmi2String};
 
 /// A get or set of a base type no variable of this FMU has (`Float32`, `Int8`, ..., `Binary`, `Clock`):
 /// the arguments are checked, then none of the value references can be of that type.
@@ -37,12 +37,17 @@ unsafe fn no_variable_of_type<T>(
     type_name: &'static str,
 ) -> Fmi3Status {
     unsafe {
-        with_instance(instance, call, || format!("nValueReferences={nvr}"), |inst| {
-            let vrs = slice_in(vr, nvr, "valueReferences[]")?;
-            slice_in(values, n_values, "values[]")?;
-            scalars(nvr, n_values)?;
-            ok(inst.refuse_type(vrs, type_name))
-        })
+        with_instance(
+            instance,
+            call,
+            || format!("nValueReferences={nvr}"),
+            |inst| {
+                let vrs = slice_in(vr, nvr, "valueReferences[]")?;
+                slice_in(values, n_values, "values[]")?;
+                scalars(nvr, n_values)?;
+                ok(inst.refuse_type(vrs, type_name))
+            },
+        )
     }
     .into()
 }
@@ -87,8 +92,14 @@ pub unsafe fn fmi3InstantiateCoSimulation(
 ) -> Fmi3Instance {
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: the host passes NUL-terminated strings or NULL.
-        let (name, token, resources) = unsafe { (string_arg(instance_name), string_arg(instantiation_token), string_arg(resource_path_arg)) };
-        let logger = Logger::new_fmi3(log_message, instance_environment, name.as_deref().unwrap_or("(NULL)"), logging_on != FMI3_FALSE);
+        let (name, token, resources) =
+            unsafe { (string_arg(instance_name), string_arg(instantiation_token), string_arg(resource_path_arg)) };
+        let logger = Logger::new_fmi3(
+            log_message,
+            instance_environment,
+            name.as_deref().unwrap_or("(NULL)"),
+            logging_on != FMI3_FALSE,
+        );
         let fail = |message: &str| {
             logger.log(Fmi2Status::Error, Category::Error, &format!("fmi3InstantiateCoSimulation: {message}"));
             logger.flush();
@@ -123,18 +134,30 @@ pub unsafe fn fmi3InstantiateCoSimulation(
         })
     }));
     outcome.unwrap_or_else(|payload| {
-        eprintln!("fmu-glue: fmi3InstantiateCoSimulation: internal error (panic): {}", crate::ffi::guard::panic_message(payload.as_ref()));
+        eprintln!(
+            "fmu-glue: fmi3InstantiateCoSimulation: internal error (panic): {}",
+            crate::ffi::guard::panic_message(payload.as_ref())
+        );
         std::ptr::null_mut()
     })
 }
 
 /// NULL: this FMU is Co-Simulation only; the reason goes to `log_message` (if given).
-fn refuse_interface(function: &str, instance_name: Fmi3String, environment: Fmi3InstanceEnvironment, log_message: Fmi3LogMessageCallback) -> Fmi3Instance {
+fn refuse_interface(
+    function: &str,
+    instance_name: Fmi3String,
+    environment: Fmi3InstanceEnvironment,
+    log_message: Fmi3LogMessageCallback,
+) -> Fmi3Instance {
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: the host passes a NUL-terminated string or NULL.
         let name = unsafe { string_arg(instance_name) };
         let logger = Logger::new_fmi3(log_message, environment, name.as_deref().unwrap_or("(NULL)"), false);
-        logger.log(Fmi2Status::Error, Category::Error, &format!("{function}: this FMU implements Co-Simulation only (fmi3InstantiateCoSimulation)"));
+        logger.log(
+            Fmi2Status::Error,
+            Category::Error,
+            &format!("{function}: this FMU implements Co-Simulation only (fmi3InstantiateCoSimulation)"),
+        );
         logger.flush();
     }));
     if outcome.is_err() {
@@ -178,8 +201,16 @@ pub unsafe fn fmi3FreeInstance(instance: Fmi3Instance) {
 }
 
 /// Switch debug logging, for all categories (`nCategories = 0`) or the named ones.
-pub unsafe fn fmi3SetDebugLogging(instance: Fmi3Instance, logging_on: Fmi3Boolean, n_categories: usize, categories: *const Fmi3String) -> Fmi3Status {
-    unsafe { two::set_debug_logging(instance, Call::Fmi3SetDebugLogging, logging_on != FMI3_FALSE, n_categories, categories) }.into()
+pub unsafe fn fmi3SetDebugLogging(
+    instance: Fmi3Instance,
+    logging_on: Fmi3Boolean,
+    n_categories: usize,
+    categories: *const Fmi3String,
+) -> Fmi3Status {
+    unsafe {
+        two::set_debug_logging(instance, Call::Fmi3SetDebugLogging, logging_on != FMI3_FALSE, n_categories, categories)
+    }
+    .into()
 }
 
 /// FMI 2.0's `fmi2SetupExperiment` and `fmi2EnterInitializationMode` in one: the start time and, when
@@ -209,7 +240,12 @@ pub unsafe fn fmi3EnterInitializationMode(
 
 /// Check every parameter and build the model; Step Mode follows (no Event Mode).
 pub unsafe fn fmi3ExitInitializationMode(instance: Fmi3Instance) -> Fmi3Status {
-    unsafe { with_instance(instance, Call::Fmi3ExitInitializationMode, String::new, |inst| ok(inst.exit_initialization_mode())) }.into()
+    unsafe {
+        with_instance(instance, Call::Fmi3ExitInitializationMode, String::new, |inst| {
+            ok(inst.exit_initialization_mode())
+        })
+    }
+    .into()
 }
 
 /// Terminate the simulation run.
@@ -223,7 +259,12 @@ pub unsafe fn fmi3Reset(instance: Fmi3Instance) -> Fmi3Status {
 }
 
 /// The arrays of a get as slices: `nValues` must be `nValueReferences` (every variable is a scalar).
-unsafe fn get_args<'a, T>(vr: *const Fmi3ValueReference, nvr: usize, values: *mut T, n_values: usize) -> CallResult<(&'a [u32], &'a mut [T])> {
+unsafe fn get_args<'a, T>(
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    values: *mut T,
+    n_values: usize,
+) -> CallResult<(&'a [u32], &'a mut [T])> {
     // SAFETY: the host's arrays of the lengths it passes (NULL refused unless empty).
     let vrs = unsafe { slice_in(vr, nvr, "valueReferences[]") }?;
     scalars(nvr, n_values)?;
@@ -231,7 +272,12 @@ unsafe fn get_args<'a, T>(vr: *const Fmi3ValueReference, nvr: usize, values: *mu
 }
 
 /// The arrays of a set as slices (as [`get_args`]).
-unsafe fn set_args<'a, T>(vr: *const Fmi3ValueReference, nvr: usize, values: *const T, n_values: usize) -> CallResult<(&'a [u32], &'a [T])> {
+unsafe fn set_args<'a, T>(
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    values: *const T,
+    n_values: usize,
+) -> CallResult<(&'a [u32], &'a [T])> {
     // SAFETY: as get_args.
     let vrs = unsafe { slice_in(vr, nvr, "valueReferences[]") }?;
     scalars(nvr, n_values)?;
@@ -254,38 +300,72 @@ fn get_float64_with_time(inst: &mut dyn DynInstance, vrs: &[u32], out: &mut [f64
 
 /// Read Float64 variables (FMI 2.0's Reals), and the independent variable `time`.
 #[inline]
-pub unsafe fn fmi3GetFloat64(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Float64, n_values: usize) -> Fmi3Status {
+pub unsafe fn fmi3GetFloat64(
+    instance: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    values: *mut Fmi3Float64,
+    n_values: usize,
+) -> Fmi3Status {
     unsafe {
-        with_instance(instance, Call::Fmi3GetFloat64, || format!("nValueReferences={nvr}"), |inst| {
-            let (vrs, out) = get_args(vr, nvr, values, n_values)?;
-            if vrs.contains(&INDEPENDENT_VR) {
-                return ok(get_float64_with_time(inst, vrs, out));
-            }
-            ok(inst.get_real(vrs, out))
-        })
+        with_instance(
+            instance,
+            Call::Fmi3GetFloat64,
+            || format!("nValueReferences={nvr}"),
+            |inst| {
+                let (vrs, out) = get_args(vr, nvr, values, n_values)?;
+                if vrs.contains(&INDEPENDENT_VR) {
+                    return ok(get_float64_with_time(inst, vrs, out));
+                }
+                ok(inst.get_real(vrs, out))
+            },
+        )
     }
     .into()
 }
 
 /// Read Int32 variables (FMI 2.0's Integers).
 #[inline]
-pub unsafe fn fmi3GetInt32(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Int32, n_values: usize) -> Fmi3Status {
+pub unsafe fn fmi3GetInt32(
+    instance: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    values: *mut Fmi3Int32,
+    n_values: usize,
+) -> Fmi3Status {
     unsafe {
-        with_instance(instance, Call::Fmi3GetInt32, || format!("nValueReferences={nvr}"), |inst| {
-            let (vrs, out) = get_args(vr, nvr, values, n_values)?;
-            ok(inst.get_integer(vrs, out))
-        })
+        with_instance(
+            instance,
+            Call::Fmi3GetInt32,
+            || format!("nValueReferences={nvr}"),
+            |inst| {
+                let (vrs, out) = get_args(vr, nvr, values, n_values)?;
+                ok(inst.get_integer(vrs, out))
+            },
+        )
     }
     .into()
 }
 
 /// Read Boolean variables.
-pub unsafe fn fmi3GetBoolean(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Boolean, n_values: usize) -> Fmi3Status {
+pub unsafe fn fmi3GetBoolean(
+    instance: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    values: *mut Fmi3Boolean,
+    n_values: usize,
+) -> Fmi3Status {
     unsafe { two::get_boolean(instance, Call::Fmi3GetBoolean, vr, nvr, values, n_values, u8::from) }.into()
 }
 
 /// Read String variables (valid until the next `fmi3GetString` on this instance).
-pub unsafe fn fmi3GetString(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3String, n_values: usize) -> Fmi3Status {
+pub unsafe fn fmi3GetString(
+    instance: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    values: *mut Fmi3String,
+    n_values: usize,
+) -> Fmi3Status {
     unsafe { two::get_string(instance, Call::Fmi3GetString, vr, nvr, values as *mut Fmi2String, n_values) }.into()
 }
 
@@ -297,38 +377,72 @@ fn set_time() -> FmuError {
 
 /// Write Float64 parameters or inputs (all must be finite).
 #[inline]
-pub unsafe fn fmi3SetFloat64(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Float64, n_values: usize) -> Fmi3Status {
+pub unsafe fn fmi3SetFloat64(
+    instance: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    values: *const Fmi3Float64,
+    n_values: usize,
+) -> Fmi3Status {
     unsafe {
-        with_instance(instance, Call::Fmi3SetFloat64, || format!("nValueReferences={nvr}"), |inst| {
-            let (vrs, values) = set_args(vr, nvr, values, n_values)?;
-            if vrs.contains(&INDEPENDENT_VR) {
-                return Err(set_time());
-            }
-            ok(inst.set_real(vrs, values))
-        })
+        with_instance(
+            instance,
+            Call::Fmi3SetFloat64,
+            || format!("nValueReferences={nvr}"),
+            |inst| {
+                let (vrs, values) = set_args(vr, nvr, values, n_values)?;
+                if vrs.contains(&INDEPENDENT_VR) {
+                    return Err(set_time());
+                }
+                ok(inst.set_real(vrs, values))
+            },
+        )
     }
     .into()
 }
 
 /// Write Int32 parameters.
 #[inline]
-pub unsafe fn fmi3SetInt32(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Int32, n_values: usize) -> Fmi3Status {
+pub unsafe fn fmi3SetInt32(
+    instance: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    values: *const Fmi3Int32,
+    n_values: usize,
+) -> Fmi3Status {
     unsafe {
-        with_instance(instance, Call::Fmi3SetInt32, || format!("nValueReferences={nvr}"), |inst| {
-            let (vrs, values) = set_args(vr, nvr, values, n_values)?;
-            ok(inst.set_integer(vrs, values))
-        })
+        with_instance(
+            instance,
+            Call::Fmi3SetInt32,
+            || format!("nValueReferences={nvr}"),
+            |inst| {
+                let (vrs, values) = set_args(vr, nvr, values, n_values)?;
+                ok(inst.set_integer(vrs, values))
+            },
+        )
     }
     .into()
 }
 
 /// Write Boolean parameters (any byte but 0 is true).
-pub unsafe fn fmi3SetBoolean(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Boolean, n_values: usize) -> Fmi3Status {
+pub unsafe fn fmi3SetBoolean(
+    instance: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    values: *const Fmi3Boolean,
+    n_values: usize,
+) -> Fmi3Status {
     unsafe { two::set_boolean(instance, Call::Fmi3SetBoolean, vr, nvr, values, n_values, |v| v != FMI3_FALSE) }.into()
 }
 
 /// Write String variables (none is settable: reports why).
-pub unsafe fn fmi3SetString(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3String, n_values: usize) -> Fmi3Status {
+pub unsafe fn fmi3SetString(
+    instance: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    values: *const Fmi3String,
+    n_values: usize,
+) -> Fmi3Status {
     unsafe { two::set_string(instance, Call::Fmi3SetString, vr, nvr, values as *const Fmi2String, n_values) }.into()
 }
 
@@ -360,24 +474,50 @@ no_variables_of! {
 }
 
 /// No variable is of type Binary: any value reference is refused.
-pub unsafe fn fmi3GetBinary(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, value_sizes: *mut usize, values: *mut Fmi3Binary, n_values: usize) -> Fmi3Status {
+pub unsafe fn fmi3GetBinary(
+    instance: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    value_sizes: *mut usize,
+    values: *mut Fmi3Binary,
+    n_values: usize,
+) -> Fmi3Status {
     let _ = value_sizes;
-    unsafe { no_variable_of_type(instance, Call::Fmi3GetBinary, vr, nvr, values as *const Fmi3Binary, n_values, "Binary") }
+    unsafe {
+        no_variable_of_type(instance, Call::Fmi3GetBinary, vr, nvr, values as *const Fmi3Binary, n_values, "Binary")
+    }
 }
 
 /// No variable is of type Binary: any value reference is refused.
-pub unsafe fn fmi3SetBinary(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, value_sizes: *const usize, values: *const Fmi3Binary, n_values: usize) -> Fmi3Status {
+pub unsafe fn fmi3SetBinary(
+    instance: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    value_sizes: *const usize,
+    values: *const Fmi3Binary,
+    n_values: usize,
+) -> Fmi3Status {
     let _ = value_sizes;
     unsafe { no_variable_of_type(instance, Call::Fmi3SetBinary, vr, nvr, values, n_values, "Binary") }
 }
 
 /// No clocks: any value reference is refused.
-pub unsafe fn fmi3GetClock(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Clock) -> Fmi3Status {
+pub unsafe fn fmi3GetClock(
+    instance: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    values: *mut Fmi3Clock,
+) -> Fmi3Status {
     unsafe { no_variable_of_type(instance, Call::Fmi3GetClock, vr, nvr, values as *const Fmi3Clock, nvr, "Clock") }
 }
 
 /// No clocks: any value reference is refused.
-pub unsafe fn fmi3SetClock(instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Clock) -> Fmi3Status {
+pub unsafe fn fmi3SetClock(
+    instance: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    values: *const Fmi3Clock,
+) -> Fmi3Status {
     unsafe { no_variable_of_type(instance, Call::Fmi3SetClock, vr, nvr, values, nvr, "Clock") }
 }
 
@@ -402,13 +542,23 @@ pub unsafe fn fmi3SerializedFMUStateSize(instance: Fmi3Instance, state: Fmi3FmuS
 }
 
 /// Write the serialised state into `serialized_state` of `size` bytes (at least `fmi3SerializedFMUStateSize`).
-pub unsafe fn fmi3SerializeFMUState(instance: Fmi3Instance, state: Fmi3FmuState, serialized_state: *mut Fmi3Byte, size: usize) -> Fmi3Status {
+pub unsafe fn fmi3SerializeFMUState(
+    instance: Fmi3Instance,
+    state: Fmi3FmuState,
+    serialized_state: *mut Fmi3Byte,
+    size: usize,
+) -> Fmi3Status {
     unsafe { two::serialize_fmu_state(instance, Call::Fmi3SerializeFmuState, state, serialized_state, size) }.into()
 }
 
 /// Read a serialised state of this FMU into `*state` (new when `*state` is NULL, else overwritten). The
 /// bytes are the FMI 2.0 FMU's: a state serialised by one is read by the other.
-pub unsafe fn fmi3DeserializeFMUState(instance: Fmi3Instance, serialized_state: *const Fmi3Byte, size: usize, state: *mut Fmi3FmuState) -> Fmi3Status {
+pub unsafe fn fmi3DeserializeFMUState(
+    instance: Fmi3Instance,
+    serialized_state: *const Fmi3Byte,
+    size: usize,
+    state: *mut Fmi3FmuState,
+) -> Fmi3Status {
     unsafe { two::deserialize_fmu_state(instance, Call::Fmi3DeserializeFmuState, serialized_state, size, state) }.into()
 }
 
@@ -505,7 +655,12 @@ crate::ffi::exports::not_provided_functions! { Fmi3Status;
 unsafe fn do_step_null_argument(instance: Fmi3Instance, null: [bool; 3]) -> Fmi3Status {
     let names = ["eventHandlingNeeded", "terminateSimulation", "earlyReturn"];
     let which = null.iter().zip(names).find(|(n, _)| **n).map_or("lastSuccessfulTime", |(_, name)| name);
-    unsafe { with_instance(instance, Call::Fmi3DoStep, String::new, |_| Err(FmuError::refused(format!("argument {which} is NULL")))) }.into()
+    unsafe {
+        with_instance(instance, Call::Fmi3DoStep, String::new, |_| {
+            Err(FmuError::refused(format!("argument {which} is NULL")))
+        })
+    }
+    .into()
 }
 
 /// One communication step from `t` over `h`, checked as `fmi2DoStep` (the same step, through the same
@@ -524,14 +679,34 @@ pub unsafe fn fmi3DoStep(
 ) -> Fmi3Status {
     let (t, h) = (current_communication_point, communication_step_size);
     // One test for the four pointers (the hot path); which one is NULL is worked out only then.
-    if event_handling_needed.is_null() | terminate_simulation.is_null() | early_return.is_null() | last_successful_time.is_null() {
-        return unsafe { do_step_null_argument(instance, [event_handling_needed.is_null(), terminate_simulation.is_null(), early_return.is_null()]) };
+    if event_handling_needed.is_null()
+        | terminate_simulation.is_null()
+        | early_return.is_null()
+        | last_successful_time.is_null()
+    {
+        return unsafe {
+            do_step_null_argument(
+                instance,
+                [event_handling_needed.is_null(), terminate_simulation.is_null(), early_return.is_null()],
+            )
+        };
     }
     // SAFETY: non-NULL (checked) out-parameters are valid for writes (the standard's contract). The step is
     // taken whole or not at all (never an early return): t + h is the time reached (after a failed step the
     // out-parameters are undefined, as the standard says).
-    unsafe { (*event_handling_needed, *terminate_simulation, *early_return, *last_successful_time) = (FMI3_FALSE, FMI3_FALSE, FMI3_FALSE, t + h) };
-    unsafe { with_instance(instance, Call::Fmi3DoStep, || format!("currentCommunicationPoint={t}, communicationStepSize={h}"), |inst| ok(inst.do_step(t, h))) }.into()
+    unsafe {
+        (*event_handling_needed, *terminate_simulation, *early_return, *last_successful_time) =
+            (FMI3_FALSE, FMI3_FALSE, FMI3_FALSE, t + h)
+    };
+    unsafe {
+        with_instance(
+            instance,
+            Call::Fmi3DoStep,
+            || format!("currentCommunicationPoint={t}, communicationStepSize={h}"),
+            |inst| ok(inst.do_step(t, h)),
+        )
+    }
+    .into()
 }
 
 #[cfg(test)]
@@ -552,7 +727,23 @@ mod tests {
     fn instance() -> Fmi3Instance {
         let token = CString::new(guid(&Counter::instantiate(None).unwrap())).unwrap();
         // SAFETY: NUL-terminated strings, no arrays, NULL callbacks (accepted).
-        let c = unsafe { fmi3InstantiateCoSimulation(&served(), c"t".as_ptr(), token.as_ptr(), null(), 0, 0, 0, 0, null(), 0, null_mut(), None, None) };
+        let c = unsafe {
+            fmi3InstantiateCoSimulation(
+                &served(),
+                c"t".as_ptr(),
+                token.as_ptr(),
+                null(),
+                0,
+                0,
+                0,
+                0,
+                null(),
+                0,
+                null_mut(),
+                None,
+                None,
+            )
+        };
         assert!(!c.is_null());
         c
     }
@@ -673,7 +864,23 @@ mod tests {
         let s = served();
         let go = |name: Fmi3String, token: Fmi3String, path: Fmi3String, event_mode: u8, n_required: usize| {
             // SAFETY: NUL-terminated strings or NULL; `n_required` values behind a valid pointer.
-            unsafe { fmi3InstantiateCoSimulation(&s, name, token, path, 0, 0, event_mode, 1, [5u32].as_ptr(), n_required, null_mut(), None, None) }
+            unsafe {
+                fmi3InstantiateCoSimulation(
+                    &s,
+                    name,
+                    token,
+                    path,
+                    0,
+                    0,
+                    event_mode,
+                    1,
+                    [5u32].as_ptr(),
+                    n_required,
+                    null_mut(),
+                    None,
+                    None,
+                )
+            }
         };
         assert!(go(null(), token.as_ptr(), null(), 0, 0).is_null());
         assert!(go(c"".as_ptr(), token.as_ptr(), null(), 0, 0).is_null());
@@ -687,9 +894,23 @@ mod tests {
         // SAFETY: a live instance, freed once; NULL-safe refusals.
         unsafe {
             fmi3FreeInstance(ok);
-            assert!(fmi3InstantiateModelExchange(c"x".as_ptr(), token.as_ptr(), null(), 0, 0, null_mut(), None).is_null());
+            assert!(
+                fmi3InstantiateModelExchange(c"x".as_ptr(), token.as_ptr(), null(), 0, 0, null_mut(), None).is_null()
+            );
             let none = None;
-            assert!(fmi3InstantiateScheduledExecution(c"x".as_ptr(), token.as_ptr(), null(), 0, 0, null_mut(), None, None, none, none).is_null());
+            assert!(fmi3InstantiateScheduledExecution(
+                c"x".as_ptr(),
+                token.as_ptr(),
+                null(),
+                0,
+                0,
+                null_mut(),
+                None,
+                None,
+                none,
+                none
+            )
+            .is_null());
         }
         assert_eq!(resource_path("/a/b/").unwrap(), PathBuf::from("/a/b/"));
     }
