@@ -4,7 +4,6 @@
 
 use std::any::Any;
 use std::collections::HashSet;
-use std::hash::{BuildHasherDefault, Hasher};
 use std::ffi::{c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -12,9 +11,9 @@ use std::sync::{Mutex, MutexGuard, OnceLock};
 
 use super::types::{Fmi2Component, Fmi2FmuState, Fmi2Status, Fmi2String};
 use crate::component::DynInstance;
+use crate::instance::{CallResult, FmuError};
 use crate::logging::{Message, Sink};
 use crate::state::SavedState;
-use crate::instance::{CallResult, FmuError};
 use crate::state_machine::Call;
 
 /// What `fmi2Component` points to.
@@ -28,29 +27,8 @@ pub struct Handle {
 /// after it was found here, so a freed, foreign or garbage pointer is recognised without reading the
 /// memory behind it.
 struct Registry {
-    components: HashSet<usize, BuildHasherDefault<AddressHasher>>,
-    states: HashSet<usize, BuildHasherDefault<AddressHasher>>,
-}
-
-/// A hasher for the registry's keys, heap addresses: every call looks one up, and SipHash (the default,
-/// built against hostile keys) costs more than the rest of the lookup. An address needs no protection
-/// against collisions chosen by an attacker: the host cannot pick our allocations' addresses.
-#[derive(Default)]
-struct AddressHasher(u64);
-
-impl Hasher for AddressHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for b in bytes {
-            self.0 = (self.0 ^ u64::from(*b)).wrapping_mul(0x100_0000_01b3);
-        }
-    }
-    fn write_usize(&mut self, n: usize) {
-        // Allocations are 16-byte aligned: drop the low bits, then spread the rest (Fibonacci hashing).
-        self.0 = ((n as u64) >> 4).wrapping_mul(0x9e37_79b9_7f4a_7c15);
-    }
+    components: HashSet<usize>,
+    states: HashSet<usize>,
 }
 
 /// Instances found live in the registry, remembered so that the calls that follow skip its lock: a host
@@ -62,6 +40,13 @@ impl Hasher for AddressHasher {
 /// which is released before the call runs). Several slots, so that hosts that call several instances
 /// (from one thread or several) keep each one's. A global cache instead of the thread-local one it
 /// replaces: a thread-local in a shared library is a call of `__tls_get_addr` on every access.
+///
+/// Measured side by side (`cargo bench -p fosmc-fmu --bench controller_step`, `floor/direct-fmi2GetReal-0`,
+/// the guard alone, on the project's shared 2-core machine): 10.5-10.8 ns a call with this cache, against
+/// 29-31 ns with a lookup under the lock at every call (23-28 ns even with an address hasher of its own for
+/// the registry); with the cache the registry's hasher no longer matters (10.8 ns with that hasher, 10.5 ns
+/// with the standard one, which the registry therefore uses). A whole controller sample through the glue
+/// (`direct/ismc`: set, step, get) took 170-195 ns with the cache, 160-235 ns without (noisy).
 struct Found([AtomicUsize; Found::SLOTS]);
 
 impl Found {
@@ -214,7 +199,11 @@ fn not_an_instance(call: Call) -> Fmi2Status {
 
 /// The status of a guarded call, from its outcome: a panic makes it fmi2Fatal; queued messages go out.
 #[inline]
-fn conclude(instance: &mut dyn DynInstance, call: Call, outcome: std::thread::Result<(Fmi2Status, bool)>) -> Fmi2Status {
+fn conclude(
+    instance: &mut dyn DynInstance,
+    call: Call,
+    outcome: std::thread::Result<(Fmi2Status, bool)>,
+) -> Fmi2Status {
     match outcome {
         // The usual call: nothing to say, no queue to move.
         Ok((status, false)) => status,
@@ -224,7 +213,11 @@ fn conclude(instance: &mut dyn DynInstance, call: Call, outcome: std::thread::Re
 
 /// [`conclude`] of a call that logged something or panicked (out of line).
 #[cold]
-fn conclude_and_deliver(instance: &mut dyn DynInstance, call: Call, outcome: std::thread::Result<(Fmi2Status, bool)>) -> Fmi2Status {
+fn conclude_and_deliver(
+    instance: &mut dyn DynInstance,
+    call: Call,
+    outcome: std::thread::Result<(Fmi2Status, bool)>,
+) -> Fmi2Status {
     let status = match outcome {
         Ok((status, _)) => status,
         Err(payload) => {
