@@ -207,6 +207,8 @@ pub fn instantiate(
     resources: Option<&Path>,
     logger: &Logger,
 ) -> Result<Box<dyn DynInstance>, String> {
+    // The function instantiating, as the host's standard names it.
+    let function = if logger.is_fmi3() { "fmi3InstantiateCoSimulation" } else { "fmi2Instantiate" };
     let mut problems = Vec::new();
     for s in served {
         match (s.instantiate)(guid_given, resources, logger) {
@@ -216,12 +218,12 @@ pub fn instantiate(
         }
     }
     if served.len() == 1 && !problems.is_empty() {
-        return Err(format!("fmi2Instantiate: {}", problems.join("; ")));
+        return Err(format!("{function}: {}", problems.join("; ")));
     }
     let known: Vec<String> =
         served.iter().filter_map(|s| (s.describe)(resources).ok()).map(|(g, id)| format!("{g} ({id})")).collect();
     let mut message = format!(
-        "fmi2Instantiate: GUID {guid_given} is not one of this binary's: {} (modelDescription.xml and binary do not match)",
+        "{function}: GUID {guid_given} is not one of this binary's: {} (modelDescription.xml and binary do not match)",
         if known.is_empty() { "none could be built".to_string() } else { known.join(", ") }
     );
     if !problems.is_empty() {

@@ -203,11 +203,12 @@ impl<M: Model> Instance<M> {
     /// The error of a call the state machine refuses.
     #[cold]
     fn illegal(&self, call: Call) -> FmuError {
-        let allowed: Vec<_> = call.allowed_in().iter().map(|m| m.name()).collect();
+        let fmi3 = call.is_fmi3();
+        let allowed: Vec<_> = call.allowed_in().iter().map(|m| m.name_in(fmi3)).collect();
         FmuError::refused(format!(
             "{}: illegal call sequence: not allowed in state {} (allowed in: {})",
             call.name(),
-            self.mode.name(),
+            self.mode.name_in(fmi3),
             if allowed.is_empty() {
                 "none: this FMU never enters stepInProgress".to_string()
             } else {
@@ -355,7 +356,8 @@ impl<M: Model> Instance<M> {
         let grid_steps = h / dt;
         if grid_steps > MAX_GRID_STEPS {
             return Err(FmuError::error(format!(
-                "communicationStepSize h = {h} s spans {grid_steps:e} steps of {dt} s: at most {MAX_GRID_STEPS:e} per fmi2DoStep"
+                "communicationStepSize h = {h} s spans {grid_steps:e} steps of {dt} s: at most {MAX_GRID_STEPS:e} per {}",
+                if self.logger.is_fmi3() { "fmi3DoStep" } else { "fmi2DoStep" }
             )));
         }
         let to = self.clock.plan(t, h, dt).map_err(|e| FmuError::error(e.to_string()))?;
@@ -363,7 +365,8 @@ impl<M: Model> Instance<M> {
             let end = self.clock.time_at(to, dt);
             if end > stop && !same_time(end, stop, dt) {
                 return Err(FmuError::error(format!(
-                    "a step of h = {h} s from t = {t} s goes past stopTime = {stop} s (fmi2SetupExperiment)"
+                    "a step of h = {h} s from t = {t} s goes past stopTime = {stop} s ({})",
+                    if self.logger.is_fmi3() { "fmi3EnterInitializationMode" } else { "fmi2SetupExperiment" }
                 )));
             }
         }
@@ -460,14 +463,19 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// `wanted` is the FMI 2.0 name of the type asked for (or FMI 3.0's, for its types FMI 2.0 has not);
+    /// both types are named in the host's standard.
     #[cold]
-    fn wrong_type(v: &Variable<M>, wanted: &str) -> FmuError {
+    fn wrong_type(&self, v: &Variable<M>, wanted: &str) -> FmuError {
+        let fmi3 = self.logger.is_fmi3();
+        let integer_calls = if fmi3 { "fmi3GetInt32/fmi3SetInt32" } else { "fmi2GetInteger/fmi2SetInteger" };
         FmuError::error(format!(
-            "value reference {} (`{}`) is of type {}, not {wanted}{}",
+            "value reference {} (`{}`) is of type {}, not {}{}",
             v.vr,
             v.name,
-            v.access.type_name(),
-            if v.access.type_name() == "Enumeration" { " (use fmi2GetInteger/fmi2SetInteger)" } else { "" }
+            v.access.type_name_in(fmi3),
+            crate::variables::type_word(wanted, fmi3),
+            if v.access.type_name() == "Enumeration" { format!(" (use {integer_calls})") } else { String::new() }
         ))
     }
 
@@ -475,7 +483,7 @@ impl<M: Model> Instance<M> {
     #[cold]
     fn refuse_get(&self, vr: u32, type_name: &str) -> FmuError {
         match self.variable(vr) {
-            Ok(v) => Self::wrong_type(v, type_name),
+            Ok(v) => self.wrong_type(v, type_name),
             Err(e) => e,
         }
     }
@@ -487,11 +495,15 @@ impl<M: Model> Instance<M> {
         match v.causality {
             Causality::Input => Ok(()),
             Causality::Parameter if matches!(self.mode, Mode::Instantiated | Mode::InitializationMode) => Ok(()),
-            Causality::Parameter => Err(FmuError::error(format!(
-                "`{}` is a fixed parameter: it can only be set before fmi2ExitInitializationMode (state is {})",
-                v.name,
-                self.mode.name()
-            ))),
+            Causality::Parameter => {
+                let fmi3 = self.logger.is_fmi3();
+                Err(FmuError::error(format!(
+                    "`{}` is a fixed parameter: it can only be set before {} (state is {})",
+                    v.name,
+                    if fmi3 { "fmi3ExitInitializationMode" } else { "fmi2ExitInitializationMode" },
+                    self.mode.name_in(fmi3)
+                )))
+            }
             other => Err(FmuError::error(format!(
                 "`{}` is {} {}{}: it cannot be set",
                 v.name,
@@ -512,7 +524,7 @@ impl<M: Model> Instance<M> {
             Err(e) => return e,
         };
         if self.lookup.get(vr).is_some_and(|s| pick(&s.access).is_none()) {
-            return Self::wrong_type(v, type_name);
+            return self.wrong_type(v, type_name);
         }
         // The slot's bits are check_settable's rules, so this is its error.
         self.check_settable(v).err().unwrap_or_else(|| FmuError::error(format!("`{}` cannot be set now", v.name)))
@@ -582,7 +594,7 @@ impl<M: Model> Instance<M> {
             let v = self.variable(*vr)?;
             match &v.access {
                 Access::String { get } => strings.push(c_string(&get(&self.model))),
-                _ => return Err(Self::wrong_type(v, "String")),
+                _ => return Err(self.wrong_type(v, "String")),
             }
         }
         self.strings = strings;
@@ -673,7 +685,7 @@ impl<M: Model> Instance<M> {
         for vr in vrs {
             let v = self.variable(*vr)?;
             if !matches!(v.access, Access::String { .. }) {
-                return Err(Self::wrong_type(v, "String"));
+                return Err(self.wrong_type(v, "String"));
             }
             self.check_settable(v)?;
         }

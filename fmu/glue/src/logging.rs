@@ -77,8 +77,7 @@ pub struct Sink {
 }
 
 impl Sink {
-    /// Send one message to the host now. An FMI 3.0 host reads it in FMI 3.0's words
-    /// ([`crate::fmi3::vocabulary`]).
+    /// Send one message to the host now (worded in the host's standard where it was made).
     pub fn send(&self, status: Fmi2Status, category: Category, message: &str) {
         match self.callback {
             Callback::Fmi2(Some(callback)) => {
@@ -99,14 +98,14 @@ impl Sink {
             }
             Callback::Fmi3(Some(callback)) => {
                 let category = c_string(category.name());
-                let message = c_string(&crate::fmi3::vocabulary::translate(message));
+                let message = c_string(message);
                 // SAFETY: as above; FMI 3.0's logger takes the message itself (no format string).
                 unsafe { callback(self.environment, status.into(), category.as_ptr(), message.as_ptr()) };
             }
             Callback::Fmi2(None) | Callback::Fmi3(None) if status >= Fmi2Status::Error => {
                 let (status, message) = match self.callback {
-                    Callback::Fmi3(_) => ("fmi3Error or fmi3Fatal", crate::fmi3::vocabulary::translate(message)),
-                    Callback::Fmi2(_) => (status.name(), message.into()),
+                    Callback::Fmi3(_) => ("fmi3Error or fmi3Fatal", message),
+                    Callback::Fmi2(_) => (status.name(), message),
                 };
                 eprintln!("[{}] {status}: {message}", self.instance_name.to_string_lossy());
             }

@@ -121,7 +121,7 @@ impl<M: Model> Instance<M> {
         self.log(
             Fmi2Status::Ok,
             Category::Events,
-            &format!("FMU state restored: t = {} s, state {}", self.time(), self.mode.name()),
+            &format!("FMU state restored: t = {} s, state {}", self.time(), self.mode.name_in(self.logger.is_fmi3())),
         );
         Ok(())
     }

@@ -30,7 +30,16 @@ impl Mode {
         1 << self as u8
     }
 
-    /// Its name in the standard's figure.
+    /// Its name in the figure of FMI 3.0 (`fmi3`: Step Mode for stepComplete) or of FMI 2.0.
+    pub fn name_in(self, fmi3: bool) -> &'static str {
+        if fmi3 && self == Mode::StepComplete {
+            "stepMode"
+        } else {
+            self.name()
+        }
+    }
+
+    /// Its name in the FMI 2.0 standard's figure.
     pub fn name(self) -> &'static str {
         match self {
             Mode::Instantiated => "instantiated",

@@ -188,7 +188,10 @@ impl<M> Access<M> {
     }
 
     /// A settable Integer.
-    pub fn integer(get: impl Fn(&M) -> i32 + Send + Sync + 'static, set: impl Fn(&mut M, i32) + Send + Sync + 'static) -> Self {
+    pub fn integer(
+        get: impl Fn(&M) -> i32 + Send + Sync + 'static,
+        set: impl Fn(&mut M, i32) + Send + Sync + 'static,
+    ) -> Self {
         Access::Integer { get: getter(get), set: Some(setter(set)) }
     }
 
@@ -207,7 +210,10 @@ impl<M> Access<M> {
     }
 
     /// A settable Boolean.
-    pub fn boolean(get: impl Fn(&M) -> bool + Send + Sync + 'static, set: impl Fn(&mut M, bool) + Send + Sync + 'static) -> Self {
+    pub fn boolean(
+        get: impl Fn(&M) -> bool + Send + Sync + 'static,
+        set: impl Fn(&mut M, bool) + Send + Sync + 'static,
+    ) -> Self {
         Access::Boolean { get: getter(get), set: Some(setter(set)) }
     }
 
@@ -216,7 +222,12 @@ impl<M> Access<M> {
         Access::String { get: getter(get) }
     }
 
-    /// FMI base type name: `Real`, `Integer`, `Enumeration`, `Boolean` or `String`.
+    /// Its base type's name in the host's standard: FMI 3.0's when `fmi3` ([`type_word`]).
+    pub fn type_name_in(&self, fmi3: bool) -> &'static str {
+        type_word(self.type_name(), fmi3)
+    }
+
+    /// FMI 2.0 base type name: `Real`, `Integer`, `Enumeration`, `Boolean` or `String`.
     pub fn type_name(&self) -> &'static str {
         match self {
             Access::Real { .. } => "Real",
@@ -305,7 +316,8 @@ impl<M> Variable<M> {
 
     /// An input: read by the FMU at every `fmi2DoStep`.
     pub fn input(vr: u32, name: impl Into<String>, description: impl Into<String>, access: Access<M>) -> Self {
-        let variability = if matches!(access, Access::Real { .. }) { Variability::Continuous } else { Variability::Discrete };
+        let variability =
+            if matches!(access, Access::Real { .. }) { Variability::Continuous } else { Variability::Discrete };
         Self::new(vr, name, description, Causality::Input, variability, None, access)
     }
 
@@ -322,9 +334,23 @@ impl<M> Variable<M> {
     }
 
     /// A calculated parameter, computed at initialization from `depends_on`.
-    pub fn calculated(vr: u32, name: impl Into<String>, description: impl Into<String>, depends_on: &[&str], access: Access<M>) -> Self {
-        Self::new(vr, name, description, Causality::CalculatedParameter, Variability::Fixed, Some(Initial::Calculated), access)
-            .depending_on(depends_on)
+    pub fn calculated(
+        vr: u32,
+        name: impl Into<String>,
+        description: impl Into<String>,
+        depends_on: &[&str],
+        access: Access<M>,
+    ) -> Self {
+        Self::new(
+            vr,
+            name,
+            description,
+            Causality::CalculatedParameter,
+            Variability::Fixed,
+            Some(Initial::Calculated),
+            access,
+        )
+        .depending_on(depends_on)
     }
 
     /// A local constant (information for the user).
@@ -367,7 +393,12 @@ pub fn check_table<M>(table: &[Variable<M>]) -> Result<(), String> {
         }
         let settable = matches!(v.causality, Causality::Parameter | Causality::Input);
         if v.access.is_settable() != settable {
-            return Err(format!("`{}`: a {} must {}have a setter", v.name, v.causality.name(), if settable { "" } else { "not " }));
+            return Err(format!(
+                "`{}`: a {} must {}have a setter",
+                v.name,
+                v.causality.name(),
+                if settable { "" } else { "not " }
+            ));
         }
         for d in &v.depends_on {
             match table.iter().find(|w| w.name == *d) {
@@ -378,9 +409,24 @@ pub fn check_table<M>(table: &[Variable<M>]) -> Result<(), String> {
         for d in &v.feedthrough {
             match table.iter().find(|w| w.name == *d) {
                 Some(w) if w.causality == Causality::Input && v.causality == Causality::Output => {}
-                _ => return Err(format!("`{}` declares direct feedthrough from `{d}`: only outputs may, from inputs", v.name)),
+                _ => {
+                    return Err(format!(
+                        "`{}` declares direct feedthrough from `{d}`: only outputs may, from inputs",
+                        v.name
+                    ))
+                }
             }
         }
     }
     Ok(())
+}
+
+/// An FMI 2.0 base type's name in FMI 3.0's words when `fmi3` (`Real` is `Float64`, `Integer` is `Int32`;
+/// the others keep their names, as FMI 3.0's own types do).
+pub fn type_word(fmi2_name: &str, fmi3: bool) -> &str {
+    match (fmi2_name, fmi3) {
+        ("Real", true) => "Float64",
+        ("Integer", true) => "Int32",
+        (name, _) => name,
+    }
 }

@@ -575,6 +575,24 @@ pub(crate) unsafe fn set_string(
     }
 }
 
+/// The FMU state argument as `call`'s standard names it (FMI 3.0 spells it `FMUState`).
+fn state_name(call: Call) -> &'static str {
+    if call.is_fmi3() {
+        "FMUState"
+    } else {
+        "FMUstate"
+    }
+}
+
+/// What the FMU state argument points to, named as [`state_name`].
+fn state_target(call: Call) -> &'static str {
+    if call.is_fmi3() {
+        "*FMUState"
+    } else {
+        "*FMUstate"
+    }
+}
+
 /// Save the whole state into `*state` (a new state when `*state` is NULL, else overwrite it).
 pub unsafe fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     unsafe { get_fmu_state(c, Call::GetFmuState, state) }
@@ -584,11 +602,11 @@ pub unsafe fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi
 pub(crate) unsafe fn get_fmu_state(c: Fmi2Component, call: Call, state: *mut Fmi2FmuState) -> Fmi2Status {
     unsafe {
         with_instance(c, call, String::new, |inst| {
-            let slot = out_param(state, "FMUstate")?;
+            let slot = out_param(state, state_name(call))?;
             if slot.is_null() {
                 *slot = into_state(inst.save_state());
             } else {
-                let saved = saved_state(*slot, "*FMUstate")?;
+                let saved = saved_state(*slot, state_target(call))?;
                 inst.save_state_into(saved);
             }
             inst.logger().log(Fmi2Status::Ok, Category::Events, &format!("FMU state saved at t = {} s", inst.time()));
@@ -606,7 +624,7 @@ pub unsafe fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Stat
 pub(crate) unsafe fn set_fmu_state(c: Fmi2Component, call: Call, state: Fmi2FmuState) -> Fmi2Status {
     unsafe {
         with_instance(c, call, String::new, |inst| {
-            let saved = saved_state(state, "FMUstate")?;
+            let saved = saved_state(state, state_name(call))?;
             ok(inst.restore_state(saved))
         })
     }
@@ -621,9 +639,9 @@ pub unsafe fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fm
 pub(crate) unsafe fn free_fmu_state(c: Fmi2Component, call: Call, state: *mut Fmi2FmuState) -> Fmi2Status {
     unsafe {
         with_instance(c, call, String::new, |_inst| {
-            let slot = out_param(state, "FMUstate")?;
+            let slot = out_param(state, state_name(call))?;
             if !slot.is_null() {
-                saved_state(*slot, "*FMUstate")?;
+                saved_state(*slot, state_target(call))?;
                 release_state(*slot);
                 *slot = std::ptr::null_mut();
             }
@@ -646,7 +664,7 @@ pub(crate) unsafe fn serialized_fmu_state_size(
 ) -> Fmi2Status {
     unsafe {
         with_instance(c, call, String::new, |inst| {
-            let saved = saved_state(state, "FMUstate")?;
+            let saved = saved_state(state, state_name(call))?;
             let out = out_param(size, "size")?;
             *out = serialized(inst, saved)?;
             Ok(Fmi2Status::Ok)
@@ -678,11 +696,12 @@ pub(crate) unsafe fn serialize_fmu_state(
             call,
             || format!("size={size}"),
             |inst| {
-                let saved = saved_state(state, "FMUstate")?;
+                let saved = saved_state(state, state_name(call))?;
                 let needed = serialized(inst, saved)?;
                 if size < needed {
                     return Err(FmuError::refused(format!(
-                        "buffer of {size} bytes is too small: the state needs {needed} (fmi2SerializedFMUstateSize)"
+                        "buffer of {size} bytes is too small: the state needs {needed} ({})",
+                        if call.is_fmi3() { "fmi3SerializedFMUStateSize" } else { "fmi2SerializedFMUstateSize" }
                     )));
                 }
                 let out = slice_out(buffer, needed, "serializedState[]")?;
@@ -718,12 +737,12 @@ pub(crate) unsafe fn deserialize_fmu_state(
             || format!("size={size}"),
             |inst| {
                 let bytes = slice_in(buffer, size, "serializedState[]")?;
-                let slot = out_param(state, "FMUstate")?;
+                let slot = out_param(state, state_name(call))?;
                 let fresh = inst.deserialize_state(bytes)?;
                 if slot.is_null() {
                     *slot = into_state(fresh);
                 } else {
-                    let saved = saved_state(*slot, "*FMUstate")?;
+                    let saved = saved_state(*slot, state_target(call))?;
                     *saved = fresh;
                 }
                 Ok(Fmi2Status::Ok)

@@ -5,13 +5,14 @@
 //! - [`exports`]: every `fmi3*` function, on the glue's guarded path (the instance, the state machine of
 //!   [`crate::state_machine`], the step rules of [`crate::instance::Instance::do_step`]); exported by
 //!   [`crate::export_fmi3!`] from the cdylib that also exports the `fmi2*` functions;
-//! - [`description`]: the FMI 3.0 `modelDescription.xml` of a variable table;
-//! - [`vocabulary`]: messages worded in FMI 2.0's terms, in FMI 3.0's for an FMI 3.0 host.
+//! - [`description`]: the FMI 3.0 `modelDescription.xml` of a variable table.
+//!
+//! Messages are worded in the host's standard where they are made (the call's own name, [`crate::state_machine::Mode::name_in`],
+//! [`crate::variables::type_word`]).
 
 pub mod description;
 pub mod exports;
 pub mod types;
-pub mod vocabulary;
 
 /// Export the standard unprefixed FMI 3.0 functions (every one of `fmi3Functions.h`) from the cdylib that
 /// invokes it, beside [`crate::export_fmi2!`]'s: the same models, picked by the instantiation token at
