@@ -85,3 +85,26 @@ fn every_setter_writes_its_own_variable() {
     setters_are_independent::<ControllerModel>();
     setters_are_independent::<PlantModel>();
 }
+
+/// `name=vr` of every variable of a model, in table order.
+fn value_references<M: Model>() -> String {
+    fresh::<M>().variables().iter().map(|v| format!("{}={}", v.name, v.vr)).collect::<Vec<_>>().join(" ")
+}
+
+/// The value references users have today (their SSP files, scripts and master configurations name
+/// them): pinned, so that a change of a table that renumbers a variable fails here rather than at a user's.
+#[test]
+fn the_value_references_users_have_stay() {
+    let controller = "method=1 sample_time=2 c1=3 c2=4 lambda=5 k=6 beta=7 gamma=8 Gamma=9 rbf_width=10 \
+        learning_gain=11 trial_length=12 model_scale=13 reference=14 fractional_method=15 \
+        memory_length=16 oustaloup_low=17 oustaloup_high=18 oustaloup_order=19 boundary_layer=20 \
+        keep_weights=21 disturbance_feedforward=22 q1=100 q2=101 dq1=102 dq2=103 qd1=110 qd2=111 \
+        dqd1=112 dqd2=113 ddqd1=114 ddqd2=115 tau1=200 tau2=201 e1=202 e2=203 de1=204 de2=205 s1=206 \
+        s2=207 f_hat1=208 f_hat2=209 trial=210 samples_per_trial=300 library_version=400 nu=23 a=24 b=25 \
+        g1=26 g2=27 g=28";
+    let plant = "nu=1 a=2 b=3 g1=4 g2=5 g=6 disturbance_enabled=7 disturbance_amplitude=8 disturbance_centre=9 \
+        disturbance_width=10 q1_0=11 q2_0=12 dq1_0=13 dq2_0=14 step_size=15 trial_length=16 tau1=100 \
+        tau2=101 q1=200 q2=201 dq1=202 dq2=203 steps_per_trial=300 library_version=400";
+    assert_eq!(value_references::<ControllerModel>(), controller);
+    assert_eq!(value_references::<PlantModel>(), plant);
+}
