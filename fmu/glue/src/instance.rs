@@ -23,7 +23,9 @@ use crate::variables::{Access, Causality, Setter, Variability, Variable};
 /// A failed call: the status to return and the message for the host ([`Failure`], boxed). One pointer, so
 /// that a [`CallResult`] comes back in registers: a result of the unboxed 40 bytes was written to memory by
 /// every callee and read back by its caller at each of the hot calls' steps (state machine, get/set,
-/// step).
+/// step). Measured side by side (`cargo bench -p fosmc-fmu --bench controller_step`, boxed, unboxed, boxed
+/// again): a controller sample through the glue (`direct/ismc`) 114.7-116.3 ns boxed against 142.7-161.7 ns
+/// unboxed, the guard alone (`floor/direct-fmi2GetReal-0`) 6.3-7.2 ns against 7.4-10.5 ns.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FmuError(Box<Failure>);
 
