@@ -112,22 +112,22 @@ impl EnumType {
 /// so that a table built at run time (e.g. from an MJCF) can capture what it reads (a joint's index, a
 /// field's function). Shared (`Arc`), so that an instance's lookup table holds its own handle of each
 /// accessor next to the checks of its value reference (no detour through the variable table on every get
-/// and set). Boxed inside the `Arc`: the `Arc` of a sized value keeps it at a fixed offset, so a call reads
-/// the closure's pointers and jumps, where an `Arc<dyn Fn>` first works out from the closure's alignment
-/// (read from its vtable) where the closure starts behind the counters, on each of the ten values of a
-/// controller step.
-pub type Getter<M, T> = Arc<Box<dyn Fn(&M) -> T + Send + Sync>>;
+/// and set). A plain `Arc<dyn Fn>`: boxing the closure inside the `Arc` (so that a call need not work out
+/// from the vtable where the closure starts) was measured side by side and did not pay (`cargo bench -p
+/// fosmc-fmu --bench controller_step`, two rounds each: a controller sample through the glue, `direct/ismc`,
+/// 112-122 ns plain against 115-142 ns boxed; `direct/rfismsc_fast` 414-439 ns against 392-438 ns).
+pub type Getter<M, T> = Arc<dyn Fn(&M) -> T + Send + Sync>;
 /// A writer of a variable of type `T` in model `M` (shared as [`Getter`]).
-pub type Setter<M, T> = Arc<Box<dyn Fn(&mut M, T) + Send + Sync>>;
+pub type Setter<M, T> = Arc<dyn Fn(&mut M, T) + Send + Sync>;
 
 /// `get` as a [`Getter`].
 fn getter<M, T>(get: impl Fn(&M) -> T + Send + Sync + 'static) -> Getter<M, T> {
-    Arc::new(Box::new(get))
+    Arc::new(get)
 }
 
 /// `set` as a [`Setter`].
 fn setter<M, T>(set: impl Fn(&mut M, T) + Send + Sync + 'static) -> Setter<M, T> {
-    Arc::new(Box::new(set))
+    Arc::new(set)
 }
 
 /// How a variable is read and written, by FMI base type, with its [`Getter`] and [`Setter`]. Range checks
