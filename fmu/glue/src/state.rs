@@ -201,6 +201,9 @@ pub enum StateBytesError {
     /// Too short for the header, or another format altogether.
     #[error("they do not begin with the FMU state header `FMUSTATE`")]
     NotAState,
+    /// A state of the JSON format written before the header and its versions.
+    #[error("they are an FMU state of the earlier JSON format (this FMU reads format version {FORMAT_VERSION})")]
+    Json,
     /// Written by another version of the format.
     #[error("they are of format version {found}, this FMU reads version {FORMAT_VERSION}")]
     Version {
@@ -260,6 +263,9 @@ pub fn encode<T: Serialize>(guid: &str, value: &T) -> Result<Vec<u8>, StateBytes
 
 /// The GUID and the body of a serialised state, its header and checksum checked.
 pub fn open(bytes: &[u8]) -> Result<(&str, &[u8]), StateBytesError> {
+    if bytes.starts_with(b"{\"guid\"") {
+        return Err(StateBytesError::Json);
+    }
     let (magic, rest) = bytes.split_at_checked(MAGIC.len()).ok_or(StateBytesError::NotAState)?;
     if magic != MAGIC {
         return Err(StateBytesError::NotAState);
@@ -336,7 +342,8 @@ mod tests {
     #[test]
     fn what_differs_is_named() {
         let good = bytes();
-        assert_eq!(open(b"{\"guid\": 1}").unwrap_err(), StateBytesError::NotAState);
+        assert_eq!(open(b"{\"guid\":\"{x}\",\"mode\":\"Instantiated\"}").unwrap_err(), StateBytesError::Json);
+        assert_eq!(open(b"[1, 2]").unwrap_err(), StateBytesError::NotAState);
         assert_eq!(open(&good[..5]).unwrap_err(), StateBytesError::NotAState);
         let mut version = good.clone();
         version[8] = 2;
