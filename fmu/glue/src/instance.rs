@@ -12,7 +12,6 @@ use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-
 use crate::clock::{same_time, Clock, Target, Timing, MAX_GRID_STEPS};
 use crate::ffi::types::Fmi2Status;
 use crate::logging::{c_string, Category, Logger};
@@ -24,7 +23,9 @@ use crate::variables::{Access, Causality, Setter, Variability, Variable};
 /// A failed call: the status to return and the message for the host ([`Failure`], boxed). One pointer, so
 /// that a [`CallResult`] comes back in registers: a result of the unboxed 40 bytes was written to memory by
 /// every callee and read back by its caller at each of the hot calls' steps (state machine, get/set,
-/// step).
+/// step). Measured side by side (`cargo bench -p fosmc-fmu --bench controller_step`, boxed, unboxed, boxed
+/// again): a controller sample through the glue (`direct/ismc`) 114.7-116.3 ns boxed against 142.7-161.7 ns
+/// unboxed, the guard alone (`floor/direct-fmi2GetReal-0`) 6.3-7.2 ns against 7.4-10.5 ns.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FmuError(Box<Failure>);
 
@@ -45,6 +46,14 @@ impl std::ops::Deref for FmuError {
         &self.0
     }
 }
+
+impl std::fmt::Display for FmuError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.status.name(), self.message)
+    }
+}
+
+impl std::error::Error for FmuError {}
 
 impl FmuError {
     #[cold]
@@ -75,6 +84,9 @@ impl FmuError {
 
 /// Finds the setter of type `T` in a variable's [`Accessors`], if it is of that type.
 type SetterOf<M, T> = for<'a> fn(&'a Accessors<M>) -> Option<&'a Option<Setter<M, T>>>;
+
+/// Whether a value of type `T` may be set, and the error naming a refused one.
+type ValueCheck<M, T> = (fn(T) -> bool, fn(&Variable<M>, T) -> FmuError);
 
 /// Notes on how the master steps, each logged once per instance.
 #[derive(Debug, Clone, Copy, Default)]
@@ -193,12 +205,17 @@ impl<M: Model> Instance<M> {
     /// The error of a call the state machine refuses.
     #[cold]
     fn illegal(&self, call: Call) -> FmuError {
-        let allowed: Vec<_> = call.allowed_in().iter().map(|m| m.name()).collect();
+        let fmi3 = call.is_fmi3();
+        let allowed: Vec<_> = call.allowed_in().iter().map(|m| m.name_in(fmi3)).collect();
         FmuError::refused(format!(
             "{}: illegal call sequence: not allowed in state {} (allowed in: {})",
             call.name(),
-            self.mode.name(),
-            if allowed.is_empty() { "none: this FMU never enters stepInProgress".to_string() } else { allowed.join(", ") }
+            self.mode.name_in(fmi3),
+            if allowed.is_empty() {
+                "none: this FMU never enters stepInProgress".to_string()
+            } else {
+                allowed.join(", ")
+            }
         ))
     }
 
@@ -215,7 +232,8 @@ impl<M: Model> Instance<M> {
     #[cold]
     fn fail(&mut self, call: Call, e: FmuError) -> Fmi2Status {
         let e = e.into_failure();
-        let message = if e.message.starts_with(call.name()) { e.message } else { format!("{}: {}", call.name(), e.message) };
+        let message =
+            if e.message.starts_with(call.name()) { e.message } else { format!("{}: {}", call.name(), e.message) };
         let category = if e.status >= Fmi2Status::Error { Category::Error } else { Category::Warning };
         self.logger.log(e.status, category, &message);
         if e.status == Fmi2Status::Fatal {
@@ -229,13 +247,17 @@ impl<M: Model> Instance<M> {
     /// A panic inside a call: log it and enter the fatal state.
     pub fn fatal(&mut self, call: Call, what: &str) -> Fmi2Status {
         self.mode = Mode::Fatal;
-        self.logger.log(Fmi2Status::Fatal, Category::Error, &format!("{}: internal error (panic): {what}", call.name()));
+        self.logger.log(
+            Fmi2Status::Fatal,
+            Category::Error,
+            &format!("{}: internal error (panic): {what}", call.name()),
+        );
         Fmi2Status::Fatal
     }
 
     /// `fmi2SetDebugLogging`.
     pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[String]) -> CallResult {
-        self.logger.set_debug_logging(logging_on, categories).map_err(FmuError::error)
+        self.logger.set_debug_logging(logging_on, categories).map_err(|e| FmuError::error(e.to_string()))
     }
 
     /// `fmi2SetupExperiment`: remember the start time and, when defined, the stop time (the tolerance is
@@ -246,7 +268,9 @@ impl<M: Model> Instance<M> {
         }
         if let Some(stop) = stop_time {
             if !(stop.is_finite() && stop >= start_time) {
-                return Err(FmuError::error(format!("stopTime = {stop} must be a finite time >= startTime = {start_time}")));
+                return Err(FmuError::error(format!(
+                    "stopTime = {stop} must be a finite time >= startTime = {start_time}"
+                )));
             }
         }
         self.start_time = start_time;
@@ -331,38 +355,24 @@ impl<M: Model> Instance<M> {
             return Err(FmuError::error("the model was not initialized"));
         };
         let dt = timing.grid_step();
-        let now = self.clock.now(dt);
-        if !same_time(t, now, dt) {
-            return Err(FmuError::error(format!(
-                "currentCommunicationPoint t = {t} s does not match this FMU's time {now} s: steps must follow each other \
-                 without gaps or repeats (restore a saved FMU state to go back)"
-            )));
-        }
         let grid_steps = h / dt;
         if grid_steps > MAX_GRID_STEPS {
             return Err(FmuError::error(format!(
-                "communicationStepSize h = {h} s spans {grid_steps:e} steps of {dt} s: at most {MAX_GRID_STEPS:e} per fmi2DoStep"
+                "communicationStepSize h = {h} s spans {grid_steps:e} steps of {dt} s: at most {MAX_GRID_STEPS:e} per {}",
+                if self.logger.is_fmi3() { "fmi3DoStep" } else { "fmi2DoStep" }
             )));
         }
-        let end = t + h;
+        let to = self.clock.plan(t, h, dt).map_err(|e| FmuError::error(e.to_string()))?;
         if let Some(stop) = self.stop_time {
+            let end = self.clock.time_at(to, dt);
             if end > stop && !same_time(end, stop, dt) {
                 return Err(FmuError::error(format!(
-                    "a step of h = {h} s from t = {t} s goes past stopTime = {stop} s (fmi2SetupExperiment)"
+                    "a step of h = {h} s from t = {t} s goes past stopTime = {stop} s ({})",
+                    if self.logger.is_fmi3() { "fmi3EnterInitializationMode" } else { "fmi2SetupExperiment" }
                 )));
             }
         }
-        // A step that ends exactly on the next grid point (a master on the grid that computes its time as
-        // the FMU does) needs no search.
-        let next = self.clock.grid_time(self.clock.k + 1, dt);
-        let to = if end == next && self.clock.offset == 0.0 {
-            Target { k: self.clock.k + 1, offset: 0.0 }
-        } else {
-            match self.clock.locate(end, dt) {
-                Some(to) => to,
-                None => return Err(FmuError::error(format!("the step to t = {end} s lies outside this FMU's time line"))),
-            }
-        };
+        self.clock.master_end = t + h;
         let mut events = Vec::new();
         let result = match timing {
             Timing::Continuous { .. } => self.integrate(to, dt, &mut events),
@@ -455,14 +465,19 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// `wanted` is the FMI 2.0 name of the type asked for (or FMI 3.0's, for its types FMI 2.0 has not);
+    /// both types are named in the host's standard.
     #[cold]
-    fn wrong_type(v: &Variable<M>, wanted: &str) -> FmuError {
+    fn wrong_type(&self, v: &Variable<M>, wanted: &str) -> FmuError {
+        let fmi3 = self.logger.is_fmi3();
+        let integer_calls = if fmi3 { "fmi3GetInt32/fmi3SetInt32" } else { "fmi2GetInteger/fmi2SetInteger" };
         FmuError::error(format!(
-            "value reference {} (`{}`) is of type {}, not {wanted}{}",
+            "value reference {} (`{}`) is of type {}, not {}{}",
             v.vr,
             v.name,
-            v.access.type_name(),
-            if v.access.type_name() == "Enumeration" { " (use fmi2GetInteger/fmi2SetInteger)" } else { "" }
+            v.access.type_name_in(fmi3),
+            crate::variables::type_word(wanted, fmi3),
+            if v.access.type_name() == "Enumeration" { format!(" (use {integer_calls})") } else { String::new() }
         ))
     }
 
@@ -470,7 +485,7 @@ impl<M: Model> Instance<M> {
     #[cold]
     fn refuse_get(&self, vr: u32, type_name: &str) -> FmuError {
         match self.variable(vr) {
-            Ok(v) => Self::wrong_type(v, type_name),
+            Ok(v) => self.wrong_type(v, type_name),
             Err(e) => e,
         }
     }
@@ -482,11 +497,15 @@ impl<M: Model> Instance<M> {
         match v.causality {
             Causality::Input => Ok(()),
             Causality::Parameter if matches!(self.mode, Mode::Instantiated | Mode::InitializationMode) => Ok(()),
-            Causality::Parameter => Err(FmuError::error(format!(
-                "`{}` is a fixed parameter: it can only be set before fmi2ExitInitializationMode (state is {})",
-                v.name,
-                self.mode.name()
-            ))),
+            Causality::Parameter => {
+                let fmi3 = self.logger.is_fmi3();
+                Err(FmuError::error(format!(
+                    "`{}` is a fixed parameter: it can only be set before {} (state is {})",
+                    v.name,
+                    if fmi3 { "fmi3ExitInitializationMode" } else { "fmi2ExitInitializationMode" },
+                    self.mode.name_in(fmi3)
+                )))
+            }
             other => Err(FmuError::error(format!(
                 "`{}` is {} {}{}: it cannot be set",
                 v.name,
@@ -507,7 +526,7 @@ impl<M: Model> Instance<M> {
             Err(e) => return e,
         };
         if self.lookup.get(vr).is_some_and(|s| pick(&s.access).is_none()) {
-            return Self::wrong_type(v, type_name);
+            return self.wrong_type(v, type_name);
         }
         // The slot's bits are check_settable's rules, so this is its error.
         self.check_settable(v).err().unwrap_or_else(|| FmuError::error(format!("`{}` cannot be set now", v.name)))
@@ -577,7 +596,7 @@ impl<M: Model> Instance<M> {
             let v = self.variable(*vr)?;
             match &v.access {
                 Access::String { get } => strings.push(c_string(&get(&self.model))),
-                _ => return Err(Self::wrong_type(v, "String")),
+                _ => return Err(self.wrong_type(v, "String")),
             }
         }
         self.strings = strings;
@@ -594,7 +613,7 @@ impl<M: Model> Instance<M> {
         values: &[T],
         type_name: &str,
         pick: SetterOf<M, T>,
-        (valid, invalid): (fn(T) -> bool, fn(&Variable<M>, T) -> FmuError),
+        (valid, invalid): ValueCheck<M, T>,
     ) -> CallResult {
         // Check every value first (no allocation: the second pass looks the slots up again).
         for (vr, value) in vrs.iter().zip(values) {
@@ -668,13 +687,12 @@ impl<M: Model> Instance<M> {
         for vr in vrs {
             let v = self.variable(*vr)?;
             if !matches!(v.access, Access::String { .. }) {
-                return Err(Self::wrong_type(v, "String"));
+                return Err(self.wrong_type(v, "String"));
             }
             self.check_settable(v)?;
         }
         Ok(())
     }
-
 }
 
 #[cfg(test)]

@@ -77,8 +77,7 @@ pub struct Sink {
 }
 
 impl Sink {
-    /// Send one message to the host now. An FMI 3.0 host reads it in FMI 3.0's words
-    /// ([`crate::fmi3::vocabulary`]).
+    /// Send one message to the host now (worded in the host's standard where it was made).
     pub fn send(&self, status: Fmi2Status, category: Category, message: &str) {
         match self.callback {
             Callback::Fmi2(Some(callback)) => {
@@ -87,19 +86,26 @@ impl Sink {
                 // SAFETY: the host gave this function for exactly this use; every pointer passed is a
                 // valid NUL-terminated string that outlives the call, and "%s" consumes one of them.
                 unsafe {
-                    callback(self.environment, self.instance_name.as_ptr(), status, category.as_ptr(), c"%s".as_ptr(), message.as_ptr())
+                    callback(
+                        self.environment,
+                        self.instance_name.as_ptr(),
+                        status,
+                        category.as_ptr(),
+                        c"%s".as_ptr(),
+                        message.as_ptr(),
+                    )
                 };
             }
             Callback::Fmi3(Some(callback)) => {
                 let category = c_string(category.name());
-                let message = c_string(&crate::fmi3::vocabulary::translate(message));
+                let message = c_string(message);
                 // SAFETY: as above; FMI 3.0's logger takes the message itself (no format string).
                 unsafe { callback(self.environment, status.into(), category.as_ptr(), message.as_ptr()) };
             }
             Callback::Fmi2(None) | Callback::Fmi3(None) if status >= Fmi2Status::Error => {
                 let (status, message) = match self.callback {
-                    Callback::Fmi3(_) => ("fmi3Error or fmi3Fatal", crate::fmi3::vocabulary::translate(message)),
-                    Callback::Fmi2(_) => (status.name(), message.into()),
+                    Callback::Fmi3(_) => ("fmi3Error or fmi3Fatal", message),
+                    Callback::Fmi2(_) => (status.name(), message),
                 };
                 eprintln!("[{}] {status}: {message}", self.instance_name.to_string_lossy());
             }
@@ -123,12 +129,22 @@ pub struct Logger {
 
 impl Logger {
     /// A logger sending to `callback` (may be None) with `environment`, for `instance_name`.
-    pub fn new(callback: Fmi2CallbackLogger, environment: Fmi2ComponentEnvironment, instance_name: &str, logging_on: bool) -> Self {
+    pub fn new(
+        callback: Fmi2CallbackLogger,
+        environment: Fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
         Self::to(Callback::Fmi2(callback), environment, instance_name, logging_on)
     }
 
     /// A logger of an FMI 3.0 instance, sending to its `logMessage` callback (may be None).
-    pub fn new_fmi3(callback: Fmi3LogMessageCallback, environment: Fmi2ComponentEnvironment, instance_name: &str, logging_on: bool) -> Self {
+    pub fn new_fmi3(
+        callback: Fmi3LogMessageCallback,
+        environment: Fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
         Self::to(Callback::Fmi3(callback), environment, instance_name, logging_on)
     }
 
@@ -170,17 +186,17 @@ impl Logger {
 
     /// `fmi2SetDebugLogging`: with no categories, switch all debug categories; otherwise the named ones.
     /// An unknown name is an error naming it (nothing is changed then).
-    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[String]) -> Result<(), String> {
+    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[String]) -> Result<(), UnknownCategory> {
         if categories.is_empty() {
             self.enabled = [logging_on; LOG_CATEGORIES.len()];
             return Ok(());
         }
         let mut indices = Vec::with_capacity(categories.len());
         for name in categories {
-            let i = LOG_CATEGORIES.iter().position(|(n, _)| n == name).ok_or_else(|| {
-                let known: Vec<_> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
-                format!("unknown log category `{name}` (known: {})", known.join(", "))
-            })?;
+            let i = LOG_CATEGORIES
+                .iter()
+                .position(|(n, _)| n == name)
+                .ok_or_else(|| UnknownCategory { name: name.clone() })?;
             indices.push(i);
         }
         for i in indices {
@@ -200,4 +216,12 @@ impl Logger {
             self.queue.borrow_mut().push((status, category, message.to_string()));
         }
     }
+}
+
+/// A log category `fmi2SetDebugLogging` was given that the FMU does not have.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown log category `{name}` (known: {})", LOG_CATEGORIES.map(|(n, _)| n).join(", "))]
+pub struct UnknownCategory {
+    /// The name given.
+    pub name: String,
 }

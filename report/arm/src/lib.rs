@@ -14,7 +14,7 @@ pub mod tune;
 use std::path::{Path, PathBuf};
 
 use fosmc_mujoco::experiment::ArmComparison;
-use fosmc_report::arm::{self as report, ArmMethodRun, ArmRuns};
+use fosmc_report::arm::{ArmMethodRun, ArmRuns};
 use tables::{metrics_csv, tables_md};
 
 pub use fosmc_report::OutputOptions;
@@ -36,10 +36,6 @@ pub fn write_outputs(cmp: &ArmComparison, out: &Path, options: OutputOptions) ->
         std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         written.push(path);
     }
-    // Nothing to plot when every method diverged in its first trial: the tables say so.
-    if cmp.runs.iter().all(|r| r.trials.is_empty()) {
-        return Ok(written);
-    }
     // Per method, the configuration it ran with, every value written out: edit and pass back.
     let configs = out.join("configs");
     std::fs::create_dir_all(&configs).map_err(|e| format!("cannot create {}: {e}", configs.display()))?;
@@ -54,6 +50,10 @@ pub fn write_outputs(cmp: &ArmComparison, out: &Path, options: OutputOptions) ->
         std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         written.push(path);
     }
-    written.extend(report::write_files_of(out, &runs(cmp)?, options).map_err(|e| format!("{}: {e}", out.display()))?);
+    // Nothing to plot when every method diverged in its first trial: the tables say so.
+    if cmp.runs.iter().all(|r| r.trials.is_empty()) {
+        return Ok(written);
+    }
+    written.extend(fosmc_report::write_arm_files(out, &runs(cmp)?, options).map_err(|e| format!("{}: {e}", out.display()))?);
     Ok(written)
 }

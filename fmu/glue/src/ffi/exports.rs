@@ -9,10 +9,11 @@
 use std::ffi::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use super::guard::{into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle};
+use super::guard::{
+    into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle,
+};
 use super::types::*;
-use crate::component::{instantiate, DynInstance, Served};
-use crate::state::serialized;
+use crate::component::{instantiate, serialized, DynInstance, Served};
 use crate::instance::FmuError;
 use crate::logging::{Category, Logger};
 use crate::state_machine::Call;
@@ -22,33 +23,82 @@ pub(crate) fn ok(r: Result<(), FmuError>) -> Result<Fmi2Status, FmuError> {
     r.map(|()| Fmi2Status::Ok)
 }
 
+/// Why the host's resource location names no local folder.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ResourceError {
+    /// Another URI scheme.
+    #[error("fmuResourceLocation `{uri}` is not a file: URI")]
+    NotFile {
+        /// The location given.
+        uri: String,
+    },
+    /// A file on another host.
+    #[error("fmuResourceLocation `{uri}` names the host `{host}`: only local files can be read")]
+    Host {
+        /// The location given.
+        uri: String,
+        /// The host it names.
+        host: String,
+    },
+    /// A relative path.
+    #[error("fmuResourceLocation `{uri}` is not an absolute path")]
+    Relative {
+        /// The location given.
+        uri: String,
+    },
+    /// A `%` not followed by two hexadecimal digits.
+    #[error("fmuResourceLocation `{uri}` has a bad percent-escape at byte {at}")]
+    Escape {
+        /// The location given.
+        uri: String,
+        /// Where the escape starts.
+        at: usize,
+    },
+    /// A path that is not UTF-8 where paths must be.
+    #[error("fmuResourceLocation `{uri}` is not UTF-8 once decoded")]
+    NotUtf8 {
+        /// The location given.
+        uri: String,
+    },
+    /// FMI 3.0's resource path, relative.
+    #[error("resourcePath `{path}` is not an absolute path (FMI 3.0 passes the resources folder as a file path)")]
+    RelativePath {
+        /// The path given.
+        path: String,
+    },
+}
+
 /// The local folder a `file:` URI names (`file:///a/b%20c`, `file:/a/b`, `file://localhost/a/b`), with
 /// its percent-escapes decoded. Anything else (another scheme, another host, a bad escape) is an error
 /// naming the URI.
-pub fn resource_folder(uri: &str) -> Result<std::path::PathBuf, String> {
-    let bad = |why: &str| format!("fmuResourceLocation `{uri}` {why}");
-    let rest = uri.strip_prefix("file:").ok_or_else(|| bad("is not a file: URI"))?;
+pub fn resource_folder(uri: &str) -> Result<std::path::PathBuf, ResourceError> {
+    let uri_owned = || uri.to_string();
+    let rest = uri.strip_prefix("file:").ok_or_else(|| ResourceError::NotFile { uri: uri_owned() })?;
     let path = match rest.strip_prefix("//") {
         Some(authority_and_path) => {
             let slash = authority_and_path.find('/').unwrap_or(authority_and_path.len());
             let (host, path) = authority_and_path.split_at(slash);
             if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
-                return Err(bad(&format!("names the host `{host}`: only local files can be read")));
+                return Err(ResourceError::Host { uri: uri_owned(), host: host.to_string() });
             }
             path
         }
         None => rest,
     };
     if !path.starts_with('/') {
-        return Err(bad("is not an absolute path"));
+        return Err(ResourceError::Relative { uri: uri_owned() });
     }
     let bytes = path.as_bytes();
     let mut decoded = Vec::with_capacity(bytes.len());
     let mut i = 0;
     while i < bytes.len() {
         if bytes[i] == b'%' {
-            let hex = bytes.get(i + 1..i + 3).and_then(|h| std::str::from_utf8(h).ok()).and_then(|h| u8::from_str_radix(h, 16).ok());
-            decoded.push(hex.ok_or_else(|| bad(&format!("has a bad percent-escape at byte {i}")))?);
+            let hex = bytes
+                .get(i + 1..i + 3)
+                .and_then(|h| std::str::from_utf8(h).ok())
+                .and_then(|h| u8::from_str_radix(h, 16).ok());
+            decoded.push(hex.ok_or_else(|| ResourceError::Escape { uri: uri_owned(), at: i })?);
             i += 3;
         } else {
             decoded.push(bytes[i]);
@@ -62,7 +112,7 @@ pub fn resource_folder(uri: &str) -> Result<std::path::PathBuf, String> {
     };
     #[cfg(not(unix))]
     let path = {
-        let text = String::from_utf8(decoded).map_err(|_| bad("is not UTF-8 once decoded"))?;
+        let text = String::from_utf8(decoded).map_err(|_| ResourceError::NotUtf8 { uri: uri_owned() })?;
         // A Windows path in a URI keeps the slash before its drive (`file:///C:/a/b` names `C:/a/b`); as
         // a path, `/C:/a/b` would be relative to the current drive's root.
         let is_drive = |b: &[u8]| b.len() >= 3 && b[0] == b'/' && b[1].is_ascii_alphabetic() && b[2] == b':';
@@ -101,9 +151,11 @@ pub unsafe fn fmi2Instantiate(
 ) -> Fmi2Component {
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: the host passes NUL-terminated strings or NULL, and a valid callbacks struct or NULL.
-        let (name, guid, resources) = unsafe { (string_arg(instance_name), string_arg(fmu_guid), string_arg(fmu_resource_location)) };
+        let (name, guid, resources) =
+            unsafe { (string_arg(instance_name), string_arg(fmu_guid), string_arg(fmu_resource_location)) };
         let callbacks = unsafe { functions.as_ref() }.copied();
-        let (logger_fn, environment) = callbacks.map_or((None, std::ptr::null_mut()), |f| (f.logger, f.component_environment));
+        let (logger_fn, environment) =
+            callbacks.map_or((None, std::ptr::null_mut()), |f| (f.logger, f.component_environment));
         let logger = Logger::new(logger_fn, environment, name.as_deref().unwrap_or("(NULL)"), logging_on != FMI2_FALSE);
         let fail = |logger: &Logger, message: &str| {
             logger.log(Fmi2Status::Error, Category::Error, &format!("fmi2Instantiate: {message}"));
@@ -124,11 +176,18 @@ pub unsafe fn fmi2Instantiate(
         let instance = instantiate(served, &guid, folder.as_deref(), &logger);
         warn_ignored(&instance, &logger, "fmi2Instantiate", ignored);
         hand_out(instance, &logger, &mut || {
-            format!("fmi2Instantiate(instanceName={}, GUID={guid}, fmuResourceLocation={})", name.clone().unwrap_or_default(), resources.as_deref().unwrap_or("NULL"))
+            format!(
+                "fmi2Instantiate(instanceName={}, GUID={guid}, fmuResourceLocation={})",
+                name.clone().unwrap_or_default(),
+                resources.as_deref().unwrap_or("NULL")
+            )
         })
     }));
     outcome.unwrap_or_else(|payload| {
-        eprintln!("fmu-glue: fmi2Instantiate: internal error (panic): {}", super::guard::panic_message(payload.as_ref()));
+        eprintln!(
+            "fmu-glue: fmi2Instantiate: internal error (panic): {}",
+            super::guard::panic_message(payload.as_ref())
+        );
         std::ptr::null_mut()
     })
 }
@@ -139,25 +198,38 @@ pub unsafe fn fmi2Instantiate(
 pub(crate) fn resources_to_use(
     served: &[Served],
     location: Option<&str>,
-    parse: fn(&str) -> Result<std::path::PathBuf, String>,
+    parse: fn(&str) -> Result<std::path::PathBuf, ResourceError>,
 ) -> Result<(Option<std::path::PathBuf>, Option<String>), String> {
     match location.map(parse).transpose() {
         Ok(folder) => Ok((folder, None)),
-        Err(message) if served.iter().any(|s| s.needs_resources) => Err(message),
-        Err(message) => Ok((None, Some(message))),
+        Err(e) if served.iter().any(|s| s.needs_resources) => Err(e.to_string()),
+        Err(e) => Ok((None, Some(e.to_string()))),
     }
 }
 
 /// Log that the resource location was `ignored` (a model that needs no resources was instantiated).
-pub(crate) fn warn_ignored(instance: &Result<Box<dyn DynInstance>, String>, logger: &Logger, function: &str, ignored: Option<String>) {
+pub(crate) fn warn_ignored(
+    instance: &Result<Box<dyn DynInstance>, String>,
+    logger: &Logger,
+    function: &str,
+    ignored: Option<String>,
+) {
     if let (Ok(_), Some(message)) = (instance, ignored) {
-        logger.log(Fmi2Status::Warning, Category::Warning, &format!("{function}: {message}: ignored, this FMU needs no resources"));
+        logger.log(
+            Fmi2Status::Warning,
+            Category::Warning,
+            &format!("{function}: {message}: ignored, this FMU needs no resources"),
+        );
     }
 }
 
 /// The handle of a new instance (`fmi2Instantiate`, `fmi3InstantiateCoSimulation`), its messages and the
 /// call (`describe`, under `logCalls`) delivered; or NULL with the error logged.
-pub(crate) fn hand_out(instance: Result<Box<dyn DynInstance>, String>, logger: &Logger, describe: &mut dyn FnMut() -> String) -> Fmi2Component {
+pub(crate) fn hand_out(
+    instance: Result<Box<dyn DynInstance>, String>,
+    logger: &Logger,
+    describe: &mut dyn FnMut() -> String,
+) -> Fmi2Component {
     match instance {
         Ok(instance) => {
             instance.log_call(&mut || format!("{} -> {}", describe(), instance.identifier()));
@@ -207,16 +279,27 @@ pub unsafe fn fmi2SetDebugLogging(
 }
 
 /// `fmi2SetDebugLogging` and `fmi3SetDebugLogging` (`call`).
-pub(crate) unsafe fn set_debug_logging(c: Fmi2Component, call: Call, logging_on: bool, n_categories: usize, categories: *const Fmi2String) -> Fmi2Status {
+pub(crate) unsafe fn set_debug_logging(
+    c: Fmi2Component,
+    call: Call,
+    logging_on: bool,
+    n_categories: usize,
+    categories: *const Fmi2String,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, call, || format!("loggingOn={logging_on}, nCategories={n_categories}"), |inst| {
-            let raw = slice_in(categories, n_categories, "categories[]")?;
-            let names = raw
-                .iter()
-                .map(|s| string_arg(*s).ok_or_else(|| FmuError::refused("a category name is NULL")))
-                .collect::<Result<Vec<_>, _>>()?;
-            ok(inst.set_debug_logging(logging_on, &names))
-        })
+        with_instance(
+            c,
+            call,
+            || format!("loggingOn={logging_on}, nCategories={n_categories}"),
+            |inst| {
+                let raw = slice_in(categories, n_categories, "categories[]")?;
+                let names = raw
+                    .iter()
+                    .map(|s| string_arg(*s).ok_or_else(|| FmuError::refused("a category name is NULL")))
+                    .collect::<Result<Vec<_>, _>>()?;
+                ok(inst.set_debug_logging(logging_on, &names))
+            },
+        )
     }
 }
 
@@ -233,7 +316,9 @@ pub unsafe fn fmi2SetupExperiment(
         with_instance(
             c,
             Call::SetupExperiment,
-            || format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}"),
+            || {
+                format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}")
+            },
             |inst| ok(inst.setup_experiment(start_time, (stop_time_defined != FMI2_FALSE).then_some(stop_time))),
         )
     }
@@ -261,28 +346,53 @@ pub unsafe fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
 
 /// Read Real variables.
 #[inline]
-pub unsafe fn fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Real) -> Fmi2Status {
+pub unsafe fn fmi2GetReal(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2Real,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetReal, || format!("nvr={nvr}"), |inst| {
-            let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
-            ok(inst.get_real(vrs, out))
-        })
+        with_instance(
+            c,
+            Call::GetReal,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
+                ok(inst.get_real(vrs, out))
+            },
+        )
     }
 }
 
 /// Read Integer and Enumeration variables.
 #[inline]
-pub unsafe fn fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Integer) -> Fmi2Status {
+pub unsafe fn fmi2GetInteger(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2Integer,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetInteger, || format!("nvr={nvr}"), |inst| {
-            let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
-            ok(inst.get_integer(vrs, out))
-        })
+        with_instance(
+            c,
+            Call::GetInteger,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
+                ok(inst.get_integer(vrs, out))
+            },
+        )
     }
 }
 
 /// Read Boolean variables.
-pub unsafe fn fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Boolean) -> Fmi2Status {
+pub unsafe fn fmi2GetBoolean(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
     unsafe { get_boolean(c, Call::GetBoolean, vr, nvr, value, nvr, |v| if v { FMI2_TRUE } else { FMI2_FALSE }) }
 }
 
@@ -298,14 +408,19 @@ pub(crate) unsafe fn get_boolean<T>(
     as_c: fn(bool) -> T,
 ) -> Fmi2Status {
     unsafe {
-        with_instance(c, call, || format!("nvr={nvr}"), |inst| {
-            let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, n_values, "values[]")?);
-            scalars(nvr, n_values)?;
-            let mut values = vec![false; nvr];
-            inst.get_boolean(vrs, &mut values)?;
-            out.iter_mut().zip(values).for_each(|(o, v)| *o = as_c(v));
-            Ok(Fmi2Status::Ok)
-        })
+        with_instance(
+            c,
+            call,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, n_values, "values[]")?);
+                scalars(nvr, n_values)?;
+                let mut values = vec![false; nvr];
+                inst.get_boolean(vrs, &mut values)?;
+                out.iter_mut().zip(values).for_each(|(o, v)| *o = as_c(v));
+                Ok(Fmi2Status::Ok)
+            },
+        )
     }
 }
 
@@ -315,52 +430,96 @@ pub(crate) fn scalars(nvr: usize, n_values: usize) -> Result<(), FmuError> {
     if n_values == nvr {
         Ok(())
     } else {
-        Err(FmuError::refused(format!("nValues = {n_values} for {nvr} value references: every variable is a scalar (one value each)")))
+        Err(FmuError::refused(format!(
+            "nValues = {n_values} for {nvr} value references: every variable is a scalar (one value each)"
+        )))
     }
 }
 
 /// Read String variables (valid until the next `fmi2GetString` on this instance).
-pub unsafe fn fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2String) -> Fmi2Status {
+pub unsafe fn fmi2GetString(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2String,
+) -> Fmi2Status {
     unsafe { get_string(c, Call::GetString, vr, nvr, value, nvr) }
 }
 
 /// `fmi2GetString` and `fmi3GetString` (`call`).
-pub(crate) unsafe fn get_string(c: Fmi2Component, call: Call, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2String, n_values: usize) -> Fmi2Status {
+pub(crate) unsafe fn get_string(
+    c: Fmi2Component,
+    call: Call,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *mut Fmi2String,
+    n_values: usize,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, call, || format!("nvr={nvr}"), |inst| {
-            let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, n_values, "values[]")?);
-            scalars(nvr, n_values)?;
-            let pointers = inst.get_string(vrs)?;
-            out.copy_from_slice(&pointers);
-            Ok(Fmi2Status::Ok)
-        })
+        with_instance(
+            c,
+            call,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, n_values, "values[]")?);
+                scalars(nvr, n_values)?;
+                let pointers = inst.get_string(vrs)?;
+                out.copy_from_slice(&pointers);
+                Ok(Fmi2Status::Ok)
+            },
+        )
     }
 }
 
 /// Write Real parameters or inputs (all must be finite).
 #[inline]
-pub unsafe fn fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Real) -> Fmi2Status {
+pub unsafe fn fmi2SetReal(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Real,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::SetReal, || format!("nvr={nvr}"), |inst| {
-            let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
-            ok(inst.set_real(vrs, values))
-        })
+        with_instance(
+            c,
+            Call::SetReal,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
+                ok(inst.set_real(vrs, values))
+            },
+        )
     }
 }
 
 /// Write Integer or Enumeration parameters.
 #[inline]
-pub unsafe fn fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Integer) -> Fmi2Status {
+pub unsafe fn fmi2SetInteger(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Integer,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::SetInteger, || format!("nvr={nvr}"), |inst| {
-            let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
-            ok(inst.set_integer(vrs, values))
-        })
+        with_instance(
+            c,
+            Call::SetInteger,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
+                ok(inst.set_integer(vrs, values))
+            },
+        )
     }
 }
 
 /// Write Boolean parameters.
-pub unsafe fn fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Boolean) -> Fmi2Status {
+pub unsafe fn fmi2SetBoolean(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2Boolean,
+) -> Fmi2Status {
     unsafe { set_boolean(c, Call::SetBoolean, vr, nvr, value, nvr, |v| v != FMI2_FALSE) }
 }
 
@@ -375,28 +534,68 @@ pub(crate) unsafe fn set_boolean<T: Copy>(
     from_c: fn(T) -> bool,
 ) -> Fmi2Status {
     unsafe {
-        with_instance(c, call, || format!("nvr={nvr}"), |inst| {
-            let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, n_values, "values[]")?);
-            scalars(nvr, n_values)?;
-            let values: Vec<bool> = values.iter().map(|v| from_c(*v)).collect();
-            ok(inst.set_boolean(vrs, &values))
-        })
+        with_instance(
+            c,
+            call,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, n_values, "values[]")?);
+                scalars(nvr, n_values)?;
+                let values: Vec<bool> = values.iter().map(|v| from_c(*v)).collect();
+                ok(inst.set_boolean(vrs, &values))
+            },
+        )
     }
 }
 
 /// Write String variables (none is settable: reports why).
-pub unsafe fn fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2String) -> Fmi2Status {
+pub unsafe fn fmi2SetString(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2String,
+) -> Fmi2Status {
     unsafe { set_string(c, Call::SetString, vr, nvr, value, nvr) }
 }
 
 /// `fmi2SetString` and `fmi3SetString` (`call`).
-pub(crate) unsafe fn set_string(c: Fmi2Component, call: Call, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2String, n_values: usize) -> Fmi2Status {
+pub(crate) unsafe fn set_string(
+    c: Fmi2Component,
+    call: Call,
+    vr: *const Fmi2ValueReference,
+    nvr: usize,
+    value: *const Fmi2String,
+    n_values: usize,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, call, || format!("nvr={nvr}"), |inst| {
-            let (vrs, _values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, n_values, "values[]")?);
-            scalars(nvr, n_values)?;
-            ok(inst.set_string(vrs))
-        })
+        with_instance(
+            c,
+            call,
+            || format!("nvr={nvr}"),
+            |inst| {
+                let (vrs, _values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, n_values, "values[]")?);
+                scalars(nvr, n_values)?;
+                ok(inst.set_string(vrs))
+            },
+        )
+    }
+}
+
+/// The FMU state argument as `call`'s standard names it (FMI 3.0 spells it `FMUState`).
+fn state_name(call: Call) -> &'static str {
+    if call.is_fmi3() {
+        "FMUState"
+    } else {
+        "FMUstate"
+    }
+}
+
+/// What the FMU state argument points to, named as [`state_name`].
+fn state_target(call: Call) -> &'static str {
+    if call.is_fmi3() {
+        "*FMUState"
+    } else {
+        "*FMUstate"
     }
 }
 
@@ -409,11 +608,11 @@ pub unsafe fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi
 pub(crate) unsafe fn get_fmu_state(c: Fmi2Component, call: Call, state: *mut Fmi2FmuState) -> Fmi2Status {
     unsafe {
         with_instance(c, call, String::new, |inst| {
-            let slot = out_param(state, "FMUstate")?;
+            let slot = out_param(state, state_name(call))?;
             if slot.is_null() {
                 *slot = into_state(inst.save_state());
             } else {
-                let saved = saved_state(*slot, "*FMUstate")?;
+                let saved = saved_state(*slot, state_target(call))?;
                 inst.save_state_into(saved);
             }
             inst.logger().log(Fmi2Status::Ok, Category::Events, &format!("FMU state saved at t = {} s", inst.time()));
@@ -431,7 +630,7 @@ pub unsafe fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Stat
 pub(crate) unsafe fn set_fmu_state(c: Fmi2Component, call: Call, state: Fmi2FmuState) -> Fmi2Status {
     unsafe {
         with_instance(c, call, String::new, |inst| {
-            let saved = saved_state(state, "FMUstate")?;
+            let saved = saved_state(state, state_name(call))?;
             ok(inst.restore_state(saved))
         })
     }
@@ -446,9 +645,9 @@ pub unsafe fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fm
 pub(crate) unsafe fn free_fmu_state(c: Fmi2Component, call: Call, state: *mut Fmi2FmuState) -> Fmi2Status {
     unsafe {
         with_instance(c, call, String::new, |_inst| {
-            let slot = out_param(state, "FMUstate")?;
+            let slot = out_param(state, state_name(call))?;
             if !slot.is_null() {
-                saved_state(*slot, "*FMUstate")?;
+                saved_state(*slot, state_target(call))?;
                 release_state(*slot);
                 *slot = std::ptr::null_mut();
             }
@@ -463,10 +662,15 @@ pub unsafe fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, 
 }
 
 /// `fmi2SerializedFMUstateSize` and `fmi3SerializedFMUStateSize` (`call`).
-pub(crate) unsafe fn serialized_fmu_state_size(c: Fmi2Component, call: Call, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
+pub(crate) unsafe fn serialized_fmu_state_size(
+    c: Fmi2Component,
+    call: Call,
+    state: Fmi2FmuState,
+    size: *mut usize,
+) -> Fmi2Status {
     unsafe {
         with_instance(c, call, String::new, |inst| {
-            let saved = saved_state(state, "FMUstate")?;
+            let saved = saved_state(state, state_name(call))?;
             let out = out_param(size, "size")?;
             *out = serialized(inst, saved)?;
             Ok(Fmi2Status::Ok)
@@ -475,94 +679,115 @@ pub(crate) unsafe fn serialized_fmu_state_size(c: Fmi2Component, call: Call, sta
 }
 
 /// Write the serialised state into `buffer` of `size` bytes (at least `fmi2SerializedFMUstateSize`).
-pub unsafe fn fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, buffer: *mut Fmi2Byte, size: usize) -> Fmi2Status {
+pub unsafe fn fmi2SerializeFMUstate(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    buffer: *mut Fmi2Byte,
+    size: usize,
+) -> Fmi2Status {
     unsafe { serialize_fmu_state(c, Call::SerializeFmuState, state, buffer as *mut u8, size) }
 }
 
 /// `fmi2SerializeFMUstate` and `fmi3SerializeFMUState` (`call`).
-pub(crate) unsafe fn serialize_fmu_state(c: Fmi2Component, call: Call, state: Fmi2FmuState, buffer: *mut u8, size: usize) -> Fmi2Status {
+pub(crate) unsafe fn serialize_fmu_state(
+    c: Fmi2Component,
+    call: Call,
+    state: Fmi2FmuState,
+    buffer: *mut u8,
+    size: usize,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, call, || format!("size={size}"), |inst| {
-            let saved = saved_state(state, "FMUstate")?;
-            let needed = serialized(inst, saved)?;
-            if size < needed {
-                return Err(FmuError::refused(format!("buffer of {size} bytes is too small: the state needs {needed} (fmi2SerializedFMUstateSize)")));
-            }
-            let out = slice_out(buffer, needed, "serializedState[]")?;
-            out.copy_from_slice(saved.serialized.as_deref().unwrap_or_default());
-            Ok(Fmi2Status::Ok)
-        })
+        with_instance(
+            c,
+            call,
+            || format!("size={size}"),
+            |inst| {
+                let saved = saved_state(state, state_name(call))?;
+                let needed = serialized(inst, saved)?;
+                if size < needed {
+                    return Err(FmuError::refused(format!(
+                        "buffer of {size} bytes is too small: the state needs {needed} ({})",
+                        if call.is_fmi3() { "fmi3SerializedFMUStateSize" } else { "fmi2SerializedFMUstateSize" }
+                    )));
+                }
+                let out = slice_out(buffer, needed, "serializedState[]")?;
+                out.copy_from_slice(saved.serialized.as_deref().unwrap_or_default());
+                Ok(Fmi2Status::Ok)
+            },
+        )
     }
 }
 
 /// Read a serialised state of this FMU into `*state` (new when `*state` is NULL, else overwritten).
-pub unsafe fn fmi2DeSerializeFMUstate(c: Fmi2Component, buffer: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn fmi2DeSerializeFMUstate(
+    c: Fmi2Component,
+    buffer: *const Fmi2Byte,
+    size: usize,
+    state: *mut Fmi2FmuState,
+) -> Fmi2Status {
     unsafe { deserialize_fmu_state(c, Call::DeSerializeFmuState, buffer as *const u8, size, state) }
 }
 
 /// `fmi2DeSerializeFMUstate` and `fmi3DeserializeFMUState` (`call`).
-pub(crate) unsafe fn deserialize_fmu_state(c: Fmi2Component, call: Call, buffer: *const u8, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status {
+pub(crate) unsafe fn deserialize_fmu_state(
+    c: Fmi2Component,
+    call: Call,
+    buffer: *const u8,
+    size: usize,
+    state: *mut Fmi2FmuState,
+) -> Fmi2Status {
     unsafe {
-        with_instance(c, call, || format!("size={size}"), |inst| {
-            let bytes = slice_in(buffer, size, "serializedState[]")?;
-            let slot = out_param(state, "FMUstate")?;
-            let fresh = inst.deserialize_state(bytes)?;
-            if slot.is_null() {
-                *slot = into_state(fresh);
-            } else {
-                let saved = saved_state(*slot, "*FMUstate")?;
-                *saved = fresh;
-            }
-            Ok(Fmi2Status::Ok)
-        })
+        with_instance(
+            c,
+            call,
+            || format!("size={size}"),
+            |inst| {
+                let bytes = slice_in(buffer, size, "serializedState[]")?;
+                let slot = out_param(state, state_name(call))?;
+                let fresh = inst.deserialize_state(bytes)?;
+                if slot.is_null() {
+                    *slot = into_state(fresh);
+                } else {
+                    let saved = saved_state(*slot, state_target(call))?;
+                    *saved = fresh;
+                }
+                Ok(Fmi2Status::Ok)
+            },
+        )
     }
 }
 
-/// Not provided (`providesDirectionalDerivative="false"`): fmi2Error.
-pub unsafe fn fmi2GetDirectionalDerivative(
-    c: Fmi2Component,
-    _v_unknown: *const Fmi2ValueReference,
-    _n_unknown: usize,
-    _v_known: *const Fmi2ValueReference,
-    _n_known: usize,
-    _dv_known: *const Fmi2Real,
-    _dv_unknown: *mut Fmi2Real,
-) -> Fmi2Status {
-    unsafe {
-        with_instance(c, Call::GetDirectionalDerivative, String::new, |_| {
-            Err(FmuError::refused("not provided by this FMU (providesDirectionalDerivative = false)"))
-        })
-    }
+/// The one path of every function this FMU does not provide: the instance and the state machine are
+/// checked, then the call is refused with `reason` (the capability flag or the interface that says so).
+pub(crate) unsafe fn not_provided(c: Fmi2Component, call: Call, reason: &'static str) -> Fmi2Status {
+    let refuse = |_: &mut dyn DynInstance| Err(FmuError::refused(format!("not provided by this FMU: {reason}")));
+    unsafe { with_instance(c, call, String::new, refuse) }
 }
 
-/// Not provided (`canInterpolateInputs="false"`): fmi2Error.
-pub unsafe fn fmi2SetRealInputDerivatives(
-    c: Fmi2Component,
-    _vr: *const Fmi2ValueReference,
-    _nvr: usize,
-    _order: *const Fmi2Integer,
-    _value: *const Fmi2Real,
-) -> Fmi2Status {
-    unsafe {
-        with_instance(c, Call::SetRealInputDerivatives, String::new, |_| {
-            Err(FmuError::refused("not provided by this FMU (canInterpolateInputs = false: inputs are held over a step)"))
-        })
-    }
+/// The functions this FMU does not provide, from one table per standard (`name Call "reason" (arguments);`,
+/// the arguments unread): each goes through [`not_provided`] and returns the standard's status type.
+macro_rules! not_provided_functions {
+    ($status:ty; $($name:ident $call:ident $reason:literal ($($arg:ident: $ty:ty),* $(,)?);)+) => {$(
+        #[doc = concat!("Not provided: ", $reason, ".")]
+        pub unsafe fn $name(c: $crate::ffi::types::Fmi2Component, $($arg: $ty),*) -> $status {
+            $(let _ = $arg;)*
+            <$status>::from(unsafe { $crate::ffi::exports::not_provided(c, $crate::state_machine::Call::$call, $reason) })
+        }
+    )+};
 }
+pub(crate) use not_provided_functions;
 
-/// Not provided (`maxOutputDerivativeOrder="0"`): fmi2Error.
-pub unsafe fn fmi2GetRealOutputDerivatives(
-    c: Fmi2Component,
-    _vr: *const Fmi2ValueReference,
-    _nvr: usize,
-    _order: *const Fmi2Integer,
-    _value: *mut Fmi2Real,
-) -> Fmi2Status {
-    unsafe {
-        with_instance(c, Call::GetRealOutputDerivatives, String::new, |_| {
-            Err(FmuError::refused("not provided by this FMU (maxOutputDerivativeOrder = 0)"))
-        })
-    }
+not_provided_functions! { Fmi2Status;
+    fmi2GetDirectionalDerivative GetDirectionalDerivative "providesDirectionalDerivative = false" (
+        v_unknown: *const Fmi2ValueReference, n_unknown: usize, v_known: *const Fmi2ValueReference, n_known: usize,
+        dv_known: *const Fmi2Real, dv_unknown: *mut Fmi2Real,
+    );
+    fmi2SetRealInputDerivatives SetRealInputDerivatives "canInterpolateInputs = false: inputs are held over a step" (
+        vr: *const Fmi2ValueReference, nvr: usize, order: *const Fmi2Integer, value: *const Fmi2Real,
+    );
+    fmi2GetRealOutputDerivatives GetRealOutputDerivatives "maxOutputDerivativeOrder = 0" (
+        vr: *const Fmi2ValueReference, nvr: usize, order: *const Fmi2Integer, value: *mut Fmi2Real,
+    );
 }
 
 /// One communication step from `t` over `h` (checked against the FMU's time and step rules).
@@ -574,7 +799,14 @@ pub unsafe fn fmi2DoStep(
     _no_set_fmu_state_prior_to_current_point: Fmi2Boolean,
 ) -> Fmi2Status {
     let (t, h) = (current_communication_point, communication_step_size);
-    unsafe { with_instance(c, Call::DoStep, || format!("currentCommunicationPoint={t}, communicationStepSize={h}"), |inst| ok(inst.do_step(t, h))) }
+    unsafe {
+        with_instance(
+            c,
+            Call::DoStep,
+            || format!("currentCommunicationPoint={t}, communicationStepSize={h}"),
+            |inst| ok(inst.do_step(t, h)),
+        )
+    }
 }
 
 /// Only allowed in `stepInProgress`, which this FMU never enters: always an illegal call.
@@ -583,63 +815,90 @@ pub unsafe fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
 }
 
 fn no_async_status(kind: c_int) -> FmuError {
-    FmuError::discard(format!("status kind {kind} is not available: fmi2DoStep runs synchronously and never returns fmi2Pending"))
+    FmuError::discard(format!(
+        "status kind {kind} is not available: fmi2DoStep runs synchronously and never returns fmi2Pending"
+    ))
 }
 
 /// `fmi2DoStepStatus`: never pending, so fmi2Discard.
 pub unsafe fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetStatus, || format!("kind={kind}"), |_| {
-            out_param(value, "value")?;
-            Err(no_async_status(kind))
-        })
+        with_instance(
+            c,
+            Call::GetStatus,
+            || format!("kind={kind}"),
+            |_| {
+                out_param(value, "value")?;
+                Err(no_async_status(kind))
+            },
+        )
     }
 }
 
 /// `fmi2LastSuccessfulTime`: the FMU's current time.
 pub unsafe fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Real) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetRealStatus, || format!("kind={kind}"), |inst| {
-            let out = out_param(value, "value")?;
-            if kind != FMI2_LAST_SUCCESSFUL_TIME {
-                return Err(no_async_status(kind));
-            }
-            *out = inst.time();
-            Ok(Fmi2Status::Ok)
-        })
+        with_instance(
+            c,
+            Call::GetRealStatus,
+            || format!("kind={kind}"),
+            |inst| {
+                let out = out_param(value, "value")?;
+                if kind != FMI2_LAST_SUCCESSFUL_TIME {
+                    return Err(no_async_status(kind));
+                }
+                *out = inst.time();
+                Ok(Fmi2Status::Ok)
+            },
+        )
     }
 }
 
 /// No Integer status kinds exist: fmi2Discard.
 pub unsafe fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Integer) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetIntegerStatus, || format!("kind={kind}"), |_| {
-            out_param(value, "value")?;
-            Err(no_async_status(kind))
-        })
+        with_instance(
+            c,
+            Call::GetIntegerStatus,
+            || format!("kind={kind}"),
+            |_| {
+                out_param(value, "value")?;
+                Err(no_async_status(kind))
+            },
+        )
     }
 }
 
 /// `fmi2Terminated`: false (the FMU never asks to stop).
 pub unsafe fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetBooleanStatus, || format!("kind={kind}"), |_| {
-            let out = out_param(value, "value")?;
-            if kind != FMI2_TERMINATED {
-                return Err(no_async_status(kind));
-            }
-            *out = FMI2_FALSE;
-            Ok(Fmi2Status::Ok)
-        })
+        with_instance(
+            c,
+            Call::GetBooleanStatus,
+            || format!("kind={kind}"),
+            |_| {
+                let out = out_param(value, "value")?;
+                if kind != FMI2_TERMINATED {
+                    return Err(no_async_status(kind));
+                }
+                *out = FMI2_FALSE;
+                Ok(Fmi2Status::Ok)
+            },
+        )
     }
 }
 
 /// `fmi2PendingStatus`: never pending, so fmi2Discard.
 pub unsafe fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status {
     unsafe {
-        with_instance(c, Call::GetStringStatus, || format!("kind={kind}"), |_| {
-            out_param(value, "value")?;
-            Err(no_async_status(kind))
-        })
+        with_instance(
+            c,
+            Call::GetStringStatus,
+            || format!("kind={kind}"),
+            |_| {
+                out_param(value, "value")?;
+                Err(no_async_status(kind))
+            },
+        )
     }
 }
