@@ -14,10 +14,10 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use fosmc::controller::{ArmController, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Method};
+use fosmc::controller::{ArmController, Method, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement};
 use fosmc::fractional::{FractionalConfig, FractionalDerivative, FractionalMethod};
+use fosmc::plant::{rk4_step, Disturbance, TwoLinkArm, TwoLinkParameters, TwoLinkState};
 use fosmc::reference::JointSetpoint;
-use fosmc::plant::{rk4_step, TwoLinkParameters, TwoLinkState, Disturbance, TwoLinkArm};
 
 /// Time `iters` calls of `step` on fresh clones of `prepared`, `chunk` calls per clone.
 fn time_in_chunks<S: Clone>(iters: u64, chunk: u64, prepared: &S, mut step: impl FnMut(&mut S, u64)) -> Duration {
@@ -70,7 +70,10 @@ fn controller_sample(c: &mut Criterion) {
         .into_iter()
         .map(|m| (m.name().to_string(), TwoLinkControllerConfig::for_method(m)))
         .chain([Method::Fism, Method::Rfism, Method::Fismsc, Method::Rfismsc].into_iter().map(|m| {
-            (format!("{}_fast", m.name()), TwoLinkControllerConfig { fractional: fast, ..TwoLinkControllerConfig::for_method(m) })
+            (
+                format!("{}_fast", m.name()),
+                TwoLinkControllerConfig { fractional: fast, ..TwoLinkControllerConfig::for_method(m) },
+            )
         }));
     for (name, config) in configs {
         let (prepared, next) = mid_trial_controller(config.clone());
@@ -91,7 +94,12 @@ fn controller_sample(c: &mut Criterion) {
             let tau = core.sample(&x.q, &x.dq, Some(&sp)).unwrap().tau.clone();
             plant.step([tau[0], tau[1]]).unwrap();
         }
-        let sps: Vec<_> = (0..CONTROLLER_CHUNK as usize).map(|j| { let r = config.reference.at((MID_TRIAL + j) as f64 * 1e-3).unwrap(); [0, 1].map(|i| JointSetpoint { qd: r.qd[i], dqd: r.dqd[i], ddqd: r.ddqd[i] }) }).collect();
+        let sps: Vec<_> = (0..CONTROLLER_CHUNK as usize)
+            .map(|j| {
+                let r = config.reference.at((MID_TRIAL + j) as f64 * 1e-3).unwrap();
+                [0, 1].map(|i| JointSetpoint { qd: r.qd[i], dqd: r.dqd[i], ddqd: r.ddqd[i] })
+            })
+            .collect();
         group.bench_function(BenchmarkId::new("core", &name), |b| {
             b.iter_custom(|iters| {
                 time_in_chunks(iters, CONTROLLER_CHUNK, &core, |ctl, j| {
@@ -118,11 +126,15 @@ fn plant_step(c: &mut Criterion) {
     group.warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(2));
     // Free motion (u = 0, no disturbance) conserves energy, so the state stays bounded however many
     // steps criterion runs.
-    let mut arm = TwoLinkArm::new(TwoLinkParameters::default(), Disturbance::none(), TwoLinkState::tracking_start(), 1e-3).unwrap();
+    let mut arm =
+        TwoLinkArm::new(TwoLinkParameters::default(), Disturbance::none(), TwoLinkState::tracking_start(), 1e-3)
+            .unwrap();
     group.bench_function("two_link_arm_step", |b| b.iter(|| black_box(arm.step(black_box([0.0, 0.0])).unwrap())));
     let p = TwoLinkParameters::default();
     let x = TwoLinkState::tracking_start().to_array();
-    group.bench_function("rk4_step", |b| b.iter(|| black_box(rk4_step(&p, 0.0, black_box(&x), black_box(&[55.97, 25.42]), 1e-3))));
+    group.bench_function("rk4_step", |b| {
+        b.iter(|| black_box(rk4_step(&p, 0.0, black_box(&x), black_box(&[55.97, 25.42]), 1e-3)))
+    });
     group.finish();
 }
 

@@ -11,7 +11,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use fosmc::controller::{TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Method};
+use fosmc::controller::{Method, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement};
 use fosmc::fractional::{FractionalConfig, FractionalMethod};
 use fosmc::plant::TwoLinkArm;
 
@@ -19,7 +19,11 @@ fn main() {
     // `cargo bench` passes `--bench`; a number among the arguments is the run length in seconds.
     let seconds: f64 = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(1000.0);
     let fractional = FractionalConfig { method: FractionalMethod::FastGrunwaldLetnikov, ..FractionalConfig::default() };
-    let config = TwoLinkControllerConfig { trial_length: seconds, fractional, ..TwoLinkControllerConfig::for_method(Method::Fismsc) };
+    let config = TwoLinkControllerConfig {
+        trial_length: seconds,
+        fractional,
+        ..TwoLinkControllerConfig::for_method(Method::Fismsc)
+    };
     let n = config.samples_per_trial().expect("a finite trial");
     let mut controller = TwoLinkController::new(config).expect("valid configuration");
     let mut plant = TwoLinkArm::paper_default();

@@ -44,7 +44,12 @@ fn main() {
     let feed: Vec<(Vec<f64>, Vec<f64>)> = (0..3500)
         .map(|n| {
             let t = n as f64 * 1e-3;
-            (0..6).map(|i| { let p = cfg.reference.setpoint(i, t).unwrap(); (p.qd + 0.01 * (7.0 * t + i as f64).sin(), p.dqd + 0.05 * (5.0 * t).cos()) }).unzip()
+            (0..6)
+                .map(|i| {
+                    let p = cfg.reference.setpoint(i, t).unwrap();
+                    (p.qd + 0.01 * (7.0 * t + i as f64).sin(), p.dqd + 0.05 * (5.0 * t).cos())
+                })
+                .unzip()
         })
         .collect();
     for m in &feed[..2500] {

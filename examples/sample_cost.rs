@@ -41,7 +41,8 @@ fn main() {
     };
     let mut config = TwoLinkControllerConfig::for_method(method);
     if args.iter().any(|a| a == "fast") {
-        config.fractional = FractionalConfig { method: FractionalMethod::FastGrunwaldLetnikov, ..FractionalConfig::default() };
+        config.fractional =
+            FractionalConfig { method: FractionalMethod::FastGrunwaldLetnikov, ..FractionalConfig::default() };
     }
     let peek = args.iter().any(|a| a == "peek");
     // The closed loop against the plant up to mid-trial, and the measurements of the samples after it.

@@ -11,5 +11,11 @@ include!("link_dir_rpath.rs");
 fn main() {
     link_dir_rpath(&["tests"]);
     println!("cargo::rerun-if-changed=src/guard.c");
-    cc::Build::new().file("src/guard.c").std("c11").warnings(true).extra_warnings(true).warnings_into_errors(true).compile("fosmc_mujoco_guard");
+    cc::Build::new()
+        .file("src/guard.c")
+        .std("c11")
+        .warnings(true)
+        .extra_warnings(true)
+        .warnings_into_errors(true)
+        .compile("fosmc_mujoco_guard");
 }

@@ -2,7 +2,6 @@
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-
 /// Acceleration-level P-type learning on the method's own surface, per joint:
 /// `a_ff,k(t_n) = a_ff,k-1(t_n) + L s_(k-1)(t_n)`, `a_ff,1 = 0`, applied between trials. Since
 /// `s = c e + ė`, this is a PD-type update on the error. One learning array per joint, stored
@@ -26,12 +25,22 @@ impl IterativeLearning {
         let zeros = |what: &str| -> crate::error::Result<Vec<f64>> {
             let mut v = Vec::new();
             v.try_reserve_exact(len).map_err(|_| {
-                crate::error::Error::invalid("trial_length", format!("{samples} samples of {joints} joints"), format!("a trial whose {what} profile fits in memory"))
+                crate::error::Error::invalid(
+                    "trial_length",
+                    format!("{samples} samples of {joints} joints"),
+                    format!("a trial whose {what} profile fits in memory"),
+                )
             })?;
             v.resize(len, 0.0);
             Ok(v)
         };
-        Ok(IterativeLearning { gain, joint_gains: Vec::new(), joints, feedforward: zeros("feed-forward")?, surface: zeros("surface")? })
+        Ok(IterativeLearning {
+            gain,
+            joint_gains: Vec::new(),
+            joints,
+            feedforward: zeros("feed-forward")?,
+            surface: zeros("surface")?,
+        })
     }
 
     /// The same learning with gain `gains[i]` on joint i (one per joint; another length is ignored).
@@ -111,7 +120,6 @@ impl IterativeLearning {
     pub fn profile(&self) -> &[f64] {
         &self.feedforward
     }
-
 }
 
 /// `values` as one row of `width` per sample.
@@ -248,7 +256,10 @@ mod tests {
         il.record(1, &[0.5, -0.25, 2.0]);
         il.end_trial();
         let json = serde_json::to_string(&il).unwrap();
-        assert_eq!(json, r#"{"gain":10.0,"joints":3,"feedforward":[[0.0,0.0,0.0],[5.0,-2.5,20.0]],"surface":[[0.0,0.0,0.0],[0.0,0.0,0.0]]}"#);
+        assert_eq!(
+            json,
+            r#"{"gain":10.0,"joints":3,"feedforward":[[0.0,0.0,0.0],[5.0,-2.5,20.0]],"surface":[[0.0,0.0,0.0],[0.0,0.0,0.0]]}"#
+        );
         assert_eq!(serde_json::from_str::<IterativeLearning>(&json).unwrap(), il);
         let short = json.replacen("[5.0,-2.5,20.0]", "[5.0,-2.5]", 1);
         let err = serde_json::from_str::<IterativeLearning>(&short).unwrap_err().to_string();

@@ -20,7 +20,6 @@
 //! (`report/`: the `fosmc` command, tables, CSV, figures) and the `fmu/` crates adapt it.
 #![forbid(unsafe_code)] // the inner loops that need `unsafe` (CPU dispatch) are the fosmc-kernels crate
 
-
 pub mod controller;
 pub mod error;
 pub mod experiment;
@@ -33,12 +32,15 @@ pub mod plant;
 pub mod rbf;
 pub mod reference;
 
-pub use controller::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, ComputedTorquePd, ComputedTorquePdConfig, JointGains, SizedGains, TwoLinkOutput, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Method};
+pub use controller::{
+    ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, ComputedTorquePd, ComputedTorquePdConfig,
+    JointGains, Method, SizedGains, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, TwoLinkOutput,
+};
 pub use error::{Error, Result};
 pub use experiment::{Experiment, ExperimentConfig, Trial};
 pub use fractional::{FractionalConfig, FractionalDerivative, FractionalMethod};
 pub use learning::IterativeLearning;
 pub use nominal::{NominalModel, Scaled};
-pub use plant::{TwoLinkParameters, TwoLinkState, Disturbance, JointDisturbance, TwoLinkArm};
+pub use plant::{Disturbance, JointDisturbance, TwoLinkArm, TwoLinkParameters, TwoLinkState};
 pub use rbf::RbfNetwork;
 pub use reference::{ArmReference, JointReference, JointSetpoint, Reference, ReferenceSample};

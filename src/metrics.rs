@@ -3,7 +3,6 @@
 
 use serde::{Deserialize, Serialize};
 
-
 /// Metrics of one joint in one trial.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct TrialMetrics {
@@ -156,7 +155,8 @@ mod tests {
     fn high_frequency_rms_on_hand_signals() {
         assert_eq!(high_frequency_rms(&[0.25; 500], HF_WINDOW), 0.0);
         assert!(high_frequency_rms(&[3.7; 500], HF_WINDOW) <= 1e-13);
-        let edge: f64 = (0..10).map(|m| if m % 2 == 0 { ((m + 10) as f64 / (m + 11) as f64).powi(2) } else { 1.0 }).sum();
+        let edge: f64 =
+            (0..10).map(|m| if m % 2 == 0 { ((m + 10) as f64 / (m + 11) as f64).powi(2) } else { 1.0 }).sum();
         let want = ((2.0 * edge + 80.0 * (20.0f64 / 21.0).powi(2)) / 100.0).sqrt();
         let got = high_frequency_rms(&alternating(100), HF_WINDOW);
         assert!((got - want).abs() <= 1e-14, "{got} vs {want}");
@@ -228,7 +228,10 @@ mod tests {
     #[test]
     fn saturation_metrics_on_a_hand_record() {
         let demanded = [1.0, -4.0, 2.5, 2.0];
-        assert_eq!(SaturationMetrics::of_series(&demanded, 2.0), SaturationMetrics { peak_demand_ratio: 2.0, saturated_share: 0.5 });
+        assert_eq!(
+            SaturationMetrics::of_series(&demanded, 2.0),
+            SaturationMetrics { peak_demand_ratio: 2.0, saturated_share: 0.5 }
+        );
         assert_eq!(SaturationMetrics::of_series(&demanded, f64::INFINITY), SaturationMetrics::default());
         assert_eq!(SaturationMetrics::of_series(&[], 2.0), SaturationMetrics::default());
         let record = Trial {

@@ -7,7 +7,9 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use fosmc::nominal::NominalModel;
-use fosmc::{ArmController, ArmControllerConfig, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Method};
+use fosmc::{
+    ArmController, ArmControllerConfig, Method, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement,
+};
 
 struct Counting;
 
@@ -65,13 +67,16 @@ const SAMPLES: usize = 200;
 
 fn measured(n: usize, joints: usize) -> (Vec<f64>, Vec<f64>) {
     let t = (n % SAMPLES) as f64 * 1e-3;
-    (0..joints).map(|i| (0.5 * (3.0 * t).sin() + 0.01 * (17.0 * t + i as f64).sin(), 1.5 * (3.0 * t).cos() + 0.1 * i as f64)).unzip()
+    (0..joints)
+        .map(|i| (0.5 * (3.0 * t).sin() + 0.01 * (17.0 * t + i as f64).sin(), 1.5 * (3.0 * t).cos() + 0.1 * i as f64))
+        .unzip()
 }
 
 #[test]
 fn n_joint_samples_do_not_allocate() {
     for method in Method::ALL {
-        let cfg = ArmControllerConfig { trial_length: SAMPLES as f64 * 1e-3, ..ArmControllerConfig::for_joints(method, 6) };
+        let cfg =
+            ArmControllerConfig { trial_length: SAMPLES as f64 * 1e-3, ..ArmControllerConfig::for_joints(method, 6) };
         let mut ctl = ArmController::new(cfg, Diagonal).unwrap();
         let inputs: Vec<_> = (0..3 * SAMPLES).map(|n| measured(n, 6)).collect();
         let first = allocations(|| {
@@ -80,7 +85,9 @@ fn n_joint_samples_do_not_allocate() {
             }
         });
         // The counter works: the full-memory operators grow their histories in the first trial.
-        if method.surface() == fosmc::controller::Surface::Fractional || method.reaching_law() == fosmc::controller::ReachingLaw::Fractional {
+        if method.surface() == fosmc::controller::Surface::Fractional
+            || method.reaching_law() == fosmc::controller::ReachingLaw::Fractional
+        {
             assert!(first > 0, "{method}: the first trial grows the fractional histories");
         }
         let count = allocations(|| {
@@ -96,7 +103,11 @@ fn n_joint_samples_do_not_allocate() {
 #[test]
 fn two_link_samples_do_not_allocate() {
     for method in Method::ALL {
-        let mut ctl = TwoLinkController::new(TwoLinkControllerConfig { trial_length: SAMPLES as f64 * 1e-3, ..TwoLinkControllerConfig::for_method(method) }).unwrap();
+        let mut ctl = TwoLinkController::new(TwoLinkControllerConfig {
+            trial_length: SAMPLES as f64 * 1e-3,
+            ..TwoLinkControllerConfig::for_method(method)
+        })
+        .unwrap();
         let inputs: Vec<TwoLinkMeasurement> = (0..3 * SAMPLES)
             .map(|n| {
                 let (q, dq) = measured(n, 2);

@@ -3,7 +3,7 @@
 
 use fosmc::error::Error;
 
-use fosmc::{TwoLinkState, Experiment, ExperimentConfig, Method, Reference};
+use fosmc::{Experiment, ExperimentConfig, Method, Reference, TwoLinkState};
 
 fn max_abs_e(ex: &Experiment, joint: usize) -> Vec<f64> {
     ex.trials.iter().map(|tr| tr.metrics(joint, 5.0).max_abs_e).collect()
@@ -23,7 +23,15 @@ fn errors_shrink_over_the_trials() {
             let e = max_abs_e(&ex, joint);
             eprintln!("{method} joint {}: {:?}", joint + 1, e.iter().map(|v| format!("{v:.4}")).collect::<Vec<_>>());
             for k in 1..10 {
-                assert!(e[k] < e[k - 1], "{method} joint {}: trial {} max|e| {} ≥ trial {} {}", joint + 1, k + 1, e[k], k, e[k - 1]);
+                assert!(
+                    e[k] < e[k - 1],
+                    "{method} joint {}: trial {} max|e| {} ≥ trial {} {}",
+                    joint + 1,
+                    k + 1,
+                    e[k],
+                    k,
+                    e[k - 1]
+                );
             }
             assert!(e[9] <= 0.75 * e[0], "{method} joint {}: {:?}", joint + 1, e);
         }
@@ -75,7 +83,8 @@ fn two_runs_are_bit_identical() {
 /// exactly, since the start equals the reference at t = 0), and the plant restarts every trial.
 #[test]
 fn trial_records_have_the_spec_shape() {
-    let ex = Experiment::run(&ExperimentConfig { trials: 2, ..ExperimentConfig::paper_tracking(Method::Ismc) }).unwrap();
+    let ex =
+        Experiment::run(&ExperimentConfig { trials: 2, ..ExperimentConfig::paper_tracking(Method::Ismc) }).unwrap();
     for (k, tr) in ex.trials.iter().enumerate() {
         assert_eq!(tr.trial, k + 1);
         assert_eq!(tr.len(), 5000);

@@ -120,9 +120,9 @@ impl<'a> Mjcf<'a> {
 
     /// An attribute of `node`, falling back to the root default for its tag.
     fn attr(&self, node: Node, name: &str) -> Option<String> {
-        node.attribute(name).map(str::to_string).or_else(|| {
-            self.defaults.get(node.tag_name().name()).and_then(|m| m.get(name)).cloned()
-        })
+        node.attribute(name)
+            .map(str::to_string)
+            .or_else(|| self.defaults.get(node.tag_name().name()).and_then(|m| m.get(name)).cloned())
     }
 
     fn unique(&self, tag: &str) -> Check<Node<'a, 'a>> {
@@ -172,15 +172,24 @@ fn read_link(mjcf: &Mjcf, name: &str) -> Check<Link> {
     let jtype = mjcf.attr(joint, "type").unwrap_or_else(|| "hinge".into());
     ensure!(jtype == "hinge", "joint of `{name}` must be a hinge, is `{jtype}`");
     let joint_pos = mjcf.attr(joint, "pos").map_or(Ok([0.0; 3]), |s| parse_v3(&s, "joint pos"))?;
-    let axis = unit(mjcf.attr(joint, "axis").map_or(Ok([0.0, 0.0, 1.0]), |s| parse_v3(&s, "joint axis"))?, "joint axis")?;
-    for (attr, what) in [("damping", "damping"), ("armature", "armature"), ("frictionloss", "friction loss"), ("stiffness", "stiffness")] {
+    let axis =
+        unit(mjcf.attr(joint, "axis").map_or(Ok([0.0, 0.0, 1.0]), |s| parse_v3(&s, "joint axis"))?, "joint axis")?;
+    for (attr, what) in [
+        ("damping", "damping"),
+        ("armature", "armature"),
+        ("frictionloss", "friction loss"),
+        ("stiffness", "stiffness"),
+    ] {
         let v = mjcf.attr(joint, attr).map_or(Ok(0.0), |s| parse_scalar(&s, attr))?;
         ensure!(v == 0.0, "joint of `{name}` has {what} {v}; the SPEC plant has none");
     }
 
     let inertial = mjcf.only_child(body, "inertial")?;
     for rot in ROTATIONS.iter().chain(&["fullinertia"]) {
-        ensure!(inertial.attribute(*rot).is_none(), "inertial of `{name}` has `{rot}`: only diaginertia in an unrotated frame is handled");
+        ensure!(
+            inertial.attribute(*rot).is_none(),
+            "inertial of `{name}` has `{rot}`: only diaginertia in an unrotated frame is handled"
+        );
     }
     let get = |attr: &str| inertial.attribute(attr).ok_or_else(|| format!("inertial of `{name}` has no `{attr}`"));
     Ok(Link {
@@ -288,7 +297,11 @@ fn compare(derived: &TwoLinkParameters, expected: &TwoLinkParameters) -> Check<(
         })
         .map(|(n, d, e)| format!("{n}: MJCF gives {d}, TwoLinkParameters::default() has {e}"))
         .collect();
-    ensure!(bad.is_empty(), "models/two_link_arm.xml and TwoLinkParameters::default() disagree:\n  {}", bad.join("\n  "));
+    ensure!(
+        bad.is_empty(),
+        "models/two_link_arm.xml and TwoLinkParameters::default() disagree:\n  {}",
+        bad.join("\n  ")
+    );
     Ok(())
 }
 

@@ -3,7 +3,7 @@
 
 use fosmc::error::Error;
 use fosmc::linalg::Mat2;
-use fosmc::plant::{rk4_step, TwoLinkParameters, TwoLinkState, ContinuousSystem, Disturbance, TwoLinkArm};
+use fosmc::plant::{rk4_step, ContinuousSystem, Disturbance, TwoLinkArm, TwoLinkParameters, TwoLinkState};
 use proptest::prelude::*;
 
 fn params() -> TwoLinkParameters {

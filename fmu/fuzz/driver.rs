@@ -81,9 +81,18 @@ pub struct Kind {
 }
 
 /// The kind of `model` (an instance of it, for the GUID and the variable table).
-pub fn kind_of<M: Model>(name: &'static str, model: M, good_reals: &[(&str, &[f64])], dt: f64, resources: &str, needs_resources: bool) -> Kind {
+pub fn kind_of<M: Model>(
+    name: &'static str,
+    model: M,
+    good_reals: &[(&str, &[f64])],
+    dt: f64,
+    resources: &str,
+    needs_resources: bool,
+) -> Kind {
     let table = model.variables();
-    let vr_of = |n: &str| table.iter().find(|v: &&Variable<M>| v.name == n).unwrap_or_else(|| panic!("{name}: no variable {n}")).vr;
+    let vr_of = |n: &str| {
+        table.iter().find(|v: &&Variable<M>| v.name == n).unwrap_or_else(|| panic!("{name}: no variable {n}")).vr
+    };
     Kind {
         name,
         guid: CString::new(guid(&model)).unwrap(),
@@ -123,7 +132,14 @@ thread_local! {
 /// always passes, which the x86-64 System V ABI passes the same way). Now and then it calls back into the
 /// library (a query that changes nothing), which the glue must allow: it holds no reference into the
 /// instance while the logger runs.
-unsafe extern "C" fn logger(env: Fmi2ComponentEnvironment, _name: Fmi2String, _status: Fmi2Status, _cat: Fmi2String, _fmt: Fmi2String, msg: *const c_char) {
+unsafe extern "C" fn logger(
+    env: Fmi2ComponentEnvironment,
+    _name: Fmi2String,
+    _status: Fmi2Status,
+    _cat: Fmi2String,
+    _fmt: Fmi2String,
+    msg: *const c_char,
+) {
     unsafe { on_message(env, msg) }
 }
 
@@ -159,10 +175,17 @@ thread_local! {
 type Variadic = unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, Fmi2Status, Fmi2String, Fmi2String, ...);
 
 fn callbacks(env: *mut c_void) -> Fmi2CallbackFunctions {
-    type Fixed = unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, Fmi2Status, Fmi2String, Fmi2String, *const c_char);
+    type Fixed =
+        unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, Fmi2Status, Fmi2String, Fmi2String, *const c_char);
     // SAFETY: see `logger`: same fixed arguments, one pointer argument after them.
     let logger: Variadic = unsafe { std::mem::transmute::<Fixed, Variadic>(logger) };
-    Fmi2CallbackFunctions { logger: Some(logger), allocate_memory: None, free_memory: None, step_finished: None, component_environment: env }
+    Fmi2CallbackFunctions {
+        logger: Some(logger),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: env,
+    }
 }
 
 /// FMI 3.0's status as FMI 2.0's (the same numbers), so that the shadow checks both alike.
@@ -188,12 +211,30 @@ pub enum Std {
 impl Std {
     /// Instantiate: `bad_type` asks for what the FMU refuses at once (FMI 2.0: Model Exchange; FMI 3.0:
     /// Event Mode); `resources` is the kind's `file:` URI, or a bad location of either standard's form.
-    unsafe fn instantiate(self, name: Option<&CString>, guid: Option<&CString>, bad_type: bool, resources: Option<&CString>, env: *mut c_void, logging_on: bool) -> Fmi2Component {
+    unsafe fn instantiate(
+        self,
+        name: Option<&CString>,
+        guid: Option<&CString>,
+        bad_type: bool,
+        resources: Option<&CString>,
+        env: *mut c_void,
+        logging_on: bool,
+    ) -> Fmi2Component {
         let p = |s: Option<&CString>| s.map_or(null(), |s| s.as_ptr());
         match self {
             Std::Fmi2 => {
                 let cb = callbacks(env);
-                unsafe { crate::fmu::fmi2Instantiate(p(name), if bad_type { 0 } else { 1 }, p(guid), p(resources), &cb, 0, i32::from(logging_on)) }
+                unsafe {
+                    crate::fmu::fmi2Instantiate(
+                        p(name),
+                        if bad_type { 0 } else { 1 },
+                        p(guid),
+                        p(resources),
+                        &cb,
+                        0,
+                        i32::from(logging_on),
+                    )
+                }
             }
             Std::Fmi3 => {
                 // FMI 3.0 passes the resources as a path: the URI's, without `file://`.
@@ -202,7 +243,20 @@ impl Std {
                     CString::new(uri.strip_prefix("file://").unwrap_or("relative/resources")).unwrap()
                 });
                 unsafe {
-                    crate::fmu::fmi3InstantiateCoSimulation(p(name), p(guid), p(path.as_ref()), 0, u8::from(logging_on), u8::from(bad_type), 0, null(), 0, env, Some(logger3), None)
+                    crate::fmu::fmi3InstantiateCoSimulation(
+                        p(name),
+                        p(guid),
+                        p(path.as_ref()),
+                        0,
+                        u8::from(logging_on),
+                        u8::from(bad_type),
+                        0,
+                        null(),
+                        0,
+                        env,
+                        Some(logger3),
+                        None,
+                    )
                 }
             }
         }
@@ -219,7 +273,9 @@ impl Std {
     /// always refused (no structural parameters). Returns the status and whether it must be fmi2OK.
     unsafe fn setup(self, c: Fmi2Component, mode: Mode) -> (Fmi2Status, bool) {
         match self {
-            Std::Fmi2 => (unsafe { crate::fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 1e6) }, mode == Mode::Instantiated),
+            Std::Fmi2 => {
+                (unsafe { crate::fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 1e6) }, mode == Mode::Instantiated)
+            }
             Std::Fmi3 => (status(unsafe { crate::fmu::fmi3EnterConfigurationMode(c) }), false),
         }
     }
@@ -245,10 +301,16 @@ impl Std {
             Std::Fmi2 => unsafe { crate::fmu::fmi2DoStep(c, t, h, 1) },
             Std::Fmi3 => {
                 let (mut event, mut terminate, mut early, mut last) = (7u8, 7u8, 7u8, f64::NAN);
-                let s = status(unsafe { crate::fmu::fmi3DoStep(c, t, h, 1, &mut event, &mut terminate, &mut early, &mut last) });
+                let s = status(unsafe {
+                    crate::fmu::fmi3DoStep(c, t, h, 1, &mut event, &mut terminate, &mut early, &mut last)
+                });
                 if s == Fmi2Status::Ok {
                     assert_eq!((event, terminate, early), (0, 0, 0), "fmi3DoStep's flags");
-                    assert!((last - (t + h)).abs() <= 1e-9 * (t + h).abs().max(1.0), "lastSuccessfulTime {last}, expected {}", t + h);
+                    assert!(
+                        (last - (t + h)).abs() <= 1e-9 * (t + h).abs().max(1.0),
+                        "lastSuccessfulTime {last}, expected {}",
+                        t + h
+                    );
                 }
                 s
             }
@@ -400,7 +462,8 @@ impl Fuzz {
         let needs = self.kinds[k].needs_resources;
         // Bad variants pass what a good one does but for one argument.
         let res = needs.then(|| self.kinds[k].resources.clone());
-        let (name, guid, fmu_type, resources): (Option<CString>, Option<CString>, i32, Option<CString>) = match variant {
+        let (name, guid, fmu_type, resources): (Option<CString>, Option<CString>, i32, Option<CString>) = match variant
+        {
             0 => (None, Some(good), 1, res),
             1 => (Some(CString::new("").unwrap()), Some(good), 1, res),
             2 => (Some(CString::new("x").unwrap()), Some(CString::new("{not-a-guid}").unwrap()), 1, res),
@@ -411,19 +474,47 @@ impl Fuzz {
             5 => (Some(CString::new("x").unwrap()), None, 1, res),
             // A model loaded from its resources: none, or a folder that does not exist, is refused.
             7 if needs && self.rng.chance(0.5) => (Some(CString::new("x").unwrap()), Some(good), 1, None),
-            7 if needs => (Some(CString::new("x").unwrap()), Some(good), 1, Some(CString::new("file:///nonexistent/resources").unwrap())),
-            _ => (Some(CString::new(format!("fuzz-{}", self.call)).unwrap()), Some(good), 1, Some(self.kinds[k].resources.clone())),
+            7 if needs => (
+                Some(CString::new("x").unwrap()),
+                Some(good),
+                1,
+                Some(CString::new("file:///nonexistent/resources").unwrap()),
+            ),
+            _ => (
+                Some(CString::new(format!("fuzz-{}", self.call)).unwrap()),
+                Some(good),
+                1,
+                Some(self.kinds[k].resources.clone()),
+            ),
         };
         let good = variant == 6 || (matches!(variant, 4 | 7) && !needs);
         let env = Box::new(Cell::new(0u32));
         let env_ptr = &*env as *const Cell<u32> as *mut c_void;
         // SAFETY: valid (or NULL) strings and callbacks that outlive the instance.
-        let c = unsafe { self.std.instantiate(name.as_ref(), guid.as_ref(), fmu_type != 1, resources.as_ref(), env_ptr, self.rng.below(2) == 1) };
+        let c = unsafe {
+            self.std.instantiate(
+                name.as_ref(),
+                guid.as_ref(),
+                fmu_type != 1,
+                resources.as_ref(),
+                env_ptr,
+                self.rng.below(2) == 1,
+            )
+        };
         if good {
             if c.is_null() {
                 self.fail("a good instantiation returned NULL".into());
             }
-            self.live.push(Live { kind: k, c, mode: Mode::Instantiated, steps: 0, reals: Vec::new(), tainted: false, states: Vec::new(), _env: env });
+            self.live.push(Live {
+                kind: k,
+                c,
+                mode: Mode::Instantiated,
+                steps: 0,
+                reals: Vec::new(),
+                tainted: false,
+                states: Vec::new(),
+                _env: env,
+            });
         } else if !c.is_null() {
             self.fail(format!("an instantiation with bad arguments (variant {variant}) returned an instance"));
         }
@@ -447,7 +538,8 @@ impl Fuzz {
     /// Read the Real outputs (None when reading is not allowed or fails).
     fn outputs(&self, i: usize) -> Option<Vec<f64>> {
         let l = &self.live[i];
-        let vrs: Vec<u32> = self.kinds[l.kind].vars.iter().filter(|v| v.1 == Causality::Output && v.2 == "Real").map(|v| v.0).collect();
+        let vrs: Vec<u32> =
+            self.kinds[l.kind].vars.iter().filter(|v| v.1 == Causality::Output && v.2 == "Real").map(|v| v.0).collect();
         let mut out = vec![0.0; vrs.len()];
         // SAFETY: arrays of vrs.len() elements.
         let s = unsafe { self.std.get_real(l.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
@@ -487,7 +579,11 @@ impl Fuzz {
                 if allowed {
                     self.expect(s, Fmi2Status::Ok, "fmi2SetupExperiment");
                 } else {
-                    self.expect(s, Fmi2Status::Error, "fmi2SetupExperiment out of order, or fmi3EnterConfigurationMode");
+                    self.expect(
+                        s,
+                        Fmi2Status::Error,
+                        "fmi2SetupExperiment out of order, or fmi3EnterConfigurationMode",
+                    );
                 }
             }
             2 => {
@@ -539,7 +635,12 @@ impl Fuzz {
             }
             9 | 10 => {
                 // setReal: a parameter or an input, a good, extreme or non-finite value.
-                let real_vars: Vec<(u32, Causality)> = k.vars.iter().filter(|v| v.2 == "Real" && matches!(v.1, Causality::Parameter | Causality::Input)).map(|v| (v.0, v.1)).collect();
+                let real_vars: Vec<(u32, Causality)> = k
+                    .vars
+                    .iter()
+                    .filter(|v| v.2 == "Real" && matches!(v.1, Causality::Parameter | Causality::Input))
+                    .map(|v| (v.0, v.1))
+                    .collect();
                 let (vr, causality) = *self.rng.pick(&real_vars);
                 let good_param = k.good_reals.iter().find(|g| g.0 == vr).cloned();
                 let value = match (causality, self.rng.below(25)) {
@@ -580,7 +681,10 @@ impl Fuzz {
             }
             11 | 12 => {
                 // Read back what was set.
-                let Some(&(vr, v)) = (!self.live[i].reals.is_empty()).then(|| self.rng.pick(&self.live[i].reals)) else { return };
+                let Some(&(vr, v)) = (!self.live[i].reals.is_empty()).then(|| self.rng.pick(&self.live[i].reals))
+                else {
+                    return;
+                };
                 let mut got = 0.0;
                 let s = unsafe { self.std.get_real(c, &vr, 1, &mut got) };
                 if !readable {
@@ -666,7 +770,9 @@ impl Fuzz {
                 }
                 if let Some(before) = outputs {
                     match self.outputs(i) {
-                        Some(now) if now.iter().zip(&before).all(|(a, b)| a.to_bits() == b.to_bits()) => self.restores_compared += 1,
+                        Some(now) if now.iter().zip(&before).all(|(a, b)| a.to_bits() == b.to_bits()) => {
+                            self.restores_compared += 1
+                        }
                         other => self.fail(format!("restored outputs {other:?} differ from those taken {before:?}")),
                     }
                 }
@@ -703,7 +809,11 @@ impl Fuzz {
                     (0, Fmi2Status::Ok) => {
                         // serialise(deserialise(b)) = b
                         let mut again = vec![0u8; size];
-                        self.expect(unsafe { self.std.serialize(c, out, again.as_mut_ptr(), size) }, Fmi2Status::Ok, "re-serialise");
+                        self.expect(
+                            unsafe { self.std.serialize(c, out, again.as_mut_ptr(), size) },
+                            Fmi2Status::Ok,
+                            "re-serialise",
+                        );
                         if again != buf {
                             self.fail("serialise(deserialise(b)) != b".into());
                         }
@@ -713,7 +823,11 @@ impl Fuzz {
                     (_, other) => self.fail(format!("deserialising edited bytes returned {other:?}")),
                 }
                 if !out.is_null() {
-                    self.expect(unsafe { self.std.free_state(c, &mut out) }, Fmi2Status::Ok, "free a deserialised state");
+                    self.expect(
+                        unsafe { self.std.free_state(c, &mut out) },
+                        Fmi2Status::Ok,
+                        "free a deserialised state",
+                    );
                     // Freed: now refused, and the instance is unharmed.
                     self.expect(unsafe { self.std.set_state(c, out) }, Fmi2Status::Error, "NULL state");
                 }
@@ -777,12 +891,23 @@ pub fn run_as(std: Std, kinds: &dyn Fn() -> Vec<Kind>) {
     let seeds: Vec<u64> = std::env::var("FUZZ_SEEDS")
         .map(|s| s.split(',').map(|x| x.trim().parse().expect("FUZZ_SEEDS: comma-separated integers")).collect())
         .unwrap_or_else(|_| vec![1, 2, 3]);
-    let calls: u64 = std::env::var("FUZZ_CALLS").map(|s| s.parse().expect("FUZZ_CALLS: an integer")).unwrap_or(default_calls);
+    let calls: u64 =
+        std::env::var("FUZZ_CALLS").map(|s| s.parse().expect("FUZZ_CALLS: an integer")).unwrap_or(default_calls);
     let started = std::time::Instant::now();
     let mut total = vec![0u64; names.len()];
     for &seed in &seeds {
         let kinds = kinds();
-        let mut f = Fuzz { std, seed, call: 0, rng: Rng(seed), calls_per_kind: vec![0; kinds.len()], kinds, live: Vec::new(), steps_ok: 0, restores_compared: 0 };
+        let mut f = Fuzz {
+            std,
+            seed,
+            call: 0,
+            rng: Rng(seed),
+            calls_per_kind: vec![0; kinds.len()],
+            kinds,
+            live: Vec::new(),
+            steps_ok: 0,
+            restores_compared: 0,
+        };
         while f.call < calls {
             f.call += 1;
             f.step();
@@ -790,7 +915,8 @@ pub fn run_as(std: Std, kinds: &dyn Fn() -> Vec<Kind>) {
         while !f.live.is_empty() {
             f.free(0);
         }
-        let per_kind: Vec<String> = f.calls_per_kind.iter().zip(&names).map(|(n, k)| format!("{n} calls on {k} instances")).collect();
+        let per_kind: Vec<String> =
+            f.calls_per_kind.iter().zip(&names).map(|(n, k)| format!("{n} calls on {k} instances")).collect();
         eprintln!(
             "fuzz {std:?} seed {seed}: {} ({} steps taken, {} restores compared), {} log messages",
             per_kind.join(", "),
@@ -803,6 +929,13 @@ pub fn run_as(std: Std, kinds: &dyn Fn() -> Vec<Kind>) {
             *t += n;
         }
     }
-    eprintln!("fuzz {std:?}: seeds {seeds:?}, {total:?} calls ({}) in {:.1} s", names.join(", "), started.elapsed().as_secs_f64());
-    assert!(total.iter().all(|&n| n >= 100_000 || calls < default_calls || seeds.len() < 3), "fewer than 10^5 calls per FMU kind: {total:?}");
+    eprintln!(
+        "fuzz {std:?}: seeds {seeds:?}, {total:?} calls ({}) in {:.1} s",
+        names.join(", "),
+        started.elapsed().as_secs_f64()
+    );
+    assert!(
+        total.iter().all(|&n| n >= 100_000 || calls < default_calls || seeds.len() < 3),
+        "fewer than 10^5 calls per FMU kind: {total:?}"
+    );
 }

@@ -497,11 +497,16 @@ mod tests {
             for x in [0.73, -0.0] {
                 let (w, h, g) = (&data[..n + 1], &data[300..300 + n], &data[100..100 + n]);
                 let extended = |older: &[f64], x: f64| -> Vec<f64> { older.iter().copied().chain([x]).collect() };
-                let want = [dot_reversed_body(w, &extended(h, x)).to_bits(), dot_reversed_body(w, &extended(g, -x)).to_bits()];
+                let want =
+                    [dot_reversed_body(w, &extended(h, x)).to_bits(), dot_reversed_body(w, &extended(g, -x)).to_bits()];
                 assert_eq!(dot_reversed_pushed(w, h, x).to_bits(), want[0], "n = {n}");
                 assert_eq!(dot_reversed_pushed_body(w, h, x).to_bits(), want[0], "baseline, n = {n}");
                 assert_eq!(dot_reversed_pair_pushed(w, h, g, [x, -x]).map(f64::to_bits), want, "pair, n = {n}");
-                assert_eq!(dot_reversed_pair_pushed_body(w, h, g, [x, -x]).map(f64::to_bits), want, "baseline pair, n = {n}");
+                assert_eq!(
+                    dot_reversed_pair_pushed_body(w, h, g, [x, -x]).map(f64::to_bits),
+                    want,
+                    "baseline pair, n = {n}"
+                );
                 #[cfg(target_arch = "x86_64")]
                 if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
                     // SAFETY: detected.

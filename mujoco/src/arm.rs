@@ -90,8 +90,11 @@ impl ControlledArm {
                             Some(m) => format!("a {} joint (several qpos, no single torque): only hinge and slide joints can be controlled", m.kind),
                             None => "not a joint of the model".to_string(),
                         };
-                        let candidates = layout.joints.iter().map(|j| j.element.as_str()).collect::<Vec<_>>().join(", ");
-                        return Err(format!("invalid value for `joints`: `{name}` is {what} (its hinge and slide joints: {candidates})"));
+                        let candidates =
+                            layout.joints.iter().map(|j| j.element.as_str()).collect::<Vec<_>>().join(", ");
+                        return Err(format!(
+                            "invalid value for `joints`: `{name}` is {what} (its hinge and slide joints: {candidates})"
+                        ));
                     };
                     if chosen.contains(&j) {
                         return Err(format!("invalid value for `joints`: `{name}` is named twice"));
@@ -108,7 +111,8 @@ impl ControlledArm {
                 return Err(format!("joint `{}` cannot be torque-controlled: {why}", j.element));
             }
             if j.torque_limit == Some(0.0) {
-                let by = j.drive.as_ref().map_or("its actuatorfrcrange".to_string(), |d| format!("actuator `{}`", d.name));
+                let by =
+                    j.drive.as_ref().map_or("its actuatorfrcrange".to_string(), |d| format!("actuator `{}`", d.name));
                 return Err(format!(
                     "joint `{}`: {by} can only push one way (its ctrlrange, forcerange or actuatorfrcrange does not contain \
                      both signs): the controller needs a torque of either sign; widen the range in the MJCF",
@@ -132,7 +136,12 @@ impl ControlledArm {
             kind: fosmc::Reference::Sine,
             joints: joints.iter().map(|j| fosmc::JointReference::fitting(j.range, j.qpos0)).collect(),
         };
-        Ok(ControlledArm { model_name: layout.model_name.clone(), timestep: layout.timestep, joints, default_reference })
+        Ok(ControlledArm {
+            model_name: layout.model_name.clone(),
+            timestep: layout.timestep,
+            joints,
+            default_reference,
+        })
     }
 
     /// Each joint's torque limit for [`ArmControllerConfig::torque_limit`]: empty when no joint has one
@@ -197,7 +206,9 @@ impl ControlledArm {
 
     /// `other` (e.g. a separate nominal MJCF) has the same joints: names, kinds and order.
     pub fn check_same_joints(&self, other: &ControlledArm) -> Result<(), String> {
-        let describe = |a: &ControlledArm| a.joints.iter().map(|j| format!("{} `{}`", j.kind.name(), j.name)).collect::<Vec<_>>().join(", ");
+        let describe = |a: &ControlledArm| {
+            a.joints.iter().map(|j| format!("{} `{}`", j.kind.name(), j.name)).collect::<Vec<_>>().join(", ")
+        };
         let same = self.joints.len() == other.joints.len()
             && self.joints.iter().zip(&other.joints).all(|(a, b)| a.name == b.name && a.kind == b.kind);
         if same {
@@ -270,7 +281,14 @@ impl MujocoArmPlant {
         let index: Vec<usize> = arm
             .joints
             .iter()
-            .map(|j| plant.layout().joints.iter().position(|p| p.element == j.name).ok_or_else(|| format!("the plant's model has no joint `{}`", j.name)))
+            .map(|j| {
+                plant
+                    .layout()
+                    .joints
+                    .iter()
+                    .position(|p| p.element == j.name)
+                    .ok_or_else(|| format!("the plant's model has no joint `{}`", j.name))
+            })
             .collect::<Result<_, _>>()?;
         let all = plant.layout().joints.len();
         plant.disturb_only((0..all).map(|k| index.contains(&k)).collect())?;
@@ -280,7 +298,17 @@ impl MujocoArmPlant {
             (plant.settings.q0[k], plant.settings.dq0[k]) = (joint.qpos0, 0.0);
         }
         let n = index.len();
-        Ok(MujocoArmPlant { plant, index, timesteps: 1, q: vec![0.0; n], dq: vec![0.0; n], events: Vec::new(), sample: 0, trials: 0, contacts: Vec::new() })
+        Ok(MujocoArmPlant {
+            plant,
+            index,
+            timesteps: 1,
+            q: vec![0.0; n],
+            dq: vec![0.0; n],
+            events: Vec::new(),
+            sample: 0,
+            trials: 0,
+            contacts: Vec::new(),
+        })
     }
 
     /// The disturbance pulse with its own peak on each joint (`disturbance.amplitude`: one per joint, or

@@ -16,9 +16,9 @@ use fosmc::nominal::Scaled;
 use fosmc::{ArmController, ArmControllerConfig, Disturbance, Method};
 
 use crate::arm::{ControlledArm, MujocoArmPlant};
-use crate::plant::ContactCount;
 use crate::nominal::MujocoNominal;
 use crate::plant::load_model;
+use crate::plant::ContactCount;
 
 /// Everything an MJCF-arm experiment needs; each field is a TOML key (`arm-experiment --config`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -133,7 +133,11 @@ impl ReferencePointRun {
 
 /// The reference point of `config` (its arm's defaults filled in) on `arm`, with the pulse `pulse` per
 /// joint (the methods' sized pulse, or the configured one on every joint).
-pub fn reference_point(config: &ArmExperimentConfig, arm: &ControlledArm, pulse: fosmc::JointDisturbance) -> Result<ReferencePointRun, String> {
+pub fn reference_point(
+    config: &ArmExperimentConfig,
+    arm: &ControlledArm,
+    pulse: fosmc::JointDisturbance,
+) -> Result<ReferencePointRun, String> {
     let n = arm.dof();
     let c = &config.controller;
     let natural_frequency = REFERENCE_POINT_BANDWIDTH.min(0.1 * 2.0 * std::f64::consts::PI / c.sample_time);
@@ -146,7 +150,8 @@ pub fn reference_point(config: &ArmExperimentConfig, arm: &ControlledArm, pulse:
         torque_limit: c.torque_limit.clone(),
     };
     let nominal_model = load_model(config.nominal.as_deref().unwrap_or(&config.mjcf))?;
-    let nominal = Scaled::new(MujocoNominal::new(nominal_model, arm)?, config.model_scale).map_err(|e| e.to_string())?;
+    let nominal =
+        Scaled::new(MujocoNominal::new(nominal_model, arm)?, config.model_scale).map_err(|e| e.to_string())?;
     let mut pd = fosmc::ComputedTorquePd::new(pd_config, nominal).map_err(|e| format!("the reference point: {e}"))?;
     let mut plant = MujocoArmPlant::new(load_model(&config.mjcf)?, arm, config.disturbance)?
         .with_sample_time(c.sample_time)
@@ -193,7 +198,8 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
         return Err("invalid value for `trials`: 0 (expected at least 1)".into());
     }
     let arm_model = load_model(&config.mjcf)?;
-    let arm = ControlledArm::of_joints(&arm_model, Some(&config.joints)).map_err(|e| format!("{}: {e}", config.mjcf.display()))?;
+    let arm = ControlledArm::of_joints(&arm_model, Some(&config.joints))
+        .map_err(|e| format!("{}: {e}", config.mjcf.display()))?;
     let n = arm.dof();
     config.disturbance.validate().map_err(|e| e.to_string())?;
     let names = arm.names();
@@ -205,26 +211,39 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
     // follows ([`fosmc::controller::sizing::fit_reference_to_limits`]); a reference given is kept.
     if config.size_gains && defaulted_reference {
         let nominal_model = load_model(config.nominal.as_deref().unwrap_or(&config.mjcf))?;
-        let mut nominal = Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
+        let mut nominal =
+            Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
         let c = &config.controller;
-        config.controller.reference =
-            fosmc::controller::sizing::fit_reference_to_limits(&c.reference, &mut nominal, config.model_scale, &c.torque_limit, c.trial_length)
-                .map_err(|e| format!("fitting the default reference to the torque limits: {e}"))?;
+        config.controller.reference = fosmc::controller::sizing::fit_reference_to_limits(
+            &c.reference,
+            &mut nominal,
+            config.model_scale,
+            &c.torque_limit,
+            c.trial_length,
+        )
+        .map_err(|e| format!("fitting the default reference to the torque limits: {e}"))?;
     }
     let mut runs = Vec::new();
     for &method in &config.methods {
         let cfg = ArmControllerConfig { method, ..config.controller.clone() };
-        cfg.validate_named(n, &|i, field| format!("controller.{field}[{}] (joint `{}`)", i, names[i])).map_err(|e| e.to_string())?;
+        cfg.validate_named(n, &|i, field| format!("controller.{field}[{}] (joint `{}`)", i, names[i]))
+            .map_err(|e| e.to_string())?;
         arm.check_reference(&cfg.reference)?;
         let nominal_model = load_model(config.nominal.as_deref().unwrap_or(&config.mjcf))?;
-        let mut nominal = Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
+        let mut nominal =
+            Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
         let (cfg, sized) = if config.size_gains {
-            let sized = cfg.sized(&mut nominal, config.model_scale, config.disturbance).map_err(|e| format!("{method}: sizing the gains to the arm: {e}"))?;
+            let sized = cfg
+                .sized(&mut nominal, config.model_scale, config.disturbance)
+                .map_err(|e| format!("{method}: sizing the gains to the arm: {e}"))?;
             (sized.config.clone(), Some(sized))
         } else {
             (cfg, None)
         };
-        let mut controller = ArmController::new_validated(cfg, nominal).map_err(|e| e.to_string())?.with_joint_names(&names).map_err(|e| e.to_string())?;
+        let mut controller = ArmController::new_validated(cfg, nominal)
+            .map_err(|e| e.to_string())?
+            .with_joint_names(&names)
+            .map_err(|e| e.to_string())?;
         let mut plant = MujocoArmPlant::new(load_model(&config.mjcf)?, &arm, config.disturbance)?
             .with_sample_time(controller.config().sample_time)
             .map_err(|e| e.replace("`sample_time`", "`controller.sample_time`"))?;
@@ -238,7 +257,9 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
         let outcome = for_each_trial(&mut controller, &mut plant, config.trials, &q0, &dq0, |t| trials.push(t));
         let diverged = match outcome {
             Ok(()) => None,
-            Err(fosmc::Error::Config(reason)) if trials.is_empty() && !plant.started() => return Err(format!("{method}: {reason}")),
+            Err(fosmc::Error::Config(reason)) if trials.is_empty() && !plant.started() => {
+                return Err(format!("{method}: {reason}"))
+            }
             Err(fosmc::Error::Config(reason)) => Some(divergence(&plant, &arm, reason)),
             Err(e) => Some(divergence(&plant, &arm, e.to_string())),
         };
@@ -247,8 +268,15 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
         runs.push(MethodRun { method, trials, metrics, contacts: plant.contacts().to_vec(), diverged, sized });
     }
     // The pulse the methods met (sized per joint, or the configured one on every joint).
-    let pulse = runs.iter().find_map(|r| r.sized.as_ref().map(|s| s.disturbance.clone())).unwrap_or_else(|| configured_pulse(&config));
-    let reference_point = if config.controller.reference.kind == fosmc::Reference::External { None } else { Some(reference_point(&config, &arm, pulse)?) };
+    let pulse = runs
+        .iter()
+        .find_map(|r| r.sized.as_ref().map(|s| s.disturbance.clone()))
+        .unwrap_or_else(|| configured_pulse(&config));
+    let reference_point = if config.controller.reference.kind == fosmc::Reference::External {
+        None
+    } else {
+        Some(reference_point(&config, &arm, pulse)?)
+    };
     Ok(ArmComparison { config, arm, runs, reference_point })
 }
 
@@ -264,9 +292,18 @@ impl MethodRun {
     pub fn rerun_config(&self, config: &ArmExperimentConfig) -> ArmExperimentConfig {
         let (controller, per_joint) = match &self.sized {
             Some(s) => (s.config.clone(), s.disturbance.amplitude.clone()),
-            None => (ArmControllerConfig { method: self.method, ..config.controller.clone() }, config.disturbance_per_joint.clone()),
+            None => (
+                ArmControllerConfig { method: self.method, ..config.controller.clone() },
+                config.disturbance_per_joint.clone(),
+            ),
         };
-        ArmExperimentConfig { methods: vec![self.method], controller, size_gains: false, disturbance_per_joint: per_joint, ..config.clone() }
+        ArmExperimentConfig {
+            methods: vec![self.method],
+            controller,
+            size_gains: false,
+            disturbance_per_joint: per_joint,
+            ..config.clone()
+        }
     }
 }
 
@@ -274,9 +311,21 @@ impl MethodRun {
 /// `dq_<joint>` in the text, or the dof of MuJoCo's warning (`… at DOF <n>`).
 fn divergence(plant: &MujocoArmPlant, arm: &ControlledArm, reason: String) -> Divergence {
     let (trial, time) = plant.position();
-    let named = arm.joints.iter().find(|j| ["tau_", "q_", "dq_"].iter().any(|p| reason.contains(&format!("{p}{} ", j.name)) || reason.contains(&format!("{p}{}`", j.name)) || reason.contains(&format!("{p}{}:", j.name))));
-    let dof = reason.split("DOF ").nth(1).and_then(|r| r.split(|c: char| !c.is_ascii_digit()).next()).and_then(|d| d.parse::<usize>().ok());
-    let joint = named.map(|j| j.name.clone()).or_else(|| dof.and_then(|d| plant.joint_of_dof(d)).map(|j| arm.joints[j].name.clone()));
+    let named = arm.joints.iter().find(|j| {
+        ["tau_", "q_", "dq_"].iter().any(|p| {
+            reason.contains(&format!("{p}{} ", j.name))
+                || reason.contains(&format!("{p}{}`", j.name))
+                || reason.contains(&format!("{p}{}:", j.name))
+        })
+    });
+    let dof = reason
+        .split("DOF ")
+        .nth(1)
+        .and_then(|r| r.split(|c: char| !c.is_ascii_digit()).next())
+        .and_then(|d| d.parse::<usize>().ok());
+    let joint = named
+        .map(|j| j.name.clone())
+        .or_else(|| dof.and_then(|d| plant.joint_of_dof(d)).map(|j| arm.joints[j].name.clone()));
     Divergence { trial, time, joint, reason }
 }
 

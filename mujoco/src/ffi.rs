@@ -32,9 +32,23 @@ mod guard {
     unsafe extern "C" {
         pub fn fosmc_mj_step(m: *const mjModel, d: *mut mjData, message: *mut c_char, length: usize) -> c_int;
         pub fn fosmc_mj_forward(m: *const mjModel, d: *mut mjData, message: *mut c_char, length: usize) -> c_int;
-        pub fn fosmc_mj_inverseSkip(m: *const mjModel, d: *mut mjData, skipstage: c_int, skipsensor: c_int, message: *mut c_char, length: usize) -> c_int;
+        pub fn fosmc_mj_inverseSkip(
+            m: *const mjModel,
+            d: *mut mjData,
+            skipstage: c_int,
+            skipsensor: c_int,
+            message: *mut c_char,
+            length: usize,
+        ) -> c_int;
         pub fn fosmc_mj_resetData(m: *const mjModel, d: *mut mjData, message: *mut c_char, length: usize) -> c_int;
-        pub fn fosmc_mj_setState(m: *const mjModel, d: *mut mjData, state: *const f64, sig: c_int, message: *mut c_char, length: usize) -> c_int;
+        pub fn fosmc_mj_setState(
+            m: *const mjModel,
+            d: *mut mjData,
+            state: *const f64,
+            sig: c_int,
+            message: *mut c_char,
+            length: usize,
+        ) -> c_int;
         pub fn fosmc_mj_log_message_layout(out: *mut usize);
     }
 }
@@ -93,7 +107,9 @@ pub fn forward(data: &mut Data) -> Result<(), FatalError> {
 pub fn inverse_skip(data: &mut Data, skip_stage: MjtStage, skip_sensor: bool) -> Result<(), FatalError> {
     let (m, d) = pointers(data);
     // SAFETY: as in `step`; the stage is a valid mjtStage.
-    guarded("mj_inverse", |message, length| unsafe { guard::fosmc_mj_inverseSkip(m, d, skip_stage as c_int, skip_sensor as c_int, message, length) })
+    guarded("mj_inverse", |message, length| unsafe {
+        guard::fosmc_mj_inverseSkip(m, d, skip_stage as c_int, skip_sensor as c_int, message, length)
+    })
 }
 
 /// `mj_resetData`, guarded: also what makes a data valid again after a [`FatalError`] (it empties the
@@ -111,13 +127,19 @@ pub fn set_state(data: &mut Data, state: &[f64], spec: u32) -> Result<(), String
     let model = data.model();
     let expected = model.state_size(spec);
     if state.len() != expected {
-        return Err(format!("the state has {} numbers, mj_stateSize of this model and signature {spec:#x} is {expected}", state.len()));
+        return Err(format!(
+            "the state has {} numbers, mj_stateSize of this model and signature {spec:#x} is {expected}",
+            state.len()
+        ));
     }
     if spec & mjtState::mjSTATE_HISTORY as u32 != 0 {
         // The state's parts are in the order of their bits: the history follows those of the lower bits.
         let start = model.state_size(spec & (mjtState::mjSTATE_HISTORY as u32 - 1));
         let history = &state[start..start + model.ffi().nhistory as usize];
-        let buffers = [("actuator", model.actuator_history(), model.actuator_historyadr()), ("sensor", model.sensor_history(), model.sensor_historyadr())];
+        let buffers = [
+            ("actuator", model.actuator_history(), model.actuator_historyadr()),
+            ("sensor", model.sensor_history(), model.sensor_historyadr()),
+        ];
         for (kind, samples, addresses) in buffers {
             for (id, (sample, &address)) in samples.iter().zip(addresses).enumerate() {
                 let n = sample[0];
@@ -137,8 +159,10 @@ pub fn set_state(data: &mut Data, state: &[f64], spec: u32) -> Result<(), String
     let (m, d) = pointers(data);
     // SAFETY: as in `step`; `state` holds mj_stateSize(spec) numbers (checked above) and `spec` is a
     // signature mj_stateSize accepted (mujoco-rs asserts it has no unknown bit).
-    guarded("mj_setState", |message, length| unsafe { guard::fosmc_mj_setState(m, d, state.as_ptr(), spec as c_int, message, length) })
-        .map_err(|e| e.to_string())
+    guarded("mj_setState", |message, length| unsafe {
+        guard::fosmc_mj_setState(m, d, state.as_ptr(), spec as c_int, message, length)
+    })
+    .map_err(|e| e.to_string())
 }
 
 /// Whether `src/guard.c` declares `mjLogMessage` as the MuJoCo that mujoco-rs binds does: the guard reads
@@ -154,7 +178,8 @@ pub fn check_guard_layout() -> Result<(), String> {
     });
     let pointer = std::mem::size_of::<*const c_char>();
     // level, topic (ints), subject[1024], then body, func, file (pointers), line (int), timestamp (bool).
-    let rust = [std::mem::size_of::<mujoco_rs::mujoco_c::mjLogMessage>(), 8, 8 + 1024 + pointer, 8 + 1024 + 3 * pointer + 4];
+    let rust =
+        [std::mem::size_of::<mujoco_rs::mujoco_c::mjLogMessage>(), 8, 8 + 1024 + pointer, 8 + 1024 + 3 * pointer + 4];
     if c == rust {
         Ok(())
     } else {
@@ -201,7 +226,10 @@ pub fn no_log_file() {
 /// for a stateless actuator (no activation dynamics): `None` is returned, and nothing changed, otherwise
 /// or for an id out of range.
 pub fn make_motor(model: &mut MjModel, id: usize) -> Option<()> {
-    if id >= model.actuator_biastype().len() || model.actuator_actadr()[id] >= 0 || model.actuator_dyntype()[id] != mujoco_rs::mujoco_c::mjtDyn::mjDYN_NONE {
+    if id >= model.actuator_biastype().len()
+        || model.actuator_actadr()[id] >= 0
+        || model.actuator_dyntype()[id] != mujoco_rs::mujoco_c::mjtDyn::mjDYN_NONE
+    {
         return None;
     }
     // SAFETY: `id` < nu (checked above), so every write below is inside the model's own arrays of nu

@@ -32,8 +32,8 @@
 //! like another's generated name), and, with `--plant-compat`, a model that is not the project's arm.
 
 use fosmc::{ArmReference, JointReference, Reference};
-use mujoco_rs::prelude::*;
 use mujoco_rs::mujoco_c::{mjtBias, mjtDyn, mjtGain, mjtIntegrator, mjtJoint, mjtTrn};
+use mujoco_rs::prelude::*;
 
 /// Hinge or slide: what the units of its position, velocity and force are.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -223,8 +223,9 @@ impl Layout {
                 (format!("q_{element}"), format!("dq_{element}"))
             };
             let (drive, torque_limit, blocked) = drive_of(model, id, plant_compat);
-            let actuated = (0..model.actuator_trntype().len())
-                .any(|a| model.actuator_trntype()[a] == mjtTrn::mjTRN_JOINT && model.actuator_trnid()[a][0] == id as i32);
+            let actuated = (0..model.actuator_trntype().len()).any(|a| {
+                model.actuator_trntype()[a] == mjtTrn::mjTRN_JOINT && model.actuator_trnid()[a][0] == id as i32
+            });
             joints.push(Joint {
                 id,
                 actuated,
@@ -246,9 +247,11 @@ impl Layout {
         }
         let nu = model.actuator_trntype().len();
         if nu == 0 && joints.is_empty() {
-            return Err("the model has no actuator and no hinge or slide joint: the FMU's inputs are the actuators' ctrl \
+            return Err(
+                "the model has no actuator and no hinge or slide joint: the FMU's inputs are the actuators' ctrl \
                         and the joints' applied forces qfrc_<joint>, so it would have none"
-                .to_string());
+                    .to_string(),
+            );
         }
         let mut actuators = Vec::with_capacity(nu);
         for id in 0..nu {
@@ -260,7 +263,8 @@ impl Layout {
         for id in 0..model.sensor_dim().len() {
             let element = element_name(model, MjtObjBase::mjOBJ_SENSOR, "sensor", id);
             let dim = model.sensor_dim()[id] as usize;
-            let names = if dim == 1 { vec![element.clone()] } else { (1..=dim).map(|k| format!("{element}_{k}")).collect() };
+            let names =
+                if dim == 1 { vec![element.clone()] } else { (1..=dim).map(|k| format!("{element}_{k}")).collect() };
             sensors.push(Sensor { adr: model.sensor_adr()[id] as usize, names, element });
         }
         let layout = Layout {
@@ -283,7 +287,10 @@ impl Layout {
     /// `qpos0` ([`JointReference::fitting`]): the controller FMU's and `arm-experiment`'s default, and at
     /// t = 0 the plant FMU's default initial state. The one place both take it from.
     pub fn default_reference(&self) -> ArmReference {
-        ArmReference { kind: Reference::Sine, joints: self.joints.iter().map(|j| JointReference::fitting(j.range, j.qpos0)).collect() }
+        ArmReference {
+            kind: Reference::Sine,
+            joints: self.joints.iter().map(|j| JointReference::fitting(j.range, j.qpos0)).collect(),
+        }
     }
 
     /// The joints (indices into [`Layout::joints`]) a torque controller drives unless told otherwise: the
@@ -292,7 +299,11 @@ impl Layout {
     /// joints, a door's hinge) are the scene's: simulated, left alone.
     pub fn default_controlled(&self) -> Vec<usize> {
         let actuated: Vec<usize> = (0..self.joints.len()).filter(|&j| self.joints[j].actuated).collect();
-        if actuated.is_empty() { (0..self.joints.len()).collect() } else { actuated }
+        if actuated.is_empty() {
+            (0..self.joints.len()).collect()
+        } else {
+            actuated
+        }
     }
 
     /// Every variable name with the element it comes from, in table order.
@@ -341,7 +352,8 @@ impl Layout {
     /// names mean the same: two hinge joints, actuators `tau1` and `tau2` driving them directly with
     /// gear 1, RK4.
     fn check_plant_compat(&self, model: &MjModel) -> Result<(), String> {
-        let fail = |why: String| Err(format!("--plant-compat: {why} (the project's arm, models/two_link_arm.xml, has them)"));
+        let fail =
+            |why: String| Err(format!("--plant-compat: {why} (the project's arm, models/two_link_arm.xml, has them)"));
         if self.joints.len() != 2 || self.joints.iter().any(|j| j.kind != JointKind::Hinge) {
             let kinds: Vec<_> = self.joints.iter().map(|j| format!("{} `{}`", j.kind.name(), j.element)).collect();
             return fail(format!("expected exactly two hinge joints, found [{}]", kinds.join(", ")));
@@ -379,7 +391,13 @@ fn actuator_unit(model: &MjModel, id: usize, joints: &[Joint]) -> (Option<&'stat
         return (None, format!("a {trn:?} transmission"));
     }
     let Some(joint) = joints.iter().find(|j| j.id == target_id as usize) else {
-        return (None, format!("a {} joint", if model.jnt_type()[target_id as usize] == mjtJoint::mjJNT_FREE { "free" } else { "ball" }));
+        return (
+            None,
+            format!(
+                "a {} joint",
+                if model.jnt_type()[target_id as usize] == mjtJoint::mjJNT_FREE { "free" } else { "ball" }
+            ),
+        );
     };
     let target = format!("joint `{}`", joint.element);
     let gear = model.actuator_gear()[id];
@@ -399,7 +417,8 @@ pub fn servo_kind(model: &MjModel, id: usize) -> Option<&'static str> {
         return None;
     }
     let (gain, bias) = (model.actuator_gainprm()[id], model.actuator_biasprm()[id]);
-    let affine = model.actuator_gaintype()[id] == mjtGain::mjGAIN_FIXED && model.actuator_biastype()[id] == mjtBias::mjBIAS_AFFINE;
+    let affine = model.actuator_gaintype()[id] == mjtGain::mjGAIN_FIXED
+        && model.actuator_biastype()[id] == mjtBias::mjBIAS_AFFINE;
     Some(if affine && bias[0] == 0.0 && bias[1] == -gain[0] && gain[0] != 0.0 {
         "position"
     } else if affine && bias[0] == 0.0 && bias[1] == 0.0 && bias[2] == -gain[0] && gain[0] != 0.0 {

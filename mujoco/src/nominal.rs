@@ -21,7 +21,6 @@
 //! small) is an error of the sample, and the model's own data is reset at once (it is scratch: every call
 //! writes the whole state it is evaluated at).
 
-
 use mujoco_rs::mujoco_c::mjtDisableBit;
 use mujoco_rs::prelude::*;
 
@@ -52,7 +51,12 @@ impl MujocoNominal {
         let own = match ControlledArm::of_joints(&model, Some(&names)) {
             Ok(own) => own,
             // Missing joints: say how the two models differ.
-            Err(e) => return Err(ControlledArm::of(&model).and_then(|other| arm.check_same_joints(&other)).err().unwrap_or(e)),
+            Err(e) => {
+                return Err(ControlledArm::of(&model)
+                    .and_then(|other| arm.check_same_joints(&other))
+                    .err()
+                    .unwrap_or(e))
+            }
         };
         arm.check_same_joints(&own)?;
         model.opt_mut().disableflags |= mjtDisableBit::mjDSBL_CONSTRAINT as i32;
@@ -91,7 +95,9 @@ impl NominalModel for MujocoNominal {
         }
         if let Err(e) = crate::ffi::inverse_skip(&mut self.data, MjtStage::mjSTAGE_NONE, true) {
             // The data was cut off half-way (its arena stack still marked): reset it for the next call.
-            let reset = crate::ffi::reset_data(&mut self.data).err().map_or(String::new(), |r| format!("; resetting its data failed too: {r}"));
+            let reset = crate::ffi::reset_data(&mut self.data)
+                .err()
+                .map_or(String::new(), |r| format!("; resetting its data failed too: {r}"));
             return Err(fosmc::Error::Config(format!("the nominal model's inverse dynamics failed: {e}{reset}")));
         }
         let f = self.data.qfrc_inverse();

@@ -147,9 +147,11 @@ impl Plant {
         let layout = Arc::new(Layout::of(&model, plant_compat)?);
         let mut model = model;
         for drive in layout.joints.iter().filter_map(|j| j.drive.as_ref()).filter(|d| d.switched_off_servo.is_some()) {
-            crate::ffi::make_motor(&mut model, drive.actuator).ok_or_else(|| format!("internal error: actuator `{}` could not be switched off", drive.name))?;
+            crate::ffi::make_motor(&mut model, drive.actuator)
+                .ok_or_else(|| format!("internal error: actuator `{}` could not be switched off", drive.name))?;
         }
-        let mut data = MjData::try_new(Box::new(model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
+        let mut data =
+            MjData::try_new(Box::new(model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
         let settings = if plant_compat {
             // The plant FMU's start values (SPEC §1, §2): the same defaults from the same library.
             let p = fosmc::experiment::PlantConfig::default();
@@ -163,19 +165,16 @@ impl Plant {
         } else {
             // On the arm controller's default reference at t = 0 (fitted to the joint ranges), so that the
             // plant and controller FMUs of one MJCF run together on their defaults, e(0) = ė(0) = 0.
-            let (mut q0, mut dq0) = layout.default_reference().initial_state().ok_or("internal error: the default reference (a sine) has no initial state")?;
+            let (mut q0, mut dq0) = layout
+                .default_reference()
+                .initial_state()
+                .ok_or("internal error: the default reference (a sine) has no initial state")?;
             // The scene's joints (not driven by default) start at the model's rest pose, at rest.
             let controlled = layout.default_controlled();
             for (j, joint) in layout.joints.iter().enumerate().filter(|(j, _)| !controlled.contains(j)) {
                 (q0[j], dq0[j]) = (joint.qpos0, 0.0);
             }
-            Settings {
-                q0,
-                dq0,
-                trial_length: 0.0,
-                step_size: layout.timestep,
-                disturbance: Disturbance::none(),
-            }
+            Settings { q0, dq0, trial_length: 0.0, step_size: layout.timestep, disturbance: Disturbance::none() }
         };
         if !layout.sensors.is_empty() {
             crate::ffi::forward(&mut data).map_err(|e| e.to_string())?;
@@ -213,23 +212,39 @@ impl Plant {
 
     /// Position of joint `j` (layout order): the simulation's, or the initial state before initialisation.
     pub fn q(&self, j: usize) -> f64 {
-        if self.counters.initialized { self.data.qpos()[self.layout.joints[j].qpos] } else { self.settings.q0[j] }
+        if self.counters.initialized {
+            self.data.qpos()[self.layout.joints[j].qpos]
+        } else {
+            self.settings.q0[j]
+        }
     }
 
     /// Velocity of joint `j`.
     pub fn dq(&self, j: usize) -> f64 {
-        if self.counters.initialized { self.data.qvel()[self.layout.joints[j].dof] } else { self.settings.dq0[j] }
+        if self.counters.initialized {
+            self.data.qvel()[self.layout.joints[j].dof]
+        } else {
+            self.settings.dq0[j]
+        }
     }
 
     /// `qpos[adr]` (free and ball joints: position and quaternion components): the simulation's, or the
     /// model's `qpos0` before initialisation (the state every trial starts from).
     pub fn qpos_at(&self, adr: usize) -> f64 {
-        if self.counters.initialized { self.data.qpos()[adr] } else { self.data.model().qpos0()[adr] }
+        if self.counters.initialized {
+            self.data.qpos()[adr]
+        } else {
+            self.data.model().qpos0()[adr]
+        }
     }
 
     /// `qvel[adr]`: the simulation's, 0 before initialisation.
     pub fn qvel_at(&self, adr: usize) -> f64 {
-        if self.counters.initialized { self.data.qvel()[adr] } else { 0.0 }
+        if self.counters.initialized {
+            self.data.qvel()[adr]
+        } else {
+            0.0
+        }
     }
 
     /// `sensordata[adr]`, evaluated at the current state.
@@ -240,14 +255,22 @@ impl Plant {
     /// round(trial_length / step_size); 0 = endless or not meaningful.
     pub fn steps_per_trial(&self) -> u64 {
         let (t, dt) = (self.settings.trial_length, self.settings.step_size);
-        if t > 0.0 && dt > 0.0 && t.is_finite() && dt.is_finite() { (t / dt).round() as u64 } else { 0 }
+        if t > 0.0 && dt > 0.0 && t.is_finite() && dt.is_finite() {
+            (t / dt).round() as u64
+        } else {
+            0
+        }
     }
 
     /// What settings of another model would break: one initial position and velocity per joint.
     fn check_sizes(&self, s: &Settings) -> Result<(), String> {
         let joints = self.layout.joints.len();
         if s.q0.len() != joints || s.dq0.len() != joints {
-            return Err(format!("the initial state has {} + {} values, the model {joints} joints", s.q0.len(), s.dq0.len()));
+            return Err(format!(
+                "the initial state has {} + {} values, the model {joints} joints",
+                s.q0.len(),
+                s.dq0.len()
+            ));
         }
         Ok(())
     }
@@ -263,7 +286,10 @@ impl Plant {
             ));
         }
         if !(s.trial_length.is_finite() && s.trial_length >= 0.0) {
-            return Err(format!("invalid parameter `trial_length` = {}: expected a finite number >= 0", s.trial_length));
+            return Err(format!(
+                "invalid parameter `trial_length` = {}: expected a finite number >= 0",
+                s.trial_length
+            ));
         }
         if s.trial_length > 0.0 && s.trial_length < dt {
             return Err(format!(
@@ -343,7 +369,9 @@ impl Plant {
             return Err("the MuJoCo plant was not initialized".into());
         }
         if let Some(error) = &self.invalid {
-            return Err(format!("the MuJoCo data is invalid since `{error}`: reset the FMU or restore a saved FMU state first"));
+            return Err(format!(
+                "the MuJoCo data is invalid since `{error}`: reset the FMU or restore a saved FMU state first"
+            ));
         }
         let dt = self.layout.timestep;
         if self.warnings_at_start.is_none() {
@@ -404,7 +432,11 @@ impl Plant {
     /// joints of an arm in a scene.
     pub fn disturb_only(&mut self, joints: Vec<bool>) -> Result<(), String> {
         if joints.len() != self.disturbed.len() {
-            return Err(format!("{} joints marked for the disturbance, the model has {}", joints.len(), self.disturbed.len()));
+            return Err(format!(
+                "{} joints marked for the disturbance, the model has {}",
+                joints.len(),
+                self.disturbed.len()
+            ));
         }
         self.disturbed = joints;
         Ok(())
@@ -434,9 +466,15 @@ impl Plant {
             }
             touching = true;
             if log.count.first.is_none() {
-                let name = |b: usize| model.id_to_name(MjtObjBase::mjOBJ_BODY, b).filter(|n| !n.is_empty()).map_or(format!("body{b}"), str::to_string);
+                let name = |b: usize| {
+                    model
+                        .id_to_name(MjtObjBase::mjOBJ_BODY, b)
+                        .filter(|n| !n.is_empty())
+                        .map_or(format!("body{b}"), str::to_string)
+                };
                 let t = ((self.counters.step_in_trial as f64 * self.layout.timestep + from) * 1e9).round() / 1e9;
-                log.count.first = Some(FirstContact { trial: self.counters.trial, time: t, bodies: (name(b1), name(b2)) });
+                log.count.first =
+                    Some(FirstContact { trial: self.counters.trial, time: t, bodies: (name(b1), name(b2)) });
             }
         }
         if touching {
@@ -488,7 +526,11 @@ impl Plant {
         let text = crate::ffi::warning_text(warning, self.data.warning()[warning].lastinfo);
         let t = self.counters.step_in_trial as f64 * self.layout.timestep;
         let times = if times > 1 { format!(" ({times} times)") } else { String::new() };
-        format!("MuJoCo warning{times} at trial {} t = {t} s (mj_step {}): {text}", self.counters.trial, self.counters.steps + 1)
+        format!(
+            "MuJoCo warning{times} at trial {} t = {t} s (mj_step {}): {text}",
+            self.counters.trial,
+            self.counters.steps + 1
+        )
     }
 
     /// MuJoCo resets a bad state itself (and warns); this catches anything else non-finite.
@@ -497,7 +539,10 @@ impl Plant {
         for joint in &self.layout.joints {
             let (q, dq) = (self.data.qpos()[joint.qpos], self.data.qvel()[joint.dof]);
             if !q.is_finite() || !dq.is_finite() {
-                return Err(format!("non-finite state after mj_step at trial {} t = {t} s: {} = {q}, {} = {dq}", self.counters.trial, joint.q, joint.dq));
+                return Err(format!(
+                    "non-finite state after mj_step at trial {} t = {t} s: {} = {q}, {} = {dq}",
+                    self.counters.trial, joint.q, joint.dq
+                ));
             }
         }
         Ok(())
@@ -528,7 +573,10 @@ impl Plant {
             ));
         }
         if let Some(i) = state.physics.iter().position(|v| !v.is_finite()) {
-            return Err(format!("the saved MuJoCo state holds a non-finite number ({}) at index {i}", state.physics[i]));
+            return Err(format!(
+                "the saved MuJoCo state holds a non-finite number ({}) at index {i}",
+                state.physics[i]
+            ));
         }
         for (what, v, n) in [("ctrl", &state.ctrl, self.ctrl.len()), ("qfrc", &state.qfrc, self.qfrc.len())] {
             if v.len() != n {
@@ -546,7 +594,11 @@ impl Plant {
         }
         let spt = {
             let (t, dt) = (state.settings.trial_length, state.settings.step_size);
-            if c.initialized && t > 0.0 { Some((t / dt).round() as u64) } else { None }
+            if c.initialized && t > 0.0 {
+                Some((t / dt).round() as u64)
+            } else {
+                None
+            }
         };
         let counters_ok = c.trial >= 1
             && c.step_in_trial <= c.steps
@@ -559,7 +611,8 @@ impl Plant {
             let reset = crate::ffi::reset_data(&mut self.data);
             self.guarded(reset)?;
         }
-        crate::ffi::set_state(&mut self.data, &state.physics, STATE_SPEC).map_err(|e| format!("the saved MuJoCo state is refused: {e}"))?;
+        crate::ffi::set_state(&mut self.data, &state.physics, STATE_SPEC)
+            .map_err(|e| format!("the saved MuJoCo state is refused: {e}"))?;
         self.invalid = None;
         self.settings = state.settings.clone();
         self.ctrl.clone_from(&state.ctrl);

@@ -9,7 +9,10 @@ use std::path::PathBuf;
 use mujoco_rs::prelude::*;
 
 use fosmc::nominal::{NominalModel, Scaled};
-use fosmc::{ArmController, ArmReference, TwoLinkController, TwoLinkControllerConfig, JointSetpoint, TwoLinkMeasurement, Method, Reference, TwoLinkArm};
+use fosmc::{
+    ArmController, ArmReference, JointSetpoint, Method, Reference, TwoLinkArm, TwoLinkController,
+    TwoLinkControllerConfig, TwoLinkMeasurement,
+};
 use fosmc_mujoco::arm::ControlledArm;
 use fosmc_mujoco::nominal::MujocoNominal;
 
@@ -60,7 +63,14 @@ fn two_link_through_mujoco_equals_the_analytic_controller() {
                 for i in 0..2 {
                     let d = (a.tau[i] - b.tau[i]).abs();
                     worst = worst.max(d);
-                    assert!(d <= TAU_TOL, "{method} trial {} sample {step} joint {}: {} vs {}", trial + 1, i + 1, a.tau[i], b.tau[i]);
+                    assert!(
+                        d <= TAU_TOL,
+                        "{method} trial {} sample {step} joint {}: {} vs {}",
+                        trial + 1,
+                        i + 1,
+                        a.tau[i],
+                        b.tau[i]
+                    );
                 }
                 plant.step(a.tau).unwrap();
             }
@@ -86,8 +96,12 @@ fn mujoco_mass_matrix_and_bias_equal_the_analytic_ones() {
     let (mut dm, mut db): (f64, f64) = (0.0, 0.0);
     for _ in 0..1000 {
         let (q, dq) = ([next(), next()], [2.0 * next(), 2.0 * next()]);
-        dm = dm.max((mujoco.inertia_matrix(&q).unwrap() - NominalModel::inertia_matrix(&mut analytic, &q).unwrap()).amax());
-        db = db.max((mujoco.bias_forces(&q, &dq).unwrap() - NominalModel::bias_forces(&mut analytic, &q, &dq).unwrap()).amax());
+        dm = dm.max(
+            (mujoco.inertia_matrix(&q).unwrap() - NominalModel::inertia_matrix(&mut analytic, &q).unwrap()).amax(),
+        );
+        db = db.max(
+            (mujoco.bias_forces(&q, &dq).unwrap() - NominalModel::bias_forces(&mut analytic, &q, &dq).unwrap()).amax(),
+        );
     }
     assert!(dm <= 1e-12, "max |ΔM̂| = {dm:e}");
     assert!(db <= 1e-11, "max |Δb̂| = {db:e}");
@@ -100,7 +114,9 @@ fn mujoco_mass_matrix_and_bias_equal_the_analytic_ones() {
 /// M̂ is symmetric positive definite.
 #[test]
 fn gallery_nominal_models_include_damping_not_limits() {
-    for (name, damping) in [("three_link_arm.xml", vec![0.5, 0.3, 0.1]), ("six_joint_arm.xml", vec![1.0, 1.0, 0.6, 0.2, 0.2, 0.1])] {
+    for (name, damping) in
+        [("three_link_arm.xml", vec![0.5, 0.3, 0.1]), ("six_joint_arm.xml", vec![1.0, 1.0, 0.6, 0.2, 0.2, 0.1])]
+    {
         let mut nominal = nominal_of(name);
         let n = nominal.dof();
         assert_eq!(n, damping.len());
@@ -109,7 +125,12 @@ fn gallery_nominal_models_include_damping_not_limits() {
         let minus: Vec<f64> = dq.iter().map(|v| -v).collect();
         let b = nominal.bias_forces(&q, &dq).unwrap() - nominal.bias_forces(&q, &minus).unwrap();
         for i in 0..n {
-            assert!((b[i] - 2.0 * damping[i] * dq[i]).abs() <= 1e-10, "{name} joint {i}: {} vs {}", b[i], 2.0 * damping[i] * dq[i]);
+            assert!(
+                (b[i] - 2.0 * damping[i] * dq[i]).abs() <= 1e-10,
+                "{name} joint {i}: {} vs {}",
+                b[i],
+                2.0 * damping[i] * dq[i]
+            );
         }
         // Far beyond every limit (3.5 rad): still the smooth rigid-body inverse dynamics.
         let beyond = vec![3.5; n];
@@ -154,7 +175,13 @@ fn arms_the_controller_cannot_drive_are_refused() {
         <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></worldbody>
         <actuator><position name="slow" joint="j" kp="10" timeconst="0.1"/></actuator></mujoco>"#;
     let e = refusal(filtered);
-    assert!(e.contains("joint `j`") && e.contains("actuator `slow`") && e.contains("activation dynamics") && e.contains("<motor"), "{e}");
+    assert!(
+        e.contains("joint `j`")
+            && e.contains("actuator `slow`")
+            && e.contains("activation dynamics")
+            && e.contains("<motor"),
+        "{e}"
+    );
     // A motor that can only push one way.
     let one_way = r#"<mujoco model="one_way"><worldbody><body name="a"><joint name="j" axis="0 1 0"/>
         <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></worldbody>
@@ -187,7 +214,12 @@ fn gains_sized_through_mujoco() {
             kind: Reference::Sine,
             joints: vec![
                 fosmc::JointReference { amplitude: 1.0, omega: 3.0, ..Default::default() },
-                fosmc::JointReference { amplitude: 1.0, omega: 3.0, phase: std::f64::consts::FRAC_PI_2, ..Default::default() },
+                fosmc::JointReference {
+                    amplitude: 1.0,
+                    omega: 3.0,
+                    phase: std::f64::consts::FRAC_PI_2,
+                    ..Default::default()
+                },
             ],
         },
         ..TwoLinkControllerConfig::for_method(Method::Rfismsc).arm_config()
@@ -195,11 +227,15 @@ fn gains_sized_through_mujoco() {
     let mut nominal = Scaled::new(nominal_of("two_link_arm.xml"), 0.8).unwrap();
     let sized = paper.clone().sized(&mut nominal, 0.8, fosmc::Disturbance::default()).unwrap();
     assert_eq!(sized.joints.iter().map(|j| j.sigma).collect::<Vec<_>>(), [1.0, 1.0]);
-    assert_eq!((sized.config.per_joint.gamma.clone(), sized.config.per_joint.adaptation_gain.clone()), (vec![paper.gamma; 2], vec![paper.adaptation_gain; 2]));
+    assert_eq!(
+        (sized.config.per_joint.gamma.clone(), sized.config.per_joint.adaptation_gain.clone()),
+        (vec![paper.gamma; 2], vec![paper.adaptation_gain; 2])
+    );
 
     let model = load("six_joint_arm.xml");
     let arm = ControlledArm::of(&model).unwrap();
-    let cfg = arm.defaults(fosmc::ArmControllerConfig { method: Method::Rfismsc, sample_time: 0.0, ..Default::default() });
+    let cfg =
+        arm.defaults(fosmc::ArmControllerConfig { method: Method::Rfismsc, sample_time: 0.0, ..Default::default() });
     let mut six = Scaled::new(MujocoNominal::new(model, &arm).unwrap(), 0.8).unwrap();
     let pulse = fosmc::Disturbance { amplitude: 5.0, ..Default::default() };
     let sized = cfg.clone().sized(&mut six, 0.8, pulse).unwrap();
@@ -234,7 +270,11 @@ fn the_mujoco_plant_applies_a_pulse_per_joint() {
     let uniform = run(Vec::new());
     assert_eq!(run(vec![2.0; 6]), uniform);
     assert_ne!(run(vec![2.0, 2.0, 2.0, 2.0, 2.0, 0.0]), uniform);
-    let err = six_joint_plant(pulse).unwrap().with_joint_disturbance(fosmc::JointDisturbance { pulse, amplitude: vec![1.0; 2] }).err().unwrap();
+    let err = six_joint_plant(pulse)
+        .unwrap()
+        .with_joint_disturbance(fosmc::JointDisturbance { pulse, amplitude: vec![1.0; 2] })
+        .err()
+        .unwrap();
     assert!(err.contains("disturbance.amplitude"), "{err}");
 }
 

@@ -32,7 +32,9 @@ fn names(l: &Layout) -> Vec<String> {
 fn the_arm_gets_the_plant_fmu_names_with_plant_compat() {
     let l = Layout::of(&load_model(&arm_path()).unwrap(), true).unwrap();
     let n = names(&l);
-    for name in ["tau1", "tau2", "q1", "q2", "dq1", "dq2", "q1_0", "q2_0", "dq1_0", "dq2_0", "step_size", "trial_length"] {
+    for name in
+        ["tau1", "tau2", "q1", "q2", "dq1", "dq2", "q1_0", "q2_0", "dq1_0", "dq2_0", "step_size", "trial_length"]
+    {
         assert!(n.iter().any(|x| x == name), "{name} missing from {n:?}");
     }
     assert_eq!(l.joints[1].qfrc, "qfrc_elbow");
@@ -71,7 +73,10 @@ fn what_the_fmu_cannot_represent_is_refused_by_name() {
         <actuator><motor name="m" site="s"/></actuator></mujoco>"#;
     let free = free.replace(r#"<geom size="0.1"/>"#, r#"<geom size="0.1"/><site name="s"/>"#);
     let l = layout(&free).unwrap();
-    assert_eq!(l.multi_joints[0].q, ["q_float_x", "q_float_y", "q_float_z", "q_float_qw", "q_float_qx", "q_float_qy", "q_float_qz"]);
+    assert_eq!(
+        l.multi_joints[0].q,
+        ["q_float_x", "q_float_y", "q_float_z", "q_float_qw", "q_float_qx", "q_float_qy", "q_float_qz"]
+    );
     assert_eq!(l.multi_joints[0].dq.len(), 6);
     let ball = r#"<mujoco><worldbody><body><joint type="ball"/><geom size="0.1"/></body>
         <body><joint name="h"/><geom size="0.1"/></body></worldbody></mujoco>"#;
@@ -186,7 +191,11 @@ fn a_step_shorter_than_the_timestep_is_mujoco_at_that_timestep() {
         whole.advance(0.5e-3, 1e-3 - 0.5e-3, true, &mut ev).unwrap();
         whole.end_step().unwrap();
         steps(&mut half, 2, &mut ev).unwrap();
-        assert_eq!([whole.q(0), whole.q(1), whole.dq(0), whole.dq(1)], [half.q(0), half.q(1), half.dq(0), half.dq(1)], "sample {n}");
+        assert_eq!(
+            [whole.q(0), whole.q(1), whole.dq(0), whole.dq(1)],
+            [half.q(0), half.q(1), half.dq(0), half.dq(1)],
+            "sample {n}"
+        );
     }
     assert_eq!((whole.counters().steps, half.counters().steps), (2000, 4000));
     let mut again = arm_plant();
@@ -289,7 +298,10 @@ fn after_a_fatal_mujoco_error_steps_are_refused_until_a_restart_or_a_restored_st
     let saved = p.save();
     let mut ev = Vec::new();
     let err = steps(&mut p, 1, &mut ev).unwrap_err();
-    assert!(err.contains("fatal error in mj_step: mj_stackAlloc: out of memory") && err.contains("invalid from here"), "{err}");
+    assert!(
+        err.contains("fatal error in mj_step: mj_stackAlloc: out of memory") && err.contains("invalid from here"),
+        "{err}"
+    );
     // The data was cut off half-way through the step: no step runs on it.
     let err = steps(&mut p, 1, &mut ev).unwrap_err();
     assert!(err.contains("the MuJoCo data is invalid since") && err.contains("mj_stackAlloc"), "{err}");
@@ -327,7 +339,10 @@ fn a_history_cursor_outside_its_buffer_is_refused_before_it_is_written() {
         let mut bad = saved.clone();
         bad.physics[4] = cursor;
         let err = p.restore(&bad).unwrap_err();
-        assert!(err.contains(&format!("history buffer of actuator 0 has the cursor {cursor}")) && err.contains("0..=2"), "{err}");
+        assert!(
+            err.contains(&format!("history buffer of actuator 0 has the cursor {cursor}")) && err.contains("0..=2"),
+            "{err}"
+        );
         assert_eq!(p.save(), saved, "a refused state changed the plant");
     }
     p.restore(&saved).unwrap();

@@ -12,7 +12,10 @@ pub fn to_toml(obj: &Bound<'_, PyAny>, at: &str) -> PyResult<Value> {
         return Ok(Value::Boolean(b.is_true()));
     }
     if obj.cast::<PyInt>().is_ok() {
-        return obj.extract::<i64>().map(Value::Integer).map_err(|_| PyValueError::new_err(format!("{at}: integer out of range")));
+        return obj
+            .extract::<i64>()
+            .map(Value::Integer)
+            .map_err(|_| PyValueError::new_err(format!("{at}: integer out of range")));
     }
     if let Ok(f) = obj.cast::<PyFloat>() {
         return Ok(Value::Float(f.value()));
@@ -24,7 +27,11 @@ pub fn to_toml(obj: &Bound<'_, PyAny>, at: &str) -> PyResult<Value> {
         return Ok(Value::Table(to_table(d, at)?));
     }
     if obj.cast::<PyList>().is_ok() || obj.cast::<PyTuple>().is_ok() {
-        let items = obj.try_iter()?.enumerate().map(|(i, item)| to_toml(&item?, &format!("{at}[{i}]"))).collect::<PyResult<_>>()?;
+        let items = obj
+            .try_iter()?
+            .enumerate()
+            .map(|(i, item)| to_toml(&item?, &format!("{at}[{i}]")))
+            .collect::<PyResult<_>>()?;
         return Ok(Value::Array(items));
     }
     // numpy scalars and other number-likes.
@@ -41,7 +48,8 @@ pub fn to_toml(obj: &Bound<'_, PyAny>, at: &str) -> PyResult<Value> {
 pub fn to_table(d: &Bound<'_, PyDict>, at: &str) -> PyResult<Table> {
     let mut t = Table::new();
     for (k, v) in d.iter() {
-        let key: String = k.extract().map_err(|_| PyValueError::new_err(format!("{at}: keys must be strings, got {k}")))?;
+        let key: String =
+            k.extract().map_err(|_| PyValueError::new_err(format!("{at}: keys must be strings, got {k}")))?;
         let here = if at.is_empty() { key.clone() } else { format!("{at}.{key}") };
         t.insert(key, to_toml(&v, &here)?);
     }

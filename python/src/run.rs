@@ -16,13 +16,20 @@ use crate::value_error;
 fn config_of(config: &Bound<'_, PyDict>) -> PyResult<(ReproduceConfig, Method)> {
     let mut table = to_table(config, "")?;
     let method = table.remove("method");
-    let mut cfg: ReproduceConfig = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| value_error(Error::Config(e.to_string())))?;
+    let mut cfg: ReproduceConfig =
+        toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| value_error(Error::Config(e.to_string())))?;
     let method = match method {
         Some(toml::Value::String(name)) => Method::from_name(&name).map_err(value_error)?,
         Some(other) => return Err(value_error(Error::invalid("method", other, "a method name"))),
         None => match cfg.methods.as_slice() {
             [m] if config.contains("methods")? => *m,
-            _ => return Err(value_error(Error::invalid("method", "(missing)", "a method name, or `methods` with exactly one"))),
+            _ => {
+                return Err(value_error(Error::invalid(
+                    "method",
+                    "(missing)",
+                    "a method name, or `methods` with exactly one",
+                )))
+            }
         },
     };
     cfg.methods = vec![method];
@@ -58,7 +65,8 @@ pub fn run<'py>(py: Python<'py>, config: &Bound<'py, PyDict>) -> PyResult<Bound<
         Err(Error::NonFinite { time, .. }) => Some((trials.len() + 1, time)),
         Err(e) => return Err(value_error(e)),
     };
-    let metrics: Vec<[TrialMetrics; 2]> = py.detach(|| trials.iter().map(|t| [0, 1].map(|j| t.metrics(j, duration))).collect());
+    let metrics: Vec<[TrialMetrics; 2]> =
+        py.detach(|| trials.iter().map(|t| [0, 1].map(|j| t.metrics(j, duration))).collect());
     let rows = PyList::empty(py);
     for (k, trial) in metrics.iter().enumerate() {
         for (j, m) in trial.iter().enumerate() {

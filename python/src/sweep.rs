@@ -23,13 +23,15 @@ fn spec_of(spec: &Bound<'_, PyAny>) -> PyResult<SweepSpec> {
     if let Ok(d) = spec.cast::<PyDict>() {
         return SweepSpec::from_table(&to_table(d, "")?).map_err(value_error);
     }
-    let path: PathBuf = spec.extract().map_err(|_| PyValueError::new_err("spec: expected a TOML file path or a dict"))?;
+    let path: PathBuf =
+        spec.extract().map_err(|_| PyValueError::new_err("spec: expected a TOML file path or a dict"))?;
     SweepSpec::from_toml_file(&path).map_err(value_error)
 }
 
 /// The rows of `outcome` as dicts with the keys of `runs.csv`'s header.
 fn rows_of<'py>(py: Python<'py>, spec: &SweepSpec, outcome: &RunOutcome, out: &Bound<'py, PyList>) -> PyResult<()> {
-    let (method, point) = spec.method_and_point(outcome.run).ok_or_else(|| PyValueError::new_err("run id beyond the sweep"))?;
+    let (method, point) =
+        spec.method_and_point(outcome.run).ok_or_else(|| PyValueError::new_err("run id beyond the sweep"))?;
     let columns = spec.columns();
     let values = spec.point_values(point);
     let row = |trial: usize| -> PyResult<Bound<'py, PyDict>> {
@@ -118,7 +120,12 @@ impl Sweep {
     /// Self-contained text of each run in `ids`, for a worker (see `run_payloads`).
     fn payloads(&self, ids: Vec<usize>) -> PyResult<Vec<String>> {
         ids.iter()
-            .map(|&id| self.spec.run(id).map(|r| r.to_payload()).ok_or_else(|| PyValueError::new_err(format!("run id {id} beyond 0..{}", self.spec.run_count()))))
+            .map(|&id| {
+                self.spec
+                    .run(id)
+                    .map(|r| r.to_payload())
+                    .ok_or_else(|| PyValueError::new_err(format!("run id {id} beyond 0..{}", self.spec.run_count())))
+            })
             .collect()
     }
 
@@ -187,7 +194,11 @@ impl Store {
 
     /// Append one run's block (one write, flushed).
     fn append(&self, block: &str) -> PyResult<()> {
-        self.store.as_ref().ok_or_else(|| PyValueError::new_err("store already finished"))?.append(block).map_err(value_error)
+        self.store
+            .as_ref()
+            .ok_or_else(|| PyValueError::new_err("store already finished"))?
+            .append(block)
+            .map_err(value_error)
     }
 
     /// Sort the file by run id, check it holds every run once, write `summary.md`; returns the text of

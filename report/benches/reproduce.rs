@@ -14,7 +14,11 @@ use fosmc_report::{Comparison, ReproduceConfig};
 fn reproduce(c: &mut Criterion) {
     let mut group = c.benchmark_group("reproduce");
     // Flat sampling: every sample is the same few iterations of a ~0.4–0.7 s routine.
-    group.sampling_mode(SamplingMode::Flat).sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(10));
+    group
+        .sampling_mode(SamplingMode::Flat)
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(10));
     // What `fosmc reproduce` computes before writing files: six methods × (10 tracking trials + the
     // step test), on the machine's threads.
     let config = ReproduceConfig::default();

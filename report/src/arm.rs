@@ -9,7 +9,6 @@ use fosmc::error::{Error, Result};
 use fosmc::experiment::Trial;
 use fosmc::metrics::TrialMetrics;
 
-
 /// One method's trials (`trials[k]`, trial k + 1) and their metrics (`metrics[trial][joint]`).
 #[derive(Debug, Clone, Copy)]
 pub struct ArmMethodRun<'a> {
@@ -47,21 +46,43 @@ impl<'a> ArmRuns<'a> {
                 return Err(Error::invalid(field("trials"), "[]", "at least one trial"));
             }
             if r.metrics.len() != r.trials.len() {
-                return Err(Error::invalid(field("metrics"), format!("{} trials", r.metrics.len()), format!("{} trials, as the trials", r.trials.len())));
+                return Err(Error::invalid(
+                    field("metrics"),
+                    format!("{} trials", r.metrics.len()),
+                    format!("{} trials, as the trials", r.trials.len()),
+                ));
             }
             for (k, (t, m)) in r.trials.iter().zip(r.metrics).enumerate() {
                 if m.len() != n {
-                    return Err(Error::invalid(field(&format!("metrics[{k}]")), format!("{} joints", m.len()), format!("{n} joints")));
+                    return Err(Error::invalid(
+                        field(&format!("metrics[{k}]")),
+                        format!("{} joints", m.len()),
+                        format!("{n} joints"),
+                    ));
                 }
                 let samples = t.t.len();
                 if samples == 0 {
                     return Err(Error::invalid(field(&format!("trials[{k}].t")), "no samples", "at least one sample"));
                 }
-                for (name, series) in [("q", &t.q), ("dq", &t.dq), ("qd", &t.qd), ("e", &t.e), ("de", &t.de), ("s", &t.s), ("u", &t.u), ("f_hat", &t.f_hat), ("u_demanded", &t.u_demanded)] {
+                for (name, series) in [
+                    ("q", &t.q),
+                    ("dq", &t.dq),
+                    ("qd", &t.qd),
+                    ("e", &t.e),
+                    ("de", &t.de),
+                    ("s", &t.s),
+                    ("u", &t.u),
+                    ("f_hat", &t.f_hat),
+                    ("u_demanded", &t.u_demanded),
+                ] {
                     if series.len() != n || series.iter().any(|s| s.len() != samples) {
                         return Err(Error::invalid(
                             field(&format!("trials[{k}].{name}")),
-                            format!("{} joints of {:?} samples", series.len(), series.iter().map(Vec::len).collect::<Vec<_>>()),
+                            format!(
+                                "{} joints of {:?} samples",
+                                series.len(),
+                                series.iter().map(Vec::len).collect::<Vec<_>>()
+                            ),
                             format!("{n} joints of {samples} samples each"),
                         ));
                     }

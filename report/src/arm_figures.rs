@@ -48,7 +48,11 @@ pub fn size(n: usize) -> (u32, u32) {
 }
 
 /// One panel per joint, `draw(joint, area)`, under the figure's `legend`.
-fn per_joint(runs: &ArmRuns, legend: &[LegendEntry], draw: impl Fn(usize, &plot::Area) -> Result<plot::PlotRect>) -> Result<Figure> {
+fn per_joint(
+    runs: &ArmRuns,
+    legend: &[LegendEntry],
+    draw: impl Fn(usize, &plot::Area) -> Result<plot::PlotRect>,
+) -> Result<Figure> {
     let n = runs.joints().len();
     plot::render_grid(size(n), grid(n), legend, |areas| (0..n).map(|j| draw(j, &areas[j])).collect())
 }
@@ -70,7 +74,8 @@ fn joint_title(runs: &ArmRuns, j: usize, what: &str) -> String {
 /// The methods' series of one panel in drawing order: the roughest (largest total variation) first, so
 /// that a smooth series is not buried under a chattering one (RISM's torque band covers ISMC's curve).
 fn smoothest_on_top(mut series: Vec<Series>) -> Vec<Series> {
-    let variation = |s: &Series| s.points.windows(2).map(|w| (w[1].1 - w[0].1).abs()).filter(|d| d.is_finite()).sum::<f64>();
+    let variation =
+        |s: &Series| s.points.windows(2).map(|w| (w[1].1 - w[0].1).abs()).filter(|d| d.is_finite()).sum::<f64>();
     series.sort_by(|a, b| variation(b).total_cmp(&variation(a)));
     series
 }
@@ -82,7 +87,9 @@ fn position(runs: &ArmRuns) -> Result<Figure> {
     per_joint(runs, &legend, |j, area| {
         let first = runs.runs()[0].last();
         let mut series = vec![Series { stroke: Stroke::Dashed, ..over_time("qd".into(), BLACK, first, &first.qd[j]) }];
-        series.extend(smoothest_on_top(runs.runs().iter().map(|r| method_series(r.method, r.last(), &r.last().q[j])).collect()));
+        series.extend(smoothest_on_top(
+            runs.runs().iter().map(|r| method_series(r.method, r.last(), &r.last().q[j])).collect(),
+        ));
         let title = joint_title(runs, j, &format!("q and qd, trial {}", first.trial));
         panel(area, &over_trial(&title, "q (rad)", runs), &series)
     })
@@ -91,7 +98,8 @@ fn position(runs: &ArmRuns) -> Result<Figure> {
 /// e per joint, last trial, every method.
 fn error(runs: &ArmRuns) -> Result<Figure> {
     per_joint(runs, &method_legend(runs.runs()), |j, area| {
-        let series = smoothest_on_top(runs.runs().iter().map(|r| method_series(r.method, r.last(), &r.last().e[j])).collect());
+        let series =
+            smoothest_on_top(runs.runs().iter().map(|r| method_series(r.method, r.last(), &r.last().e[j])).collect());
         let title = joint_title(runs, j, &format!("e = qd - q, trial {}", runs.runs()[0].last().trial));
         panel(area, &over_trial(&title, "e (rad)", runs), &series)
     })
@@ -100,7 +108,8 @@ fn error(runs: &ArmRuns) -> Result<Figure> {
 /// e per joint of one method, first trial (grey) and last trial (the method's colour, drawn on top).
 fn error_first_last(runs: &ArmRuns, r: &ArmMethodRun) -> Result<Figure> {
     let (first, last) = (r.first(), r.last());
-    let mut legend = vec![(format!("{} trial {}", r.method.paper_name(), first.trial), FIRST_TRIAL_COLOR, Stroke::Solid)];
+    let mut legend =
+        vec![(format!("{} trial {}", r.method.paper_name(), first.trial), FIRST_TRIAL_COLOR, Stroke::Solid)];
     if r.trials.len() > 1 {
         legend.push((format!("{} trial {}", r.method.paper_name(), last.trial), method_color(r.method), Stroke::Solid));
     }
@@ -109,7 +118,8 @@ fn error_first_last(runs: &ArmRuns, r: &ArmMethodRun) -> Result<Figure> {
         if r.trials.len() > 1 {
             series.push(over_time(legend[1].0.clone(), method_color(r.method), last, &last.e[j]));
         }
-        let title = joint_title(runs, j, &format!("{} e, trial {} and {}", r.method.paper_name(), first.trial, last.trial));
+        let title =
+            joint_title(runs, j, &format!("{} e, trial {} and {}", r.method.paper_name(), first.trial, last.trial));
         panel(area, &over_trial(&title, "e (rad)", runs), &series)
     })
 }
@@ -129,9 +139,15 @@ fn torques(runs: &ArmRuns, pair: [Method; 2]) -> Result<Figure> {
 fn convergence(runs: &ArmRuns, what: &str, unit: &str, f: fn(&TrialMetrics) -> f64) -> Result<Figure> {
     let trials = runs.runs().iter().map(|r| r.trials.len()).max().unwrap_or(1);
     per_joint(runs, &method_legend(runs.runs()), |j, area| {
-        let series: Vec<Series> = runs.runs().iter().map(|r| over_iterations(r.method, r.metrics.iter().map(|m| f(&m[j])))).collect();
+        let series: Vec<Series> =
+            runs.runs().iter().map(|r| over_iterations(r.method, r.metrics.iter().map(|m| f(&m[j])))).collect();
         let title = joint_title(runs, j, &format!("{what} over the iterations"));
-        let axes = Axes { x_integer: true, y_log: true, legend: false, ..Axes::new(&title, "iteration", unit, (1.0, (trials as f64).max(2.0))) };
+        let axes = Axes {
+            x_integer: true,
+            y_log: true,
+            legend: false,
+            ..Axes::new(&title, "iteration", unit, (1.0, (trials as f64).max(2.0)))
+        };
         panel(area, &axes, &series)
     })
 }
@@ -158,7 +174,8 @@ fn error_file(m: Method) -> &'static str {
 /// Every figure of `runs`, drawn in memory (the module's list, in that order; one `error_<method>.png` per
 /// method run; a torque pair with neither method run is left out).
 pub fn figures<'a>(runs: &'a ArmRuns<'a>) -> Vec<FigureDraw<'a>> {
-    let mut out: Vec<FigureDraw<'a>> = vec![("position.png", Box::new(|| position(runs))), ("error.png", Box::new(|| error(runs)))];
+    let mut out: Vec<FigureDraw<'a>> =
+        vec![("position.png", Box::new(|| position(runs))), ("error.png", Box::new(|| error(runs)))];
     for r in runs.runs() {
         out.push((error_file(r.method), Box::new(move || error_first_last(runs, r))));
     }

@@ -2,7 +2,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use fosmc::controller::{TwoLinkControllerConfig, Method};
+use fosmc::controller::{Method, TwoLinkControllerConfig};
 use fosmc::error::{check, Error, Result};
 use fosmc::experiment::{ExperimentConfig, PlantConfig};
 use fosmc::plant::TwoLinkState;

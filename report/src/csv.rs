@@ -43,7 +43,12 @@ impl Rows {
 
     /// Create `path` and write a header line of these column names.
     fn create_with<I: IntoIterator<Item = T>, T: AsRef<str>>(path: &Path, header: I) -> std::io::Result<Rows> {
-        let mut rows = Rows { file: BufWriter::with_capacity(BUFFER, File::create(path)?), row: Vec::with_capacity(512), cells: 0, floats: zmij::Buffer::new() };
+        let mut rows = Rows {
+            file: BufWriter::with_capacity(BUFFER, File::create(path)?),
+            row: Vec::with_capacity(512),
+            cells: 0,
+            floats: zmij::Buffer::new(),
+        };
         for cell in header {
             rows.text(cell.as_ref());
         }
@@ -270,6 +275,9 @@ mod tests {
         b.finish().unwrap();
         let text = std::fs::read_to_string(&cached).unwrap();
         assert_eq!(text, std::fs::read_to_string(&plain).unwrap());
-        assert!(text.contains("k,-0.0\n") && text.contains("k,0.0\n") && text.contains("k,-2.2250738585072014e-308\n"), "{text}");
+        assert!(
+            text.contains("k,-0.0\n") && text.contains("k,0.0\n") && text.contains("k,-2.2250738585072014e-308\n"),
+            "{text}"
+        );
     }
 }

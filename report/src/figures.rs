@@ -27,7 +27,12 @@ pub fn method_color(m: Method) -> RGBColor {
 
 /// A series over the samples of `trial`: `values` (one joint's) against t.
 pub(crate) fn over_time(label: String, color: RGBColor, trial: &Trial, values: &[f64]) -> Series {
-    Series { label, points: trial.t.iter().copied().zip(values.iter().copied()).collect(), color, stroke: Stroke::Solid }
+    Series {
+        label,
+        points: trial.t.iter().copied().zip(values.iter().copied()).collect(),
+        color,
+        stroke: Stroke::Solid,
+    }
 }
 
 /// Method `method`'s series `values` over the samples of `trial`, in its colour (every figure of both
@@ -59,7 +64,8 @@ fn tracking(cmp: &Comparison, joint: usize) -> Result<Figure> {
     let centre = cmp.config.plant.disturbance.centre;
     // The paper's local amplification: a short window after the disturbance peak, where the methods differ.
     let zoom = ((centre - 0.05).max(0.0), (centre + 0.15).min(t_end));
-    let errors: Vec<Series> = cmp.results.iter().map(|r| method_series(r.method, last_trial(r), &last_trial(r).e[joint])).collect();
+    let errors: Vec<Series> =
+        cmp.results.iter().map(|r| method_series(r.method, last_trial(r), &last_trial(r).e[joint])).collect();
     let k = trial.trial;
     let (title, zoom_title, error_title) = (
         format!("Joint {} position tracking, trial {k}", joint + 1),
@@ -83,7 +89,8 @@ fn torques(cmp: &Comparison, pair: [Method; 2]) -> Result<Figure> {
     canvas(2, |a| {
         let mut rects = Vec::new();
         for (j, area) in a.iter().enumerate() {
-            let series: Vec<Series> = rs.iter().map(|r| method_series(r.method, last_trial(r), &last_trial(r).u[j])).collect();
+            let series: Vec<Series> =
+                rs.iter().map(|r| method_series(r.method, last_trial(r), &last_trial(r).u[j])).collect();
             let title = format!("Control torque u{} under {}, last trial", j + 1, names.join(" and "));
             rects.push(panel(area, &Axes::new(&title, "t (s)", "u (N·m)", (0.0, t_end)), &series)?);
         }
@@ -102,8 +109,15 @@ pub(crate) fn over_iterations(method: Method, values: impl Iterator<Item = f64>)
 }
 
 /// Fig. 7–10: a per-trial metric over the iterations, every method.
-fn convergence(cmp: &Comparison, joint: usize, what: &str, unit: &str, f: fn(&fosmc::metrics::TrialMetrics) -> f64) -> Result<Figure> {
-    let series: Vec<Series> = cmp.results.iter().map(|r| over_iterations(r.method, r.metrics.iter().map(|m| f(&m[joint])))).collect();
+fn convergence(
+    cmp: &Comparison,
+    joint: usize,
+    what: &str,
+    unit: &str,
+    f: fn(&fosmc::metrics::TrialMetrics) -> f64,
+) -> Result<Figure> {
+    let series: Vec<Series> =
+        cmp.results.iter().map(|r| over_iterations(r.method, r.metrics.iter().map(|m| f(&m[joint])))).collect();
     let n = cmp.config.trials as f64;
     let title = format!("Joint {} {what} over the iterations", joint + 1);
     let axes = Axes { x_integer: true, ..Axes::new(&title, "iteration", unit, (1.0, n.max(2.0))) };
@@ -112,9 +126,15 @@ fn convergence(cmp: &Comparison, joint: usize, what: &str, unit: &str, f: fn(&fo
 
 /// Fig. 11/12: step responses of every method, one joint.
 fn step(cmp: &Comparison, joint: usize) -> Result<Figure> {
-    let mut series: Vec<Series> = cmp.results.iter().map(|r| method_series(r.method, &r.step.trials[0], &r.step.trials[0].q[joint])).collect();
+    let mut series: Vec<Series> =
+        cmp.results.iter().map(|r| method_series(r.method, &r.step.trials[0], &r.step.trials[0].q[joint])).collect();
     let t_end = cmp.config.step.duration;
-    series.push(Series { label: "target".into(), points: vec![(0.0, 1.0), (t_end, 1.0)], color: BLACK, stroke: Stroke::Dashed });
+    series.push(Series {
+        label: "target".into(),
+        points: vec![(0.0, 1.0), (t_end, 1.0)],
+        color: BLACK,
+        stroke: Stroke::Dashed,
+    });
     let title = format!("Unit step response of joint {}", joint + 1);
     canvas(1, |a| Ok(vec![panel(&a[0], &Axes::new(&title, "t (s)", "q (rad)", (0.0, t_end)), &series)?]))
 }

@@ -93,7 +93,11 @@ pub fn write_outputs(out: &Path, cmp: &Comparison, options: OutputOptions) -> Re
             let (tracking, step) = trajectory_paths(out, r.method);
             for (path, trials) in [(tracking, &r.tracking.trials), (step, &r.step.trials)] {
                 let cost = trials.iter().map(|t| t.len()).sum();
-                trajectories.push((path, cost, Box::new(move |path: &Path| Ok(csv::write_trajectories(path, trials)?))));
+                trajectories.push((
+                    path,
+                    cost,
+                    Box::new(move |path: &Path| Ok(csv::write_trajectories(path, trials)?)),
+                ));
             }
         }
     }
@@ -108,10 +112,19 @@ fn trajectory_paths(out: &Path, method: fosmc::Method) -> (PathBuf, PathBuf) {
 
 /// `tables.md`, `metrics.csv`, `step_metrics.csv`, the figures (if `figures`) and the `more` files as
 /// independent jobs of one pool; returns the files written (in that order).
-fn write_summary_and_figures(out: &Path, cmp: &Comparison, figures: bool, more: Vec<FileJob<'_>>) -> Result<Vec<PathBuf>> {
+fn write_summary_and_figures(
+    out: &Path,
+    cmp: &Comparison,
+    figures: bool,
+    more: Vec<FileJob<'_>>,
+) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(out)?;
     let mut jobs: Vec<FileJob<'_>> = vec![
-        (out.join("tables.md"), SUMMARY_COST, Box::new(|path: &Path| Ok(std::fs::write(path, tables::render(cmp, &verdict::all(cmp)))?))),
+        (
+            out.join("tables.md"),
+            SUMMARY_COST,
+            Box::new(|path: &Path| Ok(std::fs::write(path, tables::render(cmp, &verdict::all(cmp)))?)),
+        ),
         (out.join("metrics.csv"), SUMMARY_COST, Box::new(|path: &Path| Ok(csv::write_metrics(path, cmp)?))),
         (out.join("step_metrics.csv"), SUMMARY_COST, Box::new(|path: &Path| Ok(csv::write_step_metrics(path, cmp)?))),
     ];
@@ -137,7 +150,12 @@ fn write_summary_and_figures(out: &Path, cmp: &Comparison, figures: bool, more: 
 /// tables — as one pool of jobs, the longest first: with all the output in one pool, neither phase ends
 /// with one thread busy and the others idle (writing each trajectory file as its experiment ended left a
 /// thread idle at the end of the experiments, and the tables a serial step before the figures).
-pub fn reproduce(config: &ReproduceConfig, out: &Path, options: OutputOptions, progress: &(dyn Fn() + Sync)) -> Result<Comparison> {
+pub fn reproduce(
+    config: &ReproduceConfig,
+    out: &Path,
+    options: OutputOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Comparison> {
     let cmp = Comparison::run(config, progress)?;
     write_outputs(out, &cmp, options)?;
     Ok(cmp)
@@ -162,7 +180,11 @@ pub fn write_arm_files(out: &Path, runs: &arm::ArmRuns, options: OutputOptions) 
     }
     if options.trajectories {
         if let Some((i, j)) = runs.joints().iter().enumerate().find(|(_, j)| j.contains([',', '"', '\n', '\r'])) {
-            return Err(fosmc::error::Error::invalid(format!("joints[{i}]"), j, "a joint name without `,`, `\"` or line breaks (it names CSV columns)"));
+            return Err(fosmc::error::Error::invalid(
+                format!("joints[{i}]"),
+                j,
+                "a joint name without `,`, `\"` or line breaks (it names CSV columns)",
+            ));
         }
         let dir = out.join("trajectories");
         std::fs::create_dir_all(&dir)?;
@@ -172,7 +194,11 @@ pub fn write_arm_files(out: &Path, runs: &arm::ArmRuns, options: OutputOptions) 
             let trials = r.trials;
             // In rows of the two-link file (17 values), the unit of the pool's costs.
             let cost = trials.iter().map(|t| t.t.len() * (2 + 9 * runs.joints().len()) / 17).sum();
-            jobs.push((dir.join(format!("{}.csv", r.method)), cost, Box::new(move |path: &Path| Ok(csv::write_arm_trajectories(path, &header, trials)?))));
+            jobs.push((
+                dir.join(format!("{}.csv", r.method)),
+                cost,
+                Box::new(move |path: &Path| Ok(csv::write_arm_trajectories(path, &header, trials)?)),
+            ));
         }
     }
     write_files(jobs)

@@ -5,12 +5,16 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Args, Parser, Subcommand};
-use fosmc_report::{self as report, OutputOptions, ReproduceConfig};
 use fosmc::{Error, Experiment, FractionalMethod, Method, Result};
+use fosmc_report::{self as report, OutputOptions, ReproduceConfig};
 use indicatif::{ProgressBar, ProgressStyle};
 
 #[derive(Parser)]
-#[command(name = "fosmc", version, about = "RBF-network fractional-order iterative sliding-mode control of a two-link arm")]
+#[command(
+    name = "fosmc",
+    version,
+    about = "RBF-network fractional-order iterative sliding-mode control of a two-link arm"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -165,7 +169,9 @@ fn sweep(args: SweepArgs) -> Result<()> {
     let spec = SweepSpec::from_toml_file(&args.config)?;
     let columns = spec.columns();
     if let Some(id) = args.show_run {
-        let run = spec.run(id).ok_or_else(|| Error::invalid("show-run", id, format!("a run id in 0..{}", spec.run_count())))?;
+        let run = spec
+            .run(id)
+            .ok_or_else(|| Error::invalid("show-run", id, format!("a run id in 0..{}", spec.run_count())))?;
         print!("{}", run.reproduce_toml(&columns));
         return Ok(());
     }
@@ -214,7 +220,11 @@ fn run(cli: Cli) -> Result<()> {
         Command::Reproduce { settings, out, no_figures, no_trajectories, video, camera } => {
             let cfg = settings.resolve()?;
             if video && no_trajectories {
-                return Err(Error::invalid("--video", "with --no-trajectories", "the trajectory files: the videos are rendered from them"));
+                return Err(Error::invalid(
+                    "--video",
+                    "with --no-trajectories",
+                    "the trajectory files: the videos are rendered from them",
+                ));
             }
             let start = Instant::now();
             let bar = progress_bar(2 * cfg.methods.len() as u64);
@@ -232,7 +242,8 @@ fn run(cli: Cli) -> Result<()> {
             }
             eprintln!("wrote {} in {:.3} s", out.join("tables.md").display(), start.elapsed().as_secs_f64());
             if video {
-                let csvs: Vec<PathBuf> = cfg.methods.iter().map(|m| out.join("trajectories").join(format!("{m}.csv"))).collect();
+                let csvs: Vec<PathBuf> =
+                    cfg.methods.iter().map(|m| out.join("trajectories").join(format!("{m}.csv"))).collect();
                 render_videos(&csvs, &out.join("videos"), camera.as_deref())?;
             }
             // The process ends here: its ~50 MB of trajectories go back to the system with it, rather than
@@ -242,13 +253,19 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Simulate { settings, step, out, decimate } => {
             if decimate == 0 {
-                return Err(Error::invalid("--decimate", decimate, "an integer >= 1 (write every N-th sample; 1 = all)"));
+                return Err(Error::invalid(
+                    "--decimate",
+                    decimate,
+                    "an integer >= 1 (write every N-th sample; 1 = all)",
+                ));
             }
             let cfg = settings.resolve()?;
             let method = match cfg.methods.as_slice() {
                 [m] => *m,
                 _ if settings.method.is_empty() => Method::Rfismsc,
-                _ => return Err(Error::invalid("method", settings.method.join(","), "exactly one method for simulate")),
+                _ => {
+                    return Err(Error::invalid("method", settings.method.join(","), "exactly one method for simulate"))
+                }
             };
             let experiment = if step { cfg.step_test(method) } else { cfg.tracking(method) };
             let result = Experiment::run(&experiment)?;
@@ -269,9 +286,14 @@ fn render_videos(csvs: &[PathBuf], out: &std::path::Path, camera: Option<&str>) 
     let beside = std::env::current_exe().ok().map(|e| e.with_file_name("render-trajectory")).filter(|p| p.is_file());
     let program = beside.unwrap_or_else(|| PathBuf::from("render-trajectory"));
     let in_tree = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../models/two_link_arm.xml"));
-    let mjcf = [PathBuf::from("models/two_link_arm.xml"), in_tree].into_iter().find(|p| p.is_file()).ok_or_else(|| {
-        Error::invalid("--video", "models/two_link_arm.xml", "the paper's arm's MJCF in the working directory or the source tree")
-    })?;
+    let mjcf =
+        [PathBuf::from("models/two_link_arm.xml"), in_tree].into_iter().find(|p| p.is_file()).ok_or_else(|| {
+            Error::invalid(
+                "--video",
+                "models/two_link_arm.xml",
+                "the paper's arm's MJCF in the working directory or the source tree",
+            )
+        })?;
     let mut command = std::process::Command::new(&program);
     command.arg("--mjcf").arg(&mjcf).arg("--out").arg(out);
     for csv in csvs {

@@ -55,7 +55,14 @@ pub struct StepRow {
     pub rmse: f64,
 }
 
-const fn row(method: Method, joint: usize, overshoot_pct: f64, rise_time: f64, settling_time: f64, rmse: f64) -> StepRow {
+const fn row(
+    method: Method,
+    joint: usize,
+    overshoot_pct: f64,
+    rise_time: f64,
+    settling_time: f64,
+    rmse: f64,
+) -> StepRow {
     StepRow { method, joint, overshoot_pct, rise_time, settling_time, rmse }
 }
 

@@ -81,7 +81,17 @@ pub struct Axes<'a> {
 
 impl<'a> Axes<'a> {
     pub fn new(title: &'a str, x_label: &'a str, y_label: &'a str, x_range: (f64, f64)) -> Self {
-        Axes { title, x_label, y_label, x_range, y_range: None, x_integer: false, y_integer: false, y_log: false, legend: true }
+        Axes {
+            title,
+            x_label,
+            y_label,
+            x_range,
+            y_range: None,
+            x_integer: false,
+            y_integer: false,
+            y_log: false,
+            legend: true,
+        }
     }
 }
 
@@ -114,7 +124,9 @@ impl Figure {
         for y in 0..self.height {
             for x in 0..self.width {
                 let (xi, yi) = (x as i32, y as i32);
-                if self.pixel(x, y) == color && !self.plot_rects.iter().chain(&self.legend_rect).any(|r| r.contains(xi, yi)) {
+                if self.pixel(x, y) == color
+                    && !self.plot_rects.iter().chain(&self.legend_rect).any(|r| r.contains(xi, yi))
+                {
                     n += 1;
                 }
             }
@@ -129,8 +141,15 @@ impl Figure {
 
     /// Write the figure as an 8-bit RGB PNG.
     pub fn save_png(&self, path: &Path) -> Result<()> {
-        image::save_buffer_with_format(path, &self.rgb, self.width, self.height, image::ColorType::Rgb8, image::ImageFormat::Png)
-            .map_err(plot_err)
+        image::save_buffer_with_format(
+            path,
+            &self.rgb,
+            self.width,
+            self.height,
+            image::ColorType::Rgb8,
+            image::ImageFormat::Png,
+        )
+        .map_err(plot_err)
     }
 }
 
@@ -150,7 +169,8 @@ pub fn render_grid(
     draw: impl FnOnce(&[Area]) -> Result<Vec<PlotRect>>,
 ) -> Result<Figure> {
     let mut rgb = vec![255u8; 3 * size.0 as usize * size.1 as usize];
-    let legend_rect = (!legend.is_empty()).then_some(PlotRect { x0: 0, y0: 0, x1: size.0 as i32, y1: LEGEND_STRIP as i32 });
+    let legend_rect =
+        (!legend.is_empty()).then_some(PlotRect { x0: 0, y0: 0, x1: size.0 as i32, y1: LEGEND_STRIP as i32 });
     let plot_rects = {
         let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
         let panels = if legend.is_empty() {
@@ -234,7 +254,8 @@ pub fn ticks(lo: f64, hi: f64, target: usize, integer: bool) -> (Vec<f64>, usize
     }
     let raw = (hi - lo) / target.max(1) as f64;
     let mag = 10f64.powf(raw.log10().floor());
-    let mut step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw * (1.0 - 1e-12)).unwrap_or(10.0 * mag);
+    let mut step =
+        [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw * (1.0 - 1e-12)).unwrap_or(10.0 * mag);
     if integer {
         step = step.max(1.0).round();
     }
@@ -252,7 +273,13 @@ pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
         return vec![lo];
     }
     let span = hi - lo;
-    let mantissas: &[f64] = if span >= 4.0 { &[1.0] } else if span >= 1.0 { &[1.0, 2.0, 5.0] } else { &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0] };
+    let mantissas: &[f64] = if span >= 4.0 {
+        &[1.0]
+    } else if span >= 1.0 {
+        &[1.0, 2.0, 5.0]
+    } else {
+        &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]
+    };
     let every = (span / 10.0).ceil().max(1.0) as i64;
     let mut out = Vec::new();
     for k in (lo.floor() as i64)..=(hi.ceil() as i64) {
@@ -322,7 +349,12 @@ pub fn panel(area: &Area, axes: &Axes, series: &[Series]) -> Result<PlotRect> {
         let log = |y: f64| if y > 0.0 { y.log10() } else { f64::NAN };
         logged = series
             .iter()
-            .map(|s| Series { label: s.label.clone(), points: s.points.iter().map(|&(x, y)| (x, log(y))).collect(), color: s.color, stroke: s.stroke })
+            .map(|s| Series {
+                label: s.label.clone(),
+                points: s.points.iter().map(|&(x, y)| (x, log(y))).collect(),
+                color: s.color,
+                stroke: s.stroke,
+            })
             .collect();
         &logged[..]
     } else {
@@ -355,14 +387,17 @@ pub fn panel(area: &Area, axes: &Axes, series: &[Series]) -> Result<PlotRect> {
     let rect = PlotRect { x0: px.start, y0: py.start, x1: px.end, y1: py.end };
     let screen = plot.use_screen_coord();
     for s in series {
-        let width: u32 = if s.stroke == Stroke::Solid && s.points.len() * 2 <= (rect.x1 - rect.x0) as usize { 2 } else { 1 };
+        let width: u32 =
+            if s.stroke == Stroke::Solid && s.points.len() * 2 <= (rect.x1 - rect.x0) as usize { 2 } else { 1 };
         for run in pixel_runs(&s.points, (x0, x1, y0, y1), rect, width as i32 - 1) {
             match s.stroke {
                 Stroke::Solid => {
                     let hidden = if width == 1 { hidden_steps(&run) } else { vec![false; run.len()] };
                     for (w, &hidden) in run.windows(2).zip(&hidden) {
                         if !hidden {
-                            screen.draw(&PathElement::new(vec![w[0], w[1]], s.color.stroke_width(width))).map_err(plot_err)?;
+                            screen
+                                .draw(&PathElement::new(vec![w[0], w[1]], s.color.stroke_width(width)))
+                                .map_err(plot_err)?;
                         }
                     }
                 }
@@ -421,14 +456,18 @@ fn clip(a: (f64, f64), b: (f64, f64), (x0, x1, y0, y1): (f64, f64, f64, f64)) ->
 /// The visible polylines of `points` in canvas pixels: non-finite points dropped (the line breaks there),
 /// segments clipped to the data box shrunk by `inset` pixels, each run reduced to first/min/max/last per
 /// pixel column.
-fn pixel_runs(points: &[(f64, f64)], (x0, x1, y0, y1): (f64, f64, f64, f64), rect: PlotRect, inset: i32) -> Vec<Vec<(i32, i32)>> {
+fn pixel_runs(
+    points: &[(f64, f64)],
+    (x0, x1, y0, y1): (f64, f64, f64, f64),
+    rect: PlotRect,
+    inset: i32,
+) -> Vec<Vec<(i32, i32)>> {
     let (w, h) = (f64::from((rect.x1 - rect.x0 - 1).max(1)), f64::from((rect.y1 - rect.y0 - 1).max(1)));
     let (sx, sy) = ((x1 - x0) / w, (y1 - y0) / h);
     let inset = f64::from(inset);
     let bounds = (x0 + inset * sx, x1 - inset * sx, y0 + inset * sy, y1 - inset * sy);
-    let to_px = |(x, y): (f64, f64)| {
-        (rect.x0 + ((x - x0) / sx).round() as i32, rect.y1 - 1 - ((y - y0) / sy).round() as i32)
-    };
+    let to_px =
+        |(x, y): (f64, f64)| (rect.x0 + ((x - x0) / sx).round() as i32, rect.y1 - 1 - ((y - y0) / sy).round() as i32);
     let mut runs: Vec<Vec<(i32, i32)>> = Vec::new();
     let mut current: Vec<(i32, i32)> = Vec::new();
     let finish = |current: &mut Vec<(i32, i32)>, runs: &mut Vec<Vec<(i32, i32)>>| {
@@ -538,7 +577,8 @@ fn dashes(run: &[(i32, i32)], on: f64, off: f64) -> Vec<Vec<(i32, i32)>> {
         let mut at = 0.0;
         while at < len {
             let step = left.min(len - at);
-            let p = |t: f64| ((a.0 + (b.0 - a.0) * t / len).round() as i32, (a.1 + (b.1 - a.1) * t / len).round() as i32);
+            let p =
+                |t: f64| ((a.0 + (b.0 - a.0) * t / len).round() as i32, (a.1 + (b.1 - a.1) * t / len).round() as i32);
             if drawing {
                 if piece.is_empty() {
                     piece.push(p(at));
@@ -597,12 +637,16 @@ mod tests {
             rng ^= rng << 17;
             (rng % m as u64) as i32
         };
-        let chatter: Vec<(i32, i32)> = m4((0..1600).map(|k| (10 + k / 9, if k % 2 == 0 { 10 + k % 7 } else { 100 - k % 5 })).collect());
+        let chatter: Vec<(i32, i32)> =
+            m4((0..1600).map(|k| (10 + k / 9, if k % 2 == 0 { 10 + k % 7 } else { 100 - k % 5 })).collect());
         let steep: Vec<(i32, i32)> = m4((0..400).map(|k| (20 + k / 5, 110 - k / 4)).collect());
         let shallow: Vec<(i32, i32)> = (0..150).map(|k| (20 + k, 60 + k / 30)).collect();
         let random: Vec<(i32, i32)> = m4((0..3000).map(|k| (5 + k / 17, 5 + next(110))).collect());
-        let mixed: Vec<(i32, i32)> = m4((0..900).map(|k| (5 + k / (1 + next(4)), if next(3) == 0 { 5 + next(110) } else { 50 })).collect());
-        for (name, run) in [("chatter", &chatter), ("steep", &steep), ("shallow", &shallow), ("random", &random), ("mixed", &mixed)] {
+        let mixed: Vec<(i32, i32)> =
+            m4((0..900).map(|k| (5 + k / (1 + next(4)), if next(3) == 0 { 5 + next(110) } else { 50 })).collect());
+        for (name, run) in
+            [("chatter", &chatter), ("steep", &steep), ("shallow", &shallow), ("random", &random), ("mixed", &mixed)]
+        {
             assert_eq!(draw_run(run, true), draw_run(run, false), "{name}: hiding changed pixels");
         }
         let hidden = hidden_steps(&chatter).iter().filter(|&&h| h).count();
@@ -628,7 +672,8 @@ mod tests {
 
     #[test]
     fn log_ticks_are_values_of_one_two_five_times_a_power_of_ten() {
-        let labels = |lo: f64, hi: f64| log_ticks(lo.log10(), hi.log10()).iter().map(|v| log_label(*v)).collect::<Vec<_>>();
+        let labels =
+            |lo: f64, hi: f64| log_ticks(lo.log10(), hi.log10()).iter().map(|v| log_label(*v)).collect::<Vec<_>>();
         assert_eq!(labels(1e-5, 2.0), ["1e-5", "1e-4", "0.001", "0.01", "0.1", "1"]);
         assert_eq!(labels(1.5e-4, 3e-2), ["2e-4", "5e-4", "0.001", "0.002", "0.005", "0.01", "0.02"]);
         assert_eq!(labels(4.5e-5, 9.5e-5), ["5e-5", "6e-5", "7e-5", "8e-5", "9e-5"]);

@@ -101,11 +101,7 @@ impl Comparison {
             let tracking = done.next().expect("tracking job")?;
             let step = done.next().expect("step job")?;
             let duration = tracking.config.controller.trial_length;
-            let metrics = tracking
-                .trials
-                .iter()
-                .map(|t| [t.metrics(0, duration), t.metrics(1, duration)])
-                .collect();
+            let metrics = tracking.trials.iter().map(|t| [t.metrics(0, duration), t.metrics(1, duration)]).collect();
             let step_metrics = [step.trials[0].step_metrics(0), step.trials[0].step_metrics(1)];
             results.push(MethodResult { method, tracking, metrics, step, step_metrics });
         }

@@ -11,13 +11,7 @@ fn opt(v: Option<f64>) -> String {
     v.map_or_else(|| "—".to_string(), |v| format!("{v:.3}"))
 }
 
-fn extrema_table(
-    out: &mut String,
-    cmp: &Comparison,
-    table: &[ExtremaRow; 6],
-    f: fn(&TrialMetrics) -> f64,
-    unit: &str,
-) {
+fn extrema_table(out: &mut String, cmp: &Comparison, table: &[ExtremaRow; 6], f: fn(&TrialMetrics) -> f64, unit: &str) {
     let _ = writeln!(out, "| method | joint | ours max ({unit}) | paper max | ours min ({unit}) | paper min |");
     let _ = writeln!(out, "|---|---|---:|---:|---:|---:|");
     for r in &cmp.results {

@@ -89,7 +89,11 @@ pub struct Judged<'a> {
 impl<'a> Judged<'a> {
     /// The two-link comparison's runs, joints labelled 1 and 2.
     pub fn two_link(cmp: &'a Comparison) -> Self {
-        let runs = cmp.results.iter().map(|r| JudgedRun { method: r.method, metrics: r.metrics.iter().map(|m| &m[..]).collect() }).collect();
+        let runs = cmp
+            .results
+            .iter()
+            .map(|r| JudgedRun { method: r.method, metrics: r.metrics.iter().map(|m| &m[..]).collect() })
+            .collect();
         Judged { runs, joints: vec!["1".into(), "2".into()] }
     }
 
@@ -103,7 +107,8 @@ impl<'a> Judged<'a> {
 }
 
 /// The method pairs of claim (a) and (d): each RBF method and the same method without the network.
-const RBF_PAIRS: [(Method, Method); 3] = [(Method::Rism, Method::Ismc), (Method::Rfism, Method::Fism), (Method::Rfismsc, Method::Fismsc)];
+const RBF_PAIRS: [(Method, Method); 3] =
+    [(Method::Rism, Method::Ismc), (Method::Rfism, Method::Fism), (Method::Rfismsc, Method::Fismsc)];
 
 /// One comparison: label, the claimed-better value, the baseline, the unit.
 type Entry = (String, f64, f64, &'static str);
@@ -134,13 +139,21 @@ pub fn rbf_lowers_error(runs: &Judged) -> Verdict {
         for (j, joint) in runs.joints.iter().enumerate() {
             let f = |m: &TrialMetrics| m.max_abs_e;
             c.push((
-                format!("{} vs {} joint {joint}, max over trials of max|e|", rbf.method.paper_name(), base.method.paper_name()),
+                format!(
+                    "{} vs {} joint {joint}, max over trials of max|e|",
+                    rbf.method.paper_name(),
+                    base.method.paper_name()
+                ),
                 rbf.max_over_trials(j, f),
                 base.max_over_trials(j, f),
                 "rad",
             ));
             c.push((
-                format!("{} vs {} joint {joint}, min over trials of max|e|", rbf.method.paper_name(), base.method.paper_name()),
+                format!(
+                    "{} vs {} joint {joint}, min over trials of max|e|",
+                    rbf.method.paper_name(),
+                    base.method.paper_name()
+                ),
                 rbf.min_over_trials(j, f),
                 base.min_over_trials(j, f),
                 "rad",
@@ -163,7 +176,11 @@ pub fn fractional_lowers_chattering(runs: &Judged) -> Verdict {
     for (frac, base) in runs.pairs(&list) {
         for (j, joint) in runs.joints.iter().enumerate() {
             c.push((
-                format!("{} vs {} joint {joint}, torque total variation (last trial)", frac.method.paper_name(), base.method.paper_name()),
+                format!(
+                    "{} vs {} joint {joint}, torque total variation (last trial)",
+                    frac.method.paper_name(),
+                    base.method.paper_name()
+                ),
                 frac.last()[j].tv_u,
                 base.last()[j].tv_u,
                 "N·m/s",
@@ -276,7 +293,10 @@ mod tests {
         };
         let [a, b, c] = <[Verdict; 3]>::try_from(tracking(&runs)).unwrap();
         // RISM against ISMC: max over trials 0.5 / 0.5 / 2.0 against 3.0 / 2.5 / 1.0, min against 1.0 / 2.0 / 0.5.
-        assert_eq!((a.evidence.len(), a.summary.as_str()), (6, "4 of 6 comparisons of the Table 1 extrema go the claimed way."));
+        assert_eq!(
+            (a.evidence.len(), a.summary.as_str()),
+            (6, "4 of 6 comparisons of the Table 1 extrema go the claimed way.")
+        );
         assert!(a.evidence[4].starts_with("RISM vs ISMC joint wrist, max over trials"), "{}", a.evidence[4]);
         assert_eq!(b.outcome, Outcome::NotTested, "no fractional method was run");
         // (c): ISMC only (RISM ran one trial): 1.0 < 3.0, 2.5 > 2.0, 0.5 < 1.0.

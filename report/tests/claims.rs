@@ -31,7 +31,13 @@ fn default_run() -> &'static (Comparison, String) {
     RUN.get_or_init(|| {
         let out = std::env::temp_dir().join(format!("fosmc-claims-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&out);
-        let cmp = report::reproduce(&ReproduceConfig::default(), &out, OutputOptions { figures: false, trajectories: false }, &|| {}).unwrap();
+        let cmp = report::reproduce(
+            &ReproduceConfig::default(),
+            &out,
+            OutputOptions { figures: false, trajectories: false },
+            &|| {},
+        )
+        .unwrap();
         let tables = std::fs::read_to_string(out.join("tables.md")).unwrap();
         let _ = std::fs::remove_dir_all(&out);
         (cmp, tables)
@@ -53,7 +59,11 @@ fn tables_verdict(tables: &str, claim: &str) -> (String, usize, usize) {
     let start = tables.find(&format!("### {claim} ")).unwrap_or_else(|| panic!("tables.md has no verdict {claim}"));
     let mut lines = tables[start..].lines().filter(|l| !l.trim().is_empty());
     let heading = lines.next().unwrap();
-    let word = heading.rsplit_once("**").and_then(|(h, _)| h.rsplit_once("**")).map(|(_, w)| w).unwrap_or_else(|| panic!("{heading}"));
+    let word = heading
+        .rsplit_once("**")
+        .and_then(|(h, _)| h.rsplit_once("**"))
+        .map(|(_, w)| w)
+        .unwrap_or_else(|| panic!("{heading}"));
     let summary = lines.next().unwrap();
     let words: Vec<&str> = summary.split(' ').collect();
     assert_eq!(words[1], "of", "{summary}");
@@ -95,15 +105,29 @@ fn e1(v: f64) -> String {
 fn the_numbers_the_readme_quotes_are_the_default_runs() {
     let (cmp, _) = default_run();
     let readme = readme();
-    let (ismc, rism, fism, rfism, fismsc) =
-        (r(cmp, Method::Ismc), r(cmp, Method::Rism), r(cmp, Method::Fism), r(cmp, Method::Rfism), r(cmp, Method::Fismsc));
+    let (ismc, rism, fism, rfism, fismsc) = (
+        r(cmp, Method::Ismc),
+        r(cmp, Method::Rism),
+        r(cmp, Method::Fism),
+        r(cmp, Method::Rfism),
+        r(cmp, Method::Fismsc),
+    );
     let quotes = [
         // (a): the worst trial, and the two comparisons of the best trial that go the other way.
         format!("(RISM joint 2: {} vs {} rad)", f4(rism.max_over_trials(1, max_e)), f4(ismc.max_over_trials(1, max_e))),
         format!("RISM joint 1 ({} vs {} rad)", f4(rism.min_over_trials(0, max_e)), f4(ismc.min_over_trials(0, max_e))),
-        format!("RFISM joint 2 ({} vs {} rad) end worse", f4(rfism.min_over_trials(1, max_e)), f4(fism.min_over_trials(1, max_e))),
+        format!(
+            "RFISM joint 2 ({} vs {} rad) end worse",
+            f4(rfism.min_over_trials(1, max_e)),
+            f4(fism.min_over_trials(1, max_e))
+        ),
         // (b): last-trial torque total variation of joint 1.
-        format!("FISM {} vs ISMC {} N·m/s, FISMSC {}", e1(fism.last()[0].tv_u), e1(ismc.last()[0].tv_u), e1(fismsc.last()[0].tv_u)),
+        format!(
+            "FISM {} vs ISMC {} N·m/s, FISMSC {}",
+            e1(fism.last()[0].tv_u),
+            e1(ismc.last()[0].tv_u),
+            e1(fismsc.last()[0].tv_u)
+        ),
         // (c): ISMC joint 2 over the trials.
         format!("(ISMC joint 2: {} → {} rad)", f4(ismc.metrics[0][1].max_abs_e), f4(ismc.last()[1].max_abs_e)),
         // Against the paper: ISMC joint 1's range over the trials, and the paper's Table 1.

@@ -77,7 +77,10 @@ fn fast_operator_reproduces_the_tables_of_full_memory() {
 /// The TOML spelling of the method and its Caputo flag, and the CLI's error listing every method.
 #[test]
 fn fast_operator_is_configurable_by_name() {
-    let cfg = ReproduceConfig::from_toml_str("[controller.fractional]\nmethod = \"fast_grunwald_letnikov\"\nfast_caputo = true\n").unwrap();
+    let cfg = ReproduceConfig::from_toml_str(
+        "[controller.fractional]\nmethod = \"fast_grunwald_letnikov\"\nfast_caputo = true\n",
+    )
+    .unwrap();
     assert_eq!(cfg.controller.fractional.method, FractionalMethod::FastGrunwaldLetnikov);
     assert!(cfg.controller.fractional.fast_caputo);
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_fosmc"))
@@ -85,5 +88,8 @@ fn fast_operator_is_configurable_by_name() {
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success() && err.contains("`fractional_method`: fastgl") && err.contains("fast_grunwald_letnikov"), "{err}");
+    assert!(
+        !out.status.success() && err.contains("`fractional_method`: fastgl") && err.contains("fast_grunwald_letnikov"),
+        "{err}"
+    );
 }

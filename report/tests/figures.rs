@@ -19,7 +19,11 @@ fn every_figure_keeps_its_series_inside_the_plot_areas() {
         for &m in &methods {
             let c = method_color(m);
             let outside = fig.pixels_outside_plots(c);
-            assert_eq!(outside, 0, "{name}: {outside} pixels of {m}'s colour outside the plot areas {:?}", fig.plot_rects);
+            assert_eq!(
+                outside, 0,
+                "{name}: {outside} pixels of {m}'s colour outside the plot areas {:?}",
+                fig.plot_rects
+            );
         }
         // Something of the methods is drawn inside (beyond the legend's 18 px samples).
         let drawn: usize = methods.iter().map(|m| fig.pixels_of(method_color(*m))).sum();
@@ -69,17 +73,33 @@ mod arm {
 
     fn check(n: usize) {
         let methods = Method::ALL;
-        let trials: Vec<Vec<Trial>> = methods.iter().enumerate().map(|(m, _)| (1..=3).map(|k| trial(k, n, (m + 1) as f64)).collect()).collect();
+        let trials: Vec<Vec<Trial>> =
+            methods.iter().enumerate().map(|(m, _)| (1..=3).map(|k| trial(k, n, (m + 1) as f64)).collect()).collect();
         let metrics: Vec<Vec<Vec<TrialMetrics>>> = trials
             .iter()
-            .map(|ts| ts.iter().map(|t| (0..n).map(|j| TrialMetrics { max_abs_e: if j == 0 { 0.0 } else { t.metrics(j, 5.0).max_abs_e }, ..t.metrics(j, 5.0) }).collect()).collect())
+            .map(|ts| {
+                ts.iter()
+                    .map(|t| {
+                        (0..n)
+                            .map(|j| TrialMetrics {
+                                max_abs_e: if j == 0 { 0.0 } else { t.metrics(j, 5.0).max_abs_e },
+                                ..t.metrics(j, 5.0)
+                            })
+                            .collect()
+                    })
+                    .collect()
+            })
             .collect();
         let joints: Vec<String> = (0..n).map(|j| format!("joint_{j}")).collect();
         let runs = ArmRuns::new(
             "synthetic",
             joints.iter().map(String::as_str).collect(),
             5.0,
-            methods.iter().enumerate().map(|(i, &method)| ArmMethodRun { method, trials: &trials[i], metrics: &metrics[i] }).collect(),
+            methods
+                .iter()
+                .enumerate()
+                .map(|(i, &method)| ArmMethodRun { method, trials: &trials[i], metrics: &metrics[i] })
+                .collect(),
         )
         .unwrap();
         let all = figures(&runs);
@@ -92,11 +112,17 @@ mod arm {
             assert_eq!((fig.width, fig.height), size(n), "{name}");
             assert_eq!(fig.plot_rects.len(), n, "{name}: one plot area per joint");
             let strip = fig.legend_rect.unwrap_or_else(|| panic!("{name}: no legend strip"));
-            assert!(fig.plot_rects.iter().all(|r| r.y0 >= strip.y1), "{name}: a plot area reaches into the legend strip");
+            assert!(
+                fig.plot_rects.iter().all(|r| r.y0 >= strip.y1),
+                "{name}: a plot area reaches into the legend strip"
+            );
             for (a, ra) in fig.plot_rects.iter().enumerate() {
                 assert!(ra.x1 - ra.x0 > 300 && ra.y1 - ra.y0 > 150, "{name}: plot area {a} too small: {ra:?}");
                 for rb in &fig.plot_rects[a + 1..] {
-                    assert!(ra.x1 <= rb.x0 || rb.x1 <= ra.x0 || ra.y1 <= rb.y0 || rb.y1 <= ra.y0, "{name}: {ra:?} overlaps {rb:?}");
+                    assert!(
+                        ra.x1 <= rb.x0 || rb.x1 <= ra.x0 || ra.y1 <= rb.y0 || rb.y1 <= ra.y0,
+                        "{name}: {ra:?} overlaps {rb:?}"
+                    );
                 }
             }
             let mut drawn = 0;
@@ -127,7 +153,9 @@ mod arm {
         assert!(err(ArmRuns::new("a", vec!["x", "y", "z"], 5.0, run(&[], &[]))).contains("runs[ismc].trials"));
         let mut short = trials.clone();
         short[0].u[2].pop();
-        assert!(err(ArmRuns::new("a", vec!["x", "y", "z"], 5.0, run(&short, &metrics))).contains("runs[ismc].trials[0].u"));
+        assert!(
+            err(ArmRuns::new("a", vec!["x", "y", "z"], 5.0, run(&short, &metrics))).contains("runs[ismc].trials[0].u")
+        );
         assert!(ArmRuns::new("a", vec!["x", "y", "z"], 5.0, run(&trials, &metrics)).is_ok());
         // A joint name that would break the trajectory file's header is refused before anything is written.
         let runs = ArmRuns::new("a", vec!["x", "y,z", "w"], 5.0, run(&trials, &metrics)).unwrap();

@@ -97,13 +97,23 @@ fn default_reproduce_matches_the_golden_metrics() {
         let (ours, golden) = ([m.max_abs_e, m.max_abs_de, m.rmse_e, m.tv_u, m.hf_rms_u], metrics(row));
         let golden = [golden.max_abs_e, golden.max_abs_de, golden.rmse_e, golden.tv_u, golden.hf_rms_u];
         for (i, name) in ["max_abs_e", "max_abs_de", "rmse_e", "tv_u", "hf_rms_u"].iter().enumerate() {
-            assert!(close(ours[i], golden[i], rel), "{} trial {k} joint {j} {name}: {} vs golden {} (tolerance {rel})", row[0], ours[i], golden[i]);
+            assert!(
+                close(ours[i], golden[i], rel),
+                "{} trial {k} joint {j} {name}: {} vs golden {} (tolerance {rel})",
+                row[0],
+                ours[i],
+                golden[i]
+            );
         }
     }
     for method in [Method::Fism, Method::Rfism] {
         let r = cmp.get(method).unwrap();
         for j in 0..2 {
-            let golden: Vec<TrialMetrics> = rows.iter().filter(|row| row[0] == method.to_string() && row[2] == (j + 1).to_string()).map(|row| metrics(row)).collect();
+            let golden: Vec<TrialMetrics> = rows
+                .iter()
+                .filter(|row| row[0] == method.to_string() && row[2] == (j + 1).to_string())
+                .map(|row| metrics(row))
+                .collect();
             let ours: Vec<TrialMetrics> = r.metrics.iter().map(|m| m[j]).collect();
             assert_eq!(golden.len(), ours.len());
             for stat in STATS {

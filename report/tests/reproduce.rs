@@ -3,8 +3,8 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use fosmc_report::{self as report, OutputOptions, ReproduceConfig};
 use fosmc::{Error, Method};
+use fosmc_report::{self as report, OutputOptions, ReproduceConfig};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("fosmc-test-{}-{name}", std::process::id()));
@@ -66,7 +66,8 @@ fn outputs_have_the_documented_schema_and_are_byte_identical_across_runs() {
     let step = std::fs::read_to_string(a.join("step_metrics.csv")).unwrap();
     assert!(step.starts_with("method,joint,overshoot_pct,rise_time_s,settling_time_s,rmse\n"));
     assert_eq!(step.lines().count(), 1 + 4);
-    for f in ["metrics.csv", "step_metrics.csv", "tables.md", "trajectories/ismc.csv", "trajectories/step_rfismsc.csv"] {
+    for f in ["metrics.csv", "step_metrics.csv", "tables.md", "trajectories/ismc.csv", "trajectories/step_rfismsc.csv"]
+    {
         assert_eq!(std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap(), "{f} differs between runs");
     }
     let traj = std::fs::read_to_string(a.join("trajectories/rfismsc.csv")).unwrap();
@@ -77,7 +78,9 @@ fn outputs_have_the_documented_schema_and_are_byte_identical_across_runs() {
         assert_eq!(&bytes[1..4], b"PNG", "{fig} is not a PNG");
     }
     let tables = std::fs::read_to_string(a.join("tables.md")).unwrap();
-    for heading in ["Table 1 analog", "Table 2 analog", "Table 3 analog", "Chattering", "Convergence", "(a)", "(b)", "(c)"] {
+    for heading in
+        ["Table 1 analog", "Table 2 analog", "Table 3 analog", "Chattering", "Convergence", "(a)", "(b)", "(c)"]
+    {
         assert!(tables.contains(heading), "tables.md lacks {heading}");
     }
     let _ = std::fs::remove_dir_all(&a);
@@ -114,7 +117,12 @@ fn reproduce_writes_the_listed_files_and_the_same_bytes_again() {
     }
     assert!(names.iter().filter(|n| n.starts_with("figures")).count() >= 8, "{names:?}");
     for name in &names {
-        assert_eq!(std::fs::read(a.join(name)).unwrap(), std::fs::read(b.join(name)).unwrap(), "{} differs", name.display());
+        assert_eq!(
+            std::fs::read(a.join(name)).unwrap(),
+            std::fs::read(b.join(name)).unwrap(),
+            "{} differs",
+            name.display()
+        );
     }
     assert_eq!(cmp.results.len(), cfg.methods.len());
     let _ = std::fs::remove_dir_all(&a);
@@ -141,7 +149,11 @@ fn metrics_csv_matches_the_in_memory_numbers_exactly() {
 
 #[test]
 fn cli_rejects_bad_flags_with_field_value_and_range() {
-    let out = Command::new(env!("CARGO_BIN_EXE_fosmc")).args(["reproduce", "--beta", "1.5", "--out"]).arg(scratch("cli")).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_fosmc"))
+        .args(["reproduce", "--beta", "1.5", "--out"])
+        .arg(scratch("cli"))
+        .output()
+        .unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("`beta`") && err.contains("1.5") && err.contains("(0, 1)"), "{err}");

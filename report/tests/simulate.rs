@@ -16,9 +16,8 @@ fn simulate_decimate_writes_every_nth_sample() {
     let (all, every7) = (run("1", "all.csv"), run("7", "every7.csv"));
     let all: Vec<&str> = all.lines().collect();
     let (header, rows) = all.split_first().unwrap();
-    let expected: Vec<&str> = std::iter::once(*header)
-        .chain(rows.chunks(100).flat_map(|trial| trial.iter().step_by(7).copied()))
-        .collect();
+    let expected: Vec<&str> =
+        std::iter::once(*header).chain(rows.chunks(100).flat_map(|trial| trial.iter().step_by(7).copied())).collect();
     assert_eq!(rows.len(), 200);
     assert_eq!(every7.lines().collect::<Vec<_>>(), expected);
     let _ = std::fs::remove_dir_all(&dir);
@@ -26,7 +25,10 @@ fn simulate_decimate_writes_every_nth_sample() {
 
 #[test]
 fn decimate_zero_is_refused_naming_the_flag() {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_fosmc")).args(["simulate", "--decimate", "0", "--out", "/dev/null"]).output().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_fosmc"))
+        .args(["simulate", "--decimate", "0", "--out", "/dev/null"])
+        .output()
+        .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && err.contains("`--decimate`: 0") && err.contains(">= 1"), "{err}");
 }

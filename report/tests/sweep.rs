@@ -84,7 +84,9 @@ fn random_samples_are_seeded_in_range_and_latin_hypercube_stratified() {
     let mut strata: Vec<usize> = ks.iter().map(|k| ((k - 10.0) / 80.0 * 8.0).floor() as usize).collect();
     strata.sort_unstable();
     assert_eq!(strata, (0..8).collect::<Vec<_>>());
-    let mut log_strata: Vec<usize> = (0..8).map(|p| ((spec.run(p).unwrap().config.controller.adaptation_gain.log10() - 1.0) / 2.0 * 8.0).floor() as usize).collect();
+    let mut log_strata: Vec<usize> = (0..8)
+        .map(|p| ((spec.run(p).unwrap().config.controller.adaptation_gain.log10() - 1.0) / 2.0 * 8.0).floor() as usize)
+        .collect();
     log_strata.sort_unstable();
     assert_eq!(log_strata, (0..8).collect::<Vec<_>>());
     let other = SweepSpec::from_toml_str(&text.replace("seed = 3", "seed = 4")).unwrap();
@@ -137,7 +139,12 @@ fn bad_specs_are_rejected_naming_path_value_and_range() {
     assert!(rejected("[axis]\n").contains("axis"));
     // A combination that only fails together is reported with the whole point.
     let m = rejected("[axes]\n\"controller.sample_time\" = [0.001, 0.1]\n\"controller.trial_length\" = [0.05, 1.0]\n");
-    assert!(m.contains("controller.sample_time = 0.1") && m.contains("controller.trial_length = 0.05") && m.contains("trial_length"), "{m}");
+    assert!(
+        m.contains("controller.sample_time = 0.1")
+            && m.contains("controller.trial_length = 0.05")
+            && m.contains("trial_length"),
+        "{m}"
+    );
 }
 
 #[test]
@@ -152,7 +159,8 @@ fn a_sweep_point_equals_reproduce_to_the_last_bit() {
         let metrics = out.join(format!("metrics-{id}.csv"));
         report::csv::write_metrics(&metrics, &cmp).unwrap();
         // metrics.csv: method,trial,joint,<5 metrics>; runs.csv: run,method,<2 axes>,trial,joint,<5 metrics>,diverged_at.
-        let expected: Vec<String> = std::fs::read_to_string(&metrics).unwrap().lines().skip(1).map(String::from).collect();
+        let expected: Vec<String> =
+            std::fs::read_to_string(&metrics).unwrap().lines().skip(1).map(String::from).collect();
         let got: Vec<String> = runs
             .lines()
             .filter(|l| l.starts_with(&format!("{id},")))
@@ -194,7 +202,10 @@ fn a_diverged_run_is_a_row_with_empty_metrics_and_its_time() {
     let t: f64 = last[10].parse().unwrap();
     assert!(t > 0.0 && t < 1.0, "diverged at {t}");
     let summary = std::fs::read_to_string(out.join("summary.md")).unwrap();
-    assert!(summary.contains("**ismc** diverges at 1 of 2 points") && summary.contains("controller.sample_time = 0.05"), "{summary}");
+    assert!(
+        summary.contains("**ismc** diverges at 1 of 2 points") && summary.contains("controller.sample_time = 0.05"),
+        "{summary}"
+    );
     // Rerunning a finished sweep computes nothing and leaves the file as it was.
     let again = run_sweep(&spec, &out, SweepOptions { threads: 0, maps: false }, &|_, _| {}).unwrap();
     assert_eq!(again.computed, 0);
@@ -238,10 +249,15 @@ fn kill_9_mid_sweep_then_rerun_gives_the_uninterrupted_file() {
     std::fs::create_dir_all(&dir).unwrap();
     let spec_path = dir.join("sweep.toml");
     // 80 runs of 3 × 1 s (~0.5 s in all): long enough to be killed part-way.
-    let text = SMALL.replace("[0.6, 0.8]", "{ linspace = [0.3, 0.9, 8] }").replace("0.8, 1.0, 3", "0.6, 1.0, 5").replace("trials = 2", "trials = 3").replace("0.5\n", "1.0\n");
+    let text = SMALL
+        .replace("[0.6, 0.8]", "{ linspace = [0.3, 0.9, 8] }")
+        .replace("0.8, 1.0, 3", "0.6, 1.0, 5")
+        .replace("trials = 2", "trials = 3")
+        .replace("0.5\n", "1.0\n");
     std::fs::write(&spec_path, text).unwrap();
     let reference = dir.join("reference");
-    let status = fosmc().args(["sweep", "--no-maps", "--config"]).arg(&spec_path).arg("--out").arg(&reference).status().unwrap();
+    let status =
+        fosmc().args(["sweep", "--no-maps", "--config"]).arg(&spec_path).arg("--out").arg(&reference).status().unwrap();
     assert!(status.success());
     let expected = std::fs::read_to_string(reference.join("runs.csv")).unwrap();
     let killed = dir.join("killed");
@@ -266,7 +282,8 @@ fn kill_9_mid_sweep_then_rerun_gives_the_uninterrupted_file() {
     // And a torn write on top, as if the kill had landed inside a block.
     let last = expected.lines().last().unwrap();
     std::fs::write(&runs, format!("{partial}{}", &last[..last.len() / 2])).unwrap();
-    let out = fosmc().args(["sweep", "--no-maps", "--config"]).arg(&spec_path).arg("--out").arg(&killed).output().unwrap();
+    let out =
+        fosmc().args(["sweep", "--no-maps", "--config"]).arg(&spec_path).arg("--out").arg(&killed).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(std::fs::read_to_string(&runs).unwrap(), expected);
 }
@@ -279,7 +296,8 @@ fn cli_writes_maps_and_shows_a_run_as_a_reproduce_config() {
     std::fs::write(&spec_path, SMALL.replace("trials = 2", "trials = 1")).unwrap();
     let out = fosmc().args(["sweep", "--config"]).arg(&spec_path).arg("--out").arg(dir.join("o")).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let mut maps: Vec<String> = std::fs::read_dir(dir.join("o/maps")).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    let mut maps: Vec<String> =
+        std::fs::read_dir(dir.join("o/maps")).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
     maps.sort();
     assert_eq!(
         maps,
@@ -296,12 +314,18 @@ fn cli_writes_maps_and_shows_a_run_as_a_reproduce_config() {
     let show = fosmc().args(["sweep", "--show-run", "7", "--config"]).arg(&spec_path).output().unwrap();
     let text = String::from_utf8(show.stdout).unwrap();
     let cfg = ReproduceConfig::from_toml_str(&text).unwrap();
-    assert_eq!((cfg.methods.clone(), cfg.controller.beta, cfg.controller.model_scale), (vec![Method::Rfismsc], 0.6, 0.9));
+    assert_eq!(
+        (cfg.methods.clone(), cfg.controller.beta, cfg.controller.model_scale),
+        (vec![Method::Rfismsc], 0.6, 0.9)
+    );
     let bad = fosmc().args(["sweep", "--show-run", "12", "--config"]).arg(&spec_path).output().unwrap();
     assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("0..12"));
     std::fs::write(&spec_path, "[axes]\n\"controller.beta\" = [1.5]\n").unwrap();
     let bad = fosmc().args(["sweep", "--config"]).arg(&spec_path).arg("--out").arg(dir.join("bad")).output().unwrap();
     let err = String::from_utf8_lossy(&bad.stderr);
-    assert!(!bad.status.success() && err.contains("controller.beta") && err.contains("1.5") && err.contains("(0, 1)"), "{err}");
+    assert!(
+        !bad.status.success() && err.contains("controller.beta") && err.contains("1.5") && err.contains("(0, 1)"),
+        "{err}"
+    );
     assert!(!dir.join("bad").exists(), "nothing is written for a rejected spec");
 }

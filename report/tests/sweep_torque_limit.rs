@@ -30,7 +30,11 @@ fn the_limit_reaches_the_controller() {
 #[test]
 fn a_bad_limit_is_refused_by_name() {
     for (limit, field) in [("[100.0]", "torque_limit"), ("[100.0, -1.0]", "torque_limit2")] {
-        let err = SweepSpec::from_toml_str(&format!("methods = [\"ismc\"]\n[axes]\n\"controller.torque_limit\" = [{limit}]\n")).unwrap_err().to_string();
+        let err = SweepSpec::from_toml_str(&format!(
+            "methods = [\"ismc\"]\n[axes]\n\"controller.torque_limit\" = [{limit}]\n"
+        ))
+        .unwrap_err()
+        .to_string();
         assert!(err.contains(field), "{limit}: {err}");
     }
 }

@@ -104,12 +104,15 @@ controller_config! {
 impl Default for ArmControllerConfig {
     /// The two-link defaults (SPEC §3), the per-joint lists empty until [`ArmControllerConfig::resized`].
     fn default() -> Self {
-        copy_shared_settings!(&super::TwoLinkControllerConfig::default(), ArmControllerConfig {
-            c: Vec::new(),
-            reference: ArmReference::default(),
-            torque_limit: Vec::new(),
-            per_joint: JointGains::default(),
-        })
+        copy_shared_settings!(
+            &super::TwoLinkControllerConfig::default(),
+            ArmControllerConfig {
+                c: Vec::new(),
+                reference: ArmReference::default(),
+                torque_limit: Vec::new(),
+                per_joint: JointGains::default(),
+            }
+        )
     }
 }
 
@@ -221,7 +224,11 @@ impl ArmControllerConfig {
         }
         check::positive("sample_time", self.sample_time)?;
         if self.c.len() != n {
-            return Err(Error::invalid("c", format!("{} entries", self.c.len()), format!("one gain per joint of the arm ({n})")));
+            return Err(Error::invalid(
+                "c",
+                format!("{} entries", self.c.len()),
+                format!("one gain per joint of the arm ({n})"),
+            ));
         }
         for (i, &c) in self.c.iter().enumerate() {
             check::positive(&name(i, "c"), c)?;
@@ -301,7 +308,11 @@ impl ArmControllerConfig {
             if len == 0 || len == n {
                 Ok(())
             } else {
-                Err(Error::invalid(format!("per_joint.{field}"), format!("{len} entries"), format!("none (the scalar `{field}` on every joint) or one per joint of the arm ({n})")))
+                Err(Error::invalid(
+                    format!("per_joint.{field}"),
+                    format!("{len} entries"),
+                    format!("none (the scalar `{field}` on every joint) or one per joint of the arm ({n})"),
+                ))
             }
         };
         for (field, list, check) in lists {
@@ -336,7 +347,11 @@ pub(crate) fn samples_per_trial(trial_length: f64, sample_time: f64) -> Option<u
 /// Push `x[0]` into `a` and `x[1]` into `b` (both operators of one kind, or `b` absent for an odd last
 /// joint, whose entry 1 is then a copy of entry 0); `None` when the method has no such operator.
 #[inline(always)]
-fn push_joints(a: &mut Option<FractionalDerivative>, b: Option<&mut Option<FractionalDerivative>>, x: [f64; 2]) -> Option<[f64; 2]> {
+fn push_joints(
+    a: &mut Option<FractionalDerivative>,
+    b: Option<&mut Option<FractionalDerivative>>,
+    x: [f64; 2],
+) -> Option<[f64; 2]> {
     let a = a.as_mut()?;
     Some(match b {
         Some(Some(b)) => FractionalDerivative::push_pair(a, b, x[0], x[1]),
@@ -350,7 +365,11 @@ fn push_joints(a: &mut Option<FractionalDerivative>, b: Option<&mut Option<Fract
 
 /// [`push_joints`]'s values without changing the operators.
 #[inline(always)]
-fn peek_joints(a: &Option<FractionalDerivative>, b: Option<&Option<FractionalDerivative>>, x: [f64; 2]) -> Option<[f64; 2]> {
+fn peek_joints(
+    a: &Option<FractionalDerivative>,
+    b: Option<&Option<FractionalDerivative>>,
+    x: [f64; 2],
+) -> Option<[f64; 2]> {
     let a = a.as_ref()?;
     Some(match b {
         Some(Some(b)) => FractionalDerivative::peek_pair(a, b, x[0], x[1]),
@@ -455,7 +474,11 @@ impl JointsOps for PeekJoints<'_> {
     }
     #[inline]
     fn derivative(&mut self, first: usize, pair: bool, x: [f64; 2]) -> Option<[f64; 2]> {
-        peek_joints(&self.joints[first].reaching_derivative, pair.then(|| &self.joints[first + 1].reaching_derivative), x)
+        peek_joints(
+            &self.joints[first].reaching_derivative,
+            pair.then(|| &self.joints[first + 1].reaching_derivative),
+            x,
+        )
     }
     #[inline(always)]
     fn rbf(&mut self, i: usize, x: [f64; 2], _s: f64, _gain: f64, _dt: f64) -> Option<f64> {
@@ -501,7 +524,13 @@ impl ArmLaw<'_> {
         // Every slice cut to n up front, so the loop below indexes without bounds checks.
         let (q, dq, c, given, gains) = (&q[..n], &dq[..n], &cfg.c[..n], given.map(|g| &g[..n]), &self.gains[..n]);
         let a_ff = self.a_ff.map(|r| &r[..n]);
-        let scalar = JointGain { lambda: cfg.lambda, k: cfg.k, gamma: cfg.gamma, adaptation_gain: cfg.adaptation_gain, boundary_layer: cfg.boundary_layer };
+        let scalar = JointGain {
+            lambda: cfg.lambda,
+            k: cfg.k,
+            gamma: cfg.gamma,
+            adaptation_gain: cfg.adaptation_gain,
+            boundary_layer: cfg.boundary_layer,
+        };
         let (joints_out, acc) = (&mut out.joints[..n], &mut out.acc[..n]);
         // Joints two at a time: the operators of one kind share their order, so each pair is pushed in one
         // interleaved pass (`FractionalDerivative::push_pair`, bit for bit two pushes); an odd last joint
@@ -530,7 +559,9 @@ impl ArmLaw<'_> {
             let a = match super::derivative_input(cfg.method, sw, reaching) {
                 None => reaching,
                 Some(x) => {
-                    let d = ops.derivative(first, pair, x).expect("the constructor and the checked restore build the operators each method needs");
+                    let d = ops
+                        .derivative(first, pair, x)
+                        .expect("the constructor and the checked restore build the operators each method needs");
                     match cfg.method.surface() {
                         Surface::Classic => [0, 1].map(|k| c[k] * de[k] + g[k].k * d[k]),
                         Surface::Fractional => d,
@@ -545,7 +576,16 @@ impl ArmLaw<'_> {
                     Some(f_hat) => (f_hat, g[k].gamma * sw[k]),
                     None => (0.0, 0.0),
                 };
-                joints_out[i] = JointOutput { setpoint: r[k], e: e[k], de: de[k], s: s[k], f_hat, a_ff: ff, robust, adaptation_held: false };
+                joints_out[i] = JointOutput {
+                    setpoint: r[k],
+                    e: e[k],
+                    de: de[k],
+                    s: s[k],
+                    f_hat,
+                    a_ff: ff,
+                    robust,
+                    adaptation_held: false,
+                };
             }
             first += 2;
         }
@@ -577,7 +617,15 @@ impl ArmLaw<'_> {
 /// decided, and the deferred network updates of the joints not held. Out of line: an arm without
 /// limits (the paper's) keeps the sample's code as small as it was without them.
 #[inline(never)]
-fn saturate(limits: &[f64], tau: &mut [f64], demanded: &[f64], joints: &mut [JointOutput], gains: &[JointGain], dt: f64, ops: &mut impl JointsOps) {
+fn saturate(
+    limits: &[f64],
+    tau: &mut [f64],
+    demanded: &[f64],
+    joints: &mut [JointOutput],
+    gains: &[JointGain],
+    dt: f64,
+    ops: &mut impl JointsOps,
+) {
     for i in 0..limits.len() {
         tau[i] = tau[i].clamp(-limits[i], limits[i]);
         joints[i].adaptation_held = winds_up(demanded[i], limits[i], joints[i].s);
@@ -606,7 +654,14 @@ pub(crate) struct JointLoop {
 
 impl JointLoop {
     /// The operators and network `method` needs.
-    pub(crate) fn new(method: Method, beta: f64, dt: f64, fractional: &FractionalConfig, centres: &[f64], width: f64) -> Result<Self> {
+    pub(crate) fn new(
+        method: Method,
+        beta: f64,
+        dt: f64,
+        fractional: &FractionalConfig,
+        centres: &[f64],
+        width: f64,
+    ) -> Result<Self> {
         let surface_integral = match method.surface() {
             Surface::Fractional => Some(FractionalDerivative::new(beta - 1.0, dt, fractional)?),
             Surface::Classic => None,
@@ -692,7 +747,14 @@ pub struct ArmOutput {
 
 impl ArmOutput {
     pub(crate) fn zeros(n: usize) -> Self {
-        ArmOutput { tau: vec![0.0; n], tau_demanded: vec![0.0; n], joints: vec![JointOutput::default(); n], trial: 1, sample: 0, acc: vec![0.0; n] }
+        ArmOutput {
+            tau: vec![0.0; n],
+            tau_demanded: vec![0.0; n],
+            joints: vec![JointOutput::default(); n],
+            trial: 1,
+            sample: 0,
+            acc: vec![0.0; n],
+        }
     }
 }
 
@@ -751,7 +813,10 @@ pub struct ArmController<M> {
 impl<M: PartialEq> PartialEq for ArmController<M> {
     /// Equal configuration, nominal model, labels and state (the output buffer is not compared).
     fn eq(&self, other: &Self) -> bool {
-        self.config == other.config && self.nominal == other.nominal && self.state == other.state && self.labels == other.labels
+        self.config == other.config
+            && self.nominal == other.nominal
+            && self.state == other.state
+            && self.labels == other.labels
     }
 }
 
@@ -768,15 +833,31 @@ impl<M: NominalModel> ArmController<M> {
     pub fn new_validated(config: ArmControllerConfig, nominal: M) -> Result<Self> {
         let n = nominal.dof();
         if config.joints() != n {
-            return Err(Error::invalid("c", format!("{} entries", config.joints()), format!("one gain per joint of the nominal model ({n})")));
+            return Err(Error::invalid(
+                "c",
+                format!("{} entries", config.joints()),
+                format!("one gain per joint of the nominal model ({n})"),
+            ));
         }
         let state = Self::fresh_state(&config, n)?;
         let hidden = vec![0.0; n * config.rbf_centres.len()];
         let labels = (1..=n).map(|i| i.to_string()).collect();
         let gains = config.joint_gains(n);
         let p = &config.per_joint;
-        let uniform_gains = [&p.lambda, &p.k, &p.gamma, &p.adaptation_gain, &p.boundary_layer].iter().all(|l| l.is_empty());
-        Ok(ArmController { config, nominal, state, labels, out: ArmOutput::zeros(n), peeked: false, hidden, hidden_valid: false, gains, uniform_gains })
+        let uniform_gains =
+            [&p.lambda, &p.k, &p.gamma, &p.adaptation_gain, &p.boundary_layer].iter().all(|l| l.is_empty());
+        Ok(ArmController {
+            config,
+            nominal,
+            state,
+            labels,
+            out: ArmOutput::zeros(n),
+            peeked: false,
+            hidden,
+            hidden_valid: false,
+            gains,
+            uniform_gains,
+        })
     }
 
     /// Name the joints in error messages (`measured q_<name>`, `tau_<name>`), e.g. after an MJCF's joints.
@@ -962,8 +1043,15 @@ impl<M: NominalModel> ArmController<M> {
     #[inline(always)]
     fn take_buffered<const UNIFORM: bool>(&mut self) {
         let cfg = &self.config;
-        let scalar = JointGain { lambda: cfg.lambda, k: cfg.k, gamma: cfg.gamma, adaptation_gain: cfg.adaptation_gain, boundary_layer: cfg.boundary_layer };
-        let (hidden, width) = (std::mem::take(&mut self.hidden_valid).then_some(&self.hidden[..]), cfg.rbf_centres.len());
+        let scalar = JointGain {
+            lambda: cfg.lambda,
+            k: cfg.k,
+            gamma: cfg.gamma,
+            adaptation_gain: cfg.adaptation_gain,
+            boundary_layer: cfg.boundary_layer,
+        };
+        let (hidden, width) =
+            (std::mem::take(&mut self.hidden_valid).then_some(&self.hidden[..]), cfg.rbf_centres.len());
         let out = &self.out.joints;
         let joints = &mut self.state.joints[..];
         let n = joints.len();
@@ -984,7 +1072,12 @@ impl<M: NominalModel> ArmController<M> {
             for (k, joint) in [Some(j0), j1].into_iter().flatten().enumerate() {
                 if let Some(net) = joint.rbf.as_mut().filter(|_| !out[idx[k]].adaptation_held) {
                     match hidden {
-                        Some(h) => net.adapt_hidden(&h[idx[k] * width..(idx[k] + 1) * width], s[k], g[k].adaptation_gain, cfg.sample_time),
+                        Some(h) => net.adapt_hidden(
+                            &h[idx[k] * width..(idx[k] + 1) * width],
+                            s[k],
+                            g[k].adaptation_gain,
+                            cfg.sample_time,
+                        ),
                         None => net.adapt([e[k], de[k]], s[k], g[k].adaptation_gain, cfg.sample_time),
                     }
                 }
@@ -1063,7 +1156,12 @@ impl<M: NominalModel> ArmController<M> {
     /// gains, which is all its configuration can give, inlined alone; anything else (never, but
     /// checked) out of line, so that the copies it does not need do not weigh on its code.
     #[inline(always)]
-    fn evaluate_two_link<const TAKE: bool>(&mut self, q: &[f64], dq: &[f64], setpoints: &[JointSetpoint]) -> Result<()> {
+    fn evaluate_two_link<const TAKE: bool>(
+        &mut self,
+        q: &[f64],
+        dq: &[f64],
+        setpoints: &[JointSetpoint],
+    ) -> Result<()> {
         if self.dof() == 2 && self.uniform_gains {
             self.evaluate_sized::<TAKE, false, true>(2, q, dq, Some(setpoints))
         } else {
@@ -1097,9 +1195,14 @@ impl<M: NominalModel> ArmController<M> {
             }
         }
         let given = if self.config.reference.kind == Reference::External {
-            let ext = external.ok_or_else(|| Error::invalid("reference", "external", "an external reference sample"))?;
+            let ext =
+                external.ok_or_else(|| Error::invalid("reference", "external", "an external reference sample"))?;
             if ext.len() != n {
-                return Err(Error::invalid("external reference", format!("{} setpoints", ext.len()), format!("{n}, one per joint")));
+                return Err(Error::invalid(
+                    "external reference",
+                    format!("{} setpoints", ext.len()),
+                    format!("{n}, one per joint"),
+                ));
             }
             for (i, p) in ext.iter().enumerate().filter(|_| CHECK_REFERENCE) {
                 for (what, v) in [("qd", p.qd), ("dqd", p.dqd), ("ddqd", p.ddqd)] {
@@ -1115,12 +1218,36 @@ impl<M: NominalModel> ArmController<M> {
         let ArmController { config, nominal, state, labels, out, hidden, hidden_valid, gains, .. } = self;
         let width = config.rbf_centres.len();
         *hidden_valid = false;
-        let law = ArmLaw { cfg: config, gains, a_ff: state.learning.feedforward_row(state.sample), labels, trial: state.trial, sample: state.sample, global_t };
+        let law = ArmLaw {
+            cfg: config,
+            gains,
+            a_ff: state.learning.feedforward_row(state.sample),
+            labels,
+            trial: state.trial,
+            sample: state.sample,
+            global_t,
+        };
         if TAKE {
             let defer = !config.torque_limit.is_empty();
-            law.run::<M, UNIFORM>(n, q, dq, given, nominal, out, &mut TakeJoints { joints: &mut state.joints, defer, hidden, width })
+            law.run::<M, UNIFORM>(
+                n,
+                q,
+                dq,
+                given,
+                nominal,
+                out,
+                &mut TakeJoints { joints: &mut state.joints, defer, hidden, width },
+            )
         } else {
-            law.run::<M, UNIFORM>(n, q, dq, given, nominal, out, &mut PeekJoints { joints: &state.joints, hidden, width })?;
+            law.run::<M, UNIFORM>(
+                n,
+                q,
+                dq,
+                given,
+                nominal,
+                out,
+                &mut PeekJoints { joints: &state.joints, hidden, width },
+            )?;
             *hidden_valid = true;
             Ok(())
         }

@@ -62,17 +62,28 @@ impl ComputedTorquePdConfig {
             return Err(Error::invalid(
                 "natural_frequency",
                 self.natural_frequency,
-                format!("at most {MAX_BANDWIDTH_SAMPLES} / sample_time = {} rad/s", MAX_BANDWIDTH_SAMPLES / self.sample_time),
+                format!(
+                    "at most {MAX_BANDWIDTH_SAMPLES} / sample_time = {} rad/s",
+                    MAX_BANDWIDTH_SAMPLES / self.sample_time
+                ),
             ));
         }
         check::positive("damping_ratio", self.damping_ratio)?;
         check::non_negative("trial_length", self.trial_length)?;
         if self.reference.kind == Reference::External {
-            return Err(Error::invalid("reference", "external", "sine or step (the reference point runs on its own reference)"));
+            return Err(Error::invalid(
+                "reference",
+                "external",
+                "sine or step (the reference point runs on its own reference)",
+            ));
         }
         self.reference.validate(n)?;
         if !self.torque_limit.is_empty() && self.torque_limit.len() != n {
-            return Err(Error::invalid("torque_limit", format!("{} entries", self.torque_limit.len()), format!("none or one per joint ({n})")));
+            return Err(Error::invalid(
+                "torque_limit",
+                format!("{} entries", self.torque_limit.len()),
+                format!("none or one per joint ({n})"),
+            ));
         }
         for (i, &l) in self.torque_limit.iter().enumerate() {
             if l.is_nan() || l <= 0.0 {
@@ -101,7 +112,15 @@ impl<M: NominalModel> ComputedTorquePd<M> {
         let n = nominal.dof();
         config.validate(n)?;
         let samples_per_trial = super::arm::samples_per_trial(config.trial_length, config.sample_time);
-        Ok(ComputedTorquePd { config, nominal, samples_per_trial, trial: 1, sample: 0, acc: vec![0.0; n], out: ArmOutput::zeros(n) })
+        Ok(ComputedTorquePd {
+            config,
+            nominal,
+            samples_per_trial,
+            trial: 1,
+            sample: 0,
+            acc: vec![0.0; n],
+            out: ArmOutput::zeros(n),
+        })
     }
 
     /// The configuration it runs.
@@ -175,7 +194,12 @@ mod tests {
             kind: Reference::Sine,
             joints: vec![
                 JointReference { amplitude: 1.0, omega: 3.0, ..JointReference::default() },
-                JointReference { amplitude: 1.0, omega: 3.0, phase: std::f64::consts::FRAC_PI_2, ..JointReference::default() },
+                JointReference {
+                    amplitude: 1.0,
+                    omega: 3.0,
+                    phase: std::f64::consts::FRAC_PI_2,
+                    ..JointReference::default()
+                },
             ],
         }
     }
@@ -187,12 +211,22 @@ mod tests {
     #[test]
     fn tracks_the_paper_arm() {
         for (rho, bound) in [(1.0, 1e-3), (0.8, 0.05)] {
-            let config = ComputedTorquePdConfig { reference: sine_reference(), trial_length: 2.0, ..ComputedTorquePdConfig::default() };
+            let config = ComputedTorquePdConfig {
+                reference: sine_reference(),
+                trial_length: 2.0,
+                ..ComputedTorquePdConfig::default()
+            };
             let nominal = TwoLinkParameters::default().scaled(rho).unwrap();
             let mut pd = ComputedTorquePd::new(config.clone(), nominal).unwrap();
             let (q0, dq0) = config.reference.initial_state().unwrap();
             let start = TwoLinkState { q: [q0[0], q0[1]], dq: [dq0[0], dq0[1]] };
-            let mut plant = TwoLinkArm::new(TwoLinkParameters::default(), Disturbance { enabled: false, ..Disturbance::default() }, start, 1e-3).unwrap();
+            let mut plant = TwoLinkArm::new(
+                TwoLinkParameters::default(),
+                Disturbance { enabled: false, ..Disturbance::default() },
+                start,
+                1e-3,
+            )
+            .unwrap();
             let trials = run_trials(&mut pd, &mut plant, 1, &q0, &dq0).unwrap();
             let worst = (0..2).map(|j| trials[0].metrics(j, 2.0).max_abs_e).fold(0.0, f64::max);
             assert!(worst < bound, "ρ = {rho}: max|e| = {worst} rad, bound {bound}");
@@ -202,10 +236,18 @@ mod tests {
     /// The applied torque never leaves the limit; the demanded one is kept as computed.
     #[test]
     fn saturates_at_the_limit() {
-        let config = ComputedTorquePdConfig { reference: sine_reference(), torque_limit: vec![5.0, 5.0], ..ComputedTorquePdConfig::default() };
+        let config = ComputedTorquePdConfig {
+            reference: sine_reference(),
+            torque_limit: vec![5.0, 5.0],
+            ..ComputedTorquePdConfig::default()
+        };
         let mut pd = ComputedTorquePd::new(config, TwoLinkParameters::default().scaled(0.8).unwrap()).unwrap();
         let out = pd.sample(&[0.5, -0.5], &[0.0, 0.0]).unwrap();
-        assert!(out.tau_demanded.iter().any(|t| t.abs() > 5.0), "the test needs a demanded torque beyond the limit: {:?}", out.tau_demanded);
+        assert!(
+            out.tau_demanded.iter().any(|t| t.abs() > 5.0),
+            "the test needs a demanded torque beyond the limit: {:?}",
+            out.tau_demanded
+        );
         for (&u, &d) in out.tau.iter().zip(&out.tau_demanded) {
             assert_eq!(u, d.clamp(-5.0, 5.0));
         }
@@ -213,11 +255,14 @@ mod tests {
 
     #[test]
     fn refuses_bad_settings() {
-        let n = |c: ComputedTorquePdConfig| ComputedTorquePd::new(c, TwoLinkParameters::default().scaled(1.0).unwrap()).unwrap_err().to_string();
+        let n = |c: ComputedTorquePdConfig| {
+            ComputedTorquePd::new(c, TwoLinkParameters::default().scaled(1.0).unwrap()).unwrap_err().to_string()
+        };
         let base = ComputedTorquePdConfig { reference: sine_reference(), ..ComputedTorquePdConfig::default() };
         assert!(n(ComputedTorquePdConfig { natural_frequency: 1000.0, ..base.clone() }).contains("natural_frequency"));
         assert!(n(ComputedTorquePdConfig { torque_limit: vec![1.0], ..base.clone() }).contains("torque_limit"));
         assert!(n(ComputedTorquePdConfig { torque_limit: vec![1.0, -1.0], ..base.clone() }).contains("torque_limit[1]"));
-        assert!(n(ComputedTorquePdConfig { reference: ArmReference::new(Reference::External, 2), ..base }).contains("reference"));
+        assert!(n(ComputedTorquePdConfig { reference: ArmReference::new(Reference::External, 2), ..base })
+            .contains("reference"));
     }
 }

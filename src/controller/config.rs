@@ -1,7 +1,7 @@
 use super::{ArmControllerConfig, Method};
 use crate::error::{check, Error, Result};
 use crate::fractional::FractionalConfig;
-use crate::plant::{TwoLinkParameters, Disturbance};
+use crate::plant::{Disturbance, TwoLinkParameters};
 use crate::reference::{ArmReference, Reference};
 
 /// At most this many samples per trial (10⁷: 2 × 160 MB of learning profile): a larger trial, e.g.
@@ -69,7 +69,8 @@ impl TwoLinkControllerConfig {
         // Everything the n-joint configuration has (with the two-link names `c1`, `c2`), then the arm.
         self.arm_config().validate_named(2, &|i, field| format!("{field}{}", i + 1))?;
         check::positive("model_scale", self.model_scale)?;
-        let nominal_finite = self.arm.scaled(self.model_scale).is_ok_and(|a| [a.nu, a.a, a.b, a.g1, a.g2].iter().all(|v| v.is_finite()));
+        let nominal_finite =
+            self.arm.scaled(self.model_scale).is_ok_and(|a| [a.nu, a.a, a.b, a.g1, a.g2].iter().all(|v| v.is_finite()));
         if !nominal_finite {
             return Err(Error::invalid(
                 "model_scale",
@@ -84,10 +85,15 @@ impl TwoLinkControllerConfig {
     /// The n-joint controller's configuration of the same controller (two joints; the reference is
     /// supplied sample by sample, with the paper's formulas).
     pub fn arm_config(&self) -> ArmControllerConfig {
-        copy_shared_settings!(self, ArmControllerConfig { c: self.c.to_vec(), reference: ArmReference::new(Reference::External, 2),
-            torque_limit: self.torque_limit.clone(),
-            per_joint: super::JointGains::default(),
-        })
+        copy_shared_settings!(
+            self,
+            ArmControllerConfig {
+                c: self.c.to_vec(),
+                reference: ArmReference::new(Reference::External, 2),
+                torque_limit: self.torque_limit.clone(),
+                per_joint: super::JointGains::default(),
+            }
+        )
     }
 
     /// N = round(T / dt) samples per trial (half-open [0, T)), or `None` for an endless trial.

@@ -41,7 +41,8 @@ pub enum ReachingLaw {
 
 impl Method {
     /// All six, in the paper's order.
-    pub const ALL: [Method; 6] = [Method::Ismc, Method::Rism, Method::Fism, Method::Rfism, Method::Fismsc, Method::Rfismsc];
+    pub const ALL: [Method; 6] =
+        [Method::Ismc, Method::Rism, Method::Fism, Method::Rfism, Method::Fismsc, Method::Rfismsc];
 
     /// SPEC name (`ismc`, ...).
     pub fn name(self) -> &'static str {

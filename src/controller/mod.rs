@@ -253,11 +253,14 @@ impl TwoLinkController {
     /// time, or the external sample (checked by the core; `None` when it is missing).
     #[inline]
     fn reference(&self, external: Option<&ReferenceSample>) -> Given {
-        let setpoints = |r: &ReferenceSample| [0, 1].map(|i| JointSetpoint { qd: r.qd[i], dqd: r.dqd[i], ddqd: r.ddqd[i] });
+        let setpoints =
+            |r: &ReferenceSample| [0, 1].map(|i| JointSetpoint { qd: r.qd[i], dqd: r.dqd[i], ddqd: r.ddqd[i] });
         match self.config.reference {
             Reference::External => Given::External(external.map(setpoints)),
             other => Given::Computed(setpoints(
-                &other.at(self.core.sample_index() as f64 * self.config.sample_time).expect("internal references are defined at every time"),
+                &other
+                    .at(self.core.sample_index() as f64 * self.config.sample_time)
+                    .expect("internal references are defined at every time"),
             )),
         }
     }
@@ -286,7 +289,11 @@ fn two_link_output(o: &ArmOutput) -> TwoLinkOutput {
     TwoLinkOutput {
         tau: [o.tau[0], o.tau[1]],
         tau_demanded: [o.tau_demanded[0], o.tau_demanded[1]],
-        reference: ReferenceSample { qd: pair(|j| j.setpoint.qd), dqd: pair(|j| j.setpoint.dqd), ddqd: pair(|j| j.setpoint.ddqd) },
+        reference: ReferenceSample {
+            qd: pair(|j| j.setpoint.qd),
+            dqd: pair(|j| j.setpoint.dqd),
+            ddqd: pair(|j| j.setpoint.ddqd),
+        },
         e: pair(|j| j.e),
         de: pair(|j| j.de),
         s: pair(|j| j.s),

@@ -110,14 +110,22 @@ fn four_digits(x: f64) -> String {
 }
 
 /// Per joint, the largest M̂_ii and |b̂_i(q, 0)| at the setpoints of `reference` over `trial` seconds.
-fn along_reference(nominal: &mut impl NominalModel, reference: &ArmReference, trial: f64) -> Result<(Vec<f64>, Vec<f64>)> {
+fn along_reference(
+    nominal: &mut impl NominalModel,
+    reference: &ArmReference,
+    trial: f64,
+) -> Result<(Vec<f64>, Vec<f64>)> {
     let n = nominal.dof();
     let (mut inertia, mut gravity) = (vec![0.0f64; n], vec![0.0f64; n]);
     let zero = vec![0.0; n];
     for p in 0..SIZING_POINTS {
         let t = p as f64 * trial / SIZING_POINTS as f64;
         let q: Vec<f64> = (0..n)
-            .map(|i| reference.setpoint(i, t).map(|s| s.qd).ok_or_else(|| Error::invalid("reference", "external", "a sine or step reference to size the gains along")))
+            .map(|i| {
+                reference.setpoint(i, t).map(|s| s.qd).ok_or_else(|| {
+                    Error::invalid("reference", "external", "a sine or step reference to size the gains along")
+                })
+            })
             .collect::<Result<_>>()?;
         let m = nominal.inertia_matrix(&q)?;
         let b = nominal.bias_forces(&q, &zero)?;
@@ -135,7 +143,12 @@ fn paper_inertia() -> Result<[f64; 2]> {
         kind: Reference::Sine,
         joints: vec![
             JointReference { amplitude: 1.0, omega: 3.0, ..JointReference::default() },
-            JointReference { amplitude: 1.0, omega: 3.0, phase: std::f64::consts::FRAC_PI_2, ..JointReference::default() },
+            JointReference {
+                amplitude: 1.0,
+                omega: 3.0,
+                phase: std::f64::consts::FRAC_PI_2,
+                ..JointReference::default()
+            },
         ],
     };
     let (m, _) = along_reference(&mut TwoLinkParameters::default(), &reference, PAPER_TRIAL)?;
@@ -168,7 +181,9 @@ pub fn reference_torque(nominal: &mut impl NominalModel, reference: &ArmReferenc
     for p in 0..SIZING_POINTS {
         let t = p as f64 * trial / SIZING_POINTS as f64;
         for i in 0..n {
-            let s = reference.setpoint(i, t).ok_or_else(|| Error::invalid("reference", "external", "a sine or step reference"))?;
+            let s = reference
+                .setpoint(i, t)
+                .ok_or_else(|| Error::invalid("reference", "external", "a sine or step reference"))?;
             (q[i], dq[i], ddq[i]) = (s.qd, s.dqd, s.ddqd);
         }
         nominal.inverse_dynamics(&q, &dq, &ddq, &mut tau)?;
@@ -244,7 +259,11 @@ impl ArmControllerConfig {
         for i in 0..n {
             let m = inertia[i];
             if !(m > 0.0 && m.is_finite()) {
-                return Err(Error::invalid(format!("nominal inertia M[{i}][{i}]"), m, "a positive, finite inertia along the reference"));
+                return Err(Error::invalid(
+                    format!("nominal inertia M[{i}][{i}]"),
+                    m,
+                    "a positive, finite inertia along the reference",
+                ));
             }
             let paper_inertia = paper[i.min(1)];
             let sigma = two_digits(m / model_scale / paper_inertia);
@@ -283,7 +302,8 @@ impl ArmControllerConfig {
                 headroom,
             });
         }
-        let disturbance = JointDisturbance { pulse, amplitude: joints.iter().map(|j| j.sigma * pulse.amplitude).collect() };
+        let disturbance =
+            JointDisturbance { pulse, amplitude: joints.iter().map(|j| j.sigma * pulse.amplitude).collect() };
         cfg.c = c;
         cfg.per_joint = per_joint;
         cfg.validate(n)?;
@@ -339,7 +359,8 @@ impl SizedGains {
         struct File<'a> {
             controller: &'a ArmControllerConfig,
         }
-        let table = toml::to_string(&File { controller: &self.config }).map_err(|e| Error::Config(format!("the sized configuration as TOML: {e}")))?;
+        let table = toml::to_string(&File { controller: &self.config })
+            .map_err(|e| Error::Config(format!("the sized configuration as TOML: {e}")))?;
         let amplitudes: Vec<String> = self.disturbance.amplitude.iter().map(|a| format!("{a:?}")).collect();
         Ok(format!(
             "# Gains sized to the arm by fosmc (ArmControllerConfig::sized; the rules: docs/library.md, \"Gains sized to the arm\").\n\
@@ -364,7 +385,12 @@ mod tests {
                 kind: Reference::Sine,
                 joints: vec![
                     JointReference { amplitude: 1.0, omega: 3.0, ..JointReference::default() },
-                    JointReference { amplitude: 1.0, omega: 3.0, phase: std::f64::consts::FRAC_PI_2, ..JointReference::default() },
+                    JointReference {
+                        amplitude: 1.0,
+                        omega: 3.0,
+                        phase: std::f64::consts::FRAC_PI_2,
+                        ..JointReference::default()
+                    },
                 ],
             },
             ..TwoLinkControllerConfig::for_method(method).arm_config()
@@ -423,7 +449,8 @@ mod tests {
             assert_eq!(p.rbf_centres, [cfg.rbf_centres.clone(), cfg.rbf_centres.clone()]);
             assert_eq!(sized.disturbance.amplitude, [Disturbance::default().amplitude; 2]);
             let run = |c: ArmControllerConfig| {
-                let mut ctl = ArmController::new(ArmControllerConfig { trial_length: 0.5, ..c }, paper_nominal()).unwrap();
+                let mut ctl =
+                    ArmController::new(ArmControllerConfig { trial_length: 0.5, ..c }, paper_nominal()).unwrap();
                 let mut plant = TwoLinkArm::paper_default();
                 let mut bits = Vec::new();
                 for _ in 0..500 {
@@ -452,7 +479,10 @@ mod tests {
         assert_eq!(p.gamma, [0.5, 0.01 * 0.5]);
         assert_eq!(p.adaptation_gain, [500.0, 0.01 * 500.0]);
         assert_eq!(sized.disturbance.amplitude, [5.0, 0.01 * 5.0]);
-        assert_eq!((p.lambda.clone(), p.k.clone(), p.learning_gain.clone()), (vec![0.5; 2], vec![50.0; 2], vec![10.0; 2]));
+        assert_eq!(
+            (p.lambda.clone(), p.k.clone(), p.learning_gain.clone()),
+            (vec![0.5; 2], vec![50.0; 2], vec![10.0; 2])
+        );
         // max |0.1 cos q2| along q2 = cos 3t is 0.1 at q2 = 0, which the 500-point grid (steps of 0.01 s,
         // at most 0.015 rad from q2 = 0) misses by at most 0.1 (1 - cos 0.015) ≈ 1.1e-5.
         assert!((sized.joints[1].gravity - 0.1).abs() <= 1.2e-5, "{:?}", sized.joints[1]);
@@ -479,7 +509,10 @@ mod tests {
         let one = |method, limit: f64, dt: f64| ArmControllerConfig {
             torque_limit: vec![limit],
             sample_time: dt,
-            reference: ArmReference { kind: Reference::Sine, joints: vec![JointReference { amplitude: 0.5, omega: 2.0, ..JointReference::default() }] },
+            reference: ArmReference {
+                kind: Reference::Sine,
+                joints: vec![JointReference { amplitude: 0.5, omega: 2.0, ..JointReference::default() }],
+            },
             ..ArmControllerConfig::for_joints(method, 1)
         };
         let sized = one(Method::Fism, 20.0, 1e-3).sized(&mut arm, 0.8, Disturbance::default()).unwrap();
@@ -495,7 +528,9 @@ mod tests {
         let roomy = one(Method::Ismc, 1000.0, 1e-3).sized(&mut arm, 0.8, Disturbance::default()).unwrap();
         assert_eq!(roomy.config.per_joint.boundary_layer, [0.0]);
         // No limit: no layer, however large the switching.
-        let free = ArmControllerConfig { torque_limit: Vec::new(), ..one(Method::Fism, 1.0, 1e-3) }.sized(&mut arm, 0.8, Disturbance::default()).unwrap();
+        let free = ArmControllerConfig { torque_limit: Vec::new(), ..one(Method::Fism, 1.0, 1e-3) }
+            .sized(&mut arm, 0.8, Disturbance::default())
+            .unwrap();
         assert_eq!((free.config.per_joint.boundary_layer.clone(), free.joints[0].headroom), (vec![0.0], f64::INFINITY));
         // At dt = 20 ms the cap π/(10 dt) ≈ 15.7 rad/s binds c and k.
         let slow = one(Method::Ismc, 1000.0, 0.02).sized(&mut arm, 0.8, Disturbance::default()).unwrap();
@@ -513,9 +548,15 @@ mod tests {
         let external = TwoLinkControllerConfig::default().arm_config();
         assert_eq!(field(external.sized(&mut paper_nominal(), 0.8, Disturbance::default())), "reference");
         let mut massless = Diagonal { m: vec![1.0, 0.0], g: vec![0.0, 0.0] };
-        assert_eq!(field(paper_config(Method::Ismc).sized(&mut massless, 0.8, Disturbance::default())), "nominal inertia M[1][1]");
+        assert_eq!(
+            field(paper_config(Method::Ismc).sized(&mut massless, 0.8, Disturbance::default())),
+            "nominal inertia M[1][1]"
+        );
         let negative = ArmControllerConfig { gamma: -1.0, ..paper_config(Method::Rism) };
         assert_eq!(field(negative.sized(&mut paper_nominal(), 0.8, Disturbance::default())), "gamma");
-        assert_eq!(field(paper_config(Method::Ismc).sized(&mut paper_nominal(), 0.0, Disturbance::default())), "model_scale");
+        assert_eq!(
+            field(paper_config(Method::Ismc).sized(&mut paper_nominal(), 0.0, Disturbance::default())),
+            "model_scale"
+        );
     }
 }

@@ -89,10 +89,11 @@ impl Direct {
     fn sample(&mut self, m: &TwoLinkMeasurement) -> ([f64; 2], [f64; 2], [f64; 2]) {
         let (c, lambda, k, gamma, big_gamma, dt) = (40.0, 0.5, 50.0, 0.5, 500.0, 1e-3);
         let t = self.n as f64 * dt;
-        let (qd, dqd, ddqd) = ([(3.0 * t).sin(), (3.0 * t).cos()], [3.0 * (3.0 * t).cos(), -3.0 * (3.0 * t).sin()], [
-            -9.0 * (3.0 * t).sin(),
-            -9.0 * (3.0 * t).cos(),
-        ]);
+        let (qd, dqd, ddqd) = (
+            [(3.0 * t).sin(), (3.0 * t).cos()],
+            [3.0 * (3.0 * t).cos(), -3.0 * (3.0 * t).sin()],
+            [-9.0 * (3.0 * t).sin(), -9.0 * (3.0 * t).cos()],
+        );
         let centres = [-1.5, -1.0, -0.5, 0.0, 0.5, 1.0, 1.5];
         let mut s = [0.0; 2];
         let mut a = [0.0; 2];
@@ -113,7 +114,8 @@ impl Direct {
                 }
             };
             if self.method.uses_rbf() {
-                let h: Vec<f64> = centres.iter().map(|cj| (-((e - cj).powi(2) + (de - cj).powi(2)) / (2.0 * 100.0)).exp()).collect();
+                let h: Vec<f64> =
+                    centres.iter().map(|cj| (-((e - cj).powi(2) + (de - cj).powi(2)) / (2.0 * 100.0)).exp()).collect();
                 let f_hat: f64 = (0..7).map(|j| self.w[i][j] * h[j]).sum();
                 for j in 0..7 {
                     self.w[i][j] += dt * big_gamma * h[j] * s[i];
@@ -230,17 +232,26 @@ fn every_method_matches_the_spec_table() {
                 for i in 0..2 {
                     worst = worst.max((out.tau[i] - tau[i]).abs());
                     scale = scale.max(tau[i].abs());
-                    assert!((out.s[i] - s[i]).abs() <= 1e-12 * s[i].abs().max(1.0), "{method} n = {n}: s {:?} vs {s:?}", out.s);
+                    assert!(
+                        (out.s[i] - s[i]).abs() <= 1e-12 * s[i].abs().max(1.0),
+                        "{method} n = {n}: s {:?} vs {s:?}",
+                        out.s
+                    );
                 }
                 // Recover a from the library's torque.
                 let bias = nominal.bias_force(m.q, m.dq);
                 let sw = [switching(out.s[0], phi), switching(out.s[1], phi)];
-                let rbf = if method.uses_rbf() { [out.f_hat[0] + 0.5 * sw[0], out.f_hat[1] + 0.5 * sw[1]] } else { [0.0; 2] };
+                let rbf =
+                    if method.uses_rbf() { [out.f_hat[0] + 0.5 * sw[0], out.f_hat[1] + 0.5 * sw[1]] } else { [0.0; 2] };
                 let rhs = [out.tau[0] - bias[0] - rbf[0], out.tau[1] - bias[1] - rbf[1]];
                 let acc = nominal.mass_matrix(m.q).solve_spd(rhs).unwrap();
                 for i in 0..2 {
                     let a_lib = acc[i] - out.reference.ddqd[i];
-                    assert!((a_lib - a[i]).abs() <= 1e-9 * a[i].abs().max(1.0), "{method} n = {n}: a {a_lib} vs {}", a[i]);
+                    assert!(
+                        (a_lib - a[i]).abs() <= 1e-9 * a[i].abs().max(1.0),
+                        "{method} n = {n}: a {a_lib} vs {}",
+                        a[i]
+                    );
                 }
                 if sign(out.s[0]) != last_sign {
                     sign_changes += 1;
@@ -298,7 +309,12 @@ fn trial_boundary_applies_the_learning_update() {
         assert!(out.a_ff != [0.0; 2]);
     }
 
-    let mut keep = TwoLinkController::new(TwoLinkControllerConfig { keep_weights: true, trial_length: 0.01, ..TwoLinkControllerConfig::for_method(Method::Rism) }).unwrap();
+    let mut keep = TwoLinkController::new(TwoLinkControllerConfig {
+        keep_weights: true,
+        trial_length: 0.01,
+        ..TwoLinkControllerConfig::for_method(Method::Rism)
+    })
+    .unwrap();
     for n in 0..10 {
         keep.sample(&measurement(n), None).unwrap();
     }
@@ -306,7 +322,9 @@ fn trial_boundary_applies_the_learning_update() {
     assert!(keep.rbf_weights(1).unwrap().iter().all(|&w| w != 0.0));
 
     // trial_length = 0: one endless trial, no learning.
-    let mut endless = TwoLinkController::new(TwoLinkControllerConfig { trial_length: 0.0, ..TwoLinkControllerConfig::default() }).unwrap();
+    let mut endless =
+        TwoLinkController::new(TwoLinkControllerConfig { trial_length: 0.0, ..TwoLinkControllerConfig::default() })
+            .unwrap();
     for n in 0..6000 {
         let out = endless.sample(&measurement(n % 5000), None).unwrap();
         assert_eq!((out.trial, out.a_ff), (1, [0.0; 2]));
@@ -344,9 +362,15 @@ fn serde_round_trip_mid_run_is_bit_identical() {
 #[test]
 fn disturbance_feedforward_adds_f() {
     let mut plain = controller(Method::Ismc);
-    let mut with_f =
-        TwoLinkController::new(TwoLinkControllerConfig { disturbance_feedforward: true, model_scale: 1.0, ..TwoLinkControllerConfig::default() }).unwrap();
-    let mut exact = TwoLinkController::new(TwoLinkControllerConfig { model_scale: 1.0, ..TwoLinkControllerConfig::default() }).unwrap();
+    let mut with_f = TwoLinkController::new(TwoLinkControllerConfig {
+        disturbance_feedforward: true,
+        model_scale: 1.0,
+        ..TwoLinkControllerConfig::default()
+    })
+    .unwrap();
+    let mut exact =
+        TwoLinkController::new(TwoLinkControllerConfig { model_scale: 1.0, ..TwoLinkControllerConfig::default() })
+            .unwrap();
     for n in 0..3001 {
         let m = measurement(n);
         let (a, b) = (exact.sample(&m, None).unwrap(), with_f.sample(&m, None).unwrap());
@@ -420,7 +444,10 @@ fn invalid_configs_are_rejected_naming_the_field() {
             "fractional.memory_length",
         ),
         (TwoLinkControllerConfig { arm: TwoLinkParameters { b: 20.0, ..TwoLinkParameters::default() }, ..d() }, "b"),
-        (TwoLinkControllerConfig { disturbance: Disturbance { width: 0.0, ..Disturbance::default() }, ..d() }, "disturbance.width"),
+        (
+            TwoLinkControllerConfig { disturbance: Disturbance { width: 0.0, ..Disturbance::default() }, ..d() },
+            "disturbance.width",
+        ),
     ];
     for (cfg, field) in cases {
         assert!(matches!(cfg.validate(), Err(Error::InvalidParameter { field: f, .. }) if f == field), "{cfg:?}");
@@ -435,7 +462,9 @@ fn invalid_configs_are_rejected_naming_the_field() {
 /// does not advance the controller. A missing or non-finite external reference is an error too.
 #[test]
 fn non_finite_inputs_are_errors() {
-    let mut ctl = TwoLinkController::new(TwoLinkControllerConfig { trial_length: 0.01, ..TwoLinkControllerConfig::default() }).unwrap();
+    let mut ctl =
+        TwoLinkController::new(TwoLinkControllerConfig { trial_length: 0.01, ..TwoLinkControllerConfig::default() })
+            .unwrap();
     for n in 0..13 {
         ctl.sample(&measurement(n), None).unwrap();
     }
@@ -453,11 +482,17 @@ fn non_finite_inputs_are_errors() {
     assert!(matches!(ctl.sample(&inf, None), Err(Error::NonFinite { quantity, .. }) if quantity == "measured q2"));
     assert_eq!(ctl, before);
 
-    let mut ext = TwoLinkController::new(TwoLinkControllerConfig { reference: Reference::External, ..TwoLinkControllerConfig::default() }).unwrap();
+    let mut ext = TwoLinkController::new(TwoLinkControllerConfig {
+        reference: Reference::External,
+        ..TwoLinkControllerConfig::default()
+    })
+    .unwrap();
     let m = TwoLinkMeasurement { q: [0.0, 1.0], dq: [3.0, 0.0] };
     assert!(matches!(ext.sample(&m, None), Err(Error::InvalidParameter { field, .. }) if field == "reference"));
     let bad_ref = ReferenceSample { ddqd: [f64::NAN, 0.0], ..ReferenceSample::default() };
-    assert!(matches!(ext.sample(&m, Some(&bad_ref)), Err(Error::NonFinite { quantity, .. }) if quantity == "reference ddqd1"));
+    assert!(
+        matches!(ext.sample(&m, Some(&bad_ref)), Err(Error::NonFinite { quantity, .. }) if quantity == "reference ddqd1")
+    );
     // The external reference equal to the sine at t = 0 gives the same torque as the built-in one.
     let r0 = Reference::Sine.at(0.0).unwrap();
     let out = ext.sample(&m, Some(&r0)).unwrap();
@@ -479,11 +514,41 @@ fn inconsistent_saved_states_are_refused() {
 
     type Edit = fn(&mut toml::Table);
     let edits: [(&str, Edit, &str); 5] = [
-        ("method without its operators", |t| { t["config"]["method"] = "fism".into(); }, "joint 1"),
-        ("sample past the trial", |t| { t["state"]["sample"] = 5000.into(); }, "sample 5000"),
-        ("trial 0", |t| { t["state"]["trial"] = 0.into(); }, "trial 0"),
-        ("beta without its weights", |t| { t["config"]["beta"] = 0.6.into(); }, "joint 1"),
-        ("trial length without its learning", |t| { t["config"]["trial_length"] = 2.0.into(); }, "trial length"),
+        (
+            "method without its operators",
+            |t| {
+                t["config"]["method"] = "fism".into();
+            },
+            "joint 1",
+        ),
+        (
+            "sample past the trial",
+            |t| {
+                t["state"]["sample"] = 5000.into();
+            },
+            "sample 5000",
+        ),
+        (
+            "trial 0",
+            |t| {
+                t["state"]["trial"] = 0.into();
+            },
+            "trial 0",
+        ),
+        (
+            "beta without its weights",
+            |t| {
+                t["config"]["beta"] = 0.6.into();
+            },
+            "joint 1",
+        ),
+        (
+            "trial length without its learning",
+            |t| {
+                t["config"]["trial_length"] = 2.0.into();
+            },
+            "trial length",
+        ),
     ];
     for (what, edit, expected) in edits {
         let mut t = saved.clone();

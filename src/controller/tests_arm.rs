@@ -162,8 +162,12 @@ fn sizes_are_checked_by_name() {
     let mut ctl = ArmController::new(config3(Method::Rfismsc), three_joints()).unwrap();
     let before = ctl.clone();
     let err = |r: Result<&ArmOutput>| r.map(|_| ()).unwrap_err();
-    assert!(matches!(err(ctl.sample(&[0.0; 2], &[0.0; 3], None)), Error::InvalidParameter { field, .. } if field == "q"));
-    assert!(matches!(err(ctl.sample(&[0.0; 3], &[0.0; 4], None)), Error::InvalidParameter { field, .. } if field == "dq"));
+    assert!(
+        matches!(err(ctl.sample(&[0.0; 2], &[0.0; 3], None)), Error::InvalidParameter { field, .. } if field == "q")
+    );
+    assert!(
+        matches!(err(ctl.sample(&[0.0; 3], &[0.0; 4], None)), Error::InvalidParameter { field, .. } if field == "dq")
+    );
     assert_eq!(ctl, before, "a refused sample changes nothing");
 }
 
@@ -177,20 +181,35 @@ fn run_time_errors_name_the_joint() {
         other => panic!("expected NonFinite, got {other:?}"),
     };
     assert_eq!(quantity(ctl.sample(&[0.0; 3], &[0.0, 0.0, f64::NAN], None)), "measured dq3");
-    let mut named = ArmController::new(config3(Method::Ismc), three_joints()).unwrap().with_joint_names(&["shoulder", "elbow", "wrist"]).unwrap();
+    let mut named = ArmController::new(config3(Method::Ismc), three_joints())
+        .unwrap()
+        .with_joint_names(&["shoulder", "elbow", "wrist"])
+        .unwrap();
     assert_eq!(quantity(named.sample(&[0.0, f64::INFINITY, 0.0], &[0.0; 3], None)), "measured q_elbow");
     // A model that returns an infinite torque on its last joint.
     let huge = Diagonal { g: vec![30.0, 8.0, f64::MAX], m: vec![2.0, 0.7, f64::MAX], ..three_joints() };
-    let mut named = ArmController::new(config3(Method::Ismc), huge).unwrap().with_joint_names(&["shoulder", "elbow", "wrist"]).unwrap();
+    let mut named = ArmController::new(config3(Method::Ismc), huge)
+        .unwrap()
+        .with_joint_names(&["shoulder", "elbow", "wrist"])
+        .unwrap();
     assert_eq!(quantity(named.sample(&[0.0; 3], &[0.0; 3], None)), "tau_wrist");
     assert!(ArmController::new(config3(Method::Ismc), three_joints()).unwrap().with_joint_names(&["a", "b"]).is_err());
 
-    let ext_cfg = ArmControllerConfig { reference: ArmReference { kind: Reference::External, ..reference3() }, ..config3(Method::Ismc) };
+    let ext_cfg = ArmControllerConfig {
+        reference: ArmReference { kind: Reference::External, ..reference3() },
+        ..config3(Method::Ismc)
+    };
     let mut ext = ArmController::new(ext_cfg, three_joints()).unwrap();
-    assert!(matches!(ext.sample(&[0.0; 3], &[0.0; 3], None).map(|_| ()), Err(Error::InvalidParameter { field, .. }) if field == "reference"));
+    assert!(
+        matches!(ext.sample(&[0.0; 3], &[0.0; 3], None).map(|_| ()), Err(Error::InvalidParameter { field, .. }) if field == "reference")
+    );
     let sp = [JointSetpoint::default(); 2];
     assert!(ext.sample(&[0.0; 3], &[0.0; 3], Some(&sp)).is_err());
-    let bad = [JointSetpoint::default(), JointSetpoint { ddqd: f64::NAN, ..JointSetpoint::default() }, JointSetpoint::default()];
+    let bad = [
+        JointSetpoint::default(),
+        JointSetpoint { ddqd: f64::NAN, ..JointSetpoint::default() },
+        JointSetpoint::default(),
+    ];
     assert_eq!(quantity(ext.sample(&[0.0; 3], &[0.0; 3], Some(&bad))), "reference ddqd2");
     // The external reference equal to the configured sine gives the same torques.
     let mut own = ArmController::new(config3(Method::Ismc), three_joints()).unwrap();
@@ -226,9 +245,16 @@ fn state_round_trip_and_refusals() {
         }
     };
     assert!(refused(config3(Method::Ismc), three_joints()).contains("joint 1"));
-    assert!(refused(ArmControllerConfig { trial_length: 0.1, ..config3(Method::Rfismsc) }, three_joints()).contains("trial length"));
-    let two = ArmControllerConfig { c: vec![40.0; 2], reference: ArmReference::new(Reference::Sine, 2), ..config3(Method::Rfismsc) };
-    assert!(refused(two, Diagonal { m: vec![1.0; 2], d: vec![0.0; 2], g: vec![0.0; 2] }).contains("learned feed-forward"));
+    assert!(refused(ArmControllerConfig { trial_length: 0.1, ..config3(Method::Rfismsc) }, three_joints())
+        .contains("trial length"));
+    let two = ArmControllerConfig {
+        c: vec![40.0; 2],
+        reference: ArmReference::new(Reference::Sine, 2),
+        ..config3(Method::Rfismsc)
+    };
+    assert!(
+        refused(two, Diagonal { m: vec![1.0; 2], d: vec![0.0; 2], g: vec![0.0; 2] }).contains("learned feed-forward")
+    );
     // A learning row of the wrong width is refused by the deserialiser.
     let mut wide: toml::Table = toml::from_str(&text).unwrap();
     wide["learning"]["feedforward"].as_array_mut().unwrap()[0].as_array_mut().unwrap().push(0.0.into());
@@ -244,32 +270,36 @@ fn state_round_trip_and_refusals() {
 fn peek_then_commit_is_sample() {
     for method in Method::ALL {
         for fractional in crate::fractional::FractionalMethod::ALL {
-          for torque_limit in [Vec::new(), limits3(method)] {
-            let cfg = ArmControllerConfig {
-                fractional: crate::fractional::FractionalConfig { method: fractional, memory_length: 29, ..Default::default() },
-                torque_limit,
-                ..config3(method)
-            };
-            let mut sampled = ArmController::new(cfg.clone(), three_joints()).unwrap();
-            let mut committed = sampled.clone();
-            assert!(matches!(committed.commit(), Err(Error::InconsistentState(_))));
-            for n in 0..160 {
-                let (q, dq) = measured(&cfg.reference, n);
-                let before = committed.state().clone();
-                let (q2, dq2) = measured(&cfg.reference, n + 7);
-                committed.peek(&q2, &dq2, None).unwrap();
-                let peeked = committed.peek(&q, &dq, None).unwrap().clone();
-                assert_eq!(committed.state(), &before);
-                let want = sampled.sample(&q, &dq, None).unwrap().clone();
-                let tau_bits = |o: &ArmOutput| o.tau.iter().map(|t| t.to_bits()).collect::<Vec<_>>();
-                assert_eq!(tau_bits(&peeked), tau_bits(&want), "{method} {fractional:?} n = {n}");
-                assert_eq!(peeked, want, "{method} {fractional:?} n = {n}");
-                assert_eq!(committed.commit().unwrap(), &want);
-                assert_eq!(committed.state(), sampled.state(), "{method} {fractional:?} n = {n}");
-                assert!(committed.commit().is_err(), "committed once");
+            for torque_limit in [Vec::new(), limits3(method)] {
+                let cfg = ArmControllerConfig {
+                    fractional: crate::fractional::FractionalConfig {
+                        method: fractional,
+                        memory_length: 29,
+                        ..Default::default()
+                    },
+                    torque_limit,
+                    ..config3(method)
+                };
+                let mut sampled = ArmController::new(cfg.clone(), three_joints()).unwrap();
+                let mut committed = sampled.clone();
+                assert!(matches!(committed.commit(), Err(Error::InconsistentState(_))));
+                for n in 0..160 {
+                    let (q, dq) = measured(&cfg.reference, n);
+                    let before = committed.state().clone();
+                    let (q2, dq2) = measured(&cfg.reference, n + 7);
+                    committed.peek(&q2, &dq2, None).unwrap();
+                    let peeked = committed.peek(&q, &dq, None).unwrap().clone();
+                    assert_eq!(committed.state(), &before);
+                    let want = sampled.sample(&q, &dq, None).unwrap().clone();
+                    let tau_bits = |o: &ArmOutput| o.tau.iter().map(|t| t.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(tau_bits(&peeked), tau_bits(&want), "{method} {fractional:?} n = {n}");
+                    assert_eq!(peeked, want, "{method} {fractional:?} n = {n}");
+                    assert_eq!(committed.commit().unwrap(), &want);
+                    assert_eq!(committed.state(), sampled.state(), "{method} {fractional:?} n = {n}");
+                    assert!(committed.commit().is_err(), "committed once");
+                }
+                assert_eq!(committed.trial(), 4);
             }
-            assert_eq!(committed.trial(), 4);
-          }
         }
     }
 }
@@ -288,7 +318,13 @@ fn limits3(method: Method) -> Vec<f64> {
             d.push(out.tau_demanded[i].abs());
         }
     }
-    demands.into_iter().map(|mut d| { d.sort_by(f64::total_cmp); d[d.len() / 2] }).collect()
+    demands
+        .into_iter()
+        .map(|mut d| {
+            d.sort_by(f64::total_cmp);
+            d[d.len() / 2]
+        })
+        .collect()
 }
 
 /// With torque limits every method's applied torque is its demanded one clamped at the limit, and the
@@ -324,17 +360,30 @@ fn saturated_samples_hold_the_adaptation() {
                 // The last sample of a trial has already been learned from: its row is cleared.
                 if row + 1 < 50 {
                     let recorded = learning.rows(row).1.unwrap()[i];
-                    assert_eq!(recorded.to_bits(), if pushes_out { 0.0f64 } else { s }.to_bits(), "{method} n = {n} joint {i}");
+                    assert_eq!(
+                        recorded.to_bits(),
+                        if pushes_out { 0.0f64 } else { s }.to_bits(),
+                        "{method} n = {n} joint {i}"
+                    );
                 }
                 if let (Some(w0), Some(w1)) = (before.joints[i].rbf.as_ref(), ctl.state().joints[i].rbf.as_ref()) {
                     if row + 1 < 50 {
-                        assert_eq!(w0.weights() == w1.weights(), pushes_out || s == 0.0, "{method} n = {n} joint {i}: weights");
+                        assert_eq!(
+                            w0.weights() == w1.weights(),
+                            pushes_out || s == 0.0,
+                            "{method} n = {n} joint {i}: weights"
+                        );
                     }
                 }
             }
         }
         for i in 0..3 {
-            assert!(held[i] > 0 && free[i] > 0, "{method} joint {i}: held {} free {} (the limit must bite at some samples only)", held[i], free[i]);
+            assert!(
+                held[i] > 0 && free[i] > 0,
+                "{method} joint {i}: held {} free {} (the limit must bite at some samples only)",
+                held[i],
+                free[i]
+            );
         }
         saturated_back += saturated_free.iter().sum::<usize>();
     }
@@ -439,7 +488,10 @@ fn per_joint_gains_are_each_joints_scalars() {
 /// out of its scalar's range, a joint's centres of another count than `rbf_centres`.
 #[test]
 fn per_joint_lists_are_checked_by_name() {
-    let field = |p: JointGains| match ArmController::new(ArmControllerConfig { per_joint: p, ..config3(Method::Rfismsc) }, three_joints()) {
+    let field = |p: JointGains| match ArmController::new(
+        ArmControllerConfig { per_joint: p, ..config3(Method::Rfismsc) },
+        three_joints(),
+    ) {
         Err(Error::InvalidParameter { field, .. }) => field,
         other => panic!("expected InvalidParameter, got {:?}", other.map(|_| ())),
     };
@@ -448,8 +500,17 @@ fn per_joint_lists_are_checked_by_name() {
     assert_eq!(field(JointGains { k: vec![1.0, f64::NAN, 1.0], ..JointGains::default() }), "per_joint.k[1]");
     assert_eq!(field(JointGains { rbf_width: vec![1.0, 0.0, 1.0], ..JointGains::default() }), "per_joint.rbf_width[1]");
     assert_eq!(field(JointGains { boundary_layer: vec![0.0; 4], ..JointGains::default() }), "per_joint.boundary_layer");
-    assert_eq!(field(JointGains { rbf_centres: vec![vec![0.0; 7], vec![0.0; 6], vec![0.0; 7]], ..JointGains::default() }), "per_joint.rbf_centres[1]");
-    assert_eq!(field(JointGains { rbf_centres: vec![vec![0.0; 7], vec![0.0, f64::INFINITY, 0.0, 0.0, 0.0, 0.0, 0.0], vec![0.0; 7]], ..JointGains::default() }), "per_joint.rbf_centres[1][1]");
+    assert_eq!(
+        field(JointGains { rbf_centres: vec![vec![0.0; 7], vec![0.0; 6], vec![0.0; 7]], ..JointGains::default() }),
+        "per_joint.rbf_centres[1]"
+    );
+    assert_eq!(
+        field(JointGains {
+            rbf_centres: vec![vec![0.0; 7], vec![0.0, f64::INFINITY, 0.0, 0.0, 0.0, 0.0, 0.0], vec![0.0; 7]],
+            ..JointGains::default()
+        }),
+        "per_joint.rbf_centres[1][1]"
+    );
     // A TOML file sets them in `[per_joint]` under the controller's table; unknown keys are refused.
     let cfg: ArmControllerConfig = toml::from_str("[per_joint]\ngamma = [0.5, 0.1, 0.01]\n").unwrap();
     assert_eq!(cfg.per_joint.gamma, [0.5, 0.1, 0.01]);

@@ -5,9 +5,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{TwoLinkController, TwoLinkControllerConfig, Method};
+use crate::controller::{Method, TwoLinkController, TwoLinkControllerConfig};
 use crate::error::{Error, Result};
-use crate::plant::{TwoLinkParameters, TwoLinkState, Disturbance, TwoLinkArm};
+use crate::plant::{Disturbance, TwoLinkArm, TwoLinkParameters, TwoLinkState};
 use crate::reference::Reference;
 
 /// The plant side of an experiment.
@@ -78,7 +78,11 @@ impl ExperimentConfig {
     pub fn validate(&self) -> Result<()> {
         self.controller.validate()?;
         if self.controller.trial_length <= 0.0 {
-            return Err(Error::invalid("controller.trial_length", self.controller.trial_length, "a trial length > 0 s for an experiment"));
+            return Err(Error::invalid(
+                "controller.trial_length",
+                self.controller.trial_length,
+                "a trial length > 0 s for an experiment",
+            ));
         }
         if self.controller.reference == Reference::External {
             return Err(Error::invalid("controller.reference", "external", "sine or step for an experiment"));
@@ -87,7 +91,11 @@ impl ExperimentConfig {
             return Err(Error::invalid("trials", self.trials, "an integer >= 1"));
         }
         if self.plant.substeps == 0 {
-            return Err(Error::invalid("plant.substeps", self.plant.substeps, "an integer >= 1 (RK4 steps per sample)"));
+            return Err(Error::invalid(
+                "plant.substeps",
+                self.plant.substeps,
+                "an integer >= 1 (RK4 steps per sample)",
+            ));
         }
         self.plant.arm.validate()?;
         self.plant.disturbance.validate()?;

@@ -176,7 +176,13 @@ impl Trial {
 /// Run `trials` trials of `controller` (configured with a finite trial length) against `plant`, each
 /// starting the plant at `(q0, q̇0)`, and keep them. The controller applies its learning update at each
 /// trial boundary by itself; the plant is reset here. Sizes must agree (field `plant`).
-pub fn run_trials(controller: &mut impl SampledController, plant: &mut impl ArmPlant, trials: usize, q0: &[f64], dq0: &[f64]) -> Result<Vec<Trial>> {
+pub fn run_trials(
+    controller: &mut impl SampledController,
+    plant: &mut impl ArmPlant,
+    trials: usize,
+    q0: &[f64],
+    dq0: &[f64],
+) -> Result<Vec<Trial>> {
     let mut out = Vec::with_capacity(trials);
     for_each_trial(controller, plant, trials, q0, dq0, |t| out.push(t))?;
     Ok(out)
@@ -194,7 +200,11 @@ pub fn for_each_trial(
 ) -> Result<()> {
     let n = controller.dof();
     if plant.dof() != n {
-        return Err(Error::invalid("plant", format!("{} joints", plant.dof()), format!("{n} joints, as the controller")));
+        return Err(Error::invalid(
+            "plant",
+            format!("{} joints", plant.dof()),
+            format!("{n} joints, as the controller"),
+        ));
     }
     let samples = controller
         .samples_per_trial()
@@ -248,7 +258,12 @@ mod tests {
                 kind: Reference::Sine,
                 joints: vec![
                     JointReference { amplitude: 1.0, omega: 3.0, ..JointReference::default() },
-                    JointReference { amplitude: 1.0, omega: 3.0, phase: std::f64::consts::FRAC_PI_2, ..JointReference::default() },
+                    JointReference {
+                        amplitude: 1.0,
+                        omega: 3.0,
+                        phase: std::f64::consts::FRAC_PI_2,
+                        ..JointReference::default()
+                    },
                 ],
             },
             ..cfg.controller.arm_config()
@@ -282,7 +297,12 @@ mod tests {
                 kind: Reference::Sine,
                 joints: vec![
                     JointReference { amplitude: 1.0, omega: 3.0, ..JointReference::default() },
-                    JointReference { amplitude: 1.0, omega: 3.0, phase: std::f64::consts::FRAC_PI_2, ..JointReference::default() },
+                    JointReference {
+                        amplitude: 1.0,
+                        omega: 3.0,
+                        phase: std::f64::consts::FRAC_PI_2,
+                        ..JointReference::default()
+                    },
                 ],
             },
             torque_limit: vec![40.0, 15.0],
@@ -298,7 +318,11 @@ mod tests {
                     assert_eq!(u.to_bits(), d.clamp(-limit, limit).to_bits());
                 }
                 let m = t.saturation(i).unwrap();
-                assert!(m.peak_demand_ratio > 1.0 && m.saturated_share > 0.0 && m.saturated_share < 1.0, "trial {} joint {i}: {m:?}", t.trial);
+                assert!(
+                    m.peak_demand_ratio > 1.0 && m.saturated_share > 0.0 && m.saturated_share < 1.0,
+                    "trial {} joint {i}: {m:?}",
+                    t.trial
+                );
             }
         }
         let mut paper = TwoLinkController::new(two).unwrap();

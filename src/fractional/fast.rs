@@ -73,8 +73,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::grunwald::grunwald_letnikov_weights;
-use fosmc_kernels::{dot_reversed_pushed, dot_reversed, update_modes};
 use super::quadrature::gauss_legendre;
+use fosmc_kernels::{dot_reversed, dot_reversed_pushed, update_modes};
 
 /// Lags summed directly with the recursion weights (the current sample included).
 pub(super) const DIRECT: usize = 64;

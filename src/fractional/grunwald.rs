@@ -2,7 +2,9 @@ use serde::{Deserialize, Serialize};
 
 use std::borrow::Cow;
 
-use fosmc_kernels::{dot_reversed, dot_reversed_pair, dot_reversed_pair_pushed, dot_reversed_pushed, far_sums, far_sums_pair, BLOCK};
+use fosmc_kernels::{
+    dot_reversed, dot_reversed_pair, dot_reversed_pair_pushed, dot_reversed_pushed, far_sums, far_sums_pair, BLOCK,
+};
 
 /// Grünwald–Letnikov weights w_0..w_{n-1} by the recursion `w_j = w_{j-1} (1 - (α + 1)/j)` (SPEC §3: the
 /// recursion, not Gamma ratios, so no overflow for long histories).
@@ -103,7 +105,16 @@ impl Convolution {
             Some(l) => grunwald_letnikov_weights(alpha, l),
             None => Vec::new(),
         };
-        Convolution { alpha, scale: dt.powf(-alpha), weights, history: Vec::new(), window, caputo, initial: None, far: FarSums::default() }
+        Convolution {
+            alpha,
+            scale: dt.powf(-alpha),
+            weights,
+            history: Vec::new(),
+            window,
+            caputo,
+            initial: None,
+            far: FarSums::default(),
+        }
     }
 
     /// Take sample x into the history (trimming a window, extending the weights) without summing.
@@ -196,7 +207,10 @@ impl Convolution {
     /// history length.
     #[inline]
     fn prepare_far_pair(a: &mut Convolution, b: &mut Convolution) {
-        let (na, nb) = (a.next_far_block().filter(|&m| a.far.block != Some(m)), b.next_far_block().filter(|&m| b.far.block != Some(m)));
+        let (na, nb) = (
+            a.next_far_block().filter(|&m| a.far.block != Some(m)),
+            b.next_far_block().filter(|&m| b.far.block != Some(m)),
+        );
         match (na, nb) {
             (Some(m), Some(n)) if m == n && a.alpha.to_bits() == b.alpha.to_bits() => {
                 far_sums_pair(&a.weights, &a.history[..m], &b.history[..m], [&mut a.far.sums, &mut b.far.sums]);
@@ -264,7 +278,8 @@ impl Convolution {
             return [a.peek(xa), b.peek(xb)];
         }
         let (older_a, older_b) = (a.near_before(), b.near_before());
-        let [na, nb] = dot_reversed_pair_pushed(&a.weights_for(older_a.len() + 1), older_a, older_b, [a.value(xa), b.value(xb)]);
+        let [na, nb] =
+            dot_reversed_pair_pushed(&a.weights_for(older_a.len() + 1), older_a, older_b, [a.value(xa), b.value(xb)]);
         match a.next_far_block() {
             None => [a.scale * na, b.scale * nb],
             Some(m) if a.far.block == Some(m) && b.far.block == Some(m) => {

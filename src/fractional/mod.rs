@@ -20,9 +20,9 @@ mod quadrature;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check, Error, Result};
-pub use grunwald::{grunwald_letnikov_offline, grunwald_letnikov_weights};
 use fast::FastConvolution;
 use grunwald::Convolution;
+pub use grunwald::{grunwald_letnikov_offline, grunwald_letnikov_weights};
 use oustaloup::OustaloupFilter;
 
 /// How D^α is evaluated.
@@ -120,11 +120,13 @@ impl FractionalConfig {
     /// Check the fields that matter for the chosen method (`dt` is the sample time the operators run at).
     pub fn validate(&self, dt: f64) -> Result<()> {
         match self.method {
-            FractionalMethod::ShortMemory if self.memory_length == 0 || self.memory_length > MAX_MEMORY_LENGTH => Err(Error::invalid(
-                "fractional.memory_length",
-                self.memory_length,
-                format!("an integer in 1..={MAX_MEMORY_LENGTH}"),
-            )),
+            FractionalMethod::ShortMemory if self.memory_length == 0 || self.memory_length > MAX_MEMORY_LENGTH => {
+                Err(Error::invalid(
+                    "fractional.memory_length",
+                    self.memory_length,
+                    format!("an integer in 1..={MAX_MEMORY_LENGTH}"),
+                ))
+            }
             FractionalMethod::Oustaloup => {
                 check::positive("fractional.oustaloup_low", self.oustaloup_low)?;
                 check::positive("fractional.oustaloup_high", self.oustaloup_high)?;
@@ -144,7 +146,11 @@ impl FractionalConfig {
                     ));
                 }
                 if self.oustaloup_order == 0 || self.oustaloup_order > 50 {
-                    return Err(Error::invalid("fractional.oustaloup_order", self.oustaloup_order, "an integer in 1..=50"));
+                    return Err(Error::invalid(
+                        "fractional.oustaloup_order",
+                        self.oustaloup_order,
+                        "an integer in 1..=50",
+                    ));
                 }
                 Ok(())
             }
@@ -185,7 +191,11 @@ impl FractionalDerivative {
             FractionalMethod::Caputo => Kernel::Convolution(Convolution::new(order, dt, None, order > 0.0)),
             FractionalMethod::Oustaloup => {
                 if !(order > -1.0 && order < 1.0) {
-                    return Err(Error::invalid("fractional order", order, "an order in (-1, 1) for the Oustaloup approximation"));
+                    return Err(Error::invalid(
+                        "fractional order",
+                        order,
+                        "an order in (-1, 1) for the Oustaloup approximation",
+                    ));
                 }
                 Kernel::Oustaloup(OustaloupFilter::new(
                     order,
@@ -197,7 +207,11 @@ impl FractionalDerivative {
             }
             FractionalMethod::FastGrunwaldLetnikov => {
                 if !(order > -1.0 && order < 1.0) {
-                    return Err(Error::invalid("fractional order", order, "an order in (-1, 1) for fast_grunwald_letnikov"));
+                    return Err(Error::invalid(
+                        "fractional order",
+                        order,
+                        "an order in (-1, 1) for fast_grunwald_letnikov",
+                    ));
                 }
                 Kernel::Fast(FastConvolution::new(order, dt, order > 0.0 && config.fast_caputo))
             }

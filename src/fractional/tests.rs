@@ -66,8 +66,14 @@ fn rough_signal(n: usize) -> Vec<f64> {
 #[test]
 fn lanczos_gamma_is_accurate() {
     let sqrt_pi = std::f64::consts::PI.sqrt();
-    for (x, exact) in [(0.5, sqrt_pi), (1.0, 1.0), (1.5, 0.5 * sqrt_pi), (2.5, 0.75 * sqrt_pi), (5.0, 24.0), (0.25, 3.625_609_908_221_908_3)]
-    {
+    for (x, exact) in [
+        (0.5, sqrt_pi),
+        (1.0, 1.0),
+        (1.5, 0.5 * sqrt_pi),
+        (2.5, 0.75 * sqrt_pi),
+        (5.0, 24.0),
+        (0.25, 3.625_609_908_221_908_3),
+    ] {
         assert!((gamma(x) - exact).abs() <= 1e-14 * exact, "Γ({x}) = {} vs {exact}", gamma(x));
     }
 }
@@ -124,9 +130,14 @@ fn closed_form_error(alpha: f64, h: f64, power: i32) -> f64 {
 fn grunwald_letnikov_matches_closed_forms_to_first_order() {
     for alpha in [0.3, -0.3, 0.5, -0.5, 0.7] {
         for power in [1, 2] {
-            let errs: Vec<f64> = [100.0, 200.0, 400.0, 800.0].iter().map(|n| closed_form_error(alpha, 1.0 / n, power)).collect();
+            let errs: Vec<f64> =
+                [100.0, 200.0, 400.0, 800.0].iter().map(|n| closed_form_error(alpha, 1.0 / n, power)).collect();
             let ratios: Vec<f64> = errs.windows(2).map(|w| w[0] / w[1]).collect();
-            eprintln!("α = {alpha:5}, t^{power}: errors {:?}, ratios {:?}", errs.iter().map(|e| format!("{e:.2e}")).collect::<Vec<_>>(), ratios.iter().map(|r| format!("{r:.4}")).collect::<Vec<_>>());
+            eprintln!(
+                "α = {alpha:5}, t^{power}: errors {:?}, ratios {:?}",
+                errs.iter().map(|e| format!("{e:.2e}")).collect::<Vec<_>>(),
+                ratios.iter().map(|r| format!("{r:.4}")).collect::<Vec<_>>()
+            );
             for r in &ratios {
                 assert!((1.95..2.05).contains(r), "α = {alpha}, t^{power}: ratios {ratios:?}");
             }
@@ -219,7 +230,8 @@ fn inverse_pair_and_long_window_over_a_whole_trial() {
         eprintln!("α = {alpha}: max |D^α D^-α f - f| = {worst:.2e}");
         assert!(worst <= 1e-12, "α = {alpha}: {worst:e}");
     }
-    let cfg = FractionalConfig { method: FractionalMethod::ShortMemory, memory_length: 5000, ..FractionalConfig::default() };
+    let cfg =
+        FractionalConfig { method: FractionalMethod::ShortMemory, memory_length: 5000, ..FractionalConfig::default() };
     let mut short = FractionalDerivative::new(0.3, 1e-3, &cfg).unwrap();
     let mut full = gl(0.3, 1e-3);
     let w = grunwald_letnikov_weights(0.3, x.len());
@@ -241,7 +253,8 @@ fn inverse_pair_and_long_window_over_a_whole_trial() {
 #[test]
 fn short_memory_is_the_truncated_sum() {
     let (alpha, dt, l) = (0.3, 1e-3, 100);
-    let cfg = FractionalConfig { method: FractionalMethod::ShortMemory, memory_length: l, ..FractionalConfig::default() };
+    let cfg =
+        FractionalConfig { method: FractionalMethod::ShortMemory, memory_length: l, ..FractionalConfig::default() };
     let mut op = FractionalDerivative::new(alpha, dt, &cfg).unwrap();
     let x = rough_signal(1000);
     let w = grunwald_letnikov_weights(alpha, l);
@@ -318,7 +331,9 @@ fn oustaloup_is_close_to_full_memory_after_the_transient() {
         let steady = |j: usize| amp * (3.0 * j as f64 * dt + alpha * std::f64::consts::FRAC_PI_2).sin();
         let gl_ss = (n - 2000..n).map(|j| (full[j] - steady(j)).abs()).fold(0.0, f64::max) / amp;
         let ou_ss = (n - 2000..n).map(|j| (oust[j] - steady(j)).abs()).fold(0.0, f64::max) / amp;
-        eprintln!("α = {alpha}: |Oustaloup - GL| / 3^α = {worst:.2e}; vs steady state: GL {gl_ss:.2e}, Oustaloup {ou_ss:.2e}");
+        eprintln!(
+            "α = {alpha}: |Oustaloup - GL| / 3^α = {worst:.2e}; vs steady state: GL {gl_ss:.2e}, Oustaloup {ou_ss:.2e}"
+        );
         assert!(worst < 2e-3, "α = {alpha}: {worst:e}");
         assert!(gl_ss < 3e-2 && ou_ss < 3e-2, "α = {alpha}: {gl_ss:e} {ou_ss:e}");
     }
@@ -423,7 +438,8 @@ fn far_sums_are_recomputed_exactly_after_restore_and_reset() {
             for &v in &x[..150] {
                 op.push(v);
             }
-            let mut restored: FractionalDerivative = serde_json::from_str(&serde_json::to_string(&op).unwrap()).unwrap();
+            let mut restored: FractionalDerivative =
+                serde_json::from_str(&serde_json::to_string(&op).unwrap()).unwrap();
             let mut cloned = op.clone();
             assert_eq!(restored, op);
             for &v in &x[150..] {
@@ -448,9 +464,12 @@ fn far_sums_are_recomputed_exactly_after_restore_and_reset() {
 fn every_operator(order: f64, window: usize) -> Vec<FractionalDerivative> {
     FractionalMethod::ALL
         .into_iter()
-        .filter(|m| !matches!(m, FractionalMethod::Oustaloup | FractionalMethod::FastGrunwaldLetnikov) || order.abs() < 1.0)
+        .filter(|m| {
+            !matches!(m, FractionalMethod::Oustaloup | FractionalMethod::FastGrunwaldLetnikov) || order.abs() < 1.0
+        })
         .map(|method| {
-            let cfg = FractionalConfig { method, memory_length: window, fast_caputo: true, ..FractionalConfig::default() };
+            let cfg =
+                FractionalConfig { method, memory_length: window, fast_caputo: true, ..FractionalConfig::default() };
             FractionalDerivative::new(order, 1e-3, &cfg).unwrap()
         })
         .collect()

@@ -10,7 +10,11 @@ use super::*;
 const ORDERS: [f64; 15] = [-0.95, -0.85, -0.7, -0.5, -0.3, -0.1, -1e-3, 0.0, 1e-3, 0.1, 0.3, 0.5, 0.7, 0.85, 0.95];
 
 fn fast(order: f64, dt: f64, caputo: bool) -> FractionalDerivative {
-    let cfg = FractionalConfig { method: FractionalMethod::FastGrunwaldLetnikov, fast_caputo: caputo, ..FractionalConfig::default() };
+    let cfg = FractionalConfig {
+        method: FractionalMethod::FastGrunwaldLetnikov,
+        fast_caputo: caputo,
+        ..FractionalConfig::default()
+    };
     FractionalDerivative::new(order, dt, &cfg).unwrap()
 }
 
@@ -59,7 +63,11 @@ fn signals(n: usize) -> Vec<(&'static str, Vec<f64>)> {
     let random = (0..n)
         .map(|_| {
             state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-            if state >> 63 == 1 { 1.0 } else { -1.0 }
+            if state >> 63 == 1 {
+                1.0
+            } else {
+                -1.0
+            }
         })
         .collect();
     vec![
@@ -101,7 +109,11 @@ fn check_bound(len: usize, checkpoints: &[usize]) -> f64 {
                 if n < 2000 || checkpoints.contains(&(n + 1)) {
                     let (exact, abs) = direct_sum(&w, &x, n, scale);
                     let ratio = if abs == 0.0 { got.abs() } else { (got - exact).abs() / abs };
-                    assert!(ratio <= 1e-10, "α = {alpha}, {name}, n = {}: {got} vs {exact} (Σ|terms| {abs}, ratio {ratio:e})", n + 1);
+                    assert!(
+                        ratio <= 1e-10,
+                        "α = {alpha}, {name}, n = {}: {got} vs {exact} (Σ|terms| {abs}, ratio {ratio:e})",
+                        n + 1
+                    );
                     worst_here = worst_here.max(ratio);
                 }
             }
@@ -218,7 +230,10 @@ fn fast_rejects_orders_outside_minus_one_one() {
             other => panic!("order {order}: {other:?}"),
         }
     }
-    assert_eq!(FractionalMethod::from_name("method", "fast_grunwald_letnikov").unwrap(), FractionalMethod::FastGrunwaldLetnikov);
+    assert_eq!(
+        FractionalMethod::from_name("method", "fast_grunwald_letnikov").unwrap(),
+        FractionalMethod::FastGrunwaldLetnikov
+    );
     let err = FractionalMethod::from_name("method", "fast").unwrap_err().to_string();
     assert!(err.contains("`method`") && err.contains("fast_grunwald_letnikov") && err.contains("oustaloup"), "{err}");
 }
@@ -228,12 +243,19 @@ fn fast_rejects_orders_outside_minus_one_one() {
 /// saved state whose fast coefficients were edited is refused as inconsistent.
 #[test]
 fn controller_state_with_the_fast_operator() {
-    use crate::controller::{TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Method};
+    use crate::controller::{Method, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement};
     let fractional = FractionalConfig { method: FractionalMethod::FastGrunwaldLetnikov, ..FractionalConfig::default() };
-    let cfg = TwoLinkControllerConfig { trial_length: 4.0, fractional, ..TwoLinkControllerConfig::for_method(Method::Rfismsc) };
+    let cfg = TwoLinkControllerConfig {
+        trial_length: 4.0,
+        fractional,
+        ..TwoLinkControllerConfig::for_method(Method::Rfismsc)
+    };
     let measure = |n: usize| {
         let t = n as f64 * 1e-3;
-        TwoLinkMeasurement { q: [0.9 * (3.0 * t).sin(), 1.1 * (3.0 * t).cos()], dq: [2.8 * (3.0 * t).cos(), -3.1 * (3.0 * t).sin()] }
+        TwoLinkMeasurement {
+            q: [0.9 * (3.0 * t).sin(), 1.1 * (3.0 * t).cos()],
+            dq: [2.8 * (3.0 * t).cos(), -3.1 * (3.0 * t).sin()],
+        }
     };
     let mut ctl = TwoLinkController::new(cfg).unwrap();
     for n in 0..3000 {

@@ -1,6 +1,6 @@
 use serde::{Deserialize, Serialize};
 
-use super::{rk4_step, TwoLinkParameters, ContinuousSystem, Disturbance};
+use super::{rk4_step, ContinuousSystem, Disturbance, TwoLinkParameters};
 use crate::error::{check, ensure_finite, Result};
 use crate::linalg::Vec2;
 

@@ -111,7 +111,11 @@ mod tests {
         let sized = JointDisturbance { pulse, amplitude: vec![5.0, 0.013, -2.0] };
         for t in [0.0, 2.95, 3.0, 3.07, 4.9] {
             for (i, a) in [5.0, 0.013, -2.0].into_iter().enumerate() {
-                assert_eq!(sized.at(i, t).to_bits(), Disturbance { amplitude: a, ..pulse }.at(t).to_bits(), "joint {i} t = {t}");
+                assert_eq!(
+                    sized.at(i, t).to_bits(),
+                    Disturbance { amplitude: a, ..pulse }.at(t).to_bits(),
+                    "joint {i} t = {t}"
+                );
             }
             assert_eq!(JointDisturbance::uniform(pulse).at(7, t).to_bits(), pulse.at(t).to_bits());
         }

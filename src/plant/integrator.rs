@@ -7,7 +7,13 @@ pub trait ContinuousSystem<const NX: usize, const NU: usize> {
 
 /// One classical RK4 step of `dt` from `(t, x)`, with `u` held constant over the step (zero-order hold).
 /// This matches MuJoCo's RK4, which holds `ctrl` and `qfrc_applied` over its four stages.
-pub fn rk4_step<S, const NX: usize, const NU: usize>(sys: &S, t: f64, x: &[f64; NX], u: &[f64; NU], dt: f64) -> [f64; NX]
+pub fn rk4_step<S, const NX: usize, const NU: usize>(
+    sys: &S,
+    t: f64,
+    x: &[f64; NX],
+    u: &[f64; NU],
+    dt: f64,
+) -> [f64; NX]
 where
     S: ContinuousSystem<NX, NU> + ?Sized,
 {

@@ -6,7 +6,7 @@ mod disturbance;
 mod integrator;
 mod parameters;
 
-pub use arm::{TwoLinkState, TwoLinkArm};
+pub use arm::{TwoLinkArm, TwoLinkState};
 pub use disturbance::{Disturbance, JointDisturbance};
 pub use integrator::{rk4_step, ContinuousSystem};
 pub use parameters::TwoLinkParameters;

@@ -57,7 +57,11 @@ impl TwoLinkParameters {
         check::finite("g", self.g)?;
         // det M(q2) = a(ν + a + 2b cos q2) - (a + b cos q2)² = aν - b² cos² q2 ≥ aν - b².
         if self.a * self.nu - self.b * self.b <= 0.0 {
-            return Err(Error::invalid("b", self.b, format!("b² < a·ν = {} so that M(q) is positive definite", self.a * self.nu)));
+            return Err(Error::invalid(
+                "b",
+                self.b,
+                format!("b² < a·ν = {} so that M(q) is positive definite", self.a * self.nu),
+            ));
         }
         Ok(())
     }
@@ -118,8 +122,6 @@ impl TwoLinkParameters {
     /// Total energy ½ q̇ᵀ M q̇ + g1 g sin q1 + g2 g sin(q1 + q2) (q = 0 is horizontal).
     pub fn energy(&self, q: Vec2, dq: Vec2) -> f64 {
         let mdq = self.mass_matrix(q).mul_vec(dq);
-        0.5 * (dq[0] * mdq[0] + dq[1] * mdq[1])
-            + self.g1 * self.g * q[0].sin()
-            + self.g2 * self.g * (q[0] + q[1]).sin()
+        0.5 * (dq[0] * mdq[0] + dq[1] * mdq[1]) + self.g1 * self.g * q[0].sin() + self.g2 * self.g * (q[0] + q[1]).sin()
     }
 }

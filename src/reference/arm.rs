@@ -227,7 +227,11 @@ mod tests {
         for joint in 0..3 {
             for k in 0..50 {
                 let t = 0.09 * k as f64;
-                let (m, p, c) = (r.setpoint(joint, t - h).unwrap(), r.setpoint(joint, t + h).unwrap(), r.setpoint(joint, t).unwrap());
+                let (m, p, c) = (
+                    r.setpoint(joint, t - h).unwrap(),
+                    r.setpoint(joint, t + h).unwrap(),
+                    r.setpoint(joint, t).unwrap(),
+                );
                 assert!(((p.qd - m.qd) / (2.0 * h) - c.dqd).abs() <= 1e-8, "joint {joint} t {t}: dqd");
                 assert!(((p.dqd - m.dqd) / (2.0 * h) - c.ddqd).abs() <= 1e-8, "joint {joint} t {t}: ddqd");
             }
@@ -246,7 +250,9 @@ mod tests {
         assert!(r.at(3.0).unwrap().iter().all(|p| p.dqd == 0.0 && p.ddqd == 0.0));
         assert_eq!(r.bounds(2), Some((-1.0, -1.0)));
         r.kind = Reference::External;
-        assert!(r.setpoint(0, 0.0).is_none() && r.at(0.0).is_none() && r.initial_state().is_none() && r.bounds(0).is_none());
+        assert!(
+            r.setpoint(0, 0.0).is_none() && r.at(0.0).is_none() && r.initial_state().is_none() && r.bounds(0).is_none()
+        );
     }
 
     /// The documented defaults keep every joint within ±0.5 rad at ≤ 1.5 rad/s and ≤ 4.5 rad/s².
@@ -303,18 +309,27 @@ mod tests {
         assert_eq!(JointReference::fitting(Some((-3.0, 3.0)), 2.0), JointReference { offset: 0.0, ..d });
         // The Kinova Jaco's joint_2: qpos0 = 0 lies below the range, so the sine swings about its middle.
         let (lo, hi) = (0.820305, 5.462881);
-        assert_eq!(JointReference::fitting(Some((lo, hi)), 0.0), JointReference { offset: 0.5 * (lo + hi), step: 0.5 * (lo + hi) + 1.0, ..d });
+        assert_eq!(
+            JointReference::fitting(Some((lo, hi)), 0.0),
+            JointReference { offset: 0.5 * (lo + hi), step: 0.5 * (lo + hi) + 1.0, ..d }
+        );
         // rest inside the range but too close to a limit for the swing's margin: the middle.
         assert_eq!(JointReference::fitting(Some((-0.8, 3.0)), 0.0).offset, 1.1);
         // A narrow range: A = w/4 about the middle.
         let r = JointReference::fitting(Some((0.1, 0.5)), 0.0);
-        assert!((r.amplitude - 0.1).abs() < 1e-15 && (r.offset - 0.3).abs() < 1e-15 && (r.step - 0.4).abs() < 1e-15, "{r:?}");
+        assert!(
+            (r.amplitude - 0.1).abs() < 1e-15 && (r.offset - 0.3).abs() < 1e-15 && (r.step - 0.4).abs() < 1e-15,
+            "{r:?}"
+        );
         // Every case: the reference stays inside with a margin of A.
         for (lo, hi) in [(-3.0, 3.0), (0.82, 5.46), (0.1, 0.5), (-0.8, 3.0), (2.0, 2.0), (-10.0, -9.0)] {
             for rest in [-20.0, -9.5, -1.0, 0.0, 0.3, 2.0, 5.0] {
                 let r = JointReference::fitting(Some((lo, hi)), rest);
                 let a = r.amplitude;
-                assert!(r.offset - 2.0 * a >= lo - 1e-12 && r.offset + 2.0 * a <= hi + 1e-12, "{lo} {hi} {rest}: {r:?}");
+                assert!(
+                    r.offset - 2.0 * a >= lo - 1e-12 && r.offset + 2.0 * a <= hi + 1e-12,
+                    "{lo} {hi} {rest}: {r:?}"
+                );
                 assert!(r.step >= lo && r.step <= hi - a + 1e-12, "{lo} {hi} {rest}: {r:?}");
             }
         }

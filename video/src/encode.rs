@@ -20,8 +20,14 @@ pub struct Encoder {
 /// ffmpeg reading `width` × `height` RGB frames at `fps` from its standard input.
 fn raw_input(width: u32, height: u32, fps: u32) -> Command {
     let mut c = Command::new("ffmpeg");
-    c.args(["-hide_banner", "-loglevel", "error", "-nostdin", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24"])
-        .args(["-video_size", &format!("{width}x{height}"), "-framerate", &fps.to_string(), "-i", "pipe:0"]);
+    c.args(["-hide_banner", "-loglevel", "error", "-nostdin", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24"]).args([
+        "-video_size",
+        &format!("{width}x{height}"),
+        "-framerate",
+        &fps.to_string(),
+        "-i",
+        "pipe:0",
+    ]);
     c
 }
 
@@ -29,7 +35,19 @@ impl Encoder {
     /// Start ffmpeg writing the MP4 `path` (H.264) from `width` × `height` RGB frames at `fps`.
     pub fn mp4(path: &Path, width: u32, height: u32, fps: u32) -> Result<Encoder, String> {
         let mut c = raw_input(width, height, fps);
-        c.args(["-c:v", "libx264", "-preset", "medium", "-crf", "23", "-pix_fmt", "yuv420p", "-movflags", "+faststart"]).arg(path);
+        c.args([
+            "-c:v",
+            "libx264",
+            "-preset",
+            "medium",
+            "-crf",
+            "23",
+            "-pix_fmt",
+            "yuv420p",
+            "-movflags",
+            "+faststart",
+        ])
+        .arg(path);
         Encoder::spawn(c, width, height, "H.264")
     }
 
@@ -37,7 +55,14 @@ impl Encoder {
     /// `gif_width` pixels wide (height in proportion), one 64-colour palette for the whole clip. Fed the
     /// rendered frames rather than the MP4's decoded ones, whose static backdrop the encoding noise
     /// changes a little every frame (the GIF then stores every pixel of every frame again).
-    pub fn gif(path: &Path, width: u32, height: u32, fps: u32, gif_width: u32, gif_fps: u32) -> Result<Encoder, String> {
+    pub fn gif(
+        path: &Path,
+        width: u32,
+        height: u32,
+        fps: u32,
+        gif_width: u32,
+        gif_fps: u32,
+    ) -> Result<Encoder, String> {
         let filter = format!(
             "fps={gif_fps},scale={gif_width}:-2:flags=lanczos,split[a][b];[a]palettegen=max_colors=64:stats_mode=diff[p];[b][p]paletteuse=dither=bayer:bayer_scale=4:diff_mode=rectangle"
         );
@@ -47,12 +72,13 @@ impl Encoder {
     }
 
     fn spawn(mut c: Command, width: u32, height: u32, what: &'static str) -> Result<Encoder, String> {
-        let mut child = c
-            .stdin(Stdio::piped())
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .map_err(|e| if e.kind() == std::io::ErrorKind::NotFound { MISSING.to_string() } else { format!("cannot start ffmpeg: {e}") })?;
+        let mut child = c.stdin(Stdio::piped()).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().map_err(|e| {
+            if e.kind() == std::io::ErrorKind::NotFound {
+                MISSING.to_string()
+            } else {
+                format!("cannot start ffmpeg: {e}")
+            }
+        })?;
         let stdin = child.stdin.take();
         Ok(Encoder { child, stdin, frame_bytes: 3 * (width * height) as usize, frames: 0, what })
     }

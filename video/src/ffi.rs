@@ -6,10 +6,10 @@
 //! libEGL is opened at run time (`libEGL.so.1`, Debian's `libegl1` with Mesa's `libegl-mesa0`), so the
 //! binaries link no GL library and a run without a video never loads one.
 
+use fosmc_mujoco::ffi::Data;
 use khronos_egl as egl;
 use mujoco_rs::mujoco_c::{mjtCatBit, mjtGeom, mjvGeom, mjv_addGeoms};
 use mujoco_rs::prelude::MjtGeom;
-use fosmc_mujoco::ffi::Data;
 use mujoco_rs::prelude::{MjModel, MjrContext, MjvOption, MjvPerturb, MjvScene};
 
 /// `EGL_PLATFORM_SURFACELESS_MESA` (EGL_MESA_platform_surfaceless): a display that needs no window
@@ -33,27 +33,38 @@ impl GlContext {
         let egl = unsafe { egl::DynamicInstance::<egl::EGL1_5>::load_required_from_filename("libEGL.so.1") }
             .map_err(|e| format!("could not load libEGL.so.1 ({e}): {HINT}"))?;
         // SAFETY: the surfaceless platform takes no native display (EGL_DEFAULT_DISPLAY) and an empty list.
-        let display = unsafe { egl.get_platform_display(PLATFORM_SURFACELESS_MESA, egl::DEFAULT_DISPLAY, &[egl::ATTRIB_NONE]) }
-            .map_err(|e| format!("EGL has no surfaceless display ({e}): {HINT}"))?;
-        egl.initialize(display).map_err(|e| format!("eglInitialize on the surfaceless display failed ({e}): {HINT}"))?;
+        let display =
+            unsafe { egl.get_platform_display(PLATFORM_SURFACELESS_MESA, egl::DEFAULT_DISPLAY, &[egl::ATTRIB_NONE]) }
+                .map_err(|e| format!("EGL has no surfaceless display ({e}): {HINT}"))?;
+        egl.initialize(display)
+            .map_err(|e| format!("eglInitialize on the surfaceless display failed ({e}): {HINT}"))?;
         egl.bind_api(egl::OPENGL_API).map_err(|e| format!("EGL cannot bind desktop OpenGL ({e})"))?;
         // MuJoCo draws into a framebuffer object of its own, so the configuration needs no colour or depth
         // buffer: any OpenGL one does. The surface type must be named: its default, a window, is one the
         // surfaceless display has none of.
         let config = egl
-            .choose_first_config(display, &[egl::SURFACE_TYPE, egl::PBUFFER_BIT, egl::RENDERABLE_TYPE, egl::OPENGL_BIT, egl::NONE])
+            .choose_first_config(
+                display,
+                &[egl::SURFACE_TYPE, egl::PBUFFER_BIT, egl::RENDERABLE_TYPE, egl::OPENGL_BIT, egl::NONE],
+            )
             .map_err(|e| format!("eglChooseConfig failed ({e})"))?
             .ok_or("EGL offers no desktop OpenGL configuration on the surfaceless display")?;
         // No attributes: the default context is a compatibility profile, which MuJoCo's fixed-function
         // renderer needs.
-        let context = egl.create_context(display, config, None, &[egl::NONE]).map_err(|e| format!("eglCreateContext failed ({e})"))?;
-        egl.make_current(display, None, None, Some(context)).map_err(|e| format!("eglMakeCurrent (surfaceless) failed ({e})"))?;
+        let context = egl
+            .create_context(display, config, None, &[egl::NONE])
+            .map_err(|e| format!("eglCreateContext failed ({e})"))?;
+        egl.make_current(display, None, None, Some(context))
+            .map_err(|e| format!("eglMakeCurrent (surfaceless) failed ({e})"))?;
         Ok(GlContext { egl, display, context, _not_send: std::marker::PhantomData })
     }
 
     /// The GL renderer's name as EGL's vendor string reports it (for the log line).
     pub fn vendor(&self) -> String {
-        self.egl.query_string(Some(self.display), egl::VENDOR).map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
+        self.egl
+            .query_string(Some(self.display), egl::VENDOR)
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
     }
 }
 
@@ -70,12 +81,7 @@ impl Drop for GlContext {
 /// translucent sleeve around where the arm should be: the arm shows inside it when it tracks, beside it
 /// when it does not; at the arm's own size the two surfaces would fight for the same depth). The geoms
 /// that do not fit the scene's buffer are left out, as `mjv_updateScene` does with its own.
-pub fn add_ghost(
-    scene: &mut MjvScene,
-    data: &mut Data,
-    option: &MjvOption,
-    rgba: [f32; 4],
-) {
+pub fn add_ghost(scene: &mut MjvScene, data: &mut Data, option: &MjvOption, rgba: [f32; 4]) {
     let model: &MjModel = data.model();
     let m = model.ffi() as *const _;
     let perturb = MjvPerturb::default();
@@ -110,7 +116,10 @@ fn thicken(g: &mut mjvGeom) {
     if t == mjtGeom::mjGEOM_CAPSULE as i32 || t == mjtGeom::mjGEOM_CYLINDER as i32 {
         g.size[0] *= 2.0;
         g.size[1] *= 2.0;
-    } else if t == mjtGeom::mjGEOM_SPHERE as i32 || t == mjtGeom::mjGEOM_ELLIPSOID as i32 || t == mjtGeom::mjGEOM_BOX as i32 {
+    } else if t == mjtGeom::mjGEOM_SPHERE as i32
+        || t == mjtGeom::mjGEOM_ELLIPSOID as i32
+        || t == mjtGeom::mjGEOM_BOX as i32
+    {
         for s in &mut g.size {
             *s *= 1.25;
         }
@@ -120,13 +129,32 @@ fn thicken(g: &mut mjvGeom) {
 /// Add a backdrop to `scene`: a flat box of colour `rgba` facing the camera `forward`/`up`, centred at
 /// `center`, `half_size` wide and high (MuJoCo clears to black, on which neither the arm's dark parts nor
 /// the caption's shaded box read).
-pub fn add_backdrop(scene: &mut MjvScene, center: [f64; 3], forward: [f64; 3], up: [f64; 3], half_size: f64, rgba: [f32; 4]) {
-    let right = [forward[1] * up[2] - forward[2] * up[1], forward[2] * up[0] - forward[0] * up[2], forward[0] * up[1] - forward[1] * up[0]];
+pub fn add_backdrop(
+    scene: &mut MjvScene,
+    center: [f64; 3],
+    forward: [f64; 3],
+    up: [f64; 3],
+    half_size: f64,
+    rgba: [f32; 4],
+) {
+    let right = [
+        forward[1] * up[2] - forward[2] * up[1],
+        forward[2] * up[0] - forward[0] * up[2],
+        forward[0] * up[1] - forward[1] * up[0],
+    ];
     // Columns: the box's x (right), y (up), z (towards the camera) in world coordinates, row-major.
     let mat = [right[0], up[0], -forward[0], right[1], up[1], -forward[1], right[2], up[2], -forward[2]];
     // SAFETY: the geom has no material, texture or model element (matid = texid = objid = -1, as
     // mjv_initGeom leaves them), which is the index contract of `try_create_geom`.
-    if let Ok(g) = unsafe { scene.try_create_geom(MjtGeom::mjGEOM_BOX, Some([half_size, half_size, 0.01 * half_size]), Some(center), Some(mat), Some(rgba)) } {
+    if let Ok(g) = unsafe {
+        scene.try_create_geom(
+            MjtGeom::mjGEOM_BOX,
+            Some([half_size, half_size, 0.01 * half_size]),
+            Some(center),
+            Some(mat),
+            Some(rgba),
+        )
+    } {
         // Matte: a highlight of the model's light on it would read as something in the scene.
         g.specular = 0.0;
         g.shininess = 0.0;

@@ -51,7 +51,16 @@ pub struct VideoOptions {
 
 impl Default for VideoOptions {
     fn default() -> Self {
-        VideoOptions { frame: FrameOptions::default(), fps: 30, trials: Trials::FirstAndLast, label: String::new(), gif: true, gif_width: 320, gif_fps: 10, progress: true }
+        VideoOptions {
+            frame: FrameOptions::default(),
+            fps: 30,
+            trials: Trials::FirstAndLast,
+            label: String::new(),
+            gif: true,
+            gif_width: 320,
+            gif_fps: 10,
+            progress: true,
+        }
     }
 }
 
@@ -80,11 +89,22 @@ pub fn frame_count(segment: &Segment, fps: u32) -> usize {
 }
 
 /// Render the trajectory `csv` of the arm `mjcf` into `out_dir/<name>.mp4` (and `.gif`, `.frames.csv`).
-pub fn render_video(mjcf: &Path, csv: &Path, out_dir: &Path, name: &str, options: &VideoOptions) -> Result<VideoReport, String> {
+pub fn render_video(
+    mjcf: &Path,
+    csv: &Path,
+    out_dir: &Path,
+    name: &str,
+    options: &VideoOptions,
+) -> Result<VideoReport, String> {
     if options.fps == 0 || options.fps > 240 {
         return Err(format!("--fps {}: expected a frame rate in 1..=240", options.fps));
     }
-    if options.gif && (options.gif_fps == 0 || options.gif_fps > options.fps || options.gif_width < 16 || !options.gif_width.is_multiple_of(2)) {
+    if options.gif
+        && (options.gif_fps == 0
+            || options.gif_fps > options.fps
+            || options.gif_width < 16
+            || !options.gif_width.is_multiple_of(2))
+    {
         return Err(format!(
             "GIF preview {} px at {} fps: expected an even width of at least 16 px and a frame rate in 1..={} (the video's)",
             options.gif_width, options.gif_fps, options.fps
@@ -100,23 +120,37 @@ pub fn render_video(mjcf: &Path, csv: &Path, out_dir: &Path, name: &str, options
         Trials::All => trajectory.segments.iter().collect(),
         Trials::FirstAndLast => {
             let s = &trajectory.segments;
-            if s.len() > 1 { vec![&s[0], &s[s.len() - 1]] } else { vec![&s[0]] }
+            if s.len() > 1 {
+                vec![&s[0], &s[s.len() - 1]]
+            } else {
+                vec![&s[0]]
+            }
         }
     };
     let total: usize = segments.iter().map(|s| frame_count(s, options.fps)).sum();
     std::fs::create_dir_all(out_dir).map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
     let mp4 = out_dir.join(format!("{name}.mp4"));
     let frames_csv = out_dir.join(format!("{name}.frames.csv"));
-    let mut frames_file = std::io::BufWriter::new(std::fs::File::create(&frames_csv).map_err(|e| format!("cannot create {}: {e}", frames_csv.display()))?);
+    let mut frames_file = std::io::BufWriter::new(
+        std::fs::File::create(&frames_csv).map_err(|e| format!("cannot create {}: {e}", frames_csv.display()))?,
+    );
     let io = |e: std::io::Error| format!("writing {}: {e}", frames_csv.display());
     writeln!(frames_file, "{FRAMES_HEADER}").map_err(io)?;
     let (w, h) = (options.frame.width, options.frame.height);
     let mut encoder = encode::Encoder::mp4(&mp4, w, h, options.fps)?;
     let gif = options.gif.then(|| out_dir.join(format!("{name}.gif")));
-    let mut gif_encoder = gif.as_ref().map(|g| encode::Encoder::gif(g, w, h, options.fps, options.gif_width, options.gif_fps)).transpose()?;
+    let mut gif_encoder = gif
+        .as_ref()
+        .map(|g| encode::Encoder::gif(g, w, h, options.fps, options.gif_width, options.gif_fps))
+        .transpose()?;
     let label = if options.label.is_empty() { name } else { &options.label };
     if options.progress {
-        eprintln!("{label}: {total} frames of {w}x{h} at {} fps from {} ({})", options.fps, csv.display(), renderer.gl_vendor());
+        eprintln!(
+            "{label}: {total} frames of {w}x{h} at {} fps from {} ({})",
+            options.fps,
+            csv.display(),
+            renderer.gl_vendor()
+        );
     }
     let mut frame = 0usize;
     for segment in &segments {
@@ -133,7 +167,10 @@ pub fn render_video(mjcf: &Path, csv: &Path, out_dir: &Path, name: &str, options
             let mut values = format!("{}\n{trial_text}\n{:.3} s", label.to_uppercase(), segment.t[i]);
             if let Some(e) = segment.e.as_ref().map(|v| &v[i]) {
                 // The worst joint at this instant: the largest |e_j|, named.
-                let (j, v) = e.iter().enumerate().fold((0, 0.0f64), |best, (j, v)| if v.abs() > best.1 { (j, v.abs()) } else { best });
+                let (j, v) = e
+                    .iter()
+                    .enumerate()
+                    .fold((0, 0.0f64), |best, (j, v)| if v.abs() > best.1 { (j, v.abs()) } else { best });
                 names.push_str("\nworst |e|");
                 values.push_str(&format!("\n{v:.2e} {} ({})", units[j], joints[j]));
             }
@@ -153,10 +190,19 @@ pub fn render_video(mjcf: &Path, csv: &Path, out_dir: &Path, name: &str, options
                 segment.trial.map(|t| t.to_string()).unwrap_or_default(),
                 segment.t[i],
                 segment.rows[i],
-                c.pos[0], c.pos[1], c.pos[2],
-                c.forward[0], c.forward[1], c.forward[2],
-                c.up[0], c.up[1], c.up[2],
-                c.frustum_center, c.frustum_bottom, c.frustum_top, c.frustum_near,
+                c.pos[0],
+                c.pos[1],
+                c.pos[2],
+                c.forward[0],
+                c.forward[1],
+                c.forward[2],
+                c.up[0],
+                c.up[1],
+                c.up[2],
+                c.frustum_center,
+                c.frustum_bottom,
+                c.frustum_top,
+                c.frustum_near,
                 u8::from(c.orthographic)
             )
             .map_err(io)?;
@@ -177,5 +223,13 @@ pub fn render_video(mjcf: &Path, csv: &Path, out_dir: &Path, name: &str, options
     if let Some(g) = gif_encoder {
         g.finish()?;
     }
-    Ok(VideoReport { mp4, gif, frames_csv, frames, seconds: frames as f64 / f64::from(options.fps), render_seconds, gif_seconds: gif_start.elapsed().as_secs_f64() })
+    Ok(VideoReport {
+        mp4,
+        gif,
+        frames_csv,
+        frames,
+        seconds: frames as f64 / f64::from(options.fps),
+        render_seconds,
+        gif_seconds: gif_start.elapsed().as_secs_f64(),
+    })
 }

@@ -17,7 +17,11 @@ use clap::Parser;
 use fosmc_video::{render_video, FrameOptions, Trials, VideoOptions};
 
 #[derive(Parser)]
-#[command(name = "render-trajectory", version, about = "Render an arm's trajectory CSV on its MJCF into an MP4 (H.264) and a GIF preview, offscreen")]
+#[command(
+    name = "render-trajectory",
+    version,
+    about = "Render an arm's trajectory CSV on its MJCF into an MP4 (H.264) and a GIF preview, offscreen"
+)]
 struct Cli {
     /// The arm's MJCF (the model the trajectory was simulated on).
     #[arg(long, value_name = "FILE")]
@@ -61,15 +65,26 @@ fn size(path: &std::path::Path) -> String {
 
 fn run(cli: &Cli) -> Result<(), String> {
     if cli.name.is_some() && cli.csv.len() > 1 {
-        return Err(format!("--name with {} CSV files: expected one file (each video is named after its CSV otherwise)", cli.csv.len()));
+        return Err(format!(
+            "--name with {} CSV files: expected one file (each video is named after its CSV otherwise)",
+            cli.csv.len()
+        ));
     }
     for csv in &cli.csv {
         let name = match &cli.name {
             Some(n) => n.clone(),
-            None => csv.file_stem().map(|s| s.to_string_lossy().into_owned()).ok_or_else(|| format!("--csv {}: not a file name", csv.display()))?,
+            None => csv
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .ok_or_else(|| format!("--csv {}: not a file name", csv.display()))?,
         };
         let options = VideoOptions {
-            frame: FrameOptions { width: cli.width, height: cli.height, camera: cli.camera.clone(), ghost: !cli.no_reference },
+            frame: FrameOptions {
+                width: cli.width,
+                height: cli.height,
+                camera: cli.camera.clone(),
+                ghost: !cli.no_reference,
+            },
             fps: cli.fps,
             trials: if cli.all_trials { Trials::All } else { Trials::FirstAndLast },
             label: cli.label.clone().unwrap_or_else(|| name.clone()),
@@ -84,7 +99,10 @@ fn run(cli: &Cli) -> Result<(), String> {
             r.seconds,
             r.render_seconds,
             size(&r.mp4),
-            r.gif.as_ref().map(|g| format!(" and {} ({:.2} s, {})", g.display(), r.gif_seconds, size(g))).unwrap_or_default()
+            r.gif
+                .as_ref()
+                .map(|g| format!(" and {} ({:.2} s, {})", g.display(), r.gif_seconds, size(g)))
+                .unwrap_or_default()
         );
     }
     Ok(())

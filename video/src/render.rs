@@ -121,7 +121,11 @@ impl Renderer {
                     format!(
                         "--camera `{name}`: {} has {}",
                         mjcf.display(),
-                        if names.is_empty() { "no <camera>; leave --camera out for the free camera framing the arm".to_string() } else { format!("the cameras {}", names.join(", ")) }
+                        if names.is_empty() {
+                            "no <camera>; leave --camera out for the free camera framing the arm".to_string()
+                        } else {
+                            format!("the cameras {}", names.join(", "))
+                        }
                     )
                 })?;
                 MjvCamera::new_fixed(id)
@@ -129,8 +133,10 @@ impl Renderer {
             None => MjvCamera::new_free(&model),
         };
         let ghost_model = load_model(mjcf)?;
-        let mut data = MjData::try_new(Box::new(model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
-        let ghost = MjData::try_new(Box::new(ghost_model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
+        let mut data =
+            MjData::try_new(Box::new(model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
+        let ghost =
+            MjData::try_new(Box::new(ghost_model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
         forward(&mut data).map_err(|e| e.to_string())?;
         let (anchor, reach) = reach(&data, &arm);
         if options.camera.is_none() && reach > 0.0 {
@@ -149,7 +155,11 @@ impl Renderer {
             context.resize_offscreen(options.width.max(off.0 as u32), options.height.max(off.1 as u32));
         }
         context.offscreen();
-        context.change_font(if options.width >= 960 { MjtFontScale::mjFONTSCALE_200 } else { MjtFontScale::mjFONTSCALE_150 });
+        context.change_font(if options.width >= 960 {
+            MjtFontScale::mjFONTSCALE_200
+        } else {
+            MjtFontScale::mjFONTSCALE_150
+        });
         // Room for the arm twice (the ghost) and its decorations.
         let ngeom = data.model().ffi().ngeom as usize;
         let mut scene = MjvScene::new(data.model(), 2 * ngeom + 2 * data.model().ffi().nsite as usize + 100);
@@ -158,7 +168,22 @@ impl Renderer {
         let viewport = MjrRectangle::new(0, 0, w, h);
         // No shadows: the arm's shadow on the backdrop reads as a second arm (and costs a depth pass).
         set_shadows(&mut scene, false);
-        Ok(Renderer { context, scene, gl, data, ghost, arm, anchor, reach, camera, option: MjvOption::default(), options: options.clone(), viewport, pixels, flipped })
+        Ok(Renderer {
+            context,
+            scene,
+            gl,
+            data,
+            ghost,
+            arm,
+            anchor,
+            reach,
+            camera,
+            option: MjvOption::default(),
+            options: options.clone(),
+            viewport,
+            pixels,
+            flipped,
+        })
     }
 
     /// The arm's joints (the columns of a trajectory are read in this order).
@@ -199,9 +224,14 @@ impl Renderer {
         let c = self.gl_camera();
         let to_anchor: f64 = (0..3).map(|i| (self.anchor[i] - c.pos[i]) * c.forward[i]).sum();
         let depth = to_anchor.max(0.0) + 1.5 * self.reach.max(0.1);
-        let center = [c.pos[0] + depth * c.forward[0], c.pos[1] + depth * c.forward[1], c.pos[2] + depth * c.forward[2]];
+        let center =
+            [c.pos[0] + depth * c.forward[0], c.pos[1] + depth * c.forward[1], c.pos[2] + depth * c.forward[2]];
         // Half the frustum's height at that depth, times the widest aspect ratio we allow, and then some.
-        let half = if c.orthographic { 0.5 * (c.frustum_top - c.frustum_bottom) } else { depth * 0.5 * (c.frustum_top - c.frustum_bottom) / c.frustum_near };
+        let half = if c.orthographic {
+            0.5 * (c.frustum_top - c.frustum_bottom)
+        } else {
+            depth * 0.5 * (c.frustum_top - c.frustum_bottom) / c.frustum_near
+        };
         add_backdrop(&mut self.scene, center, c.forward, c.up, 4.0 * half.abs().max(1e-3), BACKDROP_RGBA);
     }
 
@@ -218,9 +248,17 @@ impl Renderer {
         }
         self.scene.render(&self.viewport, &self.context);
         if let Some((names, values)) = caption {
-            self.context.overlay(MjtFont::mjFONT_NORMAL, MjtGridPos::mjGRID_TOPLEFT, self.viewport, &ascii(names), Some(&ascii(values)));
+            self.context.overlay(
+                MjtFont::mjFONT_NORMAL,
+                MjtGridPos::mjGRID_TOPLEFT,
+                self.viewport,
+                &ascii(names),
+                Some(&ascii(values)),
+            );
         }
-        self.context.read_pixels(Some(&mut self.pixels), None, &self.viewport).map_err(|e| format!("mjr_readPixels: {e}"))?;
+        self.context
+            .read_pixels(Some(&mut self.pixels), None, &self.viewport)
+            .map_err(|e| format!("mjr_readPixels: {e}"))?;
         // OpenGL's rows go up from the bottom; a video's go down from the top.
         let row = 3 * self.options.width as usize;
         for (dst, src) in self.flipped.chunks_exact_mut(row).zip(self.pixels.chunks_exact(row).rev()) {
@@ -237,14 +275,21 @@ fn ascii(s: &str) -> String {
 
 fn check_size(name: &str, v: u32) -> Result<(), String> {
     if !(16..=4096).contains(&v) || !v.is_multiple_of(2) {
-        return Err(format!("--{name} {v}: expected an even number of pixels in 16..=4096 (H.264 in yuv420p needs even sizes)"));
+        return Err(format!(
+            "--{name} {v}: expected an even number of pixels in 16..=4096 (H.264 in yuv420p needs even sizes)"
+        ));
     }
     Ok(())
 }
 
 fn camera_names(model: &MjModel) -> Vec<String> {
     (0..model.ffi().ncam as usize)
-        .map(|i| model.id_to_name(MjtObjBase::mjOBJ_CAMERA, i).map(|s| format!("`{s}`")).unwrap_or_else(|| format!("#{i} (unnamed)")))
+        .map(|i| {
+            model
+                .id_to_name(MjtObjBase::mjOBJ_CAMERA, i)
+                .map(|s| format!("`{s}`"))
+                .unwrap_or_else(|| format!("#{i} (unnamed)"))
+        })
         .collect()
 }
 

@@ -61,7 +61,8 @@ fn unquote(cell: &str) -> &str {
 
 /// Read `path` for the joints `joints` (MJCF names, in the arm's order).
 pub fn read_csv(path: &Path, joints: &[String]) -> Result<Trajectory, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read the trajectory {}: {e}", path.display()))?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| format!("cannot read the trajectory {}: {e}", path.display()))?;
     parse_csv(&text, joints).map_err(|e| format!("{}: {e}", path.display()))
 }
 
@@ -71,7 +72,8 @@ pub fn parse_csv(text: &str, joints: &[String]) -> Result<Trajectory, String> {
     let (_, header) = lines.next().ok_or("the file is empty: expected a header line (trial,t,q1,…)")?;
     let names: Vec<&str> = header.split(',').map(unquote).collect();
     let find = |candidates: &[String]| candidates.iter().find_map(|c| names.iter().position(|n| n == c));
-    let time = find(&["t".to_string(), "time".to_string()]).ok_or_else(|| format!("no time column: expected `t` or `time` in the header `{header}`"))?;
+    let time = find(&["t".to_string(), "time".to_string()])
+        .ok_or_else(|| format!("no time column: expected `t` or `time` in the header `{header}`"))?;
     let trial = find(&["trial".to_string()]);
     let group = |g: &str| -> Vec<Option<usize>> {
         joints.iter().enumerate().map(|(i, j)| find(&[format!("{g}_{j}"), format!("{g}{}", i + 1)])).collect()
@@ -80,7 +82,15 @@ pub fn parse_csv(text: &str, joints: &[String]) -> Result<Trajectory, String> {
         .into_iter()
         .zip(joints)
         .enumerate()
-        .map(|(i, (c, j))| c.ok_or_else(|| format!("no position column for joint {} `{j}`: expected `q_{j}` or `q{}` in the header `{header}`", i + 1, i + 1)))
+        .map(|(i, (c, j))| {
+            c.ok_or_else(|| {
+                format!(
+                    "no position column for joint {} `{j}`: expected `q_{j}` or `q{}` in the header `{header}`",
+                    i + 1,
+                    i + 1
+                )
+            })
+        })
         .collect::<Result<_, _>>()?;
     // A group counts only when every joint has its column.
     let all = |cols: Vec<Option<usize>>| cols.into_iter().collect::<Option<Vec<usize>>>();
@@ -95,24 +105,41 @@ pub fn parse_csv(text: &str, joints: &[String]) -> Result<Trajectory, String> {
         cells.clear();
         for (c, cell) in line.split(',').enumerate() {
             let v: f64 = unquote(cell).parse().map_err(|_| {
-                format!("line {}: column `{}` is `{cell}`, expected a number", line_index + 1, names.get(c).copied().unwrap_or("?"))
+                format!(
+                    "line {}: column `{}` is `{cell}`, expected a number",
+                    line_index + 1,
+                    names.get(c).copied().unwrap_or("?")
+                )
             })?;
             cells.push(v);
         }
         if cells.len() != names.len() {
-            return Err(format!("line {}: {} cells, expected {} (as in the header)", line_index + 1, cells.len(), names.len()));
+            return Err(format!(
+                "line {}: {} cells, expected {} (as in the header)",
+                line_index + 1,
+                cells.len(),
+                names.len()
+            ));
         }
         let pick = |cols: &[usize]| -> Result<Vec<f64>, String> {
             cols.iter()
                 .map(|&c| {
                     let v = cells[c];
-                    if v.is_finite() { Ok(v) } else { Err(format!("line {}: column `{}` is {v}, expected a finite number", line_index + 1, names[c])) }
+                    if v.is_finite() {
+                        Ok(v)
+                    } else {
+                        Err(format!("line {}: column `{}` is {v}, expected a finite number", line_index + 1, names[c]))
+                    }
                 })
                 .collect()
         };
         let t = cells[time];
         if !t.is_finite() {
-            return Err(format!("line {}: the time `{}` is {t}, expected a finite number", line_index + 1, names[time]));
+            return Err(format!(
+                "line {}: the time `{}` is {t}, expected a finite number",
+                line_index + 1,
+                names[time]
+            ));
         }
         let trial_value = match trial {
             Some(c) if cells[c].fract() == 0.0 => Some(cells[c] as i64),
@@ -120,7 +147,14 @@ pub fn parse_csv(text: &str, joints: &[String]) -> Result<Trajectory, String> {
             None => None,
         };
         if segments.last().is_none_or(|s| s.trial != trial_value) {
-            segments.push(Segment { trial: trial_value, rows: Vec::new(), t: Vec::new(), q: Vec::new(), qd: qd.as_ref().map(|_| Vec::new()), e: e.as_ref().map(|_| Vec::new()) });
+            segments.push(Segment {
+                trial: trial_value,
+                rows: Vec::new(),
+                t: Vec::new(),
+                q: Vec::new(),
+                qd: qd.as_ref().map(|_| Vec::new()),
+                e: e.as_ref().map(|_| Vec::new()),
+            });
         }
         let s = segments.last_mut().expect("pushed above");
         if s.rows.is_empty() {
@@ -129,7 +163,11 @@ pub fn parse_csv(text: &str, joints: &[String]) -> Result<Trajectory, String> {
         let t_rel = t - starts[starts.len() - 1];
         if let Some(&prev) = s.t.last() {
             if t_rel < prev {
-                return Err(format!("line {}: the time {t} goes back (the sample before is at {})", line_index + 1, prev + starts[starts.len() - 1]));
+                return Err(format!(
+                    "line {}: the time {t} goes back (the sample before is at {})",
+                    line_index + 1,
+                    prev + starts[starts.len() - 1]
+                ));
             }
         }
         s.t.push(t_rel);

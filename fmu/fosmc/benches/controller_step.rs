@@ -26,7 +26,10 @@ use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::{FmiImport, FmiInstance};
 use fmu_glue::ffi::types::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_CO_SIMULATION, FMI2_TRUE};
 use fosmc::controller::Surface;
-use fosmc::{TwoLinkController, TwoLinkControllerConfig, FractionalConfig, FractionalMethod, TwoLinkMeasurement, Method, TwoLinkArm};
+use fosmc::{
+    FractionalConfig, FractionalMethod, Method, TwoLinkArm, TwoLinkController, TwoLinkControllerConfig,
+    TwoLinkMeasurement,
+};
 
 /// 1-based item of `value` in an FMU enumeration that lists `all` in order.
 fn item<T: PartialEq>(all: &[T], value: &T) -> i32 {
@@ -42,12 +45,26 @@ fn ok(status: Fmi2Status, what: &str) {
 /// benchmark, not the FMU's shared library), initialized with `method` and `items` as the FMI one.
 fn direct_instance(guid: &str, name: &str, import_vrs: (&[u32], &[u32]), items: &[i32]) -> Fmi2Component {
     let (guid, name) = (CString::new(guid).unwrap(), CString::new(name).unwrap());
-    let callbacks = Fmi2CallbackFunctions { logger: None, allocate_memory: None, free_memory: None, step_finished: None, component_environment: null_mut() };
+    let callbacks = Fmi2CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: null_mut(),
+    };
     let (int_vrs, real_vrs) = import_vrs;
     // SAFETY: the arguments are as FMI 2.0 specifies them: NUL-terminated strings, a callbacks struct that
     // outlives the call (a NULL logger is accepted), arrays of the lengths passed.
     unsafe {
-        let c = fosmc_fmu_cdylib::fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), &callbacks, 0, 0);
+        let c = fosmc_fmu_cdylib::fmi2Instantiate(
+            name.as_ptr(),
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            null(),
+            &callbacks,
+            0,
+            0,
+        );
         assert!(!c.is_null(), "fmi2Instantiate");
         ok(fosmc_fmu_cdylib::fmi2SetInteger(c, int_vrs.as_ptr(), int_vrs.len(), items.as_ptr()), "fmi2SetInteger");
         ok(fosmc_fmu_cdylib::fmi2SetReal(c, real_vrs.as_ptr(), real_vrs.len(), [0.0].as_ptr()), "fmi2SetReal");
@@ -64,7 +81,8 @@ fn controller_step(c: &mut Criterion) {
     let fast = FractionalConfig { method: FractionalMethod::FastGrunwaldLetnikov, ..FractionalConfig::default() };
     for method in [Method::Ismc, Method::Rism, Method::Fismsc, Method::Rfismsc] {
         let fractional = if method.surface() == Surface::Fractional { fast } else { FractionalConfig::default() };
-        let config = TwoLinkControllerConfig { trial_length: 0.0, fractional, ..TwoLinkControllerConfig::for_method(method) };
+        let config =
+            TwoLinkControllerConfig { trial_length: 0.0, fractional, ..TwoLinkControllerConfig::for_method(method) };
         let feed = measurements(&config);
         let dt = config.sample_time;
         let name = if method.surface() == Surface::Fractional { format!("{method}_fast") } else { method.to_string() };
@@ -101,7 +119,12 @@ fn controller_step(c: &mut Criterion) {
         });
 
         let int_vrs = [vr(&import, "method"), vr(&import, "fractional_method")];
-        let direct = direct_instance(&import.model_description().guid, &format!("direct-{name}"), (&int_vrs, &[vr(&import, "trial_length")]), &items);
+        let direct = direct_instance(
+            &import.model_description().guid,
+            &format!("direct-{name}"),
+            (&int_vrs, &[vr(&import, "trial_length")]),
+            &items,
+        );
         let mut n = 0usize;
         group.bench_function(BenchmarkId::new("direct", &name), |b| {
             b.iter(|| {
@@ -109,16 +132,23 @@ fn controller_step(c: &mut Criterion) {
                 let values = black_box([m.q[0], m.q[1], m.dq[0], m.dq[1]]);
                 // SAFETY: a live instance of fosmc_fmu's; arrays of the lengths passed.
                 unsafe {
-                    ok(fosmc_fmu_cdylib::fmi2SetReal(direct, inputs.as_ptr(), inputs.len(), values.as_ptr()), "fmi2SetReal");
+                    ok(
+                        fosmc_fmu_cdylib::fmi2SetReal(direct, inputs.as_ptr(), inputs.len(), values.as_ptr()),
+                        "fmi2SetReal",
+                    );
                     ok(fosmc_fmu_cdylib::fmi2DoStep(direct, n as f64 * dt, dt, FMI2_TRUE), "fmi2DoStep");
-                    ok(fosmc_fmu_cdylib::fmi2GetReal(direct, outputs.as_ptr(), outputs.len(), out.as_mut_ptr()), "fmi2GetReal");
+                    ok(
+                        fosmc_fmu_cdylib::fmi2GetReal(direct, outputs.as_ptr(), outputs.len(), out.as_mut_ptr()),
+                        "fmi2GetReal",
+                    );
                 }
                 n += 1;
                 black_box(out)
             })
         });
         if method == Method::Ismc {
-            group.bench_function("floor/fmi2GetTypesPlatform", |b| b.iter(|| black_box(fmu.get_types_platform().len())));
+            group
+                .bench_function("floor/fmi2GetTypesPlatform", |b| b.iter(|| black_box(fmu.get_types_platform().len())));
             group.bench_function("floor/fmi2GetReal-0", |b| b.iter(|| fmu.get_real(&[], &mut []).unwrap()));
             group.bench_function("floor/direct-fmi2GetReal-0", |b| {
                 // SAFETY: a live instance; no values (NULL arrays are allowed with 0 elements).

@@ -22,7 +22,7 @@ use fmu_glue::description::guid;
 use fmu_glue::ffi::types::{Fmi2CallbackFunctions, Fmi2Component, Fmi2Status, FMI2_CO_SIMULATION, FMI2_TRUE};
 use fmu_glue::fmi3::types::{Fmi3Instance, Fmi3Status};
 use fmu_glue::Model;
-use fosmc::{TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Method};
+use fosmc::{Method, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement};
 use fosmc_fmu::ControllerModel;
 
 fn vr(name: &str) -> u32 {
@@ -34,17 +34,44 @@ fn instances(method: Method) -> (Fmi2Component, Fmi3Instance) {
     let token = CString::new(guid(&ControllerModel::start())).unwrap();
     let method_item = Method::ALL.iter().position(|m| *m == method).unwrap() as i32 + 1;
     let (int_vr, real_vr) = (vr("method"), vr("trial_length"));
-    let callbacks = Fmi2CallbackFunctions { logger: None, allocate_memory: None, free_memory: None, step_finished: None, component_environment: null_mut() };
+    let callbacks = Fmi2CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: null_mut(),
+    };
     // SAFETY: the arguments as the standards specify them: NUL-terminated strings, a callbacks struct that
     // outlives the call (NULL loggers are accepted), arrays of the lengths passed.
     unsafe {
-        let two = fosmc_fmu_cdylib::fmi2Instantiate(c"bench-fmi2".as_ptr(), FMI2_CO_SIMULATION, token.as_ptr(), null(), &callbacks, 0, 0);
+        let two = fosmc_fmu_cdylib::fmi2Instantiate(
+            c"bench-fmi2".as_ptr(),
+            FMI2_CO_SIMULATION,
+            token.as_ptr(),
+            null(),
+            &callbacks,
+            0,
+            0,
+        );
         assert!(!two.is_null());
         assert_eq!(fosmc_fmu_cdylib::fmi2SetInteger(two, &int_vr, 1, &method_item), Fmi2Status::Ok);
         assert_eq!(fosmc_fmu_cdylib::fmi2SetReal(two, &real_vr, 1, &0.0), Fmi2Status::Ok);
         assert_eq!(fosmc_fmu_cdylib::fmi2EnterInitializationMode(two), Fmi2Status::Ok);
         assert_eq!(fosmc_fmu_cdylib::fmi2ExitInitializationMode(two), Fmi2Status::Ok);
-        let three = fosmc_fmu_cdylib::fmi3InstantiateCoSimulation(c"bench-fmi3".as_ptr(), token.as_ptr(), null(), 0, 0, 0, 0, null(), 0, null_mut(), None, None);
+        let three = fosmc_fmu_cdylib::fmi3InstantiateCoSimulation(
+            c"bench-fmi3".as_ptr(),
+            token.as_ptr(),
+            null(),
+            0,
+            0,
+            0,
+            0,
+            null(),
+            0,
+            null_mut(),
+            None,
+            None,
+        );
         assert!(!three.is_null());
         assert_eq!(fosmc_fmu_cdylib::fmi3SetInt32(three, &int_vr, 1, &method_item, 1), Fmi3Status::Ok);
         assert_eq!(fosmc_fmu_cdylib::fmi3SetFloat64(three, &real_vr, 1, &0.0, 1), Fmi3Status::Ok);
@@ -74,7 +101,8 @@ struct Outs {
 fn step3(three: Fmi3Instance, n: usize, dt: f64, outs: &mut Outs) {
     let [event, terminate, early] = &mut outs.flags;
     // SAFETY: a live instance; out-parameters valid for writes.
-    let s = unsafe { fosmc_fmu_cdylib::fmi3DoStep(three, n as f64 * dt, dt, 1, event, terminate, early, &mut outs.last) };
+    let s =
+        unsafe { fosmc_fmu_cdylib::fmi3DoStep(three, n as f64 * dt, dt, 1, event, terminate, early, &mut outs.last) };
     assert_eq!(s, Fmi3Status::Ok);
 }
 
@@ -90,7 +118,9 @@ fn fmi3_step(c: &mut Criterion) {
 
     let mut native = TwoLinkController::new(config.clone()).unwrap();
     let held = feed[0];
-    group.bench_function(BenchmarkId::new("native", "ismc"), |b| b.iter(|| black_box(native.sample(black_box(&held), None).unwrap().tau)));
+    group.bench_function(BenchmarkId::new("native", "ismc"), |b| {
+        b.iter(|| black_box(native.sample(black_box(&held), None).unwrap().tau))
+    });
 
     let (two, three) = instances(method);
     let mut outs = Outs::default();
@@ -192,9 +222,15 @@ fn fmi3_step(c: &mut Criterion) {
             let values = black_box([m.q[0], m.q[1], m.dq[0], m.dq[1]]);
             // SAFETY: a live instance; arrays of the lengths passed.
             unsafe {
-                assert_eq!(fosmc_fmu_cdylib::fmi3SetFloat64(three, inputs.as_ptr(), 4, values.as_ptr(), 4), Fmi3Status::Ok);
+                assert_eq!(
+                    fosmc_fmu_cdylib::fmi3SetFloat64(three, inputs.as_ptr(), 4, values.as_ptr(), 4),
+                    Fmi3Status::Ok
+                );
                 step3(three, n3, dt, &mut outs);
-                assert_eq!(fosmc_fmu_cdylib::fmi3GetFloat64(three, outputs.as_ptr(), 6, out.as_mut_ptr(), 6), Fmi3Status::Ok);
+                assert_eq!(
+                    fosmc_fmu_cdylib::fmi3GetFloat64(three, outputs.as_ptr(), 6, out.as_mut_ptr(), 6),
+                    Fmi3Status::Ok
+                );
             }
             n += 1;
             n3 += 1;

@@ -26,13 +26,20 @@ use std::sync::{Arc, OnceLock};
 
 use serde::{Deserialize, Serialize};
 
-use fosmc::{TwoLinkOutput, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, Reference, ReferenceSample};
+use fosmc::{
+    Reference, ReferenceSample, TwoLinkController, TwoLinkControllerConfig, TwoLinkMeasurement, TwoLinkOutput,
+};
 
-use fmu_glue::{Access, EnumType, Feedthrough, Initial, Model, ModelError, ModelInfo, SameBits, Sampler, Tick, Timing, Variability, Variable};
+use fmu_glue::{
+    Access, EnumType, Feedthrough, Initial, Model, ModelError, ModelInfo, SameBits, Sampler, Tick, Timing, Variability,
+    Variable,
+};
 
-use crate::{arm_parameters, rename_fields};
+use crate::controller_parameters::{
+    controller_fmu_name as fmu_name, controller_parameters, reference_items, Descriptions, IntegerParameters, Places,
+};
 pub use crate::controller_parameters::{FRACTIONAL_METHOD, METHOD};
-use crate::controller_parameters::{controller_fmu_name as fmu_name, controller_parameters, reference_items, Descriptions, IntegerParameters, Places};
+use crate::{arm_parameters, rename_fields};
 
 /// The items of the `reference` Integer parameter.
 pub static REFERENCE: EnumType = EnumType {
@@ -72,7 +79,8 @@ impl SameBits for Inputs {
 #[cold]
 fn with_inputs(e: ModelError, inputs: &Inputs) -> ModelError {
     let values = inputs.values();
-    let (largest, value) = ALL_INPUTS.iter().zip(values).max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).expect("ten inputs");
+    let (largest, value) =
+        ALL_INPUTS.iter().zip(values).max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).expect("ten inputs");
     // `{:?}`: the shortest digits that give the value back, in exponent form when that is shorter.
     let all: Vec<String> = ALL_INPUTS.iter().zip(values).map(|(n, v)| format!("{n} = {v:?}")).collect();
     ModelError(format!("{} (from the inputs {}; the largest is {largest} = {value:?})", e.0, all.join(", ")))
@@ -80,7 +88,10 @@ fn with_inputs(e: ModelError, inputs: &Inputs) -> ModelError {
 
 /// The configuration the parameters give (`config` with the Integer parameters decoded), or the first
 /// invalid one named.
-fn config_from(config: &TwoLinkControllerConfig, ints: &IntegerParameters) -> Result<TwoLinkControllerConfig, ModelError> {
+fn config_from(
+    config: &TwoLinkControllerConfig,
+    ints: &IntegerParameters,
+) -> Result<TwoLinkControllerConfig, ModelError> {
     let mut config = config.clone();
     (config.method, config.reference) = ints.decode(&REFERENCE, &mut config.fractional)?;
     Ok(config)
@@ -127,7 +138,9 @@ impl Sampler<Inputs, Option<TwoLinkOutput>> for Running<'_> {
     fn peek(&mut self, inputs: &Inputs, out: &mut Option<TwoLinkOutput>) -> Result<bool, ModelError> {
         if self.controller.is_none() {
             // Initialization mode: a controller from the parameters as they are now.
-            match config_from(self.config, self.ints).and_then(|c| TwoLinkController::new(c).map_err(|e| rename_fields(e, fmu_name))) {
+            match config_from(self.config, self.ints)
+                .and_then(|c| TwoLinkController::new(c).map_err(|e| rename_fields(e, fmu_name)))
+            {
                 Ok(c) => *self.controller = Some(c),
                 // Invalid parameters: the outputs keep their start values; fmi2ExitInitializationMode names the problem.
                 Err(_) => return Ok(false),
@@ -263,10 +276,14 @@ macro_rules! real {
 /// `Access::Real` of an input: setting it marks the inputs as new (the outputs follow them).
 macro_rules! real_in {
     ($unit:expr, |$m:ident| $place:expr) => {
-        Access::real($unit, |$m: &ControllerModel| $place, |$m: &mut ControllerModel, v: f64| {
-            $place = v;
-            $m.feedthrough.inputs_set();
-        })
+        Access::real(
+            $unit,
+            |$m: &ControllerModel| $place,
+            |$m: &mut ControllerModel, v: f64| {
+                $place = v;
+                $m.feedthrough.inputs_set();
+            },
+        )
     };
 }
 
@@ -296,8 +313,14 @@ fn table() -> Vec<Variable<ControllerModel>> {
         V::parameter(3, "c1", "Surface gain c of joint 1", real!(per_s, |m| m.config.c[0])),
         V::parameter(4, "c2", "Surface gain c of joint 2", real!(per_s, |m| m.config.c[1])),
     ];
-    let places = Places { config: |m: &ControllerModel| &m.config, config_mut: |m: &mut ControllerModel| &mut m.config, ints: |m: &ControllerModel| &m.ints,
-        ints_mut: |m: &mut ControllerModel| &mut m.ints, model_scale: |m: &ControllerModel| m.config.model_scale, set_model_scale: |m: &mut ControllerModel, v| m.config.model_scale = v };
+    let places = Places {
+        config: |m: &ControllerModel| &m.config,
+        config_mut: |m: &mut ControllerModel| &mut m.config,
+        ints: |m: &ControllerModel| &m.ints,
+        ints_mut: |m: &mut ControllerModel| &mut m.ints,
+        model_scale: |m: &ControllerModel| m.config.model_scale,
+        set_model_scale: |m: &mut ControllerModel, v| m.config.model_scale = v,
+    };
     let descriptions = Descriptions {
         sample_time: "Sample time dt: one sample at every grid point k·dt, outputs held in between (any master step)",
         model_scale: "rho: the nominal model is rho (M, C, G); 1 = exact model",
@@ -311,7 +334,12 @@ fn table() -> Vec<Variable<ControllerModel>> {
         V::input(101, "q2", "Measured angle of joint 2 (relative to link 1)", real_in!(rad, |m| m.measurement.q[1])),
         V::input(102, "dq1", "Measured rate of joint 1", real_in!(rad_s, |m| m.measurement.dq[0])),
         V::input(103, "dq2", "Measured rate of joint 2", real_in!(rad_s, |m| m.measurement.dq[1])),
-        V::input(110, "qd1", "External reference angle, joint 1 (reference = external)", real_in!(rad, |m| m.external.qd[0])),
+        V::input(
+            110,
+            "qd1",
+            "External reference angle, joint 1 (reference = external)",
+            real_in!(rad, |m| m.external.qd[0]),
+        ),
         V::input(111, "qd2", "External reference angle, joint 2", real_in!(rad, |m| m.external.qd[1])),
         V::input(112, "dqd1", "External reference rate, joint 1", real_in!(rad_s, |m| m.external.dqd[0])),
         V::input(113, "dqd2", "External reference rate, joint 2", real_in!(rad_s, |m| m.external.dqd[1])),
@@ -319,25 +347,79 @@ fn table() -> Vec<Variable<ControllerModel>> {
         V::input(115, "ddqd2", "External reference acceleration, joint 2", real_in!(rad_s2, |m| m.external.ddqd[1])),
         // Outputs 200..: the sample at the communication point (direct feedthrough from the inputs it
         // uses), held over [t, t+h) and until inputs are set again.
-        V::output(200, "tau1", "Torque of joint 1 of the sample at t, held over [t, t+h)", disc, exact, real_out!(nm, |m| m.out().tau[0])).with_feedthrough(&ALL_INPUTS),
-        V::output(201, "tau2", "Torque of joint 2", disc, exact, real_out!(nm, |m| m.out().tau[1])).with_feedthrough(&ALL_INPUTS),
-        V::output(202, "e1", "Tracking error qd1 - q1 of the sample", disc, exact, real_out!(rad, |m| m.out().e[0])).with_feedthrough(&["q1", "qd1"]),
-        V::output(203, "e2", "Tracking error qd2 - q2", disc, exact, real_out!(rad, |m| m.out().e[1])).with_feedthrough(&["q2", "qd2"]),
-        V::output(204, "de1", "Rate error dqd1 - dq1", disc, exact, real_out!(rad_s, |m| m.out().de[0])).with_feedthrough(&["dq1", "dqd1"]),
-        V::output(205, "de2", "Rate error dqd2 - dq2", disc, exact, real_out!(rad_s, |m| m.out().de[1])).with_feedthrough(&["dq2", "dqd2"]),
-        V::output(206, "s1", "Sliding surface of joint 1 (the method's own)", disc, exact, real_out!(None, |m| m.out().s[0])).with_feedthrough(&JOINT_INPUTS[0]),
-        V::output(207, "s2", "Sliding surface of joint 2", disc, exact, real_out!(None, |m| m.out().s[1])).with_feedthrough(&JOINT_INPUTS[1]),
-        V::output(208, "f_hat1", "RBF estimate of joint 1 (0 without the network)", disc, exact, real_out!(nm, |m| m.out().f_hat[0])).with_feedthrough(&JOINT_INPUTS[0]),
-        V::output(209, "f_hat2", "RBF estimate of joint 2", disc, exact, real_out!(nm, |m| m.out().f_hat[1])).with_feedthrough(&JOINT_INPUTS[1]),
-        V::output(210, "trial", "Trial of the sample (1-based)", disc, exact, Access::integer_out(|m: &ControllerModel| m.out().trial.min(i32::MAX as usize) as i32)),
+        V::output(
+            200,
+            "tau1",
+            "Torque of joint 1 of the sample at t, held over [t, t+h)",
+            disc,
+            exact,
+            real_out!(nm, |m| m.out().tau[0]),
+        )
+        .with_feedthrough(&ALL_INPUTS),
+        V::output(201, "tau2", "Torque of joint 2", disc, exact, real_out!(nm, |m| m.out().tau[1]))
+            .with_feedthrough(&ALL_INPUTS),
+        V::output(202, "e1", "Tracking error qd1 - q1 of the sample", disc, exact, real_out!(rad, |m| m.out().e[0]))
+            .with_feedthrough(&["q1", "qd1"]),
+        V::output(203, "e2", "Tracking error qd2 - q2", disc, exact, real_out!(rad, |m| m.out().e[1]))
+            .with_feedthrough(&["q2", "qd2"]),
+        V::output(204, "de1", "Rate error dqd1 - dq1", disc, exact, real_out!(rad_s, |m| m.out().de[0]))
+            .with_feedthrough(&["dq1", "dqd1"]),
+        V::output(205, "de2", "Rate error dqd2 - dq2", disc, exact, real_out!(rad_s, |m| m.out().de[1]))
+            .with_feedthrough(&["dq2", "dqd2"]),
+        V::output(
+            206,
+            "s1",
+            "Sliding surface of joint 1 (the method's own)",
+            disc,
+            exact,
+            real_out!(None, |m| m.out().s[0]),
+        )
+        .with_feedthrough(&JOINT_INPUTS[0]),
+        V::output(207, "s2", "Sliding surface of joint 2", disc, exact, real_out!(None, |m| m.out().s[1]))
+            .with_feedthrough(&JOINT_INPUTS[1]),
+        V::output(
+            208,
+            "f_hat1",
+            "RBF estimate of joint 1 (0 without the network)",
+            disc,
+            exact,
+            real_out!(nm, |m| m.out().f_hat[0]),
+        )
+        .with_feedthrough(&JOINT_INPUTS[0]),
+        V::output(209, "f_hat2", "RBF estimate of joint 2", disc, exact, real_out!(nm, |m| m.out().f_hat[1]))
+            .with_feedthrough(&JOINT_INPUTS[1]),
+        V::output(
+            210,
+            "trial",
+            "Trial of the sample (1-based)",
+            disc,
+            exact,
+            Access::integer_out(|m: &ControllerModel| m.out().trial.min(i32::MAX as usize) as i32),
+        ),
         // Calculated parameters 300..
-        V::calculated(300, "samples_per_trial", "round(trial_length / sample_time); 0 = endless", &["trial_length", "sample_time"], Access::integer_out(|m: &ControllerModel| m.samples_per_trial())),
+        V::calculated(
+            300,
+            "samples_per_trial",
+            "round(trial_length / sample_time); 0 = endless",
+            &["trial_length", "sample_time"],
+            Access::integer_out(|m: &ControllerModel| m.samples_per_trial()),
+        ),
         // Constants 400..
-        V::constant(400, "library_version", "Version of the fosmc library inside", Access::string(|_: &ControllerModel| fosmc_version().to_string())),
+        V::constant(
+            400,
+            "library_version",
+            "Version of the fosmc library inside",
+            Access::string(|_: &ControllerModel| fosmc_version().to_string()),
+        ),
     ]);
     // The nominal arm, appended with new value references 23..28: the controller's
     // model is model_scale × these (defaults: the paper's arm, the plant FMU's defaults).
-    table.extend(arm_parameters(23, "Nominal arm (the model is model_scale × nu, a, b, g1, g2): ", |m: &ControllerModel| m.config.arm, |m: &mut ControllerModel| &mut m.config.arm));
+    table.extend(arm_parameters(
+        23,
+        "Nominal arm (the model is model_scale × nu, a, b, g1, g2): ",
+        |m: &ControllerModel| m.config.arm,
+        |m: &mut ControllerModel| &mut m.config.arm,
+    ));
     table
 }
 
@@ -443,7 +525,9 @@ impl Model for ControllerModel {
     }
 
     fn step(&mut self, tick: Tick, events: &mut Vec<String>) -> Result<(), ModelError> {
-        let Tick::Sample { .. } = tick else { return Err(ModelError("internal error: the controller was integrated".into())) };
+        let Tick::Sample { .. } = tick else {
+            return Err(ModelError("internal error: the controller was integrated".into()));
+        };
         // The pending sample if it was read from these inputs, else the sample taken (again) — in place
         // when nothing was read ahead (see `Running::sample`).
         let inputs = self.inputs();
@@ -485,7 +569,9 @@ impl ControllerModel {
             Ok(())
         };
         // The sample index (global, counted from the start) a controller will take next.
-        let next = |c: &TwoLinkController| -> u64 { (c.samples_per_trial().unwrap_or(0) * (c.trial() - 1) + c.sample_index()) as u64 };
+        let next = |c: &TwoLinkController| -> u64 {
+            (c.samples_per_trial().unwrap_or(0) * (c.trial() - 1) + c.sample_index()) as u64
+        };
         if !self.initialized {
             if self.steps != 0 || self.output.is_some() {
                 return bad("samples counted before initialization".into());

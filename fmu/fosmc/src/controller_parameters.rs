@@ -9,7 +9,7 @@
 use serde::{Deserialize, Serialize};
 
 use fmu_glue::{Access, EnumType, ModelError, Variable};
-use fosmc::{ArmControllerConfig, TwoLinkControllerConfig, FractionalConfig, FractionalMethod, Method, Reference};
+use fosmc::{ArmControllerConfig, FractionalConfig, FractionalMethod, Method, Reference, TwoLinkControllerConfig};
 
 /// The items of `method` (values 1..6 in the paper's order).
 pub static METHOD: EnumType = EnumType {
@@ -71,10 +71,15 @@ impl IntegerParameters {
 
     /// Decode them (errors name the variable): the method, the reference (its Enumeration `reference`),
     /// and the integer fields of `fractional`.
-    pub fn decode(&self, reference: &EnumType, fractional: &mut FractionalConfig) -> Result<(Method, Reference), ModelError> {
+    pub fn decode(
+        &self,
+        reference: &EnumType,
+        fractional: &mut FractionalConfig,
+    ) -> Result<(Method, Reference), ModelError> {
         let method = enum_item(&Method::ALL, self.method, "method", &METHOD)?;
         let kind = enum_item(&Reference::ALL, self.reference, "reference", reference)?;
-        fractional.method = enum_item(&FractionalMethod::ALL, self.fractional_method, "fractional_method", &FRACTIONAL_METHOD)?;
+        fractional.method =
+            enum_item(&FractionalMethod::ALL, self.fractional_method, "fractional_method", &FRACTIONAL_METHOD)?;
         fractional.memory_length = count(self.memory_length, "memory_length")?;
         fractional.oustaloup_order = count(self.oustaloup_order, "oustaloup_order")?;
         Ok((method, kind))
@@ -97,7 +102,8 @@ pub fn enum_item<T: Copy>(all: &[T], value: i32, name: &str, ty: &EnumType) -> R
 
 /// A non-negative integer parameter as usize, or an error naming it.
 pub fn count(value: i32, name: &str) -> Result<usize, ModelError> {
-    usize::try_from(value).map_err(|_| ModelError(format!("invalid parameter `{name}` = {value}: expected an integer >= 0")))
+    usize::try_from(value)
+        .map_err(|_| ModelError(format!("invalid parameter `{name}` = {value}: expected an integer >= 0")))
 }
 
 /// Controller configuration field → FMU variable name, where they differ.
@@ -238,7 +244,11 @@ pub struct Descriptions {
 /// `sample_time` (2), then the FMU's `own` parameters from 3 (the two-link FMU's `c1`, `c2`; the MJCF
 /// arm's per-joint gains have value references of their own), then `lambda` … `disturbance_feedforward`
 /// numbered on after them.
-pub fn controller_parameters<M: 'static, C: SharedFields>(places: Places<M, C>, descriptions: Descriptions, own: Vec<Variable<M>>) -> Vec<Variable<M>> {
+pub fn controller_parameters<M: 'static, C: SharedFields>(
+    places: Places<M, C>,
+    descriptions: Descriptions,
+    own: Vec<Variable<M>>,
+) -> Vec<Variable<M>> {
     use Variable as V;
     use {FlagField as F, RealField as R};
     let Places { config, config_mut, ints, ints_mut, model_scale, set_model_scale } = places;
@@ -250,15 +260,24 @@ pub fn controller_parameters<M: 'static, C: SharedFields>(places: Places<M, C>, 
     let real = |unit: Option<&'static str>, field: RealField| {
         Access::real(unit, move |m: &M| config(m).real(field), move |m: &mut M, v| *config_mut(m).real_mut(field) = v)
     };
-    let flag = |field: FlagField| Access::boolean(move |m: &M| config(m).flag(field), move |m: &mut M, v| *config_mut(m).flag_mut(field) = v);
+    let flag = |field: FlagField| {
+        Access::boolean(move |m: &M| config(m).flag(field), move |m: &mut M, v| *config_mut(m).flag_mut(field) = v)
+    };
     type IntegerField = fn(&mut IntegerParameters) -> &mut i32;
     // (IntegerParameters is Copy: a field is read from a copy.)
-    let integer = |field: IntegerField| Access::integer(move |m: &M| *field(&mut { *ints(m) }), move |m: &mut M, v| *field(ints_mut(m)) = v);
+    let integer = |field: IntegerField| {
+        Access::integer(move |m: &M| *field(&mut { *ints(m) }), move |m: &mut M, v| *field(ints_mut(m)) = v)
+    };
     let (method, reference): (IntegerField, IntegerField) = (|i| &mut i.method, |i| &mut i.reference);
     let (fractional_method, memory_length, oustaloup_order): (IntegerField, IntegerField, IntegerField) =
         (|i| &mut i.fractional_method, |i| &mut i.memory_length, |i| &mut i.oustaloup_order);
     let mut t = vec![
-        V::parameter(1, "method", format!("Controller (Integer, not Enumeration: every master can set it): {}", METHOD.legend()), integer(method)),
+        V::parameter(
+            1,
+            "method",
+            format!("Controller (Integer, not Enumeration: every master can set it): {}", METHOD.legend()),
+            integer(method),
+        ),
         V::parameter(2, "sample_time", descriptions.sample_time, real(s, R::SampleTime)),
     ];
     let next = 3 + own.len() as u32;
@@ -284,6 +303,11 @@ pub fn controller_parameters<M: 'static, C: SharedFields>(places: Places<M, C>, 
         ("keep_weights", "Keep the RBF weights from one trial to the next", flag(F::KeepWeights)),
         ("disturbance_feedforward", descriptions.disturbance_feedforward, flag(F::DisturbanceFeedforward)),
     ];
-    t.extend(shared.into_iter().zip(next..).map(|((name, description, access), vr)| V::parameter(vr, name, description, access)));
+    t.extend(
+        shared
+            .into_iter()
+            .zip(next..)
+            .map(|((name, description, access), vr)| V::parameter(vr, name, description, access)),
+    );
     t
 }

@@ -30,7 +30,12 @@ pub use controller_parameters::rename_fields;
 /// `first_vr ..= first_vr + 5`, each description prefixed by `prefix`: the plant FMU's arm and the
 /// controller FMU's nominal arm share their names, units and descriptions. `arm` reads the model's
 /// parameters, `arm_mut` writes them.
-pub fn arm_parameters<M: 'static>(first_vr: u32, prefix: &str, arm: fn(&M) -> TwoLinkParameters, arm_mut: fn(&mut M) -> &mut TwoLinkParameters) -> Vec<Variable<M>> {
+pub fn arm_parameters<M: 'static>(
+    first_vr: u32,
+    prefix: &str,
+    arm: fn(&M) -> TwoLinkParameters,
+    arm_mut: fn(&mut M) -> &mut TwoLinkParameters,
+) -> Vec<Variable<M>> {
     type Field = fn(&mut TwoLinkParameters) -> &mut f64;
     let rows: [(&str, &str, &'static str, Field); 6] = [
         ("nu", "nu of M(q) (eq. 35)", "kg.m2", |a| &mut a.nu),
@@ -43,7 +48,8 @@ pub fn arm_parameters<M: 'static>(first_vr: u32, prefix: &str, arm: fn(&M) -> Tw
     rows.iter()
         .zip(first_vr..)
         .map(|(&(name, description, unit, field), vr)| {
-            let access = Access::real(Some(unit), move |m: &M| *field(&mut arm(m)), move |m: &mut M, v| *field(arm_mut(m)) = v);
+            let access =
+                Access::real(Some(unit), move |m: &M| *field(&mut arm(m)), move |m: &mut M, v| *field(arm_mut(m)) = v);
             Variable::parameter(vr, name, format!("{prefix}{description}"), access)
         })
         .collect()

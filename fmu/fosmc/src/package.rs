@@ -26,14 +26,25 @@ pub fn find_cdylib(exe: &Path) -> Option<PathBuf> {
 
 /// Write the archive of `model` following `standard` into `out_dir` as `<identifier>.fmu`, with the
 /// Windows build of the library beside this machine's when `win64` names one.
-fn archive<M: Model>(standard: Standard, model: &M, cdylib: &Path, win64: Option<&Path>, out_dir: &Path) -> Result<PathBuf, String> {
+fn archive<M: Model>(
+    standard: Standard,
+    model: &M,
+    cdylib: &Path,
+    win64: Option<&Path>,
+    out_dir: &Path,
+) -> Result<PathBuf, String> {
     let identifier = model.info().identifier;
     let path = out_dir.join(format!("{identifier}.fmu"));
     let extra = match win64 {
         Some(dll) => vec![Platform::Win64.library_entry(standard, &identifier, dll)?],
         None => Vec::new(),
     };
-    build_fmu_for(standard, model, Contents { library: cdylib, overview: OVERVIEW, license: LICENSE, extra: &extra }, &path)
+    build_fmu_for(
+        standard,
+        model,
+        Contents { library: cdylib, overview: OVERVIEW, license: LICENSE, extra: &extra },
+        &path,
+    )
 }
 
 /// Both FMI 2.0 archives into `out_dir`: the controller's, then the plant's.
@@ -48,7 +59,12 @@ pub fn build_all_for(standard: Standard, cdylib: &Path, out_dir: &Path) -> Resul
 
 /// [`build_all_for`] with the library cross-compiled for Windows (`fosmc_fmu_cdylib.dll`) in
 /// `binaries/win64/` (`binaries/x86_64-windows/` in FMI 3.0) beside this machine's, when `win64` names it.
-pub fn build_all_with(standard: Standard, cdylib: &Path, win64: Option<&Path>, out_dir: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn build_all_with(
+    standard: Standard,
+    cdylib: &Path,
+    win64: Option<&Path>,
+    out_dir: &Path,
+) -> Result<Vec<PathBuf>, String> {
     Ok(vec![
         archive(standard, &ControllerModel::start(), cdylib, win64, out_dir)?,
         archive(standard, &PlantModel::start(), cdylib, win64, out_dir)?,

@@ -15,7 +15,7 @@ use std::sync::{Arc, OnceLock};
 use serde::{Deserialize, Serialize};
 
 use fosmc::experiment::PlantConfig;
-use fosmc::{TwoLinkState, TwoLinkControllerConfig, TwoLinkArm};
+use fosmc::{TwoLinkArm, TwoLinkControllerConfig, TwoLinkState};
 
 use crate::controller_model::fosmc_version;
 use fmu_glue::{Access, EnumType, Initial, Model, ModelError, ModelInfo, Tick, Timing, Variability, Variable};
@@ -95,29 +95,71 @@ fn table() -> Vec<Variable<PlantModel>> {
     // Parameters 1..: SPEC sections 1 and 2 (1-6: the arm).
     let mut table = arm_parameters(1, "", |m: &PlantModel| m.config.arm, |m: &mut PlantModel| &mut m.config.arm);
     table.extend([
-        V::parameter(7, "disturbance_enabled", "Apply the disturbance pulse F(t) on both joints", Access::boolean(|m: &PlantModel| m.config.disturbance.enabled, |m: &mut PlantModel, v| m.config.disturbance.enabled = v)),
+        V::parameter(
+            7,
+            "disturbance_enabled",
+            "Apply the disturbance pulse F(t) on both joints",
+            Access::boolean(
+                |m: &PlantModel| m.config.disturbance.enabled,
+                |m: &mut PlantModel, v| m.config.disturbance.enabled = v,
+            ),
+        ),
         V::parameter(8, "disturbance_amplitude", "Peak of F(t)", real!(nm, |m| m.config.disturbance.amplitude)),
-        V::parameter(9, "disturbance_centre", "Time of the peak within a trial", real!(s, |m| m.config.disturbance.centre)),
-        V::parameter(10, "disturbance_width", "Standard deviation of the pulse", real!(s, |m| m.config.disturbance.width)),
+        V::parameter(
+            9,
+            "disturbance_centre",
+            "Time of the peak within a trial",
+            real!(s, |m| m.config.disturbance.centre),
+        ),
+        V::parameter(
+            10,
+            "disturbance_width",
+            "Standard deviation of the pulse",
+            real!(s, |m| m.config.disturbance.width),
+        ),
         V::parameter(11, "q1_0", "Initial angle of joint 1 (every trial)", real!(rad, |m| m.config.initial_state.q[0])),
         V::parameter(12, "q2_0", "Initial angle of joint 2", real!(rad, |m| m.config.initial_state.q[1])),
         V::parameter(13, "dq1_0", "Initial rate of joint 1", real!(rad_s, |m| m.config.initial_state.dq[0])),
         V::parameter(14, "dq2_0", "Initial rate of joint 2", real!(rad_s, |m| m.config.initial_state.dq[1])),
-        V::parameter(15, "step_size", "RK4 step: the plant's grid (fmi2DoStep takes any h, cut at the grid points)", real!(s, |m| m.step_size)),
-        V::parameter(16, "trial_length", "Restart from the initial state every trial_length; 0 = never", real!(s, |m| m.trial_length)),
+        V::parameter(
+            15,
+            "step_size",
+            "RK4 step: the plant's grid (fmi2DoStep takes any h, cut at the grid points)",
+            real!(s, |m| m.step_size),
+        ),
+        V::parameter(
+            16,
+            "trial_length",
+            "Restart from the initial state every trial_length; 0 = never",
+            real!(s, |m| m.trial_length),
+        ),
         // Inputs 100..
         V::input(100, "tau1", "Torque of joint 1, held over the step", real!(nm, |m| m.tau[0])),
         V::input(101, "tau2", "Torque of joint 2, held over the step", real!(nm, |m| m.tau[1])),
         // Outputs 200..: the state at the communication point.
-        V::output(200, "q1", "Angle of joint 1", cont, calc, real_out!(rad, |m| m.state().q[0])).depending_on(&["q1_0"]),
+        V::output(200, "q1", "Angle of joint 1", cont, calc, real_out!(rad, |m| m.state().q[0]))
+            .depending_on(&["q1_0"]),
         V::output(201, "q2", "Angle of joint 2 (relative to link 1)", cont, calc, real_out!(rad, |m| m.state().q[1]))
             .depending_on(&["q2_0"]),
-        V::output(202, "dq1", "Rate of joint 1", cont, calc, real_out!(rad_s, |m| m.state().dq[0])).depending_on(&["dq1_0"]),
-        V::output(203, "dq2", "Rate of joint 2", cont, calc, real_out!(rad_s, |m| m.state().dq[1])).depending_on(&["dq2_0"]),
+        V::output(202, "dq1", "Rate of joint 1", cont, calc, real_out!(rad_s, |m| m.state().dq[0]))
+            .depending_on(&["dq1_0"]),
+        V::output(203, "dq2", "Rate of joint 2", cont, calc, real_out!(rad_s, |m| m.state().dq[1]))
+            .depending_on(&["dq2_0"]),
         // Calculated parameters 300..
-        V::calculated(300, "steps_per_trial", "round(trial_length / step_size); 0 = endless", &["trial_length", "step_size"], Access::integer_out(|m: &PlantModel| m.steps_per_trial_value().unwrap_or(0).min(i32::MAX as u64) as i32)),
+        V::calculated(
+            300,
+            "steps_per_trial",
+            "round(trial_length / step_size); 0 = endless",
+            &["trial_length", "step_size"],
+            Access::integer_out(|m: &PlantModel| m.steps_per_trial_value().unwrap_or(0).min(i32::MAX as u64) as i32),
+        ),
         // Constants 400..
-        V::constant(400, "library_version", "Version of the fosmc library inside", Access::string(|_: &PlantModel| fosmc_version().to_string())),
+        V::constant(
+            400,
+            "library_version",
+            "Version of the fosmc library inside",
+            Access::string(|_: &PlantModel| fosmc_version().to_string()),
+        ),
     ]);
     table
 }
@@ -204,7 +246,8 @@ impl PlantModel {
     /// A fresh arm from the parameters, every one checked (as at `fmi2ExitInitializationMode`).
     fn validated_arm(&self) -> Result<TwoLinkArm, ModelError> {
         let c = &self.config;
-        let arm = TwoLinkArm::new(c.arm, c.disturbance, c.initial_state, self.step_size).map_err(|e| rename_fields(e, fmu_name))?;
+        let arm = TwoLinkArm::new(c.arm, c.disturbance, c.initial_state, self.step_size)
+            .map_err(|e| rename_fields(e, fmu_name))?;
         fosmc::error::check::non_negative("trial_length", self.trial_length).map_err(|e| rename_fields(e, fmu_name))?;
         if self.trial_length > 0.0 && self.trial_length < self.step_size {
             return Err(ModelError(format!(
@@ -223,11 +266,22 @@ impl PlantModel {
             return bad(format!("input torques {:?} are not finite", self.tau));
         }
         let Some(arm) = &self.arm else {
-            return if self.steps == 0 && self.step_in_trial == 0 { Ok(()) } else { bad("steps counted before initialization".into()) };
+            return if self.steps == 0 && self.step_in_trial == 0 {
+                Ok(())
+            } else {
+                bad("steps counted before initialization".into())
+            };
         };
         let fresh = self.validated_arm()?;
-        if arm.parameters() != fresh.parameters() || arm.disturbance() != fresh.disturbance() || arm.dt().to_bits() != self.step_size.to_bits() {
-            return bad(format!("its arm (step {} s) contradicts its parameters (step_size = {} s)", arm.dt(), self.step_size));
+        if arm.parameters() != fresh.parameters()
+            || arm.disturbance() != fresh.disturbance()
+            || arm.dt().to_bits() != self.step_size.to_bits()
+        {
+            return bad(format!(
+                "its arm (step {} s) contradicts its parameters (step_size = {} s)",
+                arm.dt(),
+                self.step_size
+            ));
         }
         let mut restarted = arm.clone();
         restarted.reset();
@@ -235,16 +289,25 @@ impl PlantModel {
             return bad("its arm restarts from another initial state than q1_0 .. dq2_0".into());
         }
         if self.steps_per_trial != self.steps_per_trial_value() {
-            return bad(format!("steps per trial {:?}, but trial_length / step_size gives {:?}", self.steps_per_trial, self.steps_per_trial_value()));
+            return bad(format!(
+                "steps per trial {:?}, but trial_length / step_size gives {:?}",
+                self.steps_per_trial,
+                self.steps_per_trial_value()
+            ));
         }
         let (trial, in_trial) = match self.steps_per_trial {
             Some(n) if n > 0 => (self.steps / n + 1, self.steps % n),
             _ => (1, self.steps),
         };
-        if (self.trial, self.step_in_trial) != (trial, in_trial) || arm.time().to_bits() != (in_trial as f64 * self.step_size).to_bits() {
+        if (self.trial, self.step_in_trial) != (trial, in_trial)
+            || arm.time().to_bits() != (in_trial as f64 * self.step_size).to_bits()
+        {
             return bad(format!(
                 "{} steps give trial {trial} step {in_trial}, the state says trial {} step {} (arm at {} s)",
-                self.steps, self.trial, self.step_in_trial, arm.time()
+                self.steps,
+                self.trial,
+                self.step_in_trial,
+                arm.time()
             ));
         }
         Ok(())

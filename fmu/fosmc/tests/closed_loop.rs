@@ -24,11 +24,16 @@ fn ten_trials_of_every_method_equal_the_native_run() {
         for (trial, record) in native.trials.iter().enumerate() {
             for i in 0..record.len() {
                 let f = fmu[trial * n + i];
-                assert_eq!(f.trial as usize, record.trial, "{method}: trial number at sample {i} of trial {}", record.trial);
+                assert_eq!(
+                    f.trial as usize, record.trial,
+                    "{method}: trial number at sample {i} of trial {}",
+                    record.trial
+                );
                 assert_eq!(f.e, two(&record.e, i), "{method}: e at trial {} sample {i}", record.trial);
                 assert_eq!(f.tau, two(&record.u, i), "{method}: tau at trial {} sample {i}", record.trial);
             }
-            let fmu_max = (0..2).map(|j| fmu[trial * n..(trial + 1) * n].iter().map(|f| f.e[j].abs()).fold(0.0, f64::max));
+            let fmu_max =
+                (0..2).map(|j| fmu[trial * n..(trial + 1) * n].iter().map(|f| f.e[j].abs()).fold(0.0, f64::max));
             let native_max = (0..2).map(|j| record.metrics(j, cfg.trial_length).max_abs_e);
             assert!(fmu_max.eq(native_max), "{method}: per-trial max|e| of trial {}", record.trial);
         }
@@ -124,7 +129,8 @@ fn the_controller_can_be_pointed_at_another_arm() {
     for i in 0..native.trials[0].len() {
         assert_eq!(fmu[i].tau, two(&native.trials[0].u, i), "tau at sample {i}");
     }
-    let default_run = Experiment::run(&ExperimentConfig { trials: 1, ..ExperimentConfig::paper_tracking(Method::Rfismsc) }).unwrap();
+    let default_run =
+        Experiment::run(&ExperimentConfig { trials: 1, ..ExperimentConfig::paper_tracking(Method::Rfismsc) }).unwrap();
     assert_ne!(two(&default_run.trials[0].u, 10), two(&native.trials[0].u, 10), "the arm parameters matter");
 
     let mut bad = ci.instantiate_cs("other-arm-bad", false, false).unwrap();

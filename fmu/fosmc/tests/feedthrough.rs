@@ -16,8 +16,16 @@ const STATE: [&str; 4] = ["q1", "q2", "dq1", "dq2"];
 /// The master of fmpy's container FMU, written out: in initialization mode plant outputs → controller
 /// inputs, controller torque → plant inputs; then at every t both FMUs step and the connections are walked
 /// again in the same order (plant → controller first), each get followed by its set.
-fn exchange_after_step(ci: &Fmi2Import, pi: &Fmi2Import, method: i32, name: &str, samples: usize, dt: f64) -> Vec<[f64; 2]> {
-    let (x_vr, m_vr, tau_out, tau_in) = (vrs(pi, &STATE), vrs(ci, &STATE), vrs(ci, &["tau1", "tau2"]), vrs(pi, &["tau1", "tau2"]));
+fn exchange_after_step(
+    ci: &Fmi2Import,
+    pi: &Fmi2Import,
+    method: i32,
+    name: &str,
+    samples: usize,
+    dt: f64,
+) -> Vec<[f64; 2]> {
+    let (x_vr, m_vr, tau_out, tau_in) =
+        (vrs(pi, &STATE), vrs(ci, &STATE), vrs(ci, &["tau1", "tau2"]), vrs(pi, &["tau1", "tau2"]));
     let mut c = ci.instantiate_cs(&format!("{name}-ctrl"), false, false).unwrap();
     let mut p = pi.instantiate_cs(&format!("{name}-plant"), false, false).unwrap();
     c.set_integer(&[vr(ci, "method")], &[method]).unwrap();
@@ -57,10 +65,22 @@ fn a_master_that_exchanges_after_stepping_runs_the_native_loop() {
         let native = Experiment::run(&config).unwrap();
         let n = native.config.controller.samples_per_trial().unwrap();
         let k = Method::ALL.iter().position(|m| *m == method).unwrap() as i32 + 1;
-        let fmu = exchange_after_step(&ci, &pi, k, &format!("exchange-{method}"), 2 * n, native.config.controller.sample_time);
+        let fmu = exchange_after_step(
+            &ci,
+            &pi,
+            k,
+            &format!("exchange-{method}"),
+            2 * n,
+            native.config.controller.sample_time,
+        );
         for (trial, record) in native.trials.iter().enumerate() {
             for i in 0..record.len() {
-                assert_eq!(fmu[trial * n + i], two(&record.u, i), "{method}: torque of trial {} sample {i}", record.trial);
+                assert_eq!(
+                    fmu[trial * n + i],
+                    two(&record.u, i),
+                    "{method}: torque of trial {} sample {i}",
+                    record.trial
+                );
             }
         }
     }
@@ -77,7 +97,8 @@ fn reads_and_repeated_sets_advance_nothing_and_the_step_commits_once() {
     let dt = native.config.controller.sample_time;
     let mut ctrl = start_controller(&ci, "feedthrough-ctrl", 6);
     let mut plant = start_plant(&pi, "feedthrough-plant");
-    let (x_vr, m_vr, tau_out, tau_in) = (vrs(&pi, &STATE), vrs(&ci, &STATE), vrs(&ci, &["tau1", "tau2"]), vrs(&pi, &["tau1", "tau2"]));
+    let (x_vr, m_vr, tau_out, tau_in) =
+        (vrs(&pi, &STATE), vrs(&ci, &STATE), vrs(&ci, &["tau1", "tau2"]), vrs(&pi, &["tau1", "tau2"]));
     let e_vr = vrs(&ci, &["e1", "e2"]);
     let (mut x, mut tau, mut e) = ([0.0; 4], [0.0; 2], [0.0; 2]);
     let mut previous: Option<[f64; 2]> = None;

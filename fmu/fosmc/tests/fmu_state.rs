@@ -19,8 +19,10 @@ fn state_after_trial_5_reproduces_trials_6_to_10() {
     let mut ctrl = start_controller(&ci, "state-ctrl", 6);
     let mut plant = start_plant(&pi, "state-plant");
     run_loop(&ci, &pi, &mut ctrl, &mut plant, 0, 5 * N, DT);
-    let (cs, ps) = (ctrl.get_fmu_state().expect("get controller state"), plant.get_fmu_state().expect("get plant state"));
-    let (c_bytes, p_bytes) = (ctrl.serialize_fmu_state(&cs).expect("serialise"), plant.serialize_fmu_state(&ps).expect("serialise"));
+    let (cs, ps) =
+        (ctrl.get_fmu_state().expect("get controller state"), plant.get_fmu_state().expect("get plant state"));
+    let (c_bytes, p_bytes) =
+        (ctrl.serialize_fmu_state(&cs).expect("serialise"), plant.serialize_fmu_state(&ps).expect("serialise"));
     let first = run_loop(&ci, &pi, &mut ctrl, &mut plant, 5 * N, 5 * N, DT);
     assert_eq!(first[0].trial, 6);
     assert_eq!(first.last().unwrap().trial, 10);
@@ -33,7 +35,10 @@ fn state_after_trial_5_reproduces_trials_6_to_10() {
     // Through bytes into fresh instances (which start in their own default state).
     let mut ctrl2 = start_controller(&ci, "state-ctrl-2", 1);
     let mut plant2 = start_plant(&pi, "state-plant-2");
-    let (cs2, ps2) = (ctrl2.deserialize_fmu_state(&c_bytes).expect("deserialise"), plant2.deserialize_fmu_state(&p_bytes).expect("deserialise"));
+    let (cs2, ps2) = (
+        ctrl2.deserialize_fmu_state(&c_bytes).expect("deserialise"),
+        plant2.deserialize_fmu_state(&p_bytes).expect("deserialise"),
+    );
     assert!(ctrl2.set_fmu_state(&cs2).ok().is_ok() && plant2.set_fmu_state(&ps2).ok().is_ok());
     // Byte-identical round trip: the restored instance serialises to the same bytes.
     let again_state = ctrl2.get_fmu_state().unwrap();

@@ -3,8 +3,8 @@
 //! machine, on several live instances of both FMUs at once, ≥ 10⁵ calls on each.
 //! `FUZZ_SEEDS=1,2,3` and `FUZZ_CALLS=...` override the defaults; a failure names its seed.
 
-use fosmc_fmu_cdylib as fmu;
 use fosmc_fmu::{ControllerModel, PlantModel};
+use fosmc_fmu_cdylib as fmu;
 
 #[path = "../../fuzz/driver.rs"]
 mod driver;
@@ -16,8 +16,28 @@ const RESOURCES: &str = "file:///nonexistent/resources";
 
 fn kinds() -> Vec<Kind> {
     vec![
-        kind_of("controller", ControllerModel::start(), &[("k", &[10.0, 50.0, 80.0]), ("lambda", &[0.1, 0.5]), ("c1", &[20.0, 40.0]), ("beta", &[0.6, 0.7]), ("trial_length", &[0.0, 0.005, 5.0])], 1e-3, RESOURCES, false),
-        kind_of("plant", PlantModel::start(), &[("disturbance_amplitude", &[0.0, 1000.0]), ("q1_0", &[0.0, 0.5]), ("trial_length", &[0.0, 0.004, 5.0])], 1e-3, RESOURCES, false),
+        kind_of(
+            "controller",
+            ControllerModel::start(),
+            &[
+                ("k", &[10.0, 50.0, 80.0]),
+                ("lambda", &[0.1, 0.5]),
+                ("c1", &[20.0, 40.0]),
+                ("beta", &[0.6, 0.7]),
+                ("trial_length", &[0.0, 0.005, 5.0]),
+            ],
+            1e-3,
+            RESOURCES,
+            false,
+        ),
+        kind_of(
+            "plant",
+            PlantModel::start(),
+            &[("disturbance_amplitude", &[0.0, 1000.0]), ("q1_0", &[0.0, 0.5]), ("trial_length", &[0.0, 0.004, 5.0])],
+            1e-3,
+            RESOURCES,
+            false,
+        ),
     ]
 }
 

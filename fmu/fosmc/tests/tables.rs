@@ -31,7 +31,10 @@ fn check<M: Model>() {
             assert!(xml.contains(&format!("<Unit name=\"{u}\">")), "{id}: unit {u} of `{}` is not defined", v.name);
         }
     }
-    assert_eq!(md.model_structure.outputs.unknowns.len(), vars.iter().filter(|v| v.causality == Causality::Output).count());
+    assert_eq!(
+        md.model_structure.outputs.unknowns.len(),
+        vars.iter().filter(|v| v.causality == Causality::Output).count()
+    );
 }
 
 #[test]
@@ -39,7 +42,11 @@ fn tables_are_consistent_and_the_xml_parses() {
     check::<ControllerModel>();
     check::<PlantModel>();
     assert_ne!(guid(&fresh::<ControllerModel>()), guid(&fresh::<PlantModel>()));
-    assert_eq!(guid(&fresh::<ControllerModel>()), guid(&fresh::<ControllerModel>()), "the GUID is a pure function of the table");
+    assert_eq!(
+        guid(&fresh::<ControllerModel>()),
+        guid(&fresh::<ControllerModel>()),
+        "the GUID is a pure function of the table"
+    );
     assert!(table_fingerprint(&fresh::<ControllerModel>()).contains("7|beta|Real|parameter|fixed|exact||0.7|"));
 }
 
@@ -48,7 +55,9 @@ fn item_numbers_follow_the_library_order() {
     // `method` and `fractional_method` are Integers whose descriptions number the items.
     let xml = model_description(&fresh::<ControllerModel>());
     assert!(!xml.contains("<Enumeration"), "no Enumeration variables: every master can set the parameters");
-    let legend = |names: Vec<&str>| names.iter().enumerate().map(|(i, n)| format!("{} = {n}", i + 1)).collect::<Vec<_>>().join(", ");
+    let legend = |names: Vec<&str>| {
+        names.iter().enumerate().map(|(i, n)| format!("{} = {n}", i + 1)).collect::<Vec<_>>().join(", ")
+    };
     assert!(xml.contains(&legend(fosmc::Method::ALL.iter().map(|m| m.name()).collect())));
     assert!(xml.contains(&legend(fosmc::FractionalMethod::ALL.iter().map(|f| f.name()).collect())));
 }
@@ -63,7 +72,9 @@ fn setters_are_independent<M: Model>() {
         let before: Vec<String> = table.iter().map(|v| v.access.format_value(inst.model())).collect();
         let result = match &target.access {
             Access::Real { get, .. } => inst.set_real(&[target.vr], &[get(inst.model()) + 0.25]),
-            Access::Integer { get, .. } | Access::Enumeration { get, .. } => inst.set_integer(&[target.vr], &[get(inst.model()) + 1]),
+            Access::Integer { get, .. } | Access::Enumeration { get, .. } => {
+                inst.set_integer(&[target.vr], &[get(inst.model()) + 1])
+            }
             Access::Boolean { get, .. } => inst.set_boolean(&[target.vr], &[!get(inst.model())]),
             Access::String { .. } => unreachable!("no settable strings"),
         };
@@ -75,7 +86,13 @@ fn setters_are_independent<M: Model>() {
             if v.depends_on.contains(&target.name) {
                 continue;
             }
-            assert_eq!(changed, v.vr == target.vr, "{id}: setting `{}` changed `{}` ({old} -> {now})", target.name, v.name);
+            assert_eq!(
+                changed,
+                v.vr == target.vr,
+                "{id}: setting `{}` changed `{}` ({old} -> {now})",
+                target.name,
+                v.name
+            );
         }
     }
 }

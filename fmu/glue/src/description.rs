@@ -78,7 +78,8 @@ pub fn guid<M: Model>(model: &M) -> String {
 /// The 1-based indices of the variables called `names` in `table`, ascending, as ModelStructure writes
 /// them (`check_table` guarantees they exist).
 fn indices<M>(table: &[Variable<M>], names: &[String]) -> String {
-    let mut found: Vec<usize> = names.iter().filter_map(|n| table.iter().position(|v| v.name == *n)).map(|i| i + 1).collect();
+    let mut found: Vec<usize> =
+        names.iter().filter_map(|n| table.iter().position(|v| v.name == *n)).map(|i| i + 1).collect();
     found.sort_unstable();
     found.iter().map(usize::to_string).collect::<Vec<_>>().join(" ")
 }
@@ -163,9 +164,19 @@ pub fn model_description<M: Model>(model: &M) -> String {
     if !enum_types.is_empty() {
         let _ = writeln!(x, "  <TypeDefinitions>");
         for ty in enum_types {
-            let _ = writeln!(x, "    <SimpleType name=\"{}\" description=\"{}\">\n      <Enumeration>", ty.name, xml_escape(ty.description));
+            let _ = writeln!(
+                x,
+                "    <SimpleType name=\"{}\" description=\"{}\">\n      <Enumeration>",
+                ty.name,
+                xml_escape(ty.description)
+            );
             for (i, (name, desc)) in (ty.items)().iter().enumerate() {
-                let _ = writeln!(x, "        <Item name=\"{name}\" value=\"{}\" description=\"{}\"/>", i + 1, xml_escape(desc));
+                let _ = writeln!(
+                    x,
+                    "        <Item name=\"{name}\" value=\"{}\" description=\"{}\"/>",
+                    i + 1,
+                    xml_escape(desc)
+                );
             }
             let _ = writeln!(x, "      </Enumeration>\n    </SimpleType>");
         }
@@ -198,16 +209,13 @@ pub fn model_description<M: Model>(model: &M) -> String {
         let _ = writeln!(x, "      <Unknown index=\"{}\" dependencies=\"{}\"/>", i + 1, indices(&vars, &v.feedthrough));
     }
     let _ = writeln!(x, "    </Outputs>");
-    let initial_unknowns: Vec<(usize, &Variable<M>)> = vars
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| is_initial_unknown(v))
-        .map(|(i, v)| (i + 1, v))
-        .collect();
+    let initial_unknowns: Vec<(usize, &Variable<M>)> =
+        vars.iter().enumerate().filter(|(_, v)| is_initial_unknown(v)).map(|(i, v)| (i + 1, v)).collect();
     if !initial_unknowns.is_empty() {
         let _ = writeln!(x, "    <InitialUnknowns>");
         for (index, v) in initial_unknowns {
-            let _ = writeln!(x, "      <Unknown index=\"{index}\" dependencies=\"{}\"/>", indices(&vars, &v.depends_on));
+            let _ =
+                writeln!(x, "      <Unknown index=\"{index}\" dependencies=\"{}\"/>", indices(&vars, &v.depends_on));
         }
         let _ = writeln!(x, "    </InitialUnknowns>");
     }

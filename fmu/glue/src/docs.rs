@@ -98,4 +98,3 @@ pub fn markdown_documentation<M: Model>(model: &M, overview: &str) -> String {
     let info = model.info();
     format!("# {}\n\n{}\n\n{overview}\n## Variables\n\n{}", info.identifier, info.description, markdown_table(model))
 }
-

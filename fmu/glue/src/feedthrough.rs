@@ -269,13 +269,21 @@ mod tests {
         for _ in 0..2 {
             f.read_ahead(&[1.0, 2.0], &last, &mut Counter { running: &mut running, computed: &mut computed }).unwrap();
         }
-        assert_eq!((f.shown(&[1.0, 2.0]), computed, running), (Some(&3.0), 1, Some(0)), "read twice: computed once, not taken");
+        assert_eq!(
+            (f.shown(&[1.0, 2.0]), computed, running),
+            (Some(&3.0), 1, Some(0)),
+            "read twice: computed once, not taken"
+        );
         // Other inputs (-0.0 is not 0.0): peeked again from the same state.
         f.read_ahead(&[1.0, -0.0], &last, &mut Counter { running: &mut running, computed: &mut computed }).unwrap();
         assert_eq!((f.shown(&[1.0, -0.0]), f.shown(&[1.0, 0.0]), computed, running), (Some(&1.0), None, 2, Some(0)));
         assert_eq!(f.check(0, 0), Ok(()));
         f.commit(&[1.0, -0.0], &mut last, &mut Counter { running: &mut running, computed: &mut computed }).unwrap();
-        assert_eq!((last, computed, running, f.pending().is_none()), (1.0, 2, Some(1), true), "committed, not computed again");
+        assert_eq!(
+            (last, computed, running, f.pending().is_none()),
+            (1.0, 2, Some(1), true),
+            "committed, not computed again"
+        );
         assert_eq!(f.check(1, 1), Ok(()));
         // Changed after the read, then stepped: the step takes the sample of the inputs it sees.
         f.inputs_set();

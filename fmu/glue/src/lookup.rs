@@ -25,7 +25,9 @@ impl<M> Accessors<M> {
     fn of(access: &Access<M>) -> Self {
         match access {
             Access::Real { get, set, .. } => Accessors::Real(get.clone(), set.clone()),
-            Access::Integer { get, set } | Access::Enumeration { get, set, .. } => Accessors::Integer(get.clone(), set.clone()),
+            Access::Integer { get, set } | Access::Enumeration { get, set, .. } => {
+                Accessors::Integer(get.clone(), set.clone())
+            }
             Access::Boolean { get, set } => Accessors::Boolean(get.clone(), set.clone()),
             Access::String { .. } => Accessors::String,
         }
@@ -53,7 +55,12 @@ impl<M> Slot<M> {
             Causality::Parameter => Mode::Instantiated.bit() | Mode::InitializationMode.bit(),
             _ => 0,
         };
-        Slot { access: Accessors::of(&v.access), position: position as u32, settable_in, is_output: v.causality == Causality::Output }
+        Slot {
+            access: Accessors::of(&v.access),
+            position: position as u32,
+            settable_in,
+            is_output: v.causality == Causality::Output,
+        }
     }
 
     /// Whether it may be set in `mode`.
@@ -112,12 +119,26 @@ mod tests {
         let table: Vec<Variable<f64>> = vec![
             Variable::parameter(3, "p", "", Access::real(None, |m| *m, |m, v| *m = v)),
             Variable::input(7, "u", "", Access::boolean(|m| *m > 0.0, |m, v| *m = f64::from(u8::from(v)))),
-            Variable::output(70_000, "y", "", Variability::Discrete, Initial::Exact, Access::integer_out(|m| *m as i32)),
+            Variable::output(
+                70_000,
+                "y",
+                "",
+                Variability::Discrete,
+                Initial::Exact,
+                Access::integer_out(|m| *m as i32),
+            ),
             Variable::constant(1, "c", "", Access::string(|_| "c".into())),
             Variable::input(4, "w", "", Access::real(None, |m: &f64| -*m, |m, v| *m = -v)),
         ];
         let lookup = Lookup::new(&table);
-        let all = [Mode::Instantiated, Mode::InitializationMode, Mode::StepComplete, Mode::Terminated, Mode::Error, Mode::Fatal];
+        let all = [
+            Mode::Instantiated,
+            Mode::InitializationMode,
+            Mode::StepComplete,
+            Mode::Terminated,
+            Mode::Error,
+            Mode::Fatal,
+        ];
         let p = lookup.get(3).unwrap();
         assert_eq!(p.position, 0);
         let settable: Vec<_> = all.iter().map(|m| p.settable_in(*m)).collect();

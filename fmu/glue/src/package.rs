@@ -135,8 +135,13 @@ impl Platform {
     /// The archive entry of the model library `identifier` for this platform, read from `library`:
     /// `binaries/<folder>/<identifier><suffix>`.
     pub fn library_entry(self, standard: Standard, identifier: &str, library: &Path) -> Result<ArchiveFile, String> {
-        let bytes = std::fs::read(library).map_err(|e| format!("cannot read the {self:?} FMU library {}: {e}", library.display()))?;
-        Ok(ArchiveFile { path: format!("binaries/{}/{identifier}{}", self.folder(standard), self.library_suffix()), bytes, mode: 0o755 })
+        let bytes = std::fs::read(library)
+            .map_err(|e| format!("cannot read the {self:?} FMU library {}: {e}", library.display()))?;
+        Ok(ArchiveFile {
+            path: format!("binaries/{}/{identifier}{}", self.folder(standard), self.library_suffix()),
+            bytes,
+            mode: 0o755,
+        })
     }
 }
 
@@ -154,7 +159,12 @@ pub fn build_fmu<M: Model>(model: &M, contents: Contents<'_>, path: &Path) -> Re
 
 /// Write the archive of `model` following `standard` to `path` (FMI 3.0: the same archive but for
 /// `modelDescription.xml` and the platform folder).
-pub fn build_fmu_for<M: Model>(standard: Standard, model: &M, contents: Contents<'_>, path: &Path) -> Result<PathBuf, String> {
+pub fn build_fmu_for<M: Model>(
+    standard: Standard,
+    model: &M,
+    contents: Contents<'_>,
+    path: &Path,
+) -> Result<PathBuf, String> {
     let id = model.info().identifier;
     let description = standard.model_description(model)?;
     let binary = std::fs::read(contents.library)
@@ -172,16 +182,27 @@ pub fn build_fmu_for<M: Model>(standard: Standard, model: &M, contents: Contents
             bytes: binary,
             mode: 0o755,
         },
-        ArchiveFile { path: "documentation/_main.html".into(), bytes: html_documentation(model).into_bytes(), mode: 0o644 },
+        ArchiveFile {
+            path: "documentation/_main.html".into(),
+            bytes: html_documentation(model).into_bytes(),
+            mode: 0o644,
+        },
         ArchiveFile {
             path: "documentation/README.md".into(),
             bytes: markdown_documentation(model, contents.overview).into_bytes(),
             mode: 0o644,
         },
-        ArchiveFile { path: "documentation/LICENSE.txt".into(), bytes: contents.license.as_bytes().to_vec(), mode: 0o644 },
+        ArchiveFile {
+            path: "documentation/LICENSE.txt".into(),
+            bytes: contents.license.as_bytes().to_vec(),
+            mode: 0o644,
+        },
     ];
     for entry in generated.iter().chain(contents.extra) {
-        if generated.iter().filter(|g| g.path == entry.path).count() + contents.extra.iter().filter(|g| g.path == entry.path).count() > 1 {
+        if generated.iter().filter(|g| g.path == entry.path).count()
+            + contents.extra.iter().filter(|g| g.path == entry.path).count()
+            > 1
+        {
             return Err(format!("{}: two archive entries named {}", path.display(), entry.path));
         }
         zip.start_file(entry.path.as_str(), options.unix_permissions(entry.mode))

@@ -34,7 +34,11 @@ impl Model for Counter {
     }
 
     fn info(&self) -> ModelInfo {
-        ModelInfo { identifier: "counter".into(), description: "test model".into(), default_experiment: (0.0, 1.0, 0.1) }
+        ModelInfo {
+            identifier: "counter".into(),
+            description: "test model".into(),
+            default_experiment: (0.0, 1.0, 0.1),
+        }
     }
 
     fn variables(&self) -> Arc<[Variable<Self>]> {
@@ -44,7 +48,14 @@ impl Model for Counter {
                 Arc::from(vec![
                     Variable::parameter(1, "gain", "gain", Access::real(None, |m: &Counter| m.gain, |m, v| m.gain = v)),
                     Variable::input(100, "u", "input", Access::real(None, |m: &Counter| m.u, |m, v| m.u = v)),
-                    Variable::output(200, "y", "sum", Variability::Discrete, Initial::Exact, Access::real_out(None, |m: &Counter| m.y)),
+                    Variable::output(
+                        200,
+                        "y",
+                        "sum",
+                        Variability::Discrete,
+                        Initial::Exact,
+                        Access::real_out(None, |m: &Counter| m.y),
+                    ),
                 ])
             })
             .clone()
@@ -109,7 +120,11 @@ impl Model for Sampler {
     }
 
     fn info(&self) -> ModelInfo {
-        ModelInfo { identifier: "sampler".into(), description: "test model".into(), default_experiment: (0.0, 1.0, 0.1) }
+        ModelInfo {
+            identifier: "sampler".into(),
+            description: "test model".into(),
+            default_experiment: (0.0, 1.0, 0.1),
+        }
     }
 
     fn variables(&self) -> Arc<[Variable<Self>]> {
@@ -118,7 +133,14 @@ impl Model for Sampler {
             .get_or_init(|| {
                 Arc::from(vec![
                     Variable::input(100, "u", "input", Access::real(None, |m: &Sampler| m.u, |m, v| m.u = v)),
-                    Variable::output(200, "y", "held sample", Variability::Discrete, Initial::Exact, Access::real_out(None, |m: &Sampler| m.y)),
+                    Variable::output(
+                        200,
+                        "y",
+                        "held sample",
+                        Variability::Discrete,
+                        Initial::Exact,
+                        Access::real_out(None, |m: &Sampler| m.y),
+                    ),
                 ])
             })
             .clone()

@@ -46,7 +46,8 @@ fn one_trial(method: Method) -> Vec<(Vec<f64>, Vec<f64>)> {
     let mut c = controller(method, false);
     let model = MjModel::from_xml(six()).expect("arm");
     let arm = ControlledArm::of(&model).expect("controllable");
-    let mut plant = MujocoArmPlant::new(model, &arm, Disturbance { amplitude: 5.0, ..Disturbance::default() }).expect("plant");
+    let mut plant =
+        MujocoArmPlant::new(model, &arm, Disturbance { amplitude: 5.0, ..Disturbance::default() }).expect("plant");
     let (q0, dq0) = c.config().reference.initial_state().expect("sine");
     plant.reset(&q0, &dq0).expect("reset");
     (0..5000)
@@ -62,7 +63,10 @@ fn one_trial(method: Method) -> Vec<(Vec<f64>, Vec<f64>)> {
 
 fn controller_sample(c: &mut Criterion) {
     let mut g = c.benchmark_group("six_joint_controller_sample");
-    let kinds = Method::ALL.iter().map(|&m| (m, false)).chain([Method::Fism, Method::Fismsc, Method::Rfismsc].map(|m| (m, true)));
+    let kinds = Method::ALL
+        .iter()
+        .map(|&m| (m, false))
+        .chain([Method::Fism, Method::Fismsc, Method::Rfismsc].map(|m| (m, true)));
     for (method, fast) in kinds {
         let inputs = one_trial(method);
         let mut ctl = controller(method, fast);
@@ -79,7 +83,9 @@ fn controller_sample(c: &mut Criterion) {
     let mut nominal = MujocoNominal::new(model, &arm).expect("nominal");
     let (q, dq, a) = ([0.1, 0.2, -0.3, 0.4, -0.5, 0.6], [1.0; 6], [2.0; 6]);
     let mut tau = [0.0; 6];
-    g.bench_function("mj_inverse alone", |b| b.iter(|| nominal.inverse_dynamics(black_box(&q), &dq, &a, &mut tau).expect("inverse")));
+    g.bench_function("mj_inverse alone", |b| {
+        b.iter(|| nominal.inverse_dynamics(black_box(&q), &dq, &a, &mut tau).expect("inverse"))
+    });
     g.finish();
 }
 
@@ -88,12 +94,23 @@ fn package(out: &std::path::Path, controller: bool) {
     if controller {
         cmd.arg("--controller");
     }
-    let status = cmd.arg("--mjcf").arg(six()).args(["--mujoco-dir", env!("MUJOCO_DYNAMIC_LINK_DIR"), "--out"]).arg(out).status().expect("packager");
+    let status = cmd
+        .arg("--mjcf")
+        .arg(six())
+        .args(["--mujoco-dir", env!("MUJOCO_DYNAMIC_LINK_DIR"), "--out"])
+        .arg(out)
+        .status()
+        .expect("packager");
     assert!(status.success(), "packaging {}", out.display());
 }
 
 fn vrs(import: &Fmi2Import, names: &[String]) -> Vec<u32> {
-    names.iter().map(|n| import.model_description().model_variable_by_name(n).unwrap_or_else(|_| panic!("no {n}")).value_reference).collect()
+    names
+        .iter()
+        .map(|n| {
+            import.model_description().model_variable_by_name(n).unwrap_or_else(|_| panic!("no {n}")).value_reference
+        })
+        .collect()
 }
 
 fn start(import: &Fmi2Import, name: &str, ints: &[(&str, i32)], reals: &[(String, f64)]) -> InstanceCS {
@@ -114,16 +131,30 @@ fn closed_loop(c: &mut Criterion) {
     let (cp, pp) = (dir.path().join("six_controller.fmu"), dir.path().join("six_plant.fmu"));
     package(&cp, true);
     package(&pp, false);
-    let (ci, pi): (Fmi2Import, Fmi2Import) = (fmi::import::from_path(&cp).expect("controller"), fmi::import::from_path(&pp).expect("plant"));
-    let joints = ControlledArm::of(&MjModel::from_xml(six()).expect("arm")).expect("arm").names().iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let (ci, pi): (Fmi2Import, Fmi2Import) =
+        (fmi::import::from_path(&cp).expect("controller"), fmi::import::from_path(&pp).expect("plant"));
+    let joints = ControlledArm::of(&MjModel::from_xml(six()).expect("arm"))
+        .expect("arm")
+        .names()
+        .iter()
+        .map(|s| s.to_string())
+        .collect::<Vec<_>>();
     let names = |f: &dyn Fn(&str) -> String| joints.iter().map(|j| f(j)).collect::<Vec<_>>();
     let state: Vec<String> = names(&|j| format!("q_{j}")).into_iter().chain(names(&|j| format!("dq_{j}"))).collect();
     let mut g = c.benchmark_group("six_joint_closed_loop_sample");
     for (name, method) in [("ismc", 1), ("rfismsc", 6)] {
         let mut ctrl = start(&ci, &format!("ctrl-{name}"), &[("method", method)], &[]);
-        let start_reals: Vec<(String, f64)> = [("trial_length".to_string(), 5.0)].into_iter().chain(joints.iter().map(|j| (format!("dq_{j}_0"), 1.5))).collect();
+        let start_reals: Vec<(String, f64)> = [("trial_length".to_string(), 5.0)]
+            .into_iter()
+            .chain(joints.iter().map(|j| (format!("dq_{j}_0"), 1.5)))
+            .collect();
         let mut plant = start(&pi, &format!("plant-{name}"), &[], &start_reals);
-        let (x_vr, m_vr, tau_vr, qfrc_vr) = (vrs(&pi, &state), vrs(&ci, &state), vrs(&ci, &names(&|j| format!("tau_{j}"))), vrs(&pi, &names(&|j| format!("qfrc_{j}"))));
+        let (x_vr, m_vr, tau_vr, qfrc_vr) = (
+            vrs(&pi, &state),
+            vrs(&ci, &state),
+            vrs(&ci, &names(&|j| format!("tau_{j}"))),
+            vrs(&pi, &names(&|j| format!("qfrc_{j}"))),
+        );
         let (mut x, mut tau, mut n) = (vec![0.0; 12], vec![0.0; 6], 0u64);
         g.bench_function(format!("controller FMU + MuJoCo FMU, {name}"), |b| {
             b.iter(|| {

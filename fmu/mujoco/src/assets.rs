@@ -31,7 +31,8 @@ fn collect(file: &Path, root: &Path, dirs: &mut Dirs, out: &mut BTreeSet<PathBuf
         return Err(format!("{}: <include> nested more than 32 deep (a cycle?)", file.display()));
     }
     let text = std::fs::read_to_string(file).map_err(|e| format!("cannot read {}: {e}", file.display()))?;
-    let doc = roxmltree::Document::parse(&text).map_err(|e| format!("{} is not well-formed XML: {e}", file.display()))?;
+    let doc =
+        roxmltree::Document::parse(&text).map_err(|e| format!("{} is not well-formed XML: {e}", file.display()))?;
     for node in doc.descendants().filter(|n| n.is_element()) {
         let line = doc.text_pos_at(node.range().start).row;
         let tag = node.tag_name().name();
@@ -57,7 +58,8 @@ fn collect(file: &Path, root: &Path, dirs: &mut Dirs, out: &mut BTreeSet<PathBuf
                 }
             }
             "mesh" | "hfield" | "skin" | "texture" => {
-                let (attrs, dir) = if tag == "texture" { (TEXTURE_FILES, &dirs.texture) } else { (&["file"][..], &dirs.mesh) };
+                let (attrs, dir) =
+                    if tag == "texture" { (TEXTURE_FILES, &dirs.texture) } else { (&["file"][..], &dirs.mesh) };
                 for attr in attrs {
                     if let Some(f) = node.attribute(*attr) {
                         let rel = inside(f, dir.as_deref()).ok_or_else(|| outside_message(&here(attr, f)))?;

@@ -48,13 +48,15 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use fmu_glue::feedthrough::{Feedthrough, SameBits, Sampler};
 use fmu_glue::clock::Timing;
+use fmu_glue::feedthrough::{Feedthrough, SameBits, Sampler};
 use fmu_glue::model::{Model, ModelError, ModelInfo, Tick};
 use fmu_glue::variables::{Access, EnumType, Initial, Variability, Variable};
 use fosmc::nominal::Scaled;
-use fosmc_fmu::controller_parameters::{controller_fmu_name, controller_parameters, reference_items, rename_fields, Descriptions, IntegerParameters, Places};
 use fosmc::{ArmController, ArmControllerConfig, ArmControllerState, ArmOutput, JointSetpoint, Method, Reference};
+use fosmc_fmu::controller_parameters::{
+    controller_fmu_name, controller_parameters, reference_items, rename_fields, Descriptions, IntegerParameters, Places,
+};
 
 use fosmc_mujoco::arm::ControlledArm;
 use fosmc_mujoco::layout::JointKind;
@@ -85,7 +87,8 @@ impl Options {
     /// Read `resources/fosmc_arm_controller.json`.
     pub fn read(resources: &Path) -> Result<Options, String> {
         let path = resources.join(OPTIONS_FILE);
-        let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read the FMU's {}: {e}", path.display()))?;
+        let text =
+            std::fs::read_to_string(&path).map_err(|e| format!("cannot read the FMU's {}: {e}", path.display()))?;
         serde_json::from_str(&text).map_err(|e| format!("{} is invalid: {e}", path.display()))
     }
 }
@@ -127,13 +130,22 @@ impl SameBits for Outputs {
         fn numbers(o: &Outputs) -> [&Vec<f64>; 5] {
             [&o.tau, &o.e, &o.de, &o.s, &o.f_hat]
         }
-        numbers(self).iter().zip(numbers(other)).all(|(a, b)| a.same_bits(b)) && (self.trial, self.sample) == (other.trial, other.sample)
+        numbers(self).iter().zip(numbers(other)).all(|(a, b)| a.same_bits(b))
+            && (self.trial, self.sample) == (other.trial, other.sample)
     }
 }
 
 impl Outputs {
     fn zeros(n: usize) -> Self {
-        Outputs { tau: vec![0.0; n], e: vec![0.0; n], de: vec![0.0; n], s: vec![0.0; n], f_hat: vec![0.0; n], trial: 1, sample: 0 }
+        Outputs {
+            tau: vec![0.0; n],
+            e: vec![0.0; n],
+            de: vec![0.0; n],
+            s: vec![0.0; n],
+            f_hat: vec![0.0; n],
+            trial: 1,
+            sample: 0,
+        }
     }
 
     fn sizes(&self) -> [usize; 5] {
@@ -209,7 +221,10 @@ pub struct ArmControllerModel {
 
 impl std::fmt::Debug for ArmControllerModel {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("ArmControllerModel").field("arm", &self.arm).field("options", &self.options).finish_non_exhaustive()
+        f.debug_struct("ArmControllerModel")
+            .field("arm", &self.arm)
+            .field("options", &self.options)
+            .finish_non_exhaustive()
     }
 }
 
@@ -228,7 +243,11 @@ impl ArmControllerModel {
     }
 
     /// [`ArmControllerModel::from_mjcf`] controlling the joints `joints` (MJCF names; empty: the default ones).
-    pub fn from_mjcf_joints(arm: &Path, nominal: Option<&Path>, joints: &[String]) -> Result<ArmControllerModel, String> {
+    pub fn from_mjcf_joints(
+        arm: &Path,
+        nominal: Option<&Path>,
+        joints: &[String],
+    ) -> Result<ArmControllerModel, String> {
         let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         let options = Options { source: name(arm), nominal: nominal.map(name), joints: joints.to_vec() };
         Self::from_files(arm, nominal, options)
@@ -236,7 +255,10 @@ impl ArmControllerModel {
 
     fn from_files(arm_file: &Path, nominal: Option<&Path>, options: Options) -> Result<ArmControllerModel, String> {
         let arm_model = load_model(arm_file)?;
-        let arm = Arc::new(ControlledArm::of_joints(&arm_model, Some(&options.joints)).map_err(|e| format!("{}: {e}", arm_file.display()))?);
+        let arm = Arc::new(
+            ControlledArm::of_joints(&arm_model, Some(&options.joints))
+                .map_err(|e| format!("{}: {e}", arm_file.display()))?,
+        );
         let nominal_file = nominal.unwrap_or(arm_file).to_path_buf();
         // Check the nominal model now, so that a mismatch is refused at packaging and instantiation.
         MujocoNominal::new(if nominal.is_some() { load_model(&nominal_file)? } else { arm_model }, &arm)?;
@@ -247,7 +269,11 @@ impl ArmControllerModel {
         let n = arm.dof();
         // The library's defaults, but sampled at the MJCF's timestep (the plant FMU's step, so the pair runs
         // together as packaged) and each joint's reference fitted to its range.
-        let mut config = arm.defaults(ArmControllerConfig { method: Method::Ismc, sample_time: arm.timestep, ..ArmControllerConfig::default() });
+        let mut config = arm.defaults(ArmControllerConfig {
+            method: Method::Ismc,
+            sample_time: arm.timestep,
+            ..ArmControllerConfig::default()
+        });
         // One limit per joint behind the `tau_max_<j>` parameters; `inf` (the parameter's 0) where the
         // MJCF sets none: saturating at ±inf changes no torque.
         if config.torque_limit.is_empty() {
@@ -282,7 +308,11 @@ impl ArmControllerModel {
     /// round(T / dt), or 0 for an endless trial or values that do not make sense (yet).
     fn samples_per_trial(&self) -> i32 {
         let (t, dt) = (self.state.config.trial_length, self.state.config.sample_time);
-        if t > 0.0 && dt > 0.0 && t.is_finite() && dt.is_finite() { (t / dt).round().min(i32::MAX as f64) as i32 } else { 0 }
+        if t > 0.0 && dt > 0.0 && t.is_finite() && dt.is_finite() {
+            (t / dt).round().min(i32::MAX as f64) as i32
+        } else {
+            0
+        }
     }
 
     /// The configuration the parameters describe, checked, and the controller built from it.
@@ -291,7 +321,13 @@ impl ArmControllerModel {
     }
 
     fn parameters(&self) -> Parameters<'_> {
-        Parameters { arm: &self.arm, nominal_file: &self.nominal_file, config: &self.state.config, ints: &self.state.ints, model_scale: self.state.model_scale }
+        Parameters {
+            arm: &self.arm,
+            nominal_file: &self.nominal_file,
+            config: &self.state.config,
+            ints: &self.state.ints,
+            model_scale: self.state.model_scale,
+        }
     }
 
     /// What the outputs show: the sample the current inputs give (if read ahead), else the last one.
@@ -324,11 +360,23 @@ impl Parameters<'_> {
                 )));
             }
         }
-        config.validate_named(names.len(), &|i, field| if field == "torque_limit" { format!("tau_max_{}", names[i]) } else { format!("{field}_{}", names[i]) }).map_err(fmu_error)?;
+        config
+            .validate_named(names.len(), &|i, field| {
+                if field == "torque_limit" {
+                    format!("tau_max_{}", names[i])
+                } else {
+                    format!("{field}_{}", names[i])
+                }
+            })
+            .map_err(fmu_error)?;
         self.arm.check_reference(&config.reference).map_err(ModelError)?;
         let model = load_model(self.nominal_file).map_err(ModelError)?;
-        let nominal = Scaled::new(MujocoNominal::new(model, self.arm).map_err(ModelError)?, self.model_scale).map_err(fmu_error)?;
-        let controller = ArmController::new_validated(config.clone(), nominal).map_err(fmu_error)?.with_joint_names(&names).map_err(fmu_error)?;
+        let nominal = Scaled::new(MujocoNominal::new(model, self.arm).map_err(ModelError)?, self.model_scale)
+            .map_err(fmu_error)?;
+        let controller = ArmController::new_validated(config.clone(), nominal)
+            .map_err(fmu_error)?
+            .with_joint_names(&names)
+            .map_err(fmu_error)?;
         Ok((config, controller))
     }
 }
@@ -345,7 +393,13 @@ macro_rules! running {
     ($m:expr) => {
         Running {
             controller: &mut $m.controller,
-            parameters: Parameters { arm: &$m.arm, nominal_file: &$m.nominal_file, config: &$m.state.config, ints: &$m.state.ints, model_scale: $m.state.model_scale },
+            parameters: Parameters {
+                arm: &$m.arm,
+                nominal_file: &$m.nominal_file,
+                config: &$m.state.config,
+                ints: &$m.state.ints,
+                model_scale: $m.state.model_scale,
+            },
         }
     };
 }
@@ -415,10 +469,14 @@ macro_rules! real {
 /// `Access::Real` of an input: setting it marks the inputs as new (the outputs follow them).
 macro_rules! real_in {
     ($unit:expr, |$m:ident| $place:expr) => {
-        Access::real($unit, move |$m: &M| $place, move |$m: &mut M, v: f64| {
-            $place = v;
-            $m.state.feedthrough.inputs_set();
-        })
+        Access::real(
+            $unit,
+            move |$m: &M| $place,
+            move |$m: &mut M, v: f64| {
+                $place = v;
+                $m.state.feedthrough.inputs_set();
+            },
+        )
     };
 }
 
@@ -427,8 +485,14 @@ fn table(arm: &ControlledArm) -> Vec<Variable<M>> {
     let per_s = Some("1/s");
     let rad_s = Some("rad/s");
     let rad_s2 = Some("rad/s2");
-    let places = Places { config: |m: &M| &m.state.config, config_mut: |m: &mut M| &mut m.state.config, ints: |m: &M| &m.state.ints,
-        ints_mut: |m: &mut M| &mut m.state.ints, model_scale: |m: &M| m.state.model_scale, set_model_scale: |m: &mut M, v| m.state.model_scale = v };
+    let places = Places {
+        config: |m: &M| &m.state.config,
+        config_mut: |m: &mut M| &mut m.state.config,
+        ints: |m: &M| &m.state.ints,
+        ints_mut: |m: &mut M| &mut m.state.ints,
+        model_scale: |m: &M| m.state.model_scale,
+        set_model_scale: |m: &mut M, v| m.state.model_scale = v,
+    };
     let descriptions = Descriptions {
         sample_time: "Sample time dt (default: the MJCF's timestep): one sample at every grid point k·dt, outputs held in between (any master step)",
         model_scale: "rho: the nominal model is rho mj_inverse of the nominal MJCF; 1 = that model exactly",
@@ -438,7 +502,10 @@ fn table(arm: &ControlledArm) -> Vec<Variable<M>> {
     let mut t = controller_parameters(places, descriptions, Vec::new());
     // tau of every joint depends on every input: the nominal model couples the joints, and the external
     // reference of every joint enters it.
-    let all_inputs: Vec<String> = ["q", "dq", "qd", "dqd", "ddqd"].iter().flat_map(|k| arm.joints.iter().map(move |joint| format!("{k}_{}", joint.name))).collect();
+    let all_inputs: Vec<String> = ["q", "dq", "qd", "dqd", "ddqd"]
+        .iter()
+        .flat_map(|k| arm.joints.iter().map(move |joint| format!("{k}_{}", joint.name)))
+        .collect();
     for (i, joint) in arm.joints.iter().enumerate() {
         let (pos, vel, force) = joint.kind.units();
         let acc = match joint.kind {
@@ -447,12 +514,42 @@ fn table(arm: &ControlledArm) -> Vec<Variable<M>> {
         };
         let j = &joint.name;
         let vr = 100 + 10 * i as u32;
-        t.push(V::parameter(vr, format!("c_{j}"), format!("Surface gain c of joint `{j}`"), real!(per_s, |m| m.state.config.c[i])));
-        t.push(V::parameter(vr + 1, format!("amplitude_{j}"), format!("Sine reference amplitude of joint `{j}`"), real!(Some(pos), |m| m.state.config.reference.joints[i].amplitude)));
-        t.push(V::parameter(vr + 2, format!("omega_{j}"), format!("Sine reference angular frequency of joint `{j}`"), real!(rad_s, |m| m.state.config.reference.joints[i].omega)));
-        t.push(V::parameter(vr + 3, format!("phase_{j}"), format!("Sine reference phase of joint `{j}`"), real!(Some("rad"), |m| m.state.config.reference.joints[i].phase)));
-        t.push(V::parameter(vr + 4, format!("offset_{j}"), format!("Sine reference centre of joint `{j}`"), real!(Some(pos), |m| m.state.config.reference.joints[i].offset)));
-        t.push(V::parameter(vr + 5, format!("step_{j}"), format!("Step reference target of joint `{j}`"), real!(Some(pos), |m| m.state.config.reference.joints[i].step)));
+        t.push(V::parameter(
+            vr,
+            format!("c_{j}"),
+            format!("Surface gain c of joint `{j}`"),
+            real!(per_s, |m| m.state.config.c[i]),
+        ));
+        t.push(V::parameter(
+            vr + 1,
+            format!("amplitude_{j}"),
+            format!("Sine reference amplitude of joint `{j}`"),
+            real!(Some(pos), |m| m.state.config.reference.joints[i].amplitude),
+        ));
+        t.push(V::parameter(
+            vr + 2,
+            format!("omega_{j}"),
+            format!("Sine reference angular frequency of joint `{j}`"),
+            real!(rad_s, |m| m.state.config.reference.joints[i].omega),
+        ));
+        t.push(V::parameter(
+            vr + 3,
+            format!("phase_{j}"),
+            format!("Sine reference phase of joint `{j}`"),
+            real!(Some("rad"), |m| m.state.config.reference.joints[i].phase),
+        ));
+        t.push(V::parameter(
+            vr + 4,
+            format!("offset_{j}"),
+            format!("Sine reference centre of joint `{j}`"),
+            real!(Some(pos), |m| m.state.config.reference.joints[i].offset),
+        ));
+        t.push(V::parameter(
+            vr + 5,
+            format!("step_{j}"),
+            format!("Step reference target of joint `{j}`"),
+            real!(Some(pos), |m| m.state.config.reference.joints[i].step),
+        ));
         // 0 = no limit: FMI 2.0 has no portable infinity for a start value.
         let limit_from = match (&joint.torque_limit, &joint.actuator) {
             (Some(_), Some((a, _))) => format!("start: the MJCF's limit for it, through actuator `{a}`"),
@@ -470,11 +567,36 @@ fn table(arm: &ControlledArm) -> Vec<Variable<M>> {
             ),
         ));
         let vr = 10_000 + 10 * i as u32;
-        t.push(V::input(vr, format!("q_{j}"), format!("Measured position of joint `{j}`"), real_in!(Some(pos), |m| m.state.inputs.q[i])));
-        t.push(V::input(vr + 1, format!("dq_{j}"), format!("Measured velocity of joint `{j}`"), real_in!(Some(vel), |m| m.state.inputs.dq[i])));
-        t.push(V::input(vr + 2, format!("qd_{j}"), format!("External reference position of joint `{j}` (reference = external)"), real_in!(Some(pos), |m| m.state.inputs.external[i].qd)));
-        t.push(V::input(vr + 3, format!("dqd_{j}"), format!("External reference velocity of joint `{j}`"), real_in!(Some(vel), |m| m.state.inputs.external[i].dqd)));
-        t.push(V::input(vr + 4, format!("ddqd_{j}"), format!("External reference acceleration of joint `{j}`"), real_in!(acc, |m| m.state.inputs.external[i].ddqd)));
+        t.push(V::input(
+            vr,
+            format!("q_{j}"),
+            format!("Measured position of joint `{j}`"),
+            real_in!(Some(pos), |m| m.state.inputs.q[i]),
+        ));
+        t.push(V::input(
+            vr + 1,
+            format!("dq_{j}"),
+            format!("Measured velocity of joint `{j}`"),
+            real_in!(Some(vel), |m| m.state.inputs.dq[i]),
+        ));
+        t.push(V::input(
+            vr + 2,
+            format!("qd_{j}"),
+            format!("External reference position of joint `{j}` (reference = external)"),
+            real_in!(Some(pos), |m| m.state.inputs.external[i].qd),
+        ));
+        t.push(V::input(
+            vr + 3,
+            format!("dqd_{j}"),
+            format!("External reference velocity of joint `{j}`"),
+            real_in!(Some(vel), |m| m.state.inputs.external[i].dqd),
+        ));
+        t.push(V::input(
+            vr + 4,
+            format!("ddqd_{j}"),
+            format!("External reference acceleration of joint `{j}`"),
+            real_in!(acc, |m| m.state.inputs.external[i].ddqd),
+        ));
         // Outputs 20000…: the sample at the communication point (direct feedthrough from the inputs it
         // uses, see the module documentation), held over [t, t+h) and until inputs are set again.
         let vr = 20_000 + 10 * i as u32;
@@ -484,17 +606,68 @@ fn table(arm: &ControlledArm) -> Vec<Variable<M>> {
         };
         let own = |kinds: &[&str]| kinds.iter().map(|k| format!("{k}_{j}")).collect::<Vec<_>>();
         t.push(out(vr, format!("tau_{j}"), format!("Generalised force on joint `{j}` of the sample at t, held over [t, t+h): connect to the plant's qfrc_{j}"), Some(force), |o| &o.tau).with_feedthrough(&all_inputs));
-        t.push(out(vr + 1, format!("e_{j}"), format!("Tracking error of joint `{j}` of the sample"), Some(pos), |o| &o.e).with_feedthrough(&own(&["q", "qd"])));
-        t.push(out(vr + 2, format!("de_{j}"), format!("Velocity error of joint `{j}`"), Some(vel), |o| &o.de).with_feedthrough(&own(&["dq", "dqd"])));
-        t.push(out(vr + 3, format!("s_{j}"), format!("Sliding surface of joint `{j}` (the method's own)"), None, |o| &o.s).with_feedthrough(&own(&["q", "dq", "qd", "dqd"])));
-        t.push(out(vr + 4, format!("f_hat_{j}"), format!("RBF estimate of joint `{j}` (0 without the network)"), Some(force), |o| &o.f_hat).with_feedthrough(&own(&["q", "dq", "qd", "dqd"])));
+        t.push(
+            out(vr + 1, format!("e_{j}"), format!("Tracking error of joint `{j}` of the sample"), Some(pos), |o| &o.e)
+                .with_feedthrough(&own(&["q", "qd"])),
+        );
+        t.push(
+            out(vr + 2, format!("de_{j}"), format!("Velocity error of joint `{j}`"), Some(vel), |o| &o.de)
+                .with_feedthrough(&own(&["dq", "dqd"])),
+        );
+        t.push(
+            out(vr + 3, format!("s_{j}"), format!("Sliding surface of joint `{j}` (the method's own)"), None, |o| &o.s)
+                .with_feedthrough(&own(&["q", "dq", "qd", "dqd"])),
+        );
+        t.push(
+            out(
+                vr + 4,
+                format!("f_hat_{j}"),
+                format!("RBF estimate of joint `{j}` (0 without the network)"),
+                Some(force),
+                |o| &o.f_hat,
+            )
+            .with_feedthrough(&own(&["q", "dq", "qd", "dqd"])),
+        );
     }
-    t.push(V::output(29_999, "trial", "Trial of the sample (1-based)", Variability::Discrete, Initial::Exact, Access::integer_out(|m: &M| m.shown().trial.min(i32::MAX as usize) as i32)));
-    t.push(V::calculated(30_000, "samples_per_trial", "round(trial_length / sample_time); 0 = endless", &["trial_length", "sample_time"], Access::integer_out(|m: &M| m.samples_per_trial())));
-    t.push(V::constant(40_000, "library_version", "Version of the fosmc library inside", Access::string(|_: &M| env!("CARGO_PKG_VERSION").to_string())));
-    t.push(V::constant(40_001, "model_sha256", "SHA-256 of the arm's (and the nominal) MJCF and the files they name (in the GUID)", Access::string(|m: &M| m.sha256.to_string())));
-    t.push(V::constant(40_002, "mujoco_version", "Version of the MuJoCo library inside (binaries/linux64/libmujoco.so.*)", Access::string(|_: &M| fosmc_mujoco::ffi::mujoco_version())));
-    t.push(V::constant(40_003, "joints", "Number of joints n of the arm", Access::integer_out(|m: &M| m.arm.dof().min(i32::MAX as usize) as i32)));
+    t.push(V::output(
+        29_999,
+        "trial",
+        "Trial of the sample (1-based)",
+        Variability::Discrete,
+        Initial::Exact,
+        Access::integer_out(|m: &M| m.shown().trial.min(i32::MAX as usize) as i32),
+    ));
+    t.push(V::calculated(
+        30_000,
+        "samples_per_trial",
+        "round(trial_length / sample_time); 0 = endless",
+        &["trial_length", "sample_time"],
+        Access::integer_out(|m: &M| m.samples_per_trial()),
+    ));
+    t.push(V::constant(
+        40_000,
+        "library_version",
+        "Version of the fosmc library inside",
+        Access::string(|_: &M| env!("CARGO_PKG_VERSION").to_string()),
+    ));
+    t.push(V::constant(
+        40_001,
+        "model_sha256",
+        "SHA-256 of the arm's (and the nominal) MJCF and the files they name (in the GUID)",
+        Access::string(|m: &M| m.sha256.to_string()),
+    ));
+    t.push(V::constant(
+        40_002,
+        "mujoco_version",
+        "Version of the MuJoCo library inside (binaries/linux64/libmujoco.so.*)",
+        Access::string(|_: &M| fosmc_mujoco::ffi::mujoco_version()),
+    ));
+    t.push(V::constant(
+        40_003,
+        "joints",
+        "Number of joints n of the arm",
+        Access::integer_out(|m: &M| m.arm.dof().min(i32::MAX as usize) as i32),
+    ));
     t
 }
 
@@ -584,12 +757,15 @@ impl Model for ArmControllerModel {
     }
 
     fn step(&mut self, tick: Tick, events: &mut Vec<String>) -> Result<(), ModelError> {
-        let Tick::Sample { .. } = tick else { return Err(ModelError("internal error: the controller was integrated".into())) };
+        let Tick::Sample { .. } = tick else {
+            return Err(ModelError("internal error: the controller was integrated".into()));
+        };
         // The pending sample if it was read from these inputs, else the sample taken (again) — in place
         // when nothing was read ahead (see `Running::sample`).
         let mut running = running!(self);
         self.state.feedthrough.commit(&self.state.inputs, &mut self.state.outputs, &mut running)?;
-        let controller = self.controller.as_ref().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
+        let controller =
+            self.controller.as_ref().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
         let (trial, sample) = (self.state.outputs.trial, self.state.outputs.sample);
         if controller.trial() != trial {
             events.push(format!(
@@ -615,13 +791,19 @@ impl Model for ArmControllerModel {
             sizes.extend(p.inputs.sizes().into_iter().chain(p.out.sizes()));
         }
         if sizes.iter().any(|&k| k != n) {
-            return Err(ModelError(format!("the saved state is of another arm (per-joint sizes {sizes:?}, this arm has {n} joints)")));
+            return Err(ModelError(format!(
+                "the saved state is of another arm (per-joint sizes {sizes:?}, this arm has {n} joints)"
+            )));
         }
         let inconsistent = |what: String| Err(ModelError(format!("inconsistent arm controller state: {what}")));
         match (&state.controller, state.initialized) {
             (None, true) => return inconsistent("initialized without a controller".into()),
-            (None, false) if state.feedthrough.pending().is_some() => return inconsistent("a pending sample without a controller".into()),
-            (None, false) if state.steps != 0 => return inconsistent(format!("{} samples counted before initialization", state.steps)),
+            (None, false) if state.feedthrough.pending().is_some() => {
+                return inconsistent("a pending sample without a controller".into())
+            }
+            (None, false) if state.steps != 0 => {
+                return inconsistent(format!("{} samples counted before initialization", state.steps))
+            }
             _ => {}
         }
         let previous = std::mem::replace(&mut self.state, state.clone());

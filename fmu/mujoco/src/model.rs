@@ -42,7 +42,8 @@ impl Options {
     /// Read `resources/fosmc_mujoco.json`.
     pub fn read(resources: &Path) -> Result<Options, String> {
         let path = resources.join(OPTIONS_FILE);
-        let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read the FMU's {}: {e}", path.display()))?;
+        let text =
+            std::fs::read_to_string(&path).map_err(|e| format!("cannot read the FMU's {}: {e}", path.display()))?;
         serde_json::from_str(&text).map_err(|e| format!("{} is invalid: {e}", path.display()))
     }
 }
@@ -59,7 +60,10 @@ pub struct MujocoModel {
 
 impl std::fmt::Debug for MujocoModel {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("MujocoModel").field("plant", &self.plant).field("options", &self.options).finish_non_exhaustive()
+        f.debug_struct("MujocoModel")
+            .field("plant", &self.plant)
+            .field("options", &self.options)
+            .finish_non_exhaustive()
     }
 }
 
@@ -109,7 +113,11 @@ pub(crate) fn files_sha256(mjcf: &Path) -> Result<String, String> {
 
 /// Value-reference bands: (parameters, inputs, outputs, calculated, constants).
 fn bands(compat: bool) -> [u32; 5] {
-    if compat { [11, 100, 200, 300, 400] } else { [1, 10_000, 20_000, 30_000, 40_000] }
+    if compat {
+        [11, 100, 200, 300, 400]
+    } else {
+        [1, 10_000, 20_000, 30_000, 40_000]
+    }
 }
 
 type M = MujocoModel;
@@ -131,11 +139,41 @@ fn table(layout: &Layout) -> Vec<Variable<M>> {
             7,
             "disturbance_enabled",
             "Apply the disturbance pulse F(t) on both joints (qfrc_applied -= F(t_n), held over the step)",
-            Access::boolean(|m: &M| m.plant.settings.disturbance.enabled, |m: &mut M, v| m.plant.settings.disturbance.enabled = v),
+            Access::boolean(
+                |m: &M| m.plant.settings.disturbance.enabled,
+                |m: &mut M, v| m.plant.settings.disturbance.enabled = v,
+            ),
         ));
-        t.push(V::parameter(8, "disturbance_amplitude", "Peak of F(t)", Access::real(nm, |m: &M| m.plant.settings.disturbance.amplitude, |m: &mut M, v| m.plant.settings.disturbance.amplitude = v)));
-        t.push(V::parameter(9, "disturbance_centre", "Time of the peak within a trial", Access::real(s, |m: &M| m.plant.settings.disturbance.centre, |m: &mut M, v| m.plant.settings.disturbance.centre = v)));
-        t.push(V::parameter(10, "disturbance_width", "Standard deviation of the pulse", Access::real(s, |m: &M| m.plant.settings.disturbance.width, |m: &mut M, v| m.plant.settings.disturbance.width = v)));
+        t.push(V::parameter(
+            8,
+            "disturbance_amplitude",
+            "Peak of F(t)",
+            Access::real(
+                nm,
+                |m: &M| m.plant.settings.disturbance.amplitude,
+                |m: &mut M, v| m.plant.settings.disturbance.amplitude = v,
+            ),
+        ));
+        t.push(V::parameter(
+            9,
+            "disturbance_centre",
+            "Time of the peak within a trial",
+            Access::real(
+                s,
+                |m: &M| m.plant.settings.disturbance.centre,
+                |m: &mut M, v| m.plant.settings.disturbance.centre = v,
+            ),
+        ));
+        t.push(V::parameter(
+            10,
+            "disturbance_width",
+            "Standard deviation of the pulse",
+            Access::real(
+                s,
+                |m: &M| m.plant.settings.disturbance.width,
+                |m: &mut M, v| m.plant.settings.disturbance.width = v,
+            ),
+        ));
     }
     // All initial positions, then all initial velocities (the plant FMU's order).
     let mut initial = Vec::new();
@@ -145,7 +183,11 @@ fn table(layout: &Layout) -> Vec<Variable<M>> {
             0,
             joint.q0.clone(),
             format!("Initial position of {} joint `{}` (every trial)", joint.kind.name(), joint.element),
-            Access::real(Some(pos), move |m: &M| m.plant.settings.q0[j], move |m: &mut M, v| m.plant.settings.q0[j] = v),
+            Access::real(
+                Some(pos),
+                move |m: &M| m.plant.settings.q0[j],
+                move |m: &mut M, v| m.plant.settings.q0[j] = v,
+            ),
         ));
     }
     for (j, joint) in layout.joints.iter().enumerate() {
@@ -154,7 +196,11 @@ fn table(layout: &Layout) -> Vec<Variable<M>> {
             0,
             joint.dq0.clone(),
             format!("Initial velocity of joint `{}`", joint.element),
-            Access::real(Some(vel), move |m: &M| m.plant.settings.dq0[j], move |m: &mut M, v| m.plant.settings.dq0[j] = v),
+            Access::real(
+                Some(vel),
+                move |m: &M| m.plant.settings.dq0[j],
+                move |m: &mut M, v| m.plant.settings.dq0[j] = v,
+            ),
         ));
     }
     let step = V::parameter(
@@ -171,17 +217,28 @@ fn table(layout: &Layout) -> Vec<Variable<M>> {
     );
     // The plant FMU's order (initial state, step_size, trial_length) with --plant-compat, else the FMU's
     // own parameters first.
-    let params: Vec<_> = if compat { initial.into_iter().chain([step, trial]).collect() } else { [step, trial].into_iter().chain(initial).collect() };
+    let params: Vec<_> = if compat {
+        initial.into_iter().chain([step, trial]).collect()
+    } else {
+        [step, trial].into_iter().chain(initial).collect()
+    };
     for mut p in params {
         p.vr = next(&mut par);
         t.push(p);
     }
     for (i, a) in layout.actuators.iter().enumerate() {
         let what = match a.unit {
-            Some(_) => format!("Generalised force of actuator `{}` ({}: a direct motor), held over the step", a.name, a.target),
+            Some(_) => {
+                format!("Generalised force of actuator `{}` ({}: a direct motor), held over the step", a.name, a.target)
+            }
             None => format!("ctrl of actuator `{}` ({}), held over the step", a.name, a.target),
         };
-        t.push(V::input(next(&mut inp), a.name.clone(), what, Access::real(a.unit, move |m: &M| m.plant.ctrl[i], move |m: &mut M, v| m.plant.ctrl[i] = v)));
+        t.push(V::input(
+            next(&mut inp),
+            a.name.clone(),
+            what,
+            Access::real(a.unit, move |m: &M| m.plant.ctrl[i], move |m: &mut M, v| m.plant.ctrl[i] = v),
+        ));
     }
     for (j, joint) in layout.joints.iter().enumerate() {
         let (_, _, force) = joint.kind.units();
@@ -202,24 +259,58 @@ fn table(layout: &Layout) -> Vec<Variable<M>> {
     for (j, joint) in layout.joints.iter().enumerate() {
         let pos = joint.kind.units().0;
         let what = format!("Position of joint `{}` (qpos)", joint.element);
-        t.push(V::output(next(&mut out), joint.q.clone(), what, cont, calculated, Access::real_out(Some(pos), move |m: &M| m.plant.q(j))).depending_on(&[joint.q0.as_str()]));
+        t.push(
+            V::output(
+                next(&mut out),
+                joint.q.clone(),
+                what,
+                cont,
+                calculated,
+                Access::real_out(Some(pos), move |m: &M| m.plant.q(j)),
+            )
+            .depending_on(&[joint.q0.as_str()]),
+        );
     }
     for (j, joint) in layout.joints.iter().enumerate() {
         let vel = joint.kind.units().1;
         let what = format!("Velocity of joint `{}` (qvel)", joint.element);
-        t.push(V::output(next(&mut out), joint.dq.clone(), what, cont, calculated, Access::real_out(Some(vel), move |m: &M| m.plant.dq(j))).depending_on(&[joint.dq0.as_str()]));
+        t.push(
+            V::output(
+                next(&mut out),
+                joint.dq.clone(),
+                what,
+                cont,
+                calculated,
+                Access::real_out(Some(vel), move |m: &M| m.plant.dq(j)),
+            )
+            .depending_on(&[joint.dq0.as_str()]),
+        );
     }
     // Free and ball joints of the scene: every qpos (position, quaternion) and qvel component.
     for joint in &layout.multi_joints {
         for (k, name) in joint.q.iter().enumerate() {
             let adr = joint.qpos + k;
             let what = format!("qpos component {} of {} joint `{}`", k + 1, joint.kind, joint.element);
-            t.push(V::output(next(&mut out), name.clone(), what, cont, calculated, Access::real_out(None, move |m: &M| m.plant.qpos_at(adr))));
+            t.push(V::output(
+                next(&mut out),
+                name.clone(),
+                what,
+                cont,
+                calculated,
+                Access::real_out(None, move |m: &M| m.plant.qpos_at(adr)),
+            ));
         }
         for (k, name) in joint.dq.iter().enumerate() {
             let adr = joint.dof + k;
             let what = format!("qvel component {} of {} joint `{}`", k + 1, joint.kind, joint.element);
-            t.push(V::output(next(&mut out), name.clone(), what, cont, calculated, Access::real_out(None, move |m: &M| m.plant.qvel_at(adr))));
+            t.push(V::output(
+                next(&mut out),
+                name.clone(),
+                what,
+                cont,
+                calculated,
+                Access::real_out(None, move |m: &M| m.plant.qvel_at(adr)),
+            ));
         }
     }
     let state_parameters: Vec<&str> = layout.joints.iter().flat_map(|j| [j.q0.as_str(), j.dq0.as_str()]).collect();
@@ -231,18 +322,44 @@ fn table(layout: &Layout) -> Vec<Variable<M>> {
             } else {
                 format!("Value {} of sensor `{}` at the communication point", k + 1, sensor.element)
             };
-            t.push(V::output(next(&mut out), name.clone(), what, cont, calculated, Access::real_out(None, move |m: &M| m.plant.sensor(adr))).depending_on(&state_parameters));
+            t.push(
+                V::output(
+                    next(&mut out),
+                    name.clone(),
+                    what,
+                    cont,
+                    calculated,
+                    Access::real_out(None, move |m: &M| m.plant.sensor(adr)),
+                )
+                .depending_on(&state_parameters),
+            );
         }
     }
-    t.push(V::calculated(calc, "steps_per_trial", "round(trial_length / step_size); 0 = endless", &["trial_length", "step_size"], Access::integer_out(|m: &M| m.plant.steps_per_trial().min(i32::MAX as u64) as i32)));
-    t.push(V::constant(next(&mut cons), "library_version", "Version of the fosmc MuJoCo FMU", Access::string(|_: &M| env!("CARGO_PKG_VERSION").to_string())));
+    t.push(V::calculated(
+        calc,
+        "steps_per_trial",
+        "round(trial_length / step_size); 0 = endless",
+        &["trial_length", "step_size"],
+        Access::integer_out(|m: &M| m.plant.steps_per_trial().min(i32::MAX as u64) as i32),
+    ));
+    t.push(V::constant(
+        next(&mut cons),
+        "library_version",
+        "Version of the fosmc MuJoCo FMU",
+        Access::string(|_: &M| env!("CARGO_PKG_VERSION").to_string()),
+    ));
     t.push(V::constant(
         next(&mut cons),
         "mjcf_sha256",
         "SHA-256 of resources/model.xml and the files it names (in the GUID: edited model files are refused)",
         Access::string(|m: &M| m.mjcf_sha256.to_string()),
     ));
-    t.push(V::constant(next(&mut cons), "mujoco_version", "Version of the MuJoCo library inside (binaries/linux64/libmujoco.so.*)", Access::string(|_: &M| fosmc_mujoco::ffi::mujoco_version())));
+    t.push(V::constant(
+        next(&mut cons),
+        "mujoco_version",
+        "Version of the MuJoCo library inside (binaries/linux64/libmujoco.so.*)",
+        Access::string(|_: &M| fosmc_mujoco::ffi::mujoco_version()),
+    ));
     t
 }
 
@@ -274,7 +391,11 @@ impl Model for MujocoModel {
                 l.joints.len(),
                 l.sensors.len()
             ),
-            default_experiment: (0.0, if l.plant_compat { 10.0 * self.plant.settings.trial_length } else { 1.0 }, l.timestep),
+            default_experiment: (
+                0.0,
+                if l.plant_compat { 10.0 * self.plant.settings.trial_length } else { 1.0 },
+                l.timestep,
+            ),
         }
     }
 
@@ -299,7 +420,9 @@ impl Model for MujocoModel {
     }
 
     fn step(&mut self, tick: Tick, events: &mut Vec<String>) -> Result<(), ModelError> {
-        let Tick::Span(span) = tick else { return Err(ModelError("internal error: the MuJoCo plant was sampled".into())) };
+        let Tick::Span(span) = tick else {
+            return Err(ModelError("internal error: the MuJoCo plant was sampled".into()));
+        };
         self.plant.advance(span.from, span.h, span.completes, events).map_err(ModelError)
     }
 

@@ -76,7 +76,13 @@ fn stage_file(dir: &Path, rel: &Path, bytes: Vec<u8>, entries: &mut Vec<ArchiveF
 
 /// Stage `mjcf` as `dir/<as_file>` and every file it names at its relative path beside it; a named
 /// file at the top of the folder must not take one of the `reserved` names.
-fn stage_mjcf(mjcf: &Path, dir: &Path, as_file: &Path, reserved: &[&str], entries: &mut Vec<ArchiveFile>) -> Result<(), String> {
+fn stage_mjcf(
+    mjcf: &Path,
+    dir: &Path,
+    as_file: &Path,
+    reserved: &[&str],
+    entries: &mut Vec<ArchiveFile>,
+) -> Result<(), String> {
     let root = mjcf.parent().unwrap_or(Path::new("."));
     let under = as_file.parent().unwrap_or(Path::new(""));
     let read = |p: &Path| std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()));
@@ -92,7 +98,11 @@ fn stage_mjcf(mjcf: &Path, dir: &Path, as_file: &Path, reserved: &[&str], entrie
         }
         let from = root.join(&rel);
         if !from.is_file() {
-            return Err(format!("{} names the file {} (relative to its folder), which does not exist", mjcf.display(), rel.display()));
+            return Err(format!(
+                "{} names the file {} (relative to its folder), which does not exist",
+                mjcf.display(),
+                rel.display()
+            ));
         }
         stage_file(dir, &under.join(&rel), read(&from)?, entries)?;
     }
@@ -101,22 +111,39 @@ fn stage_mjcf(mjcf: &Path, dir: &Path, as_file: &Path, reserved: &[&str], entrie
 
 /// libmujoco (beside the model library) and MuJoCo's licence texts, for an archive; with `win64`, the
 /// Windows model library and `mujoco.dll` beside it too.
-fn mujoco_files(standard: Standard, inputs: &Inputs, win64: Option<&Win64Inputs>, identifier: &str) -> Result<Vec<ArchiveFile>, String> {
+fn mujoco_files(
+    standard: Standard,
+    inputs: &Inputs,
+    win64: Option<&Win64Inputs>,
+    identifier: &str,
+) -> Result<Vec<ArchiveFile>, String> {
     let libmujoco = libmujoco_file_name();
     let read = |name: &str| {
         let p = inputs.mujoco_dir.join(name);
         std::fs::read(&p).map_err(|e| format!("cannot read {} (run `make mujoco-lib`): {e}", p.display()))
     };
-    let mut files = vec![ArchiveFile { path: format!("binaries/{}/{libmujoco}", standard.platform_folder()?), bytes: read(&libmujoco)?, mode: 0o755 }];
+    let mut files = vec![ArchiveFile {
+        path: format!("binaries/{}/{libmujoco}", standard.platform_folder()?),
+        bytes: read(&libmujoco)?,
+        mode: 0o755,
+    }];
     if let Some(win64) = win64 {
         files.push(Platform::Win64.library_entry(standard, identifier, &win64.library)?);
         // Beside the model library, where an importer that loads it with its own folder on the DLL search
         // path (as the standard asks) finds the DLL it imports.
         let dll = win64.mujoco_dir.join(MUJOCO_DLL);
-        let bytes = std::fs::read(&dll).map_err(|e| format!("cannot read {} (run `make mujoco-win64`): {e}", dll.display()))?;
-        files.push(ArchiveFile { path: format!("binaries/{}/{MUJOCO_DLL}", Platform::Win64.folder(standard)), bytes, mode: 0o755 });
+        let bytes =
+            std::fs::read(&dll).map_err(|e| format!("cannot read {} (run `make mujoco-win64`): {e}", dll.display()))?;
+        files.push(ArchiveFile {
+            path: format!("binaries/{}/{MUJOCO_DLL}", Platform::Win64.folder(standard)),
+            bytes,
+            mode: 0o755,
+        });
     }
-    for (name, target) in [("LICENSE", "licenses/MuJoCo-LICENSE.txt"), ("LICENSES_THIRD_PARTY.md", "licenses/MuJoCo-LICENSES_THIRD_PARTY.md")] {
+    for (name, target) in [
+        ("LICENSE", "licenses/MuJoCo-LICENSE.txt"),
+        ("LICENSES_THIRD_PARTY.md", "licenses/MuJoCo-LICENSES_THIRD_PARTY.md"),
+    ] {
         files.push(ArchiveFile { path: target.into(), bytes: read(name)?, mode: 0o644 });
     }
     Ok(files)
@@ -131,17 +158,31 @@ pub fn package(mjcf: &Path, plant_compat: bool, inputs: &Inputs, out: &Path) -> 
 
 /// [`package`] following `standard` (the same library serves FMI 2.0 and 3.0; only the XML and the
 /// platform folder differ).
-pub fn package_for(standard: Standard, mjcf: &Path, plant_compat: bool, inputs: &Inputs, out: &Path) -> Result<PathBuf, String> {
+pub fn package_for(
+    standard: Standard,
+    mjcf: &Path,
+    plant_compat: bool,
+    inputs: &Inputs,
+    out: &Path,
+) -> Result<PathBuf, String> {
     package_with(standard, mjcf, plant_compat, inputs, None, out)
 }
 
 /// [`package_for`], with the Windows build beside this machine's when `win64` is given.
-pub fn package_with(standard: Standard, mjcf: &Path, plant_compat: bool, inputs: &Inputs, win64: Option<&Win64Inputs>, out: &Path) -> Result<PathBuf, String> {
+pub fn package_with(
+    standard: Standard,
+    mjcf: &Path,
+    plant_compat: bool,
+    inputs: &Inputs,
+    win64: Option<&Win64Inputs>,
+    out: &Path,
+) -> Result<PathBuf, String> {
     MujocoModel::from_mjcf(mjcf, plant_compat).map_err(|e| format!("{}: {e}", mjcf.display()))?;
     let staging = tempfile::tempdir().map_err(|e| format!("cannot create a staging folder: {e}"))?;
     let resources = staging.path().join("resources");
     let mut extra = stage_resources(mjcf, plant_compat, &resources)?;
-    let model = MujocoModel::instantiate(Some(&resources)).map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
+    let model = MujocoModel::instantiate(Some(&resources))
+        .map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
     extra.extend(mujoco_files(standard, inputs, win64, &model.info().identifier)?);
     let contents = Contents { library: &inputs.library, overview: OVERVIEW, license: LICENSE, extra: &extra };
     build_fmu_for(standard, &model, contents, out)
@@ -159,13 +200,26 @@ pub fn package_controller(mjcf: &Path, nominal: Option<&Path>, inputs: &Inputs, 
 }
 
 /// [`package_controller`] following `standard`.
-pub fn package_controller_for(standard: Standard, mjcf: &Path, nominal: Option<&Path>, inputs: &Inputs, out: &Path) -> Result<PathBuf, String> {
+pub fn package_controller_for(
+    standard: Standard,
+    mjcf: &Path,
+    nominal: Option<&Path>,
+    inputs: &Inputs,
+    out: &Path,
+) -> Result<PathBuf, String> {
     package_controller_with(standard, mjcf, nominal, &[], inputs, None, out)
 }
 
 /// [`package_controller_for`] controlling the joints `joints` (MJCF names; empty: the MJCF's actuated
 /// hinge and slide joints).
-pub fn package_controller_joints_for(standard: Standard, mjcf: &Path, nominal: Option<&Path>, joints: &[String], inputs: &Inputs, out: &Path) -> Result<PathBuf, String> {
+pub fn package_controller_joints_for(
+    standard: Standard,
+    mjcf: &Path,
+    nominal: Option<&Path>,
+    joints: &[String],
+    inputs: &Inputs,
+    out: &Path,
+) -> Result<PathBuf, String> {
     package_controller_with(standard, mjcf, nominal, joints, inputs, None, out)
 }
 
@@ -183,9 +237,11 @@ pub fn package_controller_with(
     let staging = tempfile::tempdir().map_err(|e| format!("cannot create a staging folder: {e}"))?;
     let resources = staging.path().join("resources");
     let mut extra = stage_controller_resources_joints(mjcf, nominal, joints, &resources)?;
-    let model = ArmControllerModel::instantiate(Some(&resources)).map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
+    let model = ArmControllerModel::instantiate(Some(&resources))
+        .map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
     extra.extend(mujoco_files(standard, inputs, win64, &model.info().identifier)?);
-    let contents = Contents { library: &inputs.library, overview: CONTROLLER_OVERVIEW, license: LICENSE, extra: &extra };
+    let contents =
+        Contents { library: &inputs.library, overview: CONTROLLER_OVERVIEW, license: LICENSE, extra: &extra };
     build_fmu_for(standard, &model, contents, out)
 }
 
@@ -197,13 +253,25 @@ pub fn stage_controller_resources(mjcf: &Path, nominal: Option<&Path>, dir: &Pat
 }
 
 /// [`stage_controller_resources`] with the controlled joints `joints` recorded in the options.
-pub fn stage_controller_resources_joints(mjcf: &Path, nominal: Option<&Path>, joints: &[String], dir: &Path) -> Result<Vec<ArchiveFile>, String> {
-    use crate::controller_model::{Options as ControllerOptions, MODEL_FILE as ARM_FILE, OPTIONS_FILE as CONTROLLER_OPTIONS};
+pub fn stage_controller_resources_joints(
+    mjcf: &Path,
+    nominal: Option<&Path>,
+    joints: &[String],
+    dir: &Path,
+) -> Result<Vec<ArchiveFile>, String> {
+    use crate::controller_model::{
+        Options as ControllerOptions, MODEL_FILE as ARM_FILE, OPTIONS_FILE as CONTROLLER_OPTIONS,
+    };
     let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let nominal_rel = nominal.map(|n| format!("nominal/{}", name(n)));
     let options = ControllerOptions { source: name(mjcf), nominal: nominal_rel.clone(), joints: joints.to_vec() };
     let mut extra = Vec::new();
-    stage_file(dir, Path::new(CONTROLLER_OPTIONS), serde_json::to_vec_pretty(&options).map_err(|e| e.to_string())?, &mut extra)?;
+    stage_file(
+        dir,
+        Path::new(CONTROLLER_OPTIONS),
+        serde_json::to_vec_pretty(&options).map_err(|e| e.to_string())?,
+        &mut extra,
+    )?;
     stage_mjcf(mjcf, dir, Path::new(ARM_FILE), &[ARM_FILE, CONTROLLER_OPTIONS, "nominal"], &mut extra)?;
     if let (Some(n), Some(rel)) = (nominal, &nominal_rel) {
         stage_mjcf(n, dir, Path::new(rel), &[], &mut extra)?;

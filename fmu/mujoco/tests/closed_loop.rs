@@ -9,7 +9,7 @@
 mod common;
 
 use common::*;
-use fosmc::{TwoLinkController, Experiment, ExperimentConfig, TwoLinkMeasurement, Method};
+use fosmc::{Experiment, ExperimentConfig, Method, TwoLinkController, TwoLinkMeasurement};
 
 #[test]
 fn ten_trials_of_every_method_equal_the_bare_mujoco_harness() {
@@ -43,7 +43,12 @@ fn ten_trials_of_every_method_equal_the_bare_mujoco_harness() {
                     Method::Fism | Method::Rfism => m.max(reference) / m.min(reference) <= 2.0,
                     _ => (m - reference).abs() <= 1e-6,
                 };
-                assert!(ok, "{method}: trial {} joint {}: max|e| {m} (MuJoCo FMU) vs {reference} (native)", trial + 1, j + 1);
+                assert!(
+                    ok,
+                    "{method}: trial {} joint {}: max|e| {m} (MuJoCo FMU) vs {reference} (native)",
+                    trial + 1,
+                    j + 1
+                );
             }
         }
         assert!(worst <= 1e-12, "{method}: MuJoCo FMU vs bare mujoco-rs harness: max |Δx| = {worst:e}");

@@ -42,7 +42,8 @@ fn boxes() -> Fmi2Import {
 fn start(import: &Fmi2Import, name: &str, lift: f64) -> InstanceCS {
     let mut i = import.instantiate_cs(name, false, false).expect("instantiate");
     // At rest (the default initial velocity is the default reference's, which would throw the boxes up).
-    i.set_real(&vrs(import, &["q_za_0", "q_zb_0", "dq_za_0", "dq_zb_0"]), &[lift, lift, 0.0, 0.0]).expect("initial state");
+    i.set_real(&vrs(import, &["q_za_0", "q_zb_0", "dq_za_0", "dq_zb_0"]), &[lift, lift, 0.0, 0.0])
+        .expect("initial state");
     FmiInstance::enter_initialization_mode(&mut i, None, 0.0, None).expect("setup + enter init");
     FmiInstance::exit_initialization_mode(&mut i).expect("exit init");
     i
@@ -58,7 +59,12 @@ fn heights(import: &Fmi2Import, i: &mut InstanceCS) -> [f64; 2] {
 fn assert_overflow(result: Result<(), Fmi2Error>, instance: &str) -> String {
     assert!(matches!(result, Err(Fmi2Error::Error)), "{instance}: expected fmi2Error, got {result:?}");
     let msg = last_error(instance).unwrap_or_else(|| panic!("{instance}: no error was logged"));
-    for part in ["fmi2DoStep", "MuJoCo raised a fatal error in mj_step", "mj_stackAlloc: out of memory", "increase <size memory"] {
+    for part in [
+        "fmi2DoStep",
+        "MuJoCo raised a fatal error in mj_step",
+        "mj_stackAlloc: out of memory",
+        "increase <size memory",
+    ] {
         assert!(msg.contains(part), "{instance}: the message lacks `{part}`: {msg}");
     }
     eprintln!("{instance}: {msg}");
@@ -67,7 +73,12 @@ fn assert_overflow(result: Result<(), Fmi2Error>, instance: &str) -> String {
 
 /// Step from `from` until a step fails (at most `limit` steps): the index of the failed step and the
 /// heights after every step before it.
-fn run_until_error(import: &Fmi2Import, i: &mut InstanceCS, from: usize, limit: usize) -> (Option<usize>, Vec<[f64; 2]>, Result<(), Fmi2Error>) {
+fn run_until_error(
+    import: &Fmi2Import,
+    i: &mut InstanceCS,
+    from: usize,
+    limit: usize,
+) -> (Option<usize>, Vec<[f64; 2]>, Result<(), Fmi2Error>) {
     let mut trajectory = Vec::new();
     for n in from..from + limit {
         let result = i.do_step(n as f64 * DT, DT, true).map(|_| ());

@@ -39,17 +39,28 @@ fn import() -> Fmi2Import {
     static PATH: OnceLock<(tempfile::TempDir, PathBuf)> = OnceLock::new();
     let (_, path) = PATH.get_or_init(|| {
         let exe = std::env::current_exe().expect("test executable path");
-        let library = fmu_glue::package::find_cdylib(&exe, fosmc_mujoco_fmu::package::LIB_NAME).expect("libfosmc_mujoco_fmu_cdylib.so next to the test executable");
+        let library = fmu_glue::package::find_cdylib(&exe, fosmc_mujoco_fmu::package::LIB_NAME)
+            .expect("libfosmc_mujoco_fmu_cdylib.so next to the test executable");
         let dir = tempfile::tempdir().expect("temp dir");
         let inputs = Inputs { library, mujoco_dir: PathBuf::from(env!("MUJOCO_DYNAMIC_LINK_DIR")) };
-        let out = package_controller(&mjcf(), None, &inputs, &dir.path().join("six_controller.fmu")).expect("packaging the arm controller FMU");
+        let out = package_controller(&mjcf(), None, &inputs, &dir.path().join("six_controller.fmu"))
+            .expect("packaging the arm controller FMU");
         (dir, out)
     });
     fmi::import::from_path(path).expect("fmi crate imports the arm controller FMU")
 }
 
 fn vrs(import: &Fmi2Import, names: &[String]) -> Vec<u32> {
-    names.iter().map(|n| import.model_description().model_variable_by_name(n).unwrap_or_else(|_| panic!("no variable {n}")).value_reference).collect()
+    names
+        .iter()
+        .map(|n| {
+            import
+                .model_description()
+                .model_variable_by_name(n)
+                .unwrap_or_else(|_| panic!("no variable {n}"))
+                .value_reference
+        })
+        .collect()
 }
 
 fn names(kind: &str) -> Vec<String> {
@@ -124,12 +135,20 @@ fn a_master_that_reads_before_it_steps_gets_the_native_samples() {
         let mut reference = native(method);
         let mut fmu = Fmu::new(&import, &format!("ahead-{method}"), method);
         fmu.set(&measurement(0));
-        assert_eq!(fmu.read(), native_outputs(&mut reference, &measurement(0)), "{method}: sample 0 read in initialization mode");
+        assert_eq!(
+            fmu.read(),
+            native_outputs(&mut reference, &measurement(0)),
+            "{method}: sample 0 read in initialization mode"
+        );
         FmiInstance::exit_initialization_mode(&mut fmu.c).unwrap();
         for n in 1..SAMPLES {
             fmu.c.do_step((n - 1) as f64 * DT, DT, true).unwrap();
             fmu.set(&measurement(n));
-            assert_eq!(fmu.read(), native_outputs(&mut reference, &measurement(n)), "{method}: sample {n} read before its step");
+            assert_eq!(
+                fmu.read(),
+                native_outputs(&mut reference, &measurement(n)),
+                "{method}: sample {n} read before its step"
+            );
         }
         assert_eq!(reference.trial(), 4, "three trial boundaries were crossed");
     }
@@ -217,8 +236,13 @@ fn a_state_taken_with_a_sample_read_ahead_restores_it() {
     // Edited: the counters no longer fit, it claims no input was set, or its outputs are not those of
     // its inputs (the step commits them without computing them again).
     let (guid, json): (String, serde_json::Value) = fmu_glue::state::decode(&bytes).unwrap();
-    let pending = json["model"]["feedthrough"]["pending"].as_object().expect("the serialised state holds the pending sample");
-    assert_eq!(pending.keys().map(String::as_str).collect::<Vec<_>>(), ["inputs", "out"], "its inputs and outputs only");
+    let pending =
+        json["model"]["feedthrough"]["pending"].as_object().expect("the serialised state holds the pending sample");
+    assert_eq!(
+        pending.keys().map(String::as_str).collect::<Vec<_>>(),
+        ["inputs", "out"],
+        "its inputs and outputs only"
+    );
     type Edit = fn(&mut serde_json::Value);
     let edits: [(&str, Edit); 4] = [
         ("steps", |v| v["model"]["steps"] = 3.into()),

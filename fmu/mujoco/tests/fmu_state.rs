@@ -8,7 +8,12 @@ use std::path::PathBuf;
 
 #[test]
 fn a_state_taken_in_initialization_mode_restores_with_its_unchecked_parameters() {
-    common::a_state_with_an_unchecked_parameter_restores(&common::mujoco_import(), "unchecked-mujoco", "trial_length", -2.76);
+    common::a_state_with_an_unchecked_parameter_restores(
+        &common::mujoco_import(),
+        "unchecked-mujoco",
+        "trial_length",
+        -2.76,
+    );
     let dir = tempfile::tempdir().expect("temp dir");
     let controller: PathBuf = dir.path().join("arm_controller.fmu");
     common::package(&common::workspace().join(common::ARM_MJCF), &controller, &["--controller"]);

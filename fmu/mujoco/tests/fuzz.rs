@@ -11,9 +11,9 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use fmu_glue::Model;
-use fosmc_mujoco_fmu_cdylib as fmu;
 use fosmc_mujoco_fmu::package::{stage_controller_resources, stage_resources};
 use fosmc_mujoco_fmu::{ArmControllerModel, MujocoModel};
+use fosmc_mujoco_fmu_cdylib as fmu;
 
 #[path = "../../fuzz/driver.rs"]
 mod driver;
@@ -60,16 +60,36 @@ fn kinds() -> Vec<Kind> {
         kind_of(
             "mujoco plant-compat",
             load::<MujocoModel>(compat),
-            &[("disturbance_amplitude", &[0.0, 1000.0]), ("q1_0", &[0.0, 0.5]), ("q2_0", &[0.0, -0.3]), ("dq1_0", &[0.0, 1.0]), ("step_size", &[1e-3]), ("trial_length", &[0.0, 0.004, 5.0])],
+            &[
+                ("disturbance_amplitude", &[0.0, 1000.0]),
+                ("q1_0", &[0.0, 0.5]),
+                ("q2_0", &[0.0, -0.3]),
+                ("dq1_0", &[0.0, 1.0]),
+                ("step_size", &[1e-3]),
+                ("trial_length", &[0.0, 0.004, 5.0]),
+            ],
             2e-3,
             &uri(compat),
             true,
         ),
-        kind_of("mujoco generic", load::<MujocoModel>(generic), &[("step_size", &[1e-3]), ("trial_length", &[0.0, 0.003, 5.0])], 1e-3, &uri(generic), true),
+        kind_of(
+            "mujoco generic",
+            load::<MujocoModel>(generic),
+            &[("step_size", &[1e-3]), ("trial_length", &[0.0, 0.003, 5.0])],
+            1e-3,
+            &uri(generic),
+            true,
+        ),
         kind_of(
             "arm controller",
             load::<ArmControllerModel>(controller),
-            &[("k", &[10.0, 50.0, 80.0]), ("lambda", &[0.1, 0.5]), ("beta", &[0.6, 0.7]), ("sample_time", &[1e-3]), ("trial_length", &[0.0, 0.005, 5.0])],
+            &[
+                ("k", &[10.0, 50.0, 80.0]),
+                ("lambda", &[0.1, 0.5]),
+                ("beta", &[0.6, 0.7]),
+                ("sample_time", &[1e-3]),
+                ("trial_length", &[0.0, 0.005, 5.0]),
+            ],
             1e-3,
             &uri(controller),
             true,

@@ -15,8 +15,8 @@ use fosmc::{ArmReference, JointReference, Method, Reference};
 use fosmc_mujoco::arm::ControlledArm;
 use fosmc_mujoco::experiment::{run, ArmExperimentConfig, SAMPLE_TIME_OF_THE_MJCF};
 use fosmc_mujoco::layout::Layout;
-use fosmc_mujoco_fmu::package::{package, package_controller, Inputs};
 use fosmc_mujoco::plant::load_model;
+use fosmc_mujoco_fmu::package::{package, package_controller, Inputs};
 
 /// The Jaco's joint_2 and joint_3 ranges; qpos0 = 0 lies outside both.
 const SHOULDER: (f64, f64) = (0.820305, 5.462881);
@@ -70,14 +70,17 @@ fn workspace() -> PathBuf {
 
 fn inputs() -> Inputs {
     let exe = std::env::current_exe().unwrap();
-    let library = fmu_glue::package::find_cdylib(&exe, fosmc_mujoco_fmu::package::LIB_NAME).expect("libfosmc_mujoco_fmu_cdylib.so next to the test executable");
+    let library = fmu_glue::package::find_cdylib(&exe, fosmc_mujoco_fmu::package::LIB_NAME)
+        .expect("libfosmc_mujoco_fmu_cdylib.so next to the test executable");
     Inputs { library, mujoco_dir: PathBuf::from(env!("MUJOCO_DYNAMIC_LINK_DIR")) }
 }
 
 /// (plant FMU, controller FMU) of the arm, packaged into `dir`.
 fn packaged(mjcf: &Path, dir: &Path) -> (Fmi2Import, Fmi2Import) {
-    let plant = package(mjcf, false, &inputs(), &dir.join("plant.fmu")).expect("the plant FMU packages an arm without actuators");
-    let ctrl = package_controller(mjcf, None, &inputs(), &dir.join("ctrl.fmu")).expect("the controller FMU packages it too");
+    let plant = package(mjcf, false, &inputs(), &dir.join("plant.fmu"))
+        .expect("the plant FMU packages an arm without actuators");
+    let ctrl =
+        package_controller(mjcf, None, &inputs(), &dir.join("ctrl.fmu")).expect("the controller FMU packages it too");
     (fmi::import::from_path(&plant).unwrap(), fmi::import::from_path(&ctrl).unwrap())
 }
 
@@ -90,11 +93,20 @@ fn start(import: &Fmi2Import, name: &str) -> f64 {
 }
 
 fn vr(import: &Fmi2Import, name: &str) -> u32 {
-    import.model_description().model_variable_by_name(name).unwrap_or_else(|_| panic!("no variable {name}")).value_reference
+    import
+        .model_description()
+        .model_variable_by_name(name)
+        .unwrap_or_else(|_| panic!("no variable {name}"))
+        .value_reference
 }
 
 fn names_of(import: &Fmi2Import, causality: Causality) -> Vec<String> {
-    import.model_description().get_model_variables().filter(|v| v.causality == causality).map(|v| v.name.clone()).collect()
+    import
+        .model_description()
+        .get_model_variables()
+        .filter(|v| v.causality == causality)
+        .map(|v| v.name.clone())
+        .collect()
 }
 
 #[test]
@@ -116,17 +128,27 @@ fn the_defaults_fit_the_joint_ranges_and_the_plant_starts_on_the_reference() {
     let (plant, ctrl) = packaged(&mjcf, dir.path());
     let arm = ControlledArm::of(&load_model(&mjcf).unwrap()).unwrap();
     for (i, (j, range)) in JOINTS.iter().zip([None, Some(SHOULDER), Some(ELBOW)]).enumerate() {
-        let (a, w, phi, off, step) = ["amplitude", "omega", "phase", "offset", "step"].map(|p| start(&ctrl, &format!("{p}_{j}"))).into();
+        let (a, w, phi, off, step) =
+            ["amplitude", "omega", "phase", "offset", "step"].map(|p| start(&ctrl, &format!("{p}_{j}"))).into();
         // The rule, spelled out for this arm: the yaw is unlimited (qpos0 = 0, the library's defaults), the
         // other two swing ±0.5 rad about the middle of their ranges (qpos0 = 0 lies below both).
         let expected = match range {
             None => JointReference::default(),
-            Some((lo, hi)) => JointReference { offset: 0.5 * (lo + hi), step: 0.5 * (lo + hi) + 1.0, ..JointReference::default() },
+            Some((lo, hi)) => {
+                JointReference { offset: 0.5 * (lo + hi), step: 0.5 * (lo + hi) + 1.0, ..JointReference::default() }
+            }
         };
         assert_eq!(JointReference { amplitude: a, omega: w, phase: phi, offset: off, step }, expected, "joint `{j}`");
-        assert_eq!(arm.default_reference().joints[i], expected, "joint `{j}`: the FMU's start values are the arm's default reference");
+        assert_eq!(
+            arm.default_reference().joints[i],
+            expected,
+            "joint `{j}`: the FMU's start values are the arm's default reference"
+        );
         if let Some((lo, hi)) = range {
-            assert!(lo <= off - 2.0 * a && off + 2.0 * a <= hi && step + a <= hi, "joint `{j}`: {expected:?} in [{lo}, {hi}] with a margin");
+            assert!(
+                lo <= off - 2.0 * a && off + 2.0 * a <= hi && step + a <= hi,
+                "joint `{j}`: {expected:?} in [{lo}, {hi}] with a margin"
+            );
         }
         // The plant FMU starts on the sine at t = 0: q = offset + A sin φ, q̇ = A ω cos φ (bit for bit: one function).
         assert_eq!(start(&plant, &format!("q_{j}_0")), off + a * phi.sin(), "joint `{j}`");
@@ -178,7 +200,12 @@ fn the_controller_samples_at_the_timestep_and_the_pair_runs_on_its_defaults() {
 #[test]
 fn arm_experiment_runs_it_at_the_timestep_and_checks_a_given_sample_time() {
     let (_dir, mjcf) = write_arm();
-    let config = ArmExperimentConfig { mjcf: mjcf.clone(), trials: 1, methods: vec![Method::Ismc], ..ArmExperimentConfig::default() };
+    let config = ArmExperimentConfig {
+        mjcf: mjcf.clone(),
+        trials: 1,
+        methods: vec![Method::Ismc],
+        ..ArmExperimentConfig::default()
+    };
     assert_eq!(config.controller.sample_time, SAMPLE_TIME_OF_THE_MJCF);
     let cmp = run(&config).expect("the defaults run an arm without actuators");
     let trial = &cmp.runs[0].trials[0];
@@ -187,12 +214,21 @@ fn arm_experiment_runs_it_at_the_timestep_and_checks_a_given_sample_time() {
     assert_eq!(cmp.config.controller.sample_time, 0.002, "the comparison records the sample time it ran at");
     assert_eq!(cmp.config.controller.reference, *cmp.arm.default_reference());
     // An integer multiple of the timestep: one sample is two mj_step calls with the torque held.
-    let twice = ArmExperimentConfig { controller: fosmc::ArmControllerConfig { sample_time: 0.004, ..config.controller.clone() }, ..config.clone() };
+    let twice = ArmExperimentConfig {
+        controller: fosmc::ArmControllerConfig { sample_time: 0.004, ..config.controller.clone() },
+        ..config.clone()
+    };
     assert_eq!(run(&twice).unwrap().runs[0].trials[0].t.len(), 1250);
     // Anything else is refused by name (the library's 1 ms would run the controller at twice the plant's rate).
-    let half = ArmExperimentConfig { controller: fosmc::ArmControllerConfig { sample_time: 0.001, ..config.controller.clone() }, ..config };
+    let half = ArmExperimentConfig {
+        controller: fosmc::ArmControllerConfig { sample_time: 0.001, ..config.controller.clone() },
+        ..config
+    };
     let e = run(&half).unwrap_err();
-    assert!(e.contains("`controller.sample_time`: 0.001") && e.contains("integer multiple of the MJCF's timestep 0.002"), "{e}");
+    assert!(
+        e.contains("`controller.sample_time`: 0.001") && e.contains("integer multiple of the MJCF's timestep 0.002"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -48,7 +48,9 @@ fn the_mujoco_fmu_refuses_a_location_it_cannot_read_naming_it() {
 
     let import = common::mujoco_import();
     common::install_log_capture();
-    let lib = unsafe { binding::Fmi2Binding::new(import.archive_path().join("binaries/linux64/fosmc_mujoco.so")).expect("dlopen") };
+    let lib = unsafe {
+        binding::Fmi2Binding::new(import.archive_path().join("binaries/linux64/fosmc_mujoco.so")).expect("dlopen")
+    };
     let callbacks = Box::<CallbackFunctions>::default();
     let cbp = &*callbacks as *const CallbackFunctions as *const binding::fmi2CallbackFunctions;
     let guid = CString::new(import.model_description().guid.clone()).unwrap();

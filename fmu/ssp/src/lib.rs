@@ -23,8 +23,8 @@
 use std::io::{Cursor, Read, Write};
 use std::path::Path;
 
-use fosmc_fmu::controller_parameters::enum_value;
 use fosmc::{ExperimentConfig, Method};
+use fosmc_fmu::controller_parameters::enum_value;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipArchive, ZipWriter};
 
@@ -82,7 +82,13 @@ fn connectors(inputs: &[&str], outputs: &[&str]) -> String {
 /// The system structure (an `.ssd` file) named `name`: the controller from `resources/<controller_fmu>`
 /// bound to method `m`'s parameter set, the plant from `resources/<plant_fmu>`, their connections, and the
 /// default experiment of `experiment` (0 to trials × trial length, fixed step = the sample time).
-pub fn system_structure(name: &str, m: Method, controller_fmu: &str, plant_fmu: &str, experiment: &ExperimentConfig) -> String {
+pub fn system_structure(
+    name: &str,
+    m: Method,
+    controller_fmu: &str,
+    plant_fmu: &str,
+    experiment: &ExperimentConfig,
+) -> String {
     let c = &experiment.controller;
     let stop = experiment.trials as f64 * c.trial_length;
     let mut connections = String::new();
@@ -205,7 +211,10 @@ pub fn build_ssp(controller: &Path, plant: &Path, out: &Path, default: Method) -
     check_fmu(&c, &controller_variables()).map_err(|e| format!("{}: {e}", controller.display()))?;
     check_fmu(&p, &plant_variables()).map_err(|e| format!("{}: {e}", plant.display()))?;
     let file_name = |path: &Path| {
-        path.file_name().and_then(|n| n.to_str()).map(str::to_owned).ok_or_else(|| format!("{}: no file name", path.display()))
+        path.file_name()
+            .and_then(|n| n.to_str())
+            .map(str::to_owned)
+            .ok_or_else(|| format!("{}: no file name", path.display()))
     };
     let (c_name, p_name) = (file_name(controller)?, file_name(plant)?);
     if c_name == p_name {
@@ -242,7 +251,8 @@ pub fn build_ssp(controller: &Path, plant: &Path, out: &Path, default: Method) -
         zip.write_all(&e.bytes).map_err(|err| format!("{}: {}: {err}", out.display(), e.path))?;
     }
     zip.finish().map_err(|e| format!("{}: {e}", out.display()))?;
-    std::fs::rename(&partial, out).map_err(|e| format!("cannot rename {} to {}: {e}", partial.display(), out.display()))?;
+    std::fs::rename(&partial, out)
+        .map_err(|e| format!("cannot rename {} to {}: {e}", partial.display(), out.display()))?;
     Ok(())
 }
 
@@ -292,10 +302,19 @@ mod tests {
         assert_eq!(check_fmu(&fmu_with(&all), &plant_variables()), Ok(()));
         let missing: String = plant_variables().iter().skip(1).map(|(n, c, t)| variable(n, c, t)).collect();
         assert_eq!(check_fmu(&fmu_with(&missing), &plant_variables()), Err("no variable `tau1`".into()));
-        let wrong = all.replace(r#"name="q1" valueReference="1" causality="output""#, r#"name="q1" valueReference="1" causality="input""#);
-        assert_eq!(check_fmu(&fmu_with(&wrong), &plant_variables()), Err("`q1` has causality input, expected output".into()));
+        let wrong = all.replace(
+            r#"name="q1" valueReference="1" causality="output""#,
+            r#"name="q1" valueReference="1" causality="input""#,
+        );
+        assert_eq!(
+            check_fmu(&fmu_with(&wrong), &plant_variables()),
+            Err("`q1` has causality input, expected output".into())
+        );
         let integer = all.replace(r#"causality="input"><Real/>"#, r#"causality="input"><Integer/>"#);
-        assert_eq!(check_fmu(&fmu_with(&integer), &plant_variables()), Err("`tau1` is of type Integer, expected Real".into()));
+        assert_eq!(
+            check_fmu(&fmu_with(&integer), &plant_variables()),
+            Err("`tau1` is of type Integer, expected Real".into())
+        );
         assert!(check_fmu(b"not a zip", &plant_variables()).unwrap_err().starts_with("not a zip archive"));
     }
 }

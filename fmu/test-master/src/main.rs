@@ -98,14 +98,23 @@ fn failed<E: std::fmt::Debug>(what: &str) -> impl Fn(E) -> String + '_ {
 impl Pair<'_> {
     /// Both instances (named after `tag`), their parameters set, initialised at t = 0.
     fn start(&self, tag: &str) -> Result<(InstanceCS, InstanceCS), String> {
-        let mut c = self.controller.instantiate_cs(&format!("controller-{tag}"), false, false).map_err(failed("fmi2Instantiate controller"))?;
+        let mut c = self
+            .controller
+            .instantiate_cs(&format!("controller-{tag}"), false, false)
+            .map_err(failed("fmi2Instantiate controller"))?;
         c.set_integer(&[vr(self.controller, "method")?], &[self.method]).map_err(failed("controller method"))?;
-        c.set_real(&[vr(self.controller, "trial_length")?], &[self.trial_length]).map_err(failed("controller trial_length"))?;
-        FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None).map_err(failed("controller setup + enter initialization"))?;
+        c.set_real(&[vr(self.controller, "trial_length")?], &[self.trial_length])
+            .map_err(failed("controller trial_length"))?;
+        FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None)
+            .map_err(failed("controller setup + enter initialization"))?;
         FmiInstance::exit_initialization_mode(&mut c).map_err(failed("controller exit initialization"))?;
-        let mut p = self.plant.instantiate_cs(&format!("plant-{tag}"), false, false).map_err(failed("fmi2Instantiate plant"))?;
+        let mut p = self
+            .plant
+            .instantiate_cs(&format!("plant-{tag}"), false, false)
+            .map_err(failed("fmi2Instantiate plant"))?;
         p.set_real(&[vr(self.plant, "trial_length")?], &[self.trial_length]).map_err(failed("plant trial_length"))?;
-        FmiInstance::enter_initialization_mode(&mut p, None, 0.0, None).map_err(failed("plant setup + enter initialization"))?;
+        FmiInstance::enter_initialization_mode(&mut p, None, 0.0, None)
+            .map_err(failed("plant setup + enter initialization"))?;
         FmiInstance::exit_initialization_mode(&mut p).map_err(failed("plant exit initialization"))?;
         Ok((c, p))
     }
@@ -148,7 +157,10 @@ fn closed_loop(pair: &Pair<'_>, steps: usize) -> Result<Vec<Row>, String> {
     let half = steps / 2;
     let (mut c, mut p) = pair.start("run")?;
     let mut rows = pair.run(&mut c, &mut p, 0, half)?;
-    let (cs, ps) = (c.get_fmu_state().map_err(failed("controller fmi2GetFMUstate"))?, p.get_fmu_state().map_err(failed("plant fmi2GetFMUstate"))?);
+    let (cs, ps) = (
+        c.get_fmu_state().map_err(failed("controller fmi2GetFMUstate"))?,
+        p.get_fmu_state().map_err(failed("plant fmi2GetFMUstate"))?,
+    );
     let c_bytes = c.serialize_fmu_state(&cs).map_err(failed("controller fmi2SerializeFMUstate"))?;
     let p_bytes = p.serialize_fmu_state(&ps).map_err(failed("plant fmi2SerializeFMUstate"))?;
     let tail = pair.run(&mut c, &mut p, half, steps)?;
@@ -156,7 +168,9 @@ fn closed_loop(pair: &Pair<'_>, steps: usize) -> Result<Vec<Row>, String> {
     c.set_fmu_state(&cs).ok().map_err(failed("controller fmi2SetFMUstate"))?;
     p.set_fmu_state(&ps).ok().map_err(failed("plant fmi2SetFMUstate"))?;
     if pair.run(&mut c, &mut p, half, steps)? != tail {
-        return Err(format!("restored with fmi2SetFMUstate at step {half}, the loop ran otherwise than the first time"));
+        return Err(format!(
+            "restored with fmi2SetFMUstate at step {half}, the loop ran otherwise than the first time"
+        ));
     }
     finish(c, p)?;
 
@@ -166,7 +180,9 @@ fn closed_loop(pair: &Pair<'_>, steps: usize) -> Result<Vec<Row>, String> {
     c.set_fmu_state(&cs).ok().map_err(failed("controller fmi2SetFMUstate (deserialised)"))?;
     p.set_fmu_state(&ps).ok().map_err(failed("plant fmi2SetFMUstate (deserialised)"))?;
     if pair.run(&mut c, &mut p, half, steps)? != tail {
-        return Err(format!("fresh instances given the serialised states of step {half} ran otherwise than the first run"));
+        return Err(format!(
+            "fresh instances given the serialised states of step {half} ran otherwise than the first run"
+        ));
     }
     finish(c, p)?;
     rows.extend(tail);
@@ -184,7 +200,8 @@ fn import(dir: &Path, name: &str) -> Result<Fmi2Import, String> {
         // puts it on PATH before the `fmi` crate loads the model library (at instantiation).
         let binaries = import.archive_path().join("binaries").join("win64");
         let path = std::env::var_os("PATH").unwrap_or_default();
-        let joined = std::env::join_paths(std::iter::once(binaries).chain(std::env::split_paths(&path))).map_err(|e| format!("PATH: {e}"))?;
+        let joined = std::env::join_paths(std::iter::once(binaries).chain(std::env::split_paths(&path)))
+            .map_err(|e| format!("PATH: {e}"))?;
         std::env::set_var("PATH", joined);
     }
     Ok(import)
@@ -204,7 +221,14 @@ const CROSS_CHECK_OUTPUT_EVERY: usize = 2;
 
 /// Write one model's folder of the cross-check layout: the `.fmu`, `_in.csv`, `_ref.csv`, `_ref.opt`,
 /// `ReadMe.txt`.
-fn cross_check_model(folder: &Path, fmu: &Path, model: &str, inputs: &str, reference: &str, readme: &str) -> Result<(), String> {
+fn cross_check_model(
+    folder: &Path,
+    fmu: &Path,
+    model: &str,
+    inputs: &str,
+    reference: &str,
+    readme: &str,
+) -> Result<(), String> {
     let io = |p: &Path, e: std::io::Error| format!("cannot write {}: {e}", p.display());
     std::fs::create_dir_all(folder).map_err(|e| io(folder, e))?;
     let copy = folder.join(format!("{model}.fmu"));
@@ -253,7 +277,11 @@ fn write_cross_check(dir: &Path, fmu_dir: &Path, loops: &[(&str, Vec<Row>)]) -> 
     for plant in PLANTS {
         let rows = first_trial(plant)?;
         // The MuJoCo plant's external joint forces stay at their start values, 0.
-        let (header, external_zero) = if plant == "fosmc_mujoco" { ("time,tau1,tau2,qfrc_shoulder,qfrc_elbow\n", ",0,0") } else { ("time,tau1,tau2\n", "") };
+        let (header, external_zero) = if plant == "fosmc_mujoco" {
+            ("time,tau1,tau2,qfrc_shoulder,qfrc_elbow\n", ",0,0")
+        } else {
+            ("time,tau1,tau2\n", "")
+        };
         let mut inputs = String::from(header);
         for (n, r) in rows.iter().enumerate() {
             let [tau1, tau2] = r.tau();
@@ -279,7 +307,9 @@ fn write_cross_check(dir: &Path, fmu_dir: &Path, loops: &[(&str, Vec<Row>)]) -> 
              beside it is that of the FMI 2.0 run.\n",
             CROSS_CHECK_OUTPUT_EVERY as f64 * DT
         );
-        for (fmi, source) in [("2.0", fmu_dir.join(format!("{model}.fmu"))), ("3.0", fmu_dir.join("fmi3").join(format!("{model}.fmu")))] {
+        for (fmi, source) in
+            [("2.0", fmu_dir.join(format!("{model}.fmu"))), ("3.0", fmu_dir.join("fmi3").join(format!("{model}.fmu")))]
+        {
             let folder = dir.join("fmus").join(fmi).join("cs").join(platform).join("fosmc").join(version).join(model);
             cross_check_model(&folder, &source, model, inputs, reference, &readme)?;
         }
@@ -295,7 +325,8 @@ struct Args {
     cross_check: Option<PathBuf>,
 }
 
-const USAGE: &str = "usage: fmu-test-master --fmu-dir DIR --out FILE [--trial-length SECONDS] [--trials N] [--cross-check DIR]";
+const USAGE: &str =
+    "usage: fmu-test-master --fmu-dir DIR --out FILE [--trial-length SECONDS] [--trials N] [--cross-check DIR]";
 
 fn parse_args() -> Result<Args, String> {
     let (mut fmu_dir, mut out, mut trial_length, mut trials, mut cross_check) = (None, None, 5.0, 2, None);
@@ -314,7 +345,11 @@ fn parse_args() -> Result<Args, String> {
             }
             "--trials" => {
                 let v = value("a count")?;
-                trials = v.parse().ok().filter(|n| (1..=100).contains(n)).ok_or_else(|| format!("--trials `{v}`: expected a whole number from 1 to 100"))?;
+                trials = v
+                    .parse()
+                    .ok()
+                    .filter(|n| (1..=100).contains(n))
+                    .ok_or_else(|| format!("--trials `{v}`: expected a whole number from 1 to 100"))?;
             }
             "-h" | "--help" => return Err(USAGE.into()),
             other => return Err(format!("unknown argument `{other}`\n{USAGE}")),
@@ -349,9 +384,17 @@ fn run() -> Result<(), String> {
             for (n, r) in rows.iter().enumerate() {
                 let [q1, q2, dq1, dq2] = r.x;
                 let [tau1, tau2] = r.tau();
-                writeln!(csv, "{plant_name},{method_name},{n},{},{q1:e},{q2:e},{dq1:e},{dq2:e},{tau1:e},{tau2:e}", r.trial).expect("writing to a String");
+                writeln!(
+                    csv,
+                    "{plant_name},{method_name},{n},{},{q1:e},{q2:e},{dq1:e},{dq2:e},{tau1:e},{tau2:e}",
+                    r.trial
+                )
+                .expect("writing to a String");
             }
-            eprintln!("{plant_name} {method_name}: {steps} steps, FMU states restored and deserialised at step {}", steps / 2);
+            eprintln!(
+                "{plant_name} {method_name}: {steps} steps, FMU states restored and deserialised at step {}",
+                steps / 2
+            );
             if method == 1 {
                 ismc_loops.push((plant_name, rows));
             }

@@ -22,8 +22,14 @@ pub use fosmc_report::OutputOptions;
 /// The report's view of a finished comparison: every method's trials named by the MJCF joints.
 pub fn runs(cmp: &ArmComparison) -> Result<ArmRuns<'_>, String> {
     // A method that diverged before finishing a trial has nothing to plot.
-    let runs = cmp.runs.iter().filter(|r| !r.trials.is_empty()).map(|r| ArmMethodRun { method: r.method, trials: &r.trials, metrics: &r.metrics }).collect();
-    ArmRuns::new(&cmp.arm.model_name, cmp.arm.names(), cmp.config.controller.trial_length, runs).map_err(|e| e.to_string())
+    let runs = cmp
+        .runs
+        .iter()
+        .filter(|r| !r.trials.is_empty())
+        .map(|r| ArmMethodRun { method: r.method, trials: &r.trials, metrics: &r.metrics })
+        .collect();
+    ArmRuns::new(&cmp.arm.model_name, cmp.arm.names(), cmp.config.controller.trial_length, runs)
+        .map_err(|e| e.to_string())
 }
 
 /// Write the report of `cmp` into `out`: `metrics.csv`, `tables.md`, and as `options` asks the figures
@@ -54,6 +60,8 @@ pub fn write_outputs(cmp: &ArmComparison, out: &Path, options: OutputOptions) ->
     if cmp.runs.iter().all(|r| r.trials.is_empty()) {
         return Ok(written);
     }
-    written.extend(fosmc_report::write_arm_files(out, &runs(cmp)?, options).map_err(|e| format!("{}: {e}", out.display()))?);
+    written.extend(
+        fosmc_report::write_arm_files(out, &runs(cmp)?, options).map_err(|e| format!("{}: {e}", out.display()))?,
+    );
     Ok(written)
 }

@@ -26,7 +26,11 @@ use fosmc_arm::{write_outputs, OutputOptions};
 use fosmc_mujoco::experiment::{run, ArmExperimentConfig};
 
 #[derive(Parser)]
-#[command(name = "arm-experiment", version, about = "The six methods on an n-joint MJCF arm (MuJoCo): tables, metrics, figures, trajectories")]
+#[command(
+    name = "arm-experiment",
+    version,
+    about = "The six methods on an n-joint MJCF arm (MuJoCo): tables, metrics, figures, trajectories"
+)]
 struct Cli {
     /// TOML file with any field of `ArmExperimentConfig` (models/*.toml); the flags below override it.
     #[arg(long, value_name = "FILE")]
@@ -116,7 +120,10 @@ struct Diverged(bool);
 fn run_cli(cli: &Cli) -> Result<Diverged, String> {
     let config = cli.config()?;
     if cli.video && cli.no_trajectories {
-        return Err("--video with --no-trajectories: the videos are rendered from the trajectory files; drop one of the two".into());
+        return Err(
+            "--video with --no-trajectories: the videos are rendered from the trajectory files; drop one of the two"
+                .into(),
+        );
     }
     let start = Instant::now();
     let cmp = run(&config)?;
@@ -161,17 +168,42 @@ fn run_cli(cli: &Cli) -> Result<Diverged, String> {
         for r in &cmp.runs {
             let name = r.method.to_string();
             let csv = cli.out.join("trajectories").join(format!("{name}.csv"));
-            let v = fosmc_video::render_video(&config.mjcf, &csv, &cli.out.join("videos"), &name, &fosmc_video::VideoOptions { label: name.clone(), ..options.clone() })?;
-            println!("wrote {} ({} frames, {:.1} s) and {}", v.mp4.display(), v.frames, v.render_seconds, v.gif.map(|g| g.display().to_string()).unwrap_or_default());
+            let v = fosmc_video::render_video(
+                &config.mjcf,
+                &csv,
+                &cli.out.join("videos"),
+                &name,
+                &fosmc_video::VideoOptions { label: name.clone(), ..options.clone() },
+            )?;
+            println!(
+                "wrote {} ({} frames, {:.1} s) and {}",
+                v.mp4.display(),
+                v.frames,
+                v.render_seconds,
+                v.gif.map(|g| g.display().to_string()).unwrap_or_default()
+            );
         }
     }
     let limit = |j: usize| cmp.config.controller.torque_limit.get(j).copied().filter(|l| l.is_finite());
-    let limits: Vec<String> = cmp.arm.joints.iter().enumerate().map(|(j, joint)| format!("{} {}", joint.name, limit(j).map_or("none".to_string(), |l| format!("±{}", fosmc_arm::tables::number(l))))).collect();
+    let limits: Vec<String> = cmp
+        .arm
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(j, joint)| {
+            format!(
+                "{} {}",
+                joint.name,
+                limit(j).map_or("none".to_string(), |l| format!("±{}", fosmc_arm::tables::number(l)))
+            )
+        })
+        .collect();
     println!("  torque limits: {}", limits.join(", "));
     for r in &cmp.runs {
         let last = r.worst(|m| m.max_abs_e).last().map_or("-".to_string(), |e| format!("{e:.3e} rad"));
         let contacts = r.contacts.iter().map(|c| c.steps).sum::<u64>();
-        let status = r.diverged.as_ref().map_or(String::new(), |d| format!("; {}", fosmc_arm::tables::divergence_text(d)));
+        let status =
+            r.diverged.as_ref().map_or(String::new(), |d| format!("; {}", fosmc_arm::tables::divergence_text(d)));
         println!("  {}: worst joint's max|e| in the last trial finished {last}; {contacts} mj_steps with a contact of the arm{status}", r.method);
         if contacts > 0 {
             println!("    contacts: {}", fosmc_arm::tables::contact_text(&r.contacts));
@@ -179,7 +211,8 @@ fn run_cli(cli: &Cli) -> Result<Diverged, String> {
     }
     if let Some(p) = &cmp.reference_point {
         let last = p.worst(|m| m.max_abs_e).last().map_or("-".to_string(), |e| format!("{e:.3e} rad"));
-        let status = p.diverged.as_ref().map_or(String::new(), |d| format!("; {}", fosmc_arm::tables::divergence_text(d)));
+        let status =
+            p.diverged.as_ref().map_or(String::new(), |d| format!("; {}", fosmc_arm::tables::divergence_text(d)));
         println!("  reference point (computed-torque PD, ω_n = {} rad/s): worst joint's max|e| in the last trial finished {last}{status}", p.natural_frequency);
     }
     Ok(diverged)

@@ -12,12 +12,15 @@ use fosmc_report::verdict::{self, Judged, JudgedRun};
 /// (joint by MJCF name; `tv_u` of the applied torque; the last two — peak |u_demanded| / limit and the share
 /// of samples past the limit — empty for a joint without a torque limit).
 pub fn metrics_csv(cmp: &ArmComparison) -> String {
-    let mut s = String::from("method,trial,joint,max_abs_e,max_abs_de,rmse_e,tv_u,hf_rms_u,peak_u_ratio,saturated_share\n");
+    let mut s =
+        String::from("method,trial,joint,max_abs_e,max_abs_de,rmse_e,tv_u,hf_rms_u,peak_u_ratio,saturated_share\n");
     for r in &cmp.runs {
         for (k, row) in r.metrics.iter().enumerate() {
             for (j, m) in row.iter().enumerate() {
                 let saturation = r.trials.get(k).and_then(|t| t.saturation(j));
-                let cell = |f: fn(&SaturationMetrics) -> f64| saturation.as_ref().map_or(String::new(), |m| format!("{:?}", f(m)));
+                let cell = |f: fn(&SaturationMetrics) -> f64| {
+                    saturation.as_ref().map_or(String::new(), |m| format!("{:?}", f(m)))
+                };
                 let _ = writeln!(
                     s,
                     "{},{},{},{:?},{:?},{:?},{:?},{:?},{},{}",
@@ -41,7 +44,11 @@ pub fn metrics_csv(cmp: &ArmComparison) -> String {
 /// The saturation table of `tables.md`: per method and joint, the last trial's peak |u_demanded| / limit
 /// and share of saturated samples; nothing when no joint has a limit.
 fn saturation_table(s: &mut String, cmp: &ArmComparison) {
-    let Some(limits) = cmp.runs.iter().find_map(|r| r.trials.last()).map(|t| t.torque_limit.clone()).filter(|l| !l.is_empty()) else { return };
+    let Some(limits) =
+        cmp.runs.iter().find_map(|r| r.trials.last()).map(|t| t.torque_limit.clone()).filter(|l| !l.is_empty())
+    else {
+        return;
+    };
     let _ = writeln!(s, "## Saturation, last trial: peak |u_demanded| / limit, share of samples past the limit\n");
     let limits: Vec<String> = limits.iter().map(|l| format!("{l:.3e}")).collect();
     let _ = writeln!(s, "Torque limits [N·m]: {}.\n", limits.join(", "));
@@ -49,7 +56,11 @@ fn saturation_table(s: &mut String, cmp: &ArmComparison) {
     let _ = writeln!(s, "|---|{}", "---|".repeat(cmp.arm.dof()));
     for r in &cmp.runs {
         let cells: Vec<String> = (0..cmp.arm.dof())
-            .map(|j| r.trials.last().and_then(|t| t.saturation(j)).map_or("–".into(), |m| format!("{:.3} / {:.1} %", m.peak_demand_ratio, 100.0 * m.saturated_share)))
+            .map(|j| {
+                r.trials.last().and_then(|t| t.saturation(j)).map_or("–".into(), |m| {
+                    format!("{:.3} / {:.1} %", m.peak_demand_ratio, 100.0 * m.saturated_share)
+                })
+            })
             .collect();
         let _ = writeln!(s, "| {} | {} |", r.method.paper_name(), cells.join(" | "));
     }
@@ -77,7 +88,11 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
     );
     arm_section(&mut s, cmp);
     for (title, f, unit) in [
-        ("Table 1 analog: max_t |e| over the trials (max / min)", (|m: &TrialMetrics| m.max_abs_e) as fn(&TrialMetrics) -> f64, "rad"),
+        (
+            "Table 1 analog: max_t |e| over the trials (max / min)",
+            (|m: &TrialMetrics| m.max_abs_e) as fn(&TrialMetrics) -> f64,
+            "rad",
+        ),
         ("Table 2 analog: max_t |ė| over the trials (max / min)", |m: &TrialMetrics| m.max_abs_de, "rad/s"),
         ("Chattering: torque total variation per second, last trial", |m: &TrialMetrics| m.tv_u, "N·m/s"),
     ] {
@@ -91,7 +106,11 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
                     if title.starts_with("Chattering") {
                         format!("{:.3e}", v[v.len() - 1])
                     } else {
-                        format!("{:.3e} / {:.3e}", v.iter().copied().fold(0.0, f64::max), v.iter().copied().fold(f64::INFINITY, f64::min))
+                        format!(
+                            "{:.3e} / {:.3e}",
+                            v.iter().copied().fold(0.0, f64::max),
+                            v.iter().copied().fold(f64::INFINITY, f64::min)
+                        )
                     }
                 })
                 .collect();
@@ -103,7 +122,13 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
     let _ = writeln!(s, "## Convergence: the worst joint's max|e| and RMSE(e) per trial [rad]\n");
     for r in &cmp.runs {
         let fmt = |v: Vec<f64>| v.iter().map(|x| format!("{x:.3e}")).collect::<Vec<_>>().join(" → ");
-        let _ = writeln!(s, "- **{}** max|e|: {}\n  RMSE: {}", r.method.paper_name(), fmt(r.worst(|m| m.max_abs_e)), fmt(r.worst(|m| m.rmse_e)));
+        let _ = writeln!(
+            s,
+            "- **{}** max|e|: {}\n  RMSE: {}",
+            r.method.paper_name(),
+            fmt(r.worst(|m| m.max_abs_e)),
+            fmt(r.worst(|m| m.rmse_e))
+        );
     }
     limits_section(&mut s, cmp);
     reference_point_section(&mut s, cmp);
@@ -114,7 +139,12 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
     // finished every trial.
     s.push_str("\n## The paper's claims on this arm\n\n");
     let judged = Judged {
-        runs: cmp.runs.iter().filter(|r| r.diverged.is_none()).map(|r| JudgedRun { method: r.method, metrics: r.metrics.iter().map(Vec::as_slice).collect() }).collect(),
+        runs: cmp
+            .runs
+            .iter()
+            .filter(|r| r.diverged.is_none())
+            .map(|r| JudgedRun { method: r.method, metrics: r.metrics.iter().map(Vec::as_slice).collect() })
+            .collect(),
         joints: cmp.arm.names().iter().map(|n| n.to_string()).collect(),
     };
     fosmc_report::tables::verdicts(&mut s, &verdict::tracking(&judged));
@@ -132,9 +162,15 @@ fn reference_point_section(s: &mut String, cmp: &ArmComparison) {
     let fmt = |v: Vec<f64>| v.iter().map(|x| format!("{x:.3e}")).collect::<Vec<_>>().join(" → ");
     let _ = writeln!(s, "- max|e| of the worst joint per trial: {} rad", fmt(p.worst(|m| m.max_abs_e)));
     if let Some(last) = p.trials.last() {
-        let shares: Vec<String> = (0..cmp.arm.dof()).filter_map(|j| last.saturation(j).map(|m| format!("{:.1} %", 100.0 * m.saturated_share))).collect();
+        let shares: Vec<String> = (0..cmp.arm.dof())
+            .filter_map(|j| last.saturation(j).map(|m| format!("{:.1} %", 100.0 * m.saturated_share)))
+            .collect();
         if !shares.is_empty() {
-            let _ = writeln!(s, "- share of the last trial's samples at the torque limit, per joint: {}", shares.join(", "));
+            let _ = writeln!(
+                s,
+                "- share of the last trial's samples at the torque limit, per joint: {}",
+                shares.join(", ")
+            );
         }
     }
     if let Some(d) = &p.diverged {
@@ -151,7 +187,10 @@ fn reference_point_section(s: &mut String, cmp: &ArmComparison) {
 fn sizing_section(s: &mut String, cmp: &ArmComparison) {
     let sized: Vec<_> = cmp.runs.iter().filter_map(|r| r.sized.as_ref().map(|g| (r.method, g))).collect();
     if sized.is_empty() {
-        let _ = writeln!(s, "\n## Gains\n\nAs configured (`size_gains = false`); each method's file is `configs/<method>.toml`.");
+        let _ = writeln!(
+            s,
+            "\n## Gains\n\nAs configured (`size_gains = false`); each method's file is `configs/<method>.toml`."
+        );
         return;
     }
     let _ = writeln!(s, "\n## Gains sized to the arm\n\nEach method's whole configuration, to edit and pass back: `configs/<method>.toml`.\n");
@@ -162,11 +201,14 @@ fn sizing_section(s: &mut String, cmp: &ArmComparison) {
 
 /// The controlled joints: kind, how the torque reaches them, their torque limit; and the scene's joints.
 fn arm_section(s: &mut String, cmp: &ArmComparison) {
-    let _ = writeln!(s, "## The controlled joints\n\n| joint | kind | torque through | torque limit |\n|---|---|---|---|");
+    let _ =
+        writeln!(s, "## The controlled joints\n\n| joint | kind | torque through | torque limit |\n|---|---|---|---|");
     for j in &cmp.arm.joints {
         let through = match &j.actuator {
             Some((name, None)) => format!("actuator `{name}` (ctrl = τ / (gear × gain))"),
-            Some((name, Some(servo))) => format!("actuator `{name}`, a {servo} servo switched off for torque control (a motor on its gear)"),
+            Some((name, Some(servo))) => {
+                format!("actuator `{name}`, a {servo} servo switched off for torque control (a motor on its gear)")
+            }
             None => "qfrc_applied".to_string(),
         };
         let limit = j.torque_limit.map_or("none".to_string(), |l| format!("{} {}", number(l), j.kind.units().2));
@@ -219,7 +261,14 @@ pub fn contact_text(contacts: &[fosmc_mujoco::plant::ContactCount]) -> String {
         .iter()
         .enumerate()
         .map(|(k, c)| match &c.first {
-            Some(f) if c.steps > 0 => format!("trial {}: {} mj_steps in contact (first at t = {} s: `{}` – `{}`)", k + 1, c.steps, f.time, f.bodies.0, f.bodies.1),
+            Some(f) if c.steps > 0 => format!(
+                "trial {}: {} mj_steps in contact (first at t = {} s: `{}` – `{}`)",
+                k + 1,
+                c.steps,
+                f.time,
+                f.bodies.0,
+                f.bodies.1
+            ),
             _ => format!("trial {}: none", k + 1),
         })
         .collect::<Vec<_>>()
@@ -247,5 +296,9 @@ pub fn divergence_text(d: &fosmc_mujoco::experiment::Divergence) -> String {
 
 /// A limit as written: plainly, or in exponent form when it is large (a limit of 1e300 set to mean none).
 pub fn number(x: f64) -> String {
-    if x.abs() >= 1e6 { format!("{x:e}") } else { format!("{x}") }
+    if x.abs() >= 1e6 {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
 }

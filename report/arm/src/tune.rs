@@ -111,7 +111,8 @@ fn share_at_limit(u: &[f64], limit: f64) -> f64 {
 /// are the values the run sizes to the arm (`size_gains`) or runs as they are.
 pub fn starting_point(config: &ArmExperimentConfig) -> Result<ArmControllerConfig, String> {
     let model = load_model(&config.mjcf)?;
-    let arm = ControlledArm::of_joints(&model, Some(&config.joints)).map_err(|e| format!("{}: {e}", config.mjcf.display()))?;
+    let arm = ControlledArm::of_joints(&model, Some(&config.joints))
+        .map_err(|e| format!("{}: {e}", config.mjcf.display()))?;
     let mut base = config.controller.clone();
     if base.c.is_empty() {
         base.c = ArmControllerConfig::for_joints(base.method, arm.dof()).c;
@@ -124,10 +125,17 @@ pub fn starting_point(config: &ArmExperimentConfig) -> Result<ArmControllerConfi
 
 /// Run every candidate of every method of `config` on `threads` threads (0: all cores); `progress(done,
 /// total, outcome)` after each. Outcomes in method order, then grid order.
-pub fn search(config: &ArmExperimentConfig, threads: usize, progress: &(dyn Fn(usize, usize, &Outcome) + Sync)) -> Result<Vec<Outcome>, String> {
+pub fn search(
+    config: &ArmExperimentConfig,
+    threads: usize,
+    progress: &(dyn Fn(usize, usize, &Outcome) + Sync),
+) -> Result<Vec<Outcome>, String> {
     let base = starting_point(config)?;
-    let jobs: Vec<(Method, Candidate)> =
-        config.methods.iter().flat_map(|&m| candidates(&ArmControllerConfig { method: m, ..base.clone() }).into_iter().map(move |c| (m, c))).collect();
+    let jobs: Vec<(Method, Candidate)> = config
+        .methods
+        .iter()
+        .flat_map(|&m| candidates(&ArmControllerConfig { method: m, ..base.clone() }).into_iter().map(move |c| (m, c)))
+        .collect();
     if jobs.is_empty() {
         return Err(format!(
             "no candidate: c·dt or k·dt exceeds {MAX_GAIN_SAMPLES} at every bandwidth scale (sample_time = {} s)",
@@ -148,9 +156,21 @@ pub fn search(config: &ArmExperimentConfig, threads: usize, progress: &(dyn Fn(u
 }
 
 /// One candidate's run, its failure recorded as a divergence.
-fn evaluate(one: &ArmExperimentConfig, method: Method, candidate: Candidate, controller: ArmControllerConfig) -> Outcome {
-    let mut outcome =
-        Outcome { method, candidate, controller, last_max_abs_e: f64::INFINITY, first_max_abs_e: f64::INFINITY, saturated_share: 1.0, diverged: None };
+fn evaluate(
+    one: &ArmExperimentConfig,
+    method: Method,
+    candidate: Candidate,
+    controller: ArmControllerConfig,
+) -> Outcome {
+    let mut outcome = Outcome {
+        method,
+        candidate,
+        controller,
+        last_max_abs_e: f64::INFINITY,
+        first_max_abs_e: f64::INFINITY,
+        saturated_share: 1.0,
+        diverged: None,
+    };
     match run(one) {
         Err(e) => outcome.diverged = Some(e),
         Ok(cmp) => {
@@ -167,8 +187,12 @@ fn evaluate(one: &ArmExperimentConfig, method: Method, candidate: Candidate, con
             outcome.last_max_abs_e = *worst.last().expect("trials >= 1");
             let last = r.trials.last().expect("trials >= 1");
             let limits = &cmp.config.controller.torque_limit;
-            outcome.saturated_share =
-                last.u.iter().enumerate().map(|(j, u)| limits.get(j).map_or(0.0, |&l| share_at_limit(u, l))).fold(0.0, f64::max);
+            outcome.saturated_share = last
+                .u
+                .iter()
+                .enumerate()
+                .map(|(j, u)| limits.get(j).map_or(0.0, |&l| share_at_limit(u, l)))
+                .fold(0.0, f64::max);
         }
     }
     outcome
@@ -186,10 +210,12 @@ pub fn best(outcomes: &[Outcome]) -> Vec<&Outcome> {
         .into_iter()
         .filter_map(|m| {
             let of = outcomes.iter().filter(|o| o.method == m);
-            let admissible = of.clone().filter(|o| o.admissible()).min_by(|a, b| a.last_max_abs_e.total_cmp(&b.last_max_abs_e));
+            let admissible =
+                of.clone().filter(|o| o.admissible()).min_by(|a, b| a.last_max_abs_e.total_cmp(&b.last_max_abs_e));
             admissible.or_else(|| {
-                of.filter(|o| o.diverged.is_none())
-                    .min_by(|a, b| a.saturated_share.total_cmp(&b.saturated_share).then(a.last_max_abs_e.total_cmp(&b.last_max_abs_e)))
+                of.filter(|o| o.diverged.is_none()).min_by(|a, b| {
+                    a.saturated_share.total_cmp(&b.saturated_share).then(a.last_max_abs_e.total_cmp(&b.last_max_abs_e))
+                })
             })
         })
         .collect()
@@ -203,7 +229,11 @@ pub fn tuned_config(config: &ArmExperimentConfig, winner: &Outcome) -> ArmExperi
 /// The TOML text of a configuration, with a header saying where it came from.
 pub fn to_toml(config: &ArmExperimentConfig, winner: &Outcome) -> Result<String, String> {
     let body = toml::to_string(config).map_err(|e| format!("cannot write the configuration as TOML: {e}"))?;
-    let state = if winner.admissible() { "admissible".to_string() } else { "NOT admissible: the least saturated candidate".to_string() };
+    let state = if winner.admissible() {
+        "admissible".to_string()
+    } else {
+        "NOT admissible: the least saturated candidate".to_string()
+    };
     Ok(format!(
         "# Tuned by `tune` for {}: bandwidth scale {} (c, k, λ), torque scale {} (γ, Γ) of the sized defaults; {state}.\n\
          # Last trial's worst max|e| {:.4e} rad (first {:.4e}), at most {:.1} % of its samples at a torque limit.\n\

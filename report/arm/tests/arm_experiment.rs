@@ -49,11 +49,23 @@ fn the_report_writes_tables_metrics_figures_and_trajectories() {
     assert_eq!(metrics.lines().count(), 1 + 6 * TRIALS * 3);
     assert!(metrics.lines().nth(1).unwrap().starts_with("ismc,1,shoulder,"), "{metrics}");
     let tables = std::fs::read_to_string(out.path().join("tables.md")).unwrap();
-    assert!(tables.contains("## Table 1 analog") && tables.contains("| method | shoulder | elbow | wrist |"), "{tables}");
+    assert!(
+        tables.contains("## Table 1 analog") && tables.contains("| method | shoulder | elbow | wrist |"),
+        "{tables}"
+    );
 
     let mut figures = vec!["position.png".to_string(), "error.png".into()];
     figures.extend(Method::ALL.iter().map(|m| format!("error_{m}.png")));
-    figures.extend(["torque_ismc_rism.png", "torque_fism_rfism.png", "torque_fismsc_rfismsc.png", "max_abs_e.png", "max_abs_de.png"].map(String::from));
+    figures.extend(
+        [
+            "torque_ismc_rism.png",
+            "torque_fism_rfism.png",
+            "torque_fismsc_rfismsc.png",
+            "max_abs_e.png",
+            "max_abs_de.png",
+        ]
+        .map(String::from),
+    );
     for name in &figures {
         let path = out.path().join("figures").join(name);
         assert!(written.contains(&path), "{name} not among the files written");
@@ -62,7 +74,8 @@ fn the_report_writes_tables_metrics_figures_and_trajectories() {
         let pixels: Vec<&[u8]> = rgb.chunks_exact(3).collect();
         let white = pixels.iter().filter(|p| p == &&[255, 255, 255]).count();
         assert!(white < pixels.len() * 97 / 100, "{name}: {white} of {} pixels white", pixels.len());
-        let colors: Vec<[u8; 3]> = Method::ALL.iter().map(|m| method_color(*m)).chain([FIRST_TRIAL_COLOR]).map(|c| [c.0, c.1, c.2]).collect();
+        let colors: Vec<[u8; 3]> =
+            Method::ALL.iter().map(|m| method_color(*m)).chain([FIRST_TRIAL_COLOR]).map(|c| [c.0, c.1, c.2]).collect();
         let series = pixels.iter().filter(|p| colors.iter().any(|c| p == &c)).count();
         assert!(series > 3 * 500, "{name}: only {series} pixels of the series colours");
     }
@@ -99,17 +112,40 @@ fn arm_experiment(args: &[&str]) -> std::process::Output {
 fn the_command_writes_what_its_flags_ask_and_names_bad_values() {
     let out = tempfile::tempdir().unwrap();
     let dir = out.path().to_str().unwrap();
-    let o = arm_experiment(&["--config", "models/three_link_arm.toml", "--method", "ismc,rfismsc", "--trials", "1", "--out", dir, "--no-figures", "--no-trajectories"]);
+    let o = arm_experiment(&[
+        "--config",
+        "models/three_link_arm.toml",
+        "--method",
+        "ismc,rfismsc",
+        "--trials",
+        "1",
+        "--out",
+        dir,
+        "--no-figures",
+        "--no-trajectories",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let mut files: Vec<String> = std::fs::read_dir(out.path()).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    let mut files: Vec<String> =
+        std::fs::read_dir(out.path()).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
     files.sort();
     assert_eq!(files, ["configs", "metrics.csv", "tables.md"]);
     assert_eq!(std::fs::read_to_string(out.path().join("metrics.csv")).unwrap().lines().count(), 1 + 2 * 3);
 
     // --print-max-e: one worst-joint max|e| per trial, nothing written.
-    let o = arm_experiment(&["--config", "models/three_link_arm.toml", "--method", "ismc", "--trials", "2", "--print-max-e", "--out", &format!("{dir}/none")]);
+    let o = arm_experiment(&[
+        "--config",
+        "models/three_link_arm.toml",
+        "--method",
+        "ismc",
+        "--trials",
+        "2",
+        "--print-max-e",
+        "--out",
+        &format!("{dir}/none"),
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let values: Vec<f64> = String::from_utf8(o.stdout).unwrap().split_whitespace().map(|v| v.parse().unwrap()).collect();
+    let values: Vec<f64> =
+        String::from_utf8(o.stdout).unwrap().split_whitespace().map(|v| v.parse().unwrap()).collect();
     assert!(values.len() == 2 && values.iter().all(|v| v.is_finite() && *v > 0.0), "{values:?}");
     assert!(!out.path().join("none").exists());
 
@@ -158,7 +194,15 @@ fn a_diverged_method_is_a_result() {
     let out = tempfile::tempdir().unwrap();
     let mjcf = repo().join("models/three_link_arm.xml");
     let o = arm_experiment(&[
-        "--mjcf", mjcf.to_str().unwrap(), "--trials", "2", "--disturbance-amplitude", "1e12", "--no-figures", "--out", out.path().to_str().unwrap(),
+        "--mjcf",
+        mjcf.to_str().unwrap(),
+        "--trials",
+        "2",
+        "--disturbance-amplitude",
+        "1e12",
+        "--no-figures",
+        "--out",
+        out.path().to_str().unwrap(),
     ]);
     let stdout = String::from_utf8_lossy(&o.stdout);
     let stderr = String::from_utf8_lossy(&o.stderr);
@@ -167,7 +211,10 @@ fn a_diverged_method_is_a_result() {
     let tables = std::fs::read_to_string(out.path().join("tables.md")).unwrap();
     let section = tables.split("## Divergence").nth(1).unwrap().split("\n## ").next().unwrap();
     for m in Method::ALL {
-        let line = section.lines().find(|l| l.starts_with(&format!("- **{}**", m.paper_name()))).unwrap_or_else(|| panic!("{m}: {section}"));
+        let line = section
+            .lines()
+            .find(|l| l.starts_with(&format!("- **{}**", m.paper_name())))
+            .unwrap_or_else(|| panic!("{m}: {section}"));
         assert!(line.contains("diverged in trial 1 at t = ") && line.contains("MuJoCo warning"), "{line}");
         // The pulse's rising flank: the velocity it builds passes MuJoCo's bound of 1e10 at 2.46 s (measured),
         // long after the loop ran fine and before the centre.
@@ -199,11 +246,26 @@ fn one_method_diverging_leaves_the_others_running() {
     )
     .unwrap();
     let dir = out.path().join("report");
-    let o = arm_experiment(&["--mjcf", mjcf.to_str().unwrap(), "--no-sizing", "--trials", "3", "--disturbance-amplitude", "0", "--no-figures", "--no-trajectories", "--out", dir.to_str().unwrap()]);
+    let o = arm_experiment(&[
+        "--mjcf",
+        mjcf.to_str().unwrap(),
+        "--no-sizing",
+        "--trials",
+        "3",
+        "--disturbance-amplitude",
+        "0",
+        "--no-figures",
+        "--no-trajectories",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
     let stdout = String::from_utf8_lossy(&o.stdout);
     let tables = std::fs::read_to_string(dir.join("tables.md")).unwrap();
     let section = tables.split("## Divergence").nth(1).unwrap().split("\n## ").next().unwrap();
-    let diverged: Vec<Method> = Method::ALL.into_iter().filter(|m| section.contains(&format!("- **{}**: diverged in trial", m.paper_name()))).collect();
+    let diverged: Vec<Method> = Method::ALL
+        .into_iter()
+        .filter(|m| section.contains(&format!("- **{}**: diverged in trial", m.paper_name())))
+        .collect();
     println!("diverged: {diverged:?}");
     assert!(!diverged.is_empty() && diverged.len() < Method::ALL.len(), "{section}");
     assert_eq!(o.status.code(), Some(2), "{stdout}");
@@ -237,7 +299,10 @@ fn the_written_configuration_reruns_the_method() {
     let tables = std::fs::read_to_string(out.path().join("tables.md")).unwrap();
     assert!(tables.contains("## Gains sized to the arm") && tables.contains("## Reference point"), "{tables}");
     for r in &cmp.runs {
-        let again = run(&ArmExperimentConfig::from_toml_file(&out.path().join("configs").join(format!("{}.toml", r.method))).unwrap()).unwrap();
+        let again =
+            run(&ArmExperimentConfig::from_toml_file(&out.path().join("configs").join(format!("{}.toml", r.method)))
+                .unwrap())
+            .unwrap();
         assert!(!again.config.size_gains);
         let bits = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<_>>();
         assert_eq!(bits(again.runs[0].worst(|m| m.max_abs_e)), bits(r.worst(|m| m.max_abs_e)), "{}", r.method);

@@ -14,7 +14,12 @@ fn repo() -> PathBuf {
 fn three_link(methods: Vec<Method>, trials: usize) -> ArmExperimentConfig {
     let mut config = ArmExperimentConfig::from_toml_file(&repo().join("models/three_link_arm.toml")).unwrap();
     config.mjcf = repo().join(&config.mjcf);
-    ArmExperimentConfig { methods, trials, controller: fosmc::ArmControllerConfig { trial_length: 1.0, ..config.controller.clone() }, ..config }
+    ArmExperimentConfig {
+        methods,
+        trials,
+        controller: fosmc::ArmControllerConfig { trial_length: 1.0, ..config.controller.clone() },
+        ..config
+    }
 }
 
 #[test]

@@ -73,7 +73,17 @@ fn triple(key: &str, v: &Value) -> Result<(f64, f64, usize)> {
 
 /// n evenly spaced values from a to b, both included (numpy's `linspace`); the last is exactly b.
 pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
-    (0..n).map(|i| if n == 1 { a } else if i == n - 1 { b } else { a + (b - a) * i as f64 / (n - 1) as f64 }).collect()
+    (0..n)
+        .map(|i| {
+            if n == 1 {
+                a
+            } else if i == n - 1 {
+                b
+            } else {
+                a + (b - a) * i as f64 / (n - 1) as f64
+            }
+        })
+        .collect()
 }
 
 /// The values of a grid axis: a list, `{ linspace = [a, b, n] }` or `{ logspace = [a, b, n] }`
@@ -90,7 +100,13 @@ pub(super) fn axis_values(path: &str, v: &Value) -> Result<Vec<Value>> {
             let (a, b, n) = triple(&format!("{key}.logspace"), &t["logspace"])?;
             linspace(a, b, n).into_iter().map(|x| Value::Float(10f64.powf(x))).collect()
         }
-        other => return Err(spec_error(&key, other, "a list of values, { linspace = [a, b, n] } or { logspace = [a, b, n] }")),
+        other => {
+            return Err(spec_error(
+                &key,
+                other,
+                "a list of values, { linspace = [a, b, n] } or { logspace = [a, b, n] }",
+            ))
+        }
     };
     if values.is_empty() {
         return Err(spec_error(&key, "[]", "at least one value"));
@@ -124,7 +140,11 @@ pub(super) fn random_spec(v: &Value) -> Result<RandomSpec> {
         match key.as_str() {
             "n" => spec.n = count("random.n", value)?,
             "seed" => {
-                spec.seed = value.as_integer().filter(|s| *s >= 0).ok_or_else(|| spec_error("random.seed", value, "an integer >= 0"))? as u64
+                spec.seed = value
+                    .as_integer()
+                    .filter(|s| *s >= 0)
+                    .ok_or_else(|| spec_error("random.seed", value, "an integer >= 0"))?
+                    as u64
             }
             "sampling" => {
                 spec.sampling = match value.as_str() {
@@ -134,7 +154,8 @@ pub(super) fn random_spec(v: &Value) -> Result<RandomSpec> {
                 }
             }
             "axes" => {
-                let axes = value.as_table().ok_or_else(|| spec_error("random.axes", value, "a table of path = range"))?;
+                let axes =
+                    value.as_table().ok_or_else(|| spec_error("random.axes", value, "a table of path = range"))?;
                 spec.axes = axes.iter().map(|(p, r)| random_axis(p, r)).collect::<Result<_>>()?;
             }
             other => return Err(spec_error("random", other, "keys n, seed, sampling, axes")),

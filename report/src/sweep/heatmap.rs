@@ -59,7 +59,8 @@ impl Heatmap {
 /// log10 of the smallest and largest of `values` (> 0); half a decade either side where they span less
 /// than `min_span` decades, (-1, 0) without values.
 pub fn log_range(values: impl Iterator<Item = f64>, min_span: f64) -> (f64, f64) {
-    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v.log10()), hi.max(v.log10())));
+    let (lo, hi) =
+        values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v.log10()), hi.max(v.log10())));
     if !lo.is_finite() {
         (-1.0, 0.0)
     } else if hi - lo < min_span {
@@ -96,7 +97,11 @@ pub struct Rendered {
 fn luminance(c: RGBColor) -> f64 {
     let lin = |v: u8| {
         let v = v as f64 / 255.0;
-        if v <= 0.04045 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) }
+        if v <= 0.04045 {
+            v / 12.92
+        } else {
+            ((v + 0.055) / 1.055).powf(2.4)
+        }
     };
     0.2126 * lin(c.0) + 0.7152 * lin(c.1) + 0.0722 * lin(c.2)
 }
@@ -109,7 +114,11 @@ pub fn contrast(a: RGBColor, b: RGBColor) -> f64 {
 
 /// Black or white, whichever contrasts more with `fill`.
 pub fn text_color(fill: RGBColor) -> RGBColor {
-    if contrast(BLACK, fill) >= contrast(WHITE, fill) { BLACK } else { WHITE }
+    if contrast(BLACK, fill) >= contrast(WHITE, fill) {
+        BLACK
+    } else {
+        WHITE
+    }
 }
 
 /// The colour of a log10 score `v` on the range `(lo, hi)`.
@@ -169,7 +178,8 @@ pub fn tick_labels(values: &[f64]) -> Vec<String> {
                 format!("{v:.digits$e}")
             };
             let (mantissa, exponent) = s.split_once('e').map_or((s.as_str(), None), |(m, e)| (m, Some(e)));
-            let mantissa = if mantissa.contains('.') { mantissa.trim_end_matches('0').trim_end_matches('.') } else { mantissa };
+            let mantissa =
+                if mantissa.contains('.') { mantissa.trim_end_matches('0').trim_end_matches('.') } else { mantissa };
             match exponent {
                 Some(e) => format!("{mantissa}e{e}"),
                 None => mantissa.to_string(),
@@ -194,7 +204,10 @@ fn style(size: u32, (h, v): (HPos, VPos), color: RGBColor, rotated: bool) -> Tex
 impl Writer<'_, '_> {
     /// Width and height of `text` at `size` px, unrotated (the font's advance widths and its em).
     fn measure(&self, text: &str, size: u32) -> Result<(i32, i32)> {
-        let (w, h) = self.area.estimate_text_size(text, &style(size, (HPos::Left, VPos::Top), BLACK, false)).map_err(plot_err)?;
+        let (w, h) = self
+            .area
+            .estimate_text_size(text, &style(size, (HPos::Left, VPos::Top), BLACK, false))
+            .map_err(plot_err)?;
         Ok((w as i32, h as i32))
     }
 
@@ -230,7 +243,16 @@ impl Writer<'_, '_> {
 
     // Every text is placed by all of these; a struct of them would only be built anew at each call.
     #[allow(clippy::too_many_arguments)]
-    fn draw(&mut self, text: &str, size: u32, at: (i32, i32), anchor: (HPos, VPos), color: RGBColor, rotated: bool, cell: Option<usize>) -> Result<PlotRect> {
+    fn draw(
+        &mut self,
+        text: &str,
+        size: u32,
+        at: (i32, i32),
+        anchor: (HPos, VPos),
+        color: RGBColor,
+        rotated: bool,
+        cell: Option<usize>,
+    ) -> Result<PlotRect> {
         let rect = self.rect(text, size, at, anchor, rotated)?;
         self.area.draw(&Text::new(text.to_string(), at, style(size, anchor, color, rotated))).map_err(plot_err)?;
         self.labels.push(Label { text: text.to_string(), rect, color, cell });
@@ -256,7 +278,9 @@ impl Writer<'_, '_> {
         let mut lines: Vec<String> = Vec::new();
         for part in text.split_inclusive(", ") {
             match lines.last_mut() {
-                Some(line) if self.measure(format!("{line}{part}").trim_end(), 12)?.0 + 4 <= width => line.push_str(part),
+                Some(line) if self.measure(format!("{line}{part}").trim_end(), 12)?.0 + 4 <= width => {
+                    line.push_str(part)
+                }
                 _ => lines.push(part.to_string()),
             }
         }
@@ -318,7 +342,11 @@ pub fn render(map: &Heatmap) -> Result<Rendered> {
             let ratio = 10f64.powf(hi - lo);
             // Two significant digits of the excess over 1 when the range is narrow (1.0034), else three.
             let decimals = ((-(ratio - 1.0).log10()).ceil() as usize + 1).min(9);
-            if ratio < 1.1 { format!("max / min = {ratio:.decimals$}") } else { format!("max / min = {}", value_text(ratio, 3)) }
+            if ratio < 1.1 {
+                format!("max / min = {ratio:.decimals$}")
+            } else {
+                format!("max / min = {}", value_text(ratio, 3))
+            }
         };
         let bar_title = ["max(|e1|, |e2|) [rad]", "log scale", spread.as_str()];
         let bar_size = 15;
@@ -375,18 +403,22 @@ pub fn render(map: &Heatmap) -> Result<Rendered> {
         }
         let (_, digit_h) = w.measure("0", 18)?;
         // Text scales with its size, so the size that fits is 18 px times the smaller room ratio.
-        let room = (((cw - 8.0) / (widest + 4) as f64).min((rh - 6.0) / (1.3 * digit_h as f64)) * 18.0).floor().min(18.0);
+        let room =
+            (((cw - 8.0) / (widest + 4) as f64).min((rh - 6.0) / (1.3 * digit_h as f64)) * 18.0).floor().min(18.0);
         let value_size = (room >= 9.0).then_some(room as u32);
         let mut cells = Vec::new();
         for (k, &(i, j, s)) in map.cells.iter().enumerate() {
             // A 1 px white seam between neighbours.
             let rect = PlotRect { x0: col(i), y0: row(j + 1), x1: col(i + 1) - 1, y1: row(j) - 1 };
             let color = s.map_or(DIVERGED, |s| fill(s.log10(), range));
-            root.draw(&Rectangle::new([(rect.x0, rect.y0), (rect.x1 - 1, rect.y1 - 1)], color.filled())).map_err(plot_err)?;
+            root.draw(&Rectangle::new([(rect.x0, rect.y0), (rect.x1 - 1, rect.y1 - 1)], color.filled()))
+                .map_err(plot_err)?;
             let mid = ((rect.x0 + rect.x1) / 2, (rect.y0 + rect.y1) / 2);
             let text = match (&texts[k], value_size) {
                 (Some(t), Some(_)) => Some(t.clone()),
-                (None, Some(size)) if w.measure("diverged", size)?.0 + 8 <= rect.x1 - rect.x0 => Some("diverged".to_string()),
+                (None, Some(size)) if w.measure("diverged", size)?.0 + 8 <= rect.x1 - rect.x0 => {
+                    Some("diverged".to_string())
+                }
                 (None, _) => Some("×".to_string()),
                 (Some(_), None) => None,
             };
@@ -404,16 +436,48 @@ pub fn render(map: &Heatmap) -> Result<Rendered> {
         }
         let (x_every, y_every) = (thinning(x_label_w, cw), thinning(tick_h + 8, rh));
         for (i, t) in map.x_labels.iter().enumerate().filter(|(i, _)| i % x_every == 0) {
-            w.draw(t, tick_size, ((col(i) + col(i + 1)) / 2, grid_y1 + GAP), (HPos::Center, VPos::Top), BLACK, false, None)?;
+            w.draw(
+                t,
+                tick_size,
+                ((col(i) + col(i + 1)) / 2, grid_y1 + GAP),
+                (HPos::Center, VPos::Top),
+                BLACK,
+                false,
+                None,
+            )?;
         }
         for (j, t) in map.y_labels.iter().enumerate().filter(|(j, _)| j % y_every == 0) {
-            w.draw(t, tick_size, (grid_x0 - GAP, (row(j) + row(j + 1)) / 2), (HPos::Right, VPos::Center), BLACK, false, None)?;
+            w.draw(
+                t,
+                tick_size,
+                (grid_x0 - GAP, (row(j) + row(j + 1)) / 2),
+                (HPos::Right, VPos::Center),
+                BLACK,
+                false,
+                None,
+            )?;
         }
         // Axis names, shrunk to the grid's extent if need be.
         let x_desc_size = w.fit(&map.x_desc, grid_x1 - grid_x0, 10..=desc_size)?.unwrap_or(10);
-        w.draw(&map.x_desc, x_desc_size, ((grid_x0 + grid_x1) / 2, height - MARGIN - desc_h / 2 - 1), center, BLACK, false, None)?;
+        w.draw(
+            &map.x_desc,
+            x_desc_size,
+            ((grid_x0 + grid_x1) / 2, height - MARGIN - desc_h / 2 - 1),
+            center,
+            BLACK,
+            false,
+            None,
+        )?;
         let y_desc_size = w.fit(&map.y_desc, grid_y1 - grid_top, 10..=desc_size)?.unwrap_or(10);
-        w.draw(&map.y_desc, y_desc_size, (MARGIN + desc_h / 2 + 3, (grid_top + grid_y1) / 2), center, BLACK, true, None)?;
+        w.draw(
+            &map.y_desc,
+            y_desc_size,
+            (MARGIN + desc_h / 2 + 3, (grid_top + grid_y1) / 2),
+            center,
+            BLACK,
+            true,
+            None,
+        )?;
 
         // The colour bar, bottom (lo) to top (hi), one pixel row at a time, with its ticks.
         let (bar_x0, bar_x1) = (panel_x0, panel_x0 + BAR_WIDTH);
@@ -430,9 +494,12 @@ pub fn render(map: &Heatmap) -> Result<Rendered> {
         let bar_every = thinning(tick_h + 4, pitch);
         let clear = |py: i32| ends.iter().all(|(e, _)| (bar_y(*e) - py).abs() >= tick_h + 6);
         let end_ticks = ends.iter().map(|(e, l)| (*e, l));
-        for (t, label) in end_ticks.chain(ticks.iter().copied().zip(&tick_labels).step_by(bar_every).filter(|(t, _)| clear(bar_y(*t)))) {
+        for (t, label) in end_ticks
+            .chain(ticks.iter().copied().zip(&tick_labels).step_by(bar_every).filter(|(t, _)| clear(bar_y(*t))))
+        {
             let py = bar_y(t);
-            root.draw(&PathElement::new(vec![(bar_x1, py), (bar_x1 + TICK, py)], BLACK.stroke_width(1))).map_err(plot_err)?;
+            root.draw(&PathElement::new(vec![(bar_x1, py), (bar_x1 + TICK, py)], BLACK.stroke_width(1)))
+                .map_err(plot_err)?;
             w.draw(label, bar_size, (bar_x1 + TICK + 4, py), (HPos::Left, VPos::Center), BLACK, false, None)?;
         }
         let bar = if scores.is_empty() {
@@ -480,7 +547,9 @@ mod tests {
             },
             x_desc: path("controller.beta"),
             y_desc: path("controller.model_scale"),
-            x_labels: (0..na).map(|i| if long { format!("{:.6e}", 1e-3 * (i + 1) as f64) } else { format!("0.{}", i + 1) }).collect(),
+            x_labels: (0..na)
+                .map(|i| if long { format!("{:.6e}", 1e-3 * (i + 1) as f64) } else { format!("0.{}", i + 1) })
+                .collect(),
             y_labels: (0..nb).map(|j| format!("{}.5", j)).collect(),
             cells,
         }
@@ -517,7 +586,11 @@ mod tests {
                 }
             }
             for l in &in_cells {
-                assert!(inside(&l.rect, &r.cells[l.cell.unwrap()].0), "{l:?} outside its cell {:?}", r.cells[l.cell.unwrap()]);
+                assert!(
+                    inside(&l.rect, &r.cells[l.cell.unwrap()].0),
+                    "{l:?} outside its cell {:?}",
+                    r.cells[l.cell.unwrap()]
+                );
             }
             let mut stray = Vec::new();
             for y in 0..r.figure.height {
@@ -529,7 +602,13 @@ mod tests {
                     }
                 }
             }
-            assert!(stray.is_empty(), "{} pixels drawn outside every box, e.g. {:?} ({})", stray.len(), &stray[..stray.len().min(5)], m.x_desc);
+            assert!(
+                stray.is_empty(),
+                "{} pixels drawn outside every box, e.g. {:?} ({})",
+                stray.len(),
+                &stray[..stray.len().min(5)],
+                m.x_desc
+            );
         }
     }
 
@@ -540,7 +619,11 @@ mod tests {
         for (lo, hi) in [(1.8e-2, 2.3e-2), (2e-2, 8e-2), (1e-5, 10.0)] {
             let m = map(3, 4, (lo, hi), &[(1, 1)], false);
             let r = render(&m).unwrap();
-            assert!((r.range.0 - lo.log10()).abs() < 1e-12 && (r.range.1 - hi.log10()).abs() < 1e-12, "{:?} for {lo}–{hi}", r.range);
+            assert!(
+                (r.range.0 - lo.log10()).abs() < 1e-12 && (r.range.1 - hi.log10()).abs() < 1e-12,
+                "{:?} for {lo}–{hi}",
+                r.range
+            );
             let corner = |k: usize| r.figure.pixel(r.cells[k].0.x0 as u32 + 2, r.cells[k].0.y0 as u32 + 2);
             let first = m.cells.iter().position(|c| c.2 == Some(lo)).unwrap();
             let last = m.cells.iter().rposition(|c| c.2.is_some()).unwrap();
@@ -563,7 +646,8 @@ mod tests {
             let r = render(m).unwrap();
             let digits = value_digits(r.range);
             for (k, &(_, _, s)) in m.cells.iter().enumerate() {
-                let label = r.labels.iter().find(|l| l.cell == Some(k)).unwrap_or_else(|| panic!("cell {k} has no text"));
+                let label =
+                    r.labels.iter().find(|l| l.cell == Some(k)).unwrap_or_else(|| panic!("cell {k} has no text"));
                 match s {
                     Some(s) => assert_eq!(label.text, value_text(s, digits)),
                     None => assert!(label.text == "diverged" || label.text == "×", "{label:?}"),

@@ -47,7 +47,9 @@ fn short(v: &toml::Value) -> String {
 fn tick(labels: &[String], v: &SegmentValue<i32>) -> String {
     let every = labels.len().div_ceil(12).max(1);
     match v {
-        SegmentValue::CenterOf(i) if (*i as usize) < labels.len() && (*i as usize).is_multiple_of(every) => labels[*i as usize].clone(),
+        SegmentValue::CenterOf(i) if (*i as usize) < labels.len() && (*i as usize).is_multiple_of(every) => {
+            labels[*i as usize].clone()
+        }
         _ => String::new(),
     }
 }
@@ -103,7 +105,10 @@ fn heatmaps(spec: &SweepSpec, outcomes: &[RunOutcome], varied: &[usize]) -> Vec<
         for &b in &varied[k + 1..] {
             let (na, nb) = (spec.axes[a].values.len(), spec.axes[b].values.len());
             for (m, method) in spec.methods.iter().enumerate() {
-                let cells = (0..na).flat_map(|i| (0..nb).map(move |j| (i, j))).map(|(i, j)| (i, j, score(spec, outcomes, m, grid_point(spec, &[(a, i), (b, j)])))).collect();
+                let cells = (0..na)
+                    .flat_map(|i| (0..nb).map(move |j| (i, j)))
+                    .map(|(i, j)| (i, j, score(spec, outcomes, m, grid_point(spec, &[(a, i), (b, j)]))))
+                    .collect();
                 let name = format!("heatmap_{method}_{}_vs_{}.png", slug(&spec.axes[a].path), slug(&spec.axes[b].path));
                 maps.push((name, heatmap_of(spec, *method, (a, b), cells)));
             }
@@ -122,7 +127,12 @@ fn fixed_text(spec: &SweepSpec, shown: &[usize]) -> String {
 }
 
 /// The heatmap of `method` over the axes `a` (columns) and `b` (rows), the other axes at their middle.
-fn heatmap_of(spec: &SweepSpec, method: Method, (a, b): (usize, usize), cells: Vec<(usize, usize, Option<f64>)>) -> Heatmap {
+fn heatmap_of(
+    spec: &SweepSpec,
+    method: Method,
+    (a, b): (usize, usize),
+    cells: Vec<(usize, usize, Option<f64>)>,
+) -> Heatmap {
     Heatmap {
         title: format!("{method}: max(|e1|, |e2|) in the last trial [rad]"),
         subtitle: match fixed_text(spec, &[a, b]) {
@@ -144,7 +154,9 @@ fn line_plot(spec: &SweepSpec, outcomes: &[RunOutcome], a: usize) -> Result<Figu
         .methods
         .iter()
         .enumerate()
-        .map(|(m, method)| (*method, (0..la.len()).map(|i| score(spec, outcomes, m, grid_point(spec, &[(a, i)]))).collect()))
+        .map(|(m, method)| {
+            (*method, (0..la.len()).map(|i| score(spec, outcomes, m, grid_point(spec, &[(a, i)]))).collect())
+        })
         .collect();
     // A flat line (within 1e-3 decades) keeps a decade of room instead of filling the height.
     let (lo, hi) = heatmap::log_range(series.iter().flat_map(|(_, s)| s.iter().flatten().copied()), 1e-3);
@@ -175,7 +187,11 @@ fn line_plot(spec: &SweepSpec, outcomes: &[RunOutcome], a: usize) -> Result<Figu
         let pad = (hi - lo) * 0.08;
         let (y0, y1) = (lo - pad, hi + pad);
         let ticks = log_ticks(y0, y1);
-        let tick_text: Vec<(f64, String)> = ticks.iter().copied().zip(heatmap::tick_labels(&ticks.iter().map(|t| 10f64.powf(*t)).collect::<Vec<_>>())).collect();
+        let tick_text: Vec<(f64, String)> = ticks
+            .iter()
+            .copied()
+            .zip(heatmap::tick_labels(&ticks.iter().map(|t| 10f64.powf(*t)).collect::<Vec<_>>()))
+            .collect();
         let y_axis = Ticked { lo: y0, hi: y1, ticks };
         let mut chart = ChartBuilder::on(&left.margin(below, 0, 0, 0))
             .margin(14)
@@ -200,13 +216,20 @@ fn line_plot(spec: &SweepSpec, outcomes: &[RunOutcome], a: usize) -> Result<Figu
             let color = method_color(*method);
             // One line per run of consecutive finite points, so a diverged point leaves a gap.
             for run in scores.iter().enumerate().collect::<Vec<_>>().split(|(_, s)| s.is_none()) {
-                let pts: Vec<(SegmentValue<i32>, f64)> = run.iter().map(|(i, s)| (x(*i), s.expect("split at None").log10())).collect();
+                let pts: Vec<(SegmentValue<i32>, f64)> =
+                    run.iter().map(|(i, s)| (x(*i), s.expect("split at None").log10())).collect();
                 chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2))).map_err(plot_err)?;
                 chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 4, color.filled()))).map_err(plot_err)?;
             }
             let y = below + 30 + 26 * row as i32;
             legend.draw(&PathElement::new(vec![(10, y), (36, y)], color.stroke_width(3))).map_err(plot_err)?;
-            legend.draw(&Text::new(label.as_str(), (44, y), legend_font.color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center)))).map_err(plot_err)?;
+            legend
+                .draw(&Text::new(
+                    label.as_str(),
+                    (44, y),
+                    legend_font.color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center)),
+                ))
+                .map_err(plot_err)?;
         }
         canvas.present().map_err(plot_err)?;
     }
@@ -232,7 +255,10 @@ mod tests {
                 let (m, g) = (run / points, run % points);
                 let (lo, hi): (f64, f64) = if m == 0 { (0.02, 0.08) } else { (0.018, 0.023) };
                 let score = lo * (hi / lo).powf(g as f64 / (points - 1) as f64);
-                let metrics = [TrialMetrics { max_abs_e: score, ..TrialMetrics::default() }, TrialMetrics { max_abs_e: score / 2.0, ..TrialMetrics::default() }];
+                let metrics = [
+                    TrialMetrics { max_abs_e: score, ..TrialMetrics::default() },
+                    TrialMetrics { max_abs_e: score / 2.0, ..TrialMetrics::default() },
+                ];
                 let diverged = (g == 7 + m).then_some(Divergence { trial: 1, time: 0.1 });
                 RunOutcome { run, trials: vec![metrics], diverged }
             })
@@ -271,7 +297,11 @@ mod tests {
             .map(|run| {
                 let score = 1e-4 * (1.0 + (run % 17) as f64);
                 let metrics = [TrialMetrics { max_abs_e: score, ..TrialMetrics::default() }; 2];
-                RunOutcome { run, trials: vec![metrics], diverged: (run % 5 == 0).then_some(Divergence { trial: 1, time: 0.1 }) }
+                RunOutcome {
+                    run,
+                    trials: vec![metrics],
+                    diverged: (run % 5 == 0).then_some(Divergence { trial: 1, time: 0.1 }),
+                }
             })
             .collect();
         for a in 0..spec.axes.len() {

@@ -24,11 +24,11 @@ mod spec;
 mod store;
 mod summary;
 
+pub use generators::{linspace, RandomAxis, RandomSpec};
 pub use path::cell;
 pub use random::{unit_samples, Sampling, SplitMix64};
 pub use rows::{format_block, header, run_one, Block, Divergence, RunOutcome, METRIC_COLUMNS};
 pub use runner::{finish, run_in_memory, run_sweep, thread_count, SweepOptions, SweepResult};
-pub use generators::{linspace, RandomAxis, RandomSpec};
 pub use spec::{Axis, Run, SweepSpec};
 pub use store::{read_blocks, write_atomically, RunsStore, RUNS_FILE, SPEC_FILE};
 pub use summary::render as render_summary;

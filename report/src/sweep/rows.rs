@@ -3,9 +3,9 @@
 
 use fosmc::controller::Method;
 use fosmc::error::{Error, Result};
-use toml::Value;
 use fosmc::experiment::Experiment;
 use fosmc::metrics::TrialMetrics;
+use toml::Value;
 
 use super::path::cell;
 use super::spec::{Run, SweepSpec};
@@ -57,7 +57,8 @@ pub fn run_one(run: &Run) -> Result<RunOutcome> {
     let experiment = run.config.tracking(run.method);
     let duration = experiment.controller.trial_length;
     let mut trials = Vec::with_capacity(experiment.trials);
-    let result = Experiment::for_each_trial(&experiment, |t| trials.push([t.metrics(0, duration), t.metrics(1, duration)]));
+    let result =
+        Experiment::for_each_trial(&experiment, |t| trials.push([t.metrics(0, duration), t.metrics(1, duration)]));
     let diverged = match result {
         Ok(()) => None,
         Err(Error::NonFinite { time, .. }) => Some(Divergence { trial: trials.len() + 1, time }),
@@ -142,7 +143,14 @@ fn parse_line(spec: &SweepSpec, text: &str, number: usize, expected: &mut Option
         if metrics.iter().any(|m| !m.is_empty()) || diverged.is_empty() {
             return Err(bad("a divergence line has empty metrics and a diverged_at time"));
         }
-        return Ok(Line { run, trials: exp.trials, trial, joint: None, metrics: None, diverged_at: Some(parse_f64(diverged, number)?) });
+        return Ok(Line {
+            run,
+            trials: exp.trials,
+            trial,
+            joint: None,
+            metrics: None,
+            diverged_at: Some(parse_f64(diverged, number)?),
+        });
     }
     let v = metrics.iter().map(|m| parse_f64(m, number)).collect::<Result<Vec<_>>>()?;
     let m = TrialMetrics { max_abs_e: v[0], max_abs_de: v[1], rmse_e: v[2], tv_u: v[3], hf_rms_u: v[4] };

@@ -49,7 +49,12 @@ pub fn thread_count(threads: usize) -> usize {
 /// Run every run of `spec` not yet finished in `out`, appending each to `out/runs.csv` as it finishes,
 /// then sort the file and write `summary.md` (and the maps). `progress(done, total)` is called at the
 /// start and after every run.
-pub fn run_sweep(spec: &SweepSpec, out: &Path, options: SweepOptions, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<SweepResult> {
+pub fn run_sweep(
+    spec: &SweepSpec,
+    out: &Path,
+    options: SweepOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<SweepResult> {
     let (store, done) = RunsStore::open(out, spec)?;
     let finished: std::collections::HashSet<usize> = done.iter().map(|o| o.run).collect();
     let pending: Vec<usize> = (0..spec.run_count()).filter(|id| !finished.contains(id)).collect();

@@ -61,7 +61,9 @@ pub struct Run {
 /// `invalid value for `controller.beta`` when the failing field is the one the axis set.
 fn on_path(path: &str, value: &Value, err: Error) -> Error {
     match err {
-        Error::InvalidParameter { field, value: v, expected } if path == field || path.ends_with(&format!(".{field}")) => {
+        Error::InvalidParameter { field, value: v, expected }
+            if path == field || path.ends_with(&format!(".{field}")) =>
+        {
             Error::InvalidParameter { field: path.to_string(), value: v, expected }
         }
         other => Error::Config(format!("{path} = {}: {other}", path::cell(value))),
@@ -70,7 +72,8 @@ fn on_path(path: &str, value: &Value, err: Error) -> Error {
 
 /// The configuration at `tree` (base with values set), checked as `reproduce` checks it.
 fn resolve(tree: &Table, methods: &[Method]) -> Result<ReproduceConfig> {
-    let mut cfg: ReproduceConfig = Value::Table(tree.clone()).try_into().map_err(|e: toml::de::Error| Error::Config(e.to_string()))?;
+    let mut cfg: ReproduceConfig =
+        Value::Table(tree.clone()).try_into().map_err(|e: toml::de::Error| Error::Config(e.to_string()))?;
     cfg.methods = methods.to_vec();
     cfg.validate()?;
     Ok(cfg)
@@ -98,17 +101,25 @@ impl SweepSpec {
         for (key, value) in table {
             match key.as_str() {
                 "methods" => {
-                    let names = value.as_array().ok_or_else(|| spec_error("methods", value, "a list of method names"))?;
+                    let names =
+                        value.as_array().ok_or_else(|| spec_error("methods", value, "a list of method names"))?;
                     let list = names
                         .iter()
-                        .map(|n| n.as_str().ok_or_else(|| spec_error("methods", n, "a method name")).and_then(Method::from_name))
+                        .map(|n| {
+                            n.as_str()
+                                .ok_or_else(|| spec_error("methods", n, "a method name"))
+                                .and_then(Method::from_name)
+                        })
                         .collect::<Result<Vec<_>>>()?;
                     methods = Some(list);
                 }
                 "base" => base_text = value.as_table().ok_or_else(|| spec_error("base", value, "a table"))?.clone(),
                 "axes" => {
                     let t = value.as_table().ok_or_else(|| spec_error("axes", value, "a table of path = values"))?;
-                    axes = t.iter().map(|(p, v)| Ok(Axis { path: p.clone(), values: axis_values(p, v)? })).collect::<Result<_>>()?;
+                    axes = t
+                        .iter()
+                        .map(|(p, v)| Ok(Axis { path: p.clone(), values: axis_values(p, v)? }))
+                        .collect::<Result<_>>()?;
                 }
                 "random" => random = Some(random_spec(value)?),
                 other => return Err(spec_error("sweep spec", other, "top-level keys methods, base, axes, random")),
@@ -131,7 +142,8 @@ impl SweepSpec {
         for p in 0..spec.points() {
             let (tree, values) = spec.point_tree(p)?;
             resolve(&tree, &spec.methods).map_err(|e| {
-                let at: Vec<String> = spec.columns().iter().zip(&values).map(|(c, v)| format!("{c} = {}", path::cell(v))).collect();
+                let at: Vec<String> =
+                    spec.columns().iter().zip(&values).map(|(c, v)| format!("{c} = {}", path::cell(v))).collect();
                 Error::Config(format!("at the point {}: {e}", at.join(", ")))
             })?;
         }
@@ -251,7 +263,10 @@ impl SweepSpec {
     /// `sweep.toml` so that a resumed sweep can check it continues the same one.
     pub fn canonical_toml(&self) -> String {
         let mut top = Table::new();
-        top.insert("methods".into(), Value::Array(self.methods.iter().map(|m| Value::String(m.name().into())).collect()));
+        top.insert(
+            "methods".into(),
+            Value::Array(self.methods.iter().map(|m| Value::String(m.name().into())).collect()),
+        );
         let mut base = self.base_tree.clone();
         base.remove("methods");
         top.insert("base".into(), Value::Table(base));
@@ -267,7 +282,9 @@ impl SweepSpec {
                 .iter()
                 .map(|a| {
                     let kind = if a.log { "loguniform" } else { "uniform" };
-                    let range: Table = [(kind.to_string(), Value::Array(vec![Value::Float(a.lo), Value::Float(a.hi)]))].into_iter().collect();
+                    let range: Table = [(kind.to_string(), Value::Array(vec![Value::Float(a.lo), Value::Float(a.hi)]))]
+                        .into_iter()
+                        .collect();
                     (a.path.clone(), Value::Table(range))
                 })
                 .collect();

@@ -80,7 +80,10 @@ impl RunsStore {
             for (i, b) in blocks.into_iter().enumerate() {
                 if !b.complete {
                     if i + 1 != count {
-                        return Err(Error::Config(format!("{RUNS_FILE}: run {} is incomplete before the end of the file", b.outcome.run)));
+                        return Err(Error::Config(format!(
+                            "{RUNS_FILE}: run {} is incomplete before the end of the file",
+                            b.outcome.run
+                        )));
                     }
                     break;
                 }
@@ -110,7 +113,11 @@ impl RunsStore {
         let text = std::fs::read_to_string(&self.path)?;
         let mut blocks = read_blocks(spec, &text)?;
         if blocks.len() != spec.run_count() || blocks.iter().any(|b| !b.complete) {
-            return Err(Error::Config(format!("{RUNS_FILE}: {} complete runs of {}", blocks.iter().filter(|b| b.complete).count(), spec.run_count())));
+            return Err(Error::Config(format!(
+                "{RUNS_FILE}: {} complete runs of {}",
+                blocks.iter().filter(|b| b.complete).count(),
+                spec.run_count()
+            )));
         }
         if blocks.windows(2).any(|w| w[0].outcome.run > w[1].outcome.run) {
             blocks.sort_by_key(|b| b.outcome.run);

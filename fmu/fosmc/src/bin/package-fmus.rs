@@ -14,8 +14,8 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
-use fosmc_fmu::docs::update_readme;
 use fmu_glue::package::Standard;
+use fosmc_fmu::docs::update_readme;
 use fosmc_fmu::package::{build_all_with, find_cdylib, fmi3_dir};
 
 /// Build the controller and plant FMUs, or regenerate the FMU section of docs/fmus.md.
@@ -40,16 +40,17 @@ struct Args {
 fn run(args: Args) -> Result<(), String> {
     if let Some(path) = args.update_readme {
         let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let updated = update_readme(&text).ok_or_else(|| format!("{}: no <!-- fmu:start --> / <!-- fmu:end --> markers", path.display()))?;
+        let updated = update_readme(&text)
+            .ok_or_else(|| format!("{}: no <!-- fmu:start --> / <!-- fmu:end --> markers", path.display()))?;
         std::fs::write(&path, updated).map_err(|e| format!("{}: {e}", path.display()))?;
         println!("updated the FMU section of {}", path.display());
         return Ok(());
     }
     let exe = std::env::current_exe().map_err(|e| format!("cannot locate this executable: {e}"))?;
     // target/<profile>/package-fmus → target/fmu
-    let out = args
-        .out
-        .unwrap_or_else(|| exe.parent().and_then(|p| p.parent()).map(|t| t.join("fmu")).unwrap_or_else(|| PathBuf::from("fmu")));
+    let out = args.out.unwrap_or_else(|| {
+        exe.parent().and_then(|p| p.parent()).map(|t| t.join("fmu")).unwrap_or_else(|| PathBuf::from("fmu"))
+    });
     let lib = match args.lib {
         Some(l) => l,
         None => find_cdylib(&exe).ok_or_else(|| {

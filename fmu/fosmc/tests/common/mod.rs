@@ -21,7 +21,8 @@ pub fn fmu_paths() -> &'static (PathBuf, PathBuf) {
     &PATHS
         .get_or_init(|| {
             let exe = std::env::current_exe().expect("test executable path");
-            let lib = find_cdylib(&exe).unwrap_or_else(|| panic!("libfosmc_fmu_cdylib.so not found next to {}", exe.display()));
+            let lib = find_cdylib(&exe)
+                .unwrap_or_else(|| panic!("libfosmc_fmu_cdylib.so not found next to {}", exe.display()));
             let dir = tempfile::tempdir().expect("temp dir");
             let paths = build_all(&lib, dir.path()).expect("packaging the FMUs");
             (dir, (paths[0].clone(), paths[1].clone()))
@@ -43,7 +44,11 @@ pub fn plant_import() -> Fmi2Import {
 
 /// Value reference of `name` in the imported model description.
 pub fn vr(import: &Fmi2Import, name: &str) -> u32 {
-    import.model_description().model_variable_by_name(name).unwrap_or_else(|_| panic!("no variable {name}")).value_reference
+    import
+        .model_description()
+        .model_variable_by_name(name)
+        .unwrap_or_else(|_| panic!("no variable {name}"))
+        .value_reference
 }
 
 /// Value references of several names.

@@ -78,9 +78,8 @@ impl Fmi2Status {
 /// `fmi2CallbackLogger`: `void logger(env, instanceName, status, category, message, ...)`, a printf-style
 /// variadic function. This FMU always passes `"%s"` as the format and the text as its one argument, so a
 /// `%` in a message cannot be misread.
-pub type Fmi2CallbackLogger = Option<
-    unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, Fmi2Status, Fmi2String, Fmi2String, ...),
->;
+pub type Fmi2CallbackLogger =
+    Option<unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, Fmi2Status, Fmi2String, Fmi2String, ...)>;
 /// `fmi2CallbackAllocateMemory` (never called: `canNotUseMemoryManagementFunctions="true"`).
 pub type Fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>;
 /// `fmi2CallbackFreeMemory` (never called).

@@ -11,7 +11,9 @@
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 
-use crate::description::{guid, is_initial_unknown, log_categories_and_experiment, start_value, unit_definitions, xml_escape};
+use crate::description::{
+    guid, is_initial_unknown, log_categories_and_experiment, start_value, unit_definitions, xml_escape,
+};
 use crate::model::{Model, ModelInfo};
 use crate::variables::{Access, Causality, Variable};
 
@@ -52,7 +54,9 @@ fn variable_element<M>(v: &Variable<M>, start: Option<String>) -> String {
     );
     match (start, &v.access) {
         // A String's start value is an element of its own in FMI 3.0.
-        (Some(start), Access::String { .. }) => format!("    <{ty} {attributes}>\n      <Start value=\"{}\"/>\n    </{ty}>", xml_escape(&start)),
+        (Some(start), Access::String { .. }) => {
+            format!("    <{ty} {attributes}>\n      <Start value=\"{}\"/>\n    </{ty}>", xml_escape(&start))
+        }
         (Some(start), _) => format!("    <{ty} {attributes} start=\"{}\"/>", xml_escape(&start)),
         (None, _) => format!("    <{ty} {attributes}/>"),
     }
@@ -66,12 +70,23 @@ pub fn model_description<M: Model>(model: &M) -> Result<String, String> {
 
 /// The XML of the table `vars` of a model described by `info`, with instantiation token `token` and the
 /// start values `start` gives.
-fn write<M>(info: &ModelInfo, vars: &[Variable<M>], token: &str, start: impl Fn(&Variable<M>) -> Option<String>) -> Result<String, String> {
+fn write<M>(
+    info: &ModelInfo,
+    vars: &[Variable<M>],
+    token: &str,
+    start: impl Fn(&Variable<M>) -> Option<String>,
+) -> Result<String, String> {
     if let Some(v) = vars.iter().find(|v| matches!(v.access, Access::Enumeration { .. })) {
-        return Err(format!("{}: `{}` is an Enumeration, which the FMI 3.0 FMU does not serve (use an Integer)", info.identifier, v.name));
+        return Err(format!(
+            "{}: `{}` is an Enumeration, which the FMI 3.0 FMU does not serve (use an Integer)",
+            info.identifier, v.name
+        ));
     }
     if let Some(v) = vars.iter().find(|v| v.vr == INDEPENDENT_VR) {
-        return Err(format!("{}: `{}` has value reference {INDEPENDENT_VR}, the FMI 3.0 independent variable `time`'s", info.identifier, v.name));
+        return Err(format!(
+            "{}: `{}` has value reference {INDEPENDENT_VR}, the FMI 3.0 independent variable `time`'s",
+            info.identifier, v.name
+        ));
     }
     let mut x = String::new();
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
@@ -107,10 +122,20 @@ fn write<M>(info: &ModelInfo, vars: &[Variable<M>], token: &str, start: impl Fn(
     // computed from; FMI 3.0 names them by value reference.
     let _ = writeln!(x, "  <ModelStructure>");
     for v in vars.iter().filter(|v| v.causality == Causality::Output) {
-        let _ = writeln!(x, "    <Output valueReference=\"{}\" dependencies=\"{}\"/>", v.vr, value_references(vars, &v.feedthrough));
+        let _ = writeln!(
+            x,
+            "    <Output valueReference=\"{}\" dependencies=\"{}\"/>",
+            v.vr,
+            value_references(vars, &v.feedthrough)
+        );
     }
     for v in vars.iter().filter(|v| is_initial_unknown(v)) {
-        let _ = writeln!(x, "    <InitialUnknown valueReference=\"{}\" dependencies=\"{}\"/>", v.vr, value_references(vars, &v.depends_on));
+        let _ = writeln!(
+            x,
+            "    <InitialUnknown valueReference=\"{}\" dependencies=\"{}\"/>",
+            v.vr,
+            value_references(vars, &v.depends_on)
+        );
     }
     let _ = writeln!(x, "  </ModelStructure>\n</fmiModelDescription>");
     Ok(x)
@@ -131,15 +156,35 @@ mod tests {
             Variable::parameter(3, "on", "switch", Access::boolean(|_: &f64| true, |_, _| {})),
             Variable::input(100, "u", "input", Access::real(Some("rad"), |_: &f64| 0.0, |_, _| {})),
             Variable::input(101, "w", "input 2", Access::real(None, |_: &f64| 0.0, |_, _| {})),
-            Variable::output(200, "y", "sum", Variability::Discrete, Initial::Exact, Access::real_out(Some("rad"), |m: &f64| *m)).with_feedthrough(&["w", "u"]),
-            Variable::output(201, "z", "state", Variability::Continuous, Initial::Calculated, Access::real_out(None, |m: &f64| *m)).depending_on(&["gain"]),
+            Variable::output(
+                200,
+                "y",
+                "sum",
+                Variability::Discrete,
+                Initial::Exact,
+                Access::real_out(Some("rad"), |m: &f64| *m),
+            )
+            .with_feedthrough(&["w", "u"]),
+            Variable::output(
+                201,
+                "z",
+                "state",
+                Variability::Continuous,
+                Initial::Calculated,
+                Access::real_out(None, |m: &f64| *m),
+            )
+            .depending_on(&["gain"]),
             Variable::calculated(300, "k", "derived", &["n", "gain"], Access::integer_out(|_: &f64| 6)),
             Variable::constant(400, "version", "\"quoted\"", Access::string(|_: &f64| "1.0 <x>".into())),
         ]
     }
 
     fn xml_of(vars: &[Variable<f64>]) -> Result<String, String> {
-        let info = ModelInfo { identifier: "every".into(), description: "a & b < c".into(), default_experiment: (0.0, 2.0, 0.5) };
+        let info = ModelInfo {
+            identifier: "every".into(),
+            description: "a & b < c".into(),
+            default_experiment: (0.0, 2.0, 0.5),
+        };
         write(&info, vars, "{token}", |v| v.has_start().then(|| v.access.format_value(&1.0)))
     }
 
@@ -150,9 +195,19 @@ mod tests {
     #[test]
     fn header_and_capabilities() {
         let x = xml();
-        assert!(x.contains(r#"fmiVersion="3.0" modelName="every" instantiationToken="{token}" description="a &amp; b &lt; c""#), "{x}");
+        assert!(
+            x.contains(
+                r#"fmiVersion="3.0" modelName="every" instantiationToken="{token}" description="a &amp; b &lt; c""#
+            ),
+            "{x}"
+        );
         assert!(!x.contains("guid="), "FMI 3.0 has no guid attribute");
-        for flag in [r#"canGetAndSetFMUState="true""#, r#"canSerializeFMUState="true""#, r#"hasEventMode="false""#, r#"mightReturnEarlyFromDoStep="false""#] {
+        for flag in [
+            r#"canGetAndSetFMUState="true""#,
+            r#"canSerializeFMUState="true""#,
+            r#"hasEventMode="false""#,
+            r#"mightReturnEarlyFromDoStep="false""#,
+        ] {
             assert!(x.contains(flag), "{flag}");
         }
         assert!(x.contains(r#"<DefaultExperiment startTime="0.0" stopTime="2.0" stepSize="0.5"/>"#));
@@ -164,7 +219,9 @@ mod tests {
     fn variables_in_fmi3_form() {
         let x = xml();
         let lines: Vec<&str> = x.lines().map(str::trim).collect();
-        let find = |prefix: &str| *lines.iter().find(|l| l.starts_with(prefix)).unwrap_or_else(|| panic!("no {prefix} in\n{x}"));
+        let find = |prefix: &str| {
+            *lines.iter().find(|l| l.starts_with(prefix)).unwrap_or_else(|| panic!("no {prefix} in\n{x}"))
+        };
         assert_eq!(
             find(r#"<Float64 name="time""#),
             r#"<Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>"#
@@ -173,12 +230,18 @@ mod tests {
             find(r#"<Float64 name="gain""#),
             r#"<Float64 name="gain" valueReference="1" description="gain" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="1.0"/>"#
         );
-        assert_eq!(find(r#"<Int32 name="n""#), r#"<Int32 name="n" valueReference="2" description="count" causality="parameter" variability="fixed" initial="exact" start="3"/>"#);
+        assert_eq!(
+            find(r#"<Int32 name="n""#),
+            r#"<Int32 name="n" valueReference="2" description="count" causality="parameter" variability="fixed" initial="exact" start="3"/>"#
+        );
         assert_eq!(
             find(r#"<Boolean name="on""#),
             r#"<Boolean name="on" valueReference="3" description="switch" causality="parameter" variability="fixed" initial="exact" start="true"/>"#
         );
-        assert_eq!(find(r#"<Float64 name="u""#), r#"<Float64 name="u" valueReference="100" description="input" causality="input" variability="continuous" unit="rad" start="0.0"/>"#);
+        assert_eq!(
+            find(r#"<Float64 name="u""#),
+            r#"<Float64 name="u" valueReference="100" description="input" causality="input" variability="continuous" unit="rad" start="0.0"/>"#
+        );
         assert_eq!(
             find(r#"<Float64 name="z""#),
             r#"<Float64 name="z" valueReference="201" description="state" causality="output" variability="continuous" initial="calculated"/>"#,
@@ -192,7 +255,11 @@ mod tests {
         let time = lines.iter().position(|l| l.contains(r#"name="time""#)).unwrap();
         assert!(lines.iter().position(|l| l.contains(r#"name="gain""#)).unwrap() > time);
         // Units: the table's, and s for time.
-        assert!(x.contains(r#"<Unit name="s">"#) && x.contains(r#"<Unit name="N.m">"#) && x.contains(r#"<Unit name="rad">"#));
+        assert!(
+            x.contains(r#"<Unit name="s">"#)
+                && x.contains(r#"<Unit name="N.m">"#)
+                && x.contains(r#"<Unit name="rad">"#)
+        );
     }
 
     /// Outputs and initial unknowns by value reference: direct feedthrough and initial dependencies as in
@@ -213,7 +280,8 @@ mod tests {
     /// 3.0), and value reference 0 (time's).
     #[test]
     fn enumerations_and_value_reference_zero_are_refused() {
-        static TY: crate::variables::EnumType = crate::variables::EnumType { name: "E", description: "e", items: || vec![("a", "A")] };
+        static TY: crate::variables::EnumType =
+            crate::variables::EnumType { name: "E", description: "e", items: || vec![("a", "A")] };
         let mut vars = table();
         vars.push(Variable::parameter(5, "choice", "", Access::enumeration(&TY, |_: &f64| 1, |_, _| {})));
         assert!(xml_of(&vars).unwrap_err().contains("`choice` is an Enumeration"));

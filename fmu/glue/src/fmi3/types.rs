@@ -73,11 +73,21 @@ pub type Fmi3IntervalQualifier = std::ffi::c_int;
 
 /// `fmi3LogMessageCallback`: `void logMessage(instanceEnvironment, status, category, message)`, not
 /// variadic (unlike FMI 2.0's logger), without the instance name.
-pub type Fmi3LogMessageCallback = Option<unsafe extern "C" fn(Fmi3InstanceEnvironment, Fmi3Status, Fmi3String, Fmi3String)>;
+pub type Fmi3LogMessageCallback =
+    Option<unsafe extern "C" fn(Fmi3InstanceEnvironment, Fmi3Status, Fmi3String, Fmi3String)>;
 
 /// `fmi3IntermediateUpdateCallback` (never called: `providesIntermediateUpdate="false"`).
 pub type Fmi3IntermediateUpdateCallback = Option<
-    unsafe extern "C" fn(Fmi3InstanceEnvironment, Fmi3Float64, Fmi3Boolean, Fmi3Boolean, Fmi3Boolean, Fmi3Boolean, *mut Fmi3Boolean, *mut Fmi3Float64),
+    unsafe extern "C" fn(
+        Fmi3InstanceEnvironment,
+        Fmi3Float64,
+        Fmi3Boolean,
+        Fmi3Boolean,
+        Fmi3Boolean,
+        Fmi3Boolean,
+        *mut Fmi3Boolean,
+        *mut Fmi3Float64,
+    ),
 >;
 /// `fmi3ClockUpdateCallback` (Scheduled Execution, not provided).
 pub type Fmi3ClockUpdateCallback = Option<unsafe extern "C" fn(Fmi3InstanceEnvironment)>;

@@ -16,7 +16,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use fmu_glue::package::{find_cdylib, Standard};
-use fosmc_mujoco_fmu::package::{package_controller_with, package_with, update_readme_file, Inputs, Win64Inputs, ARM_MJCF, LIB_NAME};
+use fosmc_mujoco_fmu::package::{
+    package_controller_with, package_with, update_readme_file, Inputs, Win64Inputs, ARM_MJCF, LIB_NAME,
+};
 
 const USAGE: &str = "usage: package-mujoco-fmu [--mjcf FILE] [--out FILE] [--plant-compat] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR] [--win64-lib DLL --win64-mujoco-dir DIR]\n       \
                      package-mujoco-fmu --controller --mjcf ARM [--nominal NOMINAL] [--joints a,b,c] [--out FILE] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR] [--win64-lib DLL --win64-mujoco-dir DIR]\n       \
@@ -44,7 +46,10 @@ fn run() -> Result<(), String> {
             "--out" => out = Some(value("an .fmu path")?),
             "--controller" => controller = true,
             "--nominal" => nominal = Some(value("a nominal MJCF file")?),
-            "--joints" => joints = value("comma-separated joint names")?.to_string_lossy().split(',').map(str::to_string).collect(),
+            "--joints" => {
+                joints =
+                    value("comma-separated joint names")?.to_string_lossy().split(',').map(str::to_string).collect()
+            }
             "--lib" => lib = Some(value("a path")?),
             "--mujoco-dir" => mujoco_dir = Some(value("a folder")?),
             "--win64-lib" => win64_lib = Some(value("the Windows model library (.dll)")?),
@@ -65,9 +70,13 @@ fn run() -> Result<(), String> {
         }
     }
     let library = lib.or_else(|| find_cdylib(&exe, LIB_NAME)).ok_or_else(|| {
-        format!("the FMU library is not next to {}: `cargo build --release -p fosmc-mujoco-fmu-cdylib`, or pass --lib", exe.display())
+        format!(
+            "the FMU library is not next to {}: `cargo build --release -p fosmc-mujoco-fmu-cdylib`, or pass --lib",
+            exe.display()
+        )
     })?;
-    let mujoco_dir = mujoco_dir.ok_or("no --mujoco-dir and no MUJOCO_DYNAMIC_LINK_DIR (run through cargo, or `make mujoco-lib`)")?;
+    let mujoco_dir =
+        mujoco_dir.ok_or("no --mujoco-dir and no MUJOCO_DYNAMIC_LINK_DIR (run through cargo, or `make mujoco-lib`)")?;
     let inputs = Inputs { library, mujoco_dir };
     let win64 = match (win64_lib, win64_mujoco_dir) {
         (Some(library), Some(mujoco_dir)) => Some(Win64Inputs { library, mujoco_dir }),
@@ -90,7 +99,14 @@ fn run() -> Result<(), String> {
         if nominal.is_some() || !joints.is_empty() {
             return Err("--nominal and --joints need --controller".into());
         }
-        package_with(standard, &mjcf, plant_compat, &inputs, win64.as_ref(), &out.unwrap_or_else(|| fmu_dir.join("fosmc_mujoco.fmu")))?
+        package_with(
+            standard,
+            &mjcf,
+            plant_compat,
+            &inputs,
+            win64.as_ref(),
+            &out.unwrap_or_else(|| fmu_dir.join("fosmc_mujoco.fmu")),
+        )?
     };
     println!("{}", path.display());
     Ok(())

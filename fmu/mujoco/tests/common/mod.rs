@@ -35,8 +35,10 @@ pub fn fmu_paths() -> &'static (PathBuf, PathBuf) {
         .get_or_init(|| {
             let exe = std::env::current_exe().expect("test executable path");
             let dir = tempfile::tempdir().expect("temp dir");
-            let ctrl_lib = fosmc_fmu::package::find_cdylib(&exe).expect("libfosmc_fmu_cdylib.so next to the test executable");
-            let controller = fosmc_fmu::package::build_all(&ctrl_lib, dir.path()).expect("packaging the controller FMU")[0].clone();
+            let ctrl_lib =
+                fosmc_fmu::package::find_cdylib(&exe).expect("libfosmc_fmu_cdylib.so next to the test executable");
+            let controller =
+                fosmc_fmu::package::build_all(&ctrl_lib, dir.path()).expect("packaging the controller FMU")[0].clone();
             let mujoco = dir.path().join("fosmc_mujoco.fmu");
             package(&workspace().join(ARM_MJCF), &mujoco, &["--plant-compat"]);
             (dir, (controller, mujoco))
@@ -48,7 +50,8 @@ pub fn fmu_paths() -> &'static (PathBuf, PathBuf) {
 /// `--controller`), from the cdylib cargo built with this test binary.
 pub fn package(mjcf: &Path, out: &Path, options: &[&str]) {
     let exe = std::env::current_exe().expect("test executable path");
-    let library = fmu_glue::package::find_cdylib(&exe, fosmc_mujoco_fmu::package::LIB_NAME).expect("libfosmc_mujoco_fmu_cdylib.so next to the test executable");
+    let library = fmu_glue::package::find_cdylib(&exe, fosmc_mujoco_fmu::package::LIB_NAME)
+        .expect("libfosmc_mujoco_fmu_cdylib.so next to the test executable");
     let status = std::process::Command::new(env!("CARGO_BIN_EXE_package-mujoco-fmu"))
         .arg("--mjcf")
         .arg(mjcf)
@@ -73,7 +76,13 @@ pub fn mujoco_import() -> Fmi2Import {
 pub fn vrs(import: &Fmi2Import, names: &[&str]) -> Vec<u32> {
     names
         .iter()
-        .map(|n| import.model_description().model_variable_by_name(n).unwrap_or_else(|_| panic!("no variable {n}")).value_reference)
+        .map(|n| {
+            import
+                .model_description()
+                .model_variable_by_name(n)
+                .unwrap_or_else(|_| panic!("no variable {n}"))
+                .value_reference
+        })
         .collect()
 }
 
@@ -155,7 +164,8 @@ impl Harness {
         let model = MjModel::from_xml(workspace().join(ARM_MJCF)).expect("the arm compiles");
         let dt = model.opt().timestep;
         let p = fosmc::experiment::PlantConfig::default();
-        let mut h = Harness { data: MjData::new(Box::new(model)), disturbance: p.disturbance, x0: p.initial_state, dt, k: 0 };
+        let mut h =
+            Harness { data: MjData::new(Box::new(model)), disturbance: p.disturbance, x0: p.initial_state, dt, k: 0 };
         h.reset();
         h
     }

@@ -15,7 +15,11 @@ use fosmc_arm::tune::{best, search, to_toml, tuned_config, BANDWIDTH_SCALES, TOR
 use fosmc_mujoco::experiment::ArmExperimentConfig;
 
 #[derive(Parser)]
-#[command(name = "tune", version, about = "Search each method's gains on an MJCF arm; write one arm-experiment TOML per method")]
+#[command(
+    name = "tune",
+    version,
+    about = "Search each method's gains on an MJCF arm; write one arm-experiment TOML per method"
+)]
 struct Cli {
     /// TOML file with any field of `ArmExperimentConfig` (the starting point; flags override it).
     #[arg(long, value_name = "FILE")]
@@ -67,7 +71,13 @@ fn run_cli(cli: &Cli) -> Result<(), String> {
             Some(why) => format!("diverged: {}", why.lines().next().unwrap_or("")),
             None => format!("last max|e| {:.3e} rad, {:.1} % saturated", o.last_max_abs_e, 100.0 * o.saturated_share),
         };
-        eprintln!("[{done:>3}/{total}] {:8} κω = {:<4} κτ = {:<4} {result} ({:.0} s)", o.method.name(), o.candidate.bandwidth, o.candidate.torque, start.elapsed().as_secs_f64());
+        eprintln!(
+            "[{done:>3}/{total}] {:8} κω = {:<4} κτ = {:<4} {result} ({:.0} s)",
+            o.method.name(),
+            o.candidate.bandwidth,
+            o.candidate.torque,
+            start.elapsed().as_secs_f64()
+        );
     })?;
     std::fs::create_dir_all(&cli.out).map_err(|e| format!("cannot create {}: {e}", cli.out.display()))?;
     let mut table = String::from(
@@ -75,7 +85,8 @@ fn run_cli(cli: &Cli) -> Result<(), String> {
     );
     for w in best(&outcomes) {
         let path = cli.out.join(format!("{}.toml", w.method.name()));
-        std::fs::write(&path, to_toml(&ArmExperimentConfig { trials: user_trials, ..tuned_config(&config, w) }, w)?).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        std::fs::write(&path, to_toml(&ArmExperimentConfig { trials: user_trials, ..tuned_config(&config, w) }, w)?)
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         table.push_str(&format!(
             "| {} | {} | {} | {:.3e} | {:.3e} | {:.1} % | {} | `{}` |\n",
             w.method.name(),
@@ -89,7 +100,12 @@ fn run_cli(cli: &Cli) -> Result<(), String> {
         ));
         println!("wrote {}", path.display());
     }
-    let missing: Vec<&str> = config.methods.iter().filter(|m| !outcomes.iter().any(|o| o.method == **m && o.diverged.is_none())).map(|m| m.name()).collect();
+    let missing: Vec<&str> = config
+        .methods
+        .iter()
+        .filter(|m| !outcomes.iter().any(|o| o.method == **m && o.diverged.is_none()))
+        .map(|m| m.name())
+        .collect();
     if !missing.is_empty() {
         table.push_str(&format!("\nEvery candidate diverged for: {}.\n", missing.join(", ")));
     }
