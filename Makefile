@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 APT_PACKAGES := libclang-dev libfontconfig1-dev libfreetype-dev pkg-config fonts-dejavu-core
 
 .PHONY: reproduce test deps rust-test py-test fmus ssp venv bench python-module mujoco-lib mujoco-fmu controller-fmu doc arm-experiment \
-	tune win64-deps mujoco-win64 win64-libs test-master cross-check video-deps video
+	tune lint win64-deps mujoco-win64 win64-libs test-master cross-check video-deps video
 
 # Debian packages the build needs: libclang for the `fmi` importer's bindgen (tests); fontconfig, freetype,
 # pkg-config and a font for the text in the figures. Installed only when missing (we run as root).
@@ -37,8 +37,14 @@ test: deps rust-test py-test
 
 # One build profile for everything (release): the experiments in the tests run in seconds, not minutes.
 # The API docs are built too, with warnings as errors (a broken intra-doc link fails the run; ~10 s).
-rust-test: mujoco-lib doc
+rust-test: mujoco-lib doc lint
 	cargo test --workspace --release
+
+# The habits CI keeps: the tree as rustfmt.toml formats it, and clippy's default set clean (warnings as
+# errors) on every crate and target.
+lint: mujoco-lib
+	cargo fmt --all -- --check
+	cargo clippy --release --workspace --all-targets -- -D warnings
 
 doc: mujoco-lib
 	RUSTDOCFLAGS="-D warnings" cargo doc --release --no-deps --workspace

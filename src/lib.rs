@@ -18,7 +18,10 @@
 //!
 //! The library knows nothing of FMI, Python, files or plotting: the workspace's `fosmc-report` crate
 //! (`report/`: the `fosmc` command, tables, CSV, figures) and the `fmu/` crates adapt it.
-#![forbid(unsafe_code)] // the inner loops that need `unsafe` (CPU dispatch) are the fosmc-kernels crate
+#![forbid(unsafe_code)]
+// the inner loops that need `unsafe` (CPU dispatch) are the fosmc-kernels crate
+// Every public item of the library says what it is (clippy, run with warnings as errors, keeps it so).
+#![warn(missing_docs)]
 
 pub mod controller;
 pub mod error;

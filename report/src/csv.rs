@@ -123,17 +123,11 @@ impl Rows {
 /// The digits of the float a column last held at one sample (`len == 0`: none yet): the trials of an
 /// experiment share their time and reference columns bit for bit, so those are formatted once per sample,
 /// not once per trial (3 of the 17 floats of a row; a file of ten trials then takes 0.86× the time).
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Default)]
 struct CachedCell {
     bits: u64,
     len: u8,
     text: [u8; 32],
-}
-
-impl Default for CachedCell {
-    fn default() -> Self {
-        CachedCell { bits: 0, len: 0, text: [0; 32] }
-    }
 }
 
 /// `metrics.csv`.

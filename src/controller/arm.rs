@@ -77,6 +77,9 @@ use crate::learning::IterativeLearning;
 use crate::nominal::{check_len, NominalModel};
 
 use crate::rbf::RbfNetwork;
+
+/// A per-joint list of the configuration: its name, its entries, and the check its scalar gets.
+type PerJointCheck<'a> = (&'a str, &'a [f64], fn(&str, f64) -> Result<()>);
 use crate::reference::{ArmReference, JointSetpoint, Reference};
 
 controller_config! {
@@ -295,7 +298,7 @@ impl ArmControllerConfig {
     /// `per_joint.gamma[3]` etc.
     fn validate_per_joint(&self, n: usize) -> Result<()> {
         let p = &self.per_joint;
-        let lists: [(&str, &[f64], fn(&str, f64) -> Result<()>); 7] = [
+        let lists: [PerJointCheck<'_>; 7] = [
             ("lambda", &p.lambda, check::non_negative),
             ("k", &p.k, check::non_negative),
             ("gamma", &p.gamma, check::non_negative),

@@ -467,8 +467,8 @@ fn per_joint_gains_are_each_joints_scalars() {
                 assert_eq!(out.joints[i], one.joints[0], "{method} n = {n} joint {i}");
             }
         }
-        for i in 0..3 {
-            assert_eq!(all.rbf_weights(i), single[i].rbf_weights(0), "{method} joint {i}");
+        for (i, one) in single.iter().enumerate() {
+            assert_eq!(all.rbf_weights(i), one.rbf_weights(0), "{method} joint {i}");
         }
         // The learned feed-forward of joint i is the one-joint controller's, row by row.
         let ff = all.learning().profile();

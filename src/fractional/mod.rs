@@ -162,6 +162,9 @@ impl FractionalConfig {
 /// Largest short-memory window (samples): the window's history is kept twice over.
 pub const MAX_MEMORY_LENGTH: usize = 10_000_000;
 
+// One kernel per operator: its size does not matter, and boxing the convolution, the common case, would
+// put an indirection in every sample's inner loop.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 enum Kernel {
     Convolution(Convolution),

@@ -126,8 +126,9 @@ fn the_controller_can_be_pointed_at_another_arm() {
     fmi::traits::FmiInstance::exit_initialization_mode(&mut plant).unwrap();
     let cfg = &native.config.controller;
     let fmu = run_loop(&ci, &pi, &mut ctrl, &mut plant, 0, cfg.samples_per_trial().unwrap(), cfg.sample_time);
-    for i in 0..native.trials[0].len() {
-        assert_eq!(fmu[i].tau, two(&native.trials[0].u, i), "tau at sample {i}");
+    assert_eq!(fmu.len(), native.trials[0].len(), "one FMU sample per native sample");
+    for (i, sample) in fmu.iter().enumerate() {
+        assert_eq!(sample.tau, two(&native.trials[0].u, i), "tau at sample {i}");
     }
     let default_run =
         Experiment::run(&ExperimentConfig { trials: 1, ..ExperimentConfig::paper_tracking(Method::Rfismsc) }).unwrap();
