@@ -43,6 +43,7 @@ rust-test: mujoco-lib doc lint
 # The habits CI keeps: the tree as rustfmt.toml formats it, and clippy's default set clean (warnings as
 # errors) on every crate and target.
 lint: mujoco-lib
+	@cargo fmt --version >/dev/null 2>&1 && cargo clippy --version >/dev/null 2>&1 || rustup component add rustfmt clippy
 	cargo fmt --all -- --check
 	cargo clippy --release --workspace --all-targets -- -D warnings
 
