@@ -210,18 +210,7 @@ fn arms_the_controller_cannot_drive_are_refused() {
 #[test]
 fn gains_sized_through_mujoco() {
     let paper = fosmc::ArmControllerConfig {
-        reference: ArmReference {
-            kind: Reference::Sine,
-            joints: vec![
-                fosmc::JointReference { amplitude: 1.0, omega: 3.0, ..Default::default() },
-                fosmc::JointReference {
-                    amplitude: 1.0,
-                    omega: 3.0,
-                    phase: std::f64::consts::FRAC_PI_2,
-                    ..Default::default()
-                },
-            ],
-        },
+        reference: ArmReference::paper_sine(),
         ..TwoLinkControllerConfig::for_method(Method::Rfismsc).arm_config()
     };
     let mut nominal = Scaled::new(nominal_of("two_link_arm.xml"), 0.8).unwrap();

@@ -187,22 +187,6 @@ mod tests {
     use super::*;
     use crate::experiment::run_trials;
     use crate::plant::{Disturbance, TwoLinkArm, TwoLinkParameters, TwoLinkState};
-    use crate::reference::JointReference;
-
-    fn sine_reference() -> ArmReference {
-        ArmReference {
-            kind: Reference::Sine,
-            joints: vec![
-                JointReference { amplitude: 1.0, omega: 3.0, ..JointReference::default() },
-                JointReference {
-                    amplitude: 1.0,
-                    omega: 3.0,
-                    phase: std::f64::consts::FRAC_PI_2,
-                    ..JointReference::default()
-                },
-            ],
-        }
-    }
 
     /// On the paper's arm with an exact nominal model the error stays at the discretisation floor; with
     /// the paper's 0.8 model error it stays bounded and small: a PD of this bandwidth leaves a steady
@@ -212,7 +196,7 @@ mod tests {
     fn tracks_the_paper_arm() {
         for (rho, bound) in [(1.0, 1e-3), (0.8, 0.05)] {
             let config = ComputedTorquePdConfig {
-                reference: sine_reference(),
+                reference: ArmReference::paper_sine(),
                 trial_length: 2.0,
                 ..ComputedTorquePdConfig::default()
             };
@@ -237,7 +221,7 @@ mod tests {
     #[test]
     fn saturates_at_the_limit() {
         let config = ComputedTorquePdConfig {
-            reference: sine_reference(),
+            reference: ArmReference::paper_sine(),
             torque_limit: vec![5.0, 5.0],
             ..ComputedTorquePdConfig::default()
         };
@@ -258,7 +242,8 @@ mod tests {
         let n = |c: ComputedTorquePdConfig| {
             ComputedTorquePd::new(c, TwoLinkParameters::default().scaled(1.0).unwrap()).unwrap_err().to_string()
         };
-        let base = ComputedTorquePdConfig { reference: sine_reference(), ..ComputedTorquePdConfig::default() };
+        let base =
+            ComputedTorquePdConfig { reference: ArmReference::paper_sine(), ..ComputedTorquePdConfig::default() };
         assert!(n(ComputedTorquePdConfig { natural_frequency: 1000.0, ..base.clone() }).contains("natural_frequency"));
         assert!(n(ComputedTorquePdConfig { torque_limit: vec![1.0], ..base.clone() }).contains("torque_limit"));
         assert!(n(ComputedTorquePdConfig { torque_limit: vec![1.0, -1.0], ..base.clone() }).contains("torque_limit[1]"));

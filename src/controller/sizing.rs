@@ -46,7 +46,7 @@ use super::{ArmControllerConfig, JointGains, Method, ReachingLaw, Surface};
 use crate::error::{Error, Result};
 use crate::nominal::NominalModel;
 use crate::plant::{Disturbance, JointDisturbance, TwoLinkParameters};
-use crate::reference::{ArmReference, JointReference, Reference};
+use crate::reference::{ArmReference, Reference};
 
 /// Times along one trial of the reference at which the nominal model is evaluated.
 pub const SIZING_POINTS: usize = 500;
@@ -139,18 +139,7 @@ fn along_reference(
 
 /// The paper's arm along its reference: [max M_11, max M_22].
 fn paper_inertia() -> Result<[f64; 2]> {
-    let reference = ArmReference {
-        kind: Reference::Sine,
-        joints: vec![
-            JointReference { amplitude: 1.0, omega: 3.0, ..JointReference::default() },
-            JointReference {
-                amplitude: 1.0,
-                omega: 3.0,
-                phase: std::f64::consts::FRAC_PI_2,
-                ..JointReference::default()
-            },
-        ],
-    };
+    let reference = ArmReference::paper_sine();
     let (m, _) = along_reference(&mut TwoLinkParameters::default(), &reference, PAPER_TRIAL)?;
     Ok([m[0], m[1]])
 }
@@ -377,22 +366,12 @@ mod tests {
     use crate::controller::{ArmController, TwoLinkControllerConfig};
     use crate::nominal::check_len;
     use crate::plant::TwoLinkArm;
+    use crate::reference::JointReference;
 
     /// The paper's setting as an n-joint configuration: its gains, its reference as two sines.
     fn paper_config(method: Method) -> ArmControllerConfig {
         ArmControllerConfig {
-            reference: ArmReference {
-                kind: Reference::Sine,
-                joints: vec![
-                    JointReference { amplitude: 1.0, omega: 3.0, ..JointReference::default() },
-                    JointReference {
-                        amplitude: 1.0,
-                        omega: 3.0,
-                        phase: std::f64::consts::FRAC_PI_2,
-                        ..JointReference::default()
-                    },
-                ],
-            },
+            reference: ArmReference::paper_sine(),
             ..TwoLinkControllerConfig::for_method(method).arm_config()
         }
     }

@@ -242,7 +242,7 @@ mod tests {
     use super::*;
     use crate::controller::{ArmControllerConfig, Method, TwoLinkControllerConfig};
     use crate::experiment::{Experiment, ExperimentConfig};
-    use crate::reference::{ArmReference, JointReference, Reference};
+    use crate::reference::ArmReference;
 
     /// The runner against the two-link plant with the paper's reference written as two sines
     /// (sin 3t, and cos 3t = sin(3t + π/2)): the same per-trial max|e| as the two-link [`Experiment`],
@@ -253,21 +253,7 @@ mod tests {
         let method = Method::Ismc;
         let cfg = ExperimentConfig { trials: 4, ..ExperimentConfig::paper_tracking(method) };
         let paper = Experiment::run(&cfg).unwrap();
-        let arm_cfg = ArmControllerConfig {
-            reference: ArmReference {
-                kind: Reference::Sine,
-                joints: vec![
-                    JointReference { amplitude: 1.0, omega: 3.0, ..JointReference::default() },
-                    JointReference {
-                        amplitude: 1.0,
-                        omega: 3.0,
-                        phase: std::f64::consts::FRAC_PI_2,
-                        ..JointReference::default()
-                    },
-                ],
-            },
-            ..cfg.controller.arm_config()
-        };
+        let arm_cfg = ArmControllerConfig { reference: ArmReference::paper_sine(), ..cfg.controller.arm_config() };
         let nominal = cfg.controller.arm.scaled(cfg.controller.model_scale).unwrap();
         let mut controller = ArmController::new(arm_cfg, nominal).unwrap();
         let mut plant = TwoLinkArm::paper_default();
@@ -293,18 +279,7 @@ mod tests {
     fn limited_trials_keep_the_demanded_torque_and_its_metrics() {
         let two = TwoLinkControllerConfig { trial_length: 1.0, ..TwoLinkControllerConfig::for_method(Method::Rfismsc) };
         let arm_cfg = ArmControllerConfig {
-            reference: ArmReference {
-                kind: Reference::Sine,
-                joints: vec![
-                    JointReference { amplitude: 1.0, omega: 3.0, ..JointReference::default() },
-                    JointReference {
-                        amplitude: 1.0,
-                        omega: 3.0,
-                        phase: std::f64::consts::FRAC_PI_2,
-                        ..JointReference::default()
-                    },
-                ],
-            },
+            reference: ArmReference::paper_sine(),
             torque_limit: vec![40.0, 15.0],
             ..two.arm_config()
         };

@@ -101,6 +101,16 @@ impl Default for ArmReference {
 }
 
 impl ArmReference {
+    /// The paper's tracking reference `q1d = sin 3t`, `q2d = cos 3t` written as two sines (cos 3t as
+    /// sin(3t + π/2): equal to the paper's formulas to the rounding of the phase, ≈ 1e-16).
+    pub fn paper_sine() -> Self {
+        let joint = JointReference { amplitude: 1.0, omega: 3.0, ..JointReference::default() };
+        ArmReference {
+            kind: Reference::Sine,
+            joints: vec![joint, JointReference { phase: std::f64::consts::FRAC_PI_2, ..joint }],
+        }
+    }
+
     /// `kind` with the default parameters for each of `n` joints.
     pub fn new(kind: Reference, n: usize) -> Self {
         ArmReference { kind, joints: vec![JointReference::default(); n] }
