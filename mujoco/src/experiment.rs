@@ -110,7 +110,7 @@ pub struct ArmComparison {
 }
 
 /// The reference point's trials: a textbook computed-torque PD ([`fosmc::ComputedTorquePd`], ω_n = 50
-/// rad/s capped at a tenth of the sample rate, ζ = 1) over the same nominal model, reference and torque
+/// rad/s, or 0.25 / dt at a slower sample rate, ζ = 1) over the same nominal model, reference and torque
 /// limits, against the same plant and pulse as the methods. What it reaches tells whether the reference
 /// can be tracked within the arm's limits at all: when the PD fails too, the reference (a pose the arm
 /// cannot hold, a swing into the scene) is the problem, not the methods.
@@ -140,7 +140,8 @@ pub fn reference_point(
 ) -> Result<ReferencePointRun, String> {
     let n = arm.dof();
     let c = &config.controller;
-    let natural_frequency = REFERENCE_POINT_BANDWIDTH.min(0.1 * 2.0 * std::f64::consts::PI / c.sample_time);
+    // The textbook 50 rad/s, or less at a slow sample rate: ω_n·dt at most 0.25, half what the PD accepts.
+    let natural_frequency = REFERENCE_POINT_BANDWIDTH.min(0.25 / c.sample_time);
     let pd_config = fosmc::ComputedTorquePdConfig {
         sample_time: c.sample_time,
         natural_frequency,

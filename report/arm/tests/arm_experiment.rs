@@ -308,3 +308,23 @@ fn the_written_configuration_reruns_the_method() {
         assert_eq!(bits(again.runs[0].worst(|m| m.max_abs_e)), bits(r.worst(|m| m.max_abs_e)), "{}", r.method);
     }
 }
+
+/// At a slow sample rate (20 ms) the reference point's bandwidth comes down to 0.25 / dt = 12.5 rad/s
+/// instead of the PD refusing 50 rad/s, and the run goes on.
+#[test]
+fn the_reference_point_fits_a_slow_sample_rate() {
+    let out = tempfile::tempdir().unwrap();
+    let mjcf = out.path().join("slow.xml");
+    std::fs::write(
+        &mjcf,
+        r#"<mujoco model="slow"><option timestep="0.02"/><worldbody>
+        <body name="l1"><joint name="j1" axis="0 1 0" damping="0.01"/><inertial pos="0.1 0 0" mass="1" diaginertia="0.01 0.01 0.01"/>
+        </body></worldbody></mujoco>"#,
+    )
+    .unwrap();
+    let config = ArmExperimentConfig { mjcf, trials: 1, methods: vec![Method::Ismc], ..ArmExperimentConfig::default() };
+    let cmp = run(&config).unwrap();
+    let point = cmp.reference_point.expect("a sine reference has a reference point");
+    assert_eq!(point.natural_frequency, 12.5);
+    assert_eq!(point.trials.len(), 1);
+}
