@@ -203,6 +203,18 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
         .map_err(|e| format!("{}: {e}", config.mjcf.display()))?;
     let n = arm.dof();
     config.disturbance.validate().map_err(|e| e.to_string())?;
+    let per_joint = &config.disturbance_per_joint;
+    if !per_joint.is_empty() && per_joint.len() != n {
+        return Err(format!(
+            "invalid value for `disturbance_per_joint`: {} entries (expected none, or one per controlled joint: {n})",
+            per_joint.len()
+        ));
+    }
+    if let Some((i, a)) = per_joint.iter().enumerate().find(|(_, a)| !(a.is_finite() && **a >= 0.0)) {
+        return Err(format!(
+            "invalid value for `disturbance_per_joint[{i}]`: {a} (expected a finite amplitude >= 0 N·m)"
+        ));
+    }
     let names = arm.names();
     // The arm's defaults filled in once, so that the comparison records what ran (sample time, reference,
     // torque limits).

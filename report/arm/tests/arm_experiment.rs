@@ -328,3 +328,17 @@ fn the_reference_point_fits_a_slow_sample_rate() {
     assert_eq!(point.natural_frequency, 12.5);
     assert_eq!(point.trials.len(), 1);
 }
+
+/// A pulse per joint of the wrong length, or not a finite amplitude, is refused by its key.
+#[test]
+fn a_bad_pulse_per_joint_is_refused_by_name() {
+    let mut config = ArmExperimentConfig::from_toml_file(&repo().join("models/three_link_arm.toml")).unwrap();
+    config.mjcf = repo().join(&config.mjcf);
+    for (amplitudes, expected) in [
+        (vec![1.0, 2.0], "`disturbance_per_joint`: 2 entries"),
+        (vec![1.0, f64::NAN, 1.0], "`disturbance_per_joint[1]`: NaN"),
+    ] {
+        let e = run(&ArmExperimentConfig { disturbance_per_joint: amplitudes, ..config.clone() }).unwrap_err();
+        assert!(e.contains(expected), "{e}");
+    }
+}
