@@ -1,6 +1,6 @@
 //! The cost of one n-joint controller sample (ArmController over a decoupled 6-joint nominal model, its
 //! own sine reference), mid-trial: the fastest of many runs of 1000 samples from the same state.
-//! `cargo run --release --example arm_sample_cost -- <method> [limited]`.
+//! `cargo run --release --example arm_sample_cost -- <method>`.
 
 use std::hint::black_box;
 use std::time::Instant;

@@ -92,6 +92,22 @@ pub mod check {
         }
     }
 
+    /// Torque limits of an `n`-joint arm: none, or one per joint, each > 0 (`inf`: that joint has none);
+    /// entry i named `name(i)`.
+    pub fn torque_limits(limits: &[f64], n: usize, name: &dyn Fn(usize) -> String) -> Result<()> {
+        if !limits.is_empty() && limits.len() != n {
+            return Err(Error::invalid(
+                "torque_limit",
+                format!("{} entries", limits.len()),
+                format!("none (no limit) or one limit per joint of the arm ({n})"),
+            ));
+        }
+        match limits.iter().enumerate().find(|(_, l)| l.is_nan() || **l <= 0.0) {
+            Some((i, &l)) => Err(Error::invalid(name(i), l, "a torque limit > 0 (inf: no limit)")),
+            None => Ok(()),
+        }
+    }
+
     /// `value` must be finite.
     pub fn finite(field: &str, value: f64) -> Result<()> {
         if value.is_finite() {

@@ -18,9 +18,9 @@
 //!
 //! The library knows nothing of FMI, Python, files or plotting: the workspace's `fosmc-report` crate
 //! (`report/`: the `fosmc` command, tables, CSV, figures) and the `fmu/` crates adapt it.
+// The inner loops that need `unsafe` (CPU dispatch) are the fosmc-kernels crate.
 #![forbid(unsafe_code)]
-// the inner loops that need `unsafe` (CPU dispatch) are the fosmc-kernels crate
-// Every public item of the library says what it is (clippy, run with warnings as errors, keeps it so).
+// Every public item of the library says what it is (rustc's `missing_docs`; `make lint` denies warnings).
 #![warn(missing_docs)]
 
 pub mod controller;

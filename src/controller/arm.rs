@@ -77,10 +77,10 @@ use crate::learning::IterativeLearning;
 use crate::nominal::{check_len, NominalModel};
 
 use crate::rbf::RbfNetwork;
+use crate::reference::{ArmReference, JointSetpoint, Reference};
 
 /// A per-joint list of the configuration: its name, its entries, and the check its scalar gets.
 type PerJointCheck<'a> = (&'a str, &'a [f64], fn(&str, f64) -> Result<()>);
-use crate::reference::{ArmReference, JointSetpoint, Reference};
 
 controller_config! {
     /// Every setting of an n-joint controller, with the SPEC §3 defaults. The per-joint lists (`c`, the
@@ -236,18 +236,7 @@ impl ArmControllerConfig {
         for (i, &c) in self.c.iter().enumerate() {
             check::positive(&name(i, "c"), c)?;
         }
-        if !self.torque_limit.is_empty() && self.torque_limit.len() != n {
-            return Err(Error::invalid(
-                "torque_limit",
-                format!("{} entries", self.torque_limit.len()),
-                format!("none (no limit) or one limit per joint of the arm ({n})"),
-            ));
-        }
-        for (i, &l) in self.torque_limit.iter().enumerate() {
-            if l.is_nan() || l <= 0.0 {
-                return Err(Error::invalid(name(i, "torque_limit"), l, "a torque limit > 0 (inf: no limit)"));
-            }
-        }
+        check::torque_limits(&self.torque_limit, n, &|i| name(i, "torque_limit"))?;
         check::non_negative("lambda", self.lambda)?;
         check::non_negative("k", self.k)?;
         check::open_interval("beta", self.beta, 0.0, 1.0)?;
@@ -459,9 +448,8 @@ impl JointsOps for TakeJoints<'_> {
     }
     #[inline]
     fn adapt_deferred(&mut self, joints: &[JointOutput], gains: &[JointGain], dt: f64) {
-        if !self.defer {
-            return;
-        }
+        // Only a limited controller defers its adaptation, and only it saturates.
+        debug_assert!(self.defer, "adapt_deferred without a deferred adaptation");
         for (i, ((joint, out), g)) in self.joints.iter_mut().zip(joints).zip(gains).enumerate() {
             if let Some(net) = joint.rbf.as_mut().filter(|_| !out.adaptation_held) {
                 net.adapt_hidden(&self.hidden[i * self.width..(i + 1) * self.width], out.s, g.adaptation_gain, dt);

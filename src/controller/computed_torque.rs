@@ -51,7 +51,7 @@ impl Default for ComputedTorquePdConfig {
 }
 
 /// The bandwidth a sampled PD keeps stable margins at: ω_n · dt at most this.
-const MAX_BANDWIDTH_SAMPLES: f64 = 0.5;
+pub const MAX_BANDWIDTH_SAMPLES: f64 = 0.5;
 
 impl ComputedTorquePdConfig {
     /// Check every field for an `n`-joint arm.
@@ -78,19 +78,7 @@ impl ComputedTorquePdConfig {
             ));
         }
         self.reference.validate(n)?;
-        if !self.torque_limit.is_empty() && self.torque_limit.len() != n {
-            return Err(Error::invalid(
-                "torque_limit",
-                format!("{} entries", self.torque_limit.len()),
-                format!("none or one per joint ({n})"),
-            ));
-        }
-        for (i, &l) in self.torque_limit.iter().enumerate() {
-            if l.is_nan() || l <= 0.0 {
-                return Err(Error::invalid(format!("torque_limit[{i}]"), l, "a torque limit > 0 (inf: no limit)"));
-            }
-        }
-        Ok(())
+        check::torque_limits(&self.torque_limit, n, &|i| format!("torque_limit[{i}]"))
     }
 }
 
@@ -156,8 +144,13 @@ impl<M: NominalModel> SampledController for ComputedTorquePd<M> {
         let (wn, zeta) = (self.config.natural_frequency, self.config.damping_ratio);
         let (kp, kd) = (wn * wn, 2.0 * zeta * wn);
         for i in 0..n {
-            ensure_finite(&format!("measured q{}", i + 1), global_t, q[i])?;
-            ensure_finite(&format!("measured dq{}", i + 1), global_t, dq[i])?;
+            // The names are formatted only on the error path: a sample allocates nothing.
+            if !q[i].is_finite() {
+                ensure_finite(&format!("measured q{}", i + 1), global_t, q[i])?;
+            }
+            if !dq[i].is_finite() {
+                ensure_finite(&format!("measured dq{}", i + 1), global_t, dq[i])?;
+            }
             let r = self.config.reference.setpoint(i, t).expect("validated: a sine or step entry per joint");
             let (e, de) = (r.qd - q[i], r.dqd - dq[i]);
             self.acc[i] = r.ddqd + kd * de + kp * e;
@@ -167,7 +160,9 @@ impl<M: NominalModel> SampledController for ComputedTorquePd<M> {
         self.nominal.inverse_dynamics(q, dq, &self.acc, &mut self.out.tau)?;
         self.out.tau_demanded.copy_from_slice(&self.out.tau);
         for i in 0..n {
-            ensure_finite(&format!("tau{}", i + 1), global_t, self.out.tau_demanded[i])?;
+            if !self.out.tau_demanded[i].is_finite() {
+                ensure_finite(&format!("tau{}", i + 1), global_t, self.out.tau_demanded[i])?;
+            }
             if let Some(&lim) = self.config.torque_limit.get(i) {
                 self.out.tau[i] = self.out.tau[i].clamp(-lim, lim);
             }

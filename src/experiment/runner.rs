@@ -19,10 +19,9 @@ pub trait SampledController {
     fn samples_per_trial(&self) -> Option<usize>;
     /// One sample (see [`ArmController::sample`]).
     fn sample(&mut self, q: &[f64], dq: &[f64]) -> Result<&ArmOutput>;
-    /// The torque limit of each joint (empty: none), kept in each trial's record for its metrics.
-    fn torque_limit(&self) -> &[f64] {
-        &[]
-    }
+    /// The torque limit of each joint (empty: none), kept in each trial's record for its metrics. No
+    /// default: a controller that saturates and forgot to say so would lose its saturation metrics.
+    fn torque_limit(&self) -> &[f64];
 }
 
 /// An n-joint controller with its own reference (an external one is refused by its `sample`).
@@ -57,6 +56,9 @@ impl SampledController for TwoLinkController {
     }
     fn sample(&mut self, q: &[f64], dq: &[f64]) -> Result<&ArmOutput> {
         self.sample_joints(q, dq)
+    }
+    fn torque_limit(&self) -> &[f64] {
+        &self.config().torque_limit
     }
 }
 
@@ -300,9 +302,15 @@ mod tests {
                 );
             }
         }
-        let mut paper = TwoLinkController::new(two).unwrap();
+        let mut paper = TwoLinkController::new(two.clone()).unwrap();
         let free = run_trials(&mut paper, &mut TwoLinkArm::paper_default(), 1, &q0, &dq0).unwrap();
         assert_eq!((free[0].u_demanded == free[0].u, free[0].saturation(0)), (true, None));
+        // The same two-link controller given the limits records them, and saturates as the n-joint one.
+        let mut limited =
+            TwoLinkController::new(TwoLinkControllerConfig { torque_limit: vec![40.0, 15.0], ..two }).unwrap();
+        let kept = run_trials(&mut limited, &mut TwoLinkArm::paper_default(), 1, &q0, &dq0).unwrap();
+        assert_eq!(kept[0].torque_limit, [40.0, 15.0]);
+        assert!(kept[0].saturation(1).is_some_and(|m| m.saturated_share > 0.0), "{:?}", kept[0].saturation(1));
     }
 
     #[test]
