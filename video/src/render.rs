@@ -316,7 +316,7 @@ fn set_pose(data: &mut Data, arm: &ControlledArm, q: &[f64]) -> Result<(), Strin
 fn reach(data: &Data, arm: &ControlledArm) -> ([f64; 3], f64) {
     let model = data.model();
     let Some(first) = arm.joints.first() else { return ([0.0; 3], 0.0) };
-    let joint = (0..model.ffi().njnt as usize).find(|&j| model.jnt_qposadr()[j] as usize == first.qpos).unwrap_or(0);
+    let joint = first.id;
     let root = model.jnt_bodyid()[joint] as usize;
     let anchor = data.xanchor()[joint];
     let parent = model.body_parentid();

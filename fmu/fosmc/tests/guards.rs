@@ -130,8 +130,8 @@ fn step_size_and_communication_point_are_checked() {
 
 /// The one time rule through the C ABI, at start times where a double is coarse (a Unix time, 10¹² s):
 /// a master that accumulates `t += h` (drifting 145 µs from the grid within 2,000 steps at 1.7e9 s) and
-/// one that steps to `t0 + n·h`, switching between the two, never has a point refused. 3,000 steps, a
-/// millionth of the clock test's run through the clock logic alone.
+/// one that steps to `t0 + n·h`, switching between the two, never has a point refused. 3,000 steps (the
+/// clock logic alone is tested over 10⁷ steps per case).
 #[test]
 fn either_master_convention_at_any_start_time() {
     let (ci, pi) = (controller_import(), plant_import());

@@ -268,16 +268,19 @@ impl Clock {
         if !(self.offset.is_finite() && self.offset >= 0.0 && self.offset < dt) {
             return Err(ClockError::Offset { offset: self.offset, k: self.k, dt });
         }
-        let wrong = match timing {
-            Timing::Continuous { .. } => self.k != completed,
+        match timing {
+            Timing::Continuous { .. } if self.k != completed => {
+                return Err(ClockError::Grid { k: self.k, completed });
+            }
+            Timing::Sampled { .. } if self.samples != completed => {
+                return Err(ClockError::Samples { samples: self.samples, completed });
+            }
             // After a step the next sample is the one due at the last grid point reached, or the one
             // after it when that one already ran.
-            Timing::Sampled { .. } => {
-                self.samples != completed || !(self.samples == self.k || self.samples == self.k + 1)
+            Timing::Sampled { .. } if !(self.samples == self.k || self.samples == self.k + 1) => {
+                return Err(ClockError::SampleGrid { samples: self.samples, k: self.k });
             }
-        };
-        if wrong {
-            return Err(ClockError::Progress { timing, k: self.k, samples: self.samples, completed });
+            _ => {}
         }
         Ok(())
     }
@@ -340,32 +343,30 @@ pub enum ClockError {
         /// Δ \[s\].
         dt: f64,
     },
-    /// The grid point or the samples run do not fit the model's progress.
-    #[error("{}", progress_message(*timing, *k, *samples, *completed))]
-    Progress {
-        /// The model's timing.
-        timing: Timing,
+    /// The grid point does not fit the steps the model has completed.
+    #[error("the clock is at grid point {k}, the model has completed {completed} steps")]
+    Grid {
         /// The clock's grid point.
         k: u64,
-        /// The clock's samples run.
-        samples: u64,
-        /// What the model has completed (grid intervals, or samples).
+        /// The grid intervals the model has completed.
         completed: u64,
     },
-}
-
-fn progress_message(timing: Timing, k: u64, samples: u64, completed: u64) -> String {
-    match timing {
-        Timing::Continuous { .. } => {
-            format!("the clock is at grid point {k}, the model has completed {completed} steps")
-        }
-        Timing::Sampled { .. } if samples != completed => {
-            format!("the clock has run {samples} samples, the model {completed}")
-        }
-        Timing::Sampled { .. } => {
-            format!("the clock has run {samples} samples at grid point {k}: expected {k} or {}", k + 1)
-        }
-    }
+    /// The samples run do not fit the samples the model has taken.
+    #[error("the clock has run {samples} samples, the model {completed}")]
+    Samples {
+        /// The clock's samples run.
+        samples: u64,
+        /// The samples the model has taken.
+        completed: u64,
+    },
+    /// The samples run do not fit the grid point: the next sample is due at it or just after.
+    #[error("the clock has run {samples} samples at grid point {k}: expected {k} or {}", k + 1)]
+    SampleGrid {
+        /// The clock's samples run.
+        samples: u64,
+        /// The clock's grid point.
+        k: u64,
+    },
 }
 
 #[cfg(test)]
