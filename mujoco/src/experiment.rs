@@ -46,7 +46,7 @@ pub struct ArmExperimentConfig {
     /// Size every gain and the disturbance pulse to the arm before each method runs
     /// ([`ArmControllerConfig::sized`]: the configured gains are the paper's values the rules start
     /// from; the paper's values on the paper's arm). On by default; a file that holds gains already
-    /// sized (what `tune` and [`MethodRun::sized`] write) says `false`, since sizing them again would
+    /// sized (what [`MethodRun::rerun_config`] writes) says `false`, since sizing them again would
     /// scale them twice.
     pub size_gains: bool,
     /// The pulse's peak on each controlled joint [N·m] (empty: `disturbance.amplitude` on every one); used
@@ -127,7 +127,7 @@ pub struct ReferencePointRun {
 impl ReferencePointRun {
     /// Per trial: the worst joint's `f`.
     pub fn worst(&self, f: impl Fn(&TrialMetrics) -> f64) -> Vec<f64> {
-        self.metrics.iter().map(|row| row.iter().map(&f).fold(0.0, f64::max)).collect()
+        worst_joint(&self.metrics, f)
     }
 }
 
@@ -140,8 +140,9 @@ pub fn reference_point(
 ) -> Result<ReferencePointRun, String> {
     let n = arm.dof();
     let c = &config.controller;
-    // The textbook 50 rad/s, or less at a slow sample rate: ω_n·dt at most 0.25, half what the PD accepts.
-    let natural_frequency = REFERENCE_POINT_BANDWIDTH.min(0.25 / c.sample_time);
+    // The textbook 50 rad/s, or less at a slow sample rate: ω_n·dt at most half what the PD accepts.
+    let natural_frequency =
+        REFERENCE_POINT_BANDWIDTH.min(0.5 * fosmc::controller::computed_torque::MAX_BANDWIDTH_SAMPLES / c.sample_time);
     let pd_config = fosmc::ComputedTorquePdConfig {
         sample_time: c.sample_time,
         natural_frequency,
@@ -195,6 +196,22 @@ impl ArmExperimentConfig {
 
 /// Run every method of `config`.
 pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
+    let mut cmp = run_methods(config)?;
+    // The pulse the methods met (sized per joint, or the configured one on every joint).
+    let pulse = cmp
+        .runs
+        .iter()
+        .find_map(|r| r.sized.as_ref().map(|s| s.disturbance.clone()))
+        .unwrap_or_else(|| configured_pulse(&cmp.config));
+    if cmp.config.controller.reference.kind != fosmc::Reference::External {
+        cmp.reference_point = Some(reference_point(&cmp.config, &cmp.arm, pulse)?);
+    }
+    Ok(cmp)
+}
+
+/// [`run`] without the reference point: the methods alone, what a search over their gains needs (the
+/// reference point does not depend on them).
+pub fn run_methods(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
     if config.trials == 0 {
         return Err("invalid value for `trials`: 0 (expected at least 1)".into());
     }
@@ -280,17 +297,12 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
         let metrics = trials.iter().map(|t| (0..n).map(|j| t.metrics(j, duration)).collect()).collect();
         runs.push(MethodRun { method, trials, metrics, contacts: plant.contacts().to_vec(), diverged, sized });
     }
-    // The pulse the methods met (sized per joint, or the configured one on every joint).
-    let pulse = runs
-        .iter()
-        .find_map(|r| r.sized.as_ref().map(|s| s.disturbance.clone()))
-        .unwrap_or_else(|| configured_pulse(&config));
-    let reference_point = if config.controller.reference.kind == fosmc::Reference::External {
-        None
-    } else {
-        Some(reference_point(&config, &arm, pulse)?)
-    };
-    Ok(ArmComparison { config, arm, runs, reference_point })
+    Ok(ArmComparison { config, arm, runs, reference_point: None })
+}
+
+/// Per trial (finished: a diverged run has fewer), the worst joint's `f` of `metrics[trial][joint]`.
+fn worst_joint(metrics: &[Vec<TrialMetrics>], f: impl Fn(&TrialMetrics) -> f64) -> Vec<f64> {
+    metrics.iter().map(|row| row.iter().map(&f).fold(0.0, f64::max)).collect()
 }
 
 /// The pulse as configured: `disturbance_per_joint` where given, else the amplitude on every joint.
@@ -345,7 +357,6 @@ fn divergence(plant: &MujocoArmPlant, arm: &ControlledArm, reason: String) -> Di
 impl MethodRun {
     /// Per trial: the worst joint's `f`.
     pub fn worst(&self, f: impl Fn(&TrialMetrics) -> f64) -> Vec<f64> {
-        // (Per trial finished; a diverged method has fewer.)
-        self.metrics.iter().map(|row| row.iter().map(&f).fold(0.0, f64::max)).collect()
+        worst_joint(&self.metrics, f)
     }
 }

@@ -379,7 +379,8 @@ impl Plant {
         }
         let layout = Arc::clone(&self.layout);
         let t = self.counters.step_in_trial as f64 * dt + from;
-        let f = self.settings.disturbance.at(t);
+        // One pulse for every joint, unless each has its own amplitude (then evaluated per joint below).
+        let f = if self.disturbance_amplitude.is_empty() { self.settings.disturbance.at(t) } else { 0.0 };
         self.ctrl_applied.copy_from_slice(&self.ctrl);
         {
             let qfrc = self.data.qfrc_applied_mut();

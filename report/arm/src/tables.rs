@@ -73,7 +73,7 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
     let c = &cmp.config;
     let mut s = format!(
         "# The six methods on the MJCF arm `{}` ({} joints)\n\n{} trials of {} s at dt = {} s; nominal model {} · mj_inverse of {}; \
-         disturbance {} N·m pulse at {} s (width {} s) on every controlled joint. Joints: {}.\n\n",
+         disturbance {} pulse at {} s (width {} s) on every controlled joint. Joints: {}.\n\n",
         cmp.arm.model_name,
         cmp.arm.dof(),
         c.trials,
@@ -81,7 +81,7 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
         c.controller.sample_time,
         c.model_scale,
         c.nominal.as_ref().unwrap_or(&c.mjcf).display(),
-        c.disturbance.amplitude,
+        pulse_amplitude(c),
         c.disturbance.centre,
         c.disturbance.width,
         cmp.arm.names().join(", ")
@@ -130,7 +130,6 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
             fmt(r.worst(|m| m.rmse_e))
         );
     }
-    limits_section(&mut s, cmp);
     reference_point_section(&mut s, cmp);
     sizing_section(&mut s, cmp);
     contacts_section(&mut s, cmp);
@@ -149,6 +148,17 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
     };
     fosmc_report::tables::verdicts(&mut s, &verdict::tracking(&judged));
     s
+}
+
+/// The pulse's peak as the methods met it: sized per joint, given per joint, or one amplitude on every joint.
+fn pulse_amplitude(c: &fosmc_mujoco::experiment::ArmExperimentConfig) -> String {
+    if c.size_gains {
+        format!("{} N·m × each joint's σ (see the sized gains)", c.disturbance.amplitude)
+    } else if !c.disturbance_per_joint.is_empty() {
+        format!("[{}] N·m per joint", c.disturbance_per_joint.iter().map(|a| number(*a)).collect::<Vec<_>>().join(", "))
+    } else {
+        format!("{} N·m", c.disturbance.amplitude)
+    }
 }
 
 /// The computed-torque PD on the same arm, reference, limits and pulse: what the reference asks of the arm.
@@ -215,32 +225,6 @@ fn arm_section(s: &mut String, cmp: &ArmComparison) {
         let _ = writeln!(s, "| {} | {} | {through} | {limit} |", j.name, j.kind.name());
     }
     s.push('\n');
-}
-
-/// Per method and joint, the last trial's peak |applied u| / limit and share of samples at the limit.
-fn limits_section(s: &mut String, cmp: &ArmComparison) {
-    let limits = &cmp.config.controller.torque_limit;
-    if limits.is_empty() {
-        return;
-    }
-    let _ = writeln!(s, "\n## Torque: the last trial's peak |u| / limit (share of samples at the limit)\n");
-    let _ = writeln!(s, "| method | {} |", cmp.arm.names().join(" | "));
-    let _ = writeln!(s, "|---|{}", "---|".repeat(cmp.arm.dof()));
-    for r in &cmp.runs {
-        let Some(t) = r.trials.last() else { continue };
-        let cells: Vec<String> = (0..cmp.arm.dof())
-            .map(|j| {
-                let peak = t.u[j].iter().fold(0.0_f64, |m, u| m.max(u.abs()));
-                if limits[j].is_finite() {
-                    let at = t.u[j].iter().filter(|u| u.abs() >= limits[j]).count() as f64 / t.u[j].len().max(1) as f64;
-                    format!("{:.3} ({:.1} %)", peak / limits[j], 100.0 * at)
-                } else {
-                    format!("{peak:.3e} (no limit)")
-                }
-            })
-            .collect();
-        let _ = writeln!(s, "| {} | {} |", r.method.paper_name(), cells.join(" | "));
-    }
 }
 
 /// Per method and trial, the mj_steps with a contact of the arm's bodies, and the first.

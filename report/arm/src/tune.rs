@@ -15,14 +15,16 @@
 //! candidate is admissible when it did not diverge and no joint's torque sat at its limit in more than
 //! [`MAX_SATURATED_SHARE`] of the last trial's samples (a controller that leans on the limit has left
 //! the law it was designed as); among admissible candidates the lowest score wins, and if none is
-//! admissible the least saturated one is reported as such. A bandwidth whose c·dt or k·dt would exceed
-//! [`MAX_GAIN_SAMPLES`] is skipped: the sampled loop would no longer approximate the continuous law.
+//! admissible the least saturated one is reported as such. A bandwidth scale that would put c or k above the
+//! library's cap for the sample rate ([`bandwidth_cap`], π / (10 dt)) is skipped, except 1 (the gains as
+//! configured): the sampled loop would no longer approximate the continuous law.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use fosmc::controller::sizing::bandwidth_cap;
 use fosmc::{ArmControllerConfig, Method};
 use fosmc_mujoco::arm::ControlledArm;
-use fosmc_mujoco::experiment::{run, ArmExperimentConfig};
+use fosmc_mujoco::experiment::{run_methods, ArmExperimentConfig};
 use fosmc_mujoco::plant::load_model;
 
 /// Multipliers of c, k and λ tried.
@@ -31,8 +33,6 @@ pub const BANDWIDTH_SCALES: [f64; 4] = [0.25, 0.5, 1.0, 2.0];
 pub const TORQUE_SCALES: [f64; 3] = [0.25, 1.0, 4.0];
 /// A candidate is admissible when no joint saturates in more than this share of its last trial.
 pub const MAX_SATURATED_SHARE: f64 = 0.05;
-/// Largest c·dt and k·dt a candidate may have.
-pub const MAX_GAIN_SAMPLES: f64 = 0.5;
 
 /// One point of the search.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -82,12 +82,15 @@ pub fn scaled(config: &ArmControllerConfig, candidate: Candidate) -> ArmControll
     c
 }
 
-/// Every candidate of the grid whose gains the sample rate supports.
+/// Every candidate of the grid whose gains the sample rate supports: c and k within the library's cap
+/// ([`bandwidth_cap`], which the sizing clamps them to; a larger scale would run as a copy of a smaller
+/// one), and always the configured gains themselves (bandwidth scale 1).
 pub fn candidates(config: &ArmControllerConfig) -> Vec<Candidate> {
     let largest = config.c.iter().copied().fold(config.k, f64::max);
+    let cap = bandwidth_cap(config.sample_time);
     let mut out = Vec::new();
     for &bandwidth in &BANDWIDTH_SCALES {
-        if largest * bandwidth * config.sample_time > MAX_GAIN_SAMPLES {
+        if bandwidth != 1.0 && largest * bandwidth > cap {
             continue;
         }
         for &torque in &TORQUE_SCALES {
@@ -95,14 +98,6 @@ pub fn candidates(config: &ArmControllerConfig) -> Vec<Candidate> {
         }
     }
     out
-}
-
-/// The share of samples of `u` at the limit `limit` (the saturation clamps to it exactly).
-fn share_at_limit(u: &[f64], limit: f64) -> f64 {
-    if u.is_empty() || !limit.is_finite() {
-        return 0.0;
-    }
-    u.iter().filter(|v| v.abs() >= limit).count() as f64 / u.len() as f64
 }
 
 /// The starting point of the search: `config`'s controller with its surface gains filled for the arm
@@ -137,10 +132,7 @@ pub fn search(
         .flat_map(|&m| candidates(&ArmControllerConfig { method: m, ..base.clone() }).into_iter().map(move |c| (m, c)))
         .collect();
     if jobs.is_empty() {
-        return Err(format!(
-            "no candidate: c·dt or k·dt exceeds {MAX_GAIN_SAMPLES} at every bandwidth scale (sample_time = {} s)",
-            base.sample_time
-        ));
+        return Err(format!("no method to tune (sample_time = {} s)", base.sample_time));
     }
     let done = AtomicUsize::new(0);
     let total = jobs.len();
@@ -171,7 +163,8 @@ fn evaluate(
         saturated_share: 1.0,
         diverged: None,
     };
-    match run(one) {
+    // The methods alone: the reference point does not depend on the gains searched.
+    match run_methods(one) {
         Err(e) => outcome.diverged = Some(e),
         Ok(cmp) => {
             let Some(r) = cmp.runs.first() else {
@@ -186,13 +179,8 @@ fn evaluate(
             outcome.first_max_abs_e = worst[0];
             outcome.last_max_abs_e = *worst.last().expect("trials >= 1");
             let last = r.trials.last().expect("trials >= 1");
-            let limits = &cmp.config.controller.torque_limit;
-            outcome.saturated_share = last
-                .u
-                .iter()
-                .enumerate()
-                .map(|(j, u)| limits.get(j).map_or(0.0, |&l| share_at_limit(u, l)))
-                .fold(0.0, f64::max);
+            outcome.saturated_share =
+                (0..last.u.len()).filter_map(|j| last.saturation(j)).map(|m| m.saturated_share).fold(0.0, f64::max);
         }
     }
     outcome

@@ -3,8 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
+use fosmc::controller::sizing::bandwidth_cap;
 use fosmc::Method;
-use fosmc_arm::tune::{best, candidates, scaled, search, to_toml, tuned_config, Candidate, MAX_GAIN_SAMPLES};
+use fosmc_arm::tune::{best, candidates, scaled, search, to_toml, tuned_config, Candidate};
 use fosmc_mujoco::experiment::{run, ArmExperimentConfig};
 
 fn repo() -> PathBuf {
@@ -30,12 +31,16 @@ fn scales_the_gains_along_their_two_directions() {
     assert_eq!((s.k, s.lambda), (2.0 * base.k, 2.0 * base.lambda));
     assert_eq!((s.gamma, s.adaptation_gain), (0.5 * base.gamma, 0.5 * base.adaptation_gain));
     assert_eq!((s.beta, s.learning_gain, s.rbf_width), (base.beta, base.learning_gain, base.rbf_width));
-    // At 1 ms every scale keeps c·dt and k·dt within the bound; at 10 ms the larger ones are skipped.
+    // At 1 ms every scale keeps c and k below the cap (314 rad/s); at 10 ms (31.4 rad/s) only the
+    // smaller ones do, and the configured gains (scale 1) are tried all the same.
     assert_eq!(candidates(&base).len(), 12);
     let slow = fosmc::ArmControllerConfig { sample_time: 0.01, ..base };
     let kept = candidates(&slow);
-    assert!(!kept.is_empty() && kept.len() < 12);
-    assert!(kept.iter().all(|c| slow.k * c.bandwidth * slow.sample_time <= MAX_GAIN_SAMPLES));
+    let scales: Vec<f64> = kept.iter().filter(|c| c.torque == 1.0).map(|c| c.bandwidth).collect();
+    assert_eq!(scales, [0.25, 0.5, 1.0], "{kept:?}");
+    let cap = bandwidth_cap(slow.sample_time);
+    assert!(kept.iter().all(|c| c.bandwidth == 1.0 || slow.k.max(slow.c[0]) * c.bandwidth <= cap), "{kept:?}");
+    assert!(kept.iter().any(|c| c.bandwidth == 1.0));
 }
 
 /// The winner is the admissible candidate with the lowest last-trial error, and its file, run by
