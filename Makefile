@@ -130,7 +130,8 @@ win64-libs: mujoco-win64
 	MUJOCO_DYNAMIC_LINK_DIR=$(abspath $(MUJOCO_WIN64_DIR)) cargo build --release --target $(WIN64_TARGET) -p fosmc-fmu-cdylib -p fosmc-mujoco-fmu-cdylib
 
 # The test master (fmu/test-master) for both platforms: the Windows one runs under Wine
-# (tests/test_win64.py). bindgen (the `fmi` crate's FMI headers) parses MinGW's headers with libclang,
+# (tests/test_win64.py). FMI 2.0 goes through the `fmi` crate, FMI 3.0 through the master's own calls
+# (fmu/test-master/src/fmi3.rs). bindgen (the `fmi` crate's FMI headers) parses MinGW's headers with libclang,
 # which needs its own intrinsics headers named for this target. The stand-in bcryptprimitives.dll (see its
 # source) goes beside the Windows executable, for Wine 8 only.
 TEST_MASTER_WIN64 := $(WIN64_LIB_DIR)/fmu-test-master.exe
@@ -145,18 +146,24 @@ endif
 
 # The FMI Cross-Check layout of the FMUs just built (FMI 2.0 and 3.0 under
 # target/cross-check/fmus/<2.0|3.0>/cs/<linux64|win64>/fosmc/<version>/<model>/: the .fmu, _in.csv, _ref.csv,
-# _ref.opt, ReadMe.txt), each platform's part written by the test master from its own run of the loops
-# (the win64 part under Wine). tests/test_cross_check.py validates it with fmpy.
+# _ref.opt, ReadMe.txt), each platform's and standard's part written by the test master from its own run of
+# the loops through that standard's C ABI (the win64 part under Wine). tests/test_cross_check.py validates it
+# with fmpy.
 CROSS_CHECK_DIR := target/cross-check
 WINE_PATH = Z:$(subst /,\,$(abspath $(1)))
 
 cross-check: fmus test-master
-	rm -rf $(CROSS_CHECK_DIR) && mkdir -p $(CROSS_CHECK_DIR)
-	mkdir -p target/test-master && target/release/fmu-test-master --fmu-dir target/fmu --out target/test-master/linux64-loops.csv --cross-check $(CROSS_CHECK_DIR)
+	rm -rf $(CROSS_CHECK_DIR) && mkdir -p $(CROSS_CHECK_DIR) target/test-master
+	for fmi in 2 3; do \
+		target/release/fmu-test-master --fmi $$fmi --fmu-dir target/fmu --out target/test-master/linux64-fmi$$fmi-loops.csv \
+			--cross-check $(CROSS_CHECK_DIR) || exit 1; \
+	done
 ifneq ($(WIN64),)
 	mkdir -p target/wine
-	$(WINE_ENV) $(WINE) $(TEST_MASTER_WIN64) --fmu-dir '$(call WINE_PATH,target/fmu)' --out '$(call WINE_PATH,target/test-master/win64-loops.csv)' \
-		--cross-check '$(call WINE_PATH,$(CROSS_CHECK_DIR))'
+	for fmi in 2 3; do \
+		$(WINE_ENV) $(WINE) $(TEST_MASTER_WIN64) --fmi $$fmi --fmu-dir '$(call WINE_PATH,target/fmu)' \
+			--out '$(call WINE_PATH,target/test-master)\win64-fmi'$$fmi'-loops.csv' --cross-check '$(call WINE_PATH,$(CROSS_CHECK_DIR))' || exit 1; \
+	done
 endif
 
 # The packagers' options for the win64 half of an archive (empty with PLATFORMS=linux64).

@@ -1,10 +1,11 @@
 """The win64 binaries of the FMUs, tested here: every shipped DLL imports only what a Windows machine has,
 and the Windows test master (fmu/test-master built for x86_64-pc-windows-gnu) runs under Wine 8 every
 loop the Linux one runs (both plants, six methods, two 5 s trials, FMU states restored and deserialised
-halfway) with the win64 DLLs of the same `.fmu` files, to the Linux numbers.
+halfway) with the win64 DLLs of the same `.fmu` files, through FMI 2.0 and through FMI 3.0, to the Linux
+numbers; and the same for the arm controller FMU of an MJCF with the MuJoCo plant FMU of that MJCF.
 
-`make test` builds what it needs first (`make fmus test-master cross-check`); the FMUs are the FMI 2.0
-ones of target/cross-check (both platforms in each archive).
+`make test` builds what it needs first (`make fmus test-master cross-check`); the two-link FMUs are those
+of target/cross-check (both platforms in each archive), the arm's are packaged here.
 """
 
 from __future__ import annotations
@@ -110,9 +111,8 @@ def so_exports(so: Path) -> set[str]:
 
 
 def test_every_win64_library_exports_the_linux64_librarys_fmi_functions(tmp_path):
-    """The FMI 3.0 entry points are not run under Wine (the `fmi` crate's FMI 3.0 importer refuses these model
-    descriptions: its schema rejects the `unit` of a `Float64`); every one of them, and every FMI 2.0 one, is
-    exported by the Windows library as by the Linux one."""
+    """Every FMI 2.0 and FMI 3.0 function the Linux library exports, the Windows one exports too (the loops
+    below call the ones a Co-Simulation master calls)."""
     for fmu in fmu_files():
         model = fmu.stem
         linux, windows = ("linux64", "win64") if "/2.0/" in str(fmu) else ("x86_64-linux", "x86_64-windows")
@@ -131,41 +131,72 @@ def wine_path(path: Path) -> str:
     return "Z:" + str(path.resolve()).replace("/", "\\")
 
 
-def read_loops(path: Path) -> dict[tuple[str, str], np.ndarray]:
-    """`(plant, method) -> rows of q1, q2, dq1, dq2, tau1, tau2` of a test master's result file."""
-    loops = defaultdict(list)
-    with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            loops[row["plant"], row["method"]].append([float(row[k]) for k in ("q1", "q2", "dq1", "dq2", "tau1", "tau2")])
-    return {k: np.array(v) for k, v in loops.items()}
+WINE_ENV = dict(os.environ, WINEPREFIX=str(TARGET / "wine"), WINEDEBUG="-all", WINEDLLOVERRIDES="mscoree,mshtml=")
 
 
-@pytest.fixture(scope="module")
-def runs(tmp_path_factory) -> dict[str, dict[tuple[str, str], np.ndarray]]:
-    """Both masters' runs of the FMI 2.0 FMUs of the cross-check layout (the same archives)."""
+def run_masters(out: Path, *args: Path | str) -> dict[str, dict[tuple[str, str], dict[str, np.ndarray]]]:
+    """Both masters with the same arguments (paths given as Path are translated for Wine); their result
+    files read back by platform."""
     for exe in (MASTER_LINUX, MASTER_WIN64):
         if not exe.is_file():
             pytest.fail(f"{exe} is missing: run `make test-master`")
-    fmus = tmp_path_factory.mktemp("fmus")
-    for model in MODELS:
-        (src,) = CROSS_CHECK.glob(f"2.0/cs/linux64/fosmc/*/{model}/{model}.fmu")
-        shutil.copy(src, fmus / f"{model}.fmu")
-    out = tmp_path_factory.mktemp("runs")
-    subprocess.run([str(MASTER_LINUX), "--fmu-dir", str(fmus), "--out", str(out / "linux64.csv")], check=True, capture_output=True)
-    env = dict(os.environ, WINEPREFIX=str(TARGET / "wine"), WINEDEBUG="-all", WINEDLLOVERRIDES="mscoree,mshtml=")
+    out.mkdir(parents=True, exist_ok=True)
+    linux_args = [str(a) for a in args]
+    subprocess.run([str(MASTER_LINUX), *linux_args, "--out", str(out / "linux64.csv")], check=True, capture_output=True)
     (TARGET / "wine").mkdir(exist_ok=True)
-    wine = subprocess.run([WINE, str(MASTER_WIN64), "--fmu-dir", wine_path(fmus), "--out", wine_path(out / "win64.csv")],
-                          env=env, capture_output=True, text=True, timeout=600)
+    wine_args = [wine_path(a) if isinstance(a, Path) else a for a in args]
+    wine = subprocess.run([WINE, str(MASTER_WIN64), *wine_args, "--out", wine_path(out / "win64.csv")],
+                          env=WINE_ENV, capture_output=True, text=True, timeout=600)
     assert wine.returncode == 0, wine.stderr[-3000:]
     return {"linux64": read_loops(out / "linux64.csv"), "win64": read_loops(out / "win64.csv")}
 
 
-def test_wine_runs_every_loop_and_restores_every_state(runs):
+def read_loops(path: Path) -> dict[tuple[str, str], dict[str, np.ndarray]]:
+    """`(plant, method) -> {column: values over the steps}` of a test master's result file (`step`, `trial`,
+    the plant's state, then the controller's torques and, for the arm, its tracking errors)."""
+    rows = defaultdict(list)
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        assert header[:4] == ["plant", "method", "step", "trial"], header
+        for row in reader:
+            rows[row[0], row[1]].append([float(v) for v in row[2:]])
+    columns = header[2:]
+    return {k: dict(zip(columns, np.array(v).T)) for k, v in rows.items()}
+
+
+def angles(loop: dict[str, np.ndarray]) -> np.ndarray:
+    """The joint angles of a loop, steps × joints (`q1, q2` or `q_<joint>`)."""
+    return np.array([v for k, v in loop.items() if k in ("q1", "q2") or k.startswith("q_")]).T
+
+
+FMI_VERSIONS = ("2.0", "3.0")
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory) -> dict[str, dict[str, dict[tuple[str, str], dict[str, np.ndarray]]]]:
+    """Both masters' runs of the two-link FMUs of the cross-check layout (the same archives), through
+    FMI 2.0 (the `fmi` crate) and FMI 3.0 (the master's own fmi3* calls): `{fmi: {platform: loops}}`."""
+    fmus = tmp_path_factory.mktemp("fmus")
+    (fmus / "fmi3").mkdir()
+    for fmi, folder in (("2.0", fmus), ("3.0", fmus / "fmi3")):
+        for model in MODELS:
+            (src,) = CROSS_CHECK.glob(f"{fmi}/cs/linux64/fosmc/*/{model}/{model}.fmu")
+            shutil.copy(src, folder / f"{model}.fmu")
+    out = tmp_path_factory.mktemp("runs")
+    return {fmi: run_masters(out / fmi, "--fmi", fmi[0], "--fmu-dir", fmus) for fmi in FMI_VERSIONS}
+
+
+@pytest.mark.parametrize("fmi", FMI_VERSIONS)
+def test_wine_runs_every_loop_and_restores_every_state(runs, fmi):
     """The master exits 0 only if every call succeeded and both replays from the saved FMU states (set
     directly, and deserialised into fresh instances) gave its first run's second half bit for bit."""
-    assert sorted(runs["win64"]) == sorted(runs["linux64"]) == sorted((p, m) for p in ("fosmc_plant", "fosmc_mujoco") for m in METHODS)
-    for key, rows in runs["win64"].items():
-        assert rows.shape == (10_000, 6) and np.isfinite(rows).all(), key
+    by_platform = runs[fmi]
+    assert sorted(by_platform["win64"]) == sorted(by_platform["linux64"]) == sorted((p, m) for p in ("fosmc_plant", "fosmc_mujoco") for m in METHODS)
+    for key, loop in by_platform["win64"].items():
+        assert set(loop) == {"step", "trial", "q1", "q2", "dq1", "dq2", "tau1", "tau2"}, key
+        values = np.array(list(loop.values()))
+        assert values.shape == (8, 10_000) and np.isfinite(values).all(), key
 
 
 # The Windows libraries' sin, cos, exp, pow, ln and expm1 are MinGW-w64's C runtime's, not glibc's: for a
@@ -179,10 +210,97 @@ LAST_BIT = 1e-15  # rad: a few ulp of angles of order 1
 TOLERANCE = defaultdict(lambda: 1e-12, {"rfism": 1e-6})  # rad
 
 
-def test_wine_results_equal_linux_to_the_last_bits_of_the_math_libraries(runs):
-    for key, linux in runs["linux64"].items():
-        dq = np.abs(runs["win64"][key][:, :2] - linux[:, :2]).max(axis=1)
+@pytest.mark.parametrize("fmi", FMI_VERSIONS)
+def test_wine_results_equal_linux_to_the_last_bits_of_the_math_libraries(runs, fmi):
+    for key, linux in runs[fmi]["linux64"].items():
+        dq = np.abs(angles(runs[fmi]["win64"][key]) - angles(linux)).max(axis=1)
         differs = np.flatnonzero(dq > 0)
         if differs.size:
             assert dq[differs[0]] <= LAST_BIT, (key, differs[0], dq[differs[0]])
         assert dq.max() <= TOLERANCE[key[1]], (key, dq.max())
+
+
+def test_fmi3_loops_equal_fmi2_loops_bit_for_bit_on_each_platform(runs):
+    """Each archive carries one library for both standards: on one platform the FMI 3.0 calls give the
+    FMI 2.0 calls' numbers exactly (tolerance 0)."""
+    for platform in ("linux64", "win64"):
+        fmi2, fmi3 = runs["2.0"][platform], runs["3.0"][platform]
+        assert sorted(fmi2) == sorted(fmi3)
+        for key, loop in fmi2.items():
+            for column, values in loop.items():
+                assert np.array_equal(values, fmi3[key][column]), (platform, key, column)
+
+
+# The arm controller FMU of an MJCF with the MuJoCo plant FMU of the same MJCF: the six-joint gallery arm
+# (models/six_joint_arm.xml), both FMUs packaged here for linux64 and win64, FMI 2.0 and 3.0.
+ARM = REPO / "models" / "six_joint_arm.xml"
+WIN64_MUJOCO_DIR = TARGET / "mujoco-win64"
+WIN64_MUJOCO_FMU_LIB = WIN64_BIN / "fosmc_mujoco_fmu_cdylib.dll"
+
+
+@pytest.fixture(scope="module")
+def arm_runs(tmp_path_factory) -> dict[str, dict[str, dict[tuple[str, str], dict[str, np.ndarray]]]]:
+    """Both masters' runs of the arm pair (`--arm`: six methods, two 5 s trials, states restored and
+    deserialised halfway): `{fmi: {platform: loops}}`."""
+    from conftest import MUJOCO_LIB, MUJOCO_PACKAGER
+
+    for needed in (MUJOCO_PACKAGER, WIN64_MUJOCO_FMU_LIB, WIN64_MUJOCO_DIR / "mujoco.dll"):
+        if not needed.exists():
+            pytest.fail(f"{needed} is missing: run `make fmus` (win64 needs the default PLATFORMS)")
+    d = tmp_path_factory.mktemp("arm")
+    win64 = ["--win64-lib", str(WIN64_MUJOCO_FMU_LIB), "--win64-mujoco-dir", str(WIN64_MUJOCO_DIR)]
+    result = {}
+    for fmi in FMI_VERSIONS:
+        controller, plant = d / fmi / "controller.fmu", d / fmi / "plant.fmu"
+        for role, out in (["--controller"], controller), ([], plant):
+            subprocess.run([str(MUJOCO_PACKAGER), *role, "--mjcf", str(ARM), "--out", str(out), "--fmi", fmi[0],
+                            "--mujoco-dir", str(MUJOCO_LIB), *win64], check=True, capture_output=True)
+        result[fmi] = run_masters(d / fmi / "runs", "--fmi", fmi[0], "--arm", controller, plant)
+    return result
+
+
+ARM_JOINTS = ("base_yaw", "shoulder", "elbow", "wrist_roll", "wrist_pitch", "flange_roll")
+
+
+@pytest.mark.parametrize("fmi", FMI_VERSIONS)
+def test_wine_runs_the_arm_controller_fmu_with_its_mujoco_plant(arm_runs, fmi):
+    by_platform = arm_runs[fmi]
+    assert sorted(by_platform["win64"]) == sorted(by_platform["linux64"]) == sorted(("plant", m) for m in METHODS)
+    columns = {"step", "trial"} | {f"{k}_{j}" for k in ("q", "dq", "tau", "e") for j in ARM_JOINTS}
+    for key, loop in by_platform["win64"].items():
+        assert set(loop) == columns, key
+        values = np.array(list(loop.values()))
+        assert values.shape == (len(columns), 10_000) and np.isfinite(values).all(), key
+
+
+# The arm's loops differ between the platforms from the last bits on too (first difference ≤ LAST_BIT),
+# here also from mujoco.dll (MSVC's build) against libmujoco.so (GCC's) in the controller's mj_inverse
+# and the plant's mj_step. ismc, fism and fismsc stay within 1e-12 rad (≤ 3.3e-14 measured). The robust
+# variants amplify it: the FMU's defaults are not sized for this arm and their switching term chatters
+# (rfism's torque swings between about ±2000 N·m from sample to sample), so a sample where s is near zero
+# switches on one platform and not the other; the difference grows by ~10³ every ~0.2 s until it is as
+# large as one switch moves the arm, then stays there: measured 6.8e-5 rad (rism), 3.8e-5 rad
+# (rfismsc), 7.1e-3 rad (rfism) over both trials, against a 1 rad swing of every joint. Bounded here at
+# 10× those, and for these three the loop must track alike on both: each trial's worst |e| within 10 %
+# (plus 1e-4 rad for an error that small) of Linux's.
+ARM_TOLERANCE = defaultdict(lambda: 1e-12, {"rism": 1e-3, "rfismsc": 1e-3, "rfism": 0.1})  # rad
+ARM_CHATTERING = ("rism", "rfism", "rfismsc")
+
+
+def worst_error_per_trial(loop: dict[str, np.ndarray], trials: int = 2) -> np.ndarray:
+    e = np.abs(np.array([loop[f"e_{j}"] for j in ARM_JOINTS]))
+    return e.reshape(len(ARM_JOINTS), trials, -1).max(axis=(0, 2))
+
+
+@pytest.mark.parametrize("fmi", FMI_VERSIONS)
+def test_wine_arm_results_equal_linux_to_the_math_libraries_and_chattering(arm_runs, fmi):
+    for key, linux in arm_runs[fmi]["linux64"].items():
+        win = arm_runs[fmi]["win64"][key]
+        dq = np.abs(angles(win) - angles(linux)).max(axis=1)
+        differs = np.flatnonzero(dq > 0)
+        if differs.size:
+            assert dq[differs[0]] <= LAST_BIT, (key, differs[0], dq[differs[0]])
+        assert dq.max() <= ARM_TOLERANCE[key[1]], (key, dq.max())
+        if key[1] in ARM_CHATTERING:
+            np.testing.assert_allclose(worst_error_per_trial(win), worst_error_per_trial(linux), rtol=0.1, atol=1e-4,
+                                       err_msg=str(key))
