@@ -6,7 +6,24 @@ use std::io::Write;
 use std::path::Path;
 use std::process::{Child, ChildStdin, Command, Stdio};
 
-const MISSING: &str = "ffmpeg was not found on PATH: install Debian's ffmpeg (`make video-deps`)";
+/// Why ffmpeg could not encode a video.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum EncodeError {
+    #[error("ffmpeg was not found on PATH: install Debian's ffmpeg (`make video-deps`)")]
+    Missing,
+    #[error("cannot start ffmpeg: {0}")]
+    Start(std::io::Error),
+    #[error("a frame of {got} bytes, expected {expected}")]
+    FrameSize { got: usize, expected: usize },
+    #[error("the encoder is finished")]
+    Finished,
+    #[error("waiting for ffmpeg: {0}")]
+    Wait(std::io::Error),
+    /// ffmpeg stopped or exited with an error; its own message.
+    #[error("ffmpeg failed encoding {what}: {message}")]
+    Failed { what: &'static str, message: String },
+}
 
 /// An ffmpeg process encoding the frames written to it: an MP4, or a GIF preview.
 pub struct Encoder {
@@ -33,7 +50,7 @@ fn raw_input(width: u32, height: u32, fps: u32) -> Command {
 
 impl Encoder {
     /// Start ffmpeg writing the MP4 `path` (H.264) from `width` × `height` RGB frames at `fps`.
-    pub fn mp4(path: &Path, width: u32, height: u32, fps: u32) -> Result<Encoder, String> {
+    pub fn mp4(path: &Path, width: u32, height: u32, fps: u32) -> Result<Encoder, EncodeError> {
         let mut c = raw_input(width, height, fps);
         c.args([
             "-c:v",
@@ -62,7 +79,7 @@ impl Encoder {
         fps: u32,
         gif_width: u32,
         gif_fps: u32,
-    ) -> Result<Encoder, String> {
+    ) -> Result<Encoder, EncodeError> {
         let filter = format!(
             "fps={gif_fps},scale={gif_width}:-2:flags=lanczos,split[a][b];[a]palettegen=max_colors=64:stats_mode=diff[p];[b][p]paletteuse=dither=bayer:bayer_scale=4:diff_mode=rectangle"
         );
@@ -71,12 +88,12 @@ impl Encoder {
         Encoder::spawn(c, width, height, "the GIF")
     }
 
-    fn spawn(mut c: Command, width: u32, height: u32, what: &'static str) -> Result<Encoder, String> {
+    fn spawn(mut c: Command, width: u32, height: u32, what: &'static str) -> Result<Encoder, EncodeError> {
         let mut child = c.stdin(Stdio::piped()).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().map_err(|e| {
             if e.kind() == std::io::ErrorKind::NotFound {
-                MISSING.to_string()
+                EncodeError::Missing
             } else {
-                format!("cannot start ffmpeg: {e}")
+                EncodeError::Start(e)
             }
         })?;
         let stdin = child.stdin.take();
@@ -84,11 +101,11 @@ impl Encoder {
     }
 
     /// Hand ffmpeg one frame (RGB rows from the top).
-    pub fn push(&mut self, rgb: &[u8]) -> Result<(), String> {
+    pub fn push(&mut self, rgb: &[u8]) -> Result<(), EncodeError> {
         if rgb.len() != self.frame_bytes {
-            return Err(format!("a frame of {} bytes, expected {}", rgb.len(), self.frame_bytes));
+            return Err(EncodeError::FrameSize { got: rgb.len(), expected: self.frame_bytes });
         }
-        let stdin = self.stdin.as_mut().ok_or("the encoder is finished")?;
+        let stdin = self.stdin.as_mut().ok_or(EncodeError::Finished)?;
         if stdin.write_all(rgb).is_err() {
             // ffmpeg stopped reading: its own message says why.
             return Err(self.failure());
@@ -98,22 +115,22 @@ impl Encoder {
     }
 
     /// Close the input and wait for the file; the number of frames written.
-    pub fn finish(mut self) -> Result<usize, String> {
+    pub fn finish(mut self) -> Result<usize, EncodeError> {
         drop(self.stdin.take());
-        let status = self.child.wait().map_err(|e| format!("waiting for ffmpeg: {e}"))?;
+        let status = self.child.wait().map_err(EncodeError::Wait)?;
         if !status.success() {
             return Err(self.failure());
         }
         Ok(self.frames)
     }
 
-    fn failure(&mut self) -> String {
+    fn failure(&mut self) -> EncodeError {
         drop(self.stdin.take());
         let _ = self.child.wait();
         let mut text = String::new();
         if let Some(mut err) = self.child.stderr.take() {
             let _ = std::io::Read::read_to_string(&mut err, &mut text);
         }
-        format!("ffmpeg failed encoding {}: {}", self.what, text.trim())
+        EncodeError::Failed { what: self.what, message: text.trim().to_owned() }
     }
 }

@@ -16,6 +16,31 @@ use mujoco_rs::prelude::{MjModel, MjrContext, MjvOption, MjvPerturb, MjvScene};
 /// system and no device; MuJoCo renders into its own framebuffer object.
 const PLATFORM_SURFACELESS_MESA: egl::Enum = 0x31DD;
 
+/// What Mesa would install, for the errors of a system without a usable EGL.
+const HINT: &str = "install Debian's libegl1 and libegl-mesa0 (Mesa), e.g. `make video-deps`";
+
+/// Why no OpenGL context could be made: the EGL call and EGL's own error.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum GlError {
+    #[error("could not load libEGL.so.1 ({reason}): {HINT}")]
+    Load { reason: String },
+    #[error("EGL has no surfaceless display ({error}): {HINT}")]
+    NoDisplay { error: egl::Error },
+    #[error("eglInitialize on the surfaceless display failed ({error}): {HINT}")]
+    Initialize { error: egl::Error },
+    #[error("EGL cannot bind desktop OpenGL ({error})")]
+    BindApi { error: egl::Error },
+    #[error("eglChooseConfig failed ({error})")]
+    ChooseConfig { error: egl::Error },
+    #[error("EGL offers no desktop OpenGL configuration on the surfaceless display")]
+    NoConfig,
+    #[error("eglCreateContext failed ({error})")]
+    CreateContext { error: egl::Error },
+    #[error("eglMakeCurrent (surfaceless) failed ({error})")]
+    MakeCurrent { error: egl::Error },
+}
+
 /// An OpenGL (compatibility profile, as MuJoCo's renderer needs) context, current on the thread that
 /// made it for its whole life. Not `Send`: a GL context belongs to one thread.
 pub struct GlContext {
@@ -27,18 +52,16 @@ pub struct GlContext {
 
 impl GlContext {
     /// Open a surfaceless EGL display, create an OpenGL context on it and make it current.
-    pub fn new() -> Result<GlContext, String> {
-        const HINT: &str = "install Debian's libegl1 and libegl-mesa0 (Mesa), e.g. `make video-deps`";
+    pub fn new() -> Result<GlContext, GlError> {
         // SAFETY: loading libEGL runs its initialisers, as linking it would; the library is the system's.
         let egl = unsafe { egl::DynamicInstance::<egl::EGL1_5>::load_required_from_filename("libEGL.so.1") }
-            .map_err(|e| format!("could not load libEGL.so.1 ({e}): {HINT}"))?;
+            .map_err(|e| GlError::Load { reason: e.to_string() })?;
         // SAFETY: the surfaceless platform takes no native display (EGL_DEFAULT_DISPLAY) and an empty list.
         let display =
             unsafe { egl.get_platform_display(PLATFORM_SURFACELESS_MESA, egl::DEFAULT_DISPLAY, &[egl::ATTRIB_NONE]) }
-                .map_err(|e| format!("EGL has no surfaceless display ({e}): {HINT}"))?;
-        egl.initialize(display)
-            .map_err(|e| format!("eglInitialize on the surfaceless display failed ({e}): {HINT}"))?;
-        egl.bind_api(egl::OPENGL_API).map_err(|e| format!("EGL cannot bind desktop OpenGL ({e})"))?;
+                .map_err(|error| GlError::NoDisplay { error })?;
+        egl.initialize(display).map_err(|error| GlError::Initialize { error })?;
+        egl.bind_api(egl::OPENGL_API).map_err(|error| GlError::BindApi { error })?;
         // MuJoCo draws into a framebuffer object of its own, so the configuration needs no colour or depth
         // buffer: any OpenGL one does. The surface type must be named: its default, a window, is one the
         // surfaceless display has none of.
@@ -47,15 +70,14 @@ impl GlContext {
                 display,
                 &[egl::SURFACE_TYPE, egl::PBUFFER_BIT, egl::RENDERABLE_TYPE, egl::OPENGL_BIT, egl::NONE],
             )
-            .map_err(|e| format!("eglChooseConfig failed ({e})"))?
-            .ok_or("EGL offers no desktop OpenGL configuration on the surfaceless display")?;
+            .map_err(|error| GlError::ChooseConfig { error })?
+            .ok_or(GlError::NoConfig)?;
         // No attributes: the default context is a compatibility profile, which MuJoCo's fixed-function
         // renderer needs.
         let context = egl
             .create_context(display, config, None, &[egl::NONE])
-            .map_err(|e| format!("eglCreateContext failed ({e})"))?;
-        egl.make_current(display, None, None, Some(context))
-            .map_err(|e| format!("eglMakeCurrent (surfaceless) failed ({e})"))?;
+            .map_err(|error| GlError::CreateContext { error })?;
+        egl.make_current(display, None, None, Some(context)).map_err(|error| GlError::MakeCurrent { error })?;
         Ok(GlContext { egl, display, context, _not_send: std::marker::PhantomData })
     }
 

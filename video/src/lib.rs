@@ -19,8 +19,30 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-pub use render::{FrameOptions, GlCamera, Renderer};
-pub use trajectory::{read_csv, Segment, Trajectory};
+pub use encode::EncodeError;
+pub use ffi::GlError;
+pub use render::{FrameOptions, GlCamera, RenderError, Renderer};
+pub use trajectory::{read_csv, Segment, Trajectory, TrajectoryError};
+
+/// Why a video could not be made: the option, file or stage at fault.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum VideoError {
+    #[error("--fps {fps}: expected a frame rate in 1..=240")]
+    Fps { fps: u32 },
+    #[error("GIF preview {width} px at {fps} fps: expected an even width of at least 16 px and a frame rate in 1..={video_fps} (the video's)")]
+    Gif { width: u32, fps: u32, video_fps: u32 },
+    #[error("cannot create {}: {source}", path.display())]
+    Create { path: PathBuf, source: std::io::Error },
+    #[error("writing {}: {source}", path.display())]
+    Write { path: PathBuf, source: std::io::Error },
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    #[error(transparent)]
+    Trajectory(#[from] TrajectoryError),
+    #[error(transparent)]
+    Encode(#[from] EncodeError),
+}
 
 /// Which trials of a file go into its video.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -95,9 +117,9 @@ pub fn render_video(
     out_dir: &Path,
     name: &str,
     options: &VideoOptions,
-) -> Result<VideoReport, String> {
+) -> Result<VideoReport, VideoError> {
     if options.fps == 0 || options.fps > 240 {
-        return Err(format!("--fps {}: expected a frame rate in 1..=240", options.fps));
+        return Err(VideoError::Fps { fps: options.fps });
     }
     if options.gif
         && (options.gif_fps == 0
@@ -105,10 +127,7 @@ pub fn render_video(
             || options.gif_width < 16
             || !options.gif_width.is_multiple_of(2))
     {
-        return Err(format!(
-            "GIF preview {} px at {} fps: expected an even width of at least 16 px and a frame rate in 1..={} (the video's)",
-            options.gif_width, options.gif_fps, options.fps
-        ));
+        return Err(VideoError::Gif { width: options.gif_width, fps: options.gif_fps, video_fps: options.fps });
     }
     let start = Instant::now();
     let mut renderer = Renderer::new(mjcf, &options.frame)?;
@@ -128,13 +147,15 @@ pub fn render_video(
         }
     };
     let total: usize = segments.iter().map(|s| frame_count(s, options.fps)).sum();
-    std::fs::create_dir_all(out_dir).map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
+    let create = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| VideoError::Create { path, source }
+    };
+    std::fs::create_dir_all(out_dir).map_err(create(out_dir))?;
     let mp4 = out_dir.join(format!("{name}.mp4"));
     let frames_csv = out_dir.join(format!("{name}.frames.csv"));
-    let mut frames_file = std::io::BufWriter::new(
-        std::fs::File::create(&frames_csv).map_err(|e| format!("cannot create {}: {e}", frames_csv.display()))?,
-    );
-    let io = |e: std::io::Error| format!("writing {}: {e}", frames_csv.display());
+    let mut frames_file = std::io::BufWriter::new(std::fs::File::create(&frames_csv).map_err(create(&frames_csv))?);
+    let io = |source: std::io::Error| VideoError::Write { path: frames_csv.clone(), source };
     writeln!(frames_file, "{FRAMES_HEADER}").map_err(io)?;
     let (w, h) = (options.frame.width, options.frame.height);
     let mut encoder = encode::Encoder::mp4(&mp4, w, h, options.fps)?;

@@ -63,12 +63,20 @@ fn size(path: &std::path::Path) -> String {
     std::fs::metadata(path).map(|m| format!("{:.0} kB", m.len() as f64 / 1e3)).unwrap_or_else(|_| "?".into())
 }
 
-fn run(cli: &Cli) -> Result<(), String> {
+/// A command line `render-trajectory` cannot follow, or the video it could not make.
+#[derive(Debug, thiserror::Error)]
+enum CliError {
+    #[error("--name with {files} CSV files: expected one file (each video is named after its CSV otherwise)")]
+    NameWithManyFiles { files: usize },
+    #[error("--csv {}: not a file name", path.display())]
+    NotAFileName { path: std::path::PathBuf },
+    #[error(transparent)]
+    Video(#[from] fosmc_video::VideoError),
+}
+
+fn run(cli: &Cli) -> Result<(), CliError> {
     if cli.name.is_some() && cli.csv.len() > 1 {
-        return Err(format!(
-            "--name with {} CSV files: expected one file (each video is named after its CSV otherwise)",
-            cli.csv.len()
-        ));
+        return Err(CliError::NameWithManyFiles { files: cli.csv.len() });
     }
     for csv in &cli.csv {
         let name = match &cli.name {
@@ -76,7 +84,7 @@ fn run(cli: &Cli) -> Result<(), String> {
             None => csv
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
-                .ok_or_else(|| format!("--csv {}: not a file name", csv.display()))?,
+                .ok_or_else(|| CliError::NotAFileName { path: csv.clone() })?,
         };
         let options = VideoOptions {
             frame: FrameOptions {

@@ -1,15 +1,51 @@
 //! MuJoCo's own renderer offscreen: the arm at a recorded q, its reference as a translucent ghost at
 //! q_d, a caption by MuJoCo's overlay font, read back as RGB rows from the top.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use fosmc_mujoco::arm::ControlledArm;
-use fosmc_mujoco::ffi::{forward, Data};
+use fosmc_mujoco::ffi::{forward, Data, FatalError};
 use fosmc_mujoco::plant::load_model;
 use mujoco_rs::mujoco_c::mjvGLCamera;
 use mujoco_rs::prelude::*;
 
-use crate::ffi::{add_backdrop, add_ghost, make_context, GlContext};
+use crate::ffi::{add_backdrop, add_ghost, make_context, GlContext, GlError};
+
+/// Why an arm cannot be rendered: the option, file or call at fault.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RenderError {
+    /// `--width` / `--height` (`name`) out of range or odd.
+    #[error("--{name} {value}: expected an even number of pixels in 16..=4096 (H.264 in yuv420p needs even sizes)")]
+    Size { name: &'static str, value: u32 },
+    /// The MJCF could not be loaded (MuJoCo's message).
+    #[error("{0}")]
+    Model(String),
+    #[error("{}: {reason}", path.display())]
+    Arm { path: PathBuf, reason: String },
+    /// `--camera` names no camera of the MJCF; `cameras` lists the ones it has.
+    #[error("--camera `{name}`: {} has {}", path.display(), camera_choice(cameras))]
+    NoCamera { name: String, path: PathBuf, cameras: Vec<String> },
+    #[error("MuJoCo could not allocate mjData: {reason}")]
+    Alloc { reason: String },
+    #[error("{0}")]
+    Forward(FatalError),
+    #[error("a pose of {got} joints for an arm of {joints}")]
+    Pose { got: usize, joints: usize },
+    #[error("mjr_readPixels: {reason}")]
+    ReadPixels { reason: String },
+    #[error(transparent)]
+    Gl(#[from] GlError),
+}
+
+/// What [`RenderError::NoCamera`] offers instead.
+fn camera_choice(cameras: &[String]) -> String {
+    if cameras.is_empty() {
+        "no <camera>; leave --camera out for the free camera framing the arm".to_string()
+    } else {
+        format!("the cameras {}", cameras.join(", "))
+    }
+}
 
 /// The ghost's colour: green, a quarter opaque, so the arm shows through it where they overlap.
 pub const GHOST_RGBA: [f32; 4] = [0.20, 0.80, 0.30, 0.25];
@@ -109,35 +145,27 @@ pub struct Renderer {
 
 impl Renderer {
     /// A renderer of the MJCF at `mjcf`, `options.width` × `options.height`.
-    pub fn new(mjcf: &Path, options: &FrameOptions) -> Result<Renderer, String> {
+    pub fn new(mjcf: &Path, options: &FrameOptions) -> Result<Renderer, RenderError> {
         check_size("width", options.width)?;
         check_size("height", options.height)?;
-        let model = load_model(mjcf)?;
-        let arm = ControlledArm::of(&model).map_err(|e| format!("{}: {e}", mjcf.display()))?;
+        let model = load_model(mjcf).map_err(RenderError::Model)?;
+        let arm = ControlledArm::of(&model).map_err(|reason| RenderError::Arm { path: mjcf.to_path_buf(), reason })?;
         let mut camera = match &options.camera {
             Some(name) => {
-                let id = model.name_to_id(MjtObjBase::mjOBJ_CAMERA, name).ok_or_else(|| {
-                    let names = camera_names(&model);
-                    format!(
-                        "--camera `{name}`: {} has {}",
-                        mjcf.display(),
-                        if names.is_empty() {
-                            "no <camera>; leave --camera out for the free camera framing the arm".to_string()
-                        } else {
-                            format!("the cameras {}", names.join(", "))
-                        }
-                    )
+                let id = model.name_to_id(MjtObjBase::mjOBJ_CAMERA, name).ok_or_else(|| RenderError::NoCamera {
+                    name: name.clone(),
+                    path: mjcf.to_path_buf(),
+                    cameras: camera_names(&model),
                 })?;
                 MjvCamera::new_fixed(id)
             }
             None => MjvCamera::new_free(&model),
         };
-        let ghost_model = load_model(mjcf)?;
-        let mut data =
-            MjData::try_new(Box::new(model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
-        let ghost =
-            MjData::try_new(Box::new(ghost_model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
-        forward(&mut data).map_err(|e| e.to_string())?;
+        let ghost_model = load_model(mjcf).map_err(RenderError::Model)?;
+        let alloc = |e: &dyn std::fmt::Display| RenderError::Alloc { reason: e.to_string() };
+        let mut data = MjData::try_new(Box::new(model)).map_err(|e| alloc(&e))?;
+        let ghost = MjData::try_new(Box::new(ghost_model)).map_err(|e| alloc(&e))?;
+        forward(&mut data).map_err(RenderError::Forward)?;
         let (anchor, reach) = reach(&data, &arm);
         if options.camera.is_none() && reach > 0.0 {
             // The first joint's anchor in the middle, the disc of the reach about it (in the plane through
@@ -237,7 +265,7 @@ impl Renderer {
 
     /// Draw the arm at `q` (the arm's joint order), the ghost at `qd`, and the caption's two columns
     /// (names left, values right; lines split at `\n`); the RGB rows of the image from the top.
-    pub fn draw(&mut self, q: &[f64], qd: Option<&[f64]>, caption: Option<(&str, &str)>) -> Result<&[u8], String> {
+    pub fn draw(&mut self, q: &[f64], qd: Option<&[f64]>, caption: Option<(&str, &str)>) -> Result<&[u8], RenderError> {
         set_pose(&mut self.data, &self.arm, q)?;
         let perturb = MjvPerturb::default();
         self.scene.update(&mut self.data, &self.option, &perturb, &mut self.camera);
@@ -258,7 +286,7 @@ impl Renderer {
         }
         self.context
             .read_pixels(Some(&mut self.pixels), None, &self.viewport)
-            .map_err(|e| format!("mjr_readPixels: {e}"))?;
+            .map_err(|e| RenderError::ReadPixels { reason: e.to_string() })?;
         // OpenGL's rows go up from the bottom; a video's go down from the top.
         let row = 3 * self.options.width as usize;
         for (dst, src) in self.flipped.chunks_exact_mut(row).zip(self.pixels.chunks_exact(row).rev()) {
@@ -273,11 +301,9 @@ fn ascii(s: &str) -> String {
     s.chars().map(|c| if c == '\n' || (' '..='~').contains(&c) { c } else { '?' }).collect()
 }
 
-fn check_size(name: &str, v: u32) -> Result<(), String> {
+fn check_size(name: &'static str, v: u32) -> Result<(), RenderError> {
     if !(16..=4096).contains(&v) || !v.is_multiple_of(2) {
-        return Err(format!(
-            "--{name} {v}: expected an even number of pixels in 16..=4096 (H.264 in yuv420p needs even sizes)"
-        ));
+        return Err(RenderError::Size { name, value: v });
     }
     Ok(())
 }
@@ -299,15 +325,15 @@ fn set_shadows(scene: &mut MjvScene, on: bool) {
 }
 
 /// Set the arm's joints to `q` and compute the kinematics (`mj_forward`, guarded).
-fn set_pose(data: &mut Data, arm: &ControlledArm, q: &[f64]) -> Result<(), String> {
+fn set_pose(data: &mut Data, arm: &ControlledArm, q: &[f64]) -> Result<(), RenderError> {
     if q.len() != arm.joints.len() {
-        return Err(format!("a pose of {} joints for an arm of {}", q.len(), arm.joints.len()));
+        return Err(RenderError::Pose { got: q.len(), joints: arm.joints.len() });
     }
     let qpos = data.qpos_mut();
     for (j, &v) in arm.joints.iter().zip(q) {
         qpos[j.qpos] = v;
     }
-    forward(data).map_err(|e| e.to_string())
+    forward(data).map_err(RenderError::Forward)
 }
 
 /// The first joint's anchor and the arm's reach from it, whatever the pose: the longest chain of body

@@ -9,7 +9,41 @@
 //! `t` or `time`. A file with a `trial` column is split into its trials (each timed from its first sample);
 //! without one, the whole file is one run.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// Why a trajectory file cannot be read: the file, line, column and value at fault.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum TrajectoryError {
+    #[error("cannot read the trajectory {}: {source}", path.display())]
+    Read { path: PathBuf, source: std::io::Error },
+    /// An error of the file's text ([`parse_csv`]), with the file it is in.
+    #[error("{}: {source}", path.display())]
+    InFile { path: PathBuf, source: Box<TrajectoryError> },
+    #[error("the file is empty: expected a header line (trial,t,q1,…)")]
+    Empty,
+    #[error("no time column: expected `t` or `time` in the header `{header}`")]
+    NoTime { header: String },
+    /// No `q_<name>` nor `q<joint>` column for the (1-based) joint `joint`.
+    #[error(
+        "no position column for joint {joint} `{name}`: expected `q_{name}` or `q{joint}` in the header `{header}`"
+    )]
+    NoPosition { joint: usize, name: String, header: String },
+    #[error("line {line}: column `{column}` is `{cell}`, expected a number")]
+    NotANumber { line: usize, column: String, cell: String },
+    #[error("line {line}: {cells} cells, expected {expected} (as in the header)")]
+    CellCount { line: usize, cells: usize, expected: usize },
+    #[error("line {line}: column `{column}` is {value}, expected a finite number")]
+    NotFinite { line: usize, column: String, value: f64 },
+    #[error("line {line}: the time `{column}` is {value}, expected a finite number")]
+    TimeNotFinite { line: usize, column: String, value: f64 },
+    #[error("line {line}: trial is {value}, expected an integer")]
+    TrialNotInteger { line: usize, value: f64 },
+    #[error("line {line}: the time {t} goes back (the sample before is at {previous})")]
+    TimeGoesBack { line: usize, t: f64, previous: f64 },
+    #[error("the file has a header and no sample")]
+    NoSample,
+}
 
 /// One trial (or the whole run of a file without a `trial` column): its samples, in file order.
 #[derive(Debug, Clone)]
@@ -60,20 +94,20 @@ fn unquote(cell: &str) -> &str {
 }
 
 /// Read `path` for the joints `joints` (MJCF names, in the arm's order).
-pub fn read_csv(path: &Path, joints: &[String]) -> Result<Trajectory, String> {
+pub fn read_csv(path: &Path, joints: &[String]) -> Result<Trajectory, TrajectoryError> {
     let text =
-        std::fs::read_to_string(path).map_err(|e| format!("cannot read the trajectory {}: {e}", path.display()))?;
-    parse_csv(&text, joints).map_err(|e| format!("{}: {e}", path.display()))
+        std::fs::read_to_string(path).map_err(|source| TrajectoryError::Read { path: path.to_path_buf(), source })?;
+    parse_csv(&text, joints).map_err(|e| TrajectoryError::InFile { path: path.to_path_buf(), source: Box::new(e) })
 }
 
 /// [`read_csv`] on the file's text.
-pub fn parse_csv(text: &str, joints: &[String]) -> Result<Trajectory, String> {
+pub fn parse_csv(text: &str, joints: &[String]) -> Result<Trajectory, TrajectoryError> {
     let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
-    let (_, header) = lines.next().ok_or("the file is empty: expected a header line (trial,t,q1,…)")?;
+    let (_, header) = lines.next().ok_or(TrajectoryError::Empty)?;
     let names: Vec<&str> = header.split(',').map(unquote).collect();
     let find = |candidates: &[String]| candidates.iter().find_map(|c| names.iter().position(|n| n == c));
     let time = find(&["t".to_string(), "time".to_string()])
-        .ok_or_else(|| format!("no time column: expected `t` or `time` in the header `{header}`"))?;
+        .ok_or_else(|| TrajectoryError::NoTime { header: header.to_owned() })?;
     let trial = find(&["trial".to_string()]);
     let group = |g: &str| -> Vec<Option<usize>> {
         joints.iter().enumerate().map(|(i, j)| find(&[format!("{g}_{j}"), format!("{g}{}", i + 1)])).collect()
@@ -83,13 +117,7 @@ pub fn parse_csv(text: &str, joints: &[String]) -> Result<Trajectory, String> {
         .zip(joints)
         .enumerate()
         .map(|(i, (c, j))| {
-            c.ok_or_else(|| {
-                format!(
-                    "no position column for joint {} `{j}`: expected `q_{j}` or `q{}` in the header `{header}`",
-                    i + 1,
-                    i + 1
-                )
-            })
+            c.ok_or_else(|| TrajectoryError::NoPosition { joint: i + 1, name: j.clone(), header: header.to_owned() })
         })
         .collect::<Result<_, _>>()?;
     // A group counts only when every joint has its column.
@@ -104,46 +132,39 @@ pub fn parse_csv(text: &str, joints: &[String]) -> Result<Trajectory, String> {
     for (row, (line_index, line)) in lines.enumerate() {
         cells.clear();
         for (c, cell) in line.split(',').enumerate() {
-            let v: f64 = unquote(cell).parse().map_err(|_| {
-                format!(
-                    "line {}: column `{}` is `{cell}`, expected a number",
-                    line_index + 1,
-                    names.get(c).copied().unwrap_or("?")
-                )
+            let v: f64 = unquote(cell).parse().map_err(|_| TrajectoryError::NotANumber {
+                line: line_index + 1,
+                column: names.get(c).copied().unwrap_or("?").to_owned(),
+                cell: cell.to_owned(),
             })?;
             cells.push(v);
         }
         if cells.len() != names.len() {
-            return Err(format!(
-                "line {}: {} cells, expected {} (as in the header)",
-                line_index + 1,
-                cells.len(),
-                names.len()
-            ));
+            return Err(TrajectoryError::CellCount { line: line_index + 1, cells: cells.len(), expected: names.len() });
         }
-        let pick = |cols: &[usize]| -> Result<Vec<f64>, String> {
+        let pick = |cols: &[usize]| -> Result<Vec<f64>, TrajectoryError> {
             cols.iter()
                 .map(|&c| {
                     let v = cells[c];
                     if v.is_finite() {
                         Ok(v)
                     } else {
-                        Err(format!("line {}: column `{}` is {v}, expected a finite number", line_index + 1, names[c]))
+                        Err(TrajectoryError::NotFinite { line: line_index + 1, column: names[c].to_owned(), value: v })
                     }
                 })
                 .collect()
         };
         let t = cells[time];
         if !t.is_finite() {
-            return Err(format!(
-                "line {}: the time `{}` is {t}, expected a finite number",
-                line_index + 1,
-                names[time]
-            ));
+            return Err(TrajectoryError::TimeNotFinite {
+                line: line_index + 1,
+                column: names[time].to_owned(),
+                value: t,
+            });
         }
         let trial_value = match trial {
             Some(c) if cells[c].fract() == 0.0 => Some(cells[c] as i64),
-            Some(c) => return Err(format!("line {}: trial is {}, expected an integer", line_index + 1, cells[c])),
+            Some(c) => return Err(TrajectoryError::TrialNotInteger { line: line_index + 1, value: cells[c] }),
             None => None,
         };
         if segments.last().is_none_or(|s| s.trial != trial_value) {
@@ -163,11 +184,11 @@ pub fn parse_csv(text: &str, joints: &[String]) -> Result<Trajectory, String> {
         let t_rel = t - starts[starts.len() - 1];
         if let Some(&prev) = s.t.last() {
             if t_rel < prev {
-                return Err(format!(
-                    "line {}: the time {t} goes back (the sample before is at {})",
-                    line_index + 1,
-                    prev + starts[starts.len() - 1]
-                ));
+                return Err(TrajectoryError::TimeGoesBack {
+                    line: line_index + 1,
+                    t,
+                    previous: prev + starts[starts.len() - 1],
+                });
             }
         }
         s.t.push(t_rel);
@@ -181,7 +202,7 @@ pub fn parse_csv(text: &str, joints: &[String]) -> Result<Trajectory, String> {
         }
     }
     if segments.is_empty() {
-        return Err("the file has a header and no sample".into());
+        return Err(TrajectoryError::NoSample);
     }
     for s in &mut segments {
         // Whichever of q_d and e is missing follows from the other: e = q_d − q.

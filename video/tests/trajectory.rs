@@ -1,7 +1,7 @@
 //! The trajectory reader on the three kinds of file the project writes, and its refusals. (The
 //! rendering itself is tested end to end by tests/test_video.py, which decodes the videos.)
 
-use fosmc_video::trajectory::parse_csv;
+use fosmc_video::trajectory::{parse_csv, TrajectoryError};
 
 fn joints() -> Vec<String> {
     vec!["shoulder".to_string(), "elbow".to_string()]
@@ -50,15 +50,23 @@ fn fmpy_result_with_quoted_names_and_global_time() {
 
 #[test]
 fn refusals_name_the_column_and_what_was_expected() {
-    let missing = parse_csv("t,q1\n0,0\n", &joints()).unwrap_err();
+    let refused = |text: &str| parse_csv(text, &joints()).unwrap_err();
+    let missing = refused("t,q1\n0,0\n");
+    assert!(matches!(&missing, TrajectoryError::NoPosition { joint: 2, name, .. } if name == "elbow"), "{missing:?}");
+    let missing = missing.to_string();
     assert!(missing.contains("joint 2 `elbow`") && missing.contains("`q_elbow` or `q2`"), "{missing}");
-    let text = parse_csv("t,q1,q2\n0,0,abc\n", &joints()).unwrap_err();
+    let text = refused("t,q1,q2\n0,0,abc\n");
+    assert!(matches!(&text, TrajectoryError::NotANumber { line: 2, column, cell } if column == "q2" && cell == "abc"));
+    let text = text.to_string();
     assert!(text.contains("line 2") && text.contains("`q2`") && text.contains("expected a number"), "{text}");
-    let nan = parse_csv("t,q1,q2\n0,0,NaN\n", &joints()).unwrap_err();
-    assert!(nan.contains("expected a finite number"), "{nan}");
-    let back = parse_csv("t,q1,q2\n1,0,0\n0.5,0,0\n", &joints()).unwrap_err();
-    assert!(back.contains("goes back"), "{back}");
-    let no_time = parse_csv("q1,q2\n0,0\n", &joints()).unwrap_err();
+    let nan = refused("t,q1,q2\n0,0,NaN\n");
+    assert!(matches!(&nan, TrajectoryError::NotFinite { line: 2, value, .. } if value.is_nan()), "{nan:?}");
+    assert!(nan.to_string().contains("expected a finite number"), "{nan}");
+    let back = refused("t,q1,q2\n1,0,0\n0.5,0,0\n");
+    assert!(matches!(back, TrajectoryError::TimeGoesBack { line: 3, t: 0.5, previous: 1.0 }), "{back:?}");
+    assert!(back.to_string().contains("goes back"), "{back}");
+    let no_time = refused("q1,q2\n0,0\n").to_string();
     assert!(no_time.contains("`t` or `time`"), "{no_time}");
-    assert!(parse_csv("", &joints()).unwrap_err().contains("empty"));
+    assert!(matches!(refused(""), TrajectoryError::Empty));
+    assert!(refused("").to_string().contains("empty"));
 }

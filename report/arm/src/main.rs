@@ -174,7 +174,8 @@ fn run_cli(cli: &Cli) -> Result<Diverged, String> {
                 &cli.out.join("videos"),
                 &name,
                 &fosmc_video::VideoOptions { label: name.clone(), ..options.clone() },
-            )?;
+            )
+            .map_err(|e| e.to_string())?;
             println!(
                 "wrote {} ({} frames, {:.1} s) and {}",
                 v.mp4.display(),
