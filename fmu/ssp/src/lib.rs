@@ -21,7 +21,7 @@
 //! Integer parameter `method`.
 
 use std::io::{Cursor, Read, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use fosmc::{ExperimentConfig, Method};
 use fosmc_fmu::controller_parameters::enum_value;
@@ -140,39 +140,90 @@ pub fn system_structure(
     )
 }
 
+/// Why an FMU cannot go into the SSP: what its archive or `modelDescription.xml` lacks, with what was expected.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[non_exhaustive]
+pub enum FmuCheckError {
+    #[error("not a zip archive: {reason}")]
+    NotZip { reason: String },
+    #[error("no modelDescription.xml: {reason}")]
+    NoModelDescription { reason: String },
+    /// modelDescription.xml is unreadable or not XML.
+    #[error("modelDescription.xml: {reason}")]
+    ModelDescription { reason: String },
+    #[error("fmiVersion {found:?}, expected 2.0")]
+    FmiVersion { found: String },
+    #[error("no CoSimulation interface")]
+    NoCoSimulation,
+    #[error("no variable `{name}`")]
+    NoVariable { name: String },
+    #[error("`{name}` has causality {found}, expected {expected}")]
+    Causality { name: String, found: String, expected: String },
+    #[error("`{name}` is of type {found}, expected {expected}")]
+    Type { name: String, found: String, expected: String },
+}
+
+/// Why the SSP was not written: the file at fault and what went wrong with it.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SspError {
+    #[error("cannot read {}: {source}", path.display())]
+    Read { path: PathBuf, source: std::io::Error },
+    /// An FMU that does not have the connectors the loop needs.
+    #[error("{}: {source}", path.display())]
+    Fmu { path: PathBuf, source: FmuCheckError },
+    #[error("{}: no file name", path.display())]
+    NoFileName { path: PathBuf },
+    #[error("the controller and the plant FMU are both called {name}")]
+    SameName { name: String },
+    #[error("cannot create {}: {source}", path.display())]
+    Create { path: PathBuf, source: std::io::Error },
+    /// Writing the entry `entry` (or, with none, finishing the archive) failed.
+    #[error("{}: {}{reason}", path.display(), entry.as_ref().map(|e| format!("{e}: ")).unwrap_or_default())]
+    Write { path: PathBuf, entry: Option<String>, reason: String },
+    #[error("cannot rename {} to {}: {source}", from.display(), to.display())]
+    Rename { from: PathBuf, to: PathBuf, source: std::io::Error },
+}
+
 /// The `modelDescription.xml` of the FMU archive `bytes`.
-fn model_description(bytes: &[u8]) -> Result<String, String> {
-    let mut zip = ZipArchive::new(Cursor::new(bytes)).map_err(|e| format!("not a zip archive: {e}"))?;
-    let mut file = zip.by_name("modelDescription.xml").map_err(|e| format!("no modelDescription.xml: {e}"))?;
+fn model_description(bytes: &[u8]) -> Result<String, FmuCheckError> {
+    let mut zip = ZipArchive::new(Cursor::new(bytes)).map_err(|e| FmuCheckError::NotZip { reason: e.to_string() })?;
+    let mut file =
+        zip.by_name("modelDescription.xml").map_err(|e| FmuCheckError::NoModelDescription { reason: e.to_string() })?;
     let mut xml = String::new();
-    file.read_to_string(&mut xml).map_err(|e| format!("modelDescription.xml: {e}"))?;
+    file.read_to_string(&mut xml).map_err(|e| FmuCheckError::ModelDescription { reason: e.to_string() })?;
     Ok(xml)
 }
 
 /// Check that the FMI 2.0 Co-Simulation FMU `bytes` has each `(name, causality, type)` of `wanted`.
-pub fn check_fmu(bytes: &[u8], wanted: &[(&str, &str, &str)]) -> Result<(), String> {
+pub fn check_fmu(bytes: &[u8], wanted: &[(&str, &str, &str)]) -> Result<(), FmuCheckError> {
     let xml = model_description(bytes)?;
-    let doc = roxmltree::Document::parse(&xml).map_err(|e| format!("modelDescription.xml: {e}"))?;
+    let doc =
+        roxmltree::Document::parse(&xml).map_err(|e| FmuCheckError::ModelDescription { reason: e.to_string() })?;
     let root = doc.root_element();
     if root.attribute("fmiVersion") != Some("2.0") {
-        return Err(format!("fmiVersion {:?}, expected 2.0", root.attribute("fmiVersion").unwrap_or("")));
+        return Err(FmuCheckError::FmiVersion { found: root.attribute("fmiVersion").unwrap_or("").to_owned() });
     }
     if !root.children().any(|n| n.has_tag_name("CoSimulation")) {
-        return Err("no CoSimulation interface".into());
+        return Err(FmuCheckError::NoCoSimulation);
     }
     for &(name, causality, ty) in wanted {
         let v = root
             .descendants()
             .find(|n| n.has_tag_name("ScalarVariable") && n.attribute("name") == Some(name))
-            .ok_or_else(|| format!("no variable `{name}`"))?;
+            .ok_or_else(|| FmuCheckError::NoVariable { name: name.to_owned() })?;
         // FMI 2.0's default causality is `local`.
         let has = v.attribute("causality").unwrap_or("local");
         if has != causality {
-            return Err(format!("`{name}` has causality {has}, expected {causality}"));
+            return Err(FmuCheckError::Causality {
+                name: name.to_owned(),
+                found: has.to_owned(),
+                expected: causality.to_owned(),
+            });
         }
         let has = v.children().find(|n| n.is_element()).map(|n| n.tag_name().name()).unwrap_or("");
         if has != ty {
-            return Err(format!("`{name}` is of type {has}, expected {ty}"));
+            return Err(FmuCheckError::Type { name: name.to_owned(), found: has.to_owned(), expected: ty.to_owned() });
         }
     }
     Ok(())
@@ -205,20 +256,24 @@ struct Entry {
 /// defaults of the library (SPEC: 10 trials of 5 s at 1 ms) and `default` as the method of
 /// `SystemStructure.ssd`. Entries are written in a fixed order with zip's fixed default timestamp, so the
 /// same FMUs give the same archive.
-pub fn build_ssp(controller: &Path, plant: &Path, out: &Path, default: Method) -> Result<(), String> {
-    let read = |p: &Path| std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()));
+pub fn build_ssp(controller: &Path, plant: &Path, out: &Path, default: Method) -> Result<(), SspError> {
+    let read = |p: &Path| std::fs::read(p).map_err(|source| SspError::Read { path: p.to_path_buf(), source });
     let (c, p) = (read(controller)?, read(plant)?);
-    check_fmu(&c, &controller_variables()).map_err(|e| format!("{}: {e}", controller.display()))?;
-    check_fmu(&p, &plant_variables()).map_err(|e| format!("{}: {e}", plant.display()))?;
+    let in_fmu = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| SspError::Fmu { path, source }
+    };
+    check_fmu(&c, &controller_variables()).map_err(in_fmu(controller))?;
+    check_fmu(&p, &plant_variables()).map_err(in_fmu(plant))?;
     let file_name = |path: &Path| {
         path.file_name()
             .and_then(|n| n.to_str())
             .map(str::to_owned)
-            .ok_or_else(|| format!("{}: no file name", path.display()))
+            .ok_or_else(|| SspError::NoFileName { path: path.to_path_buf() })
     };
     let (c_name, p_name) = (file_name(controller)?, file_name(plant)?);
     if c_name == p_name {
-        return Err(format!("the controller and the plant FMU are both called {c_name}"));
+        return Err(SspError::SameName { name: c_name });
     }
     let experiment = ExperimentConfig::default();
     let mut entries = vec![Entry {
@@ -238,21 +293,29 @@ pub fn build_ssp(controller: &Path, plant: &Path, out: &Path, default: Method) -
     entries.push(Entry { path: format!("resources/{p_name}"), bytes: p, stored: true });
 
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(|source| SspError::Create { path: dir.to_path_buf(), source })?;
     }
     // Written beside the target and renamed over it, so a reader never meets a half-written archive.
     let partial = out.with_extension("ssp.partial");
-    let file = std::fs::File::create(&partial).map_err(|e| format!("cannot create {}: {e}", partial.display()))?;
+    let file = std::fs::File::create(&partial).map_err(|source| SspError::Create { path: partial.clone(), source })?;
     let mut zip = ZipWriter::new(file);
+    let write = |entry: Option<&str>, reason: &dyn std::fmt::Display| SspError::Write {
+        path: out.to_path_buf(),
+        entry: entry.map(str::to_owned),
+        reason: reason.to_string(),
+    };
     for e in &entries {
         let method = if e.stored { CompressionMethod::Stored } else { CompressionMethod::Deflated };
         let options = SimpleFileOptions::default().compression_method(method).unix_permissions(0o644);
-        zip.start_file(e.path.as_str(), options).map_err(|err| format!("{}: {}: {err}", out.display(), e.path))?;
-        zip.write_all(&e.bytes).map_err(|err| format!("{}: {}: {err}", out.display(), e.path))?;
+        zip.start_file(e.path.as_str(), options).map_err(|err| write(Some(&e.path), &err))?;
+        zip.write_all(&e.bytes).map_err(|err| write(Some(&e.path), &err))?;
     }
-    zip.finish().map_err(|e| format!("{}: {e}", out.display()))?;
-    std::fs::rename(&partial, out)
-        .map_err(|e| format!("cannot rename {} to {}: {e}", partial.display(), out.display()))?;
+    zip.finish().map_err(|err| write(None, &err))?;
+    std::fs::rename(&partial, out).map_err(|source| SspError::Rename {
+        from: partial.clone(),
+        to: out.to_path_buf(),
+        source,
+    })?;
     Ok(())
 }
 
@@ -301,20 +364,20 @@ mod tests {
         let all: String = plant_variables().iter().map(|(n, c, t)| variable(n, c, t)).collect();
         assert_eq!(check_fmu(&fmu_with(&all), &plant_variables()), Ok(()));
         let missing: String = plant_variables().iter().skip(1).map(|(n, c, t)| variable(n, c, t)).collect();
-        assert_eq!(check_fmu(&fmu_with(&missing), &plant_variables()), Err("no variable `tau1`".into()));
+        let refused = check_fmu(&fmu_with(&missing), &plant_variables());
+        assert_eq!(refused, Err(FmuCheckError::NoVariable { name: "tau1".into() }));
+        assert_eq!(refused.unwrap_err().to_string(), "no variable `tau1`");
         let wrong = all.replace(
             r#"name="q1" valueReference="1" causality="output""#,
             r#"name="q1" valueReference="1" causality="input""#,
         );
-        assert_eq!(
-            check_fmu(&fmu_with(&wrong), &plant_variables()),
-            Err("`q1` has causality input, expected output".into())
-        );
+        let refused = check_fmu(&fmu_with(&wrong), &plant_variables()).unwrap_err();
+        assert_eq!(refused.to_string(), "`q1` has causality input, expected output");
         let integer = all.replace(r#"causality="input"><Real/>"#, r#"causality="input"><Integer/>"#);
-        assert_eq!(
-            check_fmu(&fmu_with(&integer), &plant_variables()),
-            Err("`tau1` is of type Integer, expected Real".into())
-        );
-        assert!(check_fmu(b"not a zip", &plant_variables()).unwrap_err().starts_with("not a zip archive"));
+        let refused = check_fmu(&fmu_with(&integer), &plant_variables()).unwrap_err();
+        assert_eq!(refused.to_string(), "`tau1` is of type Integer, expected Real");
+        let refused = check_fmu(b"not a zip", &plant_variables()).unwrap_err();
+        assert!(matches!(refused, FmuCheckError::NotZip { .. }), "{refused:?}");
+        assert!(refused.to_string().starts_with("not a zip archive"), "{refused}");
     }
 }

@@ -29,8 +29,17 @@ struct Args {
     method: Method,
 }
 
-fn run(args: Args) -> Result<PathBuf, String> {
-    let exe = std::env::current_exe().map_err(|e| format!("cannot locate this executable: {e}"))?;
+/// Why `package-ssp` wrote nothing.
+#[derive(Debug, thiserror::Error)]
+enum CliError {
+    #[error("cannot locate this executable: {0}")]
+    CurrentExe(std::io::Error),
+    #[error(transparent)]
+    Ssp(#[from] fosmc_ssp::SspError),
+}
+
+fn run(args: Args) -> Result<PathBuf, CliError> {
+    let exe = std::env::current_exe().map_err(CliError::CurrentExe)?;
     // target/<profile>/package-ssp → target/fmu
     let fmu_dir = exe.parent().and_then(|p| p.parent()).map(|t| t.join("fmu")).unwrap_or_else(|| PathBuf::from("fmu"));
     let controller = args.controller.unwrap_or_else(|| fmu_dir.join("fosmc_controller.fmu"));
