@@ -506,3 +506,57 @@ impl Slave for Fmi3Instance<'_> {
         self.check("fmi3Terminate", status)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A description as the glue writes one (cut down): a `Float64` with a `unit`, which the standard's
+    /// `fmi3Float64` allows (`fmi3RealBaseAttributes`).
+    const DESCRIPTION: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="m" instantiationToken="{t}">
+  <CoSimulation modelIdentifier="m_id"/>
+  <UnitDefinitions><Unit name="s"><BaseUnit s="1"/></Unit></UnitDefinitions>
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" causality="independent" variability="continuous" unit="s"/>
+    <Int32 name="method" valueReference="1" causality="parameter" variability="fixed" start="1"/>
+    <Float64 name="tau1" valueReference="200" causality="output" nominal="10"/>
+  </ModelVariables>
+  <ModelStructure><Output valueReference="200"/></ModelStructure>
+</fmiModelDescription>"#;
+
+    #[test]
+    fn the_description_gives_names_value_references_token_and_identifier() {
+        let d = read_description(Path::new("m.fmu"), DESCRIPTION).unwrap();
+        assert_eq!((d.model_name.as_str(), d.token.as_str(), d.model_identifier.as_str()), ("m", "{t}", "m_id"));
+        let expected = [("time", 0), ("method", 1), ("tau1", 200)].map(|(n, vr)| (n.to_owned(), vr));
+        assert_eq!(d.variables, expected);
+    }
+
+    #[test]
+    fn the_fmi_crates_fmi3_reader_refuses_a_float64_with_a_unit() {
+        // Why this module exists; if a later fmi-schema reads it, the `fmi` crate's FMI 3.0 importer may
+        // replace it.
+        use fmi_schema::traits::FmiModelDescription;
+        let read = |xml: &str| fmi_schema::fmi3::Fmi3ModelDescription::deserialize(xml).is_ok();
+        assert!(!read(DESCRIPTION));
+        // Each of the two attributes alone is refused.
+        assert!(!read(&DESCRIPTION.replace(r#" nominal="10""#, "")));
+        assert!(!read(&DESCRIPTION.replace(r#" unit="s""#, "")));
+        let without_units = DESCRIPTION.replace(r#" unit="s""#, "").replace(r#" nominal="10""#, "");
+        fmi_schema::fmi3::Fmi3ModelDescription::deserialize(&without_units).unwrap();
+    }
+
+    #[test]
+    fn an_fmi2_or_broken_description_is_refused_naming_what_is_wrong() {
+        let fmi2 = DESCRIPTION.replace(r#"fmiVersion="3.0""#, r#"fmiVersion="2.0""#);
+        let e = read_description(Path::new("m.fmu"), &fmi2).err().unwrap().to_string();
+        assert!(e.contains("fmiVersion `2.0`: expected an FMI 3.0 FMU"), "{e}");
+        let bad_vr = DESCRIPTION.replace(r#"valueReference="200" causality"#, r#"valueReference="x" causality"#);
+        let e = read_description(Path::new("m.fmu"), &bad_vr).err().unwrap().to_string();
+        assert!(e.contains("variable `tau1`: valueReference `x` is not an unsigned integer"), "{e}");
+        let no_cs = DESCRIPTION.replace(r#"<CoSimulation modelIdentifier="m_id"/>"#, "");
+        let e = read_description(Path::new("m.fmu"), &no_cs).err().unwrap().to_string();
+        assert!(e.contains("no <CoSimulation>"), "{e}");
+    }
+}
