@@ -17,144 +17,111 @@ use crate::model::{Model, ModelError};
 use crate::state::SavedState;
 use crate::state_machine::{Call, Mode};
 
-/// What the C ABI needs of an instance, whatever its model: [`Instance`]'s methods, object-safe.
-#[allow(missing_docs)] // each method is the `Instance` method of the same name
-pub trait DynInstance {
-    fn identifier(&self) -> String;
-    fn mode(&self) -> Mode;
-    fn time(&self) -> f64;
-    fn logger(&self) -> &Logger;
-    fn fatal(&mut self, call: Call, what: &str) -> Fmi2Status;
-    fn set_debug_logging(&mut self, logging_on: bool, categories: &[String]) -> CallResult;
-    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult;
-    fn enter_initialization_mode(&mut self) -> CallResult;
-    fn exit_initialization_mode(&mut self) -> CallResult;
-    fn terminate(&mut self) -> CallResult;
-    fn reset(&mut self) -> CallResult;
-    fn do_step(&mut self, t: f64, h: f64) -> CallResult;
-    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult;
-    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult;
-    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult;
-    fn get_string(&mut self, vrs: &[u32]) -> CallResult<Vec<*const std::ffi::c_char>>;
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult;
-    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult;
-    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult;
-    fn set_string(&mut self, vrs: &[u32]) -> CallResult;
-    /// The error of a get or set of `vrs` as a type no variable of this FMU has (FMI 3.0's `Float32`,
-    /// `Int8`, ...): Ok for none, else the error naming the first (unknown, or of another type).
-    fn refuse_type(&self, vrs: &[u32], type_name: &str) -> CallResult;
-    /// `fmi2GetFMUstate` into a new saved state.
-    fn save_state(&self) -> SavedState;
-    /// `fmi2GetFMUstate` into an existing one.
-    fn save_state_into(&self, saved: &mut SavedState);
-    /// `fmi2SetFMUstate`.
-    fn restore_state(&mut self, saved: &SavedState) -> CallResult;
-    /// `fmi2SerializeFMUstate`.
-    fn serialize_state(&self, saved: &SavedState) -> CallResult<Vec<u8>>;
-    /// `fmi2DeSerializeFMUstate`.
-    fn deserialize_state(&self, bytes: &[u8]) -> CallResult<SavedState>;
-    /// Log under `logCalls`, formatting only when that category is on.
-    fn log_call(&self, describe: &mut dyn FnMut() -> String);
-    /// The start of every guarded call: [`DynInstance::log_call`], then the state machine
-    /// ([`Instance::check`]).
-    /// (One virtual call instead of two: the C ABI's per-call cost is a handful of these.)
-    fn begin(&self, call: Call, describe: &mut dyn FnMut() -> String) -> CallResult;
-    /// The end of every guarded call: the status of `result`, logged if an error ([`Instance::finish`]),
-    /// and whether messages wait for the host ([`Logger::take_messages`]); a call that logged nothing
-    /// (the usual one) moves no queue.
-    fn end(&mut self, call: Call, result: CallResult<Fmi2Status>) -> (Fmi2Status, bool);
+/// Declares [`DynInstance`]: the methods of the two lists (`&mut self` ones, then `&self` ones), each
+/// implemented for every [`Instance`] as the `Instance` method of the same name, and the methods written
+/// out (`own`, with their implementations in `implemented`).
+macro_rules! dyn_instance {
+    (
+        mut { $($m:ident($($ma:ident: $mt:ty),*) $(-> $mr:ty)?;)* }
+        ref { $($r:ident($($ra:ident: $rt:ty),*) $(-> $rr:ty)?;)* }
+        own { $($own:tt)* }
+        implemented { $($implemented:tt)* }
+    ) => {
+        /// What the C ABI needs of an instance, whatever its model: [`Instance`]'s methods, object-safe.
+        #[allow(missing_docs)] // each listed method is the `Instance` method of the same name
+        pub trait DynInstance {
+            $(fn $m(&mut self, $($ma: $mt),*) $(-> $mr)?;)*
+            $(fn $r(&self, $($ra: $rt),*) $(-> $rr)?;)*
+            $($own)*
+        }
+
+        impl<M: Model> DynInstance for Instance<M> {
+            $(fn $m(&mut self, $($ma: $mt),*) $(-> $mr)? { Instance::$m(self, $($ma),*) })*
+            $(fn $r(&self, $($ra: $rt),*) $(-> $rr)? { Instance::$r(self, $($ra),*) })*
+            $($implemented)*
+        }
+    };
 }
 
-impl<M: Model> DynInstance for Instance<M> {
-    fn identifier(&self) -> String {
-        self.model().info().identifier
+dyn_instance! {
+    mut {
+        fatal(call: Call, what: &str) -> Fmi2Status;
+        set_debug_logging(logging_on: bool, categories: &[String]) -> CallResult;
+        setup_experiment(start_time: f64, stop_time: Option<f64>) -> CallResult;
+        enter_initialization_mode() -> CallResult;
+        exit_initialization_mode() -> CallResult;
+        terminate() -> CallResult;
+        reset() -> CallResult;
+        do_step(t: f64, h: f64) -> CallResult;
+        get_real(vrs: &[u32], out: &mut [f64]) -> CallResult;
+        get_integer(vrs: &[u32], out: &mut [i32]) -> CallResult;
+        get_boolean(vrs: &[u32], out: &mut [bool]) -> CallResult;
+        get_string(vrs: &[u32]) -> CallResult<Vec<*const std::ffi::c_char>>;
+        set_real(vrs: &[u32], values: &[f64]) -> CallResult;
+        set_integer(vrs: &[u32], values: &[i32]) -> CallResult;
+        set_boolean(vrs: &[u32], values: &[bool]) -> CallResult;
+        set_string(vrs: &[u32]) -> CallResult;
     }
-    fn mode(&self) -> Mode {
-        Instance::mode(self)
+    ref {
+        mode() -> Mode;
+        time() -> f64;
+        logger() -> &Logger;
+        // The error of a get or set of `vrs` as a type no variable of this FMU has (FMI 3.0's `Float32`,
+        // `Int8`, ...): Ok for none, else the error naming the first (unknown, or of another type).
+        refuse_type(vrs: &[u32], type_name: &str) -> CallResult;
+        // Log under `logCalls`, formatting only when that category is on.
+        log_call(describe: &mut dyn FnMut() -> String);
     }
-    fn time(&self) -> f64 {
-        Instance::time(self)
+    own {
+        /// The model's identifier.
+        fn identifier(&self) -> String;
+        /// `fmi2GetFMUstate` into a new saved state.
+        fn save_state(&self) -> SavedState;
+        /// `fmi2GetFMUstate` into an existing one.
+        fn save_state_into(&self, saved: &mut SavedState);
+        /// `fmi2SetFMUstate`.
+        fn restore_state(&mut self, saved: &SavedState) -> CallResult;
+        /// `fmi2SerializeFMUstate`.
+        fn serialize_state(&self, saved: &SavedState) -> CallResult<Vec<u8>>;
+        /// `fmi2DeSerializeFMUstate`.
+        fn deserialize_state(&self, bytes: &[u8]) -> CallResult<SavedState>;
+        /// The start of every guarded call: [`DynInstance::log_call`], then the state machine
+        /// ([`Instance::check`]).
+        /// (One virtual call instead of two: the C ABI's per-call cost is a handful of these.)
+        fn begin(&self, call: Call, describe: &mut dyn FnMut() -> String) -> CallResult;
+        /// The end of every guarded call: the status of `result`, logged if an error ([`Instance::finish`]),
+        /// and whether messages wait for the host ([`Logger::take_messages`]); a call that logged nothing
+        /// (the usual one) moves no queue.
+        fn end(&mut self, call: Call, result: CallResult<Fmi2Status>) -> (Fmi2Status, bool);
     }
-    fn logger(&self) -> &Logger {
-        Instance::logger(self)
-    }
-    fn fatal(&mut self, call: Call, what: &str) -> Fmi2Status {
-        Instance::fatal(self, call, what)
-    }
-    fn set_debug_logging(&mut self, logging_on: bool, categories: &[String]) -> CallResult {
-        Instance::set_debug_logging(self, logging_on, categories)
-    }
-    fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult {
-        Instance::setup_experiment(self, start_time, stop_time)
-    }
-    fn enter_initialization_mode(&mut self) -> CallResult {
-        Instance::enter_initialization_mode(self)
-    }
-    fn exit_initialization_mode(&mut self) -> CallResult {
-        Instance::exit_initialization_mode(self)
-    }
-    fn terminate(&mut self) -> CallResult {
-        Instance::terminate(self)
-    }
-    fn reset(&mut self) -> CallResult {
-        Instance::reset(self)
-    }
-    fn do_step(&mut self, t: f64, h: f64) -> CallResult {
-        Instance::do_step(self, t, h)
-    }
-    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
-        Instance::get_real(self, vrs, out)
-    }
-    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
-        Instance::get_integer(self, vrs, out)
-    }
-    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult {
-        Instance::get_boolean(self, vrs, out)
-    }
-    fn get_string(&mut self, vrs: &[u32]) -> CallResult<Vec<*const std::ffi::c_char>> {
-        Instance::get_string(self, vrs)
-    }
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
-        Instance::set_real(self, vrs, values)
-    }
-    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
-        Instance::set_integer(self, vrs, values)
-    }
-    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
-        Instance::set_boolean(self, vrs, values)
-    }
-    fn set_string(&mut self, vrs: &[u32]) -> CallResult {
-        Instance::set_string(self, vrs)
-    }
-    fn refuse_type(&self, vrs: &[u32], type_name: &str) -> CallResult {
-        Instance::refuse_type(self, vrs, type_name)
-    }
-    fn save_state(&self) -> SavedState {
-        SavedState::new::<M>(DynInstance::identifier(self), self.snapshot())
-    }
-    fn save_state_into(&self, saved: &mut SavedState) {
-        saved.replace::<M>(DynInstance::identifier(self), self.snapshot());
-    }
-    fn restore_state(&mut self, saved: &SavedState) -> CallResult {
-        let snapshot = saved.snapshot::<M>(&DynInstance::identifier(self))?.clone();
-        self.restore(&snapshot)
-    }
-    fn serialize_state(&self, saved: &SavedState) -> CallResult<Vec<u8>> {
-        Instance::<M>::serialize(saved.snapshot::<M>(&DynInstance::identifier(self))?)
-    }
-    fn deserialize_state(&self, bytes: &[u8]) -> CallResult<SavedState> {
-        Ok(SavedState::new::<M>(DynInstance::identifier(self), self.deserialize(bytes)?))
-    }
-    fn log_call(&self, describe: &mut dyn FnMut() -> String) {
-        Instance::log_call(self, describe)
-    }
-    fn begin(&self, call: Call, describe: &mut dyn FnMut() -> String) -> CallResult {
-        Instance::log_call(self, describe);
-        Instance::check(self, call)
-    }
-    fn end(&mut self, call: Call, result: CallResult<Fmi2Status>) -> (Fmi2Status, bool) {
-        let status = Instance::finish(self, call, result);
-        (status, Instance::logger(self).has_messages())
+    implemented {
+        fn identifier(&self) -> String {
+            self.model().info().identifier
+        }
+        fn save_state(&self) -> SavedState {
+            SavedState::new::<M>(DynInstance::identifier(self), self.snapshot())
+        }
+        fn save_state_into(&self, saved: &mut SavedState) {
+            saved.replace::<M>(DynInstance::identifier(self), self.snapshot());
+        }
+        fn restore_state(&mut self, saved: &SavedState) -> CallResult {
+            let snapshot = saved.snapshot::<M>(&DynInstance::identifier(self))?.clone();
+            self.restore(&snapshot)
+        }
+        fn serialize_state(&self, saved: &SavedState) -> CallResult<Vec<u8>> {
+            Instance::<M>::serialize(saved.snapshot::<M>(&DynInstance::identifier(self))?)
+        }
+        fn deserialize_state(&self, bytes: &[u8]) -> CallResult<SavedState> {
+            Ok(SavedState::new::<M>(DynInstance::identifier(self), self.deserialize(bytes)?))
+        }
+        fn begin(&self, call: Call, describe: &mut dyn FnMut() -> String) -> CallResult {
+            Instance::log_call(self, describe);
+            Instance::check(self, call)
+        }
+        fn end(&mut self, call: Call, result: CallResult<Fmi2Status>) -> (Fmi2Status, bool) {
+            let status = Instance::finish(self, call, result);
+            (status, Instance::logger(self).has_messages())
+        }
     }
 }
 

@@ -46,18 +46,18 @@ pub use model::{Model, ModelError, ModelInfo, Tick};
 pub use variables::{Access, Causality, EnumType, Initial, Variability, Variable};
 
 /// The `extern "C"` symbols of one standard's table of functions (the tables are [`export_fmi2!`]'s and
-/// [`export_fmi3!`]'s): each forwards its arguments unchanged to the function of the same name in the
-/// glue module the invoking macro imports as `glue`, which checks them; those marked `@SERVED` also get
-/// the models served (for the instantiation functions).
+/// [`export_fmi3!`]'s): each row is a function's C signature and its body, a call of the glue that
+/// checks the arguments (its status converted to the standard's type).
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __export_shims {
-    ($($(@$served:ident)? $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)?;)+) => {$(
+    ($($name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? = $body:expr;)+) => {$(
         #[no_mangle]
         #[allow(non_snake_case, unused_unsafe, clippy::too_many_arguments, clippy::missing_safety_doc)]
+        #[allow(clippy::useless_conversion, clippy::unit_arg)]
         pub unsafe extern "C" fn $name($($arg: $ty),*) $(-> $ret)? {
-            // SAFETY: the host's arguments are forwarded unchanged to the glue, which checks them.
-            unsafe { glue::$name($($served,)? $($arg),*) }
+            // SAFETY: the host's arguments go unchanged to the glue, which checks them.
+            unsafe { $body }.into()
         }
     )+};
 }
@@ -69,97 +69,107 @@ macro_rules! __export_shims {
 /// fmu_glue::export_fmi2!(ControllerModel, PlantModel);
 /// ```
 ///
-/// Every function forwards to [`crate::ffi::exports`], which checks the pointers, the state machine and
-/// catches panics. Invoke it once per cdylib.
+/// Every function runs its body in [`crate::ffi::exports`], which checks the pointers, the state machine
+/// and catches panics. Invoke it once per cdylib.
 #[macro_export]
 macro_rules! export_fmi2 {
     ($($model:ty),+ $(,)?) => {
         // In a module of their own (re-exported), so that the imports of one standard's table do not meet
-        // the other's, and the shims stay callable as Rust functions of the cdylib (the fuzz driver does).
+        // the other's, and the functions stay callable as Rust functions of the cdylib (the fuzz driver does).
         #[doc(hidden)]
         pub mod __fmu_glue_fmi2 {
             #[allow(unused_imports)]
             use super::*;
             use ::std::ffi::{c_char, c_int};
-            use $crate::ffi::exports as glue;
+            use $crate::ffi::exports as g;
             use $crate::ffi::types::*;
+            use $crate::state_machine::Call;
             const SERVED: &[$crate::component::Served] = &[$($crate::component::Served::of::<$model>()),+];
             $crate::__export_shims! {
-                fmi2GetTypesPlatform() -> *const c_char;
-                fmi2GetVersion() -> *const c_char;
-                @SERVED fmi2Instantiate(
+                fmi2GetTypesPlatform() -> *const c_char = c"default".as_ptr();
+                fmi2GetVersion() -> *const c_char = c"2.0".as_ptr();
+                fmi2Instantiate(
                     instance_name: Fmi2String, fmu_type: c_int, fmu_guid: Fmi2String, fmu_resource_location: Fmi2String,
                     functions: *const Fmi2CallbackFunctions, _visible: Fmi2Boolean, logging_on: Fmi2Boolean,
-                ) -> Fmi2Component;
-                fmi2FreeInstance(c: Fmi2Component);
-                fmi2SetDebugLogging(
-                    c: Fmi2Component, logging_on: Fmi2Boolean, n_categories: usize, categories: *const Fmi2String,
-                ) -> Fmi2Status;
+                ) -> Fmi2Component = g::fmi2_instantiate(
+                    SERVED, (instance_name, fmu_guid, fmu_resource_location), fmu_type, functions, logging_on
+                );
+                fmi2FreeInstance(c: Fmi2Component) = g::free_instance(c, Call::FreeInstance);
+                fmi2SetDebugLogging(c: Fmi2Component, on: Fmi2Boolean, n: usize, categories: *const Fmi2String) -> Fmi2Status
+                    = g::set_debug_logging(c, Call::SetDebugLogging, on != FMI2_FALSE, n, categories);
                 fmi2SetupExperiment(
                     c: Fmi2Component, tolerance_defined: Fmi2Boolean, tolerance: Fmi2Real, start_time: Fmi2Real,
                     stop_time_defined: Fmi2Boolean, stop_time: Fmi2Real,
-                ) -> Fmi2Status;
-                fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status;
-                fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status;
-                fmi2Terminate(c: Fmi2Component) -> Fmi2Status;
-                fmi2Reset(c: Fmi2Component) -> Fmi2Status;
-                fmi2GetReal(
-                    c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Real,
-                ) -> Fmi2Status;
-                fmi2GetInteger(
-                    c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Integer,
-                ) -> Fmi2Status;
-                fmi2GetBoolean(
-                    c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Boolean,
-                ) -> Fmi2Status;
-                fmi2GetString(
-                    c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2String,
-                ) -> Fmi2Status;
-                fmi2SetReal(
-                    c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Real,
-                ) -> Fmi2Status;
-                fmi2SetInteger(
-                    c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Integer,
-                ) -> Fmi2Status;
-                fmi2SetBoolean(
-                    c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Boolean,
-                ) -> Fmi2Status;
-                fmi2SetString(
-                    c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2String,
-                ) -> Fmi2Status;
-                fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status;
-                fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status;
-                fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status;
-                fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status;
-                fmi2SerializeFMUstate(
-                    c: Fmi2Component, state: Fmi2FmuState, buffer: *mut Fmi2Byte, size: usize,
-                ) -> Fmi2Status;
-                fmi2DeSerializeFMUstate(
-                    c: Fmi2Component, buffer: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState,
-                ) -> Fmi2Status;
+                ) -> Fmi2Status = g::setup_experiment(
+                    c, Call::SetupExperiment, (tolerance_defined, tolerance), start_time, (stop_time_defined, stop_time), false
+                );
+                fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status
+                    = g::simple(c, Call::EnterInitializationMode, |i| i.enter_initialization_mode());
+                fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status
+                    = g::simple(c, Call::ExitInitializationMode, |i| i.exit_initialization_mode());
+                fmi2Terminate(c: Fmi2Component) -> Fmi2Status = g::simple(c, Call::Terminate, |i| i.terminate());
+                fmi2Reset(c: Fmi2Component) -> Fmi2Status = g::simple(c, Call::Reset, |i| i.reset());
+                fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Real) -> Fmi2Status
+                    = g::get(c, Call::GetReal, (vr, nvr), (value, nvr), |i, v, o| i.get_real(v, o));
+                fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Integer) -> Fmi2Status
+                    = g::get(c, Call::GetInteger, (vr, nvr), (value, nvr), |i, v, o| i.get_integer(v, o));
+                fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Boolean) -> Fmi2Status
+                    = g::get(c, Call::GetBoolean, (vr, nvr), (value, nvr), g::read_booleans(Fmi2Boolean::from));
+                fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2String) -> Fmi2Status
+                    = g::get(c, Call::GetString, (vr, nvr), (value, nvr), g::read_strings);
+                fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Real) -> Fmi2Status
+                    = g::set(c, Call::SetReal, (vr, nvr), (value, nvr), |i, v, x| i.set_real(v, x));
+                fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Integer) -> Fmi2Status
+                    = g::set(c, Call::SetInteger, (vr, nvr), (value, nvr), |i, v, x| i.set_integer(v, x));
+                fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Boolean) -> Fmi2Status
+                    = g::set(c, Call::SetBoolean, (vr, nvr), (value, nvr), g::write_booleans(|b: Fmi2Boolean| b != FMI2_FALSE));
+                // No String variable is settable: the call says why.
+                fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2String) -> Fmi2Status
+                    = g::set(c, Call::SetString, (vr, nvr), (value, nvr), |i, v, _| i.set_string(v));
+                fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status
+                    = g::get_fmu_state(c, Call::GetFmuState, state);
+                fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status
+                    = g::set_fmu_state(c, Call::SetFmuState, state);
+                fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status
+                    = g::free_fmu_state(c, Call::FreeFmuState, state);
+                fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status
+                    = g::serialized_fmu_state_size(c, Call::SerializedFmuStateSize, state, size);
+                fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, buffer: *mut Fmi2Byte, size: usize) -> Fmi2Status
+                    = g::serialize_fmu_state(c, Call::SerializeFmuState, state, buffer as *mut u8, size);
+                fmi2DeSerializeFMUstate(c: Fmi2Component, buffer: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status
+                    = g::deserialize_fmu_state(c, Call::DeSerializeFmuState, buffer as *const u8, size, state);
                 fmi2GetDirectionalDerivative(
                     c: Fmi2Component, _v_unknown: *const Fmi2ValueReference, _n_unknown: usize,
                     _v_known: *const Fmi2ValueReference, _n_known: usize, _dv_known: *const Fmi2Real,
                     _dv_unknown: *mut Fmi2Real,
-                ) -> Fmi2Status;
+                ) -> Fmi2Status
+                    = g::not_provided(c, Call::GetDirectionalDerivative, "providesDirectionalDerivative = false");
                 fmi2SetRealInputDerivatives(
                     c: Fmi2Component, _vr: *const Fmi2ValueReference, _nvr: usize, _order: *const Fmi2Integer,
                     _value: *const Fmi2Real,
-                ) -> Fmi2Status;
+                ) -> Fmi2Status = g::not_provided(
+                    c, Call::SetRealInputDerivatives, "canInterpolateInputs = false: inputs are held over a step"
+                );
                 fmi2GetRealOutputDerivatives(
                     c: Fmi2Component, _vr: *const Fmi2ValueReference, _nvr: usize, _order: *const Fmi2Integer,
                     _value: *mut Fmi2Real,
-                ) -> Fmi2Status;
-                fmi2DoStep(
-                    c: Fmi2Component, current_communication_point: Fmi2Real, communication_step_size: Fmi2Real,
-                    _no_set_fmu_state_prior_to_current_point: Fmi2Boolean,
-                ) -> Fmi2Status;
-                fmi2CancelStep(c: Fmi2Component) -> Fmi2Status;
-                fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status;
-                fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Real) -> Fmi2Status;
-                fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Integer) -> Fmi2Status;
-                fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status;
-                fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status;
+                ) -> Fmi2Status = g::not_provided(c, Call::GetRealOutputDerivatives, "maxOutputDerivativeOrder = 0");
+                fmi2DoStep(c: Fmi2Component, t: Fmi2Real, h: Fmi2Real, _no_set_prior: Fmi2Boolean) -> Fmi2Status
+                    = g::do_step(c, Call::DoStep, t, h);
+                // Only allowed in stepInProgress, which this FMU never enters: always an illegal call.
+                fmi2CancelStep(c: Fmi2Component) -> Fmi2Status = g::simple(c, Call::CancelStep, |_| Ok(()));
+                // fmi2LastSuccessfulTime is the FMU's time, fmi2Terminated false (the FMU never asks to stop);
+                // the other kinds are fmi2Discard (never pending).
+                fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status
+                    = g::status(c, Call::GetStatus, kind, value, |_, _| None);
+                fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Real) -> Fmi2Status
+                    = g::status(c, Call::GetRealStatus, kind, value, |i, k| (k == FMI2_LAST_SUCCESSFUL_TIME).then(|| i.time()));
+                fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Integer) -> Fmi2Status
+                    = g::status(c, Call::GetIntegerStatus, kind, value, |_, _| None);
+                fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status
+                    = g::status(c, Call::GetBooleanStatus, kind, value, |_, k| (k == FMI2_TERMINATED).then_some(FMI2_FALSE));
+                fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status
+                    = g::status(c, Call::GetStringStatus, kind, value, |_, _| None);
             }
         }
         pub use __fmu_glue_fmi2::*;

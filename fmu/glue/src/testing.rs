@@ -184,3 +184,9 @@ impl Model for Sampler {
         Ok(())
     }
 }
+
+/// The FMI 3.0 functions of a cdylib serving [`Counter`], for the unit tests of the glue's FMI 3.0 bodies.
+pub mod fmi3 {
+    use super::Counter;
+    crate::export_fmi3!(Counter);
+}

@@ -1,20 +1,23 @@
-//! The FMI 2.0 Co-Simulation functions, named as the standard names them; [`crate::export_fmi2!`] makes
-//! them a cdylib's unprefixed `extern "C"` symbols. Each one converts its C arguments and calls the safe
-//! [`crate::instance::Instance`] method (through [`crate::component::DynInstance`]) in [`with_instance`]; the
-//! functions this FMU does not provide (directional derivatives, input/output derivatives, asynchronous
-//! steps) are present and return `fmi2Error` with a logged reason, as the capability flags announce.
-#![allow(clippy::missing_safety_doc)] // every function: arguments as the FMI 2.0 standard specifies them
-#![allow(non_snake_case)] // the FMI names, so that each is found under the name the standard gives it
+//! The bodies of the FMI 2.0 and FMI 3.0 Co-Simulation functions, each written once for both standards.
+//! [`crate::export_fmi2!`] and [`crate::export_fmi3!`] hold one table per standard: each function's C
+//! signature and the body it runs here with its own [`Call`]; the tables make the rows a cdylib's
+//! unprefixed `extern "C"` symbols and convert the status to the standard's type. Every body goes through
+//! [`with_instance`] (the instance, the state machine, panics, the messages). What differs between the
+//! standards is read from the call ([`Call::is_fmi3`]: the arguments' names) or passed in by the table
+//! (Booleans); the functions this FMU does not provide go through [`not_provided`], with the reason the
+//! capability flags give.
+#![allow(clippy::missing_safety_doc)] // every function: arguments as the FMI standards specify them
 
-use std::ffi::{c_char, c_int};
+use std::ffi::c_int;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
 
 use super::guard::{
     into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle,
 };
 use super::types::*;
 use crate::component::{instantiate, serialized, DynInstance, Served};
-use crate::instance::FmuError;
+use crate::instance::{CallResult, FmuError};
 use crate::logging::{Category, Logger};
 use crate::state_machine::Call;
 
@@ -122,311 +125,205 @@ pub fn resource_folder(uri: &str) -> Result<std::path::PathBuf, ResourceError> {
     Ok(path)
 }
 
-/// `"default"`: the standard types platform.
-pub fn fmi2GetTypesPlatform() -> *const c_char {
-    c"default".as_ptr()
+/// The resources folder FMI 3.0's `resourcePath` names: an absolute path (a file path with a trailing
+/// separator, not FMI 2.0's URI).
+pub fn resource_path(path: &str) -> Result<PathBuf, ResourceError> {
+    let folder = PathBuf::from(path);
+    folder.is_absolute().then_some(folder).ok_or_else(|| ResourceError::RelativePath { path: path.to_string() })
 }
 
-/// `"2.0"`.
-pub fn fmi2GetVersion() -> *const c_char {
-    c"2.0".as_ptr()
+/// How an instantiation function's standard names it and its arguments, and reads the resource location.
+pub struct Instantiation {
+    /// The function (`fmi2Instantiate`, `fmi3InstantiateCoSimulation`).
+    pub function: &'static str,
+    /// The token argument (`fmuGUID`, `instantiationToken`), and its label in the logged call.
+    pub token: (&'static str, &'static str),
+    /// The resource location argument (`fmuResourceLocation`, `resourcePath`).
+    pub location: &'static str,
+    /// The folder the location names ([`resource_folder`], [`resource_path`]).
+    pub parse: fn(&str) -> Result<PathBuf, ResourceError>,
 }
 
-/// Create an instance of whichever `served` model has the GUID `fmu_guid` (Co-Simulation only). Returns
-/// NULL, with a logged reason, for a NULL or empty instance name, Model Exchange, an unknown GUID, a
-/// resource location that is not a local `file:` URI when a served model needs its resources
-/// ([`crate::Model::NEEDS_RESOURCES`]; for models that need none it is a logged warning), or a model that
-/// cannot be built from its resources. A NULL `fmu_resource_location` and NULL callbacks or logger are
-/// accepted.
-#[allow(clippy::too_many_arguments)]
-pub unsafe fn fmi2Instantiate(
+/// Create an instance of whichever `served` model has the token (the GUID of its variable table), with the
+/// logger `logger` makes for the instance name. NULL, with the reason logged, for a NULL or empty instance
+/// name, what the standard's own `refusal` says (FMI 2.0's Model Exchange, FMI 3.0's Event Mode), a NULL
+/// token or one of no model served, a resource location that names no local folder when a served model needs
+/// its resources ([`crate::Model::NEEDS_RESOURCES`]; hosts pass all sorts of locations, so for models that
+/// need none it is a logged warning), or a model that cannot be built from its resources. A NULL location
+/// and a NULL logger are accepted.
+pub unsafe fn instantiate_in(
     served: &[Served],
-    instance_name: Fmi2String,
-    fmu_type: c_int,
-    fmu_guid: Fmi2String,
-    fmu_resource_location: Fmi2String,
-    functions: *const Fmi2CallbackFunctions,
-    _visible: Fmi2Boolean,
-    logging_on: Fmi2Boolean,
+    words: &Instantiation,
+    (instance_name, token, location): (Fmi2String, Fmi2String, Fmi2String),
+    logger: impl FnOnce(&str) -> Logger,
+    refusal: impl FnOnce() -> Option<String>,
 ) -> Fmi2Component {
     let outcome = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: the host passes NUL-terminated strings or NULL, and a valid callbacks struct or NULL.
-        let (name, guid, resources) =
-            unsafe { (string_arg(instance_name), string_arg(fmu_guid), string_arg(fmu_resource_location)) };
-        let callbacks = unsafe { functions.as_ref() }.copied();
-        let (logger_fn, environment) =
-            callbacks.map_or((None, std::ptr::null_mut()), |f| (f.logger, f.component_environment));
-        let logger = Logger::new(logger_fn, environment, name.as_deref().unwrap_or("(NULL)"), logging_on != FMI2_FALSE);
-        let fail = |logger: &Logger, message: &str| {
-            logger.log(Fmi2Status::Error, Category::Error, &format!("fmi2Instantiate: {message}"));
+        // SAFETY: the host passes NUL-terminated strings or NULL.
+        let (name, token, resources) = unsafe { (string_arg(instance_name), string_arg(token), string_arg(location)) };
+        let logger = logger(name.as_deref().unwrap_or("(NULL)"));
+        let fail = |message: &str| {
+            logger.log(Fmi2Status::Error, Category::Error, &format!("{}: {message}", words.function));
             logger.flush();
             std::ptr::null_mut()
         };
         if name.as_deref().is_none_or(str::is_empty) {
-            return fail(&logger, "instanceName is NULL or empty");
+            return fail("instanceName is NULL or empty");
         }
-        if fmu_type != FMI2_CO_SIMULATION {
-            return fail(&logger, &format!("fmuType = {fmu_type}: this FMU implements Co-Simulation (1) only"));
+        if let Some(message) = refusal() {
+            return fail(&message);
         }
-        let Some(guid) = guid else { return fail(&logger, "fmuGUID is NULL") };
-        let (folder, ignored) = match resources_to_use(served, resources.as_deref(), resource_folder) {
-            Ok(found) => found,
-            Err(message) => return fail(&logger, &message),
+        let Some(token) = token else { return fail(&format!("{} is NULL", words.token.0)) };
+        let needs_resources = served.iter().any(|s| s.needs_resources);
+        let (folder, ignored) = match resources.as_deref().map(words.parse).transpose() {
+            Ok(folder) => (folder, None),
+            Err(e) if needs_resources => return fail(&e.to_string()),
+            Err(e) => (None, Some(e)),
         };
-        let instance = instantiate(served, &guid, folder.as_deref(), &logger);
-        warn_ignored(&instance, &logger, "fmi2Instantiate", ignored);
-        hand_out(instance, &logger, &mut || {
-            format!(
-                "fmi2Instantiate(instanceName={}, GUID={guid}, fmuResourceLocation={})",
-                name.clone().unwrap_or_default(),
-                resources.as_deref().unwrap_or("NULL")
-            )
-        })
+        let instance = instantiate(served, &token, folder.as_deref(), &logger);
+        if let (Ok(_), Some(e)) = (&instance, ignored) {
+            let message = format!("{}: {e}: ignored, this FMU needs no resources", words.function);
+            logger.log(Fmi2Status::Warning, Category::Warning, &message);
+        }
+        match instance {
+            Ok(instance) => {
+                let describe = || {
+                    let (name, resources) = (name.clone().unwrap_or_default(), resources.as_deref().unwrap_or("NULL"));
+                    let (function, label, location) = (words.function, words.token.1, words.location);
+                    format!("{function}(instanceName={name}, {label}={token}, {location}={resources})")
+                };
+                instance.log_call(&mut || format!("{} -> {}", describe(), instance.identifier()));
+                logger.flush();
+                let (sink, messages) = (instance.logger().sink(), instance.logger().take_messages());
+                let c = Handle::into_component(instance);
+                for (status, category, message) in messages {
+                    sink.send(status, category, &message);
+                }
+                c
+            }
+            Err(message) => {
+                logger.log(Fmi2Status::Error, Category::Error, &message);
+                logger.flush();
+                std::ptr::null_mut()
+            }
+        }
     }));
     outcome.unwrap_or_else(|payload| {
-        eprintln!(
-            "fmu-glue: fmi2Instantiate: internal error (panic): {}",
-            super::guard::panic_message(payload.as_ref())
-        );
+        let what = super::guard::panic_message(payload.as_ref());
+        eprintln!("fmu-glue: {}: internal error (panic): {what}", words.function);
         std::ptr::null_mut()
     })
 }
 
-/// The resources folder a host's `location` names (`parse`: FMI 2.0's URI or FMI 3.0's path), and the
-/// reason it was ignored. Hosts pass all sorts of locations (an http: URI, an empty string); only a model
-/// that reads its resources is hurt by one it cannot read: for such a model it is the error.
-pub(crate) fn resources_to_use(
+/// `fmi2Instantiate`: Co-Simulation only (`fmuType` 1); the logger is the callbacks' (both may be NULL).
+pub unsafe fn fmi2_instantiate(
     served: &[Served],
-    location: Option<&str>,
-    parse: fn(&str) -> Result<std::path::PathBuf, ResourceError>,
-) -> Result<(Option<std::path::PathBuf>, Option<String>), String> {
-    match location.map(parse).transpose() {
-        Ok(folder) => Ok((folder, None)),
-        Err(e) if served.iter().any(|s| s.needs_resources) => Err(e.to_string()),
-        Err(e) => Ok((None, Some(e.to_string()))),
-    }
-}
-
-/// Log that the resource location was `ignored` (a model that needs no resources was instantiated).
-pub(crate) fn warn_ignored(
-    instance: &Result<Box<dyn DynInstance>, String>,
-    logger: &Logger,
-    function: &str,
-    ignored: Option<String>,
-) {
-    if let (Ok(_), Some(message)) = (instance, ignored) {
-        logger.log(
-            Fmi2Status::Warning,
-            Category::Warning,
-            &format!("{function}: {message}: ignored, this FMU needs no resources"),
-        );
-    }
-}
-
-/// The handle of a new instance (`fmi2Instantiate`, `fmi3InstantiateCoSimulation`), its messages and the
-/// call (`describe`, under `logCalls`) delivered; or NULL with the error logged.
-pub(crate) fn hand_out(
-    instance: Result<Box<dyn DynInstance>, String>,
-    logger: &Logger,
-    describe: &mut dyn FnMut() -> String,
+    strings: (Fmi2String, Fmi2String, Fmi2String),
+    fmu_type: c_int,
+    functions: *const Fmi2CallbackFunctions,
+    logging_on: Fmi2Boolean,
 ) -> Fmi2Component {
-    match instance {
-        Ok(instance) => {
-            instance.log_call(&mut || format!("{} -> {}", describe(), instance.identifier()));
-            logger.flush();
-            let (sink, messages) = (instance.logger().sink(), instance.logger().take_messages());
-            let c = Handle::into_component(instance);
-            for (status, category, message) in messages {
-                sink.send(status, category, &message);
-            }
-            c
-        }
-        Err(message) => {
-            logger.log(Fmi2Status::Error, Category::Error, &message);
-            logger.flush();
-            std::ptr::null_mut()
-        }
-    }
+    const WORDS: Instantiation = Instantiation {
+        function: "fmi2Instantiate",
+        token: ("fmuGUID", "GUID"),
+        location: "fmuResourceLocation",
+        parse: resource_folder,
+    };
+    let logger = |name: &str| {
+        // SAFETY: the host passes a valid callbacks struct or NULL.
+        let callbacks = unsafe { functions.as_ref() }.copied();
+        let (logger, environment) =
+            callbacks.map_or((None, std::ptr::null_mut()), |f| (f.logger, f.component_environment));
+        Logger::new(logger, environment, name, logging_on != FMI2_FALSE)
+    };
+    let refusal = || {
+        (fmu_type != FMI2_CO_SIMULATION)
+            .then(|| format!("fmuType = {fmu_type}: this FMU implements Co-Simulation (1) only"))
+    };
+    unsafe { instantiate_in(served, &WORDS, strings, logger, refusal) }
 }
 
-/// Free an instance (NULL is ignored; a pointer that is not an instance is reported on stderr).
-pub unsafe fn fmi2FreeInstance(c: Fmi2Component) {
-    unsafe { free_instance(c, Call::FreeInstance) }
-}
-
-/// `fmi2FreeInstance` and `fmi3FreeInstance` (`call`).
-pub(crate) unsafe fn free_instance(c: Fmi2Component, call: Call) {
+/// `fmi2FreeInstance` and `fmi3FreeInstance` (`call`): NULL is ignored; a pointer that is not an instance
+/// is reported on stderr.
+pub unsafe fn free_instance(c: Fmi2Component, call: Call) {
     if c.is_null() {
         return;
     }
     let status = unsafe { with_instance(c, call, String::new, |_| Ok(Fmi2Status::Ok)) };
-    if status == Fmi2Status::Ok {
-        let released = catch_unwind(AssertUnwindSafe(|| Handle::release(c)));
-        if released.is_err() {
-            eprintln!("fmu-glue: {}: internal error (panic) while freeing the instance", call.name());
-        }
+    if status == Fmi2Status::Ok && catch_unwind(AssertUnwindSafe(|| Handle::release(c))).is_err() {
+        eprintln!("fmu-glue: {}: internal error (panic) while freeing the instance", call.name());
     }
 }
 
 /// Switch debug logging, for all categories (`n_categories = 0`) or the named ones.
-pub unsafe fn fmi2SetDebugLogging(
-    c: Fmi2Component,
-    logging_on: Fmi2Boolean,
-    n_categories: usize,
-    categories: *const Fmi2String,
-) -> Fmi2Status {
-    unsafe { set_debug_logging(c, Call::SetDebugLogging, logging_on != FMI2_FALSE, n_categories, categories) }
-}
-
-/// `fmi2SetDebugLogging` and `fmi3SetDebugLogging` (`call`).
-pub(crate) unsafe fn set_debug_logging(
+pub unsafe fn set_debug_logging(
     c: Fmi2Component,
     call: Call,
     logging_on: bool,
     n_categories: usize,
     categories: *const Fmi2String,
 ) -> Fmi2Status {
+    let describe = || format!("loggingOn={logging_on}, nCategories={n_categories}");
     unsafe {
-        with_instance(
-            c,
-            call,
-            || format!("loggingOn={logging_on}, nCategories={n_categories}"),
-            |inst| {
-                let raw = slice_in(categories, n_categories, "categories[]")?;
-                let names = raw
-                    .iter()
-                    .map(|s| string_arg(*s).ok_or_else(|| FmuError::refused("a category name is NULL")))
-                    .collect::<Result<Vec<_>, _>>()?;
-                ok(inst.set_debug_logging(logging_on, &names))
-            },
-        )
+        with_instance(c, call, describe, |inst| {
+            let names = slice_in(categories, n_categories, "categories[]")?
+                .iter()
+                .map(|s| string_arg(*s).ok_or_else(|| FmuError::refused("a category name is NULL")))
+                .collect::<Result<Vec<_>, _>>()?;
+            ok(inst.set_debug_logging(logging_on, &names))
+        })
     }
 }
 
-/// Remember the start time and the stop time (when defined); the tolerance is not used by a fixed-step FMU.
-pub unsafe fn fmi2SetupExperiment(
-    c: Fmi2Component,
-    tolerance_defined: Fmi2Boolean,
-    tolerance: Fmi2Real,
-    start_time: Fmi2Real,
-    stop_time_defined: Fmi2Boolean,
-    stop_time: Fmi2Real,
-) -> Fmi2Status {
-    unsafe {
-        with_instance(
-            c,
-            Call::SetupExperiment,
-            || {
-                format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}")
-            },
-            |inst| ok(inst.setup_experiment(start_time, (stop_time_defined != FMI2_FALSE).then_some(stop_time))),
-        )
-    }
-}
-
-/// Enter initialization mode.
-pub unsafe fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    unsafe { with_instance(c, Call::EnterInitializationMode, String::new, |inst| ok(inst.enter_initialization_mode())) }
-}
-
-/// Check every parameter and build the model; an invalid parameter is named with its value.
-pub unsafe fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    unsafe { with_instance(c, Call::ExitInitializationMode, String::new, |inst| ok(inst.exit_initialization_mode())) }
-}
-
-/// Terminate the simulation run.
-pub unsafe fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
-    unsafe { with_instance(c, Call::Terminate, String::new, |inst| ok(inst.terminate())) }
-}
-
-/// Back to `instantiated` with the start values.
-pub unsafe fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
-    unsafe { with_instance(c, Call::Reset, String::new, |inst| ok(inst.reset())) }
-}
-
-/// Read Real variables.
-#[inline]
-pub unsafe fn fmi2GetReal(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *mut Fmi2Real,
-) -> Fmi2Status {
-    unsafe {
-        with_instance(
-            c,
-            Call::GetReal,
-            || format!("nvr={nvr}"),
-            |inst| {
-                let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
-                ok(inst.get_real(vrs, out))
-            },
-        )
-    }
-}
-
-/// Read Integer and Enumeration variables.
-#[inline]
-pub unsafe fn fmi2GetInteger(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *mut Fmi2Integer,
-) -> Fmi2Status {
-    unsafe {
-        with_instance(
-            c,
-            Call::GetInteger,
-            || format!("nvr={nvr}"),
-            |inst| {
-                let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, nvr, "value[]")?);
-                ok(inst.get_integer(vrs, out))
-            },
-        )
-    }
-}
-
-/// Read Boolean variables.
-pub unsafe fn fmi2GetBoolean(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *mut Fmi2Boolean,
-) -> Fmi2Status {
-    unsafe { get_boolean(c, Call::GetBoolean, vr, nvr, value, nvr, |v| if v { FMI2_TRUE } else { FMI2_FALSE }) }
-}
-
-/// `fmi2GetBoolean` and `fmi3GetBoolean` (`call`): `n_values` must be `nvr` (every variable is a
-/// scalar); `as_c` writes a value as the standard's Boolean.
-pub(crate) unsafe fn get_boolean<T>(
+/// FMI 2.0's `fmi2SetupExperiment` (`enter` false) and FMI 3.0's `fmi3EnterInitializationMode` (`enter`
+/// true: the same and `fmi2EnterInitializationMode`): the start time and, when defined, the stop time
+/// (stepping past it is an error); the tolerance is not used by a fixed-step FMU.
+pub unsafe fn setup_experiment(
     c: Fmi2Component,
     call: Call,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *mut T,
-    n_values: usize,
-    as_c: fn(bool) -> T,
+    (tolerance_defined, tolerance): (i32, f64),
+    start_time: f64,
+    (stop_time_defined, stop_time): (i32, f64),
+    enter: bool,
 ) -> Fmi2Status {
+    let describe = || {
+        format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}")
+    };
     unsafe {
-        with_instance(
-            c,
-            call,
-            || format!("nvr={nvr}"),
-            |inst| {
-                let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, n_values, "values[]")?);
-                scalars(nvr, n_values)?;
-                let mut values = vec![false; nvr];
-                inst.get_boolean(vrs, &mut values)?;
-                out.iter_mut().zip(values).for_each(|(o, v)| *o = as_c(v));
-                Ok(Fmi2Status::Ok)
-            },
-        )
+        with_instance(c, call, describe, |inst| {
+            inst.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time))?;
+            ok(if enter { inst.enter_initialization_mode() } else { Ok(()) })
+        })
+    }
+}
+
+/// A call with no arguments but the instance, running `body` on it (initialization, termination, reset).
+#[inline]
+pub unsafe fn simple(c: Fmi2Component, call: Call, body: fn(&mut dyn DynInstance) -> CallResult) -> Fmi2Status {
+    unsafe { with_instance(c, call, String::new, |inst| ok(body(inst))) }
+}
+
+/// The logged arguments of a get or set, as `call`'s standard names them.
+fn describe_nvr(call: Call, nvr: usize) -> String {
+    if call.is_fmi3() {
+        format!("nValueReferences={nvr}")
+    } else {
+        format!("nvr={nvr}")
+    }
+}
+
+/// The names of a get's or set's arrays in `call`'s standard: (value references, values).
+fn array_names(call: Call) -> (&'static str, &'static str) {
+    if call.is_fmi3() {
+        ("valueReferences[]", "values[]")
+    } else {
+        ("vr[]", "value[]")
     }
 }
 
 /// `n_values` values for `nvr` value references: every variable of these FMUs is a scalar, so the two
 /// must be equal (FMI 2.0 passes one count for both).
-pub(crate) fn scalars(nvr: usize, n_values: usize) -> Result<(), FmuError> {
+fn scalars(nvr: usize, n_values: usize) -> Result<(), FmuError> {
     if n_values == nvr {
         Ok(())
     } else {
@@ -436,184 +333,96 @@ pub(crate) fn scalars(nvr: usize, n_values: usize) -> Result<(), FmuError> {
     }
 }
 
-/// Read String variables (valid until the next `fmi2GetString` on this instance).
-pub unsafe fn fmi2GetString(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *mut Fmi2String,
-) -> Fmi2Status {
-    unsafe { get_string(c, Call::GetString, vr, nvr, value, nvr) }
-}
-
-/// `fmi2GetString` and `fmi3GetString` (`call`).
-pub(crate) unsafe fn get_string(
-    c: Fmi2Component,
-    call: Call,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *mut Fmi2String,
-    n_values: usize,
-) -> Fmi2Status {
-    unsafe {
-        with_instance(
-            c,
-            call,
-            || format!("nvr={nvr}"),
-            |inst| {
-                let (vrs, out) = (slice_in(vr, nvr, "vr[]")?, slice_out(value, n_values, "values[]")?);
-                scalars(nvr, n_values)?;
-                let pointers = inst.get_string(vrs)?;
-                out.copy_from_slice(&pointers);
-                Ok(Fmi2Status::Ok)
-            },
-        )
-    }
-}
-
-/// Write Real parameters or inputs (all must be finite).
+/// A get of every base type of both standards: the arrays checked (`nValues` must be `nvr`, FMI 2.0
+/// passes `nvr` for both), then `read` (the instance's getter of that type) fills `values`.
 #[inline]
-pub unsafe fn fmi2SetReal(
+pub unsafe fn get<T>(
     c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *const Fmi2Real,
+    call: Call,
+    (vr, nvr): (*const u32, usize),
+    (values, n_values): (*mut T, usize),
+    read: impl FnOnce(&mut dyn DynInstance, &[u32], &mut [T]) -> CallResult,
 ) -> Fmi2Status {
+    let (vr_name, values_name) = array_names(call);
     unsafe {
         with_instance(
             c,
-            Call::SetReal,
-            || format!("nvr={nvr}"),
+            call,
+            || describe_nvr(call, nvr),
             |inst| {
-                let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
-                ok(inst.set_real(vrs, values))
+                let vrs = slice_in(vr, nvr, vr_name)?;
+                scalars(nvr, n_values)?;
+                ok(read(inst, vrs, slice_out(values, nvr, values_name)?))
             },
         )
     }
 }
 
-/// Write Integer or Enumeration parameters.
+/// A set of every base type of both standards, as [`get`]: `write` is the instance's setter of that type.
 #[inline]
-pub unsafe fn fmi2SetInteger(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *const Fmi2Integer,
-) -> Fmi2Status {
-    unsafe {
-        with_instance(
-            c,
-            Call::SetInteger,
-            || format!("nvr={nvr}"),
-            |inst| {
-                let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, nvr, "value[]")?);
-                ok(inst.set_integer(vrs, values))
-            },
-        )
-    }
-}
-
-/// Write Boolean parameters.
-pub unsafe fn fmi2SetBoolean(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *const Fmi2Boolean,
-) -> Fmi2Status {
-    unsafe { set_boolean(c, Call::SetBoolean, vr, nvr, value, nvr, |v| v != FMI2_FALSE) }
-}
-
-/// `fmi2SetBoolean` and `fmi3SetBoolean` (`call`); `from_c` reads the standard's Boolean.
-pub(crate) unsafe fn set_boolean<T: Copy>(
+pub unsafe fn set<T>(
     c: Fmi2Component,
     call: Call,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *const T,
-    n_values: usize,
-    from_c: fn(T) -> bool,
+    (vr, nvr): (*const u32, usize),
+    (values, n_values): (*const T, usize),
+    write: impl FnOnce(&mut dyn DynInstance, &[u32], &[T]) -> CallResult,
 ) -> Fmi2Status {
+    let (vr_name, values_name) = array_names(call);
     unsafe {
         with_instance(
             c,
             call,
-            || format!("nvr={nvr}"),
+            || describe_nvr(call, nvr),
             |inst| {
-                let (vrs, values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, n_values, "values[]")?);
+                let vrs = slice_in(vr, nvr, vr_name)?;
                 scalars(nvr, n_values)?;
-                let values: Vec<bool> = values.iter().map(|v| from_c(*v)).collect();
-                ok(inst.set_boolean(vrs, &values))
+                ok(write(inst, vrs, slice_in(values, nvr, values_name)?))
             },
         )
     }
 }
 
-/// Write String variables (none is settable: reports why).
-pub unsafe fn fmi2SetString(
-    c: Fmi2Component,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *const Fmi2String,
-) -> Fmi2Status {
-    unsafe { set_string(c, Call::SetString, vr, nvr, value, nvr) }
-}
-
-/// `fmi2SetString` and `fmi3SetString` (`call`).
-pub(crate) unsafe fn set_string(
-    c: Fmi2Component,
-    call: Call,
-    vr: *const Fmi2ValueReference,
-    nvr: usize,
-    value: *const Fmi2String,
-    n_values: usize,
-) -> Fmi2Status {
-    unsafe {
-        with_instance(
-            c,
-            call,
-            || format!("nvr={nvr}"),
-            |inst| {
-                let (vrs, _values) = (slice_in(vr, nvr, "vr[]")?, slice_in(value, n_values, "values[]")?);
-                scalars(nvr, n_values)?;
-                ok(inst.set_string(vrs))
-            },
-        )
+/// The getter of Booleans, written as the standard's Boolean by `as_c`.
+pub fn read_booleans<T>(as_c: fn(bool) -> T) -> impl FnOnce(&mut dyn DynInstance, &[u32], &mut [T]) -> CallResult {
+    move |inst, vrs, out| {
+        let mut values = vec![false; vrs.len()];
+        inst.get_boolean(vrs, &mut values)?;
+        out.iter_mut().zip(values).for_each(|(o, v)| *o = as_c(v));
+        Ok(())
     }
 }
 
-/// The FMU state argument as `call`'s standard names it (FMI 3.0 spells it `FMUState`).
-fn state_name(call: Call) -> &'static str {
-    if call.is_fmi3() {
-        "FMUState"
-    } else {
-        "FMUstate"
-    }
+/// The setter of Booleans, read from the standard's Boolean by `from_c`.
+pub fn write_booleans<T: Copy>(from_c: fn(T) -> bool) -> impl FnOnce(&mut dyn DynInstance, &[u32], &[T]) -> CallResult {
+    move |inst, vrs, values| inst.set_boolean(vrs, &values.iter().map(|v| from_c(*v)).collect::<Vec<_>>())
 }
 
-/// What the FMU state argument points to, named as [`state_name`].
-fn state_target(call: Call) -> &'static str {
+/// The getter of Strings (valid until the next get of strings on this instance).
+pub fn read_strings(inst: &mut dyn DynInstance, vrs: &[u32], out: &mut [Fmi2String]) -> CallResult {
+    out.copy_from_slice(&inst.get_string(vrs)?);
+    Ok(())
+}
+
+/// The names of the FMU state argument and of what it points to, in `call`'s standard (FMI 3.0 spells it
+/// `FMUState`).
+fn state_names(call: Call) -> (&'static str, &'static str) {
     if call.is_fmi3() {
-        "*FMUState"
+        ("FMUState", "*FMUState")
     } else {
-        "*FMUstate"
+        ("FMUstate", "*FMUstate")
     }
 }
 
 /// Save the whole state into `*state` (a new state when `*state` is NULL, else overwrite it).
-pub unsafe fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    unsafe { get_fmu_state(c, Call::GetFmuState, state) }
-}
-
-/// `fmi2GetFMUstate` and `fmi3GetFMUState` (`call`).
-pub(crate) unsafe fn get_fmu_state(c: Fmi2Component, call: Call, state: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn get_fmu_state(c: Fmi2Component, call: Call, state: *mut Fmi2FmuState) -> Fmi2Status {
+    let (name, target) = state_names(call);
     unsafe {
         with_instance(c, call, String::new, |inst| {
-            let slot = out_param(state, state_name(call))?;
+            let slot = out_param(state, name)?;
             if slot.is_null() {
                 *slot = into_state(inst.save_state());
             } else {
-                let saved = saved_state(*slot, state_target(call))?;
-                inst.save_state_into(saved);
+                inst.save_state_into(saved_state(*slot, target)?);
             }
             inst.logger().log(Fmi2Status::Ok, Category::Events, &format!("FMU state saved at t = {} s", inst.time()));
             Ok(Fmi2Status::Ok)
@@ -621,33 +430,21 @@ pub(crate) unsafe fn get_fmu_state(c: Fmi2Component, call: Call, state: *mut Fmi
     }
 }
 
-/// Restore a state saved by `fmi2GetFMUstate` or `fmi2DeSerializeFMUstate` of the same FMU.
-pub unsafe fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
-    unsafe { set_fmu_state(c, Call::SetFmuState, state) }
-}
-
-/// `fmi2SetFMUstate` and `fmi3SetFMUState` (`call`).
-pub(crate) unsafe fn set_fmu_state(c: Fmi2Component, call: Call, state: Fmi2FmuState) -> Fmi2Status {
+/// Restore a state saved by a get or a deserialisation of FMU state of the same FMU.
+pub unsafe fn set_fmu_state(c: Fmi2Component, call: Call, state: Fmi2FmuState) -> Fmi2Status {
     unsafe {
-        with_instance(c, call, String::new, |inst| {
-            let saved = saved_state(state, state_name(call))?;
-            ok(inst.restore_state(saved))
-        })
+        with_instance(c, call, String::new, |inst| ok(inst.restore_state(saved_state(state, state_names(call).0)?)))
     }
 }
 
 /// Free a saved state and set `*state` to NULL (a NULL `*state` is a no-op).
-pub unsafe fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    unsafe { free_fmu_state(c, Call::FreeFmuState, state) }
-}
-
-/// `fmi2FreeFMUstate` and `fmi3FreeFMUState` (`call`).
-pub(crate) unsafe fn free_fmu_state(c: Fmi2Component, call: Call, state: *mut Fmi2FmuState) -> Fmi2Status {
+pub unsafe fn free_fmu_state(c: Fmi2Component, call: Call, state: *mut Fmi2FmuState) -> Fmi2Status {
+    let (name, target) = state_names(call);
     unsafe {
-        with_instance(c, call, String::new, |_inst| {
-            let slot = out_param(state, state_name(call))?;
+        with_instance(c, call, String::new, |_| {
+            let slot = out_param(state, name)?;
             if !slot.is_null() {
-                saved_state(*slot, state_target(call))?;
+                saved_state(*slot, target)?;
                 release_state(*slot);
                 *slot = std::ptr::null_mut();
             }
@@ -657,12 +454,7 @@ pub(crate) unsafe fn free_fmu_state(c: Fmi2Component, call: Call, state: *mut Fm
 }
 
 /// Size in bytes of the serialised state.
-pub unsafe fn fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status {
-    unsafe { serialized_fmu_state_size(c, Call::SerializedFmuStateSize, state, size) }
-}
-
-/// `fmi2SerializedFMUstateSize` and `fmi3SerializedFMUStateSize` (`call`).
-pub(crate) unsafe fn serialized_fmu_state_size(
+pub unsafe fn serialized_fmu_state_size(
     c: Fmi2Component,
     call: Call,
     state: Fmi2FmuState,
@@ -670,26 +462,15 @@ pub(crate) unsafe fn serialized_fmu_state_size(
 ) -> Fmi2Status {
     unsafe {
         with_instance(c, call, String::new, |inst| {
-            let saved = saved_state(state, state_name(call))?;
-            let out = out_param(size, "size")?;
-            *out = serialized(inst, saved)?;
+            let saved = saved_state(state, state_names(call).0)?;
+            *out_param(size, "size")? = serialized(inst, saved)?;
             Ok(Fmi2Status::Ok)
         })
     }
 }
 
-/// Write the serialised state into `buffer` of `size` bytes (at least `fmi2SerializedFMUstateSize`).
-pub unsafe fn fmi2SerializeFMUstate(
-    c: Fmi2Component,
-    state: Fmi2FmuState,
-    buffer: *mut Fmi2Byte,
-    size: usize,
-) -> Fmi2Status {
-    unsafe { serialize_fmu_state(c, Call::SerializeFmuState, state, buffer as *mut u8, size) }
-}
-
-/// `fmi2SerializeFMUstate` and `fmi3SerializeFMUState` (`call`).
-pub(crate) unsafe fn serialize_fmu_state(
+/// Write the serialised state into `buffer` of `size` bytes (at least the serialised size).
+pub unsafe fn serialize_fmu_state(
     c: Fmi2Component,
     call: Call,
     state: Fmi2FmuState,
@@ -702,13 +483,14 @@ pub(crate) unsafe fn serialize_fmu_state(
             call,
             || format!("size={size}"),
             |inst| {
-                let saved = saved_state(state, state_name(call))?;
+                let saved = saved_state(state, state_names(call).0)?;
                 let needed = serialized(inst, saved)?;
                 if size < needed {
-                    return Err(FmuError::refused(format!(
-                        "buffer of {size} bytes is too small: the state needs {needed} ({})",
-                        if call.is_fmi3() { "fmi3SerializedFMUStateSize" } else { "fmi2SerializedFMUstateSize" }
-                    )));
+                    let size_call =
+                        if call.is_fmi3() { "fmi3SerializedFMUStateSize" } else { "fmi2SerializedFMUstateSize" };
+                    let message =
+                        format!("buffer of {size} bytes is too small: the state needs {needed} ({size_call})");
+                    return Err(FmuError::refused(message));
                 }
                 let out = slice_out(buffer, needed, "serializedState[]")?;
                 out.copy_from_slice(saved.serialized.as_deref().unwrap_or_default());
@@ -718,24 +500,16 @@ pub(crate) unsafe fn serialize_fmu_state(
     }
 }
 
-/// Read a serialised state of this FMU into `*state` (new when `*state` is NULL, else overwritten).
-pub unsafe fn fmi2DeSerializeFMUstate(
-    c: Fmi2Component,
-    buffer: *const Fmi2Byte,
-    size: usize,
-    state: *mut Fmi2FmuState,
-) -> Fmi2Status {
-    unsafe { deserialize_fmu_state(c, Call::DeSerializeFmuState, buffer as *const u8, size, state) }
-}
-
-/// `fmi2DeSerializeFMUstate` and `fmi3DeserializeFMUState` (`call`).
-pub(crate) unsafe fn deserialize_fmu_state(
+/// Read a serialised state of this FMU into `*state` (new when `*state` is NULL, else overwritten). The
+/// bytes are the same in both standards: a state serialised by one is read by the other.
+pub unsafe fn deserialize_fmu_state(
     c: Fmi2Component,
     call: Call,
     buffer: *const u8,
     size: usize,
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
+    let (name, target) = state_names(call);
     unsafe {
         with_instance(
             c,
@@ -743,13 +517,12 @@ pub(crate) unsafe fn deserialize_fmu_state(
             || format!("size={size}"),
             |inst| {
                 let bytes = slice_in(buffer, size, "serializedState[]")?;
-                let slot = out_param(state, state_name(call))?;
+                let slot = out_param(state, name)?;
                 let fresh = inst.deserialize_state(bytes)?;
                 if slot.is_null() {
                     *slot = into_state(fresh);
                 } else {
-                    let saved = saved_state(*slot, state_target(call))?;
-                    *saved = fresh;
+                    *saved_state(*slot, target)? = fresh;
                 }
                 Ok(Fmi2Status::Ok)
             },
@@ -759,145 +532,41 @@ pub(crate) unsafe fn deserialize_fmu_state(
 
 /// The one path of every function this FMU does not provide: the instance and the state machine are
 /// checked, then the call is refused with `reason` (the capability flag or the interface that says so).
-pub(crate) unsafe fn not_provided(c: Fmi2Component, call: Call, reason: &'static str) -> Fmi2Status {
+pub unsafe fn not_provided(c: Fmi2Component, call: Call, reason: &'static str) -> Fmi2Status {
     let refuse = |_: &mut dyn DynInstance| Err(FmuError::refused(format!("not provided by this FMU: {reason}")));
     unsafe { with_instance(c, call, String::new, refuse) }
 }
 
-/// The functions this FMU does not provide, from one table per standard (`name Call "reason" (arguments);`,
-/// the arguments unread): each goes through [`not_provided`] and returns the standard's status type.
-macro_rules! not_provided_functions {
-    ($status:ty; $($name:ident $call:ident $reason:literal ($($arg:ident: $ty:ty),* $(,)?);)+) => {$(
-        #[doc = concat!("Not provided: ", $reason, ".")]
-        pub unsafe fn $name(c: $crate::ffi::types::Fmi2Component, $($arg: $ty),*) -> $status {
-            $(let _ = $arg;)*
-            <$status>::from(unsafe { $crate::ffi::exports::not_provided(c, $crate::state_machine::Call::$call, $reason) })
-        }
-    )+};
-}
-pub(crate) use not_provided_functions;
-
-not_provided_functions! { Fmi2Status;
-    fmi2GetDirectionalDerivative GetDirectionalDerivative "providesDirectionalDerivative = false" (
-        v_unknown: *const Fmi2ValueReference, n_unknown: usize, v_known: *const Fmi2ValueReference, n_known: usize,
-        dv_known: *const Fmi2Real, dv_unknown: *mut Fmi2Real,
-    );
-    fmi2SetRealInputDerivatives SetRealInputDerivatives "canInterpolateInputs = false: inputs are held over a step" (
-        vr: *const Fmi2ValueReference, nvr: usize, order: *const Fmi2Integer, value: *const Fmi2Real,
-    );
-    fmi2GetRealOutputDerivatives GetRealOutputDerivatives "maxOutputDerivativeOrder = 0" (
-        vr: *const Fmi2ValueReference, nvr: usize, order: *const Fmi2Integer, value: *mut Fmi2Real,
-    );
-}
-
 /// One communication step from `t` over `h` (checked against the FMU's time and step rules).
 #[inline]
-pub unsafe fn fmi2DoStep(
+pub unsafe fn do_step(c: Fmi2Component, call: Call, t: f64, h: f64) -> Fmi2Status {
+    let describe = || format!("currentCommunicationPoint={t}, communicationStepSize={h}");
+    unsafe { with_instance(c, call, describe, |inst| ok(inst.do_step(t, h))) }
+}
+
+/// The FMI 2.0 status functions (`fmi2Get*Status`): `answer` gives the value of the status `kind`, if it
+/// has one (`fmi2LastSuccessfulTime`, `fmi2Terminated`); any other kind is fmi2Discard: `fmi2DoStep` runs
+/// synchronously and is never pending.
+pub unsafe fn status<T>(
     c: Fmi2Component,
-    current_communication_point: Fmi2Real,
-    communication_step_size: Fmi2Real,
-    _no_set_fmu_state_prior_to_current_point: Fmi2Boolean,
+    call: Call,
+    kind: c_int,
+    value: *mut T,
+    answer: impl FnOnce(&mut dyn DynInstance, c_int) -> Option<T>,
 ) -> Fmi2Status {
-    let (t, h) = (current_communication_point, communication_step_size);
     unsafe {
         with_instance(
             c,
-            Call::DoStep,
-            || format!("currentCommunicationPoint={t}, communicationStepSize={h}"),
-            |inst| ok(inst.do_step(t, h)),
-        )
-    }
-}
-
-/// Only allowed in `stepInProgress`, which this FMU never enters: always an illegal call.
-pub unsafe fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
-    unsafe { with_instance(c, Call::CancelStep, String::new, |_| Ok(Fmi2Status::Ok)) }
-}
-
-fn no_async_status(kind: c_int) -> FmuError {
-    FmuError::discard(format!(
-        "status kind {kind} is not available: fmi2DoStep runs synchronously and never returns fmi2Pending"
-    ))
-}
-
-/// `fmi2DoStepStatus`: never pending, so fmi2Discard.
-pub unsafe fn fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status {
-    unsafe {
-        with_instance(
-            c,
-            Call::GetStatus,
-            || format!("kind={kind}"),
-            |_| {
-                out_param(value, "value")?;
-                Err(no_async_status(kind))
-            },
-        )
-    }
-}
-
-/// `fmi2LastSuccessfulTime`: the FMU's current time.
-pub unsafe fn fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Real) -> Fmi2Status {
-    unsafe {
-        with_instance(
-            c,
-            Call::GetRealStatus,
+            call,
             || format!("kind={kind}"),
             |inst| {
                 let out = out_param(value, "value")?;
-                if kind != FMI2_LAST_SUCCESSFUL_TIME {
-                    return Err(no_async_status(kind));
-                }
-                *out = inst.time();
+                *out = answer(inst, kind).ok_or_else(|| {
+                    FmuError::discard(format!(
+                        "status kind {kind} is not available: fmi2DoStep runs synchronously and never returns fmi2Pending"
+                    ))
+                })?;
                 Ok(Fmi2Status::Ok)
-            },
-        )
-    }
-}
-
-/// No Integer status kinds exist: fmi2Discard.
-pub unsafe fn fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Integer) -> Fmi2Status {
-    unsafe {
-        with_instance(
-            c,
-            Call::GetIntegerStatus,
-            || format!("kind={kind}"),
-            |_| {
-                out_param(value, "value")?;
-                Err(no_async_status(kind))
-            },
-        )
-    }
-}
-
-/// `fmi2Terminated`: false (the FMU never asks to stop).
-pub unsafe fn fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
-    unsafe {
-        with_instance(
-            c,
-            Call::GetBooleanStatus,
-            || format!("kind={kind}"),
-            |_| {
-                let out = out_param(value, "value")?;
-                if kind != FMI2_TERMINATED {
-                    return Err(no_async_status(kind));
-                }
-                *out = FMI2_FALSE;
-                Ok(Fmi2Status::Ok)
-            },
-        )
-    }
-}
-
-/// `fmi2PendingStatus`: never pending, so fmi2Discard.
-pub unsafe fn fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status {
-    unsafe {
-        with_instance(
-            c,
-            Call::GetStringStatus,
-            || format!("kind={kind}"),
-            |_| {
-                out_param(value, "value")?;
-                Err(no_async_status(kind))
             },
         )
     }
