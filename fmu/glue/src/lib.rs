@@ -62,6 +62,22 @@ macro_rules! __export_shims {
     )+};
 }
 
+/// The functions a standard's table lists as not provided, grouped by the reason they are refused with:
+/// each takes the instance (its arguments after it unread) and goes through
+/// [`crate::ffi::exports::not_provided`], the one path of such refusals.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __not_provided {
+    ($status:ty; $($reason:literal { $($name:ident $call:ident($($ty:ty),* $(,)?);)+ })+) => {$($(
+        #[no_mangle]
+        #[allow(non_snake_case, clippy::missing_safety_doc, clippy::useless_conversion)]
+        pub unsafe extern "C" fn $name(c: *mut ::std::ffi::c_void, $(_: $ty),*) -> $status {
+            // SAFETY: the instance is checked (the registry of live instances) before anything else.
+            unsafe { $crate::ffi::exports::not_provided(c, $crate::state_machine::Call::$call, $reason) }.into()
+        }
+    )+)+};
+}
+
 /// Export the standard unprefixed FMI 2.0 Co-Simulation functions from the cdylib that invokes it,
 /// serving the listed model types (each picked by its GUID at `fmi2Instantiate`):
 ///
@@ -95,8 +111,8 @@ macro_rules! export_fmi2 {
                     SERVED, (instance_name, fmu_guid, fmu_resource_location), fmu_type, functions, logging_on
                 );
                 fmi2FreeInstance(c: Fmi2Component) = g::free_instance(c, Call::FreeInstance);
-                fmi2SetDebugLogging(c: Fmi2Component, on: Fmi2Boolean, n: usize, categories: *const Fmi2String) -> Fmi2Status
-                    = g::set_debug_logging(c, Call::SetDebugLogging, on != FMI2_FALSE, n, categories);
+                fmi2SetDebugLogging(c: Fmi2Component, on: Fmi2Boolean, n: usize, names: *const Fmi2String) -> Fmi2Status
+                    = g::set_debug_logging(c, Call::SetDebugLogging, on != FMI2_FALSE, n, names);
                 fmi2SetupExperiment(
                     c: Fmi2Component, tolerance_defined: Fmi2Boolean, tolerance: Fmi2Real, start_time: Fmi2Real,
                     stop_time_defined: Fmi2Boolean, stop_time: Fmi2Real,
@@ -138,22 +154,6 @@ macro_rules! export_fmi2 {
                     = g::serialize_fmu_state(c, Call::SerializeFmuState, state, buffer as *mut u8, size);
                 fmi2DeSerializeFMUstate(c: Fmi2Component, buffer: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status
                     = g::deserialize_fmu_state(c, Call::DeSerializeFmuState, buffer as *const u8, size, state);
-                fmi2GetDirectionalDerivative(
-                    c: Fmi2Component, _v_unknown: *const Fmi2ValueReference, _n_unknown: usize,
-                    _v_known: *const Fmi2ValueReference, _n_known: usize, _dv_known: *const Fmi2Real,
-                    _dv_unknown: *mut Fmi2Real,
-                ) -> Fmi2Status
-                    = g::not_provided(c, Call::GetDirectionalDerivative, "providesDirectionalDerivative = false");
-                fmi2SetRealInputDerivatives(
-                    c: Fmi2Component, _vr: *const Fmi2ValueReference, _nvr: usize, _order: *const Fmi2Integer,
-                    _value: *const Fmi2Real,
-                ) -> Fmi2Status = g::not_provided(
-                    c, Call::SetRealInputDerivatives, "canInterpolateInputs = false: inputs are held over a step"
-                );
-                fmi2GetRealOutputDerivatives(
-                    c: Fmi2Component, _vr: *const Fmi2ValueReference, _nvr: usize, _order: *const Fmi2Integer,
-                    _value: *mut Fmi2Real,
-                ) -> Fmi2Status = g::not_provided(c, Call::GetRealOutputDerivatives, "maxOutputDerivativeOrder = 0");
                 fmi2DoStep(c: Fmi2Component, t: Fmi2Real, h: Fmi2Real, _no_set_prior: Fmi2Boolean) -> Fmi2Status
                     = g::do_step(c, Call::DoStep, t, h);
                 // Only allowed in stepInProgress, which this FMU never enters: always an illegal call.
@@ -170,6 +170,24 @@ macro_rules! export_fmi2 {
                     = g::status(c, Call::GetBooleanStatus, kind, value, |_, k| (k == FMI2_TERMINATED).then_some(FMI2_FALSE));
                 fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status
                     = g::status(c, Call::GetStringStatus, kind, value, |_, _| None);
+            }
+            // What this FMU does not provide: each is refused with the reason (the capability flag).
+            $crate::__not_provided! { Fmi2Status;
+                "providesDirectionalDerivative = false" {
+                    fmi2GetDirectionalDerivative GetDirectionalDerivative(
+                        *const Fmi2ValueReference, usize, *const Fmi2ValueReference, usize, *const Fmi2Real, *mut Fmi2Real,
+                    );
+                }
+                "canInterpolateInputs = false: inputs are held over a step" {
+                    fmi2SetRealInputDerivatives SetRealInputDerivatives(
+                        *const Fmi2ValueReference, usize, *const Fmi2Integer, *const Fmi2Real,
+                    );
+                }
+                "maxOutputDerivativeOrder = 0" {
+                    fmi2GetRealOutputDerivatives GetRealOutputDerivatives(
+                        *const Fmi2ValueReference, usize, *const Fmi2Integer, *mut Fmi2Real,
+                    );
+                }
             }
         }
         pub use __fmu_glue_fmi2::*;
