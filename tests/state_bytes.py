@@ -1,6 +1,7 @@
 """A serialised FMU state as a value to edit by hand, and back (the layout of fmu/glue/src/state.rs): `FMUSTATE`,
 the format version (u16), the GUID's length (u16) and bytes, the body's length (u64), an 8-byte checksum (the
-first bytes of SHA-256 of GUID and body), the body (CBOR). Integers are little-endian."""
+first bytes of SHA-256 of GUID and body), the body (CBOR: the snapshot without the GUID, which the header holds).
+Integers are little-endian."""
 
 import hashlib
 import struct
@@ -22,7 +23,7 @@ def decode(blob):
     return guid.decode(), cbor2.loads(body)
 
 
-def encode(guid, contents, version=1):
+def encode(guid, contents, version=2):
     """The bytes of an edited state, header and checksum written anew (so that what refuses it is the model's
     own check of its contents)."""
     body = cbor2.dumps(contents)

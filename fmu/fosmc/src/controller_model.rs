@@ -83,7 +83,7 @@ fn with_inputs(e: ModelError, inputs: &Inputs) -> ModelError {
         ALL_INPUTS.iter().zip(values).max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())).expect("ten inputs");
     // `{:?}`: the shortest digits that give the value back, in exponent form when that is shorter.
     let all: Vec<String> = ALL_INPUTS.iter().zip(values).map(|(n, v)| format!("{n} = {v:?}")).collect();
-    ModelError(format!("{} (from the inputs {}; the largest is {largest} = {value:?})", e.0, all.join(", ")))
+    ModelError::Failed(format!("{e} (from the inputs {}; the largest is {largest} = {value:?})", all.join(", ")))
 }
 
 /// The configuration the parameters give (`config` with the Integer parameters decoded), or the first
@@ -109,7 +109,7 @@ impl Running<'_> {
     /// The running controller (its own reference decides whether the external inputs are read: in
     /// initialization mode the parameters' may not be decoded yet).
     fn controller(&mut self) -> Result<&mut TwoLinkController, ModelError> {
-        self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))
+        self.controller.as_mut().ok_or(ModelError::NotInitialized { model: "controller" })
     }
 }
 
@@ -125,7 +125,7 @@ fn write_output(result: fosmc::Result<TwoLinkOutput>, out: &mut Option<TwoLinkOu
     // (`*out = Some(..?)`) took three 160-byte memcpy calls, a fifth of the glue's time per step.
     let sample = match &result {
         Ok(sample) => sample,
-        Err(e) => return Err(ModelError(e.to_string())),
+        Err(e) => return Err(ModelError::failed(e)),
     };
     match out {
         Some(slot) => copy_output(slot, sample),
@@ -152,8 +152,8 @@ impl Sampler<Inputs, Option<TwoLinkOutput>> for Running<'_> {
     }
 
     fn commit(&mut self, _inputs: &Inputs, out: &Option<TwoLinkOutput>) -> Result<(), ModelError> {
-        let out = out.as_ref().ok_or_else(|| ModelError("internal error: a pending sample without outputs".into()))?;
-        self.controller()?.commit(out).map_err(|e| ModelError(e.to_string()))
+        let out = out.as_ref().ok_or_else(|| ModelError::failed("internal error: a pending sample without outputs"))?;
+        self.controller()?.commit(out).map_err(ModelError::failed)
     }
 
     /// In place: this is `fmi2DoStep`'s path when nothing was read ahead.
@@ -526,7 +526,7 @@ impl Model for ControllerModel {
 
     fn step(&mut self, tick: Tick, events: &mut Vec<String>) -> Result<(), ModelError> {
         let Tick::Sample { .. } = tick else {
-            return Err(ModelError("internal error: the controller was integrated".into()));
+            return Err(ModelError::WrongTick { model: "controller", tick: "integrated" });
         };
         // The pending sample if it was read from these inputs, else the sample taken (again) — in place
         // when nothing was read ahead (see `Running::sample`).
@@ -535,7 +535,7 @@ impl Model for ControllerModel {
         self.feedthrough.commit(&inputs, &mut self.output, &mut running).map_err(|e| with_inputs(e, &inputs))?;
         // By reference: the output is 160 bytes, and copying it was a memcpy call on every step.
         let (Some(out), Some(controller)) = (&self.output, &self.controller) else {
-            return Err(ModelError("the controller was not initialized".into()));
+            return Err(ModelError::NotInitialized { model: "controller" });
         };
         if controller.trial() != out.trial {
             events.push(format!(
@@ -555,7 +555,7 @@ impl ControllerModel {
     /// configuration is the one its parameters give and the one of the library controller inside, the
     /// sample counters fit together, the inputs are finite.
     fn check_consistency(&self) -> Result<(), ModelError> {
-        let bad = |what: String| Err(ModelError(format!("inconsistent controller state: {what}")));
+        let bad = |what: String| Err(ModelError::InconsistentState { model: "controller", what });
         let m = &self.measurement;
         let r = &self.external;
         let inputs = [m.q[0], m.q[1], m.dq[0], m.dq[1], r.qd[0], r.qd[1], r.dqd[0], r.dqd[1], r.ddqd[0], r.ddqd[1]];
@@ -585,7 +585,7 @@ impl ControllerModel {
         self.config.validate().map_err(|e| rename_fields(e, fmu_name))?;
         let Some(controller) = &self.controller else { return bad("initialized without a controller".into()) };
         same_config(controller, "controller")?;
-        self.feedthrough.check(self.steps, next(controller)).or_else(bad)?;
+        self.feedthrough.check(self.steps, next(controller)).map_err(|e| e.to_string()).or_else(bad)?;
         if let Some(p) = self.feedthrough.pending() {
             // Its outputs must be those its inputs give at the running controller: the step commits
             // them without computing them again. (A peek writes the controller's output buffer, so the

@@ -93,17 +93,22 @@ pub fn enum_value<T: PartialEq>(all: &[T], x: &T) -> i32 {
 
 /// The item of `all` with 1-based `value`, or an error naming the variable.
 pub fn enum_item<T: Copy>(all: &[T], value: i32, name: &str, ty: &EnumType) -> Result<T, ModelError> {
-    usize::try_from(value)
-        .ok()
-        .and_then(|v| v.checked_sub(1))
-        .and_then(|i| all.get(i).copied())
-        .ok_or_else(|| ModelError(format!("invalid parameter `{name}` = {value}: expected one of {}", ty.legend())))
+    usize::try_from(value).ok().and_then(|v| v.checked_sub(1)).and_then(|i| all.get(i).copied()).ok_or_else(|| {
+        ModelError::InvalidParameter {
+            name: name.to_string(),
+            value: value.to_string(),
+            expected: format!("one of {}", ty.legend()),
+        }
+    })
 }
 
 /// A non-negative integer parameter as usize, or an error naming it.
 pub fn count(value: i32, name: &str) -> Result<usize, ModelError> {
-    usize::try_from(value)
-        .map_err(|_| ModelError(format!("invalid parameter `{name}` = {value}: expected an integer >= 0")))
+    usize::try_from(value).map_err(|_| ModelError::InvalidParameter {
+        name: name.to_string(),
+        value: value.to_string(),
+        expected: "an integer >= 0".to_string(),
+    })
 }
 
 /// Controller configuration field → FMU variable name, where they differ.
@@ -124,9 +129,9 @@ pub fn rename_fields(err: fosmc::Error, rename: fn(&str) -> Option<&'static str>
     match err {
         fosmc::Error::InvalidParameter { field, value, expected } => {
             let name = rename(&field).map(str::to_string).unwrap_or(field);
-            ModelError(format!("invalid parameter `{name}` = {value}: expected {expected}"))
+            ModelError::InvalidParameter { name, value: value.to_string(), expected: expected.to_string() }
         }
-        other => ModelError(other.to_string()),
+        other => ModelError::failed(other),
     }
 }
 

@@ -4,7 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
-use fmu_glue::package::{build_fmu_for, cdylib_file_name, find_cdylib as find, Contents, Platform, Standard};
+use fmu_glue::package::{
+    build_fmu_for, cdylib_file_name, find_cdylib as find, Contents, PackageError, Platform, Standard,
+};
 use fmu_glue::Model;
 
 use crate::docs::{LICENSE, OVERVIEW};
@@ -32,7 +34,7 @@ fn archive<M: Model>(
     cdylib: &Path,
     win64: Option<&Path>,
     out_dir: &Path,
-) -> Result<PathBuf, String> {
+) -> Result<PathBuf, PackageError> {
     let identifier = model.info().identifier;
     let path = out_dir.join(format!("{identifier}.fmu"));
     let extra = match win64 {
@@ -48,12 +50,12 @@ fn archive<M: Model>(
 }
 
 /// Both FMI 2.0 archives into `out_dir`: the controller's, then the plant's.
-pub fn build_all(cdylib: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn build_all(cdylib: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, PackageError> {
     build_all_for(Standard::Fmi2, cdylib, out_dir)
 }
 
 /// Both archives following `standard` into `out_dir` (the same library serves both standards).
-pub fn build_all_for(standard: Standard, cdylib: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn build_all_for(standard: Standard, cdylib: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, PackageError> {
     build_all_with(standard, cdylib, None, out_dir)
 }
 
@@ -64,7 +66,7 @@ pub fn build_all_with(
     cdylib: &Path,
     win64: Option<&Path>,
     out_dir: &Path,
-) -> Result<Vec<PathBuf>, String> {
+) -> Result<Vec<PathBuf>, PackageError> {
     Ok(vec![
         archive(standard, &ControllerModel::start(), cdylib, win64, out_dir)?,
         archive(standard, &PlantModel::start(), cdylib, win64, out_dir)?,

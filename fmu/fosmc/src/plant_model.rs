@@ -225,9 +225,9 @@ impl Model for PlantModel {
     }
 
     fn step(&mut self, tick: Tick, events: &mut Vec<String>) -> Result<(), ModelError> {
-        let Tick::Span(span) = tick else { return Err(ModelError("internal error: the plant was sampled".into())) };
-        let arm = self.arm.as_mut().ok_or_else(|| ModelError("the plant was not initialized".into()))?;
-        arm.step_part(self.tau, span.from, span.h, span.completes)?;
+        let Tick::Span(span) = tick else { return Err(ModelError::WrongTick { model: "plant", tick: "sampled" }) };
+        let arm = self.arm.as_mut().ok_or(ModelError::NotInitialized { model: "plant" })?;
+        arm.step_part(self.tau, span.from, span.h, span.completes).map_err(ModelError::failed)?;
         if span.completes {
             self.steps += 1;
             self.step_in_trial += 1;
@@ -250,10 +250,11 @@ impl PlantModel {
             .map_err(|e| rename_fields(e, fmu_name))?;
         fosmc::error::check::non_negative("trial_length", self.trial_length).map_err(|e| rename_fields(e, fmu_name))?;
         if self.trial_length > 0.0 && self.trial_length < self.step_size {
-            return Err(ModelError(format!(
-                "invalid parameter `trial_length` = {}: expected 0 (no restarts) or at least step_size = {}",
-                self.trial_length, self.step_size
-            )));
+            return Err(ModelError::InvalidParameter {
+                name: "trial_length".to_string(),
+                value: self.trial_length.to_string(),
+                expected: format!("0 (no restarts) or at least step_size = {}", self.step_size),
+            });
         }
         Ok(arm)
     }
@@ -261,7 +262,7 @@ impl PlantModel {
     /// A state (e.g. deserialised, possibly edited by hand) agrees with itself: valid parameters, the arm
     /// inside built from them, counters that fit together, finite inputs.
     fn check_consistency(&self) -> Result<(), ModelError> {
-        let bad = |what: String| Err(ModelError(format!("inconsistent plant state: {what}")));
+        let bad = |what: String| Err(ModelError::InconsistentState { model: "plant", what });
         if !self.tau.iter().all(|t| t.is_finite()) {
             return bad(format!("input torques {:?} are not finite", self.tau));
         }

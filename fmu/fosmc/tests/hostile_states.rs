@@ -107,7 +107,12 @@ fn edited_controller_states_are_refused() {
         &["inconsistent controller state", "99 samples"],
     );
     t += DT;
-    refused(&mut c, "hostile-ctrl", t, |v| v["guid"] = "{not this one}".into(), &["GUID"]);
+    // The GUID is in the header only: bytes written for another one are refused by it.
+    let (_, v) = state_json(&mut c);
+    assert!(matches!(c.deserialize_fmu_state(&state_bytes("{not this one}", &v)), Err(Fmi2Error::Error)));
+    let message = last_error("hostile-ctrl").unwrap();
+    assert!(message.contains("of GUID {not this one}"), "{message}");
+    c.do_step(t, DT, true).expect("a refused state leaves the instance healthy");
     t += DT;
     // Bytes that are not a state at all: refused, the instance is not in the error state.
     assert!(matches!(c.deserialize_fmu_state(b"\x00\xffgarbage"), Err(Fmi2Error::Error)));

@@ -181,7 +181,7 @@ pub fn instantiate(
         match (s.instantiate)(guid_given, resources, logger) {
             Ok(Some(instance)) => return Ok(instance),
             Ok(None) => {}
-            Err(e) => problems.push(e.0),
+            Err(e) => problems.push(e.worded(logger.is_fmi3())),
         }
     }
     if served.len() == 1 && !problems.is_empty() {

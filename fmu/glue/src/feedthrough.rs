@@ -167,7 +167,7 @@ impl<I: SameBits + Clone, O: Clone> Feedthrough<I, O> {
         }
         if let Some(failed) = &self.failed {
             if failed.0.same_bits(inputs) {
-                return Err(ModelError(failed.1.clone()));
+                return Err(ModelError::Failed(failed.1.clone()));
             }
         }
         let mut pending = match self.pending.take() {
@@ -190,7 +190,7 @@ impl<I: SameBits + Clone, O: Clone> Feedthrough<I, O> {
             }
             Ok(false) => Ok(()),
             Err(e) => {
-                self.failed = Some(Box::new((inputs.clone(), e.0.clone())));
+                self.failed = Some(Box::new((inputs.clone(), e.to_string())));
                 Err(e)
             }
         }
@@ -216,15 +216,32 @@ impl<I: SameBits + Clone, O: Clone> Feedthrough<I, O> {
     /// committed, `next_running` the index of the running controller's next sample — the same, since a
     /// pending sample was only peeked. A pending sample exists only after inputs were set. (That its
     /// outputs are those of its inputs at the running controller is the model's to check.)
-    pub fn check(&self, steps: u64, next_running: u64) -> Result<(), String> {
+    pub fn check(&self, steps: u64, next_running: u64) -> Result<(), FeedthroughError> {
         if next_running != steps {
-            return Err(format!("{steps} samples committed, the controller is at sample {next_running}"));
+            return Err(FeedthroughError::Samples { steps, next_running });
         }
         if self.pending.is_some() && !self.fresh {
-            return Err("a sample is pending although no input was set since the last step".into());
+            return Err(FeedthroughError::StalePending);
         }
         Ok(())
     }
+}
+
+/// Why a restored read-ahead does not fit the samples it belongs to ([`Feedthrough::check`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FeedthroughError {
+    /// The count of committed samples is not where the controller is.
+    #[error("{steps} samples committed, the controller is at sample {next_running}")]
+    Samples {
+        /// Samples committed.
+        steps: u64,
+        /// The controller's next sample.
+        next_running: u64,
+    },
+    /// A sample read ahead without an input set since the last step.
+    #[error("a sample is pending although no input was set since the last step")]
+    StalePending,
 }
 
 #[cfg(test)]
@@ -289,13 +306,13 @@ mod tests {
         f.inputs_set();
         f.read_ahead(&[5.0, 5.0], &last, &mut Counter { running: &mut running, computed: &mut computed }).unwrap();
         assert_eq!(f.check(1, 1), Ok(()));
-        assert!(f.check(1, 2).unwrap_err().contains("1 samples committed"));
+        assert!(f.check(1, 2).unwrap_err().to_string().contains("1 samples committed"));
         f.commit(&[2.0, 2.0], &mut last, &mut Counter { running: &mut running, computed: &mut computed }).unwrap();
         assert_eq!((last, running), (5.0, Some(2)));
         // Nothing read ahead: sampled in place, and the outputs are the committed ones until inputs are set.
         f.commit(&[0.0, 0.0], &mut last, &mut Counter { running: &mut running, computed: &mut computed }).unwrap();
         assert_eq!((last, running, f.shown(&[0.0, 0.0])), (2.0, Some(3), None));
-        assert!(f.check(2, 3).unwrap_err().contains("2 samples committed"));
+        assert!(f.check(2, 3).unwrap_err().to_string().contains("2 samples committed"));
     }
 
     /// A failed peek is remembered for its inputs (reported again without computing), changes nothing,
@@ -307,7 +324,7 @@ mod tests {
             fn peek(&mut self, inputs: &[f64; 2], out: &mut f64) -> Result<bool, ModelError> {
                 self.0 += 1;
                 if inputs[0].is_nan() {
-                    return Err(ModelError("not a number".into()));
+                    return Err(ModelError::failed("not a number"));
                 }
                 *out = inputs[0];
                 Ok(true)
@@ -322,7 +339,7 @@ mod tests {
         let (mut f, mut s, last) = (Feedthrough::<[f64; 2], f64>::default(), Failing(0), 0.0);
         f.inputs_set();
         for _ in 0..2 {
-            assert_eq!(f.read_ahead(&[f64::NAN, 0.0], &last, &mut s).unwrap_err().0, "not a number");
+            assert_eq!(f.read_ahead(&[f64::NAN, 0.0], &last, &mut s).unwrap_err().to_string(), "not a number");
         }
         assert_eq!((s.0, f.pending().is_none()), (1, true));
         f.read_ahead(&[4.0, 0.0], &last, &mut s).unwrap();

@@ -287,7 +287,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2ExitInitializationMode`: check every parameter and build the library object.
     pub fn exit_initialization_mode(&mut self) -> CallResult {
-        self.model.initialize().map_err(|e| FmuError::error(e.0))?;
+        self.model.initialize().map_err(|e| FmuError::error(e.to_string()))?;
         let timing = self.model.timing();
         let dt = timing.grid_step();
         if !(dt.is_finite() && dt > 0.0) {
@@ -307,7 +307,8 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2Reset`: back to `instantiated` with every variable at its start value.
     pub fn reset(&mut self) -> CallResult {
-        self.model = M::instantiate(self.resources.as_deref()).map_err(|e| FmuError::error(e.0))?;
+        self.model =
+            M::instantiate(self.resources.as_deref()).map_err(|e| FmuError::error(e.worded(self.logger.is_fmi3())))?;
         self.table = self.model.variables();
         self.lookup = Lookup::new(&self.table);
         self.start_time = 0.0;
@@ -385,7 +386,7 @@ impl<M: Model> Instance<M> {
         for w in self.model.take_warnings() {
             self.logger.log(Fmi2Status::Warning, Category::Warning, &format!("t = {} s: {w}", self.time()));
         }
-        result.map_err(|e| FmuError::error(format!("at t = {t} s: {}", e.0)))
+        result.map_err(|e| FmuError::error(format!("at t = {t} s: {e}")))
     }
 
     /// A continuous model over the spans to `to`, then the clock at `to` (after a failed span the instance
@@ -543,7 +544,7 @@ impl<M: Model> Instance<M> {
             if let Err(e) = self.model.update_outputs() {
                 // Looked at only on failure: the usual read pays nothing for it.
                 if vrs.iter().any(|vr| self.lookup.get(*vr).is_some_and(|s| s.is_output)) {
-                    return Err(FmuError::refused(e.0));
+                    return Err(FmuError::refused(e.to_string()));
                 }
             }
         }

@@ -23,19 +23,70 @@ pub struct ModelInfo {
     pub default_experiment: (f64, f64, f64),
 }
 
-/// Why a call failed: a message for the host's logger.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModelError(pub String);
-
-impl<E: std::error::Error> From<E> for ModelError {
-    fn from(e: E) -> Self {
-        ModelError(e.to_string())
-    }
+/// Why a model's call failed, with the values that made it fail; its text goes to the host's logger.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ModelError {
+    /// A parameter's value the model does not accept.
+    #[error("invalid parameter `{name}` = {value}: expected {expected}")]
+    InvalidParameter {
+        /// The parameter.
+        name: String,
+        /// Its value, as given.
+        value: String,
+        /// What it may be.
+        expected: String,
+    },
+    /// A saved state (restored or deserialised) that does not fit the model.
+    #[error("inconsistent {model} state: {what}")]
+    InconsistentState {
+        /// The model (`controller`, `plant`, ...).
+        model: &'static str,
+        /// What does not fit, with the values.
+        what: String,
+    },
+    /// A call before the model was built (at `fmi2ExitInitializationMode`).
+    #[error("the {model} was not initialized")]
+    NotInitialized {
+        /// The model.
+        model: &'static str,
+    },
+    /// A tick of the other kind of timing (a sampled model integrated, a continuous one sampled): a bug of
+    /// the glue, named as such.
+    #[error("internal error: the {model} was {tick}")]
+    WrongTick {
+        /// The model.
+        model: &'static str,
+        /// `sampled` or `integrated`.
+        tick: &'static str,
+    },
+    /// No resources folder, where the model loads a file from it (the host's standard names the argument:
+    /// [`ModelError::worded`]).
+    #[error("the resource location is NULL: {loads}")]
+    NoResources {
+        /// What the model loads from where (`the MuJoCo FMU loads its model from resources/model.xml`).
+        loads: String,
+    },
+    /// Any other failure of the model or of the library it runs, in their words.
+    #[error("{0}")]
+    Failed(String),
 }
 
-impl std::fmt::Display for ModelError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
+impl ModelError {
+    /// Any failure, in its own words ([`ModelError::Failed`]).
+    pub fn failed(e: impl std::fmt::Display) -> Self {
+        ModelError::Failed(e.to_string())
+    }
+
+    /// The text in the words of the host's standard (`fmi3`: the resource location is FMI 3.0's
+    /// `resourcePath`, FMI 2.0's `fmuResourceLocation`).
+    pub fn worded(&self, fmi3: bool) -> String {
+        match self {
+            ModelError::NoResources { loads } => {
+                format!("{} is NULL: {loads}", if fmi3 { "resourcePath" } else { "fmuResourceLocation" })
+            }
+            other => other.to_string(),
+        }
     }
 }
 

@@ -13,6 +13,7 @@ use zip::{CompressionMethod, ZipWriter};
 
 use crate::description::model_description;
 use crate::docs::{html_documentation, markdown_documentation};
+use crate::fmi3::description::DescriptionError;
 use crate::model::Model;
 
 /// One more file of an archive.
@@ -39,6 +40,65 @@ pub struct Contents<'a> {
     pub extra: &'a [ArchiveFile],
 }
 
+/// Why an archive could not be written, with the file, the entry or the value at fault.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PackageError {
+    /// A `--fmi` option of neither standard.
+    #[error("FMI version `{0}`: 2 or 3")]
+    Standard(String),
+    /// A machine no platform folder of the standard names.
+    #[error("no FMI {standard} platform {folder} for {os}/{arch}")]
+    Platform {
+        /// `2.0` or `3.0`.
+        standard: &'static str,
+        /// What the standard calls it (`folder`, `tuple`).
+        folder: &'static str,
+        /// The operating system.
+        os: &'static str,
+        /// The processor.
+        arch: &'static str,
+    },
+    /// A file that could not be read or created (`what`: e.g. `read the FMU library`).
+    #[error("cannot {what} {}: {source}", path.display())]
+    File {
+        /// What was done.
+        what: String,
+        /// The file.
+        path: PathBuf,
+        /// Why it failed.
+        source: std::io::Error,
+    },
+    /// Two archive entries of one name.
+    #[error("{}: two archive entries named {entry}", archive.display())]
+    Duplicate {
+        /// The archive.
+        archive: PathBuf,
+        /// The entry.
+        entry: String,
+    },
+    /// The archive could not be written (`entry`: the entry being written, if any).
+    #[error("{}: {}{message}", archive.display(), entry.as_ref().map(|e| format!("{e}: ")).unwrap_or_default())]
+    Zip {
+        /// The archive.
+        archive: PathBuf,
+        /// The entry.
+        entry: Option<String>,
+        /// The error of the writer.
+        message: String,
+    },
+    /// The model's `modelDescription.xml` cannot be written for the standard.
+    #[error(transparent)]
+    Description(#[from] DescriptionError),
+}
+
+/// For the packagers' `Result<_, String>`: the message.
+impl From<PackageError> for String {
+    fn from(e: PackageError) -> String {
+        e.to_string()
+    }
+}
+
 /// File name of a cdylib called `lib_name` as cargo writes it (`lib<name>.so` on Linux).
 pub fn cdylib_file_name(lib_name: &str) -> String {
     format!("{}{lib_name}{}", std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX)
@@ -56,16 +116,16 @@ pub enum Standard {
 
 impl Standard {
     /// From the `--fmi` option of the packagers: `2` or `3`.
-    pub fn parse(version: &str) -> Result<Standard, String> {
+    pub fn parse(version: &str) -> Result<Standard, PackageError> {
         match version {
             "2" | "2.0" => Ok(Standard::Fmi2),
             "3" | "3.0" => Ok(Standard::Fmi3),
-            other => Err(format!("FMI version `{other}`: 2 or 3")),
+            other => Err(PackageError::Standard(other.to_string())),
         }
     }
 
     /// The platform folder of this machine under `binaries/`.
-    pub fn platform_folder(self) -> Result<&'static str, String> {
+    pub fn platform_folder(self) -> Result<&'static str, PackageError> {
         match self {
             Standard::Fmi2 => platform_folder(),
             Standard::Fmi3 => fmi3_platform_folder(),
@@ -73,7 +133,7 @@ impl Standard {
     }
 
     /// `modelDescription.xml` of `model` (freshly instantiated).
-    pub fn model_description<M: Model>(self, model: &M) -> Result<String, String> {
+    pub fn model_description<M: Model>(self, model: &M) -> Result<String, DescriptionError> {
         match self {
             Standard::Fmi2 => Ok(model_description(model)),
             Standard::Fmi3 => crate::fmi3::description::model_description(model),
@@ -82,24 +142,24 @@ impl Standard {
 }
 
 /// The FMI 3.0 platform tuple of this machine (`x86_64-linux`, ...).
-pub fn fmi3_platform_folder() -> Result<&'static str, String> {
+pub fn fmi3_platform_folder() -> Result<&'static str, PackageError> {
     match (std::env::consts::OS, std::env::consts::ARCH) {
         ("linux", "x86_64") => Ok("x86_64-linux"),
         ("linux", "aarch64") => Ok("aarch64-linux"),
         ("windows", "x86_64") => Ok("x86_64-windows"),
         ("macos", "x86_64") => Ok("x86_64-darwin"),
         ("macos", "aarch64") => Ok("aarch64-darwin"),
-        (os, arch) => Err(format!("no FMI 3.0 platform tuple for {os}/{arch}")),
+        (os, arch) => Err(PackageError::Platform { standard: "3.0", folder: "tuple", os, arch }),
     }
 }
 
 /// The FMI 2.0 platform folder of this machine (`linux64`, ...).
-pub fn platform_folder() -> Result<&'static str, String> {
+pub fn platform_folder() -> Result<&'static str, PackageError> {
     match (std::env::consts::OS, std::env::consts::ARCH) {
         ("linux", "x86_64") | ("linux", "aarch64") => Ok("linux64"),
         ("windows", "x86_64") => Ok("win64"),
         ("macos", _) => Ok("darwin64"),
-        (os, arch) => Err(format!("no FMI 2.0 platform folder for {os}/{arch}")),
+        (os, arch) => Err(PackageError::Platform { standard: "2.0", folder: "folder", os, arch }),
     }
 }
 
@@ -134,9 +194,17 @@ impl Platform {
 
     /// The archive entry of the model library `identifier` for this platform, read from `library`:
     /// `binaries/<folder>/<identifier><suffix>`.
-    pub fn library_entry(self, standard: Standard, identifier: &str, library: &Path) -> Result<ArchiveFile, String> {
-        let bytes = std::fs::read(library)
-            .map_err(|e| format!("cannot read the {self:?} FMU library {}: {e}", library.display()))?;
+    pub fn library_entry(
+        self,
+        standard: Standard,
+        identifier: &str,
+        library: &Path,
+    ) -> Result<ArchiveFile, PackageError> {
+        let bytes = std::fs::read(library).map_err(|source| PackageError::File {
+            what: format!("read the {self:?} FMU library"),
+            path: library.to_path_buf(),
+            source,
+        })?;
         Ok(ArchiveFile {
             path: format!("binaries/{}/{identifier}{}", self.folder(standard), self.library_suffix()),
             bytes,
@@ -153,7 +221,7 @@ pub fn find_cdylib(exe: &Path, lib_name: &str) -> Option<PathBuf> {
 }
 
 /// Write the FMI 2.0 archive of `model` (freshly instantiated: its values are the start values) to `path`.
-pub fn build_fmu<M: Model>(model: &M, contents: Contents<'_>, path: &Path) -> Result<PathBuf, String> {
+pub fn build_fmu<M: Model>(model: &M, contents: Contents<'_>, path: &Path) -> Result<PathBuf, PackageError> {
     build_fmu_for(Standard::Fmi2, model, contents, path)
 }
 
@@ -164,15 +232,18 @@ pub fn build_fmu_for<M: Model>(
     model: &M,
     contents: Contents<'_>,
     path: &Path,
-) -> Result<PathBuf, String> {
+) -> Result<PathBuf, PackageError> {
     let id = model.info().identifier;
     let description = standard.model_description(model)?;
-    let binary = std::fs::read(contents.library)
-        .map_err(|e| format!("cannot read the FMU library {}: {e}", contents.library.display()))?;
+    let file_error = |what: &str, path: &Path| {
+        let (what, path) = (what.to_string(), path.to_path_buf());
+        move |source| PackageError::File { what, path, source }
+    };
+    let binary = std::fs::read(contents.library).map_err(file_error("read the FMU library", contents.library))?;
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(file_error("create", dir))?;
     }
-    let file = File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+    let file = File::create(path).map_err(file_error("create", path))?;
     let mut zip = ZipWriter::new(file);
     let options = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
     let generated = [
@@ -203,12 +274,16 @@ pub fn build_fmu_for<M: Model>(
             + contents.extra.iter().filter(|g| g.path == entry.path).count()
             > 1
         {
-            return Err(format!("{}: two archive entries named {}", path.display(), entry.path));
+            return Err(PackageError::Duplicate { archive: path.to_path_buf(), entry: entry.path.clone() });
         }
-        zip.start_file(entry.path.as_str(), options.unix_permissions(entry.mode))
-            .map_err(|e| format!("{}: {}: {e}", path.display(), entry.path))?;
-        zip.write_all(&entry.bytes).map_err(|e| format!("{}: {}: {e}", path.display(), entry.path))?;
+        let zip_error = |e: &dyn std::fmt::Display| PackageError::Zip {
+            archive: path.to_path_buf(),
+            entry: Some(entry.path.clone()),
+            message: e.to_string(),
+        };
+        zip.start_file(entry.path.as_str(), options.unix_permissions(entry.mode)).map_err(|e| zip_error(&e))?;
+        zip.write_all(&entry.bytes).map_err(|e| zip_error(&e))?;
     }
-    zip.finish().map_err(|e| format!("{}: {e}", path.display()))?;
+    zip.finish().map_err(|e| PackageError::Zip { archive: path.to_path_buf(), entry: None, message: e.to_string() })?;
     Ok(path.to_path_buf())
 }

@@ -24,7 +24,9 @@ use crate::state_machine::Mode;
 /// and the instance's time and mode. It is also what `fmi2SerializeFMUstate` writes ([`encode`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot<S> {
-    /// The GUID of the FMU it was taken from (checked on restore).
+    /// The GUID of the FMU it was taken from (checked on restore). Not in the body of the serialised bytes:
+    /// their header carries it, once, and [`Instance::deserialize`] sets it from there.
+    #[serde(skip)]
     pub guid: String,
     /// State-machine state at the time.
     pub mode: Mode,
@@ -108,7 +110,7 @@ impl<M: Model> Instance<M> {
                 )));
             }
         }
-        let refuse = |e: crate::model::ModelError| FmuError::refused(format!("the FMU state is refused: {}", e.0));
+        let refuse = |e: crate::model::ModelError| FmuError::refused(format!("the FMU state is refused: {e}"));
         self.model.check_state(&snapshot.model).map_err(refuse)?;
         let timing =
             Self::check_clock(snapshot).map_err(|e| FmuError::refused(format!("the FMU state is refused: {e}")))?;
@@ -167,18 +169,16 @@ impl<M: Model> Instance<M> {
             FmuError::refused(format!("the {} bytes are not a serialised state of {id}: {e}", bytes.len()))
         };
         let (guid, body) = open(bytes).map_err(not_ours)?;
-        let other = |guid: &str| {
-            FmuError::refused(format!("the serialised state is of GUID {guid}, this FMU is {}", self.guid))
-        };
         if guid != self.guid {
-            return Err(other(guid));
+            return Err(FmuError::refused(format!(
+                "the serialised state is of GUID {guid}, this FMU is {}",
+                self.guid
+            )));
         }
-        let snapshot: Snapshot<M::State> = decode_body(body).map_err(not_ours)?;
-        if snapshot.guid != self.guid {
-            return Err(other(&snapshot.guid));
-        }
+        let mut snapshot: Snapshot<M::State> = decode_body(body).map_err(not_ours)?;
+        snapshot.guid = guid.to_string();
         let refused = |e: String| FmuError::refused(format!("the serialised state is refused: {e}"));
-        self.model.check_state(&snapshot.model).map_err(|e| refused(e.0))?;
+        self.model.check_state(&snapshot.model).map_err(|e| refused(e.to_string()))?;
         Self::check_clock(&snapshot).map_err(refused)?;
         Ok(snapshot)
     }
@@ -188,7 +188,8 @@ impl<M: Model> Instance<M> {
 pub const MAGIC: [u8; 8] = *b"FMUSTATE";
 
 /// The version of the layout below and of the snapshot's encoding; bytes of another version are refused.
-pub const FORMAT_VERSION: u16 = 1;
+/// Version 2: the GUID only in the header (version 1 had it in the body too).
+pub const FORMAT_VERSION: u16 = 2;
 
 /// Bytes of the checksum: the first of the SHA-256 of the GUID and the body (an accidental or careless
 /// edit is caught; this is no protection against a deliberate one, which the model's checks are for).
@@ -346,8 +347,11 @@ mod tests {
         assert_eq!(open(b"[1, 2]").unwrap_err(), StateBytesError::NotAState);
         assert_eq!(open(&good[..5]).unwrap_err(), StateBytesError::NotAState);
         let mut version = good.clone();
-        version[8] = 2;
-        assert_eq!(open(&version).unwrap_err().to_string(), "they are of format version 2, this FMU reads version 1");
+        version[8] = 3;
+        assert_eq!(open(&version).unwrap_err().to_string(), "they are of format version 3, this FMU reads version 2");
+        // Version 1 (the GUID in the header and again in the body) is refused by its number.
+        version[8] = 1;
+        assert_eq!(open(&version).unwrap_err().to_string(), "they are of format version 1, this FMU reads version 2");
         let short = &good[..good.len() - 3];
         assert_eq!(open(short).unwrap_err(), StateBytesError::Truncated { len: good.len() - 3, needed: good.len() });
         assert!(matches!(open(&good[..12]).unwrap_err(), StateBytesError::Truncated { len: 12, .. }));

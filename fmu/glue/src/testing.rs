@@ -74,7 +74,7 @@ impl Model for Counter {
     }
 
     fn step(&mut self, tick: Tick, _events: &mut Vec<String>) -> Result<(), ModelError> {
-        let Tick::Span(span) = tick else { return Err(ModelError("a continuous model was sampled".into())) };
+        let Tick::Span(span) = tick else { return Err(ModelError::WrongTick { model: "counter", tick: "sampled" }) };
         self.y += self.gain * self.u * span.h / self.dt;
         self.integrated += span.h;
         if span.completes {
@@ -165,7 +165,9 @@ impl Model for Sampler {
     }
 
     fn step(&mut self, tick: Tick, _events: &mut Vec<String>) -> Result<(), ModelError> {
-        let Tick::Sample { index } = tick else { return Err(ModelError("a sampled model was integrated".into())) };
+        let Tick::Sample { index } = tick else {
+            return Err(ModelError::WrongTick { model: "recorder", tick: "integrated" });
+        };
         self.taken.push((index, self.u));
         self.y = self.u;
         Ok(())

@@ -384,38 +384,68 @@ impl<M> Variable<M> {
     }
 }
 
+/// What is wrong with a variable table, naming the variables.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum TableError {
+    /// Two variables of one name or one value reference.
+    #[error("`{name}` (vr {vr}) clashes with `{other}` (vr {other_vr})")]
+    Clash {
+        /// The later variable.
+        name: String,
+        /// Its value reference.
+        vr: u32,
+        /// The earlier one.
+        other: String,
+        /// Its value reference.
+        other_vr: u32,
+    },
+    /// A parameter or input without a setter, or another variable with one.
+    #[error("`{name}`: a {causality} must {}have a setter", if *settable { "" } else { "not " })]
+    Setter {
+        /// The variable.
+        name: String,
+        /// Its causality.
+        causality: &'static str,
+        /// Whether it must have one.
+        settable: bool,
+    },
+    /// A dependency on a variable that is not a parameter of the table.
+    #[error("`{name}` depends on `{on}`, which is not a parameter of the table")]
+    DependsOn {
+        /// The variable.
+        name: String,
+        /// What it names.
+        on: String,
+    },
+    /// Direct feedthrough declared other than from an input to an output.
+    #[error("`{name}` declares direct feedthrough from `{from}`: only outputs may, from inputs")]
+    Feedthrough {
+        /// The variable.
+        name: String,
+        /// What it names.
+        from: String,
+    },
+}
+
 /// Check a table's invariants: unique names and value references, setters exactly on parameters and
 /// inputs, dependencies that name parameters of the same table. Returns the first problem found.
-pub fn check_table<M>(table: &[Variable<M>]) -> Result<(), String> {
+pub fn check_table<M>(table: &[Variable<M>]) -> Result<(), TableError> {
     for (i, v) in table.iter().enumerate() {
         if let Some(w) = table[..i].iter().find(|w| w.name == v.name || w.vr == v.vr) {
-            return Err(format!("`{}` (vr {}) clashes with `{}` (vr {})", v.name, v.vr, w.name, w.vr));
+            return Err(TableError::Clash { name: v.name.clone(), vr: v.vr, other: w.name.clone(), other_vr: w.vr });
         }
         let settable = matches!(v.causality, Causality::Parameter | Causality::Input);
         if v.access.is_settable() != settable {
-            return Err(format!(
-                "`{}`: a {} must {}have a setter",
-                v.name,
-                v.causality.name(),
-                if settable { "" } else { "not " }
-            ));
+            return Err(TableError::Setter { name: v.name.clone(), causality: v.causality.name(), settable });
         }
-        for d in &v.depends_on {
-            match table.iter().find(|w| w.name == *d) {
-                Some(w) if w.causality == Causality::Parameter => {}
-                _ => return Err(format!("`{}` depends on `{d}`, which is not a parameter of the table", v.name)),
-            }
+        let find = |d: &String| table.iter().find(|w| w.name == *d);
+        if let Some(d) = v.depends_on.iter().find(|d| find(d).is_none_or(|w| w.causality != Causality::Parameter)) {
+            return Err(TableError::DependsOn { name: v.name.clone(), on: d.clone() });
         }
-        for d in &v.feedthrough {
-            match table.iter().find(|w| w.name == *d) {
-                Some(w) if w.causality == Causality::Input && v.causality == Causality::Output => {}
-                _ => {
-                    return Err(format!(
-                        "`{}` declares direct feedthrough from `{d}`: only outputs may, from inputs",
-                        v.name
-                    ))
-                }
-            }
+        let from_input = |d: &&String| find(d).is_some_and(|w| w.causality == Causality::Input);
+        if let Some(d) = v.feedthrough.iter().find(|d| !(from_input(d) && v.causality == Causality::Output)) {
+            return Err(TableError::Feedthrough { name: v.name.clone(), from: d.clone() });
         }
     }
     Ok(())

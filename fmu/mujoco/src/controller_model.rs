@@ -354,7 +354,7 @@ impl Parameters<'_> {
         // tau_max_<j> = 0 means "no limit" (stored as inf); anything else must be a limit > 0.
         for (i, &l) in config.torque_limit.iter().enumerate() {
             if l.is_nan() || l < 0.0 {
-                return Err(ModelError(format!(
+                return Err(ModelError::Failed(format!(
                     "invalid value for `tau_max_{}`: {l} (expected 0 for no limit, or the joint's torque limit > 0)",
                     names[i]
                 )));
@@ -369,9 +369,9 @@ impl Parameters<'_> {
                 }
             })
             .map_err(fmu_error)?;
-        self.arm.check_reference(&config.reference).map_err(ModelError)?;
-        let model = load_model(self.nominal_file).map_err(ModelError)?;
-        let nominal = Scaled::new(MujocoNominal::new(model, self.arm).map_err(ModelError)?, self.model_scale)
+        self.arm.check_reference(&config.reference).map_err(ModelError::Failed)?;
+        let model = load_model(self.nominal_file).map_err(ModelError::Failed)?;
+        let nominal = Scaled::new(MujocoNominal::new(model, self.arm).map_err(ModelError::Failed)?, self.model_scale)
             .map_err(fmu_error)?;
         let controller = ArmController::new_validated(config.clone(), nominal)
             .map_err(fmu_error)?
@@ -420,7 +420,7 @@ fn write_outputs(out: &ArmOutput, o: &mut Outputs) {
 
 impl Running<'_> {
     fn controller(&mut self) -> Result<&mut TwoLinkController, ModelError> {
-        self.controller.as_mut().ok_or_else(|| ModelError("the controller was not initialized".into()))
+        self.controller.as_mut().ok_or_else(|| ModelError::Failed("the controller was not initialized".into()))
     }
 }
 
@@ -675,10 +675,10 @@ impl Model for ArmControllerModel {
     type State = ControllerFmuState;
 
     fn instantiate(resources: Option<&Path>) -> Result<Self, ModelError> {
-        let dir = resources.ok_or_else(|| {
-            ModelError(format!("fmuResourceLocation is NULL: the arm controller FMU loads its arm from resources/{MODEL_FILE} of the FMU"))
+        let dir = resources.ok_or_else(|| ModelError::NoResources {
+            loads: format!("the arm controller FMU loads its arm from resources/{MODEL_FILE} of the FMU"),
         })?;
-        ArmControllerModel::from_resources(dir).map_err(ModelError)
+        ArmControllerModel::from_resources(dir).map_err(ModelError::Failed)
     }
 
     fn info(&self) -> ModelInfo {
@@ -758,14 +758,14 @@ impl Model for ArmControllerModel {
 
     fn step(&mut self, tick: Tick, events: &mut Vec<String>) -> Result<(), ModelError> {
         let Tick::Sample { .. } = tick else {
-            return Err(ModelError("internal error: the controller was integrated".into()));
+            return Err(ModelError::Failed("internal error: the controller was integrated".into()));
         };
         // The pending sample if it was read from these inputs, else the sample taken (again) — in place
         // when nothing was read ahead (see `Running::sample`).
         let mut running = running!(self);
         self.state.feedthrough.commit(&self.state.inputs, &mut self.state.outputs, &mut running)?;
         let controller =
-            self.controller.as_ref().ok_or_else(|| ModelError("the controller was not initialized".into()))?;
+            self.controller.as_ref().ok_or_else(|| ModelError::Failed("the controller was not initialized".into()))?;
         let (trial, sample) = (self.state.outputs.trial, self.state.outputs.sample);
         if controller.trial() != trial {
             events.push(format!(
@@ -791,11 +791,11 @@ impl Model for ArmControllerModel {
             sizes.extend(p.inputs.sizes().into_iter().chain(p.out.sizes()));
         }
         if sizes.iter().any(|&k| k != n) {
-            return Err(ModelError(format!(
+            return Err(ModelError::Failed(format!(
                 "the saved state is of another arm (per-joint sizes {sizes:?}, this arm has {n} joints)"
             )));
         }
-        let inconsistent = |what: String| Err(ModelError(format!("inconsistent arm controller state: {what}")));
+        let inconsistent = |what: String| Err(ModelError::Failed(format!("inconsistent arm controller state: {what}")));
         match (&state.controller, state.initialized) {
             (None, true) => return inconsistent("initialized without a controller".into()),
             (None, false) if state.feedthrough.pending().is_some() => {
@@ -814,7 +814,7 @@ impl Model for ArmControllerModel {
                 if state.initialized {
                     let spt = c.samples_per_trial().unwrap_or(0) as u64;
                     let next = spt * (saved.trial() as u64 - 1) + saved.sample() as u64;
-                    state.feedthrough.check(state.steps, next).map_err(|e| ModelError(format!("inconsistent arm controller state: {e}")))?;
+                    state.feedthrough.check(state.steps, next).map_err(|e| ModelError::Failed(format!("inconsistent arm controller state: {e}")))?;
                 }
                 // A pending sample's outputs must be those its inputs give at this controller (the step
                 // commits them without computing them again); peeking them again leaves the controller
@@ -824,7 +824,7 @@ impl Model for ArmControllerModel {
                     let external = external(&c, &p.inputs);
                     write_outputs(c.peek(&p.inputs.q, &p.inputs.dq, external).map_err(fmu_error)?, &mut peeked);
                     if !peeked.same_bits(&p.out) {
-                        return Err(ModelError("inconsistent arm controller state: the pending sample's outputs are not those of its inputs".into()));
+                        return Err(ModelError::Failed("inconsistent arm controller state: the pending sample's outputs are not those of its inputs".into()));
                     }
                 }
                 Ok(Some(c))

@@ -368,13 +368,11 @@ impl Model for MujocoModel {
 
     fn instantiate(resources: Option<&Path>) -> Result<Self, ModelError> {
         let dir: PathBuf = resources
-            .ok_or_else(|| {
-                ModelError(format!(
-                    "fmuResourceLocation is NULL: the MuJoCo FMU loads its model from resources/{MODEL_FILE} of the FMU"
-                ))
+            .ok_or_else(|| ModelError::NoResources {
+                loads: format!("the MuJoCo FMU loads its model from resources/{MODEL_FILE} of the FMU"),
             })?
             .to_path_buf();
-        MujocoModel::from_resources(&dir).map_err(ModelError)
+        MujocoModel::from_resources(&dir).map_err(ModelError::Failed)
     }
 
     fn info(&self) -> ModelInfo {
@@ -408,7 +406,7 @@ impl Model for MujocoModel {
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {
-        self.plant.initialize().map_err(ModelError)
+        self.plant.initialize().map_err(ModelError::Failed)
     }
 
     fn timing(&self) -> Timing {
@@ -421,13 +419,13 @@ impl Model for MujocoModel {
 
     fn step(&mut self, tick: Tick, events: &mut Vec<String>) -> Result<(), ModelError> {
         let Tick::Span(span) = tick else {
-            return Err(ModelError("internal error: the MuJoCo plant was sampled".into()));
+            return Err(ModelError::Failed("internal error: the MuJoCo plant was sampled".into()));
         };
-        self.plant.advance(span.from, span.h, span.completes, events).map_err(ModelError)
+        self.plant.advance(span.from, span.h, span.completes, events).map_err(ModelError::Failed)
     }
 
     fn end_step(&mut self) -> Result<(), ModelError> {
-        self.plant.end_step().map_err(ModelError)
+        self.plant.end_step().map_err(ModelError::Failed)
     }
 
     fn take_warnings(&mut self) -> Vec<String> {
@@ -439,6 +437,6 @@ impl Model for MujocoModel {
     }
 
     fn restore(&mut self, state: &PlantState) -> Result<(), ModelError> {
-        self.plant.restore(state).map_err(ModelError)
+        self.plant.restore(state).map_err(ModelError::Failed)
     }
 }

@@ -185,7 +185,7 @@ pub fn package_with(
         .map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
     extra.extend(mujoco_files(standard, inputs, win64, &model.info().identifier)?);
     let contents = Contents { library: &inputs.library, overview: OVERVIEW, license: LICENSE, extra: &extra };
-    build_fmu_for(standard, &model, contents, out)
+    Ok(build_fmu_for(standard, &model, contents, out)?)
 }
 
 /// The semantics of the arm controller FMU, for its `documentation/README.md`.
@@ -242,7 +242,7 @@ pub fn package_controller_with(
     extra.extend(mujoco_files(standard, inputs, win64, &model.info().identifier)?);
     let contents =
         Contents { library: &inputs.library, overview: CONTROLLER_OVERVIEW, license: LICENSE, extra: &extra };
-    build_fmu_for(standard, &model, contents, out)
+    Ok(build_fmu_for(standard, &model, contents, out)?)
 }
 
 /// Stage the arm controller FMU's `resources/` for the arm `mjcf` (and the separate `nominal` MJCF, under

@@ -51,7 +51,7 @@ fn uri(resources: &std::path::Path) -> String {
 }
 
 fn load<M: Model>(resources: &std::path::Path) -> M {
-    M::instantiate(Some(resources)).unwrap_or_else(|e| panic!("the staged {}: {}", resources.display(), e.0))
+    M::instantiate(Some(resources)).unwrap_or_else(|e| panic!("the staged {}: {}", resources.display(), e))
 }
 
 fn kinds() -> Vec<Kind> {

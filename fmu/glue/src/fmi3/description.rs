@@ -21,6 +21,28 @@ use crate::variables::{Access, Causality, Variable};
 /// 0, which no table uses, and which fmpy's container also gives its time).
 pub const INDEPENDENT_VR: u32 = 0;
 
+/// Why a variable table has no FMI 3.0 `modelDescription.xml`, naming the model and the variable.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum DescriptionError {
+    /// An Enumeration variable (the FMI 3.0 FMU serves none).
+    #[error("{model}: `{variable}` is an Enumeration, which the FMI 3.0 FMU does not serve (use an Integer)")]
+    Enumeration {
+        /// The model's identifier.
+        model: String,
+        /// The variable.
+        variable: String,
+    },
+    /// A variable with the independent variable's value reference.
+    #[error("{model}: `{variable}` has value reference {INDEPENDENT_VR}, the FMI 3.0 independent variable `time`'s")]
+    IndependentVr {
+        /// The model's identifier.
+        model: String,
+        /// The variable.
+        variable: String,
+    },
+}
+
 /// The FMI 3.0 element name of a variable's base type.
 pub fn type_name<M>(access: &Access<M>) -> &'static str {
     match access {
@@ -64,7 +86,7 @@ fn variable_element<M>(v: &Variable<M>, start: Option<String>) -> String {
 
 /// The whole FMI 3.0 `modelDescription.xml` of `model` (freshly instantiated: its values are the start
 /// values), or why the table cannot be written in FMI 3.0.
-pub fn model_description<M: Model>(model: &M) -> Result<String, String> {
+pub fn model_description<M: Model>(model: &M) -> Result<String, DescriptionError> {
     write(&model.info(), &model.variables(), &guid(model), |v| start_value(model, v))
 }
 
@@ -75,18 +97,13 @@ fn write<M>(
     vars: &[Variable<M>],
     token: &str,
     start: impl Fn(&Variable<M>) -> Option<String>,
-) -> Result<String, String> {
-    if let Some(v) = vars.iter().find(|v| matches!(v.access, Access::Enumeration { .. })) {
-        return Err(format!(
-            "{}: `{}` is an Enumeration, which the FMI 3.0 FMU does not serve (use an Integer)",
-            info.identifier, v.name
-        ));
+) -> Result<String, DescriptionError> {
+    let named = |v: &Variable<M>| (info.identifier.clone(), v.name.clone());
+    if let Some((model, variable)) = vars.iter().find(|v| matches!(v.access, Access::Enumeration { .. })).map(named) {
+        return Err(DescriptionError::Enumeration { model, variable });
     }
-    if let Some(v) = vars.iter().find(|v| v.vr == INDEPENDENT_VR) {
-        return Err(format!(
-            "{}: `{}` has value reference {INDEPENDENT_VR}, the FMI 3.0 independent variable `time`'s",
-            info.identifier, v.name
-        ));
+    if let Some((model, variable)) = vars.iter().find(|v| v.vr == INDEPENDENT_VR).map(named) {
+        return Err(DescriptionError::IndependentVr { model, variable });
     }
     let mut x = String::new();
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
@@ -179,7 +196,7 @@ mod tests {
         ]
     }
 
-    fn xml_of(vars: &[Variable<f64>]) -> Result<String, String> {
+    fn xml_of(vars: &[Variable<f64>]) -> Result<String, DescriptionError> {
         let info = ModelInfo {
             identifier: "every".into(),
             description: "a & b < c".into(),
@@ -284,10 +301,10 @@ mod tests {
             crate::variables::EnumType { name: "E", description: "e", items: || vec![("a", "A")] };
         let mut vars = table();
         vars.push(Variable::parameter(5, "choice", "", Access::enumeration(&TY, |_: &f64| 1, |_, _| {})));
-        assert!(xml_of(&vars).unwrap_err().contains("`choice` is an Enumeration"));
+        assert!(xml_of(&vars).unwrap_err().to_string().contains("`choice` is an Enumeration"));
         let mut vars = table();
         vars.push(Variable::parameter(0, "zero", "", Access::real(None, |_: &f64| 0.0, |_, _| {})));
-        assert!(xml_of(&vars).unwrap_err().contains("`zero` has value reference 0"));
+        assert!(xml_of(&vars).unwrap_err().to_string().contains("`zero` has value reference 0"));
     }
 
     /// A model's FMI 3.0 XML carries its FMI 2.0 GUID as the token and agrees with the FMI 2.0 XML on the
