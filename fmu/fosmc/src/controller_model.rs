@@ -32,7 +32,7 @@ use fosmc::{
 
 use fmu_glue::{
     Access, EnumType, Feedthrough, Initial, Model, ModelError, ModelInfo, SameBits, Sampler, Tick, Timing, Variability,
-    Variable,
+    Variable, VrBlock,
 };
 
 use crate::controller_parameters::{
@@ -302,6 +302,12 @@ const JOINT_INPUTS: [[&str; 4]; 2] = [["q1", "dq1", "qd1", "dqd1"], ["q2", "dq2"
 
 fn table() -> Vec<Variable<ControllerModel>> {
     use Variable as V;
+    // The value references by block, each numbered on in the table's order: the parameters of this FMU's
+    // own after `method` and `sample_time` (3..), inputs (100..), the external reference (110..), outputs
+    // (200..), calculated parameters (300..), constants (400..), and the nominal arm appended later (23..).
+    let (mut own, mut inputs, mut reference, mut outputs) =
+        (VrBlock::from(3), VrBlock::from(100), VrBlock::from(110), VrBlock::from(200));
+    let (mut calculated, mut constants, mut nominal_arm) = (VrBlock::from(300), VrBlock::from(400), VrBlock::from(23));
     let per_s = Some("1/s");
     let rad = Some("rad");
     let rad_s = Some("rad/s");
@@ -310,8 +316,8 @@ fn table() -> Vec<Variable<ControllerModel>> {
     let (disc, exact) = (Variability::Discrete, Initial::Exact);
     // Parameters 1..: SPEC section 3, the rows both controller FMUs share around the two gains of this arm.
     let c = vec![
-        V::parameter(3, "c1", "Surface gain c of joint 1", real!(per_s, |m| m.config.c[0])),
-        V::parameter(4, "c2", "Surface gain c of joint 2", real!(per_s, |m| m.config.c[1])),
+        V::parameter(own.next_vr(), "c1", "Surface gain c of joint 1", real!(per_s, |m| m.config.c[0])),
+        V::parameter(own.next_vr(), "c2", "Surface gain c of joint 2", real!(per_s, |m| m.config.c[1])),
     ];
     let places = Places {
         config: |m: &ControllerModel| &m.config,
@@ -330,25 +336,50 @@ fn table() -> Vec<Variable<ControllerModel>> {
     let mut table = controller_parameters(places, descriptions, c);
     table.extend(vec![
         // Inputs 100..: the measurement and the external reference.
-        V::input(100, "q1", "Measured angle of joint 1", real_in!(rad, |m| m.measurement.q[0])),
-        V::input(101, "q2", "Measured angle of joint 2 (relative to link 1)", real_in!(rad, |m| m.measurement.q[1])),
-        V::input(102, "dq1", "Measured rate of joint 1", real_in!(rad_s, |m| m.measurement.dq[0])),
-        V::input(103, "dq2", "Measured rate of joint 2", real_in!(rad_s, |m| m.measurement.dq[1])),
+        V::input(inputs.next_vr(), "q1", "Measured angle of joint 1", real_in!(rad, |m| m.measurement.q[0])),
         V::input(
-            110,
+            inputs.next_vr(),
+            "q2",
+            "Measured angle of joint 2 (relative to link 1)",
+            real_in!(rad, |m| m.measurement.q[1]),
+        ),
+        V::input(inputs.next_vr(), "dq1", "Measured rate of joint 1", real_in!(rad_s, |m| m.measurement.dq[0])),
+        V::input(inputs.next_vr(), "dq2", "Measured rate of joint 2", real_in!(rad_s, |m| m.measurement.dq[1])),
+        V::input(
+            reference.next_vr(),
             "qd1",
             "External reference angle, joint 1 (reference = external)",
             real_in!(rad, |m| m.external.qd[0]),
         ),
-        V::input(111, "qd2", "External reference angle, joint 2", real_in!(rad, |m| m.external.qd[1])),
-        V::input(112, "dqd1", "External reference rate, joint 1", real_in!(rad_s, |m| m.external.dqd[0])),
-        V::input(113, "dqd2", "External reference rate, joint 2", real_in!(rad_s, |m| m.external.dqd[1])),
-        V::input(114, "ddqd1", "External reference acceleration, joint 1", real_in!(rad_s2, |m| m.external.ddqd[0])),
-        V::input(115, "ddqd2", "External reference acceleration, joint 2", real_in!(rad_s2, |m| m.external.ddqd[1])),
+        V::input(reference.next_vr(), "qd2", "External reference angle, joint 2", real_in!(rad, |m| m.external.qd[1])),
+        V::input(
+            reference.next_vr(),
+            "dqd1",
+            "External reference rate, joint 1",
+            real_in!(rad_s, |m| m.external.dqd[0]),
+        ),
+        V::input(
+            reference.next_vr(),
+            "dqd2",
+            "External reference rate, joint 2",
+            real_in!(rad_s, |m| m.external.dqd[1]),
+        ),
+        V::input(
+            reference.next_vr(),
+            "ddqd1",
+            "External reference acceleration, joint 1",
+            real_in!(rad_s2, |m| m.external.ddqd[0]),
+        ),
+        V::input(
+            reference.next_vr(),
+            "ddqd2",
+            "External reference acceleration, joint 2",
+            real_in!(rad_s2, |m| m.external.ddqd[1]),
+        ),
         // Outputs 200..: the sample at the communication point (direct feedthrough from the inputs it
         // uses), held over [t, t+h) and until inputs are set again.
         V::output(
-            200,
+            outputs.next_vr(),
             "tau1",
             "Torque of joint 1 of the sample at t, held over [t, t+h)",
             disc,
@@ -356,18 +387,25 @@ fn table() -> Vec<Variable<ControllerModel>> {
             real_out!(nm, |m| m.out().tau[0]),
         )
         .with_feedthrough(&ALL_INPUTS),
-        V::output(201, "tau2", "Torque of joint 2", disc, exact, real_out!(nm, |m| m.out().tau[1]))
+        V::output(outputs.next_vr(), "tau2", "Torque of joint 2", disc, exact, real_out!(nm, |m| m.out().tau[1]))
             .with_feedthrough(&ALL_INPUTS),
-        V::output(202, "e1", "Tracking error qd1 - q1 of the sample", disc, exact, real_out!(rad, |m| m.out().e[0]))
-            .with_feedthrough(&["q1", "qd1"]),
-        V::output(203, "e2", "Tracking error qd2 - q2", disc, exact, real_out!(rad, |m| m.out().e[1]))
+        V::output(
+            outputs.next_vr(),
+            "e1",
+            "Tracking error qd1 - q1 of the sample",
+            disc,
+            exact,
+            real_out!(rad, |m| m.out().e[0]),
+        )
+        .with_feedthrough(&["q1", "qd1"]),
+        V::output(outputs.next_vr(), "e2", "Tracking error qd2 - q2", disc, exact, real_out!(rad, |m| m.out().e[1]))
             .with_feedthrough(&["q2", "qd2"]),
-        V::output(204, "de1", "Rate error dqd1 - dq1", disc, exact, real_out!(rad_s, |m| m.out().de[0]))
+        V::output(outputs.next_vr(), "de1", "Rate error dqd1 - dq1", disc, exact, real_out!(rad_s, |m| m.out().de[0]))
             .with_feedthrough(&["dq1", "dqd1"]),
-        V::output(205, "de2", "Rate error dqd2 - dq2", disc, exact, real_out!(rad_s, |m| m.out().de[1]))
+        V::output(outputs.next_vr(), "de2", "Rate error dqd2 - dq2", disc, exact, real_out!(rad_s, |m| m.out().de[1]))
             .with_feedthrough(&["dq2", "dqd2"]),
         V::output(
-            206,
+            outputs.next_vr(),
             "s1",
             "Sliding surface of joint 1 (the method's own)",
             disc,
@@ -375,10 +413,17 @@ fn table() -> Vec<Variable<ControllerModel>> {
             real_out!(None, |m| m.out().s[0]),
         )
         .with_feedthrough(&JOINT_INPUTS[0]),
-        V::output(207, "s2", "Sliding surface of joint 2", disc, exact, real_out!(None, |m| m.out().s[1]))
-            .with_feedthrough(&JOINT_INPUTS[1]),
         V::output(
-            208,
+            outputs.next_vr(),
+            "s2",
+            "Sliding surface of joint 2",
+            disc,
+            exact,
+            real_out!(None, |m| m.out().s[1]),
+        )
+        .with_feedthrough(&JOINT_INPUTS[1]),
+        V::output(
+            outputs.next_vr(),
             "f_hat1",
             "RBF estimate of joint 1 (0 without the network)",
             disc,
@@ -386,10 +431,17 @@ fn table() -> Vec<Variable<ControllerModel>> {
             real_out!(nm, |m| m.out().f_hat[0]),
         )
         .with_feedthrough(&JOINT_INPUTS[0]),
-        V::output(209, "f_hat2", "RBF estimate of joint 2", disc, exact, real_out!(nm, |m| m.out().f_hat[1]))
-            .with_feedthrough(&JOINT_INPUTS[1]),
         V::output(
-            210,
+            outputs.next_vr(),
+            "f_hat2",
+            "RBF estimate of joint 2",
+            disc,
+            exact,
+            real_out!(nm, |m| m.out().f_hat[1]),
+        )
+        .with_feedthrough(&JOINT_INPUTS[1]),
+        V::output(
+            outputs.next_vr(),
             "trial",
             "Trial of the sample (1-based)",
             disc,
@@ -398,7 +450,7 @@ fn table() -> Vec<Variable<ControllerModel>> {
         ),
         // Calculated parameters 300..
         V::calculated(
-            300,
+            calculated.next_vr(),
             "samples_per_trial",
             "round(trial_length / sample_time); 0 = endless",
             &["trial_length", "sample_time"],
@@ -406,16 +458,16 @@ fn table() -> Vec<Variable<ControllerModel>> {
         ),
         // Constants 400..
         V::constant(
-            400,
+            constants.next_vr(),
             "library_version",
             "Version of the fosmc library inside",
             Access::string(|_: &ControllerModel| fosmc_version().to_string()),
         ),
     ]);
-    // The nominal arm, appended with new value references 23..28: the controller's
+    // The nominal arm, appended to the parameters' block (value references 23..28): the controller's
     // model is model_scale × these (defaults: the paper's arm, the plant FMU's defaults).
     table.extend(arm_parameters(
-        23,
+        &mut nominal_arm,
         "Nominal arm (the model is model_scale × nu, a, b, g1, g2): ",
         |m: &ControllerModel| m.config.arm,
         |m: &mut ControllerModel| &mut m.config.arm,
@@ -429,7 +481,7 @@ pub fn fosmc_version() -> &'static str {
 }
 
 impl Model for ControllerModel {
-    type State = ControllerModel;
+    fmu_glue::state_is_the_model!();
 
     fn instantiate(_resources: Option<&Path>) -> Result<Self, ModelError> {
         Ok(Self::start())
@@ -459,19 +511,10 @@ impl Model for ControllerModel {
         Vec::new()
     }
 
-    fn save(&self) -> Self::State {
-        self.clone()
-    }
-
     fn check_state(&self, state: &Self::State) -> Result<(), ModelError> {
         // The library's checked `Deserialize` already refused a controller that contradicts its own
         // configuration; what is checked here is the FMU's part around it.
         state.check_consistency()
-    }
-
-    fn restore(&mut self, state: &Self::State) -> Result<(), ModelError> {
-        *self = state.clone();
-        Ok(())
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {

@@ -8,7 +8,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use fmu_glue::{Access, EnumType, ModelError, Variable};
+use fmu_glue::{Access, EnumType, ModelError, Variable, VrBlock};
 use fosmc::{ArmControllerConfig, FractionalConfig, FractionalMethod, Method, Reference, TwoLinkControllerConfig};
 
 /// The items of `method` (values 1..6 in the paper's order).
@@ -276,16 +276,18 @@ pub fn controller_parameters<M: 'static, C: SharedFields>(
     let (method, reference): (IntegerField, IntegerField) = (|i| &mut i.method, |i| &mut i.reference);
     let (fractional_method, memory_length, oustaloup_order): (IntegerField, IntegerField, IntegerField) =
         (|i| &mut i.fractional_method, |i| &mut i.memory_length, |i| &mut i.oustaloup_order);
+    // Numbered on in the table's order: 1, 2, then (after the FMU's own, from 3) the shared ones.
+    let mut vrs = VrBlock::from(1);
     let mut t = vec![
         V::parameter(
-            1,
+            vrs.next_vr(),
             "method",
             format!("Controller (Integer, not Enumeration: every master can set it): {}", METHOD.legend()),
             integer(method),
         ),
-        V::parameter(2, "sample_time", descriptions.sample_time, real(s, R::SampleTime)),
+        V::parameter(vrs.next_vr(), "sample_time", descriptions.sample_time, real(s, R::SampleTime)),
     ];
-    let next = 3 + own.len() as u32;
+    let mut vrs = VrBlock::from(vrs.next_vr() + own.len() as u32);
     t.extend(own);
     let fractional = format!("Fractional operator discretisation: {}", FRACTIONAL_METHOD.legend());
     let shared: [(&str, &str, Access<M>); 18] = [
@@ -309,10 +311,7 @@ pub fn controller_parameters<M: 'static, C: SharedFields>(
         ("disturbance_feedforward", descriptions.disturbance_feedforward, flag(F::DisturbanceFeedforward)),
     ];
     t.extend(
-        shared
-            .into_iter()
-            .zip(next..)
-            .map(|((name, description, access), vr)| V::parameter(vr, name, description, access)),
+        shared.into_iter().map(|(name, description, access)| V::parameter(vrs.next_vr(), name, description, access)),
     );
     t
 }

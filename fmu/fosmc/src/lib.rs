@@ -21,17 +21,17 @@ pub mod plant_model;
 pub use controller_model::ControllerModel;
 pub use plant_model::PlantModel;
 
-use fmu_glue::{Access, Variable};
+use fmu_glue::{Access, Variable, VrBlock};
 use fosmc::TwoLinkParameters;
 
 pub use controller_parameters::rename_fields;
 
 /// The six arm parameters `nu, a, b, g1, g2, g` (eq. 35) as FMU parameters with value references
-/// `first_vr ..= first_vr + 5`, each description prefixed by `prefix`: the plant FMU's arm and the
+/// the next six of the block `vrs`, each description prefixed by `prefix`: the plant FMU's arm and the
 /// controller FMU's nominal arm share their names, units and descriptions. `arm` reads the model's
 /// parameters, `arm_mut` writes them.
 pub fn arm_parameters<M: 'static>(
-    first_vr: u32,
+    vrs: &mut VrBlock,
     prefix: &str,
     arm: fn(&M) -> TwoLinkParameters,
     arm_mut: fn(&mut M) -> &mut TwoLinkParameters,
@@ -46,11 +46,10 @@ pub fn arm_parameters<M: 'static>(
         ("g", "Gravitational acceleration", "m/s2", |a| &mut a.g),
     ];
     rows.iter()
-        .zip(first_vr..)
-        .map(|(&(name, description, unit, field), vr)| {
+        .map(|&(name, description, unit, field)| {
             let access =
                 Access::real(Some(unit), move |m: &M| *field(&mut arm(m)), move |m: &mut M, v| *field(arm_mut(m)) = v);
-            Variable::parameter(vr, name, format!("{prefix}{description}"), access)
+            Variable::parameter(vrs.next_vr(), name, format!("{prefix}{description}"), access)
         })
         .collect()
 }

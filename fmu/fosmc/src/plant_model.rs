@@ -18,7 +18,7 @@ use fosmc::experiment::PlantConfig;
 use fosmc::{TwoLinkArm, TwoLinkControllerConfig, TwoLinkState};
 
 use crate::controller_model::fosmc_version;
-use fmu_glue::{Access, EnumType, Initial, Model, ModelError, ModelInfo, Tick, Timing, Variability, Variable};
+use fmu_glue::{Access, Initial, Model, ModelError, ModelInfo, Tick, Timing, Variability, Variable, VrBlock};
 
 use crate::{arm_parameters, rename_fields};
 
@@ -87,16 +87,21 @@ macro_rules! real_out {
 
 fn table() -> Vec<Variable<PlantModel>> {
     use Variable as V;
+    // The value references by block, each numbered on in the table's order: parameters (1..), inputs
+    // (100..), outputs (200..), calculated parameters (300..), constants (400..).
+    let (mut params, mut inputs, mut outputs) = (VrBlock::from(1), VrBlock::from(100), VrBlock::from(200));
+    let (mut calculated, mut constants) = (VrBlock::from(300), VrBlock::from(400));
     let s = Some("s");
     let rad = Some("rad");
     let rad_s = Some("rad/s");
     let nm = Some("N.m");
     let (cont, calc) = (Variability::Continuous, Initial::Calculated);
     // Parameters 1..: SPEC sections 1 and 2 (1-6: the arm).
-    let mut table = arm_parameters(1, "", |m: &PlantModel| m.config.arm, |m: &mut PlantModel| &mut m.config.arm);
+    let mut table =
+        arm_parameters(&mut params, "", |m: &PlantModel| m.config.arm, |m: &mut PlantModel| &mut m.config.arm);
     table.extend([
         V::parameter(
-            7,
+            params.next_vr(),
             "disturbance_enabled",
             "Apply the disturbance pulse F(t) on both joints",
             Access::boolean(
@@ -104,50 +109,77 @@ fn table() -> Vec<Variable<PlantModel>> {
                 |m: &mut PlantModel, v| m.config.disturbance.enabled = v,
             ),
         ),
-        V::parameter(8, "disturbance_amplitude", "Peak of F(t)", real!(nm, |m| m.config.disturbance.amplitude)),
         V::parameter(
-            9,
+            params.next_vr(),
+            "disturbance_amplitude",
+            "Peak of F(t)",
+            real!(nm, |m| m.config.disturbance.amplitude),
+        ),
+        V::parameter(
+            params.next_vr(),
             "disturbance_centre",
             "Time of the peak within a trial",
             real!(s, |m| m.config.disturbance.centre),
         ),
         V::parameter(
-            10,
+            params.next_vr(),
             "disturbance_width",
             "Standard deviation of the pulse",
             real!(s, |m| m.config.disturbance.width),
         ),
-        V::parameter(11, "q1_0", "Initial angle of joint 1 (every trial)", real!(rad, |m| m.config.initial_state.q[0])),
-        V::parameter(12, "q2_0", "Initial angle of joint 2", real!(rad, |m| m.config.initial_state.q[1])),
-        V::parameter(13, "dq1_0", "Initial rate of joint 1", real!(rad_s, |m| m.config.initial_state.dq[0])),
-        V::parameter(14, "dq2_0", "Initial rate of joint 2", real!(rad_s, |m| m.config.initial_state.dq[1])),
         V::parameter(
-            15,
+            params.next_vr(),
+            "q1_0",
+            "Initial angle of joint 1 (every trial)",
+            real!(rad, |m| m.config.initial_state.q[0]),
+        ),
+        V::parameter(params.next_vr(), "q2_0", "Initial angle of joint 2", real!(rad, |m| m.config.initial_state.q[1])),
+        V::parameter(
+            params.next_vr(),
+            "dq1_0",
+            "Initial rate of joint 1",
+            real!(rad_s, |m| m.config.initial_state.dq[0]),
+        ),
+        V::parameter(
+            params.next_vr(),
+            "dq2_0",
+            "Initial rate of joint 2",
+            real!(rad_s, |m| m.config.initial_state.dq[1]),
+        ),
+        V::parameter(
+            params.next_vr(),
             "step_size",
             "RK4 step: the plant's grid (fmi2DoStep takes any h, cut at the grid points)",
             real!(s, |m| m.step_size),
         ),
         V::parameter(
-            16,
+            params.next_vr(),
             "trial_length",
             "Restart from the initial state every trial_length; 0 = never",
             real!(s, |m| m.trial_length),
         ),
         // Inputs 100..
-        V::input(100, "tau1", "Torque of joint 1, held over the step", real!(nm, |m| m.tau[0])),
-        V::input(101, "tau2", "Torque of joint 2, held over the step", real!(nm, |m| m.tau[1])),
+        V::input(inputs.next_vr(), "tau1", "Torque of joint 1, held over the step", real!(nm, |m| m.tau[0])),
+        V::input(inputs.next_vr(), "tau2", "Torque of joint 2, held over the step", real!(nm, |m| m.tau[1])),
         // Outputs 200..: the state at the communication point.
-        V::output(200, "q1", "Angle of joint 1", cont, calc, real_out!(rad, |m| m.state().q[0]))
+        V::output(outputs.next_vr(), "q1", "Angle of joint 1", cont, calc, real_out!(rad, |m| m.state().q[0]))
             .depending_on(&["q1_0"]),
-        V::output(201, "q2", "Angle of joint 2 (relative to link 1)", cont, calc, real_out!(rad, |m| m.state().q[1]))
-            .depending_on(&["q2_0"]),
-        V::output(202, "dq1", "Rate of joint 1", cont, calc, real_out!(rad_s, |m| m.state().dq[0]))
+        V::output(
+            outputs.next_vr(),
+            "q2",
+            "Angle of joint 2 (relative to link 1)",
+            cont,
+            calc,
+            real_out!(rad, |m| m.state().q[1]),
+        )
+        .depending_on(&["q2_0"]),
+        V::output(outputs.next_vr(), "dq1", "Rate of joint 1", cont, calc, real_out!(rad_s, |m| m.state().dq[0]))
             .depending_on(&["dq1_0"]),
-        V::output(203, "dq2", "Rate of joint 2", cont, calc, real_out!(rad_s, |m| m.state().dq[1]))
+        V::output(outputs.next_vr(), "dq2", "Rate of joint 2", cont, calc, real_out!(rad_s, |m| m.state().dq[1]))
             .depending_on(&["dq2_0"]),
         // Calculated parameters 300..
         V::calculated(
-            300,
+            calculated.next_vr(),
             "steps_per_trial",
             "round(trial_length / step_size); 0 = endless",
             &["trial_length", "step_size"],
@@ -155,7 +187,7 @@ fn table() -> Vec<Variable<PlantModel>> {
         ),
         // Constants 400..
         V::constant(
-            400,
+            constants.next_vr(),
             "library_version",
             "Version of the fosmc library inside",
             Access::string(|_: &PlantModel| fosmc_version().to_string()),
@@ -165,7 +197,7 @@ fn table() -> Vec<Variable<PlantModel>> {
 }
 
 impl Model for PlantModel {
-    type State = PlantModel;
+    fmu_glue::state_is_the_model!();
 
     fn instantiate(_resources: Option<&Path>) -> Result<Self, ModelError> {
         Ok(Self::start())
@@ -189,21 +221,8 @@ impl Model for PlantModel {
         TABLE.get_or_init(|| Arc::from(table())).clone()
     }
 
-    fn enum_types(&self) -> Vec<&'static EnumType> {
-        Vec::new()
-    }
-
-    fn save(&self) -> Self::State {
-        self.clone()
-    }
-
     fn check_state(&self, state: &Self::State) -> Result<(), ModelError> {
         state.check_consistency()
-    }
-
-    fn restore(&mut self, state: &Self::State) -> Result<(), ModelError> {
-        *self = state.clone();
-        Ok(())
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {

@@ -43,7 +43,7 @@ pub use component::{DynInstance, Served};
 pub use feedthrough::{Feedthrough, Pending, SameBits, Sampler};
 pub use instance::{Failure, FmuError, Instance};
 pub use model::{Model, ModelError, ModelInfo, Tick};
-pub use variables::{Access, Causality, EnumType, Initial, Variability, Variable};
+pub use variables::{Access, Causality, EnumType, Initial, Variability, Variable, VrBlock};
 
 /// The `extern "C"` symbols of one standard's table of functions (the tables are [`export_fmi2!`]'s and
 /// [`export_fmi3!`]'s): each row is a function's C signature and its body, a call of the glue that

@@ -126,7 +126,9 @@ pub trait Model: Sized + 'static {
     fn variables(&self) -> Arc<[Variable<Self>]>;
 
     /// Enumeration types the table refers to (for `TypeDefinitions`).
-    fn enum_types(&self) -> Vec<&'static EnumType>;
+    fn enum_types(&self) -> Vec<&'static EnumType> {
+        Vec::new()
+    }
 
     /// `fmi2ExitInitializationMode`: validate the parameters and build the library object. An error names
     /// the FMU variable, its value and what was expected.
@@ -187,4 +189,23 @@ pub trait Model: Sized + 'static {
 
     /// Come back to `state` (already accepted by [`Model::check_state`]).
     fn restore(&mut self, state: &Self::State) -> Result<(), ModelError>;
+}
+
+/// The FMU state of a model that is its own state: `type State = Self`, [`Model::save`] a clone and
+/// [`Model::restore`] a copy back (the checks of a restored state stay [`Model::check_state`]'s). Invoke
+/// it inside `impl Model for ...` in place of those three items.
+#[macro_export]
+macro_rules! state_is_the_model {
+    () => {
+        type State = Self;
+
+        fn save(&self) -> Self {
+            self.clone()
+        }
+
+        fn restore(&mut self, state: &Self) -> Result<(), $crate::ModelError> {
+            *self = state.clone();
+            Ok(())
+        }
+    };
 }

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::clock::Timing;
 use crate::model::{Model, ModelError, ModelInfo, Tick};
-use crate::variables::{Access, EnumType, Initial, Variability, Variable};
+use crate::variables::{Access, Initial, Variability, Variable};
 
 /// A continuous model: `y ← y + gain · u · h/dt` over every span of `h`, counting whole grid steps.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -27,7 +27,7 @@ pub struct Counter {
 }
 
 impl Model for Counter {
-    type State = Counter;
+    crate::state_is_the_model!();
 
     fn instantiate(_resources: Option<&Path>) -> Result<Self, ModelError> {
         Ok(Counter { gain: 1.0, dt: 0.1, ..Counter::default() })
@@ -61,10 +61,6 @@ impl Model for Counter {
             .clone()
     }
 
-    fn enum_types(&self) -> Vec<&'static EnumType> {
-        Vec::new()
-    }
-
     fn initialize(&mut self) -> Result<(), ModelError> {
         Ok(())
     }
@@ -88,15 +84,6 @@ impl Model for Counter {
     fn progress(state: &Self::State) -> (Timing, u64) {
         (state.timing(), state.steps)
     }
-
-    fn save(&self) -> Self::State {
-        self.clone()
-    }
-
-    fn restore(&mut self, state: &Self::State) -> Result<(), ModelError> {
-        *self = state.clone();
-        Ok(())
-    }
 }
 
 /// A sampled model with direct feedthrough: its output is the input of its last sample (read ahead
@@ -113,7 +100,7 @@ pub struct Sampler {
 }
 
 impl Model for Sampler {
-    type State = Sampler;
+    crate::state_is_the_model!();
 
     fn instantiate(_resources: Option<&Path>) -> Result<Self, ModelError> {
         Ok(Sampler { dt: 0.1, ..Sampler::default() })
@@ -146,10 +133,6 @@ impl Model for Sampler {
             .clone()
     }
 
-    fn enum_types(&self) -> Vec<&'static EnumType> {
-        Vec::new()
-    }
-
     fn initialize(&mut self) -> Result<(), ModelError> {
         Ok(())
     }
@@ -175,15 +158,6 @@ impl Model for Sampler {
 
     fn progress(state: &Self::State) -> (Timing, u64) {
         (state.timing(), state.taken.len() as u64)
-    }
-
-    fn save(&self) -> Self::State {
-        self.clone()
-    }
-
-    fn restore(&mut self, state: &Self::State) -> Result<(), ModelError> {
-        *self = state.clone();
-        Ok(())
     }
 }
 

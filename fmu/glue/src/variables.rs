@@ -264,6 +264,25 @@ pub fn format_real(v: f64) -> String {
     format!("{v:?}")
 }
 
+/// The value references of one block of a table, numbered from the table's order: each [`VrBlock::next_vr`]
+/// is the one after the last, from the block's first. No number is kept by hand, and a variable appended to
+/// a block leaves every number users already have as it was (a test of each FMU pins them).
+#[derive(Debug)]
+pub struct VrBlock(u32);
+
+impl VrBlock {
+    /// A block whose first variable is `first`.
+    pub const fn from(first: u32) -> Self {
+        VrBlock(first)
+    }
+
+    /// The next variable's value reference.
+    pub fn next_vr(&mut self) -> u32 {
+        self.0 += 1;
+        self.0 - 1
+    }
+}
+
 /// One scalar variable of an FMU.
 pub struct Variable<M> {
     /// Name (flat naming convention).
