@@ -109,6 +109,7 @@ fn edited_controller_states_are_refused() {
     t += DT;
     // The GUID is in the header only: bytes written for another one are refused by it.
     let (_, v) = state_json(&mut c);
+    assert!(v.get("guid").is_none(), "the body holds no second copy of the GUID");
     assert!(matches!(c.deserialize_fmu_state(&state_bytes("{not this one}", &v)), Err(Fmi2Error::Error)));
     let message = last_error("hostile-ctrl").unwrap();
     assert!(message.contains("of GUID {not this one}"), "{message}");

@@ -209,3 +209,21 @@ macro_rules! state_is_the_model {
         }
     };
 }
+
+#[cfg(test)]
+mod tests {
+    use super::ModelError;
+
+    /// The missing resource folder is named as the host's standard names the argument.
+    #[test]
+    fn the_resource_message_is_worded_in_the_hosts_standard() {
+        let e = ModelError::NoResources { loads: "the FMU loads its model from resources/model.xml".into() };
+        assert_eq!(e.worded(false), "fmuResourceLocation is NULL: the FMU loads its model from resources/model.xml");
+        assert_eq!(e.worded(true), "resourcePath is NULL: the FMU loads its model from resources/model.xml");
+        let other = ModelError::NotInitialized { model: "plant" };
+        assert_eq!(
+            (other.worded(true), other.to_string()),
+            ("the plant was not initialized".into(), other.to_string())
+        );
+    }
+}

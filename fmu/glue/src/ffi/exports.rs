@@ -335,7 +335,7 @@ fn scalars(nvr: usize, n_values: usize) -> Result<(), FmuError> {
 
 /// A get of every base type of both standards: the arrays checked (`nValues` must be `nvr`, FMI 2.0
 /// passes `nvr` for both), then `read` (the instance's getter of that type) fills `values`.
-#[inline]
+#[inline(always)]
 pub unsafe fn get<T>(
     c: Fmi2Component,
     call: Call,
@@ -359,7 +359,7 @@ pub unsafe fn get<T>(
 }
 
 /// A set of every base type of both standards, as [`get`]: `write` is the instance's setter of that type.
-#[inline]
+#[inline(always)]
 pub unsafe fn set<T>(
     c: Fmi2Component,
     call: Call,
