@@ -166,6 +166,37 @@ fn describe_as<M: Model>(resources: Option<&Path>) -> Result<(String, String), M
     Ok((guid(&model), model.info().identifier))
 }
 
+/// Why no instance was made: the models' own errors (`problems`, worded in the host's standard), and the
+/// GUIDs the binary serves when none is the host's.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum InstantiateError {
+    /// The one model served could not be built.
+    #[error("{function}: {}", problems.join("; "))]
+    Model {
+        /// The instantiation function, as the host's standard names it.
+        function: &'static str,
+        /// What its model said.
+        problems: Vec<String>,
+    },
+    /// No model served has the GUID given.
+    #[error(
+        "{function}: GUID {given} is not one of this binary's: {} (modelDescription.xml and binary do not match){}",
+        if served.is_empty() { "none could be built".to_string() } else { served.join(", ") },
+        problems.iter().map(|p| format!("; {p}")).collect::<String>()
+    )]
+    UnknownGuid {
+        /// The instantiation function.
+        function: &'static str,
+        /// The GUID the host gave.
+        given: String,
+        /// `GUID (identifier)` of every model that could be built.
+        served: Vec<String>,
+        /// What the models that could not be built said.
+        problems: Vec<String>,
+    },
+}
+
 /// The instance of whichever `served` model has the host's GUID. With one model served, its own error
 /// (e.g. MuJoCo's text for a broken model) is the message; otherwise the message lists the GUIDs served.
 pub fn instantiate(
@@ -173,7 +204,7 @@ pub fn instantiate(
     guid_given: &str,
     resources: Option<&Path>,
     logger: &Logger,
-) -> Result<Box<dyn DynInstance>, String> {
+) -> Result<Box<dyn DynInstance>, InstantiateError> {
     // The function instantiating, as the host's standard names it.
     let function = if logger.is_fmi3() { "fmi3InstantiateCoSimulation" } else { "fmi2Instantiate" };
     let mut problems = Vec::new();
@@ -185,18 +216,11 @@ pub fn instantiate(
         }
     }
     if served.len() == 1 && !problems.is_empty() {
-        return Err(format!("{function}: {}", problems.join("; ")));
+        return Err(InstantiateError::Model { function, problems });
     }
-    let known: Vec<String> =
+    let known =
         served.iter().filter_map(|s| (s.describe)(resources).ok()).map(|(g, id)| format!("{g} ({id})")).collect();
-    let mut message = format!(
-        "{function}: GUID {guid_given} is not one of this binary's: {} (modelDescription.xml and binary do not match)",
-        if known.is_empty() { "none could be built".to_string() } else { known.join(", ") }
-    );
-    if !problems.is_empty() {
-        message.push_str(&format!("; {}", problems.join("; ")));
-    }
-    Err(message)
+    Err(InstantiateError::UnknownGuid { function, given: guid_given.to_string(), served: known, problems })
 }
 
 /// Serialise (or reuse the cached serialisation of) a saved state; returns its size.

@@ -201,8 +201,8 @@ pub unsafe fn instantiate_in(
                 }
                 c
             }
-            Err(message) => {
-                logger.log(Fmi2Status::Error, Category::Error, &message);
+            Err(e) => {
+                logger.log(Fmi2Status::Error, Category::Error, &e.to_string());
                 logger.flush();
                 std::ptr::null_mut()
             }
