@@ -287,7 +287,7 @@ impl VrBlock {
 pub struct Variable<M> {
     /// Name (flat naming convention).
     pub name: String,
-    /// Value reference: explicit and stable, unique within the FMU.
+    /// Value reference: stable and unique within the FMU (a table numbers its blocks with [`VrBlock`]).
     pub vr: u32,
     /// One line for the XML and the README.
     pub description: String,
