@@ -3,8 +3,10 @@
 //! Reference-FMUs style: each FMU crate holds only its equations and its variable table (a [`Model`]);
 //! everything FMI lives here, once:
 //!
-//! - [`ffi`]: the standard `fmi2*` functions with pointer checks and `catch_unwind` (the crate's `unsafe`
-//!   code lives there), exported from a cdylib by [`export_fmi2!`];
+//! - [`ffi`]: the bodies of the standard functions, each written once for FMI 2.0 and 3.0, with pointer
+//!   checks and `catch_unwind` (the crate's `unsafe` code lives there); [`export_fmi2!`] and
+//!   [`export_fmi3!`] hold one table per standard (each function's C signature and its body) and export
+//!   the rows from a cdylib;
 //! - [`state_machine`], [`instance`] and [`component`]: one FMI 2.0 state machine guarding every call,
 //!   get/set through the variable table, FMU state save/restore/serialise, the choice of the model by GUID;
 //! - [`clock`]: the FMU's own time on its model's grid, and how an `fmi2DoStep` of any size is cut into
@@ -16,9 +18,9 @@
 //! - [`logging`]: messages to the host's logger by category;
 //! - [`state`]: the FMU state (save, check, restore, serialise: versioned CBOR behind a header);
 //! - [`package`]: the `.fmu` archives;
-//! - [`fmi3`]: FMI 3.0 Co-Simulation on the same instance, variable table and state machine: its
-//!   `fmi3*` functions (exported beside the `fmi2*` ones by [`export_fmi3!`]), its `modelDescription.xml`
-//!   and what else differs between the standards.
+//! - [`fmi3`]: FMI 3.0 Co-Simulation on the same instance, variable table and state machine: its table
+//!   of `fmi3*` functions (exported beside the `fmi2*` ones by [`export_fmi3!`]), its own bodies, its
+//!   `modelDescription.xml` and what else differs between the standards.
 
 pub mod clock;
 pub mod component;
@@ -78,6 +80,30 @@ macro_rules! __not_provided {
     )+)+};
 }
 
+/// The getters and setters of one base type each row (`Type: get Call read, set Call write;`), of FMI 2.0
+/// (`fmi2;`: one count for value references and values) or FMI 3.0 (`fmi3;`: `nValues` too):
+/// [`crate::ffi::exports::get`] and [`crate::ffi::exports::set`] with the instance's reader and writer.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __get_set {
+    (fmi2; $($ty:ty: $get:ident $get_call:ident $read:expr, $set:ident $set_call:ident $write:expr;)+) => {$(
+        $crate::__export_shims! {
+            $get(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, values: *mut $ty) -> Fmi2Status
+                = $crate::ffi::exports::get(c, Call::$get_call, (vr, nvr), (values, nvr), $read);
+            $set(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, values: *const $ty) -> Fmi2Status
+                = $crate::ffi::exports::set(c, Call::$set_call, (vr, nvr), (values, nvr), $write);
+        }
+    )+};
+    (fmi3; $($ty:ty: $get:ident $get_call:ident $read:expr, $set:ident $set_call:ident $write:expr;)+) => {$(
+        $crate::__export_shims! {
+            $get(c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut $ty, n: usize) -> Fmi3Status
+                = $crate::ffi::exports::get(c, Call::$get_call, (vr, nvr), (values, n), $read);
+            $set(c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const $ty, n: usize) -> Fmi3Status
+                = $crate::ffi::exports::set(c, Call::$set_call, (vr, nvr), (values, n), $write);
+        }
+    )+};
+}
+
 /// Export the standard unprefixed FMI 2.0 Co-Simulation functions from the cdylib that invokes it,
 /// serving the listed model types (each picked by its GUID at `fmi2Instantiate`):
 ///
@@ -117,7 +143,8 @@ macro_rules! export_fmi2 {
                     c: Fmi2Component, tolerance_defined: Fmi2Boolean, tolerance: Fmi2Real, start_time: Fmi2Real,
                     stop_time_defined: Fmi2Boolean, stop_time: Fmi2Real,
                 ) -> Fmi2Status = g::setup_experiment(
-                    c, Call::SetupExperiment, (tolerance_defined, tolerance), start_time, (stop_time_defined, stop_time), false
+                    c, Call::SetupExperiment, (tolerance_defined, tolerance), start_time,
+                    (stop_time_defined, stop_time), false
                 );
                 fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status
                     = g::simple(c, Call::EnterInitializationMode, |i| i.enter_initialization_mode());
@@ -125,23 +152,6 @@ macro_rules! export_fmi2 {
                     = g::simple(c, Call::ExitInitializationMode, |i| i.exit_initialization_mode());
                 fmi2Terminate(c: Fmi2Component) -> Fmi2Status = g::simple(c, Call::Terminate, |i| i.terminate());
                 fmi2Reset(c: Fmi2Component) -> Fmi2Status = g::simple(c, Call::Reset, |i| i.reset());
-                fmi2GetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Real) -> Fmi2Status
-                    = g::get(c, Call::GetReal, (vr, nvr), (value, nvr), |i, v, o| i.get_real(v, o));
-                fmi2GetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Integer) -> Fmi2Status
-                    = g::get(c, Call::GetInteger, (vr, nvr), (value, nvr), |i, v, o| i.get_integer(v, o));
-                fmi2GetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2Boolean) -> Fmi2Status
-                    = g::get(c, Call::GetBoolean, (vr, nvr), (value, nvr), g::read_booleans(Fmi2Boolean::from));
-                fmi2GetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *mut Fmi2String) -> Fmi2Status
-                    = g::get(c, Call::GetString, (vr, nvr), (value, nvr), g::read_strings);
-                fmi2SetReal(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Real) -> Fmi2Status
-                    = g::set(c, Call::SetReal, (vr, nvr), (value, nvr), |i, v, x| i.set_real(v, x));
-                fmi2SetInteger(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Integer) -> Fmi2Status
-                    = g::set(c, Call::SetInteger, (vr, nvr), (value, nvr), |i, v, x| i.set_integer(v, x));
-                fmi2SetBoolean(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2Boolean) -> Fmi2Status
-                    = g::set(c, Call::SetBoolean, (vr, nvr), (value, nvr), g::write_booleans(|b: Fmi2Boolean| b != FMI2_FALSE));
-                // No String variable is settable: the call says why.
-                fmi2SetString(c: Fmi2Component, vr: *const Fmi2ValueReference, nvr: usize, value: *const Fmi2String) -> Fmi2Status
-                    = g::set(c, Call::SetString, (vr, nvr), (value, nvr), |i, v, _| i.set_string(v));
                 fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status
                     = g::get_fmu_state(c, Call::GetFmuState, state);
                 fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status
@@ -150,9 +160,13 @@ macro_rules! export_fmi2 {
                     = g::free_fmu_state(c, Call::FreeFmuState, state);
                 fmi2SerializedFMUstateSize(c: Fmi2Component, state: Fmi2FmuState, size: *mut usize) -> Fmi2Status
                     = g::serialized_fmu_state_size(c, Call::SerializedFmuStateSize, state, size);
-                fmi2SerializeFMUstate(c: Fmi2Component, state: Fmi2FmuState, buffer: *mut Fmi2Byte, size: usize) -> Fmi2Status
+                fmi2SerializeFMUstate(
+                    c: Fmi2Component, state: Fmi2FmuState, buffer: *mut Fmi2Byte, size: usize,
+                ) -> Fmi2Status
                     = g::serialize_fmu_state(c, Call::SerializeFmuState, state, buffer as *mut u8, size);
-                fmi2DeSerializeFMUstate(c: Fmi2Component, buffer: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState) -> Fmi2Status
+                fmi2DeSerializeFMUstate(
+                    c: Fmi2Component, buffer: *const Fmi2Byte, size: usize, state: *mut Fmi2FmuState,
+                ) -> Fmi2Status
                     = g::deserialize_fmu_state(c, Call::DeSerializeFmuState, buffer as *const u8, size, state);
                 fmi2DoStep(c: Fmi2Component, t: Fmi2Real, h: Fmi2Real, _no_set_prior: Fmi2Boolean) -> Fmi2Status
                     = g::do_step(c, Call::DoStep, t, h);
@@ -163,19 +177,32 @@ macro_rules! export_fmi2 {
                 fmi2GetStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status
                     = g::status(c, Call::GetStatus, kind, value, |_, _| None);
                 fmi2GetRealStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Real) -> Fmi2Status
-                    = g::status(c, Call::GetRealStatus, kind, value, |i, k| (k == FMI2_LAST_SUCCESSFUL_TIME).then(|| i.time()));
+                    = g::status(c, Call::GetRealStatus, kind, value, |i,
+                        k| (k == FMI2_LAST_SUCCESSFUL_TIME).then(|| i.time()));
                 fmi2GetIntegerStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Integer) -> Fmi2Status
                     = g::status(c, Call::GetIntegerStatus, kind, value, |_, _| None);
                 fmi2GetBooleanStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status
-                    = g::status(c, Call::GetBooleanStatus, kind, value, |_, k| (k == FMI2_TERMINATED).then_some(FMI2_FALSE));
+                    = g::status(c, Call::GetBooleanStatus, kind, value, |_,
+                        k| (k == FMI2_TERMINATED).then_some(FMI2_FALSE));
                 fmi2GetStringStatus(c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status
                     = g::status(c, Call::GetStringStatus, kind, value, |_, _| None);
+            }
+            $crate::__get_set! { fmi2;
+                Fmi2Real: fmi2GetReal GetReal |i, v, o| i.get_real(v, o),
+                    fmi2SetReal SetReal |i, v, x| i.set_real(v, x);
+                Fmi2Integer: fmi2GetInteger GetInteger |i, v, o| i.get_integer(v, o),
+                    fmi2SetInteger SetInteger |i, v, x| i.set_integer(v, x);
+                Fmi2Boolean: fmi2GetBoolean GetBoolean g::read_booleans(Fmi2Boolean::from),
+                    fmi2SetBoolean SetBoolean g::write_booleans(|b: Fmi2Boolean| b != FMI2_FALSE);
+                // No String variable is settable: the call says why.
+                Fmi2String: fmi2GetString GetString g::read_strings, fmi2SetString SetString |i, v, _| i.set_string(v);
             }
             // What this FMU does not provide: each is refused with the reason (the capability flag).
             $crate::__not_provided! { Fmi2Status;
                 "providesDirectionalDerivative = false" {
                     fmi2GetDirectionalDerivative GetDirectionalDerivative(
-                        *const Fmi2ValueReference, usize, *const Fmi2ValueReference, usize, *const Fmi2Real, *mut Fmi2Real,
+                        *const Fmi2ValueReference, usize, *const Fmi2ValueReference, usize, *const Fmi2Real,
+                        *mut Fmi2Real,
                     );
                 }
                 "canInterpolateInputs = false: inputs are held over a step" {

@@ -2,9 +2,10 @@
 //! between the standards, written once more.
 //!
 //! - [`types`]: FMI 3.0's C types where they differ (one-byte Booleans, the log message callback);
-//! - [`exports`]: every `fmi3*` function, on the glue's guarded path (the instance, the state machine of
-//!   [`crate::state_machine`], the step rules of [`crate::instance::Instance::do_step`]); exported by
-//!   [`crate::export_fmi3!`] from the cdylib that also exports the `fmi2*` functions;
+//! - [`exports`]: the bodies of the `fmi3*` functions where FMI 3.0 differs (the others are FMI 2.0's, in
+//!   [`crate::ffi::exports`]), on the glue's guarded path (the instance, the state machine of
+//!   [`crate::state_machine`], the step rules of [`crate::instance::Instance::do_step`]); [`crate::export_fmi3!`]'s
+//!   table exports every `fmi3*` function from the cdylib that also exports the `fmi2*` ones;
 //! - [`description`]: the FMI 3.0 `modelDescription.xml` of a variable table.
 //!
 //! Messages are worded in the host's standard where they are made (the call's own name,
@@ -13,32 +14,6 @@
 pub mod description;
 pub mod exports;
 pub mod types;
-
-/// The getters and setters of one FMI 3.0 base type each row (`Type: get Call read, set Call write;`):
-/// [`crate::ffi::exports::get`] and [`crate::ffi::exports::set`] with the instance's reader and writer.
-#[doc(hidden)]
-#[macro_export]
-macro_rules! __fmi3_get_set {
-    ($($ty:ty: $get:ident $get_call:ident $read:expr, $set:ident $set_call:ident $write:expr;)+) => {$(
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn $get(
-            c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut $ty, n: usize,
-        ) -> Fmi3Status {
-            // SAFETY: the host's arguments go unchanged to the glue, which checks them.
-            unsafe { $crate::ffi::exports::get(c, Call::$get_call, (vr, nvr), (values, n), $read) }.into()
-        }
-
-        #[no_mangle]
-        #[allow(non_snake_case, clippy::missing_safety_doc)]
-        pub unsafe extern "C" fn $set(
-            c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const $ty, n: usize,
-        ) -> Fmi3Status {
-            // SAFETY: as the getter.
-            unsafe { $crate::ffi::exports::set(c, Call::$set_call, (vr, nvr), (values, n), $write) }.into()
-        }
-    )+};
-}
 
 /// Export the standard unprefixed FMI 3.0 functions (every one of `fmi3Functions.h`) from the cdylib that
 /// invokes it, beside [`crate::export_fmi2!`]'s: the same models, picked by the instantiation token at
@@ -153,7 +128,7 @@ macro_rules! export_fmi3 {
                     c, t, h, [event_handling_needed, terminate_simulation, early_return], last_successful_time
                 );
             }
-            $crate::__fmi3_get_set! {
+            $crate::__get_set! { fmi3;
                 Fmi3Float64: fmi3GetFloat64 Fmi3GetFloat64 g3::read_float64,
                     fmi3SetFloat64 Fmi3SetFloat64 g3::write_float64;
                 Fmi3Int32: fmi3GetInt32 Fmi3GetInt32 |i, v, o| i.get_integer(v, o),
