@@ -34,12 +34,8 @@ pub enum Category {
 
 impl Category {
     fn index(self) -> usize {
-        match self {
-            Category::Error => 0,
-            Category::Warning => 1,
-            Category::Events => 2,
-            Category::Calls => 3,
-        }
+        // The variants are declared in LOG_CATEGORIES' order.
+        self as usize
     }
 
     /// Its name in the XML.
@@ -77,6 +73,11 @@ pub struct Sink {
 }
 
 impl Sink {
+    /// Whether it is an FMI 3.0 instance's.
+    fn is_fmi3(&self) -> bool {
+        matches!(self.callback, Callback::Fmi3(_))
+    }
+
     /// Send one message to the host now (worded in the host's standard where it was made).
     pub fn send(&self, status: Fmi2Status, category: Category, message: &str) {
         match self.callback {
@@ -103,10 +104,7 @@ impl Sink {
                 unsafe { callback(self.environment, status.into(), category.as_ptr(), message.as_ptr()) };
             }
             Callback::Fmi2(None) | Callback::Fmi3(None) if status >= Fmi2Status::Error => {
-                let (status, message) = match self.callback {
-                    Callback::Fmi3(_) => ("fmi3Error or fmi3Fatal", message),
-                    Callback::Fmi2(_) => (status.name(), message),
-                };
+                let status = if self.is_fmi3() { "fmi3Error or fmi3Fatal" } else { status.name() };
                 eprintln!("[{}] {status}: {message}", self.instance_name.to_string_lossy());
             }
             Callback::Fmi2(None) | Callback::Fmi3(None) => {}
@@ -158,7 +156,7 @@ impl Logger {
 
     /// Whether it is an FMI 3.0 instance's.
     pub fn is_fmi3(&self) -> bool {
-        matches!(self.sink.callback, Callback::Fmi3(_))
+        self.sink.is_fmi3()
     }
 
     /// Where the messages go.
