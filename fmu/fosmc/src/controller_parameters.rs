@@ -8,7 +8,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use fmu_glue::{Access, EnumType, ModelError, Variable};
+use fmu_glue::{Access, EnumType, ModelError, Variable, VrBlock};
 use fosmc::{ArmControllerConfig, FractionalConfig, FractionalMethod, Method, Reference, TwoLinkControllerConfig};
 
 /// The items of `method` (values 1..6 in the paper's order).
@@ -93,17 +93,22 @@ pub fn enum_value<T: PartialEq>(all: &[T], x: &T) -> i32 {
 
 /// The item of `all` with 1-based `value`, or an error naming the variable.
 pub fn enum_item<T: Copy>(all: &[T], value: i32, name: &str, ty: &EnumType) -> Result<T, ModelError> {
-    usize::try_from(value)
-        .ok()
-        .and_then(|v| v.checked_sub(1))
-        .and_then(|i| all.get(i).copied())
-        .ok_or_else(|| ModelError(format!("invalid parameter `{name}` = {value}: expected one of {}", ty.legend())))
+    usize::try_from(value).ok().and_then(|v| v.checked_sub(1)).and_then(|i| all.get(i).copied()).ok_or_else(|| {
+        ModelError::InvalidParameter {
+            name: name.to_string(),
+            value: value.to_string(),
+            expected: format!("one of {}", ty.legend()),
+        }
+    })
 }
 
 /// A non-negative integer parameter as usize, or an error naming it.
 pub fn count(value: i32, name: &str) -> Result<usize, ModelError> {
-    usize::try_from(value)
-        .map_err(|_| ModelError(format!("invalid parameter `{name}` = {value}: expected an integer >= 0")))
+    usize::try_from(value).map_err(|_| ModelError::InvalidParameter {
+        name: name.to_string(),
+        value: value.to_string(),
+        expected: "an integer >= 0".to_string(),
+    })
 }
 
 /// Controller configuration field → FMU variable name, where they differ.
@@ -124,9 +129,9 @@ pub fn rename_fields(err: fosmc::Error, rename: fn(&str) -> Option<&'static str>
     match err {
         fosmc::Error::InvalidParameter { field, value, expected } => {
             let name = rename(&field).map(str::to_string).unwrap_or(field);
-            ModelError(format!("invalid parameter `{name}` = {value}: expected {expected}"))
+            ModelError::InvalidParameter { name, value: value.to_string(), expected: expected.to_string() }
         }
-        other => ModelError(other.to_string()),
+        other => ModelError::failed(other),
     }
 }
 
@@ -271,16 +276,18 @@ pub fn controller_parameters<M: 'static, C: SharedFields>(
     let (method, reference): (IntegerField, IntegerField) = (|i| &mut i.method, |i| &mut i.reference);
     let (fractional_method, memory_length, oustaloup_order): (IntegerField, IntegerField, IntegerField) =
         (|i| &mut i.fractional_method, |i| &mut i.memory_length, |i| &mut i.oustaloup_order);
+    // Numbered on in the table's order: 1, 2, then (after the FMU's own, from 3) the shared ones.
+    let mut vrs = VrBlock::from(1);
     let mut t = vec![
         V::parameter(
-            1,
+            vrs.next_vr(),
             "method",
             format!("Controller (Integer, not Enumeration: every master can set it): {}", METHOD.legend()),
             integer(method),
         ),
-        V::parameter(2, "sample_time", descriptions.sample_time, real(s, R::SampleTime)),
+        V::parameter(vrs.next_vr(), "sample_time", descriptions.sample_time, real(s, R::SampleTime)),
     ];
-    let next = 3 + own.len() as u32;
+    let mut vrs = VrBlock::from(vrs.next_vr() + own.len() as u32);
     t.extend(own);
     let fractional = format!("Fractional operator discretisation: {}", FRACTIONAL_METHOD.legend());
     let shared: [(&str, &str, Access<M>); 18] = [
@@ -304,10 +311,7 @@ pub fn controller_parameters<M: 'static, C: SharedFields>(
         ("disturbance_feedforward", descriptions.disturbance_feedforward, flag(F::DisturbanceFeedforward)),
     ];
     t.extend(
-        shared
-            .into_iter()
-            .zip(next..)
-            .map(|((name, description, access), vr)| V::parameter(vr, name, description, access)),
+        shared.into_iter().map(|(name, description, access)| V::parameter(vrs.next_vr(), name, description, access)),
     );
     t
 }

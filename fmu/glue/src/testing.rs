@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::clock::Timing;
 use crate::model::{Model, ModelError, ModelInfo, Tick};
-use crate::variables::{Access, EnumType, Initial, Variability, Variable};
+use crate::variables::{Access, Initial, Variability, Variable};
 
 /// A continuous model: `y ← y + gain · u · h/dt` over every span of `h`, counting whole grid steps.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -27,7 +27,7 @@ pub struct Counter {
 }
 
 impl Model for Counter {
-    type State = Counter;
+    crate::state_is_the_model!();
 
     fn instantiate(_resources: Option<&Path>) -> Result<Self, ModelError> {
         Ok(Counter { gain: 1.0, dt: 0.1, ..Counter::default() })
@@ -61,10 +61,6 @@ impl Model for Counter {
             .clone()
     }
 
-    fn enum_types(&self) -> Vec<&'static EnumType> {
-        Vec::new()
-    }
-
     fn initialize(&mut self) -> Result<(), ModelError> {
         Ok(())
     }
@@ -74,7 +70,7 @@ impl Model for Counter {
     }
 
     fn step(&mut self, tick: Tick, _events: &mut Vec<String>) -> Result<(), ModelError> {
-        let Tick::Span(span) = tick else { return Err(ModelError("a continuous model was sampled".into())) };
+        let Tick::Span(span) = tick else { return Err(ModelError::WrongTick { model: "counter", tick: "sampled" }) };
         self.y += self.gain * self.u * span.h / self.dt;
         self.integrated += span.h;
         if span.completes {
@@ -87,15 +83,6 @@ impl Model for Counter {
 
     fn progress(state: &Self::State) -> (Timing, u64) {
         (state.timing(), state.steps)
-    }
-
-    fn save(&self) -> Self::State {
-        self.clone()
-    }
-
-    fn restore(&mut self, state: &Self::State) -> Result<(), ModelError> {
-        *self = state.clone();
-        Ok(())
     }
 }
 
@@ -113,7 +100,7 @@ pub struct Sampler {
 }
 
 impl Model for Sampler {
-    type State = Sampler;
+    crate::state_is_the_model!();
 
     fn instantiate(_resources: Option<&Path>) -> Result<Self, ModelError> {
         Ok(Sampler { dt: 0.1, ..Sampler::default() })
@@ -146,10 +133,6 @@ impl Model for Sampler {
             .clone()
     }
 
-    fn enum_types(&self) -> Vec<&'static EnumType> {
-        Vec::new()
-    }
-
     fn initialize(&mut self) -> Result<(), ModelError> {
         Ok(())
     }
@@ -165,7 +148,9 @@ impl Model for Sampler {
     }
 
     fn step(&mut self, tick: Tick, _events: &mut Vec<String>) -> Result<(), ModelError> {
-        let Tick::Sample { index } = tick else { return Err(ModelError("a sampled model was integrated".into())) };
+        let Tick::Sample { index } = tick else {
+            return Err(ModelError::WrongTick { model: "recorder", tick: "integrated" });
+        };
         self.taken.push((index, self.u));
         self.y = self.u;
         Ok(())
@@ -174,13 +159,10 @@ impl Model for Sampler {
     fn progress(state: &Self::State) -> (Timing, u64) {
         (state.timing(), state.taken.len() as u64)
     }
+}
 
-    fn save(&self) -> Self::State {
-        self.clone()
-    }
-
-    fn restore(&mut self, state: &Self::State) -> Result<(), ModelError> {
-        *self = state.clone();
-        Ok(())
-    }
+/// The FMI 3.0 functions of a cdylib serving [`Counter`], for the unit tests of the glue's FMI 3.0 bodies.
+pub mod fmi3 {
+    use super::Counter;
+    crate::export_fmi3!(Counter);
 }

@@ -2,13 +2,14 @@
 //! between the standards, written once more.
 //!
 //! - [`types`]: FMI 3.0's C types where they differ (one-byte Booleans, the log message callback);
-//! - [`exports`]: every `fmi3*` function, on the glue's guarded path (the instance, the state machine of
-//!   [`crate::state_machine`], the step rules of [`crate::instance::Instance::do_step`]); exported by
-//!   [`crate::export_fmi3!`] from the cdylib that also exports the `fmi2*` functions;
+//! - [`exports`]: the bodies of the `fmi3*` functions where FMI 3.0 differs (the others are FMI 2.0's, in
+//!   [`crate::ffi::exports`]), on the glue's guarded path (the instance, the state machine of
+//!   [`crate::state_machine`], the step rules of [`crate::instance::Instance::do_step`]); [`crate::export_fmi3!`]'s
+//!   table exports every `fmi3*` function from the cdylib that also exports the `fmi2*` ones;
 //! - [`description`]: the FMI 3.0 `modelDescription.xml` of a variable table.
 //!
-//! Messages are worded in the host's standard where they are made (the call's own name, [`crate::state_machine::Mode::name_in`],
-//! [`crate::variables::type_word`]).
+//! Messages are worded in the host's standard where they are made (the call's own name,
+//! [`crate::state_machine::Mode::name_in`], [`crate::variables::type_word`]).
 
 pub mod description;
 pub mod exports;
@@ -22,258 +23,213 @@ pub mod types;
 /// fmu_glue::export_fmi3!(ControllerModel, PlantModel);
 /// ```
 ///
-/// Every function forwards to [`crate::fmi3::exports`], which checks the pointers, the state machine and
-/// catches panics. Invoke it once per cdylib.
+/// Every function runs its body in [`crate::ffi::exports`] (the bodies both standards share) or
+/// [`crate::fmi3::exports`] (FMI 3.0's own), which check the pointers, the state machine and catch panics.
+/// Invoke it once per cdylib.
 #[macro_export]
 macro_rules! export_fmi3 {
     ($($model:ty),+ $(,)?) => {
         // In a module of their own (re-exported), so that the imports of one standard's table do not meet
-        // the other's, and the shims stay callable as Rust functions of the cdylib (the fuzz driver does).
+        // the other's, and the functions stay callable as Rust functions of the cdylib (the fuzz driver does).
         #[doc(hidden)]
         pub mod __fmu_glue_fmi3 {
             #[allow(unused_imports)]
             use super::*;
             use ::std::ffi::c_char;
-            use $crate::fmi3::exports as glue;
+            use $crate::ffi::exports as g;
+            use $crate::fmi3::exports as g3;
             use $crate::fmi3::types::*;
+            use $crate::state_machine::Call;
             const SERVED: &[$crate::component::Served] = &[$($crate::component::Served::of::<$model>()),+];
+            // The base types no variable of these FMUs has: the arguments are checked, then any value
+            // reference is refused (unknown, or of another type).
+            macro_rules! none_of {
+                ($name:literal) => {
+                    |i: &mut dyn $crate::component::DynInstance, v: &[u32], _| i.refuse_type(v, $name)
+                };
+            }
             $crate::__export_shims! {
-                fmi3GetVersion() -> *const c_char;
-                @SERVED fmi3InstantiateCoSimulation(
-                    instance_name: Fmi3String, instantiation_token: Fmi3String, resource_path_arg: Fmi3String,
+                fmi3GetVersion() -> *const c_char = c"3.0".as_ptr();
+                fmi3InstantiateCoSimulation(
+                    instance_name: Fmi3String, instantiation_token: Fmi3String, resource_path: Fmi3String,
                     _visible: Fmi3Boolean, logging_on: Fmi3Boolean, event_mode_used: Fmi3Boolean,
-                    _early_return_allowed: Fmi3Boolean, required_intermediate_variables: *const Fmi3ValueReference,
+                    _early_return_allowed: Fmi3Boolean, _required_intermediate_variables: *const Fmi3ValueReference,
                     n_required_intermediate_variables: usize, instance_environment: Fmi3InstanceEnvironment,
                     log_message: Fmi3LogMessageCallback, _intermediate_update: Fmi3IntermediateUpdateCallback,
-                ) -> Fmi3Instance;
+                ) -> Fmi3Instance = g3::instantiate_co_simulation(
+                    SERVED, (instance_name, instantiation_token, resource_path), (logging_on, event_mode_used),
+                    n_required_intermediate_variables, instance_environment, log_message,
+                );
+                // Co-Simulation only: NULL, with the reason logged.
                 fmi3InstantiateModelExchange(
                     instance_name: Fmi3String, _instantiation_token: Fmi3String, _resource_path: Fmi3String,
                     _visible: Fmi3Boolean, _logging_on: Fmi3Boolean, instance_environment: Fmi3InstanceEnvironment,
                     log_message: Fmi3LogMessageCallback,
-                ) -> Fmi3Instance;
+                ) -> Fmi3Instance = g3::refuse_interface(
+                    "fmi3InstantiateModelExchange", instance_name, instance_environment, log_message
+                );
                 fmi3InstantiateScheduledExecution(
                     instance_name: Fmi3String, _instantiation_token: Fmi3String, _resource_path: Fmi3String,
                     _visible: Fmi3Boolean, _logging_on: Fmi3Boolean, instance_environment: Fmi3InstanceEnvironment,
                     log_message: Fmi3LogMessageCallback, _clock_update: Fmi3ClockUpdateCallback,
                     _lock_preemption: Fmi3PreemptionCallback, _unlock_preemption: Fmi3PreemptionCallback,
-                ) -> Fmi3Instance;
-                fmi3FreeInstance(instance: Fmi3Instance);
-                fmi3SetDebugLogging(
-                    instance: Fmi3Instance, logging_on: Fmi3Boolean, n_categories: usize, categories: *const Fmi3String,
-                ) -> Fmi3Status;
+                ) -> Fmi3Instance = g3::refuse_interface(
+                    "fmi3InstantiateScheduledExecution", instance_name, instance_environment, log_message
+                );
+                fmi3FreeInstance(c: Fmi3Instance) = g::free_instance(c, Call::Fmi3FreeInstance);
+                fmi3SetDebugLogging(c: Fmi3Instance, on: Fmi3Boolean, n: usize, names: *const Fmi3String) -> Fmi3Status
+                    = g::set_debug_logging(c, Call::Fmi3SetDebugLogging, on != FMI3_FALSE, n, names);
+                // FMI 2.0's fmi2SetupExperiment and fmi2EnterInitializationMode in one.
                 fmi3EnterInitializationMode(
-                    instance: Fmi3Instance, tolerance_defined: Fmi3Boolean, tolerance: Fmi3Float64,
+                    c: Fmi3Instance, tolerance_defined: Fmi3Boolean, tolerance: Fmi3Float64,
                     start_time: Fmi3Float64, stop_time_defined: Fmi3Boolean, stop_time: Fmi3Float64,
-                ) -> Fmi3Status;
-                fmi3ExitInitializationMode(instance: Fmi3Instance) -> Fmi3Status;
-                fmi3EnterEventMode(instance: Fmi3Instance) -> Fmi3Status;
-                fmi3Terminate(instance: Fmi3Instance) -> Fmi3Status;
-                fmi3Reset(instance: Fmi3Instance) -> Fmi3Status;
-                fmi3GetFloat64(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Float64,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3GetInt32(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Int32,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3GetBoolean(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Boolean,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3GetString(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3String,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3SetFloat64(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Float64,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3SetInt32(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Int32,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3SetBoolean(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Boolean,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3SetString(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3String,
-                    n_values: usize,
-                ) -> Fmi3Status;
+                ) -> Fmi3Status = g::setup_experiment(
+                    c, Call::Fmi3EnterInitializationMode, (tolerance_defined.into(), tolerance), start_time,
+                    (stop_time_defined.into(), stop_time), true,
+                );
+                // Step Mode follows (no Event Mode).
+                fmi3ExitInitializationMode(c: Fmi3Instance) -> Fmi3Status
+                    = g::simple(c, Call::Fmi3ExitInitializationMode, |i| i.exit_initialization_mode());
+                fmi3Terminate(c: Fmi3Instance) -> Fmi3Status = g::simple(c, Call::Fmi3Terminate, |i| i.terminate());
+                fmi3Reset(c: Fmi3Instance) -> Fmi3Status = g::simple(c, Call::Fmi3Reset, |i| i.reset());
                 fmi3GetBinary(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, value_sizes: *mut usize,
-                    values: *mut Fmi3Binary, n_values: usize,
-                ) -> Fmi3Status;
+                    c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, _sizes: *mut usize,
+                    values: *mut Fmi3Binary, n: usize,
+                ) -> Fmi3Status = g::get(c, Call::Fmi3GetBinary, (vr, nvr), (values, n), none_of!("Binary"));
                 fmi3SetBinary(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, value_sizes: *const usize,
-                    values: *const Fmi3Binary, n_values: usize,
-                ) -> Fmi3Status;
-                fmi3GetClock(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Clock,
-                ) -> Fmi3Status;
-                fmi3SetClock(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Clock,
-                ) -> Fmi3Status;
-                fmi3GetNumberOfVariableDependencies(
-                    instance: Fmi3Instance, _vr: Fmi3ValueReference, _n: *mut usize,
-                ) -> Fmi3Status;
-                fmi3GetVariableDependencies(
-                    instance: Fmi3Instance, _dependent: Fmi3ValueReference, _element_indices_of_dependent: *mut usize,
-                    _independents: *mut Fmi3ValueReference, _element_indices_of_independents: *mut usize,
-                    _dependency_kinds: *mut Fmi3DependencyKind, _n_dependencies: usize,
-                ) -> Fmi3Status;
-                fmi3GetFMUState(instance: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status;
-                fmi3SetFMUState(instance: Fmi3Instance, state: Fmi3FmuState) -> Fmi3Status;
-                fmi3FreeFMUState(instance: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status;
-                fmi3SerializedFMUStateSize(instance: Fmi3Instance, state: Fmi3FmuState, size: *mut usize) -> Fmi3Status;
-                fmi3SerializeFMUState(
-                    instance: Fmi3Instance, state: Fmi3FmuState, serialized_state: *mut Fmi3Byte, size: usize,
-                ) -> Fmi3Status;
-                fmi3DeserializeFMUState(
-                    instance: Fmi3Instance, serialized_state: *const Fmi3Byte, size: usize, state: *mut Fmi3FmuState,
-                ) -> Fmi3Status;
-                fmi3GetDirectionalDerivative(
-                    instance: Fmi3Instance, _unknowns: *const Fmi3ValueReference, _n_unknowns: usize,
-                    _knowns: *const Fmi3ValueReference, _n_knowns: usize, _seed: *const Fmi3Float64, _n_seed: usize,
-                    _sensitivity: *mut Fmi3Float64, _n_sensitivity: usize,
-                ) -> Fmi3Status;
-                fmi3GetAdjointDerivative(
-                    instance: Fmi3Instance, _unknowns: *const Fmi3ValueReference, _n_unknowns: usize,
-                    _knowns: *const Fmi3ValueReference, _n_knowns: usize, _seed: *const Fmi3Float64, _n_seed: usize,
-                    _sensitivity: *mut Fmi3Float64, _n_sensitivity: usize,
-                ) -> Fmi3Status;
-                fmi3EnterConfigurationMode(instance: Fmi3Instance) -> Fmi3Status;
-                fmi3ExitConfigurationMode(instance: Fmi3Instance) -> Fmi3Status;
-                fmi3GetIntervalDecimal(
-                    instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _intervals: *mut Fmi3Float64,
-                    _qualifiers: *mut Fmi3IntervalQualifier,
-                ) -> Fmi3Status;
-                fmi3GetIntervalFraction(
-                    instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _counters: *mut u64,
-                    _resolutions: *mut u64, _qualifiers: *mut Fmi3IntervalQualifier,
-                ) -> Fmi3Status;
-                fmi3GetShiftDecimal(
-                    instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _shifts: *mut Fmi3Float64,
-                ) -> Fmi3Status;
-                fmi3GetShiftFraction(
-                    instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _counters: *mut u64,
-                    _resolutions: *mut u64,
-                ) -> Fmi3Status;
-                fmi3SetIntervalDecimal(
-                    instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _intervals: *const Fmi3Float64,
-                ) -> Fmi3Status;
-                fmi3SetIntervalFraction(
-                    instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _counters: *const u64,
-                    _resolutions: *const u64,
-                ) -> Fmi3Status;
-                fmi3SetShiftDecimal(
-                    instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _shifts: *const Fmi3Float64,
-                ) -> Fmi3Status;
-                fmi3SetShiftFraction(
-                    instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _counters: *const u64,
-                    _resolutions: *const u64,
-                ) -> Fmi3Status;
-                fmi3EvaluateDiscreteStates(instance: Fmi3Instance) -> Fmi3Status;
-                fmi3UpdateDiscreteStates(
-                    instance: Fmi3Instance, _discrete_states_need_update: *mut Fmi3Boolean,
-                    _terminate_simulation: *mut Fmi3Boolean, _nominals_of_continuous_states_changed: *mut Fmi3Boolean,
-                    _values_of_continuous_states_changed: *mut Fmi3Boolean, _next_event_time_defined: *mut Fmi3Boolean,
-                    _next_event_time: *mut Fmi3Float64,
-                ) -> Fmi3Status;
-                fmi3EnterStepMode(instance: Fmi3Instance) -> Fmi3Status;
-                fmi3GetOutputDerivatives(
-                    instance: Fmi3Instance, _vr: *const Fmi3ValueReference, _nvr: usize, _orders: *const Fmi3Int32,
-                    _values: *mut Fmi3Float64, _n_values: usize,
-                ) -> Fmi3Status;
+                    c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, _sizes: *const usize,
+                    values: *const Fmi3Binary, n: usize,
+                ) -> Fmi3Status = g::set(c, Call::Fmi3SetBinary, (vr, nvr), (values, n), none_of!("Binary"));
+                fmi3GetClock(c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Clock)
+                    -> Fmi3Status
+                    = g::get(c, Call::Fmi3GetClock, (vr, nvr), (values, nvr), none_of!("Clock"));
+                fmi3SetClock(c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Clock)
+                    -> Fmi3Status
+                    = g::set(c, Call::Fmi3SetClock, (vr, nvr), (values, nvr), none_of!("Clock"));
+                fmi3GetFMUState(c: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status
+                    = g::get_fmu_state(c, Call::Fmi3GetFmuState, state);
+                fmi3SetFMUState(c: Fmi3Instance, state: Fmi3FmuState) -> Fmi3Status
+                    = g::set_fmu_state(c, Call::Fmi3SetFmuState, state);
+                fmi3FreeFMUState(c: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status
+                    = g::free_fmu_state(c, Call::Fmi3FreeFmuState, state);
+                fmi3SerializedFMUStateSize(c: Fmi3Instance, state: Fmi3FmuState, size: *mut usize) -> Fmi3Status
+                    = g::serialized_fmu_state_size(c, Call::Fmi3SerializedFmuStateSize, state, size);
+                fmi3SerializeFMUState(c: Fmi3Instance, state: Fmi3FmuState, bytes: *mut Fmi3Byte, size: usize)
+                    -> Fmi3Status
+                    = g::serialize_fmu_state(c, Call::Fmi3SerializeFmuState, state, bytes, size);
+                fmi3DeserializeFMUState(c: Fmi3Instance, bytes: *const Fmi3Byte, size: usize, state: *mut Fmi3FmuState)
+                    -> Fmi3Status
+                    = g::deserialize_fmu_state(c, Call::Fmi3DeserializeFmuState, bytes, size, state);
                 fmi3DoStep(
-                    instance: Fmi3Instance, current_communication_point: Fmi3Float64,
-                    communication_step_size: Fmi3Float64, _no_set_fmu_state_prior_to_current_point: Fmi3Boolean,
+                    c: Fmi3Instance, t: Fmi3Float64, h: Fmi3Float64, _no_set_prior: Fmi3Boolean,
                     event_handling_needed: *mut Fmi3Boolean, terminate_simulation: *mut Fmi3Boolean,
                     early_return: *mut Fmi3Boolean, last_successful_time: *mut Fmi3Float64,
-                ) -> Fmi3Status;
-                fmi3ActivateModelPartition(
-                    instance: Fmi3Instance, _clock_reference: Fmi3ValueReference, _activation_time: Fmi3Float64,
-                ) -> Fmi3Status;
-                fmi3GetFloat32(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut f32,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3SetFloat32(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const f32,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3GetInt8(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut i8, n_values: usize,
-                ) -> Fmi3Status;
-                fmi3SetInt8(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const i8,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3GetUInt8(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut u8, n_values: usize,
-                ) -> Fmi3Status;
-                fmi3SetUInt8(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const u8,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3GetInt16(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut i16,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3SetInt16(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const i16,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3GetUInt16(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut u16,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3SetUInt16(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const u16,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3GetUInt32(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut u32,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3SetUInt32(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const u32,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3GetInt64(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut i64,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3SetInt64(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const i64,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3GetUInt64(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut u64,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3SetUInt64(
-                    instance: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const u64,
-                    n_values: usize,
-                ) -> Fmi3Status;
-                fmi3EnterContinuousTimeMode(instance: Fmi3Instance) -> Fmi3Status;
-                fmi3CompletedIntegratorStep(
-                    instance: Fmi3Instance, no_set_fmu_state_prior: Fmi3Boolean, enter_event_mode: *mut Fmi3Boolean,
-                    terminate_simulation: *mut Fmi3Boolean,
-                ) -> Fmi3Status;
-                fmi3SetTime(instance: Fmi3Instance, time: Fmi3Float64) -> Fmi3Status;
-                fmi3SetContinuousStates(instance: Fmi3Instance, states: *const Fmi3Float64, n: usize) -> Fmi3Status;
-                fmi3GetContinuousStateDerivatives(
-                    instance: Fmi3Instance, derivatives: *mut Fmi3Float64, n: usize,
-                ) -> Fmi3Status;
-                fmi3GetEventIndicators(instance: Fmi3Instance, indicators: *mut Fmi3Float64, n: usize) -> Fmi3Status;
-                fmi3GetContinuousStates(instance: Fmi3Instance, states: *mut Fmi3Float64, n: usize) -> Fmi3Status;
-                fmi3GetNominalsOfContinuousStates(
-                    instance: Fmi3Instance, nominals: *mut Fmi3Float64, n: usize,
-                ) -> Fmi3Status;
-                fmi3GetNumberOfEventIndicators(instance: Fmi3Instance, n: *mut usize) -> Fmi3Status;
-                fmi3GetNumberOfContinuousStates(instance: Fmi3Instance, n: *mut usize) -> Fmi3Status;
+                ) -> Fmi3Status = g3::do_step(
+                    c, t, h, [event_handling_needed, terminate_simulation, early_return], last_successful_time
+                );
+            }
+            $crate::__get_set! { fmi3;
+                Fmi3Float64: fmi3GetFloat64 Fmi3GetFloat64 g3::read_float64,
+                    fmi3SetFloat64 Fmi3SetFloat64 g3::write_float64;
+                Fmi3Int32: fmi3GetInt32 Fmi3GetInt32 |i, v, o| i.get_integer(v, o),
+                    fmi3SetInt32 Fmi3SetInt32 |i, v, x| i.set_integer(v, x);
+                Fmi3Boolean: fmi3GetBoolean Fmi3GetBoolean g::read_booleans(u8::from),
+                    fmi3SetBoolean Fmi3SetBoolean g::write_booleans(|b: Fmi3Boolean| b != FMI3_FALSE);
+                // No String variable is settable: the call says why.
+                Fmi3String: fmi3GetString Fmi3GetString g::read_strings,
+                    fmi3SetString Fmi3SetString |i, v, _| i.set_string(v);
+                // The base types no variable of these FMUs has.
+                f32: fmi3GetFloat32 Fmi3GetFloat32 none_of!("Float32"),
+                    fmi3SetFloat32 Fmi3SetFloat32 none_of!("Float32");
+                i8: fmi3GetInt8 Fmi3GetInt8 none_of!("Int8"), fmi3SetInt8 Fmi3SetInt8 none_of!("Int8");
+                u8: fmi3GetUInt8 Fmi3GetUInt8 none_of!("UInt8"), fmi3SetUInt8 Fmi3SetUInt8 none_of!("UInt8");
+                i16: fmi3GetInt16 Fmi3GetInt16 none_of!("Int16"), fmi3SetInt16 Fmi3SetInt16 none_of!("Int16");
+                u16: fmi3GetUInt16 Fmi3GetUInt16 none_of!("UInt16"), fmi3SetUInt16 Fmi3SetUInt16 none_of!("UInt16");
+                u32: fmi3GetUInt32 Fmi3GetUInt32 none_of!("UInt32"), fmi3SetUInt32 Fmi3SetUInt32 none_of!("UInt32");
+                i64: fmi3GetInt64 Fmi3GetInt64 none_of!("Int64"), fmi3SetInt64 Fmi3SetInt64 none_of!("Int64");
+                u64: fmi3GetUInt64 Fmi3GetUInt64 none_of!("UInt64"), fmi3SetUInt64 Fmi3SetUInt64 none_of!("UInt64");
+            }
+            // What this FMU does not provide: each is refused with the reason (the capability flag).
+            $crate::__not_provided! { Fmi3Status;
+                "this FMU has no Event Mode (hasEventMode = false)" {
+                    fmi3EnterEventMode Fmi3EnterEventMode();
+                    fmi3UpdateDiscreteStates Fmi3UpdateDiscreteStates(
+                        *mut Fmi3Boolean, *mut Fmi3Boolean, *mut Fmi3Boolean, *mut Fmi3Boolean, *mut Fmi3Boolean,
+                        *mut Fmi3Float64,
+                    );
+                }
+                "providesPerElementDependencies = false (see ModelStructure)" {
+                    fmi3GetNumberOfVariableDependencies Fmi3GetNumberOfVariableDependencies(
+                        Fmi3ValueReference, *mut usize,
+                    );
+                    fmi3GetVariableDependencies Fmi3GetVariableDependencies(
+                        Fmi3ValueReference, *mut usize, *mut Fmi3ValueReference, *mut usize, *mut Fmi3DependencyKind,
+                        usize,
+                    );
+                }
+                "providesDirectionalDerivatives = false" {
+                    fmi3GetDirectionalDerivative Fmi3GetDirectionalDerivative(
+                        *const Fmi3ValueReference, usize, *const Fmi3ValueReference, usize, *const Fmi3Float64, usize,
+                        *mut Fmi3Float64, usize,
+                    );
+                }
+                "providesAdjointDerivatives = false" {
+                    fmi3GetAdjointDerivative Fmi3GetAdjointDerivative(
+                        *const Fmi3ValueReference, usize, *const Fmi3ValueReference, usize, *const Fmi3Float64, usize,
+                        *mut Fmi3Float64, usize,
+                    );
+                }
+                "no structural parameters, so no Configuration Mode (set parameters in Instantiated or Initialization \
+                 Mode)" {
+                    fmi3EnterConfigurationMode Fmi3EnterConfigurationMode();
+                }
+                "no structural parameters, so no Configuration Mode" {
+                    fmi3ExitConfigurationMode Fmi3ExitConfigurationMode();
+                }
+                "no clocks" {
+                    fmi3GetIntervalDecimal Fmi3GetIntervalDecimal(
+                        *const Fmi3ValueReference, usize, *mut Fmi3Float64, *mut Fmi3IntervalQualifier,
+                    );
+                    fmi3GetIntervalFraction Fmi3GetIntervalFraction(
+                        *const Fmi3ValueReference, usize, *mut u64, *mut u64, *mut Fmi3IntervalQualifier,
+                    );
+                    fmi3GetShiftDecimal Fmi3GetShiftDecimal(*const Fmi3ValueReference, usize, *mut Fmi3Float64);
+                    fmi3GetShiftFraction Fmi3GetShiftFraction(*const Fmi3ValueReference, usize, *mut u64, *mut u64);
+                    fmi3SetIntervalDecimal Fmi3SetIntervalDecimal(*const Fmi3ValueReference, usize, *const Fmi3Float64);
+                    fmi3SetIntervalFraction Fmi3SetIntervalFraction(
+                        *const Fmi3ValueReference, usize, *const u64, *const u64,
+                    );
+                    fmi3SetShiftDecimal Fmi3SetShiftDecimal(*const Fmi3ValueReference, usize, *const Fmi3Float64);
+                    fmi3SetShiftFraction Fmi3SetShiftFraction(*const Fmi3ValueReference, usize, *const u64, *const u64);
+                }
+                "providesEvaluateDiscreteStates = false" {
+                    fmi3EvaluateDiscreteStates Fmi3EvaluateDiscreteStates();
+                }
+                "this FMU has no Event Mode: fmi3ExitInitializationMode enters Step Mode" {
+                    fmi3EnterStepMode Fmi3EnterStepMode();
+                }
+                "maxOutputDerivativeOrder = 0" {
+                    fmi3GetOutputDerivatives Fmi3GetOutputDerivatives(
+                        *const Fmi3ValueReference, usize, *const Fmi3Int32, *mut Fmi3Float64, usize,
+                    );
+                }
+                "a Scheduled Execution function (this FMU is Co-Simulation only)" {
+                    fmi3ActivateModelPartition Fmi3ActivateModelPartition(Fmi3ValueReference, Fmi3Float64);
+                }
+                "a Model Exchange function (this FMU is Co-Simulation only)" {
+                    fmi3EnterContinuousTimeMode Fmi3EnterContinuousTimeMode();
+                    fmi3CompletedIntegratorStep Fmi3CompletedIntegratorStep(
+                        Fmi3Boolean, *mut Fmi3Boolean, *mut Fmi3Boolean,
+                    );
+                    fmi3SetTime Fmi3SetTime(Fmi3Float64);
+                    fmi3SetContinuousStates Fmi3SetContinuousStates(*const Fmi3Float64, usize);
+                    fmi3GetContinuousStateDerivatives Fmi3GetContinuousStateDerivatives(*mut Fmi3Float64, usize);
+                    fmi3GetEventIndicators Fmi3GetEventIndicators(*mut Fmi3Float64, usize);
+                    fmi3GetContinuousStates Fmi3GetContinuousStates(*mut Fmi3Float64, usize);
+                    fmi3GetNominalsOfContinuousStates Fmi3GetNominalsOfContinuousStates(*mut Fmi3Float64, usize);
+                    fmi3GetNumberOfEventIndicators Fmi3GetNumberOfEventIndicators(*mut usize);
+                    fmi3GetNumberOfContinuousStates Fmi3GetNumberOfContinuousStates(*mut usize);
+                }
             }
         }
         pub use __fmu_glue_fmi3::*;
