@@ -36,6 +36,31 @@
 //!   Otherwise (the switching is small against the limit, or there is no limit, as on the paper's arm)
 //!   φ_i is the configured `boundary_layer` (0: the paper's pure sign). A computed φ_i below the
 //!   configured one is raised to it.
+//! - **Learning and adaptation within the boundary layer.** Inside a layer φ_i > 0 the law is linear in
+//!   s, and its reaching term can be far weaker than the pure sign's sliding mode: FISM's
+//!   k D^(1-β) sat(s/φ) with the φ ≈ 10³ a ±2 N·m joint at 10 ms needs leaves almost nothing. What is
+//!   left must still beat the model error: with the nominal model ρ times the arm, a share (1 − ρ) of
+//!   the commanded c ė is missing from the arm's acceleration, which feeds s back positively. Then the
+//!   two memories that integrate s are no longer contracted: the learning (a_ff ← a_ff + L s, from
+//!   trial to trial) and the RBF network (W ← W + dt Γ h s, within the trial). The rule evaluates the
+//!   joint's loop linearised in the layer (`LinearJointLoop`: the arm's inertia M̂_ii/ρ, the method's
+//!   surface and reaching law with sat(s/φ) = s/φ, D^α by its Grünwald–Letnikov frequency response) at
+//!   the frequencies a trial holds, 2π/T to π/dt, with `G(jω)` the surface one unit of learned
+//!   acceleration leaves:
+//!   - the network's rate κ_i = Γ_i Σ_j h_j(0)² / M̂_ii closes the loop κ G(jω)/(jω), which can reach −1
+//!     only where Re G ≤ 0; Γ_i is cut so that κ_i stays below half of min ω/|G| there
+//!     ([`ADAPTATION_MARGIN`]; where Re G > 0 at every frequency the loop is passive and Γ_i stays);
+//!   - the learning multiplies each frequency of the error by |1 − L G(jω)| from one trial to the
+//!     next; L_i is cut to the largest value for which no frequency grows by more than
+//!     [`LEARNING_GROWTH`] (1 %) per trial ([`JointSizing::learning_growth`]: the factor at the
+//!     configured L).
+//!
+//!   With a pure sign (φ_i = 0; every joint of the paper's arm, which has no limit) the loop is a
+//!   sliding mode the linear loop does not describe, and L and Γ stay as configured. Measured on
+//!   gymnasium's Pusher (±2 N·m, 10 ms, 5 trials): FISM's L = 10 gave a factor 7.9 at ω = 2π/5 s and
+//!   the worst max|e| went 1.9e-2 → 2.4 rad; cut to L = 0.20–1.2, 1.9e-2 → 1.1e-2 rad. RFISM's network
+//!   was unstable within the first trial (0.17 rad); with Γ cut from 10 to 0.21 and L to 0.03–0.78, 7.2e-3 →
+//!   5.3e-3 rad.
 //!
 //! The chosen values and what they came from are [`SizedGains::joints`]; [`SizedGains::table`] prints
 //! them and [`SizedGains::to_toml`] writes the `[controller]` table a user can edit and pass back.
@@ -63,6 +88,167 @@ pub fn bandwidth_cap(dt: f64) -> f64 {
     std::f64::consts::PI / (10.0 * dt)
 }
 
+/// The most any frequency of a trial may grow from one trial to the next under the learning update: the
+/// learning gain is cut until the trial-to-trial factor `|1 − L G(jω)|` of the joint's loop stays at or
+/// below it ([`ArmControllerConfig::sized`], "Learning and adaptation within the boundary layer").
+pub const LEARNING_GROWTH: f64 = 1.01;
+
+/// The gain margin the RBF network's adaptation keeps: its gain is at most half the one at which the
+/// joint's loop within its boundary layer would lose its stability.
+pub const ADAPTATION_MARGIN: f64 = 2.0;
+
+/// Frequencies, log-spaced from the trial's 2π/T to the sample rate's π/dt, at which a joint's loop is
+/// evaluated.
+const LOOP_FREQUENCIES: usize = 2000;
+
+/// A complex number, for the joint loop's frequency response (nothing more is needed than these).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Complex {
+    re: f64,
+    im: f64,
+}
+
+impl Complex {
+    const fn new(re: f64, im: f64) -> Self {
+        Complex { re, im }
+    }
+    fn real(re: f64) -> Self {
+        Complex { re, im: 0.0 }
+    }
+    fn norm_sqr(self) -> f64 {
+        self.re * self.re + self.im * self.im
+    }
+    fn abs(self) -> f64 {
+        self.re.hypot(self.im)
+    }
+    fn powf(self, x: f64) -> Self {
+        let (r, theta) = (self.abs().powf(x), x * self.im.atan2(self.re));
+        Complex::new(r * theta.cos(), r * theta.sin())
+    }
+}
+
+impl std::ops::Add for Complex {
+    type Output = Complex;
+    fn add(self, o: Complex) -> Complex {
+        Complex::new(self.re + o.re, self.im + o.im)
+    }
+}
+
+impl std::ops::Mul for Complex {
+    type Output = Complex;
+    fn mul(self, o: Complex) -> Complex {
+        Complex::new(self.re * o.re - self.im * o.im, self.re * o.im + self.im * o.re)
+    }
+}
+
+impl std::ops::Mul<Complex> for f64 {
+    type Output = Complex;
+    fn mul(self, o: Complex) -> Complex {
+        Complex::new(self * o.re, self * o.im)
+    }
+}
+
+impl std::ops::Div for Complex {
+    type Output = Complex;
+    fn div(self, o: Complex) -> Complex {
+        let d = o.norm_sqr();
+        Complex::new((self.re * o.re + self.im * o.im) / d, (self.im * o.re - self.re * o.im) / d)
+    }
+}
+
+/// One joint's loop linearised within its boundary layer φ > 0, where sat(s/φ) = s/φ: the error e of a
+/// joint of inertia M̂/ρ (the nominal model is ρ times the arm) under the method's law, each operator by
+/// its frequency response at p = jω (D^α by the Grünwald–Letnikov symbol ((1 − e^(−p dt))/dt)^α of the
+/// discrete operator, the rest continuous). The law's commanded acceleration reaches the arm scaled by ρ:
+/// `p² e = −ρ (a_law(p) e + a_ff)`; `s(p)` is the surface per unit e.
+struct LinearJointLoop {
+    method: Method,
+    c: f64,
+    lambda: f64,
+    k: f64,
+    beta: f64,
+    gamma: f64,
+    boundary_layer: f64,
+    nominal_inertia: f64,
+    model_scale: f64,
+    dt: f64,
+}
+
+impl LinearJointLoop {
+    /// The trial's frequencies [rad/s].
+    fn frequencies(trial: f64, dt: f64) -> impl Iterator<Item = f64> {
+        let (low, high) = ((2.0 * std::f64::consts::PI / trial).ln(), (std::f64::consts::PI / dt).ln());
+        (0..LOOP_FREQUENCIES).map(move |j| (low + (high - low) * j as f64 / (LOOP_FREQUENCIES - 1) as f64).exp())
+    }
+
+    /// D^α at p = jω.
+    fn fractional(&self, alpha: f64, w: f64) -> Complex {
+        let x = w * self.dt;
+        Complex::new((1.0 - x.cos()) / self.dt, x.sin() / self.dt).powf(alpha)
+    }
+
+    /// s(p) and the law's acceleration per unit e without the network, at ω: the reaching term with
+    /// sat(s/φ) = s/φ (eqs. 13, 28, 32), and for the RBF variants the robust torque γ s/φ through M̂.
+    fn surface_and_law(&self, w: f64) -> (Complex, Complex) {
+        let p = Complex::new(0.0, w);
+        let g = 1.0 / self.boundary_layer;
+        let s = match self.method.surface() {
+            Surface::Classic => Complex::real(self.c) + p,
+            Surface::Fractional => Complex::real(self.c) + p * self.fractional(self.beta - 1.0, w),
+        };
+        let law = match (self.method.surface(), self.method.reaching_law()) {
+            (Surface::Classic, ReachingLaw::Exponential) => self.c * p + (self.lambda * g + self.k) * s,
+            (Surface::Classic, ReachingLaw::Fractional) => {
+                self.c * p + (self.k * g) * (self.fractional(1.0 - self.beta, w) * s)
+            }
+            (Surface::Fractional, _) => {
+                self.fractional(1.0 - self.beta, w) * (self.c * p + (self.lambda * g + self.k) * s)
+            }
+        };
+        let robust =
+            if self.method.uses_rbf() { (self.gamma * g / self.nominal_inertia) * s } else { Complex::real(0.0) };
+        (s, law + robust)
+    }
+
+    /// G(jω) = s / a_ff: the surface one unit of learned acceleration leaves, with the network's
+    /// adaptation as an integral of s at rate `kappa` [1/s² per unit s] (Γ Σ_j h_j² / M̂ at e = ė = 0).
+    fn learning_response(&self, w: f64, kappa: f64) -> Complex {
+        let p = Complex::new(0.0, w);
+        let (s, law) = self.surface_and_law(w);
+        let law = law + (kappa * s) / p;
+        (self.model_scale * s) / (p * p + self.model_scale * law)
+    }
+
+    /// The largest network rate κ that keeps the loop stable with a gain margin of [`ADAPTATION_MARGIN`]:
+    /// the integral closes the loop `κ G(jω) / (jω)`, which can reach −1 only where Re G ≤ 0, so κ stays
+    /// below ω / |G| there (`inf` where Re G > 0 at every frequency: the loop is passive and any rate is
+    /// stable).
+    fn stable_adaptation_rate(&self, trial: f64) -> f64 {
+        LinearJointLoop::frequencies(trial, self.dt)
+            .filter_map(|w| {
+                let g = self.learning_response(w, 0.0);
+                (g.re <= 0.0).then(|| w / g.abs())
+            })
+            .fold(f64::INFINITY, f64::min)
+            / ADAPTATION_MARGIN
+    }
+
+    /// The worst trial-to-trial factor |1 − L G(jω)| at learning gain `l`, and the largest gain ≤ `l`
+    /// at which no frequency grows by more than [`LEARNING_GROWTH`] per trial: per frequency,
+    /// |1 − L G|² ≤ r² holds for L ≤ (Re G + √(Re G² + (r² − 1)|G|²)) / |G|².
+    fn learning_gain(&self, trial: f64, kappa: f64, l: f64) -> (f64, f64) {
+        let r2 = LEARNING_GROWTH * LEARNING_GROWTH - 1.0;
+        let (mut growth, mut allowed) = (0.0f64, l);
+        for w in LinearJointLoop::frequencies(trial, self.dt) {
+            let g = self.learning_response(w, kappa);
+            let m2 = g.norm_sqr();
+            growth = growth.max((Complex::real(1.0) + (-l) * g).abs());
+            allowed = allowed.min((g.re + (g.re * g.re + r2 * m2).sqrt()) / m2);
+        }
+        (growth, allowed)
+    }
+}
+
 /// What one joint's gains were sized from, and the switching they give.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointSizing {
@@ -82,6 +268,10 @@ pub struct JointSizing {
     pub switching_amplitude: f64,
     /// H_i: the torque left beside gravity [N·m] (`inf` without a limit).
     pub headroom: f64,
+    /// Within a boundary layer (φ_i > 0): the worst trial-to-trial factor |1 − L G(jω)| of the joint's
+    /// linearised loop at the configured learning gain (above [`LEARNING_GROWTH`], the gain was cut);
+    /// `None` for the pure sign, a sliding mode the linear loop does not describe.
+    pub learning_growth: Option<f64>,
 }
 
 /// A configuration sized to an arm ([`ArmControllerConfig::sized`]).
@@ -271,14 +461,41 @@ impl ArmControllerConfig {
                 g.boundary_layer
             };
             let (centres, width) = cfg.joint_rbf(i);
-            c.push(cfg.c[i].min(cap));
+            let c_i = cfg.c[i].min(cap);
+            let (mut learning_gain, mut adaptation_gain, mut learning_growth) =
+                (cfg.joint_learning_gain(i), adaptation_gain, None);
+            if boundary_layer > 0.0 {
+                let joint_loop = LinearJointLoop {
+                    method: cfg.method,
+                    c: c_i,
+                    lambda,
+                    k,
+                    beta: cfg.beta,
+                    gamma,
+                    boundary_layer,
+                    nominal_inertia: m,
+                    model_scale,
+                    dt,
+                };
+                // The network's adaptation integrates s at κ = Γ Σ_j h_j² / M̂ (the Gaussians at e = ė = 0).
+                let h2: f64 = centres.iter().map(|c| (-2.0 * c * c / (width * width)).exp()).sum();
+                let mut kappa = if cfg.method.uses_rbf() { adaptation_gain * h2 / m } else { 0.0 };
+                let stable = joint_loop.stable_adaptation_rate(trial);
+                if kappa > stable {
+                    (kappa, adaptation_gain) = (stable, stable * m / h2);
+                }
+                let (growth, allowed) = joint_loop.learning_gain(trial, kappa, learning_gain);
+                learning_gain = learning_gain.min(allowed.max(0.0));
+                learning_growth = Some(growth);
+            }
+            c.push(c_i);
             per_joint.lambda.push(lambda);
             per_joint.k.push(k);
             per_joint.gamma.push(gamma);
             per_joint.adaptation_gain.push(adaptation_gain);
             per_joint.rbf_width.push(width);
             per_joint.rbf_centres.push(centres.to_vec());
-            per_joint.learning_gain.push(cfg.joint_learning_gain(i));
+            per_joint.learning_gain.push(learning_gain);
             per_joint.boundary_layer.push(boundary_layer);
             joints.push(JointSizing {
                 nominal_inertia: m,
@@ -289,6 +506,7 @@ impl ArmControllerConfig {
                 switching_acceleration: a_sw,
                 switching_amplitude: amplitude,
                 headroom,
+                learning_growth,
             });
         }
         let disturbance =
@@ -308,10 +526,12 @@ impl SizedGains {
         let p = &cfg.per_joint;
         let mut s = format!(
             "Gains sized to the arm ({}, dt = {} s; rules: σ = inertia / the paper's, 2 digits; γ, Γ and the pulse × σ; c, k ≤ π/(10 dt); \
-             φ > 0 where the switching torque A exceeds {} of the headroom H = limit − gravity)\n\n",
+             φ > 0 where the switching torque A exceeds {} of the headroom H = limit − gravity; within φ > 0, Γ and L cut \
+             so that the linearised loop keeps its stability and no frequency grows by more than {} per trial)\n\n",
             cfg.method,
             cfg.sample_time,
-            SWITCHING_SHARE
+            SWITCHING_SHARE,
+            LEARNING_GROWTH
         );
         s.push_str("| joint | M̂_ii [kg·m²] | gravity [N·m] | limit [N·m] | σ | c | λ | k | γ [N·m] | Γ | L | φ | A [N·m] | H [N·m] | pulse [N·m] |\n");
         s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -514,6 +734,75 @@ mod tests {
         // At dt = 20 ms the cap π/(10 dt) ≈ 15.7 rad/s binds c and k.
         let slow = one(Method::Ismc, 1000.0, 0.02).sized(&mut arm, 0.8, Disturbance::default()).unwrap();
         assert_eq!((slow.config.c[0], slow.config.per_joint.k[0]), (bandwidth_cap(0.02), bandwidth_cap(0.02)));
+    }
+
+    /// One joint of inertia `m` (no gravity) driven at `dt` by `cfg`'s controller, whose nominal model is
+    /// 0.8 m, through its torque limit: the worst max|e| of each of `trials` trials, the arm restarting
+    /// on the reference. The joint moves by semi-implicit Euler as MuJoCo's default integrator does.
+    fn limited_joint_trials(cfg: ArmControllerConfig, m: f64, trials: usize) -> Vec<f64> {
+        let (dt, limit) = (cfg.sample_time, cfg.torque_limit[0]);
+        let n = cfg.samples_per_trial().unwrap();
+        let r = cfg.reference.joints[0];
+        let mut ctl = ArmController::new(cfg, Diagonal { m: vec![0.8 * m], g: vec![0.0] }).unwrap();
+        (0..trials)
+            .map(|_| {
+                let (mut q, mut dq, mut worst) = (r.offset, r.amplitude * r.omega, 0.0f64);
+                for _ in 0..n {
+                    let out = ctl.sample(&[q], &[dq], None).unwrap();
+                    worst = worst.max(out.joints[0].e.abs());
+                    dq += dt * out.tau[0].clamp(-limit, limit) / m;
+                    q += dt * dq;
+                }
+                worst
+            })
+            .collect()
+    }
+
+    /// The Pusher's shoulder in miniature: a 0.81 kg·m² joint limited to ±2 N·m at 10 ms. FISM's
+    /// switching (a_sw = k dt^(β-1) ≈ 125 rad/s², flipping 162 N·m) needs a boundary layer φ ≈ 10³,
+    /// inside which its reaching term k D^(1-β) s/φ all but vanishes: the surface's own c ė, with the
+    /// model 0.8 times the arm, leaves the loop with a negative real part at the trial's low frequencies,
+    /// and the learning at the paper's L = 10 multiplies them by |1 − L G| ≈ 8 per trial. Measured here
+    /// with that L kept: the error grows more than tenfold by the fifth trial. With the learning gain cut
+    /// to where no frequency grows by more than LEARNING_GROWTH per trial, no trial is worse than the
+    /// first by more than 1 %. ISMC on the same joint contracts at L = 10 and keeps it.
+    #[test]
+    fn the_learning_gain_is_cut_where_the_boundary_layer_leaves_it_no_contraction() {
+        let (m, dt) = (0.81, 0.01);
+        let one = |method| ArmControllerConfig {
+            torque_limit: vec![2.0],
+            sample_time: dt,
+            trial_length: 5.0,
+            c: vec![bandwidth_cap(dt)],
+            reference: ArmReference {
+                kind: Reference::Sine,
+                joints: vec![JointReference { amplitude: 0.15, omega: 3.0, ..JointReference::default() }],
+            },
+            ..ArmControllerConfig::for_joints(method, 1)
+        };
+        let sized = one(Method::Fism)
+            .sized(&mut Diagonal { m: vec![0.8 * m], g: vec![0.0] }, 0.8, Disturbance::default())
+            .unwrap();
+        let (j, p) = (sized.joints[0], &sized.config.per_joint);
+        assert!(p.boundary_layer[0] > 100.0, "{j:?}");
+        let growth = j.learning_growth.expect("a boundary layer: the linear loop applies");
+        assert!(growth > 5.0, "{growth}");
+        assert!(p.learning_gain[0] < 1.0, "{:?}", p.learning_gain);
+        let old = ArmControllerConfig {
+            per_joint: JointGains { learning_gain: vec![10.0], ..p.clone() },
+            ..sized.config.clone()
+        };
+        let ran_away = limited_joint_trials(old, m, 5);
+        assert!(ran_away[4] > 10.0 * ran_away[0], "{ran_away:?}");
+        let cut = limited_joint_trials(sized.config.clone(), m, 5);
+        // 1 %: the goal for a method that tracks, the same share LEARNING_GROWTH allows per frequency.
+        assert!(cut.iter().all(|&e| e <= 1.01 * cut[0]), "{cut:?}");
+        let ismc = one(Method::Ismc)
+            .sized(&mut Diagonal { m: vec![0.8 * m], g: vec![0.0] }, 0.8, Disturbance::default())
+            .unwrap();
+        assert!(ismc.config.per_joint.boundary_layer[0] > 0.0);
+        assert!(ismc.joints[0].learning_growth.unwrap() <= 1.0, "{:?}", ismc.joints[0]);
+        assert_eq!(ismc.config.per_joint.learning_gain, [10.0]);
     }
 
     /// What cannot be sized is refused by name: an external reference, a model without inertia, an
