@@ -153,6 +153,14 @@ pub(crate) struct JointGain {
     pub(crate) boundary_layer: f64,
 }
 
+impl JointGain {
+    /// The same five values, bit for bit.
+    fn same_bits(&self, other: &JointGain) -> bool {
+        let bits = |g: &JointGain| [g.lambda, g.k, g.gamma, g.adaptation_gain, g.boundary_layer].map(f64::to_bits);
+        bits(self) == bits(other)
+    }
+}
+
 impl ArmControllerConfig {
     /// Joint `i`'s value of a gain: its entry of the per-joint list, or the scalar if the list is empty.
     fn joint_value(list: &[f64], scalar: f64, i: usize) -> f64 {
@@ -515,13 +523,8 @@ impl ArmLaw<'_> {
         // Every slice cut to n up front, so the loop below indexes without bounds checks.
         let (q, dq, c, given, gains) = (&q[..n], &dq[..n], &cfg.c[..n], given.map(|g| &g[..n]), &self.gains[..n]);
         let a_ff = self.a_ff.map(|r| &r[..n]);
-        let scalar = JointGain {
-            lambda: cfg.lambda,
-            k: cfg.k,
-            gamma: cfg.gamma,
-            adaptation_gain: cfg.adaptation_gain,
-            boundary_layer: cfg.boundary_layer,
-        };
+        // Every joint's gains when they are the same (`UNIFORM`).
+        let uniform = gains[0];
         let (joints_out, acc) = (&mut out.joints[..n], &mut out.acc[..n]);
         // Joints two at a time: the operators of one kind share their order, so each pair is pushed in one
         // interleaved pass (`FractionalDerivative::push_pair`, bit for bit two pushes); an odd last joint
@@ -540,9 +543,9 @@ impl ArmLaw<'_> {
             let e = [0, 1].map(|k| r[k].qd - q[idx[k]]);
             let de = [0, 1].map(|k| r[k].dqd - dq[idx[k]]);
             let c = idx.map(|i| c[i]);
-            // With the scalars on every joint (the paper's arm) they are read as loop invariants, which
+            // With the same gains on every joint (the paper's arm) they are read as loop invariants, which
             // the cheapest methods' speed needs.
-            let g = if UNIFORM { [scalar; 2] } else { idx.map(|i| gains[i]) };
+            let g = if UNIFORM { [uniform; 2] } else { idx.map(|i| gains[i]) };
             let integral = ops.integral(first, pair, de);
             let s = [0, 1].map(|k| c[k] * e[k] + integral.map_or(de[k], |d| d[k]));
             let sw = [0, 1].map(|k| switching(s[k], g[k].boundary_layer));
@@ -797,7 +800,8 @@ pub struct ArmController<M> {
     hidden_valid: bool,
     /// Each joint's gains, resolved from the configuration once.
     gains: Vec<JointGain>,
-    /// No per-joint list of λ, k, γ, Γ, φ is set: every joint has the scalars.
+    /// Every joint has the same λ, k, γ, Γ and φ, bit for bit (`gains[0]`'s): the law reads them as loop
+    /// invariants.
     uniform_gains: bool,
 }
 
@@ -834,9 +838,9 @@ impl<M: NominalModel> ArmController<M> {
         let hidden = vec![0.0; n * config.rbf_centres.len()];
         let labels = (1..=n).map(|i| i.to_string()).collect();
         let gains = config.joint_gains(n);
-        let p = &config.per_joint;
-        let uniform_gains =
-            [&p.lambda, &p.k, &p.gamma, &p.adaptation_gain, &p.boundary_layer].iter().all(|l| l.is_empty());
+        // Decided by the values, not by which lists are set: a sized configuration fills every list, and
+        // on an arm whose joints all get the same gains (the paper's) it runs the uniform copy too.
+        let uniform_gains = gains.iter().all(|g| g.same_bits(&gains[0]));
         Ok(ArmController {
             config,
             nominal,
@@ -861,6 +865,13 @@ impl<M: NominalModel> ArmController<M> {
     /// Number of joints.
     pub fn dof(&self) -> usize {
         self.state.joints.len()
+    }
+
+    /// Every joint has the same λ, k, γ, Γ and φ: the sample runs the copy that reads them as loop
+    /// invariants.
+    #[cfg(test)]
+    pub(crate) fn has_uniform_gains(&self) -> bool {
+        self.uniform_gains
     }
 
     /// The configuration it runs.
@@ -1034,13 +1045,7 @@ impl<M: NominalModel> ArmController<M> {
     #[inline(always)]
     fn take_buffered<const UNIFORM: bool>(&mut self) {
         let cfg = &self.config;
-        let scalar = JointGain {
-            lambda: cfg.lambda,
-            k: cfg.k,
-            gamma: cfg.gamma,
-            adaptation_gain: cfg.adaptation_gain,
-            boundary_layer: cfg.boundary_layer,
-        };
+        let uniform = self.gains[0];
         let (hidden, width) =
             (std::mem::take(&mut self.hidden_valid).then_some(&self.hidden[..]), cfg.rbf_centres.len());
         let out = &self.out.joints;
@@ -1051,7 +1056,7 @@ impl<M: NominalModel> ArmController<M> {
             let pair = first + 1 < n;
             let idx = [first, if pair { first + 1 } else { first }];
             let (e, de, s) = (idx.map(|i| out[i].e), idx.map(|i| out[i].de), idx.map(|i| out[i].s));
-            let g = if UNIFORM { [scalar; 2] } else { idx.map(|i| self.gains[i]) };
+            let g = if UNIFORM { [uniform; 2] } else { idx.map(|i| self.gains[i]) };
             let sw = [0, 1].map(|k| switching(s[k], g[k].boundary_layer));
             let reaching = [0, 1].map(|k| cfg.c[idx[k]] * de[k] + g[k].lambda * sw[k] + g[k].k * s[k]);
             let (head, rest) = joints.split_at_mut(first + 1);
@@ -1134,7 +1139,7 @@ impl<M: NominalModel> ArmController<M> {
         // Two joints (the paper's arm) get a copy of the sample with the count a constant: its loops
         // unroll and its bounds checks go, which the two-link controller's cheapest methods need to keep
         // their speed.
-        // Gains that are the scalars on every joint get copies of their own, reading them as loop
+        // Gains that are the same on every joint get copies of their own, reading them as loop
         // invariants (per-joint gains cost a branch or a load per joint otherwise).
         match (self.dof(), self.uniform_gains) {
             (2, true) => self.evaluate_sized::<TAKE, CHECK_REFERENCE, true>(2, q, dq, external),

@@ -484,6 +484,65 @@ fn per_joint_gains_are_each_joints_scalars() {
     }
 }
 
+/// Per-joint lists whose entries are the same on every joint (as a sized configuration's are on an arm
+/// whose joints all get the same gains) take the uniform copy of the sample, which reads the gains as
+/// loop invariants, and give the bits of those values set as the scalars, over three trials (learning,
+/// networks and torque limits included) for every method; even when they differ from the scalars they
+/// replace. One differing entry takes the per-joint copy.
+#[test]
+fn equal_per_joint_gains_take_the_uniform_path() {
+    let same = JointGains {
+        lambda: vec![2.0; 3],
+        k: vec![20.0; 3],
+        gamma: vec![0.05; 3],
+        adaptation_gain: vec![60.0; 3],
+        rbf_width: vec![2.0; 3],
+        rbf_centres: vec![vec![-0.2, 0.0, 0.3]; 3],
+        learning_gain: vec![4.0; 3],
+        boundary_layer: vec![0.05; 3],
+    };
+    for method in Method::ALL {
+        for torque_limit in [Vec::new(), limits3(method)] {
+            let listed = ArmControllerConfig {
+                per_joint: same.clone(),
+                rbf_centres: vec![0.0; 3],
+                torque_limit: torque_limit.clone(),
+                ..config3(method)
+            };
+            let scalars = ArmControllerConfig {
+                lambda: 2.0,
+                k: 20.0,
+                gamma: 0.05,
+                adaptation_gain: 60.0,
+                rbf_width: 2.0,
+                rbf_centres: vec![-0.2, 0.0, 0.3],
+                learning_gain: 4.0,
+                boundary_layer: 0.05,
+                per_joint: JointGains::default(),
+                ..listed.clone()
+            };
+            let mut a = ArmController::new(listed.clone(), three_joints()).unwrap();
+            let mut b = ArmController::new(scalars, three_joints()).unwrap();
+            assert!(a.has_uniform_gains() && b.has_uniform_gains(), "{method}");
+            for n in 0..150 {
+                let (q, dq) = measured(&listed.reference, n);
+                let x = a.sample(&q, &dq, None).unwrap().clone();
+                let y = b.sample(&q, &dq, None).unwrap();
+                assert_eq!(
+                    x.tau.iter().map(|t| t.to_bits()).collect::<Vec<_>>(),
+                    y.tau.iter().map(|t| t.to_bits()).collect::<Vec<_>>(),
+                    "{method} n = {n}"
+                );
+                assert_eq!(&x.joints, &y.joints, "{method} n = {n}");
+            }
+            assert_eq!(a.learning().profile(), b.learning().profile(), "{method}");
+            let mut one_differs = listed.clone();
+            one_differs.per_joint.k[2] = 21.0;
+            assert!(!ArmController::new(one_differs, three_joints()).unwrap().has_uniform_gains(), "{method}");
+        }
+    }
+}
+
 /// The per-joint lists are checked by name: a list of another length than the arm's joints, an entry
 /// out of its scalar's range, a joint's centres of another count than `rbf_centres`.
 #[test]
