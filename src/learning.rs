@@ -90,19 +90,10 @@ impl IterativeLearning {
     /// End of a trial: `a_ff ← a_ff + L s`, and clear the recorded surface (a sample that a shortened
     /// trial never reached contributes 0).
     pub fn end_trial(&mut self) {
-        if self.joint_gains.is_empty() {
-            for (ff, s) in self.feedforward.iter_mut().zip(self.surface.iter_mut()) {
-                *ff += self.gain * *s;
-                *s = 0.0;
-            }
-            return;
-        }
-        let joints = self.joints;
-        for (ff, s) in self.feedforward.chunks_exact_mut(joints).zip(self.surface.chunks_exact_mut(joints)) {
-            for ((ff, s), gain) in ff.iter_mut().zip(s.iter_mut()).zip(&self.joint_gains) {
-                *ff += gain * *s;
-                *s = 0.0;
-            }
+        let joints = self.joints.max(1);
+        for (n, (ff, s)) in self.feedforward.iter_mut().zip(self.surface.iter_mut()).enumerate() {
+            *ff += self.joint_gains.get(n % joints).copied().unwrap_or(self.gain) * *s;
+            *s = 0.0;
         }
     }
 

@@ -299,6 +299,28 @@ fn four_digits(x: f64) -> String {
     }
 }
 
+/// Call `at(q_d, q̇_d, q̈_d)` at each of the [`SIZING_POINTS`] evenly spaced times of one trial of
+/// `reference` over `trial` seconds, for `n` joints (an external reference has no setpoints: refused).
+fn walk_reference(
+    reference: &ArmReference,
+    n: usize,
+    trial: f64,
+    mut at: impl FnMut(&[f64], &[f64], &[f64]) -> Result<()>,
+) -> Result<()> {
+    let (mut q, mut dq, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for p in 0..SIZING_POINTS {
+        let t = p as f64 * trial / SIZING_POINTS as f64;
+        for i in 0..n {
+            let s = reference.setpoint(i, t).ok_or_else(|| {
+                Error::invalid("reference", "external", "a sine or step reference to size the gains along")
+            })?;
+            (q[i], dq[i], ddq[i]) = (s.qd, s.dqd, s.ddqd);
+        }
+        at(&q, &dq, &ddq)?;
+    }
+    Ok(())
+}
+
 /// Per joint, the largest M̂_ii and |b̂_i(q, 0)| at the setpoints of `reference` over `trial` seconds.
 fn along_reference(
     nominal: &mut impl NominalModel,
@@ -308,22 +330,15 @@ fn along_reference(
     let n = nominal.dof();
     let (mut inertia, mut gravity) = (vec![0.0f64; n], vec![0.0f64; n]);
     let zero = vec![0.0; n];
-    for p in 0..SIZING_POINTS {
-        let t = p as f64 * trial / SIZING_POINTS as f64;
-        let q: Vec<f64> = (0..n)
-            .map(|i| {
-                reference.setpoint(i, t).map(|s| s.qd).ok_or_else(|| {
-                    Error::invalid("reference", "external", "a sine or step reference to size the gains along")
-                })
-            })
-            .collect::<Result<_>>()?;
-        let m = nominal.inertia_matrix(&q)?;
-        let b = nominal.bias_forces(&q, &zero)?;
+    walk_reference(reference, n, trial, |q, _, _| {
+        let m = nominal.inertia_matrix(q)?;
+        let b = nominal.bias_forces(q, &zero)?;
         for i in 0..n {
             inertia[i] = inertia[i].max(m[(i, i)]);
             gravity[i] = gravity[i].max(b[i].abs());
         }
-    }
+        Ok(())
+    })?;
     Ok((inertia, gravity))
 }
 
@@ -355,21 +370,14 @@ const REFERENCE_PASSES: usize = 4;
 /// `τ_ff = M̂(q_d) q̈_d + b̂(q_d, q̇_d)` (gravity, damping and Coriolis in b̂), per joint.
 pub fn reference_torque(nominal: &mut impl NominalModel, reference: &ArmReference, trial: f64) -> Result<Vec<f64>> {
     let n = nominal.dof();
-    let mut peak = vec![0.0f64; n];
-    let (mut q, mut dq, mut ddq, mut tau) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    for p in 0..SIZING_POINTS {
-        let t = p as f64 * trial / SIZING_POINTS as f64;
-        for i in 0..n {
-            let s = reference
-                .setpoint(i, t)
-                .ok_or_else(|| Error::invalid("reference", "external", "a sine or step reference"))?;
-            (q[i], dq[i], ddq[i]) = (s.qd, s.dqd, s.ddqd);
-        }
-        nominal.inverse_dynamics(&q, &dq, &ddq, &mut tau)?;
+    let (mut peak, mut tau) = (vec![0.0f64; n], vec![0.0; n]);
+    walk_reference(reference, n, trial, |q, dq, ddq| {
+        nominal.inverse_dynamics(q, dq, ddq, &mut tau)?;
         for i in 0..n {
             peak[i] = peak[i].max(tau[i].abs());
         }
-    }
+        Ok(())
+    })?;
     Ok(peak)
 }
 
@@ -661,6 +669,8 @@ mod tests {
                 (bits, ctl.learning().profile().to_vec())
             };
             assert_eq!(run(sized.config.clone()), run(cfg), "{method}");
+            // Every list filled, every joint the paper's values: the uniform copy of the sample.
+            assert!(ArmController::new(sized.config.clone(), paper_nominal()).unwrap().has_uniform_gains(), "{method}");
         }
     }
 
