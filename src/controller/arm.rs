@@ -344,6 +344,14 @@ pub(crate) fn samples_per_trial(trial_length: f64, sample_time: f64) -> Option<u
     (trial_length > 0.0).then(|| (trial_length / sample_time).round() as usize)
 }
 
+/// `[f(0), f(1)]`: the two entries of a pair of joints, written out so that the sample's code does not
+/// depend on where the compiler places `array::map`'s copies (a closure left out of line in another
+/// codegen unit costs a call per entry, which the cheapest methods feel).
+#[inline(always)]
+fn per_pair<T>(mut f: impl FnMut(usize) -> T) -> [T; 2] {
+    [f(0), f(1)]
+}
+
 /// Push `x[0]` into `a` and `x[1]` into `b` (both operators of one kind, or `b` absent for an odd last
 /// joint, whose entry 1 is then a copy of entry 0); `None` when the method has no such operator.
 #[inline(always)]
@@ -409,8 +417,9 @@ trait JointsOps {
 /// The joints' memory advanced by the sample. With torque limits (`defer`), the networks' updates wait
 /// for the saturation of the torques they feed (the hidden layers kept in `hidden`, `width` per joint);
 /// without, each network adapts as it outputs, in one pass over its Gaussians.
-struct TakeJoints<'a> {
+struct TakeJoints<'a, const NEVER_DEFERS: bool> {
     joints: &'a mut [JointLoop],
+    /// Defer (looked at only by a copy of the law that can have limits, not `NEVER_DEFERS`).
     defer: bool,
     hidden: &'a mut [f64],
     width: usize,
@@ -424,7 +433,7 @@ struct PeekJoints<'a> {
     width: usize,
 }
 
-impl TakeJoints<'_> {
+impl<const NEVER_DEFERS: bool> TakeJoints<'_, NEVER_DEFERS> {
     #[inline]
     fn pair(&mut self, first: usize, pair: bool) -> (&mut JointLoop, Option<&mut JointLoop>) {
         let (head, rest) = self.joints.split_at_mut(first + 1);
@@ -432,7 +441,7 @@ impl TakeJoints<'_> {
     }
 }
 
-impl JointsOps for TakeJoints<'_> {
+impl<const NEVER_DEFERS: bool> JointsOps for TakeJoints<'_, NEVER_DEFERS> {
     #[inline]
     fn integral(&mut self, first: usize, pair: bool, de: [f64; 2]) -> Option<[f64; 2]> {
         let (j0, j1) = self.pair(first, pair);
@@ -448,7 +457,7 @@ impl JointsOps for TakeJoints<'_> {
     #[inline(always)]
     fn rbf(&mut self, i: usize, x: [f64; 2], s: f64, gain: f64, dt: f64) -> Option<f64> {
         let net = self.joints[i].rbf.as_mut()?;
-        Some(if self.defer {
+        Some(if !NEVER_DEFERS && self.defer {
             net.peek_hidden(x, &mut self.hidden[i * self.width..(i + 1) * self.width])
         } else {
             net.output_then_adapt(x, s, gain, dt)
@@ -523,7 +532,6 @@ impl ArmLaw<'_> {
         // Every slice cut to n up front, so the loop below indexes without bounds checks.
         let (q, dq, c, given, gains) = (&q[..n], &dq[..n], &cfg.c[..n], given.map(|g| &g[..n]), &self.gains[..n]);
         let a_ff = self.a_ff.map(|r| &r[..n]);
-        // Every joint's gains when they are the same (`UNIFORM`).
         let uniform = gains[0];
         let (joints_out, acc) = (&mut out.joints[..n], &mut out.acc[..n]);
         // Joints two at a time: the operators of one kind share their order, so each pair is pushed in one
@@ -540,16 +548,16 @@ impl ArmLaw<'_> {
             // (An odd last joint's entry 1 is a copy: its reference is not evaluated twice.)
             let r0 = setpoint(first);
             let r = [r0, if pair { setpoint(first + 1) } else { r0 }];
-            let e = [0, 1].map(|k| r[k].qd - q[idx[k]]);
-            let de = [0, 1].map(|k| r[k].dqd - dq[idx[k]]);
-            let c = idx.map(|i| c[i]);
+            let e = per_pair(|k| r[k].qd - q[idx[k]]);
+            let de = per_pair(|k| r[k].dqd - dq[idx[k]]);
+            let c = per_pair(|k| c[idx[k]]);
             // With the same gains on every joint (the paper's arm) they are read as loop invariants, which
             // the cheapest methods' speed needs.
-            let g = if UNIFORM { [uniform; 2] } else { idx.map(|i| gains[i]) };
+            let g = if UNIFORM { [uniform; 2] } else { per_pair(|k| gains[idx[k]]) };
             let integral = ops.integral(first, pair, de);
-            let s = [0, 1].map(|k| c[k] * e[k] + integral.map_or(de[k], |d| d[k]));
-            let sw = [0, 1].map(|k| switching(s[k], g[k].boundary_layer));
-            let reaching = [0, 1].map(|k| c[k] * de[k] + g[k].lambda * sw[k] + g[k].k * s[k]);
+            let s = per_pair(|k| c[k] * e[k] + integral.map_or(de[k], |d| d[k]));
+            let sw = per_pair(|k| switching(s[k], g[k].boundary_layer));
+            let reaching = per_pair(|k| c[k] * de[k] + g[k].lambda * sw[k] + g[k].k * s[k]);
             let a = match super::derivative_input(cfg.method, sw, reaching) {
                 None => reaching,
                 Some(x) => {
@@ -557,7 +565,7 @@ impl ArmLaw<'_> {
                         .derivative(first, pair, x)
                         .expect("the constructor and the checked restore build the operators each method needs");
                     match cfg.method.surface() {
-                        Surface::Classic => [0, 1].map(|k| c[k] * de[k] + g[k].k * d[k]),
+                        Surface::Classic => per_pair(|k| c[k] * de[k] + g[k].k * d[k]),
                         Surface::Fractional => d,
                     }
                 }
@@ -594,7 +602,7 @@ impl ArmLaw<'_> {
         // anti-windup note).
         let demanded = &mut out.tau_demanded[..n];
         demanded.copy_from_slice(tau);
-        if !cfg.torque_limit.is_empty() {
+        if !UNIFORM && !cfg.torque_limit.is_empty() {
             saturate(&cfg.torque_limit[..n], tau, demanded, joints_out, gains, cfg.sample_time, ops);
         }
         if !demanded.iter().all(|t| t.is_finite()) {
@@ -1055,10 +1063,10 @@ impl<M: NominalModel> ArmController<M> {
         while first < n {
             let pair = first + 1 < n;
             let idx = [first, if pair { first + 1 } else { first }];
-            let (e, de, s) = (idx.map(|i| out[i].e), idx.map(|i| out[i].de), idx.map(|i| out[i].s));
-            let g = if UNIFORM { [uniform; 2] } else { idx.map(|i| self.gains[i]) };
-            let sw = [0, 1].map(|k| switching(s[k], g[k].boundary_layer));
-            let reaching = [0, 1].map(|k| cfg.c[idx[k]] * de[k] + g[k].lambda * sw[k] + g[k].k * s[k]);
+            let (e, de, s) = (per_pair(|k| out[idx[k]].e), per_pair(|k| out[idx[k]].de), per_pair(|k| out[idx[k]].s));
+            let g = if UNIFORM { [uniform; 2] } else { per_pair(|k| self.gains[idx[k]]) };
+            let sw = per_pair(|k| switching(s[k], g[k].boundary_layer));
+            let reaching = per_pair(|k| cfg.c[idx[k]] * de[k] + g[k].lambda * sw[k] + g[k].k * s[k]);
             let (head, rest) = joints.split_at_mut(first + 1);
             let (j0, mut j1) = (&mut head[first], if pair { rest.first_mut() } else { None });
             commit_joints(&mut j0.surface_integral, j1.as_deref_mut().map(|j| &mut j.surface_integral), de);
@@ -1141,7 +1149,12 @@ impl<M: NominalModel> ArmController<M> {
         // their speed.
         // Gains that are the same on every joint get copies of their own, reading them as loop
         // invariants (per-joint gains cost a branch or a load per joint otherwise).
-        match (self.dof(), self.uniform_gains) {
+        // Those copies have no torque limit (the paper's arm): they leave out the saturation, the
+        // anti-windup hold and the deferred adaptation, which the cheapest methods would feel. Per-joint
+        // gains or limits run the general copy, its gains read per joint (the same bits where they are
+        // uniform) and its limits tested at run time; three copies, as many as the inliner was tuned for.
+        let limited = !self.config.torque_limit.is_empty();
+        match (self.dof(), self.uniform_gains && !limited) {
             (2, true) => self.evaluate_sized::<TAKE, CHECK_REFERENCE, true>(2, q, dq, external),
             (n, true) => self.evaluate_sized::<TAKE, CHECK_REFERENCE, true>(n, q, dq, external),
             (n, false) => self.evaluate_sized::<TAKE, CHECK_REFERENCE, false>(n, q, dq, external),
@@ -1149,8 +1162,9 @@ impl<M: NominalModel> ArmController<M> {
     }
 
     /// The two-link controller's sample ([`ArmController::sample_computed`]): two joints with the scalar
-    /// gains, which is all its configuration can give, inlined alone; anything else (never, but
-    /// checked) out of line, so that the copies it does not need do not weigh on its code.
+    /// gains, which is all its configuration can give, and no torque limit (the paper's) inlined alone;
+    /// anything else (a limited two-link run) out of line, so that the copies it does not need do not
+    /// weigh on its code.
     #[inline(always)]
     fn evaluate_two_link<const TAKE: bool>(
         &mut self,
@@ -1158,7 +1172,7 @@ impl<M: NominalModel> ArmController<M> {
         dq: &[f64],
         setpoints: &[JointSetpoint],
     ) -> Result<()> {
-        if self.dof() == 2 && self.uniform_gains {
+        if self.dof() == 2 && self.uniform_gains && self.config.torque_limit.is_empty() {
             self.evaluate_sized::<TAKE, false, true>(2, q, dq, Some(setpoints))
         } else {
             self.evaluate_general::<TAKE>(q, dq, setpoints)
@@ -1170,7 +1184,8 @@ impl<M: NominalModel> ArmController<M> {
         self.evaluate_with::<TAKE, false>(q, dq, Some(setpoints))
     }
 
-    /// [`ArmController::evaluate_with`] for the controller's `n` joints.
+    /// [`ArmController::evaluate_with`] for the controller's `n` joints (`UNIFORM`: the same gains on
+    /// every joint and no torque limit; else the general copy, gains per joint and limits tested).
     #[inline(always)]
     fn evaluate_sized<const TAKE: bool, const CHECK_REFERENCE: bool, const UNIFORM: bool>(
         &mut self,
@@ -1224,7 +1239,8 @@ impl<M: NominalModel> ArmController<M> {
             global_t,
         };
         if TAKE {
-            let defer = !config.torque_limit.is_empty();
+            // Only the general copy may defer its adaptation (when it has limits).
+            let defer = !UNIFORM && !config.torque_limit.is_empty();
             law.run::<M, UNIFORM>(
                 n,
                 q,
@@ -1232,7 +1248,7 @@ impl<M: NominalModel> ArmController<M> {
                 given,
                 nominal,
                 out,
-                &mut TakeJoints { joints: &mut state.joints, defer, hidden, width },
+                &mut TakeJoints::<UNIFORM> { joints: &mut state.joints, defer, hidden, width },
             )
         } else {
             law.run::<M, UNIFORM>(
