@@ -14,6 +14,9 @@ impl NominalModel for Diagonal {
     fn dof(&self) -> usize {
         6
     }
+    // Out of line, as an arm's real nominal model (MuJoCo's mj_inverse through FFI) always is: inlined,
+    // the count would measure whether the compiler chose to inline it into the sample's copies, not the law.
+    #[inline(never)]
     fn inverse_dynamics(&mut self, q: &[f64], dq: &[f64], a: &[f64], tau: &mut [f64]) -> fosmc::Result<()> {
         for i in 0..6 {
             tau[i] = (2.0 - 0.3 * i as f64) * a[i] + 0.1 * dq[i] + (5.0 - 0.8 * i as f64) * q[i].cos();

@@ -1015,7 +1015,8 @@ impl<M: NominalModel> ArmController<M> {
         if !std::mem::take(&mut self.peeked) {
             return Err(Error::InconsistentState("a commit without a sample peeked at the controller's state".into()));
         }
-        if self.uniform_gains {
+        // The copy the sample ran: the uniform one only without torque limits (`evaluate_with`).
+        if self.uniform_gains && self.config.torque_limit.is_empty() {
             self.take_buffered::<true>();
         } else {
             self.take_buffered::<false>();
@@ -1036,12 +1037,13 @@ impl<M: NominalModel> ArmController<M> {
             check_len(name, v, n)?;
         }
         let limits = &self.config.torque_limit;
+        let limited = !limits.is_empty();
         for (i, j) in self.out.joints.iter_mut().enumerate() {
             // The kept hidden layers are those of the buffer's (e, ė): of other values, they go.
             if (j.e.to_bits(), j.de.to_bits()) != (e[i].to_bits(), de[i].to_bits()) {
                 self.hidden_valid = false;
             }
-            let held = limits.get(i).is_some_and(|&l| winds_up(demanded[i], l, s[i]));
+            let held = limited && winds_up(demanded[i], limits[i], s[i]);
             (j.e, j.de, j.s, j.adaptation_held) = (e[i], de[i], s[i], held);
         }
         self.peeked = true;
@@ -1049,7 +1051,8 @@ impl<M: NominalModel> ArmController<M> {
     }
 
     /// The operators take the inputs of the sample in the output buffer, the networks adapt.
-    /// (`UNIFORM`: every joint has the scalar gains, read as loop invariants.)
+    /// (`UNIFORM`: every joint has the same gains, read as loop invariants, and there is no torque limit,
+    /// so nothing is held.)
     #[inline(always)]
     fn take_buffered<const UNIFORM: bool>(&mut self) {
         let cfg = &self.config;
@@ -1074,7 +1077,7 @@ impl<M: NominalModel> ArmController<M> {
                 commit_joints(&mut j0.reaching_derivative, j1.as_deref_mut().map(|j| &mut j.reaching_derivative), x);
             }
             for (k, joint) in [Some(j0), j1].into_iter().flatten().enumerate() {
-                if let Some(net) = joint.rbf.as_mut().filter(|_| !out[idx[k]].adaptation_held) {
+                if let Some(net) = joint.rbf.as_mut().filter(|_| UNIFORM || !out[idx[k]].adaptation_held) {
                     match hidden {
                         Some(h) => net.adapt_hidden(
                             &h[idx[k] * width..(idx[k] + 1) * width],
