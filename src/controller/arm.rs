@@ -54,7 +54,10 @@
 //!
 //! The hold is decided after the nominal model (it needs τ): with limits, `sample` therefore keeps
 //! each network's hidden layer and adapts after the clamp (the same bits as adapting as it outputs);
-//! without limits nothing is ever held and the network adapts in the same pass as before.
+//! without limits nothing is ever held and the network adapts in the same pass as before. An arm
+//! with limits runs the general copy of the sample (gains read per joint, the limits tested); the
+//! copies for the same gains on every joint have no limit, so the paper's arm pays nothing for them
+//! (`docs/performance.md`).
 //!
 //! **The nominal model is a constructor argument**, not configuration: the analytic arm is
 //! `arm.scaled(ρ)`; an MJCF arm evaluated by MuJoCo is built outside this crate (`ρ · mj_inverse`,
@@ -1155,7 +1158,7 @@ impl<M: NominalModel> ArmController<M> {
         // Those copies have no torque limit (the paper's arm): they leave out the saturation, the
         // anti-windup hold and the deferred adaptation, which the cheapest methods would feel. Per-joint
         // gains or limits run the general copy, its gains read per joint (the same bits where they are
-        // uniform) and its limits tested at run time; three copies, as many as the inliner was tuned for.
+        // uniform) and its limits tested at run time: three copies, as many as before the limits.
         let limited = !self.config.torque_limit.is_empty();
         match (self.dof(), self.uniform_gains && !limited) {
             (2, true) => self.evaluate_sized::<TAKE, CHECK_REFERENCE, true>(2, q, dq, external),
