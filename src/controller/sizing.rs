@@ -775,7 +775,8 @@ mod tests {
     /// and the learning at the paper's L = 10 multiplies them by |1 − L G| ≈ 8 per trial. Measured here
     /// with that L kept: the error grows more than tenfold by the fifth trial. With the learning gain cut
     /// to where no frequency grows by more than LEARNING_GROWTH per trial, no trial is worse than the
-    /// first by more than 1 %. ISMC on the same joint contracts at L = 10 and keeps it.
+    /// first by more than 1 %. RFISM's network, cut too, likewise. ISMC on the same joint contracts at
+    /// L = 10 and keeps it.
     #[test]
     fn the_learning_gain_is_cut_where_the_boundary_layer_leaves_it_no_contraction() {
         let (m, dt) = (0.81, 0.01);
@@ -806,6 +807,23 @@ mod tests {
         assert!(ran_away[4] > 10.0 * ran_away[0], "{ran_away:?}");
         let cut = limited_joint_trials(sized.config.clone(), m, 5);
         // 1 %: the goal for a method that tracks, the same share LEARNING_GROWTH allows per frequency.
+        assert!(cut.iter().all(|&e| e <= 1.01 * cut[0]), "{cut:?}");
+        // RFISM's network integrates s inside the same layer. With σ Γ and L = 10 the error grows from trial
+        // to trial (measured: 1.3e-3 → 0.34 rad). With Γ cut for a gain margin of 2 and L cut, no trial is
+        // worse than the first (3.5e-3 → 3.3e-3 rad): the first trial pays for the margin here.
+        let rfism = one(Method::Rfism)
+            .sized(&mut Diagonal { m: vec![0.8 * m], g: vec![0.0] }, 0.8, Disturbance::default())
+            .unwrap();
+        let p = &rfism.config.per_joint;
+        let sigma_gamma = rfism.joints[0].sigma * 500.0;
+        assert!(p.adaptation_gain[0] < 0.1 * sigma_gamma, "{:?} against {sigma_gamma}", p.adaptation_gain);
+        let old = ArmControllerConfig {
+            per_joint: JointGains { learning_gain: vec![10.0], adaptation_gain: vec![sigma_gamma], ..p.clone() },
+            ..rfism.config.clone()
+        };
+        let ran_away = limited_joint_trials(old, m, 5);
+        let cut = limited_joint_trials(rfism.config.clone(), m, 5);
+        assert!(ran_away[4] > 10.0 * ran_away[0], "{ran_away:?}");
         assert!(cut.iter().all(|&e| e <= 1.01 * cut[0]), "{cut:?}");
         let ismc = one(Method::Ismc)
             .sized(&mut Diagonal { m: vec![0.8 * m], g: vec![0.0] }, 0.8, Disturbance::default())
