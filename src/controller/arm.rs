@@ -54,7 +54,10 @@
 //!
 //! The hold is decided after the nominal model (it needs τ): with limits, `sample` therefore keeps
 //! each network's hidden layer and adapts after the clamp (the same bits as adapting as it outputs);
-//! without limits nothing is ever held and the network adapts in the same pass as before.
+//! without limits nothing is ever held and the network adapts in the same pass as before. An arm
+//! with limits runs the general copy of the sample (gains read per joint, the limits tested); the
+//! copies for the same gains on every joint have no limit, so the paper's arm pays nothing for them
+//! (`docs/performance.md`).
 //!
 //! **The nominal model is a constructor argument**, not configuration: the analytic arm is
 //! `arm.scaled(ρ)`; an MJCF arm evaluated by MuJoCo is built outside this crate (`ρ · mj_inverse`,
@@ -151,6 +154,14 @@ pub(crate) struct JointGain {
     pub(crate) gamma: f64,
     pub(crate) adaptation_gain: f64,
     pub(crate) boundary_layer: f64,
+}
+
+impl JointGain {
+    /// The same five values, bit for bit.
+    fn same_bits(&self, other: &JointGain) -> bool {
+        let bits = |g: &JointGain| [g.lambda, g.k, g.gamma, g.adaptation_gain, g.boundary_layer].map(f64::to_bits);
+        bits(self) == bits(other)
+    }
 }
 
 impl ArmControllerConfig {
@@ -336,6 +347,14 @@ pub(crate) fn samples_per_trial(trial_length: f64, sample_time: f64) -> Option<u
     (trial_length > 0.0).then(|| (trial_length / sample_time).round() as usize)
 }
 
+/// `[f(0), f(1)]`: the two entries of a pair of joints, written out so that the sample's code does not
+/// depend on where the compiler places `array::map`'s copies (a closure left out of line in another
+/// codegen unit costs a call per entry, which the cheapest methods feel).
+#[inline(always)]
+fn per_pair<T>(mut f: impl FnMut(usize) -> T) -> [T; 2] {
+    [f(0), f(1)]
+}
+
 /// Push `x[0]` into `a` and `x[1]` into `b` (both operators of one kind, or `b` absent for an odd last
 /// joint, whose entry 1 is then a copy of entry 0); `None` when the method has no such operator.
 #[inline(always)]
@@ -401,8 +420,9 @@ trait JointsOps {
 /// The joints' memory advanced by the sample. With torque limits (`defer`), the networks' updates wait
 /// for the saturation of the torques they feed (the hidden layers kept in `hidden`, `width` per joint);
 /// without, each network adapts as it outputs, in one pass over its Gaussians.
-struct TakeJoints<'a> {
+struct TakeJoints<'a, const NEVER_DEFERS: bool> {
     joints: &'a mut [JointLoop],
+    /// Defer (looked at only by a copy of the law that can have limits, not `NEVER_DEFERS`).
     defer: bool,
     hidden: &'a mut [f64],
     width: usize,
@@ -416,7 +436,7 @@ struct PeekJoints<'a> {
     width: usize,
 }
 
-impl TakeJoints<'_> {
+impl<const NEVER_DEFERS: bool> TakeJoints<'_, NEVER_DEFERS> {
     #[inline]
     fn pair(&mut self, first: usize, pair: bool) -> (&mut JointLoop, Option<&mut JointLoop>) {
         let (head, rest) = self.joints.split_at_mut(first + 1);
@@ -424,7 +444,7 @@ impl TakeJoints<'_> {
     }
 }
 
-impl JointsOps for TakeJoints<'_> {
+impl<const NEVER_DEFERS: bool> JointsOps for TakeJoints<'_, NEVER_DEFERS> {
     #[inline]
     fn integral(&mut self, first: usize, pair: bool, de: [f64; 2]) -> Option<[f64; 2]> {
         let (j0, j1) = self.pair(first, pair);
@@ -440,7 +460,7 @@ impl JointsOps for TakeJoints<'_> {
     #[inline(always)]
     fn rbf(&mut self, i: usize, x: [f64; 2], s: f64, gain: f64, dt: f64) -> Option<f64> {
         let net = self.joints[i].rbf.as_mut()?;
-        Some(if self.defer {
+        Some(if !NEVER_DEFERS && self.defer {
             net.peek_hidden(x, &mut self.hidden[i * self.width..(i + 1) * self.width])
         } else {
             net.output_then_adapt(x, s, gain, dt)
@@ -515,13 +535,7 @@ impl ArmLaw<'_> {
         // Every slice cut to n up front, so the loop below indexes without bounds checks.
         let (q, dq, c, given, gains) = (&q[..n], &dq[..n], &cfg.c[..n], given.map(|g| &g[..n]), &self.gains[..n]);
         let a_ff = self.a_ff.map(|r| &r[..n]);
-        let scalar = JointGain {
-            lambda: cfg.lambda,
-            k: cfg.k,
-            gamma: cfg.gamma,
-            adaptation_gain: cfg.adaptation_gain,
-            boundary_layer: cfg.boundary_layer,
-        };
+        let uniform = gains[0];
         let (joints_out, acc) = (&mut out.joints[..n], &mut out.acc[..n]);
         // Joints two at a time: the operators of one kind share their order, so each pair is pushed in one
         // interleaved pass (`FractionalDerivative::push_pair`, bit for bit two pushes); an odd last joint
@@ -537,16 +551,16 @@ impl ArmLaw<'_> {
             // (An odd last joint's entry 1 is a copy: its reference is not evaluated twice.)
             let r0 = setpoint(first);
             let r = [r0, if pair { setpoint(first + 1) } else { r0 }];
-            let e = [0, 1].map(|k| r[k].qd - q[idx[k]]);
-            let de = [0, 1].map(|k| r[k].dqd - dq[idx[k]]);
-            let c = idx.map(|i| c[i]);
-            // With the scalars on every joint (the paper's arm) they are read as loop invariants, which
+            let e = per_pair(|k| r[k].qd - q[idx[k]]);
+            let de = per_pair(|k| r[k].dqd - dq[idx[k]]);
+            let c = per_pair(|k| c[idx[k]]);
+            // With the same gains on every joint (the paper's arm) they are read as loop invariants, which
             // the cheapest methods' speed needs.
-            let g = if UNIFORM { [scalar; 2] } else { idx.map(|i| gains[i]) };
+            let g = if UNIFORM { [uniform; 2] } else { per_pair(|k| gains[idx[k]]) };
             let integral = ops.integral(first, pair, de);
-            let s = [0, 1].map(|k| c[k] * e[k] + integral.map_or(de[k], |d| d[k]));
-            let sw = [0, 1].map(|k| switching(s[k], g[k].boundary_layer));
-            let reaching = [0, 1].map(|k| c[k] * de[k] + g[k].lambda * sw[k] + g[k].k * s[k]);
+            let s = per_pair(|k| c[k] * e[k] + integral.map_or(de[k], |d| d[k]));
+            let sw = per_pair(|k| switching(s[k], g[k].boundary_layer));
+            let reaching = per_pair(|k| c[k] * de[k] + g[k].lambda * sw[k] + g[k].k * s[k]);
             let a = match super::derivative_input(cfg.method, sw, reaching) {
                 None => reaching,
                 Some(x) => {
@@ -554,7 +568,7 @@ impl ArmLaw<'_> {
                         .derivative(first, pair, x)
                         .expect("the constructor and the checked restore build the operators each method needs");
                     match cfg.method.surface() {
-                        Surface::Classic => [0, 1].map(|k| c[k] * de[k] + g[k].k * d[k]),
+                        Surface::Classic => per_pair(|k| c[k] * de[k] + g[k].k * d[k]),
                         Surface::Fractional => d,
                     }
                 }
@@ -591,7 +605,7 @@ impl ArmLaw<'_> {
         // anti-windup note).
         let demanded = &mut out.tau_demanded[..n];
         demanded.copy_from_slice(tau);
-        if !cfg.torque_limit.is_empty() {
+        if !UNIFORM && !cfg.torque_limit.is_empty() {
             saturate(&cfg.torque_limit[..n], tau, demanded, joints_out, gains, cfg.sample_time, ops);
         }
         if !demanded.iter().all(|t| t.is_finite()) {
@@ -797,7 +811,8 @@ pub struct ArmController<M> {
     hidden_valid: bool,
     /// Each joint's gains, resolved from the configuration once.
     gains: Vec<JointGain>,
-    /// No per-joint list of λ, k, γ, Γ, φ is set: every joint has the scalars.
+    /// Every joint has the same λ, k, γ, Γ and φ, bit for bit (`gains[0]`'s): the law reads them as loop
+    /// invariants.
     uniform_gains: bool,
 }
 
@@ -834,9 +849,9 @@ impl<M: NominalModel> ArmController<M> {
         let hidden = vec![0.0; n * config.rbf_centres.len()];
         let labels = (1..=n).map(|i| i.to_string()).collect();
         let gains = config.joint_gains(n);
-        let p = &config.per_joint;
-        let uniform_gains =
-            [&p.lambda, &p.k, &p.gamma, &p.adaptation_gain, &p.boundary_layer].iter().all(|l| l.is_empty());
+        // Decided by the values, not by which lists are set: a sized configuration fills every list, and
+        // on an arm whose joints all get the same gains (the paper's) it runs the uniform copy too.
+        let uniform_gains = gains.iter().all(|g| g.same_bits(&gains[0]));
         Ok(ArmController {
             config,
             nominal,
@@ -861,6 +876,13 @@ impl<M: NominalModel> ArmController<M> {
     /// Number of joints.
     pub fn dof(&self) -> usize {
         self.state.joints.len()
+    }
+
+    /// Every joint has the same λ, k, γ, Γ and φ: the sample runs the copy that reads them as loop
+    /// invariants.
+    #[cfg(test)]
+    pub(crate) fn has_uniform_gains(&self) -> bool {
+        self.uniform_gains
     }
 
     /// The configuration it runs.
@@ -996,7 +1018,8 @@ impl<M: NominalModel> ArmController<M> {
         if !std::mem::take(&mut self.peeked) {
             return Err(Error::InconsistentState("a commit without a sample peeked at the controller's state".into()));
         }
-        if self.uniform_gains {
+        // The copy the sample ran: the uniform one only without torque limits (`evaluate_with`).
+        if self.uniform_gains && self.config.torque_limit.is_empty() {
             self.take_buffered::<true>();
         } else {
             self.take_buffered::<false>();
@@ -1017,12 +1040,13 @@ impl<M: NominalModel> ArmController<M> {
             check_len(name, v, n)?;
         }
         let limits = &self.config.torque_limit;
+        let limited = !limits.is_empty();
         for (i, j) in self.out.joints.iter_mut().enumerate() {
             // The kept hidden layers are those of the buffer's (e, ė): of other values, they go.
             if (j.e.to_bits(), j.de.to_bits()) != (e[i].to_bits(), de[i].to_bits()) {
                 self.hidden_valid = false;
             }
-            let held = limits.get(i).is_some_and(|&l| winds_up(demanded[i], l, s[i]));
+            let held = limited && winds_up(demanded[i], limits[i], s[i]);
             (j.e, j.de, j.s, j.adaptation_held) = (e[i], de[i], s[i], held);
         }
         self.peeked = true;
@@ -1030,17 +1054,12 @@ impl<M: NominalModel> ArmController<M> {
     }
 
     /// The operators take the inputs of the sample in the output buffer, the networks adapt.
-    /// (`UNIFORM`: every joint has the scalar gains, read as loop invariants.)
+    /// (`UNIFORM`: every joint has the same gains, read as loop invariants, and there is no torque limit,
+    /// so nothing is held.)
     #[inline(always)]
     fn take_buffered<const UNIFORM: bool>(&mut self) {
         let cfg = &self.config;
-        let scalar = JointGain {
-            lambda: cfg.lambda,
-            k: cfg.k,
-            gamma: cfg.gamma,
-            adaptation_gain: cfg.adaptation_gain,
-            boundary_layer: cfg.boundary_layer,
-        };
+        let uniform = self.gains[0];
         let (hidden, width) =
             (std::mem::take(&mut self.hidden_valid).then_some(&self.hidden[..]), cfg.rbf_centres.len());
         let out = &self.out.joints;
@@ -1050,10 +1069,10 @@ impl<M: NominalModel> ArmController<M> {
         while first < n {
             let pair = first + 1 < n;
             let idx = [first, if pair { first + 1 } else { first }];
-            let (e, de, s) = (idx.map(|i| out[i].e), idx.map(|i| out[i].de), idx.map(|i| out[i].s));
-            let g = if UNIFORM { [scalar; 2] } else { idx.map(|i| self.gains[i]) };
-            let sw = [0, 1].map(|k| switching(s[k], g[k].boundary_layer));
-            let reaching = [0, 1].map(|k| cfg.c[idx[k]] * de[k] + g[k].lambda * sw[k] + g[k].k * s[k]);
+            let (e, de, s) = (per_pair(|k| out[idx[k]].e), per_pair(|k| out[idx[k]].de), per_pair(|k| out[idx[k]].s));
+            let g = if UNIFORM { [uniform; 2] } else { per_pair(|k| self.gains[idx[k]]) };
+            let sw = per_pair(|k| switching(s[k], g[k].boundary_layer));
+            let reaching = per_pair(|k| cfg.c[idx[k]] * de[k] + g[k].lambda * sw[k] + g[k].k * s[k]);
             let (head, rest) = joints.split_at_mut(first + 1);
             let (j0, mut j1) = (&mut head[first], if pair { rest.first_mut() } else { None });
             commit_joints(&mut j0.surface_integral, j1.as_deref_mut().map(|j| &mut j.surface_integral), de);
@@ -1061,7 +1080,7 @@ impl<M: NominalModel> ArmController<M> {
                 commit_joints(&mut j0.reaching_derivative, j1.as_deref_mut().map(|j| &mut j.reaching_derivative), x);
             }
             for (k, joint) in [Some(j0), j1].into_iter().flatten().enumerate() {
-                if let Some(net) = joint.rbf.as_mut().filter(|_| !out[idx[k]].adaptation_held) {
+                if let Some(net) = joint.rbf.as_mut().filter(|_| UNIFORM || !out[idx[k]].adaptation_held) {
                     match hidden {
                         Some(h) => net.adapt_hidden(
                             &h[idx[k] * width..(idx[k] + 1) * width],
@@ -1134,9 +1153,14 @@ impl<M: NominalModel> ArmController<M> {
         // Two joints (the paper's arm) get a copy of the sample with the count a constant: its loops
         // unroll and its bounds checks go, which the two-link controller's cheapest methods need to keep
         // their speed.
-        // Gains that are the scalars on every joint get copies of their own, reading them as loop
+        // Gains that are the same on every joint get copies of their own, reading them as loop
         // invariants (per-joint gains cost a branch or a load per joint otherwise).
-        match (self.dof(), self.uniform_gains) {
+        // Those copies have no torque limit (the paper's arm): they leave out the saturation, the
+        // anti-windup hold and the deferred adaptation, which the cheapest methods would feel. Per-joint
+        // gains or limits run the general copy, its gains read per joint (the same bits where they are
+        // uniform) and its limits tested at run time: three copies, as many as before the limits.
+        let limited = !self.config.torque_limit.is_empty();
+        match (self.dof(), self.uniform_gains && !limited) {
             (2, true) => self.evaluate_sized::<TAKE, CHECK_REFERENCE, true>(2, q, dq, external),
             (n, true) => self.evaluate_sized::<TAKE, CHECK_REFERENCE, true>(n, q, dq, external),
             (n, false) => self.evaluate_sized::<TAKE, CHECK_REFERENCE, false>(n, q, dq, external),
@@ -1144,8 +1168,9 @@ impl<M: NominalModel> ArmController<M> {
     }
 
     /// The two-link controller's sample ([`ArmController::sample_computed`]): two joints with the scalar
-    /// gains, which is all its configuration can give, inlined alone; anything else (never, but
-    /// checked) out of line, so that the copies it does not need do not weigh on its code.
+    /// gains, which is all its configuration can give, and no torque limit (the paper's) inlined alone;
+    /// anything else (a limited two-link run) out of line, so that the copies it does not need do not
+    /// weigh on its code.
     #[inline(always)]
     fn evaluate_two_link<const TAKE: bool>(
         &mut self,
@@ -1153,7 +1178,7 @@ impl<M: NominalModel> ArmController<M> {
         dq: &[f64],
         setpoints: &[JointSetpoint],
     ) -> Result<()> {
-        if self.dof() == 2 && self.uniform_gains {
+        if self.dof() == 2 && self.uniform_gains && self.config.torque_limit.is_empty() {
             self.evaluate_sized::<TAKE, false, true>(2, q, dq, Some(setpoints))
         } else {
             self.evaluate_general::<TAKE>(q, dq, setpoints)
@@ -1165,7 +1190,8 @@ impl<M: NominalModel> ArmController<M> {
         self.evaluate_with::<TAKE, false>(q, dq, Some(setpoints))
     }
 
-    /// [`ArmController::evaluate_with`] for the controller's `n` joints.
+    /// [`ArmController::evaluate_with`] for the controller's `n` joints (`UNIFORM`: the same gains on
+    /// every joint and no torque limit; else the general copy, gains per joint and limits tested).
     #[inline(always)]
     fn evaluate_sized<const TAKE: bool, const CHECK_REFERENCE: bool, const UNIFORM: bool>(
         &mut self,
@@ -1219,7 +1245,8 @@ impl<M: NominalModel> ArmController<M> {
             global_t,
         };
         if TAKE {
-            let defer = !config.torque_limit.is_empty();
+            // Only the general copy may defer its adaptation (when it has limits).
+            let defer = !UNIFORM && !config.torque_limit.is_empty();
             law.run::<M, UNIFORM>(
                 n,
                 q,
@@ -1227,7 +1254,7 @@ impl<M: NominalModel> ArmController<M> {
                 given,
                 nominal,
                 out,
-                &mut TakeJoints { joints: &mut state.joints, defer, hidden, width },
+                &mut TakeJoints::<UNIFORM> { joints: &mut state.joints, defer, hidden, width },
             )
         } else {
             law.run::<M, UNIFORM>(
