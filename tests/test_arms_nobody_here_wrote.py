@@ -9,8 +9,10 @@ joint, doors, knobs and a microwave on passive joints), and dm-control's Kinova 
 hinge and slide joints), the torque limits are the MJCF's (computed here with Python mujoco from the
 published fields), every method runs its 3 trials (or is reported as diverged, with the exit status 2),
 no sample's applied torque lies beyond its limit (from the trajectories), the contacts the arm makes are
-reported. The defaults are sized to each arm (gains, pulse, and the default reference's swing cut to half
-the torque limits); the worst joint's last-trial max|e| per arm and method is printed (`-s`) beside the
+reported. The arm starts at its MJCF's first keyframe (the Franka's home pose), the default reference
+swings about it, and its swing is halved before the run while a kinematic pass finds it running the arm
+into its scene (the Pusher's wrist into the table). The defaults are sized to each arm (gains, pulse, and
+the default reference's swing cut to half the torque limits); the worst joint's last-trial max|e| per arm and method is printed (`-s`) beside the
 computed-torque PD reference point, and asserted below GOAL where it holds (EXPECTED_TO_TRACK); where a
 method misses it, the reference point must miss it too (the reference, in contact with the scene, is then
 the problem) or the method is one of the two whose fractional reaching law chatters (fism, rfism).
@@ -38,9 +40,12 @@ GOAL = 0.05
 #: FMU loop vs `arm-experiment`: the same controller and the same mj_step sequence through the same
 #: actuators (measured: 0).
 NATIVE_TOLERANCE = 1e-12
-#: Per arm, the methods whose last trial is below GOAL on the sized defaults (measured: Pusher 6.6e-4 –
-#: 9.5e-4 rad, Jaco 1.7e-4 – 8.5e-3 rad; the Franka's arm is in contact with its kitchen from the start
-#: and no method, nor the reference point, gets below 0.14 rad).
+#: Per arm, the methods whose last trial is below GOAL on the sized defaults (measured: Pusher 3.6e-4 –
+#: 6.2e-4 rad, Jaco 1.7e-4 – 8.5e-3 rad). The Franka starts at its keyframe and its swing meets nothing,
+#: but no method nor the reference point gets below 0.10 rad (measured 0.103 – 0.18, the PD 0.139): its
+#: joints' damping (10 N·m·s/rad on wrists of 2e-3 kg·m², 100 on the others) is known to the nominal model
+#: only to the 0.8 of the model error, and gains sized by inertia alone do not overcome the rest (with
+#: `--model-scale 1` the PD reaches 5.2e-3 rad, ismc 3.9e-3).
 EXPECTED_TO_TRACK = {
     "pusher": ["ismc", "rism", "fismsc", "rfismsc"],
     "franka_kitchen": [],
@@ -122,7 +127,7 @@ def experiments(arm_experiment, tmp_path_factory) -> dict[str, dict]:
                     rows = list(csv.DictReader(f))
                 u[m] = np.array([[float(r[f"u_{j}"]) for j in joints] for r in rows])
         point = re.search(r"reference point \(computed-torque PD.*?\): worst joint's max\|e\| in the last trial finished (\S+) rad", p.stdout)
-        results[arm] = dict(mjcf=mjcf, status=p.returncode, stdout=p.stdout, stderr=p.stderr,
+        results[arm] = dict(mjcf=mjcf, out=out, status=p.returncode, stdout=p.stdout, stderr=p.stderr,
                             tables=(out / "tables.md").read_text(), max_e=max_e, u=u,
                             reference_point=float(point.group(1)) if point else float("nan"))
     return results
@@ -198,15 +203,39 @@ def test_every_method_runs_within_the_limits(experiments, arm):
 
 @pytest.mark.parametrize("arm", ARMS)
 def test_contacts_are_reported(experiments, arm):
-    """tables.md has the contacts section; the Pusher's arm meets its table (measured: in every trial of
-    every method), the Jaco alone meets nothing."""
+    """tables.md has the contacts section. The default reference is kept out of the scene before the run
+    (a kinematic pass along it): the Pusher's full swing takes its wrist into the table, so its swing is
+    halved and said so on the terminal; the Franka starts at its keyframe, away from the kitchen, and its
+    swing meets nothing; the Jaco meets nothing. So the reference point, which follows the reference
+    closest, touches nothing on any of them."""
     r = experiments[arm]
     section = r["tables"].split("## Contacts of the arm with itself or its scene", 1)[1].split("\n## ", 1)[0]
     print(f"{arm}: contacts\n{section.strip()}")
+    swing = "the default reference's swing met the scene (`world` against `r_wrist_roll_link`, kinematic pass): every joint's amplitude scaled by 0.5"
+    assert (swing in r["stdout"]) == (arm == "pusher"), r["stdout"][:3000]
+    assert "warning: the default reference runs the arm into its scene" not in r["stdout"]
     if arm == "jaco":
         assert "None in any trial." in section
-    else:
-        assert "mj_steps in contact (first at t = " in section, section
+    point = section.split("reference point", 1)[1] if "reference point" in section else ""
+    assert "mj_steps in contact" not in point, section
+
+
+def test_the_franka_starts_at_its_keyframe(experiments):
+    """The kitchen's MJCF has one (unnamed) keyframe, the Panda's home pose: the run says it starts there
+    (`#0`), and the reference's centre (tables.md's configs) is the keyframe's joint values, within
+    each joint's range."""
+    r = experiments["franka_kitchen"]
+    assert "rest pose: the MJCF's keyframe `#0`" in r["stdout"], r["stdout"][:2000]
+    m = mujoco.MjModel.from_xml_path(str(r["mjcf"]))
+    key = m.key_qpos[0]
+    import tomllib
+    config = tomllib.loads((r["out"] / "configs" / "ismc.toml").read_text())
+    for i, name in enumerate(ARM_JOINTS["franka_kitchen"]):
+        j = m.joint(name).id
+        lo, hi = m.jnt_range[j]
+        joint = config["controller"]["reference"]["joints"][i]
+        assert joint["offset"] == key[m.jnt_qposadr[j]], (name, joint, key[m.jnt_qposadr[j]])
+        assert lo <= joint["offset"] - joint["amplitude"] and joint["offset"] + joint["amplitude"] <= hi, (name, joint)
 
 
 def test_the_table_of_errors(experiments):
@@ -232,9 +261,9 @@ def test_the_table_of_errors(experiments):
     print("\n" + "\n".join(lines))
 
 
-#: Where the last trial is worse than the first (measured): the Pusher's RISM, 6.63e-4 → 6.76e-4 rad (+2.0 %),
-#: its error the pulse's peak on the pan joint, which its network, restarted every trial, meets anew.
-LEARNING_EXCEPTIONS = {("pusher", "rism")}
+#: Where the last trial is worse than the first (measured): none since the default swing is kept out of
+#: the scene (the Pusher's RISM was +2.0 % with its wrist touching the table).
+LEARNING_EXCEPTIONS: set[tuple[str, str]] = set()
 
 
 @pytest.mark.parametrize("arm", ["pusher", "jaco"])

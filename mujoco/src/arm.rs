@@ -17,9 +17,11 @@
 //! actuatorfrcrange that apply ([`ArmJoint::torque_limit`]), and it is the controller's default
 //! `torque_limit` ([`ControlledArm::defaults`]).
 //!
-//! **Default reference**: each joint's sine fitted to its range about its `qpos0`
-//! ([`ControlledArm::default_reference`], the rule of [`fosmc::JointReference::fitting`]), so an arm
-//! whose joints are limited away from 0 runs on the defaults; the plant FMU starts there by default.
+//! **Default reference**: each joint's sine about the model's keyframe (its first by default, which
+//! [`crate::plant::load_model`] makes the rest pose `qpos0`), or fitted to its range about `qpos0`
+//! ([`fosmc::JointReference::fitting`]) in a model without one, its swing cut where a kinematic pass
+//! finds it would run the arm into its scene ([`crate::keyframe`], [`ControlledArm::default_reference`]);
+//! the plant FMU starts there by default.
 
 use mujoco_rs::prelude::*;
 
@@ -64,6 +66,10 @@ pub struct ControlledArm {
     pub joints: Vec<ArmJoint>,
     /// Each joint's default sine, fitted to its range ([`crate::layout::Layout::default_reference`]).
     default_reference: ArmReference,
+    /// The keyframe the model's rest pose is, if it is one ([`crate::keyframe`]).
+    pub rest_keyframe: Option<String>,
+    /// What the kinematic pass along the default reference found and did (its swing in the scene).
+    pub reference_fit: crate::keyframe::ReferenceFit,
 }
 
 impl ControlledArm {
@@ -132,15 +138,16 @@ impl ControlledArm {
                 actuator: j.drive.as_ref().map(|d| (d.name.clone(), d.switched_off_servo)),
             });
         }
-        let default_reference = ArmReference {
-            kind: fosmc::Reference::Sine,
-            joints: joints.iter().map(|j| fosmc::JointReference::fitting(j.range, j.qpos0)).collect(),
-        };
+        let all = layout.default_reference();
+        let default_reference =
+            ArmReference { kind: all.kind, joints: chosen.iter().map(|&index| all.joints[index]).collect() };
         Ok(ControlledArm {
             model_name: layout.model_name.clone(),
             timestep: layout.timestep,
             joints,
             default_reference,
+            rest_keyframe: layout.rest_keyframe.clone(),
+            reference_fit: layout.reference_fit.clone(),
         })
     }
 
@@ -171,8 +178,9 @@ impl ControlledArm {
         moved
     }
 
-    /// Each joint's default reference: the sine fitted to its range about its `qpos0`
-    /// ([`fosmc::JointReference::fitting`]); at t = 0 the plant FMU's default initial state.
+    /// Each joint's default reference ([`crate::layout::Layout::default_reference`]: about the keyframe,
+    /// or fitted to its range about its `qpos0`, the swing kept out of the scene); at t = 0 the plant
+    /// FMU's default initial state.
     pub fn default_reference(&self) -> &ArmReference {
         &self.default_reference
     }

@@ -17,7 +17,6 @@ use fosmc::{ArmController, ArmControllerConfig, Disturbance, Method};
 
 use crate::arm::{ControlledArm, MujocoArmPlant};
 use crate::nominal::MujocoNominal;
-use crate::plant::load_model;
 use crate::plant::ContactCount;
 
 /// Everything an MJCF-arm experiment needs; each field is a TOML key (`arm-experiment --config`).
@@ -52,6 +51,9 @@ pub struct ArmExperimentConfig {
     /// The pulse's peak on each controlled joint [N·m] (empty: `disturbance.amplitude` on every one); used
     /// without `size_gains` (sizing computes its own), e.g. in the files a sized run writes back.
     pub disturbance_per_joint: Vec<f64>,
+    /// The MJCF's keyframe the arm and its scene start from and the default reference swings about
+    /// ([`crate::keyframe`]: `first`, the default, `none`, a name or a 0-based index).
+    pub keyframe: String,
 }
 
 impl Default for ArmExperimentConfig {
@@ -67,6 +69,7 @@ impl Default for ArmExperimentConfig {
             joints: Vec::new(),
             size_gains: true,
             disturbance_per_joint: Vec::new(),
+            keyframe: crate::keyframe::FIRST_KEYFRAME.to_string(),
         }
     }
 }
@@ -151,11 +154,11 @@ pub fn reference_point(
         reference: c.reference.clone(),
         torque_limit: c.torque_limit.clone(),
     };
-    let nominal_model = load_model(config.nominal.as_deref().unwrap_or(&config.mjcf))?;
+    let nominal_model = config.load_nominal()?;
     let nominal =
         Scaled::new(MujocoNominal::new(nominal_model, arm)?, config.model_scale).map_err(|e| e.to_string())?;
     let mut pd = fosmc::ComputedTorquePd::new(pd_config, nominal).map_err(|e| format!("the reference point: {e}"))?;
-    let mut plant = MujocoArmPlant::new(load_model(&config.mjcf)?, arm, config.disturbance)?
+    let mut plant = MujocoArmPlant::new(config.load_arm()?, arm, config.disturbance)?
         .with_sample_time(c.sample_time)
         .map_err(|e| e.replace("`sample_time`", "`controller.sample_time`"))?
         .with_joint_disturbance(pulse)?;
@@ -177,6 +180,17 @@ pub const REFERENCE_POINT_BANDWIDTH: f64 = 50.0;
 pub const SAMPLE_TIME_OF_THE_MJCF: f64 = 0.0;
 
 impl ArmExperimentConfig {
+    /// The arm's MJCF, compiled, its `keyframe` the rest pose.
+    pub fn load_arm(&self) -> Result<mujoco_rs::prelude::MjModel, String> {
+        crate::keyframe::load_model_at(&self.mjcf, &self.keyframe)
+    }
+
+    /// The nominal MJCF (the arm's own by default), compiled, its `keyframe` the rest pose (a separate
+    /// nominal MJCF without keyframes is taken as compiled when the choice is `first`).
+    pub fn load_nominal(&self) -> Result<mujoco_rs::prelude::MjModel, String> {
+        crate::keyframe::load_model_at(self.nominal.as_deref().unwrap_or(&self.mjcf), &self.keyframe)
+    }
+
     /// Read a TOML file; relative MJCF paths are taken relative to the working directory. A file that
     /// leaves out `controller.sample_time` gets the MJCF's timestep (not the library's 1 ms), as the
     /// default configuration does.
@@ -215,7 +229,7 @@ pub fn run_methods(config: &ArmExperimentConfig) -> Result<ArmComparison, String
     if config.trials == 0 {
         return Err("invalid value for `trials`: 0 (expected at least 1)".into());
     }
-    let arm_model = load_model(&config.mjcf)?;
+    let arm_model = config.load_arm()?;
     let arm = ControlledArm::of_joints(&arm_model, Some(&config.joints))
         .map_err(|e| format!("{}: {e}", config.mjcf.display()))?;
     let n = arm.dof();
@@ -240,7 +254,7 @@ pub fn run_methods(config: &ArmExperimentConfig) -> Result<ArmComparison, String
     // The default reference sized to the arm too: each joint's swing cut to what half its torque limit
     // follows ([`fosmc::controller::sizing::fit_reference_to_limits`]); a reference given is kept.
     if config.size_gains && defaulted_reference {
-        let nominal_model = load_model(config.nominal.as_deref().unwrap_or(&config.mjcf))?;
+        let nominal_model = config.load_nominal()?;
         let mut nominal =
             Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
         let c = &config.controller;
@@ -259,7 +273,7 @@ pub fn run_methods(config: &ArmExperimentConfig) -> Result<ArmComparison, String
         cfg.validate_named(n, &|i, field| format!("controller.{field}[{}] (joint `{}`)", i, names[i]))
             .map_err(|e| e.to_string())?;
         arm.check_reference(&cfg.reference)?;
-        let nominal_model = load_model(config.nominal.as_deref().unwrap_or(&config.mjcf))?;
+        let nominal_model = config.load_nominal()?;
         let mut nominal =
             Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
         let (cfg, sized) = if config.size_gains {
@@ -274,7 +288,7 @@ pub fn run_methods(config: &ArmExperimentConfig) -> Result<ArmComparison, String
             .map_err(|e| e.to_string())?
             .with_joint_names(&names)
             .map_err(|e| e.to_string())?;
-        let mut plant = MujocoArmPlant::new(load_model(&config.mjcf)?, &arm, config.disturbance)?
+        let mut plant = MujocoArmPlant::new(config.load_arm()?, &arm, config.disturbance)?
             .with_sample_time(controller.config().sample_time)
             .map_err(|e| e.replace("`sample_time`", "`controller.sample_time`"))?;
         plant = plant.with_joint_disturbance(match &sized {

@@ -252,3 +252,34 @@ pub fn make_motor(model: &mut MjModel, id: usize) -> Option<()> {
     }
     Some(())
 }
+
+/// The names and `qpos` of the compiled `model`'s keyframes (`<keyframe><key .../>`), in MuJoCo's order.
+pub fn keyframes(model: &MjModel) -> Vec<(String, Vec<f64>)> {
+    let m = model.ffi();
+    let (nkey, nq) = (m.nkey.max(0) as usize, m.nq.max(0) as usize);
+    (0..nkey)
+        .map(|k| {
+            let name = model.id_to_name(mujoco_rs::prelude::MjtObjBase::mjOBJ_KEY, k).unwrap_or("").to_string();
+            // SAFETY: `key_qpos` holds nkey × nq numbers (mjModel's layout) and k < nkey, so the nq values
+            // read from k·nq are inside it; the model is borrowed for the whole read.
+            let qpos = unsafe { std::slice::from_raw_parts(m.key_qpos.add(k * nq), nq) }.to_vec();
+            (name, qpos)
+        })
+        .collect()
+}
+
+/// Make `qpos` the compiled `model`'s default pose `qpos0` (what `mj_resetData` starts from); `None`, and
+/// nothing changed, when `qpos` does not have nq values.
+pub fn set_qpos0(model: &mut MjModel, qpos: &[f64]) -> Option<()> {
+    if qpos.len() != model.ffi().nq.max(0) as usize {
+        return None;
+    }
+    // SAFETY: `qpos0` holds nq numbers (checked above: qpos.len() == nq) and the model is borrowed
+    // mutably, so nothing reads it while it is written; plain numbers, no invariant of MuJoCo's to keep
+    // beyond their count (the compiler's constants computed at qpos0 are left as compiled).
+    unsafe {
+        let m = model.ffi_mut();
+        std::ptr::copy_nonoverlapping(qpos.as_ptr(), m.qpos0, qpos.len());
+    }
+    Some(())
+}

@@ -161,6 +161,14 @@ pub struct Layout {
     pub sensors: Vec<Sensor>,
     /// The project's arm with the plant FMU's names and disturbance (`--plant-compat`).
     pub plant_compat: bool,
+    /// The keyframe the rest pose `qpos0` is ([`crate::keyframe::rest_keyframe`]: its name, or
+    /// `#<index>`), if it is one.
+    pub rest_keyframe: Option<String>,
+    /// What the kinematic pass along the default reference found and did
+    /// ([`crate::keyframe::fit_swing_to_scene`]).
+    pub reference_fit: crate::keyframe::ReferenceFit,
+    /// One sine per joint ([`Layout::default_reference`]).
+    default_reference: ArmReference,
 }
 
 /// Names the FMU itself uses (parameters and constants besides the model's).
@@ -267,7 +275,7 @@ impl Layout {
                 if dim == 1 { vec![element.clone()] } else { (1..=dim).map(|k| format!("{element}_{k}")).collect() };
             sensors.push(Sensor { adr: model.sensor_adr()[id] as usize, names, element });
         }
-        let layout = Layout {
+        let mut layout = Layout {
             model_name: model_name(model),
             timestep: model.opt().timestep,
             actuators,
@@ -275,22 +283,34 @@ impl Layout {
             multi_joints,
             sensors,
             plant_compat,
+            rest_keyframe: None,
+            reference_fit: crate::keyframe::ReferenceFit { scale: 1.0, ..Default::default() },
+            default_reference: ArmReference::default(),
         };
         if plant_compat {
             layout.check_plant_compat(model)?;
+            // The project's arm runs the paper's reference, not this one: the rule of a model without a
+            // keyframe, and no pass through a scene it does not have.
+            layout.default_reference = ArmReference {
+                kind: Reference::Sine,
+                joints: layout.joints.iter().map(|j| JointReference::fitting(j.range, j.qpos0)).collect(),
+            };
+        } else {
+            let controlled = layout.default_controlled();
+            let (reference, keyframe, fit) = crate::keyframe::default_reference(model, &layout.joints, &controlled)?;
+            (layout.default_reference, layout.rest_keyframe, layout.reference_fit) = (reference, keyframe, fit);
         }
         layout.check_unique_names()?;
         Ok(layout)
     }
 
-    /// The arm controller's default reference for these joints, each fitted to its range about its
-    /// `qpos0` ([`JointReference::fitting`]): the controller FMU's and `arm-experiment`'s default, and at
-    /// t = 0 the plant FMU's default initial state. The one place both take it from.
+    /// The arm controller's default reference for these joints ([`crate::keyframe::default_reference`]:
+    /// about the keyframe the rest pose is, or each fitted to its range about its `qpos0`
+    /// ([`JointReference::fitting`]), the swing cut where it would meet the scene): the controller FMU's
+    /// and `arm-experiment`'s default, and at t = 0 the plant FMU's default initial state. The one place
+    /// both take it from.
     pub fn default_reference(&self) -> ArmReference {
-        ArmReference {
-            kind: Reference::Sine,
-            joints: self.joints.iter().map(|j| JointReference::fitting(j.range, j.qpos0)).collect(),
-        }
+        self.default_reference.clone()
     }
 
     /// The joints (indices into [`Layout::joints`]) a torque controller drives unless told otherwise: the

@@ -6,6 +6,8 @@
 //! - [`ffi`]: the few MuJoCo C calls mujoco-rs leaves unsafe, and every call that steps or resets a model,
 //!   through the fatal-error guard of `src/guard.c` (the crate's only `unsafe`);
 //! - [`plant::load_model`]: an MJCF compiled by MuJoCo's own loader;
+//! - [`keyframe`]: the arm's rest pose from the MJCF's keyframe, and the default reference about it,
+//!   its swing kept out of the scene;
 //! - [`layout`]: what a compiled model exposes (actuators, hinge and slide joints, sensors, named by
 //!   rule) or why it is refused;
 //! - [`plant`]: the simulation (inputs held, trial restarts, warnings, `mj_getState`/`mj_setState`);
@@ -17,6 +19,7 @@
 pub mod arm;
 pub mod experiment;
 pub mod ffi;
+pub mod keyframe;
 pub mod layout;
 pub mod nominal;
 pub mod plant;

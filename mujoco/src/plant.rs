@@ -131,8 +131,15 @@ impl std::fmt::Debug for Plant {
     }
 }
 
-/// Load `path` with MuJoCo's own loader (assets relative to its folder). MuJoCo's error text on failure.
+/// Load `path` with MuJoCo's own loader, its first keyframe (if it has one) the rest pose `qpos0`
+/// ([`crate::keyframe::load_model_at`] with [`crate::keyframe::FIRST_KEYFRAME`]).
 pub fn load_model(path: &Path) -> Result<MjModel, String> {
+    crate::keyframe::load_model_at(path, crate::keyframe::FIRST_KEYFRAME)
+}
+
+/// Load `path` with MuJoCo's own loader (assets relative to its folder), `qpos0` as compiled. MuJoCo's
+/// error text on failure.
+pub fn load_model_raw(path: &Path) -> Result<MjModel, String> {
     if !path.is_file() {
         return Err(format!("the MJCF model {} does not exist", path.display()));
     }

@@ -56,6 +56,10 @@ struct Cli {
     /// The joints to control, comma-separated MJCF names (default: the actuated hinge and slide joints).
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     joints: Vec<String>,
+    /// The MJCF keyframe the arm and its scene start from and the default reference swings about:
+    /// `first` (default: the first keyframe, if any), `none` (qpos0 as compiled), a name or a 0-based index.
+    #[arg(long, value_name = "NAME|none")]
+    keyframe: Option<String>,
     /// Output directory.
     #[arg(long, value_name = "DIR", default_value = "results/arm")]
     out: PathBuf,
@@ -110,6 +114,9 @@ impl Cli {
         if !self.joints.is_empty() {
             config.joints = self.joints.clone();
         }
+        if let Some(k) = &self.keyframe {
+            config.keyframe = k.clone();
+        }
         Ok(config)
     }
 }
@@ -138,6 +145,13 @@ fn run_cli(cli: &Cli) -> Result<Diverged, String> {
             }
         }
         return Ok(diverged);
+    }
+    match &cmp.arm.rest_keyframe {
+        Some(k) => println!("rest pose: the MJCF's keyframe `{k}` (the arm and its scene start there, the default reference swings about it)"),
+        None => println!("rest pose: the MJCF's qpos0 (no keyframe applied)"),
+    }
+    if let Some(fit) = cmp.arm.reference_fit.describe() {
+        println!("{fit}");
     }
     // The values each method ran with (sized to the arm, unless `--no-sizing`), also in tables.md.
     for r in &cmp.runs {

@@ -230,12 +230,27 @@ fn arm_section(s: &mut String, cmp: &ArmComparison) {
 /// Per method and trial, the mj_steps with a contact of the arm's bodies, and the first.
 fn contacts_section(s: &mut String, cmp: &ArmComparison) {
     let _ = writeln!(s, "\n## Contacts of the arm with itself or its scene\n");
-    if cmp.runs.iter().all(|r| r.contacts.iter().all(|c| c.steps == 0)) {
+    match &cmp.arm.rest_keyframe {
+        Some(k) => {
+            let _ = writeln!(s, "Rest pose: the MJCF's keyframe `{k}` (the arm and its scene start there).\n");
+        }
+        None => {
+            let _ = writeln!(s, "Rest pose: the MJCF's qpos0 (no keyframe applied).\n");
+        }
+    }
+    if let Some(fit) = cmp.arm.reference_fit.describe() {
+        let _ = writeln!(s, "Before the run: {fit}.\n");
+    }
+    let point = cmp.reference_point.as_ref().map(|p| p.contacts.as_slice()).unwrap_or_default();
+    if cmp.runs.iter().all(|r| r.contacts.iter().all(|c| c.steps == 0)) && point.iter().all(|c| c.steps == 0) {
         let _ = writeln!(s, "None in any trial.");
         return;
     }
     for r in &cmp.runs {
         let _ = writeln!(s, "- **{}**: {}", r.method.paper_name(), contact_text(&r.contacts));
+    }
+    if cmp.reference_point.is_some() {
+        let _ = writeln!(s, "- **reference point** (computed-torque PD): {}", contact_text(point));
     }
 }
 

@@ -1,0 +1,296 @@
+//! The arm's rest pose and its default reference in its scene.
+//!
+//! **Rest pose.** An MJCF's `<keyframe>` holds the poses its author meant the model to start from (a
+//! Franka Panda's home pose in a kitchen, its fourth joint bent, away from the furniture), while `qpos0`
+//! is often all zeros, a pose that may lie outside a joint's range. [`load_model_at`] makes the chosen
+//! keyframe's `qpos` the compiled model's `qpos0`, so that everything that starts from `qpos0` starts
+//! there: the plant's every trial (`mj_resetData`, the scene's free and passive joints included), the
+//! nominal model's scene, and the default reference's centre. The choice ([`KEYFRAME_HELP`]) is the
+//! first keyframe by default ([`FIRST_KEYFRAME`]), a keyframe by name or 0-based index, or none
+//! ([`NO_KEYFRAME`]: `qpos0` as compiled). The keyframe's velocities, controls and mocap poses are not
+//! used: the scene starts at rest and a servo's setpoint means nothing once it is switched off.
+//!
+//! **Default reference about a keyframe** ([`about_keyframe`]): when the rest pose is one of the model's
+//! keyframes, each joint swings about its keyframe value, the default sine's amplitude cut to a quarter
+//! of its range and to half the distance to its nearer limit, `A = min(0.5, w/4, d/2)`: a joint the
+//! keyframe holds at a limit (a Panda's home pose holds joint 2 there, its fingers closed) barely moves,
+//! rather than have its centre moved, which would move the arm off the pose its author chose for it in
+//! its scene. Without a keyframe the rule is [`fosmc::JointReference::fitting`].
+//!
+//! **The swing in the scene** ([`fit_swing_to_scene`]): before any run, a kinematic pass along the
+//! default reference (one period of the slowest joint's sine, [`SWING_SAMPLES`] poses, `mj_forward` at
+//! each, the scene at its rest pose) looks for contacts of the arm's bodies that the centre pose does not
+//! already have; while it finds one, every controlled joint's amplitude is halved, at most
+//! [`MAX_HALVINGS`] times. A swing still in contact after that is kept at its smallest and reported
+//! ([`ReferenceFit::remaining`], naming the bodies), for the user to give a reference of their own.
+
+use std::path::Path;
+
+use fosmc::{ArmReference, JointReference};
+use mujoco_rs::prelude::*;
+
+use crate::layout::Joint;
+
+/// The keyframe choice that takes the MJCF's first keyframe (none if it has none): the default.
+pub const FIRST_KEYFRAME: &str = "first";
+/// The keyframe choice that keeps `qpos0` as MuJoCo compiled it.
+pub const NO_KEYFRAME: &str = "none";
+/// What a keyframe choice may be, for command-line help.
+pub const KEYFRAME_HELP: &str = "`first` (the default: the MJCF's first keyframe, if it has one), `none` (qpos0 as \
+                                 compiled), a keyframe's name, or its 0-based index";
+
+/// Poses of the kinematic pass along one period of the default reference.
+pub const SWING_SAMPLES: usize = 64;
+/// How often the swing is halved at most while it meets the scene (to 1/64 of its amplitude).
+pub const MAX_HALVINGS: u32 = 6;
+
+/// A keyframe choice the model cannot meet.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum KeyframeError {
+    /// No keyframe of that name or index.
+    #[error("invalid value for `keyframe`: `{given}` (expected {KEYFRAME_HELP}; the MJCF's keyframes: {available})")]
+    Unknown {
+        /// The choice as given.
+        given: String,
+        /// The model's keyframes, as they can be named (`#<index>` for an unnamed one), or `none`.
+        available: String,
+    },
+}
+
+/// How keyframe `k` named `name` is shown: its name, or `#k` when it has none.
+fn shown(k: usize, name: &str) -> String {
+    if name.is_empty() {
+        format!("#{k}")
+    } else {
+        name.to_string()
+    }
+}
+
+/// Make the keyframe `choice` names ([`KEYFRAME_HELP`]) the compiled `model`'s rest pose `qpos0`.
+/// Returns the keyframe applied (its name, or `#<index>`), `None` when the choice applies none.
+pub fn apply_keyframe(model: &mut MjModel, choice: &str) -> Result<Option<String>, KeyframeError> {
+    let keys = crate::ffi::keyframes(model);
+    let index = match choice {
+        NO_KEYFRAME => return Ok(None),
+        FIRST_KEYFRAME | "" if keys.is_empty() => return Ok(None),
+        FIRST_KEYFRAME | "" => Some(0),
+        name => keys
+            .iter()
+            .position(|(n, _)| n == name)
+            .or_else(|| name.strip_prefix('#').unwrap_or(name).parse::<usize>().ok().filter(|&k| k < keys.len())),
+    };
+    let Some(k) = index else {
+        let available = if keys.is_empty() {
+            "none".to_string()
+        } else {
+            keys.iter().enumerate().map(|(k, (n, _))| shown(k, n)).collect::<Vec<_>>().join(", ")
+        };
+        return Err(KeyframeError::Unknown { given: choice.to_string(), available });
+    };
+    crate::ffi::set_qpos0(model, &keys[k].1).expect("a keyframe's qpos has nq values");
+    Ok(Some(shown(k, &keys[k].0)))
+}
+
+/// Load `path` ([`crate::plant::load_model_raw`]) with the keyframe `choice` applied ([`apply_keyframe`]).
+pub fn load_model_at(path: &Path, choice: &str) -> Result<MjModel, String> {
+    let mut model = crate::plant::load_model_raw(path)?;
+    apply_keyframe(&mut model, choice).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(model)
+}
+
+/// The keyframe the compiled `model`'s rest pose is (its name, or `#<index>`): the first whose `qpos`
+/// equals `qpos0` bit for bit; `None` if none does.
+pub fn rest_keyframe(model: &MjModel) -> Option<String> {
+    let qpos0 = model.qpos0();
+    crate::ffi::keyframes(model)
+        .iter()
+        .enumerate()
+        .find(|(_, (_, q))| q.as_slice() == qpos0)
+        .map(|(k, (n, _))| shown(k, n))
+}
+
+/// The default sine of a joint with the range `range` (`None`: unlimited) about its keyframe value
+/// `centre` (module docs): the centre is the keyframe value (clamped into the range), the amplitude
+/// `A = min(0.5, w/4, d/2)` with `d` the centre's distance to the nearer limit, the step target
+/// `S = min(1, w/4)` from the centre towards the farther limit, ω and φ the defaults.
+pub fn about_keyframe(range: Option<(f64, f64)>, centre: f64) -> JointReference {
+    let d = JointReference::default();
+    let Some((lo, hi)) = range else {
+        return JointReference { offset: centre, step: centre + d.step, ..d };
+    };
+    let offset = centre.clamp(lo, hi.max(lo));
+    let (below, above) = (offset - lo, hi - offset);
+    let quarter = (hi - lo).max(0.0) / 4.0;
+    let amplitude = d.amplitude.min(quarter).min(0.5 * below.min(above));
+    let size = d.step.min(quarter);
+    let step = if above >= below { offset + size.min(above) } else { offset - size.min(below) };
+    JointReference { amplitude, offset, step, ..d }
+}
+
+/// What the kinematic pass along the default reference found ([`fit_swing_to_scene`]).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ReferenceFit {
+    /// The factor every controlled joint's amplitude was multiplied by (1: the swing meets nothing).
+    pub scale: f64,
+    /// The first new contact of the full swing (the two bodies), if it met the scene.
+    pub met: Option<(String, String)>,
+    /// The contact still met at the smallest swing tried, if any (the reference then runs the arm into
+    /// its scene: a reference of the user's own is needed).
+    pub remaining: Option<(String, String)>,
+    /// Why the pass could not run (MuJoCo's fatal error, e.g. an arena too small for the scene's
+    /// contacts): the swing is then kept as the rule gives it, unchecked.
+    pub unchecked: Option<String>,
+}
+
+impl ReferenceFit {
+    /// One line for a report: what the pass found and did; `None` when the swing meets nothing.
+    pub fn describe(&self) -> Option<String> {
+        if let Some(why) = &self.unchecked {
+            return Some(format!("the default reference's swing was not checked against the scene ({why})"));
+        }
+        let (a, b) = self.met.as_ref()?;
+        Some(match &self.remaining {
+            None => format!(
+                "the default reference's swing met the scene (`{a}` against `{b}`, kinematic pass): every joint's amplitude \
+                 scaled by {} so that it does not",
+                self.scale
+            ),
+            Some((c, d)) => format!(
+                "warning: the default reference runs the arm into its scene (`{c}` against `{d}`) even at {} of its swing: \
+                 give a reference of your own (controller.reference)",
+                self.scale
+            ),
+        })
+    }
+}
+
+/// The bodies a joint of `joints` (ids) moves: its body and every body below it.
+fn moved_bodies(model: &MjModel, joints: impl Iterator<Item = usize>) -> Vec<bool> {
+    let parent = model.body_parentid();
+    let mut moved = vec![false; parent.len()];
+    for j in joints {
+        moved[model.jnt_bodyid()[j] as usize] = true;
+    }
+    // Bodies come after their parents in MuJoCo's order.
+    for b in 1..parent.len() {
+        if moved[parent[b] as usize] {
+            moved[b] = true;
+        }
+    }
+    moved
+}
+
+fn body_name(model: &MjModel, b: usize) -> String {
+    model.id_to_name(MjtObjBase::mjOBJ_BODY, b).filter(|n| !n.is_empty()).map_or(format!("body{b}"), str::to_string)
+}
+
+/// The body pairs (lower id first) of the contacts in `data` that involve a body marked in `arm`.
+fn arm_contacts(data: &crate::ffi::Data, arm: &[bool]) -> Vec<(usize, usize)> {
+    let geom_body = data.model().geom_bodyid();
+    let mut pairs = Vec::new();
+    for c in data.contact() {
+        if c.geom1 < 0 || c.geom2 < 0 {
+            continue;
+        }
+        let (b1, b2) = (geom_body[c.geom1 as usize] as usize, geom_body[c.geom2 as usize] as usize);
+        if arm[b1] || arm[b2] {
+            pairs.push((b1.min(b2), b1.max(b2)));
+        }
+    }
+    pairs
+}
+
+/// Shrink the swing of `reference` (one entry per joint of `joints`, sines) until the arm's bodies —
+/// those the `controlled` joints (indices into `joints`) move — meet nothing along it that they do not
+/// meet at its centre (module docs); only the controlled joints move, the others stay at `qpos0`.
+pub fn fit_swing_to_scene(
+    model: &MjModel,
+    joints: &[Joint],
+    controlled: &[usize],
+    reference: &mut [JointReference],
+) -> Result<ReferenceFit, String> {
+    let mut fit = ReferenceFit { scale: 1.0, ..ReferenceFit::default() };
+    if controlled.is_empty() {
+        return Ok(fit);
+    }
+    let arm = moved_bodies(model, controlled.iter().map(|&i| joints[i].id));
+    let copy = model.clone();
+    let mut data = MjData::try_new(Box::new(copy)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
+    // The contacts at the pose `q` of the controlled joints (the others at qpos0).
+    let mut contacts_at = |q: &[f64]| -> Result<Vec<(usize, usize)>, String> {
+        crate::ffi::reset_data(&mut data).map_err(|e| e.to_string())?;
+        for (&i, &qi) in controlled.iter().zip(q) {
+            data.qpos_mut()[joints[i].qpos] = qi;
+        }
+        crate::ffi::forward(&mut data).map_err(|e| e.to_string())?;
+        Ok(arm_contacts(&data, &arm))
+    };
+    let centre: Vec<f64> = controlled.iter().map(|&i| reference[i].offset).collect();
+    let resting = contacts_at(&centre)?;
+    let slowest = controlled.iter().map(|&i| reference[i].omega).filter(|w| *w > 0.0).fold(f64::INFINITY, f64::min);
+    let period = if slowest.is_finite() { std::f64::consts::TAU / slowest } else { 0.0 };
+    let mut first_new = |scale: f64| -> Result<Option<(usize, usize)>, String> {
+        for k in 0..SWING_SAMPLES {
+            let t = period * k as f64 / SWING_SAMPLES as f64;
+            let q: Vec<f64> = controlled
+                .iter()
+                .map(|&i| {
+                    let r = &reference[i];
+                    r.offset + scale * r.amplitude * (r.omega * t + r.phase).sin()
+                })
+                .collect();
+            if let Some(&pair) = contacts_at(&q)?.iter().find(|p| !resting.contains(p)) {
+                return Ok(Some(pair));
+            }
+        }
+        Ok(None)
+    };
+    let Some(met) = first_new(1.0)? else { return Ok(fit) };
+    fit.met = Some((body_name(model, met.0), body_name(model, met.1)));
+    let mut remaining = Some(met);
+    for _ in 0..MAX_HALVINGS {
+        fit.scale *= 0.5;
+        remaining = first_new(fit.scale)?;
+        if remaining.is_none() {
+            break;
+        }
+    }
+    fit.remaining = remaining.map(|(a, b)| (body_name(model, a), body_name(model, b)));
+    for &i in controlled {
+        reference[i].amplitude *= fit.scale;
+    }
+    Ok(fit)
+}
+
+/// The default reference of `joints` (every hinge and slide joint of the model, in order): about the
+/// keyframe the rest pose is ([`about_keyframe`]) or fitted to each range ([`JointReference::fitting`]),
+/// the swing of the `controlled` ones fitted to the scene ([`fit_swing_to_scene`]).
+pub fn default_reference(
+    model: &MjModel,
+    joints: &[Joint],
+    controlled: &[usize],
+) -> Result<(ArmReference, Option<String>, ReferenceFit), String> {
+    let keyframe = rest_keyframe(model);
+    let mut refs: Vec<JointReference> = joints
+        .iter()
+        .map(|j| {
+            if keyframe.is_some() {
+                about_keyframe(j.range, j.qpos0)
+            } else {
+                JointReference::fitting(j.range, j.qpos0)
+            }
+        })
+        .collect();
+    // A pass MuJoCo cannot run (a fatal error) leaves the swing as the rule gives it: the run itself
+    // reports the error where it matters, at its first step.
+    let mut checked = refs.clone();
+    let fit = match fit_swing_to_scene(model, joints, controlled, &mut checked) {
+        Ok(fit) => {
+            refs = checked;
+            fit
+        }
+        Err(why) => ReferenceFit { scale: 1.0, unchecked: Some(why), ..ReferenceFit::default() },
+    };
+    Ok((ArmReference { kind: fosmc::Reference::Sine, joints: refs }, keyframe, fit))
+}
