@@ -113,7 +113,7 @@ pub fn rest_keyframe(model: &MjModel) -> Option<String> {
 /// The default sine of a joint with the range `range` (`None`: unlimited) about its keyframe value
 /// `centre` (module docs): the centre is the keyframe value (clamped into the range), the amplitude
 /// `A = min(0.5, w/4, d/2)` with `d` the centre's distance to the nearer limit, the step target
-/// `S = min(1, w/4)` from the centre towards the farther limit, ω and φ the defaults.
+/// `S = min(1, w/4)` from the centre, upwards if it fits, else downwards, ω and φ the defaults.
 pub fn about_keyframe(range: Option<(f64, f64)>, centre: f64) -> JointReference {
     let d = JointReference::default();
     let Some((lo, hi)) = range else {
@@ -124,7 +124,9 @@ pub fn about_keyframe(range: Option<(f64, f64)>, centre: f64) -> JointReference 
     let quarter = (hi - lo).max(0.0) / 4.0;
     let amplitude = d.amplitude.min(quarter).min(0.5 * below.min(above));
     let size = d.step.min(quarter);
-    let step = if above >= below { offset + size.min(above) } else { offset - size.min(below) };
+    // Up when it fits (the library's unit step is upwards), else down: one of the two sides holds at
+    // least w/2 ≥ S.
+    let step = if size <= above { offset + size } else { offset - size };
     JointReference { amplitude, offset, step, ..d }
 }
 
