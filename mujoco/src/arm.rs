@@ -277,6 +277,8 @@ pub struct MujocoArmPlant {
     trials: u64,
     /// Per trial started, the arm's contacts.
     contacts: Vec<ContactCount>,
+    /// A step was tried (it may have failed).
+    steps_tried: bool,
 }
 
 impl MujocoArmPlant {
@@ -299,7 +301,9 @@ impl MujocoArmPlant {
             })
             .collect::<Result<_, _>>()?;
         let all = plant.layout().joints.len();
-        plant.disturb_only((0..all).map(|k| index.contains(&k)).collect())?;
+        // The pulse on the controlled joints only: the scene's get none.
+        let amplitude = (0..all).map(|k| if index.contains(&k) { disturbance.amplitude } else { 0.0 }).collect();
+        plant.set_joint_disturbance(fosmc::JointDisturbance { pulse: disturbance, amplitude })?;
         plant.count_contacts(bodies);
         // The scene's joints at rest at qpos0 every trial.
         for (k, joint) in plant.layout().joints.clone().iter().enumerate() {
@@ -316,6 +320,7 @@ impl MujocoArmPlant {
             sample: 0,
             trials: 0,
             contacts: Vec::new(),
+            steps_tried: false,
         })
     }
 
@@ -326,15 +331,11 @@ impl MujocoArmPlant {
         self.plant.settings.disturbance = disturbance.pulse;
         // One amplitude per controlled joint, placed at that joint in the model's joints (a scene's joints
         // are not disturbed).
-        self.plant.disturbance_amplitude = if disturbance.amplitude.is_empty() {
-            Vec::new()
-        } else {
-            let mut per_joint = vec![0.0; self.plant.layout().joints.len()];
-            for (k, &i) in self.index.iter().enumerate() {
-                per_joint[i] = disturbance.amplitude[k];
-            }
-            per_joint
-        };
+        let mut per_joint = vec![0.0; self.plant.layout().joints.len()];
+        for (k, &i) in self.index.iter().enumerate() {
+            per_joint[i] = disturbance.amplitude.get(k).copied().unwrap_or(disturbance.pulse.amplitude);
+        }
+        self.plant.set_joint_disturbance(fosmc::JointDisturbance { pulse: disturbance.pulse, amplitude: per_joint })?;
         Ok(self)
     }
 
@@ -375,6 +376,25 @@ impl MujocoArmPlant {
     /// The controlled joint (index) a MuJoCo dof address belongs to.
     pub fn joint_of_dof(&self, dof: usize) -> Option<usize> {
         self.index.iter().position(|&k| self.plant.layout().joints[k].dof == dof)
+    }
+
+    /// The controlled joint (index) the plant's last failed step names, if it names one: the dof of a
+    /// MuJoCo instability, or the joint whose state is not finite.
+    pub fn failed_joint(&self) -> Option<usize> {
+        match self.plant.last_failure()? {
+            crate::plant::StepFailure::Unstable { dof: Some(dof), .. } => self.joint_of_dof(*dof),
+            crate::plant::StepFailure::Unstable { actuator: Some(a), .. } => self
+                .index
+                .iter()
+                .position(|&k| self.plant.layout().joints[k].drive.as_ref().is_some_and(|d| d.actuator == *a)),
+            crate::plant::StepFailure::NonFinite { joint } => self.index.iter().position(|k| k == joint),
+            _ => None,
+        }
+    }
+
+    /// Whether the plant took a step since it was made (a failure before is one of the setup).
+    pub fn stepped(&self) -> bool {
+        self.trials > 1 || self.sample > 0 || self.steps_tried
     }
 
     fn read_state(&mut self) {
@@ -426,6 +446,7 @@ impl ArmPlant for MujocoArmPlant {
 
     fn step(&mut self, tau: &[f64]) -> fosmc::Result<()> {
         fosmc::nominal::check_len("tau", tau, self.q.len())?;
+        self.steps_tried = true;
         for (j, &k) in self.index.iter().enumerate() {
             self.plant.qfrc[k] = tau[j];
         }

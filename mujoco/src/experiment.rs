@@ -99,6 +99,9 @@ pub struct Divergence {
     pub joint: Option<String>,
     /// The library's or MuJoCo's text.
     pub reason: String,
+    /// It failed before the plant took its first step (setting up the first trial: its initial state,
+    /// the controller's first sample), not in a trial.
+    pub before_first_step: bool,
 }
 
 /// The whole comparison.
@@ -164,11 +167,9 @@ pub fn reference_point(
         .with_joint_disturbance(pulse)?;
     let (q0, dq0) = c.reference.initial_state().unwrap_or_else(|| (vec![0.0; n], vec![0.0; n]));
     let mut trials = Vec::with_capacity(config.trials);
-    let diverged = match for_each_trial(&mut pd, &mut plant, config.trials, &q0, &dq0, |t| trials.push(t)) {
-        Ok(()) => None,
-        Err(fosmc::Error::Config(reason)) | Err(fosmc::Error::Io(reason)) => Some(divergence(&plant, arm, reason)),
-        Err(e) => Some(divergence(&plant, arm, e.to_string())),
-    };
+    let diverged = for_each_trial(&mut pd, &mut plant, config.trials, &q0, &dq0, |t| trials.push(t))
+        .err()
+        .map(|e| divergence(&plant, arm, &e));
     let metrics = trials.iter().map(|t| (0..n).map(|j| t.metrics(j, c.trial_length)).collect()).collect();
     Ok(ReferencePointRun { natural_frequency, trials, metrics, contacts: plant.contacts().to_vec(), diverged })
 }
@@ -301,11 +302,11 @@ pub fn run_methods(config: &ArmExperimentConfig) -> Result<ArmComparison, String
         let outcome = for_each_trial(&mut controller, &mut plant, config.trials, &q0, &dq0, |t| trials.push(t));
         let diverged = match outcome {
             Ok(()) => None,
+            // The plant refused its first trial's initial state: a configuration error, not a result.
             Err(fosmc::Error::Config(reason)) if trials.is_empty() && !plant.started() => {
                 return Err(format!("{method}: {reason}"))
             }
-            Err(fosmc::Error::Config(reason)) => Some(divergence(&plant, &arm, reason)),
-            Err(e) => Some(divergence(&plant, &arm, e.to_string())),
+            Err(e) => Some(divergence(&plant, &arm, &e)),
         };
         let duration = controller.config().trial_length;
         let metrics = trials.iter().map(|t| (0..n).map(|j| t.metrics(j, duration)).collect()).collect();
@@ -346,26 +347,29 @@ impl MethodRun {
     }
 }
 
-/// Where the run of `plant` stopped, and the joint the failure names: `tau_<joint>` or `q_<joint>` /
-/// `dq_<joint>` in the text, or the dof of MuJoCo's warning (`… at DOF <n>`).
-fn divergence(plant: &MujocoArmPlant, arm: &ControlledArm, reason: String) -> Divergence {
+/// Where the run of `plant` stopped on `error`, and the joint the failure names: the library's
+/// [`fosmc::Error::NonFinite`] quantity (`tau_<joint>`, `measured q_<joint>`, …: the variable's name
+/// after its prefix), or what the plant knows of its failed step ([`MujocoArmPlant::failed_joint`]:
+/// MuJoCo's dof, a non-finite state).
+pub fn divergence(plant: &MujocoArmPlant, arm: &ControlledArm, error: &fosmc::Error) -> Divergence {
     let (trial, time) = plant.position();
-    let named = arm.joints.iter().find(|j| {
-        ["tau_", "q_", "dq_"].iter().any(|p| {
-            reason.contains(&format!("{p}{} ", j.name))
-                || reason.contains(&format!("{p}{}`", j.name))
-                || reason.contains(&format!("{p}{}:", j.name))
-        })
-    });
-    let dof = reason
-        .split("DOF ")
-        .nth(1)
-        .and_then(|r| r.split(|c: char| !c.is_ascii_digit()).next())
-        .and_then(|d| d.parse::<usize>().ok());
-    let joint = named
-        .map(|j| j.name.clone())
-        .or_else(|| dof.and_then(|d| plant.joint_of_dof(d)).map(|j| arm.joints[j].name.clone()));
-    Divergence { trial, time, joint, reason }
+    let named = match error {
+        fosmc::Error::NonFinite { quantity, .. } => {
+            let variable = quantity.rsplit(' ').next().unwrap_or(quantity);
+            arm.joints.iter().position(|j| {
+                ["tau_", "q_", "dq_", "qd_", "dqd_", "ddqd_"]
+                    .iter()
+                    .any(|p| variable.strip_prefix(p).is_some_and(|rest| rest == j.name))
+            })
+        }
+        _ => None,
+    };
+    let joint = named.or_else(|| plant.failed_joint()).map(|j| arm.joints[j].name.clone());
+    let reason = match error {
+        fosmc::Error::Config(reason) | fosmc::Error::Io(reason) => reason.clone(),
+        e => e.to_string(),
+    };
+    Divergence { trial, time, joint, reason, before_first_step: !plant.stepped() }
 }
 
 impl MethodRun {

@@ -81,6 +81,21 @@ pub struct ContactCount {
     pub first: Option<FirstContact>,
 }
 
+/// Why the last step failed, as the plant knows it (the error's text says the same in words): what a
+/// report needs to name the joint without reading the text.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum StepFailure {
+    /// A MuJoCo warning after which MuJoCo resets the simulation (`Nan, Inf or huge value in QACC`, …):
+    /// the warning's name and the dof it names (MuJoCo's `lastinfo` for a bad qpos, qvel or qacc), or
+    /// the actuator (a bad ctrl).
+    Unstable { warning: &'static str, dof: Option<usize>, actuator: Option<usize> },
+    /// A joint's position or velocity is not finite after the step (index into [`Layout::joints`]).
+    NonFinite { joint: usize },
+    /// A fatal MuJoCo error (an arena too small, …).
+    Fatal,
+}
+
 /// The first contact counted.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FirstContact {
@@ -107,13 +122,13 @@ pub struct Plant {
     /// Inputs, held over each step: `ctrl` per actuator, applied generalised force per joint.
     pub ctrl: Vec<f64>,
     pub qfrc: Vec<f64>,
-    /// The disturbance's peak on each joint (the pulse sized per joint, [`fosmc::JointDisturbance`]);
-    /// empty: `settings.disturbance.amplitude` on every joint.
-    pub disturbance_amplitude: Vec<f64>,
+    /// The disturbance F(t) per joint (layout order: the pulse's shape and each joint's peak, 0 for a
+    /// joint it leaves alone, e.g. the scene's); `None`: `settings.disturbance` on every joint.
+    pub joint_disturbance: Option<fosmc::JointDisturbance>,
+    /// Why the last step failed ([`Plant::last_failure`]).
+    failure: Option<StepFailure>,
     /// The ctrl MuJoCo gets: the actuators' inputs plus the joints' routed generalised forces.
     ctrl_applied: Vec<f64>,
-    /// Which joints the disturbance F(t) acts on (all by default).
-    disturbed: Vec<bool>,
     /// Contact counting, when asked for ([`Plant::count_contacts`]).
     contacts: Option<ContactLog>,
     counters: Counters,
@@ -190,8 +205,8 @@ impl Plant {
             ctrl: vec![0.0; layout.actuators.len()],
             ctrl_applied: vec![0.0; layout.actuators.len()],
             qfrc: vec![0.0; layout.joints.len()],
-            disturbance_amplitude: Vec::new(),
-            disturbed: vec![true; layout.joints.len()],
+            joint_disturbance: None,
+            failure: None,
             contacts: None,
             layout,
             data,
@@ -354,6 +369,7 @@ impl Plant {
         outcome.map_err(|e| {
             let message = e.to_string();
             self.invalid = Some(message.clone());
+            self.failure = Some(StepFailure::Fatal);
             format!(
                 "{message} (at trial {} t = {} s, mj_step {}); the MuJoCo data is invalid from here: reset the FMU or \
                  restore a saved FMU state to go on",
@@ -387,16 +403,18 @@ impl Plant {
         let layout = Arc::clone(&self.layout);
         let t = self.counters.step_in_trial as f64 * dt + from;
         // One pulse for every joint, unless each has its own amplitude (then evaluated per joint below).
-        let f = if self.disturbance_amplitude.is_empty() { self.settings.disturbance.at(t) } else { 0.0 };
+        let f = if self.joint_disturbance.is_none() { self.settings.disturbance.at(t) } else { 0.0 };
+        self.failure = None;
         self.ctrl_applied.copy_from_slice(&self.ctrl);
         {
             let qfrc = self.data.qfrc_applied_mut();
             for (j, joint) in layout.joints.iter().enumerate() {
-                let f = match self.disturbance_amplitude.get(j) {
-                    Some(&amplitude) => Disturbance { amplitude, ..self.settings.disturbance }.at(t),
-                    None => f,
+                let force = match &self.joint_disturbance {
+                    // A joint the pulse leaves alone (amplitude 0) gets exactly its input.
+                    Some(d) if d.amplitude[j] == 0.0 => self.qfrc[j],
+                    Some(d) => self.qfrc[j] - Disturbance { amplitude: d.amplitude[j], ..d.pulse }.at(t),
+                    None => self.qfrc[j] - f,
                 };
-                let force = if self.disturbed[j] { self.qfrc[j] - f } else { self.qfrc[j] };
                 match &joint.drive {
                     // Through the actuator, so that MuJoCo clamps it at its ctrlrange and forcerange.
                     Some(drive) => {
@@ -436,18 +454,24 @@ impl Plant {
         Ok(())
     }
 
-    /// The disturbance F(t) acts on the joints marked `true` only (layout order), e.g. the controlled
-    /// joints of an arm in a scene.
-    pub fn disturb_only(&mut self, joints: Vec<bool>) -> Result<(), String> {
-        if joints.len() != self.disturbed.len() {
+    /// The disturbance F(t) per joint (layout order: one amplitude per joint, 0 where it acts on none,
+    /// e.g. the scene's joints), instead of `settings.disturbance` on every joint.
+    pub fn set_joint_disturbance(&mut self, disturbance: fosmc::JointDisturbance) -> Result<(), String> {
+        let n = self.layout.joints.len();
+        if disturbance.amplitude.len() != n {
             return Err(format!(
-                "{} joints marked for the disturbance, the model has {}",
-                joints.len(),
-                self.disturbed.len()
+                "invalid value for `disturbance.amplitude`: {} entries (expected one per joint of the model: {n})",
+                disturbance.amplitude.len()
             ));
         }
-        self.disturbed = joints;
+        disturbance.validate(n).map_err(|e| e.to_string())?;
+        self.joint_disturbance = Some(disturbance);
         Ok(())
+    }
+
+    /// Why the last [`Plant::advance`] failed, if it did and the plant knows more than the text.
+    pub fn last_failure(&self) -> Option<&StepFailure> {
+        self.failure.as_ref()
     }
 
     /// Count, from now on, the contacts that involve a body marked `true` in `bodies` (one per MuJoCo
@@ -511,6 +535,16 @@ impl Plant {
         let now = self.warning_counts();
         if now != *before {
             if let Some(w) = RESETTING_WARNINGS.iter().map(|w| *w as usize).find(|&i| now[i] != before[i]) {
+                let (warning, names_dof) = match w {
+                    x if x == mjtWarning::mjWARN_BADQPOS as usize => ("bad qpos", true),
+                    x if x == mjtWarning::mjWARN_BADQVEL as usize => ("bad qvel", true),
+                    x if x == mjtWarning::mjWARN_BADQACC as usize => ("bad qacc", true),
+                    _ => ("bad ctrl", false),
+                };
+                let info = self.data.warning()[w].lastinfo;
+                let dof = (names_dof && info >= 0).then_some(info as usize);
+                let actuator = (!names_dof && info >= 0).then_some(info as usize);
+                self.failure = Some(StepFailure::Unstable { warning, dof, actuator });
                 return Err(format!(
                     "{}; MuJoCo reset the simulation (or zeroed the control) by itself, so the FMU stops here rather than \
                      continue from a state the master did not ask for",
@@ -542,11 +576,12 @@ impl Plant {
     }
 
     /// MuJoCo resets a bad state itself (and warns); this catches anything else non-finite.
-    fn check_finite(&self) -> Result<(), String> {
+    fn check_finite(&mut self) -> Result<(), String> {
         let t = self.counters.step_in_trial as f64 * self.layout.timestep;
-        for joint in &self.layout.joints {
+        for (index, joint) in self.layout.joints.iter().enumerate() {
             let (q, dq) = (self.data.qpos()[joint.qpos], self.data.qvel()[joint.dof]);
             if !q.is_finite() || !dq.is_finite() {
+                self.failure = Some(StepFailure::NonFinite { joint: index });
                 return Err(format!(
                     "non-finite state after mj_step at trial {} t = {t} s: {} = {q}, {} = {dq}",
                     self.counters.trial, joint.q, joint.dq

@@ -290,6 +290,9 @@ fn divergence_section(s: &mut String, cmp: &ArmComparison) {
 /// "diverged in trial 2 at t = 1.234 s (joint `j`): reason".
 pub fn divergence_text(d: &fosmc_mujoco::experiment::Divergence) -> String {
     let joint = d.joint.as_ref().map_or(String::new(), |j| format!(" (joint `{j}`)"));
+    if d.before_first_step {
+        return format!("failed before its first step (setting up trial {}){joint}: {}", d.trial, d.reason);
+    }
     format!("diverged in trial {} at t = {} s{joint}: {}", d.trial, d.time, d.reason)
 }
 
