@@ -200,11 +200,16 @@ python-module: venv
 
 # The controller FMU of an MJCF arm (fmu/mujoco): `make controller-fmu MJCF=arm.xml OUT=arm_controller.fmu`,
 # optionally NOMINAL=nominal.xml (a separate nominal MJCF; default: the arm's own, scaled by model_scale).
+# Its parameters start sized to the arm as arm-experiment sizes them, for METHOD (default ismc);
+# CONFIG=results/arm/configs/rfismsc.toml starts them from a file arm-experiment wrote (its MJCF unless MJCF=
+# is given too), NO_SIZING=1 from the library's defaults.
 CONTROLLER_OUT = $(if $(filter command line,$(origin OUT)),$(OUT),$(FMU_DIR)/fosmc_arm_controller.fmu)
+CONTROLLER_MJCF = $(if $(CONFIG),$(if $(filter command line,$(origin MJCF)),--mjcf $(MJCF)),--mjcf $(MJCF))
+CONTROLLER_START = $(if $(CONFIG),--config $(CONFIG))$(if $(METHOD), --method $(METHOD))$(if $(NO_SIZING), --no-sizing)
 
 controller-fmu: mujoco-lib $(if $(WIN64),win64-libs)
 	cargo build --release -p fosmc-mujoco-fmu-cdylib
-	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --controller --mjcf $(MJCF) --out $(CONTROLLER_OUT) $(if $(NOMINAL),--nominal $(NOMINAL)) --fmi $(FMI) $(WIN64_MUJOCO_OPTIONS)
+	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --controller $(CONTROLLER_MJCF) $(CONTROLLER_START) --out $(CONTROLLER_OUT) $(if $(NOMINAL),--nominal $(NOMINAL)) --fmi $(FMI) $(WIN64_MUJOCO_OPTIONS)
 
 # The six methods on an MJCF arm natively, with its report (report/arm, crate fosmc-arm):
 # `make arm-experiment CONFIG=models/six_joint_arm.toml OUT=results/six_joint_arm` writes tables.md,

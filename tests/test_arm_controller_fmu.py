@@ -42,11 +42,12 @@ def package_controller(mjcf: Path, out: Path, *options: str, check: bool = True)
                            "--mujoco-dir", str(MUJOCO_LIB), *options], capture_output=True, text=True, check=check)
 
 
-def packaged_pair(mjcf: Path, d: Path) -> dict[str, Path]:
-    """The arm controller FMU and the MuJoCo plant FMU of `mjcf`, packaged into `d` and extracted (the
-    `mujoco_fmu` fixture builds the library and the packager)."""
+def packaged_pair(mjcf: Path, d: Path, *controller_options: str) -> dict[str, Path]:
+    """The arm controller FMU (packaged with `controller_options`; none: its start values sized to the
+    arm) and the MuJoCo plant FMU of `mjcf`, packaged into `d` and extracted (the `mujoco_fmu` fixture
+    builds the library and the packager)."""
     ctrl, plant = d / f"{mjcf.stem}_controller.fmu", d / f"{mjcf.stem}_plant.fmu"
-    package_controller(mjcf, ctrl)
+    package_controller(mjcf, ctrl, *controller_options)
     package_mujoco_fmu(mjcf, plant)
     return {"controller": ctrl, "plant": plant,
             "controller_dir": Path(fmpy.extract(str(ctrl), unzipdir=str(d / "c"))),
@@ -55,8 +56,9 @@ def packaged_pair(mjcf: Path, d: Path) -> dict[str, Path]:
 
 @pytest.fixture(scope="module")
 def six(mujoco_fmu, tmp_path_factory) -> dict[str, Path]:
-    """The six-joint arm's controller FMU and MuJoCo plant FMU."""
-    return packaged_pair(SIX, tmp_path_factory.mktemp("six"))
+    """The six-joint arm's controller FMU (the library's defaults, `--no-sizing`: what the runs below
+    compare with) and MuJoCo plant FMU."""
+    return packaged_pair(SIX, tmp_path_factory.mktemp("six"), "--no-sizing")
 
 
 def open_slave(unzipdir: Path, name: str, messages: list | None = None) -> FMU2Slave:
@@ -80,19 +82,21 @@ def initialised(s: FMU2Slave, reals: dict | None = None, ints: dict | None = Non
     return s
 
 
-def disturbance(t_local: float) -> float:
-    return AMPLITUDE * math.exp(-((t_local - CENTRE) ** 2) / (2 * WIDTH**2))
+def disturbance(t_local: float, amplitude: float = AMPLITUDE) -> float:
+    return amplitude * math.exp(-((t_local - CENTRE) ** 2) / (2 * WIDTH**2))
 
 
-def master_loop(fmus, method: str, joints: list[str], dt: float, samples: int, trials: int,
-                plant_parameters: dict) -> np.ndarray:
+def master_loop(fmus, method: str | None, joints: list[str], dt: float, samples: int, trials: int,
+                plant_parameters: dict, amplitudes: list[float] | None = None) -> np.ndarray:
     """`trials` trials of `samples` samples of the controller and plant FMUs `fmus` (`packaged_pair`) in a
     Gauss–Seidel master: at t_n the plant's q, q̇ into the controller, its step, its torque minus the
-    disturbance pulse F(t_n) (trial-local) into the plant's qfrc, the plant's step. The controller on its
-    defaults but `method`, the plant with `plant_parameters`. Returns e[trial, sample, joint]."""
+    disturbance pulse F(t_n) (trial-local; AMPLITUDE on every joint, or `amplitudes` per joint) into the
+    plant's qfrc, the plant's step. The controller on its defaults but `method` (None: its start value),
+    the plant with `plant_parameters`. Returns e[trial, sample, joint]."""
     ctrl = open_slave(fmus["controller_dir"], f"ctrl-{method}")
     plant = open_slave(fmus["plant_dir"], f"plant-{method}")
-    initialised(ctrl, ints={"method": METHODS.index(method) + 1})
+    initialised(ctrl, ints={} if method is None else {"method": METHODS.index(method) + 1})
+    peaks = amplitudes if amplitudes is not None else [AMPLITUDE] * len(joints)
     initialised(plant, plant_parameters)
     q_vr = [plant.vrs[f"{k}_{j}"] for k in ("q", "dq") for j in joints]
     in_vr = [ctrl.vrs[f"{k}_{j}"] for k in ("q", "dq") for j in joints]
@@ -107,8 +111,7 @@ def master_loop(fmus, method: str, joints: list[str], dt: float, samples: int, t
             ctrl.doStep(t, dt)
             tau = ctrl.getReal(tau_vr)
             e[k, n] = ctrl.getReal(e_vr)
-            f = disturbance(n * dt)
-            plant.setReal(qfrc_vr, [u - f for u in tau])
+            plant.setReal(qfrc_vr, [u - disturbance(n * dt, a) for u, a in zip(tau, peaks)])
             plant.doStep(t, dt)
     for s in (ctrl, plant):
         s.terminate()

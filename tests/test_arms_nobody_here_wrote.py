@@ -16,14 +16,16 @@ the default reference's swing cut to half the torque limits); the worst joint's 
 computed-torque PD reference point, and asserted below GOAL where it holds (EXPECTED_TO_TRACK); where a
 method misses it, the reference point must miss it too (the reference, in contact with the scene, is then
 the problem) or the method is one of the two whose fractional reaching law chatters (fism, rfism).
-The controller and MuJoCo plant FMUs of the Pusher in fmpy on their defaults (not sized: the FMU's
-defaults are the configured gains) equal `arm-experiment --no-sizing` to 1e-12 rad.
+The controller and MuJoCo plant FMUs of the Pusher in fmpy equal `arm-experiment` to 1e-12 rad: the
+controller FMU packaged on its sized start values (`--method`, and `--config configs/<method>.toml`) the
+sized run, and packaged with `--no-sizing` the `--no-sizing` run.
 """
 
 from __future__ import annotations
 
 import csv
 import importlib.util
+import math
 import re
 import subprocess
 from pathlib import Path
@@ -280,7 +282,48 @@ def test_learning_does_not_make_it_worse(experiments, arm):
 
 @pytest.fixture(scope="module")
 def pusher_pair(mujoco_fmu, tmp_path_factory) -> dict[str, Path]:
-    return packaged_pair(package_file(*ARMS["pusher"]), tmp_path_factory.mktemp("pusher"))
+    """The Pusher's controller FMU on the library's defaults (`--no-sizing`) and its plant FMU."""
+    return packaged_pair(package_file(*ARMS["pusher"]), tmp_path_factory.mktemp("pusher"), "--no-sizing")
+
+
+def sized_loop(pair: dict[str, Path], arm: str, config: dict, dt: float, n: int) -> np.ndarray:
+    """The controller FMU `pair` on its start values (sized, or from a configs/<method>.toml) against the
+    plant FMU in fmpy: the plant started where `arm-experiment` starts it (on the reference at t = 0: the
+    controller's start values of offset and amplitude·ω, from the same sized reference `config` holds),
+    the master's pulse per joint the sized one (`config`'s `disturbance_per_joint`). max|e| [trial, joint]."""
+    import fmpy
+
+    ctrl = {v.name: v for v in fmpy.read_model_description(str(pair["controller"])).modelVariables}
+    joints = ARM_JOINTS[arm]
+    reference = config["controller"]["reference"]["joints"]
+    for j, r in zip(joints, reference):
+        assert float(ctrl[f"amplitude_{j}"].start) == r["amplitude"] and float(ctrl[f"offset_{j}"].start) == r["offset"], j
+    start = {"trial_length": n * dt}
+    for j, r in zip(joints, reference):
+        start[f"q_{j}_0"] = r["offset"] + r["amplitude"] * math.sin(r["phase"])
+        start[f"dq_{j}_0"] = r["amplitude"] * r["omega"] * math.cos(r["phase"])
+    e = master_loop(pair, None, joints, dt, n, TRIALS, start, amplitudes=config["disturbance_per_joint"])
+    return np.abs(e).max(axis=1)
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_pusher_sized_fmu_pair_equals_arm_experiment(mujoco_fmu, experiments, tmp_path, method):
+    """The controller FMU packaged on its defaults (start values sized to the Pusher for `--method`, as
+    `arm-experiment` sizes them) and, for the same method, from the `configs/<method>.toml` the sized run
+    wrote (`--config`): per trial and joint the same max|e| as the sized `arm-experiment` run, to
+    NATIVE_TOLERANCE."""
+    import tomllib
+
+    r = experiments["pusher"]
+    config = tomllib.loads((r["out"] / "configs" / f"{method}.toml").read_text())
+    dt = 0.01
+    n = round(5.0 / dt)
+    for options in (("--method", method), ("--config", str(r["out"] / "configs" / f"{method}.toml"))):
+        pair = packaged_pair(r["mjcf"], tmp_path / options[0].strip("-"), *options)
+        fmu = sized_loop(pair, "pusher", config, dt, n)
+        difference = float(np.max(np.abs(fmu - r["max_e"][method])))
+        print(f"pusher {method} {options[0]}: sized FMU loop vs arm-experiment, max |Δ max|e|| = {difference:.3e} rad")
+        np.testing.assert_allclose(fmu, r["max_e"][method], rtol=0, atol=NATIVE_TOLERANCE, err_msg=f"{method} {options}")
 
 
 def test_pusher_fmu_pair_equals_arm_experiment(pusher_pair, unsized_pusher):

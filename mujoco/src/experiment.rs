@@ -227,64 +227,15 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
 /// [`run`] without the reference point: the methods alone, what a search over their gains needs (the
 /// reference point does not depend on them).
 pub fn run_methods(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
-    if config.trials == 0 {
-        return Err("invalid value for `trials`: 0 (expected at least 1)".into());
-    }
-    let arm_model = config.load_arm()?;
-    let arm = ControlledArm::of_joints(&arm_model, Some(&config.joints))
-        .map_err(|e| format!("{}: {e}", config.mjcf.display()))?;
+    let (config, arm) = prepare(config)?;
     let n = arm.dof();
-    config.disturbance.validate().map_err(|e| e.to_string())?;
-    let per_joint = &config.disturbance_per_joint;
-    if !per_joint.is_empty() && per_joint.len() != n {
-        return Err(format!(
-            "invalid value for `disturbance_per_joint`: {} entries (expected none, or one per controlled joint: {n})",
-            per_joint.len()
-        ));
-    }
-    if let Some((i, a)) = per_joint.iter().enumerate().find(|(_, a)| !(a.is_finite() && **a >= 0.0)) {
-        return Err(format!(
-            "invalid value for `disturbance_per_joint[{i}]`: {a} (expected a finite amplitude >= 0 N·m)"
-        ));
-    }
     let names = arm.names();
-    // The arm's defaults filled in once, so that the comparison records what ran (sample time, reference,
-    // torque limits).
-    let defaulted_reference = config.controller.reference.joints.is_empty();
-    let mut config = ArmExperimentConfig { controller: arm.defaults(config.controller.clone()), ..config.clone() };
-    // The default reference sized to the arm too: each joint's swing cut to what half its torque limit
-    // follows ([`fosmc::controller::sizing::fit_reference_to_limits`]); a reference given is kept.
-    if config.size_gains && defaulted_reference {
-        let nominal_model = config.load_nominal()?;
-        let mut nominal =
-            Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
-        let c = &config.controller;
-        config.controller.reference = fosmc::controller::sizing::fit_reference_to_limits(
-            &c.reference,
-            &mut nominal,
-            config.model_scale,
-            &c.torque_limit,
-            c.trial_length,
-        )
-        .map_err(|e| format!("fitting the default reference to the torque limits: {e}"))?;
-    }
     let mut runs = Vec::new();
     for &method in &config.methods {
-        let cfg = ArmControllerConfig { method, ..config.controller.clone() };
-        cfg.validate_named(n, &|i, field| format!("controller.{field}[{}] (joint `{}`)", i, names[i]))
-            .map_err(|e| e.to_string())?;
-        arm.check_reference(&cfg.reference)?;
+        let (cfg, sized) = method_config(&config, &arm, method)?;
         let nominal_model = config.load_nominal()?;
-        let mut nominal =
+        let nominal =
             Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
-        let (cfg, sized) = if config.size_gains {
-            let sized = cfg
-                .sized(&mut nominal, config.model_scale, config.disturbance)
-                .map_err(|e| format!("{method}: sizing the gains to the arm: {e}"))?;
-            (sized.config.clone(), Some(sized))
-        } else {
-            (cfg, None)
-        };
         let mut controller = ArmController::new_validated(cfg, nominal)
             .map_err(|e| e.to_string())?
             .with_joint_names(&names)
@@ -313,6 +264,75 @@ pub fn run_methods(config: &ArmExperimentConfig) -> Result<ArmComparison, String
         runs.push(MethodRun { method, trials, metrics, contacts: plant.contacts().to_vec(), diverged, sized });
     }
     Ok(ArmComparison { config, arm, runs, reference_point: None })
+}
+
+/// `config` checked, with the arm's defaults filled in (sample time, reference, torque limits: what
+/// the comparison records as run) and, with `size_gains` and the default reference, that reference's
+/// swing cut to what half the torque limits follow; and the arm it controls.
+pub fn prepare(config: &ArmExperimentConfig) -> Result<(ArmExperimentConfig, ControlledArm), String> {
+    if config.trials == 0 {
+        return Err("invalid value for `trials`: 0 (expected at least 1)".into());
+    }
+    let arm_model = config.load_arm()?;
+    let arm = ControlledArm::of_joints(&arm_model, Some(&config.joints))
+        .map_err(|e| format!("{}: {e}", config.mjcf.display()))?;
+    let n = arm.dof();
+    config.disturbance.validate().map_err(|e| e.to_string())?;
+    let per_joint = &config.disturbance_per_joint;
+    if !per_joint.is_empty() && per_joint.len() != n {
+        return Err(format!(
+            "invalid value for `disturbance_per_joint`: {} entries (expected none, or one per controlled joint: {n})",
+            per_joint.len()
+        ));
+    }
+    if let Some((i, a)) = per_joint.iter().enumerate().find(|(_, a)| !(a.is_finite() && **a >= 0.0)) {
+        return Err(format!(
+            "invalid value for `disturbance_per_joint[{i}]`: {a} (expected a finite amplitude >= 0 N·m)"
+        ));
+    }
+    let defaulted_reference = config.controller.reference.joints.is_empty();
+    let mut config = ArmExperimentConfig { controller: arm.defaults(config.controller.clone()), ..config.clone() };
+    // The default reference sized to the arm too: each joint's swing cut to what half its torque limit
+    // follows ([`fosmc::controller::sizing::fit_reference_to_limits`]); a reference given is kept.
+    if config.size_gains && defaulted_reference {
+        let nominal_model = config.load_nominal()?;
+        let mut nominal =
+            Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
+        let c = &config.controller;
+        config.controller.reference = fosmc::controller::sizing::fit_reference_to_limits(
+            &c.reference,
+            &mut nominal,
+            config.model_scale,
+            &c.torque_limit,
+            c.trial_length,
+        )
+        .map_err(|e| format!("fitting the default reference to the torque limits: {e}"))?;
+    }
+    Ok((config, arm))
+}
+
+/// The controller configuration method `method` runs with under `config` (as [`prepare`] gives it):
+/// checked against the arm, and sized to it with `size_gains` (then with the sizing: gains, pulse).
+pub fn method_config(
+    config: &ArmExperimentConfig,
+    arm: &ControlledArm,
+    method: Method,
+) -> Result<(ArmControllerConfig, Option<fosmc::SizedGains>), String> {
+    let names = arm.names();
+    let cfg = ArmControllerConfig { method, ..config.controller.clone() };
+    cfg.validate_named(arm.dof(), &|i, field| format!("controller.{field}[{}] (joint `{}`)", i, names[i]))
+        .map_err(|e| e.to_string())?;
+    arm.check_reference(&cfg.reference)?;
+    if !config.size_gains {
+        return Ok((cfg, None));
+    }
+    let nominal_model = config.load_nominal()?;
+    let mut nominal =
+        Scaled::new(MujocoNominal::new(nominal_model, arm)?, config.model_scale).map_err(|e| e.to_string())?;
+    let sized = cfg
+        .sized(&mut nominal, config.model_scale, config.disturbance)
+        .map_err(|e| format!("{method}: sizing the gains to the arm: {e}"))?;
+    Ok((sized.config.clone(), Some(sized)))
 }
 
 /// Per trial (finished: a diverged run has fewer), the worst joint's `f` of `metrics[trial][joint]`.

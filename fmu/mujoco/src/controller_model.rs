@@ -33,8 +33,11 @@
 //! output before it sets any input still sees the torque one sample late: no FMU can avoid that.
 //!
 //! **Defaults for the arm**: `sample_time` is the MJCF's timestep (the MuJoCo plant FMU's step), and each
-//! joint's sine reference is fitted to its range about its `qpos0` ([`fosmc::JointReference::fitting`]),
-//! where the plant FMU starts by default; the other parameters are the library's.
+//! joint's sine reference is the arm's default (about its keyframe or fitted to its range,
+//! [`fosmc_mujoco::layout::Layout::default_reference`]), where the plant FMU starts by default; the other
+//! parameters are the library's — or, when the packager recorded start values ([`StartValues`] in
+//! `resources/fosmc_arm_controller.json`: sized to the arm, or from an `arm-experiment` configuration),
+//! those.
 //!
 //! **Refused** at packaging and at instantiation, naming the element: an arm the controller cannot drive
 //! ([`fosmc_mujoco::arm::ControlledArm`]: no hinge or slide joint, a controlled joint whose actuator has
@@ -81,6 +84,20 @@ pub struct Options {
     /// slide joints (or all of them in a model whose actuators drive none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub joints: Vec<String>,
+    /// The parameters' start values, as the packager computed them (sized to the arm as `arm-experiment`
+    /// sizes them, or read from a `configs/<method>.toml`); `None`: the library's defaults for the arm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<StartValues>,
+}
+
+/// The controller FMU's start values: a whole controller configuration (its per-joint gains
+/// `per_joint`, which have no variables, are kept from it: a scalar parameter sets the joints whose list
+/// is empty) and the nominal model's scale ρ.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StartValues {
+    pub controller: ArmControllerConfig,
+    pub model_scale: f64,
 }
 
 impl Options {
@@ -248,8 +265,20 @@ impl ArmControllerModel {
         nominal: Option<&Path>,
         joints: &[String],
     ) -> Result<ArmControllerModel, String> {
+        Self::from_mjcf_started(arm, nominal, joints, None)
+    }
+
+    /// [`ArmControllerModel::from_mjcf_joints`] with the parameters' start values `start` (`None`: the
+    /// library's defaults for the arm).
+    pub fn from_mjcf_started(
+        arm: &Path,
+        nominal: Option<&Path>,
+        joints: &[String],
+        start: Option<&StartValues>,
+    ) -> Result<ArmControllerModel, String> {
         let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let options = Options { source: name(arm), nominal: nominal.map(name), joints: joints.to_vec() };
+        let options =
+            Options { source: name(arm), nominal: nominal.map(name), joints: joints.to_vec(), start: start.cloned() };
         Self::from_files(arm, nominal, options)
     }
 
@@ -269,11 +298,14 @@ impl ArmControllerModel {
         let n = arm.dof();
         // The library's defaults, but sampled at the MJCF's timestep (the plant FMU's step, so the pair runs
         // together as packaged) and each joint's reference fitted to its range.
-        let mut config = arm.defaults(ArmControllerConfig {
-            method: Method::Ismc,
-            sample_time: arm.timestep,
-            ..ArmControllerConfig::default()
-        });
+        let mut config = match &options.start {
+            Some(start) => arm.defaults(start.controller.clone()),
+            None => arm.defaults(ArmControllerConfig {
+                method: Method::Ismc,
+                sample_time: arm.timestep,
+                ..ArmControllerConfig::default()
+            }),
+        };
         // One limit per joint behind the `tau_max_<j>` parameters; `inf` (the parameter's 0) where the
         // MJCF sets none: saturating at ±inf changes no torque.
         if config.torque_limit.is_empty() {
@@ -281,9 +313,24 @@ impl ArmControllerModel {
         }
         let d = fosmc::TwoLinkControllerConfig::default();
         let ints = IntegerParameters::of(config.method, config.reference.kind, &config.fractional);
+        let model_scale = options.start.as_ref().map_or(d.model_scale, |s| s.model_scale);
+        if let Some(start) = &options.start {
+            // Checked now, so that packaging refuses start values the FMU would refuse at initialization.
+            let names = arm.names();
+            config
+                .validate_named(n, &|i, field| format!("{field}_{}", names[i]))
+                .map_err(|e| format!("the start values: {e}"))?;
+            arm.check_reference(&config.reference)?;
+            if !(start.model_scale > 0.0 && start.model_scale.is_finite()) {
+                return Err(format!(
+                    "invalid value for `model_scale`: {} (expected a finite number > 0)",
+                    start.model_scale
+                ));
+            }
+        }
         let state = ControllerFmuState {
             config,
-            model_scale: d.model_scale,
+            model_scale,
             ints,
             inputs: ArmInputs::zeros(n),
             outputs: Outputs::zeros(n),

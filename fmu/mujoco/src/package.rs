@@ -8,8 +8,9 @@ use fmu_glue::model::Model;
 use fmu_glue::package::{build_fmu_for, ArchiveFile, Contents, Platform, Standard};
 
 use crate::assets::referenced_files;
-use crate::controller_model::ArmControllerModel;
+use crate::controller_model::{ArmControllerModel, StartValues};
 use crate::model::{MujocoModel, Options, MODEL_FILE, OPTIONS_FILE};
+use fosmc_mujoco::experiment::ArmExperimentConfig;
 
 /// What the packager needs besides the MJCF.
 #[derive(Debug, Clone)]
@@ -233,10 +234,82 @@ pub fn package_controller_with(
     win64: Option<&Win64Inputs>,
     out: &Path,
 ) -> Result<PathBuf, String> {
-    ArmControllerModel::from_mjcf_joints(mjcf, nominal, joints)?;
+    package_controller_started(standard, mjcf, nominal, joints, None, inputs, win64, out)
+}
+
+/// How the arm controller FMU's parameters get their start values.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ControllerStart {
+    /// The library's defaults for the arm (the configured gains, `arm-experiment --no-sizing`).
+    Configured,
+    /// Sized to the arm for this method, as `arm-experiment` sizes them (its default).
+    Sized(fosmc::Method),
+    /// A configuration file of `arm-experiment` (e.g. the `configs/<method>.toml` it writes): the method
+    /// it names, as `arm-experiment --config` runs it (sized if the file says `size_gains = true`).
+    File(Box<ArmExperimentConfig>),
+}
+
+/// The start values `start` gives the controller FMU of the arm `mjcf` (with the nominal MJCF
+/// `nominal` and the controlled joints `joints`, as packaged), with the pulse per joint the sizing
+/// chose (which the FMU does not apply: the master does); `None` for the library's defaults.
+pub fn controller_start(
+    mjcf: &Path,
+    nominal: Option<&Path>,
+    joints: &[String],
+    start: &ControllerStart,
+) -> Result<Option<(StartValues, Option<fosmc::JointDisturbance>)>, String> {
+    let config = match start {
+        ControllerStart::Configured => return Ok(None),
+        ControllerStart::Sized(method) => ArmExperimentConfig {
+            mjcf: mjcf.to_path_buf(),
+            nominal: nominal.map(Path::to_path_buf),
+            joints: joints.to_vec(),
+            methods: vec![*method],
+            ..ArmExperimentConfig::default()
+        },
+        ControllerStart::File(file) => {
+            if file.keyframe != fosmc_mujoco::keyframe::FIRST_KEYFRAME {
+                return Err(format!(
+                    "invalid value for `keyframe`: `{}` (expected `first`: the FMUs start from the MJCF's first keyframe)",
+                    file.keyframe
+                ));
+            }
+            if file.methods.len() != 1 {
+                return Err(format!(
+                    "invalid value for `methods`: {} methods (expected one: the method whose values the FMU starts                      from, as in the configs/<method>.toml arm-experiment writes)",
+                    file.methods.len()
+                ));
+            }
+            ArmExperimentConfig {
+                mjcf: mjcf.to_path_buf(),
+                nominal: nominal.map(Path::to_path_buf),
+                joints: joints.to_vec(),
+                ..(**file).clone()
+            }
+        }
+    };
+    let (prepared, arm) = fosmc_mujoco::experiment::prepare(&config)?;
+    let (controller, sized) = fosmc_mujoco::experiment::method_config(&prepared, &arm, config.methods[0])?;
+    Ok(Some((StartValues { controller, model_scale: config.model_scale }, sized.map(|s| s.disturbance))))
+}
+
+/// [`package_controller_with`] with the parameters' start values `start` (`None`: the library's
+/// defaults for the arm), recorded in `resources/fosmc_arm_controller.json`.
+#[allow(clippy::too_many_arguments)]
+pub fn package_controller_started(
+    standard: Standard,
+    mjcf: &Path,
+    nominal: Option<&Path>,
+    joints: &[String],
+    start: Option<&StartValues>,
+    inputs: &Inputs,
+    win64: Option<&Win64Inputs>,
+    out: &Path,
+) -> Result<PathBuf, String> {
+    ArmControllerModel::from_mjcf_started(mjcf, nominal, joints, start)?;
     let staging = tempfile::tempdir().map_err(|e| format!("cannot create a staging folder: {e}"))?;
     let resources = staging.path().join("resources");
-    let mut extra = stage_controller_resources_joints(mjcf, nominal, joints, &resources)?;
+    let mut extra = stage_controller_resources_started(mjcf, nominal, joints, start, &resources)?;
     let model = ArmControllerModel::instantiate(Some(&resources))
         .map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
     extra.extend(mujoco_files(standard, inputs, win64, &model.info().identifier)?);
@@ -259,12 +332,28 @@ pub fn stage_controller_resources_joints(
     joints: &[String],
     dir: &Path,
 ) -> Result<Vec<ArchiveFile>, String> {
+    stage_controller_resources_started(mjcf, nominal, joints, None, dir)
+}
+
+/// [`stage_controller_resources_joints`] with the parameters' start values `start` recorded too.
+pub fn stage_controller_resources_started(
+    mjcf: &Path,
+    nominal: Option<&Path>,
+    joints: &[String],
+    start: Option<&StartValues>,
+    dir: &Path,
+) -> Result<Vec<ArchiveFile>, String> {
     use crate::controller_model::{
         Options as ControllerOptions, MODEL_FILE as ARM_FILE, OPTIONS_FILE as CONTROLLER_OPTIONS,
     };
     let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let nominal_rel = nominal.map(|n| format!("nominal/{}", name(n)));
-    let options = ControllerOptions { source: name(mjcf), nominal: nominal_rel.clone(), joints: joints.to_vec() };
+    let options = ControllerOptions {
+        source: name(mjcf),
+        nominal: nominal_rel.clone(),
+        joints: joints.to_vec(),
+        start: start.cloned(),
+    };
     let mut extra = Vec::new();
     stage_file(
         dir,

@@ -4,6 +4,7 @@
 //! package-mujoco-fmu [--mjcf models/two_link_arm.xml] [--out target/fmu/fosmc_mujoco.fmu] [--plant-compat]
 //!                    [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR] [--win64-lib DLL --win64-mujoco-dir DIR]
 //! package-mujoco-fmu --controller --mjcf ARM.xml [--nominal NOMINAL.xml] [--joints a,b,c] [--out target/fmu/fosmc_arm_controller.fmu] [--fmi 2|3]
+//!                    [--method M | --config configs/M.toml | --no-sizing]
 //! package-mujoco-fmu --update-readme [docs/mujoco.md]
 //! ```
 //!
@@ -11,23 +12,34 @@
 //! libmujoco and its licence texts in `--mujoco-dir` (default `MUJOCO_DYNAMIC_LINK_DIR`, which
 //! `.cargo/config.toml` sets to `target/mujoco-lib`). With `--win64-lib` (the model library cross-compiled for
 //! Windows) and `--win64-mujoco-dir` (the folder with `mujoco.dll`) the archive carries win64 beside linux64.
+//!
+//! The controller FMU's parameters start **sized to the arm** as `arm-experiment` sizes them, for the
+//! method `--method` (default ismc; the sized pulse per joint, which the master applies, is printed);
+//! `--config FILE` starts them from an `arm-experiment` configuration instead (the `configs/<method>.toml`
+//! it writes: the FMU then reruns what it ran; the file's `mjcf`, `nominal` and `joints` unless the flags
+//! give them); `--no-sizing` from the library's defaults (what `arm-experiment --no-sizing` runs).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use fmu_glue::package::{find_cdylib, Standard};
+use fosmc_mujoco::experiment::ArmExperimentConfig;
 use fosmc_mujoco_fmu::package::{
-    package_controller_with, package_with, update_readme_file, Inputs, Win64Inputs, ARM_MJCF, LIB_NAME,
+    controller_start, package_controller_started, package_with, update_readme_file, ControllerStart, Inputs,
+    Win64Inputs, ARM_MJCF, LIB_NAME,
 };
 
 const USAGE: &str = "usage: package-mujoco-fmu [--mjcf FILE] [--out FILE] [--plant-compat] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR] [--win64-lib DLL --win64-mujoco-dir DIR]\n       \
-                     package-mujoco-fmu --controller --mjcf ARM [--nominal NOMINAL] [--joints a,b,c] [--out FILE] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR] [--win64-lib DLL --win64-mujoco-dir DIR]\n       \
+                     package-mujoco-fmu --controller --mjcf ARM [--nominal NOMINAL] [--joints a,b,c] [--method M | --config FILE.toml | --no-sizing] [--out FILE] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR] [--win64-lib DLL --win64-mujoco-dir DIR]\n       \
                      package-mujoco-fmu --update-readme [docs/mujoco.md]";
 
 fn run() -> Result<(), String> {
     let exe = std::env::current_exe().map_err(|e| format!("cannot locate this executable: {e}"))?;
     let target = exe.parent().and_then(|p| p.parent()).map(PathBuf::from).unwrap_or_else(|| PathBuf::from("target"));
-    let mut mjcf = PathBuf::from(ARM_MJCF);
+    let mut mjcf = None;
+    let mut method = None;
+    let mut config_file = None;
+    let mut no_sizing = false;
     let mut out = None;
     let mut plant_compat = false;
     let mut controller = false;
@@ -42,7 +54,13 @@ fn run() -> Result<(), String> {
     while let Some(arg) = args.next() {
         let mut value = |what: &str| args.next().map(PathBuf::from).ok_or_else(|| format!("{arg} needs {what}"));
         match arg.as_str() {
-            "--mjcf" => mjcf = value("an MJCF file")?,
+            "--mjcf" => mjcf = Some(value("an MJCF file")?),
+            "--method" => {
+                let m = value("a method (ismc, rism, fism, rfism, fismsc, rfismsc)")?;
+                method = Some(m.to_string_lossy().parse::<fosmc::Method>().map_err(|e| format!("--method: {e}"))?)
+            }
+            "--config" => config_file = Some(value("an arm-experiment configuration (.toml)")?),
+            "--no-sizing" => no_sizing = true,
             "--out" => out = Some(value("an .fmu path")?),
             "--controller" => controller = true,
             "--nominal" => nominal = Some(value("a nominal MJCF file")?),
@@ -93,12 +111,56 @@ fn run() -> Result<(), String> {
         if plant_compat {
             return Err("--plant-compat is for the plant FMU, not --controller".into());
         }
+        let choices = [method.is_some(), config_file.is_some(), no_sizing].iter().filter(|&&c| c).count();
+        if choices > 1 {
+            return Err("--method, --config and --no-sizing choose the start values: give one of them".into());
+        }
+        let start = match (&config_file, no_sizing) {
+            (Some(file), _) => {
+                let file = ArmExperimentConfig::from_toml_file(file)?;
+                // The file's arm, nominal model and joints unless the flags name others.
+                mjcf.get_or_insert_with(|| file.mjcf.clone());
+                if nominal.is_none() {
+                    nominal.clone_from(&file.nominal);
+                }
+                if joints.is_empty() {
+                    joints.clone_from(&file.joints);
+                }
+                ControllerStart::File(Box::new(file))
+            }
+            (None, true) => ControllerStart::Configured,
+            (None, false) => ControllerStart::Sized(method.unwrap_or(fosmc::Method::Ismc)),
+        };
+        let mjcf = mjcf.unwrap_or_else(|| PathBuf::from(ARM_MJCF));
+        let values = controller_start(&mjcf, nominal.as_deref(), &joints, &start)?;
+        if let Some((values, Some(pulse))) = &values {
+            let amplitudes: Vec<String> = pulse.amplitude.iter().map(|a| format!("{a}")).collect();
+            println!(
+                "start values sized to the arm for {}; the master's disturbance pulse sized to it, per joint [N·m]: {}",
+                values.controller.method,
+                amplitudes.join(", ")
+            );
+        }
         let out = out.unwrap_or_else(|| fmu_dir.join("fosmc_arm_controller.fmu"));
-        package_controller_with(standard, &mjcf, nominal.as_deref(), &joints, &inputs, win64.as_ref(), &out)?
+        let values = values.map(|(v, _)| v);
+        package_controller_started(
+            standard,
+            &mjcf,
+            nominal.as_deref(),
+            &joints,
+            values.as_ref(),
+            &inputs,
+            win64.as_ref(),
+            &out,
+        )?
     } else {
         if nominal.is_some() || !joints.is_empty() {
             return Err("--nominal and --joints need --controller".into());
         }
+        if method.is_some() || config_file.is_some() || no_sizing {
+            return Err("--method, --config and --no-sizing need --controller".into());
+        }
+        let mjcf = mjcf.unwrap_or_else(|| PathBuf::from(ARM_MJCF));
         package_with(
             standard,
             &mjcf,
