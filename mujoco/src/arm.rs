@@ -28,6 +28,7 @@ use mujoco_rs::prelude::*;
 use fosmc::experiment::ArmPlant;
 use fosmc::{ArmControllerConfig, ArmReference, Disturbance};
 
+use crate::error::MujocoError;
 use crate::layout::{JointKind, Layout};
 use crate::plant::{ContactCount, Plant};
 
@@ -75,16 +76,16 @@ pub struct ControlledArm {
 impl ControlledArm {
     /// The controlled joints of `model` by default (its actuated hinge and slide joints), or why the
     /// controller cannot drive it (naming the element).
-    pub fn of(model: &MjModel) -> Result<ControlledArm, String> {
+    pub fn of(model: &MjModel) -> Result<ControlledArm, MujocoError> {
         Self::of_joints(model, None)
     }
 
     /// The joints `names` of `model` (MJCF names, in this order), or by default (`None` or empty) its
     /// actuated hinge and slide joints in MuJoCo's order; or why the controller cannot drive them.
-    pub fn of_joints(model: &MjModel, names: Option<&[String]>) -> Result<ControlledArm, String> {
+    pub fn of_joints(model: &MjModel, names: Option<&[String]>) -> Result<ControlledArm, MujocoError> {
         let layout = Layout::of(model, false)?;
         if layout.joints.is_empty() {
-            return Err("the model has no hinge or slide joint: there is nothing for the controller to drive".into());
+            return Err(MujocoError::NoJoint);
         }
         let chosen: Vec<usize> = match names.filter(|n| !n.is_empty()) {
             None => layout.default_controlled(),
@@ -98,12 +99,10 @@ impl ControlledArm {
                         };
                         let candidates =
                             layout.joints.iter().map(|j| j.element.as_str()).collect::<Vec<_>>().join(", ");
-                        return Err(format!(
-                            "invalid value for `joints`: `{name}` is {what} (its hinge and slide joints: {candidates})"
-                        ));
+                        return Err(MujocoError::UnknownJoint { name: name.clone(), what, candidates });
                     };
                     if chosen.contains(&j) {
-                        return Err(format!("invalid value for `joints`: `{name}` is named twice"));
+                        return Err(MujocoError::JointNamedTwice { name: name.clone() });
                     }
                     chosen.push(j);
                 }
@@ -114,16 +113,12 @@ impl ControlledArm {
         for &index in &chosen {
             let j = &layout.joints[index];
             if let Some(why) = &j.blocked {
-                return Err(format!("joint `{}` cannot be torque-controlled: {why}", j.element));
+                return Err(MujocoError::NotTorqueControllable { joint: j.element.clone(), why: why.clone() });
             }
             if j.torque_limit == Some(0.0) {
                 let by =
                     j.drive.as_ref().map_or("its actuatorfrcrange".to_string(), |d| format!("actuator `{}`", d.name));
-                return Err(format!(
-                    "joint `{}`: {by} can only push one way (its ctrlrange, forcerange or actuatorfrcrange does not contain \
-                     both signs): the controller needs a torque of either sign; widen the range in the MJCF",
-                    j.element
-                ));
+                return Err(MujocoError::OneWay { joint: j.element.clone(), by });
             }
             joints.push(ArmJoint {
                 name: j.element.clone(),
@@ -213,7 +208,7 @@ impl ControlledArm {
     }
 
     /// `other` (e.g. a separate nominal MJCF) has the same joints: names, kinds and order.
-    pub fn check_same_joints(&self, other: &ControlledArm) -> Result<(), String> {
+    pub fn check_same_joints(&self, other: &ControlledArm) -> Result<(), MujocoError> {
         let describe = |a: &ControlledArm| {
             a.joints.iter().map(|j| format!("{} `{}`", j.kind.name(), j.name)).collect::<Vec<_>>().join(", ")
         };
@@ -222,29 +217,23 @@ impl ControlledArm {
         if same {
             Ok(())
         } else {
-            Err(format!(
-                "the nominal model `{}` has {} joints [{}], the arm `{}` has {} joints [{}]: a nominal model must describe \
-                 the same joints in the same order",
-                other.model_name,
-                other.joints.len(),
-                describe(other),
-                self.model_name,
-                self.joints.len(),
-                describe(self)
-            ))
+            Err(MujocoError::OtherJoints {
+                nominal: other.model_name.clone(),
+                nominal_count: other.joints.len(),
+                nominal_joints: describe(other),
+                arm: self.model_name.clone(),
+                arm_count: self.joints.len(),
+                arm_joints: describe(self),
+            })
         }
     }
 
     /// Every joint's reference stays within its range (limited joints; sine: offset ± amplitude).
-    pub fn check_reference(&self, reference: &ArmReference) -> Result<(), String> {
+    pub fn check_reference(&self, reference: &ArmReference) -> Result<(), MujocoError> {
         for (i, j) in self.joints.iter().enumerate() {
             if let (Some((lo, hi)), Some((min, max))) = (j.range, reference.bounds(i)) {
                 if min < lo || max > hi {
-                    return Err(format!(
-                        "the reference of joint `{}` spans [{min}, {max}], outside its range [{lo}, {hi}]: change its \
-                         offset, amplitude or step",
-                        j.name
-                    ));
+                    return Err(MujocoError::ReferenceOutOfRange { joint: j.name.clone(), min, max, lo, hi });
                 }
             }
         }
@@ -284,7 +273,7 @@ pub struct MujocoArmPlant {
 impl MujocoArmPlant {
     /// The plant of `model` for the joints of `arm` (found in `model` by name), with `disturbance` on
     /// each of them.
-    pub fn new(model: MjModel, arm: &ControlledArm, disturbance: Disturbance) -> Result<MujocoArmPlant, String> {
+    pub fn new(model: MjModel, arm: &ControlledArm, disturbance: Disturbance) -> Result<MujocoArmPlant, MujocoError> {
         let bodies = arm.bodies(&model);
         let mut plant = Plant::new(model, false)?;
         plant.settings.disturbance = disturbance;
@@ -297,7 +286,7 @@ impl MujocoArmPlant {
                     .joints
                     .iter()
                     .position(|p| p.element == j.name)
-                    .ok_or_else(|| format!("the plant's model has no joint `{}`", j.name))
+                    .ok_or_else(|| MujocoError::PlantLacksJoint { joint: j.name.clone() })
             })
             .collect::<Result<_, _>>()?;
         let all = plant.layout().joints.len();
@@ -326,8 +315,11 @@ impl MujocoArmPlant {
 
     /// The disturbance pulse with its own peak on each joint (`disturbance.amplitude`: one per joint, or
     /// empty for the pulse's amplitude on every joint), e.g. [`fosmc::SizedGains::disturbance`].
-    pub fn with_joint_disturbance(mut self, disturbance: fosmc::JointDisturbance) -> Result<MujocoArmPlant, String> {
-        disturbance.validate(self.q.len()).map_err(|e| e.to_string())?;
+    pub fn with_joint_disturbance(
+        mut self,
+        disturbance: fosmc::JointDisturbance,
+    ) -> Result<MujocoArmPlant, MujocoError> {
+        disturbance.validate(self.q.len())?;
         self.plant.settings.disturbance = disturbance.pulse;
         // One amplitude per controlled joint, placed at that joint in the model's joints (a scene's joints
         // are not disturbed).
@@ -341,14 +333,18 @@ impl MujocoArmPlant {
 
     /// Each [`ArmPlant::step`] advances by `sample_time`, a positive integer multiple of the MJCF's
     /// timestep (relative tolerance [`SAMPLE_TIME_TOLERANCE`]), with the torques held.
-    pub fn with_sample_time(mut self, sample_time: f64) -> Result<MujocoArmPlant, String> {
+    pub fn with_sample_time(mut self, sample_time: f64) -> Result<MujocoArmPlant, MujocoError> {
         let dt = self.plant.layout().timestep;
         let n = (sample_time / dt).round();
         if !(n >= 1.0 && n <= f64::from(u32::MAX) && (sample_time - n * dt).abs() <= SAMPLE_TIME_TOLERANCE * dt) {
-            return Err(format!(
-                "invalid value for `sample_time`: {sample_time} s (expected a positive integer multiple of the MJCF's timestep \
-                 {dt} s, <option timestep=...>: the plant advances one sample by whole mj_step calls)"
-            ));
+            return Err(MujocoError::InvalidValue {
+                field: "sample_time".into(),
+                value: format!("{sample_time} s"),
+                expected: format!(
+                    "a positive integer multiple of the MJCF's timestep {dt} s, <option timestep=...>: the plant advances \
+                     one sample by whole mj_step calls"
+                ),
+            });
         }
         self.timesteps = n as u32;
         Ok(self)

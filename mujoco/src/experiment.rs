@@ -16,6 +16,7 @@ use fosmc::nominal::Scaled;
 use fosmc::{ArmController, ArmControllerConfig, Disturbance, Method};
 
 use crate::arm::{ControlledArm, MujocoArmPlant};
+use crate::error::MujocoError;
 use crate::nominal::MujocoNominal;
 use crate::plant::ContactCount;
 
@@ -143,7 +144,7 @@ pub fn reference_point(
     config: &ArmExperimentConfig,
     arm: &ControlledArm,
     pulse: fosmc::JointDisturbance,
-) -> Result<ReferencePointRun, String> {
+) -> Result<ReferencePointRun, MujocoError> {
     let n = arm.dof();
     let c = &config.controller;
     // The textbook 50 rad/s, or less at a slow sample rate: ω_n·dt at most half what the PD accepts.
@@ -158,12 +159,11 @@ pub fn reference_point(
         torque_limit: c.torque_limit.clone(),
     };
     let nominal_model = config.load_nominal()?;
-    let nominal =
-        Scaled::new(MujocoNominal::new(nominal_model, arm)?, config.model_scale).map_err(|e| e.to_string())?;
-    let mut pd = fosmc::ComputedTorquePd::new(pd_config, nominal).map_err(|e| format!("the reference point: {e}"))?;
+    let nominal = Scaled::new(MujocoNominal::new(nominal_model, arm)?, config.model_scale)?;
+    let mut pd = fosmc::ComputedTorquePd::new(pd_config, nominal).map_err(MujocoError::ReferencePoint)?;
     let mut plant = MujocoArmPlant::new(config.load_arm()?, arm, config.disturbance)?
         .with_sample_time(c.sample_time)
-        .map_err(|e| e.replace("`sample_time`", "`controller.sample_time`"))?
+        .map_err(|e| e.renamed("sample_time", "controller.sample_time"))?
         .with_joint_disturbance(pulse)?;
     let (q0, dq0) = c.reference.initial_state().unwrap_or_else(|| (vec![0.0; n], vec![0.0; n]));
     let mut trials = Vec::with_capacity(config.trials);
@@ -182,25 +182,27 @@ pub const SAMPLE_TIME_OF_THE_MJCF: f64 = 0.0;
 
 impl ArmExperimentConfig {
     /// The arm's MJCF, compiled, its `keyframe` the rest pose.
-    pub fn load_arm(&self) -> Result<mujoco_rs::prelude::MjModel, String> {
+    pub fn load_arm(&self) -> Result<mujoco_rs::prelude::MjModel, MujocoError> {
         crate::keyframe::load_model_at(&self.mjcf, &self.keyframe)
     }
 
     /// The nominal MJCF (the arm's own by default), compiled, its `keyframe` the rest pose (a separate
     /// nominal MJCF without keyframes is taken as compiled when the choice is `first`).
-    pub fn load_nominal(&self) -> Result<mujoco_rs::prelude::MjModel, String> {
+    pub fn load_nominal(&self) -> Result<mujoco_rs::prelude::MjModel, MujocoError> {
         crate::keyframe::load_model_at(self.nominal.as_deref().unwrap_or(&self.mjcf), &self.keyframe)
     }
 
     /// Read a TOML file; relative MJCF paths are taken relative to the working directory. A file that
     /// leaves out `controller.sample_time` gets the MJCF's timestep (not the library's 1 ms), as the
     /// default configuration does.
-    pub fn from_toml_file(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        let mut config: Self = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    pub fn from_toml_file(path: &Path) -> Result<Self, MujocoError> {
+        let file = |message: String| MujocoError::ConfigFile { path: path.to_path_buf(), message };
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| MujocoError::ReadFile { path: path.to_path_buf(), message: e.to_string() })?;
+        let mut config: Self = toml::from_str(&text).map_err(|e| file(e.to_string()))?;
         // Parsed again as a table only to see whether the key is there: the struct's own default for a
         // missing key is the library's 1 ms, which would run the controller off the plant's step.
-        let table: toml::Table = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let table: toml::Table = toml::from_str(&text).map_err(|e| file(e.to_string()))?;
         let given = table.get("controller").and_then(|c| c.as_table()).is_some_and(|c| c.contains_key("sample_time"));
         if !given {
             config.controller.sample_time = SAMPLE_TIME_OF_THE_MJCF;
@@ -210,7 +212,7 @@ impl ArmExperimentConfig {
 }
 
 /// Run every method of `config`.
-pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
+pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, MujocoError> {
     let mut cmp = run_methods(config)?;
     // The pulse the methods met (sized per joint, or the configured one on every joint).
     let pulse = cmp
@@ -226,7 +228,7 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
 
 /// [`run`] without the reference point: the methods alone, what a search over their gains needs (the
 /// reference point does not depend on them).
-pub fn run_methods(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
+pub fn run_methods(config: &ArmExperimentConfig) -> Result<ArmComparison, MujocoError> {
     let (config, arm) = prepare(config)?;
     let n = arm.dof();
     let names = arm.names();
@@ -234,15 +236,11 @@ pub fn run_methods(config: &ArmExperimentConfig) -> Result<ArmComparison, String
     for &method in &config.methods {
         let (cfg, sized) = method_config(&config, &arm, method)?;
         let nominal_model = config.load_nominal()?;
-        let nominal =
-            Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
-        let mut controller = ArmController::new_validated(cfg, nominal)
-            .map_err(|e| e.to_string())?
-            .with_joint_names(&names)
-            .map_err(|e| e.to_string())?;
+        let nominal = Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale)?;
+        let mut controller = ArmController::new_validated(cfg, nominal)?.with_joint_names(&names)?;
         let mut plant = MujocoArmPlant::new(config.load_arm()?, &arm, config.disturbance)?
             .with_sample_time(controller.config().sample_time)
-            .map_err(|e| e.replace("`sample_time`", "`controller.sample_time`"))?;
+            .map_err(|e| e.renamed("sample_time", "controller.sample_time"))?;
         plant = plant.with_joint_disturbance(match &sized {
             Some(sized) => sized.disturbance.clone(),
             None => configured_pulse(&config),
@@ -255,7 +253,7 @@ pub fn run_methods(config: &ArmExperimentConfig) -> Result<ArmComparison, String
             Ok(()) => None,
             // The plant refused its first trial's initial state: a configuration error, not a result.
             Err(fosmc::Error::Config(reason)) if trials.is_empty() && !plant.started() => {
-                return Err(format!("{method}: {reason}"))
+                return Err(MujocoError::Method { method, error: Box::new(MujocoError::Plant(reason)) })
             }
             Err(e) => Some(divergence(&plant, &arm, &e)),
         };
@@ -269,26 +267,32 @@ pub fn run_methods(config: &ArmExperimentConfig) -> Result<ArmComparison, String
 /// `config` checked, with the arm's defaults filled in (sample time, reference, torque limits: what
 /// the comparison records as run) and, with `size_gains` and the default reference, that reference's
 /// swing cut to what half the torque limits follow; and the arm it controls.
-pub fn prepare(config: &ArmExperimentConfig) -> Result<(ArmExperimentConfig, ControlledArm), String> {
+pub fn prepare(config: &ArmExperimentConfig) -> Result<(ArmExperimentConfig, ControlledArm), MujocoError> {
     if config.trials == 0 {
-        return Err("invalid value for `trials`: 0 (expected at least 1)".into());
+        return Err(MujocoError::InvalidValue {
+            field: "trials".into(),
+            value: "0".into(),
+            expected: "at least 1".into(),
+        });
     }
     let arm_model = config.load_arm()?;
-    let arm = ControlledArm::of_joints(&arm_model, Some(&config.joints))
-        .map_err(|e| format!("{}: {e}", config.mjcf.display()))?;
+    let arm = ControlledArm::of_joints(&arm_model, Some(&config.joints)).map_err(|e| e.in_model(&config.mjcf))?;
     let n = arm.dof();
-    config.disturbance.validate().map_err(|e| e.to_string())?;
+    config.disturbance.validate()?;
     let per_joint = &config.disturbance_per_joint;
     if !per_joint.is_empty() && per_joint.len() != n {
-        return Err(format!(
-            "invalid value for `disturbance_per_joint`: {} entries (expected none, or one per controlled joint: {n})",
-            per_joint.len()
-        ));
+        return Err(MujocoError::InvalidValue {
+            field: "disturbance_per_joint".into(),
+            value: format!("{} entries", per_joint.len()),
+            expected: format!("none, or one per controlled joint: {n}"),
+        });
     }
     if let Some((i, a)) = per_joint.iter().enumerate().find(|(_, a)| !(a.is_finite() && **a >= 0.0)) {
-        return Err(format!(
-            "invalid value for `disturbance_per_joint[{i}]`: {a} (expected a finite amplitude >= 0 N·m)"
-        ));
+        return Err(MujocoError::InvalidValue {
+            field: format!("disturbance_per_joint[{i}]"),
+            value: a.to_string(),
+            expected: "a finite amplitude >= 0 N·m".into(),
+        });
     }
     let defaulted_reference = config.controller.reference.joints.is_empty();
     let mut config = ArmExperimentConfig { controller: arm.defaults(config.controller.clone()), ..config.clone() };
@@ -296,8 +300,7 @@ pub fn prepare(config: &ArmExperimentConfig) -> Result<(ArmExperimentConfig, Con
     // follows ([`fosmc::controller::sizing::fit_reference_to_limits`]); a reference given is kept.
     if config.size_gains && defaulted_reference {
         let nominal_model = config.load_nominal()?;
-        let mut nominal =
-            Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
+        let mut nominal = Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale)?;
         let c = &config.controller;
         config.controller.reference = fosmc::controller::sizing::fit_reference_to_limits(
             &c.reference,
@@ -306,7 +309,7 @@ pub fn prepare(config: &ArmExperimentConfig) -> Result<(ArmExperimentConfig, Con
             &c.torque_limit,
             c.trial_length,
         )
-        .map_err(|e| format!("fitting the default reference to the torque limits: {e}"))?;
+        .map_err(MujocoError::FitReference)?;
     }
     Ok((config, arm))
 }
@@ -317,21 +320,19 @@ pub fn method_config(
     config: &ArmExperimentConfig,
     arm: &ControlledArm,
     method: Method,
-) -> Result<(ArmControllerConfig, Option<fosmc::SizedGains>), String> {
+) -> Result<(ArmControllerConfig, Option<fosmc::SizedGains>), MujocoError> {
     let names = arm.names();
     let cfg = ArmControllerConfig { method, ..config.controller.clone() };
-    cfg.validate_named(arm.dof(), &|i, field| format!("controller.{field}[{}] (joint `{}`)", i, names[i]))
-        .map_err(|e| e.to_string())?;
+    cfg.validate_named(arm.dof(), &|i, field| format!("controller.{field}[{}] (joint `{}`)", i, names[i]))?;
     arm.check_reference(&cfg.reference)?;
     if !config.size_gains {
         return Ok((cfg, None));
     }
     let nominal_model = config.load_nominal()?;
-    let mut nominal =
-        Scaled::new(MujocoNominal::new(nominal_model, arm)?, config.model_scale).map_err(|e| e.to_string())?;
+    let mut nominal = Scaled::new(MujocoNominal::new(nominal_model, arm)?, config.model_scale)?;
     let sized = cfg
         .sized(&mut nominal, config.model_scale, config.disturbance)
-        .map_err(|e| format!("{method}: sizing the gains to the arm: {e}"))?;
+        .map_err(|error| MujocoError::Sizing { method, error })?;
     Ok((sized.config.clone(), Some(sized)))
 }
 

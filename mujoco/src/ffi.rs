@@ -66,6 +66,34 @@ impl std::fmt::Display for FatalError {
     }
 }
 
+impl std::error::Error for FatalError {}
+
+/// A state [`set_state`] refuses, or MuJoCo's fatal error setting it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SetStateError {
+    /// Not `mj_stateSize(spec)` numbers.
+    #[error("the state has {given} numbers, mj_stateSize of this model and signature {spec:#x} is {expected}")]
+    Size { given: usize, spec: u32, expected: usize },
+    /// A history buffer's cursor that is not an index into it.
+    #[error("the history buffer of {kind} {id} has the cursor {cursor}: expected an integer in 0..={last}")]
+    Cursor { kind: &'static str, id: usize, cursor: f64, last: i32 },
+    #[error(transparent)]
+    Fatal(#[from] FatalError),
+}
+
+/// `src/guard.c` built for another MuJoCo ([`check_guard_layout`]): `mjLogMessage`'s size and the offsets
+/// of its subject, func and timestamp as the guard and as mujoco-rs's bindings see them.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "the fatal-error guard was built for another MuJoCo: mjLogMessage (size, subject, func, timestamp) is {guard:?} in \
+     src/guard.c, {bindings:?} in mujoco-rs's bindings"
+)]
+pub struct GuardLayoutError {
+    pub guard: [usize; 4],
+    pub bindings: [usize; 4],
+}
+
 /// Run one guarded call of `src/guard.c` with a message buffer; `call` gets the buffer and its length.
 fn guarded(function: &'static str, call: impl FnOnce(*mut c_char, usize) -> c_int) -> Result<(), FatalError> {
     let mut message = [0 as c_char; MESSAGE_LEN];
@@ -123,14 +151,11 @@ pub fn reset_data(data: &mut Data) -> Result<(), FatalError> {
 /// `mj_setState(state, spec)`, guarded, after the checks that keep it memory-safe: `state` has exactly
 /// `mj_stateSize(spec)` numbers (MuJoCo reads that many), and every history buffer's cursor in it is an
 /// index into its buffer (MuJoCo indexes the buffer with it in the next step). A refusal changes nothing.
-pub fn set_state(data: &mut Data, state: &[f64], spec: u32) -> Result<(), String> {
+pub fn set_state(data: &mut Data, state: &[f64], spec: u32) -> Result<(), SetStateError> {
     let model = data.model();
     let expected = model.state_size(spec);
     if state.len() != expected {
-        return Err(format!(
-            "the state has {} numbers, mj_stateSize of this model and signature {spec:#x} is {expected}",
-            state.len()
-        ));
+        return Err(SetStateError::Size { given: state.len(), spec, expected });
     }
     if spec & mjtState::mjSTATE_HISTORY as u32 != 0 {
         // The state's parts are in the order of their bits: the history follows those of the lower bits.
@@ -148,10 +173,7 @@ pub fn set_state(data: &mut Data, state: &[f64], spec: u32) -> Result<(), String
                 }
                 let cursor = history.get(address as usize + 1).copied().unwrap_or(f64::NAN);
                 if !(cursor.fract() == 0.0 && cursor >= 0.0 && cursor <= f64::from(n - 1)) {
-                    return Err(format!(
-                        "the history buffer of {kind} {id} has the cursor {cursor}: expected an integer in 0..={}",
-                        n - 1
-                    ));
+                    return Err(SetStateError::Cursor { kind, id, cursor, last: n - 1 });
                 }
             }
         }
@@ -162,13 +184,13 @@ pub fn set_state(data: &mut Data, state: &[f64], spec: u32) -> Result<(), String
     guarded("mj_setState", |message, length| unsafe {
         guard::fosmc_mj_setState(m, d, state.as_ptr(), spec as c_int, message, length)
     })
-    .map_err(|e| e.to_string())
+    .map_err(SetStateError::from)
 }
 
 /// Whether `src/guard.c` declares `mjLogMessage` as the MuJoCo that mujoco-rs binds does: the guard reads
 /// the message MuJoCo hands it, so a different layout (another MuJoCo version) must stop the FMU before
 /// any guarded call. Checked once per process, at the first model load.
-pub fn check_guard_layout() -> Result<(), String> {
+pub fn check_guard_layout() -> Result<(), GuardLayoutError> {
     static LAYOUT: std::sync::OnceLock<[usize; 4]> = std::sync::OnceLock::new();
     let c = *LAYOUT.get_or_init(|| {
         let mut out = [0usize; 4];
@@ -183,10 +205,7 @@ pub fn check_guard_layout() -> Result<(), String> {
     if c == rust {
         Ok(())
     } else {
-        Err(format!(
-            "the fatal-error guard was built for another MuJoCo: mjLogMessage (size, subject, func, timestamp) is {c:?} in \
-             src/guard.c, {rust:?} in mujoco-rs's bindings"
-        ))
+        Err(GuardLayoutError { guard: c, bindings: rust })
     }
 }
 

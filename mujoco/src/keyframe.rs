@@ -29,6 +29,7 @@ use std::path::Path;
 use fosmc::{ArmReference, JointReference};
 use mujoco_rs::prelude::*;
 
+use crate::error::MujocoError;
 use crate::layout::Joint;
 
 /// The keyframe choice that takes the MJCF's first keyframe (none if it has none): the default.
@@ -93,9 +94,9 @@ pub fn apply_keyframe(model: &mut MjModel, choice: &str) -> Result<Option<String
 }
 
 /// Load `path` ([`crate::plant::load_model_raw`]) with the keyframe `choice` applied ([`apply_keyframe`]).
-pub fn load_model_at(path: &Path, choice: &str) -> Result<MjModel, String> {
+pub fn load_model_at(path: &Path, choice: &str) -> Result<MjModel, MujocoError> {
     let mut model = crate::plant::load_model_raw(path)?;
-    apply_keyframe(&mut model, choice).map_err(|e| format!("{}: {e}", path.display()))?;
+    apply_keyframe(&mut model, choice).map_err(|error| MujocoError::Keyframe { path: path.to_path_buf(), error })?;
     Ok(model)
 }
 
@@ -211,28 +212,28 @@ pub fn fit_swing_to_scene(
     joints: &[Joint],
     controlled: &[usize],
     reference: &mut [JointReference],
-) -> Result<ReferenceFit, String> {
+) -> Result<ReferenceFit, MujocoError> {
     let mut fit = ReferenceFit { scale: 1.0, ..ReferenceFit::default() };
     if controlled.is_empty() {
         return Ok(fit);
     }
     let arm = moved_bodies(model, controlled.iter().map(|&i| joints[i].id));
     let copy = model.clone();
-    let mut data = MjData::try_new(Box::new(copy)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
+    let mut data = MjData::try_new(Box::new(copy)).map_err(|e| MujocoError::Allocation(e.to_string()))?;
     // The contacts at the pose `q` of the controlled joints (the others at qpos0).
-    let mut contacts_at = |q: &[f64]| -> Result<Vec<(usize, usize)>, String> {
-        crate::ffi::reset_data(&mut data).map_err(|e| e.to_string())?;
+    let mut contacts_at = |q: &[f64]| -> Result<Vec<(usize, usize)>, MujocoError> {
+        crate::ffi::reset_data(&mut data)?;
         for (&i, &qi) in controlled.iter().zip(q) {
             data.qpos_mut()[joints[i].qpos] = qi;
         }
-        crate::ffi::forward(&mut data).map_err(|e| e.to_string())?;
+        crate::ffi::forward(&mut data)?;
         Ok(arm_contacts(&data, &arm))
     };
     let centre: Vec<f64> = controlled.iter().map(|&i| reference[i].offset).collect();
     let resting = contacts_at(&centre)?;
     let slowest = controlled.iter().map(|&i| reference[i].omega).filter(|w| *w > 0.0).fold(f64::INFINITY, f64::min);
     let period = if slowest.is_finite() { std::f64::consts::TAU / slowest } else { 0.0 };
-    let mut first_new = |scale: f64| -> Result<Option<(usize, usize)>, String> {
+    let mut first_new = |scale: f64| -> Result<Option<(usize, usize)>, MujocoError> {
         for k in 0..SWING_SAMPLES {
             let t = period * k as f64 / SWING_SAMPLES as f64;
             let q: Vec<f64> = controlled
@@ -272,7 +273,7 @@ pub fn default_reference(
     model: &MjModel,
     joints: &[Joint],
     controlled: &[usize],
-) -> Result<(ArmReference, Option<String>, ReferenceFit), String> {
+) -> Result<(ArmReference, Option<String>, ReferenceFit), MujocoError> {
     let keyframe = rest_keyframe(model);
     let mut refs: Vec<JointReference> = joints
         .iter()
@@ -292,7 +293,7 @@ pub fn default_reference(
             refs = checked;
             fit
         }
-        Err(why) => ReferenceFit { scale: 1.0, unchecked: Some(why), ..ReferenceFit::default() },
+        Err(why) => ReferenceFit { scale: 1.0, unchecked: Some(why.to_string()), ..ReferenceFit::default() },
     };
     Ok((ArmReference { kind: fosmc::Reference::Sine, joints: refs }, keyframe, fit))
 }

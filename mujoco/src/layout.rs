@@ -31,6 +31,7 @@
 //! actuator nor a hinge or slide joint (the FMU would have no input), two variables with the same name (e.g. an actuator and a sensor both called `x`, or an element named
 //! like another's generated name), and, with `--plant-compat`, a model that is not the project's arm.
 
+use crate::error::MujocoError;
 use fosmc::{ArmReference, JointReference, Reference};
 use mujoco_rs::mujoco_c::{mjtBias, mjtDyn, mjtGain, mjtIntegrator, mjtJoint, mjtTrn};
 use mujoco_rs::prelude::*;
@@ -194,7 +195,7 @@ fn element_name(model: &MjModel, kind: MjtObjBase, prefix: &str, id: usize) -> S
 
 impl Layout {
     /// The layout of `model`, or why the FMU cannot represent it (naming the element).
-    pub fn of(model: &MjModel, plant_compat: bool) -> Result<Layout, String> {
+    pub fn of(model: &MjModel, plant_compat: bool) -> Result<Layout, MujocoError> {
         let mut joints = Vec::new();
         let mut multi_joints = Vec::new();
         for (id, ty) in model.jnt_type().iter().enumerate() {
@@ -204,7 +205,7 @@ impl Layout {
                 mjtJoint::mjJNT_SLIDE => JointKind::Slide,
                 other => {
                     if plant_compat {
-                        return Err(format!("--plant-compat: joint `{element}` (id {id}) is a free or ball joint"));
+                        return Err(MujocoError::CompatMultiJoint { element, id });
                     }
                     // Position then quaternion (free), or the quaternion alone (ball); one velocity per dof.
                     let (kind, q_parts, nv): (&'static str, &[&str], usize) = if *other == mjtJoint::mjJNT_FREE {
@@ -255,11 +256,7 @@ impl Layout {
         }
         let nu = model.actuator_trntype().len();
         if nu == 0 && joints.is_empty() {
-            return Err(
-                "the model has no actuator and no hinge or slide joint: the FMU's inputs are the actuators' ctrl \
-                        and the joints' applied forces qfrc_<joint>, so it would have none"
-                    .to_string(),
-            );
+            return Err(MujocoError::NoInput);
         }
         let mut actuators = Vec::with_capacity(nu);
         for id in 0..nu {
@@ -355,13 +352,11 @@ impl Layout {
         out
     }
 
-    fn check_unique_names(&self) -> Result<(), String> {
+    fn check_unique_names(&self) -> Result<(), MujocoError> {
         let mut seen: std::collections::HashMap<String, String> = std::collections::HashMap::new();
         for (name, by) in self.names() {
             if let Some(first) = seen.get(&name) {
-                return Err(format!(
-                    "variable name `{name}` is used twice: by {first} and by {by}; rename one of them in the MJCF"
-                ));
+                return Err(MujocoError::DuplicateName { name, first: first.clone(), second: by });
             }
             seen.insert(name, by);
         }
@@ -371,9 +366,8 @@ impl Layout {
     /// `--plant-compat`: the model must be the project's arm as SPEC §6 pins it, so that the plant FMU's
     /// names mean the same: two hinge joints, actuators `tau1` and `tau2` driving them directly with
     /// gear 1, RK4.
-    fn check_plant_compat(&self, model: &MjModel) -> Result<(), String> {
-        let fail =
-            |why: String| Err(format!("--plant-compat: {why} (the project's arm, models/two_link_arm.xml, has them)"));
+    fn check_plant_compat(&self, model: &MjModel) -> Result<(), MujocoError> {
+        let fail = |why: String| Err(MujocoError::NotTheProjectsArm { why });
         if self.joints.len() != 2 || self.joints.iter().any(|j| j.kind != JointKind::Hinge) {
             let kinds: Vec<_> = self.joints.iter().map(|j| format!("{} `{}`", j.kind.name(), j.element)).collect();
             return fail(format!("expected exactly two hinge joints, found [{}]", kinds.join(", ")));

@@ -17,6 +17,7 @@
 //!   command of `report/arm` writes their report).
 
 pub mod arm;
+pub mod error;
 pub mod experiment;
 pub mod ffi;
 pub mod keyframe;
@@ -24,4 +25,5 @@ pub mod layout;
 pub mod nominal;
 pub mod plant;
 
+pub use error::MujocoError;
 pub use ffi::mujoco_version;

@@ -27,6 +27,7 @@ use mujoco_rs::prelude::*;
 use fosmc::nominal::{check_len, NominalModel};
 
 use crate::arm::ControlledArm;
+use crate::error::MujocoError;
 use crate::ffi::Data;
 
 /// MuJoCo's inverse dynamics of an MJCF arm (one hinge or slide joint per controlled joint).
@@ -45,7 +46,7 @@ impl std::fmt::Debug for MujocoNominal {
 impl MujocoNominal {
     /// The nominal model of `model`, whose joints must be `arm`'s (names, kinds and order): a nominal
     /// MJCF that describes another arm is refused, naming the difference.
-    pub fn new(mut model: MjModel, arm: &ControlledArm) -> Result<MujocoNominal, String> {
+    pub fn new(mut model: MjModel, arm: &ControlledArm) -> Result<MujocoNominal, MujocoError> {
         // The arm's joints by name: the nominal MJCF may rank its joints as controlled or not otherwise.
         let names: Vec<String> = arm.names().iter().map(|n| n.to_string()).collect();
         let own = match ControlledArm::of_joints(&model, Some(&names)) {
@@ -61,7 +62,7 @@ impl MujocoNominal {
         arm.check_same_joints(&own)?;
         model.opt_mut().disableflags |= mjtDisableBit::mjDSBL_CONSTRAINT as i32;
         let addresses = own.joints.iter().map(|j| (j.qpos, j.dof)).collect();
-        let data = MjData::try_new(Box::new(model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
+        let data = MjData::try_new(Box::new(model)).map_err(|e| MujocoError::Allocation(e.to_string()))?;
         Ok(MujocoNominal { data, addresses })
     }
 }

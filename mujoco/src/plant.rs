@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use fosmc::Disturbance;
 
+use crate::error::MujocoError;
 use crate::ffi::{Data, FatalError};
 use crate::layout::Layout;
 
@@ -148,32 +149,32 @@ impl std::fmt::Debug for Plant {
 
 /// Load `path` with MuJoCo's own loader, its first keyframe (if it has one) the rest pose `qpos0`
 /// ([`crate::keyframe::load_model_at`] with [`crate::keyframe::FIRST_KEYFRAME`]).
-pub fn load_model(path: &Path) -> Result<MjModel, String> {
+pub fn load_model(path: &Path) -> Result<MjModel, MujocoError> {
     crate::keyframe::load_model_at(path, crate::keyframe::FIRST_KEYFRAME)
 }
 
 /// Load `path` with MuJoCo's own loader (assets relative to its folder), `qpos0` as compiled. MuJoCo's
 /// error text on failure.
-pub fn load_model_raw(path: &Path) -> Result<MjModel, String> {
+pub fn load_model_raw(path: &Path) -> Result<MjModel, MujocoError> {
     if !path.is_file() {
-        return Err(format!("the MJCF model {} does not exist", path.display()));
+        return Err(MujocoError::NoSuchModel { path: path.to_path_buf() });
     }
     crate::ffi::no_log_file();
     crate::ffi::check_guard_layout()?;
-    MjModel::from_xml(path).map_err(|e| format!("MuJoCo could not load {}: {e}", path.display()))
+    MjModel::from_xml(path).map_err(|e| MujocoError::Load { path: path.to_path_buf(), message: e.to_string() })
 }
 
 impl Plant {
     /// The plant of a compiled model, every parameter at its start value.
-    pub fn new(model: MjModel, plant_compat: bool) -> Result<Plant, String> {
+    pub fn new(model: MjModel, plant_compat: bool) -> Result<Plant, MujocoError> {
         let layout = Arc::new(Layout::of(&model, plant_compat)?);
         let mut model = model;
         for drive in layout.joints.iter().filter_map(|j| j.drive.as_ref()).filter(|d| d.switched_off_servo.is_some()) {
-            crate::ffi::make_motor(&mut model, drive.actuator)
-                .ok_or_else(|| format!("internal error: actuator `{}` could not be switched off", drive.name))?;
+            crate::ffi::make_motor(&mut model, drive.actuator).ok_or_else(|| {
+                MujocoError::Plant(format!("internal error: actuator `{}` could not be switched off", drive.name))
+            })?;
         }
-        let mut data =
-            MjData::try_new(Box::new(model)).map_err(|e| format!("MuJoCo could not allocate mjData: {e}"))?;
+        let mut data = MjData::try_new(Box::new(model)).map_err(|e| MujocoError::Allocation(e.to_string()))?;
         let settings = if plant_compat {
             // The plant FMU's start values (SPEC §1, §2): the same defaults from the same library.
             let p = fosmc::experiment::PlantConfig::default();
@@ -187,10 +188,9 @@ impl Plant {
         } else {
             // On the arm controller's default reference at t = 0 (fitted to the joint ranges), so that the
             // plant and controller FMUs of one MJCF run together on their defaults, e(0) = ė(0) = 0.
-            let (mut q0, mut dq0) = layout
-                .default_reference()
-                .initial_state()
-                .ok_or("internal error: the default reference (a sine) has no initial state")?;
+            let (mut q0, mut dq0) = layout.default_reference().initial_state().ok_or_else(|| {
+                MujocoError::Plant("internal error: the default reference (a sine) has no initial state".into())
+            })?;
             // The scene's joints (not driven by default) start at the model's rest pose, at rest.
             let controlled = layout.default_controlled();
             for (j, joint) in layout.joints.iter().enumerate().filter(|(j, _)| !controlled.contains(j)) {
@@ -199,7 +199,7 @@ impl Plant {
             Settings { q0, dq0, trial_length: 0.0, step_size: layout.timestep, disturbance: Disturbance::none() }
         };
         if !layout.sensors.is_empty() {
-            crate::ffi::forward(&mut data).map_err(|e| e.to_string())?;
+            crate::ffi::forward(&mut data)?;
         }
         Ok(Plant {
             ctrl: vec![0.0; layout.actuators.len()],
@@ -456,15 +456,16 @@ impl Plant {
 
     /// The disturbance F(t) per joint (layout order: one amplitude per joint, 0 where it acts on none,
     /// e.g. the scene's joints), instead of `settings.disturbance` on every joint.
-    pub fn set_joint_disturbance(&mut self, disturbance: fosmc::JointDisturbance) -> Result<(), String> {
+    pub fn set_joint_disturbance(&mut self, disturbance: fosmc::JointDisturbance) -> Result<(), MujocoError> {
         let n = self.layout.joints.len();
         if disturbance.amplitude.len() != n {
-            return Err(format!(
-                "invalid value for `disturbance.amplitude`: {} entries (expected one per joint of the model: {n})",
-                disturbance.amplitude.len()
-            ));
+            return Err(MujocoError::InvalidValue {
+                field: "disturbance.amplitude".into(),
+                value: format!("{} entries", disturbance.amplitude.len()),
+                expected: format!("one per joint of the model: {n}"),
+            });
         }
-        disturbance.validate(n).map_err(|e| e.to_string())?;
+        disturbance.validate(n)?;
         self.joint_disturbance = Some(disturbance);
         Ok(())
     }

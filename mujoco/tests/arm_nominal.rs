@@ -150,7 +150,7 @@ fn gallery_nominal_models_include_damping_not_limits() {
 
 fn refusal(xml: &str) -> String {
     let model = MjModel::from_xml_string(xml).expect("test MJCF compiles");
-    ControlledArm::of(&model).unwrap_err()
+    ControlledArm::of(&model).unwrap_err().to_string()
 }
 
 #[test]
@@ -166,9 +166,9 @@ fn arms_the_controller_cannot_drive_are_refused() {
         <inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></worldbody>
         <actuator><motor name="m" joint="driven"/></actuator></mujoco>"#;
     let model = MjModel::from_xml_string(scene).expect("test MJCF compiles");
-    let e = ControlledArm::of_joints(&model, Some(&["float".to_string()])).unwrap_err();
+    let e = ControlledArm::of_joints(&model, Some(&["float".to_string()])).unwrap_err().to_string();
     assert!(e.contains("`float` is a free joint") && e.contains("joints: driven"), "{e}");
-    let e = ControlledArm::of_joints(&model, Some(&["elbow".to_string()])).unwrap_err();
+    let e = ControlledArm::of_joints(&model, Some(&["elbow".to_string()])).unwrap_err().to_string();
     assert!(e.contains("`elbow` is not a joint of the model"), "{e}");
     // An actuator with activation dynamics cannot pass a torque sample by sample: refused, naming it.
     let filtered = r#"<mujoco model="filtered"><worldbody><body name="a"><joint name="j" axis="0 1 0"/>
@@ -193,7 +193,7 @@ fn arms_the_controller_cannot_drive_are_refused() {
     assert!(refusal(nothing).contains("no hinge or slide joint"));
     // A nominal model with other joints than the arm's.
     let six = ControlledArm::of(&load("six_joint_arm.xml")).unwrap();
-    let e = MujocoNominal::new(load("three_link_arm.xml"), &six).unwrap_err();
+    let e = MujocoNominal::new(load("three_link_arm.xml"), &six).unwrap_err().to_string();
     assert!(e.contains("3 joints") && e.contains("6 joints") && e.contains("`wrist`"), "{e}");
     // A reference outside a joint's range.
     let three = ControlledArm::of(&load("three_link_arm.xml")).unwrap();
@@ -201,6 +201,18 @@ fn arms_the_controller_cannot_drive_are_refused() {
     assert!(three.check_reference(&reference).is_ok());
     reference.joints[2].offset = 2.2;
     let e = three.check_reference(&reference).unwrap_err();
+    assert_eq!(
+        e,
+        fosmc_mujoco::MujocoError::ReferenceOutOfRange {
+            joint: "wrist".into(),
+            min: 2.2 - 0.5,
+            max: 2.7,
+            lo: -2.4,
+            hi: 2.4
+        },
+        "the values carried"
+    );
+    let e = e.to_string();
     assert!(e.contains("joint `wrist`") && e.contains(", 2.7]") && e.contains("[-2.4, 2.4]"), "{e}");
 }
 
@@ -264,7 +276,7 @@ fn the_mujoco_plant_applies_a_pulse_per_joint() {
         .with_joint_disturbance(fosmc::JointDisturbance { pulse, amplitude: vec![1.0; 2] })
         .err()
         .unwrap();
-    assert!(err.contains("disturbance.amplitude"), "{err}");
+    assert!(err.to_string().contains("disturbance.amplitude"), "{err}");
 }
 
 /// The controlled joints of an arm in a scene: the actuated ones; a passive joint and a free body are the
@@ -315,5 +327,5 @@ fn the_arm_in_its_scene_and_its_torque_limits() {
 fn six_joint_plant(pulse: fosmc::Disturbance) -> Result<fosmc_mujoco::arm::MujocoArmPlant, String> {
     let model = load("six_joint_arm.xml");
     let arm = ControlledArm::of(&model).unwrap();
-    fosmc_mujoco::arm::MujocoArmPlant::new(model, &arm, pulse)
+    Ok(fosmc_mujoco::arm::MujocoArmPlant::new(model, &arm, pulse)?)
 }

@@ -60,7 +60,7 @@ fn an_unknown_keyframe_is_refused_naming_the_ones_there_are() {
     let mut model = fosmc_mujoco::plant::load_model_raw(&path).unwrap();
     let err = fosmc_mujoco::keyframe::apply_keyframe(&mut model, "away").unwrap_err();
     assert_eq!(err, KeyframeError::Unknown { given: "away".into(), available: "home, other".into() });
-    let text = load_model_at(&path, "7").unwrap_err();
+    let text = load_model_at(&path, "7").unwrap_err().to_string();
     assert!(text.contains("invalid value for `keyframe`: `7`") && text.contains("home, other"), "{text}");
 }
 

@@ -17,11 +17,11 @@ fn compile(mjcf: &str) -> Result<mujoco_rs::prelude::MjModel, String> {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("model.xml");
     std::fs::write(&path, mjcf).unwrap();
-    load_model(&path)
+    Ok(load_model(&path)?)
 }
 
 fn layout(mjcf: &str) -> Result<Layout, String> {
-    Layout::of(&compile(mjcf).expect("the test MJCF compiles"), false)
+    Ok(Layout::of(&compile(mjcf).expect("the test MJCF compiles"), false)?)
 }
 
 fn names(l: &Layout) -> Vec<String> {
@@ -106,7 +106,7 @@ fn what_the_fmu_cannot_represent_is_refused_by_name() {
     let err = layout(&own).unwrap_err();
     assert!(err.contains("`step_size` is used twice: by the FMU itself and by actuator `step_size` (id 0)"), "{err}");
 
-    let err = Layout::of(&compile(SLIDER).unwrap(), true).unwrap_err();
+    let err = Layout::of(&compile(SLIDER).unwrap(), true).unwrap_err().to_string();
     assert!(err.starts_with("--plant-compat: expected exactly two hinge joints"), "{err}");
 }
 
@@ -115,6 +115,8 @@ fn a_broken_mjcf_reports_mujocos_own_error() {
     let err = compile("<mujoco><worldbody><body><joint name='j'/></worldbody></mujoco>").unwrap_err();
     assert!(err.contains("MuJoCo could not load") && err.contains("XML"), "{err}");
     let err = load_model(std::path::Path::new("/nonexistent/model.xml")).unwrap_err();
+    assert!(matches!(&err, fosmc_mujoco::MujocoError::NoSuchModel { path } if path.ends_with("model.xml")), "{err:?}");
+    let err = err.to_string();
     assert!(err.contains("does not exist"), "{err}");
 }
 

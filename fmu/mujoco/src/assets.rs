@@ -11,6 +11,35 @@ use std::path::{Component, Path, PathBuf};
 /// Attributes naming a texture file (a cube texture may use six).
 const TEXTURE_FILES: &[&str] = &["file", "fileright", "fileleft", "fileup", "filedown", "filefront", "fileback"];
 
+/// Why the files an MJCF names cannot be staged.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum AssetsError {
+    /// `<include>`s nested deeper than 32 (a cycle, most likely).
+    #[error("{}: <include> nested more than 32 deep (a cycle?)", file.display())]
+    TooDeep { file: PathBuf },
+    /// A file that cannot be read.
+    #[error("cannot read {}: {message}", file.display())]
+    Read { file: PathBuf, message: String },
+    /// A file that is not XML.
+    #[error("{} is not well-formed XML: {message}", file.display())]
+    Xml { file: PathBuf, message: String },
+    /// An element naming a file outside the main MJCF's folder.
+    #[error(
+        "<{tag} {attribute}=\"{value}\"> ({}, line {line}) names a file outside the model's folder: the FMU keeps the \
+         folder layout below the main MJCF in resources/, so every file it names must lie inside that folder (use a \
+         relative path without leading ..)",
+        file.display()
+    )]
+    Outside { tag: String, attribute: String, value: String, file: PathBuf, line: u32 },
+}
+
+impl From<AssetsError> for String {
+    fn from(e: AssetsError) -> String {
+        e.to_string()
+    }
+}
+
 #[derive(Debug, Default, Clone)]
 struct Dirs {
     mesh: Option<String>,
@@ -18,7 +47,7 @@ struct Dirs {
 }
 
 /// Every file `mjcf` names, as paths relative to its folder (sorted, without `mjcf` itself).
-pub fn referenced_files(mjcf: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn referenced_files(mjcf: &Path) -> Result<Vec<PathBuf>, AssetsError> {
     let root = mjcf.parent().unwrap_or(Path::new("."));
     let mut files = BTreeSet::new();
     let mut dirs = Dirs::default();
@@ -26,17 +55,30 @@ pub fn referenced_files(mjcf: &Path) -> Result<Vec<PathBuf>, String> {
     Ok(files.into_iter().collect())
 }
 
-fn collect(file: &Path, root: &Path, dirs: &mut Dirs, out: &mut BTreeSet<PathBuf>, depth: usize) -> Result<(), String> {
+fn collect(
+    file: &Path,
+    root: &Path,
+    dirs: &mut Dirs,
+    out: &mut BTreeSet<PathBuf>,
+    depth: usize,
+) -> Result<(), AssetsError> {
     if depth > 32 {
-        return Err(format!("{}: <include> nested more than 32 deep (a cycle?)", file.display()));
+        return Err(AssetsError::TooDeep { file: file.to_path_buf() });
     }
-    let text = std::fs::read_to_string(file).map_err(|e| format!("cannot read {}: {e}", file.display()))?;
-    let doc =
-        roxmltree::Document::parse(&text).map_err(|e| format!("{} is not well-formed XML: {e}", file.display()))?;
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| AssetsError::Read { file: file.to_path_buf(), message: e.to_string() })?;
+    let doc = roxmltree::Document::parse(&text)
+        .map_err(|e| AssetsError::Xml { file: file.to_path_buf(), message: e.to_string() })?;
     for node in doc.descendants().filter(|n| n.is_element()) {
         let line = doc.text_pos_at(node.range().start).row;
         let tag = node.tag_name().name();
-        let here = |attr: &str, value: &str| format!("<{tag} {attr}=\"{value}\"> ({}, line {line})", file.display());
+        let here = |attr: &str, value: &str| AssetsError::Outside {
+            tag: tag.to_string(),
+            attribute: attr.to_string(),
+            value: value.to_string(),
+            file: file.to_path_buf(),
+            line,
+        };
         match tag {
             "compiler" => {
                 if let Some(d) = node.attribute("assetdir") {
@@ -52,7 +94,7 @@ fn collect(file: &Path, root: &Path, dirs: &mut Dirs, out: &mut BTreeSet<PathBuf
             }
             "include" => {
                 if let Some(f) = node.attribute("file") {
-                    let rel = inside(f, None).ok_or_else(|| outside_message(&here("file", f)))?;
+                    let rel = inside(f, None).ok_or_else(|| here("file", f))?;
                     collect(&root.join(&rel), root, dirs, out, depth + 1)?;
                     out.insert(rel);
                 }
@@ -62,7 +104,7 @@ fn collect(file: &Path, root: &Path, dirs: &mut Dirs, out: &mut BTreeSet<PathBuf
                     if tag == "texture" { (TEXTURE_FILES, &dirs.texture) } else { (&["file"][..], &dirs.mesh) };
                 for attr in attrs {
                     if let Some(f) = node.attribute(*attr) {
-                        let rel = inside(f, dir.as_deref()).ok_or_else(|| outside_message(&here(attr, f)))?;
+                        let rel = inside(f, dir.as_deref()).ok_or_else(|| here(attr, f))?;
                         out.insert(rel);
                     }
                 }
@@ -71,13 +113,6 @@ fn collect(file: &Path, root: &Path, dirs: &mut Dirs, out: &mut BTreeSet<PathBuf
         }
     }
     Ok(())
-}
-
-fn outside_message(what: &str) -> String {
-    format!(
-        "{what} names a file outside the model's folder: the FMU keeps the folder layout below the main MJCF in \
-         resources/, so every file it names must lie inside that folder (use a relative path without leading ..)"
-    )
 }
 
 /// `dir/file` as a normalised relative path, if it stays inside the model's folder.

@@ -416,10 +416,11 @@ impl Parameters<'_> {
                 }
             })
             .map_err(fmu_error)?;
-        self.arm.check_reference(&config.reference).map_err(ModelError)?;
-        let model = load_model(self.nominal_file).map_err(ModelError)?;
-        let nominal = Scaled::new(MujocoNominal::new(model, self.arm).map_err(ModelError)?, self.model_scale)
-            .map_err(fmu_error)?;
+        self.arm.check_reference(&config.reference).map_err(|e| ModelError(e.to_string()))?;
+        let model = load_model(self.nominal_file).map_err(|e| ModelError(e.to_string()))?;
+        let nominal =
+            Scaled::new(MujocoNominal::new(model, self.arm).map_err(|e| ModelError(e.to_string()))?, self.model_scale)
+                .map_err(fmu_error)?;
         let controller = ArmController::new_validated(config.clone(), nominal)
             .map_err(fmu_error)?
             .with_joint_names(&names)

@@ -7,10 +7,62 @@ use std::path::{Path, PathBuf};
 use fmu_glue::model::Model;
 use fmu_glue::package::{build_fmu_for, ArchiveFile, Contents, Platform, Standard};
 
-use crate::assets::referenced_files;
+use crate::assets::{referenced_files, AssetsError};
 use crate::controller_model::{ArmControllerModel, StartValues};
 use crate::model::{MujocoModel, Options, MODEL_FILE, OPTIONS_FILE};
 use fosmc_mujoco::experiment::ArmExperimentConfig;
+
+/// Why a FMU could not be packaged: what failed and the values involved (the messages the packager
+/// prints).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PackageError {
+    #[error("cannot create {}: {message}", path.display())]
+    Create { path: PathBuf, message: String },
+    #[error("cannot write {}: {message}", path.display())]
+    Write { path: PathBuf, message: String },
+    /// A file that cannot be read, with what to run to make it (`hint`, may be empty).
+    #[error("cannot read {}{hint}: {message}", path.display())]
+    Read { path: PathBuf, hint: &'static str, message: String },
+    #[error(
+        "{} names a file `{}` at the top of its folder: that name is taken inside the FMU (resources/{MODEL_FILE} is \
+         the main MJCF, the others hold the options); rename it",
+        mjcf.display(),
+        file.display()
+    )]
+    ReservedName { mjcf: PathBuf, file: PathBuf },
+    #[error("{} names the file {} (relative to its folder), which does not exist", mjcf.display(), file.display())]
+    MissingFile { mjcf: PathBuf, file: PathBuf },
+    #[error(transparent)]
+    Assets(#[from] AssetsError),
+    /// The model the FMU would be built from refuses the MJCF (its text).
+    #[error("{}: {message}", path.display())]
+    Model { path: PathBuf, message: String },
+    /// The staged copy does not instantiate as the FMU will.
+    #[error("the staged copy of {}: {message}", path.display())]
+    Staged { path: PathBuf, message: String },
+    #[error("cannot create a staging folder: {0}")]
+    Staging(String),
+    #[error("invalid value for `{field}`: {value} (expected {expected})")]
+    InvalidValue { field: String, value: String, expected: String },
+    #[error(transparent)]
+    Mujoco(#[from] fosmc_mujoco::MujocoError),
+    /// The controller FMU's model refuses the arm or the start values (its text).
+    #[error("{0}")]
+    Refused(String),
+    /// The glue's packaging or documentation (its text).
+    #[error("{0}")]
+    Glue(String),
+    /// The document whose generated section is updated.
+    #[error("{}: {message}", path.display())]
+    Readme { path: PathBuf, message: String },
+}
+
+impl From<PackageError> for String {
+    fn from(e: PackageError) -> String {
+        e.to_string()
+    }
+}
 
 /// What the packager needs besides the MJCF.
 #[derive(Debug, Clone)]
@@ -54,22 +106,24 @@ pub fn libmujoco_file_name() -> String {
 
 /// Stage `resources/` for `mjcf` into `dir`: the MJCF as `model.xml`, every file it names at its relative
 /// path, and the options. Returns the archive entries.
-pub fn stage_resources(mjcf: &Path, plant_compat: bool, dir: &Path) -> Result<Vec<ArchiveFile>, String> {
+pub fn stage_resources(mjcf: &Path, plant_compat: bool, dir: &Path) -> Result<Vec<ArchiveFile>, PackageError> {
     let source = mjcf.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let mut entries = Vec::new();
-    let options = serde_json::to_vec_pretty(&Options { plant_compat, source }).map_err(|e| e.to_string())?;
+    let options =
+        serde_json::to_vec_pretty(&Options { plant_compat, source }).map_err(|e| PackageError::Glue(e.to_string()))?;
     stage_file(dir, Path::new(OPTIONS_FILE), options, &mut entries)?;
     stage_mjcf(mjcf, dir, Path::new(MODEL_FILE), &[MODEL_FILE, OPTIONS_FILE], &mut entries)?;
     Ok(entries)
 }
 
 /// Write `bytes` to `dir/rel` and add it to `entries` as `resources/<rel>`.
-fn stage_file(dir: &Path, rel: &Path, bytes: Vec<u8>, entries: &mut Vec<ArchiveFile>) -> Result<(), String> {
+fn stage_file(dir: &Path, rel: &Path, bytes: Vec<u8>, entries: &mut Vec<ArchiveFile>) -> Result<(), PackageError> {
     let path = dir.join(rel);
     if let Some(parent) = path.parent() {
-        std::fs::create_dir_all(parent).map_err(|e| format!("cannot create {}: {e}", parent.display()))?;
+        std::fs::create_dir_all(parent)
+            .map_err(|e| PackageError::Create { path: parent.to_path_buf(), message: e.to_string() })?;
     }
-    std::fs::write(&path, &bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    std::fs::write(&path, &bytes).map_err(|e| PackageError::Write { path: path.clone(), message: e.to_string() })?;
     let name = rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect::<Vec<_>>().join("/");
     entries.push(ArchiveFile { path: format!("resources/{name}"), bytes, mode: 0o644 });
     Ok(())
@@ -83,27 +137,20 @@ fn stage_mjcf(
     as_file: &Path,
     reserved: &[&str],
     entries: &mut Vec<ArchiveFile>,
-) -> Result<(), String> {
+) -> Result<(), PackageError> {
     let root = mjcf.parent().unwrap_or(Path::new("."));
     let under = as_file.parent().unwrap_or(Path::new(""));
-    let read = |p: &Path| std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()));
+    let read = |p: &Path| {
+        std::fs::read(p).map_err(|e| PackageError::Read { path: p.to_path_buf(), hint: "", message: e.to_string() })
+    };
     stage_file(dir, as_file, read(mjcf)?, entries)?;
     for rel in referenced_files(mjcf)? {
         if reserved.iter().any(|r| rel == Path::new(r)) {
-            return Err(format!(
-                "{} names a file `{}` at the top of its folder: that name is taken inside the FMU (resources/{MODEL_FILE} is \
-                 the main MJCF, the others hold the options); rename it",
-                mjcf.display(),
-                rel.display()
-            ));
+            return Err(PackageError::ReservedName { mjcf: mjcf.to_path_buf(), file: rel });
         }
         let from = root.join(&rel);
         if !from.is_file() {
-            return Err(format!(
-                "{} names the file {} (relative to its folder), which does not exist",
-                mjcf.display(),
-                rel.display()
-            ));
+            return Err(PackageError::MissingFile { mjcf: mjcf.to_path_buf(), file: rel });
         }
         stage_file(dir, &under.join(&rel), read(&from)?, entries)?;
     }
@@ -117,24 +164,31 @@ fn mujoco_files(
     inputs: &Inputs,
     win64: Option<&Win64Inputs>,
     identifier: &str,
-) -> Result<Vec<ArchiveFile>, String> {
+) -> Result<Vec<ArchiveFile>, PackageError> {
     let libmujoco = libmujoco_file_name();
     let read = |name: &str| {
         let p = inputs.mujoco_dir.join(name);
-        std::fs::read(&p).map_err(|e| format!("cannot read {} (run `make mujoco-lib`): {e}", p.display()))
+        std::fs::read(&p).map_err(|e| PackageError::Read {
+            path: p.clone(),
+            hint: " (run `make mujoco-lib`)",
+            message: e.to_string(),
+        })
     };
     let mut files = vec![ArchiveFile {
-        path: format!("binaries/{}/{libmujoco}", standard.platform_folder()?),
+        path: format!("binaries/{}/{libmujoco}", standard.platform_folder().map_err(PackageError::Glue)?),
         bytes: read(&libmujoco)?,
         mode: 0o755,
     }];
     if let Some(win64) = win64 {
-        files.push(Platform::Win64.library_entry(standard, identifier, &win64.library)?);
+        files.push(Platform::Win64.library_entry(standard, identifier, &win64.library).map_err(PackageError::Glue)?);
         // Beside the model library, where an importer that loads it with its own folder on the DLL search
         // path (as the standard asks) finds the DLL it imports.
         let dll = win64.mujoco_dir.join(MUJOCO_DLL);
-        let bytes =
-            std::fs::read(&dll).map_err(|e| format!("cannot read {} (run `make mujoco-win64`): {e}", dll.display()))?;
+        let bytes = std::fs::read(&dll).map_err(|e| PackageError::Read {
+            path: dll.clone(),
+            hint: " (run `make mujoco-win64`)",
+            message: e.to_string(),
+        })?;
         files.push(ArchiveFile {
             path: format!("binaries/{}/{MUJOCO_DLL}", Platform::Win64.folder(standard)),
             bytes,
@@ -153,7 +207,7 @@ fn mujoco_files(
 /// Package `mjcf` into `out`. The model is checked against the FMU's rules first, then its staged copy
 /// is compiled by MuJoCo as `fmi2Instantiate` will (so a file the MJCF needs but the staging missed is
 /// an error here, not on the user's machine).
-pub fn package(mjcf: &Path, plant_compat: bool, inputs: &Inputs, out: &Path) -> Result<PathBuf, String> {
+pub fn package(mjcf: &Path, plant_compat: bool, inputs: &Inputs, out: &Path) -> Result<PathBuf, PackageError> {
     package_for(Standard::Fmi2, mjcf, plant_compat, inputs, out)
 }
 
@@ -165,7 +219,7 @@ pub fn package_for(
     plant_compat: bool,
     inputs: &Inputs,
     out: &Path,
-) -> Result<PathBuf, String> {
+) -> Result<PathBuf, PackageError> {
     package_with(standard, mjcf, plant_compat, inputs, None, out)
 }
 
@@ -177,16 +231,17 @@ pub fn package_with(
     inputs: &Inputs,
     win64: Option<&Win64Inputs>,
     out: &Path,
-) -> Result<PathBuf, String> {
-    MujocoModel::from_mjcf(mjcf, plant_compat).map_err(|e| format!("{}: {e}", mjcf.display()))?;
-    let staging = tempfile::tempdir().map_err(|e| format!("cannot create a staging folder: {e}"))?;
+) -> Result<PathBuf, PackageError> {
+    MujocoModel::from_mjcf(mjcf, plant_compat)
+        .map_err(|message| PackageError::Model { path: mjcf.to_path_buf(), message })?;
+    let staging = tempfile::tempdir().map_err(|e| PackageError::Staging(e.to_string()))?;
     let resources = staging.path().join("resources");
     let mut extra = stage_resources(mjcf, plant_compat, &resources)?;
     let model = MujocoModel::instantiate(Some(&resources))
-        .map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
+        .map_err(|e| PackageError::Staged { path: mjcf.to_path_buf(), message: e.to_string() })?;
     extra.extend(mujoco_files(standard, inputs, win64, &model.info().identifier)?);
     let contents = Contents { library: &inputs.library, overview: OVERVIEW, license: LICENSE, extra: &extra };
-    build_fmu_for(standard, &model, contents, out)
+    build_fmu_for(standard, &model, contents, out).map_err(|e| PackageError::Glue(e.to_string()))
 }
 
 /// The semantics of the arm controller FMU, for its `documentation/README.md`.
@@ -196,7 +251,12 @@ pub const CONTROLLER_OVERVIEW: &str = include_str!("controller_overview.md");
 /// or, with `nominal`, that MJCF (staged under `resources/nominal/`). Both are checked first (an arm the
 /// controller cannot drive, or a nominal model of other joints, is refused), then the staged copy is
 /// instantiated as `fmi2Instantiate` will.
-pub fn package_controller(mjcf: &Path, nominal: Option<&Path>, inputs: &Inputs, out: &Path) -> Result<PathBuf, String> {
+pub fn package_controller(
+    mjcf: &Path,
+    nominal: Option<&Path>,
+    inputs: &Inputs,
+    out: &Path,
+) -> Result<PathBuf, PackageError> {
     package_controller_for(Standard::Fmi2, mjcf, nominal, inputs, out)
 }
 
@@ -207,7 +267,7 @@ pub fn package_controller_for(
     nominal: Option<&Path>,
     inputs: &Inputs,
     out: &Path,
-) -> Result<PathBuf, String> {
+) -> Result<PathBuf, PackageError> {
     package_controller_with(standard, mjcf, nominal, &[], inputs, None, out)
 }
 
@@ -220,7 +280,7 @@ pub fn package_controller_joints_for(
     joints: &[String],
     inputs: &Inputs,
     out: &Path,
-) -> Result<PathBuf, String> {
+) -> Result<PathBuf, PackageError> {
     package_controller_with(standard, mjcf, nominal, joints, inputs, None, out)
 }
 
@@ -233,7 +293,7 @@ pub fn package_controller_with(
     inputs: &Inputs,
     win64: Option<&Win64Inputs>,
     out: &Path,
-) -> Result<PathBuf, String> {
+) -> Result<PathBuf, PackageError> {
     package_controller_started(standard, mjcf, nominal, joints, None, inputs, win64, out)
 }
 
@@ -257,7 +317,7 @@ pub fn controller_start(
     nominal: Option<&Path>,
     joints: &[String],
     start: &ControllerStart,
-) -> Result<Option<(StartValues, Option<fosmc::JointDisturbance>)>, String> {
+) -> Result<Option<(StartValues, Option<fosmc::JointDisturbance>)>, PackageError> {
     let config = match start {
         ControllerStart::Configured => return Ok(None),
         ControllerStart::Sized(method) => ArmExperimentConfig {
@@ -269,16 +329,20 @@ pub fn controller_start(
         },
         ControllerStart::File(file) => {
             if file.keyframe != fosmc_mujoco::keyframe::FIRST_KEYFRAME {
-                return Err(format!(
-                    "invalid value for `keyframe`: `{}` (expected `first`: the FMUs start from the MJCF's first keyframe)",
-                    file.keyframe
-                ));
+                return Err(PackageError::InvalidValue {
+                    field: "keyframe".into(),
+                    value: format!("`{}`", file.keyframe),
+                    expected: "`first`: the FMUs start from the MJCF's first keyframe".into(),
+                });
             }
             if file.methods.len() != 1 {
-                return Err(format!(
-                    "invalid value for `methods`: {} methods (expected one: the method whose values the FMU starts                      from, as in the configs/<method>.toml arm-experiment writes)",
-                    file.methods.len()
-                ));
+                return Err(PackageError::InvalidValue {
+                    field: "methods".into(),
+                    value: format!("{} methods", file.methods.len()),
+                    expected: "one: the method whose values the FMU starts from, as in the configs/<method>.toml \
+                               arm-experiment writes"
+                        .into(),
+                });
             }
             ArmExperimentConfig {
                 mjcf: mjcf.to_path_buf(),
@@ -305,23 +369,27 @@ pub fn package_controller_started(
     inputs: &Inputs,
     win64: Option<&Win64Inputs>,
     out: &Path,
-) -> Result<PathBuf, String> {
-    ArmControllerModel::from_mjcf_started(mjcf, nominal, joints, start)?;
-    let staging = tempfile::tempdir().map_err(|e| format!("cannot create a staging folder: {e}"))?;
+) -> Result<PathBuf, PackageError> {
+    ArmControllerModel::from_mjcf_started(mjcf, nominal, joints, start).map_err(PackageError::Refused)?;
+    let staging = tempfile::tempdir().map_err(|e| PackageError::Staging(e.to_string()))?;
     let resources = staging.path().join("resources");
     let mut extra = stage_controller_resources_started(mjcf, nominal, joints, start, &resources)?;
     let model = ArmControllerModel::instantiate(Some(&resources))
-        .map_err(|e| format!("the staged copy of {}: {e}", mjcf.display()))?;
+        .map_err(|e| PackageError::Staged { path: mjcf.to_path_buf(), message: e.to_string() })?;
     extra.extend(mujoco_files(standard, inputs, win64, &model.info().identifier)?);
     let contents =
         Contents { library: &inputs.library, overview: CONTROLLER_OVERVIEW, license: LICENSE, extra: &extra };
-    build_fmu_for(standard, &model, contents, out)
+    build_fmu_for(standard, &model, contents, out).map_err(|e| PackageError::Glue(e.to_string()))
 }
 
 /// Stage the arm controller FMU's `resources/` for the arm `mjcf` (and the separate `nominal` MJCF, under
 /// `nominal/`) into `dir`: the arm as `model.xml`, every file they name, and the options. Returns the
 /// archive entries.
-pub fn stage_controller_resources(mjcf: &Path, nominal: Option<&Path>, dir: &Path) -> Result<Vec<ArchiveFile>, String> {
+pub fn stage_controller_resources(
+    mjcf: &Path,
+    nominal: Option<&Path>,
+    dir: &Path,
+) -> Result<Vec<ArchiveFile>, PackageError> {
     stage_controller_resources_joints(mjcf, nominal, &[], dir)
 }
 
@@ -331,7 +399,7 @@ pub fn stage_controller_resources_joints(
     nominal: Option<&Path>,
     joints: &[String],
     dir: &Path,
-) -> Result<Vec<ArchiveFile>, String> {
+) -> Result<Vec<ArchiveFile>, PackageError> {
     stage_controller_resources_started(mjcf, nominal, joints, None, dir)
 }
 
@@ -342,7 +410,7 @@ pub fn stage_controller_resources_started(
     joints: &[String],
     start: Option<&StartValues>,
     dir: &Path,
-) -> Result<Vec<ArchiveFile>, String> {
+) -> Result<Vec<ArchiveFile>, PackageError> {
     use crate::controller_model::{
         Options as ControllerOptions, MODEL_FILE as ARM_FILE, OPTIONS_FILE as CONTROLLER_OPTIONS,
     };
@@ -358,7 +426,7 @@ pub fn stage_controller_resources_started(
     stage_file(
         dir,
         Path::new(CONTROLLER_OPTIONS),
-        serde_json::to_vec_pretty(&options).map_err(|e| e.to_string())?,
+        serde_json::to_vec_pretty(&options).map_err(|e| PackageError::Glue(e.to_string()))?,
         &mut extra,
     )?;
     stage_mjcf(mjcf, dir, Path::new(ARM_FILE), &[ARM_FILE, CONTROLLER_OPTIONS, "nominal"], &mut extra)?;
@@ -394,8 +462,9 @@ downloaded.
 
 /// The README section between the markers (without them): the semantics, the commands and the table of the
 /// project's arm (`workspace`: the workspace root).
-pub fn readme_section(workspace: &Path) -> Result<String, String> {
-    let model = MujocoModel::from_mjcf(&workspace.join(ARM_MJCF), true)?;
+pub fn readme_section(workspace: &Path) -> Result<String, PackageError> {
+    let path = workspace.join(ARM_MJCF);
+    let model = MujocoModel::from_mjcf(&path, true).map_err(|message| PackageError::Model { path, message })?;
     Ok(format!(
         "\n<!-- Generated: `cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --update-readme`. A test \
          checks it is in sync. -->\n\n{BUILDING}\n{OVERVIEW}\n### MuJoCo FMU of `{ARM_MJCF}` (`--plant-compat`)\n\n{}",
@@ -405,8 +474,8 @@ pub fn readme_section(workspace: &Path) -> Result<String, String> {
 
 /// Regenerate the MuJoCo FMU section of the document at `path` (`docs/mujoco.md`; the workspace root is
 /// the nearest folder above it that holds `models/`).
-pub fn update_readme_file(path: &Path) -> Result<(), String> {
-    let context = |e: String| format!("{}: {e}", path.display());
+pub fn update_readme_file(path: &Path) -> Result<(), PackageError> {
+    let context = |message: String| PackageError::Readme { path: path.to_path_buf(), message };
     let readme = std::fs::read_to_string(path).map_err(|e| context(e.to_string()))?;
     let absolute = std::path::absolute(path).map_err(|e| context(e.to_string()))?;
     let workspace = absolute

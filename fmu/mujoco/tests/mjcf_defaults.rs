@@ -224,7 +224,7 @@ fn arm_experiment_runs_it_at_the_timestep_and_checks_a_given_sample_time() {
         controller: fosmc::ArmControllerConfig { sample_time: 0.001, ..config.controller.clone() },
         ..config
     };
-    let e = run(&half).unwrap_err();
+    let e = run(&half).unwrap_err().to_string();
     assert!(
         e.contains("`controller.sample_time`: 0.001") && e.contains("integer multiple of the MJCF's timestep 0.002"),
         "{e}"

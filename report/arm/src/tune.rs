@@ -165,7 +165,7 @@ fn evaluate(
     };
     // The methods alone: the reference point does not depend on the gains searched.
     match run_methods(one) {
-        Err(e) => outcome.diverged = Some(e),
+        Err(e) => outcome.diverged = Some(e.to_string()),
         Ok(cmp) => {
             let Some(r) = cmp.runs.first() else {
                 outcome.diverged = Some("no run".into());

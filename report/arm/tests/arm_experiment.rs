@@ -339,6 +339,8 @@ fn a_bad_pulse_per_joint_is_refused_by_name() {
         (vec![1.0, f64::NAN, 1.0], "`disturbance_per_joint[1]`: NaN"),
     ] {
         let e = run(&ArmExperimentConfig { disturbance_per_joint: amplitudes, ..config.clone() }).unwrap_err();
-        assert!(e.contains(expected), "{e}");
+        let typed = matches!(&e, fosmc_mujoco::MujocoError::InvalidValue { field, .. } if field.starts_with("disturbance_per_joint"));
+        assert!(typed, "{e:?}");
+        assert!(e.to_string().contains(expected), "{e}");
     }
 }
