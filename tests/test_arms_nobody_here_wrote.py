@@ -363,3 +363,21 @@ def test_the_controller_fmu_controls_the_joints_named(mujoco_fmu, tmp_path):
     assert [float(v[f"tau_max_{j}"].start) for j in named] == [2.0, 2.0]
     r = package_controller(pusher, tmp_path / "bad.fmu", "--joints", "obj_slidex,goal", check=False)
     assert r.returncode != 0 and "`goal` is not a joint of the model" in r.stderr, r.stderr
+
+
+def test_the_franka_misses_for_its_damping_not_its_scene(arm_experiment, tmp_path):
+    """Why the Franka misses GOAL on the defaults: not its scene (its swing meets nothing, see above) but
+    the 20 % of its joints' large damping the 0.8 nominal model leaves unknown. With the nominal model
+    exact (`--model-scale 1`) the reference point and ismc, fismsc track below GOAL (measured: PD 5.2e-3,
+    ismc 3.9e-3, fismsc 3.3e-3 rad), on the same keyframe, reference and limits."""
+    mjcf = package_file(*ARMS["franka_kitchen"])
+    p = subprocess.run([str(arm_experiment), "--mjcf", str(mjcf), "--trials", "3", "--model-scale", "1",
+                        "--method", "ismc,fismsc", "--no-figures", "--no-trajectories", "--out", str(tmp_path)],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    last = dict(re.findall(r"^  (\w+): worst joint's max\|e\| in the last trial finished (\S+) rad", p.stdout, flags=re.M))
+    point = re.search(r"reference point \(computed-torque PD.*?\): worst joint's max\|e\| in the last trial finished (\S+) rad", p.stdout)
+    print(f"franka, model scale 1: {last}, reference point {point.group(1) if point else None}")
+    assert set(last) == {"ismc", "fismsc"}, p.stdout
+    assert all(float(v) < GOAL for v in last.values()), last
+    assert point and float(point.group(1)) < GOAL, p.stdout
