@@ -410,8 +410,8 @@ impl MujocoArmPlant {
     }
 }
 
-fn library_error(e: String) -> fosmc::Error {
-    fosmc::Error::Config(e)
+fn library_error(e: crate::plant::PlantError) -> fosmc::Error {
+    fosmc::Error::Config(e.to_string())
 }
 
 impl ArmPlant for MujocoArmPlant {

@@ -82,6 +82,54 @@ pub struct ContactCount {
     pub first: Option<FirstContact>,
 }
 
+/// What the plant refuses or where its simulation stopped, with the values involved (the messages the
+/// FMUs log).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlantError {
+    /// Initial positions and velocities for another number of joints.
+    #[error("the initial state has {q0} + {dq0} values, the model {joints} joints")]
+    InitialStateSize { q0: usize, dq0: usize, joints: usize },
+    /// A parameter outside its rule.
+    #[error("invalid parameter `{name}` = {value}: {rule}")]
+    InvalidParameter { name: String, value: f64, rule: String },
+    /// The disturbance's parameters (the library's text, with the FMU's names).
+    #[error("{0}")]
+    Disturbance(String),
+    #[error("the MuJoCo plant was not initialized")]
+    NotInitialized,
+    /// A step on data a fatal MuJoCo error left invalid.
+    #[error("the MuJoCo data is invalid since `{since}`: reset the FMU or restore a saved FMU state first")]
+    InvalidData { since: String },
+    /// A fatal MuJoCo error, where it happened.
+    #[error(
+        "{error} (at trial {trial} t = {time} s, mj_step {step}); the MuJoCo data is invalid from here: reset the FMU \
+         or restore a saved FMU state to go on"
+    )]
+    Fatal { error: FatalError, trial: u64, time: f64, step: u64 },
+    /// A MuJoCo warning after which MuJoCo changed the simulation by itself (the warning, with its time).
+    #[error(
+        "{warning}; MuJoCo reset the simulation (or zeroed the control) by itself, so the FMU stops here rather than \
+         continue from a state the master did not ask for"
+    )]
+    Unstable { warning: String },
+    /// A joint's state not finite after a step.
+    #[error("non-finite state after mj_step at trial {trial} t = {time} s: {q_name} = {q}, {dq_name} = {dq}")]
+    NonFiniteState { trial: u64, time: f64, q_name: String, q: f64, dq_name: String, dq: f64 },
+    /// A saved state that does not fit this model or is not consistent (what is wrong with it).
+    #[error("{0}")]
+    SavedState(String),
+    /// MuJoCo's refusal of a saved state.
+    #[error("the saved MuJoCo state is refused: {0}")]
+    StateRefused(crate::ffi::SetStateError),
+}
+
+impl From<PlantError> for String {
+    fn from(e: PlantError) -> String {
+        e.to_string()
+    }
+}
+
 /// Why the last step failed, as the plant knows it (the error's text says the same in words): what a
 /// report needs to name the joint without reading the text.
 #[derive(Debug, Clone, PartialEq)]
@@ -285,57 +333,64 @@ impl Plant {
     }
 
     /// What settings of another model would break: one initial position and velocity per joint.
-    fn check_sizes(&self, s: &Settings) -> Result<(), String> {
+    fn check_sizes(&self, s: &Settings) -> Result<(), PlantError> {
         let joints = self.layout.joints.len();
         if s.q0.len() != joints || s.dq0.len() != joints {
-            return Err(format!(
-                "the initial state has {} + {} values, the model {joints} joints",
-                s.q0.len(),
-                s.dq0.len()
-            ));
+            return Err(PlantError::InitialStateSize { q0: s.q0.len(), dq0: s.dq0.len(), joints });
         }
         Ok(())
     }
 
     /// The parameters' rules, checked where they take effect (`fmi2ExitInitializationMode`).
-    fn check_settings(&self, s: &Settings) -> Result<(), String> {
+    fn check_settings(&self, s: &Settings) -> Result<(), PlantError> {
         let dt = self.layout.timestep;
         if s.step_size != dt {
-            return Err(format!(
-                "invalid parameter `step_size` = {}: it must equal the MJCF's timestep {dt} s (set the timestep in the \
-                 MJCF's <option timestep=...> and package again)",
-                s.step_size
-            ));
+            return Err(PlantError::InvalidParameter {
+                name: "step_size".into(),
+                value: s.step_size,
+                rule: format!(
+                    "it must equal the MJCF's timestep {dt} s (set the timestep in the MJCF's <option timestep=...> and \
+                     package again)"
+                ),
+            });
         }
         if !(s.trial_length.is_finite() && s.trial_length >= 0.0) {
-            return Err(format!(
-                "invalid parameter `trial_length` = {}: expected a finite number >= 0",
-                s.trial_length
-            ));
+            return Err(PlantError::InvalidParameter {
+                name: "trial_length".into(),
+                value: s.trial_length,
+                rule: "expected a finite number >= 0".into(),
+            });
         }
         if s.trial_length > 0.0 && s.trial_length < dt {
-            return Err(format!(
-                "invalid parameter `trial_length` = {}: expected 0 (no restarts) or at least step_size = {dt}",
-                s.trial_length
-            ));
+            return Err(PlantError::InvalidParameter {
+                name: "trial_length".into(),
+                value: s.trial_length,
+                rule: format!("expected 0 (no restarts) or at least step_size = {dt}"),
+            });
         }
         self.check_sizes(s)?;
         for (j, joint) in self.layout.joints.iter().enumerate() {
             for (name, v) in [(&joint.q0, s.q0[j]), (&joint.dq0, s.dq0[j])] {
                 if !v.is_finite() {
-                    return Err(format!("invalid parameter `{name}` = {v}: expected a finite number"));
+                    return Err(PlantError::InvalidParameter {
+                        name: name.clone(),
+                        value: v,
+                        rule: "expected a finite number".into(),
+                    });
                 }
             }
         }
         if self.layout.plant_compat {
-            s.disturbance.validate().map_err(|e| e.to_string().replace("disturbance.", "disturbance_"))?;
+            s.disturbance
+                .validate()
+                .map_err(|e| PlantError::Disturbance(e.to_string().replace("disturbance.", "disturbance_")))?;
         }
         Ok(())
     }
 
     /// `fmi2ExitInitializationMode`: check the parameters, start the first trial (which makes data that a
     /// fatal MuJoCo error left invalid valid again).
-    pub fn initialize(&mut self) -> Result<(), String> {
+    pub fn initialize(&mut self) -> Result<(), PlantError> {
         self.check_settings(&self.settings)?;
         self.steps_per_trial = Some(self.steps_per_trial()).filter(|&n| n > 0);
         self.counters = Counters { initialized: true, ..Counters::START };
@@ -343,7 +398,7 @@ impl Plant {
     }
 
     /// Back to the initial state at t = 0 (`mj_resetData`, then the initial qpos/qvel), sensors evaluated.
-    fn restart(&mut self) -> Result<(), String> {
+    fn restart(&mut self) -> Result<(), PlantError> {
         let reset = crate::ffi::reset_data(&mut self.data);
         self.guarded(reset)?;
         self.invalid = None;
@@ -356,7 +411,7 @@ impl Plant {
 
     /// `mj_step` leaves `sensordata` at the state before its integration: evaluate the sensors at the
     /// new state, so that outputs and state belong to the same time (only models with sensors pay).
-    fn refresh_sensors(&mut self) -> Result<(), String> {
+    fn refresh_sensors(&mut self) -> Result<(), PlantError> {
         if !self.layout.sensors.is_empty() {
             let forward = crate::ffi::forward(&mut self.data);
             self.guarded(forward)?;
@@ -365,18 +420,16 @@ impl Plant {
     }
 
     /// The outcome of a guarded MuJoCo call: a fatal error marks the data invalid and is the error.
-    fn guarded(&mut self, outcome: Result<(), FatalError>) -> Result<(), String> {
+    fn guarded(&mut self, outcome: Result<(), FatalError>) -> Result<(), PlantError> {
         outcome.map_err(|e| {
-            let message = e.to_string();
-            self.invalid = Some(message.clone());
+            self.invalid = Some(e.to_string());
             self.failure = Some(StepFailure::Fatal);
-            format!(
-                "{message} (at trial {} t = {} s, mj_step {}); the MuJoCo data is invalid from here: reset the FMU or \
-                 restore a saved FMU state to go on",
-                self.counters.trial,
-                self.counters.step_in_trial as f64 * self.layout.timestep,
-                self.counters.steps + 1
-            )
+            PlantError::Fatal {
+                error: e,
+                trial: self.counters.trial,
+                time: self.counters.step_in_trial as f64 * self.layout.timestep,
+                step: self.counters.steps + 1,
+            }
         })
     }
 
@@ -387,14 +440,12 @@ impl Plant {
     /// counters move on and a trial boundary restarts the simulation (`events` gets it). Fails on any
     /// MuJoCo warning after which MuJoCo would have reset the simulation or zeroed a control. Call
     /// [`Plant::end_step`] after the last one of a communication step.
-    pub fn advance(&mut self, from: f64, h: f64, completes: bool, events: &mut Vec<String>) -> Result<(), String> {
+    pub fn advance(&mut self, from: f64, h: f64, completes: bool, events: &mut Vec<String>) -> Result<(), PlantError> {
         if !self.counters.initialized {
-            return Err("the MuJoCo plant was not initialized".into());
+            return Err(PlantError::NotInitialized);
         }
         if let Some(error) = &self.invalid {
-            return Err(format!(
-                "the MuJoCo data is invalid since `{error}`: reset the FMU or restore a saved FMU state first"
-            ));
+            return Err(PlantError::InvalidData { since: error.clone() });
         }
         let dt = self.layout.timestep;
         if self.warnings_at_start.is_none() {
@@ -517,7 +568,7 @@ impl Plant {
 
     /// After the last [`Plant::advance`] of a communication step: the sensors at the new state, and the
     /// warnings MuJoCo raised during the step for the host's log.
-    pub fn end_step(&mut self) -> Result<(), String> {
+    pub fn end_step(&mut self) -> Result<(), PlantError> {
         if let Some(at_start) = self.warnings_at_start.take() {
             self.collect_warnings(&at_start);
             if self.invalid.is_none() {
@@ -532,7 +583,7 @@ impl Plant {
     }
 
     /// After one `mj_step`: a resetting warning raised by it is an error (MuJoCo's text, the trial and time).
-    fn check_warnings(&mut self, before: &[i32; N_WARNINGS]) -> Result<(), String> {
+    fn check_warnings(&mut self, before: &[i32; N_WARNINGS]) -> Result<(), PlantError> {
         let now = self.warning_counts();
         if now != *before {
             if let Some(w) = RESETTING_WARNINGS.iter().map(|w| *w as usize).find(|&i| now[i] != before[i]) {
@@ -546,11 +597,7 @@ impl Plant {
                 let dof = (names_dof && info >= 0).then_some(info as usize);
                 let actuator = (!names_dof && info >= 0).then_some(info as usize);
                 self.failure = Some(StepFailure::Unstable { warning, dof, actuator });
-                return Err(format!(
-                    "{}; MuJoCo reset the simulation (or zeroed the control) by itself, so the FMU stops here rather than \
-                     continue from a state the master did not ask for",
-                    self.warning_message(w, now[w] - before[w])
-                ));
+                return Err(PlantError::Unstable { warning: self.warning_message(w, now[w] - before[w]) });
             }
         }
         self.check_finite()
@@ -577,16 +624,20 @@ impl Plant {
     }
 
     /// MuJoCo resets a bad state itself (and warns); this catches anything else non-finite.
-    fn check_finite(&mut self) -> Result<(), String> {
+    fn check_finite(&mut self) -> Result<(), PlantError> {
         let t = self.counters.step_in_trial as f64 * self.layout.timestep;
         for (index, joint) in self.layout.joints.iter().enumerate() {
             let (q, dq) = (self.data.qpos()[joint.qpos], self.data.qvel()[joint.dof]);
             if !q.is_finite() || !dq.is_finite() {
                 self.failure = Some(StepFailure::NonFinite { joint: index });
-                return Err(format!(
-                    "non-finite state after mj_step at trial {} t = {t} s: {} = {q}, {} = {dq}",
-                    self.counters.trial, joint.q, joint.dq
-                ));
+                return Err(PlantError::NonFiniteState {
+                    trial: self.counters.trial,
+                    time: t,
+                    q_name: joint.q.clone(),
+                    q,
+                    dq_name: joint.dq.clone(),
+                    dq,
+                });
             }
         }
         Ok(())
@@ -607,27 +658,30 @@ impl Plant {
     /// changed when it is refused. The parameters' rules hold only in a state taken after initialization:
     /// one taken before it holds the parameters as they were set, checked when it is initialized (as a
     /// fresh set would be). Data a fatal MuJoCo error left invalid is reset before the state is written.
-    pub fn restore(&mut self, state: &PlantState) -> Result<(), String> {
+    pub fn restore(&mut self, state: &PlantState) -> Result<(), PlantError> {
         let expected = self.data.model().state_size(STATE_SPEC);
         if state.physics.len() != expected {
-            return Err(format!(
+            return Err(PlantError::SavedState(format!(
                 "the saved MuJoCo state has {} numbers, this model's mj_getState(mjSTATE_INTEGRATION) has {expected}: \
                  it comes from another model",
                 state.physics.len()
-            ));
+            )));
         }
         if let Some(i) = state.physics.iter().position(|v| !v.is_finite()) {
-            return Err(format!(
+            return Err(PlantError::SavedState(format!(
                 "the saved MuJoCo state holds a non-finite number ({}) at index {i}",
                 state.physics[i]
-            ));
+            )));
         }
         for (what, v, n) in [("ctrl", &state.ctrl, self.ctrl.len()), ("qfrc", &state.qfrc, self.qfrc.len())] {
             if v.len() != n {
-                return Err(format!("the saved state has {} {what} inputs, the model {n}", v.len()));
+                return Err(PlantError::SavedState(format!(
+                    "the saved state has {} {what} inputs, the model {n}",
+                    v.len()
+                )));
             }
             if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-                return Err(format!("the saved state holds a non-finite {what} input ({x})"));
+                return Err(PlantError::SavedState(format!("the saved state holds a non-finite {what} input ({x})")));
             }
         }
         let c = state.counters;
@@ -649,14 +703,16 @@ impl Plant {
             && spt.is_none_or(|n| c.step_in_trial < n)
             && (c.initialized || (c.steps == 0 && c.step_in_trial == 0 && c.trial == 1));
         if !counters_ok {
-            return Err(format!("the saved counters are inconsistent: {c:?} with {:?} steps per trial", spt));
+            return Err(PlantError::SavedState(format!(
+                "the saved counters are inconsistent: {c:?} with {:?} steps per trial",
+                spt
+            )));
         }
         if self.invalid.is_some() {
             let reset = crate::ffi::reset_data(&mut self.data);
             self.guarded(reset)?;
         }
-        crate::ffi::set_state(&mut self.data, &state.physics, STATE_SPEC)
-            .map_err(|e| format!("the saved MuJoCo state is refused: {e}"))?;
+        crate::ffi::set_state(&mut self.data, &state.physics, STATE_SPEC).map_err(PlantError::StateRefused)?;
         self.invalid = None;
         self.settings = state.settings.clone();
         self.ctrl.clone_from(&state.ctrl);

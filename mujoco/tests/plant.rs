@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use fosmc::experiment::PlantConfig;
 use fosmc::TwoLinkArm;
 use fosmc_mujoco::layout::Layout;
-use fosmc_mujoco::plant::{load_model, Plant};
+use fosmc_mujoco::plant::{load_model, Plant, PlantError};
 
 fn arm_path() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/two_link_arm.xml")
@@ -131,7 +131,7 @@ fn steps(p: &mut Plant, n: usize, events: &mut Vec<String>) -> Result<(), String
     let dt = p.layout().timestep;
     let stepped = (0..n).try_for_each(|_| p.advance(0.0, dt, true, events));
     let ended = p.end_step();
-    stepped.and(ended)
+    Ok(stepped.and(ended)?)
 }
 
 fn torque(n: usize) -> [f64; 2] {
@@ -255,16 +255,16 @@ fn a_saved_state_continues_exactly_and_a_foreign_one_is_refused() {
 
     let mut bad = saved.clone();
     bad.physics.pop();
-    assert!(p.restore(&bad).unwrap_err().contains("another model"));
+    assert!(p.restore(&bad).unwrap_err().to_string().contains("another model"));
     let mut bad = saved.clone();
     bad.physics[3] = f64::NAN;
-    assert!(p.restore(&bad).unwrap_err().contains("non-finite"));
+    assert!(p.restore(&bad).unwrap_err().to_string().contains("non-finite"));
     let mut bad = saved.clone();
     bad.counters.step_in_trial = 6000;
-    assert!(p.restore(&bad).unwrap_err().contains("counters"));
+    assert!(p.restore(&bad).unwrap_err().to_string().contains("counters"));
     let mut bad = saved;
     bad.settings.step_size = 2e-3;
-    assert!(p.restore(&bad).unwrap_err().contains("step_size"));
+    assert!(p.restore(&bad).unwrap_err().to_string().contains("step_size"));
 }
 
 #[test]
@@ -341,6 +341,8 @@ fn a_history_cursor_outside_its_buffer_is_refused_before_it_is_written() {
         let mut bad = saved.clone();
         bad.physics[4] = cursor;
         let err = p.restore(&bad).unwrap_err();
+        assert!(matches!(&err, PlantError::StateRefused(_)), "{err:?}");
+        let err = err.to_string();
         assert!(
             err.contains(&format!("history buffer of actuator 0 has the cursor {cursor}")) && err.contains("0..=2"),
             "{err}"

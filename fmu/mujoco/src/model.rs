@@ -408,7 +408,7 @@ impl Model for MujocoModel {
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {
-        self.plant.initialize().map_err(ModelError)
+        self.plant.initialize().map_err(|e| ModelError(e.to_string()))
     }
 
     fn timing(&self) -> Timing {
@@ -423,11 +423,11 @@ impl Model for MujocoModel {
         let Tick::Span(span) = tick else {
             return Err(ModelError("internal error: the MuJoCo plant was sampled".into()));
         };
-        self.plant.advance(span.from, span.h, span.completes, events).map_err(ModelError)
+        self.plant.advance(span.from, span.h, span.completes, events).map_err(|e| ModelError(e.to_string()))
     }
 
     fn end_step(&mut self) -> Result<(), ModelError> {
-        self.plant.end_step().map_err(ModelError)
+        self.plant.end_step().map_err(|e| ModelError(e.to_string()))
     }
 
     fn take_warnings(&mut self) -> Vec<String> {
@@ -439,6 +439,6 @@ impl Model for MujocoModel {
     }
 
     fn restore(&mut self, state: &PlantState) -> Result<(), ModelError> {
-        self.plant.restore(state).map_err(ModelError)
+        self.plant.restore(state).map_err(|e| ModelError(e.to_string()))
     }
 }
