@@ -25,7 +25,6 @@ use fosmc::controller::sizing::bandwidth_cap;
 use fosmc::{ArmControllerConfig, Method};
 use fosmc_mujoco::arm::ControlledArm;
 use fosmc_mujoco::experiment::{run_methods, ArmExperimentConfig};
-use fosmc_mujoco::plant::load_model;
 
 /// Multipliers of c, k and λ tried.
 pub const BANDWIDTH_SCALES: [f64; 4] = [0.25, 0.5, 1.0, 2.0];
@@ -104,10 +103,9 @@ pub fn candidates(config: &ArmControllerConfig) -> Vec<Candidate> {
 /// (so that they can be scaled) and its sample time the one that will run; the reference is left as the
 /// file gives it, so that a default reference is still fitted to the limits by the run, and the gains
 /// are the values the run sizes to the arm (`size_gains`) or runs as they are.
-pub fn starting_point(config: &ArmExperimentConfig) -> Result<ArmControllerConfig, String> {
-    let model = load_model(&config.mjcf)?;
-    let arm = ControlledArm::of_joints(&model, Some(&config.joints))
-        .map_err(|e| format!("{}: {e}", config.mjcf.display()))?;
+pub fn starting_point(config: &ArmExperimentConfig) -> Result<ArmControllerConfig, fosmc_mujoco::MujocoError> {
+    let model = config.load_arm()?;
+    let arm = ControlledArm::of_joints(&model, Some(&config.joints)).map_err(|e| e.in_model(&config.mjcf))?;
     let mut base = config.controller.clone();
     if base.c.is_empty() {
         base.c = ArmControllerConfig::for_joints(base.method, arm.dof()).c;
@@ -215,8 +213,8 @@ pub fn tuned_config(config: &ArmExperimentConfig, winner: &Outcome) -> ArmExperi
 }
 
 /// The TOML text of a configuration, with a header saying where it came from.
-pub fn to_toml(config: &ArmExperimentConfig, winner: &Outcome) -> Result<String, String> {
-    let body = toml::to_string(config).map_err(|e| format!("cannot write the configuration as TOML: {e}"))?;
+pub fn to_toml(config: &ArmExperimentConfig, winner: &Outcome) -> Result<String, toml::ser::Error> {
+    let body = toml::to_string(config)?;
     let state = if winner.admissible() {
         "admissible".to_string()
     } else {

@@ -85,8 +85,9 @@ fn run_cli(cli: &Cli) -> Result<(), String> {
     );
     for w in best(&outcomes) {
         let path = cli.out.join(format!("{}.toml", w.method.name()));
-        std::fs::write(&path, to_toml(&ArmExperimentConfig { trials: user_trials, ..tuned_config(&config, w) }, w)?)
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        let text = to_toml(&ArmExperimentConfig { trials: user_trials, ..tuned_config(&config, w) }, w)
+            .map_err(|e| format!("cannot write the configuration as TOML: {e}"))?;
+        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         table.push_str(&format!(
             "| {} | {} | {} | {:.3e} | {:.3e} | {:.1} % | {} | `{}` |\n",
             w.method.name(),
