@@ -9,19 +9,23 @@ joint, doors, knobs and a microwave on passive joints), and dm-control's Kinova 
 hinge and slide joints), the torque limits are the MJCF's (computed here with Python mujoco from the
 published fields), every method runs its 3 trials (or is reported as diverged, with the exit status 2),
 no sample's applied torque lies beyond its limit (from the trajectories), the contacts the arm makes are
-reported. The defaults are sized to each arm (gains, pulse, and the default reference's swing cut to half
-the torque limits); the worst joint's last-trial max|e| per arm and method is printed (`-s`) beside the
+reported. The arm starts at its MJCF's first keyframe (the Franka's home pose), the default reference
+swings about it, and its swing is halved before the run while a kinematic pass finds it running the arm
+into its scene (the Pusher's wrist into the table). The defaults are sized to each arm (gains, pulse, and
+the default reference's swing cut to half the torque limits); the worst joint's last-trial max|e| per arm and method is printed (`-s`) beside the
 computed-torque PD reference point, and asserted below GOAL where it holds (EXPECTED_TO_TRACK); where a
 method misses it, the reference point must miss it too (the reference, in contact with the scene, is then
 the problem) or the method is one of the two whose fractional reaching law chatters (fism, rfism).
-The controller and MuJoCo plant FMUs of the Pusher in fmpy on their defaults (not sized: the FMU's
-defaults are the configured gains) equal `arm-experiment --no-sizing` to 1e-12 rad.
+The controller and MuJoCo plant FMUs of the Pusher in fmpy equal `arm-experiment` to 1e-12 rad: the
+controller FMU packaged on its sized start values (`--method`, and `--config configs/<method>.toml`) the
+sized run, and packaged with `--no-sizing` the `--no-sizing` run.
 """
 
 from __future__ import annotations
 
 import csv
 import importlib.util
+import math
 import re
 import subprocess
 from pathlib import Path
@@ -38,11 +42,14 @@ GOAL = 0.05
 #: FMU loop vs `arm-experiment`: the same controller and the same mj_step sequence through the same
 #: actuators (measured: 0).
 NATIVE_TOLERANCE = 1e-12
-#: Per arm, the methods whose last trial is below GOAL on the sized defaults (measured: Pusher 6.6e-4 –
-#: 9.5e-4 rad, Jaco 1.7e-4 – 8.5e-3 rad; the Franka's arm is in contact with its kitchen from the start
-#: and no method, nor the reference point, gets below 0.14 rad).
+#: Per arm, the methods whose last trial is below GOAL on the sized defaults (measured: Pusher 3.6e-4 –
+#: 7.1e-3 rad, Jaco 1.7e-4 – 8.5e-3 rad). The Franka starts at its keyframe and its swing meets nothing,
+#: but no method nor the reference point gets below 0.10 rad (measured 0.103 – 0.27, the PD 0.139): its
+#: joints' damping (10 N·m·s/rad on wrists of 2e-3 kg·m², 100 on the others) is known to the nominal model
+#: only to the 0.8 of the model error, and gains sized by inertia alone do not overcome the rest (with
+#: `--model-scale 1` the PD reaches 5.2e-3 rad, ismc 3.9e-3).
 EXPECTED_TO_TRACK = {
-    "pusher": ["ismc", "rism", "fismsc", "rfismsc"],
+    "pusher": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
     "franka_kitchen": [],
     "jaco": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
 }
@@ -122,7 +129,7 @@ def experiments(arm_experiment, tmp_path_factory) -> dict[str, dict]:
                     rows = list(csv.DictReader(f))
                 u[m] = np.array([[float(r[f"u_{j}"]) for j in joints] for r in rows])
         point = re.search(r"reference point \(computed-torque PD.*?\): worst joint's max\|e\| in the last trial finished (\S+) rad", p.stdout)
-        results[arm] = dict(mjcf=mjcf, status=p.returncode, stdout=p.stdout, stderr=p.stderr,
+        results[arm] = dict(mjcf=mjcf, out=out, status=p.returncode, stdout=p.stdout, stderr=p.stderr,
                             tables=(out / "tables.md").read_text(), max_e=max_e, u=u,
                             reference_point=float(point.group(1)) if point else float("nan"))
     return results
@@ -198,15 +205,39 @@ def test_every_method_runs_within_the_limits(experiments, arm):
 
 @pytest.mark.parametrize("arm", ARMS)
 def test_contacts_are_reported(experiments, arm):
-    """tables.md has the contacts section; the Pusher's arm meets its table (measured: in every trial of
-    every method), the Jaco alone meets nothing."""
+    """tables.md has the contacts section. The default reference is kept out of the scene before the run
+    (a kinematic pass along it): the Pusher's full swing takes its wrist into the table, so its swing is
+    halved and said so on the terminal; the Franka starts at its keyframe, away from the kitchen, and its
+    swing meets nothing; the Jaco meets nothing. So the reference point, which follows the reference
+    closest, touches nothing on any of them."""
     r = experiments[arm]
     section = r["tables"].split("## Contacts of the arm with itself or its scene", 1)[1].split("\n## ", 1)[0]
     print(f"{arm}: contacts\n{section.strip()}")
+    swing = "the default reference's swing met the scene (`world` against `r_wrist_roll_link`, kinematic pass): every joint's amplitude scaled by 0.5"
+    assert (swing in r["stdout"]) == (arm == "pusher"), r["stdout"][:3000]
+    assert "warning: the default reference runs the arm into its scene" not in r["stdout"]
     if arm == "jaco":
         assert "None in any trial." in section
-    else:
-        assert "mj_steps in contact (first at t = " in section, section
+    point = section.split("reference point", 1)[1] if "reference point" in section else ""
+    assert "mj_steps in contact" not in point, section
+
+
+def test_the_franka_starts_at_its_keyframe(experiments):
+    """The kitchen's MJCF has one (unnamed) keyframe, the Panda's home pose: the run says it starts there
+    (`#0`), and the reference's centre (tables.md's configs) is the keyframe's joint values, within
+    each joint's range."""
+    r = experiments["franka_kitchen"]
+    assert "rest pose: the MJCF's keyframe `#0`" in r["stdout"], r["stdout"][:2000]
+    m = mujoco.MjModel.from_xml_path(str(r["mjcf"]))
+    key = m.key_qpos[0]
+    import tomllib
+    config = tomllib.loads((r["out"] / "configs" / "ismc.toml").read_text())
+    for i, name in enumerate(ARM_JOINTS["franka_kitchen"]):
+        j = m.joint(name).id
+        lo, hi = m.jnt_range[j]
+        joint = config["controller"]["reference"]["joints"][i]
+        assert joint["offset"] == key[m.jnt_qposadr[j]], (name, joint, key[m.jnt_qposadr[j]])
+        assert lo <= joint["offset"] - joint["amplitude"] and joint["offset"] + joint["amplitude"] <= hi, (name, joint)
 
 
 def test_the_table_of_errors(experiments):
@@ -232,9 +263,9 @@ def test_the_table_of_errors(experiments):
     print("\n" + "\n".join(lines))
 
 
-#: Where the last trial is worse than the first (measured): the Pusher's RISM, 6.63e-4 → 6.76e-4 rad (+2.0 %),
-#: its error the pulse's peak on the pan joint, which its network, restarted every trial, meets anew.
-LEARNING_EXCEPTIONS = {("pusher", "rism")}
+#: Where the last trial is worse than the first (measured): none since the default swing is kept out of
+#: the scene (the Pusher's RISM was +2.0 % with its wrist touching the table).
+LEARNING_EXCEPTIONS: set[tuple[str, str]] = set()
 
 
 @pytest.mark.parametrize("arm", ["pusher", "jaco"])
@@ -251,7 +282,48 @@ def test_learning_does_not_make_it_worse(experiments, arm):
 
 @pytest.fixture(scope="module")
 def pusher_pair(mujoco_fmu, tmp_path_factory) -> dict[str, Path]:
-    return packaged_pair(package_file(*ARMS["pusher"]), tmp_path_factory.mktemp("pusher"))
+    """The Pusher's controller FMU on the library's defaults (`--no-sizing`) and its plant FMU."""
+    return packaged_pair(package_file(*ARMS["pusher"]), tmp_path_factory.mktemp("pusher"), "--no-sizing")
+
+
+def sized_loop(pair: dict[str, Path], arm: str, config: dict, dt: float, n: int) -> np.ndarray:
+    """The controller FMU `pair` on its start values (sized, or from a configs/<method>.toml) against the
+    plant FMU in fmpy: the plant started where `arm-experiment` starts it (on the reference at t = 0: the
+    controller's start values of offset and amplitude·ω, from the same sized reference `config` holds),
+    the master's pulse per joint the sized one (`config`'s `disturbance_per_joint`). max|e| [trial, joint]."""
+    import fmpy
+
+    ctrl = {v.name: v for v in fmpy.read_model_description(str(pair["controller"])).modelVariables}
+    joints = ARM_JOINTS[arm]
+    reference = config["controller"]["reference"]["joints"]
+    for j, r in zip(joints, reference):
+        assert float(ctrl[f"amplitude_{j}"].start) == r["amplitude"] and float(ctrl[f"offset_{j}"].start) == r["offset"], j
+    start = {"trial_length": n * dt}
+    for j, r in zip(joints, reference):
+        start[f"q_{j}_0"] = r["offset"] + r["amplitude"] * math.sin(r["phase"])
+        start[f"dq_{j}_0"] = r["amplitude"] * r["omega"] * math.cos(r["phase"])
+    e = master_loop(pair, None, joints, dt, n, TRIALS, start, amplitudes=config["disturbance_per_joint"])
+    return np.abs(e).max(axis=1)
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_pusher_sized_fmu_pair_equals_arm_experiment(mujoco_fmu, experiments, tmp_path, method):
+    """The controller FMU packaged on its defaults (start values sized to the Pusher for `--method`, as
+    `arm-experiment` sizes them) and, for the same method, from the `configs/<method>.toml` the sized run
+    wrote (`--config`): per trial and joint the same max|e| as the sized `arm-experiment` run, to
+    NATIVE_TOLERANCE."""
+    import tomllib
+
+    r = experiments["pusher"]
+    config = tomllib.loads((r["out"] / "configs" / f"{method}.toml").read_text())
+    dt = 0.01
+    n = round(5.0 / dt)
+    for options in (("--method", method), ("--config", str(r["out"] / "configs" / f"{method}.toml"))):
+        pair = packaged_pair(r["mjcf"], tmp_path / options[0].strip("-"), *options)
+        fmu = sized_loop(pair, "pusher", config, dt, n)
+        difference = float(np.max(np.abs(fmu - r["max_e"][method])))
+        print(f"pusher {method} {options[0]}: sized FMU loop vs arm-experiment, max |Δ max|e|| = {difference:.3e} rad")
+        np.testing.assert_allclose(fmu, r["max_e"][method], rtol=0, atol=NATIVE_TOLERANCE, err_msg=f"{method} {options}")
 
 
 def test_pusher_fmu_pair_equals_arm_experiment(pusher_pair, unsized_pusher):
@@ -291,3 +363,21 @@ def test_the_controller_fmu_controls_the_joints_named(mujoco_fmu, tmp_path):
     assert [float(v[f"tau_max_{j}"].start) for j in named] == [2.0, 2.0]
     r = package_controller(pusher, tmp_path / "bad.fmu", "--joints", "obj_slidex,goal", check=False)
     assert r.returncode != 0 and "`goal` is not a joint of the model" in r.stderr, r.stderr
+
+
+def test_the_franka_misses_for_its_damping_not_its_scene(arm_experiment, tmp_path):
+    """Why the Franka misses GOAL on the defaults: not its scene (its swing meets nothing, see above) but
+    the 20 % of its joints' large damping the 0.8 nominal model leaves unknown. With the nominal model
+    exact (`--model-scale 1`) the reference point and ismc, fismsc track below GOAL (measured: PD 5.2e-3,
+    ismc 3.9e-3, fismsc 3.3e-3 rad), on the same keyframe, reference and limits."""
+    mjcf = package_file(*ARMS["franka_kitchen"])
+    p = subprocess.run([str(arm_experiment), "--mjcf", str(mjcf), "--trials", "3", "--model-scale", "1",
+                        "--method", "ismc,fismsc", "--no-figures", "--no-trajectories", "--out", str(tmp_path)],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    last = dict(re.findall(r"^  (\w+): worst joint's max\|e\| in the last trial finished (\S+) rad", p.stdout, flags=re.M))
+    point = re.search(r"reference point \(computed-torque PD.*?\): worst joint's max\|e\| in the last trial finished (\S+) rad", p.stdout)
+    print(f"franka, model scale 1: {last}, reference point {point.group(1) if point else None}")
+    assert set(last) == {"ismc", "fismsc"}, p.stdout
+    assert all(float(v) < GOAL for v in last.values()), last
+    assert point and float(point.group(1)) < GOAL, p.stdout

@@ -17,15 +17,18 @@
 //! actuatorfrcrange that apply ([`ArmJoint::torque_limit`]), and it is the controller's default
 //! `torque_limit` ([`ControlledArm::defaults`]).
 //!
-//! **Default reference**: each joint's sine fitted to its range about its `qpos0`
-//! ([`ControlledArm::default_reference`], the rule of [`fosmc::JointReference::fitting`]), so an arm
-//! whose joints are limited away from 0 runs on the defaults; the plant FMU starts there by default.
+//! **Default reference**: each joint's sine about the model's keyframe (its first by default, which
+//! [`crate::plant::load_model`] makes the rest pose `qpos0`), or fitted to its range about `qpos0`
+//! ([`fosmc::JointReference::fitting`]) in a model without one, its swing cut where a kinematic pass
+//! finds it would run the arm into its scene ([`crate::keyframe`], [`ControlledArm::default_reference`]);
+//! the plant FMU starts there by default.
 
 use mujoco_rs::prelude::*;
 
 use fosmc::experiment::ArmPlant;
 use fosmc::{ArmControllerConfig, ArmReference, Disturbance};
 
+use crate::error::MujocoError;
 use crate::layout::{JointKind, Layout};
 use crate::plant::{ContactCount, Plant};
 
@@ -64,21 +67,25 @@ pub struct ControlledArm {
     pub joints: Vec<ArmJoint>,
     /// Each joint's default sine, fitted to its range ([`crate::layout::Layout::default_reference`]).
     default_reference: ArmReference,
+    /// The keyframe the model's rest pose is, if it is one ([`crate::keyframe`]).
+    pub rest_keyframe: Option<String>,
+    /// What the kinematic pass along the default reference found and did (its swing in the scene).
+    pub reference_fit: crate::keyframe::ReferenceFit,
 }
 
 impl ControlledArm {
     /// The controlled joints of `model` by default (its actuated hinge and slide joints), or why the
     /// controller cannot drive it (naming the element).
-    pub fn of(model: &MjModel) -> Result<ControlledArm, String> {
+    pub fn of(model: &MjModel) -> Result<ControlledArm, MujocoError> {
         Self::of_joints(model, None)
     }
 
     /// The joints `names` of `model` (MJCF names, in this order), or by default (`None` or empty) its
     /// actuated hinge and slide joints in MuJoCo's order; or why the controller cannot drive them.
-    pub fn of_joints(model: &MjModel, names: Option<&[String]>) -> Result<ControlledArm, String> {
+    pub fn of_joints(model: &MjModel, names: Option<&[String]>) -> Result<ControlledArm, MujocoError> {
         let layout = Layout::of(model, false)?;
         if layout.joints.is_empty() {
-            return Err("the model has no hinge or slide joint: there is nothing for the controller to drive".into());
+            return Err(MujocoError::NoJoint);
         }
         let chosen: Vec<usize> = match names.filter(|n| !n.is_empty()) {
             None => layout.default_controlled(),
@@ -92,12 +99,10 @@ impl ControlledArm {
                         };
                         let candidates =
                             layout.joints.iter().map(|j| j.element.as_str()).collect::<Vec<_>>().join(", ");
-                        return Err(format!(
-                            "invalid value for `joints`: `{name}` is {what} (its hinge and slide joints: {candidates})"
-                        ));
+                        return Err(MujocoError::UnknownJoint { name: name.clone(), what, candidates });
                     };
                     if chosen.contains(&j) {
-                        return Err(format!("invalid value for `joints`: `{name}` is named twice"));
+                        return Err(MujocoError::JointNamedTwice { name: name.clone() });
                     }
                     chosen.push(j);
                 }
@@ -108,16 +113,12 @@ impl ControlledArm {
         for &index in &chosen {
             let j = &layout.joints[index];
             if let Some(why) = &j.blocked {
-                return Err(format!("joint `{}` cannot be torque-controlled: {why}", j.element));
+                return Err(MujocoError::NotTorqueControllable { joint: j.element.clone(), why: why.clone() });
             }
             if j.torque_limit == Some(0.0) {
                 let by =
                     j.drive.as_ref().map_or("its actuatorfrcrange".to_string(), |d| format!("actuator `{}`", d.name));
-                return Err(format!(
-                    "joint `{}`: {by} can only push one way (its ctrlrange, forcerange or actuatorfrcrange does not contain \
-                     both signs): the controller needs a torque of either sign; widen the range in the MJCF",
-                    j.element
-                ));
+                return Err(MujocoError::OneWay { joint: j.element.clone(), by });
             }
             joints.push(ArmJoint {
                 name: j.element.clone(),
@@ -132,15 +133,16 @@ impl ControlledArm {
                 actuator: j.drive.as_ref().map(|d| (d.name.clone(), d.switched_off_servo)),
             });
         }
-        let default_reference = ArmReference {
-            kind: fosmc::Reference::Sine,
-            joints: joints.iter().map(|j| fosmc::JointReference::fitting(j.range, j.qpos0)).collect(),
-        };
+        let all = layout.default_reference();
+        let default_reference =
+            ArmReference { kind: all.kind, joints: chosen.iter().map(|&index| all.joints[index]).collect() };
         Ok(ControlledArm {
             model_name: layout.model_name.clone(),
             timestep: layout.timestep,
             joints,
             default_reference,
+            rest_keyframe: layout.rest_keyframe.clone(),
+            reference_fit: layout.reference_fit.clone(),
         })
     }
 
@@ -171,8 +173,9 @@ impl ControlledArm {
         moved
     }
 
-    /// Each joint's default reference: the sine fitted to its range about its `qpos0`
-    /// ([`fosmc::JointReference::fitting`]); at t = 0 the plant FMU's default initial state.
+    /// Each joint's default reference ([`crate::layout::Layout::default_reference`]: about the keyframe,
+    /// or fitted to its range about its `qpos0`, the swing kept out of the scene); at t = 0 the plant
+    /// FMU's default initial state.
     pub fn default_reference(&self) -> &ArmReference {
         &self.default_reference
     }
@@ -205,7 +208,7 @@ impl ControlledArm {
     }
 
     /// `other` (e.g. a separate nominal MJCF) has the same joints: names, kinds and order.
-    pub fn check_same_joints(&self, other: &ControlledArm) -> Result<(), String> {
+    pub fn check_same_joints(&self, other: &ControlledArm) -> Result<(), MujocoError> {
         let describe = |a: &ControlledArm| {
             a.joints.iter().map(|j| format!("{} `{}`", j.kind.name(), j.name)).collect::<Vec<_>>().join(", ")
         };
@@ -214,29 +217,23 @@ impl ControlledArm {
         if same {
             Ok(())
         } else {
-            Err(format!(
-                "the nominal model `{}` has {} joints [{}], the arm `{}` has {} joints [{}]: a nominal model must describe \
-                 the same joints in the same order",
-                other.model_name,
-                other.joints.len(),
-                describe(other),
-                self.model_name,
-                self.joints.len(),
-                describe(self)
-            ))
+            Err(MujocoError::OtherJoints {
+                nominal: other.model_name.clone(),
+                nominal_count: other.joints.len(),
+                nominal_joints: describe(other),
+                arm: self.model_name.clone(),
+                arm_count: self.joints.len(),
+                arm_joints: describe(self),
+            })
         }
     }
 
     /// Every joint's reference stays within its range (limited joints; sine: offset ± amplitude).
-    pub fn check_reference(&self, reference: &ArmReference) -> Result<(), String> {
+    pub fn check_reference(&self, reference: &ArmReference) -> Result<(), MujocoError> {
         for (i, j) in self.joints.iter().enumerate() {
             if let (Some((lo, hi)), Some((min, max))) = (j.range, reference.bounds(i)) {
                 if min < lo || max > hi {
-                    return Err(format!(
-                        "the reference of joint `{}` spans [{min}, {max}], outside its range [{lo}, {hi}]: change its \
-                         offset, amplitude or step",
-                        j.name
-                    ));
+                    return Err(MujocoError::ReferenceOutOfRange { joint: j.name.clone(), min, max, lo, hi });
                 }
             }
         }
@@ -269,12 +266,14 @@ pub struct MujocoArmPlant {
     trials: u64,
     /// Per trial started, the arm's contacts.
     contacts: Vec<ContactCount>,
+    /// A step was tried (it may have failed).
+    steps_tried: bool,
 }
 
 impl MujocoArmPlant {
     /// The plant of `model` for the joints of `arm` (found in `model` by name), with `disturbance` on
     /// each of them.
-    pub fn new(model: MjModel, arm: &ControlledArm, disturbance: Disturbance) -> Result<MujocoArmPlant, String> {
+    pub fn new(model: MjModel, arm: &ControlledArm, disturbance: Disturbance) -> Result<MujocoArmPlant, MujocoError> {
         let bodies = arm.bodies(&model);
         let mut plant = Plant::new(model, false)?;
         plant.settings.disturbance = disturbance;
@@ -287,11 +286,13 @@ impl MujocoArmPlant {
                     .joints
                     .iter()
                     .position(|p| p.element == j.name)
-                    .ok_or_else(|| format!("the plant's model has no joint `{}`", j.name))
+                    .ok_or_else(|| MujocoError::PlantLacksJoint { joint: j.name.clone() })
             })
             .collect::<Result<_, _>>()?;
         let all = plant.layout().joints.len();
-        plant.disturb_only((0..all).map(|k| index.contains(&k)).collect())?;
+        // The pulse on the controlled joints only: the scene's get none.
+        let amplitude = (0..all).map(|k| if index.contains(&k) { disturbance.amplitude } else { 0.0 }).collect();
+        plant.set_joint_disturbance(fosmc::JointDisturbance { pulse: disturbance, amplitude })?;
         plant.count_contacts(bodies);
         // The scene's joints at rest at qpos0 every trial.
         for (k, joint) in plant.layout().joints.clone().iter().enumerate() {
@@ -308,38 +309,42 @@ impl MujocoArmPlant {
             sample: 0,
             trials: 0,
             contacts: Vec::new(),
+            steps_tried: false,
         })
     }
 
     /// The disturbance pulse with its own peak on each joint (`disturbance.amplitude`: one per joint, or
     /// empty for the pulse's amplitude on every joint), e.g. [`fosmc::SizedGains::disturbance`].
-    pub fn with_joint_disturbance(mut self, disturbance: fosmc::JointDisturbance) -> Result<MujocoArmPlant, String> {
-        disturbance.validate(self.q.len()).map_err(|e| e.to_string())?;
+    pub fn with_joint_disturbance(
+        mut self,
+        disturbance: fosmc::JointDisturbance,
+    ) -> Result<MujocoArmPlant, MujocoError> {
+        disturbance.validate(self.q.len())?;
         self.plant.settings.disturbance = disturbance.pulse;
         // One amplitude per controlled joint, placed at that joint in the model's joints (a scene's joints
         // are not disturbed).
-        self.plant.disturbance_amplitude = if disturbance.amplitude.is_empty() {
-            Vec::new()
-        } else {
-            let mut per_joint = vec![0.0; self.plant.layout().joints.len()];
-            for (k, &i) in self.index.iter().enumerate() {
-                per_joint[i] = disturbance.amplitude[k];
-            }
-            per_joint
-        };
+        let mut per_joint = vec![0.0; self.plant.layout().joints.len()];
+        for (k, &i) in self.index.iter().enumerate() {
+            per_joint[i] = disturbance.amplitude.get(k).copied().unwrap_or(disturbance.pulse.amplitude);
+        }
+        self.plant.set_joint_disturbance(fosmc::JointDisturbance { pulse: disturbance.pulse, amplitude: per_joint })?;
         Ok(self)
     }
 
     /// Each [`ArmPlant::step`] advances by `sample_time`, a positive integer multiple of the MJCF's
     /// timestep (relative tolerance [`SAMPLE_TIME_TOLERANCE`]), with the torques held.
-    pub fn with_sample_time(mut self, sample_time: f64) -> Result<MujocoArmPlant, String> {
+    pub fn with_sample_time(mut self, sample_time: f64) -> Result<MujocoArmPlant, MujocoError> {
         let dt = self.plant.layout().timestep;
         let n = (sample_time / dt).round();
         if !(n >= 1.0 && n <= f64::from(u32::MAX) && (sample_time - n * dt).abs() <= SAMPLE_TIME_TOLERANCE * dt) {
-            return Err(format!(
-                "invalid value for `sample_time`: {sample_time} s (expected a positive integer multiple of the MJCF's timestep \
-                 {dt} s, <option timestep=...>: the plant advances one sample by whole mj_step calls)"
-            ));
+            return Err(MujocoError::InvalidValue {
+                field: "sample_time".into(),
+                value: format!("{sample_time} s"),
+                expected: format!(
+                    "a positive integer multiple of the MJCF's timestep {dt} s, <option timestep=...>: the plant advances \
+                     one sample by whole mj_step calls"
+                ),
+            });
         }
         self.timesteps = n as u32;
         Ok(self)
@@ -369,6 +374,25 @@ impl MujocoArmPlant {
         self.index.iter().position(|&k| self.plant.layout().joints[k].dof == dof)
     }
 
+    /// The controlled joint (index) the plant's last failed step names, if it names one: the dof of a
+    /// MuJoCo instability, or the joint whose state is not finite.
+    pub fn failed_joint(&self) -> Option<usize> {
+        match self.plant.last_failure()? {
+            crate::plant::StepFailure::Unstable { dof: Some(dof), .. } => self.joint_of_dof(*dof),
+            crate::plant::StepFailure::Unstable { actuator: Some(a), .. } => self
+                .index
+                .iter()
+                .position(|&k| self.plant.layout().joints[k].drive.as_ref().is_some_and(|d| d.actuator == *a)),
+            crate::plant::StepFailure::NonFinite { joint } => self.index.iter().position(|k| k == joint),
+            _ => None,
+        }
+    }
+
+    /// Whether the plant took a step since it was made (a failure before is one of the setup).
+    pub fn stepped(&self) -> bool {
+        self.trials > 1 || self.sample > 0 || self.steps_tried
+    }
+
     fn read_state(&mut self) {
         for (j, &k) in self.index.iter().enumerate() {
             self.q[j] = self.plant.q(k);
@@ -386,8 +410,8 @@ impl MujocoArmPlant {
     }
 }
 
-fn library_error(e: String) -> fosmc::Error {
-    fosmc::Error::Config(e)
+fn library_error(e: crate::plant::PlantError) -> fosmc::Error {
+    fosmc::Error::Config(e.to_string())
 }
 
 impl ArmPlant for MujocoArmPlant {
@@ -418,6 +442,7 @@ impl ArmPlant for MujocoArmPlant {
 
     fn step(&mut self, tau: &[f64]) -> fosmc::Result<()> {
         fosmc::nominal::check_len("tau", tau, self.q.len())?;
+        self.steps_tried = true;
         for (j, &k) in self.index.iter().enumerate() {
             self.plant.qfrc[k] = tau[j];
         }

@@ -16,8 +16,8 @@ use fosmc::nominal::Scaled;
 use fosmc::{ArmController, ArmControllerConfig, Disturbance, Method};
 
 use crate::arm::{ControlledArm, MujocoArmPlant};
+use crate::error::MujocoError;
 use crate::nominal::MujocoNominal;
-use crate::plant::load_model;
 use crate::plant::ContactCount;
 
 /// Everything an MJCF-arm experiment needs; each field is a TOML key (`arm-experiment --config`).
@@ -52,6 +52,9 @@ pub struct ArmExperimentConfig {
     /// The pulse's peak on each controlled joint [N·m] (empty: `disturbance.amplitude` on every one); used
     /// without `size_gains` (sizing computes its own), e.g. in the files a sized run writes back.
     pub disturbance_per_joint: Vec<f64>,
+    /// The MJCF's keyframe the arm and its scene start from and the default reference swings about
+    /// ([`crate::keyframe`]: `first`, the default, `none`, a name or a 0-based index).
+    pub keyframe: String,
 }
 
 impl Default for ArmExperimentConfig {
@@ -67,6 +70,7 @@ impl Default for ArmExperimentConfig {
             joints: Vec::new(),
             size_gains: true,
             disturbance_per_joint: Vec::new(),
+            keyframe: crate::keyframe::FIRST_KEYFRAME.to_string(),
         }
     }
 }
@@ -96,6 +100,9 @@ pub struct Divergence {
     pub joint: Option<String>,
     /// The library's or MuJoCo's text.
     pub reason: String,
+    /// It failed before the plant took its first step (setting up the first trial: its initial state,
+    /// the controller's first sample), not in a trial.
+    pub before_first_step: bool,
 }
 
 /// The whole comparison.
@@ -137,7 +144,7 @@ pub fn reference_point(
     config: &ArmExperimentConfig,
     arm: &ControlledArm,
     pulse: fosmc::JointDisturbance,
-) -> Result<ReferencePointRun, String> {
+) -> Result<ReferencePointRun, MujocoError> {
     let n = arm.dof();
     let c = &config.controller;
     // The textbook 50 rad/s, or less at a slow sample rate: ω_n·dt at most half what the PD accepts.
@@ -151,21 +158,18 @@ pub fn reference_point(
         reference: c.reference.clone(),
         torque_limit: c.torque_limit.clone(),
     };
-    let nominal_model = load_model(config.nominal.as_deref().unwrap_or(&config.mjcf))?;
-    let nominal =
-        Scaled::new(MujocoNominal::new(nominal_model, arm)?, config.model_scale).map_err(|e| e.to_string())?;
-    let mut pd = fosmc::ComputedTorquePd::new(pd_config, nominal).map_err(|e| format!("the reference point: {e}"))?;
-    let mut plant = MujocoArmPlant::new(load_model(&config.mjcf)?, arm, config.disturbance)?
+    let nominal_model = config.load_nominal()?;
+    let nominal = Scaled::new(MujocoNominal::new(nominal_model, arm)?, config.model_scale)?;
+    let mut pd = fosmc::ComputedTorquePd::new(pd_config, nominal).map_err(MujocoError::ReferencePoint)?;
+    let mut plant = MujocoArmPlant::new(config.load_arm()?, arm, config.disturbance)?
         .with_sample_time(c.sample_time)
-        .map_err(|e| e.replace("`sample_time`", "`controller.sample_time`"))?
+        .map_err(|e| e.renamed("sample_time", "controller.sample_time"))?
         .with_joint_disturbance(pulse)?;
     let (q0, dq0) = c.reference.initial_state().unwrap_or_else(|| (vec![0.0; n], vec![0.0; n]));
     let mut trials = Vec::with_capacity(config.trials);
-    let diverged = match for_each_trial(&mut pd, &mut plant, config.trials, &q0, &dq0, |t| trials.push(t)) {
-        Ok(()) => None,
-        Err(fosmc::Error::Config(reason)) | Err(fosmc::Error::Io(reason)) => Some(divergence(&plant, arm, reason)),
-        Err(e) => Some(divergence(&plant, arm, e.to_string())),
-    };
+    let diverged = for_each_trial(&mut pd, &mut plant, config.trials, &q0, &dq0, |t| trials.push(t))
+        .err()
+        .map(|e| divergence(&plant, arm, &e));
     let metrics = trials.iter().map(|t| (0..n).map(|j| t.metrics(j, c.trial_length)).collect()).collect();
     Ok(ReferencePointRun { natural_frequency, trials, metrics, contacts: plant.contacts().to_vec(), diverged })
 }
@@ -177,15 +181,28 @@ pub const REFERENCE_POINT_BANDWIDTH: f64 = 50.0;
 pub const SAMPLE_TIME_OF_THE_MJCF: f64 = 0.0;
 
 impl ArmExperimentConfig {
+    /// The arm's MJCF, compiled, its `keyframe` the rest pose.
+    pub fn load_arm(&self) -> Result<mujoco_rs::prelude::MjModel, MujocoError> {
+        crate::keyframe::load_model_at(&self.mjcf, &self.keyframe)
+    }
+
+    /// The nominal MJCF (the arm's own by default), compiled, its `keyframe` the rest pose (a separate
+    /// nominal MJCF without keyframes is taken as compiled when the choice is `first`).
+    pub fn load_nominal(&self) -> Result<mujoco_rs::prelude::MjModel, MujocoError> {
+        crate::keyframe::load_model_at(self.nominal.as_deref().unwrap_or(&self.mjcf), &self.keyframe)
+    }
+
     /// Read a TOML file; relative MJCF paths are taken relative to the working directory. A file that
     /// leaves out `controller.sample_time` gets the MJCF's timestep (not the library's 1 ms), as the
     /// default configuration does.
-    pub fn from_toml_file(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        let mut config: Self = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    pub fn from_toml_file(path: &Path) -> Result<Self, MujocoError> {
+        let file = |message: String| MujocoError::ConfigFile { path: path.to_path_buf(), message };
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| MujocoError::ReadFile { path: path.to_path_buf(), message: e.to_string() })?;
+        let mut config: Self = toml::from_str(&text).map_err(|e| file(e.to_string()))?;
         // Parsed again as a table only to see whether the key is there: the struct's own default for a
         // missing key is the library's 1 ms, which would run the controller off the plant's step.
-        let table: toml::Table = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let table: toml::Table = toml::from_str(&text).map_err(|e| file(e.to_string()))?;
         let given = table.get("controller").and_then(|c| c.as_table()).is_some_and(|c| c.contains_key("sample_time"));
         if !given {
             config.controller.sample_time = SAMPLE_TIME_OF_THE_MJCF;
@@ -195,7 +212,7 @@ impl ArmExperimentConfig {
 }
 
 /// Run every method of `config`.
-pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
+pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, MujocoError> {
     let mut cmp = run_methods(config)?;
     // The pulse the methods met (sized per joint, or the configured one on every joint).
     let pulse = cmp
@@ -211,72 +228,19 @@ pub fn run(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
 
 /// [`run`] without the reference point: the methods alone, what a search over their gains needs (the
 /// reference point does not depend on them).
-pub fn run_methods(config: &ArmExperimentConfig) -> Result<ArmComparison, String> {
-    if config.trials == 0 {
-        return Err("invalid value for `trials`: 0 (expected at least 1)".into());
-    }
-    let arm_model = load_model(&config.mjcf)?;
-    let arm = ControlledArm::of_joints(&arm_model, Some(&config.joints))
-        .map_err(|e| format!("{}: {e}", config.mjcf.display()))?;
+pub fn run_methods(config: &ArmExperimentConfig) -> Result<ArmComparison, MujocoError> {
+    let (config, arm) = prepare(config)?;
     let n = arm.dof();
-    config.disturbance.validate().map_err(|e| e.to_string())?;
-    let per_joint = &config.disturbance_per_joint;
-    if !per_joint.is_empty() && per_joint.len() != n {
-        return Err(format!(
-            "invalid value for `disturbance_per_joint`: {} entries (expected none, or one per controlled joint: {n})",
-            per_joint.len()
-        ));
-    }
-    if let Some((i, a)) = per_joint.iter().enumerate().find(|(_, a)| !(a.is_finite() && **a >= 0.0)) {
-        return Err(format!(
-            "invalid value for `disturbance_per_joint[{i}]`: {a} (expected a finite amplitude >= 0 N·m)"
-        ));
-    }
     let names = arm.names();
-    // The arm's defaults filled in once, so that the comparison records what ran (sample time, reference,
-    // torque limits).
-    let defaulted_reference = config.controller.reference.joints.is_empty();
-    let mut config = ArmExperimentConfig { controller: arm.defaults(config.controller.clone()), ..config.clone() };
-    // The default reference sized to the arm too: each joint's swing cut to what half its torque limit
-    // follows ([`fosmc::controller::sizing::fit_reference_to_limits`]); a reference given is kept.
-    if config.size_gains && defaulted_reference {
-        let nominal_model = load_model(config.nominal.as_deref().unwrap_or(&config.mjcf))?;
-        let mut nominal =
-            Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
-        let c = &config.controller;
-        config.controller.reference = fosmc::controller::sizing::fit_reference_to_limits(
-            &c.reference,
-            &mut nominal,
-            config.model_scale,
-            &c.torque_limit,
-            c.trial_length,
-        )
-        .map_err(|e| format!("fitting the default reference to the torque limits: {e}"))?;
-    }
     let mut runs = Vec::new();
     for &method in &config.methods {
-        let cfg = ArmControllerConfig { method, ..config.controller.clone() };
-        cfg.validate_named(n, &|i, field| format!("controller.{field}[{}] (joint `{}`)", i, names[i]))
-            .map_err(|e| e.to_string())?;
-        arm.check_reference(&cfg.reference)?;
-        let nominal_model = load_model(config.nominal.as_deref().unwrap_or(&config.mjcf))?;
-        let mut nominal =
-            Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale).map_err(|e| e.to_string())?;
-        let (cfg, sized) = if config.size_gains {
-            let sized = cfg
-                .sized(&mut nominal, config.model_scale, config.disturbance)
-                .map_err(|e| format!("{method}: sizing the gains to the arm: {e}"))?;
-            (sized.config.clone(), Some(sized))
-        } else {
-            (cfg, None)
-        };
-        let mut controller = ArmController::new_validated(cfg, nominal)
-            .map_err(|e| e.to_string())?
-            .with_joint_names(&names)
-            .map_err(|e| e.to_string())?;
-        let mut plant = MujocoArmPlant::new(load_model(&config.mjcf)?, &arm, config.disturbance)?
+        let (cfg, sized) = method_config(&config, &arm, method)?;
+        let nominal_model = config.load_nominal()?;
+        let nominal = Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale)?;
+        let mut controller = ArmController::new_validated(cfg, nominal)?.with_joint_names(&names)?;
+        let mut plant = MujocoArmPlant::new(config.load_arm()?, &arm, config.disturbance)?
             .with_sample_time(controller.config().sample_time)
-            .map_err(|e| e.replace("`sample_time`", "`controller.sample_time`"))?;
+            .map_err(|e| e.renamed("sample_time", "controller.sample_time"))?;
         plant = plant.with_joint_disturbance(match &sized {
             Some(sized) => sized.disturbance.clone(),
             None => configured_pulse(&config),
@@ -287,17 +251,89 @@ pub fn run_methods(config: &ArmExperimentConfig) -> Result<ArmComparison, String
         let outcome = for_each_trial(&mut controller, &mut plant, config.trials, &q0, &dq0, |t| trials.push(t));
         let diverged = match outcome {
             Ok(()) => None,
+            // The plant refused its first trial's initial state: a configuration error, not a result.
             Err(fosmc::Error::Config(reason)) if trials.is_empty() && !plant.started() => {
-                return Err(format!("{method}: {reason}"))
+                return Err(MujocoError::Method { method, error: Box::new(MujocoError::Plant(reason)) })
             }
-            Err(fosmc::Error::Config(reason)) => Some(divergence(&plant, &arm, reason)),
-            Err(e) => Some(divergence(&plant, &arm, e.to_string())),
+            Err(e) => Some(divergence(&plant, &arm, &e)),
         };
         let duration = controller.config().trial_length;
         let metrics = trials.iter().map(|t| (0..n).map(|j| t.metrics(j, duration)).collect()).collect();
         runs.push(MethodRun { method, trials, metrics, contacts: plant.contacts().to_vec(), diverged, sized });
     }
     Ok(ArmComparison { config, arm, runs, reference_point: None })
+}
+
+/// `config` checked, with the arm's defaults filled in (sample time, reference, torque limits: what
+/// the comparison records as run) and, with `size_gains` and the default reference, that reference's
+/// swing cut to what half the torque limits follow; and the arm it controls.
+pub fn prepare(config: &ArmExperimentConfig) -> Result<(ArmExperimentConfig, ControlledArm), MujocoError> {
+    if config.trials == 0 {
+        return Err(MujocoError::InvalidValue {
+            field: "trials".into(),
+            value: "0".into(),
+            expected: "at least 1".into(),
+        });
+    }
+    let arm_model = config.load_arm()?;
+    let arm = ControlledArm::of_joints(&arm_model, Some(&config.joints)).map_err(|e| e.in_model(&config.mjcf))?;
+    let n = arm.dof();
+    config.disturbance.validate()?;
+    let per_joint = &config.disturbance_per_joint;
+    if !per_joint.is_empty() && per_joint.len() != n {
+        return Err(MujocoError::InvalidValue {
+            field: "disturbance_per_joint".into(),
+            value: format!("{} entries", per_joint.len()),
+            expected: format!("none, or one per controlled joint: {n}"),
+        });
+    }
+    if let Some((i, a)) = per_joint.iter().enumerate().find(|(_, a)| !(a.is_finite() && **a >= 0.0)) {
+        return Err(MujocoError::InvalidValue {
+            field: format!("disturbance_per_joint[{i}]"),
+            value: a.to_string(),
+            expected: "a finite amplitude >= 0 N·m".into(),
+        });
+    }
+    let defaulted_reference = config.controller.reference.joints.is_empty();
+    let mut config = ArmExperimentConfig { controller: arm.defaults(config.controller.clone()), ..config.clone() };
+    // The default reference sized to the arm too: each joint's swing cut to what half its torque limit
+    // follows ([`fosmc::controller::sizing::fit_reference_to_limits`]); a reference given is kept.
+    if config.size_gains && defaulted_reference {
+        let nominal_model = config.load_nominal()?;
+        let mut nominal = Scaled::new(MujocoNominal::new(nominal_model, &arm)?, config.model_scale)?;
+        let c = &config.controller;
+        config.controller.reference = fosmc::controller::sizing::fit_reference_to_limits(
+            &c.reference,
+            &mut nominal,
+            config.model_scale,
+            &c.torque_limit,
+            c.trial_length,
+        )
+        .map_err(MujocoError::FitReference)?;
+    }
+    Ok((config, arm))
+}
+
+/// The controller configuration method `method` runs with under `config` (as [`prepare`] gives it):
+/// checked against the arm, and sized to it with `size_gains` (then with the sizing: gains, pulse).
+pub fn method_config(
+    config: &ArmExperimentConfig,
+    arm: &ControlledArm,
+    method: Method,
+) -> Result<(ArmControllerConfig, Option<fosmc::SizedGains>), MujocoError> {
+    let names = arm.names();
+    let cfg = ArmControllerConfig { method, ..config.controller.clone() };
+    cfg.validate_named(arm.dof(), &|i, field| format!("controller.{field}[{}] (joint `{}`)", i, names[i]))?;
+    arm.check_reference(&cfg.reference)?;
+    if !config.size_gains {
+        return Ok((cfg, None));
+    }
+    let nominal_model = config.load_nominal()?;
+    let mut nominal = Scaled::new(MujocoNominal::new(nominal_model, arm)?, config.model_scale)?;
+    let sized = cfg
+        .sized(&mut nominal, config.model_scale, config.disturbance)
+        .map_err(|error| MujocoError::Sizing { method, error })?;
+    Ok((sized.config.clone(), Some(sized)))
 }
 
 /// Per trial (finished: a diverged run has fewer), the worst joint's `f` of `metrics[trial][joint]`.
@@ -332,26 +368,29 @@ impl MethodRun {
     }
 }
 
-/// Where the run of `plant` stopped, and the joint the failure names: `tau_<joint>` or `q_<joint>` /
-/// `dq_<joint>` in the text, or the dof of MuJoCo's warning (`… at DOF <n>`).
-fn divergence(plant: &MujocoArmPlant, arm: &ControlledArm, reason: String) -> Divergence {
+/// Where the run of `plant` stopped on `error`, and the joint the failure names: the library's
+/// [`fosmc::Error::NonFinite`] quantity (`tau_<joint>`, `measured q_<joint>`, …: the variable's name
+/// after its prefix), or what the plant knows of its failed step ([`MujocoArmPlant::failed_joint`]:
+/// MuJoCo's dof, a non-finite state).
+pub fn divergence(plant: &MujocoArmPlant, arm: &ControlledArm, error: &fosmc::Error) -> Divergence {
     let (trial, time) = plant.position();
-    let named = arm.joints.iter().find(|j| {
-        ["tau_", "q_", "dq_"].iter().any(|p| {
-            reason.contains(&format!("{p}{} ", j.name))
-                || reason.contains(&format!("{p}{}`", j.name))
-                || reason.contains(&format!("{p}{}:", j.name))
-        })
-    });
-    let dof = reason
-        .split("DOF ")
-        .nth(1)
-        .and_then(|r| r.split(|c: char| !c.is_ascii_digit()).next())
-        .and_then(|d| d.parse::<usize>().ok());
-    let joint = named
-        .map(|j| j.name.clone())
-        .or_else(|| dof.and_then(|d| plant.joint_of_dof(d)).map(|j| arm.joints[j].name.clone()));
-    Divergence { trial, time, joint, reason }
+    let named = match error {
+        fosmc::Error::NonFinite { quantity, .. } => {
+            let variable = quantity.rsplit(' ').next().unwrap_or(quantity);
+            arm.joints.iter().position(|j| {
+                ["tau_", "q_", "dq_", "qd_", "dqd_", "ddqd_"]
+                    .iter()
+                    .any(|p| variable.strip_prefix(p).is_some_and(|rest| rest == j.name))
+            })
+        }
+        _ => None,
+    };
+    let joint = named.or_else(|| plant.failed_joint()).map(|j| arm.joints[j].name.clone());
+    let reason = match error {
+        fosmc::Error::Config(reason) | fosmc::Error::Io(reason) => reason.clone(),
+        e => e.to_string(),
+    };
+    Divergence { trial, time, joint, reason, before_first_step: !plant.stepped() }
 }
 
 impl MethodRun {

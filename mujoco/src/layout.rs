@@ -31,6 +31,7 @@
 //! actuator nor a hinge or slide joint (the FMU would have no input), two variables with the same name (e.g. an actuator and a sensor both called `x`, or an element named
 //! like another's generated name), and, with `--plant-compat`, a model that is not the project's arm.
 
+use crate::error::MujocoError;
 use fosmc::{ArmReference, JointReference, Reference};
 use mujoco_rs::mujoco_c::{mjtBias, mjtDyn, mjtGain, mjtIntegrator, mjtJoint, mjtTrn};
 use mujoco_rs::prelude::*;
@@ -161,6 +162,14 @@ pub struct Layout {
     pub sensors: Vec<Sensor>,
     /// The project's arm with the plant FMU's names and disturbance (`--plant-compat`).
     pub plant_compat: bool,
+    /// The keyframe the rest pose `qpos0` is ([`crate::keyframe::rest_keyframe`]: its name, or
+    /// `#<index>`), if it is one.
+    pub rest_keyframe: Option<String>,
+    /// What the kinematic pass along the default reference found and did
+    /// ([`crate::keyframe::fit_swing_to_scene`]).
+    pub reference_fit: crate::keyframe::ReferenceFit,
+    /// One sine per joint ([`Layout::default_reference`]).
+    default_reference: ArmReference,
 }
 
 /// Names the FMU itself uses (parameters and constants besides the model's).
@@ -186,7 +195,7 @@ fn element_name(model: &MjModel, kind: MjtObjBase, prefix: &str, id: usize) -> S
 
 impl Layout {
     /// The layout of `model`, or why the FMU cannot represent it (naming the element).
-    pub fn of(model: &MjModel, plant_compat: bool) -> Result<Layout, String> {
+    pub fn of(model: &MjModel, plant_compat: bool) -> Result<Layout, MujocoError> {
         let mut joints = Vec::new();
         let mut multi_joints = Vec::new();
         for (id, ty) in model.jnt_type().iter().enumerate() {
@@ -196,7 +205,7 @@ impl Layout {
                 mjtJoint::mjJNT_SLIDE => JointKind::Slide,
                 other => {
                     if plant_compat {
-                        return Err(format!("--plant-compat: joint `{element}` (id {id}) is a free or ball joint"));
+                        return Err(MujocoError::CompatMultiJoint { element, id });
                     }
                     // Position then quaternion (free), or the quaternion alone (ball); one velocity per dof.
                     let (kind, q_parts, nv): (&'static str, &[&str], usize) = if *other == mjtJoint::mjJNT_FREE {
@@ -247,11 +256,7 @@ impl Layout {
         }
         let nu = model.actuator_trntype().len();
         if nu == 0 && joints.is_empty() {
-            return Err(
-                "the model has no actuator and no hinge or slide joint: the FMU's inputs are the actuators' ctrl \
-                        and the joints' applied forces qfrc_<joint>, so it would have none"
-                    .to_string(),
-            );
+            return Err(MujocoError::NoInput);
         }
         let mut actuators = Vec::with_capacity(nu);
         for id in 0..nu {
@@ -267,7 +272,7 @@ impl Layout {
                 if dim == 1 { vec![element.clone()] } else { (1..=dim).map(|k| format!("{element}_{k}")).collect() };
             sensors.push(Sensor { adr: model.sensor_adr()[id] as usize, names, element });
         }
-        let layout = Layout {
+        let mut layout = Layout {
             model_name: model_name(model),
             timestep: model.opt().timestep,
             actuators,
@@ -275,22 +280,34 @@ impl Layout {
             multi_joints,
             sensors,
             plant_compat,
+            rest_keyframe: None,
+            reference_fit: crate::keyframe::ReferenceFit { scale: 1.0, ..Default::default() },
+            default_reference: ArmReference::default(),
         };
         if plant_compat {
             layout.check_plant_compat(model)?;
+            // The project's arm runs the paper's reference, not this one: the rule of a model without a
+            // keyframe, and no pass through a scene it does not have.
+            layout.default_reference = ArmReference {
+                kind: Reference::Sine,
+                joints: layout.joints.iter().map(|j| JointReference::fitting(j.range, j.qpos0)).collect(),
+            };
+        } else {
+            let controlled = layout.default_controlled();
+            let (reference, keyframe, fit) = crate::keyframe::default_reference(model, &layout.joints, &controlled)?;
+            (layout.default_reference, layout.rest_keyframe, layout.reference_fit) = (reference, keyframe, fit);
         }
         layout.check_unique_names()?;
         Ok(layout)
     }
 
-    /// The arm controller's default reference for these joints, each fitted to its range about its
-    /// `qpos0` ([`JointReference::fitting`]): the controller FMU's and `arm-experiment`'s default, and at
-    /// t = 0 the plant FMU's default initial state. The one place both take it from.
+    /// The arm controller's default reference for these joints ([`crate::keyframe::default_reference`]:
+    /// about the keyframe the rest pose is, or each fitted to its range about its `qpos0`
+    /// ([`JointReference::fitting`]), the swing cut where it would meet the scene): the controller FMU's
+    /// and `arm-experiment`'s default, and at t = 0 the plant FMU's default initial state. The one place
+    /// both take it from.
     pub fn default_reference(&self) -> ArmReference {
-        ArmReference {
-            kind: Reference::Sine,
-            joints: self.joints.iter().map(|j| JointReference::fitting(j.range, j.qpos0)).collect(),
-        }
+        self.default_reference.clone()
     }
 
     /// The joints (indices into [`Layout::joints`]) a torque controller drives unless told otherwise: the
@@ -335,13 +352,11 @@ impl Layout {
         out
     }
 
-    fn check_unique_names(&self) -> Result<(), String> {
+    fn check_unique_names(&self) -> Result<(), MujocoError> {
         let mut seen: std::collections::HashMap<String, String> = std::collections::HashMap::new();
         for (name, by) in self.names() {
             if let Some(first) = seen.get(&name) {
-                return Err(format!(
-                    "variable name `{name}` is used twice: by {first} and by {by}; rename one of them in the MJCF"
-                ));
+                return Err(MujocoError::DuplicateName { name, first: first.clone(), second: by });
             }
             seen.insert(name, by);
         }
@@ -351,9 +366,8 @@ impl Layout {
     /// `--plant-compat`: the model must be the project's arm as SPEC §6 pins it, so that the plant FMU's
     /// names mean the same: two hinge joints, actuators `tau1` and `tau2` driving them directly with
     /// gear 1, RK4.
-    fn check_plant_compat(&self, model: &MjModel) -> Result<(), String> {
-        let fail =
-            |why: String| Err(format!("--plant-compat: {why} (the project's arm, models/two_link_arm.xml, has them)"));
+    fn check_plant_compat(&self, model: &MjModel) -> Result<(), MujocoError> {
+        let fail = |why: String| Err(MujocoError::NotTheProjectsArm { why });
         if self.joints.len() != 2 || self.joints.iter().any(|j| j.kind != JointKind::Hinge) {
             let kinds: Vec<_> = self.joints.iter().map(|j| format!("{} `{}`", j.kind.name(), j.element)).collect();
             return fail(format!("expected exactly two hinge joints, found [{}]", kinds.join(", ")));

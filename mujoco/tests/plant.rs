@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use fosmc::experiment::PlantConfig;
 use fosmc::TwoLinkArm;
 use fosmc_mujoco::layout::Layout;
-use fosmc_mujoco::plant::{load_model, Plant};
+use fosmc_mujoco::plant::{load_model, Plant, PlantError};
 
 fn arm_path() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/two_link_arm.xml")
@@ -17,11 +17,11 @@ fn compile(mjcf: &str) -> Result<mujoco_rs::prelude::MjModel, String> {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("model.xml");
     std::fs::write(&path, mjcf).unwrap();
-    load_model(&path)
+    Ok(load_model(&path)?)
 }
 
 fn layout(mjcf: &str) -> Result<Layout, String> {
-    Layout::of(&compile(mjcf).expect("the test MJCF compiles"), false)
+    Ok(Layout::of(&compile(mjcf).expect("the test MJCF compiles"), false)?)
 }
 
 fn names(l: &Layout) -> Vec<String> {
@@ -106,7 +106,7 @@ fn what_the_fmu_cannot_represent_is_refused_by_name() {
     let err = layout(&own).unwrap_err();
     assert!(err.contains("`step_size` is used twice: by the FMU itself and by actuator `step_size` (id 0)"), "{err}");
 
-    let err = Layout::of(&compile(SLIDER).unwrap(), true).unwrap_err();
+    let err = Layout::of(&compile(SLIDER).unwrap(), true).unwrap_err().to_string();
     assert!(err.starts_with("--plant-compat: expected exactly two hinge joints"), "{err}");
 }
 
@@ -115,6 +115,8 @@ fn a_broken_mjcf_reports_mujocos_own_error() {
     let err = compile("<mujoco><worldbody><body><joint name='j'/></worldbody></mujoco>").unwrap_err();
     assert!(err.contains("MuJoCo could not load") && err.contains("XML"), "{err}");
     let err = load_model(std::path::Path::new("/nonexistent/model.xml")).unwrap_err();
+    assert!(matches!(&err, fosmc_mujoco::MujocoError::NoSuchModel { path } if path.ends_with("model.xml")), "{err:?}");
+    let err = err.to_string();
     assert!(err.contains("does not exist"), "{err}");
 }
 
@@ -129,7 +131,7 @@ fn steps(p: &mut Plant, n: usize, events: &mut Vec<String>) -> Result<(), String
     let dt = p.layout().timestep;
     let stepped = (0..n).try_for_each(|_| p.advance(0.0, dt, true, events));
     let ended = p.end_step();
-    stepped.and(ended)
+    Ok(stepped.and(ended)?)
 }
 
 fn torque(n: usize) -> [f64; 2] {
@@ -253,16 +255,16 @@ fn a_saved_state_continues_exactly_and_a_foreign_one_is_refused() {
 
     let mut bad = saved.clone();
     bad.physics.pop();
-    assert!(p.restore(&bad).unwrap_err().contains("another model"));
+    assert!(p.restore(&bad).unwrap_err().to_string().contains("another model"));
     let mut bad = saved.clone();
     bad.physics[3] = f64::NAN;
-    assert!(p.restore(&bad).unwrap_err().contains("non-finite"));
+    assert!(p.restore(&bad).unwrap_err().to_string().contains("non-finite"));
     let mut bad = saved.clone();
     bad.counters.step_in_trial = 6000;
-    assert!(p.restore(&bad).unwrap_err().contains("counters"));
+    assert!(p.restore(&bad).unwrap_err().to_string().contains("counters"));
     let mut bad = saved;
     bad.settings.step_size = 2e-3;
-    assert!(p.restore(&bad).unwrap_err().contains("step_size"));
+    assert!(p.restore(&bad).unwrap_err().to_string().contains("step_size"));
 }
 
 #[test]
@@ -339,6 +341,8 @@ fn a_history_cursor_outside_its_buffer_is_refused_before_it_is_written() {
         let mut bad = saved.clone();
         bad.physics[4] = cursor;
         let err = p.restore(&bad).unwrap_err();
+        assert!(matches!(&err, PlantError::StateRefused(_)), "{err:?}");
+        let err = err.to_string();
         assert!(
             err.contains(&format!("history buffer of actuator 0 has the cursor {cursor}")) && err.contains("0..=2"),
             "{err}"

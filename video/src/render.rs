@@ -19,10 +19,10 @@ pub enum RenderError {
     #[error("--{name} {value}: expected an even number of pixels in 16..=4096 (H.264 in yuv420p needs even sizes)")]
     Size { name: &'static str, value: u32 },
     /// The MJCF could not be loaded (MuJoCo's message).
-    #[error("{0}")]
-    Model(String),
+    #[error(transparent)]
+    Model(#[from] fosmc_mujoco::MujocoError),
     #[error("{}: {reason}", path.display())]
-    Arm { path: PathBuf, reason: String },
+    Arm { path: PathBuf, reason: fosmc_mujoco::MujocoError },
     /// `--camera` names no camera of the MJCF; `cameras` lists the ones it has.
     #[error("--camera `{name}`: {} has {}", path.display(), camera_choice(cameras))]
     NoCamera { name: String, path: PathBuf, cameras: Vec<String> },

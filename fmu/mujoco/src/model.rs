@@ -406,7 +406,7 @@ impl Model for MujocoModel {
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {
-        self.plant.initialize().map_err(ModelError::Failed)
+        self.plant.initialize().map_err(|e| ModelError::Failed(e.to_string()))
     }
 
     fn timing(&self) -> Timing {
@@ -421,11 +421,11 @@ impl Model for MujocoModel {
         let Tick::Span(span) = tick else {
             return Err(ModelError::Failed("internal error: the MuJoCo plant was sampled".into()));
         };
-        self.plant.advance(span.from, span.h, span.completes, events).map_err(ModelError::Failed)
+        self.plant.advance(span.from, span.h, span.completes, events).map_err(|e| ModelError::Failed(e.to_string()))
     }
 
     fn end_step(&mut self) -> Result<(), ModelError> {
-        self.plant.end_step().map_err(ModelError::Failed)
+        self.plant.end_step().map_err(|e| ModelError::Failed(e.to_string()))
     }
 
     fn take_warnings(&mut self) -> Vec<String> {
@@ -437,6 +437,6 @@ impl Model for MujocoModel {
     }
 
     fn restore(&mut self, state: &PlantState) -> Result<(), ModelError> {
-        self.plant.restore(state).map_err(ModelError::Failed)
+        self.plant.restore(state).map_err(|e| ModelError::Failed(e.to_string()))
     }
 }
