@@ -275,25 +275,16 @@ def test_wine_runs_the_arm_controller_fmu_with_its_mujoco_plant(arm_runs, fmi):
 
 # The arm's loops differ between the platforms from the last bits on too (first difference ≤ LAST_BIT),
 # here also from mujoco.dll (MSVC's build) against libmujoco.so (GCC's) in the controller's mj_inverse
-# and the plant's mj_step. ismc, fism and fismsc stay within 1e-12 rad (≤ 3.3e-14 measured). The robust
-# variants amplify it: the FMU's defaults are not sized for this arm and their switching term chatters
-# (rfism's torque swings between about ±2000 N·m from sample to sample), so a sample where s is near zero
-# switches on one platform and not the other; the difference grows by ~10³ every ~0.2 s until it is as
-# large as one switch moves the arm, then stays there: measured 6.8e-5 rad (rism), 3.8e-5 rad
-# (rfismsc), 7.1e-3 rad (rfism) over both trials, against a 1 rad swing of every joint. Bounded here at
-# 10× those, and for these three the loop must track alike on both: each trial's worst |e| within 10 %
-# (plus 1e-4 rad for an error that small) of Linux's.
-ARM_TOLERANCE = defaultdict(lambda: 1e-12, {"rism": 1e-3, "rfismsc": 1e-3, "rfism": 0.1})  # rad
-ARM_CHATTERING = ("rism", "rfism", "rfismsc")
-
-
-def worst_error_per_trial(loop: dict[str, np.ndarray], trials: int = 2) -> np.ndarray:
-    e = np.abs(np.array([loop[f"e_{j}"] for j in ARM_JOINTS]))
-    return e.reshape(len(ARM_JOINTS), trials, -1).max(axis=(0, 2))
+# and the plant's mj_step. The controller FMU starts from gains sized to this arm, as `arm-experiment`
+# sizes them, so no method chatters and the differences stay at the last bits: measured ≤ 3.2e-14 rad,
+# rfism 7.4e-9 rad (its network's weights integrate them over the trial, as on the two-link loops).
+# Bounded as the two-link loops are. (With the library's unsized gains the robust variants chattered and
+# the platforms parted by up to 7e-3 rad; `--no-sizing` still packages that controller.)
+ARM_TOLERANCE = defaultdict(lambda: 1e-12, {"rfism": 1e-6})  # rad
 
 
 @pytest.mark.parametrize("fmi", FMI_VERSIONS)
-def test_wine_arm_results_equal_linux_to_the_math_libraries_and_chattering(arm_runs, fmi):
+def test_wine_arm_results_equal_linux_to_the_math_libraries(arm_runs, fmi):
     for key, linux in arm_runs[fmi]["linux64"].items():
         win = arm_runs[fmi]["win64"][key]
         dq = np.abs(angles(win) - angles(linux)).max(axis=1)
@@ -301,6 +292,3 @@ def test_wine_arm_results_equal_linux_to_the_math_libraries_and_chattering(arm_r
         if differs.size:
             assert dq[differs[0]] <= LAST_BIT, (key, differs[0], dq[differs[0]])
         assert dq.max() <= ARM_TOLERANCE[key[1]], (key, dq.max())
-        if key[1] in ARM_CHATTERING:
-            np.testing.assert_allclose(worst_error_per_trial(win), worst_error_per_trial(linux), rtol=0.1, atol=1e-4,
-                                       err_msg=str(key))
