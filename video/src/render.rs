@@ -19,10 +19,11 @@ pub enum RenderError {
     #[error("--{name} {value}: expected an even number of pixels in 16..=4096 (H.264 in yuv420p needs even sizes)")]
     Size { name: &'static str, value: u32 },
     /// The MJCF could not be loaded (MuJoCo's message).
+    /// (Boxed, as `Arm`'s reason: MuJoCo's error is large and every `Result` of the renderer carries it.)
     #[error(transparent)]
-    Model(#[from] fosmc_mujoco::MujocoError),
+    Model(Box<fosmc_mujoco::MujocoError>),
     #[error("{}: {reason}", path.display())]
-    Arm { path: PathBuf, reason: fosmc_mujoco::MujocoError },
+    Arm { path: PathBuf, reason: Box<fosmc_mujoco::MujocoError> },
     /// `--camera` names no camera of the MJCF; `cameras` lists the ones it has.
     #[error("--camera `{name}`: {} has {}", path.display(), camera_choice(cameras))]
     NoCamera { name: String, path: PathBuf, cameras: Vec<String> },
@@ -148,8 +149,9 @@ impl Renderer {
     pub fn new(mjcf: &Path, options: &FrameOptions) -> Result<Renderer, RenderError> {
         check_size("width", options.width)?;
         check_size("height", options.height)?;
-        let model = load_model(mjcf).map_err(RenderError::Model)?;
-        let arm = ControlledArm::of(&model).map_err(|reason| RenderError::Arm { path: mjcf.to_path_buf(), reason })?;
+        let model = load_model(mjcf).map_err(|e| RenderError::Model(Box::new(e)))?;
+        let arm = ControlledArm::of(&model)
+            .map_err(|reason| RenderError::Arm { path: mjcf.to_path_buf(), reason: Box::new(reason) })?;
         let mut camera = match &options.camera {
             Some(name) => {
                 let id = model.name_to_id(MjtObjBase::mjOBJ_CAMERA, name).ok_or_else(|| RenderError::NoCamera {
@@ -161,7 +163,7 @@ impl Renderer {
             }
             None => MjvCamera::new_free(&model),
         };
-        let ghost_model = load_model(mjcf).map_err(RenderError::Model)?;
+        let ghost_model = load_model(mjcf).map_err(|e| RenderError::Model(Box::new(e)))?;
         let alloc = |e: &dyn std::fmt::Display| RenderError::Alloc { reason: e.to_string() };
         let mut data = MjData::try_new(Box::new(model)).map_err(|e| alloc(&e))?;
         let ghost = MjData::try_new(Box::new(ghost_model)).map_err(|e| alloc(&e))?;
