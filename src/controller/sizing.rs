@@ -272,6 +272,16 @@ pub struct JointSizing {
     /// linearised loop at the configured learning gain (above [`LEARNING_GROWTH`], the gain was cut);
     /// `None` for the pure sign, a sliding mode the linear loop does not describe.
     pub learning_growth: Option<f64>,
+    /// r_i: the bound of the acceleration the nominal model leaves uncovered along the reference
+    /// [rad/s²], `((1 − ρ)/ρ · max |τ̂_ff,i| + F_i) / M̂_ii` ("The uncovered model error").
+    pub uncovered_acceleration: f64,
+    /// r_i against the paper's arm's r of the joint it is compared to, 2 significant digits (0 where
+    /// nothing is uncovered).
+    pub uncovered_ratio: f64,
+    /// The error band the model error leaves, `(r − λ)/(k c)` with λ neglected, against the paper's on its
+    /// arm at the paper's gains: `ratio · k_paper c_paper / (k c)` (FISM, RFISM: `ratio · c_paper / c`).
+    /// Above 1 the bandwidth cap π/(10 dt) stopped k and c short of covering the error as the paper does.
+    pub band_against_paper: f64,
 }
 
 /// A configuration sized to an arm ([`ArmControllerConfig::sized`]).
@@ -347,6 +357,50 @@ fn paper_inertia() -> Result<[f64; 2]> {
     let reference = ArmReference::paper_sine();
     let (m, _) = along_reference(&mut TwoLinkParameters::default(), &reference, PAPER_TRIAL)?;
     Ok([m[0], m[1]])
+}
+
+/// The bound of the acceleration a nominal model ρ times the arm leaves uncovered along the reference at
+/// a joint whose nominal inertia is `inertia` and whose feedforward torque peaks at `peak_torque`
+/// (`max_t |τ̂_ff,i|`, [`reference_torque`]: inertia, gravity, damping, springs, Coriolis) under a pulse
+/// of amplitude `pulse`: `r_i = ((1 − ρ)/ρ · max_t |τ̂_ff,i| + pulse_i) / M̂_ii` [rad/s²]. The arm needs
+/// τ̂_ff / ρ, the model supplies τ̂_ff, so (1 − ρ)/ρ of it is missing; the pulse is missing whole. Through
+/// the arm's inertia M̂_ii / ρ both are an acceleration ρ r_i that the reaching law's ρ-scaled
+/// acceleration has to beat.
+fn uncovered_acceleration(peak_torque: f64, pulse: f64, inertia: f64, model_scale: f64) -> f64 {
+    ((1.0 - model_scale) / model_scale * peak_torque + pulse) / inertia
+}
+
+/// The paper's arm's [`uncovered_acceleration`] per joint along its own reference, at the same ρ and
+/// pulse: the model error the paper's gains were chosen against.
+fn paper_uncovered_acceleration(model_scale: f64, pulse: f64) -> Result<[f64; 2]> {
+    let reference = ArmReference::paper_sine();
+    let mut nominal = TwoLinkParameters::default().scaled(model_scale)?;
+    let (m, _) = along_reference(&mut nominal, &reference, PAPER_TRIAL)?;
+    let peak = reference_torque(&mut nominal, &reference, PAPER_TRIAL)?;
+    Ok([0, 1].map(|i| uncovered_acceleration(peak[i], pulse, m[i], model_scale)))
+}
+
+/// FISM and RFISM: k is the gain of the switching term k D^(1-β) sign(s) (eq. 32), there is no k s.
+fn switches_with_k(method: Method) -> bool {
+    method.surface() == Surface::Classic && method.reaching_law() == ReachingLaw::Fractional
+}
+
+/// The reaching gain k and the surface gain c of a joint whose uncovered model error is `ratio` times the
+/// paper's (r_i / r_paper, [`uncovered_acceleration`]), from the paper's `k` and `c` already capped at
+/// `cap` = π/(10 dt): both unchanged where the ratio is at most 1; else their product raised by the ratio,
+/// k first, then c, neither past the cap. The sliding variable's dynamics with the model error d,
+/// `ṡ = −ρ (λ sign(s) + k s) + d`, `|d| ≤ ρ r`, bring s into `|s| ≤ (r − λ)/k` and the error into
+/// `|e| ≤ (r − λ)/(k c)`: raising k c by r / r_paper keeps this band where the paper's gains put it on
+/// the paper's arm. FISM and RFISM have no k s: their k is the switching gain of a fractional reaching
+/// law, which a boundary layer already sizes against the torque limit (raising it widens the layer as
+/// k², so its gain within the layer falls); only their c is raised.
+fn raised_for_uncovered_error(method: Method, k: f64, c: f64, ratio: f64, cap: f64) -> (f64, f64) {
+    if ratio <= 1.0 {
+        return (k, c);
+    }
+    let raised_k = if switches_with_k(method) { k } else { (k * ratio).min(cap) };
+    let left = if raised_k > 0.0 && k > 0.0 { ratio * k / raised_k } else { ratio };
+    (raised_k, (c * left).min(cap))
 }
 
 /// The switching acceleration of `method`: what one sign(s) of the reaching law adds to a [rad/s²].
@@ -437,6 +491,8 @@ impl ArmControllerConfig {
         let trial = if cfg.trial_length > 0.0 { cfg.trial_length } else { PAPER_TRIAL };
         let (inertia, gravity) = along_reference(nominal, &cfg.reference, trial)?;
         let paper = paper_inertia()?;
+        let peak_torque = reference_torque(nominal, &cfg.reference, trial)?;
+        let paper_uncovered = paper_uncovered_acceleration(model_scale, pulse.amplitude)?;
         let dt = cfg.sample_time;
         let cap = bandwidth_cap(dt);
         let gains = cfg.joint_gains(n);
@@ -455,7 +511,18 @@ impl ArmControllerConfig {
             let paper_inertia = paper[i.min(1)];
             let sigma = two_digits(m / model_scale / paper_inertia);
             let g = gains[i];
-            let (k, lambda) = (g.k.min(cap), g.lambda);
+            let uncovered = uncovered_acceleration(peak_torque[i], sigma * pulse.amplitude, m, model_scale);
+            // The paper's r is positive whenever this joint's is: both come from the same ρ and pulse, and
+            // the paper's arm has inertia and gravity along its reference.
+            let uncovered_ratio = if uncovered > 0.0 { two_digits(uncovered / paper_uncovered[i.min(1)]) } else { 0.0 };
+            let (k, c_i) =
+                raised_for_uncovered_error(cfg.method, g.k.min(cap), cfg.c[i].min(cap), uncovered_ratio, cap);
+            let lambda = g.lambda;
+            let band_against_paper = if switches_with_k(cfg.method) {
+                uncovered_ratio * cfg.c[i] / c_i
+            } else {
+                uncovered_ratio * g.k * cfg.c[i] / (k * c_i)
+            };
             let gamma = sigma * g.gamma;
             let adaptation_gain = sigma * g.adaptation_gain;
             let a_sw = switching_acceleration(cfg.method, lambda, k, cfg.beta, dt);
@@ -469,7 +536,6 @@ impl ArmControllerConfig {
                 g.boundary_layer
             };
             let (centres, width) = cfg.joint_rbf(i);
-            let c_i = cfg.c[i].min(cap);
             let (mut learning_gain, mut adaptation_gain, mut learning_growth) =
                 (cfg.joint_learning_gain(i), adaptation_gain, None);
             if boundary_layer > 0.0 {
@@ -515,6 +581,9 @@ impl ArmControllerConfig {
                 switching_amplitude: amplitude,
                 headroom,
                 learning_growth,
+                uncovered_acceleration: uncovered,
+                uncovered_ratio,
+                band_against_paper,
             });
         }
         let disturbance =
@@ -533,21 +602,22 @@ impl SizedGains {
         let cfg = &self.config;
         let p = &cfg.per_joint;
         let mut s = format!(
-            "Gains sized to the arm ({}, dt = {} s; rules: σ = inertia / the paper's, 2 digits; γ, Γ and the pulse × σ; c, k ≤ π/(10 dt); \
-             φ > 0 where the switching torque A exceeds {} of the headroom H = limit − gravity; within φ > 0, Γ and L cut \
+            "Gains sized to the arm ({}, dt = {} s; rules: σ = inertia / the paper's, 2 digits; γ, Γ and the pulse × σ; \
+             k c × r / the paper's r where the model error r = ((1 − ρ)/ρ max|τ̂_ff| + pulse) / M̂_ii exceeds the paper's (FISM, RFISM: c), \
+             k first; c, k ≤ π/(10 dt); φ > 0 where the switching torque A exceeds {} of the headroom H = limit − gravity; within φ > 0, Γ and L cut \
              so that the linearised loop keeps its stability and no frequency grows by more than {} per trial)\n\n",
             cfg.method,
             cfg.sample_time,
             SWITCHING_SHARE,
             LEARNING_GROWTH
         );
-        s.push_str("| joint | M̂_ii [kg·m²] | gravity [N·m] | limit [N·m] | σ | c | λ | k | γ [N·m] | Γ | L | φ | A [N·m] | H [N·m] | pulse [N·m] |\n");
-        s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+        s.push_str("| joint | M̂_ii [kg·m²] | gravity [N·m] | limit [N·m] | σ | c | λ | k | γ [N·m] | Γ | L | φ | A [N·m] | H [N·m] | pulse [N·m] | r [rad/s²] | r / paper's | band / paper's |\n");
+        s.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
         for (i, j) in self.joints.iter().enumerate() {
             let name = names.get(i).map_or_else(|| (i + 1).to_string(), |n| n.as_ref().to_string());
             let _ = writeln!(
                 s,
-                "| {name} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {name} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 four_digits(j.nominal_inertia),
                 four_digits(j.gravity),
                 four_digits(j.torque_limit),
@@ -561,7 +631,23 @@ impl SizedGains {
                 four_digits(p.boundary_layer[i]),
                 four_digits(j.switching_amplitude),
                 four_digits(j.headroom),
-                four_digits(self.disturbance.amplitude[i])
+                four_digits(self.disturbance.amplitude[i]),
+                four_digits(j.uncovered_acceleration),
+                j.uncovered_ratio,
+                four_digits(j.band_against_paper)
+            );
+        }
+        // Where nothing was capped the band is 1 up to the rounding of k c's products: a relative 1e-9 above
+        // it is a cap, not rounding.
+        for (i, j) in self.joints.iter().enumerate().filter(|(_, j)| j.band_against_paper > 1.0 + 1e-9) {
+            let name = names.get(i).map_or_else(|| (i + 1).to_string(), |n| n.as_ref().to_string());
+            let _ = writeln!(
+                s,
+                "\nCapped: {name}'s model error is {} times the paper's; k and c stop at π/(10 dt) = {}, so its error band \
+                 (r − λ)/(k c) is {} times the paper's.",
+                j.uncovered_ratio,
+                four_digits(bandwidth_cap(cfg.sample_time)),
+                four_digits(j.band_against_paper)
             );
         }
         s
@@ -639,6 +725,8 @@ mod tests {
             let cfg = paper_config(method);
             let sized = cfg.clone().sized(&mut paper_nominal(), 0.8, Disturbance::default()).unwrap();
             assert_eq!(sized.joints.iter().map(|j| j.sigma).collect::<Vec<_>>(), [1.0, 1.0], "{method}");
+            // Its model error is the paper's (the ratio rounds to 1), so k and c stay the paper's.
+            assert_eq!(sized.joints.iter().map(|j| j.uncovered_ratio).collect::<Vec<_>>(), [1.0, 1.0], "{method}");
             let s = &sized.config;
             assert_eq!(s.c, cfg.c);
             let p = &s.per_joint;
@@ -831,6 +919,103 @@ mod tests {
         assert!(ismc.config.per_joint.boundary_layer[0] > 0.0);
         assert!(ismc.joints[0].learning_growth.unwrap() <= 1.0, "{:?}", ismc.joints[0]);
         assert_eq!(ismc.config.per_joint.learning_gain, [10.0]);
+    }
+
+    /// A joint whose inertia is small against its damping, as a Franka's wrist (2.6e-3 kg·m², 10 N·m·s/rad):
+    /// `M̂ a + D̂ q̇`, the nominal model 0.8 times the arm.
+    struct Damped {
+        m: f64,
+        d: f64,
+    }
+
+    impl NominalModel for Damped {
+        fn dof(&self) -> usize {
+            1
+        }
+        fn inverse_dynamics(&mut self, q: &[f64], dq: &[f64], a: &[f64], tau: &mut [f64]) -> Result<()> {
+            for (name, s) in [("q", q), ("dq", dq), ("a", a)] {
+                check_len(name, s, 1)?;
+            }
+            tau[0] = self.m * a[0] + self.d * dq[0];
+            Ok(())
+        }
+    }
+
+    /// The worst max|e| of each of `trials` trials of `cfg`'s controller on a joint of inertia `m` and
+    /// damping `d` whose nominal model is 0.8 times it, the arm restarting on the reference. The damping is
+    /// integrated implicitly, as MuJoCo's Euler integrator does (M/D = 2.6e-4 s is below the 2 ms step, where
+    /// an explicit step would diverge by itself).
+    fn damped_joint_trials(cfg: ArmControllerConfig, m: f64, d: f64, trials: usize) -> Vec<f64> {
+        let dt = cfg.sample_time;
+        let n = cfg.samples_per_trial().unwrap();
+        let r = cfg.reference.joints[0];
+        let mut ctl = ArmController::new(cfg, Damped { m: 0.8 * m, d: 0.8 * d }).unwrap();
+        (0..trials)
+            .map(|_| {
+                let (mut q, mut dq, mut worst) = (r.offset, r.amplitude * r.omega, 0.0f64);
+                for _ in 0..n {
+                    let out = ctl.sample(&[q], &[dq], None).unwrap();
+                    worst = worst.max(out.joints[0].e.abs());
+                    dq = (dq + dt * out.tau[0] / m) / (1.0 + dt * d / m);
+                    q += dt * dq;
+                }
+                worst
+            })
+            .collect()
+    }
+
+    /// The damping the inertia-only sizing does not cover: on a 2.6e-3 kg·m² joint with 10 N·m·s/rad at
+    /// 2 ms, following 0.3 sin 3t, the model leaves 0.2 of the damping torque (up to 2.7 N·m) uncovered,
+    /// r ≈ 9e2 rad/s², 26 times the paper's base joint's (the first joint is compared to it). Kept at the
+    /// paper's k = 50 and c = 40 (the inertia-only sizing), the error band (r − λ)/(k c) is 26 times the paper's; the
+    /// rule raises k c to the cap π/(10 dt) (k = c = 157) and says the band is still wider than the paper's.
+    /// Measured, 3 trials: the last trial's max|e| 0.21 rad at the paper's k, c and 0.031 rad sized; the
+    /// test asks for a fourfold improvement (the band's ratio, (157/50)(157/40) ≈ 12, is a bound, not a
+    /// prediction) and the sized error below the 0.05 rad the arms are asked to track within.
+    #[test]
+    fn the_reaching_and_surface_gains_cover_the_damping_the_model_misses() {
+        let (m, d) = (2.6e-3, 10.0);
+        let cfg = ArmControllerConfig {
+            sample_time: 2e-3,
+            trial_length: 5.0,
+            reference: ArmReference {
+                kind: Reference::Sine,
+                joints: vec![JointReference { amplitude: 0.3, omega: 3.0, ..JointReference::default() }],
+            },
+            ..ArmControllerConfig::for_joints(Method::Ismc, 1)
+        };
+        let sized = cfg.clone().sized(&mut Damped { m: 0.8 * m, d: 0.8 * d }, 0.8, Disturbance::default()).unwrap();
+        let j = sized.joints[0];
+        assert!(j.uncovered_ratio > 20.0, "{j:?}");
+        let cap = bandwidth_cap(2e-3);
+        assert_eq!((sized.config.per_joint.k[0], sized.config.c[0]), (cap, cap), "{j:?}");
+        assert!(j.band_against_paper > 1.0, "{j:?}");
+        assert!(sized.table(&["wrist"]).contains("Capped: wrist's model error is"), "{}", sized.table(&["wrist"]));
+        let inertia_only = ArmControllerConfig {
+            c: vec![40.0],
+            per_joint: JointGains { k: vec![50.0], ..sized.config.per_joint.clone() },
+            ..sized.config.clone()
+        };
+        let soft = damped_joint_trials(inertia_only, m, d, 3);
+        let raised = damped_joint_trials(sized.config.clone(), m, d, 3);
+        assert!(raised[2] < 0.25 * soft[2] && raised[2] < 0.05, "{raised:?} against {soft:?}");
+    }
+
+    /// The rule by itself: no change at or below the paper's model error; above it k first, then c, each
+    /// to the cap; FISM's and RFISM's k (their switching gain) never.
+    #[test]
+    fn the_gains_are_raised_by_the_model_errors_ratio_k_first() {
+        let cap = 100.0;
+        assert_eq!(raised_for_uncovered_error(Method::Ismc, 50.0, 40.0, 1.0, cap), (50.0, 40.0));
+        assert_eq!(raised_for_uncovered_error(Method::Ismc, 50.0, 40.0, 0.3, cap), (50.0, 40.0));
+        // ×1.5: k alone reaches 75.
+        assert_eq!(raised_for_uncovered_error(Method::Fismsc, 50.0, 40.0, 1.5, cap), (75.0, 40.0));
+        // ×4: k stops at 100 (×2), c takes the other ×2.
+        assert_eq!(raised_for_uncovered_error(Method::Rism, 50.0, 40.0, 4.0, cap), (100.0, 80.0));
+        // ×80: both at the cap.
+        assert_eq!(raised_for_uncovered_error(Method::Rfismsc, 50.0, 40.0, 80.0, cap), (cap, cap));
+        assert_eq!(raised_for_uncovered_error(Method::Fism, 50.0, 40.0, 2.0, cap), (50.0, 80.0));
+        assert_eq!(raised_for_uncovered_error(Method::Rfism, 50.0, 40.0, 80.0, cap), (50.0, cap));
     }
 
     /// What cannot be sized is refused by name: an external reference, a model without inertia, an
