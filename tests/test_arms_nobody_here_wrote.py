@@ -43,14 +43,15 @@ GOAL = 0.05
 #: actuators (measured: 0).
 NATIVE_TOLERANCE = 1e-12
 #: Per arm, the methods whose last trial is below GOAL on the sized defaults (measured: Pusher 3.6e-4 –
-#: 7.1e-3 rad, Jaco 1.7e-4 – 8.5e-3 rad). The Franka starts at its keyframe and its swing meets nothing,
-#: but no method nor the reference point gets below 0.10 rad (measured 0.103 – 0.27, the PD 0.139): its
-#: joints' damping (10 N·m·s/rad on wrists of 2e-3 kg·m², 100 on the others) is known to the nominal model
-#: only to the 0.8 of the model error, and gains sized by inertia alone do not overcome the rest (with
-#: `--model-scale 1` the PD reaches 5.2e-3 rad, ismc 3.9e-3).
+#: 7.1e-3 rad, Jaco 1.7e-4 – 8.5e-3 rad, Franka 0.015 – 0.035 rad). The Franka starts at its keyframe and its
+#: swing meets nothing; its joints' damping (10 N·m·s/rad on wrists of 2e-3 kg·m², 100 on the others) is known
+#: to the nominal model only to the 0.8 of the model error, and the sizing raises k c by each joint's
+#: uncovered model error against the paper's (to π/(10 dt)), which brings five methods below GOAL. FISM stays
+#: at 0.26 rad: its only reaching term, the switching k D^(1-β) sign(s), is held by the 12 N·m limits inside
+#: boundary layers that leave little restoring gain. The reference point (a PD, not sized by the rule) 0.139.
 EXPECTED_TO_TRACK = {
     "pusher": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
-    "franka_kitchen": [],
+    "franka_kitchen": ["ismc", "rism", "rfism", "fismsc", "rfismsc"],
     "jaco": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
 }
 
