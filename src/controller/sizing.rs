@@ -23,6 +23,22 @@
 //!   arm-independent: the law's τ = M̂ a + b̂ turns them into the arm's torques. They only have to
 //!   respect the sample rate: c_i and k_i are capped at `π / (10 dt)`, a twentieth of the sample rate
 //!   2π/dt (314 rad/s at the paper's 1 ms, above its c = 40 and k = 50).
+//! - **The uncovered model error raises k and c.** The model error a joint must reject is not
+//!   proportional to its inertia: with the nominal model ρ times the arm, (1 − ρ)/ρ of the feedforward
+//!   torque along the reference, `τ̂_ff = M̂(q_d) q̈_d + b̂(q_d, q̇_d)` (inertia, gravity, damping, springs,
+//!   Coriolis), is missing, and the pulse whole. Through the arm's inertia this is the acceleration bound
+//!   `r_i = ((1 − ρ)/ρ · max |τ̂_ff,i| + F_i) / M̂_ii` (ρ r_i at the arm) that the reaching law has to beat:
+//!   from `ṡ = −ρ (λ sign(s) + k s) + d`, `|d| ≤ ρ r_i`, the error comes into the band
+//!   `|e| ≤ (r_i − λ)/(k c)`. The paper's λ = 0.5 does not cover its own arm's r (3.3 and 6.4 rad/s²);
+//!   its k c and its learning keep the band small. The rule keeps the band where the paper's gains put
+//!   it on the paper's arm: where `r_i / r_paper,j` (2 digits, j as for σ) exceeds 1, the product k c is
+//!   raised by that ratio, k first, then c, neither past the cap π/(10 dt); FISM and RFISM, whose k is
+//!   the switching gain of k D^(1-β) sign(s) and has no k s beside it, get only c raised (a larger k
+//!   widens their boundary layer as k², which lowers its gain k/φ). Where the cap stops k c short,
+//!   [`JointSizing::band_against_paper`] is above 1 and the table says so. On the paper's arm the ratio
+//!   is 1 and nothing moves. Measured on the Franka kitchen's wrist (2.6e-3 kg·m², 10 N·m·s/rad, the
+//!   damping dominating the inertia within the 2 ms sample): r_7 = 516 rad/s², 80 times the paper's; with
+//!   k = c = 157 rad/s, the cap, ISMC's worst last-trial max|e| went 0.129 → 0.029 rad.
 //! - **RBF centres and width** stay the paper's: the network's inputs (e, ė) are in the joint's own
 //!   units (rad, rad/s for a hinge), whatever the arm's masses; only its output, a torque, scales (Γ_i).
 //! - **Boundary layer.** The switching terms flip by `A_i = 2 (M̂_ii a_sw + γ_i)` [N·m] when s changes
