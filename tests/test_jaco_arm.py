@@ -54,8 +54,11 @@ def jaco_mjcf() -> Path:
 
 @pytest.fixture(scope="module")
 def jaco(mujoco_fmu, jaco_mjcf, tmp_path_factory) -> dict[str, Path]:
-    """The Jaco's controller and MuJoCo plant FMUs, packaged from the wheel's file as it is, extracted."""
-    return packaged_pair(jaco_mjcf, tmp_path_factory.mktemp("jaco"))
+    """The Jaco's controller and MuJoCo plant FMUs, packaged from the wheel's file as it is, extracted; the
+    controller on the library's gains (`--no-sizing`), which every method shares, as `arm-experiment
+    --no-sizing` runs them below (a sized controller FMU is sized for one method: the sized pairs are
+    compared per method in test_arms_nobody_here_wrote.py)."""
+    return packaged_pair(jaco_mjcf, tmp_path_factory.mktemp("jaco"), "--no-sizing")
 
 
 @pytest.fixture(scope="module")
