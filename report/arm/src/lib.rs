@@ -8,6 +8,7 @@
 //! its own so that fosmc-report, which the `fosmc` command and the Python module build on, never links
 //! MuJoCo, and the MuJoCo crates, whose code is packaged into FMUs, never link the plotting and font stack.
 
+pub mod flags;
 pub mod tables;
 pub mod tune;
 

@@ -21,7 +21,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Parser;
-use fosmc::Method;
+use fosmc_arm::flags::ArmFlags;
 use fosmc_arm::{write_outputs, OutputOptions};
 use fosmc_mujoco::experiment::{run, ArmExperimentConfig};
 
@@ -32,34 +32,11 @@ use fosmc_mujoco::experiment::{run, ArmExperimentConfig};
     about = "The six methods on an n-joint MJCF arm (MuJoCo): tables, metrics, figures, trajectories"
 )]
 struct Cli {
-    /// TOML file with any field of `ArmExperimentConfig` (models/*.toml); the flags below override it.
-    #[arg(long, value_name = "FILE")]
-    config: Option<PathBuf>,
-    /// The arm's MJCF (the true model the plant simulates).
-    #[arg(long, value_name = "FILE")]
-    mjcf: Option<PathBuf>,
-    /// A separate nominal MJCF for the controller (default: the arm's own, scaled by the model scale).
-    #[arg(long, value_name = "FILE")]
-    nominal: Option<PathBuf>,
-    /// Methods to run, comma-separated (ismc, rism, fism, rfism, fismsc, rfismsc).
-    #[arg(long, value_name = "LIST", value_delimiter = ',')]
-    method: Vec<Method>,
+    #[command(flatten)]
+    arm: ArmFlags,
     /// Trials per method.
     #[arg(long, value_name = "N")]
     trials: Option<usize>,
-    /// ρ: the nominal model is ρ · mj_inverse.
-    #[arg(long, value_name = "RHO", allow_negative_numbers = true)]
-    model_scale: Option<f64>,
-    /// The disturbance pulse's amplitude on every joint [N·m].
-    #[arg(long, value_name = "F", allow_negative_numbers = true)]
-    disturbance_amplitude: Option<f64>,
-    /// The joints to control, comma-separated MJCF names (default: the actuated hinge and slide joints).
-    #[arg(long, value_name = "LIST", value_delimiter = ',')]
-    joints: Vec<String>,
-    /// The MJCF keyframe the arm and its scene start from and the default reference swings about:
-    /// `first` (default: the first keyframe, if any), `none` (qpos0 as compiled), a name or a 0-based index.
-    #[arg(long, value_name = "NAME|none")]
-    keyframe: Option<String>,
     /// Output directory.
     #[arg(long, value_name = "DIR", default_value = "results/arm")]
     out: PathBuf,
@@ -72,10 +49,6 @@ struct Cli {
     /// Skip the per-sample trajectory CSV files.
     #[arg(long)]
     no_trajectories: bool,
-    /// Run the gains, the pulse and the default reference as configured instead of sized to the arm
-    /// (`size_gains = false`): what the controller FMU's defaults are.
-    #[arg(long)]
-    no_sizing: bool,
     /// Render each method's first and last trial into videos/METHOD.mp4 and .gif (from the trajectory files).
     #[arg(long)]
     video: bool,
@@ -86,36 +59,9 @@ struct Cli {
 
 impl Cli {
     fn config(&self) -> Result<ArmExperimentConfig, String> {
-        let mut config = match &self.config {
-            Some(path) => ArmExperimentConfig::from_toml_file(path)?,
-            None => ArmExperimentConfig::default(),
-        };
-        if let Some(m) = &self.mjcf {
-            config.mjcf = m.clone();
-        }
-        if let Some(m) = &self.nominal {
-            config.nominal = Some(m.clone());
-        }
-        if !self.method.is_empty() {
-            config.methods = self.method.clone();
-        }
+        let mut config = self.arm.config()?;
         if let Some(t) = self.trials {
             config.trials = t;
-        }
-        if let Some(rho) = self.model_scale {
-            config.model_scale = rho;
-        }
-        if self.no_sizing {
-            config.size_gains = false;
-        }
-        if let Some(f) = self.disturbance_amplitude {
-            config.disturbance.amplitude = f;
-        }
-        if !self.joints.is_empty() {
-            config.joints = self.joints.clone();
-        }
-        if let Some(k) = &self.keyframe {
-            config.keyframe = k.clone();
         }
         Ok(config)
     }

@@ -2,7 +2,8 @@
 //! torque limits (the rules: `fosmc_arm::tune`); one `arm-experiment` configuration per method written.
 //!
 //! ```text
-//! tune [--config FILE.toml] [--mjcf ARM.xml] [--method ismc,...] [--trials N] [--threads N] [--out DIR]
+//! tune [--config FILE.toml] [--mjcf ARM.xml] [--method ismc,...] [--joints a,b] [--keyframe K] [--model-scale RHO]
+//!      [--trials N] [--threads N] [--out DIR]
 //! ```
 
 use std::path::PathBuf;
@@ -10,7 +11,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Parser;
-use fosmc::Method;
+use fosmc_arm::flags::ArmFlags;
 use fosmc_arm::tune::{best, search, to_toml, tuned_config, BANDWIDTH_SCALES, TORQUE_SCALES};
 use fosmc_mujoco::experiment::ArmExperimentConfig;
 
@@ -21,15 +22,9 @@ use fosmc_mujoco::experiment::ArmExperimentConfig;
     about = "Search each method's gains on an MJCF arm; write one arm-experiment TOML per method"
 )]
 struct Cli {
-    /// TOML file with any field of `ArmExperimentConfig` (the starting point; flags override it).
-    #[arg(long, value_name = "FILE")]
-    config: Option<PathBuf>,
-    /// The arm's MJCF.
-    #[arg(long, value_name = "FILE")]
-    mjcf: Option<PathBuf>,
-    /// Methods to tune, comma-separated (default: all six).
-    #[arg(long, value_name = "LIST", value_delimiter = ',')]
-    method: Vec<Method>,
+    /// The arm and the configuration the search starts from (`--no-sizing`: from the configured gains).
+    #[command(flatten)]
+    arm: ArmFlags,
     /// Trials per candidate (3: enough for the learning to show).
     #[arg(long, value_name = "N", default_value_t = 3)]
     trials: usize,
@@ -42,16 +37,7 @@ struct Cli {
 }
 
 fn run_cli(cli: &Cli) -> Result<(), String> {
-    let mut config = match &cli.config {
-        Some(path) => ArmExperimentConfig::from_toml_file(path)?,
-        None => ArmExperimentConfig::default(),
-    };
-    if let Some(m) = &cli.mjcf {
-        config.mjcf = m.clone();
-    }
-    if !cli.method.is_empty() {
-        config.methods = cli.method.clone();
-    }
+    let mut config = cli.arm.config()?;
     if cli.trials == 0 {
         return Err("invalid value for `--trials`: 0 (expected at least 1)".into());
     }
