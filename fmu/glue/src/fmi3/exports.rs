@@ -115,6 +115,7 @@ fn set_time() -> FmuError {
 #[inline]
 pub unsafe fn do_step(
     instance: Fmi3Instance,
+    call: Call,
     t: Fmi3Float64,
     h: Fmi3Float64,
     flags: [*mut Fmi3Boolean; 3],
@@ -122,7 +123,7 @@ pub unsafe fn do_step(
 ) -> Fmi3Status {
     // One test for the four pointers (the hot path); which one is NULL is worked out only then.
     if flags[0].is_null() | flags[1].is_null() | flags[2].is_null() | last_successful_time.is_null() {
-        return unsafe { do_step_null_argument(instance, flags.map(|f| f.is_null())) };
+        return unsafe { do_step_null_argument(instance, call, flags.map(|f| f.is_null())) };
     }
     // SAFETY: non-NULL (checked) out-parameters are valid for writes (the standard's contract). The step is
     // taken whole or not at all (never an early return): t + h is the time reached (after a failed step the
@@ -131,18 +132,18 @@ pub unsafe fn do_step(
         flags.iter().for_each(|f| **f = FMI3_FALSE);
         *last_successful_time = t + h;
     }
-    unsafe { crate::ffi::exports::do_step(instance, Call::Fmi3DoStep, t, h) }.into()
+    unsafe { crate::ffi::exports::do_step(instance, call, t, h) }.into()
 }
 
 /// The error of an `fmi3DoStep` given a NULL out-parameter (out of the hot path): the first of
 /// `eventHandlingNeeded`, `terminateSimulation`, `earlyReturn` that `null` says is NULL, else
 /// `lastSuccessfulTime`.
 #[cold]
-unsafe fn do_step_null_argument(instance: Fmi3Instance, null: [bool; 3]) -> Fmi3Status {
+unsafe fn do_step_null_argument(instance: Fmi3Instance, call: Call, null: [bool; 3]) -> Fmi3Status {
     let names = ["eventHandlingNeeded", "terminateSimulation", "earlyReturn"];
     let which = null.iter().zip(names).find(|(n, _)| **n).map_or("lastSuccessfulTime", |(_, name)| name);
     let refuse = |_: &mut dyn DynInstance| ok(Err(FmuError::refused(format!("argument {which} is NULL"))));
-    unsafe { with_instance(instance, Call::Fmi3DoStep, String::new, refuse) }.into()
+    unsafe { with_instance(instance, call, String::new, refuse) }.into()
 }
 
 #[cfg(test)]

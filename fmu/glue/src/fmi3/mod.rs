@@ -39,7 +39,6 @@ macro_rules! export_fmi3 {
             use $crate::ffi::exports as g;
             use $crate::fmi3::exports as g3;
             use $crate::fmi3::types::*;
-            use $crate::state_machine::Call;
             const SERVED: &[$crate::component::Served] = &[$($crate::component::Served::of::<$model>()),+];
             // The base types no variable of these FMUs has: the arguments are checked, then any value
             // reference is refused (unknown, or of another type).
@@ -76,159 +75,153 @@ macro_rules! export_fmi3 {
                 ) -> Fmi3Instance = g3::refuse_interface(
                     "fmi3InstantiateScheduledExecution", instance_name, instance_environment, log_message
                 );
-                fmi3FreeInstance(c: Fmi3Instance) = g::free_instance(c, Call::Fmi3FreeInstance);
-                fmi3SetDebugLogging(c: Fmi3Instance, on: Fmi3Boolean, n: usize, names: *const Fmi3String) -> Fmi3Status
-                    = g::set_debug_logging(c, Call::Fmi3SetDebugLogging, on != FMI3_FALSE, n, names);
+                fmi3FreeInstance[ALWAYS](c: Fmi3Instance) = g::free_instance(c, CALL);
+                fmi3SetDebugLogging[ANY](c: Fmi3Instance, on: Fmi3Boolean, n: usize, names: *const Fmi3String)
+                    -> Fmi3Status = g::set_debug_logging(c, CALL, on != FMI3_FALSE, n, names);
                 // FMI 2.0's fmi2SetupExperiment and fmi2EnterInitializationMode in one.
-                fmi3EnterInitializationMode(
+                fmi3EnterInitializationMode[INSTANTIATED](
                     c: Fmi3Instance, tolerance_defined: Fmi3Boolean, tolerance: Fmi3Float64,
                     start_time: Fmi3Float64, stop_time_defined: Fmi3Boolean, stop_time: Fmi3Float64,
                 ) -> Fmi3Status = g::setup_experiment(
-                    c, Call::Fmi3EnterInitializationMode, (tolerance_defined.into(), tolerance), start_time,
+                    c, CALL, (tolerance_defined.into(), tolerance), start_time,
                     (stop_time_defined.into(), stop_time), true,
                 );
                 // Step Mode follows (no Event Mode).
-                fmi3ExitInitializationMode(c: Fmi3Instance) -> Fmi3Status
-                    = g::simple(c, Call::Fmi3ExitInitializationMode, |i| i.exit_initialization_mode());
-                fmi3Terminate(c: Fmi3Instance) -> Fmi3Status = g::simple(c, Call::Fmi3Terminate, |i| i.terminate());
-                fmi3Reset(c: Fmi3Instance) -> Fmi3Status = g::simple(c, Call::Fmi3Reset, |i| i.reset());
-                fmi3GetBinary(
+                fmi3ExitInitializationMode[INITIALIZATION](c: Fmi3Instance) -> Fmi3Status
+                    = g::simple(c, CALL, |i| i.exit_initialization_mode());
+                fmi3Terminate[STEP](c: Fmi3Instance) -> Fmi3Status = g::simple(c, CALL, |i| i.terminate());
+                fmi3Reset[ANY](c: Fmi3Instance) -> Fmi3Status = g::simple(c, CALL, |i| i.reset());
+                fmi3GetBinary[READ](
                     c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, _sizes: *mut usize,
                     values: *mut Fmi3Binary, n: usize,
-                ) -> Fmi3Status = g::get(c, Call::Fmi3GetBinary, (vr, nvr), (values, n), none_of!("Binary"));
-                fmi3SetBinary(
+                ) -> Fmi3Status = g::get(c, CALL, (vr, nvr), (values, n), none_of!("Binary"));
+                fmi3SetBinary[WRITE](
                     c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, _sizes: *const usize,
                     values: *const Fmi3Binary, n: usize,
-                ) -> Fmi3Status = g::set(c, Call::Fmi3SetBinary, (vr, nvr), (values, n), none_of!("Binary"));
-                fmi3GetClock(c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Clock)
-                    -> Fmi3Status
-                    = g::get(c, Call::Fmi3GetClock, (vr, nvr), (values, nvr), none_of!("Clock"));
-                fmi3SetClock(c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Clock)
-                    -> Fmi3Status
-                    = g::set(c, Call::Fmi3SetClock, (vr, nvr), (values, nvr), none_of!("Clock"));
-                fmi3GetFMUState(c: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status
-                    = g::get_fmu_state(c, Call::Fmi3GetFmuState, state);
-                fmi3SetFMUState(c: Fmi3Instance, state: Fmi3FmuState) -> Fmi3Status
-                    = g::set_fmu_state(c, Call::Fmi3SetFmuState, state);
-                fmi3FreeFMUState(c: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status
-                    = g::free_fmu_state(c, Call::Fmi3FreeFmuState, state);
-                fmi3SerializedFMUStateSize(c: Fmi3Instance, state: Fmi3FmuState, size: *mut usize) -> Fmi3Status
-                    = g::serialized_fmu_state_size(c, Call::Fmi3SerializedFmuStateSize, state, size);
-                fmi3SerializeFMUState(c: Fmi3Instance, state: Fmi3FmuState, bytes: *mut Fmi3Byte, size: usize)
-                    -> Fmi3Status
-                    = g::serialize_fmu_state(c, Call::Fmi3SerializeFmuState, state, bytes, size);
-                fmi3DeserializeFMUState(c: Fmi3Instance, bytes: *const Fmi3Byte, size: usize, state: *mut Fmi3FmuState)
-                    -> Fmi3Status
-                    = g::deserialize_fmu_state(c, Call::Fmi3DeserializeFmuState, bytes, size, state);
-                fmi3DoStep(
+                ) -> Fmi3Status = g::set(c, CALL, (vr, nvr), (values, n), none_of!("Binary"));
+                fmi3GetClock[READ](c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *mut Fmi3Clock)
+                    -> Fmi3Status = g::get(c, CALL, (vr, nvr), (values, nvr), none_of!("Clock"));
+                fmi3SetClock[WRITE](
+                    c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: usize, values: *const Fmi3Clock,
+                ) -> Fmi3Status = g::set(c, CALL, (vr, nvr), (values, nvr), none_of!("Clock"));
+                fmi3GetFMUState[ANY](c: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status
+                    = g::get_fmu_state(c, CALL, state);
+                fmi3SetFMUState[ANY](c: Fmi3Instance, state: Fmi3FmuState) -> Fmi3Status
+                    = g::set_fmu_state(c, CALL, state);
+                fmi3FreeFMUState[ANY](c: Fmi3Instance, state: *mut Fmi3FmuState) -> Fmi3Status
+                    = g::free_fmu_state(c, CALL, state);
+                fmi3SerializedFMUStateSize[ANY](c: Fmi3Instance, state: Fmi3FmuState, size: *mut usize) -> Fmi3Status
+                    = g::serialized_fmu_state_size(c, CALL, state, size);
+                fmi3SerializeFMUState[ANY](c: Fmi3Instance, state: Fmi3FmuState, bytes: *mut Fmi3Byte, size: usize)
+                    -> Fmi3Status = g::serialize_fmu_state(c, CALL, state, bytes, size);
+                fmi3DeserializeFMUState[ANY](
+                    c: Fmi3Instance, bytes: *const Fmi3Byte, size: usize, state: *mut Fmi3FmuState,
+                ) -> Fmi3Status = g::deserialize_fmu_state(c, CALL, bytes, size, state);
+                fmi3DoStep[STEP](
                     c: Fmi3Instance, t: Fmi3Float64, h: Fmi3Float64, _no_set_prior: Fmi3Boolean,
                     event_handling_needed: *mut Fmi3Boolean, terminate_simulation: *mut Fmi3Boolean,
                     early_return: *mut Fmi3Boolean, last_successful_time: *mut Fmi3Float64,
                 ) -> Fmi3Status = g3::do_step(
-                    c, t, h, [event_handling_needed, terminate_simulation, early_return], last_successful_time
+                    c, CALL, t, h, [event_handling_needed, terminate_simulation, early_return], last_successful_time
                 );
             }
             $crate::__get_set! { fmi3;
-                Fmi3Float64: fmi3GetFloat64 Fmi3GetFloat64 g3::read_float64,
-                    fmi3SetFloat64 Fmi3SetFloat64 g3::write_float64;
-                Fmi3Int32: fmi3GetInt32 Fmi3GetInt32 |i, v, o| i.get_integer(v, o),
-                    fmi3SetInt32 Fmi3SetInt32 |i, v, x| i.set_integer(v, x);
-                Fmi3Boolean: fmi3GetBoolean Fmi3GetBoolean g::read_booleans(u8::from),
-                    fmi3SetBoolean Fmi3SetBoolean g::write_booleans(|b: Fmi3Boolean| b != FMI3_FALSE);
+                Fmi3Float64: fmi3GetFloat64 g3::read_float64, fmi3SetFloat64 g3::write_float64;
+                Fmi3Int32: fmi3GetInt32 |i, v, o| i.get_integer(v, o), fmi3SetInt32 |i, v, x| i.set_integer(v, x);
+                Fmi3Boolean: fmi3GetBoolean g::read_booleans(u8::from),
+                    fmi3SetBoolean g::write_booleans(|b: Fmi3Boolean| b != FMI3_FALSE);
                 // No String variable is settable: the call says why.
-                Fmi3String: fmi3GetString Fmi3GetString g::read_strings,
-                    fmi3SetString Fmi3SetString |i, v, _| i.set_string(v);
+                Fmi3String: fmi3GetString g::read_strings, fmi3SetString |i, v, _| i.set_string(v);
                 // The base types no variable of these FMUs has.
-                f32: fmi3GetFloat32 Fmi3GetFloat32 none_of!("Float32"),
-                    fmi3SetFloat32 Fmi3SetFloat32 none_of!("Float32");
-                i8: fmi3GetInt8 Fmi3GetInt8 none_of!("Int8"), fmi3SetInt8 Fmi3SetInt8 none_of!("Int8");
-                u8: fmi3GetUInt8 Fmi3GetUInt8 none_of!("UInt8"), fmi3SetUInt8 Fmi3SetUInt8 none_of!("UInt8");
-                i16: fmi3GetInt16 Fmi3GetInt16 none_of!("Int16"), fmi3SetInt16 Fmi3SetInt16 none_of!("Int16");
-                u16: fmi3GetUInt16 Fmi3GetUInt16 none_of!("UInt16"), fmi3SetUInt16 Fmi3SetUInt16 none_of!("UInt16");
-                u32: fmi3GetUInt32 Fmi3GetUInt32 none_of!("UInt32"), fmi3SetUInt32 Fmi3SetUInt32 none_of!("UInt32");
-                i64: fmi3GetInt64 Fmi3GetInt64 none_of!("Int64"), fmi3SetInt64 Fmi3SetInt64 none_of!("Int64");
-                u64: fmi3GetUInt64 Fmi3GetUInt64 none_of!("UInt64"), fmi3SetUInt64 Fmi3SetUInt64 none_of!("UInt64");
+                f32: fmi3GetFloat32 none_of!("Float32"), fmi3SetFloat32 none_of!("Float32");
+                i8: fmi3GetInt8 none_of!("Int8"), fmi3SetInt8 none_of!("Int8");
+                u8: fmi3GetUInt8 none_of!("UInt8"), fmi3SetUInt8 none_of!("UInt8");
+                i16: fmi3GetInt16 none_of!("Int16"), fmi3SetInt16 none_of!("Int16");
+                u16: fmi3GetUInt16 none_of!("UInt16"), fmi3SetUInt16 none_of!("UInt16");
+                u32: fmi3GetUInt32 none_of!("UInt32"), fmi3SetUInt32 none_of!("UInt32");
+                i64: fmi3GetInt64 none_of!("Int64"), fmi3SetInt64 none_of!("Int64");
+                u64: fmi3GetUInt64 none_of!("UInt64"), fmi3SetUInt64 none_of!("UInt64");
             }
             // What this FMU does not provide: each is refused with the reason (the capability flag).
             $crate::__not_provided! { Fmi3Status;
-                "this FMU has no Event Mode (hasEventMode = false)" {
-                    fmi3EnterEventMode Fmi3EnterEventMode();
-                    fmi3UpdateDiscreteStates Fmi3UpdateDiscreteStates(
+                "this FMU has no Event Mode (hasEventMode = false)" in ANY {
+                    fmi3EnterEventMode();
+                    fmi3UpdateDiscreteStates(
                         *mut Fmi3Boolean, *mut Fmi3Boolean, *mut Fmi3Boolean, *mut Fmi3Boolean, *mut Fmi3Boolean,
                         *mut Fmi3Float64,
                     );
                 }
-                "providesPerElementDependencies = false (see ModelStructure)" {
-                    fmi3GetNumberOfVariableDependencies Fmi3GetNumberOfVariableDependencies(
+                "providesPerElementDependencies = false (see ModelStructure)" in ANY {
+                    fmi3GetNumberOfVariableDependencies(
                         Fmi3ValueReference, *mut usize,
                     );
-                    fmi3GetVariableDependencies Fmi3GetVariableDependencies(
+                    fmi3GetVariableDependencies(
                         Fmi3ValueReference, *mut usize, *mut Fmi3ValueReference, *mut usize, *mut Fmi3DependencyKind,
                         usize,
                     );
                 }
-                "providesDirectionalDerivatives = false" {
-                    fmi3GetDirectionalDerivative Fmi3GetDirectionalDerivative(
+                "providesDirectionalDerivatives = false" in ANY {
+                    fmi3GetDirectionalDerivative(
                         *const Fmi3ValueReference, usize, *const Fmi3ValueReference, usize, *const Fmi3Float64, usize,
                         *mut Fmi3Float64, usize,
                     );
                 }
-                "providesAdjointDerivatives = false" {
-                    fmi3GetAdjointDerivative Fmi3GetAdjointDerivative(
+                "providesAdjointDerivatives = false" in ANY {
+                    fmi3GetAdjointDerivative(
                         *const Fmi3ValueReference, usize, *const Fmi3ValueReference, usize, *const Fmi3Float64, usize,
                         *mut Fmi3Float64, usize,
                     );
                 }
                 "no structural parameters, so no Configuration Mode (set parameters in Instantiated or Initialization \
-                 Mode)" {
-                    fmi3EnterConfigurationMode Fmi3EnterConfigurationMode();
+                 Mode)" in ANY {
+                    fmi3EnterConfigurationMode();
                 }
-                "no structural parameters, so no Configuration Mode" {
-                    fmi3ExitConfigurationMode Fmi3ExitConfigurationMode();
+                "no structural parameters, so no Configuration Mode" in ANY {
+                    fmi3ExitConfigurationMode();
                 }
-                "no clocks" {
-                    fmi3GetIntervalDecimal Fmi3GetIntervalDecimal(
+                "no clocks" in ANY {
+                    fmi3GetIntervalDecimal(
                         *const Fmi3ValueReference, usize, *mut Fmi3Float64, *mut Fmi3IntervalQualifier,
                     );
-                    fmi3GetIntervalFraction Fmi3GetIntervalFraction(
+                    fmi3GetIntervalFraction(
                         *const Fmi3ValueReference, usize, *mut u64, *mut u64, *mut Fmi3IntervalQualifier,
                     );
-                    fmi3GetShiftDecimal Fmi3GetShiftDecimal(*const Fmi3ValueReference, usize, *mut Fmi3Float64);
-                    fmi3GetShiftFraction Fmi3GetShiftFraction(*const Fmi3ValueReference, usize, *mut u64, *mut u64);
-                    fmi3SetIntervalDecimal Fmi3SetIntervalDecimal(*const Fmi3ValueReference, usize, *const Fmi3Float64);
-                    fmi3SetIntervalFraction Fmi3SetIntervalFraction(
+                    fmi3GetShiftDecimal(*const Fmi3ValueReference, usize, *mut Fmi3Float64);
+                    fmi3GetShiftFraction(*const Fmi3ValueReference, usize, *mut u64, *mut u64);
+                    fmi3SetIntervalDecimal(*const Fmi3ValueReference, usize, *const Fmi3Float64);
+                    fmi3SetIntervalFraction(
                         *const Fmi3ValueReference, usize, *const u64, *const u64,
                     );
-                    fmi3SetShiftDecimal Fmi3SetShiftDecimal(*const Fmi3ValueReference, usize, *const Fmi3Float64);
-                    fmi3SetShiftFraction Fmi3SetShiftFraction(*const Fmi3ValueReference, usize, *const u64, *const u64);
+                    fmi3SetShiftDecimal(*const Fmi3ValueReference, usize, *const Fmi3Float64);
+                    fmi3SetShiftFraction(*const Fmi3ValueReference, usize, *const u64, *const u64);
                 }
-                "providesEvaluateDiscreteStates = false" {
-                    fmi3EvaluateDiscreteStates Fmi3EvaluateDiscreteStates();
+                "providesEvaluateDiscreteStates = false" in ANY {
+                    fmi3EvaluateDiscreteStates();
                 }
-                "this FMU has no Event Mode: fmi3ExitInitializationMode enters Step Mode" {
-                    fmi3EnterStepMode Fmi3EnterStepMode();
+                "this FMU has no Event Mode: fmi3ExitInitializationMode enters Step Mode" in ANY {
+                    fmi3EnterStepMode();
                 }
-                "maxOutputDerivativeOrder = 0" {
-                    fmi3GetOutputDerivatives Fmi3GetOutputDerivatives(
+                "maxOutputDerivativeOrder = 0" in ANY {
+                    fmi3GetOutputDerivatives(
                         *const Fmi3ValueReference, usize, *const Fmi3Int32, *mut Fmi3Float64, usize,
                     );
                 }
-                "a Scheduled Execution function (this FMU is Co-Simulation only)" {
-                    fmi3ActivateModelPartition Fmi3ActivateModelPartition(Fmi3ValueReference, Fmi3Float64);
+                "a Scheduled Execution function (this FMU is Co-Simulation only)" in ANY {
+                    fmi3ActivateModelPartition(Fmi3ValueReference, Fmi3Float64);
                 }
-                "a Model Exchange function (this FMU is Co-Simulation only)" {
-                    fmi3EnterContinuousTimeMode Fmi3EnterContinuousTimeMode();
-                    fmi3CompletedIntegratorStep Fmi3CompletedIntegratorStep(
+                "a Model Exchange function (this FMU is Co-Simulation only)" in ANY {
+                    fmi3EnterContinuousTimeMode();
+                    fmi3CompletedIntegratorStep(
                         Fmi3Boolean, *mut Fmi3Boolean, *mut Fmi3Boolean,
                     );
-                    fmi3SetTime Fmi3SetTime(Fmi3Float64);
-                    fmi3SetContinuousStates Fmi3SetContinuousStates(*const Fmi3Float64, usize);
-                    fmi3GetContinuousStateDerivatives Fmi3GetContinuousStateDerivatives(*mut Fmi3Float64, usize);
-                    fmi3GetEventIndicators Fmi3GetEventIndicators(*mut Fmi3Float64, usize);
-                    fmi3GetContinuousStates Fmi3GetContinuousStates(*mut Fmi3Float64, usize);
-                    fmi3GetNominalsOfContinuousStates Fmi3GetNominalsOfContinuousStates(*mut Fmi3Float64, usize);
-                    fmi3GetNumberOfEventIndicators Fmi3GetNumberOfEventIndicators(*mut usize);
-                    fmi3GetNumberOfContinuousStates Fmi3GetNumberOfContinuousStates(*mut usize);
+                    fmi3SetTime(Fmi3Float64);
+                    fmi3SetContinuousStates(*const Fmi3Float64, usize);
+                    fmi3GetContinuousStateDerivatives(*mut Fmi3Float64, usize);
+                    fmi3GetEventIndicators(*mut Fmi3Float64, usize);
+                    fmi3GetContinuousStates(*mut Fmi3Float64, usize);
+                    fmi3GetNominalsOfContinuousStates(*mut Fmi3Float64, usize);
+                    fmi3GetNumberOfEventIndicators(*mut usize);
+                    fmi3GetNumberOfContinuousStates(*mut usize);
                 }
             }
         }
