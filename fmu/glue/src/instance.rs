@@ -15,10 +15,10 @@ use std::sync::Arc;
 use crate::clock::{same_time, Clock, Target, Timing, MAX_GRID_STEPS};
 use crate::ffi::types::Fmi2Status;
 use crate::logging::{c_string, Category, Logger};
-use crate::lookup::{Accessors, Lookup};
+use crate::lookup::{BaseType, Lookup};
 use crate::model::{Model, Tick};
 use crate::state_machine::{Call, Mode};
-use crate::variables::{Access, Causality, Setter, Variability, Variable};
+use crate::variables::{Access, Causality, Variability, Variable};
 
 /// A failed call: the status to return and the message for the host ([`Failure`], boxed). One pointer, so
 /// that a [`CallResult`] comes back in registers: a result of the unboxed 40 bytes was written to memory by
@@ -82,12 +82,6 @@ impl FmuError {
     }
 }
 
-/// Finds the setter of type `T` in a variable's [`Accessors`], if it is of that type.
-type SetterOf<M, T> = for<'a> fn(&'a Accessors<M>) -> Option<&'a Option<Setter<M, T>>>;
-
-/// Whether a value of type `T` may be set, and the error naming a refused one.
-type ValueCheck<M, T> = (fn(T) -> bool, fn(&Variable<M>, T) -> FmuError);
-
 /// Notes on how the master steps, each logged once per instance.
 #[derive(Debug, Clone, Copy, Default)]
 struct Notes {
@@ -125,16 +119,9 @@ pub struct Instance<M: Model> {
     strings: Vec<CString>,
 }
 
-/// The error of a value that every value of its type passes (never built: Integers and Booleans have no
-/// invalid values).
+/// The error of a non-finite value set into `v` (the only values [`BaseType::IS_VALID`] refuses).
 #[cold]
-fn unreachable_error() -> FmuError {
-    FmuError::error("internal error: a value of this type was refused")
-}
-
-/// The error of a non-finite value set into `v`.
-#[cold]
-fn not_finite<M>(v: &Variable<M>, value: f64) -> FmuError {
+fn not_finite<M>(v: &Variable<M>, value: impl std::fmt::Display) -> FmuError {
     FmuError::error(format!("`{}` = {value} rejected: values must be finite", v.name))
 }
 
@@ -517,17 +504,16 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Why `vr` may not be set as a `type_name` now: unknown, of another type (`pick` finds no setter of
-    /// that type), or not settable in this state (the error of the first check that fails, as each set
-    /// reports it).
+    /// Why `vr` may not be set as a `T` now: unknown, of another type, or not settable in this state (the
+    /// error of the first check that fails, as each set reports it).
     #[cold]
-    fn refuse_set<T>(&self, vr: u32, type_name: &str, pick: SetterOf<M, T>) -> FmuError {
+    fn refuse_set<T: BaseType>(&self, vr: u32) -> FmuError {
         let v = match self.variable(vr) {
             Ok(v) => v,
             Err(e) => return e,
         };
-        if self.lookup.get(vr).is_some_and(|s| pick(&s.access).is_none()) {
-            return self.wrong_type(v, type_name);
+        if self.lookup.get(vr).is_some_and(|s| T::accessors(&s.access).is_none()) {
+            return self.wrong_type(v, T::NAME);
         }
         // The slot's bits are check_settable's rules, so this is its error.
         self.check_settable(v).err().unwrap_or_else(|| FmuError::error(format!("`{}` cannot be set now", v.name)))
@@ -551,42 +537,34 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2GetReal`.
+    /// Read `vrs` into `out` with the getter of type `T` in each variable's slot.
     #[inline(always)]
-    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
+    fn get_values<T: BaseType>(&mut self, vrs: &[u32], out: &mut [T]) -> CallResult {
         self.prepare_read(vrs)?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            match self.lookup.get(*vr).map(|s| &s.access) {
-                Some(Accessors::Real(get, _)) => *slot = get(&self.model),
-                _ => return Err(self.refuse_get(*vr, "Real")),
+            match self.lookup.get(*vr).and_then(|s| T::accessors(&s.access)) {
+                Some((get, _)) => *slot = get(&self.model),
+                None => return Err(self.refuse_get(*vr, T::NAME)),
             }
         }
         Ok(())
+    }
+
+    /// `fmi2GetReal`.
+    #[inline(always)]
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
+        self.get_values(vrs, out)
     }
 
     /// `fmi2GetInteger` (Integers and Enumerations).
     #[inline]
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
-        self.prepare_read(vrs)?;
-        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            match self.lookup.get(*vr).map(|s| &s.access) {
-                Some(Accessors::Integer(get, _)) => *slot = get(&self.model),
-                _ => return Err(self.refuse_get(*vr, "Integer")),
-            }
-        }
-        Ok(())
+        self.get_values(vrs, out)
     }
 
     /// `fmi2GetBoolean`.
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult {
-        self.prepare_read(vrs)?;
-        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            match self.lookup.get(*vr).map(|s| &s.access) {
-                Some(Accessors::Boolean(get, _)) => *slot = get(&self.model),
-                _ => return Err(self.refuse_get(*vr, "Boolean")),
-            }
-        }
-        Ok(())
+        self.get_values(vrs, out)
     }
 
     /// `fmi2GetString`: the strings stay valid until the next `fmi2GetString` on this instance.
@@ -604,32 +582,25 @@ impl<M: Model> Instance<M> {
         Ok(self.strings.iter().map(|s| s.as_ptr()).collect())
     }
 
-    /// Write `values` to `vrs` with the setter `pick` finds in each variable's slot: every variable is
-    /// checked (known, of the type, settable now, `valid` value) before any is written, then the model
-    /// hears of it. `invalid` names a refused value.
+    /// Write `values` to `vrs` with the setter of type `T` in each variable's slot: every variable is
+    /// checked (known, of the type, settable now, a valid value) before any is written, then the model
+    /// hears of it.
     #[inline(always)]
-    fn set_values<T: Copy>(
-        &mut self,
-        vrs: &[u32],
-        values: &[T],
-        type_name: &str,
-        pick: SetterOf<M, T>,
-        (valid, invalid): ValueCheck<M, T>,
-    ) -> CallResult {
+    fn set_values<T: BaseType>(&mut self, vrs: &[u32], values: &[T]) -> CallResult {
         // Check every value first (no allocation: the second pass looks the slots up again).
         for (vr, value) in vrs.iter().zip(values) {
             match self.lookup.get(*vr) {
-                Some(slot) if slot.settable_in(self.mode) && pick(&slot.access).is_some() => {
-                    if !valid(*value) {
-                        return Err(invalid(&self.table[slot.position as usize], *value));
+                Some(slot) if slot.settable_in(self.mode) && T::accessors(&slot.access).is_some() => {
+                    if !(T::IS_VALID)(*value) {
+                        return Err(not_finite(&self.table[slot.position as usize], *value));
                     }
                 }
-                _ => return Err(self.refuse_set(*vr, type_name, pick)),
+                _ => return Err(self.refuse_set::<T>(*vr)),
             }
         }
         // The slots and the model are separate fields, so both can be borrowed at once.
         for (vr, value) in vrs.iter().zip(values) {
-            if let Some(set) = self.lookup.get(*vr).and_then(|s| pick(&s.access)).and_then(Option::as_ref) {
+            if let Some((_, Some(set))) = self.lookup.get(*vr).and_then(|s| T::accessors(&s.access)) {
                 set(&mut self.model, *value);
             }
         }
@@ -642,36 +613,18 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetReal`: every value must be finite; all are checked before any is written.
     #[inline(always)]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
-        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, f64>>> {
-            match a {
-                Accessors::Real(_, set) => Some(set),
-                _ => None,
-            }
-        }
-        self.set_values(vrs, values, "Real", pick::<M>, (f64::is_finite, not_finite))
+        self.set_values(vrs, values)
     }
 
     /// `fmi2SetInteger` (Integers and Enumerations; ranges are checked at initialization).
     #[inline]
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
-        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, i32>>> {
-            match a {
-                Accessors::Integer(_, set) => Some(set),
-                _ => None,
-            }
-        }
-        self.set_values(vrs, values, "Integer", pick::<M>, (|_| true, |_, _| unreachable_error()))
+        self.set_values(vrs, values)
     }
 
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
-        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, bool>>> {
-            match a {
-                Accessors::Boolean(_, set) => Some(set),
-                _ => None,
-            }
-        }
-        self.set_values(vrs, values, "Boolean", pick::<M>, (|_| true, |_, _| unreachable_error()))
+        self.set_values(vrs, values)
     }
 
     /// The error of a get or set of `vrs` as `type_name`, a base type no variable of the table has (FMI 3.0's

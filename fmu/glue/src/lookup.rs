@@ -34,6 +34,42 @@ impl<M> Accessors<M> {
     }
 }
 
+/// A variable's reader and writer of type `T` (no writer: read-only).
+pub(crate) type ReadWrite<'a, M, T> = (&'a Getter<M, T>, &'a Option<Setter<M, T>>);
+
+/// A base type of the get/set functions that read and write through a slot (FMI 2.0's Real, Integer and
+/// Boolean): its name and its accessors, so that one get and one set serve the three.
+pub(crate) trait BaseType: Copy + std::fmt::Display + 'static {
+    /// Its FMI 2.0 name.
+    const NAME: &'static str;
+    /// Whether a value may be set: Reals must be finite; every Integer and Boolean may.
+    const IS_VALID: fn(Self) -> bool;
+    /// A variable's reader and writer of this type; None for a variable of another type.
+    fn accessors<M>(access: &Accessors<M>) -> Option<ReadWrite<'_, M, Self>>;
+}
+
+/// [`BaseType`] of each type, named as its variant of [`Accessors`].
+macro_rules! base_types {
+    ($($ty:ty: $variant:ident, $valid:expr;)+) => {$(
+        impl BaseType for $ty {
+            const NAME: &'static str = stringify!($variant);
+            const IS_VALID: fn($ty) -> bool = $valid;
+            fn accessors<M>(access: &Accessors<M>) -> Option<ReadWrite<'_, M, $ty>> {
+                match access {
+                    Accessors::$variant(get, set) => Some((get, set)),
+                    _ => None,
+                }
+            }
+        }
+    )+};
+}
+
+base_types! {
+    f64: Real, f64::is_finite;
+    i32: Integer, |_| true;
+    bool: Boolean, |_| true;
+}
+
 /// What a get or set needs to know of one variable.
 pub(crate) struct Slot<M> {
     /// Its accessors.
