@@ -93,6 +93,16 @@ impl Call {
         name.len() > 3 && name[3] == b'3'
     }
 
+    /// `fmi2` or `fmi3`, whichever is in the call's standard (its arguments' names, its other functions).
+    #[inline]
+    pub fn in_standard<T>(self, fmi2: T, fmi3: T) -> T {
+        if self.is_fmi3() {
+            fmi3
+        } else {
+            fmi2
+        }
+    }
+
     /// Whether the call is allowed in `mode` (every guarded call asks this).
     #[inline]
     pub const fn is_allowed(self, mode: Mode) -> bool {

@@ -303,24 +303,6 @@ pub unsafe fn simple(c: Fmi2Component, call: Call, body: fn(&mut dyn DynInstance
     unsafe { with_instance(c, call, String::new, |inst| ok(body(inst))) }
 }
 
-/// The logged arguments of a get or set, as `call`'s standard names them.
-fn describe_nvr(call: Call, nvr: usize) -> String {
-    if call.is_fmi3() {
-        format!("nValueReferences={nvr}")
-    } else {
-        format!("nvr={nvr}")
-    }
-}
-
-/// The names of a get's or set's arrays in `call`'s standard: (value references, values).
-fn array_names(call: Call) -> (&'static str, &'static str) {
-    if call.is_fmi3() {
-        ("valueReferences[]", "values[]")
-    } else {
-        ("vr[]", "value[]")
-    }
-}
-
 /// `n_values` values for `nvr` value references: every variable of these FMUs is a scalar, so the two
 /// must be equal (FMI 2.0 passes one count for both).
 fn scalars(nvr: usize, n_values: usize) -> Result<(), FmuError> {
@@ -333,28 +315,39 @@ fn scalars(nvr: usize, n_values: usize) -> Result<(), FmuError> {
     }
 }
 
-/// A get of every base type of both standards: the arrays checked (`nValues` must be `nvr`, FMI 2.0
-/// passes `nvr` for both), then `read` (the instance's getter of that type) fills `values`.
+/// What a get and a set share: the value references checked, and `nValues` (FMI 2.0 passes `nvr` for
+/// both), then `body` with them and the name of the values' array in `call`'s standard.
+#[inline(always)]
+unsafe fn get_or_set(
+    c: Fmi2Component,
+    call: Call,
+    (vr, nvr): (*const u32, usize),
+    n_values: usize,
+    body: impl FnOnce(&mut dyn DynInstance, &[u32], &str) -> CallResult,
+) -> Fmi2Status {
+    let describe = || format!("{}={nvr}", call.in_standard("nvr", "nValueReferences"));
+    unsafe {
+        with_instance(c, call, describe, |inst| {
+            let vrs = slice_in(vr, nvr, call.in_standard("vr[]", "valueReferences[]"))?;
+            scalars(nvr, n_values)?;
+            ok(body(inst, vrs, call.in_standard("value[]", "values[]")))
+        })
+    }
+}
+
+/// A get of every base type of both standards ([`get_or_set`]): `read` (the instance's getter of that
+/// type) fills `values`.
 #[inline(always)]
 pub unsafe fn get<T>(
     c: Fmi2Component,
     call: Call,
-    (vr, nvr): (*const u32, usize),
+    vrs: (*const u32, usize),
     (values, n_values): (*mut T, usize),
     read: impl FnOnce(&mut dyn DynInstance, &[u32], &mut [T]) -> CallResult,
 ) -> Fmi2Status {
-    let (vr_name, values_name) = array_names(call);
+    // SAFETY: `values` has as many elements as there are value references (the caller's contract).
     unsafe {
-        with_instance(
-            c,
-            call,
-            || describe_nvr(call, nvr),
-            |inst| {
-                let vrs = slice_in(vr, nvr, vr_name)?;
-                scalars(nvr, n_values)?;
-                ok(read(inst, vrs, slice_out(values, nvr, values_name)?))
-            },
-        )
+        get_or_set(c, call, vrs, n_values, |inst, vrs, name| read(inst, vrs, slice_out(values, vrs.len(), name)?))
     }
 }
 
@@ -363,22 +356,13 @@ pub unsafe fn get<T>(
 pub unsafe fn set<T>(
     c: Fmi2Component,
     call: Call,
-    (vr, nvr): (*const u32, usize),
+    vrs: (*const u32, usize),
     (values, n_values): (*const T, usize),
     write: impl FnOnce(&mut dyn DynInstance, &[u32], &[T]) -> CallResult,
 ) -> Fmi2Status {
-    let (vr_name, values_name) = array_names(call);
+    // SAFETY: as in `get`.
     unsafe {
-        with_instance(
-            c,
-            call,
-            || describe_nvr(call, nvr),
-            |inst| {
-                let vrs = slice_in(vr, nvr, vr_name)?;
-                scalars(nvr, n_values)?;
-                ok(write(inst, vrs, slice_in(values, nvr, values_name)?))
-            },
-        )
+        get_or_set(c, call, vrs, n_values, |inst, vrs, name| write(inst, vrs, slice_in(values, vrs.len(), name)?))
     }
 }
 
@@ -406,11 +390,7 @@ pub fn read_strings(inst: &mut dyn DynInstance, vrs: &[u32], out: &mut [Fmi2Stri
 /// The names of the FMU state argument and of what it points to, in `call`'s standard (FMI 3.0 spells it
 /// `FMUState`).
 fn state_names(call: Call) -> (&'static str, &'static str) {
-    if call.is_fmi3() {
-        ("FMUState", "*FMUState")
-    } else {
-        ("FMUstate", "*FMUstate")
-    }
+    call.in_standard(("FMUstate", "*FMUstate"), ("FMUState", "*FMUState"))
 }
 
 /// Save the whole state into `*state` (a new state when `*state` is NULL, else overwrite it).
@@ -486,8 +466,7 @@ pub unsafe fn serialize_fmu_state(
                 let saved = saved_state(state, state_names(call).0)?;
                 let needed = serialized(inst, saved)?;
                 if size < needed {
-                    let size_call =
-                        if call.is_fmi3() { "fmi3SerializedFMUStateSize" } else { "fmi2SerializedFMUstateSize" };
+                    let size_call = call.in_standard("fmi2SerializedFMUstateSize", "fmi3SerializedFMUStateSize");
                     let message =
                         format!("buffer of {size} bytes is too small: the state needs {needed} ({size_call})");
                     return Err(FmuError::refused(message));

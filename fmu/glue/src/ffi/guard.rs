@@ -192,7 +192,7 @@ pub unsafe fn with_instance(
 
 #[cold]
 fn not_an_instance(call: Call) -> Fmi2Status {
-    let handle = if call.is_fmi3() { "fmi3Instance" } else { "fmi2Component" };
+    let handle = call.in_standard("fmi2Component", "fmi3Instance");
     eprintln!("fmu-glue: {}: the {handle} is NULL or not an instance of this FMU", call.name());
     Fmi2Status::Error
 }
