@@ -153,12 +153,7 @@ impl Clock {
 
     /// The current time.
     pub fn now(&self, dt: f64) -> f64 {
-        let t = self.grid_time(self.k, dt);
-        if self.offset == 0.0 {
-            t
-        } else {
-            t + self.offset
-        }
+        self.time_at(Target { k: self.k, offset: self.offset }, dt)
     }
 
     /// The time at grid position `to`.

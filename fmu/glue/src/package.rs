@@ -4,6 +4,7 @@
 //! cross-compiled for another [`Platform`], [`Platform::library_entry`]).
 //! Entries carry a fixed timestamp and a fixed order, so the same inputs give the same archive.
 
+use std::collections::HashSet;
 use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -25,6 +26,18 @@ pub struct ArchiveFile {
     pub bytes: Vec<u8>,
     /// Unix permissions (0o644 for data, 0o755 for libraries).
     pub mode: u32,
+}
+
+impl ArchiveFile {
+    /// A document or data file (`rw-r--r--`).
+    pub fn document(path: impl Into<String>, bytes: impl Into<Vec<u8>>) -> Self {
+        ArchiveFile { path: path.into(), bytes: bytes.into(), mode: 0o644 }
+    }
+
+    /// A shared library (`rwxr-xr-x`).
+    pub fn library(path: impl Into<String>, bytes: Vec<u8>) -> Self {
+        ArchiveFile { path: path.into(), bytes, mode: 0o755 }
+    }
 }
 
 /// What goes into an archive besides the generated files.
@@ -205,11 +218,8 @@ impl Platform {
             path: library.to_path_buf(),
             source,
         })?;
-        Ok(ArchiveFile {
-            path: format!("binaries/{}/{identifier}{}", self.folder(standard), self.library_suffix()),
-            bytes,
-            mode: 0o755,
-        })
+        let path = format!("binaries/{}/{identifier}{}", self.folder(standard), self.library_suffix());
+        Ok(ArchiveFile::library(path, bytes))
     }
 }
 
@@ -246,34 +256,17 @@ pub fn build_fmu_for<M: Model>(
     let file = File::create(path).map_err(file_error("create", path))?;
     let mut zip = ZipWriter::new(file);
     let options = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
+    let library_path = format!("binaries/{}/{id}{}", standard.platform_folder()?, std::env::consts::DLL_SUFFIX);
     let generated = [
-        ArchiveFile { path: "modelDescription.xml".into(), bytes: description.into_bytes(), mode: 0o644 },
-        ArchiveFile {
-            path: format!("binaries/{}/{id}{}", standard.platform_folder()?, std::env::consts::DLL_SUFFIX),
-            bytes: binary,
-            mode: 0o755,
-        },
-        ArchiveFile {
-            path: "documentation/_main.html".into(),
-            bytes: html_documentation(model).into_bytes(),
-            mode: 0o644,
-        },
-        ArchiveFile {
-            path: "documentation/README.md".into(),
-            bytes: markdown_documentation(model, contents.overview).into_bytes(),
-            mode: 0o644,
-        },
-        ArchiveFile {
-            path: "documentation/LICENSE.txt".into(),
-            bytes: contents.license.as_bytes().to_vec(),
-            mode: 0o644,
-        },
+        ArchiveFile::document("modelDescription.xml", description),
+        ArchiveFile::library(library_path, binary),
+        ArchiveFile::document("documentation/_main.html", html_documentation(model)),
+        ArchiveFile::document("documentation/README.md", markdown_documentation(model, contents.overview)),
+        ArchiveFile::document("documentation/LICENSE.txt", contents.license),
     ];
+    let mut names = HashSet::new();
     for entry in generated.iter().chain(contents.extra) {
-        if generated.iter().filter(|g| g.path == entry.path).count()
-            + contents.extra.iter().filter(|g| g.path == entry.path).count()
-            > 1
-        {
+        if !names.insert(entry.path.as_str()) {
             return Err(PackageError::Duplicate { archive: path.to_path_buf(), entry: entry.path.clone() });
         }
         let zip_error = |e: &dyn std::fmt::Display| PackageError::Zip {
