@@ -43,17 +43,6 @@ pub enum DescriptionError {
     },
 }
 
-/// The FMI 3.0 element name of a variable's base type.
-pub fn type_name<M>(access: &Access<M>) -> &'static str {
-    match access {
-        Access::Real { .. } => "Float64",
-        Access::Integer { .. } => "Int32",
-        Access::Enumeration { .. } => "Enumeration",
-        Access::Boolean { .. } => "Boolean",
-        Access::String { .. } => "String",
-    }
-}
-
 /// The value references of the variables called `names` in `table`, ascending.
 fn value_references<M>(table: &[Variable<M>], names: &[String]) -> String {
     let mut found: Vec<u32> = names.iter().filter_map(|n| table.iter().find(|v| v.name == *n)).map(|v| v.vr).collect();
@@ -63,7 +52,7 @@ fn value_references<M>(table: &[Variable<M>], names: &[String]) -> String {
 
 /// One variable's element; `start` is its start value as the XML writes it (None: no start value).
 fn variable_element<M>(v: &Variable<M>, start: Option<String>) -> String {
-    let ty = type_name(&v.access);
+    let ty = v.access.type_name_in(true);
     let initial = v.initial.map(|i| format!(" initial=\"{}\"", i.name())).unwrap_or_default();
     let unit = v.unit().map(|u| format!(" unit=\"{u}\"")).unwrap_or_default();
     let attributes = format!(
