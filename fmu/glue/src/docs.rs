@@ -53,19 +53,22 @@ pub fn markdown_table<M: Model>(model: &M) -> String {
     s
 }
 
+/// Where the generated section inside `readme` between `start` and `end` markers is, if both are there.
+fn section_range(readme: &str, start: &str, end: &str) -> Option<std::ops::Range<usize>> {
+    let from = readme.find(start)? + start.len();
+    Some(from..from + readme[from..].find(end)?)
+}
+
 /// The generated section inside `readme` between `start` and `end` markers, if both are there.
 pub fn current_section<'a>(readme: &'a str, start: &str, end: &str) -> Option<&'a str> {
-    let from = readme.find(start)? + start.len();
-    let to = from + readme[from..].find(end)?;
-    Some(&readme[from..to])
+    section_range(readme, start, end).map(|range| &readme[range])
 }
 
 /// `readme` with the text between the `start` and `end` markers replaced by `section`; None if a marker
 /// is missing.
 pub fn replace_section(readme: &str, start: &str, end: &str, section: &str) -> Option<String> {
-    let from = readme.find(start)? + start.len();
-    let to = from + readme[from..].find(end)?;
-    Some(format!("{}{section}{}", &readme[..from], &readme[to..]))
+    let range = section_range(readme, start, end)?;
+    Some(format!("{}{section}{}", &readme[..range.start], &readme[range.end..]))
 }
 
 /// `documentation/_main.html` of `model`: its description and variable table.

@@ -80,10 +80,10 @@ impl Sink {
 
     /// Send one message to the host now (worded in the host's standard where it was made).
     pub fn send(&self, status: Fmi2Status, category: Category, message: &str) {
+        let c_category = c_string(category.name());
+        let c_message = c_string(message);
         match self.callback {
             Callback::Fmi2(Some(callback)) => {
-                let category = c_string(category.name());
-                let message = c_string(message);
                 // SAFETY: the host gave this function for exactly this use; every pointer passed is a
                 // valid NUL-terminated string that outlives the call, and "%s" consumes one of them.
                 unsafe {
@@ -91,17 +91,15 @@ impl Sink {
                         self.environment,
                         self.instance_name.as_ptr(),
                         status,
-                        category.as_ptr(),
+                        c_category.as_ptr(),
                         c"%s".as_ptr(),
-                        message.as_ptr(),
+                        c_message.as_ptr(),
                     )
                 };
             }
             Callback::Fmi3(Some(callback)) => {
-                let category = c_string(category.name());
-                let message = c_string(message);
                 // SAFETY: as above; FMI 3.0's logger takes the message itself (no format string).
-                unsafe { callback(self.environment, status.into(), category.as_ptr(), message.as_ptr()) };
+                unsafe { callback(self.environment, status.into(), c_category.as_ptr(), c_message.as_ptr()) };
             }
             Callback::Fmi2(None) | Callback::Fmi3(None) if status >= Fmi2Status::Error => {
                 let status = if self.is_fmi3() { "fmi3Error or fmi3Fatal" } else { status.name() };
@@ -189,15 +187,10 @@ impl Logger {
             self.enabled = [logging_on; LOG_CATEGORIES.len()];
             return Ok(());
         }
-        let mut indices = Vec::with_capacity(categories.len());
-        for name in categories {
-            let i = LOG_CATEGORIES
-                .iter()
-                .position(|(n, _)| n == name)
-                .ok_or_else(|| UnknownCategory { name: name.clone() })?;
-            indices.push(i);
-        }
-        for i in indices {
+        let index = |name: &String| {
+            LOG_CATEGORIES.iter().position(|(n, _)| n == name).ok_or_else(|| UnknownCategory { name: name.clone() })
+        };
+        for i in categories.iter().map(index).collect::<Result<Vec<_>, _>>()? {
             self.enabled[i] = logging_on;
         }
         Ok(())

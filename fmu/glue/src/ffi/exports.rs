@@ -303,18 +303,6 @@ pub unsafe fn simple(c: Fmi2Component, call: Call, body: fn(&mut dyn DynInstance
     unsafe { with_instance(c, call, String::new, |inst| ok(body(inst))) }
 }
 
-/// `n_values` values for `nvr` value references: every variable of these FMUs is a scalar, so the two
-/// must be equal (FMI 2.0 passes one count for both).
-fn scalars(nvr: usize, n_values: usize) -> Result<(), FmuError> {
-    if n_values == nvr {
-        Ok(())
-    } else {
-        Err(FmuError::refused(format!(
-            "nValues = {n_values} for {nvr} value references: every variable is a scalar (one value each)"
-        )))
-    }
-}
-
 /// What a get and a set share: the value references checked, and `nValues` (FMI 2.0 passes `nvr` for
 /// both), then `body` with them and the name of the values' array in `call`'s standard.
 #[inline(always)]
@@ -329,7 +317,13 @@ unsafe fn get_or_set(
     unsafe {
         with_instance(c, call, describe, |inst| {
             let vrs = slice_in(vr, nvr, call.in_standard("vr[]", "valueReferences[]"))?;
-            scalars(nvr, n_values)?;
+            // Every variable of these FMUs is a scalar: one value per value reference.
+            if n_values != nvr {
+                let message = format!(
+                    "nValues = {n_values} for {nvr} value references: every variable is a scalar (one value each)"
+                );
+                return Err(FmuError::refused(message));
+            }
             ok(body(inst, vrs, call.in_standard("value[]", "values[]")))
         })
     }
