@@ -127,14 +127,8 @@ pub(crate) fn log_categories_and_experiment(info: &crate::model::ModelInfo) -> S
         let _ = writeln!(x, "    <Category name=\"{name}\" description=\"{}\"/>", xml_escape(desc));
     }
     let _ = writeln!(x, "  </LogCategories>");
-    let (start, stop, step) = info.default_experiment;
-    let _ = writeln!(
-        x,
-        "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
-        format_real(start),
-        format_real(stop),
-        format_real(step)
-    );
+    let [start, stop, step] = <[f64; 3]>::from(info.default_experiment).map(format_real);
+    let _ = writeln!(x, "  <DefaultExperiment startTime=\"{start}\" stopTime=\"{stop}\" stepSize=\"{step}\"/>");
     x
 }
 
@@ -164,19 +158,11 @@ pub fn model_description<M: Model>(model: &M) -> String {
     if !enum_types.is_empty() {
         let _ = writeln!(x, "  <TypeDefinitions>");
         for ty in enum_types {
-            let _ = writeln!(
-                x,
-                "    <SimpleType name=\"{}\" description=\"{}\">\n      <Enumeration>",
-                ty.name,
-                xml_escape(ty.description)
-            );
+            let (name, desc) = (ty.name, xml_escape(ty.description));
+            let _ = writeln!(x, "    <SimpleType name=\"{name}\" description=\"{desc}\">\n      <Enumeration>");
             for (i, (name, desc)) in (ty.items)().iter().enumerate() {
-                let _ = writeln!(
-                    x,
-                    "        <Item name=\"{name}\" value=\"{}\" description=\"{}\"/>",
-                    i + 1,
-                    xml_escape(desc)
-                );
+                let (value, desc) = (i + 1, xml_escape(desc));
+                let _ = writeln!(x, "        <Item name=\"{name}\" value=\"{value}\" description=\"{desc}\"/>");
             }
             let _ = writeln!(x, "      </Enumeration>\n    </SimpleType>");
         }

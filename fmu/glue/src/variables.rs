@@ -310,9 +310,7 @@ impl<M> Variable<M> {
         vr: u32,
         name: impl Into<String>,
         description: impl Into<String>,
-        causality: Causality,
-        variability: Variability,
-        initial: Option<Initial>,
+        (causality, variability, initial): (Causality, Variability, Option<Initial>),
         access: Access<M>,
     ) -> Self {
         Variable {
@@ -330,14 +328,14 @@ impl<M> Variable<M> {
 
     /// A parameter: `fixed`, `exact`, settable until `fmi2ExitInitializationMode`.
     pub fn parameter(vr: u32, name: impl Into<String>, description: impl Into<String>, access: Access<M>) -> Self {
-        Self::new(vr, name, description, Causality::Parameter, Variability::Fixed, Some(Initial::Exact), access)
+        Self::new(vr, name, description, (Causality::Parameter, Variability::Fixed, Some(Initial::Exact)), access)
     }
 
     /// An input: read by the FMU at every `fmi2DoStep`.
     pub fn input(vr: u32, name: impl Into<String>, description: impl Into<String>, access: Access<M>) -> Self {
         let variability =
             if matches!(access, Access::Real { .. }) { Variability::Continuous } else { Variability::Discrete };
-        Self::new(vr, name, description, Causality::Input, variability, None, access)
+        Self::new(vr, name, description, (Causality::Input, variability, None), access)
     }
 
     /// An output with the given variability and initial.
@@ -349,7 +347,7 @@ impl<M> Variable<M> {
         initial: Initial,
         access: Access<M>,
     ) -> Self {
-        Self::new(vr, name, description, Causality::Output, variability, Some(initial), access)
+        Self::new(vr, name, description, (Causality::Output, variability, Some(initial)), access)
     }
 
     /// A calculated parameter, computed at initialization from `depends_on`.
@@ -360,21 +358,13 @@ impl<M> Variable<M> {
         depends_on: &[&str],
         access: Access<M>,
     ) -> Self {
-        Self::new(
-            vr,
-            name,
-            description,
-            Causality::CalculatedParameter,
-            Variability::Fixed,
-            Some(Initial::Calculated),
-            access,
-        )
-        .depending_on(depends_on)
+        let kind = (Causality::CalculatedParameter, Variability::Fixed, Some(Initial::Calculated));
+        Self::new(vr, name, description, kind, access).depending_on(depends_on)
     }
 
     /// A local constant (information for the user).
     pub fn constant(vr: u32, name: impl Into<String>, description: impl Into<String>, access: Access<M>) -> Self {
-        Self::new(vr, name, description, Causality::Local, Variability::Constant, Some(Initial::Exact), access)
+        Self::new(vr, name, description, (Causality::Local, Variability::Constant, Some(Initial::Exact)), access)
     }
 
     /// Set the parameters an `initial = calculated` variable is computed from (for `InitialUnknowns`).

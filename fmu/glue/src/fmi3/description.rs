@@ -128,20 +128,12 @@ fn write<M>(
     // computed from; FMI 3.0 names them by value reference.
     let _ = writeln!(x, "  <ModelStructure>");
     for v in vars.iter().filter(|v| v.causality == Causality::Output) {
-        let _ = writeln!(
-            x,
-            "    <Output valueReference=\"{}\" dependencies=\"{}\"/>",
-            v.vr,
-            value_references(vars, &v.feedthrough)
-        );
+        let (vr, dependencies) = (v.vr, value_references(vars, &v.feedthrough));
+        let _ = writeln!(x, "    <Output valueReference=\"{vr}\" dependencies=\"{dependencies}\"/>");
     }
     for v in vars.iter().filter(|v| is_initial_unknown(v)) {
-        let _ = writeln!(
-            x,
-            "    <InitialUnknown valueReference=\"{}\" dependencies=\"{}\"/>",
-            v.vr,
-            value_references(vars, &v.depends_on)
-        );
+        let (vr, dependencies) = (v.vr, value_references(vars, &v.depends_on));
+        let _ = writeln!(x, "    <InitialUnknown valueReference=\"{vr}\" dependencies=\"{dependencies}\"/>");
     }
     let _ = writeln!(x, "  </ModelStructure>\n</fmiModelDescription>");
     Ok(x)
