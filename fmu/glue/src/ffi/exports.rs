@@ -13,7 +13,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
 use super::guard::{
-    into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle,
+    deliver, into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle,
 };
 use super::types::*;
 use crate::component::{instantiate, serialized, DynInstance, Served};
@@ -162,11 +162,14 @@ pub unsafe fn instantiate_in(
         // SAFETY: the host passes NUL-terminated strings or NULL.
         let (name, token, resources) = unsafe { (string_arg(instance_name), string_arg(token), string_arg(location)) };
         let logger = logger(name.as_deref().unwrap_or("(NULL)"));
-        let fail = |message: &str| {
-            logger.log(Fmi2Status::Error, Category::Error, &format!("{}: {message}", words.function));
+        // The reason no instance is made, to the host: the message as it is (`refuse`) or after the
+        // function's name (`fail`).
+        let refuse = |message: &str| {
+            logger.log(Fmi2Status::Error, Category::Error, message);
             logger.flush();
             std::ptr::null_mut()
         };
+        let fail = |message: &str| refuse(&format!("{}: {message}", words.function));
         if name.as_deref().is_none_or(str::is_empty) {
             return fail("instanceName is NULL or empty");
         }
@@ -180,33 +183,25 @@ pub unsafe fn instantiate_in(
             Err(e) if needs_resources => return fail(&e.to_string()),
             Err(e) => (None, Some(e)),
         };
-        let instance = instantiate(served, &token, folder.as_deref(), &logger);
-        if let (Ok(_), Some(e)) = (&instance, ignored) {
+        let instance = match instantiate(served, &token, folder.as_deref(), &logger) {
+            Ok(instance) => instance,
+            Err(e) => return refuse(&e.to_string()),
+        };
+        if let Some(e) = ignored {
             let message = format!("{}: {e}: ignored, this FMU needs no resources", words.function);
             logger.log(Fmi2Status::Warning, Category::Warning, &message);
         }
-        match instance {
-            Ok(instance) => {
-                let describe = || {
-                    let (name, resources) = (name.clone().unwrap_or_default(), resources.as_deref().unwrap_or("NULL"));
-                    let (function, label, location) = (words.function, words.token.1, words.location);
-                    format!("{function}(instanceName={name}, {label}={token}, {location}={resources})")
-                };
-                instance.log_call(&mut || format!("{} -> {}", describe(), instance.identifier()));
-                logger.flush();
-                let (sink, messages) = (instance.logger().sink(), instance.logger().take_messages());
-                let c = Handle::into_component(instance);
-                for (status, category, message) in messages {
-                    sink.send(status, category, &message);
-                }
-                c
-            }
-            Err(e) => {
-                logger.log(Fmi2Status::Error, Category::Error, &e.to_string());
-                logger.flush();
-                std::ptr::null_mut()
-            }
-        }
+        let describe = || {
+            let (name, resources) = (name.clone().unwrap_or_default(), resources.as_deref().unwrap_or("NULL"));
+            let (function, label, location) = (words.function, words.token.1, words.location);
+            format!("{function}(instanceName={name}, {label}={token}, {location}={resources})")
+        };
+        instance.log_call(&mut || format!("{} -> {}", describe(), instance.identifier()));
+        logger.flush();
+        let (sink, messages) = (instance.logger().sink(), instance.logger().take_messages());
+        let c = Handle::into_component(instance);
+        deliver(sink, messages);
+        c
     }));
     outcome.unwrap_or_else(|payload| {
         let what = super::guard::panic_message(payload.as_ref());
@@ -451,25 +446,20 @@ pub unsafe fn serialize_fmu_state(
     buffer: *mut u8,
     size: usize,
 ) -> Fmi2Status {
+    let describe = || format!("size={size}");
     unsafe {
-        with_instance(
-            c,
-            call,
-            || format!("size={size}"),
-            |inst| {
-                let saved = saved_state(state, state_names(call).0)?;
-                let needed = serialized(inst, saved)?;
-                if size < needed {
-                    let size_call = call.in_standard("fmi2SerializedFMUstateSize", "fmi3SerializedFMUStateSize");
-                    let message =
-                        format!("buffer of {size} bytes is too small: the state needs {needed} ({size_call})");
-                    return Err(FmuError::refused(message));
-                }
-                let out = slice_out(buffer, needed, "serializedState[]")?;
-                out.copy_from_slice(saved.serialized.as_deref().unwrap_or_default());
-                Ok(Fmi2Status::Ok)
-            },
-        )
+        with_instance(c, call, describe, |inst| {
+            let saved = saved_state(state, state_names(call).0)?;
+            let needed = serialized(inst, saved)?;
+            if size < needed {
+                let size_call = call.in_standard("fmi2SerializedFMUstateSize", "fmi3SerializedFMUStateSize");
+                let message = format!("buffer of {size} bytes is too small: the state needs {needed} ({size_call})");
+                return Err(FmuError::refused(message));
+            }
+            let out = slice_out(buffer, needed, "serializedState[]")?;
+            out.copy_from_slice(saved.serialized.as_deref().unwrap_or_default());
+            Ok(Fmi2Status::Ok)
+        })
     }
 }
 
@@ -483,23 +473,19 @@ pub unsafe fn deserialize_fmu_state(
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
     let (name, target) = state_names(call);
+    let describe = || format!("size={size}");
     unsafe {
-        with_instance(
-            c,
-            call,
-            || format!("size={size}"),
-            |inst| {
-                let bytes = slice_in(buffer, size, "serializedState[]")?;
-                let slot = out_param(state, name)?;
-                let fresh = inst.deserialize_state(bytes)?;
-                if slot.is_null() {
-                    *slot = into_state(fresh);
-                } else {
-                    *saved_state(*slot, target)? = fresh;
-                }
-                Ok(Fmi2Status::Ok)
-            },
-        )
+        with_instance(c, call, describe, |inst| {
+            let bytes = slice_in(buffer, size, "serializedState[]")?;
+            let slot = out_param(state, name)?;
+            let fresh = inst.deserialize_state(bytes)?;
+            if slot.is_null() {
+                *slot = into_state(fresh);
+            } else {
+                *saved_state(*slot, target)? = fresh;
+            }
+            Ok(Fmi2Status::Ok)
+        })
     }
 }
 
@@ -527,20 +513,16 @@ pub unsafe fn status<T>(
     value: *mut T,
     answer: impl FnOnce(&mut dyn DynInstance, c_int) -> Option<T>,
 ) -> Fmi2Status {
+    let describe = || format!("kind={kind}");
     unsafe {
-        with_instance(
-            c,
-            call,
-            || format!("kind={kind}"),
-            |inst| {
-                let out = out_param(value, "value")?;
-                *out = answer(inst, kind).ok_or_else(|| {
-                    FmuError::discard(format!(
-                        "status kind {kind} is not available: fmi2DoStep runs synchronously and never returns fmi2Pending"
-                    ))
-                })?;
-                Ok(Fmi2Status::Ok)
-            },
-        )
+        with_instance(c, call, describe, |inst| {
+            let out = out_param(value, "value")?;
+            *out = answer(inst, kind).ok_or_else(|| {
+                FmuError::discard(format!(
+                    "status kind {kind} is not available: fmi2DoStep runs synchronously and never returns fmi2Pending"
+                ))
+            })?;
+            Ok(Fmi2Status::Ok)
+        })
     }
 }

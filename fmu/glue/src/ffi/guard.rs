@@ -237,7 +237,7 @@ fn conclude_and_deliver(
 
 /// Send queued messages to the host (out of line: most calls have none).
 #[cold]
-fn deliver(sink: Sink, messages: Vec<Message>) {
+pub(crate) fn deliver(sink: Sink, messages: Vec<Message>) {
     for (status, category, message) in messages {
         sink.send(status, category, &message);
     }
