@@ -75,11 +75,6 @@ impl FmuError {
     pub fn discard(message: impl Into<String>) -> Self {
         Self::new(Fmi2Status::Discard, message.into(), true)
     }
-
-    /// What it says, unboxed.
-    pub fn into_failure(self) -> Failure {
-        *self.0
-    }
 }
 
 /// Notes on how the master steps, each logged once per instance.
@@ -167,11 +162,6 @@ impl<M: Model> Instance<M> {
         &self.logger
     }
 
-    /// Log `message` under `category` with `status`.
-    pub fn log(&self, status: Fmi2Status, category: Category, message: &str) {
-        self.logger.log(status, category, message);
-    }
-
     /// Log a call (category `logCalls`), formatting only when that category is on.
     pub fn log_call(&self, describe: impl FnOnce() -> String) {
         if self.logger.is_enabled(Category::Calls) {
@@ -218,7 +208,7 @@ impl<M: Model> Instance<M> {
     /// [`Instance::finish`] of an error (out of line).
     #[cold]
     fn fail(&mut self, call: Call, e: FmuError) -> Fmi2Status {
-        let e = e.into_failure();
+        let e = *e.0;
         let message =
             if e.message.starts_with(call.name()) { e.message } else { format!("{}: {}", call.name(), e.message) };
         let category = if e.status >= Fmi2Status::Error { Category::Error } else { Category::Warning };

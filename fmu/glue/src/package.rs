@@ -230,13 +230,8 @@ pub fn find_cdylib(exe: &Path, lib_name: &str) -> Option<PathBuf> {
     exe.ancestors().skip(1).take(3).map(|d| d.join(&name)).find(|p| p.is_file())
 }
 
-/// Write the FMI 2.0 archive of `model` (freshly instantiated: its values are the start values) to `path`.
-pub fn build_fmu<M: Model>(model: &M, contents: Contents<'_>, path: &Path) -> Result<PathBuf, PackageError> {
-    build_fmu_for(Standard::Fmi2, model, contents, path)
-}
-
-/// Write the archive of `model` following `standard` to `path` (FMI 3.0: the same archive but for
-/// `modelDescription.xml` and the platform folder).
+/// Write the archive of `model` (freshly instantiated: its values are the start values) following
+/// `standard` to `path` (FMI 3.0: the same archive but for `modelDescription.xml` and the platform folder).
 pub fn build_fmu_for<M: Model>(
     standard: Standard,
     model: &M,

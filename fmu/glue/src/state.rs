@@ -120,7 +120,7 @@ impl<M: Model> Instance<M> {
         self.stop_time = snapshot.stop_time;
         self.clock = snapshot.clock;
         self.timing = timing;
-        self.log(
+        self.logger.log(
             Fmi2Status::Ok,
             Category::Events,
             &format!("FMU state restored: t = {} s, state {}", self.time(), self.mode.name_in(self.logger.is_fmi3())),
