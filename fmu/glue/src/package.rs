@@ -137,11 +137,20 @@ impl Standard {
         }
     }
 
-    /// The platform folder of this machine under `binaries/`.
+    /// The platform folder of this machine under `binaries/`: FMI 2.0's (`linux64`, ...) or FMI 3.0's
+    /// platform tuple (`x86_64-linux`, ...).
     pub fn platform_folder(self) -> Result<&'static str, PackageError> {
-        match self {
-            Standard::Fmi2 => platform_folder(),
-            Standard::Fmi3 => fmi3_platform_folder(),
+        match (self, std::env::consts::OS, std::env::consts::ARCH) {
+            (Standard::Fmi2, "linux", "x86_64" | "aarch64") => Ok("linux64"),
+            (Standard::Fmi2, "windows", "x86_64") => Ok("win64"),
+            (Standard::Fmi2, "macos", _) => Ok("darwin64"),
+            (Standard::Fmi2, os, arch) => Err(PackageError::Platform { standard: "2.0", folder: "folder", os, arch }),
+            (Standard::Fmi3, "linux", "x86_64") => Ok("x86_64-linux"),
+            (Standard::Fmi3, "linux", "aarch64") => Ok("aarch64-linux"),
+            (Standard::Fmi3, "windows", "x86_64") => Ok("x86_64-windows"),
+            (Standard::Fmi3, "macos", "x86_64") => Ok("x86_64-darwin"),
+            (Standard::Fmi3, "macos", "aarch64") => Ok("aarch64-darwin"),
+            (Standard::Fmi3, os, arch) => Err(PackageError::Platform { standard: "3.0", folder: "tuple", os, arch }),
         }
     }
 
@@ -151,28 +160,6 @@ impl Standard {
             Standard::Fmi2 => Ok(model_description(model)),
             Standard::Fmi3 => crate::fmi3::description::model_description(model),
         }
-    }
-}
-
-/// The FMI 3.0 platform tuple of this machine (`x86_64-linux`, ...).
-pub fn fmi3_platform_folder() -> Result<&'static str, PackageError> {
-    match (std::env::consts::OS, std::env::consts::ARCH) {
-        ("linux", "x86_64") => Ok("x86_64-linux"),
-        ("linux", "aarch64") => Ok("aarch64-linux"),
-        ("windows", "x86_64") => Ok("x86_64-windows"),
-        ("macos", "x86_64") => Ok("x86_64-darwin"),
-        ("macos", "aarch64") => Ok("aarch64-darwin"),
-        (os, arch) => Err(PackageError::Platform { standard: "3.0", folder: "tuple", os, arch }),
-    }
-}
-
-/// The FMI 2.0 platform folder of this machine (`linux64`, ...).
-pub fn platform_folder() -> Result<&'static str, PackageError> {
-    match (std::env::consts::OS, std::env::consts::ARCH) {
-        ("linux", "x86_64") | ("linux", "aarch64") => Ok("linux64"),
-        ("windows", "x86_64") => Ok("win64"),
-        ("macos", _) => Ok("darwin64"),
-        (os, arch) => Err(PackageError::Platform { standard: "2.0", folder: "folder", os, arch }),
     }
 }
 
