@@ -174,16 +174,11 @@ pub fn model_description<M: Model>(model: &M) -> String {
     let _ = writeln!(x, "  <ModelVariables>");
     for (i, v) in vars.iter().enumerate() {
         let initial = v.initial.map(|i| format!(" initial=\"{}\"", i.name())).unwrap_or_default();
+        let (index, name, vr, desc) = (i + 1, &v.name, v.vr, xml_escape(&v.description));
+        let (causality, variability, ty) = (v.causality.name(), v.variability.name(), type_element(model, v));
         let _ = writeln!(
             x,
-            "    <!-- {} -->\n    <ScalarVariable name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"{initial}>\n      {}\n    </ScalarVariable>",
-            i + 1,
-            v.name,
-            v.vr,
-            xml_escape(&v.description),
-            v.causality.name(),
-            v.variability.name(),
-            type_element(model, v)
+            "    <!-- {index} -->\n    <ScalarVariable name=\"{name}\" valueReference=\"{vr}\" description=\"{desc}\" causality=\"{causality}\" variability=\"{variability}\"{initial}>\n      {ty}\n    </ScalarVariable>"
         );
     }
     let _ = writeln!(x, "  </ModelVariables>");

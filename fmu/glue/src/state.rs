@@ -68,9 +68,7 @@ impl SavedState {
 
     /// Replace the snapshot (an `fmi2GetFMUstate` into an existing state).
     pub fn replace<M: Model>(&mut self, owner: String, snapshot: Snapshot<M::State>) {
-        self.owner = owner;
-        self.snapshot = Box::new(snapshot);
-        self.serialized = None;
+        *self = SavedState::new::<M>(owner, snapshot);
     }
 }
 

@@ -32,16 +32,8 @@ impl Mode {
 
     /// Its name in the figure of FMI 3.0 (`fmi3`: Step Mode for stepComplete) or of FMI 2.0.
     pub fn name_in(self, fmi3: bool) -> &'static str {
-        if fmi3 && self == Mode::StepComplete {
-            "stepMode"
-        } else {
-            self.name()
-        }
-    }
-
-    /// Its name in the FMI 2.0 standard's figure.
-    pub fn name(self) -> &'static str {
         match self {
+            Mode::StepComplete if fmi3 => "stepMode",
             Mode::Instantiated => "instantiated",
             Mode::InitializationMode => "initializationMode",
             Mode::StepComplete => "stepComplete",
