@@ -208,9 +208,7 @@ impl Clock {
 
     /// The integration steps of a continuous model from now to `to` (see [`Span`]), in order.
     pub fn spans(&self, to: Target, dt: f64) -> impl Iterator<Item = Span> {
-        let (k0, off0) = (self.k, self.offset);
-        let mut k = k0;
-        let mut from = off0;
+        let (mut k, mut from) = (self.k, self.offset);
         std::iter::from_fn(move || {
             if (k, from) >= (to.k, to.offset) {
                 return None;
@@ -222,12 +220,7 @@ impl Clock {
             } else {
                 Span { k, from, h: to.offset - from, completes: false }
             };
-            if span.completes {
-                k += 1;
-                from = 0.0;
-            } else {
-                from = to.offset;
-            }
+            (k, from) = if span.completes { (k + 1, 0.0) } else { (k, to.offset) };
             Some(span)
         })
     }
@@ -264,20 +257,17 @@ impl Clock {
             return Err(ClockError::Offset { offset: self.offset, k: self.k, dt });
         }
         match timing {
-            Timing::Continuous { .. } if self.k != completed => {
-                return Err(ClockError::Grid { k: self.k, completed });
-            }
+            Timing::Continuous { .. } if self.k != completed => Err(ClockError::Grid { k: self.k, completed }),
             Timing::Sampled { .. } if self.samples != completed => {
-                return Err(ClockError::Samples { samples: self.samples, completed });
+                Err(ClockError::Samples { samples: self.samples, completed })
             }
             // After a step the next sample is the one due at the last grid point reached, or the one
             // after it when that one already ran.
             Timing::Sampled { .. } if !(self.samples == self.k || self.samples == self.k + 1) => {
-                return Err(ClockError::SampleGrid { samples: self.samples, k: self.k });
+                Err(ClockError::SampleGrid { samples: self.samples, k: self.k })
             }
-            _ => {}
+            _ => Ok(()),
         }
-        Ok(())
     }
 }
 

@@ -306,11 +306,6 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// The clock (for tests and tools).
-    pub fn clock(&self) -> &Clock {
-        &self.clock
-    }
-
     /// Whether a sample of a sampled model is due at the current communication point (its outputs then
     /// follow the inputs set here); always so in initialization mode, never for a continuous model.
     #[inline]
@@ -727,7 +722,7 @@ mod tests {
         }
         let m = i.model();
         assert!((m.integrated - 4e-3).abs() < 1e-15, "{}", m.integrated);
-        assert_eq!((m.steps, i.clock().k, i.clock().offset), (4, 4, 0.0));
+        assert_eq!((m.steps, i.clock.k, i.clock.offset), (4, 4, 0.0));
     }
 
     /// A sampled model: a sample at each grid point whatever the master's step, outputs held in
@@ -754,6 +749,6 @@ mod tests {
         j.set_real(&[100], &[5.0]).unwrap();
         j.do_step(0.0, 3e-3).unwrap();
         assert_eq!(j.model().taken, vec![(0, 5.0), (1, 5.0), (2, 5.0)]);
-        assert_eq!(j.clock().samples, 3);
+        assert_eq!(j.clock.samples, 3);
     }
 }
