@@ -224,11 +224,8 @@ impl<M: Model> Instance<M> {
     /// A panic inside a call: log it and enter the fatal state.
     pub fn fatal(&mut self, call: Call, what: &str) -> Fmi2Status {
         self.mode = Mode::Fatal;
-        self.logger.log(
-            Fmi2Status::Fatal,
-            Category::Error,
-            &format!("{}: internal error (panic): {what}", call.name()),
-        );
+        let message = format!("{}: internal error (panic): {what}", call.name());
+        self.logger.log(Fmi2Status::Fatal, Category::Error, &message);
         Fmi2Status::Fatal
     }
 
@@ -284,16 +281,12 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2Reset`: back to `instantiated` with every variable at its start value.
     pub fn reset(&mut self) -> CallResult {
-        self.model =
+        let model =
             M::instantiate(self.resources.as_deref()).map_err(|e| FmuError::error(e.worded(self.logger.is_fmi3())))?;
-        self.table = self.model.variables();
-        self.lookup = Lookup::new(&self.table);
-        self.start_time = 0.0;
-        self.stop_time = None;
-        self.clock = Clock::at(0.0);
-        self.timing = None;
-        self.notes = Notes::default();
-        self.mode = Mode::Instantiated;
+        let fresh = Instance::new(&self.guid, self.logger.clone(), self.resources.as_deref(), model);
+        // The host's logger (its debug switches, its queue) and the strings last handed out stay.
+        let old = std::mem::replace(self, fresh);
+        (self.logger, self.strings) = (old.logger, old.strings);
         Ok(())
     }
 
@@ -391,15 +384,12 @@ impl<M: Model> Instance<M> {
         }
         if samples.end > samples.first + u64::from(samples.due) && !self.notes.undersampled {
             self.notes.undersampled = true;
-            self.logger.log(
-                Fmi2Status::Warning,
-                Category::Warning,
-                &format!(
-                    "t = {} s: the master's step h = {h} s is longer than sample_time = {dt} s: the samples within a step \
-                     run on the inputs held from its start (the loop is undersampled)",
-                    self.clock.now(dt)
-                ),
+            let message = format!(
+                "t = {} s: the master's step h = {h} s is longer than sample_time = {dt} s: the samples within a step \
+                 run on the inputs held from its start (the loop is undersampled)",
+                self.clock.now(dt)
             );
+            self.logger.log(Fmi2Status::Warning, Category::Warning, &message);
         }
         for index in samples.first..samples.end {
             let start = events.len();

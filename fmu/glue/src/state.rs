@@ -118,11 +118,8 @@ impl<M: Model> Instance<M> {
         self.stop_time = snapshot.stop_time;
         self.clock = snapshot.clock;
         self.timing = timing;
-        self.logger.log(
-            Fmi2Status::Ok,
-            Category::Events,
-            &format!("FMU state restored: t = {} s, state {}", self.time(), self.mode.name_in(self.logger.is_fmi3())),
-        );
+        let (t, state) = (self.time(), self.mode.name_in(self.logger.is_fmi3()));
+        self.logger.log(Fmi2Status::Ok, Category::Events, &format!("FMU state restored: t = {t} s, state {state}"));
         Ok(())
     }
 
