@@ -120,15 +120,13 @@ pub type Getter<M, T> = Arc<dyn Fn(&M) -> T + Send + Sync>;
 /// A writer of a variable of type `T` in model `M` (shared as [`Getter`]).
 pub type Setter<M, T> = Arc<dyn Fn(&mut M, T) + Send + Sync>;
 
-/// `get` as a [`Getter`].
-fn getter<M, T>(get: impl Fn(&M) -> T + Send + Sync + 'static) -> Getter<M, T> {
-    Arc::new(get)
-}
+/// A closure a [`Getter`] is made of: it reads a `T` in model `M`.
+pub trait GetFn<M, T>: Fn(&M) -> T + Send + Sync + 'static {}
+impl<M, T, F: Fn(&M) -> T + Send + Sync + 'static> GetFn<M, T> for F {}
 
-/// `set` as a [`Setter`].
-fn setter<M, T>(set: impl Fn(&mut M, T) + Send + Sync + 'static) -> Setter<M, T> {
-    Arc::new(set)
-}
+/// A closure a [`Setter`] is made of: it writes a `T` into model `M`.
+pub trait SetFn<M, T>: Fn(&mut M, T) + Send + Sync + 'static {}
+impl<M, T, F: Fn(&mut M, T) + Send + Sync + 'static> SetFn<M, T> for F {}
 
 /// How a variable is read and written, by FMI base type, with its [`Getter`] and [`Setter`]. Range checks
 /// of parameters happen at `fmi2ExitInitializationMode`.
@@ -174,52 +172,38 @@ pub enum Access<M> {
 
 impl<M> Access<M> {
     /// A settable Real.
-    pub fn real(
-        unit: Option<&'static str>,
-        get: impl Fn(&M) -> f64 + Send + Sync + 'static,
-        set: impl Fn(&mut M, f64) + Send + Sync + 'static,
-    ) -> Self {
-        Access::Real { unit, get: getter(get), set: Some(setter(set)) }
+    pub fn real(unit: Option<&'static str>, get: impl GetFn<M, f64>, set: impl SetFn<M, f64>) -> Self {
+        Access::Real { unit, get: Arc::new(get), set: Some(Arc::new(set)) }
     }
 
     /// A read-only Real.
-    pub fn real_out(unit: Option<&'static str>, get: impl Fn(&M) -> f64 + Send + Sync + 'static) -> Self {
-        Access::Real { unit, get: getter(get), set: None }
+    pub fn real_out(unit: Option<&'static str>, get: impl GetFn<M, f64>) -> Self {
+        Access::Real { unit, get: Arc::new(get), set: None }
     }
 
     /// A settable Integer.
-    pub fn integer(
-        get: impl Fn(&M) -> i32 + Send + Sync + 'static,
-        set: impl Fn(&mut M, i32) + Send + Sync + 'static,
-    ) -> Self {
-        Access::Integer { get: getter(get), set: Some(setter(set)) }
+    pub fn integer(get: impl GetFn<M, i32>, set: impl SetFn<M, i32>) -> Self {
+        Access::Integer { get: Arc::new(get), set: Some(Arc::new(set)) }
     }
 
     /// A read-only Integer.
-    pub fn integer_out(get: impl Fn(&M) -> i32 + Send + Sync + 'static) -> Self {
-        Access::Integer { get: getter(get), set: None }
+    pub fn integer_out(get: impl GetFn<M, i32>) -> Self {
+        Access::Integer { get: Arc::new(get), set: None }
     }
 
     /// A settable Enumeration of type `ty`.
-    pub fn enumeration(
-        ty: &'static EnumType,
-        get: impl Fn(&M) -> i32 + Send + Sync + 'static,
-        set: impl Fn(&mut M, i32) + Send + Sync + 'static,
-    ) -> Self {
-        Access::Enumeration { ty, get: getter(get), set: Some(setter(set)) }
+    pub fn enumeration(ty: &'static EnumType, get: impl GetFn<M, i32>, set: impl SetFn<M, i32>) -> Self {
+        Access::Enumeration { ty, get: Arc::new(get), set: Some(Arc::new(set)) }
     }
 
     /// A settable Boolean.
-    pub fn boolean(
-        get: impl Fn(&M) -> bool + Send + Sync + 'static,
-        set: impl Fn(&mut M, bool) + Send + Sync + 'static,
-    ) -> Self {
-        Access::Boolean { get: getter(get), set: Some(setter(set)) }
+    pub fn boolean(get: impl GetFn<M, bool>, set: impl SetFn<M, bool>) -> Self {
+        Access::Boolean { get: Arc::new(get), set: Some(Arc::new(set)) }
     }
 
     /// A read-only String.
-    pub fn string(get: impl Fn(&M) -> String + Send + Sync + 'static) -> Self {
-        Access::String { get: getter(get) }
+    pub fn string(get: impl GetFn<M, String>) -> Self {
+        Access::String { get: Arc::new(get) }
     }
 
     /// Its base type's name in the host's standard: FMI 3.0's when `fmi3` ([`type_word`]).
