@@ -75,10 +75,8 @@ dyn_instance! {
     own {
         /// The model's identifier.
         fn identifier(&self) -> String;
-        /// `fmi2GetFMUstate` into a new saved state.
+        /// `fmi2GetFMUstate`: a saved state of everything.
         fn save_state(&self) -> SavedState;
-        /// `fmi2GetFMUstate` into an existing one.
-        fn save_state_into(&self, saved: &mut SavedState);
         /// `fmi2SetFMUstate`.
         fn restore_state(&mut self, saved: &SavedState) -> CallResult;
         /// `fmi2SerializeFMUstate`.
@@ -100,9 +98,6 @@ dyn_instance! {
         }
         fn save_state(&self) -> SavedState {
             SavedState::new::<M>(DynInstance::identifier(self), self.snapshot())
-        }
-        fn save_state_into(&self, saved: &mut SavedState) {
-            saved.replace::<M>(DynInstance::identifier(self), self.snapshot());
         }
         fn restore_state(&mut self, saved: &SavedState) -> CallResult {
             let snapshot = saved.snapshot::<M>(&DynInstance::identifier(self))?.clone();

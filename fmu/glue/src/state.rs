@@ -65,11 +65,6 @@ impl SavedState {
             .downcast_ref::<Snapshot<M::State>>()
             .ok_or_else(|| FmuError::refused(format!("the FMU state belongs to {}, not to {identifier}", self.owner)))
     }
-
-    /// Replace the snapshot (an `fmi2GetFMUstate` into an existing state).
-    pub fn replace<M: Model>(&mut self, owner: String, snapshot: Snapshot<M::State>) {
-        *self = SavedState::new::<M>(owner, snapshot);
-    }
 }
 
 impl<M: Model> Instance<M> {

@@ -19,6 +19,7 @@ use super::types::*;
 use crate::component::{instantiate, serialized, DynInstance, Served};
 use crate::instance::{CallResult, FmuError};
 use crate::logging::{Category, Logger};
+use crate::state::SavedState;
 use crate::state_machine::Call;
 
 /// Shorthand: an instance call that returns `fmi2OK` when it succeeds.
@@ -382,17 +383,24 @@ fn state_names(call: Call) -> (&'static str, &'static str) {
     call.in_standard(("FMUstate", "*FMUstate"), ("FMUState", "*FMUState"))
 }
 
+/// Put `fresh` into `*slot`: a new FMU state when it is NULL, else in place of the one it points to
+/// (`target`: its name in the messages), checked to be one of this FMU's.
+unsafe fn store(slot: &mut Fmi2FmuState, target: &str, fresh: SavedState) -> CallResult {
+    if slot.is_null() {
+        *slot = into_state(fresh);
+    } else {
+        // SAFETY: `saved_state` asks the registry of live states before it reads the pointer.
+        *unsafe { saved_state(*slot, target) }? = fresh;
+    }
+    Ok(())
+}
+
 /// Save the whole state into `*state` (a new state when `*state` is NULL, else overwrite it).
 pub unsafe fn get_fmu_state(c: Fmi2Component, call: Call, state: *mut Fmi2FmuState) -> Fmi2Status {
     let (name, target) = state_names(call);
     unsafe {
         with_instance(c, call, String::new, |inst| {
-            let slot = out_param(state, name)?;
-            if slot.is_null() {
-                *slot = into_state(inst.save_state());
-            } else {
-                inst.save_state_into(saved_state(*slot, target)?);
-            }
+            store(out_param(state, name)?, target, inst.save_state())?;
             inst.logger().log(Fmi2Status::Ok, Category::Events, &format!("FMU state saved at t = {} s", inst.time()));
             Ok(Fmi2Status::Ok)
         })
@@ -478,12 +486,7 @@ pub unsafe fn deserialize_fmu_state(
         with_instance(c, call, describe, |inst| {
             let bytes = slice_in(buffer, size, "serializedState[]")?;
             let slot = out_param(state, name)?;
-            let fresh = inst.deserialize_state(bytes)?;
-            if slot.is_null() {
-                *slot = into_state(fresh);
-            } else {
-                *saved_state(*slot, target)? = fresh;
-            }
+            store(slot, target, inst.deserialize_state(bytes)?)?;
             Ok(Fmi2Status::Ok)
         })
     }
