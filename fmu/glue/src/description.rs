@@ -137,19 +137,16 @@ pub fn model_description<M: Model>(model: &M) -> String {
     let info = model.info();
     let vars = model.variables();
     let mut x = String::new();
+    let (id, fmu_guid, desc, version) =
+        (&info.identifier, guid(model), xml_escape(&info.description), env!("CARGO_PKG_VERSION"));
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         x,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{desc}" version="{version}" license="MIT OR Apache-2.0" generationTool="fosmc-fmu {version}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
-        id = info.identifier,
-        guid = guid(model),
-        desc = xml_escape(&info.description),
-        version = env!("CARGO_PKG_VERSION"),
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{fmu_guid}" description="{desc}" version="{version}" license="MIT OR Apache-2.0" generationTool="fosmc-fmu {version}" variableNamingConvention="flat" numberOfEventIndicators="0">"#
     );
     let _ = writeln!(
         x,
-        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
-        info.identifier
+        r#"  <CoSimulation modelIdentifier="{id}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
     );
 
     x.push_str(&unit_definitions(vars.iter().filter_map(|v| v.unit()).collect()));
