@@ -7,17 +7,22 @@
 //! instance and return `fmi3Error` with the reason logged, as the capability flags announce.
 #![allow(clippy::missing_safety_doc)] // every function: arguments as the FMI 3.0 standard specifies them
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
-
 use super::description::INDEPENDENT_VR;
 use super::types::*;
 use crate::component::{DynInstance, Served};
 use crate::ffi::exports::{instantiate_in, ok, resource_path, Instantiation};
-use crate::ffi::guard::{string_arg, with_instance};
-use crate::ffi::types::Fmi2Status;
+use crate::ffi::guard::with_instance;
 use crate::instance::{CallResult, FmuError};
-use crate::logging::{Category, Logger};
+use crate::logging::Logger;
 use crate::state_machine::Call;
+
+/// How FMI 3.0's instantiation functions name their arguments and read the resource path.
+const WORDS: Instantiation = Instantiation {
+    function: "fmi3InstantiateCoSimulation",
+    token: ("instantiationToken", "instantiationToken"),
+    location: "resourcePath",
+    parse: resource_path,
+};
 
 /// `fmi3InstantiateCoSimulation`, as [`instantiate_in`]; refused as well: `eventModeUsed` (this FMU has no
 /// Event Mode) and required intermediate variables (no intermediate update). The FMU never returns early,
@@ -30,12 +35,6 @@ pub unsafe fn instantiate_co_simulation(
     environment: Fmi3InstanceEnvironment,
     log_message: Fmi3LogMessageCallback,
 ) -> Fmi3Instance {
-    const WORDS: Instantiation = Instantiation {
-        function: "fmi3InstantiateCoSimulation",
-        token: ("instantiationToken", "instantiationToken"),
-        location: "resourcePath",
-        parse: resource_path,
-    };
     let logger = |name: &str| Logger::new_fmi3(log_message, environment, name, logging_on != FMI3_FALSE);
     let refusal = || {
         if event_mode_used != FMI3_FALSE {
@@ -52,25 +51,19 @@ pub unsafe fn instantiate_co_simulation(
     unsafe { instantiate_in(served, &WORDS, strings, logger, refusal) }
 }
 
-/// NULL: this FMU is Co-Simulation only; the reason goes to `log_message` (if given).
+/// `function`, the instantiation of another interface: NULL, this FMU is Co-Simulation only; the reason
+/// goes to `log_message` (if given) as [`instantiate_in`] reports every refusal.
 pub unsafe fn refuse_interface(
-    function: &str,
+    function: &'static str,
     instance_name: Fmi3String,
     environment: Fmi3InstanceEnvironment,
     log_message: Fmi3LogMessageCallback,
 ) -> Fmi3Instance {
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: the host passes a NUL-terminated string or NULL.
-        let name = unsafe { string_arg(instance_name) };
-        let logger = Logger::new_fmi3(log_message, environment, name.as_deref().unwrap_or("(NULL)"), false);
-        let message = format!("{function}: this FMU implements Co-Simulation only (fmi3InstantiateCoSimulation)");
-        logger.log(Fmi2Status::Error, Category::Error, &message);
-        logger.flush();
-    }));
-    if outcome.is_err() {
-        eprintln!("fmu-glue: {function}: internal error (panic)");
-    }
-    std::ptr::null_mut()
+    let words = Instantiation { function, ..WORDS };
+    let logger = |name: &str| Logger::new_fmi3(log_message, environment, name, false);
+    let refusal = || Some("this FMU implements Co-Simulation only (fmi3InstantiateCoSimulation)".to_string());
+    let strings = (instance_name, std::ptr::null(), std::ptr::null());
+    unsafe { instantiate_in(&[], &words, strings, logger, refusal) }
 }
 
 /// The getter of Float64 variables (FMI 2.0's Reals), and of the independent variable `time` (its value is
