@@ -93,21 +93,16 @@ pub fn resource_folder(uri: &str) -> Result<std::path::PathBuf, ResourceError> {
     if !path.starts_with('/') {
         return Err(ResourceError::Relative { uri: uri_owned() });
     }
-    let bytes = path.as_bytes();
-    let mut decoded = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        if bytes[i] == b'%' {
-            let hex = bytes
-                .get(i + 1..i + 3)
-                .and_then(|h| std::str::from_utf8(h).ok())
-                .and_then(|h| u8::from_str_radix(h, 16).ok());
-            decoded.push(hex.ok_or_else(|| ResourceError::Escape { uri: uri_owned(), at: i })?);
-            i += 3;
-        } else {
-            decoded.push(bytes[i]);
-            i += 1;
-        }
+    // Each `%` is followed by two hexadecimal digits, the byte they stand for; `at` is where it stands in
+    // the path.
+    let mut parts = path.split('%');
+    let mut decoded = parts.next().unwrap_or_default().as_bytes().to_vec();
+    let mut at = decoded.len();
+    for part in parts {
+        let byte = part.get(..2).and_then(|h| u8::from_str_radix(h, 16).ok());
+        decoded.push(byte.ok_or_else(|| ResourceError::Escape { uri: uri_owned(), at })?);
+        decoded.extend_from_slice(&part.as_bytes()[2..]);
+        at += 1 + part.len();
     }
     #[cfg(unix)]
     let path = {
