@@ -320,8 +320,8 @@ unsafe fn get_or_set(
     }
 }
 
-/// A get of every base type of both standards ([`get_or_set`]): `read` (the instance's getter of that
-/// type) fills `values`.
+/// A get of every base type of both standards (the value references and `nValues` checked as for a set):
+/// `read` (the instance's getter of that type) fills `values`.
 #[inline(always)]
 pub unsafe fn get<T>(
     c: Fmi2Component,
