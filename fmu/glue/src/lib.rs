@@ -61,8 +61,9 @@ macro_rules! __export_shims {
         #[allow(clippy::useless_conversion, clippy::unit_arg)]
         pub unsafe extern "C" fn $name($($arg: $ty),*) $(-> $ret)? {
             $(
-                const CALL: $crate::state_machine::Call =
-                    $crate::state_machine::Call::new(stringify!($name), $crate::state_machine::$allowed);
+                const CALL: $crate::state_machine::Call = $crate::state_machine::Call::of(
+                    &$crate::state_machine::Function::new(stringify!($name), $crate::state_machine::$allowed),
+                );
             )?
             // SAFETY: the host's arguments go unchanged to the glue, which checks them.
             unsafe { $body }.into()
@@ -80,8 +81,9 @@ macro_rules! __not_provided {
         #[no_mangle]
         #[allow(non_snake_case, clippy::missing_safety_doc, clippy::useless_conversion)]
         pub unsafe extern "C" fn $name(c: *mut ::std::ffi::c_void, $(_: $ty),*) -> $status {
-            const CALL: $crate::state_machine::Call =
-                $crate::state_machine::Call::new(stringify!($name), $crate::state_machine::$allowed);
+            const CALL: $crate::state_machine::Call = $crate::state_machine::Call::of(
+                &$crate::state_machine::Function::new(stringify!($name), $crate::state_machine::$allowed),
+            );
             // SAFETY: the instance is checked (the registry of live instances) before anything else.
             unsafe { $crate::ffi::exports::not_provided(c, CALL, $reason) }.into()
         }

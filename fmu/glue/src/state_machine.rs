@@ -48,8 +48,16 @@ impl Mode {
 /// which the standard allows it. Each row of [`crate::export_fmi2!`]'s and [`crate::export_fmi3!`]'s tables
 /// makes its own (its name and its states are on the row), so that a function's signature, body and
 /// states are written in one place.
+///
+/// A reference to its [`Function`]: one word, so that every guarded call passes it in a register (the
+/// function's name and states by value cost the guard about 20 instructions a call more, measured with
+/// callgrind on `controller_step/floor/direct-fmi2GetReal-0`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Call {
+pub struct Call(&'static Function);
+
+/// What a [`Call`] refers to: an exported function's name and the states in which it is allowed.
+#[derive(Debug, PartialEq, Eq)]
+pub struct Function {
     name: &'static str,
     allowed: &'static [Mode],
     /// `allowed` as a bit set ([`Mode::bit`]), so that the check every call makes is one AND instead of a
@@ -57,31 +65,38 @@ pub struct Call {
     mask: u8,
 }
 
-impl Call {
+impl Function {
     /// The function `name`, allowed in the states `allowed`.
-    pub const fn new(name: &'static str, allowed: &'static [Mode]) -> Call {
+    pub const fn new(name: &'static str, allowed: &'static [Mode]) -> Function {
         let mut mask = 0;
         let mut i = 0;
         while i < allowed.len() {
             mask |= allowed[i].bit();
             i += 1;
         }
-        Call { name, allowed, mask }
+        Function { name, allowed, mask }
+    }
+}
+
+impl Call {
+    /// The call of `function` (in the tables: a constant's, which lives as long as the program).
+    pub const fn of(function: &'static Function) -> Call {
+        Call(function)
     }
 
     /// The C function's name.
     pub const fn name(self) -> &'static str {
-        self.name
+        self.0.name
     }
 
     /// The states in which the standard allows this call.
     pub const fn allowed_in(self) -> &'static [Mode] {
-        self.allowed
+        self.0.allowed
     }
 
     /// Whether it is a function of FMI 3.0 (`fmi3*`; the others are FMI 2.0's).
     pub const fn is_fmi3(self) -> bool {
-        let name = self.name.as_bytes();
+        let name = self.0.name.as_bytes();
         name.len() > 3 && name[3] == b'3'
     }
 
@@ -98,7 +113,7 @@ impl Call {
     /// Whether the call is allowed in `mode` (every guarded call asks this).
     #[inline]
     pub const fn is_allowed(self, mode: Mode) -> bool {
-        self.mask & mode.bit() != 0
+        self.0.mask & mode.bit() != 0
     }
 }
 
@@ -141,11 +156,13 @@ mod tests {
     #[test]
     fn the_bit_set_is_the_list() {
         for allowed in [ANY, ALWAYS, READ, WRITE, INSTANTIATED, INITIALIZATION, STEP, STATUS, AFTER_STEP, NEVER] {
-            let call = Call::new("fmi2DoStep", allowed);
+            let call = Call::of(Box::leak(Box::new(Function::new("fmi2DoStep", allowed))));
             for mode in MODES {
                 assert_eq!(call.is_allowed(mode), allowed.contains(&mode), "{allowed:?} in {mode:?}");
             }
         }
-        assert!(Call::new("fmi3DoStep", STEP).is_fmi3() && !Call::new("fmi2DoStep", STEP).is_fmi3());
+        const STEPS: [Call; 2] =
+            [Call::of(&Function::new("fmi2DoStep", STEP)), Call::of(&Function::new("fmi3DoStep", STEP))];
+        assert!(!STEPS[0].is_fmi3() && STEPS[1].is_fmi3());
     }
 }

@@ -321,21 +321,17 @@ mod tests {
     /// state and refuses every later call but free.
     #[test]
     fn a_panic_in_a_call_becomes_fatal_and_is_contained() {
+        const SET_REAL: Call =
+            Call::of(&crate::state_machine::Function::new("fmi2SetReal", crate::state_machine::WRITE));
         let logger = Logger::new(None, std::ptr::null_mut(), "panic", false);
         let instance: Box<dyn DynInstance> = Box::new(Instance::new("guid", logger, None, Counter::default()));
         let c = Handle::into_component(instance);
         // fmi2SetReal is allowed right after instantiation, so the body runs (and panics).
-        let status = unsafe {
-            with_instance(c, Call::new("fmi2SetReal", crate::state_machine::WRITE), String::new, |_| {
-                panic!("a bug in a model")
-            })
-        };
+        let status = unsafe { with_instance(c, SET_REAL, String::new, |_| panic!("a bug in a model")) };
         assert_eq!(status, Fmi2Status::Fatal);
         let mode = unsafe { handle(c) }.map(|h| h.instance.mode());
         assert_eq!(mode, Some(Mode::Fatal));
-        let again = unsafe {
-            with_instance(c, Call::new("fmi2SetReal", crate::state_machine::WRITE), String::new, |_| Ok(Fmi2Status::Ok))
-        };
+        let again = unsafe { with_instance(c, SET_REAL, String::new, |_| Ok(Fmi2Status::Ok)) };
         assert_eq!(again, Fmi2Status::Error, "after fmi2Fatal only fmi2FreeInstance is allowed");
         assert!(Handle::release(c));
         assert!(!Handle::release(c), "a second release of the same pointer is refused");
