@@ -200,14 +200,16 @@ impl Platform {
         identifier: &str,
         library: &Path,
     ) -> Result<ArchiveFile, PackageError> {
-        let bytes = std::fs::read(library).map_err(|source| PackageError::File {
-            what: format!("read the {self:?} FMU library"),
-            path: library.to_path_buf(),
-            source,
-        })?;
+        let bytes = std::fs::read(library).map_err(file_error(&format!("read the {self:?} FMU library"), library))?;
         let path = format!("binaries/{}/{identifier}{}", self.folder(standard), self.library_suffix());
         Ok(ArchiveFile::library(path, bytes))
     }
+}
+
+/// The error of a file operation `what` on `path` (for `map_err`).
+fn file_error(what: &str, path: &Path) -> impl FnOnce(std::io::Error) -> PackageError {
+    let (what, path) = (what.to_string(), path.to_path_buf());
+    move |source| PackageError::File { what, path, source }
 }
 
 /// Find the cdylib `lib_name` next to `exe` (a binary or test in `target/<profile>/` or
@@ -227,10 +229,6 @@ pub fn build_fmu_for<M: Model>(
 ) -> Result<PathBuf, PackageError> {
     let id = model.info().identifier;
     let description = standard.model_description(model)?;
-    let file_error = |what: &str, path: &Path| {
-        let (what, path) = (what.to_string(), path.to_path_buf());
-        move |source| PackageError::File { what, path, source }
-    };
     let binary = std::fs::read(contents.library).map_err(file_error("read the FMU library", contents.library))?;
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(file_error("create", dir))?;
