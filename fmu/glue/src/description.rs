@@ -127,14 +127,8 @@ pub(crate) fn log_categories_and_experiment(info: &crate::model::ModelInfo) -> S
         let _ = writeln!(x, "    <Category name=\"{name}\" description=\"{}\"/>", xml_escape(desc));
     }
     let _ = writeln!(x, "  </LogCategories>");
-    let (start, stop, step) = info.default_experiment;
-    let _ = writeln!(
-        x,
-        "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
-        format_real(start),
-        format_real(stop),
-        format_real(step)
-    );
+    let [start, stop, step] = <[f64; 3]>::from(info.default_experiment).map(format_real);
+    let _ = writeln!(x, "  <DefaultExperiment startTime=\"{start}\" stopTime=\"{stop}\" stepSize=\"{step}\"/>");
     x
 }
 
@@ -143,19 +137,16 @@ pub fn model_description<M: Model>(model: &M) -> String {
     let info = model.info();
     let vars = model.variables();
     let mut x = String::new();
+    let (id, fmu_guid, desc, version) =
+        (&info.identifier, guid(model), xml_escape(&info.description), env!("CARGO_PKG_VERSION"));
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         x,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{desc}" version="{version}" license="MIT OR Apache-2.0" generationTool="fosmc-fmu {version}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
-        id = info.identifier,
-        guid = guid(model),
-        desc = xml_escape(&info.description),
-        version = env!("CARGO_PKG_VERSION"),
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{fmu_guid}" description="{desc}" version="{version}" license="MIT OR Apache-2.0" generationTool="fosmc-fmu {version}" variableNamingConvention="flat" numberOfEventIndicators="0">"#
     );
     let _ = writeln!(
         x,
-        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
-        info.identifier
+        r#"  <CoSimulation modelIdentifier="{id}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
     );
 
     x.push_str(&unit_definitions(vars.iter().filter_map(|v| v.unit()).collect()));
@@ -164,19 +155,11 @@ pub fn model_description<M: Model>(model: &M) -> String {
     if !enum_types.is_empty() {
         let _ = writeln!(x, "  <TypeDefinitions>");
         for ty in enum_types {
-            let _ = writeln!(
-                x,
-                "    <SimpleType name=\"{}\" description=\"{}\">\n      <Enumeration>",
-                ty.name,
-                xml_escape(ty.description)
-            );
+            let (name, desc) = (ty.name, xml_escape(ty.description));
+            let _ = writeln!(x, "    <SimpleType name=\"{name}\" description=\"{desc}\">\n      <Enumeration>");
             for (i, (name, desc)) in (ty.items)().iter().enumerate() {
-                let _ = writeln!(
-                    x,
-                    "        <Item name=\"{name}\" value=\"{}\" description=\"{}\"/>",
-                    i + 1,
-                    xml_escape(desc)
-                );
+                let (value, desc) = (i + 1, xml_escape(desc));
+                let _ = writeln!(x, "        <Item name=\"{name}\" value=\"{value}\" description=\"{desc}\"/>");
             }
             let _ = writeln!(x, "      </Enumeration>\n    </SimpleType>");
         }
@@ -188,16 +171,11 @@ pub fn model_description<M: Model>(model: &M) -> String {
     let _ = writeln!(x, "  <ModelVariables>");
     for (i, v) in vars.iter().enumerate() {
         let initial = v.initial.map(|i| format!(" initial=\"{}\"", i.name())).unwrap_or_default();
+        let (index, name, vr, desc) = (i + 1, &v.name, v.vr, xml_escape(&v.description));
+        let (causality, variability, ty) = (v.causality.name(), v.variability.name(), type_element(model, v));
         let _ = writeln!(
             x,
-            "    <!-- {} -->\n    <ScalarVariable name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"{initial}>\n      {}\n    </ScalarVariable>",
-            i + 1,
-            v.name,
-            v.vr,
-            xml_escape(&v.description),
-            v.causality.name(),
-            v.variability.name(),
-            type_element(model, v)
+            "    <!-- {index} -->\n    <ScalarVariable name=\"{name}\" valueReference=\"{vr}\" description=\"{desc}\" causality=\"{causality}\" variability=\"{variability}\"{initial}>\n      {ty}\n    </ScalarVariable>"
         );
     }
     let _ = writeln!(x, "  </ModelVariables>");

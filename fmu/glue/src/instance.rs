@@ -15,10 +15,10 @@ use std::sync::Arc;
 use crate::clock::{same_time, Clock, Target, Timing, MAX_GRID_STEPS};
 use crate::ffi::types::Fmi2Status;
 use crate::logging::{c_string, Category, Logger};
-use crate::lookup::{Accessors, Lookup};
+use crate::lookup::{BaseType, Lookup};
 use crate::model::{Model, Tick};
 use crate::state_machine::{Call, Mode};
-use crate::variables::{Access, Causality, Setter, Variability, Variable};
+use crate::variables::{Access, Causality, Variability, Variable};
 
 /// A failed call: the status to return and the message for the host ([`Failure`], boxed). One pointer, so
 /// that a [`CallResult`] comes back in registers: a result of the unboxed 40 bytes was written to memory by
@@ -75,18 +75,7 @@ impl FmuError {
     pub fn discard(message: impl Into<String>) -> Self {
         Self::new(Fmi2Status::Discard, message.into(), true)
     }
-
-    /// What it says, unboxed.
-    pub fn into_failure(self) -> Failure {
-        *self.0
-    }
 }
-
-/// Finds the setter of type `T` in a variable's [`Accessors`], if it is of that type.
-type SetterOf<M, T> = for<'a> fn(&'a Accessors<M>) -> Option<&'a Option<Setter<M, T>>>;
-
-/// Whether a value of type `T` may be set, and the error naming a refused one.
-type ValueCheck<M, T> = (fn(T) -> bool, fn(&Variable<M>, T) -> FmuError);
 
 /// Notes on how the master steps, each logged once per instance.
 #[derive(Debug, Clone, Copy, Default)]
@@ -125,16 +114,9 @@ pub struct Instance<M: Model> {
     strings: Vec<CString>,
 }
 
-/// The error of a value that every value of its type passes (never built: Integers and Booleans have no
-/// invalid values).
+/// The error of a non-finite value set into `v` (the only values [`BaseType::IS_VALID`] refuses).
 #[cold]
-fn unreachable_error() -> FmuError {
-    FmuError::error("internal error: a value of this type was refused")
-}
-
-/// The error of a non-finite value set into `v`.
-#[cold]
-fn not_finite<M>(v: &Variable<M>, value: f64) -> FmuError {
+fn not_finite<M>(v: &Variable<M>, value: impl std::fmt::Display) -> FmuError {
     FmuError::error(format!("`{}` = {value} rejected: values must be finite", v.name))
 }
 
@@ -178,11 +160,6 @@ impl<M: Model> Instance<M> {
     /// The logger.
     pub fn logger(&self) -> &Logger {
         &self.logger
-    }
-
-    /// Log `message` under `category` with `status`.
-    pub fn log(&self, status: Fmi2Status, category: Category, message: &str) {
-        self.logger.log(status, category, message);
     }
 
     /// Log a call (category `logCalls`), formatting only when that category is on.
@@ -231,7 +208,7 @@ impl<M: Model> Instance<M> {
     /// [`Instance::finish`] of an error (out of line).
     #[cold]
     fn fail(&mut self, call: Call, e: FmuError) -> Fmi2Status {
-        let e = e.into_failure();
+        let e = *e.0;
         let message =
             if e.message.starts_with(call.name()) { e.message } else { format!("{}: {}", call.name(), e.message) };
         let category = if e.status >= Fmi2Status::Error { Category::Error } else { Category::Warning };
@@ -247,11 +224,8 @@ impl<M: Model> Instance<M> {
     /// A panic inside a call: log it and enter the fatal state.
     pub fn fatal(&mut self, call: Call, what: &str) -> Fmi2Status {
         self.mode = Mode::Fatal;
-        self.logger.log(
-            Fmi2Status::Fatal,
-            Category::Error,
-            &format!("{}: internal error (panic): {what}", call.name()),
-        );
+        let message = format!("{}: internal error (panic): {what}", call.name());
+        self.logger.log(Fmi2Status::Fatal, Category::Error, &message);
         Fmi2Status::Fatal
     }
 
@@ -307,16 +281,12 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2Reset`: back to `instantiated` with every variable at its start value.
     pub fn reset(&mut self) -> CallResult {
-        self.model =
+        let model =
             M::instantiate(self.resources.as_deref()).map_err(|e| FmuError::error(e.worded(self.logger.is_fmi3())))?;
-        self.table = self.model.variables();
-        self.lookup = Lookup::new(&self.table);
-        self.start_time = 0.0;
-        self.stop_time = None;
-        self.clock = Clock::at(0.0);
-        self.timing = None;
-        self.notes = Notes::default();
-        self.mode = Mode::Instantiated;
+        let fresh = Instance::new(&self.guid, self.logger.clone(), self.resources.as_deref(), model);
+        // The host's logger (its debug switches, its queue) and the strings last handed out stay.
+        let old = std::mem::replace(self, fresh);
+        (self.logger, self.strings) = (old.logger, old.strings);
         Ok(())
     }
 
@@ -327,11 +297,6 @@ impl<M: Model> Instance<M> {
             Some(timing) => self.clock.now(timing.grid_step()),
             None => self.start_time,
         }
-    }
-
-    /// The clock (for tests and tools).
-    pub fn clock(&self) -> &Clock {
-        &self.clock
     }
 
     /// Whether a sample of a sampled model is due at the current communication point (its outputs then
@@ -419,15 +384,12 @@ impl<M: Model> Instance<M> {
         }
         if samples.end > samples.first + u64::from(samples.due) && !self.notes.undersampled {
             self.notes.undersampled = true;
-            self.logger.log(
-                Fmi2Status::Warning,
-                Category::Warning,
-                &format!(
-                    "t = {} s: the master's step h = {h} s is longer than sample_time = {dt} s: the samples within a step \
-                     run on the inputs held from its start (the loop is undersampled)",
-                    self.clock.now(dt)
-                ),
+            let message = format!(
+                "t = {} s: the master's step h = {h} s is longer than sample_time = {dt} s: the samples within a step \
+                 run on the inputs held from its start (the loop is undersampled)",
+                self.clock.now(dt)
             );
+            self.logger.log(Fmi2Status::Warning, Category::Warning, &message);
         }
         for index in samples.first..samples.end {
             let start = events.len();
@@ -517,17 +479,16 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Why `vr` may not be set as a `type_name` now: unknown, of another type (`pick` finds no setter of
-    /// that type), or not settable in this state (the error of the first check that fails, as each set
-    /// reports it).
+    /// Why `vr` may not be set as a `T` now: unknown, of another type, or not settable in this state (the
+    /// error of the first check that fails, as each set reports it).
     #[cold]
-    fn refuse_set<T>(&self, vr: u32, type_name: &str, pick: SetterOf<M, T>) -> FmuError {
+    fn refuse_set<T: BaseType>(&self, vr: u32) -> FmuError {
         let v = match self.variable(vr) {
             Ok(v) => v,
             Err(e) => return e,
         };
-        if self.lookup.get(vr).is_some_and(|s| pick(&s.access).is_none()) {
-            return self.wrong_type(v, type_name);
+        if self.lookup.get(vr).is_some_and(|s| T::accessors(&s.access).is_none()) {
+            return self.wrong_type(v, T::NAME);
         }
         // The slot's bits are check_settable's rules, so this is its error.
         self.check_settable(v).err().unwrap_or_else(|| FmuError::error(format!("`{}` cannot be set now", v.name)))
@@ -551,42 +512,34 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// `fmi2GetReal`.
+    /// Read `vrs` into `out` with the getter of type `T` in each variable's slot.
     #[inline(always)]
-    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
+    fn get_values<T: BaseType>(&mut self, vrs: &[u32], out: &mut [T]) -> CallResult {
         self.prepare_read(vrs)?;
         for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            match self.lookup.get(*vr).map(|s| &s.access) {
-                Some(Accessors::Real(get, _)) => *slot = get(&self.model),
-                _ => return Err(self.refuse_get(*vr, "Real")),
+            match self.lookup.get(*vr).and_then(|s| T::accessors(&s.access)) {
+                Some((get, _)) => *slot = get(&self.model),
+                None => return Err(self.refuse_get(*vr, T::NAME)),
             }
         }
         Ok(())
+    }
+
+    /// `fmi2GetReal`.
+    #[inline(always)]
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
+        self.get_values(vrs, out)
     }
 
     /// `fmi2GetInteger` (Integers and Enumerations).
     #[inline]
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
-        self.prepare_read(vrs)?;
-        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            match self.lookup.get(*vr).map(|s| &s.access) {
-                Some(Accessors::Integer(get, _)) => *slot = get(&self.model),
-                _ => return Err(self.refuse_get(*vr, "Integer")),
-            }
-        }
-        Ok(())
+        self.get_values(vrs, out)
     }
 
     /// `fmi2GetBoolean`.
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult {
-        self.prepare_read(vrs)?;
-        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            match self.lookup.get(*vr).map(|s| &s.access) {
-                Some(Accessors::Boolean(get, _)) => *slot = get(&self.model),
-                _ => return Err(self.refuse_get(*vr, "Boolean")),
-            }
-        }
-        Ok(())
+        self.get_values(vrs, out)
     }
 
     /// `fmi2GetString`: the strings stay valid until the next `fmi2GetString` on this instance.
@@ -604,32 +557,25 @@ impl<M: Model> Instance<M> {
         Ok(self.strings.iter().map(|s| s.as_ptr()).collect())
     }
 
-    /// Write `values` to `vrs` with the setter `pick` finds in each variable's slot: every variable is
-    /// checked (known, of the type, settable now, `valid` value) before any is written, then the model
-    /// hears of it. `invalid` names a refused value.
+    /// Write `values` to `vrs` with the setter of type `T` in each variable's slot: every variable is
+    /// checked (known, of the type, settable now, a valid value) before any is written, then the model
+    /// hears of it.
     #[inline(always)]
-    fn set_values<T: Copy>(
-        &mut self,
-        vrs: &[u32],
-        values: &[T],
-        type_name: &str,
-        pick: SetterOf<M, T>,
-        (valid, invalid): ValueCheck<M, T>,
-    ) -> CallResult {
+    fn set_values<T: BaseType>(&mut self, vrs: &[u32], values: &[T]) -> CallResult {
         // Check every value first (no allocation: the second pass looks the slots up again).
         for (vr, value) in vrs.iter().zip(values) {
             match self.lookup.get(*vr) {
-                Some(slot) if slot.settable_in(self.mode) && pick(&slot.access).is_some() => {
-                    if !valid(*value) {
-                        return Err(invalid(&self.table[slot.position as usize], *value));
+                Some(slot) if slot.settable_in(self.mode) && T::accessors(&slot.access).is_some() => {
+                    if !(T::IS_VALID)(*value) {
+                        return Err(not_finite(&self.table[slot.position as usize], *value));
                     }
                 }
-                _ => return Err(self.refuse_set(*vr, type_name, pick)),
+                _ => return Err(self.refuse_set::<T>(*vr)),
             }
         }
         // The slots and the model are separate fields, so both can be borrowed at once.
         for (vr, value) in vrs.iter().zip(values) {
-            if let Some(set) = self.lookup.get(*vr).and_then(|s| pick(&s.access)).and_then(Option::as_ref) {
+            if let Some((_, Some(set))) = self.lookup.get(*vr).and_then(|s| T::accessors(&s.access)) {
                 set(&mut self.model, *value);
             }
         }
@@ -642,36 +588,18 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetReal`: every value must be finite; all are checked before any is written.
     #[inline(always)]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
-        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, f64>>> {
-            match a {
-                Accessors::Real(_, set) => Some(set),
-                _ => None,
-            }
-        }
-        self.set_values(vrs, values, "Real", pick::<M>, (f64::is_finite, not_finite))
+        self.set_values(vrs, values)
     }
 
     /// `fmi2SetInteger` (Integers and Enumerations; ranges are checked at initialization).
     #[inline]
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
-        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, i32>>> {
-            match a {
-                Accessors::Integer(_, set) => Some(set),
-                _ => None,
-            }
-        }
-        self.set_values(vrs, values, "Integer", pick::<M>, (|_| true, |_, _| unreachable_error()))
+        self.set_values(vrs, values)
     }
 
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
-        fn pick<M>(a: &Accessors<M>) -> Option<&Option<Setter<M, bool>>> {
-            match a {
-                Accessors::Boolean(_, set) => Some(set),
-                _ => None,
-            }
-        }
-        self.set_values(vrs, values, "Boolean", pick::<M>, (|_| true, |_, _| unreachable_error()))
+        self.set_values(vrs, values)
     }
 
     /// The error of a get or set of `vrs` as `type_name`, a base type no variable of the table has (FMI 3.0's
@@ -784,7 +712,7 @@ mod tests {
         }
         let m = i.model();
         assert!((m.integrated - 4e-3).abs() < 1e-15, "{}", m.integrated);
-        assert_eq!((m.steps, i.clock().k, i.clock().offset), (4, 4, 0.0));
+        assert_eq!((m.steps, i.clock.k, i.clock.offset), (4, 4, 0.0));
     }
 
     /// A sampled model: a sample at each grid point whatever the master's step, outputs held in
@@ -811,6 +739,6 @@ mod tests {
         j.set_real(&[100], &[5.0]).unwrap();
         j.do_step(0.0, 3e-3).unwrap();
         assert_eq!(j.model().taken, vec![(0, 5.0), (1, 5.0), (2, 5.0)]);
-        assert_eq!(j.clock().samples, 3);
+        assert_eq!(j.clock.samples, 3);
     }
 }

@@ -4,6 +4,7 @@
 //! cross-compiled for another [`Platform`], [`Platform::library_entry`]).
 //! Entries carry a fixed timestamp and a fixed order, so the same inputs give the same archive.
 
+use std::collections::HashSet;
 use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -25,6 +26,18 @@ pub struct ArchiveFile {
     pub bytes: Vec<u8>,
     /// Unix permissions (0o644 for data, 0o755 for libraries).
     pub mode: u32,
+}
+
+impl ArchiveFile {
+    /// A document or data file (`rw-r--r--`).
+    pub fn document(path: impl Into<String>, bytes: impl Into<Vec<u8>>) -> Self {
+        ArchiveFile { path: path.into(), bytes: bytes.into(), mode: 0o644 }
+    }
+
+    /// A shared library (`rwxr-xr-x`).
+    pub fn library(path: impl Into<String>, bytes: Vec<u8>) -> Self {
+        ArchiveFile { path: path.into(), bytes, mode: 0o755 }
+    }
 }
 
 /// What goes into an archive besides the generated files.
@@ -124,11 +137,20 @@ impl Standard {
         }
     }
 
-    /// The platform folder of this machine under `binaries/`.
+    /// The platform folder of this machine under `binaries/`: FMI 2.0's (`linux64`, ...) or FMI 3.0's
+    /// platform tuple (`x86_64-linux`, ...).
     pub fn platform_folder(self) -> Result<&'static str, PackageError> {
-        match self {
-            Standard::Fmi2 => platform_folder(),
-            Standard::Fmi3 => fmi3_platform_folder(),
+        match (self, std::env::consts::OS, std::env::consts::ARCH) {
+            (Standard::Fmi2, "linux", "x86_64" | "aarch64") => Ok("linux64"),
+            (Standard::Fmi2, "windows", "x86_64") => Ok("win64"),
+            (Standard::Fmi2, "macos", _) => Ok("darwin64"),
+            (Standard::Fmi2, os, arch) => Err(PackageError::Platform { standard: "2.0", folder: "folder", os, arch }),
+            (Standard::Fmi3, "linux", "x86_64") => Ok("x86_64-linux"),
+            (Standard::Fmi3, "linux", "aarch64") => Ok("aarch64-linux"),
+            (Standard::Fmi3, "windows", "x86_64") => Ok("x86_64-windows"),
+            (Standard::Fmi3, "macos", "x86_64") => Ok("x86_64-darwin"),
+            (Standard::Fmi3, "macos", "aarch64") => Ok("aarch64-darwin"),
+            (Standard::Fmi3, os, arch) => Err(PackageError::Platform { standard: "3.0", folder: "tuple", os, arch }),
         }
     }
 
@@ -138,28 +160,6 @@ impl Standard {
             Standard::Fmi2 => Ok(model_description(model)),
             Standard::Fmi3 => crate::fmi3::description::model_description(model),
         }
-    }
-}
-
-/// The FMI 3.0 platform tuple of this machine (`x86_64-linux`, ...).
-pub fn fmi3_platform_folder() -> Result<&'static str, PackageError> {
-    match (std::env::consts::OS, std::env::consts::ARCH) {
-        ("linux", "x86_64") => Ok("x86_64-linux"),
-        ("linux", "aarch64") => Ok("aarch64-linux"),
-        ("windows", "x86_64") => Ok("x86_64-windows"),
-        ("macos", "x86_64") => Ok("x86_64-darwin"),
-        ("macos", "aarch64") => Ok("aarch64-darwin"),
-        (os, arch) => Err(PackageError::Platform { standard: "3.0", folder: "tuple", os, arch }),
-    }
-}
-
-/// The FMI 2.0 platform folder of this machine (`linux64`, ...).
-pub fn platform_folder() -> Result<&'static str, PackageError> {
-    match (std::env::consts::OS, std::env::consts::ARCH) {
-        ("linux", "x86_64") | ("linux", "aarch64") => Ok("linux64"),
-        ("windows", "x86_64") => Ok("win64"),
-        ("macos", _) => Ok("darwin64"),
-        (os, arch) => Err(PackageError::Platform { standard: "2.0", folder: "folder", os, arch }),
     }
 }
 
@@ -200,17 +200,16 @@ impl Platform {
         identifier: &str,
         library: &Path,
     ) -> Result<ArchiveFile, PackageError> {
-        let bytes = std::fs::read(library).map_err(|source| PackageError::File {
-            what: format!("read the {self:?} FMU library"),
-            path: library.to_path_buf(),
-            source,
-        })?;
-        Ok(ArchiveFile {
-            path: format!("binaries/{}/{identifier}{}", self.folder(standard), self.library_suffix()),
-            bytes,
-            mode: 0o755,
-        })
+        let bytes = std::fs::read(library).map_err(file_error(&format!("read the {self:?} FMU library"), library))?;
+        let path = format!("binaries/{}/{identifier}{}", self.folder(standard), self.library_suffix());
+        Ok(ArchiveFile::library(path, bytes))
     }
+}
+
+/// The error of a file operation `what` on `path` (for `map_err`).
+fn file_error(what: &str, path: &Path) -> impl FnOnce(std::io::Error) -> PackageError {
+    let (what, path) = (what.to_string(), path.to_path_buf());
+    move |source| PackageError::File { what, path, source }
 }
 
 /// Find the cdylib `lib_name` next to `exe` (a binary or test in `target/<profile>/` or
@@ -220,13 +219,8 @@ pub fn find_cdylib(exe: &Path, lib_name: &str) -> Option<PathBuf> {
     exe.ancestors().skip(1).take(3).map(|d| d.join(&name)).find(|p| p.is_file())
 }
 
-/// Write the FMI 2.0 archive of `model` (freshly instantiated: its values are the start values) to `path`.
-pub fn build_fmu<M: Model>(model: &M, contents: Contents<'_>, path: &Path) -> Result<PathBuf, PackageError> {
-    build_fmu_for(Standard::Fmi2, model, contents, path)
-}
-
-/// Write the archive of `model` following `standard` to `path` (FMI 3.0: the same archive but for
-/// `modelDescription.xml` and the platform folder).
+/// Write the archive of `model` (freshly instantiated: its values are the start values) following
+/// `standard` to `path` (FMI 3.0: the same archive but for `modelDescription.xml` and the platform folder).
 pub fn build_fmu_for<M: Model>(
     standard: Standard,
     model: &M,
@@ -235,10 +229,6 @@ pub fn build_fmu_for<M: Model>(
 ) -> Result<PathBuf, PackageError> {
     let id = model.info().identifier;
     let description = standard.model_description(model)?;
-    let file_error = |what: &str, path: &Path| {
-        let (what, path) = (what.to_string(), path.to_path_buf());
-        move |source| PackageError::File { what, path, source }
-    };
     let binary = std::fs::read(contents.library).map_err(file_error("read the FMU library", contents.library))?;
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(file_error("create", dir))?;
@@ -246,34 +236,17 @@ pub fn build_fmu_for<M: Model>(
     let file = File::create(path).map_err(file_error("create", path))?;
     let mut zip = ZipWriter::new(file);
     let options = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
+    let library_path = format!("binaries/{}/{id}{}", standard.platform_folder()?, std::env::consts::DLL_SUFFIX);
     let generated = [
-        ArchiveFile { path: "modelDescription.xml".into(), bytes: description.into_bytes(), mode: 0o644 },
-        ArchiveFile {
-            path: format!("binaries/{}/{id}{}", standard.platform_folder()?, std::env::consts::DLL_SUFFIX),
-            bytes: binary,
-            mode: 0o755,
-        },
-        ArchiveFile {
-            path: "documentation/_main.html".into(),
-            bytes: html_documentation(model).into_bytes(),
-            mode: 0o644,
-        },
-        ArchiveFile {
-            path: "documentation/README.md".into(),
-            bytes: markdown_documentation(model, contents.overview).into_bytes(),
-            mode: 0o644,
-        },
-        ArchiveFile {
-            path: "documentation/LICENSE.txt".into(),
-            bytes: contents.license.as_bytes().to_vec(),
-            mode: 0o644,
-        },
+        ArchiveFile::document("modelDescription.xml", description),
+        ArchiveFile::library(library_path, binary),
+        ArchiveFile::document("documentation/_main.html", html_documentation(model)),
+        ArchiveFile::document("documentation/README.md", markdown_documentation(model, contents.overview)),
+        ArchiveFile::document("documentation/LICENSE.txt", contents.license),
     ];
+    let mut names = HashSet::new();
     for entry in generated.iter().chain(contents.extra) {
-        if generated.iter().filter(|g| g.path == entry.path).count()
-            + contents.extra.iter().filter(|g| g.path == entry.path).count()
-            > 1
-        {
+        if !names.insert(entry.path.as_str()) {
             return Err(PackageError::Duplicate { archive: path.to_path_buf(), entry: entry.path.clone() });
         }
         let zip_error = |e: &dyn std::fmt::Display| PackageError::Zip {

@@ -65,13 +65,6 @@ impl SavedState {
             .downcast_ref::<Snapshot<M::State>>()
             .ok_or_else(|| FmuError::refused(format!("the FMU state belongs to {}, not to {identifier}", self.owner)))
     }
-
-    /// Replace the snapshot (an `fmi2GetFMUstate` into an existing state).
-    pub fn replace<M: Model>(&mut self, owner: String, snapshot: Snapshot<M::State>) {
-        self.owner = owner;
-        self.snapshot = Box::new(snapshot);
-        self.serialized = None;
-    }
 }
 
 impl<M: Model> Instance<M> {
@@ -120,11 +113,8 @@ impl<M: Model> Instance<M> {
         self.stop_time = snapshot.stop_time;
         self.clock = snapshot.clock;
         self.timing = timing;
-        self.log(
-            Fmi2Status::Ok,
-            Category::Events,
-            &format!("FMU state restored: t = {} s, state {}", self.time(), self.mode.name_in(self.logger.is_fmi3())),
-        );
+        let (t, state) = (self.time(), self.mode.name_in(self.logger.is_fmi3()));
+        self.logger.log(Fmi2Status::Ok, Category::Events, &format!("FMU state restored: t = {t} s, state {state}"));
         Ok(())
     }
 

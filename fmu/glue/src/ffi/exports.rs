@@ -13,12 +13,13 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
 use super::guard::{
-    into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle,
+    deliver, into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle,
 };
 use super::types::*;
 use crate::component::{instantiate, serialized, DynInstance, Served};
 use crate::instance::{CallResult, FmuError};
 use crate::logging::{Category, Logger};
+use crate::state::SavedState;
 use crate::state_machine::Call;
 
 /// Shorthand: an instance call that returns `fmi2OK` when it succeeds.
@@ -92,21 +93,16 @@ pub fn resource_folder(uri: &str) -> Result<std::path::PathBuf, ResourceError> {
     if !path.starts_with('/') {
         return Err(ResourceError::Relative { uri: uri_owned() });
     }
-    let bytes = path.as_bytes();
-    let mut decoded = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        if bytes[i] == b'%' {
-            let hex = bytes
-                .get(i + 1..i + 3)
-                .and_then(|h| std::str::from_utf8(h).ok())
-                .and_then(|h| u8::from_str_radix(h, 16).ok());
-            decoded.push(hex.ok_or_else(|| ResourceError::Escape { uri: uri_owned(), at: i })?);
-            i += 3;
-        } else {
-            decoded.push(bytes[i]);
-            i += 1;
-        }
+    // Each `%` is followed by two hexadecimal digits, the byte they stand for; `at` is where it stands in
+    // the path.
+    let mut parts = path.split('%');
+    let mut decoded = parts.next().unwrap_or_default().as_bytes().to_vec();
+    let mut at = decoded.len();
+    for part in parts {
+        let byte = part.get(..2).and_then(|h| u8::from_str_radix(h, 16).ok());
+        decoded.push(byte.ok_or_else(|| ResourceError::Escape { uri: uri_owned(), at })?);
+        decoded.extend_from_slice(&part.as_bytes()[2..]);
+        at += 1 + part.len();
     }
     #[cfg(unix)]
     let path = {
@@ -162,11 +158,14 @@ pub unsafe fn instantiate_in(
         // SAFETY: the host passes NUL-terminated strings or NULL.
         let (name, token, resources) = unsafe { (string_arg(instance_name), string_arg(token), string_arg(location)) };
         let logger = logger(name.as_deref().unwrap_or("(NULL)"));
-        let fail = |message: &str| {
-            logger.log(Fmi2Status::Error, Category::Error, &format!("{}: {message}", words.function));
+        // The reason no instance is made, to the host: the message as it is (`refuse`) or after the
+        // function's name (`fail`).
+        let refuse = |message: &str| {
+            logger.log(Fmi2Status::Error, Category::Error, message);
             logger.flush();
             std::ptr::null_mut()
         };
+        let fail = |message: &str| refuse(&format!("{}: {message}", words.function));
         if name.as_deref().is_none_or(str::is_empty) {
             return fail("instanceName is NULL or empty");
         }
@@ -180,33 +179,25 @@ pub unsafe fn instantiate_in(
             Err(e) if needs_resources => return fail(&e.to_string()),
             Err(e) => (None, Some(e)),
         };
-        let instance = instantiate(served, &token, folder.as_deref(), &logger);
-        if let (Ok(_), Some(e)) = (&instance, ignored) {
+        let instance = match instantiate(served, &token, folder.as_deref(), &logger) {
+            Ok(instance) => instance,
+            Err(e) => return refuse(&e.to_string()),
+        };
+        if let Some(e) = ignored {
             let message = format!("{}: {e}: ignored, this FMU needs no resources", words.function);
             logger.log(Fmi2Status::Warning, Category::Warning, &message);
         }
-        match instance {
-            Ok(instance) => {
-                let describe = || {
-                    let (name, resources) = (name.clone().unwrap_or_default(), resources.as_deref().unwrap_or("NULL"));
-                    let (function, label, location) = (words.function, words.token.1, words.location);
-                    format!("{function}(instanceName={name}, {label}={token}, {location}={resources})")
-                };
-                instance.log_call(&mut || format!("{} -> {}", describe(), instance.identifier()));
-                logger.flush();
-                let (sink, messages) = (instance.logger().sink(), instance.logger().take_messages());
-                let c = Handle::into_component(instance);
-                for (status, category, message) in messages {
-                    sink.send(status, category, &message);
-                }
-                c
-            }
-            Err(e) => {
-                logger.log(Fmi2Status::Error, Category::Error, &e.to_string());
-                logger.flush();
-                std::ptr::null_mut()
-            }
-        }
+        let describe = || {
+            let (name, resources) = (name.clone().unwrap_or_default(), resources.as_deref().unwrap_or("NULL"));
+            let (function, label, location) = (words.function, words.token.1, words.location);
+            format!("{function}(instanceName={name}, {label}={token}, {location}={resources})")
+        };
+        instance.log_call(&mut || format!("{} -> {}", describe(), instance.identifier()));
+        logger.flush();
+        let (sink, messages) = (instance.logger().sink(), instance.logger().take_messages());
+        let c = Handle::into_component(instance);
+        deliver(sink, messages);
+        c
     }));
     outcome.unwrap_or_else(|payload| {
         let what = super::guard::panic_message(payload.as_ref());
@@ -303,58 +294,45 @@ pub unsafe fn simple(c: Fmi2Component, call: Call, body: fn(&mut dyn DynInstance
     unsafe { with_instance(c, call, String::new, |inst| ok(body(inst))) }
 }
 
-/// The logged arguments of a get or set, as `call`'s standard names them.
-fn describe_nvr(call: Call, nvr: usize) -> String {
-    if call.is_fmi3() {
-        format!("nValueReferences={nvr}")
-    } else {
-        format!("nvr={nvr}")
+/// What a get and a set share: the value references checked, and `nValues` (FMI 2.0 passes `nvr` for
+/// both), then `body` with them and the name of the values' array in `call`'s standard.
+#[inline(always)]
+unsafe fn get_or_set(
+    c: Fmi2Component,
+    call: Call,
+    (vr, nvr): (*const u32, usize),
+    n_values: usize,
+    body: impl FnOnce(&mut dyn DynInstance, &[u32], &str) -> CallResult,
+) -> Fmi2Status {
+    let describe = || format!("{}={nvr}", call.in_standard("nvr", "nValueReferences"));
+    unsafe {
+        with_instance(c, call, describe, |inst| {
+            let vrs = slice_in(vr, nvr, call.in_standard("vr[]", "valueReferences[]"))?;
+            // Every variable of these FMUs is a scalar: one value per value reference.
+            if n_values != nvr {
+                let message = format!(
+                    "nValues = {n_values} for {nvr} value references: every variable is a scalar (one value each)"
+                );
+                return Err(FmuError::refused(message));
+            }
+            ok(body(inst, vrs, call.in_standard("value[]", "values[]")))
+        })
     }
 }
 
-/// The names of a get's or set's arrays in `call`'s standard: (value references, values).
-fn array_names(call: Call) -> (&'static str, &'static str) {
-    if call.is_fmi3() {
-        ("valueReferences[]", "values[]")
-    } else {
-        ("vr[]", "value[]")
-    }
-}
-
-/// `n_values` values for `nvr` value references: every variable of these FMUs is a scalar, so the two
-/// must be equal (FMI 2.0 passes one count for both).
-fn scalars(nvr: usize, n_values: usize) -> Result<(), FmuError> {
-    if n_values == nvr {
-        Ok(())
-    } else {
-        Err(FmuError::refused(format!(
-            "nValues = {n_values} for {nvr} value references: every variable is a scalar (one value each)"
-        )))
-    }
-}
-
-/// A get of every base type of both standards: the arrays checked (`nValues` must be `nvr`, FMI 2.0
-/// passes `nvr` for both), then `read` (the instance's getter of that type) fills `values`.
+/// A get of every base type of both standards (the value references and `nValues` checked as for a set):
+/// `read` (the instance's getter of that type) fills `values`.
 #[inline(always)]
 pub unsafe fn get<T>(
     c: Fmi2Component,
     call: Call,
-    (vr, nvr): (*const u32, usize),
+    vrs: (*const u32, usize),
     (values, n_values): (*mut T, usize),
     read: impl FnOnce(&mut dyn DynInstance, &[u32], &mut [T]) -> CallResult,
 ) -> Fmi2Status {
-    let (vr_name, values_name) = array_names(call);
+    // SAFETY: `values` has as many elements as there are value references (the caller's contract).
     unsafe {
-        with_instance(
-            c,
-            call,
-            || describe_nvr(call, nvr),
-            |inst| {
-                let vrs = slice_in(vr, nvr, vr_name)?;
-                scalars(nvr, n_values)?;
-                ok(read(inst, vrs, slice_out(values, nvr, values_name)?))
-            },
-        )
+        get_or_set(c, call, vrs, n_values, |inst, vrs, name| read(inst, vrs, slice_out(values, vrs.len(), name)?))
     }
 }
 
@@ -363,22 +341,13 @@ pub unsafe fn get<T>(
 pub unsafe fn set<T>(
     c: Fmi2Component,
     call: Call,
-    (vr, nvr): (*const u32, usize),
+    vrs: (*const u32, usize),
     (values, n_values): (*const T, usize),
     write: impl FnOnce(&mut dyn DynInstance, &[u32], &[T]) -> CallResult,
 ) -> Fmi2Status {
-    let (vr_name, values_name) = array_names(call);
+    // SAFETY: as in `get`.
     unsafe {
-        with_instance(
-            c,
-            call,
-            || describe_nvr(call, nvr),
-            |inst| {
-                let vrs = slice_in(vr, nvr, vr_name)?;
-                scalars(nvr, n_values)?;
-                ok(write(inst, vrs, slice_in(values, nvr, values_name)?))
-            },
-        )
+        get_or_set(c, call, vrs, n_values, |inst, vrs, name| write(inst, vrs, slice_in(values, vrs.len(), name)?))
     }
 }
 
@@ -406,11 +375,19 @@ pub fn read_strings(inst: &mut dyn DynInstance, vrs: &[u32], out: &mut [Fmi2Stri
 /// The names of the FMU state argument and of what it points to, in `call`'s standard (FMI 3.0 spells it
 /// `FMUState`).
 fn state_names(call: Call) -> (&'static str, &'static str) {
-    if call.is_fmi3() {
-        ("FMUState", "*FMUState")
+    call.in_standard(("FMUstate", "*FMUstate"), ("FMUState", "*FMUState"))
+}
+
+/// Put `fresh` into `*slot`: a new FMU state when it is NULL, else in place of the one it points to
+/// (`target`: its name in the messages), checked to be one of this FMU's.
+unsafe fn store(slot: &mut Fmi2FmuState, target: &str, fresh: SavedState) -> CallResult {
+    if slot.is_null() {
+        *slot = into_state(fresh);
     } else {
-        ("FMUstate", "*FMUstate")
+        // SAFETY: `saved_state` asks the registry of live states before it reads the pointer.
+        *unsafe { saved_state(*slot, target) }? = fresh;
     }
+    Ok(())
 }
 
 /// Save the whole state into `*state` (a new state when `*state` is NULL, else overwrite it).
@@ -418,12 +395,7 @@ pub unsafe fn get_fmu_state(c: Fmi2Component, call: Call, state: *mut Fmi2FmuSta
     let (name, target) = state_names(call);
     unsafe {
         with_instance(c, call, String::new, |inst| {
-            let slot = out_param(state, name)?;
-            if slot.is_null() {
-                *slot = into_state(inst.save_state());
-            } else {
-                inst.save_state_into(saved_state(*slot, target)?);
-            }
+            store(out_param(state, name)?, target, inst.save_state())?;
             inst.logger().log(Fmi2Status::Ok, Category::Events, &format!("FMU state saved at t = {} s", inst.time()));
             Ok(Fmi2Status::Ok)
         })
@@ -477,26 +449,20 @@ pub unsafe fn serialize_fmu_state(
     buffer: *mut u8,
     size: usize,
 ) -> Fmi2Status {
+    let describe = || format!("size={size}");
     unsafe {
-        with_instance(
-            c,
-            call,
-            || format!("size={size}"),
-            |inst| {
-                let saved = saved_state(state, state_names(call).0)?;
-                let needed = serialized(inst, saved)?;
-                if size < needed {
-                    let size_call =
-                        if call.is_fmi3() { "fmi3SerializedFMUStateSize" } else { "fmi2SerializedFMUstateSize" };
-                    let message =
-                        format!("buffer of {size} bytes is too small: the state needs {needed} ({size_call})");
-                    return Err(FmuError::refused(message));
-                }
-                let out = slice_out(buffer, needed, "serializedState[]")?;
-                out.copy_from_slice(saved.serialized.as_deref().unwrap_or_default());
-                Ok(Fmi2Status::Ok)
-            },
-        )
+        with_instance(c, call, describe, |inst| {
+            let saved = saved_state(state, state_names(call).0)?;
+            let needed = serialized(inst, saved)?;
+            if size < needed {
+                let size_call = call.in_standard("fmi2SerializedFMUstateSize", "fmi3SerializedFMUStateSize");
+                let message = format!("buffer of {size} bytes is too small: the state needs {needed} ({size_call})");
+                return Err(FmuError::refused(message));
+            }
+            let out = slice_out(buffer, needed, "serializedState[]")?;
+            out.copy_from_slice(saved.serialized.as_deref().unwrap_or_default());
+            Ok(Fmi2Status::Ok)
+        })
     }
 }
 
@@ -510,23 +476,14 @@ pub unsafe fn deserialize_fmu_state(
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
     let (name, target) = state_names(call);
+    let describe = || format!("size={size}");
     unsafe {
-        with_instance(
-            c,
-            call,
-            || format!("size={size}"),
-            |inst| {
-                let bytes = slice_in(buffer, size, "serializedState[]")?;
-                let slot = out_param(state, name)?;
-                let fresh = inst.deserialize_state(bytes)?;
-                if slot.is_null() {
-                    *slot = into_state(fresh);
-                } else {
-                    *saved_state(*slot, target)? = fresh;
-                }
-                Ok(Fmi2Status::Ok)
-            },
-        )
+        with_instance(c, call, describe, |inst| {
+            let bytes = slice_in(buffer, size, "serializedState[]")?;
+            let slot = out_param(state, name)?;
+            store(slot, target, inst.deserialize_state(bytes)?)?;
+            Ok(Fmi2Status::Ok)
+        })
     }
 }
 
@@ -554,20 +511,16 @@ pub unsafe fn status<T>(
     value: *mut T,
     answer: impl FnOnce(&mut dyn DynInstance, c_int) -> Option<T>,
 ) -> Fmi2Status {
+    let describe = || format!("kind={kind}");
     unsafe {
-        with_instance(
-            c,
-            call,
-            || format!("kind={kind}"),
-            |inst| {
-                let out = out_param(value, "value")?;
-                *out = answer(inst, kind).ok_or_else(|| {
-                    FmuError::discard(format!(
-                        "status kind {kind} is not available: fmi2DoStep runs synchronously and never returns fmi2Pending"
-                    ))
-                })?;
-                Ok(Fmi2Status::Ok)
-            },
-        )
+        with_instance(c, call, describe, |inst| {
+            let out = out_param(value, "value")?;
+            *out = answer(inst, kind).ok_or_else(|| {
+                FmuError::discard(format!(
+                    "status kind {kind} is not available: fmi2DoStep runs synchronously and never returns fmi2Pending"
+                ))
+            })?;
+            Ok(Fmi2Status::Ok)
+        })
     }
 }

@@ -43,17 +43,6 @@ pub enum DescriptionError {
     },
 }
 
-/// The FMI 3.0 element name of a variable's base type.
-pub fn type_name<M>(access: &Access<M>) -> &'static str {
-    match access {
-        Access::Real { .. } => "Float64",
-        Access::Integer { .. } => "Int32",
-        Access::Enumeration { .. } => "Enumeration",
-        Access::Boolean { .. } => "Boolean",
-        Access::String { .. } => "String",
-    }
-}
-
 /// The value references of the variables called `names` in `table`, ascending.
 fn value_references<M>(table: &[Variable<M>], names: &[String]) -> String {
     let mut found: Vec<u32> = names.iter().filter_map(|n| table.iter().find(|v| v.name == *n)).map(|v| v.vr).collect();
@@ -63,7 +52,7 @@ fn value_references<M>(table: &[Variable<M>], names: &[String]) -> String {
 
 /// One variable's element; `start` is its start value as the XML writes it (None: no start value).
 fn variable_element<M>(v: &Variable<M>, start: Option<String>) -> String {
-    let ty = type_name(&v.access);
+    let ty = v.access.type_name_in(true);
     let initial = v.initial.map(|i| format!(" initial=\"{}\"", i.name())).unwrap_or_default();
     let unit = v.unit().map(|u| format!(" unit=\"{u}\"")).unwrap_or_default();
     let attributes = format!(
@@ -106,18 +95,15 @@ fn write<M>(
         return Err(DescriptionError::IndependentVr { model, variable });
     }
     let mut x = String::new();
+    let (id, desc, version) = (&info.identifier, xml_escape(&info.description), env!("CARGO_PKG_VERSION"));
     let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         x,
-        r#"<fmiModelDescription fmiVersion="3.0" modelName="{id}" instantiationToken="{token}" description="{desc}" version="{version}" license="MIT OR Apache-2.0" generationTool="fosmc-fmu {version}" variableNamingConvention="flat">"#,
-        id = info.identifier,
-        desc = xml_escape(&info.description),
-        version = env!("CARGO_PKG_VERSION"),
+        r#"<fmiModelDescription fmiVersion="3.0" modelName="{id}" instantiationToken="{token}" description="{desc}" version="{version}" license="MIT OR Apache-2.0" generationTool="fosmc-fmu {version}" variableNamingConvention="flat">"#
     );
     let _ = writeln!(
         x,
-        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>"#,
-        info.identifier
+        r#"  <CoSimulation modelIdentifier="{id}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>"#
     );
     // `time` is in seconds: "s" is defined whether or not a variable of the table uses it.
     let used: BTreeSet<&str> = vars.iter().filter_map(|v| v.unit()).chain(["s"]).collect();
@@ -139,20 +125,12 @@ fn write<M>(
     // computed from; FMI 3.0 names them by value reference.
     let _ = writeln!(x, "  <ModelStructure>");
     for v in vars.iter().filter(|v| v.causality == Causality::Output) {
-        let _ = writeln!(
-            x,
-            "    <Output valueReference=\"{}\" dependencies=\"{}\"/>",
-            v.vr,
-            value_references(vars, &v.feedthrough)
-        );
+        let (vr, dependencies) = (v.vr, value_references(vars, &v.feedthrough));
+        let _ = writeln!(x, "    <Output valueReference=\"{vr}\" dependencies=\"{dependencies}\"/>");
     }
     for v in vars.iter().filter(|v| is_initial_unknown(v)) {
-        let _ = writeln!(
-            x,
-            "    <InitialUnknown valueReference=\"{}\" dependencies=\"{}\"/>",
-            v.vr,
-            value_references(vars, &v.depends_on)
-        );
+        let (vr, dependencies) = (v.vr, value_references(vars, &v.depends_on));
+        let _ = writeln!(x, "    <InitialUnknown valueReference=\"{vr}\" dependencies=\"{dependencies}\"/>");
     }
     let _ = writeln!(x, "  </ModelStructure>\n</fmiModelDescription>");
     Ok(x)

@@ -7,17 +7,22 @@
 //! instance and return `fmi3Error` with the reason logged, as the capability flags announce.
 #![allow(clippy::missing_safety_doc)] // every function: arguments as the FMI 3.0 standard specifies them
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
-
 use super::description::INDEPENDENT_VR;
 use super::types::*;
 use crate::component::{DynInstance, Served};
 use crate::ffi::exports::{instantiate_in, ok, resource_path, Instantiation};
-use crate::ffi::guard::{string_arg, with_instance};
-use crate::ffi::types::Fmi2Status;
+use crate::ffi::guard::with_instance;
 use crate::instance::{CallResult, FmuError};
-use crate::logging::{Category, Logger};
+use crate::logging::Logger;
 use crate::state_machine::Call;
+
+/// How FMI 3.0's instantiation functions name their arguments and read the resource path.
+const WORDS: Instantiation = Instantiation {
+    function: "fmi3InstantiateCoSimulation",
+    token: ("instantiationToken", "instantiationToken"),
+    location: "resourcePath",
+    parse: resource_path,
+};
 
 /// `fmi3InstantiateCoSimulation`, as [`instantiate_in`]; refused as well: `eventModeUsed` (this FMU has no
 /// Event Mode) and required intermediate variables (no intermediate update). The FMU never returns early,
@@ -30,12 +35,6 @@ pub unsafe fn instantiate_co_simulation(
     environment: Fmi3InstanceEnvironment,
     log_message: Fmi3LogMessageCallback,
 ) -> Fmi3Instance {
-    const WORDS: Instantiation = Instantiation {
-        function: "fmi3InstantiateCoSimulation",
-        token: ("instantiationToken", "instantiationToken"),
-        location: "resourcePath",
-        parse: resource_path,
-    };
     let logger = |name: &str| Logger::new_fmi3(log_message, environment, name, logging_on != FMI3_FALSE);
     let refusal = || {
         if event_mode_used != FMI3_FALSE {
@@ -52,25 +51,19 @@ pub unsafe fn instantiate_co_simulation(
     unsafe { instantiate_in(served, &WORDS, strings, logger, refusal) }
 }
 
-/// NULL: this FMU is Co-Simulation only; the reason goes to `log_message` (if given).
+/// `function`, the instantiation of another interface: NULL, this FMU is Co-Simulation only; the reason
+/// goes to `log_message` (if given) as [`instantiate_in`] reports every refusal.
 pub unsafe fn refuse_interface(
-    function: &str,
+    function: &'static str,
     instance_name: Fmi3String,
     environment: Fmi3InstanceEnvironment,
     log_message: Fmi3LogMessageCallback,
 ) -> Fmi3Instance {
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: the host passes a NUL-terminated string or NULL.
-        let name = unsafe { string_arg(instance_name) };
-        let logger = Logger::new_fmi3(log_message, environment, name.as_deref().unwrap_or("(NULL)"), false);
-        let message = format!("{function}: this FMU implements Co-Simulation only (fmi3InstantiateCoSimulation)");
-        logger.log(Fmi2Status::Error, Category::Error, &message);
-        logger.flush();
-    }));
-    if outcome.is_err() {
-        eprintln!("fmu-glue: {function}: internal error (panic)");
-    }
-    std::ptr::null_mut()
+    let words = Instantiation { function, ..WORDS };
+    let logger = |name: &str| Logger::new_fmi3(log_message, environment, name, false);
+    let refusal = || Some("this FMU implements Co-Simulation only (fmi3InstantiateCoSimulation)".to_string());
+    let strings = (instance_name, std::ptr::null(), std::ptr::null());
+    unsafe { instantiate_in(&[], &words, strings, logger, refusal) }
 }
 
 /// The getter of Float64 variables (FMI 2.0's Reals), and of the independent variable `time` (its value is
@@ -115,6 +108,7 @@ fn set_time() -> FmuError {
 #[inline]
 pub unsafe fn do_step(
     instance: Fmi3Instance,
+    call: Call,
     t: Fmi3Float64,
     h: Fmi3Float64,
     flags: [*mut Fmi3Boolean; 3],
@@ -122,7 +116,7 @@ pub unsafe fn do_step(
 ) -> Fmi3Status {
     // One test for the four pointers (the hot path); which one is NULL is worked out only then.
     if flags[0].is_null() | flags[1].is_null() | flags[2].is_null() | last_successful_time.is_null() {
-        return unsafe { do_step_null_argument(instance, flags.map(|f| f.is_null())) };
+        return unsafe { do_step_null_argument(instance, call, flags.map(|f| f.is_null())) };
     }
     // SAFETY: non-NULL (checked) out-parameters are valid for writes (the standard's contract). The step is
     // taken whole or not at all (never an early return): t + h is the time reached (after a failed step the
@@ -131,18 +125,18 @@ pub unsafe fn do_step(
         flags.iter().for_each(|f| **f = FMI3_FALSE);
         *last_successful_time = t + h;
     }
-    unsafe { crate::ffi::exports::do_step(instance, Call::Fmi3DoStep, t, h) }.into()
+    unsafe { crate::ffi::exports::do_step(instance, call, t, h) }.into()
 }
 
 /// The error of an `fmi3DoStep` given a NULL out-parameter (out of the hot path): the first of
 /// `eventHandlingNeeded`, `terminateSimulation`, `earlyReturn` that `null` says is NULL, else
 /// `lastSuccessfulTime`.
 #[cold]
-unsafe fn do_step_null_argument(instance: Fmi3Instance, null: [bool; 3]) -> Fmi3Status {
+unsafe fn do_step_null_argument(instance: Fmi3Instance, call: Call, null: [bool; 3]) -> Fmi3Status {
     let names = ["eventHandlingNeeded", "terminateSimulation", "earlyReturn"];
     let which = null.iter().zip(names).find(|(n, _)| **n).map_or("lastSuccessfulTime", |(_, name)| name);
     let refuse = |_: &mut dyn DynInstance| ok(Err(FmuError::refused(format!("argument {which} is NULL"))));
-    unsafe { with_instance(instance, Call::Fmi3DoStep, String::new, refuse) }.into()
+    unsafe { with_instance(instance, call, String::new, refuse) }.into()
 }
 
 #[cfg(test)]
