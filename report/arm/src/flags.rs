@@ -9,7 +9,7 @@ use fosmc_mujoco::experiment::ArmExperimentConfig;
 /// The arm and the configuration's overrides (flattened into each command's own flags).
 #[derive(clap::Args, Debug, Default)]
 pub struct ArmFlags {
-    /// TOML file with any field of `ArmExperimentConfig` (models/*.toml, configs/<method>.toml); the flags
+    /// TOML file with any field of `ArmExperimentConfig` (`models/*.toml`, `configs/<method>.toml`); the flags
     /// below override it.
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
