@@ -61,6 +61,7 @@ use fosmc_fmu::controller_parameters::{
     controller_fmu_name, controller_parameters, reference_items, rename_fields, Descriptions, IntegerParameters, Places,
 };
 
+use crate::model::LoadError;
 use fosmc_mujoco::arm::ControlledArm;
 use fosmc_mujoco::layout::JointKind;
 use fosmc_mujoco::nominal::MujocoNominal;
@@ -102,11 +103,8 @@ pub struct StartValues {
 
 impl Options {
     /// Read `resources/fosmc_arm_controller.json`.
-    pub fn read(resources: &Path) -> Result<Options, String> {
-        let path = resources.join(OPTIONS_FILE);
-        let text =
-            std::fs::read_to_string(&path).map_err(|e| format!("cannot read the FMU's {}: {e}", path.display()))?;
-        serde_json::from_str(&text).map_err(|e| format!("{} is invalid: {e}", path.display()))
+    pub fn read(resources: &Path) -> Result<Options, LoadError> {
+        crate::model::read_options(&resources.join(OPTIONS_FILE))
     }
 }
 
@@ -247,7 +245,7 @@ impl std::fmt::Debug for ArmControllerModel {
 
 impl ArmControllerModel {
     /// Load `resources/model.xml` (and the nominal MJCF the options name) and check them.
-    pub fn from_resources(resources: &Path) -> Result<ArmControllerModel, String> {
+    pub fn from_resources(resources: &Path) -> Result<ArmControllerModel, LoadError> {
         let options = Options::read(resources)?;
         let nominal = options.nominal.as_ref().map(|n| resources.join(n));
         Self::from_files(&resources.join(MODEL_FILE), nominal.as_deref(), options)
@@ -255,7 +253,7 @@ impl ArmControllerModel {
 
     /// The model of an arm MJCF (and a separate nominal MJCF) outside an FMU: the packager checks them
     /// with it before staging.
-    pub fn from_mjcf(arm: &Path, nominal: Option<&Path>) -> Result<ArmControllerModel, String> {
+    pub fn from_mjcf(arm: &Path, nominal: Option<&Path>) -> Result<ArmControllerModel, LoadError> {
         Self::from_mjcf_joints(arm, nominal, &[])
     }
 
@@ -264,7 +262,7 @@ impl ArmControllerModel {
         arm: &Path,
         nominal: Option<&Path>,
         joints: &[String],
-    ) -> Result<ArmControllerModel, String> {
+    ) -> Result<ArmControllerModel, LoadError> {
         Self::from_mjcf_started(arm, nominal, joints, None)
     }
 
@@ -275,18 +273,18 @@ impl ArmControllerModel {
         nominal: Option<&Path>,
         joints: &[String],
         start: Option<&StartValues>,
-    ) -> Result<ArmControllerModel, String> {
+    ) -> Result<ArmControllerModel, LoadError> {
         let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         let options =
             Options { source: name(arm), nominal: nominal.map(name), joints: joints.to_vec(), start: start.cloned() };
         Self::from_files(arm, nominal, options)
     }
 
-    fn from_files(arm_file: &Path, nominal: Option<&Path>, options: Options) -> Result<ArmControllerModel, String> {
+    fn from_files(arm_file: &Path, nominal: Option<&Path>, options: Options) -> Result<ArmControllerModel, LoadError> {
         let arm_model = load_model(arm_file)?;
         let arm = Arc::new(
             ControlledArm::of_joints(&arm_model, Some(&options.joints))
-                .map_err(|e| format!("{}: {e}", arm_file.display()))?,
+                .map_err(|error| LoadError::Arm { path: arm_file.to_path_buf(), error: Box::new(error) })?,
         );
         let nominal_file = nominal.unwrap_or(arm_file).to_path_buf();
         // Check the nominal model now, so that a mismatch is refused at packaging and instantiation.
@@ -319,13 +317,10 @@ impl ArmControllerModel {
             let names = arm.names();
             config
                 .validate_named(n, &|i, field| format!("{field}_{}", names[i]))
-                .map_err(|e| format!("the start values: {e}"))?;
+                .map_err(|e| LoadError::StartValues(Box::new(e)))?;
             arm.check_reference(&config.reference)?;
             if !(start.model_scale > 0.0 && start.model_scale.is_finite()) {
-                return Err(format!(
-                    "invalid value for `model_scale`: {} (expected a finite number > 0)",
-                    start.model_scale
-                ));
+                return Err(LoadError::ModelScale(start.model_scale));
             }
         }
         let state = ControllerFmuState {
@@ -470,7 +465,7 @@ fn write_outputs(out: &ArmOutput, o: &mut Outputs) {
 
 impl Running<'_> {
     fn controller(&mut self) -> Result<&mut TwoLinkController, ModelError> {
-        self.controller.as_mut().ok_or_else(|| ModelError::Failed("the controller was not initialized".into()))
+        self.controller.as_mut().ok_or(ModelError::NotInitialized { model: "controller" })
     }
 }
 
@@ -728,7 +723,7 @@ impl Model for ArmControllerModel {
         let dir = resources.ok_or_else(|| ModelError::NoResources {
             loads: format!("the arm controller FMU loads its arm from resources/{MODEL_FILE} of the FMU"),
         })?;
-        ArmControllerModel::from_resources(dir).map_err(ModelError::Failed)
+        ArmControllerModel::from_resources(dir).map_err(ModelError::failed)
     }
 
     fn info(&self) -> ModelInfo {
@@ -808,14 +803,13 @@ impl Model for ArmControllerModel {
 
     fn step(&mut self, tick: Tick, events: &mut Vec<String>) -> Result<(), ModelError> {
         let Tick::Sample { .. } = tick else {
-            return Err(ModelError::Failed("internal error: the controller was integrated".into()));
+            return Err(ModelError::WrongTick { model: "controller", tick: "integrated" });
         };
         // The pending sample if it was read from these inputs, else the sample taken (again) — in place
         // when nothing was read ahead (see `Running::sample`).
         let mut running = running!(self);
         self.state.feedthrough.commit(&self.state.inputs, &mut self.state.outputs, &mut running)?;
-        let controller =
-            self.controller.as_ref().ok_or_else(|| ModelError::Failed("the controller was not initialized".into()))?;
+        let controller = self.controller.as_ref().ok_or(ModelError::NotInitialized { model: "controller" })?;
         let (trial, sample) = (self.state.outputs.trial, self.state.outputs.sample);
         if controller.trial() != trial {
             events.push(format!(
@@ -845,7 +839,7 @@ impl Model for ArmControllerModel {
                 "the saved state is of another arm (per-joint sizes {sizes:?}, this arm has {n} joints)"
             )));
         }
-        let inconsistent = |what: String| Err(ModelError::Failed(format!("inconsistent arm controller state: {what}")));
+        let inconsistent = |what: String| Err(ModelError::InconsistentState { model: "arm controller", what });
         match (&state.controller, state.initialized) {
             (None, true) => return inconsistent("initialized without a controller".into()),
             (None, false) if state.feedthrough.pending().is_some() => {
@@ -864,7 +858,10 @@ impl Model for ArmControllerModel {
                 if state.initialized {
                     let spt = c.samples_per_trial().unwrap_or(0) as u64;
                     let next = spt * (saved.trial() as u64 - 1) + saved.sample() as u64;
-                    state.feedthrough.check(state.steps, next).map_err(|e| ModelError::Failed(format!("inconsistent arm controller state: {e}")))?;
+                    state
+                        .feedthrough
+                        .check(state.steps, next)
+                        .map_err(|e| ModelError::InconsistentState { model: "arm controller", what: e.to_string() })?;
                 }
                 // A pending sample's outputs must be those its inputs give at this controller (the step
                 // commits them without computing them again); peeking them again leaves the controller
@@ -874,7 +871,10 @@ impl Model for ArmControllerModel {
                     let external = external(&c, &p.inputs);
                     write_outputs(c.peek(&p.inputs.q, &p.inputs.dq, external).map_err(fmu_error)?, &mut peeked);
                     if !peeked.same_bits(&p.out) {
-                        return Err(ModelError::Failed("inconsistent arm controller state: the pending sample's outputs are not those of its inputs".into()));
+                        return Err(ModelError::InconsistentState {
+                            model: "arm controller",
+                            what: "the pending sample's outputs are not those of its inputs".into(),
+                        });
                     }
                 }
                 Ok(Some(c))

@@ -19,6 +19,7 @@ use fmu_glue::variables::{Access, EnumType, Initial, Variability, Variable};
 
 use fosmc_mujoco::layout::Layout;
 use fosmc_mujoco::plant::{load_model, Plant, PlantState};
+use fosmc_mujoco::MujocoError;
 
 /// `modelIdentifier`: the model library is `binaries/linux64/fosmc_mujoco.so`.
 pub const IDENTIFIER: &str = "fosmc_mujoco";
@@ -40,12 +41,55 @@ pub struct Options {
 
 impl Options {
     /// Read `resources/fosmc_mujoco.json`.
-    pub fn read(resources: &Path) -> Result<Options, String> {
-        let path = resources.join(OPTIONS_FILE);
-        let text =
-            std::fs::read_to_string(&path).map_err(|e| format!("cannot read the FMU's {}: {e}", path.display()))?;
-        serde_json::from_str(&text).map_err(|e| format!("{} is invalid: {e}", path.display()))
+    pub fn read(resources: &Path) -> Result<Options, LoadError> {
+        read_options(&resources.join(OPTIONS_FILE))
     }
+}
+
+/// Why a MuJoCo FMU's model (the plant's or the arm controller's) could not be built from its files, at
+/// packaging or at instantiation, with the file and the cause.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum LoadError {
+    /// The packaging options in `resources/` could not be read.
+    #[error("cannot read the FMU's {}: {message}", path.display())]
+    ReadOptions { path: PathBuf, message: String },
+    /// The packaging options are not what this FMU writes.
+    #[error("{} is invalid: {message}", path.display())]
+    InvalidOptions { path: PathBuf, message: String },
+    /// A model file (the MJCF or a file it names) could not be read for its hash.
+    #[error("cannot read {}: {message}", path.display())]
+    Read { path: PathBuf, message: String },
+    /// The files the MJCF names could not be listed.
+    #[error(transparent)]
+    Assets(#[from] crate::assets::AssetsError),
+    /// MuJoCo, the arm's layout or the nominal model refused the model. (MuJoCo's errors are boxed here:
+    /// they are large, and every constructor's `Result` carries them.)
+    #[error(transparent)]
+    Mujoco(Box<MujocoError>),
+    /// The controlled joints of the arm `path` could not be laid out.
+    #[error("{}: {error}", path.display())]
+    Arm { path: PathBuf, error: Box<MujocoError> },
+    /// The start values given at packaging are refused (the library's text).
+    #[error("the start values: {0}")]
+    StartValues(Box<fosmc::Error>),
+    /// The nominal model's scale given at packaging.
+    #[error("invalid value for `model_scale`: {0} (expected a finite number > 0)")]
+    ModelScale(f64),
+}
+
+impl From<MujocoError> for LoadError {
+    fn from(e: MujocoError) -> Self {
+        LoadError::Mujoco(Box::new(e))
+    }
+}
+
+/// The packaging options of either MuJoCo FMU, read from `path` (JSON).
+pub(crate) fn read_options<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, LoadError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| LoadError::ReadOptions { path: path.to_path_buf(), message: e.to_string() })?;
+    serde_json::from_str(&text)
+        .map_err(|e| LoadError::InvalidOptions { path: path.to_path_buf(), message: e.to_string() })
 }
 
 /// The model of one FMU instance.
@@ -69,18 +113,18 @@ impl std::fmt::Debug for MujocoModel {
 
 impl MujocoModel {
     /// Load `resources/model.xml` with the options of `resources/fosmc_mujoco.json`.
-    pub fn from_resources(resources: &Path) -> Result<MujocoModel, String> {
+    pub fn from_resources(resources: &Path) -> Result<MujocoModel, LoadError> {
         let options = Options::read(resources)?;
         Self::from_mjcf_with(&resources.join(MODEL_FILE), options)
     }
 
     /// The model of an MJCF file outside an FMU (the packager checks a model with it before staging).
-    pub fn from_mjcf(path: &Path, plant_compat: bool) -> Result<MujocoModel, String> {
+    pub fn from_mjcf(path: &Path, plant_compat: bool) -> Result<MujocoModel, LoadError> {
         let source = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         Self::from_mjcf_with(path, Options { plant_compat, source })
     }
 
-    fn from_mjcf_with(path: &Path, options: Options) -> Result<MujocoModel, String> {
+    fn from_mjcf_with(path: &Path, options: Options) -> Result<MujocoModel, LoadError> {
         let plant = Plant::new(load_model(path)?, options.plant_compat)?;
         let mjcf_sha256 = files_sha256(path)?.into();
         let table = table(plant.layout()).into();
@@ -97,11 +141,12 @@ impl MujocoModel {
 }
 
 /// SHA-256 of `mjcf` and every file it names (relative path and content of each, in order), in hex.
-pub(crate) fn files_sha256(mjcf: &Path) -> Result<String, String> {
+pub(crate) fn files_sha256(mjcf: &Path) -> Result<String, LoadError> {
     use sha2::{Digest, Sha256};
     let root = mjcf.parent().unwrap_or(Path::new("."));
     let mut hash = Sha256::new();
-    let read = |p: &Path| std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()));
+    let read =
+        |p: &Path| std::fs::read(p).map_err(|e| LoadError::Read { path: p.to_path_buf(), message: e.to_string() });
     hash.update(read(mjcf)?);
     for rel in crate::assets::referenced_files(mjcf)? {
         hash.update(rel.to_string_lossy().as_bytes());
@@ -372,7 +417,7 @@ impl Model for MujocoModel {
                 loads: format!("the MuJoCo FMU loads its model from resources/{MODEL_FILE} of the FMU"),
             })?
             .to_path_buf();
-        MujocoModel::from_resources(&dir).map_err(ModelError::Failed)
+        MujocoModel::from_resources(&dir).map_err(ModelError::failed)
     }
 
     fn info(&self) -> ModelInfo {
@@ -406,7 +451,7 @@ impl Model for MujocoModel {
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {
-        self.plant.initialize().map_err(|e| ModelError::Failed(e.to_string()))
+        self.plant.initialize().map_err(ModelError::failed)
     }
 
     fn timing(&self) -> Timing {
@@ -419,13 +464,13 @@ impl Model for MujocoModel {
 
     fn step(&mut self, tick: Tick, events: &mut Vec<String>) -> Result<(), ModelError> {
         let Tick::Span(span) = tick else {
-            return Err(ModelError::Failed("internal error: the MuJoCo plant was sampled".into()));
+            return Err(ModelError::WrongTick { model: "MuJoCo plant", tick: "sampled" });
         };
-        self.plant.advance(span.from, span.h, span.completes, events).map_err(|e| ModelError::Failed(e.to_string()))
+        self.plant.advance(span.from, span.h, span.completes, events).map_err(ModelError::failed)
     }
 
     fn end_step(&mut self) -> Result<(), ModelError> {
-        self.plant.end_step().map_err(|e| ModelError::Failed(e.to_string()))
+        self.plant.end_step().map_err(ModelError::failed)
     }
 
     fn take_warnings(&mut self) -> Vec<String> {
@@ -437,6 +482,6 @@ impl Model for MujocoModel {
     }
 
     fn restore(&mut self, state: &PlantState) -> Result<(), ModelError> {
-        self.plant.restore(state).map_err(|e| ModelError::Failed(e.to_string()))
+        self.plant.restore(state).map_err(ModelError::failed)
     }
 }

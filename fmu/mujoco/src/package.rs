@@ -35,9 +35,9 @@ pub enum PackageError {
     MissingFile { mjcf: PathBuf, file: PathBuf },
     #[error(transparent)]
     Assets(#[from] AssetsError),
-    /// The model the FMU would be built from refuses the MJCF (its text).
-    #[error("{}: {message}", path.display())]
-    Model { path: PathBuf, message: String },
+    /// The model the FMU would be built from refuses the MJCF.
+    #[error("{}: {error}", path.display())]
+    Model { path: PathBuf, error: Box<crate::model::LoadError> },
     /// The staged copy does not instantiate as the FMU will.
     #[error("the staged copy of {}: {message}", path.display())]
     Staged { path: PathBuf, message: String },
@@ -47,9 +47,9 @@ pub enum PackageError {
     InvalidValue { field: String, value: String, expected: String },
     #[error(transparent)]
     Mujoco(#[from] fosmc_mujoco::MujocoError),
-    /// The controller FMU's model refuses the arm or the start values (its text).
-    #[error("{0}")]
-    Refused(String),
+    /// The controller FMU's model refuses the arm or the start values.
+    #[error(transparent)]
+    Refused(Box<crate::model::LoadError>),
     /// The glue's packaging or documentation (its text).
     #[error("{0}")]
     Glue(String),
@@ -240,7 +240,7 @@ pub fn package_with(
     out: &Path,
 ) -> Result<PathBuf, PackageError> {
     MujocoModel::from_mjcf(mjcf, plant_compat)
-        .map_err(|message| PackageError::Model { path: mjcf.to_path_buf(), message })?;
+        .map_err(|error| PackageError::Model { path: mjcf.to_path_buf(), error: Box::new(error) })?;
     let staging = tempfile::tempdir().map_err(|e| PackageError::Staging(e.to_string()))?;
     let resources = staging.path().join("resources");
     let mut extra = stage_resources(mjcf, plant_compat, &resources)?;
@@ -377,7 +377,8 @@ pub fn package_controller_started(
     win64: Option<&Win64Inputs>,
     out: &Path,
 ) -> Result<PathBuf, PackageError> {
-    ArmControllerModel::from_mjcf_started(mjcf, nominal, joints, start).map_err(PackageError::Refused)?;
+    ArmControllerModel::from_mjcf_started(mjcf, nominal, joints, start)
+        .map_err(|e| PackageError::Refused(Box::new(e)))?;
     let staging = tempfile::tempdir().map_err(|e| PackageError::Staging(e.to_string()))?;
     let resources = staging.path().join("resources");
     let mut extra = stage_controller_resources_started(mjcf, nominal, joints, start, &resources)?;
@@ -471,7 +472,8 @@ downloaded.
 /// project's arm (`workspace`: the workspace root).
 pub fn readme_section(workspace: &Path) -> Result<String, PackageError> {
     let path = workspace.join(ARM_MJCF);
-    let model = MujocoModel::from_mjcf(&path, true).map_err(|message| PackageError::Model { path, message })?;
+    let model =
+        MujocoModel::from_mjcf(&path, true).map_err(|error| PackageError::Model { path, error: Box::new(error) })?;
     Ok(format!(
         "\n<!-- Generated: `cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --update-readme`. A test \
          checks it is in sync. -->\n\n{BUILDING}\n{OVERVIEW}\n### MuJoCo FMU of `{ARM_MJCF}` (`--plant-compat`)\n\n{}",
