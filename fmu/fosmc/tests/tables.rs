@@ -3,6 +3,7 @@
 
 use fmu_glue::description::{guid, model_description, table_fingerprint};
 use fmu_glue::logging::Logger;
+use fmu_glue::package::Standard;
 use fmu_glue::variables::check_table;
 use fmu_glue::{Access, Causality, Instance, Model};
 use fosmc_fmu::{ControllerModel, PlantModel};
@@ -16,7 +17,7 @@ fn check<M: Model>() {
     let id = model.info().identifier;
     let vars = model.variables();
     check_table(&vars).unwrap_or_else(|e| panic!("{id}: {e}"));
-    let xml = model_description(&model);
+    let xml = model_description(&model, Standard::Fmi2).unwrap();
     let md: fmi::fmi2::schema::Fmi2ModelDescription = xml.parse().expect("the fmi crate's schema parses the XML");
     assert_eq!(md.guid, guid(&model));
     assert_eq!(md.model_variables.variables.len(), vars.len());
@@ -53,7 +54,7 @@ fn tables_are_consistent_and_the_xml_parses() {
 #[test]
 fn item_numbers_follow_the_library_order() {
     // `method` and `fractional_method` are Integers whose descriptions number the items.
-    let xml = model_description(&fresh::<ControllerModel>());
+    let xml = model_description(&fresh::<ControllerModel>(), Standard::Fmi2).unwrap();
     assert!(!xml.contains("<Enumeration"), "no Enumeration variables: every master can set the parameters");
     let legend = |names: Vec<&str>| {
         names.iter().enumerate().map(|(i, n)| format!("{} = {n}", i + 1)).collect::<Vec<_>>().join(", ")

@@ -19,8 +19,8 @@
 //! - [`state`]: the FMU state (save, check, restore, serialise: versioned CBOR behind a header);
 //! - [`package`]: the `.fmu` archives;
 //! - [`fmi3`]: FMI 3.0 Co-Simulation on the same instance, variable table and state machine: its table
-//!   of `fmi3*` functions (exported beside the `fmi2*` ones by [`export_fmi3!`]), its own bodies, its
-//!   `modelDescription.xml` and what else differs between the standards.
+//!   of `fmi3*` functions (exported beside the `fmi2*` ones by [`export_fmi3!`]), its own bodies and
+//!   what else differs between the standards (its `modelDescription.xml` is [`description`]'s).
 
 pub mod clock;
 pub mod component;

@@ -12,9 +12,8 @@ use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
 
-use crate::description::model_description;
+use crate::description::{model_description, DescriptionError};
 use crate::docs::{html_documentation, markdown_documentation};
-use crate::fmi3::description::DescriptionError;
 use crate::model::Model;
 
 /// One more file of an archive.
@@ -153,14 +152,6 @@ impl Standard {
             (Standard::Fmi3, os, arch) => Err(PackageError::Platform { standard: "3.0", folder: "tuple", os, arch }),
         }
     }
-
-    /// `modelDescription.xml` of `model` (freshly instantiated).
-    pub fn model_description<M: Model>(self, model: &M) -> Result<String, DescriptionError> {
-        match self {
-            Standard::Fmi2 => Ok(model_description(model)),
-            Standard::Fmi3 => crate::fmi3::description::model_description(model),
-        }
-    }
 }
 
 /// A platform an archive can carry the model library for besides this machine's: the one cross-compiled
@@ -228,7 +219,7 @@ pub fn build_fmu_for<M: Model>(
     path: &Path,
 ) -> Result<PathBuf, PackageError> {
     let id = model.info().identifier;
-    let description = standard.model_description(model)?;
+    let description = model_description(model, standard)?;
     let binary = std::fs::read(contents.library).map_err(file_error("read the FMU library", contents.library))?;
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(file_error("create", dir))?;

@@ -7,9 +7,9 @@
 //! instance and return `fmi3Error` with the reason logged, as the capability flags announce.
 #![allow(clippy::missing_safety_doc)] // every function: arguments as the FMI 3.0 standard specifies them
 
-use super::description::INDEPENDENT_VR;
 use super::types::*;
 use crate::component::{DynInstance, Served};
+use crate::description::INDEPENDENT_VR;
 use crate::ffi::exports::{instantiate_in, ok, resource_path, Instantiation};
 use crate::ffi::guard::with_instance;
 use crate::instance::{CallResult, FmuError};

@@ -6,12 +6,12 @@
 //!   [`crate::ffi::exports`]), on the glue's guarded path (the instance, the state machine of
 //!   [`crate::state_machine`], the step rules of [`crate::instance::Instance::do_step`]); [`crate::export_fmi3!`]'s
 //!   table exports every `fmi3*` function from the cdylib that also exports the `fmi2*` ones;
-//! - [`description`]: the FMI 3.0 `modelDescription.xml` of a variable table.
+//! - the FMI 3.0 `modelDescription.xml` of a variable table is written by [`crate::description`], with
+//!   FMI 2.0's.
 //!
 //! Messages are worded in the host's standard where they are made (the call's own name,
 //! [`crate::state_machine::Mode::name_in`], [`crate::variables::type_word`]).
 
-pub mod description;
 pub mod exports;
 pub mod types;
 
