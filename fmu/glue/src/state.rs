@@ -83,12 +83,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetFMUstate`: back to a snapshot of this FMU (the mode included). The model checks its part
     /// before anything changes; a refused state leaves the instance as it was (not in the error state).
     pub fn restore(&mut self, snapshot: &Snapshot<M::State>) -> CallResult {
-        if snapshot.guid != self.guid {
-            return Err(FmuError::refused(format!(
-                "the FMU state is of GUID {}, this FMU is {}",
-                snapshot.guid, self.guid
-            )));
-        }
+        self.check_guid("the FMU state", &snapshot.guid)?;
         if snapshot.mode == Mode::Fatal {
             return Err(FmuError::refused("the FMU state was taken in the fatal state"));
         }
@@ -103,10 +98,8 @@ impl<M: Model> Instance<M> {
                 )));
             }
         }
+        let timing = self.check_contents("the FMU state", snapshot)?;
         let refuse = |e: crate::model::ModelError| FmuError::refused(format!("the FMU state is refused: {e}"));
-        self.model.check_state(&snapshot.model).map_err(refuse)?;
-        let timing =
-            Self::check_clock(snapshot).map_err(|e| FmuError::refused(format!("the FMU state is refused: {e}")))?;
         self.model.restore(&snapshot.model).map_err(refuse)?;
         self.mode = snapshot.mode;
         self.start_time = snapshot.start_time;
@@ -116,6 +109,23 @@ impl<M: Model> Instance<M> {
         let (t, state) = (self.time(), self.mode.name_in(self.logger.is_fmi3()));
         self.logger.log(Fmi2Status::Ok, Category::Events, &format!("FMU state restored: t = {t} s, state {state}"));
         Ok(())
+    }
+
+    /// `what` (a saved or a serialised state) is of this FMU's GUID, or refused naming both.
+    fn check_guid(&self, what: &str, guid: &str) -> CallResult {
+        if guid == self.guid {
+            return Ok(());
+        }
+        Err(FmuError::refused(format!("{what} is of GUID {guid}, this FMU is {}", self.guid)))
+    }
+
+    /// The checks a restore and a deserialisation share, before anything changes: the model's of its
+    /// part ([`Model::check_state`]), then the clock's against it; `what` is refused naming the first
+    /// that fails. The model's timing, once the clock fits it.
+    fn check_contents(&self, what: &str, snapshot: &Snapshot<M::State>) -> CallResult<Option<Timing>> {
+        let refused = |e: &dyn std::fmt::Display| FmuError::refused(format!("{what} is refused: {e}"));
+        self.model.check_state(&snapshot.model).map_err(|e| refused(&e))?;
+        Self::check_clock(snapshot).map_err(|e| refused(&e))
     }
 
     /// The timing of a snapshot's model, once its clock is found to fit it: at the start time before
@@ -159,17 +169,10 @@ impl<M: Model> Instance<M> {
             FmuError::refused(format!("the {} bytes are not a serialised state of {id}: {e}", bytes.len()))
         };
         let (guid, body) = open(bytes).map_err(not_ours)?;
-        if guid != self.guid {
-            return Err(FmuError::refused(format!(
-                "the serialised state is of GUID {guid}, this FMU is {}",
-                self.guid
-            )));
-        }
+        self.check_guid("the serialised state", guid)?;
         let mut snapshot: Snapshot<M::State> = decode_body(body).map_err(not_ours)?;
         snapshot.guid = guid.to_string();
-        let refused = |e: String| FmuError::refused(format!("the serialised state is refused: {e}"));
-        self.model.check_state(&snapshot.model).map_err(|e| refused(e.to_string()))?;
-        Self::check_clock(&snapshot).map_err(refused)?;
+        self.check_contents("the serialised state", &snapshot)?;
         Ok(snapshot)
     }
 }

@@ -8,75 +8,64 @@
 
 use std::sync::Arc;
 
-/// FMI 2.0 `causality`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    /// Set by the user before initialization.
-    Parameter,
-    /// Computed from parameters during initialization.
-    CalculatedParameter,
-    /// Set by the master at communication points.
-    Input,
-    /// Read by the master.
-    Output,
-    /// Internal (here: constants for information).
-    Local,
+/// An FMI attribute's enumeration: each variant with the word the XML writes for it ([`Causality::name`]
+/// etc.), so that a variant and its word are written in one place.
+macro_rules! attribute {
+    ($(#[$doc:meta])* $name:ident { $($(#[$variant_doc:meta])* $variant:ident = $word:literal,)+ }) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum $name {
+            $($(#[$variant_doc])* $variant,)+
+        }
+
+        impl $name {
+            /// The attribute value.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $($name::$variant => $word,)+
+                }
+            }
+        }
+    };
 }
 
-impl Causality {
-    /// The attribute value.
-    pub fn name(self) -> &'static str {
-        match self {
-            Causality::Parameter => "parameter",
-            Causality::CalculatedParameter => "calculatedParameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-            Causality::Local => "local",
-        }
+attribute! {
+    /// FMI 2.0 `causality`.
+    Causality {
+        /// Set by the user before initialization.
+        Parameter = "parameter",
+        /// Computed from parameters during initialization.
+        CalculatedParameter = "calculatedParameter",
+        /// Set by the master at communication points.
+        Input = "input",
+        /// Read by the master.
+        Output = "output",
+        /// Internal (here: constants for information).
+        Local = "local",
     }
 }
 
-/// FMI 2.0 `variability`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Variability {
-    /// Never changes.
-    Constant,
-    /// Fixed after initialization.
-    Fixed,
-    /// Changes only at communication points (piecewise constant).
-    Discrete,
-    /// May change at any time.
-    Continuous,
-}
-
-impl Variability {
-    /// The attribute value.
-    pub fn name(self) -> &'static str {
-        match self {
-            Variability::Constant => "constant",
-            Variability::Fixed => "fixed",
-            Variability::Discrete => "discrete",
-            Variability::Continuous => "continuous",
-        }
+attribute! {
+    /// FMI 2.0 `variability`.
+    Variability {
+        /// Never changes.
+        Constant = "constant",
+        /// Fixed after initialization.
+        Fixed = "fixed",
+        /// Changes only at communication points (piecewise constant).
+        Discrete = "discrete",
+        /// May change at any time.
+        Continuous = "continuous",
     }
 }
 
-/// FMI 2.0 `initial` (absent for inputs, which always have a start value).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Initial {
-    /// The start value is the value (written into the XML).
-    Exact,
-    /// Computed by the FMU during initialization (no start value; listed in `InitialUnknowns`).
-    Calculated,
-}
-
-impl Initial {
-    /// The attribute value.
-    pub fn name(self) -> &'static str {
-        match self {
-            Initial::Exact => "exact",
-            Initial::Calculated => "calculated",
-        }
+attribute! {
+    /// FMI 2.0 `initial` (absent for inputs, which always have a start value).
+    Initial {
+        /// The start value is the value (written into the XML).
+        Exact = "exact",
+        /// Computed by the FMU during initialization (no start value; listed in `InitialUnknowns`).
+        Calculated = "calculated",
     }
 }
 
