@@ -187,13 +187,11 @@ macro_rules! export_fmi2 {
                 fmi2GetStatus[STATUS](c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status
                     = g::status(c, CALL, kind, value, |_, _| None);
                 fmi2GetRealStatus[STATUS](c: Fmi2Component, kind: c_int, value: *mut Fmi2Real) -> Fmi2Status
-                    = g::status(c, CALL, kind, value, |i,
-                        k| (k == FMI2_LAST_SUCCESSFUL_TIME).then(|| i.time()));
+                    = g::status(c, CALL, kind, value, |i, k| (k == FMI2_LAST_SUCCESSFUL_TIME).then(|| i.time()));
                 fmi2GetIntegerStatus[STATUS](c: Fmi2Component, kind: c_int, value: *mut Fmi2Integer) -> Fmi2Status
                     = g::status(c, CALL, kind, value, |_, _| None);
                 fmi2GetBooleanStatus[STATUS](c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status
-                    = g::status(c, CALL, kind, value, |_,
-                        k| (k == FMI2_TERMINATED).then_some(FMI2_FALSE));
+                    = g::status(c, CALL, kind, value, |_, k| (k == FMI2_TERMINATED).then_some(FMI2_FALSE));
                 fmi2GetStringStatus[STATUS](c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status
                     = g::status(c, CALL, kind, value, |_, _| None);
             }

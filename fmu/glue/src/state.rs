@@ -243,16 +243,10 @@ fn checksum(guid: &[u8], body: &[u8]) -> [u8; CHECKSUM_LEN] {
 pub fn encode<T: Serialize>(guid: &str, value: &T) -> Result<Vec<u8>, StateBytesError> {
     let mut body = Vec::new();
     ciborium::into_writer(value, &mut body).map_err(|e| StateBytesError::Body(e.to_string()))?;
-    let guid_len = u16::try_from(guid.len()).map_err(|_| StateBytesError::Guid)?;
-    let mut bytes = Vec::with_capacity(MAGIC.len() + 12 + guid.len() + CHECKSUM_LEN + body.len());
-    bytes.extend_from_slice(&MAGIC);
-    bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-    bytes.extend_from_slice(&guid_len.to_le_bytes());
-    bytes.extend_from_slice(guid.as_bytes());
-    bytes.extend_from_slice(&(body.len() as u64).to_le_bytes());
-    bytes.extend_from_slice(&checksum(guid.as_bytes(), &body));
-    bytes.extend_from_slice(&body);
-    Ok(bytes)
+    let guid_len = u16::try_from(guid.len()).map_err(|_| StateBytesError::Guid)?.to_le_bytes();
+    let (version, body_len) = (FORMAT_VERSION.to_le_bytes(), (body.len() as u64).to_le_bytes());
+    let sum = checksum(guid.as_bytes(), &body);
+    Ok([&MAGIC[..], &version, &guid_len, guid.as_bytes(), &body_len, &sum, &body].concat())
 }
 
 /// The GUID and the body of a serialised state, its header and checksum checked.
