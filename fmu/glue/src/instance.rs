@@ -447,10 +447,7 @@ impl<M: Model> Instance<M> {
     /// Why `vr` cannot be read as a `type_name`: unknown, or of another type.
     #[cold]
     fn refuse_get(&self, vr: u32, type_name: &str) -> FmuError {
-        match self.variable(vr) {
-            Ok(v) => self.wrong_type(v, type_name),
-            Err(e) => e,
-        }
+        self.variable(vr).map_or_else(|unknown| unknown, |v| self.wrong_type(v, type_name))
     }
 
     /// Why `v` may not be set now (FMI 2.0 section 4.2.4): parameters until initialization ends, inputs
@@ -605,10 +602,7 @@ impl<M: Model> Instance<M> {
     /// The error of a get or set of `vrs` as `type_name`, a base type no variable of the table has (FMI 3.0's
     /// `Float32`, `Int8`, ...): none is Ok; else the error of the first, unknown or of another type.
     pub fn refuse_type(&self, vrs: &[u32], type_name: &str) -> CallResult {
-        match vrs.first() {
-            Some(vr) => Err(self.refuse_get(*vr, type_name)),
-            None => Ok(()),
-        }
+        vrs.first().map_or(Ok(()), |vr| Err(self.refuse_get(*vr, type_name)))
     }
 
     /// `fmi2SetString`: no String variable is settable, so this only reports why.

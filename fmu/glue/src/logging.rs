@@ -108,6 +108,14 @@ impl Sink {
             Callback::Fmi2(None) | Callback::Fmi3(None) => {}
         }
     }
+
+    /// Send queued messages to the host, oldest first (out of line: most calls have none).
+    #[cold]
+    pub fn deliver(&self, messages: Vec<Message>) {
+        for (status, category, message) in messages {
+            self.send(status, category, &message);
+        }
+    }
 }
 
 /// The host's logger as given to `fmi2Instantiate`, and the debug switches.
@@ -175,9 +183,7 @@ impl Logger {
 
     /// Deliver the queued messages now (for callers that hold no reference into an instance).
     pub fn flush(&self) {
-        for (status, category, message) in self.take_messages() {
-            self.sink.send(status, category, &message);
-        }
+        self.sink.deliver(self.take_messages());
     }
 
     /// `fmi2SetDebugLogging`: with no categories, switch all debug categories; otherwise the named ones.

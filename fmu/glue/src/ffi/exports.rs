@@ -13,7 +13,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
 use super::guard::{
-    deliver, into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle,
+    into_state, out_param, release_state, saved_state, slice_in, slice_out, string_arg, with_instance, Handle,
 };
 use super::types::*;
 use crate::component::{instantiate, serialized, DynInstance, Served};
@@ -196,7 +196,7 @@ pub unsafe fn instantiate_in(
         logger.flush();
         let (sink, messages) = (instance.logger().sink(), instance.logger().take_messages());
         let c = Handle::into_component(instance);
-        deliver(sink, messages);
+        sink.deliver(messages);
         c
     }));
     outcome.unwrap_or_else(|payload| {

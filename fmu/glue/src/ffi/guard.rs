@@ -12,7 +12,6 @@ use std::sync::{Mutex, MutexGuard, OnceLock};
 use super::types::{Fmi2Component, Fmi2FmuState, Fmi2Status, Fmi2String};
 use crate::component::DynInstance;
 use crate::instance::{CallResult, FmuError};
-use crate::logging::{Message, Sink};
 use crate::state::SavedState;
 use crate::state_machine::Call;
 
@@ -230,17 +229,9 @@ fn conclude_and_deliver(
     // (The sink, which owns a copy of the instance name, is cloned only when there is something to send.)
     let messages = instance.logger().take_messages();
     if !messages.is_empty() {
-        deliver(instance.logger().sink(), messages);
+        instance.logger().sink().deliver(messages);
     }
     status
-}
-
-/// Send queued messages to the host (out of line: most calls have none).
-#[cold]
-pub(crate) fn deliver(sink: Sink, messages: Vec<Message>) {
-    for (status, category, message) in messages {
-        sink.send(status, category, &message);
-    }
 }
 
 /// A C array of `n` elements as a slice (NULL is allowed only for `n = 0`). Bad arguments are refused:
