@@ -241,28 +241,29 @@ fn conclude_and_deliver(
 /// # Safety
 /// A non-NULL `p` must point to `n` initialised elements valid for the call.
 pub unsafe fn slice_in<'a, T>(p: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
-    array(p.is_null(), n, what)?;
-    // SAFETY: non-NULL with n elements (checked, and by the caller's contract).
-    Ok(if n == 0 { &[] } else { unsafe { std::slice::from_raw_parts(p, n) } })
+    if n == 0 {
+        Ok(&[])
+    } else if p.is_null() {
+        Err(FmuError::refused(format!("argument {what} is NULL with {n} elements")))
+    } else {
+        // SAFETY: non-NULL with n elements by the caller's contract.
+        Ok(unsafe { std::slice::from_raw_parts(p, n) })
+    }
 }
 
-/// A writable C array of `n` elements as a slice, as [`slice_in`].
+/// A writable C array of `n` elements as a slice.
 ///
 /// # Safety
 /// A non-NULL `p` must point to `n` writable elements valid for the call.
 pub unsafe fn slice_out<'a, T>(p: *mut T, n: usize, what: &str) -> CallResult<&'a mut [T]> {
-    array(p.is_null(), n, what)?;
-    // SAFETY: non-NULL with n writable elements (checked, and by the caller's contract).
-    Ok(if n == 0 { &mut [] } else { unsafe { std::slice::from_raw_parts_mut(p, n) } })
-}
-
-/// Whether an array of `n` elements can be read at a pointer that `is_null` or not: NULL only for none.
-#[inline(always)]
-fn array(is_null: bool, n: usize, what: &str) -> CallResult {
-    if is_null && n > 0 {
-        return Err(FmuError::refused(format!("argument {what} is NULL with {n} elements")));
+    if n == 0 {
+        Ok(&mut [])
+    } else if p.is_null() {
+        Err(FmuError::refused(format!("argument {what} is NULL with {n} elements")))
+    } else {
+        // SAFETY: non-NULL with n writable elements by the caller's contract.
+        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
     }
-    Ok(())
 }
 
 /// A writable out-parameter (`size_t*`, `fmi2Real*`, ...).
