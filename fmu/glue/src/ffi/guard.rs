@@ -186,7 +186,11 @@ pub unsafe fn with_instance(
             .and_then(|()| body(&mut *instance));
         instance.end(call, result)
     }));
-    conclude(instance, call, outcome)
+    match outcome {
+        // The usual call: nothing to say, no queue to move.
+        Ok((status, false)) => status,
+        other => conclude(instance, call, other),
+    }
 }
 
 #[cold]
@@ -196,23 +200,10 @@ fn not_an_instance(call: Call) -> Fmi2Status {
     Fmi2Status::Error
 }
 
-/// The status of a guarded call, from its outcome: a panic makes it fmi2Fatal; queued messages go out.
-#[inline]
-fn conclude(
-    instance: &mut dyn DynInstance,
-    call: Call,
-    outcome: std::thread::Result<(Fmi2Status, bool)>,
-) -> Fmi2Status {
-    match outcome {
-        // The usual call: nothing to say, no queue to move.
-        Ok((status, false)) => status,
-        other => conclude_and_deliver(instance, call, other),
-    }
-}
-
-/// [`conclude`] of a call that logged something or panicked (out of line).
+/// The status of a guarded call that logged something or panicked (out of line), from its outcome: a
+/// panic makes it fmi2Fatal; queued messages go out.
 #[cold]
-fn conclude_and_deliver(
+fn conclude(
     instance: &mut dyn DynInstance,
     call: Call,
     outcome: std::thread::Result<(Fmi2Status, bool)>,
