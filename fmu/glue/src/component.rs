@@ -100,8 +100,7 @@ dyn_instance! {
             SavedState::new::<M>(DynInstance::identifier(self), self.snapshot())
         }
         fn restore_state(&mut self, saved: &SavedState) -> CallResult {
-            let snapshot = saved.snapshot::<M>(&DynInstance::identifier(self))?.clone();
-            self.restore(&snapshot)
+            self.restore(saved.snapshot::<M>(&DynInstance::identifier(self))?)
         }
         fn serialize_state(&self, saved: &SavedState) -> CallResult<Vec<u8>> {
             Instance::<M>::serialize(saved.snapshot::<M>(&DynInstance::identifier(self))?)
@@ -150,10 +149,8 @@ fn instantiate_as<M: Model>(
     logger: &Logger,
 ) -> Result<Option<Box<dyn DynInstance>>, ModelError> {
     let model = M::instantiate(resources)?;
-    if guid(&model) != guid_given {
-        return Ok(None);
-    }
-    Ok(Some(Box::new(Instance::new(guid_given, logger.clone(), resources, model))))
+    let ours = guid(&model) == guid_given;
+    Ok(ours.then(|| Box::new(Instance::new(guid_given, logger.clone(), resources, model)) as Box<dyn DynInstance>))
 }
 
 fn describe_as<M: Model>(resources: Option<&Path>) -> Result<(String, String), ModelError> {

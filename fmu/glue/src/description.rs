@@ -246,21 +246,16 @@ fn write<M>(
         found.sort_unstable();
         found.iter().map(u64::to_string).collect::<Vec<_>>().join(" ")
     };
-    let outputs: Vec<_> = vars
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, v)| (i, v, &v.feedthrough[..]))
-        .collect();
-    let initial_unknowns: Vec<_> = vars
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| is_initial_unknown(v))
-        .map(|(i, v)| (i, v, &v.depends_on[..]))
-        .collect();
+    // Each group's members: the names each depends on (None: not a member).
+    type Members<M> = fn(&Variable<M>) -> Option<&[String]>;
+    let groups: [(&str, Members<M>); 2] = [
+        ("Output", |v| (v.causality == Causality::Output).then_some(&v.feedthrough[..])),
+        ("InitialUnknown", |v| is_initial_unknown(v).then_some(&v.depends_on[..])),
+    ];
     let (indent, key) = if fmi3 { ("    ", "valueReference") } else { ("      ", "index") };
     let _ = writeln!(x, "  <ModelStructure>");
-    for (element, members) in [("Output", outputs), ("InitialUnknown", initial_unknowns)] {
+    for (element, member) in groups {
+        let members: Vec<_> = vars.iter().enumerate().filter_map(|(i, v)| Some((i, v, member(v)?))).collect();
         // FMI 2.0 groups them, and always lists the outputs, the initial unknowns when there are any.
         let grouped = !fmi3 && (!members.is_empty() || element == "Output");
         if grouped {
