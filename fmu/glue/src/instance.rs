@@ -26,7 +26,8 @@ use crate::variables::{Access, Causality, Variability, Variable};
 /// step). Measured side by side (`cargo bench -p fosmc-fmu --bench controller_step`, boxed, unboxed, boxed
 /// again): a controller sample through the glue (`direct/ismc`) 114.7-116.3 ns boxed against 142.7-161.7 ns
 /// unboxed, the guard alone (`floor/direct-fmi2GetReal-0`) 6.3-7.2 ns against 7.4-10.5 ns.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}: {}", .0.status.name(), .0.message)]
 pub struct FmuError(Box<Failure>);
 
 /// What an [`FmuError`] says (its fields are read through it).
@@ -46,14 +47,6 @@ impl std::ops::Deref for FmuError {
         &self.0
     }
 }
-
-impl std::fmt::Display for FmuError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}: {}", self.status.name(), self.message)
-    }
-}
-
-impl std::error::Error for FmuError {}
 
 impl FmuError {
     #[cold]
