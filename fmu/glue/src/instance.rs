@@ -26,7 +26,8 @@ use crate::variables::{Access, Causality, Variability, Variable};
 /// step). Measured side by side (`cargo bench -p fosmc-fmu --bench controller_step`, boxed, unboxed, boxed
 /// again): a controller sample through the glue (`direct/ismc`) 114.7-116.3 ns boxed against 142.7-161.7 ns
 /// unboxed, the guard alone (`floor/direct-fmi2GetReal-0`) 6.3-7.2 ns against 7.4-10.5 ns.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}: {}", .0.status.name(), .0.message)]
 pub struct FmuError(Box<Failure>);
 
 /// What an [`FmuError`] says (its fields are read through it).
@@ -46,14 +47,6 @@ impl std::ops::Deref for FmuError {
         &self.0
     }
 }
-
-impl std::fmt::Display for FmuError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}: {}", self.status.name(), self.message)
-    }
-}
-
-impl std::error::Error for FmuError {}
 
 impl FmuError {
     #[cold]
@@ -447,10 +440,7 @@ impl<M: Model> Instance<M> {
     /// Why `vr` cannot be read as a `type_name`: unknown, or of another type.
     #[cold]
     fn refuse_get(&self, vr: u32, type_name: &str) -> FmuError {
-        match self.variable(vr) {
-            Ok(v) => self.wrong_type(v, type_name),
-            Err(e) => e,
-        }
+        self.variable(vr).map_or_else(|unknown| unknown, |v| self.wrong_type(v, type_name))
     }
 
     /// Why `v` may not be set now (FMI 2.0 section 4.2.4): parameters until initialization ends, inputs
@@ -605,10 +595,7 @@ impl<M: Model> Instance<M> {
     /// The error of a get or set of `vrs` as `type_name`, a base type no variable of the table has (FMI 3.0's
     /// `Float32`, `Int8`, ...): none is Ok; else the error of the first, unknown or of another type.
     pub fn refuse_type(&self, vrs: &[u32], type_name: &str) -> CallResult {
-        match vrs.first() {
-            Some(vr) => Err(self.refuse_get(*vr, type_name)),
-            None => Ok(()),
-        }
+        vrs.first().map_or(Ok(()), |vr| Err(self.refuse_get(*vr, type_name)))
     }
 
     /// `fmi2SetString`: no String variable is settable, so this only reports why.

@@ -19,8 +19,8 @@
 //! - [`state`]: the FMU state (save, check, restore, serialise: versioned CBOR behind a header);
 //! - [`package`]: the `.fmu` archives;
 //! - [`fmi3`]: FMI 3.0 Co-Simulation on the same instance, variable table and state machine: its table
-//!   of `fmi3*` functions (exported beside the `fmi2*` ones by [`export_fmi3!`]), its own bodies, its
-//!   `modelDescription.xml` and what else differs between the standards.
+//!   of `fmi3*` functions (exported beside the `fmi2*` ones by [`export_fmi3!`]), its own bodies and
+//!   what else differs between the standards (its `modelDescription.xml` is [`description`]'s).
 
 pub mod clock;
 pub mod component;
@@ -187,13 +187,11 @@ macro_rules! export_fmi2 {
                 fmi2GetStatus[STATUS](c: Fmi2Component, kind: c_int, value: *mut Fmi2Status) -> Fmi2Status
                     = g::status(c, CALL, kind, value, |_, _| None);
                 fmi2GetRealStatus[STATUS](c: Fmi2Component, kind: c_int, value: *mut Fmi2Real) -> Fmi2Status
-                    = g::status(c, CALL, kind, value, |i,
-                        k| (k == FMI2_LAST_SUCCESSFUL_TIME).then(|| i.time()));
+                    = g::status(c, CALL, kind, value, |i, k| (k == FMI2_LAST_SUCCESSFUL_TIME).then(|| i.time()));
                 fmi2GetIntegerStatus[STATUS](c: Fmi2Component, kind: c_int, value: *mut Fmi2Integer) -> Fmi2Status
                     = g::status(c, CALL, kind, value, |_, _| None);
                 fmi2GetBooleanStatus[STATUS](c: Fmi2Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status
-                    = g::status(c, CALL, kind, value, |_,
-                        k| (k == FMI2_TERMINATED).then_some(FMI2_FALSE));
+                    = g::status(c, CALL, kind, value, |_, k| (k == FMI2_TERMINATED).then_some(FMI2_FALSE));
                 fmi2GetStringStatus[STATUS](c: Fmi2Component, kind: c_int, value: *mut Fmi2String) -> Fmi2Status
                     = g::status(c, CALL, kind, value, |_, _| None);
             }

@@ -12,7 +12,6 @@ use std::sync::{Mutex, MutexGuard, OnceLock};
 use super::types::{Fmi2Component, Fmi2FmuState, Fmi2Status, Fmi2String};
 use crate::component::DynInstance;
 use crate::instance::{CallResult, FmuError};
-use crate::logging::{Message, Sink};
 use crate::state::SavedState;
 use crate::state_machine::Call;
 
@@ -187,7 +186,11 @@ pub unsafe fn with_instance(
             .and_then(|()| body(&mut *instance));
         instance.end(call, result)
     }));
-    conclude(instance, call, outcome)
+    match outcome {
+        // The usual call: nothing to say, no queue to move.
+        Ok((status, false)) => status,
+        other => conclude(instance, call, other),
+    }
 }
 
 #[cold]
@@ -197,23 +200,10 @@ fn not_an_instance(call: Call) -> Fmi2Status {
     Fmi2Status::Error
 }
 
-/// The status of a guarded call, from its outcome: a panic makes it fmi2Fatal; queued messages go out.
-#[inline]
-fn conclude(
-    instance: &mut dyn DynInstance,
-    call: Call,
-    outcome: std::thread::Result<(Fmi2Status, bool)>,
-) -> Fmi2Status {
-    match outcome {
-        // The usual call: nothing to say, no queue to move.
-        Ok((status, false)) => status,
-        other => conclude_and_deliver(instance, call, other),
-    }
-}
-
-/// [`conclude`] of a call that logged something or panicked (out of line).
+/// The status of a guarded call that logged something or panicked (out of line), from its outcome: a
+/// panic makes it fmi2Fatal; queued messages go out.
 #[cold]
-fn conclude_and_deliver(
+fn conclude(
     instance: &mut dyn DynInstance,
     call: Call,
     outcome: std::thread::Result<(Fmi2Status, bool)>,
@@ -230,17 +220,9 @@ fn conclude_and_deliver(
     // (The sink, which owns a copy of the instance name, is cloned only when there is something to send.)
     let messages = instance.logger().take_messages();
     if !messages.is_empty() {
-        deliver(instance.logger().sink(), messages);
+        instance.logger().sink().deliver(messages);
     }
     status
-}
-
-/// Send queued messages to the host (out of line: most calls have none).
-#[cold]
-pub(crate) fn deliver(sink: Sink, messages: Vec<Message>) {
-    for (status, category, message) in messages {
-        sink.send(status, category, &message);
-    }
 }
 
 /// A C array of `n` elements as a slice (NULL is allowed only for `n = 0`). Bad arguments are refused:
