@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use fosmc::Method;
 use fosmc_mujoco::experiment::ArmExperimentConfig;
+use fosmc_mujoco::MujocoError;
 
 /// The arm and the configuration's overrides (flattened into each command's own flags).
 #[derive(clap::Args, Debug, Default)]
@@ -43,7 +44,7 @@ pub struct ArmFlags {
 
 impl ArmFlags {
     /// The configuration: the TOML file's (or the defaults), with the flags given applied over it.
-    pub fn config(&self) -> Result<ArmExperimentConfig, String> {
+    pub fn config(&self) -> Result<ArmExperimentConfig, MujocoError> {
         let mut config = match &self.config {
             Some(path) => ArmExperimentConfig::from_toml_file(path)?,
             None => ArmExperimentConfig::default(),
