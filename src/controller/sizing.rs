@@ -693,8 +693,8 @@ impl SizedGains {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::controller::tests_arm::Diagonal;
     use crate::controller::{ArmController, TwoLinkControllerConfig};
-    use crate::nominal::check_len;
     use crate::plant::TwoLinkArm;
     use crate::reference::JointReference;
 
@@ -708,27 +708,6 @@ mod tests {
 
     fn paper_nominal() -> TwoLinkParameters {
         TwoLinkParameters::default().scaled(0.8).unwrap()
-    }
-
-    /// A decoupled arm with constant inertias `m` and gravity torques `g cos q`.
-    struct Diagonal {
-        m: Vec<f64>,
-        g: Vec<f64>,
-    }
-
-    impl NominalModel for Diagonal {
-        fn dof(&self) -> usize {
-            self.m.len()
-        }
-        fn inverse_dynamics(&mut self, q: &[f64], dq: &[f64], a: &[f64], tau: &mut [f64]) -> Result<()> {
-            for (name, s) in [("q", q), ("dq", dq), ("a", a)] {
-                check_len(name, s, self.dof())?;
-            }
-            for i in 0..self.dof() {
-                tau[i] = self.m[i] * a[i] + self.g[i] * q[i].cos();
-            }
-            Ok(())
-        }
     }
 
     /// On the paper's arm (the analytic model scaled by ρ = 0.8, its reference, no torque limit) the
@@ -784,7 +763,7 @@ mod tests {
     #[test]
     fn a_light_wrist_gets_proportionally_smaller_torque_gains() {
         let paper = paper_inertia().unwrap();
-        let mut arm = Diagonal { m: vec![0.8 * paper[0], 0.8 * 0.01 * paper[1]], g: vec![100.0, 0.1] };
+        let mut arm = Diagonal { m: vec![0.8 * paper[0], 0.8 * 0.01 * paper[1]], d: vec![0.0; 2], g: vec![100.0, 0.1] };
         let cfg = ArmControllerConfig { method: Method::Rfismsc, ..paper_config(Method::Rfismsc) };
         let sized = cfg.clone().sized(&mut arm, 0.8, Disturbance { amplitude: 5.0, ..Disturbance::default() }).unwrap();
         assert_eq!(sized.joints.iter().map(|j| j.sigma).collect::<Vec<_>>(), [1.0, 0.01]);
@@ -818,7 +797,7 @@ mod tests {
     /// sample rate caps c and k at π/(10 dt).
     #[test]
     fn limits_and_the_sample_rate_shape_the_switching() {
-        let mut arm = Diagonal { m: vec![2.0], g: vec![5.0] };
+        let mut arm = Diagonal { m: vec![2.0], d: vec![0.0], g: vec![5.0] };
         let one = |method, limit: f64, dt: f64| ArmControllerConfig {
             torque_limit: vec![limit],
             sample_time: dt,
@@ -850,26 +829,34 @@ mod tests {
         assert_eq!((slow.config.c[0], slow.config.per_joint.k[0]), (bandwidth_cap(0.02), bandwidth_cap(0.02)));
     }
 
-    /// One joint of inertia `m` (no gravity) driven at `dt` by `cfg`'s controller, whose nominal model is
-    /// 0.8 m, through its torque limit: the worst max|e| of each of `trials` trials, the arm restarting
-    /// on the reference. The joint moves by semi-implicit Euler as MuJoCo's default integrator does.
-    fn limited_joint_trials(cfg: ArmControllerConfig, m: f64, trials: usize) -> Vec<f64> {
-        let (dt, limit) = (cfg.sample_time, cfg.torque_limit[0]);
+    /// One joint of inertia `m` and viscous damping `d` (no gravity) driven by `cfg`'s controller, whose
+    /// nominal model is 0.8 times it, through its torque limit where it has one: the worst max|e| of each of
+    /// `trials` trials, the arm restarting on the reference. Semi-implicit Euler with the damping implicit, as
+    /// MuJoCo's default integrator does (where M/D is below the step, as on a Franka's wrist, an explicit step
+    /// would diverge by itself).
+    fn joint_trials(cfg: ArmControllerConfig, m: f64, d: f64, trials: usize) -> Vec<f64> {
+        let dt = cfg.sample_time;
+        let limit = cfg.torque_limit.first().copied().unwrap_or(f64::INFINITY);
         let n = cfg.samples_per_trial().unwrap();
         let r = cfg.reference.joints[0];
-        let mut ctl = ArmController::new(cfg, Diagonal { m: vec![0.8 * m], g: vec![0.0] }).unwrap();
+        let mut ctl = ArmController::new(cfg, joint(0.8 * m, 0.8 * d)).unwrap();
         (0..trials)
             .map(|_| {
                 let (mut q, mut dq, mut worst) = (r.offset, r.amplitude * r.omega, 0.0f64);
                 for _ in 0..n {
                     let out = ctl.sample(&[q], &[dq], None).unwrap();
                     worst = worst.max(out.joints[0].e.abs());
-                    dq += dt * out.tau[0].clamp(-limit, limit) / m;
+                    dq = (dq + dt * out.tau[0].clamp(-limit, limit) / m) / (1.0 + dt * d / m);
                     q += dt * dq;
                 }
                 worst
             })
             .collect()
+    }
+
+    /// One joint of inertia `m` and damping `d`, no gravity.
+    fn joint(m: f64, d: f64) -> Diagonal {
+        Diagonal { m: vec![m], d: vec![d], g: vec![0.0] }
     }
 
     /// The Pusher's shoulder in miniature: a 0.81 kg·m² joint limited to ±2 N·m at 10 ms. FISM's
@@ -895,9 +882,7 @@ mod tests {
             },
             ..ArmControllerConfig::for_joints(method, 1)
         };
-        let sized = one(Method::Fism)
-            .sized(&mut Diagonal { m: vec![0.8 * m], g: vec![0.0] }, 0.8, Disturbance::default())
-            .unwrap();
+        let sized = one(Method::Fism).sized(&mut joint(0.8 * m, 0.0), 0.8, Disturbance::default()).unwrap();
         let (j, p) = (sized.joints[0], &sized.config.per_joint);
         assert!(p.boundary_layer[0] > 100.0, "{j:?}");
         let growth = j.learning_growth.expect("a boundary layer: the linear loop applies");
@@ -907,17 +892,15 @@ mod tests {
             per_joint: JointGains { learning_gain: vec![10.0], ..p.clone() },
             ..sized.config.clone()
         };
-        let ran_away = limited_joint_trials(old, m, 5);
+        let ran_away = joint_trials(old, m, 0.0, 5);
         assert!(ran_away[4] > 10.0 * ran_away[0], "{ran_away:?}");
-        let cut = limited_joint_trials(sized.config.clone(), m, 5);
+        let cut = joint_trials(sized.config.clone(), m, 0.0, 5);
         // 1 %: the goal for a method that tracks, the same share LEARNING_GROWTH allows per frequency.
         assert!(cut.iter().all(|&e| e <= 1.01 * cut[0]), "{cut:?}");
         // RFISM's network integrates s inside the same layer. With σ Γ and L = 10 the error grows from trial
         // to trial (measured: 1.3e-3 → 0.34 rad). With Γ cut for a gain margin of 2 and L cut, no trial is
         // worse than the first (3.5e-3 → 3.3e-3 rad): the first trial pays for the margin here.
-        let rfism = one(Method::Rfism)
-            .sized(&mut Diagonal { m: vec![0.8 * m], g: vec![0.0] }, 0.8, Disturbance::default())
-            .unwrap();
+        let rfism = one(Method::Rfism).sized(&mut joint(0.8 * m, 0.0), 0.8, Disturbance::default()).unwrap();
         let p = &rfism.config.per_joint;
         let sigma_gamma = rfism.joints[0].sigma * 500.0;
         assert!(p.adaptation_gain[0] < 0.1 * sigma_gamma, "{:?} against {sigma_gamma}", p.adaptation_gain);
@@ -925,59 +908,14 @@ mod tests {
             per_joint: JointGains { learning_gain: vec![10.0], adaptation_gain: vec![sigma_gamma], ..p.clone() },
             ..rfism.config.clone()
         };
-        let ran_away = limited_joint_trials(old, m, 5);
-        let cut = limited_joint_trials(rfism.config.clone(), m, 5);
+        let ran_away = joint_trials(old, m, 0.0, 5);
+        let cut = joint_trials(rfism.config.clone(), m, 0.0, 5);
         assert!(ran_away[4] > 10.0 * ran_away[0], "{ran_away:?}");
         assert!(cut.iter().all(|&e| e <= 1.01 * cut[0]), "{cut:?}");
-        let ismc = one(Method::Ismc)
-            .sized(&mut Diagonal { m: vec![0.8 * m], g: vec![0.0] }, 0.8, Disturbance::default())
-            .unwrap();
+        let ismc = one(Method::Ismc).sized(&mut joint(0.8 * m, 0.0), 0.8, Disturbance::default()).unwrap();
         assert!(ismc.config.per_joint.boundary_layer[0] > 0.0);
         assert!(ismc.joints[0].learning_growth.unwrap() <= 1.0, "{:?}", ismc.joints[0]);
         assert_eq!(ismc.config.per_joint.learning_gain, [10.0]);
-    }
-
-    /// A joint whose inertia is small against its damping, as a Franka's wrist (2.6e-3 kg·m², 10 N·m·s/rad):
-    /// `M̂ a + D̂ q̇`, the nominal model 0.8 times the arm.
-    struct Damped {
-        m: f64,
-        d: f64,
-    }
-
-    impl NominalModel for Damped {
-        fn dof(&self) -> usize {
-            1
-        }
-        fn inverse_dynamics(&mut self, q: &[f64], dq: &[f64], a: &[f64], tau: &mut [f64]) -> Result<()> {
-            for (name, s) in [("q", q), ("dq", dq), ("a", a)] {
-                check_len(name, s, 1)?;
-            }
-            tau[0] = self.m * a[0] + self.d * dq[0];
-            Ok(())
-        }
-    }
-
-    /// The worst max|e| of each of `trials` trials of `cfg`'s controller on a joint of inertia `m` and
-    /// damping `d` whose nominal model is 0.8 times it, the arm restarting on the reference. The damping is
-    /// integrated implicitly, as MuJoCo's Euler integrator does (M/D = 2.6e-4 s is below the 2 ms step, where
-    /// an explicit step would diverge by itself).
-    fn damped_joint_trials(cfg: ArmControllerConfig, m: f64, d: f64, trials: usize) -> Vec<f64> {
-        let dt = cfg.sample_time;
-        let n = cfg.samples_per_trial().unwrap();
-        let r = cfg.reference.joints[0];
-        let mut ctl = ArmController::new(cfg, Damped { m: 0.8 * m, d: 0.8 * d }).unwrap();
-        (0..trials)
-            .map(|_| {
-                let (mut q, mut dq, mut worst) = (r.offset, r.amplitude * r.omega, 0.0f64);
-                for _ in 0..n {
-                    let out = ctl.sample(&[q], &[dq], None).unwrap();
-                    worst = worst.max(out.joints[0].e.abs());
-                    dq = (dq + dt * out.tau[0] / m) / (1.0 + dt * d / m);
-                    q += dt * dq;
-                }
-                worst
-            })
-            .collect()
     }
 
     /// The damping the inertia-only sizing does not cover: on a 2.6e-3 kg·m² joint with 10 N·m·s/rad at
@@ -1000,7 +938,7 @@ mod tests {
             },
             ..ArmControllerConfig::for_joints(Method::Ismc, 1)
         };
-        let sized = cfg.clone().sized(&mut Damped { m: 0.8 * m, d: 0.8 * d }, 0.8, Disturbance::default()).unwrap();
+        let sized = cfg.clone().sized(&mut joint(0.8 * m, 0.8 * d), 0.8, Disturbance::default()).unwrap();
         let j = sized.joints[0];
         assert!(j.uncovered_ratio > 20.0, "{j:?}");
         let cap = bandwidth_cap(2e-3);
@@ -1012,8 +950,8 @@ mod tests {
             per_joint: JointGains { k: vec![50.0], ..sized.config.per_joint.clone() },
             ..sized.config.clone()
         };
-        let soft = damped_joint_trials(inertia_only, m, d, 3);
-        let raised = damped_joint_trials(sized.config.clone(), m, d, 3);
+        let soft = joint_trials(inertia_only, m, d, 3);
+        let raised = joint_trials(sized.config.clone(), m, d, 3);
         assert!(raised[2] < 0.25 * soft[2] && raised[2] < 0.05, "{raised:?} against {soft:?}");
     }
 
@@ -1044,7 +982,7 @@ mod tests {
         };
         let external = TwoLinkControllerConfig::default().arm_config();
         assert_eq!(field(external.sized(&mut paper_nominal(), 0.8, Disturbance::default())), "reference");
-        let mut massless = Diagonal { m: vec![1.0, 0.0], g: vec![0.0, 0.0] };
+        let mut massless = Diagonal { m: vec![1.0, 0.0], d: vec![0.0; 2], g: vec![0.0, 0.0] };
         assert_eq!(
             field(paper_config(Method::Ismc).sized(&mut massless, 0.8, Disturbance::default())),
             "nominal inertia M[1][1]"

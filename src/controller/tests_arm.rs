@@ -8,12 +8,13 @@ use crate::nominal::{check_len, NominalModel};
 use crate::plant::TwoLinkArm;
 use crate::reference::{ArmReference, JointReference, JointSetpoint};
 
-/// A decoupled arm: `τ_i = m_i a_i + d_i q̇_i + g_i cos q_i` (diagonal M, viscous damping, gravity).
+/// A decoupled arm: `τ_i = m_i a_i + d_i q̇_i + g_i cos q_i` (diagonal M, viscous damping, gravity). The
+/// sizing's tests use it too.
 #[derive(Debug, Clone, PartialEq)]
-struct Diagonal {
-    m: Vec<f64>,
-    d: Vec<f64>,
-    g: Vec<f64>,
+pub(super) struct Diagonal {
+    pub(super) m: Vec<f64>,
+    pub(super) d: Vec<f64>,
+    pub(super) g: Vec<f64>,
 }
 
 impl Diagonal {
