@@ -10,12 +10,15 @@
 //! outputs show, not the loop. Trials of 0.05 s (50 samples), so that three trial boundaries (learning
 //! updates, operator restarts) fall inside the runs.
 
+mod common;
+
+use common::vrs;
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
-use fmi::traits::{FmiImport, FmiInstance, FmiStatus};
+use fmi::traits::{FmiInstance, FmiStatus};
 use fosmc::nominal::Scaled;
 use fosmc::{ArmController, ArmControllerConfig, Method};
 use fosmc_mujoco::arm::ControlledArm;
@@ -48,19 +51,6 @@ fn import() -> Fmi2Import {
         (dir, out)
     });
     fmi::import::from_path(path).expect("fmi crate imports the arm controller FMU")
-}
-
-fn vrs(import: &Fmi2Import, names: &[String]) -> Vec<u32> {
-    names
-        .iter()
-        .map(|n| {
-            import
-                .model_description()
-                .model_variable_by_name(n)
-                .unwrap_or_else(|_| panic!("no variable {n}"))
-                .value_reference
-        })
-        .collect()
 }
 
 fn names(kind: &str) -> Vec<String> {
@@ -106,8 +96,8 @@ impl Fmu {
     fn new(import: &Fmi2Import, name: &str, method: Method) -> Fmu {
         let mut c = import.instantiate_cs(name, false, false).expect("instantiate the arm controller");
         let k = Method::ALL.iter().position(|m| *m == method).unwrap() as i32 + 1;
-        c.set_integer(&vrs(import, &["method".into()]), &[k]).unwrap();
-        c.set_real(&vrs(import, &["trial_length".into()]), &[TRIAL]).unwrap();
+        c.set_integer(&vrs(import, &["method"]), &[k]).unwrap();
+        c.set_real(&vrs(import, &["trial_length"]), &[TRIAL]).unwrap();
         FmiInstance::enter_initialization_mode(&mut c, None, 0.0, None).unwrap();
         let inputs = vrs(import, &[names("q"), names("dq")].concat());
         let outputs = vrs(import, &[names("tau"), names("e"), names("s")].concat());

@@ -73,10 +73,11 @@ pub fn mujoco_import() -> Fmi2Import {
     fmi::import::from_path(&fmu_paths().1).expect("fmi crate imports fosmc_mujoco.fmu")
 }
 
-pub fn vrs(import: &Fmi2Import, names: &[&str]) -> Vec<u32> {
+pub fn vrs(import: &Fmi2Import, names: &[impl AsRef<str>]) -> Vec<u32> {
     names
         .iter()
         .map(|n| {
+            let n = n.as_ref();
             import
                 .model_description()
                 .model_variable_by_name(n)
