@@ -43,15 +43,15 @@ GOAL = 0.05
 #: actuators (measured: 0).
 NATIVE_TOLERANCE = 1e-12
 #: Per arm, the methods whose last trial is below GOAL on the sized defaults (measured: Pusher 3.6e-4 –
-#: 7.1e-3 rad, Jaco 1.7e-4 – 8.5e-3 rad, Franka 0.015 – 0.035 rad). The Franka starts at its keyframe and its
+#: 9.0e-4 rad, Jaco 1.7e-4 – 8.5e-3 rad, Franka 0.015 – 0.032 rad). The Franka starts at its keyframe and its
 #: swing meets nothing; its joints' damping (10 N·m·s/rad on wrists of 2e-3 kg·m², 100 on the others) is known
 #: to the nominal model only to the 0.8 of the model error, and the sizing raises k c by each joint's
-#: uncovered model error against the paper's (to π/(10 dt)), which brings five methods below GOAL. FISM stays
-#: at 0.26 rad: its only reaching term, the switching k D^(1-β) sign(s), is held by the 12 N·m limits inside
-#: boundary layers that leave little restoring gain. The reference point (a PD, not sized by the rule) 0.139.
+#: uncovered model error against the paper's (to π/(10 dt)), FISM's and RFISM's switching k to cover it while
+#: the sign holds, their boundary layer to the gain it leaves, which brings every method below GOAL. The
+#: reference point (a PD, not sized by the rule) 0.139.
 EXPECTED_TO_TRACK = {
     "pusher": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
-    "franka_kitchen": ["ismc", "rism", "rfism", "fismsc", "rfismsc"],
+    "franka_kitchen": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
     "jaco": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
 }
 
@@ -366,9 +366,10 @@ def test_the_controller_fmu_controls_the_joints_named(mujoco_fmu, tmp_path):
     assert r.returncode != 0 and "`goal` is not a joint of the model" in r.stderr, r.stderr
 
 
-def test_the_franka_misses_for_its_damping_not_its_scene(arm_experiment, tmp_path):
-    """Why the Franka misses GOAL on the defaults: not its scene (its swing meets nothing, see above) but
-    the 20 % of its joints' large damping the 0.8 nominal model leaves unknown. With the nominal model
+def test_the_franka_reference_point_misses_for_its_damping_not_its_scene(arm_experiment, tmp_path):
+    """Why the computed-torque PD reference point misses GOAL on the Franka's defaults (0.139 rad): not its
+    scene (its swing meets nothing, see above) but the 20 % of its joints' large damping the 0.8 nominal
+    model leaves unknown, which the PD, unlike the sized methods, is not sized to. With the nominal model
     exact (`--model-scale 1`) the reference point and ismc, fismsc track below GOAL (measured: PD 5.2e-3,
     ismc 3.9e-3, fismsc 3.3e-3 rad), on the same keyframe, reference and limits."""
     mjcf = package_file(*ARMS["franka_kitchen"])
