@@ -43,12 +43,12 @@ GOAL = 0.05
 #: actuators (measured: 0).
 NATIVE_TOLERANCE = 1e-12
 #: Per arm, the methods whose last trial is below GOAL on the sized defaults (measured: Pusher 3.6e-4 –
-#: 9.0e-4 rad, Jaco 1.7e-4 – 8.5e-3 rad, Franka 0.015 – 0.032 rad). The Franka starts at its keyframe and its
-#: swing meets nothing; its joints' damping (10 N·m·s/rad on wrists of 2e-3 kg·m², 100 on the others) is known
-#: to the nominal model only to the 0.8 of the model error, and the sizing raises k c by each joint's
-#: uncovered model error against the paper's (to π/(10 dt)), FISM's and RFISM's switching k to cover it while
-#: the sign holds, their boundary layer to the gain it leaves, which brings every method below GOAL. The
-#: reference point (a PD, not sized by the rule) 0.139.
+#: 6.6e-4 rad, Jaco 1.7e-4 – 8.5e-3 rad, Franka 2.5e-3 – 6.3e-3 rad). The Franka starts at its keyframe and its
+#: swing meets nothing; its joints' damping (10 N·m·s/rad on wrists of 2e-3 kg·m², 100 on the others) dominates
+#: their inertia within its 2 ms step, which the nominal model's discrete-time inverse dynamics accounts for
+#: (M + h D, as MuJoCo's Euler step solves it), and the sizing raises k c by each joint's uncovered model error
+#: against the paper's (to π/(10 dt), c to the sample rate's gain), which brings every method below GOAL. The
+#: reference point (a PD, not sized by the rule) 0.025.
 EXPECTED_TO_TRACK = {
     "pusher": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
     "franka_kitchen": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
@@ -269,7 +269,7 @@ def test_the_table_of_errors(experiments):
 LEARNING_EXCEPTIONS: set[tuple[str, str]] = set()
 
 
-@pytest.mark.parametrize("arm", ["pusher", "jaco"])
+@pytest.mark.parametrize("arm", ["pusher", "franka_kitchen", "jaco"])
 def test_learning_does_not_make_it_worse(experiments, arm):
     """ismc, rism, fismsc and rfismsc: the last trial's worst max|e| no worse than the first's (strict, no
     tolerance), except the measured LEARNING_EXCEPTIONS, which are printed."""
@@ -366,20 +366,20 @@ def test_the_controller_fmu_controls_the_joints_named(mujoco_fmu, tmp_path):
     assert r.returncode != 0 and "`goal` is not a joint of the model" in r.stderr, r.stderr
 
 
-def test_the_franka_reference_point_misses_for_its_damping_not_its_scene(arm_experiment, tmp_path):
-    """Why the computed-torque PD reference point misses GOAL on the Franka's defaults (0.139 rad): not its
-    scene (its swing meets nothing, see above) but the 20 % of its joints' large damping the 0.8 nominal
-    model leaves unknown, which the PD, unlike the sized methods, is not sized to. With the nominal model
-    exact (`--model-scale 1`) the reference point and ismc, fismsc track below GOAL (measured: PD 5.2e-3,
-    ismc 3.9e-3, fismsc 3.3e-3 rad), on the same keyframe, reference and limits."""
+def test_the_franka_with_its_model_exact(arm_experiment, tmp_path):
+    """With the nominal model exact (`--model-scale 1`) on the Franka, every method and the reference point
+    track to 2.1e-4 – 1.4e-3 rad (measured), on the same keyframe, reference and limits: what is left at the
+    0.8 model is the model error, not the arm, its scene or the sample rate. The RBF variants included:
+    with continuous-time inverse dynamics as the nominal model (M a + b, which delivers 1/(1 + h D/M) of
+    the commanded acceleration on these damped joints) their networks had run away to 0.09–0.12 rad here."""
     mjcf = package_file(*ARMS["franka_kitchen"])
     p = subprocess.run([str(arm_experiment), "--mjcf", str(mjcf), "--trials", "3", "--model-scale", "1",
-                        "--method", "ismc,fismsc", "--no-figures", "--no-trajectories", "--out", str(tmp_path)],
+                        "--no-figures", "--no-trajectories", "--out", str(tmp_path)],
                        capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     last = dict(re.findall(r"^  (\w+): worst joint's max\|e\| in the last trial finished (\S+) rad", p.stdout, flags=re.M))
     point = re.search(r"reference point \(computed-torque PD.*?\): worst joint's max\|e\| in the last trial finished (\S+) rad", p.stdout)
     print(f"franka, model scale 1: {last}, reference point {point.group(1) if point else None}")
-    assert set(last) == {"ismc", "fismsc"}, p.stdout
+    assert set(last) == set(METHODS), p.stdout
     assert all(float(v) < GOAL for v in last.values()), last
     assert point and float(point.group(1)) < GOAL, p.stdout

@@ -8,6 +8,16 @@
 //! control law's `M̂ a + Ĉ q̇ + Ĝ` stands for; a limit the plant runs into is a disturbance to the
 //! controller, not something its model cancels. Sensors are skipped.
 //!
+//! **Discrete-time inverse dynamics** where the MJCF's integrator treats damping implicitly (Euler, the
+//! default, implicit and implicitfast): `τ` is the force that, held over one of the arm's steps, changes
+//! q̇ by `h a` as that step solves it (`(M + h D) a + b`), not the continuous-time `M a + b`, which on a
+//! joint whose damping dominates its inertia within a step delivers a fraction `1 / (1 + h D/M)` of the
+//! commanded acceleration. Measured on the Franka kitchen (wrists of 2.6e-3 kg·m² with 10 N·m·s/rad at 2 ms,
+//! `arm-experiment --trials 3`): the worst joint's last-trial max|e| of the six methods went from
+//! 0.015–0.032 to 2.5e-3–1.2e-2 rad at the 0.8 model, from 3.2e-3–0.12 to 2.1e-4–9.3e-4 rad with the model
+//! exact, where the RBF variants had been unstable on the damped joints. An RK4 arm keeps continuous-time
+//! inverse dynamics (RK4 integrates damping explicitly, and MuJoCo has no discrete inverse for it).
+//!
 //! The uncertainty model `ρ · mj_inverse` is [`fosmc::nominal::Scaled`] around this (scaling every mass
 //! and inertia by ρ scales M, C and G by ρ; it scales damping and armature by ρ too). A separate nominal
 //! MJCF (the user's own model of their arm) is simply another [`MujocoNominal`].
@@ -21,7 +31,7 @@
 //! small) is an error of the sample, and the model's own data is reset at once (it is scratch: every call
 //! writes the whole state it is evaluated at).
 
-use mujoco_rs::mujoco_c::mjtDisableBit;
+use mujoco_rs::mujoco_c::{mjtDisableBit, mjtEnableBit, mjtIntegrator};
 use mujoco_rs::prelude::*;
 
 use fosmc::nominal::{check_len, NominalModel};
@@ -61,6 +71,15 @@ impl MujocoNominal {
         };
         arm.check_same_joints(&own)?;
         model.opt_mut().disableflags |= mjtDisableBit::mjDSBL_CONSTRAINT as i32;
+        // The acceleration the law commands is held for a sample and stepped by the arm's integrator: where
+        // that integrator treats damping implicitly (Euler, implicit, implicitfast), a joint whose damping
+        // dominates its inertia within a step (a Franka's wrist: D h / M ≈ 7) gains only a / (1 + D h / M) of
+        // it from continuous-time inverse dynamics. Discrete-time inverse dynamics (M + h D, as the step
+        // solves it) gives the torque that steps it by h a. RK4 integrates damping explicitly, as the
+        // continuous-time law assumes (MuJoCo refuses the discrete inverse for it).
+        if model.opt().integrator != mjtIntegrator::mjINT_RK4 as i32 {
+            model.opt_mut().enableflags |= mjtEnableBit::mjENBL_INVDISCRETE as i32;
+        }
         let addresses = own.joints.iter().map(|j| (j.qpos, j.dof)).collect();
         let data = MjData::try_new(Box::new(model)).map_err(|e| MujocoError::Allocation(e.to_string()))?;
         Ok(MujocoNominal { data, addresses })

@@ -329,3 +329,57 @@ fn six_joint_plant(pulse: fosmc::Disturbance) -> Result<fosmc_mujoco::arm::Mujoc
     let arm = ControlledArm::of(&model).unwrap();
     Ok(fosmc_mujoco::arm::MujocoArmPlant::new(model, &arm, pulse)?)
 }
+
+/// Where the integrator treats damping implicitly (Euler, MuJoCo's default), the nominal model's torque
+/// for an acceleration a, held over one step, changes q̇ by h a as the step solves it: discrete-time
+/// inverse dynamics, (M + h D) a + b. On a joint of 2.6e-3 kg·m² with 10 N·m·s/rad at 2 ms (a Franka's
+/// wrist: h D / M ≈ 7.7), continuous-time inverse dynamics would deliver a / (1 + h D / M), an eighth of
+/// it. The test asks for h a to 1e-9 relative (the step's own rounding: measured ~1e-15) on two joints at
+/// once; and for the RK4 arm, which integrates damping explicitly, continuous-time M a + b: the Euler
+/// model's torque less h D a, to 1e-12 N·m (a few roundings of torques below 1 N·m).
+#[test]
+fn the_nominal_torque_steps_the_damped_arm_by_the_commanded_acceleration() {
+    use fosmc::experiment::ArmPlant;
+    let (h, damping) = (0.002, [10.0, 1.0]);
+    let arm_xml = |integrator: &str| {
+        format!(
+            r#"<mujoco model="wrists"><option timestep="{h}" integrator="{integrator}" gravity="0 0 0"/><worldbody>
+            <body name="l1"><joint name="w1" axis="0 0 1" damping="{}"/><inertial pos="0 0 0" mass="0.1" diaginertia="2.6e-3 2.6e-3 2.6e-3"/>
+              <body name="l2" pos="0 0 0.1"><joint name="w2" axis="0 1 0" damping="{}"/><inertial pos="0 0 0" mass="0.1" diaginertia="1e-3 1e-3 1e-3"/></body>
+            </body></worldbody>
+            <actuator><motor joint="w1"/><motor joint="w2"/></actuator></mujoco>"#,
+            damping[0], damping[1]
+        )
+    };
+    let (q, dq, a) = ([0.2, -0.1], [0.5, -0.3], [40.0, -25.0]);
+    let torque = |integrator: &str| {
+        let model = MjModel::from_xml_string(&arm_xml(integrator)).expect("test MJCF compiles");
+        let arm = ControlledArm::of(&model).unwrap();
+        let mut tau = [0.0; 2];
+        MujocoNominal::new(model, &arm).unwrap().inverse_dynamics(&q, &dq, &a, &mut tau).unwrap();
+        tau
+    };
+    for integrator in ["Euler", "implicitfast"] {
+        let tau = torque(integrator);
+        let model = MjModel::from_xml_string(&arm_xml(integrator)).unwrap();
+        let arm = ControlledArm::of(&model).unwrap();
+        let mut plant = fosmc_mujoco::arm::MujocoArmPlant::new(model, &arm, fosmc::Disturbance::default()).unwrap();
+        plant.reset(&q, &dq).unwrap();
+        plant.step(&tau).unwrap();
+        for i in 0..2 {
+            let gained = (plant.state().1[i] - dq[i]) / h;
+            assert!((gained / a[i] - 1.0).abs() < 1e-9, "{integrator} joint {i}: {gained} for {}", a[i]);
+        }
+    }
+    let (discrete, continuous) = (torque("Euler"), torque("RK4"));
+    for i in 0..2 {
+        let d = discrete[i] - continuous[i] - h * damping[i] * a[i];
+        assert!(
+            d.abs() <= 1e-12,
+            "joint {i}: Euler {} RK4 {} h D a {}",
+            discrete[i],
+            continuous[i],
+            h * damping[i] * a[i]
+        );
+    }
+}

@@ -41,7 +41,7 @@
 //!   k = c = 157 rad/s, the cap, ISMC's worst last-trial max|e| went 0.129 → 0.029 rad.
 //! - **FISM's and RFISM's switching gain covers the model error while the sign holds.** Their reaching
 //!   term k D^(1-β) sign(s) (eq. 32), unlike λ sign(s), fades while sign(s) holds: after T_h seconds a
-//!   unit sign gives `Σ_{j ≤ T_h/dt} w_j(1 − β) / dt^(1−β) ≈ T_h^(β−1)/Γ(β)` ([`held_switching`]). Where
+//!   unit sign gives `Σ_{j ≤ T_h/dt} w_j(1 − β) / dt^(1−β) ≈ T_h^(β−1)/Γ(β)` (`held_switching`). Where
 //!   r_i exceeds the paper's, `k_i = max(k, SWITCHING_COVER · r_i / held(T_h))`, T_h half a period π/ω
 //!   of the joint's sine (a step's: the trial). k is an amplitude here, not a bandwidth, and is not
 //!   capped: within the boundary layer below the gain is k/φ, which the layer sets.
@@ -58,9 +58,15 @@
 //!   FISM's and RFISM's layer is sized by the gain it leaves instead: within it their reaching term is
 //!   (k/φ) D^(1-β) s, the loop of s crosses over at (k/φ)^(1/β), and `φ_i = k_i / (c_x π/(10 dt))^β` puts
 //!   that crossover at [`FRACTIONAL_CROSSOVER`] (c_x = 2) times the cap. Sized by their flip, as the others
-//!   are, their layer would widen as k² and its gain k/φ fall as 1/k: on the Franka kitchen FISM's worst
-//!   joint ended at 0.26 rad that way and at 0.032 rad this way (3 trials), on the Pusher at 7.0e-3 and
-//!   3.7e-4 rad.
+//!   are, their layer would widen as k² and its gain k/φ fall as 1/k: on the Franka kitchen (with
+//!   continuous-time inverse dynamics as its nominal model) FISM's worst joint ended at 0.26 rad that way
+//!   and at 0.032 rad this way (3 trials), on the Pusher at 7.0e-3 and 3.7e-4 rad.
+//! - **The sample rate's gain.** Every method's linear gain on ė at ω = π/dt (`nyquist_gain`: D^α is
+//!   (2/dt)^α there), times ρ dt, is the share g by which one sample changes a velocity error alternating at
+//!   the sample rate; where g would exceed [`SAMPLE_GAIN`] = 1, c is cut to it. Only the fractional
+//!   surface's c D^(1-β) ė comes near: the paper's FISMSC on its arm has g = 0.35, ISMC at the cap 0.50,
+//!   FISM's layer 0.96, FISMSC with c at the cap on a 2 ms arm 2.5, where its torque bangs between the
+//!   limits.
 //!   Otherwise (the switching is small against the limit, or there is no limit, as on the paper's arm)
 //!   φ_i is the configured `boundary_layer` (0: the paper's pure sign). A computed φ_i below the
 //!   configured one is raised to it.
@@ -311,8 +317,12 @@ pub struct JointSizing {
     pub uncovered_ratio: f64,
     /// The error band the model error leaves, `(r − λ)/(k c)` with λ neglected, against the paper's on its
     /// arm at the paper's gains: `ratio · k_paper c_paper / (k c)` (FISM, RFISM: `ratio · c_paper / c`).
-    /// Above 1 the bandwidth cap π/(10 dt) stopped k and c short of covering the error as the paper does.
+    /// Above 1 the bandwidth cap π/(10 dt) (or [`SAMPLE_GAIN`]) stopped k and c short of covering the
+    /// error as the paper does.
     pub band_against_paper: f64,
+    /// g = ρ dt × the law's linear gain on ė at ω = π/dt (`nyquist_gain`): a velocity error alternating
+    /// at the sample rate is multiplied by 1 − g per sample. At most [`SAMPLE_GAIN`] (c is cut to it).
+    pub sample_gain: f64,
 }
 
 /// A configuration sized to an arm ([`ArmControllerConfig::sized`]).
@@ -423,7 +433,7 @@ fn switches_with_k(method: Method) -> bool {
 /// `ṡ = −ρ (λ sign(s) + k s) + d`, `|d| ≤ ρ r`, bring s into `|s| ≤ (r − λ)/k` and the error into
 /// `|e| ≤ (r − λ)/(k c)`: raising k c by r / r_paper keeps this band where the paper's gains put it on
 /// the paper's arm. FISM and RFISM have no k s: their k is the switching gain of a fractional reaching
-/// law, an amplitude rather than a bandwidth, which [`held_switching`] sizes; here only their c is raised.
+/// law, an amplitude rather than a bandwidth, which `held_switching` sizes; here only their c is raised.
 fn raised_for_uncovered_error(method: Method, k: f64, c: f64, ratio: f64, cap: f64) -> (f64, f64) {
     if ratio <= 1.0 {
         return (k, c);
@@ -443,20 +453,52 @@ fn switching_acceleration(method: Method, lambda: f64, k: f64, beta: f64, dt: f6
 }
 
 /// The margin by which FISM's and RFISM's switching gain k covers a joint's uncovered model error r
-/// ([`held_switching`]). r counts the joint's own missing torque only; what the other joints' reaching
-/// terms couple in through the inertia is not in it. Chosen on the Franka kitchen, whose forearm roll
-/// (joint 5) takes the upper arm roll's (joint 3) through the inertia: at a margin of 2 its last trial ended
-/// at 1.8 rad, at 4 at 0.020 rad (FISM's worst joint: 0.032 rad, joint 7).
+/// (`held_switching`). r counts the joint's own missing torque only; what the other joints' reaching
+/// terms couple in through the inertia is not in it. k matters only while s is outside the layer (within
+/// it the gain is k/φ, which [`FRACTIONAL_CROSSOVER`] fixes). Chosen on the Franka kitchen with
+/// continuous-time inverse dynamics as its nominal model (what an RK4 arm's nominal model is; it leaves
+/// most of the damped wrists' commanded acceleration undelivered, so s leaves the layer): its forearm roll
+/// (joint 5) takes the upper arm roll's (joint 3) through the inertia, and at a margin of 2 its last trial
+/// ended at 1.8 rad, at 4 at 0.020 rad. With the discrete-time inverse dynamics the Franka's Euler steps get,
+/// s stays in the layer and 2 and 4 give the same errors.
 pub const SWITCHING_COVER: f64 = 4.0;
 
 /// Where FISM's and RFISM's boundary layer puts the crossover of s's own loop within it, in units of the
 /// bandwidth cap π/(10 dt): φ = k / (FRACTIONAL_CROSSOVER · π/(10 dt))^β. That loop's open loop
 /// (k/φ) (jω)^(-β) lags by β · 90° (63° at the paper's β = 0.7) where ISMC's k s lags by the integrator's
-/// 90°; the phase it keeps pays for the sample-and-hold delay at twice the frequency. Measured on the
-/// Franka kitchen, 3 trials: FISM's worst joint 0.044 rad with the crossover at the cap, 0.032 at twice it;
-/// at about eight times it the loop oscillates against the limits (joints 2, 4, 6 saturated 30–60 % of
-/// the samples).
+/// 90°; the phase it keeps pays for the sample-and-hold delay at twice the frequency. Its sample gain
+/// ([`SAMPLE_GAIN`]) is then 0.96, at any dt. Measured on the Franka kitchen, 3 trials: FISM's worst joint
+/// 5.9e-3 rad with the crossover at the cap, 4.4e-3 at twice it (with continuous-time inverse dynamics as
+/// the nominal model, 0.044 and 0.032); at about eight times it the loop oscillates against the limits
+/// (joints 2, 4, 6 saturated 30–60 % of the samples).
 pub const FRACTIONAL_CROSSOVER: f64 = 2.0;
+
+/// The most a joint's law may change its velocity error within one sample at the highest frequency the
+/// sample rate holds ([`JointSizing::sample_gain`]): with g ≤ 1 the factor 1 − g on an error alternating
+/// at the sample rate is not negative, so the loop does not flip it from sample to sample (the torque
+/// banging between its limits), and g = 2, where it would grow, is twice away. ISMC at the bandwidth cap
+/// has g = 2 ρ π/10 = 0.50 (ρ = 0.8), FISM's layer at FRACTIONAL_CROSSOVER 0.96, and the paper's FISMSC on
+/// its arm 0.35; FISMSC at the cap on a 2 ms arm would have 2.5 (D^(1-β) amplifies c ė by (2/dt)^(1-β) ≈ 7.9
+/// there), and c gives way. Measured on the Franka kitchen (3 trials): FISMSC's torque on joint 1 banged
+/// between ±87 N·m on 53 % of the samples (c = 127, g = 1.9; total variation 6.1e4 N·m/s); with c cut to
+/// g = 1, none.
+pub const SAMPLE_GAIN: f64 = 1.0;
+
+/// The law's linear gain on ė at ω = π/dt, as `(c_share, rest)` with the gain `c_share · c + rest`
+/// [1/s]: D^α is (2/dt)^α there (its Grünwald–Letnikov symbol at z = −1), e's own terms are a factor
+/// dt smaller. ISMC, RISM: c ė + k s → c + k. FISM, RFISM: c ė + k D^(1-β) s/φ → c + (k/φ) (2/dt)^(1-β)
+/// within a layer (the pure sign's k is a switching amplitude, not a linear gain). FISMSC, RFISMSC:
+/// D^(1-β) (c ė + k s) with s = c e + D^(β-1) ė → c (2/dt)^(1-β) + k. The switching terms λ sat(s/φ), γ sat(s/φ)
+/// are not in it: the boundary layer rule bounds what they flip by.
+fn nyquist_gain(method: Method, k: f64, beta: f64, boundary_layer: f64, dt: f64) -> (f64, f64) {
+    let amplified = (2.0 / dt).powf(1.0 - beta);
+    match (method.surface(), method.reaching_law()) {
+        (Surface::Classic, ReachingLaw::Exponential) => (1.0, k),
+        (Surface::Classic, ReachingLaw::Fractional) if boundary_layer > 0.0 => (1.0, k / boundary_layer * amplified),
+        (Surface::Classic, ReachingLaw::Fractional) => (1.0, 0.0),
+        (Surface::Fractional, _) => (amplified, k),
+    }
+}
 
 /// What the fractional reaching term D^(1-β) sign(s) of FISM and RFISM (eq. 32) still gives, per unit of
 /// k, once sign(s) has held for `hold` seconds: the Grünwald–Letnikov sum of a unit step,
@@ -581,11 +623,6 @@ impl ArmControllerConfig {
                 k = k.max(SWITCHING_COVER * uncovered / held_switching(cfg.beta, dt, hold));
             }
             let lambda = g.lambda;
-            let band_against_paper = if switches_with_k(cfg.method) {
-                uncovered_ratio * cfg.c[i] / c_i
-            } else {
-                uncovered_ratio * g.k * cfg.c[i] / (k * c_i)
-            };
             let gamma = sigma * g.gamma;
             let adaptation_gain = sigma * g.adaptation_gain;
             let a_sw = switching_acceleration(cfg.method, lambda, k, cfg.beta, dt);
@@ -602,6 +639,17 @@ impl ArmControllerConfig {
                 }
             } else {
                 g.boundary_layer
+            };
+            // The sample rate's own limit on the linear gains: at ω = π/dt one sample changes ė by the factor
+            // 1 − g; c gives way (it is the gain the fractional surface's D^(1-β) amplifies most).
+            let (c_share, rest) = nyquist_gain(cfg.method, k, cfg.beta, boundary_layer, dt);
+            let allowed = SAMPLE_GAIN / (model_scale * dt);
+            let c_i = if c_share * c_i + rest > allowed && rest < allowed { (allowed - rest) / c_share } else { c_i };
+            let sample_gain = model_scale * dt * (c_share * c_i + rest);
+            let band_against_paper = if switches_with_k(cfg.method) {
+                uncovered_ratio * cfg.c[i] / c_i
+            } else {
+                uncovered_ratio * g.k * cfg.c[i] / (k * c_i)
             };
             let (centres, width) = cfg.joint_rbf(i);
             let (mut learning_gain, mut adaptation_gain, mut learning_growth) =
@@ -652,6 +700,7 @@ impl ArmControllerConfig {
                 uncovered_acceleration: uncovered,
                 uncovered_ratio,
                 band_against_paper,
+                sample_gain,
             });
         }
         let disturbance =
