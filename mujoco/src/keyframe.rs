@@ -10,6 +10,17 @@
 //! ([`NO_KEYFRAME`]: `qpos0` as compiled). The keyframe's velocities, controls and mocap poses are not
 //! used: the scene starts at rest and a servo's setpoint means nothing once it is switched off.
 //!
+//! **The geometry stays the MJCF's.** MuJoCo measures a hinge's angle and a slide's displacement from
+//! `qpos0` (`mj_kinematics` turns a hinge by `qpos − qpos0`), so moving `qpos0` alone would move the
+//! arm: at `qpos` = the keyframe it would stand where the MJCF draws it at `qpos0`, not at its keyframe
+//! pose (the ALOHA's two arms, drawn reaching into each other at zero, would start inside each other).
+//! [`apply_keyframe`] therefore also turns (a hinge) or shifts (a slide) the frame of each joint's
+//! body by the joint's change of `qpos0` about the joint's own anchor and axis, which keeps every body's
+//! pose at every `qpos` what MuJoCo computes for the MJCF as written (tested bit-near against
+//! `mj_resetDataKeyframe`). That is exact for the first joint of a body; a keyframe that moves a later
+//! joint of a body with several (the turns would not commute) is refused, naming the joint
+//! ([`KeyframeError::LaterJointOfBody`]). Free and ball joints are absolute in MuJoCo: nothing to keep.
+//!
 //! **Default reference about a keyframe** ([`about_keyframe`]): when the rest pose is one of the model's
 //! keyframes, each joint swings about its keyframe value, the default sine's amplitude cut to a quarter
 //! of its range and to half the distance to its nearer limit, `A = min(0.5, w/4, d/2)`: a joint the
@@ -57,6 +68,26 @@ pub enum KeyframeError {
         /// The model's keyframes, as they can be named (`#<index>` for an unnamed one), or `none`.
         available: String,
     },
+    /// The keyframe moves a hinge or slide joint that is not the first joint of its body: its rest
+    /// pose cannot be made `qpos0` without changing the model's geometry (module docs).
+    #[error(
+        "keyframe `{keyframe}` moves joint `{joint}` ({from} -> {to}), which is not the first joint of body `{body}`: \
+         MuJoCo measures a hinge or slide from qpos0, and this keyframe cannot be made the rest pose without \
+         changing the model's geometry (expected a keyframe that leaves every later joint of a body at its \
+         compiled qpos0; or run with `--keyframe none`)"
+    )]
+    LaterJointOfBody {
+        /// The keyframe, as it can be named.
+        keyframe: String,
+        /// The joint's name (`joint<id>` if unnamed).
+        joint: String,
+        /// Its body's name (`body<id>` if unnamed).
+        body: String,
+        /// The compiled `qpos0` of the joint.
+        from: f64,
+        /// The keyframe's value.
+        to: f64,
+    },
 }
 
 /// How keyframe `k` named `name` is shown: its name, or `#k` when it has none.
@@ -89,8 +120,79 @@ pub fn apply_keyframe(model: &mut MjModel, choice: &str) -> Result<Option<String
         };
         return Err(KeyframeError::Unknown { given: choice.to_string(), available });
     };
+    keep_geometry(model, &keys[k].1, &shown(k, &keys[k].0))?;
     crate::ffi::set_qpos0(model, &keys[k].1).expect("a keyframe's qpos has nq values");
     Ok(Some(shown(k, &keys[k].0)))
+}
+
+/// Hamilton product `a ⊗ b` of MuJoCo's (w, x, y, z) quaternions.
+fn quat_mul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    [
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+    ]
+}
+
+/// `v` rotated by the unit quaternion `q`.
+fn quat_rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
+    let r = quat_mul(quat_mul(q, [0.0, v[0], v[1], v[2]]), [q[0], -q[1], -q[2], -q[3]]);
+    [r[1], r[2], r[3]]
+}
+
+/// Before `qpos0` becomes `qpos`: turn or shift each hinge or slide joint's body frame by the joint's
+/// change `δ = qpos − qpos0` about its own anchor and axis (module docs), so that a body's pose at any
+/// `qpos` stays the one MuJoCo computes for the MJCF as written. In the body's frame MuJoCo moves a
+/// hinge's body by `J(θ) = T(p) R(a, θ) T(−p)` (anchor p, axis a, θ = qpos − qpos0) and a slide's by
+/// `T(a θ)`; with the frame `B' = B J(δ)` and `θ' = qpos − (qpos0 + δ)`, `B' J(θ') = B J(θ)`. For the
+/// first joint of a body that holds whatever follows it; a later joint's `J(δ)` would have to pass the
+/// earlier joints' turns, so a keyframe moving one is refused.
+fn keep_geometry(model: &mut MjModel, qpos: &[f64], keyframe: &str) -> Result<(), KeyframeError> {
+    let moves: Vec<(usize, f64)> = (0..model.jnt_type().len())
+        .filter(|&j| matches!(model.jnt_type()[j], MjtJoint::mjJNT_HINGE | MjtJoint::mjJNT_SLIDE))
+        .filter_map(|j| {
+            let adr = model.jnt_qposadr()[j] as usize;
+            let delta = qpos[adr] - model.qpos0()[adr];
+            (delta != 0.0).then_some((j, delta))
+        })
+        .collect();
+    for &(j, _) in &moves {
+        let body = model.jnt_bodyid()[j] as usize;
+        if model.body_jntadr()[body] as usize != j {
+            let adr = model.jnt_qposadr()[j] as usize;
+            let name = |kind: MjtObjBase, id: usize, fallback: &str| {
+                model.id_to_name(kind, id).filter(|n| !n.is_empty()).map_or(format!("{fallback}{id}"), str::to_string)
+            };
+            return Err(KeyframeError::LaterJointOfBody {
+                keyframe: keyframe.to_string(),
+                joint: name(MjtObjBase::mjOBJ_JOINT, j, "joint"),
+                body: name(MjtObjBase::mjOBJ_BODY, body, "body"),
+                from: model.qpos0()[adr],
+                to: qpos[adr],
+            });
+        }
+    }
+    for (j, delta) in moves {
+        let body = model.jnt_bodyid()[j] as usize;
+        let (anchor, axis) = (model.jnt_pos()[j], model.jnt_axis()[j]);
+        let (pos, quat) = (model.body_pos()[body], model.body_quat()[body]);
+        let (offset, turn) = if model.jnt_type()[j] == MjtJoint::mjJNT_HINGE {
+            // p − R(a, δ) p: where the anchor's turn leaves the frame's origin (MuJoCo's axes are unit).
+            let (s, c) = (0.5 * delta).sin_cos();
+            let turn = [c, s * axis[0], s * axis[1], s * axis[2]];
+            let turned = quat_rotate(turn, anchor);
+            ([anchor[0] - turned[0], anchor[1] - turned[1], anchor[2] - turned[2]], turn)
+        } else {
+            ([axis[0] * delta, axis[1] * delta, axis[2] * delta], [1.0, 0.0, 0.0, 0.0])
+        };
+        let shift = quat_rotate(quat, offset);
+        model.body_pos_mut()[body] = [pos[0] + shift[0], pos[1] + shift[1], pos[2] + shift[2]];
+        let q = quat_mul(quat, turn);
+        let norm = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+        model.body_quat_mut()[body] = q.map(|x| x / norm);
+    }
+    Ok(())
 }
 
 /// Load `path` ([`crate::plant::load_model_raw`]) with the keyframe `choice` applied ([`apply_keyframe`]).
@@ -193,7 +295,8 @@ fn arm_contacts(data: &crate::ffi::Data, arm: &[bool]) -> Vec<(usize, usize)> {
     let geom_body = data.model().geom_bodyid();
     let mut pairs = Vec::new();
     for c in data.contact() {
-        if c.geom1 < 0 || c.geom2 < 0 {
+        // Only contacts that make a constraint (as the plant counts them, `exclude` = 0).
+        if c.geom1 < 0 || c.geom2 < 0 || c.exclude != 0 {
             continue;
         }
         let (b1, b2) = (geom_body[c.geom1 as usize] as usize, geom_body[c.geom2 as usize] as usize);

@@ -545,7 +545,10 @@ impl Plant {
         let mut touching = false;
         for c in self.data.contact() {
             let (b1, b2) = (geom_body[c.geom1.max(0) as usize] as usize, geom_body[c.geom2.max(0) as usize] as usize);
-            if c.geom1 < 0 || c.geom2 < 0 || !(log.bodies[b1] || log.bodies[b2]) {
+            // A contact MuJoCo excludes (`exclude` ≠ 0: in the margin's gap, or between bodies it fuses)
+            // makes no constraint and no force: geoms that only graze (a Sawyer's first link resting on
+            // its base at distance 0) are not a contact of the arm.
+            if c.geom1 < 0 || c.geom2 < 0 || c.exclude != 0 || !(log.bodies[b1] || log.bodies[b2]) {
                 continue;
             }
             touching = true;

@@ -102,3 +102,79 @@ fn a_swing_into_the_scene_is_halved_before_the_run() {
     }
     assert!(fit.describe().unwrap().contains("`world` against `lower`"), "{:?}", fit.describe());
 }
+
+/// Hinges with anchors off their bodies' origins and turned bodies, a slide, a two-joint body whose
+/// second joint the keyframe leaves alone, and a free box: every kind of joint the keyframe can move.
+const POSED: &str = r#"<mujoco model="posed">
+  <compiler angle="radian"/>
+  <worldbody>
+    <body name="base" pos="0.1 0.2 0.3" quat="0.9 0.1 0.3 0.2">
+      <joint name="yaw" type="hinge" axis="0 0.6 0.8" pos="0.05 -0.02 0.1"/>
+      <geom type="capsule" fromto="0 0 0 0.3 0 0" size="0.02" mass="1"/>
+      <body name="carriage" pos="0.3 0 0" quat="0.7 0 0.7 0">
+        <joint name="rail" type="slide" axis="1 1 0"/>
+        <geom type="box" size="0.02 0.02 0.02" mass="0.5"/>
+        <body name="wrist" pos="0 0.1 0">
+          <joint name="pitch" type="hinge" axis="1 0 0" pos="0 0.01 0.02"/>
+          <joint name="roll" type="hinge" axis="0 0 1"/>
+          <geom type="capsule" fromto="0 0 0 0 0.2 0" size="0.01" mass="0.2"/>
+        </body>
+      </body>
+    </body>
+    <body name="box" pos="1 0 0"><freejoint name="box"/><geom type="box" size="0.05 0.05 0.05" mass="0.1"/></body>
+  </worldbody>
+  <keyframe>
+    <key name="pose" qpos="0.7 0.15 -1.2 0 1.5 0.2 0.4 0.8 0.6 0 0"/>
+    <key name="twisted" qpos="0.7 0.15 -1.2 0.3 1 0 0 1 0 0 0"/>
+  </keyframe>
+</mujoco>"#;
+
+/// xpos and xquat of every body after `mj_forward` at `qpos`.
+fn body_poses(model: &mujoco_rs::prelude::MjModel, qpos: &[f64]) -> Vec<f64> {
+    let mut data = mujoco_rs::prelude::MjData::new(model);
+    data.qpos_mut().copy_from_slice(qpos);
+    data.forward();
+    data.xpos().iter().flatten().chain(data.xquat().iter().flatten()).copied().collect()
+}
+
+#[test]
+fn the_keyframe_rest_pose_keeps_the_mjcfs_geometry() {
+    // MuJoCo turns a hinge by qpos − qpos0: the keyframe made qpos0 must not move any body. At the
+    // keyframe (where every trial starts) and at another pose, every body's pose equals the one MuJoCo
+    // computes for the MJCF as written at the same qpos. Tolerance 1e-12: the frame is turned once by
+    // the keyframe's angle and once back by the joint, a few roundings of numbers below 10.
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), POSED);
+    let written = fosmc_mujoco::plant::load_model_raw(&path).unwrap();
+    let rested = load_model_at(&path, FIRST_KEYFRAME).unwrap();
+    let key = fosmc_mujoco::ffi::keyframes(&written)[0].1.clone();
+    assert_eq!(rested.qpos0(), key.as_slice());
+    let mut other = key.clone();
+    for (k, q) in other.iter_mut().take(4).enumerate() {
+        *q += 0.3 * (k as f64 + 1.0);
+    }
+    for qpos in [&key, &other] {
+        let (want, got) = (body_poses(&written, qpos), body_poses(&rested, qpos));
+        let worst = want.iter().zip(&got).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-12, "bodies moved by {worst:e} at {qpos:?}");
+    }
+    // The check has teeth: qpos0 moved alone (the frames left as compiled) moves the bodies.
+    let mut moved_alone = fosmc_mujoco::plant::load_model_raw(&path).unwrap();
+    moved_alone.qpos0_mut().copy_from_slice(&key);
+    let (want, got) = (body_poses(&written, &key), body_poses(&moved_alone, &key));
+    assert!(want.iter().zip(&got).any(|(a, b)| (a - b).abs() > 0.1));
+}
+
+#[test]
+fn a_keyframe_that_moves_a_later_joint_of_a_body_is_refused_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write(dir.path(), POSED);
+    let err = load_model_at(&path, "twisted").unwrap_err().to_string();
+    assert!(
+        err.contains("keyframe `twisted` moves joint `roll` (0 -> 0.3), which is not the first joint of body `wrist`")
+            && err.contains("--keyframe none"),
+        "{err}"
+    );
+    // `none` keeps qpos0 and the frames as compiled.
+    assert_eq!(load_model_at(&path, NO_KEYFRAME).unwrap().qpos0()[..4], [0.0; 4]);
+}

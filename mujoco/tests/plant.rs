@@ -352,3 +352,27 @@ fn a_history_cursor_outside_its_buffer_is_refused_before_it_is_written() {
     p.restore(&saved).unwrap();
     steps(&mut p, 5, &mut ev).unwrap();
 }
+
+#[test]
+fn geoms_that_only_graze_are_no_contact_of_the_arm() {
+    // A ball spun about its vertical axis on a plane, no gravity. Resting on it at distance 0, MuJoCo
+    // lists the pair but excludes it (in the margin's gap: no constraint, no force), as a Sawyer's first
+    // link rests on its base: not counted. Sunk 1 mm into it, a contact at every step.
+    let counted = |z: &str| {
+        let mjcf = format!(
+            r#"<mujoco><option gravity="0 0 0"/><worldbody><geom type="plane" size="1 1 .1"/>
+               <body name="ball" pos="0 0 {z}"><joint name="spin" axis="0 0 1"/><geom size="0.1" mass="1"/></body>
+               </worldbody><actuator><motor joint="spin"/></actuator></mujoco>"#
+        );
+        let mut p = Plant::new(compile(&mjcf).unwrap(), false).unwrap();
+        p.initialize().unwrap();
+        p.count_contacts(vec![false, true]);
+        steps(&mut p, 20, &mut Vec::new()).unwrap();
+        p.take_contacts().unwrap()
+    };
+    let grazing = counted("0.1");
+    assert_eq!((grazing.steps, grazing.first.is_none()), (0, true), "{grazing:?}");
+    let sunk = counted("0.099");
+    assert_eq!(sunk.steps, 20, "{sunk:?}");
+    assert_eq!(sunk.first.unwrap().bodies, ("world".to_string(), "ball".to_string()));
+}
