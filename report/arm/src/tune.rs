@@ -212,9 +212,20 @@ pub fn tuned_config(config: &ArmExperimentConfig, winner: &Outcome) -> ArmExperi
     ArmExperimentConfig { methods: vec![winner.method], controller: winner.controller.clone(), ..config.clone() }
 }
 
-/// The TOML text of a configuration, with a header saying where it came from.
-pub fn to_toml(config: &ArmExperimentConfig, winner: &Outcome) -> Result<String, toml::ser::Error> {
+/// The TOML text of a configuration, with a header saying where it came from: the winner's errors over
+/// the search's `searched_trials` trials, and how to rerun that run when the file's own `trials` (the
+/// user's, which the file keeps) differs, since the last trial's error depends on how many there are.
+pub fn to_toml(
+    config: &ArmExperimentConfig,
+    winner: &Outcome,
+    searched_trials: usize,
+) -> Result<String, toml::ser::Error> {
     let body = toml::to_string(config)?;
+    let rerun = if config.trials == searched_trials {
+        format!("{searched_trials} trials, the search's run to the bit")
+    } else {
+        format!("{} trials; add `--trials {searched_trials}` for the search's run to the bit", config.trials)
+    };
     let state = if winner.admissible() {
         "admissible".to_string()
     } else {
@@ -222,8 +233,9 @@ pub fn to_toml(config: &ArmExperimentConfig, winner: &Outcome) -> Result<String,
     };
     Ok(format!(
         "# Tuned by `tune` for {}: bandwidth scale {} (c, k, λ), torque scale {} (γ, Γ) of the sized defaults; {state}.\n\
-         # Last trial's worst max|e| {:.4e} rad (first {:.4e}), at most {:.1} % of its samples at a torque limit.\n\
-         # `arm-experiment --config THIS.toml` runs it; every field can be edited.\n{body}",
+         # Over the search's {searched_trials} trials: the last trial's worst max|e| {:.4e} rad (first {:.4e}), at most \
+         {:.1} % of its samples at a torque limit.\n\
+         # `arm-experiment --config THIS.toml` runs it ({rerun}); every field can be edited.\n{body}",
         winner.method,
         winner.candidate.bandwidth,
         winner.candidate.torque,

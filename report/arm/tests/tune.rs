@@ -57,7 +57,11 @@ fn the_written_file_reproduces_the_winner() {
     for o in outcomes.iter().filter(|o| o.admissible()) {
         assert!(w.last_max_abs_e <= o.last_max_abs_e);
     }
-    let text = to_toml(&tuned_config(&config, w), w).unwrap();
+    let text = to_toml(&tuned_config(&config, w), w, config.trials).unwrap();
+    assert!(text.contains(&format!("{} trials, the search's run to the bit", config.trials)), "{text}");
+    // A file keeping the user's other number of trials says how to rerun the search's run.
+    let ten = to_toml(&ArmExperimentConfig { trials: 10, ..tuned_config(&config, w) }, w, config.trials).unwrap();
+    assert!(ten.contains(&format!("10 trials; add `--trials {}` for the search's run", config.trials)), "{ten}");
     let path = tempfile_path("ismc.toml");
     std::fs::write(&path, &text).unwrap();
     let back = ArmExperimentConfig::from_toml_file(&path).unwrap();

@@ -71,7 +71,7 @@ fn run_cli(cli: &Cli) -> Result<(), String> {
     );
     for w in best(&outcomes) {
         let path = cli.out.join(format!("{}.toml", w.method.name()));
-        let text = to_toml(&ArmExperimentConfig { trials: user_trials, ..tuned_config(&config, w) }, w)
+        let text = to_toml(&ArmExperimentConfig { trials: user_trials, ..tuned_config(&config, w) }, w, config.trials)
             .map_err(|e| format!("cannot write the configuration as TOML: {e}"))?;
         std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         table.push_str(&format!(
