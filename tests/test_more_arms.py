@@ -62,7 +62,7 @@ ARMS = {
 #:   model (mj_inverse, constraints off) does not see, and on joint7 (its wrist roll) it is far beyond what
 #:   the robust terms sized by the model error cover: with frictionloss removed from the file, ismc
 #:   6.2e-3, rism 1.6e-3, fismsc 4.1e-3, rfismsc 1.7e-3, PD 0.011.
-#: - aloha: none; PD 0.43. Frictionloss 30–60 N·m on joints of 1e-4–1e-2 kg·m², unseen by the nominal
+#: - aloha: none; PD 0.43. Frictionloss 30–60 N·m on joints of 6e-4–0.1 kg·m², unseen by the nominal
 #:   model as on the xArm7: every method and the reference point stick and slip (0.31–0.89 rad).
 EXPECTED_TO_TRACK = {
     "iiwa": ["ismc", "rism", "fismsc", "rfismsc"],

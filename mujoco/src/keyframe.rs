@@ -16,8 +16,8 @@
 //! pose (the ALOHA's two arms, drawn reaching into each other at zero, would start inside each other).
 //! [`apply_keyframe`] therefore also turns (a hinge) or shifts (a slide) the frame of each joint's
 //! body by the joint's change of `qpos0` about the joint's own anchor and axis, which keeps every body's
-//! pose at every `qpos` what MuJoCo computes for the MJCF as written (tested bit-near against
-//! `mj_resetDataKeyframe`). That is exact for the first joint of a body; a keyframe that moves a later
+//! pose at every `qpos` what MuJoCo computes for the MJCF as written (tested to 1e-12 against the model
+//! as written at the same `qpos`). That is exact for the first joint of a body; a keyframe that moves a later
 //! joint of a body with several (the turns would not commute) is refused, naming the joint
 //! ([`KeyframeError::LaterJointOfBody`]). Free and ball joints are absolute in MuJoCo: nothing to keep.
 //!
