@@ -97,8 +97,31 @@ pub struct Options {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StartValues {
+    /// Its joints without a torque limit (`inf`) written as 0 in the JSON, which has no infinity (a
+    /// limit must be > 0, so 0 means nothing else; the FMU's `tau_max_<j>` says no limit the same way).
+    #[serde(with = "unlimited_as_zero")]
     pub controller: ArmControllerConfig,
     pub model_scale: f64,
+}
+
+/// [`StartValues::controller`] through JSON: an infinite torque limit (a joint without one, beside
+/// joints with one: a servo without forcerange) as 0 and back; JSON would write `inf` as `null` and
+/// refuse to read it back.
+mod unlimited_as_zero {
+    use fosmc::ArmControllerConfig;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(config: &ArmControllerConfig, s: S) -> Result<S::Ok, S::Error> {
+        let mut written = config.clone();
+        written.torque_limit.iter_mut().filter(|l| l.is_infinite()).for_each(|l| *l = 0.0);
+        written.serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<ArmControllerConfig, D::Error> {
+        let mut config = ArmControllerConfig::deserialize(d)?;
+        config.torque_limit.iter_mut().filter(|l| **l == 0.0).for_each(|l| *l = f64::INFINITY);
+        Ok(config)
+    }
 }
 
 impl Options {

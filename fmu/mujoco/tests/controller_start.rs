@@ -45,3 +45,24 @@ fn a_file_the_fmu_cannot_rerun_is_refused() {
     assert!(matches!(&e, PackageError::InvalidValue { field, .. } if field == "keyframe"), "{e:?}");
     assert!(e.to_string().starts_with("invalid value for `keyframe`: `none`"), "{e}");
 }
+
+#[test]
+fn start_values_with_joints_without_a_limit_survive_the_fmus_json() {
+    // An arm whose servos have a forcerange on some joints only (ALOHA's ViperX: none on its wrists): the
+    // torque limits mix numbers and `inf`, which JSON cannot write. Through the FMU's JSON file and back,
+    // the same start values to the bit, `inf` included.
+    use fosmc_mujoco_fmu::controller_model::{Options, StartValues};
+    let mjcf = six();
+    let (mut start, _) = controller_start(&mjcf, None, &[], &ControllerStart::Sized(Method::Ismc)).unwrap().unwrap();
+    start.controller.torque_limit = vec![40.0, f64::INFINITY, 12.5, f64::INFINITY, 3.0, f64::INFINITY];
+    let options = Options { source: "arm.xml".into(), nominal: None, joints: Vec::new(), start: Some(start.clone()) };
+    let text = serde_json::to_string_pretty(&options).unwrap();
+    let written: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let limits = written["start"]["controller"]["torque_limit"].as_array().unwrap();
+    assert_eq!(limits.iter().map(|l| l.as_f64().unwrap()).collect::<Vec<_>>(), [40.0, 0.0, 12.5, 0.0, 3.0, 0.0]);
+    let back: Options = serde_json::from_str(&text).unwrap();
+    let read: StartValues = back.start.unwrap();
+    assert_eq!(read, start);
+    assert_eq!(read.controller.torque_limit[1], f64::INFINITY);
+    ArmControllerModel::from_mjcf_started(&mjcf, None, &[], Some(&read)).unwrap();
+}
