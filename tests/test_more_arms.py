@@ -21,8 +21,10 @@ joints are the actuated hinge and slide joints (from Python mujoco); the torque 
 exit status 2; no sample's applied torque is beyond its limit; no arm is in contact at the start of a trial
 (the keyframe's pose is the MJCF's geometry, a grazing pair is no contact); ismc, rism, fismsc and rfismsc
 are no worse in the last trial than in the first (strict) except the measured LEARNING_EXCEPTIONS; the
-worst joint's last-trial max|e| is below GOAL for EXPECTED_TO_TRACK. The table per arm and method is
-printed (`-s`) beside the computed-torque PD reference point; the misses are explained there.
+worst joint's last-trial max|e| is below GOAL for EXPECTED_TO_TRACK; on the UR5e and the ViperX, the
+controller FMU packaged sized (`--method`) and the plant FMU in fmpy equal `arm-experiment` to 1e-12 rad.
+The table per arm and method is printed (`-s`) beside the computed-torque PD reference point; the misses
+are explained at EXPECTED_TO_TRACK.
 """
 
 from __future__ import annotations
@@ -110,7 +112,7 @@ def experiments(arm_experiment, tmp_path_factory) -> dict[str, dict]:
                 with open(path, newline="") as f:
                     u[m] = np.array([[float(r[f"u_{j}"]) for j in joints] for r in csv.DictReader(f)])
         point = re.search(r"reference point \(computed-torque PD.*?\): worst joint's max\|e\| in the last trial finished (\S+) rad", p.stdout)
-        results[arm] = dict(mjcf=mjcf, joints=joints, status=p.returncode, stdout=p.stdout, stderr=p.stderr,
+        results[arm] = dict(mjcf=mjcf, out=out, joints=joints, status=p.returncode, stdout=p.stdout, stderr=p.stderr,
                             tables=(out / "tables.md").read_text(), max_e=max_e, u=u,
                             reference_point=float(point.group(1)) if point else float("nan"))
     return results
@@ -203,3 +205,42 @@ def test_learning_does_not_make_it_worse(experiments, arm):
         if (arm, m) in LEARNING_EXCEPTIONS:
             continue
         assert worst[-1] <= worst[0], (arm, m, worst)
+
+
+#: FMU loop vs `arm-experiment`: the same controller and the same mj_step sequence through the same
+#: actuators (measured: 0).
+NATIVE_TOLERANCE = 1e-12
+
+
+@pytest.mark.parametrize("arm", ["ur5e", "aloha"])
+@pytest.mark.parametrize("method", ["ismc", "rfismsc"])
+def test_the_sized_fmu_pair_equals_arm_experiment(mujoco_fmu, experiments, tmp_path, arm, method):
+    """The controller FMU packaged on its start values sized for `method` (`--method`) and the MuJoCo
+    plant FMU, in fmpy (the plant started on the sized reference, the master applying the sized pulse):
+    per trial and joint the same max|e| as the sized `arm-experiment` run, to NATIVE_TOLERANCE. The two
+    arms starting at a keyframe and driven through servos switched off; the ViperX's joints mix limits and
+    none (its start values' JSON once could not hold the unlimited ones)."""
+    import math
+    import tomllib
+
+    import fmpy
+
+    from test_arm_controller_fmu import master_loop, packaged_pair
+
+    r = experiments[arm]
+    config = tomllib.loads((r["out"] / "configs" / f"{method}.toml").read_text())
+    pair = packaged_pair(r["mjcf"], tmp_path, "--method", method)
+    ctrl = {v.name: v for v in fmpy.read_model_description(str(pair["controller"])).modelVariables}
+    limits = mjcf_limits(r["mjcf"], r["joints"])
+    assert [float(ctrl[f"tau_max_{j}"].start) for j in r["joints"]] == [0.0 if v is None else v for v in limits.values()]
+    dt = mujoco.MjModel.from_xml_path(str(r["mjcf"])).opt.timestep
+    n = round(5.0 / dt)
+    start = {"trial_length": n * dt}
+    for j, ref in zip(r["joints"], config["controller"]["reference"]["joints"]):
+        start[f"q_{j}_0"] = ref["offset"] + ref["amplitude"] * math.sin(ref["phase"])
+        start[f"dq_{j}_0"] = ref["amplitude"] * ref["omega"] * math.cos(ref["phase"])
+    e = master_loop(pair, None, r["joints"], dt, n, TRIALS, start, amplitudes=config["disturbance_per_joint"])
+    fmu = np.abs(e).max(axis=1)
+    difference = float(np.max(np.abs(fmu - r["max_e"][method])))
+    print(f"{arm} {method}: sized FMU loop vs arm-experiment, max |Δ max|e|| = {difference:.3e} rad")
+    np.testing.assert_allclose(fmu, r["max_e"][method], rtol=0, atol=NATIVE_TOLERANCE, err_msg=f"{arm} {method}")
