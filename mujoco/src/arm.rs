@@ -71,6 +71,80 @@ pub struct ControlledArm {
     pub rest_keyframe: Option<String>,
     /// What the kinematic pass along the default reference found and did (its swing in the scene).
     pub reference_fit: crate::keyframe::ReferenceFit,
+    /// The equality constraints that tie the arm to a mocap body, which the plant switches off
+    /// ([`MocapDriver`]).
+    pub mocap_drivers: Vec<MocapDriver>,
+}
+
+/// An active weld or connect equality between a body the controlled joints move and a mocap body: the
+/// way many published scenes drive an arm (Meta-World's Sawyer: its hand welded to a mocap body the
+/// environment moves). It would hold the arm where the mocap body is, against the controller, as a
+/// servo would; the plant switches it off for torque control (`eq_active0` false in its own copy of the
+/// model), and the run says so.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MocapDriver {
+    /// MuJoCo's equality id.
+    pub id: usize,
+    /// Its name (`equality<id>` if unnamed).
+    pub name: String,
+    /// `weld` or `connect`.
+    pub kind: &'static str,
+    /// The arm's body and the mocap body it is tied to.
+    pub arm_body: String,
+    pub mocap_body: String,
+}
+
+impl std::fmt::Display for MocapDriver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "equality `{}` ({} of the arm's `{}` to the mocap body `{}`)",
+            self.name, self.kind, self.arm_body, self.mocap_body
+        )
+    }
+}
+
+/// The active weld and connect equalities of `model` between a body marked in `arm` and a mocap body.
+fn mocap_drivers(model: &MjModel, arm: &[bool]) -> Vec<MocapDriver> {
+    let name = |kind: MjtObjBase, id: usize, fallback: &str| {
+        model.id_to_name(kind, id).filter(|n| !n.is_empty()).map_or(format!("{fallback}{id}"), str::to_string)
+    };
+    // The body an equality's object is: the body itself, or a site's body.
+    let body_of = |objtype: MjtObjBase, id: i32| -> Option<usize> {
+        let id = usize::try_from(id).ok()?;
+        match objtype {
+            MjtObjBase::mjOBJ_BODY => Some(id),
+            MjtObjBase::mjOBJ_SITE => model.site_bodyid().get(id).map(|&b| b as usize),
+            _ => None,
+        }
+    };
+    let mocap = model.body_mocapid();
+    (0..model.eq_type().len())
+        .filter(|&e| model.eq_active0()[e])
+        .filter_map(|e| {
+            let kind = match model.eq_type()[e] {
+                MjtEq::mjEQ_WELD => "weld",
+                MjtEq::mjEQ_CONNECT => "connect",
+                _ => return None,
+            };
+            let objtype = model.eq_objtype()[e];
+            let (b1, b2) = (body_of(objtype, model.eq_obj1id()[e])?, body_of(objtype, model.eq_obj2id()[e])?);
+            let (arm_body, mocap_body) = if arm[b1] && mocap[b2] >= 0 {
+                (b1, b2)
+            } else if arm[b2] && mocap[b1] >= 0 {
+                (b2, b1)
+            } else {
+                return None;
+            };
+            Some(MocapDriver {
+                id: e,
+                name: name(MjtObjBase::mjOBJ_EQUALITY, e, "equality"),
+                kind,
+                arm_body: name(MjtObjBase::mjOBJ_BODY, arm_body, "body"),
+                mocap_body: name(MjtObjBase::mjOBJ_BODY, mocap_body, "body"),
+            })
+        })
+        .collect()
 }
 
 impl ControlledArm {
@@ -136,14 +210,17 @@ impl ControlledArm {
         let all = layout.default_reference();
         let default_reference =
             ArmReference { kind: all.kind, joints: chosen.iter().map(|&index| all.joints[index]).collect() };
-        Ok(ControlledArm {
+        let mut arm = ControlledArm {
             model_name: layout.model_name.clone(),
             timestep: layout.timestep,
             joints,
             default_reference,
             rest_keyframe: layout.rest_keyframe.clone(),
             reference_fit: layout.reference_fit.clone(),
-        })
+            mocap_drivers: Vec::new(),
+        };
+        arm.mocap_drivers = mocap_drivers(model, &arm.bodies(model));
+        Ok(arm)
     }
 
     /// Each joint's torque limit for [`ArmControllerConfig::torque_limit`]: empty when no joint has one
@@ -273,8 +350,17 @@ pub struct MujocoArmPlant {
 impl MujocoArmPlant {
     /// The plant of `model` for the joints of `arm` (found in `model` by name), with `disturbance` on
     /// each of them.
-    pub fn new(model: MjModel, arm: &ControlledArm, disturbance: Disturbance) -> Result<MujocoArmPlant, MujocoError> {
+    pub fn new(
+        mut model: MjModel,
+        arm: &ControlledArm,
+        disturbance: Disturbance,
+    ) -> Result<MujocoArmPlant, MujocoError> {
         let bodies = arm.bodies(&model);
+        // The equalities that would hold the arm at a mocap body, switched off (every trial's
+        // mj_resetData starts from eq_active0). Found again in this model: it may be another copy.
+        for driver in mocap_drivers(&model, &bodies) {
+            model.eq_active0_mut()[driver.id] = false;
+        }
         let mut plant = Plant::new(model, false)?;
         plant.settings.disturbance = disturbance;
         let index: Vec<usize> = arm

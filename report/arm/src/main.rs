@@ -99,6 +99,11 @@ fn run_cli(cli: &Cli) -> Result<Diverged, String> {
     if let Some(fit) = cmp.arm.reference_fit.describe() {
         println!("{fit}");
     }
+    for driver in &cmp.arm.mocap_drivers {
+        println!(
+            "{driver} switched off for torque control: it would hold the arm at the mocap body, against the controller"
+        );
+    }
     // The values each method ran with (sized to the arm, unless `--no-sizing`), also in tables.md.
     for r in &cmp.runs {
         if let Some(sized) = &r.sized {

@@ -225,6 +225,13 @@ fn arm_section(s: &mut String, cmp: &ArmComparison) {
         let _ = writeln!(s, "| {} | {} | {through} | {limit} |", j.name, j.kind.name());
     }
     s.push('\n');
+    for driver in &cmp.arm.mocap_drivers {
+        let _ = writeln!(
+            s,
+            "Switched off for torque control: {driver}, which would hold the arm at the mocap body, against the \
+             controller.\n"
+        );
+    }
 }
 
 /// Per method and trial, the mj_steps with a contact of the arm's bodies, and the first.
