@@ -29,7 +29,7 @@ use fosmc::experiment::ArmPlant;
 use fosmc::{ArmControllerConfig, ArmReference, Disturbance};
 
 use crate::error::MujocoError;
-use crate::layout::{JointKind, Layout};
+use crate::layout::{element_name, JointKind, Layout};
 use crate::plant::{ContactCount, Plant};
 
 /// One controlled joint.
@@ -106,9 +106,6 @@ impl std::fmt::Display for MocapDriver {
 
 /// The active weld and connect equalities of `model` between a body marked in `arm` and a mocap body.
 fn mocap_drivers(model: &MjModel, arm: &[bool]) -> Vec<MocapDriver> {
-    let name = |kind: MjtObjBase, id: usize, fallback: &str| {
-        model.id_to_name(kind, id).filter(|n| !n.is_empty()).map_or(format!("{fallback}{id}"), str::to_string)
-    };
     // The body an equality's object is: the body itself, or a site's body.
     let body_of = |objtype: MjtObjBase, id: i32| -> Option<usize> {
         let id = usize::try_from(id).ok()?;
@@ -138,10 +135,10 @@ fn mocap_drivers(model: &MjModel, arm: &[bool]) -> Vec<MocapDriver> {
             };
             Some(MocapDriver {
                 id: e,
-                name: name(MjtObjBase::mjOBJ_EQUALITY, e, "equality"),
+                name: element_name(model, MjtObjBase::mjOBJ_EQUALITY, "equality", e),
                 kind,
-                arm_body: name(MjtObjBase::mjOBJ_BODY, arm_body, "body"),
-                mocap_body: name(MjtObjBase::mjOBJ_BODY, mocap_body, "body"),
+                arm_body: element_name(model, MjtObjBase::mjOBJ_BODY, "body", arm_body),
+                mocap_body: element_name(model, MjtObjBase::mjOBJ_BODY, "body", mocap_body),
             })
         })
         .collect()

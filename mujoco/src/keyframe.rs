@@ -41,7 +41,7 @@ use fosmc::{ArmReference, JointReference};
 use mujoco_rs::prelude::*;
 
 use crate::error::MujocoError;
-use crate::layout::Joint;
+use crate::layout::{element_name, Joint};
 
 /// The keyframe choice that takes the MJCF's first keyframe (none if it has none): the default.
 pub const FIRST_KEYFRAME: &str = "first";
@@ -161,13 +161,10 @@ fn keep_geometry(model: &mut MjModel, qpos: &[f64], keyframe: &str) -> Result<()
         let body = model.jnt_bodyid()[j] as usize;
         if model.body_jntadr()[body] as usize != j {
             let adr = model.jnt_qposadr()[j] as usize;
-            let name = |kind: MjtObjBase, id: usize, fallback: &str| {
-                model.id_to_name(kind, id).filter(|n| !n.is_empty()).map_or(format!("{fallback}{id}"), str::to_string)
-            };
             return Err(KeyframeError::LaterJointOfBody {
                 keyframe: keyframe.to_string(),
-                joint: name(MjtObjBase::mjOBJ_JOINT, j, "joint"),
-                body: name(MjtObjBase::mjOBJ_BODY, body, "body"),
+                joint: element_name(model, MjtObjBase::mjOBJ_JOINT, "joint", j),
+                body: element_name(model, MjtObjBase::mjOBJ_BODY, "body", body),
                 from: model.qpos0()[adr],
                 to: qpos[adr],
             });
@@ -287,7 +284,7 @@ fn moved_bodies(model: &MjModel, joints: impl Iterator<Item = usize>) -> Vec<boo
 }
 
 fn body_name(model: &MjModel, b: usize) -> String {
-    model.id_to_name(MjtObjBase::mjOBJ_BODY, b).filter(|n| !n.is_empty()).map_or(format!("body{b}"), str::to_string)
+    element_name(model, MjtObjBase::mjOBJ_BODY, "body", b)
 }
 
 /// The body pairs (lower id first) of the contacts in `data` that involve a body marked in `arm`.

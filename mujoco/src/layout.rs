@@ -186,7 +186,8 @@ pub const OWN_NAMES: &[&str] = &[
     "disturbance_width",
 ];
 
-fn element_name(model: &MjModel, kind: MjtObjBase, prefix: &str, id: usize) -> String {
+/// The MJCF name of element `id` of `kind`, or `<prefix><id>` when it has none.
+pub(crate) fn element_name(model: &MjModel, kind: MjtObjBase, prefix: &str, id: usize) -> String {
     match model.id_to_name(kind, id) {
         Some(name) if !name.is_empty() => name.to_string(),
         _ => format!("{prefix}{id}"),
