@@ -41,6 +41,22 @@ pub fn metrics_csv(cmp: &ArmComparison) -> String {
     s
 }
 
+/// A header's unit `hinge` (a hinge joint's: rad, rad/s, N·m, N·m/s), with the slide joints' beside it
+/// when the arm has any (m, m/s, N, N/s: a Panda's fingers, a gripper's slides).
+fn units(cmp: &ArmComparison, hinge: &str) -> String {
+    if !cmp.arm.joints.iter().any(|j| j.kind == fosmc_mujoco::layout::JointKind::Slide) {
+        return hinge.to_string();
+    }
+    let slide = match hinge {
+        "rad" => "m",
+        "rad/s" => "m/s",
+        "N·m" => "N",
+        "N·m/s" => "N/s",
+        other => other,
+    };
+    format!("{hinge}; {slide} for the slide joints")
+}
+
 /// The saturation table of `tables.md`: per method and joint, the last trial's peak |u_demanded| / limit
 /// and share of saturated samples; nothing when no joint has a limit.
 fn saturation_table(s: &mut String, cmp: &ArmComparison) {
@@ -51,7 +67,7 @@ fn saturation_table(s: &mut String, cmp: &ArmComparison) {
     };
     let _ = writeln!(s, "## Saturation, last trial: peak |u_demanded| / limit, share of samples past the limit\n");
     let limits: Vec<String> = limits.iter().map(|l| format!("{l:.3e}")).collect();
-    let _ = writeln!(s, "Torque limits [N·m]: {}.\n", limits.join(", "));
+    let _ = writeln!(s, "Torque limits [{}]: {}.\n", units(cmp, "N·m"), limits.join(", "));
     let _ = writeln!(s, "| method | {} |", cmp.arm.names().join(" | "));
     let _ = writeln!(s, "|---|{}", "---|".repeat(cmp.arm.dof()));
     for r in &cmp.runs {
@@ -96,7 +112,7 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
         ("Table 2 analog: max_t |ė| over the trials (max / min)", |m: &TrialMetrics| m.max_abs_de, "rad/s"),
         ("Chattering: torque total variation per second, last trial", |m: &TrialMetrics| m.tv_u, "N·m/s"),
     ] {
-        let _ = writeln!(s, "## {title} [{unit}]\n");
+        let _ = writeln!(s, "## {title} [{}]\n", units(cmp, unit));
         let _ = writeln!(s, "| method | {} |", cmp.arm.names().join(" | "));
         let _ = writeln!(s, "|---|{}", "---|".repeat(cmp.arm.dof()));
         for r in cmp.runs.iter().filter(|r| !r.metrics.is_empty()) {
@@ -119,7 +135,7 @@ pub fn tables_md(cmp: &ArmComparison) -> String {
         s.push('\n');
     }
     saturation_table(&mut s, cmp);
-    let _ = writeln!(s, "## Convergence: the worst joint's max|e| and RMSE(e) per trial [rad]\n");
+    let _ = writeln!(s, "## Convergence: the worst joint's max|e| and RMSE(e) per trial [{}]\n", units(cmp, "rad"));
     for r in &cmp.runs {
         let fmt = |v: Vec<f64>| v.iter().map(|x| format!("{x:.3e}")).collect::<Vec<_>>().join(" → ");
         let _ = writeln!(

@@ -53,6 +53,8 @@ fn the_report_writes_tables_metrics_figures_and_trajectories() {
         tables.contains("## Table 1 analog") && tables.contains("| method | shoulder | elbow | wrist |"),
         "{tables}"
     );
+    // Hinges only: the units of a hinge.
+    assert!(tables.contains("(max / min) [rad]\n") && !tables.contains("slide joints"), "{tables}");
 
     let mut figures = vec!["position.png".to_string(), "error.png".into()];
     figures.extend(Method::ALL.iter().map(|m| format!("error_{m}.png")));
@@ -342,5 +344,32 @@ fn a_bad_pulse_per_joint_is_refused_by_name() {
         let typed = matches!(&e, fosmc_mujoco::MujocoError::InvalidValue { field, .. } if field.starts_with("disturbance_per_joint"));
         assert!(typed, "{e:?}");
         assert!(e.to_string().contains(expected), "{e}");
+    }
+}
+
+#[test]
+fn an_arm_with_a_slide_gives_the_slides_units_too() {
+    // A hinge and a slide (a gripper's finger): every header with a hinge's unit gives the slide's too.
+    let dir = tempfile::tempdir().unwrap();
+    let mjcf = dir.path().join("hinge_and_slide.xml");
+    std::fs::write(
+        &mjcf,
+        r#"<mujoco model="hinge_and_slide"><option gravity="0 0 0"/><worldbody>
+             <body><joint name="turn" axis="0 0 1"/><geom type="capsule" fromto="0 0 0 0.3 0 0" size="0.02" mass="1"/>
+               <body pos="0.3 0 0"><joint name="finger" type="slide" axis="1 0 0" range="-0.05 0.05"/>
+                 <geom type="box" size="0.02 0.02 0.02" mass="0.1"/></body></body></worldbody>
+           <actuator><motor joint="turn" ctrlrange="-5 5"/><motor joint="finger" ctrlrange="-2 2"/></actuator></mujoco>"#,
+    )
+    .unwrap();
+    let config = ArmExperimentConfig { mjcf, trials: 1, methods: vec![Method::Ismc], ..Default::default() };
+    let tables = tables_md(&run(&config).unwrap());
+    for header in [
+        "(max / min) [rad; m for the slide joints]",
+        "(max / min) [rad/s; m/s for the slide joints]",
+        "last trial [N·m/s; N/s for the slide joints]",
+        "RMSE(e) per trial [rad; m for the slide joints]",
+        "Torque limits [N·m; N for the slide joints]",
+    ] {
+        assert!(tables.contains(header), "{header} missing from\n{tables}");
     }
 }
