@@ -77,6 +77,9 @@ impl MujocoNominal {
         // it from continuous-time inverse dynamics. Discrete-time inverse dynamics (M + h D, as the step
         // solves it) gives the torque that steps it by h a. RK4 integrates damping explicitly, as the
         // continuous-time law assumes (MuJoCo refuses the discrete inverse for it).
+        // Actuation off: the law's torque is the whole input (the plant switches servos off for torque
+        // control), so a servo's velocity gain must not enter the step's M + h D either.
+        model.opt_mut().disableflags |= mjtDisableBit::mjDSBL_ACTUATION as i32;
         if model.opt().integrator != mjtIntegrator::mjINT_RK4 as i32 {
             model.opt_mut().enableflags |= mjtEnableBit::mjENBL_INVDISCRETE as i32;
         }

@@ -335,7 +335,8 @@ fn six_joint_plant(pulse: fosmc::Disturbance) -> Result<fosmc_mujoco::arm::Mujoc
 /// inverse dynamics, (M + h D) a + b. On a joint of 2.6e-3 kg·m² with 10 N·m·s/rad at 2 ms (a Franka's
 /// wrist: h D / M ≈ 7.7), continuous-time inverse dynamics would deliver a / (1 + h D / M), an eighth of
 /// it. The test asks for h a to 1e-9 relative (the step's own rounding: measured ~1e-15) on two joints at
-/// once; and for the RK4 arm, which integrates damping explicitly, continuous-time M a + b: the Euler
+/// once, the implicitfast arm's first joint driven by a position servo (kv = 400) the plant switches off; and
+/// for the RK4 arm, which integrates damping explicitly, continuous-time M a + b: the Euler
 /// model's torque less h D a, to 1e-12 N·m (a few roundings of torques below 1 N·m).
 #[test]
 fn the_nominal_torque_steps_the_damped_arm_by_the_commanded_acceleration() {
@@ -347,8 +348,16 @@ fn the_nominal_torque_steps_the_damped_arm_by_the_commanded_acceleration() {
             <body name="l1"><joint name="w1" axis="0 0 1" damping="{}"/><inertial pos="0 0 0" mass="0.1" diaginertia="2.6e-3 2.6e-3 2.6e-3"/>
               <body name="l2" pos="0 0 0.1"><joint name="w2" axis="0 1 0" damping="{}"/><inertial pos="0 0 0" mass="0.1" diaginertia="1e-3 1e-3 1e-3"/></body>
             </body></worldbody>
-            <actuator><motor joint="w1"/><motor joint="w2"/></actuator></mujoco>"#,
-            damping[0], damping[1]
+            <actuator>{}</actuator></mujoco>"#,
+            damping[0],
+            damping[1],
+            // implicitfast would take a servo's velocity gain into its step; the plant switches the servo
+            // off for torque control, and the nominal model must not see it either.
+            if integrator == "implicitfast" {
+                r#"<general joint="w1" gainprm="2000" biastype="affine" biasprm="0 -2000 -400"/><motor joint="w2"/>"#
+            } else {
+                r#"<motor joint="w1"/><motor joint="w2"/>"#
+            }
         )
     };
     let (q, dq, a) = ([0.2, -0.1], [0.5, -0.3], [40.0, -25.0]);
