@@ -391,16 +391,17 @@ def test_free_and_ball_joints_are_outputs_and_state(mujoco_fmu, tmp_path):
 @pytest.mark.parametrize("mjcf, expected", [
     ("<mujoco><worldbody><body><joint/></worldbody></mujoco>", "MuJoCo could not load"),
     ("<mujoco><worldbody><body><geom size='.1'/></body></worldbody></mujoco>", "no actuator and no hinge or slide joint"),
-    ("<mujoco><asset><mesh file='../outside.obj'/></asset><worldbody><body><joint name='j'/><geom size='.1'/></body>"
-     "</worldbody><actuator><motor joint='j'/></actuator></mujoco>", "names a file outside the model's folder"),
+    ("<mujoco><asset><mesh file='{outside}'/></asset><worldbody><body><joint name='j'/><geom size='.1'/></body>"
+     "</worldbody><actuator><motor joint='j'/></actuator></mujoco>", "is an absolute path"),
     ("<mujoco><asset><mesh name='m' file='missing.obj'/></asset><worldbody><body><joint name='j'/>"
      "<geom type='mesh' mesh='m'/></body></worldbody><actuator><motor joint='j'/></actuator></mujoco>", "missing.obj"),
 ])
 def test_packaging_refuses_what_the_fmu_cannot_represent(mujoco_fmu, tmp_path, mjcf, expected):
     (tmp_path / "model").mkdir()
-    (tmp_path / "outside.obj").write_text(CUBE_OBJ)  # MuJoCo finds it; the FMU's resources could not hold it
+    # MuJoCo finds it by its absolute path; MuJoCo in the FMU would open that path, not the FMU's copy.
+    (tmp_path / "outside.obj").write_text(CUBE_OBJ)
     path = tmp_path / "model" / "bad.xml"
-    path.write_text(mjcf)
+    path.write_text(mjcf.replace("{outside}", str(tmp_path / "outside.obj")))
     p = package(path, tmp_path / "bad.fmu", check=False)
     assert p.returncode == 1 and expected in p.stderr, p.stderr
     assert not (tmp_path / "bad.fmu").exists()

@@ -79,7 +79,11 @@ pub const OPTIONS_FILE: &str = "fosmc_arm_controller.json";
 pub struct Options {
     /// File name of the arm's MJCF it was packaged from (information).
     pub source: String,
-    /// The separate nominal MJCF, relative to `resources/` (`None`: the arm's own `model.xml`).
+    /// The arm's MJCF inside `resources/` (`/`-separated): [`MODEL_FILE`], or, for an arm that names
+    /// files outside its folder, its place in the layout staged under `model/`.
+    #[serde(default = "crate::model::model_file", skip_serializing_if = "crate::model::is_model_file")]
+    pub model: String,
+    /// The separate nominal MJCF, relative to `resources/` (`None`: the arm's own MJCF).
     pub nominal: Option<String>,
     /// The controlled joints by MJCF name, as packaged (`--joints`); empty: the MJCF's actuated hinge and
     /// slide joints (or all of them in a model whose actuators drive none).
@@ -247,8 +251,11 @@ impl ArmControllerModel {
     /// Load `resources/model.xml` (and the nominal MJCF the options name) and check them.
     pub fn from_resources(resources: &Path) -> Result<ArmControllerModel, LoadError> {
         let options = Options::read(resources)?;
-        let nominal = options.nominal.as_ref().map(|n| resources.join(n));
-        Self::from_files(&resources.join(MODEL_FILE), nominal.as_deref(), options)
+        let file = resources.join(OPTIONS_FILE);
+        let arm = crate::model::in_resources(resources, &options.model, "model", &file)?;
+        let nominal =
+            options.nominal.as_ref().map(|n| crate::model::in_resources(resources, n, "nominal", &file)).transpose()?;
+        Self::from_files(&arm, nominal.as_deref(), options)
     }
 
     /// The model of an arm MJCF (and a separate nominal MJCF) outside an FMU: the packager checks them
@@ -275,8 +282,13 @@ impl ArmControllerModel {
         start: Option<&StartValues>,
     ) -> Result<ArmControllerModel, LoadError> {
         let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let options =
-            Options { source: name(arm), nominal: nominal.map(name), joints: joints.to_vec(), start: start.cloned() };
+        let options = Options {
+            source: name(arm),
+            model: crate::model::model_file(),
+            nominal: nominal.map(name),
+            joints: joints.to_vec(),
+            start: start.cloned(),
+        };
         Self::from_files(arm, nominal, options)
     }
 

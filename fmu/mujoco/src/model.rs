@@ -37,6 +37,10 @@ pub struct Options {
     pub plant_compat: bool,
     /// File name of the MJCF it was packaged from (information).
     pub source: String,
+    /// The MJCF inside `resources/` (`/`-separated): [`MODEL_FILE`], or, for a model that names files
+    /// outside its folder, its place in the layout staged under `model/`.
+    #[serde(default = "model_file", skip_serializing_if = "is_model_file")]
+    pub model: String,
 }
 
 impl Options {
@@ -44,6 +48,31 @@ impl Options {
     pub fn read(resources: &Path) -> Result<Options, LoadError> {
         read_options(&resources.join(OPTIONS_FILE))
     }
+}
+
+/// The default of the options' `model`: the MJCF at the top of `resources/`.
+pub(crate) fn model_file() -> String {
+    MODEL_FILE.to_string()
+}
+
+pub(crate) fn is_model_file(model: &str) -> bool {
+    model == MODEL_FILE
+}
+
+/// `resources/<rel>` for a path the options (`options`, the file) record: refused unless it is relative
+/// and stays inside `resources/`.
+pub(crate) fn in_resources(resources: &Path, rel: &str, field: &str, options: &Path) -> Result<PathBuf, LoadError> {
+    use std::path::Component;
+    let path = Path::new(rel);
+    if rel.is_empty() || !path.components().all(|c| matches!(c, Component::Normal(_))) {
+        return Err(LoadError::InvalidOptions {
+            path: options.to_path_buf(),
+            message: format!(
+                "invalid value for `{field}`: \"{rel}\" (expected a path relative to resources/ without `.` or `..`)"
+            ),
+        });
+    }
+    Ok(resources.join(path))
 }
 
 /// Why a MuJoCo FMU's model (the plant's or the arm controller's) could not be built from its files, at
@@ -62,7 +91,7 @@ pub enum LoadError {
     Read { path: PathBuf, message: String },
     /// The files the MJCF names could not be listed.
     #[error(transparent)]
-    Assets(#[from] crate::assets::AssetsError),
+    Assets(Box<crate::assets::AssetsError>),
     /// MuJoCo, the arm's layout or the nominal model refused the model. (MuJoCo's errors are boxed here:
     /// they are large, and every constructor's `Result` carries them.)
     #[error(transparent)]
@@ -76,6 +105,12 @@ pub enum LoadError {
     /// The nominal model's scale given at packaging.
     #[error("invalid value for `model_scale`: {0} (expected a finite number > 0)")]
     ModelScale(f64),
+}
+
+impl From<crate::assets::AssetsError> for LoadError {
+    fn from(e: crate::assets::AssetsError) -> Self {
+        LoadError::Assets(Box::new(e))
+    }
 }
 
 impl From<MujocoError> for LoadError {
@@ -115,13 +150,14 @@ impl MujocoModel {
     /// Load `resources/model.xml` with the options of `resources/fosmc_mujoco.json`.
     pub fn from_resources(resources: &Path) -> Result<MujocoModel, LoadError> {
         let options = Options::read(resources)?;
-        Self::from_mjcf_with(&resources.join(MODEL_FILE), options)
+        let mjcf = in_resources(resources, &options.model, "model", &resources.join(OPTIONS_FILE))?;
+        Self::from_mjcf_with(&mjcf, options)
     }
 
     /// The model of an MJCF file outside an FMU (the packager checks a model with it before staging).
     pub fn from_mjcf(path: &Path, plant_compat: bool) -> Result<MujocoModel, LoadError> {
         let source = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        Self::from_mjcf_with(path, Options { plant_compat, source })
+        Self::from_mjcf_with(path, Options { plant_compat, source, model: model_file() })
     }
 
     fn from_mjcf_with(path: &Path, options: Options) -> Result<MujocoModel, LoadError> {

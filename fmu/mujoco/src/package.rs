@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use fmu_glue::model::Model;
 use fmu_glue::package::{build_fmu_for, ArchiveFile, Contents, Platform, Standard};
 
-use crate::assets::{referenced_files, AssetsError};
+use crate::assets::{model_files, AssetsError};
 use crate::controller_model::{ArmControllerModel, StartValues};
 use crate::model::{MujocoModel, Options, MODEL_FILE, OPTIONS_FILE};
 use fosmc_mujoco::experiment::ArmExperimentConfig;
@@ -104,16 +104,35 @@ pub fn libmujoco_file_name() -> String {
     format!("libmujoco.so.{}", fosmc_mujoco::ffi::mujoco_version())
 }
 
-/// Stage `resources/` for `mjcf` into `dir`: the MJCF as `model.xml`, every file it names at its relative
-/// path, and the options. Returns the archive entries.
+/// Stage `resources/` for `mjcf` into `dir`: the MJCF as `model.xml` and every file it names at its
+/// relative path beside it, or, when it names files outside its folder, the layout of the folder that
+/// holds them all under `model/` (the MJCF at its place there, [`crate::assets::ModelFiles`]); and the
+/// options, which record where the MJCF is. Returns the archive entries.
 pub fn stage_resources(mjcf: &Path, plant_compat: bool, dir: &Path) -> Result<Vec<ArchiveFile>, PackageError> {
     let source = mjcf.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let mut entries = Vec::new();
-    let options =
-        serde_json::to_vec_pretty(&Options { plant_compat, source }).map_err(|e| PackageError::Glue(e.to_string()))?;
-    stage_file(dir, Path::new(OPTIONS_FILE), options, &mut entries)?;
-    stage_mjcf(mjcf, dir, Path::new(MODEL_FILE), &[MODEL_FILE, OPTIONS_FILE], &mut entries)?;
-    Ok(entries)
+    let model = stage_mjcf(
+        mjcf,
+        dir,
+        Path::new(MODEL_FILE),
+        Path::new(MODEL_FOLDER),
+        &[MODEL_FILE, OPTIONS_FILE],
+        &mut entries,
+    )?;
+    let options = serde_json::to_vec_pretty(&Options { plant_compat, source, model: archive_name(&model) })
+        .map_err(|e| PackageError::Glue(e.to_string()))?;
+    let mut first = Vec::new();
+    stage_file(dir, Path::new(OPTIONS_FILE), options, &mut first)?;
+    first.extend(entries);
+    Ok(first)
+}
+
+/// The folder of `resources/` that holds the layout of a model whose files lie outside its own folder.
+pub const MODEL_FOLDER: &str = "model";
+
+/// `rel` with `/` between its parts (the archive's and the options' separator on every platform).
+fn archive_name(rel: &Path) -> String {
+    rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect::<Vec<_>>().join("/")
 }
 
 /// Write `bytes` to `dir/rel` and add it to `entries` as `resources/<rel>`.
@@ -124,37 +143,43 @@ fn stage_file(dir: &Path, rel: &Path, bytes: Vec<u8>, entries: &mut Vec<ArchiveF
             .map_err(|e| PackageError::Create { path: parent.to_path_buf(), message: e.to_string() })?;
     }
     std::fs::write(&path, &bytes).map_err(|e| PackageError::Write { path: path.clone(), message: e.to_string() })?;
-    let name = rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect::<Vec<_>>().join("/");
-    entries.push(ArchiveFile { path: format!("resources/{name}"), bytes, mode: 0o644 });
+    entries.push(ArchiveFile { path: format!("resources/{}", archive_name(rel)), bytes, mode: 0o644 });
     Ok(())
 }
 
-/// Stage `mjcf` as `dir/<as_file>` and every file it names at its relative path beside it; a named
-/// file at the top of the folder must not take one of the `reserved` names.
+/// Stage `mjcf` and every file it names into `dir`, returning the MJCF's path there. When every file lies
+/// in the MJCF's folder: the MJCF as `inside`, the files at their relative paths beside it (a file at the
+/// top must not take one of the `reserved` names). Otherwise: the layout of the nearest folder above that
+/// holds them all under `outside`, the MJCF at its own place in it, so that MuJoCo finds each file along
+/// the same relative path as it does in the original tree.
 fn stage_mjcf(
     mjcf: &Path,
     dir: &Path,
-    as_file: &Path,
+    inside: &Path,
+    outside: &Path,
     reserved: &[&str],
     entries: &mut Vec<ArchiveFile>,
-) -> Result<(), PackageError> {
-    let root = mjcf.parent().unwrap_or(Path::new("."));
-    let under = as_file.parent().unwrap_or(Path::new(""));
+) -> Result<PathBuf, PackageError> {
+    let files = model_files(mjcf)?;
     let read = |p: &Path| {
         std::fs::read(p).map_err(|e| PackageError::Read { path: p.to_path_buf(), hint: "", message: e.to_string() })
     };
-    stage_file(dir, as_file, read(mjcf)?, entries)?;
-    for rel in referenced_files(mjcf)? {
-        if reserved.iter().any(|r| rel == Path::new(r)) {
-            return Err(PackageError::ReservedName { mjcf: mjcf.to_path_buf(), file: rel });
+    let (main, under) = if files.up == 0 {
+        (inside.to_path_buf(), inside.parent().unwrap_or(Path::new("")).to_path_buf())
+    } else {
+        (outside.join(&files.main), outside.to_path_buf())
+    };
+    stage_file(dir, &main, read(mjcf)?, entries)?;
+    for (rel, from) in &files.files {
+        if files.up == 0 && reserved.iter().any(|r| rel == Path::new(r)) {
+            return Err(PackageError::ReservedName { mjcf: mjcf.to_path_buf(), file: rel.clone() });
         }
-        let from = root.join(&rel);
         if !from.is_file() {
-            return Err(PackageError::MissingFile { mjcf: mjcf.to_path_buf(), file: rel });
+            return Err(PackageError::MissingFile { mjcf: mjcf.to_path_buf(), file: rel.clone() });
         }
-        stage_file(dir, &under.join(&rel), read(&from)?, entries)?;
+        stage_file(dir, &under.join(rel), read(from)?, entries)?;
     }
-    Ok(())
+    Ok(main)
 }
 
 /// libmujoco (beside the model library) and MuJoCo's licence texts, for an archive; with `win64`, the
@@ -423,26 +448,42 @@ pub fn stage_controller_resources_started(
         Options as ControllerOptions, MODEL_FILE as ARM_FILE, OPTIONS_FILE as CONTROLLER_OPTIONS,
     };
     let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let nominal_rel = nominal.map(|n| format!("nominal/{}", name(n)));
+    let mut extra = Vec::new();
+    let model = stage_mjcf(
+        mjcf,
+        dir,
+        Path::new(ARM_FILE),
+        Path::new(MODEL_FOLDER),
+        &[ARM_FILE, CONTROLLER_OPTIONS, NOMINAL_FOLDER],
+        &mut extra,
+    )?;
+    let nominal_rel = match nominal {
+        Some(n) => {
+            let folder = Path::new(NOMINAL_FOLDER);
+            Some(archive_name(&stage_mjcf(n, dir, &folder.join(name(n)), folder, &[], &mut extra)?))
+        }
+        None => None,
+    };
     let options = ControllerOptions {
         source: name(mjcf),
-        nominal: nominal_rel.clone(),
+        model: archive_name(&model),
+        nominal: nominal_rel,
         joints: joints.to_vec(),
         start: start.cloned(),
     };
-    let mut extra = Vec::new();
+    let mut first = Vec::new();
     stage_file(
         dir,
         Path::new(CONTROLLER_OPTIONS),
         serde_json::to_vec_pretty(&options).map_err(|e| PackageError::Glue(e.to_string()))?,
-        &mut extra,
+        &mut first,
     )?;
-    stage_mjcf(mjcf, dir, Path::new(ARM_FILE), &[ARM_FILE, CONTROLLER_OPTIONS, "nominal"], &mut extra)?;
-    if let (Some(n), Some(rel)) = (nominal, &nominal_rel) {
-        stage_mjcf(n, dir, Path::new(rel), &[], &mut extra)?;
-    }
-    Ok(extra)
+    first.extend(extra);
+    Ok(first)
 }
+
+/// The folder of the controller FMU's `resources/` that holds a separate nominal MJCF and its files.
+pub const NOMINAL_FOLDER: &str = "nominal";
 
 /// Marker before the generated README section.
 pub const README_START: &str = "<!-- mujoco-fmu:start -->";
