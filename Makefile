@@ -192,11 +192,15 @@ MJCF ?= models/two_link_arm.xml
 FMI ?= 2
 FMU_DIR = $(if $(filter 3,$(FMI)),target/fmu/fmi3,target/fmu)
 OUT ?= $(FMU_DIR)/fosmc_mujoco.fmu
-MUJOCO_FMU_OPTIONS ?= $(if $(filter models/two_link_arm.xml ./models/two_link_arm.xml,$(MJCF)),--plant-compat)
+MUJOCO_FMU_OPTIONS ?= $(if $(CONFIG),,$(if $(filter models/two_link_arm.xml ./models/two_link_arm.xml,$(MJCF)),--plant-compat))
+# An arm's plant starts every trial where arm-experiment starts it: on its defaults (the reference sized to
+# the arm), NO_SIZING=1 as `arm-experiment --no-sizing`, CONFIG=results/arm/configs/ismc.toml as that file
+# (its MJCF unless MJCF= is given too); package the controller FMU with the same choice.
+PLANT_START = $(if $(CONFIG),--config $(CONFIG))$(if $(NO_SIZING), --no-sizing)
 
 mujoco-fmu: mujoco-lib $(if $(WIN64),win64-libs)
 	cargo build --release -p fosmc-mujoco-fmu-cdylib
-	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --mjcf $(MJCF) --out $(OUT) $(MUJOCO_FMU_OPTIONS) --fmi $(FMI) $(WIN64_MUJOCO_OPTIONS)
+	cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- $(CONTROLLER_MJCF) $(PLANT_START) --out $(OUT) $(MUJOCO_FMU_OPTIONS) --fmi $(FMI) $(WIN64_MUJOCO_OPTIONS)
 
 # The Python module `fosmc` (python/: PyO3 + maturin) as an abi3 wheel into target/wheels, installed into
 # the test venv (a user: `pip install ./python`).

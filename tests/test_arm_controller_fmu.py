@@ -42,13 +42,26 @@ def package_controller(mjcf: Path, out: Path, *options: str, check: bool = True)
                            "--mujoco-dir", str(MUJOCO_LIB), *options], capture_output=True, text=True, check=check)
 
 
+def plant_options(controller_options: tuple[str, ...]) -> list[str]:
+    """The plant packager's start choice matching the controller's: `--no-sizing` and `--config FILE` carry
+    over (the plant then starts where `arm-experiment` starts on them), `--method` does not (the plant starts
+    on the same sized reference for every method)."""
+    out = []
+    for i, o in enumerate(controller_options):
+        if o == "--no-sizing":
+            out.append(o)
+        elif o == "--config":
+            out += [o, controller_options[i + 1]]
+    return out
+
+
 def packaged_pair(mjcf: Path, d: Path, *controller_options: str) -> dict[str, Path]:
     """The arm controller FMU (packaged with `controller_options`; none: its start values sized to the
-    arm) and the MuJoCo plant FMU of `mjcf`, packaged into `d` and extracted (the `mujoco_fmu` fixture
-    builds the library and the packager)."""
+    arm) and the MuJoCo plant FMU of `mjcf` (with the same start choice, `plant_options`), packaged into
+    `d` and extracted (the `mujoco_fmu` fixture builds the library and the packager)."""
     ctrl, plant = d / f"{mjcf.stem}_controller.fmu", d / f"{mjcf.stem}_plant.fmu"
     package_controller(mjcf, ctrl, *controller_options)
-    package_mujoco_fmu(mjcf, plant)
+    package_mujoco_fmu(mjcf, plant, *plant_options(controller_options))
     return {"controller": ctrl, "plant": plant,
             "controller_dir": Path(fmpy.extract(str(ctrl), unzipdir=str(d / "c"))),
             "plant_dir": Path(fmpy.extract(str(plant), unzipdir=str(d / "p")))}

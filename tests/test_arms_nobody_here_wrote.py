@@ -16,9 +16,10 @@ the default reference's swing cut to half the torque limits); the worst joint's 
 computed-torque PD reference point, and asserted below GOAL where it holds (EXPECTED_TO_TRACK); where a
 method misses it, the reference point must miss it too (the reference, in contact with the scene, is then
 the problem) or the method is one of the two whose fractional reaching law chatters (fism, rfism).
-The controller and MuJoCo plant FMUs of the Pusher in fmpy equal `arm-experiment` to 1e-12 rad: the
-controller FMU packaged on its sized start values (`--method`, and `--config configs/<method>.toml`) the
-sized run, and packaged with `--no-sizing` the `--no-sizing` run.
+The controller and MuJoCo plant FMUs of each arm in fmpy equal `arm-experiment` to 1e-12 rad, every method:
+the controller FMU packaged on its sized start values (`--method`, and `--config configs/<method>.toml`) and
+the plant FMU on its defaults (which start where `arm-experiment` starts each trial) the sized run; on the
+Pusher, both packaged with `--no-sizing`, the `--no-sizing` run.
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from conftest import package_mujoco_fmu
 from test_arm_controller_fmu import METHODS, master_loop, packaged_pair
 
 TRIALS = 3
@@ -283,48 +285,90 @@ def test_learning_does_not_make_it_worse(experiments, arm):
 
 @pytest.fixture(scope="module")
 def pusher_pair(mujoco_fmu, tmp_path_factory) -> dict[str, Path]:
-    """The Pusher's controller FMU on the library's defaults (`--no-sizing`) and its plant FMU."""
+    """The Pusher's controller FMU on the library's defaults and its plant FMU on the unsized reference
+    (both `--no-sizing`)."""
     return packaged_pair(package_file(*ARMS["pusher"]), tmp_path_factory.mktemp("pusher"), "--no-sizing")
+
+
+#: Per arm, the methods whose controller FMU is also packaged `--config configs/<method>.toml` (besides
+#: `--method`, which every method is) for the sized pair test. Measured at load 3 on this 2-core machine:
+#: a Franka pair takes 2.7 s to package (its 14 MB of meshes, the sizing) and 1.1 s to run, about 7 s per
+#: method with both legs, 43 s for all six; the Jaco's 1.3 s and the Pusher's 0.7 s per method. So the
+#: Franka's `--config` leg, the same TOML reading the other two arms test for every method, runs for the
+#: two methods whose files hold boundary layers and cut learning gains (fism, rfismsc) only.
+CONFIG_LEG = {"pusher": METHODS, "jaco": METHODS, "franka_kitchen": ("fism", "rfismsc")}
+
+
+@pytest.fixture(scope="module")
+def sized_plants(mujoco_fmu, tmp_path_factory) -> dict[str, dict[str, Path]]:
+    """Per arm, the MuJoCo plant FMU packaged on its defaults (it starts where `arm-experiment` starts on
+    its defaults), extracted: one for every method (the sized default reference is the same for all)."""
+    import fmpy
+
+    plants = {}
+    for arm, parts in ARMS.items():
+        d = tmp_path_factory.mktemp(f"{arm}-plant")
+        path = d / "plant.fmu"
+        package_mujoco_fmu(package_file(*parts), path)
+        plants[arm] = {"plant": path, "plant_dir": Path(fmpy.extract(str(path), unzipdir=str(d / "p")))}
+    return plants
 
 
 def sized_loop(pair: dict[str, Path], arm: str, config: dict, dt: float, n: int) -> np.ndarray:
     """The controller FMU `pair` on its start values (sized, or from a configs/<method>.toml) against the
-    plant FMU in fmpy: the plant started where `arm-experiment` starts it (on the reference at t = 0: the
-    controller's start values of offset and amplitude·ω, from the same sized reference `config` holds),
-    the master's pulse per joint the sized one (`config`'s `disturbance_per_joint`). max|e| [trial, joint]."""
+    plant FMU on its start values in fmpy, the master applying only the sized pulse per joint (`config`'s
+    `disturbance_per_joint`). The two FMUs' start values are checked first: the controller's reference is
+    `config`'s, and the plant starts where `arm-experiment` starts each trial (on the reference at t = 0,
+    the scene at its keyframe at rest, restarting after the trial length). max|e| [trial, joint]."""
     import fmpy
 
     ctrl = {v.name: v for v in fmpy.read_model_description(str(pair["controller"])).modelVariables}
+    plant = {v.name: v for v in fmpy.read_model_description(str(pair["plant"])).modelVariables}
     joints = ARM_JOINTS[arm]
     reference = config["controller"]["reference"]["joints"]
     for j, r in zip(joints, reference):
         assert float(ctrl[f"amplitude_{j}"].start) == r["amplitude"] and float(ctrl[f"offset_{j}"].start) == r["offset"], j
-    start = {"trial_length": n * dt}
-    for j, r in zip(joints, reference):
-        start[f"q_{j}_0"] = r["offset"] + r["amplitude"] * math.sin(r["phase"])
-        start[f"dq_{j}_0"] = r["amplitude"] * r["omega"] * math.cos(r["phase"])
-    e = master_loop(pair, None, joints, dt, n, TRIALS, start, amplitudes=config["disturbance_per_joint"])
+        # The same floats as the library's reference at t = 0 (its offset + A sin φ, A ω cos φ).
+        q0, dq0 = r["offset"] + r["amplitude"] * math.sin(r["phase"]), r["amplitude"] * r["omega"] * math.cos(r["phase"])
+        assert (float(plant[f"q_{j}_0"].start), float(plant[f"dq_{j}_0"].start)) == (q0, dq0), j
+    m = mujoco.MjModel.from_xml_path(str(package_file(*ARMS[arm])))
+    for k in range(m.njnt):
+        name = m.joint(k).name
+        if name not in joints and m.jnt_type[k] in (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE):
+            rest = float(m.key_qpos[0][m.jnt_qposadr[k]]) if m.nkey else float(m.qpos0[m.jnt_qposadr[k]])
+            assert (float(plant[f"q_{name}_0"].start), float(plant[f"dq_{name}_0"].start)) == (rest, 0.0), name
+    assert float(plant["trial_length"].start) == config["controller"]["trial_length"] == n * dt
+    e = master_loop(pair, None, joints, dt, n, TRIALS, {}, amplitudes=config["disturbance_per_joint"])
     return np.abs(e).max(axis=1)
 
 
-@pytest.mark.parametrize("method", METHODS)
-def test_pusher_sized_fmu_pair_equals_arm_experiment(mujoco_fmu, experiments, tmp_path, method):
-    """The controller FMU packaged on its defaults (start values sized to the Pusher for `--method`, as
-    `arm-experiment` sizes them) and, for the same method, from the `configs/<method>.toml` the sized run
-    wrote (`--config`): per trial and joint the same max|e| as the sized `arm-experiment` run, to
-    NATIVE_TOLERANCE."""
+@pytest.mark.parametrize("arm, method", [(arm, m) for arm in ARMS for m in METHODS])
+def test_sized_fmu_pair_equals_arm_experiment(experiments, sized_plants, tmp_path, arm, method):
+    """On each arm, every method: the controller FMU packaged on its defaults (start values sized to the arm
+    for `--method`, as `arm-experiment` sizes them) and, for the methods of CONFIG_LEG, from the
+    `configs/<method>.toml` the sized run wrote (`--config`), with the arm's plant FMU on its defaults: per
+    trial and joint the same max|e| as the sized `arm-experiment` run, to NATIVE_TOLERANCE (measured: 0)."""
     import tomllib
 
-    r = experiments["pusher"]
-    config = tomllib.loads((r["out"] / "configs" / f"{method}.toml").read_text())
-    dt = 0.01
-    n = round(5.0 / dt)
-    for options in (("--method", method), ("--config", str(r["out"] / "configs" / f"{method}.toml"))):
-        pair = packaged_pair(r["mjcf"], tmp_path / options[0].strip("-"), *options)
-        fmu = sized_loop(pair, "pusher", config, dt, n)
+    import fmpy
+
+    from test_arm_controller_fmu import package_controller
+
+    r = experiments[arm]
+    toml = r["out"] / "configs" / f"{method}.toml"
+    config = tomllib.loads(toml.read_text())
+    dt = mujoco.MjModel.from_xml_path(str(r["mjcf"])).opt.timestep
+    n = round(config["controller"]["trial_length"] / dt)
+    legs = [("--method", method)] + ([("--config", str(toml))] if method in CONFIG_LEG[arm] else [])
+    for options in legs:
+        d = tmp_path / options[0].strip("-")
+        package_controller(r["mjcf"], d / "controller.fmu", *options)
+        pair = {"controller": d / "controller.fmu", "controller_dir": Path(fmpy.extract(str(d / "controller.fmu"), unzipdir=str(d / "c"))),
+                **sized_plants[arm]}
+        fmu = sized_loop(pair, arm, config, dt, n)
         difference = float(np.max(np.abs(fmu - r["max_e"][method])))
-        print(f"pusher {method} {options[0]}: sized FMU loop vs arm-experiment, max |Δ max|e|| = {difference:.3e} rad")
-        np.testing.assert_allclose(fmu, r["max_e"][method], rtol=0, atol=NATIVE_TOLERANCE, err_msg=f"{method} {options}")
+        print(f"{arm} {method} {options[0]}: sized FMU loop vs arm-experiment, max |Δ max|e|| = {difference:.3e} rad")
+        np.testing.assert_allclose(fmu, r["max_e"][method], rtol=0, atol=NATIVE_TOLERANCE, err_msg=f"{arm} {method} {options}")
 
 
 def test_pusher_fmu_pair_equals_arm_experiment(pusher_pair, unsized_pusher):
@@ -341,8 +385,9 @@ def test_pusher_fmu_pair_equals_arm_experiment(pusher_pair, unsized_pusher):
     assert float(plant["q_obj_slidex_0"].start) == 0.0 and float(plant["dq_obj_slidex_0"].start) == 0.0
     dt = 0.01
     n = round(5.0 / dt)
+    assert float(plant["trial_length"].start) == n * dt, "the plant restarts every trial as arm-experiment's"
     for m in METHODS:
-        e = master_loop(pusher_pair, m, joints, dt, n, TRIALS, {"trial_length": n * dt})
+        e = master_loop(pusher_pair, m, joints, dt, n, TRIALS, {})
         fmu = np.abs(e).max(axis=1)
         difference = float(np.max(np.abs(fmu - unsized_pusher[m])))
         print(f"pusher {m}: FMU loop vs arm-experiment, max |Δ max|e|| = {difference:.3e} rad")

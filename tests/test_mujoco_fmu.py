@@ -272,7 +272,8 @@ def test_second_mjcf_follows_the_rules(three_link):
     assert (v["q_j1"].unit, v["qfrc_j1"].unit, v["u1"].unit) == ("rad", "N.m", "N.m")
     assert v["u2"].unit is None, "gear 2: ctrl is not the joint torque"
     assert v["ext_servo"].unit is None and v["tip_pos_1"].unit is None
-    assert float(v["step_size"].start) == 0.002 and float(v["trial_length"].start) == 0.0
+    # The plant restarts every trial as arm-experiment's does: after the arm controller's trial length.
+    assert float(v["step_size"].start) == 0.002 and float(v["trial_length"].start) == 5.0
     assert v["u1"].valueReference == 10000 and v["q_j1"].valueReference == 20000
 
 

@@ -41,6 +41,20 @@ pub struct Options {
     /// outside its folder, its place in the layout staged under `model/`.
     #[serde(default = "model_file", skip_serializing_if = "is_model_file")]
     pub model: String,
+    /// Where the plant starts every trial by default, as the packager computed it (`arm-experiment`'s
+    /// start on the same defaults or configuration); `None`: the start of [`Plant::new`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<PlantStart>,
+}
+
+/// The plant's start values recorded at packaging: per hinge and slide joint of the model (MuJoCo's
+/// order, the plant's `q_<j>_0`, `dq_<j>_0`) and the trial length it restarts after.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlantStart {
+    pub q0: Vec<f64>,
+    pub dq0: Vec<f64>,
+    pub trial_length: f64,
 }
 
 impl Options {
@@ -102,6 +116,9 @@ pub enum LoadError {
     /// The start values given at packaging are refused (the library's text).
     #[error("the start values: {0}")]
     StartValues(Box<fosmc::Error>),
+    /// The plant's start values recorded at packaging do not fit the model.
+    #[error("invalid value for the plant's start value `{field}`: {value} (expected {expected})")]
+    PlantStart { field: String, value: String, expected: String },
     /// The nominal model's scale given at packaging.
     #[error("invalid value for `model_scale`: {0} (expected a finite number > 0)")]
     ModelScale(f64),
@@ -156,12 +173,24 @@ impl MujocoModel {
 
     /// The model of an MJCF file outside an FMU (the packager checks a model with it before staging).
     pub fn from_mjcf(path: &Path, plant_compat: bool) -> Result<MujocoModel, LoadError> {
+        Self::from_mjcf_started(path, plant_compat, None)
+    }
+
+    /// [`MujocoModel::from_mjcf`] starting every trial at `start` (`None`: the start of [`Plant::new`]).
+    pub fn from_mjcf_started(
+        path: &Path,
+        plant_compat: bool,
+        start: Option<&PlantStart>,
+    ) -> Result<MujocoModel, LoadError> {
         let source = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        Self::from_mjcf_with(path, Options { plant_compat, source, model: model_file() })
+        Self::from_mjcf_with(path, Options { plant_compat, source, model: model_file(), start: start.cloned() })
     }
 
     fn from_mjcf_with(path: &Path, options: Options) -> Result<MujocoModel, LoadError> {
-        let plant = Plant::new(load_model(path)?, options.plant_compat)?;
+        let mut plant = Plant::new(load_model(path)?, options.plant_compat)?;
+        if let Some(start) = &options.start {
+            apply_start(&mut plant, start)?;
+        }
         let mjcf_sha256 = files_sha256(path)?.into();
         let table = table(plant.layout()).into();
         Ok(MujocoModel { plant, options, mjcf_sha256, table })
@@ -174,6 +203,36 @@ impl MujocoModel {
     pub fn layout(&self) -> &Arc<Layout> {
         self.plant.layout()
     }
+}
+
+/// Start `plant` at `start`: one value per joint of its layout, finite, and a trial length >= 0.
+fn apply_start(plant: &mut Plant, start: &PlantStart) -> Result<(), LoadError> {
+    let n = plant.layout().joints.len();
+    let refuse = |field: &str, value: String, expected: String| LoadError::PlantStart {
+        field: field.to_string(),
+        value,
+        expected,
+    };
+    for (field, values) in [("q0", &start.q0), ("dq0", &start.dq0)] {
+        if values.len() != n {
+            return Err(refuse(
+                field,
+                format!("{} values", values.len()),
+                format!("one per hinge and slide joint: {n}"),
+            ));
+        }
+        if let Some((j, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            let joint = &plant.layout().joints[j].element;
+            return Err(refuse(&format!("{field}[{j}]"), v.to_string(), format!("a finite number (joint `{joint}`)")));
+        }
+    }
+    if !(start.trial_length.is_finite() && start.trial_length >= 0.0) {
+        return Err(refuse("trial_length", start.trial_length.to_string(), "a finite number >= 0 s".into()));
+    }
+    plant.settings.q0.clone_from(&start.q0);
+    plant.settings.dq0.clone_from(&start.dq0);
+    plant.settings.trial_length = start.trial_length;
+    Ok(())
 }
 
 /// SHA-256 of `mjcf` and every file it names (relative path and content of each, in order), in hex.

@@ -9,7 +9,7 @@ use fmu_glue::package::{build_fmu_for, ArchiveFile, Contents, Platform, Standard
 
 use crate::assets::{model_files, AssetsError};
 use crate::controller_model::{ArmControllerModel, StartValues};
-use crate::model::{MujocoModel, Options, MODEL_FILE, OPTIONS_FILE};
+use crate::model::{MujocoModel, Options, PlantStart, MODEL_FILE, OPTIONS_FILE};
 use fosmc_mujoco::experiment::ArmExperimentConfig;
 
 /// Why a FMU could not be packaged: what failed and the values involved (the messages the packager
@@ -109,6 +109,16 @@ pub fn libmujoco_file_name() -> String {
 /// holds them all under `model/` (the MJCF at its place there, [`crate::assets::ModelFiles`]); and the
 /// options, which record where the MJCF is. Returns the archive entries.
 pub fn stage_resources(mjcf: &Path, plant_compat: bool, dir: &Path) -> Result<Vec<ArchiveFile>, PackageError> {
+    stage_resources_started(mjcf, plant_compat, None, dir)
+}
+
+/// [`stage_resources`] with the plant's start values `start` recorded in the options.
+pub fn stage_resources_started(
+    mjcf: &Path,
+    plant_compat: bool,
+    start: Option<&PlantStart>,
+    dir: &Path,
+) -> Result<Vec<ArchiveFile>, PackageError> {
     let source = mjcf.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let mut entries = Vec::new();
     let model = stage_mjcf(
@@ -119,8 +129,13 @@ pub fn stage_resources(mjcf: &Path, plant_compat: bool, dir: &Path) -> Result<Ve
         &[MODEL_FILE, OPTIONS_FILE],
         &mut entries,
     )?;
-    let options = serde_json::to_vec_pretty(&Options { plant_compat, source, model: archive_name(&model) })
-        .map_err(|e| PackageError::Glue(e.to_string()))?;
+    let options = serde_json::to_vec_pretty(&Options {
+        plant_compat,
+        source,
+        model: archive_name(&model),
+        start: start.cloned(),
+    })
+    .map_err(|e| PackageError::Glue(e.to_string()))?;
     let mut first = Vec::new();
     stage_file(dir, Path::new(OPTIONS_FILE), options, &mut first)?;
     first.extend(entries);
@@ -264,11 +279,25 @@ pub fn package_with(
     win64: Option<&Win64Inputs>,
     out: &Path,
 ) -> Result<PathBuf, PackageError> {
-    MujocoModel::from_mjcf(mjcf, plant_compat)
+    package_started(standard, mjcf, plant_compat, None, inputs, win64, out)
+}
+
+/// [`package_with`] starting every trial at `start` (recorded in `resources/fosmc_mujoco.json`;
+/// [`plant_start`] computes `arm-experiment`'s; `None`: the start of [`fosmc_mujoco::plant::Plant::new`]).
+pub fn package_started(
+    standard: Standard,
+    mjcf: &Path,
+    plant_compat: bool,
+    start: Option<&PlantStart>,
+    inputs: &Inputs,
+    win64: Option<&Win64Inputs>,
+    out: &Path,
+) -> Result<PathBuf, PackageError> {
+    MujocoModel::from_mjcf_started(mjcf, plant_compat, start)
         .map_err(|error| PackageError::Model { path: mjcf.to_path_buf(), error: Box::new(error) })?;
     let staging = tempfile::tempdir().map_err(|e| PackageError::Staging(e.to_string()))?;
     let resources = staging.path().join("resources");
-    let mut extra = stage_resources(mjcf, plant_compat, &resources)?;
+    let mut extra = stage_resources_started(mjcf, plant_compat, start, &resources)?;
     let model = MujocoModel::instantiate(Some(&resources))
         .map_err(|e| PackageError::Staged { path: mjcf.to_path_buf(), message: e.to_string() })?;
     extra.extend(mujoco_files(standard, inputs, win64, &model.info().identifier)?);
@@ -360,13 +389,7 @@ pub fn controller_start(
             ..ArmExperimentConfig::default()
         },
         ControllerStart::File(file) => {
-            if file.keyframe != fosmc_mujoco::keyframe::FIRST_KEYFRAME {
-                return Err(PackageError::InvalidValue {
-                    field: "keyframe".into(),
-                    value: format!("`{}`", file.keyframe),
-                    expected: "`first`: the FMUs start from the MJCF's first keyframe".into(),
-                });
-            }
+            check_first_keyframe(file)?;
             if file.methods.len() != 1 {
                 return Err(PackageError::InvalidValue {
                     field: "methods".into(),
@@ -387,6 +410,51 @@ pub fn controller_start(
     let (prepared, arm) = fosmc_mujoco::experiment::prepare(&config)?;
     let (controller, sized) = fosmc_mujoco::experiment::method_config(&prepared, &arm, config.methods[0])?;
     Ok(Some((StartValues { controller, model_scale: config.model_scale }, sized.map(|s| s.disturbance))))
+}
+
+/// Where `arm-experiment` starts each trial of the arm `mjcf` on the configuration `start` names (the
+/// same choices as the controller FMU's): the controlled joints on the reference at t = 0 (for
+/// [`ControllerStart::Sized`] the default reference sized to the arm, which no method's sizing changes;
+/// for [`ControllerStart::Configured`] the unsized default reference, as `arm-experiment --no-sizing`;
+/// for a file, its reference), every other hinge and slide joint at the model's rest pose (its first
+/// keyframe) at rest, and the reference's trial length; per joint of the plant FMU's layout.
+pub fn plant_start(mjcf: &Path, start: &ControllerStart) -> Result<PlantStart, PackageError> {
+    let config = match start {
+        ControllerStart::Configured => {
+            ArmExperimentConfig { mjcf: mjcf.to_path_buf(), size_gains: false, ..ArmExperimentConfig::default() }
+        }
+        ControllerStart::Sized(_) => ArmExperimentConfig { mjcf: mjcf.to_path_buf(), ..ArmExperimentConfig::default() },
+        ControllerStart::File(file) => {
+            check_first_keyframe(file)?;
+            ArmExperimentConfig { mjcf: mjcf.to_path_buf(), ..(**file).clone() }
+        }
+    };
+    let (prepared, arm) = fosmc_mujoco::experiment::prepare(&config)?;
+    let reference = &prepared.controller.reference;
+    let (q, dq) = reference.initial_state().ok_or_else(|| PackageError::InvalidValue {
+        field: "controller.reference".into(),
+        value: "external".into(),
+        expected: "a sine or step reference: an external one has no start the plant could take".into(),
+    })?;
+    let layout = fosmc_mujoco::layout::Layout::of(&prepared.load_arm()?, false)?;
+    let mut q0: Vec<f64> = layout.joints.iter().map(|j| j.qpos0).collect();
+    let mut dq0 = vec![0.0; q0.len()];
+    for (i, joint) in arm.joints.iter().enumerate() {
+        (q0[joint.index], dq0[joint.index]) = (q[i], dq[i]);
+    }
+    Ok(PlantStart { q0, dq0, trial_length: prepared.controller.trial_length })
+}
+
+/// A configuration file the FMUs can start from: on the MJCF's first keyframe, as both FMUs load it.
+fn check_first_keyframe(file: &ArmExperimentConfig) -> Result<(), PackageError> {
+    if file.keyframe != fosmc_mujoco::keyframe::FIRST_KEYFRAME {
+        return Err(PackageError::InvalidValue {
+            field: "keyframe".into(),
+            value: format!("`{}`", file.keyframe),
+            expected: "`first`: the FMUs start from the MJCF's first keyframe".into(),
+        });
+    }
+    Ok(())
 }
 
 /// [`package_controller_with`] with the parameters' start values `start` (`None`: the library's

@@ -1,7 +1,7 @@
 //! `package-mujoco-fmu`: package an MJCF model into a MuJoCo FMU, or regenerate the MuJoCo FMU section of docs/mujoco.md.
 //!
 //! ```text
-//! package-mujoco-fmu [--mjcf models/two_link_arm.xml] [--out target/fmu/fosmc_mujoco.fmu] [--plant-compat]
+//! package-mujoco-fmu [--mjcf models/two_link_arm.xml] [--out target/fmu/fosmc_mujoco.fmu] [--plant-compat | --config configs/M.toml | --no-sizing]
 //!                    [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR] [--win64-lib DLL --win64-mujoco-dir DIR]
 //! package-mujoco-fmu --controller --mjcf ARM.xml [--nominal NOMINAL.xml] [--joints a,b,c] [--out target/fmu/fosmc_arm_controller.fmu] [--fmi 2|3]
 //!                    [--method M | --config configs/M.toml | --no-sizing]
@@ -18,6 +18,12 @@
 //! `--config FILE` starts them from an `arm-experiment` configuration instead (the `configs/<method>.toml`
 //! it writes: the FMU then reruns what it ran; the file's `mjcf`, `nominal` and `joints` unless the flags
 //! give them); `--no-sizing` from the library's defaults (what `arm-experiment --no-sizing` runs).
+//!
+//! The plant FMU of an arm starts every trial where `arm-experiment` starts it (the controlled joints on the
+//! reference at t = 0, the scene at its rest pose, at rest; `trial_length` the reference's): on the
+//! defaults the reference sized to the arm (the same for every method), with `--no-sizing` the unsized one,
+//! with `--config FILE` that file's. Packaged with the same choice, the controller and plant FMUs start
+//! together. A model the arm controller cannot drive keeps the plant's own start (a note says why).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -25,11 +31,11 @@ use std::process::ExitCode;
 use fmu_glue::package::{find_cdylib, Standard};
 use fosmc_mujoco::experiment::ArmExperimentConfig;
 use fosmc_mujoco_fmu::package::{
-    controller_start, package_controller_started, package_with, update_readme_file, ControllerStart, Inputs,
-    Win64Inputs, ARM_MJCF, LIB_NAME,
+    controller_start, package_controller_started, package_started, plant_start, update_readme_file, ControllerStart,
+    Inputs, Win64Inputs, ARM_MJCF, LIB_NAME,
 };
 
-const USAGE: &str = "usage: package-mujoco-fmu [--mjcf FILE] [--out FILE] [--plant-compat] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR] [--win64-lib DLL --win64-mujoco-dir DIR]\n       \
+const USAGE: &str = "usage: package-mujoco-fmu [--mjcf FILE] [--out FILE] [--plant-compat | --config FILE.toml | --no-sizing] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR] [--win64-lib DLL --win64-mujoco-dir DIR]\n       \
                      package-mujoco-fmu --controller --mjcf ARM [--nominal NOMINAL] [--joints a,b,c] [--method M | --config FILE.toml | --no-sizing] [--out FILE] [--fmi 2|3] [--lib PATH] [--mujoco-dir DIR] [--win64-lib DLL --win64-mujoco-dir DIR]\n       \
                      package-mujoco-fmu --update-readme [docs/mujoco.md]";
 
@@ -157,14 +163,46 @@ fn run() -> Result<(), String> {
         if nominal.is_some() || !joints.is_empty() {
             return Err("--nominal and --joints need --controller".into());
         }
-        if method.is_some() || config_file.is_some() || no_sizing {
-            return Err("--method, --config and --no-sizing need --controller".into());
+        if method.is_some() {
+            return Err("--method needs --controller: the plant starts on the same reference for every method".into());
         }
+        if config_file.is_some() && no_sizing {
+            return Err("--config and --no-sizing choose the plant's start: give one of them".into());
+        }
+        if plant_compat && (config_file.is_some() || no_sizing) {
+            return Err("--config and --no-sizing are for an arm: --plant-compat starts the plant FMU's own way".into());
+        }
+        // Where arm-experiment starts each trial: on its defaults (sized), `--no-sizing`, or a file it wrote.
+        let start = match (&config_file, no_sizing) {
+            (Some(file), _) => {
+                let file = ArmExperimentConfig::from_toml_file(file)?;
+                mjcf.get_or_insert_with(|| file.mjcf.clone());
+                Some(ControllerStart::File(Box::new(file)))
+            }
+            (None, true) => Some(ControllerStart::Configured),
+            (None, false) => (!plant_compat).then_some(ControllerStart::Sized(fosmc::Method::Ismc)),
+        };
         let mjcf = mjcf.unwrap_or_else(|| PathBuf::from(ARM_MJCF));
-        package_with(
+        let start = match &start {
+            None => None,
+            Some(s @ ControllerStart::Sized(_)) => match plant_start(&mjcf, s) {
+                Ok(start) => Some(start),
+                // A model the arm controller cannot drive is still a plant: it keeps the plant's own start.
+                Err(e) => {
+                    eprintln!(
+                        "package-mujoco-fmu: note: the plant FMU starts on the unsized default reference with \
+                         trial_length 0 (no start as arm-experiment's): {e}"
+                    );
+                    None
+                }
+            },
+            Some(s) => Some(plant_start(&mjcf, s)?),
+        };
+        package_started(
             standard,
             &mjcf,
             plant_compat,
+            start.as_ref(),
             &inputs,
             win64.as_ref(),
             &out.unwrap_or_else(|| fmu_dir.join("fosmc_mujoco.fmu")),
