@@ -371,6 +371,48 @@ def test_sized_fmu_pair_equals_arm_experiment(experiments, sized_plants, tmp_pat
         np.testing.assert_allclose(fmu, r["max_e"][method], rtol=0, atol=NATIVE_TOLERANCE, err_msg=f"{arm} {method} {options}")
 
 
+@pytest.mark.parametrize("arm", ARMS)
+def test_the_pair_on_its_defaults_is_arm_experiment_but_for_the_pulse(experiments, arm_experiment, tmp_path, arm):
+    """Packaged on their defaults and run in fmpy's container FMU (conftest's builder: only the connections,
+    q, q̇ → controller, tau_<j> → qfrc_<j>) by `simulate_fmu` with nothing set but the stop time, the two FMUs
+    are `arm-experiment`'s sized run of the method with its pulse left out: per trial and joint the same
+    max|e| as `arm-experiment --config configs/rfismsc.toml` with `disturbance_per_joint` zeroed, to
+    NATIVE_TOLERANCE (measured: 0). The plant starts and restarts where that run does; the pulse, which the
+    sizing takes into account (the Franka's gains differ with and without it) but neither FMU applies, is the
+    master's to add (see `test_sized_fmu_pair_equals_arm_experiment`)."""
+    import fmpy
+
+    from conftest import fmpy_container
+
+    method = "rfismsc"
+    r = experiments[arm]
+    joints = ARM_JOINTS[arm]
+    text = (r["out"] / "configs" / f"{method}.toml").read_text()
+    no_pulse = re.sub(r"^disturbance_per_joint = \[.*\]$", f"disturbance_per_joint = {[0.0] * len(joints)}", text, flags=re.M)
+    assert no_pulse != text
+    (tmp_path / "no_pulse.toml").write_text(no_pulse)
+    p = subprocess.run([str(arm_experiment), "--config", str(tmp_path / "no_pulse.toml"), "--trials", str(TRIALS),
+                        "--no-figures", "--no-trajectories", "--out", str(tmp_path / "native")], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    native = np.full((TRIALS, len(joints)), np.nan)
+    with open(tmp_path / "native" / "metrics.csv", newline="") as f:
+        for row in csv.DictReader(f):
+            native[int(row["trial"]) - 1, joints.index(row["joint"])] = float(row["max_abs_e"])
+    pair = packaged_pair(r["mjcf"], tmp_path, "--method", method)
+    dt = mujoco.MjModel.from_xml_path(str(r["mjcf"])).opt.timestep
+    n = round(5.0 / dt)
+    loop = fmpy_container(tmp_path / "loop.fmu", pair["controller"], pair["plant"], TRIALS * n * dt,
+                          measured=[(f"{k}_{j}", f"{k}_{j}") for k in ("q", "dq") for j in joints],
+                          torques=[(f"tau_{j}", f"qfrc_{j}") for j in joints],
+                          outputs=[("controller", f"e_{j}") for j in joints], step=dt)
+    out = fmpy.simulate_fmu(str(loop), stop_time=TRIALS * n * dt, output_interval=dt, output=[f"e_{j}" for j in joints])
+    e = np.array([out[f"e_{j}"] for j in joints]).T[: TRIALS * n].reshape(TRIALS, n, len(joints))
+    fmu = np.abs(e).max(axis=1)
+    print(f"{arm} {method}: the pair on its defaults in a container vs arm-experiment without the pulse, "
+          f"max |Δ max|e|| = {float(np.max(np.abs(fmu - native))):.3e} rad")
+    np.testing.assert_allclose(fmu, native, rtol=0, atol=NATIVE_TOLERANCE)
+
+
 def test_pusher_fmu_pair_equals_arm_experiment(pusher_pair, unsized_pusher):
     """The Pusher's controller and plant FMUs on their defaults in fmpy (the plant's motors fed through
     qfrc_<j>, the object and goal left alone, the controller's tau_max_<j> = 2 N·m from the MJCF): per
