@@ -3,8 +3,8 @@ tests/requirements-nodeps.txt) as it is published: STL meshes, an <include>, def
 frictionloss, two joints limited away from 0 (qpos0 = 0 lies outside joint_2's [0.82, 5.46] and joint_3's
 [0.33, 5.95]), MuJoCo's default 2 ms timestep, and no actuator. Both FMUs package it, and on their defaults
 (each joint's sine fitted to its range, the plant starting on it, the controller sampling at the timestep)
-the pair runs it in fmpy: 3 trials of every method, the master only setting the plant's trial length and
-applying the disturbance pulse of `arm-experiment`'s default configuration (5 N·m at 3 s on every joint).
+the pair runs it in fmpy: 3 trials of every method, the master setting nothing (the plant restarts after its
+start value of trial_length, the reference's) and applying the disturbance pulse of `arm-experiment`'s default configuration (5 N·m at 3 s on every joint).
 The errors are small and shrink where the paper's claim (c) says they do, and `arm-experiment` on the
 same file gives the same per-trial, per-joint max|e|.
 
@@ -63,9 +63,12 @@ def jaco(mujoco_fmu, jaco_mjcf, tmp_path_factory) -> dict[str, Path]:
 
 @pytest.fixture(scope="module")
 def runs(jaco) -> dict[str, np.ndarray]:
-    """Per method, the FMU loop's max|e| per trial and joint, [trial, joint]: the FMUs on their defaults, the
-    master setting only the plant's trial length (and applying the pulse)."""
-    return {m: np.abs(master_loop(jaco, m, JOINTS, DT, N, TRIALS, {"trial_length": TRIAL})).max(axis=1) for m in METHODS}
+    """Per method, the FMU loop's max|e| per trial and joint, [trial, joint]: the FMUs on their defaults (the
+    plant restarting after its start value of trial_length, the reference's), the master only applying the
+    pulse."""
+    plant = {v.name: v for v in fmpy.read_model_description(str(jaco["plant"])).modelVariables}
+    assert float(plant["trial_length"].start) == TRIAL
+    return {m: np.abs(master_loop(jaco, m, JOINTS, DT, N, TRIALS, {})).max(axis=1) for m in METHODS}
 
 
 @pytest.fixture(scope="module")

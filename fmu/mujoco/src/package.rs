@@ -570,8 +570,8 @@ cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --mjcf arm.x
 ```
 
 `make fmus` builds it too. The MJCF and every file it names (meshes, textures, height fields, skins, `<include>`d \
-MJCF, below the MJCF's folder) go into `resources/`, the packaging options into `resources/fosmc_mujoco.json`; the \
-packager compiles the staged copy with MuJoCo before writing the archive. MuJoCo comes from the pinned wheel \
+MJCF; files in sibling folders too, with the layout of the folder that holds them all, under `resources/model/`) go \
+into `resources/`, the packaging options into `resources/fosmc_mujoco.json`; the packager compiles the staged copy with MuJoCo before writing the archive. MuJoCo comes from the pinned wheel \
 (`mujoco==3.17.0` in `tests/requirements.txt`): `make mujoco-lib` copies its `libmujoco.so.3.17.0` and licence texts \
 into `target/mujoco-lib/`, where `.cargo/config.toml` points mujoco-rs (`MUJOCO_DYNAMIC_LINK_DIR`); nothing is \
 downloaded.
