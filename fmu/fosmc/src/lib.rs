@@ -22,7 +22,7 @@ pub use controller_model::ControllerModel;
 pub use plant_model::PlantModel;
 
 use fmu_glue::{Access, Variable, VrBlock};
-use fosmc::TwoLinkParameters;
+use fosmc::{Disturbance, TwoLinkParameters};
 
 pub use controller_parameters::rename_fields;
 
@@ -52,4 +52,36 @@ pub fn arm_parameters<M: 'static>(
             Variable::parameter(vrs.next_vr(), name, format!("{prefix}{description}"), access)
         })
         .collect()
+}
+
+/// The plant FMU's four parameters of the disturbance pulse F(t) = amplitude · exp(-(t - centre)² /
+/// (2 width²)) on both joints (SPEC §2: `disturbance_enabled`, `disturbance_amplitude`,
+/// `disturbance_centre`, `disturbance_width`), value references the next four of the block `vrs`: the
+/// two-link plant FMU's and the MuJoCo plant FMU's `--plant-compat` drop-in share their names, units and
+/// meaning. `how` ends the switch's description (how the model applies the pulse); `pulse` reads the
+/// model's pulse, `pulse_mut` writes it.
+pub fn disturbance_parameters<M: 'static>(
+    vrs: &mut VrBlock,
+    how: &str,
+    pulse: fn(&M) -> Disturbance,
+    pulse_mut: fn(&mut M) -> &mut Disturbance,
+) -> Vec<Variable<M>> {
+    type Field = fn(&mut Disturbance) -> &mut f64;
+    let enabled = Variable::parameter(
+        vrs.next_vr(),
+        "disturbance_enabled",
+        format!("Apply the disturbance pulse F(t) on both joints{how}"),
+        Access::boolean(move |m: &M| pulse(m).enabled, move |m: &mut M, v| pulse_mut(m).enabled = v),
+    );
+    let rows: [(&str, &str, &'static str, Field); 3] = [
+        ("disturbance_amplitude", "Peak of F(t)", "N.m", |d| &mut d.amplitude),
+        ("disturbance_centre", "Time of the peak within a trial", "s", |d| &mut d.centre),
+        ("disturbance_width", "Standard deviation of the pulse", "s", |d| &mut d.width),
+    ];
+    let reals = rows.iter().map(|&(name, description, unit, field)| {
+        let access =
+            Access::real(Some(unit), move |m: &M| *field(&mut pulse(m)), move |m: &mut M, v| *field(pulse_mut(m)) = v);
+        Variable::parameter(vrs.next_vr(), name, description, access)
+    });
+    std::iter::once(enabled).chain(reals).collect()
 }

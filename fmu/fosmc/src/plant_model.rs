@@ -99,34 +99,13 @@ fn table() -> Vec<Variable<PlantModel>> {
     // Parameters 1..: SPEC sections 1 and 2 (1-6: the arm).
     let mut table =
         arm_parameters(&mut params, "", |m: &PlantModel| m.config.arm, |m: &mut PlantModel| &mut m.config.arm);
+    table.extend(crate::disturbance_parameters(
+        &mut params,
+        "",
+        |m: &PlantModel| m.config.disturbance,
+        |m: &mut PlantModel| &mut m.config.disturbance,
+    ));
     table.extend([
-        V::parameter(
-            params.next_vr(),
-            "disturbance_enabled",
-            "Apply the disturbance pulse F(t) on both joints",
-            Access::boolean(
-                |m: &PlantModel| m.config.disturbance.enabled,
-                |m: &mut PlantModel, v| m.config.disturbance.enabled = v,
-            ),
-        ),
-        V::parameter(
-            params.next_vr(),
-            "disturbance_amplitude",
-            "Peak of F(t)",
-            real!(nm, |m| m.config.disturbance.amplitude),
-        ),
-        V::parameter(
-            params.next_vr(),
-            "disturbance_centre",
-            "Time of the peak within a trial",
-            real!(s, |m| m.config.disturbance.centre),
-        ),
-        V::parameter(
-            params.next_vr(),
-            "disturbance_width",
-            "Standard deviation of the pulse",
-            real!(s, |m| m.config.disturbance.width),
-        ),
         V::parameter(
             params.next_vr(),
             "q1_0",

@@ -272,47 +272,13 @@ fn table(layout: &Layout) -> Vec<Variable<M>> {
     };
     let mut t = Vec::new();
     let s = Some("s");
-    let nm = Some("N.m");
     if compat {
-        // The plant FMU's disturbance parameters, same names, value references and meaning.
-        t.push(V::parameter(
-            7,
-            "disturbance_enabled",
-            "Apply the disturbance pulse F(t) on both joints (qfrc_applied -= F(t_n), held over the step)",
-            Access::boolean(
-                |m: &M| m.plant.settings.disturbance.enabled,
-                |m: &mut M, v| m.plant.settings.disturbance.enabled = v,
-            ),
-        ));
-        t.push(V::parameter(
-            8,
-            "disturbance_amplitude",
-            "Peak of F(t)",
-            Access::real(
-                nm,
-                |m: &M| m.plant.settings.disturbance.amplitude,
-                |m: &mut M, v| m.plant.settings.disturbance.amplitude = v,
-            ),
-        ));
-        t.push(V::parameter(
-            9,
-            "disturbance_centre",
-            "Time of the peak within a trial",
-            Access::real(
-                s,
-                |m: &M| m.plant.settings.disturbance.centre,
-                |m: &mut M, v| m.plant.settings.disturbance.centre = v,
-            ),
-        ));
-        t.push(V::parameter(
-            10,
-            "disturbance_width",
-            "Standard deviation of the pulse",
-            Access::real(
-                s,
-                |m: &M| m.plant.settings.disturbance.width,
-                |m: &mut M, v| m.plant.settings.disturbance.width = v,
-            ),
+        // The plant FMU's disturbance parameters, same names, value references (7–10) and meaning.
+        t.extend(fosmc_fmu::disturbance_parameters(
+            &mut fmu_glue::variables::VrBlock::from(7),
+            " (qfrc_applied -= F(t_n), held over the step)",
+            |m: &M| m.plant.settings.disturbance,
+            |m: &mut M| &mut m.plant.settings.disturbance,
         ));
     }
     // All initial positions, then all initial velocities (the plant FMU's order).
