@@ -292,3 +292,33 @@ def test_wine_arm_results_equal_linux_to_the_math_libraries(arm_runs, fmi):
         if differs.size:
             assert dq[differs[0]] <= LAST_BIT, (key, differs[0], dq[differs[0]])
         assert dq.max() <= ARM_TOLERANCE[key[1]], (key, dq.max())
+
+
+#: The arms of the test below. The Franka kitchen (its MJCF's `../franka_assets/` staged under
+#: resources/model/) passes it too, but takes 36 s here against the Jaco's 6 s (the test master instantiates
+#: each FMU several times per method, compiling the kitchen's 14 MB of meshes under Wine each time); it was
+#: run once (5 s trial: Windows against Linux ≤ 1.1e-14 rad) and is left out of `make test` for its time.
+WINE_MESH_ARMS = ["jaco"]
+
+
+@pytest.mark.parametrize("arm", WINE_MESH_ARMS)
+def test_wine_runs_the_fmus_of_mjcfs_with_files_in_other_folders(arm, tmp_path):
+    """The MuJoCo FMUs of a published arm whose MJCF names files in other folders (the Jaco's meshes below
+    it) instantiate under Wine: the GUID holds the files' SHA-256 with `/`-separated names on both
+    platforms (with the host's separator a Windows FMU refused its own files). 0.5 s of each method, FMI
+    2.0, bounded against Linux as the six-joint arm (measured on 5 s: ≤ 1.6e-14 rad)."""
+    from conftest import MUJOCO_LIB, MUJOCO_PACKAGER
+    from test_arms_nobody_here_wrote import ARM_JOINTS, ARMS, package_file
+
+    mjcf = package_file(*ARMS[arm])
+    win64 = ["--win64-lib", str(WIN64_MUJOCO_FMU_LIB), "--win64-mujoco-dir", str(WIN64_MUJOCO_DIR)]
+    controller, plant = tmp_path / "controller.fmu", tmp_path / "plant.fmu"
+    for role, out in (["--controller"], controller), ([], plant):
+        subprocess.run([str(MUJOCO_PACKAGER), *role, "--mjcf", str(mjcf), "--out", str(out), "--mujoco-dir", str(MUJOCO_LIB),
+                        *win64], check=True, capture_output=True)
+    runs = run_masters(tmp_path / "runs", "--arm", controller, plant, "--trial-length", "0.5", "--trials", "1")
+    assert sorted(runs["win64"]) == sorted(runs["linux64"]) == sorted(("plant", m) for m in METHODS)
+    for key, linux in runs["linux64"].items():
+        win = runs["win64"][key]
+        assert angles(win).shape == (500, len(ARM_JOINTS[arm])) and np.isfinite(angles(win)).all(), key
+        assert np.abs(angles(win) - angles(linux)).max() <= ARM_TOLERANCE[key[1]], key

@@ -244,7 +244,9 @@ pub(crate) fn files_sha256(mjcf: &Path) -> Result<String, LoadError> {
         |p: &Path| std::fs::read(p).map_err(|e| LoadError::Read { path: p.to_path_buf(), message: e.to_string() });
     hash.update(read(mjcf)?);
     for rel in crate::assets::referenced_files(mjcf)? {
-        hash.update(rel.to_string_lossy().as_bytes());
+        // `/` between the parts on every platform: the GUID of one archive must not depend on the host's separator.
+        let name: Vec<_> = rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect();
+        hash.update(name.join("/").as_bytes());
         hash.update([0]);
         hash.update(read(&root.join(&rel))?);
     }
