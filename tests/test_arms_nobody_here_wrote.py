@@ -293,7 +293,8 @@ def pusher_pair(mujoco_fmu, tmp_path_factory) -> dict[str, Path]:
 #: Per arm, the methods whose controller FMU is also packaged `--config configs/<method>.toml` (besides
 #: `--method`, which every method is) for the sized pair test. Measured at load 3 on this 2-core machine:
 #: a Franka pair takes 2.7 s to package (its 14 MB of meshes, the sizing) and 1.1 s to run, about 7 s per
-#: method with both legs, 43 s for all six; the Jaco's 1.3 s and the Pusher's 0.7 s per method. So the
+#: method with both legs, 43 s for all six (26 s as chosen here); the Jaco's 1.3 s and the Pusher's 0.45 s
+#: per method with both legs. So the
 #: Franka's `--config` leg, the same TOML reading the other two arms test for every method, runs for the
 #: two methods whose files hold boundary layers and cut learning gains (fism, rfismsc) only.
 CONFIG_LEG = {"pusher": METHODS, "jaco": METHODS, "franka_kitchen": ("fism", "rfismsc")}
