@@ -290,13 +290,13 @@ def pusher_pair(mujoco_fmu, tmp_path_factory) -> dict[str, Path]:
     return packaged_pair(package_file(*ARMS["pusher"]), tmp_path_factory.mktemp("pusher"), "--no-sizing")
 
 
-#: Per arm, the methods whose controller FMU is also packaged `--config configs/<method>.toml` (besides
-#: `--method`, which every method is) for the sized pair test. Measured at load 3 on this 2-core machine:
-#: a Franka pair takes 2.7 s to package (its 14 MB of meshes, the sizing) and 1.1 s to run, about 7 s per
-#: method with both legs, 43 s for all six (26 s as chosen here); the Jaco's 1.3 s and the Pusher's 0.45 s
-#: per method with both legs. So the
-#: Franka's `--config` leg, the same TOML reading the other two arms test for every method, runs for the
-#: two methods whose files hold boundary layers and cut learning gains (fism, rfismsc) only.
+#: Per arm, the methods whose controller and plant FMUs are also packaged `--config configs/<method>.toml`
+#: (besides the controller's `--method` with the default plant, which every method is) for the sized pair
+#: test. Measured on this 2-core machine at load 3-4: a Franka pair takes 2.7 s to package (its 14 MB of
+#: meshes, the sizing) and 1.1 s to run, about 7 s per method with both legs, 43 s for all six (31 s as
+#: chosen here); the Jaco's 1.0 s and the Pusher's 1.0 s per method with both legs. So the Franka's
+#: `--config` leg, the same TOML reading the other two arms test for every method, runs for the two
+#: methods whose files hold boundary layers and cut learning gains (fism, rfismsc) only.
 CONFIG_LEG = {"pusher": METHODS, "jaco": METHODS, "franka_kitchen": ("fism", "rfismsc")}
 
 
@@ -346,9 +346,10 @@ def sized_loop(pair: dict[str, Path], arm: str, config: dict, dt: float, n: int)
 @pytest.mark.parametrize("arm, method", [(arm, m) for arm in ARMS for m in METHODS])
 def test_sized_fmu_pair_equals_arm_experiment(experiments, sized_plants, tmp_path, arm, method):
     """On each arm, every method: the controller FMU packaged on its defaults (start values sized to the arm
-    for `--method`, as `arm-experiment` sizes them) and, for the methods of CONFIG_LEG, from the
-    `configs/<method>.toml` the sized run wrote (`--config`), with the arm's plant FMU on its defaults: per
-    trial and joint the same max|e| as the sized `arm-experiment` run, to NATIVE_TOLERANCE (measured: 0)."""
+    for `--method`, as `arm-experiment` sizes them) with the arm's plant FMU on its defaults and, for the
+    methods of CONFIG_LEG, both FMUs packaged from the `configs/<method>.toml` the sized run wrote
+    (`--config`): per trial and joint the same max|e| as the sized `arm-experiment` run, to NATIVE_TOLERANCE
+    (measured: 0)."""
     import tomllib
 
     import fmpy
@@ -363,9 +364,13 @@ def test_sized_fmu_pair_equals_arm_experiment(experiments, sized_plants, tmp_pat
     legs = [("--method", method)] + ([("--config", str(toml))] if method in CONFIG_LEG[arm] else [])
     for options in legs:
         d = tmp_path / options[0].strip("-")
-        package_controller(r["mjcf"], d / "controller.fmu", *options)
-        pair = {"controller": d / "controller.fmu", "controller_dir": Path(fmpy.extract(str(d / "controller.fmu"), unzipdir=str(d / "c"))),
-                **sized_plants[arm]}
+        if options[0] == "--config":
+            # Both FMUs from the file: the plant packager's `--config` starts it on the file's reference.
+            pair = packaged_pair(r["mjcf"], d, *options)
+        else:
+            package_controller(r["mjcf"], d / "controller.fmu", *options)
+            pair = {"controller": d / "controller.fmu", **sized_plants[arm],
+                    "controller_dir": Path(fmpy.extract(str(d / "controller.fmu"), unzipdir=str(d / "c")))}
         fmu = sized_loop(pair, arm, config, dt, n)
         difference = float(np.max(np.abs(fmu - r["max_e"][method])))
         print(f"{arm} {method} {options[0]}: sized FMU loop vs arm-experiment, max |Δ max|e|| = {difference:.3e} rad")

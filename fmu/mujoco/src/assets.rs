@@ -186,8 +186,10 @@ pub fn model_files(mjcf: &Path) -> Result<ModelFiles, AssetsError> {
     let base: Vec<_> = if up == 0 {
         Vec::new()
     } else {
-        let real = std::fs::canonicalize(root)
-            .map_err(|e| AssetsError::Read { file: root.to_path_buf(), message: e.to_string() })?;
+        // A bare file name has the empty path as its folder: the working directory.
+        let folder = if root.as_os_str().is_empty() { Path::new(".") } else { root };
+        let real = std::fs::canonicalize(folder)
+            .map_err(|e| AssetsError::Read { file: folder.to_path_buf(), message: e.to_string() })?;
         let names: Vec<_> = real.components().filter(|c| matches!(c, Component::Normal(_))).collect();
         if names.len() < up {
             return Err(AssetsError::AboveRoot { mjcf: mjcf.to_path_buf(), up, depth: names.len() });
