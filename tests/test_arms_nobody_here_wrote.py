@@ -295,8 +295,8 @@ def pusher_pair(mujoco_fmu, tmp_path_factory) -> dict[str, Path]:
 #: test. Measured on this 2-core machine at load 3-4: a Franka pair takes 2.7 s to package (its 14 MB of
 #: meshes, the sizing) and 1.1 s to run, about 7 s per method with both legs, 43 s for all six (31 s as
 #: chosen here); the Jaco's 1.0 s and the Pusher's 1.0 s per method with both legs. So the Franka's
-#: `--config` leg, the same TOML reading the other two arms test for every method, runs for the two
-#: methods whose files hold boundary layers and cut learning gains (fism, rfismsc) only.
+#: `--config` leg, the same TOML reading the other two arms test for every method, runs for two methods
+#: only: fism, whose switching is sized by rules of its own, and rfismsc, which has every term.
 CONFIG_LEG = {"pusher": METHODS, "jaco": METHODS, "franka_kitchen": ("fism", "rfismsc")}
 
 
