@@ -183,22 +183,17 @@ fn run() -> Result<(), String> {
             (None, false) => (!plant_compat).then_some(ControllerStart::Sized(fosmc::Method::Ismc)),
         };
         let mjcf = mjcf.unwrap_or_else(|| PathBuf::from(ARM_MJCF));
-        let start = match &start {
-            None => None,
+        // A model the arm controller cannot drive is still a plant: on the defaults it keeps the plant's own
+        // start, and the packager says why once the plant is packaged.
+        let (start, no_start) = match &start {
+            None => (None, None),
             Some(s @ ControllerStart::Sized(_)) => match plant_start(&mjcf, s) {
-                Ok(start) => Some(start),
-                // A model the arm controller cannot drive is still a plant: it keeps the plant's own start.
-                Err(e) => {
-                    eprintln!(
-                        "package-mujoco-fmu: note: the plant FMU starts on the unsized default reference with \
-                         trial_length 0 (no start as arm-experiment's): {e}"
-                    );
-                    None
-                }
+                Ok(start) => (Some(start), None),
+                Err(e) => (None, Some(e)),
             },
-            Some(s) => Some(plant_start(&mjcf, s)?),
+            Some(s) => (Some(plant_start(&mjcf, s)?), None),
         };
-        package_started(
+        let path = package_started(
             standard,
             &mjcf,
             plant_compat,
@@ -206,7 +201,14 @@ fn run() -> Result<(), String> {
             &inputs,
             win64.as_ref(),
             &out.unwrap_or_else(|| fmu_dir.join("fosmc_mujoco.fmu")),
-        )?
+        )?;
+        if let Some(e) = no_start {
+            eprintln!(
+                "package-mujoco-fmu: note: the plant FMU starts on the unsized default reference with trial_length 0, \
+                 not where arm-experiment would start it: {e}"
+            );
+        }
+        path
     };
     println!("{}", path.display());
     Ok(())
