@@ -272,7 +272,8 @@ def test_second_mjcf_follows_the_rules(three_link):
     assert (v["q_j1"].unit, v["qfrc_j1"].unit, v["u1"].unit) == ("rad", "N.m", "N.m")
     assert v["u2"].unit is None, "gear 2: ctrl is not the joint torque"
     assert v["ext_servo"].unit is None and v["tip_pos_1"].unit is None
-    assert float(v["step_size"].start) == 0.002 and float(v["trial_length"].start) == 0.0
+    # The plant restarts every trial as arm-experiment's does: after the arm controller's trial length.
+    assert float(v["step_size"].start) == 0.002 and float(v["trial_length"].start) == 5.0
     assert v["u1"].valueReference == 10000 and v["q_j1"].valueReference == 20000
 
 
@@ -391,16 +392,17 @@ def test_free_and_ball_joints_are_outputs_and_state(mujoco_fmu, tmp_path):
 @pytest.mark.parametrize("mjcf, expected", [
     ("<mujoco><worldbody><body><joint/></worldbody></mujoco>", "MuJoCo could not load"),
     ("<mujoco><worldbody><body><geom size='.1'/></body></worldbody></mujoco>", "no actuator and no hinge or slide joint"),
-    ("<mujoco><asset><mesh file='../outside.obj'/></asset><worldbody><body><joint name='j'/><geom size='.1'/></body>"
-     "</worldbody><actuator><motor joint='j'/></actuator></mujoco>", "names a file outside the model's folder"),
+    ("<mujoco><asset><mesh file='{outside}'/></asset><worldbody><body><joint name='j'/><geom size='.1'/></body>"
+     "</worldbody><actuator><motor joint='j'/></actuator></mujoco>", "is an absolute path"),
     ("<mujoco><asset><mesh name='m' file='missing.obj'/></asset><worldbody><body><joint name='j'/>"
      "<geom type='mesh' mesh='m'/></body></worldbody><actuator><motor joint='j'/></actuator></mujoco>", "missing.obj"),
 ])
 def test_packaging_refuses_what_the_fmu_cannot_represent(mujoco_fmu, tmp_path, mjcf, expected):
     (tmp_path / "model").mkdir()
-    (tmp_path / "outside.obj").write_text(CUBE_OBJ)  # MuJoCo finds it; the FMU's resources could not hold it
+    # MuJoCo finds it by its absolute path; MuJoCo in the FMU would open that path, not the FMU's copy.
+    (tmp_path / "outside.obj").write_text(CUBE_OBJ)
     path = tmp_path / "model" / "bad.xml"
-    path.write_text(mjcf)
+    path.write_text(mjcf.replace("{outside}", str(tmp_path / "outside.obj")))
     p = package(path, tmp_path / "bad.fmu", check=False)
     assert p.returncode == 1 and expected in p.stderr, p.stderr
     assert not (tmp_path / "bad.fmu").exists()

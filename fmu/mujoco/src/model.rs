@@ -37,6 +37,24 @@ pub struct Options {
     pub plant_compat: bool,
     /// File name of the MJCF it was packaged from (information).
     pub source: String,
+    /// The MJCF inside `resources/` (`/`-separated): [`MODEL_FILE`], or, for a model that names files
+    /// outside its folder, its place in the layout staged under `model/`.
+    #[serde(default = "model_file", skip_serializing_if = "is_model_file")]
+    pub model: String,
+    /// Where the plant starts every trial by default, as the packager computed it (`arm-experiment`'s
+    /// start on the same defaults or configuration); `None`: the start of [`Plant::new`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<PlantStart>,
+}
+
+/// The plant's start values recorded at packaging: per hinge and slide joint of the model (MuJoCo's
+/// order, the plant's `q_<j>_0`, `dq_<j>_0`) and the trial length it restarts after.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlantStart {
+    pub q0: Vec<f64>,
+    pub dq0: Vec<f64>,
+    pub trial_length: f64,
 }
 
 impl Options {
@@ -44,6 +62,31 @@ impl Options {
     pub fn read(resources: &Path) -> Result<Options, LoadError> {
         read_options(&resources.join(OPTIONS_FILE))
     }
+}
+
+/// The default of the options' `model`: the MJCF at the top of `resources/`.
+pub(crate) fn model_file() -> String {
+    MODEL_FILE.to_string()
+}
+
+pub(crate) fn is_model_file(model: &str) -> bool {
+    model == MODEL_FILE
+}
+
+/// `resources/<rel>` for a path the options (`options`, the file) record: refused unless it is relative
+/// and stays inside `resources/`.
+pub(crate) fn in_resources(resources: &Path, rel: &str, field: &str, options: &Path) -> Result<PathBuf, LoadError> {
+    use std::path::Component;
+    let path = Path::new(rel);
+    if rel.is_empty() || !path.components().all(|c| matches!(c, Component::Normal(_))) {
+        return Err(LoadError::InvalidOptions {
+            path: options.to_path_buf(),
+            message: format!(
+                "invalid value for `{field}`: \"{rel}\" (expected a path relative to resources/ without `.` or `..`)"
+            ),
+        });
+    }
+    Ok(resources.join(path))
 }
 
 /// Why a MuJoCo FMU's model (the plant's or the arm controller's) could not be built from its files, at
@@ -62,7 +105,7 @@ pub enum LoadError {
     Read { path: PathBuf, message: String },
     /// The files the MJCF names could not be listed.
     #[error(transparent)]
-    Assets(#[from] crate::assets::AssetsError),
+    Assets(Box<crate::assets::AssetsError>),
     /// MuJoCo, the arm's layout or the nominal model refused the model. (MuJoCo's errors are boxed here:
     /// they are large, and every constructor's `Result` carries them.)
     #[error(transparent)]
@@ -73,9 +116,18 @@ pub enum LoadError {
     /// The start values given at packaging are refused (the library's text).
     #[error("the start values: {0}")]
     StartValues(Box<fosmc::Error>),
+    /// The plant's start values recorded at packaging do not fit the model.
+    #[error("invalid value for the plant's start value `{field}`: {value} (expected {expected})")]
+    PlantStart { field: String, value: String, expected: String },
     /// The nominal model's scale given at packaging.
     #[error("invalid value for `model_scale`: {0} (expected a finite number > 0)")]
     ModelScale(f64),
+}
+
+impl From<crate::assets::AssetsError> for LoadError {
+    fn from(e: crate::assets::AssetsError) -> Self {
+        LoadError::Assets(Box::new(e))
+    }
 }
 
 impl From<MujocoError> for LoadError {
@@ -115,17 +167,30 @@ impl MujocoModel {
     /// Load `resources/model.xml` with the options of `resources/fosmc_mujoco.json`.
     pub fn from_resources(resources: &Path) -> Result<MujocoModel, LoadError> {
         let options = Options::read(resources)?;
-        Self::from_mjcf_with(&resources.join(MODEL_FILE), options)
+        let mjcf = in_resources(resources, &options.model, "model", &resources.join(OPTIONS_FILE))?;
+        Self::from_mjcf_with(&mjcf, options)
     }
 
     /// The model of an MJCF file outside an FMU (the packager checks a model with it before staging).
     pub fn from_mjcf(path: &Path, plant_compat: bool) -> Result<MujocoModel, LoadError> {
+        Self::from_mjcf_started(path, plant_compat, None)
+    }
+
+    /// [`MujocoModel::from_mjcf`] starting every trial at `start` (`None`: the start of [`Plant::new`]).
+    pub fn from_mjcf_started(
+        path: &Path,
+        plant_compat: bool,
+        start: Option<&PlantStart>,
+    ) -> Result<MujocoModel, LoadError> {
         let source = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        Self::from_mjcf_with(path, Options { plant_compat, source })
+        Self::from_mjcf_with(path, Options { plant_compat, source, model: model_file(), start: start.cloned() })
     }
 
     fn from_mjcf_with(path: &Path, options: Options) -> Result<MujocoModel, LoadError> {
-        let plant = Plant::new(load_model(path)?, options.plant_compat)?;
+        let mut plant = Plant::new(load_model(path)?, options.plant_compat)?;
+        if let Some(start) = &options.start {
+            apply_start(&mut plant, start)?;
+        }
         let mjcf_sha256 = files_sha256(path)?.into();
         let table = table(plant.layout()).into();
         Ok(MujocoModel { plant, options, mjcf_sha256, table })
@@ -140,6 +205,36 @@ impl MujocoModel {
     }
 }
 
+/// Start `plant` at `start`: one value per joint of its layout, finite, and a trial length >= 0.
+fn apply_start(plant: &mut Plant, start: &PlantStart) -> Result<(), LoadError> {
+    let n = plant.layout().joints.len();
+    let refuse = |field: &str, value: String, expected: String| LoadError::PlantStart {
+        field: field.to_string(),
+        value,
+        expected,
+    };
+    for (field, values) in [("q0", &start.q0), ("dq0", &start.dq0)] {
+        if values.len() != n {
+            return Err(refuse(
+                field,
+                format!("{} values", values.len()),
+                format!("one per hinge and slide joint: {n}"),
+            ));
+        }
+        if let Some((j, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            let joint = &plant.layout().joints[j].element;
+            return Err(refuse(&format!("{field}[{j}]"), v.to_string(), format!("a finite number (joint `{joint}`)")));
+        }
+    }
+    if !(start.trial_length.is_finite() && start.trial_length >= 0.0) {
+        return Err(refuse("trial_length", start.trial_length.to_string(), "a finite number >= 0 s".into()));
+    }
+    plant.settings.q0.clone_from(&start.q0);
+    plant.settings.dq0.clone_from(&start.dq0);
+    plant.settings.trial_length = start.trial_length;
+    Ok(())
+}
+
 /// SHA-256 of `mjcf` and every file it names (relative path and content of each, in order), in hex.
 pub(crate) fn files_sha256(mjcf: &Path) -> Result<String, LoadError> {
     use sha2::{Digest, Sha256};
@@ -149,7 +244,9 @@ pub(crate) fn files_sha256(mjcf: &Path) -> Result<String, LoadError> {
         |p: &Path| std::fs::read(p).map_err(|e| LoadError::Read { path: p.to_path_buf(), message: e.to_string() });
     hash.update(read(mjcf)?);
     for rel in crate::assets::referenced_files(mjcf)? {
-        hash.update(rel.to_string_lossy().as_bytes());
+        // `/` between the parts on every platform: the GUID of one archive must not depend on the host's separator.
+        let name: Vec<_> = rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect();
+        hash.update(name.join("/").as_bytes());
         hash.update([0]);
         hash.update(read(&root.join(&rel))?);
     }
@@ -177,47 +274,13 @@ fn table(layout: &Layout) -> Vec<Variable<M>> {
     };
     let mut t = Vec::new();
     let s = Some("s");
-    let nm = Some("N.m");
     if compat {
-        // The plant FMU's disturbance parameters, same names, value references and meaning.
-        t.push(V::parameter(
-            7,
-            "disturbance_enabled",
-            "Apply the disturbance pulse F(t) on both joints (qfrc_applied -= F(t_n), held over the step)",
-            Access::boolean(
-                |m: &M| m.plant.settings.disturbance.enabled,
-                |m: &mut M, v| m.plant.settings.disturbance.enabled = v,
-            ),
-        ));
-        t.push(V::parameter(
-            8,
-            "disturbance_amplitude",
-            "Peak of F(t)",
-            Access::real(
-                nm,
-                |m: &M| m.plant.settings.disturbance.amplitude,
-                |m: &mut M, v| m.plant.settings.disturbance.amplitude = v,
-            ),
-        ));
-        t.push(V::parameter(
-            9,
-            "disturbance_centre",
-            "Time of the peak within a trial",
-            Access::real(
-                s,
-                |m: &M| m.plant.settings.disturbance.centre,
-                |m: &mut M, v| m.plant.settings.disturbance.centre = v,
-            ),
-        ));
-        t.push(V::parameter(
-            10,
-            "disturbance_width",
-            "Standard deviation of the pulse",
-            Access::real(
-                s,
-                |m: &M| m.plant.settings.disturbance.width,
-                |m: &mut M, v| m.plant.settings.disturbance.width = v,
-            ),
+        // The plant FMU's disturbance parameters, same names, value references (7–10) and meaning.
+        t.extend(fosmc_fmu::disturbance_parameters(
+            &mut fmu_glue::variables::VrBlock::from(7),
+            " (qfrc_applied -= F(t_n), held over the step)",
+            |m: &M| m.plant.settings.disturbance,
+            |m: &mut M| &mut m.plant.settings.disturbance,
         ));
     }
     // All initial positions, then all initial velocities (the plant FMU's order).

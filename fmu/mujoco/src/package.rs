@@ -7,9 +7,9 @@ use std::path::{Path, PathBuf};
 use fmu_glue::model::Model;
 use fmu_glue::package::{build_fmu_for, ArchiveFile, Contents, Platform, Standard};
 
-use crate::assets::{referenced_files, AssetsError};
+use crate::assets::{model_files, AssetsError};
 use crate::controller_model::{ArmControllerModel, StartValues};
-use crate::model::{MujocoModel, Options, MODEL_FILE, OPTIONS_FILE};
+use crate::model::{MujocoModel, Options, PlantStart, MODEL_FILE, OPTIONS_FILE};
 use fosmc_mujoco::experiment::ArmExperimentConfig;
 
 /// Why a FMU could not be packaged: what failed and the values involved (the messages the packager
@@ -104,16 +104,50 @@ pub fn libmujoco_file_name() -> String {
     format!("libmujoco.so.{}", fosmc_mujoco::ffi::mujoco_version())
 }
 
-/// Stage `resources/` for `mjcf` into `dir`: the MJCF as `model.xml`, every file it names at its relative
-/// path, and the options. Returns the archive entries.
+/// Stage `resources/` for `mjcf` into `dir`: the MJCF as `model.xml` and every file it names at its
+/// relative path beside it, or, when it names files outside its folder, the layout of the folder that
+/// holds them all under `model/` (the MJCF at its place there, [`crate::assets::ModelFiles`]); and the
+/// options, which record where the MJCF is. Returns the archive entries.
 pub fn stage_resources(mjcf: &Path, plant_compat: bool, dir: &Path) -> Result<Vec<ArchiveFile>, PackageError> {
+    stage_resources_started(mjcf, plant_compat, None, dir)
+}
+
+/// [`stage_resources`] with the plant's start values `start` recorded in the options.
+pub fn stage_resources_started(
+    mjcf: &Path,
+    plant_compat: bool,
+    start: Option<&PlantStart>,
+    dir: &Path,
+) -> Result<Vec<ArchiveFile>, PackageError> {
     let source = mjcf.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let mut entries = Vec::new();
-    let options =
-        serde_json::to_vec_pretty(&Options { plant_compat, source }).map_err(|e| PackageError::Glue(e.to_string()))?;
-    stage_file(dir, Path::new(OPTIONS_FILE), options, &mut entries)?;
-    stage_mjcf(mjcf, dir, Path::new(MODEL_FILE), &[MODEL_FILE, OPTIONS_FILE], &mut entries)?;
-    Ok(entries)
+    let model = stage_mjcf(
+        mjcf,
+        dir,
+        Path::new(MODEL_FILE),
+        Path::new(MODEL_FOLDER),
+        &[MODEL_FILE, OPTIONS_FILE],
+        &mut entries,
+    )?;
+    let options = serde_json::to_vec_pretty(&Options {
+        plant_compat,
+        source,
+        model: archive_name(&model),
+        start: start.cloned(),
+    })
+    .map_err(|e| PackageError::Glue(e.to_string()))?;
+    let mut first = Vec::new();
+    stage_file(dir, Path::new(OPTIONS_FILE), options, &mut first)?;
+    first.extend(entries);
+    Ok(first)
+}
+
+/// The folder of `resources/` that holds the layout of a model whose files lie outside its own folder.
+pub const MODEL_FOLDER: &str = "model";
+
+/// `rel` with `/` between its parts (the archive's and the options' separator on every platform).
+fn archive_name(rel: &Path) -> String {
+    rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect::<Vec<_>>().join("/")
 }
 
 /// Write `bytes` to `dir/rel` and add it to `entries` as `resources/<rel>`.
@@ -124,37 +158,43 @@ fn stage_file(dir: &Path, rel: &Path, bytes: Vec<u8>, entries: &mut Vec<ArchiveF
             .map_err(|e| PackageError::Create { path: parent.to_path_buf(), message: e.to_string() })?;
     }
     std::fs::write(&path, &bytes).map_err(|e| PackageError::Write { path: path.clone(), message: e.to_string() })?;
-    let name = rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect::<Vec<_>>().join("/");
-    entries.push(ArchiveFile { path: format!("resources/{name}"), bytes, mode: 0o644 });
+    entries.push(ArchiveFile { path: format!("resources/{}", archive_name(rel)), bytes, mode: 0o644 });
     Ok(())
 }
 
-/// Stage `mjcf` as `dir/<as_file>` and every file it names at its relative path beside it; a named
-/// file at the top of the folder must not take one of the `reserved` names.
+/// Stage `mjcf` and every file it names into `dir`, returning the MJCF's path there. When every file lies
+/// in the MJCF's folder: the MJCF as `inside`, the files at their relative paths beside it (a file at the
+/// top must not take one of the `reserved` names). Otherwise: the layout of the nearest folder above that
+/// holds them all under `outside`, the MJCF at its own place in it, so that MuJoCo finds each file along
+/// the same relative path as it does in the original tree.
 fn stage_mjcf(
     mjcf: &Path,
     dir: &Path,
-    as_file: &Path,
+    inside: &Path,
+    outside: &Path,
     reserved: &[&str],
     entries: &mut Vec<ArchiveFile>,
-) -> Result<(), PackageError> {
-    let root = mjcf.parent().unwrap_or(Path::new("."));
-    let under = as_file.parent().unwrap_or(Path::new(""));
+) -> Result<PathBuf, PackageError> {
+    let files = model_files(mjcf)?;
     let read = |p: &Path| {
         std::fs::read(p).map_err(|e| PackageError::Read { path: p.to_path_buf(), hint: "", message: e.to_string() })
     };
-    stage_file(dir, as_file, read(mjcf)?, entries)?;
-    for rel in referenced_files(mjcf)? {
-        if reserved.iter().any(|r| rel == Path::new(r)) {
-            return Err(PackageError::ReservedName { mjcf: mjcf.to_path_buf(), file: rel });
+    let (main, under) = if files.up == 0 {
+        (inside.to_path_buf(), inside.parent().unwrap_or(Path::new("")).to_path_buf())
+    } else {
+        (outside.join(&files.main), outside.to_path_buf())
+    };
+    stage_file(dir, &main, read(mjcf)?, entries)?;
+    for (rel, from) in &files.files {
+        if files.up == 0 && reserved.iter().any(|r| rel == Path::new(r)) {
+            return Err(PackageError::ReservedName { mjcf: mjcf.to_path_buf(), file: rel.clone() });
         }
-        let from = root.join(&rel);
         if !from.is_file() {
-            return Err(PackageError::MissingFile { mjcf: mjcf.to_path_buf(), file: rel });
+            return Err(PackageError::MissingFile { mjcf: mjcf.to_path_buf(), file: rel.clone() });
         }
-        stage_file(dir, &under.join(&rel), read(&from)?, entries)?;
+        stage_file(dir, &under.join(rel), read(from)?, entries)?;
     }
-    Ok(())
+    Ok(main)
 }
 
 /// libmujoco (beside the model library) and MuJoCo's licence texts, for an archive; with `win64`, the
@@ -239,11 +279,25 @@ pub fn package_with(
     win64: Option<&Win64Inputs>,
     out: &Path,
 ) -> Result<PathBuf, PackageError> {
-    MujocoModel::from_mjcf(mjcf, plant_compat)
+    package_started(standard, mjcf, plant_compat, None, inputs, win64, out)
+}
+
+/// [`package_with`] starting every trial at `start` (recorded in `resources/fosmc_mujoco.json`;
+/// [`plant_start`] computes `arm-experiment`'s; `None`: the start of [`fosmc_mujoco::plant::Plant::new`]).
+pub fn package_started(
+    standard: Standard,
+    mjcf: &Path,
+    plant_compat: bool,
+    start: Option<&PlantStart>,
+    inputs: &Inputs,
+    win64: Option<&Win64Inputs>,
+    out: &Path,
+) -> Result<PathBuf, PackageError> {
+    MujocoModel::from_mjcf_started(mjcf, plant_compat, start)
         .map_err(|error| PackageError::Model { path: mjcf.to_path_buf(), error: Box::new(error) })?;
     let staging = tempfile::tempdir().map_err(|e| PackageError::Staging(e.to_string()))?;
     let resources = staging.path().join("resources");
-    let mut extra = stage_resources(mjcf, plant_compat, &resources)?;
+    let mut extra = stage_resources_started(mjcf, plant_compat, start, &resources)?;
     let model = MujocoModel::instantiate(Some(&resources))
         .map_err(|e| PackageError::Staged { path: mjcf.to_path_buf(), message: e.to_string() })?;
     extra.extend(mujoco_files(standard, inputs, win64, &model.info().identifier)?);
@@ -335,13 +389,7 @@ pub fn controller_start(
             ..ArmExperimentConfig::default()
         },
         ControllerStart::File(file) => {
-            if file.keyframe != fosmc_mujoco::keyframe::FIRST_KEYFRAME {
-                return Err(PackageError::InvalidValue {
-                    field: "keyframe".into(),
-                    value: format!("`{}`", file.keyframe),
-                    expected: "`first`: the FMUs start from the MJCF's first keyframe".into(),
-                });
-            }
+            check_first_keyframe(file)?;
             if file.methods.len() != 1 {
                 return Err(PackageError::InvalidValue {
                     field: "methods".into(),
@@ -362,6 +410,51 @@ pub fn controller_start(
     let (prepared, arm) = fosmc_mujoco::experiment::prepare(&config)?;
     let (controller, sized) = fosmc_mujoco::experiment::method_config(&prepared, &arm, config.methods[0])?;
     Ok(Some((StartValues { controller, model_scale: config.model_scale }, sized.map(|s| s.disturbance))))
+}
+
+/// Where `arm-experiment` starts each trial of the arm `mjcf` on the configuration `start` names (the
+/// same choices as the controller FMU's): the controlled joints on the reference at t = 0 (for
+/// [`ControllerStart::Sized`] the default reference sized to the arm, which no method's sizing changes;
+/// for [`ControllerStart::Configured`] the unsized default reference, as `arm-experiment --no-sizing`;
+/// for a file, its reference), every other hinge and slide joint at the model's rest pose (its first
+/// keyframe) at rest, and the reference's trial length; per joint of the plant FMU's layout.
+pub fn plant_start(mjcf: &Path, start: &ControllerStart) -> Result<PlantStart, PackageError> {
+    let config = match start {
+        ControllerStart::Configured => {
+            ArmExperimentConfig { mjcf: mjcf.to_path_buf(), size_gains: false, ..ArmExperimentConfig::default() }
+        }
+        ControllerStart::Sized(_) => ArmExperimentConfig { mjcf: mjcf.to_path_buf(), ..ArmExperimentConfig::default() },
+        ControllerStart::File(file) => {
+            check_first_keyframe(file)?;
+            ArmExperimentConfig { mjcf: mjcf.to_path_buf(), ..(**file).clone() }
+        }
+    };
+    let (prepared, arm) = fosmc_mujoco::experiment::prepare(&config)?;
+    let reference = &prepared.controller.reference;
+    let (q, dq) = reference.initial_state().ok_or_else(|| PackageError::InvalidValue {
+        field: "controller.reference".into(),
+        value: "external".into(),
+        expected: "a sine or step reference: an external one has no start the plant could take".into(),
+    })?;
+    let layout = fosmc_mujoco::layout::Layout::of(&prepared.load_arm()?, false)?;
+    let mut q0: Vec<f64> = layout.joints.iter().map(|j| j.qpos0).collect();
+    let mut dq0 = vec![0.0; q0.len()];
+    for (i, joint) in arm.joints.iter().enumerate() {
+        (q0[joint.index], dq0[joint.index]) = (q[i], dq[i]);
+    }
+    Ok(PlantStart { q0, dq0, trial_length: prepared.controller.trial_length })
+}
+
+/// A configuration file the FMUs can start from: on the MJCF's first keyframe, as both FMUs load it.
+fn check_first_keyframe(file: &ArmExperimentConfig) -> Result<(), PackageError> {
+    if file.keyframe != fosmc_mujoco::keyframe::FIRST_KEYFRAME {
+        return Err(PackageError::InvalidValue {
+            field: "keyframe".into(),
+            value: format!("`{}`", file.keyframe),
+            expected: "`first`: the FMUs start from the MJCF's first keyframe".into(),
+        });
+    }
+    Ok(())
 }
 
 /// [`package_controller_with`] with the parameters' start values `start` (`None`: the library's
@@ -423,26 +516,42 @@ pub fn stage_controller_resources_started(
         Options as ControllerOptions, MODEL_FILE as ARM_FILE, OPTIONS_FILE as CONTROLLER_OPTIONS,
     };
     let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let nominal_rel = nominal.map(|n| format!("nominal/{}", name(n)));
+    let mut extra = Vec::new();
+    let model = stage_mjcf(
+        mjcf,
+        dir,
+        Path::new(ARM_FILE),
+        Path::new(MODEL_FOLDER),
+        &[ARM_FILE, CONTROLLER_OPTIONS, NOMINAL_FOLDER],
+        &mut extra,
+    )?;
+    let nominal_rel = match nominal {
+        Some(n) => {
+            let folder = Path::new(NOMINAL_FOLDER);
+            Some(archive_name(&stage_mjcf(n, dir, &folder.join(name(n)), folder, &[], &mut extra)?))
+        }
+        None => None,
+    };
     let options = ControllerOptions {
         source: name(mjcf),
-        nominal: nominal_rel.clone(),
+        model: archive_name(&model),
+        nominal: nominal_rel,
         joints: joints.to_vec(),
         start: start.cloned(),
     };
-    let mut extra = Vec::new();
+    let mut first = Vec::new();
     stage_file(
         dir,
         Path::new(CONTROLLER_OPTIONS),
         serde_json::to_vec_pretty(&options).map_err(|e| PackageError::Glue(e.to_string()))?,
-        &mut extra,
+        &mut first,
     )?;
-    stage_mjcf(mjcf, dir, Path::new(ARM_FILE), &[ARM_FILE, CONTROLLER_OPTIONS, "nominal"], &mut extra)?;
-    if let (Some(n), Some(rel)) = (nominal, &nominal_rel) {
-        stage_mjcf(n, dir, Path::new(rel), &[], &mut extra)?;
-    }
-    Ok(extra)
+    first.extend(extra);
+    Ok(first)
 }
+
+/// The folder of the controller FMU's `resources/` that holds a separate nominal MJCF and its files.
+pub const NOMINAL_FOLDER: &str = "nominal";
 
 /// Marker before the generated README section.
 pub const README_START: &str = "<!-- mujoco-fmu:start -->";
@@ -461,8 +570,8 @@ cargo run --release -p fosmc-mujoco-fmu --bin package-mujoco-fmu -- --mjcf arm.x
 ```
 
 `make fmus` builds it too. The MJCF and every file it names (meshes, textures, height fields, skins, `<include>`d \
-MJCF, below the MJCF's folder) go into `resources/`, the packaging options into `resources/fosmc_mujoco.json`; the \
-packager compiles the staged copy with MuJoCo before writing the archive. MuJoCo comes from the pinned wheel \
+MJCF; files in sibling folders too, with the layout of the folder that holds them all, under `resources/model/`) go \
+into `resources/`, the packaging options into `resources/fosmc_mujoco.json`; the packager compiles the staged copy with MuJoCo before writing the archive. MuJoCo comes from the pinned wheel \
 (`mujoco==3.17.0` in `tests/requirements.txt`): `make mujoco-lib` copies its `libmujoco.so.3.17.0` and licence texts \
 into `target/mujoco-lib/`, where `.cargo/config.toml` points mujoco-rs (`MUJOCO_DYNAMIC_LINK_DIR`); nothing is \
 downloaded.
