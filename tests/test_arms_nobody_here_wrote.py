@@ -45,12 +45,12 @@ GOAL = 0.05
 #: actuators (measured: 0).
 NATIVE_TOLERANCE = 1e-12
 #: Per arm, the methods whose last trial is below GOAL on the sized defaults (measured: Pusher 3.6e-4 –
-#: 6.6e-4 rad, Jaco 1.7e-4 – 8.5e-3 rad, Franka 2.5e-3 – 6.3e-3 rad). The Franka starts at its keyframe and its
+#: 6.6e-4 rad, Jaco 1.7e-4 – 8.5e-3 rad, Franka 2.4e-3 – 4.8e-3 rad). The Franka starts at its keyframe and its
 #: swing meets nothing; its joints' damping (10 N·m·s/rad on wrists of 2e-3 kg·m², 100 on the others) dominates
 #: their inertia within its 2 ms step, which the nominal model's discrete-time inverse dynamics accounts for
 #: (M + h D, as MuJoCo's Euler step solves it), and the sizing raises k c by each joint's uncovered model error
 #: against the paper's (to π/(10 dt), c to the sample rate's gain), which brings every method below GOAL. The
-#: reference point (a PD, not sized by the rule) 0.025.
+#: reference point (a PD, not sized by the rule) 0.024.
 EXPECTED_TO_TRACK = {
     "pusher": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
     "franka_kitchen": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
@@ -461,10 +461,10 @@ def test_the_controller_fmu_controls_the_joints_named(mujoco_fmu, tmp_path):
 
 def test_the_franka_with_its_model_exact(arm_experiment, tmp_path):
     """With the nominal model exact (`--model-scale 1`) on the Franka, every method and the reference point
-    track to 2.1e-4 – 1.4e-3 rad (measured), on the same keyframe, reference and limits: what is left at the
-    0.8 model is the model error, not the arm, its scene or the sample rate. The RBF variants included:
-    with continuous-time inverse dynamics as the nominal model (M a + b, which delivers 1/(1 + h D/M) of
-    the commanded acceleration on these damped joints) their networks had run away to 0.09–0.12 rad here."""
+    track to 5.5e-5 – 3.3e-4 rad (measured), on the same keyframe, reference and limits: what is left at the
+    0.8 model is the model error, not the arm, its scene or the sample rate. (With continuous-time inverse
+    dynamics as the nominal model, M a + b, which delivers 1/(1 + h D/M) of the commanded acceleration on
+    these damped joints: 2.1e-3 – 4.9e-3 rad.)"""
     mjcf = package_file(*ARMS["franka_kitchen"])
     p = subprocess.run([str(arm_experiment), "--mjcf", str(mjcf), "--trials", "3", "--model-scale", "1",
                         "--no-figures", "--no-trajectories", "--out", str(tmp_path)],

@@ -50,34 +50,35 @@ ARMS = {
     "aloha": ("gym_aloha", "assets", "bimanual_viperx_transfer_cube.xml"),
 }
 
-#: Per arm, the methods whose worst joint's last-trial max|e| is below GOAL on the defaults. Measured on
-#: this branch (worst joint, last trial, rad; the reference point is the computed-torque PD):
-#: - iiwa: ismc 3.9e-3, rism 1.6e-3, fismsc 3.8e-3, rfismsc 1.8e-3; PD 7.3e-3. FISM 0.33 (joint_4) and
-#:   RFISM 3.3 (joint_1) miss: FISM's boundary layers (φ = 42 on joint_4, 141 on joint_2) leave 0.14 rad in
-#:   the first trial, and its learning, its gain cut to L = 2.3 and 0.72 there for a single joint's loop,
-#:   raises it trial by trial on the coupled arm (0.14 -> 0.19 -> 0.33; 0.14 in every trial with L = 0);
-#:   RFISM's network runs away within the first trial (3.9 rad, demanding 12x the limit, 21 % saturated).
-#: - sawyer: ismc 3.6e-3, rism 3.1e-3, fismsc 3.0e-3, rfismsc 2.8e-3; PD 0.040. FISM 0.14 (right_j1),
-#:   RFISM 0.30 (right_j4): the same boundary-layer and learning story on the 9 N·m wrists.
-#: - ur5e: every method but FISM (ismc 2.0e-3 ... rfism 4.7e-3); PD 2.7e-3. FISM 0.089 (shoulder_lift).
-#: - xarm7: none; PD 0.38. MuJoCo's frictionloss (1 N·m on every joint) is a constraint, which the nominal
-#:   model (mj_inverse, constraints off) does not see, and on joint7 (its wrist roll) it is far beyond what
-#:   the robust terms sized by the model error cover: with frictionloss removed from the file, ismc
-#:   6.2e-3, rism 1.6e-3, fismsc 4.1e-3, rfismsc 1.7e-3, PD 0.011.
-#: - aloha: none; PD 0.43. Frictionloss 30–60 N·m on joints of 6e-4–0.1 kg·m², unseen by the nominal
-#:   model as on the xArm7: every method and the reference point stick and slip (0.31–0.89 rad).
+#: Per arm, the methods whose worst joint's last-trial max|e| is below GOAL on the defaults. Measured
+#: (worst joint, last trial, rad; the reference point is the computed-torque PD):
+#: - iiwa: every method, 1.6e-3 (rism) – 6.5e-3 (rfism); PD 6.7e-3.
+#: - sawyer: every method, 2.1e-3 (rism) – 4.8e-3 (rfismsc); PD 0.026.
+#: - ur5e: every method, 4.7e-4 (rfismsc) – 2.3e-3 (fism); PD 2.7e-3. Its position servos are switched off
+#:   for torque control in the plant and in the nominal model alike (a servo's velocity gain in the
+#:   implicitfast step's M + h D had made the law's gains too high: fism 0.017, 44 % of its samples at the
+#:   limits).
+#: - xarm7: rism 0.045, the others 0.052 (ismc) – 0.12 (rfismsc); PD 0.36. MuJoCo's frictionloss (1 N·m on every
+#:   joint) is a constraint, which the nominal model (mj_inverse, constraints off) does not hold; the sizing
+#:   counts it with the model error (r), but on joint7 (its wrist roll, 1.1e-4 kg·m²) that is 9e3 rad/s²,
+#:   far beyond what gains capped by the 2 ms sample rate cover. With frictionloss removed from the file
+#:   every method tracks. Feeding the friction forward (F tanh(v/0.01), at the measured or at the
+#:   reference's velocity) was tried and made every method worse (0.4–6 rad).
+#: - aloha: none; PD 0.43. Frictionloss 30–60 N·m on joints of 6e-4–0.1 kg·m², as on the xArm7: every
+#:   method and the reference point stick and slip (rism 0.10 – fism 3.7 rad; the wrists have no torque
+#:   limit, so FISM's switching gain stays at the bandwidth cap there).
 EXPECTED_TO_TRACK = {
-    "iiwa": ["ismc", "rism", "fismsc", "rfismsc"],
-    "sawyer": ["ismc", "rism", "fismsc", "rfismsc"],
+    "iiwa": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
+    "sawyer": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
     "xarm7": [],
-    "ur5e": ["ismc", "rism", "rfism", "fismsc", "rfismsc"],
+    "ur5e": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
     "aloha": [],
 }
 
 #: Where ismc, rism, fismsc or rfismsc end worse than they start (measured): the ALOHA's stick-slip under
-#: 30–60 N·m of friction the nominal model does not know, which the learning does not learn away in 3
-#: trials (fismsc 0.355 -> 0.370, rfismsc 0.407 -> 0.419 rad).
-LEARNING_EXCEPTIONS = {("aloha", "fismsc"), ("aloha", "rfismsc")}
+#: 30–60 N·m of friction no method holds, which the learning does not learn away in 3 trials (rism
+#: 0.0998 -> 0.1005 rad).
+LEARNING_EXCEPTIONS = {("aloha", "rism")}
 
 
 def controlled_joints(path) -> list[str]:

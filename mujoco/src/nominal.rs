@@ -8,15 +8,18 @@
 //! control law's `M̂ a + Ĉ q̇ + Ĝ` stands for; a limit the plant runs into is a disturbance to the
 //! controller, not something its model cancels. Sensors are skipped.
 //!
+//! **Actuation is off** in the model's copy: the law's torque is the whole input (the plant switches
+//! servos off for torque control), so no actuator force or velocity gain enters the model.
+//!
 //! **Discrete-time inverse dynamics** where the MJCF's integrator treats damping implicitly (Euler, the
 //! default, implicit and implicitfast): `τ` is the force that, held over one of the arm's steps, changes
 //! q̇ by `h a` as that step solves it (`(M + h D) a + b`), not the continuous-time `M a + b`, which on a
 //! joint whose damping dominates its inertia within a step delivers a fraction `1 / (1 + h D/M)` of the
 //! commanded acceleration. Measured on the Franka kitchen (wrists of 2.6e-3 kg·m² with 10 N·m·s/rad at 2 ms,
-//! `arm-experiment --trials 3`): the worst joint's last-trial max|e| of the six methods went from
-//! 0.015–0.032 to 2.5e-3–1.2e-2 rad at the 0.8 model, from 3.2e-3–0.12 to 2.1e-4–9.3e-4 rad with the model
-//! exact, where the RBF variants had been unstable on the damped joints. An RK4 arm keeps continuous-time
-//! inverse dynamics (RK4 integrates damping explicitly, and MuJoCo has no discrete inverse for it).
+//! `arm-experiment --trials 3`): the worst joint's last-trial max|e| of the six methods is 0.015–0.039 rad
+//! with continuous-time inverse dynamics at the 0.8 model and 2.4e-3–4.8e-3 rad with discrete-time (the
+//! computed-torque PD 0.129 and 0.024); with the model exact, 2.1e-3–3.7e-3 and 5.5e-5–1.9e-4 rad. An RK4
+//! arm keeps continuous-time inverse dynamics (RK4 integrates damping explicitly, and MuJoCo has no discrete inverse for it).
 //!
 //! The uncertainty model `ρ · mj_inverse` is [`fosmc::nominal::Scaled`] around this (scaling every mass
 //! and inertia by ρ scales M, C and G by ρ; it scales damping and armature by ρ too). A separate nominal
@@ -90,6 +93,13 @@ impl MujocoNominal {
 }
 
 impl NominalModel for MujocoNominal {
+    /// MuJoCo's `frictionloss` at the joints' dofs: a constraint, which `mj_inverse` with constraints off
+    /// does not hold.
+    fn unmodelled_friction(&self) -> Vec<f64> {
+        let loss = self.data.model().dof_frictionloss();
+        self.addresses.iter().map(|&(_, dof)| loss[dof]).collect()
+    }
+
     fn dof(&self) -> usize {
         self.addresses.len()
     }

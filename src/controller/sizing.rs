@@ -26,7 +26,9 @@
 //! - **The uncovered model error raises k and c.** The model error a joint must reject is not
 //!   proportional to its inertia: with the nominal model ρ times the arm, (1 − ρ)/ρ of the feedforward
 //!   torque along the reference, `τ̂_ff = M̂(q_d) q̈_d + b̂(q_d, q̇_d)` (inertia, gravity, damping, springs,
-//!   Coriolis), is missing, and the pulse whole. Through the arm's inertia this is the acceleration bound
+//!   Coriolis), is missing, and the pulse whole, as is the dry friction the model's smooth inverse
+//!   dynamics does not hold (`NominalModel::unmodelled_friction`: MuJoCo's `frictionloss`, a constraint),
+//!   added to F_i. Through the arm's inertia this is the acceleration bound
 //!   `r_i = ((1 − ρ)/ρ · max |τ̂_ff,i| + F_i) / M̂_ii` (ρ r_i at the arm) that the reaching law has to beat:
 //!   from `ṡ = −ρ (λ sign(s) + k s) + d`, `|d| ≤ ρ r_i`, the error comes into the band
 //!   `|e| ≤ (r_i − λ)/(k c)`. The paper's λ = 0.5 does not cover its own arm's r (3.3 and 6.4 rad/s²);
@@ -44,7 +46,8 @@
 //!   unit sign gives `Σ_{j ≤ T_h/dt} w_j(1 − β) / dt^(1−β) ≈ T_h^(β−1)/Γ(β)` (`held_switching`). Where
 //!   r_i exceeds the paper's, `k_i = max(k, SWITCHING_COVER · r_i / held(T_h))`, T_h half a period π/ω
 //!   of the joint's sine (a step's: the trial). k is an amplitude here, not a bandwidth, and is not
-//!   capped: within the boundary layer below the gain is k/φ, which the layer sets.
+//!   capped where the joint has a torque limit: within the boundary layer below the gain is k/φ, which the
+//!   layer sets, and the limit bounds the flip. Without a limit it stops at the cap π/(10 dt).
 //! - **RBF centres and width** stay the paper's: the network's inputs (e, ė) are in the joint's own
 //!   units (rad, rad/s for a hinge), whatever the arm's masses; only its output, a torque, scales (Γ_i).
 //! - **Boundary layer.** The switching terms flip by `A_i = 2 (M̂_ii a_sw + γ_i)` [N·m] when s changes
@@ -343,7 +346,10 @@ fn two_digits(x: f64) -> f64 {
 
 /// `x` to 4 significant digits for a table (the TOML keeps every digit).
 fn four_digits(x: f64) -> String {
-    if x.is_finite() {
+    // Below a millionth (a gravity torque of 1e-16 N·m: rounding), the plain decimal would run to 20 places.
+    if x.is_finite() && x != 0.0 && x.abs() < 1e-6 {
+        format!("{x:.3e}")
+    } else if x.is_finite() {
         format!("{}", format!("{x:.3e}").parse::<f64>().expect("a finite number prints as a number"))
     } else {
         format!("{x}")
@@ -590,6 +596,7 @@ impl ArmControllerConfig {
         let paper = paper_inertia()?;
         let peak_torque = reference_torque(nominal, &cfg.reference, trial)?;
         let paper_uncovered = paper_uncovered_acceleration(model_scale, pulse.amplitude)?;
+        let friction = nominal.unmodelled_friction();
         let dt = cfg.sample_time;
         let cap = bandwidth_cap(dt);
         let gains = cfg.joint_gains(n);
@@ -608,7 +615,9 @@ impl ArmControllerConfig {
             let paper_inertia = paper[i.min(1)];
             let sigma = two_digits(m / model_scale / paper_inertia);
             let g = gains[i];
-            let uncovered = uncovered_acceleration(peak_torque[i], sigma * pulse.amplitude, m, model_scale);
+            // The friction the model does not hold is missing whole, as the pulse is.
+            let missing = sigma * pulse.amplitude + friction.get(i).copied().unwrap_or(0.0);
+            let uncovered = uncovered_acceleration(peak_torque[i], missing, m, model_scale);
             // The paper's r is positive whenever this joint's is: both come from the same ρ and pulse, and
             // the paper's arm has inertia and gravity along its reference.
             let uncovered_ratio = if uncovered > 0.0 { two_digits(uncovered / paper_uncovered[i.min(1)]) } else { 0.0 };
@@ -620,7 +629,11 @@ impl ArmControllerConfig {
                     Some(j) if cfg.reference.kind == Reference::Sine && j.omega > 0.0 => std::f64::consts::PI / j.omega,
                     _ => trial,
                 };
-                k = k.max(SWITCHING_COVER * uncovered / held_switching(cfg.beta, dt, hold));
+                // Only a torque limit bounds what so large a k asks at a flip (2 M̂ k dt^(β-1)), and makes the
+                // boundary layer that turns it into a gain; without one it stops at the bandwidth cap.
+                let covering = SWITCHING_COVER * uncovered / held_switching(cfg.beta, dt, hold);
+                let limited = cfg.torque_limit.get(i).is_some_and(|l| l.is_finite());
+                k = k.max(if limited { covering } else { covering.min(cap) });
             }
             let lambda = g.lambda;
             let gamma = sigma * g.gamma;

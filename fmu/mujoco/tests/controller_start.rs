@@ -55,7 +55,13 @@ fn start_values_with_joints_without_a_limit_survive_the_fmus_json() {
     let mjcf = six();
     let (mut start, _) = controller_start(&mjcf, None, &[], &ControllerStart::Sized(Method::Ismc)).unwrap().unwrap();
     start.controller.torque_limit = vec![40.0, f64::INFINITY, 12.5, f64::INFINITY, 3.0, f64::INFINITY];
-    let options = Options { source: "arm.xml".into(), nominal: None, joints: Vec::new(), start: Some(start.clone()) };
+    let options = Options {
+        source: "arm.xml".into(),
+        model: fosmc_mujoco_fmu::model::MODEL_FILE.into(),
+        nominal: None,
+        joints: Vec::new(),
+        start: Some(start.clone()),
+    };
     let text = serde_json::to_string_pretty(&options).unwrap();
     let written: serde_json::Value = serde_json::from_str(&text).unwrap();
     let limits = written["start"]["controller"]["torque_limit"].as_array().unwrap();
