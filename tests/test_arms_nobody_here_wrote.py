@@ -108,18 +108,16 @@ def mjcf_limits(path: Path, joints: list[str]) -> dict[str, float | None]:
     return out
 
 
-@pytest.fixture(scope="module")
-def experiments(arm_experiment, tmp_path_factory) -> dict[str, dict]:
-    """`arm-experiment --mjcf <arm> --trials 3` on its defaults, per arm: exit status, stdout, tables.md,
-    max|e| [method][trial, joint] from metrics.csv, and the trajectories' applied torque per method."""
+def run_on_defaults(arm_experiment, tmp_path_factory, arms: dict[str, tuple[Path, list[str]]]) -> dict[str, dict]:
+    """`arm-experiment --mjcf <arm> --trials 3` on its defaults, per arm (its MJCF and controlled joints):
+    exit status, stdout, tables.md, max|e| [method][trial, joint] from metrics.csv, and the trajectories'
+    applied torque per method."""
     results = {}
-    for arm, parts in ARMS.items():
-        mjcf = package_file(*parts)
+    for arm, (mjcf, joints) in arms.items():
         out = tmp_path_factory.mktemp(arm)
         p = subprocess.run([str(arm_experiment), "--mjcf", str(mjcf), "--trials", str(TRIALS), "--no-figures",
                             "--out", str(out)], capture_output=True, text=True)
         assert p.returncode in (0, 2), p.stderr
-        joints = ARM_JOINTS[arm]
         max_e = {m: np.full((TRIALS, len(joints)), np.nan) for m in METHODS}
         with open(out / "metrics.csv", newline="") as f:
             for r in csv.DictReader(f):
@@ -129,13 +127,19 @@ def experiments(arm_experiment, tmp_path_factory) -> dict[str, dict]:
             path = out / "trajectories" / f"{m}.csv"
             if path.exists():
                 with open(path, newline="") as f:
-                    rows = list(csv.DictReader(f))
-                u[m] = np.array([[float(r[f"u_{j}"]) for j in joints] for r in rows])
+                    u[m] = np.array([[float(r[f"u_{j}"]) for j in joints] for r in csv.DictReader(f)])
         point = re.search(r"reference point \(computed-torque PD.*?\): worst joint's max\|e\| in the last trial finished (\S+) rad", p.stdout)
-        results[arm] = dict(mjcf=mjcf, out=out, status=p.returncode, stdout=p.stdout, stderr=p.stderr,
+        results[arm] = dict(mjcf=mjcf, out=out, joints=joints, status=p.returncode, stdout=p.stdout, stderr=p.stderr,
                             tables=(out / "tables.md").read_text(), max_e=max_e, u=u,
                             reference_point=float(point.group(1)) if point else float("nan"))
     return results
+
+
+@pytest.fixture(scope="module")
+def experiments(arm_experiment, tmp_path_factory) -> dict[str, dict]:
+    """The three arms on their defaults (`run_on_defaults`)."""
+    return run_on_defaults(arm_experiment, tmp_path_factory,
+                           {arm: (package_file(*parts), ARM_JOINTS[arm]) for arm, parts in ARMS.items()})
 
 
 @pytest.fixture(scope="module")
@@ -168,19 +172,26 @@ def test_the_controlled_joints_are_the_arms(experiments, arm):
     assert f"({len(ARM_JOINTS[arm])} joints: {', '.join(ARM_JOINTS[arm])})" in r["stdout"], r["stdout"]
 
 
-@pytest.mark.parametrize("arm", ARMS)
-def test_the_torque_limits_are_the_mjcfs(experiments, arm):
-    """tables.md's joint table gives, per joint, the limit computed here from the MJCF ("none" for the Jaco)."""
-    r = experiments[arm]
-    expected = mjcf_limits(r["mjcf"], ARM_JOINTS[arm])
+def assert_limits_tabled(tables: str, expected: dict[str, float | None]) -> dict[str, list[str]]:
+    """tables.md's joint table gives each joint the `expected` limit ("none" where there is none); its rows
+    by joint name."""
     rows = {row[0]: row for row in ([c.strip() for c in line.strip().strip("|").split("|")]
-                                    for line in r["tables"].splitlines() if line.startswith("| ") and line.count("|") == 5)}
+                                    for line in tables.splitlines() if line.startswith("| ") and line.count("|") == 5)}
     for j, limit in expected.items():
         cell = rows[j][3]
         if limit is None:
             assert cell == "none", (j, cell)
         else:
             assert float(cell.split()[0]) == limit, (j, cell, limit)
+    return rows
+
+
+@pytest.mark.parametrize("arm", ARMS)
+def test_the_torque_limits_are_the_mjcfs(experiments, arm):
+    """tables.md's joint table gives, per joint, the limit computed here from the MJCF ("none" for the Jaco)."""
+    r = experiments[arm]
+    expected = mjcf_limits(r["mjcf"], ARM_JOINTS[arm])
+    rows = assert_limits_tabled(r["tables"], expected)
     if arm == "franka_kitchen":
         assert "a position servo switched off for torque control" in rows[ARM_JOINTS[arm][0]][2]
     print(f"{arm}: limits {expected}")
@@ -271,16 +282,21 @@ def test_the_table_of_errors(experiments):
 LEARNING_EXCEPTIONS: set[tuple[str, str]] = set()
 
 
-@pytest.mark.parametrize("arm", ["pusher", "franka_kitchen", "jaco"])
-def test_learning_does_not_make_it_worse(experiments, arm):
+def assert_learning_no_worse(experiments, arm: str, exceptions: set[tuple[str, str]]) -> None:
     """ismc, rism, fismsc and rfismsc: the last trial's worst max|e| no worse than the first's (strict, no
-    tolerance), except the measured LEARNING_EXCEPTIONS, which are printed."""
+    tolerance), except the measured `exceptions`, which are printed."""
     for m in ["ismc", "rism", "fismsc", "rfismsc"]:
         worst = experiments[arm]["max_e"][m].max(axis=1)
         print(f"{arm} {m}: worst max|e| per trial {worst}")
-        if (arm, m) in LEARNING_EXCEPTIONS:
+        if (arm, m) in exceptions:
             continue
         assert worst[-1] <= worst[0], (arm, m, worst)
+
+
+@pytest.mark.parametrize("arm", ["pusher", "franka_kitchen", "jaco"])
+def test_learning_does_not_make_it_worse(experiments, arm):
+    """The learning makes no arm worse (`assert_learning_no_worse`)."""
+    assert_learning_no_worse(experiments, arm, LEARNING_EXCEPTIONS)
 
 
 @pytest.fixture(scope="module")

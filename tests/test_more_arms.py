@@ -29,15 +29,12 @@ are explained at EXPECTED_TO_TRACK.
 
 from __future__ import annotations
 
-import csv
-import re
-import subprocess
-
 import mujoco
 import numpy as np
 import pytest
 
-from test_arms_nobody_here_wrote import GOAL, TRIALS, diverged, mjcf_limits, package_file
+from test_arms_nobody_here_wrote import (GOAL, TRIALS, assert_learning_no_worse, assert_limits_tabled, diverged,
+                                         mjcf_limits, package_file, run_on_defaults)
 
 METHODS = ("ismc", "rism", "fism", "rfism", "fismsc", "rfismsc")
 ROBOTS = ("robosuite", "models", "assets", "robots")
@@ -92,31 +89,9 @@ def controlled_joints(path) -> list[str]:
 
 @pytest.fixture(scope="module")
 def experiments(arm_experiment, tmp_path_factory) -> dict[str, dict]:
-    """`arm-experiment --mjcf <arm> --trials 3` on its defaults, per arm: exit status, stdout, tables.md,
-    max|e| [method][trial, joint] from metrics.csv, the applied torque per method from the trajectories."""
-    results = {}
-    for arm, parts in ARMS.items():
-        mjcf = package_file(*parts)
-        joints = controlled_joints(mjcf)
-        out = tmp_path_factory.mktemp(arm)
-        p = subprocess.run([str(arm_experiment), "--mjcf", str(mjcf), "--trials", str(TRIALS), "--no-figures",
-                            "--out", str(out)], capture_output=True, text=True)
-        assert p.returncode in (0, 2), p.stderr
-        max_e = {m: np.full((TRIALS, len(joints)), np.nan) for m in METHODS}
-        with open(out / "metrics.csv", newline="") as f:
-            for r in csv.DictReader(f):
-                max_e[r["method"]][int(r["trial"]) - 1, joints.index(r["joint"])] = float(r["max_abs_e"])
-        u = {}
-        for m in METHODS:
-            path = out / "trajectories" / f"{m}.csv"
-            if path.exists():
-                with open(path, newline="") as f:
-                    u[m] = np.array([[float(r[f"u_{j}"]) for j in joints] for r in csv.DictReader(f)])
-        point = re.search(r"reference point \(computed-torque PD.*?\): worst joint's max\|e\| in the last trial finished (\S+) rad", p.stdout)
-        results[arm] = dict(mjcf=mjcf, out=out, joints=joints, status=p.returncode, stdout=p.stdout, stderr=p.stderr,
-                            tables=(out / "tables.md").read_text(), max_e=max_e, u=u,
-                            reference_point=float(point.group(1)) if point else float("nan"))
-    return results
+    """The five arms on their defaults (`run_on_defaults`), their controlled joints from Python mujoco."""
+    return run_on_defaults(arm_experiment, tmp_path_factory,
+                           {arm: (package_file(*parts), controlled_joints(package_file(*parts))) for arm, parts in ARMS.items()})
 
 
 @pytest.mark.parametrize("arm", ARMS)
@@ -125,15 +100,8 @@ def test_the_controlled_joints_and_their_limits_are_the_mjcfs(experiments, arm):
     computed here from the MJCF ("none" for the ALOHA's wrists and fingers, servos without forcerange)."""
     r = experiments[arm]
     assert f"Joints: {', '.join(r['joints'])}." in r["tables"], r["tables"][:2000]
-    rows = {row[0]: row for row in ([c.strip() for c in line.strip().strip("|").split("|")]
-                                    for line in r["tables"].splitlines() if line.startswith("| ") and line.count("|") == 5)}
     expected = mjcf_limits(r["mjcf"], r["joints"])
-    for j, limit in expected.items():
-        cell = rows[j][3]
-        if limit is None:
-            assert cell == "none", (j, cell)
-        else:
-            assert float(cell.split()[0]) == limit, (j, cell, limit)
+    rows = assert_limits_tabled(r["tables"], expected)
     servo = "a position servo switched off for torque control"
     assert (servo in rows[r["joints"][0]][2]) == (arm in ("ur5e", "aloha")), rows[r["joints"][0]]
     print(f"{arm}: {len(r['joints'])} joints, limits {sorted({v for v in expected.values() if v is not None})}, "
@@ -198,14 +166,8 @@ def test_the_table_of_errors(experiments):
 
 @pytest.mark.parametrize("arm", ARMS)
 def test_learning_does_not_make_it_worse(experiments, arm):
-    """ismc, rism, fismsc and rfismsc: the last trial's worst max|e| no worse than the first's (strict, no
-    tolerance), except the measured LEARNING_EXCEPTIONS, which are printed."""
-    for m in ["ismc", "rism", "fismsc", "rfismsc"]:
-        worst = experiments[arm]["max_e"][m].max(axis=1)
-        print(f"{arm} {m}: worst max|e| per trial {worst}")
-        if (arm, m) in LEARNING_EXCEPTIONS:
-            continue
-        assert worst[-1] <= worst[0], (arm, m, worst)
+    """The learning makes no arm worse (`assert_learning_no_worse`), except the measured LEARNING_EXCEPTIONS."""
+    assert_learning_no_worse(experiments, arm, LEARNING_EXCEPTIONS)
 
 
 #: FMU loop vs `arm-experiment`: the same controller and the same mj_step sequence through the same
