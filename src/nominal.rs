@@ -65,13 +65,6 @@ pub trait NominalModel {
         self.inverse_dynamics(q, dq, &vec![0.0; n], &mut tau)?;
         Ok(DVector::from_vec(tau))
     }
-
-    /// The dry (Coulomb) friction of each joint that this model's smooth inverse dynamics does not hold
-    /// [N·m or N]: the law cannot cancel it, and the gain sizing counts it with the model error the
-    /// reaching law must beat. Default: none (the paper's arm).
-    fn unmodelled_friction(&self) -> Vec<f64> {
-        vec![0.0; self.dof()]
-    }
 }
 
 /// Check that `slice` (called `name`) has `n` entries.
@@ -159,11 +152,6 @@ impl<M: NominalModel> NominalModel for Scaled<M> {
     fn bias_forces(&mut self, q: &[f64], dq: &[f64]) -> Result<DVector<f64>> {
         Ok(self.model.bias_forces(q, dq)? * self.rho)
     }
-
-    /// The arm's friction, not the model's: ρ scales what the model holds, and it holds none of this.
-    fn unmodelled_friction(&self) -> Vec<f64> {
-        self.model.unmodelled_friction()
-    }
 }
 
 impl<M: NominalModel + ?Sized> NominalModel for Box<M> {
@@ -182,10 +170,6 @@ impl<M: NominalModel + ?Sized> NominalModel for Box<M> {
 
     fn bias_forces(&mut self, q: &[f64], dq: &[f64]) -> Result<DVector<f64>> {
         (**self).bias_forces(q, dq)
-    }
-
-    fn unmodelled_friction(&self) -> Vec<f64> {
-        (**self).unmodelled_friction()
     }
 }
 

@@ -45,7 +45,7 @@ GOAL = 0.05
 #: actuators (measured: 0).
 NATIVE_TOLERANCE = 1e-12
 #: Per arm, the methods whose last trial is below GOAL on the sized defaults (measured: Pusher 3.6e-4 –
-#: 6.6e-4 rad, Jaco 1.7e-4 – 8.5e-3 rad, Franka 2.4e-3 – 4.8e-3 rad). The Franka starts at its keyframe and its
+#: 6.6e-4 rad, Jaco 8.6e-5 – 8.6e-3 rad, Franka 2.4e-3 – 4.8e-3 rad). The Franka starts at its keyframe and its
 #: swing meets nothing; its joints' damping (10 N·m·s/rad on wrists of 2e-3 kg·m², 100 on the others) dominates
 #: their inertia within its 2 ms step, which the nominal model's discrete-time inverse dynamics accounts for
 #: (M + h D, as MuJoCo's Euler step solves it), and the sizing raises k c by each joint's uncovered model error

@@ -55,27 +55,22 @@ ARMS = {
 #:   for torque control in the plant and in the nominal model alike (a servo's velocity gain in the
 #:   implicitfast step's M + h D had made the law's gains too high: fism 0.017, 44 % of its samples at the
 #:   limits).
-#: - xarm7: rism 0.045, the others 0.052 (ismc) – 0.12 (rfismsc); PD 0.36. MuJoCo's frictionloss (1 N·m on every
-#:   joint) is a constraint, which the nominal model (mj_inverse, constraints off) does not hold; the sizing
-#:   counts it with the model error (r), but on joint7 (its wrist roll, 1.1e-4 kg·m²) that is 9e3 rad/s²,
-#:   far beyond what gains capped by the 2 ms sample rate cover. With frictionloss removed from the file
-#:   every method tracks. Feeding the friction forward (F tanh(v/0.01), at the measured or at the
-#:   reference's velocity) was tried and made every method worse (0.4–6 rad).
-#: - aloha: none; PD 0.43. Frictionloss 30–60 N·m on joints of 6e-4–0.1 kg·m², as on the xArm7: every
-#:   method and the reference point stick and slip (rism 0.10 – fism 3.7 rad; the wrists have no torque
-#:   limit, so FISM's switching gain stays at the bandwidth cap there).
+#: - xarm7: every method, 5.6e-3 (rfism) – 0.023 (fismsc); PD 0.028. MuJoCo's frictionloss (1 N·m on every
+#:   joint, its wrist roll 1.1e-4 kg·m²) is a soft constraint the nominal model keeps (mj_inverse inverts it):
+#:   left out of the model, every method ended at 0.045–0.12 rad, the PD at 0.36.
+#: - aloha: rism 0.027, rfism 0.015, rfismsc 0.028; PD 0.11. ismc 0.065 and fismsc 0.055 fall over the trials
+#:   but stay above GOAL under 30–60 N·m of friction on joints of 6e-4–0.1 kg·m²; FISM 3.0: the wrists have no
+#:   torque limit, so its switching gain stays at the bandwidth cap and its pure sign cannot hold the friction.
 EXPECTED_TO_TRACK = {
     "iiwa": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
     "sawyer": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
-    "xarm7": [],
+    "xarm7": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
     "ur5e": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
-    "aloha": [],
+    "aloha": ["rism", "rfism", "rfismsc"],
 }
 
-#: Where ismc, rism, fismsc or rfismsc end worse than they start (measured): the ALOHA's stick-slip under
-#: 30–60 N·m of friction no method holds, which the learning does not learn away in 3 trials (rism
-#: 0.0998 -> 0.1005 rad).
-LEARNING_EXCEPTIONS = {("aloha", "rism")}
+#: Where ismc, rism, fismsc or rfismsc end worse than they start (measured): none.
+LEARNING_EXCEPTIONS: set[tuple[str, str]] = set()
 
 
 def controlled_joints(path) -> list[str]:

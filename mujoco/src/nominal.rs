@@ -3,10 +3,20 @@
 //!
 //! `b` is everything of `qfrc_inverse` that does not multiply `a`: Coriolis, centrifugal and gravity
 //! forces (`qfrc_bias`) minus the passive forces (joint damping and springs), so a damped arm's nominal
-//! model knows its damping. The model's own copy has its **constraints disabled** (joint limits,
-//! contacts, equality constraints): inverse dynamics of the free rigid-body system, which is what the
-//! control law's `M̂ a + Ĉ q̇ + Ĝ` stands for; a limit the plant runs into is a disturbance to the
-//! controller, not something its model cancels. Sensors are skipped.
+//! model knows its damping. The model's own copy has its **contacts, joint limits and equality
+//! constraints disabled**: inverse dynamics of the free rigid-body system, which is what the control
+//! law's `M̂ a + Ĉ q̇ + Ĝ` stands for; a limit the plant runs into is a disturbance to the controller, not
+//! something its model cancels. Sensors are skipped.
+//!
+//! **Each dof's `frictionloss` is kept**: MuJoCo's dry friction is a soft constraint, which its inverse
+//! dynamics inverts, so τ includes the friction force MuJoCo's step will apply at (q, q̇, a). On joints as
+//! light as robosuite's xArm7 wrist (1.1e-4 kg·m², 1 N·m of frictionloss) that force is far below its bound
+//! at the speeds a reference runs (driven by 0.2 N·m it settles at 1.4 rad/s against 0.19 N·m), so neither
+//! ignoring it nor feeding the bound forward as F sign(q̇_d) models it: measured, 3 trials, worst joint,
+//! the xArm7's six methods end at 0.045–0.12 rad without it (after sizing as if the whole bound were
+//! missing), at 0.4–6 rad with 0.8 F tanh(q̇_d/0.01) fed forward, and at 5.6e-3–0.023 rad with it kept
+//! (the computed-torque PD 0.357 → 0.028); gym-aloha's ViperX (30–60 N·m on joints of 6e-4–0.1 kg·m²):
+//! rfism 0.70 → 0.015 rad.
 //!
 //! **Actuation is off** in the model's copy: the law's torque is the whole input (the plant switches
 //! servos off for torque control), so no actuator force or velocity gain enters the model.
@@ -73,7 +83,19 @@ impl MujocoNominal {
             }
         };
         arm.check_same_joints(&own)?;
-        model.opt_mut().disableflags |= mjtDisableBit::mjDSBL_CONSTRAINT as i32;
+        // Contacts, limits and equalities off; each dof's frictionloss, a soft constraint MuJoCo's inverse
+        // dynamics inverts, kept. An arm whose joints have none keeps the constraint stage off altogether,
+        // which saves its pass through the constraint set (4 % of a six-joint arm's mj_inverse); the scene's
+        // dofs are held at rest, where their friction is nothing.
+        let has_friction = own.joints.iter().any(|j| model.dof_frictionloss()[j.dof] > 0.0);
+        let opt = model.opt_mut();
+        if has_friction {
+            opt.disableflags |= mjtDisableBit::mjDSBL_CONTACT as i32
+                | mjtDisableBit::mjDSBL_LIMIT as i32
+                | mjtDisableBit::mjDSBL_EQUALITY as i32;
+        } else {
+            opt.disableflags |= mjtDisableBit::mjDSBL_CONSTRAINT as i32;
+        }
         // The acceleration the law commands is held for a sample and stepped by the arm's integrator: where
         // that integrator treats damping implicitly (Euler, implicit, implicitfast), a joint whose damping
         // dominates its inertia within a step (a Franka's wrist: D h / M ≈ 7) gains only a / (1 + D h / M) of
@@ -93,13 +115,6 @@ impl MujocoNominal {
 }
 
 impl NominalModel for MujocoNominal {
-    /// MuJoCo's `frictionloss` at the joints' dofs: a constraint, which `mj_inverse` with constraints off
-    /// does not hold.
-    fn unmodelled_friction(&self) -> Vec<f64> {
-        let loss = self.data.model().dof_frictionloss();
-        self.addresses.iter().map(|&(_, dof)| loss[dof]).collect()
-    }
-
     fn dof(&self) -> usize {
         self.addresses.len()
     }

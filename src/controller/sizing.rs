@@ -26,9 +26,8 @@
 //! - **The uncovered model error raises k and c.** The model error a joint must reject is not
 //!   proportional to its inertia: with the nominal model ρ times the arm, (1 − ρ)/ρ of the feedforward
 //!   torque along the reference, `τ̂_ff = M̂(q_d) q̈_d + b̂(q_d, q̇_d)` (inertia, gravity, damping, springs,
-//!   Coriolis), is missing, and the pulse whole, as is the dry friction the model's smooth inverse
-//!   dynamics does not hold (`NominalModel::unmodelled_friction`: MuJoCo's `frictionloss`, a constraint),
-//!   added to F_i. Through the arm's inertia this is the acceleration bound
+//!   Coriolis, and for a MuJoCo model its joints' soft frictionloss), is missing, and the pulse whole.
+//!   Through the arm's inertia this is the acceleration bound
 //!   `r_i = ((1 − ρ)/ρ · max |τ̂_ff,i| + F_i) / M̂_ii` (ρ r_i at the arm) that the reaching law has to beat:
 //!   from `ṡ = −ρ (λ sign(s) + k s) + d`, `|d| ≤ ρ r_i`, the error comes into the band
 //!   `|e| ≤ (r_i − λ)/(k c)`. The paper's λ = 0.5 does not cover its own arm's r (3.3 and 6.4 rad/s²);
@@ -596,7 +595,6 @@ impl ArmControllerConfig {
         let paper = paper_inertia()?;
         let peak_torque = reference_torque(nominal, &cfg.reference, trial)?;
         let paper_uncovered = paper_uncovered_acceleration(model_scale, pulse.amplitude)?;
-        let friction = nominal.unmodelled_friction();
         let dt = cfg.sample_time;
         let cap = bandwidth_cap(dt);
         let gains = cfg.joint_gains(n);
@@ -615,9 +613,7 @@ impl ArmControllerConfig {
             let paper_inertia = paper[i.min(1)];
             let sigma = two_digits(m / model_scale / paper_inertia);
             let g = gains[i];
-            // The friction the model does not hold is missing whole, as the pulse is.
-            let missing = sigma * pulse.amplitude + friction.get(i).copied().unwrap_or(0.0);
-            let uncovered = uncovered_acceleration(peak_torque[i], missing, m, model_scale);
+            let uncovered = uncovered_acceleration(peak_torque[i], sigma * pulse.amplitude, m, model_scale);
             // The paper's r is positive whenever this joint's is: both come from the same ρ and pulse, and
             // the paper's arm has inertia and gravity along its reference.
             let uncovered_ratio = if uncovered > 0.0 { two_digits(uncovered / paper_uncovered[i.min(1)]) } else { 0.0 };
