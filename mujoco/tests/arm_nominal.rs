@@ -392,3 +392,47 @@ fn the_nominal_torque_steps_the_damped_arm_by_the_commanded_acceleration() {
         );
     }
 }
+
+/// A joint's frictionloss is a soft constraint MuJoCo's inverse dynamics inverts, and the nominal model
+/// keeps it: its torque for an acceleration a steps the light, rubbing joint (1e-4 kg·m², 1 N·m of
+/// frictionloss, as robosuite's xArm7 wrist) by h a at slow, medium and fast speeds, to 1e-6 relative
+/// (the forward step's constraint solver stops at its tolerance, 1e-8, on an acceleration of order 10³).
+/// The friction it adds reaches its 1 N·m bound only when fast, and depends on the acceleration too (a soft
+/// constraint): what a feedforward of the bound, F sign(q̇), would get wrong.
+#[test]
+fn the_nominal_torque_holds_the_joints_soft_friction() {
+    use fosmc::experiment::ArmPlant;
+    let xml = |friction: f64| {
+        format!(
+            r#"<mujoco model="rubbing"><option timestep="0.002" gravity="0 0 0"/><worldbody>
+            <body name="l"><joint name="w" axis="0 0 1" damping="0.01" frictionloss="{friction}"/>
+            <inertial pos="0 0 0" mass="0.1" diaginertia="1e-4 1e-4 1e-4"/></body></worldbody>
+            <actuator><motor joint="w"/></actuator></mujoco>"#
+        )
+    };
+    let torque = |friction: f64, dq: f64, a: f64| {
+        let model = MjModel::from_xml_string(&xml(friction)).expect("test MJCF compiles");
+        let arm = ControlledArm::of(&model).unwrap();
+        let mut tau = [0.0];
+        MujocoNominal::new(model, &arm).unwrap().inverse_dynamics(&[0.0], &[dq], &[a], &mut tau).unwrap();
+        tau[0]
+    };
+    let mut frictions = Vec::new();
+    for (dq, a) in [(0.05, 20.0), (1.4, -300.0), (8.0, 1500.0)] {
+        let tau = torque(1.0, dq, a);
+        let model = MjModel::from_xml_string(&xml(1.0)).unwrap();
+        let arm = ControlledArm::of(&model).unwrap();
+        let mut plant = fosmc_mujoco::arm::MujocoArmPlant::new(model, &arm, fosmc::Disturbance::default()).unwrap();
+        plant.reset(&[0.0], &[dq]).unwrap();
+        plant.step(&[tau]).unwrap();
+        let gained = (plant.state().1[0] - dq) / 0.002;
+        assert!((gained / a - 1.0).abs() < 1e-6, "q̇ = {dq}: {gained} for {a}");
+        let friction = tau - torque(0.0, dq, a);
+        frictions.push(friction);
+    }
+    // Measured: 0.026 N·m at 0.05 rad/s, −0.19 at 1.4 rad/s while braking at 300 rad/s², the bound 1 N·m
+    // at 8 rad/s. Asked: nonzero, within the bound (to rounding), a fortieth of it at the slow speed, and
+    // against the motion while braking.
+    assert!(frictions.iter().all(|f| *f != 0.0 && f.abs() <= 1.0 + 1e-12), "{frictions:?}");
+    assert!(frictions[0] < 0.05 && frictions[1] < 0.0 && (frictions[2] - 1.0).abs() < 1e-9, "{frictions:?}");
+}
