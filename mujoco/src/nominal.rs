@@ -29,7 +29,8 @@
 //! `arm-experiment --trials 3`): the worst joint's last-trial max|e| of the six methods is 0.015–0.039 rad
 //! with continuous-time inverse dynamics at the 0.8 model and 2.4e-3–4.8e-3 rad with discrete-time (the
 //! computed-torque PD 0.129 and 0.024); with the model exact, 2.1e-3–3.7e-3 and 5.5e-5–1.9e-4 rad. An RK4
-//! arm keeps continuous-time inverse dynamics (RK4 integrates damping explicitly, and MuJoCo has no discrete inverse for it).
+//! arm keeps continuous-time inverse dynamics (RK4 integrates damping explicitly, and MuJoCo has no
+//! discrete inverse for it).
 //!
 //! The uncertainty model `ρ · mj_inverse` is [`fosmc::nominal::Scaled`] around this (scaling every mass
 //! and inertia by ρ scales M, C and G by ρ; it scales damping and armature by ρ too). A separate nominal
@@ -96,15 +97,15 @@ impl MujocoNominal {
         } else {
             opt.disableflags |= mjtDisableBit::mjDSBL_CONSTRAINT as i32;
         }
+        // Actuation off: the law's torque is the whole input (the plant switches servos off for torque
+        // control), so a servo's velocity gain must not enter the step's M + h D below either.
+        model.opt_mut().disableflags |= mjtDisableBit::mjDSBL_ACTUATION as i32;
         // The acceleration the law commands is held for a sample and stepped by the arm's integrator: where
         // that integrator treats damping implicitly (Euler, implicit, implicitfast), a joint whose damping
         // dominates its inertia within a step (a Franka's wrist: D h / M ≈ 7) gains only a / (1 + D h / M) of
         // it from continuous-time inverse dynamics. Discrete-time inverse dynamics (M + h D, as the step
         // solves it) gives the torque that steps it by h a. RK4 integrates damping explicitly, as the
         // continuous-time law assumes (MuJoCo refuses the discrete inverse for it).
-        // Actuation off: the law's torque is the whole input (the plant switches servos off for torque
-        // control), so a servo's velocity gain must not enter the step's M + h D either.
-        model.opt_mut().disableflags |= mjtDisableBit::mjDSBL_ACTUATION as i32;
         if model.opt().integrator != mjtIntegrator::mjINT_RK4 as i32 {
             model.opt_mut().enableflags |= mjtEnableBit::mjENBL_INVDISCRETE as i32;
         }

@@ -779,6 +779,16 @@ impl SizedGains {
                 four_digits(j.band_against_paper)
             );
         }
+        // A cut c leaves g at SAMPLE_GAIN exactly, up to the rounding of (allowed − rest)/c_share.
+        for (i, _) in self.joints.iter().enumerate().filter(|(_, j)| j.sample_gain > SAMPLE_GAIN - 1e-9) {
+            let name = names.get(i).map_or_else(|| (i + 1).to_string(), |n| n.as_ref().to_string());
+            let _ = writeln!(
+                s,
+                "\nSample rate: {name}'s c is cut to {} so that one sample changes a velocity error alternating at the \
+                 sample rate by at most {SAMPLE_GAIN} of itself (ρ dt × the law's gain on ė at π/dt).",
+                four_digits(cfg.c[i])
+            );
+        }
         s
     }
 
@@ -968,7 +978,6 @@ mod tests {
                 for _ in 0..n {
                     let out = ctl.sample(&[q], &[dq], None).unwrap();
                     worst = worst.max(out.joints[0].e.abs());
-                    eprintln!("DEBUGU {} {}", out.tau[0], limit);
                     dq = (dq + dt * out.tau[0].clamp(-limit, limit) / m) / (1.0 + dt * d / m);
                     q += dt * dq;
                 }
@@ -1117,6 +1126,39 @@ mod tests {
         let weak = joint_trials(paper_k, m, d, 3);
         let covered = joint_trials(sized.config.clone(), m, d, 3);
         assert!(covered[2] < 0.2 * weak[2], "{covered:?} against {weak:?}");
+    }
+
+    /// FISMSC's fractional surface amplifies c ė by (2/dt)^(1-β) at the sample rate's highest frequency: on
+    /// the damped wrist above at 2 ms, where the model error raises k and c to the cap, c is cut so that
+    /// g = ρ dt (c (2/dt)^(1-β) + k) is SAMPLE_GAIN, and the table says so; ISMC on the same joint keeps c at
+    /// the cap (g = 0.5), and the paper's FISMSC on its arm has g = 0.35.
+    #[test]
+    fn the_sample_rate_cuts_the_fractional_surfaces_c() {
+        let (m, d, dt) = (2.6e-3, 10.0, 2e-3);
+        let cfg = |method| ArmControllerConfig {
+            sample_time: dt,
+            trial_length: 5.0,
+            reference: ArmReference {
+                kind: Reference::Sine,
+                joints: vec![JointReference { amplitude: 0.3, omega: 3.0, ..JointReference::default() }],
+            },
+            ..ArmControllerConfig::for_joints(method, 1)
+        };
+        let fismsc = cfg(Method::Fismsc).sized(&mut joint(0.8 * m, 0.8 * d), 0.8, Disturbance::default()).unwrap();
+        let (cap, k) = (bandwidth_cap(dt), fismsc.config.per_joint.k[0]);
+        assert_eq!(k, cap);
+        let want = (SAMPLE_GAIN / (0.8 * dt) - k) / (2.0 / dt).powf(0.3);
+        assert!((fismsc.config.c[0] / want - 1.0).abs() < 1e-12 && want < cap, "{} against {want}", fismsc.config.c[0]);
+        assert!((fismsc.joints[0].sample_gain - SAMPLE_GAIN).abs() < 1e-12, "{:?}", fismsc.joints[0]);
+        assert!(fismsc.table(&["wrist"]).contains("Sample rate: wrist's c is cut to"));
+        let ismc = cfg(Method::Ismc).sized(&mut joint(0.8 * m, 0.8 * d), 0.8, Disturbance::default()).unwrap();
+        assert_eq!(ismc.config.c[0], cap);
+        assert!((ismc.joints[0].sample_gain - 0.8 * dt * 2.0 * cap).abs() < 1e-12);
+        let paper = paper_config(Method::Fismsc).sized(&mut paper_nominal(), 0.8, Disturbance::default()).unwrap();
+        assert!(paper
+            .joints
+            .iter()
+            .all(|j| (j.sample_gain - 0.8 * 1e-3 * (40.0 * 2000f64.powf(0.3) + 50.0)).abs() < 1e-12));
     }
 
     /// The rule by itself: no change at or below the paper's model error; above it k first, then c, each
