@@ -13,9 +13,7 @@ reported. The arm starts at its MJCF's first keyframe (the Franka's home pose), 
 swings about it, and its swing is halved before the run while a kinematic pass finds it running the arm
 into its scene (the Pusher's wrist into the table). The defaults are sized to each arm (gains, pulse, and
 the default reference's swing cut to half the torque limits); the worst joint's last-trial max|e| per arm and method is printed (`-s`) beside the
-computed-torque PD reference point, and asserted below GOAL where it holds (EXPECTED_TO_TRACK); where a
-method misses it, the reference point must miss it too (the reference, in contact with the scene, is then
-the problem) or the method is one of the two whose fractional reaching law chatters (fism, rfism).
+computed-torque PD reference point, and asserted below GOAL for every method.
 The controller and MuJoCo plant FMUs of each arm in fmpy equal `arm-experiment` to 1e-12 rad, every method:
 the controller FMU packaged on its sized start values (`--method`, and `--config configs/<method>.toml`) and
 the plant FMU on its defaults (which start where `arm-experiment` starts each trial) the sized run; on the
@@ -44,18 +42,13 @@ GOAL = 0.05
 #: FMU loop vs `arm-experiment`: the same controller and the same mj_step sequence through the same
 #: actuators (measured: 0).
 NATIVE_TOLERANCE = 1e-12
-#: Per arm, the methods whose last trial is below GOAL on the sized defaults (measured: Pusher 3.6e-4 –
+#: Every method's last trial is below GOAL on each arm's sized defaults (measured: Pusher 3.6e-4 –
 #: 6.6e-4 rad, Jaco 8.6e-5 – 8.6e-3 rad, Franka 2.4e-3 – 4.8e-3 rad). The Franka starts at its keyframe and its
 #: swing meets nothing; its joints' damping (10 N·m·s/rad on wrists of 2e-3 kg·m², 100 on the others) dominates
 #: their inertia within its 2 ms step, which the nominal model's discrete-time inverse dynamics accounts for
 #: (M + h D, as MuJoCo's Euler step solves it), and the sizing raises k c by each joint's uncovered model error
 #: against the paper's (to π/(10 dt), c to the sample rate's gain), which brings every method below GOAL. The
 #: reference point (a PD, not sized by the rule) 0.024.
-EXPECTED_TO_TRACK = {
-    "pusher": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
-    "franka_kitchen": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
-    "jaco": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
-}
 
 
 def package_file(package: str, *parts: str) -> Path:
@@ -256,9 +249,10 @@ def test_the_franka_starts_at_its_keyframe(experiments):
 
 def test_the_table_of_errors(experiments):
     """The worst joint's last-trial max|e| [rad] and peak |u| / limit per arm and method, printed for the
-    report beside the reference point; below GOAL for EXPECTED_TO_TRACK, and where a method misses GOAL
-    (other than fism and rfism), the reference point misses it too."""
+    report beside the reference point; every method's below GOAL (a method without a finished trial
+    misses it)."""
     lines = [f"{'arm':16} {'method':8} {'last max|e|':>12} {'peak |u|/limit':>15} status"]
+    misses = []
     for arm, r in experiments.items():
         gone = diverged(r["tables"])
         limits = mjcf_limits(r["mjcf"], ARM_JOINTS[arm])
@@ -269,34 +263,26 @@ def test_the_table_of_errors(experiments):
             ratio = (np.abs(r["u"][m]).max(axis=0) / bound).max() if m in r["u"] and np.isfinite(bound).any() else None
             cell = "no limit" if ratio is None else f"{ratio:.3f}"
             lines.append(f"{arm:16} {m:8} {last:12.3e} {cell:>15} {'diverged' if m in gone else 'ok'}")
-            if m in EXPECTED_TO_TRACK[arm]:
-                assert last < GOAL, (arm, m, last)
-            elif m not in ("fism", "rfism") and last >= GOAL:
-                assert r["reference_point"] >= GOAL, (arm, m, last, r["reference_point"])
+            if not last < GOAL:
+                misses.append((arm, m, last))
         lines.append(f"{arm:16} {'ct-pd':8} {r['reference_point']:12.3e} {'':>15} reference point")
     print("\n" + "\n".join(lines))
+    assert not misses, misses
 
 
-#: Where the last trial is worse than the first (measured): none since the default swing is kept out of
-#: the scene (the Pusher's RISM was +2.0 % with its wrist touching the table).
-LEARNING_EXCEPTIONS: set[tuple[str, str]] = set()
-
-
-def assert_learning_no_worse(experiments, arm: str, exceptions: set[tuple[str, str]]) -> None:
+def assert_learning_no_worse(experiments, arm: str) -> None:
     """ismc, rism, fismsc and rfismsc: the last trial's worst max|e| no worse than the first's (strict, no
-    tolerance), except the measured `exceptions`, which are printed."""
+    tolerance: the error the learning acts on repeats from trial to trial, so it must not grow), printed."""
     for m in ["ismc", "rism", "fismsc", "rfismsc"]:
         worst = experiments[arm]["max_e"][m].max(axis=1)
         print(f"{arm} {m}: worst max|e| per trial {worst}")
-        if (arm, m) in exceptions:
-            continue
         assert worst[-1] <= worst[0], (arm, m, worst)
 
 
 @pytest.mark.parametrize("arm", ["pusher", "franka_kitchen", "jaco"])
 def test_learning_does_not_make_it_worse(experiments, arm):
     """The learning makes no arm worse (`assert_learning_no_worse`)."""
-    assert_learning_no_worse(experiments, arm, LEARNING_EXCEPTIONS)
+    assert_learning_no_worse(experiments, arm)
 
 
 @pytest.fixture(scope="module")

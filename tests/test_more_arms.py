@@ -20,7 +20,7 @@ joints are the actuated hinge and slide joints (from Python mujoco); the torque 
 (computed here with Python mujoco, `mjcf_limits`); every method finishes or is reported diverged with the
 exit status 2; no sample's applied torque is beyond its limit; no arm is in contact at the start of a trial
 (the keyframe's pose is the MJCF's geometry, a grazing pair is no contact); ismc, rism, fismsc and rfismsc
-are no worse in the last trial than in the first (strict) except the measured LEARNING_EXCEPTIONS; the
+are no worse in the last trial than in the first (strict); the
 worst joint's last-trial max|e| is below GOAL for EXPECTED_TO_TRACK; on the UR5e and the ViperX, the
 controller FMU packaged sized (`--method`) and the plant FMU in fmpy equal `arm-experiment` to 1e-12 rad.
 The table per arm and method is printed (`-s`) beside the computed-torque PD reference point; the misses
@@ -33,8 +33,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from test_arms_nobody_here_wrote import (GOAL, TRIALS, assert_learning_no_worse, assert_limits_tabled, diverged,
-                                         mjcf_limits, package_file, run_on_defaults)
+from test_arms_nobody_here_wrote import (GOAL, NATIVE_TOLERANCE, TRIALS, assert_learning_no_worse,
+                                         assert_limits_tabled, diverged, mjcf_limits, package_file, run_on_defaults)
 
 METHODS = ("ismc", "rism", "fism", "rfism", "fismsc", "rfismsc")
 ROBOTS = ("robosuite", "models", "assets", "robots")
@@ -68,9 +68,6 @@ EXPECTED_TO_TRACK = {
     "ur5e": ["ismc", "rism", "fism", "rfism", "fismsc", "rfismsc"],
     "aloha": ["rism", "rfism", "rfismsc"],
 }
-
-#: Where ismc, rism, fismsc or rfismsc end worse than they start (measured): none.
-LEARNING_EXCEPTIONS: set[tuple[str, str]] = set()
 
 
 def controlled_joints(path) -> list[str]:
@@ -161,13 +158,9 @@ def test_the_table_of_errors(experiments):
 
 @pytest.mark.parametrize("arm", ARMS)
 def test_learning_does_not_make_it_worse(experiments, arm):
-    """The learning makes no arm worse (`assert_learning_no_worse`), except the measured LEARNING_EXCEPTIONS."""
-    assert_learning_no_worse(experiments, arm, LEARNING_EXCEPTIONS)
+    """The learning makes no arm worse (`assert_learning_no_worse`)."""
+    assert_learning_no_worse(experiments, arm)
 
-
-#: FMU loop vs `arm-experiment`: the same controller and the same mj_step sequence through the same
-#: actuators (measured: 0).
-NATIVE_TOLERANCE = 1e-12
 
 
 @pytest.mark.parametrize("arm", ["ur5e", "aloha"])

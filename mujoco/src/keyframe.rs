@@ -39,6 +39,7 @@ use std::path::Path;
 
 use fosmc::{ArmReference, JointReference};
 use mujoco_rs::prelude::*;
+use mujoco_rs::wrappers::fun::utility::{mju_axis_angle_2_quat, mju_mul_quat, mju_normalize_4, mju_rot_vec_quat};
 
 use crate::error::MujocoError;
 use crate::layout::{element_name, Joint};
@@ -125,22 +126,6 @@ pub fn apply_keyframe(model: &mut MjModel, choice: &str) -> Result<Option<String
     Ok(Some(shown(k, &keys[k].0)))
 }
 
-/// Hamilton product `a ⊗ b` of MuJoCo's (w, x, y, z) quaternions.
-fn quat_mul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
-    [
-        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
-    ]
-}
-
-/// `v` rotated by the unit quaternion `q`.
-fn quat_rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
-    let r = quat_mul(quat_mul(q, [0.0, v[0], v[1], v[2]]), [q[0], -q[1], -q[2], -q[3]]);
-    [r[1], r[2], r[3]]
-}
-
 /// Before `qpos0` becomes `qpos`: turn or shift each hinge or slide joint's body frame by the joint's
 /// change `δ = qpos − qpos0` about its own anchor and axis (module docs), so that a body's pose at any
 /// `qpos` stays the one MuJoCo computes for the MJCF as written. In the body's frame MuJoCo moves a
@@ -174,20 +159,22 @@ fn keep_geometry(model: &mut MjModel, qpos: &[f64], keyframe: &str) -> Result<()
         let body = model.jnt_bodyid()[j] as usize;
         let (anchor, axis) = (model.jnt_pos()[j], model.jnt_axis()[j]);
         let (pos, quat) = (model.body_pos()[body], model.body_quat()[body]);
+        // MuJoCo's own quaternion arithmetic, the one its kinematics turns the bodies with.
         let (offset, turn) = if model.jnt_type()[j] == MjtJoint::mjJNT_HINGE {
             // p − R(a, δ) p: where the anchor's turn leaves the frame's origin (MuJoCo's axes are unit).
-            let (s, c) = (0.5 * delta).sin_cos();
-            let turn = [c, s * axis[0], s * axis[1], s * axis[2]];
-            let turned = quat_rotate(turn, anchor);
+            let (mut turn, mut turned) = ([0.0; 4], [0.0; 3]);
+            mju_axis_angle_2_quat(&mut turn, &axis, delta);
+            mju_rot_vec_quat(&mut turned, &anchor, &turn);
             ([anchor[0] - turned[0], anchor[1] - turned[1], anchor[2] - turned[2]], turn)
         } else {
             ([axis[0] * delta, axis[1] * delta, axis[2] * delta], [1.0, 0.0, 0.0, 0.0])
         };
-        let shift = quat_rotate(quat, offset);
+        let (mut shift, mut q) = ([0.0; 3], [0.0; 4]);
+        mju_rot_vec_quat(&mut shift, &offset, &quat);
         model.body_pos_mut()[body] = [pos[0] + shift[0], pos[1] + shift[1], pos[2] + shift[2]];
-        let q = quat_mul(quat, turn);
-        let norm = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-        model.body_quat_mut()[body] = q.map(|x| x / norm);
+        mju_mul_quat(&mut q, &quat, &turn);
+        mju_normalize_4(&mut q);
+        model.body_quat_mut()[body] = q;
     }
     Ok(())
 }
@@ -283,10 +270,6 @@ fn moved_bodies(model: &MjModel, joints: impl Iterator<Item = usize>) -> Vec<boo
     moved
 }
 
-fn body_name(model: &MjModel, b: usize) -> String {
-    element_name(model, MjtObjBase::mjOBJ_BODY, "body", b)
-}
-
 /// The body pairs (lower id first) of the contacts in `data` that involve a body marked in `arm`.
 fn arm_contacts(data: &crate::ffi::Data, arm: &[bool]) -> Vec<(usize, usize)> {
     let geom_body = data.model().geom_bodyid();
@@ -350,7 +333,8 @@ pub fn fit_swing_to_scene(
         Ok(None)
     };
     let Some(met) = first_new(1.0)? else { return Ok(fit) };
-    fit.met = Some((body_name(model, met.0), body_name(model, met.1)));
+    let body_name = |b| element_name(model, MjtObjBase::mjOBJ_BODY, "body", b);
+    fit.met = Some((body_name(met.0), body_name(met.1)));
     let mut remaining = Some(met);
     for _ in 0..MAX_HALVINGS {
         fit.scale *= 0.5;
@@ -359,7 +343,7 @@ pub fn fit_swing_to_scene(
             break;
         }
     }
-    fit.remaining = remaining.map(|(a, b)| (body_name(model, a), body_name(model, b)));
+    fit.remaining = remaining.map(|(a, b)| (body_name(a), body_name(b)));
     for &i in controlled {
         reference[i].amplitude *= fit.scale;
     }

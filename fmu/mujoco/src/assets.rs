@@ -156,22 +156,15 @@ pub fn model_files(mjcf: &Path) -> Result<ModelFiles, AssetsError> {
             Under::Mesh => &dirs.mesh,
             Under::Texture => &dirs.texture,
         };
-        let (rel, raw) = match dir {
-            Some(d) if !Path::new(&element.value).is_absolute() => {
-                if Path::new(&d.value).is_absolute() {
-                    return Err(d.absolute());
-                }
-                let joined = Path::new(&d.value).join(&element.value);
-                (normalised(&joined).ok_or_else(|| element.not_a_file())?, joined)
-            }
-            _ => {
-                if Path::new(&element.value).is_absolute() {
-                    return Err(element.absolute());
-                }
-                let joined = PathBuf::from(&element.value);
-                (normalised(&joined).ok_or_else(|| element.not_a_file())?, joined)
-            }
+        if Path::new(&element.value).is_absolute() {
+            return Err(element.absolute());
+        }
+        let raw = match dir {
+            Some(d) if Path::new(&d.value).is_absolute() => return Err(d.absolute()),
+            Some(d) => Path::new(&d.value).join(&element.value),
+            None => PathBuf::from(&element.value),
         };
+        let rel = normalised(&raw).ok_or_else(|| element.not_a_file())?;
         let from = root.join(&raw);
         if !from.is_file() {
             return Err(element.missing(from));

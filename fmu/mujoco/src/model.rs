@@ -73,6 +73,11 @@ pub(crate) fn is_model_file(model: &str) -> bool {
     model == MODEL_FILE
 }
 
+/// `rel` with `/` between its parts: the archive's, the options' and the GUID's separator on every platform.
+pub(crate) fn archive_name(rel: &Path) -> String {
+    rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect::<Vec<_>>().join("/")
+}
+
 /// `resources/<rel>` for a path the options (`options`, the file) record: refused unless it is relative
 /// and stays inside `resources/`.
 pub(crate) fn in_resources(resources: &Path, rel: &str, field: &str, options: &Path) -> Result<PathBuf, LoadError> {
@@ -245,8 +250,7 @@ pub(crate) fn files_sha256(mjcf: &Path) -> Result<String, LoadError> {
     hash.update(read(mjcf)?);
     for rel in crate::assets::referenced_files(mjcf)? {
         // `/` between the parts on every platform: the GUID of one archive must not depend on the host's separator.
-        let name: Vec<_> = rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect();
-        hash.update(name.join("/").as_bytes());
+        hash.update(archive_name(&rel).as_bytes());
         hash.update([0]);
         hash.update(read(&root.join(&rel))?);
     }

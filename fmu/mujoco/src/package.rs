@@ -9,7 +9,7 @@ use fmu_glue::package::{build_fmu_for, ArchiveFile, Contents, Platform, Standard
 
 use crate::assets::{model_files, AssetsError};
 use crate::controller_model::{ArmControllerModel, StartValues};
-use crate::model::{MujocoModel, Options, PlantStart, MODEL_FILE, OPTIONS_FILE};
+use crate::model::{archive_name, MujocoModel, Options, PlantStart, MODEL_FILE, OPTIONS_FILE};
 use fosmc_mujoco::experiment::ArmExperimentConfig;
 
 /// Why a FMU could not be packaged: what failed and the values involved (the messages the packager
@@ -144,11 +144,6 @@ pub fn stage_resources_started(
 
 /// The folder of `resources/` that holds the layout of a model whose files lie outside its own folder.
 pub const MODEL_FOLDER: &str = "model";
-
-/// `rel` with `/` between its parts (the archive's and the options' separator on every platform).
-fn archive_name(rel: &Path) -> String {
-    rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect::<Vec<_>>().join("/")
-}
 
 /// Write `bytes` to `dir/rel` and add it to `entries` as `resources/<rel>`.
 fn stage_file(dir: &Path, rel: &Path, bytes: Vec<u8>, entries: &mut Vec<ArchiveFile>) -> Result<(), PackageError> {
